@@ -1,0 +1,33 @@
+# Two commands on a fresh machine with python3 (3.11+) and make:
+#   make demo   sets up .venv and runs the main job
+#   make test   sets up .venv and runs the whole test suite
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+JOBS   ?= 2
+
+.PHONY: setup test demo lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+test: setup
+	$(BIN)/python -m pytest -q -n $(JOBS) --dist loadfile
+
+demo: setup
+	$(BIN)/evbots demo --out demo-output
+
+lint: setup
+	$(BIN)/ruff check src tests
+
+bench: setup
+	$(BIN)/evbots bench --json
+
+clean:
+	rm -rf $(VENV) demo-output .pytest_cache

@@ -1,0 +1,1 @@
+"""Figures (SPEC 13): training curves, games, networks, bars, world thumbnails."""
