@@ -1,0 +1,244 @@
+"""Mutation of the generalised networks, C' = M_s(M_c(M_w(C))) (eq 4.10; SPEC 6; 4.5.3).
+
+Applied in this order to a copy of the parent (the parent is never changed):
+
+1. **M_w** -- every existing weight and bias is perturbed, independently with probability
+   ``weight_p`` (0.25), by U(-1, 1).
+2. **M_c** -- with probability ``connection_p`` (0.7), one connection is added (a pair
+   drawn uniformly among the *possible* pairs that are absent, weight U(-1, 1)) or one is
+   removed (drawn uniformly among the existing ones), with equal chance. Biases are not
+   connections here: M_c never adds or removes a bias. If the chosen direction is
+   impossible (nothing absent / nothing present) nothing happens.
+3. **M_s** -- with probability ``neuron_p`` (0.7), one internal neuron is added or removed,
+   with equal chance. A new neuron takes a uniformly drawn place among the N - L + 1
+   places after the inputs, a type from {sigmoid 0.7, linear 0.1, step 0.1, radial 0.1},
+   delay 0, a U(-1, 1) bias, incoming and outgoing connections with the initial
+   feedforward / feedback probabilities (0.6 / 0.2) and U(-1, 1) weights, and birth =
+   ``generation``. Removal takes a uniformly drawn non-input, non-output neuron with all
+   its connections; if there is none, nothing happens.
+4. **Delay** (SPEC 6 decision) -- with probability ``delay_p`` (0.1), one uniformly drawn
+   non-input neuron's delay is set to a value drawn uniformly from the *other* values of
+   ``0..tau_max`` (so the delay always changes).
+
+"Possible" pairs are those of :func:`evbots.networks.initial.possible_connections`.
+All draws come from the ``numpy.random.Generator`` passed in, in a fixed order, so the
+same generator state always gives the same child.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
+
+__all__ = [
+    "MutationRates",
+    "mutate",
+    "mutate_weights",
+    "mutate_connections",
+    "mutate_structure",
+    "mutate_delay",
+    "add_neuron",
+    "remove_neuron",
+]
+
+
+@dataclass(frozen=True)
+class MutationRates:
+    """Rates of eq 4.10 (SPEC 6, 4.5.3: "mutation rates were set at 25%", "70% chance")."""
+
+    #: Probability that each existing weight and bias is perturbed (M_w).
+    weight_p: float = 0.25
+    #: Half-width of the uniform weight perturbation, U(-w, w).
+    weight_range: float = 1.0
+    #: Probability of adding or removing one connection (M_c).
+    connection_p: float = 0.7
+    #: Probability of adding or removing one internal neuron (M_s).
+    neuron_p: float = 0.7
+    #: Probability of changing one neuron's delay (SPEC 6 decision).
+    delay_p: float = 0.1
+    #: Connection probabilities of a new neuron (Table 5.2's initial connectivity).
+    feedforward_p: float = 0.6
+    feedback_p: float = 0.2
+    #: Type probabilities of a new neuron: sigmoid, linear, step, radial.
+    new_type_p: tuple[float, float, float, float] = (0.7, 0.1, 0.1, 0.1)
+
+
+_NEW_TYPES = np.array([SIGMOID, LINEAR, STEP, RADIAL], dtype=np.int8)
+
+
+def _arrays(net: Network) -> dict:
+    return {
+        "n_inputs": net.n_inputs,
+        "types": net.types.copy(),
+        "delays": net.delays.copy(),
+        "outputs": net.outputs.copy(),
+        "birth": net.birth.copy(),
+        "weights": net.weights.copy(),
+        "mask": net.mask.copy(),
+        "tau_max": net.tau_max,
+    }
+
+
+def mutate_weights(
+    net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
+) -> Network:
+    """M_w: perturb each existing weight and bias with probability ``weight_p`` by U(-1, 1).
+
+    Draws: one uniform per existing entry (row-major order), then one U(-w, w) per chosen.
+    """
+    a = _arrays(net)
+    idx = np.flatnonzero(a["mask"])
+    hit = idx[rng.random(idx.size) < rates.weight_p]
+    w = a["weights"].reshape(-1)
+    w[hit] += rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
+    return Network(**a)
+
+
+def mutate_connections(
+    net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
+) -> Network:
+    """M_c: with probability ``connection_p`` add or remove one connection (equal chance)."""
+    if rng.random() >= rates.connection_p:
+        return net
+    a = _arrays(net)
+    n, L = net.n_neurons, net.n_inputs
+    conn = a["mask"][:, :n]
+    if rng.random() < 0.5:
+        absent = np.flatnonzero(~conn[L:])
+        if absent.size == 0:
+            return net
+        k = absent[rng.integers(absent.size)]
+        row, col = divmod(int(k), n)
+        a["mask"][L + row, col] = True
+        a["weights"][L + row, col] = rng.uniform(-rates.weight_range, rates.weight_range)
+    else:
+        present = np.flatnonzero(conn)
+        if present.size == 0:
+            return net
+        row, col = divmod(int(present[rng.integers(present.size)]), n)
+        a["mask"][row, col] = False
+        a["weights"][row, col] = 0.0
+    return Network(**a)
+
+
+def add_neuron(
+    net: Network,
+    rng: np.random.Generator,
+    rates: MutationRates = MutationRates(),
+    generation: int = 0,
+) -> Network:
+    """Insert one new neuron at a random place after the inputs (M_s, addition).
+
+    Draws: place, type, then one uniform per possible incoming and outgoing pair, then
+    the U(-1, 1) weights of the drawn connections and the bias.
+    """
+    n, L = net.n_neurons, net.n_inputs
+    p = int(rng.integers(L, n + 1))  # new index; old neurons >= p move up by one
+    tp = np.asarray(rates.new_type_p, dtype=float)
+    new_type = _NEW_TYPES[rng.choice(4, p=tp / tp.sum())]
+    old = np.r_[np.arange(p), np.arange(p + 1, n + 1)]  # new index of each old neuron
+    m = n + 1
+    mask = np.zeros((m, m + 1), dtype=bool)
+    weights = np.zeros((m, m + 1))
+    mask[np.ix_(old, old)] = net.mask[:, :n]
+    weights[np.ix_(old, old)] = net.weights[:, :n]
+    mask[old, m] = net.mask[:, n]
+    weights[old, m] = net.weights[:, n]
+    # incoming j -> p for every neuron j (self included): ff if j < p, fb if j >= p
+    j = np.arange(m)
+    p_in = np.where(j < p, rates.feedforward_p, rates.feedback_p)
+    inc = rng.random(m) < p_in
+    # outgoing p -> k for every non-input k other than p: ff if p < k, fb if p > k
+    k = np.arange(L, m)
+    k = k[k != p]
+    p_out = np.where(p < k, rates.feedforward_p, rates.feedback_p)
+    out = k[rng.random(k.size) < p_out]
+    wr = rates.weight_range
+    mask[p, :m] = inc
+    weights[p, :m] = np.where(inc, rng.uniform(-wr, wr, size=m), 0.0)
+    mask[out, p] = True
+    weights[out, p] = rng.uniform(-wr, wr, size=out.size)
+    mask[p, m] = True
+    weights[p, m] = rng.uniform(-wr, wr)
+    types = np.insert(net.types, p, new_type)
+    delays = np.insert(net.delays, p, 0)
+    birth = np.insert(net.birth, p, generation)
+    outputs = np.where(net.outputs >= p, net.outputs + 1, net.outputs)
+    return Network(
+        n_inputs=L,
+        types=types,
+        delays=delays,
+        outputs=outputs,
+        birth=birth,
+        weights=weights,
+        mask=mask,
+        tau_max=net.tau_max,
+    )
+
+
+def remove_neuron(net: Network, rng: np.random.Generator) -> Network:
+    """Remove a random non-input, non-output neuron with its connections (M_s, removal)."""
+    n, L = net.n_neurons, net.n_inputs
+    cand = np.setdiff1d(np.arange(L, n), net.outputs)
+    if cand.size == 0:
+        return net
+    r = int(cand[rng.integers(cand.size)])
+    keep = np.r_[np.arange(r), np.arange(r + 1, n)]
+    cols = np.r_[keep, n]
+    return Network(
+        n_inputs=L,
+        types=net.types[keep],
+        delays=net.delays[keep],
+        outputs=np.where(net.outputs > r, net.outputs - 1, net.outputs),
+        birth=net.birth[keep],
+        weights=net.weights[np.ix_(keep, cols)],
+        mask=net.mask[np.ix_(keep, cols)],
+        tau_max=net.tau_max,
+    )
+
+
+def mutate_structure(
+    net: Network,
+    rng: np.random.Generator,
+    rates: MutationRates = MutationRates(),
+    generation: int = 0,
+) -> Network:
+    """M_s: with probability ``neuron_p`` add or remove one internal neuron (equal chance)."""
+    if rng.random() >= rates.neuron_p:
+        return net
+    if rng.random() < 0.5:
+        return add_neuron(net, rng, rates, generation)
+    return remove_neuron(net, rng)
+
+
+def mutate_delay(
+    net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
+) -> Network:
+    """With probability ``delay_p`` give one random non-input neuron a different delay."""
+    if rng.random() >= rates.delay_p or net.tau_max == 0:
+        return net
+    a = _arrays(net)
+    n = int(rng.integers(net.n_inputs, net.n_neurons))
+    d = int(rng.integers(net.tau_max))  # one of the tau_max values other than the current
+    a["delays"][n] = d if d < net.delays[n] else d + 1
+    return Network(**a)
+
+
+def mutate(
+    net: Network,
+    rng: np.random.Generator,
+    rates: MutationRates = MutationRates(),
+    generation: int = 0,
+) -> Network:
+    """The child C' = M_s(M_c(M_w(C))) of eq 4.10, then the delay mutation.
+
+    ``generation`` is recorded as the birth generation of any neuron added.
+    """
+    child = mutate_weights(net, rng, rates)
+    child = mutate_connections(child, rng, rates)
+    child = mutate_structure(child, rng, rates, generation)
+    return mutate_delay(child, rng, rates)
+

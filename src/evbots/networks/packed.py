@@ -1,0 +1,178 @@
+"""A population of differently sized networks packed into flat arrays (CSR-like).
+
+The compiled kernels (:mod:`evbots.networks.compiled`) take these arrays directly; the
+layout is the contract between them, the game engine and this module.
+
+Index layout (P networks, G = sum of N_i neurons, C = sum of connections)
+==================  ==============  ======================================================
+array               shape / dtype   meaning
+==================  ==============  ======================================================
+``neuron_ptr``      (P + 1,) int64  neurons of network i are the global rows
+                                    ``neuron_ptr[i] .. neuron_ptr[i+1]-1``; local neuron
+                                    index n of network i is global row ``neuron_ptr[i]+n``
+``types``           (G,) int8       unit type code (shared table ``UNIT_NAMES``, genome)
+``delays``          (G,) int8       tau(n)
+``bias``            (G,) float64    bias of the neuron (0.0 if it has none)
+``conn_ptr``        (G + 1,) int64  incoming connections of global neuron g are entries
+                                    ``conn_ptr[g] .. conn_ptr[g+1]-1`` (empty for inputs)
+``conn_split``      (G,) int64      first entry of g that is feedback (source >= n);
+                                    entries before it are feedforward
+``conn_src``        (C,) int32      *local* source index j (ascending within a neuron)
+``conn_w``          (C,) float64    weight of j -> n
+``out_idx``         (P, 2) int64    local indices of the left and right output neurons
+``n_neurons``       (P,) int64      N_i
+==================  ==============  ======================================================
+
+All networks of a population share the number of inputs L (``n_inputs``). Histories
+(:func:`new_history`) have shape ``(R, D, max_neurons)`` float64, ``D = rows =
+max tau_max + 2``; robot r running network i uses ``history[r, :, :N_i]`` exactly like
+the reference's ``(D, N)`` history (row 0 = latest activations, row k = k steps ago).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from evbots.networks.genome import Network, NetworkError
+from evbots.networks.reference import history_rows
+
+__all__ = ["PackedPopulation", "pack_population", "new_history", "reset_history"]
+
+
+@dataclass(frozen=True, eq=False)
+class PackedPopulation:
+    """Flat arrays of a population (layout in the module docstring)."""
+
+    n_networks: int
+    n_inputs: int
+    rows: int
+    max_neurons: int
+    neuron_ptr: np.ndarray
+    types: np.ndarray
+    delays: np.ndarray
+    bias: np.ndarray
+    conn_ptr: np.ndarray
+    conn_split: np.ndarray
+    conn_src: np.ndarray
+    conn_w: np.ndarray
+    out_idx: np.ndarray
+    n_neurons: np.ndarray
+
+    def kernel_args(self) -> tuple:
+        """The arrays in the order the compiled kernels take them (before ``n_inputs``)."""
+        return (
+            self.neuron_ptr,
+            self.types,
+            self.delays,
+            self.bias,
+            self.conn_ptr,
+            self.conn_split,
+            self.conn_src,
+            self.conn_w,
+            self.out_idx,
+            self.n_inputs,
+        )
+
+    def check(self, robot_net: np.ndarray, inputs: np.ndarray, history: np.ndarray) -> None:
+        """Validate the per-robot arrays once, at the boundary (the kernels trust them)."""
+        R = robot_net.shape[0]
+        bad = R > 0 and (robot_net.min() < 0 or robot_net.max() >= self.n_networks)
+        if robot_net.ndim != 1 or bad:
+            raise NetworkError(f"robot_net must be 1-d with values in 0..{self.n_networks - 1}")
+        if inputs.shape != (R, self.n_inputs):
+            raise NetworkError(f"inputs must have shape ({R}, {self.n_inputs}), got {inputs.shape}")
+        if history.shape != (R, self.rows, self.max_neurons) or history.dtype != np.float64:
+            raise NetworkError(
+                f"history must be float64 of shape ({R}, {self.rows}, {self.max_neurons}), "
+                f"got {history.dtype} {history.shape}"
+            )
+        if not history.flags.c_contiguous:
+            raise NetworkError("history must be C-contiguous")
+
+    def step(
+        self,
+        inputs: np.ndarray,
+        history: np.ndarray,
+        robot_net: np.ndarray,
+        active: np.ndarray | None = None,
+        parallel: bool = True,
+    ) -> np.ndarray:
+        """Advance every active robot by one step; return raw outputs, shape (R, 2).
+
+        Robot r runs network ``robot_net[r]`` on ``inputs[r]`` (shape (R, L)) with its own
+        ``history[r]`` (updated in place). Inactive robots keep their history and get
+        output 0.0. ``parallel`` picks the prange kernel (default) or the serial one.
+        """
+        from evbots.networks.compiled import step_population, step_population_serial
+
+        robot_net = np.ascontiguousarray(robot_net, dtype=np.int64)
+        inputs = np.ascontiguousarray(inputs, dtype=np.float64)
+        self.check(robot_net, inputs, history)
+        R = robot_net.shape[0]
+        act = (
+            np.ones(R, dtype=np.bool_)
+            if active is None
+            else np.ascontiguousarray(active, dtype=np.bool_)
+        )
+        if act.shape != (R,):
+            raise NetworkError(f"active must have shape ({R},), got {act.shape}")
+        out = np.zeros((R, 2))
+        fn = step_population if parallel else step_population_serial
+        fn(*self.kernel_args(), robot_net, inputs, history, out, act)
+        return out
+
+
+def pack_population(networks: list[Network]) -> PackedPopulation:
+    """Pack networks (all with the same number of inputs) into a :class:`PackedPopulation`."""
+    if not networks:
+        raise NetworkError("cannot pack an empty population")
+    L = networks[0].n_inputs
+    if any(net.n_inputs != L for net in networks):
+        raise NetworkError("all networks of a population must have the same number of inputs")
+    sizes = np.array([net.n_neurons for net in networks], dtype=np.int64)
+    neuron_ptr = np.zeros(len(networks) + 1, dtype=np.int64)
+    np.cumsum(sizes, out=neuron_ptr[1:])
+    counts, splits, srcs, ws = [], [], [], []
+    for net in networks:
+        N = net.n_neurons
+        conn = net.mask[:, :N]
+        rows, cols = np.nonzero(conn)  # row-major: ascending source within each neuron
+        counts.append(conn.sum(axis=1))
+        splits.append(np.tril(conn, k=-1).sum(axis=1))
+        srcs.append(cols.astype(np.int32))
+        ws.append(net.weights[rows, cols])
+    count = np.concatenate(counts).astype(np.int64)
+    conn_ptr = np.zeros(count.size + 1, dtype=np.int64)
+    np.cumsum(count, out=conn_ptr[1:])
+    return PackedPopulation(
+        n_networks=len(networks),
+        n_inputs=L,
+        rows=max(history_rows(net.tau_max) for net in networks),
+        max_neurons=int(sizes.max()),
+        neuron_ptr=neuron_ptr,
+        types=np.concatenate([net.types for net in networks]).astype(np.int8),
+        delays=np.concatenate([net.delays for net in networks]).astype(np.int8),
+        bias=np.concatenate([net.weights[:, -1] for net in networks]),
+        conn_ptr=conn_ptr,
+        conn_split=conn_ptr[:-1] + np.concatenate(splits).astype(np.int64),
+        conn_src=np.concatenate(srcs).astype(np.int32),
+        conn_w=np.concatenate(ws).astype(np.float64),
+        out_idx=np.stack([net.outputs for net in networks]).astype(np.int64),
+        n_neurons=sizes,
+    )
+
+
+def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
+    """Zero histories for R robots, shape (R, rows, max_neurons) float64, C-contiguous."""
+    R = int(np.asarray(robot_net).shape[0])
+    return np.zeros((R, packed.rows, packed.max_neurons))
+
+
+def reset_history(history: np.ndarray, robots: np.ndarray | slice | None = None) -> None:
+    """Zero the histories of some robots (all if None) in place, e.g. at game start."""
+    if robots is None:
+        history[...] = 0.0
+    else:
+        history[robots] = 0.0
