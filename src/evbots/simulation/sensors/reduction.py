@@ -1,0 +1,116 @@
+"""From per-ray readings to range vectors and controller inputs (SPEC 5.1; dissertation 4.2, 4.4).
+
+Per observer, the ray caster gives ``dist[n_rays]`` and ``kind[n_rays]`` (see
+:mod:`evbots.simulation.sensors.raycast`). From them:
+
+* **Range vectors** ("rays", world colours), float64 ``(5, n_rays)``:
+  ``rays[t, k] = dist[k]`` if ``kind[k] == t`` else ``max_range``, for the types
+  ``[wall, red_robot, green_robot, red_goal, green_goal]``.
+* **Team view** (4.4): a controller sees ``[wall, own robots, opponent robots, own goal,
+  opponent goal]``; for a green observer (team 1) the red and green vectors swap.
+* **Controller inputs** (4.2), float64 ``(5·n_groups,)``: block ``b`` (team-view type),
+  group ``g`` holds ``min(rays_view[b, lo_g:hi_g]) / max_range`` with
+  ``lo_g = floor(n_rays·g / n_groups)``, ``hi_g = floor(n_rays·(g+1) / n_groups)``. With the
+  defaults (160 rays, 30 groups) these are the 150 inputs of the network:
+
+  ========= ================= ==============================================
+  inputs    block             meaning (each left to right across the view)
+  ========= ================= ==============================================
+  0-29      wall              nearest wall per group / 60
+  30-59     own robots        nearest robot of the observer's team
+  60-89     opponent robots   nearest robot of the other team
+  90-119    own goal          the observer's own goal
+  120-149   opponent goal     the goal to capture
+  ========= ================= ==============================================
+
+  1.0 means nothing of that type is seen in that group. Inputs lie in ``(0, 1]``: a
+  reading of exactly 0 needs an object overlapping the observer's centre, which valid
+  states exclude; as a guard, inputs are clamped below at :data:`MIN_INPUT`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evbots._numba import kernel
+
+__all__ = [
+    "MIN_INPUT", "TEAM_VIEW", "group_bounds", "inputs_from_rays", "rays_by_type",
+    "reduce_inputs", "reduce_inputs_reference", "team_view",
+]
+
+#: Lower clamp of every input (guard; unreachable in valid states).
+MIN_INPUT = 2.0 ** -20
+#: ``TEAM_VIEW[team, kind]`` = input block of a world-colour kind for an observer of
+#: ``team`` (0 red, 1 green).
+TEAM_VIEW = np.array([[0, 1, 2, 3, 4], [0, 2, 1, 4, 3]], dtype=np.int64)
+TEAM_VIEW.setflags(write=False)
+
+
+def group_bounds(n_rays: int, n_groups: int) -> np.ndarray:
+    """int64 ``(n_groups + 1,)``: group ``g`` is rays ``bounds[g] .. bounds[g+1]-1``."""
+    if n_groups < 1 or n_rays < n_groups:
+        raise ValueError(f"need 1 <= n_groups <= n_rays, got {n_groups} groups of "
+                         f"{n_rays} rays")
+    return (n_rays * np.arange(n_groups + 1, dtype=np.int64)) // n_groups
+
+
+def rays_by_type(dist: np.ndarray, kind: np.ndarray, max_range: float) -> np.ndarray:
+    """float64 ``(5, n)`` range vectors in world colours from ``dist``/``kind``."""
+    dist = np.asarray(dist, dtype=np.float64)
+    kind = np.asarray(kind)
+    out = np.full((5, dist.shape[-1]), float(max_range))
+    for t in range(5):
+        out[t] = np.where(kind == t, dist, max_range)
+    return out
+
+
+def team_view(rays: np.ndarray, team: int) -> np.ndarray:
+    """Range vectors ``(5, n)`` reordered to ``[wall, own, opponent, own goal, opp goal]``."""
+    order = [0, 1, 2, 3, 4] if team == 0 else [0, 2, 1, 4, 3]
+    return np.asarray(rays)[order]
+
+
+def inputs_from_rays(rays: np.ndarray, team: int, n_groups: int,
+                     max_range: float) -> np.ndarray:
+    """Reference reduction: world-colour ``(5, n_rays)`` rays → ``(5·n_groups,)`` inputs."""
+    view = team_view(rays, team)
+    bounds = group_bounds(view.shape[1], n_groups)
+    red = np.stack([view[:, bounds[g]:bounds[g + 1]].min(axis=1) for g in range(n_groups)],
+                   axis=1)
+    return np.maximum(red.ravel() / max_range, MIN_INPUT)
+
+
+def reduce_inputs_reference(dist: np.ndarray, kind: np.ndarray, team: int, n_groups: int,
+                            max_range: float) -> np.ndarray:
+    """Plain twin of :func:`reduce_inputs`: per-ray readings → team-view inputs."""
+    return inputs_from_rays(rays_by_type(dist, kind, max_range), team, n_groups, max_range)
+
+
+@kernel
+def reduce_inputs(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray,
+                  max_range: float, out: np.ndarray) -> None:
+    """Compiled fused reduction of one observer's readings to inputs (no 5×n intermediate).
+
+    Args:
+        dist: float64 ``(n_rays,)``; kind: int8 ``(n_rays,)`` (world colours, -1 none).
+        team: observer's team (0 red, 1 green).
+        bounds: int64 ``(n_groups + 1,)`` from :func:`group_bounds`.
+        max_range: sensor range.
+        out: float64 ``(5·n_groups,)`` output inputs in team view.
+    """
+    n_groups = bounds.shape[0] - 1
+    for i in range(5 * n_groups):
+        out[i] = max_range
+    for g in range(n_groups):
+        for k in range(bounds[g], bounds[g + 1]):
+            kd = kind[k]
+            if kd >= 0:
+                blk = kd
+                if team == 1 and kd > 0:
+                    blk = kd + 1 if kd % 2 == 1 else kd - 1
+                i = blk * n_groups + g
+                if dist[k] < out[i]:
+                    out[i] = dist[k]
+    for i in range(5 * n_groups):
+        out[i] = max(out[i] / max_range, 2.0 ** -20)

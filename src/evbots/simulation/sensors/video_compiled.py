@@ -1,0 +1,256 @@
+"""Compiled video range-finder emulation for batches of games (SPEC 5.1, 14; dissertation 4.2-4.4).
+
+Batch layout (shared by the engine): ``poses`` float64 ``(G, R, 3)`` = x, y, heading with
+robots in move order ``[red0, green0, red1, green1]`` (team of robot ``r`` is ``r % 2``);
+``goals`` float64 ``(G, n_goals, 2)`` (goal ``q`` belongs to team ``q % 2``; a game has
+2); ``active`` bool ``(G,)``: inactive games are skipped and their output rows are left
+untouched.
+
+Every robot sees the walls, the other ``R − 1`` robots of its game (radius
+``robot_radius``, kind ``1 + team``) and the goals (radius ``goal_radius``, kind
+``3 + team``), never its own body.
+
+Kernels (all arguments plain arrays and scalars, so they compose inside other compiled
+code; ``W`` stands for the seven leading :meth:`WallIndex.kernel_args` arguments
+``rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height``):
+
+* :func:`make_scratch` ``(n_rays, n_obj) -> (scratch (5, n_rays) f8, kind (n_rays,) i1,
+  obj (3, n_obj) f8, obj_kind (n_obj,) i8)``: per-thread work space.
+* :func:`sense_robot_rays` ``(W, poses_g, goals_g, r, robot_radius, goal_radius, cos_off,
+  sin_off, max_range, scratch, kind, obj, obj_kind)``: serial, one robot of one game;
+  leaves ``dist`` in ``scratch[4]`` and the kinds in ``kind``.
+* :func:`sense_robot_inputs` ``(W, poses_g, goals_g, r, robot_radius, goal_radius,
+  cos_off, sin_off, bounds, max_range, out, scratch, kind, obj, obj_kind)``: serial, the
+  ``5·n_groups`` team-view inputs of one robot into ``out``.
+* :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games).
+
+Python wrappers validate once: :func:`sense_inputs`, :func:`sense_rays`, :func:`observe`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from evbots._numba import kernel, parallel_kernel, prange
+from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.fan import check_state, fan_offsets
+from evbots.simulation.sensors.raycast import cast_rays
+from evbots.simulation.sensors.reduction import group_bounds, reduce_inputs
+from evbots.simulation.sensors.wall_index import WallIndex, build_wall_index
+from evbots.worlds.world import World
+
+__all__ = [
+    "make_scratch", "observe", "sense_inputs", "sense_inputs_batch", "sense_rays",
+    "sense_rays_batch", "sense_robot_inputs", "sense_robot_rays",
+]
+
+_DEFAULT = SimParams()
+
+
+@kernel
+def make_scratch(n_rays: int, n_obj: int) -> tuple:
+    """Work arrays of one thread: ``scratch`` float64 ``(5, n_rays)`` rows
+    ``dir_x, dir_y, inv_x, inv_y, dist``; ``kind`` int8 ``(n_rays,)``; ``obj`` float64
+    ``(3, n_obj)`` rows ``x, y, r``; ``obj_kind`` int64 ``(n_obj,)``."""
+    scratch = np.empty((5, n_rays), dtype=np.float64)
+    kind = np.empty(n_rays, dtype=np.int8)
+    obj = np.empty((3, max(n_obj, 1)), dtype=np.float64)
+    obj_kind = np.empty(max(n_obj, 1), dtype=np.int64)
+    return scratch, kind, obj, obj_kind
+
+
+@kernel
+def sense_robot_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
+                     n_tiles_y: int, tile_size: float, width: float, height: float,
+                     poses_g: np.ndarray, goals_g: np.ndarray, r: int,
+                     robot_radius: float, goal_radius: float,
+                     cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
+                     scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
+                     obj_kind: np.ndarray) -> None:
+    """Ray readings of robot ``r`` of one game (``poses_g (R, 3)``, ``goals_g (n_goals, 2)``).
+
+    Output: ``scratch[4]`` = distances (float64 ``(n_rays,)``), ``kind`` = kinds (int8).
+    """
+    n = cos_off.shape[0]
+    n_robots = poses_g.shape[0]
+    ox = poses_g[r, 0]
+    oy = poses_g[r, 1]
+    h = poses_g[r, 2]
+    ch = math.cos(h)
+    sh = math.sin(h)
+    dir_x = scratch[0]
+    dir_y = scratch[1]
+    for k in range(n):
+        dir_x[k] = ch * cos_off[k] - sh * sin_off[k]
+        dir_y[k] = sh * cos_off[k] + ch * sin_off[k]
+    m = 0
+    for j in range(n_robots):
+        if j != r:
+            obj[0, m] = poses_g[j, 0]
+            obj[1, m] = poses_g[j, 1]
+            obj[2, m] = robot_radius
+            obj_kind[m] = 1 + j % 2
+            m += 1
+    for q in range(goals_g.shape[0]):
+        obj[0, m] = goals_g[q, 0]
+        obj[1, m] = goals_g[q, 1]
+        obj[2, m] = goal_radius
+        obj_kind[m] = 3 + q % 2
+        m += 1
+    cast_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
+              ox, oy, dir_x, dir_y, max_range, obj[0], obj[1], obj[2], obj_kind, m,
+              scratch[2], scratch[3], scratch[4], kind)
+
+
+@kernel
+def sense_robot_inputs(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
+                       n_tiles_y: int, tile_size: float, width: float, height: float,
+                       poses_g: np.ndarray, goals_g: np.ndarray, r: int,
+                       robot_radius: float, goal_radius: float,
+                       cos_off: np.ndarray, sin_off: np.ndarray, bounds: np.ndarray,
+                       max_range: float, out: np.ndarray, scratch: np.ndarray,
+                       kind: np.ndarray, obj: np.ndarray, obj_kind: np.ndarray) -> None:
+    """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into ``out``."""
+    sense_robot_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
+                     poses_g, goals_g, r, robot_radius, goal_radius, cos_off, sin_off,
+                     max_range, scratch, kind, obj, obj_kind)
+    reduce_inputs(scratch[4], kind, r % 2, bounds, max_range, out)
+
+
+@parallel_kernel
+def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
+                       n_tiles_y: int, tile_size: float, width: float, height: float,
+                       poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
+                       robot_radius: float, goal_radius: float,
+                       cos_off: np.ndarray, sin_off: np.ndarray, bounds: np.ndarray,
+                       max_range: float, out: np.ndarray) -> None:
+    """Inputs float64 ``(G, R, 5·n_groups)`` of every robot of every active game."""
+    n_games = poses.shape[0]
+    n_robots = poses.shape[1]
+    n_obj = n_robots - 1 + goals.shape[1]
+    for g in prange(n_games):
+        if not active[g]:
+            continue
+        scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0], n_obj)
+        for r in range(n_robots):
+            sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                               height, poses[g], goals[g], r, robot_radius, goal_radius,
+                               cos_off, sin_off, bounds, max_range, out[g, r], scratch,
+                               kind, obj, obj_kind)
+
+
+@parallel_kernel
+def sense_rays_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
+                     n_tiles_y: int, tile_size: float, width: float, height: float,
+                     poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
+                     robot_radius: float, goal_radius: float,
+                     cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
+                     dist_out: np.ndarray, kind_out: np.ndarray) -> None:
+    """Ray readings ``dist (G, R, n_rays)`` float64, ``kind (G, R, n_rays)`` int8."""
+    n_games = poses.shape[0]
+    n_robots = poses.shape[1]
+    n_obj = n_robots - 1 + goals.shape[1]
+    n = cos_off.shape[0]
+    for g in prange(n_games):
+        if not active[g]:
+            continue
+        scratch, kind, obj, obj_kind = make_scratch(n, n_obj)
+        for r in range(n_robots):
+            sense_robot_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                             height, poses[g], goals[g], r, robot_radius, goal_radius,
+                             cos_off, sin_off, max_range, scratch, kind, obj, obj_kind)
+            for k in range(n):
+                dist_out[g, r, k] = scratch[4, k]
+                kind_out[g, r, k] = kind[k]
+
+
+def _index(world_or_index: World | WallIndex) -> WallIndex:
+    if isinstance(world_or_index, WallIndex):
+        return world_or_index
+    return build_wall_index(world_or_index)
+
+
+def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
+                 active: np.ndarray | None = None, params: SimParams = _DEFAULT,
+                 out: np.ndarray | None = None) -> np.ndarray:
+    """Team-view inputs float64 ``(G, R, 5·n_groups)`` of all robots (SPEC 5.1).
+
+    Args:
+        world: the world or its cached :class:`WallIndex`.
+        poses: float64 ``(G, R, 3)``; goals: float64 ``(G, n_goals, 2)``.
+        active: bool ``(G,)``, default all; rows of inactive games are not written.
+        params: ray count, group count, field of view, range and radii.
+        out: optional output array (C-contiguous float64 of the right shape); a new
+            array of ones is made if omitted.
+    """
+    poses, goals, active = check_state(poses, goals, active)
+    idx = _index(world)
+    g, r, _ = poses.shape
+    n_in = 5 * params.n_groups
+    if out is None:
+        out = np.ones((g, r, n_in), dtype=np.float64)
+    elif (out.shape != (g, r, n_in) or out.dtype != np.float64
+          or not out.flags.c_contiguous or not out.flags.writeable):
+        raise ValueError(f"out must be a writeable C-contiguous float64 {(g, r, n_in)} array")
+    cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
+    bounds = group_bounds(params.n_rays, params.n_groups)
+    sense_inputs_batch(*idx.kernel_args(), poses, goals, active, params.robot_radius,
+                       params.goal_radius, cos_off, sin_off, bounds, params.sensor_range,
+                       out)
+    return out
+
+
+def sense_rays(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
+               active: np.ndarray | None = None,
+               params: SimParams = _DEFAULT) -> tuple[np.ndarray, np.ndarray]:
+    """Per-ray readings of all robots: ``dist`` float64 ``(G, R, n_rays)`` (inches, at most
+    the range) and ``kind`` int8 ``(G, R, n_rays)`` (-1 none, 0 wall, 1/2 red/green robot,
+    3/4 red/green goal). Inactive games read ``(range, -1)``."""
+    poses, goals, active = check_state(poses, goals, active)
+    idx = _index(world)
+    g, r, _ = poses.shape
+    dist = np.full((g, r, params.n_rays), params.sensor_range)
+    kind = np.full((g, r, params.n_rays), -1, dtype=np.int8)
+    cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
+    sense_rays_batch(*idx.kernel_args(), poses, goals, active, params.robot_radius,
+                     params.goal_radius, cos_off, sin_off, params.sensor_range, dist, kind)
+    return dist, kind
+
+
+def observe(world: World | WallIndex, x: float, y: float, heading: float,
+            obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray, obj_kind: np.ndarray,
+            params: SimParams = _DEFAULT) -> tuple[np.ndarray, np.ndarray]:
+    """Video readings ``(dist, kind)`` of one observer among arbitrary discs (any number of
+    robots per team, as in scene files): ``obj_*`` ``(m,)`` exclude the observer."""
+    idx = _index(world)
+    cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
+    return cast_directions(idx, x, y, heading, cos_off, sin_off, params.sensor_range,
+                           obj_x, obj_y, obj_r, obj_kind)
+
+
+def cast_directions(idx: WallIndex, x: float, y: float, heading: float,
+                    cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
+                    obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray,
+                    obj_kind: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Compiled cast of body-frame rays ``(cos_off, sin_off)`` from one pose."""
+    n = cos_off.shape[0]
+    ch, sh = math.cos(heading), math.sin(heading)
+    dir_x = ch * cos_off - sh * sin_off
+    dir_y = sh * cos_off + ch * sin_off
+    ox = np.ascontiguousarray(obj_x, dtype=np.float64).reshape(-1)
+    oy = np.ascontiguousarray(obj_y, dtype=np.float64).reshape(-1)
+    orr = np.ascontiguousarray(obj_r, dtype=np.float64).reshape(-1)
+    ok = np.ascontiguousarray(obj_kind, dtype=np.int64).reshape(-1)
+    m = ox.shape[0]
+    if not (oy.shape[0] == orr.shape[0] == ok.shape[0] == m):
+        raise ValueError("obj_x, obj_y, obj_r and obj_kind must have the same length")
+    if m == 0:
+        ox = oy = orr = np.zeros(1)
+        ok = np.zeros(1, dtype=np.int64)
+    dist = np.empty(n)
+    kind = np.empty(n, dtype=np.int8)
+    cast_rays(*idx.kernel_args(), float(x), float(y), dir_x, dir_y, float(max_range),
+              ox, oy, orr, ok, m, np.empty(n), np.empty(n), dist, kind)
+    return dist, kind
