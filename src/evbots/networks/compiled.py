@@ -249,8 +249,21 @@ def step_population(
     for i in prange(P):
         if start[i + 1] > start[i]:
             step_network(
-                neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src, conn_w,
-                out_idx, n_inputs, i, order[start[i] : start[i + 1]], inputs, history, outputs,
+                neuron_ptr,
+                types,
+                delays,
+                bias,
+                conn_ptr,
+                conn_split,
+                conn_src,
+                conn_w,
+                out_idx,
+                n_inputs,
+                i,
+                order[start[i] : start[i + 1]],
+                inputs,
+                history,
+                outputs,
             )
 
 
@@ -278,6 +291,19 @@ def step_population_serial(
     for i in range(P):
         if start[i + 1] > start[i]:
             step_network(
-                neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src, conn_w,
-                out_idx, n_inputs, i, order[start[i] : start[i + 1]], inputs, history, outputs,
+                neuron_ptr,
+                types,
+                delays,
+                bias,
+                conn_ptr,
+                conn_split,
+                conn_src,
+                conn_w,
+                out_idx,
+                n_inputs,
+                i,
+                order[start[i] : start[i + 1]],
+                inputs,
+                history,
+                outputs,
             )

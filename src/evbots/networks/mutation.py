@@ -241,4 +241,3 @@ def mutate(
     child = mutate_connections(child, rng, rates)
     child = mutate_structure(child, rng, rates, generation)
     return mutate_delay(child, rng, rates)
-

@@ -1,0 +1,17 @@
+"""Test cases shared by the network tests: small mixed populations."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evbots.networks import Network, initial_network, random_network
+
+
+def mixed_population(seed: int, n_inputs: int = 6) -> list[Network]:
+    """Networks of every unit type, with delays, feedback and different sizes."""
+    rng = np.random.default_rng(seed)
+    nets = [random_network(rng, n_inputs, k) for k in (1, 4, 9, 15)]
+    nets.append(random_network(rng, n_inputs, 6, type_p=(0, 0, 0, 1), delay_p=1.0))  # radial
+    nets.append(random_network(rng, n_inputs, 6, type_p=(0, 0, 1, 0), delay_p=1.0))  # step
+    nets.append(initial_network(rng, n_inputs=n_inputs, n_internal=8))
+    return nets
