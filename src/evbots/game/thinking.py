@@ -1,0 +1,130 @@
+"""The "think" phase of a game step: every robot's controller turns its 150 inputs into two
+wheel commands (SPEC 7, 8).
+
+Robots are grouped by controller kind so that each kind runs in one call per step:
+
+* **neural** (:class:`~evbots.networks.genome.Network`): all networks taking part are packed
+  into one population (:func:`~evbots.networks.packed.pack_population`) and every neural
+  robot of every game is stepped in one compiled call, each robot with its own activation
+  history (reset at game start);
+* **named** controllers of :mod:`evbots.controllers` (``kb``, ``random``, ``wanderer``,
+  ``idle``): one compiled batch call per kind, each robot with its own memory row and its
+  game's pre-drawn random numbers;
+* **user** controllers (:class:`evbots.controllers.user.Controller` subclasses): one
+  instance per robot, called from Python.
+
+Outputs are raw: clipping to [-1, 1] and the out-of-range count happen in the engine and
+the motion step.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+import numpy as np
+
+from evbots.networks import reference as network_reference
+from evbots.networks.compiled import step_population
+from evbots.networks.genome import Network
+from evbots.networks.packed import new_history, pack_population
+from evbots.simulation.params import SimParams
+
+
+class NamedController(Protocol):
+    """What the engine needs of a named controller (duck-typed; see evbots.controllers)."""
+
+    kind: int
+    memory_size: int
+
+    def predraw(self, rngs: list[np.random.Generator], games: np.ndarray, slots: np.ndarray,
+                max_steps: int) -> np.ndarray:
+        """Random numbers ``(n, max_steps, ...)`` for robots ``slots`` of ``games``."""
+
+    def act_batch(self, inputs: np.ndarray, memory: np.ndarray, draws: np.ndarray,
+                  mask: np.ndarray) -> np.ndarray:
+        """Commands ``(n, 2)`` for the robots where ``mask``; updates ``memory``."""
+
+
+class Thinkers:
+    """Per-batch controller state: histories, memories, pre-drawn random numbers."""
+
+    def __init__(self, controllers: Sequence[Any], robot_ctrl: np.ndarray,
+                 rngs: list[np.random.Generator], max_steps: int, params: SimParams,
+                 reference: bool = False) -> None:
+        self.reference = reference
+        self.g, self.r = robot_ctrl.shape
+        flat = robot_ctrl.reshape(-1)
+        self.commands = np.zeros((self.g, self.r, 2))
+        # Neural controllers.
+        net_ids = [i for i, c in enumerate(controllers) if isinstance(c, Network)]
+        self.packed = None
+        self.ref_nets: list[tuple[int, Network, np.ndarray]] = []
+        if reference:
+            for robot, c in enumerate(flat.tolist()):
+                if isinstance(controllers[c], Network):
+                    net = controllers[c]
+                    self.ref_nets.append((robot, net, network_reference.new_history(net)))
+            net_ids = []
+        if net_ids:
+            used = sorted(set(flat.tolist()) & set(net_ids))
+            if used:
+                slot = {c: k for k, c in enumerate(used)}
+                self.packed = pack_population([controllers[c] for c in used])
+                self.neural = np.array([c in slot for c in flat.tolist()], dtype=np.bool_)
+                self.robot_net = np.array([slot.get(c, 0) for c in flat.tolist()],
+                                          dtype=np.int64)
+                self.history = new_history(self.packed, self.robot_net)
+                self.net_out = np.zeros((self.g * self.r, 2))
+        # Named controllers: grouped by kind.
+        self.named: list[tuple[Any, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.user: list[tuple[int, Any]] = []
+        kinds: dict[int, Any] = {}
+        members: dict[int, list[int]] = {}
+        for robot, c in enumerate(flat.tolist()):
+            ctrl = controllers[c]
+            if isinstance(ctrl, Network):
+                continue
+            if hasattr(ctrl, "act_batch"):
+                kinds.setdefault(ctrl.kind, ctrl)
+                members.setdefault(ctrl.kind, []).append(robot)
+            elif hasattr(ctrl, "act") and hasattr(ctrl, "reset"):
+                inst = copy.deepcopy(ctrl)
+                inst.reset(rngs[robot // self.r])
+                self.user.append((robot, inst))
+            else:
+                raise TypeError(f"controller {c} of type {type(ctrl).__name__} is not a "
+                                "Network, a named controller or a user Controller")
+        for kind, ctrl in kinds.items():
+            robots = np.array(members[kind], dtype=np.int64)
+            memory = np.zeros((robots.size, ctrl.memory_size))
+            draws = ctrl.predraw(rngs, robots // self.r, robots % self.r, max_steps)
+            self.named.append((ctrl, robots, memory, draws))
+
+    def act(self, inputs: np.ndarray, running: np.ndarray, t: int) -> np.ndarray:
+        """Commands ``(G, 4, 2)`` for step ``t`` of the running games (raw, unclipped)."""
+        out = self.commands
+        out[:] = 0.0
+        flat_in = inputs.reshape(self.g * self.r, -1)
+        flat_out = out.reshape(self.g * self.r, 2)
+        robot_running = np.repeat(running, self.r)
+        if self.packed is not None:
+            active = self.neural & robot_running
+            step_population(*self.packed.kernel_args(), self.robot_net, flat_in, self.history,
+                            self.net_out, active)
+            flat_out[active] = self.net_out[active]
+        for robot, net, hist in self.ref_nets:
+            if robot_running[robot]:
+                flat_out[robot] = network_reference.step(net, flat_in[robot], hist)
+        for ctrl, robots, memory, draws in self.named:
+            mask = robot_running[robots]
+            if mask.any():
+                act = ctrl.act_batch_reference if self.reference else ctrl.act_batch
+                res = act(flat_in[robots], memory, draws[:, t], mask)
+                flat_out[robots[mask]] = res[mask]
+        for robot, inst in self.user:
+            if robot_running[robot]:
+                left, right = inst.act(flat_in[robot].copy())
+                flat_out[robot] = (float(left), float(right))
+        return out
