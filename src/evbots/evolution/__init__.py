@@ -1,0 +1,36 @@
+"""Competitive evolution (dissertation chapter 5; SPEC 9).
+
+Rooms: :mod:`~evbots.evolution.tournament` (9.1), :mod:`~evbots.evolution.fitness`
+(9.2, eq 5.1-5.3, Table 5.1), :mod:`~evbots.evolution.ga` (9.3),
+:mod:`~evbots.evolution.incremental` (9.4), :mod:`~evbots.evolution.config` (9.5, presets of
+Table 5.3), :mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``),
+:mod:`~evbots.evolution.rundb`, :mod:`~evbots.evolution.checkpoint` and
+:mod:`~evbots.evolution.reporters` (9.6, 15). The game engine is injected as a
+:data:`evbots.game.types.PlayFn`. Higher fitness is better.
+"""
+
+from evbots.evolution.config import (
+    PRESETS,
+    ConfigError,
+    EvolutionConfig,
+    config_from_dict,
+    load_config,
+    preset,
+)
+from evbots.evolution.fitness import FitnessConstants, bimodal_fitness
+from evbots.evolution.run import (
+    Evolution,
+    GenerationRecord,
+    RunError,
+    best_genome,
+    evolve,
+    load_run_config,
+    load_snapshot,
+    resume,
+)
+
+__all__ = [
+    "PRESETS", "ConfigError", "EvolutionConfig", "config_from_dict", "load_config", "preset",
+    "FitnessConstants", "bimodal_fitness", "Evolution", "GenerationRecord", "RunError",
+    "best_genome", "evolve", "load_run_config", "load_snapshot", "resume",
+]

@@ -1,0 +1,172 @@
+"""Checkpoints and population snapshots of a run (SPEC 9.6, 15).
+
+After every generation g the run writes ``checkpoint.bin``: everything needed to play
+generation g + 1 exactly as an uninterrupted run would (the bred population, the elite
+kept for n-elitism, the world-schedule state, the next individual id). Random generators
+need no saved state: every generation's generators are derived from the run seed
+(:mod:`evbots.evolution.seeds`); the checkpoint records the derivation scheme.
+
+Writes are atomic (:func:`atomic_write`): a temporary file in the same directory, flushed
+and fsync'ed, then ``os.replace`` and an fsync of the directory; a killed run leaves either
+the old or the new file, never half of one.
+
+``checkpoint.bin`` layout (little-endian)::
+
+    magic    12 bytes  b"EVBOTS-CKPT\\0"
+    version  u32       1
+    n_json   u64       length of the JSON header
+    json     n_json    UTF-8 JSON: generation, next_id, world state, population and
+                       elite bookkeeping, rng scheme
+    n_blob   u64       length of the genome blob
+    blob     n_blob    GenomeOps.dumps(population genomes + elite genomes)
+    sha256   32 bytes  of everything before it
+
+Snapshots ``populations/gen_GGGG.bin`` hold the population *as evaluated* in generation
+GGGG (every ``snapshot_interval`` generations, at least every 50, and generation 0) in the
+genome serialisation of :class:`~evbots.evolution.genomes.GenomeOps`; the matching
+per-individual fitnesses are in ``run.sqlite``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import struct
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from evbots.evolution.ga import Population
+from evbots.evolution.genomes import GenomeFormatError, GenomeOps
+from evbots.evolution.incremental import WorldState
+
+__all__ = ["CheckpointError", "EvolutionState", "atomic_write", "write_checkpoint",
+           "read_checkpoint", "snapshot_path", "CHECKPOINT_NAME", "RNG_SCHEME"]
+
+CHECKPOINT_NAME = "checkpoint.bin"
+_MAGIC = b"EVBOTS-CKPT\x00"
+_VERSION = 1
+RNG_SCHEME = "SeedSequence([seed, purpose, *keys]) per generation (evbots.evolution.seeds)"
+#: Test hook: seconds to sleep inside every atomic write, between writing the temporary
+#: file and replacing the target (lets tests SIGKILL a run in the middle of a write).
+PAUSE_ENV = "EVBOTS_TEST_PAUSE_IN_WRITE"
+
+
+class CheckpointError(ValueError):
+    """A checkpoint is missing, truncated, corrupt or of an unknown version."""
+
+
+@dataclass(frozen=True, eq=False)
+class EvolutionState:
+    """What a run needs to play its next generation.
+
+    Attributes:
+        generation: the next generation to play (0 before the first).
+        population: that generation's population.
+        elite: the fittest of the generation before (n-elitism), None before generation 1.
+        world: the world-schedule state.
+        next_id: the next unused individual id.
+    """
+
+    generation: int
+    population: Population
+    elite: Population | None
+    world: WorldState
+    next_id: int
+
+
+def atomic_write(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically and durably (temp file, fsync, os.replace)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    with open(tmp, "wb") as f:
+        f.write(data)
+        f.flush()
+        os.fsync(f.fileno())
+    pause = os.environ.get(PAUSE_ENV)
+    if pause:
+        time.sleep(float(pause))
+    os.replace(tmp, path)
+    fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def remove_temporaries(directory: Path) -> None:
+    """Delete temporary files left by a killed atomic write."""
+    for p in Path(directory).glob(".*.tmp-*"):
+        p.unlink(missing_ok=True)
+
+
+def encode_checkpoint(state: EvolutionState, ops: GenomeOps) -> bytes:
+    elite = state.elite
+    header: dict[str, Any] = {
+        "generation": state.generation,
+        "next_id": state.next_id,
+        "world": state.world.to_json(),
+        "population": state.population.meta(),
+        "n_population": len(state.population),
+        "elite": None if elite is None else elite.meta(),
+        "rng": RNG_SCHEME,
+    }
+    genomes = list(state.population.genomes) + ([] if elite is None else list(elite.genomes))
+    js = json.dumps(header, sort_keys=True).encode()
+    blob = ops.dumps(genomes)
+    body = (_MAGIC + struct.pack("<IQ", _VERSION, len(js)) + js
+            + struct.pack("<Q", len(blob)) + blob)
+    return body + hashlib.sha256(body).digest()
+
+
+def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint"
+                      ) -> EvolutionState:
+    def bad(why: str) -> CheckpointError:
+        return CheckpointError(f"{source}: corrupt checkpoint ({why})")
+
+    if len(data) < len(_MAGIC) + 12 + 8 + 32 or not data.startswith(_MAGIC):
+        raise bad("not an evbots checkpoint or truncated")
+    body, digest = data[:-32], data[-32:]
+    if hashlib.sha256(body).digest() != digest:
+        raise bad("checksum mismatch")
+    version, n_json = struct.unpack_from("<IQ", body, len(_MAGIC))
+    if version != _VERSION:
+        raise CheckpointError(f"{source}: checkpoint version {version}, expected {_VERSION}")
+    pos = len(_MAGIC) + 12
+    try:
+        header = json.loads(body[pos:pos + n_json])
+        pos += n_json
+        (n_blob,) = struct.unpack_from("<Q", body, pos)
+        pos += 8
+        if pos + n_blob != len(body):
+            raise bad("length mismatch")
+        genomes = ops.loads(body[pos:pos + n_blob])
+        n = int(header["n_population"])
+        population = Population.from_meta(genomes[:n], header["population"])
+        elite = (None if header["elite"] is None
+                 else Population.from_meta(genomes[n:], header["elite"]))
+        return EvolutionState(generation=int(header["generation"]), population=population,
+                              elite=elite, world=WorldState.from_json(header["world"]),
+                              next_id=int(header["next_id"]))
+    except CheckpointError:
+        raise
+    except (GenomeFormatError, KeyError, TypeError, ValueError, struct.error) as exc:
+        raise bad(str(exc)) from None
+
+
+def write_checkpoint(run_dir: Path, state: EvolutionState, ops: GenomeOps) -> None:
+    atomic_write(Path(run_dir) / CHECKPOINT_NAME, encode_checkpoint(state, ops))
+
+
+def read_checkpoint(run_dir: Path, ops: GenomeOps) -> EvolutionState | None:
+    """The run's checkpoint, or None if it has none yet."""
+    path = Path(run_dir) / CHECKPOINT_NAME
+    if not path.exists():
+        return None
+    return decode_checkpoint(path.read_bytes(), ops, source=str(path))
+
+
+def snapshot_path(run_dir: Path, generation: int) -> Path:
+    return Path(run_dir) / "populations" / f"gen_{generation:04d}.bin"

@@ -1,0 +1,269 @@
+"""Typed, strict configuration of an evolution run, and the presets of Table 5.3 (SPEC 9.5).
+
+:class:`EvolutionConfig` holds everything that decides a run; unknown keys and bad values
+are errors (``extra="forbid"``, strict types). Every field documents itself (the docstring
+under it becomes its description). The resolved configuration is saved as ``config.json``
+beside every run.
+
+Presets (:data:`PRESETS`, Table 5.3): ``population1`` (``train7`` only, constant opponent),
+``population2`` (``train7`` only, random opponent), ``population3`` (incremental
+``train1``…``train7``, constant), ``population4`` (incremental, random). All four share one
+run seed and one initial-population seed, so they start from the same initial population
+(5.3.3) and, with the same seed, draw the same placements in generations where they agree.
+
+Configuration files are JSON (``.json``) or TOML (``.toml``). A file may name a ``preset``
+to start from; its other keys override that preset (nested tables merge key by key)::
+
+    preset = "population4"
+    generations = 150
+    [fitness]
+    s = 0.5
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from evbots.evolution.tournament import OpponentForm
+
+__all__ = [
+    "ConfigError",
+    "FitnessConfig",
+    "NetworkConfig",
+    "MutationConfig",
+    "SimulationConfig",
+    "EvolutionConfig",
+    "PRESETS",
+    "preset",
+    "load_config",
+    "config_from_dict",
+]
+
+TRAINING_WORLDS = ["train1", "train2", "train3", "train4", "train5", "train6", "train7"]
+
+
+class ConfigError(ValueError):
+    """A configuration is invalid; the message names the file and the field."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True,
+                              use_attribute_docstrings=True, validate_default=True)
+
+
+class FitnessConfig(_Strict):
+    """Constants of the bimodal fitness (eq 5.1-5.3, Table 5.1, SPEC 9.2)."""
+
+    win_win: float = Field(3.0, gt=0)
+    """Mode-2 points for winning both reciprocal games (Table 5.1)."""
+    win_draw: float = Field(1.0, gt=0)
+    """Mode-2 points for one win and one draw (Table 5.1)."""
+    win_lose: float = Field(0.5, gt=0)
+    """Mode-2 points for one win and one loss (Table 5.1)."""
+    alpha: float | None = Field(None, ge=0)
+    """α of eq 5.3; null means 1/D (D = half the world's greatest dimension)."""
+    s: float = Field(1.0, ge=0)
+    """Penalty s of eq 5.2 for a game in which a robot of the team was immobilised."""
+    m: float = Field(1.0, ge=0)
+    """Penalty weight m of eq 5.2 on the out-of-range wheel-command fraction."""
+
+
+class NetworkConfig(_Strict):
+    """The initial networks (Table 5.2, SPEC 6)."""
+
+    n_internal: int = Field(60, ge=0)
+    """Internal (hidden) sigmoid neurons of an initial network."""
+    feedforward_p: float = Field(0.6, ge=0, le=1)
+    """Probability of each possible feedforward connection in an initial network."""
+    feedback_p: float = Field(0.2, ge=0, le=1)
+    """Probability of each possible feedback connection in an initial network."""
+    weight_range: float = Field(1.0, gt=0)
+    """Initial weights are drawn from U(-weight_range, weight_range)."""
+    tau_max: int = Field(5, ge=0, le=127)
+    """Largest input delay a neuron may evolve."""
+
+
+class MutationConfig(_Strict):
+    """Mutation rates of eq 4.10 (Table 5.2), passed to :mod:`evbots.networks.mutation`."""
+
+    weight_p: float = Field(0.25, ge=0, le=1)
+    """Probability that each existing weight and bias is perturbed (M_w)."""
+    weight_range: float = Field(1.0, gt=0)
+    """Weight perturbations are drawn from U(-weight_range, weight_range)."""
+    connection_p: float = Field(0.7, ge=0, le=1)
+    """Probability of adding or removing one connection (M_c)."""
+    neuron_p: float = Field(0.7, ge=0, le=1)
+    """Probability of adding or removing one internal neuron (M_s)."""
+    delay_p: float = Field(0.1, ge=0, le=1)
+    """Probability of changing one neuron's delay (SPEC 6 decision)."""
+    new_type_p: list[float] = Field(default_factory=lambda: [0.7, 0.1, 0.1, 0.1],
+                                    min_length=4, max_length=4)
+    """Type probabilities of a new neuron: sigmoid, linear, step, radial basis."""
+
+    @model_validator(mode="after")
+    def _types_sum_to_one(self) -> MutationConfig:
+        if any(p < 0 for p in self.new_type_p) or abs(sum(self.new_type_p) - 1.0) > 1e-9:
+            raise ValueError("new_type_p must be 4 non-negative probabilities summing to 1")
+        return self
+
+
+class SimulationConfig(_Strict):
+    """Simulation options handed to the game engine (SPEC 4)."""
+
+    motion_model: Literal["nelson2003", "exact"] = "nelson2003"
+    """Kinematics: eq 4.2 as published (nelson2003) or the exact differential-drive arc."""
+    sensor_noise: float = Field(0.0, ge=0)
+    """Std of the multiplicative Gaussian noise on every sensor reading (0 = none)."""
+    motor_noise: float = Field(0.0, ge=0)
+    """Std of the multiplicative Gaussian noise on every wheel command (0 = none)."""
+
+
+class EvolutionConfig(_Strict):
+    """Everything that decides an evolution run (SPEC 9, Table 5.2, Table 5.3)."""
+
+    name: str = "custom"
+    """Name of the condition (the preset's name, or 'custom')."""
+    seed: int = Field(1, ge=0)
+    """Run seed: every generation's placements, opponents, games, ties and mutations are
+    drawn from generators derived from (seed, generation, purpose)."""
+    initial_population_seed: int = Field(2003, ge=0)
+    """Seed of the initial population alone, so conditions can share it (5.3.3)."""
+    population_size: int = Field(40, ge=4)
+    """Individuals per generation (Table 5.2)."""
+    generations: int = Field(450, ge=1)
+    """Planned length of the run in generations (450 in the dissertation)."""
+    worlds: list[str] = Field(default_factory=lambda: list(TRAINING_WORLDS), min_length=1)
+    """World sequence (built-in names or world files); one world for all-in-one runs."""
+    incremental: bool = True
+    """Environmental-incremental evolution through `worlds` (SPEC 9.4)."""
+    threshold: float = Field(18.0, ge=0)
+    """Rolling mean of wins per tournament at which the next world is used (SPEC 9.4)."""
+    rolling_window: int = Field(5, ge=1)
+    """Generations in the rolling mean of wins (current world only)."""
+    min_stay: int = Field(5, ge=1)
+    """Minimum generations in a world before moving on."""
+    opponents: OpponentForm = "random"
+    """Opponent selection: constant, random (new opponent every game) or random_pair."""
+    tournaments_per_generation: int = Field(1, ge=1)
+    """Tournaments per generation, each with its own placement; fitnesses are averaged
+    (fitness integration, 7.2.2)."""
+    max_steps: int = Field(220, ge=1)
+    """Steps after which a game is a draw (220 in training, 5.6)."""
+    snapshot_interval: int = Field(50, ge=1, le=50)
+    """A full population file is kept every this many generations (at most 50)."""
+    fitness: FitnessConfig = Field(default_factory=FitnessConfig)
+    """Bimodal fitness constants."""
+    network: NetworkConfig = Field(default_factory=NetworkConfig)
+    """Initial network parameters."""
+    mutation: MutationConfig = Field(default_factory=MutationConfig)
+    """Mutation rates."""
+    simulation: SimulationConfig = Field(default_factory=SimulationConfig)
+    """Motion model and noise levels."""
+
+    @model_validator(mode="after")
+    def _check(self) -> EvolutionConfig:
+        if any(not w.strip() for w in self.worlds):
+            raise ValueError("world names must not be empty")
+        return self
+
+    def to_json(self) -> dict[str, Any]:
+        """The JSON form saved as ``config.json``."""
+        return self.model_dump(mode="json")
+
+
+def _preset(name: str, *, incremental: bool, opponents: OpponentForm) -> EvolutionConfig:
+    worlds = list(TRAINING_WORLDS) if incremental else ["train7"]
+    return EvolutionConfig(name=name, worlds=worlds, incremental=incremental,
+                           opponents=opponents)
+
+
+#: The four conditions of Table 5.3 (SPEC 9.5).
+PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
+    "population1": lambda: _preset("population1", incremental=False, opponents="constant"),
+    "population2": lambda: _preset("population2", incremental=False, opponents="random"),
+    "population3": lambda: _preset("population3", incremental=True, opponents="constant"),
+    "population4": lambda: _preset("population4", incremental=True, opponents="random"),
+}
+
+
+def preset(name: str) -> EvolutionConfig:
+    """The preset ``name``; :class:`ConfigError` for an unknown name."""
+    try:
+        return PRESETS[name]()
+    except KeyError:
+        raise ConfigError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}") from None
+
+
+def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def _describe(exc: ValidationError) -> str:
+    parts = []
+    for err in exc.errors():
+        loc = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        parts.append(f"{loc}: {msg}")
+    return "; ".join(parts)
+
+
+def config_from_dict(data: dict[str, Any], source: str = "config",
+                     base: str | None = None) -> EvolutionConfig:
+    """Validate ``data`` (optionally over the preset ``data['preset']`` or ``base``)."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: the configuration must be a table/object")
+    data = dict(data)
+    name = data.pop("preset", base)
+    merged = data
+    if name is not None:
+        if not isinstance(name, str):
+            raise ConfigError(f"{source}: preset: must be a preset name")
+        try:
+            start = preset(name)
+        except ConfigError as exc:
+            raise ConfigError(f"{source}: preset: {exc}") from None
+        merged = _merge(start.to_json(), data)
+    try:
+        # validated in JSON mode: the same rules for JSON and TOML files (lists, ints as
+        # floats) while strict types still refuse strings for numbers and the like
+        return EvolutionConfig.model_validate_json(json.dumps(merged, default=str))
+    except ValidationError as exc:
+        raise ConfigError(f"{source}: {_describe(exc)}") from None
+
+
+def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
+    """Read a JSON or TOML configuration file (see the module docstring).
+
+    Raises:
+        ConfigError: unreadable file, bad syntax, unknown key or bad value; the message
+            names the file and the field.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    try:
+        if path.suffix.lower() == ".toml":
+            data = tomllib.loads(text)
+        elif path.suffix.lower() == ".json":
+            data = json.loads(text)
+        else:
+            raise ConfigError(f"{path}: unknown config format (use .json or .toml)")
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+        raise ConfigError(f"{path}: syntax error: {exc}") from None
+    return config_from_dict(data, source=str(path), base=base)

@@ -1,0 +1,143 @@
+"""The bimodal relative competitive fitness (SPEC 9.2; dissertation 5.2, eq 5.1-5.3, Table 5.1).
+
+**Higher fitness is better**, everywhere in :mod:`evbots.evolution` (stated once, here).
+
+For individual p with its two reciprocal games (one as red, one as green, SPEC 9.1):
+
+* F₂ (the aggregate success/failure mode, Table 5.1) from the pair of outcomes:
+  win-win 3, win-draw 1, win-lose 0.5, draw-draw / draw-lose / lose-lose 0.
+* F₁ (the minimal-competence mode, eq 5.2-5.3) = the mean over the two games of
+  ``-(α·max(0, D − d) + s·immobilised + m·oor)`` with D half the world's greatest dimension,
+  d the team's largest displacement from the start, α = 1/D, s = 1, m = 1 and oor the
+  out-of-range fraction; so F₁ ∈ [−3, 0] (SPEC 9.2 Decisions).
+* F = F₂ if F₂ > 0 else F₁ (eq 5.1, "dependent exclusive-or").
+
+Everything is vectorised over the population: arrays have a leading axis P and the two
+games of an individual on axis 1 (column 0 its game as red, column 1 its game as green).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
+           "mode1_fitness", "bimodal_fitness", "mean_fitness"]
+
+#: Outcome codes of a game from the focal individual's point of view.
+WIN, DRAW, LOSE = 1, 0, -1
+
+
+@dataclass(frozen=True)
+class FitnessConstants:
+    """The constants of eq 5.2-5.3 and Table 5.1 (SPEC 9.2: all configurable).
+
+    Attributes:
+        win_win: F₂ points for winning both games of the pair (Table 5.1).
+        win_draw: points for one win and one draw.
+        win_lose: points for one win and one loss.
+        alpha: α of eq 5.3; ``None`` means 1/D, so the distance term is in [0, 1].
+        s: penalty for a game in which a robot of the team was immobilised (eq 5.2).
+        m: penalty weight of the out-of-range fraction (eq 5.2).
+    """
+
+    win_win: float = 3.0
+    win_draw: float = 1.0
+    win_lose: float = 0.5
+    alpha: float | None = None
+    s: float = 1.0
+    m: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("win_win", "win_draw", "win_lose"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0 (mode 2 is the positive mode, eq 5.1)")
+        for name in ("s", "m"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} must be >= 0")
+        if self.alpha is not None and self.alpha < 0:
+            raise ValueError("alpha must be >= 0")
+
+
+@dataclass(frozen=True, eq=False)
+class Fitness:
+    """Fitness of every individual of one tournament.
+
+    Attributes:
+        fitness: (P,) float64, F of eq 5.1.
+        mode2: (P,) bool, True where F₂ > 0 decided (mode 2), False where F₁ did.
+        f1: (P,) float64, F₁ (computed for everyone, used where ``mode2`` is False).
+        f2: (P,) float64, F₂.
+        wins: (P,) int64, games won by the individual (0, 1 or 2).
+    """
+
+    fitness: np.ndarray
+    mode2: np.ndarray
+    f1: np.ndarray
+    f2: np.ndarray
+    wins: np.ndarray
+
+
+def _check_pairs(name: str, a: np.ndarray) -> np.ndarray:
+    if a.ndim != 2 or a.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (P, 2), got {a.shape}")
+    return a
+
+
+def mode2_points(outcome: np.ndarray, constants: FitnessConstants = FitnessConstants()
+                 ) -> np.ndarray:
+    """F₂ of Table 5.1 from the outcome codes ``(P, 2)`` of each reciprocal pair."""
+    outcome = _check_pairs("outcome", np.asarray(outcome))
+    if np.any((outcome < LOSE) | (outcome > WIN)):
+        raise ValueError("outcome codes must be WIN (1), DRAW (0) or LOSE (-1)")
+    wins = (outcome == WIN).sum(axis=1)
+    draws = (outcome == DRAW).sum(axis=1)
+    return np.select(
+        [wins == 2, (wins == 1) & (draws == 1), wins == 1],
+        [constants.win_win, constants.win_draw, constants.win_lose],
+        default=0.0,
+    ).astype(np.float64)
+
+
+def mode1_fitness(displacement: np.ndarray, immobilised: np.ndarray, out_of_range: np.ndarray,
+                  half_dimension: float, constants: FitnessConstants = FitnessConstants()
+                  ) -> np.ndarray:
+    """F₁ of eq 5.2-5.3: mean over the pair of ``-(α·max(0, D − d) + s·imm + m·oor)``.
+
+    Args:
+        displacement: (P, 2) d of the focal team in each of its two games.
+        immobilised: (P, 2) whether a robot of the focal team was immobilised.
+        out_of_range: (P, 2) the focal team's out-of-range fraction.
+        half_dimension: D, half the world's greatest dimension (inches).
+    """
+    if not half_dimension > 0:
+        raise ValueError(f"D must be > 0, got {half_dimension}")
+    d = _check_pairs("displacement", np.asarray(displacement, dtype=np.float64))
+    imm = _check_pairs("immobilised", np.asarray(immobilised, dtype=bool))
+    oor = _check_pairs("out_of_range", np.asarray(out_of_range, dtype=np.float64))
+    alpha = 1.0 / half_dimension if constants.alpha is None else constants.alpha
+    penalty = (alpha * np.maximum(0.0, half_dimension - d) + constants.s * imm
+               + constants.m * oor)
+    return -penalty.mean(axis=1)
+
+
+def bimodal_fitness(outcome: np.ndarray, displacement: np.ndarray, immobilised: np.ndarray,
+                    out_of_range: np.ndarray, half_dimension: float,
+                    constants: FitnessConstants = FitnessConstants()) -> Fitness:
+    """F(p) = F₂(p) ⊕ F₁(p) of eq 5.1 for a whole population (arrays ``(P, 2)``)."""
+    f2 = mode2_points(outcome, constants)
+    f1 = mode1_fitness(displacement, immobilised, out_of_range, half_dimension, constants)
+    mode2 = f2 > 0
+    wins = (np.asarray(outcome) == WIN).sum(axis=1).astype(np.int64)
+    return Fitness(fitness=np.where(mode2, f2, f1), mode2=mode2, f1=f1, f2=f2, wins=wins)
+
+
+def mean_fitness(parts: list[Fitness]) -> tuple[np.ndarray, np.ndarray]:
+    """Fitness integration over several tournaments (dissertation 7.2.2): the mean F and
+    the fraction of tournaments in which each individual was scored by mode 2."""
+    if not parts:
+        raise ValueError("need at least one tournament")
+    fit = np.mean([p.fitness for p in parts], axis=0)
+    mode2 = np.mean([p.mode2 for p in parts], axis=0)
+    return fit, mode2

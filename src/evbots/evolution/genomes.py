@@ -1,0 +1,165 @@
+"""What evolution needs from a genome, and the adapter for the real networks (SPEC 6).
+
+The GA, the run loop and the checkpoints handle genomes only through a :class:`GenomeOps`:
+build an initial genome, mutate one (returning counts of what changed), measure it, and
+turn a list of genomes into bytes and back. :class:`NetworkOps` implements it for
+:class:`evbots.networks.Network` with the rates of the run's configuration; tests may pass
+a lighter implementation.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+__all__ = ["GenomeOps", "NetworkOps", "GenomeFormatError"]
+
+
+class GenomeFormatError(ValueError):
+    """Serialised genomes could not be read back."""
+
+
+class GenomeOps(Protocol):
+    """Genome operations used by evolution."""
+
+    def initial(self, rng: np.random.Generator) -> Any:
+        """A generation-0 genome drawn from ``rng``."""
+        ...
+
+    def mutate(self, genome: Any, rng: np.random.Generator, generation: int
+               ) -> tuple[Any, dict[str, int]]:
+        """A mutated child (birth generation ``generation``) and counts of each mutation."""
+        ...
+
+    def n_neurons(self, genome: Any) -> int: ...
+
+    def n_connections(self, genome: Any) -> int: ...
+
+    def birth(self, genome: Any) -> np.ndarray:
+        """Birth generations of the genome's evolvable (non-input) neurons."""
+        ...
+
+    def dumps(self, genomes: Sequence[Any]) -> bytes: ...
+
+    def loads(self, data: bytes) -> list[Any]: ...
+
+    def equals(self, a: Any, b: Any) -> bool: ...
+
+
+@dataclass(frozen=True)
+class NetworkOps:
+    """:class:`GenomeOps` for :class:`evbots.networks.Network` (Table 5.2, eq 4.10).
+
+    Mutation runs the four stages of :func:`evbots.networks.mutation.mutate` one by one
+    with the same generator (so the child is the one ``mutate`` would give; a test checks
+    it) in order to count what each stage did:
+    ``weights`` (weights and biases perturbed), ``connections_added``,
+    ``connections_removed``, ``neurons_added``, ``neurons_removed``, ``delays_changed``.
+    """
+
+    n_inputs: int = 150
+    n_internal: int = 60
+    feedforward_p: float = 0.6
+    feedback_p: float = 0.2
+    weight_range: float = 1.0
+    tau_max: int = 5
+    rates: Any = field(default=None)
+
+    @classmethod
+    def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150) -> NetworkOps:
+        """From :class:`~evbots.evolution.config.NetworkConfig` and ``MutationConfig``."""
+        from evbots.networks.mutation import MutationRates
+
+        rates = MutationRates(weight_p=mutation.weight_p, weight_range=mutation.weight_range,
+                              connection_p=mutation.connection_p, neuron_p=mutation.neuron_p,
+                              delay_p=mutation.delay_p, feedforward_p=network.feedforward_p,
+                              feedback_p=network.feedback_p,
+                              new_type_p=tuple(mutation.new_type_p))
+        return cls(n_inputs=n_inputs, n_internal=network.n_internal,
+                   feedforward_p=network.feedforward_p, feedback_p=network.feedback_p,
+                   weight_range=network.weight_range, tau_max=network.tau_max, rates=rates)
+
+    def _rates(self) -> Any:
+        from evbots.networks.mutation import MutationRates
+
+        return self.rates if self.rates is not None else MutationRates()
+
+    def initial(self, rng: np.random.Generator) -> Any:
+        from evbots.networks.initial import initial_network
+
+        return initial_network(rng, n_inputs=self.n_inputs, n_internal=self.n_internal,
+                               feedforward_p=self.feedforward_p, feedback_p=self.feedback_p,
+                               weight_range=self.weight_range, generation=0,
+                               tau_max=self.tau_max)
+
+    def mutate(self, genome: Any, rng: np.random.Generator, generation: int
+               ) -> tuple[Any, dict[str, int]]:
+        from evbots.networks import mutation as mu
+
+        rates = self._rates()
+        a = mu.mutate_weights(genome, rng, rates)
+        b = mu.mutate_connections(a, rng, rates)
+        c = mu.mutate_structure(b, rng, rates, generation)
+        d = mu.mutate_delay(c, rng, rates)
+        dc = b.n_connections - a.n_connections
+        dn = c.n_neurons - b.n_neurons
+        counts = {
+            "weights": int(np.count_nonzero(a.weights != genome.weights)),
+            "connections_added": int(dc > 0),
+            "connections_removed": int(dc < 0),
+            "neurons_added": int(dn > 0),
+            "neurons_removed": int(dn < 0),
+            "delays_changed": int(d is not c and not np.array_equal(d.delays, c.delays)),
+        }
+        return d, counts
+
+    def n_neurons(self, genome: Any) -> int:
+        return int(genome.n_neurons)
+
+    def n_connections(self, genome: Any) -> int:
+        return int(genome.n_connections)
+
+    def birth(self, genome: Any) -> np.ndarray:
+        return np.asarray(genome.birth[genome.n_inputs:])
+
+    def dumps(self, genomes: Sequence[Any]) -> bytes:
+        """Interim sparse form (until the networks' population file format lands): per
+        network its scalars, the small arrays, the packed mask and the masked weights."""
+        arrays: dict[str, np.ndarray] = {"count": np.array(len(genomes))}
+        for i, g in enumerate(genomes):
+            arrays[f"{i}.scalars"] = np.array([g.n_inputs, g.tau_max], dtype=np.int64)
+            for f in ("types", "delays", "outputs", "birth"):
+                arrays[f"{i}.{f}"] = getattr(g, f)
+            arrays[f"{i}.mask"] = np.packbits(g.mask, axis=None)
+            arrays[f"{i}.values"] = g.weights[g.mask]
+        buf = io.BytesIO()
+        np.savez(buf, allow_pickle=False, **arrays)
+        return buf.getvalue()
+
+    def loads(self, data: bytes) -> list[Any]:
+        from evbots.networks.genome import Network, NetworkError
+
+        try:
+            with np.load(io.BytesIO(data), allow_pickle=False) as z:
+                out = []
+                for i in range(int(z["count"])):
+                    n_inputs, tau_max = (int(v) for v in z[f"{i}.scalars"])
+                    types = z[f"{i}.types"]
+                    n = types.shape[0]
+                    mask = np.unpackbits(z[f"{i}.mask"], count=n * (n + 1)).astype(bool)
+                    mask = mask.reshape(n, n + 1)
+                    weights = np.zeros((n, n + 1))
+                    weights[mask] = z[f"{i}.values"]
+                    out.append(Network(n_inputs=n_inputs, tau_max=tau_max, types=types,
+                                       delays=z[f"{i}.delays"], outputs=z[f"{i}.outputs"],
+                                       birth=z[f"{i}.birth"], weights=weights, mask=mask))
+                return out
+        except (OSError, KeyError, ValueError, NetworkError) as exc:
+            raise GenomeFormatError(f"malformed genome data: {exc}") from None
+
+    def equals(self, a: Any, b: Any) -> bool:
+        return bool(a.equals(b))

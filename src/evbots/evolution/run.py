@@ -1,0 +1,405 @@
+"""Evolution runs: the ask/tell loop, ``evolve`` and ``resume`` (SPEC 9, 9.6, 15).
+
+:class:`Evolution` owns all the bookkeeping of a generation in one place (evosax-style
+ask/tell): :meth:`Evolution.ask` returns the generation's tournaments as game batches
+(placements, opponents and game seeds all derived from the run seed,
+:mod:`evbots.evolution.seeds`); :meth:`Evolution.tell` takes the engine's results, scores
+them with the bimodal fitness, updates the world schedule, breeds the next generation
+and returns a :class:`GenerationRecord`. Higher fitness is better.
+
+:func:`evolve` and :func:`resume` drive it with an injected game engine (``play_fn``, see
+:mod:`evbots.game.types`) and write the run directory::
+
+    DIR/config.json              the resolved EvolutionConfig
+    DIR/run.sqlite               one row per generation (+ individuals, best genomes)
+    DIR/checkpoint.bin           the state after the last finished generation
+    DIR/populations/gen_0000.bin population snapshots, every snapshot_interval (<= 50)
+
+Generation g's rows are committed before the checkpoint that moves past g is written; on
+resume every row from the checkpoint's generation on is deleted and recomputed, so a run
+killed at any moment resumes to exactly the database an uninterrupted run writes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evbots.evolution.checkpoint import (
+    CheckpointError,
+    EvolutionState,
+    atomic_write,
+    read_checkpoint,
+    remove_temporaries,
+    snapshot_path,
+)
+from evbots.evolution.config import ConfigError, EvolutionConfig, load_config
+from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fitness
+from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
+from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
+from evbots.evolution.incremental import Schedule, advance
+from evbots.evolution.reporters import (
+    CheckpointReporter,
+    DBReporter,
+    ProgressReporter,
+    Reporter,
+    ReporterSet,
+    RunContext,
+)
+from evbots.evolution.rundb import DB_NAME, RunDB
+from evbots.evolution.seeds import Purpose, game_seeds, generator
+from evbots.evolution.tournament import Tournament, build_tournament, focal_outcomes
+from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batch
+
+__all__ = ["RunError", "GenerationRecord", "Evolution", "evolve", "resume", "load_run_config",
+           "genome_ops_for", "best_genome", "load_snapshot", "CONFIG_NAME"]
+
+CONFIG_NAME = "config.json"
+WorldLoader = Callable[[str], Any]
+
+
+class RunError(RuntimeError):
+    """A run directory cannot be created, read or resumed; the message says why."""
+
+
+def _default_world_loader(name: str) -> Any:
+    from evbots.worlds import load_world
+
+    return load_world(name)
+
+
+@dataclass(frozen=True, eq=False)
+class GenerationRecord:
+    """What happened in one generation (SPEC 9.6). Per-individual arrays are index-aligned
+    with ``population`` (the population as evaluated)."""
+
+    generation: int
+    world: str
+    world_index: int
+    world_changed: bool
+    fitness: np.ndarray
+    mode2_fraction: np.ndarray
+    individual_wins: np.ndarray
+    wins: float
+    wins_total: int
+    wins_rolling: float
+    neurons: np.ndarray
+    connections: np.ndarray
+    neuron_age_mean: float
+    mutations: dict[str, int]
+    population: Population
+    order: np.ndarray
+    seconds: float = 0.0
+
+    @property
+    def best_index(self) -> int:
+        return int(self.order[0])
+
+    @property
+    def best_genome(self) -> Any:
+        return self.population.genomes[self.best_index]
+
+    @property
+    def mode2_share(self) -> float:
+        return float(self.mode2_fraction.mean())
+
+    def row(self) -> dict[str, Any]:
+        """The ``generations`` row of :mod:`evbots.evolution.rundb`."""
+        b = self.best_index
+        return {
+            "generation": self.generation, "world": self.world,
+            "world_index": self.world_index, "world_changed": int(self.world_changed),
+            "fitness_best": float(self.fitness.max()),
+            "fitness_mean": float(self.fitness.mean()),
+            "fitness_worst": float(self.fitness.min()),
+            "wins": float(self.wins), "wins_total": int(self.wins_total),
+            "wins_rolling": float(self.wins_rolling), "mode2_share": self.mode2_share,
+            "neurons_mean": float(self.neurons.mean()),
+            "connections_mean": float(self.connections.mean()),
+            "neuron_age_mean": float(self.neuron_age_mean),
+            "distinct_lineages": self.population.distinct_lineages,
+            "mutations_total": int(sum(self.mutations.values())),
+            "mutations": json.dumps(self.mutations, sort_keys=True),
+            "best_id": int(self.population.ids[b]),
+            "best_lineage": int(self.population.lineage[b]),
+            "seconds": float(self.seconds),
+        }
+
+    def individual_rows(self) -> list[dict[str, Any]]:
+        p = self.population
+        return [{"generation": self.generation, "idx": i, "id": int(p.ids[i]),
+                 "lineage": int(p.lineage[i]), "parent": int(p.parent[i]),
+                 "born": int(p.born[i]), "fitness": float(self.fitness[i]),
+                 "mode2_fraction": float(self.mode2_fraction[i]),
+                 "wins": int(self.individual_wins[i]), "neurons": int(self.neurons[i]),
+                 "connections": int(self.connections[i])} for i in range(len(p))]
+
+
+class Evolution:
+    """One evolving population: ask for the generation's games, tell their results."""
+
+    def __init__(self, config: EvolutionConfig, ops: GenomeOps, state: EvolutionState,
+                 world_loader: WorldLoader | None = None) -> None:
+        self.config = config
+        self.ops = ops
+        self.state = state
+        self.schedule = Schedule(worlds=tuple(config.worlds), enabled=config.incremental,
+                                 threshold=config.threshold, window=config.rolling_window,
+                                 min_stay=config.min_stay)
+        self.sizes = GASizes.for_population(config.population_size)
+        self.constants = FitnessConstants(**config.fitness.model_dump())
+        self.options = GameOptions(**config.simulation.model_dump())
+        self._load = world_loader or _default_world_loader
+        self._worlds: dict[str, Any] = {}
+        self._pending: tuple[int, list[Tournament], list[GameBatch]] | None = None
+        if not 0 <= state.world.index < len(self.schedule.worlds):
+            raise RunError(f"world index {state.world.index} outside the world sequence")
+        if len(state.population) != config.population_size:
+            raise RunError(f"population of {len(state.population)}, config says "
+                           f"{config.population_size}")
+
+    @staticmethod
+    def initial_state(config: EvolutionConfig, ops: GenomeOps) -> EvolutionState:
+        """Generation 0: built from the initial-population seed only (5.3.3), so every
+        condition with the same ``initial_population_seed`` starts from the same networks."""
+        from evbots.evolution.incremental import WorldState
+
+        seed = config.initial_population_seed
+        pop = initial_population(lambda i: ops.initial(generator(seed, Purpose.INITIAL, i)),
+                                 config.population_size)
+        return EvolutionState(generation=0, population=pop, elite=None, world=WorldState(),
+                              next_id=config.population_size)
+
+    def world(self, name: str | None = None) -> Any:
+        name = name or self.world_name
+        if name not in self._worlds:
+            self._worlds[name] = self._load(name)
+        return self._worlds[name]
+
+    @property
+    def world_name(self) -> str:
+        return self.schedule.worlds[self.state.world.index]
+
+    def ask(self) -> list[GameBatch]:
+        """The current generation's tournaments as game batches (one per tournament)."""
+        from evbots.worlds import random_placement
+
+        g, seed, p = self.state.generation, self.config.seed, self.config.population_size
+        world = self.world()
+        tours, batches = [], []
+        for t in range(self.config.tournaments_per_generation):
+            placement = random_placement(world, generator(seed, Purpose.PLACEMENT, g, t))
+            tour = build_tournament(p, self.config.opponents,
+                                    generator(seed, Purpose.OPPONENTS, g, t))
+            tours.append(tour)
+            batches.append(GameBatch(world=world, placement=placement, red_net=tour.red_net,
+                                     green_net=tour.green_net,
+                                     seeds=game_seeds(seed, g, t, tour.n_games),
+                                     max_steps=self.config.max_steps, options=self.options))
+        self._pending = (g, tours, batches)
+        return batches
+
+    def tell(self, results: Sequence[GameResults]) -> GenerationRecord:
+        """Score the generation asked for, move the world schedule, breed the next one."""
+        if self._pending is None or self._pending[0] != self.state.generation:
+            raise RuntimeError("tell() without a matching ask()")
+        g, tours, _ = self._pending
+        self._pending = None
+        if len(results) != len(tours):
+            raise ValueError(f"{len(results)} results for {len(tours)} tournaments")
+        state, cfg, ops = self.state, self.config, self.ops
+        half_dim = self.world().greatest_dimension / 2.0
+        parts = [bimodal_fitness(*focal_outcomes(tour, res), half_dim, self.constants)
+                 for tour, res in zip(tours, results, strict=True)]
+        fitness, mode2_fraction = mean_fitness(parts)
+        individual_wins = np.sum([pt.wins for pt in parts], axis=0)
+        wins_total = int(individual_wins.sum())
+        wins = wins_total / len(parts)
+        world_state, rolling, moved = advance(self.schedule, state.world, wins)
+
+        def mutate(genome: Any, k: int) -> tuple[Any, dict[str, int]]:
+            return ops.mutate(genome, generator(cfg.seed, Purpose.MUTATION, g, k), g + 1)
+
+        breeding = next_generation(state.population, fitness,
+                                   generator(cfg.seed, Purpose.RANKING, g), mutate, g,
+                                   state.elite, state.next_id, self.sizes)
+        pop = state.population
+        births = [g - ops.birth(x) for x in pop.genomes]
+        n_born = sum(b.size for b in births)
+        record = GenerationRecord(
+            generation=g, world=self.world_name, world_index=state.world.index,
+            world_changed=moved, fitness=fitness, mode2_fraction=mode2_fraction,
+            individual_wins=individual_wins, wins=wins, wins_total=wins_total,
+            wins_rolling=rolling,
+            neurons=np.array([ops.n_neurons(x) for x in pop.genomes]),
+            connections=np.array([ops.n_connections(x) for x in pop.genomes]),
+            neuron_age_mean=float(sum(b.sum() for b in births) / n_born) if n_born else 0.0,
+            mutations=breeding.mutations, population=pop, order=breeding.order)
+        self.state = EvolutionState(generation=g + 1, population=breeding.population,
+                                    elite=breeding.best, world=world_state,
+                                    next_id=breeding.next_id)
+        return record
+
+    def step(self, play_fn: PlayFn) -> GenerationRecord:
+        """Play and score one generation; ``seconds`` is its wall-clock time."""
+        t0 = time.perf_counter()
+        genomes = self.state.population.genomes
+        results = [play_batch(play_fn, genomes, b) for b in self.ask()]
+        record = self.tell(results)
+        return dataclasses.replace(record, seconds=time.perf_counter() - t0)
+
+
+def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
+    """The real networks' :class:`GenomeOps` with the config's rates (Table 5.2)."""
+    return NetworkOps.from_config(config.network, config.mutation)
+
+
+def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
+           reporters: Sequence[Reporter], quiet: bool) -> EvolutionState:
+    with RunDB(run_dir / DB_NAME, create=True) as db:
+        done = db.last_generation()
+        done = -1 if done is None else done
+        if done < evo.state.generation - 1:
+            raise RunError(f"{run_dir}: run.sqlite ends at generation {done} but the "
+                           f"checkpoint is at generation {evo.state.generation}")
+        db.truncate(evo.state.generation)
+        rs = ReporterSet([DBReporter(db), CheckpointReporter()]
+                         + ([] if quiet else [ProgressReporter()]) + list(reporters))
+        rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
+                            first_generation=evo.state.generation, target=target))
+        try:
+            while evo.state.generation < target:
+                record = evo.step(play_fn)
+                rs.generation(record, evo.state)
+        finally:
+            rs.end(evo.state)
+    return evo.state
+
+
+def _check_worlds(config: EvolutionConfig, loader: WorldLoader) -> None:
+    for name in config.worlds:
+        try:
+            loader(name)
+        except Exception as exc:  # a world error of any kind is a config error here
+            raise RunError(f"world {name!r}: {exc}") from None
+
+
+def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
+           generations: int | None = None, reporters: Sequence[Reporter] = (), *,
+           quiet: bool = False, genome_ops: GenomeOps | None = None,
+           world_loader: WorldLoader | None = None) -> EvolutionState:
+    """Start a run in the new (or empty) directory ``out_dir`` and evolve it.
+
+    Args:
+        config: the resolved configuration (saved as ``config.json``).
+        play_fn: the game engine (:data:`evbots.game.types.PlayFn`).
+        generations: stop when this many generations have been played in total
+            (default ``config.generations``); does not change the saved config, so a
+            later :func:`resume` without ``generations`` continues to the planned length.
+        reporters: extra reporters, after the database, checkpoint and progress ones.
+        quiet: no progress bar.
+        genome_ops: genome operations (default: the real networks with the config's rates).
+        world_loader: maps world names to worlds (default :func:`evbots.worlds.load_world`).
+
+    Raises:
+        RunError: ``out_dir`` exists and is not empty, or a world cannot be loaded.
+    """
+    run_dir = Path(out_dir)
+    if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
+        raise RunError(f"{run_dir}: already exists and is not empty; refusing to overwrite "
+                       "it (use resume to continue a run)")
+    loader = world_loader or _default_world_loader
+    _check_worlds(config, loader)
+    ops = genome_ops or genome_ops_for(config)
+    state = Evolution.initial_state(config, ops)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    atomic_write(run_dir / CONFIG_NAME,
+                 (json.dumps(config.to_json(), indent=2) + "\n").encode())
+    evo = Evolution(config, ops, state, loader)
+    target = config.generations if generations is None else generations
+    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+
+
+def load_run_config(run_dir: str | Path) -> EvolutionConfig:
+    """The saved configuration of a run directory; :class:`RunError` if it is not a run."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise RunError(f"{run_dir}: no such run directory")
+    if not (run_dir / CONFIG_NAME).is_file():
+        raise RunError(f"{run_dir}: not an evbots run directory (no {CONFIG_NAME})")
+    try:
+        return load_config(run_dir / CONFIG_NAME)
+    except ConfigError as exc:
+        raise RunError(f"bad run configuration: {exc}") from None
+
+
+def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
+           reporters: Sequence[Reporter] = (), *, quiet: bool = False,
+           genome_ops: GenomeOps | None = None,
+           world_loader: WorldLoader | None = None) -> EvolutionState:
+    """Continue the run in ``out_dir`` from its last checkpoint to ``generations`` in total
+    (default: the saved config's ``generations``). Rows of generations at or beyond the
+    checkpoint are deleted and recomputed.
+
+    Raises:
+        RunError: not a run directory, a corrupt checkpoint, or an inconsistent database.
+    """
+    run_dir = Path(out_dir)
+    config = load_run_config(run_dir)
+    loader = world_loader or _default_world_loader
+    ops = genome_ops or genome_ops_for(config)
+    remove_temporaries(run_dir)
+    if (run_dir / "populations").is_dir():
+        remove_temporaries(run_dir / "populations")
+    try:
+        state = read_checkpoint(run_dir, ops)
+    except CheckpointError as exc:
+        raise RunError(str(exc)) from None
+    if state is None:  # killed before the first checkpoint: start again, identically
+        state = Evolution.initial_state(config, ops)
+    evo = Evolution(config, ops, state, loader)
+    target = config.generations if generations is None else generations
+    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+
+
+def best_genome(run_dir: str | Path, generation: int | None = None,
+                genome_ops: GenomeOps | None = None) -> tuple[int, Any]:
+    """(generation, genome) of the fittest individual of ``generation`` (default: the last
+    finished generation) of a run."""
+    run_dir = Path(run_dir)
+    config = load_run_config(run_dir)
+    ops = genome_ops or genome_ops_for(config)
+    if not (run_dir / DB_NAME).is_file():
+        raise RunError(f"{run_dir}: no {DB_NAME}")
+    with RunDB(run_dir / DB_NAME) as db:
+        found = db.best_genome(generation)
+    if found is None:
+        which = "any generation" if generation is None else f"generation {generation}"
+        raise RunError(f"{run_dir}: no best genome for {which}")
+    try:
+        return found[0], ops.loads(found[1])[0]
+    except GenomeFormatError as exc:
+        raise RunError(f"{run_dir}: {exc}") from None
+
+
+def load_snapshot(run_dir: str | Path, generation: int,
+                  genome_ops: GenomeOps | None = None) -> list[Any]:
+    """The population snapshot of ``generation`` (a multiple of ``snapshot_interval``)."""
+    run_dir = Path(run_dir)
+    config = load_run_config(run_dir)
+    ops = genome_ops or genome_ops_for(config)
+    path = snapshot_path(run_dir, generation)
+    if not path.is_file():
+        raise RunError(f"{path}: no population snapshot for generation {generation}")
+    try:
+        return ops.loads(path.read_bytes())
+    except GenomeFormatError as exc:
+        raise RunError(f"{path}: {exc}") from None
+

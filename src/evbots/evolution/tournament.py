@@ -1,0 +1,121 @@
+"""Generational tournaments (SPEC 9.1; dissertation 5.3.2).
+
+Every individual i plays two games for score, the **reciprocal pair**: game ``2i`` with i
+as red, game ``2i + 1`` with i as green. Only the focal individual's results count; the
+opponent's side of the game is ignored. With P individuals a tournament is 2P games
+(P = 40 → 80 games, at most 80 wins). All games of a tournament start from one shared
+placement (drawn by the caller).
+
+Opponent forms:
+
+``constant``
+    One individual c, drawn at random, is the opponent in every other individual's two
+    games. c's own two games are against one other individual drawn at random (≠ c), the
+    same in both games of its pair.
+``random``
+    A new opponent, other than the focal individual, is drawn independently for *every
+    game* (so the two games of a pair usually have different opponents). This is the
+    literal reading of SPEC 9.1 and of 5.3.2 ("a new opponent was randomly selected for
+    each game").
+``random_pair``
+    The other reading: one random opponent per individual, used for both games of its
+    pair. Not used by any preset; kept so the two readings can be compared.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from evbots.evolution.fitness import DRAW, LOSE, WIN
+from evbots.game.types import GameResults
+
+__all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
+           "focal_outcomes"]
+
+OpponentForm = Literal["constant", "random", "random_pair"]
+OPPONENT_FORMS: tuple[str, ...] = ("constant", "random", "random_pair")
+
+
+@dataclass(frozen=True, eq=False)
+class Tournament:
+    """The games of one tournament, 2P of them.
+
+    Attributes:
+        red_net: (2P,) int64, the network playing red in each game.
+        green_net: (2P,) int64, the network playing green.
+        focal: (2P,) int64, whose score the game is (``focal[2i] = focal[2i+1] = i``).
+        focal_team: (2P,) int8, the focal individual's team (0 red, 1 green): 0, 1, 0, 1…
+    """
+
+    red_net: np.ndarray
+    green_net: np.ndarray
+    focal: np.ndarray
+    focal_team: np.ndarray
+
+    @property
+    def n_games(self) -> int:
+        return int(self.red_net.shape[0])
+
+    @property
+    def population_size(self) -> int:
+        return self.n_games // 2
+
+    @property
+    def opponent(self) -> np.ndarray:
+        """(2P,) the focal individual's opponent in each game."""
+        return np.where(self.focal_team == 0, self.green_net, self.red_net)
+
+
+def _other_than(rng: np.random.Generator, excluded: np.ndarray, n: int) -> np.ndarray:
+    """One uniform draw from ``range(n)`` minus ``excluded[k]``, for every k."""
+    draw = rng.integers(0, n - 1, size=excluded.shape[0])
+    return draw + (draw >= excluded)
+
+
+def build_tournament(population_size: int, form: OpponentForm,
+                     rng: np.random.Generator) -> Tournament:
+    """Draw the opponents of one tournament (SPEC 9.1) from ``rng``."""
+    p = int(population_size)
+    if p < 2:
+        raise ValueError(f"a tournament needs at least 2 individuals, got {p}")
+    focal = np.repeat(np.arange(p, dtype=np.int64), 2)
+    if form == "constant":
+        c = int(rng.integers(0, p))
+        opp_of = np.full(p, c, dtype=np.int64)
+        opp_of[c] = _other_than(rng, np.array([c]), p)[0]
+        opponent = np.repeat(opp_of, 2)
+    elif form == "random":
+        opponent = _other_than(rng, focal, p)
+    elif form == "random_pair":
+        opponent = np.repeat(_other_than(rng, np.arange(p), p), 2)
+    else:
+        raise ValueError(f"unknown opponent form {form!r}; known: {', '.join(OPPONENT_FORMS)}")
+    focal_team = np.tile(np.array([0, 1], dtype=np.int8), p)
+    red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
+    green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
+    return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
+
+
+def focal_outcomes(tournament: Tournament, results: GameResults
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The focal individuals' view of a tournament, each array shaped (P, 2).
+
+    Returns:
+        outcome codes (WIN/DRAW/LOSE), displacement d, immobilised and out-of-range
+        fraction of the focal team; column 0 is the game as red, column 1 as green.
+    """
+    if results.n_games != tournament.n_games:
+        raise ValueError(f"{results.n_games} results for {tournament.n_games} games")
+    g = np.arange(tournament.n_games)
+    team = tournament.focal_team.astype(np.int64)
+    outcome = np.where(results.winner == -1, DRAW,
+                       np.where(results.winner == team, WIN, LOSE)).astype(np.int8)
+    p = tournament.population_size
+    # games are laid out focal-major (2i, 2i + 1), so a reshape gives (P, 2)
+    return (outcome.reshape(p, 2),
+            results.displacement[g, team].reshape(p, 2),
+            results.immobilised[g, team].reshape(p, 2),
+            results.out_of_range[g, team].reshape(p, 2))

@@ -1,0 +1,174 @@
+"""The contract between evolution and the game engine (SPEC 8, 9.1; dissertation 5.1, 5.3.2).
+
+Evolution never plays a game itself: it builds a batch of G games that share one world and
+one initial :class:`~evbots.worlds.Placement` (one set of initial positions per tournament,
+SPEC 9.1), hands it to an injected :data:`PlayFn`, and reads back a :class:`GameResults`.
+
+=================  ==============  ========================================================
+argument / field   shape, dtype    meaning
+=================  ==============  ========================================================
+``networks``       sequence        the population; ``red_net``/``green_net`` index into it
+``world``          World           the maze every game of the batch is played in
+``placement``      Placement       robots (4, 3) in move order [red0, green0, red1, green1],
+                                   goals (2, 2) red then green; shared by every game
+``red_net``        (G,) int64      network driving both red robots of game g
+``green_net``      (G,) int64      network driving both green robots of game g
+``max_steps``      int             draw at this many steps (220 in training, 5.6)
+``seeds``          (G,) uint64     game g's own seed (noise, random controllers); derived
+                                   from (run seed, generation, tournament, game id) only
+``options``        GameOptions     motion model and noise levels (keyword, SPEC 4)
+-----------------  --------------  --------------------------------------------------------
+``winner``         (G,) int8       -1 draw, 0 red won, 1 green won
+``steps``          (G,) int32      steps played (``max_steps`` for a draw)
+``displacement``   (G, 2) float64  per team (0 red, 1 green): the largest distance any robot
+                                   of the team reached from its own start (d of eq 5.3)
+``immobilised``    (G, 2) bool     any robot of the team immobilised (SPEC 4)
+``out_of_range``   (G, 2) float64  fraction of the team's robot-steps with an out-of-range
+                                   wheel command (m of eq 5.2)
+=================  ==============  ========================================================
+
+Teams are homogeneous (5.3.3): one network is copied onto both robots of a team.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal, Protocol
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from evbots.worlds import Placement, World
+
+__all__ = [
+    "DRAW",
+    "RED",
+    "GREEN",
+    "MotionModel",
+    "GameOptions",
+    "GameBatch",
+    "GameResults",
+    "GameResultsError",
+    "PlayFn",
+    "play_batch",
+]
+
+#: ``GameResults.winner`` codes; team index 0 is red, 1 is green.
+DRAW, RED, GREEN = -1, 0, 1
+
+MotionModel = Literal["nelson2003", "exact"]
+
+
+class GameResultsError(ValueError):
+    """A game engine returned results of the wrong shape, dtype or range."""
+
+
+@dataclass(frozen=True)
+class GameOptions:
+    """Simulation options of a batch that are not part of a game's identity (SPEC 4).
+
+    Attributes:
+        motion_model: ``nelson2003`` (eq 4.2, default) or ``exact`` (exact arc).
+        sensor_noise: standard deviation of the multiplicative Gaussian noise on every
+            sensor reading (0 = none, 0.15 in transfer tests, 5.7).
+        motor_noise: the same on every wheel command.
+    """
+
+    motion_model: MotionModel = "nelson2003"
+    sensor_noise: float = 0.0
+    motor_noise: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class GameBatch:
+    """G games in one world from one shared placement (one tournament, SPEC 9.1)."""
+
+    world: World
+    placement: Placement
+    red_net: np.ndarray
+    green_net: np.ndarray
+    seeds: np.ndarray
+    max_steps: int
+    options: GameOptions = field(default_factory=GameOptions)
+
+    def __post_init__(self) -> None:
+        for name, dtype in (("red_net", np.int64), ("green_net", np.int64),
+                            ("seeds", np.uint64)):
+            a = np.ascontiguousarray(getattr(self, name), dtype=dtype)
+            a.flags.writeable = False
+            object.__setattr__(self, name, a)
+        g = self.red_net.shape
+        if len(g) != 1 or self.green_net.shape != g or self.seeds.shape != g:
+            raise ValueError("red_net, green_net and seeds must be 1-d of one length, got "
+                             f"{self.red_net.shape}, {self.green_net.shape}, {self.seeds.shape}")
+        if self.max_steps < 1:
+            raise ValueError(f"max_steps must be >= 1, got {self.max_steps}")
+
+    @property
+    def n_games(self) -> int:
+        return int(self.red_net.shape[0])
+
+
+@dataclass(frozen=True, eq=False)
+class GameResults:
+    """Per-game outcomes of one batch (SPEC 8). Arrays are validated and read-only."""
+
+    winner: np.ndarray
+    steps: np.ndarray
+    displacement: np.ndarray
+    immobilised: np.ndarray
+    out_of_range: np.ndarray
+
+    def __post_init__(self) -> None:
+        spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
+                                "displacement": np.float64, "immobilised": np.bool_,
+                                "out_of_range": np.float64}
+        for name, dtype in spec.items():
+            a = np.ascontiguousarray(getattr(self, name), dtype=dtype)
+            a.flags.writeable = False
+            object.__setattr__(self, name, a)
+        g = self.winner.shape[0] if self.winner.ndim == 1 else -1
+        if g < 0 or self.steps.shape != (g,):
+            raise GameResultsError(f"winner and steps must be (G,), got {self.winner.shape}, "
+                                   f"{self.steps.shape}")
+        for name in ("displacement", "immobilised", "out_of_range"):
+            if getattr(self, name).shape != (g, 2):
+                raise GameResultsError(f"{name} must be ({g}, 2), got "
+                                       f"{getattr(self, name).shape}")
+        if np.any((self.winner < DRAW) | (self.winner > GREEN)):
+            raise GameResultsError("winner must be -1 (draw), 0 (red) or 1 (green)")
+        if not np.all(np.isfinite(self.displacement)) or np.any(self.displacement < 0):
+            raise GameResultsError("displacement must be finite and >= 0")
+        if np.any(~((self.out_of_range >= 0) & (self.out_of_range <= 1))):
+            raise GameResultsError("out_of_range must be a fraction in [0, 1]")
+
+    @property
+    def n_games(self) -> int:
+        return int(self.winner.shape[0])
+
+
+class PlayFn(Protocol):
+    """A game engine: play every game of a batch and return its :class:`GameResults`.
+
+    Must be a pure function of its arguments: game g's outcome depends only on the two
+    networks, the world, the placement, ``max_steps``, ``seeds[g]`` and ``options``, never on
+    G, the order of the games, threads or processes (SPEC 2, 15).
+    """
+
+    def __call__(self, networks: Sequence[Any], world: World, placement: Placement,
+                 red_net: np.ndarray, green_net: np.ndarray, max_steps: int,
+                 seeds: np.ndarray, *, options: GameOptions = ...) -> GameResults: ...
+
+
+def play_batch(play_fn: PlayFn, networks: Sequence[Any], batch: GameBatch) -> GameResults:
+    """Play ``batch`` with ``play_fn`` and check the answer's shape against the batch."""
+    res = play_fn(networks, batch.world, batch.placement, batch.red_net, batch.green_net,
+                  batch.max_steps, batch.seeds, options=batch.options)
+    if not isinstance(res, GameResults):
+        raise GameResultsError(f"the game engine returned {type(res).__name__}, "
+                               "not GameResults")
+    if res.n_games != batch.n_games:
+        raise GameResultsError(f"the game engine returned {res.n_games} results for "
+                               f"{batch.n_games} games")
+    return res
