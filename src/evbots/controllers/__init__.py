@@ -1,0 +1,58 @@
+"""Controllers (SPEC 7): what turns a robot's 150 inputs into two wheel commands.
+
+Modules: :mod:`~.knowledge_based` (the hand-coded opponent of Table 6.1),
+:mod:`~.simple` (the wanderer of 3.1.2, the random controller of 3.1.4, idle),
+:mod:`~.registry` (the named controllers and their kind codes, as the game engine uses
+them), :mod:`~.user` (user controllers from a Python file), :mod:`~.spec` (controller specs
+on the command line). Neural controllers live in :mod:`evbots.networks`. See
+docs/controllers.md.
+"""
+
+from evbots.controllers.errors import ControllerError
+from evbots.controllers.knowledge_based import (
+    MEMORY_SIZE,
+    kb_act,
+    kb_act_batch,
+    kb_act_reference,
+)
+from evbots.controllers.registry import (
+    CONTROLLERS,
+    KIND_IDLE,
+    KIND_KB,
+    KIND_NEURAL,
+    KIND_PYTHON,
+    KIND_RANDOM,
+    KIND_WANDERER,
+    NamedController,
+    get_controller,
+)
+from evbots.controllers.spec import (
+    ControllerSpec,
+    load_controller,
+    parse_controller,
+    resolve_run_controller,
+)
+from evbots.controllers.user import Controller, load_user_controller
+
+__all__ = [
+    "CONTROLLERS",
+    "KIND_IDLE",
+    "KIND_KB",
+    "KIND_NEURAL",
+    "KIND_PYTHON",
+    "KIND_RANDOM",
+    "KIND_WANDERER",
+    "MEMORY_SIZE",
+    "Controller",
+    "ControllerError",
+    "ControllerSpec",
+    "NamedController",
+    "get_controller",
+    "kb_act",
+    "kb_act_batch",
+    "kb_act_reference",
+    "load_controller",
+    "load_user_controller",
+    "parse_controller",
+    "resolve_run_controller",
+]

@@ -1,0 +1,566 @@
+"""The hand-coded knowledge-based controller (dissertation 6.1, Table 6.1; SPEC 7).
+
+It plays Capture the Flag through exactly the same interface as an evolved network: the
+150 video range-finder inputs of one robot in, two wheel commands out (plus a few numbers
+of its own memory). It never reads the world state. It is the fixed, known opponent of
+the chapter-6 evaluation tournaments.
+
+=======================  =================================================================
+Interface                Value
+=======================  =================================================================
+inputs                   ``(150,)`` float64 in (0, 1]: ``[wall(30), own robots(30),
+                         opponent robots(30), own goal(30), opponent goal(30)]``, each
+                         left to right (group 0 at +24 deg, group 29 at -24 deg), range
+                         divided by 60 in; 1.0 = nothing of that type in that direction
+outputs                  ``(left, right)`` wheel commands in [-1, 1] (x 4 in/s)
+memory                   ``(MEMORY_SIZE,)`` float64 per robot, all zeros at game start
+                         (layout below); updated in place every step
+randomness               one uniform in [0, 1) per robot per step, pre-drawn by the game
+                         engine from the game's seed; used only when an escape starts
+=======================  =================================================================
+
+Behaviours, in Table 6.1's order of precedence (the first applicable one acts):
+
+===  ======================================  ============================================
+#    Table 6.1                               applies when / does
+===  ======================================  ============================================
+1    enemy goal detected: home in on it      any opponent-goal group < 1: steer at the
+                                             mean bearing of the goal's groups, full speed
+2    turn away from own goal                 own goal nearer than ``OWN_GOAL_RANGE``:
+                                             steer ``AWAY_ANGLE`` past it, away from it
+3    avoid teammates, passing on the right   teammate nearer than ``TEAMMATE_RANGE``:
+                                             steer ``PASS_ANGLE`` to the right of it
+4    block close enemy robots                enemy nearer than ``ENEMY_CLOSE``: drive at
+                                             it, at most ``BLOCK_STEPS`` steps, then
+                                             ``BLOCK_COOLDOWN`` steps of treating it as 5
+5    avoid distant enemy robots              enemy nearer than ``ENEMY_AVOID_RANGE``:
+                                             steer ``AWAY_ANGLE`` past it, away from it
+6    extract from corners and close walls    wall in the front sector nearer than
+                                             ``WALL_CLOSE`` or anywhere nearer than
+                                             ``WALL_VERY_CLOSE``: spin in place towards
+                                             the more open side, keeping that direction
+                                             until clear (no dithering in corners)
+7    avoid walls, follow corridors           some wall seen: steer to the openness-
+                                             weighted mean bearing (weights: the square
+                                             of reading - nearest wall), speed by the
+                                             front clearance
+8    move forward in free space              nothing seen: full speed ahead
+9    immobilised on out-of-view objects:     static readings (walls and goals) unchanged
+     rotations of random degree              for ``UNCHANGED_STEPS`` steps: back up
+                                             ``ESCAPE_BACKUP_STEPS`` step(s), then spin a
+                                             random angle in [``ESCAPE_MIN_DEG``,
+                                             ``ESCAPE_MAX_DEG``], random direction
+===  ======================================  ============================================
+
+Behaviours 2, 3 and 5 apply only when no wall is close ahead (the robot would otherwise
+steer into it); a close wall then falls through to behaviour 6.
+
+**Decision (behaviour 9).** Table 6.1 lists immobilisation last, but a blocked robot's
+inputs never change, so whichever behaviour applied when it got stuck would apply for
+ever (a robot homing on a goal past an out-of-view wall corner would press against the
+corner until the time limit). So the *detection* of behaviour 9 runs every step and an
+escape, once started, runs to completion before the others are consulted again. It is
+"out-of-view" detection by construction: only the robot's own static readings are used.
+Only walls and goals enter the test (robots move, so a stuck robot watching a moving one
+would never look stuck), and only when some static object is in view (in open space the
+readings stay at 1.0 while the robot moves freely).
+
+Motion (SPEC 4, eq 4.2): with commands ``l``, ``r`` the robot turns by roughly
+``1.6 (r - l)`` radians per step at speed, so a heading error ``theta`` is corrected by the
+wheel difference ``TURN_GAIN * theta`` (``TURN_GAIN`` = 0.6, slightly under 1 / 1.6 for a
+stable approach). A pure spin ``(-c, c)`` turns ``asin(1.6 c)`` per step and never
+collides, since the robot's disc does not move.
+
+Memory layout (``MEMORY_SIZE`` float64 per robot, zeros at the start of a game):
+
+=====  ====================  ==================================================
+index  name                  meaning
+=====  ====================  ==================================================
+0      ``M_PREV_SUM``        sum of last step's static readings (walls, goals)
+1      ``M_PREV_MOMENT``     sum of last step's wall readings times group index
+2      ``M_UNCHANGED``       consecutive steps with unchanged static readings
+3      ``M_BACKUP_LEFT``     back-up steps of the current escape still to do
+4      ``M_SPIN_LEFT``       spin steps of the current escape still to do
+5      ``M_ESCAPE_SPIN``     signed spin command of the escape (+ = left)
+6      ``M_SPIN_DIR``        behaviour 6's committed spin direction (+1, -1, 0)
+7      ``M_BLOCK``           consecutive steps spent blocking (behaviour 4)
+8      ``M_COOLDOWN``        steps left before blocking is allowed again
+=====  ====================  ==================================================
+
+Three implementations share this module and must agree exactly (tests check it):
+:func:`kb_act_reference` (plain Python, readable), :func:`kb_act` (one robot, compiled)
+and :func:`kb_act_batch` (many robots, compiled, parallel).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from evbots._numba import kernel, parallel_kernel, prange
+
+__all__ = [
+    "MEMORY_SIZE",
+    "N_INPUTS",
+    "GROUP_BEARING",
+    "new_memory",
+    "kb_act_reference",
+    "kb_act",
+    "kb_act_batch",
+]
+
+# ---------------------------------------------------------------- input layout (SPEC 5.1)
+#: Groups per object type and number of inputs.
+N_GROUPS = 30
+N_INPUTS = 5 * N_GROUPS
+#: First input index of each object type, in the controller's (team) view.
+WALL, OWN_ROBOT, OPP_ROBOT, OWN_GOAL, OPP_GOAL = 0, 30, 60, 90, 120
+
+
+def _group_bearings() -> np.ndarray:
+    """Bearing (radians, + = left) of the centre of each of the 30 groups (SPEC 5.1)."""
+    out = np.empty(N_GROUPS)
+    for g in range(N_GROUPS):
+        first, last = (160 * g) // 30, (160 * (g + 1)) // 30 - 1
+        a_first, a_last = 24.0 - (first + 0.5) * 0.3, 24.0 - (last + 0.5) * 0.3
+        out[g] = math.radians(0.5 * (a_first + a_last))
+    return out
+
+
+#: Bearing of each group's centre, radians, + = left (group 0 about +23.2 deg).
+GROUP_BEARING = _group_bearings()
+GROUP_BEARING.flags.writeable = False
+#: Writable copy that the compiled kernels freeze as a constant.
+_BEARING = np.array(GROUP_BEARING)
+
+# ---------------------------------------------------------------- thresholds (Table 6.1)
+#: Readings are range / 60 in: a reading below 1.0 means the object type is seen.
+SEEN = 1.0
+#: Behaviour 1: wheel-difference gain on the heading error (see the module docstring).
+TURN_GAIN = 0.6
+#: Largest wheel-command difference used when steering while moving.
+MAX_TURN_DIFF = 1.2
+#: Behaviour 1: forward speed (command) when homing on the opponent goal.
+HOME_SPEED = 1.0
+#: Behaviour 2: own goal nearer than this (x 60 in = 24 in) makes the robot turn away.
+OWN_GOAL_RANGE = 0.4
+#: Behaviours 2 and 5: aim this far (radians, 35 deg) past the object, on its far side.
+AWAY_ANGLE = math.radians(35.0)
+#: Behaviours 2, 3 and 5: forward speed while steering around an object.
+AVOID_SPEED = 0.8
+#: Behaviour 3: teammate nearer than this (24 in) is avoided.
+TEAMMATE_RANGE = 0.4
+#: Behaviour 3: aim this far (radians, 30 deg) to the right of the teammate.
+PASS_ANGLE = math.radians(30.0)
+#: Behaviour 4: enemy robot nearer than this (15 in) is blocked (driven at).
+ENEMY_CLOSE = 0.25
+#: Behaviour 4: at most this many consecutive blocking steps...
+BLOCK_STEPS = 6
+#: ...then this many steps during which close enemies are avoided instead (behaviour 5).
+BLOCK_COOLDOWN = 25
+#: Behaviour 5: enemy robot nearer than this (36 in) is avoided.
+ENEMY_AVOID_RANGE = 0.6
+#: Behaviour 6: groups ``FRONT_FIRST..FRONT_LAST`` (about +-11 deg) form the front sector.
+FRONT_FIRST, FRONT_LAST = 8, 21
+#: Behaviour 6: a wall in the front sector nearer than this (7.2 in from the centre,
+#: 4.2 in from the body) triggers extraction...
+WALL_CLOSE = 0.12
+#: ...as does a wall anywhere in view nearer than this (4.8 in from the centre).
+WALL_VERY_CLOSE = 0.08
+#: Behaviour 6: spin command (turns asin(1.6 x 0.5) = 53 deg per step).
+SPIN_CMD = 0.5
+#: Behaviour 7: forward speed is the front clearance divided by this, capped at 1.
+CLEAR_SPEED_SCALE = 0.4
+#: Behaviour 7: slowest forward speed while following walls.
+MIN_SPEED = 0.3
+#: Behaviour 9: static readings unchanged for this many steps means immobilised...
+UNCHANGED_STEPS = 3
+#: ...where "unchanged" means a change of the sums of at most this much.
+UNCHANGED_TOL = 1e-6
+#: Behaviour 9: steps backing up (command -1, -1) before the random rotation.
+ESCAPE_BACKUP_STEPS = 1
+#: Behaviour 9: the random rotation's angle range, degrees.
+ESCAPE_MIN_DEG = 60.0
+ESCAPE_MAX_DEG = 270.0
+#: Behaviour 9: largest rotation per step (a spin of command 0.625 turns 90 deg).
+ESCAPE_STEP_DEG = 90.0
+#: Spin command turning ``phi`` radians in place: asin(8 c / 5) = phi (eq 4.2).
+SPIN_PER_RADIAN_SIN = 5.0 / 8.0
+
+# ---------------------------------------------------------------- memory layout
+M_PREV_SUM, M_PREV_MOMENT, M_UNCHANGED = 0, 1, 2
+M_BACKUP_LEFT, M_SPIN_LEFT, M_ESCAPE_SPIN = 3, 4, 5
+M_SPIN_DIR, M_BLOCK, M_COOLDOWN = 6, 7, 8
+#: Numbers of memory per robot.
+MEMORY_SIZE = 9
+
+#: Behaviour codes (returned by :func:`kb_behaviour_reference` for tests and replays).
+B_HOME, B_OWN_GOAL, B_TEAMMATE, B_BLOCK, B_AVOID_ENEMY = 1, 2, 3, 4, 5
+B_EXTRACT, B_FOLLOW, B_FORWARD, B_ESCAPE = 6, 7, 8, 9
+
+
+def new_memory(n: int) -> np.ndarray:
+    """Fresh memory for ``n`` robots: ``(n, MEMORY_SIZE)`` zeros."""
+    return np.zeros((n, MEMORY_SIZE))
+
+
+# ================================================================ plain Python reference
+
+
+def _seen(inputs: np.ndarray, start: int) -> tuple[int, float, float]:
+    """Groups of one object type that see it: (count, mean bearing, nearest reading)."""
+    count, bearing_sum, nearest = 0, 0.0, SEEN
+    for g in range(N_GROUPS):
+        v = float(inputs[start + g])
+        if v < SEEN:
+            count += 1
+            bearing_sum += float(GROUP_BEARING[g])
+            nearest = min(nearest, v)
+    return count, (bearing_sum / count if count else 0.0), nearest
+
+
+def _steer(theta: float, speed: float) -> tuple[float, float]:
+    """Wheel commands turning towards bearing ``theta`` (radians) at forward ``speed``."""
+    d = max(-MAX_TURN_DIFF, min(MAX_TURN_DIFF, TURN_GAIN * theta))
+    m = min(speed, 1.0 - 0.5 * abs(d))
+    return m - 0.5 * d, m + 0.5 * d
+
+
+def _away(theta: float, angle: float) -> float:
+    """The bearing ``angle`` past an object at bearing ``theta``, on the side away from it."""
+    return theta - angle if theta >= 0.0 else theta + angle
+
+
+def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
+                           uniform: float) -> tuple[float, float, int]:
+    """:func:`kb_act_reference` that also returns the behaviour code (1-9) that acted."""
+    x = inputs
+    walls = [float(v) for v in x[WALL:WALL + N_GROUPS]]
+
+    # --- behaviour 9, detection: are the static readings (walls, goals) unchanged?
+    static_sum = 0.0
+    for i in range(WALL, WALL + N_GROUPS):
+        static_sum += float(x[i])
+    for i in range(OWN_GOAL, OPP_GOAL + N_GROUPS):
+        static_sum += float(x[i])
+    moment = 0.0
+    for g in range(N_GROUPS):
+        moment += g * walls[g]
+    static_seen = static_sum < 3.0 * N_GROUPS
+    unchanged = (abs(static_sum - memory[M_PREV_SUM]) <= UNCHANGED_TOL
+                 and abs(moment - memory[M_PREV_MOMENT]) <= UNCHANGED_TOL)
+    memory[M_UNCHANGED] = memory[M_UNCHANGED] + 1.0 if (unchanged and static_seen) else 0.0
+    memory[M_PREV_SUM] = static_sum
+    memory[M_PREV_MOMENT] = moment
+    memory[M_COOLDOWN] = max(0.0, memory[M_COOLDOWN] - 1.0)
+
+    # --- behaviour 9, response: start an escape, or continue one.
+    escaping = memory[M_BACKUP_LEFT] > 0.0 or memory[M_SPIN_LEFT] > 0.0
+    if not escaping and memory[M_UNCHANGED] >= UNCHANGED_STEPS:
+        direction = 1.0 if uniform < 0.5 else -1.0
+        frac = 2.0 * uniform if uniform < 0.5 else 2.0 * uniform - 1.0
+        angle = ESCAPE_MIN_DEG + (ESCAPE_MAX_DEG - ESCAPE_MIN_DEG) * frac
+        n_spin = math.ceil(angle / ESCAPE_STEP_DEG)
+        memory[M_BACKUP_LEFT] = float(ESCAPE_BACKUP_STEPS)
+        memory[M_SPIN_LEFT] = float(n_spin)
+        memory[M_ESCAPE_SPIN] = direction * SPIN_PER_RADIAN_SIN * math.sin(
+            math.radians(angle / n_spin))
+        memory[M_UNCHANGED] = 0.0
+    if memory[M_BACKUP_LEFT] > 0.0 or memory[M_SPIN_LEFT] > 0.0:
+        memory[M_SPIN_DIR] = 0.0
+        memory[M_BLOCK] = 0.0
+        if memory[M_BACKUP_LEFT] > 0.0:
+            memory[M_BACKUP_LEFT] -= 1.0
+            return -1.0, -1.0, B_ESCAPE
+        memory[M_SPIN_LEFT] -= 1.0
+        c = memory[M_ESCAPE_SPIN]
+        return -c, c, B_ESCAPE
+
+    front_min = min(walls[FRONT_FIRST:FRONT_LAST + 1])
+    wall_min = min(walls)
+    wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
+
+    # --- 1: the opponent goal is seen: home in on it.
+    n, theta, _ = _seen(x, OPP_GOAL)
+    if n:
+        memory[M_SPIN_DIR] = 0.0
+        memory[M_BLOCK] = 0.0
+        left, right = _steer(theta, HOME_SPEED)
+        return left, right, B_HOME
+
+    # --- 2: turn away from the own goal.
+    n, theta, near = _seen(x, OWN_GOAL)
+    if n and near < OWN_GOAL_RANGE and not wall_close:
+        memory[M_SPIN_DIR] = 0.0
+        memory[M_BLOCK] = 0.0
+        left, right = _steer(_away(theta, AWAY_ANGLE), AVOID_SPEED)
+        return left, right, B_OWN_GOAL
+
+    # --- 3: avoid teammates by passing on the right.
+    n, theta, near = _seen(x, OWN_ROBOT)
+    if n and near < TEAMMATE_RANGE and not wall_close:
+        memory[M_SPIN_DIR] = 0.0
+        memory[M_BLOCK] = 0.0
+        left, right = _steer(theta - PASS_ANGLE, AVOID_SPEED)
+        return left, right, B_TEAMMATE
+
+    # --- 4: block close enemy robots (for a while); 5: avoid distant ones.
+    n, theta, near = _seen(x, OPP_ROBOT)
+    if n and near < ENEMY_CLOSE and memory[M_COOLDOWN] <= 0.0:
+        memory[M_SPIN_DIR] = 0.0
+        memory[M_BLOCK] += 1.0
+        if memory[M_BLOCK] >= BLOCK_STEPS:
+            memory[M_BLOCK] = 0.0
+            memory[M_COOLDOWN] = float(BLOCK_COOLDOWN)
+        left, right = _steer(theta, 1.0)
+        return left, right, B_BLOCK
+    memory[M_BLOCK] = 0.0
+    if n and near < ENEMY_AVOID_RANGE and not wall_close:
+        memory[M_SPIN_DIR] = 0.0
+        left, right = _steer(_away(theta, AWAY_ANGLE), AVOID_SPEED)
+        return left, right, B_AVOID_ENEMY
+
+    # --- 6: extract from corners and close walls: spin towards the open side.
+    if wall_close:
+        if memory[M_SPIN_DIR] == 0.0:
+            left_room = sum(walls[:N_GROUPS // 2])
+            right_room = sum(walls[N_GROUPS // 2:])
+            memory[M_SPIN_DIR] = 1.0 if left_room >= right_room else -1.0
+        c = SPIN_CMD * memory[M_SPIN_DIR]
+        return -c, c, B_EXTRACT
+    memory[M_SPIN_DIR] = 0.0
+
+    # --- 7: walls seen: steer to the open space (corridor following), speed by clearance.
+    if wall_min < SEEN:
+        weight_sum, bearing_sum = 0.0, 0.0
+        for g in range(N_GROUPS):
+            w = (walls[g] - wall_min) * (walls[g] - wall_min)
+            weight_sum += w
+            bearing_sum += w * float(GROUP_BEARING[g])
+        theta = bearing_sum / weight_sum if weight_sum > 0.0 else 0.0
+        speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
+        left, right = _steer(theta, speed)
+        return left, right, B_FOLLOW
+
+    # --- 8: free space: full speed ahead.
+    return 1.0, 1.0, B_FORWARD
+
+
+def kb_act_reference(inputs: np.ndarray, memory: np.ndarray,
+                     uniform: float) -> tuple[float, float]:
+    """One step of the knowledge-based controller for one robot (Table 6.1), plain Python.
+
+    Args:
+        inputs: the robot's 150 inputs (module docstring).
+        memory: its ``(MEMORY_SIZE,)`` memory, zeros at game start; updated in place.
+        uniform: this step's pre-drawn uniform in [0, 1) (used only to start an escape).
+
+    Returns:
+        ``(left, right)`` wheel commands in [-1, 1].
+    """
+    left, right, _ = kb_behaviour_reference(inputs, memory, uniform)
+    return left, right
+
+
+# ================================================================ compiled kernels
+
+
+@kernel
+def _k_seen(x: np.ndarray, start: int, bearing: np.ndarray) -> tuple[int, float, float]:
+    count = 0
+    bearing_sum = 0.0
+    nearest = SEEN
+    for g in range(N_GROUPS):
+        v = x[start + g]
+        if v < SEEN:
+            count += 1
+            bearing_sum += bearing[g]
+            if v < nearest:
+                nearest = v
+    mean = bearing_sum / count if count > 0 else 0.0
+    return count, mean, nearest
+
+
+@kernel
+def _k_steer(theta: float, speed: float, out: np.ndarray) -> None:
+    d = TURN_GAIN * theta
+    if d > MAX_TURN_DIFF:
+        d = MAX_TURN_DIFF
+    elif d < -MAX_TURN_DIFF:
+        d = -MAX_TURN_DIFF
+    m = 1.0 - 0.5 * abs(d)
+    if speed < m:
+        m = speed
+    out[0] = m - 0.5 * d
+    out[1] = m + 0.5 * d
+
+
+@kernel
+def _k_away(theta: float, angle: float) -> float:
+    return theta - angle if theta >= 0.0 else theta + angle
+
+
+@kernel
+def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
+           bearing: np.ndarray) -> int:
+    # behaviour 9, detection
+    static_sum = 0.0
+    for i in range(WALL, WALL + N_GROUPS):
+        static_sum += x[i]
+    for i in range(OWN_GOAL, OPP_GOAL + N_GROUPS):
+        static_sum += x[i]
+    moment = 0.0
+    wall_min = SEEN
+    front_min = SEEN
+    for g in range(N_GROUPS):
+        v = x[WALL + g]
+        moment += g * v
+        if v < wall_min:
+            wall_min = v
+        if FRONT_FIRST <= g <= FRONT_LAST and v < front_min:
+            front_min = v
+    static_seen = static_sum < 3.0 * N_GROUPS
+    unchanged = (abs(static_sum - mem[M_PREV_SUM]) <= UNCHANGED_TOL
+                 and abs(moment - mem[M_PREV_MOMENT]) <= UNCHANGED_TOL)
+    if unchanged and static_seen:
+        mem[M_UNCHANGED] = mem[M_UNCHANGED] + 1.0
+    else:
+        mem[M_UNCHANGED] = 0.0
+    mem[M_PREV_SUM] = static_sum
+    mem[M_PREV_MOMENT] = moment
+    mem[M_COOLDOWN] = max(0.0, mem[M_COOLDOWN] - 1.0)
+
+    # behaviour 9, response
+    escaping = mem[M_BACKUP_LEFT] > 0.0 or mem[M_SPIN_LEFT] > 0.0
+    if not escaping and mem[M_UNCHANGED] >= UNCHANGED_STEPS:
+        direction = 1.0 if uniform < 0.5 else -1.0
+        frac = 2.0 * uniform if uniform < 0.5 else 2.0 * uniform - 1.0
+        angle = ESCAPE_MIN_DEG + (ESCAPE_MAX_DEG - ESCAPE_MIN_DEG) * frac
+        n_spin = math.ceil(angle / ESCAPE_STEP_DEG)
+        mem[M_BACKUP_LEFT] = float(ESCAPE_BACKUP_STEPS)
+        mem[M_SPIN_LEFT] = float(n_spin)
+        mem[M_ESCAPE_SPIN] = direction * SPIN_PER_RADIAN_SIN * math.sin(
+            math.radians(angle / n_spin))
+        mem[M_UNCHANGED] = 0.0
+    if mem[M_BACKUP_LEFT] > 0.0 or mem[M_SPIN_LEFT] > 0.0:
+        mem[M_SPIN_DIR] = 0.0
+        mem[M_BLOCK] = 0.0
+        if mem[M_BACKUP_LEFT] > 0.0:
+            mem[M_BACKUP_LEFT] -= 1.0
+            out[0] = -1.0
+            out[1] = -1.0
+            return B_ESCAPE
+        mem[M_SPIN_LEFT] -= 1.0
+        c = mem[M_ESCAPE_SPIN]
+        out[0] = -c
+        out[1] = c
+        return B_ESCAPE
+
+    wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
+
+    # 1: home on the opponent goal
+    n, theta, near = _k_seen(x, OPP_GOAL, bearing)
+    if n > 0:
+        mem[M_SPIN_DIR] = 0.0
+        mem[M_BLOCK] = 0.0
+        _k_steer(theta, HOME_SPEED, out)
+        return B_HOME
+
+    # 2: turn away from the own goal
+    n, theta, near = _k_seen(x, OWN_GOAL, bearing)
+    if n > 0 and near < OWN_GOAL_RANGE and not wall_close:
+        mem[M_SPIN_DIR] = 0.0
+        mem[M_BLOCK] = 0.0
+        _k_steer(_k_away(theta, AWAY_ANGLE), AVOID_SPEED, out)
+        return B_OWN_GOAL
+
+    # 3: pass teammates on the right
+    n, theta, near = _k_seen(x, OWN_ROBOT, bearing)
+    if n > 0 and near < TEAMMATE_RANGE and not wall_close:
+        mem[M_SPIN_DIR] = 0.0
+        mem[M_BLOCK] = 0.0
+        _k_steer(theta - PASS_ANGLE, AVOID_SPEED, out)
+        return B_TEAMMATE
+
+    # 4: block close enemies; 5: avoid distant ones
+    n, theta, near = _k_seen(x, OPP_ROBOT, bearing)
+    if n > 0 and near < ENEMY_CLOSE and mem[M_COOLDOWN] <= 0.0:
+        mem[M_SPIN_DIR] = 0.0
+        mem[M_BLOCK] += 1.0
+        if mem[M_BLOCK] >= BLOCK_STEPS:
+            mem[M_BLOCK] = 0.0
+            mem[M_COOLDOWN] = float(BLOCK_COOLDOWN)
+        _k_steer(theta, 1.0, out)
+        return B_BLOCK
+    mem[M_BLOCK] = 0.0
+    if n > 0 and near < ENEMY_AVOID_RANGE and not wall_close:
+        mem[M_SPIN_DIR] = 0.0
+        _k_steer(_k_away(theta, AWAY_ANGLE), AVOID_SPEED, out)
+        return B_AVOID_ENEMY
+
+    # 6: extract from corners and close walls
+    if wall_close:
+        if mem[M_SPIN_DIR] == 0.0:
+            left_room = 0.0
+            for g in range(N_GROUPS // 2):
+                left_room += x[WALL + g]
+            right_room = 0.0
+            for g in range(N_GROUPS // 2, N_GROUPS):
+                right_room += x[WALL + g]
+            mem[M_SPIN_DIR] = 1.0 if left_room >= right_room else -1.0
+        c = SPIN_CMD * mem[M_SPIN_DIR]
+        out[0] = -c
+        out[1] = c
+        return B_EXTRACT
+    mem[M_SPIN_DIR] = 0.0
+
+    # 7: follow corridors / avoid walls
+    if wall_min < SEEN:
+        weight_sum = 0.0
+        bearing_sum = 0.0
+        for g in range(N_GROUPS):
+            w = (x[WALL + g] - wall_min) * (x[WALL + g] - wall_min)
+            weight_sum += w
+            bearing_sum += w * bearing[g]
+        theta = bearing_sum / weight_sum if weight_sum > 0.0 else 0.0
+        speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
+        _k_steer(theta, speed, out)
+        return B_FOLLOW
+
+    # 8: free space
+    out[0] = 1.0
+    out[1] = 1.0
+    return B_FORWARD
+
+
+@kernel
+def kb_act(inputs_row: np.ndarray, memory_row: np.ndarray, uniform: float,
+           out_row: np.ndarray) -> None:
+    """One robot, compiled: the same step as :func:`kb_act_reference`, written to ``out_row``.
+
+    Args:
+        inputs_row: ``(150,)`` float64 inputs.
+        memory_row: ``(MEMORY_SIZE,)`` float64 memory, updated in place.
+        uniform: this step's pre-drawn uniform in [0, 1).
+        out_row: ``(2,)`` float64, receives ``(left, right)``.
+    """
+    _k_act(inputs_row, memory_row, uniform, out_row, _BEARING)
+
+
+@parallel_kernel
+def kb_act_batch(inputs: np.ndarray, memory: np.ndarray, uniforms: np.ndarray,
+                 mask: np.ndarray, out: np.ndarray) -> None:
+    """Many robots at once (parallel over robots): :func:`kb_act` on every row with ``mask``.
+
+    Args:
+        inputs: ``(N, 150)`` float64.
+        memory: ``(N, MEMORY_SIZE)`` float64, rows with ``mask`` updated in place.
+        uniforms: ``(N,)`` float64 in [0, 1), one per robot for this step.
+        mask: ``(N,)`` bool, which rows this controller drives this step.
+        out: ``(N, 2)`` float64, rows with ``mask`` receive the commands; others untouched.
+    """
+    for i in prange(inputs.shape[0]):
+        if mask[i]:
+            _k_act(inputs[i], memory[i], uniforms[i], out[i], _BEARING)
+

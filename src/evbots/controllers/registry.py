@@ -1,0 +1,192 @@
+"""The named controllers and their kind codes (SPEC 7), as the game engine uses them.
+
+=============  ====  ===========  ====================  =====================================
+name           kind  memory       draws per robot-step  module
+=============  ====  ===========  ====================  =====================================
+(neural)       0     (history)    none                  :mod:`evbots.networks`
+``kb``         1     9 float64    1 uniform [0, 1)      :mod:`~.knowledge_based` (Table 6.1)
+``random``     2     0            2 standard normals    :mod:`~.simple` (3.1.4)
+``wanderer``   3     0            none                  :mod:`~.simple` (3.1.2, adapted)
+``idle``       4     0            none                  :mod:`~.simple`
+(python)       5     (object)     ``reset(rng)``        :mod:`~.user`
+=============  ====  ===========  ====================  =====================================
+
+A :class:`NamedController` is stateless and shared by every robot that uses it: the
+engine (``evbots.game.thinking``) keeps one memory row per robot (zeros at game start) and
+asks :meth:`NamedController.predraw` once per batch for every robot's random numbers for
+the whole game, then calls :meth:`NamedController.act_batch` once per step for all robots
+of that kind in all games.
+
+**Randomness.** :meth:`~NamedController.predraw` does not consume the game's generator:
+it derives, from the generator's seed sequence, an independent stream keyed by (kind,
+robot slot), so a robot's draws depend only on the game's seed, its slot and the
+controller kind, never on which other kinds take part or on the order in which the engine
+asks them (SPEC 2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from evbots.controllers import knowledge_based as kbm
+from evbots.controllers import simple
+
+__all__ = [
+    "KIND_NEURAL",
+    "KIND_KB",
+    "KIND_RANDOM",
+    "KIND_WANDERER",
+    "KIND_IDLE",
+    "KIND_PYTHON",
+    "NamedController",
+    "CONTROLLERS",
+    "get_controller",
+    "draw_stream",
+]
+
+KIND_NEURAL, KIND_KB, KIND_RANDOM, KIND_WANDERER, KIND_IDLE, KIND_PYTHON = 0, 1, 2, 3, 4, 5
+
+DrawKind = Literal["none", "uniform", "normal"]
+
+
+def draw_stream(rng: np.random.Generator, kind: int, slot: int) -> np.random.Generator:
+    """An independent generator for robot ``slot``'s draws of controller ``kind``.
+
+    Derived from ``rng``'s seed sequence (its entropy and spawn key), not from its state,
+    so the same game seed gives the same stream whatever else used ``rng`` before.
+    """
+    seq = rng.bit_generator.seed_seq
+    if not isinstance(seq, np.random.SeedSequence):  # pragma: no cover - exotic generators
+        raise TypeError("controller draws need a Generator seeded from a SeedSequence")
+    child = np.random.SeedSequence(entropy=seq.entropy,
+                                   spawn_key=(*seq.spawn_key, 0x6B62, kind, slot))
+    return np.random.Generator(np.random.PCG64(child))
+
+
+@dataclass(frozen=True, eq=False)
+class NamedController:
+    """A compiled controller of SPEC 7, shared (stateless) by every robot that uses it.
+
+    Attributes:
+        name: the command-line name (``kb``, ``random``, ``wanderer``, ``idle``).
+        kind: the kind code the engine groups robots by (module table).
+        memory_size: float64 numbers of memory per robot (zeros at game start).
+        draws: ``"none"``, ``"uniform"`` (one per robot-step) or ``"normal"`` (two).
+        description: one line for listings and reports.
+    """
+
+    name: str
+    kind: int
+    memory_size: int
+    draws: DrawKind
+    description: str
+    _batch: Callable[..., None]
+    _reference: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[float, float]]
+
+    @property
+    def draw_shape(self) -> tuple[int, ...]:
+        """Shape of one robot-step's draws: () uniform, (2,) normal, (0,) none."""
+        return {"none": (0,), "uniform": (), "normal": (2,)}[self.draws]
+
+    def predraw(self, rngs: list[np.random.Generator], games: np.ndarray, slots: np.ndarray,
+                max_steps: int) -> np.ndarray:
+        """Every listed robot's draws for a whole game: ``(n, max_steps, *draw_shape)``.
+
+        Robot ``i`` is robot ``slots[i]`` (0-3, move order) of game ``games[i]``; its draws
+        come from :func:`draw_stream` of that game's generator.
+        """
+        n = len(games)
+        out = np.zeros((n, max_steps, *self.draw_shape))
+        if self.draws == "none":
+            return out
+        for i, (g, s) in enumerate(zip(np.asarray(games).tolist(),
+                                       np.asarray(slots).tolist(), strict=True)):
+            stream = draw_stream(rngs[g], self.kind, s)
+            if self.draws == "uniform":
+                out[i] = stream.random(max_steps)
+            else:
+                out[i] = stream.standard_normal((max_steps, 2))
+        return out
+
+    def act_batch(self, inputs: np.ndarray, memory: np.ndarray, draws: np.ndarray,
+                  mask: np.ndarray) -> np.ndarray:
+        """Compiled: commands ``(n, 2)`` of the robots (rows) where ``mask``.
+
+        Args:
+            inputs: ``(n, 150)`` float64; memory: ``(n, memory_size)``, updated in place
+            for the rows with ``mask``; draws: this step's ``(n, *draw_shape)``; mask:
+            ``(n,)`` bool. Rows without ``mask`` are returned as zeros.
+        """
+        n = inputs.shape[0]
+        out = np.zeros((n, 2))
+        mask = np.ascontiguousarray(mask, dtype=np.bool_)
+        if self.kind == KIND_KB:
+            self._batch(np.ascontiguousarray(inputs, dtype=np.float64), memory,
+                        np.ascontiguousarray(draws, dtype=np.float64), mask, out)
+        elif self.kind == KIND_RANDOM:
+            self._batch(np.ascontiguousarray(draws, dtype=np.float64), mask, out)
+        elif self.kind == KIND_WANDERER:
+            self._batch(np.ascontiguousarray(inputs, dtype=np.float64), mask, out)
+        else:
+            self._batch(mask, out)
+        return out
+
+    def act_batch_reference(self, inputs: np.ndarray, memory: np.ndarray, draws: np.ndarray,
+                            mask: np.ndarray) -> np.ndarray:
+        """The plain Python twin of :meth:`act_batch` (the engine's reference backend)."""
+        n = inputs.shape[0]
+        out = np.zeros((n, 2))
+        for i in range(n):
+            if mask[i]:
+                out[i] = self._reference(inputs[i], memory[i], draws[i])
+        return out
+
+    def act_reference(self, inputs: np.ndarray, memory: np.ndarray,
+                      draw: np.ndarray | float = 0.0) -> tuple[float, float]:
+        """One robot-step in plain Python (``memory`` updated in place)."""
+        return self._reference(inputs, memory, np.asarray(draw, dtype=np.float64))
+
+
+def _kb_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return kbm.kb_act_reference(x, m, float(d))
+
+
+def _random_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return simple.random_reference(d)
+
+
+def _wanderer_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return simple.wanderer_reference(x)
+
+
+def _idle_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return 0.0, 0.0
+
+
+#: The named controllers (SPEC 7), by command-line name.
+CONTROLLERS: dict[str, NamedController] = {
+    "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
+                          "knowledge-based Capture the Flag player (Table 6.1)",
+                          kbm.kb_act_batch, _kb_ref),
+    "random": NamedController("random", KIND_RANDOM, 0, "normal",
+                              "random wheel commands around the wanderer's mean (3.1.4)",
+                              simple.random_act_batch, _random_ref),
+    "wanderer": NamedController("wanderer", KIND_WANDERER, 0, "none",
+                                "rule-based wall-avoiding wanderer (3.1.2, adapted)",
+                                simple.wanderer_act_batch, _wanderer_ref),
+    "idle": NamedController("idle", KIND_IDLE, 0, "none", "never moves (0, 0)",
+                            simple.idle_act_batch, _idle_ref),
+}
+
+
+def get_controller(name: str) -> NamedController:
+    """The named controller ``name``; :class:`KeyError` naming the known ones otherwise."""
+    try:
+        return CONTROLLERS[name]
+    except KeyError:
+        raise KeyError(f"unknown controller {name!r}; known: {', '.join(CONTROLLERS)}") \
+            from None

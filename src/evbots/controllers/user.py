@@ -1,0 +1,112 @@
+"""User controllers written in Python (SPEC 7): pit your own code against evolved networks.
+
+Write a class deriving from :class:`Controller` in a Python file and name it on the command
+line as ``python:PATH.py:ClassName``, e.g.
+``evbots evaluate python:examples/controllers/spinner.py:Spinner --against kb``.
+
+======================  =====================================================================
+method                  contract
+======================  =====================================================================
+``__init__(self)``      no arguments (the class is instantiated once by the loader)
+``reset(self, rng)``    called at the start of every game, once per robot, on a fresh copy of
+                        the instance, with the game's ``numpy.random.Generator``: draw all
+                        randomness from ``rng`` (never the global ``random`` or
+                        ``np.random``) so that games replay exactly
+``act(self, inputs)``   called every step with the robot's own copy of its 150 inputs
+                        (float64, in (0, 1]: ``[wall(30), own robots(30), opponent
+                        robots(30), own goal(30), opponent goal(30)]``, each left to right,
+                        range / 60 in, 1.0 = nothing seen); returns ``(left, right)`` wheel
+                        commands, meant to be in [-1, 1] (larger ones are clipped by the
+                        motors and counted as out of range)
+======================  =====================================================================
+
+Each robot gets its own deep copy of the loaded instance, so instance attributes are a
+robot's private memory. User controllers run in Python, robot by robot, so they are much
+slower than the compiled ones; they exist for experiments, not for evolution.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from evbots.controllers.errors import ControllerError
+
+__all__ = ["Controller", "load_user_controller", "parse_python_spec", "ControllerError"]
+
+
+class Controller:
+    """Base class of user controllers (module docstring). Subclass and override ``act``."""
+
+    #: Name used in reports; defaults to the class name.
+    name: str = ""
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Start a new game; keep ``rng`` if the controller needs random numbers."""
+
+    def act(self, inputs: np.ndarray) -> tuple[float, float]:
+        """Wheel commands ``(left, right)`` for this step's 150 inputs."""
+        raise NotImplementedError
+
+
+def parse_python_spec(spec: str) -> tuple[Path, str]:
+    """Split ``python:PATH.py:ClassName`` into the path and the class name."""
+    body = spec[len("python:"):] if spec.startswith("python:") else spec
+    path, sep, cls = body.rpartition(":")
+    if not sep or not path or not cls:
+        raise ControllerError(f"controller {spec!r}: expected python:PATH.py:ClassName")
+    if not path.endswith(".py"):
+        raise ControllerError(f"controller {spec!r}: {path!r} is not a .py file")
+    if not cls.isidentifier():
+        raise ControllerError(f"controller {spec!r}: {cls!r} is not a class name")
+    return Path(path), cls
+
+
+def load_user_controller(spec: str) -> Controller:
+    """Load, check and instantiate the class named by ``python:PATH.py:ClassName``.
+
+    Raises:
+        ControllerError: the file is missing or has a syntax (or other import) error, the
+            class is missing, or it does not derive from :class:`Controller` and have
+            callable ``reset`` and ``act``. The message is one line naming the file.
+    """
+    path, cls_name = parse_python_spec(spec)
+    if not path.is_file():
+        raise ControllerError(f"{path}: no such file")
+    module_name = f"evbots_user_controller_{abs(hash(str(path.resolve())))}"
+    loader_spec = importlib.util.spec_from_file_location(module_name, path)
+    if loader_spec is None or loader_spec.loader is None:  # pragma: no cover
+        raise ControllerError(f"{path}: cannot be imported")
+    module = importlib.util.module_from_spec(loader_spec)
+    sys.modules[module_name] = module
+    try:
+        loader_spec.loader.exec_module(module)
+    except SyntaxError as exc:
+        sys.modules.pop(module_name, None)
+        raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
+    except Exception as exc:  # noqa: BLE001 - any import-time failure is the user's
+        sys.modules.pop(module_name, None)
+        raise ControllerError(f"{path}: import failed: {type(exc).__name__}: {exc}") from None
+    cls = getattr(module, cls_name, None)
+    if cls is None:
+        raise ControllerError(f"{path}: no class {cls_name!r}")
+    if not isinstance(cls, type):
+        raise ControllerError(f"{path}: {cls_name!r} is not a class")
+    if not issubclass(cls, Controller):
+        missing = [m for m in ("reset", "act") if not callable(getattr(cls, m, None))]
+        hint = f" (missing {', '.join(missing)})" if missing else ""
+        raise ControllerError(f"{path}: {cls_name} does not derive from "
+                              f"evbots.controllers.user.Controller{hint}")
+    if cls.act is Controller.act:
+        raise ControllerError(f"{path}: {cls_name} does not define act(self, inputs)")
+    try:
+        inst = cls()
+    except Exception as exc:  # noqa: BLE001
+        raise ControllerError(f"{path}: {cls_name}() failed: {type(exc).__name__}: {exc}") \
+            from None
+    if not inst.name:
+        inst.name = cls_name
+    return inst
