@@ -363,6 +363,24 @@ def test_random_scenes_compiled_equals_reference(world_name: str, model: str) ->
     assert state.blocked_run.max() >= 1  # the scenes did exercise collisions
 
 
+def test_serial_and_parallel_batched_kernels_give_identical_results() -> None:
+    world = load_world("test2")
+    rng = np.random.default_rng(3)
+    poses, goals = scatter_scene(world.walls, 16, rng)
+    runs = []
+    for parallel in (True, False):
+        p, state, active = poses.copy(), MoveState.new(16), np.ones(16, dtype=bool)
+        step_rng = np.random.default_rng(4)
+        for _ in range(25):
+            move_games(world.walls, world.cell_size, p, goals,
+                       step_rng.uniform(-1.0, 1.0, (16, 4, 2)) + 0.3, active,
+                       *state.arrays(), parallel=parallel)
+        runs.append((p, *state.arrays(), active))
+    for a, b in zip(*runs, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert runs[0][2].max() >= 1  # some robot was blocked
+
+
 def test_wheel_noise_factors_are_one_without_noise_and_reproducible() -> None:
     rng = np.random.default_rng(0)
     state_before = rng.bit_generator.state

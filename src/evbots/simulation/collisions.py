@@ -83,6 +83,7 @@ __all__ = [
     "move_game",
     "move_games",
     "move_games_kernel",
+    "move_games_serial_kernel",
     "move_robot",
     "robot_overlaps",
     "validate_move_arrays",
@@ -218,6 +219,25 @@ def move_games_kernel(walls: np.ndarray, cell: float, poses: np.ndarray, goals: 
             active[g] = False
 
 
+@kernel
+def move_games_serial_kernel(walls: np.ndarray, cell: float, poses: np.ndarray,
+                             goals: np.ndarray, commands: np.ndarray, active: np.ndarray,
+                             blocked: np.ndarray, blocked_run: np.ndarray,
+                             immobilised: np.ndarray, winner: np.ndarray, model: int,
+                             robot_radius: float, goal_radius: float, wheel_base: float,
+                             v_max: float, dt: float, immobilised_steps: int) -> None:
+    """:func:`move_games_kernel` on one thread (for callers that parallelise above it)."""
+    for g in range(poses.shape[0]):
+        if not active[g]:
+            continue
+        w = move_game(walls, cell, poses[g], goals[g], commands[g], blocked[g],
+                      blocked_run[g], immobilised[g], model, robot_radius, goal_radius,
+                      wheel_base, v_max, dt, immobilised_steps)
+        if w >= 0:
+            winner[g] = w
+            active[g] = False
+
+
 def _require(arr: object, name: str, dtype: type, shape: tuple[int | None, ...]) -> None:
     if not isinstance(arr, np.ndarray):
         raise TypeError(f"{name} must be a numpy array, got {type(arr).__name__}")
@@ -270,22 +290,26 @@ def validate_move_arrays(walls: np.ndarray, cell: float, poses: np.ndarray,
 def move_games(walls: np.ndarray, cell: float, poses: np.ndarray, goals: np.ndarray,
                commands: np.ndarray, active: np.ndarray, blocked: np.ndarray,
                blocked_run: np.ndarray, immobilised: np.ndarray, winner: np.ndarray,
-               model: str | int = "nelson2003", params: SimParams | None = None) -> None:
+               model: str | int = "nelson2003", params: SimParams | None = None,
+               parallel: bool = True) -> None:
     """Move the robots of every active game by one control step (SPEC 4, 8; eq 4.2).
 
-    The compiled, parallel engine path: validates the arrays once, then runs
-    :func:`move_games_kernel`. Everything is updated in place; layouts and the exact rule
-    are in the module docstring. Its plain twin is
-    :func:`evbots.simulation.move_reference.move_games_reference` (same signature).
+    The compiled engine path: validates the arrays once, then runs
+    :func:`move_games_kernel` (``prange`` over games) or, with ``parallel=False``,
+    :func:`move_games_serial_kernel`; both give identical results. Everything is updated
+    in place; layouts and the exact rule are in the module docstring. Its plain twin is
+    :func:`evbots.simulation.move_reference.move_games_reference` (same signature but
+    ``parallel``).
     """
     params = SimParams() if params is None else params
     code = model_code(model)
     validate_move_arrays(walls, cell, poses, goals, commands, active, blocked, blocked_run,
                          immobilised, winner, params)
-    move_games_kernel(walls, float(cell), poses, goals, commands, active, blocked,
-                      blocked_run, immobilised, winner, code, float(params.robot_radius),
-                      float(params.goal_radius), float(params.wheel_base),
-                      float(params.v_max), float(params.dt), int(params.immobilised_steps))
+    run = move_games_kernel if parallel else move_games_serial_kernel
+    run(walls, float(cell), poses, goals, commands, active, blocked, blocked_run, immobilised,
+        winner, code, float(params.robot_radius), float(params.goal_radius),
+        float(params.wheel_base), float(params.v_max), float(params.dt),
+        int(params.immobilised_steps))
 
 
 @dataclass
