@@ -430,7 +430,7 @@ def load_networks(path: str | os.PathLike[str]) -> list[Network]:
             head = f.read(64).lstrip()
     except OSError as e:
         raise NetworkFileError(path, f"cannot read file ({e.strerror or e})") from None
-    if head.startswith(b"{"):
+    if head[:1] in (b"{", b"["):
         return [load_network_json(path)]
     if head.startswith(b"PK"):
         return load_population(path)
