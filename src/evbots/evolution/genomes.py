@@ -10,8 +10,10 @@ a lighter implementation.
 from __future__ import annotations
 
 import io
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -43,9 +45,27 @@ class GenomeOps(Protocol):
         """Birth generations of the genome's evolvable (non-input) neurons."""
         ...
 
-    def dumps(self, genomes: Sequence[Any]) -> bytes: ...
+    def dumps(self, genomes: Sequence[Any]) -> bytes:
+        """The bytes of a binary population file of :mod:`evbots.networks.files`
+        (``docs/file-formats-networks.md``), so snapshots load with ``load_population``."""
+        from evbots.networks import files
 
-    def loads(self, data: bytes) -> list[Any]: ...
+        buf = io.BytesIO()
+        np.savez(buf, **files._population_arrays(list(genomes)))
+        return buf.getvalue()
+
+    def loads(self, data: bytes) -> list[Any]:
+        """Read :meth:`dumps` bytes back, with every check of ``load_population``."""
+        from evbots.networks import files
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "genomes.evnet"
+            path.write_bytes(data)
+            try:
+                return files.load_population(path)
+            except (files.NetworkFileError, ValueError) as exc:
+                raise GenomeFormatError(f"malformed genome data: {exc.args[0] if exc.args else exc}"
+                                        ) from None
 
     def equals(self, a: Any, b: Any) -> bool: ...
 
