@@ -6,7 +6,7 @@ import sys
 
 import typer
 
-from evbots.cli import world_cmd
+from evbots.cli import bench_cmd, net_cmd, world_cmd
 from evbots.cli.errors import register_user_error
 from evbots.worlds import PlacementError, WorldError
 
@@ -16,6 +16,8 @@ app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (N
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
 app.command("worlds")(world_cmd.worlds)
 app.add_typer(world_cmd.app, name="world")
+app.add_typer(net_cmd.app, name="net")
+app.command("bench")(bench_cmd.bench)
 
 
 def main() -> None:

@@ -1,0 +1,200 @@
+"""``evbots bench``: reference against compiled engine, in the same process (SPEC 14).
+
+Sections (each a function returning a dict, composed by :func:`run_bench`):
+
+``sim``
+    Sensing plus motion on the same work: 80 games x 4 robots in ``train7`` from seeded
+    placements, random wheel commands. The compiled engine's sensing and motion are timed
+    separately (``sensing_share``, ``motion_share``); the reference runs the first steps of
+    the same sequence (it is ~10^4 times slower). ``compile_s`` is the first-call time of
+    the compiled kernels (JIT or disk-cache load), apart from the steady-state figures.
+``network``
+    The reference and the compiled batched update on 320 robots with initial-size networks
+    (:func:`evbots.networks.bench.bench_network`).
+``generation``
+    Seconds per generation at the dissertation's settings: population 40, ``train7``, 220
+    steps, an unevolved population (most games run to the limit), one tournament of 80
+    games, fitness and the GA; and the speed-up over the dissertation's 4,700 s.
+``evaluation``
+    Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
+    ``test3`` (400-step limit).
+
+Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers.
+"""
+
+from __future__ import annotations
+
+import resource
+import time
+from typing import Any
+
+import numba
+import numpy as np
+
+from evbots.simulation.collisions import move_games_kernel
+from evbots.simulation.move_reference import move_games_reference
+from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.video_compiled import sense_inputs
+from evbots.simulation.sensors.video_reference import sense_inputs_reference
+from evbots.simulation.sensors.wall_index import build_wall_index
+from evbots.worlds import load_world, random_placement
+
+DISSERTATION_SECONDS_PER_GENERATION = 4700.0
+
+
+def _start_states(world, n_games: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    pls = [random_placement(world, rng) for _ in range(n_games)]
+    return (np.stack([p.robots for p in pls]).copy(), np.stack([p.goals for p in pls]).copy())
+
+
+class _Sim:
+    """Mutable sim state of a batch of games for the benchmark."""
+
+    def __init__(self, poses: np.ndarray, goals: np.ndarray) -> None:
+        g = poses.shape[0]
+        self.poses = poses.copy()
+        self.goals = goals
+        self.active = np.ones(g, dtype=np.bool_)
+        self.blocked = np.zeros((g, 4), dtype=np.bool_)
+        self.blocked_run = np.zeros((g, 4), dtype=np.int32)
+        self.immobilised = np.zeros((g, 4), dtype=np.bool_)
+        self.winner = np.full(g, -1, dtype=np.int32)
+
+    def keep_playing(self) -> None:
+        """Games that were won keep running, so that the work stays the same."""
+        self.active[:] = True
+        self.winner[:] = -1
+
+
+def bench_sim(n_games: int = 80, steps: int = 100, reference_steps: int = 1,
+              seed: int = 0) -> dict[str, Any]:
+    """Robot-steps per second of sensing + motion, reference and compiled (SPEC 14)."""
+    world = load_world("train7")
+    params = SimParams()
+    index = build_wall_index(world)
+    poses0, goals = _start_states(world, n_games, seed)
+    commands = np.random.default_rng(seed + 1).uniform(-1.0, 1.0, (steps, n_games, 4, 2))
+    inputs = np.ones((n_games, 4, 150))
+    cell = float(world.cell_size)
+
+    def move(sim: _Sim, cmd: np.ndarray) -> None:
+        move_games_kernel(world.walls, cell, sim.poses, sim.goals, cmd, sim.active,
+                          sim.blocked, sim.blocked_run, sim.immobilised, sim.winner, 0,
+                          params.robot_radius, params.goal_radius, params.wheel_base,
+                          params.v_max, params.dt, params.immobilised_steps)
+
+    # First calls: compile or load from the disk cache.
+    t0 = time.perf_counter()
+    warm = _Sim(poses0, goals)
+    sense_inputs(index, warm.poses, warm.goals, warm.active, params, out=inputs)
+    move(warm, np.ascontiguousarray(commands[0]))
+    compile_s = time.perf_counter() - t0
+
+    sim = _Sim(poses0, goals)
+    t_sense = t_move = 0.0
+    for t in range(steps):
+        a = time.perf_counter()
+        sense_inputs(index, sim.poses, sim.goals, sim.active, params, out=inputs)
+        b = time.perf_counter()
+        move(sim, np.ascontiguousarray(commands[t]))
+        c = time.perf_counter()
+        t_sense += b - a
+        t_move += c - b
+        sim.keep_playing()
+    fast_n = steps * n_games * 4
+    fast_rate = fast_n / (t_sense + t_move)
+
+    ref = _Sim(poses0, goals)
+    ref_inputs = np.ones_like(inputs)
+    t0 = time.perf_counter()
+    for t in range(reference_steps):
+        sense_inputs_reference(world, ref.poses, ref.goals, ref.active, params, out=ref_inputs)
+        move_games_reference(world.walls, cell, ref.poses, ref.goals,
+                             np.ascontiguousarray(commands[t]), ref.active, ref.blocked,
+                             ref.blocked_run, ref.immobilised, ref.winner, 0, params)
+        ref.keep_playing()
+    ref_s = time.perf_counter() - t0
+    ref_rate = reference_steps * n_games * 4 / ref_s
+    # The same work: the reference's states equal the compiled engine's first steps.
+    check = _Sim(poses0, goals)
+    for t in range(reference_steps):
+        sense_inputs(index, check.poses, check.goals, check.active, params, out=inputs)
+        move(check, np.ascontiguousarray(commands[t]))
+        check.keep_playing()
+    agree = bool(np.allclose(check.poses, ref.poses, rtol=0, atol=1e-9)
+                 and np.allclose(inputs, ref_inputs, rtol=0, atol=1e-9))
+    return {
+        "world": "train7", "games": n_games, "robots": n_games * 4, "steps": steps,
+        "reference": {"robot_steps_per_s": ref_rate, "steps": reference_steps},
+        "fast": {"robot_steps_per_s": fast_rate,
+                 "sensing_robot_steps_per_s": fast_n / t_sense,
+                 "motion_robot_steps_per_s": fast_n / t_move,
+                 "sensing_share": t_sense / (t_sense + t_move),
+                 "motion_share": t_move / (t_sense + t_move)},
+        "speedup": fast_rate / ref_rate,
+        "agree": agree,
+        "compile_s": compile_s,
+    }
+
+
+def bench_network() -> dict[str, Any]:
+    """The network section (reference and compiled batched update, 320 robots)."""
+    from evbots.networks.bench import bench_network as run
+
+    return run()
+
+
+def bench_generation(repeats: int = 3) -> dict[str, Any]:
+    """Seconds per generation at the dissertation's settings: ``population1`` (population
+    40, ``train7``, 220 steps, constant opponent), starting from the unevolved initial
+    population; the median of ``repeats`` generations after one warm-up generation."""
+    from evbots.evolution.config import preset
+    from evbots.evolution.run import Evolution, genome_ops_for
+    from evbots.game.engine import play_games
+
+    cfg = preset("population1")
+    ops = genome_ops_for(cfg)
+    evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
+    t0 = time.perf_counter()
+    evo.step(play_games)
+    first = time.perf_counter() - t0
+    seconds = [evo.step(play_games).seconds for _ in range(repeats)]
+    median = float(np.median(seconds))
+    return {"seconds": median, "seconds_each": seconds, "first_generation_s": first,
+            "speedup_vs_dissertation": DISSERTATION_SECONDS_PER_GENERATION / median,
+            "generations_450_minutes": 450 * median / 60.0,
+            "population": cfg.population_size, "world": cfg.worlds[0],
+            "max_steps": cfg.max_steps}
+
+
+def bench_evaluation(seed: int = 0) -> dict[str, Any]:
+    """Seconds per 240-game tournament: an unevolved network against kb in test3."""
+    from evbots.evaluation.tournament import evaluate
+    from evbots.networks.initial import initial_network
+
+    net = initial_network(np.random.default_rng(seed))
+    evaluate(net, against="kb", worlds=("test3",), pairs=4, seed=1, max_steps=20)  # warm up
+    t0 = time.perf_counter()
+    report = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1, max_steps=400)
+    seconds = time.perf_counter() - t0
+    return {"seconds_per_240_games": seconds, "world": "test3",
+            "result": report["worlds"]["test3"]}
+
+
+SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
+            "evaluation": bench_evaluation}
+
+
+def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:
+    """Run the chosen sections; report threads and peak memory too."""
+    out: dict[str, Any] = {}
+    compile_total = 0.0
+    for name in sections:
+        res = SECTIONS[name]()
+        compile_total += float(res.get("compile_s", 0.0))
+        out[name] = res
+    out["compile_s"] = compile_total
+    out["threads"] = numba.get_num_threads()
+    out["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return out

@@ -1,0 +1,31 @@
+"""``evbots bench``: reference against compiled engine speed (SPEC 14)."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+
+from evbots.cli.errors import fail
+
+
+def bench(
+    json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
+    only: str = typer.Option("", "--only",
+                             help="Comma-separated sections (sim, network, generation, "
+                                  "evaluation); default all."),
+) -> None:
+    """Benchmark sensing, motion, networks, a generation and an evaluation tournament."""
+    from evbots.bench import SECTIONS, run_bench
+
+    sections = tuple(s for s in only.split(",") if s) or tuple(SECTIONS)
+    unknown = [s for s in sections if s not in SECTIONS]
+    if unknown:
+        raise fail(f"--only: unknown section {unknown[0]!r} (known: {', '.join(SECTIONS)})")
+    report = run_bench(sections)
+    if json_out:
+        typer.echo(json.dumps(report, indent=2))
+        return
+    from evbots.cli.summary import print_bench
+
+    print_bench(report)

@@ -1,0 +1,41 @@
+"""Human-readable tables printed by ``evbots bench`` and ``evbots demo``."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+
+def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
+    """Print a benchmark report as a table."""
+    console = console or Console()
+    table = Table(title=f"evbots bench ({report.get('threads', '?')} threads)")
+    for col in ("section", "reference", "compiled", "speed-up", "notes"):
+        table.add_column(col)
+    if "sim" in report:
+        s = report["sim"]
+        table.add_row("sensing + motion (robot-steps/s)",
+                      f"{s['reference']['robot_steps_per_s']:,.0f}",
+                      f"{s['fast']['robot_steps_per_s']:,.0f}", f"{s['speedup']:,.0f}x",
+                      f"sensing {100 * s['fast']['sensing_share']:.0f} %, motion "
+                      f"{100 * s['fast']['motion_share']:.0f} %; target 300,000")
+    if "network" in report:
+        n = report["network"]
+        table.add_row("network update (robot-steps/s)",
+                      f"{n['reference']['robot_steps_per_s']:,.0f}",
+                      f"{n['fast']['robot_steps_per_s']:,.0f}", f"{n['speedup']:,.0f}x",
+                      "320 robots, initial networks; target 300,000")
+    if "generation" in report:
+        g = report["generation"]
+        table.add_row("one generation (s)", "4,700 (dissertation)", f"{g['seconds']:.3f}",
+                      f"{g['speedup_vs_dissertation']:,.0f}x",
+                      "population 40, train7, 220 steps; target 0.25 s")
+    if "evaluation" in report:
+        e = report["evaluation"]
+        table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
+                      "unevolved network vs kb in test3; target 5 s")
+    console.print(table)
+    console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
+                  f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
