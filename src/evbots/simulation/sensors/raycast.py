@@ -11,10 +11,13 @@ Geometry (SPEC 5.1; dissertation 4.3):
   cells outside the grid are wall (SPEC 3). The ray meets a square at the entry parameter
   of the slab test ``t_near = max(min(tx0, tx1), min(ty0, ty1), 0)``,
   ``t_far = min(max(tx0, tx1), max(ty0, ty1))``, hit iff ``t_near ≤ t_far``, where
-  ``tx0 = (x0 − ox)·inv_x`` etc. and ``inv_x = 1/dx`` (``1e300`` when ``dx == 0``, which
-  makes a ray parallel to a slab see it as ``(−∞, ∞)`` inside and empty outside, with
-  no NaN). A ray grazing a corner or running along a face therefore *touches* the wall
-  (closed squares). Readings are continuous in the pose.
+  ``tx0 = (x0 − ox)·inv_x`` etc. and ``inv_x = 1/dx``. A ray grazing a corner therefore
+  *touches* the wall (closed squares), and readings are continuous in the pose.
+  A direction component exactly 0 (only hand-built directions have one) uses
+  ``inv = 1e300`` instead of ``1/0``: no NaN can arise, and a ray exactly parallel to an
+  axis is inside the slab ``[lo, hi]`` iff ``lo ≤ o < hi`` — the half-open cell convention
+  of SPEC 3 (a ray along the bottom/left face of a wall cell runs inside it, one along its
+  top/right face runs in the free cell next to it).
 * **Discs** (robots radius 3, goals radius 4): with ``f = o − c``, ``b = f·d``,
   ``q = f·f − r²``, the ray meets the closed disc iff ``b² − q ≥ 0`` and
   ``t_exit = −b + √(b² − q) ≥ 0``, at ``t = max(−b − √(b² − q), 0)``. Tangent rays touch.
