@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
-from evbots.simulation.collisions import MoveState, move_games, wheel_noise_factors
+from evbots.simulation.collisions import MoveState, move_game, move_games, wheel_noise_factors
 from evbots.simulation.geometry import disc_overlaps_walls_reference
 from evbots.simulation.motion import step_pose
 from evbots.simulation.move_reference import move_games_reference
@@ -379,6 +380,34 @@ def test_serial_and_parallel_batched_kernels_give_identical_results() -> None:
     for a, b in zip(*runs, strict=True):
         np.testing.assert_array_equal(a, b)
     assert runs[0][2].max() >= 1  # some robot was blocked
+
+
+def test_serial_move_game_composes_inside_another_compiled_function() -> None:
+    # The later game loop calls move_game from its own njit code: prove that works and
+    # gives the same result as the batched mover.
+    @numba.njit
+    def play(walls, cell, poses, goals, commands, blocked, blocked_run, immobilised):
+        winners = np.full(poses.shape[0], -1, dtype=np.int32)
+        for g in range(poses.shape[0]):
+            for step in range(commands.shape[0]):
+                w = move_game(walls, cell, poses[g], goals[g], commands[step, g], blocked[g],
+                              blocked_run[g], immobilised[g], 0, 3.0, 4.0, 5.0, 4.0, 1.0, 10)
+                if w >= 0:
+                    winners[g] = w
+                    break
+        return winners
+
+    world = load_world("train1")
+    rng = np.random.default_rng(9)
+    poses, goals = scatter_scene(world.walls, 8, rng)
+    commands = rng.uniform(-0.5, 1.0, (20, 8, 4, 2))
+    composed, state = poses.copy(), MoveState.new(8)
+    winners = play(world.walls, 1.0, composed, goals, commands, state.blocked,
+                   state.blocked_run, state.immobilised)
+    batched = run_both(world.walls, poses, goals, list(commands))
+    np.testing.assert_array_equal(composed, batched[0])
+    np.testing.assert_array_equal(winners, batched[1].winner)
+    np.testing.assert_array_equal(state.blocked_run, batched[1].blocked_run)
 
 
 def test_wheel_noise_factors_are_one_without_noise_and_reproducible() -> None:
