@@ -446,5 +446,5 @@ def test_public_mover_rejects_bad_arrays_with_clear_errors() -> None:
             mover(walls, CELL, poses, goals, c, active, *state.arrays(), model="fly")
         bad = poses.copy()
         bad[0, 0, 0] = np.nan
-        with pytest.raises(ValueError, match="poses must be finite"):
+        with pytest.raises(ValueError, match="poses and goals must be finite"):
             mover(walls, CELL, bad, goals, c, active, *state.arrays())

@@ -68,6 +68,7 @@ behaviour; the tests check that both agree on poses, flags and winners.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -264,7 +265,8 @@ def validate_move_arrays(walls: np.ndarray, cell: float, poses: np.ndarray,
         TypeError: a wrong type or dtype. ValueError: a wrong shape or value.
     """
     _require(walls, "walls", np.bool_, (None, None))
-    if not (np.isfinite(cell) and cell > 0):
+    if not (isinstance(cell, int | float | np.floating | np.integer)
+            and math.isfinite(cell) and cell > 0):
         raise ValueError(f"cell must be a positive finite number, got {cell!r}")
     _require(poses, "poses", np.float64, (None, N_ROBOTS, 3))
     g = poses.shape[0]
@@ -275,13 +277,11 @@ def validate_move_arrays(walls: np.ndarray, cell: float, poses: np.ndarray,
     _require(blocked_run, "blocked_run", np.int32, (g, N_ROBOTS))
     _require(immobilised, "immobilised", np.bool_, (g, N_ROBOTS))
     _require(winner, "winner", np.int32, (g,))
-    if not np.all(np.isfinite(poses)):
-        raise ValueError("poses must be finite")
-    if not np.all(np.isfinite(goals)):
-        raise ValueError("goals must be finite")
+    if not (np.isfinite(poses).all() and np.isfinite(goals).all()):
+        raise ValueError("poses and goals must be finite")
     for name in ("robot_radius", "goal_radius", "wheel_base", "v_max", "dt"):
         value = getattr(params, name)
-        if not (np.isfinite(value) and value > 0):
+        if not (math.isfinite(value) and value > 0):
             raise ValueError(f"params.{name} must be a positive finite number, got {value!r}")
     if params.immobilised_steps < 1:
         raise ValueError(f"params.immobilised_steps must be ≥ 1, got {params.immobilised_steps}")
