@@ -1,0 +1,58 @@
+"""``evbots play``: one game between two controllers (SPEC 8; Fig 5.6-5.8)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from evbots.cli.errors import fail, user_errors
+
+
+def play(
+    world: str = typer.Option("test3", "--world", help="World name or file."),
+    red: str = typer.Option(..., "--red", help="Red team's controller (kb, random, wanderer, "
+                            "idle, python:FILE.py:Class, a genome file, DIR or DIR@GEN)."),
+    green: str = typer.Option(..., "--green", help="Green team's controller."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the placement and of the game."),
+    max_steps: int = typer.Option(400, "--max-steps", min=1, help="Draw at this many steps."),
+    motion: str = typer.Option("nelson2003", "--motion", help="nelson2003 or exact."),
+    json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    png: Path | None = typer.Option(None, "--png", help="Draw the game to this PNG."),
+    video: Path | None = typer.Option(None, "--video", help="Write an MP4 or GIF of it."),
+) -> None:
+    """Play one game and print the winner and the steps."""
+    from evbots.controllers.spec import load_controller
+    from evbots.game.single import play_one
+    from evbots.game.types import GameOptions
+    from evbots.worlds import load_world
+
+    if motion not in ("nelson2003", "exact"):
+        raise fail(f"--motion: expected nelson2003 or exact, got {motion!r}")
+    if video is not None and video.suffix.lower() not in (".gif", ".mp4"):
+        raise fail(f"--video {video}: the file must end in .gif or .mp4")
+    if seed < 0:
+        raise fail(f"--seed: must be >= 0, got {seed}")
+    with user_errors():
+        w = load_world(world)
+        red_ctrl = load_controller(red)
+        green_ctrl = load_controller(green)
+    game = play_one(w, red_ctrl, green_ctrl, seed=seed, max_steps=max_steps,
+                    options=GameOptions(motion_model=motion))
+    summary = game.summary()
+    summary["red"], summary["green"] = red, green
+    if png is not None:
+        from evbots.figures.game import draw_game
+
+        draw_game(game, png)
+    if video is not None:
+        from evbots.figures.game import game_video
+
+        game_video(game, video)
+    if json_out:
+        typer.echo(json.dumps(summary))
+    else:
+        who = summary["winner"] or "nobody (draw)"
+        typer.echo(f"{w.name}: {red} (red) vs {green} (green): {who} after "
+                   f"{summary['steps']} steps")
