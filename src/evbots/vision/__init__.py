@@ -12,9 +12,9 @@ controllers driven from image streams.
 """
 
 from evbots.vision.camera import DEFAULT_CAMERA, CameraModel, CameraNoise, render
-from evbots.vision.decode import DecodeResult, VisionError, decode, load_image
+from evbots.vision.decode import DecodeResult, VisionError, decode_image, load_image
 
 __all__ = [
-    "CameraModel", "CameraNoise", "DEFAULT_CAMERA", "DecodeResult", "VisionError", "decode",
+    "CameraModel", "CameraNoise", "DEFAULT_CAMERA", "DecodeResult", "VisionError", "decode_image",
     "load_image", "render",
 ]

@@ -51,7 +51,7 @@ Noise
 Gaussian blur (``blur`` pixels, σ of the kernel), colour jitter (one gain per channel per
 image, ``1 + N(0, jitter)``), and independent Gaussian pixel noise (``pixel`` σ in 0-255
 units); the result is rounded and clipped to ``uint8``. :meth:`CameraNoise.from_level`
-maps one scalar level to the three (level 1: ``pixel = 12``, ``blur = 0.6``,
+maps one scalar level to the three (level 1: ``pixel = 20``, ``blur = 1``,
 ``jitter = 0.08``).
 """
 
@@ -60,6 +60,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -73,10 +74,13 @@ from evbots.simulation.params import (
 from evbots.simulation.sensors.video_compiled import observe
 from evbots.worlds.world import World
 
+if TYPE_CHECKING:
+    from evbots.simulation.scene import Scene
+
 __all__ = [
     "COLOURS", "CameraModel", "CameraNoise", "DEFAULT_CAMERA", "IMAGE_COLS", "IMAGE_ROWS",
     "HORIZON", "K_DESIGN", "apply_noise", "column_depths", "placement_objects", "render",
-    "render_layers",
+    "render_layers", "render_scene",
 ]
 
 #: Image size (4.2): 120 rows × 160 columns.
@@ -91,11 +95,11 @@ K_DESIGN = 1.0 / (2.0 * HALF_FOV / N_RAYS)
 #: The rendered colours (RGB, 0-255).
 COLOURS: dict[str, tuple[int, int, int]] = {
     "backdrop": (55, 85, 195),
-    "floor": (172, 162, 140),
+    "floor": (150, 150, 150),
     "wall": (22, 22, 26),
     "red": (205, 35, 35),
     "green": (35, 170, 60),
-    "robot_body": (150, 150, 155),
+    "robot_body": (110, 110, 120),
     "goal_post": (228, 228, 222),
 }
 
@@ -175,11 +179,11 @@ class CameraNoise:
 
     @classmethod
     def from_level(cls, level: float) -> CameraNoise:
-        """The noise of one scalar level: ``pixel = 12·L``, ``blur = 0.6·L``,
+        """The noise of one scalar level: ``pixel = 20·L``, ``blur = 1.0·L``,
         ``jitter = 0.08·L`` (level 0 is noiseless)."""
         if not (math.isfinite(level) and level >= 0):
             raise ValueError(f"noise level must be a finite number >= 0, got {level!r}")
-        return cls(pixel=12.0 * level, blur=0.6 * level, jitter=0.08 * level)
+        return cls(pixel=20.0 * level, blur=1.0 * level, jitter=0.08 * level)
 
     @property
     def is_zero(self) -> bool:
@@ -326,3 +330,13 @@ def placement_objects(robots: np.ndarray, goals: np.ndarray, observer: int,
                                3 + np.arange(goals.shape[0], dtype=np.int64) % 2])
     return obj_x, obj_y, obj_r, obj_kind
 
+
+
+def render_scene(scene: Scene, *, observer: int | None = None,
+                 camera: CameraModel = DEFAULT_CAMERA, noise: CameraNoise | None = None,
+                 rng: np.random.Generator | None = None) -> np.ndarray:
+    """The image the observer of a scene file sees (the scene of ``evbots sense``)."""
+    o = scene.observer if observer is None else observer
+    r = scene.robots[o]
+    return render(scene.world, r.x, r.y, r.heading, *scene.objects(o), camera=camera,
+                  noise=noise, rng=rng, params=scene.params)

@@ -10,10 +10,14 @@ The image is decomposed as in 4.2:
    class   rule (tested in this order)
    ======= ==========================================================
    black   ``m < 80``
-   red     ``R ≥ 110`` and ``R − G ≥ 60`` and ``R − B ≥ 60``
-   green   ``G ≥ 100`` and ``G − R ≥ 50`` and ``G − B ≥ 50``
+   red     ``R ≥ 110`` and ``R − max(G, B) ≥ 60`` and ``R ≥ 1.8·max(G, B)``
+   green   ``G ≥ 100`` and ``G − max(R, B) ≥ 50`` and ``G ≥ 1.6·max(R, B)``
    other   anything else (the blue backdrop, the floor, grey, white)
    ======= ==========================================================
+
+   The ratio conditions keep a grey floor whose colour balance has drifted (colour
+   jitter) from turning red or green; a blurred edge between a red skirt and the grey
+   floor still counts as red.
 
 2. **Split at the horizon** (between rows 59 and 60 of 120): robot skirts are below it,
    goal bands above it (4.2).
@@ -48,7 +52,7 @@ from evbots.vision.camera import DEFAULT_CAMERA, CameraModel
 
 __all__ = [
     "BLACK", "BLACK_MAX", "CLASS_NAMES", "DecodeResult", "GREEN", "OTHER", "RED",
-    "VisionError", "classify", "column_sums", "decode", "load_image", "rays_from_sums",
+    "VisionError", "classify", "column_sums", "decode_image", "load_image", "rays_from_sums",
     "result_json", "team_code",
 ]
 
@@ -56,10 +60,10 @@ OTHER, BLACK, RED, GREEN = 0, 1, 2, 3
 CLASS_NAMES = ("other", "black", "red", "green")
 #: A pixel is black when its brightest channel is below this.
 BLACK_MAX = 80
-#: Red: R at least RED_MIN and at least RED_MARGIN above both G and B.
-RED_MIN, RED_MARGIN = 110, 60
-#: Green: G at least GREEN_MIN and at least GREEN_MARGIN above both R and B.
-GREEN_MIN, GREEN_MARGIN = 100, 50
+#: Red: R at least RED_MIN, at least RED_MARGIN above and RED_RATIO times max(G, B).
+RED_MIN, RED_MARGIN, RED_RATIO = 110, 60, 1.8
+#: Green: G at least GREEN_MIN, at least GREEN_MARGIN above and GREEN_RATIO times max(R, B).
+GREEN_MIN, GREEN_MARGIN, GREEN_RATIO = 100, 50, 1.6
 
 
 class VisionError(ValueError):
@@ -123,8 +127,11 @@ def classify(img: np.ndarray) -> np.ndarray:
     r, g, b = a[..., 0], a[..., 1], a[..., 2]
     out = np.zeros(a.shape[:2], dtype=np.int8)
     black = np.maximum(np.maximum(r, g), b) < BLACK_MAX
-    red = ~black & (r >= RED_MIN) & (r - g >= RED_MARGIN) & (r - b >= RED_MARGIN)
-    green = ~black & ~red & (g >= GREEN_MIN) & (g - r >= GREEN_MARGIN) & (g - b >= GREEN_MARGIN)
+    gb = np.maximum(g, b)
+    rb = np.maximum(r, b)
+    red = ~black & (r >= RED_MIN) & (r - gb >= RED_MARGIN) & (r >= RED_RATIO * gb)
+    green = ~black & ~red & (g >= GREEN_MIN) & (g - rb >= GREEN_MARGIN) \
+        & (g >= GREEN_RATIO * rb)
     out[black] = BLACK
     out[red] = RED
     out[green] = GREEN
@@ -199,7 +206,7 @@ def result_json(rays: np.ndarray, inputs: np.ndarray) -> dict:
             "inputs": [float(v) for v in inputs]}
 
 
-def decode(img: np.ndarray, team: str | int = "red", camera: CameraModel = DEFAULT_CAMERA,
+def decode_image(img: np.ndarray, team: str | int = "red", camera: CameraModel = DEFAULT_CAMERA,
            max_range: float = SENSOR_RANGE, n_groups: int = N_GROUPS,
            k: float | dict[str, float] | None = None, name: str = "image") -> DecodeResult:
     """Decode one camera image into range vectors and controller inputs (4.2, eq 4.1).
