@@ -9,7 +9,9 @@ Speed without fastmath (banned project-wide): a dot product summed left to right
 latency-bound (one add in flight). The kernels therefore vectorise *across robots that
 run the same network*: for each connection j -> n they update 8 (or 4) independent
 per-robot accumulators, ``a_k += w * h_k[j]``, so many adds are in flight while every
-robot's sum keeps the reference's order.
+robot's sum keeps the reference's order. (A variant that first gathered the robots' rows
+into a robot-innermost work buffer, for contiguous loads, measured about 10 % slower: LLVM
+does not turn the eight scalar chains into vector code, and the gather costs more.)
 
 Kernels (arguments are plain arrays and scalars, layout in :mod:`evbots.networks.packed`):
 
