@@ -1,25 +1,45 @@
-"""The ``evbots`` command (a thin layer over the Python API)."""
+"""The ``evbots`` command (a thin layer over the Python API).
+
+Every command module lives beside this one; this file only mounts them. User errors
+(bad files, fields or values) print one line on stderr and exit with status 2.
+"""
 
 from __future__ import annotations
 
-import sys
-
 import typer
 
-from evbots.cli import bench_cmd, net_cmd, play_cmd, world_cmd
+from evbots.cli import (
+    best_cmd,
+    bench_cmd,
+    drive_cmd,
+    net_cmd,
+    play_cmd,
+    sense_cmd,
+    vision_cmd,
+    world_cmd,
+)
 from evbots.cli.errors import register_user_error
 from evbots.controllers.errors import ControllerError
+from evbots.evolution.config import ConfigError
+from evbots.evolution.run import RunError
+from evbots.networks.genome import NetworkError
 from evbots.worlds import PlacementError, WorldError
 
-register_user_error(WorldError, PlacementError, ControllerError)
+register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
+                    NetworkError)
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
 app.command("worlds")(world_cmd.worlds)
 app.add_typer(world_cmd.app, name="world")
+app.command("sense")(sense_cmd.sense)
 app.add_typer(net_cmd.app, name="net")
-app.command("bench")(bench_cmd.bench)
 app.command("play")(play_cmd.play)
+app.command("best")(best_cmd.best)
+app.command("sweep")(best_cmd.sweep)
+app.add_typer(vision_cmd.app, name="vision")
+app.command("drive")(drive_cmd.drive)
+app.command("bench")(bench_cmd.bench)
 
 
 def main() -> None:
@@ -29,4 +49,3 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
-    sys.exit(0)
