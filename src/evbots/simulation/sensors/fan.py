@@ -52,9 +52,10 @@ def offsets_of(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return _offsets(tuple(float(a) for a in np.asarray(angles, dtype=np.float64)))
 
 
+@lru_cache(maxsize=16)
 def fan_offsets(n_rays: int = N_RAYS,
                 half_fov: float = HALF_FOV) -> tuple[np.ndarray, np.ndarray]:
-    """Cached ``(cos φ_k, sin φ_k)`` of the video fan."""
+    """Cached read-only ``(cos φ_k, sin φ_k)`` of the video fan."""
     return offsets_of(fan_angles(n_rays, half_fov))
 
 

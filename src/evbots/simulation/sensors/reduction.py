@@ -30,6 +30,8 @@ Per observer, the ray caster gives ``dist[n_rays]`` and ``kind[n_rays]`` (see
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from evbots._numba import kernel
@@ -47,12 +49,16 @@ TEAM_VIEW = np.array([[0, 1, 2, 3, 4], [0, 2, 1, 4, 3]], dtype=np.int64)
 TEAM_VIEW.setflags(write=False)
 
 
+@lru_cache(maxsize=16)
 def group_bounds(n_rays: int, n_groups: int) -> np.ndarray:
-    """int64 ``(n_groups + 1,)``: group ``g`` is rays ``bounds[g] .. bounds[g+1]-1``."""
+    """int64 ``(n_groups + 1,)`` (cached, read-only): group ``g`` is rays
+    ``bounds[g] .. bounds[g+1]-1``, ``bounds[g] = floor(n_rays·g / n_groups)``."""
     if n_groups < 1 or n_rays < n_groups:
         raise ValueError(f"need 1 <= n_groups <= n_rays, got {n_groups} groups of "
                          f"{n_rays} rays")
-    return (n_rays * np.arange(n_groups + 1, dtype=np.int64)) // n_groups
+    b = (n_rays * np.arange(n_groups + 1, dtype=np.int64)) // n_groups
+    b.setflags(write=False)
+    return b
 
 
 def rays_by_type(dist: np.ndarray, kind: np.ndarray, max_range: float) -> np.ndarray:
