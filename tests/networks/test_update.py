@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from network_cases import mixed_population
 
 from evbots.networks import (
@@ -23,6 +25,7 @@ from evbots.networks import (
     mutate,
     new_history,
     pack_population,
+    random_network,
 )
 from evbots.networks import reference as ref
 from evbots.networks.compiled import step_network
@@ -115,7 +118,8 @@ def run_reference(nets, robot_net, xs):
 def test_compiled_population_equals_reference_exactly_for_all_unit_types(population, parallel):
     rng = np.random.default_rng(0)
     # robot counts per net cover the 8-, 4- and 1-wide paths of the kernel
-    robot_net = np.array([0] * 13 + [1] * 4 + [2] * 1 + [3] * 9 + [4] * 3 + [5] * 8 + [6] * 2)
+    counts = [13, 4, 1, 9, 3, 8, 2, 5]
+    robot_net = np.repeat(np.arange(len(counts)), counts)
     rng.shuffle(robot_net)
     xs = rng.random((40, robot_net.size, 6))
     want, want_hist = run_reference(population, robot_net, xs)
@@ -208,3 +212,21 @@ def test_the_step_wrapper_rejects_bad_shapes():
         packed.step(np.zeros((3, 6)), h[:, :3], robot_net)
     with pytest.raises(NetworkError, match="same number of inputs"):
         pack_population([nets[0], initial_network(np.random.default_rng(0), n_inputs=4)])
+
+
+@settings(deadline=None, max_examples=15)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    sizes=st.lists(st.integers(0, 12), min_size=1, max_size=4),
+    n_robots=st.integers(1, 20),
+)
+def test_any_random_population_agrees_with_the_reference(seed, sizes, n_robots):
+    rng = np.random.default_rng(seed)
+    nets = [random_network(rng, 3, k, delay_p=0.7) for k in sizes]
+    robot_net = rng.integers(0, len(nets), size=n_robots)
+    xs = rng.random((12, n_robots, 3))
+    want, _ = run_reference(nets, robot_net, xs)
+    packed = pack_population(nets)
+    h = new_history(packed, robot_net)
+    got = np.array([packed.step(x, h, robot_net) for x in xs])
+    assert np.array_equal(got, want)
