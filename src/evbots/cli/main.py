@@ -9,11 +9,13 @@ from __future__ import annotations
 import typer
 
 from evbots.cli import (
-    best_cmd,
     bench_cmd,
+    best_cmd,
+    demo_cmd,
     drive_cmd,
     net_cmd,
     play_cmd,
+    reproduce_cmd,
     sense_cmd,
     vision_cmd,
     world_cmd,
@@ -39,6 +41,8 @@ app.command("best")(best_cmd.best)
 app.command("sweep")(best_cmd.sweep)
 app.add_typer(vision_cmd.app, name="vision")
 app.command("drive")(drive_cmd.drive)
+app.command("reproduce")(reproduce_cmd.reproduce)
+app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
 
 
