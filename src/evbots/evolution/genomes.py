@@ -45,27 +45,9 @@ class GenomeOps(Protocol):
         """Birth generations of the genome's evolvable (non-input) neurons."""
         ...
 
-    def dumps(self, genomes: Sequence[Any]) -> bytes:
-        """The bytes of a binary population file of :mod:`evbots.networks.files`
-        (``docs/file-formats-networks.md``), so snapshots load with ``load_population``."""
-        from evbots.networks import files
+    def dumps(self, genomes: Sequence[Any]) -> bytes: ...
 
-        buf = io.BytesIO()
-        np.savez(buf, **files._population_arrays(list(genomes)))
-        return buf.getvalue()
-
-    def loads(self, data: bytes) -> list[Any]:
-        """Read :meth:`dumps` bytes back, with every check of ``load_population``."""
-        from evbots.networks import files
-
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "genomes.evnet"
-            path.write_bytes(data)
-            try:
-                return files.load_population(path)
-            except (files.NetworkFileError, ValueError) as exc:
-                raise GenomeFormatError(f"malformed genome data: {exc.args[0] if exc.args else exc}"
-                                        ) from None
+    def loads(self, data: bytes) -> list[Any]: ...
 
     def equals(self, a: Any, b: Any) -> bool: ...
 
@@ -147,39 +129,26 @@ class NetworkOps:
         return np.asarray(genome.birth[genome.n_inputs:])
 
     def dumps(self, genomes: Sequence[Any]) -> bytes:
-        """Interim sparse form (until the networks' population file format lands): per
-        network its scalars, the small arrays, the packed mask and the masked weights."""
-        arrays: dict[str, np.ndarray] = {"count": np.array(len(genomes))}
-        for i, g in enumerate(genomes):
-            arrays[f"{i}.scalars"] = np.array([g.n_inputs, g.tau_max], dtype=np.int64)
-            for f in ("types", "delays", "outputs", "birth"):
-                arrays[f"{i}.{f}"] = getattr(g, f)
-            arrays[f"{i}.mask"] = np.packbits(g.mask, axis=None)
-            arrays[f"{i}.values"] = g.weights[g.mask]
+        """The bytes of a binary population file of :mod:`evbots.networks.files`
+        (``docs/file-formats-networks.md``), so snapshots load with ``load_population``."""
+        from evbots.networks import files
+
         buf = io.BytesIO()
-        np.savez(buf, allow_pickle=False, **arrays)
+        np.savez(buf, **files._population_arrays(list(genomes)))
         return buf.getvalue()
 
     def loads(self, data: bytes) -> list[Any]:
-        from evbots.networks.genome import Network, NetworkError
+        """Read :meth:`dumps` bytes back, with every check of ``load_population``."""
+        from evbots.networks import files
 
-        try:
-            with np.load(io.BytesIO(data), allow_pickle=False) as z:
-                out = []
-                for i in range(int(z["count"])):
-                    n_inputs, tau_max = (int(v) for v in z[f"{i}.scalars"])
-                    types = z[f"{i}.types"]
-                    n = types.shape[0]
-                    mask = np.unpackbits(z[f"{i}.mask"], count=n * (n + 1)).astype(bool)
-                    mask = mask.reshape(n, n + 1)
-                    weights = np.zeros((n, n + 1))
-                    weights[mask] = z[f"{i}.values"]
-                    out.append(Network(n_inputs=n_inputs, tau_max=tau_max, types=types,
-                                       delays=z[f"{i}.delays"], outputs=z[f"{i}.outputs"],
-                                       birth=z[f"{i}.birth"], weights=weights, mask=mask))
-                return out
-        except (OSError, KeyError, ValueError, NetworkError) as exc:
-            raise GenomeFormatError(f"malformed genome data: {exc}") from None
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "genomes.evnet"
+            path.write_bytes(data)
+            try:
+                return files.load_population(path)
+            except (files.NetworkFileError, ValueError) as exc:
+                why = getattr(exc, "fault", None) or (exc.args[0] if exc.args else exc)
+                raise GenomeFormatError(f"malformed genome data: {why}") from None
 
     def equals(self, a: Any, b: Any) -> bool:
         return bool(a.equals(b))

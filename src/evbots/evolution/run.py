@@ -312,6 +312,8 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         RunError: ``out_dir`` exists and is not empty, or a world cannot be loaded.
     """
     run_dir = Path(out_dir)
+    if run_dir.is_dir():  # a start killed while writing config.json left only a temp file
+        remove_temporaries(run_dir)
     if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
         raise RunError(f"{run_dir}: already exists and is not empty; refusing to overwrite "
                        "it (use resume to continue a run)")

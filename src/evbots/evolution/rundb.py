@@ -94,6 +94,9 @@ class RunDB:
             raise FileNotFoundError(f"{path}: no run database")
         self.path = path
         self.conn = sqlite3.connect(path, isolation_level=None)
+        # WAL: one fsync per committed generation (a rollback journal needs three); FULL
+        # keeps every commit durable before the checkpoint that follows it is written
+        self.conn.execute("PRAGMA journal_mode=WAL")
         self.conn.execute("PRAGMA synchronous=FULL")
         if create:
             with self._transaction():
