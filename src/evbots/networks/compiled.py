@@ -9,7 +9,10 @@ Speed without fastmath (banned project-wide): a dot product summed left to right
 latency-bound (one add in flight). The kernels therefore vectorise *across robots that
 run the same network*: for each connection j -> n they update 8 (or 4) independent
 per-robot accumulators, ``a_k += w * h_k[j]``, so many adds are in flight while every
-robot's sum keeps the reference's order. (A variant that first gathered the robots' rows
+robot's sum keeps the reference's order.
+When a group does not fill the lanes (K = 9: 8 + 1), the spare lanes repeat the group's
+last robot: it is computed twice and the same numbers are written twice, which costs less
+than a latency-bound one-robot pass (used only for a single left-over robot). (A variant that first gathered the robots' rows
 into a robot-innermost work buffer, for contiguous loads, measured about 10 % slower: LLVM
 does not turn the eight scalar chains into vector code, and the gather costs more.)
 
@@ -110,16 +113,17 @@ def step_network(
                 history[robots[kk], 0, n] = math.exp(-acc)
             continue
         b = bias[g]
+        last = K - 1
         kk = 0
-        while kk + 8 <= K:
+        while K - kk > 4:  # 8 lanes; past the end, lanes repeat the last robot
             f0 = history[robots[kk], tau]
-            f1 = history[robots[kk + 1], tau]
-            f2 = history[robots[kk + 2], tau]
-            f3 = history[robots[kk + 3], tau]
-            f4 = history[robots[kk + 4], tau]
-            f5 = history[robots[kk + 5], tau]
-            f6 = history[robots[kk + 6], tau]
-            f7 = history[robots[kk + 7], tau]
+            f1 = history[robots[min(kk + 1, last)], tau]
+            f2 = history[robots[min(kk + 2, last)], tau]
+            f3 = history[robots[min(kk + 3, last)], tau]
+            f4 = history[robots[min(kk + 4, last)], tau]
+            f5 = history[robots[min(kk + 5, last)], tau]
+            f6 = history[robots[min(kk + 6, last)], tau]
+            f7 = history[robots[min(kk + 7, last)], tau]
             a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
             for c in range(c0, cs):
                 j = conn_src[c]
@@ -133,13 +137,13 @@ def step_network(
                 a6 += w * f6[j]
                 a7 += w * f7[j]
             f0 = history[robots[kk], tau + 1]
-            f1 = history[robots[kk + 1], tau + 1]
-            f2 = history[robots[kk + 2], tau + 1]
-            f3 = history[robots[kk + 3], tau + 1]
-            f4 = history[robots[kk + 4], tau + 1]
-            f5 = history[robots[kk + 5], tau + 1]
-            f6 = history[robots[kk + 6], tau + 1]
-            f7 = history[robots[kk + 7], tau + 1]
+            f1 = history[robots[min(kk + 1, last)], tau + 1]
+            f2 = history[robots[min(kk + 2, last)], tau + 1]
+            f3 = history[robots[min(kk + 3, last)], tau + 1]
+            f4 = history[robots[min(kk + 4, last)], tau + 1]
+            f5 = history[robots[min(kk + 5, last)], tau + 1]
+            f6 = history[robots[min(kk + 6, last)], tau + 1]
+            f7 = history[robots[min(kk + 7, last)], tau + 1]
             for c in range(cs, c1):
                 j = conn_src[c]
                 w = conn_w[c]
@@ -152,19 +156,19 @@ def step_network(
                 a6 += w * f6[j]
                 a7 += w * f7[j]
             history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            history[robots[kk + 1], 0, n] = _activate(kind, a1 + b)
-            history[robots[kk + 2], 0, n] = _activate(kind, a2 + b)
-            history[robots[kk + 3], 0, n] = _activate(kind, a3 + b)
-            history[robots[kk + 4], 0, n] = _activate(kind, a4 + b)
-            history[robots[kk + 5], 0, n] = _activate(kind, a5 + b)
-            history[robots[kk + 6], 0, n] = _activate(kind, a6 + b)
-            history[robots[kk + 7], 0, n] = _activate(kind, a7 + b)
+            history[robots[min(kk + 1, last)], 0, n] = _activate(kind, a1 + b)
+            history[robots[min(kk + 2, last)], 0, n] = _activate(kind, a2 + b)
+            history[robots[min(kk + 3, last)], 0, n] = _activate(kind, a3 + b)
+            history[robots[min(kk + 4, last)], 0, n] = _activate(kind, a4 + b)
+            history[robots[min(kk + 5, last)], 0, n] = _activate(kind, a5 + b)
+            history[robots[min(kk + 6, last)], 0, n] = _activate(kind, a6 + b)
+            history[robots[min(kk + 7, last)], 0, n] = _activate(kind, a7 + b)
             kk += 8
-        while kk + 4 <= K:
+        while K - kk > 1:  # 4 lanes, padded the same way
             f0 = history[robots[kk], tau]
-            f1 = history[robots[kk + 1], tau]
-            f2 = history[robots[kk + 2], tau]
-            f3 = history[robots[kk + 3], tau]
+            f1 = history[robots[min(kk + 1, last)], tau]
+            f2 = history[robots[min(kk + 2, last)], tau]
+            f3 = history[robots[min(kk + 3, last)], tau]
             a0 = a1 = a2 = a3 = 0.0
             for c in range(c0, cs):
                 j = conn_src[c]
@@ -174,9 +178,9 @@ def step_network(
                 a2 += w * f2[j]
                 a3 += w * f3[j]
             f0 = history[robots[kk], tau + 1]
-            f1 = history[robots[kk + 1], tau + 1]
-            f2 = history[robots[kk + 2], tau + 1]
-            f3 = history[robots[kk + 3], tau + 1]
+            f1 = history[robots[min(kk + 1, last)], tau + 1]
+            f2 = history[robots[min(kk + 2, last)], tau + 1]
+            f3 = history[robots[min(kk + 3, last)], tau + 1]
             for c in range(cs, c1):
                 j = conn_src[c]
                 w = conn_w[c]
@@ -185,9 +189,9 @@ def step_network(
                 a2 += w * f2[j]
                 a3 += w * f3[j]
             history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            history[robots[kk + 1], 0, n] = _activate(kind, a1 + b)
-            history[robots[kk + 2], 0, n] = _activate(kind, a2 + b)
-            history[robots[kk + 3], 0, n] = _activate(kind, a3 + b)
+            history[robots[min(kk + 1, last)], 0, n] = _activate(kind, a1 + b)
+            history[robots[min(kk + 2, last)], 0, n] = _activate(kind, a2 + b)
+            history[robots[min(kk + 3, last)], 0, n] = _activate(kind, a3 + b)
             kk += 4
         while kk < K:
             f0 = history[robots[kk], tau]
