@@ -1,0 +1,122 @@
+"""``evbots evolve``, ``evbots resume`` and ``evbots runs show`` (SPEC 9.5, 9.6).
+
+Thin wrappers over :mod:`evbots.evolution` with the real game engine
+(:func:`evbots.game.engine.play_games`, imported lazily). Register them in ``cli/main.py``::
+
+    app.command("evolve")(evolve_cmd.evolve)
+    app.command("resume")(evolve_cmd.resume)
+    app.add_typer(evolve_cmd.runs_app, name="runs")
+
+Every user error (bad preset, config file, seed, run directory, world) prints one line on
+stderr and exits with status 2; nothing existing is ever overwritten.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from evbots.cli.errors import fail, user_errors
+from evbots.evolution.config import ConfigError, config_from_dict, load_config
+from evbots.evolution.config import preset as _preset
+from evbots.evolution.run import RunError
+
+__all__ = ["evolve", "resume", "runs_show", "runs_app", "SHOW_COLUMNS"]
+
+runs_app = typer.Typer(help="Inspect evolution runs.", no_args_is_help=True)
+
+#: Columns of the ``runs show`` table (``--json`` prints every column).
+SHOW_COLUMNS = ("generation", "world", "fitness_best", "fitness_mean", "fitness_worst", "wins",
+                "wins_rolling", "mode2_share", "neurons_mean", "connections_mean",
+                "distinct_lineages", "seconds")
+
+
+def _engine():
+    from evbots.game.engine import play_games
+
+    return play_games
+
+
+def evolve(
+    preset: str | None = typer.Option(
+        None, "--preset", help="Condition of Table 5.3: population1 … population4 "
+        "(default population4, or the preset named in --config)."),
+    generations: int | None = typer.Option(
+        None, "--generations", min=1, help="Stop after this many generations in total "
+        "(default: the config's generations, 450)."),
+    seed: int | None = typer.Option(None, "--seed", help="Run seed (overrides the config)."),
+    out: Path = typer.Option(..., "--out", help="New (or empty) run directory."),
+    config: Path | None = typer.Option(
+        None, "--config", help="JSON or TOML config file; its keys override the preset."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+) -> None:
+    """Evolve a population (SPEC 9): writes config.json, run.sqlite, checkpoints."""
+    from evbots.evolution.run import evolve as run_evolve
+
+    try:
+        if config is not None:
+            cfg = load_config(config, base=preset)
+        else:
+            cfg = _preset(preset or "population4")
+        if seed is not None:
+            cfg = config_from_dict({**cfg.to_json(), "seed": seed}, source="--seed")
+        with user_errors():
+            run_evolve(cfg, out, _engine(), generations, quiet=quiet)
+    except (ConfigError, RunError) as exc:
+        raise fail(str(exc)) from None
+
+
+def resume(
+    run_dir: Path = typer.Argument(..., help="A run directory written by evbots evolve."),
+    generations: int | None = typer.Option(
+        None, "--generations", min=1, help="Continue to this many generations in total "
+        "(default: the run's configured generations)."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+) -> None:
+    """Continue a run from its last checkpoint, exactly as if it had never stopped."""
+    from evbots.evolution.run import resume as run_resume
+
+    try:
+        with user_errors():
+            run_resume(run_dir, _engine(), generations, quiet=quiet)
+    except (ConfigError, RunError) as exc:
+        raise fail(str(exc)) from None
+
+
+def _generation_records(run_dir: Path) -> list[dict]:
+    from evbots.evolution.run import load_run_config
+    from evbots.evolution.rundb import DB_NAME, RunDB
+
+    load_run_config(run_dir)
+    if not (run_dir / DB_NAME).is_file():
+        raise RunError(f"{run_dir}: no {DB_NAME} (the run has not played a generation)")
+    with RunDB(run_dir / DB_NAME) as db:
+        return db.generations()
+
+
+@runs_app.command("show")
+def runs_show(
+    run_dir: Path = typer.Argument(..., help="A run directory."),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON record per generation "
+                                  "(a JSON list, every column)."),
+) -> None:
+    """Show a run's per-generation records (SPEC 9.6)."""
+    try:
+        records = _generation_records(run_dir)
+    except (ConfigError, RunError) as exc:
+        raise fail(str(exc)) from None
+    if json_out:
+        typer.echo(json.dumps(records))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=str(run_dir))
+    for col in SHOW_COLUMNS:
+        table.add_column(col, justify="left" if col == "world" else "right")
+    for rec in records:
+        table.add_row(*(f"{rec[c]:.3g}" if isinstance(rec[c], float) else str(rec[c])
+                        for c in SHOW_COLUMNS))
+    Console(width=180).print(table)
