@@ -174,6 +174,12 @@ SPIN_CMD = 0.5
 CLEAR_SPEED_SCALE = 0.4
 #: Behaviour 7: slowest forward speed while following walls.
 MIN_SPEED = 0.3
+#: Every moving behaviour: the forward speed is capped so that one step ends at least
+#: ``CONTACT_IN`` inches (robot radius 3 in plus a margin) from the nearest wall, robot or
+#: own goal in the front sector: ``cap = (clearance x 60 in - CONTACT_IN) / 4 in``.
+CONTACT_IN = 3.5
+RANGE_IN = 60.0
+STEP_IN = 4.0
 #: Behaviour 9: static readings unchanged for this many steps means immobilised...
 UNCHANGED_STEPS = 3
 #: ...where "unchanged" means a change of the sums of at most this much.
@@ -185,19 +191,37 @@ ESCAPE_MIN_DEG = 60.0
 ESCAPE_MAX_DEG = 270.0
 #: Behaviour 9: largest rotation per step (a spin of command 0.625 turns 90 deg).
 ESCAPE_STEP_DEG = 90.0
+#: Behaviours 7 and 8 (exploration): every ``RUN_STEPS`` steps of moving, the robot looks
+#: around: ``SCAN_VIEWS`` views ``SCAN_STEP_DEG`` apart (8 x 45 deg covers 360 deg with a
+#: 48 deg field of view), spinning in place between them, then turns to the view whose
+#: centre groups ``CENTRE_FIRST..CENTRE_LAST`` (+-6 deg) reach farthest and follows it.
+RUN_STEPS = 20
+SCAN_VIEWS = 8
+SCAN_STEP_DEG = 45.0
+CENTRE_FIRST, CENTRE_LAST = 11, 18
+#: The views behind the robot (135, 180, 225 deg: where it came from) count this much
+#: shorter (x 60 in), and every view up to ``SCAN_NOISE`` (x 60 in) longer at random (the
+#: step's uniform), so that equal openings are chosen at random.
+BACK_PENALTY = 0.15
+SCAN_NOISE = 0.05
 #: Spin command turning ``phi`` radians in place: asin(8 c / 5) = phi (eq 4.2).
 SPIN_PER_RADIAN_SIN = 5.0 / 8.0
+#: Radians per degree (one multiplication, the same in Python and in the kernels).
+DEG = math.pi / 180.0
 
 # ---------------------------------------------------------------- memory layout
 M_PREV_SUM, M_PREV_MOMENT, M_UNCHANGED = 0, 1, 2
-M_BACKUP_LEFT, M_SPIN_LEFT, M_ESCAPE_SPIN = 3, 4, 5
-M_SPIN_DIR, M_BLOCK, M_COOLDOWN = 6, 7, 8
+M_BACKUP_LEFT, M_SPIN_LEFT, M_ESCAPE_SPIN, M_SOFT = 3, 4, 5, 6
+M_SPIN_DIR, M_BLOCK, M_COOLDOWN = 7, 8, 9
+M_RUN_LEFT, M_SCAN_STEP, M_SCAN_BEST, M_SCAN_BEST_K = 10, 11, 12, 13
 #: Numbers of memory per robot.
-MEMORY_SIZE = 9
+MEMORY_SIZE = 14
 
 #: Behaviour codes (returned by :func:`kb_behaviour_reference` for tests and replays).
 B_HOME, B_OWN_GOAL, B_TEAMMATE, B_BLOCK, B_AVOID_ENEMY = 1, 2, 3, 4, 5
 B_EXTRACT, B_FOLLOW, B_FORWARD, B_ESCAPE = 6, 7, 8, 9
+#: Sub-codes of behaviour 7 (exploration): a look-around view, a turn to the chosen view.
+B_SCAN, B_TURN = 71, 72
 
 
 def new_memory(n: int) -> np.ndarray:
@@ -232,9 +256,47 @@ def _away(theta: float, angle: float) -> float:
     return theta - angle if theta >= 0.0 else theta + angle
 
 
+def _plan_rotation(memory: np.ndarray, angle: float, direction: float, backup_steps: int,
+                   soft: bool) -> None:
+    """Plan an in-place rotation of ``angle`` degrees (``direction`` +1 left, -1 right) in
+    steps of at most ``ESCAPE_STEP_DEG``, after ``backup_steps`` steps backing up. A soft
+    rotation (exploration) gives way to behaviour 1; an escape (behaviour 9) does not."""
+    n_spin = math.ceil(angle / ESCAPE_STEP_DEG)
+    memory[M_BACKUP_LEFT] = float(backup_steps)
+    memory[M_SPIN_LEFT] = float(n_spin)
+    memory[M_ESCAPE_SPIN] = direction * SPIN_PER_RADIAN_SIN * math.sin(angle / n_spin * DEG)
+    memory[M_SOFT] = 1.0 if soft else 0.0
+
+
+def _random_rotation(memory: np.ndarray, v: float) -> None:
+    """Behaviour 9's rotation of random degree from ``v`` in [0, 1): its half picks the
+    direction (left below 0.5), its place inside that half the angle."""
+    direction = 1.0 if v < 0.5 else -1.0
+    frac = 2.0 * v if v < 0.5 else 2.0 * v - 1.0
+    angle = ESCAPE_MIN_DEG + (ESCAPE_MAX_DEG - ESCAPE_MIN_DEG) * frac
+    _plan_rotation(memory, angle, direction, ESCAPE_BACKUP_STEPS, False)
+
+
+def _rotation_step(memory: np.ndarray) -> tuple[float, float]:
+    """One step of the planned rotation (backing up first)."""
+    if memory[M_BACKUP_LEFT] > 0.0:
+        memory[M_BACKUP_LEFT] -= 1.0
+        return -1.0, -1.0
+    memory[M_SPIN_LEFT] -= 1.0
+    c = memory[M_ESCAPE_SPIN]
+    return -c, c
+
+
+def _nearest(x: np.ndarray, g: int) -> float:
+    """Nearest wall, robot or own goal in group ``g`` (what the robot could collide with)."""
+    return min(float(x[WALL + g]), float(x[OWN_ROBOT + g]), float(x[OPP_ROBOT + g]),
+               float(x[OWN_GOAL + g]))
+
+
 def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
                            uniform: float) -> tuple[float, float, int]:
-    """:func:`kb_act_reference` that also returns the behaviour code (1-9) that acted."""
+    """:func:`kb_act_reference` that also returns the code of the behaviour that acted
+    (1-9 of Table 6.1; 71 = a look-around view, 72 = the turn after it, both part of 7)."""
     x = inputs
     walls = [float(v) for v in x[WALL:WALL + N_GROUPS]]
 
@@ -255,46 +317,75 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
     memory[M_PREV_MOMENT] = moment
     memory[M_COOLDOWN] = max(0.0, memory[M_COOLDOWN] - 1.0)
 
-    # --- behaviour 9, response: start an escape, or continue one.
-    escaping = memory[M_BACKUP_LEFT] > 0.0 or memory[M_SPIN_LEFT] > 0.0
-    if not escaping and memory[M_UNCHANGED] >= UNCHANGED_STEPS:
-        direction = 1.0 if uniform < 0.5 else -1.0
-        frac = 2.0 * uniform if uniform < 0.5 else 2.0 * uniform - 1.0
-        angle = ESCAPE_MIN_DEG + (ESCAPE_MAX_DEG - ESCAPE_MIN_DEG) * frac
-        n_spin = math.ceil(angle / ESCAPE_STEP_DEG)
-        memory[M_BACKUP_LEFT] = float(ESCAPE_BACKUP_STEPS)
-        memory[M_SPIN_LEFT] = float(n_spin)
-        memory[M_ESCAPE_SPIN] = direction * SPIN_PER_RADIAN_SIN * math.sin(
-            math.radians(angle / n_spin))
+    # --- behaviour 9, response: start an escape, or continue one (not pre-empted).
+    rotating = memory[M_BACKUP_LEFT] > 0.0 or memory[M_SPIN_LEFT] > 0.0
+    if memory[M_UNCHANGED] >= UNCHANGED_STEPS and not (rotating and memory[M_SOFT] == 0.0):
+        _random_rotation(memory, uniform)
         memory[M_UNCHANGED] = 0.0
-    if memory[M_BACKUP_LEFT] > 0.0 or memory[M_SPIN_LEFT] > 0.0:
+        memory[M_SCAN_STEP] = 0.0
+        rotating = True
+    if rotating and memory[M_SOFT] == 0.0:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
-        if memory[M_BACKUP_LEFT] > 0.0:
-            memory[M_BACKUP_LEFT] -= 1.0
-            return -1.0, -1.0, B_ESCAPE
-        memory[M_SPIN_LEFT] -= 1.0
-        c = memory[M_ESCAPE_SPIN]
-        return -c, c, B_ESCAPE
+        left, right = _rotation_step(memory)
+        return left, right, B_ESCAPE
 
     front_min = min(walls[FRONT_FIRST:FRONT_LAST + 1])
     wall_min = min(walls)
+    clear = SEEN
+    for g in range(FRONT_FIRST, FRONT_LAST + 1):
+        clear = min(clear, _nearest(x, g))
+    cap = max(0.0, (clear * RANGE_IN - CONTACT_IN) / STEP_IN)
     wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
 
-    # --- 1: the opponent goal is seen: home in on it.
+    # --- 1: the opponent goal is seen: home in on it (ends any look-around).
     n, theta, _ = _seen(x, OPP_GOAL)
     if n:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
-        left, right = _steer(theta, HOME_SPEED)
+        memory[M_SCAN_STEP] = 0.0
+        memory[M_SPIN_LEFT] = 0.0
+        left, right = _steer(theta, min(HOME_SPEED, cap))
         return left, right, B_HOME
+
+    # --- 7 (exploration, continued): a turn to the chosen view, or the look-around itself.
+    if rotating:
+        left, right = _rotation_step(memory)
+        return left, right, B_TURN
+    if memory[M_SCAN_STEP] > 0.0 or memory[M_RUN_LEFT] <= 0.0:
+        memory[M_SPIN_DIR] = 0.0
+        memory[M_BLOCK] = 0.0
+        k = memory[M_SCAN_STEP]  # the view index 0..SCAN_VIEWS-1
+        depth = SEEN
+        for g in range(CENTRE_FIRST, CENTRE_LAST + 1):
+            depth = min(depth, _nearest(x, g))
+        if k == 3.0 or k == 4.0 or k == 5.0:
+            depth -= BACK_PENALTY
+        depth += SCAN_NOISE * uniform
+        if k == 0.0 or depth > memory[M_SCAN_BEST]:
+            memory[M_SCAN_BEST] = depth
+            memory[M_SCAN_BEST_K] = k
+        if k < SCAN_VIEWS - 1:
+            memory[M_SCAN_STEP] = k + 1.0
+            c = SPIN_PER_RADIAN_SIN * math.sin(SCAN_STEP_DEG * DEG)
+            return -c, c, B_SCAN
+        memory[M_SCAN_STEP] = 0.0
+        memory[M_RUN_LEFT] = float(RUN_STEPS)
+        delta = (memory[M_SCAN_BEST_K] - (SCAN_VIEWS - 1)) * SCAN_STEP_DEG
+        if delta < -180.0:
+            delta += 360.0
+        if delta != 0.0:
+            _plan_rotation(memory, abs(delta), 1.0 if delta > 0.0 else -1.0, 0, True)
+            left, right = _rotation_step(memory)
+            return left, right, B_TURN
+    memory[M_RUN_LEFT] -= 1.0
 
     # --- 2: turn away from the own goal.
     n, theta, near = _seen(x, OWN_GOAL)
     if n and near < OWN_GOAL_RANGE and not wall_close:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
-        left, right = _steer(_away(theta, AWAY_ANGLE), AVOID_SPEED)
+        left, right = _steer(_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap))
         return left, right, B_OWN_GOAL
 
     # --- 3: avoid teammates by passing on the right.
@@ -302,7 +393,7 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
     if n and near < TEAMMATE_RANGE and not wall_close:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
-        left, right = _steer(theta - PASS_ANGLE, AVOID_SPEED)
+        left, right = _steer(theta - PASS_ANGLE, min(AVOID_SPEED, cap))
         return left, right, B_TEAMMATE
 
     # --- 4: block close enemy robots (for a while); 5: avoid distant ones.
@@ -313,12 +404,12 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
         if memory[M_BLOCK] >= BLOCK_STEPS:
             memory[M_BLOCK] = 0.0
             memory[M_COOLDOWN] = float(BLOCK_COOLDOWN)
-        left, right = _steer(theta, 1.0)
+        left, right = _steer(theta, min(1.0, cap))
         return left, right, B_BLOCK
     memory[M_BLOCK] = 0.0
     if n and near < ENEMY_AVOID_RANGE and not wall_close:
         memory[M_SPIN_DIR] = 0.0
-        left, right = _steer(_away(theta, AWAY_ANGLE), AVOID_SPEED)
+        left, right = _steer(_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap))
         return left, right, B_AVOID_ENEMY
 
     # --- 6: extract from corners and close walls: spin towards the open side.
@@ -340,11 +431,12 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
             bearing_sum += w * float(GROUP_BEARING[g])
         theta = bearing_sum / weight_sum if weight_sum > 0.0 else 0.0
         speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
-        left, right = _steer(theta, speed)
+        left, right = _steer(theta, min(speed, cap))
         return left, right, B_FOLLOW
 
     # --- 8: free space: full speed ahead.
-    return 1.0, 1.0, B_FORWARD
+    left, right = _steer(0.0, min(1.0, cap))
+    return left, right, B_FORWARD
 
 
 def kb_act_reference(inputs: np.ndarray, memory: np.ndarray,
@@ -402,6 +494,41 @@ def _k_away(theta: float, angle: float) -> float:
 
 
 @kernel
+def _k_plan_rotation(mem: np.ndarray, angle: float, direction: float, backup_steps: int,
+                     soft: bool) -> None:
+    n_spin = math.ceil(angle / ESCAPE_STEP_DEG)
+    mem[M_BACKUP_LEFT] = float(backup_steps)
+    mem[M_SPIN_LEFT] = float(n_spin)
+    mem[M_ESCAPE_SPIN] = direction * SPIN_PER_RADIAN_SIN * math.sin(angle / n_spin * DEG)
+    mem[M_SOFT] = 1.0 if soft else 0.0
+
+
+@kernel
+def _k_rotation_step(mem: np.ndarray, out: np.ndarray) -> None:
+    if mem[M_BACKUP_LEFT] > 0.0:
+        mem[M_BACKUP_LEFT] -= 1.0
+        out[0] = -1.0
+        out[1] = -1.0
+        return
+    mem[M_SPIN_LEFT] -= 1.0
+    c = mem[M_ESCAPE_SPIN]
+    out[0] = -c
+    out[1] = c
+
+
+@kernel
+def _k_nearest(x: np.ndarray, g: int) -> float:
+    v = x[WALL + g]
+    if x[OWN_ROBOT + g] < v:
+        v = x[OWN_ROBOT + g]
+    if x[OPP_ROBOT + g] < v:
+        v = x[OPP_ROBOT + g]
+    if x[OWN_GOAL + g] < v:
+        v = x[OWN_GOAL + g]
+    return v
+
+
+@kernel
 def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
            bearing: np.ndarray) -> int:
     # behaviour 9, detection
@@ -432,31 +559,27 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
     mem[M_COOLDOWN] = max(0.0, mem[M_COOLDOWN] - 1.0)
 
     # behaviour 9, response
-    escaping = mem[M_BACKUP_LEFT] > 0.0 or mem[M_SPIN_LEFT] > 0.0
-    if not escaping and mem[M_UNCHANGED] >= UNCHANGED_STEPS:
+    rotating = mem[M_BACKUP_LEFT] > 0.0 or mem[M_SPIN_LEFT] > 0.0
+    if mem[M_UNCHANGED] >= UNCHANGED_STEPS and not (rotating and mem[M_SOFT] == 0.0):
         direction = 1.0 if uniform < 0.5 else -1.0
         frac = 2.0 * uniform if uniform < 0.5 else 2.0 * uniform - 1.0
         angle = ESCAPE_MIN_DEG + (ESCAPE_MAX_DEG - ESCAPE_MIN_DEG) * frac
-        n_spin = math.ceil(angle / ESCAPE_STEP_DEG)
-        mem[M_BACKUP_LEFT] = float(ESCAPE_BACKUP_STEPS)
-        mem[M_SPIN_LEFT] = float(n_spin)
-        mem[M_ESCAPE_SPIN] = direction * SPIN_PER_RADIAN_SIN * math.sin(
-            math.radians(angle / n_spin))
+        _k_plan_rotation(mem, angle, direction, ESCAPE_BACKUP_STEPS, False)
         mem[M_UNCHANGED] = 0.0
-    if mem[M_BACKUP_LEFT] > 0.0 or mem[M_SPIN_LEFT] > 0.0:
+        mem[M_SCAN_STEP] = 0.0
+        rotating = True
+    if rotating and mem[M_SOFT] == 0.0:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
-        if mem[M_BACKUP_LEFT] > 0.0:
-            mem[M_BACKUP_LEFT] -= 1.0
-            out[0] = -1.0
-            out[1] = -1.0
-            return B_ESCAPE
-        mem[M_SPIN_LEFT] -= 1.0
-        c = mem[M_ESCAPE_SPIN]
-        out[0] = -c
-        out[1] = c
+        _k_rotation_step(mem, out)
         return B_ESCAPE
 
+    clear = SEEN
+    for g in range(FRONT_FIRST, FRONT_LAST + 1):
+        v = _k_nearest(x, g)
+        if v < clear:
+            clear = v
+    cap = max(0.0, (clear * RANGE_IN - CONTACT_IN) / STEP_IN)
     wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
 
     # 1: home on the opponent goal
@@ -464,15 +587,53 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
     if n > 0:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
-        _k_steer(theta, HOME_SPEED, out)
+        mem[M_SCAN_STEP] = 0.0
+        mem[M_SPIN_LEFT] = 0.0
+        _k_steer(theta, min(HOME_SPEED, cap), out)
         return B_HOME
+
+    # 7 (exploration): turn to the chosen view, or look around
+    if rotating:
+        _k_rotation_step(mem, out)
+        return B_TURN
+    if mem[M_SCAN_STEP] > 0.0 or mem[M_RUN_LEFT] <= 0.0:
+        mem[M_SPIN_DIR] = 0.0
+        mem[M_BLOCK] = 0.0
+        k = mem[M_SCAN_STEP]
+        depth = SEEN
+        for g in range(CENTRE_FIRST, CENTRE_LAST + 1):
+            v = _k_nearest(x, g)
+            if v < depth:
+                depth = v
+        if k == 3.0 or k == 4.0 or k == 5.0:
+            depth -= BACK_PENALTY
+        depth += SCAN_NOISE * uniform
+        if k == 0.0 or depth > mem[M_SCAN_BEST]:
+            mem[M_SCAN_BEST] = depth
+            mem[M_SCAN_BEST_K] = k
+        if k < SCAN_VIEWS - 1:
+            mem[M_SCAN_STEP] = k + 1.0
+            c = SPIN_PER_RADIAN_SIN * math.sin(SCAN_STEP_DEG * DEG)
+            out[0] = -c
+            out[1] = c
+            return B_SCAN
+        mem[M_SCAN_STEP] = 0.0
+        mem[M_RUN_LEFT] = float(RUN_STEPS)
+        delta = (mem[M_SCAN_BEST_K] - (SCAN_VIEWS - 1)) * SCAN_STEP_DEG
+        if delta < -180.0:
+            delta += 360.0
+        if delta != 0.0:
+            _k_plan_rotation(mem, abs(delta), 1.0 if delta > 0.0 else -1.0, 0, True)
+            _k_rotation_step(mem, out)
+            return B_TURN
+    mem[M_RUN_LEFT] -= 1.0
 
     # 2: turn away from the own goal
     n, theta, near = _k_seen(x, OWN_GOAL, bearing)
     if n > 0 and near < OWN_GOAL_RANGE and not wall_close:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
-        _k_steer(_k_away(theta, AWAY_ANGLE), AVOID_SPEED, out)
+        _k_steer(_k_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), out)
         return B_OWN_GOAL
 
     # 3: pass teammates on the right
@@ -480,7 +641,7 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
     if n > 0 and near < TEAMMATE_RANGE and not wall_close:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
-        _k_steer(theta - PASS_ANGLE, AVOID_SPEED, out)
+        _k_steer(theta - PASS_ANGLE, min(AVOID_SPEED, cap), out)
         return B_TEAMMATE
 
     # 4: block close enemies; 5: avoid distant ones
@@ -491,12 +652,12 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
         if mem[M_BLOCK] >= BLOCK_STEPS:
             mem[M_BLOCK] = 0.0
             mem[M_COOLDOWN] = float(BLOCK_COOLDOWN)
-        _k_steer(theta, 1.0, out)
+        _k_steer(theta, min(1.0, cap), out)
         return B_BLOCK
     mem[M_BLOCK] = 0.0
     if n > 0 and near < ENEMY_AVOID_RANGE and not wall_close:
         mem[M_SPIN_DIR] = 0.0
-        _k_steer(_k_away(theta, AWAY_ANGLE), AVOID_SPEED, out)
+        _k_steer(_k_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), out)
         return B_AVOID_ENEMY
 
     # 6: extract from corners and close walls
@@ -525,12 +686,11 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
             bearing_sum += w * bearing[g]
         theta = bearing_sum / weight_sum if weight_sum > 0.0 else 0.0
         speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
-        _k_steer(theta, speed, out)
+        _k_steer(theta, min(speed, cap), out)
         return B_FOLLOW
 
     # 8: free space
-    out[0] = 1.0
-    out[1] = 1.0
+    _k_steer(0.0, min(1.0, cap), out)
     return B_FORWARD
 
 

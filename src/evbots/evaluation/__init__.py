@@ -1,0 +1,6 @@
+"""Post-evolution evaluation (SPEC 10; dissertation chapter 6): tournaments against a fixed
+controller and their statistics. See docs/evaluation.md."""
+
+from evbots.evaluation.stats import outcome_record, wilson_interval
+
+__all__ = ["outcome_record", "wilson_interval"]

@@ -1,0 +1,139 @@
+"""Evaluation tournaments (SPEC 10; dissertation 6.1): CTRL against a fixed opponent.
+
+A tournament in one world: ``pairs`` initial positions (120) drawn in sequence from
+``numpy.random.default_rng(seed)`` (seed 1; a fresh generator per world, so every world
+has "the seed-1 positions"), each played twice with the colours swapped: in game ``2i``
+CTRL plays red and the opponent green, in game ``2i + 1`` the opponent plays red from the
+same positions. That is 240 games per world, reported from CTRL's side with Wilson 95 %
+intervals (:mod:`evbots.evaluation.stats`).
+
+Game ``j`` of a world gets its own seed from
+``SeedSequence([seed, EVAL_PURPOSE, crc32(world name), j])`` (the knowledge-based
+controller's random rotations, random controllers, noise), so a game's outcome depends
+only on (seed, world, j), never on the other games or the worlds' order.
+
+All games of a world are played in one call of the batched engine
+(:func:`evbots.game.engine.play_matches`); :func:`play_focal` plays many focal controllers
+against one opponent in one call (e.g. the 40 networks of a population against ``kb``).
+"""
+
+from __future__ import annotations
+
+import zlib
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
+from evbots.game.types import GameOptions
+
+__all__ = ["EVAL_PURPOSE", "DEFAULT_WORLDS", "evaluation_placements", "evaluation_seeds",
+           "play_focal", "evaluate", "resolve"]
+
+#: Purpose key of evaluation-game seeds (distinct from the run's purposes, 1-6).
+EVAL_PURPOSE = 10
+#: The three testing worlds of Fig 6.1.
+DEFAULT_WORLDS = ("test1", "test2", "test3")
+
+
+def resolve(ctrl: Any) -> tuple[Any, str]:
+    """A controller object and its label from a spec string or an object."""
+    if isinstance(ctrl, str):
+        from evbots.controllers.spec import parse_controller
+
+        spec = parse_controller(ctrl)
+        return spec.resolve(), spec.label
+    return ctrl, str(getattr(ctrl, "name", "") or type(ctrl).__name__)
+
+
+def evaluation_placements(world: Any, pairs: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``pairs`` initial positions of a world: robots ``(pairs, 4, 3)``, goals
+    ``(pairs, 2, 2)``, drawn in sequence from ``default_rng(seed)``."""
+    from evbots.worlds import random_placement
+
+    rng = np.random.default_rng(seed)
+    placements = [random_placement(world, rng) for _ in range(pairs)]
+    return (np.stack([p.robots for p in placements]), np.stack([p.goals for p in placements]))
+
+
+def evaluation_seeds(world_name: str, n_games: int, seed: int) -> np.ndarray:
+    """``(n_games,)`` uint64 game seeds of a world's tournament (module docstring)."""
+    key = zlib.crc32(world_name.encode())
+    return np.array([np.random.SeedSequence([int(seed), EVAL_PURPOSE, key, j])
+                     .generate_state(1, np.uint64)[0] for j in range(n_games)],
+                    dtype=np.uint64)
+
+
+def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
+               pairs: int = 120, seed: int = 1, max_steps: int = 400,
+               options: GameOptions | None = None) -> np.ndarray:
+    """Every focal controller's tournament against ``opponent`` in one world.
+
+    Returns:
+        int8 ``(len(focal), 2 * pairs)``: outcome of each game from the focal side,
+        ``WIN`` (1), ``LOSS`` (-1) or ``DRAW`` (0); games ``2i`` focal red, ``2i + 1``
+        focal green, both from position ``i``. Game seeds are the same for every focal
+        controller (each faces the same games).
+    """
+    from evbots.game.engine import play_matches
+
+    f = len(focal)
+    robots, goals = evaluation_placements(world, pairs, seed)
+    game_seeds = evaluation_seeds(world_name, 2 * pairs, seed)
+    controllers = [opponent, *focal]
+    n = 2 * pairs
+    idx = np.repeat(np.arange(pairs), 2)  # position of each game
+    focal_red = (np.arange(n) % 2 == 0)
+    red = np.empty((f, n), dtype=np.int64)
+    green = np.empty((f, n), dtype=np.int64)
+    for k in range(f):
+        red[k] = np.where(focal_red, k + 1, 0)
+        green[k] = np.where(focal_red, 0, k + 1)
+    out = play_matches(world, np.tile(robots[idx], (f, 1, 1)), np.tile(goals[idx], (f, 1, 1)),
+                       controllers, red.reshape(-1), green.reshape(-1), max_steps,
+                       np.tile(game_seeds, f), options=options)
+    winner = out.results.winner.reshape(f, n).astype(np.int64)
+    focal_team = np.where(focal_red, 0, 1)[None, :]
+    result = np.where(winner < 0, DRAW, np.where(winner == focal_team, WIN, LOSS))
+    return result.astype(np.int8)
+
+
+def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
+             pairs: int = 120, seed: int = 1, max_steps: int = 400,
+             options: GameOptions | None = None) -> dict[str, Any]:
+    """The evaluation tournament of SPEC 10: CTRL against ``against`` in each world.
+
+    Args:
+        ctrl, against: controller specs (``kb``, a network file, ``python:...``; see
+            :mod:`evbots.controllers.spec`) or controller objects.
+        worlds: world names (built-in or files).
+        pairs: initial positions per world; each is played twice, colours swapped.
+        seed: the seed of the positions (and of the game seeds).
+        max_steps: the time limit (400 in evaluation, Fig 5.8).
+
+    Returns:
+        ``{"worlds": {name: record}}`` with the per-world record of
+        :func:`evbots.evaluation.stats.outcome_record`, from CTRL's side.
+
+    Raises:
+        ValueError: ``pairs`` or ``max_steps`` below 1, or no worlds.
+        evbots.controllers.ControllerError: a controller spec cannot be resolved.
+        evbots.worlds.WorldError: a world cannot be loaded.
+    """
+    from evbots.worlds import load_world
+
+    if pairs < 1:
+        raise ValueError(f"pairs must be >= 1, got {pairs}")
+    if max_steps < 1:
+        raise ValueError(f"max_steps must be >= 1, got {max_steps}")
+    if not worlds:
+        raise ValueError("no worlds to evaluate in")
+    focal, _ = resolve(ctrl)
+    opponent, _ = resolve(against)
+    loaded = {name: load_world(name) for name in worlds}
+    records: dict[str, Any] = {}
+    for name, world in loaded.items():
+        outcomes = play_focal([focal], opponent, world, name, pairs, seed, max_steps, options)
+        records[name] = outcome_record(outcomes[0])
+    return {"worlds": records}
