@@ -361,3 +361,14 @@ def test_every_input_lies_in_the_unit_interval_for_valid_states(seed, name):
 
 def test_default_fan_spans_plus_minus_24_degrees():
     assert HALF_FOV == pytest.approx(math.radians(24))
+
+
+def test_a_games_inputs_do_not_depend_on_the_batch_it_is_in():
+    w = load_world("train5")
+    poses, goals = placements(w, 9, seed=21)
+    whole = sense_inputs(w, poses, goals)
+    for g in (0, 4, 8):
+        alone = sense_inputs(w, poses[g:g + 1], goals[g:g + 1])
+        np.testing.assert_array_equal(alone[0], whole[g])
+    again = sense_inputs(w, poses[::-1], goals[::-1])
+    np.testing.assert_array_equal(again[::-1], whole)
