@@ -92,9 +92,10 @@ def decode(image: Path = typer.Argument(..., help="A 160 x 120 RGB image (PNG, J
            ) -> None:
     """Decode a camera image into the range vectors and 150 inputs of evbots sense."""
     from evbots.simulation.params import OBJECT_TYPES
-    from evbots.vision.decode import VisionError, decode_image, load_image
+    from evbots.vision.decode import VisionError, decode_image, load_image, team_code
 
     try:
+        team_code(team)
         res = decode_image(load_image(image), team, name=str(image))
     except VisionError as exc:
         raise fail(str(exc)) from None

@@ -37,6 +37,16 @@ world colours ``[wall, red_robot, green_robot, red_goal, green_goal]``, and the 
 ``inputs`` in the observer's team view, reduced by the simulator's own
 :func:`~evbots.simulation.sensors.reduction.inputs_from_rays` (min over 30 groups,
 divided by 60). The observer's team must be given (red by default).
+
+**Error bound of a noiseless image** (:data:`NOISELESS_RANGE_BOUND`). With the synthetic
+camera every column shows first what ray ``k`` meets first, so the only error is pixel
+rounding. A skirt or goal band spanning ``x = K·H/d`` pixels from the horizon covers
+``n ∈ (x − ½, x + ½]`` pixel centres, so ``|d_cam − d| < d·½/(x − ½) = d²/(2K·H − d)``;
+a wall spans ``x`` pixels on each side of the horizon, ``n ∈ (2x − 1, 2x + 1)`` and the
+same bound holds with its ``H`` twice as large and ``x`` defined per half. At ``d = 60``
+(the worst case, ``K·H = 179.5`` px·in) this is 12.04 in, i.e. 0.201 in input units
+(readings beyond 60 are clipped, which only shrinks errors). Partly hidden objects lose
+pixels and so decode *farther*, never nearer than the object in front of them.
 """
 
 from __future__ import annotations
@@ -51,10 +61,15 @@ from evbots.simulation.sensors.reduction import inputs_from_rays
 from evbots.vision.camera import DEFAULT_CAMERA, CameraModel
 
 __all__ = [
-    "BLACK", "BLACK_MAX", "CLASS_NAMES", "DecodeResult", "GREEN", "OTHER", "RED",
+    "BLACK", "BLACK_MAX", "CLASS_NAMES", "DecodeResult", "GREEN", "NOISELESS_RANGE_BOUND",
+    "OTHER", "RED",
     "VisionError", "classify", "column_sums", "decode_image", "load_image", "rays_from_sums",
     "result_json", "team_code",
 ]
+
+#: Largest |d_cam − d_sim| (inches) on any ray of a noiseless synthetic image, for the
+#: default camera (module docstring); divided by 60, the bound on every input.
+NOISELESS_RANGE_BOUND = 12.05
 
 OTHER, BLACK, RED, GREEN = 0, 1, 2, 3
 CLASS_NAMES = ("other", "black", "red", "green")

@@ -1,0 +1,148 @@
+"""Controllers on image streams: `evbots drive` over rendered frames (SPEC 12; 4.3, 6.4)."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import pytest
+import typer
+from PIL import Image
+from typer.testing import CliRunner
+
+from evbots.cli.drive_cmd import drive
+from evbots.motion import step_pose
+from evbots.networks import random_network
+from evbots.networks.files import save_network_json
+from evbots.networks.reference import new_history, step
+from evbots.simulation.geometry import disc_overlaps_walls
+from evbots.vision.camera import placement_objects, render
+from evbots.vision.decode import NOISELESS_RANGE_BOUND, decode_image, load_image
+from evbots.vision.drive import clip_command, resolve_controller
+from evbots.worlds import load_world, random_placement
+
+N_FRAMES = 8
+
+
+def _app() -> typer.Typer:
+    app = typer.Typer()
+    app.command()(drive)
+    return app
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory, sim_readings):
+    """A green robot driven along an arc in test3 (eq 4.2, no collisions on the way), one
+    rendered frame per step, and the simulator's inputs at every pose."""
+    world = load_world("test3")
+    rng = np.random.default_rng(11)
+    observer = 1
+    for _ in range(200):
+        p = random_placement(world, rng)
+        robots = p.robots.copy()
+        poses = [tuple(robots[observer])]
+        for _ in range(N_FRAMES - 1):
+            poses.append(step_pose(*poses[-1], 0.7, 0.9))
+        others = [tuple(r) for j, r in enumerate(robots) if j != observer]
+        clear = all(not disc_overlaps_walls(world.walls, 1.0, x, y, 3.0)
+                    and all(np.hypot(x - ox, y - oy) >= 6 for ox, oy, _ in others)
+                    and all(np.hypot(x - gx, y - gy) >= 7 for gx, gy in p.goals)
+                    for x, y, _ in poses)
+        if clear:
+            break
+    else:  # pragma: no cover - the seed above finds one
+        pytest.fail("no collision-free path found")
+    folder = tmp_path_factory.mktemp("frames")
+    sim_inputs = []
+    for i, pose in enumerate(poses):
+        robots[observer] = pose
+        img = render(world, *pose, *placement_objects(robots, p.goals, observer))
+        Image.fromarray(img).save(folder / f"frame_{i:03d}.png")
+        sim_inputs.append(sim_readings(world, robots, p.goals, observer)[1])
+    net = random_network(np.random.default_rng(3), 150, 12, feedback_p=0.5, delay_p=0.5)
+    ctrl = folder.parent / "controller.json"
+    save_network_json(ctrl, net)
+    return folder, ctrl, net, np.array(sim_inputs)
+
+
+def test_drive_writes_the_commands_of_the_controller_on_the_decoded_inputs(recording,
+                                                                          tmp_path):
+    folder, ctrl, net, sim_inputs = recording
+    out = tmp_path / "commands.jsonl"
+    res = CliRunner().invoke(_app(), [str(ctrl), "--images", str(folder), "--team", "green",
+                                      "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    lines = [json.loads(s) for s in out.read_text().splitlines()]
+    files = sorted(folder.iterdir())
+    assert [r["frame"] for r in lines] == list(range(N_FRAMES))
+    assert [r["source"] for r in lines] == [f.name for f in files]
+    history = new_history(net)
+    for rec, f, x_sim in zip(lines, files, sim_inputs, strict=True):
+        x_cam = decode_image(load_image(f), "green").inputs
+        # (1) the decoded inputs match the simulator's within the documented bound
+        assert np.abs(x_cam - x_sim).max() <= NOISELESS_RANGE_BOUND / 60
+        # (2) the commands are the network's on the decoded inputs, history carried over
+        left, right = step(net, x_cam, history)
+        assert rec["left"] == clip_command(float(left))
+        assert rec["right"] == clip_command(float(right))
+
+
+def test_the_network_keeps_its_history_across_frames(recording):
+    folder, ctrl, net, _ = recording
+    files = sorted(folder.iterdir())
+    carried = resolve_controller(str(ctrl))
+    outs, fresh = [], []
+    for f in files:
+        x = decode_image(load_image(f), "green").inputs
+        outs.append(carried.step(x))
+        fresh.append(tuple(step(net, x, new_history(net))))
+    assert outs[0] == pytest.approx(fresh[0])
+    assert any(a != pytest.approx(b) for a, b in zip(outs[1:], fresh[1:], strict=True))
+
+
+def test_named_controllers_drive_from_images_deterministically(recording):
+    folder, _, _, _ = recording
+    a = CliRunner().invoke(_app(), ["kb", "--images", str(folder), "--seed", "4"])
+    b = CliRunner().invoke(_app(), ["kb", "--images", str(folder), "--seed", "4"])
+    assert a.exit_code == 0 and a.output == b.output
+    recs = [json.loads(s) for s in a.output.splitlines()]
+    assert len(recs) == N_FRAMES
+    assert all(-1.0 <= r["left"] <= 1.0 and -1.0 <= r["right"] <= 1.0 for r in recs)
+    two = CliRunner().invoke(_app(), ["wanderer", "--images", str(folder), "--frames", "2"])
+    assert len(two.output.splitlines()) == 2
+
+
+def test_camera_input_without_opencv_is_a_clear_error(monkeypatch):
+    monkeypatch.setitem(sys.modules, "cv2", None)
+    res = CliRunner().invoke(_app(), ["kb", "--camera", "0"])
+    assert res.exit_code == 2
+    assert res.stderr.strip().splitlines() == [
+        "error: --camera needs OpenCV: pip install 'evbots[camera]' (opencv-python-headless)"]
+
+
+@pytest.mark.parametrize("args,message", [
+    (["kb"], "exactly one of --images DIR and --camera INDEX"),
+    (["kb", "--images", "NOPE", "--camera", "0"], "exactly one of"),
+    (["kb", "--images", "NOPE"], "NOPE: no such image folder"),
+    (["nosuch", "--images", "."], "unknown controller 'nosuch'"),
+    (["kb", "--images", ".", "--team", "blue"], "team must be red or green"),
+])
+def test_bad_drive_arguments_fail_with_one_line(args, message, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Image.new("RGB", (160, 120)).save(tmp_path / "a.png")
+    res = CliRunner().invoke(_app(), args)
+    assert res.exit_code == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0]
+    assert "Traceback" not in res.output
+
+
+def test_a_bad_frame_stops_the_drive_with_exit_2(tmp_path):
+    Image.new("RGB", (160, 120)).save(tmp_path / "a.png")
+    Image.new("RGB", (64, 48)).save(tmp_path / "b.png")
+    res = CliRunner().invoke(_app(), ["idle", "--images", str(tmp_path)])
+    assert res.exit_code == 2
+    assert res.stdout.splitlines() == ['{"frame": 0, "source": "a.png", "left": 0.0, '
+                                       '"right": 0.0}']
+    assert "b.png: expected 160 x 120 pixels" in res.stderr
