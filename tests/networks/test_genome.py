@@ -22,11 +22,15 @@ def test_possible_connections_exclude_inputs_and_split_at_the_diagonal():
     assert not (ff & fb).any()
 
 
-def test_arrays_are_read_only():
+def test_arrays_are_read_only_and_independent_of_the_callers_arrays():
     net = small()
     for name in ("types", "delays", "outputs", "birth", "weights", "mask"):
         with pytest.raises(ValueError):
             getattr(net, name)[0] = 1
+    weights = net.weights.copy()
+    other = net.replace(weights=weights)
+    weights[4, 0] = 123.0  # the caller's array stays writeable and unshared
+    assert other.weights[4, 0] == net.weights[4, 0] != 123.0
 
 
 @pytest.mark.parametrize(

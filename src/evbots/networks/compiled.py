@@ -10,11 +10,12 @@ latency-bound (one add in flight). The kernels therefore vectorise *across robot
 run the same network*: for each connection j -> n they update 8 (or 4) independent
 per-robot accumulators, ``a_k += w * h_k[j]``, so many adds are in flight while every
 robot's sum keeps the reference's order.
-When a group does not fill the lanes (K = 9: 8 + 1), the spare lanes repeat the group's
-last robot: it is computed twice and the same numbers are written twice, which costs less
-than a latency-bound one-robot pass (used only for a single left-over robot). (A variant that first gathered the robots' rows
-into a robot-innermost work buffer, for contiguous loads, measured about 10 % slower: LLVM
-does not turn the eight scalar chains into vector code, and the gather costs more.)
+A group that does not fill the lanes (K = 3, or K = 14 = 8 + 6) pads the spare lanes with
+its last robot, computed again and written again with the same numbers: cheaper than
+latency-bound one-robot passes, which are used only for a single left-over robot.
+(A variant that first gathered the robots' rows into a robot-innermost work buffer, for
+contiguous loads, measured about 10 % slower: LLVM does not turn the eight scalar chains
+into vector code, and the gather costs more.)
 
 Kernels (arguments are plain arrays and scalars, layout in :mod:`evbots.networks.packed`):
 

@@ -84,9 +84,13 @@ class NetworkError(ValueError):
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.flags.writeable = False
-    return a
+    """A read-only C-contiguous array; writeable inputs are copied, so the caller's array
+    stays writeable and later changes to it cannot reach the network."""
+    out = np.ascontiguousarray(a)
+    if out.flags.writeable:
+        out = out.copy()
+        out.flags.writeable = False
+    return out
 
 
 @dataclass(frozen=True, eq=False)
