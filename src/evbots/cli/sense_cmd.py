@@ -15,12 +15,16 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import typer
 
 from evbots.cli.errors import fail
 from evbots.simulation.params import OBJECT_TYPES, TEAMS
+
+if TYPE_CHECKING:
+    from evbots.simulation.scene import Scene, SceneObservation
 
 __all__ = ["draw_scene", "sense"]
 
@@ -64,7 +68,7 @@ def sense(scene: Path = typer.Argument(..., help="Scene JSON file."),
         typer.echo(f"wrote {png}")
 
 
-def draw_scene(scene, obs, path: Path) -> None:
+def draw_scene(scene: Scene, obs: SceneObservation, path: Path) -> None:
     """Draw ``scene`` with the observer's sensor fan (Fig 4.4b) to a PNG."""
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
