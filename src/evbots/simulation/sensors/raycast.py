@@ -260,6 +260,11 @@ def cast_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles
         reach = max_range + r
         if fx * fx + fy * fy > reach * reach:
             continue
+        # Discs clear of the bounding box of the ray segments cannot be met in range.
+        bx = max(xmin - obj_x[o], 0.0, obj_x[o] - xmax)
+        by = max(ymin - obj_y[o], 0.0, obj_y[o] - ymax)
+        if bx * bx + by * by > r * r:
+            continue
         qq = fx * fx + fy * fy - r * r
         kk = obj_kind[o]
         for k in range(n):
