@@ -67,8 +67,9 @@ def bench_sensing(world: World | str, n_games: int = 80, steps: int = 300, seed:
     Returns:
         ``{"world", "n_games", "robots", "steps", "threads", "index": {"rects",
         "tile_size", "build_s"}, "compile_s", "reference": {"robot_steps", "seconds",
-        "robot_steps_per_s"}, "fast": {...}, "speedup", "max_abs_diff"}``;
-        ``max_abs_diff`` compares the inputs of the steps both ran.
+        "cpu_seconds", "robot_steps_per_s"}, "fast": {...}, "speedup", "max_abs_diff"}``;
+        ``robot_steps_per_s`` is wall-clock; ``cpu_seconds`` (all threads) helps read a
+        busy machine; ``max_abs_diff`` compares the inputs of the steps both ran.
     """
     import numba
 
@@ -92,28 +93,28 @@ def bench_sensing(world: World | str, n_games: int = 80, steps: int = 300, seed:
     sense_inputs(index, poses[0], goals, params=params, out=out)  # warm the thread pool
 
     fast_first = []
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for s in range(steps):
         sense_inputs(index, poses[s], goals, params=params, out=out)
         if s < reference_steps:
             fast_first.append(out.copy())
-    fast_s = time.perf_counter() - t0
+    fast_s, fast_cpu = time.perf_counter() - t0, time.process_time() - c0
 
     ref_out = []
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for s in range(reference_steps):
         ref_out.append(sense_inputs_reference(world, poses[s], goals, params=params))
-    ref_s = time.perf_counter() - t0
+    ref_s, ref_cpu = time.perf_counter() - t0, time.process_time() - c0
     diff = max((float(np.abs(a - b).max()) for a, b in zip(fast_first, ref_out,
                                                              strict=False)), default=0.0)
 
-    def rate(n: int, sec: float) -> dict:
+    def rate(n: int, sec: float, cpu: float) -> dict:
         rs = n * n_games * robots
-        return {"robot_steps": rs, "seconds": sec,
+        return {"robot_steps": rs, "seconds": sec, "cpu_seconds": cpu,
                 "robot_steps_per_s": rs / sec if sec > 0 else float("inf")}
 
-    fast = rate(steps, fast_s)
-    ref = rate(reference_steps, ref_s)
+    fast = rate(steps, fast_s, fast_cpu)
+    ref = rate(reference_steps, ref_s, ref_cpu)
     return {
         "world": world.name, "n_games": n_games, "robots": robots, "steps": steps,
         "threads": numba.get_num_threads(),
