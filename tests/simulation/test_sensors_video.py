@@ -14,6 +14,7 @@ from evbots.simulation.params import HALF_FOV, N_RAYS, SENSOR_RANGE, SimParams
 from evbots.simulation.sensors import (
     build_wall_index,
     observe,
+    observe_rays,
     observe_reference,
     sense_inputs,
     sense_inputs_reference,
@@ -372,3 +373,15 @@ def test_a_games_inputs_do_not_depend_on_the_batch_it_is_in():
         np.testing.assert_array_equal(alone[0], whole[g])
     again = sense_inputs(w, poses[::-1], goals[::-1])
     np.testing.assert_array_equal(again[::-1], whole)
+
+
+def test_observe_rays_gives_the_five_range_vectors_by_world_colour():
+    w = open_world(200)
+    obj = (np.array([120.0, 100.0]), np.array([100.0, 130.0]), np.array([3.0, 4.0]),
+           np.array([2, 3]))
+    rays = observe_rays(w, 100.0, 100.0, 0.0, *obj)
+    assert rays.shape == (5, N_RAYS)
+    d, k = observe(w, 100.0, 100.0, 0.0, *obj)
+    for t in range(5):
+        np.testing.assert_array_equal(rays[t], np.where(k == t, d, SENSOR_RANGE))
+    assert rays[2].min() == pytest.approx(17.0) and (rays[3] == SENSOR_RANGE).all()

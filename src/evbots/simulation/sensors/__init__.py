@@ -26,7 +26,12 @@ from evbots.simulation.sensors.reduction import (
     rays_by_type,
     team_view,
 )
-from evbots.simulation.sensors.video_compiled import observe, sense_inputs, sense_rays
+from evbots.simulation.sensors.video_compiled import (
+    observe,
+    observe_rays,
+    sense_inputs,
+    sense_rays,
+)
 from evbots.simulation.sensors.video_reference import (
     observe_reference,
     sense_inputs_reference,
@@ -37,7 +42,8 @@ from evbots.simulation.sensors.whiskers import whiskers, whiskers_reference
 
 __all__ = [
     "WallIndex", "build_wall_index", "group_bounds", "inputs_from_rays", "laser",
-    "laser_reference", "observe", "observe_reference", "rays_by_type", "sense_inputs",
+    "laser_reference", "observe", "observe_rays", "observe_reference", "rays_by_type",
+    "sense_inputs",
     "sense_inputs_reference", "sense_rays", "sense_rays_reference", "team_view", "whiskers",
     "whiskers_reference",
 ]

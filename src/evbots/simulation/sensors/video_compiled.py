@@ -42,7 +42,8 @@ from evbots.simulation.sensors.wall_index import WallIndex, build_wall_index
 from evbots.worlds.world import World
 
 __all__ = [
-    "make_scratch", "observe", "sense_inputs", "sense_inputs_batch", "sense_rays",
+    "cast_directions", "make_scratch", "observe", "observe_rays", "sense_inputs",
+    "sense_inputs_batch", "sense_rays",
     "sense_rays_batch", "sense_robot_inputs", "sense_robot_rays",
 ]
 
@@ -228,6 +229,18 @@ def observe(world: World | WallIndex, x: float, y: float, heading: float,
     cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
     return cast_directions(idx, x, y, heading, cos_off, sin_off, params.sensor_range,
                            obj_x, obj_y, obj_r, obj_kind)
+
+
+def observe_rays(world: World | WallIndex, x: float, y: float, heading: float,
+                 obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray,
+                 obj_kind: np.ndarray, params: SimParams = _DEFAULT) -> np.ndarray:
+    """The full range vectors float64 ``(5, n_rays)`` of one observer, world colours
+    ``[wall, red_robot, green_robot, red_goal, green_goal]``, left to right (for the CLI,
+    figures and the vision pipeline)."""
+    from evbots.simulation.sensors.reduction import rays_by_type
+
+    dist, kind = observe(world, x, y, heading, obj_x, obj_y, obj_r, obj_kind, params)
+    return rays_by_type(dist, kind, params.sensor_range)
 
 
 def cast_directions(idx: WallIndex, x: float, y: float, heading: float,
