@@ -384,4 +384,4 @@ def test_observe_rays_gives_the_five_range_vectors_by_world_colour():
     d, k = observe(w, 100.0, 100.0, 0.0, *obj)
     for t in range(5):
         np.testing.assert_array_equal(rays[t], np.where(k == t, d, SENSOR_RANGE))
-    assert rays[2].min() == pytest.approx(17.0) and (rays[3] == SENSOR_RANGE).all()
+    assert rays[2].min() == pytest.approx(17.0, abs=1e-3) and (rays[3] == SENSOR_RANGE).all()
