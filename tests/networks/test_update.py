@@ -230,3 +230,22 @@ def test_any_random_population_agrees_with_the_reference(seed, sizes, n_robots):
     h = new_history(packed, robot_net)
     got = np.array([packed.step(x, h, robot_net) for x in xs])
     assert np.array_equal(got, want)
+
+
+def test_results_do_not_depend_on_the_thread_count():
+    import numba
+
+    nets = mixed_population(17)
+    packed = pack_population(nets)
+    robot_net = np.repeat(np.arange(len(nets)), 5)
+    xs = np.random.default_rng(5).random((10, robot_net.size, 6))
+    runs = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, numba.config.NUMBA_NUM_THREADS):
+            numba.set_num_threads(threads)
+            h = new_history(packed, robot_net)
+            runs.append(np.array([packed.step(x, h, robot_net) for x in xs]))
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(runs[0], runs[1])
