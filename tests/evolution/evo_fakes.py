@@ -70,6 +70,17 @@ class FakeOps:
         except (ValueError, TypeError) as exc:
             raise GenomeFormatError(str(exc)) from None
 
+    def pack(self, genome: FakeGenome) -> bytes:
+        return self.dumps([genome])
+
+    def unpack(self, data: bytes) -> FakeGenome:
+        genomes = self.loads(data)
+        if len(genomes) != 1:
+            from evbots.evolution.genomes import GenomeFormatError
+
+            raise GenomeFormatError("expected one genome")
+        return genomes[0]
+
     def equals(self, a: FakeGenome, b: FakeGenome) -> bool:
         return a.equals(b)
 

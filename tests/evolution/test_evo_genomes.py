@@ -68,6 +68,36 @@ def test_blobs_are_population_files_that_round_trip(ops, parent, tmp_path):
         ops.loads(blob[: len(blob) // 2])
 
 
+def test_pack_round_trips_exactly_and_refuses_damage(ops, parent):
+    child = ops.mutate(parent, np.random.default_rng(5), 3)[0]
+    for net in (parent, child):
+        data = ops.pack(net)
+        assert ops.unpack(data).equals(net)
+        assert len(data) < 9 * net.n_weights + 8 * 1024
+    data = ops.pack(child)
+    for bad in (data[:-8], data + b"x", b"\x00" * 24, data[:30]):
+        with pytest.raises(GenomeFormatError):
+            ops.unpack(bad)
+
+
+def test_checkpoint_packer_reuses_unchanged_genomes(ops, parent):
+    from evbots.evolution.checkpoint import GenomePacker
+
+    calls = []
+
+    class Counting(NetworkOps):
+        def pack(self, genome):
+            calls.append(genome)
+            return super().pack(genome)
+
+    packer = GenomePacker(Counting())
+    child = ops.mutate(parent, np.random.default_rng(1), 1)[0]
+    first = packer.pack_all([parent, child])
+    second = packer.pack_all([parent, child, parent])
+    assert len(calls) == 2
+    assert second[4:] == first[4:] + second[4 + len(first) - 4:]
+
+
 @pytest.mark.slow
 def test_real_engine_and_networks_resume_exactly(tmp_path):
     from evbots.game.engine import play_games

@@ -13,13 +13,18 @@ the old or the new file, never half of one.
 ``checkpoint.bin`` layout (little-endian)::
 
     magic    12 bytes  b"EVBOTS-CKPT\\0"
-    version  u32       1
+    version  u32       2
     n_json   u64       length of the JSON header
     json     n_json    UTF-8 JSON: generation, next_id, world state, population and
                        elite bookkeeping, rng scheme
     n_blob   u64       length of the genome blob
-    blob     n_blob    GenomeOps.dumps(population genomes + elite genomes)
+    blob     n_blob    u32 count, then per genome (population, then elite) u64 length and
+                       GenomeOps.pack(genome)
     sha256   32 bytes  of everything before it
+
+Packing is cached by genome object (:class:`GenomePacker`): the survivors and the elite
+are the same immutable objects from one generation to the next, so only the new
+offspring are encoded each generation.
 
 Snapshots ``populations/gen_GGGG.bin`` hold the population *as evaluated* in generation
 GGGG (every ``snapshot_interval`` generations, at least every 50, and generation 0) in the
@@ -47,7 +52,7 @@ __all__ = ["CheckpointError", "EvolutionState", "atomic_write", "write_checkpoin
 
 CHECKPOINT_NAME = "checkpoint.bin"
 _MAGIC = b"EVBOTS-CKPT\x00"
-_VERSION = 1
+_VERSION = 2
 RNG_SCHEME = "SeedSequence([seed, purpose, *keys]) per generation (evbots.evolution.seeds)"
 #: Test hook: seconds to sleep inside every atomic write, between writing the temporary
 #: file and replacing the target (lets tests SIGKILL a run in the middle of a write).
@@ -102,7 +107,43 @@ def remove_temporaries(directory: Path) -> None:
         p.unlink(missing_ok=True)
 
 
-def encode_checkpoint(state: EvolutionState, ops: GenomeOps) -> bytes:
+class GenomePacker:
+    """``ops.pack`` with a cache of the genomes of the last call (immutable objects)."""
+
+    def __init__(self, ops: GenomeOps) -> None:
+        self.ops = ops
+        self._cache: dict[int, tuple[Any, bytes]] = {}
+
+    def pack_all(self, genomes: list[Any]) -> bytes:
+        cache: dict[int, tuple[Any, bytes]] = {}
+        parts = [struct.pack("<I", len(genomes))]
+        for g in genomes:
+            hit = self._cache.get(id(g)) or cache.get(id(g))
+            data = hit[1] if hit is not None and hit[0] is g else self.ops.pack(g)
+            cache[id(g)] = (g, data)
+            parts.append(struct.pack("<Q", len(data)))
+            parts.append(data)
+        self._cache = cache
+        return b"".join(parts)
+
+
+def _unpack_all(ops: GenomeOps, blob: bytes) -> list[Any]:
+    (count,) = struct.unpack_from("<I", blob, 0)
+    pos, out = 4, []
+    for _ in range(count):
+        (n,) = struct.unpack_from("<Q", blob, pos)
+        pos += 8
+        if pos + n > len(blob):
+            raise ValueError("genome blob truncated")
+        out.append(ops.unpack(blob[pos:pos + n]))
+        pos += n
+    if pos != len(blob):
+        raise ValueError("trailing bytes after the genomes")
+    return out
+
+
+def encode_checkpoint(state: EvolutionState, ops: GenomeOps,
+                      packer: GenomePacker | None = None) -> bytes:
     elite = state.elite
     header: dict[str, Any] = {
         "generation": state.generation,
@@ -115,9 +156,9 @@ def encode_checkpoint(state: EvolutionState, ops: GenomeOps) -> bytes:
     }
     genomes = list(state.population.genomes) + ([] if elite is None else list(elite.genomes))
     js = json.dumps(header, sort_keys=True).encode()
-    blob = ops.dumps(genomes)
-    body = (_MAGIC + struct.pack("<IQ", _VERSION, len(js)) + js
-            + struct.pack("<Q", len(blob)) + blob)
+    blob = (packer or GenomePacker(ops)).pack_all(genomes)
+    body = b"".join((_MAGIC, struct.pack("<IQ", _VERSION, len(js)), js,
+                     struct.pack("<Q", len(blob)), blob))
     return body + hashlib.sha256(body).digest()
 
 
@@ -142,7 +183,7 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint"
         pos += 8
         if pos + n_blob != len(body):
             raise bad("length mismatch")
-        genomes = ops.loads(body[pos:pos + n_blob])
+        genomes = _unpack_all(ops, body[pos:pos + n_blob])
         n = int(header["n_population"])
         population = Population.from_meta(genomes[:n], header["population"])
         elite = (None if header["elite"] is None
@@ -156,8 +197,9 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint"
         raise bad(str(exc)) from None
 
 
-def write_checkpoint(run_dir: Path, state: EvolutionState, ops: GenomeOps) -> None:
-    atomic_write(Path(run_dir) / CHECKPOINT_NAME, encode_checkpoint(state, ops))
+def write_checkpoint(run_dir: Path, state: EvolutionState, ops: GenomeOps,
+                     packer: GenomePacker | None = None) -> None:
+    atomic_write(Path(run_dir) / CHECKPOINT_NAME, encode_checkpoint(state, ops, packer))
 
 
 def read_checkpoint(run_dir: Path, ops: GenomeOps) -> EvolutionState | None:

@@ -45,9 +45,19 @@ class GenomeOps(Protocol):
         """Birth generations of the genome's evolvable (non-input) neurons."""
         ...
 
-    def dumps(self, genomes: Sequence[Any]) -> bytes: ...
+    def dumps(self, genomes: Sequence[Any]) -> bytes:
+        """Genomes as the bytes of a population file (snapshots, best genomes)."""
+        ...
 
     def loads(self, data: bytes) -> list[Any]: ...
+
+    def pack(self, genome: Any) -> bytes:
+        """One genome as compact bytes (checkpoints; fast, exact)."""
+        ...
+
+    def unpack(self, data: bytes) -> Any:
+        """The genome of :meth:`pack`; :class:`GenomeFormatError` if malformed."""
+        ...
 
     def equals(self, a: Any, b: Any) -> bool: ...
 
@@ -149,6 +159,50 @@ class NetworkOps:
             except (files.NetworkFileError, ValueError) as exc:
                 why = getattr(exc, "fault", None) or (exc.args[0] if exc.args else exc)
                 raise GenomeFormatError(f"malformed genome data: {why}") from None
+
+    def pack(self, genome: Any) -> bytes:
+        """Raw little-endian layout: int64 (n_inputs, tau_max, N), int8 types[N],
+        int8 delays[N], int64 outputs[2], int32 birth[N], the (N, N + 1) mask as packed
+        bits, then float64 weights at the mask's entries (row-major)."""
+        g = genome
+        n = g.n_neurons
+        return b"".join((
+            np.array([g.n_inputs, g.tau_max, n], dtype="<i8").tobytes(),
+            np.asarray(g.types, dtype="<i1").tobytes(),
+            np.asarray(g.delays, dtype="<i1").tobytes(),
+            np.asarray(g.outputs, dtype="<i8").tobytes(),
+            np.asarray(g.birth, dtype="<i4").tobytes(),
+            np.packbits(g.mask, axis=None).tobytes(),
+            np.asarray(g.weights[g.mask], dtype="<f8").tobytes(),
+        ))
+
+    def unpack(self, data: bytes) -> Any:
+        from evbots.networks.genome import Network, NetworkError
+
+        try:
+            n_inputs, tau_max, n = (int(v) for v in np.frombuffer(data, "<i8", 3))
+            if not 0 < n <= 1 << 14:
+                raise ValueError(f"bad neuron count {n}")
+            pos = 24
+            types = np.frombuffer(data, "<i1", n, pos)
+            delays = np.frombuffer(data, "<i1", n, pos + n)
+            outputs = np.frombuffer(data, "<i8", 2, pos + 2 * n)
+            birth = np.frombuffer(data, "<i4", n, pos + 2 * n + 16)
+            pos += 2 * n + 16 + 4 * n
+            n_bits = n * (n + 1)
+            n_bytes = (n_bits + 7) // 8
+            mask = np.unpackbits(np.frombuffer(data, np.uint8, n_bytes, pos),
+                                 count=n_bits).astype(bool).reshape(n, n + 1)
+            pos += n_bytes
+            k = int(mask.sum())
+            if len(data) != pos + 8 * k:
+                raise ValueError("length does not match the mask")
+            weights = np.zeros((n, n + 1))
+            weights[mask] = np.frombuffer(data, "<f8", k, pos)
+            return Network(n_inputs=n_inputs, tau_max=tau_max, types=types, delays=delays,
+                           outputs=outputs, birth=birth, weights=weights, mask=mask)
+        except (ValueError, NetworkError) as exc:
+            raise GenomeFormatError(f"malformed genome data: {exc}") from None
 
     def equals(self, a: Any, b: Any) -> bool:
         return bool(a.equals(b))

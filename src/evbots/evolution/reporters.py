@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from evbots.evolution.checkpoint import (
     EvolutionState,
+    GenomePacker,
     atomic_write,
     snapshot_path,
     write_checkpoint,
@@ -106,9 +107,11 @@ class CheckpointReporter(Reporter):
 
     def __init__(self) -> None:
         self.ctx: RunContext | None = None
+        self.packer: GenomePacker | None = None
 
     def start(self, ctx: RunContext) -> None:
         self.ctx = ctx
+        self.packer = GenomePacker(ctx.ops)
         snapshot_path(ctx.run_dir, 0).parent.mkdir(exist_ok=True)
 
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
@@ -117,7 +120,7 @@ class CheckpointReporter(Reporter):
         if record.generation % ctx.config.snapshot_interval == 0:
             atomic_write(snapshot_path(ctx.run_dir, record.generation),
                          ctx.ops.dumps(record.population.genomes))
-        write_checkpoint(ctx.run_dir, state, ctx.ops)
+        write_checkpoint(ctx.run_dir, state, ctx.ops, self.packer)
 
 
 class ProgressReporter(Reporter):
