@@ -153,3 +153,17 @@ def test_camera_model_refuses_walls_lower_than_goal_bands():
     with pytest.raises(ValueError, match="kinds"):
         render(_room(), 80.0, 80.0, 0.0, np.array([90.0]), np.array([80.0]), np.array([3.0]),
                np.array([7]))
+
+
+def test_compiled_and_reference_casters_render_the_same_image():
+    walls = _room(40).walls.copy()
+    walls[24:30, 8:14] = True  # a block in the room
+    world = World("small", 1.0, walls)
+    objs = (np.array([30.0, 12.0, 30.0]), np.array([12.0, 34.0, 30.0]),
+            np.array([3.0, 4.0, 3.0]), np.array([2, 3, 1]))
+    coloured = 0
+    for x, y, h in ((6.0, 6.0, 0.9), (20.0, 20.0, 2.5), (34.0, 20.0, -2.0)):
+        img = render(world, x, y, h, *objs)
+        assert np.array_equal(img, render(world, x, y, h, *objs, compiled=False))
+        coloured += int(np.isin(classify(img), (RED, GREEN)).sum())
+    assert coloured > 100

@@ -7,6 +7,8 @@ import json
 import numpy as np
 import pytest
 import typer
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PIL import Image
 from typer.testing import CliRunner
 
@@ -176,3 +178,15 @@ def test_rgba_and_greyscale_files_are_read_as_rgb(tmp_path):
     g = tmp_path / "grey.png"
     Image.new("L", (160, 120), 10).save(g)
     assert (classify(load_image(g)) == BLACK).all()
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), level=st.sampled_from([0, 64, 128, 255]))
+def test_any_image_decodes_to_valid_readings(seed, level):
+    rng = np.random.default_rng(seed)
+    img = rng.integers(0, level + 1, size=(120, 160, 3), dtype=np.uint8)
+    res = decode_image(img, int(seed % 2))
+    assert ((res.rays > 0) & (res.rays <= 60)).all()
+    assert ((res.inputs > 0) & (res.inputs <= 1)).all()
+    # at most one type below the range per column (occlusion)
+    assert ((res.rays < 60).sum(axis=0) <= 1).all()

@@ -192,27 +192,30 @@ class CameraNoise:
 
 def column_depths(world: World, x: float, y: float, heading: float, obj_x: np.ndarray,
                   obj_y: np.ndarray, obj_r: np.ndarray, obj_kind: np.ndarray,
-                  params: SimParams | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  params: SimParams | None = None,
+                  compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Per-layer visible depth along every column's ray.
 
     Returns:
         ``wall`` float64 ``(cols,)``: distance to the first wall cell (any distance), and
         ``obj`` float64 ``(m, cols)``: distance to object ``o`` along column ``k`` when the
         ray meets it before any wall, ``inf`` elsewhere. Uses the simulator's ray caster
-        (:func:`~evbots.simulation.sensors.video_compiled.observe`).
+        (:func:`~evbots.simulation.sensors.video_compiled.observe`; with
+        ``compiled=False`` its plain twin ``observe_reference``).
     """
+    from evbots.simulation.sensors.video_reference import observe_reference
+
+    cast = observe if compiled else observe_reference
     params = params or SimParams()
     far = math.hypot(world.width, world.height) + 4.0 * world.cell_size
     p = dataclasses.replace(params, sensor_range=far)
     empty = np.zeros(0)
-    wall, _ = observe(world, x, y, heading, empty, empty, empty, np.zeros(0, np.int64),
-                      params=p)
+    wall, _ = cast(world, x, y, heading, empty, empty, empty, np.zeros(0, np.int64), params=p)
     m = len(obj_x)
     obj = np.full((m, p.n_rays), np.inf)
     for o in range(m):
-        d, kd = observe(world, x, y, heading, obj_x[o:o + 1], obj_y[o:o + 1],
-                        obj_r[o:o + 1], np.asarray(obj_kind[o:o + 1], dtype=np.int64),
-                        params=p)
+        d, kd = cast(world, x, y, heading, obj_x[o:o + 1], obj_y[o:o + 1], obj_r[o:o + 1],
+                     np.asarray(obj_kind[o:o + 1], dtype=np.int64), params=p)
         hit = kd == int(obj_kind[o])
         obj[o, hit] = d[hit]
     return wall, obj
@@ -287,7 +290,7 @@ def render(world: World, x: float, y: float, heading: float, obj_x: np.ndarray,
            obj_y: np.ndarray, obj_r: np.ndarray, obj_kind: np.ndarray, *,
            camera: CameraModel = DEFAULT_CAMERA, noise: CameraNoise | None = None,
            rng: np.random.Generator | None = None,
-           params: SimParams | None = None) -> np.ndarray:
+           params: SimParams | None = None, compiled: bool = True) -> np.ndarray:
     """The ``uint8 (120, 160, 3)`` image the observer at ``(x, y, heading)`` sees (4.2).
 
     Args:
@@ -299,6 +302,7 @@ def render(world: World, x: float, y: float, heading: float, obj_x: np.ndarray,
         camera: the camera geometry; noise: optional :class:`CameraNoise`;
         rng: the generator of the noise (required when noise is not zero).
         params: simulator parameters (ray count and field of view).
+        compiled: cast with the compiled ray caster (default) or its plain twin.
     """
     params = params or SimParams()
     if params.n_rays != camera.cols:
@@ -310,7 +314,8 @@ def render(world: World, x: float, y: float, heading: float, obj_x: np.ndarray,
                          "green goal)")
     wall, obj = column_depths(world, x, y, heading, np.asarray(obj_x, float).reshape(-1),
                               np.asarray(obj_y, float).reshape(-1),
-                              np.asarray(obj_r, float).reshape(-1), obj_kind, params)
+                              np.asarray(obj_r, float).reshape(-1), obj_kind, params,
+                              compiled)
     return apply_noise(render_layers(wall, obj, obj_kind, camera), noise, rng)
 
 
