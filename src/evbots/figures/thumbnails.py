@@ -24,6 +24,8 @@ TEST_WORLD_LABELS = {"test1": "test1 (empty)", "test2": "test2 (simple)",
                      "test3": "test3 (hard)"}
 #: Paper inches above the panels: their two-line titles and the figure's title.
 _HEAD = 0.8
+#: Paper inches below them.
+_FOOT = 0.05
 
 
 def _label(world: World) -> str:
@@ -45,11 +47,13 @@ def make_thumbnails_figure(worlds: Sequence[World | str], title: str | None = No
     gap = 0.12 * total / len(ws)  # blank space between panels, in world inches
     scale = width / (total + gap * (len(ws) - 1))  # paper inches per world inch
     tallest = max(w.height for w in ws)
-    fig = Figure(figsize=(width, tallest * scale + _HEAD))
+    row = tallest * scale  # the row's height in paper inches
+    height = row + _HEAD + _FOOT
+    fig = Figure(figsize=(width, height))
     grid = fig.add_gridspec(1, 2 * len(ws) - 1,
                             width_ratios=[x for w in ws for x in (w.width, gap)][:-1],
-                            left=0.0, right=1.0, bottom=0.02, wspace=0.0,
-                            top=tallest * scale / (tallest * scale + _HEAD))
+                            left=0.0, right=1.0, bottom=_FOOT / height,
+                            top=(_FOOT + row) / height, wspace=0.0)
     for i, w in enumerate(ws):
         ax = fig.add_subplot(grid[0, 2 * i])
         draw_walls(ax, w)
