@@ -244,7 +244,7 @@ def random_world(rng: np.random.Generator, cell: float) -> World:
     return World("random", cell, walls)
 
 
-@settings(deadline=None, max_examples=30)
+@settings(deadline=None, max_examples=80)
 @given(seed=st.integers(0, 2 ** 31 - 1), cell=st.sampled_from([1.0, 0.5, 2.0, 3.0]),
        tile=st.sampled_from([1.0, 5.0, 16.0, 30.0, 200.0]))
 def test_compiled_caster_agrees_with_reference_on_random_scenes(seed, cell, tile):
@@ -267,7 +267,7 @@ def test_compiled_caster_agrees_with_reference_on_random_scenes(seed, cell, tile
         np.testing.assert_array_equal(k, k_ref)
 
 
-@settings(deadline=None, max_examples=20)
+@settings(deadline=None, max_examples=40)
 @given(seed=st.integers(0, 2 ** 31 - 1))
 def test_rays_aimed_at_wall_corners_agree_with_reference(seed):
     """Headings chosen so that a ray points (to rounding) at a wall-cell corner."""
@@ -385,3 +385,25 @@ def test_observe_rays_gives_the_five_range_vectors_by_world_colour():
     for t in range(5):
         np.testing.assert_array_equal(rays[t], np.where(k == t, d, SENSOR_RANGE))
     assert rays[2].min() == pytest.approx(17.0, abs=1e-3) and (rays[3] == SENSOR_RANGE).all()
+
+
+BUILTIN_NAMES = ("train1", "train4", "train7", "test2", "test3", "maze", "aggregate", "huge")
+
+
+@pytest.mark.parametrize("name", BUILTIN_NAMES)
+def test_compiled_caster_agrees_with_reference_in_every_kind_of_builtin_world(name):
+    w = load_world(name)
+    rng = np.random.default_rng(list(BUILTIN_NAMES).index(name))
+    free = np.argwhere(~w.walls)
+    idx = build_wall_index(w)
+    for _ in range(40):
+        j, i = free[rng.integers(len(free))]
+        ox, oy = i + rng.random(), j + rng.random()
+        m = int(rng.integers(0, 6))
+        objs = (ox + rng.uniform(-60, 60, m), oy + rng.uniform(-60, 60, m),
+                rng.choice([3.0, 4.0], m), rng.integers(1, 5, m))
+        heading = rng.uniform(-math.pi, math.pi)
+        d, k = observe(idx, ox, oy, heading, *objs)
+        d_ref, k_ref = observe_reference(w, ox, oy, heading, *objs)
+        np.testing.assert_allclose(d, d_ref, rtol=0, atol=TOL)
+        np.testing.assert_array_equal(k, k_ref)

@@ -39,8 +39,9 @@ in the same order, so they agree to the last bit on the geometry of every primit
 
 Two implementations:
 
-* :func:`cast_rays_reference` — plain NumPy: every ray against every wall cell in the
-  window of the range (the grid padded with wall cells), and against every disc.
+* :func:`cast_rays_reference` — plain NumPy: every ray against every wall cell within
+  range, against the outside of the grid as four rectangles beyond its edges, and
+  against every disc.
 * :func:`cast_rays` — compiled serial kernel using a :class:`WallIndex`: only the tiles
   overlapping the bounding box of the ray segments, only rectangles that survive a
   bounding-box and a distance cull, rays in the innermost loop (vectorised); the grid's
@@ -115,31 +116,34 @@ def cast_rays_reference(walls: np.ndarray, cell: float, ox: float, oy: float,
     dir_y = np.asarray(dir_y, dtype=np.float64)
     n = dir_x.shape[0]
     h, w = walls.shape
-    # Every cell, real or outside, whose square can be within range of the origin.
-    i_lo = int(math.floor((ox - max_range) / cell)) - 1
-    i_hi = int(math.floor((ox + max_range) / cell)) + 1
-    j_lo = int(math.floor((oy - max_range) / cell)) - 1
-    j_hi = int(math.floor((oy + max_range) / cell)) + 1
-    ii, jj = np.meshgrid(np.arange(i_lo, i_hi + 1), np.arange(j_lo, j_hi + 1))
-    ii, jj = ii.ravel(), jj.ravel()
-    inside = (ii >= 0) & (ii < w) & (jj >= 0) & (jj < h)
-    is_wall = np.ones(ii.shape, dtype=bool)
-    is_wall[inside] = walls[jj[inside], ii[inside]]
-    ii, jj = ii[is_wall], jj[is_wall]
-    ax0 = (ii * cell - ox)[None, :]
-    ax1 = ((ii + 1) * cell - ox)[None, :]
-    ay0 = (jj * cell - oy)[None, :]
-    ay1 = ((jj + 1) * cell - oy)[None, :]
+    # Every wall cell of the grid whose square comes within range of the origin ...
+    jj, ii = np.nonzero(walls)
+    x0, y0 = ii * cell, jj * cell
+    x1, y1 = (ii + 1) * cell, (jj + 1) * cell
+    near_x = np.maximum(np.maximum(x0 - ox, 0.0), ox - x1)
+    near_y = np.maximum(np.maximum(y0 - oy, 0.0), oy - y1)
+    keep = near_x * near_x + near_y * near_y <= max_range * max_range
+    x0, y0, x1, y1 = x0[keep], y0[keep], x1[keep], y1[keep]
+    # ... and the outside of the grid, which is wall: four rectangles beyond its edges.
+    far = 1e6
+    width, height = w * cell, h * cell
+    x0 = np.concatenate([x0, [-far, width, -far, -far]])
+    x1 = np.concatenate([x1, [0.0, width + far, width + far, width + far]])
+    y0 = np.concatenate([y0, [-far, -far, -far, height]])
+    y1 = np.concatenate([y1, [height + far, height + far, 0.0, height + far]])
+    ax0 = (x0 - ox)[None, :]
+    ax1 = (x1 - ox)[None, :]
+    ay0 = (y0 - oy)[None, :]
+    ay1 = (y1 - oy)[None, :]
     inv_x = inverse_directions(dir_x)[:, None]
     inv_y = inverse_directions(dir_y)[:, None]
 
     per_type = np.full((5, n), np.inf)
-    if ii.size:
-        t1, t2 = ax0 * inv_x, ax1 * inv_x
-        t3, t4 = ay0 * inv_y, ay1 * inv_y
-        t_near = np.maximum(np.maximum(np.minimum(t1, t2), np.minimum(t3, t4)), 0.0)
-        t_far = np.minimum(np.maximum(t1, t2), np.maximum(t3, t4))
-        per_type[0] = np.where(t_near <= t_far, t_near, np.inf).min(axis=1)
+    t1, t2 = ax0 * inv_x, ax1 * inv_x
+    t3, t4 = ay0 * inv_y, ay1 * inv_y
+    t_near = np.maximum(np.maximum(np.minimum(t1, t2), np.minimum(t3, t4)), 0.0)
+    t_far = np.minimum(np.maximum(t1, t2), np.maximum(t3, t4))
+    per_type[0] = np.where(t_near <= t_far, t_near, np.inf).min(axis=1)
 
     for cx, cy, r, k in zip(np.asarray(obj_x, dtype=np.float64),
                             np.asarray(obj_y, dtype=np.float64),
