@@ -146,3 +146,79 @@ def test_a_bad_frame_stops_the_drive_with_exit_2(tmp_path):
     assert res.stdout.splitlines() == ['{"frame": 0, "source": "a.png", "left": 0.0, '
                                        '"right": 0.0}']
     assert "b.png: expected 160 x 120 pixels" in res.stderr
+
+
+class _FakeCapture:
+    """A stand-in for cv2.VideoCapture: three 640 x 480 BGR frames of a blank view."""
+
+    def __init__(self, index: int) -> None:
+        self.index, self.n, self.released = index, 0, False
+
+    def isOpened(self) -> bool:  # noqa: N802 - OpenCV's name
+        return self.index == 0
+
+    def read(self):
+        self.n += 1
+        if self.n > 3:
+            return False, None
+        bgr = np.zeros((480, 640, 3), dtype=np.uint8)
+        bgr[:240] = (195, 85, 55)  # the blue backdrop, in BGR
+        bgr[240:] = 150
+        bgr[240:300, 300:340] = (35, 35, 205)  # a red skirt just below the horizon
+        return True, bgr
+
+    def release(self) -> None:
+        self.released = True
+
+
+def _fake_cv2():
+    import types
+
+    def resize(img, size, interpolation=None):
+        w, h = size
+        ys = np.arange(h) * img.shape[0] // h
+        xs = np.arange(w) * img.shape[1] // w
+        return img[ys][:, xs]
+
+    return types.SimpleNamespace(VideoCapture=_FakeCapture, COLOR_BGR2RGB=4, INTER_AREA=3,
+                                 cvtColor=lambda img, code: img[:, :, ::-1].copy(),
+                                 resize=resize)
+
+
+def test_camera_frames_are_converted_to_rgb_and_resized(monkeypatch):
+    monkeypatch.setitem(sys.modules, "cv2", _fake_cv2())
+    res = CliRunner().invoke(_app(), ["idle", "--camera", "0", "--frames", "2"])
+    assert res.exit_code == 0, res.output
+    recs = [json.loads(s) for s in res.output.splitlines()]
+    assert [r["source"] for r in recs] == ["camera0:0", "camera0:1"]
+    from evbots.vision.drive import camera_frames
+
+    frames = list(camera_frames(0))
+    assert len(frames) == 3
+    img = frames[0][1]
+    assert img.shape == (120, 160, 3)
+    assert tuple(img[0, 0]) == (55, 85, 195)
+    rays = decode_image(img).rays
+    assert (rays[1] < 60).sum() == 10 and (rays[[0, 2, 3, 4]] == 60).all()
+    bad = CliRunner().invoke(_app(), ["idle", "--camera", "1"])
+    assert bad.exit_code == 2 and "camera 1: cannot be opened" in bad.stderr
+
+
+def test_user_python_controllers_drive_from_images(recording, tmp_path):
+    folder, _, _, _ = recording
+    src = tmp_path / "mine.py"
+    src.write_text(
+        "from evbots.controllers.user import Controller\n"
+        "class Nearest(Controller):\n"
+        "    def reset(self, rng):\n"
+        "        self.t = 0\n"
+        "    def act(self, inputs):\n"
+        "        self.t += 1\n"
+        "        return float(inputs[:30].min()), self.t / 10\n")
+    res = CliRunner().invoke(_app(), [f"python:{src}:Nearest", "--images", str(folder)])
+    assert res.exit_code == 0, res.output
+    recs = [json.loads(s) for s in res.output.splitlines()]
+    assert [r["right"] for r in recs] == pytest.approx([(i + 1) / 10 for i in range(N_FRAMES)])
+    walls = [decode_image(load_image(f), "red").inputs[:30].min()
+             for f in sorted(folder.iterdir())]
+    assert [r["left"] for r in recs] == pytest.approx(walls)
