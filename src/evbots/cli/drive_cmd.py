@@ -24,7 +24,7 @@ def drive(ctrl: str = typer.Argument(..., help="Controller: a network file (FILE
           images: Path | None = typer.Option(None, "--images",
                                              help="Folder of frames, read in name order."),
           camera: int | None = typer.Option(None, "--camera",
-                                            help="Camera index (needs evbots[camera])."),
+                                            help="Camera index (needs OpenCV, the camera extra)."),
           frames: int | None = typer.Option(None, "--frames",
                                             help="Stop after this many frames."),
           team: str = typer.Option("red", "--team", help="The robot's team (red|green)."),
