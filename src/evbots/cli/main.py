@@ -13,6 +13,7 @@ from evbots.cli import (
     best_cmd,
     demo_cmd,
     drive_cmd,
+    evolve_cmd,
     net_cmd,
     play_cmd,
     reproduce_cmd,
@@ -36,6 +37,9 @@ app.command("worlds")(world_cmd.worlds)
 app.add_typer(world_cmd.app, name="world")
 app.command("sense")(sense_cmd.sense)
 app.add_typer(net_cmd.app, name="net")
+app.command("evolve")(evolve_cmd.evolve)
+app.command("resume")(evolve_cmd.resume)
+app.add_typer(evolve_cmd.runs_app, name="runs")
 app.command("play")(play_cmd.play)
 app.command("best")(best_cmd.best)
 app.command("sweep")(best_cmd.sweep)
