@@ -222,3 +222,41 @@ def test_user_python_controllers_drive_from_images(recording, tmp_path):
     walls = [decode_image(load_image(f), "red").inputs[:30].min()
              for f in sorted(folder.iterdir())]
     assert [r["left"] for r in recs] == pytest.approx(walls)
+
+
+@pytest.fixture(scope="module")
+def game_recording(tmp_path_factory, sim_readings):
+    """The red robot 0's view at every step of a recorded kb-vs-kb game in test2."""
+    from evbots.controllers.registry import CONTROLLERS
+    from evbots.game.single import play_one
+
+    world = load_world("test2")
+    game = play_one(world, CONTROLLERS["kb"], CONTROLLERS["kb"], seed=3, max_steps=N_FRAMES)
+    poses, goals = game.record.poses[0], game.record.goals[0]
+    folder = tmp_path_factory.mktemp("game")
+    sim_inputs = []
+    for t in range(poses.shape[0]):
+        robots = poses[t]
+        img = render(world, *robots[0], *placement_objects(robots, goals, 0))
+        Image.fromarray(img).save(folder / f"step_{t:04d}.png")
+        sim_inputs.append(sim_readings(world, robots, goals, 0)[1])
+    assert len({tuple(p) for p in poses[:, 0]}) > 2  # the robot did move
+    return folder, np.array(sim_inputs)
+
+
+def test_drive_over_a_recorded_game_matches_simulator_and_python_api(game_recording,
+                                                                    recording, tmp_path):
+    folder, sim_inputs = game_recording
+    _, ctrl, net, _ = recording
+    res = CliRunner().invoke(_app(), [str(ctrl), "--images", str(folder)])
+    assert res.exit_code == 0, res.output
+    lines = [json.loads(s) for s in res.output.splitlines()]
+    files = sorted(folder.iterdir())
+    assert len(lines) == len(files) == len(sim_inputs)
+    history = new_history(net)
+    for rec, f, x_sim in zip(lines, files, sim_inputs, strict=True):
+        x_cam = decode_image(load_image(f), "red").inputs
+        assert np.abs(x_cam - x_sim).max() <= NOISELESS_RANGE_BOUND / 60
+        left, right = step(net, x_cam, history)
+        assert (rec["left"], rec["right"]) == (clip_command(float(left)),
+                                               clip_command(float(right)))
