@@ -82,6 +82,8 @@ def test_a_single_world_run_draws_its_own_world(single_world_run, tmp_path):
     written = plot_run(single_world_run, tmp_path / "out")
     names = [p.name for p in written]
     assert FIGURE_FILES["worlds"] in names and FIGURE_FILES["training_worlds"] not in names
+    width, _ = png_size(tmp_path / "out" / FIGURE_FILES["worlds"])
+    assert width <= 500  # one world: a thumbnail, not a poster
 
 
 def test_a_directory_that_is_not_a_run_is_a_run_error(tmp_path):

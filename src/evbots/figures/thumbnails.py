@@ -33,17 +33,19 @@ def _label(world: World) -> str:
 
 
 def make_thumbnails_figure(worlds: Sequence[World | str], title: str | None = None,
-                           width: float = 12.0) -> Figure:
+                           width: float | None = None) -> Figure:
     """One row of world thumbnails at a common scale (Fig 5.1, 6.1); not saved.
 
-    ``width`` is the figure's width in inches; the panels share it in proportion to the
-    worlds' widths. ``fig.axes[i]`` shows ``worlds[i]`` with x and y limits equal to the
-    world's size in inches.
+    ``width`` is the figure's width in inches (default: about 3 in per 144-in world, within
+    3.5-12 in); the panels share it in proportion to the worlds' widths. ``fig.axes[i]``
+    shows ``worlds[i]`` with x and y limits equal to the world's size in inches.
     """
     ws = [w if isinstance(w, World) else load_world(w) for w in worlds]
     if not ws:
         raise ValueError("no worlds to draw")
     total = sum(w.width for w in ws)
+    if width is None:
+        width = min(max(3.2 * total / 144.0, 3.5), 12.0)
     gap = 0.12 * total / len(ws)  # blank space between panels, in world inches
     scale = width / (total + gap * (len(ws) - 1))  # paper inches per world inch
     tallest = max(w.height for w in ws)
@@ -69,7 +71,7 @@ def make_thumbnails_figure(worlds: Sequence[World | str], title: str | None = No
 
 
 def plot_worlds(worlds: Sequence[World | str], path: str | Path, title: str | None = None,
-                width: float = 12.0) -> Path:
+                width: float | None = None) -> Path:
     """Write the thumbnails of ``worlds`` to ``path``."""
     path = Path(path)
     save(make_thumbnails_figure(worlds, title=title, width=width), path)
@@ -84,4 +86,4 @@ def plot_training_worlds(path: str | Path) -> Path:
 
 def plot_test_worlds(path: str | Path) -> Path:
     """Fig 6.1: the three testing worlds ``test1`` … ``test3``."""
-    return plot_worlds(TEST_WORLDS, path, title="Testing worlds (Fig 6.1)", width=9.0)
+    return plot_worlds(TEST_WORLDS, path, title="Testing worlds (Fig 6.1)")
