@@ -407,3 +407,12 @@ def test_compiled_caster_agrees_with_reference_in_every_kind_of_builtin_world(na
         d_ref, k_ref = observe_reference(w, ox, oy, heading, *objs)
         np.testing.assert_allclose(d, d_ref, rtol=0, atol=TOL)
         np.testing.assert_array_equal(k, k_ref)
+
+
+def test_serial_and_parallel_batch_kernels_give_identical_inputs():
+    w = load_world("test3")
+    poses, goals = placements(w, 7, seed=13)
+    active = np.array([True, False, True, True, True, False, True])
+    a = sense_inputs(w, poses, goals, active, parallel=True)
+    b = sense_inputs(w, poses, goals, active, parallel=False)
+    np.testing.assert_array_equal(a, b)

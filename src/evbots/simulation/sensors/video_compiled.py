@@ -22,7 +22,8 @@ code; ``W`` stands for the seven leading :meth:`WallIndex.kernel_args` arguments
 * :func:`sense_robot_inputs` ``(W, poses_g, goals_g, r, robot_radius, goal_radius,
   cos_off, sin_off, bounds, max_range, out, scratch, kind, obj, obj_kind)``: serial, the
   ``5·n_groups`` team-view inputs of one robot into ``out``.
-* :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games).
+* :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games);
+  :func:`sense_inputs_batch_serial`: the same single-threaded.
 
 Python wrappers validate once: :func:`sense_inputs`, :func:`sense_rays`, :func:`observe`.
 """
@@ -43,7 +44,7 @@ from evbots.worlds.world import World
 
 __all__ = [
     "cast_directions", "make_scratch", "observe", "observe_rays", "sense_inputs",
-    "sense_inputs_batch", "sense_rays",
+    "sense_inputs_batch", "sense_inputs_batch_serial", "sense_rays",
     "sense_rays_batch", "sense_robot_inputs", "sense_robot_rays",
 ]
 
@@ -167,6 +168,28 @@ def sense_rays_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
                 kind_out[g, r, k] = kind[k]
 
 
+@kernel
+def sense_inputs_batch_serial(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
+                              n_tiles_y: int, tile_size: float, width: float, height: float,
+                              poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
+                              robot_radius: float, goal_radius: float,
+                              cos_off: np.ndarray, sin_off: np.ndarray, bounds: np.ndarray,
+                              max_range: float, out: np.ndarray) -> None:
+    """Single-threaded twin of :func:`sense_inputs_batch` (same arguments, same results;
+    for one-process-per-core runs and for calling from other serial kernels)."""
+    n_robots = poses.shape[1]
+    scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0],
+                                                n_robots - 1 + goals.shape[1])
+    for g in range(poses.shape[0]):
+        if not active[g]:
+            continue
+        for r in range(n_robots):
+            sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                               height, poses[g], goals[g], r, robot_radius, goal_radius,
+                               cos_off, sin_off, bounds, max_range, out[g, r], scratch,
+                               kind, obj, obj_kind)
+
+
 def _index(world_or_index: World | WallIndex) -> WallIndex:
     if isinstance(world_or_index, WallIndex):
         return world_or_index
@@ -175,7 +198,7 @@ def _index(world_or_index: World | WallIndex) -> WallIndex:
 
 def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
                  active: np.ndarray | None = None, params: SimParams = _DEFAULT,
-                 out: np.ndarray | None = None) -> np.ndarray:
+                 out: np.ndarray | None = None, parallel: bool = True) -> np.ndarray:
     """Team-view inputs float64 ``(G, R, 5·n_groups)`` of all robots (SPEC 5.1).
 
     Args:
@@ -185,6 +208,8 @@ def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
         params: ray count, group count, field of view, range and radii.
         out: optional output array (C-contiguous float64 of the right shape); a new
             array of ones is made if omitted.
+        parallel: ``prange`` over games (default) or the single-threaded kernel; the
+            results are identical.
     """
     poses, goals, active = check_state(poses, goals, active)
     idx = _index(world)
@@ -197,9 +222,9 @@ def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
         raise ValueError(f"out must be a writeable C-contiguous float64 {(g, r, n_in)} array")
     cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
     bounds = group_bounds(params.n_rays, params.n_groups)
-    sense_inputs_batch(*idx.kernel_args(), poses, goals, active, params.robot_radius,
-                       params.goal_radius, cos_off, sin_off, bounds, params.sensor_range,
-                       out)
+    run = sense_inputs_batch if parallel else sense_inputs_batch_serial
+    run(*idx.kernel_args(), poses, goals, active, params.robot_radius, params.goal_radius,
+        cos_off, sin_off, bounds, params.sensor_range, out)
     return out
 
 
