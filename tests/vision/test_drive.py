@@ -260,3 +260,30 @@ def test_drive_over_a_recorded_game_matches_simulator_and_python_api(game_record
         left, right = step(net, x_cam, history)
         assert (rec["left"], rec["right"]) == (clip_command(float(left)),
                                                clip_command(float(right)))
+
+
+def test_population_files_drive_the_chosen_network(recording, tmp_path):
+    from evbots.networks.files import save_population
+
+    folder, _, net, _ = recording
+    other = random_network(np.random.default_rng(8), 150, 6)
+    pop = tmp_path / "pop.evnet"
+    save_population(pop, [other, net])
+    by_index = CliRunner().invoke(_app(), [f"{pop}#1", "--images", str(folder)])
+    as_json = CliRunner().invoke(_app(), [str(recording[1]), "--images", str(folder)])
+    first = CliRunner().invoke(_app(), [str(pop), "--images", str(folder)])
+    assert by_index.exit_code == as_json.exit_code == first.exit_code == 0
+    assert by_index.output == as_json.output
+    assert first.output != by_index.output
+    missing = CliRunner().invoke(_app(), [f"{pop}#5", "--images", str(folder)])
+    assert missing.exit_code == 2 and "no #5" in missing.stderr
+
+
+def test_a_network_without_150_inputs_is_refused(recording, tmp_path):
+    folder = recording[0]
+    small = tmp_path / "small.json"
+    save_network_json(small, random_network(np.random.default_rng(1), 10, 3))
+    res = CliRunner().invoke(_app(), [str(small), "--images", str(folder)])
+    assert res.exit_code == 2
+    assert "has 10 inputs; the video pipeline gives 150" in res.stderr
+    assert res.stdout == ""
