@@ -143,6 +143,9 @@ TURN_GAIN = 0.6
 MAX_TURN_DIFF = 1.2
 #: Behaviour 1: forward speed (command) when homing on the opponent goal.
 HOME_SPEED = 1.0
+#: Behaviour 1: obstacle points nearer than the goal are passed at least this far (in)
+#: from the robot's centre line (robot radius 3 in + 1.5 in).
+PASS_MARGIN_IN = 4.5
 #: Behaviour 2: own goal nearer than this (x 60 in = 24 in) makes the robot turn away.
 OWN_GOAL_RANGE = 0.4
 #: Behaviours 2 and 5: aim this far (radians, 35 deg) past the object, on its far side.
@@ -193,17 +196,28 @@ ESCAPE_MAX_DEG = 270.0
 ESCAPE_STEP_DEG = 90.0
 #: Behaviours 7 and 8 (exploration): every ``RUN_STEPS`` steps of moving, the robot looks
 #: around: ``SCAN_VIEWS`` views ``SCAN_STEP_DEG`` apart (8 x 45 deg covers 360 deg with a
-#: 48 deg field of view), spinning in place between them, then turns to the view whose
-#: centre groups ``CENTRE_FIRST..CENTRE_LAST`` (+-6 deg) reach farthest and follows it.
+#: 48 deg field of view), spinning in place between them. In each view every window of
+#: ``OPENING_GROUPS`` neighbouring groups (8 deg) is an opening as deep as its nearest
+#: wall, robot or own goal; the robot then turns to the best opening seen (score below)
+#: and drives on through it.
 RUN_STEPS = 20
 SCAN_VIEWS = 8
 SCAN_STEP_DEG = 45.0
-CENTRE_FIRST, CENTRE_LAST = 11, 18
-#: The views behind the robot (135, 180, 225 deg: where it came from) count this much
-#: shorter (x 60 in), and every view up to ``SCAN_NOISE`` (x 60 in) longer at random (the
-#: step's uniform), so that equal openings are chosen at random.
-BACK_PENALTY = 0.15
+OPENING_GROUPS = 5
+#: Every opening scores up to ``SCAN_NOISE`` (x 60 in) more at random (the step's
+#: uniform), so that equal openings are chosen at random.
 SCAN_NOISE = 0.05
+#: Turns to the chosen opening smaller than this (radians, 2 deg) are skipped.
+MIN_TURN = 2.0 * math.pi / 180.0
+#: Exploration heading: the robot keeps its own heading by dead reckoning (eq 4.2 on its
+#: own last commands, skipped when its readings show it did not move), and a preferred
+#: direction, drawn at random every ``PREF_STEPS`` steps. A view scores its depth plus
+#: ``PREF_WEIGHT`` x cos(view heading - preferred direction), so each robot pushes on
+#: through the maze in its own direction instead of bouncing inside one room.
+PREF_STEPS = 80
+PREF_WEIGHT = 0.5
+#: Wheel base and wheel speed of eq 4.2 (SPEC 4), for the dead reckoning.
+WHEEL_BASE_IN = 5.0
 #: Spin command turning ``phi`` radians in place: asin(8 c / 5) = phi (eq 4.2).
 SPIN_PER_RADIAN_SIN = 5.0 / 8.0
 #: Radians per degree (one multiplication, the same in Python and in the kernels).
@@ -213,9 +227,10 @@ DEG = math.pi / 180.0
 M_PREV_SUM, M_PREV_MOMENT, M_UNCHANGED = 0, 1, 2
 M_BACKUP_LEFT, M_SPIN_LEFT, M_ESCAPE_SPIN, M_SOFT = 3, 4, 5, 6
 M_SPIN_DIR, M_BLOCK, M_COOLDOWN = 7, 8, 9
-M_RUN_LEFT, M_SCAN_STEP, M_SCAN_BEST, M_SCAN_BEST_K = 10, 11, 12, 13
+M_RUN_LEFT, M_SCAN_STEP, M_SCAN_BEST, M_SCAN_TARGET = 10, 11, 12, 13
+M_HEADING, M_PREF, M_PREF_LEFT, M_LAST_LEFT, M_LAST_RIGHT = 14, 15, 16, 17, 18
 #: Numbers of memory per robot.
-MEMORY_SIZE = 14
+MEMORY_SIZE = 19
 
 #: Behaviour codes (returned by :func:`kb_behaviour_reference` for tests and replays).
 B_HOME, B_OWN_GOAL, B_TEAMMATE, B_BLOCK, B_AVOID_ENEMY = 1, 2, 3, 4, 5
@@ -293,10 +308,81 @@ def _nearest(x: np.ndarray, g: int) -> float:
                float(x[OWN_GOAL + g]))
 
 
+def _wrap(a: float) -> float:
+    """Angle ``a`` (radians) wrapped into (-pi, pi]."""
+    while a > math.pi:
+        a -= 2.0 * math.pi
+    while a <= -math.pi:
+        a += 2.0 * math.pi
+    return a
+
+
+def _best_opening(x: np.ndarray, heading: float, pref: float,
+                  uniform: float) -> tuple[float, float]:
+    """The best opening of this view: (score, heading of its centre), see the constants."""
+    best, target = -1.0e9, heading
+    for w in range(N_GROUPS - OPENING_GROUPS + 1):
+        depth = SEEN
+        for g in range(w, w + OPENING_GROUPS):
+            depth = min(depth, _nearest(x, g))
+        centre = heading + 0.5 * (float(GROUP_BEARING[w])
+                                  + float(GROUP_BEARING[w + OPENING_GROUPS - 1]))
+        score = depth * (1.0 + PREF_WEIGHT * math.cos(centre - pref)) + SCAN_NOISE * uniform
+        if score > best:
+            best, target = score, centre
+    return best, target
+
+
+def _home_path(x: np.ndarray, theta: float, goal: float) -> tuple[float, float]:
+    """Behaviour 1's bearing and clearance: aim at the goal (bearing ``theta``, reading
+    ``goal``) but pass every nearer obstacle point (wall corner, robot) by
+    ``PASS_MARGIN_IN`` on its side away from the goal line, so that the robot's body clears
+    corners the rays to the goal slip past. Returns (bearing, reading of the nearest
+    obstacle left on the chosen path)."""
+    lo, hi = -math.pi, math.pi
+    for g in range(N_GROUPS):
+        v = _nearest(x, g)
+        if v >= goal:
+            continue
+        b = float(GROUP_BEARING[g])
+        r = v * RANGE_IN
+        if r * abs(math.sin(b - theta)) >= PASS_MARGIN_IN:
+            continue
+        half = math.asin(min(1.0, PASS_MARGIN_IN / r))
+        if b <= theta:
+            lo = max(lo, b + half)
+        else:
+            hi = min(hi, b - half)
+    target = theta if lo <= hi else 0.5 * (lo + hi)
+    target = max(lo, min(hi, target)) if lo <= hi else target
+    clear = SEEN
+    for g in range(N_GROUPS):
+        v = _nearest(x, g)
+        if v * RANGE_IN * abs(math.sin(float(GROUP_BEARING[g]) - target)) < PASS_MARGIN_IN:
+            clear = min(clear, v)
+    return target, clear
+
+
+def _turn_of(left: float, right: float) -> float:
+    """Heading change of commands ``(left, right)`` in one unblocked step (eq 4.2)."""
+    big_l, big_r = left * STEP_IN, right * STEP_IN
+    alpha = math.asin(max(-1.0, min(1.0, (big_r - big_l) / WHEEL_BASE_IN)))
+    big_m = big_r if abs(big_r) >= abs(big_l) else big_l
+    beta = 0.0 if big_m == 0.0 else (0.5 * (big_r + big_l) / big_m) * alpha
+    return alpha + beta
+
+
 def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
                            uniform: float) -> tuple[float, float, int]:
     """:func:`kb_act_reference` that also returns the code of the behaviour that acted
     (1-9 of Table 6.1; 71 = a look-around view, 72 = the turn after it, both part of 7)."""
+    left, right, code = _decide(inputs, memory, uniform)
+    memory[M_LAST_LEFT] = left
+    memory[M_LAST_RIGHT] = right
+    return left, right, code
+
+
+def _decide(inputs: np.ndarray, memory: np.ndarray, uniform: float) -> tuple[float, float, int]:
     x = inputs
     walls = [float(v) for v in x[WALL:WALL + N_GROUPS]]
 
@@ -316,6 +402,13 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
     memory[M_PREV_SUM] = static_sum
     memory[M_PREV_MOMENT] = moment
     memory[M_COOLDOWN] = max(0.0, memory[M_COOLDOWN] - 1.0)
+    # dead reckoning of the heading, and the preferred exploration direction
+    if memory[M_UNCHANGED] == 0.0:
+        memory[M_HEADING] += _turn_of(memory[M_LAST_LEFT], memory[M_LAST_RIGHT])
+    memory[M_PREF_LEFT] -= 1.0
+    if memory[M_PREF_LEFT] < 0.0:
+        memory[M_PREF] = 2.0 * math.pi * uniform
+        memory[M_PREF_LEFT] = float(PREF_STEPS)
 
     # --- behaviour 9, response: start an escape, or continue one (not pre-empted).
     rotating = memory[M_BACKUP_LEFT] > 0.0 or memory[M_SPIN_LEFT] > 0.0
@@ -339,13 +432,15 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
     wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
 
     # --- 1: the opponent goal is seen: home in on it (ends any look-around).
-    n, theta, _ = _seen(x, OPP_GOAL)
+    n, theta, near = _seen(x, OPP_GOAL)
     if n:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
         memory[M_SCAN_STEP] = 0.0
         memory[M_SPIN_LEFT] = 0.0
-        left, right = _steer(theta, min(HOME_SPEED, cap))
+        target, path_clear = _home_path(x, theta, near)
+        path_cap = max(0.0, (path_clear * RANGE_IN - CONTACT_IN) / STEP_IN)
+        left, right = _steer(target, min(HOME_SPEED, path_cap))
         return left, right, B_HOME
 
     # --- 7 (exploration, continued): a turn to the chosen view, or the look-around itself.
@@ -356,26 +451,19 @@ def kb_behaviour_reference(inputs: np.ndarray, memory: np.ndarray,
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
         k = memory[M_SCAN_STEP]  # the view index 0..SCAN_VIEWS-1
-        depth = SEEN
-        for g in range(CENTRE_FIRST, CENTRE_LAST + 1):
-            depth = min(depth, _nearest(x, g))
-        if k == 3.0 or k == 4.0 or k == 5.0:
-            depth -= BACK_PENALTY
-        depth += SCAN_NOISE * uniform
-        if k == 0.0 or depth > memory[M_SCAN_BEST]:
-            memory[M_SCAN_BEST] = depth
-            memory[M_SCAN_BEST_K] = k
+        best, target = _best_opening(x, memory[M_HEADING], memory[M_PREF], uniform)
+        if k == 0.0 or best > memory[M_SCAN_BEST]:
+            memory[M_SCAN_BEST] = best
+            memory[M_SCAN_TARGET] = target
         if k < SCAN_VIEWS - 1:
             memory[M_SCAN_STEP] = k + 1.0
             c = SPIN_PER_RADIAN_SIN * math.sin(SCAN_STEP_DEG * DEG)
             return -c, c, B_SCAN
         memory[M_SCAN_STEP] = 0.0
         memory[M_RUN_LEFT] = float(RUN_STEPS)
-        delta = (memory[M_SCAN_BEST_K] - (SCAN_VIEWS - 1)) * SCAN_STEP_DEG
-        if delta < -180.0:
-            delta += 360.0
-        if delta != 0.0:
-            _plan_rotation(memory, abs(delta), 1.0 if delta > 0.0 else -1.0, 0, True)
+        delta = _wrap(memory[M_SCAN_TARGET] - memory[M_HEADING])
+        if abs(delta) > MIN_TURN:
+            _plan_rotation(memory, abs(delta) / DEG, 1.0 if delta > 0.0 else -1.0, 0, True)
             left, right = _rotation_step(memory)
             return left, right, B_TURN
     memory[M_RUN_LEFT] -= 1.0
@@ -529,8 +617,85 @@ def _k_nearest(x: np.ndarray, g: int) -> float:
 
 
 @kernel
+def _k_wrap(a: float) -> float:
+    while a > math.pi:
+        a -= 2.0 * math.pi
+    while a <= -math.pi:
+        a += 2.0 * math.pi
+    return a
+
+
+@kernel
+def _k_best_opening(x: np.ndarray, heading: float, pref: float, uniform: float,
+                    bearing: np.ndarray) -> tuple[float, float]:
+    best = -1.0e9
+    target = heading
+    for w in range(N_GROUPS - OPENING_GROUPS + 1):
+        depth = SEEN
+        for g in range(w, w + OPENING_GROUPS):
+            v = _k_nearest(x, g)
+            if v < depth:
+                depth = v
+        centre = heading + 0.5 * (bearing[w] + bearing[w + OPENING_GROUPS - 1])
+        score = depth * (1.0 + PREF_WEIGHT * math.cos(centre - pref)) + SCAN_NOISE * uniform
+        if score > best:
+            best = score
+            target = centre
+    return best, target
+
+
+@kernel
+def _k_home_path(x: np.ndarray, theta: float, goal: float,
+                 bearing: np.ndarray) -> tuple[float, float]:
+    lo = -math.pi
+    hi = math.pi
+    for g in range(N_GROUPS):
+        v = _k_nearest(x, g)
+        if v >= goal:
+            continue
+        b = bearing[g]
+        r = v * RANGE_IN
+        if r * abs(math.sin(b - theta)) >= PASS_MARGIN_IN:
+            continue
+        half = math.asin(min(1.0, PASS_MARGIN_IN / r))
+        if b <= theta:
+            lo = max(lo, b + half)
+        else:
+            hi = min(hi, b - half)
+    target = theta if lo <= hi else 0.5 * (lo + hi)
+    if lo <= hi:
+        target = max(lo, min(hi, target))
+    clear = SEEN
+    for g in range(N_GROUPS):
+        v = _k_nearest(x, g)
+        if v * RANGE_IN * abs(math.sin(bearing[g] - target)) < PASS_MARGIN_IN:
+            if v < clear:
+                clear = v
+    return target, clear
+
+
+@kernel
+def _k_turn_of(left: float, right: float) -> float:
+    big_l = left * STEP_IN
+    big_r = right * STEP_IN
+    alpha = math.asin(max(-1.0, min(1.0, (big_r - big_l) / WHEEL_BASE_IN)))
+    big_m = big_r if abs(big_r) >= abs(big_l) else big_l
+    beta = 0.0 if big_m == 0.0 else (0.5 * (big_r + big_l) / big_m) * alpha
+    return alpha + beta
+
+
+@kernel
 def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
            bearing: np.ndarray) -> int:
+    code = _k_decide(x, mem, uniform, out, bearing)
+    mem[M_LAST_LEFT] = out[0]
+    mem[M_LAST_RIGHT] = out[1]
+    return code
+
+
+@kernel
+def _k_decide(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
+              bearing: np.ndarray) -> int:
     # behaviour 9, detection
     static_sum = 0.0
     for i in range(WALL, WALL + N_GROUPS):
@@ -557,6 +722,12 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
     mem[M_PREV_SUM] = static_sum
     mem[M_PREV_MOMENT] = moment
     mem[M_COOLDOWN] = max(0.0, mem[M_COOLDOWN] - 1.0)
+    if mem[M_UNCHANGED] == 0.0:
+        mem[M_HEADING] += _k_turn_of(mem[M_LAST_LEFT], mem[M_LAST_RIGHT])
+    mem[M_PREF_LEFT] -= 1.0
+    if mem[M_PREF_LEFT] < 0.0:
+        mem[M_PREF] = 2.0 * math.pi * uniform
+        mem[M_PREF_LEFT] = float(PREF_STEPS)
 
     # behaviour 9, response
     rotating = mem[M_BACKUP_LEFT] > 0.0 or mem[M_SPIN_LEFT] > 0.0
@@ -589,7 +760,9 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
         mem[M_BLOCK] = 0.0
         mem[M_SCAN_STEP] = 0.0
         mem[M_SPIN_LEFT] = 0.0
-        _k_steer(theta, min(HOME_SPEED, cap), out)
+        target, path_clear = _k_home_path(x, theta, near, bearing)
+        path_cap = max(0.0, (path_clear * RANGE_IN - CONTACT_IN) / STEP_IN)
+        _k_steer(target, min(HOME_SPEED, path_cap), out)
         return B_HOME
 
     # 7 (exploration): turn to the chosen view, or look around
@@ -600,17 +773,10 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
         k = mem[M_SCAN_STEP]
-        depth = SEEN
-        for g in range(CENTRE_FIRST, CENTRE_LAST + 1):
-            v = _k_nearest(x, g)
-            if v < depth:
-                depth = v
-        if k == 3.0 or k == 4.0 or k == 5.0:
-            depth -= BACK_PENALTY
-        depth += SCAN_NOISE * uniform
-        if k == 0.0 or depth > mem[M_SCAN_BEST]:
-            mem[M_SCAN_BEST] = depth
-            mem[M_SCAN_BEST_K] = k
+        best, target = _k_best_opening(x, mem[M_HEADING], mem[M_PREF], uniform, bearing)
+        if k == 0.0 or best > mem[M_SCAN_BEST]:
+            mem[M_SCAN_BEST] = best
+            mem[M_SCAN_TARGET] = target
         if k < SCAN_VIEWS - 1:
             mem[M_SCAN_STEP] = k + 1.0
             c = SPIN_PER_RADIAN_SIN * math.sin(SCAN_STEP_DEG * DEG)
@@ -619,11 +785,9 @@ def _k_act(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
             return B_SCAN
         mem[M_SCAN_STEP] = 0.0
         mem[M_RUN_LEFT] = float(RUN_STEPS)
-        delta = (mem[M_SCAN_BEST_K] - (SCAN_VIEWS - 1)) * SCAN_STEP_DEG
-        if delta < -180.0:
-            delta += 360.0
-        if delta != 0.0:
-            _k_plan_rotation(mem, abs(delta), 1.0 if delta > 0.0 else -1.0, 0, True)
+        delta = _k_wrap(mem[M_SCAN_TARGET] - mem[M_HEADING])
+        if abs(delta) > MIN_TURN:
+            _k_plan_rotation(mem, abs(delta) / DEG, 1.0 if delta > 0.0 else -1.0, 0, True)
             _k_rotation_step(mem, out)
             return B_TURN
     mem[M_RUN_LEFT] -= 1.0
