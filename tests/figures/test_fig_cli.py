@@ -16,13 +16,14 @@ runner = CliRunner()
 
 def test_plot_prints_the_files_written_and_the_skipped_ones(tiny_run, tmp_path):
     out = tmp_path / "figs"
-    r = runner.invoke(app, ["plot", str(tiny_run), "--out", str(out)])
+    r = runner.invoke(app, ["plot", str(tiny_run), "--out", str(out),
+                            "--only", "training, sweep,test_worlds"])
     assert r.exit_code == 0, r.output
-    assert r.stdout.splitlines() == [str(out / FIGURE_FILES[k]) for k in (
-        "training", "network_size", "best_network", "training_worlds", "test_worlds")]
-    assert r.stderr.splitlines()[0] == f"skipped: {FIGURE_FILES['populations']}: no " \
-                                       "sweep/fig6_2.json"
-    assert all((out / name).is_file() for name in r.stdout.splitlines())
+    assert r.stdout.splitlines() == [str(out / FIGURE_FILES["training"]),
+                                     str(out / FIGURE_FILES["test_worlds"])]
+    assert r.stderr == f"skipped: {FIGURE_FILES['sweep']}: no sweep/fig6_3.json\n"
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [FIGURE_FILES["training"], FIGURE_FILES["test_worlds"]])
 
 
 def test_plot_of_a_bad_directory_is_one_line_and_status_2(tmp_path):
@@ -39,3 +40,11 @@ def test_plot_into_an_unwritable_place_is_one_line_and_status_2(tiny_run, tmp_pa
     assert r.exit_code == 2
     assert r.stderr.startswith(f"error: {blocker / 'figs'}: cannot write figures")
     assert len(r.stderr.splitlines()) == 1
+
+
+def test_plot_only_unknown_figure_is_one_line_and_status_2(tiny_run, tmp_path):
+    r = runner.invoke(app, ["plot", str(tiny_run), "--out", str(tmp_path / "o"),
+                            "--only", "training,nope"])
+    assert r.exit_code == 2
+    assert r.stderr.startswith("error: --only: unknown figure(s) nope; known: training,")
+    assert not (tmp_path / "o").exists()

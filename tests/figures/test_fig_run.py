@@ -59,10 +59,11 @@ def test_a_malformed_sweep_file_is_skipped_with_its_fault(tiny_run, tmp_path):
     shutil.copytree(tiny_run, run)
     write_json(run / "sweep/fig6_4.json", {"world": "test3", "generations": [50]})
     skipped: list[str] = []
-    written = plot_run(run, tmp_path / "out", skipped=skipped)
-    assert FIGURE_FILES["final"] not in [p.name for p in written]
-    assert f"{FIGURE_FILES['final']}: {run / 'sweep/fig6_4.json'}: 'final_generation' must " \
-           "be an integer" in skipped
+    written = plot_run(run, tmp_path / "out", only={"final", "sweep"}, skipped=skipped)
+    assert written == []
+    assert skipped == [f"{FIGURE_FILES['sweep']}: no sweep/fig6_3.json",
+                       f"{FIGURE_FILES['final']}: {run / 'sweep/fig6_4.json'}: "
+                       "'final_generation' must be an integer"]
 
 
 def test_a_run_without_generations_still_gets_its_world_figures(tiny_run, tmp_path):
@@ -79,11 +80,17 @@ def test_a_run_without_generations_still_gets_its_world_figures(tiny_run, tmp_pa
 
 
 def test_a_single_world_run_draws_its_own_world(single_world_run, tmp_path):
-    written = plot_run(single_world_run, tmp_path / "out")
-    names = [p.name for p in written]
-    assert FIGURE_FILES["worlds"] in names and FIGURE_FILES["training_worlds"] not in names
+    written = plot_run(single_world_run, tmp_path / "out", only={"worlds", "training_worlds"})
+    assert [p.name for p in written] == [FIGURE_FILES["worlds"]]
     width, _ = png_size(tmp_path / "out" / FIGURE_FILES["worlds"])
     assert width <= 500  # one world: a thumbnail, not a poster
+
+
+def test_only_draws_the_named_figures_and_refuses_unknown_names(tiny_run, tmp_path):
+    written = plot_run(tiny_run, tmp_path / "out", only=["test_worlds", "training"])
+    assert [p.name for p in written] == [FIGURE_FILES["training"], FIGURE_FILES["test_worlds"]]
+    with pytest.raises(ValueError, match="unknown figure\\(s\\) bogus; known: training,"):
+        plot_run(tiny_run, tmp_path / "out", only=["bogus"])
 
 
 def test_a_directory_that_is_not_a_run_is_a_run_error(tmp_path):

@@ -19,15 +19,25 @@ def plot(
     out: Path = typer.Option(..., "--out", "-o", help="Folder to write the PNG files into."),
     proportions: bool = typer.Option(
         False, "--proportions", help="Bar figures as shares of the games, not counts."),
+    only: str = typer.Option(
+        "", "--only", help="Comma-separated figures to draw (default all): training, "
+        "network_size, best_network, training_worlds, worlds, test_worlds, populations, "
+        "sweep, final."),
 ) -> None:
     """Draw a run's figures: training curves (Fig 5.2-5.5), world thumbnails (Fig 5.1, 6.1),
     its best network, and the bars of Fig 6.2-6.4 when sweep/*.json exist."""
     from evbots.evolution.run import RunError
-    from evbots.figures.run_figures import plot_run
+    from evbots.figures.run_figures import FIGURE_FILES, plot_run
 
+    keys = [k.strip() for k in only.split(",") if k.strip()] or None
+    unknown = sorted(set(keys or ()) - set(FIGURE_FILES))
+    if unknown:
+        typer.echo(f"error: --only: unknown figure(s) {', '.join(unknown)}; known: "
+                   f"{', '.join(FIGURE_FILES)}", err=True)
+        raise typer.Exit(2)
     skipped: list[str] = []
     try:
-        written = plot_run(run_dir, out, proportions=proportions, skipped=skipped)
+        written = plot_run(run_dir, out, proportions=proportions, only=keys, skipped=skipped)
     except RunError as exc:
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(2) from None

@@ -25,7 +25,7 @@ configuration) is an error: :class:`~evbots.evolution.run.RunError`, one line.
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from pathlib import Path
 
 from evbots.evolution.run import RunError, load_run_config
@@ -57,19 +57,27 @@ SWEEP_FILES = {"populations": "sweep/fig6_2.json", "sweep": "sweep/fig6_3.json",
 
 
 def plot_run(run_dir: str | Path, out_dir: str | Path, *, proportions: bool = False,
+             only: Collection[str] | None = None,
              skipped: list[str] | None = None) -> list[Path]:
     """Write every figure available from the run in ``run_dir`` into ``out_dir`` (created
     if needed); return the files written, in the order of the module table.
 
     Args:
         proportions: bar figures show shares of the games instead of counts.
-        skipped: if given, receives one line per figure left out and why.
+        only: draw only these figures (keys of :data:`FIGURE_FILES`); default all.
+        skipped: if given, receives one line per figure left out for want of data, and why
+            (figures left out by ``only`` are not listed).
 
     Raises:
         RunError: ``run_dir`` is not a run directory.
+        ValueError: ``only`` names an unknown figure.
         OSError: ``out_dir`` cannot be created.
     """
     run_dir, out_dir = Path(run_dir), Path(out_dir)
+    wanted = set(FIGURE_FILES) if only is None else set(only)
+    if wanted - set(FIGURE_FILES):
+        raise ValueError(f"unknown figure(s) {', '.join(sorted(wanted - set(FIGURE_FILES)))}"
+                         f"; known: {', '.join(FIGURE_FILES)}")
     config = load_run_config(run_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
@@ -77,6 +85,8 @@ def plot_run(run_dir: str | Path, out_dir: str | Path, *, proportions: bool = Fa
 
     def attempt(key: str, make: Callable[[Path], Path],
                 expected: tuple[type[Exception], ...]) -> None:
+        if key not in wanted:
+            return
         path = out_dir / FIGURE_FILES[key]
         try:
             written.append(make(path))
@@ -99,6 +109,8 @@ def plot_run(run_dir: str | Path, out_dir: str | Path, *, proportions: bool = Fa
     plots = {"populations": plot_populations, "sweep": plot_sweep, "final": plot_final}
     for key, rel in SWEEP_FILES.items():
         source = run_dir / rel
+        if key not in wanted:
+            continue
         if not source.is_file():
             notes.append(f"{FIGURE_FILES[key]}: no {rel}")
             log.info("skipped %s: no %s", FIGURE_FILES[key], rel)
