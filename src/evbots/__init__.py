@@ -8,4 +8,14 @@ Fitness Selection for Evolutionary Robotics* (2003). Rooms follow the dissertati
 ``cli``.
 """
 
+import os as _os
+
+# Numba's OpenMP threads spin-wait between parallel regions by default. The game engine
+# opens a few regions per simulated step, and when the cores are shared (a laptop doing
+# other work, two pytest workers) spinning threads make every region wait for a
+# descheduled peer: a generation took 3.0 s instead of 0.47 s at load 4.5 on 2 cores.
+# Passive waiting costs little on a quiet machine. Set before Numba is first imported;
+# a value the user exported wins.
+_os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 __version__ = "0.1.0"
