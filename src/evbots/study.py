@@ -164,7 +164,7 @@ def reproduce(out: str | Path, plan: StudyPlan | None = None,
 def _figures(out: Path, log: Callable[[str], None]) -> list[Path]:
     written: list[Path] = []
     try:
-        from evbots.figures.bars import fig6_2_figure
+        from evbots.figures.bars import plot_populations
         from evbots.figures.run_figures import plot_run
     except ImportError as exc:  # pragma: no cover - figures are part of the package
         log(f"figures skipped: {exc}")
@@ -172,7 +172,7 @@ def _figures(out: Path, log: Callable[[str], None]) -> list[Path]:
     for name in PRESETS:
         written += plot_run(out / name, out / "figures" / name)
     path = out / "figures" / "fig6_2.png"
-    fig6_2_figure(json.loads((out / "fig6_2.json").read_text()), path)
+    plot_populations(out / "fig6_2.json", path)
     written.append(path)
     return written
 

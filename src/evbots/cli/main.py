@@ -16,6 +16,7 @@ from evbots.cli import (
     evolve_cmd,
     net_cmd,
     play_cmd,
+    plot_cmd,
     reproduce_cmd,
     sense_cmd,
     vision_cmd,
@@ -26,10 +27,11 @@ from evbots.controllers.errors import ControllerError
 from evbots.evolution.config import ConfigError
 from evbots.evolution.run import RunError
 from evbots.networks.genome import NetworkError
+from evbots.simulation.scene import SceneError
 from evbots.worlds import PlacementError, WorldError
 
 register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
-                    NetworkError)
+                    NetworkError, SceneError)
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
@@ -42,6 +44,7 @@ app.command("resume")(evolve_cmd.resume)
 app.add_typer(evolve_cmd.runs_app, name="runs")
 app.command("play")(play_cmd.play)
 app.command("best")(best_cmd.best)
+app.command("plot")(plot_cmd.plot)
 app.command("sweep")(best_cmd.sweep)
 app.add_typer(vision_cmd.app, name="vision")
 app.command("drive")(drive_cmd.drive)
