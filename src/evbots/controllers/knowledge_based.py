@@ -16,7 +16,9 @@ outputs                  ``(left, right)`` wheel commands in [-1, 1] (x 4 in/s)
 memory                   ``(MEMORY_SIZE,)`` float64 per robot, all zeros at game start
                          (layout below); updated in place every step
 randomness               one uniform in [0, 1) per robot per step, pre-drawn by the game
-                         engine from the game's seed; used only when an escape starts
+                         engine from the game's seed (the kernels never draw): the
+                         angle and direction of an escape, the preferred exploration
+                         direction, the noise that breaks ties between openings
 =======================  =================================================================
 
 Behaviours, in Table 6.1's order of precedence (the first applicable one acts):
@@ -25,7 +27,11 @@ Behaviours, in Table 6.1's order of precedence (the first applicable one acts):
 #    Table 6.1                               applies when / does
 ===  ======================================  ============================================
 1    enemy goal detected: home in on it      any opponent-goal group < 1: steer at the
-                                             mean bearing of the goal's groups, full speed
+                                             goal's mean bearing, shifted so that every
+                                             nearer wall or robot point is passed by
+                                             ``PASS_MARGIN_IN`` (the body clears corners
+                                             that the rays to the goal slip past); full
+                                             speed unless the path itself is blocked
 2    turn away from own goal                 own goal nearer than ``OWN_GOAL_RANGE``:
                                              steer ``AWAY_ANGLE`` past it, away from it
 3    avoid teammates, passing on the right   teammate nearer than ``TEAMMATE_RANGE``:
@@ -43,7 +49,8 @@ Behaviours, in Table 6.1's order of precedence (the first applicable one acts):
 7    avoid walls, follow corridors           some wall seen: steer to the openness-
                                              weighted mean bearing (weights: the square
                                              of reading - nearest wall), speed by the
-                                             front clearance
+                                             front clearance; every ``RUN_STEPS`` steps
+                                             a look-around (below)
 8    move forward in free space              nothing seen: full speed ahead
 9    immobilised on out-of-view objects:     static readings (walls and goals) unchanged
      rotations of random degree              for ``UNCHANGED_STEPS`` steps: back up
@@ -52,8 +59,23 @@ Behaviours, in Table 6.1's order of precedence (the first applicable one acts):
                                              ``ESCAPE_MAX_DEG``], random direction
 ===  ======================================  ============================================
 
-Behaviours 2, 3 and 5 apply only when no wall is close ahead (the robot would otherwise
-steer into it); a close wall then falls through to behaviour 6.
+Every moving behaviour caps its forward speed so that a step ends ``CONTACT_IN`` from the
+nearest wall, robot or own goal ahead; behaviours 2, 3 and 5 apply only when no wall is
+close ahead (a close wall then falls through to behaviour 6).
+
+**Exploration (part of behaviours 7 and 8; Decision).** Table 6.1 says only "follows
+corridors" and "moves forward"; a purely reactive corridor follower with a 48-degree view
+falls into closed loops inside one room of ``test3`` and misses the gaps that lead out
+(measured: it found the goal in under half of the ``test3`` games against idle robots).
+So every ``RUN_STEPS`` steps the robot looks around: eight views 45 degrees apart (a full
+circle; spinning in place never collides), in each the best *opening* (a window of
+``OPENING_GROUPS`` groups, scored by its depth, times a bonus for the robot's preferred
+direction, plus a little noise from the step's uniform); then it turns to the best
+opening and drives on. The preferred direction is drawn at random every ``PREF_STEPS``
+steps and the robot's heading is kept by dead reckoning of its own commands (eq 4.2), so
+the two teammates push out in different directions. Seeing the opponent goal ends a
+look-around at once (behaviour 1 pre-empts it). All of this uses only the robot's own
+inputs, its own past commands and the pre-drawn uniforms.
 
 **Decision (behaviour 9).** Table 6.1 lists immobilisation last, but a blocked robot's
 inputs never change, so whichever behaviour applied when it got stuck would apply for
@@ -71,7 +93,7 @@ wheel difference ``TURN_GAIN * theta`` (``TURN_GAIN`` = 0.6, slightly under 1 / 
 stable approach). A pure spin ``(-c, c)`` turns ``asin(1.6 c)`` per step and never
 collides, since the robot's disc does not move.
 
-Memory layout (``MEMORY_SIZE`` float64 per robot, zeros at the start of a game):
+Memory layout (``MEMORY_SIZE`` = 19 float64 per robot, zeros at the start of a game):
 
 =====  ====================  ==================================================
 index  name                  meaning
@@ -79,12 +101,22 @@ index  name                  meaning
 0      ``M_PREV_SUM``        sum of last step's static readings (walls, goals)
 1      ``M_PREV_MOMENT``     sum of last step's wall readings times group index
 2      ``M_UNCHANGED``       consecutive steps with unchanged static readings
-3      ``M_BACKUP_LEFT``     back-up steps of the current escape still to do
-4      ``M_SPIN_LEFT``       spin steps of the current escape still to do
-5      ``M_ESCAPE_SPIN``     signed spin command of the escape (+ = left)
-6      ``M_SPIN_DIR``        behaviour 6's committed spin direction (+1, -1, 0)
-7      ``M_BLOCK``           consecutive steps spent blocking (behaviour 4)
-8      ``M_COOLDOWN``        steps left before blocking is allowed again
+3      ``M_BACKUP_LEFT``     back-up steps of the planned rotation still to do
+4      ``M_SPIN_LEFT``       spin steps of the planned rotation still to do
+5      ``M_ESCAPE_SPIN``     signed spin command of the rotation (+ = left)
+6      ``M_SOFT``            1 if the rotation is exploration (pre-emptable)
+7      ``M_SPIN_DIR``        behaviour 6's committed spin direction (+1, -1, 0)
+8      ``M_BLOCK``           consecutive steps spent blocking (behaviour 4)
+9      ``M_COOLDOWN``        steps left before blocking is allowed again
+10     ``M_RUN_LEFT``        steps of moving left before the next look-around
+11     ``M_SCAN_STEP``       index of the next look-around view (0 = none)
+12     ``M_SCAN_BEST``       score of the best opening seen in this look-around
+13     ``M_SCAN_TARGET``     its heading (dead-reckoned, radians)
+14     ``M_HEADING``         dead-reckoned heading since the game start
+15     ``M_PREF``            preferred exploration direction (radians)
+16     ``M_PREF_LEFT``       steps until it is drawn again
+17     ``M_LAST_LEFT``       last step's left command (for the dead reckoning)
+18     ``M_LAST_RIGHT``      last step's right command
 =====  ====================  ==================================================
 
 Three implementations share this module and must agree exactly (tests check it):

@@ -57,10 +57,10 @@ HALF = N_GROUPS // 2
 WANDER_THRESHOLD = 7.5
 #: Mean wheel command of the random controller (3.1.4): the wanderer's mean command in
 #: ``maze`` (both wheels pooled), measured by :func:`measure_wanderer` (seed 0, 40 games of
-#: 400 steps, four wanderers per game).
-RANDOM_MEAN = 0.6
+#: 400 steps, four wanderers per game: mean 0.728, sd 0.265).
+RANDOM_MEAN = 0.73
 #: Standard deviation of the random controller's wheel commands (the wanderer's, pooled).
-RANDOM_SD = 0.4
+RANDOM_SD = 0.26
 
 
 # ---------------------------------------------------------------- wanderer (3.1.2)
@@ -133,3 +133,27 @@ def idle_act_batch(mask: np.ndarray, out: np.ndarray) -> None:
         if mask[i]:
             out[i, 0] = 0.0
             out[i, 1] = 0.0
+
+
+def measure_wanderer(world: str = "maze", games: int = 40, steps: int = 400,
+                     seed: int = 0) -> tuple[float, float]:
+    """Mean and standard deviation of the wanderer's wheel commands (both wheels pooled)
+    over ``games`` games of four wanderers in ``world`` (the basis of ``RANDOM_MEAN`` and
+    ``RANDOM_SD``, 3.1.4). Needs the game engine; a few seconds."""
+    from evbots.controllers.registry import CONTROLLERS
+    from evbots.game.engine import play_matches
+    from evbots.worlds import load_world, random_placement
+
+    w = load_world(world)
+    rng = np.random.default_rng(seed)
+    placements = [random_placement(w, rng) for _ in range(games)]
+    robots = np.stack([p.robots for p in placements])
+    goals = np.stack([p.goals for p in placements])
+    zeros = np.zeros(games, dtype=np.int64)
+    out = play_matches(w, robots, goals, [CONTROLLERS["wanderer"]], zeros, zeros, steps,
+                       np.arange(games, dtype=np.uint64), record=True)
+    rec = out.record
+    assert rec is not None
+    cmds = np.concatenate([rec.commands[g, :out.results.steps[g]].reshape(-1)
+                           for g in range(games)])
+    return float(cmds.mean()), float(cmds.std())
