@@ -6,8 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evbots.controllers import CONTROLLERS, KIND_NEURAL, KIND_PYTHON, get_controller
-from evbots.controllers import simple
+from evbots.controllers import CONTROLLERS, KIND_NEURAL, KIND_PYTHON, get_controller, simple
 from evbots.controllers.registry import draw_stream
 
 

@@ -1,0 +1,69 @@
+"""``evbots evaluate``: the chapter-6 evaluation tournament (SPEC 10; dissertation 6.1).
+
+``evbots evaluate CTRL [--against CTRL] [--worlds test1,test2,test3] [--pairs 120]
+[--seed 1] [--max-steps 400] [--json]`` plays, in each world, ``pairs`` seeded initial
+positions twice with the colours swapped, and reports CTRL's wins, losses and draws with
+Wilson 95 % intervals. ``--json`` prints ``{"worlds": {"test1": {...}, ...}}`` (the record
+of :func:`evbots.evaluation.stats.outcome_record`). User errors (bad controller specs,
+missing files, unknown worlds, bad values) print one line on stderr and exit with 2.
+"""
+
+from __future__ import annotations
+
+import json
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from evbots.cli.errors import fail
+
+
+def evaluate(
+    ctrl: str = typer.Argument(..., help="Controller: kb, random, wanderer, idle, "
+                               "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
+                               "run directory (DIR, DIR@GEN)."),
+    against: str = typer.Option("kb", "--against", help="The opponent (same forms)."),
+    worlds: str = typer.Option("test1,test2,test3", "--worlds",
+                               help="Comma-separated world names or files."),
+    pairs: int = typer.Option(120, "--pairs", help="Initial positions per world; each is "
+                              "played twice, colours swapped."),
+    seed: int = typer.Option(1, "--seed", help="Seed of the initial positions."),
+    max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game (steps)."),
+    json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+) -> None:
+    """Play CTRL against another controller in the test worlds (240 games each)."""
+    from evbots.controllers.errors import ControllerError
+    from evbots.evaluation.tournament import evaluate as run_evaluation
+    from evbots.worlds import PlacementError, WorldError
+
+    names = tuple(w.strip() for w in worlds.split(",") if w.strip())
+    if not names:
+        raise fail("--worlds: no world given")
+    if pairs < 1:
+        raise fail(f"--pairs must be >= 1, got {pairs}")
+    if max_steps < 1:
+        raise fail(f"--max-steps must be >= 1, got {max_steps}")
+    if seed < 0:
+        raise fail(f"--seed must be >= 0, got {seed}")
+    try:
+        from evbots.controllers.spec import parse_controller
+
+        ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
+        report = run_evaluation(ctrl_spec.resolve(), against_spec.resolve(), worlds=names,
+                                pairs=pairs, seed=seed, max_steps=max_steps)
+    except (ControllerError, WorldError, PlacementError, ValueError) as exc:
+        raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
+    if json_out:
+        typer.echo(json.dumps(report))
+        return
+    table = Table(title=f"{ctrl_spec.label} against {against_spec.label} "
+                        f"({2 * pairs} games per world, seed {seed})")
+    for col in ("world", "games", "wins", "losses", "draws", "wins 95 % CI",
+                "losses 95 % CI"):
+        table.add_column(col)
+    for name, r in report["worlds"].items():
+        table.add_row(name, str(r["games"]), str(r["wins"]), str(r["losses"]), str(r["draws"]),
+                      "{:.2f}-{:.2f}".format(*r["wins_ci95"]),
+                      "{:.2f}-{:.2f}".format(*r["losses_ci95"]))
+    Console(width=120).print(table)
