@@ -91,7 +91,8 @@ def _training_summary(run_dir: Path) -> dict[str, Any]:
                        ).fetchall()
     con.close()
     first_win = next((g for g, _, w in rows if w > 0), None)
-    left_train1 = next((g for g, world, _ in rows if world != "train1"), None)
+    left_train1 = (next((g for g, world, _ in rows if world != "train1"), None)
+                   if rows and rows[0][1] == "train1" else None)
     worlds = sorted({w for _, w, _ in rows})
     last = rows[-50:] if len(rows) >= 50 else rows
     hardest = [w for _, world, w in rows[-100:] if world == "train7"]
@@ -177,6 +178,10 @@ def _figures(out: Path, log: Callable[[str], None]) -> list[Path]:
     return written
 
 
+def _dash(value: Any, fmt: str = "") -> str:
+    return "-" if value is None else format(value, fmt)
+
+
 def _rec(r: dict[str, Any]) -> str:
     return f"{r['wins']} / {r['losses']} / {r['draws']}"
 
@@ -199,9 +204,9 @@ def report_markdown(summary: dict[str, Any], plan: StudyPlan) -> str:
     for name, pop in summary["populations"].items():
         t = pop["training"]
         hard = t["wins_train7_last_100_mean"]
-        lines.append(f"| {name} | {t['generations']} | {t['first_win']} | {t['left_train1']} "
-                     f"| {', '.join(t['worlds_reached'])} | {t['wins_last_50_mean']:.1f} | "
-                     f"{'-' if hard is None else f'{hard:.1f}'} |")
+        lines.append(f"| {name} | {t['generations']} | {_dash(t['first_win'])} | "
+                     f"{_dash(t['left_train1'])} | {', '.join(t['worlds_reached'])} | "
+                     f"{t['wins_last_50_mean']:.1f} | {_dash(hard, '.1f')} |")
     lines += ["", "![population 4 training](figures/population4/training.png)", ""]
     lines += ["## Fig 6.2: the four bests against the knowledge-based controller", "",
               f"Dissertation: {DISSERTATION['fig6_2']}.", "",
