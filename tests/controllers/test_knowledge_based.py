@@ -251,8 +251,8 @@ def test_escape_is_not_preempted_by_the_goal() -> None:
 
 
 def test_look_around_turns_to_the_deepest_opening() -> None:
-    """Eight views; only the fourth (135 deg left) has an opening; after the last view the
-    robot turns back to it (315 -> 135 deg: 180 deg)."""
+    """A look-around; only the fourth view (3 x SCAN_STEP_DEG to the left) has an opening;
+    after the last view the robot turns back to it."""
     m = new_memory(1)[0]
     m[kb.M_PREF_LEFT] = 100.0  # keep the preferred direction 0
     codes = []
@@ -265,4 +265,7 @@ def test_look_around_turns_to_the_deepest_opening() -> None:
     assert codes[:-1] == [kb.B_SCAN] * (kb.SCAN_VIEWS - 1)
     assert codes[-1] == kb.B_TURN
     target = m[kb.M_SCAN_TARGET]
-    assert abs(((target - 3 * np.pi / 4) + np.pi) % (2 * np.pi) - np.pi) < 0.05
+    expected = 3 * np.radians(kb.SCAN_STEP_DEG)
+    assert abs(((target - expected) + np.pi) % (2 * np.pi) - np.pi) < 0.05
+    left, right, code = kb_behaviour_reference(x, m, 0.0)  # the turn goes on
+    assert code == kb.B_TURN

@@ -67,8 +67,9 @@ close ahead (a close wall then falls through to behaviour 6).
 corridors" and "moves forward"; a purely reactive corridor follower with a 48-degree view
 falls into closed loops inside one room of ``test3`` and misses the gaps that lead out
 (measured: it found the goal in under half of the ``test3`` games against idle robots).
-So every ``RUN_STEPS`` steps the robot looks around: eight views 45 degrees apart (a full
-circle; spinning in place never collides), in each the best *opening* (a window of
+So every ``RUN_STEPS`` steps the robot looks around: six views 60 degrees apart (nearly a
+full circle with the 48-degree view; spinning in place never collides), in each the best
+*opening* (a window of
 ``OPENING_GROUPS`` groups, scored by its depth, times a bonus for the robot's preferred
 direction, plus a little noise from the step's uniform); then it turns to the best
 opening and drives on. The preferred direction is drawn at random every ``PREF_STEPS``
@@ -227,14 +228,15 @@ ESCAPE_MAX_DEG = 270.0
 #: Behaviour 9: largest rotation per step (a spin of command 0.625 turns 90 deg).
 ESCAPE_STEP_DEG = 90.0
 #: Behaviours 7 and 8 (exploration): every ``RUN_STEPS`` steps of moving, the robot looks
-#: around: ``SCAN_VIEWS`` views ``SCAN_STEP_DEG`` apart (8 x 45 deg covers 360 deg with a
-#: 48 deg field of view), spinning in place between them. In each view every window of
+#: around: ``SCAN_VIEWS`` views ``SCAN_STEP_DEG`` apart (6 x 48 deg of view: 288 of 360 deg,
+#: in two fewer steps than 8 x 45; measured better in ``test3``), spinning in place between
+#: them. In each view every window of
 #: ``OPENING_GROUPS`` neighbouring groups (8 deg) is an opening as deep as its nearest
 #: wall, robot or own goal; the robot then turns to the best opening seen (score below)
 #: and drives on through it.
-RUN_STEPS = 20
-SCAN_VIEWS = 8
-SCAN_STEP_DEG = 45.0
+RUN_STEPS = 15
+SCAN_VIEWS = 6
+SCAN_STEP_DEG = 60.0
 OPENING_GROUPS = 5
 #: Every opening scores up to ``SCAN_NOISE`` (x 60 in) more at random (the step's
 #: uniform), so that equal openings are chosen at random.
