@@ -7,9 +7,11 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from network_cases import mixed_population
 
-from evbots.networks import initial_network, mutate
+from evbots.networks import initial_network, mutate, random_network
 from evbots.networks.files import (
     NetworkFileError,
     load_network_json,
@@ -165,3 +167,19 @@ def test_bad_json_controllers_raise_one_clear_error(tmp_path, name, spoil, messa
 def test_missing_file_is_a_network_file_error(tmp_path):
     with pytest.raises(NetworkFileError, match="cannot read file"):
         load_networks(tmp_path / "nope.evnet")
+
+
+@settings(deadline=None, max_examples=20)
+@given(seed=st.integers(0, 2**32 - 1), n_internal=st.integers(0, 10), mutations=st.integers(0, 8))
+def test_any_mutated_network_round_trips_through_both_formats(
+    tmp_path_factory, seed, n_internal, mutations
+):
+    rng = np.random.default_rng(seed)
+    net = random_network(rng, 3, n_internal)
+    for g in range(mutations):
+        net = mutate(net, rng, generation=g + 1)
+    d = tmp_path_factory.mktemp("rt")
+    save_population(d / "p.evnet", [net, net])
+    save_network_json(d / "c.json", net)
+    assert all(n.equals(net) for n in load_population(d / "p.evnet"))
+    assert load_network_json(d / "c.json").equals(net)

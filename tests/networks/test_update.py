@@ -249,3 +249,18 @@ def test_results_do_not_depend_on_the_thread_count():
     finally:
         numba.set_num_threads(before)
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_a_reset_history_replays_a_fresh_game():
+    from evbots.networks.packed import reset_history
+
+    nets = mixed_population(18)
+    packed = pack_population(nets)
+    robot_net = np.arange(len(nets))
+    xs = np.random.default_rng(6).random((8, robot_net.size, 6))
+    h = new_history(packed, robot_net)
+    first = np.array([packed.step(x, h, robot_net) for x in xs])
+    reset_history(h, robot_net[:3])
+    again = np.array([packed.step(x, h, robot_net) for x in xs])
+    assert np.array_equal(again[:, :3], first[:, :3])
+    assert not np.array_equal(again[:, 3:], first[:, 3:])  # the others went on from their state
