@@ -129,7 +129,7 @@ def fitness_figure(best: Sequence[float], mean: Sequence[float], worst: Sequence
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness F (eq 3.16)")
     ax.set_title("Tactile maze wandering: fitness per generation")
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left", ncol=3)
     ax.grid(True, alpha=0.3)
     save(fig, path)
 

@@ -126,8 +126,11 @@ class TactileConfig:
     k4: float = 50.0
     #: Consecutive blocked steps that count as stuck in eq 3.16.
     stuck_steps: int = 5
-    #: Fresh simulations on which the final population is ranked to pick the best.
+    #: Fresh validation simulations (and their length) on which the candidates (the final
+    #: population and the fittest individual of every generation) are ranked to pick the
+    #: best controller.
     final_simulations: int = 10
+    final_steps: int = 200
     #: Long runs of the best controller (Fig 3.9): worlds and steps.
     long_worlds: tuple[str, ...] = ("maze", "maze", "maze")
     long_steps: int = 1000
@@ -136,7 +139,8 @@ class TactileConfig:
 
     def __post_init__(self) -> None:
         for name in ("generations", "population", "simulations", "steps", "base_rate",
-                     "stuck_steps", "final_simulations", "long_steps", "stats_robots"):
+                     "stuck_steps", "final_simulations", "final_steps", "long_steps",
+                     "stats_robots"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
         m = int(round(self.population * self.replace_fraction))
@@ -370,15 +374,22 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
                                  None if elder is None else elder_origins[-2])[:, 0]
     t1 = time.perf_counter()
 
-    # Pick the best of the final population on fresh simulations (the evolution's
-    # fitness is a 3-run average with new starts every generation, hence noisy).
+    # Pick the best controller on fresh, longer validation runs (the evolution's fitness
+    # is a 3-run, 40-step average with new starts every generation, hence noisy, and a
+    # short run cannot show a rare way of getting stuck). Candidates: the final population
+    # and the fittest individual of every generation.
+    candidates = np.concatenate([pop, np.array(elders)], axis=0)
+    cand_origin = np.concatenate([origin, np.concatenate(elder_origins)])
     final_starts = random_starts(world, _rng(config.seed, _STREAM_FINAL),
                                  config.final_simulations)
-    final_fit = evaluate_population(layout, pop, world, final_starts, config)
+    final_fit = evaluate_population(layout, candidates, world, final_starts, config,
+                                    steps=config.final_steps)
     best_i = int(np.argmax(final_fit))
-    best_c = pop[best_i]
+    best_c = candidates[best_i]
     best_net = layout.network(best_c)
-    before_c = initial_pop[origin[best_i]]
+    before_c = initial_pop[cand_origin[best_i]]
+    best_generation = (config.generations - 1 if best_i < config.population
+                       else best_i - config.population)
 
     # Long runs (Fig 3.9) and wandering statistics of the best controller.
     long_runs = []
@@ -399,7 +410,8 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
         "fitness_mean": hist.mean,
         "fitness_worst": hist.worst,
         "best": None,
-        "best_final_fitness": float(final_fit[best_i]),
+        "best_validation_fitness": float(final_fit[best_i]),
+        "best_from_generation": int(best_generation),
         "weights": layout.size,
         "wandering": {
             "robots": config.stats_robots,
@@ -441,7 +453,8 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
             figs.fitness_figure(hist.best, hist.mean, hist.worst, out / "fitness.png")
             figs.time_delay_network_figure(
                 [(layout.tdn(before_c), "(a) before evolution (generation 0 ancestor)"),
-                 (layout.tdn(best_c), f"(b) after {config.generations} generations")],
+                 (layout.tdn(best_c), f"(b) after evolution (best controller, generation "
+                                      f"{best_generation} of {config.generations})")],
                 out / "network.png")
             figs.long_runs_figure(
                 [(w, t.poses, f"run {k + 1} in {w.name}: {t.steps} steps, "
