@@ -28,6 +28,7 @@ def moving_memory() -> np.ndarray:
     m = new_memory(1)[0]
     m[kb.M_RUN_LEFT] = 10.0
     m[kb.M_PREF_LEFT] = 50.0
+    m[kb.M_SCAN_TARGET] = np.pi  # the chosen opening is behind: no course to hold
     return m
 
 
@@ -208,6 +209,18 @@ def test_behaviour7_follows_a_corridor_towards_open_space() -> None:
     x[WALL:WALL + 30] = np.concatenate([np.full(15, 0.9), np.full(15, 0.4)])
     left, right, code = kb_behaviour_reference(x, moving_memory(), 0.3)
     assert code == kb.B_FOLLOW and right > left > 0  # veers left, into the open
+
+
+def test_behaviour7_holds_the_course_of_the_chosen_opening_while_it_is_clear() -> None:
+    x = blank()
+    x[WALL:WALL + 30] = np.concatenate([np.full(15, 0.9), np.full(15, 0.4)])
+    m = moving_memory()
+    m[kb.M_SCAN_TARGET] = -np.radians(10.0)  # the opening: 10 deg to the right
+    left, right, code = kb_behaviour_reference(x, m, 0.3)
+    assert code == kb.B_FOLLOW and left > right  # holds course to the right
+    x[WALL + 10:WALL + 24] = 0.15  # the course is now blocked 9 in ahead
+    left, right, code = kb_behaviour_reference(x, m, 0.3)
+    assert code == kb.B_FOLLOW and right > left  # back to following the open space
 
 
 def test_behaviour8_moves_forward_in_free_space() -> None:

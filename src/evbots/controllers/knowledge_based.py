@@ -241,6 +241,11 @@ OPENING_GROUPS = 5
 #: Every opening scores up to ``SCAN_NOISE`` (x 60 in) more at random (the step's
 #: uniform), so that equal openings are chosen at random.
 SCAN_NOISE = 0.05
+#: Between look-arounds the robot holds the course of the chosen opening (behaviours 7
+#: and 8) while it is within ``HOLD_MAX`` (radians, 20 deg) of straight ahead and clear for
+#: ``HOLD_CLEAR_IN`` inches; otherwise it follows the open space.
+HOLD_MAX = 20.0 * math.pi / 180.0
+HOLD_CLEAR_IN = 12.0
 #: Turns to the chosen opening smaller than this (radians, 2 deg) are skipped.
 MIN_TURN = 2.0 * math.pi / 180.0
 #: Exploration heading: the robot keeps its own heading by dead reckoning (eq 4.2 on its
@@ -395,6 +400,23 @@ def _home_path(x: np.ndarray, theta: float, goal: float) -> tuple[float, float]:
         if v * RANGE_IN * abs(math.sin(float(GROUP_BEARING[g]) - target)) < PASS_MARGIN_IN:
             clear = min(clear, v)
     return target, clear
+
+
+def _course(x: np.ndarray, memory: np.ndarray) -> tuple[bool, float]:
+    """The bearing of the opening chosen by the last look-around, if it is in view and
+    clear for ``HOLD_CLEAR_IN``: (held, bearing)."""
+    rel = _wrap(memory[M_SCAN_TARGET] - memory[M_HEADING])
+    if abs(rel) > HOLD_MAX:
+        return False, 0.0
+    nearest_g, nearest_d = 0, 1.0e9
+    for g in range(N_GROUPS):
+        d = abs(float(GROUP_BEARING[g]) - rel)
+        if d < nearest_d:
+            nearest_g, nearest_d = g, d
+    depth = SEEN
+    for g in range(max(0, nearest_g - 2), min(N_GROUPS, nearest_g + 3)):
+        depth = min(depth, _nearest(x, g))
+    return (True, rel) if depth * RANGE_IN > HOLD_CLEAR_IN else (False, 0.0)
 
 
 def _turn_of(left: float, right: float) -> float:
@@ -552,12 +574,16 @@ def _decide(inputs: np.ndarray, memory: np.ndarray, uniform: float) -> tuple[flo
             weight_sum += w
             bearing_sum += w * float(GROUP_BEARING[g])
         theta = bearing_sum / weight_sum if weight_sum > 0.0 else 0.0
+        held, course = _course(x, memory)
+        if held:
+            theta = course
         speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
         left, right = _steer(theta, min(speed, cap))
         return left, right, B_FOLLOW
 
-    # --- 8: free space: full speed ahead.
-    left, right = _steer(0.0, min(1.0, cap))
+    # --- 8: free space: full speed ahead (on the chosen course, if any).
+    held, course = _course(x, memory)
+    left, right = _steer(course if held else 0.0, min(1.0, cap))
     return left, right, B_FORWARD
 
 
@@ -706,6 +732,28 @@ def _k_home_path(x: np.ndarray, theta: float, goal: float,
             if v < clear:
                 clear = v
     return target, clear
+
+
+@kernel
+def _k_course(x: np.ndarray, mem: np.ndarray, bearing: np.ndarray) -> tuple[bool, float]:
+    rel = _k_wrap(mem[M_SCAN_TARGET] - mem[M_HEADING])
+    if abs(rel) > HOLD_MAX:
+        return False, 0.0
+    nearest_g = 0
+    nearest_d = 1.0e9
+    for g in range(N_GROUPS):
+        d = abs(bearing[g] - rel)
+        if d < nearest_d:
+            nearest_g = g
+            nearest_d = d
+    depth = SEEN
+    for g in range(max(0, nearest_g - 2), min(N_GROUPS, nearest_g + 3)):
+        v = _k_nearest(x, g)
+        if v < depth:
+            depth = v
+    if depth * RANGE_IN > HOLD_CLEAR_IN:
+        return True, rel
+    return False, 0.0
 
 
 @kernel
@@ -883,12 +931,16 @@ def _k_decide(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
             weight_sum += w
             bearing_sum += w * bearing[g]
         theta = bearing_sum / weight_sum if weight_sum > 0.0 else 0.0
+        held, course = _k_course(x, mem, bearing)
+        if held:
+            theta = course
         speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
         _k_steer(theta, min(speed, cap), out)
         return B_FOLLOW
 
     # 8: free space
-    _k_steer(0.0, min(1.0, cap), out)
+    held, course = _k_course(x, mem, bearing)
+    _k_steer(course if held else 0.0, min(1.0, cap), out)
     return B_FORWARD
 
 
