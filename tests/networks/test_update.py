@@ -264,3 +264,17 @@ def test_a_reset_history_replays_a_fresh_game():
     again = np.array([packed.step(x, h, robot_net) for x in xs])
     assert np.array_equal(again[:, :3], first[:, :3])
     assert not np.array_equal(again[:, 3:], first[:, 3:])  # the others went on from their state
+
+
+def test_one_network_run_by_many_robots_is_split_into_work_items_with_the_same_results():
+    from evbots.networks.compiled import CHUNK
+
+    nets = mixed_population(19)[:2]
+    robot_net = np.r_[np.zeros(3 * CHUNK + 5, dtype=np.int64), 1]
+    xs = np.random.default_rng(7).random((10, robot_net.size, 6))
+    want, _ = run_reference(nets, robot_net, xs)
+    packed = pack_population(nets)
+    for parallel in (True, False):
+        h = new_history(packed, robot_net)
+        got = np.array([packed.step(x, h, robot_net, parallel=parallel) for x in xs])
+        assert np.array_equal(got, want)

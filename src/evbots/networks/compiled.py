@@ -27,7 +27,8 @@ out_idx, n_inputs, net, robots, inputs, history, outputs)``
     these robots only). Callable from other ``@njit`` code (the game engine).
 ``step_population(<the same ten packed arguments>, robot_net, inputs, history, outputs,
 active)``
-    PARALLEL (prange over networks); ``robot_net`` (R,) int64, ``active`` (R,) bool.
+    PARALLEL (prange over work items: a network and up to ``CHUNK`` = 32 of its robots);
+    ``robot_net`` (R,) int64, ``active`` (R,) bool.
     Inactive robots are skipped: history and outputs untouched.
 ``step_population_serial(...)``
     Same signature and results, serial (for callers that parallelise over games).
@@ -232,6 +233,36 @@ def _group_robots(robot_net, active, n_networks):  # pragma: no cover - compiled
     return start, order
 
 
+#: Largest group of robots one parallel work item steps (a multiple of the 8 lanes), so
+#: that one network run by many robots (evaluation tournaments) still uses every thread.
+CHUNK = 32
+
+
+@kernel
+def _work_items(start, chunk):  # pragma: no cover - compiled
+    """Split each network's robot range into items of at most ``chunk`` robots.
+
+    Returns (net, lo, hi): item k steps robots ``order[lo[k]:hi[k]]`` of network net[k].
+    """
+    P = start.shape[0] - 1
+    n_items = 0
+    for i in range(P):
+        n_items += (start[i + 1] - start[i] + chunk - 1) // chunk
+    net = np.empty(n_items, dtype=np.int64)
+    lo = np.empty(n_items, dtype=np.int64)
+    hi = np.empty(n_items, dtype=np.int64)
+    k = 0
+    for i in range(P):
+        a = start[i]
+        while a < start[i + 1]:
+            net[k] = i
+            lo[k] = a
+            hi[k] = min(a + chunk, start[i + 1])
+            a = hi[k]
+            k += 1
+    return net, lo, hi
+
+
 @parallel_kernel
 def step_population(
     neuron_ptr,
@@ -250,28 +281,29 @@ def step_population(
     outputs,
     active,
 ):  # pragma: no cover - compiled
-    """One step for every active robot, networks in parallel (prange)."""
+    """One step for every active robot; work items (a network and up to CHUNK of its
+    robots) in parallel (prange). Items touch disjoint robots, so there are no races."""
     P = neuron_ptr.shape[0] - 1
     start, order = _group_robots(robot_net, active, P)
-    for i in prange(P):
-        if start[i + 1] > start[i]:
-            step_network(
-                neuron_ptr,
-                types,
-                delays,
-                bias,
-                conn_ptr,
-                conn_split,
-                conn_src,
-                conn_w,
-                out_idx,
-                n_inputs,
-                i,
-                order[start[i] : start[i + 1]],
-                inputs,
-                history,
-                outputs,
-            )
+    net, lo, hi = _work_items(start, CHUNK)
+    for k in prange(net.shape[0]):
+        step_network(
+            neuron_ptr,
+            types,
+            delays,
+            bias,
+            conn_ptr,
+            conn_split,
+            conn_src,
+            conn_w,
+            out_idx,
+            n_inputs,
+            net[k],
+            order[lo[k] : hi[k]],
+            inputs,
+            history,
+            outputs,
+        )
 
 
 @kernel
