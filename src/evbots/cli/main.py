@@ -11,8 +11,10 @@ import typer
 from evbots.cli import (
     bench_cmd,
     best_cmd,
+    chapter3_cmd,
     demo_cmd,
     drive_cmd,
+    evaluate_cmd,
     evolve_cmd,
     net_cmd,
     play_cmd,
@@ -43,9 +45,12 @@ app.command("evolve")(evolve_cmd.evolve)
 app.command("resume")(evolve_cmd.resume)
 app.add_typer(evolve_cmd.runs_app, name="runs")
 app.command("play")(play_cmd.play)
+app.command("evaluate")(evaluate_cmd.evaluate)
 app.command("best")(best_cmd.best)
 app.command("plot")(plot_cmd.plot)
 app.command("sweep")(best_cmd.sweep)
+app.command("imitate")(chapter3_cmd.imitate)
+app.command("wander")(chapter3_cmd.wander)
 app.add_typer(vision_cmd.app, name="vision")
 app.command("drive")(drive_cmd.drive)
 app.command("reproduce")(reproduce_cmd.reproduce)
