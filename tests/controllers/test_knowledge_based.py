@@ -264,21 +264,21 @@ def test_escape_is_not_preempted_by_the_goal() -> None:
 
 
 def test_look_around_turns_to_the_deepest_opening() -> None:
-    """A look-around; only the fourth view (3 x SCAN_STEP_DEG to the left) has an opening;
-    after the last view the robot turns back to it."""
+    """A look-around; only the second view (SCAN_STEP_DEG to the left) has an opening;
+    after the last view the robot turns back to it (more than 90 deg: two steps)."""
     m = new_memory(1)[0]
     m[kb.M_PREF_LEFT] = 100.0  # keep the preferred direction 0
     codes = []
     for k in range(kb.SCAN_VIEWS):
         x = blank()
         x[WALL:WALL + 30] = 0.2 + 0.01 * k  # each view differs (not a frozen scene)
-        if k == 3:
+        if k == 1:
             x[WALL + 12:WALL + 18] = 1.0
         codes.append(kb_behaviour_reference(x, m, 0.0)[2])
     assert codes[:-1] == [kb.B_SCAN] * (kb.SCAN_VIEWS - 1)
     assert codes[-1] == kb.B_TURN
     target = m[kb.M_SCAN_TARGET]
-    expected = 3 * np.radians(kb.SCAN_STEP_DEG)
+    expected = np.radians(kb.SCAN_STEP_DEG)
     assert abs(((target - expected) + np.pi) % (2 * np.pi) - np.pi) < 0.05
     left, right, code = kb_behaviour_reference(x, m, 0.0)  # the turn goes on
     assert code == kb.B_TURN

@@ -67,16 +67,17 @@ close ahead (a close wall then falls through to behaviour 6).
 corridors" and "moves forward"; a purely reactive corridor follower with a 48-degree view
 falls into closed loops inside one room of ``test3`` and misses the gaps that lead out
 (measured: it found the goal in under half of the ``test3`` games against idle robots).
-So every ``RUN_STEPS`` steps the robot looks around: six views 60 degrees apart (nearly a
-full circle with the 48-degree view; spinning in place never collides), in each the best
-*opening* (a window of
-``OPENING_GROUPS`` groups, scored by its depth, times a bonus for the robot's preferred
-direction, plus a little noise from the step's uniform); then it turns to the best
-opening and drives on. The preferred direction is drawn at random every ``PREF_STEPS``
-steps and the robot's heading is kept by dead reckoning of its own commands (eq 4.2), so
-the two teammates push out in different directions. Seeing the opponent goal ends a
-look-around at once (behaviour 1 pre-empts it). All of this uses only the robot's own
-inputs, its own past commands and the pre-drawn uniforms.
+So every ``RUN_STEPS`` steps the robot looks around: five views 72 degrees apart (240 of
+360 degrees with the 48-degree view, in five steps; spinning in place never collides).
+In each view it finds the best *opening* (a window of ``OPENING_GROUPS`` groups, scored by
+its depth, times a bonus for the robot's preferred direction, plus a little noise from
+the step's uniform); then it turns to the best opening of all and holds that course while
+it stays in view and clear (``HOLD_MAX``, ``HOLD_CLEAR_IN``), following the open space
+otherwise. The preferred direction is drawn at random every ``PREF_STEPS`` steps, and the
+robot keeps its heading by dead reckoning of its own commands (eq 4.2), so the two
+teammates push out in different directions. Seeing the opponent goal ends a look-around
+at once (behaviour 1 pre-empts it). All of this uses only the robot's own inputs, its own
+past commands and the pre-drawn uniforms.
 
 **Decision (behaviour 9).** Table 6.1 lists immobilisation last, but a blocked robot's
 inputs never change, so whichever behaviour applied when it got stuck would apply for
@@ -228,15 +229,16 @@ ESCAPE_MAX_DEG = 270.0
 #: Behaviour 9: largest rotation per step (a spin of command 0.625 turns 90 deg).
 ESCAPE_STEP_DEG = 90.0
 #: Behaviours 7 and 8 (exploration): every ``RUN_STEPS`` steps of moving, the robot looks
-#: around: ``SCAN_VIEWS`` views ``SCAN_STEP_DEG`` apart (6 x 48 deg of view: 288 of 360 deg,
-#: in two fewer steps than 8 x 45; measured better in ``test3``), spinning in place between
-#: them. In each view every window of
+#: around: ``SCAN_VIEWS`` views ``SCAN_STEP_DEG`` apart, spinning in place between them. A
+#: quick look beats a complete one: against the 40 unevolved networks in ``test3`` (seed-2
+#: positions, used for tuning only) 8 x 45 deg won 76.8 % of the games, 6 x 60 deg 75.9 %,
+#: 5 x 72 deg 80.5 %. In each view every window of
 #: ``OPENING_GROUPS`` neighbouring groups (8 deg) is an opening as deep as its nearest
 #: wall, robot or own goal; the robot then turns to the best opening seen (score below)
 #: and drives on through it.
 RUN_STEPS = 15
-SCAN_VIEWS = 6
-SCAN_STEP_DEG = 60.0
+SCAN_VIEWS = 5
+SCAN_STEP_DEG = 72.0
 OPENING_GROUPS = 5
 #: Every opening scores up to ``SCAN_NOISE`` (x 60 in) more at random (the step's
 #: uniform), so that equal openings are chosen at random.
