@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from evbots.controllers import knowledge_based as kb
 from evbots.controllers.knowledge_based import (
@@ -282,3 +284,32 @@ def test_look_around_turns_to_the_deepest_opening() -> None:
     assert abs(((target - expected) + np.pi) % (2 * np.pi) - np.pi) < 0.05
     left, right, code = kb_behaviour_reference(x, m, 0.0)  # the turn goes on
     assert code == kb.B_TURN
+
+
+_reading = st.one_of(st.just(1.0), st.floats(min_value=1e-3, max_value=1.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(frames=st.lists(st.lists(_reading, min_size=150, max_size=150), min_size=1,
+                       max_size=12),
+       uniforms=st.lists(st.floats(min_value=0.0, max_value=0.999999), min_size=12,
+                         max_size=12),
+       repeat=st.integers(min_value=1, max_value=5))
+def test_property_commands_in_range_and_twins_agree(frames: list[list[float]],
+                                                    uniforms: list[float],
+                                                    repeat: int) -> None:
+    """Any input sequence (each frame held ``repeat`` steps, so escapes happen): commands
+    are finite and in [-1, 1], and the compiled kernel equals the reference."""
+    m_ref, m_k = new_memory(1)[0], new_memory(1)[0]
+    out = np.zeros(2)
+    t = 0
+    for frame in frames:
+        x = np.array(frame)
+        for _ in range(repeat):
+            u = uniforms[t % len(uniforms)]
+            t += 1
+            left, right = kb_act_reference(x, m_ref, u)
+            kb_act(x, m_k, u, out)
+            assert (left, right) == (out[0], out[1])
+            assert np.isfinite([left, right]).all() and max(abs(left), abs(right)) <= 1.0
+    np.testing.assert_array_equal(m_ref, m_k)
