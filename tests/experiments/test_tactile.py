@@ -147,6 +147,7 @@ def test_wander_is_deterministic_for_a_seed_and_differs_across_seeds(small_run):
 
 def test_evolution_improves_on_the_initial_population():
     s = run_tactile(replace(SMALL, generations=40, population=12), None, figures=False)
-    best = np.array(s["fitness_best"])
-    assert best[-10:].mean() > best[:3].mean() + 2.0
+    best, mean = np.array(s["fitness_best"]), np.array(s["fitness_mean"])
+    assert best[-10:].mean() > best[:3].mean() + 1.0
+    assert mean[-10:].mean() > mean[0] + 5.0  # the stuck (F < 0) individuals die out
     assert s["wandering"]["distance_mean"] > 0

@@ -26,7 +26,8 @@ Mutation (eq 3.13, 3.14)
     sub-matrix of their own, N × 1). A weight of a sub-matrix of N × I entries mutates with
     probability ``Rate = Base_rate / (N · I)`` (eq 3.13, so about ``Base_rate`` mutations
     per sub-matrix; ``Base_rate`` = 1) by ``Δc = η · R · μ'(m) · τ'(t) · σ'(s)``, R ~ U(−1, 1)
-    (eq 3.14); **decision**: μ', τ', σ' are the functions of eq 3.11 and η = 0.5.
+    (eq 3.14); **decision**: μ', τ', σ' are the functions of eq 3.11 and η = 1 (chosen
+    over 0.5, 1.5 and 2 on 5-10 seeds: the fewest robots immobilised in long runs).
 
 Selection (eq 3.15)
     The population (n individuals) is ordered fittest first; with ``m = n / 4``:
@@ -118,7 +119,7 @@ class TactileConfig:
     sigma_decay: float = 1.0
     #: eq 3.13 Base_rate (a whole number) and eq 3.14 step size η.
     base_rate: int = 1
-    eta: float = 0.5
+    eta: float = 1.0
     #: eq 3.16 weights (k4 is the stuck penalty, subtracted).
     k1: float = 0.0
     k2: float = 20.0
