@@ -152,13 +152,15 @@ def long_runs_figure(world_runs: Sequence[tuple[World, np.ndarray, str]],
 
 
 def wall_encounter_figure(world: World, poses: np.ndarray, contact: np.ndarray,
-                          settled: int, path: PathLike, title: str = "") -> None:
+                          released: int, settled: int, path: PathLike,
+                          title: str = "") -> None:
     """Fig 3.10: close-up of a wall encounter.
 
     Args:
         poses: (T + 1, 3) one robot's poses over the window (first pose before contact).
         contact: (T + 1,) bool, some whisker touching at that pose.
-        settled: index into ``poses`` from which the commands are steady again.
+        released: index into ``poses`` of the first pose out of contact after the
+            encounter; settled: index from which the commands are steady again.
 
     Light dots: poses in whisker contact; dark dots: poses after contact is lost and
     before the commands settle; small grey dots: the rest of the path.
@@ -167,9 +169,8 @@ def wall_encounter_figure(world: World, poses: np.ndarray, contact: np.ndarray,
     draw_walls(ax, world)
     ax.plot(poses[:, 0], poses[:, 1], ":", color="grey", lw=1.2, zorder=2)
     after = np.zeros(len(poses), dtype=bool)
-    if contact.any():
-        last = int(np.flatnonzero(contact)[-1])
-        after[last + 1:max(settled, last + 1)] = True
+    after[released:max(settled, released)] = True
+    contact = contact & ~after
     ax.plot(poses[~contact & ~after, 0], poses[~contact & ~after, 1], ".", color="grey",
             ms=5, zorder=3, label="path")
     ax.plot(poses[contact, 0], poses[contact, 1], "o", color="#f2b134", mec="black", ms=7,

@@ -346,7 +346,8 @@ def run_imitation(config: ImitationConfig, out: str | Path | None = None,
     Returns:
         ``{"distance": {controller: {world: {"mean", "std"}}}, "training_error": [...],
         ...}`` plus the record's size, the random controller's parameters, training
-        counts, the fraction of test robots immobilised (blocked on
+        counts, the mean and s.d. of each test robot's greatest distance from its start
+        (``max_offset``, in), the fraction of test robots immobilised (blocked on
         ``IMMOBILISED_STEPS`` = 10 consecutive steps at some point, SPEC 4) and wall
         times (seconds).
     """
@@ -376,6 +377,10 @@ def run_imitation(config: ImitationConfig, out: str | Path | None = None,
         "accepted": result.accepted,
         "mutation_sigma": result.sigma,
         "random_controller": {"mean": random_mean, "std": random_std},
+        "max_offset": {c: {w: {"mean": float(np.mean(o)), "std": float(np.std(o))}
+                           for w, o in ((w, np.concatenate([t.max_offset() for t in trs]))
+                                        for w, trs in per.items())}
+                       for c, per in trajectories.items()},
         "immobilised_fraction": {c: {w: float(np.mean(np.concatenate(
             [t.longest_blocked_run() for t in trs]) >= IMMOBILISED_STEPS))
             for w, trs in per.items()} for c, per in trajectories.items()},

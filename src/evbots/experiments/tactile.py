@@ -297,18 +297,21 @@ class _History:
 
 
 def _contact_window(traj: Trajectory, tol: float = 0.02) -> dict | None:
-    """The first clean wall encounter of robot 0, as step indices, or None.
+    """A clean wall encounter of robot 0 (Fig 3.10), as step indices, or None.
 
-    ``contact``: the first step with some whisker on after at least 3 steps with none;
+    ``contact``: a step with some whisker on after at least 3 steps with none;
     ``released``: the first step after it with every whisker off again; ``settled``: the
     first step from ``released`` on from which the commands change by less than ``tol``
     on both wheels for 2 steps, with no new contact before it. ``start`` / ``end`` frame
-    the close-up (3 steps before contact, 4 after settling).
+    the close-up (3 steps before contact, 4 after settling). The first encounter in which
+    the robot backs up (mean wheel command < 0) while in contact is preferred, as in
+    Fig 3.10; otherwise the first clean encounter.
     """
     assert traj.readings is not None
     on = traj.readings[:, 0, :].any(axis=1)
     cmds = np.clip(traj.commands[:, 0, :], -1.0, 1.0)
     T = on.size
+    first = None
     for t in range(3, T - 10):
         if not on[t] or on[t - 3:t].any():
             continue
@@ -321,9 +324,12 @@ def _contact_window(traj: Trajectory, tol: float = 0.02) -> dict | None:
             v += 1
         if v >= T - 2 or on[u:v + 1].any():
             continue
-        return {"start": t - 3, "contact": t, "released": u, "settled": v,
-                "end": min(v + 4, T)}
-    return None
+        win = {"start": t - 3, "contact": t, "released": u, "settled": v,
+               "end": min(v + 4, T)}
+        if cmds[t:u].mean(axis=1).min() < 0.0:
+            return win
+        first = first or win
+    return first
 
 
 def run_tactile(config: TactileConfig, out: str | Path | None = None,
@@ -468,11 +474,13 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
                 contact = t.readings[a:z + 1, 0, :].any(axis=1) if z < t.steps else \
                     np.concatenate([t.readings[a:z, 0, :].any(axis=1), [False]])
                 figs.wall_encounter_figure(
-                    w, t.poses[a:z + 1, 0, :], contact[:z + 1 - a], win["settled"] - a,
+                    w, t.poses[a:z + 1, 0, :], contact[:z + 1 - a], win["released"] - a,
+                    win["settled"] - a,
                     out / "wall_encounter.png",
-                    title=f"Wall encounter in {w.name}, steps {a}-{z}: "
-                          f"{win['released'] - win['contact']} moves in contact, "
-                          f"{win['settled'] - win['released']} after, before steady commands")
+                    title=f"Wall encounter in {w.name}, steps {a}-{z}:\n"
+                          f"{win['released'] - win['contact']} move(s) in contact, "
+                          f"{win['settled'] - win['released']} after it before the "
+                          "commands are steady")
         summary["seconds"]["total"] = time.perf_counter() - t0
         (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     else:
