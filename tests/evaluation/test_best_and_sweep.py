@@ -39,3 +39,13 @@ def test_select_best_needs_two_individuals() -> None:
 def test_sweep_generations_are_50_150_and_the_last(available: list[int],
                                                     chosen: list[int]) -> None:
     assert sweep_generations(available) == chosen
+
+
+def test_kb_strength_counts_every_game_of_every_network() -> None:
+    from evbots.evaluation.strength import kb_strength
+
+    r = kb_strength(worlds=("test1",), pairs=2, max_steps=15)
+    p = r["against_population"]["test1"]
+    assert r["networks"] == 40 and p["games"] == 40 * 4
+    assert p["kb_wins"] + p["kb_losses"] + p["draws"] == p["games"]
+    assert r["against_itself"]["test1"]["games"] == 4

@@ -1,0 +1,50 @@
+"""How strong is the knowledge-based controller? (issue 5; SPEC 7, 10)
+
+:func:`kb_strength` plays ``kb`` against every network of an unevolved population (the
+``population4`` preset's generation 0: 40 networks from the initial-population seed),
+each network's 240-game evaluation tournament in each test world, and the kb against
+itself. It is a measurement, not a test (about a minute on 2 cores)::
+
+    python -c "from evbots.evaluation.strength import kb_strength; print(kb_strength())"
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from evbots.evaluation.tournament import DEFAULT_WORLDS, evaluate, play_focal
+
+__all__ = ["kb_strength"]
+
+
+def kb_strength(worlds: Sequence[str] = DEFAULT_WORLDS, pairs: int = 120, seed: int = 1,
+                max_steps: int = 400, preset_name: str = "population4") -> dict[str, Any]:
+    """kb against an unevolved population and against itself, per world.
+
+    Returns:
+        ``{"against_population": {world: {"games", "kb_wins", "kb_losses", "draws",
+        "worst_tournament_wins", "worst_tournament_losses"}}, "against_itself":
+        {world: record}}`` (the record of :func:`~evbots.evaluation.stats.outcome_record`,
+        from the first kb's side).
+    """
+    from evbots.controllers.registry import CONTROLLERS
+    from evbots.evolution.config import preset
+    from evbots.evolution.run import Evolution, genome_ops_for
+    from evbots.worlds import load_world
+
+    cfg = preset(preset_name)
+    nets = list(Evolution.initial_state(cfg, genome_ops_for(cfg)).population.genomes)
+    kb = CONTROLLERS["kb"]
+    population: dict[str, Any] = {}
+    for name in worlds:
+        o = play_focal(nets, kb, load_world(name), name, pairs, seed, max_steps)
+        kb_wins, kb_losses = (o == -1).sum(axis=1), (o == 1).sum(axis=1)
+        population[name] = {"games": int(o.size), "kb_wins": int(kb_wins.sum()),
+                            "kb_losses": int(kb_losses.sum()), "draws": int((o == 0).sum()),
+                            "worst_tournament_wins": int(kb_wins.min()),
+                            "worst_tournament_losses": int(kb_losses.max())}
+    itself = evaluate(kb, kb, worlds=worlds, pairs=pairs, seed=seed,
+                      max_steps=max_steps)["worlds"]
+    return {"networks": len(nets), "against_population": population,
+            "against_itself": itself}
