@@ -134,3 +134,21 @@ def test_bad_shapes_are_refused():
         p = random_placement(w, np.random.default_rng(0))
         play_matches(w, p.robots[None], p.goals[None], [Forward()], np.array([0]),
                      np.array([0]), 5, np.array([0], dtype=np.uint64), backend="gpu")
+
+
+def test_sensor_noise_perturbs_detections_only_and_is_seeded(population):
+    from evbots.game.types import GameOptions
+
+    w = load_world("test3")
+    p = random_placement(w, np.random.default_rng(9))
+    args = (w, p.robots[None], p.goals[None], population, np.array([0]), np.array([1]), 6,
+            np.array([3], dtype=np.uint64))
+    clean = play_matches(*args, record=True, record_inputs=True).record.inputs
+    opts = GameOptions(sensor_noise=0.15)
+    noisy = play_matches(*args, options=opts, record=True, record_inputs=True).record.inputs
+    again = play_matches(*args, options=opts, record=True, record_inputs=True).record.inputs
+    assert np.array_equal(noisy, again)
+    first = clean[0, 0]
+    assert np.array_equal(noisy[0, 0][first == 1.0], first[first == 1.0])
+    assert not np.array_equal(noisy[0, 0][first < 1.0], first[first < 1.0])
+    assert noisy.min() > 0.0 and noisy.max() <= 1.0

@@ -246,10 +246,17 @@ def _results(state: _Batch) -> GameResults:
 
 def _apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,
                         rngs: list[np.random.Generator], sigma: float) -> None:
-    """Multiplicative Gaussian noise on every reading (SPEC 4), kept in (0, 1]."""
+    """Multiplicative Gaussian noise on every detection (SPEC 4), kept in (0, 1].
+
+    **Decision**: readings of "nothing seen" (1.0, the maximum range) stay exact. Noise on
+    them would turn half the empty directions into phantom objects just inside the range,
+    which no camera produces (4.4: the error is on the ranges of detected objects).
+    """
     for g in np.flatnonzero(running):
         noise = rngs[g].standard_normal(inputs[g].shape)
-        np.clip(inputs[g] * (1.0 + sigma * noise), 1e-6, 1.0, out=inputs[g])
+        seen = inputs[g] < 1.0
+        noisy = np.clip(inputs[g] * (1.0 + sigma * noise), 1e-6, 1.0)
+        inputs[g] = np.where(seen, noisy, inputs[g])
 
 
 def _apply_motor_noise(commands: np.ndarray, running: np.ndarray,
