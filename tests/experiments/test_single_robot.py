@@ -147,3 +147,15 @@ def test_neural_controller_matches_the_reference_update():
         out = ctrl(x)
         for r, i in enumerate((0, 1, 1)):
             np.testing.assert_array_equal(out[r], reference.step(nets[i], x[r], hist[r]))
+
+
+@pytest.mark.parametrize("world_name", ["maze", "aggregate"])
+def test_no_robot_ever_overlaps_a_wall(world_name):
+    world = load_world(world_name)
+    starts = random_starts(world, np.random.default_rng(8), 20)
+    ctrl = RandomController(0.2, 0.8, np.random.default_rng(9))
+    tr = run_robots(world, starts, laser_sensor(), ctrl, 150)
+    for x, y, _ in tr.poses.reshape(-1, 3):
+        assert not disc_overlaps_walls(world.walls, 1.0, x, y, 3.0)
+    assert np.all(tr.step_lengths() <= 4.0 + 1e-12)  # v_max · Δt
+    assert tr.blocked.any()  # fixed random arcs do run into walls
