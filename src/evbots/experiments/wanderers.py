@@ -53,8 +53,8 @@ __all__ = [
 RULE_GAIN = 1.0
 #: Rule 2 threshold on the sum of all scaled readings (7 sensors: 0 … 7): below it the
 #: right wheel is driven backwards. Chosen by simulation in `maze` and `aggregate`
-#: (200 robots × 1000 steps for thresholds 2.5 … 4.5, docs/chapter3.md): it fires when the
-#: mean reading is under about 26 in.
+#: (60-200 robots × 1000 steps for thresholds 1.0 … 5.0, docs/chapter3.md): it fires when
+#: the mean reading is under about 26 in.
 RULE_THRESHOLD = 3.0
 #: Rule 2's right-wheel command is ``-RULE_REVERSE`` (full reverse).
 RULE_REVERSE = 1.0
@@ -109,9 +109,10 @@ class RuleBasedWanderer:
     (rather than a spin in place, ``right = -left``, which spins forever in corridors at
     any threshold high enough to fire at walls) escaped best in our sweeps. The fan covers
     only the front half, so the robot can still back into a wall it cannot see: about
-    one robot in eight ends blocked for good within 1000 steps in `maze`
-    (docs/chapter3.md) -- "sufficient to keep robot agents from getting stuck ... in most
-    environments" (3.1.2).
+    one robot in five ends blocked for good within 1000 steps in `maze`, one in ten in
+    `aggregate` (docs/chapter3.md) -- "sufficient to keep robot agents from getting
+    stuck ... in most environments" (3.1.2). In the narrow corridors of `maze` rule 2
+    fires on most steps.
 
     Args:
         angles: the body angles of the readings (radians; right negative).
