@@ -19,6 +19,7 @@ can run the whole pipeline; its numbers mean nothing.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
@@ -122,7 +123,9 @@ def reproduce(out: str | Path, plan: StudyPlan | None = None,
         f"to {plan.population4_generations}), {plan.workers} at a time")
     # Population 4 is the longest: start it first.
     jobs.sort(key=lambda j: -j[2])
-    with ProcessPoolExecutor(max_workers=plan.workers) as pool:
+    # "spawn": forking a process that already ran OpenMP (Numba's parallel kernels) aborts.
+    with ProcessPoolExecutor(max_workers=plan.workers,
+                             mp_context=multiprocessing.get_context("spawn")) as pool:
         timings = {r["preset"]: r for r in pool.map(_evolve_one, jobs)}
     for name in PRESETS:
         log(f"{name}: {timings[name]['generations']} generations in "
