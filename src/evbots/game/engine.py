@@ -32,7 +32,7 @@ size, on the order of games or on threads (SPEC 2, 15).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -93,9 +93,9 @@ class _Batch:
     immobilised: np.ndarray
     winner: np.ndarray
     steps: np.ndarray
-    reach: np.ndarray = field(default=None)  # type: ignore[assignment]
-    oor: np.ndarray = field(default=None)  # type: ignore[assignment]
-    robot_steps: np.ndarray = field(default=None)  # type: ignore[assignment]
+    reach: np.ndarray
+    oor: np.ndarray
+    robot_steps: np.ndarray
 
 
 def _new_batch(robots: np.ndarray, goals: np.ndarray) -> _Batch:
