@@ -28,7 +28,8 @@ from evbots.networks import (
     random_network,
 )
 from evbots.networks import reference as ref
-from evbots.networks.compiled import step_network
+from evbots.networks.compiled import LANES, step_network
+from evbots.networks.packed import robot_history
 
 
 def chain(delay2: int = 0, kind1: int = LINEAR) -> Network:
@@ -128,8 +129,8 @@ def test_compiled_population_equals_reference_exactly_for_all_unit_types(populat
     for t, x in enumerate(xs):
         got = packed.step(x, hist, robot_net, parallel=parallel)
         assert np.array_equal(got, want[t]), f"step {t}"
-    for r, i in enumerate(robot_net):
-        assert np.array_equal(hist[r, :, : population[i].n_neurons], want_hist[r])
+    for r in range(robot_net.size):
+        assert np.array_equal(robot_history(packed, hist, robot_net, r), want_hist[r])
     assert np.isfinite(want).all() and np.ptp(want) > 0
 
 
@@ -140,14 +141,21 @@ def test_batched_equals_one_robot_at_a_time():
     rng = np.random.default_rng(1)
     xs = rng.random((25, robot_net.size, 6))
     h_batch = new_history(packed, robot_net)
-    h_one = new_history(packed, robot_net)
+    # one history block per robot, the robot alone in lane 0
+    h_one = [new_history(packed, robot_net[r : r + 1]) for r in range(robot_net.size)]
+    lanes = np.full((robot_net.size, LANES), -1, dtype=np.int64)
+    lanes[:, 0] = np.arange(robot_net.size)
     out_one = np.zeros((robot_net.size, 2))
     for x in xs:
         out_batch = packed.step(x, h_batch, robot_net)
         for r in range(robot_net.size):
-            step_network(*packed.kernel_args(), robot_net[r], np.array([r]), x, h_one, out_one)
+            step_network(*packed.kernel_args(), robot_net[r], lanes[r], 0, x, h_one[r], out_one)
         assert np.array_equal(out_batch, out_one)
-    assert np.array_equal(h_batch, h_one)
+    for r in range(robot_net.size):
+        assert np.array_equal(
+            robot_history(packed, h_batch, robot_net, r),
+            robot_history(packed, h_one[r], robot_net[r : r + 1], 0),
+        )
 
 
 def test_results_do_not_depend_on_robot_order_or_batch_composition():
@@ -179,8 +187,14 @@ def test_inactive_robots_are_skipped_and_keep_their_history():
     before = h.copy()
     active = np.arange(robot_net.size) % 2 == 0
     out = packed.step(rng.random((robot_net.size, 6)), h, robot_net, active)
-    assert np.array_equal(h[~active], before[~active])
-    assert not np.array_equal(h[active], before[active])
+
+    def same(r):
+        return np.array_equal(
+            robot_history(packed, h, robot_net, r), robot_history(packed, before, robot_net, r)
+        )
+
+    assert all(same(r) for r in np.flatnonzero(~active))
+    assert not all(same(r) for r in np.flatnonzero(active))
     assert np.all(out[~active] == 0.0)
 
 
@@ -260,17 +274,15 @@ def test_a_reset_history_replays_a_fresh_game():
     xs = np.random.default_rng(6).random((8, robot_net.size, 6))
     h = new_history(packed, robot_net)
     first = np.array([packed.step(x, h, robot_net) for x in xs])
-    reset_history(h, robot_net[:3])
+    reset_history(packed, h, robot_net, robot_net[:3])
     again = np.array([packed.step(x, h, robot_net) for x in xs])
     assert np.array_equal(again[:, :3], first[:, :3])
     assert not np.array_equal(again[:, 3:], first[:, 3:])  # the others went on from their state
 
 
-def test_one_network_run_by_many_robots_is_split_into_work_items_with_the_same_results():
-    from evbots.networks.compiled import CHUNK
-
+def test_one_network_run_by_many_robots_is_split_into_blocks_with_the_same_results():
     nets = mixed_population(19)[:2]
-    robot_net = np.r_[np.zeros(3 * CHUNK + 5, dtype=np.int64), 1]
+    robot_net = np.r_[np.zeros(12 * LANES + 5, dtype=np.int64), 1]
     xs = np.random.default_rng(7).random((10, robot_net.size, 6))
     want, _ = run_reference(nets, robot_net, xs)
     packed = pack_population(nets)

@@ -43,7 +43,10 @@ import numpy as np
 from evbots._numba import kernel, parallel_kernel, prange
 from evbots.networks.genome import LINEAR, RADIAL, SIGMOID
 
-__all__ = ["step_network", "step_population", "step_population_serial"]
+__all__ = ["LANES", "robot_blocks", "step_network", "step_population", "step_population_serial"]
+
+#: Robots per history block (see :mod:`evbots.networks.packed`).
+LANES = 8
 
 _SIGMOID = SIGMOID
 _LINEAR = LINEAR
@@ -73,26 +76,48 @@ def step_network(
     out_idx,
     n_inputs,
     net,
-    robots,
+    lanes,
+    block,
     inputs,
     history,
     outputs,
 ):  # pragma: no cover - compiled
-    """One step of eq 4.8 for every robot in ``robots``, all running network ``net``."""
-    K = robots.shape[0]
-    if K == 0:
+    """One step of eq 4.8 for the robots in the lanes of ``history[block]``, all running
+    network ``net``; ``lanes[l]`` is the robot in lane l, or -1 for a lane to leave as it is.
+    """
+    W = LANES if lanes[4] >= 0 or lanes[5] >= 0 or lanes[6] >= 0 or lanes[7] >= 0 else 4
+    n_on = 0
+    for l in range(W):
+        if lanes[l] >= 0:
+            n_on += 1
+    if n_on == 0:
         return
     g0 = neuron_ptr[net]
     N = neuron_ptr[net + 1] - g0
-    D = history.shape[1]
+    hb = history[block]  # (D, max_neurons, LANES)
+    D = hb.shape[0]
+    # lanes computed but to be left as they are (inactive robots, empty lanes): saved here
+    keep = np.empty((W - n_on, D, N))
+    k = 0
+    for l in range(W):
+        if lanes[l] < 0:
+            for d in range(D):
+                for j in range(N):
+                    keep[k, d, j] = hb[d, j, l]
+            k += 1
     # 1-2: shift the history by one row, write the inputs into row 0
-    for kk in range(K):
-        r = robots[kk]
-        for d in range(D - 1, 0, -1):
-            for j in range(N):
-                history[r, d, j] = history[r, d - 1, j]
-        for j in range(n_inputs):
-            history[r, 0, j] = inputs[r, j]
+    for d in range(D - 1, 0, -1):
+        src = hb[d - 1]
+        dst = hb[d]
+        for j in range(N):
+            for l in range(W):
+                dst[j, l] = src[j, l]
+    row0 = hb[0]
+    for l in range(W):
+        r = lanes[l]
+        if r >= 0:
+            for j in range(n_inputs):
+                row0[j, l] = inputs[r, j]
     # 3: neurons in order
     for n in range(n_inputs, N):
         g = g0 + n
@@ -101,166 +126,152 @@ def step_network(
         c0 = conn_ptr[g]
         cs = conn_split[g]
         c1 = conn_ptr[g + 1]
-        if kind == _RADIAL:  # eq 4.5, one robot at a time (rare unit type)
-            for kk in range(K):
-                f = history[robots[kk], tau]
-                h = history[robots[kk], tau + 1]
+        ff = hb[tau]  # feedforward sources j < n: (max_neurons, LANES)
+        fb = hb[tau + 1]  # feedback sources j >= n
+        if kind == _RADIAL:  # eq 4.5, one lane at a time (rare unit type)
+            for l in range(W):
                 acc = 0.0
                 for c in range(c0, cs):
-                    d = conn_w[c] - f[conn_src[c]]
+                    d = conn_w[c] - ff[conn_src[c], l]
                     acc += d * d
                 for c in range(cs, c1):
-                    d = conn_w[c] - h[conn_src[c]]
+                    d = conn_w[c] - fb[conn_src[c], l]
                     acc += d * d
-                history[robots[kk], 0, n] = math.exp(-acc)
+                row0[n, l] = math.exp(-acc)
             continue
         b = bias[g]
-        last = K - 1
-        kk = 0
-        while K - kk > 4:  # 8 lanes; past the end, lanes repeat the last robot
-            f0 = history[robots[kk], tau]
-            f1 = history[robots[min(kk + 1, last)], tau]
-            f2 = history[robots[min(kk + 2, last)], tau]
-            f3 = history[robots[min(kk + 3, last)], tau]
-            f4 = history[robots[min(kk + 4, last)], tau]
-            f5 = history[robots[min(kk + 5, last)], tau]
-            f6 = history[robots[min(kk + 6, last)], tau]
-            f7 = history[robots[min(kk + 7, last)], tau]
+        if W == LANES:
             a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
             for c in range(c0, cs):
                 j = conn_src[c]
                 w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-                a4 += w * f4[j]
-                a5 += w * f5[j]
-                a6 += w * f6[j]
-                a7 += w * f7[j]
-            f0 = history[robots[kk], tau + 1]
-            f1 = history[robots[min(kk + 1, last)], tau + 1]
-            f2 = history[robots[min(kk + 2, last)], tau + 1]
-            f3 = history[robots[min(kk + 3, last)], tau + 1]
-            f4 = history[robots[min(kk + 4, last)], tau + 1]
-            f5 = history[robots[min(kk + 5, last)], tau + 1]
-            f6 = history[robots[min(kk + 6, last)], tau + 1]
-            f7 = history[robots[min(kk + 7, last)], tau + 1]
+                a0 += w * ff[j, 0]
+                a1 += w * ff[j, 1]
+                a2 += w * ff[j, 2]
+                a3 += w * ff[j, 3]
+                a4 += w * ff[j, 4]
+                a5 += w * ff[j, 5]
+                a6 += w * ff[j, 6]
+                a7 += w * ff[j, 7]
             for c in range(cs, c1):
                 j = conn_src[c]
                 w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-                a4 += w * f4[j]
-                a5 += w * f5[j]
-                a6 += w * f6[j]
-                a7 += w * f7[j]
-            history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            history[robots[min(kk + 1, last)], 0, n] = _activate(kind, a1 + b)
-            history[robots[min(kk + 2, last)], 0, n] = _activate(kind, a2 + b)
-            history[robots[min(kk + 3, last)], 0, n] = _activate(kind, a3 + b)
-            history[robots[min(kk + 4, last)], 0, n] = _activate(kind, a4 + b)
-            history[robots[min(kk + 5, last)], 0, n] = _activate(kind, a5 + b)
-            history[robots[min(kk + 6, last)], 0, n] = _activate(kind, a6 + b)
-            history[robots[min(kk + 7, last)], 0, n] = _activate(kind, a7 + b)
-            kk += 8
-        while K - kk > 1:  # 4 lanes, padded the same way
-            f0 = history[robots[kk], tau]
-            f1 = history[robots[min(kk + 1, last)], tau]
-            f2 = history[robots[min(kk + 2, last)], tau]
-            f3 = history[robots[min(kk + 3, last)], tau]
+                a0 += w * fb[j, 0]
+                a1 += w * fb[j, 1]
+                a2 += w * fb[j, 2]
+                a3 += w * fb[j, 3]
+                a4 += w * fb[j, 4]
+                a5 += w * fb[j, 5]
+                a6 += w * fb[j, 6]
+                a7 += w * fb[j, 7]
+            row0[n, 0] = _activate(kind, a0 + b)
+            row0[n, 1] = _activate(kind, a1 + b)
+            row0[n, 2] = _activate(kind, a2 + b)
+            row0[n, 3] = _activate(kind, a3 + b)
+            row0[n, 4] = _activate(kind, a4 + b)
+            row0[n, 5] = _activate(kind, a5 + b)
+            row0[n, 6] = _activate(kind, a6 + b)
+            row0[n, 7] = _activate(kind, a7 + b)
+        else:
             a0 = a1 = a2 = a3 = 0.0
             for c in range(c0, cs):
                 j = conn_src[c]
                 w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-            f0 = history[robots[kk], tau + 1]
-            f1 = history[robots[min(kk + 1, last)], tau + 1]
-            f2 = history[robots[min(kk + 2, last)], tau + 1]
-            f3 = history[robots[min(kk + 3, last)], tau + 1]
+                a0 += w * ff[j, 0]
+                a1 += w * ff[j, 1]
+                a2 += w * ff[j, 2]
+                a3 += w * ff[j, 3]
             for c in range(cs, c1):
                 j = conn_src[c]
                 w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-            history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            history[robots[min(kk + 1, last)], 0, n] = _activate(kind, a1 + b)
-            history[robots[min(kk + 2, last)], 0, n] = _activate(kind, a2 + b)
-            history[robots[min(kk + 3, last)], 0, n] = _activate(kind, a3 + b)
-            kk += 4
-        while kk < K:
-            f0 = history[robots[kk], tau]
-            a0 = 0.0
-            for c in range(c0, cs):
-                a0 += conn_w[c] * f0[conn_src[c]]
-            f0 = history[robots[kk], tau + 1]
-            for c in range(cs, c1):
-                a0 += conn_w[c] * f0[conn_src[c]]
-            history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            kk += 1
+                a0 += w * fb[j, 0]
+                a1 += w * fb[j, 1]
+                a2 += w * fb[j, 2]
+                a3 += w * fb[j, 3]
+            row0[n, 0] = _activate(kind, a0 + b)
+            row0[n, 1] = _activate(kind, a1 + b)
+            row0[n, 2] = _activate(kind, a2 + b)
+            row0[n, 3] = _activate(kind, a3 + b)
+    # lanes left as they were
+    k = 0
+    for l in range(W):
+        if lanes[l] < 0:
+            for d in range(D):
+                for j in range(N):
+                    hb[d, j, l] = keep[k, d, j]
+            k += 1
     # 4: raw outputs (eq 4.7)
     o0 = out_idx[net, 0]
     o1 = out_idx[net, 1]
-    for kk in range(K):
-        r = robots[kk]
-        outputs[r, 0] = history[r, 0, o0]
-        outputs[r, 1] = history[r, 0, o1]
+    for l in range(W):
+        r = lanes[l]
+        if r >= 0:
+            outputs[r, 0] = row0[o0, l]
+            outputs[r, 1] = row0[o1, l]
 
 
 @kernel
-def _group_robots(robot_net, active, n_networks):  # pragma: no cover - compiled
-    """Active robots grouped by network: robots of net i are order[start[i]:start[i+1]]."""
-    start = np.zeros(n_networks + 1, dtype=np.int64)
-    for r in range(robot_net.shape[0]):
-        if active[r]:
-            start[robot_net[r] + 1] += 1
-    for i in range(n_networks):
-        start[i + 1] += start[i]
-    fill = start[:-1].copy()
-    order = np.empty(start[n_networks], dtype=np.int64)
-    for r in range(robot_net.shape[0]):
-        if active[r]:
-            i = robot_net[r]
-            order[fill[i]] = r
-            fill[i] += 1
-    return start, order
+def robot_blocks(robot_net, n_networks):  # pragma: no cover - compiled
+    """Where each robot's history lives (the layout of :mod:`evbots.networks.packed`).
 
-
-#: Largest group of robots one parallel work item steps (a multiple of the 8 lanes), so
-#: that one network run by many robots (evaluation tournaments) still uses every thread.
-CHUNK = 32
-
-
-@kernel
-def _work_items(start, chunk):  # pragma: no cover - compiled
-    """Split each network's robot range into items of at most ``chunk`` robots.
-
-    Returns (net, lo, hi): item k steps robots ``order[lo[k]:hi[k]]`` of network net[k].
+    Robots of network i, in ascending robot order, fill blocks of ``LANES`` lanes: the
+    k-th of them is lane ``k % LANES`` of block ``bstart[i] + k // LANES``, with
+    ``bstart[i]`` = the blocks of networks 0..i-1. Returns ``(bnet, lanes)``: block b holds
+    robots of network ``bnet[b]``, ``lanes[b, l]`` is the robot in lane l (-1 if empty).
     """
-    P = start.shape[0] - 1
-    n_items = 0
+    P = n_networks
+    R = robot_net.shape[0]
+    count = np.zeros(P, dtype=np.int64)
+    for r in range(R):
+        count[robot_net[r]] += 1
+    bstart = np.zeros(P + 1, dtype=np.int64)
     for i in range(P):
-        n_items += (start[i + 1] - start[i] + chunk - 1) // chunk
-    net = np.empty(n_items, dtype=np.int64)
-    lo = np.empty(n_items, dtype=np.int64)
-    hi = np.empty(n_items, dtype=np.int64)
-    k = 0
+        bstart[i + 1] = bstart[i] + (count[i] + LANES - 1) // LANES
+    nb = bstart[P]
+    bnet = np.empty(nb, dtype=np.int64)
+    lanes = np.empty((nb, LANES), dtype=np.int64)
     for i in range(P):
-        a = start[i]
-        while a < start[i + 1]:
-            net[k] = i
-            lo[k] = a
-            hi[k] = min(a + chunk, start[i + 1])
-            a = hi[k]
-            k += 1
-    return net, lo, hi
+        for b in range(bstart[i], bstart[i + 1]):
+            bnet[b] = i
+            for l in range(LANES):
+                lanes[b, l] = -1
+    fill = np.zeros(P, dtype=np.int64)
+    for r in range(R):
+        i = robot_net[r]
+        k = fill[i]
+        lanes[bstart[i] + k // LANES, k % LANES] = r
+        fill[i] = k + 1
+    return bnet, lanes
+
+
+@kernel
+def _active_blocks(robot_net, active, n_networks):  # pragma: no cover - compiled
+    """:func:`robot_blocks` with the inactive robots' lanes set to -1 (left as they are)."""
+    bnet, lanes = robot_blocks(robot_net, n_networks)
+    for b in range(lanes.shape[0]):
+        for l in range(LANES):
+            r = lanes[b, l]
+            if r >= 0 and not active[r]:
+                lanes[b, l] = -1
+    return bnet, lanes
+
+
+@kernel
+def _spread(bnet):  # pragma: no cover - compiled
+    """Block order in which each network's blocks are spread evenly over the sequence
+    (block k of a network's m blocks sorts at (k + 1/2) / m): any contiguous run of the
+    order gets its share of every network's blocks, so threads get balanced work."""
+    nb = bnet.shape[0]
+    key = np.empty(nb)
+    b = 0
+    while b < nb:
+        e = b
+        while e < nb and bnet[e] == bnet[b]:
+            e += 1
+        for k in range(b, e):
+            key[k] = (k - b + 0.5) / (e - b)
+        b = e
+    return np.argsort(key, kind="mergesort")
 
 
 @parallel_kernel
@@ -281,12 +292,15 @@ def step_population(
     outputs,
     active,
 ):  # pragma: no cover - compiled
-    """One step for every active robot; work items (a network and up to CHUNK of its
-    robots) in parallel (prange). Items touch disjoint robots, so there are no races."""
+    """One step for every active robot; blocks in parallel (prange). Blocks hold disjoint
+    robots, so there are no races. prange hands each thread a contiguous range of
+    iterations, so the blocks are visited in :func:`_spread` order: the blocks of a network
+    run by many robots are spread over all threads."""
     P = neuron_ptr.shape[0] - 1
-    start, order = _group_robots(robot_net, active, P)
-    net, lo, hi = _work_items(start, CHUNK)
-    for k in prange(net.shape[0]):
+    bnet, lanes = _active_blocks(robot_net, active, P)
+    order = _spread(bnet)
+    for k in prange(order.shape[0]):
+        b = order[k]
         step_network(
             neuron_ptr,
             types,
@@ -298,8 +312,9 @@ def step_population(
             conn_w,
             out_idx,
             n_inputs,
-            net[k],
-            order[lo[k] : hi[k]],
+            bnet[b],
+            lanes[b],
+            b,
             inputs,
             history,
             outputs,
@@ -324,25 +339,25 @@ def step_population_serial(
     outputs,
     active,
 ):  # pragma: no cover - compiled
-    """One step for every active robot, networks one after another."""
+    """One step for every active robot, blocks one after another."""
     P = neuron_ptr.shape[0] - 1
-    start, order = _group_robots(robot_net, active, P)
-    for i in range(P):
-        if start[i + 1] > start[i]:
-            step_network(
-                neuron_ptr,
-                types,
-                delays,
-                bias,
-                conn_ptr,
-                conn_split,
-                conn_src,
-                conn_w,
-                out_idx,
-                n_inputs,
-                i,
-                order[start[i] : start[i + 1]],
-                inputs,
-                history,
-                outputs,
-            )
+    bnet, lanes = _active_blocks(robot_net, active, P)
+    for b in range(bnet.shape[0]):
+        step_network(
+            neuron_ptr,
+            types,
+            delays,
+            bias,
+            conn_ptr,
+            conn_split,
+            conn_src,
+            conn_w,
+            out_idx,
+            n_inputs,
+            bnet[b],
+            lanes[b],
+            b,
+            inputs,
+            history,
+            outputs,
+        )

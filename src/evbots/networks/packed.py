@@ -24,10 +24,22 @@ array               shape / dtype   meaning
 ``n_neurons``       (P,) int64      N_i
 ==================  ==============  ======================================================
 
-All networks of a population share the number of inputs L (``n_inputs``). Histories
-(:func:`new_history`) have shape ``(R, D, max_neurons)`` float64, ``D = rows =
-max tau_max + 2``; robot r running network i uses ``history[r, :, :N_i]`` exactly like
-the reference's ``(D, N)`` history (row 0 = latest activations, row k = k steps ago).
+All networks of a population share the number of inputs L (``n_inputs``).
+
+History layout (group-major, robots innermost)
+    :func:`new_history` gives float64 zeros of shape ``(B, D, max_neurons, LANES)``, C-
+    contiguous, ``D = rows = max tau_max + 2``, ``LANES = 8``. The robots of network i, in
+    ascending robot order, fill *blocks* of LANES lanes (the last block of a network may be
+    part empty); blocks of network 0 come first, then those of network 1, and so on, so
+    ``B = sum_i ceil(K_i / LANES)`` with K_i the robots running network i. The k-th robot
+    of network i is lane ``k % LANES`` of block ``sum_{i' < i} ceil(K_i' / 8) + k // 8``
+    (:func:`robot_slots`), and its history ``history[block, :, :N_i, lane]`` is exactly the
+    reference's ``(D, N)`` history (row 0 = latest activations, row k = k steps ago; see
+    :func:`robot_history`). So the activations of one source neuron j in one row for all
+    robots of a block are adjacent in memory: for a connection j -> n the kernels load
+    ``history[block, row, j, 0:8]``, one cache line, instead of gathering 8 far-apart
+    values. The layout depends on ``robot_net``: a history goes with the ``robot_net`` it
+    was made for (the one the step functions are then given).
 """
 
 from __future__ import annotations
@@ -39,7 +51,14 @@ import numpy as np
 from evbots.networks.genome import Network, NetworkError
 from evbots.networks.reference import history_rows
 
-__all__ = ["PackedPopulation", "pack_population", "new_history", "reset_history"]
+__all__ = [
+    "PackedPopulation",
+    "pack_population",
+    "new_history",
+    "reset_history",
+    "robot_slots",
+    "robot_history",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,9 +103,10 @@ class PackedPopulation:
             raise NetworkError(f"robot_net must be 1-d with values in 0..{self.n_networks - 1}")
         if inputs.shape != (R, self.n_inputs):
             raise NetworkError(f"inputs must have shape ({R}, {self.n_inputs}), got {inputs.shape}")
-        if history.shape != (R, self.rows, self.max_neurons) or history.dtype != np.float64:
+        shape = history_shape(self, robot_net)
+        if history.shape != shape or history.dtype != np.float64:
             raise NetworkError(
-                f"history must be float64 of shape ({R}, {self.rows}, {self.max_neurons}), "
+                f"history must be float64 of shape {shape} (new_history), "
                 f"got {history.dtype} {history.shape}"
             )
         if not history.flags.c_contiguous:
@@ -103,8 +123,9 @@ class PackedPopulation:
         """Advance every active robot by one step; return raw outputs, shape (R, 2).
 
         Robot r runs network ``robot_net[r]`` on ``inputs[r]`` (shape (R, L)) with its own
-        ``history[r]`` (updated in place). Inactive robots keep their history and get
-        output 0.0. ``parallel`` picks the prange kernel (default) or the serial one.
+        history (in ``history`` = ``new_history(self, robot_net)``, updated in place).
+        Inactive robots keep their history and get output 0.0. ``parallel`` picks the
+        prange kernel (default) or the serial one.
         """
         from evbots.networks.compiled import step_population, step_population_serial
 
@@ -165,15 +186,56 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
     )
 
 
+def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int, int, int, int]:
+    """``(B, rows, max_neurons, LANES)``: the shape of the history of these robots."""
+    from evbots.networks.compiled import LANES
+
+    rn = np.asarray(robot_net, dtype=np.int64).reshape(-1)
+    counts = np.bincount(rn, minlength=packed.n_networks) if rn.size else np.zeros(1, int)
+    blocks = int(((counts + LANES - 1) // LANES).sum())
+    return (blocks, packed.rows, packed.max_neurons, LANES)
+
+
 def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
-    """Zero histories for R robots, shape (R, rows, max_neurons) float64, C-contiguous."""
-    R = int(np.asarray(robot_net).shape[0])
-    return np.zeros((R, packed.rows, packed.max_neurons))
+    """Zero histories for the R robots of ``robot_net``, shape (B, rows, max_neurons, 8)
+    float64, C-contiguous (layout in the module docstring)."""
+    return np.zeros(history_shape(packed, robot_net))
 
 
-def reset_history(history: np.ndarray, robots: np.ndarray | slice | None = None) -> None:
+def robot_slots(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(block, lane)``, each shape (R,) int64: where robot r's history lives."""
+    from evbots.networks.compiled import robot_blocks
+
+    rn = np.ascontiguousarray(robot_net, dtype=np.int64)
+    R = rn.shape[0]
+    block = np.full(R, -1, dtype=np.int64)
+    lane = np.full(R, -1, dtype=np.int64)
+    if R:
+        _, lanes = robot_blocks(rn, packed.n_networks)
+        b, ln = np.nonzero(lanes >= 0)
+        block[lanes[b, ln]] = b
+        lane[lanes[b, ln]] = ln
+    return block, lane
+
+
+def robot_history(
+    packed: PackedPopulation, history: np.ndarray, robot_net: np.ndarray, robot: int
+) -> np.ndarray:
+    """Robot ``robot``'s history as the reference's ``(D, N)`` array (a view)."""
+    block, lane = robot_slots(packed, robot_net)
+    N = int(packed.n_neurons[int(np.asarray(robot_net)[robot])])
+    return history[block[robot], :, :N, lane[robot]]
+
+
+def reset_history(
+    packed: PackedPopulation,
+    history: np.ndarray,
+    robot_net: np.ndarray,
+    robots: np.ndarray | slice | None = None,
+) -> None:
     """Zero the histories of some robots (all if None) in place, e.g. at game start."""
     if robots is None:
         history[...] = 0.0
-    else:
-        history[robots] = 0.0
+        return
+    block, lane = robot_slots(packed, robot_net)
+    history[block[robots], :, :, lane[robots]] = 0.0
