@@ -28,7 +28,7 @@ from evbots.networks import (
     random_network,
 )
 from evbots.networks import reference as ref
-from evbots.networks.compiled import LANES, step_network
+from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.packed import robot_history
 
 
@@ -143,7 +143,7 @@ def test_batched_equals_one_robot_at_a_time():
     h_batch = new_history(packed, robot_net)
     # one history block per robot, the robot alone in lane 0
     h_one = [new_history(packed, robot_net[r : r + 1]) for r in range(robot_net.size)]
-    lanes = np.full((robot_net.size, LANES), -1, dtype=np.int64)
+    lanes = np.full((robot_net.size, LANES), EMPTY, dtype=np.int64)
     lanes[:, 0] = np.arange(robot_net.size)
     out_one = np.zeros((robot_net.size, 2))
     for x in xs:

@@ -39,14 +39,29 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from evbots._numba import kernel, parallel_kernel, prange
 from evbots.networks.genome import LINEAR, RADIAL, SIGMOID
 
-__all__ = ["LANES", "robot_blocks", "step_network", "step_population", "step_population_serial"]
+__all__ = [
+    "EMPTY",
+    "INACTIVE",
+    "LANES",
+    "robot_blocks",
+    "step_network",
+    "step_population",
+    "step_population_serial",
+]
 
 #: Robots per history block (see :mod:`evbots.networks.packed`).
 LANES = 8
+#: ``lanes`` codes of :func:`step_network` for a lane without a robot / with an inactive one.
+EMPTY = -1
+INACTIVE = -2
 
 _SIGMOID = SIGMOID
 _LINEAR = LINEAR
@@ -61,6 +76,65 @@ def _activate(kind, u):  # pragma: no cover - compiled
     if kind == _LINEAR:
         return u
     return 1.0 if u > 0.0 else 0.0
+
+
+def _lane_dot(width):
+    """An intrinsic ``dot(ff, fb, src, w, c0, cs, c1)`` -> ``width`` floats: for each lane l
+    < width the sum ``0.0 + w[c0]*ff[src[c0], l] + ... + w[cs-1]*ff[src[cs-1], l] +
+    w[cs]*fb[src[cs], l] + ... + w[c1-1]*fb[src[c1-1], l]``, left to right.
+
+    ``ff``, ``fb``: (max_neurons, LANES) float64 with contiguous rows; ``src`` uint32,
+    ``w`` float64. Written as one ``<width x double>`` accumulator in LLVM IR: per
+    connection one vector load of ``ff[j, 0:width]``, one multiply by the broadcast
+    weight, one add, which are exactly the per-lane IEEE operations of the scalar loop
+    (no fastmath, no contraction to fma), so every lane's sum is bit for bit the scalar
+    sum. (Numba leaves LLVM's SLP vectorizer off, so eight scalar accumulators stay
+    scalar code; this writes the vector code directly.)
+    """
+
+    @intrinsic
+    def dot(typingctx, ff, fb, src, w, c0, cs, c1):
+        sig = types.UniTuple(types.float64, width)(ff, fb, src, w, c0, cs, c1)
+
+        def codegen(context, builder, signature, args):
+            ffv, fbv, srcv, wv, c0v, csv, c1v = args
+            tff, tfb, tsrc, tw, tc0, tcs, tc1 = signature.args
+            i64 = ir.IntType(64)
+            i32 = ir.IntType(32)
+            vec = ir.VectorType(ir.DoubleType(), width)
+            c0v = context.cast(builder, c0v, tc0, types.int64)
+            csv = context.cast(builder, csv, tcs, types.int64)
+            c1v = context.cast(builder, c1v, tc1, types.int64)
+            asrc = context.make_array(tsrc)(context, builder, srcv)
+            aw = context.make_array(tw)(context, builder, wv)
+            acc_p = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
+            splat = ir.Constant(ir.VectorType(i32, width), [0] * width)
+            for tarr, arrv, lo, hi in ((tff, ffv, c0v, csv), (tfb, fbv, csv, c1v)):
+                arr = context.make_array(tarr)(context, builder, arrv)
+                stride = cgutils.unpack_tuple(builder, arr.strides, 2)[0]
+                base = builder.bitcast(arr.data, ir.IntType(8).as_pointer())
+                with cgutils.for_range_slice(builder, lo, hi, ir.Constant(i64, 1)) as (c, _):
+                    j = builder.load(builder.gep(asrc.data, [c], inbounds=True))
+                    j = builder.zext(j, i64)
+                    x = builder.load(builder.gep(aw.data, [c], inbounds=True))
+                    row = builder.gep(base, [builder.mul(j, stride)], inbounds=True)
+                    h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
+                    xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
+                                                ir.Constant(i32, 0))
+                    xs = builder.shuffle_vector(xs, ir.Constant(vec, ir.Undefined), splat)
+                    acc = builder.load(acc_p)
+                    builder.store(builder.fadd(acc, builder.fmul(xs, h)), acc_p)
+            acc = builder.load(acc_p)
+            vals = [builder.extract_element(acc, ir.Constant(i32, k)) for k in range(width)]
+            return context.make_tuple(builder, signature.return_type, vals)
+
+        return sig, codegen
+
+    return dot
+
+
+_dot8 = _lane_dot(LANES)
+_dot4 = _lane_dot(4)
 
 
 @kernel
@@ -83,36 +157,41 @@ def step_network(
     outputs,
 ):  # pragma: no cover - compiled
     """One step of eq 4.8 for the robots in the lanes of ``history[block]``, all running
-    network ``net``; ``lanes[l]`` is the robot in lane l, or -1 for a lane to leave as it is.
+    network ``net``. ``lanes[l]`` is the robot in lane l (>= 0, stepped), ``INACTIVE``
+    (a robot that keeps its history) or ``EMPTY`` (no robot: contents are scratch).
     """
-    W = LANES if lanes[4] >= 0 or lanes[5] >= 0 or lanes[6] >= 0 or lanes[7] >= 0 else 4
+    W = LANES
+    if lanes[4] == EMPTY and lanes[5] == EMPTY and lanes[6] == EMPTY and lanes[7] == EMPTY:
+        W = 4  # lanes 4..7 hold no robot: 4-wide arithmetic
     n_on = 0
-    for l in range(W):
+    n_keep = 0
+    for l in range(LANES):
         if lanes[l] >= 0:
             n_on += 1
+        elif lanes[l] == INACTIVE:
+            n_keep += 1
     if n_on == 0:
         return
     g0 = neuron_ptr[net]
     N = neuron_ptr[net + 1] - g0
-    hb = history[block]  # (D, max_neurons, LANES)
+    hb = history[block]  # (D, max_neurons + 1, LANES)
     D = hb.shape[0]
-    # lanes computed but to be left as they are (inactive robots, empty lanes): saved here
-    keep = np.empty((W - n_on, D, N))
+    M = hb.shape[1] - 1
+    # 1: the ring of rows turns by one: logical row k is physical row (p + k) % D, and
+    # the new row 0 is the old row D - 1 (the oldest, dropped)
+    p = (np.int64(hb[0, M, 0]) + D - 1) % D
+    hb[0, M, 0] = p
+    # inactive robots' lanes are saved, and put back turned the other way below
+    keep = np.empty((n_keep, D, N))
     k = 0
-    for l in range(W):
-        if lanes[l] < 0:
+    for l in range(LANES):
+        if lanes[l] == INACTIVE:
             for d in range(D):
                 for j in range(N):
                     keep[k, d, j] = hb[d, j, l]
             k += 1
-    # 1-2: shift the history by one row, write the inputs into row 0
-    for d in range(D - 1, 0, -1):
-        src = hb[d - 1]
-        dst = hb[d]
-        for j in range(N):
-            for l in range(W):
-                dst[j, l] = src[j, l]
-    row0 = hb[0]
+    # 2: the inputs into row 0
+    row0 = hb[p]
     for l in range(W):
         r = lanes[l]
         if r >= 0:
@@ -126,8 +205,8 @@ def step_network(
         c0 = conn_ptr[g]
         cs = conn_split[g]
         c1 = conn_ptr[g + 1]
-        ff = hb[tau]  # feedforward sources j < n: (max_neurons, LANES)
-        fb = hb[tau + 1]  # feedback sources j >= n
+        ff = hb[(p + tau) % D]  # row tau, feedforward sources j < n: (max_neurons+1, LANES)
+        fb = hb[(p + tau + 1) % D]  # row tau + 1, feedback sources j >= n
         if kind == _RADIAL:  # eq 4.5, one lane at a time (rare unit type)
             for l in range(W):
                 acc = 0.0
@@ -141,64 +220,30 @@ def step_network(
             continue
         b = bias[g]
         if W == LANES:
-            a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
-            for c in range(c0, cs):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * ff[j, 0]
-                a1 += w * ff[j, 1]
-                a2 += w * ff[j, 2]
-                a3 += w * ff[j, 3]
-                a4 += w * ff[j, 4]
-                a5 += w * ff[j, 5]
-                a6 += w * ff[j, 6]
-                a7 += w * ff[j, 7]
-            for c in range(cs, c1):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * fb[j, 0]
-                a1 += w * fb[j, 1]
-                a2 += w * fb[j, 2]
-                a3 += w * fb[j, 3]
-                a4 += w * fb[j, 4]
-                a5 += w * fb[j, 5]
-                a6 += w * fb[j, 6]
-                a7 += w * fb[j, 7]
-            row0[n, 0] = _activate(kind, a0 + b)
-            row0[n, 1] = _activate(kind, a1 + b)
-            row0[n, 2] = _activate(kind, a2 + b)
-            row0[n, 3] = _activate(kind, a3 + b)
-            row0[n, 4] = _activate(kind, a4 + b)
-            row0[n, 5] = _activate(kind, a5 + b)
-            row0[n, 6] = _activate(kind, a6 + b)
-            row0[n, 7] = _activate(kind, a7 + b)
+            a = _dot8(ff, fb, conn_src, conn_w, c0, cs, c1)
+            row0[n, 0] = _activate(kind, a[0] + b)
+            row0[n, 1] = _activate(kind, a[1] + b)
+            row0[n, 2] = _activate(kind, a[2] + b)
+            row0[n, 3] = _activate(kind, a[3] + b)
+            row0[n, 4] = _activate(kind, a[4] + b)
+            row0[n, 5] = _activate(kind, a[5] + b)
+            row0[n, 6] = _activate(kind, a[6] + b)
+            row0[n, 7] = _activate(kind, a[7] + b)
         else:
-            a0 = a1 = a2 = a3 = 0.0
-            for c in range(c0, cs):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * ff[j, 0]
-                a1 += w * ff[j, 1]
-                a2 += w * ff[j, 2]
-                a3 += w * ff[j, 3]
-            for c in range(cs, c1):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * fb[j, 0]
-                a1 += w * fb[j, 1]
-                a2 += w * fb[j, 2]
-                a3 += w * fb[j, 3]
-            row0[n, 0] = _activate(kind, a0 + b)
-            row0[n, 1] = _activate(kind, a1 + b)
-            row0[n, 2] = _activate(kind, a2 + b)
-            row0[n, 3] = _activate(kind, a3 + b)
-    # lanes left as they were
+            a = _dot4(ff, fb, conn_src, conn_w, c0, cs, c1)
+            row0[n, 0] = _activate(kind, a[0] + b)
+            row0[n, 1] = _activate(kind, a[1] + b)
+            row0[n, 2] = _activate(kind, a[2] + b)
+            row0[n, 3] = _activate(kind, a[3] + b)
+    # inactive robots: physical row i takes the saved row i + 1, so that their logical
+    # rows are what they were
     k = 0
-    for l in range(W):
-        if lanes[l] < 0:
+    for l in range(LANES):
+        if lanes[l] == INACTIVE:
             for d in range(D):
+                dd = d + 1 if d + 1 < D else 0
                 for j in range(N):
-                    hb[d, j, l] = keep[k, d, j]
+                    hb[d, j, l] = keep[k, dd, j]
             k += 1
     # 4: raw outputs (eq 4.7)
     o0 = out_idx[net, 0]
@@ -246,13 +291,13 @@ def robot_blocks(robot_net, n_networks):  # pragma: no cover - compiled
 
 @kernel
 def _active_blocks(robot_net, active, n_networks):  # pragma: no cover - compiled
-    """:func:`robot_blocks` with the inactive robots' lanes set to -1 (left as they are)."""
+    """:func:`robot_blocks` with the inactive robots' lanes set to ``INACTIVE``."""
     bnet, lanes = robot_blocks(robot_net, n_networks)
     for b in range(lanes.shape[0]):
         for l in range(LANES):
             r = lanes[b, l]
             if r >= 0 and not active[r]:
-                lanes[b, l] = -1
+                lanes[b, l] = INACTIVE
     return bnet, lanes
 
 

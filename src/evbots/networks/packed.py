@@ -26,20 +26,24 @@ array               shape / dtype   meaning
 
 All networks of a population share the number of inputs L (``n_inputs``).
 
-History layout (group-major, robots innermost)
-    :func:`new_history` gives float64 zeros of shape ``(B, D, max_neurons, LANES)``, C-
-    contiguous, ``D = rows = max tau_max + 2``, ``LANES = 8``. The robots of network i, in
-    ascending robot order, fill *blocks* of LANES lanes (the last block of a network may be
-    part empty); blocks of network 0 come first, then those of network 1, and so on, so
+History layout (group-major, robots innermost, rows in a ring)
+    :func:`new_history` gives float64 zeros of shape ``(B, D, max_neurons + 1, LANES)``,
+    C-contiguous, ``D = rows = max tau_max + 2``, ``LANES = 8``. The robots of network i,
+    in ascending robot order, fill *blocks* of LANES lanes (the last block of a network may
+    be part empty); blocks of network 0 come first, then those of network 1, and so on, so
     ``B = sum_i ceil(K_i / LANES)`` with K_i the robots running network i. The k-th robot
     of network i is lane ``k % LANES`` of block ``sum_{i' < i} ceil(K_i' / 8) + k // 8``
-    (:func:`robot_slots`), and its history ``history[block, :, :N_i, lane]`` is exactly the
-    reference's ``(D, N)`` history (row 0 = latest activations, row k = k steps ago; see
-    :func:`robot_history`). So the activations of one source neuron j in one row for all
-    robots of a block are adjacent in memory: for a connection j -> n the kernels load
-    ``history[block, row, j, 0:8]``, one cache line, instead of gathering 8 far-apart
-    values. The layout depends on ``robot_net``: a history goes with the ``robot_net`` it
-    was made for (the one the step functions are then given).
+    (:func:`robot_slots`). The D rows of a block are a ring: ``p = history[b, 0,
+    max_neurons, 0]`` (the block's phase, a small whole number) says that the reference's
+    row k (row 0 = latest activations, row k = k steps ago) is physical row ``(p + k) %
+    D``; a step turns the ring by one (p -> p - 1 mod D) and writes the new row 0 over the
+    oldest row, instead of copying every row down. So robot r's reference ``(D, N_i)``
+    history is ``history[b, (p + arange(D)) % D, :N_i, lane]`` (:func:`robot_history`).
+    The activations of one source neuron j in one row for all robots of a block are
+    adjacent in memory: for a connection j -> n the kernels load ``history[b, row, j,
+    0:8]`` (one cache line, one vector load) instead of gathering 8 far-apart values.
+    The layout depends on ``robot_net``: a history goes with the ``robot_net`` it was made
+    for (the one the step functions are then given).
 """
 
 from __future__ import annotations
@@ -187,18 +191,18 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
 
 
 def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int, int, int, int]:
-    """``(B, rows, max_neurons, LANES)``: the shape of the history of these robots."""
+    """``(B, rows, max_neurons + 1, LANES)``: the shape of the history of these robots."""
     from evbots.networks.compiled import LANES
 
     rn = np.asarray(robot_net, dtype=np.int64).reshape(-1)
     counts = np.bincount(rn, minlength=packed.n_networks) if rn.size else np.zeros(1, int)
     blocks = int(((counts + LANES - 1) // LANES).sum())
-    return (blocks, packed.rows, packed.max_neurons, LANES)
+    return (blocks, packed.rows, packed.max_neurons + 1, LANES)
 
 
 def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
-    """Zero histories for the R robots of ``robot_net``, shape (B, rows, max_neurons, 8)
-    float64, C-contiguous (layout in the module docstring)."""
+    """Zero histories for the R robots of ``robot_net``, shape (B, rows, max_neurons + 1,
+    8) float64, C-contiguous (layout in the module docstring)."""
     return np.zeros(history_shape(packed, robot_net))
 
 
@@ -221,10 +225,14 @@ def robot_slots(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[np.nda
 def robot_history(
     packed: PackedPopulation, history: np.ndarray, robot_net: np.ndarray, robot: int
 ) -> np.ndarray:
-    """Robot ``robot``'s history as the reference's ``(D, N)`` array (a view)."""
+    """Robot ``robot``'s history as the reference's ``(D, N)`` array (a copy; row 0 =
+    latest)."""
     block, lane = robot_slots(packed, robot_net)
+    b = block[robot]
     N = int(packed.n_neurons[int(np.asarray(robot_net)[robot])])
-    return history[block[robot], :, :N, lane[robot]]
+    D = history.shape[1]
+    phase = int(history[b, 0, packed.max_neurons, 0])
+    return history[b, (phase + np.arange(D)) % D, :N, lane[robot]]
 
 
 def reset_history(
@@ -238,4 +246,4 @@ def reset_history(
         history[...] = 0.0
         return
     block, lane = robot_slots(packed, robot_net)
-    history[block[robots], :, :, lane[robots]] = 0.0
+    history[block[robots], :, : packed.max_neurons, lane[robots]] = 0.0
