@@ -78,63 +78,134 @@ def _activate(kind, u):  # pragma: no cover - compiled
     return 1.0 if u > 0.0 else 0.0
 
 
-def _lane_dot(width):
-    """An intrinsic ``dot(ff, fb, src, w, c0, cs, c1)`` -> ``width`` floats: for each lane l
-    < width the sum ``0.0 + w[c0]*ff[src[c0], l] + ... + w[cs-1]*ff[src[cs-1], l] +
-    w[cs]*fb[src[cs], l] + ... + w[c1-1]*fb[src[c1-1], l]``, left to right.
+def _lane_pair(width):
+    """An intrinsic ``pair(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)``
+    -> 2 * LANES floats: two neurons' sums advanced side by side, ``width`` lanes each.
 
-    ``ff``, ``fb``: (max_neurons, LANES) float64 with contiguous rows; ``src`` uint32,
-    ``w`` float64. Written as one ``<width x double>`` accumulator in LLVM IR: per
-    connection one vector load of ``ff[j, 0:width]``, one multiply by the broadcast
-    weight, one add, which are exactly the per-lane IEEE operations of the scalar loop
-    (no fastmath, no contraction to fma), so every lane's sum is bit for bit the scalar
-    sum. (Numba leaves LLVM's SLP vectorizer off, so eight scalar accumulators stay
+    Neuron a continues from the per-lane partial sums ``acca`` (LANES floats, the first
+    ``width`` used) at connection ``ca`` to its end ``c1a``; neuron b starts from 0.0 at
+    ``cb`` and goes as far as ``mb`` but no further than a's connections last
+    (``m = min(c1a - ca, mb - cb)`` connections). Connection c of a neuron adds, per lane
+    l, ``w[c] * hb[row, src[c], l]`` with ``row`` = its ``ff`` for c < its ``cs``, else its
+    ``fb`` (``hb``: one history block (D, max_neurons + 1, LANES), C-contiguous; rows are
+    given as indices so that no array views, with their reference counting, are made per
+    neuron). Returns a's sums
+    (lanes 0..LANES-1) and b's partial sums (LANES..2*LANES-1); lanes past ``width`` are 0.
+
+    The two sums are independent chains (twice the adds in flight), and each is still
+    summed connection by connection, left to right. Written in LLVM IR with ``<width x
+    double>`` values: per connection a vector load of ``row[src[c], 0:width]``, a multiply
+    by the broadcast weight and an add, exactly the per-lane IEEE operations of the scalar
+    ``acc += w * h`` (no fastmath, no contraction to fma), so every lane is bit for bit the
+    scalar sum. (Numba leaves LLVM's SLP vectorizer off, so scalar accumulators stay
     scalar code; this writes the vector code directly.)
     """
 
     @intrinsic
-    def dot(typingctx, ff, fb, src, w, c0, cs, c1):
-        sig = types.UniTuple(types.float64, width)(ff, fb, src, w, c0, cs, c1)
+    def pair(typingctx, hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w):
+        ret = types.UniTuple(types.float64, 2 * LANES)
+        sig = ret(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)
 
         def codegen(context, builder, signature, args):
-            ffv, fbv, srcv, wv, c0v, csv, c1v = args
-            tff, tfb, tsrc, tw, tc0, tcs, tc1 = signature.args
             i64 = ir.IntType(64)
             i32 = ir.IntType(32)
+            i8p = ir.IntType(8).as_pointer()
             vec = ir.VectorType(ir.DoubleType(), width)
-            c0v = context.cast(builder, c0v, tc0, types.int64)
-            csv = context.cast(builder, csv, tcs, types.int64)
-            c1v = context.cast(builder, c1v, tc1, types.int64)
-            asrc = context.make_array(tsrc)(context, builder, srcv)
-            aw = context.make_array(tw)(context, builder, wv)
-            acc_p = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
             splat = ir.Constant(ir.VectorType(i32, width), [0] * width)
-            for tarr, arrv, lo, hi in ((tff, ffv, c0v, csv), (tfb, fbv, csv, c1v)):
-                arr = context.make_array(tarr)(context, builder, arrv)
-                stride = cgutils.unpack_tuple(builder, arr.strides, 2)[0]
-                base = builder.bitcast(arr.data, ir.IntType(8).as_pointer())
-                with cgutils.for_range_slice(builder, lo, hi, ir.Constant(i64, 1)) as (c, _):
-                    j = builder.load(builder.gep(asrc.data, [c], inbounds=True))
-                    j = builder.zext(j, i64)
-                    x = builder.load(builder.gep(aw.data, [c], inbounds=True))
-                    row = builder.gep(base, [builder.mul(j, stride)], inbounds=True)
-                    h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
-                    xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
-                                                ir.Constant(i32, 0))
-                    xs = builder.shuffle_vector(xs, ir.Constant(vec, ir.Undefined), splat)
-                    acc = builder.load(acc_p)
-                    builder.store(builder.fadd(acc, builder.fmul(xs, h)), acc_p)
-            acc = builder.load(acc_p)
-            vals = [builder.extract_element(acc, ir.Constant(i32, k)) for k in range(width)]
+            ta = signature.args[1:]
+            hbv = args[0]
+            args = args[1:]
+            ints = [
+                context.cast(builder, args[k], ta[k], types.int64)
+                for k in (0, 1, 2, 3, 4, 6, 7, 8, 9, 10)
+            ]
+            ffa_r, fba_r, ca_, csa_, c1a_, ffb_r, fbb_r, cb_, csb_, mb_ = ints
+            asrc = context.make_array(ta[11])(context, builder, args[11])
+            aw = context.make_array(ta[12])(context, builder, args[12])
+            ahb = context.make_array(signature.args[0])(context, builder, hbv)
+            row_stride = cgutils.unpack_tuple(builder, ahb.strides, 3)[0]
+            hb_p = builder.bitcast(ahb.data, i8p)
+
+            def rows(r):  # pointer to hb[r, 0, 0]
+                return builder.gep(hb_p, [builder.mul(r, row_stride)], inbounds=True)
+
+            ffa_p, fba_p, ffb_p, fbb_p = rows(ffa_r), rows(fba_r), rows(ffb_r), rows(fbb_r)
+            acc0 = ir.Constant(vec, None)
+            for k in range(width):
+                x = builder.extract_value(args[5], k)
+                acc0 = builder.insert_element(acc0, x, ir.Constant(i32, k))
+            acc_a = cgutils.alloca_once_value(builder, acc0)
+            acc_b = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
+            # a row of a block is LANES contiguous float64 (C layout, last axis LANES)
+            row_shift = ir.Constant(i64, (LANES * 8).bit_length() - 1)
+
+            def term(c, rows_p):
+                j = builder.zext(builder.load(builder.gep(asrc.data, [c], inbounds=True)), i64)
+                x = builder.load(builder.gep(aw.data, [c], inbounds=True))
+                row = builder.gep(rows_p, [builder.shl(j, row_shift)], inbounds=True)
+                h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
+                xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
+                                            ir.Constant(i32, 0))
+                xs = builder.shuffle_vector(xs, ir.Constant(vec, ir.Undefined), splat)
+                return builder.fmul(xs, h)
+
+            def add(acc_p, t):
+                builder.store(builder.fadd(builder.load(acc_p), t), acc_p)
+
+            def smin(x, y):
+                return builder.select(builder.icmp_signed("<", x, y), x, y)
+
+            def smax(x, y):
+                return builder.select(builder.icmp_signed(">", x, y), x, y)
+
+            def clamp(x, hi):
+                return smin(smax(x, ir.Constant(i64, 0)), hi)
+
+            one = ir.Constant(i64, 1)
+            m = clamp(smin(builder.sub(c1a_, ca_), builder.sub(mb_, cb_)), builder.sub(c1a_, ca_))
+            # joint steps i = 0..m-1 (a at ca + i, b at cb + i) in three stretches with
+            # fixed rows: before both splits, between them, after both
+            ka = clamp(builder.sub(csa_, ca_), m)
+            kb = clamp(builder.sub(csb_, cb_), m)
+            lo = smin(ka, kb)
+            hi = smax(ka, kb)
+            a_first = builder.icmp_signed("<=", ka, kb)  # a switches to fb first
+            stretches = (
+                (ir.Constant(i64, 0), lo, ffa_p, ffb_p),
+                (lo, hi, builder.select(a_first, fba_p, ffa_p),
+                 builder.select(a_first, ffb_p, fbb_p)),
+                (hi, m, fba_p, fbb_p),
+            )
+            for s0, s1, pa, pb in stretches:
+                with cgutils.for_range_slice(builder, s0, s1, one) as (i, _):
+                    ta_ = term(builder.add(ca_, i), pa)
+                    tb_ = term(builder.add(cb_, i), pb)
+                    add(acc_a, ta_)
+                    add(acc_b, tb_)
+            # the rest of a alone
+            rest = builder.add(ca_, m)
+            mid = smax(rest, smin(csa_, c1a_))
+            with cgutils.for_range_slice(builder, rest, mid, one) as (c, _):
+                add(acc_a, term(c, ffa_p))
+            with cgutils.for_range_slice(builder, mid, c1a_, one) as (c, _):
+                add(acc_a, term(c, fba_p))
+            va = builder.load(acc_a)
+            vb = builder.load(acc_b)
+            zero = ir.Constant(ir.DoubleType(), 0.0)
+            vals = []
+            for v in (va, vb):
+                for k in range(LANES):
+                    vals.append(builder.extract_element(v, ir.Constant(i32, k))
+                                if k < width else zero)
             return context.make_tuple(builder, signature.return_type, vals)
 
         return sig, codegen
 
-    return dot
+    return pair
 
 
-_dot8 = _lane_dot(LANES)
-_dot4 = _lane_dot(4)
+_pair8 = _lane_pair(LANES)
+_pair4 = _lane_pair(4)
 
 
 @kernel
@@ -191,13 +262,16 @@ def step_network(
                     keep[k, d, j] = hb[d, j, l]
             k += 1
     # 2: the inputs into row 0
-    row0 = hb[p]
     for l in range(W):
         r = lanes[l]
         if r >= 0:
             for j in range(n_inputs):
-                row0[j, l] = inputs[r, j]
-    # 3: neurons in order
+                hb[p, j, l] = inputs[r, j]
+    # 3: neurons in order, two at a time: neuron n is finished while neuron n + 1 runs
+    # alongside it up to its first connection that needs n's new activation (from n
+    # itself, tau(n + 1) = 0); n + 1 is then finished alongside n + 2, and so on
+    acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # partial sums of neuron n, from pos
+    pos = conn_ptr[g0 + n_inputs] if N > n_inputs else 0
     for n in range(n_inputs, N):
         g = g0 + n
         tau = np.int64(delays[g])
@@ -205,36 +279,54 @@ def step_network(
         c0 = conn_ptr[g]
         cs = conn_split[g]
         c1 = conn_ptr[g + 1]
-        ff = hb[(p + tau) % D]  # row tau, feedforward sources j < n: (max_neurons+1, LANES)
-        fb = hb[(p + tau + 1) % D]  # row tau + 1, feedback sources j >= n
+        ff = (p + tau) % D  # row tau: feedforward sources j < n
+        fb = (p + tau + 1) % D  # row tau + 1: feedback sources j >= n
         if kind == _RADIAL:  # eq 4.5, one lane at a time (rare unit type)
             for l in range(W):
-                acc = 0.0
+                racc = 0.0
                 for c in range(c0, cs):
-                    d = conn_w[c] - ff[conn_src[c], l]
-                    acc += d * d
+                    d = conn_w[c] - hb[ff, conn_src[c], l]
+                    racc += d * d
                 for c in range(cs, c1):
-                    d = conn_w[c] - fb[conn_src[c], l]
-                    acc += d * d
-                row0[n, l] = math.exp(-acc)
+                    d = conn_w[c] - hb[fb, conn_src[c], l]
+                    racc += d * d
+                hb[p, n, l] = math.exp(-racc)
+            if n + 1 < N:  # the next neuron starts afresh
+                acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                pos = conn_ptr[g + 1]
             continue
-        b = bias[g]
+        # neuron n + 1 alongside, unless there is none or it is radial (zero length)
+        ffb = ff
+        fbb = fb
+        cb = c1
+        csb = c1
+        mb = c1
+        if n + 1 < N and types[g + 1] != _RADIAL:
+            taub = np.int64(delays[g + 1])
+            ffb = (p + taub) % D
+            fbb = (p + taub + 1) % D
+            cb = conn_ptr[g + 1]
+            csb = conn_split[g + 1]
+            mb = conn_ptr[g + 2]
+            # feedforward sources are ascending and < n + 1: n, if there, is the last
+            if taub == 0 and csb > cb and conn_src[csb - 1] == n:
+                mb = csb - 1
         if W == LANES:
-            a = _dot8(ff, fb, conn_src, conn_w, c0, cs, c1)
-            row0[n, 0] = _activate(kind, a[0] + b)
-            row0[n, 1] = _activate(kind, a[1] + b)
-            row0[n, 2] = _activate(kind, a[2] + b)
-            row0[n, 3] = _activate(kind, a[3] + b)
-            row0[n, 4] = _activate(kind, a[4] + b)
-            row0[n, 5] = _activate(kind, a[5] + b)
-            row0[n, 6] = _activate(kind, a[6] + b)
-            row0[n, 7] = _activate(kind, a[7] + b)
+            res = _pair8(hb, ff, fb, pos, cs, c1, acc, ffb, fbb, cb, csb, mb, conn_src, conn_w)
         else:
-            a = _dot4(ff, fb, conn_src, conn_w, c0, cs, c1)
-            row0[n, 0] = _activate(kind, a[0] + b)
-            row0[n, 1] = _activate(kind, a[1] + b)
-            row0[n, 2] = _activate(kind, a[2] + b)
-            row0[n, 3] = _activate(kind, a[3] + b)
+            res = _pair4(hb, ff, fb, pos, cs, c1, acc, ffb, fbb, cb, csb, mb, conn_src, conn_w)
+        b = bias[g]
+        hb[p, n, 0] = _activate(kind, res[0] + b)
+        hb[p, n, 1] = _activate(kind, res[1] + b)
+        hb[p, n, 2] = _activate(kind, res[2] + b)
+        hb[p, n, 3] = _activate(kind, res[3] + b)
+        if W == LANES:
+            hb[p, n, 4] = _activate(kind, res[4] + b)
+            hb[p, n, 5] = _activate(kind, res[5] + b)
+            hb[p, n, 6] = _activate(kind, res[6] + b)
+            hb[p, n, 7] = _activate(kind, res[7] + b)
+        acc = (res[8], res[9], res[10], res[11], res[12], res[13], res[14], res[15])
+        pos = cb + max(min(c1 - pos, mb - cb), 0)
     # inactive robots: physical row i takes the saved row i + 1, so that their logical
     # rows are what they were
     k = 0
@@ -251,8 +343,8 @@ def step_network(
     for l in range(W):
         r = lanes[l]
         if r >= 0:
-            outputs[r, 0] = row0[o0, l]
-            outputs[r, 1] = row0[o1, l]
+            outputs[r, 0] = hb[p, o0, l]
+            outputs[r, 1] = hb[p, o1, l]
 
 
 @kernel

@@ -202,8 +202,13 @@ def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int,
 
 def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
     """Zero histories for the R robots of ``robot_net``, shape (B, rows, max_neurons + 1,
-    8) float64, C-contiguous (layout in the module docstring)."""
-    return np.zeros(history_shape(packed, robot_net))
+    8) float64, C-contiguous (layout in the module docstring), its data 64-byte aligned so
+    that each row of a block (8 lanes) is one cache line."""
+    shape = history_shape(packed, robot_net)
+    size = int(np.prod(shape))
+    buf = np.zeros(size + 8)
+    off = (-buf.ctypes.data % 64) // 8
+    return buf[off : off + size].reshape(shape)
 
 
 def robot_slots(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
