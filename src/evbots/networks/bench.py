@@ -3,8 +3,9 @@
 ``bench_network()`` steps R = 320 robots (40 initial Table 5.2 networks, 8 robots each, by
 default) with the plain NumPy reference (:mod:`evbots.networks.reference`, one robot at a
 time) and with the compiled batched update (:func:`evbots.networks.compiled.step_population`,
-prange over networks), and reports robot-steps per second for each. Compile time is
-measured apart from steady-state speed. Run it with ``python -m evbots.networks.bench``.
+prange over history blocks of 8 robots), and reports robot-steps per second for each.
+Compile time is measured apart from steady-state speed. Run it with
+``python -m evbots.networks.bench``.
 """
 
 from __future__ import annotations

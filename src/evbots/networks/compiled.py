@@ -7,29 +7,37 @@ reference bit for bit, and do not depend on how robots are batched or on thread 
 
 Speed without fastmath (banned project-wide): a dot product summed left to right is
 latency-bound (one add in flight). The kernels therefore vectorise *across robots that
-run the same network*: for each connection j -> n they update 8 (or 4) independent
-per-robot accumulators, ``a_k += w * h_k[j]``, so many adds are in flight while every
-robot's sum keeps the reference's order.
-A group that does not fill the lanes (K = 3, or K = 14 = 8 + 6) pads the spare lanes with
-its last robot, computed again and written again with the same numbers: cheaper than
-latency-bound one-robot passes, which are used only for a single left-over robot.
-(A variant that first gathered the robots' rows into a robot-innermost work buffer, for
-contiguous loads, measured about 10 % slower: LLVM does not turn the eight scalar chains
-into vector code, and the gather costs more.)
+run the same network*: robots of one network share history blocks of ``LANES`` = 8 lanes
+(layout in :mod:`evbots.networks.packed`: ``history[block, row, neuron, lane]``), so for
+each connection j -> n the 8 (or 4) robots' source activations are one contiguous vector,
+``acc[0:8] += w * h[row, j, 0:8]``: one vector load, multiply and add, the same IEEE
+operations per lane as the scalar ``a_k += w * h_k[j]``, so every robot's sum keeps the
+reference's order. Numba keeps LLVM's SLP vectorizer off, so scalar accumulators stay
+scalar code: the vector loop is written as LLVM IR (:func:`_lane_pair`, an intrinsic; no
+fastmath flags, no fma contraction). On top of that, neuron n + 1 is summed alongside
+neuron n (two chains in flight) up to its connection from n, the one that needs n's new
+activation; n + 1 is then finished alongside n + 2, and so on. A block with at most 4
+robots (lanes 4..7 empty) uses 4-wide vectors. History rows form a ring per block (a
+step turns the ring instead of copying rows), and the inner loops index the block by row
+number, without making array views (whose atomic reference counts cost half the time).
 
 Kernels (arguments are plain arrays and scalars, layout in :mod:`evbots.networks.packed`):
 
 ``step_network(neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src, conn_w,
-out_idx, n_inputs, net, robots, inputs, history, outputs)``
-    SERIAL; advances the robots ``robots`` (int64 indices into the per-robot arrays), all
-    running network ``net``, by one step. ``inputs`` (R, L) float64, ``history``
-    (R, D, max_neurons) float64 C-contiguous, ``outputs`` (R, 2) float64 (written for
-    these robots only). Callable from other ``@njit`` code (the game engine).
+out_idx, n_inputs, net, lanes, block, inputs, history, outputs)``
+    SERIAL; advances the robots in the lanes of ``history[block]``, all running network
+    ``net``, by one step. ``lanes`` (LANES,) int64: the robot index in each lane, or
+    ``EMPTY`` (no robot) or ``INACTIVE`` (a robot whose history stays as it is).
+    ``inputs`` (R, L) float64, ``history`` (B, D, max_neurons + 1, LANES) float64
+    C-contiguous, ``outputs`` (R, 2) float64 (written for the stepped robots only).
+    Callable from other ``@njit`` code. :func:`robot_blocks` gives every block's network
+    and lanes for a ``robot_net``.
 ``step_population(<the same ten packed arguments>, robot_net, inputs, history, outputs,
 active)``
-    PARALLEL (prange over work items: a network and up to ``CHUNK`` = 32 of its robots);
-    ``robot_net`` (R,) int64, ``active`` (R,) bool.
-    Inactive robots are skipped: history and outputs untouched.
+    PARALLEL (prange over the history blocks, in an order that spreads each network's
+    blocks over the threads); ``robot_net`` (R,) int64, ``active`` (R,) bool, ``history``
+    from ``new_history(packed, robot_net)``. Inactive robots are skipped: history and
+    outputs untouched.
 ``step_population_serial(...)``
     Same signature and results, serial (for callers that parallelise over games).
 """
