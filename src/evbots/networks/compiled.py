@@ -7,29 +7,37 @@ reference bit for bit, and do not depend on how robots are batched or on thread 
 
 Speed without fastmath (banned project-wide): a dot product summed left to right is
 latency-bound (one add in flight). The kernels therefore vectorise *across robots that
-run the same network*: for each connection j -> n they update 8 (or 4) independent
-per-robot accumulators, ``a_k += w * h_k[j]``, so many adds are in flight while every
-robot's sum keeps the reference's order.
-A group that does not fill the lanes (K = 3, or K = 14 = 8 + 6) pads the spare lanes with
-its last robot, computed again and written again with the same numbers: cheaper than
-latency-bound one-robot passes, which are used only for a single left-over robot.
-(A variant that first gathered the robots' rows into a robot-innermost work buffer, for
-contiguous loads, measured about 10 % slower: LLVM does not turn the eight scalar chains
-into vector code, and the gather costs more.)
+run the same network*: robots of one network share history blocks of ``LANES`` = 8 lanes
+(layout in :mod:`evbots.networks.packed`: ``history[block, row, neuron, lane]``), so for
+each connection j -> n the 8 (or 4) robots' source activations are one contiguous vector,
+``acc[0:8] += w * h[row, j, 0:8]``: one vector load, multiply and add, the same IEEE
+operations per lane as the scalar ``a_k += w * h_k[j]``, so every robot's sum keeps the
+reference's order. Numba keeps LLVM's SLP vectorizer off, so scalar accumulators stay
+scalar code: the vector loop is written as LLVM IR (:func:`_lane_pair`, an intrinsic; no
+fastmath flags, no fma contraction). On top of that, neuron n + 1 is summed alongside
+neuron n (two chains in flight) up to its connection from n, the one that needs n's new
+activation; n + 1 is then finished alongside n + 2, and so on. A block with at most 4
+robots (lanes 4..7 empty) uses 4-wide vectors. History rows form a ring per block (a
+step turns the ring instead of copying rows), and the inner loops index the block by row
+number, without making array views (whose atomic reference counts cost half the time).
 
 Kernels (arguments are plain arrays and scalars, layout in :mod:`evbots.networks.packed`):
 
 ``step_network(neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src, conn_w,
-out_idx, n_inputs, net, robots, inputs, history, outputs)``
-    SERIAL; advances the robots ``robots`` (int64 indices into the per-robot arrays), all
-    running network ``net``, by one step. ``inputs`` (R, L) float64, ``history``
-    (R, D, max_neurons) float64 C-contiguous, ``outputs`` (R, 2) float64 (written for
-    these robots only). Callable from other ``@njit`` code (the game engine).
+out_idx, n_inputs, net, lanes, block, inputs, history, outputs)``
+    SERIAL; advances the robots in the lanes of ``history[block]``, all running network
+    ``net``, by one step. ``lanes`` (LANES,) int64: the robot index in each lane, or
+    ``EMPTY`` (no robot) or ``INACTIVE`` (a robot whose history stays as it is).
+    ``inputs`` (R, L) float64, ``history`` (B, D, max_neurons + 1, LANES) float64
+    C-contiguous, ``outputs`` (R, 2) float64 (written for the stepped robots only).
+    Callable from other ``@njit`` code. :func:`robot_blocks` gives every block's network
+    and lanes for a ``robot_net``.
 ``step_population(<the same ten packed arguments>, robot_net, inputs, history, outputs,
 active)``
-    PARALLEL (prange over work items: a network and up to ``CHUNK`` = 32 of its robots);
-    ``robot_net`` (R,) int64, ``active`` (R,) bool.
-    Inactive robots are skipped: history and outputs untouched.
+    PARALLEL (prange over the history blocks, in an order that spreads each network's
+    blocks over the threads); ``robot_net`` (R,) int64, ``active`` (R,) bool, ``history``
+    from ``new_history(packed, robot_net)``. Inactive robots are skipped: history and
+    outputs untouched.
 ``step_population_serial(...)``
     Same signature and results, serial (for callers that parallelise over games).
 """
@@ -39,11 +47,29 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from evbots._numba import kernel, parallel_kernel, prange
 from evbots.networks.genome import LINEAR, RADIAL, SIGMOID
 
-__all__ = ["step_network", "step_population", "step_population_serial"]
+__all__ = [
+    "EMPTY",
+    "INACTIVE",
+    "LANES",
+    "robot_blocks",
+    "step_network",
+    "step_population",
+    "step_population_serial",
+]
+
+#: Robots per history block (see :mod:`evbots.networks.packed`).
+LANES = 8
+#: ``lanes`` codes of :func:`step_network` for a lane without a robot / with an inactive one.
+EMPTY = -1
+INACTIVE = -2
 
 _SIGMOID = SIGMOID
 _LINEAR = LINEAR
@@ -60,6 +86,136 @@ def _activate(kind, u):  # pragma: no cover - compiled
     return 1.0 if u > 0.0 else 0.0
 
 
+def _lane_pair(width):
+    """An intrinsic ``pair(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)``
+    -> 2 * LANES floats: two neurons' sums advanced side by side, ``width`` lanes each.
+
+    Neuron a continues from the per-lane partial sums ``acca`` (LANES floats, the first
+    ``width`` used) at connection ``ca`` to its end ``c1a``; neuron b starts from 0.0 at
+    ``cb`` and goes as far as ``mb`` but no further than a's connections last
+    (``m = min(c1a - ca, mb - cb)`` connections). Connection c of a neuron adds, per lane
+    l, ``w[c] * hb[row, src[c], l]`` with ``row`` = its ``ff`` for c < its ``cs``, else its
+    ``fb`` (``hb``: one history block (D, max_neurons + 1, LANES), C-contiguous; rows are
+    given as indices so that no array views, with their reference counting, are made per
+    neuron). Returns a's sums
+    (lanes 0..LANES-1) and b's partial sums (LANES..2*LANES-1); lanes past ``width`` are 0.
+
+    The two sums are independent chains (twice the adds in flight), and each is still
+    summed connection by connection, left to right. Written in LLVM IR with ``<width x
+    double>`` values: per connection a vector load of ``row[src[c], 0:width]``, a multiply
+    by the broadcast weight and an add, exactly the per-lane IEEE operations of the scalar
+    ``acc += w * h`` (no fastmath, no contraction to fma), so every lane is bit for bit the
+    scalar sum. (Numba leaves LLVM's SLP vectorizer off, so scalar accumulators stay
+    scalar code; this writes the vector code directly.)
+    """
+
+    @intrinsic
+    def pair(typingctx, hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w):
+        ret = types.UniTuple(types.float64, 2 * LANES)
+        sig = ret(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)
+
+        def codegen(context, builder, signature, args):
+            i64 = ir.IntType(64)
+            i32 = ir.IntType(32)
+            i8p = ir.IntType(8).as_pointer()
+            vec = ir.VectorType(ir.DoubleType(), width)
+            splat = ir.Constant(ir.VectorType(i32, width), [0] * width)
+            ta = signature.args[1:]
+            hbv = args[0]
+            args = args[1:]
+            ints = [
+                context.cast(builder, args[k], ta[k], types.int64)
+                for k in (0, 1, 2, 3, 4, 6, 7, 8, 9, 10)
+            ]
+            ffa_r, fba_r, ca_, csa_, c1a_, ffb_r, fbb_r, cb_, csb_, mb_ = ints
+            asrc = context.make_array(ta[11])(context, builder, args[11])
+            aw = context.make_array(ta[12])(context, builder, args[12])
+            ahb = context.make_array(signature.args[0])(context, builder, hbv)
+            row_stride = cgutils.unpack_tuple(builder, ahb.strides, 3)[0]
+            hb_p = builder.bitcast(ahb.data, i8p)
+
+            def rows(r):  # pointer to hb[r, 0, 0]
+                return builder.gep(hb_p, [builder.mul(r, row_stride)], inbounds=True)
+
+            ffa_p, fba_p, ffb_p, fbb_p = rows(ffa_r), rows(fba_r), rows(ffb_r), rows(fbb_r)
+            acc0 = ir.Constant(vec, None)
+            for k in range(width):
+                x = builder.extract_value(args[5], k)
+                acc0 = builder.insert_element(acc0, x, ir.Constant(i32, k))
+            acc_a = cgutils.alloca_once_value(builder, acc0)
+            acc_b = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
+            # a row of a block is LANES contiguous float64 (C layout, last axis LANES)
+            row_shift = ir.Constant(i64, (LANES * 8).bit_length() - 1)
+
+            def term(c, rows_p):
+                j = builder.zext(builder.load(builder.gep(asrc.data, [c], inbounds=True)), i64)
+                x = builder.load(builder.gep(aw.data, [c], inbounds=True))
+                row = builder.gep(rows_p, [builder.shl(j, row_shift)], inbounds=True)
+                h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
+                xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
+                                            ir.Constant(i32, 0))
+                xs = builder.shuffle_vector(xs, ir.Constant(vec, ir.Undefined), splat)
+                return builder.fmul(xs, h)
+
+            def add(acc_p, t):
+                builder.store(builder.fadd(builder.load(acc_p), t), acc_p)
+
+            def smin(x, y):
+                return builder.select(builder.icmp_signed("<", x, y), x, y)
+
+            def smax(x, y):
+                return builder.select(builder.icmp_signed(">", x, y), x, y)
+
+            def clamp(x, hi):
+                return smin(smax(x, ir.Constant(i64, 0)), hi)
+
+            one = ir.Constant(i64, 1)
+            m = clamp(smin(builder.sub(c1a_, ca_), builder.sub(mb_, cb_)), builder.sub(c1a_, ca_))
+            # joint steps i = 0..m-1 (a at ca + i, b at cb + i) in three stretches with
+            # fixed rows: before both splits, between them, after both
+            ka = clamp(builder.sub(csa_, ca_), m)
+            kb = clamp(builder.sub(csb_, cb_), m)
+            lo = smin(ka, kb)
+            hi = smax(ka, kb)
+            a_first = builder.icmp_signed("<=", ka, kb)  # a switches to fb first
+            stretches = (
+                (ir.Constant(i64, 0), lo, ffa_p, ffb_p),
+                (lo, hi, builder.select(a_first, fba_p, ffa_p),
+                 builder.select(a_first, ffb_p, fbb_p)),
+                (hi, m, fba_p, fbb_p),
+            )
+            for s0, s1, pa, pb in stretches:
+                with cgutils.for_range_slice(builder, s0, s1, one) as (i, _):
+                    ta_ = term(builder.add(ca_, i), pa)
+                    tb_ = term(builder.add(cb_, i), pb)
+                    add(acc_a, ta_)
+                    add(acc_b, tb_)
+            # the rest of a alone
+            rest = builder.add(ca_, m)
+            mid = smax(rest, smin(csa_, c1a_))
+            with cgutils.for_range_slice(builder, rest, mid, one) as (c, _):
+                add(acc_a, term(c, ffa_p))
+            with cgutils.for_range_slice(builder, mid, c1a_, one) as (c, _):
+                add(acc_a, term(c, fba_p))
+            va = builder.load(acc_a)
+            vb = builder.load(acc_b)
+            zero = ir.Constant(ir.DoubleType(), 0.0)
+            vals = []
+            for v in (va, vb):
+                for k in range(LANES):
+                    vals.append(builder.extract_element(v, ir.Constant(i32, k))
+                                if k < width else zero)
+            return context.make_tuple(builder, signature.return_type, vals)
+
+        return sig, codegen
+
+    return pair
+
+
+_pair8 = _lane_pair(LANES)
+_pair4 = _lane_pair(4)
+
+
 @kernel
 def step_network(
     neuron_ptr,
@@ -73,27 +229,57 @@ def step_network(
     out_idx,
     n_inputs,
     net,
-    robots,
+    lanes,
+    block,
     inputs,
     history,
     outputs,
 ):  # pragma: no cover - compiled
-    """One step of eq 4.8 for every robot in ``robots``, all running network ``net``."""
-    K = robots.shape[0]
-    if K == 0:
+    """One step of eq 4.8 for the robots in the lanes of ``history[block]``, all running
+    network ``net``. ``lanes[l]`` is the robot in lane l (>= 0, stepped), ``INACTIVE``
+    (a robot that keeps its history) or ``EMPTY`` (no robot: contents are scratch).
+    """
+    W = LANES
+    if lanes[4] == EMPTY and lanes[5] == EMPTY and lanes[6] == EMPTY and lanes[7] == EMPTY:
+        W = 4  # lanes 4..7 hold no robot: 4-wide arithmetic
+    n_on = 0
+    n_keep = 0
+    for l in range(LANES):
+        if lanes[l] >= 0:
+            n_on += 1
+        elif lanes[l] == INACTIVE:
+            n_keep += 1
+    if n_on == 0:
         return
     g0 = neuron_ptr[net]
     N = neuron_ptr[net + 1] - g0
-    D = history.shape[1]
-    # 1-2: shift the history by one row, write the inputs into row 0
-    for kk in range(K):
-        r = robots[kk]
-        for d in range(D - 1, 0, -1):
-            for j in range(N):
-                history[r, d, j] = history[r, d - 1, j]
-        for j in range(n_inputs):
-            history[r, 0, j] = inputs[r, j]
-    # 3: neurons in order
+    hb = history[block]  # (D, max_neurons + 1, LANES)
+    D = hb.shape[0]
+    M = hb.shape[1] - 1
+    # 1: the ring of rows turns by one: logical row k is physical row (p + k) % D, and
+    # the new row 0 is the old row D - 1 (the oldest, dropped)
+    p = (np.int64(hb[0, M, 0]) + D - 1) % D
+    hb[0, M, 0] = p
+    # inactive robots' lanes are saved, and put back turned the other way below
+    keep = np.empty((n_keep, D, N))
+    k = 0
+    for l in range(LANES):
+        if lanes[l] == INACTIVE:
+            for d in range(D):
+                for j in range(N):
+                    keep[k, d, j] = hb[d, j, l]
+            k += 1
+    # 2: the inputs into row 0
+    for l in range(W):
+        r = lanes[l]
+        if r >= 0:
+            for j in range(n_inputs):
+                hb[p, j, l] = inputs[r, j]
+    # 3: neurons in order, two at a time: neuron n is finished while neuron n + 1 runs
+    # alongside it up to its first connection that needs n's new activation (from n
+    # itself, tau(n + 1) = 0); n + 1 is then finished alongside n + 2, and so on
+    acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # partial sums of neuron n, from pos
+    pos = conn_ptr[g0 + n_inputs] if N > n_inputs else 0
     for n in range(n_inputs, N):
         g = g0 + n
         tau = np.int64(delays[g])
@@ -101,166 +287,136 @@ def step_network(
         c0 = conn_ptr[g]
         cs = conn_split[g]
         c1 = conn_ptr[g + 1]
-        if kind == _RADIAL:  # eq 4.5, one robot at a time (rare unit type)
-            for kk in range(K):
-                f = history[robots[kk], tau]
-                h = history[robots[kk], tau + 1]
-                acc = 0.0
+        ff = (p + tau) % D  # row tau: feedforward sources j < n
+        fb = (p + tau + 1) % D  # row tau + 1: feedback sources j >= n
+        if kind == _RADIAL:  # eq 4.5, one lane at a time (rare unit type)
+            for l in range(W):
+                racc = 0.0
                 for c in range(c0, cs):
-                    d = conn_w[c] - f[conn_src[c]]
-                    acc += d * d
+                    d = conn_w[c] - hb[ff, conn_src[c], l]
+                    racc += d * d
                 for c in range(cs, c1):
-                    d = conn_w[c] - h[conn_src[c]]
-                    acc += d * d
-                history[robots[kk], 0, n] = math.exp(-acc)
+                    d = conn_w[c] - hb[fb, conn_src[c], l]
+                    racc += d * d
+                hb[p, n, l] = math.exp(-racc)
+            if n + 1 < N:  # the next neuron starts afresh
+                acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                pos = conn_ptr[g + 1]
             continue
+        # neuron n + 1 alongside, unless there is none or it is radial (zero length)
+        ffb = ff
+        fbb = fb
+        cb = c1
+        csb = c1
+        mb = c1
+        if n + 1 < N and types[g + 1] != _RADIAL:
+            taub = np.int64(delays[g + 1])
+            ffb = (p + taub) % D
+            fbb = (p + taub + 1) % D
+            cb = conn_ptr[g + 1]
+            csb = conn_split[g + 1]
+            mb = conn_ptr[g + 2]
+            # feedforward sources are ascending and < n + 1: n, if there, is the last
+            if taub == 0 and csb > cb and conn_src[csb - 1] == n:
+                mb = csb - 1
+        if W == LANES:
+            res = _pair8(hb, ff, fb, pos, cs, c1, acc, ffb, fbb, cb, csb, mb, conn_src, conn_w)
+        else:
+            res = _pair4(hb, ff, fb, pos, cs, c1, acc, ffb, fbb, cb, csb, mb, conn_src, conn_w)
         b = bias[g]
-        last = K - 1
-        kk = 0
-        while K - kk > 4:  # 8 lanes; past the end, lanes repeat the last robot
-            f0 = history[robots[kk], tau]
-            f1 = history[robots[min(kk + 1, last)], tau]
-            f2 = history[robots[min(kk + 2, last)], tau]
-            f3 = history[robots[min(kk + 3, last)], tau]
-            f4 = history[robots[min(kk + 4, last)], tau]
-            f5 = history[robots[min(kk + 5, last)], tau]
-            f6 = history[robots[min(kk + 6, last)], tau]
-            f7 = history[robots[min(kk + 7, last)], tau]
-            a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
-            for c in range(c0, cs):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-                a4 += w * f4[j]
-                a5 += w * f5[j]
-                a6 += w * f6[j]
-                a7 += w * f7[j]
-            f0 = history[robots[kk], tau + 1]
-            f1 = history[robots[min(kk + 1, last)], tau + 1]
-            f2 = history[robots[min(kk + 2, last)], tau + 1]
-            f3 = history[robots[min(kk + 3, last)], tau + 1]
-            f4 = history[robots[min(kk + 4, last)], tau + 1]
-            f5 = history[robots[min(kk + 5, last)], tau + 1]
-            f6 = history[robots[min(kk + 6, last)], tau + 1]
-            f7 = history[robots[min(kk + 7, last)], tau + 1]
-            for c in range(cs, c1):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-                a4 += w * f4[j]
-                a5 += w * f5[j]
-                a6 += w * f6[j]
-                a7 += w * f7[j]
-            history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            history[robots[min(kk + 1, last)], 0, n] = _activate(kind, a1 + b)
-            history[robots[min(kk + 2, last)], 0, n] = _activate(kind, a2 + b)
-            history[robots[min(kk + 3, last)], 0, n] = _activate(kind, a3 + b)
-            history[robots[min(kk + 4, last)], 0, n] = _activate(kind, a4 + b)
-            history[robots[min(kk + 5, last)], 0, n] = _activate(kind, a5 + b)
-            history[robots[min(kk + 6, last)], 0, n] = _activate(kind, a6 + b)
-            history[robots[min(kk + 7, last)], 0, n] = _activate(kind, a7 + b)
-            kk += 8
-        while K - kk > 1:  # 4 lanes, padded the same way
-            f0 = history[robots[kk], tau]
-            f1 = history[robots[min(kk + 1, last)], tau]
-            f2 = history[robots[min(kk + 2, last)], tau]
-            f3 = history[robots[min(kk + 3, last)], tau]
-            a0 = a1 = a2 = a3 = 0.0
-            for c in range(c0, cs):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-            f0 = history[robots[kk], tau + 1]
-            f1 = history[robots[min(kk + 1, last)], tau + 1]
-            f2 = history[robots[min(kk + 2, last)], tau + 1]
-            f3 = history[robots[min(kk + 3, last)], tau + 1]
-            for c in range(cs, c1):
-                j = conn_src[c]
-                w = conn_w[c]
-                a0 += w * f0[j]
-                a1 += w * f1[j]
-                a2 += w * f2[j]
-                a3 += w * f3[j]
-            history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            history[robots[min(kk + 1, last)], 0, n] = _activate(kind, a1 + b)
-            history[robots[min(kk + 2, last)], 0, n] = _activate(kind, a2 + b)
-            history[robots[min(kk + 3, last)], 0, n] = _activate(kind, a3 + b)
-            kk += 4
-        while kk < K:
-            f0 = history[robots[kk], tau]
-            a0 = 0.0
-            for c in range(c0, cs):
-                a0 += conn_w[c] * f0[conn_src[c]]
-            f0 = history[robots[kk], tau + 1]
-            for c in range(cs, c1):
-                a0 += conn_w[c] * f0[conn_src[c]]
-            history[robots[kk], 0, n] = _activate(kind, a0 + b)
-            kk += 1
+        hb[p, n, 0] = _activate(kind, res[0] + b)
+        hb[p, n, 1] = _activate(kind, res[1] + b)
+        hb[p, n, 2] = _activate(kind, res[2] + b)
+        hb[p, n, 3] = _activate(kind, res[3] + b)
+        if W == LANES:
+            hb[p, n, 4] = _activate(kind, res[4] + b)
+            hb[p, n, 5] = _activate(kind, res[5] + b)
+            hb[p, n, 6] = _activate(kind, res[6] + b)
+            hb[p, n, 7] = _activate(kind, res[7] + b)
+        acc = (res[8], res[9], res[10], res[11], res[12], res[13], res[14], res[15])
+        pos = cb + max(min(c1 - pos, mb - cb), 0)
+    # inactive robots: physical row i takes the saved row i + 1, so that their logical
+    # rows are what they were
+    k = 0
+    for l in range(LANES):
+        if lanes[l] == INACTIVE:
+            for d in range(D):
+                dd = d + 1 if d + 1 < D else 0
+                for j in range(N):
+                    hb[d, j, l] = keep[k, dd, j]
+            k += 1
     # 4: raw outputs (eq 4.7)
     o0 = out_idx[net, 0]
     o1 = out_idx[net, 1]
-    for kk in range(K):
-        r = robots[kk]
-        outputs[r, 0] = history[r, 0, o0]
-        outputs[r, 1] = history[r, 0, o1]
+    for l in range(W):
+        r = lanes[l]
+        if r >= 0:
+            outputs[r, 0] = hb[p, o0, l]
+            outputs[r, 1] = hb[p, o1, l]
 
 
 @kernel
-def _group_robots(robot_net, active, n_networks):  # pragma: no cover - compiled
-    """Active robots grouped by network: robots of net i are order[start[i]:start[i+1]]."""
-    start = np.zeros(n_networks + 1, dtype=np.int64)
-    for r in range(robot_net.shape[0]):
-        if active[r]:
-            start[robot_net[r] + 1] += 1
-    for i in range(n_networks):
-        start[i + 1] += start[i]
-    fill = start[:-1].copy()
-    order = np.empty(start[n_networks], dtype=np.int64)
-    for r in range(robot_net.shape[0]):
-        if active[r]:
-            i = robot_net[r]
-            order[fill[i]] = r
-            fill[i] += 1
-    return start, order
+def robot_blocks(robot_net, n_networks):  # pragma: no cover - compiled
+    """Where each robot's history lives (the layout of :mod:`evbots.networks.packed`).
 
-
-#: Largest group of robots one parallel work item steps (a multiple of the 8 lanes), so
-#: that one network run by many robots (evaluation tournaments) still uses every thread.
-CHUNK = 32
-
-
-@kernel
-def _work_items(start, chunk):  # pragma: no cover - compiled
-    """Split each network's robot range into items of at most ``chunk`` robots.
-
-    Returns (net, lo, hi): item k steps robots ``order[lo[k]:hi[k]]`` of network net[k].
+    Robots of network i, in ascending robot order, fill blocks of ``LANES`` lanes: the
+    k-th of them is lane ``k % LANES`` of block ``bstart[i] + k // LANES``, with
+    ``bstart[i]`` = the blocks of networks 0..i-1. Returns ``(bnet, lanes)``: block b holds
+    robots of network ``bnet[b]``, ``lanes[b, l]`` is the robot in lane l (-1 if empty).
     """
-    P = start.shape[0] - 1
-    n_items = 0
+    P = n_networks
+    R = robot_net.shape[0]
+    count = np.zeros(P, dtype=np.int64)
+    for r in range(R):
+        count[robot_net[r]] += 1
+    bstart = np.zeros(P + 1, dtype=np.int64)
     for i in range(P):
-        n_items += (start[i + 1] - start[i] + chunk - 1) // chunk
-    net = np.empty(n_items, dtype=np.int64)
-    lo = np.empty(n_items, dtype=np.int64)
-    hi = np.empty(n_items, dtype=np.int64)
-    k = 0
+        bstart[i + 1] = bstart[i] + (count[i] + LANES - 1) // LANES
+    nb = bstart[P]
+    bnet = np.empty(nb, dtype=np.int64)
+    lanes = np.empty((nb, LANES), dtype=np.int64)
     for i in range(P):
-        a = start[i]
-        while a < start[i + 1]:
-            net[k] = i
-            lo[k] = a
-            hi[k] = min(a + chunk, start[i + 1])
-            a = hi[k]
-            k += 1
-    return net, lo, hi
+        for b in range(bstart[i], bstart[i + 1]):
+            bnet[b] = i
+            for l in range(LANES):
+                lanes[b, l] = -1
+    fill = np.zeros(P, dtype=np.int64)
+    for r in range(R):
+        i = robot_net[r]
+        k = fill[i]
+        lanes[bstart[i] + k // LANES, k % LANES] = r
+        fill[i] = k + 1
+    return bnet, lanes
+
+
+@kernel
+def _active_blocks(robot_net, active, n_networks):  # pragma: no cover - compiled
+    """:func:`robot_blocks` with the inactive robots' lanes set to ``INACTIVE``."""
+    bnet, lanes = robot_blocks(robot_net, n_networks)
+    for b in range(lanes.shape[0]):
+        for l in range(LANES):
+            r = lanes[b, l]
+            if r >= 0 and not active[r]:
+                lanes[b, l] = INACTIVE
+    return bnet, lanes
+
+
+@kernel
+def _spread(bnet):  # pragma: no cover - compiled
+    """Block order in which each network's blocks are spread evenly over the sequence
+    (block k of a network's m blocks sorts at (k + 1/2) / m): any contiguous run of the
+    order gets its share of every network's blocks, so threads get balanced work."""
+    nb = bnet.shape[0]
+    key = np.empty(nb)
+    b = 0
+    while b < nb:
+        e = b
+        while e < nb and bnet[e] == bnet[b]:
+            e += 1
+        for k in range(b, e):
+            key[k] = (k - b + 0.5) / (e - b)
+        b = e
+    return np.argsort(key, kind="mergesort")
 
 
 @parallel_kernel
@@ -281,12 +437,15 @@ def step_population(
     outputs,
     active,
 ):  # pragma: no cover - compiled
-    """One step for every active robot; work items (a network and up to CHUNK of its
-    robots) in parallel (prange). Items touch disjoint robots, so there are no races."""
+    """One step for every active robot; blocks in parallel (prange). Blocks hold disjoint
+    robots, so there are no races. prange hands each thread a contiguous range of
+    iterations, so the blocks are visited in :func:`_spread` order: the blocks of a network
+    run by many robots are spread over all threads."""
     P = neuron_ptr.shape[0] - 1
-    start, order = _group_robots(robot_net, active, P)
-    net, lo, hi = _work_items(start, CHUNK)
-    for k in prange(net.shape[0]):
+    bnet, lanes = _active_blocks(robot_net, active, P)
+    order = _spread(bnet)
+    for k in prange(order.shape[0]):
+        b = order[k]
         step_network(
             neuron_ptr,
             types,
@@ -298,8 +457,9 @@ def step_population(
             conn_w,
             out_idx,
             n_inputs,
-            net[k],
-            order[lo[k] : hi[k]],
+            bnet[b],
+            lanes[b],
+            b,
             inputs,
             history,
             outputs,
@@ -324,25 +484,25 @@ def step_population_serial(
     outputs,
     active,
 ):  # pragma: no cover - compiled
-    """One step for every active robot, networks one after another."""
+    """One step for every active robot, blocks one after another."""
     P = neuron_ptr.shape[0] - 1
-    start, order = _group_robots(robot_net, active, P)
-    for i in range(P):
-        if start[i + 1] > start[i]:
-            step_network(
-                neuron_ptr,
-                types,
-                delays,
-                bias,
-                conn_ptr,
-                conn_split,
-                conn_src,
-                conn_w,
-                out_idx,
-                n_inputs,
-                i,
-                order[start[i] : start[i + 1]],
-                inputs,
-                history,
-                outputs,
-            )
+    bnet, lanes = _active_blocks(robot_net, active, P)
+    for b in range(bnet.shape[0]):
+        step_network(
+            neuron_ptr,
+            types,
+            delays,
+            bias,
+            conn_ptr,
+            conn_split,
+            conn_src,
+            conn_w,
+            out_idx,
+            n_inputs,
+            bnet[b],
+            lanes[b],
+            b,
+            inputs,
+            history,
+            outputs,
+        )

@@ -17,17 +17,34 @@ array               shape / dtype   meaning
                                     ``conn_ptr[g] .. conn_ptr[g+1]-1`` (empty for inputs)
 ``conn_split``      (G,) int64      first entry of g that is feedback (source >= n);
                                     entries before it are feedforward
-``conn_src``        (C,) uint32     *local* source index j (ascending within a neuron;
-                                    unsigned, so indexing needs no negative-index check)
+``conn_src``        (C,) uint16     *local* source index j (ascending within a neuron;
+                    (uint32 if      unsigned, so indexing needs no negative-index check;
+                    N > 65536)      2 bytes: less memory traffic per connection)
 ``conn_w``          (C,) float64    weight of j -> n
 ``out_idx``         (P, 2) int64    local indices of the left and right output neurons
 ``n_neurons``       (P,) int64      N_i
 ==================  ==============  ======================================================
 
-All networks of a population share the number of inputs L (``n_inputs``). Histories
-(:func:`new_history`) have shape ``(R, D, max_neurons)`` float64, ``D = rows =
-max tau_max + 2``; robot r running network i uses ``history[r, :, :N_i]`` exactly like
-the reference's ``(D, N)`` history (row 0 = latest activations, row k = k steps ago).
+All networks of a population share the number of inputs L (``n_inputs``).
+
+History layout (group-major, robots innermost, rows in a ring)
+    :func:`new_history` gives float64 zeros of shape ``(B, D, max_neurons + 1, LANES)``,
+    C-contiguous, ``D = rows = max tau_max + 2``, ``LANES = 8``. The robots of network i,
+    in ascending robot order, fill *blocks* of LANES lanes (the last block of a network may
+    be part empty); blocks of network 0 come first, then those of network 1, and so on, so
+    ``B = sum_i ceil(K_i / LANES)`` with K_i the robots running network i. The k-th robot
+    of network i is lane ``k % LANES`` of block ``sum_{i' < i} ceil(K_i' / 8) + k // 8``
+    (:func:`robot_slots`). The D rows of a block are a ring: ``p = history[b, 0,
+    max_neurons, 0]`` (the block's phase, a small whole number) says that the reference's
+    row k (row 0 = latest activations, row k = k steps ago) is physical row ``(p + k) %
+    D``; a step turns the ring by one (p -> p - 1 mod D) and writes the new row 0 over the
+    oldest row, instead of copying every row down. So robot r's reference ``(D, N_i)``
+    history is ``history[b, (p + arange(D)) % D, :N_i, lane]`` (:func:`robot_history`).
+    The activations of one source neuron j in one row for all robots of a block are
+    adjacent in memory: for a connection j -> n the kernels load ``history[b, row, j,
+    0:8]`` (one cache line, one vector load) instead of gathering 8 far-apart values.
+    The layout depends on ``robot_net``: a history goes with the ``robot_net`` it was made
+    for (the one the step functions are then given).
 """
 
 from __future__ import annotations
@@ -39,7 +56,14 @@ import numpy as np
 from evbots.networks.genome import Network, NetworkError
 from evbots.networks.reference import history_rows
 
-__all__ = ["PackedPopulation", "pack_population", "new_history", "reset_history"]
+__all__ = [
+    "PackedPopulation",
+    "pack_population",
+    "new_history",
+    "reset_history",
+    "robot_slots",
+    "robot_history",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,9 +108,10 @@ class PackedPopulation:
             raise NetworkError(f"robot_net must be 1-d with values in 0..{self.n_networks - 1}")
         if inputs.shape != (R, self.n_inputs):
             raise NetworkError(f"inputs must have shape ({R}, {self.n_inputs}), got {inputs.shape}")
-        if history.shape != (R, self.rows, self.max_neurons) or history.dtype != np.float64:
+        shape = history_shape(self, robot_net)
+        if history.shape != shape or history.dtype != np.float64:
             raise NetworkError(
-                f"history must be float64 of shape ({R}, {self.rows}, {self.max_neurons}), "
+                f"history must be float64 of shape {shape} (new_history), "
                 f"got {history.dtype} {history.shape}"
             )
         if not history.flags.c_contiguous:
@@ -103,8 +128,9 @@ class PackedPopulation:
         """Advance every active robot by one step; return raw outputs, shape (R, 2).
 
         Robot r runs network ``robot_net[r]`` on ``inputs[r]`` (shape (R, L)) with its own
-        ``history[r]`` (updated in place). Inactive robots keep their history and get
-        output 0.0. ``parallel`` picks the prange kernel (default) or the serial one.
+        history (in ``history`` = ``new_history(self, robot_net)``, updated in place).
+        Inactive robots keep their history and get output 0.0. ``parallel`` picks the
+        prange kernel (default) or the serial one.
         """
         from evbots.networks.compiled import step_population, step_population_serial
 
@@ -158,22 +184,72 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
         bias=np.concatenate([net.weights[:, -1] for net in networks]),
         conn_ptr=conn_ptr,
         conn_split=conn_ptr[:-1] + np.concatenate(splits).astype(np.int64),
-        conn_src=np.concatenate(srcs).astype(np.uint32),
+        conn_src=np.concatenate(srcs).astype(np.uint16 if sizes.max() <= 2**16 else np.uint32),
         conn_w=np.concatenate(ws).astype(np.float64),
         out_idx=np.stack([net.outputs for net in networks]).astype(np.int64),
         n_neurons=sizes,
     )
 
 
+def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int, int, int, int]:
+    """``(B, rows, max_neurons + 1, LANES)``: the shape of the history of these robots."""
+    from evbots.networks.compiled import LANES
+
+    rn = np.asarray(robot_net, dtype=np.int64).reshape(-1)
+    counts = np.bincount(rn, minlength=packed.n_networks) if rn.size else np.zeros(1, int)
+    blocks = int(((counts + LANES - 1) // LANES).sum())
+    return (blocks, packed.rows, packed.max_neurons + 1, LANES)
+
+
 def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
-    """Zero histories for R robots, shape (R, rows, max_neurons) float64, C-contiguous."""
-    R = int(np.asarray(robot_net).shape[0])
-    return np.zeros((R, packed.rows, packed.max_neurons))
+    """Zero histories for the R robots of ``robot_net``, shape (B, rows, max_neurons + 1,
+    8) float64, C-contiguous (layout in the module docstring), its data 64-byte aligned so
+    that each row of a block (8 lanes) is one cache line."""
+    shape = history_shape(packed, robot_net)
+    size = int(np.prod(shape))
+    buf = np.zeros(size + 8)
+    off = (-buf.ctypes.data % 64) // 8
+    return buf[off : off + size].reshape(shape)
 
 
-def reset_history(history: np.ndarray, robots: np.ndarray | slice | None = None) -> None:
+def robot_slots(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(block, lane)``, each shape (R,) int64: where robot r's history lives."""
+    from evbots.networks.compiled import robot_blocks
+
+    rn = np.ascontiguousarray(robot_net, dtype=np.int64)
+    R = rn.shape[0]
+    block = np.full(R, -1, dtype=np.int64)
+    lane = np.full(R, -1, dtype=np.int64)
+    if R:
+        _, lanes = robot_blocks(rn, packed.n_networks)
+        b, ln = np.nonzero(lanes >= 0)
+        block[lanes[b, ln]] = b
+        lane[lanes[b, ln]] = ln
+    return block, lane
+
+
+def robot_history(
+    packed: PackedPopulation, history: np.ndarray, robot_net: np.ndarray, robot: int
+) -> np.ndarray:
+    """Robot ``robot``'s history as the reference's ``(D, N)`` array (a copy; row 0 =
+    latest)."""
+    block, lane = robot_slots(packed, robot_net)
+    b = block[robot]
+    N = int(packed.n_neurons[int(np.asarray(robot_net)[robot])])
+    D = history.shape[1]
+    phase = int(history[b, 0, packed.max_neurons, 0])
+    return history[b, (phase + np.arange(D)) % D, :N, lane[robot]]
+
+
+def reset_history(
+    packed: PackedPopulation,
+    history: np.ndarray,
+    robot_net: np.ndarray,
+    robots: np.ndarray | slice | None = None,
+) -> None:
     """Zero the histories of some robots (all if None) in place, e.g. at game start."""
     if robots is None:
         history[...] = 0.0
-    else:
-        history[robots] = 0.0
+        return
+    block, lane = robot_slots(packed, robot_net)
+    history[block[robots], :, : packed.max_neurons, lane[robots]] = 0.0
