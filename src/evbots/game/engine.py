@@ -41,7 +41,9 @@ from evbots.game.types import GameOptions, GameResults
 from evbots.simulation.collisions import model_code, move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
-from evbots.simulation.sensors.video_compiled import sense_inputs
+from evbots.simulation.sensors.fan import fan_offsets
+from evbots.simulation.sensors.reduction import group_bounds
+from evbots.simulation.sensors.video_compiled import sense_inputs, sense_inputs_batch
 from evbots.simulation.sensors.video_reference import sense_inputs_reference
 from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.worlds.placement import Placement
@@ -184,6 +186,13 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             rec_inputs = np.ones((g, max_steps, N_ROBOTS, 5 * params.n_groups))
 
     cell = float(world.cell_size)
+    # The public sensing wrapper validates; per step the engine calls the kernel directly
+    # on arrays it owns (validated once here).
+    sense_inputs(index, state.poses, state.goals, state.active, params, out=inputs)
+    sense_args = (*index.kernel_args(),)
+    sense_consts = (params.robot_radius, params.goal_radius,
+                    *fan_offsets(params.n_rays, params.half_fov),
+                    group_bounds(params.n_rays, params.n_groups), params.sensor_range)
     for t in range(max_steps):
         running = state.active.copy()
         if not running.any():
@@ -193,12 +202,14 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         if reference:
             sense_inputs_reference(world, state.poses, state.goals, running, params, out=inputs)
         else:
-            sense_inputs(index, state.poses, state.goals, running, params, out=inputs)
+            sense_inputs_batch(*sense_args, state.poses, state.goals, running, *sense_consts,
+                               inputs)
         if sensor_noise > 0.0:
             _apply_sensor_noise(inputs, running, rngs, sensor_noise)
         commands = thinkers.act(inputs, running, t)
-        state.oor[running] += (np.abs(commands[running]) > 1.0).any(axis=2)
-        state.robot_steps[running] += 1
+        # Robots of finished games have zero commands, so only running ones count.
+        state.oor += (np.abs(commands) > 1.0).any(axis=2)
+        state.robot_steps += running[:, None]
         if motor_noise > 0.0:
             moved = _apply_motor_noise(commands, running, rngs, motor_noise)
         else:

@@ -76,6 +76,7 @@ class Thinkers:
                 self.robot_net = np.array([slot.get(c, 0) for c in flat.tolist()],
                                           dtype=np.int64)
                 self.history = new_history(self.packed, self.robot_net)
+                self.packed_args = self.packed.kernel_args()
                 self.net_out = np.zeros((self.g * self.r, 2))
         # Named controllers: grouped by kind.
         self.named: list[tuple[Any, np.ndarray, np.ndarray, np.ndarray]] = []
@@ -111,9 +112,9 @@ class Thinkers:
         robot_running = np.repeat(running, self.r)
         if self.packed is not None:
             active = self.neural & robot_running
-            step_population(*self.packed.kernel_args(), self.robot_net, flat_in, self.history,
+            step_population(*self.packed_args, self.robot_net, flat_in, self.history,
                             self.net_out, active)
-            flat_out[active] = self.net_out[active]
+            np.copyto(flat_out, self.net_out, where=active[:, None])
         for robot, net, hist in self.ref_nets:
             if robot_running[robot]:
                 flat_out[robot] = network_reference.step(net, flat_in[robot], hist)

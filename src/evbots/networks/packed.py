@@ -49,6 +49,7 @@ History layout (group-major, robots innermost, rows in a ring)
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -151,6 +152,25 @@ class PackedPopulation:
         return out
 
 
+#: Per-network sparse rows, kept while the (immutable) network lives: in evolution the 20
+#: survivors of a generation are packed again in the next one.
+_SPARSE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _sparse_rows(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(incoming count per neuron, feedforward count per neuron, sources, weights) of the
+    existing connections, row by row with ascending sources (a network is immutable)."""
+    cached = _SPARSE.get(net)
+    if cached is None:
+        N = net.n_neurons
+        conn = net.mask[:, :N]
+        rows, cols = np.nonzero(conn)  # row-major: ascending source within each neuron
+        cached = (conn.sum(axis=1), np.tril(conn, k=-1).sum(axis=1), cols.astype(np.uint32),
+                  net.weights[rows, cols])
+        _SPARSE[net] = cached
+    return cached
+
+
 def pack_population(networks: list[Network]) -> PackedPopulation:
     """Pack networks (all with the same number of inputs) into a :class:`PackedPopulation`."""
     if not networks:
@@ -163,13 +183,11 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
     np.cumsum(sizes, out=neuron_ptr[1:])
     counts, splits, srcs, ws = [], [], [], []
     for net in networks:
-        N = net.n_neurons
-        conn = net.mask[:, :N]
-        rows, cols = np.nonzero(conn)  # row-major: ascending source within each neuron
-        counts.append(conn.sum(axis=1))
-        splits.append(np.tril(conn, k=-1).sum(axis=1))
-        srcs.append(cols.astype(np.uint32))
-        ws.append(net.weights[rows, cols])
+        count, split, src, w = _sparse_rows(net)
+        counts.append(count)
+        splits.append(split)
+        srcs.append(src)
+        ws.append(w)
     count = np.concatenate(counts).astype(np.int64)
     conn_ptr = np.zeros(count.size + 1, dtype=np.int64)
     np.cumsum(count, out=conn_ptr[1:])
