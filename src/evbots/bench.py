@@ -145,7 +145,7 @@ def bench_network() -> dict[str, Any]:
     return run()
 
 
-def bench_generation(repeats: int = 3) -> dict[str, Any]:
+def bench_generation(repeats: int = 5) -> dict[str, Any]:
     """Seconds per generation at the dissertation's settings: ``population1`` (population
     40, ``train7``, 220 steps, constant opponent), starting from the unevolved initial
     population; the median of ``repeats`` generations after one warm-up generation."""
