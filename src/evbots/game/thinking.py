@@ -72,12 +72,16 @@ class Thinkers:
             if used:
                 slot = {c: k for k, c in enumerate(used)}
                 self.packed = pack_population([controllers[c] for c in used])
-                self.neural = np.array([c in slot for c in flat.tolist()], dtype=np.bool_)
-                self.robot_net = np.array([slot.get(c, 0) for c in flat.tolist()],
+                # Only neural robots enter the packed population (history blocks hold the
+                # robots of one network side by side; others would be idle lanes).
+                self.neural_idx = np.array([r for r, c in enumerate(flat.tolist()) if c in slot],
+                                           dtype=np.int64)
+                self.all_neural = self.neural_idx.size == flat.size
+                self.robot_net = np.array([slot[flat[r]] for r in self.neural_idx],
                                           dtype=np.int64)
                 self.history = new_history(self.packed, self.robot_net)
                 self.packed_args = self.packed.kernel_args()
-                self.net_out = np.zeros((self.g * self.r, 2))
+                self.net_out = np.zeros((self.neural_idx.size, 2))
         # Named controllers: grouped by kind.
         self.named: list[tuple[Any, np.ndarray, np.ndarray, np.ndarray]] = []
         self.user: list[tuple[int, Any]] = []
@@ -111,10 +115,18 @@ class Thinkers:
         flat_out = out.reshape(self.g * self.r, 2)
         robot_running = np.repeat(running, self.r)
         if self.packed is not None:
-            active = self.neural & robot_running
-            step_population(*self.packed_args, self.robot_net, flat_in, self.history,
-                            self.net_out, active)
-            np.copyto(flat_out, self.net_out, where=active[:, None])
+            if self.all_neural:
+                active = robot_running
+                step_population(*self.packed_args, self.robot_net, flat_in, self.history,
+                                self.net_out, active)
+                np.copyto(flat_out, self.net_out, where=active[:, None])
+            else:
+                idx = self.neural_idx
+                active = robot_running[idx]
+                step_population(*self.packed_args, self.robot_net,
+                                np.ascontiguousarray(flat_in[idx]), self.history,
+                                self.net_out, active)
+                flat_out[idx[active]] = self.net_out[active]
         for robot, net, hist in self.ref_nets:
             if robot_running[robot]:
                 flat_out[robot] = network_reference.step(net, flat_in[robot], hist)
