@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from evbots.evolution.run import RunError, best_genome, load_run_config
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.figures.style import save
+from evbots.figures.training import run_database
 
 __all__ = ["NetworkSizes", "read_network_sizes", "make_network_size_figure",
            "plot_network_sizes", "make_best_network_figure", "plot_best_network"]
@@ -48,11 +49,8 @@ def read_network_sizes(run_dir: str | Path) -> NetworkSizes:
     Raises:
         RunError: not a run directory, no database, or no generation recorded yet.
     """
-    run_dir = Path(run_dir)
-    config = load_run_config(run_dir)
-    if not (run_dir / DB_NAME).is_file():
-        raise RunError(f"{run_dir}: no {DB_NAME} (the run has not started)")
-    with RunDB(run_dir / DB_NAME) as db:
+    config, db_path = run_database(run_dir)
+    with RunDB(db_path) as db:
         rows = db.generations(include_timing=False)
         ext = db.conn.execute(
             "SELECT generation, MIN(neurons), MAX(neurons), MIN(connections), "

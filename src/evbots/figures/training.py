@@ -88,17 +88,27 @@ def _levels(config: EvolutionConfig, names: list[str],
     return index.astype(np.int64) + 1, tuple(Path(w).stem for w in config.worlds)
 
 
+def run_database(run_dir: str | Path) -> tuple[EvolutionConfig, Path]:
+    """A run's configuration and the path of its database (shared by the figures).
+
+    Raises:
+        RunError: not a run directory, or no database yet.
+    """
+    run_dir = Path(run_dir)
+    config = load_run_config(run_dir)
+    if not (run_dir / DB_NAME).is_file():
+        raise RunError(f"{run_dir}: no {DB_NAME} (the run has not started)")
+    return config, run_dir / DB_NAME
+
+
 def read_training(run_dir: str | Path) -> TrainingData:
     """The training curves of the run in ``run_dir`` (its ``config.json`` and ``run.sqlite``).
 
     Raises:
         RunError: not a run directory, no database, or no generation recorded yet.
     """
-    run_dir = Path(run_dir)
-    config = load_run_config(run_dir)
-    if not (run_dir / DB_NAME).is_file():
-        raise RunError(f"{run_dir}: no {DB_NAME} (the run has not started)")
-    with RunDB(run_dir / DB_NAME) as db:
+    config, db_path = run_database(run_dir)
+    with RunDB(db_path) as db:
         rows = db.generations(include_timing=False)
     if not rows:
         raise RunError(f"{run_dir}: {DB_NAME} holds no generation yet")
