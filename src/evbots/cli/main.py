@@ -16,6 +16,7 @@ from evbots.cli import (
     drive_cmd,
     evaluate_cmd,
     evolve_cmd,
+    league_cmd,
     net_cmd,
     play_cmd,
     plot_cmd,
@@ -56,6 +57,7 @@ app.command("drive")(drive_cmd.drive)
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
+app.add_typer(league_cmd.app, name="league")
 
 
 def main() -> None:

@@ -1,0 +1,263 @@
+"""The league's SQLite store: entrants, play sessions, games and the ratings they give.
+
+A league directory holds ``league.sqlite`` and ``entrants/`` (the frozen copies of network
+entrants, :mod:`evbots.league.entrants`). Tables:
+
+============  =================================================================================
+table         rows
+============  =================================================================================
+``meta``      ``format = evbots-league``, ``version = 1``: what makes a directory a league
+``entrants``  ``id, name, spec, kind, source, source_sha256, network, network_sha256,
+              retired, added``; ``name`` unique, ``id`` in order of adding
+``sessions``  one per ``evbots league play``: ``seed, worlds (JSON), max_steps, games,
+              round_pairs, started, games_played``
+``games``     ``id, session, round, red, green, world, seed, winner, steps``: ``red`` and
+              ``green`` are entrant ids, ``winner`` 0 (red), 1 (green) or -1 (draw);
+              ``id`` is the order in which ratings take the games
+``ratings``   ``entrant, mu, sigma, ordinal, games`` after the last round; always equal to
+              a recomputation from ``games`` (:func:`evbots.league.ratings.compute_ratings`)
+============  =================================================================================
+
+Every write happens in one transaction (an entrant; a round's games and ratings), so a
+league stopped at any moment holds whole rounds only. Nothing here validates controllers:
+that is :mod:`evbots.league.entrants`.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+__all__ = ["DB_NAME", "FORMAT", "VERSION", "LeagueError", "Entrant", "Game", "League",
+           "create_league", "open_league", "is_league"]
+
+DB_NAME = "league.sqlite"
+FORMAT = "evbots-league"
+VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE entrants (
+    id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, spec TEXT NOT NULL,
+    kind TEXT NOT NULL, source TEXT, source_sha256 TEXT, network TEXT, network_sha256 TEXT,
+    retired INTEGER NOT NULL DEFAULT 0, added TEXT NOT NULL);
+CREATE TABLE sessions (
+    id INTEGER PRIMARY KEY, seed INTEGER NOT NULL, worlds TEXT NOT NULL,
+    max_steps INTEGER NOT NULL, games INTEGER NOT NULL, round_pairs INTEGER NOT NULL,
+    started TEXT NOT NULL, games_played INTEGER NOT NULL DEFAULT 0);
+CREATE TABLE games (
+    id INTEGER PRIMARY KEY, session INTEGER NOT NULL REFERENCES sessions(id),
+    round INTEGER NOT NULL, red INTEGER NOT NULL REFERENCES entrants(id),
+    green INTEGER NOT NULL REFERENCES entrants(id), world TEXT NOT NULL,
+    seed INTEGER NOT NULL, winner INTEGER NOT NULL, steps INTEGER NOT NULL);
+CREATE TABLE ratings (
+    entrant INTEGER PRIMARY KEY REFERENCES entrants(id), mu REAL NOT NULL,
+    sigma REAL NOT NULL, ordinal REAL NOT NULL, games INTEGER NOT NULL);
+"""
+
+
+class LeagueError(ValueError):
+    """Bad league input (unknown entrant, duplicate name, not a league, bad controller);
+    the message is one line for the user."""
+
+
+@dataclass(frozen=True)
+class Entrant:
+    """One row of ``entrants`` (module docstring)."""
+
+    id: int
+    name: str
+    spec: str
+    kind: str
+    source: str | None
+    source_sha256: str | None
+    network: str | None
+    network_sha256: str | None
+    retired: bool
+
+
+@dataclass(frozen=True)
+class Game:
+    """One row of ``games``: entrant ids, the world, the session seed, the result."""
+
+    id: int
+    session: int
+    round: int
+    red: int
+    green: int
+    world: str
+    seed: int
+    winner: int
+    steps: int
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def is_league(directory: str | Path) -> bool:
+    """Whether ``directory`` holds a league database."""
+    return (Path(directory) / DB_NAME).is_file()
+
+
+class League:
+    """An open league directory (use as a context manager; closes the connection)."""
+
+    def __init__(self, directory: Path, con: sqlite3.Connection) -> None:
+        self.directory = directory
+        self.con = con
+
+    def __enter__(self) -> League:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self.con.close()
+
+    @contextmanager
+    def transaction(self) -> Iterator[sqlite3.Connection]:
+        """All writes inside are committed together or not at all."""
+        with self.con:
+            yield self.con
+
+    # ------------------------------------------------------------------ reading
+    def entrants(self) -> list[Entrant]:
+        """Every entrant, in order of adding."""
+        rows = self.con.execute(
+            "SELECT id, name, spec, kind, source, source_sha256, network, network_sha256, "
+            "retired FROM entrants ORDER BY id").fetchall()
+        return [Entrant(*r[:8], bool(r[8])) for r in rows]
+
+    def entrant(self, name: str) -> Entrant:
+        """The entrant called ``name``.
+
+        Raises:
+            LeagueError: no such entrant.
+        """
+        for e in self.entrants():
+            if e.name == name:
+                return e
+        raise LeagueError(f"{self.directory}: no entrant named {name!r}")
+
+    def games(self) -> list[Game]:
+        """Every recorded game, in the order ratings take them (by id)."""
+        rows = self.con.execute("SELECT id, session, round, red, green, world, seed, winner, "
+                                "steps FROM games ORDER BY id").fetchall()
+        return [Game(*r) for r in rows]
+
+    def game_count(self) -> int:
+        return int(self.con.execute("SELECT COUNT(*) FROM games").fetchone()[0])
+
+    def next_game_id(self) -> int:
+        row = self.con.execute("SELECT MAX(id) FROM games").fetchone()
+        return int(row[0] or 0) + 1
+
+    def stored_ratings(self) -> dict[int, tuple[float, float, float, int]]:
+        """``{entrant id: (mu, sigma, ordinal, games)}`` as written after the last round."""
+        rows = self.con.execute("SELECT entrant, mu, sigma, ordinal, games FROM ratings")
+        return {int(r[0]): (float(r[1]), float(r[2]), float(r[3]), int(r[4])) for r in rows}
+
+    # ------------------------------------------------------------------ writing
+    def insert_entrant(self, con: sqlite3.Connection, name: str, spec: str, kind: str,
+                       source: str | None, source_sha256: str | None) -> int:
+        cur = con.execute("INSERT INTO entrants (name, spec, kind, source, source_sha256, "
+                          "added) VALUES (?, ?, ?, ?, ?, ?)",
+                          (name, spec, kind, source, source_sha256, _now()))
+        return int(cur.lastrowid)
+
+    def set_network(self, con: sqlite3.Connection, entrant: int, network: str,
+                    sha256: str) -> None:
+        con.execute("UPDATE entrants SET network = ?, network_sha256 = ? WHERE id = ?",
+                    (network, sha256, entrant))
+
+    def set_retired(self, con: sqlite3.Connection, entrant: int, retired: bool) -> None:
+        con.execute("UPDATE entrants SET retired = ? WHERE id = ?", (int(retired), entrant))
+
+    def new_session(self, con: sqlite3.Connection, seed: int, worlds: Sequence[str],
+                    max_steps: int, games: int, round_pairs: int) -> int:
+        cur = con.execute("INSERT INTO sessions (seed, worlds, max_steps, games, round_pairs, "
+                          "started) VALUES (?, ?, ?, ?, ?, ?)",
+                          (seed, json.dumps(list(worlds)), max_steps, games, round_pairs,
+                           _now()))
+        return int(cur.lastrowid)
+
+    def insert_games(self, con: sqlite3.Connection, games: Sequence[Game]) -> None:
+        con.executemany("INSERT INTO games (id, session, round, red, green, world, seed, "
+                        "winner, steps) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                        [(g.id, g.session, g.round, g.red, g.green, g.world, g.seed, g.winner,
+                          g.steps) for g in games])
+        con.execute("UPDATE sessions SET games_played = games_played + ? WHERE id = ?",
+                    (len(games), games[0].session) if games else (0, 0))
+
+    def write_ratings(self, con: sqlite3.Connection,
+                      ratings: dict[int, tuple[float, float, float, int]]) -> None:
+        con.execute("DELETE FROM ratings")
+        con.executemany("INSERT INTO ratings (entrant, mu, sigma, ordinal, games) "
+                        "VALUES (?, ?, ?, ?, ?)",
+                        [(k, *v) for k, v in sorted(ratings.items())])
+
+
+def _connect(path: Path) -> sqlite3.Connection:
+    con = sqlite3.connect(path)
+    con.execute("PRAGMA foreign_keys = ON")
+    return con
+
+
+def open_league(directory: str | Path) -> League:
+    """Open an existing league directory.
+
+    Raises:
+        LeagueError: the directory does not exist, holds no ``league.sqlite``, or that file
+            is not a league database (another SQLite file, a damaged file, a newer version).
+    """
+    directory = Path(directory)
+    path = directory / DB_NAME
+    if not directory.is_dir():
+        raise LeagueError(f"{directory}: no such league directory (create one with "
+                          "'evbots league add')")
+    if not path.is_file():
+        raise LeagueError(f"{directory}: not a league directory (no {DB_NAME})")
+    try:
+        con = sqlite3.connect(f"file:{path}?mode=rw", uri=True)
+        rows = dict(con.execute("SELECT key, value FROM meta").fetchall())
+    except sqlite3.DatabaseError as exc:
+        raise LeagueError(f"{path}: not a league database ({exc})") from None
+    if rows.get("format") != FORMAT:
+        con.close()
+        raise LeagueError(f"{path}: not a league database (format {rows.get('format')!r})")
+    if rows.get("version") != str(VERSION):
+        con.close()
+        raise LeagueError(f"{path}: league version {rows.get('version')}, this evbots reads "
+                          f"version {VERSION}")
+    con.execute("PRAGMA foreign_keys = ON")
+    return League(directory, con)
+
+
+def create_league(directory: str | Path) -> League:
+    """Create a league in ``directory`` (new, or existing and empty) and open it.
+
+    Raises:
+        LeagueError: ``directory`` is a file, or a non-empty directory that is not a league
+            (nothing is written there).
+    """
+    directory = Path(directory)
+    if directory.exists() and not directory.is_dir():
+        raise LeagueError(f"{directory}: is a file, not a league directory")
+    if directory.is_dir() and any(directory.iterdir()):
+        raise LeagueError(f"{directory}: not a league directory (no {DB_NAME}) and not "
+                          "empty; choose another --league")
+    directory.mkdir(parents=True, exist_ok=True)
+    con = _connect(directory / DB_NAME)
+    with con:
+        con.executescript(_SCHEMA)
+        con.executemany("INSERT INTO meta (key, value) VALUES (?, ?)",
+                        [("format", FORMAT), ("version", str(VERSION)), ("created", _now())])
+    return League(directory, con)

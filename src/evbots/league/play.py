@@ -1,0 +1,158 @@
+"""Playing league rounds through the batched engine.
+
+``play_league(DIR, games=N, worlds=..., seed=S)`` plays ``N / 2`` reciprocal pairs in
+rounds of ``round_pairs`` (128) pairs. Each round is scheduled by
+:func:`evbots.league.schedule.schedule_round` from the current ratings; its games are
+played in one :func:`evbots.game.engine.play_matches` call per world (the 400-step
+evaluation limit by default), recorded, and rated in order of game id, all in one
+transaction.
+
+**Games, starts and seeds.** Games take consecutive ids across the league's life; a
+reciprocal pair is games ``g`` (``i`` red, ``j`` green) and ``g + 1`` (``j`` red, ``i``
+green) from the same start. Pair ``k = (g - 1) / 2`` of the league plays in world
+``worlds[k mod len(worlds)]``; its start is drawn by
+:func:`evbots.worlds.random_placement` from ``default_rng(SeedSequence([S, 12, 0, g]))``,
+and game ``h`` takes the engine seed ``SeedSequence([S, 12, 1, h])`` (purpose key 12; the
+evaluation tournaments use 10, best selection 11). A game's result therefore depends only
+on the session seed, its id, its two controllers and its world: the same seed and the same
+entrants added in the same order give the same games and the same table, and playing more
+or adding entrants continues the league from where it stands.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from evbots.evaluation.tournament import DEFAULT_WORLDS
+from evbots.league.db import Game, LeagueError, open_league
+from evbots.league.entrants import load_controllers
+from evbots.league.ratings import RatingState, compute_ratings
+from evbots.league.schedule import schedule_round
+
+__all__ = ["LEAGUE_PURPOSE", "ROUND_PAIRS", "MAX_GAMES", "game_seed", "pair_start",
+           "play_league"]
+
+LEAGUE_PURPOSE = 12
+#: Reciprocal pairs per round (ratings are updated between rounds).
+ROUND_PAIRS = 128
+#: Most games one ``play`` call may ask for.
+MAX_GAMES = 10_000_000
+
+
+def game_seed(seed: int, game_id: int) -> int:
+    """The engine seed of league game ``game_id`` in a session with seed ``seed``."""
+    seq = np.random.SeedSequence([int(seed), LEAGUE_PURPOSE, 1, int(game_id)])
+    return int(seq.generate_state(1, np.uint64)[0])
+
+
+def pair_start(world: Any, seed: int, first_game_id: int) -> Any:
+    """The start (a :class:`~evbots.worlds.placement.Placement`) of the reciprocal pair
+    whose first game is ``first_game_id``."""
+    from evbots.worlds import random_placement
+
+    rng = np.random.default_rng(np.random.SeedSequence([int(seed), LEAGUE_PURPOSE, 0,
+                                                        int(first_game_id)]))
+    return random_placement(world, rng)
+
+
+def _check(games: int, worlds: Sequence[str], seed: int, max_steps: int,
+           round_pairs: int) -> None:
+    if games < 2 or games % 2 or games > MAX_GAMES:
+        raise LeagueError(f"--games {games}: must be an even number (reciprocal pairs) from "
+                          f"2 to {MAX_GAMES:,}")
+    if not worlds:
+        raise LeagueError("--worlds: no worlds given")
+    if seed < 0:
+        raise LeagueError(f"--seed {seed}: must be >= 0")
+    if max_steps < 1:
+        raise LeagueError(f"--max-steps {max_steps}: must be >= 1")
+    if round_pairs < 1:
+        raise LeagueError(f"--round-pairs {round_pairs}: must be >= 1")
+
+
+def _play_round(pairs: list[tuple[int, int]], first_id: int, seed: int,
+                worlds: Sequence[str], loaded: dict[str, Any], controllers: list[Any],
+                slot: dict[int, int], max_steps: int) -> list[Game]:
+    """Play a round's reciprocal pairs, one engine call per world; games by id (session
+    and round 0, filled in by the caller)."""
+    from evbots.game.engine import play_matches
+
+    by_world: dict[str, list[tuple[int, int, int, Any]]] = {}
+    for k, (i, j) in enumerate(pairs):
+        gid = first_id + 2 * k
+        world = worlds[((gid - 1) // 2) % len(worlds)]
+        start = pair_start(loaded[world], seed, gid)
+        by_world.setdefault(world, []).extend([(gid, i, j, start), (gid + 1, j, i, start)])
+    games: list[Game] = []
+    for world, rows in by_world.items():
+        robots = np.stack([r[3].robots for r in rows])
+        goals = np.stack([r[3].goals for r in rows])
+        red = np.array([slot[r[1]] for r in rows], dtype=np.int64)
+        green = np.array([slot[r[2]] for r in rows], dtype=np.int64)
+        seeds = np.array([game_seed(seed, r[0]) for r in rows], dtype=np.uint64)
+        res = play_matches(loaded[world], robots, goals, controllers, red, green, max_steps,
+                           seeds).results
+        games += [Game(r[0], 0, 0, r[1], r[2], world, seed, int(w), int(s))
+                  for r, w, s in zip(rows, res.winner, res.steps, strict=True)]
+    return sorted(games, key=lambda g: g.id)
+
+
+def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAULT_WORLDS,
+                seed: int = 1, max_steps: int = 400, round_pairs: int = ROUND_PAIRS,
+                log: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Play ``games`` more games between the league's active entrants (module docstring).
+
+    Returns:
+        ``{"session", "games", "rounds", "seconds", "games_per_minute"}``.
+
+    Raises:
+        LeagueError: bad arguments, not a league, fewer than two active entrants, or an
+            entrant that cannot be loaded (checked before any game is played).
+        evbots.worlds.WorldError: a world cannot be loaded.
+    """
+    from evbots.worlds import load_world
+
+    _check(games, worlds, seed, max_steps, round_pairs)
+    loaded = {w: load_world(w) for w in worlds}
+    t0 = time.perf_counter()
+    with open_league(league_dir) as league:
+        entrants = league.entrants()
+        active = [e for e in entrants if not e.retired]
+        if len(active) < 2:
+            raise LeagueError(f"{league.directory}: {len(active)} active entrant(s); a game "
+                              "needs 2 ('evbots league add NAME CTRL')")
+        controllers = load_controllers(league, active)
+        slot = {e.id: k for k, e in enumerate(active)}
+        ids = [e.id for e in active]
+        state: RatingState = compute_ratings(league.games())
+        session: int | None = None
+        left, round_no, played = games // 2, 0, 0
+        while left:
+            n = min(round_pairs, left)
+            first_id = league.next_game_id()
+            rng = np.random.default_rng(np.random.SeedSequence([seed, LEAGUE_PURPOSE, 2,
+                                                                first_id]))
+            pairs = schedule_round(state, ids, n, rng)
+            results = _play_round(pairs, first_id, seed, worlds, loaded, controllers, slot,
+                                  max_steps)
+            with league.transaction() as con:
+                if session is None:
+                    session = league.new_session(con, seed, worlds, max_steps, games,
+                                                 round_pairs)
+                played_round = [replace(g, session=session, round=round_no) for g in results]
+                league.insert_games(con, played_round)
+                state.update(played_round)
+                league.write_ratings(con, state.table(e.id for e in entrants))
+            left -= n
+            played += len(played_round)
+            round_no += 1
+            if log:
+                log(f"round {round_no}: {played} of {games} games")
+    seconds = time.perf_counter() - t0
+    return {"session": session, "games": played, "rounds": round_no, "seconds": seconds,
+            "games_per_minute": 60.0 * played / seconds if seconds > 0 else 0.0}
