@@ -18,6 +18,11 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
+``league``
+    Games per minute of ``evbots league play``: 8 entrants (``kb``, ``random``,
+    ``wanderer``, ``idle``, four unevolved networks), 1,024 games in rounds of 128
+    reciprocal pairs over the three test worlds (400-step limit), scheduling, recording
+    and rating included, after a short warm-up league.
 
 Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers.
 """
@@ -182,8 +187,36 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
             "result": report["worlds"]["test3"]}
 
 
+def bench_league(games: int = 1024, seed: int = 0) -> dict[str, Any]:
+    """Games per minute of a league (scheduling, engine, SQLite and ratings)."""
+    import tempfile
+
+    from evbots.league import add_entrant, league_table, play_league
+    from evbots.networks.files import save_networks
+    from evbots.networks.initial import initial_network
+
+    with tempfile.TemporaryDirectory() as tmp:
+        nets = f"{tmp}/nets.evb"
+        save_networks(nets, [initial_network(np.random.default_rng(seed + k))
+                             for k in range(4)])
+        specs = ["kb", "random", "wanderer", "idle"] + [f"{nets}#{k}" for k in range(4)]
+        warm = f"{tmp}/warm"
+        for d in (warm, f"{tmp}/league"):
+            for k, spec in enumerate(specs):
+                add_entrant(d, f"e{k}", spec)
+        play_league(warm, games=16, max_steps=20, seed=seed)
+        t0 = time.perf_counter()
+        summary = play_league(f"{tmp}/league", games=games, seed=seed)
+        seconds = time.perf_counter() - t0
+        table = league_table(f"{tmp}/league")
+    return {"games": games, "entrants": len(specs), "seconds": seconds,
+            "games_per_minute": 60.0 * games / seconds, "rounds": summary["rounds"],
+            "worlds": ["test1", "test2", "test3"], "max_steps": 400,
+            "kendall_tau": table["bradley_terry"]["kendall_tau"]}
+
+
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "evaluation": bench_evaluation}
+            "evaluation": bench_evaluation, "league": bench_league}
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:

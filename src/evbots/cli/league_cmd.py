@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import typer
@@ -92,10 +93,11 @@ def table(
 
 
 def _print_table(data: dict) -> None:
+    from rich import box
     from rich.console import Console
     from rich.table import Table
 
-    t = Table(title=f"league {data['league']}: {data['games']} games")
+    t = Table(title=f"league {data['league']}: {data['games']} games", box=box.SIMPLE_HEAD)
     for col in ("#", "name", "mu", "sigma", "ordinal", "games", "W", "L", "D", "BT",
                 "BT #"):
         if col == "name":
@@ -107,7 +109,8 @@ def _print_table(data: dict) -> None:
                   f"{r['mu']:.2f}", f"{r['sigma']:.2f}", f"{r['ordinal']:.2f}",
                   str(r["games"]), str(r["wins"]), str(r["losses"]), str(r["draws"]),
                   f"{r['bt_strength']:+.2f}", str(r["bt_rank"] or "-"))
-    console = Console()
+    # A pipe or file gets the whole table; a terminal gets its own width.
+    console = Console(width=None if sys.stdout.isatty() else 160)
     console.print(t)
     bt = data["bradley_terry"]
     if bt["kendall_tau"] is None:

@@ -36,6 +36,11 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
                       "unevolved network vs kb in test3; target 5 s")
+    if "league" in report:
+        lg = report["league"]
+        table.add_row("league play (games/min)", "", f"{lg['games_per_minute']:,.0f}", "",
+                      f"{lg['games']} games, {lg['entrants']} entrants, 3 test worlds, "
+                      "400 steps")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
