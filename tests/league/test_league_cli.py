@@ -76,6 +76,7 @@ def test_bad_input_is_one_line_exit_2_and_leaves_the_database_untouched(tmp_path
         (("play", "--games", 0), "--games 0"),
         (("play", "--worlds", "atlantis"), "atlantis"),
         (("play", "--round-pairs", 0), "--round-pairs 0"),
+        (("play", "--round-pairs", 10**9), "must be from 1 to 4096"),
     ]
     for args, message in cases:
         res = league(*args, "--league", lg)

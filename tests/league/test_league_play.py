@@ -134,3 +134,19 @@ def test_the_table_sorts_by_ordinal_and_compares_with_bradley_terry(tmp_path, ne
     assert -1.0 <= bt["kendall_tau"] <= 1.0 and 0.0 <= bt["p_value"] <= 1.0
     for r in entrants:
         assert r["ordinal"] == r["mu"] - 3 * r["sigma"]
+
+
+def test_two_plays_of_one_league_at_once_are_refused(tmp_path, nets_file):
+    import fcntl
+
+    import pytest
+
+    from evbots.league import LeagueError
+
+    league_dir = make_league(tmp_path / "lg", nets_file)
+    with open(league_dir / "play.lock", "a") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        with pytest.raises(LeagueError, match="another 'evbots league play'"):
+            play_league(league_dir, games=2, **FAST)
+        fcntl.flock(held, fcntl.LOCK_UN)
+    assert play_league(league_dir, games=2, **FAST)["games"] == 2

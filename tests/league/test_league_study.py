@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -43,6 +44,18 @@ def test_the_study_layout_is_found(tiny_study):
     assert [(c, s, g) for c, s, g, _ in bests] == [
         (c, s, g) for c in CONDITIONS for s in (1, 2) for g in (0, 2)]
     assert bests[0][3] == tiny_study / "runs/population1/seed_1/best/best_0000.evb"
+
+
+def test_a_run_at_a_generation_enters_as_its_frozen_best(tiny_study, tmp_path):
+    from evbots.evolution.run import best_genome
+    from evbots.league import add_entrant
+    from evbots.networks.files import load_networks
+
+    run = tiny_study / "runs" / "population4" / "seed_1"
+    entrant = add_entrant(tmp_path / "lg", "p4s1@1", f"{run}@1")
+    assert entrant.kind == "run" and entrant.network == "entrants/0001.evb"
+    frozen = load_networks(tmp_path / "lg" / entrant.network)[0]
+    assert np.array_equal(frozen.weights, best_genome(run, 1)[1].weights)
 
 
 def test_every_best_and_kb_enter_play_and_give_rating_curves(tiny_study, tmp_path):

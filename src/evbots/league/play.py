@@ -22,8 +22,10 @@ or adding entrants continues the league from where it stands.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -34,14 +36,18 @@ from evbots.league.entrants import load_controllers
 from evbots.league.ratings import RatingState, compute_ratings
 from evbots.league.schedule import schedule_round
 
-__all__ = ["LEAGUE_PURPOSE", "ROUND_PAIRS", "MAX_GAMES", "game_seed", "pair_start",
-           "play_league"]
+__all__ = ["LEAGUE_PURPOSE", "ROUND_PAIRS", "MAX_GAMES", "MAX_ROUND_PAIRS", "MAX_ACTIVE",
+           "game_seed", "pair_start", "check_play_args", "play_league"]
 
 LEAGUE_PURPOSE = 12
 #: Reciprocal pairs per round (ratings are updated between rounds).
 ROUND_PAIRS = 128
 #: Most games one ``play`` call may ask for.
 MAX_GAMES = 10_000_000
+#: Most reciprocal pairs per round (bounds the memory of one round's engine calls).
+MAX_ROUND_PAIRS = 4096
+#: Most active entrants (a round scores every pair of them).
+MAX_ACTIVE = 1000
 
 
 def game_seed(seed: int, game_id: int) -> int:
@@ -60,8 +66,31 @@ def pair_start(world: Any, seed: int, first_game_id: int) -> Any:
     return random_placement(world, rng)
 
 
-def _check(games: int, worlds: Sequence[str], seed: int, max_steps: int,
-           round_pairs: int) -> None:
+@contextmanager
+def _play_lock(directory: Path) -> Iterator[None]:
+    """Hold ``DIR/play.lock`` (an advisory ``flock``) while playing: game ids are taken in
+    sequence, so two plays of one league at once would collide.
+
+    Raises:
+        LeagueError: another play holds the lock.
+    """
+    import fcntl
+
+    with open(directory / "play.lock", "a") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise LeagueError(f"{directory}: another 'evbots league play' is playing this "
+                              "league; wait for it to finish") from None
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def check_play_args(games: int, worlds: Sequence[str], seed: int, max_steps: int,
+                    round_pairs: int) -> None:
+    """Refuse bad ``play`` arguments (one-line :class:`LeagueError`)."""
     if games < 2 or games % 2 or games > MAX_GAMES:
         raise LeagueError(f"--games {games}: must be an even number (reciprocal pairs) from "
                           f"2 to {MAX_GAMES:,}")
@@ -71,8 +100,8 @@ def _check(games: int, worlds: Sequence[str], seed: int, max_steps: int,
         raise LeagueError(f"--seed {seed}: must be >= 0")
     if max_steps < 1:
         raise LeagueError(f"--max-steps {max_steps}: must be >= 1")
-    if round_pairs < 1:
-        raise LeagueError(f"--round-pairs {round_pairs}: must be >= 1")
+    if not 1 <= round_pairs <= MAX_ROUND_PAIRS:
+        raise LeagueError(f"--round-pairs {round_pairs}: must be from 1 to {MAX_ROUND_PAIRS}")
 
 
 def _play_round(pairs: list[tuple[int, int]], first_id: int, seed: int,
@@ -117,15 +146,17 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
     """
     from evbots.worlds import load_world
 
-    _check(games, worlds, seed, max_steps, round_pairs)
+    check_play_args(games, worlds, seed, max_steps, round_pairs)
     loaded = {w: load_world(w) for w in worlds}
     t0 = time.perf_counter()
-    with open_league(league_dir) as league:
-        entrants = league.entrants()
-        active = [e for e in entrants if not e.retired]
+    with open_league(league_dir) as league, _play_lock(league.directory):
+        active = [e for e in league.entrants() if not e.retired]
         if len(active) < 2:
             raise LeagueError(f"{league.directory}: {len(active)} active entrant(s); a game "
                               "needs 2 ('evbots league add NAME CTRL')")
+        if len(active) > MAX_ACTIVE:
+            raise LeagueError(f"{league.directory}: {len(active)} active entrants, at most "
+                              f"{MAX_ACTIVE} can play ('evbots league retire NAME')")
         controllers = load_controllers(league, active)
         slot = {e.id: k for k, e in enumerate(active)}
         ids = [e.id for e in active]
@@ -147,7 +178,7 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
                 played_round = [replace(g, session=session, round=round_no) for g in results]
                 league.insert_games(con, played_round)
                 state.update(played_round)
-                league.write_ratings(con, state.table(e.id for e in entrants))
+                league.write_ratings(con, state.table(e.id for e in league.entrants()))
             left -= n
             played += len(played_round)
             round_no += 1

@@ -106,9 +106,12 @@ def league_for_study(study_dir: str | Path, league_dir: str | Path, games: int =
     """
     from evbots.controllers.registry import CONTROLLERS
     from evbots.figures.league_fig import plot_rating_by_generation
-    from evbots.league.play import _check
+    from evbots.league.play import check_play_args
+    from evbots.worlds import load_world
 
-    _check(games, worlds, seed, max_steps, 1)
+    check_play_args(games, worlds, seed, max_steps, 1)
+    for w in worlds:
+        load_world(w)  # a bad world is refused before anything is added
     bests = study_bests(study_dir)
     league_dir = Path(league_dir)
     have: set[str] = set()
