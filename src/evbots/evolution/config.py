@@ -72,6 +72,14 @@ class FitnessConfig(_Strict):
     """Penalty s of eq 5.2 for a game in which a robot of the team was immobilised."""
     m: float = Field(1.0, ge=0)
     """Penalty weight m of eq 5.2 on the out-of-range wheel-command fraction."""
+    out_of_range: Literal["any_wheel", "graded"] = "any_wheel"
+    """What m multiplies: the share of robot-steps with either wheel command out of range
+    (any_wheel), or the mean over robot-steps and wheels of 1 - 1/max(1, |command|), which
+    grows with how far out a command is (graded)."""
+    stuck: Literal["immobilised", "blocked_share"] = "immobilised"
+    """What s multiplies: 1 if a robot of the team was immobilised (blocked on 10
+    consecutive steps), or the share of the team's robot-steps that were blocked ("stuck by
+    any means", 5.2)."""
 
 
 class NetworkConfig(_Strict):
@@ -87,6 +95,10 @@ class NetworkConfig(_Strict):
     """Initial weights are drawn from U(-weight_range, weight_range)."""
     tau_max: int = Field(5, ge=0, le=127)
     """Largest input delay a neuron may evolve."""
+    output_unit: Literal["linear", "bounded"] = "linear"
+    """Unit type of the two output neurons: linear (Table 5.2; commands out of range are
+    clipped by the motors) or bounded (a linear unit saturating at [-1, 1], so commands
+    are produced in range and what the network feeds back is bounded)."""
 
 
 class MutationConfig(_Strict):
@@ -155,6 +167,9 @@ class EvolutionConfig(_Strict):
     (fitness integration, 7.2.2)."""
     max_steps: int = Field(220, ge=1)
     """Steps after which a game is a draw (220 in training, 5.6)."""
+    placement: Literal["uniform", "goal_unseen"] = "uniform"
+    """Training start positions: uniform in free space (5.3.2), or uniform but redrawn
+    until no robot sees the opponent goal at step 0 (goal_unseen)."""
     snapshot_interval: int = Field(50, ge=1, le=50)
     """A full population file is kept every this many generations (at most 50)."""
     fitness: FitnessConfig = Field(default_factory=FitnessConfig)

@@ -40,6 +40,11 @@ class FitnessConstants:
         alpha: α of eq 5.3; ``None`` means 1/D, so the distance term is in [0, 1].
         s: penalty for a game in which a robot of the team was immobilised (eq 5.2).
         m: penalty weight of the out-of-range fraction (eq 5.2).
+        out_of_range: which engine measure m multiplies: ``"any_wheel"`` (the share of
+            robot-steps with either command out of range) or ``"graded"``
+            (:attr:`evbots.game.types.GameResults.out_of_range_graded`).
+        stuck: which measure s multiplies: ``"immobilised"`` (0 or 1 per game) or
+            ``"blocked_share"`` (the share of the team's robot-steps that were blocked).
     """
 
     win_win: float = 3.0
@@ -48,6 +53,8 @@ class FitnessConstants:
     alpha: float | None = None
     s: float = 1.0
     m: float = 1.0
+    out_of_range: str = "any_wheel"
+    stuck: str = "immobilised"
 
     def __post_init__(self) -> None:
         for name in ("win_win", "win_draw", "win_lose"):
@@ -58,6 +65,10 @@ class FitnessConstants:
                 raise ValueError(f"{name} must be >= 0")
         if self.alpha is not None and self.alpha < 0:
             raise ValueError("alpha must be >= 0")
+        if self.out_of_range not in ("any_wheel", "graded"):
+            raise ValueError(f"unknown out_of_range reading {self.out_of_range!r}")
+        if self.stuck not in ("immobilised", "blocked_share"):
+            raise ValueError(f"unknown stuck reading {self.stuck!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,14 +118,15 @@ def mode1_fitness(displacement: np.ndarray, immobilised: np.ndarray, out_of_rang
 
     Args:
         displacement: (P, 2) d of the focal team in each of its two games.
-        immobilised: (P, 2) whether a robot of the focal team was immobilised.
-        out_of_range: (P, 2) the focal team's out-of-range fraction.
+        immobilised: (P, 2) whether a robot of the focal team was immobilised (or, with
+            ``constants.stuck == "blocked_share"``, its blocked share in [0, 1]).
+        out_of_range: (P, 2) the focal team's out-of-range measure in [0, 1].
         half_dimension: D, half the world's greatest dimension (inches).
     """
     if not half_dimension > 0:
         raise ValueError(f"D must be > 0, got {half_dimension}")
     d = _check_pairs("displacement", np.asarray(displacement, dtype=np.float64))
-    imm = _check_pairs("immobilised", np.asarray(immobilised, dtype=bool))
+    imm = _check_pairs("immobilised", np.asarray(immobilised, dtype=np.float64))
     oor = _check_pairs("out_of_range", np.asarray(out_of_range, dtype=np.float64))
     alpha = 1.0 / half_dimension if constants.alpha is None else constants.alpha
     penalty = (alpha * np.maximum(0.0, half_dimension - d) + constants.s * imm

@@ -80,6 +80,7 @@ class NetworkOps:
     weight_range: float = 1.0
     tau_max: int = 5
     rates: Any = field(default=None)
+    output_unit: str = "linear"
 
     @classmethod
     def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150) -> NetworkOps:
@@ -93,7 +94,8 @@ class NetworkOps:
                               new_type_p=tuple(mutation.new_type_p))
         return cls(n_inputs=n_inputs, n_internal=network.n_internal,
                    feedforward_p=network.feedforward_p, feedback_p=network.feedback_p,
-                   weight_range=network.weight_range, tau_max=network.tau_max, rates=rates)
+                   weight_range=network.weight_range, tau_max=network.tau_max, rates=rates,
+                   output_unit=network.output_unit)
 
     def _rates(self) -> Any:
         from evbots.networks.mutation import MutationRates
@@ -101,12 +103,14 @@ class NetworkOps:
         return self.rates if self.rates is not None else MutationRates()
 
     def initial(self, rng: np.random.Generator) -> Any:
+        from evbots.networks.genome import UNIT_CODES
         from evbots.networks.initial import initial_network
 
         return initial_network(rng, n_inputs=self.n_inputs, n_internal=self.n_internal,
                                feedforward_p=self.feedforward_p, feedback_p=self.feedback_p,
                                weight_range=self.weight_range, generation=0,
-                               tau_max=self.tau_max)
+                               tau_max=self.tau_max,
+                               output_type=UNIT_CODES[self.output_unit])
 
     def mutate(self, genome: Any, rng: np.random.Generator, generation: int
                ) -> tuple[Any, dict[str, int]]:

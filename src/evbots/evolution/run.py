@@ -189,13 +189,15 @@ class Evolution:
 
     def ask(self) -> list[GameBatch]:
         """The current generation's tournaments as game batches (one per tournament)."""
-        from evbots.worlds import random_placement
+        from evbots.worlds.placement import goal_unseen_placement, random_placement
 
+        place = goal_unseen_placement if self.config.placement == "goal_unseen" \
+            else random_placement
         g, seed, p = self.state.generation, self.config.seed, self.config.population_size
         world = self.world()
         tours, batches = [], []
         for t in range(self.config.tournaments_per_generation):
-            placement = random_placement(world, generator(seed, Purpose.PLACEMENT, g, t))
+            placement = place(world, generator(seed, Purpose.PLACEMENT, g, t))
             tour = build_tournament(p, self.config.opponents,
                                     generator(seed, Purpose.OPPONENTS, g, t))
             tours.append(tour)
@@ -216,7 +218,8 @@ class Evolution:
             raise ValueError(f"{len(results)} results for {len(tours)} tournaments")
         state, cfg, ops = self.state, self.config, self.ops
         half_dim = self.world().greatest_dimension / 2.0
-        parts = [bimodal_fitness(*focal_outcomes(tour, res), half_dim, self.constants)
+        parts = [bimodal_fitness(*focal_outcomes(tour, res, self.constants), half_dim,
+                                 self.constants)
                  for tour, res in zip(tours, results, strict=True)]
         fitness, mode2_fraction = mean_fitness(parts)
         individual_wins = np.sum([pt.wins for pt in parts], axis=0)

@@ -29,7 +29,7 @@ from typing import Literal
 
 import numpy as np
 
-from evbots.evolution.fitness import DRAW, LOSE, WIN
+from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants
 from evbots.game.types import GameResults
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
@@ -99,14 +99,20 @@ def build_tournament(population_size: int, form: OpponentForm,
     return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
 
 
-def focal_outcomes(tournament: Tournament, results: GameResults
+def focal_outcomes(tournament: Tournament, results: GameResults,
+                   constants: FitnessConstants | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The focal individuals' view of a tournament, each array shaped (P, 2).
 
+    ``constants`` chooses the readings of eq 5.2's s and m terms (``stuck``: immobilised
+    flag or blocked share; ``out_of_range``: any-wheel share or graded); default the
+    immobilised flag and the any-wheel share.
+
     Returns:
-        outcome codes (WIN/DRAW/LOSE), displacement d, immobilised and out-of-range
-        fraction of the focal team; column 0 is the game as red, column 1 as green.
+        outcome codes (WIN/DRAW/LOSE), displacement d, the stuck measure and the
+        out-of-range measure of the focal team; column 0 is the game as red, 1 as green.
     """
+    constants = constants or FitnessConstants()
     if results.n_games != tournament.n_games:
         raise ValueError(f"{results.n_games} results for {tournament.n_games} games")
     g = np.arange(tournament.n_games)
@@ -117,5 +123,13 @@ def focal_outcomes(tournament: Tournament, results: GameResults
     # games are laid out focal-major (2i, 2i + 1), so a reshape gives (P, 2)
     return (outcome.reshape(p, 2),
             results.displacement[g, team].reshape(p, 2),
-            results.immobilised[g, team].reshape(p, 2),
-            results.out_of_range[g, team].reshape(p, 2))
+            _stuck(results, constants.stuck)[g, team].reshape(p, 2),
+            _out_of_range(results, constants.out_of_range)[g, team].reshape(p, 2))
+
+
+def _stuck(results: GameResults, reading: str) -> np.ndarray:
+    return results.blocked_share if reading == "blocked_share" else results.immobilised
+
+
+def _out_of_range(results: GameResults, reading: str) -> np.ndarray:
+    return results.out_of_range_graded if reading == "graded" else results.out_of_range

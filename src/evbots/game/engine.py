@@ -97,6 +97,9 @@ class _Batch:
     steps: np.ndarray
     reach: np.ndarray
     oor: np.ndarray
+    oor_graded: np.ndarray
+    blocked_steps: np.ndarray
+    max_command: np.ndarray
     robot_steps: np.ndarray
 
 
@@ -115,6 +118,9 @@ def _new_batch(robots: np.ndarray, goals: np.ndarray) -> _Batch:
         steps=np.zeros(g, dtype=np.int32),
         reach=np.zeros((g, N_ROBOTS)),
         oor=np.zeros((g, N_ROBOTS), dtype=np.int64),
+        oor_graded=np.zeros((g, N_ROBOTS)),
+        blocked_steps=np.zeros((g, N_ROBOTS), dtype=np.int64),
+        max_command=np.zeros((g, N_ROBOTS)),
         robot_steps=np.zeros((g, N_ROBOTS), dtype=np.int64),
     )
 
@@ -208,7 +214,10 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             _apply_sensor_noise(inputs, running, rngs, sensor_noise)
         commands = thinkers.act(inputs, running, t)
         # Robots of finished games have zero commands, so only running ones count.
-        state.oor += (np.abs(commands) > 1.0).any(axis=2)
+        magnitude = np.abs(commands)
+        state.oor += (magnitude > 1.0).any(axis=2)
+        state.oor_graded += (1.0 - 1.0 / np.maximum(magnitude, 1.0)).sum(axis=2)
+        np.maximum(state.max_command, magnitude.max(axis=2), out=state.max_command)
         state.robot_steps += running[:, None]
         if motor_noise > 0.0:
             moved = _apply_motor_noise(commands, running, rngs, motor_noise)
@@ -226,6 +235,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                               params.robot_radius, params.goal_radius, params.wheel_base,
                               params.v_max, params.dt, params.immobilised_steps)
         state.steps[running] += 1
+        state.blocked_steps += state.blocked & running[:, None]
         dist = np.hypot(state.poses[:, :, 0] - state.start[:, :, 0],
                         state.poses[:, :, 1] - state.start[:, :, 1])
         np.maximum(state.reach, dist, out=state.reach)
@@ -248,11 +258,17 @@ def _results(state: _Batch) -> GameResults:
     team = TEAM_OF_ROBOT
     disp = np.stack([state.reach[:, team == k].max(axis=1) for k in (0, 1)], axis=1)
     immob = np.stack([state.immobilised[:, team == k].any(axis=1) for k in (0, 1)], axis=1)
-    oor = np.stack([state.oor[:, team == k].sum(axis=1) for k in (0, 1)], axis=1)
     rs = np.stack([state.robot_steps[:, team == k].sum(axis=1) for k in (0, 1)], axis=1)
-    frac = np.where(rs > 0, oor / np.maximum(rs, 1), 0.0)
+
+    def share(per_robot: np.ndarray, per_step: int = 1) -> np.ndarray:
+        total = np.stack([per_robot[:, team == k].sum(axis=1) for k in (0, 1)], axis=1)
+        return np.where(rs > 0, total / np.maximum(per_step * rs, 1), 0.0)
+
+    max_cmd = np.stack([state.max_command[:, team == k].max(axis=1) for k in (0, 1)], axis=1)
     return GameResults(winner=state.winner.astype(np.int8), steps=state.steps,
-                       displacement=disp, immobilised=immob, out_of_range=frac)
+                       displacement=disp, immobilised=immob, out_of_range=share(state.oor),
+                       out_of_range_graded=np.minimum(share(state.oor_graded, 2), 1.0),
+                       blocked_share=share(state.blocked_steps), max_abs_command=max_cmd)
 
 
 def _apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,

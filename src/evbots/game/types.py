@@ -25,6 +25,13 @@ argument / field   shape, dtype    meaning
 ``immobilised``    (G, 2) bool     any robot of the team immobilised (SPEC 4)
 ``out_of_range``   (G, 2) float64  fraction of the team's robot-steps with an out-of-range
                                    wheel command (m of eq 5.2)
+``out_of_range_graded`` (G, 2)     mean over the team's robot-steps and both wheels of
+                  float64          ``1 - 1/max(1, |command|)``: 0 in range, 0.5 at twice the
+                                   range, towards 1 far out (the graded m reading)
+``blocked_share``  (G, 2) float64  fraction of the team's robot-steps that were blocked
+                                   (the "stuck by any means" reading of s, 5.2)
+``max_abs_command`` (G, 2)         largest |raw wheel command| of the team in the game
+                  float64          (a diagnostic, 7.3.1)
 =================  ==============  ========================================================
 
 Teams are homogeneous (5.3.3): one network is copied onto both robots of a team.
@@ -110,6 +117,10 @@ class GameBatch:
         return int(self.red_net.shape[0])
 
 
+#: Fields of :class:`GameResults` an engine may leave out (then zeros).
+_OPTIONAL_ZERO = ("out_of_range_graded", "blocked_share", "max_abs_command")
+
+
 @dataclass(frozen=True, eq=False)
 class GameResults:
     """Per-game outcomes of one batch (SPEC 8). Arrays are validated and read-only."""
@@ -119,11 +130,18 @@ class GameResults:
     displacement: np.ndarray
     immobilised: np.ndarray
     out_of_range: np.ndarray
+    out_of_range_graded: np.ndarray | None = None
+    blocked_share: np.ndarray | None = None
+    max_abs_command: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
                                 "displacement": np.float64, "immobilised": np.bool_,
-                                "out_of_range": np.float64}
+                                "out_of_range": np.float64, "out_of_range_graded": np.float64,
+                                "blocked_share": np.float64, "max_abs_command": np.float64}
+        for name in _OPTIONAL_ZERO:  # engines that do not measure them report zeros
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(np.shape(self.out_of_range)))
         for name, dtype in spec.items():
             a = np.ascontiguousarray(getattr(self, name), dtype=dtype)
             a.flags.writeable = False
@@ -132,7 +150,7 @@ class GameResults:
         if g < 0 or self.steps.shape != (g,):
             raise GameResultsError(f"winner and steps must be (G,), got {self.winner.shape}, "
                                    f"{self.steps.shape}")
-        for name in ("displacement", "immobilised", "out_of_range"):
+        for name in ("displacement", "immobilised", "out_of_range", *_OPTIONAL_ZERO):
             if getattr(self, name).shape != (g, 2):
                 raise GameResultsError(f"{name} must be ({g}, 2), got "
                                        f"{getattr(self, name).shape}")
@@ -140,8 +158,12 @@ class GameResults:
             raise GameResultsError("winner must be -1 (draw), 0 (red) or 1 (green)")
         if not np.all(np.isfinite(self.displacement)) or np.any(self.displacement < 0):
             raise GameResultsError("displacement must be finite and >= 0")
-        if np.any(~((self.out_of_range >= 0) & (self.out_of_range <= 1))):
-            raise GameResultsError("out_of_range must be a fraction in [0, 1]")
+        for name in ("out_of_range", "out_of_range_graded", "blocked_share"):
+            a = getattr(self, name)
+            if np.any(~((a >= 0) & (a <= 1))):
+                raise GameResultsError(f"{name} must be a fraction in [0, 1]")
+        if np.any(~(self.max_abs_command >= 0)):
+            raise GameResultsError("max_abs_command must be >= 0 (not NaN)")
 
     @property
     def n_games(self) -> int:

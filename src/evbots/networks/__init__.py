@@ -9,6 +9,7 @@ Modules: :mod:`~.genome` (the :class:`Network` dataclass, unit types, validation
 """
 
 from evbots.networks.genome import (
+    BOUNDED,
     INPUT,
     LINEAR,
     RADIAL,
@@ -30,6 +31,7 @@ from evbots.networks.mutation import MutationRates, mutate
 from evbots.networks.packed import PackedPopulation, new_history, pack_population
 
 __all__ = [
+    "BOUNDED",
     "INPUT",
     "LINEAR",
     "RADIAL",

@@ -53,7 +53,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from evbots._numba import kernel, parallel_kernel, prange
-from evbots.networks.genome import LINEAR, RADIAL, SIGMOID
+from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID
 
 __all__ = [
     "EMPTY",
@@ -74,15 +74,18 @@ INACTIVE = -2
 _SIGMOID = SIGMOID
 _LINEAR = LINEAR
 _RADIAL = RADIAL
+_BOUNDED = BOUNDED
 
 
 @kernel
 def _activate(kind, u):  # pragma: no cover - compiled
-    """Sigmoid, linear or step of u (eq 3.3, 3.4, 4.4)."""
+    """Sigmoid, linear, bounded linear or step of u (eq 3.3, 3.4, 4.4)."""
     if kind == _SIGMOID:
         return 1.0 / (1.0 + math.exp(-u))
     if kind == _LINEAR:
         return u
+    if kind == _BOUNDED:
+        return min(1.0, max(-1.0, u))
     return 1.0 if u > 0.0 else 0.0
 
 

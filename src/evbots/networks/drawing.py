@@ -23,11 +23,20 @@ import os
 
 import numpy as np
 
-from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, UNIT_NAMES, Network
+from evbots.networks.genome import (
+    BOUNDED,
+    LINEAR,
+    RADIAL,
+    SIGMOID,
+    STEP,
+    UNIT_NAMES,
+    Network,
+)
 
 __all__ = ["network_layout", "draw_network"]
 
-_TYPE_COLOURS = {SIGMOID: "#2a9d8f", LINEAR: "#264653", STEP: "#e9c46a", RADIAL: "#9b5de5"}
+_TYPE_COLOURS = {SIGMOID: "#2a9d8f", LINEAR: "#264653", STEP: "#e9c46a", RADIAL: "#9b5de5",
+                 BOUNDED: "#e76f51"}
 
 
 def network_layout(net: Network) -> tuple[np.ndarray, np.ndarray]:

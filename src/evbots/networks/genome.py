@@ -39,6 +39,9 @@ code  name        activation of ``u``
 3     step        ``1 if u > 0 else 0``
 4     radial      ``exp(-u**2)``, ``u`` = Euclidean distance between the connected
                   weights and the matching inputs (eq 4.5), the bias unused
+5     bounded     ``min(1, max(-1, u))``, ``u = sum w*i + bias``: a linear unit that
+                  saturates at the motors' range, for output neurons (see
+                  docs/networks.md, "Bounded output units")
 ====  ==========  =====================================================
 """
 
@@ -55,6 +58,7 @@ __all__ = [
     "LINEAR",
     "STEP",
     "RADIAL",
+    "BOUNDED",
     "UNIT_NAMES",
     "UNIT_CODES",
     "TAU_MAX",
@@ -69,8 +73,9 @@ SIGMOID = 1
 LINEAR = 2
 STEP = 3
 RADIAL = 4
+BOUNDED = 5
 #: Name of each unit type code, indexed by code.
-UNIT_NAMES: tuple[str, ...] = ("input", "sigmoid", "linear", "step", "radial")
+UNIT_NAMES: tuple[str, ...] = ("input", "sigmoid", "linear", "step", "radial", "bounded")
 #: Code of each unit type name.
 UNIT_CODES: dict[str, int] = {name: code for code, name in enumerate(UNIT_NAMES)}
 #: Default largest input delay tau_max (SPEC 6).
@@ -153,8 +158,9 @@ class Network:
             raise NetworkError(f"outputs must have shape (2,), got {self.outputs.shape}")
         if np.any(self.types[:L] != INPUT):
             raise NetworkError("the first n_inputs neurons must have type 'input'")
-        if np.any((self.types[L:] < SIGMOID) | (self.types[L:] > RADIAL)):
-            bad = sorted(set(self.types[L:].tolist()) - {SIGMOID, LINEAR, STEP, RADIAL})
+        if np.any((self.types[L:] < SIGMOID) | (self.types[L:] > BOUNDED)):
+            bad = sorted(set(self.types[L:].tolist()) - {SIGMOID, LINEAR, STEP, RADIAL,
+                                                         BOUNDED})
             raise NetworkError(f"non-input neurons have invalid type codes {bad}")
         if np.any((self.delays < 0) | (self.delays > self.tau_max)):
             raise NetworkError(f"delays must be in 0..{self.tau_max}")

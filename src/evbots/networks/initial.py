@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.networks.genome import (
+    BOUNDED,
     INPUT,
     LINEAR,
     RADIAL,
@@ -77,13 +78,15 @@ def initial_network(
     weight_range: float = 1.0,
     generation: int = 0,
     tau_max: int = TAU_MAX,
+    output_type: int = LINEAR,
 ) -> Network:
     """An initial network of Table 5.2 (defaults are the table's values).
 
     Order: inputs ``0..L-1``, internal sigmoid neurons ``L..L+n_internal-1``, then the two
-    linear outputs (left, right wheel). Connection draws: one uniform number per (n, j)
-    pair of the non-input rows, then one U(-w, w) per entry of W; biases on every
-    non-input neuron; delays 0; birth = ``generation``.
+    outputs (left, right wheel), linear as in Table 5.2 or of ``output_type`` (``BOUNDED``
+    for commands produced in range; the random draws do not depend on it). Connection
+    draws: one uniform number per (n, j) pair of the non-input rows, then one U(-w, w)
+    per entry of W; biases on every non-input neuron; delays 0; birth = ``generation``.
     """
     n = n_inputs + n_internal + 2
     ff, fb = possible_connections(n, n_inputs)
@@ -95,7 +98,9 @@ def initial_network(
     weights = rng.uniform(-weight_range, weight_range, size=(n, n + 1)) * mask
     types = np.full(n, SIGMOID, dtype=np.int8)
     types[:n_inputs] = INPUT
-    types[-2:] = LINEAR
+    if output_type not in (LINEAR, BOUNDED):
+        raise NetworkError("output_type must be LINEAR or BOUNDED")
+    types[-2:] = output_type
     return Network(
         n_inputs=n_inputs,
         types=types,

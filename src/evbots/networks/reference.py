@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
+from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID, STEP, Network
 
 __all__ = ["history_rows", "new_history", "reset", "step", "run"]
 
@@ -94,6 +94,8 @@ def step(net: Network, inputs: np.ndarray, history: np.ndarray) -> np.ndarray:
             H[0, n] = _sigmoid(u)
         elif kind == LINEAR:
             H[0, n] = u
+        elif kind == BOUNDED:
+            H[0, n] = min(1.0, max(-1.0, u))
         elif kind == STEP:
             H[0, n] = 1.0 if u > 0.0 else 0.0
         else:  # pragma: no cover - Network.validate() forbids it

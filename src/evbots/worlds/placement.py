@@ -106,6 +106,36 @@ def random_placement(world: World, rng: np.random.Generator,
                          "and 2 goals with the required clearances")
 
 
+#: Placements drawn at most by :func:`goal_unseen_placement` before it gives up.
+MAX_UNSEEN_TRIES = 1_000
+
+
+def goal_unseen_placement(world: World, rng: np.random.Generator) -> Placement:
+    """A :func:`random_placement` in which no robot sees the opponent goal at step 0.
+
+    Placements are drawn from ``rng`` until one has every robot's opponent-goal inputs
+    (the last 30 of the 150, docs/sensors.md) at 1.0, "nothing seen". A reading of 5.3.2
+    offered to evolution as an option (``placement = "goal_unseen"``, docs/evolution.md): a
+    tournament then rewards finding the goal, not only homing on a goal already in view.
+
+    Raises:
+        PlacementError: no such placement in :data:`MAX_UNSEEN_TRIES` draws.
+    """
+    from evbots.simulation.params import SimParams
+    from evbots.simulation.sensors.video_compiled import sense_inputs
+
+    params = SimParams()
+    first = 4 * params.n_groups
+    for _ in range(MAX_UNSEEN_TRIES):
+        p = random_placement(world, rng)
+        inputs = sense_inputs(world, p.robots[None], p.goals[None], params=params,
+                              parallel=False)
+        if np.all(inputs[0, :, first:] == 1.0):
+            return p
+    raise PlacementError(f"world {world.name!r}: no placement with the opponent goals out of "
+                         f"sight in {MAX_UNSEEN_TRIES} draws")
+
+
 def check_room(world: World, path: str | None = None) -> None:
     """Refuse a world with no room for the objects of a game (a :class:`WorldError`)."""
     try:
