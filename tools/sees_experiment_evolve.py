@@ -1,0 +1,44 @@
+"""Evolve the issue-16 variants: population 4, 450 generations, 5 seeds each (run seeds
+101..105; the initial population seed equals the run seed, shared by all variants)."""
+import multiprocessing
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+VARIANTS = {
+    "nelson2003": {},
+    "bounded": {"network": {"output_unit": "bounded"}},
+    "bounded-sparse": {"network": {"output_unit": "bounded"}, "mutation": {"weight_p": 0.02}},
+    "bounded-sparse-unseen": {"network": {"output_unit": "bounded"},
+                              "mutation": {"weight_p": 0.02}, "placement": "goal_unseen"},
+    "graded-sparse": {"fitness": {"out_of_range": "graded"}, "mutation": {"weight_p": 0.02}},
+}
+SEEDS = [101, 102, 103, 104, 105]
+
+
+def one(args):
+    import numba
+    numba.set_num_threads(1)
+    from evbots.evolution.config import config_from_dict
+    from evbots.evolution.run import evolve, resume
+    from evbots.game.engine import play_games
+    name, seed, out = args
+    d = Path(out)
+    t0 = time.time()
+    if (d / "checkpoint.bin").exists():
+        resume(d, play_games, quiet=True)
+    else:
+        cfg = config_from_dict({"preset": "population4", "name": name, "seed": seed,
+                                "initial_population_seed": seed, "generations": 450,
+                                **VARIANTS[name]}, "variant")
+        evolve(cfg, d, play_games, quiet=True)
+    return name, seed, time.time() - t0
+
+
+if __name__ == "__main__":
+    root = Path(sys.argv[1])
+    jobs = [(v, s, str(root / "runs" / v / f"seed_{s}")) for s in SEEDS for v in VARIANTS]
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        for name, seed, sec in pool.map(one, jobs):
+            print(f"{time.strftime('%H:%M:%S')} {name} seed {seed}: {sec:.0f} s", flush=True)
