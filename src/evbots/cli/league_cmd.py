@@ -133,8 +133,12 @@ def study(
                                        help="The league directory (default STUDY/league)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
-    """Enter every condition's best at every evaluated generation and seed, plus the
-    hand-coded opponents; play; draw rating against generation (a continuous Fig 6.3)."""
+    """Enter a study's bests (every condition, seed, generation) and kb; play; draw rating
+    against generation.
+
+    The figure is a continuous Fig 6.3: LEAGUE/figures/rating_by_generation.png, with its
+    data in LEAGUE/study_league.json.
+    """
     from evbots.league.study import league_for_study
 
     if not study_dir.is_dir():
