@@ -133,8 +133,7 @@ def study(
                                        help="The league directory (default STUDY/league)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
-    """Enter a study's bests (every condition, seed, generation) and kb; play; draw rating
-    against generation.
+    """Rate a study's bests (every condition, seed, generation) and kb, by generation.
 
     The figure is a continuous Fig 6.3: LEAGUE/figures/rating_by_generation.png, with its
     data in LEAGUE/study_league.json.
