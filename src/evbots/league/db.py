@@ -226,7 +226,7 @@ def open_league(directory: str | Path) -> League:
     if not path.is_file():
         raise LeagueError(f"{directory}: not a league directory (no {DB_NAME})")
     try:
-        con = sqlite3.connect(f"file:{path}?mode=rw", uri=True)
+        con = sqlite3.connect(f"{path.resolve().as_uri()}?mode=rw", uri=True)
         rows = dict(con.execute("SELECT key, value FROM meta").fetchall())
     except sqlite3.DatabaseError as exc:
         raise LeagueError(f"{path}: not a league database ({exc})") from None
