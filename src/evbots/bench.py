@@ -187,7 +187,7 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
             "result": report["worlds"]["test3"]}
 
 
-def bench_league(games: int = 1024, seed: int = 0) -> dict[str, Any]:
+def bench_league(games: int = 1024, max_steps: int = 400, seed: int = 0) -> dict[str, Any]:
     """Games per minute of a league (scheduling, engine, SQLite and ratings)."""
     import tempfile
 
@@ -206,12 +206,12 @@ def bench_league(games: int = 1024, seed: int = 0) -> dict[str, Any]:
                 add_entrant(d, f"e{k}", spec)
         play_league(warm, games=16, max_steps=20, seed=seed)
         t0 = time.perf_counter()
-        summary = play_league(f"{tmp}/league", games=games, seed=seed)
+        summary = play_league(f"{tmp}/league", games=games, seed=seed, max_steps=max_steps)
         seconds = time.perf_counter() - t0
         table = league_table(f"{tmp}/league")
     return {"games": games, "entrants": len(specs), "seconds": seconds,
             "games_per_minute": 60.0 * games / seconds, "rounds": summary["rounds"],
-            "worlds": ["test1", "test2", "test3"], "max_steps": 400,
+            "worlds": ["test1", "test2", "test3"], "max_steps": max_steps,
             "kendall_tau": table["bradley_terry"]["kendall_tau"]}
 
 

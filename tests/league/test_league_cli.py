@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from league_helpers import digest
 from typer.testing import CliRunner
 
@@ -93,3 +94,18 @@ def test_bad_input_is_one_line_exit_2_and_leaves_the_database_untouched(tmp_path
     res = league("table", "--league", tmp_path / "none")
     assert res.exit_code == 2 and "no such league directory" in res.stderr
     assert not (tmp_path / "none").exists()
+
+
+def test_the_bench_league_section_reports_games_per_minute():
+    from rich.console import Console
+
+    from evbots.bench import SECTIONS, bench_league
+    from evbots.cli.summary import print_bench
+
+    assert SECTIONS["league"] is bench_league
+    report = bench_league(games=8, max_steps=10)
+    assert report["games"] == 8 and report["entrants"] == 8 and report["rounds"] == 1
+    assert report["games_per_minute"] == pytest.approx(60 * 8 / report["seconds"])
+    console = Console(record=True, width=200)
+    print_bench({"league": report}, console=console)
+    assert "league play (games/min)" in console.export_text()

@@ -40,7 +40,7 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         lg = report["league"]
         table.add_row("league play (games/min)", "", f"{lg['games_per_minute']:,.0f}", "",
                       f"{lg['games']} games, {lg['entrants']} entrants, 3 test worlds, "
-                      "400 steps")
+                      f"{lg['max_steps']} steps")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
