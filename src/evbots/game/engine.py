@@ -214,7 +214,9 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             _apply_sensor_noise(inputs, running, rngs, sensor_noise)
         commands = thinkers.act(inputs, running, t)
         # Robots of finished games have zero commands, so only running ones count.
-        magnitude = np.abs(commands)
+        # a NaN command (linear units can overflow to inf - inf) moves nothing (the motors
+        # read it as 0) but counts as the worst out-of-range command
+        magnitude = np.where(np.isnan(commands), np.inf, np.abs(commands))
         state.oor += (magnitude > 1.0).any(axis=2)
         state.oor_graded += (1.0 - 1.0 / np.maximum(magnitude, 1.0)).sum(axis=2)
         np.maximum(state.max_command, magnitude.max(axis=2), out=state.max_command)
