@@ -16,8 +16,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from evo_fakes import FakeOps, small_config
+from wiring_fakes import Recorder, step_run
 
-from evbots.evolution import Evolution, evolve
+from evbots.evolution import evolve
 from evbots.evolution.checkpoint import EvolutionState
 from evbots.evolution.config import config_from_dict, preset
 from evbots.evolution.ga import GASizes, initial_population
@@ -25,7 +26,6 @@ from evbots.evolution.incremental import WorldState
 from evbots.evolution.reporters import RecordingReporter
 from evbots.evolution.run import genome_ops_for
 from evbots.evolution.rundb import RunDB
-from evbots.game.types import GameOptions, GameResults
 
 OPS = FakeOps()
 
@@ -33,49 +33,6 @@ OPS = FakeOps()
 #: worlds are squares of 72, 84, ..., 144 in.
 HALF_DIMENSION = {"train1": 36.0, "train2": 42.0, "train3": 48.0, "train4": 54.0,
                   "train5": 60.0, "train6": 66.0, "train7": 72.0}
-
-
-def scripted_play(networks, world, placement, red_net, green_net, max_steps, seeds, *,
-                  options=GameOptions()):
-    """A fake engine drawing every result from the game's own seed: a draw half of the
-    time, otherwise a win for either side; displacements over [0, 1.2 D]; immobilised in a
-    quarter of the team-games; out-of-range fractions over [0, 1]."""
-    g = len(red_net)
-    half = world.greatest_dimension / 2.0
-    winner = np.empty(g, dtype=np.int8)
-    disp, imm, oor = np.empty((g, 2)), np.empty((g, 2), dtype=bool), np.empty((g, 2))
-    for k in range(g):
-        rng = np.random.default_rng(int(seeds[k]))
-        winner[k] = rng.choice([-1, -1, 0, 1])
-        disp[k] = rng.uniform(0.0, 1.2 * half, 2)
-        imm[k] = rng.random(2) < 0.25
-        oor[k] = rng.random(2)
-    steps = np.where(winner < 0, max_steps, max_steps // 2).astype(np.int32)
-    return GameResults(winner=winner, steps=steps, displacement=disp, immobilised=imm,
-                       out_of_range=oor)
-
-
-class Recorder:
-    """A play function that plays with ``inner`` and keeps every batch and its results."""
-
-    def __init__(self, inner=scripted_play):
-        self.inner = inner
-        self.calls: list[dict] = []
-
-    def __call__(self, networks, world, placement, red_net, green_net, max_steps, seeds, *,
-                 options=GameOptions()):
-        res = self.inner(networks, world, placement, red_net, green_net, max_steps, seeds,
-                         options=options)
-        self.calls.append({"world": world.name, "placement": placement,
-                           "red": np.array(red_net), "green": np.array(green_net),
-                           "max_steps": max_steps, "results": res})
-        return res
-
-
-def step_run(config, generations, play, ops=OPS, state=None):
-    """Drive the ask/tell loop ``generations`` times; the records of every generation."""
-    evo = Evolution(config, ops, state or Evolution.initial_state(config, ops))
-    return [evo.step(play) for _ in range(generations)]
 
 
 def opponents(call):
