@@ -20,7 +20,7 @@ from evbots.cli.errors import fail
 
 
 def evaluate(
-    ctrl: str = typer.Argument(..., help="Controller: kb, random, wanderer, idle, "
+    ctrl: str = typer.Argument(..., help="Controller: kb, kb-table, random, wanderer, idle, "
                                "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
                                "run directory (DIR, DIR@GEN)."),
     against: str = typer.Option("kb", "--against", help="The opponent (same forms)."),

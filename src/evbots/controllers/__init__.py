@@ -1,6 +1,7 @@
 """Controllers (SPEC 7): what turns a robot's 150 inputs into two wheel commands.
 
-Modules: :mod:`~.knowledge_based` (the hand-coded opponent of Table 6.1),
+Modules: :mod:`~.knowledge_based` (``kb``, the strong hand-coded opponent of Table 6.1),
+:mod:`~.knowledge_table` (``kb-table``, Table 6.1 and nothing more),
 :mod:`~.simple` (the wanderer of 3.1.2, the random controller of 3.1.4, idle),
 :mod:`~.registry` (the named controllers and their kind codes, as the game engine uses
 them), :mod:`~.user` (user controllers from a Python file), :mod:`~.spec` (controller specs
@@ -19,6 +20,7 @@ from evbots.controllers.registry import (
     CONTROLLERS,
     KIND_IDLE,
     KIND_KB,
+    KIND_KB_TABLE,
     KIND_NEURAL,
     KIND_PYTHON,
     KIND_RANDOM,
@@ -38,6 +40,7 @@ __all__ = [
     "CONTROLLERS",
     "KIND_IDLE",
     "KIND_KB",
+    "KIND_KB_TABLE",
     "KIND_NEURAL",
     "KIND_PYTHON",
     "KIND_RANDOM",

@@ -4,11 +4,12 @@
 name           kind  memory       draws per robot-step  module
 =============  ====  ===========  ====================  =====================================
 (neural)       0     (history)    none                  :mod:`evbots.networks`
-``kb``         1     9 float64    1 uniform [0, 1)      :mod:`~.knowledge_based` (Table 6.1)
+``kb``         1     19 float64   1 uniform [0, 1)      :mod:`~.knowledge_based` (Table 6.1+)
 ``random``     2     0            2 standard normals    :mod:`~.simple` (3.1.4)
 ``wanderer``   3     0            none                  :mod:`~.simple` (3.1.2, adapted)
 ``idle``       4     0            none                  :mod:`~.simple`
 (python)       5     (object)     ``reset(rng)``        :mod:`~.user`
+``kb-table``   6     93 float64   1 uniform [0, 1)      :mod:`~.knowledge_table` (Table 6.1)
 =============  ====  ===========  ====================  =====================================
 
 A :class:`NamedController` is stateless and shared by every robot that uses it: the
@@ -33,6 +34,7 @@ from typing import Literal
 import numpy as np
 
 from evbots.controllers import knowledge_based as kbm
+from evbots.controllers import knowledge_table as kbt
 from evbots.controllers import simple
 
 __all__ = [
@@ -42,6 +44,7 @@ __all__ = [
     "KIND_WANDERER",
     "KIND_IDLE",
     "KIND_PYTHON",
+    "KIND_KB_TABLE",
     "NamedController",
     "CONTROLLERS",
     "get_controller",
@@ -49,6 +52,7 @@ __all__ = [
 ]
 
 KIND_NEURAL, KIND_KB, KIND_RANDOM, KIND_WANDERER, KIND_IDLE, KIND_PYTHON = 0, 1, 2, 3, 4, 5
+KIND_KB_TABLE = 6
 
 DrawKind = Literal["none", "uniform", "normal"]
 
@@ -72,7 +76,8 @@ class NamedController:
     """A compiled controller of SPEC 7, shared (stateless) by every robot that uses it.
 
     Attributes:
-        name: the command-line name (``kb``, ``random``, ``wanderer``, ``idle``).
+        name: the command-line name (``kb``, ``kb-table``, ``random``, ``wanderer``,
+            ``idle``).
         kind: the kind code the engine groups robots by (module table).
         memory_size: float64 numbers of memory per robot (zeros at game start).
         draws: ``"none"``, ``"uniform"`` (one per robot-step) or ``"normal"`` (two).
@@ -124,7 +129,7 @@ class NamedController:
         n = inputs.shape[0]
         out = np.zeros((n, 2))
         mask = np.ascontiguousarray(mask, dtype=np.bool_)
-        if self.kind == KIND_KB:
+        if self.kind in (KIND_KB, KIND_KB_TABLE):
             self._batch(np.ascontiguousarray(inputs, dtype=np.float64), memory,
                         np.ascontiguousarray(draws, dtype=np.float64), mask, out)
         elif self.kind == KIND_RANDOM:
@@ -155,6 +160,10 @@ def _kb_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
     return kbm.kb_act_reference(x, m, float(d))
 
 
+def _kb_table_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return kbt.kb_table_act_reference(x, m, float(d))
+
+
 def _random_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
     return simple.random_reference(d)
 
@@ -172,6 +181,9 @@ CONTROLLERS: dict[str, NamedController] = {
     "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
                           "knowledge-based Capture the Flag player (Table 6.1)",
                           kbm.kb_act_batch, _kb_ref),
+    "kb-table": NamedController("kb-table", KIND_KB_TABLE, kbt.MEMORY_SIZE, "uniform",
+                                "Table 6.1 and nothing more (one threshold per behaviour)",
+                                kbt.kb_table_act_batch, _kb_table_ref),
     "random": NamedController("random", KIND_RANDOM, 0, "normal",
                               "random wheel commands around the wanderer's mean (3.1.4)",
                               simple.random_act_batch, _random_ref),

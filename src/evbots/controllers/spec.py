@@ -3,8 +3,8 @@
 =================================  ========================================================
 spec                               controller
 =================================  ========================================================
-``kb``, ``random``, ``wanderer``,  a named controller (:data:`evbots.controllers.CONTROLLERS`)
-``idle``
+``kb``, ``kb-table``, ``random``,  a named controller (:data:`evbots.controllers.CONTROLLERS`)
+``wanderer``, ``idle``
 ``python:PATH.py:ClassName``       a user controller class (:mod:`evbots.controllers.user`)
 ``FILE.json``                      the network of a JSON controller file
 ``FILE`` (binary population)       the first network of an evbots population file
