@@ -13,6 +13,7 @@ from evbots.cli import (
     best_cmd,
     chapter3_cmd,
     demo_cmd,
+    diagnose_cmd,
     drive_cmd,
     evaluate_cmd,
     evolve_cmd,
@@ -47,6 +48,7 @@ app.add_typer(evolve_cmd.runs_app, name="runs")
 app.command("play")(play_cmd.play)
 app.command("evaluate")(evaluate_cmd.evaluate)
 app.command("best")(best_cmd.best)
+app.command("diagnose")(diagnose_cmd.diagnose)
 app.command("plot")(plot_cmd.plot)
 app.command("sweep")(best_cmd.sweep)
 app.command("imitate")(chapter3_cmd.imitate)

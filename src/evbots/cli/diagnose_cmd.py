@@ -1,0 +1,74 @@
+"""``evbots diagnose``: does a controller see, stay in range, avoid walls? (docs/diagnostics.md;
+dissertation 7.3.1).
+
+``evbots diagnose CTRL [--world test3] [--games 240] [--seed 1] [--against kb-table]
+[--blind-from 0] [--max-steps 400] [--json]`` plays CTRL's games sighted and blind (the
+same positions and seeds) and prints the record of
+:func:`evbots.evaluation.diagnose.diagnose`. User errors (unknown controller or world, a
+value out of range) print one line on stderr and exit with 2.
+"""
+
+from __future__ import annotations
+
+import json
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from evbots.cli.errors import fail
+
+
+def diagnose(
+    ctrl: str = typer.Argument(..., help="Controller: kb, kb-table, random, wanderer, idle, "
+                               "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
+                               "run directory (DIR, DIR@GEN)."),
+    world: str = typer.Option("test3", "--world", help="World name or file."),
+    games: int = typer.Option(240, "--games", help="Games per condition (sighted, blind); "
+                              "positions shared by colour-swapped pairs."),
+    seed: int = typer.Option(1, "--seed", help="Seed of the positions and game seeds."),
+    against: str = typer.Option("kb-table", "--against", help="The opponent (same forms)."),
+    blind_from: int = typer.Option(0, "--blind-from", help="First step at which the blind "
+                                   "games' CTRL sees nothing."),
+    max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game (steps)."),
+    json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+) -> None:
+    """Out-of-range and blocked shares, sensor dependence, and sighted against blind games."""
+    from evbots.controllers.errors import ControllerError
+    from evbots.evaluation.diagnose import MAX_GAMES
+    from evbots.evaluation.diagnose import diagnose as run_diagnose
+    from evbots.worlds import PlacementError, WorldError
+
+    if not 1 <= games <= MAX_GAMES:
+        raise fail(f"--games must be between 1 and {MAX_GAMES}, got {games}")
+    if seed < 0:
+        raise fail(f"--seed must be >= 0, got {seed}")
+    if max_steps < 1:
+        raise fail(f"--max-steps must be >= 1, got {max_steps}")
+    if blind_from < 0:
+        raise fail(f"--blind-from must be >= 0, got {blind_from}")
+    try:
+        from evbots.controllers.spec import parse_controller
+
+        ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
+        report = run_diagnose(ctrl_spec.resolve(), against_spec.resolve(), world=world,
+                              games=games, seed=seed, max_steps=max_steps,
+                              blind_from=blind_from)
+    except (ControllerError, WorldError, PlacementError, ValueError) as exc:
+        raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
+    report["controller"], report["against"] = ctrl_spec.label, against_spec.label
+    if json_out:
+        typer.echo(json.dumps(report))
+        return
+    table = Table(title=f"{ctrl_spec.label} against {against_spec.label} in {world} "
+                        f"({games} games each, seed {seed})")
+    table.add_column("measure")
+    table.add_column("value")
+    for key in ("out_of_range_share", "max_abs_command", "blocked_share",
+                "sensor_dependence"):
+        table.add_row(key, f"{report[key]:.4g}")
+    for cond in ("sighted", "blind"):
+        r = report[cond]
+        table.add_row(f"{cond} wins / losses / draws", f"{r['wins']} / {r['losses']} / "
+                      f"{r['draws']}")
+    Console(width=120).print(table)

@@ -1,0 +1,112 @@
+"""Replaying controllers on an input stream, and sensor dependence (docs/diagnostics.md;
+dissertation 7.3.1).
+
+**Sensor dependence** of a controller in a set of games: the share of its robot-steps
+whose *clipped* wheel commands (either wheel, clipped to [-1, 1] as the motors apply them)
+differ between
+
+* the game as played, seeing normally (the recorded commands), and
+* the same controllers fed the **blind stream** from step 0: every input 1.0 ("nothing
+  seen") at every step, with the same memories, histories and pre-drawn random numbers
+  (the same game seeds).
+
+The blind stream is open-loop: the blind robot is not moved by its blind commands; the
+question is only "would its commands have been different had it seen nothing?". A
+controller that ignores its sensors (``random``, ``idle``, an evolved network whose
+outputs never depend on its inputs) scores exactly 0; a robot-step counts only while its
+game runs (``t < steps[g]``).
+
+The replay drives the engine's own think phase (:class:`evbots.game.thinking.Thinkers`),
+so every controller kind (networks, named, user Python) is replayed exactly as the engine
+runs it, on either backend.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from evbots.game.engine import N_ROBOTS, TEAM_OF_ROBOT, play_matches
+from evbots.game.types import GameOptions
+from evbots.simulation.params import SimParams
+
+__all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts"]
+
+
+def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
+                    seeds: np.ndarray, steps: np.ndarray, max_steps: int,
+                    inputs: np.ndarray | None = None, params: SimParams | None = None,
+                    backend: str = "fast") -> np.ndarray:
+    """Raw commands ``(G, max_steps, 4, 2)`` of the controllers fed an input stream.
+
+    Args:
+        controllers, red, green, seeds, max_steps: as for
+            :func:`evbots.game.engine.play_matches` (the same seeds give the same draws).
+        steps: ``(G,)`` steps each game runs; rows from ``steps[g]`` on are zeros.
+        inputs: ``(G, max_steps, 4, 150)`` the stream (e.g. a record's inputs), or None
+            for the blind stream (all 1.0).
+    """
+    from evbots.game.thinking import Thinkers
+
+    params = params or SimParams()
+    red = np.asarray(red, dtype=np.int64)
+    green = np.asarray(green, dtype=np.int64)
+    steps = np.asarray(steps, dtype=np.int64)
+    g = red.shape[0]
+    robot_ctrl = np.where(TEAM_OF_ROBOT[None, :] == 0, red[:, None], green[:, None])
+    rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
+    thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, params,
+                        reference=backend == "reference")
+    out = np.zeros((g, max_steps, N_ROBOTS, 2))
+    blind = np.ones((g, N_ROBOTS, 5 * params.n_groups))
+    for t in range(max_steps):
+        running = steps > t
+        if not running.any():
+            break
+        x = blind if inputs is None else np.ascontiguousarray(inputs[:, t])
+        out[running, t] = thinkers.act(x, running, t)[running]
+    return out
+
+
+def changed_robot_steps(sighted: np.ndarray, blind: np.ndarray, steps: np.ndarray,
+                        robots: np.ndarray) -> tuple[int, int]:
+    """(robot-steps whose clipped commands differ, robot-steps) of the chosen robots.
+
+    Args:
+        sighted, blind: ``(G, T, 4, 2)`` raw commands.
+        steps: ``(G,)`` steps each game ran.
+        robots: bool ``(G, 4)``, which robots count.
+    """
+    t = sighted.shape[1]
+    alive = np.arange(t)[None, :] < np.asarray(steps)[:, None]  # (G, T)
+    mask = alive[:, :, None] & np.asarray(robots, dtype=bool)[:, None, :]  # (G, T, 4)
+    differ = (np.clip(sighted, -1.0, 1.0) != np.clip(blind, -1.0, 1.0)).any(axis=3)
+    return int((differ & mask).sum()), int(mask.sum())
+
+
+def sensor_dependence_counts(world: Any, robots: np.ndarray, goals: np.ndarray,
+                             controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
+                             max_steps: int, seeds: np.ndarray, focal_team: np.ndarray,
+                             options: GameOptions | None = None,
+                             params: SimParams | None = None,
+                             backend: str = "fast") -> tuple[int, int]:
+    """Play the games seeing normally (recorded), replay them blind, and count the focal
+    team's robot-steps whose clipped commands change (module docstring).
+
+    Args:
+        world ... seeds: as for :func:`evbots.game.engine.play_matches`.
+        focal_team: ``(G,)`` 0 or 1, the team whose dependence is measured in game g.
+
+    Returns:
+        ``(changed, robot_steps)``; the sensor dependence is their ratio.
+    """
+    out = play_matches(world, robots, goals, controllers, red, green, max_steps, seeds,
+                       options=options, record=True, params=params, backend=backend)
+    steps = out.results.steps
+    blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
+                            backend)
+    focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
+    assert out.record is not None
+    return changed_robot_steps(out.record.commands, blind, steps, focal)
