@@ -10,7 +10,8 @@ from fig_data import png_size, write_json
 from evbots.evolution.run import RunError
 from evbots.figures.run_figures import FIGURE_FILES, plot_run
 
-ALWAYS = ("training", "network_size", "best_network", "training_worlds", "test_worlds")
+ALWAYS = ("training", "network_size", "diagnostics", "best_network", "training_worlds",
+          "test_worlds")
 BARS = ("populations", "sweep", "final")
 
 
@@ -76,7 +77,9 @@ def test_a_run_without_generations_still_gets_its_world_figures(tiny_run, tmp_pa
                                         FIGURE_FILES["test_worlds"]]
     assert skipped[0] == f"{FIGURE_FILES['training']}: {run}: no run.sqlite (the run has not " \
                          "started)"
-    assert skipped[2] == f"{FIGURE_FILES['best_network']}: {run}: no run.sqlite"
+    assert skipped[2] == f"{FIGURE_FILES['diagnostics']}: {run}: no run.sqlite (the run has " \
+                         "not started)"
+    assert skipped[3] == f"{FIGURE_FILES['best_network']}: {run}: no run.sqlite"
 
 
 def test_a_single_world_run_draws_its_own_world(single_world_run, tmp_path):

@@ -29,7 +29,8 @@ runs_app = typer.Typer(help="Inspect evolution runs.", no_args_is_help=True)
 
 #: Columns of the ``runs show`` table (``--json`` prints every column).
 SHOW_COLUMNS = ("generation", "world", "fitness_best", "fitness_mean", "fitness_worst", "wins",
-                "wins_rolling", "mode2_share", "neurons_mean", "connections_mean",
+                "wins_rolling", "mode2_share", "oor_share", "blocked_share",
+                "sensor_dependence", "neurons_mean", "connections_mean",
                 "distinct_lineages", "seconds")
 
 
@@ -117,6 +118,6 @@ def runs_show(
     for col in SHOW_COLUMNS:
         table.add_column(col, justify="left" if col == "world" else "right")
     for rec in records:
-        table.add_row(*(f"{rec[c]:.3g}" if isinstance(rec[c], float) else str(rec[c])
-                        for c in SHOW_COLUMNS))
-    Console(width=180).print(table)
+        table.add_row(*(f"{rec[c]:.3g}" if isinstance(rec[c], float)
+                        else "-" if rec[c] is None else str(rec[c]) for c in SHOW_COLUMNS))
+    Console(width=240).print(table)

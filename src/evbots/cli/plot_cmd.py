@@ -21,10 +21,11 @@ def plot(
         False, "--proportions", help="Bar figures as shares of the games, not counts."),
     only: str = typer.Option(
         "", "--only", help="Comma-separated figures to draw (default all): training, "
-        "network_size, best_network, training_worlds, worlds, test_worlds, populations, "
-        "sweep, final."),
+        "network_size, diagnostics, best_network, training_worlds, worlds, test_worlds, "
+        "populations, sweep, final."),
 ) -> None:
-    """Draw a run's figures: training curves (Fig 5.2-5.5), world thumbnails (Fig 5.1, 6.1),
+    """Draw a run's figures: training curves (Fig 5.2-5.5), per-generation diagnostics
+    (7.3.1), world thumbnails (Fig 5.1, 6.1),
     its best network, and the bars of Fig 6.2-6.4 when sweep/*.json exist."""
     from evbots.evolution.run import RunError
     from evbots.figures.run_figures import FIGURE_FILES, plot_run

@@ -41,6 +41,11 @@ from evbots.evolution.checkpoint import (
     snapshot_path,
 )
 from evbots.evolution.config import ConfigError, EvolutionConfig, load_config
+from evbots.evolution.diagnostics import (
+    fittest_sensor_dependence,
+    population_measures,
+    sensor_probe_for,
+)
 from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fitness
 from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
@@ -97,6 +102,13 @@ class GenerationRecord:
     population: Population
     order: np.ndarray
     seconds: float = 0.0
+    oor_share: float | None = None
+    blocked_share: float | None = None
+    max_abs_command: float | None = None
+    m_term: np.ndarray | None = None
+    s_term: np.ndarray | None = None
+    sensor_dependence: float | None = None
+    """Diagnostics (:mod:`evbots.evolution.diagnostics`); None where not measured."""
 
     @property
     def best_index(self) -> int:
@@ -130,6 +142,11 @@ class GenerationRecord:
             "best_id": int(self.population.ids[b]),
             "best_lineage": int(self.population.lineage[b]),
             "seconds": float(self.seconds),
+            "oor_share": self.oor_share, "blocked_share": self.blocked_share,
+            "max_abs_command": self.max_abs_command,
+            "sensor_dependence": self.sensor_dependence,
+            **_spread("m_term", self.m_term), **_spread("s_term", self.s_term),
+            "best_neurons": int(self.neurons[b]), "best_connections": int(self.connections[b]),
         }
 
     def individual_rows(self) -> list[dict[str, Any]]:
@@ -140,6 +157,13 @@ class GenerationRecord:
                  "mode2_fraction": float(self.mode2_fraction[i]),
                  "wins": int(self.individual_wins[i]), "neurons": int(self.neurons[i]),
                  "connections": int(self.connections[i])} for i in range(len(p))]
+
+
+def _spread(name: str, values: np.ndarray | None) -> dict[str, float | None]:
+    if values is None:
+        return {f"{name}_min": None, f"{name}_max": None, f"{name}_std": None}
+    return {f"{name}_min": float(values.min()), f"{name}_max": float(values.max()),
+            f"{name}_std": float(values.std())}
 
 
 class Evolution:
@@ -244,18 +268,26 @@ class Evolution:
             neurons=np.array([ops.n_neurons(x) for x in pop.genomes]),
             connections=np.array([ops.n_connections(x) for x in pop.genomes]),
             neuron_age_mean=float(sum(b.sum() for b in births) / n_born) if n_born else 0.0,
-            mutations=breeding.mutations, population=pop, order=breeding.order)
+            mutations=breeding.mutations, population=pop, order=breeding.order,
+            **population_measures(tours, results, self.constants))
         self.state = EvolutionState(generation=g + 1, population=breeding.population,
                                     elite=breeding.best, world=world_state,
                                     next_id=breeding.next_id)
         return record
 
     def step(self, play_fn: PlayFn) -> GenerationRecord:
-        """Play and score one generation; ``seconds`` is its wall-clock time."""
+        """Play and score one generation and measure its fittest network's sensor
+        dependence (with the engine's sensor probe, if any: :mod:`~.diagnostics`);
+        ``seconds`` is its wall-clock time."""
         t0 = time.perf_counter()
         genomes = self.state.population.genomes
-        results = [play_batch(play_fn, genomes, b) for b in self.ask()]
+        batches = self.ask()
+        results = [play_batch(play_fn, genomes, b) for b in batches]
         record = self.tell(results)
+        probe = sensor_probe_for(play_fn)
+        if probe is not None:
+            record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(
+                probe, genomes, batches, record.best_index))
         return dataclasses.replace(record, seconds=time.perf_counter() - t0)
 
 

@@ -11,7 +11,15 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
     evolvable neurons of generation − birth generation), ``distinct_lineages``,
     ``mutations_total`` and ``mutations`` (JSON counts by kind, of the offspring bred from
     this generation), ``best_id, best_lineage``, and ``seconds`` (wall clock; the only
-    column that differs between identical runs, see :data:`TIMING_COLUMNS`).
+    column that differs between identical runs, see :data:`TIMING_COLUMNS`); then the
+    diagnostics of docs/diagnostics.md (7.3.1; :data:`DIAGNOSTIC_COLUMNS`, NULL where not
+    measured): ``oor_share`` and ``blocked_share`` (population means over the individuals'
+    own games), ``max_abs_command`` (largest |raw wheel command| of any game of the
+    generation), ``sensor_dependence`` (of the fittest network, NULL when the engine has no
+    probe), ``m_term_min, m_term_max, m_term_std`` and ``s_term_min, s_term_max,
+    s_term_std`` (spread across the population of each individual's mean m and s terms of
+    eq 5.2, as its fitness reading computes them), ``best_neurons, best_connections``
+    (size of the fittest network).
 ``individuals`` — one row per individual and generation:
     ``generation, idx, id, lineage, parent, born, fitness, mode2_fraction, wins, neurons,
     connections``.
@@ -28,7 +36,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "GENERATION_COLUMNS"]
+__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "GENERATION_COLUMNS", "DIAGNOSTIC_COLUMNS"]
 
 DB_NAME = "run.sqlite"
 #: Columns that measure wall-clock time (excluded when comparing runs).
@@ -56,6 +64,23 @@ GENERATION_COLUMNS: tuple[tuple[str, str], ...] = (
     ("best_lineage", "INTEGER NOT NULL"),
     ("seconds", "REAL NOT NULL"),
 )
+#: Per-generation diagnostics (docs/diagnostics.md), added after the first schema: nullable,
+#: so databases written before them still read (their values are None) and resume adds them.
+DIAGNOSTIC_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("oor_share", "REAL"),
+    ("blocked_share", "REAL"),
+    ("max_abs_command", "REAL"),
+    ("sensor_dependence", "REAL"),
+    ("m_term_min", "REAL"),
+    ("m_term_max", "REAL"),
+    ("m_term_std", "REAL"),
+    ("s_term_min", "REAL"),
+    ("s_term_max", "REAL"),
+    ("s_term_std", "REAL"),
+    ("best_neurons", "INTEGER"),
+    ("best_connections", "INTEGER"),
+)
+GENERATION_COLUMNS = GENERATION_COLUMNS + DIAGNOSTIC_COLUMNS
 INDIVIDUAL_COLUMNS: tuple[tuple[str, str], ...] = (
     ("generation", "INTEGER NOT NULL"),
     ("idx", "INTEGER NOT NULL"),
@@ -102,6 +127,13 @@ class RunDB:
             with self._transaction():
                 for sql in _create_sql():
                     self.conn.execute(sql)
+                have = self._generation_columns()
+                for name, kind in DIAGNOSTIC_COLUMNS:  # an older run being resumed
+                    if name not in have:
+                        self.conn.execute(f"ALTER TABLE generations ADD COLUMN {name} {kind}")
+
+    def _generation_columns(self) -> set[str]:
+        return {r[1] for r in self.conn.execute("PRAGMA table_info(generations)")}
 
     def __enter__(self) -> RunDB:
         return self
@@ -152,14 +184,19 @@ class RunDB:
         return None if v is None else int(v)
 
     def generations(self, include_timing: bool = True) -> list[dict[str, Any]]:
-        """Every generation row, in order, ``mutations`` decoded."""
+        """Every generation row, in order, ``mutations`` decoded; diagnostic columns a
+        database written before them lacks are None."""
+        have = self._generation_columns()
         cols = [n for n, _ in GENERATION_COLUMNS
-                if include_timing or n not in TIMING_COLUMNS]
+                if (include_timing or n not in TIMING_COLUMNS) and n in have]
+        missing = [n for n, _ in GENERATION_COLUMNS
+                   if (include_timing or n not in TIMING_COLUMNS) and n not in have]
         cur = self.conn.execute(f"SELECT {', '.join(cols)} FROM generations "
                                 "ORDER BY generation")
         out = []
         for values in cur:
             rec = dict(zip(cols, values, strict=True))
+            rec.update(dict.fromkeys(missing))
             rec["mutations"] = json.loads(rec["mutations"])
             rec["world_changed"] = bool(rec["world_changed"])
             out.append(rec)

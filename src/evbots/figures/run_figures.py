@@ -9,6 +9,7 @@ file                          figure       data
 ============================  ===========  ===================================================
 ``training.png``              Fig 5.2-5.5  ``run.sqlite`` generations
 ``network_size.png``          (SPEC 9.6)   ``run.sqlite`` generations and individuals
+``diagnostics.png``           (7.3.1)      ``run.sqlite`` generations (docs/diagnostics.md)
 ``best_network.png``          Fig 4.7      ``run.sqlite`` best genome of the last generation
 ``fig5_1_training_worlds.png``  Fig 5.1    the run's worlds, when they are train1 … train7
 ``worlds.png``                             the run's worlds otherwise
@@ -30,6 +31,7 @@ from pathlib import Path
 
 from evbots.evolution.run import RunError, load_run_config
 from evbots.figures.bars import FigureError, plot_final, plot_populations, plot_sweep
+from evbots.figures.diagnostics import plot_diagnostics
 from evbots.figures.networks_fig import plot_best_network, plot_network_sizes
 from evbots.figures.thumbnails import plot_test_worlds, plot_training_worlds, plot_worlds
 from evbots.figures.training import plot_training
@@ -43,6 +45,7 @@ log = logging.getLogger("evbots.figures")
 FIGURE_FILES = {
     "training": "training.png",
     "network_size": "network_size.png",
+    "diagnostics": "diagnostics.png",
     "best_network": "best_network.png",
     "training_worlds": "fig5_1_training_worlds.png",
     "worlds": "worlds.png",
@@ -98,6 +101,7 @@ def plot_run(run_dir: str | Path, out_dir: str | Path, *, proportions: bool = Fa
 
     attempt("training", lambda p: plot_training(run_dir, p), (RunError,))
     attempt("network_size", lambda p: plot_network_sizes(run_dir, p), (RunError,))
+    attempt("diagnostics", lambda p: plot_diagnostics(run_dir, p), (RunError,))
     attempt("best_network", lambda p: plot_best_network(run_dir, p), (RunError,))
     if list(config.worlds) == list(TRAINING_SEQUENCE):
         attempt("training_worlds", plot_training_worlds, (WorldError,))

@@ -29,10 +29,10 @@ from typing import Any
 import numpy as np
 
 from evbots.game.engine import N_ROBOTS, TEAM_OF_ROBOT, play_matches
-from evbots.game.types import GameOptions
+from evbots.game.types import GameBatch, GameOptions
 from evbots.simulation.params import SimParams
 
-__all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts"]
+__all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts", "probe_batch"]
 
 
 def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
@@ -110,3 +110,18 @@ def sensor_dependence_counts(world: Any, robots: np.ndarray, goals: np.ndarray,
     focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
     assert out.record is not None
     return changed_robot_steps(out.record.commands, blind, steps, focal)
+
+
+def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
+                focal_team: np.ndarray) -> tuple[int, int]:
+    """The engine's sensor probe for evolution (:class:`evbots.evolution.diagnostics.
+    SensorProbe`): :func:`sensor_dependence_counts` of games ``games`` of a tournament
+    batch (one shared placement), the focal team of each given by ``focal_team``."""
+    games = np.asarray(games, dtype=np.int64)
+    n = games.size
+    robots = np.broadcast_to(batch.placement.robots, (n, N_ROBOTS, 3))
+    goals = np.broadcast_to(batch.placement.goals, (n, 2, 2))
+    return sensor_dependence_counts(batch.world, robots, goals, networks,
+                                    batch.red_net[games], batch.green_net[games],
+                                    batch.max_steps, batch.seeds[games], focal_team,
+                                    options=batch.options)
