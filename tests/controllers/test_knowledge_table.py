@@ -216,3 +216,12 @@ def test_behaviour9_detects_frozen_walls_while_a_robot_moves() -> None:
         y[OPP_ROBOT + t] = 0.9  # a far enemy moving across the view
         codes.append(act(y, m, 0.2)[2])
     assert codes[-1] == kt.B_ROTATE
+
+
+def test_strength_measurement_plays_kb_table_against_the_unevolved_population() -> None:
+    from evbots.evaluation.strength import kb_strength
+
+    r = kb_strength("kb-table", worlds=("test1",), pairs=1, max_steps=10)
+    p = r["against_population"]["test1"]
+    assert r["controller"] == "kb-table" and p["games"] == 40 * 2
+    assert p["kb_wins"] + p["kb_losses"] + p["draws"] == 80

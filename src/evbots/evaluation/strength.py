@@ -1,11 +1,13 @@
-"""How strong is the knowledge-based controller? (issue 5; SPEC 7, 10)
+"""How strong are the knowledge-based controllers? (issues 5, 16; SPEC 7, 10)
 
-:func:`kb_strength` plays ``kb`` against every network of an unevolved population (the
-``population4`` preset's generation 0: 40 networks from the initial-population seed),
-each network's 240-game evaluation tournament in each test world, and the kb against
-itself. It is a measurement, not a test (about a minute on 2 cores)::
+:func:`kb_strength` plays a hand-coded controller (``kb`` or ``kb-table``) against every
+network of an unevolved population (the ``population4`` preset's generation 0: 40
+networks from the initial-population seed), each network's 240-game evaluation tournament
+in each test world, and against itself. It is a measurement, not a test (about a minute
+per controller on 2 cores)::
 
-    python -c "from evbots.evaluation.strength import kb_strength; print(kb_strength())"
+    python -c "from evbots.evaluation.strength import kb_strength as s; print(s())"
+    python -c "from evbots.evaluation.strength import kb_strength as s; print(s('kb-table'))"
 """
 
 from __future__ import annotations
@@ -18,15 +20,16 @@ from evbots.evaluation.tournament import DEFAULT_WORLDS, evaluate, play_focal
 __all__ = ["kb_strength"]
 
 
-def kb_strength(worlds: Sequence[str] = DEFAULT_WORLDS, pairs: int = 120, seed: int = 1,
-                max_steps: int = 400, preset_name: str = "population4") -> dict[str, Any]:
-    """kb against an unevolved population and against itself, per world.
+def kb_strength(controller: str = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
+                pairs: int = 120, seed: int = 1, max_steps: int = 400,
+                preset_name: str = "population4") -> dict[str, Any]:
+    """``controller`` against an unevolved population and against itself, per world.
 
     Returns:
         ``{"against_population": {world: {"games", "kb_wins", "kb_losses", "draws",
         "worst_tournament_wins", "worst_tournament_losses"}}, "against_itself":
         {world: record}}`` (the record of :func:`~evbots.evaluation.stats.outcome_record`,
-        from the first kb's side).
+        from the first copy's side); ``kb_*`` counts are ``controller``'s.
     """
     from evbots.controllers.registry import CONTROLLERS
     from evbots.evolution.config import preset
@@ -35,7 +38,7 @@ def kb_strength(worlds: Sequence[str] = DEFAULT_WORLDS, pairs: int = 120, seed: 
 
     cfg = preset(preset_name)
     nets = list(Evolution.initial_state(cfg, genome_ops_for(cfg)).population.genomes)
-    kb = CONTROLLERS["kb"]
+    kb = CONTROLLERS[controller]
     population: dict[str, Any] = {}
     for name in worlds:
         o = play_focal(nets, kb, load_world(name), name, pairs, seed, max_steps)
@@ -46,5 +49,5 @@ def kb_strength(worlds: Sequence[str] = DEFAULT_WORLDS, pairs: int = 120, seed: 
                             "worst_tournament_losses": int(kb_losses.max())}
     itself = evaluate(kb, kb, worlds=worlds, pairs=pairs, seed=seed,
                       max_steps=max_steps)["worlds"]
-    return {"networks": len(nets), "against_population": population,
+    return {"controller": controller, "networks": len(nets), "against_population": population,
             "against_itself": itself}
