@@ -69,3 +69,32 @@ def test_command_bad_input_is_one_line_and_exit_2(args: list[str], word: str) ->
     assert r.exit_code == 2
     lines = r.output.strip().splitlines()
     assert len(lines) == 1 and word in lines[0] and "Traceback" not in r.output
+
+
+def test_shares_agree_with_the_engines_own_per_team_measures() -> None:
+    """diagnose counts from the record what the engine reports per game and team."""
+    import numpy as np
+
+    from evbots.controllers import CONTROLLERS
+    from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds
+    from evbots.game.engine import play_matches
+    from evbots.networks.initial import initial_network
+    from evbots.worlds import load_world
+
+    net = initial_network(np.random.default_rng(4))  # out of range, bumps into walls
+    d = diagnose(net, "kb-table", world="test2", games=4, max_steps=60)
+    w = load_world("test2")
+    robots, goals = evaluation_placements(w, 2, 1)
+    idx = np.repeat(np.arange(2), 2)
+    res = play_matches(w, robots[idx], goals[idx], [net, CONTROLLERS["kb-table"]],
+                       np.array([0, 1, 0, 1]), np.array([1, 0, 1, 0]), 60,
+                       evaluation_seeds("test2", 4, 1)).results
+    team = np.arange(4) % 2
+    weight = res.steps.astype(float)
+    mine = np.arange(4), team
+    assert d["out_of_range_share"] == pytest.approx(
+        np.average(res.out_of_range[mine], weights=weight))
+    assert d["blocked_share"] == pytest.approx(np.average(res.blocked_share[mine],
+                                                          weights=weight))
+    assert d["max_abs_command"] == res.max_abs_command[mine].max()
+    assert d["out_of_range_share"] > 0.5  # an unevolved network's commands are mostly out
