@@ -54,7 +54,8 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
         raise RunError(f"{run_dir}: no population to sweep")
     bests: dict[int, Any] = {}
     for g in gens:
-        _, genome, sel = best_of_run(run_dir, g, tournaments=best_tournaments)
+        _, genome, sel = best_of_run(run_dir, g, tournaments=best_tournaments,
+                                     max_steps=max_steps)
         bests[g] = genome
         save_networks(out / f"best_{g:04d}.evb", [genome])
         if log:
