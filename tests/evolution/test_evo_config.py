@@ -25,15 +25,16 @@ TABLE_5_3 = {
 }
 
 
-def test_the_registry_holds_exactly_the_four_conditions():
-    assert sorted(PRESETS) == sorted(TABLE_5_3)
+def test_the_registry_holds_the_four_conditions_in_both_readings():
+    assert sorted(PRESETS) == sorted([*TABLE_5_3, *(f"{k}-nelson2003" for k in TABLE_5_3)])
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
 def test_every_preset_matches_table_5_3_and_table_5_2(name):
     c = preset(name)
     assert c.name == name
-    assert (c.worlds, c.incremental, c.opponents) == TABLE_5_3[name]
+    assert (c.worlds, c.incremental, c.opponents) == TABLE_5_3[name.split("-")[0]]
+    assert c.network.output_unit == ("linear" if name.endswith("-nelson2003") else "bounded")
     assert (c.population_size, c.max_steps, c.generations) == (40, 220, 450)
     assert (c.threshold, c.rolling_window, c.min_stay) == (18.0, 5, 5)
     assert c.mutation.weight_p == 0.25 and c.mutation.neuron_p == 0.7

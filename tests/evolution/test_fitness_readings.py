@@ -70,3 +70,30 @@ def test_bounded_output_option_reaches_the_initial_population():
         ops = genome_ops_for(cfg)
         pop = Evolution.initial_state(cfg, ops).population
         assert all(list(n.types[n.outputs]) == [code, code] for n in pop.genomes)
+
+
+def test_bounded_outputs_are_the_default_and_the_literal_reading_keeps_its_name():
+    from evbots.evolution.config import preset
+
+    for k in range(1, 5):
+        assert preset(f"population{k}").network.output_unit == "bounded"
+        literal = preset(f"population{k}-nelson2003")
+        assert literal.network.output_unit == "linear"
+        assert literal.name == f"population{k}-nelson2003"
+        assert literal.model_dump(exclude={"name", "network"}) == preset(
+            f"population{k}").model_dump(exclude={"name", "network"})
+
+
+def test_a_run_saved_before_output_units_were_configurable_resumes_with_linear_outputs(
+        tmp_path):
+    import json
+
+    from evbots.evolution.run import load_run_config
+
+    cfg = small_config().to_json()
+    del cfg["network"]["output_unit"]
+    (tmp_path / "config.json").write_text(json.dumps(cfg))
+    assert load_run_config(tmp_path).network.output_unit == "linear"
+    cfg["network"]["output_unit"] = "bounded"
+    (tmp_path / "config.json").write_text(json.dumps(cfg))
+    assert load_run_config(tmp_path).network.output_unit == "bounded"

@@ -43,7 +43,8 @@ def _engine():
 def evolve(
     preset: str | None = typer.Option(
         None, "--preset", help="Condition of Table 5.3: population1 … population4 "
-        "(default population4, or the preset named in --config)."),
+        "or populationK-nelson2003 (Table 5.2 read literally: linear output units); default "
+        "population4, or the preset named in --config."),
     generations: int | None = typer.Option(
         None, "--generations", min=1, help="Stop after this many generations in total "
         "(default: the config's generations, 450)."),

@@ -95,10 +95,11 @@ class NetworkConfig(_Strict):
     """Initial weights are drawn from U(-weight_range, weight_range)."""
     tau_max: int = Field(5, ge=0, le=127)
     """Largest input delay a neuron may evolve."""
-    output_unit: Literal["linear", "bounded"] = "linear"
-    """Unit type of the two output neurons: linear (Table 5.2; commands out of range are
-    clipped by the motors) or bounded (a linear unit saturating at [-1, 1], so commands
-    are produced in range and what the network feeds back is bounded)."""
+    output_unit: Literal["linear", "bounded"] = "bounded"
+    """Unit type of the two output neurons: bounded (the default: a linear unit saturating
+    at [-1, 1], so commands are produced in range and what the network feeds back is
+    bounded; chosen by experiment, docs/results/evolution-that-sees.md) or linear (Table 5.2
+    read literally: the motors clip commands out of range; the `-nelson2003` presets)."""
 
 
 class MutationConfig(_Strict):
@@ -192,18 +193,30 @@ class EvolutionConfig(_Strict):
         return self.model_dump(mode="json")
 
 
-def _preset(name: str, *, incremental: bool, opponents: OpponentForm) -> EvolutionConfig:
+def _preset(name: str, *, incremental: bool, opponents: OpponentForm,
+            literal: bool = False) -> EvolutionConfig:
     worlds = list(TRAINING_WORLDS) if incremental else ["train7"]
+    network = NetworkConfig(output_unit="linear") if literal else NetworkConfig()
     return EvolutionConfig(name=name, worlds=worlds, incremental=incremental,
-                           opponents=opponents)
+                           opponents=opponents, network=network)
 
 
-#: The four conditions of Table 5.3 (SPEC 9.5).
+_CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
+    "population1": (False, "constant"),
+    "population2": (False, "random"),
+    "population3": (True, "constant"),
+    "population4": (True, "random"),
+}
+
+#: The four conditions of Table 5.3 with bounded output units (the default design), and
+#: the same four with Table 5.2 read literally (linear output units), named
+#: ``populationK-nelson2003``.
 PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
-    "population1": lambda: _preset("population1", incremental=False, opponents="constant"),
-    "population2": lambda: _preset("population2", incremental=False, opponents="random"),
-    "population3": lambda: _preset("population3", incremental=True, opponents="constant"),
-    "population4": lambda: _preset("population4", incremental=True, opponents="random"),
+    **{name: (lambda n=name, c=cond: _preset(n, incremental=c[0], opponents=c[1]))
+       for name, cond in _CONDITIONS.items()},
+    **{f"{name}-nelson2003": (lambda n=name, c=cond: _preset(
+        f"{n}-nelson2003", incremental=c[0], opponents=c[1], literal=True))
+       for name, cond in _CONDITIONS.items()},
 }
 
 
@@ -260,8 +273,17 @@ def config_from_dict(data: dict[str, Any], source: str = "config",
         raise ConfigError(f"{source}: {_describe(exc)}") from None
 
 
-def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
+#: Values that runs saved before a field existed were made with (a saved ``config.json``
+#: without the field means this value, not today's default), so old runs resume exactly.
+LEGACY_DEFAULTS: dict[str, dict[str, Any]] = {"network": {"output_unit": "linear"}}
+
+
+def load_config(path: str | Path, base: str | None = None,
+                legacy: bool = False) -> EvolutionConfig:
     """Read a JSON or TOML configuration file (see the module docstring).
+
+    ``legacy``: the file is a saved run configuration; fields it lacks take the values of
+    :data:`LEGACY_DEFAULTS` (what the run was made with) instead of today's defaults.
 
     Raises:
         ConfigError: unreadable file, bad syntax, unknown key or bad value; the message
@@ -281,4 +303,8 @@ def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
             raise ConfigError(f"{path}: unknown config format (use .json or .toml)")
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: syntax error: {exc}") from None
+    if legacy and isinstance(data, dict):
+        for table, values in LEGACY_DEFAULTS.items():
+            if isinstance(data.get(table), dict):
+                data[table] = {**values, **data[table]}
     return config_from_dict(data, source=str(path), base=base)

@@ -372,7 +372,7 @@ def load_run_config(run_dir: str | Path) -> EvolutionConfig:
     if not (run_dir / CONFIG_NAME).is_file():
         raise RunError(f"{run_dir}: not an evbots run directory (no {CONFIG_NAME})")
     try:
-        return load_config(run_dir / CONFIG_NAME)
+        return load_config(run_dir / CONFIG_NAME, legacy=True)
     except ConfigError as exc:
         raise RunError(f"bad run configuration: {exc}") from None
 
