@@ -1,0 +1,380 @@
+"""The step API: a batch of Capture-the-Flag games advanced one step at a time by commands
+given from outside (dissertation 5.1; the one set of rules of the game).
+
+:class:`Stepper` owns the state of G games in one world (poses, goals, who is still
+playing, the per-team bookkeeping) and nothing about controllers. A caller, be it
+:func:`evbots.game.engine.play_matches` (whose controllers run inside its loop), a
+reinforcement-learning environment (:mod:`evbots.envs`) or a person in a browser, does::
+
+    stepper = Stepper(world, max_steps=400)
+    obs = stepper.reset(placements, seeds)        # (G, 4, 150) team-view inputs
+    while not stepper.done.all():
+        commands = ...                            # (G, 4, 2) from obs, move order
+        obs, out = stepper.step(commands)         # out.winner, out.steps, out.done, ...
+    results = stepper.results()                   # GameResults (as play_matches returns)
+
+One step of every running game (5.1):
+
+1. the commands (raw wheel commands, one pair per robot in the move order red0, green0,
+   red1, green1) get the optional multiplicative motor noise;
+2. the robots move one at a time in that order, with collisions and the win check, one
+   compiled call over all games (:func:`evbots.simulation.collisions.move_games`); a game
+   ends the moment a robot reaches the opponent goal, or at ``max_steps`` (a draw);
+3. every robot of every game that was running senses the new state, one compiled call
+   (:func:`evbots.simulation.sensors.sense_inputs`), with the optional sensor noise: these
+   are the next observations (for a game that just ended, its final state).
+
+The observations are team views (4.4): inputs ``[wall, own robots, opponent robots, own
+goal, opponent goal]`` x 30, each in (0, 1] (1 = nothing seen), so a green robot sees red
+and green swapped and one controller can play either colour.
+
+**Buffers.** ``reset`` and ``step`` return the stepper's own observation array: it is
+overwritten by the next call (copy it to keep it); writing into it changes nothing in the
+game. Rows of games that are over keep their final observation.
+
+**Randomness.** Game g's noise is drawn from its own ``numpy.random.Generator`` seeded by
+``seeds[g]`` (``stepper.rngs[g]``, shared with the controllers ``play_matches`` runs), so a
+game never depends on the batch size, the order of games, threads or the backend.
+
+**Bad commands.** ``step`` refuses commands of the wrong shape and NaN or infinite
+commands with a :class:`ValueError` naming the game and robot, before touching the state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from evbots.game.types import GameOptions, GameResults
+from evbots.simulation.collisions import model_code, move_games_kernel
+from evbots.simulation.move_reference import move_games_reference
+from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.fan import fan_offsets
+from evbots.simulation.sensors.reduction import group_bounds
+from evbots.simulation.sensors.video_compiled import sense_inputs, sense_inputs_batch
+from evbots.simulation.sensors.video_reference import sense_inputs_reference
+from evbots.simulation.sensors.wall_index import build_wall_index
+from evbots.worlds.placement import Placement
+from evbots.worlds.world import World
+
+__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper"]
+
+N_ROBOTS = 4
+BACKENDS = ("fast", "reference")
+#: Team of robot k in the move order: k % 2 (0 red, 1 green).
+TEAM_OF_ROBOT = np.arange(N_ROBOTS) % 2
+#: The robots in the move order.
+ROBOT_NAMES = ("red_0", "green_0", "red_1", "green_1")
+#: Upper bound on the games of one batch (bounds memory before allocating).
+MAX_GAMES = 1_000_000
+
+
+@dataclass(frozen=True, eq=False)
+class StepOutcome:
+    """Per-game outcome after a step (copies; shapes ``(G,)``).
+
+    Attributes:
+        winner: int8, 0 red, 1 green, -1 no winner (yet, or a draw at the time limit).
+        steps: int32, steps played so far.
+        done: bool, the game is over (captured or at the time limit).
+        ended: bool, the game ended in this very step.
+    """
+
+    winner: np.ndarray
+    steps: np.ndarray
+    done: np.ndarray
+    ended: np.ndarray
+
+
+def _placement_arrays(placements: Placement | Sequence[Placement] | tuple[np.ndarray, np.ndarray],
+                      n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``robots (n, 4, 3)``, ``goals (n, 2, 2)`` from the forms :meth:`Stepper.reset` takes."""
+    if isinstance(placements, Placement):
+        robots = np.broadcast_to(placements.robots, (n, N_ROBOTS, 3))
+        goals = np.broadcast_to(placements.goals, (n, 2, 2))
+    elif (isinstance(placements, tuple) and len(placements) == 2
+          and not isinstance(placements[0], Placement)):
+        robots = np.asarray(placements[0], dtype=np.float64)
+        goals = np.asarray(placements[1], dtype=np.float64)
+    else:
+        pls = list(placements)
+        if not all(isinstance(p, Placement) for p in pls):
+            raise TypeError("placements must be a Placement, a sequence of Placements or a "
+                            "(robots, goals) pair of arrays")
+        if len(pls) != n:
+            raise ValueError(f"placements: {len(pls)} placements for {n} seeds")
+        robots = np.stack([p.robots for p in pls]) if pls else np.zeros((0, N_ROBOTS, 3))
+        goals = np.stack([p.goals for p in pls]) if pls else np.zeros((0, 2, 2))
+    if robots.shape != (n, N_ROBOTS, 3) or goals.shape != (n, 2, 2):
+        raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
+                         f"{goals.shape}")
+    if not (np.all(np.isfinite(robots)) and np.all(np.isfinite(goals))):
+        raise ValueError("placements: robots and goals must be finite")
+    return robots, goals
+
+
+def _game_rngs(seeds: np.ndarray | Sequence[int] | Sequence[np.random.Generator]
+               ) -> list[np.random.Generator]:
+    """One Generator per game from whole-number seeds, or the Generators as given."""
+    if isinstance(seeds, (list, tuple)) and seeds and all(
+            isinstance(s, np.random.Generator) for s in seeds):
+        return list(seeds)
+    arr = np.asarray(seeds)
+    if arr.ndim != 1 or (arr.size and not np.issubdtype(arr.dtype, np.integer)):
+        raise ValueError(f"seeds must be a 1-d sequence of whole numbers, got {seeds!r}")
+    if arr.size and arr.min() < 0:
+        raise ValueError("seeds must be >= 0")
+    return [np.random.default_rng(int(s)) for s in arr]
+
+
+class Stepper:
+    """A batch of games advanced one step at a time (module docstring).
+
+    Args:
+        world: the world of every game.
+        max_steps: a game still running after this many steps is a draw.
+        options: motion model and noise levels (:class:`~evbots.game.types.GameOptions`).
+        params: the simulator's physical parameters.
+        backend: ``"fast"`` (compiled, default) or ``"reference"`` (the plain NumPy twins
+            of sensing and motion; slow, defines the behaviour).
+
+    State (read it, never write it): ``poses (G, 4, 3)``, ``goals (G, 2, 2)``,
+    ``active (G,)`` (still running), ``winner``, ``steps``, ``blocked (G, 4)`` (last step),
+    ``immobilised``, ``reach (G, 4)`` (largest distance from the start), ``rngs``.
+    """
+
+    def __init__(self, world: World, max_steps: int, *, options: GameOptions | None = None,
+                 params: SimParams | None = None, backend: str = "fast") -> None:
+        if not isinstance(world, World):
+            raise TypeError(f"world must be a World, got {type(world).__name__}")
+        if int(max_steps) != max_steps or max_steps < 1:
+            raise ValueError(f"max_steps must be a whole number >= 1, got {max_steps}")
+        if backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        self.world = world
+        self.max_steps = int(max_steps)
+        self.options = options or GameOptions()
+        self.params = params or SimParams()
+        self.backend = backend
+        self.reference = backend == "reference"
+        self.n_inputs = 5 * self.params.n_groups
+        self._sensor_noise = float(self.options.sensor_noise)
+        self._motor_noise = float(self.options.motor_noise)
+        self._model = model_code(self.options.motion_model)
+        self._cell = float(world.cell_size)
+        self._index = build_wall_index(world)
+        p = self.params
+        self._sense_args = (*self._index.kernel_args(),)
+        self._sense_consts = (p.robot_radius, p.goal_radius, *fan_offsets(p.n_rays, p.half_fov),
+                              group_bounds(p.n_rays, p.n_groups), p.sensor_range)
+        self.n_games = 0
+        self._allocate(0)
+
+    # -- state ---------------------------------------------------------------------------
+
+    def _allocate(self, g: int) -> None:
+        self.n_games = g
+        self.poses = np.zeros((g, N_ROBOTS, 3))
+        self.goals = np.zeros((g, 2, 2))
+        self.start = np.zeros((g, N_ROBOTS, 2))
+        self.active = np.zeros(g, dtype=np.bool_)
+        self.blocked = np.zeros((g, N_ROBOTS), dtype=np.bool_)
+        self.blocked_run = np.zeros((g, N_ROBOTS), dtype=np.int32)
+        self.immobilised = np.zeros((g, N_ROBOTS), dtype=np.bool_)
+        self.winner = np.full(g, -1, dtype=np.int32)
+        self.steps = np.zeros(g, dtype=np.int32)
+        self.reach = np.zeros((g, N_ROBOTS))
+        self.oor = np.zeros((g, N_ROBOTS), dtype=np.int64)
+        self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
+        self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
+        self.rngs: list[np.random.Generator] = []
+        self._no_games = np.zeros(g, dtype=np.bool_)
+
+    @property
+    def done(self) -> np.ndarray:
+        """bool ``(G,)``: the games that are over (a copy)."""
+        return ~self.active
+
+    def reset(self, placements: Placement | Sequence[Placement] | tuple[np.ndarray, np.ndarray],
+              seeds: np.ndarray | Sequence[int], games: np.ndarray | None = None) -> np.ndarray:
+        """Start games from their initial placements; return the observations.
+
+        Args:
+            placements: one :class:`~evbots.worlds.Placement` shared by every game, one per
+                game, or a ``(robots (G, 4, 3), goals (G, 2, 2))`` pair of arrays (robots
+                in the move order red0, green0, red1, green1; goals red then green).
+            seeds: ``(G,)`` game seeds (whole numbers >= 0): all of game g's randomness
+                comes from ``numpy.random.default_rng(seeds[g])``; or G ready-made
+                Generators, used as they are (``play_matches`` passes the ones its
+                controllers already hold).
+            games: restart only these games (int indices or a bool mask) of the current
+                batch, the others keep playing; None (default) starts a new batch of
+                ``len(seeds)`` games.
+
+        Returns:
+            float64 ``(G, 4, 150)`` team-view inputs of every robot (the stepper's buffer).
+        """
+        fresh = _game_rngs(seeds)
+        n = len(fresh)
+        robots, goals = _placement_arrays(placements, n)
+        if games is None:
+            if n > MAX_GAMES:
+                raise ValueError(f"seeds: at most {MAX_GAMES} games per batch, got {n}")
+            self._allocate(n)
+            idx = np.arange(n)
+        else:
+            idx = np.asarray(games)
+            if idx.dtype == np.bool_:
+                if idx.shape != (self.n_games,):
+                    raise ValueError(f"games: a mask must have shape ({self.n_games},)")
+                idx = np.flatnonzero(idx)
+            idx = idx.astype(np.int64)
+            if idx.shape != (n,) or (n and (idx.min() < 0 or idx.max() >= self.n_games)):
+                raise ValueError(f"games must be {n} indices in [0, {self.n_games}), one per seed")
+            if np.unique(idx).size != n:
+                raise ValueError("games: each game at most once")
+        self.poses[idx] = robots
+        self.goals[idx] = goals
+        self.start[idx] = self.poses[idx, :, :2]
+        self.active[idx] = True
+        self.blocked[idx] = False
+        self.blocked_run[idx] = 0
+        self.immobilised[idx] = False
+        self.winner[idx] = -1
+        self.steps[idx] = 0
+        self.reach[idx] = 0.0
+        self.oor[idx] = 0
+        self.robot_steps[idx] = 0
+        self.inputs[idx] = 1.0
+        if games is None:
+            self.rngs = fresh
+        else:
+            for k, g in enumerate(idx.tolist()):
+                self.rngs[g] = fresh[k]
+        mask = np.zeros(self.n_games, dtype=np.bool_)
+        mask[idx] = True
+        if self.reference:
+            sense_inputs_reference(self.world, self.poses, self.goals, mask, self.params,
+                                   out=self.inputs)
+        else:
+            # The public wrapper validates the state once; later steps call the kernel.
+            sense_inputs(self._index, self.poses, self.goals, mask, self.params,
+                         out=self.inputs)
+        if self._sensor_noise > 0.0:
+            apply_sensor_noise(self.inputs, mask, self.rngs, self._sensor_noise)
+        return self.inputs
+
+    # -- one step ------------------------------------------------------------------------
+
+    def check_commands(self, commands: np.ndarray) -> np.ndarray:
+        """``commands`` as a C-contiguous float64 ``(G, 4, 2)`` array, or a ValueError
+        naming what is wrong (shape, or the first NaN / infinite command)."""
+        c = np.ascontiguousarray(commands, dtype=np.float64)
+        if c.shape != (self.n_games, N_ROBOTS, 2):
+            raise ValueError(f"commands must have shape ({self.n_games}, 4, 2) (games, robots "
+                             f"red0 green0 red1 green1, left/right wheel), got {c.shape}")
+        if not np.isfinite(c).all():
+            g, r, _ = np.argwhere(~np.isfinite(c))[0]
+            raise ValueError(f"commands: game {g} robot {ROBOT_NAMES[r]} has a non-finite "
+                             f"wheel command {c[g, r].tolist()}")
+        return c
+
+    def step(self, commands: np.ndarray) -> tuple[np.ndarray, StepOutcome]:
+        """Advance every running game by one step (module docstring).
+
+        Args:
+            commands: float64 ``(G, 4, 2)`` raw wheel commands (left, right) of every
+                robot in the move order red0, green0, red1, green1; values beyond [-1, 1]
+                are clipped by the motion model and counted as out of range (5.2); rows
+                of finished games are ignored.
+
+        Returns:
+            ``(observations (G, 4, 150), StepOutcome)``.
+        """
+        c = self.check_commands(commands)
+        running = self.active.copy()
+        if running.any():
+            self._advance(c, running)
+        ended = running & ~self.active
+        return self.inputs, StepOutcome(winner=self.winner.astype(np.int8), steps=self.steps.copy(),
+                                        done=~self.active, ended=ended)
+
+    def _advance(self, commands: np.ndarray, running: np.ndarray) -> None:
+        self.oor += (np.abs(commands) > 1.0).any(axis=2) & running[:, None]
+        self.robot_steps += running[:, None]
+        if self._motor_noise > 0.0:
+            moved = apply_motor_noise(commands, running, self.rngs, self._motor_noise)
+        else:
+            moved = commands
+        p = self.params
+        if self.reference:
+            move_games_reference(self.world.walls, self._cell, self.poses, self.goals, moved,
+                                 self.active, self.blocked, self.blocked_run, self.immobilised,
+                                 self.winner, self._model, p)
+        else:
+            move_games_kernel(self.world.walls, self._cell, self.poses, self.goals, moved,
+                              self.active, self.blocked, self.blocked_run, self.immobilised,
+                              self.winner, self._model, p.robot_radius, p.goal_radius,
+                              p.wheel_base, p.v_max, p.dt, p.immobilised_steps)
+        self.steps[running] += 1
+        dist = np.hypot(self.poses[:, :, 0] - self.start[:, :, 0],
+                        self.poses[:, :, 1] - self.start[:, :, 1])
+        np.maximum(self.reach, dist, out=self.reach)
+        self.active &= self.steps < self.max_steps
+        if self.reference:
+            sense_inputs_reference(self.world, self.poses, self.goals, running, self.params,
+                                   out=self.inputs)
+        else:
+            sense_inputs_batch(*self._sense_args, self.poses, self.goals, running,
+                               *self._sense_consts, self.inputs)
+        if self._sensor_noise > 0.0:
+            apply_sensor_noise(self.inputs, running, self.rngs, self._sensor_noise)
+
+    # -- results -------------------------------------------------------------------------
+
+    def team_summary(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per game and team so far, unvalidated (fast): ``displacement (G, 2)`` (d of eq
+        5.3), ``immobilised (G, 2)`` and the out-of-range fraction ``(G, 2)`` (5.2)."""
+        reach = self.reach
+        disp = np.stack([np.maximum(reach[:, 0], reach[:, 2]),
+                         np.maximum(reach[:, 1], reach[:, 3])], axis=1)
+        imm = self.immobilised
+        immob = np.stack([imm[:, 0] | imm[:, 2], imm[:, 1] | imm[:, 3]], axis=1)
+        oor = self.oor[:, 0::2].sum(axis=1), self.oor[:, 1::2].sum(axis=1)
+        rs = self.robot_steps[:, 0::2].sum(axis=1), self.robot_steps[:, 1::2].sum(axis=1)
+        oor_n = np.stack(oor, axis=1)
+        rs_n = np.stack(rs, axis=1)
+        frac = np.where(rs_n > 0, oor_n / np.maximum(rs_n, 1), 0.0)
+        return disp, immob, frac
+
+    def results(self) -> GameResults:
+        """The :class:`~evbots.game.types.GameResults` of the games so far."""
+        disp, immob, frac = self.team_summary()
+        return GameResults(winner=self.winner.astype(np.int8), steps=self.steps,
+                           displacement=disp, immobilised=immob, out_of_range=frac)
+
+
+def apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,
+                       rngs: list[np.random.Generator], sigma: float) -> None:
+    """Multiplicative Gaussian noise on every detection (4.4), kept in (0, 1].
+
+    **Decision**: readings of "nothing seen" (1.0, the maximum range) stay exact. Noise on
+    them would turn half the empty directions into phantom objects just inside the range,
+    which no camera produces (4.4: the error is on the ranges of detected objects).
+    """
+    for g in np.flatnonzero(running):
+        noise = rngs[g].standard_normal(inputs[g].shape)
+        seen = inputs[g] < 1.0
+        noisy = np.clip(inputs[g] * (1.0 + sigma * noise), 1e-6, 1.0)
+        inputs[g] = np.where(seen, noisy, inputs[g])
+
+
+def apply_motor_noise(commands: np.ndarray, running: np.ndarray,
+                      rngs: list[np.random.Generator], sigma: float) -> np.ndarray:
+    """Multiplicative Gaussian noise on every wheel command (5.7, transfer tests)."""
+    out = commands.copy()
+    for g in np.flatnonzero(running):
+        out[g] *= 1.0 + sigma * rngs[g].standard_normal(out[g].shape)
+    return out
