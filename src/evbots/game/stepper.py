@@ -258,10 +258,13 @@ class Stepper:
         if self.reference:
             sense_inputs_reference(self.world, self.poses, self.goals, mask, self.params,
                                    out=self.inputs)
-        else:
-            # The public wrapper validates the state once; later steps call the kernel.
+        elif games is None:
+            # The public wrapper validates the state once; later calls use the kernel.
             sense_inputs(self._index, self.poses, self.goals, mask, self.params,
                          out=self.inputs)
+        else:
+            sense_inputs_batch(*self._sense_args, self.poses, self.goals, mask,
+                               *self._sense_consts, self.inputs)
         if self._sensor_noise > 0.0:
             apply_sensor_noise(self.inputs, mask, self.rngs, self._sensor_noise)
         return self.inputs

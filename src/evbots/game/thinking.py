@@ -28,7 +28,7 @@ import numpy as np
 from evbots.networks import reference as network_reference
 from evbots.networks.compiled import step_population
 from evbots.networks.genome import Network
-from evbots.networks.packed import new_history, pack_population
+from evbots.networks.packed import new_history, pack_population, reset_history
 from evbots.simulation.params import SimParams
 
 
@@ -55,7 +55,10 @@ class Thinkers:
                  reference: bool = False) -> None:
         self.reference = reference
         self.g, self.r = robot_ctrl.shape
+        self.max_steps = max_steps
+        self._controllers = controllers
         flat = robot_ctrl.reshape(-1)
+        self._flat = flat
         self.commands = np.zeros((self.g, self.r, 2))
         # Neural controllers.
         net_ids = [i for i, c in enumerate(controllers) if isinstance(c, Network)]
@@ -107,8 +110,40 @@ class Thinkers:
             draws = ctrl.predraw(rngs, robots // self.r, robots % self.r, max_steps)
             self.named.append((ctrl, robots, memory, draws))
 
-    def act(self, inputs: np.ndarray, running: np.ndarray, t: int) -> np.ndarray:
-        """Commands ``(G, 4, 2)`` for step ``t`` of the running games (raw, unclipped)."""
+    def reset_games(self, games: np.ndarray, rngs: list[np.random.Generator]) -> None:
+        """Restart the controllers of ``games`` (int indices) as a new batch would start
+        them: zero histories and memories, the random numbers of the games' generators
+        ``rngs`` (the whole batch's list, already holding the new ones), user controllers
+        copied afresh and reset. The other games' controllers are untouched."""
+        games = np.asarray(games, dtype=np.int64)
+        if games.size == 0:
+            return
+        of_game = np.zeros(self.g, dtype=np.bool_)
+        of_game[games] = True
+        if self.packed is not None:
+            sel = np.flatnonzero(of_game[self.neural_idx // self.r])
+            if sel.size:
+                reset_history(self.packed, self.history, self.robot_net, sel)
+        for robot, _, hist in self.ref_nets:
+            if of_game[robot // self.r]:
+                network_reference.reset(hist)
+        for ctrl, robots, memory, draws in self.named:
+            sel = of_game[robots // self.r]
+            if sel.any():
+                memory[sel] = 0.0
+                mine = robots[sel]
+                draws[sel] = ctrl.predraw(rngs, mine // self.r, mine % self.r, self.max_steps)
+        for i, (robot, _) in enumerate(self.user):
+            if of_game[robot // self.r]:
+                inst = copy.deepcopy(self._controllers[self._flat[robot]])
+                inst.reset(rngs[robot // self.r])
+                self.user[i] = (robot, inst)
+
+    def act(self, inputs: np.ndarray, running: np.ndarray, t: int | np.ndarray) -> np.ndarray:
+        """Commands ``(G, 4, 2)`` for step ``t`` of the running games (raw, unclipped).
+
+        ``t`` is the step of every game (an int), or int ``(G,)`` per game when games of
+        the batch were restarted at different times (:meth:`reset_games`)."""
         out = self.commands
         out[:] = 0.0
         flat_in = inputs.reshape(self.g * self.r, -1)
@@ -134,7 +169,12 @@ class Thinkers:
             mask = robot_running[robots]
             if mask.any():
                 act = ctrl.act_batch_reference if self.reference else ctrl.act_batch
-                res = act(flat_in[robots], memory, draws[:, t], mask)
+                if isinstance(t, (int, np.integer)):
+                    now = draws[:, t]
+                else:
+                    step = np.minimum(np.asarray(t)[robots // self.r], self.max_steps - 1)
+                    now = draws[np.arange(robots.size), step]
+                res = act(flat_in[robots], memory, now, mask)
                 flat_out[robots[mask]] = res[mask]
         for robot, inst in self.user:
             if robot_running[robot]:

@@ -1,0 +1,221 @@
+"""What the environments share: argument checks, episode seeds and the rewards (docs/rl.md).
+
+:class:`Match` is a batch of games on the step API (:class:`evbots.game.stepper.Stepper`)
+in which some robots are driven from outside (the learners) and the others, if any, by a
+controller of :mod:`evbots.controllers` run inside (the opponent team), exactly as
+:func:`evbots.game.engine.play_matches` runs it. The PettingZoo environment drives all four
+robots from outside; the Gymnasium environments drive one team.
+
+Rewards (per game and team, every step):
+
+* **outcome**: +1 to the team that captures the opponent's flag and -1 to the other, in
+  the step of the capture; 0 for a draw at the time limit and in every other step;
+* **shaped** (optional, weight ``shaping``): the change over the step of the team's
+  mode-1 fitness F1 of eq 5.2-5.3 computed on the game so far,
+  ``F1 = -(alpha * max(0, D - d) + s * immobilised + m * oor)`` with D half the world's
+  greatest dimension, d the team's largest distance from its start so far, immobilised
+  whether a robot of the team has been immobilised, oor the fraction of the team's
+  robot-steps so far with an out-of-range command, and the constants of
+  :class:`evbots.evolution.fitness.FitnessConstants` (alpha = 1/D, s = m = 1). F1 starts
+  at -1 (d = 0), so a game's shaped rewards add up to ``shaping * (F1_end + 1)``: the
+  minimal-competence terms evolution uses when no game is won (5.2), as potential-based
+  shaping.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from evbots.evolution.fitness import FitnessConstants, mode1_fitness
+from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper
+from evbots.game.types import GameOptions
+from evbots.worlds import World, load_world, random_placement
+
+__all__ = ["TEAMS", "AGENTS", "Match", "resolve_world", "resolve_opponent", "resolve_team",
+           "check_actions", "episode_placements", "SEED_LIMIT"]
+
+TEAMS = ("red", "green")
+#: PettingZoo agent names in the engine's move order (robot k is on team k % 2).
+AGENTS = ("red_0", "green_0", "red_1", "green_1")
+#: Episode seeds are drawn below this bound.
+SEED_LIMIT = 2**63
+#: Robots of each team in the move order.
+TEAM_ROBOTS = (np.array([0, 2]), np.array([1, 3]))
+
+
+def resolve_world(world: str | World) -> World:
+    """A World from a built-in name, a world file or a World; ValueError naming ``world``."""
+    from evbots.worlds.format import WorldError
+
+    if isinstance(world, World):
+        return world
+    if not isinstance(world, str):
+        raise ValueError(f"world: expected a world name, file or World, got {world!r}")
+    try:
+        return load_world(world)
+    except WorldError as exc:
+        raise ValueError(f"world: {exc}") from None
+
+
+def resolve_opponent(opponent: Any) -> Any:
+    """A controller from a spec string (``kb``, ``random``, ``idle``, a genome file, a run
+    directory ..., :mod:`evbots.controllers.spec`) or a controller object."""
+    from evbots.controllers.errors import ControllerError
+    from evbots.controllers.spec import load_controller
+    from evbots.networks.genome import Network
+
+    if isinstance(opponent, str):
+        try:
+            return load_controller(opponent)
+        except ControllerError as exc:
+            raise ValueError(f"opponent: {exc}") from None
+    if isinstance(opponent, Network) or hasattr(opponent, "act_batch") or (
+            hasattr(opponent, "act") and hasattr(opponent, "reset")):
+        return opponent
+    raise ValueError(f"opponent: expected a controller spec (kb, random, idle, FILE, RUN "
+                     f"...) or a controller, got {type(opponent).__name__}")
+
+
+def resolve_team(team: str, allow_alternate: bool = False) -> str:
+    """``team`` checked: ``red``, ``green`` (or ``alternate`` where allowed)."""
+    known = (*TEAMS, "alternate") if allow_alternate else TEAMS
+    if team not in known:
+        raise ValueError(f"team: expected one of {', '.join(known)}, got {team!r}")
+    return team
+
+
+def check_actions(actions: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
+    """``actions`` as float64 of ``shape``, or a ValueError naming ``name`` (shape, NaN)."""
+    try:
+        a = np.asarray(actions, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: not numbers: {actions!r}") from None
+    if a.shape != shape:
+        raise ValueError(f"{name}: expected shape {shape}, got {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name}: NaN or infinite wheel command in {a.tolist()}")
+    return a
+
+
+def episode_placements(world: World, seeds: Sequence[int]) -> list[Any]:
+    """The placement of each episode seed: :func:`evbots.worlds.random_placement` with
+    ``numpy.random.default_rng(seed)``, as ``evbots play --seed`` draws it."""
+    return [random_placement(world, np.random.default_rng(int(s))) for s in seeds]
+
+
+class Match:
+    """G games on the step API; learner robots driven from outside, the rest by ``opponent``.
+
+    Args:
+        world: the world.
+        n_games: G.
+        max_steps: time limit (a draw).
+        learner_team: ``(G,)`` int, the learners' team in each game (0 red, 1 green), or
+            None: all four robots are driven from outside.
+        opponent: the opponent team's controller (with ``learner_team``).
+        options, backend: as :class:`~evbots.game.stepper.Stepper`.
+        shaping: weight of the shaped reward (module docstring); 0 = outcome only.
+    """
+
+    def __init__(self, world: World, n_games: int, max_steps: int, *,
+                 learner_team: np.ndarray | None = None, opponent: Any = None,
+                 options: GameOptions | None = None, backend: str = "fast",
+                 shaping: float = 0.0, constants: FitnessConstants | None = None) -> None:
+        if not (isinstance(max_steps, (int, np.integer)) and max_steps >= 1):
+            raise ValueError(f"max_steps: expected a whole number >= 1, got {max_steps!r}")
+        shaping = float(shaping)
+        if not np.isfinite(shaping) or shaping < 0:
+            raise ValueError(f"shaping: expected a finite weight >= 0, got {shaping}")
+        self.world = world
+        self.n_games = int(n_games)
+        self.max_steps = int(max_steps)
+        self.shaping = shaping
+        self.constants = constants or FitnessConstants()
+        self.half_dimension = world.greatest_dimension / 2.0
+        self.stepper = Stepper(world, self.max_steps, options=options, backend=backend)
+        self.opponent = opponent
+        g = self.n_games
+        self._rows = np.arange(g)[:, None]
+        if learner_team is None:
+            self.learner = np.broadcast_to(np.arange(N_ROBOTS), (g, N_ROBOTS))
+        else:
+            team = np.asarray(learner_team, dtype=np.int64)
+            self.learner = np.stack([TEAM_ROBOTS[int(k)] for k in team]) if g else \
+                np.zeros((0, 2), dtype=np.int64)
+        self.learner_team = learner_team
+        self._commands = np.zeros((g, N_ROBOTS, 2))
+        self._thinkers = None
+        self._f1 = np.zeros((g, 2))
+
+    def _mode1(self) -> np.ndarray:
+        """F1 of eq 5.3 per game and team on the games so far, ``(G, 2)``."""
+        disp, immob, frac = self.stepper.team_summary()
+        g = self.n_games
+        f1 = mode1_fitness(np.repeat(disp.reshape(-1, 1), 2, axis=1),
+                           np.repeat(immob.reshape(-1, 1), 2, axis=1),
+                           np.repeat(frac.reshape(-1, 1), 2, axis=1),
+                           self.half_dimension, self.constants)
+        return f1.reshape(g, 2)
+
+    def reset(self, seeds: Sequence[int], games: np.ndarray | None = None) -> np.ndarray:
+        """(Re)start games (all, or ``games``) from the episode ``seeds``; observations
+        ``(G, 4, 150)`` (the stepper's buffer)."""
+        pls = episode_placements(self.world, seeds)
+        if games is None:
+            rngs = [np.random.default_rng(int(s)) for s in seeds]
+            if self.learner_team is not None:
+                from evbots.controllers.registry import CONTROLLERS
+                from evbots.game.thinking import Thinkers
+
+                # Learner robots run "idle" inside (zeros), overwritten by the actions. The
+                # controllers take the generators before the first sensing (as in
+                # play_matches), so a game here is the game play_matches plays.
+                robot_ctrl = np.zeros((self.n_games, N_ROBOTS), dtype=np.int64)
+                robot_ctrl[self._rows, self.learner] = 1
+                self._thinkers = Thinkers([self.opponent, CONTROLLERS["idle"]], robot_ctrl,
+                                          rngs, self.max_steps, self.stepper.params,
+                                          reference=self.stepper.reference)
+            obs = self.stepper.reset(pls, rngs)
+        else:
+            games = np.asarray(games, dtype=np.int64)
+            obs = self.stepper.reset(pls, seeds, games=games)
+            if self._thinkers is not None:
+                self._thinkers.reset_games(games, self.stepper.rngs)
+        if self.shaping > 0.0:
+            self._f1 = self._mode1()
+        return obs
+
+    def learner_view(self, obs: np.ndarray) -> np.ndarray:
+        """The learners' rows of ``obs``: ``(G, 2, 150)`` (or ``(G, 4, 150)``), a copy."""
+        if self.learner_team is None:
+            return obs.copy()
+        return obs[self._rows, self.learner]
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, StepOutcome]:
+        """One step; ``actions (G, n_learners, 2)`` already checked by the caller.
+
+        Returns:
+            observations ``(G, 4, 150)`` (the stepper's buffer), rewards ``(G, 2)`` per
+            team, the step's outcome.
+        """
+        st = self.stepper
+        if self._thinkers is not None:
+            commands = self._thinkers.act(st.inputs, st.active, st.steps)
+        else:
+            commands = self._commands
+        commands[self._rows, self.learner] = actions
+        obs, out = st.step(commands)
+        rewards = np.zeros((self.n_games, 2))
+        won = out.ended & (out.winner >= 0)
+        if won.any():
+            w = out.winner[won].astype(np.int64)
+            rewards[won, w] = 1.0
+            rewards[won, 1 - w] = -1.0
+        if self.shaping > 0.0:
+            f1 = self._mode1()
+            rewards += self.shaping * (f1 - self._f1)
+            self._f1 = f1
+        return obs, rewards, out

@@ -1,0 +1,119 @@
+"""Capture the Flag as a Gymnasium environment: the learner drives one team against a
+controller (dissertation 5.1, 5.3.3; docs/rl.md).
+
+``gymnasium.make("evbots/CaptureTheFlag-v0", world="test3", opponent="kb")`` after
+``import evbots.envs`` (or ``gymnasium.make("evbots.envs:evbots/CaptureTheFlag-v0", ...)``,
+which imports it). One shared policy drives both robots of the learner's team, as a team's
+controller is copied onto both its robots in 5.3.3: the observation is the two robots'
+team-view inputs ``(2, 150)`` (robot 0 first), the action their wheel commands ``(2, 2)``.
+The opponent team is any controller spec (:mod:`evbots.controllers.spec`: ``kb``,
+``random``, ``wanderer``, ``idle``, ``python:FILE.py:Class``, a genome file, a run directory
+...) or a controller object, run inside the engine exactly as ``play_matches`` runs it.
+Rewards: :mod:`evbots.envs.core`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from evbots.envs.core import (
+    SEED_LIMIT,
+    TEAMS,
+    Match,
+    check_actions,
+    resolve_opponent,
+    resolve_team,
+    resolve_world,
+)
+from evbots.envs.parallel import RENDER_MODES, winner_name
+from evbots.game.types import GameOptions
+from evbots.worlds import World
+
+__all__ = ["CaptureTheFlagEnv"]
+
+
+class CaptureTheFlagEnv(gymnasium.Env):
+    """One game; the learner's team against ``opponent``.
+
+    Args:
+        world: a built-in world name, a world file or a World.
+        opponent: the other team's controller spec or object (default ``kb``).
+        team: the learner's colour, ``red`` (moves first in each step) or ``green``.
+        max_steps: the time limit (truncation).
+        render_mode: None or ``"rgb_array"``.
+        shaping: weight of the shaped mode-1 reward (0 = +1 / -1 at capture only).
+        options: motion model and noise; backend: ``fast`` or ``reference``.
+    """
+
+    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}
+
+    def __init__(self, world: str | World = "test3", opponent: Any = "kb", team: str = "red",
+                 max_steps: int = 400, render_mode: str | None = None, shaping: float = 0.0,
+                 options: GameOptions | None = None, backend: str = "fast",
+                 render_scale: float = 3.0) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got "
+                             f"{render_mode!r}")
+        self.world = resolve_world(world)
+        self.team = resolve_team(team)
+        self.opponent = resolve_opponent(opponent)
+        self.render_mode = render_mode
+        self._team = TEAMS.index(self.team)
+        self._match = Match(self.world, 1, max_steps, learner_team=np.array([self._team]),
+                            opponent=self.opponent, options=options, backend=backend,
+                            shaping=shaping)
+        n_in = self._match.stepper.n_inputs
+        self.observation_space = spaces.Box(0.0, 1.0, (2, n_in), np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, (2, 2), np.float64)
+        self.episode_seed: int | None = None
+        self._renderer = None
+        if render_mode == "rgb_array":
+            from evbots.envs.render import FrameRenderer
+
+            self._renderer = FrameRenderer(self.world, render_scale)
+
+    def _info(self) -> dict[str, Any]:
+        st = self._match.stepper
+        return {"winner": winner_name(int(st.winner[0])), "steps": int(st.steps[0]),
+                "team": self.team, "seed": self.episode_seed}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start a game. With ``seed`` it is the game ``evbots play --seed SEED`` plays
+        (placement from ``numpy.random.default_rng(seed)``, the game's seed); without, the
+        next seed is drawn from ``self.np_random``."""
+        if seed is not None and not (isinstance(seed, (int, np.integer))
+                                     and 0 <= seed < SEED_LIMIT):
+            raise ValueError(f"seed: expected a whole number in [0, 2**63), got {seed!r}")
+        super().reset(seed=seed)
+        self.episode_seed = int(seed) if seed is not None else int(
+            self.np_random.integers(SEED_LIMIT))
+        obs = self._match.reset([self.episode_seed])
+        return self._match.learner_view(obs)[0], self._info()
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One step: ``action (2, 2)`` for the learner's robots 0 and 1."""
+        st = self._match.stepper
+        if st.n_games == 0:
+            raise RuntimeError("step() before reset()")
+        if not st.active[0]:
+            raise RuntimeError("step() after the game ended: call reset()")
+        a = check_actions(action, (2, 2), "action")
+        obs, rewards, out = self._match.step(a[None])
+        captured = bool(out.ended[0] and out.winner[0] >= 0)
+        truncated = bool(out.ended[0] and not captured)
+        return (self._match.learner_view(obs)[0], float(rewards[0, self._team]), captured,
+                truncated, self._info())
+
+    def render(self) -> np.ndarray | None:
+        """The current top-down frame (``render_mode="rgb_array"``), else None."""
+        if self._renderer is None:
+            return None
+        st = self._match.stepper
+        if st.n_games == 0:
+            raise RuntimeError("render() before reset()")
+        return self._renderer.frame(st.poses[0], st.goals[0])

@@ -1,0 +1,170 @@
+"""Capture the Flag as a PettingZoo ``ParallelEnv``: four robots, all driven from outside
+(dissertation 5.1; docs/rl.md).
+
+Agents ``red_0, green_0, red_1, green_1`` (the engine's move order). Each observes its 150
+team-view inputs (4.4: ``[wall, own robots, opponent robots, own goal, opponent goal]`` x
+30, in (0, 1], 1 = nothing seen; a green robot sees the colours swapped, so one policy can
+play either colour) and acts with its two wheel commands in [-1, 1] (beyond that the motion
+model clips and the step counts as out of range, 5.2). Rewards, terminations and seeds:
+:mod:`evbots.envs.core`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from evbots.envs.core import AGENTS, SEED_LIMIT, TEAMS, Match, check_actions, resolve_world
+from evbots.game.types import GameOptions
+from evbots.worlds import World
+
+__all__ = ["CaptureTheFlagParallelEnv", "parallel_env", "env", "RENDER_MODES"]
+
+RENDER_MODES = ("rgb_array",)
+
+
+def winner_name(code: int) -> str | None:
+    """``red``, ``green`` or None (no winner)."""
+    return TEAMS[code] if code >= 0 else None
+
+
+class CaptureTheFlagParallelEnv(ParallelEnv):
+    """One game of Capture the Flag for four externally driven robots.
+
+    Args:
+        world: a built-in world name (``test3``, ``train1`` ... ``train7``, ``maze`` ...), a
+            world file or a :class:`~evbots.worlds.World`.
+        max_steps: the time limit (400 as in the evaluation tournaments, 220 in training).
+        render_mode: None or ``"rgb_array"`` (a top-down frame, uint8 ``(H, W, 3)``).
+        shaping: weight of the shaped reward (the mode-1 terms of eq 5.2-5.3,
+            :mod:`evbots.envs.core`); 0 (default) = +1 / -1 at capture only.
+        options: motion model and sensor / motor noise
+            (:class:`~evbots.game.types.GameOptions`).
+        backend: ``"fast"`` (compiled) or ``"reference"`` (plain NumPy).
+        render_scale: pixels per inch of the frames.
+    """
+
+    metadata = {"render_modes": list(RENDER_MODES), "name": "evbots_capture_the_flag_v0",
+                "is_parallelizable": True, "render_fps": 10}
+
+    def __init__(self, world: str | World = "test3", max_steps: int = 400,
+                 render_mode: str | None = None, shaping: float = 0.0,
+                 options: GameOptions | None = None, backend: str = "fast",
+                 render_scale: float = 3.0) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got "
+                             f"{render_mode!r}")
+        self.world = resolve_world(world)
+        self.max_steps = max_steps
+        self.render_mode = render_mode
+        self._match = Match(self.world, 1, max_steps, options=options, backend=backend,
+                            shaping=shaping)
+        self.possible_agents = list(AGENTS)
+        self.agents: list[str] = []
+        self._obs_space = spaces.Box(0.0, 1.0, (self._match.stepper.n_inputs,), np.float64)
+        self._act_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
+        self._seed_rng: np.random.Generator | None = None
+        self._renderer = None
+        self.episode_seed: int | None = None
+        if render_mode == "rgb_array":
+            from evbots.envs.render import FrameRenderer
+
+            self._renderer = FrameRenderer(self.world, render_scale)
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        """``Box(0, 1, (150,), float64)``: the agent's team-view inputs (one object for all)."""
+        return self._obs_space
+
+    def action_space(self, agent: str) -> spaces.Box:
+        """``Box(-1, 1, (2,), float64)``: left and right wheel commands."""
+        return self._act_space
+
+    def _next_seed(self, seed: int | None) -> int:
+        if seed is not None:
+            if not (isinstance(seed, (int, np.integer)) and 0 <= seed < SEED_LIMIT):
+                raise ValueError(f"seed: expected a whole number in [0, 2**63), got {seed!r}")
+            self._seed_rng = np.random.default_rng(int(seed))
+            return int(seed)
+        if self._seed_rng is None:
+            self._seed_rng = np.random.default_rng()
+        return int(self._seed_rng.integers(SEED_LIMIT))
+
+    def _infos(self) -> dict[str, dict[str, Any]]:
+        st = self._match.stepper
+        info = {"winner": winner_name(int(st.winner[0])), "steps": int(st.steps[0]),
+                "seed": self.episode_seed}
+        return {a: {**info, "team": TEAMS[k % 2]} for k, a in enumerate(AGENTS)
+                if a in self.agents}
+
+    def reset(self, seed: int | None = None, options: dict | None = None
+              ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+        """Start a game. The placement is :func:`evbots.worlds.random_placement` with
+        ``numpy.random.default_rng(seed)`` and ``seed`` is the game's seed, as in ``evbots
+        play --seed``; without a seed, the next one comes from the generator of the last
+        seed given (a fresh random one if none was)."""
+        self.episode_seed = self._next_seed(seed)
+        obs = self._match.reset([self.episode_seed])
+        self.agents = list(AGENTS)
+        return ({a: obs[0, k].copy() for k, a in enumerate(AGENTS)}, self._infos())
+
+    def step(self, actions: dict[str, Any]):
+        """One step of the game from every live agent's action (module docstring)."""
+        if not self.agents:
+            raise RuntimeError("step() after the game ended: call reset()")
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions: expected a dict agent -> action, got "
+                             f"{type(actions).__name__}")
+        unknown = set(actions) - set(self.agents)
+        if unknown:
+            raise ValueError(f"actions: {sorted(unknown)[0]!r} is not a live agent "
+                             f"(live: {', '.join(self.agents)})")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"actions: no action for {missing[0]}")
+        cmd = np.zeros((1, 4, 2))
+        for k, a in enumerate(AGENTS):
+            cmd[0, k] = check_actions(actions[a], (2,), f"action of {a}")
+        obs, rewards, out = self._match.step(cmd)
+        captured = bool(out.ended[0] and out.winner[0] >= 0)
+        timed_out = bool(out.ended[0] and not captured)
+        agents = self.agents
+        observations = {a: obs[0, AGENTS.index(a)].copy() for a in agents}
+        rew = {a: float(rewards[0, AGENTS.index(a) % 2]) for a in agents}
+        terminations = dict.fromkeys(agents, captured)
+        truncations = dict.fromkeys(agents, timed_out)
+        infos = self._infos()
+        if out.ended[0]:
+            self.agents = []
+        return observations, rew, terminations, truncations, infos
+
+    def render(self) -> np.ndarray | None:
+        """The current frame (``render_mode="rgb_array"``), else None."""
+        if self._renderer is None:
+            return None
+        st = self._match.stepper
+        if st.n_games == 0:
+            raise RuntimeError("render() before reset()")
+        return self._renderer.frame(st.poses[0], st.goals[0])
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def parallel_env(world: str | World = "test3", max_steps: int = 400,
+                 render_mode: str | None = None, **kwargs: Any) -> CaptureTheFlagParallelEnv:
+    """The PettingZoo parallel environment (:class:`CaptureTheFlagParallelEnv`)."""
+    return CaptureTheFlagParallelEnv(world=world, max_steps=max_steps,
+                                     render_mode=render_mode, **kwargs)
+
+
+def env(world: str | World = "test3", max_steps: int = 400, render_mode: str | None = None,
+        **kwargs: Any):
+    """The AEC version, by PettingZoo's own conversion (``parallel_to_aec``): robots act
+    one at a time in the move order red_0, green_0, red_1, green_1 and the game steps once
+    all four have acted."""
+    from pettingzoo.utils.conversions import parallel_to_aec
+
+    return parallel_to_aec(parallel_env(world, max_steps, render_mode, **kwargs))

@@ -1,0 +1,80 @@
+"""Top-down RGB frames of a game, rasterised with NumPy (no matplotlib per frame).
+
+The walls are drawn once per world into a background image; each frame copies it and
+fills the goal and robot discs (the colours of :mod:`evbots.figures.style`), with a dark
+heading tick on every robot. Pixel row 0 is the top of the world (y up in the world).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evbots.simulation.params import GOAL_RADIUS, ROBOT_RADIUS
+from evbots.worlds.world import World
+
+__all__ = ["FrameRenderer"]
+
+_BACKGROUND = (255, 255, 255)
+_WALL = (68, 68, 68)
+_ROBOT = ((214, 39, 40), (44, 160, 44))       # red, green team
+_GOAL = ((255, 152, 150), (152, 223, 138))    # red, green goal
+_TICK = (20, 20, 20)
+#: Largest frame edge in pixels (bounds memory before allocating).
+MAX_PIXELS = 4096
+
+
+class FrameRenderer:
+    """Frames of games in ``world`` at ``scale`` pixels per inch."""
+
+    def __init__(self, world: World, scale: float = 3.0) -> None:
+        if not (np.isfinite(scale) and scale > 0):
+            raise ValueError(f"render scale: expected pixels per inch > 0, got {scale}")
+        self.world = world
+        self.scale = float(scale)
+        self.width = max(1, int(round(world.width * self.scale)))
+        self.height = max(1, int(round(world.height * self.scale)))
+        if max(self.width, self.height) > MAX_PIXELS:
+            raise ValueError(f"render scale: a {self.width} x {self.height} frame is over "
+                             f"{MAX_PIXELS} pixels wide")
+        # Pixel (row, col) centre in world inches.
+        self._px = (np.arange(self.width) + 0.5) / self.scale
+        self._py = world.height - (np.arange(self.height) + 0.5) / self.scale
+        c = world.cell_size
+        ci = np.minimum((self._px / c).astype(np.int64), world.width_cells - 1)
+        cj = np.minimum((self._py / c).astype(np.int64), world.height_cells - 1)
+        walls = world.walls[cj[:, None], ci[None, :]]
+        self.background = np.empty((self.height, self.width, 3), dtype=np.uint8)
+        self.background[:] = _BACKGROUND
+        self.background[walls] = _WALL
+
+    def _disc(self, frame: np.ndarray, x: float, y: float, r: float,
+              colour: tuple[int, int, int]) -> None:
+        cols = np.flatnonzero(np.abs(self._px - x) <= r)
+        rows = np.flatnonzero(np.abs(self._py - y) <= r)
+        if cols.size == 0 or rows.size == 0:
+            return
+        dx = self._px[cols][None, :] - x
+        dy = self._py[rows][:, None] - y
+        inside = dx * dx + dy * dy <= r * r
+        block = frame[rows[0]:rows[-1] + 1, cols[0]:cols[-1] + 1]
+        block[inside] = colour
+
+    def _tick(self, frame: np.ndarray, x: float, y: float, heading: float, r: float) -> None:
+        t = np.linspace(0.0, r, max(2, int(np.ceil(2 * r * self.scale))))
+        cols = np.floor((x + t * np.cos(heading)) * self.scale).astype(np.int64)
+        rows = np.floor((self.world.height - (y + t * np.sin(heading))) * self.scale)
+        rows = rows.astype(np.int64)
+        ok = (cols >= 0) & (cols < self.width) & (rows >= 0) & (rows < self.height)
+        frame[rows[ok], cols[ok]] = _TICK
+
+    def frame(self, poses: np.ndarray, goals: np.ndarray) -> np.ndarray:
+        """uint8 ``(H, W, 3)`` frame of one game: ``poses (4, 3)`` (move order, team k %
+        2), ``goals (2, 2)`` red then green."""
+        out = self.background.copy()
+        for k in range(2):
+            self._disc(out, float(goals[k, 0]), float(goals[k, 1]), GOAL_RADIUS, _GOAL[k])
+        for r in range(poses.shape[0]):
+            x, y, h = (float(v) for v in poses[r])
+            self._disc(out, x, y, ROBOT_RADIUS, _ROBOT[r % 2])
+            self._tick(out, x, y, h, ROBOT_RADIUS)
+        return out
