@@ -96,12 +96,26 @@ class CaptureTheFlagVectorEnv(VectorEnv):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
-        """Start every game; ``infos["seed"]`` holds each game's seed."""
+        """Start every game; ``infos["seed"]`` holds each game's seed.
+
+        ``options={"seeds": [...]}`` gives every game's seed explicitly (``num_envs`` whole
+        numbers; game g is then the single environment's ``reset(seed=seeds[g])``), for
+        example to let several policies play the same placements; later restarts still
+        draw from ``self.np_random``."""
         if seed is not None and not (isinstance(seed, (int, np.integer))
                                      and 0 <= seed < SEED_LIMIT):
             raise ValueError(f"seed: expected a whole number in [0, 2**63), got {seed!r}")
         super().reset(seed=seed)
-        self._seeds[:] = self.np_random.integers(SEED_LIMIT, size=self.num_envs)
+        given = (options or {}).get("seeds")
+        if given is not None:
+            arr = np.asarray(given)
+            if (arr.shape != (self.num_envs,) or not np.issubdtype(arr.dtype, np.integer)
+                    or arr.min() < 0):
+                raise ValueError(f"options['seeds']: expected {self.num_envs} whole numbers "
+                                 f">= 0, got {given!r}")
+            self._seeds[:] = arr
+        else:
+            self._seeds[:] = self.np_random.integers(SEED_LIMIT, size=self.num_envs)
         obs = self._match.reset(self._seeds.tolist())
         self._autoreset[:] = False
         self._started = True

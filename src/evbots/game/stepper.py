@@ -187,6 +187,9 @@ class Stepper:
         self.steps = np.zeros(g, dtype=np.int32)
         self.reach = np.zeros((g, N_ROBOTS))
         self.oor = np.zeros((g, N_ROBOTS), dtype=np.int64)
+        self.oor_graded = np.zeros((g, N_ROBOTS))
+        self.blocked_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
+        self.max_command = np.zeros((g, N_ROBOTS))
         self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
         self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
         self.rngs: list[np.random.Generator] = []
@@ -246,6 +249,9 @@ class Stepper:
         self.steps[idx] = 0
         self.reach[idx] = 0.0
         self.oor[idx] = 0
+        self.oor_graded[idx] = 0.0
+        self.blocked_steps[idx] = 0
+        self.max_command[idx] = 0.0
         self.robot_steps[idx] = 0
         self.inputs[idx] = 1.0
         if games is None:
@@ -305,7 +311,13 @@ class Stepper:
                                         done=~self.active, ended=ended)
 
     def _advance(self, commands: np.ndarray, running: np.ndarray) -> None:
-        self.oor += (np.abs(commands) > 1.0).any(axis=2) & running[:, None]
+        # Only running robots count (rows of finished games are zeroed first).
+        magnitude = np.abs(commands)
+        if not running.all():
+            magnitude[~running] = 0.0
+        self.oor += (magnitude > 1.0).any(axis=2)
+        self.oor_graded += (1.0 - 1.0 / np.maximum(magnitude, 1.0)).sum(axis=2)
+        np.maximum(self.max_command, magnitude.max(axis=2), out=self.max_command)
         self.robot_steps += running[:, None]
         if self._motor_noise > 0.0:
             moved = apply_motor_noise(commands, running, self.rngs, self._motor_noise)
@@ -322,6 +334,7 @@ class Stepper:
                               self.winner, self._model, p.robot_radius, p.goal_radius,
                               p.wheel_base, p.v_max, p.dt, p.immobilised_steps)
         self.steps[running] += 1
+        self.blocked_steps += self.blocked & running[:, None]
         dist = np.hypot(self.poses[:, :, 0] - self.start[:, :, 0],
                         self.poses[:, :, 1] - self.start[:, :, 1])
         np.maximum(self.reach, dist, out=self.reach)
@@ -355,8 +368,20 @@ class Stepper:
     def results(self) -> GameResults:
         """The :class:`~evbots.game.types.GameResults` of the games so far."""
         disp, immob, frac = self.team_summary()
+        rs = self.robot_steps[:, 0::2] + self.robot_steps[:, 1::2]
+
+        def share(per_robot: np.ndarray, per_step: int = 1) -> np.ndarray:
+            total = per_robot[:, 0::2].sum(axis=1), per_robot[:, 1::2].sum(axis=1)
+            return np.where(rs > 0, np.stack(total, axis=1) / np.maximum(per_step * rs, 1),
+                            0.0)
+
+        mc = self.max_command
+        max_cmd = np.stack([np.maximum(mc[:, 0], mc[:, 2]), np.maximum(mc[:, 1], mc[:, 3])],
+                           axis=1)
         return GameResults(winner=self.winner.astype(np.int8), steps=self.steps,
-                           displacement=disp, immobilised=immob, out_of_range=frac)
+                           displacement=disp, immobilised=immob, out_of_range=frac,
+                           out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
+                           blocked_share=share(self.blocked_steps), max_abs_command=max_cmd)
 
 
 def apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,
