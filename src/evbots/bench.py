@@ -18,6 +18,11 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
+``envs``
+    One step of the Gymnasium vector environment over 80 games against ``kb`` in
+    ``test3`` (:class:`evbots.envs.CaptureTheFlagVectorEnv`, autoreset included) against
+    the engine's own step on the same work (:meth:`evbots.game.stepper.Stepper.step`, and
+    the opponent's controllers apart); the target is at most twice the engine's step.
 
 Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers.
 """
@@ -182,8 +187,57 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
             "result": report["worlds"]["test3"]}
 
 
+def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0) -> dict[str, Any]:
+    """The vector environment's step against the engine's own step (docs/rl.md): 80 games
+    in ``test3`` against ``kb`` (400-step limit, finished games restarted), random learner
+    actions; per-step medians in milliseconds."""
+    from evbots.envs import CaptureTheFlagVectorEnv
+    from evbots.envs.core import Match
+
+    rng = np.random.default_rng(seed)
+    actions = rng.uniform(-1.0, 1.0, (steps, n_games, 2, 2))
+    # The engine: the step API's step, and the opponent's controllers before it, on a
+    # batch kept full by restarting finished games (restarts not timed).
+    match = Match(load_world("test3"), n_games, 400, learner_team=np.zeros(n_games),
+                  opponent=_kb())
+    match.reset(rng.integers(2**62, size=n_games).tolist())
+    st, think = match.stepper, match._thinkers
+    engine, opponent = [], []
+    for t in range(steps):
+        a = time.perf_counter()
+        commands = think.act(st.inputs, st.active, st.steps)
+        commands[:, 0::2] = actions[t]
+        b = time.perf_counter()
+        st.step(commands)
+        c = time.perf_counter()
+        engine.append(c - b)
+        opponent.append(b - a)
+        ended = np.flatnonzero(~st.active)
+        if ended.size:
+            match.reset(rng.integers(2**62, size=ended.size).tolist(), games=ended)
+    env = CaptureTheFlagVectorEnv(num_envs=n_games, world="test3", opponent="kb")
+    env.reset(seed=seed)
+    vector = []
+    for t in range(steps):
+        a = time.perf_counter()
+        env.step(actions[t])
+        vector.append(time.perf_counter() - a)
+    e_ms, o_ms = 1e3 * float(np.median(engine)), 1e3 * float(np.median(opponent))
+    v_ms = 1e3 * float(np.median(vector))
+    return {"games": n_games, "world": "test3", "opponent": "kb", "steps": steps,
+            "engine_step_ms": e_ms, "opponent_think_ms": o_ms, "vector_step_ms": v_ms,
+            "vector_over_engine": v_ms / e_ms,
+            "vector_over_engine_with_opponent": v_ms / (e_ms + o_ms)}
+
+
+def _kb() -> Any:
+    from evbots.controllers.registry import CONTROLLERS
+
+    return CONTROLLERS["kb"]
+
+
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "evaluation": bench_evaluation}
+            "evaluation": bench_evaluation, "envs": bench_envs}
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:

@@ -13,9 +13,10 @@ def bench(
     json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
     only: str = typer.Option("", "--only",
                              help="Comma-separated sections (sim, network, generation, "
-                                  "evaluation); default all."),
+                                  "evaluation, envs); default all."),
 ) -> None:
-    """Benchmark sensing, motion, networks, a generation and an evaluation tournament."""
+    """Benchmark sensing, motion, networks, a generation, an evaluation tournament and the
+    vector environment."""
     from evbots.bench import SECTIONS, run_bench
 
     sections = tuple(s for s in only.split(",") if s) or tuple(SECTIONS)

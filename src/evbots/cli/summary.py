@@ -36,6 +36,12 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
                       "unevolved network vs kb in test3; target 5 s")
+    if "envs" in report:
+        v = report["envs"]
+        table.add_row("vector env step, 80 games (ms)", "", f"{v['vector_step_ms']:.2f}",
+                      f"{v['vector_over_engine']:.2f}x engine",
+                      f"engine step {v['engine_step_ms']:.2f} ms + kb "
+                      f"{v['opponent_think_ms']:.2f} ms; target <= 2x")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
