@@ -199,3 +199,14 @@ def test_a_network_against_kb_driven_from_outside_is_the_game_of_play_matches(
     assert np.array_equal(poses, ref.record.poses[:, :poses.shape[1]])
     if backend == "fast":
         assert (out.winner == 1).any() and (out.steps < max_steps).any(), "kb captures"
+
+
+def test_a_blind_team_receives_only_nothing_seen_from_blind_from_on(nets):
+    w = load_world("test3")
+    pls = _placements(w, 1, 2)
+    out = play_matches(w, pls[0].robots[None], pls[0].goals[None], nets, np.array([0]),
+                       np.array([1]), 6, np.array([4], dtype=np.uint64), record=True,
+                       record_inputs=True, blind=np.array([[False, True]]), blind_from=2)
+    x = out.record.inputs[0]
+    assert np.all(x[2:, 1::2] == 1.0), "green sees nothing from step 2 on"
+    assert np.any(x[:2, 1::2] < 1.0) and np.any(x[:, 0::2] < 1.0)

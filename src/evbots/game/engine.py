@@ -82,7 +82,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                  controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
                  max_steps: int, seeds: np.ndarray, options: GameOptions | None = None,
                  record: bool = False, record_inputs: bool = False,
-                 params: SimParams | None = None, backend: str = "fast") -> Outcome:
+                 params: SimParams | None = None, backend: str = "fast",
+                 blind: np.ndarray | None = None, blind_from: int = 0) -> Outcome:
     """Play G games of Capture the Flag at once (SPEC 8): a loop over the step API.
 
     Args:
@@ -99,6 +100,11 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         record: also return the trajectories (and the inputs if ``record_inputs``).
         backend: ``"fast"`` (compiled, default) or ``"reference"`` (the plain NumPy twins of
             sensing, networks, controllers and motion; slow, defines the behaviour).
+        blind: bool ``(G, 2)``, optional: team k of game g sees nothing: from step
+            ``blind_from`` (0-based) on, its robots' inputs are set to 1.0 ("nothing seen")
+            after sensing and sensor noise, before its controller thinks (the sensor
+            dependence probes of docs/diagnostics.md). Recorded inputs are what the
+            controllers received.
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
@@ -118,6 +124,15 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         raise ValueError("red, green and seeds must have shape (G,)")
     if max_steps < 1:
         raise ValueError(f"max_steps must be >= 1, got {max_steps}")
+    if blind_from < 0:
+        raise ValueError(f"blind_from must be >= 0, got {blind_from}")
+    blind_robot = None
+    if blind is not None:
+        blind = np.asarray(blind, dtype=np.bool_)
+        if blind.shape != (g, 2):
+            raise ValueError(f"blind must have shape ({g}, 2), got {blind.shape}")
+        if blind.any():
+            blind_robot = blind[:, TEAM_OF_ROBOT]  # (G, 4)
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
 
@@ -146,6 +161,9 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             if record:
                 rec_poses[:, t + 1:] = stepper.poses[:, None]
             break
+        if blind_robot is not None and t >= blind_from:
+            # The stepper's observation buffer: it senses afresh at the next step.
+            inputs[blind_robot] = 1.0
         if record_inputs:
             rec_inputs[running, t] = inputs[running]
         commands = thinkers.act(inputs, running, t)
@@ -165,11 +183,13 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
 
 def play_games(networks: Sequence[Any], world: World, placement: Placement,
                red_net: np.ndarray, green_net: np.ndarray, max_steps: int,
-               seeds: np.ndarray, *, options: GameOptions | None = None) -> GameResults:
+               seeds: np.ndarray, *, options: GameOptions | None = None,
+               blind: np.ndarray | None = None) -> GameResults:
     """The evolution engine's :class:`~evbots.game.types.PlayFn`: G games from one shared
-    placement (one tournament, SPEC 9.1), each team a network of the population."""
+    placement (one tournament, SPEC 9.1), each team a network of the population
+    (``blind``: see :func:`play_matches`)."""
     g = len(red_net)
     robots = np.broadcast_to(placement.robots, (g, N_ROBOTS, 3))
     goals = np.broadcast_to(placement.goals, (g, 2, 2))
     return play_matches(world, robots, goals, networks, red_net, green_net, max_steps,
-                        seeds, options=options).results
+                        seeds, options=options, blind=blind).results
