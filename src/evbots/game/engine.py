@@ -167,7 +167,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         if record_inputs:
             rec_inputs[running, t] = inputs[running]
         commands = thinkers.act(inputs, running, t)
-        inputs, _ = stepper.step(commands)
+        inputs, _ = stepper.step(commands, outcome=False)
         if record:
             rec_poses[:, t + 1] = stepper.poses
             rec_cmd[running, t] = commands[running]

@@ -290,7 +290,8 @@ class Stepper:
                              f"wheel command {c[g, r].tolist()}")
         return c
 
-    def step(self, commands: np.ndarray) -> tuple[np.ndarray, StepOutcome]:
+    def step(self, commands: np.ndarray, outcome: bool = True
+             ) -> tuple[np.ndarray, StepOutcome | None]:
         """Advance every running game by one step (module docstring).
 
         Args:
@@ -298,6 +299,8 @@ class Stepper:
                 robot in the move order red0, green0, red1, green1; values beyond [-1, 1]
                 are clipped by the motion model and counted as out of range (5.2); rows
                 of finished games are ignored.
+            outcome: False skips building the :class:`StepOutcome` (None is returned in
+                its place; the state holds the same facts), for hot loops.
 
         Returns:
             ``(observations (G, 4, 150), StepOutcome)``.
@@ -306,6 +309,8 @@ class Stepper:
         running = self.active.copy()
         if running.any():
             self._advance(c, running)
+        if not outcome:
+            return self.inputs, None
         ended = running & ~self.active
         return self.inputs, StepOutcome(winner=self.winner.astype(np.int8), steps=self.steps.copy(),
                                         done=~self.active, ended=ended)
