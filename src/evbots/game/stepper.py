@@ -193,7 +193,6 @@ class Stepper:
         self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
         self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
         self.rngs: list[np.random.Generator] = []
-        self._no_games = np.zeros(g, dtype=np.bool_)
 
     @property
     def done(self) -> np.ndarray:
