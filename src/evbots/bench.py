@@ -18,6 +18,11 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
+``league``
+    Games per minute of ``evbots league play``: 8 entrants (``kb``, ``random``,
+    ``wanderer``, ``idle``, four unevolved networks), 1,024 games in rounds of 128
+    reciprocal pairs over the three test worlds (400-step limit), scheduling, recording
+    and rating included, after a short warm-up league.
 ``envs``
     One step of the Gymnasium vector environment over 80 games against ``kb`` in
     ``test3`` (:class:`evbots.envs.CaptureTheFlagVectorEnv`, autoreset included) against
@@ -187,6 +192,34 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
             "result": report["worlds"]["test3"]}
 
 
+def bench_league(games: int = 1024, max_steps: int = 400, seed: int = 0) -> dict[str, Any]:
+    """Games per minute of a league (scheduling, engine, SQLite and ratings)."""
+    import tempfile
+
+    from evbots.league import add_entrant, league_table, play_league
+    from evbots.networks.files import save_networks
+    from evbots.networks.initial import initial_network
+
+    with tempfile.TemporaryDirectory() as tmp:
+        nets = f"{tmp}/nets.evb"
+        save_networks(nets, [initial_network(np.random.default_rng(seed + k))
+                             for k in range(4)])
+        specs = ["kb", "random", "wanderer", "idle"] + [f"{nets}#{k}" for k in range(4)]
+        warm = f"{tmp}/warm"
+        for d in (warm, f"{tmp}/league"):
+            for k, spec in enumerate(specs):
+                add_entrant(d, f"e{k}", spec)
+        play_league(warm, games=16, max_steps=20, seed=seed)
+        t0 = time.perf_counter()
+        summary = play_league(f"{tmp}/league", games=games, seed=seed, max_steps=max_steps)
+        seconds = time.perf_counter() - t0
+        table = league_table(f"{tmp}/league")
+    return {"games": games, "entrants": len(specs), "seconds": seconds,
+            "games_per_minute": 60.0 * games / seconds, "rounds": summary["rounds"],
+            "worlds": ["test1", "test2", "test3"], "max_steps": max_steps,
+            "kendall_tau": table["bradley_terry"]["kendall_tau"]}
+
+
 def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0) -> dict[str, Any]:
     """The vector environment's step against the engine's own step (docs/rl.md): 80 games
     in ``test3`` against ``kb`` (400-step limit, finished games restarted), random learner
@@ -237,7 +270,7 @@ def _kb() -> Any:
 
 
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "evaluation": bench_evaluation, "envs": bench_envs}
+            "evaluation": bench_evaluation, "league": bench_league, "envs": bench_envs}
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:

@@ -13,9 +13,11 @@ from evbots.cli import (
     best_cmd,
     chapter3_cmd,
     demo_cmd,
+    diagnose_cmd,
     drive_cmd,
     evaluate_cmd,
     evolve_cmd,
+    league_cmd,
     net_cmd,
     play_cmd,
     plot_cmd,
@@ -47,6 +49,7 @@ app.add_typer(evolve_cmd.runs_app, name="runs")
 app.command("play")(play_cmd.play)
 app.command("evaluate")(evaluate_cmd.evaluate)
 app.command("best")(best_cmd.best)
+app.command("diagnose")(diagnose_cmd.diagnose)
 app.command("plot")(plot_cmd.plot)
 app.command("sweep")(best_cmd.sweep)
 app.command("imitate")(chapter3_cmd.imitate)
@@ -56,6 +59,7 @@ app.command("drive")(drive_cmd.drive)
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
+app.add_typer(league_cmd.app, name="league")
 
 
 def main() -> None:

@@ -38,6 +38,9 @@ game never depends on the batch size, the order of games, threads or the backend
 
 **Bad commands.** ``step`` refuses commands of the wrong shape and NaN or infinite
 commands with a :class:`ValueError` naming the game and robot, before touching the state.
+``play_matches`` steps with ``allow_nonfinite=True``: an evolved network's runaway linear
+units can output inf or NaN, which the engine's rule treats as the worst out-of-range
+command (a NaN moves nothing).
 """
 
 from __future__ import annotations
@@ -289,7 +292,7 @@ class Stepper:
                              f"wheel command {c[g, r].tolist()}")
         return c
 
-    def step(self, commands: np.ndarray, outcome: bool = True
+    def step(self, commands: np.ndarray, outcome: bool = True, allow_nonfinite: bool = False
              ) -> tuple[np.ndarray, StepOutcome | None]:
         """Advance every running game by one step (module docstring).
 
@@ -300,11 +303,20 @@ class Stepper:
                 of finished games are ignored.
             outcome: False skips building the :class:`StepOutcome` (None is returned in
                 its place; the state holds the same facts), for hot loops.
+            allow_nonfinite: accept NaN and infinite commands (``play_matches`` does, for
+                its controllers' own outputs): a NaN moves nothing and counts as the
+                worst out-of-range command, an infinity is clipped like any command out of
+                range. By default they are refused (module docstring).
 
         Returns:
             ``(observations (G, 4, 150), StepOutcome)``.
         """
-        c = self.check_commands(commands)
+        if allow_nonfinite:
+            c = np.ascontiguousarray(commands, dtype=np.float64)
+            if c.shape != (self.n_games, N_ROBOTS, 2):
+                self.check_commands(c)  # raises, naming the shape
+        else:
+            c = self.check_commands(commands)
         running = self.active.copy()
         if running.any():
             self._advance(c, running)
@@ -315,8 +327,10 @@ class Stepper:
                                         done=~self.active, ended=ended)
 
     def _advance(self, commands: np.ndarray, running: np.ndarray) -> None:
-        # Only running robots count (rows of finished games are zeroed first).
-        magnitude = np.abs(commands)
+        # Only running robots count (rows of finished games are zeroed first). A NaN
+        # command (linear units can overflow to inf - inf) moves nothing (the motors read
+        # it as 0) but counts as the worst out-of-range command.
+        magnitude = np.where(np.isnan(commands), np.inf, np.abs(commands))
         if not running.all():
             magnitude[~running] = 0.0
         self.oor += (magnitude > 1.0).any(axis=2)
