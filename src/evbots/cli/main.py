@@ -21,6 +21,7 @@ from evbots.cli import (
     plot_cmd,
     reproduce_cmd,
     sense_cmd,
+    serve_cmd,
     vision_cmd,
     world_cmd,
 )
@@ -56,6 +57,7 @@ app.command("drive")(drive_cmd.drive)
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
+app.command("serve")(serve_cmd.serve)
 
 
 def main() -> None:

@@ -103,6 +103,27 @@ class RunDB:
                 for sql in _create_sql():
                     self.conn.execute(sql)
 
+    @classmethod
+    def open_read_only(cls, path: Path) -> RunDB:
+        """A connection that never writes into the run's folder (for viewers such as
+        ``evbots serve``).
+
+        A live run keeps ``run.sqlite-wal`` and ``-shm`` beside the database: a read-only
+        connection joins them (it must, to see the generations not yet checkpointed). A
+        finished run has neither (closing the writer checkpoints and removes them), and a
+        plain read-only connection would create them, so the database is then opened
+        ``immutable``, which creates nothing.
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no run database")
+        mode = "ro" if Path(f"{path}-wal").exists() else "ro&immutable=1"
+        obj = cls.__new__(cls)
+        obj.path = path
+        obj.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
+                                   isolation_level=None)
+        return obj
+
     def __enter__(self) -> RunDB:
         return self
 

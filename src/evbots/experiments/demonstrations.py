@@ -1,0 +1,150 @@
+"""Human demonstrations and imitation training from them (dissertation 7.3.2, 3.1.3).
+
+7.3.2 proposes that people drive robots "using a simple game interface" while "robot
+sensor readings and the resulting human-generated robot movement commands will be
+recorded ... and used to train neural controllers", as the imitation experiment of 3.1
+did with the rule-based wanderer. ``evbots serve`` records every human game as one
+JSON-lines file in a demonstrations folder; :func:`imitate_demos` trains the Fig 3.3
+perceptron on them with the greedy mutation search of 3.1.3 (eq 3.5-3.7,
+:func:`~evbots.experiments.imitation.train_perceptron`), now on the 150 video inputs
+(4.2) instead of 7 laser readings. The result is an ordinary network (150 inputs, two
+linear outputs), saved as a JSON controller file that every command takes.
+
+The file format (``demo-*.jsonl``, one JSON object per line)
+=============================================================
+
+==========  ==================================================================
+``type``    fields
+==========  ==================================================================
+``header``  ``format`` (``evbots-demo-1``), ``world``, ``seed``, ``max_steps``,
+            ``robot`` (the human's robot, 0-3 in the move order red0, green0,
+            red1, green1), ``team`` (``red``/``green``), ``teammate``,
+            ``opponent`` (controller names), ``started`` (UTC, ISO 8601)
+``step``    ``t`` (0-based step), ``inputs`` (the robot's 150 team-view inputs
+            sensed at the step), ``command`` ([left, right] given, in [-1, 1])
+``outcome`` ``winner`` (``red``, ``green`` or null for a draw), ``steps``,
+            ``result`` (``win``, ``loss`` or ``draw`` from the human's side)
+==========  ==================================================================
+
+A game left unfinished has no ``outcome`` line; its steps are still demonstrations.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["FORMAT", "N_INPUTS", "DemoError", "imitate_demos", "load_demos", "read_demo"]
+
+FORMAT = "evbots-demo-1"
+N_INPUTS = 150
+#: Largest demonstration set trained on (examples), bounding memory and time.
+MAX_EXAMPLES = 200_000
+
+
+class DemoError(ValueError):
+    """A malformed demonstration file or folder (the message names it)."""
+
+
+@dataclass(frozen=True)
+class Demo:
+    """One demonstration file: its header, inputs ``(T, 150)``, commands ``(T, 2)`` and
+    outcome (None if unfinished)."""
+
+    path: Path
+    header: dict[str, Any]
+    inputs: np.ndarray
+    commands: np.ndarray
+    outcome: dict[str, Any] | None
+
+
+def read_demo(path: str | Path) -> Demo:
+    """Read and check one demonstration file (module docstring)."""
+    path = Path(path)
+    header: dict[str, Any] | None = None
+    inputs: list[list[float]] = []
+    commands: list[list[float]] = []
+    outcome = None
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DemoError(f"{path}: cannot read ({exc})") from None
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            obj = json.loads(line)
+        except ValueError:
+            raise DemoError(f"{path}:{n}: not JSON") from None
+        kind = obj.get("type") if isinstance(obj, dict) else None
+        if kind == "header":
+            if obj.get("format") != FORMAT:
+                raise DemoError(f"{path}:{n}: format must be {FORMAT!r}")
+            header = obj
+        elif kind == "step":
+            x, c = obj.get("inputs"), obj.get("command")
+            if not (isinstance(x, list) and len(x) == N_INPUTS and isinstance(c, list)
+                    and len(c) == 2):
+                raise DemoError(f"{path}:{n}: a step needs 150 inputs and a 2-value command")
+            inputs.append(x)
+            commands.append(c)
+        elif kind == "outcome":
+            outcome = obj
+        else:
+            raise DemoError(f"{path}:{n}: unknown line type {kind!r}")
+    if header is None:
+        raise DemoError(f"{path}: no header line")
+    X = np.asarray(inputs, dtype=np.float64).reshape(-1, N_INPUTS)
+    Y = np.asarray(commands, dtype=np.float64).reshape(-1, 2)
+    if not (np.all(np.isfinite(X)) and np.all(np.isfinite(Y))):
+        raise DemoError(f"{path}: inputs and commands must be finite numbers")
+    return Demo(path, header, X, Y, outcome)
+
+
+def load_demos(folder: str | Path) -> tuple[np.ndarray, np.ndarray, list[Demo]]:
+    """Every ``*.jsonl`` demonstration of a folder, in name order: ``(X, Y, demos)``."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise DemoError(f"{folder}: no such demonstrations folder")
+    demos = [read_demo(p) for p in sorted(folder.glob("*.jsonl"))
+             if p.name != "results.jsonl"]
+    demos = [d for d in demos if d.inputs.shape[0] > 0]
+    if not demos:
+        raise DemoError(f"{folder}: no demonstration with any step (demo-*.jsonl)")
+    X = np.concatenate([d.inputs for d in demos])
+    Y = np.concatenate([d.commands for d in demos])
+    if X.shape[0] > MAX_EXAMPLES:
+        raise DemoError(f"{folder}: {X.shape[0]} examples, more than {MAX_EXAMPLES}")
+    return X, Y, demos
+
+
+def imitate_demos(folder: str | Path, out: str | Path, seed: int = 0, epochs: int = 200,
+                  n_hidden: int = 8) -> dict[str, Any]:
+    """Train the perceptron of Fig 3.3 on a folder of demonstrations (3.1.3, 7.3.2).
+
+    Same search and parameters as :func:`evbots.experiments.imitation.run_imitation`
+    (greedy mutation, eq 3.7 mutation probability, set acceptance), with the inputs the
+    150 video inputs and the targets the human's commands. Writes ``out/trained.json``
+    (the controller), ``out/initial.json`` and ``out/summary.json``; returns the summary.
+    """
+    from evbots.experiments.imitation import ImitationConfig, _rng, train_perceptron
+    from evbots.networks.files import save_network_json
+
+    X, Y, demos = load_demos(folder)
+    config = replace(ImitationConfig(seed=seed), epochs=epochs, n_hidden=n_hidden)
+    result = train_perceptron(X, Y, config, _rng(seed, 2), _rng(seed, 3))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    save_network_json(out / "trained.json", result.network)
+    save_network_json(out / "initial.json", result.initial)
+    summary = {"demos": [d.path.name for d in demos], "examples": int(X.shape[0]),
+               "epochs": epochs, "n_hidden": n_hidden, "seed": seed,
+               "training_error": result.errors, "iterations": result.iterations,
+               "accepted": result.accepted, "weights": int(result.network.n_weights),
+               "controller": str(out / "trained.json")}
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    return summary

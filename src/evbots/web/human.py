@@ -1,0 +1,191 @@
+"""Human games: a person drives one robot against controllers, step by step (7.3.2).
+
+The game is the engine's own: a :class:`evbots.game.stepper.Stepper` holds the state and
+applies the rules (motion, collisions, capture, time limit, sensing), and the other three
+robots think with :class:`evbots.game.thinking.Thinkers`, the think phase of every game.
+The person's robot is ``red0`` (or ``green0``); its teammate (``red1``) runs the teammate
+controller and both opponents run the opponent controller (a team's controller is copied
+onto its robots, 5.3.3, except that here one of them is the person). Each step the browser
+sends the person's wheel commands, clipped to [-1, 1]; the person sees what the page shows,
+down to only the 150 inputs of the robot in the "robot's eye" mode (7.3.2: "make control
+decisions based on processed video images of the same format used by the evolved
+controllers").
+
+Every game is written, step by step, as a demonstration file (format in
+:mod:`evbots.experiments.demonstrations`) into the demonstrations folder, and each
+finished game appends one line to ``results.jsonl`` there. :meth:`HumanGames.results` is
+the table of the person against each opponent with Wilson 95 % intervals
+(:func:`evbots.evaluation.stats.outcome_record`).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import threading
+import uuid
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evbots.experiments.demonstrations import FORMAT
+from evbots.web.players import BadRequest, Players
+from evbots.web.replay import check_world, world_json
+from evbots.web.runs import NotFound
+
+__all__ = ["HumanGames", "RESULTS_NAME"]
+
+RESULTS_NAME = "results.jsonl"
+#: Games kept in memory at once (the oldest unfinished one is dropped beyond it).
+MAX_GAMES = 16
+TEAMS = ("red", "green")
+
+
+@dataclass
+class _Game:
+    id: str
+    robot: int
+    stepper: Any
+    thinkers: Any
+    obs: np.ndarray
+    demo: Path
+    header: dict[str, Any]
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    finished: dict[str, Any] | None = None
+
+
+def _now() -> str:
+    return dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+class HumanGames:
+    """The human games of one server and the demonstrations folder they write."""
+
+    def __init__(self, players: Players, folder: Path) -> None:
+        self.players = players
+        self.folder = Path(folder)
+        self._games: OrderedDict[str, _Game] = OrderedDict()
+        self._lock = threading.Lock()
+        self._refuse_run_dirs()
+
+    def _refuse_run_dirs(self) -> None:
+        """The demonstrations folder must not be inside a served run folder."""
+        real = self.folder.resolve()
+        for entry in self.players.catalogue.runs():
+            run = entry.path.resolve()
+            if real == run or run in real.parents:
+                raise ValueError(f"--demos {self.folder}: inside the run folder {entry.path}; "
+                                 "demonstrations are never written into runs")
+
+    def new(self, world: str, teammate: str, opponent: str, seed: int, max_steps: int,
+            team: str = "red") -> dict[str, Any]:
+        """Start a game; returns its id, the world, the goals and the first state."""
+        from evbots.controllers import CONTROLLERS
+        from evbots.game.stepper import Stepper
+        from evbots.game.thinking import Thinkers
+        from evbots.worlds import random_placement
+
+        if team not in TEAMS:
+            raise BadRequest(f"team: expected red or green, got {team!r}")
+        if seed < 0:
+            raise BadRequest(f"seed: must be >= 0, got {seed}")
+        w = check_world(world)
+        mate_name, opp_name = self.players.pin(teammate), self.players.pin(opponent)
+        mate, opp = self.players.resolve(mate_name), self.players.resolve(opp_name)
+        side = TEAMS.index(team)
+        robot = side  # red0 is robot 0, green0 robot 1 in the move order
+        # Controllers: 0 the person's placeholder (idle; its commands are replaced), 1 the
+        # teammate, 2 the opponents.
+        robot_ctrl = np.full((1, 4), 2, dtype=np.int64)
+        robot_ctrl[0, robot] = 0
+        robot_ctrl[0, robot + 2] = 1
+        stepper = Stepper(w, max_steps)
+        placement = random_placement(w, np.random.default_rng(seed))
+        obs = stepper.reset(placement, [seed])
+        thinkers = Thinkers([CONTROLLERS["idle"], mate, opp], robot_ctrl, stepper.rngs,
+                            max_steps, stepper.params)
+        game_id = uuid.uuid4().hex[:16]
+        self.folder.mkdir(parents=True, exist_ok=True)
+        stamp = dt.datetime.now(dt.timezone.utc).strftime("%Y%m%d-%H%M%S")
+        demo = self.folder / f"demo-{stamp}-{game_id[:8]}.jsonl"
+        header = {"type": "header", "format": FORMAT, "world": w.name, "seed": seed,
+                  "max_steps": max_steps, "robot": robot, "team": team,
+                  "teammate": mate_name, "opponent": opp_name, "started": _now()}
+        with demo.open("x", encoding="utf-8") as f:
+            f.write(json.dumps(header) + "\n")
+        game = _Game(game_id, robot, stepper, thinkers, obs.copy(), demo, header)
+        with self._lock:
+            self._games[game_id] = game
+            while len(self._games) > MAX_GAMES:
+                self._games.popitem(last=False)
+        return {"game": game_id, "world": world_json(w), "goals": stepper.goals[0].tolist(),
+                "robot": robot, "team": team, "teammate": mate_name, "opponent": opp_name,
+                "demo": demo.name, **self._state(game)}
+
+    def _state(self, game: _Game) -> dict[str, Any]:
+        s = game.stepper
+        return {"poses": np.round(s.poses[0], 3).tolist(),
+                "inputs": np.round(game.obs[0, game.robot], 4).tolist(),
+                "steps": int(s.steps[0]), "done": bool(not s.active[0]),
+                "finished": game.finished}
+
+    def step(self, game_id: str, left: float, right: float) -> dict[str, Any]:
+        """One step of a game with the person's wheel commands."""
+        if not (np.isfinite(left) and np.isfinite(right)):
+            raise BadRequest("command: left and right must be finite numbers")
+        with self._lock:
+            game = self._games.get(game_id)
+        if game is None:
+            raise NotFound(f"no human game {game_id!r}")
+        with game.lock:
+            s = game.stepper
+            if not s.active[0]:
+                return self._state(game)
+            t = int(s.steps[0])
+            command = [float(np.clip(left, -1.0, 1.0)), float(np.clip(right, -1.0, 1.0))]
+            commands = game.thinkers.act(game.obs, s.active.copy(), t).copy()
+            commands[0, game.robot] = command
+            line = {"type": "step", "t": t,
+                    "inputs": np.round(game.obs[0, game.robot], 6).tolist(),
+                    "command": command}
+            obs, out = s.step(commands)
+            game.obs = obs.copy()
+            with game.demo.open("a", encoding="utf-8") as f:
+                f.write(json.dumps(line) + "\n")
+                if bool(out.done[0]):
+                    game.finished = self._finish(game, int(out.winner[0]), int(out.steps[0]))
+                    f.write(json.dumps(game.finished) + "\n")
+            return self._state(game)
+
+    def _finish(self, game: _Game, winner: int, steps: int) -> dict[str, Any]:
+        side = TEAMS.index(game.header["team"])
+        result = "draw" if winner < 0 else ("win" if winner == side else "loss")
+        outcome = {"type": "outcome", "winner": TEAMS[winner] if winner >= 0 else None,
+                   "steps": steps, "result": result}
+        row = {"demo": game.demo.name, "world": game.header["world"],
+               "opponent": game.header["opponent"], "teammate": game.header["teammate"],
+               "team": game.header["team"], "seed": game.header["seed"], "steps": steps,
+               "result": result, "finished": _now()}
+        with (self.folder / RESULTS_NAME).open("a", encoding="utf-8") as f:
+            f.write(json.dumps(row) + "\n")
+        return outcome
+
+    def results(self) -> dict[str, Any]:
+        """The person against each opponent: games, wins, losses, draws, Wilson 95 %."""
+        from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
+
+        path = self.folder / RESULTS_NAME
+        by: dict[str, list[int]] = {}
+        if path.is_file():
+            code = {"win": WIN, "loss": LOSS, "draw": DRAW}
+            for line in path.read_text(encoding="utf-8").splitlines():
+                try:
+                    row = json.loads(line)
+                    by.setdefault(str(row["opponent"]), []).append(code[row["result"]])
+                except (ValueError, KeyError, TypeError):
+                    continue  # a torn last line of a killed server
+        rows = [{"opponent": k, **outcome_record(v)} for k, v in sorted(by.items())]
+        return {"rows": rows, "file": str(path)}

@@ -1,0 +1,112 @@
+"""Replays: one game played by the engine, recorded step by step for the canvas (5.6).
+
+A replay is the game :func:`evbots.game.engine.play_matches` plays from the placement
+drawn from ``seed`` (the game's seed too, as ``evbots play``), with ``record=True`` and
+``record_inputs=True``: every robot's pose before step 1 and after every step, its raw
+wheel commands and its 150 team-view inputs (4.2, 4.4) at every step.
+
+Games are deterministic, so a replay is computed once and its JSON kept in a bounded
+least-recently-used cache (:class:`ReplayCache`); a run's "current best" is pinned to its
+generation before the cache is asked, so the cache never serves an outdated game.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+from collections import OrderedDict
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.fan import fan_angles
+from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
+
+__all__ = ["MAX_STEPS_LIMIT", "ReplayCache", "check_world", "play_replay", "world_json"]
+
+#: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
+MAX_STEPS_LIMIT = 2000
+
+
+def check_world(name: str) -> World:
+    """A built-in world by name (a request never names a file)."""
+    from evbots.web.players import BadRequest
+
+    if name not in BUILTIN_WORLDS:
+        raise BadRequest(f"world: unknown world {name!r}; expected one of "
+                         f"{', '.join(BUILTIN_WORLDS)}")
+    return load_world(name)
+
+
+def world_json(world: World, params: SimParams | None = None) -> dict[str, Any]:
+    """What the canvas needs to draw a world and the sensor fan: the wall grid (rows from
+    the bottom, ``walls[j][i]`` is cell (i, j)), the cell size and the robots' geometry."""
+    p = params or SimParams()
+    return {"name": world.name, "cell_size": world.cell_size,
+            "width": world.width, "height": world.height,
+            "walls": world.walls.astype(np.int8).tolist(),
+            "robot_radius": p.robot_radius, "goal_radius": p.goal_radius,
+            "sensor_range": p.sensor_range, "n_groups": p.n_groups,
+            "ray_angles": np.round(fan_angles(p.n_rays, p.half_fov), 5).tolist()}
+
+
+def play_replay(world_name: str, red: Any, green: Any, seed: int,
+                max_steps: int) -> dict[str, Any]:
+    """Play and record one game (module docstring); the JSON object of a replay."""
+    from evbots.game.engine import play_matches
+
+    world = check_world(world_name)
+    placement = random_placement(world, np.random.default_rng(seed))
+    out = play_matches(world, placement.robots[None], placement.goals[None], [red, green],
+                       np.array([0]), np.array([1]), max_steps,
+                       np.array([seed], dtype=np.uint64), record=True, record_inputs=True)
+    res, rec = out.results, out.record
+    assert rec is not None and rec.inputs is not None
+    steps = int(res.steps[0])
+    winner = int(res.winner[0])
+    return {
+        "world": world_json(world),
+        "seed": seed, "max_steps": max_steps, "steps": steps,
+        "winner": ("red", "green")[winner] if winner >= 0 else None,
+        "goals": np.round(rec.goals[0], 3).tolist(),
+        "poses": np.round(rec.poses[0, : steps + 1], 3).tolist(),
+        "commands": np.round(rec.commands[0, :steps], 3).tolist(),
+        "inputs": np.round(rec.inputs[0, :steps], 3).tolist(),
+        "displacement": res.displacement[0].tolist(),
+    }
+
+
+class ReplayCache:
+    """A bounded LRU cache of replay JSON (bytes), computed once per key.
+
+    Concurrent requests for the same key wait for the first one instead of playing the
+    game twice.
+    """
+
+    def __init__(self, size: int = 32) -> None:
+        self.size = size
+        self._data: OrderedDict[tuple, bytes] = OrderedDict()
+        self._lock = threading.Lock()
+        self._key_locks: dict[tuple, threading.Lock] = {}
+        self.computed = 0
+
+    def get(self, key: tuple, compute: Callable[[], dict[str, Any]]) -> bytes:
+        with self._lock:
+            if key in self._data:
+                self._data.move_to_end(key)
+                return self._data[key]
+            key_lock = self._key_locks.setdefault(key, threading.Lock())
+        with key_lock:
+            with self._lock:
+                if key in self._data:
+                    return self._data[key]
+            body = json.dumps(compute(), separators=(",", ":")).encode()
+            with self._lock:
+                self.computed += 1
+                self._data[key] = body
+                while len(self._data) > self.size:
+                    self._data.popitem(last=False)
+                self._key_locks.pop(key, None)
+            return body

@@ -1,0 +1,184 @@
+"""The runs and studies a server shows, and their training curves (Fig 5.2-5.5).
+
+A :class:`Catalogue` holds the folders named on the ``evbots serve`` command line. Each is
+either a **run** (a folder with ``config.json`` and ``run.sqlite``) or a **study** (a folder
+with ``design.toml`` whose runs are ``runs/<condition>/seed_<k>/``). Every run gets an id:
+
+===================  ======================================================
+id                   run
+===================  ======================================================
+``0``                the first folder named, a run
+``1/c/seed_3``       run ``runs/c/seed_3`` of the second folder, a study
+===================  ======================================================
+
+The server only ever finds a run by its id, never by a path taken from a request, so a
+request cannot name a file outside the folders given. A run whose real path (symbolic
+links followed) leaves its named folder is not listed. Studies are rescanned on every
+listing, so runs a live study adds appear.
+
+Databases are opened with :meth:`~evbots.evolution.rundb.RunDB.open_read_only`: nothing
+is written into a run folder.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from evbots.evolution.rundb import DB_NAME, RunDB
+
+__all__ = ["Catalogue", "NotFound", "RunEntry", "curves", "is_run_dir", "is_study_dir"]
+
+#: Columns of the generations table drawn in the standard panels; every other numeric
+#: column (diagnostics added by later versions) gets a panel of its own.
+STANDARD_COLUMNS = frozenset({
+    "generation", "world", "world_index", "world_changed", "fitness_best", "fitness_mean",
+    "fitness_worst", "wins", "wins_total", "wins_rolling", "mode2_share", "neurons_mean",
+    "connections_mean", "neuron_age_mean", "distinct_lineages", "mutations_total",
+    "mutations", "best_id", "best_lineage", "seconds",
+})
+
+
+class NotFound(LookupError):
+    """An id, generation or file the server does not serve (HTTP 404)."""
+
+
+def is_run_dir(path: Path) -> bool:
+    return (path / "config.json").is_file() and (path / DB_NAME).is_file()
+
+
+def is_study_dir(path: Path) -> bool:
+    return (path / "design.toml").is_file()
+
+
+def _inside(path: Path, root: Path) -> bool:
+    try:
+        path.resolve().relative_to(root.resolve())
+    except ValueError:
+        return False
+    return True
+
+
+@dataclass(frozen=True)
+class RunEntry:
+    """One run the server shows."""
+
+    id: str
+    path: Path
+    label: str
+    study: str | None = None
+    condition: str | None = None
+
+    def config(self) -> dict[str, Any]:
+        try:
+            return json.loads((self.path / "config.json").read_text())
+        except (OSError, ValueError) as exc:
+            raise NotFound(f"run {self.id}: unreadable config.json ({exc})") from None
+
+    def db(self) -> RunDB:
+        try:
+            return RunDB.open_read_only(self.path / DB_NAME)
+        except (OSError, FileNotFoundError) as exc:
+            raise NotFound(f"run {self.id}: {exc}") from None
+
+    def summary(self) -> dict[str, Any]:
+        cfg = self.config()
+        with self.db() as db:
+            last = db.last_generation()
+            row = db.conn.execute("SELECT world, fitness_best, wins_rolling FROM generations "
+                                  "ORDER BY generation DESC LIMIT 1").fetchone()
+        return {"id": self.id, "label": self.label, "study": self.study,
+                "condition": self.condition, "preset": cfg.get("name"),
+                "generations_done": 0 if last is None else last + 1,
+                "generations_target": cfg.get("generations"),
+                "world": row[0] if row else None,
+                "fitness_best": row[1] if row else None,
+                "wins_rolling": row[2] if row else None}
+
+
+class Catalogue:
+    """The runs and studies named on the command line (module docstring)."""
+
+    def __init__(self, folders: list[Path]) -> None:
+        self.roots: list[tuple[str, Path]] = []
+        for i, folder in enumerate(folders):
+            folder = Path(folder)
+            if is_run_dir(folder):
+                self.roots.append(("run", folder))
+            elif is_study_dir(folder):
+                self.roots.append(("study", folder))
+            else:
+                raise ValueError(f"{folder}: neither a run (config.json and {DB_NAME}) nor a "
+                                 "study (design.toml)")
+            del i
+
+    def runs(self) -> list[RunEntry]:
+        out: list[RunEntry] = []
+        for i, (kind, root) in enumerate(self.roots):
+            if kind == "run":
+                out.append(RunEntry(str(i), root, root.name or str(root)))
+                continue
+            runs_dir = root / "runs"
+            if not runs_dir.is_dir() or not _inside(runs_dir, root):
+                continue
+            for cond in sorted(p for p in runs_dir.iterdir() if p.is_dir()):
+                for seed in sorted(p for p in cond.iterdir() if p.is_dir()):
+                    if not seed.name.startswith("seed_") or not is_run_dir(seed):
+                        continue
+                    if not _inside(seed, root):
+                        continue
+                    out.append(RunEntry(f"{i}/{cond.name}/{seed.name}", seed,
+                                        f"{root.name}: {cond.name} {seed.name}",
+                                        study=str(i), condition=cond.name))
+        return out
+
+    def studies(self) -> list[dict[str, Any]]:
+        return [{"id": str(i), "label": root.name or str(root)}
+                for i, (kind, root) in enumerate(self.roots) if kind == "study"]
+
+    def run(self, run_id: str) -> RunEntry:
+        for entry in self.runs():
+            if entry.id == run_id:
+                return entry
+        raise NotFound(f"no run {run_id!r}")
+
+
+def _clean(v: Any) -> Any:
+    """JSON-safe value: NaN and infinities become null."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+def curves(entry: RunEntry, since: int = -1) -> dict[str, Any]:
+    """The training curves of a run: every column of its generations table for the
+    generations after ``since``, as ``{column: [values]}``, plus what the panels need from
+    its configuration (the threshold and window of the rolling win mean, the world
+    sequence, 5.3.1) and which columns are diagnostics (not among the standard ones)."""
+    cfg = entry.config()
+    with entry.db() as db:
+        cur = db.conn.execute("SELECT * FROM generations WHERE generation > ? "
+                              "ORDER BY generation", (int(since),))
+        names = [d[0] for d in cur.description]
+        rows = cur.fetchall()
+        ind = db.conn.execute(
+            "SELECT generation, MAX(neurons), MAX(connections), MIN(neurons), "
+            "MIN(connections) FROM individuals WHERE generation > ? GROUP BY generation "
+            "ORDER BY generation", (int(since),)).fetchall()
+    columns = {n: [_clean(r[k]) for r in rows] for k, n in enumerate(names)
+               if n != "mutations"}
+    sizes = {g: r for g, *r in ind}
+    gens = columns.get("generation", [])
+    for k, name in enumerate(("neurons_max", "connections_max", "neurons_min",
+                              "connections_min")):
+        columns[name] = [sizes[g][k] if g in sizes else None for g in gens]
+    diagnostics = [n for n in names if n not in STANDARD_COLUMNS and n != "mutations"
+                   and all(isinstance(v, int | float) or v is None for v in columns[n])]
+    return {"id": entry.id, "label": entry.label, "columns": columns,
+            "diagnostics": diagnostics,
+            "threshold": cfg.get("threshold"), "rolling_window": cfg.get("rolling_window"),
+            "worlds": cfg.get("worlds", []), "generations_target": cfg.get("generations"),
+            "population_size": cfg.get("population_size")}

@@ -1,0 +1,60 @@
+// Tabs, the shared fetch helper, the controller and world selects, the results table.
+"use strict";
+
+function setStatus(text) { document.getElementById("status").textContent = text; }
+function showError(e) { setStatus(String(e.message || e)); }
+
+async function api(url, init) {
+  const r = await fetch(url, init);
+  const body = await r.json().catch(() => ({ error: `HTTP ${r.status}` }));
+  if (!r.ok) throw new Error(body.error || `HTTP ${r.status}`);
+  return body;
+}
+
+const Results = {
+  async load() {
+    const d = await api("/api/human/results");
+    const body = document.querySelector("#results-table tbody");
+    body.innerHTML = "";
+    const pct = (ci) => `${(100 * ci[0]).toFixed(0)}-${(100 * ci[1]).toFixed(0)} %`;
+    for (const r of d.rows) {
+      const tr = document.createElement("tr");
+      tr.innerHTML = `<td></td><td>${r.games}</td><td>${r.wins}</td><td>${r.losses}</td>` +
+        `<td>${r.draws}</td><td>${(100 * r.wins / r.games).toFixed(0)} % (${pct(r.wins_ci95)})</td>` +
+        `<td>${(100 * r.losses / r.games).toFixed(0)} % (${pct(r.losses_ci95)})</td>`;
+      tr.firstChild.textContent = r.opponent;
+      body.appendChild(tr);
+    }
+    document.getElementById("results-file").textContent = "kept in " + d.file;
+  },
+};
+
+function fill(select, options, value) {
+  select.innerHTML = "";
+  for (const o of options) {
+    const opt = document.createElement("option");
+    opt.value = o.name; opt.textContent = o.label; select.appendChild(opt);
+  }
+  if (value !== undefined && options.some((o) => o.name === value)) select.value = value;
+}
+
+async function init() {
+  document.querySelectorAll("nav button").forEach((b) => b.onclick = () => {
+    document.querySelectorAll("nav button").forEach((x) => x.classList.toggle("active", x === b));
+    document.querySelectorAll(".tab").forEach((s) => s.classList.toggle("hidden", s.id !== "tab-" + b.dataset.tab));
+    if (b.dataset.tab === "results") Results.load().catch(showError);
+  });
+  Replay.init(); Play.init();
+  const src = await Runs.list();
+  const ctrls = src.controllers;
+  const firstRun = ctrls.find((c) => c.name.startsWith("run:"));
+  fill(document.getElementById("replay-red"), ctrls, firstRun ? firstRun.name : "kb");
+  fill(document.getElementById("replay-green"), ctrls, "kb");
+  fill(document.getElementById("play-mate"), ctrls, "kb");
+  fill(document.getElementById("play-opp"), ctrls, firstRun ? firstRun.name : "kb");
+  document.querySelectorAll("select.worlds").forEach((s) => fill(s, src.worlds.map((w) => ({ name: w, label: w })), "test3"));
+  if (src.runs.length) Runs.open(src.runs[0].id).catch(showError);
+  setInterval(() => Runs.list().catch(showError), 5000);
+}
+
+init().catch(showError);

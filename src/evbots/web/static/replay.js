@@ -1,0 +1,84 @@
+// The replay page: ask the server for one recorded game and animate it: play, pause,
+// step, scrub, speed; the sensor fan and the 150-input strip of the selected robot.
+"use strict";
+
+const Replay = {
+  game: null, t: 0, timer: null, selected: 0, view: null,
+
+  async load(ev) {
+    if (ev) ev.preventDefault();
+    const f = document.getElementById("replay-form");
+    let red = f.red.value;
+    const gen = f.generation.value;
+    if (gen !== "" && red.startsWith("run:")) red = red.split("@")[0] + "@" + gen;
+    const q = new URLSearchParams({ red, green: f.green.value, world: f.world.value,
+                                    seed: f.seed.value || "0", max_steps: f.max_steps.value || "400" });
+    setStatus("playing the game…");
+    const g = await api("/api/replay?" + q);
+    setStatus("");
+    Replay.game = g; Replay.t = 0;
+    const scrub = document.getElementById("rp-scrub");
+    scrub.max = String(g.steps); scrub.value = "0";
+    Replay.show(); Replay.play();
+  },
+
+  show() {
+    const g = Replay.game;
+    if (!g) return;
+    const t = Replay.t, k = Replay.selected;
+    // inputs[t] are sensed at step t from poses[t]; the final frame shows the last inputs
+    const inputs = g.steps ? g.inputs[Math.min(t, g.steps - 1)][k] : null;
+    const canvas = document.getElementById("replay-canvas");
+    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs });
+    drawStrip(document.getElementById("replay-strip"), inputs, k % 2, g.world.n_groups);
+    document.getElementById("rp-scrub").value = String(t);
+    const who = g.winner ? `${g.winner} won` : "draw";
+    document.getElementById("rp-info").textContent =
+      `${g.red} (red) vs ${g.green} (green) in ${g.world.name}, seed ${g.seed}: ${who} after ${g.steps} steps. Step ${t}.`;
+    canvas.dataset.frame = String(t);
+  },
+
+  play() {
+    clearInterval(Replay.timer);
+    const rate = Number(document.getElementById("rp-speed").value);
+    Replay.timer = setInterval(() => {
+      if (!Replay.game || Replay.t >= Replay.game.steps) { Replay.pause(); return; }
+      Replay.t++; Replay.show();
+    }, 1000 / rate);
+  },
+
+  pause() { clearInterval(Replay.timer); Replay.timer = null; },
+
+  step(d) {
+    if (!Replay.game) return;
+    Replay.pause();
+    Replay.t = Math.max(0, Math.min(Replay.game.steps, Replay.t + d));
+    Replay.show();
+  },
+
+  click(ev) {
+    const g = Replay.game, v = Replay.view;
+    if (!g || !v) return;
+    const rect = ev.target.getBoundingClientRect();
+    const cx = (ev.clientX - rect.left) * ev.target.width / rect.width;
+    const cy = (ev.clientY - rect.top) * ev.target.height / rect.height;
+    let best = -1, bd = Infinity;
+    g.poses[Replay.t].forEach((p, r) => {
+      const d = Math.hypot(v.X(p[0]) - cx, v.Y(p[1]) - cy);
+      if (d < bd) { bd = d; best = r; }
+    });
+    if (best >= 0 && bd < 30) { Replay.selected = best; document.getElementById("rp-robot").value = String(best); Replay.show(); }
+  },
+
+  init() {
+    document.getElementById("replay-form").addEventListener("submit", (e) => Replay.load(e).catch(showError));
+    document.getElementById("rp-play").onclick = () => Replay.play();
+    document.getElementById("rp-pause").onclick = () => Replay.pause();
+    document.getElementById("rp-step").onclick = () => Replay.step(1);
+    document.getElementById("rp-back").onclick = () => Replay.step(-1);
+    document.getElementById("rp-speed").onchange = () => { if (Replay.timer) Replay.play(); };
+    document.getElementById("rp-scrub").oninput = (e) => { Replay.pause(); Replay.t = Number(e.target.value); Replay.show(); };
+    document.getElementById("rp-robot").onchange = (e) => { Replay.selected = Number(e.target.value); Replay.show(); };
+    document.getElementById("replay-canvas").onclick = (e) => Replay.click(e);
+  },
+};

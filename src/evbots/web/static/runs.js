@@ -1,0 +1,93 @@
+// The runs page: the list of runs and studies, and a run's training curves (Fig 5.2-5.5),
+// polled every two seconds for new generations while the run evolves.
+"use strict";
+
+const Runs = {
+  current: null, data: null, timer: null,
+
+  async list() {
+    const src = await api("/api/sources");
+    const body = document.querySelector("#run-list tbody");
+    body.innerHTML = "";
+    for (const r of src.runs) {
+      const tr = document.createElement("tr");
+      tr.dataset.run = r.id;
+      const target = r.generations_target ? "/" + r.generations_target : "";
+      const wins = r.wins_rolling === null ? "" : r.wins_rolling.toFixed(1);
+      tr.innerHTML = `<td></td><td>${r.generations_done}${target}</td><td>${r.world || ""}</td><td>${wins}</td>`;
+      tr.firstChild.textContent = r.label;
+      tr.onclick = () => Runs.open(r.id);
+      if (r.id === Runs.current) tr.classList.add("selected");
+      body.appendChild(tr);
+    }
+    return src;
+  },
+
+  async open(id) {
+    Runs.current = id; Runs.data = null;
+    document.querySelectorAll("#run-list tr").forEach((tr) => tr.classList.toggle("selected", tr.dataset.run === id));
+    document.getElementById("panels").innerHTML = "";
+    await Runs.poll();
+    clearInterval(Runs.timer);
+    Runs.timer = setInterval(Runs.poll, 2000);
+  },
+
+  async poll() {
+    const id = Runs.current;
+    if (id === null) return;
+    const since = Runs.data ? Runs.data.columns.generation.slice(-1)[0] ?? -1 : -1;
+    const d = await api(`/api/runs/curves?run=${encodeURIComponent(id)}&since=${since}`);
+    if (id !== Runs.current) return;
+    if (!Runs.data) Runs.data = d;
+    else if (d.columns.generation.length) {
+      for (const k of Object.keys(d.columns)) Runs.data.columns[k] = (Runs.data.columns[k] || []).concat(d.columns[k]);
+      Runs.data.diagnostics = d.diagnostics;
+    } else return;
+    Runs.draw();
+  },
+
+  panel(name) {
+    let c = document.getElementById("panel-" + name);
+    if (!c) {
+      c = document.createElement("canvas"); c.id = "panel-" + name; c.width = 440; c.height = 220;
+      document.getElementById("panels").appendChild(c);
+    }
+    return c;
+  },
+
+  draw() {
+    const d = Runs.data, c = d.columns, x = c.generation;
+    document.getElementById("run-title").textContent = d.label;
+    const last = x.length ? x[x.length - 1] : null;
+    document.getElementById("run-info").textContent =
+      `${x.length} generations` + (d.generations_target ? ` of ${d.generations_target}` : "") +
+      (last !== null ? `; now in ${c.world[x.length - 1]}` : "") +
+      `; population ${d.population_size}; worlds ${d.worlds.join(", ")}`;
+    let drawn = 0;
+    drawn += lineChart(Runs.panel("fitness"), "fitness (Fig 5.2-5.5)", x, [
+      { name: "best", values: c.fitness_best, colour: "#1565c0" },
+      { name: "mean", values: c.fitness_mean, colour: "#6a1b9a" },
+      { name: "worst", values: c.fitness_worst, colour: "#9e9e9e" }]);
+    const thr = d.threshold;
+    drawn += lineChart(Runs.panel("wins"), "wins per tournament", x, [
+      { name: "wins", values: c.wins, colour: "#2e7d32" },
+      { name: `rolling mean (${d.rolling_window})`, values: c.wins_rolling, colour: "#ef6c00" }],
+      { hline: thr !== null && thr !== undefined ? { y: thr, label: `threshold ${thr}` } : null, zero: true });
+    drawn += lineChart(Runs.panel("world"), "world level (index in " + d.worlds.join(" ") + ")", x,
+      [{ name: "world", values: c.world_index.map((i) => i + 1), colour: "#37474f" }], { steps: true, zero: true });
+    drawn += lineChart(Runs.panel("sizes"), "network sizes", x, [
+      { name: "neurons mean", values: c.neurons_mean, colour: "#00838f" },
+      { name: "neurons max", values: c.neurons_max, colour: "#00838f", dash: [3, 3] }]);
+    drawn += lineChart(Runs.panel("connections"), "connections", x, [
+      { name: "mean", values: c.connections_mean, colour: "#5d4037" },
+      { name: "max", values: c.connections_max, colour: "#5d4037", dash: [3, 3] },
+      { name: "min", values: c.connections_min, colour: "#a1887f", dash: [1, 3] }]);
+    drawn += lineChart(Runs.panel("mode2"), "share scored by mode 2 (eq 5.1)", x,
+      [{ name: "mode 2 share", values: c.mode2_share, colour: "#c62828" }], { zero: true });
+    for (const name of d.diagnostics)
+      drawn += lineChart(Runs.panel("diag-" + name), name + " (diagnostic)", x,
+        [{ name, values: c[name], colour: "#283593" }]);
+    document.getElementById("panels").dataset.points = String(drawn);
+    document.getElementById("panels").dataset.generations = String(x.length);
+  },
+};
