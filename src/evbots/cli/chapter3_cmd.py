@@ -32,14 +32,39 @@ def imitate(
     epochs: int = typer.Option(200, "--epochs", min=0,
                                help="Training epochs (one mutation per example each)."),
     json_out: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+    demos: Path | None = typer.Option(None, "--demos", help="Train on the human "
+                                      "demonstrations in this folder (evbots serve) instead "
+                                      "of the wanderer's record; writes OUT/trained.json."),
+    hidden: int = typer.Option(8, "--hidden", min=1, max=200,
+                               help="Hidden neurons of the perceptron (with --demos)."),
 ) -> None:
     """Imitation learning with laser range finders (dissertation 3.1, Fig 3.4).
 
     Records the rule-based wanderer for 50 steps in `maze`, trains a single-hidden-layer
     perceptron by greedy mutation (eq 3.5-3.7), then compares the rule-based, random and
-    trained controllers in `empty`, `maze` and `aggregate`.
+    trained controllers in `empty`, `maze` and `aggregate`. With --demos, trains the same
+    way on people's games (their robot's 150 inputs and their commands, 7.3.2) and writes
+    a controller for every command (OUT/trained.json).
     """
     from evbots.experiments.imitation import CONTROLLERS, ImitationConfig, run_imitation
+
+    if demos is not None:
+        from evbots.experiments.demonstrations import imitate_demos
+
+        if not demos.is_dir():
+            raise fail(f"--demos {demos}: no such folder")
+        _check_out(out)
+        with user_errors():
+            summary = imitate_demos(demos, out, seed=seed, epochs=epochs, n_hidden=hidden)
+        if json_out:
+            typer.echo(json.dumps(summary))
+            return
+        errors = summary["training_error"]
+        typer.echo(f"{summary['examples']} examples from {len(summary['demos'])} "
+                   f"demonstration(s): training error {errors[0]:.4g} -> {errors[-1]:.4g} "
+                   f"({summary['iterations']} iterations, {summary['accepted']} kept)")
+        typer.echo(f"wrote {summary['controller']}")
+        return
 
     try:
         config = ImitationConfig(seed=seed, epochs=epochs)

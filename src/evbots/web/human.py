@@ -58,7 +58,7 @@ class _Game:
 
 
 def _now() -> str:
-    return dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 class HumanGames:
@@ -104,12 +104,14 @@ class HumanGames:
         robot_ctrl[0, robot + 2] = 1
         stepper = Stepper(w, max_steps)
         placement = random_placement(w, np.random.default_rng(seed))
-        obs = stepper.reset(placement, [seed])
-        thinkers = Thinkers([CONTROLLERS["idle"], mate, opp], robot_ctrl, stepper.rngs,
-                            max_steps, stepper.params)
+        # As play_matches: the controllers take the game's generator before sensing does.
+        rngs = [np.random.default_rng(seed)]
+        thinkers = Thinkers([CONTROLLERS["idle"], mate, opp], robot_ctrl, rngs, max_steps,
+                            stepper.params)
+        obs = stepper.reset(placement, rngs)
         game_id = uuid.uuid4().hex[:16]
         self.folder.mkdir(parents=True, exist_ok=True)
-        stamp = dt.datetime.now(dt.timezone.utc).strftime("%Y%m%d-%H%M%S")
+        stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%d-%H%M%S")
         demo = self.folder / f"demo-{stamp}-{game_id[:8]}.jsonl"
         header = {"type": "header", "format": FORMAT, "world": w.name, "seed": seed,
                   "max_steps": max_steps, "robot": robot, "team": team,

@@ -35,7 +35,7 @@ function lineChart(canvas, title, x, series, opts = {}) {
   ctx.fillStyle = "#555"; ctx.font = "10px sans-serif";
   for (let k = 0; k <= 4; k++) {
     const v = lo + (hi - lo) * k / 4;
-    ctx.fillText(Math.abs(v) >= 100 ? v.toFixed(0) : v.toFixed(2), 2, py(v) + 3);
+    ctx.fillText(hi - lo >= 20 ? v.toFixed(0) : v.toFixed(2), 2, py(v) + 3);
   }
   ctx.fillText(String(x0), L, H - 8); ctx.fillText(String(x1), W - R - 20, H - 8);
   ctx.fillText("generation", (W - L) / 2, H - 8);
@@ -67,13 +67,22 @@ function worldView(canvas, world) {
   return { s, X: (x) => pad + x * s, Y: (y) => pad + (world.height - y) * s };
 }
 
+// The walls are drawn once per world and canvas size into an off-screen canvas.
+const wallCache = new Map();
 function drawWorld(ctx, v, world) {
-  ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
-  ctx.fillStyle = "#37474f";
-  const c = world.cell_size;
-  world.walls.forEach((row, j) => row.forEach((w, i) => {
-    if (w) ctx.fillRect(v.X(i * c), v.Y((j + 1) * c), c * v.s + 0.5, c * v.s + 0.5);
-  }));
+  const W = ctx.canvas.width, H = ctx.canvas.height, key = `${world.name}/${W}x${H}`;
+  let img = wallCache.get(key);
+  if (!img) {
+    img = document.createElement("canvas"); img.width = W; img.height = H;
+    const c2 = img.getContext("2d"), c = world.cell_size;
+    c2.fillStyle = "#fff"; c2.fillRect(0, 0, W, H);
+    c2.fillStyle = "#37474f";
+    world.walls.forEach((row, j) => row.forEach((w, i) => {
+      if (w) c2.fillRect(v.X(i * c), v.Y((j + 1) * c), c * v.s + 0.5, c * v.s + 0.5);
+    }));
+    wallCache.set(key, img);
+  }
+  ctx.drawImage(img, 0, 0);
 }
 
 function disc(ctx, x, y, r, fill, stroke) {

@@ -1,0 +1,69 @@
+"""Fixtures of the browser-app tests: a tiny real run (real engine), a study holding it, an
+app over them with its demonstrations folder, and a running server on a loopback port."""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from web_helpers import free_port, make_run  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def web_run(tmp_path_factory) -> Path:
+    """A finished 3-generation run (never written by the tests)."""
+    return make_run(tmp_path_factory.mktemp("web") / "run")
+
+
+@pytest.fixture(scope="session")
+def web_study(tmp_path_factory, web_run) -> Path:
+    """A study folder: design.toml and runs/c/seed_0 (a copy of the run)."""
+    root = tmp_path_factory.mktemp("web") / "study"
+    (root / "runs" / "c").mkdir(parents=True)
+    (root / "design.toml").write_text('name = "t"\n')
+    shutil.copytree(web_run, root / "runs" / "c" / "seed_0")
+    return root
+
+
+@pytest.fixture
+def demos(tmp_path) -> Path:
+    return tmp_path / "demos"
+
+
+@pytest.fixture
+def client(web_run, web_study, demos):
+    from fastapi.testclient import TestClient
+
+    from evbots.web import create_app
+
+    return TestClient(create_app([web_run, web_study], demos), raise_server_exceptions=False)
+
+
+@pytest.fixture
+def server(web_run, demos):
+    """``evbots serve``'s app under uvicorn in a thread on a free loopback port."""
+    import uvicorn
+
+    from evbots.web import create_app
+
+    port = free_port()
+    config = uvicorn.Config(create_app([web_run], demos), host="127.0.0.1", port=port,
+                            log_level="warning")
+    srv = uvicorn.Server(config)
+    thread = threading.Thread(target=srv.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 20
+    while not srv.started:
+        if time.monotonic() > deadline:
+            raise RuntimeError("uvicorn did not start")
+        time.sleep(0.05)
+    yield f"http://127.0.0.1:{port}"
+    srv.should_exit = True
+    thread.join(timeout=10)

@@ -1,0 +1,37 @@
+"""Helpers of the browser-app tests (imported by the conftest and the tests)."""
+
+from __future__ import annotations
+
+import hashlib
+import socket
+from pathlib import Path
+
+
+def make_run(path: Path, generations: int = 3) -> Path:
+    import numba
+
+    from evbots.evolution.config import config_from_dict
+    from evbots.evolution.run import evolve
+    from evbots.game.engine import play_games
+
+    cfg = {"preset": "population4", "population_size": 6, "max_steps": 60,
+           "snapshot_interval": 2, "generations": generations, "network": {"n_internal": 4}}
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        evolve(config_from_dict(cfg), path, play_games, quiet=True)
+    finally:
+        numba.set_num_threads(threads)
+    return path
+
+
+def tree_digest(folder: Path) -> dict[str, str]:
+    """Every file under ``folder`` with the hash of its bytes."""
+    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
