@@ -1,0 +1,109 @@
+"""What a person sees, in Debian's Chromium driven by Playwright: the runs page draws the
+curves, a replay animates, a short human game played with key presses leaves its
+demonstration file. Skipped (with how to install it) where /usr/bin/chromium is missing."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = Path(os.environ.get("EVBOTS_CHROMIUM", "/usr/bin/chromium"))
+
+pytestmark = [
+    pytest.mark.slow,
+    pytest.mark.skipif(not CHROMIUM.exists(),
+                       reason=f"browser tests need Chromium at {CHROMIUM}: install it with "
+                              "`apt-get install chromium` (Debian/Ubuntu)"),
+]
+
+#: Canvas pixels that are not plain white (drawn on), counted in the page.
+INK = """(id) => { const c = document.getElementById(id);
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let n = 0; for (let i = 0; i < d.length; i += 4)
+    if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) n++;
+  return n; }"""
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """One Chromium for the module (starting it is the slow part on a loaded machine)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=["--no-sandbox"])
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser, server):
+    pg = browser.new_page(viewport={"width": 1400, "height": 900})
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(server)
+    yield pg
+    pg.close()
+    assert errors == []
+
+
+def test_runs_page_draws_the_training_curves(page):
+    page.wait_for_selector("#run-list tbody tr")
+    assert page.inner_text("#run-list tbody tr td") == "run"
+    page.wait_for_function("document.getElementById('panels').dataset.generations === '3'")
+    # three series of three generations in the fitness panel, and more in the others
+    assert int(page.get_attribute("#panels", "data-points")) >= 9
+    blank = page.evaluate("""() => { const c = document.createElement('canvas');
+        c.id = 'blank'; c.width = 440; c.height = 220; document.body.appendChild(c);
+        lineChart(c, 'empty', [], []); return 0; }""")
+    assert blank == 0
+    assert page.evaluate(INK, "panel-fitness") > page.evaluate(INK, "blank") + 500
+
+
+def test_replay_canvas_changes_as_the_game_plays(page):
+    page.click("nav button[data-tab=replay]")
+    page.fill("#replay-steps", "60")
+    page.select_option("#rp-speed", "30")
+    page.click("#replay-load")
+    page.wait_for_function("Number(document.getElementById('replay-canvas').dataset.frame) >= 2",
+                           timeout=60000)
+    first = page.evaluate("document.getElementById('replay-canvas').toDataURL()")
+    page.wait_for_function("Number(document.getElementById('replay-canvas').dataset.frame) >= 10")
+    later = page.evaluate("document.getElementById('replay-canvas').toDataURL()")
+    assert first != later
+    page.click("#rp-pause")
+    frame = page.get_attribute("#replay-canvas", "data-frame")
+    page.click("#rp-back")
+    assert int(page.get_attribute("#replay-canvas", "data-frame")) == int(frame) - 1
+    page.click("#rp-step")
+    assert int(page.get_attribute("#replay-canvas", "data-frame")) == int(frame)
+    assert page.evaluate(INK, "replay-strip") > 1000
+
+
+def test_a_human_game_with_key_presses_leaves_its_demonstration(page, demos):
+    page.click("nav button[data-tab=play]")
+    page.select_option("#play-opp", "idle")
+    page.select_option("#play-mate", "idle")
+    page.fill("#play-steps", "12")
+    page.select_option("#play-rate", "10")
+    page.click("#play-start")
+    page.wait_for_function("Number(document.getElementById('play-info').dataset.steps) >= 1",
+                           timeout=60000)
+    page.keyboard.down("ArrowUp")
+    page.wait_for_function("document.getElementById('play-info').dataset.done === 'true'",
+                           timeout=30000)
+    page.keyboard.up("ArrowUp")
+    files = sorted(demos.glob("demo-*.jsonl"))
+    assert len(files) == 1
+    lines = [json.loads(x) for x in files[0].read_text().splitlines()]
+    assert lines[0]["type"] == "header" and lines[-1]["type"] == "outcome"
+    steps = [x for x in lines if x["type"] == "step"]
+    assert len(steps) == 12 and all(len(s["inputs"]) == 150 for s in steps)
+    assert [1.0, 1.0] in [s["command"] for s in steps]  # the held key drove forward
+    page.check("#play-eye")
+    assert page.is_hidden("#play-canvas") and page.evaluate(INK, "play-eyeview") > 0
+    page.click("nav button[data-tab=results]")
+    page.wait_for_selector("#results-table tbody tr")
+    assert page.inner_text("#results-table tbody tr td") == "idle"
