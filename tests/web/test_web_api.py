@@ -280,3 +280,16 @@ def test_curves_see_generations_a_live_writer_has_not_checkpointed(tmp_path, web
         assert d["columns"]["generation"] == [0, 1, 2, 3]
     finally:
         writer.close()
+
+
+def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_run, demos):
+    from evbots.controllers.spec import load_controller
+    from evbots.evolution.run import best_genome
+
+    new, _ = _play(client, 2, opponent="run:0")
+    spec = f"{web_run}@2"
+    assert new["opponent"] == spec
+    rows = client.get("/api/human/results").json()["rows"]
+    assert [r["opponent"] for r in rows] == [spec]
+    # the recorded spec is an ordinary controller spec naming the same network
+    assert load_controller(spec).equals(best_genome(web_run, 2)[1])

@@ -19,7 +19,8 @@ The file format (``demo-*.jsonl``, one JSON object per line)
 ``header``  ``format`` (``evbots-demo-1``), ``world``, ``seed``, ``max_steps``,
             ``robot`` (the human's robot, 0-3 in the move order red0, green0,
             red1, green1), ``team`` (``red``/``green``), ``teammate``,
-            ``opponent`` (controller names), ``started`` (UTC, ISO 8601)
+            ``opponent`` (controller specs: ``kb``, ``RUN_DIR@GEN``, ...),
+            ``started`` (UTC, ISO 8601)
 ``step``    ``t`` (0-based step), ``inputs`` (the robot's 150 team-view inputs
             sensed at the step), ``command`` ([left, right] given, in [-1, 1])
 ``outcome`` ``winner`` (``red``, ``green`` or null for a draw), ``steps``,

@@ -115,7 +115,8 @@ class HumanGames:
         demo = self.folder / f"demo-{stamp}-{game_id[:8]}.jsonl"
         header = {"type": "header", "format": FORMAT, "world": w.name, "seed": seed,
                   "max_steps": max_steps, "robot": robot, "team": team,
-                  "teammate": mate_name, "opponent": opp_name, "started": _now()}
+                  "teammate": self.players.spec(mate_name),
+                  "opponent": self.players.spec(opp_name), "started": _now()}
         with demo.open("x", encoding="utf-8") as f:
             f.write(json.dumps(header) + "\n")
         game = _Game(game_id, robot, stepper, thinkers, obs.copy(), demo, header)
@@ -124,7 +125,8 @@ class HumanGames:
             while len(self._games) > MAX_GAMES:
                 self._games.popitem(last=False)
         return {"game": game_id, "world": world_json(w), "goals": stepper.goals[0].tolist(),
-                "robot": robot, "team": team, "teammate": mate_name, "opponent": opp_name,
+                "robot": robot, "team": team, "teammate": header["teammate"],
+                "opponent": header["opponent"],
                 "demo": demo.name, **self._state(game)}
 
     def _state(self, game: _Game) -> dict[str, Any]:

@@ -64,6 +64,21 @@ class Players:
             return f"{name}@{last}"
         return name
 
+    def spec(self, name: str) -> str:
+        """The controller spec a pinned name stands for, as every evbots command takes it
+        (``kb``, ``DIR@GEN``, the ``--controller`` text): stable across servers, whatever
+        order the folders were named in, so human results can be pooled by it."""
+        if name.startswith("run:"):
+            run_id, _, gen = name[4:].partition("@")
+            path = self.catalogue.run(run_id).path
+            return f"{path}@{gen}" if gen else str(path)
+        if name.startswith("spec:"):
+            try:
+                return self.specs[int(name[5:])]
+            except (ValueError, IndexError):
+                raise NotFound(f"no controller {name!r}") from None
+        return name
+
     def _check(self, name: str) -> str:
         if not isinstance(name, str) or not name or len(name) > 300:
             raise BadRequest("controller: expected a controller name")
