@@ -5,15 +5,13 @@ from __future__ import annotations
 
 import shutil
 import sys
-import threading
-import time
 from pathlib import Path
 
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from web_helpers import free_port, make_run  # noqa: E402
+from web_helpers import make_run, serving  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -49,21 +47,7 @@ def client(web_run, web_study, demos):
 @pytest.fixture
 def server(web_run, demos):
     """``evbots serve``'s app under uvicorn in a thread on a free loopback port."""
-    import uvicorn
-
     from evbots.web import create_app
 
-    port = free_port()
-    config = uvicorn.Config(create_app([web_run], demos), host="127.0.0.1", port=port,
-                            log_level="warning")
-    srv = uvicorn.Server(config)
-    thread = threading.Thread(target=srv.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not srv.started:
-        if time.monotonic() > deadline:
-            raise RuntimeError("uvicorn did not start")
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}"
-    srv.should_exit = True
-    thread.join(timeout=10)
+    with serving(create_app([web_run], demos)) as url:
+        yield url

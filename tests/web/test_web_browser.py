@@ -62,6 +62,27 @@ def test_runs_page_draws_the_training_curves(page):
     assert page.evaluate(INK, "panel-fitness") > page.evaluate(INK, "blank") + 500
 
 
+def test_runs_page_grows_while_the_run_evolves(browser, tmp_path):
+    from web_helpers import make_run, serving
+
+    from evbots.evolution.run import resume
+    from evbots.game.engine import play_games
+    from evbots.web import create_app
+
+    run = make_run(tmp_path / "live", generations=1)
+    with serving(create_app([run], tmp_path / "demos")) as url:
+        pg = browser.new_page()
+        pg.goto(url)
+        pg.wait_for_function("document.getElementById('panels').dataset.generations === '1'")
+        resume(run, play_games, generations=2, quiet=True)
+        pg.wait_for_function("document.getElementById('panels').dataset.generations === '2'",
+                             timeout=30000)
+        # the list refreshes too (every 5 s): generations done, of the target
+        pg.wait_for_function("document.querySelector('#run-list tbody tr td:nth-child(2)')"
+                             ".textContent.startsWith('2/')", timeout=30000)
+        pg.close()
+
+
 def test_replay_canvas_changes_as_the_game_plays(page):
     page.click("nav button[data-tab=replay]")
     page.fill("#replay-steps", "60")
