@@ -170,16 +170,21 @@ def _play(client, steps, command=(0.0, 0.0), **game):
     return new, states
 
 
-def test_a_human_standing_still_plays_the_engines_game_of_idle(client):
+@pytest.mark.parametrize("team", ["red", "green"])
+def test_a_human_standing_still_plays_the_engines_game_of_idle(client, team):
     """The person's zero commands beside an idle teammate are the game play_matches plays
     between idle and kb: one set of rules (the step API)."""
     from evbots.controllers import CONTROLLERS
     from evbots.game.single import play_one
     from evbots.worlds import load_world
 
-    new, states = _play(client, 60, teammate="idle", opponent="kb", world="test1", seed=3)
-    ref = play_one(load_world("test1"), CONTROLLERS["idle"], CONTROLLERS["kb"], seed=3,
-                   max_steps=60)
+    new, states = _play(client, 60, teammate="idle", opponent="kb", world="test1", seed=3,
+                        team=team)
+    assert new["robot"] == ("red", "green").index(team)
+    teams = [CONTROLLERS["idle"], CONTROLLERS["kb"]]
+    if team == "green":
+        teams.reverse()
+    ref = play_one(load_world("test1"), *teams, seed=3, max_steps=60)
     poses = np.array([s["poses"] for s in states])
     assert len(states) - 1 == ref.steps
     np.testing.assert_allclose(poses, ref.record.poses[0], atol=1e-3)
