@@ -298,3 +298,22 @@ def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_ru
     assert [r["opponent"] for r in rows] == [spec]
     # the recorded spec is an ordinary controller spec naming the same network
     assert load_controller(spec).equals(best_genome(web_run, 2)[1])
+
+
+def test_controllers_given_on_the_command_line_are_offered_as_spec_k(tmp_path, web_run,
+                                                                     demos):
+    from fastapi.testclient import TestClient
+
+    from evbots.evolution.run import best_genome
+    from evbots.networks.files import save_network_json
+    from evbots.web import create_app
+
+    net = best_genome(web_run, 0)[1]
+    save_network_json(tmp_path / "net.json", net)
+    client = TestClient(create_app([web_run], demos, [str(tmp_path / "net.json")]))
+    options = client.get("/api/sources").json()["controllers"]
+    assert {"name": "spec:0", "label": str(tmp_path / "net.json")} in options
+    a = client.get("/api/replay", params={"red": "spec:0", "max_steps": 30}).json()
+    b = client.get("/api/replay", params={"red": "run:0@0", "max_steps": 30}).json()
+    assert a["poses"] == b["poses"] and a["red"] == "spec:0"
+    _one_line_error(client.get("/api/replay", params={"red": "spec:1"}), 404)

@@ -16,7 +16,7 @@ def serve(
                                          "or study folders (design.toml) to show."),
     host: str = typer.Option("127.0.0.1", "--host", help="Address to bind (loopback unless "
                              "you say otherwise)."),
-    port: int = typer.Option(8765, "--port", min=0, max=65535, help="Port (0: any free one)."),
+    port: int = typer.Option(8765, "--port", min=1, max=65535, help="Port."),
     demos: Path = typer.Option(Path("demos"), "--demos", help="Folder for human games' "
                                "demonstrations and results (never inside a run)."),
     controller: list[str] = typer.Option(None, "--controller", help="Extra controller spec "
