@@ -317,3 +317,17 @@ def test_controllers_given_on_the_command_line_are_offered_as_spec_k(tmp_path, w
     b = client.get("/api/replay", params={"red": "run:0@0", "max_steps": 30}).json()
     assert a["poses"] == b["poses"] and a["red"] == "spec:0"
     _one_line_error(client.get("/api/replay", params={"red": "spec:1"}), 404)
+
+
+def test_replay_cache_keeps_the_most_recent_games_only():
+    from evbots.web.replay import ReplayCache
+
+    cache = ReplayCache(size=2)
+    for k in (1, 2, 1, 3):
+        cache.get((k,), lambda k=k: {"k": k})
+    assert cache.computed == 3  # the second (1,) came from the cache
+    assert json.loads(cache.get((1,), lambda: {"k": "again"})) == {"k": 1}
+    assert json.loads(cache.get((2,), lambda: {"k": "again"})) == {"k": "again"}
+    with pytest.raises(RuntimeError):
+        cache.get((9,), lambda: (_ for _ in ()).throw(RuntimeError("boom")))
+    assert cache._key_locks == {}

@@ -102,11 +102,14 @@ class ReplayCache:
             with self._lock:
                 if key in self._data:
                     return self._data[key]
-            body = json.dumps(compute(), separators=(",", ":")).encode()
+            try:
+                body = json.dumps(compute(), separators=(",", ":")).encode()
+            finally:
+                with self._lock:
+                    self._key_locks.pop(key, None)
             with self._lock:
                 self.computed += 1
                 self._data[key] = body
                 while len(self._data) > self.size:
                     self._data.popitem(last=False)
-                self._key_locks.pop(key, None)
             return body
