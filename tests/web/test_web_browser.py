@@ -85,15 +85,19 @@ def test_runs_page_grows_while_the_run_evolves(browser, tmp_path):
 
 def test_replay_canvas_changes_as_the_game_plays(page):
     page.click("nav button[data-tab=replay]")
+    # wanderer against kb in test3 from seed 0: a 60-step draw (so there is a game to watch)
+    page.select_option("#replay-red", "wanderer")
+    page.select_option("#replay-green", "kb")
     page.fill("#replay-steps", "60")
-    page.select_option("#rp-speed", "30")
+    page.select_option("#rp-speed", "10")
     page.click("#replay-load")
-    page.wait_for_function("Number(document.getElementById('replay-canvas').dataset.frame) >= 2",
-                           timeout=60000)
-    first = page.evaluate("document.getElementById('replay-canvas').toDataURL()")
-    page.wait_for_function("Number(document.getElementById('replay-canvas').dataset.frame) >= 10")
-    later = page.evaluate("document.getElementById('replay-canvas').toDataURL()")
-    assert first != later
+    frame = "Number(document.getElementById('replay-canvas').dataset.frame)"
+    page.wait_for_function(f"{frame} >= 2", timeout=60000)
+    assert page.evaluate("Replay.game.steps") == 60
+    f1, first = page.evaluate(f"[{frame}, document.getElementById('replay-canvas').toDataURL()]")
+    page.wait_for_function(f"{frame} >= {f1 + 3}")
+    f2, later = page.evaluate(f"[{frame}, document.getElementById('replay-canvas').toDataURL()]")
+    assert f2 > f1 and first != later
     page.click("#rp-pause")
     frame = page.get_attribute("#replay-canvas", "data-frame")
     page.click("#rp-back")
