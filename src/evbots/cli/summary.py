@@ -36,6 +36,11 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
                       "unevolved network vs kb in test3; target 5 s")
+    if "league" in report:
+        lg = report["league"]
+        table.add_row("league play (games/min)", "", f"{lg['games_per_minute']:,.0f}", "",
+                      f"{lg['games']} games, {lg['entrants']} entrants, 3 test worlds, "
+                      f"{lg['max_steps']} steps")
     if "envs" in report:
         v = report["envs"]
         table.add_row("vector env step, 80 games (ms)", "", f"{v['vector_step_ms']:.2f}",

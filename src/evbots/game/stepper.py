@@ -38,6 +38,9 @@ game never depends on the batch size, the order of games, threads or the backend
 
 **Bad commands.** ``step`` refuses commands of the wrong shape and NaN or infinite
 commands with a :class:`ValueError` naming the game and robot, before touching the state.
+``play_matches`` steps with ``allow_nonfinite=True``: an evolved network's runaway linear
+units can output inf or NaN, which the engine's rule treats as the worst out-of-range
+command (a NaN moves nothing).
 """
 
 from __future__ import annotations
@@ -193,7 +196,6 @@ class Stepper:
         self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
         self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
         self.rngs: list[np.random.Generator] = []
-        self._no_games = np.zeros(g, dtype=np.bool_)
 
     @property
     def done(self) -> np.ndarray:
@@ -290,7 +292,8 @@ class Stepper:
                              f"wheel command {c[g, r].tolist()}")
         return c
 
-    def step(self, commands: np.ndarray) -> tuple[np.ndarray, StepOutcome]:
+    def step(self, commands: np.ndarray, outcome: bool = True, allow_nonfinite: bool = False
+             ) -> tuple[np.ndarray, StepOutcome | None]:
         """Advance every running game by one step (module docstring).
 
         Args:
@@ -298,21 +301,36 @@ class Stepper:
                 robot in the move order red0, green0, red1, green1; values beyond [-1, 1]
                 are clipped by the motion model and counted as out of range (5.2); rows
                 of finished games are ignored.
+            outcome: False skips building the :class:`StepOutcome` (None is returned in
+                its place; the state holds the same facts), for hot loops.
+            allow_nonfinite: accept NaN and infinite commands (``play_matches`` does, for
+                its controllers' own outputs): a NaN moves nothing and counts as the
+                worst out-of-range command, an infinity is clipped like any command out of
+                range. By default they are refused (module docstring).
 
         Returns:
             ``(observations (G, 4, 150), StepOutcome)``.
         """
-        c = self.check_commands(commands)
+        if allow_nonfinite:
+            c = np.ascontiguousarray(commands, dtype=np.float64)
+            if c.shape != (self.n_games, N_ROBOTS, 2):
+                self.check_commands(c)  # raises, naming the shape
+        else:
+            c = self.check_commands(commands)
         running = self.active.copy()
         if running.any():
             self._advance(c, running)
+        if not outcome:
+            return self.inputs, None
         ended = running & ~self.active
         return self.inputs, StepOutcome(winner=self.winner.astype(np.int8), steps=self.steps.copy(),
                                         done=~self.active, ended=ended)
 
     def _advance(self, commands: np.ndarray, running: np.ndarray) -> None:
-        # Only running robots count (rows of finished games are zeroed first).
-        magnitude = np.abs(commands)
+        # Only running robots count (rows of finished games are zeroed first). A NaN
+        # command (linear units can overflow to inf - inf) moves nothing (the motors read
+        # it as 0) but counts as the worst out-of-range command.
+        magnitude = np.where(np.isnan(commands), np.inf, np.abs(commands))
         if not running.all():
             magnitude[~running] = 0.0
         self.oor += (magnitude > 1.0).any(axis=2)
