@@ -48,7 +48,16 @@ def test_curves_are_the_generations_table_and_since_gives_only_newer(client, web
     assert c["world_index"] == [r[3] for r in rows]
     assert c["neurons_mean"] == [r[4] for r in rows]
     assert c["neurons_max"] == [r[0] for r in nmax]
-    assert d["threshold"] == 18.0 and d["diagnostics"] == []
+    # every column beyond the standard panels' is a diagnostic panel (7.3.1 diagnostics)
+    from evbots.web.runs import STANDARD_COLUMNS
+
+    con = sqlite3.connect(web_run / "run.sqlite")
+    extra = [r[1] for r in con.execute("PRAGMA table_info(generations)")
+             if r[1] not in STANDARD_COLUMNS]
+    con.close()
+    assert d["threshold"] == 18.0 and d["diagnostics"] == extra
+    for name in extra:
+        assert len(c[name]) == 3
     later = client.get("/api/runs/curves", params={"run": "0", "since": 1}).json()
     assert later["columns"]["generation"] == [2]
 
@@ -67,7 +76,7 @@ def test_extra_numeric_columns_are_shown_as_diagnostics(tmp_path, web_run, demos
     con.commit()
     con.close()
     d = TestClient(create_app([run], demos)).get("/api/runs/curves", params={"run": "0"}).json()
-    assert d["diagnostics"] == ["sensor_use"]
+    assert d["diagnostics"][-1] == "sensor_use"
     assert d["columns"]["sensor_use"] == [0.0, 0.5, 1.0]
 
 
