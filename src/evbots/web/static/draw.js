@@ -35,7 +35,9 @@ function lineChart(canvas, title, x, series, opts = {}) {
   ctx.fillStyle = "#555"; ctx.font = "10px sans-serif";
   for (let k = 0; k <= 4; k++) {
     const v = lo + (hi - lo) * k / 4;
-    ctx.fillText(hi - lo >= 20 ? v.toFixed(0) : v.toFixed(2), 2, py(v) + 3);
+    const label = Math.max(Math.abs(lo), Math.abs(hi)) >= 1e5 ? v.toExponential(1)
+      : hi - lo >= 20 ? v.toFixed(0) : v.toFixed(2);
+    ctx.fillText(label, 2, py(v) + 3);
   }
   ctx.fillText(String(x0), L, H - 8); ctx.fillText(String(x1), W - R - 20, H - 8);
   ctx.fillText("generation", (W - L) / 2, H - 8);
