@@ -23,6 +23,7 @@ from evbots.cli import (
     plot_cmd,
     reproduce_cmd,
     sense_cmd,
+    serve_cmd,
     vision_cmd,
     world_cmd,
 )
@@ -30,12 +31,13 @@ from evbots.cli.errors import register_user_error
 from evbots.controllers.errors import ControllerError
 from evbots.evolution.config import ConfigError
 from evbots.evolution.run import RunError
+from evbots.experiments.demonstrations import DemoError
 from evbots.networks.genome import NetworkError
 from evbots.simulation.scene import SceneError
 from evbots.worlds import PlacementError, WorldError
 
 register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
-                    NetworkError, SceneError)
+                    NetworkError, SceneError, DemoError)
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
@@ -60,6 +62,7 @@ app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
 app.add_typer(league_cmd.app, name="league")
+app.command("serve")(serve_cmd.serve)
 
 
 def main() -> None:
