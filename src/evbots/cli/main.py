@@ -21,6 +21,7 @@ from evbots.cli import (
     plot_cmd,
     reproduce_cmd,
     sense_cmd,
+    study_cmd,
     vision_cmd,
     world_cmd,
 )
@@ -30,10 +31,13 @@ from evbots.evolution.config import ConfigError
 from evbots.evolution.run import RunError
 from evbots.networks.genome import NetworkError
 from evbots.simulation.scene import SceneError
+from evbots.studies.design import DesignError
+from evbots.studies.executors import ExecutorError
+from evbots.studies.run import StudyError
 from evbots.worlds import PlacementError, WorldError
 
 register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
-                    NetworkError, SceneError)
+                    NetworkError, SceneError, DesignError, StudyError, ExecutorError)
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
@@ -53,6 +57,7 @@ app.command("imitate")(chapter3_cmd.imitate)
 app.command("wander")(chapter3_cmd.wander)
 app.add_typer(vision_cmd.app, name="vision")
 app.command("drive")(drive_cmd.drive)
+app.add_typer(study_cmd.app, name="study")
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)

@@ -1,0 +1,74 @@
+"""``evbots study run`` and ``evbots study report`` (dissertation 6.2, 7.3.1).
+
+A typer sub-app mounted in ``cli/main.py`` as ``study``; further subcommands (e.g. a
+league) are added to :data:`app` here.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from evbots.cli.errors import fail, user_errors
+
+__all__ = ["app", "run", "report"]
+
+app = typer.Typer(help="Multi-seed studies: many runs per condition, statistics across "
+                       "seeds.", no_args_is_help=True)
+
+
+@app.command("run")
+def run(
+    design: str = typer.Argument(..., help="A design file (.toml) or a built-in design "
+                                 "(nelson2003, quick)."),
+    out: Path = typer.Option(..., "--out", help="Study directory (new, or one holding the "
+                             "same design, to continue it)."),
+    executor: str = typer.Option("local", "--executor", help="local (process pool), ray, "
+                                 "or serial (this process)."),
+    workers: int | None = typer.Option(None, "--workers", min=1,
+                                       help="Units at once (default: cores / cluster CPUs)."),
+    address: str | None = typer.Option(None, "--address", help="Ray cluster to join "
+                                       "(default: start a local Ray)."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
+    json_out: bool = typer.Option(False, "--json", help="Print the final status as JSON."),
+) -> None:
+    """Run (or continue) every run and evaluation of a study; write STUDY.md at the end."""
+    from evbots.studies.design import resolve_design
+    from evbots.studies.executors import make_executor
+    from evbots.studies.run import run_study
+
+    with user_errors():
+        d = resolve_design(design)
+        if out.exists() and not out.is_dir():
+            raise fail(f"--out {out}: exists and is not a directory")
+        with make_executor(executor, workers, address) as ex:
+            status = run_study(d, out, ex, progress=not (quiet or json_out),
+                               log=None if json_out else typer.echo)
+    summary = {"out": str(out), "runs": status.runs, "runs_done": status.runs_done,
+               "evaluations": status.evaluations,
+               "evaluations_done": status.evaluations_done, "units": status.units,
+               "generations_played": status.generations_played,
+               "seconds": status.seconds, "complete": status.complete}
+    if json_out:
+        typer.echo(json.dumps(summary))
+    else:
+        typer.echo(f"{out}: {status.runs_done}/{status.runs} runs, "
+                   f"{status.evaluations_done}/{status.evaluations} evaluations done in "
+                   f"{status.seconds:.0f} s" + (f"; report {out / 'STUDY.md'}"
+                                                 if status.complete else ""))
+
+
+@app.command("report")
+def report(
+    directory: Path = typer.Argument(..., help="A study directory."),
+    json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
+) -> None:
+    """Statistics across seeds (bootstrap CIs, factor tests); writes STUDY.md and figures."""
+    from evbots.studies.report import write_report
+
+    with user_errors():
+        stats = write_report(directory, log=None if json_out else typer.echo)
+    if json_out:
+        typer.echo(json.dumps(stats))

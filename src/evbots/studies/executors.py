@@ -1,0 +1,180 @@
+"""Executors: where a study's units of work run (one interface, two back ends).
+
+A unit is a pure function call (:mod:`evbots.studies.units`): its arguments and its
+result are plain data (bytes, numbers, strings), so the same unit gives the same result in
+the driver's process, in a local worker or on a Ray node, and only the driver writes the
+study directory.
+
+* :class:`SerialExecutor`: one unit at a time in the calling process (scripts, tests).
+* :class:`LocalExecutor` (the default): a ``spawn`` process pool, one Numba thread per
+  worker, as many workers as cores. (``spawn``: forking a process that already ran
+  OpenMP - Numba's parallel kernels - aborts.)
+* :class:`RayExecutor`: Ray tasks, one CPU each; joins the cluster at ``address`` or starts
+  a local Ray.
+
+Both run at most ``workers`` units at once (:meth:`Executor.capacity`).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any
+
+__all__ = ["Executor", "SerialExecutor", "LocalExecutor", "RayExecutor", "ExecutorError",
+           "make_executor", "default_workers"]
+
+
+class ExecutorError(RuntimeError):
+    """An executor cannot start (e.g. an unreachable Ray address); one-line message."""
+
+
+def default_workers() -> int:
+    """As many workers as cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _one_thread() -> None:
+    """Worker initialiser: one Numba thread per worker (results do not depend on it)."""
+    os.environ["NUMBA_NUM_THREADS"] = "1"
+    import numba
+
+    numba.set_num_threads(1)
+
+
+class Executor:
+    """Submit pure calls, wait for some to finish, collect results."""
+
+    workers: int = 1
+
+    def capacity(self) -> int:
+        return self.workers
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Any:
+        raise NotImplementedError
+
+    def wait(self, handles: list[Any]) -> list[Any]:
+        """Block until at least one of ``handles`` is done; return the done ones."""
+        raise NotImplementedError
+
+    def result(self, handle: Any) -> Any:
+        raise NotImplementedError
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self) -> Executor:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class SerialExecutor(Executor):
+    """Runs each unit when it is submitted, in this process (one at a time)."""
+
+    workers = 1
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
+        fut: Future = Future()
+        try:
+            fut.set_result(fn(*args))
+        except Exception as exc:
+            fut.set_exception(exc)
+        return fut
+
+    def wait(self, handles: list[Future]) -> list[Future]:
+        return list(handles)
+
+    def result(self, handle: Future) -> Any:
+        return handle.result()
+
+
+class LocalExecutor(Executor):
+    """A local process pool (``spawn``), one Numba thread per worker."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = workers or default_workers()
+        self.pool = ProcessPoolExecutor(max_workers=self.workers,
+                                        mp_context=multiprocessing.get_context("spawn"),
+                                        initializer=_one_thread)
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
+        return self.pool.submit(fn, *args)
+
+    def wait(self, handles: list[Future]) -> list[Future]:
+        done, _ = wait(handles, return_when=FIRST_COMPLETED)
+        return [h for h in handles if h in done]
+
+    def result(self, handle: Future) -> Any:
+        return handle.result()
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _ray_call(fn: Callable[..., Any], *args: Any) -> Any:
+    _one_thread()
+    return fn(*args)
+
+
+class RayExecutor(Executor):
+    """Ray tasks (one CPU each). ``address``: join that cluster; None: start a local Ray
+    (or use the one already initialised in this process)."""
+
+    def __init__(self, workers: int | None = None, address: str | None = None) -> None:
+        import ray
+
+        self.ray = ray
+        self._started = False
+        if not ray.is_initialized():
+            try:
+                ray.init(address=address, include_dashboard=False, log_to_driver=False,
+                         configure_logging=False,
+                         runtime_env={"env_vars": {"NUMBA_NUM_THREADS": "1"}})
+            except Exception as exc:  # ray raises ConnectionError and others
+                where = address or "a local Ray"
+                first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+                raise ExecutorError(f"--address {where}: cannot connect to Ray"
+                                    + (f" ({first})" if first else "")) from None
+            self._started = True
+        cpus = int(ray.cluster_resources().get("CPU", 1))
+        self.workers = workers or max(1, cpus)
+        self._remote = ray.remote(num_cpus=1, max_retries=2)(_ray_call)
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Any:
+        return self._remote.remote(fn, *args)
+
+    def wait(self, handles: list[Any]) -> list[Any]:
+        done, rest = self.ray.wait(handles, num_returns=1)
+        if rest:
+            more, _ = self.ray.wait(rest, num_returns=len(rest), timeout=0)
+            done = list(done) + list(more)
+        ready = set(done)
+        return [h for h in handles if h in ready]
+
+    def result(self, handle: Any) -> Any:
+        return self.ray.get(handle)
+
+    def close(self) -> None:
+        if self._started:
+            self.ray.shutdown()
+
+
+def make_executor(kind: str, workers: int | None = None, address: str | None = None
+                  ) -> Executor:
+    """``local``, ``ray`` or ``serial``; :class:`ExecutorError` for anything else."""
+    if kind == "serial":
+        return SerialExecutor()
+    if kind == "local":
+        if address:
+            raise ExecutorError("--address is for --executor ray")
+        return LocalExecutor(workers)
+    if kind == "ray":
+        return RayExecutor(workers, address)
+    raise ExecutorError(f"--executor: unknown executor {kind!r} (local, ray or serial)")

@@ -1,0 +1,355 @@
+"""The study driver: plan the units, hand them to an executor, write the study directory.
+
+Layout of a study directory (the driver alone writes it)::
+
+    DIR/design.toml                         the resolved design (written once)
+    DIR/runs/<condition>/seed_<k>/          an ordinary run directory (evbots runs show,
+                                            play, plot, best, resume work on it)
+    DIR/runs/<condition>/seed_<k>/best/best_<GGGG>.evb
+                                            the best of each evaluated generation (6.1),
+                                            where ``evbots best`` writes it
+    DIR/study.sqlite                        evaluation results (:mod:`.studydb`)
+    DIR/STUDY.md, DIR/figures/              the report (:mod:`.report`)
+
+What is done is read from the directory itself: a run's progress is its checkpoint's
+generation, an evaluation is done when its rows are in ``study.sqlite``. A run chunk's
+files are written config first, snapshots next, ``run.sqlite`` and then ``checkpoint.bin``
+(the run's own order: rows beyond the checkpoint are recomputed on resume); a best's
+genome file is written before its rows. So a study killed at any moment and started again
+redoes only the units in flight and ends with the same files as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from evbots.studies.design import DesignError, StudyDesign, design_toml, load_design
+from evbots.studies.executors import Executor, LocalExecutor
+from evbots.studies.studydb import STUDY_DB, StudyDB
+from evbots.studies.units import RUN_FILES, evaluate_generation, read_files, run_chunk
+
+__all__ = ["StudyError", "StudyStatus", "run_study", "prepare_study_dir", "run_dir_of",
+           "checkpoint_generation", "DESIGN_NAME"]
+
+DESIGN_NAME = "design.toml"
+
+
+class StudyError(RuntimeError):
+    """A study directory cannot be used (holds another design, a foreign run); one line."""
+
+
+def run_dir_of(out: Path, condition: str, seed: int) -> Path:
+    """``DIR/runs/<condition>/seed_<k>``."""
+    return Path(out) / "runs" / condition / f"seed_{seed}"
+
+
+def checkpoint_generation(run_dir: Path) -> int:
+    """The generation a run's checkpoint is at (0 without one), from its header alone."""
+    path = Path(run_dir) / "checkpoint.bin"
+    if not path.is_file():
+        return 0
+    with open(path, "rb") as f:
+        head = f.read(24)
+        if len(head) < 24 or not head.startswith(b"EVBOTS-CKPT\x00"):
+            raise StudyError(f"{path}: not an evbots checkpoint")
+        _, n_json = struct.unpack_from("<IQ", head, 12)
+        if n_json > 1 << 24:
+            raise StudyError(f"{path}: corrupt checkpoint header")
+        return int(json.loads(f.read(n_json))["generation"])
+
+
+def prepare_study_dir(design: StudyDesign, out: Path) -> None:
+    """Write ``DIR/design.toml`` for a new study, or check that ``DIR`` holds this one.
+
+    Raises:
+        StudyError: ``DIR`` holds another design or is a non-empty foreign directory
+            (nothing is written then).
+    """
+    out = Path(out)
+    path = out / DESIGN_NAME
+    if path.is_file():
+        try:
+            held = load_design(path)
+        except DesignError as exc:
+            raise StudyError(f"{out}: holds an unreadable study design ({exc})") from None
+        if held != design:
+            raise StudyError(f"{out}: holds a different study design ({path}); use another "
+                             "--out or the same design")
+        return
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise StudyError(f"{out}: exists, is not empty and holds no {DESIGN_NAME}; refusing "
+                         "to write a study into it")
+    from evbots.evolution.checkpoint import atomic_write
+
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write(path, design_toml(design).encode())
+
+
+def _check_inputs(design: StudyDesign) -> None:
+    """Opponents and worlds resolve (at run start, not at design parse time)."""
+    from evbots.controllers.spec import parse_controller
+    from evbots.worlds import load_world
+
+    for opp in design.opponents:
+        parse_controller(opp).resolve()
+    for w in design.worlds:
+        load_world(w)
+
+
+@dataclass
+class _Run:
+    condition: str
+    seed: int
+    dir: Path
+    config: dict[str, Any]
+    generation: int = 0
+    busy: bool = False
+
+
+@dataclass
+class StudyStatus:
+    """What a call of :func:`run_study` did and where the study stands."""
+
+    out: Path
+    runs: int
+    runs_done: int
+    evaluations: int
+    evaluations_done: int
+    units: int = 0
+    generations_played: int = 0
+    seconds: float = 0.0
+    stopped: bool = False
+    unit_seconds: list[float] = field(default_factory=list)
+
+    @property
+    def complete(self) -> bool:
+        return self.runs_done == self.runs and self.evaluations_done == self.evaluations
+
+
+def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
+    from evbots.evolution.config import load_config
+
+    runs = []
+    for c, s in design.runs():
+        cfg = design.run_config(c, s)
+        d = run_dir_of(out, c, s)
+        if (d / "config.json").is_file():
+            if load_config(d / "config.json") != cfg:
+                raise StudyError(f"{d}: its config.json is not the design's configuration "
+                                 f"of condition {c} seed {s}")
+        runs.append(_Run(c, s, d, cfg.to_json(), checkpoint_generation(d)))
+    return runs
+
+
+def _evaluation_args(design: StudyDesign) -> dict[str, Any]:
+    return {"opponents": list(design.opponents), "worlds": list(design.worlds),
+            "pairs": design.pairs, "max_steps": design.evaluation_max_steps,
+            "best_tournaments": design.best_tournaments, "seed": design.evaluation_seed}
+
+
+def _population_files(run: _Run, generation: int) -> dict[str, bytes] | None:
+    """config.json and the population of ``generation`` (snapshot or checkpoint)."""
+    snap = f"populations/gen_{generation:04d}.bin"
+    if (run.dir / snap).is_file():
+        return read_files(run.dir, ["config.json", snap])
+    if run.generation == generation:
+        return read_files(run.dir, ["config.json", "checkpoint.bin"])
+    return None
+
+
+def _write_run_files(run_dir: Path, files: dict[str, bytes]) -> None:
+    from evbots.evolution.checkpoint import atomic_write
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "populations").mkdir(exist_ok=True)
+    order = (["config.json"] + sorted(n for n in files if n.startswith("populations/"))
+             + ["run.sqlite", "checkpoint.bin"])
+    for name in order:
+        if name not in files:
+            continue
+        if name == "run.sqlite":  # a stale WAL beside a replaced database would corrupt it
+            for extra in ("run.sqlite-wal", "run.sqlite-shm"):
+                (run_dir / extra).unlink(missing_ok=True)
+        atomic_write(run_dir / name, files[name])
+
+
+def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = None, *,
+              workers: int | None = None, progress: bool = True,
+              max_units: int | None = None, report: bool = True,
+              log: Callable[[str], None] | None = None) -> StudyStatus:
+    """Run (or continue) a study into ``out``.
+
+    Args:
+        design: the study design.
+        out: the study directory (new, or one holding this design).
+        executor: where units run (default: a :class:`LocalExecutor` of ``workers``).
+        progress: show the rich progress display.
+        max_units: stop after this many units have been written (the rest is done by a
+            later call; units in flight are dropped).
+        report: write ``STUDY.md`` and the figures when the study is complete.
+
+    Raises:
+        StudyError: ``out`` holds another design or foreign files.
+        evbots.controllers.ControllerError, evbots.worlds.WorldError: an opponent or a
+            world does not resolve.
+    """
+    out = Path(out)
+    t0 = time.perf_counter()
+    _check_inputs(design)
+    prepare_study_dir(design, out)
+    runs = _load_runs(design, out)
+    gens = design.eval_generations
+    keep = sorted(set(gens) | {0})
+    ends = design.chunk_ends()
+    evaluation = _evaluation_args(design)
+    n_rows = len(design.worlds) * len(design.opponents)
+    with StudyDB(out / STUDY_DB, create=True) as db:
+        done_rows = db.done()
+    evals_done: set[tuple[str, int, int]] = set()
+    for run in runs:
+        for g in gens:
+            have = sum((run.condition, run.seed, g, w, o) in done_rows
+                       for w in design.worlds for o in design.opponents)
+            if have == n_rows and (run.dir / "best" / f"best_{g:04d}.evb").is_file():
+                evals_done.add((run.condition, run.seed, g))
+    status = StudyStatus(out=out, runs=len(runs),
+                         runs_done=sum(r.generation >= design.generations for r in runs),
+                         evaluations=len(runs) * len(gens), evaluations_done=len(evals_done))
+    display = _Progress(design, status, runs, enabled=progress)
+    own = executor is None
+    executor = executor or LocalExecutor(workers)
+    in_flight: dict[Any, tuple[str, _Run, int]] = {}
+    evals_busy: set[tuple[str, int, int]] = set()
+    try:
+        display.start()
+        while True:
+            # eval units first (their populations are ready), then run chunks in order
+            ready: list[tuple[str, _Run, int]] = []
+            for run in runs:
+                for g in gens:
+                    key = (run.condition, run.seed, g)
+                    if key in evals_done or key in evals_busy:
+                        continue
+                    if run.generation > g or (run.generation == g and g > 0):
+                        ready.append(("eval", run, g))
+            for run in runs:
+                if not run.busy and run.generation < design.generations:
+                    ready.append(("run", run, next(e for e in ends if e > run.generation)))
+            while ready and len(in_flight) < executor.capacity():
+                kind, run, g = ready.pop(0)
+                if kind == "eval":
+                    files = _population_files(run, g)
+                    if files is None:
+                        raise StudyError(f"{run.dir}: no population of generation {g} "
+                                         "(its snapshot is missing)")
+                    h = executor.submit(evaluate_generation, files, g, evaluation)
+                    evals_busy.add((run.condition, run.seed, g))
+                else:
+                    files = read_files(run.dir, RUN_FILES)
+                    if "config.json" not in files:  # a new run
+                        files = {}
+                    h = executor.submit(run_chunk, run.config, g, files, keep)
+                    run.busy = True
+                in_flight[h] = (kind, run, g)
+            if not in_flight:
+                break
+            for h in executor.wait(list(in_flight)):
+                kind, run, g = in_flight.pop(h)
+                result = executor.result(h)
+                if kind == "eval":
+                    best = run.dir / "best" / f"best_{g:04d}.evb"
+                    from evbots.studies.units import write_files
+
+                    write_files(run.dir, {f"best/{best.name}": result["genome"]})
+                    with StudyDB(out / STUDY_DB) as db:
+                        db.write_unit(run.condition, run.seed, result)
+                    key = (run.condition, run.seed, g)
+                    evals_busy.discard(key)
+                    evals_done.add(key)
+                    status.evaluations_done += 1
+                else:
+                    _write_run_files(run.dir, result["files"])
+                    status.generations_played += g - run.generation
+                    display.generations(g - run.generation)
+                    run.generation, run.busy = g, False
+                    if g >= design.generations:
+                        status.runs_done += 1
+                status.units += 1
+                status.unit_seconds.append(result["seconds"])
+                display.update()
+                if max_units is not None and status.units >= max_units:
+                    status.stopped = True
+                    break
+            if status.stopped:
+                break
+    finally:
+        display.stop()
+        if own:
+            executor.close()
+    status.seconds = time.perf_counter() - t0
+    if status.complete and report:
+        from evbots.studies.report import write_report
+
+        write_report(out, log=log)
+    return status
+
+
+class _Progress:
+    """The live display over the whole study: runs and evaluations done, generations per
+    second, time remaining."""
+
+    def __init__(self, design: StudyDesign, status: StudyStatus, runs: list[_Run],
+                 enabled: bool) -> None:
+        self.enabled = enabled
+        self.status = status
+        self.total_gens = len(runs) * design.generations
+        self.done_gens = sum(min(r.generation, design.generations) for r in runs)
+        self.t0 = time.perf_counter()
+        self.played = 0
+
+    def start(self) -> None:
+        if not self.enabled:
+            return
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        self.progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                                 MofNCompleteColumn(), TextColumn("{task.fields[info]}"),
+                                 TimeElapsedColumn(), TextColumn("ETA"),
+                                 TimeRemainingColumn())
+        self.progress.start()
+        s = self.status
+        self.gen_task = self.progress.add_task("generations", total=self.total_gens,
+                                               completed=self.done_gens, info="")
+        self.eval_task = self.progress.add_task("evaluations", total=s.evaluations,
+                                                completed=s.evaluations_done, info="")
+        self.update()
+
+    def generations(self, n: int) -> None:
+        self.played += n
+        self.done_gens += n
+
+    def update(self) -> None:
+        if not self.enabled:
+            return
+        s = self.status
+        rate = self.played / max(time.perf_counter() - self.t0, 1e-9)
+        self.progress.update(self.gen_task, completed=self.done_gens,
+                             info=f"runs {s.runs_done}/{s.runs}, {rate:.2f} gen/s")
+        self.progress.update(self.eval_task, completed=s.evaluations_done, info="")
+
+    def stop(self) -> None:
+        if self.enabled and hasattr(self, "progress"):
+            self.progress.stop()

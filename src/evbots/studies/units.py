@@ -1,0 +1,122 @@
+"""The units of work of a study: pure functions from data to data.
+
+A unit never touches the study directory: it gets what it needs as bytes, works in a
+private temporary directory and returns bytes and numbers, which the driver
+(:mod:`evbots.studies.run`) writes. So a unit gives the same result in any process on
+any machine (no shared file system), and a study killed at any moment loses only the
+units in flight.
+
+* :func:`run_chunk`: advance one run (an ordinary run directory) to a target generation
+  with :func:`evbots.evolution.run.evolve` / :func:`~evbots.evolution.run.resume`; gets
+  the run's ``config.json``, ``run.sqlite`` and ``checkpoint.bin``, returns them and the
+  new population snapshots the study keeps.
+* :func:`evaluate_generation`: the best individual of one generation's population by
+  intra-population tournaments (6.1, :func:`evbots.evaluation.best.select_best`) and its
+  evaluation tournaments against every opponent in every world
+  (:func:`evbots.evaluation.tournament.evaluate`).
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["run_chunk", "evaluate_generation", "RUN_FILES", "read_files", "write_files"]
+
+#: The files of a run directory a chunk needs to continue it.
+RUN_FILES = ("config.json", "run.sqlite", "checkpoint.bin")
+
+
+def read_files(directory: Path, names: list[str] | tuple[str, ...]) -> dict[str, bytes]:
+    """``{name: bytes}`` of those of ``names`` that exist under ``directory``."""
+    return {n: (directory / n).read_bytes() for n in names if (directory / n).is_file()}
+
+
+def write_files(directory: Path, files: dict[str, bytes]) -> None:
+    """Write ``files`` under ``directory`` (creating folders), atomically each."""
+    from evbots.evolution.checkpoint import atomic_write
+
+    for name, data in files.items():
+        path = directory / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write(path, data)
+
+
+def run_chunk(config: dict[str, Any], target: int, files: dict[str, bytes],
+              keep_snapshots: list[int]) -> dict[str, Any]:
+    """Advance a run to ``target`` generations.
+
+    Args:
+        config: the run's configuration (JSON form); used when ``files`` is empty.
+        target: generations played in total at the end of the chunk.
+        files: the run's :data:`RUN_FILES` (empty for a new run).
+        keep_snapshots: generations whose population snapshot is returned (the others
+            written by the run are dropped: the study needs only these).
+
+    Returns:
+        ``{"files": {relative path: bytes}, "generation": target, "seconds": wall}``;
+        ``run.sqlite`` and ``checkpoint.bin`` are written last by the driver, in that order.
+    """
+    from evbots.evolution.config import config_from_dict
+    from evbots.evolution.run import evolve, resume
+    from evbots.game.engine import play_games
+
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="evbots-chunk-") as tmp:
+        run_dir = Path(tmp) / "run"
+        if files:
+            write_files(run_dir, files)
+            resume(run_dir, play_games, generations=target, quiet=True)
+        else:
+            evolve(config_from_dict(config), run_dir, play_games, generations=target,
+                   quiet=True)
+        out = read_files(run_dir, RUN_FILES)
+        keep = set(keep_snapshots)
+        for snap in sorted((run_dir / "populations").glob("gen_*.bin")):
+            if int(snap.stem.split("_")[1]) in keep:
+                out[f"populations/{snap.name}"] = snap.read_bytes()
+    return {"files": out, "generation": target, "seconds": time.perf_counter() - t0}
+
+
+def evaluate_generation(files: dict[str, bytes], generation: int,
+                        evaluation: dict[str, Any]) -> dict[str, Any]:
+    """Select the best of ``generation`` and evaluate it.
+
+    Args:
+        files: ``config.json`` and the population of ``generation``: its snapshot
+            ``populations/gen_GGGG.bin`` or a ``checkpoint.bin`` at that generation.
+        evaluation: ``opponents``, ``worlds``, ``pairs``, ``max_steps``,
+            ``best_tournaments``, ``seed`` (the design's evaluation fields).
+
+    Returns:
+        ``{"generation", "best_index", "best_wins", "best_games", "genome"`` (the bytes of
+        the best's population file, as ``evbots best`` writes it), ``"records":
+        {world: {opponent: outcome record}}, "seconds"}``.
+    """
+    from evbots.evaluation.best import best_of_run
+    from evbots.evaluation.tournament import evaluate
+    from evbots.networks.files import save_networks
+
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="evbots-eval-") as tmp:
+        run_dir = Path(tmp) / "run"
+        write_files(run_dir, files)
+        gen, genome, sel = best_of_run(run_dir, generation,
+                                       tournaments=evaluation["best_tournaments"],
+                                       max_steps=evaluation["max_steps"])
+        path = Path(tmp) / "best.evb"
+        save_networks(path, [genome])
+        genome_bytes = path.read_bytes()
+    records: dict[str, dict[str, Any]] = {w: {} for w in evaluation["worlds"]}
+    for opponent in evaluation["opponents"]:
+        rep = evaluate(genome, against=opponent, worlds=evaluation["worlds"],
+                       pairs=evaluation["pairs"], seed=evaluation["seed"],
+                       max_steps=evaluation["max_steps"])
+        for w in evaluation["worlds"]:
+            records[w][opponent] = rep["worlds"][w]
+    return {"generation": gen, "best_index": sel.index,
+            "best_wins": int(sel.wins[sel.index]), "best_games": sel.games_per_individual,
+            "genome": genome_bytes, "records": records,
+            "seconds": time.perf_counter() - t0}

@@ -1,0 +1,49 @@
+"""Tiny study designs for the studies tests: a whole study in a few seconds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+
+def tiny_design_dict(**over: Any) -> dict[str, Any]:
+    data: dict[str, Any] = {
+        "name": "tiny",
+        "conditions": {"single": {"preset": "population1"},
+                       "incremental": {"preset": "population3"}},
+        "common": {"population_size": 4, "max_steps": 15, "worlds": ["train1"],
+                   "network": {"n_internal": 4}},
+        "seeds": 2, "generations": 3, "evaluate_generations": [2],
+        "opponents": ["idle"], "worlds": ["test1"], "pairs": 1, "best_tournaments": 1,
+        "evaluation_max_steps": 15, "chunk_generations": 2,
+    }
+    data.update(over)
+    return data
+
+
+
+def run_dir_files(out: Path) -> dict[str, bytes]:
+    """Every file of a study directory but the databases, by relative path."""
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
+            if p.is_file() and not p.name.endswith((".sqlite", "-wal", "-shm"))}
+
+
+def run_db_rows(out: Path) -> dict[str, list]:
+    """Every row of every run database of a study, the wall-clock column left out."""
+    from evbots.evolution.rundb import RunDB
+
+    rows = {}
+    for db_path in sorted(out.glob("runs/*/*/run.sqlite")):
+        with RunDB(db_path) as db:
+            rows[str(db_path.relative_to(out))] = [
+                db.generations(include_timing=False), db.individuals(),
+                db.conn.execute("SELECT generation, genome FROM best_genomes "
+                                "ORDER BY generation").fetchall()]
+    return rows
+
+
+def study_rows(out: Path) -> list[dict]:
+    from evbots.studies.studydb import StudyDB
+
+    with StudyDB(out / "study.sqlite") as db:
+        return db.rows()
