@@ -1,0 +1,390 @@
+"""The study report: statistics across seeds, ``STUDY.md`` and figures (6.2, 6.3, 5.4).
+
+:func:`study_statistics` reads ``DIR/design.toml``, ``DIR/study.sqlite`` and the runs'
+``run.sqlite`` and returns the JSON of ``evbots study report --json``::
+
+    {"design": name, "final_generation": G, "complete": bool,
+     "conditions": {NAME: {"seeds": n, "factors": {"worlds", "opponents"},
+         "worlds": {W: {OPP: {"win_share_mean", "ci95", "per_seed": [{"seed", "wins",
+             "losses", "draws", "games", "win_share"}]}}},
+         "sweep": {W: {OPP: [{"generation", "win_share_mean", "ci95", "n"}]}},
+         "training": {"generations", "wins_median", "wins_q25", "wins_q75",
+             "left_first_world": [per seed], "worlds_reached": [per seed]}}},
+     "tests": [{"effect", "world", "opponent", "n", "difference", "p", "p_adjusted",
+         "effect_size", "test"}],
+     "claims": [{"claim", "source", "answer", "verdict"}],
+     "dissertation": {...single-seed values}}
+
+Win share is wins / games of the best individual of the final generation (6.1) against
+the opponent; seeds are the runs of a condition. The factor tests need the four cells of
+Table 5.3 (single world or incremental, constant or random opponents), each held by one
+condition; every test is a paired sign-flip permutation test over seeds
+(:mod:`evbots.studies.stats`), its effect size Cohen's d_z, and the p-values are adjusted
+together for the false discovery rate (Benjamini-Hochberg).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evbots.studies.design import StudyDesign, load_design
+from evbots.studies.stats import adjust, mean_ci, paired_test, quartiles, trend
+from evbots.studies.studydb import STUDY_DB, StudyDB
+
+__all__ = ["study_statistics", "write_report", "DISSERTATION", "EFFECTS"]
+
+#: What the dissertation reports for its single seed per condition (6.2, 6.3, 5.4).
+DISSERTATION: dict[str, Any] = {
+    "fig6_3_gen50_test3": {"wins": 14, "losses": 139, "games": 240},
+    "fig6_3_gen450_test3": {"wins": 103, "losses": 89, "draws": 48, "games": 240},
+    "fig6_2": "only populations 1 and 4 won more games than kb in test3; population 2 lost "
+              "in all three worlds; all four won games in every world",
+    "chapter5": "population 4 left train1 by generation 25; all four populations won about "
+                "20 games per tournament in the hardest world by generation 450",
+    "seconds_per_generation": 4700.0,
+}
+#: The factors of Table 5.3 and their interaction, as paired contrasts of the four cells
+#: (world form, opponent form): +1/2 and -1/2 weights, so each effect is a mean
+#: difference in win share.
+EFFECTS: dict[str, dict[tuple[str, str], float]] = {
+    "incremental_vs_single_world": {("incremental", "constant"): 0.5,
+                                    ("incremental", "random"): 0.5,
+                                    ("single", "constant"): -0.5, ("single", "random"): -0.5},
+    "random_vs_constant_opponent": {("incremental", "random"): 0.5,
+                                    ("single", "random"): 0.5,
+                                    ("incremental", "constant"): -0.5,
+                                    ("single", "constant"): -0.5},
+    "interaction": {("incremental", "random"): 1.0, ("single", "constant"): 1.0,
+                    ("incremental", "constant"): -1.0, ("single", "random"): -1.0},
+}
+TEST_NAME = "paired sign-flip permutation test (scipy.stats.permutation_test), BH-adjusted"
+
+
+def _factors(design: StudyDesign, name: str) -> dict[str, str]:
+    cfg = design.condition_config(name)
+    form = cfg.opponents if cfg.opponents in ("constant", "random") else str(cfg.opponents)
+    return {"worlds": "incremental" if cfg.incremental and len(cfg.worlds) > 1 else "single",
+            "opponents": form}
+
+
+def _rows(out: Path) -> list[dict[str, Any]]:
+    if not (out / STUDY_DB).is_file():
+        return []
+    with StudyDB(out / STUDY_DB) as db:
+        return db.rows()
+
+
+def _training(design: StudyDesign, out: Path, name: str) -> dict[str, Any]:
+    from evbots.evolution.rundb import DB_NAME, RunDB
+    from evbots.studies.run import run_dir_of
+
+    curves, left, reached = [], [], []
+    for s in design.seeds:
+        path = run_dir_of(out, name, s) / DB_NAME
+        if not path.is_file():
+            continue
+        with RunDB(path) as db:
+            gens = db.generations(include_timing=False)
+        if not gens:
+            continue
+        curves.append([g["wins"] for g in gens])
+        first = gens[0]["world"]
+        left.append(next((g["generation"] for g in gens if g["world"] != first), None))
+        reached.append(len({g["world"] for g in gens}))
+    out_: dict[str, Any] = {"seeds": len(curves), "left_first_world": left,
+                            "worlds_reached": reached}
+    if curves:
+        n = min(len(c) for c in curves)
+        q = quartiles(np.array([c[:n] for c in curves], dtype=float))
+        out_.update(generations=n, wins_q25=q[0].tolist(), wins_median=q[1].tolist(),
+                    wins_q75=q[2].tolist())
+    return out_
+
+
+def _share(r: dict[str, Any]) -> float:
+    return r["wins"] / r["games"]
+
+
+def study_statistics(out: str | Path) -> dict[str, Any]:
+    """The statistics of the study in ``out`` (module docstring); partial studies give
+    what is there."""
+    from evbots.studies.run import DESIGN_NAME, StudyError
+
+    out = Path(out)
+    if not (out / DESIGN_NAME).is_file():
+        raise StudyError(f"{out}: not a study directory (no {DESIGN_NAME})")
+    design = load_design(out / DESIGN_NAME)
+    final = design.generations
+    rows = _rows(out)
+    by: dict[tuple[str, int, str, str], dict[int, dict[str, Any]]] = {}
+    for r in rows:
+        by.setdefault((r["condition"], r["generation"], r["world"], r["opponent"]),
+                      {})[r["seed"]] = r
+    conditions: dict[str, Any] = {}
+    for name in design.conditions:
+        worlds: dict[str, Any] = {}
+        sweep: dict[str, Any] = {}
+        for w in design.worlds:
+            worlds[w], sweep[w] = {}, {}
+            for opp in design.opponents:
+                seeds = by.get((name, final, w, opp), {})
+                per_seed = [{"seed": s, **{k: seeds[s][k] for k in
+                                           ("wins", "losses", "draws", "games")},
+                             "win_share": _share(seeds[s])} for s in sorted(seeds)]
+                mean, ci = mean_ci([p["win_share"] for p in per_seed])
+                worlds[w][opp] = {"win_share_mean": mean, "ci95": ci, "per_seed": per_seed}
+                points = []
+                for g in design.eval_generations:
+                    at = by.get((name, g, w, opp), {})
+                    shares = [_share(at[s]) for s in sorted(at)]
+                    m, c = mean_ci(shares)
+                    points.append({"generation": g, "win_share_mean": m, "ci95": c,
+                                   "n": len(shares), "per_seed": shares})
+                sweep[w][opp] = points
+        conditions[name] = {"seeds": len({r["seed"] for r in rows if r["condition"] == name
+                                          and r["generation"] == final}),
+                            "factors": _factors(design, name), "worlds": worlds,
+                            "sweep": sweep, "training": _training(design, out, name)}
+    tests = _factor_tests(design, by)
+    n_expected = len(design.runs()) * len(design.eval_generations) * len(design.worlds) \
+        * len(design.opponents)
+    stats = {"design": design.name, "final_generation": final,
+             "best_tournaments": design.best_tournaments,
+             "seeds": list(design.seeds), "complete": len(rows) == n_expected,
+             "conditions": conditions, "tests": tests, "dissertation": DISSERTATION}
+    stats["claims"] = _claims(design, stats, by)
+    return stats
+
+
+def _cells(design: StudyDesign) -> dict[tuple[str, str], str] | None:
+    cells: dict[tuple[str, str], list[str]] = {}
+    for name in design.conditions:
+        f = _factors(design, name)
+        cells.setdefault((f["worlds"], f["opponents"]), []).append(name)
+    need = {(a, b) for a in ("incremental", "single") for b in ("constant", "random")}
+    if not need <= set(cells) or any(len(cells[k]) != 1 for k in need):
+        return None
+    return {k: cells[k][0] for k in need}
+
+
+def _factor_tests(design: StudyDesign, by: dict) -> list[dict[str, Any]]:
+    cells = _cells(design)
+    if cells is None:
+        return []
+    final = design.generations
+    tests = []
+    for w in design.worlds:
+        for opp in design.opponents:
+            per = {k: by.get((c, final, w, opp), {}) for k, c in cells.items()}
+            common = sorted(set.intersection(*(set(v) for v in per.values())))
+            for effect, weights in EFFECTS.items():
+                d = [sum(wt * _share(per[k][s]) for k, wt in weights.items()) for s in common]
+                t = paired_test(d)
+                tests.append({"effect": effect, "world": w, "opponent": opp, **t,
+                              "test": TEST_NAME})
+    for t, a in zip(tests, adjust([t["p"] for t in tests]), strict=True):
+        t["p_adjusted"] = a
+    return tests
+
+
+def _verdict(ci: list[float] | None, positive: bool) -> str:
+    if ci is None:
+        return "not resolved (one seed)"
+    lo, hi = ci
+    if (lo > 0) if positive else (hi < 0):
+        return "supported"
+    if (hi < 0) if positive else (lo > 0):
+        return "contradicted"
+    return "not resolved (the 95 % interval includes 0)"
+
+
+def _net(by: dict, name: str, g: int, w: str, opp: str) -> tuple[float | None, list | None,
+                                                                  int]:
+    at = by.get((name, g, w, opp), {})
+    m, ci = mean_ci([(r["wins"] - r["losses"]) / r["games"] for r in at.values()])
+    return m, ci, len(at)
+
+
+def _fmt_net(m: float | None, ci: list | None, n: int) -> str:
+    if m is None:
+        return "no data"
+    iv = f" [{ci[0]:+.3f}, {ci[1]:+.3f}]" if ci else ""
+    return f"mean (wins - losses) / games {m:+.3f}{iv} over {n} seeds"
+
+
+def _claims(design: StudyDesign, stats: dict[str, Any], by: dict) -> list[dict[str, Any]]:
+    """Each of the dissertation's single-seed claims, answered from the seeds."""
+    claims: list[dict[str, Any]] = []
+    final = design.generations
+    opp = "kb" if "kb" in design.opponents else None
+    have = set(design.conditions)
+    if opp is None:
+        return [{"claim": "claims about the knowledge-based controller", "source": "6.2-6.3",
+                 "answer": "kb is not among this study's opponents", "verdict": "not tested"}]
+    for pop in ("population1", "population4"):
+        if pop in have and "test3" in design.worlds:
+            m, ci, n = _net(by, pop, final, "test3", opp)
+            claims.append({"claim": f"{pop}'s best wins more games than kb in test3 (hard)",
+                           "source": "Fig 6.2", "answer": _fmt_net(m, ci, n),
+                           "verdict": _verdict(ci, True)})
+    if "population2" in have:
+        parts, verdicts = [], []
+        for w in design.worlds:
+            m, ci, n = _net(by, "population2", final, w, opp)
+            parts.append(f"{w}: {_fmt_net(m, ci, n)}")
+            verdicts.append(_verdict(ci, False))
+        verdict = ("supported" if all(v == "supported" for v in verdicts) else
+                   "contradicted" if any(v == "contradicted" for v in verdicts) else
+                   "not resolved")
+        claims.append({"claim": "population2's best loses to kb in every test world",
+                       "source": "Fig 6.2", "answer": "; ".join(parts), "verdict": verdict})
+    if "population4" in have and "test3" in design.worlds and len(design.eval_generations) > 2:
+        pts = stats["conditions"]["population4"]["sweep"]["test3"][opp]
+        xs = [p["generation"] for p in pts for _ in p["per_seed"]]
+        ys = [v for p in pts for v in p["per_seed"]]
+        tr = trend(xs, ys)
+        a, b = design.eval_generations[-2], design.eval_generations[-1]
+        at_a, at_b = by.get(("population4", a, "test3", opp), {}), \
+            by.get(("population4", b, "test3", opp), {})
+        common = sorted(set(at_a) & set(at_b))
+        late = paired_test([_share(at_b[s]) - _share(at_a[s]) for s in common])
+        rising = tr["rho"] is not None and tr["rho"] > 0 and tr["p"] < 0.05
+        plateau = late["p"] is not None and late["p"] >= 0.05
+        rho = "-" if tr["rho"] is None else f"{tr['rho']:+.2f} (p = {tr['p']:.3g})"
+        lp = "-" if late["p"] is None else f"{late['difference']:+.3f} (p = {late['p']:.3g})"
+        claims.append({
+            "claim": "population4's win share against kb in test3 rises over evolution, "
+                     f"then levels off by generation {b}",
+            "source": "Fig 6.3",
+            "answer": f"Spearman rho of win share on generation {rho}; change from "
+                      f"generation {a} to {b}: {lp}",
+            "verdict": ("supported" if rising and plateau else
+                        "rise supported, no plateau" if rising else
+                        "not resolved" if tr["rho"] is None else "rise not shown")})
+    if "population4" in have and final <= 25:
+        claims.append({"claim": "population4 left the first training world by generation 25",
+                       "source": "5.4, Fig 5.5", "answer": f"runs of {final} generations",
+                       "verdict": "not testable"})
+    elif "population4" in have:
+        left = stats["conditions"]["population4"]["training"]["left_first_world"]
+        known = [g for g in left if g is not None]
+        claims.append({
+            "claim": "population4 left the first training world by generation 25",
+            "source": "5.4, Fig 5.5",
+            "answer": (f"{sum(g <= 25 for g in known)} of {len(left)} seeds left it by "
+                       f"generation 25 (median {np.median(known):.0f})" if known else
+                       f"none of {len(left)} seeds left it"),
+            "verdict": ("supported" if left and all(g is not None and g <= 25 for g in left)
+                        else "partly" if known else "contradicted" if left else "no data")})
+    return claims
+
+
+def _ci(c: list[float] | None) -> str:
+    return "-" if c is None else f"[{c[0]:.3f}, {c[1]:.3f}]"
+
+
+def _num(v: float | None, fmt: str = ".3f") -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
+    """``STUDY.md``: every number of :func:`study_statistics`, with the figures."""
+    g = stats["final_generation"]
+    lines = [f"# Study `{stats['design']}`", "",
+             f"{len(stats['conditions'])} conditions x {len(stats['seeds'])} seeds, "
+             f"{g} generations each" + ("" if stats["complete"] else
+                                        " (**incomplete**: some units are not done yet)")
+             + ". Win share: wins / games of the best individual (selected by "
+             f"{stats['best_tournaments']} intra-population tournaments, 6.1) against the "
+             "opponent; mean over seeds with a 95 % bootstrap interval; "
+             "every seed's value follows.", ""]
+    lines += [f"## Final generation {g}: win share by condition (Fig 6.2)", "",
+              "| condition | world | opponent | seeds | mean | 95 % CI | per seed |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    for name, c in stats["conditions"].items():
+        for w, by_opp in c["worlds"].items():
+            for opp, r in by_opp.items():
+                seeds = ", ".join(f"{p['win_share']:.2f}" for p in r["per_seed"])
+                lines.append(f"| {name} | {w} | {opp} | {len(r['per_seed'])} | "
+                             f"{_num(r['win_share_mean'])} | {_ci(r['ci95'])} | {seeds} |")
+    d450 = DISSERTATION["fig6_3_gen450_test3"]
+    d50 = DISSERTATION["fig6_3_gen50_test3"]
+    lines += ["", f"Dissertation (one seed): {DISSERTATION['fig6_2']}; population 4's best "
+              f"of generation 450 won {d450['wins']} of 240 games against kb in test3 "
+              f"(share {d450['wins'] / 240:.3f}).", ""]
+    lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("fig6_2")] + [""]
+    lines += ["## Over the course of evolution (Fig 6.3)", "",
+              "| condition | world | opponent | " + " | ".join(
+                  f"gen {p}" for p in _sweep_gens(stats)) + " |",
+              "| --- | --- | --- |" + " --- |" * len(_sweep_gens(stats))]
+    for name, c in stats["conditions"].items():
+        for w, by_opp in c["sweep"].items():
+            for opp, pts in by_opp.items():
+                lines.append(f"| {name} | {w} | {opp} | " + " | ".join(
+                    f"{_num(p['win_share_mean'])} {_ci(p['ci95'])}" for p in pts) + " |")
+    lines += ["", f"Dissertation, population 4 in test3 against kb: generation 50 won "
+              f"{d50['wins']} to kb's {d50['losses']}, generation 450 won {d450['wins']} to "
+              f"{d450['losses']} (drawn as black crosses in the figure).", ""]
+    lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("fig6_3")] + [""]
+    lines += ["## Training (Fig 5.2-5.5)", "",
+              "Wins per tournament in the current training world over generations: median "
+              "and quartiles over seeds.", "",
+              "| condition | seeds | left the first world (per seed) | worlds reached |",
+              "| --- | --- | --- | --- |"]
+    for name, c in stats["conditions"].items():
+        t = c["training"]
+        left = ", ".join("-" if x is None else str(x) for x in t["left_first_world"])
+        lines.append(f"| {name} | {t['seeds']} | {left} | "
+                     f"{', '.join(map(str, t['worlds_reached']))} |")
+    lines += ["", f"Dissertation: {DISSERTATION['chapter5']}.", ""]
+    lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("training")] + [""]
+    lines += ["## The factors of Table 5.3", ""]
+    if stats["tests"]:
+        lines += ["Paired by seed (the runs of one seed share their initial population). "
+                  "Difference: mean difference in win share (incremental minus single world; "
+                  "random minus constant opponent; interaction: the opponent effect in "
+                  "incremental minus in single-world evolution). Effect size: Cohen's d_z. "
+                  "p: two-sided sign-flip permutation test; adjusted: Benjamini-Hochberg "
+                  "over all the tests below.", "",
+                  "| effect | world | opponent | seeds | difference | d_z | p | adjusted p |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        for t in stats["tests"]:
+            lines.append(f"| {t['effect']} | {t['world']} | {t['opponent']} | {t['n']} | "
+                         f"{_num(t['difference'], '+.3f')} | {_num(t['effect_size'], '+.2f')}"
+                         f" | {_num(t['p'], '.3g')} | {_num(t['p_adjusted'], '.3g')} |")
+    else:
+        lines.append("Not tested: the design does not hold the four cells of Table 5.3 (one "
+                     "condition each of single/incremental worlds x constant/random "
+                     "opponents).")
+    lines += ["", "## The dissertation's claims, answered", ""]
+    for c in stats["claims"]:
+        lines.append(f"- **{c['claim']}** ({c['source']}): {c['verdict']}. {c['answer']}.")
+    lines += ["", "Numbers from `evbots study report DIR --json`.", ""]
+    return "\n".join(lines)
+
+
+def _sweep_gens(stats: dict[str, Any]) -> list[int]:
+    for c in stats["conditions"].values():
+        for by_opp in c["sweep"].values():
+            for pts in by_opp.values():
+                return [p["generation"] for p in pts]
+    return []
+
+
+def write_report(out: str | Path, log: Callable[[str], None] | None = None
+                 ) -> dict[str, Any]:
+    """Compute the statistics, draw the figures, write ``DIR/STUDY.md``; return the stats."""
+    from evbots.evolution.checkpoint import atomic_write
+    from evbots.studies.figures import draw_figures
+
+    out = Path(out)
+    stats = study_statistics(out)
+    figures = draw_figures(stats, out / "figures")
+    atomic_write(out / "STUDY.md", study_markdown(stats, figures).encode())
+    if log:
+        log(f"report: {out / 'STUDY.md'} ({len(figures)} figures in {out / 'figures'})")
+    return stats
