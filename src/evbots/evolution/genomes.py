@@ -148,7 +148,7 @@ class NetworkOps:
         from evbots.networks import files
 
         buf = io.BytesIO()
-        np.savez(buf, **files._population_arrays(list(genomes)))
+        np.savez_compressed(buf, **files._population_arrays(list(genomes)))
         return buf.getvalue()
 
     def loads(self, data: bytes) -> list[Any]:

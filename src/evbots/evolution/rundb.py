@@ -16,7 +16,9 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
     ``generation, idx, id, lineage, parent, born, fitness, mode2_fraction, wins, neurons,
     connections``.
 ``best_genomes`` — ``generation, genome``: the fittest genome of every generation
-    (``GenomeOps.dumps([genome])``), for "best of generation g" controllers.
+    (``GenomeOps.dumps([genome])``), for "best of generation g" controllers. An empty
+    ``genome`` means "the same bytes as the generation before" (the elite stayed the best;
+    stored once, see :meth:`RunDB.best_genome`).
 """
 
 from __future__ import annotations
@@ -127,6 +129,8 @@ class RunDB:
         """Insert one generation's rows in one transaction."""
         gcols = [n for n, _ in GENERATION_COLUMNS]
         icols = [n for n, _ in INDIVIDUAL_COLUMNS]
+        before = self.best_genome(row["generation"] - 1)
+        stored = b"" if before is not None and before[1] == best_genome else best_genome
         with self._transaction():
             self.conn.execute(
                 f"INSERT INTO generations ({', '.join(gcols)}) VALUES "
@@ -136,7 +140,7 @@ class RunDB:
                 f"({', '.join('?' * len(icols))})",
                 [[ind[c] for c in icols] for ind in individuals])
             self.conn.execute("INSERT INTO best_genomes VALUES (?, ?)",
-                              (row["generation"], best_genome))
+                              (row["generation"], stored))
 
     def truncate(self, generation: int) -> int:
         """Delete every row of ``generation`` and later; return how many generations."""
@@ -178,9 +182,15 @@ class RunDB:
     def best_genome(self, generation: int | None = None) -> tuple[int, bytes] | None:
         """(generation, serialised genome) of the given or the last generation."""
         if generation is None:
-            row = self.conn.execute("SELECT generation, genome FROM best_genomes "
-                                    "ORDER BY generation DESC LIMIT 1").fetchone()
-        else:
-            row = self.conn.execute("SELECT generation, genome FROM best_genomes "
-                                    "WHERE generation = ?", (generation,)).fetchone()
-        return None if row is None else (int(row[0]), bytes(row[1]))
+            generation = self.conn.execute("SELECT MAX(generation) FROM best_genomes"
+                                           ).fetchone()[0]
+            if generation is None:
+                return None
+        elif self.conn.execute("SELECT 1 FROM best_genomes WHERE generation = ?",
+                               (generation,)).fetchone() is None:
+            return None
+        # an empty blob repeats the generation before: the last non-empty one up to here
+        row = self.conn.execute("SELECT genome FROM best_genomes WHERE generation <= ? "
+                                "AND length(genome) > 0 ORDER BY generation DESC LIMIT 1",
+                                (generation,)).fetchone()
+        return None if row is None else (int(generation), bytes(row[0]))

@@ -2,8 +2,9 @@
 
 Both are specified in ``docs/file-formats-networks.md``. In short:
 
-* **Binary population** (any extension, ``.evnet`` by convention): an uncompressed ZIP
-  archive of NumPy ``.npy`` arrays (``numpy.savez``), loaded with ``allow_pickle=False``.
+* **Binary population** (any extension, ``.evnet`` by convention): a ZIP archive of NumPy
+  ``.npy`` arrays, written deflate-compressed (``numpy.savez_compressed``; stored archives of
+  ``numpy.savez`` read as well), loaded with ``allow_pickle=False``.
   ``magic`` (the bytes ``EVBOTS-NETPOP``) and ``version`` (1) come first; the networks are
   stored sparsely (CSR: per-neuron connection counts, sources, weights).
 * **JSON controller** (``.json``): one network, one object per non-input neuron listing its
@@ -137,7 +138,7 @@ def save_population(path: str | os.PathLike[str], networks: Sequence[Network]) -
     if len(networks) == 0:
         raise NetworkError("cannot save an empty population")
     buf = io.BytesIO()
-    np.savez(buf, **_population_arrays(networks))
+    np.savez_compressed(buf, **_population_arrays(networks))
     _atomic_write(path, buf.getvalue())
 
 
