@@ -18,6 +18,11 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
+``study``
+    Runs per hour of a study's run units (:func:`evbots.studies.units.run_chunk`) on the
+    local executor with one worker and with every core: short runs at the dissertation's
+    sizes (``population1``, 40 individuals, 220 steps, 3 generations), two per worker,
+    after each worker has loaded the compiled kernels; ``scaling`` is their ratio.
 
 Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers.
 """
@@ -182,8 +187,47 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
             "result": report["worlds"]["test3"]}
 
 
+def _warm_worker(seconds: float) -> int:
+    """Load the compiled engine in a worker (and hold it, so every worker gets one)."""
+    import os
+
+    from evbots.evaluation.tournament import evaluate
+    from evbots.networks.initial import initial_network
+
+    evaluate(initial_network(np.random.default_rng(0)), against="idle", worlds=("test1",),
+             pairs=1, max_steps=5)
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def bench_study(generations: int = 3, runs_per_worker: int = 2,
+                workers: int | None = None) -> dict[str, Any]:
+    """Runs per hour with one local worker and with all (``workers``, default: cores)."""
+    from evbots.evolution.config import preset
+    from evbots.studies.executors import LocalExecutor, default_workers
+    from evbots.studies.units import run_chunk
+
+    all_workers = workers or default_workers()
+    out: dict[str, Any] = {"generations": generations, "population": 40,
+                           "runs_per_worker": runs_per_worker, "workers": all_workers}
+    for label, w in (("1_worker", 1), ("all_workers", all_workers)):
+        with LocalExecutor(w) as ex:
+            for h in [ex.submit(_warm_worker, 2.0) for _ in range(w)]:
+                ex.result(h)
+            t0 = time.perf_counter()
+            handles = [ex.submit(run_chunk, preset("population1").model_copy(
+                update={"seed": k + 1, "generations": generations}).to_json(),
+                generations, {}, []) for k in range(runs_per_worker * w)]
+            for h in handles:
+                ex.result(h)
+            seconds = time.perf_counter() - t0
+        out[f"runs_per_hour_{label}"] = runs_per_worker * w * 3600.0 / seconds
+    out["scaling"] = out["runs_per_hour_all_workers"] / out["runs_per_hour_1_worker"]
+    return out
+
+
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "evaluation": bench_evaluation}
+            "evaluation": bench_evaluation, "study": bench_study}
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:

@@ -47,3 +47,19 @@ def study_rows(out: Path) -> list[dict]:
 
     with StudyDB(out / "study.sqlite") as db:
         return db.rows()
+
+
+def clock_free_db_bytes(db_path: Path, scratch: Path) -> bytes:
+    """The bytes of a copy of a run database with the wall-clock column zeroed and the
+    file vacuumed: equal for runs that differ only in timing."""
+    import shutil
+    import sqlite3
+
+    scratch.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(db_path, scratch)
+    con = sqlite3.connect(scratch)
+    con.execute("UPDATE generations SET seconds = 0")
+    con.commit()
+    con.execute("VACUUM")
+    con.close()
+    return scratch.read_bytes()

@@ -1,4 +1,4 @@
-"""``evbots reproduce --quick`` and ``evbots demo`` end to end, scaled down (issue 5)."""
+"""``evbots reproduce --quick`` and ``evbots demo`` end to end, scaled down (issues 5, 10)."""
 
 from __future__ import annotations
 
@@ -13,27 +13,31 @@ runner = CliRunner()
 
 
 @pytest.mark.slow
-def test_reproduce_quick_writes_report_summary_and_figures(tmp_path):
+def test_reproduce_quick_is_a_study_with_statistics_report_and_figures(tmp_path):
     out = tmp_path / "study"
-    res = runner.invoke(app, ["reproduce", "--out", str(out), "--quick", "--json"])
+    res = runner.invoke(app, ["reproduce", "--out", str(out), "--quick", "--seeds", "2",
+                              "--executor", "serial", "--json"])
     assert res.exit_code == 0, res.output
-    summary = json.loads(res.stdout)
-    assert set(summary["populations"]) == {"population1", "population2", "population3",
-                                           "population4"}
-    for pop in summary["populations"].values():
-        for world in ("test1", "test2", "test3"):
-            r = pop["against_kb"][world]
-            assert r["games"] == 6 and r["wins"] + r["losses"] + r["draws"] == 6
-    assert summary["sweep"]["fig6_3"]["generations"][-1] == 6
-    report = (out / "REPORT.md").read_text()
-    assert "103 to 89" in report and "| population4 |" in report
-    for fig in ("figures/fig6_2.png", "figures/population4/training.png",
-                "figures/population4/fig6_3_sweep.png", "figures/population4/fig6_4_final.png"):
+    stats = json.loads(res.stdout)
+    assert set(stats["conditions"]) == {"population1", "population2", "population3",
+                                        "population4"}
+    for cond in stats["conditions"].values():
+        assert cond["seeds"] == 2
+        for world in ("test1", "test3"):
+            per_seed = cond["worlds"][world]["kb"]["per_seed"]
+            assert [p["games"] for p in per_seed] == [4, 4]
+    assert len(stats["tests"]) == 3 * 2  # three effects in two worlds against kb
+    report = (out / "STUDY.md").read_text()
+    assert "103 of 240" in report and "| population4 | test3 | kb | 2 |" in report
+    for fig in ("figures/fig6_2_kb.png", "figures/fig6_3_kb.png", "figures/training.png"):
         assert (out / fig).read_bytes()[:4] == b"\x89PNG", fig
-    # All four conditions start from one identical initial population (5.3.3).
-    snaps = {(out / p / "populations" / "gen_0000.bin").read_bytes()
-             for p in summary["populations"]}
+    # All four conditions of one seed start from one identical initial population (5.3.3).
+    snaps = {(out / "runs" / p / "seed_1" / "populations" / "gen_0000.bin").read_bytes()
+             for p in stats["conditions"]}
     assert len(snaps) == 1
+    # Started again with other seeds: another design, refused, nothing touched.
+    again = runner.invoke(app, ["reproduce", "--out", str(out), "--quick", "--seeds", "3"])
+    assert again.exit_code == 2 and "different study design" in again.stderr
 
 
 @pytest.mark.slow

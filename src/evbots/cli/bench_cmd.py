@@ -13,7 +13,7 @@ def bench(
     json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
     only: str = typer.Option("", "--only",
                              help="Comma-separated sections (sim, network, generation, "
-                                  "evaluation); default all."),
+                                  "evaluation, study); default all."),
 ) -> None:
     """Benchmark sensing, motion, networks, a generation and an evaluation tournament."""
     from evbots.bench import SECTIONS, run_bench

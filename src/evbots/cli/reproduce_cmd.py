@@ -1,4 +1,7 @@
-"""``evbots reproduce``: chapters 5 and 6 of the dissertation, end to end."""
+"""``evbots reproduce``: chapters 5 and 6 of the dissertation, as a multi-seed study.
+
+A front end on ``evbots study run nelson2003`` (see ``docs/studies.md``).
+"""
 
 from __future__ import annotations
 
@@ -11,23 +14,28 @@ from evbots.cli.errors import fail, user_errors
 
 
 def reproduce(
-    out: Path = typer.Option(..., "--out", help="Output directory (new, or a previous "
-                             "reproduction to continue)."),
-    quick: bool = typer.Option(False, "--quick", help="A scaled-down version (for tests)."),
-    workers: int = typer.Option(2, "--workers", min=1, help="Evolutions run at once."),
-    json_out: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    out: Path = typer.Option(..., "--out", help="Study directory (new, or a previous "
+                             "reproduction with the same seeds to continue)."),
+    seeds: int | None = typer.Option(None, "--seeds", min=1, max=1000,
+                                     help="Seeds per condition (default 10; --quick: 2)."),
+    quick: bool = typer.Option(False, "--quick", help="The small 'quick' design (for "
+                               "tests; its numbers mean nothing)."),
+    executor: str = typer.Option("local", "--executor", help="local, ray or serial."),
+    workers: int | None = typer.Option(None, "--workers", min=1,
+                                       help="Units at once (default: cores)."),
+    address: str | None = typer.Option(None, "--address", help="Ray cluster to join."),
+    json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
 ) -> None:
-    """Evolve the four populations, pick bests, run Fig 6.2-6.4, write REPORT.md."""
-    from dataclasses import replace
-
-    from evbots.study import StudyPlan
-    from evbots.study import reproduce as run
+    """Evolve the four populations of Table 5.3 from many seeds, evaluate Fig 6.2-6.3
+    against kb, and write STUDY.md with across-seed statistics."""
+    from evbots.studies.executors import make_executor
+    from evbots.studies.reproduce import reproduce as run
 
     if out.exists() and not out.is_dir():
         raise fail(f"--out {out}: exists and is not a directory")
-    plan = StudyPlan.quick() if quick else StudyPlan()
-    plan = replace(plan, workers=workers)
     with user_errors():
-        summary = run(out, plan, log=(lambda s: None) if json_out else typer.echo)
+        with make_executor(executor, workers, address) as ex:
+            stats = run(out, seeds=seeds, quick=quick, executor=ex, progress=not json_out,
+                        log=None if json_out else typer.echo)
     if json_out:
-        typer.echo(json.dumps(summary, default=str))
+        typer.echo(json.dumps(stats))

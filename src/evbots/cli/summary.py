@@ -36,6 +36,13 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
                       "unevolved network vs kb in test3; target 5 s")
+    if "study" in report:
+        st = report["study"]
+        table.add_row("study runs per hour", f"{st['runs_per_hour_1_worker']:,.0f} (1 worker)",
+                      f"{st['runs_per_hour_all_workers']:,.0f} ({st['workers']} workers)",
+                      f"{st['scaling']:.2f}x",
+                      f"{st['generations']}-generation runs, population 40; target 1.7x "
+                      "on 2 workers")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")

@@ -123,6 +123,23 @@ def _ray_call(fn: Callable[..., Any], *args: Any) -> Any:
     return fn(*args)
 
 
+def _check_reachable(address: str, timeout: float = 5.0) -> None:
+    """A TCP connection to ``host:port`` (``ray://host:port``) opens within ``timeout``;
+    Ray itself retries an unreachable address for minutes."""
+    import socket
+
+    hostport = address.split("://", 1)[-1]
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        raise ExecutorError(f"--address {address}: expected HOST:PORT (or ray://HOST:PORT)")
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise ExecutorError(f"--address {address}: Ray cluster unreachable "
+                            f"({exc.strerror or exc})") from None
+
+
 class RayExecutor(Executor):
     """Ray tasks (one CPU each). ``address``: join that cluster; None: start a local Ray
     (or use the one already initialised in this process)."""
@@ -133,6 +150,8 @@ class RayExecutor(Executor):
         self.ray = ray
         self._started = False
         if not ray.is_initialized():
+            if address and address != "auto":
+                _check_reachable(address)
             try:
                 ray.init(address=address, include_dashboard=False, log_to_driver=False,
                          configure_logging=False,

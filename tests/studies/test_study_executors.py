@@ -1,0 +1,90 @@
+"""The executor never changes a number: serial, local process pool and Ray write the same
+study (tests with a local ``ray.init(num_cpus=2)``)."""
+
+from __future__ import annotations
+
+import pytest
+from study_data import (
+    clock_free_db_bytes,
+    run_db_rows,
+    run_dir_files,
+    study_rows,
+    tiny_design_dict,
+)
+from typer.testing import CliRunner
+
+from evbots.cli.main import app
+from evbots.studies.design import design_from_dict
+from evbots.studies.executors import LocalExecutor, SerialExecutor
+from evbots.studies.run import run_study
+
+runner = CliRunner()
+
+
+def _design():
+    return design_from_dict(tiny_design_dict(conditions={"single": {"preset": "population1"}},
+                                             seeds=[1, 2]))
+
+
+def _same_study(a, b, scratch):
+    assert run_dir_files(a) == run_dir_files(b)
+    assert run_db_rows(a) == run_db_rows(b)
+    assert study_rows(a) == study_rows(b)
+    for db in sorted(a.glob("runs/*/*/run.sqlite")):
+        rel = db.relative_to(a)
+        assert clock_free_db_bytes(db, scratch / "a" / rel) == \
+            clock_free_db_bytes(b / rel, scratch / "b" / rel)
+
+
+@pytest.mark.slow
+def test_local_process_pool_writes_the_same_study_as_serial(tmp_path):
+    d = _design()
+    run_study(d, tmp_path / "serial", SerialExecutor(), progress=False, report=False)
+    with LocalExecutor(2) as ex:
+        st = run_study(d, tmp_path / "local", ex, progress=False, report=False)
+    assert st.complete
+    _same_study(tmp_path / "serial", tmp_path / "local", tmp_path / "scratch")
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
+             configure_logging=False)
+    yield ray
+    ray.shutdown()
+
+
+@pytest.mark.slow
+def test_ray_writes_the_same_study_as_the_local_pool(tmp_path, local_ray):
+    from evbots.studies.executors import RayExecutor
+
+    d = _design()
+    with LocalExecutor(2) as ex:
+        run_study(d, tmp_path / "local", ex, progress=False, report=False)
+    ray_ex = RayExecutor()
+    assert ray_ex.workers == 2
+    st = run_study(d, tmp_path / "ray", ray_ex, progress=False, report=False)
+    assert st.complete and st.units == 2 * 2 + 2 * 2
+    _same_study(tmp_path / "local", tmp_path / "ray", tmp_path / "scratch")
+
+
+@pytest.mark.slow
+def test_an_unreachable_ray_address_is_one_line_exit_2(tmp_path):
+    out = tmp_path / "o"
+    res = runner.invoke(app, ["study", "run", "quick", "--out", str(out), "--executor", "ray",
+                              "--address", "127.0.0.1:1"])
+    assert res.exit_code == 2
+    assert "127.0.0.1:1: Ray cluster unreachable" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and not out.exists()
+
+
+@pytest.mark.slow
+def test_bench_study_section_reports_runs_per_hour_for_one_and_all_workers():
+    from evbots.bench import SECTIONS, bench_study
+
+    assert SECTIONS["study"] is bench_study
+    r = bench_study(generations=1, runs_per_worker=1, workers=2)
+    assert r["runs_per_hour_1_worker"] > 0 and r["runs_per_hour_all_workers"] > 0
+    assert r["scaling"] == pytest.approx(r["runs_per_hour_all_workers"]
+                                         / r["runs_per_hour_1_worker"])
