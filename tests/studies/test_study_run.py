@@ -121,3 +121,38 @@ def test_cli_bad_design_unknown_builtin_opponent_and_address_are_one_line_exit_2
                               "--executor", "serial"])
     assert res.exit_code == 2 and "no-such-controller" in res.stderr
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_a_study_killed_by_sigkill_mid_write_resumes_to_the_same_files(tiny, tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    whole = tmp_path / "whole"
+    _run(tiny, whole)
+    design_file = tmp_path / "tiny.toml"
+    design_file.write_text(design_toml(tiny))
+    out = tmp_path / "killed"
+    env = dict(os.environ, EVBOTS_TEST_PAUSE_IN_WRITE="0.3", NUMBA_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "study", "run",
+                             str(design_file), "--out", str(out), "--executor", "serial",
+                             "--quiet"], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    # kill while the second run's first chunk is being written (the pause holds each
+    # atomic write open between its temporary file and the rename)
+    target = out / "runs" / "single" / "seed_2"
+    deadline = time.monotonic() + 600
+    while time.monotonic() < deadline and not any(target.glob(".*.tmp-*")):
+        assert proc.poll() is None, "the study ended before it could be killed"
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert any(target.glob(".*.tmp-*"))
+    final = _run(tiny, out)
+    assert final.complete
+    assert run_dir_files(out) == run_dir_files(whole)
+    assert run_db_rows(out) == run_db_rows(whole)
+    assert study_rows(out) == study_rows(whole)

@@ -149,9 +149,9 @@ class RayExecutor(Executor):
 
         self.ray = ray
         self._started = False
+        if address and address != "auto":
+            _check_reachable(address)
         if not ray.is_initialized():
-            if address and address != "auto":
-                _check_reachable(address)
             try:
                 ray.init(address=address, include_dashboard=False, log_to_driver=False,
                          configure_logging=False,

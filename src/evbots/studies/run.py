@@ -133,12 +133,17 @@ class StudyStatus:
 
 
 def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
+    from evbots.evolution.checkpoint import remove_temporaries
     from evbots.evolution.config import load_config
 
+    remove_temporaries(out)  # left by a study killed in the middle of a write
     runs = []
     for c, s in design.runs():
         cfg = design.run_config(c, s)
         d = run_dir_of(out, c, s)
+        for sub in (d, d / "populations", d / "best"):
+            if sub.is_dir():
+                remove_temporaries(sub)
         if (d / "config.json").is_file():
             if load_config(d / "config.json") != cfg:
                 raise StudyError(f"{d}: its config.json is not the design's configuration "
