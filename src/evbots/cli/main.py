@@ -16,6 +16,7 @@ from evbots.cli import (
     drive_cmd,
     evaluate_cmd,
     evolve_cmd,
+    league_cmd,
     net_cmd,
     play_cmd,
     plot_cmd,
@@ -61,6 +62,7 @@ app.add_typer(study_cmd.app, name="study")
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
+app.add_typer(league_cmd.app, name="league")
 
 
 def main() -> None:

@@ -43,6 +43,11 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
                       f"{st['scaling']:.2f}x",
                       f"{st['generations']}-generation runs, population 40; target 1.7x "
                       "on 2 workers")
+    if "league" in report:
+        lg = report["league"]
+        table.add_row("league play (games/min)", "", f"{lg['games_per_minute']:,.0f}", "",
+                      f"{lg['games']} games, {lg['entrants']} entrants, 3 test worlds, "
+                      f"{lg['max_steps']} steps")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
