@@ -16,21 +16,24 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
     ``generation, idx, id, lineage, parent, born, fitness, mode2_fraction, wins, neurons,
     connections``.
 ``best_genomes`` — ``generation, genome``: the fittest genome of every generation
-    (``GenomeOps.dumps([genome])``), for "best of generation g" controllers. An empty
-    ``genome`` means "the same bytes as the generation before" (the elite stayed the best;
-    stored once, see :meth:`RunDB.best_genome`).
+    (``GenomeOps.dumps([genome])``), for "best of generation g" controllers. A genome
+    that was already the best of an earlier generation (the elite stayed or became the
+    best again: the same ``best_id``, the same bytes) is stored once; later rows hold the
+    reference ``b"EVBOTS-SAME" + u32 generation`` of its first row instead
+    (:data:`SAME_AS`, resolved by :meth:`RunDB.best_genome`).
 """
 
 from __future__ import annotations
 
 import json
 import sqlite3
+import struct
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "GENERATION_COLUMNS"]
+__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "GENERATION_COLUMNS", "SAME_AS"]
 
 DB_NAME = "run.sqlite"
 #: Columns that measure wall-clock time (excluded when comparing runs).
@@ -72,6 +75,8 @@ INDIVIDUAL_COLUMNS: tuple[tuple[str, str], ...] = (
     ("connections", "INTEGER NOT NULL"),
 )
 _TABLES = ("generations", "individuals", "best_genomes")
+#: Prefix of a ``best_genomes`` row that refers to an earlier row holding the same bytes.
+SAME_AS = b"EVBOTS-SAME"
 
 
 def _create_sql() -> list[str]:
@@ -129,8 +134,8 @@ class RunDB:
         """Insert one generation's rows in one transaction."""
         gcols = [n for n, _ in GENERATION_COLUMNS]
         icols = [n for n, _ in INDIVIDUAL_COLUMNS]
-        before = self.best_genome(row["generation"] - 1)
-        stored = b"" if before is not None and before[1] == best_genome else best_genome
+        first = self._first_row_of(int(row["best_id"]), int(row["generation"]), best_genome)
+        stored = best_genome if first is None else SAME_AS + struct.pack("<I", first)
         with self._transaction():
             self.conn.execute(
                 f"INSERT INTO generations ({', '.join(gcols)}) VALUES "
@@ -179,18 +184,32 @@ class RunDB:
         cur = self.conn.execute(sql + " ORDER BY generation, idx", args)
         return [dict(zip(cols, v, strict=True)) for v in cur]
 
+    def _first_row_of(self, best_id: int, generation: int, genome: bytes) -> int | None:
+        """The earlier generation whose best had this id and holds these very bytes."""
+        row = self.conn.execute(
+            "SELECT b.generation, b.genome FROM generations g JOIN best_genomes b "
+            "ON b.generation = g.generation WHERE g.best_id = ? AND g.generation < ? "
+            "AND substr(b.genome, 1, ?) != ? ORDER BY b.generation LIMIT 1",
+            (best_id, generation, len(SAME_AS), SAME_AS)).fetchone()
+        return int(row[0]) if row is not None and bytes(row[1]) == genome else None
+
     def best_genome(self, generation: int | None = None) -> tuple[int, bytes] | None:
         """(generation, serialised genome) of the given or the last generation."""
         if generation is None:
-            generation = self.conn.execute("SELECT MAX(generation) FROM best_genomes"
-                                           ).fetchone()[0]
-            if generation is None:
-                return None
-        elif self.conn.execute("SELECT 1 FROM best_genomes WHERE generation = ?",
-                               (generation,)).fetchone() is None:
+            row = self.conn.execute("SELECT generation, genome FROM best_genomes "
+                                    "ORDER BY generation DESC LIMIT 1").fetchone()
+        else:
+            row = self.conn.execute("SELECT generation, genome FROM best_genomes "
+                                    "WHERE generation = ?", (generation,)).fetchone()
+        if row is None:
             return None
-        # an empty blob repeats the generation before: the last non-empty one up to here
-        row = self.conn.execute("SELECT genome FROM best_genomes WHERE generation <= ? "
-                                "AND length(genome) > 0 ORDER BY generation DESC LIMIT 1",
-                                (generation,)).fetchone()
-        return None if row is None else (int(generation), bytes(row[0]))
+        data = bytes(row[1])
+        if data.startswith(SAME_AS):
+            (first,) = struct.unpack_from("<I", data, len(SAME_AS))
+            ref = self.conn.execute("SELECT genome FROM best_genomes WHERE generation = ?",
+                                    (first,)).fetchone()
+            if ref is None:
+                raise ValueError(f"{self.path}: best genome of generation {row[0]} refers "
+                                 f"to generation {first}, which has none")
+            data = bytes(ref[0])
+        return int(row[0]), data
