@@ -33,3 +33,19 @@ def test_a_repeated_best_is_stored_as_a_reference_and_read_back_whole(tmp_path):
         assert db.best_genome(3) == (3, b) and db.best_genome(1) == (1, a)
         assert bytes(db.conn.execute("SELECT genome FROM best_genomes WHERE generation = 3"
                                      ).fetchone()[0]) == ref[1]
+
+
+def test_an_empty_best_row_of_an_earlier_evbots_reads_as_the_generation_before(tmp_path):
+    a = b"A" * 50
+    with RunDB(tmp_path / "run.sqlite", create=True) as db:
+        db.write_generation(_row(0, 1), [], a)
+        db.write_generation(_row(1, 2), [], b"B" * 50)
+        db.write_generation(_row(2, 2), [], b"B" * 50)  # a reference to generation 1
+        db.conn.execute("INSERT INTO generations (generation, world, world_index, "
+                        "world_changed, fitness_best, fitness_mean, fitness_worst, wins, "
+                        "wins_total, wins_rolling, mode2_share, neurons_mean, "
+                        "connections_mean, neuron_age_mean, distinct_lineages, "
+                        "mutations_total, mutations, best_id, best_lineage, seconds) VALUES "
+                        "(3, 'train1', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, '{}', 2, 0, 0)")
+        db.conn.execute("INSERT INTO best_genomes VALUES (3, ?)", (b"",))
+        assert db.best_genome(3) == (3, b"B" * 50)

@@ -227,7 +227,8 @@ class RunDB:
         row = self.conn.execute(
             "SELECT b.generation, b.genome FROM generations g JOIN best_genomes b "
             "ON b.generation = g.generation WHERE g.best_id = ? AND g.generation < ? "
-            "AND substr(b.genome, 1, ?) != ? ORDER BY b.generation LIMIT 1",
+            "AND length(b.genome) > 0 AND substr(b.genome, 1, ?) != ? "
+            "ORDER BY b.generation LIMIT 1",
             (best_id, generation, len(SAME_AS), SAME_AS)).fetchone()
         return int(row[0]) if row is not None and bytes(row[1]) == genome else None
 
@@ -242,6 +243,11 @@ class RunDB:
         if row is None:
             return None
         data = bytes(row[1])
+        if not data:  # written by an earlier evbots: "as the generation before"
+            prev = self.conn.execute("SELECT genome FROM best_genomes WHERE generation < ? "
+                                     "AND length(genome) > 0 ORDER BY generation DESC "
+                                     "LIMIT 1", (row[0],)).fetchone()
+            data = b"" if prev is None else bytes(prev[0])
         if data.startswith(SAME_AS):
             (first,) = struct.unpack_from("<I", data, len(SAME_AS))
             ref = self.conn.execute("SELECT genome FROM best_genomes WHERE generation = ?",
