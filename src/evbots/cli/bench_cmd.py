@@ -13,7 +13,7 @@ def bench(
     json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
     only: str = typer.Option("", "--only",
                              help="Comma-separated sections (sim, network, generation, "
-                                  "evaluation, league, envs); default all."),
+                                  "evaluation, study, league, envs); default all."),
 ) -> None:
     """Benchmark sensing, motion, networks, a generation, an evaluation tournament and the
     vector environment."""
