@@ -98,3 +98,12 @@ def test_shares_agree_with_the_engines_own_per_team_measures() -> None:
                                                           weights=weight))
     assert d["max_abs_command"] == res.max_abs_command[mine].max()
     assert d["out_of_range_share"] > 0.5  # an unevolved network's commands are mostly out
+
+
+def test_a_network_with_nan_commands_is_diagnosed_as_always_out_of_range():
+    from evbots.evaluation.diagnose import diagnose
+    from nan_network import nan_network
+
+    d = diagnose(nan_network(), against="idle", world="train1", games=2, max_steps=8)
+    assert d["max_abs_command"] == float("inf")
+    assert d["out_of_range_share"] == 1.0

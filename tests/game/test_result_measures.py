@@ -12,6 +12,7 @@ from evbots.game.engine import play_matches
 from evbots.game.types import GameResults, GameResultsError
 from evbots.networks.initial import initial_network
 from evbots.worlds import load_world, random_placement
+from nan_network import nan_network
 
 
 @pytest.mark.parametrize("backend,steps", [("fast", 220), ("reference", 25)])
@@ -51,32 +52,11 @@ def test_an_engine_may_leave_the_new_measures_out_and_bad_values_are_refused():
         GameResults(**base, max_abs_command=np.full((1, 2), np.nan))
 
 
-def _nan_network():
-    """150 inputs; two linear units that overflow to inf (bias 1e308, self-feedback 10);
-    outputs A - B (inf - inf = NaN) and A."""
-    from evbots.networks.genome import INPUT, LINEAR, Network
-
-    n_in, n = 150, 154
-    types = np.full(n, LINEAR, dtype=np.int8)
-    types[:n_in] = INPUT
-    mask = np.zeros((n, n + 1), dtype=bool)
-    w = np.zeros((n, n + 1))
-    for a in (150, 151):
-        mask[a, a], w[a, a] = True, 10.0
-        mask[a, n], w[a, n] = True, 1e308
-    mask[152, 150], w[152, 150] = True, 1.0
-    mask[152, 151], w[152, 151] = True, -1.0
-    mask[153, 150], w[153, 150] = True, 1.0
-    return Network(n_inputs=n_in, types=types, delays=np.zeros(n, np.int8),
-                   outputs=np.array([152, 153]), birth=np.zeros(n, np.int32), weights=w,
-                   mask=mask, tau_max=5)
-
-
 @pytest.mark.parametrize("backend", ["fast", "reference"])
 def test_a_nan_command_counts_as_the_worst_out_of_range_command(backend):
     world = load_world("train7")
     p = random_placement(world, np.random.default_rng(3))
-    ctrls = [_nan_network(), get_controller("idle")]
+    ctrls = [nan_network(), get_controller("idle")]
     out = play_matches(world, p.robots[None], p.goals[None], ctrls,
                        np.array([0]), np.array([1]), 6, np.zeros(1, np.uint64),
                        record=True, backend=backend)

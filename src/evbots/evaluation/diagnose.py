@@ -102,10 +102,12 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
         alive = np.arange(max_steps)[None, :] < res.steps[:, None]
         mask = alive[:, :, None] & focal_robots[a:b, None, :]  # (g, T, 4)
         robot_steps += int(mask.sum())
-        oor += int(((np.abs(rec.commands) > 1.0).any(axis=3) & mask).sum())
+        # as in the engine, a NaN command counts as the worst out-of-range command
+        magnitude = np.where(np.isnan(rec.commands), np.inf, np.abs(rec.commands))
+        oor += int(((magnitude > 1.0).any(axis=3) & mask).sum())
         blocked += int((rec.blocked & mask).sum())
         if mask.any():
-            max_abs = max(max_abs, float(np.abs(rec.commands[mask]).max()))
+            max_abs = max(max_abs, float(magnitude[mask].max()))
         blind_cmd = replay_commands(controllers, red[a:b], green[a:b], seeds[a:b],
                                     res.steps, max_steps, None, backend=backend)
         changed += changed_robot_steps(rec.commands, blind_cmd, res.steps,
