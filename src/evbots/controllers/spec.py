@@ -31,7 +31,10 @@ from evbots.controllers.registry import CONTROLLERS
 from evbots.controllers.user import load_user_controller, parse_python_spec
 
 __all__ = ["ControllerSpec", "SpecKind", "parse_controller", "resolve_run_controller",
-           "load_controller"]
+           "load_controller", "check_inputs", "ROBOT_INPUTS"]
+
+#: Inputs a robot's controller receives (5 readings x 30 sensor groups, 4.3, docs/sensors.md).
+ROBOT_INPUTS = 150
 
 SpecKind = Literal["named", "python", "genome", "run"]
 
@@ -73,8 +76,23 @@ class ControllerSpec:
             return load_user_controller(self.text)
         assert self.path is not None
         if self.kind == "genome":
-            return _load_genome(self.path, self.index)
-        return resolve_run_controller(self.path, self.generation)
+            return check_inputs(_load_genome(self.path, self.index), self.text)
+        return check_inputs(resolve_run_controller(self.path, self.generation), self.text)
+
+
+def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> Any:
+    """``controller`` if it takes the robot's ``n_inputs`` inputs; else ControllerError.
+
+    A network with more or fewer input neurons than the robot has sensor readings would
+    make the compiled kernel read past the input array (4.3: 150 inputs), so every network
+    is checked here, when it is resolved for the engine, with one line naming ``source``.
+    """
+    from evbots.networks.genome import Network
+
+    if isinstance(controller, Network) and controller.n_inputs != n_inputs:
+        raise ControllerError(f"{source}: the network has {controller.n_inputs} inputs but "
+                              f"a robot has {n_inputs} sensor inputs (4.3)")
+    return controller
 
 
 def _int_suffix(spec: str, sep: str) -> tuple[str, int] | None:

@@ -59,6 +59,11 @@ class Thinkers:
         self.commands = np.zeros((self.g, self.r, 2))
         # Neural controllers.
         net_ids = [i for i, c in enumerate(controllers) if isinstance(c, Network)]
+        n_in = 5 * params.n_groups
+        for i in net_ids:  # the compiled kernels trust the input count: check it once here
+            if controllers[i].n_inputs != n_in:
+                raise ValueError(f"controller {i}: a network with {controllers[i].n_inputs} "
+                                 f"inputs cannot drive a robot with {n_in} sensor inputs")
         self.packed = None
         self.ref_nets: list[tuple[int, Network, np.ndarray]] = []
         if reference:
