@@ -27,13 +27,14 @@ from evbots.cli import (
 from evbots.cli.errors import register_user_error
 from evbots.controllers.errors import ControllerError
 from evbots.evolution.config import ConfigError
+from evbots.evolution.lock import LockError
 from evbots.evolution.run import RunError
 from evbots.networks.genome import NetworkError
 from evbots.simulation.scene import SceneError
 from evbots.worlds import PlacementError, WorldError
 
 register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
-                    NetworkError, SceneError)
+                    NetworkError, SceneError, LockError)
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)

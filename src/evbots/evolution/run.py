@@ -45,6 +45,7 @@ from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fit
 from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, advance
+from evbots.evolution.lock import LOCK_NAME, write_lock
 from evbots.evolution.reporters import (
     CheckpointReporter,
     DBReporter,
@@ -310,23 +311,48 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
 
     Raises:
         RunError: ``out_dir`` exists and is not empty, or a world cannot be loaded.
+        LockError: another process is writing ``out_dir`` (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
-    if run_dir.is_dir():  # a start killed while writing config.json left only a temp file
-        remove_temporaries(run_dir)
-    if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
+    if run_dir.exists() and not run_dir.is_dir():
+        raise RunError(f"{run_dir}: a file is in the way (the run needs a new directory)")
+    if run_dir.is_dir() and _has_files(run_dir):
         raise RunError(f"{run_dir}: already exists and is not empty; refusing to overwrite "
                        "it (use resume to continue a run)")
     loader = world_loader or _default_world_loader
     _check_worlds(config, loader)
     ops = genome_ops or genome_ops_for(config)
     state = Evolution.initial_state(config, ops)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write(run_dir / CONFIG_NAME,
-                 (json.dumps(config.to_json(), indent=2) + "\n").encode())
-    evo = Evolution(config, ops, state, loader)
-    target = config.generations if generations is None else generations
-    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+    _make_dir(run_dir)
+    with write_lock(run_dir, "run"):
+        # checked again under the lock: two starts into one new directory both passed
+        # the check above, only the one holding the lock may go on
+        remove_temporaries(run_dir)  # a start killed while writing config.json
+        if _has_files(run_dir):
+            raise RunError(f"{run_dir}: already exists and is not empty; refusing to "
+                           "overwrite it (use resume to continue a run)")
+        atomic_write(run_dir / CONFIG_NAME,
+                     (json.dumps(config.to_json(), indent=2) + "\n").encode())
+        evo = Evolution(config, ops, state, loader)
+        target = config.generations if generations is None else generations
+        return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+
+
+def _has_files(run_dir: Path) -> bool:
+    """Whether ``run_dir`` holds anything but the lock file and killed writes' temporaries."""
+    return any(p.name != LOCK_NAME and not (p.name.startswith(".") and ".tmp-" in p.name)
+               for p in run_dir.iterdir())
+
+
+def _make_dir(run_dir: Path) -> None:
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise RunError(f"{run_dir}: a file is in the way of the run directory or one of "
+                       "its parents") from None
+    except OSError as exc:
+        raise RunError(f"{run_dir}: cannot create the run directory "
+                       f"({exc.strerror or exc})") from None
 
 
 def load_run_config(run_dir: str | Path) -> EvolutionConfig:
@@ -352,23 +378,26 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
 
     Raises:
         RunError: not a run directory, a corrupt checkpoint, or an inconsistent database.
+        LockError: another process is writing the run (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
-    config = load_run_config(run_dir)
-    loader = world_loader or _default_world_loader
-    ops = genome_ops or genome_ops_for(config)
-    remove_temporaries(run_dir)
-    if (run_dir / "populations").is_dir():
-        remove_temporaries(run_dir / "populations")
-    try:
-        state = read_checkpoint(run_dir, ops)
-    except CheckpointError as exc:
-        raise RunError(str(exc)) from None
-    if state is None:  # killed before the first checkpoint: start again, identically
-        state = Evolution.initial_state(config, ops)
-    evo = Evolution(config, ops, state, loader)
-    target = config.generations if generations is None else generations
-    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+    load_run_config(run_dir)
+    with write_lock(run_dir, "run"):
+        config = load_run_config(run_dir)
+        loader = world_loader or _default_world_loader
+        ops = genome_ops or genome_ops_for(config)
+        remove_temporaries(run_dir)
+        if (run_dir / "populations").is_dir():
+            remove_temporaries(run_dir / "populations")
+        try:
+            state = read_checkpoint(run_dir, ops)
+        except CheckpointError as exc:
+            raise RunError(str(exc)) from None
+        if state is None:  # killed before the first checkpoint: start again, identically
+            state = Evolution.initial_state(config, ops)
+        evo = Evolution(config, ops, state, loader)
+        target = config.generations if generations is None else generations
+        return _drive(evo, run_dir, play_fn, target, reporters, quiet)
 
 
 def best_genome(run_dir: str | Path, generation: int | None = None,
