@@ -103,21 +103,25 @@ class CopyCheckpointAt(Reporter):
             shutil.copy(self.dest.parent / "r" / CHECKPOINT_NAME, self.dest)
 
 
-def test_rows_beyond_the_checkpoint_are_deleted_and_recomputed(tmp_path, config):
+def test_rows_beyond_the_checkpoint_are_replayed_only_with_discard_later(tmp_path, config):
     saved = tmp_path / "ckpt-after-3.bin"
     run(config, tmp_path / "r", generations=8, reporters=[CopyCheckpointAt(3, saved)])
     expected = rows(tmp_path / "r")
     # as if killed after writing rows 4..7 but before their checkpoints
     shutil.copy(saved, tmp_path / "r" / CHECKPOINT_NAME)
+    with pytest.raises(RunError, match="refusing to delete generations 4-7"):
+        resume(tmp_path / "r", fake_play, 8, quiet=True, genome_ops=OPS)
+    assert rows(tmp_path / "r") == expected
     rec = RecordingReporter()
-    resume(tmp_path / "r", fake_play, 8, [rec], quiet=True, genome_ops=OPS)
+    resume(tmp_path / "r", fake_play, 8, [rec], quiet=True, genome_ops=OPS,
+           discard_later=True)
     assert [r.generation for r in rec.records] == [4, 5, 6, 7]
     assert rows(tmp_path / "r") == expected
 
 
 def test_killed_before_the_first_checkpoint_resumes_from_scratch(tmp_path, config):
     run(config, tmp_path / "full", generations=4)
-    run(config, tmp_path / "r", generations=2)
+    run(config, tmp_path / "r", generations=1)  # killed after generation 0's rows
     (tmp_path / "r" / CHECKPOINT_NAME).unlink()
     resume(tmp_path / "r", fake_play, 4, quiet=True, genome_ops=OPS)
     assert rows(tmp_path / "r") == rows(tmp_path / "full")

@@ -74,13 +74,17 @@ def resume(
         None, "--generations", min=1, help="Continue to this many generations in total "
         "(default: the run's configured generations)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+    discard_later: bool = typer.Option(
+        False, "--discard-later", help="If run.sqlite holds generations after the "
+        "checkpoint's, delete them and replay them (refused without this flag)."),
 ) -> None:
     """Continue a run from its last checkpoint, exactly as if it had never stopped."""
     from evbots.evolution.run import resume as run_resume
 
     try:
         with user_errors():
-            run_resume(run_dir, _engine(), generations, quiet=quiet)
+            run_resume(run_dir, _engine(), generations, quiet=quiet,
+                       discard_later=discard_later)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
 

@@ -16,11 +16,19 @@ the old or the new file, never half of one.
     version  u32       2
     n_json   u64       length of the JSON header
     json     n_json    UTF-8 JSON: generation, next_id, world state, population and
-                       elite bookkeeping, rng scheme
+                       elite bookkeeping, rng scheme, config_sha256 (the run's identity,
+                       :func:`config_identity`)
     n_blob   u64       length of the genome blob
     blob     n_blob    u32 count, then per genome (population, then elite) u64 length and
                        GenomeOps.pack(genome)
     sha256   32 bytes  of everything before it
+
+**Identity.** A checkpoint names the run it belongs to: ``config_sha256`` is the SHA-256
+of the run's configuration without ``generations`` (the one field ``resume --generations``
+may change), and ``generation`` the generation it continues from. ``resume`` refuses a
+checkpoint whose hash is not its run's (one copied from another run) and one older than
+the run's database unless told to discard the later rows (docs/evolution.md). Checkpoints
+written before the identity existed have no ``config_sha256`` and are accepted as they are.
 
 Packing is cached by genome object (:class:`GenomePacker`): the survivors and the elite
 are the same immutable objects from one generation to the next, so only the new
@@ -48,7 +56,8 @@ from evbots.evolution.genomes import GenomeFormatError, GenomeOps
 from evbots.evolution.incremental import WorldState
 
 __all__ = ["CheckpointError", "EvolutionState", "atomic_write", "write_checkpoint",
-           "read_checkpoint", "snapshot_path", "CHECKPOINT_NAME", "RNG_SCHEME"]
+           "read_checkpoint", "snapshot_path", "config_identity", "CHECKPOINT_NAME",
+           "RNG_SCHEME"]
 
 CHECKPOINT_NAME = "checkpoint.bin"
 _MAGIC = b"EVBOTS-CKPT\x00"
@@ -142,10 +151,19 @@ def _unpack_all(ops: GenomeOps, blob: bytes) -> list[Any]:
     return out
 
 
+def config_identity(config: Any) -> str:
+    """The run identity a checkpoint carries: SHA-256 of the configuration's canonical JSON
+    without ``generations`` (``resume --generations N`` changes only that)."""
+    data = {k: v for k, v in config.to_json().items() if k != "generations"}
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
+
+
 def encode_checkpoint(state: EvolutionState, ops: GenomeOps,
-                      packer: GenomePacker | None = None) -> bytes:
+                      packer: GenomePacker | None = None, identity: str | None = None
+                      ) -> bytes:
     elite = state.elite
     header: dict[str, Any] = {
+        "config_sha256": identity,
         "generation": state.generation,
         "next_id": state.next_id,
         "world": state.world.to_json(),
@@ -162,8 +180,10 @@ def encode_checkpoint(state: EvolutionState, ops: GenomeOps,
     return body + hashlib.sha256(body).digest()
 
 
-def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint"
-                      ) -> EvolutionState:
+def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint",
+                      identity: str | None = None) -> EvolutionState:
+    """Decode a checkpoint; with ``identity``, refuse one written by another run."""
+
     def bad(why: str) -> CheckpointError:
         return CheckpointError(f"{source}: corrupt checkpoint ({why})")
 
@@ -178,6 +198,12 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint"
     pos = len(_MAGIC) + 12
     try:
         header = json.loads(body[pos:pos + n_json])
+        theirs = header.get("config_sha256")
+        if identity is not None and theirs is not None and theirs != identity:
+            raise CheckpointError(
+                f"{source}: the checkpoint belongs to another run (its configuration hash "
+                f"{theirs[:12]} is not this run's {identity[:12]}); refusing to resume from "
+                "it")
         pos += n_json
         (n_blob,) = struct.unpack_from("<Q", body, pos)
         pos += 8
@@ -198,16 +224,24 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint"
 
 
 def write_checkpoint(run_dir: Path, state: EvolutionState, ops: GenomeOps,
-                     packer: GenomePacker | None = None) -> None:
-    atomic_write(Path(run_dir) / CHECKPOINT_NAME, encode_checkpoint(state, ops, packer))
+                     packer: GenomePacker | None = None, identity: str | None = None) -> None:
+    """Write ``checkpoint.bin`` (atomically), carrying the run's ``identity``."""
+    atomic_write(Path(run_dir) / CHECKPOINT_NAME,
+                 encode_checkpoint(state, ops, packer, identity))
 
 
-def read_checkpoint(run_dir: Path, ops: GenomeOps) -> EvolutionState | None:
-    """The run's checkpoint, or None if it has none yet."""
+def read_checkpoint(run_dir: Path, ops: GenomeOps, identity: str | None = None
+                    ) -> EvolutionState | None:
+    """The run's checkpoint, or None if it has none yet; with ``identity`` (see
+    :func:`config_identity`) a checkpoint of another run is a :class:`CheckpointError`."""
     path = Path(run_dir) / CHECKPOINT_NAME
     if not path.exists():
         return None
-    return decode_checkpoint(path.read_bytes(), ops, source=str(path))
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise CheckpointError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    return decode_checkpoint(data, ops, source=str(path), identity=identity)
 
 
 def snapshot_path(run_dir: Path, generation: int) -> Path:

@@ -25,6 +25,7 @@ from evbots.evolution.checkpoint import (
     EvolutionState,
     GenomePacker,
     atomic_write,
+    config_identity,
     snapshot_path,
     write_checkpoint,
 )
@@ -112,6 +113,7 @@ class CheckpointReporter(Reporter):
     def start(self, ctx: RunContext) -> None:
         self.ctx = ctx
         self.packer = GenomePacker(ctx.ops)
+        self.identity = config_identity(ctx.config)
         snapshot_path(ctx.run_dir, 0).parent.mkdir(exist_ok=True)
 
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
@@ -120,7 +122,7 @@ class CheckpointReporter(Reporter):
         if record.generation % ctx.config.snapshot_interval == 0:
             atomic_write(snapshot_path(ctx.run_dir, record.generation),
                          ctx.ops.dumps(record.population.genomes))
-        write_checkpoint(ctx.run_dir, state, ctx.ops, self.packer)
+        write_checkpoint(ctx.run_dir, state, ctx.ops, self.packer, self.identity)
 
 
 class ProgressReporter(Reporter):

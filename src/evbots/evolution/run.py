@@ -36,6 +36,7 @@ from evbots.evolution.checkpoint import (
     CheckpointError,
     EvolutionState,
     atomic_write,
+    config_identity,
     read_checkpoint,
     remove_temporaries,
     snapshot_path,
@@ -263,14 +264,22 @@ def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
 
 
 def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
-           reporters: Sequence[Reporter], quiet: bool) -> EvolutionState:
+           reporters: Sequence[Reporter], quiet: bool,
+           discard_later: bool = False) -> EvolutionState:
     with RunDB(run_dir / DB_NAME, create=True) as db:
         done = db.last_generation()
         done = -1 if done is None else done
-        if done < evo.state.generation - 1:
+        g = evo.state.generation
+        if done < g - 1:
             raise RunError(f"{run_dir}: run.sqlite ends at generation {done} but the "
-                           f"checkpoint is at generation {evo.state.generation}")
-        db.truncate(evo.state.generation)
+                           f"checkpoint is at generation {g}")
+        if done > g and not discard_later:
+            # a run killed between a generation's rows and its checkpoint has at most the
+            # rows of generation g; more means the checkpoint is older than the records
+            raise RunError(f"{run_dir}: run.sqlite holds generations up to {done} but the "
+                           f"checkpoint continues from generation {g}; refusing to delete "
+                           f"generations {g}-{done} (resume --discard-later replays them)")
+        db.truncate(g)
         rs = ReporterSet([DBReporter(db), CheckpointReporter()]
                          + ([] if quiet else [ProgressReporter()]) + list(reporters))
         rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
@@ -371,10 +380,16 @@ def load_run_config(run_dir: str | Path) -> EvolutionConfig:
 def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
            reporters: Sequence[Reporter] = (), *, quiet: bool = False,
            genome_ops: GenomeOps | None = None,
-           world_loader: WorldLoader | None = None) -> EvolutionState:
+           world_loader: WorldLoader | None = None,
+           discard_later: bool = False) -> EvolutionState:
     """Continue the run in ``out_dir`` from its last checkpoint to ``generations`` in total
-    (default: the saved config's ``generations``). Rows of generations at or beyond the
-    checkpoint are deleted and recomputed.
+    (default: the saved config's ``generations``).
+
+    The checkpoint must carry this run's identity (:func:`~evbots.evolution.checkpoint.
+    config_identity`). The rows of the checkpoint's own generation (a run killed after
+    committing them, before the checkpoint) are recomputed; rows of later generations
+    mean the checkpoint is older than the database and are deleted and replayed only with
+    ``discard_later``.
 
     Raises:
         RunError: not a run directory, a corrupt checkpoint, or an inconsistent database.
@@ -390,14 +405,14 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
         if (run_dir / "populations").is_dir():
             remove_temporaries(run_dir / "populations")
         try:
-            state = read_checkpoint(run_dir, ops)
+            state = read_checkpoint(run_dir, ops, config_identity(config))
         except CheckpointError as exc:
             raise RunError(str(exc)) from None
         if state is None:  # killed before the first checkpoint: start again, identically
             state = Evolution.initial_state(config, ops)
         evo = Evolution(config, ops, state, loader)
         target = config.generations if generations is None else generations
-        return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+        return _drive(evo, run_dir, play_fn, target, reporters, quiet, discard_later)
 
 
 def best_genome(run_dir: str | Path, generation: int | None = None,

@@ -1,0 +1,57 @@
+"""Checkpoints carry the run's identity (issue 12): a checkpoint copied from another run
+is refused, an older one of the same run deletes nothing without --discard-later."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+from typer.testing import CliRunner
+
+from evbots.cli.main import app
+from evbots.evolution.checkpoint import CHECKPOINT_NAME
+
+runner = CliRunner()
+
+
+def invoke(*args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def _records(run):
+    r = invoke("runs", "show", run, "--json")
+    assert r.exit_code == 0, r.output
+    return [{k: v for k, v in x.items() if k != "seconds"} for x in json.loads(r.output)]
+
+
+def test_checkpoint_of_another_run_is_refused_and_nothing_changes(tmp_path, tiny,
+                                                                 fake_engine):
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert invoke("evolve", "--config", tiny, "--out", a, "--quiet", "--seed", 1,
+                  "--generations", 3).exit_code == 0
+    assert invoke("evolve", "--config", tiny, "--out", b, "--quiet", "--seed", 2,
+                  "--generations", 1).exit_code == 0
+    before = _records(a)
+    shutil.copy(b / CHECKPOINT_NAME, a / CHECKPOINT_NAME)
+    r = invoke("resume", a, "--quiet")
+    assert r.exit_code == 2, r.output
+    assert "belongs to another run" in r.output and len(r.output.strip().splitlines()) == 1
+    assert _records(a) == before
+
+
+def test_older_checkpoint_of_the_same_run_deletes_nothing_without_the_flag(tmp_path, tiny,
+                                                                           fake_engine):
+    run = tmp_path / "run"
+    assert invoke("evolve", "--config", tiny, "--out", run, "--quiet",
+                  "--generations", 1).exit_code == 0
+    old = (run / CHECKPOINT_NAME).read_bytes()
+    assert invoke("resume", run, "--quiet", "--generations", 4).exit_code == 0
+    full = _records(run)
+    assert [x["generation"] for x in full] == [0, 1, 2, 3]
+    (run / CHECKPOINT_NAME).write_bytes(old)
+    r = invoke("resume", run, "--quiet", "--generations", 4)
+    assert r.exit_code == 2 and "--discard-later" in r.output, r.output
+    assert _records(run) == full
+    r = invoke("resume", run, "--quiet", "--generations", 4, "--discard-later")
+    assert r.exit_code == 0, r.output
+    assert _records(run) == full  # replayed exactly
