@@ -25,6 +25,11 @@ After the ``---`` line comes the art: one line per row, the **top row first**, `
 wall and ``.`` for free space. Rows must all have the same length and the outermost
 ring of characters must be wall (the world is enclosed). Blank lines after the art are
 ignored. Every error names the file, the line and the fault (:class:`WorldError`).
+A UTF-8 byte-order mark and CRLF line endings are accepted.
+
+**Limits** (checked before anything is allocated, docs/limits.md): a world file is at
+most :data:`MAX_WORLD_BYTES` bytes and a world at most :data:`MAX_WORLD_CELLS` grid cells
+after scaling (the largest built-in world, ``huge``, has 432 x 432).
 """
 
 from __future__ import annotations
@@ -39,6 +44,10 @@ from evbots.worlds.world import World
 WALL_CHAR = "#"
 FREE_CHAR = "."
 HEADER_KEYS = ("name", "cell_size", "scale")
+#: Largest world file read (bytes): far above any hand-drawn map.
+MAX_WORLD_BYTES = 4 * 1024 * 1024
+#: Largest world (grid cells, after ``scale``): 2048 x 2048.
+MAX_WORLD_CELLS = 2048 * 2048
 
 
 class WorldError(ValueError):
@@ -56,6 +65,7 @@ def parse_world(text: str, path: str = "<world>", default_name: str = "world") -
     Raises:
         WorldError: naming ``path``, the line and the fault.
     """
+    text = text.removeprefix("\ufeff")
     if not text.strip():
         raise _fault(path, None, "empty world file")
     lines = text.splitlines()
@@ -106,6 +116,10 @@ def parse_world(text: str, path: str = "<world>", default_name: str = "world") -
             raise _fault(path, line_no, f"ragged row: {len(row)} characters, expected {width}")
     if width < 3 or len(art) < 3:
         raise _fault(path, first, "map smaller than 3 x 3 characters")
+    if width * len(art) * scale * scale > MAX_WORLD_CELLS:
+        raise _fault(path, _line_of(lines, "scale"),
+                     f"world of {len(art) * scale} x {width * scale} cells is larger than "
+                     f"the limit of {MAX_WORLD_CELLS} cells (docs/limits.md)")
     chars = np.array([[c == WALL_CHAR for c in row] for _, row in art], dtype=bool)
     ring_ok = chars[0].all() and chars[-1].all() and chars[:, 0].all() and chars[:, -1].all()
     if not ring_ok:
@@ -141,7 +155,14 @@ def read_world_file(path: str | Path) -> World:
         raise WorldError(f"{p}: no such world file (and no built-in world of that name)")
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a world file")
-    data = p.read_bytes()
+    try:
+        with open(p, "rb") as f:  # bounded: /dev/zero or a huge file is refused
+            data = f.read(MAX_WORLD_BYTES + 1)
+    except OSError as exc:
+        raise WorldError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    if len(data) > MAX_WORLD_BYTES:
+        raise WorldError(f"{p}: larger than the {MAX_WORLD_BYTES} bytes a world file may "
+                         "have (docs/limits.md)")
     if b"\x00" in data:
         raise WorldError(f"{p}: binary file, not a world text file")
     try:

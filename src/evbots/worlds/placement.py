@@ -53,9 +53,10 @@ class Placement:
 
 def _free_point(world: World, rng: np.random.Generator, radius: float,
                 placed: list[tuple[float, float, float]],
-                far_from: tuple[float, float] | None) -> tuple[float, float] | None:
+                far_from: tuple[float, float] | None,
+                tries: int = MAX_TRIES_PER_OBJECT) -> tuple[float, float] | None:
     walls, c = world.walls, world.cell_size
-    for _ in range(MAX_TRIES_PER_OBJECT):
+    for _ in range(tries):
         x = rng.uniform(0.0, world.width)
         y = rng.uniform(0.0, world.height)
         if disc_overlaps_walls(walls, c, x, y, radius + WALL_CLEARANCE):
@@ -73,17 +74,20 @@ def _free_point(world: World, rng: np.random.Generator, radius: float,
 def random_placement(world: World, rng: np.random.Generator,
                      robots_per_team: int = ROBOTS_PER_TEAM,
                      robot_radius: float = ROBOT_RADIUS,
-                     goal_radius: float = GOAL_RADIUS) -> Placement:
-    """Draw one initial placement from ``rng`` (SPEC 3).
+                     goal_radius: float = GOAL_RADIUS, *,
+                     tries: int = MAX_TRIES_PER_OBJECT,
+                     restarts: int = MAX_RESTARTS) -> Placement:
+    """Draw one initial placement from ``rng`` (SPEC 3), with at most ``tries`` draws per
+    object and ``restarts`` fresh starts.
 
     Raises:
         PlacementError: the world has no room for the objects.
     """
-    for _ in range(MAX_RESTARTS):
+    for _ in range(restarts):
         placed: list[tuple[float, float, float]] = []
         goals = []
         for _team in range(2):
-            p = _free_point(world, rng, goal_radius, placed, None)
+            p = _free_point(world, rng, goal_radius, placed, None, tries)
             if p is None:
                 break
             goals.append(p)
@@ -93,7 +97,7 @@ def random_placement(world: World, rng: np.random.Generator,
         robots = []
         for k in range(2 * robots_per_team):
             opponent_goal = goals[1 - k % 2]
-            p = _free_point(world, rng, robot_radius, placed, opponent_goal)
+            p = _free_point(world, rng, robot_radius, placed, opponent_goal, tries)
             if p is None:
                 break
             heading = rng.uniform(-np.pi, np.pi)
@@ -106,10 +110,45 @@ def random_placement(world: World, rng: np.random.Generator,
                          "and 2 goals with the required clearances")
 
 
+def _surely_no_room(world: World) -> bool:
+    """A quick sufficient test that no placement exists (so a hopeless world is refused
+    in milliseconds, not after a million rejected draws).
+
+    For a point in free cell ``c``, its clearance from the walls is at most the distance
+    between the centres of ``c`` and the nearest wall cell plus half the cell's diagonal
+    (scipy's exact Euclidean distance transform gives the former). No point clears a goal's
+    radius plus the wall clearance: no room. Robots must also lie ``GOAL_DISTANCE`` from
+    the opponent goal, so the region where objects fit must be at least that wide.
+    """
+    from scipy.ndimage import distance_transform_edt
+
+    c = world.cell_size
+    padded = np.pad(~world.walls, 1, constant_values=False)  # outside the map is wall
+    bound = distance_transform_edt(padded)[1:-1, 1:-1] * c + 0.5 * np.sqrt(2.0) * c
+    fits = (bound >= GOAL_RADIUS + WALL_CLEARANCE) & ~world.walls
+    if not fits.any():
+        return True
+    jj, ii = np.nonzero(bound >= ROBOT_RADIUS + WALL_CLEARANCE)
+    span = np.hypot((ii.max() - ii.min() + 1) * c, (jj.max() - jj.min() + 1) * c)
+    return bool(span < GOAL_DISTANCE)
+
+
+#: Draws per object and restarts :func:`check_room` allows: a world whose placement is not
+#: found within them is refused (in well under a second) as having too little room; every
+#: built-in world places its objects within a few dozen draws.
+CHECK_TRIES, CHECK_RESTARTS = 2000, 5
+
+
 def check_room(world: World, path: str | None = None) -> None:
-    """Refuse a world with no room for the objects of a game (a :class:`WorldError`)."""
+    """Refuse a world with no (or too little) room for the objects of a game (a
+    :class:`WorldError`): none can exist (:func:`_surely_no_room`), or seed 0 finds no
+    placement within :data:`CHECK_TRIES` draws per object and :data:`CHECK_RESTARTS`
+    restarts."""
     try:
-        random_placement(world, np.random.default_rng(0))
+        if _surely_no_room(world):
+            raise PlacementError(world.name)
+        random_placement(world, np.random.default_rng(0), tries=CHECK_TRIES,
+                         restarts=CHECK_RESTARTS)
     except PlacementError:
         raise WorldError(f"{path or world.name}: no room for 4 robots and 2 goals (each clear "
                          f"of walls by {WALL_CLEARANCE:g} in, of each other by "
