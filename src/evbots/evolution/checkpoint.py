@@ -6,9 +6,9 @@ kept for n-elitism, the world-schedule state, the next individual id). Random ge
 need no saved state: every generation's generators are derived from the run seed
 (:mod:`evbots.evolution.seeds`); the checkpoint records the derivation scheme.
 
-Writes are atomic (:func:`atomic_write`): a temporary file in the same directory, flushed
-and fsync'ed, then ``os.replace`` and an fsync of the directory; a killed run leaves either
-the old or the new file, never half of one.
+Writes are atomic (:func:`evbots.fileio.atomic_write`, the one atomic write of evbots): a
+temporary file in the same directory, flushed and fsync'ed, then ``os.replace`` and an
+fsync of the directory; a killed run leaves either the old or the new file, never half.
 
 ``checkpoint.bin`` layout (little-endian)::
 
@@ -44,9 +44,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import struct
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -54,8 +52,10 @@ from typing import Any
 from evbots.evolution.ga import Population
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps
 from evbots.evolution.incremental import WorldState
+from evbots.fileio import PAUSE_ENV, atomic_write, remove_temporaries
 
-__all__ = ["CheckpointError", "EvolutionState", "atomic_write", "write_checkpoint",
+__all__ = ["CheckpointError", "EvolutionState", "atomic_write", "remove_temporaries",
+           "PAUSE_ENV", "write_checkpoint",
            "read_checkpoint", "snapshot_path", "config_identity", "CHECKPOINT_NAME",
            "RNG_SCHEME"]
 
@@ -63,9 +63,6 @@ CHECKPOINT_NAME = "checkpoint.bin"
 _MAGIC = b"EVBOTS-CKPT\x00"
 _VERSION = 2
 RNG_SCHEME = "SeedSequence([seed, purpose, *keys]) per generation (evbots.evolution.seeds)"
-#: Test hook: seconds to sleep inside every atomic write, between writing the temporary
-#: file and replacing the target (lets tests SIGKILL a run in the middle of a write).
-PAUSE_ENV = "EVBOTS_TEST_PAUSE_IN_WRITE"
 
 
 class CheckpointError(ValueError):
@@ -89,31 +86,6 @@ class EvolutionState:
     elite: Population | None
     world: WorldState
     next_id: int
-
-
-def atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically and durably (temp file, fsync, os.replace)."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    pause = os.environ.get(PAUSE_ENV)
-    if pause:
-        time.sleep(float(pause))
-    os.replace(tmp, path)
-    fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-def remove_temporaries(directory: Path) -> None:
-    """Delete temporary files left by a killed atomic write."""
-    for p in Path(directory).glob(".*.tmp-*"):
-        p.unlink(missing_ok=True)
 
 
 class GenomePacker:

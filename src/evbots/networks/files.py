@@ -11,8 +11,8 @@ Both are specified in ``docs/file-formats-networks.md``. In short:
 
 Loading checks everything (magic, version, keys, dtypes, shapes, index ranges, finite
 values, and finally :meth:`Network.validate`) and raises :class:`NetworkFileError` with
-one line naming the file and the fault. Writing is atomic (a temporary file in the same
-folder, then ``os.replace``): a file is never left half-written.
+one line naming the file and the fault. Writing is atomic (:func:`evbots.fileio.atomic_write`):
+a file is never left half-written, and gets the usual permissions.
 """
 
 from __future__ import annotations
@@ -21,14 +21,14 @@ import io
 import json
 import math
 import os
-import tempfile
 import zipfile
+import zlib
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from evbots.fileio import FileTooLarge, atomic_write, read_bounded
 from evbots.networks.genome import (
     INPUT,
     TAU_MAX,
@@ -40,6 +40,9 @@ from evbots.networks.genome import (
 
 __all__ = [
     "MAX_NEURONS",
+    "MAX_FILE_BYTES",
+    "MAX_NETWORKS",
+    "MAX_DENSE_CELLS",
     "MAGIC",
     "VERSION",
     "JSON_FORMAT",
@@ -60,6 +63,14 @@ MAGIC = b"EVBOTS-NETPOP"
 VERSION = 1
 #: Largest network a file may hold (a guard against absurd sizes in corrupt files).
 MAX_NEURONS = 4096
+#: Largest network file read (bytes); a population of 40 initial networks is ~3 MB.
+MAX_FILE_BYTES = 256 * 1024 * 1024
+#: Most networks one population file may hold.
+MAX_NETWORKS = 10_000
+#: Most weight-matrix cells (sum of N x (N + 1) over the networks) one file may ask for:
+#: the loader builds each network's dense matrices (9 bytes a cell), so this bounds its
+#: memory at about 1.2 GB whatever the file claims (docs/limits.md).
+MAX_DENSE_CELLS = 2**27
 #: ``format`` field of a JSON controller.
 JSON_FORMAT = "evbots-network"
 
@@ -88,21 +99,6 @@ class NetworkFileError(NetworkError):
         self.path = str(path)
         self.fault = fault
         super().__init__(f"{self.path}: {fault}")
-
-
-def _atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 # ---------------------------------------------------------------------- binary format
@@ -138,18 +134,49 @@ def save_population(path: str | os.PathLike[str], networks: Sequence[Network]) -
         raise NetworkError("cannot save an empty population")
     buf = io.BytesIO()
     np.savez(buf, **_population_arrays(networks))
-    _atomic_write(path, buf.getvalue())
+    atomic_write(path, buf.getvalue())
+
+
+def _read_bounded(path: str | os.PathLike[str]) -> bytes:
+    """The file's bytes, refusing (before reading them all) one over MAX_FILE_BYTES."""
+    try:
+        return read_bounded(path, MAX_FILE_BYTES, "network file")
+    except OSError as e:
+        raise NetworkFileError(path, f"cannot read file ({e.strerror or e})") from None
+    except FileTooLarge:
+        raise NetworkFileError(path, f"larger than the {MAX_FILE_BYTES} bytes a network file "
+                               "may have (docs/limits.md)") from None
+
+
+def _check_member_sizes(path: str | os.PathLike[str], raw: bytes) -> None:
+    """Refuse arrays whose headers ask for more memory than their stored bytes (numpy
+    allocates the declared shape before reading), or archives that inflate beyond
+    MAX_FILE_BYTES, before any array is loaded."""
+    with zipfile.ZipFile(io.BytesIO(raw)) as zf:
+        infos = zf.infolist()
+        if sum(i.file_size for i in infos) > MAX_FILE_BYTES:
+            raise NetworkFileError(path, f"its arrays hold more than {MAX_FILE_BYTES} bytes "
+                                   "(docs/limits.md)")
+        for info in infos:
+            with zf.open(info) as f:
+                version = np.lib.format.read_magic(f)
+                if version == (1, 0):
+                    shape, _, dtype = np.lib.format.read_array_header_1_0(f)
+                else:
+                    shape, _, dtype = np.lib.format.read_array_header_2_0(f)
+            nbytes = math.prod(shape) * dtype.itemsize
+            if nbytes > info.file_size:
+                raise NetworkFileError(path, f"array '{info.filename.removesuffix('.npy')}' "
+                                       f"declares {nbytes} bytes but stores {info.file_size}")
 
 
 def _read_arrays(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
-    try:
-        raw = Path(path).read_bytes()
-    except OSError as e:
-        raise NetworkFileError(path, f"cannot read file ({e.strerror or e})") from None
+    raw = _read_bounded(path)
     if not raw.startswith(b"PK"):
         raise NetworkFileError(path, "not an evbots binary network file (no ZIP header)")
     arrays: dict[str, np.ndarray] = {}
     try:
+        _check_member_sizes(path, raw)
         with np.load(io.BytesIO(raw), allow_pickle=False) as z:
             names = set(z.files)
             missing = sorted(set(_BINARY_KEYS) - names)
@@ -166,7 +193,8 @@ def _read_arrays(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
                 arrays[key] = z[key]
     except NetworkFileError:
         raise
-    except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError) as e:
+    except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError, TypeError,
+            NotImplementedError, RuntimeError, zlib.error) as e:
         raise NetworkFileError(
             path, f"truncated or corrupt file ({type(e).__name__}: {e})"
         ) from None
@@ -197,6 +225,9 @@ def _networks_from_arrays(path: str | os.PathLike[str], a: dict[str, np.ndarray]
     P = a["n_inputs"].shape[0]
     if P == 0:
         raise NetworkFileError(path, "the file holds no networks")
+    if P > MAX_NETWORKS:
+        raise NetworkFileError(path, f"{P} networks, more than the {MAX_NETWORKS} a file may "
+                               "hold (docs/limits.md)")
     for key in ("tau_max", "n_neurons"):
         if a[key].shape != (P,):
             raise NetworkFileError(path, f"array '{key}' must have shape ({P},)")
@@ -205,6 +236,10 @@ def _networks_from_arrays(path: str | os.PathLike[str], a: dict[str, np.ndarray]
     sizes = a["n_neurons"]
     if np.any(sizes < 1) or np.any(sizes > MAX_NEURONS):
         raise NetworkFileError(path, f"neuron counts out of range 1..{MAX_NEURONS}")
+    cells = int((sizes * (sizes + 1)).sum())
+    if cells > MAX_DENSE_CELLS:
+        raise NetworkFileError(path, f"networks too large in total ({cells} weight cells, "
+                               f"the limit is {MAX_DENSE_CELLS}, docs/limits.md)")
     G = int(sizes.sum())
     for key in ("types", "delays", "birth", "has_bias", "bias", "conn_count"):
         if a[key].shape != (G,):
@@ -304,6 +339,8 @@ def _need(path: Any, obj: Any, key: str, kind: type | tuple[type, ...], where: s
     v = obj[key]
     if kind is int and (isinstance(v, bool) or not isinstance(v, int)):
         raise NetworkFileError(path, f"{where}: field '{key}' must be an integer")
+    if kind is int and not -(2**31) < v < 2**31:
+        raise NetworkFileError(path, f"{where}: field '{key}' out of range")
     if kind is not int and not isinstance(v, kind):
         raise NetworkFileError(path, f"{where}: field '{key}' has the wrong type")
     return v
@@ -337,8 +374,8 @@ def network_from_json(obj: Any, path: str | os.PathLike[str] = "<json>") -> Netw
         raise NetworkFileError(path, f"top level: unknown fields {unknown}")
     L = _need(path, obj, "n_inputs", int, "top level")
     tau_max = obj.get("tau_max", TAU_MAX)
-    if isinstance(tau_max, bool) or not isinstance(tau_max, int):
-        raise NetworkFileError(path, "top level: field 'tau_max' must be an integer")
+    if isinstance(tau_max, bool) or not isinstance(tau_max, int) or not 0 <= tau_max <= 127:
+        raise NetworkFileError(path, "top level: field 'tau_max' must be an integer 0..127")
     outputs = _need(path, obj, "outputs", list, "top level")
     neurons = _need(path, obj, "neurons", list, "top level")
     N = L + len(neurons)
@@ -380,8 +417,8 @@ def network_from_json(obj: Any, path: str | os.PathLike[str] = "<json>") -> Netw
                 raise NetworkFileError(path, f"{where}: duplicate input from neuron {j}")
             mask[n, j] = True
             weights[n, j] = _number(path, item[1], where)
-    if not all(isinstance(o, int) and not isinstance(o, bool) for o in outputs):
-        raise NetworkFileError(path, "top level: outputs must be integers")
+    if not all(isinstance(o, int) and not isinstance(o, bool) and 0 <= o < N for o in outputs):
+        raise NetworkFileError(path, f"top level: outputs must be neuron indices 0..{N - 1}")
     if np.any(np.abs(delays) > 127):
         raise NetworkFileError(path, "delay out of range")
     if np.any(np.abs(birth) >= 2**31):
@@ -404,21 +441,23 @@ def network_from_json(obj: Any, path: str | os.PathLike[str] = "<json>") -> Netw
 def save_network_json(path: str | os.PathLike[str], net: Network) -> None:
     """Write one network as a JSON controller (atomically; floats round-trip exactly)."""
     text = json.dumps(network_to_json(net), indent=1, allow_nan=False)
-    _atomic_write(path, (text + "\n").encode())
+    atomic_write(path, (text + "\n").encode())
 
 
 def load_network_json(path: str | os.PathLike[str]) -> Network:
     """Read a JSON controller; raise :class:`NetworkFileError` on any fault."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as e:
-        raise NetworkFileError(path, f"cannot read file ({e.strerror or e})") from None
+        text = _read_bounded(path).decode("utf-8-sig")
     except UnicodeDecodeError:
         raise NetworkFileError(path, "not a JSON network (not UTF-8 text)") from None
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as e:
         raise NetworkFileError(path, f"invalid JSON at line {e.lineno}: {e.msg}") from None
+    except RecursionError:
+        raise NetworkFileError(path, "invalid JSON (nested too deeply)") from None
+    except ValueError as e:  # e.g. an integer of more than 4300 digits
+        raise NetworkFileError(path, f"invalid JSON ({e})") from None
     return network_from_json(obj, path)
 
 
@@ -427,7 +466,7 @@ def load_networks(path: str | os.PathLike[str]) -> list[Network]:
     """Read a binary population or a JSON controller, told apart by content."""
     try:
         with open(path, "rb") as f:
-            head = f.read(64).lstrip()
+            head = f.read(64).removeprefix(b"\xef\xbb\xbf").lstrip()
     except OSError as e:
         raise NetworkFileError(path, f"cannot read file ({e.strerror or e})") from None
     if head[:1] in (b"{", b"["):

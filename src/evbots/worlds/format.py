@@ -39,6 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
+from evbots.fileio import FileTooLarge, read_bounded
 from evbots.worlds.world import World
 
 WALL_CHAR = "#"
@@ -155,14 +156,12 @@ def read_world_file(path: str | Path) -> World:
         raise WorldError(f"{p}: no such world file (and no built-in world of that name)")
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a world file")
-    try:
-        with open(p, "rb") as f:  # bounded: /dev/zero or a huge file is refused
-            data = f.read(MAX_WORLD_BYTES + 1)
+    try:  # bounded: /dev/zero or a huge file is refused
+        data = read_bounded(p, MAX_WORLD_BYTES, "world file")
     except OSError as exc:
         raise WorldError(f"{p}: cannot read ({exc.strerror or exc})") from None
-    if len(data) > MAX_WORLD_BYTES:
-        raise WorldError(f"{p}: larger than the {MAX_WORLD_BYTES} bytes a world file may "
-                         "have (docs/limits.md)")
+    except FileTooLarge as exc:
+        raise WorldError(str(exc)) from None
     if b"\x00" in data:
         raise WorldError(f"{p}: binary file, not a world text file")
     try:
