@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, user_errors
+from evbots.limits import MAX_PAIRS, MAX_STEPS, MAX_TOURNAMENTS
 
 
 def best(
@@ -16,7 +17,7 @@ def best(
                                           help="A snapshot generation (default: current)."),
     out: Path | None = typer.Option(None, "--out", help="Genome file to write (default "
                                     "RUN/best/best_GEN.evb)."),
-    tournaments: int = typer.Option(30, "--tournaments", min=1,
+    tournaments: int = typer.Option(30, "--tournaments", min=1, max=MAX_TOURNAMENTS,
                                     help="Intra-population tournaments in test3."),
     json_out: bool = typer.Option(False, "--json", help="Print the selection as JSON."),
 ) -> None:
@@ -44,9 +45,10 @@ def best(
 def sweep(
     run_dir: Path = typer.Argument(..., help="A run directory."),
     against: str = typer.Option("kb", "--against", help="Opponent of Fig 6.3."),
-    pairs: int = typer.Option(120, "--pairs", min=1, help="Positions per world (x2 games)."),
-    max_steps: int = typer.Option(400, "--max-steps", min=1),
-    tournaments: int = typer.Option(30, "--tournaments", min=1,
+    pairs: int = typer.Option(120, "--pairs", min=1, max=MAX_PAIRS,
+                              help="Positions per world (x2 games)."),
+    max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS),
+    tournaments: int = typer.Option(30, "--tournaments", min=1, max=MAX_TOURNAMENTS,
                                     help="Best-selection tournaments per generation."),
     json_out: bool = typer.Option(False, "--json", help="Print the sweep as JSON."),
 ) -> None:

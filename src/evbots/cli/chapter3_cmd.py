@@ -13,6 +13,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, user_errors
+from evbots.limits import MAX_POPULATION, MAX_SEED
 
 __all__ = ["imitate", "wander"]
 
@@ -28,7 +29,8 @@ def _check_out(out: Path) -> None:
 
 def imitate(
     out: Path = typer.Option(..., "--out", help="Folder for the figures, network and summary."),
-    seed: int = typer.Option(0, "--seed", help="Run seed (all randomness derives from it)."),
+    seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                             help="Run seed (all randomness derives from it)."),
     epochs: int = typer.Option(200, "--epochs", min=0,
                                help="Training epochs (one mutation per example each)."),
     json_out: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
@@ -67,9 +69,10 @@ def imitate(
 def wander(
     out: Path = typer.Option(..., "--out", help="Folder for the figures, networks and summary."),
     generations: int = typer.Option(350, "--generations", min=1, help="Generations (3.2.3: 350)."),
-    population: int = typer.Option(40, "--population", min=5,
+    population: int = typer.Option(40, "--population", min=5, max=MAX_POPULATION,
                                    help="Population size n (3.2.3: 20 to 100)."),
-    seed: int = typer.Option(0, "--seed", help="Run seed (all randomness derives from it)."),
+    seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                             help="Run seed (all randomness derives from it)."),
     json_out: bool = typer.Option(False, "--json",
                                   help='Print {"fitness_best": [...], "best": PATH}.'),
 ) -> None:

@@ -11,15 +11,16 @@ from rich.console import Console
 from rich.table import Table
 
 from evbots.cli.errors import user_errors
+from evbots.limits import MAX_PAIRS, MAX_SEED
 
 
 def demo(
     out: Path = typer.Option(Path("demo-output"), "--out", help="Output directory."),
     generations: int = typer.Option(100, "--generations", min=1,
                                     help="Generations of the population-4 run."),
-    pairs: int = typer.Option(120, "--pairs", min=1,
+    pairs: int = typer.Option(120, "--pairs", min=1, max=MAX_PAIRS,
                               help="Evaluation positions per world (x2 games)."),
-    seed: int = typer.Option(1, "--seed", help="Run seed."),
+    seed: int = typer.Option(1, "--seed", min=0, max=MAX_SEED, help="Run seed."),
 ) -> None:
     """Evolve a short population-4 run, pick its best, evaluate it against kb in the three
     test worlds, print the table and write the figures."""

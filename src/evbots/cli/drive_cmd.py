@@ -16,6 +16,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail
+from evbots.limits import MAX_SEED
 
 
 def drive(ctrl: str = typer.Argument(..., help="Controller: a network file (FILE.json, FILE, "
@@ -30,7 +31,8 @@ def drive(ctrl: str = typer.Argument(..., help="Controller: a network file (FILE
           team: str = typer.Option("red", "--team", help="The robot's team (red|green)."),
           out: Path | None = typer.Option(None, "--out",
                                           help="Write the JSON lines here (default stdout)."),
-          seed: int = typer.Option(0, "--seed", help="Seed of the controller's random draws.")
+          seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                                   help="Seed of the controller's random draws.")
           ) -> None:
     """Drive a controller from camera images: one JSON line of wheel commands per frame."""
     import itertools

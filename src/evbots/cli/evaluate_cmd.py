@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.table import Table
 
 from evbots.cli.errors import fail
+from evbots.limits import MAX_PAIRS, MAX_SEED, MAX_STEPS
 
 
 def evaluate(
@@ -26,10 +27,13 @@ def evaluate(
     against: str = typer.Option("kb", "--against", help="The opponent (same forms)."),
     worlds: str = typer.Option("test1,test2,test3", "--worlds",
                                help="Comma-separated world names or files."),
-    pairs: int = typer.Option(120, "--pairs", help="Initial positions per world; each is "
+    pairs: int = typer.Option(120, "--pairs", min=1, max=MAX_PAIRS,
+                              help="Initial positions per world; each is "
                               "played twice, colours swapped."),
-    seed: int = typer.Option(1, "--seed", help="Seed of the initial positions."),
-    max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game (steps)."),
+    seed: int = typer.Option(1, "--seed", min=0, max=MAX_SEED,
+                             help="Seed of the initial positions."),
+    max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS,
+                                  help="Time limit of a game (steps)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Play CTRL against another controller in the test worlds (240 games each)."""

@@ -22,6 +22,7 @@ from evbots.cli.errors import fail, user_errors
 from evbots.evolution.config import ConfigError, config_from_dict, load_config
 from evbots.evolution.config import preset as _preset
 from evbots.evolution.run import RunError
+from evbots.limits import MAX_SEED
 
 __all__ = ["evolve", "resume", "runs_show", "runs_app", "SHOW_COLUMNS"]
 
@@ -46,7 +47,8 @@ def evolve(
     generations: int | None = typer.Option(
         None, "--generations", min=1, help="Stop after this many generations in total "
         "(default: the config's generations, 450)."),
-    seed: int | None = typer.Option(None, "--seed", help="Run seed (overrides the config)."),
+    seed: int | None = typer.Option(None, "--seed", min=0, max=MAX_SEED,
+                                    help="Run seed (overrides the config)."),
     out: Path = typer.Option(..., "--out", help="New (or empty) run directory."),
     config: Path | None = typer.Option(
         None, "--config", help="JSON or TOML config file; its keys override the preset."),

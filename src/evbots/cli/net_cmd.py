@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import typer
 
+from evbots.limits import MAX_SEED
+from evbots.networks.files import MAX_NETWORKS
 from evbots.networks.genome import Network, NetworkError
 
 app = typer.Typer(
@@ -43,10 +45,12 @@ _INDEX = typer.Option(0, "--index", "-i", help="Which network of a population fi
 @app.command("new")
 def new(
     out: Path = typer.Option(..., "--out", "-o", help="File to write (.json: JSON, else binary)."),
-    seed: int = typer.Option(0, "--seed", "-s", help="Seed of the numpy Generator."),
+    seed: int = typer.Option(0, "--seed", "-s", min=0, max=MAX_SEED,
+                             help="Seed of the numpy Generator."),
     n_inputs: int = typer.Option(150, "--inputs", min=1, help="Number of inputs L."),
     n_internal: int = typer.Option(60, "--internal", min=0, help="Internal sigmoid neurons."),
-    count: int = typer.Option(1, "--count", "-n", min=1, help="Networks (binary files only)."),
+    count: int = typer.Option(1, "--count", "-n", min=1, max=MAX_NETWORKS,
+                              help="Networks (binary files only)."),
 ) -> None:
     """Write initial networks of Table 5.2 (0.6 feedforward, 0.2 feedback, U(-1, 1))."""
     from evbots.networks.files import save_networks

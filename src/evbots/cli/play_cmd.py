@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, user_errors
+from evbots.limits import MAX_SEED, MAX_STEPS
 
 
 def play(
@@ -15,8 +16,10 @@ def play(
     red: str = typer.Option(..., "--red", help="Red team's controller (kb, random, wanderer, "
                             "idle, python:FILE.py:Class, a genome file, DIR or DIR@GEN)."),
     green: str = typer.Option(..., "--green", help="Green team's controller."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the placement and of the game."),
-    max_steps: int = typer.Option(400, "--max-steps", min=1, help="Draw at this many steps."),
+    seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                             help="Seed of the placement and of the game."),
+    max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS,
+                                  help="Draw at this many steps."),
     motion: str = typer.Option("nelson2003", "--motion", help="nelson2003 or exact."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     png: Path | None = typer.Option(None, "--png", help="Draw the game to this PNG."),

@@ -20,6 +20,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail
+from evbots.limits import MAX_SEED
 
 app = typer.Typer(help="The vision pipeline: camera images to range data (eq 4.1).",
                   no_args_is_help=True)
@@ -64,7 +65,8 @@ def _finite(obj):
 def render(scene: Path = typer.Argument(..., help="Scene JSON file (as for evbots sense)."),
            png: Path = typer.Option(..., "--png", help="Write the 160 x 120 image here."),
            noise: float = typer.Option(0.0, "--noise", help=_NOISE_HELP),
-           seed: int = typer.Option(0, "--seed", help="Seed of the camera noise.")) -> None:
+           seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                                    help="Seed of the camera noise.")) -> None:
     """Render the image the scene's observer robot sees (48° field of view)."""
     import numpy as np
     from PIL import Image
@@ -119,7 +121,8 @@ def decode(image: Path = typer.Argument(..., help="A 160 x 120 RGB image (PNG, J
 @app.command("calibrate")
 def calibrate(scenes: int = typer.Option(20, "--scenes", help="Scenes per object type."),
               noise: float = typer.Option(0.0, "--noise", help=_NOISE_HELP),
-              seed: int = typer.Option(0, "--seed", help="Seed of placements and noise."),
+              seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                                       help="Seed of placements and noise."),
               json_out: bool = typer.Option(False, "--json", help="Print the fit as JSON.")
               ) -> None:
     """Fit K of eq 4.1 (d = K·H/Σp) from rendered scenes at known distances."""
@@ -145,7 +148,8 @@ def calibrate(scenes: int = typer.Option(20, "--scenes", help="Scenes per object
 @app.command("fidelity")
 def fidelity(scenes: int = typer.Option(50, "--scenes", help="Number of random scenes."),
              noise: float = typer.Option(0.0, "--noise", help=_NOISE_HELP),
-             seed: int = typer.Option(0, "--seed", help="Seed of the scenes and the noise."),
+             seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
+                                      help="Seed of the scenes and the noise."),
              json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
              png: Path | None = typer.Option(None, "--png",
                                              help="Draw the paired plots of Fig 4.6 here.")

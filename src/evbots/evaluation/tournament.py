@@ -76,8 +76,15 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
         focal green, both from position ``i``. Game seeds are the same for every focal
         controller (each faces the same games).
     """
+    from evbots import limits
     from evbots.game.engine import play_matches
 
+    if not 1 <= pairs <= limits.MAX_PAIRS:
+        raise ValueError(f"pairs must be 1..{limits.MAX_PAIRS}, got {pairs}")
+    if not 1 <= max_steps <= limits.MAX_STEPS:
+        raise ValueError(f"max_steps must be 1..{limits.MAX_STEPS}, got {max_steps}")
+    if not 0 <= seed <= limits.MAX_SEED:
+        raise ValueError(f"seed must be 0..{limits.MAX_SEED}, got {seed}")
     f = len(focal)
     robots, goals = evaluation_placements(world, pairs, seed)
     game_seeds = evaluation_seeds(world_name, 2 * pairs, seed)

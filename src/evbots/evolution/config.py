@@ -30,7 +30,9 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from evbots import limits
 from evbots.evolution.tournament import OpponentForm
+from evbots.fileio import FileTooLarge, read_bounded
 
 __all__ = [
     "ConfigError",
@@ -45,6 +47,8 @@ __all__ = [
     "config_from_dict",
 ]
 
+#: Largest configuration file read (bytes).
+MAX_CONFIG_BYTES = 1024 * 1024
 TRAINING_WORLDS = ["train1", "train2", "train3", "train4", "train5", "train6", "train7"]
 
 
@@ -53,7 +57,7 @@ class ConfigError(ValueError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True,
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, allow_inf_nan=False,
                               use_attribute_docstrings=True, validate_default=True)
 
 
@@ -85,7 +89,7 @@ class FitnessConfig(_Strict):
 class NetworkConfig(_Strict):
     """The initial networks (Table 5.2, SPEC 6)."""
 
-    n_internal: int = Field(60, ge=0)
+    n_internal: int = Field(60, ge=0, le=limits.MAX_NEURONS - limits.NETWORK_INPUTS_AND_OUTPUTS)
     """Internal (hidden) sigmoid neurons of an initial network."""
     feedforward_p: float = Field(0.6, ge=0, le=1)
     """Probability of each possible feedforward connection in an initial network."""
@@ -141,14 +145,14 @@ class EvolutionConfig(_Strict):
 
     name: str = "custom"
     """Name of the condition (the preset's name, or 'custom')."""
-    seed: int = Field(1, ge=0)
+    seed: int = Field(1, ge=0, le=limits.MAX_SEED)
     """Run seed: every generation's placements, opponents, games, ties and mutations are
     drawn from generators derived from (seed, generation, purpose)."""
-    initial_population_seed: int = Field(2003, ge=0)
+    initial_population_seed: int = Field(2003, ge=0, le=limits.MAX_SEED)
     """Seed of the initial population alone, so conditions can share it (5.3.3)."""
-    population_size: int = Field(40, ge=4)
+    population_size: int = Field(40, ge=4, le=limits.MAX_POPULATION)
     """Individuals per generation (Table 5.2)."""
-    generations: int = Field(450, ge=1)
+    generations: int = Field(450, ge=1, le=limits.MAX_GENERATIONS)
     """Planned length of the run in generations (450 in the dissertation)."""
     worlds: list[str] = Field(default_factory=lambda: list(TRAINING_WORLDS), min_length=1)
     """World sequence (built-in names or world files); one world for all-in-one runs."""
@@ -156,16 +160,16 @@ class EvolutionConfig(_Strict):
     """Environmental-incremental evolution through `worlds` (SPEC 9.4)."""
     threshold: float = Field(18.0, ge=0)
     """Rolling mean of wins per tournament at which the next world is used (SPEC 9.4)."""
-    rolling_window: int = Field(5, ge=1)
+    rolling_window: int = Field(5, ge=1, le=limits.MAX_WINDOW)
     """Generations in the rolling mean of wins (current world only)."""
-    min_stay: int = Field(5, ge=1)
+    min_stay: int = Field(5, ge=1, le=limits.MAX_WINDOW)
     """Minimum generations in a world before moving on."""
     opponents: OpponentForm = "random"
     """Opponent selection: constant, random (new opponent every game) or random_pair."""
-    tournaments_per_generation: int = Field(1, ge=1)
+    tournaments_per_generation: int = Field(1, ge=1, le=limits.MAX_TOURNAMENTS)
     """Tournaments per generation, each with its own placement; fitnesses are averaged
     (fitness integration, 7.2.2)."""
-    max_steps: int = Field(220, ge=1)
+    max_steps: int = Field(220, ge=1, le=limits.MAX_STEPS)
     """Steps after which a game is a draw (220 in training, 5.6)."""
     placement: Literal["uniform", "goal_unseen"] = "uniform"
     """Training start positions: uniform in free space (5.3.2), or uniform but redrawn
@@ -185,6 +189,12 @@ class EvolutionConfig(_Strict):
     def _check(self) -> EvolutionConfig:
         if any(not w.strip() for w in self.worlds):
             raise ValueError("world names must not be empty")
+        # a network gains at most one neuron a generation (eq 4.10): the run's own files
+        # must be readable back (evbots.networks.files.limits.MAX_NEURONS, docs/limits.md)
+        most = limits.NETWORK_INPUTS_AND_OUTPUTS + self.network.n_internal + self.generations
+        if most > limits.MAX_NEURONS:
+            raise ValueError(f"network.n_internal + generations: networks could grow to {most} "
+                             f"neurons, more than the {limits.MAX_NEURONS} a network file holds")
         return self
 
     def to_json(self) -> dict[str, Any]:
@@ -269,9 +279,12 @@ def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_bounded(path, MAX_CONFIG_BYTES, "config file").decode("utf-8-sig")
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except (FileTooLarge, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: {exc}" if isinstance(exc, UnicodeDecodeError)
+                          else str(exc)) from None
     try:
         if path.suffix.lower() == ".toml":
             data = tomllib.loads(text)
@@ -281,4 +294,8 @@ def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
             raise ConfigError(f"{path}: unknown config format (use .json or .toml)")
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: syntax error: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ConfigError(f"{path}: {exc}") from None
     return config_from_dict(data, source=str(path), base=base)

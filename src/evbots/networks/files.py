@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from evbots.fileio import FileTooLarge, atomic_write, read_bounded
+from evbots.limits import MAX_NEURONS  # largest network a file may hold
 from evbots.networks.genome import (
     INPUT,
     TAU_MAX,
@@ -61,8 +62,6 @@ __all__ = [
 MAGIC = b"EVBOTS-NETPOP"
 #: Version of both formats written by this module (the only one it reads).
 VERSION = 1
-#: Largest network a file may hold (a guard against absurd sizes in corrupt files).
-MAX_NEURONS = 4096
 #: Largest network file read (bytes); a population of 40 initial networks is ~3 MB.
 MAX_FILE_BYTES = 256 * 1024 * 1024
 #: Most networks one population file may hold.

@@ -1,0 +1,34 @@
+"""The sizes evbots accepts, in one place (docs/limits.md).
+
+Every size a user can give (a config value, a command-line count, a file) is checked
+against these before anything is allocated, so a small file or a typo cannot ask for
+gigabytes. Each limit is far above what the dissertation's experiments use (population
+40, 220-step training games, 400-step and 240-game evaluations, 1 tournament a
+generation). File limits live beside their readers: :data:`evbots.networks.files.
+MAX_FILE_BYTES`, ``MAX_NETWORKS``, ``MAX_DENSE_CELLS`` and
+:data:`evbots.worlds.format.MAX_WORLD_BYTES`, ``MAX_WORLD_CELLS``.
+"""
+
+from __future__ import annotations
+
+__all__ = ["MAX_NEURONS", "MAX_SEED", "MAX_POPULATION", "MAX_GENERATIONS", "MAX_STEPS", "MAX_PAIRS",
+           "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS"]
+
+#: Largest network (neurons) a network file may hold, and so a run may grow.
+MAX_NEURONS = 4096
+#: Largest seed (SQLite stores integers in 64 bits).
+MAX_SEED = 2**63 - 1
+#: Largest population (Table 5.2 uses 40).
+MAX_POPULATION = 1000
+#: Longest run in generations (the dissertation's are 450).
+MAX_GENERATIONS = 100_000
+#: Longest game in steps (220 in training, 400 in evaluation).
+MAX_STEPS = 10_000
+#: Most initial positions per world in an evaluation (120, i.e. 240 games).
+MAX_PAIRS = 10_000
+#: Most tournaments per generation, or in a best-individual selection (30).
+MAX_TOURNAMENTS = 1000
+#: Longest rolling window or minimum stay of the world schedule (generations).
+MAX_WINDOW = MAX_GENERATIONS
+#: Neurons of a network that are not internal: 150 inputs and 2 outputs (4.5).
+NETWORK_INPUTS_AND_OUTPUTS = 152
