@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Iterator
+import errno
+import functools
+from collections.abc import Callable, Iterator
+from typing import Any
 
+import click
 import typer
 
 #: Exceptions whose message is meant for the user (bad input: files, fields, values).
@@ -30,3 +34,63 @@ def user_errors() -> Iterator[None]:
         yield
     except USER_ERRORS as exc:  # type: ignore[misc]
         raise fail(str(exc)) from None
+
+
+def _one_line(exc: BaseException) -> str | None:
+    """The user-facing line for an exception that is the user's or the machine's fault
+    (bad input, missing or read-only folders, a full disk, a corrupt database), or None
+    for a bug (which keeps its traceback)."""
+    import sqlite3
+
+    if isinstance(exc, USER_ERRORS):
+        return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    if isinstance(exc, OSError):
+        where = exc.filename if exc.filename is not None else ""
+        what = exc.strerror or str(exc)
+        if exc.errno == errno.ENOSPC:
+            what += " (free some space and run again; nothing was half-written)"
+        return f"{where}: {what}" if where else what
+    if isinstance(exc, sqlite3.Error):
+        return f"run database: {exc} (corrupt or not an evbots run.sqlite)"
+    if isinstance(exc, RecursionError):
+        return "input nested too deeply"
+    if isinstance(exc, MemoryError):
+        return "out of memory (the input asks for more than this machine has)"
+    if type(exc).__name__ == "DecompressionBombError":  # Pillow's image-bomb guard
+        return f"image refused: {exc}"
+    return None
+
+
+def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Wrap a command so that bad input and machine faults are one line and exit 2, and
+    Ctrl-C is one line and exit 130 (never a traceback)."""
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except (typer.Exit, typer.Abort, click.exceptions.ClickException):
+            raise
+        except KeyboardInterrupt:
+            typer.echo("interrupted", err=True)
+            raise typer.Exit(130) from None
+        except Exception as exc:  # noqa: BLE001 - mapped to one line, or re-raised
+            line = _one_line(exc)
+            if line is None:
+                raise
+            raise fail(line) from None
+
+    return wrapper
+
+
+def guard_app(app: typer.Typer) -> typer.Typer:
+    """:func:`guard` every command of ``app`` and of its sub-apps (call once, at the end
+    of building the command line)."""
+    for info in app.registered_commands:
+        if info.callback is not None and not getattr(info.callback, "_guarded", False):
+            info.callback = guard(info.callback)
+            info.callback._guarded = True  # type: ignore[attr-defined]
+    for group in app.registered_groups:
+        if group.typer_instance is not None:
+            guard_app(group.typer_instance)
+    return app

@@ -6,9 +6,24 @@ Every command module lives beside this one; this file only mounts them. User err
 
 from __future__ import annotations
 
-import typer
+import signal
+import sys
+import threading
 
-from evbots.cli import (
+
+def _interrupted_at_start(signum: int, frame: object) -> None:
+    sys.stderr.write("interrupted (during start-up)\n")
+    sys.exit(130)
+
+
+# Ctrl-C while the modules below load (Numba takes seconds) is one line, not a traceback;
+# the previous handler is restored once they are loaded
+_MAIN_THREAD = threading.current_thread() is threading.main_thread()
+_previous_sigint = signal.signal(signal.SIGINT, _interrupted_at_start) if _MAIN_THREAD else None
+
+import typer  # noqa: E402
+
+from evbots.cli import (  # noqa: E402
     bench_cmd,
     best_cmd,
     chapter3_cmd,
@@ -24,17 +39,18 @@ from evbots.cli import (
     vision_cmd,
     world_cmd,
 )
-from evbots.cli.errors import register_user_error
-from evbots.controllers.errors import ControllerError
-from evbots.evolution.config import ConfigError
-from evbots.evolution.lock import LockError
-from evbots.evolution.run import RunError
-from evbots.networks.genome import NetworkError
-from evbots.simulation.scene import SceneError
-from evbots.worlds import PlacementError, WorldError
+from evbots.cli.errors import guard_app, register_user_error  # noqa: E402
+from evbots.controllers.errors import ControllerError  # noqa: E402
+from evbots.evolution.config import ConfigError  # noqa: E402
+from evbots.evolution.lock import LockError  # noqa: E402
+from evbots.evolution.run import RunError  # noqa: E402
+from evbots.evolution.rundb import RunDBError  # noqa: E402
+from evbots.networks.genome import NetworkError  # noqa: E402
+from evbots.simulation.scene import SceneError  # noqa: E402
+from evbots.worlds import PlacementError, WorldError  # noqa: E402
 
 register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
-                    NetworkError, SceneError, LockError)
+                    NetworkError, SceneError, LockError, RunDBError)
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
@@ -57,6 +73,11 @@ app.command("drive")(drive_cmd.drive)
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
+
+
+guard_app(app)
+if _MAIN_THREAD:
+    signal.signal(signal.SIGINT, _previous_sigint)
 
 
 def main() -> None:

@@ -22,13 +22,14 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "GENERATION_COLUMNS"]
+__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "RunDBError", "GENERATION_COLUMNS"]
 
 DB_NAME = "run.sqlite"
 #: Columns that measure wall-clock time (excluded when comparing runs).
@@ -85,23 +86,56 @@ def _create_sql() -> list[str]:
     ]
 
 
+def _writable(folder: Path) -> bool:
+    return os.access(folder, os.W_OK)
+
+
+def _connect_read_only(path: Path) -> sqlite3.Connection:
+    """A read-only connection. In a folder this process cannot write, SQLite cannot create
+    the WAL index a WAL database needs, so the file is opened as immutable (read as it is,
+    no -shm or -wal created)."""
+    uri = path.resolve().as_uri()
+    if _writable(path.parent):
+        try:
+            return sqlite3.connect(f"{uri}?mode=ro", uri=True, isolation_level=None)
+        except sqlite3.OperationalError:
+            pass
+    return sqlite3.connect(f"{uri}?immutable=1", uri=True, isolation_level=None)
+
+
+class RunDBError(RuntimeError):
+    """A run database is corrupt, unreadable or not an evbots database (one line)."""
+
+
 class RunDB:
     """A connection to a run's database (a context manager)."""
 
     def __init__(self, path: Path, create: bool = False) -> None:
+        """Open for writing (``create``: the run's writer) or read-only (everyone else).
+
+        Readers open the file read-only (SQLite ``mode=ro``), so a run can be read from a
+        read-only directory or while its writer runs. A file that is not a readable
+        evbots database is a :class:`RunDBError` naming it.
+        """
         path = Path(path)
         if not create and not path.exists():
             raise FileNotFoundError(f"{path}: no run database")
         self.path = path
-        self.conn = sqlite3.connect(path, isolation_level=None)
-        # WAL: one fsync per committed generation (a rollback journal needs three); FULL
-        # keeps every commit durable before the checkpoint that follows it is written
-        self.conn.execute("PRAGMA journal_mode=WAL")
-        self.conn.execute("PRAGMA synchronous=FULL")
-        if create:
-            with self._transaction():
-                for sql in _create_sql():
-                    self.conn.execute(sql)
+        try:
+            if create:
+                self.conn = sqlite3.connect(path, isolation_level=None)
+                # WAL: one fsync per committed generation (a rollback journal needs
+                # three); FULL keeps every commit durable before the checkpoint after it
+                self.conn.execute("PRAGMA journal_mode=WAL")
+                self.conn.execute("PRAGMA synchronous=FULL")
+                with self._transaction():
+                    for sql in _create_sql():
+                        self.conn.execute(sql)
+            else:
+                self.conn = _connect_read_only(path)
+            self.conn.execute("SELECT COUNT(*) FROM generations").fetchone()
+        except sqlite3.Error as exc:
+            raise RunDBError(f"{path}: not a readable evbots run database ({exc})") from None
 
     def __enter__(self) -> RunDB:
         return self

@@ -101,7 +101,10 @@ class Thinkers:
                 members.setdefault(ctrl.kind, []).append(robot)
             elif hasattr(ctrl, "act") and hasattr(ctrl, "reset"):
                 inst = copy.deepcopy(ctrl)
-                inst.reset(rngs[robot // self.r])
+                try:
+                    inst.reset(rngs[robot // self.r])
+                except Exception as exc:  # noqa: BLE001 - the user's code failed
+                    raise _user_failed(ctrl, "reset", exc) from exc
                 self.user.append((robot, inst))
             else:
                 raise TypeError(f"controller {c} of type {type(ctrl).__name__} is not a "
@@ -143,6 +146,17 @@ class Thinkers:
                 flat_out[robots[mask]] = res[mask]
         for robot, inst in self.user:
             if robot_running[robot]:
-                left, right = inst.act(flat_in[robot].copy())
-                flat_out[robot] = (float(left), float(right))
+                try:
+                    left, right = inst.act(flat_in[robot].copy())
+                    flat_out[robot] = (float(left), float(right))
+                except Exception as exc:  # noqa: BLE001 - the user's code failed
+                    raise _user_failed(inst, f"act (step {t})", exc) from exc
         return out
+
+
+def _user_failed(ctrl: Any, where: str, exc: Exception) -> Exception:
+    """A user controller's exception as a one-line ControllerError naming the class."""
+    from evbots.controllers.errors import ControllerError
+
+    return ControllerError(f"user controller {type(ctrl).__name__}: {where} raised "
+                           f"{type(exc).__name__}: {exc}".splitlines()[0])

@@ -51,6 +51,7 @@ pixels and so decode *farther*, never nearer than the object in front of them.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -125,10 +126,20 @@ def load_image(path: str | Path, camera: CameraModel = DEFAULT_CAMERA) -> np.nda
     p = Path(path)
     if not p.is_file():
         raise VisionError(f"{p}: no such image file")
+    want = (camera.cols, camera.rows)
     try:
-        with Image.open(p) as im:
-            im.load()
-            rgb = im.convert("RGB")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(p) as im:  # reads the header only
+                if im.size != want:  # refused before the pixels are decoded
+                    raise VisionError(f"{p}: expected {want[0]} x {want[1]} pixels "
+                                      f"(width x height), got {im.size[0]} x {im.size[1]}")
+                im.load()
+                rgb = im.convert("RGB")
+    except VisionError:
+        raise
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
+        raise VisionError(f"{p}: refused as a decompression bomb ({exc})") from None
     except UnidentifiedImageError:
         raise VisionError(f"{p}: not an image (unknown or corrupt format)") from None
     except (OSError, ValueError, SyntaxError) as exc:

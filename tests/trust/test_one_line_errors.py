@@ -1,0 +1,117 @@
+"""Faults of the machine or of the user's files are one line and a non-zero exit (issue
+12): missing folders, a file in the way, a corrupt run.sqlite, a read-only run, a user
+controller raising at run time, Pillow's bomb guard, Ctrl-C during start-up."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from evbots.cli.main import app
+
+runner = CliRunner()
+SRC = str(Path(__file__).parents[2] / "src")
+
+
+def invoke(*args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def one_line(res, code=2):
+    assert res.exit_code == code, res.output
+    assert isinstance(res.exception, SystemExit), res.exception
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), res.output
+    return lines[0]
+
+
+def test_missing_output_folder_is_one_line(tmp_path):
+    line = one_line(invoke("net", "new", "--out", tmp_path / "no" / "such" / "n.evb"))
+    assert "n.evb" in line
+
+
+def test_a_file_in_the_way_of_a_run_directory_is_one_line(tmp_path, tiny, fake_engine):
+    (tmp_path / "afile").write_text("x")
+    line = one_line(invoke("evolve", "--config", tiny, "--out", tmp_path / "afile" / "run",
+                           "--quiet"))
+    assert "afile" in line
+    line = one_line(invoke("evolve", "--config", tiny, "--out", tmp_path / "afile",
+                           "--quiet"))
+    assert "a file is in the way" in line
+
+
+def test_corrupt_run_database_is_one_line(tmp_path, tiny, fake_engine):
+    run = tmp_path / "run"
+    assert invoke("evolve", "--config", tiny, "--out", run, "--quiet",
+                  "--generations", 1).exit_code == 0
+    for p in run.glob("run.sqlite*"):
+        p.unlink()
+    (run / "run.sqlite").write_bytes(b"this is not a database" * 100)
+    for cmd in (("runs", "show", run), ("play", "--red", run, "--green", "kb",
+                                         "--max-steps", "3")):
+        line = one_line(invoke(*cmd))
+        assert "run.sqlite" in line
+
+
+def test_reading_a_run_writes_nothing_and_works_read_only(tmp_path, tiny, fake_engine,
+                                                          monkeypatch):
+    run = tmp_path / "run"
+    assert invoke("evolve", "--config", tiny, "--out", run, "--quiet",
+                  "--generations", 2).exit_code == 0
+    before = sorted((p.name, p.stat().st_mtime_ns) for p in run.iterdir())
+    import evbots.evolution.rundb as rundb
+
+    # as if the folder were read-only for this process (root writes anywhere)
+    monkeypatch.setattr(rundb, "_writable", lambda folder: Path(folder) != run)
+    mode = run.stat().st_mode
+    run.chmod(0o555)
+    try:
+        res = invoke("runs", "show", run, "--json")
+        assert res.exit_code == 0, res.output
+        res = invoke("play", "--red", run, "--green", "kb", "--max-steps", "3")
+        assert res.exit_code == 0, res.output
+    finally:
+        run.chmod(mode)
+    assert sorted((p.name, p.stat().st_mtime_ns) for p in run.iterdir()) == before
+
+
+def test_user_controller_raising_at_run_time_is_one_line(tmp_path):
+    path = tmp_path / "bad.py"
+    path.write_text("from evbots.controllers.user import Controller\n"
+                    "class Bad(Controller):\n"
+                    "    def act(self, inputs):\n"
+                    "        raise ZeroDivisionError('oops')\n")
+    line = one_line(invoke("play", "--red", f"python:{path}:Bad", "--green", "kb",
+                           "--max-steps", "3"))
+    assert "user controller Bad" in line and "ZeroDivisionError: oops" in line
+
+
+def test_pillow_bomb_guard_is_one_line(tmp_path, monkeypatch):
+    from PIL import Image
+
+    path = tmp_path / "bomb.png"
+    Image.fromarray(np.zeros((120, 160, 3), np.uint8)).save(path)
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 1000)
+    line = one_line(invoke("vision", "decode", path, "--json"))
+    assert "bomb.png: refused as a decompression bomb" in line
+
+
+def test_ctrl_c_during_start_up_is_one_line_and_exit_130():
+    env = {**os.environ, "PYTHONPATH": SRC}
+    proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "worlds"], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)  # past interpreter start-up, inside the imports of evbots.cli.main
+    if proc.poll() is not None:
+        pytest.skip("start-up finished before the signal")
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert "Traceback" not in err, err
+    assert proc.returncode == 130 and "interrupted" in err
