@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from evbots.cli.errors import fail, user_errors
+from evbots.cli.errors import fail, refuse_existing, user_errors
 from evbots.limits import MAX_PAIRS, MAX_STEPS, MAX_TOURNAMENTS
 
 
@@ -20,6 +20,7 @@ def best(
     tournaments: int = typer.Option(30, "--tournaments", min=1, max=MAX_TOURNAMENTS,
                                     help="Intra-population tournaments in test3."),
     json_out: bool = typer.Option(False, "--json", help="Print the selection as JSON."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
 ) -> None:
     """Pick the best individual by 30 intra-population tournaments in test3 (seed 31415)."""
     from evbots.evaluation.best import best_of_run
@@ -27,6 +28,7 @@ def best(
 
     if not (run_dir / "config.json").is_file():
         raise fail(f"{run_dir}: not a run directory (no config.json)")
+    refuse_existing(out, force)
     with user_errors():
         gen, genome, sel = best_of_run(run_dir, generation, tournaments=tournaments)
     path = out or run_dir / "best" / f"best_{gen:04d}.evb"

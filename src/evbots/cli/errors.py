@@ -27,6 +27,14 @@ def fail(message: str) -> typer.Exit:
     return typer.Exit(2)
 
 
+def refuse_existing(out: Any, force: bool, flag: str = "--out") -> None:
+    """Refuse to overwrite an existing ``out`` file unless ``force`` (exit 2, one line)."""
+    from pathlib import Path
+
+    if out is not None and Path(out).exists() and not force:
+        raise fail(f"{flag} {out}: already exists; refusing to overwrite it (add --force)")
+
+
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
     """Context that maps registered user errors to one stderr line and exit 2."""

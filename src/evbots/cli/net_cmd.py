@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import typer
 
+from evbots.cli.errors import refuse_existing
 from evbots.limits import MAX_SEED
 from evbots.networks.files import MAX_NETWORKS
 from evbots.networks.genome import Network, NetworkError
@@ -51,10 +52,13 @@ def new(
     n_internal: int = typer.Option(60, "--internal", min=0, help="Internal sigmoid neurons."),
     count: int = typer.Option(1, "--count", "-n", min=1, max=MAX_NETWORKS,
                               help="Networks (binary files only)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
 ) -> None:
     """Write initial networks of Table 5.2 (0.6 feedforward, 0.2 feedback, U(-1, 1))."""
     from evbots.networks.files import save_networks
     from evbots.networks.initial import initial_network
+
+    refuse_existing(out, force)
 
     rng = np.random.default_rng(seed)
     nets = [initial_network(rng, n_inputs=n_inputs, n_internal=n_internal) for _ in range(count)]
@@ -110,9 +114,12 @@ def convert(
     file: Path = typer.Argument(..., help="A network file (binary population or JSON)."),
     out: Path = typer.Option(..., "--out", "-o", help="File to write (.json: JSON, else binary)."),
     index: int | None = typer.Option(None, "--index", "-i", help="Only this network."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
 ) -> None:
     """Convert between the binary population and the JSON controller formats."""
     from evbots.networks.files import load_networks, save_networks
+
+    refuse_existing(out, force)
 
     try:
         nets = load_networks(file)
