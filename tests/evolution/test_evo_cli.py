@@ -44,7 +44,8 @@ def test_evolve_resume_and_show_json(tmp_path, tiny):
     assert r.exit_code == 0, r.output
     saved = json.loads((out / "config.json").read_text())
     assert (saved["name"], saved["seed"], saved["population_size"]) == ("population3", 7, 6)
-    r = invoke("resume", out, "--quiet")
+    assert saved["generations"] == 2  # --generations is the run's length
+    r = invoke("resume", out, "--quiet", "--generations", 4)
     assert r.exit_code == 0, r.output
     r = invoke("runs", "show", out, "--json")
     assert r.exit_code == 0, r.output

@@ -37,8 +37,9 @@ def run(config, out, generations=None, **kw):
 def test_a_run_directory_holds_config_database_checkpoint_and_snapshots(tmp_path, config):
     run(config, tmp_path / "r", generations=11)
     d = tmp_path / "r"
-    assert json.loads((d / "config.json").read_text()) == config.to_json()
-    assert load_run_config(d) == config
+    assert json.loads((d / "config.json").read_text()) == {**config.to_json(),
+                                                           "generations": 11}
+    assert load_run_config(d) == config.model_copy(update={"generations": 11})
     gens, inds = rows(d, include_timing=True)
     assert [g["generation"] for g in gens] == list(range(11))
     assert set(gens[0]) == {n for n, _ in GENERATION_COLUMNS}
@@ -88,10 +89,15 @@ def test_evolve_to_20_equals_evolve_to_10_then_resume_to_20(tmp_path, config):
         (tmp_path / "split" / CHECKPOINT_NAME).read_bytes()
 
 
-def test_resume_without_generations_runs_to_the_configured_length(tmp_path, config):
+def test_generations_given_to_evolve_and_resume_become_the_runs_length(tmp_path, config):
     run(config, tmp_path / "r", generations=3)
+    assert load_run_config(tmp_path / "r").generations == 3
     resume(tmp_path / "r", fake_play, quiet=True, genome_ops=OPS)
-    assert len(rows(tmp_path / "r")[0]) == config.generations
+    assert len(rows(tmp_path / "r")[0]) == 3  # not the preset's length
+    resume(tmp_path / "r", fake_play, 5, quiet=True, genome_ops=OPS)
+    assert load_run_config(tmp_path / "r").generations == 5
+    resume(tmp_path / "r", fake_play, quiet=True, genome_ops=OPS)
+    assert len(rows(tmp_path / "r")[0]) == 5
 
 
 class CopyCheckpointAt(Reporter):

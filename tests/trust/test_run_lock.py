@@ -61,3 +61,34 @@ def test_lock_is_exclusive_and_released_after_the_block(tmp_path):
             assert "writing this study" in str(exc) and str(tmp_path) in str(exc)
     with write_lock(tmp_path, "study"):
         pass
+
+
+def test_ctrl_c_during_evolve_says_how_to_resume(tmp_path, tiny, monkeypatch):
+    import evbots.game.engine
+
+    calls = []
+
+    def interrupted(*args, **kwargs):
+        from evo_fakes import fake_play
+
+        calls.append(1)
+        if len(calls) > 1:  # the second generation
+            raise KeyboardInterrupt
+        return fake_play(*args, **kwargs)
+
+    monkeypatch.setattr(evbots.game.engine, "play_games", interrupted)
+    out = tmp_path / "run"
+    r = invoke("evolve", "--config", tiny, "--out", out, "--quiet")
+    assert r.exit_code == 130, r.output
+    assert f"Continue with: evbots resume {out}" in r.output
+    assert "Traceback" not in r.output
+
+
+def test_evolve_generations_is_the_length_resume_continues_to(tmp_path, tiny, fake_engine):
+    out = tmp_path / "run"
+    assert invoke("evolve", "--config", tiny, "--out", out, "--quiet",
+                  "--generations", 2).exit_code == 0
+    assert json.loads((out / "config.json").read_text())["generations"] == 2
+    assert invoke("resume", out, "--quiet").exit_code == 0
+    shown = json.loads(invoke("runs", "show", out, "--json").output)
+    assert [x["generation"] for x in shown] == [0, 1]

@@ -22,7 +22,6 @@ from evbots.cli.errors import fail, user_errors
 from evbots.evolution.config import ConfigError, config_from_dict, load_config
 from evbots.evolution.config import preset as _preset
 from evbots.evolution.run import RunError
-from evbots.limits import MAX_SEED
 
 __all__ = ["evolve", "resume", "runs_show", "runs_app", "SHOW_COLUMNS"]
 
@@ -46,9 +45,9 @@ def evolve(
         "(default population4, or the preset named in --config)."),
     generations: int | None = typer.Option(
         None, "--generations", min=1, help="Stop after this many generations in total "
-        "(default: the config's generations, 450)."),
-    seed: int | None = typer.Option(None, "--seed", min=0, max=MAX_SEED,
-                                    help="Run seed (overrides the config)."),
+        "(default: the config's generations, 450); written into the run's config.json."),
+    seed: int | None = typer.Option(None, "--seed", help="Run seed (overrides the config; "
+                                    "0 .. 2^63 - 1, checked with the config)."),
     out: Path = typer.Option(..., "--out", help="New (or empty) run directory."),
     config: Path | None = typer.Option(
         None, "--config", help="JSON or TOML config file; its keys override the preset."),
@@ -68,6 +67,8 @@ def evolve(
             run_evolve(cfg, out, _engine(), generations, quiet=quiet)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
+    except KeyboardInterrupt:
+        raise _interrupted(out) from None
 
 
 def resume(
@@ -89,6 +90,20 @@ def resume(
                        discard_later=discard_later)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
+    except KeyboardInterrupt:
+        raise _interrupted(run_dir) from None
+
+
+def _interrupted(run_dir: Path) -> typer.Exit:
+    """Ctrl-C: every finished generation is saved; say how to continue (exit 130)."""
+    from evbots.evolution.checkpoint import CHECKPOINT_NAME
+
+    if (run_dir / CHECKPOINT_NAME).is_file() or (run_dir / "config.json").is_file():
+        typer.echo(f"interrupted; every finished generation is saved. Continue with: "
+                   f"evbots resume {run_dir}", err=True)
+    else:
+        typer.echo("interrupted before the run started; nothing was written", err=True)
+    return typer.Exit(130)
 
 
 def _generation_records(run_dir: Path) -> list[dict]:

@@ -41,7 +41,12 @@ from evbots.evolution.checkpoint import (
     remove_temporaries,
     snapshot_path,
 )
-from evbots.evolution.config import ConfigError, EvolutionConfig, load_config
+from evbots.evolution.config import (
+    ConfigError,
+    EvolutionConfig,
+    config_from_dict,
+    load_config,
+)
 from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fitness
 from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
@@ -314,8 +319,8 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         config: the resolved configuration (saved as ``config.json``).
         play_fn: the game engine (:data:`evbots.game.types.PlayFn`).
         generations: stop when this many generations have been played in total
-            (default ``config.generations``); does not change the saved config, so a
-            later :func:`resume` without ``generations`` continues to the planned length.
+            (default ``config.generations``); written into the saved config as its
+            ``generations``, so a later :func:`resume` continues to the same length.
         reporters: extra reporters, after the database, checkpoint and progress ones.
         quiet: no progress bar.
         genome_ops: genome operations (default: the real networks with the config's rates).
@@ -326,6 +331,7 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         LockError: another process is writing ``out_dir`` (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
+    config = _with_generations(config, generations)
     if run_dir.exists() and not run_dir.is_dir():
         raise RunError(f"{run_dir}: a file is in the way (the run needs a new directory)")
     if run_dir.is_dir() and _has_files(run_dir):
@@ -343,11 +349,25 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         if _has_files(run_dir):
             raise RunError(f"{run_dir}: already exists and is not empty; refusing to "
                            "overwrite it (use resume to continue a run)")
-        atomic_write(run_dir / CONFIG_NAME,
-                     (json.dumps(config.to_json(), indent=2) + "\n").encode())
+        _write_config(run_dir, config)
         evo = Evolution(config, ops, state, loader)
-        target = config.generations if generations is None else generations
-        return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet)
+
+
+def _with_generations(config: EvolutionConfig, generations: int | None) -> EvolutionConfig:
+    """``config`` with ``generations`` (validated like every config), or as it is."""
+    if generations is None or generations == config.generations:
+        return config
+    try:
+        return config_from_dict({**config.to_json(), "generations": generations},
+                                source="generations")
+    except ConfigError as exc:
+        raise RunError(str(exc)) from None
+
+
+def _write_config(run_dir: Path, config: EvolutionConfig) -> None:
+    atomic_write(run_dir / CONFIG_NAME,
+                 (json.dumps(config.to_json(), indent=2) + "\n").encode())
 
 
 def _has_files(run_dir: Path) -> bool:
@@ -413,9 +433,13 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
             raise RunError(str(exc)) from None
         if state is None:  # killed before the first checkpoint: start again, identically
             state = Evolution.initial_state(config, ops)
+        longer = _with_generations(config, generations)
+        if longer is not config:  # the new length is the run's: a later resume keeps it
+            _write_config(run_dir, longer)
+            config = longer
         evo = Evolution(config, ops, state, loader)
-        target = config.generations if generations is None else generations
-        return _drive(evo, run_dir, play_fn, target, reporters, quiet, discard_later)
+        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet,
+                      discard_later)
 
 
 def best_genome(run_dir: str | Path, generation: int | None = None,
