@@ -23,7 +23,7 @@ from evbots.evolution.config import ConfigError, config_from_dict, load_config
 from evbots.evolution.config import preset as _preset
 from evbots.evolution.run import RunError
 
-__all__ = ["evolve", "resume", "runs_show", "runs_app", "SHOW_COLUMNS"]
+__all__ = ["evolve", "resume", "runs_show", "runs_export", "runs_app", "SHOW_COLUMNS"]
 
 runs_app = typer.Typer(help="Inspect evolution runs.", no_args_is_help=True)
 
@@ -122,12 +122,16 @@ def runs_show(
     run_dir: Path = typer.Argument(..., help="A run directory."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON record per generation "
                                   "(a JSON list, every column)."),
+    last: int | None = typer.Option(None, "--last", min=1,
+                                    help="Only the last N generations."),
 ) -> None:
-    """Show a run's per-generation records (SPEC 9.6)."""
+    """Show a run's per-generation records (docs/evolution.md, "Runs")."""
     try:
         records = _generation_records(run_dir)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
+    if last is not None:
+        records = records[-last:]
     if json_out:
         typer.echo(json.dumps(records))
         return
@@ -141,3 +145,48 @@ def runs_show(
         table.add_row(*(f"{rec[c]:.3g}" if isinstance(rec[c], float) else str(rec[c])
                         for c in SHOW_COLUMNS))
     Console(width=180).print(table)
+
+
+@runs_app.command("export")
+def runs_export(
+    run_dir: Path = typer.Argument(..., help="A run directory."),
+    csv_out: Path | None = typer.Option(None, "--csv", help="Write the per-generation "
+                                        "records to this CSV file (every column)."),
+    parquet_out: Path | None = typer.Option(None, "--parquet", help="Write them as Parquet "
+                                            "(needs pyarrow, not installed by default)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing output file."),
+) -> None:
+    """Export a run's per-generation records for pandas, R or a spreadsheet."""
+    import csv
+    import io
+
+    from evbots.cli.errors import refuse_existing
+    from evbots.fileio import atomic_write
+
+    if csv_out is None and parquet_out is None:
+        raise fail("give --csv FILE (or --parquet FILE)")
+    refuse_existing(csv_out, force, "--csv")
+    refuse_existing(parquet_out, force, "--parquet")
+    try:
+        records = _generation_records(run_dir)
+    except (ConfigError, RunError) as exc:
+        raise fail(str(exc)) from None
+    for rec in records:
+        rec["mutations"] = json.dumps(rec["mutations"], sort_keys=True)
+    columns = list(records[0]) if records else list(SHOW_COLUMNS)
+    if parquet_out is not None:
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise fail("--parquet needs pyarrow (pip install pyarrow); --csv needs "
+                       "nothing") from None
+        pq.write_table(pa.Table.from_pylist(records), parquet_out)
+        typer.echo(f"wrote {parquet_out}: {len(records)} generations")
+    if csv_out is not None:
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(records)
+        atomic_write(csv_out, buf.getvalue().encode())
+        typer.echo(f"wrote {csv_out}: {len(records)} generations, {len(columns)} columns")

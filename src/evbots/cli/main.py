@@ -75,6 +75,22 @@ app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
 
 
+
+
+def _version(value: bool) -> None:
+    if value:
+        from evbots import __version__
+
+        typer.echo(f"evbots {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                       help="Print the version and exit.")) -> None:
+    """evbots: evolve robot teams that play Capture the Flag (Nelson 2003)."""
+
+
 guard_app(app)
 if _MAIN_THREAD:
     signal.signal(signal.SIGINT, _previous_sigint)

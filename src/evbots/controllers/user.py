@@ -4,6 +4,9 @@ Write a class deriving from :class:`Controller` in a Python file and name it on 
 line as ``python:PATH.py:ClassName``, e.g.
 ``evbots evaluate python:examples/controllers/spinner.py:Spinner --against kb``.
 
+**Trust**: loading the spec imports PATH.py, so its code runs with your permissions, as a
+script would; name only files you trust (docs/controllers.md).
+
 ======================  =====================================================================
 method                  contract
 ======================  =====================================================================

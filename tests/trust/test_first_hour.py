@@ -1,0 +1,40 @@
+"""First-hour conveniences (issue 12): --version, runs show --last, runs export --csv."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+from typer.testing import CliRunner
+
+from evbots import __version__
+from evbots.cli.main import app
+
+runner = CliRunner()
+
+
+def invoke(*args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def test_version():
+    res = invoke("--version")
+    assert res.exit_code == 0 and res.output.strip() == f"evbots {__version__}"
+
+
+def test_runs_show_last_and_export_csv(tmp_path, tiny, fake_engine):
+    run = tmp_path / "run"
+    assert invoke("evolve", "--config", tiny, "--out", run, "--quiet",
+                  "--generations", 3).exit_code == 0
+    shown = json.loads(invoke("runs", "show", run, "--json", "--last", 2).output)
+    assert [x["generation"] for x in shown] == [1, 2]
+    out = tmp_path / "gens.csv"
+    res = invoke("runs", "export", run, "--csv", out)
+    assert res.exit_code == 0, res.output
+    rows = list(csv.DictReader(out.open()))
+    assert [int(r["generation"]) for r in rows] == [0, 1, 2]
+    full = json.loads(invoke("runs", "show", run, "--json").output)
+    assert float(rows[2]["fitness_best"]) == full[2]["fitness_best"]
+    assert json.loads(rows[0]["mutations"]) == full[0]["mutations"]
+    again = invoke("runs", "export", run, "--csv", out)
+    assert again.exit_code == 2 and "refusing to overwrite" in again.output
