@@ -38,3 +38,13 @@ def test_runs_show_last_and_export_csv(tmp_path, tiny, fake_engine):
     assert json.loads(rows[0]["mutations"]) == full[0]["mutations"]
     again = invoke("runs", "export", run, "--csv", out)
     assert again.exit_code == 2 and "refusing to overwrite" in again.output
+
+
+def test_mp4_without_the_video_extra_is_one_line(tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # as if not installed
+    res = invoke("play", "--world", "test1", "--red", "kb", "--green", "idle",
+                 "--max-steps", "3", "--video", tmp_path / "g.mp4")
+    assert res.exit_code == 2, res.output
+    assert "MP4 needs the video extra" in res.output and not (tmp_path / "g.mp4").exists()

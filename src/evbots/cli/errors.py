@@ -64,8 +64,11 @@ def _one_line(exc: BaseException) -> str | None:
         return "input nested too deeply"
     if isinstance(exc, MemoryError):
         return "out of memory (the input asks for more than this machine has)"
-    if type(exc).__name__ == "DecompressionBombError":  # Pillow's image-bomb guard
-        return f"image refused: {exc}"
+    # Pillow's image-bomb guard and evbots.figures.game's missing extra, matched by name so
+    # that the command line does not import Pillow and matplotlib to start
+    if type(exc).__name__ in ("DecompressionBombError", "MissingExtraError"):
+        return (f"image refused: {exc}" if type(exc).__name__ == "DecompressionBombError"
+                else str(exc))
     return None
 
 

@@ -67,11 +67,21 @@ def draw_game(game: PlayedGame, path: str | Path, fans: bool = True,
     save(fig, path)
 
 
+class MissingExtraError(RuntimeError):
+    """An optional dependency (an extra of pyproject.toml) is not installed (one line)."""
+
+
 def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1) -> None:
     """An animation of the game: GIF (Pillow) or MP4 (ffmpeg through imageio-ffmpeg)."""
     import imageio.v3 as iio
 
     path = Path(path)
+    if path.suffix.lower() == ".mp4":
+        try:
+            import imageio_ffmpeg  # noqa: F401
+        except ImportError:
+            raise MissingExtraError(f"{path}: MP4 needs the video extra (pip install "
+                                    "'evbots[video]'); a .gif needs nothing") from None
     w = game.world
     poses = game.record.poses[0]
     goals = game.record.goals[0]
@@ -101,4 +111,4 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         raise ValueError(f"{path}: video must be .gif or .mp4")
 
 
-__all__ = ["draw_fans", "draw_game", "game_video", "SimParams"]
+__all__ = ["draw_fans", "draw_game", "game_video", "MissingExtraError", "SimParams"]
