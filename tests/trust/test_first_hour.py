@@ -48,3 +48,12 @@ def test_mp4_without_the_video_extra_is_one_line(tmp_path, monkeypatch):
                  "--max-steps", "3", "--video", tmp_path / "g.mp4")
     assert res.exit_code == 2, res.output
     assert "MP4 needs the video extra" in res.output and not (tmp_path / "g.mp4").exists()
+
+
+def test_evaluate_shows_progress_on_stderr_and_keeps_stdout_json():
+    res = invoke("evaluate", "kb", "--against", "idle", "--worlds", "test1,test2",
+                 "--pairs", 1, "--max-steps", 5, "--json")
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert sorted(data["worlds"]) == ["test1", "test2"]
+    assert data["worlds"]["test1"]["games"] == 2

@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.table import Table
 
 from evbots.cli.errors import fail
+from evbots.cli.progress import progress_bar
 from evbots.limits import MAX_PAIRS, MAX_SEED, MAX_STEPS
 
 
@@ -27,14 +28,13 @@ def evaluate(
     against: str = typer.Option("kb", "--against", help="The opponent (same forms)."),
     worlds: str = typer.Option("test1,test2,test3", "--worlds",
                                help="Comma-separated world names or files."),
-    pairs: int = typer.Option(120, "--pairs", min=1, max=MAX_PAIRS,
-                              help="Initial positions per world; each is "
-                              "played twice, colours swapped."),
-    seed: int = typer.Option(1, "--seed", min=0, max=MAX_SEED,
-                             help="Seed of the initial positions."),
-    max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS,
-                                  help="Time limit of a game (steps)."),
+    pairs: int = typer.Option(120, "--pairs", help="Initial positions per world; each is "
+                              f"played twice, colours swapped (1 .. {MAX_PAIRS})."),
+    seed: int = typer.Option(1, "--seed", help="Seed of the initial positions."),
+    max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game "
+                                  f"(steps, 1 .. {MAX_STEPS})."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Play CTRL against another controller in the test worlds (240 games each)."""
     from evbots.controllers.errors import ControllerError
@@ -46,16 +46,23 @@ def evaluate(
         raise fail("--worlds: no world given")
     if pairs < 1:
         raise fail(f"--pairs must be >= 1, got {pairs}")
+    if pairs > MAX_PAIRS:
+        raise fail(f"--pairs must be <= {MAX_PAIRS} (docs/limits.md), got {pairs}")
     if max_steps < 1:
         raise fail(f"--max-steps must be >= 1, got {max_steps}")
-    if seed < 0:
-        raise fail(f"--seed must be >= 0, got {seed}")
+    if max_steps > MAX_STEPS:
+        raise fail(f"--max-steps must be <= {MAX_STEPS} (docs/limits.md), got {max_steps}")
+    if not 0 <= seed <= MAX_SEED:
+        raise fail(f"--seed must be 0 .. {MAX_SEED}, got {seed}")
     try:
         from evbots.controllers.spec import parse_controller
 
         ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
-        report = run_evaluation(ctrl_spec.resolve(), against_spec.resolve(), worlds=names,
-                                pairs=pairs, seed=seed, max_steps=max_steps)
+        ctrl_obj, against_obj = ctrl_spec.resolve(), against_spec.resolve()
+        with progress_bar(len(names), f"{2 * pairs} games per world",
+                          enabled=not quiet) as advance:
+            report = run_evaluation(ctrl_obj, against_obj, worlds=names, pairs=pairs,
+                                    seed=seed, max_steps=max_steps, progress=advance)
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:
         raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
     if json_out:

@@ -20,7 +20,7 @@ against one opponent in one call (e.g. the 40 networks of a population against `
 from __future__ import annotations
 
 import zlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -108,7 +108,8 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
 
 def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
              pairs: int = 120, seed: int = 1, max_steps: int = 400,
-             options: GameOptions | None = None) -> dict[str, Any]:
+             options: GameOptions | None = None,
+             progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """The evaluation tournament of SPEC 10: CTRL against ``against`` in each world.
 
     Args:
@@ -118,6 +119,7 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
         pairs: initial positions per world; each is played twice, colours swapped.
         seed: the seed of the positions (and of the game seeds).
         max_steps: the time limit (400 in evaluation, Fig 5.8).
+        progress: called with each world's name once its games are played.
 
     Returns:
         ``{"worlds": {name: record}}`` with the per-world record of
@@ -143,4 +145,6 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
     for name, world in loaded.items():
         outcomes = play_focal([focal], opponent, world, name, pairs, seed, max_steps, options)
         records[name] = outcome_record(outcomes[0])
+        if progress is not None:
+            progress(name)
     return {"worlds": records}
