@@ -31,6 +31,7 @@ from evbots.cli import (  # noqa: E402
     drive_cmd,
     evaluate_cmd,
     evolve_cmd,
+    league_cmd,
     net_cmd,
     play_cmd,
     plot_cmd,
@@ -73,6 +74,7 @@ app.command("drive")(drive_cmd.drive)
 app.command("reproduce")(reproduce_cmd.reproduce)
 app.command("demo")(demo_cmd.demo)
 app.command("bench")(bench_cmd.bench)
+app.add_typer(league_cmd.app, name="league")
 
 
 
