@@ -106,7 +106,7 @@ def test_real_engine_and_networks_resume_exactly(tmp_path):
                            base="population4")
     evolve(cfg, tmp_path / "full", play_games, quiet=True)
     evolve(cfg, tmp_path / "split", play_games, 2, quiet=True)
-    resume(tmp_path / "split", play_games, quiet=True)
+    resume(tmp_path / "split", play_games, 3, quiet=True)  # evolve wrote 2 as its length
     with RunDB(tmp_path / "full" / "run.sqlite") as a, \
             RunDB(tmp_path / "split" / "run.sqlite") as b:
         assert a.generations(False) == b.generations(False)

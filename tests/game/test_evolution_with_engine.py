@@ -50,7 +50,7 @@ def test_same_seed_gives_identical_databases_with_one_or_two_threads(tmp_path):
 def test_evolve_then_resume_equals_an_uninterrupted_run_with_the_real_engine(tmp_path):
     evolve(_small(4), tmp_path / "whole", play_games, quiet=True)
     evolve(_small(4), tmp_path / "split", play_games, generations=2, quiet=True)
-    resume(tmp_path / "split", play_games, quiet=True)
+    resume(tmp_path / "split", play_games, 4, quiet=True)  # evolve wrote 2 as its length
     assert _rows(tmp_path / "whole") == _rows(tmp_path / "split")
     assert (tmp_path / "whole" / "checkpoint.bin").read_bytes() == \
         (tmp_path / "split" / "checkpoint.bin").read_bytes()
