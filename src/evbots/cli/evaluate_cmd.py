@@ -22,7 +22,7 @@ from evbots.limits import MAX_PAIRS, MAX_SEED, MAX_STEPS
 
 
 def evaluate(
-    ctrl: str = typer.Argument(..., help="Controller: kb, random, wanderer, idle, "
+    ctrl: str = typer.Argument(..., help="Controller: kb, kb-table, random, wanderer, idle, "
                                "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
                                "run directory (DIR, DIR@GEN)."),
     against: str = typer.Option("kb", "--against", help="The opponent (same forms)."),
