@@ -94,7 +94,7 @@ def test_an_old_database_without_diagnostics_still_reads_shows_plots_and_resumes
                                  "training,diagnostics"])
     assert r.exit_code == 0, r.output
     assert (tmp_path / "f" / "diagnostics.png").is_file()
-    resume(d, fake_play, quiet=True, genome_ops=OPS)  # adds the columns, fills new rows
+    resume(d, fake_play, 4, quiet=True, genome_ops=OPS)  # adds the columns, fills new rows
     with RunDB(d / "run.sqlite") as db:
         rows = db.generations()
     assert [r["oor_share"] is None for r in rows] == [True, True, False, False]
