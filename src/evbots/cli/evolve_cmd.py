@@ -23,7 +23,7 @@ from evbots.evolution.config import ConfigError, config_from_dict, load_config
 from evbots.evolution.config import preset as _preset
 from evbots.evolution.run import RunError
 
-__all__ = ["evolve", "resume", "runs_show", "runs_app", "SHOW_COLUMNS"]
+__all__ = ["evolve", "resume", "runs_show", "runs_export", "runs_app", "SHOW_COLUMNS"]
 
 runs_app = typer.Typer(help="Inspect evolution runs.", no_args_is_help=True)
 
@@ -47,8 +47,9 @@ def evolve(
         "population4, or the preset named in --config."),
     generations: int | None = typer.Option(
         None, "--generations", min=1, help="Stop after this many generations in total "
-        "(default: the config's generations, 450)."),
-    seed: int | None = typer.Option(None, "--seed", help="Run seed (overrides the config)."),
+        "(default: the config's generations, 450); written into the run's config.json."),
+    seed: int | None = typer.Option(None, "--seed", help="Run seed (overrides the config; "
+                                    "0 .. 2^63 - 1, checked with the config)."),
     out: Path = typer.Option(..., "--out", help="New (or empty) run directory."),
     config: Path | None = typer.Option(
         None, "--config", help="JSON or TOML config file; its keys override the preset."),
@@ -68,6 +69,8 @@ def evolve(
             run_evolve(cfg, out, _engine(), generations, quiet=quiet)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
+    except KeyboardInterrupt:
+        raise _interrupted(out) from None
 
 
 def resume(
@@ -76,15 +79,33 @@ def resume(
         None, "--generations", min=1, help="Continue to this many generations in total "
         "(default: the run's configured generations)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+    discard_later: bool = typer.Option(
+        False, "--discard-later", help="If run.sqlite holds generations after the "
+        "checkpoint's, delete them and replay them (refused without this flag)."),
 ) -> None:
     """Continue a run from its last checkpoint, exactly as if it had never stopped."""
     from evbots.evolution.run import resume as run_resume
 
     try:
         with user_errors():
-            run_resume(run_dir, _engine(), generations, quiet=quiet)
+            run_resume(run_dir, _engine(), generations, quiet=quiet,
+                       discard_later=discard_later)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
+    except KeyboardInterrupt:
+        raise _interrupted(run_dir) from None
+
+
+def _interrupted(run_dir: Path) -> typer.Exit:
+    """Ctrl-C: every finished generation is saved; say how to continue (exit 130)."""
+    from evbots.evolution.checkpoint import CHECKPOINT_NAME
+
+    if (run_dir / CHECKPOINT_NAME).is_file() or (run_dir / "config.json").is_file():
+        typer.echo(f"interrupted; every finished generation is saved. Continue with: "
+                   f"evbots resume {run_dir}", err=True)
+    else:
+        typer.echo("interrupted before the run started; nothing was written", err=True)
+    return typer.Exit(130)
 
 
 def _generation_records(run_dir: Path) -> list[dict]:
@@ -103,12 +124,16 @@ def runs_show(
     run_dir: Path = typer.Argument(..., help="A run directory."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON record per generation "
                                   "(a JSON list, every column)."),
+    last: int | None = typer.Option(None, "--last", min=1,
+                                    help="Only the last N generations."),
 ) -> None:
-    """Show a run's per-generation records (SPEC 9.6)."""
+    """Show a run's per-generation records (docs/evolution.md, "Runs")."""
     try:
         records = _generation_records(run_dir)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
+    if last is not None:
+        records = records[-last:]
     if json_out:
         typer.echo(json.dumps(records))
         return
@@ -122,3 +147,48 @@ def runs_show(
         table.add_row(*(f"{rec[c]:.3g}" if isinstance(rec[c], float)
                         else "-" if rec[c] is None else str(rec[c]) for c in SHOW_COLUMNS))
     Console(width=240).print(table)
+
+
+@runs_app.command("export")
+def runs_export(
+    run_dir: Path = typer.Argument(..., help="A run directory."),
+    csv_out: Path | None = typer.Option(None, "--csv", help="Write the per-generation "
+                                        "records to this CSV file (every column)."),
+    parquet_out: Path | None = typer.Option(None, "--parquet", help="Write them as Parquet "
+                                            "(needs pyarrow, not installed by default)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing output file."),
+) -> None:
+    """Export a run's per-generation records for pandas, R or a spreadsheet."""
+    import csv
+    import io
+
+    from evbots.cli.errors import refuse_existing
+    from evbots.fileio import atomic_write
+
+    if csv_out is None and parquet_out is None:
+        raise fail("give --csv FILE (or --parquet FILE)")
+    refuse_existing(csv_out, force, "--csv")
+    refuse_existing(parquet_out, force, "--parquet")
+    try:
+        records = _generation_records(run_dir)
+    except (ConfigError, RunError) as exc:
+        raise fail(str(exc)) from None
+    for rec in records:
+        rec["mutations"] = json.dumps(rec["mutations"], sort_keys=True)
+    columns = list(records[0]) if records else list(SHOW_COLUMNS)
+    if parquet_out is not None:
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise fail("--parquet needs pyarrow (pip install pyarrow); --csv needs "
+                       "nothing") from None
+        pq.write_table(pa.Table.from_pylist(records), parquet_out)
+        typer.echo(f"wrote {parquet_out}: {len(records)} generations")
+    if csv_out is not None:
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(records)
+        atomic_write(csv_out, buf.getvalue().encode())
+        typer.echo(f"wrote {csv_out}: {len(records)} generations, {len(columns)} columns")

@@ -36,11 +36,17 @@ from evbots.evolution.checkpoint import (
     CheckpointError,
     EvolutionState,
     atomic_write,
+    config_identity,
     read_checkpoint,
     remove_temporaries,
     snapshot_path,
 )
-from evbots.evolution.config import ConfigError, EvolutionConfig, load_config
+from evbots.evolution.config import (
+    ConfigError,
+    EvolutionConfig,
+    config_from_dict,
+    load_config,
+)
 from evbots.evolution.diagnostics import (
     fittest_sensor_dependence,
     population_measures,
@@ -50,6 +56,7 @@ from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fit
 from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, advance
+from evbots.evolution.lock import LOCK_NAME, write_lock
 from evbots.evolution.reporters import (
     CheckpointReporter,
     DBReporter,
@@ -297,14 +304,22 @@ def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
 
 
 def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
-           reporters: Sequence[Reporter], quiet: bool) -> EvolutionState:
+           reporters: Sequence[Reporter], quiet: bool,
+           discard_later: bool = False) -> EvolutionState:
     with RunDB(run_dir / DB_NAME, create=True) as db:
         done = db.last_generation()
         done = -1 if done is None else done
-        if done < evo.state.generation - 1:
+        g = evo.state.generation
+        if done < g - 1:
             raise RunError(f"{run_dir}: run.sqlite ends at generation {done} but the "
-                           f"checkpoint is at generation {evo.state.generation}")
-        db.truncate(evo.state.generation)
+                           f"checkpoint is at generation {g}")
+        if done > g and not discard_later:
+            # a run killed between a generation's rows and its checkpoint has at most the
+            # rows of generation g; more means the checkpoint is older than the records
+            raise RunError(f"{run_dir}: run.sqlite holds generations up to {done} but the "
+                           f"checkpoint continues from generation {g}; refusing to delete "
+                           f"generations {g}-{done} (resume --discard-later replays them)")
+        db.truncate(g)
         rs = ReporterSet([DBReporter(db), CheckpointReporter()]
                          + ([] if quiet else [ProgressReporter()]) + list(reporters))
         rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
@@ -336,8 +351,8 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         config: the resolved configuration (saved as ``config.json``).
         play_fn: the game engine (:data:`evbots.game.types.PlayFn`).
         generations: stop when this many generations have been played in total
-            (default ``config.generations``); does not change the saved config, so a
-            later :func:`resume` without ``generations`` continues to the planned length.
+            (default ``config.generations``); written into the saved config as its
+            ``generations``, so a later :func:`resume` continues to the same length.
         reporters: extra reporters, after the database, checkpoint and progress ones.
         quiet: no progress bar.
         genome_ops: genome operations (default: the real networks with the config's rates).
@@ -345,23 +360,63 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
 
     Raises:
         RunError: ``out_dir`` exists and is not empty, or a world cannot be loaded.
+        LockError: another process is writing ``out_dir`` (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
-    if run_dir.is_dir():  # a start killed while writing config.json left only a temp file
-        remove_temporaries(run_dir)
-    if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
+    config = _with_generations(config, generations)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise RunError(f"{run_dir}: a file is in the way (the run needs a new directory)")
+    if run_dir.is_dir() and _has_files(run_dir):
         raise RunError(f"{run_dir}: already exists and is not empty; refusing to overwrite "
                        "it (use resume to continue a run)")
     loader = world_loader or _default_world_loader
     _check_worlds(config, loader)
     ops = genome_ops or genome_ops_for(config)
     state = Evolution.initial_state(config, ops)
-    run_dir.mkdir(parents=True, exist_ok=True)
+    _make_dir(run_dir)
+    with write_lock(run_dir, "run"):
+        # checked again under the lock: two starts into one new directory both passed
+        # the check above, only the one holding the lock may go on
+        remove_temporaries(run_dir)  # a start killed while writing config.json
+        if _has_files(run_dir):
+            raise RunError(f"{run_dir}: already exists and is not empty; refusing to "
+                           "overwrite it (use resume to continue a run)")
+        _write_config(run_dir, config)
+        evo = Evolution(config, ops, state, loader)
+        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet)
+
+
+def _with_generations(config: EvolutionConfig, generations: int | None) -> EvolutionConfig:
+    """``config`` with ``generations`` (validated like every config), or as it is."""
+    if generations is None or generations == config.generations:
+        return config
+    try:
+        return config_from_dict({**config.to_json(), "generations": generations},
+                                source="generations")
+    except ConfigError as exc:
+        raise RunError(str(exc)) from None
+
+
+def _write_config(run_dir: Path, config: EvolutionConfig) -> None:
     atomic_write(run_dir / CONFIG_NAME,
                  (json.dumps(config.to_json(), indent=2) + "\n").encode())
-    evo = Evolution(config, ops, state, loader)
-    target = config.generations if generations is None else generations
-    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+
+
+def _has_files(run_dir: Path) -> bool:
+    """Whether ``run_dir`` holds anything but the lock file and killed writes' temporaries."""
+    return any(p.name != LOCK_NAME and not (p.name.startswith(".") and ".tmp-" in p.name)
+               for p in run_dir.iterdir())
+
+
+def _make_dir(run_dir: Path) -> None:
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise RunError(f"{run_dir}: a file is in the way of the run directory or one of "
+                       "its parents") from None
+    except OSError as exc:
+        raise RunError(f"{run_dir}: cannot create the run directory "
+                       f"({exc.strerror or exc})") from None
 
 
 def load_run_config(run_dir: str | Path) -> EvolutionConfig:
@@ -380,30 +435,43 @@ def load_run_config(run_dir: str | Path) -> EvolutionConfig:
 def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
            reporters: Sequence[Reporter] = (), *, quiet: bool = False,
            genome_ops: GenomeOps | None = None,
-           world_loader: WorldLoader | None = None) -> EvolutionState:
+           world_loader: WorldLoader | None = None,
+           discard_later: bool = False) -> EvolutionState:
     """Continue the run in ``out_dir`` from its last checkpoint to ``generations`` in total
-    (default: the saved config's ``generations``). Rows of generations at or beyond the
-    checkpoint are deleted and recomputed.
+    (default: the saved config's ``generations``).
+
+    The checkpoint must carry this run's identity (:func:`~evbots.evolution.checkpoint.
+    config_identity`). The rows of the checkpoint's own generation (a run killed after
+    committing them, before the checkpoint) are recomputed; rows of later generations
+    mean the checkpoint is older than the database and are deleted and replayed only with
+    ``discard_later``.
 
     Raises:
         RunError: not a run directory, a corrupt checkpoint, or an inconsistent database.
+        LockError: another process is writing the run (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
-    config = load_run_config(run_dir)
-    loader = world_loader or _default_world_loader
-    ops = genome_ops or genome_ops_for(config)
-    remove_temporaries(run_dir)
-    if (run_dir / "populations").is_dir():
-        remove_temporaries(run_dir / "populations")
-    try:
-        state = read_checkpoint(run_dir, ops)
-    except CheckpointError as exc:
-        raise RunError(str(exc)) from None
-    if state is None:  # killed before the first checkpoint: start again, identically
-        state = Evolution.initial_state(config, ops)
-    evo = Evolution(config, ops, state, loader)
-    target = config.generations if generations is None else generations
-    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+    load_run_config(run_dir)
+    with write_lock(run_dir, "run"):
+        config = load_run_config(run_dir)
+        loader = world_loader or _default_world_loader
+        ops = genome_ops or genome_ops_for(config)
+        remove_temporaries(run_dir)
+        if (run_dir / "populations").is_dir():
+            remove_temporaries(run_dir / "populations")
+        try:
+            state = read_checkpoint(run_dir, ops, config_identity(config))
+        except CheckpointError as exc:
+            raise RunError(str(exc)) from None
+        if state is None:  # killed before the first checkpoint: start again, identically
+            state = Evolution.initial_state(config, ops)
+        longer = _with_generations(config, generations)
+        if longer is not config:  # the new length is the run's: a later resume keeps it
+            _write_config(run_dir, longer)
+            config = longer
+        evo = Evolution(config, ops, state, loader)
+        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet,
+                      discard_later)
 
 
 def best_genome(run_dir: str | Path, generation: int | None = None,

@@ -62,6 +62,11 @@ class Thinkers:
         self.commands = np.zeros((self.g, self.r, 2))
         # Neural controllers.
         net_ids = [i for i, c in enumerate(controllers) if isinstance(c, Network)]
+        n_in = 5 * params.n_groups
+        for i in net_ids:  # the compiled kernels trust the input count: check it once here
+            if controllers[i].n_inputs != n_in:
+                raise ValueError(f"controller {i}: a network with {controllers[i].n_inputs} "
+                                 f"inputs cannot drive a robot with {n_in} sensor inputs")
         self.packed = None
         self.ref_nets: list[tuple[int, Network, np.ndarray]] = []
         if reference:
@@ -99,7 +104,10 @@ class Thinkers:
                 members.setdefault(ctrl.kind, []).append(robot)
             elif hasattr(ctrl, "act") and hasattr(ctrl, "reset"):
                 inst = copy.deepcopy(ctrl)
-                inst.reset(rngs[robot // self.r])
+                try:
+                    inst.reset(rngs[robot // self.r])
+                except Exception as exc:  # noqa: BLE001 - the user's code failed
+                    raise _user_failed(ctrl, "reset", exc) from exc
                 self.user.append((robot, inst))
             else:
                 raise TypeError(f"controller {c} of type {type(ctrl).__name__} is not a "
@@ -178,6 +186,17 @@ class Thinkers:
                 flat_out[robots[mask]] = res[mask]
         for robot, inst in self.user:
             if robot_running[robot]:
-                left, right = inst.act(flat_in[robot].copy())
-                flat_out[robot] = (float(left), float(right))
+                try:
+                    left, right = inst.act(flat_in[robot].copy())
+                    flat_out[robot] = (float(left), float(right))
+                except Exception as exc:  # noqa: BLE001 - the user's code failed
+                    raise _user_failed(inst, f"act (step {t})", exc) from exc
         return out
+
+
+def _user_failed(ctrl: Any, where: str, exc: Exception) -> Exception:
+    """A user controller's exception as a one-line ControllerError naming the class."""
+    from evbots.controllers.errors import ControllerError
+
+    return ControllerError(f"user controller {type(ctrl).__name__}: {where} raised "
+                           f"{type(exc).__name__}: {exc}".splitlines()[0])
