@@ -121,9 +121,10 @@ def test_the_sweep_selects_and_evaluates_every_best_with_400_step_games(monkeypa
 
 
 def test_the_reproduction_plan_evaluates_with_400_steps():
-    from evbots.study import StudyPlan
+    from evbots.studies.design import builtin_design
 
-    assert StudyPlan().max_steps == EVALUATION_STEPS
+    # evbots reproduce runs the nelson2003 study design
+    assert builtin_design("nelson2003").evaluation_max_steps == EVALUATION_STEPS
 
 
 def _app(command):
