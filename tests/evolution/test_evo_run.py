@@ -37,8 +37,9 @@ def run(config, out, generations=None, **kw):
 def test_a_run_directory_holds_config_database_checkpoint_and_snapshots(tmp_path, config):
     run(config, tmp_path / "r", generations=11)
     d = tmp_path / "r"
-    assert json.loads((d / "config.json").read_text()) == config.to_json()
-    assert load_run_config(d) == config
+    assert json.loads((d / "config.json").read_text()) == {**config.to_json(),
+                                                           "generations": 11}
+    assert load_run_config(d) == config.model_copy(update={"generations": 11})
     gens, inds = rows(d, include_timing=True)
     assert [g["generation"] for g in gens] == list(range(11))
     assert set(gens[0]) == {n for n, _ in GENERATION_COLUMNS}
@@ -88,10 +89,15 @@ def test_evolve_to_20_equals_evolve_to_10_then_resume_to_20(tmp_path, config):
         (tmp_path / "split" / CHECKPOINT_NAME).read_bytes()
 
 
-def test_resume_without_generations_runs_to_the_configured_length(tmp_path, config):
+def test_generations_given_to_evolve_and_resume_become_the_runs_length(tmp_path, config):
     run(config, tmp_path / "r", generations=3)
+    assert load_run_config(tmp_path / "r").generations == 3
     resume(tmp_path / "r", fake_play, quiet=True, genome_ops=OPS)
-    assert len(rows(tmp_path / "r")[0]) == config.generations
+    assert len(rows(tmp_path / "r")[0]) == 3  # not the preset's length
+    resume(tmp_path / "r", fake_play, 5, quiet=True, genome_ops=OPS)
+    assert load_run_config(tmp_path / "r").generations == 5
+    resume(tmp_path / "r", fake_play, quiet=True, genome_ops=OPS)
+    assert len(rows(tmp_path / "r")[0]) == 5
 
 
 class CopyCheckpointAt(Reporter):
@@ -103,21 +109,25 @@ class CopyCheckpointAt(Reporter):
             shutil.copy(self.dest.parent / "r" / CHECKPOINT_NAME, self.dest)
 
 
-def test_rows_beyond_the_checkpoint_are_deleted_and_recomputed(tmp_path, config):
+def test_rows_beyond_the_checkpoint_are_replayed_only_with_discard_later(tmp_path, config):
     saved = tmp_path / "ckpt-after-3.bin"
     run(config, tmp_path / "r", generations=8, reporters=[CopyCheckpointAt(3, saved)])
     expected = rows(tmp_path / "r")
     # as if killed after writing rows 4..7 but before their checkpoints
     shutil.copy(saved, tmp_path / "r" / CHECKPOINT_NAME)
+    with pytest.raises(RunError, match="refusing to delete generations 4-7"):
+        resume(tmp_path / "r", fake_play, 8, quiet=True, genome_ops=OPS)
+    assert rows(tmp_path / "r") == expected
     rec = RecordingReporter()
-    resume(tmp_path / "r", fake_play, 8, [rec], quiet=True, genome_ops=OPS)
+    resume(tmp_path / "r", fake_play, 8, [rec], quiet=True, genome_ops=OPS,
+           discard_later=True)
     assert [r.generation for r in rec.records] == [4, 5, 6, 7]
     assert rows(tmp_path / "r") == expected
 
 
 def test_killed_before_the_first_checkpoint_resumes_from_scratch(tmp_path, config):
     run(config, tmp_path / "full", generations=4)
-    run(config, tmp_path / "r", generations=2)
+    run(config, tmp_path / "r", generations=1)  # killed after generation 0's rows
     (tmp_path / "r" / CHECKPOINT_NAME).unlink()
     resume(tmp_path / "r", fake_play, 4, quiet=True, genome_ops=OPS)
     assert rows(tmp_path / "r") == rows(tmp_path / "full")

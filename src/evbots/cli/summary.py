@@ -48,6 +48,12 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         table.add_row("league play (games/min)", "", f"{lg['games_per_minute']:,.0f}", "",
                       f"{lg['games']} games, {lg['entrants']} entrants, 3 test worlds, "
                       f"{lg['max_steps']} steps")
+    if "envs" in report:
+        v = report["envs"]
+        table.add_row("vector env step, 80 games (ms)", "", f"{v['vector_step_ms']:.2f}",
+                      f"{v['vector_over_engine']:.2f}x engine",
+                      f"engine step {v['engine_step_ms']:.2f} ms + kb "
+                      f"{v['opponent_think_ms']:.2f} ms; target <= 2x")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")

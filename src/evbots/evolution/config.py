@@ -30,7 +30,9 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from evbots import limits
 from evbots.evolution.tournament import OpponentForm
+from evbots.fileio import FileTooLarge, read_bounded
 
 __all__ = [
     "ConfigError",
@@ -45,6 +47,8 @@ __all__ = [
     "config_from_dict",
 ]
 
+#: Largest configuration file read (bytes).
+MAX_CONFIG_BYTES = 1024 * 1024
 TRAINING_WORLDS = ["train1", "train2", "train3", "train4", "train5", "train6", "train7"]
 
 
@@ -53,7 +57,7 @@ class ConfigError(ValueError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True,
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, allow_inf_nan=False,
                               use_attribute_docstrings=True, validate_default=True)
 
 
@@ -85,7 +89,7 @@ class FitnessConfig(_Strict):
 class NetworkConfig(_Strict):
     """The initial networks (Table 5.2, SPEC 6)."""
 
-    n_internal: int = Field(60, ge=0)
+    n_internal: int = Field(60, ge=0, le=limits.MAX_NEURONS - limits.NETWORK_INPUTS_AND_OUTPUTS)
     """Internal (hidden) sigmoid neurons of an initial network."""
     feedforward_p: float = Field(0.6, ge=0, le=1)
     """Probability of each possible feedforward connection in an initial network."""
@@ -95,10 +99,11 @@ class NetworkConfig(_Strict):
     """Initial weights are drawn from U(-weight_range, weight_range)."""
     tau_max: int = Field(5, ge=0, le=127)
     """Largest input delay a neuron may evolve."""
-    output_unit: Literal["linear", "bounded"] = "linear"
-    """Unit type of the two output neurons: linear (Table 5.2; commands out of range are
-    clipped by the motors) or bounded (a linear unit saturating at [-1, 1], so commands
-    are produced in range and what the network feeds back is bounded)."""
+    output_unit: Literal["linear", "bounded"] = "bounded"
+    """Unit type of the two output neurons: bounded (the default: a linear unit saturating
+    at [-1, 1], so commands are produced in range and what the network feeds back is
+    bounded; chosen by experiment, docs/results/evolution-that-sees.md) or linear (Table 5.2
+    read literally: the motors clip commands out of range; the `-nelson2003` presets)."""
 
 
 class MutationConfig(_Strict):
@@ -141,14 +146,14 @@ class EvolutionConfig(_Strict):
 
     name: str = "custom"
     """Name of the condition (the preset's name, or 'custom')."""
-    seed: int = Field(1, ge=0)
+    seed: int = Field(1, ge=0, le=limits.MAX_SEED)
     """Run seed: every generation's placements, opponents, games, ties and mutations are
     drawn from generators derived from (seed, generation, purpose)."""
-    initial_population_seed: int = Field(2003, ge=0)
+    initial_population_seed: int = Field(2003, ge=0, le=limits.MAX_SEED)
     """Seed of the initial population alone, so conditions can share it (5.3.3)."""
-    population_size: int = Field(40, ge=4)
+    population_size: int = Field(40, ge=4, le=limits.MAX_POPULATION)
     """Individuals per generation (Table 5.2)."""
-    generations: int = Field(450, ge=1)
+    generations: int = Field(450, ge=1, le=limits.MAX_GENERATIONS)
     """Planned length of the run in generations (450 in the dissertation)."""
     worlds: list[str] = Field(default_factory=lambda: list(TRAINING_WORLDS), min_length=1)
     """World sequence (built-in names or world files); one world for all-in-one runs."""
@@ -156,16 +161,16 @@ class EvolutionConfig(_Strict):
     """Environmental-incremental evolution through `worlds` (SPEC 9.4)."""
     threshold: float = Field(18.0, ge=0)
     """Rolling mean of wins per tournament at which the next world is used (SPEC 9.4)."""
-    rolling_window: int = Field(5, ge=1)
+    rolling_window: int = Field(5, ge=1, le=limits.MAX_WINDOW)
     """Generations in the rolling mean of wins (current world only)."""
-    min_stay: int = Field(5, ge=1)
+    min_stay: int = Field(5, ge=1, le=limits.MAX_WINDOW)
     """Minimum generations in a world before moving on."""
     opponents: OpponentForm = "random"
     """Opponent selection: constant, random (new opponent every game) or random_pair."""
-    tournaments_per_generation: int = Field(1, ge=1)
+    tournaments_per_generation: int = Field(1, ge=1, le=limits.MAX_TOURNAMENTS)
     """Tournaments per generation, each with its own placement; fitnesses are averaged
     (fitness integration, 7.2.2)."""
-    max_steps: int = Field(220, ge=1)
+    max_steps: int = Field(220, ge=1, le=limits.MAX_STEPS)
     """Steps after which a game is a draw (220 in training, 5.6)."""
     placement: Literal["uniform", "goal_unseen"] = "uniform"
     """Training start positions: uniform in free space (5.3.2), or uniform but redrawn
@@ -185,6 +190,12 @@ class EvolutionConfig(_Strict):
     def _check(self) -> EvolutionConfig:
         if any(not w.strip() for w in self.worlds):
             raise ValueError("world names must not be empty")
+        # a network gains at most one neuron a generation (eq 4.10): the run's own files
+        # must be readable back (evbots.networks.files.limits.MAX_NEURONS, docs/limits.md)
+        most = limits.NETWORK_INPUTS_AND_OUTPUTS + self.network.n_internal + self.generations
+        if most > limits.MAX_NEURONS:
+            raise ValueError(f"network.n_internal + generations: networks could grow to {most} "
+                             f"neurons, more than the {limits.MAX_NEURONS} a network file holds")
         return self
 
     def to_json(self) -> dict[str, Any]:
@@ -192,18 +203,30 @@ class EvolutionConfig(_Strict):
         return self.model_dump(mode="json")
 
 
-def _preset(name: str, *, incremental: bool, opponents: OpponentForm) -> EvolutionConfig:
+def _preset(name: str, *, incremental: bool, opponents: OpponentForm,
+            literal: bool = False) -> EvolutionConfig:
     worlds = list(TRAINING_WORLDS) if incremental else ["train7"]
+    network = NetworkConfig(output_unit="linear") if literal else NetworkConfig()
     return EvolutionConfig(name=name, worlds=worlds, incremental=incremental,
-                           opponents=opponents)
+                           opponents=opponents, network=network)
 
 
-#: The four conditions of Table 5.3 (SPEC 9.5).
+_CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
+    "population1": (False, "constant"),
+    "population2": (False, "random"),
+    "population3": (True, "constant"),
+    "population4": (True, "random"),
+}
+
+#: The four conditions of Table 5.3 with bounded output units (the default design), and
+#: the same four with Table 5.2 read literally (linear output units), named
+#: ``populationK-nelson2003``.
 PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
-    "population1": lambda: _preset("population1", incremental=False, opponents="constant"),
-    "population2": lambda: _preset("population2", incremental=False, opponents="random"),
-    "population3": lambda: _preset("population3", incremental=True, opponents="constant"),
-    "population4": lambda: _preset("population4", incremental=True, opponents="random"),
+    **{name: (lambda n=name, c=cond: _preset(n, incremental=c[0], opponents=c[1]))
+       for name, cond in _CONDITIONS.items()},
+    **{f"{name}-nelson2003": (lambda n=name, c=cond: _preset(
+        f"{n}-nelson2003", incremental=c[0], opponents=c[1], literal=True))
+       for name, cond in _CONDITIONS.items()},
 }
 
 
@@ -260,8 +283,17 @@ def config_from_dict(data: dict[str, Any], source: str = "config",
         raise ConfigError(f"{source}: {_describe(exc)}") from None
 
 
-def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
+#: Values that runs saved before a field existed were made with (a saved ``config.json``
+#: without the field means this value, not today's default), so old runs resume exactly.
+LEGACY_DEFAULTS: dict[str, dict[str, Any]] = {"network": {"output_unit": "linear"}}
+
+
+def load_config(path: str | Path, base: str | None = None,
+                legacy: bool = False) -> EvolutionConfig:
     """Read a JSON or TOML configuration file (see the module docstring).
+
+    ``legacy``: the file is a saved run configuration; fields it lacks take the values of
+    :data:`LEGACY_DEFAULTS` (what the run was made with) instead of today's defaults.
 
     Raises:
         ConfigError: unreadable file, bad syntax, unknown key or bad value; the message
@@ -269,9 +301,12 @@ def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_bounded(path, MAX_CONFIG_BYTES, "config file").decode("utf-8-sig")
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except (FileTooLarge, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: {exc}" if isinstance(exc, UnicodeDecodeError)
+                          else str(exc)) from None
     try:
         if path.suffix.lower() == ".toml":
             data = tomllib.loads(text)
@@ -281,4 +316,12 @@ def load_config(path: str | Path, base: str | None = None) -> EvolutionConfig:
             raise ConfigError(f"{path}: unknown config format (use .json or .toml)")
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: syntax error: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ConfigError(f"{path}: {exc}") from None
+    if legacy and isinstance(data, dict):
+        for table, values in LEGACY_DEFAULTS.items():
+            if isinstance(data.get(table), dict):
+                data[table] = {**values, **data[table]}
     return config_from_dict(data, source=str(path), base=base)

@@ -213,7 +213,7 @@ def _four(**common: Any) -> dict[str, dict[str, Any]]:
 BUILTIN_DESIGNS: dict[str, dict[str, Any]] = {
     "nelson2003": {
         "name": "nelson2003", "conditions": _four(), "seeds": 10, "generations": 450,
-        "evaluate_generations": [50, 150, 250, 350, 450], "opponents": ["kb"],
+        "evaluate_generations": [50, 150, 250, 350, 450], "opponents": ["kb", "kb-table"],
         "worlds": ["test1", "test2", "test3"], "pairs": 120, "best_tournaments": 30,
     },
     "quick": {
