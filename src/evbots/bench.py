@@ -14,12 +14,16 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``generation``
     Seconds per generation at the dissertation's settings: population 40, ``train7``, 220
     steps, an unevolved population (most games run to the limit), one tournament of 80
-    games, fitness and the GA; and the speed-up over the dissertation's 4,700 s.
+    games, fitness and the GA; and the speed-up over the dissertation's 4,700 s. Also the
+    one-thread CPU seconds per generation and their breakdown by part (sense, network,
+    controllers, motion, packing, glue, GA, writes): :mod:`evbots.bench_parts`.
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
 
-Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers.
+Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers:
+the report carries the load average and a warning (``warnings``) when it is above the
+core count.
 """
 
 from __future__ import annotations
@@ -148,24 +152,15 @@ def bench_network() -> dict[str, Any]:
 def bench_generation(repeats: int = 5) -> dict[str, Any]:
     """Seconds per generation at the dissertation's settings: ``population1`` (population
     40, ``train7``, 220 steps, constant opponent), starting from the unevolved initial
-    population; the median of ``repeats`` generations after one warm-up generation."""
-    from evbots.evolution.config import preset
-    from evbots.evolution.run import Evolution, genome_ops_for
-    from evbots.game.engine import play_games
+    population; medians of ``repeats`` generations after one warm-up generation, with the
+    current thread count (``seconds``) and with one thread (``cpu_seconds_1_thread``), and
+    the one-thread breakdown by part (:func:`evbots.bench_parts.generation_figures`)."""
+    from evbots.bench_parts import generation_figures
 
-    cfg = preset("population1")
-    ops = genome_ops_for(cfg)
-    evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
-    t0 = time.perf_counter()
-    evo.step(play_games)
-    first = time.perf_counter() - t0
-    seconds = [evo.step(play_games).seconds for _ in range(repeats)]
-    median = float(np.median(seconds))
-    return {"seconds": median, "seconds_each": seconds, "first_generation_s": first,
-            "speedup_vs_dissertation": DISSERTATION_SECONDS_PER_GENERATION / median,
-            "generations_450_minutes": 450 * median / 60.0,
-            "population": cfg.population_size, "world": cfg.worlds[0],
-            "max_steps": cfg.max_steps}
+    out = generation_figures(repeats)
+    out["speedup_vs_dissertation"] = DISSERTATION_SECONDS_PER_GENERATION / out["seconds"]
+    out["generations_450_minutes"] = 450 * out["seconds"] / 60.0
+    return out
 
 
 def bench_evaluation(seed: int = 0) -> dict[str, Any]:
@@ -178,8 +173,17 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
     t0 = time.perf_counter()
     report = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1, max_steps=400)
     seconds = time.perf_counter() - t0
-    return {"seconds_per_240_games": seconds, "world": "test3",
-            "result": report["worlds"]["test3"]}
+    from evbots.bench_parts import one_thread
+
+    with one_thread():
+        c0 = time.process_time()
+        again = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1,
+                         max_steps=400)
+        cpu = time.process_time() - c0
+    return {"seconds_per_240_games": seconds, "cpu_seconds_1_thread": cpu,
+            "threads": numba.get_num_threads(), "world": "test3",
+            "result": report["worlds"]["test3"],
+            "same_with_one_thread": again["worlds"]["test3"] == report["worlds"]["test3"]}
 
 
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
@@ -187,8 +191,13 @@ SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_gene
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:
-    """Run the chosen sections; report threads and peak memory too."""
+    """Run the chosen sections; report threads, load, peak memory and warnings too."""
+    import os
+
+    from evbots.bench_parts import load_warning
+
     out: dict[str, Any] = {}
+    load = os.getloadavg()
     compile_total = 0.0
     for name in sections:
         res = SECTIONS[name]()
@@ -197,4 +206,8 @@ def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:
     out["compile_s"] = compile_total
     out["threads"] = numba.get_num_threads()
     out["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    out["load_average"] = [float(x) for x in load]
+    warnings = [w for w in (load_warning(load), load_warning()) if w]
+    warnings += [r["warning"] for r in out.values() if isinstance(r, dict) and "warning" in r]
+    out["warnings"] = list(dict.fromkeys(warnings))
     return out

@@ -23,6 +23,8 @@ def bench(
     if unknown:
         raise fail(f"--only: unknown section {unknown[0]!r} (known: {', '.join(SECTIONS)})")
     report = run_bench(sections)
+    for warning in report["warnings"] if json_out else ():
+        typer.echo(f"warning: {warning}", err=True)
     if json_out:
         typer.echo(json.dumps(report, indent=2))
         return

@@ -31,11 +31,20 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         g = report["generation"]
         table.add_row("one generation (s)", "4,700 (dissertation)", f"{g['seconds']:.3f}",
                       f"{g['speedup_vs_dissertation']:,.0f}x",
-                      "population 40, train7, 220 steps; target 0.25 s")
+                      f"population 40, train7, 220 steps, {g.get('threads', '?')} threads; "
+                      "target 0.10 s on 2 idle cores")
+        if "cpu_seconds_1_thread" in g:
+            parts = ", ".join(f"{k} {1000 * v:.0f}" for k, v in g["breakdown"].items()
+                              if k != "writes_wall")
+            table.add_row("one generation, 1 thread (CPU s)", "",
+                          f"{g['cpu_seconds_1_thread']:.3f}", "",
+                          f"target 0.18 s; ms: {parts}")
     if "evaluation" in report:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
-                      "unevolved network vs kb in test3; target 5 s")
+                      "unevolved network vs kb in test3; target 0.5 s")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
+    for warning in report.get("warnings", ()):
+        console.print(f"[bold yellow]warning:[/] {warning}")

@@ -1,0 +1,240 @@
+"""Where a generation's time goes: one-thread CPU seconds by part (``evbots bench``).
+
+:func:`generation_figures` measures a generation at the dissertation's settings
+(population 40, ``train7``, 220 steps, 80 games) three ways, in one process:
+
+* ``seconds``: wall-clock seconds per generation with the current Numba thread count;
+* ``cpu_seconds_1_thread``: CPU seconds (``time.process_time``) per generation with Numba
+  limited to one thread. CPU time of one thread is what other processes on a shared
+  machine disturb least, so it is the figure to compare between runs;
+* ``breakdown``: the same one-thread generations with every part timed by the CPU clock
+  of the calling thread (``time.thread_time``), in seconds per generation:
+
+  ============== ============================================================
+  part           what it covers
+  ============== ============================================================
+  ``sense``      the video sensing kernel (every robot, every step)
+  ``network``    the compiled network update of the neural robots
+  ``controllers`` named controllers (``kb``, ``random``, ...), compiled
+  ``motion``     the motion, collision and win-check kernel
+  ``packing``    packing the population and making the histories, per batch
+  ``glue``       the rest of the games: Python between the kernels
+  ``GA``         ``ask`` and ``tell``: placements, fitness, ranking, breeding
+  ``mutation``   the part of ``GA`` spent in mutation (included in ``GA``)
+  ``writes``     the run's per-generation writes: the ``run.sqlite`` rows and
+                 the fsync'd checkpoint (and snapshot every 50 generations);
+                 not part of ``cpu_seconds_1_thread``
+  ============== ============================================================
+
+  ``writes_wall`` is the wall-clock time of the writes (fsync waits for the disk).
+
+The parts are timed by wrapping the module-level functions the engine calls
+(:data:`PATCHES`), for the duration of the measurement only; each wrapper costs about a
+microsecond, a few hundred calls per generation.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numba
+import numpy as np
+
+__all__ = ["PARTS", "PATCHES", "generation_figures", "instrument", "load_warning",
+           "one_thread"]
+
+#: The parts of :func:`generation_figures`'s breakdown, in report order.
+PARTS = ("sense", "network", "controllers", "motion", "packing", "glue", "GA", "mutation",
+         "writes")
+
+#: (module, attribute, part): the functions timed for the breakdown. Missing ones are
+#: skipped (the engine's layout may move; the part then reads 0 and its time is glue).
+PATCHES: tuple[tuple[str, str, str], ...] = (
+    ("evbots.game.engine", "sense_inputs_batch", "sense"),
+    ("evbots.game.engine", "sense_inputs", "sense"),
+    ("evbots.game.engine", "move_games_kernel", "motion"),
+    ("evbots.game.thinking", "step_population", "network"),
+    ("evbots.game.thinking", "pack_population", "packing"),
+    ("evbots.game.thinking", "new_history", "packing"),
+    ("evbots.controllers.registry", "NamedController.act_batch", "controllers"),
+)
+
+
+def _timed(fn: Callable, acc: dict[str, float], part: str) -> Callable:
+    clock = time.thread_time
+
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        t0 = clock()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            acc[part] += clock() - t0
+
+    wrapper.__wrapped__ = fn  # type: ignore[attr-defined]
+    return wrapper
+
+
+@contextlib.contextmanager
+def instrument(acc: dict[str, float]) -> Iterator[dict[str, float]]:
+    """Time the :data:`PATCHES` functions into ``acc[part]`` (thread CPU seconds) while
+    the context is open; the original functions are put back on exit."""
+    import importlib
+
+    undo: list[tuple[Any, str, Any]] = []
+    try:
+        for mod_name, attr, part in PATCHES:
+            acc.setdefault(part, 0.0)
+            try:
+                owner: Any = importlib.import_module(mod_name)
+            except ImportError:
+                continue
+            *path, name = attr.split(".")
+            for p in path:
+                owner = getattr(owner, p, None)
+            if owner is None or not hasattr(owner, name):
+                continue
+            original = owner.__dict__[name] if isinstance(owner, type) else getattr(owner, name)
+            undo.append((owner, name, original))
+            setattr(owner, name, _timed(getattr(owner, name), acc, part))
+        yield acc
+    finally:
+        for owner, name, original in reversed(undo):
+            setattr(owner, name, original)
+
+
+def load_warning(load: tuple[float, float, float] | None = None,
+                 cores: int | None = None) -> str | None:
+    """A warning when the 1-minute load average is above the core count (timings then
+    measure the other processes too), else None."""
+    load = load if load is not None else os.getloadavg()
+    cores = cores or os.cpu_count() or 1
+    if load[0] > cores:
+        return (f"machine loaded: load average {load[0]:.2f} on {cores} cores; wall-clock "
+                "figures are unreliable, compare cpu_seconds_1_thread")
+    return None
+
+
+@contextlib.contextmanager
+def one_thread() -> Iterator[None]:
+    """Numba kernels run on one thread inside the context."""
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
+class _TimedOps:
+    """Genome operations whose ``mutate`` adds its thread CPU time to ``acc["mutation"]``."""
+
+    def __init__(self, ops: Any, acc: dict[str, float]) -> None:
+        self._ops = ops
+        self._acc = acc
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._ops, name)
+
+    def mutate(self, *args: Any, **kwargs: Any) -> Any:
+        c = time.thread_time()
+        try:
+            return self._ops.mutate(*args, **kwargs)
+        finally:
+            self._acc["mutation"] += time.thread_time() - c
+
+
+def _writers(run_dir: Path, evo: Any) -> tuple[Any, Any]:
+    """The run's database and checkpoint reporters, started on ``run_dir``."""
+    from evbots.evolution.reporters import CheckpointReporter, DBReporter, ReporterSet, RunContext
+    from evbots.evolution.rundb import DB_NAME, RunDB
+
+    db = RunDB(run_dir / DB_NAME, create=True)
+    rs = ReporterSet([DBReporter(db), CheckpointReporter()])
+    rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
+                        first_generation=evo.state.generation, target=1 << 30))
+    return db, rs
+
+
+def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
+    """The ``generation`` section of ``evbots bench`` (see the module docstring), for
+    ``config`` (an :class:`~evbots.evolution.config.EvolutionConfig`; default the
+    ``population1`` preset, the dissertation's settings)."""
+    from evbots.evolution.config import preset
+    from evbots.evolution.run import Evolution, genome_ops_for
+    from evbots.game.engine import play_games
+    from evbots.game.types import play_batch
+
+    cfg = config if config is not None else preset("population1")
+    ops = genome_ops_for(cfg)
+    evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
+    load_before = os.getloadavg()
+    threads = numba.get_num_threads()
+    t0 = time.perf_counter()
+    evo.step(play_games)
+    first = time.perf_counter() - t0
+    seconds = [evo.step(play_games).seconds for _ in range(repeats)]
+
+    with one_thread():
+        cpu = []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            evo.step(play_games)
+            cpu.append(time.process_time() - c0)
+
+        acc = {p: 0.0 for p in PARTS}
+        acc["games"] = 0.0
+        acc["writes_wall"] = 0.0
+        clock = time.thread_time
+        with tempfile.TemporaryDirectory(prefix="evbots-bench-") as tmp:
+            db, writers = _writers(Path(tmp), evo)
+            try:
+                evo.ops = _TimedOps(ops, acc)
+                with instrument(acc):
+                    for _ in range(repeats):
+                        c0 = clock()
+                        batches = evo.ask()
+                        c1 = clock()
+                        genomes = evo.state.population.genomes
+                        results = [play_batch(play_games, genomes, b) for b in batches]
+                        c2 = clock()
+                        record = evo.tell(results)
+                        c3 = clock()
+                        w0 = time.perf_counter()
+                        writers.generation(record, evo.state)
+                        acc["writes_wall"] += time.perf_counter() - w0
+                        acc["writes"] += clock() - c3
+                        acc["GA"] += (c1 - c0) + (c3 - c2)
+                        acc["games"] += c2 - c1
+            finally:
+                evo.ops = ops
+                writers.end(evo.state)
+                db.close()
+    timed = ("sense", "network", "controllers", "motion", "packing")
+    per_gen = {p: acc[p] / repeats for p in (*PARTS, "writes_wall")}
+    per_gen["glue"] = (acc["games"] - sum(acc[p] for p in timed)) / repeats
+    total = sum(per_gen[p] for p in (*timed, "glue", "GA"))
+    load_after = os.getloadavg()
+    median = float(np.median(seconds))
+    out = {
+        "seconds": median, "seconds_each": seconds, "first_generation_s": first,
+        "threads": threads,
+        "cpu_seconds_1_thread": float(np.median(cpu)), "cpu_seconds_1_thread_each": cpu,
+        "load_average": [float(x) for x in load_before],
+        "load_average_after": [float(x) for x in load_after],
+        "cores": os.cpu_count(),
+        "breakdown": per_gen,
+        "breakdown_share": {p: per_gen[p] / total for p in (*timed, "glue", "GA", "mutation")},
+        "breakdown_total": total,
+        "population": cfg.population_size, "world": cfg.worlds[0],
+        "max_steps": cfg.max_steps,
+    }
+    warning = load_warning(load_before) or load_warning(load_after)
+    if warning:
+        out["warning"] = warning
+    return out

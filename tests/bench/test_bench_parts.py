@@ -1,0 +1,59 @@
+"""The generation breakdown of ``evbots bench`` (tiny runs; speed itself is not tested)."""
+
+from __future__ import annotations
+
+import numba
+
+from evbots import bench_parts
+from evbots.bench_parts import PARTS, generation_figures, instrument, load_warning, one_thread
+from evbots.evolution.config import preset
+
+
+def test_load_warning_only_when_the_load_is_above_the_core_count():
+    assert load_warning((1.9, 0.0, 0.0), cores=2) is None
+    assert load_warning((2.0, 0.0, 0.0), cores=2) is None
+    msg = load_warning((5.25, 1.0, 1.0), cores=2)
+    assert msg is not None and "5.25" in msg and "2 cores" in msg
+
+
+def test_instrument_times_the_engine_functions_and_puts_them_back():
+    import evbots.game.engine as engine
+    import evbots.game.thinking as thinking
+    from evbots.controllers.registry import NamedController
+
+    before = (engine.sense_inputs_batch, engine.move_games_kernel, thinking.step_population,
+              NamedController.__dict__["act_batch"])
+    acc: dict[str, float] = {}
+    with instrument(acc):
+        assert engine.sense_inputs_batch is not before[0]
+        assert engine.sense_inputs_batch.__wrapped__ is before[0]
+        assert NamedController.__dict__["act_batch"] is not before[3]
+    after = (engine.sense_inputs_batch, engine.move_games_kernel, thinking.step_population,
+             NamedController.__dict__["act_batch"])
+    assert after == before
+    assert set(acc) == {part for _, _, part in bench_parts.PATCHES}
+
+
+def test_one_thread_limits_numba_and_restores_the_count():
+    before = numba.get_num_threads()
+    with one_thread():
+        assert numba.get_num_threads() == 1
+    assert numba.get_num_threads() == before
+
+
+def test_generation_figures_report_every_part_of_a_small_generation():
+    cfg = preset("population1").model_copy(update={"population_size": 8, "max_steps": 12})
+    out = generation_figures(repeats=1, config=cfg)
+    assert out["population"] == 8 and out["max_steps"] == 12
+    assert set(out["breakdown"]) == {*PARTS, "writes_wall"}
+    b = out["breakdown"]
+    # every part the engine runs in a network-against-network generation was timed
+    for part in ("sense", "network", "motion", "packing", "GA", "mutation", "writes"):
+        assert b[part] > 0.0, part
+    assert b["controllers"] == 0.0  # no named controller plays in population1
+    assert b["mutation"] <= b["GA"]
+    assert abs(sum(out["breakdown_share"][p] for p in
+                   ("sense", "network", "controllers", "motion", "packing", "glue", "GA"))
+               - 1.0) < 1e-9
+    assert out["cpu_seconds_1_thread"] > 0.0 and out["threads"] == numba.get_num_threads()
+    assert len(out["load_average"]) == 3
