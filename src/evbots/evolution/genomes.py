@@ -177,7 +177,7 @@ class NetworkOps:
             np.asarray(g.outputs, dtype="<i8").tobytes(),
             np.asarray(g.birth, dtype="<i4").tobytes(),
             np.packbits(g.mask, axis=None).tobytes(),
-            np.asarray(g.weights[g.mask], dtype="<f8").tobytes(),
+            np.asarray(g.weights.reshape(-1)[np.flatnonzero(g.mask)], dtype="<f8").tobytes(),
         ))
 
     def unpack(self, data: bytes) -> Any:

@@ -110,7 +110,7 @@ def _population_arrays(networks: Sequence[Network]) -> dict[str, np.ndarray]:
     conn_count, conn_src, conn_w = [], [], []
     for net in networks:
         conn = net.mask[:, :-1]
-        rows, cols = np.nonzero(conn)
+        rows, cols = np.divmod(np.flatnonzero(conn), conn.shape[1])  # row-major, as nonzero
         conn_count.append(conn.sum(axis=1))
         conn_src.append(cols)
         conn_w.append(net.weights[rows, cols])

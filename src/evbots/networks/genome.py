@@ -175,7 +175,9 @@ class Network:
             raise NetworkError("weights must be finite")
         if np.any(self.mask[:L]):
             raise NetworkError("input neurons cannot have incoming connections or biases")
-        if np.any(self.weights[~self.mask] != 0.0):
+        # elementwise, not by boolean indexing (a gather of the (N, N + 1) array that cost
+        # over 1 ms per network, most of a mutation)
+        if np.any((self.weights != 0.0) & ~self.mask):
             raise NetworkError("weights outside the connection mask must be 0.0")
 
     # ------------------------------------------------------------------ counts

@@ -69,17 +69,31 @@ class MutationRates:
 _NEW_TYPES = np.array([SIGMOID, LINEAR, STEP, RADIAL], dtype=np.int8)
 
 
-def _arrays(net: Network) -> dict:
-    return {
+def _arrays(net: Network, *changed: str) -> dict:
+    """The fields of ``net`` with fresh copies of the ``changed`` arrays; the others are
+    the parent's own (read-only, so safely shared by parent and child)."""
+    a = {
         "n_inputs": net.n_inputs,
-        "types": net.types.copy(),
-        "delays": net.delays.copy(),
-        "outputs": net.outputs.copy(),
-        "birth": net.birth.copy(),
-        "weights": net.weights.copy(),
-        "mask": net.mask.copy(),
+        "types": net.types,
+        "delays": net.delays,
+        "outputs": net.outputs,
+        "birth": net.birth,
+        "weights": net.weights,
+        "mask": net.mask,
         "tau_max": net.tau_max,
     }
+    for name in changed:
+        a[name] = a[name].copy()
+    return a
+
+
+def _network(a: dict) -> Network:
+    """``Network(**a)`` taking over the arrays of ``a`` (made read-only first, so the
+    constructor need not copy them again)."""
+    for v in a.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return Network(**a)
 
 
 def mutate_weights(
@@ -89,12 +103,12 @@ def mutate_weights(
 
     Draws: one uniform per existing entry (row-major order), then one U(-w, w) per chosen.
     """
-    a = _arrays(net)
+    a = _arrays(net, "weights")
     idx = np.flatnonzero(a["mask"])
     hit = idx[rng.random(idx.size) < rates.weight_p]
     w = a["weights"].reshape(-1)
     w[hit] += rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
-    return Network(**a)
+    return _network(a)
 
 
 def mutate_connections(
@@ -103,7 +117,7 @@ def mutate_connections(
     """M_c: with probability ``connection_p`` add or remove one connection (equal chance)."""
     if rng.random() >= rates.connection_p:
         return net
-    a = _arrays(net)
+    a = _arrays(net, "weights", "mask")
     n, L = net.n_neurons, net.n_inputs
     conn = a["mask"][:, :n]
     if rng.random() < 0.5:
@@ -121,7 +135,31 @@ def mutate_connections(
         row, col = divmod(int(present[rng.integers(present.size)]), n)
         a["mask"][row, col] = False
         a["weights"][row, col] = 0.0
-    return Network(**a)
+    return _network(a)
+
+
+def _spread(a: np.ndarray, p: int) -> np.ndarray:
+    """An (n, n + 1) neuron array grown to (n + 1, n + 2) with a zero row and column at p
+    (the bias column stays last), by block copies (fancy indexing
+    with ``np.ix_`` cost most of a mutation)."""
+    n = a.shape[0]
+    out = np.zeros((n + 1, n + 2), dtype=a.dtype)
+    out[:p, :p] = a[:p, :p]
+    out[:p, p + 1:] = a[:p, p:]
+    out[p + 1:, :p] = a[p:, :p]
+    out[p + 1:, p + 1:] = a[p:, p:]
+    return out
+
+
+def _squeeze(a: np.ndarray, r: int) -> np.ndarray:
+    """An (n, n + 1) neuron array without row and column r (the bias column stays last)."""
+    n = a.shape[0]
+    out = np.empty((n - 1, n), dtype=a.dtype)
+    out[:r, :r] = a[:r, :r]
+    out[:r, r:] = a[:r, r + 1:]
+    out[r:, :r] = a[r + 1:, :r]
+    out[r:, r:] = a[r + 1:, r + 1:]
+    return out
 
 
 def add_neuron(
@@ -139,14 +177,9 @@ def add_neuron(
     p = int(rng.integers(L, n + 1))  # new index; old neurons >= p move up by one
     tp = np.asarray(rates.new_type_p, dtype=float)
     new_type = _NEW_TYPES[rng.choice(4, p=tp / tp.sum())]
-    old = np.r_[np.arange(p), np.arange(p + 1, n + 1)]  # new index of each old neuron
     m = n + 1
-    mask = np.zeros((m, m + 1), dtype=bool)
-    weights = np.zeros((m, m + 1))
-    mask[np.ix_(old, old)] = net.mask[:, :n]
-    weights[np.ix_(old, old)] = net.weights[:, :n]
-    mask[old, m] = net.mask[:, n]
-    weights[old, m] = net.weights[:, n]
+    mask = _spread(net.mask, p)
+    weights = _spread(net.weights, p)
     # incoming j -> p for every neuron j (self included): ff if j < p, fb if j >= p
     j = np.arange(m)
     p_in = np.where(j < p, rates.feedforward_p, rates.feedback_p)
@@ -187,15 +220,14 @@ def remove_neuron(net: Network, rng: np.random.Generator) -> Network:
         return net
     r = int(cand[rng.integers(cand.size)])
     keep = np.r_[np.arange(r), np.arange(r + 1, n)]
-    cols = np.r_[keep, n]
     return Network(
         n_inputs=L,
         types=net.types[keep],
         delays=net.delays[keep],
         outputs=np.where(net.outputs > r, net.outputs - 1, net.outputs),
         birth=net.birth[keep],
-        weights=net.weights[np.ix_(keep, cols)],
-        mask=net.mask[np.ix_(keep, cols)],
+        weights=_squeeze(net.weights, r),
+        mask=_squeeze(net.mask, r),
         tau_max=net.tau_max,
     )
 
@@ -220,11 +252,11 @@ def mutate_delay(
     """With probability ``delay_p`` give one random non-input neuron a different delay."""
     if rng.random() >= rates.delay_p or net.tau_max == 0:
         return net
-    a = _arrays(net)
+    a = _arrays(net, "delays")
     n = int(rng.integers(net.n_inputs, net.n_neurons))
     d = int(rng.integers(net.tau_max))  # one of the tau_max values other than the current
     a["delays"][n] = d if d < net.delays[n] else d + 1
-    return Network(**a)
+    return _network(a)
 
 
 def mutate(

@@ -164,7 +164,10 @@ def _sparse_rows(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
     if cached is None:
         N = net.n_neurons
         conn = net.mask[:, :N]
-        rows, cols = np.nonzero(conn)  # row-major: ascending source within each neuron
+        # row-major: ascending source within each neuron (flat indices: 2-d np.nonzero
+        # cost over 1 ms per network)
+        flat = np.flatnonzero(conn)
+        rows, cols = np.divmod(flat, N)
         cached = (conn.sum(axis=1), np.tril(conn, k=-1).sum(axis=1), cols.astype(np.uint32),
                   net.weights[rows, cols])
         _SPARSE[net] = cached
