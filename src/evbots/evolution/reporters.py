@@ -16,7 +16,8 @@ unless quiet, then any reporters the caller passes.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -91,36 +92,84 @@ class DBReporter(Reporter):
     def __init__(self, db: RunDB) -> None:
         self.db = db
         self.ops: GenomeOps | None = None
+        self._best: tuple[Any, bytes] | None = None
 
     def start(self, ctx: RunContext) -> None:
         self.ops = ctx.ops
 
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
         assert self.ops is not None
-        self.db.write_generation(record.row(), record.individual_rows(),
-                                 self.ops.dumps([record.best_genome]))
+        best = record.best_genome
+        # the best genome is often the same (immutable) object as the generation before
+        if self._best is None or self._best[0] is not best:
+            self._best = (best, self.ops.dumps([best]))
+        self.db.write_generation(record.row(), record.individual_rows(), self._best[1])
 
 
 class CheckpointReporter(Reporter):
     """Writes ``checkpoint.bin`` after every generation and a population snapshot every
-    ``snapshot_interval`` generations (SPEC 9.6)."""
+    ``snapshot_interval`` generations (SPEC 9.6).
 
-    def __init__(self) -> None:
+    The writes (encoding, fsync) run on a background thread while the next generation
+    plays, one write at a time, in order: generation g's write starts only after the
+    reporters before this one (the database) have committed g's rows, and the next
+    generation's write waits for it. So the order resume relies on holds (the rows of
+    every generation before the checkpoint's are committed; rows beyond it are deleted
+    and recomputed), and a run killed during a write still finds the previous checkpoint
+    or the new one, never half of one (:func:`atomic_write`). ``end`` waits for the last
+    write; an error in a write is raised at the next generation or at ``end``.
+    ``background=False`` writes in the caller's thread.
+    """
+
+    def __init__(self, background: bool = True) -> None:
         self.ctx: RunContext | None = None
         self.packer: GenomePacker | None = None
+        self.background = background
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
 
     def start(self, ctx: RunContext) -> None:
         self.ctx = ctx
         self.packer = GenomePacker(ctx.ops)
         snapshot_path(ctx.run_dir, 0).parent.mkdir(exist_ok=True)
 
+    def _wait(self) -> None:
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
+
+    def _run(self, job: Callable[[], None]) -> None:
+        try:
+            job()
+        except BaseException as exc:  # raised in the run's thread by _wait
+            self._error = exc
+
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
         ctx = self.ctx
         assert ctx is not None
-        if record.generation % ctx.config.snapshot_interval == 0:
-            atomic_write(snapshot_path(ctx.run_dir, record.generation),
-                         ctx.ops.dumps(record.population.genomes))
-        write_checkpoint(ctx.run_dir, state, ctx.ops, self.packer)
+        self._wait()
+        snapshot = record.generation % ctx.config.snapshot_interval == 0
+        genomes = record.population.genomes
+        packer = self.packer
+
+        def job() -> None:
+            if snapshot:
+                atomic_write(snapshot_path(ctx.run_dir, record.generation),
+                             ctx.ops.dumps(genomes))
+            write_checkpoint(ctx.run_dir, state, ctx.ops, packer)
+
+        if not self.background:
+            job()
+            return
+        self._thread = threading.Thread(target=self._run, args=(job,),
+                                        name="evbots-checkpoint")
+        self._thread.start()
+
+    def end(self, state: EvolutionState) -> None:
+        self._wait()
 
 
 class ProgressReporter(Reporter):
