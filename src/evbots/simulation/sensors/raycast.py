@@ -270,14 +270,17 @@ def cast_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles
         if bx * bx + by * by > r * r:
             continue
         qq = fx * fx + fy * fy - r * r
-        kk = obj_kind[o]
+        kk = np.int8(obj_kind[o])
+        # branch-free over the rays (selects, so the loop vectorises); the same values as
+        # the tests "disc >= 0, then exit >= 0, then nearer (or tie and lower kind)"
         for k in range(n):
             b = fx * dir_x[k] + fy * dir_y[k]
             disc = b * b - qq
-            if disc >= 0.0:
-                sq = math.sqrt(disc)
-                if -b + sq >= 0.0:
-                    t = max(-b - sq, 0.0)
-                    if t < dist[k] or (t == dist[k] and (kind[k] < 0 or kk < kind[k])):
-                        dist[k] = t
-                        kind[k] = kk
+            ok = disc >= 0.0
+            sq = math.sqrt(disc if ok else 0.0)
+            t = max(-b - sq, 0.0)
+            d = dist[k]
+            kd = kind[k]
+            upd = ok & (-b + sq >= 0.0) & ((t < d) | ((t == d) & ((kd < 0) | (kk < kd))))
+            dist[k] = t if upd else d
+            kind[k] = kk if upd else kd

@@ -22,7 +22,8 @@ code; ``W`` stands for the seven leading :meth:`WallIndex.kernel_args` arguments
 * :func:`sense_robot_inputs` ``(W, poses_g, goals_g, r, robot_radius, goal_radius,
   cos_off, sin_off, bounds, max_range, out, scratch, kind, obj, obj_kind)``: serial, the
   ``5·n_groups`` team-view inputs of one robot into ``out``.
-* :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games);
+* :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games;
+  :func:`sense_inputs_batch` over contiguous chunks of games, one scratch per chunk);
   :func:`sense_inputs_batch_serial`: the same single-threaded.
 
 Python wrappers validate once: :func:`sense_inputs`, :func:`sense_rays`, :func:`observe`.
@@ -49,6 +50,8 @@ __all__ = [
 ]
 
 _DEFAULT = SimParams()
+#: Chunks of games of :func:`sense_inputs_batch` (each makes its scratch once).
+_CHUNKS = 32
 
 
 @kernel
@@ -132,15 +135,19 @@ def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
     n_games = poses.shape[0]
     n_robots = poses.shape[1]
     n_obj = n_robots - 1 + goals.shape[1]
-    for g in prange(n_games):
-        if not active[g]:
-            continue
+    # games in contiguous chunks, scratch made once per chunk (not per game); a fixed
+    # chunk count (get_num_threads here would stop the disk cache) enough for 8 threads
+    n_chunks = min(n_games, _CHUNKS)
+    for c in prange(n_chunks):
         scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0], n_obj)
-        for r in range(n_robots):
-            sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                               height, poses[g], goals[g], r, robot_radius, goal_radius,
-                               cos_off, sin_off, bounds, max_range, out[g, r], scratch,
-                               kind, obj, obj_kind)
+        for g in range(c * n_games // n_chunks, (c + 1) * n_games // n_chunks):
+            if not active[g]:
+                continue
+            for r in range(n_robots):
+                sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
+                                   width, height, poses[g], goals[g], r, robot_radius,
+                                   goal_radius, cos_off, sin_off, bounds, max_range,
+                                   out[g, r], scratch, kind, obj, obj_kind)
 
 
 @parallel_kernel
