@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import time
 
 import numpy as np
 import pytest
@@ -100,7 +101,14 @@ class CopyCheckpointAt(Reporter):
 
     def generation(self, record, state):  # type: ignore[override]
         if record.generation == self.at:
-            shutil.copy(self.dest.parent / "r" / CHECKPOINT_NAME, self.dest)
+            # the checkpoint past this generation is written on a background thread
+            # (the next one cannot start before this reporter returns): wait for it
+            src = self.dest.parent / "r" / CHECKPOINT_NAME
+            deadline = time.monotonic() + 60
+            while read_checkpoint(src.parent, OPS).generation != record.generation + 1:
+                assert time.monotonic() < deadline, "checkpoint never written"
+                time.sleep(0.01)
+            shutil.copy(src, self.dest)
 
 
 def test_rows_beyond_the_checkpoint_are_deleted_and_recomputed(tmp_path, config):
