@@ -57,3 +57,21 @@ def test_generation_figures_report_every_part_of_a_small_generation():
                - 1.0) < 1e-9
     assert out["cpu_seconds_1_thread"] > 0.0 and out["threads"] == numba.get_num_threads()
     assert len(out["load_average"]) == 3
+
+
+def test_bench_table_shows_the_one_thread_breakdown_and_the_load_warning():
+    from rich.console import Console
+
+    from evbots.cli.summary import print_bench
+
+    report = {"threads": 2, "warnings": ["machine loaded: load average 5.00 on 2 cores"],
+              "generation": {"seconds": 0.3, "speedup_vs_dissertation": 15000.0,
+                             "threads": 2, "cpu_seconds_1_thread": 0.35,
+                             "breakdown": {"sense": 0.142, "network": 0.146,
+                                           "writes_wall": 0.014}}}
+    console = Console(record=True, width=200)
+    print_bench(report, console)
+    text = console.export_text()
+    assert "0.350" in text and "sense 142" in text and "network 146" in text
+    assert "writes_wall" not in text
+    assert "warning: machine loaded: load average 5.00 on 2 cores" in text
