@@ -20,11 +20,21 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
+``study``
+    Runs per hour of a study's run units (:func:`evbots.studies.units.run_chunk`) on the
+    local executor with one worker and with every core: short runs at the dissertation's
+    sizes (``population1``, 40 individuals, 220 steps, 3 generations), two per worker,
+    after each worker has loaded the compiled kernels; ``scaling`` is their ratio.
 ``league``
     Games per minute of ``evbots league play``: 8 entrants (``kb``, ``random``,
     ``wanderer``, ``idle``, four unevolved networks), 1,024 games in rounds of 128
     reciprocal pairs over the three test worlds (400-step limit), scheduling, recording
     and rating included, after a short warm-up league.
+``envs``
+    One step of the Gymnasium vector environment over 80 games against ``kb`` in
+    ``test3`` (:class:`evbots.envs.CaptureTheFlagVectorEnv`, autoreset included) against
+    the engine's own step on the same work (:meth:`evbots.game.stepper.Stepper.step`, and
+    the opponent's controllers apart); the target is at most twice the engine's step.
 
 Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers:
 the report carries the load average and a warning (``warnings``) when it is above the
@@ -191,6 +201,45 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
             "same_with_one_thread": again["worlds"]["test3"] == report["worlds"]["test3"]}
 
 
+def _warm_worker(seconds: float) -> int:
+    """Load the compiled engine in a worker (and hold it, so every worker gets one)."""
+    import os
+
+    from evbots.evaluation.tournament import evaluate
+    from evbots.networks.initial import initial_network
+
+    evaluate(initial_network(np.random.default_rng(0)), against="idle", worlds=("test1",),
+             pairs=1, max_steps=5)
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def bench_study(generations: int = 3, runs_per_worker: int = 2,
+                workers: int | None = None) -> dict[str, Any]:
+    """Runs per hour with one local worker and with all (``workers``, default: cores)."""
+    from evbots.evolution.config import preset
+    from evbots.studies.executors import LocalExecutor, default_workers
+    from evbots.studies.units import run_chunk
+
+    all_workers = workers or default_workers()
+    out: dict[str, Any] = {"generations": generations, "population": 40,
+                           "runs_per_worker": runs_per_worker, "workers": all_workers}
+    for label, w in (("1_worker", 1), ("all_workers", all_workers)):
+        with LocalExecutor(w) as ex:
+            for h in [ex.submit(_warm_worker, 2.0) for _ in range(w)]:
+                ex.result(h)
+            t0 = time.perf_counter()
+            handles = [ex.submit(run_chunk, preset("population1").model_copy(
+                update={"seed": k + 1, "generations": generations}).to_json(),
+                generations, {}, []) for k in range(runs_per_worker * w)]
+            for h in handles:
+                ex.result(h)
+            seconds = time.perf_counter() - t0
+        out[f"runs_per_hour_{label}"] = runs_per_worker * w * 3600.0 / seconds
+    out["scaling"] = out["runs_per_hour_all_workers"] / out["runs_per_hour_1_worker"]
+    return out
+
+
 def bench_league(games: int = 1024, max_steps: int = 400, seed: int = 0) -> dict[str, Any]:
     """Games per minute of a league (scheduling, engine, SQLite and ratings)."""
     import tempfile
@@ -219,8 +268,58 @@ def bench_league(games: int = 1024, max_steps: int = 400, seed: int = 0) -> dict
             "kendall_tau": table["bradley_terry"]["kendall_tau"]}
 
 
+def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0) -> dict[str, Any]:
+    """The vector environment's step against the engine's own step (docs/rl.md): 80 games
+    in ``test3`` against ``kb`` (400-step limit, finished games restarted), random learner
+    actions; per-step medians in milliseconds."""
+    from evbots.envs import CaptureTheFlagVectorEnv
+    from evbots.envs.core import Match
+
+    rng = np.random.default_rng(seed)
+    actions = rng.uniform(-1.0, 1.0, (steps, n_games, 2, 2))
+    # The engine: the step API's step, and the opponent's controllers before it, on a
+    # batch kept full by restarting finished games (restarts not timed).
+    match = Match(load_world("test3"), n_games, 400, learner_team=np.zeros(n_games),
+                  opponent=_kb())
+    match.reset(rng.integers(2**62, size=n_games).tolist())
+    st, think = match.stepper, match._thinkers
+    engine, opponent = [], []
+    for t in range(steps):
+        a = time.perf_counter()
+        commands = think.act(st.inputs, st.active, st.steps)
+        commands[:, 0::2] = actions[t]
+        b = time.perf_counter()
+        st.step(commands)
+        c = time.perf_counter()
+        engine.append(c - b)
+        opponent.append(b - a)
+        ended = np.flatnonzero(~st.active)
+        if ended.size:
+            match.reset(rng.integers(2**62, size=ended.size).tolist(), games=ended)
+    env = CaptureTheFlagVectorEnv(num_envs=n_games, world="test3", opponent="kb")
+    env.reset(seed=seed)
+    vector = []
+    for t in range(steps):
+        a = time.perf_counter()
+        env.step(actions[t])
+        vector.append(time.perf_counter() - a)
+    e_ms, o_ms = 1e3 * float(np.median(engine)), 1e3 * float(np.median(opponent))
+    v_ms = 1e3 * float(np.median(vector))
+    return {"games": n_games, "world": "test3", "opponent": "kb", "steps": steps,
+            "engine_step_ms": e_ms, "opponent_think_ms": o_ms, "vector_step_ms": v_ms,
+            "vector_over_engine": v_ms / e_ms,
+            "vector_over_engine_with_opponent": v_ms / (e_ms + o_ms)}
+
+
+def _kb() -> Any:
+    from evbots.controllers.registry import CONTROLLERS
+
+    return CONTROLLERS["kb"]
+
+
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "evaluation": bench_evaluation, "league": bench_league}
+            "evaluation": bench_evaluation, "study": bench_study, "league": bench_league,
+            "envs": bench_envs}
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:

@@ -26,11 +26,11 @@ def test_checkpoint_of_generation_g_is_written_after_its_rows_and_off_the_run_th
     seen: list[tuple[int, int | None, str]] = []
     real = checkpoint.write_checkpoint
 
-    def spy(run_dir, state, ops, packer=None):
+    def spy(run_dir, state, ops, packer=None, identity=None):
         with RunDB(run_dir / "run.sqlite") as db:  # what a resume would find now
             last = db.last_generation()
         seen.append((state.generation, last, threading.current_thread().name))
-        real(run_dir, state, ops, packer)
+        real(run_dir, state, ops, packer, identity)
 
     import evbots.evolution.reporters as reporters
 

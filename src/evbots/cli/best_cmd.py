@@ -7,7 +7,8 @@ from pathlib import Path
 
 import typer
 
-from evbots.cli.errors import fail, user_errors
+from evbots.cli.errors import fail, refuse_existing, user_errors
+from evbots.limits import MAX_PAIRS, MAX_STEPS, MAX_TOURNAMENTS
 
 
 def best(
@@ -16,9 +17,10 @@ def best(
                                           help="A snapshot generation (default: current)."),
     out: Path | None = typer.Option(None, "--out", help="Genome file to write (default "
                                     "RUN/best/best_GEN.evb)."),
-    tournaments: int = typer.Option(30, "--tournaments", min=1,
+    tournaments: int = typer.Option(30, "--tournaments", min=1, max=MAX_TOURNAMENTS,
                                     help="Intra-population tournaments in test3."),
     json_out: bool = typer.Option(False, "--json", help="Print the selection as JSON."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
 ) -> None:
     """Pick the best individual by 30 intra-population tournaments in test3 (seed 31415)."""
     from evbots.evaluation.best import best_of_run
@@ -26,6 +28,7 @@ def best(
 
     if not (run_dir / "config.json").is_file():
         raise fail(f"{run_dir}: not a run directory (no config.json)")
+    refuse_existing(out, force)
     with user_errors():
         gen, genome, sel = best_of_run(run_dir, generation, tournaments=tournaments)
     path = out or run_dir / "best" / f"best_{gen:04d}.evb"
@@ -44,9 +47,10 @@ def best(
 def sweep(
     run_dir: Path = typer.Argument(..., help="A run directory."),
     against: str = typer.Option("kb", "--against", help="Opponent of Fig 6.3."),
-    pairs: int = typer.Option(120, "--pairs", min=1, help="Positions per world (x2 games)."),
-    max_steps: int = typer.Option(400, "--max-steps", min=1),
-    tournaments: int = typer.Option(30, "--tournaments", min=1,
+    pairs: int = typer.Option(120, "--pairs", min=1, max=MAX_PAIRS,
+                              help="Positions per world (x2 games)."),
+    max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS),
+    tournaments: int = typer.Option(30, "--tournaments", min=1, max=MAX_TOURNAMENTS,
                                     help="Best-selection tournaments per generation."),
     json_out: bool = typer.Option(False, "--json", help="Print the sweep as JSON."),
 ) -> None:

@@ -43,11 +43,24 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
                       "unevolved network vs kb in test3; target 0.5 s")
+    if "study" in report:
+        st = report["study"]
+        table.add_row("study runs per hour", f"{st['runs_per_hour_1_worker']:,.0f} (1 worker)",
+                      f"{st['runs_per_hour_all_workers']:,.0f} ({st['workers']} workers)",
+                      f"{st['scaling']:.2f}x",
+                      f"{st['generations']}-generation runs, population 40; target 1.7x "
+                      "on 2 workers")
     if "league" in report:
         lg = report["league"]
         table.add_row("league play (games/min)", "", f"{lg['games_per_minute']:,.0f}", "",
                       f"{lg['games']} games, {lg['entrants']} entrants, 3 test worlds, "
                       f"{lg['max_steps']} steps")
+    if "envs" in report:
+        v = report["envs"]
+        table.add_row("vector env step, 80 games (ms)", "", f"{v['vector_step_ms']:.2f}",
+                      f"{v['vector_over_engine']:.2f}x engine",
+                      f"engine step {v['engine_step_ms']:.2f} ms + kb "
+                      f"{v['opponent_think_ms']:.2f} ms; target <= 2x")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")

@@ -26,6 +26,7 @@ from evbots.evolution.checkpoint import (
     EvolutionState,
     GenomePacker,
     atomic_write,
+    config_identity,
     snapshot_path,
     write_checkpoint,
 )
@@ -131,6 +132,7 @@ class CheckpointReporter(Reporter):
     def start(self, ctx: RunContext) -> None:
         self.ctx = ctx
         self.packer = GenomePacker(ctx.ops)
+        self.identity = config_identity(ctx.config)
         snapshot_path(ctx.run_dir, 0).parent.mkdir(exist_ok=True)
 
     def _wait(self) -> None:
@@ -154,12 +156,13 @@ class CheckpointReporter(Reporter):
         snapshot = record.generation % ctx.config.snapshot_interval == 0
         genomes = record.population.genomes
         packer = self.packer
+        identity = self.identity
 
         def job() -> None:
             if snapshot:
                 atomic_write(snapshot_path(ctx.run_dir, record.generation),
                              ctx.ops.dumps(genomes))
-            write_checkpoint(ctx.run_dir, state, ctx.ops, packer)
+            write_checkpoint(ctx.run_dir, state, ctx.ops, packer, identity)
 
         if not self.background:
             job()

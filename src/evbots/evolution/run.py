@@ -36,15 +36,27 @@ from evbots.evolution.checkpoint import (
     CheckpointError,
     EvolutionState,
     atomic_write,
+    config_identity,
     read_checkpoint,
     remove_temporaries,
     snapshot_path,
 )
-from evbots.evolution.config import ConfigError, EvolutionConfig, load_config
+from evbots.evolution.config import (
+    ConfigError,
+    EvolutionConfig,
+    config_from_dict,
+    load_config,
+)
+from evbots.evolution.diagnostics import (
+    fittest_sensor_dependence,
+    population_measures,
+    sensor_probe_for,
+)
 from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fitness
 from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, advance
+from evbots.evolution.lock import LOCK_NAME, write_lock
 from evbots.evolution.reporters import (
     CheckpointReporter,
     DBReporter,
@@ -97,6 +109,13 @@ class GenerationRecord:
     population: Population
     order: np.ndarray
     seconds: float = 0.0
+    oor_share: float | None = None
+    blocked_share: float | None = None
+    max_abs_command: float | None = None
+    m_term: np.ndarray | None = None
+    s_term: np.ndarray | None = None
+    sensor_dependence: float | None = None
+    """Diagnostics (:mod:`evbots.evolution.diagnostics`); None where not measured."""
 
     @property
     def best_index(self) -> int:
@@ -130,6 +149,11 @@ class GenerationRecord:
             "best_id": int(self.population.ids[b]),
             "best_lineage": int(self.population.lineage[b]),
             "seconds": float(self.seconds),
+            "oor_share": self.oor_share, "blocked_share": self.blocked_share,
+            "max_abs_command": self.max_abs_command,
+            "sensor_dependence": self.sensor_dependence,
+            **_spread("m_term", self.m_term), **_spread("s_term", self.s_term),
+            "best_neurons": int(self.neurons[b]), "best_connections": int(self.connections[b]),
         }
 
     def individual_rows(self) -> list[dict[str, Any]]:
@@ -140,6 +164,13 @@ class GenerationRecord:
                  "mode2_fraction": float(self.mode2_fraction[i]),
                  "wins": int(self.individual_wins[i]), "neurons": int(self.neurons[i]),
                  "connections": int(self.connections[i])} for i in range(len(p))]
+
+
+def _spread(name: str, values: np.ndarray | None) -> dict[str, float | None]:
+    if values is None:
+        return {f"{name}_min": None, f"{name}_max": None, f"{name}_std": None}
+    return {f"{name}_min": float(values.min()), f"{name}_max": float(values.max()),
+            f"{name}_std": float(values.std())}
 
 
 class Evolution:
@@ -244,18 +275,26 @@ class Evolution:
             neurons=np.array([ops.n_neurons(x) for x in pop.genomes]),
             connections=np.array([ops.n_connections(x) for x in pop.genomes]),
             neuron_age_mean=float(sum(b.sum() for b in births) / n_born) if n_born else 0.0,
-            mutations=breeding.mutations, population=pop, order=breeding.order)
+            mutations=breeding.mutations, population=pop, order=breeding.order,
+            **population_measures(tours, results, self.constants))
         self.state = EvolutionState(generation=g + 1, population=breeding.population,
                                     elite=breeding.best, world=world_state,
                                     next_id=breeding.next_id)
         return record
 
     def step(self, play_fn: PlayFn) -> GenerationRecord:
-        """Play and score one generation; ``seconds`` is its wall-clock time."""
+        """Play and score one generation and measure its fittest network's sensor
+        dependence (with the engine's sensor probe, if any: :mod:`~.diagnostics`);
+        ``seconds`` is its wall-clock time."""
         t0 = time.perf_counter()
         genomes = self.state.population.genomes
-        results = [play_batch(play_fn, genomes, b) for b in self.ask()]
+        batches = self.ask()
+        results = [play_batch(play_fn, genomes, b) for b in batches]
         record = self.tell(results)
+        probe = sensor_probe_for(play_fn)
+        if probe is not None:
+            record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(
+                probe, genomes, batches, record.best_index))
         return dataclasses.replace(record, seconds=time.perf_counter() - t0)
 
 
@@ -265,14 +304,22 @@ def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
 
 
 def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
-           reporters: Sequence[Reporter], quiet: bool) -> EvolutionState:
+           reporters: Sequence[Reporter], quiet: bool,
+           discard_later: bool = False) -> EvolutionState:
     with RunDB(run_dir / DB_NAME, create=True) as db:
         done = db.last_generation()
         done = -1 if done is None else done
-        if done < evo.state.generation - 1:
+        g = evo.state.generation
+        if done < g - 1:
             raise RunError(f"{run_dir}: run.sqlite ends at generation {done} but the "
-                           f"checkpoint is at generation {evo.state.generation}")
-        db.truncate(evo.state.generation)
+                           f"checkpoint is at generation {g}")
+        if done > g and not discard_later:
+            # a run killed between a generation's rows and its checkpoint has at most the
+            # rows of generation g; more means the checkpoint is older than the records
+            raise RunError(f"{run_dir}: run.sqlite holds generations up to {done} but the "
+                           f"checkpoint continues from generation {g}; refusing to delete "
+                           f"generations {g}-{done} (resume --discard-later replays them)")
+        db.truncate(g)
         rs = ReporterSet([DBReporter(db), CheckpointReporter()]
                          + ([] if quiet else [ProgressReporter()]) + list(reporters))
         rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
@@ -304,8 +351,8 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         config: the resolved configuration (saved as ``config.json``).
         play_fn: the game engine (:data:`evbots.game.types.PlayFn`).
         generations: stop when this many generations have been played in total
-            (default ``config.generations``); does not change the saved config, so a
-            later :func:`resume` without ``generations`` continues to the planned length.
+            (default ``config.generations``); written into the saved config as its
+            ``generations``, so a later :func:`resume` continues to the same length.
         reporters: extra reporters, after the database, checkpoint and progress ones.
         quiet: no progress bar.
         genome_ops: genome operations (default: the real networks with the config's rates).
@@ -313,23 +360,63 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
 
     Raises:
         RunError: ``out_dir`` exists and is not empty, or a world cannot be loaded.
+        LockError: another process is writing ``out_dir`` (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
-    if run_dir.is_dir():  # a start killed while writing config.json left only a temp file
-        remove_temporaries(run_dir)
-    if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
+    config = _with_generations(config, generations)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise RunError(f"{run_dir}: a file is in the way (the run needs a new directory)")
+    if run_dir.is_dir() and _has_files(run_dir):
         raise RunError(f"{run_dir}: already exists and is not empty; refusing to overwrite "
                        "it (use resume to continue a run)")
     loader = world_loader or _default_world_loader
     _check_worlds(config, loader)
     ops = genome_ops or genome_ops_for(config)
     state = Evolution.initial_state(config, ops)
-    run_dir.mkdir(parents=True, exist_ok=True)
+    _make_dir(run_dir)
+    with write_lock(run_dir, "run"):
+        # checked again under the lock: two starts into one new directory both passed
+        # the check above, only the one holding the lock may go on
+        remove_temporaries(run_dir)  # a start killed while writing config.json
+        if _has_files(run_dir):
+            raise RunError(f"{run_dir}: already exists and is not empty; refusing to "
+                           "overwrite it (use resume to continue a run)")
+        _write_config(run_dir, config)
+        evo = Evolution(config, ops, state, loader)
+        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet)
+
+
+def _with_generations(config: EvolutionConfig, generations: int | None) -> EvolutionConfig:
+    """``config`` with ``generations`` (validated like every config), or as it is."""
+    if generations is None or generations == config.generations:
+        return config
+    try:
+        return config_from_dict({**config.to_json(), "generations": generations},
+                                source="generations")
+    except ConfigError as exc:
+        raise RunError(str(exc)) from None
+
+
+def _write_config(run_dir: Path, config: EvolutionConfig) -> None:
     atomic_write(run_dir / CONFIG_NAME,
                  (json.dumps(config.to_json(), indent=2) + "\n").encode())
-    evo = Evolution(config, ops, state, loader)
-    target = config.generations if generations is None else generations
-    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+
+
+def _has_files(run_dir: Path) -> bool:
+    """Whether ``run_dir`` holds anything but the lock file and killed writes' temporaries."""
+    return any(p.name != LOCK_NAME and not (p.name.startswith(".") and ".tmp-" in p.name)
+               for p in run_dir.iterdir())
+
+
+def _make_dir(run_dir: Path) -> None:
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise RunError(f"{run_dir}: a file is in the way of the run directory or one of "
+                       "its parents") from None
+    except OSError as exc:
+        raise RunError(f"{run_dir}: cannot create the run directory "
+                       f"({exc.strerror or exc})") from None
 
 
 def load_run_config(run_dir: str | Path) -> EvolutionConfig:
@@ -340,7 +427,7 @@ def load_run_config(run_dir: str | Path) -> EvolutionConfig:
     if not (run_dir / CONFIG_NAME).is_file():
         raise RunError(f"{run_dir}: not an evbots run directory (no {CONFIG_NAME})")
     try:
-        return load_config(run_dir / CONFIG_NAME)
+        return load_config(run_dir / CONFIG_NAME, legacy=True)
     except ConfigError as exc:
         raise RunError(f"bad run configuration: {exc}") from None
 
@@ -348,30 +435,43 @@ def load_run_config(run_dir: str | Path) -> EvolutionConfig:
 def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
            reporters: Sequence[Reporter] = (), *, quiet: bool = False,
            genome_ops: GenomeOps | None = None,
-           world_loader: WorldLoader | None = None) -> EvolutionState:
+           world_loader: WorldLoader | None = None,
+           discard_later: bool = False) -> EvolutionState:
     """Continue the run in ``out_dir`` from its last checkpoint to ``generations`` in total
-    (default: the saved config's ``generations``). Rows of generations at or beyond the
-    checkpoint are deleted and recomputed.
+    (default: the saved config's ``generations``).
+
+    The checkpoint must carry this run's identity (:func:`~evbots.evolution.checkpoint.
+    config_identity`). The rows of the checkpoint's own generation (a run killed after
+    committing them, before the checkpoint) are recomputed; rows of later generations
+    mean the checkpoint is older than the database and are deleted and replayed only with
+    ``discard_later``.
 
     Raises:
         RunError: not a run directory, a corrupt checkpoint, or an inconsistent database.
+        LockError: another process is writing the run (:mod:`evbots.evolution.lock`).
     """
     run_dir = Path(out_dir)
-    config = load_run_config(run_dir)
-    loader = world_loader or _default_world_loader
-    ops = genome_ops or genome_ops_for(config)
-    remove_temporaries(run_dir)
-    if (run_dir / "populations").is_dir():
-        remove_temporaries(run_dir / "populations")
-    try:
-        state = read_checkpoint(run_dir, ops)
-    except CheckpointError as exc:
-        raise RunError(str(exc)) from None
-    if state is None:  # killed before the first checkpoint: start again, identically
-        state = Evolution.initial_state(config, ops)
-    evo = Evolution(config, ops, state, loader)
-    target = config.generations if generations is None else generations
-    return _drive(evo, run_dir, play_fn, target, reporters, quiet)
+    load_run_config(run_dir)
+    with write_lock(run_dir, "run"):
+        config = load_run_config(run_dir)
+        loader = world_loader or _default_world_loader
+        ops = genome_ops or genome_ops_for(config)
+        remove_temporaries(run_dir)
+        if (run_dir / "populations").is_dir():
+            remove_temporaries(run_dir / "populations")
+        try:
+            state = read_checkpoint(run_dir, ops, config_identity(config))
+        except CheckpointError as exc:
+            raise RunError(str(exc)) from None
+        if state is None:  # killed before the first checkpoint: start again, identically
+            state = Evolution.initial_state(config, ops)
+        longer = _with_generations(config, generations)
+        if longer is not config:  # the new length is the run's: a later resume keeps it
+            _write_config(run_dir, longer)
+            config = longer
+        evo = Evolution(config, ops, state, loader)
+        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet,
+                      discard_later)
 
 
 def best_genome(run_dir: str | Path, generation: int | None = None,

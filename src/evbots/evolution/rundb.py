@@ -11,24 +11,39 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
     evolvable neurons of generation − birth generation), ``distinct_lineages``,
     ``mutations_total`` and ``mutations`` (JSON counts by kind, of the offspring bred from
     this generation), ``best_id, best_lineage``, and ``seconds`` (wall clock; the only
-    column that differs between identical runs, see :data:`TIMING_COLUMNS`).
+    column that differs between identical runs, see :data:`TIMING_COLUMNS`); then the
+    diagnostics of docs/diagnostics.md (7.3.1; :data:`DIAGNOSTIC_COLUMNS`, NULL where not
+    measured): ``oor_share`` and ``blocked_share`` (population means over the individuals'
+    own games), ``max_abs_command`` (largest |raw wheel command| of any game of the
+    generation), ``sensor_dependence`` (of the fittest network, NULL when the engine has no
+    probe), ``m_term_min, m_term_max, m_term_std`` and ``s_term_min, s_term_max,
+    s_term_std`` (spread across the population of each individual's mean m and s terms of
+    eq 5.2, as its fitness reading computes them), ``best_neurons, best_connections``
+    (size of the fittest network).
 ``individuals`` — one row per individual and generation:
     ``generation, idx, id, lineage, parent, born, fitness, mode2_fraction, wins, neurons,
     connections``.
 ``best_genomes`` — ``generation, genome``: the fittest genome of every generation
-    (``GenomeOps.dumps([genome])``), for "best of generation g" controllers.
+    (``GenomeOps.dumps([genome])``), for "best of generation g" controllers. A genome
+    that was already the best of an earlier generation (the elite stayed or became the
+    best again: the same ``best_id``, the same bytes) is stored once; later rows hold the
+    reference ``b"EVBOTS-SAME" + u32 generation`` of its first row instead
+    (:data:`SAME_AS`, resolved by :meth:`RunDB.best_genome`).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
+import struct
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "GENERATION_COLUMNS"]
+__all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "RunDBError", "GENERATION_COLUMNS",
+           "DIAGNOSTIC_COLUMNS", "SAME_AS"]
 
 DB_NAME = "run.sqlite"
 #: Columns that measure wall-clock time (excluded when comparing runs).
@@ -56,6 +71,23 @@ GENERATION_COLUMNS: tuple[tuple[str, str], ...] = (
     ("best_lineage", "INTEGER NOT NULL"),
     ("seconds", "REAL NOT NULL"),
 )
+#: Per-generation diagnostics (docs/diagnostics.md), added after the first schema: nullable,
+#: so databases written before them still read (their values are None) and resume adds them.
+DIAGNOSTIC_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("oor_share", "REAL"),
+    ("blocked_share", "REAL"),
+    ("max_abs_command", "REAL"),
+    ("sensor_dependence", "REAL"),
+    ("m_term_min", "REAL"),
+    ("m_term_max", "REAL"),
+    ("m_term_std", "REAL"),
+    ("s_term_min", "REAL"),
+    ("s_term_max", "REAL"),
+    ("s_term_std", "REAL"),
+    ("best_neurons", "INTEGER"),
+    ("best_connections", "INTEGER"),
+)
+GENERATION_COLUMNS = GENERATION_COLUMNS + DIAGNOSTIC_COLUMNS
 INDIVIDUAL_COLUMNS: tuple[tuple[str, str], ...] = (
     ("generation", "INTEGER NOT NULL"),
     ("idx", "INTEGER NOT NULL"),
@@ -70,6 +102,8 @@ INDIVIDUAL_COLUMNS: tuple[tuple[str, str], ...] = (
     ("connections", "INTEGER NOT NULL"),
 )
 _TABLES = ("generations", "individuals", "best_genomes")
+#: Prefix of a ``best_genomes`` row that refers to an earlier row holding the same bytes.
+SAME_AS = b"EVBOTS-SAME"
 
 
 def _create_sql() -> list[str]:
@@ -85,23 +119,85 @@ def _create_sql() -> list[str]:
     ]
 
 
+def _writable(folder: Path) -> bool:
+    return os.access(folder, os.W_OK)
+
+
+def _connect_read_only(path: Path) -> sqlite3.Connection:
+    """A read-only connection. In a folder this process cannot write, SQLite cannot create
+    the WAL index a WAL database needs, so the file is opened as immutable (read as it is,
+    no -shm or -wal created)."""
+    uri = path.resolve().as_uri()
+    if _writable(path.parent):
+        try:
+            return sqlite3.connect(f"{uri}?mode=ro", uri=True, isolation_level=None)
+        except sqlite3.OperationalError:
+            pass
+    return sqlite3.connect(f"{uri}?immutable=1", uri=True, isolation_level=None)
+
+
+class RunDBError(RuntimeError):
+    """A run database is corrupt, unreadable or not an evbots database (one line)."""
+
+
 class RunDB:
     """A connection to a run's database (a context manager)."""
 
     def __init__(self, path: Path, create: bool = False) -> None:
+        """Open for writing (``create``: the run's writer) or read-only (everyone else).
+
+        Readers open the file read-only (SQLite ``mode=ro``), so a run can be read from a
+        read-only directory or while its writer runs. A file that is not a readable
+        evbots database is a :class:`RunDBError` naming it.
+        """
         path = Path(path)
         if not create and not path.exists():
             raise FileNotFoundError(f"{path}: no run database")
         self.path = path
-        self.conn = sqlite3.connect(path, isolation_level=None)
-        # WAL: one fsync per committed generation (a rollback journal needs three); FULL
-        # keeps every commit durable before the checkpoint that follows it is written
-        self.conn.execute("PRAGMA journal_mode=WAL")
-        self.conn.execute("PRAGMA synchronous=FULL")
-        if create:
-            with self._transaction():
-                for sql in _create_sql():
-                    self.conn.execute(sql)
+        try:
+            if create:
+                self.conn = sqlite3.connect(path, isolation_level=None)
+                # WAL: one fsync per committed generation (a rollback journal needs
+                # three); FULL keeps every commit durable before the checkpoint after it
+                self.conn.execute("PRAGMA journal_mode=WAL")
+                self.conn.execute("PRAGMA synchronous=FULL")
+                with self._transaction():
+                    for sql in _create_sql():
+                        self.conn.execute(sql)
+                    have = self._generation_columns()
+                    for name, kind in DIAGNOSTIC_COLUMNS:  # an older run being resumed
+                        if name not in have:
+                            self.conn.execute(
+                                f"ALTER TABLE generations ADD COLUMN {name} {kind}")
+            else:
+                self.conn = _connect_read_only(path)
+            self.conn.execute("SELECT COUNT(*) FROM generations").fetchone()
+        except sqlite3.Error as exc:
+            raise RunDBError(f"{path}: not a readable evbots run database ({exc})") from None
+
+    def _generation_columns(self) -> set[str]:
+        return {r[1] for r in self.conn.execute("PRAGMA table_info(generations)")}
+
+    @classmethod
+    def open_read_only(cls, path: Path) -> RunDB:
+        """A connection that never writes into the run's folder (for viewers such as
+        ``evbots serve``).
+
+        A live run keeps ``run.sqlite-wal`` and ``-shm`` beside the database: a read-only
+        connection joins them (it must, to see the generations not yet checkpointed). A
+        finished run has neither (closing the writer checkpoints and removes them), and a
+        plain read-only connection would create them, so the database is then opened
+        ``immutable``, which creates nothing.
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no run database")
+        mode = "ro" if Path(f"{path}-wal").exists() else "ro&immutable=1"
+        obj = cls.__new__(cls)
+        obj.path = path
+        obj.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
+                                   isolation_level=None)
+        return obj
 
     def __enter__(self) -> RunDB:
         return self
@@ -127,6 +223,8 @@ class RunDB:
         """Insert one generation's rows in one transaction."""
         gcols = [n for n, _ in GENERATION_COLUMNS]
         icols = [n for n, _ in INDIVIDUAL_COLUMNS]
+        first = self._first_row_of(int(row["best_id"]), int(row["generation"]), best_genome)
+        stored = best_genome if first is None else SAME_AS + struct.pack("<I", first)
         with self._transaction():
             self.conn.execute(
                 f"INSERT INTO generations ({', '.join(gcols)}) VALUES "
@@ -136,7 +234,7 @@ class RunDB:
                 f"({', '.join('?' * len(icols))})",
                 [[ind[c] for c in icols] for ind in individuals])
             self.conn.execute("INSERT INTO best_genomes VALUES (?, ?)",
-                              (row["generation"], best_genome))
+                              (row["generation"], stored))
 
     def truncate(self, generation: int) -> int:
         """Delete every row of ``generation`` and later; return how many generations."""
@@ -152,14 +250,19 @@ class RunDB:
         return None if v is None else int(v)
 
     def generations(self, include_timing: bool = True) -> list[dict[str, Any]]:
-        """Every generation row, in order, ``mutations`` decoded."""
+        """Every generation row, in order, ``mutations`` decoded; diagnostic columns a
+        database written before them lacks are None."""
+        have = self._generation_columns()
         cols = [n for n, _ in GENERATION_COLUMNS
-                if include_timing or n not in TIMING_COLUMNS]
+                if (include_timing or n not in TIMING_COLUMNS) and n in have]
+        missing = [n for n, _ in GENERATION_COLUMNS
+                   if (include_timing or n not in TIMING_COLUMNS) and n not in have]
         cur = self.conn.execute(f"SELECT {', '.join(cols)} FROM generations "
                                 "ORDER BY generation")
         out = []
         for values in cur:
             rec = dict(zip(cols, values, strict=True))
+            rec.update(dict.fromkeys(missing))
             rec["mutations"] = json.loads(rec["mutations"])
             rec["world_changed"] = bool(rec["world_changed"])
             out.append(rec)
@@ -175,6 +278,16 @@ class RunDB:
         cur = self.conn.execute(sql + " ORDER BY generation, idx", args)
         return [dict(zip(cols, v, strict=True)) for v in cur]
 
+    def _first_row_of(self, best_id: int, generation: int, genome: bytes) -> int | None:
+        """The earlier generation whose best had this id and holds these very bytes."""
+        row = self.conn.execute(
+            "SELECT b.generation, b.genome FROM generations g JOIN best_genomes b "
+            "ON b.generation = g.generation WHERE g.best_id = ? AND g.generation < ? "
+            "AND length(b.genome) > 0 AND substr(b.genome, 1, ?) != ? "
+            "ORDER BY b.generation LIMIT 1",
+            (best_id, generation, len(SAME_AS), SAME_AS)).fetchone()
+        return int(row[0]) if row is not None and bytes(row[1]) == genome else None
+
     def best_genome(self, generation: int | None = None) -> tuple[int, bytes] | None:
         """(generation, serialised genome) of the given or the last generation."""
         if generation is None:
@@ -183,4 +296,20 @@ class RunDB:
         else:
             row = self.conn.execute("SELECT generation, genome FROM best_genomes "
                                     "WHERE generation = ?", (generation,)).fetchone()
-        return None if row is None else (int(row[0]), bytes(row[1]))
+        if row is None:
+            return None
+        data = bytes(row[1])
+        if not data:  # written by an earlier evbots: "as the generation before"
+            prev = self.conn.execute("SELECT genome FROM best_genomes WHERE generation < ? "
+                                     "AND length(genome) > 0 ORDER BY generation DESC "
+                                     "LIMIT 1", (row[0],)).fetchone()
+            data = b"" if prev is None else bytes(prev[0])
+        if data.startswith(SAME_AS):
+            (first,) = struct.unpack_from("<I", data, len(SAME_AS))
+            ref = self.conn.execute("SELECT genome FROM best_genomes WHERE generation = ?",
+                                    (first,)).fetchone()
+            if ref is None:
+                raise ValueError(f"{self.path}: best genome of generation {row[0]} refers "
+                                 f"to generation {first}, which has none")
+            data = bytes(ref[0])
+        return int(row[0]), data
