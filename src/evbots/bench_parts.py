@@ -56,9 +56,9 @@ PARTS = ("sense", "network", "controllers", "motion", "packing", "glue", "GA", "
 #: (module, attribute, part): the functions timed for the breakdown. Missing ones are
 #: skipped (the engine's layout may move; the part then reads 0 and its time is glue).
 PATCHES: tuple[tuple[str, str, str], ...] = (
-    ("evbots.game.engine", "sense_inputs_batch", "sense"),
-    ("evbots.game.engine", "sense_inputs", "sense"),
-    ("evbots.game.engine", "move_games_kernel", "motion"),
+    ("evbots.game.stepper", "sense_inputs_batch", "sense"),
+    ("evbots.game.stepper", "sense_inputs", "sense"),
+    ("evbots.game.stepper", "move_games_kernel", "motion"),
     ("evbots.game.thinking", "step_population", "network"),
     ("evbots.game.thinking", "pack_population", "packing"),
     ("evbots.game.thinking", "new_history", "packing"),

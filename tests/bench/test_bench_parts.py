@@ -17,7 +17,7 @@ def test_load_warning_only_when_the_load_is_above_the_core_count():
 
 
 def test_instrument_times_the_engine_functions_and_puts_them_back():
-    import evbots.game.engine as engine
+    import evbots.game.stepper as engine
     import evbots.game.thinking as thinking
     from evbots.controllers.registry import NamedController
 
