@@ -1,0 +1,45 @@
+"""Apply the pre-registered criteria (docs/results/evolution-that-sees.md) to eval.jsonl."""
+import json
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+rows = [json.loads(x) for x in Path(sys.argv[1]).read_text().splitlines()]
+by = defaultdict(dict)
+for r in rows:
+    by[r["variant"]][(r["seed"], r["generation"])] = r
+order = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "graded-sparse"]
+summary = {}
+for v in order:
+    if v not in by:
+        continue
+    d = by[v]
+    seeds = sorted({s for s, g in d if (s, 450) in d and (s, 50) in d})
+    late = [d[(s, 450)] for s in seeds]
+    early = [d[(s, 50)] for s in seeds]
+    w450 = np.array([r["sighted"]["wins"] for r in late])
+    w50 = np.array([r["sighted"]["wins"] for r in early])
+    l450 = np.array([r["sighted"]["losses"] for r in late])
+    blind450 = np.array([r["blind"]["wins"] for r in late])
+    sd = np.array([r["sensor_dependence"] for r in late])
+    oor = np.array([r["out_of_range_share"] for r in late])
+    bl = np.array([r["blocked_share"] for r in late])
+    diff = w450 - w50
+    p = float(stats.wilcoxon(diff, alternative="greater").pvalue) if np.any(diff != 0) else 1.0
+    crit = {"sensor_dependence>=0.3": bool(np.median(sd) >= 0.3),
+            "out_of_range<0.2": bool(np.median(oor) < 0.2),
+            "blocked<0.1": bool(np.median(bl) < 0.1),
+            "wins_rise_p<0.05": bool(p < 0.05)}
+    summary[v] = {"seeds": seeds, "wins50": w50.tolist(), "wins450": w450.tolist(),
+                  "losses450": l450.tolist(), "blind_wins450": blind450.tolist(),
+                  "sensor_dependence": sd.round(3).tolist(), "out_of_range": oor.round(3).tolist(),
+                  "blocked": bl.round(3).tolist(), "wilcoxon_p": p, "criteria": crit,
+                  "passed": sum(crit.values()), "mean_win_share450": float(w450.mean() / 240)}
+json.dump(summary, sys.stdout, indent=1)
+print()
+ranked = sorted(summary, key=lambda v: (summary[v]["passed"] == 4, summary[v]["passed"],
+                                        summary[v]["mean_win_share450"]), reverse=True)
+print("ranking:", ranked)
