@@ -88,12 +88,12 @@ def test_every_best_and_kb_enter_play_and_give_rating_curves(tiny_study, tmp_pat
 
 
 def test_league_study_command_and_a_directory_that_is_not_a_study(tiny_study, tmp_path):
-    res = runner.invoke(app, ["league", "study", str(tiny_study), "--games", "8", "--worlds",
+    res = runner.invoke(app, ["study", "league", str(tiny_study), "--games", "8", "--worlds",
                               "test1", "--max-steps", "20", "--league", str(tmp_path / "lg"),
                               "--json"])
     assert res.exit_code == 0, res.output
     assert json.loads(res.stdout)["play"]["games"] == 8
-    res = runner.invoke(app, ["league", "study", str(tmp_path / "lg")])
+    res = runner.invoke(app, ["study", "league", str(tmp_path / "lg")])
     assert res.exit_code == 2 and "not a study directory (no design.toml)" in res.stderr
     with pytest.raises(LeagueError, match="no runs/<condition>"):
         (tmp_path / "empty").mkdir()

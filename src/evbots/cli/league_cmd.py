@@ -121,7 +121,6 @@ def _print_table(data: dict) -> None:
                       f"{bt['compared']} entrants; {bt['rule']})")
 
 
-@app.command("study")
 def study(
     study_dir: Path = typer.Argument(..., help="A study directory (design.toml, runs/)."),
     games: int = typer.Option(2000, "--games", help="Games to play (even)."),

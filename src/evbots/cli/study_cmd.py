@@ -11,6 +11,7 @@ from pathlib import Path
 
 import typer
 
+from evbots.cli import league_cmd
 from evbots.cli.errors import fail, user_errors
 
 __all__ = ["app", "run", "report"]
@@ -72,3 +73,7 @@ def report(
         stats = write_report(directory, log=None if json_out else typer.echo)
     if json_out:
         typer.echo(json.dumps(stats))
+
+
+# ``evbots study league DIR``: the study's bests on one rating scale (docs/league.md)
+app.command("league")(league_cmd.study)
