@@ -1,4 +1,4 @@
-"""``evbots bench``: reference against compiled engine, in the same process (SPEC 14).
+"""``evbots bench``: reference against compiled engine, in the same process (docs/speed.md).
 
 Sections (each a function returning a dict, composed by :func:`run_bench`):
 
@@ -88,7 +88,7 @@ class _Sim:
 
 def bench_sim(n_games: int = 80, steps: int = 100, reference_steps: int = 1,
               seed: int = 0) -> dict[str, Any]:
-    """Robot-steps per second of sensing + motion, reference and compiled (SPEC 14)."""
+    """Robot-steps per second of sensing + motion, reference and compiled (docs/speed.md)."""
     world = load_world("train7")
     params = SimParams()
     index = build_wall_index(world)

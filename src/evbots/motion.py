@@ -1,6 +1,6 @@
 """Public face of the robot kinematics: ``from evbots.motion import step_pose``.
 
-A thin re-export of :mod:`evbots.simulation.motion` (SPEC 4, eq 4.2); collisions and the
+A thin re-export of :mod:`evbots.simulation.motion` (docs/motion.md, eq 4.2); collisions and the
 batched move of whole games live in :mod:`evbots.simulation.collisions`.
 """
 

@@ -1,4 +1,4 @@
-"""Every named controller (SPEC 7): compiled batch equals its reference, draws are
+"""Every named controller (docs/controllers.md): compiled batch equals its reference, draws are
 per-game-seed and order-independent, and the simple rules do what 3.1.2 / 3.1.4 say."""
 
 from __future__ import annotations

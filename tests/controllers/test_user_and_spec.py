@@ -1,4 +1,4 @@
-"""User controllers from Python files and controller specs (SPEC 7, 10)."""
+"""User controllers from Python files and controller specs (docs/controllers.md, docs/evaluation.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Wilson intervals and per-world records (SPEC 10)."""
+"""Wilson intervals and per-world records (docs/evaluation.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Evaluation tournaments (SPEC 10): seeded positions, colour swap, CTRL's side,
+"""Evaluation tournaments (docs/evaluation.md): seeded positions, colour swap, CTRL's side,
 determinism, and the ``evbots evaluate`` command."""
 
 from __future__ import annotations

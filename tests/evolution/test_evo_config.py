@@ -1,4 +1,4 @@
-"""Typed strict configuration and the presets of Table 5.3 (SPEC 9.5)."""
+"""Typed strict configuration and the presets of Table 5.3."""
 
 from __future__ import annotations
 

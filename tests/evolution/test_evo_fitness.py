@@ -1,4 +1,4 @@
-"""Bimodal fitness (SPEC 9.2, eq 5.1-5.3, Table 5.1)."""
+"""Bimodal fitness (eq 5.1-5.3, Table 5.1)."""
 
 from __future__ import annotations
 

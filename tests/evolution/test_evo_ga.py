@@ -1,4 +1,4 @@
-"""The genetic algorithm (SPEC 9.3)."""
+"""The genetic algorithm (dissertation 4.5.3)."""
 
 from __future__ import annotations
 

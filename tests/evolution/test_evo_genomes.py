@@ -1,4 +1,4 @@
-"""The adapter between evolution and the real networks (SPEC 6, Table 5.2, eq 4.10)."""
+"""The adapter between evolution and the real networks (docs/networks.md, Table 5.2, eq 4.10)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Environmental-incremental evolution (SPEC 9.4)."""
+"""Environmental-incremental evolution (dissertation 5.3.1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""A run SIGKILLed at random moments resumes to exactly the uninterrupted run (SPEC 15)."""
+"""A run SIGKILLed at random moments resumes to exactly the uninterrupted run (docs/limits.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Runs: the run directory, determinism, resume equality, refusal and corruption (SPEC 9.6, 15)."""
+"""Runs: the run directory, determinism, resume equality, refusal and corruption (docs/evolution.md, docs/limits.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tournaments (SPEC 9.1, dissertation 5.3.2)."""
+"""Tournaments (dissertation 5.3.2)."""
 
 from __future__ import annotations
 

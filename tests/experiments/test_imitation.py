@@ -1,4 +1,4 @@
-"""Imitation learning (SPEC 11; dissertation 3.1, eq 3.5-3.7), scaled down."""
+"""Imitation learning (docs/chapter3.md; dissertation 3.1, eq 3.5-3.7), scaled down."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Non-interacting robots, the chapter-3 sensors and controllers (SPEC 4, 5.2, 5.3, 7)."""
+"""Non-interacting robots, the chapter-3 sensors and controllers (docs/motion.md, dissertation 3.2, dissertation 3.1.1, docs/controllers.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tactile maze wandering (SPEC 11; dissertation 3.2, eq 3.11-3.16), scaled down."""
+"""Tactile maze wandering (docs/chapter3.md; dissertation 3.2, eq 3.11-3.16), scaled down."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The Capture-the-Flag engine (SPEC 8): outcomes, bookkeeping, determinism, backends."""
+"""The Capture-the-Flag engine (dissertation 5.1): outcomes, bookkeeping, determinism, backends."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """Evolution driven by the real engine: identical whatever the thread count, and a resumed
-run equals an uninterrupted one (SPEC 15, issue 4)."""
+run equals an uninterrupted one (docs/limits.md, issue 4)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``evbots play`` (SPEC 8, issue 4/5): one game, JSON, drawings, bad input."""
+"""``evbots play`` (dissertation 5.1, issue 4/5): one game, JSON, drawings, bad input."""
 
 from __future__ import annotations
 

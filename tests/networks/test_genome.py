@@ -1,4 +1,4 @@
-"""The Network dataclass: validation, immutability and counts (SPEC 6)."""
+"""The Network dataclass: validation, immutability and counts (docs/networks.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Invariants of the mover under any command sequence (hypothesis; SPEC 4, 15).
+"""Invariants of the mover under any command sequence (hypothesis; docs/motion.md, docs/limits.md).
 
 After every step, in random walled worlds with crowded random scenes:
 

@@ -1,4 +1,4 @@
-"""Kinematics of eq 4.2 and the exact arc (SPEC 4): values, twins agree, wrapping."""
+"""Kinematics of eq 4.2 and the exact arc (docs/motion.md): values, twins agree, wrapping."""
 
 from __future__ import annotations
 

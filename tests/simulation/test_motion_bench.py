@@ -1,4 +1,4 @@
-"""Smoke test of the motion benchmark with a tiny budget (SPEC 14): shape and agreement."""
+"""Smoke test of the motion benchmark with a tiny budget (docs/speed.md): shape and agreement."""
 
 from __future__ import annotations
 

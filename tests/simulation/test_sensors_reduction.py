@@ -1,4 +1,4 @@
-"""Reduction of the 5×160 range vectors to the 150 controller inputs (SPEC 5.1)."""
+"""Reduction of the 5×160 range vectors to the 150 controller inputs (docs/sensors.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tactile whiskers (SPEC 5.2) and the laser range fan (SPEC 5.3)."""
+"""Tactile whiskers (dissertation 3.2) and the laser range fan (dissertation 3.1.1)."""
 
 from __future__ import annotations
 

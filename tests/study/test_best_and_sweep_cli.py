@@ -1,4 +1,4 @@
-"""``evbots best`` and ``evbots sweep`` on a tiny real run (SPEC 10)."""
+"""``evbots best`` and ``evbots sweep`` on a tiny real run (docs/evaluation.md)."""
 
 from __future__ import annotations
 

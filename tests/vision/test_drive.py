@@ -1,4 +1,4 @@
-"""Controllers on image streams: `evbots drive` over rendered frames (SPEC 12; 4.3, 6.4)."""
+"""Controllers on image streams: `evbots drive` over rendered frames (docs/vision.md; 4.3, 6.4)."""
 
 from __future__ import annotations
 

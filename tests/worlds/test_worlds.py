@@ -1,4 +1,4 @@
-"""Worlds: the text format, the built-in registry, placement (SPEC 3)."""
+"""Worlds: the text format, the built-in registry, placement (docs/worlds.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``evbots bench``: reference against compiled engine speed (SPEC 14)."""
+"""``evbots bench``: reference against compiled engine speed (docs/speed.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``evbots best`` and ``evbots sweep`` (SPEC 10; dissertation 6.1, 6.3)."""
+"""``evbots best`` and ``evbots sweep`` (docs/evaluation.md; dissertation 6.1, 6.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``evbots imitate`` and ``evbots wander``: the chapter-3 experiments (SPEC 11).
+"""``evbots imitate`` and ``evbots wander``: the chapter-3 experiments (docs/chapter3.md).
 
 Thin layers over :func:`evbots.experiments.imitation.run_imitation` and
 :func:`evbots.experiments.tactile.run_tactile`; bad values give one line on stderr and

@@ -1,5 +1,5 @@
 """``evbots drive CTRL --images DIR | --camera INDEX``: a controller on an image stream
-(SPEC 12; dissertation 4.3, 6.4).
+(docs/vision.md; dissertation 4.3, 6.4).
 
 Each frame is decoded into the 150 inputs (``evbots vision decode``), the controller is
 stepped once with its own memory, and one JSON line of wheel commands is written per

@@ -1,4 +1,4 @@
-"""``evbots evaluate``: the chapter-6 evaluation tournament (SPEC 10; dissertation 6.1).
+"""``evbots evaluate``: the chapter-6 evaluation tournament (docs/evaluation.md; dissertation 6.1).
 
 ``evbots evaluate CTRL [--against CTRL] [--worlds test1,test2,test3] [--pairs 120]
 [--seed 1] [--max-steps 400] [--json]`` plays, in each world, ``pairs`` seeded initial

@@ -1,4 +1,4 @@
-"""``evbots evolve``, ``evbots resume`` and ``evbots runs show`` (SPEC 9.5, 9.6).
+"""``evbots evolve``, ``evbots resume`` and ``evbots runs show`` (Table 5.3, docs/evolution.md).
 
 Thin wrappers over :mod:`evbots.evolution` with the real game engine
 (:func:`evbots.game.engine.play_games`, imported lazily). Register them in ``cli/main.py``::
@@ -55,7 +55,7 @@ def evolve(
         None, "--config", help="JSON or TOML config file; its keys override the preset."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
-    """Evolve a population (SPEC 9): writes config.json, run.sqlite, checkpoints."""
+    """Evolve a population (docs/evolution.md): writes config.json, run.sqlite, checkpoints."""
     from evbots.evolution.run import evolve as run_evolve
 
     try:

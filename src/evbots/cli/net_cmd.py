@@ -1,4 +1,4 @@
-"""``evbots net``: create, inspect, draw and convert network files (SPEC 6, 4.5).
+"""``evbots net``: create, inspect, draw and convert network files (docs/networks.md, 4.5).
 
 Mounted by the main command as ``evbots net``. Bad files give one line on stderr
 (``error: FILE: fault``) and exit status 2, never a traceback.

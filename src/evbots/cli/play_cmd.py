@@ -1,4 +1,4 @@
-"""``evbots play``: one game between two controllers (SPEC 8; Fig 5.6-5.8)."""
+"""``evbots play``: one game between two controllers (dissertation 5.1; Fig 5.6-5.8)."""
 
 from __future__ import annotations
 

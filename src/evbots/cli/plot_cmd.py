@@ -1,4 +1,4 @@
-"""``evbots plot DIR --out FIGDIR``: every figure of a run (SPEC 13, Fig 5.1-5.5, 6.1-6.4).
+"""``evbots plot DIR --out FIGDIR``: every figure of a run (docs/figures.md, Fig 5.1-5.5, 6.1-6.4).
 
 Prints the files written, one per line, on stdout; figures the run has no data for are
 listed as ``skipped: FILE: reason`` on stderr. A directory that is not a run, or an output

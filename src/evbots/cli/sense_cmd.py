@@ -1,8 +1,8 @@
-"""``evbots sense SCENE.json``: what one robot's video range finder sees (SPEC 5.1, Fig 4.4b).
+"""``evbots sense SCENE.json``: what one robot's video range finder sees (docs/sensors.md, Fig 4.4b).
 
 * ``--json`` prints ``{"rays": {"wall": [160], "red_robot": [...], "green_robot": [...],
   "red_goal": [...], "green_goal": [...]}, "inputs": [150]}``: rays in inches by world
-  colour, left to right; inputs in the observer's team view (SPEC 5.1 order), in (0, 1].
+  colour, left to right; inputs in the observer's team view (docs/sensors.md order), in (0, 1].
 * ``--png PATH`` draws the scene with the sensor fan: walls black, goals as large
   coloured discs, robots as small coloured discs with heading ticks, the rays from the
   observer to where they stop, coloured by what they hit.

@@ -1,4 +1,4 @@
-"""``evbots vision render|decode|calibrate|fidelity`` (SPEC 12; dissertation 4.2, 4.4).
+"""``evbots vision render|decode|calibrate|fidelity`` (docs/vision.md; dissertation 4.2, 4.4).
 
 * ``render SCENE.json --png PATH [--noise L] [--seed S]``: the 160 × 120 image the scene's
   observer sees (the scene file of ``evbots sense``).

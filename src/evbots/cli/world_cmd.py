@@ -1,4 +1,4 @@
-"""``evbots worlds`` and ``evbots world show`` (SPEC 3)."""
+"""``evbots worlds`` and ``evbots world show`` (docs/worlds.md)."""
 
 from __future__ import annotations
 

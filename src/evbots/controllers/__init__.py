@@ -1,4 +1,4 @@
-"""Controllers (SPEC 7): what turns a robot's 150 inputs into two wheel commands.
+"""Controllers (docs/controllers.md): what turns a robot's 150 inputs into two wheel commands.
 
 Modules: :mod:`~.knowledge_based` (``kb``, the strong hand-coded opponent of Table 6.1),
 :mod:`~.knowledge_table` (``kb-table``, Table 6.1 and nothing more),

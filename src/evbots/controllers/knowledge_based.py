@@ -1,4 +1,4 @@
-"""The hand-coded knowledge-based controller (dissertation 6.1, Table 6.1; SPEC 7).
+"""The hand-coded knowledge-based controller (dissertation 6.1, Table 6.1; docs/controllers.md).
 
 It plays Capture the Flag through exactly the same interface as an evolved network: the
 150 video range-finder inputs of one robot in, two wheel commands out (plus a few numbers
@@ -89,7 +89,7 @@ Only walls and goals enter the test (robots move, so a stuck robot watching a mo
 would never look stuck), and only when some static object is in view (in open space the
 readings stay at 1.0 while the robot moves freely).
 
-Motion (SPEC 4, eq 4.2): with commands ``l``, ``r`` the robot turns by roughly
+Motion (docs/motion.md, eq 4.2): with commands ``l``, ``r`` the robot turns by roughly
 ``1.6 (r - l)`` radians per step at speed, so a heading error ``theta`` is corrected by the
 wheel difference ``TURN_GAIN * theta`` (``TURN_GAIN`` = 0.6, slightly under 1 / 1.6 for a
 stable approach). A pure spin ``(-c, c)`` turns ``asin(1.6 c)`` per step and never
@@ -144,7 +144,7 @@ __all__ = [
     "kb_act_batch",
 ]
 
-# ---------------------------------------------------------------- input layout (SPEC 5.1)
+# ---------------------------------------------------------------- input layout (docs/sensors.md)
 #: Groups per object type and number of inputs.
 N_GROUPS = 30
 N_INPUTS = 5 * N_GROUPS
@@ -153,7 +153,7 @@ WALL, OWN_ROBOT, OPP_ROBOT, OWN_GOAL, OPP_GOAL = 0, 30, 60, 90, 120
 
 
 def _group_bearings() -> np.ndarray:
-    """Bearing (radians, + = left) of the centre of each of the 30 groups (SPEC 5.1)."""
+    """Bearing (radians, + = left) of the centre of each of the 30 groups (docs/sensors.md)."""
     out = np.empty(N_GROUPS)
     for g in range(N_GROUPS):
         first, last = (160 * g) // 30, (160 * (g + 1)) // 30 - 1
@@ -257,7 +257,7 @@ MIN_TURN = 2.0 * math.pi / 180.0
 #: through the maze in its own direction instead of bouncing inside one room.
 PREF_STEPS = 80
 PREF_WEIGHT = 0.5
-#: Wheel base and wheel speed of eq 4.2 (SPEC 4), for the dead reckoning.
+#: Wheel base and wheel speed of eq 4.2 (docs/motion.md), for the dead reckoning.
 WHEEL_BASE_IN = 5.0
 #: Spin command turning ``phi`` radians in place: asin(8 c / 5) = phi (eq 4.2).
 SPIN_PER_RADIAN_SIN = 5.0 / 8.0

@@ -1,4 +1,4 @@
-"""The named controllers and their kind codes (SPEC 7), as the game engine uses them.
+"""The named controllers and their kind codes (docs/controllers.md), as the game engine uses them.
 
 =============  ====  ===========  ====================  =====================================
 name           kind  memory       draws per robot-step  module
@@ -22,7 +22,7 @@ of that kind in all games.
 it derives, from the generator's seed sequence, an independent stream keyed by (kind,
 robot slot), so a robot's draws depend only on the game's seed, its slot and the
 controller kind, never on which other kinds take part or on the order in which the engine
-asks them (SPEC 2).
+asks them (docs/motion.md).
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ def draw_stream(rng: np.random.Generator, kind: int, slot: int) -> np.random.Gen
 
 @dataclass(frozen=True, eq=False)
 class NamedController:
-    """A compiled controller of SPEC 7, shared (stateless) by every robot that uses it.
+    """A compiled controller of docs/controllers.md, shared (stateless) by every robot that uses it.
 
     Attributes:
         name: the command-line name (``kb``, ``kb-table``, ``random``, ``wanderer``,
@@ -176,7 +176,7 @@ def _idle_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float
     return 0.0, 0.0
 
 
-#: The named controllers (SPEC 7), by command-line name.
+#: The named controllers (docs/controllers.md), by command-line name.
 CONTROLLERS: dict[str, NamedController] = {
     "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
                           "knowledge-based Capture the Flag player (Table 6.1)",

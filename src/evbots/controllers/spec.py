@@ -1,4 +1,4 @@
-"""Controller specs: the strings that name a controller on the command line (SPEC 7, 10).
+"""Controller specs: the strings that name a controller on the command line (docs/controllers.md, docs/evaluation.md).
 
 =================================  ========================================================
 spec                               controller
@@ -169,7 +169,7 @@ def resolve_run_controller(directory: Path, generation: int | None = None) -> An
     """The network a run directory stands for: its current best, or generation ``GEN``'s.
 
     **Hook for the lead.** The chapter-6 "best individual" is the winner of 30
-    intra-population tournaments in ``test3`` (SPEC 10, ``evbots best``); until that
+    intra-population tournaments in ``test3`` (docs/evaluation.md, ``evbots best``); until that
     selection is wired in here, this returns the fittest individual by training fitness
     recorded in the run's database (:func:`evbots.evolution.run.best_genome`).
     """

@@ -1,9 +1,9 @@
-"""The best individual of a population (SPEC 10; dissertation 6.1) and a run's populations.
+"""The best individual of a population (docs/evaluation.md; dissertation 6.1) and a run's populations.
 
 Every individual of the population plays ``tournaments`` (30) intra-population tournaments
 in ``test3``; the one with most wins is the best (ties: the lower index, i.e. the
 earlier-ranked). Tournament ``t`` uses the ``t``-th initial placement drawn in sequence
-from ``default_rng(seed)`` (seed 31415) and the random-opponent form of SPEC 9.1 (each
+from ``default_rng(seed)`` (seed 31415) and the random-opponent form of dissertation 5.3.2 (each
 individual plays its reciprocal pair against an opponent drawn for every game, other than
 itself) from the same generator; game ``j`` of tournament ``t`` has the seed
 ``SeedSequence([seed, BEST_PURPOSE, t, j])``. All the games of all tournaments are played

@@ -1,4 +1,4 @@
-"""How strong are the knowledge-based controllers? (issues 5, 16; SPEC 7, 10)
+"""How strong are the knowledge-based controllers? (issues 5, 16; docs/controllers.md, docs/evaluation.md)
 
 :func:`kb_strength` plays a hand-coded controller (``kb`` or ``kb-table``) against every
 network of an unevolved population (the ``population4`` preset's generation 0: 40

@@ -1,4 +1,4 @@
-"""Evaluation tournaments (SPEC 10; dissertation 6.1): CTRL against a fixed opponent.
+"""Evaluation tournaments (docs/evaluation.md; dissertation 6.1): CTRL against a fixed opponent.
 
 A tournament in one world: ``pairs`` initial positions (120) drawn in sequence from
 ``numpy.random.default_rng(seed)`` (seed 1; a fresh generator per world, so every world
@@ -110,7 +110,7 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
              pairs: int = 120, seed: int = 1, max_steps: int = 400,
              options: GameOptions | None = None,
              progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """The evaluation tournament of SPEC 10: CTRL against ``against`` in each world.
+    """The evaluation tournament of docs/evaluation.md: CTRL against ``against`` in each world.
 
     Args:
         ctrl, against: controller specs (``kb``, a network file, ``python:...``; see

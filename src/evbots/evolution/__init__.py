@@ -1,4 +1,4 @@
-"""Competitive evolution (dissertation chapter 5; SPEC 9).
+"""Competitive evolution (dissertation chapter 5; docs/evolution.md).
 
 Rooms: :mod:`~evbots.evolution.tournament` (9.1), :mod:`~evbots.evolution.fitness`
 (9.2, eq 5.1-5.3, Table 5.1), :mod:`~evbots.evolution.ga` (9.3),

@@ -1,4 +1,4 @@
-"""Checkpoints and population snapshots of a run (SPEC 9.6, 15).
+"""Checkpoints and population snapshots of a run (docs/evolution.md, docs/limits.md).
 
 After every generation g the run writes ``checkpoint.bin``: everything needed to play
 generation g + 1 exactly as an uninterrupted run would (the bred population, the elite

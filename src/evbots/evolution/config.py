@@ -1,4 +1,4 @@
-"""Typed, strict configuration of an evolution run, and the presets of Table 5.3 (SPEC 9.5).
+"""Typed, strict configuration of an evolution run, and the presets of Table 5.3.
 
 :class:`EvolutionConfig` holds everything that decides a run; unknown keys and bad values
 are errors (``extra="forbid"``, strict types). Every field documents itself (the docstring
@@ -62,7 +62,7 @@ class _Strict(BaseModel):
 
 
 class FitnessConfig(_Strict):
-    """Constants of the bimodal fitness (eq 5.1-5.3, Table 5.1, SPEC 9.2)."""
+    """Constants of the bimodal fitness (eq 5.1-5.3, Table 5.1)."""
 
     win_win: float = Field(3.0, gt=0)
     """Mode-2 points for winning both reciprocal games (Table 5.1)."""
@@ -87,7 +87,7 @@ class FitnessConfig(_Strict):
 
 
 class NetworkConfig(_Strict):
-    """The initial networks (Table 5.2, SPEC 6)."""
+    """The initial networks (Table 5.2, docs/networks.md)."""
 
     n_internal: int = Field(60, ge=0, le=limits.MAX_NEURONS - limits.NETWORK_INPUTS_AND_OUTPUTS)
     """Internal (hidden) sigmoid neurons of an initial network."""
@@ -118,7 +118,7 @@ class MutationConfig(_Strict):
     neuron_p: float = Field(0.7, ge=0, le=1)
     """Probability of adding or removing one internal neuron (M_s)."""
     delay_p: float = Field(0.1, ge=0, le=1)
-    """Probability of changing one neuron's delay (SPEC 6 decision)."""
+    """Probability of changing one neuron's delay (docs/networks.md decision)."""
     new_type_p: list[float] = Field(default_factory=lambda: [0.7, 0.1, 0.1, 0.1],
                                     min_length=4, max_length=4)
     """Type probabilities of a new neuron: sigmoid, linear, step, radial basis."""
@@ -131,7 +131,7 @@ class MutationConfig(_Strict):
 
 
 class SimulationConfig(_Strict):
-    """Simulation options handed to the game engine (SPEC 4)."""
+    """Simulation options handed to the game engine (docs/motion.md)."""
 
     motion_model: Literal["nelson2003", "exact"] = "nelson2003"
     """Kinematics: eq 4.2 as published (nelson2003) or the exact differential-drive arc."""
@@ -142,7 +142,7 @@ class SimulationConfig(_Strict):
 
 
 class EvolutionConfig(_Strict):
-    """Everything that decides an evolution run (SPEC 9, Table 5.2, Table 5.3)."""
+    """Everything that decides an evolution run (docs/evolution.md, Table 5.2, Table 5.3)."""
 
     name: str = "custom"
     """Name of the condition (the preset's name, or 'custom')."""
@@ -158,9 +158,9 @@ class EvolutionConfig(_Strict):
     worlds: list[str] = Field(default_factory=lambda: list(TRAINING_WORLDS), min_length=1)
     """World sequence (built-in names or world files); one world for all-in-one runs."""
     incremental: bool = True
-    """Environmental-incremental evolution through `worlds` (SPEC 9.4)."""
+    """Environmental-incremental evolution through `worlds` (dissertation 5.3.1)."""
     threshold: float = Field(18.0, ge=0)
-    """Rolling mean of wins per tournament at which the next world is used (SPEC 9.4)."""
+    """Rolling mean of wins per tournament at which the next world is used (dissertation 5.3.1)."""
     rolling_window: int = Field(5, ge=1, le=limits.MAX_WINDOW)
     """Generations in the rolling mean of wins (current world only)."""
     min_stay: int = Field(5, ge=1, le=limits.MAX_WINDOW)

@@ -1,4 +1,4 @@
-"""The genetic algorithm: 50 % selection and replacement with n-elitism (SPEC 9.3; 4.5.3, 5.2,
+"""The genetic algorithm: 50 % selection and replacement with n-elitism (4.5.3, 5.2,
 Table 5.2 "population replacement rate 1/2 + 1/40").
 
 Higher fitness is better (see :mod:`evbots.evolution.fitness`). Given generation g's
@@ -9,7 +9,7 @@ next generation is, in this index order:
 2. one mutated offspring of each of the ``parents`` fittest (20), in rank order;
 3. the ``elites`` fittest individuals of ``P_{g-1}`` — "two generations back" from
    ``P_{g+1}`` (1), unchanged, n-elitism. This protects a good individual that was unlucky
-   in one tournament. It is re-inserted even if it is also among the survivors (SPEC 9.3
+   in one tournament. It is re-inserted even if it is also among the survivors (dissertation 4.5.3
    read literally), so the population can hold two copies of it.
 
 At g = 0 there is no ``P_{-1}``: the elite slot takes the next-fittest individual of
@@ -36,7 +36,7 @@ __all__ = ["GASizes", "Population", "Breeding", "rank", "next_generation",
 
 @dataclass(frozen=True)
 class GASizes:
-    """How the next generation is assembled (SPEC 9.3)."""
+    """How the next generation is assembled (dissertation 4.5.3)."""
 
     population: int
     survivors: int
@@ -158,7 +158,7 @@ MutateFn = Callable[[Any, int], tuple[Any, dict[str, int]]]
 def next_generation(population: Population, fitness: np.ndarray, rng: np.random.Generator,
                     mutate: MutateFn, generation: int, elite: Population | None,
                     next_id: int, sizes: GASizes | None = None) -> Breeding:
-    """Build ``P_{g+1}`` from ``P_g`` (SPEC 9.3).
+    """Build ``P_{g+1}`` from ``P_g`` (dissertation 4.5.3).
 
     Args:
         population: ``P_g``.

@@ -1,4 +1,4 @@
-"""What evolution needs from a genome, and the adapter for the real networks (SPEC 6).
+"""What evolution needs from a genome, and the adapter for the real networks (docs/networks.md).
 
 The GA, the run loop and the checkpoints handle genomes only through a :class:`GenomeOps`:
 build an initial genome, mutate one (returning counts of what changed), measure it, and

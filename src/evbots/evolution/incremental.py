@@ -1,4 +1,4 @@
-"""Environmental-incremental evolution (SPEC 9.4; dissertation 5.3.1, 5.4).
+"""Environmental-incremental evolution (dissertation 5.3.1, 5.4).
 
 After each generation's tournament the wins of the focal individuals (at most 2P = 80 per
 tournament; with several tournaments per generation, their mean) are appended to the
@@ -24,7 +24,7 @@ __all__ = ["Schedule", "WorldState", "advance"]
 
 @dataclass(frozen=True)
 class Schedule:
-    """The world sequence and the rule for moving on (SPEC 9.4)."""
+    """The world sequence and the rule for moving on (dissertation 5.3.1)."""
 
     worlds: tuple[str, ...]
     enabled: bool = True

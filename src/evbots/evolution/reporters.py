@@ -109,7 +109,7 @@ class DBReporter(Reporter):
 
 class CheckpointReporter(Reporter):
     """Writes ``checkpoint.bin`` after every generation and a population snapshot every
-    ``snapshot_interval`` generations (SPEC 9.6).
+    ``snapshot_interval`` generations (docs/evolution.md).
 
     The writes (encoding, fsync) run on a background thread while the next generation
     plays, one write at a time, in order: generation g's write starts only after the

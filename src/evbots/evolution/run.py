@@ -1,4 +1,4 @@
-"""Evolution runs: the ask/tell loop, ``evolve`` and ``resume`` (SPEC 9, 9.6, 15).
+"""Evolution runs: the ask/tell loop, ``evolve`` and ``resume`` (docs/evolution.md, docs/limits.md).
 
 :class:`Evolution` owns all the bookkeeping of a generation in one place (evosax-style
 ask/tell): :meth:`Evolution.ask` returns the generation's tournaments as game batches
@@ -89,7 +89,7 @@ def _default_world_loader(name: str) -> Any:
 
 @dataclass(frozen=True, eq=False)
 class GenerationRecord:
-    """What happened in one generation (SPEC 9.6). Per-individual arrays are index-aligned
+    """What happened in one generation (docs/evolution.md). Per-individual arrays are index-aligned
     with ``population`` (the population as evaluated)."""
 
     generation: int

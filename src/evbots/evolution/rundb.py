@@ -1,4 +1,4 @@
-"""The run database ``run.sqlite`` (SPEC 9.6).
+"""The run database ``run.sqlite`` (docs/evolution.md).
 
 Tables (one transaction per generation, so a killed run never leaves half a generation):
 
@@ -6,7 +6,7 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
     ``generation, world, world_index, world_changed`` (this generation's result moved the
     population on), ``fitness_best, fitness_mean, fitness_worst``, ``wins`` (focal wins per
     tournament, mean over the generation's tournaments), ``wins_total``, ``wins_rolling``
-    (the rolling mean of SPEC 9.4), ``mode2_share`` (share of individual-tournaments scored
+    (the rolling mean of dissertation 5.3.1), ``mode2_share`` (share of individual-tournaments scored
     by mode 2), ``neurons_mean, connections_mean``, ``neuron_age_mean`` (mean over all
     evolvable neurons of generation − birth generation), ``distinct_lineages``,
     ``mutations_total`` and ``mutations`` (JSON counts by kind, of the offspring bred from

@@ -1,4 +1,4 @@
-"""Every random number of a run, derived from (seed, purpose, generation, ...) (SPEC 2, 15).
+"""Every random number of a run, derived from (seed, purpose, generation, ...) (docs/motion.md, docs/limits.md).
 
 No generator is carried from one generation to the next: each generation's generators are
 rebuilt from ``numpy.random.SeedSequence([seed, purpose, *keys])``, so a checkpoint needs

@@ -1,4 +1,4 @@
-"""The chapter-3 experiments (SPEC 11; dissertation 3.1, 3.2).
+"""The chapter-3 experiments (docs/chapter3.md; dissertation 3.1, 3.2).
 
 * :mod:`~.single_robot` -- non-interacting robots in a world (walls only) and their paths.
 * :mod:`~.wanderers` -- the laser and whisker sensors of single robots, the rule-based

@@ -1,4 +1,4 @@
-"""Figures of the chapter-3 experiments (SPEC 13; dissertation Fig 3.4, 3.8, 3.9, 3.10).
+"""Figures of the chapter-3 experiments (docs/figures.md; dissertation Fig 3.4, 3.8, 3.9, 3.10).
 
 Every function draws from the run's own data and saves one PNG (Agg backend, through
 :mod:`evbots.figures.style`).

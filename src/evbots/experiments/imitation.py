@@ -1,4 +1,4 @@
-"""Imitation learning with laser range finders (SPEC 11; dissertation 3.1, eq 3.1-3.7, Fig 3.4).
+"""Imitation learning with laser range finders (docs/chapter3.md; dissertation 3.1, eq 3.1-3.7, Fig 3.4).
 
 Three stages, each a pure function of its inputs and an explicit generator:
 
@@ -34,7 +34,7 @@ after presentation of each example"):
   mean initial weight magnitude ("between 1 % and 5 % of the weight magnitudes at the
   start of training");
 * the mutant ``c'`` replaces ``c`` only if it is better (greedy). ``acceptance="set"``
-  (default, SPEC 11): its error over the whole training set is lower.
+  (default, docs/chapter3.md): its error over the whole training set is lower.
   ``acceptance="example"`` is the other reading of 3.1.3: its error ``E_j`` on the
   example just presented is lower (which lets the search climb out of a minimum of the
   set error, as the text's motivation suggests), with ``E_current`` still the set error.
@@ -87,7 +87,7 @@ TEST_WORLDS = {"empty": 100, "maze": 1000, "aggregate": 1000}
 
 @dataclass(frozen=True)
 class ImitationConfig:
-    """Every parameter of the imitation experiment (defaults: the dissertation's, SPEC 11)."""
+    """Every parameter of the imitation experiment (defaults: the dissertation's, docs/chapter3.md)."""
 
     #: Run seed; all randomness comes from generators derived from it.
     seed: int = 0
@@ -97,7 +97,7 @@ class ImitationConfig:
     record_robots: int = 10
     #: Steps recorded (3.1.2: 50).
     record_steps: int = 50
-    #: Laser sensors in the fan (SPEC 5.3).
+    #: Laser sensors in the fan (dissertation 3.1.1).
     n_sensors: int = 7
     #: Hidden sigmoid neurons of the perceptron (Fig 3.3 leaves it open).
     n_hidden: int = 8
@@ -109,7 +109,7 @@ class ImitationConfig:
     hb: float = 1.0
     #: Mean mutation magnitude as a fraction of the mean initial |weight| (1-5 %).
     magnitude: float = 0.03
-    #: Greedy acceptance on the set error (SPEC 11) or on the presented example's error.
+    #: Greedy acceptance on the set error (docs/chapter3.md) or on the presented example's error.
     acceptance: Literal["set", "example"] = "set"
     #: Robots per test simulation and simulations per world (3.1.4: 10 and 3).
     test_robots: int = 10
@@ -348,7 +348,7 @@ def run_imitation(config: ImitationConfig, out: str | Path | None = None,
         ...}`` plus the record's size, the random controller's parameters, training
         counts, the mean and s.d. of each test robot's greatest distance from its start
         (``max_offset``, in), the fraction of test robots immobilised (blocked on
-        ``IMMOBILISED_STEPS`` = 10 consecutive steps at some point, SPEC 4) and wall
+        ``IMMOBILISED_STEPS`` = 10 consecutive steps at some point, docs/motion.md) and wall
         times (seconds).
     """
     t0 = time.perf_counter()

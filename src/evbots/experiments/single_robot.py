@@ -7,7 +7,7 @@ walls only.
 
 Motion is the engine's: every robot moves by
 :func:`evbots.simulation.collisions.move_robot` (eq 4.2 and the step-halving rule of
-SPEC 4) with a one-robot pose array and no goals, so there is exactly one implementation
+docs/motion.md) with a one-robot pose array and no goals, so there is exactly one implementation
 of the collision rule. A blocked robot neither moves nor turns.
 
 Batched state of ``n`` robots
@@ -76,7 +76,7 @@ def random_starts(world: World, rng: np.random.Generator, n: int,
     """``n`` random start poses (n, 3) in free space, headings uniform in [-π, π).
 
     Each robot is placed uniformly at random where its disc is clear of walls by
-    ``clearance`` (SPEC 3's 1 in); robots do not interact, so they may overlap each other.
+    ``clearance`` (docs/worlds.md 1 in); robots do not interact, so they may overlap each other.
     Draws, per robot: x, y (repeated until clear), then the heading.
 
     Raises:
@@ -116,7 +116,7 @@ def move_robots_kernel(walls: np.ndarray, cell: float, poses: np.ndarray,
 def move_robots(world: World, poses: np.ndarray, commands: np.ndarray,
                 blocked: np.ndarray, blocked_run: np.ndarray, model: str | int = "nelson2003",
                 radius: float = ROBOT_RADIUS) -> None:
-    """Move ``n`` non-interacting robots by one step (eq 4.2, SPEC 4 halving rule), in place.
+    """Move ``n`` non-interacting robots by one step (eq 4.2, docs/motion.md halving rule), in place.
 
     Raises:
         ValueError: arrays of the wrong dtype, shape or layout, or non-finite poses.

@@ -1,6 +1,6 @@
-"""Tactile maze wandering with time-delay networks (SPEC 11; dissertation 3.2, eq 3.8-3.16).
+"""Tactile maze wandering with time-delay networks (docs/chapter3.md; dissertation 3.2, eq 3.8-3.16).
 
-Robots sense the world only through the five binary whiskers of SPEC 5.2 and are driven by
+Robots sense the world only through the five binary whiskers of dissertation 3.2 and are driven by
 layered time-delay networks (3.2.1) whose weights evolve in a mutation-only (μ + λ)
 scheme (eq 3.15) under the functional fitness of eq 3.16.
 
@@ -49,7 +49,7 @@ Fitness (eq 3.16)
     `maze`), so that the stuck penalty of 50 weighs against offsets of about one world
     width (40 steps at 4 in/s are 160 in, "travel from one side of the environment to the
     other without time for a return trip"); ``stuck`` is 1 if the robot was blocked on
-    ``stuck_steps`` = 5 consecutive steps at some point (SPEC 4's 10 would be a quarter of
+    ``stuck_steps`` = 5 consecutive steps at some point (docs/motion.md 10 would be a quarter of
     the run), else 0. Higher fitness is better.
 
 Randomness: generation g draws its starts from ``SeedSequence([seed, 11, g])`` and its
@@ -94,7 +94,7 @@ _STREAM_INIT, _STREAM_STARTS, _STREAM_MUTATE, _STREAM_FINAL, _STREAM_LONG = 10, 
 
 @dataclass(frozen=True)
 class TactileConfig:
-    """Every parameter of the tactile experiment (defaults: the dissertation's, SPEC 11)."""
+    """Every parameter of the tactile experiment (defaults: the dissertation's, docs/chapter3.md)."""
 
     #: Run seed.
     seed: int = 0

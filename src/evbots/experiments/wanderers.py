@@ -1,4 +1,4 @@
-"""Sensors and controllers of the chapter-3 experiments (SPEC 5.2, 5.3, 7; dissertation 3.1-3.2).
+"""Sensors and controllers of the chapter-3 experiments (dissertation 3.1.1, docs/controllers.md; dissertation 3.1-3.2).
 
 Every controller acts through the same interface (:class:`~.single_robot.Controller`):
 readings of ``n`` robots ``(n, k)`` in, wheel commands ``(n, 2)`` (left, right) out. The
@@ -10,11 +10,11 @@ Sensors (batched over non-interacting robots, poses ``(n, 3)``):
 =====================  ===========  =======================================================
 sensor                 readings     meaning
 =====================  ===========  =======================================================
-:func:`laser_sensor`   (n, 7) f64   laser ranges (SPEC 5.3) divided by the 60-in range, so
+:func:`laser_sensor`   (n, 7) f64   laser ranges (dissertation 3.1.1) divided by the 60-in range, so
                                     in (0, 1]; order of the angles, **right to left**
                                     (−90° … +90°, :func:`~evbots.simulation.sensors.fan.
                                     laser_angles`)
-:func:`whisker_sensor` (n, 5) f64   whiskers (SPEC 5.2), 0.0 or 1.0, at −60°, −30°, 0°,
+:func:`whisker_sensor` (n, 5) f64   whiskers (dissertation 3.2), 0.0 or 1.0, at −60°, −30°, 0°,
                                     30°, 60° (right to left)
 =====================  ===========  =======================================================
 
@@ -72,7 +72,7 @@ class _LaserSensor:
 
 
 def laser_sensor(n: int = 7, max_range: float = SENSOR_RANGE) -> _LaserSensor:
-    """The laser fan of SPEC 5.3 for single robots, readings scaled to (0, 1].
+    """The laser fan of dissertation 3.1.1 for single robots, readings scaled to (0, 1].
 
     The returned sensor has ``angles`` (radians, right to left) and is called as
     ``sensor(world, poses (n, 3)) -> (n, k)``.
@@ -81,7 +81,7 @@ def laser_sensor(n: int = 7, max_range: float = SENSOR_RANGE) -> _LaserSensor:
 
 
 def whisker_sensor(world: World, poses: np.ndarray) -> np.ndarray:
-    """The five whiskers of SPEC 5.2 of single robots: float64 (n, 5) of 0.0 / 1.0."""
+    """The five whiskers of dissertation 3.2 of single robots: float64 (n, 5) of 0.0 / 1.0."""
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
     out = whiskers(world, poses[:, None, :], np.zeros((n, 0, 2)))
@@ -101,7 +101,7 @@ class RuleBasedWanderer:
       the negative command ``-reverse`` (left keeps its rule-1 value): the robot backs
       away turning clockwise, out of corners and away from walls ahead.
 
-    Why rule 2 must fire well before a corner: under the collision rule of SPEC 4 a
+    Why rule 2 must fire well before a corner: under the collision rule of docs/motion.md a
     blocked robot neither moves nor turns, and a purely reactive controller then sees the
     same readings again, so any forward command into a wall is a dead end. Facing a wall
     head-on the side sensors still read far, so the sum falls only a little; hence the
@@ -169,7 +169,7 @@ class RandomController:
 
 
 class NeuralController:
-    """Robots driven by networks (SPEC 6), through the compiled population update.
+    """Robots driven by networks (docs/networks.md), through the compiled population update.
 
     Robot ``r`` runs ``networks[robot_net[r]]`` with its own history, which
     :meth:`reset` zeroes. The network's raw outputs are the commands (the movers clip them

@@ -1,1 +1,1 @@
-"""Figures (SPEC 13): training curves, games, networks, bars, world thumbnails."""
+"""Figures (docs/figures.md): training curves, games, networks, bars, world thumbnails."""

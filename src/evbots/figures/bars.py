@@ -1,4 +1,4 @@
-"""Grouped bars with 95 % intervals of the chapter-6 tournaments (Fig 6.2-6.4, SPEC 13).
+"""Grouped bars with 95 % intervals of the chapter-6 tournaments (Fig 6.2-6.4, docs/figures.md).
 
 Every bar group is one tournament (240 games in the dissertation) and holds three bars, as
 in the dissertation: the evaluated controller's wins (dark), its opponent's wins (shaded)

@@ -1,6 +1,6 @@
 """Networks of a run: the drawing of its best individual (Fig 3.8, 4.7 style, through
 :func:`evbots.networks.drawing.draw_network`) and the growth of network size over the
-generations (SPEC 9.6: neurons and connections per generation), SPEC 13.
+generations (docs/evolution.md: neurons and connections per generation), docs/figures.md.
 
 The "best individual" here is the fittest individual of a generation as the run database
 records it (``best_genomes``, by default the last generation); the chapter-6 best, picked

@@ -1,4 +1,4 @@
-"""Every figure a run directory's own data allow (SPEC 13; ``evbots plot DIR --out FIGDIR``).
+"""Every figure a run directory's own data allow (docs/figures.md; ``evbots plot DIR --out FIGDIR``).
 
 :func:`plot_run` writes, into the output folder, whichever of these the run holds the data
 for, and skips the rest with a one-line reason (returned through ``skipped`` and logged on
@@ -8,7 +8,7 @@ the ``evbots.figures`` logger):
 file                          figure       data
 ============================  ===========  ===================================================
 ``training.png``              Fig 5.2-5.5  ``run.sqlite`` generations
-``network_size.png``          (SPEC 9.6)   ``run.sqlite`` generations and individuals
+``network_size.png``          (docs/evolution.md)   ``run.sqlite`` generations and individuals
 ``diagnostics.png``           (7.3.1)      ``run.sqlite`` generations (docs/diagnostics.md)
 ``best_network.png``          Fig 4.7      ``run.sqlite`` best genome of the last generation
 ``fig5_1_training_worlds.png``  Fig 5.1    the run's worlds, when they are train1 … train7

@@ -1,5 +1,5 @@
 """World thumbnails at one common scale: the training sequence of Fig 5.1 and the testing
-worlds of Fig 6.1 (SPEC 13).
+worlds of Fig 6.1 (docs/figures.md).
 
 Every panel is drawn at the same inches of paper per inch of world, so the sizes of the
 worlds compare at a glance (train1 is 72 in across, train7 144 in): the panels' widths are

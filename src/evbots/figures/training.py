@@ -1,11 +1,11 @@
-"""Training curves of an evolution run in the three panels of Fig 5.2-5.5 (SPEC 13).
+"""Training curves of an evolution run in the three panels of Fig 5.2-5.5 (docs/figures.md).
 
 The dissertation's training figures share one format (5.4): generation on every x axis;
 
 * **top**: the bimodal fitness (eq 5.1-5.3) of the best, the mean and the worst individual
   of each generation, on one axis;
 * **middle**: wins per tournament (a passive measure, at most 2 x population size) with its
-  rolling mean (the value that moves an incremental run on, SPEC 9.4) and the threshold
+  rolling mean (the value that moves an incremental run on, dissertation 5.3.1) and the threshold
   (18) as a dashed line;
 * **bottom**: the world level per generation as a step plot: 1-7 for the training sequence
   ``train1`` … ``train7`` of Fig 5.1 (so an all-in-one ``train7`` run sits at 7, as in

@@ -1,4 +1,4 @@
-"""Capture the Flag: many games at once (SPEC 8; dissertation 5.1).
+"""Capture the Flag: many games at once (dissertation 5.1).
 
 Two teams of two robots (red, green) and one goal per team. A team wins the moment one of
 its robots comes within ``robot_radius + goal_radius + 1 cell`` of the opponent goal; the
@@ -29,7 +29,7 @@ wheel command (|command| > 1, 5.2); on request the full trajectories and sensor 
 
 Randomness: game g draws everything (KB rotations, random controllers, noise) from its own
 ``numpy.random.Generator`` seeded by ``seeds[g]``, so its outcome never depends on the batch
-size, on the order of games or on threads (SPEC 2, 15).
+size, on the order of games or on threads (docs/motion.md, docs/limits.md).
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                  record: bool = False, record_inputs: bool = False,
                  params: SimParams | None = None, backend: str = "fast",
                  blind: np.ndarray | None = None, blind_from: int = 0) -> Outcome:
-    """Play G games of Capture the Flag at once (SPEC 8): a loop over the step API.
+    """Play G games of Capture the Flag at once (dissertation 5.1): a loop over the step API.
 
     Args:
         world: the world of every game.
@@ -96,7 +96,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             team's controller is copied onto both its robots, 5.3.3).
         max_steps: draw at this many steps.
         seeds: ``(G,)`` per-game seeds (all of game g's randomness).
-        options: motion model and noise (SPEC 4).
+        options: motion model and noise (docs/motion.md).
         record: also return the trajectories (and the inputs if ``record_inputs``).
         backend: ``"fast"`` (compiled, default) or ``"reference"`` (the plain NumPy twins of
             sensing, networks, controllers and motion; slow, defines the behaviour).
@@ -186,7 +186,7 @@ def play_games(networks: Sequence[Any], world: World, placement: Placement,
                seeds: np.ndarray, *, options: GameOptions | None = None,
                blind: np.ndarray | None = None) -> GameResults:
     """The evolution engine's :class:`~evbots.game.types.PlayFn`: G games from one shared
-    placement (one tournament, SPEC 9.1), each team a network of the population
+    placement (one tournament, dissertation 5.3.2), each team a network of the population
     (``blind``: see :func:`play_matches`)."""
     g = len(red_net)
     robots = np.broadcast_to(placement.robots, (g, N_ROBOTS, 3))

@@ -1,5 +1,5 @@
 """The "think" phase of a game step: every robot's controller turns its 150 inputs into two
-wheel commands (SPEC 7, 8).
+wheel commands (docs/controllers.md, dissertation 5.1).
 
 Robots are grouped by controller kind so that each kind runs in one call per step:
 

@@ -1,8 +1,8 @@
-"""The contract between evolution and the game engine (SPEC 8, 9.1; dissertation 5.1, 5.3.2).
+"""The contract between evolution and the game engine (dissertation 5.1, 5.3.2).
 
 Evolution never plays a game itself: it builds a batch of G games that share one world and
 one initial :class:`~evbots.worlds.Placement` (one set of initial positions per tournament,
-SPEC 9.1), hands it to an injected :data:`PlayFn`, and reads back a :class:`GameResults`.
+dissertation 5.3.2), hands it to an injected :data:`PlayFn`, and reads back a :class:`GameResults`.
 
 =================  ==============  ========================================================
 argument / field   shape, dtype    meaning
@@ -16,13 +16,13 @@ argument / field   shape, dtype    meaning
 ``max_steps``      int             draw at this many steps (220 in training, 5.6)
 ``seeds``          (G,) uint64     game g's own seed (noise, random controllers); derived
                                    from (run seed, generation, tournament, game id) only
-``options``        GameOptions     motion model and noise levels (keyword, SPEC 4)
+``options``        GameOptions     motion model and noise levels (keyword, docs/motion.md)
 -----------------  --------------  --------------------------------------------------------
 ``winner``         (G,) int8       -1 draw, 0 red won, 1 green won
 ``steps``          (G,) int32      steps played (``max_steps`` for a draw)
 ``displacement``   (G, 2) float64  per team (0 red, 1 green): the largest distance any robot
                                    of the team reached from its own start (d of eq 5.3)
-``immobilised``    (G, 2) bool     any robot of the team immobilised (SPEC 4)
+``immobilised``    (G, 2) bool     any robot of the team immobilised (docs/motion.md)
 ``out_of_range``   (G, 2) float64  fraction of the team's robot-steps with an out-of-range
                                    wheel command (m of eq 5.2)
 ``out_of_range_graded`` (G, 2)     mean over the team's robot-steps and both wheels of
@@ -73,7 +73,7 @@ class GameResultsError(ValueError):
 
 @dataclass(frozen=True)
 class GameOptions:
-    """Simulation options of a batch that are not part of a game's identity (SPEC 4).
+    """Simulation options of a batch that are not part of a game's identity (docs/motion.md).
 
     Attributes:
         motion_model: ``nelson2003`` (eq 4.2, default) or ``exact`` (exact arc).
@@ -89,7 +89,7 @@ class GameOptions:
 
 @dataclass(frozen=True, eq=False)
 class GameBatch:
-    """G games in one world from one shared placement (one tournament, SPEC 9.1)."""
+    """G games in one world from one shared placement (one tournament, dissertation 5.3.2)."""
 
     world: World
     placement: Placement
@@ -123,7 +123,7 @@ _OPTIONAL_ZERO = ("out_of_range_graded", "blocked_share", "max_abs_command")
 
 @dataclass(frozen=True, eq=False)
 class GameResults:
-    """Per-game outcomes of one batch (SPEC 8). Arrays are validated and read-only."""
+    """Per-game outcomes of one batch (dissertation 5.1). Arrays are validated and read-only."""
 
     winner: np.ndarray
     steps: np.ndarray
@@ -175,7 +175,7 @@ class PlayFn(Protocol):
 
     Must be a pure function of its arguments: game g's outcome depends only on the two
     networks, the world, the placement, ``max_steps``, ``seeds[g]`` and ``options``, never on
-    G, the order of the games, threads or processes (SPEC 2, 15).
+    G, the order of the games, threads or processes (docs/motion.md, docs/limits.md).
     """
 
     def __call__(self, networks: Sequence[Any], world: World, placement: Placement,

@@ -1,4 +1,4 @@
-"""The evolvable neural network of dissertation 4.5 (SPEC 6).
+"""The evolvable neural network of dissertation 4.5 (docs/networks.md).
 
 Modules: :mod:`~.genome` (the :class:`Network` dataclass, unit types, validation),
 :mod:`~.initial` (Table 5.2, Fig 3.3 perceptron, 3.2.1 time-delay nets),

@@ -1,4 +1,4 @@
-"""Benchmark of the network update: reference against compiled, in the same run (SPEC 14).
+"""Benchmark of the network update: reference against compiled, in the same run (docs/speed.md).
 
 ``bench_network()`` steps R = 320 robots (40 initial Table 5.2 networks, 8 robots each, by
 default) with the plain NumPy reference (:mod:`evbots.networks.reference`, one robot at a

@@ -1,4 +1,4 @@
-"""The genome of the generalised evolvable network (dissertation 4.5.1, eq 4.3-4.9; SPEC 6).
+"""The genome of the generalised evolvable network (dissertation 4.5.1, eq 4.3-4.9; docs/networks.md).
 
 A :class:`Network` is the chromosome ``C = [W : N']`` of eq 4.9 kept as NumPy arrays:
 
@@ -78,7 +78,7 @@ BOUNDED = 5
 UNIT_NAMES: tuple[str, ...] = ("input", "sigmoid", "linear", "step", "radial", "bounded")
 #: Code of each unit type name.
 UNIT_CODES: dict[str, int] = {name: code for code, name in enumerate(UNIT_NAMES)}
-#: Default largest input delay tau_max (SPEC 6).
+#: Default largest input delay tau_max (docs/networks.md).
 TAU_MAX = 5
 #: Number of output neurons (left wheel, right wheel).
 N_OUTPUTS = 2

@@ -1,7 +1,7 @@
 """Builders of networks: Table 5.2, the perceptron of Fig 3.3, the time-delay nets of 3.2.1.
 
 Every builder returns an ordinary :class:`~evbots.networks.genome.Network`, so all of them
-run on the same reference and compiled update (SPEC 6, "built with the same machinery").
+run on the same reference and compiled update (docs/networks.md, "built with the same machinery").
 
 * :func:`initial_network` -- the initial population member of Table 5.2: 150 inputs,
   60 internal sigmoid neurons, 2 linear outputs (the last two neurons), every possible
@@ -155,7 +155,7 @@ def time_delay_network(
     layer, e.g. outputs to the last hidden layer as in Jordan nets), at levels t = 0..T,
     seeing the source t + 1 steps ago (one step is the least delay of a loop).
 
-    **Representation decision.** A neuron of SPEC 6 has one delay, so a connection is
+    **Representation decision.** A neuron of docs/networks.md has one delay, so a connection is
     duplicated at lag k through a *delay-line unit*: a linear neuron with one fixed
     unit-weight connection from the source and no bias, placed in a block right after
     the inputs, with delay tau = k for an input source (it reads the input k rows back)

@@ -1,4 +1,4 @@
-"""Mutation of the generalised networks, C' = M_s(M_c(M_w(C))) (eq 4.10; SPEC 6; 4.5.3).
+"""Mutation of the generalised networks, C' = M_s(M_c(M_w(C))) (eq 4.10; docs/networks.md; 4.5.3).
 
 Applied in this order to a copy of the parent (the parent is never changed):
 
@@ -16,7 +16,7 @@ Applied in this order to a copy of the parent (the parent is never changed):
    feedforward / feedback probabilities (0.6 / 0.2) and U(-1, 1) weights, and birth =
    ``generation``. Removal takes a uniformly drawn non-input, non-output neuron with all
    its connections; if there is none, nothing happens.
-4. **Delay** (SPEC 6 decision) -- with probability ``delay_p`` (0.1), one uniformly drawn
+4. **Delay** (docs/networks.md decision) -- with probability ``delay_p`` (0.1), one uniformly drawn
    non-input neuron's delay is set to a value drawn uniformly from the *other* values of
    ``0..tau_max`` (so the delay always changes).
 
@@ -47,7 +47,7 @@ __all__ = [
 
 @dataclass(frozen=True)
 class MutationRates:
-    """Rates of eq 4.10 (SPEC 6, 4.5.3: "mutation rates were set at 25%", "70% chance")."""
+    """Rates of eq 4.10 (docs/networks.md, 4.5.3: "mutation rates were set at 25%", "70% chance")."""
 
     #: Probability that each existing weight and bias is perturbed (M_w).
     weight_p: float = 0.25
@@ -57,7 +57,7 @@ class MutationRates:
     connection_p: float = 0.7
     #: Probability of adding or removing one internal neuron (M_s).
     neuron_p: float = 0.7
-    #: Probability of changing one neuron's delay (SPEC 6 decision).
+    #: Probability of changing one neuron's delay (docs/networks.md decision).
     delay_p: float = 0.1
     #: Connection probabilities of a new neuron (Table 5.2's initial connectivity).
     feedforward_p: float = 0.6

@@ -1,4 +1,4 @@
-"""Plain NumPy reference update of one network (eq 4.3-4.8; SPEC 6). Defines the behaviour.
+"""Plain NumPy reference update of one network (eq 4.3-4.8; docs/networks.md). Defines the behaviour.
 
 History
     ``history`` is an array of shape ``(D, N)`` with ``D = tau_max + 2`` rows of
@@ -8,7 +8,7 @@ History
 
 One step, ``I(t+1) = Network(I(t), N, W)`` (eq 4.6, 4.8)
     1. The history shifts by one: row k takes row k - 1 (k = D-1 .. 1). Row 0, written
-       below, is the row being computed, ``H[0]`` of SPEC 6; ``H[k]`` is k steps ago.
+       below, is the row being computed, ``H[0]`` of docs/networks.md; ``H[k]`` is k steps ago.
     2. The L inputs are written into ``H[0, :L]`` (inputs are identity units, 4.5.1).
     3. For n = L .. N-1 *in order*, neuron n sees the vector ``i'`` of eq 4.8 shifted
        by its delay tau(n): for j < n the value ``H[tau(n), j]`` and for j >= n the value

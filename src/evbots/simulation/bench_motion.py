@@ -1,4 +1,4 @@
-"""Benchmark of the motion-and-collision step, reference against compiled (SPEC 14).
+"""Benchmark of the motion-and-collision step, reference against compiled (docs/speed.md).
 
 A benchmark, not a test: :func:`bench_motion` times the plain reference
 (:func:`~evbots.simulation.move_reference.move_games_reference`) and the compiled

@@ -1,6 +1,6 @@
 """Moving the robots of many games: collisions, blocking, the move order, the win check.
 
-SPEC 4 (collisions, move order, immobilised), SPEC 8 (win inside the move order),
+docs/motion.md (collisions, move order, immobilised), dissertation 5.1 (win inside the move order),
 dissertation 4.3 ("the time step is successively reduced ... to the point that calculated
 next position is within one world-cell size or less. If this still produces an overlap,
 the object (robot) is considered stuck").
@@ -30,7 +30,7 @@ One step of one game (:func:`move_game`)
 
 1. ``blocked[g, :]`` is cleared.
 2. Robots move one at a time in index order k = 0, 1, 2, 3 (red0, green0, red1, green1),
-   each seeing the already-updated poses of the robots before it (SPEC 4).
+   each seeing the already-updated poses of the robots before it (docs/motion.md).
 3. A robot's move (:func:`move_robot`), with commands clipped to [−1, 1]:
    try step lengths Δt, Δt/2, Δt/4, … in turn. For each, compute the free-space move
    of the motion model (translation AND turn with that step length,
@@ -51,14 +51,14 @@ One step of one game (:func:`move_game`)
    start can only spin.
 4. Bookkeeping for the robot that moved: ``blocked_run += 1`` if blocked else 0;
    ``immobilised |= blocked_run ≥ immobilised_steps``. A blocked robot escapes by
-   backing up or spinning in place (SPEC 4).
-5. Win check (SPEC 8), after each robot's turn: if its centre is within
+   backing up or spinning in place (docs/motion.md).
+5. Win check (dissertation 5.1), after each robot's turn: if its centre is within
    robot_radius + goal_radius + cell (≤, inclusive) of the OPPONENT goal (goal
    ``1 − k % 2``), its team wins, robots later in the order do not move (their
    ``blocked`` stays False and their ``blocked_run`` unchanged), and :func:`move_games`
    records ``winner[g]`` and clears ``active[g]``.
 
-Wheel noise (SPEC 4, sim-to-real, default 0) is the caller's: multiply the commands by
+Wheel noise (docs/motion.md, sim-to-real, default 0) is the caller's: multiply the commands by
 factors drawn outside the kernels, e.g. :func:`wheel_noise_factors`, before calling
 (noise first, then the clip here), so results never depend on threads.
 
@@ -292,7 +292,7 @@ def move_games(walls: np.ndarray, cell: float, poses: np.ndarray, goals: np.ndar
                blocked_run: np.ndarray, immobilised: np.ndarray, winner: np.ndarray,
                model: str | int = "nelson2003", params: SimParams | None = None,
                parallel: bool = True) -> None:
-    """Move the robots of every active game by one control step (SPEC 4, 8; eq 4.2).
+    """Move the robots of every active game by one control step (docs/motion.md, dissertation 5.1; eq 4.2).
 
     The compiled engine path: validates the arrays once, then runs
     :func:`move_games_kernel` (``prange`` over games) or, with ``parallel=False``,
@@ -320,7 +320,7 @@ class MoveState:
         blocked: bool (G, R), robot blocked this step.
         blocked_run: int32 (G, R), consecutive blocked steps.
         immobilised: bool (G, R), blocked ≥ ``immobilised_steps`` steps in a row at some
-            point (SPEC 4, 8).
+            point (docs/motion.md, dissertation 5.1).
         winner: int32 (G,), −1 none, 0 red, 1 green.
     """
 
@@ -349,11 +349,11 @@ class MoveState:
 
 def wheel_noise_factors(rng: np.random.Generator, shape: tuple[int, ...],
                         sigma: float) -> np.ndarray:
-    """Multiplicative Gaussian wheel-command noise factors ``1 + sigma·N(0, 1)`` (SPEC 4).
+    """Multiplicative Gaussian wheel-command noise factors ``1 + sigma·N(0, 1)`` (docs/motion.md).
 
     Multiply the commands by these before moving (the movers clip afterwards). With
     ``sigma == 0`` the factors are exactly 1 and ``rng`` is not advanced. Draw one
-    generator per game (SPEC 2) to keep a game's randomness independent of the batch.
+    generator per game (docs/motion.md) to keep a game's randomness independent of the batch.
     """
     if not (np.isfinite(sigma) and sigma >= 0):
         raise ValueError(f"sigma must be a non-negative finite number, got {sigma!r}")

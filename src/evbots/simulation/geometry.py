@@ -1,4 +1,4 @@
-"""Overlap tests between discs and wall cells (SPEC 4 collisions, SPEC 3 placement).
+"""Overlap tests between discs and wall cells (docs/motion.md collisions, docs/worlds.md placement).
 
 A disc of radius ``r`` at ``(x, y)`` overlaps wall cell ``(i, j)`` when the closest point
 of the cell's square ``[i·c, (i+1)·c) × [j·c, (j+1)·c)`` lies strictly closer than ``r``

@@ -1,8 +1,8 @@
-"""Differential-drive kinematics of the simulated EvBot (SPEC 4, dissertation 4.3, eq 4.2).
+"""Differential-drive kinematics of the simulated EvBot (docs/motion.md, dissertation 4.3, eq 4.2).
 
 Two models, each a pure function of one robot's wheel commands, heading and step length:
 
-``nelson2003`` (code 0, default), eq 4.2 exactly as SPEC 4 words it::
+``nelson2003`` (code 0, default), eq 4.2 exactly as docs/motion.md words it::
 
     L = v_L·Δt,  R = v_R·Δt            (v = command · v_max)
     α = asin(clip((R − L) / w, −1, 1))
@@ -17,11 +17,11 @@ turns by ω·Δt = (R − L) / w and the centre moves along the circular arc of 
 mean(R, L), i.e. by the chord ``mean(R, L) · sinc(Δθ/2)`` in direction
 ``heading + Δθ/2`` (a straight line when R = L).
 
-Headings are radians, counter-clockwise, 0 along +x (SPEC 2), and every heading this
+Headings are radians, counter-clockwise, 0 along +x (docs/motion.md), and every heading this
 module returns is wrapped to the half-open interval **(−π, π]**.
 
 Commands are clipped to [−1, 1] before use (the game counts out-of-range commands
-separately, SPEC 8); a NaN command counts as 0 (stop), so a broken network output can
+separately, dissertation 5.1); a NaN command counts as 0 (stop), so a broken network output can
 never put a NaN into a pose.
 
 Each kernel here has a plain-Python twin (suffix ``_reference``) that defines the
@@ -105,7 +105,7 @@ def wrap_angle_reference(angle: float) -> float:
 
 
 def clip_command_reference(command: float) -> float:
-    """A wheel command clipped to [−1, 1]; NaN becomes 0 (SPEC 4, 8)."""
+    """A wheel command clipped to [−1, 1]; NaN becomes 0 (docs/motion.md, dissertation 5.1)."""
     if math.isnan(command):
         return 0.0
     return min(max(command, -1.0), 1.0)
@@ -114,7 +114,7 @@ def clip_command_reference(command: float) -> float:
 def pose_delta_reference(left: float, right: float, heading: float, model: int,
                          v_max: float, dt: float,
                          wheel_base: float) -> tuple[float, float, float, float]:
-    """One move in free space: ``(dx, dy, dtheta, distance)`` (eq 4.2; SPEC 4).
+    """One move in free space: ``(dx, dy, dtheta, distance)`` (eq 4.2; docs/motion.md).
 
     Args:
         left, right: wheel commands, already clipped to [−1, 1].
@@ -213,7 +213,7 @@ def pose_delta(left: float, right: float, heading: float, model: int, v_max: flo
 def step_pose(x: float, y: float, heading: float, left: float, right: float,
               model: str | int = "nelson2003", *, v_max: float = V_MAX, dt: float = DT,
               wheel_base: float = WHEEL_BASE) -> tuple[float, float, float]:
-    """A robot's next pose in free space after one control step (eq 4.2; SPEC 4).
+    """A robot's next pose in free space after one control step (eq 4.2; docs/motion.md).
 
     No collision is considered here (see :mod:`evbots.simulation.collisions`).
 

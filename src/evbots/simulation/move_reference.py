@@ -1,4 +1,4 @@
-"""Plain-Python reference of moving the robots of many games (SPEC 4, 8; dissertation 4.3).
+"""Plain-Python reference of moving the robots of many games (docs/motion.md, dissertation 5.1; dissertation 4.3).
 
 This is the definition the compiled mover (:mod:`evbots.simulation.collisions`) must
 reproduce; it is written to be read, not to be fast. The rule, the array layouts and
@@ -109,7 +109,7 @@ def move_games_reference(walls: np.ndarray, cell: float, poses: np.ndarray,
 
 
 def _within(pose: np.ndarray, goal: np.ndarray, limit: float) -> bool:
-    """Centre distance ≤ ``limit`` (the inclusive win range of SPEC 8)."""
+    """Centre distance ≤ ``limit`` (the inclusive win range of dissertation 5.1)."""
     dx = float(pose[0]) - float(goal[0])
     dy = float(pose[1]) - float(goal[1])
     return dx * dx + dy * dy <= limit * limit

@@ -1,4 +1,4 @@
-"""Physical constants of the simulated EvBot world (SPEC 4, 5; dissertation 4.3, Table 5.2).
+"""Physical constants of the simulated EvBot world (docs/motion.md, docs/sensors.md; dissertation 4.3, Table 5.2).
 
 Units are inches and seconds (one control step is one video frame, Δt = 1 s).
 """
@@ -8,9 +8,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-#: Robot body radius (EvBot: 5 in wide, 6.5 in long), SPEC 4.
+#: Robot body radius (EvBot: 5 in wide, 6.5 in long), docs/motion.md.
 ROBOT_RADIUS = 3.0
-#: Goal disc radius, SPEC 4.
+#: Goal disc radius, docs/motion.md.
 GOAL_RADIUS = 4.0
 #: Wheel-to-wheel width w of eq 4.2.
 WHEEL_BASE = 5.0
@@ -28,7 +28,7 @@ N_RAYS = 160
 N_GROUPS = 30
 #: Object types of the range finder, in the order of the 150 inputs (world colours).
 OBJECT_TYPES = ("wall", "red_robot", "green_robot", "red_goal", "green_goal")
-#: Consecutive blocked steps after which a robot counts as immobilised (SPEC 4, Decision).
+#: Consecutive blocked steps after which a robot counts as immobilised (docs/motion.md, Decision).
 IMMOBILISED_STEPS = 10
 #: Robots per team and teams per game (5.1).
 ROBOTS_PER_TEAM = 2

@@ -1,6 +1,6 @@
 """Scene files: one frozen arrangement of robots and goals in a world, for ``evbots sense``.
 
-A scene file is JSON (SPEC 5.1; issue 2)::
+A scene file is JSON (docs/sensors.md; issue 2)::
 
     {"world": "train7",                       # a built-in name or a world file path
      "robots": [{"team": "red", "x": 20, "y": 30, "heading_deg": 45}, ...],
@@ -8,7 +8,7 @@ A scene file is JSON (SPEC 5.1; issue 2)::
      "observer": 0}                           # index into "robots"
 
 * Any number of robots per team and of goals (zero goals is allowed; at least one robot).
-* Coordinates are inches in the world frame (SPEC 2), headings in degrees CCW from +x.
+* Coordinates are inches in the world frame (docs/motion.md), headings in degrees CCW from +x.
 * A relative world path is looked up beside the scene file first, then as given.
 * Refused with one-line :class:`SceneError` messages naming the file and the field: bad
   JSON, a missing or unknown field, a value of the wrong type or not finite, an unknown

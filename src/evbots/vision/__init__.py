@@ -1,4 +1,4 @@
-"""The vision pipeline (SPEC 12; dissertation 4.2-4.4): a synthetic robot-eye camera,
+"""The vision pipeline (docs/vision.md; dissertation 4.2-4.4): a synthetic robot-eye camera,
 images to range data by eq 4.1, calibration of K, sim-versus-camera fidelity, and
 controllers driven from image streams.
 

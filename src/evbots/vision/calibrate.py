@@ -1,4 +1,4 @@
-"""Fitting K of eq 4.1 from rendered scenes at known distances (SPEC 12; dissertation 4.2).
+"""Fitting K of eq 4.1 from rendered scenes at known distances (docs/vision.md; dissertation 4.2).
 
 The real EvBot's K was "an empirically derived constant" (4.2). Here it is fitted the same
 way, from images of objects at known distances:

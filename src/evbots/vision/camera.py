@@ -1,4 +1,4 @@
-"""The synthetic robot-eye camera (SPEC 12; dissertation 4.2, eq 4.1, Fig 4.3).
+"""The synthetic robot-eye camera (docs/vision.md; dissertation 4.2, eq 4.1, Fig 4.3).
 
 It renders the 120 × 160 RGB image that an EvBot's camera would see in a simulated
 world, so that the vision pipeline (:mod:`evbots.vision.decode`) can be run, tested and
@@ -9,7 +9,7 @@ Camera model
 
 * **Cylindrical, columns uniform in angle.** Column ``k`` (0..159, left to right) looks
   along the body-frame angle ``φ_k = 24° − (k + ½)·0.3°``: exactly the direction of
-  sensor ray ``k`` of the video range-finder emulation (SPEC 5.1). The optical centre is
+  sensor ray ``k`` of the video range-finder emulation (docs/sensors.md). The optical centre is
   the robot's centre (the rays' origin) and the observer's own body is invisible, as for
   the simulated sensor. Each column is point-sampled along its central ray, so what
   the column shows first is exactly what ray ``k`` meets first.
@@ -32,7 +32,7 @@ Camera model
 
   with the camera height ``h_c = 0.94`` in. ``K·H/60 = 2.99`` px for robots and goals
   (6 px for walls) at the maximum range, and nothing saturates before the closest
-  approach any valid state allows (3 in: a robot's radius, SPEC 4): ``K·h_c/3 < 60``.
+  approach any valid state allows (3 in: a robot's radius, docs/motion.md): ``K·h_c/3 < 60``.
   Skirts always appear below the horizon and goal bands above it (4.2), and a wall
   (floor to ``2·h_c``) hides everything behind it.
 * **Backdrop.** Above the horizon, anything not covered shows the blue backdrop of the

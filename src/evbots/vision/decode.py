@@ -1,4 +1,4 @@
-"""The vision pipeline: a camera image → range vectors → controller inputs (SPEC 12;
+"""The vision pipeline: a camera image → range vectors → controller inputs (docs/vision.md;
 dissertation 4.2, eq 4.1, Fig 4.3).
 
 The image is decomposed as in 4.2:
@@ -32,7 +32,7 @@ The image is decomposed as in 4.2:
    type, wall first, as in the simulator); every other type reads the maximum range 60.
    Nothing detected → all five read 60.
 
-The result has the simulator's format exactly (SPEC 5.1): the ``rays`` ``(5, 160)`` in
+The result has the simulator's format exactly (docs/sensors.md): the ``rays`` ``(5, 160)`` in
 world colours ``[wall, red_robot, green_robot, red_goal, green_goal]``, and the 150
 ``inputs`` in the observer's team view, reduced by the simulator's own
 :func:`~evbots.simulation.sensors.reduction.inputs_from_rays` (min over 30 groups,

@@ -1,4 +1,4 @@
-"""Controllers on image streams: the carry-over point to a real robot (SPEC 12; 4.3, 6.4).
+"""Controllers on image streams: the carry-over point to a real robot (docs/vision.md; 4.3, 6.4).
 
 In the dissertation a controller evolved in simulation was moved to a real EvBot
 unchanged: each video frame was decoded into the range data the simulator produces, fed
@@ -9,7 +9,7 @@ does the same here on a sequence of images:
 2. step the controller once on the 150 inputs with its own memory (a network keeps its
    activation history across frames, eq 4.8; the knowledge-based controller its memory),
 3. write one JSON line ``{"frame": i, "source": NAME, "left": L, "right": R}``: the wheel
-   commands clipped to [−1, 1] as the simulated motors clip them (SPEC 4), with the raw
+   commands clipped to [−1, 1] as the simulated motors clip them (docs/motion.md), with the raw
    outputs under ``"raw"`` when they were outside that range.
 
 Frames come from the sorted image files of a folder (:func:`image_files`) or from a camera
@@ -154,7 +154,7 @@ def resolve_controller(spec: str, seed: int = 0) -> FrameController:
 
 
 def clip_command(v: float) -> float:
-    """A wheel command as the motors take it: clipped to [−1, 1], NaN as 0 (SPEC 4)."""
+    """A wheel command as the motors take it: clipped to [−1, 1], NaN as 0 (docs/motion.md)."""
     if not math.isfinite(v):
         return 0.0 if math.isnan(v) else math.copysign(1.0, v)
     return min(1.0, max(-1.0, v))

@@ -1,4 +1,4 @@
-"""Simulated versus camera sensors (SPEC 12; dissertation 4.4, Fig 4.6).
+"""Simulated versus camera sensors (docs/vision.md; dissertation 4.4, Fig 4.6).
 
 The dissertation compared, over 10 scenes, the range vectors of its real camera pipeline
 with the simulator's for the same configuration: "an error of 21.0 % when compared to

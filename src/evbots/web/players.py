@@ -1,4 +1,4 @@
-"""The controllers a browser may pick (SPEC 7), by name only.
+"""The controllers a browser may pick (docs/controllers.md), by name only.
 
 A request never hands the server a path or Python code. It names a controller as:
 

@@ -1,4 +1,4 @@
-"""Worlds (SPEC 3; dissertation 4.3, Fig 5.1, 6.1, 3.2): grid mazes, their text format,
+"""Worlds (docs/worlds.md; dissertation 4.3, Fig 5.1, 6.1, 3.2): grid mazes, their text format,
 the built-in worlds and random initial placement."""
 
 from evbots.worlds.format import WorldError, format_world, parse_world, read_world_file

@@ -1,4 +1,4 @@
-"""The world text format (SPEC 3): ASCII art under a small header.
+"""The world text format (docs/worlds.md): ASCII art under a small header.
 
 Example::
 

@@ -1,7 +1,7 @@
-"""Random initial placement of robots and goals (SPEC 3, dissertation 5.3.2).
+"""Random initial placement of robots and goals (docs/worlds.md, dissertation 5.3.2).
 
 Objects are placed uniformly at random in free space, robots with uniform random
-headings. **Decision** (SPEC 3): every object is clear of walls by at least
+headings. **Decision** (docs/worlds.md): every object is clear of walls by at least
 ``wall_clearance`` (1 in), of every other object by at least ``object_clearance`` (2 in),
 and each robot is at least ``goal_distance`` (24 in) from the opponent goal, so no game is
 won at step 0. Goals are placed first (red, green), then the robots in move order
@@ -77,7 +77,7 @@ def random_placement(world: World, rng: np.random.Generator,
                      goal_radius: float = GOAL_RADIUS, *,
                      tries: int = MAX_TRIES_PER_OBJECT,
                      restarts: int = MAX_RESTARTS) -> Placement:
-    """Draw one initial placement from ``rng`` (SPEC 3), with at most ``tries`` draws per
+    """Draw one initial placement from ``rng`` (docs/worlds.md), with at most ``tries`` draws per
     object and ``restarts`` fresh starts.
 
     Raises:

@@ -1,4 +1,4 @@
-"""Built-in worlds (SPEC 3) shipped as text files in ``evbots/worlds/builtin``."""
+"""Built-in worlds (docs/worlds.md) shipped as text files in ``evbots/worlds/builtin``."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The world: a 2-D grid of square cells, each free or wall (SPEC 3, dissertation 4.3).
+"""The world: a 2-D grid of square cells, each free or wall (docs/worlds.md, dissertation 4.3).
 
 Cell ``(i, j)`` is column ``i`` and row ``j`` counted from the **bottom**; it covers
 ``x ∈ [i·c, (i+1)·c)`` and ``y ∈ [j·c, (j+1)·c)`` with ``c`` the cell size in inches.

@@ -1,4 +1,4 @@
-"""The robots' sensors (SPEC 5; dissertation 4.2-4.4, 3.1.1, 3.2).
+"""The robots' sensors (docs/sensors.md; dissertation 4.2-4.4, 3.1.1, 3.2).
 
 ============================ ============================================================
 module                       contents
@@ -9,8 +9,8 @@ module                       contents
 :mod:`.video_reference`      video range-finder emulation, plain NumPy (the definition)
 :mod:`.video_compiled`       the same, compiled: serial per-robot and parallel batched
 :mod:`.reduction`            range vectors, team view, min-reduction to 150 inputs
-:mod:`.whiskers`             five tactile whiskers (SPEC 5.2)
-:mod:`.laser`                laser range fan (SPEC 5.3)
+:mod:`.whiskers`             five tactile whiskers (dissertation 3.2)
+:mod:`.laser`                laser range fan (dissertation 3.1.1)
 :mod:`.bench`                sensing benchmark (reference against compiled)
 ============================ ============================================================
 

@@ -1,4 +1,4 @@
-"""Sensing benchmark: the reference against the compiled video sensor (SPEC 14).
+"""Sensing benchmark: the reference against the compiled video sensor (docs/speed.md).
 
 :func:`bench_sensing` times both implementations on the *same* poses — ``n_games`` games
 of four robots drawn by :func:`evbots.worlds.random_placement`, then moved by a random

@@ -1,4 +1,4 @@
-"""Body-frame ray angles of the three sensors (SPEC 5.1-5.3) and batch-state validation."""
+"""Body-frame ray angles of the three sensors (docs/sensors.md) and batch-state validation."""
 
 from __future__ import annotations
 
@@ -14,15 +14,15 @@ __all__ = [
     "laser_angles", "offsets_of",
 ]
 
-#: Whisker directions relative to the heading (SPEC 5.2), radians, in the order
-#: −60°, −30°, 0°, 30°, 60° listed by SPEC 5.2 (right to left: angles are CCW).
+#: Whisker directions relative to the heading (dissertation 3.2), radians, in the order
+#: −60°, −30°, 0°, 30°, 60° listed by dissertation 3.2 (right to left: angles are CCW).
 WHISKER_ANGLES = tuple(math.radians(a) for a in (-60.0, -30.0, 0.0, 30.0, 60.0))
-#: Laser fan half-span (SPEC 5.3): sensors from −90° to +90°.
+#: Laser fan half-span (dissertation 3.1.1): sensors from −90° to +90°.
 LASER_SPAN = math.radians(90.0)
 
 
 def fan_angles(n_rays: int = N_RAYS, half_fov: float = HALF_FOV) -> np.ndarray:
-    """Video ray angles ``φ_k = half_fov − (k + ½)·2·half_fov/n_rays``, left to right (SPEC 5.1)."""
+    """Video ray angles ``φ_k = half_fov − (k + ½)·2·half_fov/n_rays``, left to right (docs/sensors.md)."""
     if n_rays < 1:
         raise ValueError(f"n_rays must be >= 1, got {n_rays}")
     step = 2.0 * half_fov / n_rays

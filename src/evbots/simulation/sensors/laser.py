@@ -1,4 +1,4 @@
-"""Laser range-finder fan (SPEC 5.3; dissertation 3.1.1, Fig 3.1).
+"""Laser range-finder fan (dissertation 3.1.1, Fig 3.1).
 
 ``n`` range sensors (default 7) at fixed body angles evenly spaced from −90° (right) to
 +90° (left) (:func:`~.fan.laser_angles`; one sensor points straight ahead). Each returns

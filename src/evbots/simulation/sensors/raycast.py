@@ -1,14 +1,14 @@
-"""Exact ray casting against wall cells and discs: the primitive under every sensor (SPEC 5).
+"""Exact ray casting against wall cells and discs: the primitive under every sensor (docs/sensors.md).
 
 A ray starts at the observer's centre ``o`` and points along the unit vector ``d``; its
 points are ``o + t·d`` for ``t ≥ 0`` (``t`` in inches). The ray casting of one observer
 returns, per ray, the distance ``t`` to the **first** solid thing it meets and that
 thing's kind, or "nothing" when the first hit is farther than the range.
 
-Geometry (SPEC 5.1; dissertation 4.3):
+Geometry (docs/sensors.md; dissertation 4.3):
 
 * **Walls.** Every wall cell is the *closed* square ``[i·c, (i+1)·c] × [j·c, (j+1)·c]``;
-  cells outside the grid are wall (SPEC 3). The ray meets a square at the entry parameter
+  cells outside the grid are wall (docs/worlds.md). The ray meets a square at the entry parameter
   of the slab test ``t_near = max(min(tx0, tx1), min(ty0, ty1), 0)``,
   ``t_far = min(max(tx0, tx1), max(ty0, ty1))``, hit iff ``t_near ≤ t_far``, where
   ``tx0 = (x0 − ox)·inv_x`` etc. and ``inv_x = 1/dx``. A ray grazing a corner therefore
@@ -16,7 +16,7 @@ Geometry (SPEC 5.1; dissertation 4.3):
   A direction component exactly 0 (only hand-built directions have one) uses
   ``inv = 1e300`` instead of ``1/0``: no NaN can arise, and a ray exactly parallel to an
   axis is inside the slab ``[lo, hi]`` iff ``lo ≤ o < hi`` — the half-open cell convention
-  of SPEC 3 (a ray along the bottom/left face of a wall cell runs inside it, one along its
+  of docs/worlds.md (a ray along the bottom/left face of a wall cell runs inside it, one along its
   top/right face runs in the free cell next to it).
 * **Discs** (robots radius 3, goals radius 4): with ``f = o − c``, ``b = f·d``,
   ``q = f·f − r²``, the ray meets the closed disc iff ``b² − q ≥ 0`` and

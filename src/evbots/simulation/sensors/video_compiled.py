@@ -1,4 +1,4 @@
-"""Compiled video range-finder emulation for batches of games (SPEC 5.1, 14; dissertation 4.2-4.4).
+"""Compiled video range-finder emulation for batches of games (docs/sensors.md, docs/speed.md; dissertation 4.2-4.4).
 
 Batch layout (shared by the engine): ``poses`` float64 ``(G, R, 3)`` = x, y, heading with
 robots in move order ``[red0, green0, red1, green1]`` (team of robot ``r`` is ``r % 2``);
@@ -206,7 +206,7 @@ def _index(world_or_index: World | WallIndex) -> WallIndex:
 def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
                  active: np.ndarray | None = None, params: SimParams = _DEFAULT,
                  out: np.ndarray | None = None, parallel: bool = True) -> np.ndarray:
-    """Team-view inputs float64 ``(G, R, 5·n_groups)`` of all robots (SPEC 5.1).
+    """Team-view inputs float64 ``(G, R, 5·n_groups)`` of all robots (docs/sensors.md).
 
     Args:
         world: the world or its cached :class:`WallIndex`.

@@ -1,4 +1,4 @@
-"""Plain NumPy reference of the video range-finder emulation (SPEC 5.1, 14; dissertation 4.3).
+"""Plain NumPy reference of the video range-finder emulation (docs/sensors.md, docs/speed.md; dissertation 4.3).
 
 This module *defines* the behaviour that :mod:`.video_compiled` must reproduce: the same
 batch layout and semantics (see that module), computed the obvious way — every robot,

@@ -1,4 +1,4 @@
-"""Per-world acceleration structure for ray casting against wall cells (SPEC 5.1, 14).
+"""Per-world acceleration structure for ray casting against wall cells (docs/sensors.md, docs/speed.md).
 
 The wall cells of a world are merged, once per world, into axis-aligned rectangles and
 bucketed into a coarse grid of square **tiles**:
@@ -17,7 +17,7 @@ first point of a ray in the walls is the same whichever decomposition is used; t
 rectangle faces are cell faces, so the ray parameters of the faces are computed from the
 very same floating-point numbers as in the per-cell reference.
 
-Cells outside the grid count as wall (SPEC 3): they are *not* stored; the ray caster
+Cells outside the grid count as wall (docs/worlds.md): they are *not* stored; the ray caster
 meets them analytically where a ray leaves the box ``[0, width] × [0, height]``.
 
 Layout of :class:`WallIndex` (all arrays C-contiguous, read-only):

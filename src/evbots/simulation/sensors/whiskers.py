@@ -1,4 +1,4 @@
-"""Tactile whiskers (SPEC 5.2; dissertation 3.2).
+"""Tactile whiskers (dissertation 3.2).
 
 Five binary whiskers at −60°, −30°, 0°, 30°, 60° from the heading. A whisker reads 1 when
 any solid object — a wall cell (cells outside the grid included), another robot or a
@@ -31,7 +31,7 @@ from evbots.worlds.world import World
 __all__ = ["WHISKER_REACH", "whiskers", "whiskers_batch", "whiskers_reference",
            "whiskers_robot"]
 
-#: Distance beyond the body edge within which a whisker fires (SPEC 5.2), inches.
+#: Distance beyond the body edge within which a whisker fires (dissertation 3.2), inches.
 WHISKER_REACH = 2.0
 _DEFAULT = SimParams()
 
