@@ -9,7 +9,7 @@ For individual p with its two reciprocal games (one as red, one as green, disser
 * F₁ (the minimal-competence mode, eq 5.2-5.3) = the mean over the two games of
   ``-(α·max(0, D − d) + s·immobilised + m·oor)`` with D half the world's greatest dimension,
   d the team's largest displacement from the start, α = 1/D, s = 1, m = 1 and oor the
-  out-of-range fraction; so F₁ ∈ [−3, 0] (eq 5.1-5.3 Decisions).
+  out-of-range fraction; so F₁ ∈ [−3, 0] (decisions in docs/evolution.md).
 * F = F₂ if F₂ > 0 else F₁ (eq 5.1, "dependent exclusive-or").
 
 Everything is vectorised over the population: arrays have a leading axis P and the two
@@ -31,7 +31,7 @@ WIN, DRAW, LOSE = 1, 0, -1
 
 @dataclass(frozen=True)
 class FitnessConstants:
-    """The constants of eq 5.2-5.3 and Table 5.1 (eq 5.1-5.3: all configurable).
+    """The constants of eq 5.2-5.3 and Table 5.1 (all configurable).
 
     Attributes:
         win_win: F₂ points for winning both games of the pair (Table 5.1).

@@ -9,8 +9,8 @@ next generation is, in this index order:
 2. one mutated offspring of each of the ``parents`` fittest (20), in rank order;
 3. the ``elites`` fittest individuals of ``P_{g-1}`` — "two generations back" from
    ``P_{g+1}`` (1), unchanged, n-elitism. This protects a good individual that was unlucky
-   in one tournament. It is re-inserted even if it is also among the survivors (dissertation 4.5.3
-   read literally), so the population can hold two copies of it.
+   in one tournament. It is re-inserted even if it is also among the survivors (the rule of
+   dissertation 4.5.3 read literally), so the population can hold two copies of it.
 
 At g = 0 there is no ``P_{-1}``: the elite slot takes the next-fittest individual of
 ``P_0`` instead (so the 20 fittest survive).

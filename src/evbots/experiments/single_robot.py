@@ -76,7 +76,7 @@ def random_starts(world: World, rng: np.random.Generator, n: int,
     """``n`` random start poses (n, 3) in free space, headings uniform in [-π, π).
 
     Each robot is placed uniformly at random where its disc is clear of walls by
-    ``clearance`` (docs/worlds.md 1 in); robots do not interact, so they may overlap each other.
+    ``clearance`` (the 1 in of docs/worlds.md); robots do not interact, so they may overlap each other.
     Draws, per robot: x, y (repeated until clear), then the heading.
 
     Raises:

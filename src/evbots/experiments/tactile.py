@@ -49,7 +49,7 @@ Fitness (eq 3.16)
     `maze`), so that the stuck penalty of 50 weighs against offsets of about one world
     width (40 steps at 4 in/s are 160 in, "travel from one side of the environment to the
     other without time for a return trip"); ``stuck`` is 1 if the robot was blocked on
-    ``stuck_steps`` = 5 consecutive steps at some point (docs/motion.md 10 would be a quarter of
+    ``stuck_steps`` = 5 consecutive steps at some point (the 10 of docs/motion.md would be a quarter of
     the run), else 0. Higher fitness is better.
 
 Randomness: generation g draws its starts from ``SeedSequence([seed, 11, g])`` and its

@@ -18,8 +18,8 @@ sensor                 readings     meaning
                                     30°, 60° (right to left)
 =====================  ===========  =======================================================
 
-**Decision**: the laser readings are scaled to (0, 1] (as the 150 video inputs are, SPEC
-5.1), so that the network inputs and the rule's sums have no units.
+**Decision**: the laser readings are scaled to (0, 1] (as the 150 video inputs are,
+docs/sensors.md), so that the network inputs and the rule's sums have no units.
 """
 
 from __future__ import annotations

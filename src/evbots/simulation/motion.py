@@ -2,7 +2,7 @@
 
 Two models, each a pure function of one robot's wheel commands, heading and step length:
 
-``nelson2003`` (code 0, default), eq 4.2 exactly as docs/motion.md words it::
+``nelson2003`` (code 0, default), eq 4.2 exactly as docs/motion.md states it::
 
     L = v_L·Δt,  R = v_R·Δt            (v = command · v_max)
     α = asin(clip((R − L) / w, −1, 1))
