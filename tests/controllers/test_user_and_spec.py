@@ -1,4 +1,4 @@
-"""User controllers from Python files and controller specs (docs/controllers.md, docs/evaluation.md)."""
+"""User controllers from Python files and controller specs (docs/controllers.md)."""
 
 from __future__ import annotations
 

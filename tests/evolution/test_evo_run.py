@@ -1,4 +1,4 @@
-"""Runs: the run directory, determinism, resume equality, refusal and corruption (docs/evolution.md, docs/limits.md)."""
+"""Runs: the run directory, determinism, resume equality, refusal, corruption (docs/limits.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``evbots imitate`` and ``evbots wander`` through a small typer app (docs/chapter3.md, docs/limits.md)."""
+"""``evbots imitate`` and ``evbots wander`` through a small typer app (docs/chapter3.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Non-interacting robots, the chapter-3 sensors and controllers (docs/motion.md, dissertation 3.2, dissertation 3.1.1, docs/controllers.md)."""
+"""Non-interacting robots, the chapter-3 sensors and controllers (3.1, 3.2; docs/chapter3.md)."""
 
 from __future__ import annotations
 

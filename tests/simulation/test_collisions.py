@@ -1,4 +1,4 @@
-"""Collisions, blocking, move order and win check (docs/motion.md, dissertation 5.1; dissertation 4.3).
+"""Collisions, blocking, move order and win check (4.3, 5.1; docs/motion.md).
 
 Every scene runs through BOTH the compiled mover and the plain reference, and the two must
 agree exactly before the expected values are checked.

@@ -140,7 +140,7 @@ def test_disc_exactly_at_max_range_is_seen_and_just_beyond_is_not():
 
 
 def test_axis_parallel_ray_on_a_cell_face_follows_the_half_open_cell_convention():
-    """A ray exactly parallel to an axis is inside a cell's slab iff lo <= o < hi (docs/worlds.md)."""
+    """An axis-parallel ray is inside a cell's slab iff lo <= o < hi (docs/worlds.md)."""
     walls = np.zeros((100, 100), dtype=bool)
     walls[50, 40] = True   # cell (40, 50): x in [40, 41), y in [50, 51)
     w = World("t", 1.0, walls)

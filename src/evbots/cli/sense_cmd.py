@@ -1,4 +1,6 @@
-"""``evbots sense SCENE.json``: what one robot's video range finder sees (docs/sensors.md, Fig 4.4b).
+"""``evbots sense SCENE.json``: what one robot's video range finder sees (Fig 4.4b).
+
+The rules are in docs/sensors.md.
 
 * ``--json`` prints ``{"rays": {"wall": [160], "red_robot": [...], "green_robot": [...],
   "red_goal": [...], "green_goal": [...]}, "inputs": [150]}``: rays in inches by world

@@ -1,5 +1,5 @@
-"""The simple named controllers of docs/controllers.md: the rule-based wanderer (dissertation 3.1.2), the
-random controller (3.1.4) and the idle controller.
+"""The simple named controllers (docs/controllers.md): the rule-based wanderer (3.1.2),
+the random controller (3.1.4) and the idle controller.
 
 All act on the same 150 inputs as evolved networks (see
 :mod:`evbots.controllers.knowledge_based` for the layout) and return ``(left, right)`` wheel
@@ -26,7 +26,7 @@ controller     rule
 =============  ======================================================================
 
 **Adaptation (3.1.2 to the 150 inputs).** The dissertation's wanderer read a fan of laser
-range finders (dissertation 3.1.1) spread over 180 degrees; here it reads the camera's 30 wall groups
+range finders (3.1.1) spread over 180 degrees; here it reads the camera's 30 wall groups
 (48 degrees) split into a left half (groups 0-14) and a right half (15-29). Only walls are
 treated as obstacles, as the rule was written for matter-filled worlds without robots; the
 threshold is expressed as a mean range (``WANDER_THRESHOLD`` / 30 x 60 in = 15 in).

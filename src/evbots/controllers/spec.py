@@ -1,4 +1,6 @@
-"""Controller specs: the strings that name a controller on the command line (docs/controllers.md, docs/evaluation.md).
+"""Controller specs: the strings that name a controller on the command line.
+
+See docs/controllers.md and docs/evaluation.md.
 
 =================================  ========================================================
 spec                               controller

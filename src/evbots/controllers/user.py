@@ -1,4 +1,4 @@
-"""User controllers written in Python (docs/controllers.md): pit your own code against evolved networks.
+"""User controllers written in Python: pit your own code against evolved networks.
 
 Write a class deriving from :class:`Controller` in a Python file and name it on the command
 line as ``python:PATH.py:ClassName``, e.g.

@@ -1,4 +1,4 @@
-"""Post-evolution evaluation (docs/evaluation.md; dissertation chapter 6): tournaments against a fixed
+"""Post-evolution evaluation (dissertation chapter 6): tournaments against a fixed
 controller and their statistics. See docs/evaluation.md."""
 
 from evbots.evaluation.stats import outcome_record, wilson_interval

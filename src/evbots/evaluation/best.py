@@ -1,4 +1,6 @@
-"""The best individual of a population (docs/evaluation.md; dissertation 6.1) and a run's populations.
+"""The best individual of a population (dissertation 6.1) and a run's populations.
+
+The rules are in docs/evaluation.md.
 
 Every individual of the population plays ``tournaments`` (30) intra-population tournaments
 in ``test3``; the one with most wins is the best (ties: the lower index, i.e. the

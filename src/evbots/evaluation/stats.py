@@ -1,4 +1,4 @@
-"""Statistics of the chapter-6 evaluation tournaments (docs/evaluation.md; dissertation 6.1, Fig 6.2-6.4).
+"""Statistics of the chapter-6 evaluation tournaments (6.1, Fig 6.2-6.4; docs/evaluation.md).
 
 The dissertation reports wins, losses and draws of 240-game tournaments with 95 %
 confidence intervals; evbots uses the Wilson score interval (Newcombe 1998, method 3), which

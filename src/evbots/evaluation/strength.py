@@ -1,4 +1,6 @@
-"""How strong are the knowledge-based controllers? (issues 5, 16; docs/controllers.md, docs/evaluation.md)
+"""How strong are the knowledge-based controllers? (issues 5, 16)
+
+See docs/controllers.md and docs/evaluation.md.
 
 :func:`kb_strength` plays a hand-coded controller (``kb`` or ``kb-table``) against every
 network of an unevolved population (the ``population4`` preset's generation 0: 40

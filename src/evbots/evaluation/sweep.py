@@ -1,4 +1,4 @@
-"""Absolute fitness over the course of evolution (docs/evaluation.md; dissertation 6.3, Fig 6.3, 6.4).
+"""Absolute fitness over the course of evolution (6.3, Fig 6.3, 6.4; docs/evaluation.md).
 
 * **Fig 6.3**: the best individual (:func:`~evbots.evaluation.best.select_best`) of
   generations 50, 150, 250, … (every snapshot at 50 + 100k, and the final population)

@@ -1,4 +1,4 @@
-"""Imitation learning with laser range finders (docs/chapter3.md; dissertation 3.1, eq 3.1-3.7, Fig 3.4).
+"""Imitation learning with laser range finders (3.1, eq 3.1-3.7, Fig 3.4; docs/chapter3.md).
 
 Three stages, each a pure function of its inputs and an explicit generator:
 
@@ -87,7 +87,7 @@ TEST_WORLDS = {"empty": 100, "maze": 1000, "aggregate": 1000}
 
 @dataclass(frozen=True)
 class ImitationConfig:
-    """Every parameter of the imitation experiment (defaults: the dissertation's, docs/chapter3.md)."""
+    """Every parameter of the imitation experiment (defaults: the dissertation's)."""
 
     #: Run seed; all randomness comes from generators derived from it.
     seed: int = 0

@@ -76,7 +76,8 @@ def random_starts(world: World, rng: np.random.Generator, n: int,
     """``n`` random start poses (n, 3) in free space, headings uniform in [-π, π).
 
     Each robot is placed uniformly at random where its disc is clear of walls by
-    ``clearance`` (the 1 in of docs/worlds.md); robots do not interact, so they may overlap each other.
+    ``clearance`` (the 1 in of docs/worlds.md); robots do not interact, so they may overlap
+    each other.
     Draws, per robot: x, y (repeated until clear), then the heading.
 
     Raises:
@@ -116,7 +117,7 @@ def move_robots_kernel(walls: np.ndarray, cell: float, poses: np.ndarray,
 def move_robots(world: World, poses: np.ndarray, commands: np.ndarray,
                 blocked: np.ndarray, blocked_run: np.ndarray, model: str | int = "nelson2003",
                 radius: float = ROBOT_RADIUS) -> None:
-    """Move ``n`` non-interacting robots by one step (eq 4.2, docs/motion.md halving rule), in place.
+    """Move ``n`` non-interacting robots by one step (eq 4.2, halving rule of docs/motion.md).
 
     Raises:
         ValueError: arrays of the wrong dtype, shape or layout, or non-finite poses.

@@ -1,4 +1,4 @@
-"""Tactile maze wandering with time-delay networks (docs/chapter3.md; dissertation 3.2, eq 3.8-3.16).
+"""Tactile maze wandering with time-delay networks (3.2, eq 3.8-3.16; docs/chapter3.md).
 
 Robots sense the world only through the five binary whiskers of dissertation 3.2 and are driven by
 layered time-delay networks (3.2.1) whose weights evolve in a mutation-only (μ + λ)
@@ -49,8 +49,8 @@ Fitness (eq 3.16)
     `maze`), so that the stuck penalty of 50 weighs against offsets of about one world
     width (40 steps at 4 in/s are 160 in, "travel from one side of the environment to the
     other without time for a return trip"); ``stuck`` is 1 if the robot was blocked on
-    ``stuck_steps`` = 5 consecutive steps at some point (the 10 of docs/motion.md would be a quarter of
-    the run), else 0. Higher fitness is better.
+    ``stuck_steps`` = 5 consecutive steps at some point (the 10 of docs/motion.md would be a
+    quarter of the run), else 0. Higher fitness is better.
 
 Randomness: generation g draws its starts from ``SeedSequence([seed, 11, g])`` and its
 mutations from ``[seed, 12, g]``; the initial population from ``[seed, 10]``. A run is a
@@ -94,7 +94,7 @@ _STREAM_INIT, _STREAM_STARTS, _STREAM_MUTATE, _STREAM_FINAL, _STREAM_LONG = 10, 
 
 @dataclass(frozen=True)
 class TactileConfig:
-    """Every parameter of the tactile experiment (defaults: the dissertation's, docs/chapter3.md)."""
+    """Every parameter of the tactile experiment (defaults: the dissertation's)."""
 
     #: Run seed.
     seed: int = 0

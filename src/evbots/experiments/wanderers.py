@@ -1,4 +1,6 @@
-"""Sensors and controllers of the chapter-3 experiments (dissertation 3.1.1, docs/controllers.md; dissertation 3.1-3.2).
+"""Sensors and controllers of the chapter-3 experiments (3.1-3.2, 3.1.1).
+
+See docs/sensors.md, docs/controllers.md and docs/chapter3.md.
 
 Every controller acts through the same interface (:class:`~.single_robot.Controller`):
 readings of ``n`` robots ``(n, k)`` in, wheel commands ``(n, 2)`` (left, right) out. The
@@ -14,7 +16,7 @@ sensor                 readings     meaning
                                     in (0, 1]; order of the angles, **right to left**
                                     (−90° … +90°, :func:`~evbots.simulation.sensors.fan.
                                     laser_angles`)
-:func:`whisker_sensor` (n, 5) f64   whiskers (dissertation 3.2), 0.0 or 1.0, at −60°, −30°, 0°,
+:func:`whisker_sensor` (n, 5) f64   whiskers (3.2), 0.0 or 1.0, at −60°, −30°, 0°,
                                     30°, 60° (right to left)
 =====================  ===========  =======================================================
 

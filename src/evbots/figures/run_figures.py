@@ -1,4 +1,6 @@
-"""Every figure a run directory's own data allow (docs/figures.md; ``evbots plot DIR --out FIGDIR``).
+"""Every figure a run directory's own data allow (``evbots plot DIR --out FIGDIR``).
+
+See docs/figures.md.
 
 :func:`plot_run` writes, into the output folder, whichever of these the run holds the data
 for, and skips the rest with a one-line reason (returned through ``skipped`` and logged on

@@ -1,4 +1,4 @@
-"""The genome of the generalised evolvable network (dissertation 4.5.1, eq 4.3-4.9; docs/networks.md).
+"""The genome of the generalised evolvable network (4.5.1, eq 4.3-4.9; docs/networks.md).
 
 A :class:`Network` is the chromosome ``C = [W : N']`` of eq 4.9 kept as NumPy arrays:
 

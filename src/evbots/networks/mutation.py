@@ -47,7 +47,7 @@ __all__ = [
 
 @dataclass(frozen=True)
 class MutationRates:
-    """Rates of eq 4.10 (docs/networks.md, 4.5.3: "mutation rates were set at 25%", "70% chance")."""
+    """Rates of eq 4.10 (4.5.3: "mutation rates were set at 25%", "70% chance")."""
 
     #: Probability that each existing weight and bias is perturbed (M_w).
     weight_p: float = 0.25

@@ -1,4 +1,6 @@
-"""Plain NumPy reference update of one network (eq 4.3-4.8; docs/networks.md). Defines the behaviour.
+"""Plain NumPy reference update of one network (eq 4.3-4.8). Defines the behaviour.
+
+The rules are in docs/networks.md.
 
 History
     ``history`` is an array of shape ``(D, N)`` with ``D = tau_max + 2`` rows of

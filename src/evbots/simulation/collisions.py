@@ -292,7 +292,7 @@ def move_games(walls: np.ndarray, cell: float, poses: np.ndarray, goals: np.ndar
                blocked_run: np.ndarray, immobilised: np.ndarray, winner: np.ndarray,
                model: str | int = "nelson2003", params: SimParams | None = None,
                parallel: bool = True) -> None:
-    """Move the robots of every active game by one control step (docs/motion.md, dissertation 5.1; eq 4.2).
+    """Move the robots of every active game by one control step (eq 4.2, 5.1; docs/motion.md).
 
     The compiled engine path: validates the arrays once, then runs
     :func:`move_games_kernel` (``prange`` over games) or, with ``parallel=False``,

@@ -1,4 +1,4 @@
-"""Plain-Python reference of moving the robots of many games (docs/motion.md, dissertation 5.1; dissertation 4.3).
+"""Plain-Python reference of moving the robots of many games (4.3, 5.1; docs/motion.md).
 
 This is the definition the compiled mover (:mod:`evbots.simulation.collisions`) must
 reproduce; it is written to be read, not to be fast. The rule, the array layouts and

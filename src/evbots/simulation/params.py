@@ -1,4 +1,6 @@
-"""Physical constants of the simulated EvBot world (docs/motion.md, docs/sensors.md; dissertation 4.3, Table 5.2).
+"""Physical constants of the simulated EvBot world (4.3, Table 5.2).
+
+See docs/motion.md and docs/sensors.md.
 
 Units are inches and seconds (one control step is one video frame, Δt = 1 s).
 """

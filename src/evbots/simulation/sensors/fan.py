@@ -22,7 +22,7 @@ LASER_SPAN = math.radians(90.0)
 
 
 def fan_angles(n_rays: int = N_RAYS, half_fov: float = HALF_FOV) -> np.ndarray:
-    """Video ray angles ``φ_k = half_fov − (k + ½)·2·half_fov/n_rays``, left to right (docs/sensors.md)."""
+    """Video ray angles ``φ_k = half_fov − (k + ½)·2·half_fov/n_rays``, left to right."""
     if n_rays < 1:
         raise ValueError(f"n_rays must be >= 1, got {n_rays}")
     step = 2.0 * half_fov / n_rays

@@ -1,4 +1,6 @@
-"""Exact ray casting against wall cells and discs: the primitive under every sensor (docs/sensors.md).
+"""Exact ray casting against wall cells and discs: the primitive under every sensor.
+
+The rules are in docs/sensors.md.
 
 A ray starts at the observer's centre ``o`` and points along the unit vector ``d``; its
 points are ``o + t·d`` for ``t ≥ 0`` (``t`` in inches). The ray casting of one observer

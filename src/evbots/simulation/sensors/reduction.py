@@ -1,4 +1,4 @@
-"""From per-ray readings to range vectors and controller inputs (docs/sensors.md; dissertation 4.2, 4.4).
+"""From per-ray readings to range vectors and controller inputs (4.2, 4.4; docs/sensors.md).
 
 Per observer, the ray caster gives ``dist[n_rays]`` and ``kind[n_rays]`` (see
 :mod:`evbots.simulation.sensors.raycast`). From them:

@@ -1,4 +1,6 @@
-"""Compiled video range-finder emulation for batches of games (docs/sensors.md, docs/speed.md; dissertation 4.2-4.4).
+"""Compiled video range-finder emulation for batches of games (4.2-4.4).
+
+See docs/sensors.md and docs/speed.md.
 
 Batch layout (shared by the engine): ``poses`` float64 ``(G, R, 3)`` = x, y, heading with
 robots in move order ``[red0, green0, red1, green1]`` (team of robot ``r`` is ``r % 2``);

@@ -1,4 +1,6 @@
-"""Plain NumPy reference of the video range-finder emulation (docs/sensors.md, docs/speed.md; dissertation 4.3).
+"""Plain NumPy reference of the video range-finder emulation (4.3).
+
+See docs/sensors.md and docs/speed.md.
 
 This module *defines* the behaviour that :mod:`.video_compiled` must reproduce: the same
 batch layout and semantics (see that module), computed the obvious way — every robot,

@@ -1,4 +1,6 @@
-"""Per-world acceleration structure for ray casting against wall cells (docs/sensors.md, docs/speed.md).
+"""Per-world acceleration structure for ray casting against wall cells.
+
+See docs/sensors.md and docs/speed.md.
 
 The wall cells of a world are merged, once per world, into axis-aligned rectangles and
 bucketed into a coarse grid of square **tiles**:
