@@ -7,7 +7,8 @@ Tables (one transaction per generation, so a killed run never leaves half a gene
     population on), ``fitness_best, fitness_mean, fitness_worst``, ``wins`` (focal wins per
     tournament, mean over the generation's tournaments), ``wins_total``, ``wins_rolling``
     (the rolling mean of dissertation 5.3.1), ``mode2_share`` (share of
-    individual-tournaments scored by mode 2), ``neurons_mean, connections_mean``, ``neuron_age_mean`` (mean over all
+    individual-tournaments scored by mode 2), ``neurons_mean, connections_mean``,
+    ``neuron_age_mean`` (mean over all
     evolvable neurons of generation − birth generation), ``distinct_lineages``,
     ``mutations_total`` and ``mutations`` (JSON counts by kind, of the offspring bred from
     this generation), ``best_id, best_lineage``, and ``seconds`` (wall clock; the only
