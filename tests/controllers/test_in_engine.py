@@ -1,5 +1,5 @@
 """The named controllers inside the game engine: the compiled and the reference backends
-play the same games, and the same seed replays a game exactly (docs/motion.md, docs/limits.md)."""
+play the same games, and the same seed replays a game exactly (docs/limits.md)."""
 
 from __future__ import annotations
 

@@ -22,7 +22,7 @@ of that kind in all games.
 it derives, from the generator's seed sequence, an independent stream keyed by (kind,
 robot slot), so a robot's draws depend only on the game's seed, its slot and the
 controller kind, never on which other kinds take part or on the order in which the engine
-asks them (docs/motion.md).
+asks them (docs/limits.md).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Every random number of a run, derived from (seed, purpose, generation, ...).
 
-The conventions are in docs/motion.md and docs/limits.md.
+The rule is in docs/limits.md (randomness and reproducibility).
 
 No generator is carried from one generation to the next: each generation's generators are
 rebuilt from ``numpy.random.SeedSequence([seed, purpose, *keys])``, so a checkpoint needs

@@ -29,7 +29,7 @@ wheel command (|command| > 1, 5.2); on request the full trajectories and sensor 
 
 Randomness: game g draws everything (KB rotations, random controllers, noise) from its own
 ``numpy.random.Generator`` seeded by ``seeds[g]``, so its outcome never depends on the batch
-size, on the order of games or on threads (docs/motion.md, docs/limits.md).
+size, on the order of games or on threads (docs/limits.md).
 """
 
 from __future__ import annotations

@@ -175,7 +175,7 @@ class PlayFn(Protocol):
 
     Must be a pure function of its arguments: game g's outcome depends only on the two
     networks, the world, the placement, ``max_steps``, ``seeds[g]`` and ``options``, never on
-    G, the order of the games, threads or processes (docs/motion.md, docs/limits.md).
+    G, the order of the games, threads or processes (docs/limits.md).
     """
 
     def __call__(self, networks: Sequence[Any], world: World, placement: Placement,

@@ -353,7 +353,7 @@ def wheel_noise_factors(rng: np.random.Generator, shape: tuple[int, ...],
 
     Multiply the commands by these before moving (the movers clip afterwards). With
     ``sigma == 0`` the factors are exactly 1 and ``rng`` is not advanced. Draw one
-    generator per game (docs/motion.md) to keep a game's randomness independent of the batch.
+    generator per game (docs/limits.md) to keep a game's randomness independent of the batch.
     """
     if not (np.isfinite(sigma) and sigma >= 0):
         raise ValueError(f"sigma must be a non-negative finite number, got {sigma!r}")
