@@ -1,4 +1,4 @@
-"""Non-interacting robots, the chapter-3 sensors and controllers (SPEC 4, 5.2, 5.3, 7)."""
+"""Non-interacting robots, the chapter-3 sensors and controllers (3.1, 3.2; docs/chapter3.md)."""
 
 from __future__ import annotations
 

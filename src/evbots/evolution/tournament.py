@@ -1,4 +1,4 @@
-"""Generational tournaments (SPEC 9.1; dissertation 5.3.2).
+"""Generational tournaments (dissertation 5.3.2).
 
 Every individual i plays two games for score, the **reciprocal pair**: game ``2i`` with i
 as red, game ``2i + 1`` with i as green. Only the focal individual's results count; the
@@ -15,7 +15,7 @@ Opponent forms:
 ``random``
     A new opponent, other than the focal individual, is drawn independently for *every
     game* (so the two games of a pair usually have different opponents). This is the
-    literal reading of SPEC 9.1 and of 5.3.2 ("a new opponent was randomly selected for
+    literal reading of 5.3.2 ("a new opponent was randomly selected for
     each game").
 ``random_pair``
     The other reading: one random opponent per individual, used for both games of its
@@ -77,7 +77,7 @@ def _other_than(rng: np.random.Generator, excluded: np.ndarray, n: int) -> np.nd
 
 def build_tournament(population_size: int, form: OpponentForm,
                      rng: np.random.Generator) -> Tournament:
-    """Draw the opponents of one tournament (SPEC 9.1) from ``rng``."""
+    """Draw the opponents of one tournament (dissertation 5.3.2) from ``rng``."""
     p = int(population_size)
     if p < 2:
         raise ValueError(f"a tournament needs at least 2 individuals, got {p}")
