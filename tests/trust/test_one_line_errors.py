@@ -104,10 +104,14 @@ def test_pillow_bomb_guard_is_one_line(tmp_path, monkeypatch):
     assert "bomb.png: refused as a decompression bomb" in line
 
 
-def test_ctrl_c_during_start_up_is_one_line_and_exit_130():
+def test_ctrl_c_during_start_up_is_one_line_and_exit_130(tmp_path):
+    # a command that runs for minutes, so the signal never lands in interpreter shutdown
+    # (where no handler of ours runs); whether it lands in the imports or in the command,
+    # the answer is one line and exit 130
     env = {**os.environ, "PYTHONPATH": SRC}
-    proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "worlds"], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "evolve", "--preset",
+                             "population4", "--out", str(tmp_path / "run"), "--quiet"],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(1.5)  # past interpreter start-up, inside the imports of evbots.cli.main
     if proc.poll() is not None:
         pytest.skip("start-up finished before the signal")

@@ -313,9 +313,11 @@ def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
         if done < g - 1:
             raise RunError(f"{run_dir}: run.sqlite ends at generation {done} but the "
                            f"checkpoint is at generation {g}")
-        if done > g and not discard_later:
+        if done > g + 1 and not discard_later:
             # a run killed between a generation's rows and its checkpoint has at most the
-            # rows of generation g; more means the checkpoint is older than the records
+            # rows of generations g and g + 1 (the checkpoint that moves past g is written on
+            # a background thread while g + 1 plays, reporters.CheckpointReporter); more
+            # means the checkpoint is older than the records
             raise RunError(f"{run_dir}: run.sqlite holds generations up to {done} but the "
                            f"checkpoint continues from generation {g}; refusing to delete "
                            f"generations {g}-{done} (resume --discard-later replays them)")

@@ -145,7 +145,10 @@ def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
             if sub.is_dir():
                 remove_temporaries(sub)
         if (d / "config.json").is_file():
-            if load_config(d / "config.json") != cfg:
+            # a chunk's resume writes its own target as ``generations`` (so a plain
+            # ``evbots resume`` continues to it); the rest must be the design's
+            saved = load_config(d / "config.json")
+            if saved.model_copy(update={"generations": cfg.generations}) != cfg:
                 raise StudyError(f"{d}: its config.json is not the design's configuration "
                                  f"of condition {c} seed {s}")
         runs.append(_Run(c, s, d, cfg.to_json(), checkpoint_generation(d)))
