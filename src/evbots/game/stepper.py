@@ -54,9 +54,11 @@ from evbots.game.types import GameOptions, GameResults
 from evbots.simulation.collisions import model_code, move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
-from evbots.simulation.sensors.fan import fan_offsets
-from evbots.simulation.sensors.reduction import group_bounds
-from evbots.simulation.sensors.video_compiled import sense_inputs, sense_inputs_batch
+from evbots.simulation.sensors.video_compiled import (
+    sense_inputs,
+    sense_inputs_batch,
+    video_consts,
+)
 from evbots.simulation.sensors.video_reference import sense_inputs_reference
 from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.worlds.placement import Placement
@@ -170,8 +172,7 @@ class Stepper:
         self._index = build_wall_index(world)
         p = self.params
         self._sense_args = (*self._index.kernel_args(),)
-        self._sense_consts = (p.robot_radius, p.goal_radius, *fan_offsets(p.n_rays, p.half_fov),
-                              group_bounds(p.n_rays, p.n_groups), p.sensor_range)
+        self._sense_consts = video_consts(p)
         self.n_games = 0
         self._allocate(0)
 

@@ -34,11 +34,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from evbots._numba import kernel
+from evbots._numba import inline_kernel, kernel
 
 __all__ = [
-    "MIN_INPUT", "TEAM_VIEW", "group_bounds", "inputs_from_rays", "rays_by_type",
-    "reduce_inputs", "reduce_inputs_reference", "team_view",
+    "MIN_INPUT", "TEAM_VIEW", "group_bounds", "inputs_from_rays", "ray_groups", "rays_by_type",
+    "reduce_fan", "reduce_inputs", "reduce_inputs_reference", "team_view",
 ]
 
 #: Lower clamp of every input (guard; unreachable in valid states).
@@ -59,6 +59,15 @@ def group_bounds(n_rays: int, n_groups: int) -> np.ndarray:
     b = (n_rays * np.arange(n_groups + 1, dtype=np.int64)) // n_groups
     b.setflags(write=False)
     return b
+
+
+@lru_cache(maxsize=16)
+def ray_groups(n_rays: int, n_groups: int) -> np.ndarray:
+    """int64 ``(n_rays,)`` (cached, read-only): the group of each ray (:func:`group_bounds`)."""
+    b = group_bounds(n_rays, n_groups)
+    g = np.repeat(np.arange(n_groups, dtype=np.int64), np.diff(b))
+    g.setflags(write=False)
+    return g
 
 
 def rays_by_type(dist: np.ndarray, kind: np.ndarray, max_range: float) -> np.ndarray:
@@ -120,3 +129,30 @@ def reduce_inputs(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndar
                     out[i] = dist[k]
     for i in range(5 * n_groups):
         out[i] = max(out[i] / max_range, 2.0 ** -20)
+
+
+@inline_kernel
+def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, ray_group: np.ndarray,
+               max_range: float, out: np.ndarray) -> None:
+    """:func:`reduce_inputs` for the engine's hot loop (same results): ``ray_group`` from
+    :func:`ray_groups` instead of the bounds, ``n_groups = out.size // 5``. Branch-free:
+    each ray lowers its slot's minimum (a "nothing" ray lowers the wall slot's by
+    ``max_range``, which changes nothing), and the rays are visited as four interleaved
+    quarters so that consecutive updates of one slot do not wait for each other. Minima
+    are exact in any order."""
+    n = dist.shape[0]
+    n_groups = out.shape[0] // 5
+    for i in range(5 * n_groups):
+        out[i] = max_range
+    quarter = n // 4
+    for j in range(n):
+        # ray k: j // 4 + (j % 4) * quarter for the first 4 * quarter rays, then in order
+        k = j // 4 + (j % 4) * quarter if j < 4 * quarter else j
+        kd = np.int64(kind[k])
+        v = dist[k] if kd >= 0 else max_range
+        kp = max(kd, 0)
+        blk = kp if (team == 0) | (kp == 0) else ((kp - 1) ^ 1) + 1  # team view
+        i = blk * n_groups + ray_group[k]
+        out[i] = min(out[i], v)
+    for i in range(5 * n_groups):
+        out[i] = max(out[i] / max_range, MIN_INPUT)

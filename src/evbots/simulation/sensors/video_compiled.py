@@ -22,8 +22,12 @@ code; ``W`` stands for the seven leading :meth:`WallIndex.kernel_args` arguments
   sin_off, max_range, scratch, kind, obj, obj_kind)``: serial, one robot of one game;
   leaves ``dist`` in ``scratch[4]`` and the kinds in ``kind``.
 * :func:`sense_robot_inputs` ``(W, poses_g, goals_g, r, robot_radius, goal_radius,
-  cos_off, sin_off, bounds, max_range, out, scratch, kind, obj, obj_kind)``: serial, the
-  ``5·n_groups`` team-view inputs of one robot into ``out``.
+  cos_off, sin_off, phi0, step, ray_group, max_range, out, scratch, kind, obj,
+  obj_kind)``:
+  serial, the ``5·n_groups`` team-view inputs of one robot into ``out``, the fan cast with
+  angular culling (:mod:`.fan_cast`; ``phi0, step`` from
+  :func:`~.fan_cast.fan_culling`, ``step = 0`` for none). :func:`video_consts` gives the
+  arguments from ``robot_radius`` to ``max_range`` for a :class:`SimParams`.
 * :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games;
   :func:`sense_inputs_batch` over contiguous chunks of games, one scratch per chunk);
   :func:`sense_inputs_batch_serial`: the same single-threaded.
@@ -37,18 +41,20 @@ import math
 
 import numpy as np
 
-from evbots._numba import kernel, parallel_kernel, prange
+from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import check_state, fan_offsets
+from evbots.simulation.sensors.fan_cast import cast_fan, fan_culling
 from evbots.simulation.sensors.raycast import cast_rays
-from evbots.simulation.sensors.reduction import group_bounds, reduce_inputs
+from evbots.simulation.sensors.reduction import ray_groups, reduce_fan
 from evbots.simulation.sensors.wall_index import WallIndex, build_wall_index
 from evbots.worlds.world import World
 
 __all__ = [
     "cast_directions", "make_scratch", "observe", "observe_rays", "sense_inputs",
     "sense_inputs_batch", "sense_inputs_batch_serial", "sense_rays",
-    "sense_rays_batch", "sense_robot_inputs", "sense_robot_rays",
+    "observe_fan", "sense_rays_batch", "sense_robot_inputs", "sense_robot_rays",
+    "video_consts",
 ]
 
 _DEFAULT = SimParams()
@@ -111,19 +117,46 @@ def sense_robot_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
               scratch[2], scratch[3], scratch[4], kind)
 
 
-@kernel
+@inline_kernel
+def _objects(poses_g: np.ndarray, goals_g: np.ndarray, r: int, robot_radius: float,
+             goal_radius: float, obj: np.ndarray, obj_kind: np.ndarray) -> int:
+    """The discs robot ``r`` sees (the other robots, then the goals) into ``obj`` rows
+    ``x, y, r`` and ``obj_kind``; returns their number."""
+    m = 0
+    for j in range(poses_g.shape[0]):
+        if j != r:
+            obj[0, m] = poses_g[j, 0]
+            obj[1, m] = poses_g[j, 1]
+            obj[2, m] = robot_radius
+            obj_kind[m] = 1 + j % 2
+            m += 1
+    for q in range(goals_g.shape[0]):
+        obj[0, m] = goals_g[q, 0]
+        obj[1, m] = goals_g[q, 1]
+        obj[2, m] = goal_radius
+        obj_kind[m] = 3 + q % 2
+        m += 1
+    return m
+
+
+@inline_kernel
 def sense_robot_inputs(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
                        n_tiles_y: int, tile_size: float, width: float, height: float,
                        poses_g: np.ndarray, goals_g: np.ndarray, r: int,
                        robot_radius: float, goal_radius: float,
-                       cos_off: np.ndarray, sin_off: np.ndarray, bounds: np.ndarray,
-                       max_range: float, out: np.ndarray, scratch: np.ndarray,
-                       kind: np.ndarray, obj: np.ndarray, obj_kind: np.ndarray) -> None:
-    """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into ``out``."""
-    sense_robot_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
-                     poses_g, goals_g, r, robot_radius, goal_radius, cos_off, sin_off,
-                     max_range, scratch, kind, obj, obj_kind)
-    reduce_inputs(scratch[4], kind, r % 2, bounds, max_range, out)
+                       cos_off: np.ndarray, sin_off: np.ndarray, phi0: float, step: float,
+                       ray_group: np.ndarray, max_range: float, out: np.ndarray,
+                       scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
+                       obj_kind: np.ndarray) -> None:
+    """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into ``out``: the
+    video fan cast with angular culling (:func:`~.fan_cast.cast_fan`; ``(phi0, step)``
+    from :func:`~.fan_cast.fan_culling`), then the reduction (``ray_group`` from
+    :func:`~.reduction.ray_groups`)."""
+    m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
+    cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
+             poses_g[r, 0], poses_g[r, 1], poses_g[r, 2], cos_off, sin_off, phi0, step,
+             max_range, obj[0], obj[1], obj[2], obj_kind, m, scratch, kind)
+    reduce_fan(scratch[4], kind, r % 2, ray_group, max_range, out)
 
 
 @parallel_kernel
@@ -131,8 +164,8 @@ def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
                        n_tiles_y: int, tile_size: float, width: float, height: float,
                        poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
                        robot_radius: float, goal_radius: float,
-                       cos_off: np.ndarray, sin_off: np.ndarray, bounds: np.ndarray,
-                       max_range: float, out: np.ndarray) -> None:
+                       cos_off: np.ndarray, sin_off: np.ndarray, phi0: float, step: float,
+                       ray_group: np.ndarray, max_range: float, out: np.ndarray) -> None:
     """Inputs float64 ``(G, R, 5·n_groups)`` of every robot of every active game."""
     n_games = poses.shape[0]
     n_robots = poses.shape[1]
@@ -148,8 +181,8 @@ def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
             for r in range(n_robots):
                 sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
                                    width, height, poses[g], goals[g], r, robot_radius,
-                                   goal_radius, cos_off, sin_off, bounds, max_range,
-                                   out[g, r], scratch, kind, obj, obj_kind)
+                                   goal_radius, cos_off, sin_off, phi0, step, ray_group,
+                                   max_range, out[g, r], scratch, kind, obj, obj_kind)
 
 
 @parallel_kernel
@@ -157,9 +190,10 @@ def sense_rays_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
                      n_tiles_y: int, tile_size: float, width: float, height: float,
                      poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
                      robot_radius: float, goal_radius: float,
-                     cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
-                     dist_out: np.ndarray, kind_out: np.ndarray) -> None:
-    """Ray readings ``dist (G, R, n_rays)`` float64, ``kind (G, R, n_rays)`` int8."""
+                     cos_off: np.ndarray, sin_off: np.ndarray, phi0: float, step: float,
+                     max_range: float, dist_out: np.ndarray, kind_out: np.ndarray) -> None:
+    """Ray readings ``dist (G, R, n_rays)`` float64, ``kind (G, R, n_rays)`` int8 (the fan
+    cast as in :func:`sense_robot_inputs`)."""
     n_games = poses.shape[0]
     n_robots = poses.shape[1]
     n_obj = n_robots - 1 + goals.shape[1]
@@ -169,12 +203,27 @@ def sense_rays_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
             continue
         scratch, kind, obj, obj_kind = make_scratch(n, n_obj)
         for r in range(n_robots):
-            sense_robot_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                             height, poses[g], goals[g], r, robot_radius, goal_radius,
-                             cos_off, sin_off, max_range, scratch, kind, obj, obj_kind)
+            m = _objects(poses[g], goals[g], r, robot_radius, goal_radius, obj, obj_kind)
+            cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
+                     poses[g, r, 0], poses[g, r, 1], poses[g, r, 2], cos_off, sin_off, phi0,
+                     step, max_range, obj[0], obj[1], obj[2], obj_kind, m, scratch, kind)
             for k in range(n):
                 dist_out[g, r, k] = scratch[4, k]
                 kind_out[g, r, k] = kind[k]
+
+
+@kernel
+def observe_fan(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles_y: int,
+                tile_size: float, width: float, height: float, x: float, y: float,
+                heading: float, cos_off: np.ndarray, sin_off: np.ndarray, phi0: float,
+                step: float, max_range: float, obj_x: np.ndarray, obj_y: np.ndarray,
+                obj_r: np.ndarray, obj_kind: np.ndarray, n_obj: int, scratch: np.ndarray,
+                kind: np.ndarray) -> None:
+    """The fan's readings of one observer among ``n_obj`` discs (:func:`~.fan_cast.cast_fan`;
+    distances into ``scratch[4]``)."""
+    cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height, x, y,
+             heading, cos_off, sin_off, phi0, step, max_range, obj_x, obj_y, obj_r, obj_kind,
+             n_obj, scratch, kind)
 
 
 @kernel
@@ -182,8 +231,9 @@ def sense_inputs_batch_serial(rects: np.ndarray, tile_start: np.ndarray, n_tiles
                               n_tiles_y: int, tile_size: float, width: float, height: float,
                               poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
                               robot_radius: float, goal_radius: float,
-                              cos_off: np.ndarray, sin_off: np.ndarray, bounds: np.ndarray,
-                              max_range: float, out: np.ndarray) -> None:
+                              cos_off: np.ndarray, sin_off: np.ndarray, phi0: float,
+                              step: float, ray_group: np.ndarray, max_range: float,
+                              out: np.ndarray) -> None:
     """Single-threaded twin of :func:`sense_inputs_batch` (same arguments, same results;
     for one-process-per-core runs and for calling from other serial kernels)."""
     n_robots = poses.shape[1]
@@ -195,8 +245,17 @@ def sense_inputs_batch_serial(rects: np.ndarray, tile_start: np.ndarray, n_tiles
         for r in range(n_robots):
             sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
                                height, poses[g], goals[g], r, robot_radius, goal_radius,
-                               cos_off, sin_off, bounds, max_range, out[g, r], scratch,
-                               kind, obj, obj_kind)
+                               cos_off, sin_off, phi0, step, ray_group, max_range, out[g, r],
+                               scratch, kind, obj, obj_kind)
+
+
+def video_consts(params: SimParams) -> tuple:
+    """The arguments of :func:`sense_inputs_batch` after ``active`` and before ``out``:
+    ``(robot_radius, goal_radius, cos_off, sin_off, phi0, step, ray_group, max_range)``."""
+    phi0, step = fan_culling(params.n_rays, params.half_fov)
+    return (params.robot_radius, params.goal_radius,
+            *fan_offsets(params.n_rays, params.half_fov), phi0, step,
+            ray_groups(params.n_rays, params.n_groups), params.sensor_range)
 
 
 def _index(world_or_index: World | WallIndex) -> WallIndex:
@@ -229,11 +288,8 @@ def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
     elif (out.shape != (g, r, n_in) or out.dtype != np.float64
           or not out.flags.c_contiguous or not out.flags.writeable):
         raise ValueError(f"out must be a writeable C-contiguous float64 {(g, r, n_in)} array")
-    cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
-    bounds = group_bounds(params.n_rays, params.n_groups)
     run = sense_inputs_batch if parallel else sense_inputs_batch_serial
-    run(*idx.kernel_args(), poses, goals, active, params.robot_radius, params.goal_radius,
-        cos_off, sin_off, bounds, params.sensor_range, out)
+    run(*idx.kernel_args(), poses, goals, active, *video_consts(params), out)
     return out
 
 
@@ -249,8 +305,10 @@ def sense_rays(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
     dist = np.full((g, r, params.n_rays), params.sensor_range)
     kind = np.full((g, r, params.n_rays), -1, dtype=np.int8)
     cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
+    phi0, step = fan_culling(params.n_rays, params.half_fov)
     sense_rays_batch(*idx.kernel_args(), poses, goals, active, params.robot_radius,
-                     params.goal_radius, cos_off, sin_off, params.sensor_range, dist, kind)
+                     params.goal_radius, cos_off, sin_off, phi0, step, params.sensor_range,
+                     dist, kind)
     return dist, kind
 
 
@@ -258,11 +316,33 @@ def observe(world: World | WallIndex, x: float, y: float, heading: float,
             obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray, obj_kind: np.ndarray,
             params: SimParams = _DEFAULT) -> tuple[np.ndarray, np.ndarray]:
     """Video readings ``(dist, kind)`` of one observer among arbitrary discs (any number of
-    robots per team, as in scene files): ``obj_*`` ``(m,)`` exclude the observer."""
+    robots per team, as in scene files): ``obj_*`` ``(m,)`` exclude the observer. The
+    fan cast of the batch kernels (:func:`~.fan_cast.cast_fan`)."""
     idx = _index(world)
     cos_off, sin_off = fan_offsets(params.n_rays, params.half_fov)
-    return cast_directions(idx, x, y, heading, cos_off, sin_off, params.sensor_range,
-                           obj_x, obj_y, obj_r, obj_kind)
+    phi0, step = fan_culling(params.n_rays, params.half_fov)
+    ox, oy, orr, ok, m = _disc_arrays(obj_x, obj_y, obj_r, obj_kind)
+    scratch, kind, _, _ = make_scratch(params.n_rays, 0)
+    observe_fan(*idx.kernel_args(), float(x), float(y), float(heading), cos_off, sin_off,
+                phi0, step, float(params.sensor_range), ox, oy, orr, ok, m, scratch, kind)
+    return scratch[4].copy(), kind
+
+
+def _disc_arrays(obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray,
+                 obj_kind: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                np.ndarray, int]:
+    """Discs as contiguous kernel arrays (at least one element) and their number."""
+    ox = np.ascontiguousarray(obj_x, dtype=np.float64).reshape(-1)
+    oy = np.ascontiguousarray(obj_y, dtype=np.float64).reshape(-1)
+    orr = np.ascontiguousarray(obj_r, dtype=np.float64).reshape(-1)
+    ok = np.ascontiguousarray(obj_kind, dtype=np.int64).reshape(-1)
+    m = ox.shape[0]
+    if not (oy.shape[0] == orr.shape[0] == ok.shape[0] == m):
+        raise ValueError("obj_x, obj_y, obj_r and obj_kind must have the same length")
+    if m == 0:
+        ox = oy = orr = np.zeros(1)
+        ok = np.zeros(1, dtype=np.int64)
+    return ox, oy, orr, ok, m
 
 
 def observe_rays(world: World | WallIndex, x: float, y: float, heading: float,
@@ -281,21 +361,13 @@ def cast_directions(idx: WallIndex, x: float, y: float, heading: float,
                     cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
                     obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray,
                     obj_kind: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Compiled cast of body-frame rays ``(cos_off, sin_off)`` from one pose."""
+    """Compiled cast of arbitrary body-frame rays ``(cos_off, sin_off)`` from one pose
+    (:func:`~.raycast.cast_rays`, no angular culling)."""
     n = cos_off.shape[0]
     ch, sh = math.cos(heading), math.sin(heading)
     dir_x = ch * cos_off - sh * sin_off
     dir_y = sh * cos_off + ch * sin_off
-    ox = np.ascontiguousarray(obj_x, dtype=np.float64).reshape(-1)
-    oy = np.ascontiguousarray(obj_y, dtype=np.float64).reshape(-1)
-    orr = np.ascontiguousarray(obj_r, dtype=np.float64).reshape(-1)
-    ok = np.ascontiguousarray(obj_kind, dtype=np.int64).reshape(-1)
-    m = ox.shape[0]
-    if not (oy.shape[0] == orr.shape[0] == ok.shape[0] == m):
-        raise ValueError("obj_x, obj_y, obj_r and obj_kind must have the same length")
-    if m == 0:
-        ox = oy = orr = np.zeros(1)
-        ok = np.zeros(1, dtype=np.int64)
+    ox, oy, orr, ok, m = _disc_arrays(obj_x, obj_y, obj_r, obj_kind)
     dist = np.empty(n)
     kind = np.empty(n, dtype=np.int8)
     cast_rays(*idx.kernel_args(), float(x), float(y), dir_x, dir_y, float(max_range),
