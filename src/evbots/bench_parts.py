@@ -30,7 +30,12 @@
 
 The parts are timed by wrapping the module-level functions the engine calls
 (:data:`PATCHES`), for the duration of the measurement only; each wrapper costs about a
-microsecond, a few hundred calls per generation.
+microsecond, a few hundred calls per generation. Games played by the fused kernel
+(:mod:`evbots.game.fused`, one compiled call for all steps) are split into ``sense``,
+``network``, ``controllers`` and ``motion`` (with the per-step bookkeeping) by the
+kernel's own time-stamp counters (:data:`evbots.game.fused.PROFILE`): the calling
+thread's CPU time of each fused call in proportion to the cycles of each part; what is
+left of ``games`` (setting the batch up, the first sensing, packing apart) is ``glue``.
 """
 
 from __future__ import annotations
@@ -86,7 +91,10 @@ def instrument(acc: dict[str, float]) -> Iterator[dict[str, float]]:
     the context is open; the original functions are put back on exit."""
     import importlib
 
+    from evbots.game import fused
+
     undo: list[tuple[Any, str, Any]] = []
+    fused.PROFILE = acc
     try:
         for mod_name, attr, part in PATCHES:
             acc.setdefault(part, 0.0)
@@ -104,6 +112,7 @@ def instrument(acc: dict[str, float]) -> Iterator[dict[str, float]]:
             setattr(owner, name, _timed(getattr(owner, name), acc, part))
         yield acc
     finally:
+        fused.PROFILE = None
         for owner, name, original in reversed(undo):
             setattr(owner, name, original)
 

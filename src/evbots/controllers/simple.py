@@ -46,6 +46,7 @@ __all__ = [
     "wanderer_act",
     "wanderer_act_batch",
     "random_reference",
+    "random_act",
     "random_act_batch",
     "idle_act_batch",
 ]
@@ -113,14 +114,20 @@ def random_reference(normals: np.ndarray) -> tuple[float, float]:
     return min(1.0, max(-1.0, left)), min(1.0, max(-1.0, right))
 
 
+@kernel
+def random_act(normals_row: np.ndarray, out_row: np.ndarray) -> None:
+    """One robot, compiled: :func:`random_reference` of two normals written to ``out_row``."""
+    for k in range(2):
+        v = RANDOM_MEAN + RANDOM_SD * normals_row[k]
+        out_row[k] = min(1.0, max(-1.0, v))
+
+
 @parallel_kernel
 def random_act_batch(normals: np.ndarray, mask: np.ndarray, out: np.ndarray) -> None:
     """Rows of ``normals`` (N, 2) standard normals with ``mask`` to commands ``out`` (N, 2)."""
     for i in prange(normals.shape[0]):
         if mask[i]:
-            for k in range(2):
-                v = RANDOM_MEAN + RANDOM_SD * normals[i, k]
-                out[i, k] = min(1.0, max(-1.0, v))
+            random_act(normals[i], out[i])
 
 
 # ---------------------------------------------------------------- idle

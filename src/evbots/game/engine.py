@@ -83,7 +83,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                  max_steps: int, seeds: np.ndarray, options: GameOptions | None = None,
                  record: bool = False, record_inputs: bool = False,
                  params: SimParams | None = None, backend: str = "fast",
-                 blind: np.ndarray | None = None, blind_from: int = 0) -> Outcome:
+                 blind: np.ndarray | None = None, blind_from: int = 0,
+                 fused: bool | None = None) -> Outcome:
     """Play G games of Capture the Flag at once (dissertation 5.1): a loop over the step API.
 
     Args:
@@ -105,6 +106,10 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             after sensing and sensor noise, before its controller thinks (the sensor
             dependence probes of docs/diagnostics.md). Recorded inputs are what the
             controllers received.
+        fused: play all steps in one compiled call (:mod:`evbots.game.fused`): None
+            (default) whenever the batch allows it (the compiled backend, no blinding,
+            no noise, no user Python controllers), False never, True or a ValueError.
+            The results and records are the same either way.
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
@@ -144,7 +149,6 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, stepper.params,
                         reference=stepper.reference)
     inputs = stepper.reset((robots, goals), rngs)
-
     rec_poses = rec_cmd = rec_blocked = rec_inputs = None
     if record:
         n_in = stepper.n_inputs
@@ -155,7 +159,19 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         if record_inputs:
             rec_inputs = np.ones((g, max_steps, N_ROBOTS, n_in))
 
-    for t in range(max_steps):
+    steps_left = range(max_steps)
+    if fused is not False:
+        from evbots.game.fused import fused_supported, run_fused
+
+        can = fused_supported(stepper, thinkers, blinding=blind_robot is not None)
+        if fused and not can:
+            raise ValueError("fused=True: this batch needs the step-by-step engine (blinding, "
+                             "noise, user controllers or the reference backend)")
+        if can:
+            run_fused(stepper, thinkers, record=(rec_poses, rec_cmd, rec_blocked, rec_inputs)
+                      if record else None)
+            steps_left = range(0)
+    for t in steps_left:
         running = stepper.active.copy()
         if not running.any():
             if record:

@@ -87,7 +87,7 @@ class Thinkers:
                 self.all_neural = self.neural_idx.size == flat.size
                 self.robot_net = np.array([slot[flat[r]] for r in self.neural_idx],
                                           dtype=np.int64)
-                self.history = new_history(self.packed, self.robot_net)
+                self._history: np.ndarray | None = None  # made on first use
                 self.packed_args = self.packed.kernel_args()
                 self.net_out = np.zeros((self.neural_idx.size, 2))
         # Named controllers: grouped by kind.
@@ -117,6 +117,14 @@ class Thinkers:
             memory = np.zeros((robots.size, ctrl.memory_size))
             draws = ctrl.predraw(rngs, robots // self.r, robots % self.r, max_steps)
             self.named.append((ctrl, robots, memory, draws))
+
+    @property
+    def history(self) -> np.ndarray:
+        """The neural robots' activation histories (:func:`~evbots.networks.packed.new_history`),
+        made on first use (the fused engine, :mod:`evbots.game.fused`, keeps its own)."""
+        if self._history is None:
+            self._history = new_history(self.packed, self.robot_net)
+        return self._history
 
     def reset_games(self, games: np.ndarray, rngs: list[np.random.Generator]) -> None:
         """Restart the controllers of ``games`` (int indices) as a new batch would start

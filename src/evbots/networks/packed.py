@@ -60,6 +60,7 @@ from evbots.networks.reference import history_rows
 __all__ = [
     "PackedPopulation",
     "pack_population",
+    "aligned_zeros",
     "new_history",
     "reset_history",
     "robot_slots",
@@ -226,7 +227,12 @@ def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
     """Zero histories for the R robots of ``robot_net``, shape (B, rows, max_neurons + 1,
     8) float64, C-contiguous (layout in the module docstring), its data 64-byte aligned so
     that each row of a block (8 lanes) is one cache line."""
-    shape = history_shape(packed, robot_net)
+    return aligned_zeros(history_shape(packed, robot_net))
+
+
+def aligned_zeros(shape: tuple[int, ...]) -> np.ndarray:
+    """float64 zeros of ``shape``, C-contiguous, the data 64-byte aligned (a history row
+    of a block, LANES float64, is then one cache line)."""
     size = int(np.prod(shape))
     buf = np.zeros(size + 8)
     off = (-buf.ctypes.data % 64) // 8

@@ -1,0 +1,372 @@
+"""The fused tournament kernel: every step of a batch of games in one compiled call
+(dissertation 5.1; docs/speed.md).
+
+:func:`evbots.game.engine.play_matches` is a loop over the step API
+(:class:`~evbots.game.stepper.Stepper` and :class:`~evbots.game.thinking.Thinkers`):
+per step, one compiled call senses every robot, one steps every network, one per named
+controller kind thinks, one moves every game, with NumPy bookkeeping in between. When a
+batch needs nothing from Python between steps, :func:`run_fused` plays all its remaining
+steps in one compiled call instead, on the same :class:`Stepper` state, so
+``stepper.results()`` reads the same numbers:
+
+* the games are cut into **work items** of ``item_games`` consecutive games; each item
+  runs all its steps on its own (sense, think, move, bookkeeping, stop when its games are
+  over), items run in parallel (``prange``), so there is no barrier per step and an item
+  whose games end early stops early;
+* each item's neural robots get history blocks of their own (the robots of one network
+  within the item, side by side, as :mod:`evbots.networks.packed` lays out a batch), so an
+  item's networks, histories and games stay in the core's caches for all its steps.
+
+Every robot's numbers come from the same kernels in the same order as the step-by-step
+path: :func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`,
+:func:`~evbots.networks.compiled.step_network`, the named controllers' per-robot kernels,
+:func:`~evbots.simulation.collisions.move_game`, and the bookkeeping of
+:meth:`Stepper._advance <evbots.game.stepper.Stepper.step>` with the same IEEE operations
+in the same order. A lane's arithmetic does not depend on the other lanes of its block, a
+game's on the other games, so results do not depend on the item size, the thread count or
+the order of games (tests/game/test_fused.py checks them against the step-by-step path and
+the NumPy reference).
+
+:func:`fused_supported` says when a batch can be fused: the compiled backend; networks
+and the named controllers ``kb``, ``kb-table``, ``random``, ``wanderer``, ``idle`` (user
+Python controllers think in Python); no sensor or motor noise (drawn step by step from
+each game's generator); no blinding (it acts between steps). Recording is done in the
+kernel.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+from evbots._numba import kernel, parallel_kernel, prange
+from evbots.controllers.knowledge_based import kb_act
+from evbots.controllers.knowledge_table import kb_table_act
+from evbots.controllers.registry import (
+    KIND_IDLE,
+    KIND_KB,
+    KIND_KB_TABLE,
+    KIND_NEURAL,
+    KIND_RANDOM,
+    KIND_WANDERER,
+)
+from evbots.controllers.simple import random_act, wanderer_act
+from evbots.networks.compiled import EMPTY, LANES, step_network
+from evbots.simulation.collisions import move_game
+from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
+
+__all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
+           "run_fused"]
+
+#: Games per work item: two candidates' game pairs of a tournament (5.3.2), whose four
+#: games hold one 8-lane block of the opponent network they share.
+ITEM_GAMES = 4
+#: Named controller kinds the fused kernel runs.
+FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_RANDOM, KIND_WANDERER, KIND_IDLE)
+_ROBOTS = 4
+#: Profile hook for ``evbots bench`` (:mod:`evbots.bench_parts`): while it is a dict,
+#: :func:`run_fused` counts the processor's time-stamp cycles of each part of every work
+#: item and adds the calling thread's CPU seconds of each fused call to ``sense``,
+#: ``network``, ``controllers`` and ``motion`` (motion and bookkeeping) in proportion.
+PROFILE: dict[str, float] | None = None
+#: The parts of the profile, in the order of the kernel's cycle counters.
+PROFILE_PARTS = ("sense", "network", "controllers", "motion")
+
+
+@intrinsic
+def _cycles(typingctx):
+    """The time-stamp counter (``llvm.readcyclecounter``), for the profile only."""
+    sig = types.int64()
+
+    def codegen(context, builder, signature, args):
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.IntType(64), []),
+                                            "llvm.readcyclecounter")
+        return builder.call(fn, [])
+
+    return sig, codegen
+
+
+def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
+                 item_games: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Work items and their history blocks.
+
+    Args:
+        n_games: games of the batch (4 robots each, robot ``r`` of game ``g`` is flat
+            robot ``4 g + r``).
+        neural_robots: int ``(R,)`` ascending flat indices of the neural robots;
+            robot_net: int ``(R,)`` their network (index into the packed population).
+        item_games: games per work item (consecutive games).
+
+    Returns:
+        ``(item_ptr, block_ptr, block_net, block_lanes)``: item i is games
+        ``item_ptr[i] .. item_ptr[i+1]-1`` and history blocks ``block_ptr[i] ..
+        block_ptr[i+1]-1``; block b runs network ``block_net[b]`` for the flat robots
+        ``block_lanes[b]`` (``EMPTY`` where no robot), robots of one network within an
+        item in ascending order, ``LANES`` per block.
+    """
+    k = max(1, int(item_games))
+    n_items = -(-n_games // k)
+    item_ptr = np.minimum(np.arange(n_items + 1, dtype=np.int64) * k, n_games)
+    rob = np.asarray(neural_robots, dtype=np.int64)
+    net = np.asarray(robot_net, dtype=np.int64)
+    item = rob // _ROBOTS // k
+    order = np.lexsort((rob, net, item))
+    rob, net, item = rob[order], net[order], item[order]
+    # runs of (item, network); position within the run
+    new = np.ones(rob.size, dtype=bool)
+    new[1:] = (item[1:] != item[:-1]) | (net[1:] != net[:-1])
+    starts = np.flatnonzero(new)
+    run = np.cumsum(new) - 1
+    pos = np.arange(rob.size) - starts[run]
+    sizes = np.diff(np.append(starts, rob.size))
+    nblocks = (sizes + LANES - 1) // LANES
+    first = np.zeros(starts.size + 1, dtype=np.int64)
+    np.cumsum(nblocks, out=first[1:])
+    block = first[run] + pos // LANES
+    block_lanes = np.full((int(first[-1]), LANES), EMPTY, dtype=np.int64)
+    block_lanes[block, pos % LANES] = rob
+    block_net = np.zeros(int(first[-1]), dtype=np.int64)
+    block_net[block] = net
+    per_item = np.bincount(item[starts], weights=nblocks, minlength=n_items).astype(np.int64)
+    block_ptr = np.zeros(n_items + 1, dtype=np.int64)
+    np.cumsum(per_item, out=block_ptr[1:])
+    return item_ptr, block_ptr, block_net, block_lanes
+
+
+@kernel
+def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
+               block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
+               kbt_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
+               immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
+               max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
+               max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
+               timing):  # pragma: no cover - compiled
+    """Every remaining step of work item ``it`` (module docstring); ``timing`` (items, 5)
+    int64 cycle counts (sense, network, controllers, motion, all), or (0, 5): none."""
+    prof = timing.shape[0] > 0
+    rec = rec_poses.shape[0] > 0
+    rec_in = rec_inputs.shape[0] > 0
+    c_all = _cycles() if prof else 0
+    rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
+    robot_radius, goal_radius, cos_off, sin_off, phi0, step, ray_group, max_range = video
+    walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
+    g0 = item_ptr[it]
+    g1 = item_ptr[it + 1]
+    b0 = block_ptr[it]
+    b1 = block_ptr[it + 1]
+    scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0], _ROBOTS - 1 + goals.shape[1])
+    lanes = np.empty(LANES, dtype=np.int64)
+    running = np.zeros(g1 - g0, dtype=np.bool_)
+    named = False  # any named controller in this item
+    for r in range(g0 * _ROBOTS, g1 * _ROBOTS):
+        named |= robot_kind[r] != KIND_NEURAL
+    for t in range(t0, max_steps):
+        n_run = 0
+        for g in range(g0, g1):
+            running[g - g0] = active[g]
+            n_run += active[g]
+        if n_run == 0:
+            if rec:  # rows past a game's end repeat its final poses
+                for g in range(g0, g1):
+                    for tt in range(t + 1, max_steps + 1):
+                        rec_poses[g, tt] = poses[g]
+            break
+        if rec_in:
+            for g in range(g0, g1):
+                if running[g - g0]:
+                    rec_inputs[g, t] = inputs[g]
+        c0 = _cycles() if prof else 0
+        # think: the item's networks (robots of games that are over are empty lanes:
+        # their histories are not needed again), then the named controllers
+        for b in range(b0, b1):
+            for ln in range(LANES):
+                r = block_lanes[b, ln]
+                lanes[ln] = r if r >= 0 and running[r // _ROBOTS - g0] else EMPTY
+            step_network(*packed, block_net[b], lanes, b, flat_in, history, flat_cmd)
+        c1 = _cycles() if prof else 0
+        for g in range(g0, g1 if named else g0):
+            if not running[g - g0]:
+                continue
+            for k in range(_ROBOTS):
+                r = g * _ROBOTS + k
+                c = robot_kind[r]
+                i = robot_row[r]
+                if c == KIND_KB:
+                    kb_act(flat_in[r], kb_mem[i], kb_draw[i, t], flat_cmd[r])
+                elif c == KIND_KB_TABLE:
+                    kb_table_act(flat_in[r], kbt_mem[i], kbt_draw[i, t], flat_cmd[r])
+                elif c == KIND_RANDOM:
+                    random_act(rnd_draw[i, t], flat_cmd[r])
+                elif c == KIND_WANDERER:
+                    wanderer_act(flat_in[r], flat_cmd[r])
+                elif c == KIND_IDLE:
+                    flat_cmd[r, 0] = 0.0
+                    flat_cmd[r, 1] = 0.0
+        c2 = _cycles() if prof and named else c1
+        c_sense = 0
+        # move, and the bookkeeping of Stepper._advance (same operations, same order)
+        for g in range(g0, g1):
+            if not running[g - g0]:
+                continue
+            for k in range(_ROBOTS):
+                m0 = commands[g, k, 0]
+                m1 = commands[g, k, 1]
+                m0 = np.inf if np.isnan(m0) else abs(m0)
+                m1 = np.inf if np.isnan(m1) else abs(m1)
+                if m0 > 1.0 or m1 > 1.0:
+                    oor[g, k] += 1
+                oor_graded[g, k] += (1.0 - 1.0 / max(m0, 1.0)) + (1.0 - 1.0 / max(m1, 1.0))
+                max_command[g, k] = max(max_command[g, k], max(m0, m1))
+                robot_steps[g, k] += 1
+            w = move_game(walls, cell, poses[g], goals[g], commands[g], blocked[g],
+                          blocked_run[g], immobilised[g], model, robot_radius, goal_radius,
+                          wheel_base, v_max, dt, immobilised_steps)
+            if w >= 0:
+                winner[g] = w
+                active[g] = False
+            steps[g] += 1
+            for k in range(_ROBOTS):
+                blocked_steps[g, k] += blocked[g, k]
+                d = np.hypot(poses[g, k, 0] - start[g, k, 0], poses[g, k, 1] - start[g, k, 1])
+                reach[g, k] = max(reach[g, k], d)
+            active[g] = active[g] and steps[g] < max_steps
+            # sense the new state (a game that just ended: its final state)
+            c4 = _cycles() if prof else 0
+            for k in range(_ROBOTS):
+                sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
+                                   width, height, poses[g], goals[g], k, robot_radius,
+                                   goal_radius, cos_off, sin_off, phi0, step, ray_group,
+                                   max_range, inputs[g, k], scratch, kind, obj, obj_kind)
+            if prof:
+                c_sense += _cycles() - c4
+            if rec:
+                rec_cmd[g, t] = commands[g]
+                rec_blocked[g, t] = blocked[g]
+        if rec:
+            for g in range(g0, g1):
+                rec_poses[g, t + 1] = poses[g]
+        if prof:
+            c3 = _cycles()
+            timing[it, 0] += c_sense
+            timing[it, 1] += c1 - c0
+            timing[it, 2] += c2 - c1
+            timing[it, 3] += c3 - c2 - c_sense
+    if prof:
+        timing[it, 4] += _cycles() - c_all
+
+
+@parallel_kernel
+def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
+               history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw,
+               poses, goals, start, active, blocked, blocked_run, immobilised, winner,
+               steps, reach, oor, oor_graded, blocked_steps, max_command, robot_steps,
+               inputs, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
+               timing):  # pragma: no cover - compiled
+    """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
+
+    ``index``, ``video``, ``motion`` and ``packed`` are the argument tuples of the wall
+    index (:meth:`WallIndex.kernel_args`), the video sensor
+    (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the motion
+    (``walls, cell, model, wheel_base, v_max, dt, immobilised_steps``) and the packed
+    population (:meth:`PackedPopulation.kernel_args`); the layout from
+    :func:`fused_layout`; ``robot_kind`` int8 ``(4 G,)`` and ``robot_row`` int64 ``(4 G,)``:
+    each robot's controller kind and its row in that kind's memory and draws; the rest is
+    the :class:`~evbots.game.stepper.Stepper` state, updated in place; ``rec_*``: the
+    record of :class:`~evbots.game.engine.GameRecord` (poses from row ``t0 + 1``,
+    commands, blocked, inputs), or arrays with no rows for none; ``timing``: the
+    profile's cycle counters (:data:`PROFILE`), ``(0, 5)`` for none."""
+    flat_in = inputs.reshape(inputs.shape[0] * _ROBOTS, inputs.shape[2])
+    commands = np.zeros((poses.shape[0], _ROBOTS, 2))
+    flat_cmd = commands.reshape(poses.shape[0] * _ROBOTS, 2)
+    for it in prange(item_ptr.shape[0] - 1):
+        _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
+                   block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
+                   kbt_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
+                   immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
+                   max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
+                   max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, timing)
+
+
+def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
+    """Whether :func:`run_fused` can play this batch (module docstring)."""
+    if stepper.reference or blinding or thinkers.user or thinkers.ref_nets:
+        return False
+    if stepper.options.sensor_noise > 0.0 or stepper.options.motor_noise > 0.0:
+        return False
+    return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
+
+
+def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
+              record: tuple[np.ndarray, ...] | None = None) -> None:
+    """Play steps ``t0 ..`` of every running game of ``stepper`` to the end, with the
+    controllers of ``thinkers``, in one compiled call (module docstring). The stepper's
+    state ends as step-by-step play would leave it; ``thinkers`` keeps its own memories
+    and histories of the step-by-step path untouched except the named controllers'
+    memories, which advance as they would. ``record``: ``(poses (G, T + 1, 4, 3),
+    commands (G, T, 4, 2), blocked (G, T, 4), inputs (G, T, 4, 150) or None)`` filled as
+    :func:`~evbots.game.engine.play_matches` records (row ``t0`` of the poses is the
+    caller's)."""
+    if not fused_supported(stepper, thinkers):
+        raise ValueError("this batch cannot be fused (fused_supported)")
+    g = stepper.n_games
+    n = g * _ROBOTS
+    robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
+    robot_row = np.zeros(n, dtype=np.int64)
+    empty1 = np.zeros((0, 1))
+    mem = {KIND_KB: empty1, KIND_KB_TABLE: empty1}
+    draw = {KIND_KB: np.zeros((0, 1)), KIND_KB_TABLE: np.zeros((0, 1)),
+            KIND_RANDOM: np.zeros((0, 1, 2))}
+    for ctrl, robots, memory, draws in thinkers.named:
+        robot_kind[robots] = ctrl.kind
+        robot_row[robots] = np.arange(robots.size)
+        mem[ctrl.kind] = memory
+        if ctrl.kind in draw:
+            draw[ctrl.kind] = np.ascontiguousarray(draws, dtype=np.float64)
+    if thinkers.packed is not None:
+        packed = thinkers.packed
+        item_ptr, block_ptr, block_net, block_lanes = fused_layout(
+            g, thinkers.neural_idx, thinkers.robot_net, item_games)
+        from evbots.networks.packed import aligned_zeros
+
+        history = aligned_zeros((block_net.size, packed.rows, packed.max_neurons + 1, LANES))
+        packed_args = packed.kernel_args()
+    else:
+        from evbots.networks.initial import perceptron
+        from evbots.networks.packed import pack_population
+
+        item_ptr, block_ptr, block_net, block_lanes = fused_layout(
+            g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games)
+        history = np.zeros((0, 2, 1, LANES))
+        packed_args = pack_population([perceptron(np.random.default_rng(0), 150, 1)]
+                                      ).kernel_args()
+    s = stepper
+    p = s.params
+    motion = (s.world.walls, s._cell, s._model, p.wheel_base, p.v_max, p.dt,
+              p.immobilised_steps)
+    if record is None:
+        rec = (np.zeros((0, 1, _ROBOTS, 3)), np.zeros((0, 1, _ROBOTS, 2)),
+               np.zeros((0, 1, _ROBOTS), dtype=np.bool_), None)
+    else:
+        rec = record
+    rec_inputs = rec[3] if rec[3] is not None else np.zeros((0, 1, _ROBOTS, s.n_inputs))
+    profile = PROFILE
+    timing = np.zeros((item_ptr.size - 1 if profile is not None else 0, 5), dtype=np.int64)
+    c0 = time.thread_time()
+    play_fused(s._sense_args, s._sense_consts, motion, packed_args, item_ptr, block_ptr,
+               block_net, block_lanes, history, robot_kind, robot_row, mem[KIND_KB],
+               draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], draw[KIND_RANDOM],
+               s.poses, s.goals, s.start, s.active, s.blocked, s.blocked_run, s.immobilised,
+               s.winner, s.steps, s.reach, s.oor, s.oor_graded, s.blocked_steps,
+               s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps, rec[0], rec[1],
+               rec[2], rec_inputs, timing)
+    if profile is not None:
+        seconds = time.thread_time() - c0
+        cycles = timing.sum(axis=0).astype(np.float64)
+        if cycles[4] > 0:  # the calling thread's CPU time, split as the cycles were
+            for k, part in enumerate(PROFILE_PARTS):
+                profile[part] = profile.get(part, 0.0) + seconds * cycles[k] / cycles[4]
