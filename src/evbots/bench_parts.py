@@ -21,6 +21,10 @@
   ``glue``       the rest of the games: Python between the kernels
   ``GA``         ``ask`` and ``tell``: placements, fitness, ranking, breeding
   ``mutation``   the part of ``GA`` spent in mutation (included in ``GA``)
+  ``probe``      the fittest network's sensor dependence, measured every
+                 generation (:mod:`evbots.evolution.diagnostics`: its games
+                 replayed seeing and blind); like ``writes`` not part of the
+                 breakdown's total (``cpu_seconds_1_thread`` includes it)
   ``writes``     the run's per-generation writes: the ``run.sqlite`` rows and
                  the fsync'd checkpoint (and snapshot every 50 generations);
                  not part of ``cpu_seconds_1_thread``
@@ -56,7 +60,7 @@ __all__ = ["PARTS", "PATCHES", "generation_figures", "instrument", "load_warning
 
 #: The parts of :func:`generation_figures`'s breakdown, in report order.
 PARTS = ("sense", "network", "controllers", "motion", "packing", "glue", "GA", "mutation",
-         "writes")
+         "probe", "writes")
 
 #: (module, attribute, part): the functions timed for the breakdown. Missing ones are
 #: skipped (the engine's layout may move; the part then reads 0 and its time is glue).
@@ -175,6 +179,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     ``config`` (an :class:`~evbots.evolution.config.EvolutionConfig`; default the
     ``population1`` preset, the dissertation's settings)."""
     from evbots.evolution.config import preset
+    from evbots.evolution.diagnostics import fittest_sensor_dependence, sensor_probe_for
     from evbots.evolution.run import Evolution, genome_ops_for
     from evbots.game.engine import play_games
     from evbots.game.types import play_batch
@@ -214,12 +219,20 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                         c2 = clock()
                         record = evo.tell(results)
                         c3 = clock()
+                        acc["GA"] += (c1 - c0) + (c3 - c2)
+                        acc["games"] += c2 - c1
+                        probe = sensor_probe_for(play_games)
+                        if probe is not None:  # as Evolution.step does; the parts of
+                            before = dict(acc)  # its games are not the generation's
+                            fittest_sensor_dependence(probe, genomes, batches,
+                                                      record.best_index)
+                            acc.update(before)
+                        c4 = clock()
+                        acc["probe"] += c4 - c3
                         w0 = time.perf_counter()
                         writers.generation(record, evo.state)
                         acc["writes_wall"] += time.perf_counter() - w0
-                        acc["writes"] += clock() - c3
-                        acc["GA"] += (c1 - c0) + (c3 - c2)
-                        acc["games"] += c2 - c1
+                        acc["writes"] += clock() - c4
             finally:
                 evo.ops = ops
                 writers.end(evo.state)

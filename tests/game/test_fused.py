@@ -11,6 +11,7 @@ from evbots.controllers.registry import CONTROLLERS
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
 from evbots.game.fused import fused_layout, fused_supported, run_fused
+from evbots.game.replay import replay_commands
 from evbots.game.stepper import Stepper
 from evbots.game.thinking import Thinkers
 from evbots.game.types import GameOptions
@@ -127,6 +128,19 @@ def test_fused_play_equals_the_reference_engine(population):
     fused = play_matches(w, robots, goals, ctrls, red, green, 10, seeds, fused=True)
     ref = play_matches(w, robots, goals, ctrls, red, green, 10, seeds, backend="reference")
     same(ref.results, fused.results)
+
+
+def test_compiled_replay_equals_the_step_by_step_replay(population):
+    w, robots, goals, ctrls, red, green, seeds = named_batch(population, n=6, seed=8)
+    out = play_matches(w, robots, goals, ctrls, red, green, 70, seeds, record=True,
+                       record_inputs=True)
+    steps = out.results.steps
+    for stream in (None, out.record.inputs):
+        a = replay_commands(ctrls, red, green, seeds, steps, 70, stream, fused=False)
+        b = replay_commands(ctrls, red, green, seeds, steps, 70, stream, fused=True)
+        assert np.array_equal(a, b)
+        assert np.abs(b).sum() > 0.0
+    assert np.array_equal(b, out.record.commands)  # the recorded stream replays the game
 
 
 def test_batches_that_need_python_between_steps_are_not_fused(population):

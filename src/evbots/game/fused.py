@@ -44,7 +44,7 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from evbots._numba import kernel, parallel_kernel, prange
+from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.controllers.knowledge_based import kb_act
 from evbots.controllers.knowledge_table import kb_table_act
 from evbots.controllers.registry import (
@@ -57,11 +57,12 @@ from evbots.controllers.registry import (
 )
 from evbots.controllers.simple import random_act, wanderer_act
 from evbots.networks.compiled import EMPTY, LANES, step_network
+from evbots.networks.packed import aligned_zeros
 from evbots.simulation.collisions import move_game
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
-           "run_fused"]
+           "replay_fused", "replay_items", "replay_supported", "run_fused"]
 
 #: Games per work item: two candidates' game pairs of a tournament (5.3.2), whose four
 #: games hold one 8-lane block of the opponent network they share.
@@ -138,6 +139,42 @@ def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
     return item_ptr, block_ptr, block_net, block_lanes
 
 
+@inline_kernel
+def _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes, history,
+                    flat_in, flat_cmd):  # pragma: no cover - compiled
+    """Step history blocks ``b0 .. b1 - 1`` of an item whose first game is ``g0``: the
+    robots of games that are ``running`` (item-relative), the others as empty lanes."""
+    for b in range(b0, b1):
+        for ln in range(LANES):
+            r = block_lanes[b, ln]
+            lanes[ln] = r if r >= 0 and running[r // _ROBOTS - g0] else EMPTY
+        step_network(*packed, block_net[b], lanes, b, flat_in, history, flat_cmd)
+
+
+@inline_kernel
+def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
+                 kbt_draw, rnd_draw, flat_in, flat_cmd):  # pragma: no cover - compiled
+    """Step ``t`` of the named controllers of the running games ``g0 .. g1 - 1``."""
+    for g in range(g0, g1):
+        if not running[g - g0]:
+            continue
+        for k in range(_ROBOTS):
+            r = g * _ROBOTS + k
+            c = robot_kind[r]
+            i = robot_row[r]
+            if c == KIND_KB:
+                kb_act(flat_in[r], kb_mem[i], kb_draw[i, t], flat_cmd[r])
+            elif c == KIND_KB_TABLE:
+                kb_table_act(flat_in[r], kbt_mem[i], kbt_draw[i, t], flat_cmd[r])
+            elif c == KIND_RANDOM:
+                random_act(rnd_draw[i, t], flat_cmd[r])
+            elif c == KIND_WANDERER:
+                wanderer_act(flat_in[r], flat_cmd[r])
+            elif c == KIND_IDLE:
+                flat_cmd[r, 0] = 0.0
+                flat_cmd[r, 1] = 0.0
+
+
 @kernel
 def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
@@ -183,30 +220,12 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
         c0 = _cycles() if prof else 0
         # think: the item's networks (robots of games that are over are empty lanes:
         # their histories are not needed again), then the named controllers
-        for b in range(b0, b1):
-            for ln in range(LANES):
-                r = block_lanes[b, ln]
-                lanes[ln] = r if r >= 0 and running[r // _ROBOTS - g0] else EMPTY
-            step_network(*packed, block_net[b], lanes, b, flat_in, history, flat_cmd)
+        _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes,
+                        history, flat_in, flat_cmd)
         c1 = _cycles() if prof else 0
-        for g in range(g0, g1 if named else g0):
-            if not running[g - g0]:
-                continue
-            for k in range(_ROBOTS):
-                r = g * _ROBOTS + k
-                c = robot_kind[r]
-                i = robot_row[r]
-                if c == KIND_KB:
-                    kb_act(flat_in[r], kb_mem[i], kb_draw[i, t], flat_cmd[r])
-                elif c == KIND_KB_TABLE:
-                    kb_table_act(flat_in[r], kbt_mem[i], kbt_draw[i, t], flat_cmd[r])
-                elif c == KIND_RANDOM:
-                    random_act(rnd_draw[i, t], flat_cmd[r])
-                elif c == KIND_WANDERER:
-                    wanderer_act(flat_in[r], flat_cmd[r])
-                elif c == KIND_IDLE:
-                    flat_cmd[r, 0] = 0.0
-                    flat_cmd[r, 1] = 0.0
+        if named:
+            _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
+                         kbt_mem, kbt_draw, rnd_draw, flat_in, flat_cmd)
         c2 = _cycles() if prof and named else c1
         c_sense = 0
         # move, and the bookkeeping of Stepper._advance (same operations, same order)
@@ -292,6 +311,55 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
                    max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, timing)
 
 
+@kernel
+def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, history,
+                 robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw, steps,
+                 stream, flat_in, flat_cmd, out, max_steps):  # pragma: no cover - compiled
+    """:func:`replay_fused` for work item ``it``."""
+    g0 = item_ptr[it]
+    g1 = item_ptr[it + 1]
+    lanes = np.empty(LANES, dtype=np.int64)
+    running = np.zeros(g1 - g0, dtype=np.bool_)
+    named = False
+    for r in range(g0 * _ROBOTS, g1 * _ROBOTS):
+        named |= robot_kind[r] != KIND_NEURAL
+    for t in range(max_steps):
+        n_run = 0
+        for g in range(g0, g1):
+            running[g - g0] = steps[g] > t
+            n_run += running[g - g0]
+        if n_run == 0:
+            break
+        if stream.shape[0] > 0:
+            for g in range(g0, g1):
+                for r in range(g * _ROBOTS, (g + 1) * _ROBOTS):
+                    for j in range(flat_in.shape[1]):
+                        flat_in[r, j] = stream[g, t, r - g * _ROBOTS, j]
+        _think_networks(g0, block_ptr[it], block_ptr[it + 1], running, lanes, packed,
+                        block_net, block_lanes, history, flat_in, flat_cmd)
+        if named:
+            _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
+                         kbt_mem, kbt_draw, rnd_draw, flat_in, flat_cmd)
+        for g in range(g0, g1):
+            if running[g - g0]:
+                for r in range(g * _ROBOTS, (g + 1) * _ROBOTS):
+                    out[g, t, r - g * _ROBOTS, 0] = flat_cmd[r, 0]
+                    out[g, t, r - g * _ROBOTS, 1] = flat_cmd[r, 1]
+
+
+@parallel_kernel
+def replay_items(packed, item_ptr, block_ptr, block_net, block_lanes, history, robot_kind,
+                 robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw, steps, stream,
+                 flat_in, out, max_steps):  # pragma: no cover - compiled
+    """The think phase alone, on an input stream (:func:`replay_fused`), items in
+    parallel."""
+    flat_cmd = np.zeros((flat_in.shape[0], 2))
+    for it in prange(item_ptr.shape[0] - 1):
+        _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, history,
+                     robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw,
+                     steps, stream, flat_in, flat_cmd, out, max_steps)
+
+
 def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     """Whether :func:`run_fused` can play this batch (module docstring)."""
     if stepper.reference or blinding or thinkers.user or thinkers.ref_nets:
@@ -299,6 +367,64 @@ def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     if stepper.options.sensor_noise > 0.0 or stepper.options.motor_noise > 0.0:
         return False
     return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
+
+
+def _controller_tables(thinkers, g: int, item_games: int) -> tuple:
+    """The controller arguments of the fused kernels, from ``packed`` to ``rnd_draw``."""
+    n = g * _ROBOTS
+    robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
+    robot_row = np.zeros(n, dtype=np.int64)
+    mem = {KIND_KB: np.zeros((0, 1)), KIND_KB_TABLE: np.zeros((0, 1))}
+    draw = {KIND_KB: np.zeros((0, 1)), KIND_KB_TABLE: np.zeros((0, 1)),
+            KIND_RANDOM: np.zeros((0, 1, 2))}
+    for ctrl, robots, memory, draws in thinkers.named:
+        robot_kind[robots] = ctrl.kind
+        robot_row[robots] = np.arange(robots.size)
+        mem[ctrl.kind] = memory
+        if ctrl.kind in draw:
+            draw[ctrl.kind] = np.ascontiguousarray(draws, dtype=np.float64)
+    if thinkers.packed is not None:
+        packed = thinkers.packed
+        layout = fused_layout(g, thinkers.neural_idx, thinkers.robot_net, item_games)
+        history = aligned_zeros((layout[2].size, packed.rows, packed.max_neurons + 1, LANES))
+        packed_args = packed.kernel_args()
+    else:  # no network plays: an empty layout, and any population for the types
+        layout = fused_layout(g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games)
+        history = np.zeros((0, 2, 1, LANES))
+        packed_args = _no_networks().kernel_args()
+    return (packed_args, *layout, history, robot_kind, robot_row, mem[KIND_KB],
+            draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], draw[KIND_RANDOM])
+
+
+def _no_networks():
+    from evbots.networks.initial import perceptron
+    from evbots.networks.packed import pack_population
+
+    return pack_population([perceptron(np.random.default_rng(0), 150, 1)])
+
+
+def replay_supported(thinkers) -> bool:
+    """Whether :func:`replay_fused` can replay these controllers."""
+    return not (thinkers.reference or thinkers.user or thinkers.ref_nets) and all(
+        ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
+
+
+def replay_fused(thinkers, steps: np.ndarray, max_steps: int, n_inputs: int,
+                 inputs: np.ndarray | None = None,
+                 item_games: int = ITEM_GAMES) -> np.ndarray:
+    """Raw commands ``(G, max_steps, 4, 2)`` of ``thinkers``' controllers fed an input
+    stream, in one compiled call: :func:`evbots.game.replay.replay_commands` (game g runs
+    ``steps[g]`` steps, later rows are zeros; ``inputs`` ``(G, max_steps, 4, n_inputs)``,
+    or None for every input 1.0)."""
+    g = thinkers.g
+    tables = _controller_tables(thinkers, g, item_games)
+    flat_in = np.ones((g * _ROBOTS, n_inputs))
+    stream = (np.zeros((0, 1, _ROBOTS, n_inputs)) if inputs is None
+              else np.ascontiguousarray(inputs, dtype=np.float64))
+    out = np.zeros((g, max_steps, _ROBOTS, 2))
+    replay_items(*tables, np.ascontiguousarray(steps, dtype=np.int64), stream, flat_in, out,
+                 int(max_steps))
+    return out
 
 
 def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
@@ -313,37 +439,7 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     caller's)."""
     if not fused_supported(stepper, thinkers):
         raise ValueError("this batch cannot be fused (fused_supported)")
-    g = stepper.n_games
-    n = g * _ROBOTS
-    robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
-    robot_row = np.zeros(n, dtype=np.int64)
-    empty1 = np.zeros((0, 1))
-    mem = {KIND_KB: empty1, KIND_KB_TABLE: empty1}
-    draw = {KIND_KB: np.zeros((0, 1)), KIND_KB_TABLE: np.zeros((0, 1)),
-            KIND_RANDOM: np.zeros((0, 1, 2))}
-    for ctrl, robots, memory, draws in thinkers.named:
-        robot_kind[robots] = ctrl.kind
-        robot_row[robots] = np.arange(robots.size)
-        mem[ctrl.kind] = memory
-        if ctrl.kind in draw:
-            draw[ctrl.kind] = np.ascontiguousarray(draws, dtype=np.float64)
-    if thinkers.packed is not None:
-        packed = thinkers.packed
-        item_ptr, block_ptr, block_net, block_lanes = fused_layout(
-            g, thinkers.neural_idx, thinkers.robot_net, item_games)
-        from evbots.networks.packed import aligned_zeros
-
-        history = aligned_zeros((block_net.size, packed.rows, packed.max_neurons + 1, LANES))
-        packed_args = packed.kernel_args()
-    else:
-        from evbots.networks.initial import perceptron
-        from evbots.networks.packed import pack_population
-
-        item_ptr, block_ptr, block_net, block_lanes = fused_layout(
-            g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games)
-        history = np.zeros((0, 2, 1, LANES))
-        packed_args = pack_population([perceptron(np.random.default_rng(0), 150, 1)]
-                                      ).kernel_args()
+    tables = _controller_tables(thinkers, stepper.n_games, item_games)
     s = stepper
     p = s.params
     motion = (s.world.walls, s._cell, s._model, p.wheel_base, p.v_max, p.dt,
@@ -355,15 +451,13 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
         rec = record
     rec_inputs = rec[3] if rec[3] is not None else np.zeros((0, 1, _ROBOTS, s.n_inputs))
     profile = PROFILE
-    timing = np.zeros((item_ptr.size - 1 if profile is not None else 0, 5), dtype=np.int64)
+    n_items = tables[1].size - 1
+    timing = np.zeros((n_items if profile is not None else 0, 5), dtype=np.int64)
     c0 = time.thread_time()
-    play_fused(s._sense_args, s._sense_consts, motion, packed_args, item_ptr, block_ptr,
-               block_net, block_lanes, history, robot_kind, robot_row, mem[KIND_KB],
-               draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], draw[KIND_RANDOM],
-               s.poses, s.goals, s.start, s.active, s.blocked, s.blocked_run, s.immobilised,
-               s.winner, s.steps, s.reach, s.oor, s.oor_graded, s.blocked_steps,
-               s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps, rec[0], rec[1],
-               rec[2], rec_inputs, timing)
+    play_fused(s._sense_args, s._sense_consts, motion, *tables, s.poses, s.goals, s.start,
+               s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps, s.reach,
+               s.oor, s.oor_graded, s.blocked_steps, s.max_command, s.robot_steps, s.inputs,
+               int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs, timing)
     if profile is not None:
         seconds = time.thread_time() - c0
         cycles = timing.sum(axis=0).astype(np.float64)

@@ -38,7 +38,7 @@ __all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts",
 def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
                     seeds: np.ndarray, steps: np.ndarray, max_steps: int,
                     inputs: np.ndarray | None = None, params: SimParams | None = None,
-                    backend: str = "fast") -> np.ndarray:
+                    backend: str = "fast", fused: bool = True) -> np.ndarray:
     """Raw commands ``(G, max_steps, 4, 2)`` of the controllers fed an input stream.
 
     Args:
@@ -47,6 +47,9 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
         steps: ``(G,)`` steps each game runs; rows from ``steps[g]`` on are zeros.
         inputs: ``(G, max_steps, 4, 150)`` the stream (e.g. a record's inputs), or None
             for the blind stream (all 1.0).
+        fused: all steps in one compiled call (:func:`evbots.game.fused.replay_fused`)
+            when the controllers allow it (the compiled backend, no user Python
+            controllers); False: step by step. The commands are the same.
     """
     from evbots.game.thinking import Thinkers
 
@@ -59,6 +62,10 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, params,
                         reference=backend == "reference")
+    from evbots.game.fused import replay_fused, replay_supported
+
+    if fused and replay_supported(thinkers):  # the same think phase, one compiled call
+        return replay_fused(thinkers, steps, max_steps, 5 * params.n_groups, inputs)
     out = np.zeros((g, max_steps, N_ROBOTS, 2))
     blind = np.ones((g, N_ROBOTS, 5 * params.n_groups))
     for t in range(max_steps):
