@@ -75,6 +75,10 @@ _SIGMOID = SIGMOID
 _LINEAR = LINEAR
 _RADIAL = RADIAL
 _BOUNDED = BOUNDED
+#: Bytes of one neuron's LANES activations in a history row; ``conn_src`` holds source
+#: neurons as byte offsets ``ROW_BYTES * j`` (packed.py).
+ROW_BYTES = LANES * 8
+_ROW_SHIFT = ROW_BYTES.bit_length() - 1
 
 
 @kernel
@@ -97,7 +101,8 @@ def _lane_pair(width):
     ``width`` used) at connection ``ca`` to its end ``c1a``; neuron b starts from 0.0 at
     ``cb`` and goes as far as ``mb`` but no further than a's connections last
     (``m = min(c1a - ca, mb - cb)`` connections). Connection c of a neuron adds, per lane
-    l, ``w[c] * hb[row, src[c], l]`` with ``row`` = its ``ff`` for c < its ``cs``, else its
+    l, ``w[c] * hb[row, src[c] / 64, l]`` (``src`` holds byte offsets in a history row,
+    :mod:`evbots.networks.packed`) with ``row`` = its ``ff`` for c < its ``cs``, else its
     ``fb`` (``hb``: one history block (D, max_neurons + 1, LANES), C-contiguous; rows are
     given as indices so that no array views, with their reference counting, are made per
     neuron). Returns a's sums
@@ -105,11 +110,11 @@ def _lane_pair(width):
 
     The two sums are independent chains (twice the adds in flight), and each is still
     summed connection by connection, left to right. Written in LLVM IR with ``<width x
-    double>`` values: per connection a vector load of ``row[src[c], 0:width]``, a multiply
-    by the broadcast weight and an add, exactly the per-lane IEEE operations of the scalar
-    ``acc += w * h`` (no fastmath, no contraction to fma), so every lane is bit for bit the
-    scalar sum. (Numba leaves LLVM's SLP vectorizer off, so scalar accumulators stay
-    scalar code; this writes the vector code directly.)
+    double>`` values: per connection a vector load of the source's ``width`` lanes of its
+    row, a multiply by the broadcast weight and an add, exactly the per-lane IEEE
+    operations of the scalar ``acc += w * h`` (no fastmath, no contraction to fma), so
+    every lane is bit for bit the scalar sum. (Numba leaves LLVM's SLP vectorizer off, so
+    scalar accumulators stay scalar code; this writes the vector code directly.)
     """
 
     @intrinsic
@@ -147,13 +152,11 @@ def _lane_pair(width):
                 acc0 = builder.insert_element(acc0, x, ir.Constant(i32, k))
             acc_a = cgutils.alloca_once_value(builder, acc0)
             acc_b = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
-            # a row of a block is LANES contiguous float64 (C layout, last axis LANES)
-            row_shift = ir.Constant(i64, (LANES * 8).bit_length() - 1)
 
             def term(c, rows_p):
                 j = builder.zext(builder.load(builder.gep(asrc.data, [c], inbounds=True)), i64)
                 x = builder.load(builder.gep(aw.data, [c], inbounds=True))
-                row = builder.gep(rows_p, [builder.shl(j, row_shift)], inbounds=True)
+                row = builder.gep(rows_p, [j], inbounds=True)  # j: the byte offset
                 h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
                 xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
                                             ir.Constant(i32, 0))
@@ -296,10 +299,10 @@ def step_network(
             for l in range(W):
                 racc = 0.0
                 for c in range(c0, cs):
-                    d = conn_w[c] - hb[ff, conn_src[c], l]
+                    d = conn_w[c] - hb[ff, conn_src[c] >> _ROW_SHIFT, l]
                     racc += d * d
                 for c in range(cs, c1):
-                    d = conn_w[c] - hb[fb, conn_src[c], l]
+                    d = conn_w[c] - hb[fb, conn_src[c] >> _ROW_SHIFT, l]
                     racc += d * d
                 hb[p, n, l] = math.exp(-racc)
             if n + 1 < N:  # the next neuron starts afresh
@@ -320,7 +323,7 @@ def step_network(
             csb = conn_split[g + 1]
             mb = conn_ptr[g + 2]
             # feedforward sources are ascending and < n + 1: n, if there, is the last
-            if taub == 0 and csb > cb and conn_src[csb - 1] == n:
+            if taub == 0 and csb > cb and conn_src[csb - 1] == n * ROW_BYTES:
                 mb = csb - 1
         if W == LANES:
             res = _pair8(hb, ff, fb, pos, cs, c1, acc, ffb, fbb, cb, csb, mb, conn_src, conn_w)

@@ -17,9 +17,12 @@ array               shape / dtype   meaning
                                     ``conn_ptr[g] .. conn_ptr[g+1]-1`` (empty for inputs)
 ``conn_split``      (G,) int64      first entry of g that is feedback (source >= n);
                                     entries before it are feedforward
-``conn_src``        (C,) uint16     *local* source index j (ascending within a neuron;
-                    (uint32 if      unsigned, so indexing needs no negative-index check;
-                    N > 65536)      2 bytes: less memory traffic per connection)
+``conn_src``        (C,) uint16     the *local* source j as the byte offset ``64 * j`` of
+                    (uint32 if      its LANES activations in a history row (ascending
+                    N > 1023)       within a neuron; unsigned, so indexing needs no
+                                    negative-index check; an offset saves the kernels'
+                                    inner loop a shift per connection; 2 bytes: less
+                                    memory traffic per connection)
 ``conn_w``          (C,) float64    weight of j -> n
 ``out_idx``         (P, 2) int64    local indices of the left and right output neurons
 ``n_neurons``       (P,) int64      N_i
@@ -206,7 +209,8 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
         bias=np.concatenate([net.weights[:, -1] for net in networks]),
         conn_ptr=conn_ptr,
         conn_split=conn_ptr[:-1] + np.concatenate(splits).astype(np.int64),
-        conn_src=np.concatenate(srcs).astype(np.uint16 if sizes.max() <= 2**16 else np.uint32),
+        conn_src=(np.concatenate(srcs).astype(np.int64) * 64).astype(
+            np.uint16 if (sizes.max() + 1) * 64 <= 2**16 else np.uint32),
         conn_w=np.concatenate(ws).astype(np.float64),
         out_idx=np.stack([net.outputs for net in networks]).astype(np.int64),
         n_neurons=sizes,
