@@ -5,14 +5,14 @@ against these before anything is allocated, so a small file or a typo cannot ask
 gigabytes. Each limit is far above what the dissertation's experiments use (population
 40, 220-step training games, 400-step and 240-game evaluations, 1 tournament a
 generation). File limits live beside their readers: :data:`evbots.networks.files.
-MAX_FILE_BYTES`, ``MAX_NETWORKS``, ``MAX_DENSE_CELLS`` and
-:data:`evbots.worlds.format.MAX_WORLD_BYTES`, ``MAX_WORLD_CELLS``.
+MAX_FILE_BYTES`, ``MAX_DENSE_CELLS`` and :data:`evbots.worlds.format.MAX_WORLD_BYTES`,
+``MAX_WORLD_CELLS``; :data:`MAX_NETWORKS` is here, for the command line's ``--count``.
 """
 
 from __future__ import annotations
 
 __all__ = ["MAX_NEURONS", "MAX_SEED", "MAX_POPULATION", "MAX_GENERATIONS", "MAX_STEPS", "MAX_PAIRS",
-           "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS"]
+           "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS", "MAX_NETWORKS"]
 
 #: Largest network (neurons) a network file may hold, and so a run may grow.
 MAX_NEURONS = 4096
@@ -32,3 +32,5 @@ MAX_TOURNAMENTS = 1000
 MAX_WINDOW = MAX_GENERATIONS
 #: Neurons of a network that are not internal: 150 inputs and 2 outputs (4.5).
 NETWORK_INPUTS_AND_OUTPUTS = 152
+#: Most networks one population file may hold (:mod:`evbots.networks.files`).
+MAX_NETWORKS = 10_000

@@ -1,4 +1,11 @@
-"""Turning user-facing errors into one line on stderr and exit status 2."""
+"""Turning user-facing errors into one line on stderr and exit status 2.
+
+User errors are registered by the dotted name of their class (``"evbots.worlds.format:
+WorldError"``), so that building the command line imports none of the modules that
+define them (NumPy, Numba, SciPy): an exception is one of them exactly when its class, or
+a base class, has a registered name. Usage errors of the command line itself (an unknown
+option, ``--seeds 0``, ``--games abc``) are one line too (:func:`usage_error_line`).
+"""
 
 from __future__ import annotations
 
@@ -8,17 +15,28 @@ import functools
 from collections.abc import Callable, Iterator
 from typing import Any
 
-import click
 import typer
+from typer._click.exceptions import ClickException  # typer 0.29 vendors click
+from typer.core import TyperGroup
 
-#: Exceptions whose message is meant for the user (bad input: files, fields, values).
-USER_ERRORS: tuple[type[BaseException], ...] = ()
+#: Names (``module:QualName``) of the exception classes whose message is meant for the
+#: user (bad input: files, fields, values).
+USER_ERROR_NAMES: set[str] = set()
 
 
-def register_user_error(*types: type[BaseException]) -> None:
-    """Declare exception types whose message is a complete one-line user message."""
-    global USER_ERRORS
-    USER_ERRORS = USER_ERRORS + tuple(t for t in types if t not in USER_ERRORS)
+def _name(cls: type) -> str:
+    return f"{cls.__module__}:{cls.__qualname__}"
+
+
+def register_user_error(*types: type[BaseException] | str) -> None:
+    """Declare exception classes (or their ``module:QualName`` names, which imports
+    nothing) whose message is a complete one-line user message."""
+    USER_ERROR_NAMES.update(t if isinstance(t, str) else _name(t) for t in types)
+
+
+def is_user_error(exc: BaseException) -> bool:
+    """Whether ``exc`` is an instance of a registered user error (or of a subclass)."""
+    return any(_name(cls) in USER_ERROR_NAMES for cls in type(exc).__mro__)
 
 
 def fail(message: str) -> typer.Exit:
@@ -40,7 +58,9 @@ def user_errors() -> Iterator[None]:
     """Context that maps registered user errors to one stderr line and exit 2."""
     try:
         yield
-    except USER_ERRORS as exc:  # type: ignore[misc]
+    except Exception as exc:
+        if not is_user_error(exc):
+            raise
         raise fail(str(exc)) from None
 
 
@@ -50,7 +70,7 @@ def _one_line(exc: BaseException) -> str | None:
     for a bug (which keeps its traceback)."""
     import sqlite3
 
-    if isinstance(exc, USER_ERRORS):
+    if is_user_error(exc):
         return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
     if isinstance(exc, OSError):
         where = exc.filename if exc.filename is not None else ""
@@ -80,7 +100,7 @@ def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
             return fn(*args, **kwargs)
-        except (typer.Exit, typer.Abort, click.exceptions.ClickException):
+        except (typer.Exit, typer.Abort, ClickException):
             raise
         except KeyboardInterrupt:
             typer.echo("interrupted", err=True)
@@ -105,3 +125,78 @@ def guard_app(app: typer.Typer) -> typer.Typer:
         if group.typer_instance is not None:
             guard_app(group.typer_instance)
     return app
+
+
+def usage_error_line(exc: ClickException) -> str:
+    """One line for a usage error of the command line: the option (or argument) and the
+    value it was given, what is wrong, and where the help is.
+
+    ``--seeds 0`` gives ``--seeds 0: input should be greater than or equal to 1 (evbots
+    reproduce --help)``; an unknown option or command, a missing option and the like keep
+    click's own message, on one line.
+    """
+    from typer._click.exceptions import BadParameter
+
+    ctx = getattr(exc, "ctx", None)
+    where = f" ({ctx.command_path} --help)" if ctx is not None else ""
+    param = getattr(exc, "param", None)
+    if isinstance(exc, BadParameter) and param is not None and type(exc) is BadParameter:
+        name = next((o for o in param.opts if o.startswith("--")), None) or \
+            (param.opts[0] if param.opts else param.name or "value")
+        cause = exc.__cause__
+        errors = cause.errors() if hasattr(cause, "errors") else None
+        if errors:
+            value, what = errors[0].get("input"), str(errors[0]["msg"])
+            if what[:1].isupper():
+                what = what[0].lower() + what[1:]
+            shown = "" if value is None else f" {value!r}" if isinstance(value, str) and (
+                not value or any(c.isspace() for c in value)) else f" {value}"
+            return f"{name}{shown}: {what}{where}"
+        return f"{name}: {exc.message}{where}"
+    text = " ".join(line.strip() for line in exc.format_message().splitlines() if line.strip())
+    return f"{text}{where}"
+
+
+def _plain_flags(command: Any) -> None:
+    """Boolean flags take no value: show them in help as ``--json``, not ``--json <bool>``
+    (typer 0.29's rich help prints every option's type)."""
+    for param in getattr(command, "params", ()):
+        if getattr(param, "is_flag", False) and param.metavar is None:
+            param.metavar = ""
+    if not getattr(command, "_plain_help_flag", False):
+        help_option = command.get_help_option
+
+        def plain_help_option(ctx: Any) -> Any:
+            opt = help_option(ctx)
+            if opt is not None and opt.metavar is None:
+                opt.metavar = ""
+            return opt
+
+        command.get_help_option = plain_help_option
+        command._plain_help_flag = True
+    for sub in getattr(command, "commands", {}).values():
+        _plain_flags(sub)
+
+
+class OneLineErrorsGroup(TyperGroup):
+    """The root group of ``evbots``: usage errors (a bad or missing option or value, an
+    unknown command) are one line on stderr and exit 2, like every other user error
+    (:func:`usage_error_line`), not typer's boxed panel; flags show no ``<bool>``."""
+
+    def main(self, args: Any = None, prog_name: str | None = None,
+             complete_var: str | None = None, standalone_mode: bool = True,
+             **extra: Any) -> Any:
+        import sys
+
+        _plain_flags(self)
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except ClickException as exc:
+            typer.echo(f"error: {usage_error_line(exc)}", err=True)
+            sys.exit(exc.exit_code)
+        except typer.Abort:
+            typer.echo("aborted", err=True)
+            sys.exit(1)
+        sys.exit(rv if isinstance(rv, int) else 0)

@@ -19,9 +19,6 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, user_errors
-from evbots.evolution.config import ConfigError, config_from_dict, load_config
-from evbots.evolution.config import preset as _preset
-from evbots.evolution.run import RunError
 
 __all__ = ["evolve", "resume", "runs_show", "runs_export", "runs_app", "SHOW_COLUMNS"]
 
@@ -56,6 +53,9 @@ def evolve(
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Evolve a population (docs/evolution.md): writes config.json, run.sqlite, checkpoints."""
+    from evbots.evolution.config import ConfigError, config_from_dict, load_config
+    from evbots.evolution.config import preset as _preset
+    from evbots.evolution.run import RunError
     from evbots.evolution.run import evolve as run_evolve
 
     try:
@@ -84,6 +84,8 @@ def resume(
         "checkpoint's, delete them and replay them (refused without this flag)."),
 ) -> None:
     """Continue a run from its last checkpoint, exactly as if it had never stopped."""
+    from evbots.evolution.config import ConfigError
+    from evbots.evolution.run import RunError
     from evbots.evolution.run import resume as run_resume
 
     try:
@@ -109,7 +111,7 @@ def _interrupted(run_dir: Path) -> typer.Exit:
 
 
 def _generation_records(run_dir: Path) -> list[dict]:
-    from evbots.evolution.run import load_run_config
+    from evbots.evolution.run import RunError, load_run_config
     from evbots.evolution.rundb import DB_NAME, RunDB
 
     load_run_config(run_dir)
@@ -128,10 +130,8 @@ def runs_show(
                                     help="Only the last N generations."),
 ) -> None:
     """Show a run's per-generation records (docs/evolution.md, "Runs")."""
-    try:
+    with user_errors():
         records = _generation_records(run_dir)
-    except (ConfigError, RunError) as exc:
-        raise fail(str(exc)) from None
     if last is not None:
         records = records[-last:]
     if json_out:
@@ -169,10 +169,8 @@ def runs_export(
         raise fail("give --csv FILE (or --parquet FILE)")
     refuse_existing(csv_out, force, "--csv")
     refuse_existing(parquet_out, force, "--parquet")
-    try:
+    with user_errors():
         records = _generation_records(run_dir)
-    except (ConfigError, RunError) as exc:
-        raise fail(str(exc)) from None
     for rec in records:
         rec["mutations"] = json.dumps(rec["mutations"], sort_keys=True)
     columns = list(records[0]) if records else list(SHOW_COLUMNS)

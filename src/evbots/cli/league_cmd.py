@@ -9,9 +9,8 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, register_user_error, user_errors
-from evbots.league.db import LeagueError
 
-register_user_error(LeagueError)
+register_user_error("evbots.league.db:LeagueError")
 
 app = typer.Typer(help="A rating league: every controller on one OpenSkill scale.",
                   no_args_is_help=True)

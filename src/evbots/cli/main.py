@@ -43,26 +43,22 @@ from evbots.cli import (  # noqa: E402
     vision_cmd,
     world_cmd,
 )
-from evbots.cli.errors import guard_app, register_user_error  # noqa: E402
-from evbots.controllers.errors import ControllerError  # noqa: E402
-from evbots.evolution.config import ConfigError  # noqa: E402
-from evbots.evolution.lock import LockError  # noqa: E402
-from evbots.evolution.run import RunError  # noqa: E402
-from evbots.evolution.rundb import RunDBError  # noqa: E402
-from evbots.experiments.demonstrations import DemoError  # noqa: E402
-from evbots.networks.genome import NetworkError  # noqa: E402
-from evbots.simulation.scene import SceneError  # noqa: E402
-from evbots.studies.design import DesignError  # noqa: E402
-from evbots.studies.executors import ExecutorError  # noqa: E402
-from evbots.studies.run import StudyError  # noqa: E402
-from evbots.worlds import PlacementError, WorldError  # noqa: E402
+from evbots.cli.errors import OneLineErrorsGroup, guard_app, register_user_error  # noqa: E402
 
-register_user_error(WorldError, PlacementError, ControllerError, RunError, ConfigError,
-                    NetworkError, SceneError, LockError, RunDBError, DemoError, DesignError,
-                    StudyError, ExecutorError)
+# By name, so that building the command line imports none of their modules (NumPy, Numba,
+# SciPy): ``evbots --help`` stays well under a second (docs/limits.md)
+register_user_error(
+    "evbots.worlds.format:WorldError", "evbots.worlds.placement:PlacementError",
+    "evbots.controllers.errors:ControllerError", "evbots.evolution.run:RunError",
+    "evbots.evolution.config:ConfigError", "evbots.networks.genome:NetworkError",
+    "evbots.simulation.scene:SceneError", "evbots.evolution.lock:LockError",
+    "evbots.evolution.rundb:RunDBError", "evbots.experiments.demonstrations:DemoError",
+    "evbots.studies.design:DesignError", "evbots.studies.run:StudyError",
+    "evbots.studies.executors:ExecutorError", "evbots.league.db:LeagueError")
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
-                  no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
+                  no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False,
+                  cls=OneLineErrorsGroup)
 app.command("worlds")(world_cmd.worlds)
 app.add_typer(world_cmd.app, name="world")
 app.command("sense")(sense_cmd.sense)

@@ -8,14 +8,15 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
 import typer
 
 from evbots.cli.errors import refuse_existing
-from evbots.limits import MAX_SEED
-from evbots.networks.files import MAX_NETWORKS
-from evbots.networks.genome import Network, NetworkError
+from evbots.limits import MAX_NETWORKS, MAX_SEED
+
+if TYPE_CHECKING:
+    from evbots.networks.genome import Network
 
 app = typer.Typer(
     help="Evolvable neural networks: new (Table 5.2), info, draw (4.5.2), convert.",
@@ -30,6 +31,7 @@ def _fail(message: str) -> typer.Exit:
 
 def _load(path: Path, index: int) -> tuple[Network, int]:
     from evbots.networks.files import load_networks
+    from evbots.networks.genome import NetworkError
 
     try:
         nets = load_networks(path)
@@ -55,7 +57,10 @@ def new(
     force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
 ) -> None:
     """Write initial networks of Table 5.2 (0.6 feedforward, 0.2 feedback, U(-1, 1))."""
+    import numpy as np
+
     from evbots.networks.files import save_networks
+    from evbots.networks.genome import NetworkError
     from evbots.networks.initial import initial_network
 
     refuse_existing(out, force)
@@ -118,6 +123,7 @@ def convert(
 ) -> None:
     """Convert between the binary population and the JSON controller formats."""
     from evbots.networks.files import load_networks, save_networks
+    from evbots.networks.genome import NetworkError
 
     refuse_existing(out, force)
 

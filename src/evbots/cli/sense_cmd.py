@@ -19,7 +19,6 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
 import typer
 
 from evbots.cli.errors import fail
@@ -57,6 +56,8 @@ def sense(scene: Path = typer.Argument(..., help="Scene JSON file."),
     if json_out:
         typer.echo(json.dumps(obs.to_json()))
     elif png is None:
+        import numpy as np
+
         r = sc.robots[sc.observer]
         typer.echo(f"observer robots[{sc.observer}] ({TEAMS[r.team]}) at ({r.x:g}, {r.y:g}),"
                    f" heading {np.degrees(r.heading):g} deg, world {sc.world.name!r}")
@@ -73,6 +74,7 @@ def sense(scene: Path = typer.Argument(..., help="Scene JSON file."),
 def draw_scene(scene: Scene, obs: SceneObservation, path: Path) -> None:
     """Draw ``scene`` with the observer's sensor fan (Fig 4.4b) to a PNG."""
     import matplotlib.pyplot as plt
+    import numpy as np
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
 

@@ -6,17 +6,19 @@ import json
 from pathlib import Path
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
 from evbots.cli.errors import user_errors
-from evbots.worlds import BUILTIN_WORLDS, builtin_description, load_world
 
 app = typer.Typer(help="Inspect worlds.", no_args_is_help=True)
 
 
 def worlds() -> None:
     """List the built-in worlds with their sizes."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from evbots.worlds import BUILTIN_WORLDS, builtin_description, load_world
+
     table = Table(title="built-in worlds (cell size 1 in)")
     for col in ("name", "width (in)", "height (in)", "free %", "description"):
         table.add_column(col)
@@ -33,6 +35,8 @@ def show(world: str = typer.Argument(..., help="A built-in world name or a world
          png: Path | None = typer.Option(None, "--png", help="Draw the world to this PNG."),
          json_out: bool = typer.Option(False, "--json", help="Print the world as JSON.")) -> None:
     """Draw a world (--png) or print it as JSON (--json)."""
+    from evbots.worlds import load_world
+
     with user_errors():
         w = load_world(world)
     if png is not None:

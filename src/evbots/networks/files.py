@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from evbots.fileio import FileTooLarge, atomic_write, read_bounded
+from evbots.limits import MAX_NETWORKS as _MAX_NETWORKS
 from evbots.limits import MAX_NEURONS  # largest network a file may hold
 from evbots.networks.genome import (
     INPUT,
@@ -65,8 +66,9 @@ MAGIC = b"EVBOTS-NETPOP"
 VERSION = 1
 #: Largest network file read (bytes); a population of 40 initial networks is ~3 MB.
 MAX_FILE_BYTES = 256 * 1024 * 1024
-#: Most networks one population file may hold.
-MAX_NETWORKS = 10_000
+#: Most networks one population file may hold (defined in :mod:`evbots.limits`, which the
+#: command line reads without importing NumPy).
+MAX_NETWORKS = _MAX_NETWORKS
 #: Most weight-matrix cells (sum of N x (N + 1) over the networks) one file may ask for:
 #: the loader builds each network's dense matrices (9 bytes a cell), so this bounds its
 #: memory at about 1.2 GB whatever the file claims (docs/limits.md).

@@ -100,9 +100,9 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @app.exception_handler(Exception)
     async def _other(request: Request, exc: Exception) -> JSONResponse:
-        from evbots.cli.errors import USER_ERRORS
+        from evbots.cli.errors import is_user_error
 
-        if isinstance(exc, USER_ERRORS):
+        if is_user_error(exc):
             return _error(400, str(exc))
         return _error(500, f"internal error: {type(exc).__name__}")
 
