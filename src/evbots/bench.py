@@ -322,8 +322,13 @@ SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_gene
             "envs": bench_envs}
 
 
-def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:
-    """Run the chosen sections; report threads, load, peak memory and warnings too."""
+def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
+              progress: Any = None) -> dict[str, Any]:
+    """Run the chosen sections; report threads, load, peak memory and warnings too.
+
+    ``progress(sections_done, sections, name)`` is called before each section (``name``
+    is the one starting) and once at the end (``name`` empty).
+    """
     import os
 
     from evbots.bench_parts import load_warning
@@ -331,10 +336,14 @@ def run_bench(sections: tuple[str, ...] = tuple(SECTIONS)) -> dict[str, Any]:
     out: dict[str, Any] = {}
     load = os.getloadavg()
     compile_total = 0.0
-    for name in sections:
+    for k, name in enumerate(sections):
+        if progress is not None:
+            progress(k, len(sections), name)
         res = SECTIONS[name]()
         compile_total += float(res.get("compile_s", 0.0))
         out[name] = res
+    if progress is not None:
+        progress(len(sections), len(sections), "")
     out["compile_s"] = compile_total
     out["threads"] = numba.get_num_threads()
     out["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

@@ -7,10 +7,12 @@ import json
 import typer
 
 from evbots.cli.errors import fail
+from evbots.cli.progress import progress_bar
 
 
 def bench(
     json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
     only: str = typer.Option("", "--only",
                              help="Comma-separated sections (sim, network, generation, "
                                   "evaluation, study, league, envs); default all."),
@@ -23,7 +25,8 @@ def bench(
     unknown = [s for s in sections if s not in SECTIONS]
     if unknown:
         raise fail(f"--only: unknown section {unknown[0]!r} (known: {', '.join(SECTIONS)})")
-    report = run_bench(sections)
+    with progress_bar("bench", "sections", enabled=not (json_out or quiet)) as bar:
+        report = run_bench(sections, progress=lambda done, n, name: bar(done, n, now=name))
     for warning in report["warnings"] if json_out else ():
         typer.echo(f"warning: {warning}", err=True)
     if json_out:

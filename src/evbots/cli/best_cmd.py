@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, refuse_existing, user_errors
+from evbots.cli.progress import progress_bar
 from evbots.limits import MAX_PAIRS, MAX_STEPS, MAX_TOURNAMENTS
 
 
@@ -21,6 +22,7 @@ def best(
                                     help="Intra-population tournaments in test3."),
     json_out: bool = typer.Option(False, "--json", help="Print the selection as JSON."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Pick the best individual by 30 intra-population tournaments in test3 (seed 31415)."""
     from evbots.evaluation.best import best_of_run
@@ -29,8 +31,10 @@ def best(
     if not (run_dir / "config.json").is_file():
         raise fail(f"{run_dir}: not a run directory (no config.json)")
     refuse_existing(out, force)
-    with user_errors():
-        gen, genome, sel = best_of_run(run_dir, generation, tournaments=tournaments)
+    with user_errors(), progress_bar("best: intra-population tournaments in test3",
+                                     "tournaments", enabled=not (json_out or quiet)) as report:
+        gen, genome, sel = best_of_run(run_dir, generation, tournaments=tournaments,
+                                       progress=report)
     path = out or run_dir / "best" / f"best_{gen:04d}.evb"
     path.parent.mkdir(parents=True, exist_ok=True)
     save_networks(path, [genome])
@@ -53,6 +57,7 @@ def sweep(
     tournaments: int = typer.Option(30, "--tournaments", min=1, max=MAX_TOURNAMENTS,
                                     help="Best-selection tournaments per generation."),
     json_out: bool = typer.Option(False, "--json", help="Print the sweep as JSON."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Fig 6.3 (best of generations 50, 150, ... against kb in the test worlds) and Fig 6.4
     (final best against earlier bests in test3); writes RUN/sweep/*.json."""
@@ -60,9 +65,10 @@ def sweep(
 
     if not (run_dir / "config.json").is_file():
         raise fail(f"{run_dir}: not a run directory (no config.json)")
-    with user_errors():
+    with user_errors(), progress_bar("sweep: best selections, then Fig 6.3-6.4 games",
+                                     "games", enabled=not (json_out or quiet)) as report:
         result = sweep_run(run_dir, against=against, pairs=pairs, max_steps=max_steps,
                            best_tournaments=tournaments,
-                           log=None if json_out else typer.echo)
+                           log=None if json_out else typer.echo, progress=report)
     if json_out:
         typer.echo(json.dumps(result))

@@ -13,6 +13,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, user_errors
+from evbots.cli.progress import progress_bar
 from evbots.limits import MAX_POPULATION, MAX_SEED
 
 __all__ = ["imitate", "wander"]
@@ -39,6 +40,7 @@ def imitate(
                                       "of the wanderer's record; writes OUT/trained.json."),
     hidden: int = typer.Option(8, "--hidden", min=1, max=200,
                                help="Hidden neurons of the perceptron (with --demos)."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Imitation learning with laser range finders (dissertation 3.1, Fig 3.4).
 
@@ -56,8 +58,10 @@ def imitate(
         if not demos.is_dir():
             raise fail(f"--demos {demos}: no such folder")
         _check_out(out)
-        with user_errors():
-            summary = imitate_demos(demos, out, seed=seed, epochs=epochs, n_hidden=hidden)
+        with user_errors(), progress_bar("imitate: training on the demonstrations",
+                                         "epochs", enabled=not (json_out or quiet)) as bar:
+            summary = imitate_demos(demos, out, seed=seed, epochs=epochs, n_hidden=hidden,
+                                    progress=bar)
         if json_out:
             typer.echo(json.dumps(summary))
             return
@@ -73,8 +77,8 @@ def imitate(
     except ValueError as e:
         raise fail(str(e)) from None
     _check_out(out)
-    with user_errors():
-        summary = run_imitation(config, out)
+    with user_errors(), progress_bar("imitate", "", enabled=not (json_out or quiet)) as bar:
+        summary = run_imitation(config, out, progress=bar)
     if json_out:
         typer.echo(json.dumps(summary))
         return

@@ -59,10 +59,10 @@ def evaluate(
 
         ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
         ctrl_obj, against_obj = ctrl_spec.resolve(), against_spec.resolve()
-        with progress_bar(len(names), f"{2 * pairs} games per world",
-                          enabled=not quiet) as advance:
+        with progress_bar(f"evaluate: {2 * pairs} games in each of {', '.join(names)}",
+                          "games", enabled=not (quiet or json_out)) as bar:
             report = run_evaluation(ctrl_obj, against_obj, worlds=names, pairs=pairs,
-                                    seed=seed, max_steps=max_steps, progress=advance)
+                                    seed=seed, max_steps=max_steps, progress=bar)
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:
         raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
     if json_out:

@@ -9,7 +9,9 @@ from ``default_rng(seed)`` (seed 31415) and the random-opponent form of disserta
 individual plays its reciprocal pair against an opponent drawn for every game, other than
 itself) from the same generator; game ``j`` of tournament ``t`` has the seed
 ``SeedSequence([seed, BEST_PURPOSE, t, j])``. All the games of all tournaments are played
-in one call of the batched engine, with the evaluation time limit (400 steps).
+in one call of the batched engine, with the evaluation time limit (400 steps); given a
+``progress`` callback, in a few consecutive batches of whole tournaments, reported as they
+finish (the same games, so the same winner).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.evaluation.tournament import Progress, progress_batches
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
 from evbots.worlds import load_world, random_placement
@@ -46,8 +49,12 @@ def _game_seeds(seed: int, t: int, n: int) -> np.ndarray:
 
 def select_best(population: list[Any], tournaments: int = BEST_TOURNAMENTS,
                 seed: int = BEST_SEED, world: str = BEST_WORLD,
-                max_steps: int = 400) -> BestSelection:
-    """Pick the best individual by intra-population tournaments (6.1)."""
+                max_steps: int = 400, progress: Progress | None = None) -> BestSelection:
+    """Pick the best individual by intra-population tournaments (6.1).
+
+    ``progress(tournaments_done, tournaments)`` is called as batches of tournaments
+    finish (module docstring).
+    """
     p = len(population)
     if p < 2:
         raise ValueError("best selection needs at least 2 individuals")
@@ -65,11 +72,18 @@ def select_best(population: list[Any], tournaments: int = BEST_TOURNAMENTS,
         seeds.append(_game_seeds(seed, t, n))
         focal.append(tour.focal)
         team.append(tour.focal_team)
-    out = play_matches(w, np.concatenate(robots), np.concatenate(goals), population,
-                       np.concatenate(red), np.concatenate(green), max_steps,
-                       np.concatenate(seeds))
+    batches = [slice(0, tournaments)] if progress is None else \
+        progress_batches(tournaments, per_item=2 * p)
+    winners = []
+    for b in batches:
+        out = play_matches(w, np.concatenate(robots[b]), np.concatenate(goals[b]), population,
+                           np.concatenate(red[b]), np.concatenate(green[b]), max_steps,
+                           np.concatenate(seeds[b]))
+        winners.append(out.results.winner)
+        if progress is not None:
+            progress(b.stop, tournaments)
     focal_all = np.concatenate(focal)
-    won = out.results.winner == np.concatenate(team).astype(np.int8)
+    won = np.concatenate(winners) == np.concatenate(team).astype(np.int8)
     wins = np.bincount(focal_all[won], minlength=p)
     return BestSelection(index=int(np.argmax(wins)), wins=wins,
                          games_per_individual=2 * tournaments)

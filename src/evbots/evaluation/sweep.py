@@ -19,7 +19,7 @@ from typing import Any
 
 from evbots.evaluation.best import best_of_run, run_generations
 from evbots.evaluation.stats import outcome_record
-from evbots.evaluation.tournament import DEFAULT_WORLDS, evaluate, play_focal
+from evbots.evaluation.tournament import DEFAULT_WORLDS, Progress, evaluate, play_focal
 from evbots.networks.files import save_networks
 from evbots.worlds import load_world
 
@@ -37,8 +37,11 @@ def sweep_generations(available: list[int], start: int = 50, step: int = 100) ->
 def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] = DEFAULT_WORLDS,
               pairs: int = 120, seed: int = 1, max_steps: int = 400,
               best_tournaments: int = 30, start: int = 50, step: int = 100,
-              log: Any = None) -> dict[str, Any]:
+              log: Any = None, progress: Progress | None = None) -> dict[str, Any]:
     """Run Fig 6.3 and Fig 6.4 for a run directory and write their JSON.
+
+    ``progress(games_done, games)`` counts every game of the sweep as it is played: the
+    best selections' tournament games, then the evaluation games of Fig 6.3 and 6.4.
 
     Returns:
         ``{"fig6_3": {"against", "generations", "worlds": {world: [record per gen]}},
@@ -52,10 +55,29 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
         from evbots.evolution.run import RunError
 
         raise RunError(f"{run_dir}: no population to sweep")
+    from evbots.evolution.run import load_run_config
+
+    # games: 2P per best-selection tournament (5.3.2), 2 x pairs per evaluation world
+    per_tournament = 2 * load_run_config(run_dir).population_size
+    total = len(gens) * (best_tournaments * per_tournament + 2 * pairs * len(worlds)) \
+        + (len(gens) - 1) * 2 * pairs
+    done = [0]
+
+    def part(scale: int = 1) -> Progress | None:
+        """A callback for one piece of the sweep, counted on from what is done."""
+        if progress is None:
+            return None
+        base = done[0]
+
+        def report(k: int, _n: int) -> None:
+            done[0] = base + k * scale
+            progress(done[0], total)
+        return report
+
     bests: dict[int, Any] = {}
     for g in gens:
         _, genome, sel = best_of_run(run_dir, g, tournaments=best_tournaments,
-                                     max_steps=max_steps)
+                                     max_steps=max_steps, progress=part(per_tournament))
         bests[g] = genome
         save_networks(out / f"best_{g:04d}.evb", [genome])
         if log:
@@ -65,7 +87,7 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
                              "worlds": {w: [] for w in worlds}}
     for g in gens:
         rep = evaluate(bests[g], against=against, worlds=worlds, pairs=pairs, seed=seed,
-                       max_steps=max_steps)
+                       max_steps=max_steps, progress=part())
         for w in worlds:
             fig63["worlds"][w].append(rep["worlds"][w])
         if log:
@@ -77,7 +99,8 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
                              "generations": earlier, "records": []}
     world = load_world("test3")
     for g in earlier:
-        outcomes = play_focal([bests[final]], bests[g], world, "test3", pairs, seed, max_steps)
+        outcomes = play_focal([bests[final]], bests[g], world, "test3", pairs, seed, max_steps,
+                              progress=part())
         fig64["records"].append(outcome_record(outcomes[0]))
     (out / "fig6_3.json").write_text(json.dumps(fig63, indent=1))
     (out / "fig6_4.json").write_text(json.dumps(fig64, indent=1))

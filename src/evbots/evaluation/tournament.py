@@ -15,6 +15,10 @@ only on (seed, world, j), never on the other games or the worlds' order.
 All games of a world are played in one call of the batched engine
 (:func:`evbots.game.engine.play_matches`); :func:`play_focal` plays many focal controllers
 against one opponent in one call (e.g. the 40 networks of a population against ``kb``).
+Given a ``progress`` callback, the same games are played in a few consecutive batches
+(:func:`progress_batches`) and each batch is reported as it finishes; a game's outcome
+does not depend on the batch it is played in (the engine's results do not depend on the
+batch size), so the outcomes are identical.
 """
 
 from __future__ import annotations
@@ -29,7 +33,14 @@ from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.game.types import GameOptions
 
 __all__ = ["EVAL_PURPOSE", "DEFAULT_WORLDS", "evaluation_placements", "evaluation_seeds",
-           "play_focal", "evaluate", "resolve"]
+           "play_focal", "evaluate", "resolve", "progress_batches", "Progress"]
+
+#: ``progress(done, total)``: ``done`` of ``total`` units of work (games, tournaments) done.
+Progress = Callable[[int, int], None]
+#: Batches a reported piece of work is cut into (the bar's steps), and the fewest games a
+#: batch holds (smaller batches would waste the vectorised engine).
+PROGRESS_BATCHES = 8
+PROGRESS_MIN_GAMES = 60
 
 #: Purpose key of evaluation-game seeds (distinct from the run's purposes, 1-6).
 EVAL_PURPOSE = 10
@@ -65,10 +76,22 @@ def evaluation_seeds(world_name: str, n_games: int, seed: int) -> np.ndarray:
                     dtype=np.uint64)
 
 
+def progress_batches(n: int, per_item: int = 1) -> list[slice]:
+    """Consecutive slices of ``range(n)`` items of ``per_item`` games each: about
+    :data:`PROGRESS_BATCHES` of them, none under :data:`PROGRESS_MIN_GAMES` games
+    (but the last)."""
+    size = max(-(-n // PROGRESS_BATCHES), -(-PROGRESS_MIN_GAMES // max(per_item, 1)), 1)
+    return [slice(a, min(a + size, n)) for a in range(0, n, size)]
+
+
 def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
                pairs: int = 120, seed: int = 1, max_steps: int = 400,
-               options: GameOptions | None = None) -> np.ndarray:
+               options: GameOptions | None = None,
+               progress: Progress | None = None) -> np.ndarray:
     """Every focal controller's tournament against ``opponent`` in one world.
+
+    ``progress(games_done, games)`` is called as batches of games finish (module
+    docstring); without it all games are played in one batch.
 
     Returns:
         int8 ``(len(focal), 2 * pairs)``: outcome of each game from the focal side,
@@ -97,10 +120,17 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
     for k in range(f):
         red[k] = np.where(focal_red, k + 1, 0)
         green[k] = np.where(focal_red, 0, k + 1)
-    out = play_matches(world, np.tile(robots[idx], (f, 1, 1)), np.tile(goals[idx], (f, 1, 1)),
-                       controllers, red.reshape(-1), green.reshape(-1), max_steps,
-                       np.tile(game_seeds, f), options=options)
-    winner = out.results.winner.reshape(f, n).astype(np.int64)
+    all_robots, all_goals = np.tile(robots[idx], (f, 1, 1)), np.tile(goals[idx], (f, 1, 1))
+    all_red, all_green, all_seeds = red.reshape(-1), green.reshape(-1), np.tile(game_seeds, f)
+    batches = [slice(0, f * n)] if progress is None else progress_batches(f * n)
+    winners = []
+    for b in batches:
+        out = play_matches(world, all_robots[b], all_goals[b], controllers, all_red[b],
+                           all_green[b], max_steps, all_seeds[b], options=options)
+        winners.append(out.results.winner)
+        if progress is not None:
+            progress(b.stop, f * n)
+    winner = np.concatenate(winners).reshape(f, n).astype(np.int64)
     focal_team = np.where(focal_red, 0, 1)[None, :]
     result = np.where(winner < 0, DRAW, np.where(winner == focal_team, WIN, LOSS))
     return result.astype(np.int8)
@@ -109,7 +139,7 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
 def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
              pairs: int = 120, seed: int = 1, max_steps: int = 400,
              options: GameOptions | None = None,
-             progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+             progress: Progress | None = None) -> dict[str, Any]:
     """The evaluation tournament of docs/evaluation.md: CTRL against ``against`` in each world.
 
     Args:
@@ -119,7 +149,8 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
         pairs: initial positions per world; each is played twice, colours swapped.
         seed: the seed of the positions (and of the game seeds).
         max_steps: the time limit (400 in evaluation, Fig 5.8).
-        progress: called with each world's name once its games are played.
+        progress: ``progress(games_done, games)`` over all worlds, as batches of games
+            finish (the outcomes are the same with or without it).
 
     Returns:
         ``{"worlds": {name: record}}`` with the per-world record of
@@ -142,9 +173,11 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
     opponent, _ = resolve(against)
     loaded = {name: load_world(name) for name in worlds}
     records: dict[str, Any] = {}
-    for name, world in loaded.items():
-        outcomes = play_focal([focal], opponent, world, name, pairs, seed, max_steps, options)
+    total = 2 * pairs * len(loaded)
+    for k, (name, world) in enumerate(loaded.items()):
+        report = None if progress is None else (
+            lambda done, _n, base=2 * pairs * k: progress(base + done, total))
+        outcomes = play_focal([focal], opponent, world, name, pairs, seed, max_steps, options,
+                              progress=report)
         records[name] = outcome_record(outcomes[0])
-        if progress is not None:
-            progress(name)
     return {"worlds": records}

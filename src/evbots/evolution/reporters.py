@@ -176,7 +176,8 @@ class CheckpointReporter(Reporter):
 
 
 class ProgressReporter(Reporter):
-    """A rich progress bar: generation, world, wins (and rolling mean), seconds/generation."""
+    """A rich progress bar: generation, world, wins (and rolling mean), seconds/generation,
+    elapsed time and ETA."""
 
     def __init__(self, console: Any = None) -> None:
         self.console = console
@@ -184,12 +185,20 @@ class ProgressReporter(Reporter):
         self.task: Any = None
 
     def start(self, ctx: RunContext) -> None:
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
 
         self.progress = Progress(
             TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
             TextColumn("{task.fields[world]}"), TextColumn("wins {task.fields[wins]}"),
-            TextColumn("{task.fields[speed]}"), console=self.console, transient=False)
+            TextColumn("{task.fields[speed]}"), TextColumn("elapsed"), TimeElapsedColumn(),
+            TextColumn("ETA"), TimeRemainingColumn(), console=self.console, transient=False)
         self.progress.start()
         self.task = self.progress.add_task(ctx.config.name, total=ctx.target,
                                            completed=ctx.first_generation, world="",

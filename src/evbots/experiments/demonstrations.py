@@ -33,6 +33,7 @@ A game left unfinished has no ``outcome`` line; its steps are still demonstratio
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -124,20 +125,22 @@ def load_demos(folder: str | Path) -> tuple[np.ndarray, np.ndarray, list[Demo]]:
 
 
 def imitate_demos(folder: str | Path, out: str | Path, seed: int = 0, epochs: int = 200,
-                  n_hidden: int = 8) -> dict[str, Any]:
+                  n_hidden: int = 8,
+                  progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     """Train the perceptron of Fig 3.3 on a folder of demonstrations (3.1.3, 7.3.2).
 
     Same search and parameters as :func:`evbots.experiments.imitation.run_imitation`
     (greedy mutation, eq 3.7 mutation probability, set acceptance), with the inputs the
     150 video inputs and the targets the human's commands. Writes ``out/trained.json``
     (the controller), ``out/initial.json`` and ``out/summary.json``; returns the summary.
+    ``progress(epochs_done, epochs)`` is called after every training epoch.
     """
     from evbots.experiments.imitation import ImitationConfig, _rng, train_perceptron
     from evbots.networks.files import save_network_json
 
     X, Y, demos = load_demos(folder)
     config = replace(ImitationConfig(seed=seed), epochs=epochs, n_hidden=n_hidden)
-    result = train_perceptron(X, Y, config, _rng(seed, 2), _rng(seed, 3))
+    result = train_perceptron(X, Y, config, _rng(seed, 2), _rng(seed, 3), progress=progress)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     save_network_json(out / "trained.json", result.network)

@@ -48,6 +48,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -252,11 +253,13 @@ class TrainResult:
 
 def train_perceptron(X: np.ndarray, Y: np.ndarray, config: ImitationConfig,
                      rng_init: np.random.Generator,
-                     rng_train: np.random.Generator) -> TrainResult:
+                     rng_train: np.random.Generator,
+                     progress: Callable[[int, int], None] | None = None) -> TrainResult:
     """Train the Fig 3.3 perceptron on ``(X, Y)`` by the greedy search of 3.1.3 (eq 3.5-3.7).
 
     The search is described in the module docstring. Draws from ``rng_train`` per
     iteration: ``len(c)`` uniforms (which elements mutate), then ``len(c)`` normals.
+    ``progress(epochs_done, epochs)`` is called after every epoch.
     """
     X = np.ascontiguousarray(X, dtype=np.float64)
     Y = np.ascontiguousarray(Y, dtype=np.float64)
@@ -288,14 +291,19 @@ def train_perceptron(X: np.ndarray, Y: np.ndarray, config: ImitationConfig,
                 c, e_ex, e_cur = c2, e2, float(e2.mean())
                 accepted += 1
         errors.append(e_cur)
+        if progress is not None:
+            progress(_epoch + 1, config.epochs)
     return TrainResult(initial=net0, network=plan.network(c), errors=errors,
                        iterations=iterations, accepted=accepted, sigma=sigma)
 
 
 # ------------------------------------------------------------------------ stage 3
 def test_controllers(config: ImitationConfig, trained: Network, random_mean: float,
-                     random_std: float) -> tuple[dict, dict]:
+                     random_std: float,
+                     progress: Callable[[int, int], None] | None = None) -> tuple[dict, dict]:
     """Run the three controllers of 3.1.4 in the test worlds from shared starts.
+
+    ``progress(runs_done, runs)`` is called after each controller's run of a simulation.
 
     For each world, ``test_simulations`` sets of ``test_robots`` starts are drawn once
     (stream 4 of the seed, one generator per world and simulation) and used by every
@@ -311,6 +319,8 @@ def test_controllers(config: ImitationConfig, trained: Network, random_mean: flo
     sensor = laser_sensor(config.n_sensors)
     distance: dict[str, dict[str, dict]] = {c: {} for c in CONTROLLERS}
     trajectories: dict[str, dict[str, list[Trajectory]]] = {c: {} for c in CONTROLLERS}
+    runs = len(config.test_steps) * config.test_simulations * len(CONTROLLERS)
+    runs_done = 0
     for w_index, (world_name, steps) in enumerate(config.test_steps.items()):
         world = load_world(world_name)
         per: dict[str, list[Trajectory]] = {c: [] for c in CONTROLLERS}
@@ -325,6 +335,9 @@ def test_controllers(config: ImitationConfig, trained: Network, random_mean: flo
             }
             for name, ctrl in controllers.items():
                 per[name].append(run_robots(world, starts, sensor, ctrl, int(steps)))
+                runs_done += 1
+                if progress is not None:
+                    progress(runs_done, runs)
         for name in CONTROLLERS:
             d = np.concatenate([t.distance() for t in per[name]])
             distance[name][world_name] = {"mean": float(d.mean()), "std": float(d.std()),
@@ -335,8 +348,12 @@ def test_controllers(config: ImitationConfig, trained: Network, random_mean: flo
 
 # ------------------------------------------------------------------------ the experiment
 def run_imitation(config: ImitationConfig, out: str | Path | None = None,
-                  figures: bool = True) -> dict:
+                  figures: bool = True,
+                  progress: Callable[[int, int, str], None] | None = None) -> dict:
     """The whole experiment of 3.1; write its files into ``out`` (if given).
+
+    ``progress(done, total, phase)`` reports the training epochs (phase ``"training
+    epochs"``), then the test runs (``"test runs"``: controllers x simulations x worlds).
 
     Files: ``summary.json`` (the returned summary), ``trained.evnet`` (binary genome
     format) and ``trained.json`` (JSON controller), ``initial.json``, ``config.json``, and
@@ -359,13 +376,17 @@ def run_imitation(config: ImitationConfig, out: str | Path | None = None,
                                    config.n_sensors)
     t1 = time.perf_counter()
     result = train_perceptron(X, Y, config, _rng(config.seed, _STREAM_INIT),
-                              _rng(config.seed, _STREAM_TRAIN))
+                              _rng(config.seed, _STREAM_TRAIN),
+                              progress=None if progress is None else
+                              (lambda d, n: progress(d, n, "training epochs")))
     t2 = time.perf_counter()
     # 3.1.4: "normally distributed values around the mean of the robot agent speeds when
     # operating under the knowledge-based controller" in the world of the record: the
     # mean speed command (L + R) / 2 and the spread of the wheel commands.
     random_mean, random_std = float(Y.mean()), float(Y.std())
-    distance, trajectories = test_controllers(config, result.network, random_mean, random_std)
+    distance, trajectories = test_controllers(
+        config, result.network, random_mean, random_std,
+        progress=None if progress is None else (lambda d, n: progress(d, n, "test runs")))
     t3 = time.perf_counter()
     summary = {
         "distance": {c: {w: {"mean": v["mean"], "std": v["std"]} for w, v in per.items()}
