@@ -301,7 +301,7 @@ def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_ru
     from evbots.evolution.run import best_genome
 
     new, _ = _play(client, 2, opponent="run:0")
-    spec = f"{web_run}@2"
+    spec = f"{web_run}@2:fittest"
     assert new["opponent"] == spec
     rows = client.get("/api/human/results").json()["rows"]
     assert [r["opponent"] for r in rows] == [spec]

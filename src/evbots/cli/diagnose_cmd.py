@@ -16,13 +16,12 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
 
 
 def diagnose(
-    ctrl: str = typer.Argument(..., help="Controller: kb, kb-table, random, wanderer, idle, "
-                               "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
-                               "run directory (DIR, DIR@GEN)."),
+    ctrl: str = typer.Argument(..., help="Controller: " + CTRL_HELP),
     world: str = typer.Option("test3", "--world", help="World name or file."),
     games: int = typer.Option(240, "--games", help="Games per condition (sighted, blind); "
                               "positions shared by colour-swapped pairs."),
@@ -51,7 +50,9 @@ def diagnose(
         from evbots.controllers.spec import parse_controller
 
         ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
-        report = run_diagnose(ctrl_spec.resolve(), against_spec.resolve(), world=world,
+        report = run_diagnose(ctrl_spec.resolve(announce=announce_network()),
+                              against_spec.resolve(announce=announce_network("against ")),
+                              world=world,
                               games=games, seed=seed, max_steps=max_steps,
                               blind_from=blind_from)
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:

@@ -15,13 +15,12 @@ from pathlib import Path
 
 import typer
 
+from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
 from evbots.limits import MAX_SEED
 
 
-def drive(ctrl: str = typer.Argument(..., help="Controller: a network file (FILE.json, FILE, "
-                                     "FILE#K), a run directory, kb, wanderer, random, idle, "
-                                     "or python:PATH.py:Class."),
+def drive(ctrl: str = typer.Argument(..., help="Controller: " + CTRL_HELP),
           images: Path | None = typer.Option(None, "--images",
                                              help="Folder of frames, read in name order."),
           camera: int | None = typer.Option(None, "--camera",
@@ -59,7 +58,7 @@ def drive(ctrl: str = typer.Argument(..., help="Controller: a network file (FILE
     from evbots.vision.drive import resolve_controller
 
     try:
-        controller = resolve_controller(ctrl, seed)
+        controller = resolve_controller(ctrl, seed, announce=announce_network())
     except ControllerError as exc:
         raise fail(str(exc)) from None
     try:

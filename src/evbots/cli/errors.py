@@ -45,6 +45,12 @@ def fail(message: str) -> typer.Exit:
     return typer.Exit(2)
 
 
+def note(message: str) -> None:
+    """Print one informative line on stderr (e.g. which network a run directory stood
+    for), leaving stdout to the result (``--json``)."""
+    typer.echo(message, err=True)
+
+
 def refuse_existing(out: Any, force: bool, flag: str = "--out") -> None:
     """Refuse to overwrite an existing ``out`` file unless ``force`` (exit 2, one line)."""
     from pathlib import Path

@@ -13,18 +13,15 @@ from __future__ import annotations
 import json
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
+from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
 from evbots.cli.progress import progress_bar
 from evbots.limits import MAX_PAIRS, MAX_SEED, MAX_STEPS
 
 
 def evaluate(
-    ctrl: str = typer.Argument(..., help="Controller: kb, kb-table, random, wanderer, idle, "
-                               "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
-                               "run directory (DIR, DIR@GEN)."),
+    ctrl: str = typer.Argument(..., help="Controller: " + CTRL_HELP),
     against: str = typer.Option("kb", "--against", help="The opponent (same forms)."),
     worlds: str = typer.Option("test1,test2,test3", "--worlds",
                                help="Comma-separated world names or files."),
@@ -58,7 +55,8 @@ def evaluate(
         from evbots.controllers.spec import parse_controller
 
         ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
-        ctrl_obj, against_obj = ctrl_spec.resolve(), against_spec.resolve()
+        ctrl_obj = ctrl_spec.resolve(announce=announce_network())
+        against_obj = against_spec.resolve(announce=announce_network("against "))
         with progress_bar(f"evaluate: {2 * pairs} games in each of {', '.join(names)}",
                           "games", enabled=not (quiet or json_out)) as bar:
             report = run_evaluation(ctrl_obj, against_obj, worlds=names, pairs=pairs,
@@ -68,6 +66,9 @@ def evaluate(
     if json_out:
         typer.echo(json.dumps(report))
         return
+    from rich.console import Console
+    from rich.table import Table
+
     table = Table(title=f"{ctrl_spec.label} against {against_spec.label} "
                         f"({2 * pairs} games per world, seed {seed})")
     for col in ("world", "games", "wins", "losses", "draws", "wins 95 % CI",

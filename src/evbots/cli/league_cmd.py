@@ -8,6 +8,7 @@ from pathlib import Path
 
 import typer
 
+from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail, register_user_error, user_errors
 
 register_user_error("evbots.league.db:LeagueError")
@@ -21,15 +22,14 @@ LEAGUE_OPT = typer.Option(Path("league"), "--league", help="The league directory
 @app.command("add")
 def add(
     name: str = typer.Argument(..., help="The entrant's name (unique in the league)."),
-    ctrl: str = typer.Argument(..., help="A controller: kb, random, idle, python:FILE.py:"
-                               "Class, a network file, RUN or RUN@GEN."),
+    ctrl: str = typer.Argument(..., help="A controller: " + CTRL_HELP),
     league: Path = LEAGUE_OPT,
 ) -> None:
     """Add an entrant (creates the league on first use); networks are frozen into it."""
     from evbots.league.entrants import add_entrant
 
     with user_errors():
-        entrant = add_entrant(league, name, ctrl)
+        entrant = add_entrant(league, name, ctrl, announce=announce_network())
     typer.echo(f"added {entrant.name} ({entrant.spec}) to {league}")
 
 

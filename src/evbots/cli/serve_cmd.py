@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from evbots.cli.controller_help import CTRL_HELP
 from evbots.cli.errors import fail
 
 __all__ = ["serve"]
@@ -20,8 +21,7 @@ def serve(
     demos: Path = typer.Option(Path("demos"), "--demos", help="Folder for human games' "
                                "demonstrations and results (never inside a run)."),
     controller: list[str] = typer.Option(None, "--controller", help="Extra controller spec "
-                                         "to offer (kb, python:FILE.py:Class, a network "
-                                         "file, DIR@GEN ...); repeatable."),
+                                         "to offer, repeatable: " + CTRL_HELP),
 ) -> None:
     """Serve the browser app: training curves updating live, replays of any game, and
     games against evolved controllers driven from the keyboard, recorded as

@@ -11,9 +11,25 @@ spec                               controller
 ``FILE.json``                      the network of a JSON controller file
 ``FILE`` (binary population)       the first network of an evbots population file
 ``FILE#K``                         network K (0-based) of a population file
-``DIR``                            a run directory: its current best network
+``DIR``                            a run directory: its best network (below)
 ``DIR@GEN``                        a run directory: the best network of generation GEN
+``DIR:fittest``, ``DIR@GEN:fittest`` the training-fittest network (below)
 =================================  ========================================================
+
+**Which network a run directory stands for** (docs/controllers.md, "Run directories").
+``DIR`` is the chapter-6 best individual -- the winner of the intra-population
+tournaments in ``test3`` (dissertation 6.1), which ``evbots best`` and ``evbots study
+run`` write to ``DIR/best/best_GGGG.evb`` -- of the latest generation that has one (the
+highest GGGG); when none has been selected, it is the training-fittest individual (the
+highest fitness of eq 5.1-5.2) of the last generation played, from ``run.sqlite``.
+``DIR@GEN`` is ``DIR/best/best_GEN.evb`` when it exists, else the training-fittest of
+generation GEN. The suffix ``:fittest`` always takes the training-fittest. Which one was
+used is a :class:`RunNetwork`; :meth:`ControllerSpec.resolve` tells its ``announce``
+callback in one line (every command prints it on stderr).
+
+**A ``python:`` spec runs code.** Resolving ``python:FILE.py:Class`` imports FILE.py
+with your permissions (any code at its top level runs), so trust the file as you would a
+script you run (docs/controllers.md).
 
 :func:`parse_controller` checks the spec's form and that the files it names exist;
 :meth:`ControllerSpec.resolve` loads the controller (what the game engine takes: a
@@ -24,7 +40,8 @@ failure is a :class:`~evbots.controllers.errors.ControllerError` with a one-line
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
@@ -33,7 +50,11 @@ from evbots.controllers.registry import CONTROLLERS
 from evbots.controllers.user import load_user_controller, parse_python_spec
 
 __all__ = ["ControllerSpec", "SpecKind", "parse_controller", "resolve_run_controller",
-           "load_controller", "check_inputs", "ROBOT_INPUTS"]
+           "resolve_run_network", "RunNetwork", "latest_best_file", "load_controller",
+           "check_inputs", "ROBOT_INPUTS", "FITTEST_SUFFIX"]
+
+#: Suffix of a run spec that asks for the training-fittest network (``RUN:fittest``).
+FITTEST_SUFFIX = ":fittest"
 
 #: Inputs a robot's controller receives (5 readings x 30 sensor groups, 4.3, docs/sensors.md).
 ROBOT_INPUTS = 150
@@ -51,7 +72,8 @@ class ControllerSpec:
         name: the named controller (``named``) or the class name (``python``).
         path: the file or directory (``python``, ``genome``, ``run``).
         index: the network's index in a population file (``genome``; 0 by default).
-        generation: the generation (``run``; None = the current best).
+        generation: the generation (``run``; None = the latest, module docstring).
+        fittest: ``run`` only: the training-fittest network, not the chapter-6 best.
     """
 
     text: str
@@ -60,6 +82,7 @@ class ControllerSpec:
     path: Path | None = None
     index: int = 0
     generation: int | None = None
+    fittest: bool = False
 
     @property
     def label(self) -> str:
@@ -70,8 +93,12 @@ class ControllerSpec:
             return f"{self.path.stem if self.path else ''}:{self.name}"
         return self.text
 
-    def resolve(self) -> Any:
-        """Load the controller the spec names (see the module docstring)."""
+    def resolve(self, announce: Callable[[RunNetwork], None] | None = None) -> Any:
+        """Load the controller the spec names (see the module docstring).
+
+        ``announce`` is called with the :class:`RunNetwork` a run directory stood for
+        (``.line()`` is the one line commands print); not called for other specs.
+        """
         if self.kind == "named":
             return CONTROLLERS[self.name]
         if self.kind == "python":
@@ -79,7 +106,11 @@ class ControllerSpec:
         assert self.path is not None
         if self.kind == "genome":
             return check_inputs(_load_genome(self.path, self.index), self.text)
-        return check_inputs(resolve_run_controller(self.path, self.generation), self.text)
+        genome, used = resolve_run_network(self.path, self.generation, fittest=self.fittest)
+        check_inputs(genome, self.text)
+        if announce is not None:
+            announce(replace(used, spec=self.text))
+        return genome
 
 
 def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> Any:
@@ -132,6 +163,13 @@ def parse_controller(spec: str) -> ControllerSpec:
         return ControllerSpec(spec, "run", path=plain)
     if plain.is_file():
         return ControllerSpec(spec, "genome", path=plain)
+    if spec.endswith(FITTEST_SUFFIX) and len(spec) > len(FITTEST_SUFFIX):
+        head = parse_controller(spec[: -len(FITTEST_SUFFIX)])
+        if head.kind != "run":
+            raise ControllerError(f"controller {spec!r}: {FITTEST_SUFFIX} follows a run "
+                                  "directory (RUN:fittest or RUN@GEN:fittest)")
+        return ControllerSpec(spec, "run", path=head.path, generation=head.generation,
+                              fittest=True)
     if "#" in spec:
         split = _int_suffix(spec, "#")
         if split is not None:
@@ -151,7 +189,8 @@ def parse_controller(spec: str) -> ControllerSpec:
         raise ControllerError(f"{spec}: no such file or run directory")
     raise ControllerError(f"unknown controller {spec!r}: expected one of "
                           f"{', '.join(CONTROLLERS)}, python:PATH.py:ClassName, a network "
-                          "file (FILE.json, FILE, FILE#K) or a run directory (DIR, DIR@GEN)")
+                          "file (FILE.json, FILE, FILE#K) or a run directory (DIR, DIR@GEN, "
+                          "DIR:fittest)")
 
 
 def _load_genome(path: Path, index: int) -> Any:
@@ -167,27 +206,114 @@ def _load_genome(path: Path, index: int) -> Any:
     return nets[index]
 
 
-def resolve_run_controller(directory: Path, generation: int | None = None) -> Any:
-    """The network a run directory stands for: its current best, or generation ``GEN``'s.
+@dataclass(frozen=True)
+class RunNetwork:
+    """Which network a run directory stood for (module docstring).
 
-    **Hook for the lead.** The chapter-6 "best individual" is the winner of 30
-    intra-population tournaments in ``test3`` (docs/evaluation.md, ``evbots best``); until that
-    selection is wired in here, this returns the fittest individual by training fitness
-    recorded in the run's database (:func:`evbots.evolution.run.best_genome`).
+    Attributes:
+        run: the run directory.
+        generation: the generation of the network.
+        selection: ``"best"`` (the chapter-6 best, 6.1) or ``"fittest"`` (by training
+            fitness).
+        file: ``RUN/best/best_GGGG.evb`` (``best``) or ``RUN/run.sqlite`` (``fittest``).
+        latest: the last generation the run has played, when it is later than
+            ``generation`` and a chapter-6 best was used (the run went on since).
+        forced: the training-fittest was asked for (``:fittest``).
+        spec: the controller spec that named the run (for messages).
     """
+
+    run: Path
+    generation: int
+    selection: Literal["best", "fittest"]
+    file: Path
+    latest: int | None = None
+    forced: bool = False
+    spec: str = ""
+
+    def short(self) -> str:
+        """Which network, in a few words (figure titles): ``chapter-6 best of generation
+        450 (RUN/best/best_0450.evb)`` or ``training-fittest of generation 449``."""
+        if self.selection == "best":
+            return f"chapter-6 best of generation {self.generation} ({self.file})"
+        return f"training-fittest of generation {self.generation} ({self.run})"
+
+    def line(self) -> str:
+        """The one line every command prints: the spec, the file and the generation."""
+        head = f"{self.spec or self.run}: "
+        if self.selection == "best":
+            text = (f"{head}the chapter-6 best of generation {self.generation}, {self.file} "
+                    "(intra-population tournaments in test3, dissertation 6.1)")
+            if self.latest is not None:
+                text += (f"; the run has reached generation {self.latest}: evbots best "
+                         f"{self.run} selects a newer one")
+            return text
+        return (f"{head}the training-fittest of generation {self.generation}, from "
+                f"{self.file}" + ("" if self.forced else
+                                  f" (no chapter-6 best selected: evbots best {self.run})"))
+
+
+def latest_best_file(directory: Path) -> tuple[int, Path] | None:
+    """(GGGG, path) of the ``best/best_GGGG.evb`` with the highest GGGG, or None."""
+    found = []
+    for path in (Path(directory) / "best").glob("best_*.evb"):
+        digits = path.stem[len("best_"):]
+        if digits.isdigit() and path.is_file():
+            found.append((int(digits), path))
+    return max(found) if found else None
+
+
+def resolve_run_network(directory: Path, generation: int | None = None,
+                        fittest: bool = False) -> tuple[Any, RunNetwork]:
+    """(network, which) a run directory stands for (module docstring).
+
+    Raises:
+        ControllerError: not a readable run, no such generation, an unreadable file.
+    """
+    directory = Path(directory)
     try:
         from evbots.evolution.run import RunError, best_genome
+        from evbots.evolution.rundb import DB_NAME
     except ImportError as exc:  # pragma: no cover - the evolution package is optional here
         raise ControllerError(f"{directory}: run directories are not supported yet "
                               f"({exc})") from None
+    if not fittest:
+        if generation is None:
+            chosen = latest_best_file(directory)
+        else:
+            path = directory / "best" / f"best_{generation:04d}.evb"
+            chosen = (generation, path) if path.is_file() else None
+        if chosen is not None:
+            gen, path = chosen
+            net = _load_genome(path, 0)
+            latest = _last_generation(directory) if generation is None else None
+            return net, RunNetwork(directory, gen, "best", path,
+                                   latest if latest is not None and latest > gen else None)
     try:
-        _, genome = best_genome(directory, generation)
+        gen, genome = best_genome(directory, generation)
     except RunError as exc:
         raise ControllerError(str(exc)) from None
     except Exception as exc:  # noqa: BLE001 - config or database faults are user-facing
         raise ControllerError(f"{directory}: not a readable run directory "
                               f"({type(exc).__name__}: {exc})") from None
-    return genome
+    return genome, RunNetwork(directory, gen, "fittest", directory / DB_NAME, forced=fittest)
+
+
+def _last_generation(directory: Path) -> int | None:
+    """The last generation a run's database records (None if it cannot be read)."""
+    from evbots.evolution.rundb import DB_NAME, RunDB
+
+    try:
+        with RunDB.open_read_only(directory / DB_NAME) as db:
+            return db.last_generation()
+    except Exception:  # noqa: BLE001 - only a remark in the line; the network is chosen
+        return None
+
+
+def resolve_run_controller(directory: Path, generation: int | None = None,
+                           fittest: bool = False) -> Any:
+    """The network a run directory stands for (module docstring; see
+    :func:`resolve_run_network` for which one was used)."""
+    return resolve_run_network(directory, generation, fittest)[0]
 
 
 def load_controller(spec: str) -> Any:

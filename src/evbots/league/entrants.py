@@ -62,10 +62,12 @@ def _open_or_plan(directory: Path) -> League | None:
     return None
 
 
-def add_entrant(league_dir: str | Path, name: str, ctrl: str) -> Entrant:
+def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = None) -> Entrant:
     """Add controller ``ctrl`` as entrant ``name`` (creating the league if needed).
 
-    The spec is parsed and resolved first; only then is anything written.
+    The spec is parsed and resolved first; only then is anything written. ``announce`` is
+    told which network a run directory stood for
+    (:meth:`evbots.controllers.spec.ControllerSpec.resolve`).
 
     Raises:
         LeagueError: a bad or duplicate name, or ``league_dir`` is not a league (and not a
@@ -81,7 +83,7 @@ def add_entrant(league_dir: str | Path, name: str, ctrl: str) -> Entrant:
         if league is not None and any(e.name == name for e in league.entrants()):
             raise LeagueError(f"{directory}: an entrant named {name!r} exists already")
         spec = parse_controller(ctrl)
-        controller = spec.resolve()
+        controller = spec.resolve(announce=announce)
         source = str(spec.path.resolve()) if spec.path is not None else None
         digest = None
         text = spec.text

@@ -128,8 +128,9 @@ class _UserController:
         return float(left), float(right)
 
 
-def resolve_controller(spec: str, seed: int = 0) -> FrameController:
-    """The frame-by-frame controller a command-line spec names (module docstring).
+def resolve_controller(spec: str, seed: int = 0, announce: Any = None) -> FrameController:
+    """The frame-by-frame controller a command-line spec names (module docstring);
+    ``announce`` as in :meth:`evbots.controllers.spec.ControllerSpec.resolve`.
 
     Raises:
         evbots.controllers.errors.ControllerError: an unknown or unreadable spec.
@@ -140,7 +141,7 @@ def resolve_controller(spec: str, seed: int = 0) -> FrameController:
     from evbots.networks.genome import Network
 
     parsed = parse_controller(spec)
-    obj = parsed.resolve()
+    obj = parsed.resolve(announce=announce)
     if isinstance(obj, Network):
         if obj.n_inputs != 150:
             raise ControllerError(f"{spec}: the network has {obj.n_inputs} inputs; the "

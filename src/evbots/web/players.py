@@ -66,12 +66,14 @@ class Players:
 
     def spec(self, name: str) -> str:
         """The controller spec a pinned name stands for, as every evbots command takes it
-        (``kb``, ``DIR@GEN``, the ``--controller`` text): stable across servers, whatever
+        (``kb``, ``DIR@GEN:fittest``, the ``--controller`` text): stable across servers, whatever
         order the folders were named in, so human results can be pooled by it."""
         if name.startswith("run:"):
             run_id, _, gen = name[4:].partition("@")
             path = self.catalogue.run(run_id).path
-            return f"{path}@{gen}" if gen else str(path)
+            # the web serves a run's training-fittest network; ``:fittest`` keeps the spec
+            # naming that network after a chapter-6 best is selected (docs/controllers.md)
+            return f"{path}@{gen}:fittest" if gen else f"{path}:fittest"
         if name.startswith("spec:"):
             try:
                 return self.specs[int(name[5:])]
