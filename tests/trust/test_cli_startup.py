@@ -63,17 +63,33 @@ def walk(cmd, path):
         walk(sub, path + [name])
 walk(root, [])
 runner = CliRunner()
+text = ""
 for p in paths:
-    res = runner.invoke(app, p + ["--help"])
+    res = runner.invoke(app, p + ["--help"], env={{"COLUMNS": "200"}})
     assert res.exit_code == 0, (p, res.output)
+    text += res.output
 print(len(paths))
 print(",".join(sorted(m for m in {HEAVY!r} if m in sys.modules)))
+print("SPEC" in text, "<bool>" in text)
 """
     res = _python("-c", script)
     assert res.returncode == 0, res.stderr[-2000:]
-    count, heavy = res.stdout.split("\n")[:2]
+    count, heavy, marks = res.stdout.split("\n")[:3]
     assert int(count) >= 40  # every command and subcommand was asked for its help
     assert heavy == ""
+    assert marks == "False False"  # no "SPEC" citation, no "<bool>" in any help
+
+
+def test_docs_and_sources_cite_no_spec_file():
+    """The system spec is not in the repository: docs cite the dissertation instead."""
+    import re
+
+    root = Path(__file__).resolve().parents[2]
+    files = [root / "README.md", *(root / "docs").rglob("*.md"),
+             *(root / "src").rglob("*.py")]
+    cited = [str(f.relative_to(root)) for f in files
+             if re.search(r"\bSPEC\b", f.read_text(encoding="utf-8"))]
+    assert cited == []
 
 
 runner = CliRunner()

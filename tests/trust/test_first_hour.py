@@ -57,3 +57,33 @@ def test_evaluate_shows_progress_on_stderr_and_keeps_stdout_json():
     data = json.loads(res.stdout)
     assert sorted(data["worlds"]) == ["test1", "test2"]
     assert data["worlds"]["test1"]["games"] == 2
+
+
+def test_parquet_without_the_extra_is_one_line_naming_it_and_writes_nothing(
+        tmp_path, tiny, fake_engine, monkeypatch):
+    import sys
+
+    import pytest
+
+    if "pyarrow" not in sys.modules:
+        monkeypatch.setitem(sys.modules, "pyarrow", None)  # as if not installed
+    else:  # pragma: no cover - pyarrow installed: the extra is there
+        pytest.skip("pyarrow is installed")
+    run = tmp_path / "run"
+    assert invoke("evolve", "--config", tiny, "--out", run, "--quiet",
+                  "--generations", 2).exit_code == 0
+    res = invoke("runs", "export", run, "--csv", tmp_path / "g.csv",
+                 "--parquet", tmp_path / "g.parquet")
+    assert res.exit_code == 2
+    assert res.output.strip() == ("error: --parquet needs the parquet extra (pip install "
+                                  "'evbots[parquet]', i.e. pyarrow); --csv needs nothing")
+    assert not (tmp_path / "g.csv").exists() and not (tmp_path / "g.parquet").exists()
+
+
+def test_the_parquet_extra_is_declared_with_a_pinned_pyarrow():
+    import tomllib
+    from pathlib import Path
+
+    meta = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
+    extra = meta["project"]["optional-dependencies"]["parquet"]
+    assert len(extra) == 1 and extra[0].startswith("pyarrow==")

@@ -155,7 +155,8 @@ def runs_export(
     csv_out: Path | None = typer.Option(None, "--csv", help="Write the per-generation "
                                         "records to this CSV file (every column)."),
     parquet_out: Path | None = typer.Option(None, "--parquet", help="Write them as Parquet "
-                                            "(needs pyarrow, not installed by default)."),
+                                            "(needs the parquet extra: pip install "
+                                            "'evbots[parquet]')."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing output file."),
 ) -> None:
     """Export a run's per-generation records for pandas, R or a spreadsheet."""
@@ -169,19 +170,22 @@ def runs_export(
         raise fail("give --csv FILE (or --parquet FILE)")
     refuse_existing(csv_out, force, "--csv")
     refuse_existing(parquet_out, force, "--parquet")
+    if parquet_out is not None:  # before anything is read or written
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise fail("--parquet needs the parquet extra (pip install 'evbots[parquet]', "
+                       "i.e. pyarrow); --csv needs nothing") from None
     with user_errors():
         records = _generation_records(run_dir)
     for rec in records:
         rec["mutations"] = json.dumps(rec["mutations"], sort_keys=True)
     columns = list(records[0]) if records else list(SHOW_COLUMNS)
     if parquet_out is not None:
-        try:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-        except ImportError:
-            raise fail("--parquet needs pyarrow (pip install pyarrow); --csv needs "
-                       "nothing") from None
-        pq.write_table(pa.Table.from_pylist(records), parquet_out)
+        sink = pa.BufferOutputStream()
+        pq.write_table(pa.Table.from_pylist(records), sink)
+        atomic_write(parquet_out, sink.getvalue().to_pybytes())
         typer.echo(f"wrote {parquet_out}: {len(records)} generations")
     if csv_out is not None:
         buf = io.StringIO()

@@ -8,7 +8,7 @@ name                      controller
 ``kb``, ``random``, ...   a named controller of :data:`evbots.controllers.CONTROLLERS`
 ``run:ID``                the fittest network of the last finished generation of run ID
 ``run:ID@GEN``            the fittest network of generation GEN of run ID
-``spec:K``                the K-th ``--controller SPEC`` given to ``evbots serve`` (any
+``spec:K``                the K-th ``--controller CTRL`` given to ``evbots serve`` (any
                           controller spec of :mod:`evbots.controllers.spec`, chosen by
                           whoever started the server)
 ========================  =============================================================
