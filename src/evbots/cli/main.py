@@ -16,8 +16,9 @@ def _interrupted_at_start(signum: int, frame: object) -> None:
     sys.exit(130)
 
 
-# Ctrl-C while the modules below load (Numba takes seconds) is one line, not a traceback;
-# the previous handler is restored once they are loaded
+# Ctrl-C while the modules below load is one line, not a traceback; the previous handler
+# is restored once they are loaded. (They are light: the commands import NumPy, Numba and
+# the rest when they run, inside cli.errors.guard, which makes Ctrl-C one line there.)
 _MAIN_THREAD = threading.current_thread() is threading.main_thread()
 _previous_sigint = signal.signal(signal.SIGINT, _interrupted_at_start) if _MAIN_THREAD else None
 
