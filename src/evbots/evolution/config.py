@@ -110,7 +110,13 @@ class MutationConfig(_Strict):
     """Mutation rates of eq 4.10 (Table 5.2), passed to :mod:`evbots.networks.mutation`."""
 
     weight_p: float = Field(0.25, ge=0, le=1)
-    """Probability that each existing weight and bias is perturbed (M_w)."""
+    """Probability that each existing weight and bias is perturbed (M_w), or with
+    weight_reading per_network that the child gets one weight perturbation."""
+    weight_reading: Literal["per_weight", "per_network"] = "per_weight"
+    """How weight_p is read: per_weight (each existing weight and bias is perturbed with
+    probability weight_p, 4.5.3), or per_network (not the dissertation's reading: with
+    probability weight_p one existing weight or bias, drawn uniformly among all of them, is
+    perturbed; otherwise none, as M_c and M_s act on one connection / one neuron)."""
     weight_range: float = Field(1.0, gt=0)
     """Weight perturbations are drawn from U(-weight_range, weight_range)."""
     connection_p: float = Field(0.7, ge=0, le=1)

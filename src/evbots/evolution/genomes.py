@@ -91,7 +91,8 @@ class NetworkOps:
                               connection_p=mutation.connection_p, neuron_p=mutation.neuron_p,
                               delay_p=mutation.delay_p, feedforward_p=network.feedforward_p,
                               feedback_p=network.feedback_p,
-                              new_type_p=tuple(mutation.new_type_p))
+                              new_type_p=tuple(mutation.new_type_p),
+                              weight_reading=mutation.weight_reading)
         return cls(n_inputs=n_inputs, n_internal=network.n_internal,
                    feedforward_p=network.feedforward_p, feedback_p=network.feedback_p,
                    weight_range=network.weight_range, tau_max=network.tau_max, rates=rates,

@@ -3,7 +3,10 @@
 Applied in this order to a copy of the parent (the parent is never changed):
 
 1. **M_w** -- every existing weight and bias is perturbed, independently with probability
-   ``weight_p`` (0.25), by U(-1, 1).
+   ``weight_p`` (0.25), by U(-1, 1) (``weight_reading="per_weight"``, 4.5.3). The other
+   reading, ``"per_network"`` (not the dissertation's): with probability ``weight_p`` one
+   existing weight or bias, drawn uniformly among all of them, is perturbed by U(-1, 1);
+   otherwise none, as M_c and M_s act on one connection / one neuron.
 2. **M_c** -- with probability ``connection_p`` (0.7), one connection is added (a pair
    drawn uniformly among the *possible* pairs that are absent, weight U(-1, 1)) or one is
    removed (drawn uniformly among the existing ones), with equal chance. Biases are not
@@ -35,6 +38,7 @@ from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
 
 __all__ = [
     "MutationRates",
+    "WEIGHT_READINGS",
     "mutate",
     "mutate_weights",
     "mutate_connections",
@@ -44,12 +48,16 @@ __all__ = [
     "remove_neuron",
 ]
 
+#: The readings of M_w's rate (:attr:`MutationRates.weight_reading`).
+WEIGHT_READINGS = ("per_weight", "per_network")
+
 
 @dataclass(frozen=True)
 class MutationRates:
     """Rates of eq 4.10 (4.5.3: "mutation rates were set at 25%", "70% chance")."""
 
-    #: Probability that each existing weight and bias is perturbed (M_w).
+    #: Probability that each existing weight and bias is perturbed (M_w), or, with
+    #: ``weight_reading="per_network"``, that the child gets one weight perturbation.
     weight_p: float = 0.25
     #: Half-width of the uniform weight perturbation, U(-w, w).
     weight_range: float = 1.0
@@ -64,6 +72,15 @@ class MutationRates:
     feedback_p: float = 0.2
     #: Type probabilities of a new neuron: sigmoid, linear, step, radial.
     new_type_p: tuple[float, float, float, float] = (0.7, 0.1, 0.1, 0.1)
+    #: How ``weight_p`` is read: ``"per_weight"`` (each weight and bias, 4.5.3) or
+    #: ``"per_network"`` (one weight or bias of the child, with probability ``weight_p``).
+    weight_reading: str = "per_weight"
+
+    def __post_init__(self) -> None:
+        if self.weight_reading not in WEIGHT_READINGS:
+            raise ValueError(f"unknown weight_reading {self.weight_reading!r}; known: "
+                             f"{', '.join(WEIGHT_READINGS)}")
+
 
 
 _NEW_TYPES = np.array([SIGMOID, LINEAR, STEP, RADIAL], dtype=np.int8)
@@ -99,13 +116,21 @@ def _network(a: dict) -> Network:
 def mutate_weights(
     net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
 ) -> Network:
-    """M_w: perturb each existing weight and bias with probability ``weight_p`` by U(-1, 1).
+    """M_w: perturb each existing weight and bias with probability ``weight_p`` by U(-1, 1)
+    (or, ``per_network``, one drawn weight or bias with probability ``weight_p``).
 
-    Draws: one uniform per existing entry (row-major order), then one U(-w, w) per chosen.
+    Draws, per_weight: one uniform per existing entry (row-major order), then one U(-w, w)
+    per chosen. per_network: one uniform; if below ``weight_p`` (and the network has a
+    weight), the entry's rank among the existing ones, then its U(-w, w).
     """
     a = _arrays(net, "weights")
     idx = np.flatnonzero(a["mask"])
-    hit = idx[rng.random(idx.size) < rates.weight_p]
+    if rates.weight_reading == "per_network":
+        hit = idx[:0]
+        if rng.random() < rates.weight_p and idx.size:
+            hit = idx[[rng.integers(idx.size)]]
+    else:
+        hit = idx[rng.random(idx.size) < rates.weight_p]
     w = a["weights"].reshape(-1)
     w[hit] += rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
     return _network(a)
