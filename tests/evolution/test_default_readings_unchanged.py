@@ -27,7 +27,8 @@ PINNED_COLUMNS = (
     "s_term_min", "s_term_max", "s_term_std", "best_neurons", "best_connections")
 
 #: Every option under experiment spelt out at its default.
-DEFAULTS = {"mutation": {"weight_reading": "per_weight"}}
+DEFAULTS = {"fitness": {"ties": "random"},
+            "mutation": {"weight_reading": "per_weight"}}
 
 
 def digest(run_dir, config) -> str:

@@ -84,6 +84,13 @@ class FitnessConfig(_Strict):
     """What s multiplies: 1 if a robot of the team was immobilised (blocked on 10
     consecutive steps), or the share of the team's robot-steps that were blocked ("stuck by
     any means", 5.2)."""
+    ties: Literal["random", "mode1"] = "random"
+    """How the GA orders individuals of equal F (eq 5.1): at random (random, the
+    dissertation's reading), or by their mode-1 value F₁ (eq 5.2-5.3, computed for everyone,
+    winners too, with the configured stuck and out_of_range readings, averaged over the
+    generation's tournaments like F), higher first, and then at random (mode1; not the
+    dissertation's reading). Win levels still decide; among equal F₂ the one that goes
+    farther, collides less and stays in range ranks first."""
 
 
 class NetworkConfig(_Strict):

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
-           "mode1_fitness", "bimodal_fitness", "mean_fitness"]
+           "mode1_fitness", "bimodal_fitness", "mean_fitness", "mean_mode1"]
 
 #: Outcome codes of a game from the focal individual's point of view.
 WIN, DRAW, LOSE = 1, 0, -1
@@ -45,6 +45,8 @@ class FitnessConstants:
             (:attr:`evbots.game.types.GameResults.out_of_range_graded`).
         stuck: which measure s multiplies: ``"immobilised"`` (0 or 1 per game) or
             ``"blocked_share"`` (the share of the team's robot-steps that were blocked).
+        ties: how the GA orders equal F: ``"random"`` (the dissertation) or ``"mode1"``
+            (by F₁, higher first, then at random; :func:`evbots.evolution.ga.rank`).
     """
 
     win_win: float = 3.0
@@ -55,6 +57,7 @@ class FitnessConstants:
     m: float = 1.0
     out_of_range: str = "any_wheel"
     stuck: str = "immobilised"
+    ties: str = "random"
 
     def __post_init__(self) -> None:
         for name in ("win_win", "win_draw", "win_lose"):
@@ -69,6 +72,8 @@ class FitnessConstants:
             raise ValueError(f"unknown out_of_range reading {self.out_of_range!r}")
         if self.stuck not in ("immobilised", "blocked_share"):
             raise ValueError(f"unknown stuck reading {self.stuck!r}")
+        if self.ties not in ("random", "mode1"):
+            raise ValueError(f"unknown ties reading {self.ties!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -153,3 +158,11 @@ def mean_fitness(parts: list[Fitness]) -> tuple[np.ndarray, np.ndarray]:
     fit = np.mean([p.fitness for p in parts], axis=0)
     mode2 = np.mean([p.mode2 for p in parts], axis=0)
     return fit, mode2
+
+
+def mean_mode1(parts: list[Fitness]) -> np.ndarray:
+    """F₁ integrated over several tournaments as F is (:func:`mean_fitness`): the mean F₁
+    of every individual (the tie key of ``ties = "mode1"``)."""
+    if not parts:
+        raise ValueError("need at least one tournament")
+    return np.mean([p.f1 for p in parts], axis=0)

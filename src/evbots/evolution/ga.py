@@ -2,8 +2,9 @@
 Table 5.2 "population replacement rate 1/2 + 1/40").
 
 Higher fitness is better (see :mod:`evbots.evolution.fitness`). Given generation g's
-population ``P_g`` ranked by fitness (ties broken at random from an explicit Generator), the
-next generation is, in this index order:
+population ``P_g`` ranked by fitness (ties broken at random from an explicit Generator, or,
+with ``fitness.ties = "mode1"``, first by F₁ and then at random), the next generation is,
+in this index order:
 
 1. the ``survivors`` fittest of ``P_g``, unchanged (19 for P = 40);
 2. one mutated offspring of each of the ``parents`` fittest (20), in rank order;
@@ -124,13 +125,25 @@ def initial_population(make: Callable[[int], Any], size: int) -> Population:
                       parent=np.full(size, -1), born=np.zeros(size))
 
 
-def rank(fitness: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Indices from fittest to least fit; equal fitnesses in an order drawn from ``rng``."""
+def rank(fitness: np.ndarray, rng: np.random.Generator,
+         tie_key: np.ndarray | None = None) -> np.ndarray:
+    """Indices from fittest to least fit; equal fitnesses in an order drawn from ``rng``.
+
+    ``tie_key`` (optional, (P,), higher first) orders equal fitnesses before the random
+    draw does (``fitness.ties = "mode1"``: F₁ of eq 5.2-5.3; the dissertation breaks ties
+    at random). The same permutation is drawn either way, so the generator's later draws
+    do not depend on it.
+    """
     fitness = np.asarray(fitness, dtype=np.float64)
     if fitness.ndim != 1 or not np.all(np.isfinite(fitness)):
         raise ValueError("fitness must be a finite 1-d array")
     tie_break = rng.permutation(fitness.shape[0])
-    return np.lexsort((tie_break, -fitness)).astype(np.int64)
+    if tie_key is None:
+        return np.lexsort((tie_break, -fitness)).astype(np.int64)
+    tie_key = np.asarray(tie_key, dtype=np.float64)
+    if tie_key.shape != fitness.shape or not np.all(np.isfinite(tie_key)):
+        raise ValueError("tie_key must be finite, one value per fitness")
+    return np.lexsort((tie_break, -tie_key, -fitness)).astype(np.int64)
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,7 +170,8 @@ MutateFn = Callable[[Any, int], tuple[Any, dict[str, int]]]
 
 def next_generation(population: Population, fitness: np.ndarray, rng: np.random.Generator,
                     mutate: MutateFn, generation: int, elite: Population | None,
-                    next_id: int, sizes: GASizes | None = None) -> Breeding:
+                    next_id: int, sizes: GASizes | None = None,
+                    tie_key: np.ndarray | None = None) -> Breeding:
     """Build ``P_{g+1}`` from ``P_g`` (dissertation 4.5.3).
 
     Args:
@@ -169,13 +183,14 @@ def next_generation(population: Population, fitness: np.ndarray, rng: np.random.
         generation: g.
         elite: ``P_{g-1}``'s fittest, or None at g = 0.
         next_id: the first id to give a new individual.
+        tie_key: orders equal fitnesses before the random tie-break (see :func:`rank`).
     """
     p = len(population)
     sizes = sizes or GASizes.for_population(p)
     if sizes.population != p or np.shape(fitness) != (p,):
         raise ValueError(f"population of {p} with {np.shape(fitness)} fitnesses and sizes "
                          f"for {sizes.population}")
-    order = rank(fitness, rng)
+    order = rank(fitness, rng, tie_key)
     survivors = population.take(order[: sizes.survivors])
     parents = population.take(order[: sizes.parents])
     counts: dict[str, int] = {}

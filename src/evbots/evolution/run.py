@@ -52,7 +52,12 @@ from evbots.evolution.diagnostics import (
     population_measures,
     sensor_probe_for,
 )
-from evbots.evolution.fitness import FitnessConstants, bimodal_fitness, mean_fitness
+from evbots.evolution.fitness import (
+    FitnessConstants,
+    bimodal_fitness,
+    mean_fitness,
+    mean_mode1,
+)
 from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, advance
@@ -261,9 +266,10 @@ class Evolution:
         def mutate(genome: Any, k: int) -> tuple[Any, dict[str, int]]:
             return ops.mutate(genome, generator(cfg.seed, Purpose.MUTATION, g, k), g + 1)
 
+        tie_key = mean_mode1(parts) if self.constants.ties == "mode1" else None
         breeding = next_generation(state.population, fitness,
                                    generator(cfg.seed, Purpose.RANKING, g), mutate, g,
-                                   state.elite, state.next_id, self.sizes)
+                                   state.elite, state.next_id, self.sizes, tie_key)
         pop = state.population
         births = [g - ops.birth(x) for x in pop.genomes]
         n_born = sum(b.size for b in births)
