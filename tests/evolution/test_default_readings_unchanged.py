@@ -28,7 +28,8 @@ PINNED_COLUMNS = (
 
 #: Every option under experiment spelt out at its default.
 DEFAULTS = {"fitness": {"ties": "random"},
-            "mutation": {"weight_reading": "per_weight"}}
+            "mutation": {"weight_reading": "per_weight", "protect_inactive": False,
+                         "activity_threshold": 0.01}}
 
 
 def digest(run_dir, config) -> str:

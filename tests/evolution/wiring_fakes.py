@@ -36,9 +36,9 @@ class Recorder:
         self.calls: list[dict] = []
 
     def __call__(self, networks, world, placement, red_net, green_net, max_steps, seeds, *,
-                 options=GameOptions()):
+                 options=GameOptions(), **kw):
         res = self.inner(networks, world, placement, red_net, green_net, max_steps, seeds,
-                         options=options)
+                         options=options, **kw)
         self.calls.append({"world": world.name, "placement": placement,
                            "red": np.array(red_net), "green": np.array(green_net),
                            "max_steps": max_steps, "results": res})

@@ -135,6 +135,16 @@ class MutationConfig(_Strict):
     new_type_p: list[float] = Field(default_factory=lambda: [0.7, 0.1, 0.1, 0.1],
                                     min_length=4, max_length=4)
     """Type probabilities of a new neuron: sigmoid, linear, step, radial basis."""
+    protect_inactive: bool = False
+    """Activity-based protection from mutation (7.3.4; not the dissertation's reading, which
+    proposes it as future research): in the children of mode-2 parents (F₂ > 0), every
+    mutation touching a neuron (inputs included) that was inactive in the parent during
+    the generation's games is drawn and then discarded: weight perturbations of its
+    connections or bias, adding or removing a connection to or from it, removing it,
+    changing its delay (neuron additions are kept). docs/evolution.md."""
+    activity_threshold: float = Field(0.01, ge=0)
+    """A neuron is active when the range (max - min) of its output over the parent's
+    robot-steps of the generation's games exceeds this (protect_inactive)."""
 
     @model_validator(mode="after")
     def _types_sum_to_one(self) -> MutationConfig:

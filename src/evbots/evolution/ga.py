@@ -168,10 +168,12 @@ class Breeding:
 MutateFn = Callable[[Any, int], tuple[Any, dict[str, int]]]
 
 
-def next_generation(population: Population, fitness: np.ndarray, rng: np.random.Generator,
+def next_generation(population: Population, fitness: np.ndarray,
+                    rng: np.random.Generator | None,
                     mutate: MutateFn, generation: int, elite: Population | None,
                     next_id: int, sizes: GASizes | None = None,
-                    tie_key: np.ndarray | None = None) -> Breeding:
+                    tie_key: np.ndarray | None = None,
+                    order: np.ndarray | None = None) -> Breeding:
     """Build ``P_{g+1}`` from ``P_g`` (dissertation 4.5.3).
 
     Args:
@@ -184,13 +186,19 @@ def next_generation(population: Population, fitness: np.ndarray, rng: np.random.
         elite: ``P_{g-1}``'s fittest, or None at g = 0.
         next_id: the first id to give a new individual.
         tie_key: orders equal fitnesses before the random tie-break (see :func:`rank`).
+        order: the ranking ``rank(fitness, rng, tie_key)`` if the caller made it already
+            (to know each offspring's parent while mutating); ``rng`` is then not used.
     """
     p = len(population)
     sizes = sizes or GASizes.for_population(p)
     if sizes.population != p or np.shape(fitness) != (p,):
         raise ValueError(f"population of {p} with {np.shape(fitness)} fitnesses and sizes "
                          f"for {sizes.population}")
-    order = rank(fitness, rng, tie_key)
+    if order is None:
+        if rng is None:
+            raise ValueError("next_generation needs rng or order")
+        order = rank(fitness, rng, tie_key)
+    order = np.asarray(order, dtype=np.int64)
     survivors = population.take(order[: sizes.survivors])
     parents = population.take(order[: sizes.parents])
     counts: dict[str, int] = {}

@@ -34,7 +34,11 @@ class GenomeOps(Protocol):
 
     def mutate(self, genome: Any, rng: np.random.Generator, generation: int
                ) -> tuple[Any, dict[str, int]]:
-        """A mutated child (birth generation ``generation``) and counts of each mutation."""
+        """A mutated child (birth generation ``generation``) and counts of each mutation.
+
+        Genomes that support activity-based protection (``mutation.protect_inactive``,
+        7.3.4) also take ``inactive=`` (the parent's inactive neurons) and add counts of
+        the discarded mutations under keys starting with ``discarded_``."""
         ...
 
     def n_neurons(self, genome: Any) -> int: ...
@@ -113,11 +117,19 @@ class NetworkOps:
                                tau_max=self.tau_max,
                                output_type=UNIT_CODES[self.output_unit])
 
-    def mutate(self, genome: Any, rng: np.random.Generator, generation: int
-               ) -> tuple[Any, dict[str, int]]:
+    def mutate(self, genome: Any, rng: np.random.Generator, generation: int,
+               inactive: np.ndarray | None = None) -> tuple[Any, dict[str, int]]:
+        """The child and its mutation counts; with ``inactive`` (the parent's inactive
+        neurons, 7.3.4) the mutations touching them are drawn and then discarded
+        (:func:`evbots.networks.protection.mutate_protected`), the counts are those of the
+        mutations kept, and the ``discarded_*`` counts say what was discarded."""
         from evbots.networks import mutation as mu
 
         rates = self._rates()
+        if inactive is not None:
+            from evbots.networks.protection import mutate_protected
+
+            return mutate_protected(genome, rng, inactive, rates, generation)
         a = mu.mutate_weights(genome, rng, rates)
         b = mu.mutate_connections(a, rng, rates)
         c = mu.mutate_structure(b, rng, rates, generation)
@@ -211,3 +223,4 @@ class NetworkOps:
 
     def equals(self, a: Any, b: Any) -> bool:
         return bool(a.equals(b))
+

@@ -58,10 +58,11 @@ from evbots.evolution.fitness import (
     mean_fitness,
     mean_mode1,
 )
-from evbots.evolution.ga import GASizes, Population, initial_population, next_generation
+from evbots.evolution.ga import GASizes, Population, initial_population, next_generation, rank
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, advance
 from evbots.evolution.lock import LOCK_NAME, write_lock
+from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.reporters import (
     CheckpointReporter,
     DBReporter,
@@ -121,6 +122,10 @@ class GenerationRecord:
     s_term: np.ndarray | None = None
     sensor_dependence: float | None = None
     """Diagnostics (:mod:`evbots.evolution.diagnostics`); None where not measured."""
+    protected_children: int | None = None
+    discarded_share: float | None = None
+    inactive_share: float | None = None
+    """Activity-based protection (:mod:`evbots.evolution.protection`); None when off."""
 
     @property
     def best_index(self) -> int:
@@ -157,6 +162,8 @@ class GenerationRecord:
             "oor_share": self.oor_share, "blocked_share": self.blocked_share,
             "max_abs_command": self.max_abs_command,
             "sensor_dependence": self.sensor_dependence,
+            "protected_children": self.protected_children,
+            "discarded_share": self.discarded_share, "inactive_share": self.inactive_share,
             **_spread("m_term", self.m_term), **_spread("s_term", self.s_term),
             "best_neurons": int(self.neurons[b]), "best_connections": int(self.connections[b]),
         }
@@ -240,7 +247,8 @@ class Evolution:
             batches.append(GameBatch(world=world, placement=placement, red_net=tour.red_net,
                                      green_net=tour.green_net,
                                      seeds=game_seeds(seed, g, t, tour.n_games),
-                                     max_steps=self.config.max_steps, options=self.options))
+                                     max_steps=self.config.max_steps, options=self.options,
+                                     record_activity=self.config.mutation.protect_inactive))
         self._pending = (g, tours, batches)
         return batches
 
@@ -263,14 +271,25 @@ class Evolution:
         wins = wins_total / len(parts)
         world_state, rolling, moved = advance(self.schedule, state.world, wins)
 
-        def mutate(genome: Any, k: int) -> tuple[Any, dict[str, int]]:
-            return ops.mutate(genome, generator(cfg.seed, Purpose.MUTATION, g, k), g + 1)
-
-        tie_key = mean_mode1(parts) if self.constants.ties == "mode1" else None
-        breeding = next_generation(state.population, fitness,
-                                   generator(cfg.seed, Purpose.RANKING, g), mutate, g,
-                                   state.elite, state.next_id, self.sizes, tie_key)
         pop = state.population
+        tie_key = mean_mode1(parts) if self.constants.ties == "mode1" else None
+        order = rank(fitness, generator(cfg.seed, Purpose.RANKING, g), tie_key)
+        inactive = self._inactive(tours, results)
+        protected: list[np.ndarray] = []
+
+        def mutate(genome: Any, k: int) -> tuple[Any, dict[str, int]]:
+            rng = generator(cfg.seed, Purpose.MUTATION, g, k)
+            i = int(order[k])
+            if inactive is not None and mode2_fraction[i] > 0:  # 7.3.4: a mode-2 parent
+                protected.append(inactive[i])
+                return ops.mutate(genome, rng, g + 1, inactive=inactive[i])
+            return ops.mutate(genome, rng, g + 1)
+
+        breeding = next_generation(pop, fitness, None, mutate, g, state.elite, state.next_id,
+                                   self.sizes, order=order)
+        mutations, discarded = split_counts(breeding.mutations)
+        extra = ({} if inactive is None
+                 else protection_measures(mutations, discarded, protected))
         births = [g - ops.birth(x) for x in pop.genomes]
         n_born = sum(b.size for b in births)
         record = GenerationRecord(
@@ -281,12 +300,24 @@ class Evolution:
             neurons=np.array([ops.n_neurons(x) for x in pop.genomes]),
             connections=np.array([ops.n_connections(x) for x in pop.genomes]),
             neuron_age_mean=float(sum(b.sum() for b in births) / n_born) if n_born else 0.0,
-            mutations=breeding.mutations, population=pop, order=breeding.order,
-            **population_measures(tours, results, self.constants))
+            mutations=mutations, population=pop, order=breeding.order,
+            **population_measures(tours, results, self.constants), **extra)
         self.state = EvolutionState(generation=g + 1, population=breeding.population,
                                     elite=breeding.best, world=world_state,
                                     next_id=breeding.next_id)
         return record
+
+    def _inactive(self, tours: Sequence[Tournament], results: Sequence[GameResults]
+                  ) -> list[np.ndarray] | None:
+        """Every individual's inactive neurons (``mutation.protect_inactive``), or None."""
+        mut = self.config.mutation
+        if not mut.protect_inactive:
+            return None
+        if any(r.activity_min is None for r in results):
+            raise ValueError("mutation.protect_inactive: the results carry no neuron "
+                             "activity records (the batches ask for them)")
+        sizes = [self.ops.n_neurons(x) for x in self.state.population.genomes]
+        return inactive_neurons(tours, results, sizes, mut.activity_threshold)
 
     def step(self, play_fn: PlayFn) -> GenerationRecord:
         """Play and score one generation and measure its fittest network's sensor

@@ -87,6 +87,9 @@ DIAGNOSTIC_COLUMNS: tuple[tuple[str, str], ...] = (
     ("s_term_std", "REAL"),
     ("best_neurons", "INTEGER"),
     ("best_connections", "INTEGER"),
+    ("protected_children", "INTEGER"),
+    ("discarded_share", "REAL"),
+    ("inactive_share", "REAL"),
 )
 GENERATION_COLUMNS = GENERATION_COLUMNS + DIAGNOSTIC_COLUMNS
 INDIVIDUAL_COLUMNS: tuple[tuple[str, str], ...] = (

@@ -34,6 +34,7 @@ size, on the order of games or on threads (docs/limits.md).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -42,6 +43,7 @@ import numpy as np
 
 from evbots.game.stepper import BACKENDS, N_ROBOTS, TEAM_OF_ROBOT, Stepper
 from evbots.game.types import GameOptions, GameResults
+from evbots.networks.activity import team_records
 from evbots.simulation.params import SimParams
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World
@@ -83,7 +85,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                  max_steps: int, seeds: np.ndarray, options: GameOptions | None = None,
                  record: bool = False, record_inputs: bool = False,
                  params: SimParams | None = None, backend: str = "fast",
-                 blind: np.ndarray | None = None, blind_from: int = 0) -> Outcome:
+                 blind: np.ndarray | None = None, blind_from: int = 0,
+                 activity: bool = False) -> Outcome:
     """Play G games of Capture the Flag at once (dissertation 5.1): a loop over the step API.
 
     Args:
@@ -105,6 +108,9 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             after sensing and sensor noise, before its controller thinks (the sensor
             dependence probes of docs/diagnostics.md). Recorded inputs are what the
             controllers received.
+        activity: also record every network's neuron activity (7.3.4): the results'
+            ``activity_min`` / ``activity_max`` (:mod:`evbots.networks.activity`); off by
+            default, and then no work is done for it.
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
@@ -142,7 +148,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     rngs = [np.random.default_rng(int(s)) for s in seeds]
     # The controllers take their generators before the first sensing draws from them.
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, stepper.params,
-                        reference=stepper.reference)
+                        reference=stepper.reference, activity=activity)
     inputs = stepper.reset((robots, goals), rngs)
 
     rec_poses = rec_cmd = rec_blocked = rec_inputs = None
@@ -174,6 +180,9 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             rec_blocked[running, t] = stepper.blocked[running]
 
     results = stepper.results()
+    if thinkers.activity is not None:
+        lo, hi = team_records(*thinkers.activity, g, N_ROBOTS)
+        results = dataclasses.replace(results, activity_min=lo, activity_max=hi)
     rec = None
     if record:
         rec = GameRecord(poses=rec_poses, goals=stepper.goals.copy(), inputs=rec_inputs,
@@ -184,12 +193,12 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
 def play_games(networks: Sequence[Any], world: World, placement: Placement,
                red_net: np.ndarray, green_net: np.ndarray, max_steps: int,
                seeds: np.ndarray, *, options: GameOptions | None = None,
-               blind: np.ndarray | None = None) -> GameResults:
+               blind: np.ndarray | None = None, activity: bool = False) -> GameResults:
     """The evolution engine's :class:`~evbots.game.types.PlayFn`: G games from one shared
     placement (one tournament, dissertation 5.3.2), each team a network of the population
-    (``blind``: see :func:`play_matches`)."""
+    (``blind``, ``activity``: see :func:`play_matches`)."""
     g = len(red_net)
     robots = np.broadcast_to(placement.robots, (g, N_ROBOTS, 3))
     goals = np.broadcast_to(placement.goals, (g, 2, 2))
     return play_matches(world, robots, goals, networks, red_net, green_net, max_steps,
-                        seeds, options=options, blind=blind).results
+                        seeds, options=options, blind=blind, activity=activity).results

@@ -26,9 +26,10 @@ from typing import Any, Protocol
 import numpy as np
 
 from evbots.networks import reference as network_reference
+from evbots.networks.activity import new_records, record_compiled, update_reference
 from evbots.networks.compiled import step_population
 from evbots.networks.genome import Network
-from evbots.networks.packed import new_history, pack_population, reset_history
+from evbots.networks.packed import new_history, pack_population, reset_history, robot_slots
 from evbots.simulation.params import SimParams
 
 
@@ -52,7 +53,7 @@ class Thinkers:
 
     def __init__(self, controllers: Sequence[Any], robot_ctrl: np.ndarray,
                  rngs: list[np.random.Generator], max_steps: int, params: SimParams,
-                 reference: bool = False) -> None:
+                 reference: bool = False, activity: bool = False) -> None:
         self.reference = reference
         self.g, self.r = robot_ctrl.shape
         self.max_steps = max_steps
@@ -90,6 +91,16 @@ class Thinkers:
                 self.history = new_history(self.packed, self.robot_net)
                 self.packed_args = self.packed.kernel_args()
                 self.net_out = np.zeros((self.neural_idx.size, 2))
+        # Neuron activity records (7.3.4), only when asked for: nothing is done otherwise.
+        self.activity: tuple[np.ndarray, np.ndarray] | None = None
+        if activity:
+            sizes = [controllers[c].n_neurons for c in set(flat.tolist())
+                     if isinstance(controllers[c], Network)]
+            self.activity = new_records(flat.size, max(sizes, default=0))
+            if self.packed is not None:
+                block, lane = robot_slots(self.packed, self.robot_net)
+                self._record_args = (block, lane, self.packed.n_neurons[self.robot_net],
+                                     self.neural_idx)
         # Named controllers: grouped by kind.
         self.named: list[tuple[Any, np.ndarray, np.ndarray, np.ndarray]] = []
         self.user: list[tuple[int, Any]] = []
@@ -132,6 +143,10 @@ class Thinkers:
             sel = np.flatnonzero(of_game[self.neural_idx // self.r])
             if sel.size:
                 reset_history(self.packed, self.history, self.robot_net, sel)
+        if self.activity is not None:
+            robots = np.repeat(of_game, self.r)
+            self.activity[0][robots] = np.inf
+            self.activity[1][robots] = -np.inf
         for robot, _, hist in self.ref_nets:
             if of_game[robot // self.r]:
                 network_reference.reset(hist)
@@ -170,9 +185,14 @@ class Thinkers:
                                 np.ascontiguousarray(flat_in[idx]), self.history,
                                 self.net_out, active)
                 flat_out[idx[active]] = self.net_out[active]
+            if self.activity is not None:
+                record_compiled(self.history, *self._record_args, active,
+                                self.packed.max_neurons, *self.activity)
         for robot, net, hist in self.ref_nets:
             if robot_running[robot]:
                 flat_out[robot] = network_reference.step(net, flat_in[robot], hist)
+                if self.activity is not None:
+                    update_reference(*self.activity, robot, hist[0])
         for ctrl, robots, memory, draws in self.named:
             mask = robot_running[robots]
             if mask.any():

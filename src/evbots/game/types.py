@@ -32,7 +32,16 @@ argument / field   shape, dtype    meaning
                                    (the "stuck by any means" reading of s, 5.2)
 ``max_abs_command`` (G, 2)         largest |raw wheel command| of the team in the game
                   float64          (a diagnostic, 7.3.1)
+``activity_min``   (G, 2, K)       only when asked for (``activity=True``, below): the
+``activity_max``   float64 or None smallest / largest output of each neuron of the team's
+                                   network over its robot-steps (K = the most neurons of
+                                   the batch's networks; +inf / -inf past a network's end;
+                                   :mod:`evbots.networks.activity`, 7.3.4)
 =================  ==============  ========================================================
+
+An engine asked for activity records (``play_fn(..., activity=True)``, sent by
+:func:`play_batch` only for a batch with ``record_activity``) must fill ``activity_min`` and
+``activity_max``; engines that cannot need not take the keyword.
 
 Teams are homogeneous (5.3.3): one network is copied onto both robots of a team.
 """
@@ -98,6 +107,8 @@ class GameBatch:
     seeds: np.ndarray
     max_steps: int
     options: GameOptions = field(default_factory=GameOptions)
+    record_activity: bool = False
+    """Ask the engine for neuron activity records (``mutation.protect_inactive``, 7.3.4)."""
 
     def __post_init__(self) -> None:
         for name, dtype in (("red_net", np.int64), ("green_net", np.int64),
@@ -133,6 +144,8 @@ class GameResults:
     out_of_range_graded: np.ndarray | None = None
     blocked_share: np.ndarray | None = None
     max_abs_command: np.ndarray | None = None
+    activity_min: np.ndarray | None = None
+    activity_max: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
@@ -164,6 +177,24 @@ class GameResults:
                 raise GameResultsError(f"{name} must be a fraction in [0, 1]")
         if np.any(~(self.max_abs_command >= 0)):
             raise GameResultsError("max_abs_command must be >= 0 (not NaN)")
+        self._check_activity(g)
+
+    def _check_activity(self, g: int) -> None:
+        lo, hi = self.activity_min, self.activity_max
+        if lo is None and hi is None:
+            return
+        if lo is None or hi is None:
+            raise GameResultsError("activity_min and activity_max come together")
+        lo = np.ascontiguousarray(lo, dtype=np.float64)
+        hi = np.ascontiguousarray(hi, dtype=np.float64)
+        if lo.ndim != 3 or lo.shape[:2] != (g, 2) or hi.shape != lo.shape:
+            raise GameResultsError(f"activity_min and activity_max must be ({g}, 2, K), got "
+                                   f"{lo.shape}, {hi.shape}")
+        if np.isnan(lo).any() or np.isnan(hi).any():
+            raise GameResultsError("activity records must not be NaN")
+        for name, a in (("activity_min", lo), ("activity_max", hi)):
+            a.flags.writeable = False
+            object.__setattr__(self, name, a)
 
     @property
     def n_games(self) -> int:
@@ -185,12 +216,17 @@ class PlayFn(Protocol):
 
 def play_batch(play_fn: PlayFn, networks: Sequence[Any], batch: GameBatch) -> GameResults:
     """Play ``batch`` with ``play_fn`` and check the answer's shape against the batch."""
+    extra = {"activity": True} if batch.record_activity else {}
     res = play_fn(networks, batch.world, batch.placement, batch.red_net, batch.green_net,
-                  batch.max_steps, batch.seeds, options=batch.options)
+                  batch.max_steps, batch.seeds, options=batch.options, **extra)
     if not isinstance(res, GameResults):
         raise GameResultsError(f"the game engine returned {type(res).__name__}, "
                                "not GameResults")
     if res.n_games != batch.n_games:
         raise GameResultsError(f"the game engine returned {res.n_games} results for "
                                f"{batch.n_games} games")
+    if batch.record_activity and res.activity_min is None:
+        raise GameResultsError("the game engine returned no neuron activity records "
+                               "(activity-based protection needs an engine that records "
+                               "them, such as evbots.game.engine.play_games)")
     return res

@@ -25,7 +25,10 @@ Applied in this order to a copy of the parent (the parent is never changed):
 
 "Possible" pairs are those of :func:`evbots.networks.initial.possible_connections`.
 All draws come from the ``numpy.random.Generator`` passed in, in a fixed order, so the
-same generator state always gives the same child.
+same generator state always gives the same child. Each stage is a *draw* (``draw_*``: every
+random number of the stage, as an event) and an *apply* (``apply_*``: the event made on a
+network, no randomness), so a caller may draw the full chain and apply only some events
+(activity-based protection, :mod:`evbots.networks.protection`).
 """
 
 from __future__ import annotations
@@ -46,6 +49,19 @@ __all__ = [
     "mutate_delay",
     "add_neuron",
     "remove_neuron",
+    "NewNeuron",
+    "draw_weights",
+    "apply_weights",
+    "draw_connection",
+    "apply_connection",
+    "draw_neuron",
+    "insert_neuron",
+    "draw_removal",
+    "delete_neuron",
+    "draw_structure",
+    "apply_structure",
+    "draw_delay",
+    "apply_delay",
 ]
 
 #: The readings of M_w's rate (:attr:`MutationRates.weight_reading`).
@@ -113,6 +129,28 @@ def _network(a: dict) -> Network:
     return Network(**a)
 
 
+def draw_weights(net: Network, rng: np.random.Generator,
+                 rates: MutationRates = MutationRates()) -> tuple[np.ndarray, np.ndarray]:
+    """The draws of M_w: flat indices into ``weights`` of the entries perturbed, and their
+    U(-w, w) perturbations (see :func:`mutate_weights`)."""
+    idx = np.flatnonzero(net.mask)
+    if rates.weight_reading == "per_network":
+        hit = idx[:0]
+        if rng.random() < rates.weight_p and idx.size:
+            hit = idx[[rng.integers(idx.size)]]
+    else:
+        hit = idx[rng.random(idx.size) < rates.weight_p]
+    return hit, rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
+
+
+def apply_weights(net: Network, hit: np.ndarray, delta: np.ndarray) -> Network:
+    """``net`` with ``delta`` added to the flat ``weights`` entries ``hit`` (a new network)."""
+    a = _arrays(net, "weights")
+    w = a["weights"].reshape(-1)
+    w[hit] += delta
+    return _network(a)
+
+
 def mutate_weights(
     net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
 ) -> Network:
@@ -123,16 +161,41 @@ def mutate_weights(
     per chosen. per_network: one uniform; if below ``weight_p`` (and the network has a
     weight), the entry's rank among the existing ones, then its U(-w, w).
     """
-    a = _arrays(net, "weights")
-    idx = np.flatnonzero(a["mask"])
-    if rates.weight_reading == "per_network":
-        hit = idx[:0]
-        if rng.random() < rates.weight_p and idx.size:
-            hit = idx[[rng.integers(idx.size)]]
-    else:
-        hit = idx[rng.random(idx.size) < rates.weight_p]
-    w = a["weights"].reshape(-1)
-    w[hit] += rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
+    return apply_weights(net, *draw_weights(net, rng, rates))
+
+
+#: A drawn connection mutation: (added, row, col, weight); row receives from col.
+ConnectionEvent = tuple[bool, int, int, float]
+
+
+def draw_connection(net: Network, rng: np.random.Generator,
+                    rates: MutationRates = MutationRates()) -> ConnectionEvent | None:
+    """The draws of M_c (see :func:`mutate_connections`); None when nothing changes."""
+    if rng.random() >= rates.connection_p:
+        return None
+    n, L = net.n_neurons, net.n_inputs
+    conn = net.mask[:, :n]
+    if rng.random() < 0.5:
+        absent = np.flatnonzero(~conn[L:])
+        if absent.size == 0:
+            return None
+        row, col = divmod(int(absent[rng.integers(absent.size)]), n)
+        return True, L + row, col, float(rng.uniform(-rates.weight_range, rates.weight_range))
+    present = np.flatnonzero(conn)
+    if present.size == 0:
+        return None
+    row, col = divmod(int(present[rng.integers(present.size)]), n)
+    return False, row, col, 0.0
+
+
+def apply_connection(net: Network, event: ConnectionEvent | None) -> Network:
+    """``net`` with the connection of ``event`` added or removed (``net`` if None)."""
+    if event is None:
+        return net
+    added, row, col, weight = event
+    a = _arrays(net, "weights", "mask")
+    a["mask"][row, col] = added
+    a["weights"][row, col] = weight
     return _network(a)
 
 
@@ -140,27 +203,7 @@ def mutate_connections(
     net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
 ) -> Network:
     """M_c: with probability ``connection_p`` add or remove one connection (equal chance)."""
-    if rng.random() >= rates.connection_p:
-        return net
-    a = _arrays(net, "weights", "mask")
-    n, L = net.n_neurons, net.n_inputs
-    conn = a["mask"][:, :n]
-    if rng.random() < 0.5:
-        absent = np.flatnonzero(~conn[L:])
-        if absent.size == 0:
-            return net
-        k = absent[rng.integers(absent.size)]
-        row, col = divmod(int(k), n)
-        a["mask"][L + row, col] = True
-        a["weights"][L + row, col] = rng.uniform(-rates.weight_range, rates.weight_range)
-    else:
-        present = np.flatnonzero(conn)
-        if present.size == 0:
-            return net
-        row, col = divmod(int(present[rng.integers(present.size)]), n)
-        a["mask"][row, col] = False
-        a["weights"][row, col] = 0.0
-    return _network(a)
+    return apply_connection(net, draw_connection(net, rng, rates))
 
 
 def _spread(a: np.ndarray, p: int) -> np.ndarray:
@@ -187,6 +230,68 @@ def _squeeze(a: np.ndarray, r: int) -> np.ndarray:
     return out
 
 
+@dataclass(frozen=True, eq=False)
+class NewNeuron:
+    """A drawn neuron addition (M_s): its place ``p`` among the N + 1 neurons, type, the
+    incoming mask and weights over all N + 1 neurons (itself included), the neurons
+    (indices in the grown network) it feeds with their weights, and its bias."""
+
+    p: int
+    type: int
+    incoming: np.ndarray
+    in_weights: np.ndarray
+    out: np.ndarray
+    out_weights: np.ndarray
+    bias: float
+
+
+def draw_neuron(n: int, n_inputs: int, rng: np.random.Generator,
+                rates: MutationRates = MutationRates()) -> NewNeuron:
+    """The draws of :func:`add_neuron` for a network of ``n`` neurons: place, type, then one
+    uniform per possible incoming and outgoing pair, then the U(-1, 1) weights of every
+    incoming pair (used where connected), of the outgoing connections, and the bias."""
+    L = n_inputs
+    p = int(rng.integers(L, n + 1))  # new index; old neurons >= p move up by one
+    tp = np.asarray(rates.new_type_p, dtype=float)
+    new_type = int(_NEW_TYPES[rng.choice(4, p=tp / tp.sum())])
+    m = n + 1
+    # incoming j -> p for every neuron j (self included): ff if j < p, fb if j >= p
+    j = np.arange(m)
+    inc = rng.random(m) < np.where(j < p, rates.feedforward_p, rates.feedback_p)
+    # outgoing p -> k for every non-input k other than p: ff if p < k, fb if p > k
+    k = np.arange(L, m)
+    k = k[k != p]
+    out = k[rng.random(k.size) < np.where(p < k, rates.feedforward_p, rates.feedback_p)]
+    wr = rates.weight_range
+    in_w = np.where(inc, rng.uniform(-wr, wr, size=m), 0.0)
+    out_w = rng.uniform(-wr, wr, size=out.size)
+    return NewNeuron(p=p, type=new_type, incoming=inc, in_weights=in_w, out=out,
+                     out_weights=out_w, bias=float(rng.uniform(-wr, wr)))
+
+
+def insert_neuron(net: Network, new: NewNeuron, generation: int = 0) -> Network:
+    """``net`` with the drawn neuron ``new`` inserted (birth ``generation``)."""
+    p, m, L = new.p, net.n_neurons + 1, net.n_inputs
+    mask = _spread(net.mask, p)
+    weights = _spread(net.weights, p)
+    mask[p, :m] = new.incoming
+    weights[p, :m] = new.in_weights
+    mask[new.out, p] = True
+    weights[new.out, p] = new.out_weights
+    mask[p, m] = True
+    weights[p, m] = new.bias
+    return Network(
+        n_inputs=L,
+        types=np.insert(net.types, p, new.type),
+        delays=np.insert(net.delays, p, 0),
+        outputs=np.where(net.outputs >= p, net.outputs + 1, net.outputs),
+        birth=np.insert(net.birth, p, generation),
+        weights=weights,
+        mask=mask,
+        tau_max=net.tau_max,
+    )
+
+
 def add_neuron(
     net: Network,
     rng: np.random.Generator,
@@ -198,52 +303,21 @@ def add_neuron(
     Draws: place, type, then one uniform per possible incoming and outgoing pair, then
     the U(-1, 1) weights of the drawn connections and the bias.
     """
-    n, L = net.n_neurons, net.n_inputs
-    p = int(rng.integers(L, n + 1))  # new index; old neurons >= p move up by one
-    tp = np.asarray(rates.new_type_p, dtype=float)
-    new_type = _NEW_TYPES[rng.choice(4, p=tp / tp.sum())]
-    m = n + 1
-    mask = _spread(net.mask, p)
-    weights = _spread(net.weights, p)
-    # incoming j -> p for every neuron j (self included): ff if j < p, fb if j >= p
-    j = np.arange(m)
-    p_in = np.where(j < p, rates.feedforward_p, rates.feedback_p)
-    inc = rng.random(m) < p_in
-    # outgoing p -> k for every non-input k other than p: ff if p < k, fb if p > k
-    k = np.arange(L, m)
-    k = k[k != p]
-    p_out = np.where(p < k, rates.feedforward_p, rates.feedback_p)
-    out = k[rng.random(k.size) < p_out]
-    wr = rates.weight_range
-    mask[p, :m] = inc
-    weights[p, :m] = np.where(inc, rng.uniform(-wr, wr, size=m), 0.0)
-    mask[out, p] = True
-    weights[out, p] = rng.uniform(-wr, wr, size=out.size)
-    mask[p, m] = True
-    weights[p, m] = rng.uniform(-wr, wr)
-    types = np.insert(net.types, p, new_type)
-    delays = np.insert(net.delays, p, 0)
-    birth = np.insert(net.birth, p, generation)
-    outputs = np.where(net.outputs >= p, net.outputs + 1, net.outputs)
-    return Network(
-        n_inputs=L,
-        types=types,
-        delays=delays,
-        outputs=outputs,
-        birth=birth,
-        weights=weights,
-        mask=mask,
-        tau_max=net.tau_max,
-    )
+    return insert_neuron(net, draw_neuron(net.n_neurons, net.n_inputs, rng, rates), generation)
 
 
-def remove_neuron(net: Network, rng: np.random.Generator) -> Network:
-    """Remove a random non-input, non-output neuron with its connections (M_s, removal)."""
+def draw_removal(net: Network, rng: np.random.Generator) -> int | None:
+    """The draw of :func:`remove_neuron`: the neuron removed, or None if there is none."""
     n, L = net.n_neurons, net.n_inputs
     cand = np.setdiff1d(np.arange(L, n), net.outputs)
     if cand.size == 0:
-        return net
-    r = int(cand[rng.integers(cand.size)])
+        return None
+    return int(cand[rng.integers(cand.size)])
+
+
+def delete_neuron(net: Network, r: int) -> Network:
+    """``net`` without neuron ``r`` and its connections."""
+    n, L = net.n_neurons, net.n_inputs
     keep = np.r_[np.arange(r), np.arange(r + 1, n)]
     return Network(
         n_inputs=L,
@@ -257,6 +331,38 @@ def remove_neuron(net: Network, rng: np.random.Generator) -> Network:
     )
 
 
+def remove_neuron(net: Network, rng: np.random.Generator) -> Network:
+    """Remove a random non-input, non-output neuron with its connections (M_s, removal)."""
+    r = draw_removal(net, rng)
+    return net if r is None else delete_neuron(net, r)
+
+
+#: A drawn structural mutation: ("add", NewNeuron) or ("remove", neuron index).
+StructureEvent = tuple[str, "NewNeuron | int"]
+
+
+def draw_structure(net: Network, rng: np.random.Generator,
+                   rates: MutationRates = MutationRates()) -> StructureEvent | None:
+    """The draws of M_s (see :func:`mutate_structure`); None when nothing changes."""
+    if rng.random() >= rates.neuron_p:
+        return None
+    if rng.random() < 0.5:
+        return "add", draw_neuron(net.n_neurons, net.n_inputs, rng, rates)
+    r = draw_removal(net, rng)
+    return None if r is None else ("remove", r)
+
+
+def apply_structure(net: Network, event: StructureEvent | None, generation: int = 0
+                    ) -> Network:
+    """``net`` with the neuron of ``event`` added or removed (``net`` if None)."""
+    if event is None:
+        return net
+    kind, what = event
+    if kind == "add":
+        return insert_neuron(net, what, generation)  # type: ignore[arg-type]
+    return delete_neuron(net, int(what))  # type: ignore[arg-type]
+
+
 def mutate_structure(
     net: Network,
     rng: np.random.Generator,
@@ -264,24 +370,34 @@ def mutate_structure(
     generation: int = 0,
 ) -> Network:
     """M_s: with probability ``neuron_p`` add or remove one internal neuron (equal chance)."""
-    if rng.random() >= rates.neuron_p:
+    return apply_structure(net, draw_structure(net, rng, rates), generation)
+
+
+def draw_delay(n_inputs: int, delays: np.ndarray, tau_max: int, rng: np.random.Generator,
+               rates: MutationRates = MutationRates()) -> tuple[int, int] | None:
+    """The draws of :func:`mutate_delay` for a network with these ``delays``: (neuron,
+    new delay), or None when nothing changes."""
+    if rng.random() >= rates.delay_p or tau_max == 0:
+        return None
+    n = int(rng.integers(n_inputs, delays.shape[0]))
+    d = int(rng.integers(tau_max))  # one of the tau_max values other than the current
+    return n, d if d < delays[n] else d + 1
+
+
+def apply_delay(net: Network, event: tuple[int, int] | None) -> Network:
+    """``net`` with neuron ``event[0]``'s delay set to ``event[1]`` (``net`` if None)."""
+    if event is None:
         return net
-    if rng.random() < 0.5:
-        return add_neuron(net, rng, rates, generation)
-    return remove_neuron(net, rng)
+    a = _arrays(net, "delays")
+    a["delays"][event[0]] = event[1]
+    return _network(a)
 
 
 def mutate_delay(
     net: Network, rng: np.random.Generator, rates: MutationRates = MutationRates()
 ) -> Network:
     """With probability ``delay_p`` give one random non-input neuron a different delay."""
-    if rng.random() >= rates.delay_p or net.tau_max == 0:
-        return net
-    a = _arrays(net, "delays")
-    n = int(rng.integers(net.n_inputs, net.n_neurons))
-    d = int(rng.integers(net.tau_max))  # one of the tau_max values other than the current
-    a["delays"][n] = d if d < net.delays[n] else d + 1
-    return _network(a)
+    return apply_delay(net, draw_delay(net.n_inputs, net.delays, net.tau_max, rng, rates))
 
 
 def mutate(
