@@ -1,4 +1,5 @@
-"""Apply the pre-registered criteria (docs/results/evolution-that-sees.md) to eval.jsonl."""
+"""Apply the pre-registered criteria (docs/results/evolution-that-sees.md) to eval.jsonl
+files (``sees_experiment_analyse.py ROUND1/eval.jsonl ROUND2/eval.jsonl``)."""
 import json
 import sys
 from collections import defaultdict
@@ -7,11 +8,13 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-rows = [json.loads(x) for x in Path(sys.argv[1]).read_text().splitlines()]
+rows = [json.loads(x) for f in sys.argv[1:] for x in Path(f).read_text().splitlines()]
 by = defaultdict(dict)
 for r in rows:
     by[r["variant"]][(r["seed"], r["generation"])] = r
-order = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "graded-sparse"]
+order = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "graded-sparse",
+         "bounded-blocked", "bounded-pernet", "bounded-blocked-ties", "bounded-protect",
+         "bounded-integrate3"]
 summary = {}
 for v in order:
     if v not in by:

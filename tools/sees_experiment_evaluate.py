@@ -35,7 +35,11 @@ if __name__ == "__main__":
         for line in out.read_text().splitlines():
             r = json.loads(line)
             done.add((r["variant"], r["seed"], r["generation"]))
-    jobs = [(str(run), gen) for run in sorted(root.glob("runs/*/seed_*")) for gen in (450, 50)
+    from evbots.studies.run import checkpoint_generation
+
+    # only finished runs (so this can run while others still evolve)
+    finished = [r for r in sorted(root.glob("runs/*/seed_*")) if checkpoint_generation(r) >= 450]
+    jobs = [(str(run), gen) for run in finished for gen in (450, 50)
             if (run.parent.name, int(run.name.split("_")[1]), gen) not in done]
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool, \
             out.open("a") as f:

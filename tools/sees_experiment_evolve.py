@@ -1,5 +1,7 @@
 """Evolve the issue-16 variants: population 4, 450 generations, 5 seeds each (run seeds
-101..105; the initial population seed equals the run seed, shared by all variants)."""
+101..105; the initial population seed equals the run seed, shared by all variants).
+
+Usage: ``sees_experiment_evolve.py DIR [VARIANT ...]`` (default: the round-1 variants)."""
 import multiprocessing
 import sys
 import time
@@ -13,7 +15,19 @@ VARIANTS = {
     "bounded-sparse-unseen": {"network": {"output_unit": "bounded"},
                               "mutation": {"weight_p": 0.02}, "placement": "goal_unseen"},
     "graded-sparse": {"fitness": {"out_of_range": "graded"}, "mutation": {"weight_p": 0.02}},
+    # round 2 (docs/results/evolution-that-sees.md): over bounded, against collisions
+    "bounded-blocked": {"network": {"output_unit": "bounded"},
+                        "fitness": {"stuck": "blocked_share"}},
+    "bounded-pernet": {"network": {"output_unit": "bounded"},
+                       "mutation": {"weight_reading": "per_network"}},
+    "bounded-blocked-ties": {"network": {"output_unit": "bounded"},
+                             "fitness": {"stuck": "blocked_share", "ties": "mode1"}},
+    "bounded-protect": {"network": {"output_unit": "bounded"},
+                        "mutation": {"protect_inactive": True}},
+    "bounded-integrate3": {"network": {"output_unit": "bounded"},
+                           "tournaments_per_generation": 3},
 }
+ROUND1 = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "graded-sparse"]
 SEEDS = [101, 102, 103, 104, 105]
 
 
@@ -37,8 +51,10 @@ def one(args):
 
 
 if __name__ == "__main__":
+    # usage: sees_experiment_evolve.py DIR [VARIANT ...]  (default: the round-1 variants)
     root = Path(sys.argv[1])
-    jobs = [(v, s, str(root / "runs" / v / f"seed_{s}")) for s in SEEDS for v in VARIANTS]
+    names = sys.argv[2:] or ROUND1
+    jobs = [(v, s, str(root / "runs" / v / f"seed_{s}")) for s in SEEDS for v in names]
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
         for name, seed, sec in pool.map(one, jobs):
             print(f"{time.strftime('%H:%M:%S')} {name} seed {seed}: {sec:.0f} s", flush=True)
