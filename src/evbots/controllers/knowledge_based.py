@@ -133,6 +133,7 @@ import math
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
+from evbots.controllers.steering import SEEN, away, k_away, k_seen, k_steer, seen, steer
 
 __all__ = [
     "MEMORY_SIZE",
@@ -169,8 +170,8 @@ GROUP_BEARING.flags.writeable = False
 _BEARING = np.array(GROUP_BEARING)
 
 # ---------------------------------------------------------------- thresholds (Table 6.1)
-#: Readings are range / 60 in: a reading below 1.0 means the object type is seen.
-SEEN = 1.0
+#: SEEN (a reading below it means the object type is seen) is the shared one of
+#: :mod:`evbots.controllers.steering`.
 #: Behaviour 1: wheel-difference gain on the heading error (see the module docstring).
 TURN_GAIN = 0.6
 #: Largest wheel-command difference used when steering while moving.
@@ -286,30 +287,6 @@ def new_memory(n: int) -> np.ndarray:
 
 
 # ================================================================ plain Python reference
-
-
-def _seen(inputs: np.ndarray, start: int) -> tuple[int, float, float]:
-    """Groups of one object type that see it: (count, mean bearing, nearest reading)."""
-    count, bearing_sum, nearest = 0, 0.0, SEEN
-    for g in range(N_GROUPS):
-        v = float(inputs[start + g])
-        if v < SEEN:
-            count += 1
-            bearing_sum += float(GROUP_BEARING[g])
-            nearest = min(nearest, v)
-    return count, (bearing_sum / count if count else 0.0), nearest
-
-
-def _steer(theta: float, speed: float) -> tuple[float, float]:
-    """Wheel commands turning towards bearing ``theta`` (radians) at forward ``speed``."""
-    d = max(-MAX_TURN_DIFF, min(MAX_TURN_DIFF, TURN_GAIN * theta))
-    m = min(speed, 1.0 - 0.5 * abs(d))
-    return m - 0.5 * d, m + 0.5 * d
-
-
-def _away(theta: float, angle: float) -> float:
-    """The bearing ``angle`` past an object at bearing ``theta``, on the side away from it."""
-    return theta - angle if theta >= 0.0 else theta + angle
 
 
 def _plan_rotation(memory: np.ndarray, angle: float, direction: float, backup_steps: int,
@@ -490,7 +467,7 @@ def _decide(inputs: np.ndarray, memory: np.ndarray, uniform: float) -> tuple[flo
     wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
 
     # --- 1: the opponent goal is seen: home in on it (ends any look-around).
-    n, theta, near = _seen(x, OPP_GOAL)
+    n, theta, near = seen(x, OPP_GOAL, GROUP_BEARING)
     if n:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
@@ -498,7 +475,7 @@ def _decide(inputs: np.ndarray, memory: np.ndarray, uniform: float) -> tuple[flo
         memory[M_SPIN_LEFT] = 0.0
         target, path_clear = _home_path(x, theta, near)
         path_cap = max(0.0, (path_clear * RANGE_IN - CONTACT_IN) / STEP_IN)
-        left, right = _steer(target, min(HOME_SPEED, path_cap))
+        left, right = steer(target, min(HOME_SPEED, path_cap), TURN_GAIN, MAX_TURN_DIFF)
         return left, right, B_HOME
 
     # --- 7 (exploration, continued): a turn to the chosen view, or the look-around itself.
@@ -527,35 +504,37 @@ def _decide(inputs: np.ndarray, memory: np.ndarray, uniform: float) -> tuple[flo
     memory[M_RUN_LEFT] -= 1.0
 
     # --- 2: turn away from the own goal.
-    n, theta, near = _seen(x, OWN_GOAL)
+    n, theta, near = seen(x, OWN_GOAL, GROUP_BEARING)
     if n and near < OWN_GOAL_RANGE and not wall_close:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
-        left, right = _steer(_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap))
+        left, right = steer(away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), TURN_GAIN,
+                            MAX_TURN_DIFF)
         return left, right, B_OWN_GOAL
 
     # --- 3: avoid teammates by passing on the right.
-    n, theta, near = _seen(x, OWN_ROBOT)
+    n, theta, near = seen(x, OWN_ROBOT, GROUP_BEARING)
     if n and near < TEAMMATE_RANGE and not wall_close:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] = 0.0
-        left, right = _steer(theta - PASS_ANGLE, min(AVOID_SPEED, cap))
+        left, right = steer(theta - PASS_ANGLE, min(AVOID_SPEED, cap), TURN_GAIN, MAX_TURN_DIFF)
         return left, right, B_TEAMMATE
 
     # --- 4: block close enemy robots (for a while); 5: avoid distant ones.
-    n, theta, near = _seen(x, OPP_ROBOT)
+    n, theta, near = seen(x, OPP_ROBOT, GROUP_BEARING)
     if n and near < ENEMY_CLOSE and memory[M_COOLDOWN] <= 0.0:
         memory[M_SPIN_DIR] = 0.0
         memory[M_BLOCK] += 1.0
         if memory[M_BLOCK] >= BLOCK_STEPS:
             memory[M_BLOCK] = 0.0
             memory[M_COOLDOWN] = float(BLOCK_COOLDOWN)
-        left, right = _steer(theta, min(1.0, cap))
+        left, right = steer(theta, min(1.0, cap), TURN_GAIN, MAX_TURN_DIFF)
         return left, right, B_BLOCK
     memory[M_BLOCK] = 0.0
     if n and near < ENEMY_AVOID_RANGE and not wall_close:
         memory[M_SPIN_DIR] = 0.0
-        left, right = _steer(_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap))
+        left, right = steer(away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), TURN_GAIN,
+                            MAX_TURN_DIFF)
         return left, right, B_AVOID_ENEMY
 
     # --- 6: extract from corners and close walls: spin towards the open side.
@@ -580,12 +559,12 @@ def _decide(inputs: np.ndarray, memory: np.ndarray, uniform: float) -> tuple[flo
         if held:
             theta = course
         speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
-        left, right = _steer(theta, min(speed, cap))
+        left, right = steer(theta, min(speed, cap), TURN_GAIN, MAX_TURN_DIFF)
         return left, right, B_FOLLOW
 
     # --- 8: free space: full speed ahead (on the chosen course, if any).
     held, course = _course(x, memory)
-    left, right = _steer(course if held else 0.0, min(1.0, cap))
+    left, right = steer(course if held else 0.0, min(1.0, cap), TURN_GAIN, MAX_TURN_DIFF)
     return left, right, B_FORWARD
 
 
@@ -606,41 +585,6 @@ def kb_act_reference(inputs: np.ndarray, memory: np.ndarray,
 
 
 # ================================================================ compiled kernels
-
-
-@kernel
-def _k_seen(x: np.ndarray, start: int, bearing: np.ndarray) -> tuple[int, float, float]:
-    count = 0
-    bearing_sum = 0.0
-    nearest = SEEN
-    for g in range(N_GROUPS):
-        v = x[start + g]
-        if v < SEEN:
-            count += 1
-            bearing_sum += bearing[g]
-            if v < nearest:
-                nearest = v
-    mean = bearing_sum / count if count > 0 else 0.0
-    return count, mean, nearest
-
-
-@kernel
-def _k_steer(theta: float, speed: float, out: np.ndarray) -> None:
-    d = TURN_GAIN * theta
-    if d > MAX_TURN_DIFF:
-        d = MAX_TURN_DIFF
-    elif d < -MAX_TURN_DIFF:
-        d = -MAX_TURN_DIFF
-    m = 1.0 - 0.5 * abs(d)
-    if speed < m:
-        m = speed
-    out[0] = m - 0.5 * d
-    out[1] = m + 0.5 * d
-
-
-@kernel
-def _k_away(theta: float, angle: float) -> float:
-    return theta - angle if theta >= 0.0 else theta + angle
 
 
 @kernel
@@ -838,7 +782,7 @@ def _k_decide(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
     wall_close = front_min < WALL_CLOSE or wall_min < WALL_VERY_CLOSE
 
     # 1: home on the opponent goal
-    n, theta, near = _k_seen(x, OPP_GOAL, bearing)
+    n, theta, near = k_seen(x, OPP_GOAL, bearing)
     if n > 0:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
@@ -846,7 +790,7 @@ def _k_decide(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
         mem[M_SPIN_LEFT] = 0.0
         target, path_clear = _k_home_path(x, theta, near, bearing)
         path_cap = max(0.0, (path_clear * RANGE_IN - CONTACT_IN) / STEP_IN)
-        _k_steer(target, min(HOME_SPEED, path_cap), out)
+        k_steer(target, min(HOME_SPEED, path_cap), out, TURN_GAIN, MAX_TURN_DIFF)
         return B_HOME
 
     # 7 (exploration): turn to the chosen view, or look around
@@ -877,35 +821,35 @@ def _k_decide(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
     mem[M_RUN_LEFT] -= 1.0
 
     # 2: turn away from the own goal
-    n, theta, near = _k_seen(x, OWN_GOAL, bearing)
+    n, theta, near = k_seen(x, OWN_GOAL, bearing)
     if n > 0 and near < OWN_GOAL_RANGE and not wall_close:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
-        _k_steer(_k_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), out)
+        k_steer(k_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), out, TURN_GAIN, MAX_TURN_DIFF)
         return B_OWN_GOAL
 
     # 3: pass teammates on the right
-    n, theta, near = _k_seen(x, OWN_ROBOT, bearing)
+    n, theta, near = k_seen(x, OWN_ROBOT, bearing)
     if n > 0 and near < TEAMMATE_RANGE and not wall_close:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] = 0.0
-        _k_steer(theta - PASS_ANGLE, min(AVOID_SPEED, cap), out)
+        k_steer(theta - PASS_ANGLE, min(AVOID_SPEED, cap), out, TURN_GAIN, MAX_TURN_DIFF)
         return B_TEAMMATE
 
     # 4: block close enemies; 5: avoid distant ones
-    n, theta, near = _k_seen(x, OPP_ROBOT, bearing)
+    n, theta, near = k_seen(x, OPP_ROBOT, bearing)
     if n > 0 and near < ENEMY_CLOSE and mem[M_COOLDOWN] <= 0.0:
         mem[M_SPIN_DIR] = 0.0
         mem[M_BLOCK] += 1.0
         if mem[M_BLOCK] >= BLOCK_STEPS:
             mem[M_BLOCK] = 0.0
             mem[M_COOLDOWN] = float(BLOCK_COOLDOWN)
-        _k_steer(theta, min(1.0, cap), out)
+        k_steer(theta, min(1.0, cap), out, TURN_GAIN, MAX_TURN_DIFF)
         return B_BLOCK
     mem[M_BLOCK] = 0.0
     if n > 0 and near < ENEMY_AVOID_RANGE and not wall_close:
         mem[M_SPIN_DIR] = 0.0
-        _k_steer(_k_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), out)
+        k_steer(k_away(theta, AWAY_ANGLE), min(AVOID_SPEED, cap), out, TURN_GAIN, MAX_TURN_DIFF)
         return B_AVOID_ENEMY
 
     # 6: extract from corners and close walls
@@ -937,12 +881,12 @@ def _k_decide(x: np.ndarray, mem: np.ndarray, uniform: float, out: np.ndarray,
         if held:
             theta = course
         speed = max(MIN_SPEED, min(1.0, front_min / CLEAR_SPEED_SCALE))
-        _k_steer(theta, min(speed, cap), out)
+        k_steer(theta, min(speed, cap), out, TURN_GAIN, MAX_TURN_DIFF)
         return B_FOLLOW
 
     # 8: free space
     held, course = _k_course(x, mem, bearing)
-    _k_steer(course if held else 0.0, min(1.0, cap), out)
+    k_steer(course if held else 0.0, min(1.0, cap), out, TURN_GAIN, MAX_TURN_DIFF)
     return B_FORWARD
 
 

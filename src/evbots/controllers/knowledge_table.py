@@ -93,6 +93,7 @@ from evbots.controllers.knowledge_based import (
     OWN_ROBOT,
     WALL,
 )
+from evbots.controllers.steering import SEEN, away, k_away, k_seen, k_steer, seen, steer
 
 __all__ = [
     "MEMORY_SIZE",
@@ -106,8 +107,8 @@ __all__ = [
 _BEARING = np.array(GROUP_BEARING)
 
 # ---------------------------------------------------------------- thresholds (Table 6.1)
-#: Readings are range / 60 in; below this an object type is seen (behaviours 1, 7, 9).
-SEEN = 1.0
+#: SEEN (a reading below it means the object type is seen) is the shared one of
+#: :mod:`evbots.controllers.steering`.
 #: Behaviour 2: own goal nearer than this (x 60 in = 24 in).
 OWN_GOAL_NEAR = 0.4
 #: Behaviour 3: teammate nearer than this (24 in).
@@ -161,30 +162,6 @@ def _static_index(k: int) -> int:
 # ================================================================ plain Python reference
 
 
-def _seen(x: np.ndarray, start: int) -> tuple[int, float, float]:
-    """Groups of one object type that see it: (count, mean bearing, nearest reading)."""
-    count, bearing_sum, nearest = 0, 0.0, SEEN
-    for g in range(N_GROUPS):
-        v = float(x[start + g])
-        if v < SEEN:
-            count += 1
-            bearing_sum += float(_BEARING[g])
-            nearest = min(nearest, v)
-    return count, (bearing_sum / count if count else 0.0), nearest
-
-
-def _steer(theta: float, speed: float) -> tuple[float, float]:
-    """Wheel commands turning towards bearing ``theta`` (radians, + = left) at ``speed``."""
-    d = max(-MAX_TURN_DIFF, min(MAX_TURN_DIFF, TURN_GAIN * theta))
-    m = min(speed, 1.0 - 0.5 * abs(d))
-    return m - 0.5 * d, m + 0.5 * d
-
-
-def _away(theta: float) -> float:
-    """The bearing ``AWAY_DEG`` past an object at bearing ``theta``, away from it."""
-    return theta - AWAY_DEG * DEG if theta >= 0.0 else theta + AWAY_DEG * DEG
-
-
 def _plan_rotation(m: np.ndarray, uniform: float) -> None:
     """Behaviour 9: a rotation of ``360 x uniform`` degrees, turned the short way."""
     angle = 360.0 * uniform
@@ -221,21 +198,21 @@ def kb_table_behaviour_reference(x: np.ndarray, m: np.ndarray,
         c = float(m[M_SPIN_CMD])
         return -c, c, B_ROTATE
 
-    n, theta, _ = _seen(x, OPP_GOAL)
+    n, theta, _ = seen(x, OPP_GOAL, _BEARING)
     if n:  # 1
-        return (*_steer(theta, 1.0), B_HOME)
-    n, theta, near = _seen(x, OWN_GOAL)
+        return (*steer(theta, 1.0, TURN_GAIN, MAX_TURN_DIFF), B_HOME)
+    n, theta, near = seen(x, OWN_GOAL, _BEARING)
     if n and near < OWN_GOAL_NEAR:  # 2
-        return (*_steer(_away(theta), 1.0), B_OWN_GOAL)
-    n, theta, near = _seen(x, OWN_ROBOT)
+        return (*steer(away(theta, AWAY_DEG * DEG), 1.0, TURN_GAIN, MAX_TURN_DIFF), B_OWN_GOAL)
+    n, theta, near = seen(x, OWN_ROBOT, _BEARING)
     if n and near < TEAMMATE_NEAR:  # 3
-        return (*_steer(theta - PASS_DEG * DEG, 1.0), B_TEAMMATE)
-    n, theta, near = _seen(x, OPP_ROBOT)
+        return (*steer(theta - PASS_DEG * DEG, 1.0, TURN_GAIN, MAX_TURN_DIFF), B_TEAMMATE)
+    n, theta, near = seen(x, OPP_ROBOT, _BEARING)
     if n and near < ENEMY_CLOSE:  # 4
-        return (*_steer(theta, 1.0), B_BLOCK)
+        return (*steer(theta, 1.0, TURN_GAIN, MAX_TURN_DIFF), B_BLOCK)
     if n and near < ENEMY_FAR:  # 5
-        return (*_steer(_away(theta), 1.0), B_AVOID_ENEMY)
-    n, _, near = _seen(x, WALL)
+        return (*steer(away(theta, AWAY_DEG * DEG), 1.0, TURN_GAIN, MAX_TURN_DIFF), B_AVOID_ENEMY)
+    n, _, near = seen(x, WALL, _BEARING)
     half = N_GROUPS // 2
     left_mean = sum(float(x[WALL + g]) for g in range(half)) / half
     right_mean = sum(float(x[WALL + g]) for g in range(half, N_GROUPS)) / half
@@ -254,41 +231,6 @@ def kb_table_act_reference(x: np.ndarray, m: np.ndarray, uniform: float) -> tupl
 
 
 # ================================================================ compiled kernels
-
-
-@kernel
-def _k_seen(x: np.ndarray, start: int, bearing: np.ndarray) -> tuple[int, float, float]:
-    count = 0
-    bearing_sum = 0.0
-    nearest = SEEN
-    for g in range(N_GROUPS):
-        v = x[start + g]
-        if v < SEEN:
-            count += 1
-            bearing_sum += bearing[g]
-            if v < nearest:
-                nearest = v
-    mean = bearing_sum / count if count > 0 else 0.0
-    return count, mean, nearest
-
-
-@kernel
-def _k_steer(theta: float, speed: float, out: np.ndarray) -> None:
-    d = TURN_GAIN * theta
-    if d > MAX_TURN_DIFF:
-        d = MAX_TURN_DIFF
-    elif d < -MAX_TURN_DIFF:
-        d = -MAX_TURN_DIFF
-    m = 1.0 - 0.5 * abs(d)
-    if speed < m:
-        m = speed
-    out[0] = m - 0.5 * d
-    out[1] = m + 0.5 * d
-
-
-@kernel
-def _k_away(theta: float) -> float:
-    return theta - AWAY_DEG * DEG if theta >= 0.0 else theta + AWAY_DEG * DEG
 
 
 @kernel
@@ -323,26 +265,26 @@ def _k_act(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray,
         out[1] = c
         return B_ROTATE
 
-    n, theta, near = _k_seen(x, OPP_GOAL, bearing)
+    n, theta, near = k_seen(x, OPP_GOAL, bearing)
     if n > 0:
-        _k_steer(theta, 1.0, out)
+        k_steer(theta, 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
         return B_HOME
-    n, theta, near = _k_seen(x, OWN_GOAL, bearing)
+    n, theta, near = k_seen(x, OWN_GOAL, bearing)
     if n > 0 and near < OWN_GOAL_NEAR:
-        _k_steer(_k_away(theta), 1.0, out)
+        k_steer(k_away(theta, AWAY_DEG * DEG), 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
         return B_OWN_GOAL
-    n, theta, near = _k_seen(x, OWN_ROBOT, bearing)
+    n, theta, near = k_seen(x, OWN_ROBOT, bearing)
     if n > 0 and near < TEAMMATE_NEAR:
-        _k_steer(theta - PASS_DEG * DEG, 1.0, out)
+        k_steer(theta - PASS_DEG * DEG, 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
         return B_TEAMMATE
-    n, theta, near = _k_seen(x, OPP_ROBOT, bearing)
+    n, theta, near = k_seen(x, OPP_ROBOT, bearing)
     if n > 0 and near < ENEMY_CLOSE:
-        _k_steer(theta, 1.0, out)
+        k_steer(theta, 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
         return B_BLOCK
     if n > 0 and near < ENEMY_FAR:
-        _k_steer(_k_away(theta), 1.0, out)
+        k_steer(k_away(theta, AWAY_DEG * DEG), 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
         return B_AVOID_ENEMY
-    n, theta, near = _k_seen(x, WALL, bearing)
+    n, theta, near = k_seen(x, WALL, bearing)
     half = N_GROUPS // 2
     left_sum = 0.0
     for g in range(half):
