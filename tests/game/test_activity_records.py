@@ -36,9 +36,12 @@ def play(setup, backend, **kw):
 
 
 def test_compiled_and_reference_activity_records_agree_exactly(setup):
-    fast = play(setup, "fast", activity=True).results
-    slow = play(setup, "reference", activity=True).results
-    assert fast.activity_min.shape == (4, 2, max(n.n_neurons for n in setup[1]))
+    w, nets, robots, goals, red, green, seeds = setup
+    # the first two games hold all four networks (the reference backend is slow)
+    fast, slow = (play_matches(w, robots[:2], goals[:2], nets, red[:2], green[:2], 12,
+                               seeds[:2], backend=b, activity=True).results
+                  for b in ("fast", "reference"))
+    assert fast.activity_min.shape == (2, 2, max(n.n_neurons for n in nets))
     assert np.array_equal(fast.activity_min, slow.activity_min)
     assert np.array_equal(fast.activity_max, slow.activity_max)
     spread = fast.activity_max - fast.activity_min
