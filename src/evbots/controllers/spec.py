@@ -13,7 +13,8 @@ spec                               controller
 ``FILE#K``                         network K (0-based) of a population file
 ``DIR``                            a run directory: its best network (below)
 ``DIR@GEN``                        a run directory: the best network of generation GEN
-``DIR:fittest``, ``DIR@GEN:fittest`` the training-fittest network (below)
+``DIR:fittest``                    the training-fittest network of the last generation
+``DIR@GEN:fittest``                the training-fittest network of generation GEN
 =================================  ========================================================
 
 **Which network a run directory stands for** (docs/controllers.md, "Run directories").
