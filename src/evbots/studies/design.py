@@ -131,6 +131,17 @@ class StudyDesign(BaseModel):
         return sorted(set(self.evaluate_generations) | {self.generations})
 
     @property
+    def fig64_world(self) -> str:
+        """The world of Fig 6.4 (6.3): the hardest, the last of ``worlds`` (test3)."""
+        return self.worlds[-1]
+
+    @property
+    def fig64_generations(self) -> list[int]:
+        """The earlier generations whose best meets the final best in Fig 6.4 (6.3):
+        every evaluated generation but the last."""
+        return self.eval_generations[:-1]
+
+    @property
     def snapshot_interval(self) -> int:
         """Every run keeps a population snapshot at each evaluated generation (and at 0)."""
         return math.gcd(50, *self.eval_generations)
@@ -246,37 +257,17 @@ def resolve_design(spec: str | Path) -> StudyDesign:
     return load_design(path)
 
 
-def _toml_value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int | float):
-        return repr(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{" + ", ".join(f"{_toml_key(k)} = {_toml_value(x)}" for k, x in v.items()) + "}"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
-
-
-def _toml_key(k: str) -> str:
-    return k if k.replace("-", "").replace("_", "").isalnum() else _toml_value(k)
+#: The first line of a written design.toml (tomli-w writes no comments).
+TOML_HEADER = "# The resolved study design (written once by evbots study run).\n"
 
 
 def design_toml(design: StudyDesign) -> str:
-    """The design as TOML text (read back by :func:`load_design` to an equal design).
+    """The design as TOML text, written by ``tomli-w`` (the standard library reads TOML
+    but does not write it); :func:`load_design` reads it back to an equal design, as it
+    does the files of the hand-written writer of earlier evbots versions."""
+    import tomli_w
 
-    The standard library reads TOML but does not write it; designs hold only strings,
-    numbers, booleans, lists and tables, written here as inline values.
-    """
     data = design.model_dump(mode="json")
-    lines = ["# The resolved study design (written once by evbots study run)."]
-    tables = {k: data.pop(k) for k in ("common", "conditions")}
-    lines += [f"{k} = {_toml_value(v)}" for k, v in data.items()]
-    lines += ["", "[common]"] + [f"{_toml_key(k)} = {_toml_value(v)}"
-                                 for k, v in tables["common"].items()]
-    for cname, cond in tables["conditions"].items():
-        lines += ["", f"[conditions.{_toml_key(cname)}]"]
-        lines += [f"{_toml_key(k)} = {_toml_value(v)}" for k, v in cond.items()]
-    return "\n".join(lines) + "\n"
+    data = {**{k: v for k, v in data.items() if k != "conditions"},
+            "conditions": data["conditions"]}  # [common] before the conditions
+    return TOML_HEADER + tomli_w.dumps(data)

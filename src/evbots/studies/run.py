@@ -8,15 +8,20 @@ Layout of a study directory (the driver alone writes it)::
     DIR/runs/<condition>/seed_<k>/best/best_<GGGG>.evb
                                             the best of each evaluated generation (6.1),
                                             where ``evbots best`` writes it
-    DIR/study.sqlite                        evaluation results (:mod:`.studydb`)
+    DIR/study.sqlite                        evaluation and Fig 6.4 results
+                                            (:mod:`.studydb`)
     DIR/STUDY.md, DIR/figures/              the report (:mod:`.report`)
 
 What is done is read from the directory itself: a run's progress is its checkpoint's
 generation, an evaluation is done when its rows are in ``study.sqlite``. A run chunk's
 files are written config first, snapshots next, ``run.sqlite`` and then ``checkpoint.bin``
 (the run's own order: rows beyond the checkpoint are recomputed on resume); a best's
-genome file is written before its rows. So a study killed at any moment and started again
-redoes only the units in flight and ends with the same files as an uninterrupted one.
+genome file is written before its rows. A Fig 6.4 unit (the final best against an
+earlier best, :func:`~evbots.studies.units.final_against_earlier`) becomes ready when
+both bests are evaluated and is done when its row is in ``study.sqlite``; so a study
+written before Fig 6.4 was part of a study is continued by doing those units alone. A
+study killed at any moment and started again redoes only the units in flight and ends
+with the same files as an uninterrupted one.
 """
 
 from __future__ import annotations
@@ -32,7 +37,14 @@ from typing import Any
 from evbots.studies.design import DesignError, StudyDesign, design_toml, load_design
 from evbots.studies.executors import Executor, LocalExecutor
 from evbots.studies.studydb import STUDY_DB, StudyDB
-from evbots.studies.units import RUN_FILES, evaluate_generation, read_files, run_chunk
+from evbots.studies.units import (
+    RUN_FILES,
+    evaluate_generation,
+    final_against_earlier,
+    read_files,
+    run_chunk,
+    write_files,
+)
 
 __all__ = ["StudyError", "StudyStatus", "run_study", "prepare_study_dir", "run_dir_of",
            "checkpoint_generation", "DESIGN_NAME"]
@@ -126,10 +138,14 @@ class StudyStatus:
     seconds: float = 0.0
     stopped: bool = False
     unit_seconds: list[float] = field(default_factory=list)
+    fig64: int = 0
+    """Fig 6.4 tournaments of the study (one per run and earlier evaluated generation)."""
+    fig64_done: int = 0
 
     @property
     def complete(self) -> bool:
-        return self.runs_done == self.runs and self.evaluations_done == self.evaluations
+        return (self.runs_done == self.runs and self.evaluations_done == self.evaluations
+                and self.fig64_done == self.fig64)
 
 
 def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
@@ -159,6 +175,15 @@ def _evaluation_args(design: StudyDesign) -> dict[str, Any]:
     return {"opponents": list(design.opponents), "worlds": list(design.worlds),
             "pairs": design.pairs, "max_steps": design.evaluation_max_steps,
             "best_tournaments": design.best_tournaments, "seed": design.evaluation_seed}
+
+
+def _fig64_args(design: StudyDesign) -> dict[str, Any]:
+    return {"world": design.fig64_world, "pairs": design.pairs,
+            "max_steps": design.evaluation_max_steps, "seed": design.evaluation_seed}
+
+
+def _best_path(run: _Run, generation: int) -> Path:
+    return run.dir / "best" / f"best_{generation:04d}.evb"
 
 
 def _population_files(run: _Run, generation: int) -> dict[str, bytes] | None:
@@ -219,21 +244,28 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
     n_rows = len(design.worlds) * len(design.opponents)
     with StudyDB(out / STUDY_DB, create=True) as db:
         done_rows = db.done()
+        fig64_rows = db.fig64_done()
     evals_done: set[tuple[str, int, int]] = set()
     for run in runs:
         for g in gens:
             have = sum((run.condition, run.seed, g, w, o) in done_rows
                        for w in design.worlds for o in design.opponents)
-            if have == n_rows and (run.dir / "best" / f"best_{g:04d}.evb").is_file():
+            if have == n_rows and _best_path(run, g).is_file():
                 evals_done.add((run.condition, run.seed, g))
+    final, fig64 = design.generations, _fig64_args(design)
+    fig64_done = {(c, s, g) for c, s, f, g, w in fig64_rows
+                  if f == final and w == fig64["world"] and g in design.fig64_generations}
     status = StudyStatus(out=out, runs=len(runs),
                          runs_done=sum(r.generation >= design.generations for r in runs),
-                         evaluations=len(runs) * len(gens), evaluations_done=len(evals_done))
+                         evaluations=len(runs) * len(gens), evaluations_done=len(evals_done),
+                         fig64=len(runs) * len(design.fig64_generations),
+                         fig64_done=len(fig64_done))
     display = _Progress(design, status, runs, enabled=progress)
     own = executor is None
     executor = executor or LocalExecutor(workers)
     in_flight: dict[Any, tuple[str, _Run, int]] = {}
     evals_busy: set[tuple[str, int, int]] = set()
+    fig64_busy: set[tuple[str, int, int]] = set()
     try:
         display.start()
         while True:
@@ -246,6 +278,15 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
                         continue
                     if run.generation > g or (run.generation == g and g > 0):
                         ready.append(("eval", run, g))
+            # Fig 6.4 once the final best and the earlier one are evaluated
+            for run in runs:
+                if (run.condition, run.seed, final) not in evals_done:
+                    continue
+                for g in design.fig64_generations:
+                    key = (run.condition, run.seed, g)
+                    if (key not in fig64_done and key not in fig64_busy
+                            and key in evals_done):
+                        ready.append(("fig64", run, g))
             for run in runs:
                 if not run.busy and run.generation < design.generations:
                     ready.append(("run", run, next(e for e in ends if e > run.generation)))
@@ -258,6 +299,11 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
                                          "(its snapshot is missing)")
                     h = executor.submit(evaluate_generation, files, g, evaluation)
                     evals_busy.add((run.condition, run.seed, g))
+                elif kind == "fig64":
+                    h = executor.submit(final_against_earlier,
+                                        _best_path(run, final).read_bytes(),
+                                        _best_path(run, g).read_bytes(), final, g, fig64)
+                    fig64_busy.add((run.condition, run.seed, g))
                 else:
                     files = read_files(run.dir, RUN_FILES)
                     if "config.json" not in files:  # a new run
@@ -271,9 +317,7 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
                 kind, run, g = in_flight.pop(h)
                 result = executor.result(h)
                 if kind == "eval":
-                    best = run.dir / "best" / f"best_{g:04d}.evb"
-                    from evbots.studies.units import write_files
-
+                    best = _best_path(run, g)
                     write_files(run.dir, {f"best/{best.name}": result["genome"]})
                     with StudyDB(out / STUDY_DB) as db:
                         db.write_unit(run.condition, run.seed, result)
@@ -281,6 +325,13 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
                     evals_busy.discard(key)
                     evals_done.add(key)
                     status.evaluations_done += 1
+                elif kind == "fig64":
+                    with StudyDB(out / STUDY_DB) as db:
+                        db.write_fig64(run.condition, run.seed, result)
+                    key = (run.condition, run.seed, g)
+                    fig64_busy.discard(key)
+                    fig64_done.add(key)
+                    status.fig64_done += 1
                 else:
                     _write_run_files(run.dir, result["files"])
                     status.generations_played += g - run.generation
@@ -343,6 +394,8 @@ class _Progress:
                                                completed=self.done_gens, info="")
         self.eval_task = self.progress.add_task("evaluations", total=s.evaluations,
                                                 completed=s.evaluations_done, info="")
+        self.fig64_task = self.progress.add_task("Fig 6.4 games", total=s.fig64,
+                                                 completed=s.fig64_done, info="")
         self.update()
 
     def generations(self, n: int) -> None:
@@ -357,6 +410,7 @@ class _Progress:
         self.progress.update(self.gen_task, completed=self.done_gens,
                              info=f"runs {s.runs_done}/{s.runs}, {rate:.2f} gen/s")
         self.progress.update(self.eval_task, completed=s.evaluations_done, info="")
+        self.progress.update(self.fig64_task, completed=s.fig64_done, info="")
 
     def stop(self) -> None:
         if self.enabled and hasattr(self, "progress"):

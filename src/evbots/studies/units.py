@@ -14,6 +14,9 @@ units in flight.
   intra-population tournaments (6.1, :func:`evbots.evaluation.best.select_best`) and its
   evaluation tournaments against every opponent in every world
   (:func:`evbots.evaluation.tournament.evaluate`).
+* :func:`final_against_earlier`: Fig 6.4 (6.3): the best of the final generation against
+  the best of one earlier generation, ``pairs`` positions in one world, through the same
+  :func:`~evbots.evaluation.tournament.evaluate` as the games against ``kb``.
 """
 
 from __future__ import annotations
@@ -23,7 +26,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-__all__ = ["run_chunk", "evaluate_generation", "RUN_FILES", "read_files", "write_files"]
+__all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",
+           "read_files", "write_files"]
 
 #: The files of a run directory a chunk needs to continue it.
 RUN_FILES = ("config.json", "run.sqlite", "checkpoint.bin")
@@ -119,4 +123,43 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
     return {"generation": gen, "best_index": sel.index,
             "best_wins": int(sel.wins[sel.index]), "best_games": sel.games_per_individual,
             "genome": genome_bytes, "records": records,
+            "seconds": time.perf_counter() - t0}
+
+
+def final_against_earlier(final_genome: bytes, earlier_genome: bytes, final_generation: int,
+                          generation: int, fig64: dict[str, Any]) -> dict[str, Any]:
+    """One tournament of Fig 6.4 (6.3): the final generation's best against an earlier best.
+
+    The final best is the evaluated side of
+    :func:`evbots.evaluation.tournament.evaluate` (red in game ``2i``, green in game
+    ``2i + 1``, from position ``i``), the earlier best its opponent: the tournament of
+    docs/evaluation.md, with the kb games' positions and game seeds.
+
+    Args:
+        final_genome, earlier_genome: the two bests' network files (``best_GGGG.evb``).
+        final_generation, generation: their generations (returned, not used in the games).
+        fig64: ``world``, ``pairs``, ``max_steps``, ``seed`` (the design's hardest world
+            and evaluation fields).
+
+    Returns:
+        ``{"final_generation", "generation", "world", "record"`` (from the final best's
+        side: ``wins`` are its wins, ``losses`` the earlier best's wins), ``"seconds"}``.
+    """
+    from evbots.evaluation.tournament import evaluate
+    from evbots.networks.files import load_networks
+
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="evbots-fig64-") as tmp:
+        nets = []
+        for label, data in (("final", final_genome), ("earlier", earlier_genome)):
+            path = Path(tmp) / f"{label}.evb"
+            path.write_bytes(data)
+            (net,) = load_networks(path)
+            nets.append(net)
+    rep = evaluate(nets[0], against=nets[1], worlds=[fig64["world"]], pairs=fig64["pairs"],
+                   seed=fig64["seed"], max_steps=fig64["max_steps"])
+    rec = rep["worlds"][fig64["world"]]
+    return {"final_generation": final_generation, "generation": generation,
+            "world": fig64["world"],
+            "record": {k: rec[k] for k in ("wins", "losses", "draws", "games")},
             "seconds": time.perf_counter() - t0}
