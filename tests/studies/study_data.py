@@ -21,7 +21,6 @@ def tiny_design_dict(**over: Any) -> dict[str, Any]:
     return data
 
 
-
 def run_dir_files(out: Path) -> dict[str, bytes]:
     """Every file of a study directory but the databases, by relative path."""
     return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
@@ -47,6 +46,31 @@ def study_rows(out: Path) -> list[dict]:
 
     with StudyDB(out / "study.sqlite") as db:
         return db.rows()
+
+
+def fig64_rows(out: Path) -> list[dict]:
+    from evbots.studies.studydb import StudyDB
+
+    with StudyDB(out / "study.sqlite") as db:
+        return db.fig64_rows()
+
+
+#: Design files written by the hand-made TOML writer of evbots before tomli-w
+#: (``old_writer_nelson2003_5seeds.toml`` is the design.toml of a real 5-seed study).
+OLD_WRITER = Path(__file__).parent / "data"
+
+
+def make_old_study(out: Path) -> None:
+    """Turn a complete study directory into one written before Fig 6.4 was part of a
+    study: the old writer's design.toml and a study.sqlite without the ``fig64`` table."""
+    import sqlite3
+
+    (out / "design.toml").write_text((OLD_WRITER / "old_writer_tiny.toml").read_text())
+    con = sqlite3.connect(out / "study.sqlite")
+    con.execute("DROP TABLE fig64")
+    con.commit()
+    con.execute("VACUUM")
+    con.close()
 
 
 def clock_free_db_bytes(db_path: Path, scratch: Path) -> bytes:

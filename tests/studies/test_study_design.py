@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from study_data import tiny_design_dict
+from study_data import OLD_WRITER, tiny_design_dict
 
 from evbots.studies.design import (
     DesignError,
@@ -80,6 +80,50 @@ def test_design_toml_reads_back_to_the_same_design(tmp_path):
         path = tmp_path / "design.toml"
         path.write_text(design_toml(d))
         assert load_design(path) == d
+
+
+def _tricky():
+    return design_from_dict(tiny_design_dict(
+        name='say "hi"\\ there',
+        conditions={"x-1": {"preset": "population4",
+                            "mutation": {"new_type_p": [0.5, 0.2, 0.2, 0.1]},
+                            "fitness": {"alpha": 0.02}},
+                    "plain": {"preset": "population1", "worlds": ["train1", "train2"],
+                              "incremental": True}},
+        common={"population_size": 4, "network": {"n_internal": 4}}))
+
+
+def test_design_toml_is_tomli_w_output_under_a_comment_and_reads_back_equal(tmp_path):
+    import tomllib
+
+    import tomli_w
+
+    d = _tricky()
+    text = design_toml(d)
+    head, body = text.split("\n", 1)
+    assert head.startswith("# ") and tomllib.loads(body) == tomllib.loads(
+        tomli_w.dumps(d.model_dump(mode="json")))
+    path = tmp_path / "design.toml"
+    path.write_text(text)
+    assert load_design(path) == d
+
+
+@pytest.mark.parametrize("name, design", [
+    ("old_writer_quick.toml", lambda: builtin_design("quick")),
+    ("old_writer_tiny.toml", lambda: design_from_dict(tiny_design_dict())),
+    ("old_writer_tricky.toml", _tricky),
+    ("old_writer_nelson2003_5seeds.toml", lambda: builtin_design(
+        "nelson2003", seeds=5, evaluate_generations=[50, 250, 450]).model_copy(
+            update={"name": "nelson2003-5seeds"})),
+])
+def test_design_files_of_the_old_hand_written_writer_still_load_equal(name, design,
+                                                                      tmp_path):
+    old = load_design(OLD_WRITER / name)
+    assert old == design()
+    # and rewritten by tomli-w they load equal again
+    path = tmp_path / "design.toml"
+    path.write_text(design_toml(old))
+    assert load_design(path) == old
 
 
 def test_resolve_design_names_builtins_and_files(tmp_path):

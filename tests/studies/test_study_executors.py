@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 from study_data import (
     clock_free_db_bytes,
+    fig64_rows,
     run_db_rows,
     run_dir_files,
     study_rows,
@@ -30,6 +31,7 @@ def _same_study(a, b, scratch):
     assert run_dir_files(a) == run_dir_files(b)
     assert run_db_rows(a) == run_db_rows(b)
     assert study_rows(a) == study_rows(b)
+    assert fig64_rows(a) == fig64_rows(b) and len(fig64_rows(a)) == 2
     for db in sorted(a.glob("runs/*/*/run.sqlite")):
         rel = db.relative_to(a)
         assert clock_free_db_bytes(db, scratch / "a" / rel) == \
@@ -74,7 +76,7 @@ def test_ray_writes_the_same_study_as_the_local_pool(tmp_path, local_ray):
     ray_ex = RayExecutor()
     assert ray_ex.workers == 2
     st = run_study(d, tmp_path / "ray", ray_ex, progress=False, report=False)
-    assert st.complete and st.units == 2 * 2 + 2 * 2
+    assert st.complete and st.units == 2 * 2 + 2 * 2 + 2
     _same_study(tmp_path / "local", tmp_path / "ray", tmp_path / "scratch")
 
 

@@ -27,7 +27,7 @@ def _synthetic_study(out):
     """A study directory whose evaluation rows are the SHARES above (240 games)."""
     design = design_from_dict(tiny_design_dict(
         conditions={p: {"preset": p} for p in SHARES}, common={}, seeds=6, generations=4,
-        evaluate_generations=[2, 3], opponents=["kb"], worlds=["test3"]))
+        evaluate_generations=[2, 3], opponents=["kb"], worlds=["test3"], pairs=120))
     out.mkdir()
     (out / "design.toml").write_text(design_toml(design))
     with StudyDB(out / "study.sqlite", create=True) as db:
@@ -39,6 +39,29 @@ def _synthetic_study(out):
                         "generation": g, "best_index": 0, "best_wins": 1,
                         "records": {"test3": {"kb": {"wins": wins, "losses": 240 - wins,
                                                      "draws": 0, "games": 240}}}})
+                for g, earlier in ((2, 10 + seed), (3, 50 + 2 * seed)):
+                    db.write_fig64(name, seed, _fig64_result(4, g, 100 - seed, earlier))
+    return design
+
+
+def _fig64_result(final_generation, generation, final_wins, earlier_wins, games=240):
+    return {"final_generation": final_generation, "generation": generation, "world": "test3",
+            "record": {"wins": final_wins, "losses": earlier_wins,
+                       "draws": games - final_wins - earlier_wins, "games": games}}
+
+
+def _fig64_study(out, generations, earlier, margins):
+    """population4 only; ``margins[g]``: per seed (final wins, earlier wins)."""
+    design = design_from_dict(tiny_design_dict(
+        conditions={"population4": {"preset": "population4"}}, common={}, seeds=6,
+        generations=generations, evaluate_generations=earlier, opponents=["kb-table"],
+        worlds=["test1", "test3"], pairs=120))
+    out.mkdir()
+    (out / "design.toml").write_text(design_toml(design))
+    with StudyDB(out / "study.sqlite", create=True) as db:
+        for g, per_seed in margins.items():
+            for seed, (fw, ew) in zip(design.seeds, per_seed, strict=True):
+                db.write_fig64("population4", seed, _fig64_result(generations, g, fw, ew))
     return design
 
 
@@ -84,6 +107,76 @@ def test_report_finds_the_incremental_effect_and_no_opponent_effect(tmp_path):
     assert rise["verdict"].startswith("rise supported")
 
 
+def test_fig64_statistics_put_population4_first_with_means_cis_and_every_seed(tmp_path):
+    out = tmp_path / "s"
+    _synthetic_study(out)
+    f = study_statistics(out)["fig64"]
+    assert list(f) == ["population4", "population1", "population2", "population3"]
+    c = f["population4"]
+    assert (c["world"], c["final_generation"], list(c["generations"])) == ("test3", 4,
+                                                                           ["2", "3"])
+    g3 = c["generations"]["3"]
+    assert g3["final_wins_mean"] == pytest.approx(np.mean([100 - s for s in range(1, 7)]))
+    assert g3["earlier_wins_mean"] == pytest.approx(np.mean([50 + 2 * s for s in range(1, 7)]))
+    lo, hi = g3["ci95"]["earlier_wins"]
+    assert lo < g3["earlier_wins_mean"] < hi and hi - lo < 12
+    assert g3["per_seed"][0] == {"seed": 1, "final_wins": 99, "earlier_wins": 52,
+                                 "draws": 89, "games": 240}
+    assert len(g3["per_seed"]) == g3["n"] == 6 and g3["games"] == 240
+
+
+def test_fig64_claim_rise_then_plateau_is_supported_when_the_late_bests_match_the_final(
+        tmp_path):
+    # final 650: generation 50 and 250 lose clearly (rising margin), 450 and 550 on a par
+    margins = {50: [(150, 20), (140, 25), (160, 15), (155, 20), (145, 30), (150, 22)],
+               250: [(110, 60), (100, 70), (120, 55), (105, 65), (115, 60), (108, 66)],
+               450: [(80, 85), (90, 78), (82, 84), (86, 80), (79, 88), (88, 81)],
+               550: [(84, 80), (80, 86), (90, 83), (83, 87), (85, 79), (81, 84)]}
+    _fig64_study(tmp_path / "s", 650, [50, 250, 450, 550], margins)
+    stats = study_statistics(tmp_path / "s")
+    claim = next(c for c in stats["claims"] if c["source"] == "Fig 6.4")
+    assert (claim["rise"], claim["plateau"], claim["verdict"]) == ("supported", "supported",
+                                                                    "supported")
+    assert "rho" in claim["answer"] and "generation 550" in claim["answer"]
+
+
+def test_fig64_claim_names_a_final_that_still_beats_450_and_a_study_ending_at_450(tmp_path):
+    late = [(120, 60), (118, 62), (125, 55), (119, 61), (122, 58), (121, 57)]
+    early = [(200, 5), (190, 10), (195, 8), (198, 2), (192, 9), (197, 4)]
+    _fig64_study(tmp_path / "a", 650, [50, 450], {50: early, 450: late})
+    a = next(c for c in study_statistics(tmp_path / "a")["claims"] if c["source"] == "Fig 6.4")
+    assert (a["rise"], a["plateau"]) == ("supported", "contradicted")
+    assert a["verdict"] == "rise supported, plateau contradicted"
+    _fig64_study(tmp_path / "b", 450, [50], {50: early})
+    b = next(c for c in study_statistics(tmp_path / "b")["claims"] if c["source"] == "Fig 6.4")
+    assert (b["rise"], b["plateau"]) == ("supported", "not testable")
+    assert "ends at generation 450" in b["answer"]
+    # the earliest best beating the final one contradicts the rise
+    _fig64_study(tmp_path / "c", 450, [50], {50: [(w, f) for f, w in early]})
+    c = next(c for c in study_statistics(tmp_path / "c")["claims"] if c["source"] == "Fig 6.4")
+    assert c["rise"] == "contradicted"
+
+
+def test_a_study_database_without_the_fig64_table_still_reads(tmp_path):
+    import sqlite3
+
+    out = tmp_path / "s"
+    _synthetic_study(out)
+    con = sqlite3.connect(out / "study.sqlite")
+    con.execute("DROP TABLE fig64")
+    con.commit()
+    con.close()
+    stats = study_statistics(out)
+    assert not stats["complete"]
+    assert stats["conditions"]["population4"]["worlds"]["test3"]["kb"]["per_seed"]
+    assert all(v["n"] == 0 and v["final_wins_mean"] is None
+               for c in stats["fig64"].values() for v in c["generations"].values())
+    claim = next(c for c in stats["claims"] if c["source"] == "Fig 6.4")
+    assert claim["verdict"] == "no data"
+    with StudyDB(out / "study.sqlite") as db:  # reading never adds the table
+        assert not db.has_fig64() and db.fig64_rows() == [] and db.fig64_done() == set()
+
+
 def test_write_report_and_cli_json_have_the_issue_shape(tmp_path):
     out = tmp_path / "s"
     _synthetic_study(out)
@@ -97,7 +190,15 @@ def test_write_report_and_cli_json_have_the_issue_shape(tmp_path):
     text = (out / "STUDY.md").read_text()
     assert "| population4 | test3 | kb | 6 |" in text and "incremental_vs_single_world" in text
     assert "103 of 240" in text
-    for fig in ("fig6_2_kb.png", "fig6_3_kb.png", "training.png"):
+    g = data["fig64"]["population4"]
+    assert list(data["fig64"])[0] == "population4"
+    assert {"world", "final_generation", "generations"} <= set(g)
+    assert {"final_wins_mean", "earlier_wins_mean", "ci95", "per_seed"} <= \
+        set(g["generations"]["2"])
+    assert "## The final best against earlier bests (Fig 6.4)" in text
+    assert "| population4 | 2 | 6 | 240 | 96.5 [95.2, 97.8] | 13.5 [" in text
+    assert "its text gives no win counts" in text
+    for fig in ("fig6_2_kb.png", "fig6_3_kb.png", "fig6_4.png", "training.png"):
         assert (out / "figures" / fig).read_bytes()[:4] == b"\x89PNG"
 
 

@@ -5,7 +5,15 @@ from __future__ import annotations
 import json
 
 import pytest
-from study_data import run_db_rows, run_dir_files, study_rows, tiny_design_dict
+from study_data import (
+    OLD_WRITER,
+    fig64_rows,
+    make_old_study,
+    run_db_rows,
+    run_dir_files,
+    study_rows,
+    tiny_design_dict,
+)
 from typer.testing import CliRunner
 
 from evbots.cli.main import app
@@ -48,6 +56,67 @@ def test_study_writes_ordinary_run_directories_bests_and_one_row_per_evaluation(
         (inc / "seed_1/populations/gen_0000.bin").read_bytes()
     assert (single / "seed_1/populations/gen_0000.bin").read_bytes() != \
         (single / "seed_2/populations/gen_0000.bin").read_bytes()
+    # Fig 6.4: every run's final best (3) against its earlier best (2) in the last world
+    assert status.fig64 == status.fig64_done == 4
+    f64 = fig64_rows(out)
+    assert [(r["condition"], r["seed"], r["final_generation"], r["generation"], r["world"],
+             r["games"]) for r in f64] == [(c, s, 3, 2, "test1", 2)
+                                           for c in ("incremental", "single") for s in (1, 2)]
+    assert all(r["final_wins"] + r["earlier_wins"] + r["draws"] == 2 for r in f64)
+
+
+def test_fig64_rows_are_the_evaluation_tournament_of_the_final_best_against_the_earlier(
+        tmp_path):
+    """The unit plays the kb games' tournament (evaluate), the final best as the evaluated
+    side; 30-step games in the open test world so that the games are decided."""
+    from evbots.evaluation.tournament import evaluate
+    from evbots.networks.files import load_networks
+
+    design = design_from_dict(tiny_design_dict(
+        conditions={"single": {"preset": "population1"}}, seeds=[1], worlds=["test3", "test1"],
+        pairs=3, evaluation_max_steps=120))
+    assert design.fig64_world == "test1" and design.fig64_generations == [2]
+    out = tmp_path / "s"
+    _run(design, out)
+    (row,) = fig64_rows(out)
+    best = out / "runs" / "single" / "seed_1" / "best"
+    (final,), (earlier,) = load_networks(best / "best_0003.evb"), \
+        load_networks(best / "best_0002.evb")
+    rec = evaluate(final, against=earlier, worlds=["test1"], pairs=3, seed=1,
+                   max_steps=120)["worlds"]["test1"]
+    assert (row["final_wins"], row["earlier_wins"], row["draws"], row["games"]) == \
+        (rec["wins"], rec["losses"], rec["draws"], 6)
+    mirror = evaluate(earlier, against=final, worlds=["test1"], pairs=3, seed=1,
+                      max_steps=120)["worlds"]["test1"]
+    assert rec["wins"] + rec["losses"] > 0 or mirror["wins"] + mirror["losses"] > 0
+
+
+def test_a_study_written_before_fig64_is_continued_by_the_fig64_units_alone(tiny, tmp_path):
+    import shutil
+
+    whole, old = tmp_path / "whole", tmp_path / "old"
+    _run(tiny, whole)
+    shutil.copytree(whole, old)
+    make_old_study(old)
+    old_design = (old / "design.toml").read_text()
+    assert old_design == (OLD_WRITER / "old_writer_tiny.toml").read_text() != \
+        design_toml(tiny)
+    before = run_dir_files(old)
+    from evbots.studies.report import study_statistics
+
+    partial = study_statistics(old)  # an old study.sqlite (no fig64 table) still reads
+    assert not partial["complete"]
+    assert partial["fig64"]["single"]["generations"]["2"]["n"] == 0
+    st = run_study(tiny, old, SerialExecutor(), progress=False)
+    assert st.complete and st.units == 4 and st.fig64_done == 4
+    assert st.generations_played == 0 and st.evaluations_done == 8
+    assert fig64_rows(old) == fig64_rows(whole) and study_rows(old) == study_rows(whole)
+    after = run_dir_files(old)
+    assert (old / "design.toml").read_text() == old_design  # never rewritten
+    assert {k: v for k, v in after.items() if k in before} == before
+    assert sorted(set(after) - set(before)) == ["STUDY.md"] + sorted(
+        k for k in after if k.startswith("figures/"))
+    assert "## The final best against earlier bests (Fig 6.4)" in (old / "STUDY.md").read_text()
 
 
 def test_run_directories_work_with_the_existing_commands(tiny, tmp_path):
@@ -72,11 +141,13 @@ def test_a_study_stopped_after_some_units_ends_identical_to_an_uninterrupted_one
     for budget in (1, 3, 2):
         st = _run(tiny, parts, max_units=budget)
         assert st.stopped and not st.complete
+    assert st.fig64_done == 1  # stopped between the Fig 6.4 units of different runs
     final = _run(tiny, parts)
-    assert final.complete and final.units < 12
+    assert final.complete and final.units == 4 * 2 + 4 * 2 + 4 - (1 + 3 + 2)
     assert run_dir_files(parts) == run_dir_files(whole)
     assert run_db_rows(parts) == run_db_rows(whole)
     assert study_rows(parts) == study_rows(whole)
+    assert fig64_rows(parts) == fig64_rows(whole)
     # a finished study started again does nothing
     again = _run(tiny, parts)
     assert again.units == 0 and again.complete

@@ -26,8 +26,10 @@ def reproduce(
     address: str | None = typer.Option(None, "--address", help="Ray cluster to join."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
 ) -> None:
-    """Evolve the four populations of Table 5.3 from many seeds, evaluate Fig 6.2-6.3
-    against kb, and write STUDY.md with across-seed statistics."""
+    """Evolve the four populations of Table 5.3 from many seeds (the nelson2003 study
+    design), evaluate their bests against kb and kb-table (Fig 6.2-6.3), play each run's
+    final best against its earlier bests in test3 (Fig 6.4), and write STUDY.md with
+    across-seed statistics and the dissertation's claims answered."""
     from evbots.studies.executors import make_executor
     from evbots.studies.reproduce import reproduce as run
 

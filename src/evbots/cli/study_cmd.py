@@ -35,7 +35,9 @@ def run(
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
     json_out: bool = typer.Option(False, "--json", help="Print the final status as JSON."),
 ) -> None:
-    """Run (or continue) every run and evaluation of a study; write STUDY.md at the end."""
+    """Run (or continue) every run, evaluation and Fig 6.4 tournament (each run's final
+    best against its earlier bests in the last world) of a study; write STUDY.md at the
+    end. A study directory of an older evbots is continued by its missing units alone."""
     from evbots.studies.design import resolve_design
     from evbots.studies.executors import make_executor
     from evbots.studies.run import run_study
@@ -49,14 +51,16 @@ def run(
                                log=None if json_out else typer.echo)
     summary = {"out": str(out), "runs": status.runs, "runs_done": status.runs_done,
                "evaluations": status.evaluations,
-               "evaluations_done": status.evaluations_done, "units": status.units,
+               "evaluations_done": status.evaluations_done, "fig64": status.fig64,
+               "fig64_done": status.fig64_done, "units": status.units,
                "generations_played": status.generations_played,
                "seconds": status.seconds, "complete": status.complete}
     if json_out:
         typer.echo(json.dumps(summary))
     else:
         typer.echo(f"{out}: {status.runs_done}/{status.runs} runs, "
-                   f"{status.evaluations_done}/{status.evaluations} evaluations done in "
+                   f"{status.evaluations_done}/{status.evaluations} evaluations, "
+                   f"{status.fig64_done}/{status.fig64} Fig 6.4 tournaments done in "
                    f"{status.seconds:.0f} s" + (f"; report {out / 'STUDY.md'}"
                                                  if status.complete else ""))
 
@@ -66,7 +70,8 @@ def report(
     directory: Path = typer.Argument(..., help="A study directory."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
 ) -> None:
-    """Statistics across seeds (bootstrap CIs, factor tests); writes STUDY.md and figures."""
+    """Statistics across seeds (bootstrap CIs, factor tests, Fig 6.2-6.4, the
+    dissertation's claims answered); writes STUDY.md and figures."""
     from evbots.studies.report import write_report
 
     with user_errors():

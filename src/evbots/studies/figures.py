@@ -6,6 +6,11 @@
 * ``fig6_3_<opponent>.png`` - win share over the evaluated generations, per world: the
   mean across seeds with a 95 % band, seeds as faint points (Fig 6.3), the dissertation's
   population-4 values in test3 as black crosses;
+* ``fig6_4.png`` - per condition (population 4 first), the final best against the best of
+  each earlier evaluated generation in the hardest world: the earlier best's wins (dark
+  bars, as in the dissertation) and the final best's (light), means over seeds with 95 %
+  bootstrap whiskers and every seed's point (Fig 6.4; the dissertation's text gives no
+  counts to draw beside them);
 * ``training.png`` - wins per tournament over generations, median and quartiles over seeds,
   one panel per condition (Fig 5.2-5.5).
 """
@@ -113,6 +118,9 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
         plt.close(fig)
         names.append(name)
 
+    if any(c["generations"] for c in stats.get("fig64", {}).values()):
+        names.append(_draw_fig64(stats, folder, plt))
+
     n = len(conds)
     cols = min(n, 2)
     rows = (n + cols - 1) // cols
@@ -135,3 +143,52 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
     plt.close(fig)
     names.append("training.png")
     return names
+
+
+def _bar(ax: Any, x: float, mean: float | None, ci: list[float] | None, points: list[float],
+         colour: str, label: str | None) -> None:
+    if mean is None:
+        return
+    ax.bar(x, mean, width=0.38, color=colour, edgecolor="k", lw=0.5, label=label)
+    if ci:
+        ax.errorbar(x, mean, yerr=[[mean - ci[0]], [ci[1] - mean]], color="k", capsize=3)
+    jitter = np.linspace(-0.1, 0.1, len(points)) if len(points) > 1 else [0.0]
+    ax.scatter(x + np.asarray(jitter), points, s=8, color="k", zorder=3)
+
+
+def _draw_fig64(stats: dict[str, Any], folder: Path, plt: Any) -> str:
+    """``fig6_4.png``: one panel per condition, in the order of ``stats["fig64"]``."""
+    fig64 = stats["fig64"]
+    conds = list(fig64)
+    cols = min(len(conds), 2)
+    rows = (len(conds) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.0 * rows), squeeze=False,
+                             sharey=True)
+    for k, name in enumerate(conds):
+        ax = axes[k // cols][k % cols]
+        c = fig64[name]
+        gens = list(c["generations"])
+        for i, g in enumerate(gens):
+            v = c["generations"][g]
+            _bar(ax, i - 0.2, v["earlier_wins_mean"], v["ci95"]["earlier_wins"],
+                 [p["earlier_wins"] for p in v["per_seed"]], "0.3",
+                 "earlier best" if i == 0 else None)
+            _bar(ax, i + 0.2, v["final_wins_mean"], v["ci95"]["final_wins"],
+                 [p["final_wins"] for p in v["per_seed"]], "0.8",
+                 f"best of {c['final_generation']}" if i == 0 else None)
+        ax.set_xticks(range(len(gens)), gens)
+        games = next(iter(c["generations"].values()))["games"] if gens else 0
+        ax.set_ylim(0, games or 1)
+        ax.set_title(f"{name}, {c['world']}", fontsize=9)
+        ax.set_xlabel("earlier generation")
+        ax.set_ylabel(f"wins of {games} games")
+        if k == 0:
+            ax.legend(fontsize=7)
+    for k in range(len(conds), rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    fig.suptitle("Final best against earlier bests (Fig 6.4): mean over seeds, 95 % CI, "
+                 "seeds", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(folder / "fig6_4.png", dpi=110)
+    plt.close(fig)
+    return "fig6_4.png"

@@ -10,6 +10,10 @@
          "sweep": {W: {OPP: [{"generation", "win_share_mean", "ci95", "n"}]}},
          "training": {"generations", "wins_median", "wins_q25", "wins_q75",
              "left_first_world": [per seed], "worlds_reached": [per seed]}}},
+     "fig64": {NAME: {"world", "final_generation", "generations": {"G": {
+         "final_wins_mean", "earlier_wins_mean", "draws_mean", "games", "n",
+         "ci95": {"final_wins": [lo, hi], "earlier_wins": [lo, hi]},
+         "per_seed": [{"seed", "final_wins", "earlier_wins", "draws", "games"}]}}}},
      "tests": [{"effect", "world", "opponent", "n", "difference", "p", "p_adjusted",
          "effect_size", "test"}],
      "claims": [{"claim", "source", "answer", "verdict"}],
@@ -21,6 +25,12 @@ Table 5.3 (single world or incremental, constant or random opponents), each held
 condition; every test is a paired sign-flip permutation test over seeds
 (:mod:`evbots.studies.stats`), its effect size Cohen's d_z, and the p-values are adjusted
 together for the false discovery rate (Benjamini-Hochberg).
+
+Fig 6.4 (6.3): per condition (population 4 first, as in the dissertation, then the
+design's order), the best of the final generation against the best of each earlier
+evaluated generation in the design's hardest world: the final best's wins and the earlier
+best's wins, each the mean over seeds with a 95 % bootstrap interval, and every seed's
+tournament. Generation keys are strings (as in the JSON).
 """
 
 from __future__ import annotations
@@ -46,7 +56,18 @@ DISSERTATION: dict[str, Any] = {
     "chapter5": "population 4 left train1 by generation 25; all four populations won about "
                 "20 games per tournament in the hardest world by generation 450",
     "seconds_per_generation": 4700.0,
+    # 6.3: the text gives the set-up of Fig 6.4 but no win counts (those are only in the
+    # figure's bars), so only these are drawn beside ours
+    "fig6_4": {"condition": "population4", "world": "test3", "final_generation": 650,
+               "generations": [50, 150, 250, 350, 450, 550], "games": 240, "pairs": 120,
+               "wins": None,
+               "text": "the wins of the evolving generations against the final (650) best "
+                       "increase up to generation 450; generation 550 is slightly less "
+                       "competent than 450 and 450 slightly more than 650, within the 95 % "
+                       "confidence intervals (progressive evolution, then a plateau)"},
 }
+#: The generation near which the dissertation's populations level off (6.3, Fig 6.3-6.4).
+PLATEAU_GENERATION = 450
 #: The factors of Table 5.3 and their interaction, as paired contrasts of the four cells
 #: (world form, opponent form): +1/2 and -1/2 weights, so each effect is a mean
 #: difference in win share.
@@ -105,6 +126,45 @@ def _training(design: StudyDesign, out: Path, name: str) -> dict[str, Any]:
     return out_
 
 
+def _fig64_rows(out: Path) -> list[dict[str, Any]]:
+    if not (out / STUDY_DB).is_file():
+        return []
+    with StudyDB(out / STUDY_DB) as db:
+        return db.fig64_rows()
+
+
+def fig64_order(names: list[str]) -> list[str]:
+    """Conditions in Fig 6.4's order: population 4 first (the dissertation's), then the
+    rest as the design lists them."""
+    return sorted(names, key=lambda n: n != "population4")
+
+
+def _fig64(design: StudyDesign, out: Path) -> dict[str, Any]:
+    """The ``fig64`` section of the statistics (module docstring)."""
+    final, world = design.generations, design.fig64_world
+    by: dict[tuple[str, int], dict[int, dict[str, Any]]] = {}
+    for r in _fig64_rows(out):
+        if r["final_generation"] == final and r["world"] == world:
+            by.setdefault((r["condition"], r["generation"]), {})[r["seed"]] = r
+    res: dict[str, Any] = {}
+    for name in fig64_order(list(design.conditions)):
+        gens: dict[str, Any] = {}
+        for g in design.fig64_generations:
+            at = by.get((name, g), {})
+            per_seed = [{"seed": s, **{k: at[s][k] for k in
+                                       ("final_wins", "earlier_wins", "draws", "games")}}
+                        for s in sorted(at)]
+            fm, fci = mean_ci([p["final_wins"] for p in per_seed])
+            em, eci = mean_ci([p["earlier_wins"] for p in per_seed])
+            dm, _ = mean_ci([p["draws"] for p in per_seed])
+            gens[str(g)] = {"final_wins_mean": fm, "earlier_wins_mean": em, "draws_mean": dm,
+                            "ci95": {"final_wins": fci, "earlier_wins": eci},
+                            "games": 2 * design.pairs, "n": len(per_seed),
+                            "per_seed": per_seed}
+        res[name] = {"world": world, "final_generation": final, "generations": gens}
+    return res
+
+
 def _share(r: dict[str, Any]) -> float:
     return r["wins"] / r["games"]
 
@@ -152,10 +212,15 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
     tests = _factor_tests(design, by)
     n_expected = len(design.runs()) * len(design.eval_generations) * len(design.worlds) \
         * len(design.opponents)
+    fig64 = _fig64(design, out)
+    n_fig64 = sum(v["n"] for c in fig64.values() for v in c["generations"].values())
     stats = {"design": design.name, "final_generation": final,
              "best_tournaments": design.best_tournaments,
-             "seeds": list(design.seeds), "complete": len(rows) == n_expected,
-             "conditions": conditions, "tests": tests, "dissertation": DISSERTATION}
+             "seeds": list(design.seeds),
+             "complete": len(rows) == n_expected
+             and n_fig64 == len(design.runs()) * len(design.fig64_generations),
+             "conditions": conditions, "fig64": fig64, "tests": tests,
+             "dissertation": DISSERTATION}
     stats["claims"] = _claims(design, stats, by)
     return stats
 
@@ -223,8 +288,12 @@ def _claims(design: StudyDesign, stats: dict[str, Any], by: dict) -> list[dict[s
     opp = "kb" if "kb" in design.opponents else None
     have = set(design.conditions)
     if opp is None:
-        return [{"claim": "claims about the knowledge-based controller", "source": "6.2-6.3",
-                 "answer": "kb is not among this study's opponents", "verdict": "not tested"}]
+        claims.append({"claim": "claims about the knowledge-based controller",
+                       "source": "6.2-6.3", "answer": "kb is not among this study's "
+                       "opponents", "verdict": "not tested"})
+        if "population4" in have:
+            claims.append(fig64_claim(stats["fig64"]["population4"]))
+        return claims
     for pop in ("population1", "population4"):
         if pop in have and "test3" in design.worlds:
             m, ci, n = _net(by, pop, final, "test3", opp)
@@ -265,6 +334,8 @@ def _claims(design: StudyDesign, stats: dict[str, Any], by: dict) -> list[dict[s
             "verdict": ("supported" if rising and plateau else
                         "rise supported, no plateau" if rising else
                         "not resolved" if tr["rho"] is None else "rise not shown")})
+    if "population4" in have:
+        claims.append(fig64_claim(stats["fig64"]["population4"]))
     if "population4" in have and final <= 25:
         claims.append({"claim": "population4 left the first training world by generation 25",
                        "source": "5.4, Fig 5.5", "answer": f"runs of {final} generations",
@@ -281,6 +352,80 @@ def _claims(design: StudyDesign, stats: dict[str, Any], by: dict) -> list[dict[s
             "verdict": ("supported" if left and all(g is not None and g <= 25 for g in left)
                         else "partly" if known else "contradicted" if left else "no data")})
     return claims
+
+
+def _final_minus_earlier(point: dict[str, Any]) -> list[float]:
+    """Per seed: (final best's wins - earlier best's wins) / games."""
+    return [(p["final_wins"] - p["earlier_wins"]) / p["games"] for p in point["per_seed"]]
+
+
+def _fmt_fig64(g: str, point: dict[str, Any]) -> str:
+    m, ci = mean_ci(_final_minus_earlier(point))
+    if m is None:
+        return f"generation {g}: no data"
+    iv = f" [{ci[0]:+.3f}, {ci[1]:+.3f}]" if ci else ""
+    return f"generation {g}: {m:+.3f}{iv}"
+
+
+def fig64_claim(fig64: dict[str, Any]) -> dict[str, Any]:
+    """The claim of Fig 6.4 (6.3), answered from one condition's ``fig64`` statistics.
+
+    The dissertation: the earlier bests win more against the final best the later their
+    generation, up to about generation 450 (progressive evolution), and from 450 on they
+    are on a par with it (a plateau). Here, per seed, d = (final best's wins - earlier
+    best's wins) / games. *Rise*: the final best beats the earliest best (the 95 %
+    interval of d above 0) and, where two or more earlier generations up to 450 were
+    played, Spearman's rho of the earlier best's margin (-d) on generation over every
+    seed's point is positive with p < 0.05. *Plateau*: every earlier generation from 450
+    on has an interval of d that includes 0; with none (the study ends at or before 450)
+    the plateau is not testable here.
+    """
+    final = fig64["final_generation"]
+    gens = {int(g): v for g, v in fig64["generations"].items() if v["n"]}
+    base = {"claim": "the final best beats the earlier bests less the later their "
+                     f"generation, up to about generation {PLATEAU_GENERATION}, then they "
+                     "are on a par (progressive evolution, then a plateau)",
+            "source": "Fig 6.4"}
+    if not gens:
+        return {**base, "answer": "no Fig 6.4 tournaments", "verdict": "no data"}
+    first = min(gens)
+    _, ci0 = mean_ci(_final_minus_earlier(gens[first]))
+    rise_gens = [g for g in gens if g <= PLATEAU_GENERATION]
+    xs = [g for g in rise_gens for _ in gens[g]["per_seed"]]
+    ys = [-d for g in rise_gens for d in _final_minus_earlier(gens[g])]
+    tr = trend(xs, ys)
+    parts = [f"(final - earlier wins) / games in {fig64['world']}, final generation "
+             f"{final}: " + "; ".join(_fmt_fig64(str(g), gens[g]) for g in sorted(gens))]
+    if tr["rho"] is not None:
+        parts.append(f"Spearman rho of the earlier best's margin on generation (up to "
+                     f"{PLATEAU_GENERATION}) {tr['rho']:+.2f} (p = {tr['p']:.3g})")
+    if ci0 is None:
+        rise = "not resolved (one seed)"
+    elif ci0[1] < 0 or (tr["rho"] is not None and tr["rho"] < 0 and tr["p"] < 0.05):
+        rise = "contradicted"
+    elif ci0[0] > 0 and (tr["rho"] is None or (tr["rho"] > 0 and tr["p"] < 0.05)):
+        rise = "supported"
+    else:
+        rise = "not resolved"
+    late = [g for g in gens if g >= PLATEAU_GENERATION]
+    if not late:
+        plateau = "not testable"
+        parts.append(f"the study ends at generation {final}, so no earlier generation from "
+                     f"{PLATEAU_GENERATION} on was played (a plateau needs longer runs, "
+                     "e.g. generations = 650 as in the dissertation)")
+    else:
+        cis = [mean_ci(_final_minus_earlier(gens[g]))[1] for g in late]
+        if any(c is None for c in cis):
+            plateau = "not resolved (one seed)"
+        elif all(c[0] <= 0 <= c[1] for c in cis):
+            plateau = "supported"
+        else:
+            plateau = "contradicted"
+    verdict = (rise if rise == plateau else
+               f"rise supported, plateau {plateau}" if rise == "supported" else
+               f"rise {rise}, plateau {plateau}")
+    return {**base, "answer": "; ".join(parts), "verdict": verdict,
+            "rise": rise, "plateau": plateau}
 
 
 def _ci(c: list[float] | None) -> str:
@@ -330,6 +475,7 @@ def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
               f"{d50['wins']} to kb's {d50['losses']}, generation 450 won {d450['wins']} to "
               f"{d450['losses']} (drawn as black crosses in the figure).", ""]
     lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("fig6_3")] + [""]
+    lines += _fig64_markdown(stats, figures)
     lines += ["## Training (Fig 5.2-5.5)", "",
               "Wins per tournament in the current training world over generations: median "
               "and quartiles over seeds.", "",
@@ -365,6 +511,51 @@ def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
         lines.append(f"- **{c['claim']}** ({c['source']}): {c['verdict']}. {c['answer']}.")
     lines += ["", "Numbers from `evbots study report DIR --json`.", ""]
     return "\n".join(lines)
+
+
+def _mean_ci_text(m: float | None, ci: list[float] | None) -> str:
+    return "-" if m is None else f"{m:.1f}" + ("" if ci is None else
+                                               f" [{ci[0]:.1f}, {ci[1]:.1f}]")
+
+
+def _fig64_markdown(stats: dict[str, Any], figures: list[str]) -> list[str]:
+    """The Fig 6.4 section of ``STUDY.md``."""
+    d = DISSERTATION["fig6_4"]
+    lines = ["## The final best against earlier bests (Fig 6.4)", ""]
+    fig64 = stats.get("fig64", {})
+    any_gen = next((c for c in fig64.values() if c["generations"]), None)
+    if any_gen is None:
+        lines += ["No earlier evaluated generation: the design evaluates only its last "
+                  "generation.", ""]
+        return lines
+    lines += [f"The best of generation {any_gen['final_generation']} played the best of "
+              f"each earlier evaluated generation of its own run in {any_gen['world']} (the "
+              "design's hardest world): the evaluation tournament, its positions and game "
+              "seeds, with the final best as the evaluated side. Wins per tournament: mean "
+              "over seeds with a 95 % bootstrap interval; per seed: final best's wins - "
+              "earlier best's wins (draws).", "",
+              "| condition | earlier generation | seeds | games | final best's wins | "
+              "earlier best's wins | draws | per seed |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, c in fig64.items():
+        for g, v in c["generations"].items():
+            seeds = ", ".join(f"{p['final_wins']}-{p['earlier_wins']} ({p['draws']})"
+                              for p in v["per_seed"])
+            lines.append(f"| {name} | {g} | {v['n']} | {v['games']} | "
+                         f"{_mean_ci_text(v['final_wins_mean'], v['ci95']['final_wins'])} | "
+                         f"{_mean_ci_text(v['earlier_wins_mean'], v['ci95']['earlier_wins'])}"
+                         f" | {_num(v['draws_mean'], '.1f')} | {seeds} |")
+    lines += ["", f"Dissertation (one seed, {d['condition']}): the best of generation "
+              f"{d['final_generation']} played the bests of generations "
+              f"{', '.join(map(str, d['generations']))}, {d['games']} games each from "
+              f"{d['pairs']} positions in {d['world']}; its text gives no win counts (they "
+              f"are only in the figure's bars), only the shape: {d['text']}.", ""]
+    lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("fig6_4")] + [""]
+    claim = next((c for c in stats.get("claims", []) if c["source"] == "Fig 6.4"), None)
+    if claim is not None:
+        lines += [f"**The claim**: {claim['claim']}. Here: {claim['verdict']}. "
+                  f"{claim['answer']}.", ""]
+    return lines
 
 
 def _sweep_gens(stats: dict[str, Any]) -> list[int]:
