@@ -117,6 +117,7 @@ def test_a_study_written_before_fig64_is_continued_by_the_fig64_units_alone(tiny
     assert sorted(set(after) - set(before)) == ["STUDY.md"] + sorted(
         k for k in after if k.startswith("figures/"))
     assert "## The final best against earlier bests (Fig 6.4)" in (old / "STUDY.md").read_text()
+    assert not list(old.rglob("*-wal")) and not list(old.rglob("*-shm"))  # report reads only
 
 
 def test_run_directories_work_with_the_existing_commands(tiny, tmp_path):

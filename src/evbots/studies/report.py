@@ -108,7 +108,7 @@ def _training(design: StudyDesign, out: Path, name: str) -> dict[str, Any]:
         path = run_dir_of(out, name, s) / DB_NAME
         if not path.is_file():
             continue
-        with RunDB(path) as db:
+        with RunDB.open_read_only(path) as db:  # leaves no -wal / -shm beside it
             gens = db.generations(include_timing=False)
         if not gens:
             continue
