@@ -29,7 +29,14 @@ def test_reproduce_quick_is_a_study_with_statistics_report_and_figures(tmp_path)
     assert len(stats["tests"]) == 3 * 2  # three effects in two worlds against kb
     report = (out / "STUDY.md").read_text()
     assert "103 of 240" in report and "| population4 | test3 | kb | 2 |" in report
-    for fig in ("figures/fig6_2_kb.png", "figures/fig6_3_kb.png", "figures/training.png"):
+    # Fig 6.4: each run's best of generation 4 against its best of 2, in test3
+    f64 = stats["fig64"]["population4"]
+    assert list(stats["fig64"])[0] == "population4" and f64["world"] == "test3"
+    assert [(p["seed"], p["games"]) for p in f64["generations"]["2"]["per_seed"]] == \
+        [(1, 4), (2, 4)]
+    assert "## The final best against earlier bests (Fig 6.4)" in report
+    for fig in ("figures/fig6_2_kb.png", "figures/fig6_3_kb.png", "figures/fig6_4.png",
+                "figures/training.png"):
         assert (out / fig).read_bytes()[:4] == b"\x89PNG", fig
     # All four conditions of one seed start from one identical initial population (5.3.3).
     snaps = {(out / "runs" / p / "seed_1" / "populations" / "gen_0000.bin").read_bytes()
