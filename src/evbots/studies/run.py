@@ -394,7 +394,7 @@ class _Progress:
                                                completed=self.done_gens, info="")
         self.eval_task = self.progress.add_task("evaluations", total=s.evaluations,
                                                 completed=s.evaluations_done, info="")
-        self.fig64_task = self.progress.add_task("Fig 6.4 games", total=s.fig64,
+        self.fig64_task = self.progress.add_task("Fig 6.4", total=s.fig64,
                                                  completed=s.fig64_done, info="")
         self.update()
 
