@@ -91,6 +91,7 @@ def test_fig64_rows_are_the_evaluation_tournament_of_the_final_best_against_the_
     assert rec["wins"] + rec["losses"] > 0 or mirror["wins"] + mirror["losses"] > 0
 
 
+@pytest.mark.slow
 def test_a_study_written_before_fig64_is_continued_by_the_fig64_units_alone(tiny, tmp_path):
     import shutil
 
