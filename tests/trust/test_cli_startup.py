@@ -126,3 +126,24 @@ def test_usage_errors_are_one_line_naming_option_and_value_exit_2(args, line):
     assert res.exit_code == 2
     assert res.output.strip() == line
     assert "╭" not in res.output and "Traceback" not in res.output
+
+
+@pytest.mark.parametrize("delay", [0.4, 1.0])
+def test_ctrl_c_before_the_command_starts_is_one_line_and_exit_130(tmp_path, delay):
+    """Start-up is fast now, so these delays land in the imports of evbots.cli.main, in
+    building the command or in typer's parsing (which imports pydantic): one line each."""
+    import signal
+    import time
+
+    env = {**os.environ, "PYTHONPATH": SRC}
+    proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "evolve", "--preset",
+                             "population4", "--out", str(tmp_path / "run"), "--quiet"],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(delay)
+    if proc.poll() is not None:
+        pytest.skip("the command ended before the signal")
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert "Traceback" not in err, err
+    assert proc.returncode == 130
+    assert len(err.strip().splitlines()) == 1 and err.startswith("interrupted"), err

@@ -98,12 +98,32 @@ def _one_line(exc: BaseException) -> str | None:
     return None
 
 
+def _interrupted_while_parsing(signum: int, frame: object) -> None:
+    import sys
+
+    sys.stderr.write("interrupted\n")
+    sys.exit(130)
+
+
+#: The SIGINT handler in place before :class:`OneLineErrorsGroup` parsed the command line
+#: (None when it installed none).
+_SAVED_SIGINT: list[Any] = []
+
+
+def _restore_sigint() -> None:
+    import signal
+
+    if _SAVED_SIGINT and signal.getsignal(signal.SIGINT) is _interrupted_while_parsing:
+        signal.signal(signal.SIGINT, _SAVED_SIGINT.pop())
+
+
 def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
     """Wrap a command so that bad input and machine faults are one line and exit 2, and
     Ctrl-C is one line and exit 130 (never a traceback)."""
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        _restore_sigint()  # the command's own Ctrl-C handling (KeyboardInterrupt) from here
         try:
             return fn(*args, **kwargs)
         except (typer.Exit, typer.Abort, ClickException):
@@ -192,11 +212,21 @@ class OneLineErrorsGroup(TyperGroup):
     def main(self, args: Any = None, prog_name: str | None = None,
              complete_var: str | None = None, standalone_mode: bool = True,
              **extra: Any) -> Any:
+        import signal
         import sys
+        import threading
 
         _plain_flags(self)
         if not standalone_mode:
             return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        # Ctrl-C while typer parses (it imports pydantic to coerce values) is one line and
+        # exit 130 too; guard() hands Ctrl-C back to the command when it starts
+        current = signal.getsignal(signal.SIGINT)
+        start_up = getattr(current, "evbots_start_up", False)  # cli.main's, until here
+        if threading.current_thread() is threading.main_thread() and (
+                current is signal.default_int_handler or start_up):
+            signal.signal(signal.SIGINT, _interrupted_while_parsing)
+            _SAVED_SIGINT.append(signal.default_int_handler if start_up else current)
         try:
             rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
         except ClickException as exc:
@@ -205,4 +235,6 @@ class OneLineErrorsGroup(TyperGroup):
         except typer.Abort:
             typer.echo("aborted", err=True)
             sys.exit(1)
+        finally:
+            _restore_sigint()
         sys.exit(rv if isinstance(rv, int) else 0)

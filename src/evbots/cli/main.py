@@ -16,6 +16,9 @@ def _interrupted_at_start(signum: int, frame: object) -> None:
     sys.exit(130)
 
 
+_interrupted_at_start.evbots_start_up = True  # type: ignore[attr-defined]
+
+
 # Ctrl-C while the modules below load is one line, not a traceback; the previous handler
 # is restored once they are loaded. (They are light: the commands import NumPy, Numba and
 # the rest when they run, inside cli.errors.guard, which makes Ctrl-C one line there.)
@@ -106,6 +109,8 @@ if _MAIN_THREAD:
 
 def main() -> None:
     """Console-script entry point."""
+    if _MAIN_THREAD:  # Ctrl-C is one line until the command starts (cli.errors.guard)
+        signal.signal(signal.SIGINT, _interrupted_at_start)
     app(prog_name="evbots")
 
 
