@@ -10,6 +10,7 @@ import os
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from evbots.figures.style import draw_disc, draw_walls, plt, save
 from evbots.worlds.world import World
@@ -18,6 +19,7 @@ __all__ = [
     "CONTROLLER_COLOURS",
     "CONTROLLER_LABELS",
     "distance_bars_figure",
+    "make_distance_bars_figure",
     "fitness_figure",
     "long_runs_figure",
     "paths_figure",
@@ -46,13 +48,22 @@ def training_error_figure(errors: Sequence[float], path: PathLike) -> None:
     save(fig, path)
 
 
-def distance_bars_figure(distance: Mapping[str, Mapping[str, Mapping[str, float]]],
-                         path: PathLike) -> None:
-    """Fig 3.4: mean distance travelled with standard deviations, one panel per world."""
+def make_distance_bars_figure(distance: Mapping[str, Mapping[str, Mapping[str, float]]],
+                              reference: bool = True) -> Figure:
+    """Fig 3.4: mean distance travelled with standard deviations, one panel per world.
+
+    ``distance[controller][world]`` holds ``mean`` and ``std`` (in). With ``reference``, a
+    caption says what 3.1.5 states of Fig 3.4: no distances, so no dissertation marker is
+    drawn (:data:`evbots.figures.reference.FIG3_4_STATEMENT`). ``fig.axes[k]`` is world
+    ``k``'s panel, its bars in the controllers' order.
+    """
+    from evbots.figures.reference import FIG3_4_STATEMENT, wrap
+
     controllers = list(distance)
     worlds = list(next(iter(distance.values())))
-    fig, axes = plt.subplots(1, len(worlds), figsize=(4.0 * len(worlds), 4.2))
-    axes = np.atleast_1d(axes)
+    width = 4.0 * len(worlds)
+    fig = Figure(figsize=(width, 4.2 + (0.5 if reference else 0.0)))
+    axes = fig.subplots(1, len(worlds), squeeze=False)[0]
     for ax, w in zip(axes, worlds, strict=True):
         means = [distance[c][w]["mean"] for c in controllers]
         stds = [distance[c][w]["std"] for c in controllers]
@@ -66,8 +77,19 @@ def distance_bars_figure(distance: Mapping[str, Mapping[str, Mapping[str, float]
         ax.set_ylim(bottom=0)
         ax.grid(True, axis="y", alpha=0.3)
     fig.suptitle("Mean distance travelled (± 1 s.d.), 10 robots × 3 simulations")
-    fig.tight_layout()
-    save(fig, path)
+    bottom = 0.0
+    if reference:
+        text = wrap(FIG3_4_STATEMENT, int(width * 17))
+        fig.text(0.01, 0.005, text, ha="left", va="bottom", fontsize=7.5, color="#333333")
+        bottom = (0.1 + 0.14 * len(text.splitlines())) / fig.get_figheight()
+    fig.tight_layout(rect=(0, bottom, 1, 1))
+    return fig
+
+
+def distance_bars_figure(distance: Mapping[str, Mapping[str, Mapping[str, float]]],
+                         path: PathLike, reference: bool = True) -> None:
+    """Write :func:`make_distance_bars_figure` (Fig 3.4) to ``path``."""
+    save(make_distance_bars_figure(distance, reference), path)
 
 
 def _draw_paths(ax, world: World, poses: np.ndarray, colour: str, dots: bool = False) -> None:

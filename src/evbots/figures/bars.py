@@ -29,6 +29,10 @@ The three figures read these JSON forms (extra keys are ignored):
       {"world": "test3", "final_generation": 650, "generations": [50, 150, ...],
        "records": [record per earlier generation]}
 
+Where the dissertation's text states a value of the figure (Fig 6.3: population 4 in
+test3 at generations 50 and 450), it is drawn as a marker labelled "Nelson 2003 (1 seed)"
+and a caption says which values the text gives (:mod:`evbots.figures.reference`).
+
 Malformed data raise :class:`FigureError` naming the file and the faulty field.
 """
 
@@ -44,6 +48,14 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from evbots.figures.reference import (
+    fig6_2_statement,
+    fig6_3_counts,
+    mark,
+    reference_handle,
+    sweep_caption,
+    wrap,
+)
 from evbots.figures.style import draw_walls, save
 from evbots.figures.thumbnails import TEST_WORLD_LABELS
 
@@ -146,11 +158,21 @@ def _style_value_axis(ax: Axes, proportions: bool, games: set[int], top: float) 
     ax.set_axisbelow(True)
 
 
-def _legend(fig: Figure, labels: Sequence[str]) -> None:
-    handles = [Patch(facecolor=f, edgecolor="black", label=lab)
-               for f, lab in zip(_FACES, labels, strict=True)]
-    fig.legend(handles=handles, loc="upper center", ncols=3, frameon=False, fontsize=9,
-               bbox_to_anchor=(0.5, 0.955))
+def _legend(fig: Figure, labels: Sequence[str], reference: bool = False,
+            anchor: float = 0.955) -> None:
+    handles: list[Any] = [Patch(facecolor=f, edgecolor="black", label=lab)
+                          for f, lab in zip(_FACES, labels, strict=True)]
+    if reference:
+        handles.append(reference_handle())
+    fig.legend(handles=handles, loc="upper center", ncols=len(handles), frameon=False,
+               fontsize=9, bbox_to_anchor=(0.5, anchor))
+
+
+def _caption(fig: Figure, text: str, width_in: float) -> int:
+    """Write ``text`` under the figure, wrapped to its width; return the number of lines."""
+    wrapped = wrap(text, max(40, int(width_in * 17)))
+    fig.text(0.01, 0.005, wrapped, ha="left", va="bottom", fontsize=7.5, color="#333333")
+    return wrapped.count("\n") + 1
 
 
 def _top(records: Sequence[Record], order: Sequence[str], proportions: bool) -> float:
@@ -169,12 +191,15 @@ def _int_list(data: Mapping[str, Any], key: str, source: str) -> list[int]:
 
 
 def make_populations_figure(data: Mapping[str, Any], proportions: bool = False,
-                            against: str = "kb", source: str = "Fig 6.2 data") -> Figure:
+                            against: str = "kb", source: str = "Fig 6.2 data",
+                            reference: bool = True) -> Figure:
     """Fig 6.2: each population's best against ``against`` in each test world.
 
     Super-groups are the populations (in the file's order), groups within them the worlds,
     each group the three bars of one tournament. ``fig.axes[0]`` holds the bars, in order
-    population, world, outcome (wins, losses, draws).
+    population, world, outcome (wins, losses, draws). With ``reference`` (and ``against``
+    kb) the caption under the bars says what 6.2 states: it gives no counts, so no
+    dissertation marker is drawn (:mod:`evbots.figures.reference`).
     """
     pops = data.get("populations")
     if not isinstance(pops, Mapping) or not pops:
@@ -214,16 +239,31 @@ def make_populations_figure(data: Mapping[str, Any], proportions: bool = False,
     _legend(fig, ("evolved wins", f"{against} wins", "draws"))
     fig.suptitle(f"Best of each population against {against} (Fig 6.2), 95 % intervals",
                  fontsize=12)
-    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    bottom = 0.0
+    if reference and against == "kb":
+        lines = _caption(fig, "Nelson 2003 (1 seed per population) states no counts for "
+                         f"Fig 6.2, so none are marked; its text (6.2): {fig6_2_statement()}.",
+                         fig.get_figwidth())
+        bottom = (0.1 + 0.14 * lines) / fig.get_figheight()
+    fig.tight_layout(rect=(0, bottom, 1, 0.92))
     return fig
 
 
 def make_sweep_figure(data: Mapping[str, Any], proportions: bool = False,
-                      source: str = "fig6_3.json", thumbnails: bool = True) -> Figure:
+                      source: str = "fig6_3.json", thumbnails: bool = True,
+                      reference: bool = True) -> Figure:
     """Fig 6.3: the best of successive generations against ``data["against"]``, one row of
     bars per test world (groups by generation), the world's thumbnail at the row's left.
 
-    ``fig.axes[i]`` is the bar axes of the i-th world (thumbnail axes follow them).
+    With ``reference``, the counts the dissertation's text states for Fig 6.3 (population
+    4 against kb in test3 at generations 50 and 450, :func:`~evbots.figures.reference.
+    fig6_3_counts`) are drawn as markers on the evolved-wins and kb-wins bars of the
+    generations this sweep has, and a caption says which are marked and which the text
+    does not give.
+
+    ``fig.axes[i]`` is the bar axes of the i-th world (thumbnail axes follow them); the
+    dissertation's markers are the lines of a bar axes labelled
+    :data:`~evbots.figures.reference.LABEL`.
     """
     gens = _int_list(data, "generations", source)
     against = str(data.get("against", "kb"))
@@ -237,13 +277,26 @@ def make_sweep_figure(data: Mapping[str, Any], proportions: bool = False,
             raise FigureError(f"{source}: worlds.{w}: {n} records for {len(gens)} generations")
         rows.append((w, [check_record(r, f"{source}: worlds.{w}[{i}]")
                          for i, r in enumerate(recs)]))
+    # the dissertation's stated counts that fall on this sweep: (row, column, counts)
+    counts = fig6_3_counts() if reference and against == "kb" else {}
+    marks = [(i, j, counts[(w, g)]) for i, (w, _) in enumerate(rows)
+             for j, g in enumerate(gens) if (w, g) in counts]
     all_records = [r for _, rs in rows for r in rs]
     top = _top(all_records, OUTCOMES, proportions)
+    for _, _, c in marks:
+        scale = c["games"] if proportions else 1
+        top = max(top, c["wins"] / scale, c["losses"] / scale)
     games = {r["games"] for r in all_records}
     width = min(12.5, 4.0 + 0.95 * len(gens) * (1.0 if len(gens) > 3 else 1.4))
-    fig = Figure(figsize=(width, 1.0 + 2.6 * len(rows)))
-    # columns: thumbnail, room for the value axis' labels, bars
-    grid = fig.add_gridspec(len(rows), 3, width_ratios=[1.0, 0.6, 7.0], wspace=0.0)
+    caption = sweep_caption([(rows[i][0], gens[j]) for i, j, _ in marks], against) \
+        if reference else ""
+    caption_lines = len(wrap(caption, max(40, int(width * 17))).splitlines())
+    bottom_in = 0.55 + (0.14 * caption_lines + 0.1 if caption else 0.0)
+    height = 1.0 + 2.6 * len(rows) + bottom_in - 0.55
+    fig = Figure(figsize=(width, height))
+    # columns in inches: thumbnail 1.0, the value axis' labels 0.85, bars the rest
+    grid = fig.add_gridspec(len(rows), 3, width_ratios=[1.0, 0.85, 0.96 * width - 1.85],
+                            wspace=0.0)
     bar_axes: list[Axes] = []
     for i, _ in enumerate(rows):
         share = bar_axes[0] if bar_axes else None
@@ -255,6 +308,9 @@ def make_sweep_figure(data: Mapping[str, Any], proportions: bool = False,
         _style_value_axis(ax, proportions, games, top)
         ax.set_title(_world_label(w), fontsize=10, loc="left")
         ax.tick_params(labelbottom=False)
+    for i, j, c in marks:
+        scale = c["games"] if proportions else 1
+        mark(bar_axes[i], [4.0 * j, 4.0 * j + 1.0], [c["wins"] / scale, c["losses"] / scale])
     last = bar_axes[-1]
     last.set_xticks([4.0 * j + 1.0 for j in range(len(gens))])
     last.set_xticklabels([str(g) for g in gens])
@@ -274,10 +330,13 @@ def make_sweep_figure(data: Mapping[str, Any], proportions: bool = False,
             tax.set_xticks([])
             tax.set_yticks([])
             tax.set_anchor("W")
-    _legend(fig, ("evolved wins", f"{against} wins", "draws"))
+    _legend(fig, ("evolved wins", f"{against} wins", "draws"), reference=bool(marks),
+            anchor=1.0 - 0.45 / height)
     fig.suptitle(f"Best of each generation against {against} in the test worlds (Fig 6.3)",
                  fontsize=12)
-    fig.subplots_adjust(top=1.0 - 0.95 / fig.get_figheight(), bottom=0.55 / fig.get_figheight(),
+    if caption:
+        _caption(fig, caption, width)
+    fig.subplots_adjust(top=1.0 - 0.95 / height, bottom=bottom_in / height,
                         left=0.02, right=0.98, hspace=0.35)
     return fig
 
@@ -325,18 +384,19 @@ def _data(source: str | Path | Mapping[str, Any]) -> tuple[Mapping[str, Any], st
 
 
 def plot_populations(source: str | Path | Mapping[str, Any], path: str | Path,
-                     proportions: bool = False) -> Path:
+                     proportions: bool = False, reference: bool = True) -> Path:
     """Write Fig 6.2 from a JSON file (or its already-read object) to ``path``."""
     data, name = _data(source)
-    save(make_populations_figure(data, proportions, source=name), path)
+    save(make_populations_figure(data, proportions, source=name, reference=reference), path)
     return Path(path)
 
 
 def plot_sweep(source: str | Path | Mapping[str, Any], path: str | Path,
-               proportions: bool = False) -> Path:
-    """Write Fig 6.3 from ``sweep/fig6_3.json`` (or its object) to ``path``."""
+               proportions: bool = False, reference: bool = True) -> Path:
+    """Write Fig 6.3 from ``sweep/fig6_3.json`` (or its object) to ``path``, with the
+    dissertation's stated values (``reference``)."""
     data, name = _data(source)
-    save(make_sweep_figure(data, proportions, source=name), path)
+    save(make_sweep_figure(data, proportions, source=name, reference=reference), path)
     return Path(path)
 
 
