@@ -25,13 +25,14 @@ def demo(
     """Evolve a short population-4 run, pick its best, evaluate it against kb in the three
     test worlds, print the table and write the figures."""
     from evbots.evaluation.best import best_of_run
+    from evbots.evaluation.example_game import evaluation_game
+    from evbots.evaluation.provenance import NAMED_LABELS
     from evbots.evaluation.tournament import evaluate
     from evbots.evolution.config import preset
     from evbots.evolution.run import evolve, resume
-    from evbots.figures.game import draw_game
+    from evbots.figures.game import Team, draw_game, outcome_text
     from evbots.figures.run_figures import plot_run
     from evbots.game.engine import play_games
-    from evbots.game.single import play_one
     from evbots.networks.files import save_networks
     from evbots.worlds import load_world
 
@@ -59,8 +60,13 @@ def demo(
     t2 = time.perf_counter()
     console.print("[bold]4/4[/] drawing the figures")
     figures = plot_run(run_dir, out / "figures")
-    game = play_one(load_world("test3"), genome, _kb(), seed=0, max_steps=400)
-    draw_game(game, out / "figures" / "best_vs_kb_test3.png")
+    # a real game of the evaluation: the first position where no robot starts with the
+    # opponent goal in sight, replayed as the tournament played it (docs/figures.md)
+    example = evaluation_game(genome, _kb(), load_world("test3"), "test3", pairs=pairs)
+    teams = (Team(f"{best_path}: chapter-6 best of generation {gen} (individual "
+                  f"{sel.index})", evolved=True), Team(NAMED_LABELS["kb"]))
+    draw_game(example.game, out / "figures" / "best_vs_kb_test3.png", teams=teams,
+              title=f"test3, {example.describe()}")
     figures.append(out / "figures" / "best_vs_kb_test3.png")
 
     table = Table(title=f"best of generation {gen} (individual {sel.index}) against the "
@@ -86,6 +92,8 @@ def demo(
                   f"generation {first_win}; worlds reached: {', '.join(worlds)}")
     console.print(f"best genome: {best_path}; figures in {out / 'figures'}: "
                   + ", ".join(p.name for p in figures))
+    console.print(f"game figure best_vs_kb_test3.png: {example.describe()}; "
+                  f"{outcome_text(example.game)}")
     console.print(f"time: evolution {t1 - t0:.0f} s, selection and evaluation {t2 - t1:.0f} s, "
                   f"total {time.perf_counter() - t0:.0f} s")
 

@@ -1,54 +1,132 @@
-"""``evbots play``: one game between two controllers (dissertation 5.1; Fig 5.6-5.8)."""
+"""``evbots play``: one game between two controllers (dissertation 5.1; Fig 5.6-5.8).
+
+``evbots play --red CTRL --green CTRL [--png P] [--video V]`` plays one game;
+``evbots play RUN --generations 50,150,250 --png P`` draws the Fig 5.8 strip, one game per
+generation from the same start (docs/figures.md).
+"""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import typer
 
 from evbots.cli.errors import fail, user_errors
 from evbots.limits import MAX_SEED, MAX_STEPS
 
+#: Panels of a Fig 5.8 strip at most (the dissertation's has eight).
+MAX_STRIP_PANELS = 12
+PLACEMENTS = ("uniform", "goal_unseen")
+
+
+def _generations(text: str) -> list[int]:
+    gens: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        if not part.isdigit():
+            raise fail(f"--generations: {part!r} is not a generation (a whole number >= 0); "
+                       "expected e.g. 50,150,250")
+        gens.append(int(part))
+    if not 1 <= len(gens) <= MAX_STRIP_PANELS:
+        raise fail(f"--generations: 1 to {MAX_STRIP_PANELS} generations, got {len(gens)}")
+    return gens
+
+
+def _placement(world: Any, kind: str, seed: int) -> Any:
+    import numpy as np
+
+    from evbots.worlds import random_placement
+    from evbots.worlds.placement import goal_unseen_placement
+
+    rng = np.random.default_rng(seed)
+    return goal_unseen_placement(world, rng) if kind == "goal_unseen" \
+        else random_placement(world, rng)
+
 
 def play(
+    run: Path | None = typer.Argument(None, help="With --generations: the run directory "
+                                      "whose networks play (Fig 5.8)."),
     world: str = typer.Option("test3", "--world", help="World name or file."),
-    red: str = typer.Option(..., "--red", help="Red team's controller (kb, random, wanderer, "
-                            "idle, python:FILE.py:Class, a genome file, DIR or DIR@GEN)."),
-    green: str = typer.Option(..., "--green", help="Green team's controller."),
+    red: str | None = typer.Option(None, "--red", help="Red team's controller (kb, random, "
+                                   "wanderer, idle, python:FILE.py:Class, a genome file, DIR "
+                                   "or DIR@GEN)."),
+    green: str | None = typer.Option(None, "--green", help="Green team's controller; with "
+                                     "--generations, the opponent in every panel (default: "
+                                     "the generation's network, as in Fig 5.8)."),
+    generations: str | None = typer.Option(None, "--generations", help="Fig 5.8 strip: "
+                                           "comma-separated generations of RUN, one game "
+                                           "each from the same start; each plays "
+                                           "RUN/best/best_GGGG.evb (the chapter-6 best) if "
+                                           "it exists, else that generation's "
+                                           "training-fittest. Needs --png."),
+    placement: str | None = typer.Option(None, "--placement", help="Start positions from "
+                                         "--seed: uniform, or goal_unseen (redrawn until no "
+                                         "robot sees the opponent goal). Default: uniform "
+                                         "for one game, goal_unseen for --generations."),
     seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
                              help="Seed of the placement and of the game."),
     max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS,
                                   help="Draw at this many steps."),
     motion: str = typer.Option("nelson2003", "--motion", help="nelson2003 or exact."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
-    png: Path | None = typer.Option(None, "--png", help="Draw the game to this PNG."),
+    png: Path | None = typer.Option(None, "--png", help="Draw the game (or the strip) to "
+                                    "this PNG."),
     video: Path | None = typer.Option(None, "--video", help="Write an MP4 or GIF of it."),
 ) -> None:
-    """Play one game and print the winner and the steps."""
-    from evbots.controllers.spec import load_controller
-    from evbots.game.single import play_one
+    """Play one game and print the winner and the steps; or, with RUN --generations, one
+    game per generation side by side (Fig 5.8)."""
     from evbots.game.types import GameOptions
     from evbots.worlds import load_world
 
     if motion not in ("nelson2003", "exact"):
         raise fail(f"--motion: expected nelson2003 or exact, got {motion!r}")
+    if placement is not None and placement not in PLACEMENTS:
+        raise fail(f"--placement: expected uniform or goal_unseen, got {placement!r}")
     if video is not None and video.suffix.lower() not in (".gif", ".mp4"):
         raise fail(f"--video {video}: the file must end in .gif or .mp4")
-    if seed < 0:
-        raise fail(f"--seed: must be >= 0, got {seed}")
+    options = GameOptions(motion_model=motion)
+    if generations is not None or run is not None:
+        if run is None or generations is None:
+            raise fail("a run directory and --generations go together: evbots play RUN "
+                       "--generations 50,150,250 --png OUT.png (or use --red/--green)")
+        if red is not None:
+            raise fail("--red: with --generations red plays the run's networks")
+        if video is not None:
+            raise fail("--video: draws one game; the strip is a --png")
+        if png is None:
+            raise fail("--generations draws a strip: give --png OUT.png")
+        with user_errors():
+            w = load_world(world)
+        _strip(run, _generations(generations), w, green, placement or "goal_unseen", seed,
+               max_steps, options, png, json_out)
+        return
+    if red is None or green is None:
+        raise fail("give --red and --green (or RUN --generations ... --png for Fig 5.8)")
+    from evbots.controllers.spec import parse_controller
+    from evbots.evaluation.provenance import describe_controller
+    from evbots.figures.game import Team
+    from evbots.game.single import play_one
+
     with user_errors():
         w = load_world(world)
-        red_ctrl = load_controller(red)
-        green_ctrl = load_controller(green)
-    game = play_one(w, red_ctrl, green_ctrl, seed=seed, max_steps=max_steps,
-                    options=GameOptions(motion_model=motion))
+        specs = [parse_controller(red), parse_controller(green)]
+        ctrls = [s.resolve() for s in specs]
+        start = _placement(w, placement or "uniform", seed)
+    game = play_one(w, ctrls[0], ctrls[1], seed=seed, max_steps=max_steps, options=options,
+                    placement=start)
     summary = game.summary()
     summary["red"], summary["green"] = red, green
     if png is not None:
         from evbots.figures.game import draw_game
 
-        draw_game(game, png)
+        with user_errors():
+            teams = [Team(*describe_controller(s, c)) for s, c in zip(specs, ctrls,
+                                                                       strict=True)]
+        where = f"{w.name}, seed {seed}" + (", goal_unseen" if placement == "goal_unseen"
+                                            else "")
+        draw_game(game, png, teams=teams, title=where)
     if video is not None:
         from evbots.figures.game import game_video
 
@@ -59,3 +137,50 @@ def play(
         who = summary["winner"] or "nobody (draw)"
         typer.echo(f"{w.name}: {red} (red) vs {green} (green): {who} after "
                    f"{summary['steps']} steps")
+
+
+def _strip(run: Path, gens: list[int], w: Any, green: str | None, placement: str, seed: int,
+           max_steps: int, options: Any, png: Path, json_out: bool) -> None:
+    """Fig 5.8: one game per generation of ``run`` from the same start, drawn side by side."""
+    from evbots.controllers.spec import check_inputs, parse_controller
+    from evbots.evaluation.provenance import describe_controller, generation_network
+    from evbots.figures.game import Team, draw_strip, outcome_text
+    from evbots.game.single import play_one
+
+    if not (run / "config.json").is_file():
+        raise fail(f"{run}: not a run directory (no config.json)")
+    with user_errors():
+        sources = [generation_network(run, g) for g in gens]
+        for s in sources:
+            check_inputs(s.network, str(s.path))
+        opponent = None
+        if green is not None:
+            spec = parse_controller(green)
+            opponent = (spec.resolve(), spec)
+        start = _placement(w, placement, seed)
+    games, titles, rows = [], [], []
+    for s in sources:
+        other = s.network if opponent is None else opponent[0]
+        game = play_one(w, s.network, other, seed=seed, max_steps=max_steps,
+                        options=options, placement=start)
+        games.append(game)
+        titles.append(f"generation {s.generation}: {s.kind}\n{s.path.name}")
+        rows.append({"generation": s.generation, "network": s.kind, "file": str(s.path),
+                     **game.summary()})
+    if opponent is None:
+        teams = [Team("the panel's network", True), Team("the panel's network", True)]
+        who = "both teams play the generation's network (Fig 5.8)"
+    else:
+        label, evolved = describe_controller(opponent[1], opponent[0])
+        teams = [Team("the panel's network", True), Team(label, evolved)]
+        who = f"red plays the generation's network, green {label}"
+    title = (f"{run}: one game per generation in {w.name}, the same start ({placement} "
+             f"placement, seed {seed}, {max_steps} steps at most); {who}")
+    draw_strip(games, titles, png, teams=teams, title=title)
+    if json_out:
+        typer.echo(json.dumps({"run": str(run), "world": w.name, "seed": seed,
+                               "placement": placement, "png": str(png), "games": rows}))
+        return
+    for s, game in zip(sources, games, strict=True):
+        typer.echo(f"generation {s.generation} ({s.describe()}): {outcome_text(game)}")
+    typer.echo(f"wrote {png}")

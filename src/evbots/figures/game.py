@@ -1,11 +1,24 @@
-"""Drawings of games (Fig 4.4, 5.6-5.8): walls, goals, robots, paths, sensor fans; videos."""
+"""Drawings of games (Fig 4.4, 5.6-5.8): walls, goals, robots, paths, sensor fans; videos.
+
+Every drawing is a pure function of a played game (:class:`~evbots.game.single.PlayedGame`)
+and of who played it (:class:`Team`): ``make_*`` return the matplotlib ``Figure`` (tests read
+the drawn artists, titles and legend back), ``draw_*`` write the PNG (docs/figures.md).
+"""
 
 from __future__ import annotations
 
+import textwrap
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle
 
 from evbots.figures.style import TEAM_COLOURS, TYPE_COLOURS, draw_disc, draw_walls, save
 from evbots.game.single import TEAM_NAMES, PlayedGame
@@ -34,13 +47,33 @@ def draw_fans(ax, game: PlayedGame, step: int, alpha: float = 0.35) -> None:
                     alpha=alpha, zorder=2)
 
 
-def draw_game(game: PlayedGame, path: str | Path, fans: bool = True,
-              title: str | None = None) -> None:
-    """The whole game in one picture: paths (the winner's bold), start (hollow) and end
-    (filled) robots, goals, and the sensor fans at the end (Fig 5.6-5.8)."""
+@dataclass(frozen=True)
+class Team:
+    """Who plays one colour, for a game drawing's title and legend.
+
+    Attributes:
+        controller: what the team's controller is, e.g. ``kb (knowledge-based, Table 6.1)``
+            or ``runs/p4: chapter-6 best of generation 450 (runs/p4/best/best_0450.evb)``
+            (:func:`evbots.evaluation.provenance.describe_controller`).
+        evolved: the controller is an evolved network.
+    """
+
+    controller: str
+    evolved: bool = False
+
+
+def outcome_text(game: PlayedGame) -> str:
+    """``red won in 74 steps`` or ``draw after 400 steps``."""
+    return (f"{TEAM_NAMES[game.winner]} won in {game.steps} steps" if game.winner >= 0
+            else f"draw after {game.steps} steps")
+
+
+def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
+    """Draw the whole game on ``ax``: walls, both goals (discs marked G), the sensor fans
+    at the end, every robot's trail (the winner's bold), its start (hollow circle) and its
+    end (filled disc with a heading tick). Trails are ``ax.lines`` labelled ``red0``,
+    ``green0``, ``red1``, ``green1`` (the move order)."""
     w = game.world
-    size = 6.0 if w.width <= 200 else 9.0
-    fig, ax = plt.subplots(figsize=(size, size))
     draw_walls(ax, w)
     poses = game.record.poses[0]
     goals = game.record.goals[0]
@@ -54,17 +87,128 @@ def draw_game(game: PlayedGame, path: str | Path, fans: bool = True,
         team = TEAM_NAMES[r % 2]
         bold = game.winner == r % 2
         ax.plot(poses[:, r, 0], poses[:, r, 1], color=TEAM_COLOURS[team],
-                lw=2.6 if bold else 1.0, alpha=0.9, zorder=4)
-        ax.add_patch(plt.Circle(poses[0, r, :2], ROBOT_RADIUS, facecolor="none",
-                                edgecolor=TEAM_COLOURS[team], lw=1.0, zorder=4))
+                lw=2.6 if bold else 1.0, alpha=0.9, zorder=4, label=f"{team}{r // 2}")
+        ax.add_patch(Circle(poses[0, r, :2], ROBOT_RADIUS, facecolor="none",
+                            edgecolor=TEAM_COLOURS[team], lw=1.0, zorder=4))
         draw_disc(ax, *poses[-1, r, :2], ROBOT_RADIUS, TEAM_COLOURS[team],
                   heading=poses[-1, r, 2], zorder=5)
-    outcome = (f"{TEAM_NAMES[game.winner]} won in {game.steps} steps" if game.winner >= 0
-               else f"draw after {game.steps} steps")
-    ax.set_title(title or f"{w.name}, seed {game.seed}: {outcome}")
+
+
+def legend_handles(teams: Sequence[Team] | None, winner: bool, fans: bool) -> list[Artist]:
+    """The legend of a game drawing: each team's trail and controller kind, the winner's
+    bold trail, start circles, end discs, the two goals and (with ``fans``) the rays."""
+    handles: list[Artist] = []
+    for k, name in enumerate(TEAM_NAMES):
+        if teams is None:
+            what = "trail"
+        else:
+            what = "evolved network" if teams[k].evolved else teams[k].controller
+        handles.append(Line2D([], [], color=TEAM_COLOURS[name], lw=1.6,
+                              label=f"{name} team: {what}"))
+    if winner:
+        handles.append(Line2D([], [], color="#555555", lw=2.6, label="the winners' trails (bold)"))
+    handles.append(Line2D([], [], marker="o", ms=8, mfc="none", mec="#555555", ls="none",
+                          label="start positions"))
+    handles.append(Line2D([], [], marker="o", ms=8, mfc="#999999", mec="black", ls="none",
+                          label="end positions (tick: heading)"))
+    for k, name in enumerate(TEAM_NAMES):
+        other = TEAM_NAMES[1 - k]
+        handles.append(Line2D([], [], marker="o", ms=11, mfc=TEAM_COLOURS[name], alpha=0.6,
+                              mec="black", ls="none",
+                              label=f"G: {name} goal ({other} wins by reaching it)"))
+    if fans:
+        handles.append(Line2D([], [], color="#bbbbbb", lw=1.0,
+                              label="sensor rays at the end (coloured by what they meet)"))
+    return handles
+
+
+def game_title(game: PlayedGame, teams: Sequence[Team] | None = None,
+               where: str | None = None, width: int = 72) -> str:
+    """``test3, seed 0: red won in 74 steps`` and, with ``teams``, a line per team naming
+    its controller (wrapped to ``width`` characters)."""
+    head = f"{where or f'{game.world.name}, seed {game.seed}'}: {outcome_text(game)}"
+    lines = textwrap.wrap(head, width)
+    if teams is None:
+        return "\n".join(lines)
+    for k, name in enumerate(TEAM_NAMES):
+        lines += textwrap.wrap(f"{name}: {teams[k].controller}", width,
+                               subsequent_indent="    ")
+    return "\n".join(lines)
+
+
+def make_game_figure(game: PlayedGame, teams: Sequence[Team] | None = None,
+                     fans: bool = True, title: str | None = None) -> Figure:
+    """The whole game in one picture (Fig 5.6-5.7), with a legend below the world.
+
+    Args:
+        teams: who plays red and who plays green (:class:`Team`); named in the title and,
+            by kind (evolved network or the controller's name), in the legend.
+        fans: draw the 160-ray fans of every robot at the end.
+        title: replaces the title's first line (``world, seed: outcome``).
+
+    ``fig.axes[0]`` holds the drawing, ``fig.legends[0]`` the legend.
+    """
+    w = game.world
+    size = 6.0 if w.width <= 200 else 9.0
+    # in inches from the bottom: legend (1.25), the x axis' labels (0.45), the world
+    # (square, 0.8 of the width), the title (1.0)
+    side = 0.8 * size * min(1.0, w.height / w.width)
+    height = 1.7 + side + 1.0
+    fig = Figure(figsize=(size, height))
+    ax = fig.add_axes((0.1, 1.7 / height, 0.8, side / height))
+    draw_game_on(ax, game, fans)
+    ax.set_title(game_title(game, teams, title), fontsize=9.5)
     ax.set_xlabel("x (in)")
     ax.set_ylabel("y (in)")
-    save(fig, path)
+    fig.legend(handles=legend_handles(teams, game.winner >= 0, fans), loc="upper center",
+               ncols=2, fontsize=7.5, frameon=False, bbox_to_anchor=(0.5, 1.3 / height))
+    return fig
+
+
+def draw_game(game: PlayedGame, path: str | Path, fans: bool = True,
+              title: str | None = None, teams: Sequence[Team] | None = None) -> None:
+    """Write :func:`make_game_figure` to ``path`` (PNG)."""
+    save(make_game_figure(game, teams, fans, title), path)
+
+
+def make_strip_figure(games: Sequence[PlayedGame], panel_titles: Sequence[str],
+                      teams: Sequence[Team] | None = None, title: str | None = None,
+                      fans: bool = False) -> Figure:
+    """Fig 5.8: games side by side, one panel per game (the same world and start), each
+    titled ``(a) panel_titles[0]``, ``(b) …`` and the game's outcome; one legend below.
+
+    ``fig.axes[k]`` is panel k.
+    """
+    if not games or len(games) != len(panel_titles):
+        raise ValueError(f"{len(games)} games for {len(panel_titles)} panel titles")
+    n = len(games)
+    w = games[0].world
+    panel = 3.4 if w.width <= 200 else 4.2
+    height = panel + 1.9
+    fig = Figure(figsize=(panel * n + 0.4, height))
+    grid = fig.add_gridspec(1, n, left=0.03, right=0.97, top=1.0 - 1.15 / height,
+                            bottom=0.6 / height, wspace=0.08)
+    for k, (game, text) in enumerate(zip(games, panel_titles, strict=True)):
+        ax = fig.add_subplot(grid[0, k])
+        draw_game_on(ax, game, fans)
+        lines = [part for line in f"({chr(ord('a') + k)}) {text}".splitlines()
+                 for part in textwrap.wrap(line, int(panel * 11))]
+        ax.set_title("\n".join([*lines, outcome_text(game)]), fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    if title:
+        fig.suptitle("\n".join(textwrap.wrap(title, int(fig.get_figwidth() * 13))),
+                     fontsize=10)
+    fig.legend(handles=legend_handles(teams, any(g.winner >= 0 for g in games), fans),
+               loc="lower center", ncols=min(4, max(2, n)), fontsize=7.5, frameon=False,
+               bbox_to_anchor=(0.5, 0.0))
+    return fig
+
+
+def draw_strip(games: Sequence[PlayedGame], panel_titles: Sequence[str], path: str | Path,
+               teams: Sequence[Team] | None = None, title: str | None = None) -> None:
+    """Write :func:`make_strip_figure` to ``path`` (PNG)."""
+    save(make_strip_figure(games, panel_titles, teams, title), path)
 
 
 class MissingExtraError(RuntimeError):
@@ -111,4 +255,6 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         raise ValueError(f"{path}: video must be .gif or .mp4")
 
 
-__all__ = ["draw_fans", "draw_game", "game_video", "MissingExtraError", "SimParams"]
+__all__ = ["Team", "draw_fans", "draw_game_on", "draw_game", "draw_strip", "game_title",
+           "game_video", "legend_handles", "make_game_figure", "make_strip_figure",
+           "outcome_text", "MissingExtraError", "SimParams"]

@@ -9,7 +9,7 @@ import numpy as np
 
 from evbots.game.engine import GameRecord, play_matches
 from evbots.game.types import GameOptions
-from evbots.worlds import World, random_placement
+from evbots.worlds import Placement, World, random_placement
 
 TEAM_NAMES = ("red", "green")
 
@@ -44,12 +44,20 @@ class PlayedGame:
 
 
 def play_one(world: World, red: Any, green: Any, seed: int = 0, max_steps: int = 400,
-             options: GameOptions | None = None) -> PlayedGame:
-    """Play one game from the placement drawn from ``seed`` (the game's seed too)."""
-    placement = random_placement(world, np.random.default_rng(seed))
+             options: GameOptions | None = None, placement: Placement | None = None,
+             game_seed: int | None = None) -> PlayedGame:
+    """Play one game from the placement drawn from ``seed`` (the game's seed too).
+
+    ``placement`` replaces the drawn start positions and ``game_seed`` the game's own seed
+    (its random draws: kb's rotations, random controllers, noise), for replaying a game of
+    a tournament (:mod:`evbots.evaluation.example_game`); ``seed`` is then only a label.
+    """
+    if placement is None:
+        placement = random_placement(world, np.random.default_rng(seed))
+    own_seed = seed if game_seed is None else game_seed
     out = play_matches(world, placement.robots[None], placement.goals[None], [red, green],
                        np.array([0]), np.array([1]), max_steps,
-                       np.array([seed], dtype=np.uint64), options=options, record=True)
+                       np.array([own_seed], dtype=np.uint64), options=options, record=True)
     res = out.results
     steps = int(res.steps[0])
     rec = out.record

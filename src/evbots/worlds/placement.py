@@ -143,27 +143,32 @@ CHECK_TRIES, CHECK_RESTARTS = 1000, 3
 MAX_UNSEEN_TRIES = 1_000
 
 
-def goal_unseen_placement(world: World, rng: np.random.Generator) -> Placement:
-    """A :func:`random_placement` in which no robot sees the opponent goal at step 0.
-
-    Placements are drawn from ``rng`` until one has every robot's opponent-goal inputs
-    (the last 30 of the 150, docs/sensors.md) at 1.0, "nothing seen". A reading of 5.3.2
-    offered to evolution as an option (``placement = "goal_unseen"``, docs/evolution.md): a
-    tournament then rewards finding the goal, not only homing on a goal already in view.
-
-    Raises:
-        PlacementError: no such placement in :data:`MAX_UNSEEN_TRIES` draws.
-    """
+def opponent_goal_seen(world: World, placement: Placement) -> np.ndarray:
+    """bool ``(robots,)``: robot k sees the opponent goal at step 0 (its opponent-goal
+    inputs, the last 30 of the 150 (docs/sensors.md), are not all 1.0, "nothing seen")."""
     from evbots.simulation.params import SimParams
     from evbots.simulation.sensors.video_compiled import sense_inputs
 
     params = SimParams()
-    first = 4 * params.n_groups
+    inputs = sense_inputs(world, placement.robots[None], placement.goals[None], params=params,
+                          parallel=False)
+    return ~np.all(inputs[0, :, 4 * params.n_groups:] == 1.0, axis=1)
+
+
+def goal_unseen_placement(world: World, rng: np.random.Generator) -> Placement:
+    """A :func:`random_placement` in which no robot sees the opponent goal at step 0.
+
+    Placements are drawn from ``rng`` until :func:`opponent_goal_seen` is False for every
+    robot. A reading of 5.3.2 offered to evolution as an option (``placement =
+    "goal_unseen"``, docs/evolution.md): a tournament then rewards finding the goal, not only
+    homing on a goal already in view.
+
+    Raises:
+        PlacementError: no such placement in :data:`MAX_UNSEEN_TRIES` draws.
+    """
     for _ in range(MAX_UNSEEN_TRIES):
         p = random_placement(world, rng)
-        inputs = sense_inputs(world, p.robots[None], p.goals[None], params=params,
-                              parallel=False)
-        if np.all(inputs[0, :, first:] == 1.0):
+        if not opponent_goal_seen(world, p).any():
             return p
     raise PlacementError(f"world {world.name!r}: no placement with the opponent goals out of "
                          f"sight in {MAX_UNSEEN_TRIES} draws")
