@@ -155,12 +155,12 @@ def test_play_generations_draws_the_fig5_8_strip_from_one_start(run_copy, tmp_pa
     out = json.loads(res.stdout)
     assert [(g["generation"], g["network"]) for g in out["games"]] == \
         [(2, "training-fittest"), (4, "chapter-6 best")]
-    assert out["placement"] == "goal_unseen" and png.read_bytes()[:4] == b"\x89PNG"
+    assert out["placement"] == "out_of_sight" and png.read_bytes()[:4] == b"\x89PNG"
     # each panel is that generation's network against itself from the same start
     from evbots.worlds.placement import goal_unseen_placement
 
     world = load_world("test1")
-    start = goal_unseen_placement(world, np.random.default_rng(0))
+    start = goal_unseen_placement(world, np.random.default_rng(0), turning=True)
     for g, row in zip((2, 4), out["games"], strict=True):
         net = generation_network(tiny_run, g).network
         game = play_one(world, net, net, seed=0, max_steps=60, placement=start)
@@ -176,7 +176,7 @@ def test_play_generations_draws_the_fig5_8_strip_from_one_start(run_copy, tmp_pa
                                                 "(generations 0 .. 7 are recorded)"),
     (["--generations", "2", "--red", "kb", "--png", "o.png"], "--red: with --generations"),
     (["--placement", "near", "--generations", "2", "--png", "o.png"],
-     "--placement: expected uniform or goal_unseen"),
+     "--placement: expected uniform, goal_unseen or out_of_sight"),
 ])
 def test_play_strip_bad_input_is_one_line_and_status_2(tiny_run, tmp_path, args, message):
     args = [a.replace("o.png", str(tmp_path / "o.png")) for a in args]

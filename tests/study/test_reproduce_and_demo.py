@@ -51,6 +51,9 @@ def test_demo_runs_evolution_evaluation_and_figures(tmp_path):
     assert (out / "figures" / "training.png").exists()
     assert (out / "figures" / "best_vs_kb_test3.png").exists()
     assert "best of generation" in res.output and "kb wins" in res.output
+    # the game figure is a game of the evaluation with no robot near the opponent goal
+    assert "best_vs_kb_test3.png: evaluation position 0 of 2 (seed 1), game 0: the first " \
+        "where no robot starts within sight" in " ".join(res.output.split())
     # A second demo run continues the same run instead of overwriting it.
     again = runner.invoke(app, ["demo", "--out", str(out), "--generations", "3", "--pairs", "2"])
     assert again.exit_code == 0 and "resuming" in again.output

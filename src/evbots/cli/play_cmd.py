@@ -18,7 +18,7 @@ from evbots.limits import MAX_SEED, MAX_STEPS
 
 #: Panels of a Fig 5.8 strip at most (the dissertation's has eight).
 MAX_STRIP_PANELS = 12
-PLACEMENTS = ("uniform", "goal_unseen")
+PLACEMENTS = ("uniform", "goal_unseen", "out_of_sight")
 
 
 def _generations(text: str) -> list[int]:
@@ -41,8 +41,9 @@ def _placement(world: Any, kind: str, seed: int) -> Any:
     from evbots.worlds.placement import goal_unseen_placement
 
     rng = np.random.default_rng(seed)
-    return goal_unseen_placement(world, rng) if kind == "goal_unseen" \
-        else random_placement(world, rng)
+    if kind == "uniform":
+        return random_placement(world, rng)
+    return goal_unseen_placement(world, rng, turning=kind == "out_of_sight")
 
 
 def play(
@@ -62,9 +63,11 @@ def play(
                                            "it exists, else that generation's "
                                            "training-fittest. Needs --png."),
     placement: str | None = typer.Option(None, "--placement", help="Start positions from "
-                                         "--seed: uniform, or goal_unseen (redrawn until no "
-                                         "robot sees the opponent goal). Default: uniform "
-                                         "for one game, goal_unseen for --generations."),
+                                         "--seed: uniform; goal_unseen (redrawn until no "
+                                         "robot sees the opponent goal); out_of_sight (until "
+                                         "none would see it even by turning). Default: "
+                                         "uniform for one game, out_of_sight for "
+                                         "--generations."),
     seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
                              help="Seed of the placement and of the game."),
     max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS,
@@ -83,7 +86,8 @@ def play(
     if motion not in ("nelson2003", "exact"):
         raise fail(f"--motion: expected nelson2003 or exact, got {motion!r}")
     if placement is not None and placement not in PLACEMENTS:
-        raise fail(f"--placement: expected uniform or goal_unseen, got {placement!r}")
+        raise fail(f"--placement: expected uniform, goal_unseen or out_of_sight, got "
+                   f"{placement!r}")
     if video is not None and video.suffix.lower() not in (".gif", ".mp4"):
         raise fail(f"--video {video}: the file must end in .gif or .mp4")
     options = GameOptions(motion_model=motion)
@@ -99,7 +103,7 @@ def play(
             raise fail("--generations draws a strip: give --png OUT.png")
         with user_errors():
             w = load_world(world)
-        _strip(run, _generations(generations), w, green, placement or "goal_unseen", seed,
+        _strip(run, _generations(generations), w, green, placement or "out_of_sight", seed,
                max_steps, options, png, json_out)
         return
     if red is None or green is None:
@@ -124,8 +128,8 @@ def play(
         with user_errors():
             teams = [Team(*describe_controller(s, c)) for s, c in zip(specs, ctrls,
                                                                        strict=True)]
-        where = f"{w.name}, seed {seed}" + (", goal_unseen" if placement == "goal_unseen"
-                                            else "")
+        where = f"{w.name}, seed {seed}" + (f", {placement}" if placement not in
+                                            (None, "uniform") else "")
         draw_game(game, png, teams=teams, title=where)
     if video is not None:
         from evbots.figures.game import game_video

@@ -2,14 +2,18 @@
 
 The evaluation tournament (:mod:`evbots.evaluation.tournament`) plays ``pairs`` fixed
 positions per world. A drawing of one of its games shows a real game when no robot starts
-with the opponent goal in sight: a robot that sees it at step 0 often just drives there,
-and the drawing is a few steps long (the first demo drew a 6-step game of that kind).
+within sight of the opponent goal: a robot that can see it at step 0 often just drives
+there, and the drawing is a few steps long (the first demo drew a 6-step game of that
+kind).
 
 **Decision.** The example is position ``i``, the first of the evaluation's positions in
-which no robot sees the opponent goal at step 0
-(:func:`evbots.worlds.placement.opponent_goal_seen`, the test of ``placement =
-"goal_unseen"``); if every position has a robot that sees it, the position with the
-fewest such robots (the first of them). The game drawn is the tournament's game ``2i``
+which no robot starts within sight of the opponent goal: none would see it even by turning
+on the spot to face it (it is beyond the 60-in sensor range or hidden by a wall or robot;
+:func:`evbots.worlds.placement.opponent_goal_seen` with ``turning``). The heading alone is
+not enough: seed 0's placement in test3 has a red robot 31 in from the green goal, facing
+away from it, which the heading-bound test of ``placement = "goal_unseen"`` passes. If every
+position has a robot within sight, the position with the fewest such robots (the first of
+them). The game drawn is the tournament's game ``2i``
 (the evaluated controller red) replayed with the same start and the same game seed, so
 its outcome is the one the evaluation counted.
 """
@@ -37,7 +41,8 @@ class ExampleGame:
         game: the game (evaluated controller red).
         position: its position among the world's evaluation positions (0-based).
         game_index: its index in the world's tournament (``2 * position``).
-        seeing: robots that see the opponent goal at step 0 (0 unless no position has none).
+        seeing: robots within sight of the opponent goal at step 0 (0 unless every position
+            has one).
         pairs, seed: the tournament's positions and seed.
     """
 
@@ -50,11 +55,11 @@ class ExampleGame:
 
     def describe(self) -> str:
         """``evaluation position 3 of 120 (seed 1), game 6: the first where no robot
-        starts with the opponent goal in sight``."""
-        why = ("the first where no robot starts with the opponent goal in sight"
+        starts within sight of the opponent goal``."""
+        why = ("the first where no robot starts within sight of the opponent goal"
                if self.seeing == 0 else
-               f"no position without a robot that sees the opponent goal; {self.seeing} "
-               "do here, the fewest")
+               f"every position has a robot within sight of the opponent goal; {self.seeing} "
+               "here, the fewest")
         return (f"evaluation position {self.position} of {self.pairs} (seed {self.seed}), "
                 f"game {self.game_index}: {why}")
 
@@ -66,7 +71,8 @@ def example_position(world: Any, pairs: int = 120, seed: int = 1) -> tuple[int, 
     robots, goals = evaluation_placements(world, pairs, seed)
     best, fewest = 0, robots.shape[1] + 1
     for i in range(pairs):
-        seeing = int(opponent_goal_seen(world, Placement(robots[i], goals[i])).sum())
+        seeing = int(opponent_goal_seen(world, Placement(robots[i], goals[i]),
+                                        turning=True).sum())
         if seeing < fewest:
             best, fewest = i, seeing
         if seeing == 0:
