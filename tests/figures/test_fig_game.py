@@ -61,7 +61,8 @@ def test_game_figure_draws_the_recorded_trails_starts_and_winner(kb_game):
     assert trails["red0"].get_linewidth() > 2 * trails["green0"].get_linewidth()
     starts = [tuple(map(float, p.center)) for p in ax.patches if isinstance(p, Circle)
               and p.get_facecolor()[3] == 0.0]
-    np.testing.assert_allclose(sorted(starts), sorted(tuple(map(float, xy)) for xy in poses[0, :, :2]))
+    want = sorted(tuple(map(float, xy)) for xy in poses[0, :, :2])
+    np.testing.assert_allclose(sorted(starts), want)
     title = ax.get_title()
     assert title.startswith("test1, seed 2: red won in")
     assert "red: kb (knowledge-based, Table 6.1)" in title
