@@ -84,6 +84,13 @@ class FitnessConfig(_Strict):
     """What s multiplies: 1 if a robot of the team was immobilised (blocked on 10
     consecutive steps), or the share of the team's robot-steps that were blocked ("stuck by
     any means", 5.2)."""
+    ties: Literal["random", "mode1"] = "random"
+    """How the GA orders individuals of equal F (eq 5.1): at random (random, the
+    dissertation's reading), or by their mode-1 value F₁ (eq 5.2-5.3, computed for everyone,
+    winners too, with the configured stuck and out_of_range readings, averaged over the
+    generation's tournaments like F), higher first, and then at random (mode1; not the
+    dissertation's reading). Win levels still decide; among equal F₂ the one that goes
+    farther, collides less and stays in range ranks first."""
 
 
 class NetworkConfig(_Strict):
@@ -110,7 +117,13 @@ class MutationConfig(_Strict):
     """Mutation rates of eq 4.10 (Table 5.2), passed to :mod:`evbots.networks.mutation`."""
 
     weight_p: float = Field(0.25, ge=0, le=1)
-    """Probability that each existing weight and bias is perturbed (M_w)."""
+    """Probability that each existing weight and bias is perturbed (M_w), or with
+    weight_reading per_network that the child gets one weight perturbation."""
+    weight_reading: Literal["per_weight", "per_network"] = "per_weight"
+    """How weight_p is read: per_weight (each existing weight and bias is perturbed with
+    probability weight_p, 4.5.3), or per_network (not the dissertation's reading: with
+    probability weight_p one existing weight or bias, drawn uniformly among all of them, is
+    perturbed; otherwise none, as M_c and M_s act on one connection / one neuron)."""
     weight_range: float = Field(1.0, gt=0)
     """Weight perturbations are drawn from U(-weight_range, weight_range)."""
     connection_p: float = Field(0.7, ge=0, le=1)
@@ -122,6 +135,16 @@ class MutationConfig(_Strict):
     new_type_p: list[float] = Field(default_factory=lambda: [0.7, 0.1, 0.1, 0.1],
                                     min_length=4, max_length=4)
     """Type probabilities of a new neuron: sigmoid, linear, step, radial basis."""
+    protect_inactive: bool = False
+    """Activity-based protection from mutation (7.3.4; not the dissertation's reading, which
+    proposes it as future research): in the children of mode-2 parents (F₂ > 0), every
+    mutation touching a neuron (inputs included) that was inactive in the parent during
+    the generation's games is drawn and then discarded: weight perturbations of its
+    connections or bias, adding or removing a connection to or from it, removing it,
+    changing its delay (neuron additions are kept). docs/evolution.md."""
+    activity_threshold: float = Field(0.01, ge=0)
+    """A neuron is active when the range (max - min) of its output over the parent's
+    robot-steps of the generation's games exceeds this (protect_inactive)."""
 
     @model_validator(mode="after")
     def _types_sum_to_one(self) -> MutationConfig:
