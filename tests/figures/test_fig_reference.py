@@ -99,3 +99,14 @@ def test_fig3_4_draws_the_distances_and_says_the_text_gives_none():
     caption = _caption(fig)
     assert "states no distances for Fig 3.4, so none are drawn" in caption
     assert "as far as the rule base" in caption
+
+
+def test_final_figure_has_no_markers_and_quotes_the_text(final_data):
+    from evbots.figures.bars import make_final_figure
+
+    fig = make_final_figure(final_data)
+    assert _reference_lines(fig.axes[0]) == []
+    caption = _caption(fig)
+    assert "states no win counts for Fig 6.4" in caption
+    assert DISSERTATION["fig6_4"]["text"] in caption
+    assert "Nelson" not in _caption(make_final_figure({**final_data, "world": "test1"}))

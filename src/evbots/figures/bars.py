@@ -51,6 +51,7 @@ from matplotlib.patches import Patch
 from evbots.figures.reference import (
     fig6_2_statement,
     fig6_3_counts,
+    fig6_4_statement,
     mark,
     reference_handle,
     sweep_caption,
@@ -342,7 +343,7 @@ def make_sweep_figure(data: Mapping[str, Any], proportions: bool = False,
 
 
 def make_final_figure(data: Mapping[str, Any], proportions: bool = False,
-                      source: str = "fig6_4.json") -> Figure:
+                      source: str = "fig6_4.json", reference: bool = True) -> Figure:
     """Fig 6.4: the final generation's best against the best of earlier generations.
 
     The records are from the final best's side; bars per earlier generation g are, in the
@@ -373,7 +374,14 @@ def make_final_figure(data: Mapping[str, Any], proportions: bool = False,
     _legend(fig, ("earlier best wins", f"generation {final} best wins", "draws"))
     fig.suptitle(f"Final best (generation {final}) against earlier bests in "
                  f"{_world_label(world)} (Fig 6.4)", fontsize=12)
-    fig.tight_layout(rect=(0, 0, 1, 0.91))
+    bottom = 0.0
+    statement = fig6_4_statement() if reference and world == "test3" else None
+    if statement:
+        lines = _caption(fig, "Nelson 2003 (population 4, 1 seed, generations 50-550 "
+                         "against 650) states no win counts for Fig 6.4, so none are "
+                         f"marked; its text (6.3): {statement}.", fig.get_figwidth())
+        bottom = (0.1 + 0.14 * lines) / fig.get_figheight()
+    fig.tight_layout(rect=(0, bottom, 1, 0.91))
     return fig
 
 
@@ -401,8 +409,8 @@ def plot_sweep(source: str | Path | Mapping[str, Any], path: str | Path,
 
 
 def plot_final(source: str | Path | Mapping[str, Any], path: str | Path,
-               proportions: bool = False) -> Path:
+               proportions: bool = False, reference: bool = True) -> Path:
     """Write Fig 6.4 from ``sweep/fig6_4.json`` (or its object) to ``path``."""
     data, name = _data(source)
-    save(make_final_figure(data, proportions, source=name), path)
+    save(make_final_figure(data, proportions, source=name, reference=reference), path)
     return Path(path)

@@ -14,6 +14,7 @@ entries); this module only selects from it:
   to 89. The text gives no draws, no other generation and no other world. (It says "14
   games out of 250"; every tournament of 6.3 has 240 games, which the table keeps.)
 * **Fig 6.2** (6.2): no counts at all, only statements (:func:`fig6_2_statement`).
+* **Fig 6.4** (6.3): no win counts, only statements (:func:`fig6_4_statement`).
 * **Fig 3.4** (3.1.4-3.1.5): no distances at all, only statements (:data:`FIG3_4_STATEMENT`).
 """
 
@@ -27,6 +28,7 @@ from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
 
 __all__ = ["LABEL", "MARKER", "FIG3_4_STATEMENT", "fig6_3_counts", "fig6_2_statement",
+           "fig6_4_statement",
            "reference_handle", "mark", "sweep_caption", "wrap"]
 
 #: Legend text of every dissertation marker.
@@ -70,6 +72,12 @@ def fig6_2_statement() -> str:
     return str(_table()["fig6_2"])
 
 
+def fig6_4_statement() -> str | None:
+    """What 6.3 says of Fig 6.4 (no win counts), or None if the table has no entry."""
+    entry = _table().get("fig6_4")
+    return str(entry["text"]) if isinstance(entry, Mapping) and entry.get("text") else None
+
+
 def reference_handle() -> Line2D:
     """A legend handle for the dissertation's markers."""
     return Line2D([], [], label=LABEL, **MARKER)
@@ -103,4 +111,4 @@ def wrap(text: str, width: int) -> str:
     """``text`` broken into lines of at most ``width`` characters (figure captions)."""
     import textwrap
 
-    return "\n".join(textwrap.wrap(text, width))
+    return "\n".join(textwrap.wrap(text, width, break_on_hyphens=False))
