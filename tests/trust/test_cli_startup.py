@@ -117,7 +117,7 @@ def test_boolean_options_are_plain_flags_in_help():
      "error: --pairs '1 2': input should be a valid integer, unable to parse string as an "
      "integer (evbots evaluate --help)"),
     (["evaluate", "kb", "--bogus"], "error: No such option: --bogus (evbots evaluate --help)"),
-    (["play", "--red", "kb"], "error: Missing option '--green'. (evbots play --help)"),
+    (["evolve", "--quiet"], "error: Missing option '--out'. (evbots evolve --help)"),
     (["evaluat"], "error: No such command 'evaluat'. Did you mean 'evaluate'? "
      "(evbots --help)"),
 ])

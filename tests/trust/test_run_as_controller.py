@@ -109,18 +109,20 @@ def test_commands_say_which_network_they_used(run, tmp_path, monkeypatch):
         f"against {run}:fittest: the training-fittest of generation 2, from "
         f"{run / 'run.sqlite'}"]
 
-    titles = []
+    drawn = []
     import evbots.figures.game as game_fig
 
     monkeypatch.setattr(game_fig, "draw_game",
-                        lambda game, path, title=None, **kw: titles.append(title))
+                        lambda game, path, title=None, teams=None, **kw: drawn.append(teams))
     res = runner.invoke(app, ["play", "--world", "test1", "--red", str(run), "--green",
                               "idle", "--max-steps", "3", "--png", str(tmp_path / "g.png")])
     assert res.exit_code == 0, res.output
-    assert res.stderr.splitlines()[0].startswith(f"red: {run}: the chapter-6 best of "
-                                                 "generation 3")
-    assert f"red: chapter-6 best of generation 3 ({run / 'best' / 'best_0003.evb'})" \
-        in titles[0]
+    assert res.stderr.splitlines() == [
+        f"red: {run}: the chapter-6 best of generation 3, {run / 'best' / 'best_0003.evb'} "
+        "(intra-population tournaments in test3, dissertation 6.1)"]
+    # the drawing's legend names the same network
+    assert drawn[0][0].controller == (f"{run}: chapter-6 best of generation 3 "
+                                      f"({run / 'best' / 'best_0003.evb'})")
 
 
 def test_the_line_notes_a_run_that_went_on_after_its_best(run, tiny, fake_engine):
