@@ -190,3 +190,15 @@ def test_play_strip_bad_input_is_one_line_and_status_2(tiny_run, tmp_path, args,
 def test_play_generations_without_a_run_is_refused():
     res = runner.invoke(app, ["play", "--generations", "2", "--png", "o.png"])
     assert res.exit_code == 2 and "a run directory and --generations go together" in res.stderr
+
+
+def test_video_reports_each_frame_drawn_so_play_video_can_show_progress(tmp_path):
+    from evbots.figures.game import game_video
+
+    game = play_one(load_world("test1"), CONTROLLERS["kb"], CONTROLLERS["idle"], seed=2,
+                    max_steps=9)
+    calls = []
+    game_video(game, tmp_path / "g.gif", every=2, progress=lambda d, n: calls.append((d, n)))
+    n = len(range(0, game.record.poses.shape[1], 2))
+    assert calls == [(k, n) for k in range(1, n + 1)]
+    assert (tmp_path / "g.gif").stat().st_size > 0

@@ -132,9 +132,11 @@ def play(
                                             (None, "uniform") else "")
         draw_game(game, png, teams=teams, title=where)
     if video is not None:
+        from evbots.cli.progress import progress_bar
         from evbots.figures.game import game_video
 
-        game_video(game, video)
+        with progress_bar("play: video", "frames", enabled=not json_out) as report:
+            game_video(game, video, progress=report)
     if json_out:
         typer.echo(json.dumps(summary))
     else:

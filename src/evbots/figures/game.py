@@ -8,7 +8,7 @@ the drawn artists, titles and legend back), ``draw_*`` write the PNG (docs/figur
 from __future__ import annotations
 
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -215,8 +215,11 @@ class MissingExtraError(RuntimeError):
     """An optional dependency (an extra of pyproject.toml) is not installed (one line)."""
 
 
-def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1) -> None:
-    """An animation of the game: GIF (Pillow) or MP4 (ffmpeg through imageio-ffmpeg)."""
+def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1,
+               progress: Callable[[int, int], None] | None = None) -> None:
+    """An animation of the game: GIF (Pillow) or MP4 (ffmpeg through imageio-ffmpeg).
+
+    ``progress(frames_done, frames)`` is called after each frame is drawn."""
     import imageio.v3 as iio
 
     path = Path(path)
@@ -230,8 +233,9 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
     poses = game.record.poses[0]
     goals = game.record.goals[0]
     frames = []
+    steps = range(0, poses.shape[0], every)
     fig, ax = plt.subplots(figsize=(5, 5), dpi=80)
-    for t in range(0, poses.shape[0], every):
+    for t in steps:
         ax.clear()
         draw_walls(ax, w)
         for k, name in enumerate(TEAM_NAMES):
@@ -245,6 +249,8 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         ax.set_yticks([])
         fig.canvas.draw()
         frames.append(np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy())
+        if progress is not None:
+            progress(len(frames), len(steps))
     plt.close(fig)
     stack = np.stack(frames)
     if path.suffix.lower() == ".gif":
