@@ -131,3 +131,26 @@ def test_the_line_notes_a_run_that_went_on_after_its_best(run, tiny, fake_engine
     assert used.generation == 1 and used.latest == 2
     assert used.line().endswith(f"the run has reached generation 2: evbots best {run} "
                                 "selects a newer one")
+
+
+@pytest.mark.parametrize("command", [
+    ["evaluate", "{run}", "--against", "idle", "--worlds", "test1", "--pairs", "1",
+     "--max-steps", "3", "--json", "--fittest"],
+    ["play", "--world", "test1", "--red", "{run}", "--green", "idle", "--max-steps", "3",
+     "--json", "--fittest"],
+    ["diagnose", "{run}", "--against", "idle", "--world", "test1", "--games", "2",
+     "--max-steps", "3", "--json", "--fittest"],
+])
+def test_the_fittest_flag_makes_a_run_its_training_fittest_though_a_best_exists(run, command):
+    _save_best(run, 3, _other_network())
+    res = runner.invoke(app, [a.format(run=run) for a in command])
+    assert res.exit_code == 0, res.output
+    line = res.stderr.splitlines()[0]
+    assert line.endswith(f"{run}: the training-fittest of generation 2, from "
+                         f"{run / 'run.sqlite'}"), line
+    # without the flag the same command uses the chapter-6 best
+    res = runner.invoke(app, [a.format(run=run) for a in command if a != "--fittest"])
+    assert res.exit_code == 0, res.output
+    assert "the chapter-6 best of generation 3" in res.stderr.splitlines()[0]
+    # the flag leaves other controllers alone
+    assert parse_controller("kb", fittest=True).kind == "named"

@@ -31,6 +31,9 @@ def diagnose(
                                    "games' CTRL sees nothing."),
     max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game (steps)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    fittest: bool = typer.Option(False, "--fittest", help="A run directory given as a "
+                                 "controller stands for its training-fittest network (as "
+                                 "RUN:fittest), not its chapter-6 best."),
 ) -> None:
     """Out-of-range and blocked shares, sensor dependence, and sighted against blind games."""
     from evbots.controllers.errors import ControllerError
@@ -49,7 +52,8 @@ def diagnose(
     try:
         from evbots.controllers.spec import parse_controller
 
-        ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
+        ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
+                                    parse_controller(against, fittest))
         report = run_diagnose(ctrl_spec.resolve(announce=announce_network()),
                               against_spec.resolve(announce=announce_network("against ")),
                               world=world,

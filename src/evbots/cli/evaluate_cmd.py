@@ -31,6 +31,9 @@ def evaluate(
     max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game "
                                   f"(steps, 1 .. {MAX_STEPS})."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    fittest: bool = typer.Option(False, "--fittest", help="A run directory given as a "
+                                 "controller stands for its training-fittest network (as "
+                                 "RUN:fittest), not its chapter-6 best."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Play CTRL against another controller in the test worlds (240 games each)."""
@@ -54,7 +57,8 @@ def evaluate(
     try:
         from evbots.controllers.spec import parse_controller
 
-        ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
+        ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
+                                    parse_controller(against, fittest))
         ctrl_obj = ctrl_spec.resolve(announce=announce_network())
         against_obj = against_spec.resolve(announce=announce_network("against "))
         with progress_bar(f"evaluate: {2 * pairs} games in each of {', '.join(names)}",

@@ -73,6 +73,9 @@ def play(
                                   help="Draw at this many steps."),
     motion: str = typer.Option("nelson2003", "--motion", help="nelson2003 or exact."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    fittest: bool = typer.Option(False, "--fittest", help="A run directory given as --red "
+                                 "or --green stands for its training-fittest network (as "
+                                 "RUN:fittest), not its chapter-6 best."),
     png: Path | None = typer.Option(None, "--png", help="Draw the game (or the strip) to "
                                     "this PNG."),
     video: Path | None = typer.Option(None, "--video", help="Write an MP4 or GIF of it."),
@@ -114,7 +117,7 @@ def play(
 
     with user_errors():
         w = load_world(world)
-        specs = [parse_controller(red), parse_controller(green)]
+        specs = [parse_controller(red, fittest), parse_controller(green, fittest)]
         ctrls = [s.resolve(announce=announce_network(f"{team}: "))
                  for s, team in zip(specs, ("red", "green"), strict=True)]
         start = _placement(w, placement or "uniform", seed)

@@ -143,13 +143,20 @@ def _int_suffix(spec: str, sep: str) -> tuple[str, int] | None:
     return head, value
 
 
-def parse_controller(spec: str) -> ControllerSpec:
+def parse_controller(spec: str, fittest: bool = False) -> ControllerSpec:
     """Parse a controller spec (module docstring) and check the files it names exist.
+
+    ``fittest=True`` (the commands' ``--fittest``) makes a run directory stand for its
+    training-fittest network, as the suffix ``:fittest`` does; other specs are unchanged.
 
     Raises:
         ControllerError: unknown name, malformed spec, or a missing file or directory.
     """
-    spec = spec.strip()
+    parsed = _parse(spec.strip())
+    return replace(parsed, fittest=True) if fittest and parsed.kind == "run" else parsed
+
+
+def _parse(spec: str) -> ControllerSpec:
     if not spec:
         raise ControllerError("empty controller spec")
     if spec in CONTROLLERS:
@@ -165,7 +172,7 @@ def parse_controller(spec: str) -> ControllerSpec:
     if plain.is_file():
         return ControllerSpec(spec, "genome", path=plain)
     if spec.endswith(FITTEST_SUFFIX) and len(spec) > len(FITTEST_SUFFIX):
-        head = parse_controller(spec[: -len(FITTEST_SUFFIX)])
+        head = _parse(spec[: -len(FITTEST_SUFFIX)])
         if head.kind != "run":
             raise ControllerError(f"controller {spec!r}: {FITTEST_SUFFIX} follows a run "
                                   "directory (RUN:fittest or RUN@GEN:fittest)")
