@@ -55,3 +55,27 @@ def test_older_checkpoint_of_the_same_run_deletes_nothing_without_the_flag(tmp_p
     r = invoke("resume", run, "--quiet", "--generations", 4, "--discard-later")
     assert r.exit_code == 0, r.output
     assert _records(run) == full  # replayed exactly
+
+
+def test_a_run_saved_before_the_newer_options_existed_keeps_its_identity():
+    """evbots before mutation.weight_reading, mutation.protect_inactive,
+    mutation.activity_threshold and fitness.ties hashed a config.json without them: a
+    default config must hash the same, or such runs could not be resumed."""
+    import hashlib
+
+    from evbots.evolution.checkpoint import IDENTITY_NEUTRAL, config_identity
+    from evbots.evolution.config import config_from_dict
+
+    cfg = config_from_dict({"preset": "population4", "seed": 7}, "test")
+    old = {k: v for k, v in cfg.to_json().items() if k != "generations"}
+    for section, fields in IDENTITY_NEUTRAL.items():
+        for name in fields:
+            del old[section][name]  # not written by the older evbots
+    digest = hashlib.sha256(json.dumps(old, sort_keys=True).encode()).hexdigest()
+    assert config_identity(cfg) == digest
+    # a run that uses one of the options is another run
+    for extra in ({"fitness": {"ties": "mode1"}}, {"mutation": {"protect_inactive": True}},
+                  {"mutation": {"weight_reading": "per_network"}},
+                  {"mutation": {"activity_threshold": 0.5}}):
+        other = config_from_dict({"preset": "population4", "seed": 7, **extra}, "test")
+        assert config_identity(other) != digest, extra

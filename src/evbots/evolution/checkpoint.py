@@ -123,10 +123,25 @@ def _unpack_all(ops: GenomeOps, blob: bytes) -> list[Any]:
     return out
 
 
+#: Config fields added after checkpoints carried an identity, each with the value that does
+#: what evbots did before the field existed. At that value a field is left out of the
+#: identity, so a run saved before the field existed still resumes; any other value
+#: (a run using the option) is part of it. A field added later goes here too.
+IDENTITY_NEUTRAL: dict[str, dict[str, Any]] = {
+    "mutation": {"weight_reading": "per_weight", "protect_inactive": False,
+                 "activity_threshold": 0.01},
+    "fitness": {"ties": "random"},
+}
+
+
 def config_identity(config: Any) -> str:
     """The run identity a checkpoint carries: SHA-256 of the configuration's canonical JSON
-    without ``generations`` (``resume --generations N`` changes only that)."""
+    without ``generations`` (``resume --generations N`` changes only that) and without the
+    fields of :data:`IDENTITY_NEUTRAL` at their neutral values."""
     data = {k: v for k, v in config.to_json().items() if k != "generations"}
+    for section, neutral in IDENTITY_NEUTRAL.items():
+        data[section] = {k: v for k, v in data[section].items()
+                         if not (k in neutral and v == neutral[k])}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
