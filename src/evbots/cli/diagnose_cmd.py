@@ -16,13 +16,12 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
 
 
 def diagnose(
-    ctrl: str = typer.Argument(..., help="Controller: kb, kb-table, random, wanderer, idle, "
-                               "python:PATH.py:Class, a network file (FILE, FILE#K) or a "
-                               "run directory (DIR, DIR@GEN)."),
+    ctrl: str = typer.Argument(..., help="Controller: " + CTRL_HELP),
     world: str = typer.Option("test3", "--world", help="World name or file."),
     games: int = typer.Option(240, "--games", help="Games per condition (sighted, blind); "
                               "positions shared by colour-swapped pairs."),
@@ -32,6 +31,9 @@ def diagnose(
                                    "games' CTRL sees nothing."),
     max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game (steps)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    fittest: bool = typer.Option(False, "--fittest", help="A run directory given as a "
+                                 "controller stands for its training-fittest network (as "
+                                 "RUN:fittest), not its chapter-6 best."),
 ) -> None:
     """Out-of-range and blocked shares, sensor dependence, and sighted against blind games."""
     from evbots.controllers.errors import ControllerError
@@ -50,8 +52,11 @@ def diagnose(
     try:
         from evbots.controllers.spec import parse_controller
 
-        ctrl_spec, against_spec = parse_controller(ctrl), parse_controller(against)
-        report = run_diagnose(ctrl_spec.resolve(), against_spec.resolve(), world=world,
+        ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
+                                    parse_controller(against, fittest))
+        report = run_diagnose(ctrl_spec.resolve(announce=announce_network()),
+                              against_spec.resolve(announce=announce_network("against ")),
+                              world=world,
                               games=games, seed=seed, max_steps=max_steps,
                               blind_from=blind_from)
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:

@@ -364,6 +364,8 @@ def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     """Whether :func:`run_fused` can play this batch (module docstring)."""
     if stepper.reference or blinding or thinkers.user or thinkers.ref_nets:
         return False
+    if getattr(thinkers, "activity", None) is not None:  # neuron records: step by step
+        return False
     if stepper.options.sensor_noise > 0.0 or stepper.options.motor_noise > 0.0:
         return False
     return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
@@ -405,6 +407,8 @@ def _no_networks():
 
 def replay_supported(thinkers) -> bool:
     """Whether :func:`replay_fused` can replay these controllers."""
+    if getattr(thinkers, "activity", None) is not None:
+        return False
     return not (thinkers.reference or thinkers.user or thinkers.ref_nets) and all(
         ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
 
