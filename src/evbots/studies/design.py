@@ -25,9 +25,9 @@ A design file (TOML)::
     mutation = { weight_p = 0.1 }
 
 Run ``k`` of condition ``C`` is the condition's configuration with ``seed = k`` and
-``initial_population_seed = 2002 + k``: every condition of one seed starts from the same
-initial population (5.3.3; seed 1 is the presets' own 2003), so conditions are compared
-in pairs. ``generations``, ``seed``, ``initial_population_seed``, ``snapshot_interval`` and
+``initial_population_seed = initial_seed_offset + k`` (offset 2002 by default): every
+condition of one seed starts from the same initial population (5.3.3; seed 1 is the
+presets' own 2003), so conditions are compared in pairs. ``generations``, ``seed``, ``initial_population_seed``, ``snapshot_interval`` and
 ``name`` are set by the study and may not be overridden in a condition.
 """
 
@@ -40,17 +40,23 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from evbots import limits
 from evbots.evolution.config import ConfigError, EvolutionConfig, _describe, config_from_dict
 
 __all__ = ["DesignError", "StudyDesign", "BUILTIN_DESIGNS", "builtin_design", "load_design",
            "design_from_dict", "resolve_design", "design_toml", "STUDY_FIELDS",
-           "INITIAL_SEED_OFFSET"]
+           "INITIAL_SEED_OFFSET", "LATER_FIELDS"]
 
 #: Run fields the study sets itself (a condition may not override them).
 STUDY_FIELDS = ("seed", "initial_population_seed", "generations", "snapshot_interval",
                 "name")
-#: initial_population_seed = INITIAL_SEED_OFFSET + seed (seed 1 -> the presets' 2003).
+#: The default ``initial_seed_offset``: initial_population_seed = 2002 + seed (seed 1 ->
+#: the presets' 2003).
 INITIAL_SEED_OFFSET = 2002
+#: Fields added to the design after studies had been written: ``design.toml`` leaves them
+#: out at their defaults, so a study that does not use them writes the file it wrote
+#: before they existed (and a file without them reads as the defaults).
+LATER_FIELDS = ("initial_seed_offset", "diagnostics")
 #: Most seeds and conditions a design may name (bounds the work before anything runs).
 MAX_SEEDS = 1000
 MAX_CONDITIONS = 100
@@ -96,6 +102,12 @@ class StudyDesign(BaseModel):
     chunk_generations: int = Field(50, ge=1, le=100_000)
     """A run advances in chunks of this many generations (the unit of work that a killed
     study redoes); evaluated generations always end a chunk."""
+    initial_seed_offset: int = Field(INITIAL_SEED_OFFSET, ge=0)
+    """Run ``k`` starts from ``initial_population_seed = initial_seed_offset + k`` (0: the
+    run seed itself)."""
+    diagnostics: bool = False
+    """Also record, for every evaluation, the diagnostics of ``evbots diagnose`` (7.3.1)
+    from the same games (docs/studies.md)."""
 
     @field_validator("seeds", mode="before")
     @classmethod
@@ -110,6 +122,9 @@ class StudyDesign(BaseModel):
     def _check(self) -> StudyDesign:
         if len(set(self.seeds)) != len(self.seeds) or any(s < 0 for s in self.seeds):
             raise ValueError("seeds: must be distinct non-negative integers")
+        if self.initial_seed_offset + max(self.seeds) > limits.MAX_SEED:
+            raise ValueError(f"initial_seed_offset: {self.initial_seed_offset} + seed "
+                             f"{max(self.seeds)} is above the largest seed {limits.MAX_SEED}")
         for g in self.evaluate_generations:
             if not 0 <= g <= self.generations:
                 raise ValueError(f"evaluate_generations: {g} is outside 0..{self.generations}")
@@ -149,7 +164,7 @@ class StudyDesign(BaseModel):
     def condition_config(self, name: str) -> EvolutionConfig:
         """The configuration of condition ``name`` (seed 1)."""
         return self.run_config(name, self.seeds[0]).model_copy(
-            update={"seed": 1, "initial_population_seed": INITIAL_SEED_OFFSET + 1})
+            update={"seed": 1, "initial_population_seed": self.initial_seed_offset + 1})
 
     def run_config(self, name: str, seed: int) -> EvolutionConfig:
         """The configuration of run ``seed`` of condition ``name``."""
@@ -157,7 +172,8 @@ class StudyDesign(BaseModel):
             raise DesignError(f"unknown condition {name!r}; known: "
                               f"{', '.join(self.conditions)}")
         data = _merge(self.common, self.conditions[name])
-        data.update(name=name, seed=seed, initial_population_seed=INITIAL_SEED_OFFSET + seed,
+        data.update(name=name, seed=seed,
+                    initial_population_seed=self.initial_seed_offset + seed,
                     generations=self.generations, snapshot_interval=self.snapshot_interval)
         return config_from_dict(data, source=f"conditions.{name}")
 
@@ -268,6 +284,10 @@ def design_toml(design: StudyDesign) -> str:
     import tomli_w
 
     data = design.model_dump(mode="json")
+    defaults = StudyDesign.model_fields
+    for k in LATER_FIELDS:
+        if data[k] == defaults[k].default:
+            del data[k]
     data = {**{k: v for k, v in data.items() if k != "conditions"},
             "conditions": data["conditions"]}  # [common] before the conditions
     return TOML_HEADER + tomli_w.dumps(data)

@@ -17,6 +17,11 @@
      "tests": [{"effect", "world", "opponent", "n", "difference", "p", "p_adjusted",
          "effect_size", "test"}],
      "claims": [{"claim", "source", "answer", "verdict"}],
+     "diagnostics": {NAME: {W: {OPP: [{"generation", "n", "games",
+         "sensor_dependence_median", "out_of_range_share_median", "blocked_share_median",
+         "sighted_wins_mean", "blind_wins_mean", "per_seed": [{"seed",
+         "sensor_dependence", "out_of_range_share", "max_abs_command", "blocked_share",
+         "sighted": {"wins", "losses", "draws"}, "blind": {...}}]}]}}},
      "dissertation": {...single-seed values}}
 
 Win share is wins / games of the best individual of the final generation (6.1) against
@@ -31,6 +36,12 @@ design's order), the best of the final generation against the best of each earli
 evaluated generation in the design's hardest world: the final best's wins and the earlier
 best's wins, each the mean over seeds with a 95 % bootstrap interval, and every seed's
 tournament. Generation keys are strings (as in the JSON).
+
+Diagnostics (7.3.1; only in a study with ``diagnostics = true``, else ``{}``): per
+condition, world, opponent and evaluated generation, the median over seeds of the best's
+sensor dependence, out-of-range share and blocked share, the mean of its sighted and its
+blind copy's wins (the games of ``evbots diagnose``, which are the evaluation's games),
+and every seed's values.
 """
 
 from __future__ import annotations
@@ -165,6 +176,52 @@ def _fig64(design: StudyDesign, out: Path) -> dict[str, Any]:
     return res
 
 
+def _diagnostics_rows(out: Path) -> list[dict[str, Any]]:
+    if not (out / STUDY_DB).is_file():
+        return []
+    with StudyDB(out / STUDY_DB) as db:
+        return db.diagnostics_rows()
+
+
+#: The diagnostics summarised by their median over seeds in the report.
+DIAGNOSTIC_MEDIANS = ("sensor_dependence", "out_of_range_share", "blocked_share")
+
+
+def _diagnostics(design: StudyDesign, rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The ``diagnostics`` section of the statistics (module docstring)."""
+    by: dict[tuple[str, str, str, int], list[dict[str, Any]]] = {}
+    for r in rows:
+        by.setdefault((r["condition"], r["world"], r["opponent"], r["generation"]),
+                      []).append(r)
+    res: dict[str, Any] = {}
+    if not rows:
+        return res
+    for name in design.conditions:
+        res[name] = {}
+        for w in design.worlds:
+            res[name][w] = {}
+            for opp in design.opponents:
+                points = []
+                for g in design.eval_generations:
+                    at = sorted(by.get((name, w, opp, g), []), key=lambda r: r["seed"])
+                    per_seed = [{"seed": r["seed"],
+                                 **{k: r[k] for k in (*DIAGNOSTIC_MEDIANS, "max_abs_command")},
+                                 **{side: {k: r[f"{side}_{k}"]
+                                           for k in ("wins", "losses", "draws")}
+                                    for side in ("sighted", "blind")}} for r in at]
+                    point: dict[str, Any] = {"generation": g, "n": len(at),
+                                             "games": 2 * design.pairs}
+                    for k in DIAGNOSTIC_MEDIANS:
+                        point[f"{k}_median"] = (float(np.median([r[k] for r in at]))
+                                                if at else None)
+                    for side in ("sighted", "blind"):
+                        point[f"{side}_wins_mean"] = (
+                            float(np.mean([r[f"{side}_wins"] for r in at])) if at else None)
+                    points.append({**point, "per_seed": per_seed})
+                res[name][w][opp] = points
+    return res
+
+
 def _share(r: dict[str, Any]) -> float:
     return r["wins"] / r["games"]
 
@@ -214,12 +271,15 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
         * len(design.opponents)
     fig64 = _fig64(design, out)
     n_fig64 = sum(v["n"] for c in fig64.values() for v in c["generations"].values())
+    diag_rows = _diagnostics_rows(out)
     stats = {"design": design.name, "final_generation": final,
              "best_tournaments": design.best_tournaments,
              "seeds": list(design.seeds),
              "complete": len(rows) == n_expected
-             and n_fig64 == len(design.runs()) * len(design.fig64_generations),
+             and n_fig64 == len(design.runs()) * len(design.fig64_generations)
+             and (not design.diagnostics or len(diag_rows) == n_expected),
              "conditions": conditions, "fig64": fig64, "tests": tests,
+             "diagnostics": _diagnostics(design, diag_rows),
              "dissertation": DISSERTATION}
     stats["claims"] = _claims(design, stats, by)
     return stats
@@ -476,6 +536,7 @@ def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
               f"{d450['losses']} (drawn as black crosses in the figure).", ""]
     lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("fig6_3")] + [""]
     lines += _fig64_markdown(stats, figures)
+    lines += _diagnostics_markdown(stats)
     lines += ["## Training (Fig 5.2-5.5)", "",
               "Wins per tournament in the current training world over generations: median "
               "and quartiles over seeds.", "",
@@ -556,6 +617,55 @@ def _fig64_markdown(stats: dict[str, Any], figures: list[str]) -> list[str]:
         lines += [f"**The claim**: {claim['claim']}. Here: {claim['verdict']}. "
                   f"{claim['answer']}.", ""]
     return lines
+
+
+def _diagnostics_markdown(stats: dict[str, Any]) -> list[str]:
+    """The diagnostics section of ``STUDY.md`` (none without diagnostics)."""
+    diag = stats.get("diagnostics") or {}
+    if not diag:
+        return []
+    lines = ["## Diagnostics: does the best see, stay in range, avoid collisions? (7.3.1)",
+             "", "What `evbots diagnose` measures (docs/diagnostics.md) for each evaluated "
+             "best, in its evaluation games (the same positions, game seeds and colours): "
+             "sensor dependence (share of its robot-steps whose clipped commands change "
+             "when its inputs are replaced by \"nothing seen\"), out-of-range share (a raw "
+             "wheel command beyond [-1, 1]), blocked share (collisions), and the wins of "
+             "the best and of its blind copy. Shares: median over seeds; wins: mean over "
+             "seeds.", "",
+             "| condition | world | opponent | generation | seeds | games | sensor "
+             "dependence | out of range | blocked | wins | blind wins |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, by_w in diag.items():
+        for w, by_opp in by_w.items():
+            for opp, pts in by_opp.items():
+                for p in pts:
+                    lines.append(
+                        f"| {name} | {w} | {opp} | {p['generation']} | {p['n']} | "
+                        f"{p['games']} | {_num(p['sensor_dependence_median'])} | "
+                        f"{_num(p['out_of_range_share_median'])} | "
+                        f"{_num(p['blocked_share_median'])} | "
+                        f"{_num(p['sighted_wins_mean'], '.1f')} | "
+                        f"{_num(p['blind_wins_mean'], '.1f')} |")
+    lines += ["", "Every seed: sensor dependence, out-of-range share, blocked share, largest "
+              "\\|command\\|, sighted wins-losses-draws, blind wins-losses-draws.", "",
+              "| condition | world | opponent | generation | seed | sensor dependence | "
+              "out of range | blocked | max \\|command\\| | sighted | blind |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, by_w in diag.items():
+        for w, by_opp in by_w.items():
+            for opp, pts in by_opp.items():
+                for p in pts:
+                    for r in p["per_seed"]:
+                        lines.append(
+                            f"| {name} | {w} | {opp} | {p['generation']} | {r['seed']} | "
+                            f"{r['sensor_dependence']:.3f} | {r['out_of_range_share']:.3f} | "
+                            f"{r['blocked_share']:.3f} | {r['max_abs_command']:.3g} | "
+                            f"{_wld(r['sighted'])} | {_wld(r['blind'])} |")
+    return lines + [""]
+
+
+def _wld(r: dict[str, int]) -> str:
+    return f"{r['wins']}-{r['losses']}-{r['draws']}"
 
 
 def _sweep_gens(stats: dict[str, Any]) -> list[int]:

@@ -8,15 +8,17 @@ Layout of a study directory (the driver alone writes it)::
     DIR/runs/<condition>/seed_<k>/best/best_<GGGG>.evb
                                             the best of each evaluated generation (6.1),
                                             where ``evbots best`` writes it
-    DIR/study.sqlite                        evaluation and Fig 6.4 results
-                                            (:mod:`.studydb`)
+    DIR/study.sqlite                        evaluation, diagnostics and Fig 6.4
+                                            results (:mod:`.studydb`)
     DIR/STUDY.md, DIR/figures/              the report (:mod:`.report`)
 
 What is done is read from the directory itself: a run's progress is its checkpoint's
 generation, an evaluation is done when its rows are in ``study.sqlite``. A run chunk's
 files are written config first, snapshots next, ``run.sqlite`` and then ``checkpoint.bin``
 (the run's own order: rows beyond the checkpoint are recomputed on resume); a best's
-genome file is written before its rows. A Fig 6.4 unit (the final best against an
+genome file is written before its rows (and, with the design's ``diagnostics``, its
+diagnostics rows in the same transaction: an evaluation is done only when they exist
+too). A Fig 6.4 unit (the final best against an
 earlier best, :func:`~evbots.studies.units.final_against_earlier`) becomes ready when
 both bests are evaluated and is done when its row is in ``study.sqlite``; so a study
 written before Fig 6.4 was part of a study is continued by doing those units alone. A
@@ -174,7 +176,8 @@ def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
 def _evaluation_args(design: StudyDesign) -> dict[str, Any]:
     return {"opponents": list(design.opponents), "worlds": list(design.worlds),
             "pairs": design.pairs, "max_steps": design.evaluation_max_steps,
-            "best_tournaments": design.best_tournaments, "seed": design.evaluation_seed}
+            "best_tournaments": design.best_tournaments, "seed": design.evaluation_seed,
+            "diagnostics": design.diagnostics}
 
 
 def _fig64_args(design: StudyDesign) -> dict[str, Any]:
@@ -242,8 +245,10 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
     ends = design.chunk_ends()
     evaluation = _evaluation_args(design)
     n_rows = len(design.worlds) * len(design.opponents)
-    with StudyDB(out / STUDY_DB, create=True) as db:
+    with StudyDB(out / STUDY_DB, create=True, diagnostics=design.diagnostics) as db:
         done_rows = db.done()
+        if design.diagnostics:  # an evaluation is done with its diagnostics rows only
+            done_rows &= db.diagnostics_done()
         fig64_rows = db.fig64_done()
     evals_done: set[tuple[str, int, int]] = set()
     for run in runs:

@@ -13,6 +13,15 @@ earlier ``generation`` in ``world`` (the design's hardest): ``final_wins`` (the 
 best's wins), ``earlier_wins`` (the earlier best's), ``draws``, ``games``. A database
 written before this table existed reads as holding no such rows; running the study
 creates the table and adds them.
+
+``diagnostics`` - only in a study whose design has ``diagnostics = true``: one row per
+(condition, seed, generation, world, opponent), beside the ``evaluations`` row of the same
+key and written in the same transaction: what :func:`evbots.evaluation.diagnose.diagnose`
+gives for the evaluation's games (docs/diagnostics.md, 7.3.1): ``games``,
+``out_of_range_share``, ``max_abs_command``, ``blocked_share``, ``sensor_dependence``,
+the sighted record ``sighted_wins, sighted_losses, sighted_draws`` (equal to the
+evaluation's) and the blind copy's ``blind_wins, blind_losses, blind_draws``. A database
+without the table reads as holding no such rows.
 """
 
 from __future__ import annotations
@@ -21,11 +30,25 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
-__all__ = ["StudyDB", "STUDY_DB", "FIG64_COLUMNS"]
+__all__ = ["StudyDB", "STUDY_DB", "FIG64_COLUMNS", "DIAGNOSTIC_COLUMNS"]
 
 STUDY_DB = "study.sqlite"
 _COLUMNS = ("condition", "seed", "generation", "world", "opponent", "wins", "losses",
             "draws", "games", "best_index", "best_wins")
+#: The ``diagnostics`` table: the key, then diagnose's numbers for the evaluation's games.
+DIAGNOSTIC_COLUMNS = ("condition", "seed", "generation", "world", "opponent", "games",
+                      "out_of_range_share", "max_abs_command", "blocked_share",
+                      "sensor_dependence", "sighted_wins", "sighted_losses", "sighted_draws",
+                      "blind_wins", "blind_losses", "blind_draws")
+_REAL = {"out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence"}
+
+
+def _sql_type(column: str) -> str:
+    if column in ("condition", "world", "opponent"):
+        return "TEXT"
+    return "REAL" if column in _REAL else "INTEGER"
+
+
 FIG64_COLUMNS = ("condition", "seed", "final_generation", "generation", "world",
                  "final_wins", "earlier_wins", "draws", "games")
 
@@ -33,7 +56,10 @@ FIG64_COLUMNS = ("condition", "seed", "final_generation", "generation", "world",
 class StudyDB:
     """A connection to ``study.sqlite`` (a context manager)."""
 
-    def __init__(self, path: str | Path, create: bool = False) -> None:
+    def __init__(self, path: str | Path, create: bool = False,
+                 diagnostics: bool = False) -> None:
+        """Open ``path``; ``create`` makes the tables (``diagnostics`` too only when
+        ``diagnostics``: a study without them writes the database it wrote before)."""
         path = Path(path)
         if not create and not path.is_file():
             raise FileNotFoundError(f"{path}: no study database")
@@ -53,6 +79,10 @@ class StudyDB:
                 "final_wins INTEGER NOT NULL, earlier_wins INTEGER NOT NULL, "
                 "draws INTEGER NOT NULL, games INTEGER NOT NULL, "
                 "PRIMARY KEY (condition, seed, final_generation, generation, world))")
+            if diagnostics:
+                cols = ", ".join(f"{c} {_sql_type(c)} NOT NULL" for c in DIAGNOSTIC_COLUMNS)
+                self.conn.execute(f"CREATE TABLE IF NOT EXISTS diagnostics ({cols}, "
+                                  "PRIMARY KEY (condition, seed, generation, world, opponent))")
 
     def __enter__(self) -> StudyDB:
         return self
@@ -60,22 +90,38 @@ class StudyDB:
     def __exit__(self, *exc: object) -> None:
         self.conn.close()
 
-    def _insert(self, table: str, n_columns: int, rows: list[tuple]) -> None:
+    def _insert(self, table: str, n_columns: int, rows: list[tuple],
+                more: tuple[str, int, list[tuple]] | None = None) -> None:
+        """``rows`` into ``table`` (and ``more``: another table's rows) in one
+        transaction."""
         self.conn.execute("BEGIN IMMEDIATE")
         try:
-            self.conn.executemany(f"INSERT OR REPLACE INTO {table} VALUES "
-                                  f"({', '.join('?' * n_columns)})", rows)
+            for t, n, r in ((table, n_columns, rows), *(() if more is None else (more,))):
+                self.conn.executemany(f"INSERT OR REPLACE INTO {t} VALUES "
+                                      f"({', '.join('?' * n)})", r)
         except BaseException:
             self.conn.execute("ROLLBACK")
             raise
         self.conn.execute("COMMIT")
 
     def write_unit(self, condition: str, seed: int, result: dict[str, Any]) -> None:
-        """The rows of one evaluated generation, in one transaction (replacing any)."""
-        rows = [(condition, seed, result["generation"], w, opp, r["wins"], r["losses"],
+        """The rows of one evaluated generation (a result of
+        :func:`evbots.studies.units.evaluate_generation`): its evaluations and, when it has
+        them, its diagnostics, in one transaction (replacing any)."""
+        g = result["generation"]
+        rows = [(condition, seed, g, w, opp, r["wins"], r["losses"],
                  r["draws"], r["games"], result["best_index"], result["best_wins"])
                 for w, by_opp in result["records"].items() for opp, r in by_opp.items()]
-        self._insert("evaluations", len(_COLUMNS), rows)
+        more = None
+        if result.get("diagnostics") is not None:
+            diag = [(condition, seed, g, w, opp, d["games"], d["out_of_range_share"],
+                     d["max_abs_command"], d["blocked_share"], d["sensor_dependence"],
+                     d["sighted"]["wins"], d["sighted"]["losses"], d["sighted"]["draws"],
+                     d["blind"]["wins"], d["blind"]["losses"], d["blind"]["draws"])
+                    for w, by_opp in result["diagnostics"].items()
+                    for opp, d in by_opp.items()]
+            more = ("diagnostics", len(DIAGNOSTIC_COLUMNS), diag)
+        self._insert("evaluations", len(_COLUMNS), rows, more)
 
     def write_fig64(self, condition: str, seed: int, result: dict[str, Any]) -> None:
         """The row of one Fig 6.4 tournament (a result of
@@ -85,10 +131,28 @@ class StudyDB:
             (condition, seed, result["final_generation"], result["generation"],
              result["world"], r["wins"], r["losses"], r["draws"], r["games"])])
 
+    def _has(self, table: str) -> bool:
+        return self.conn.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND "
+                                 "name = ?", (table,)).fetchone() is not None
+
     def has_fig64(self) -> bool:
         """Whether the database has the ``fig64`` table (older ones do not)."""
-        return self.conn.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND "
-                                 "name = 'fig64'").fetchone() is not None
+        return self._has("fig64")
+
+    def diagnostics_done(self) -> set[tuple[str, int, int, str, str]]:
+        """Every (condition, seed, generation, world, opponent) with a diagnostics row."""
+        if not self._has("diagnostics"):
+            return set()
+        return {tuple(r) for r in self.conn.execute(
+            "SELECT condition, seed, generation, world, opponent FROM diagnostics")}
+
+    def diagnostics_rows(self) -> list[dict[str, Any]]:
+        """Every diagnostics row, sorted by its key (none without the table)."""
+        if not self._has("diagnostics"):
+            return []
+        cur = self.conn.execute(f"SELECT {', '.join(DIAGNOSTIC_COLUMNS)} FROM diagnostics "
+                                "ORDER BY condition, seed, generation, world, opponent")
+        return [dict(zip(DIAGNOSTIC_COLUMNS, r, strict=True)) for r in cur]
 
     def fig64_done(self) -> set[tuple[str, int, int, int, str]]:
         """Every (condition, seed, final_generation, generation, world) with a row."""

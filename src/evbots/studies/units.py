@@ -13,7 +13,9 @@ units in flight.
 * :func:`evaluate_generation`: the best individual of one generation's population by
   intra-population tournaments (6.1, :func:`evbots.evaluation.best.select_best`) and its
   evaluation tournaments against every opponent in every world
-  (:func:`evbots.evaluation.tournament.evaluate`).
+  (:func:`evbots.evaluation.tournament.evaluate`); with the design's ``diagnostics``
+  also :func:`evbots.evaluation.diagnose.diagnose` of the same best in the same games
+  (7.3.1).
 * :func:`final_against_earlier`: Fig 6.4 (6.3): the best of the final generation against
   the best of one earlier generation, ``pairs`` positions in one world, through the same
   :func:`~evbots.evaluation.tournament.evaluate` as the games against ``kb``.
@@ -92,12 +94,23 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
         files: ``config.json`` and the population of ``generation``: its snapshot
             ``populations/gen_GGGG.bin`` or a ``checkpoint.bin`` at that generation.
         evaluation: ``opponents``, ``worlds``, ``pairs``, ``max_steps``,
-            ``best_tournaments``, ``seed`` (the design's evaluation fields).
+            ``best_tournaments``, ``seed`` (the design's evaluation fields) and
+            ``diagnostics`` (bool, default false).
 
     Returns:
         ``{"generation", "best_index", "best_wins", "best_games", "genome"`` (the bytes of
         the best's population file, as ``evbots best`` writes it), ``"records":
-        {world: {opponent: outcome record}}, "seconds"}``.
+        {world: {opponent: outcome record}}, "diagnostics", "seconds"}``. ``diagnostics``
+        is None unless asked for, else ``{world: {opponent: {"games",
+        "out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
+        "sighted", "blind"}}}``: :func:`~evbots.evaluation.diagnose.diagnose` of the best
+        with ``games = 2 * pairs`` and the evaluation's seed and time limit, whose
+        sighted games are the evaluation's games (same positions, game seeds and
+        colours; its sighted record is checked to equal the evaluation's).
+
+    Raises:
+        RuntimeError: diagnose's sighted record differs from the evaluation's (the two
+            would not be the same games: a bug, never a result to store).
     """
     from evbots.evaluation.best import best_of_run
     from evbots.evaluation.tournament import evaluate
@@ -120,10 +133,36 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
                        max_steps=evaluation["max_steps"])
         for w in evaluation["worlds"]:
             records[w][opponent] = rep["worlds"][w]
+    diagnostics = _diagnostics(genome, records, evaluation) \
+        if evaluation.get("diagnostics") else None
     return {"generation": gen, "best_index": sel.index,
             "best_wins": int(sel.wins[sel.index]), "best_games": sel.games_per_individual,
-            "genome": genome_bytes, "records": records,
+            "genome": genome_bytes, "records": records, "diagnostics": diagnostics,
             "seconds": time.perf_counter() - t0}
+
+
+#: What a study keeps of :func:`evbots.evaluation.diagnose.diagnose`'s result.
+DIAGNOSE_KEYS = ("games", "out_of_range_share", "max_abs_command", "blocked_share",
+                 "sensor_dependence", "sighted", "blind")
+
+
+def _diagnostics(genome: Any, records: dict[str, dict[str, Any]],
+                 evaluation: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """:func:`~evbots.evaluation.diagnose.diagnose` of ``genome`` in every world against
+    every opponent: the evaluation's ``2 * pairs`` games (:func:`evaluate_generation`)."""
+    from evbots.evaluation.diagnose import diagnose
+
+    out: dict[str, dict[str, Any]] = {w: {} for w in evaluation["worlds"]}
+    for opponent in evaluation["opponents"]:
+        for w in evaluation["worlds"]:
+            d = diagnose(genome, against=opponent, world=w, games=2 * evaluation["pairs"],
+                         seed=evaluation["seed"], max_steps=evaluation["max_steps"])
+            rec = records[w][opponent]
+            if any(d["sighted"][k] != rec[k] for k in ("wins", "losses", "draws", "games")):
+                raise RuntimeError(f"diagnose's sighted games in {w} against {opponent} are "
+                                   "not the evaluation's games")
+            out[w][opponent] = {k: d[k] for k in DIAGNOSE_KEYS}
+    return out
 
 
 def final_against_earlier(final_genome: bytes, earlier_genome: bytes, final_generation: int,
