@@ -168,8 +168,8 @@ def test_a_study_run_with_offset_0_is_the_run_of_the_same_seeds_made_directly(tm
     """Rounds 1 and 2 of the issue-16 experiment evolved config(seed = initial population
     seed = k) directly, under the variant's name; the study's run is the same run."""
     from evbots.evolution.config import config_from_dict
-    from evbots.evolution.rundb import RunDB
     from evbots.evolution.run import evolve
+    from evbots.evolution.rundb import RunDB
     from evbots.game.engine import play_games
 
     common = {"population_size": 4, "max_steps": 15, "network": {"n_internal": 4}}

@@ -27,8 +27,10 @@ A design file (TOML)::
 Run ``k`` of condition ``C`` is the condition's configuration with ``seed = k`` and
 ``initial_population_seed = initial_seed_offset + k`` (offset 2002 by default): every
 condition of one seed starts from the same initial population (5.3.3; seed 1 is the
-presets' own 2003), so conditions are compared in pairs. ``generations``, ``seed``, ``initial_population_seed``, ``snapshot_interval`` and
-``name`` are set by the study and may not be overridden in a condition.
+presets' own 2003), so conditions are compared in pairs. ``generations``, ``seed``,
+``initial_population_seed``, ``snapshot_interval`` and ``name`` are set by the study and
+may not be overridden in a condition. With ``diagnostics = true`` every evaluation also
+records what ``evbots diagnose`` measures in its games (7.3.1, docs/studies.md).
 """
 
 from __future__ import annotations
@@ -102,7 +104,7 @@ class StudyDesign(BaseModel):
     chunk_generations: int = Field(50, ge=1, le=100_000)
     """A run advances in chunks of this many generations (the unit of work that a killed
     study redoes); evaluated generations always end a chunk."""
-    initial_seed_offset: int = Field(INITIAL_SEED_OFFSET, ge=0)
+    initial_seed_offset: int = Field(INITIAL_SEED_OFFSET, ge=0, le=limits.MAX_SEED)
     """Run ``k`` starts from ``initial_population_seed = initial_seed_offset + k`` (0: the
     run seed itself)."""
     diagnostics: bool = False
