@@ -47,7 +47,7 @@ from evbots.evolution.config import ConfigError, EvolutionConfig, _describe, con
 
 __all__ = ["DesignError", "StudyDesign", "BUILTIN_DESIGNS", "builtin_design", "load_design",
            "design_from_dict", "resolve_design", "design_toml", "STUDY_FIELDS",
-           "INITIAL_SEED_OFFSET", "LATER_FIELDS"]
+           "INITIAL_SEED_OFFSET"]
 
 #: Run fields the study sets itself (a condition may not override them).
 STUDY_FIELDS = ("seed", "initial_population_seed", "generations", "snapshot_interval",
@@ -55,10 +55,6 @@ STUDY_FIELDS = ("seed", "initial_population_seed", "generations", "snapshot_inte
 #: The default ``initial_seed_offset``: initial_population_seed = 2002 + seed (seed 1 ->
 #: the presets' 2003).
 INITIAL_SEED_OFFSET = 2002
-#: Fields added to the design after studies had been written: ``design.toml`` leaves them
-#: out at their defaults, so a study that does not use them writes the file it wrote
-#: before they existed (and a file without them reads as the defaults).
-LATER_FIELDS = ("initial_seed_offset", "diagnostics")
 #: Most seeds and conditions a design may name (bounds the work before anything runs).
 MAX_SEEDS = 1000
 MAX_CONDITIONS = 100
@@ -107,6 +103,8 @@ class StudyDesign(BaseModel):
     initial_seed_offset: int = Field(INITIAL_SEED_OFFSET, ge=0, le=limits.MAX_SEED)
     """Run ``k`` starts from ``initial_population_seed = initial_seed_offset + k`` (0: the
     run seed itself)."""
+    # initial_seed_offset and diagnostics came after the first studies: a design.toml
+    # without them (an earlier evbots') reads as their defaults, the same design
     diagnostics: bool = False
     """Also record, for every evaluation, the diagnostics of ``evbots diagnose`` (7.3.1)
     from the same games (docs/studies.md)."""
@@ -286,10 +284,6 @@ def design_toml(design: StudyDesign) -> str:
     import tomli_w
 
     data = design.model_dump(mode="json")
-    defaults = StudyDesign.model_fields
-    for k in LATER_FIELDS:
-        if data[k] == defaults[k].default:
-            del data[k]
     data = {**{k: v for k, v in data.items() if k != "conditions"},
             "conditions": data["conditions"]}  # [common] before the conditions
     return TOML_HEADER + tomli_w.dumps(data)
