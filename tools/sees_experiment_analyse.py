@@ -1,6 +1,9 @@
 """Apply the pre-registered criteria (docs/results/evolution-that-sees.md) to eval.jsonl
-files (``sees_experiment_analyse.py ROUND1/eval.jsonl ROUND2/eval.jsonl``)."""
+files of rounds 1-2 and study directories of later rounds (their ``study.sqlite``
+``diagnostics`` table, docs/studies.md):
+``sees_experiment_analyse.py ROUND1/eval.jsonl ROUND2/eval.jsonl ROUND3_STUDY_DIR``."""
 import json
+import sqlite3
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -8,13 +11,35 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-rows = [json.loads(x) for f in sys.argv[1:] for x in Path(f).read_text().splitlines()]
+
+def study_rows(directory: Path) -> list[dict]:
+    """eval.jsonl-shaped rows from a study's diagnostics table (test3, kb-table)."""
+    db = sqlite3.connect(f"file:{directory / 'study.sqlite'}?immutable=1", uri=True)
+    out = []
+    for (cond, seed, gen, oor, mac, bl, sd, sw, slo, sdr, bw, blo, bdr) in db.execute(
+            "select condition, seed, generation, out_of_range_share, max_abs_command,"
+            " blocked_share, sensor_dependence, sighted_wins, sighted_losses, sighted_draws,"
+            " blind_wins, blind_losses, blind_draws from diagnostics"
+            " where world = 'test3' and opponent = 'kb-table'"):
+        out.append({"variant": cond, "seed": seed, "generation": gen,
+                    "out_of_range_share": oor, "max_abs_command": mac, "blocked_share": bl,
+                    "sensor_dependence": sd,
+                    "sighted": {"wins": sw, "losses": slo, "draws": sdr},
+                    "blind": {"wins": bw, "losses": blo, "draws": bdr}})
+    return out
+
+
+rows = []
+for f in map(Path, sys.argv[1:]):
+    rows += (study_rows(f) if f.is_dir()
+             else [json.loads(x) for x in f.read_text().splitlines()])
 by = defaultdict(dict)
 for r in rows:
     by[r["variant"]][(r["seed"], r["generation"])] = r
 order = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "graded-sparse",
          "bounded-blocked", "bounded-pernet", "bounded-blocked-ties", "bounded-protect",
-         "bounded-integrate3"]
+         "bounded-integrate3", "bounded-blocked-w10", "bounded-blocked-unseen",
+         "bounded-blocked-protect"]
 summary = {}
 for v in order:
     if v not in by:
