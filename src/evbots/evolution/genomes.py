@@ -70,11 +70,11 @@ class GenomeOps(Protocol):
 class NetworkOps:
     """:class:`GenomeOps` for :class:`evbots.networks.Network` (Table 5.2, eq 4.10).
 
-    Mutation runs the four stages of :func:`evbots.networks.mutation.mutate` one by one
-    with the same generator (so the child is the one ``mutate`` would give; a test checks
-    it) in order to count what each stage did:
-    ``weights`` (weights and biases perturbed), ``connections_added``,
-    ``connections_removed``, ``neurons_added``, ``neurons_removed``, ``delays_changed``.
+    Mutation is :func:`evbots.networks.mutation.mutate_counted`: the child of
+    :func:`~evbots.networks.mutation.mutate` and what each stage did: ``weights``
+    (weights and biases whose value changed), ``connections_added``,
+    ``connections_removed``, ``neurons_added``, ``neurons_removed``, ``delays_changed``
+    (a test checks child and counts against the four stages run one by one).
     """
 
     n_inputs: int = 150
@@ -130,21 +130,7 @@ class NetworkOps:
             from evbots.networks.protection import mutate_protected
 
             return mutate_protected(genome, rng, inactive, rates, generation)
-        a = mu.mutate_weights(genome, rng, rates)
-        b = mu.mutate_connections(a, rng, rates)
-        c = mu.mutate_structure(b, rng, rates, generation)
-        d = mu.mutate_delay(c, rng, rates)
-        dc = b.n_connections - a.n_connections
-        dn = c.n_neurons - b.n_neurons
-        counts = {
-            "weights": int(np.count_nonzero(a.weights != genome.weights)),
-            "connections_added": int(dc > 0),
-            "connections_removed": int(dc < 0),
-            "neurons_added": int(dn > 0),
-            "neurons_removed": int(dn < 0),
-            "delays_changed": int(d is not c and not np.array_equal(d.delays, c.delays)),
-        }
-        return d, counts
+        return mu.mutate_counted(genome, rng, rates, generation)
 
     def n_neurons(self, genome: Any) -> int:
         return int(genome.n_neurons)

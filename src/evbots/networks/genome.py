@@ -47,6 +47,7 @@ code  name        activation of ``u``
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -191,9 +192,10 @@ class Network:
         """Non-input neurons that are not outputs ("internal" in Table 5.2)."""
         return self.n_neurons - self.n_inputs - N_OUTPUTS
 
-    @property
+    @functools.cached_property
     def n_connections(self) -> int:
-        """Existing neuron-to-neuron connections (biases not counted)."""
+        """Existing neuron-to-neuron connections (biases not counted; counted once, the
+        network is immutable)."""
         return int(self.mask[:, :-1].sum())
 
     @property

@@ -42,7 +42,9 @@ from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
 __all__ = [
     "MutationRates",
     "WEIGHT_READINGS",
+    "COUNT_KEYS",
     "mutate",
+    "mutate_counted",
     "mutate_weights",
     "mutate_connections",
     "mutate_structure",
@@ -408,9 +410,106 @@ def mutate(
 ) -> Network:
     """The child C' = M_s(M_c(M_w(C))) of eq 4.10, then the delay mutation.
 
-    ``generation`` is recorded as the birth generation of any neuron added.
+    ``generation`` is recorded as the birth generation of any neuron added. The same
+    child as the four stages one after another (``mutate_delay(mutate_structure(
+    mutate_connections(mutate_weights(net))))``, which define it; a test compares them),
+    made by :func:`mutate_counted`.
     """
-    child = mutate_weights(net, rng, rates)
-    child = mutate_connections(child, rng, rates)
-    child = mutate_structure(child, rng, rates, generation)
-    return mutate_delay(child, rng, rates)
+    return mutate_counted(net, rng, rates, generation)[0]
+
+
+#: The keys of :func:`mutate_counted`'s counts.
+COUNT_KEYS = ("weights", "connections_added", "connections_removed", "neurons_added",
+              "neurons_removed", "delays_changed")
+
+
+def mutate_counted(
+    net: Network,
+    rng: np.random.Generator,
+    rates: MutationRates = MutationRates(),
+    generation: int = 0,
+) -> tuple[Network, dict[str, int]]:
+    """:func:`mutate`'s child and what each stage did (:data:`COUNT_KEYS`): the weights
+    and biases whose value changed, connections and neurons added or removed, delays
+    changed.
+
+    The four stages' draws come first, in the stages' order, each from what the stage
+    before left: M_c's draws depend only on the mask, which M_w leaves alone; M_s's only
+    on the neurons and outputs, which M_w and M_c leave alone; the delay mutation's on the
+    delays after M_s. The events are then made on one new pair of arrays (M_s's grown or
+    shrunk ones, else one copy of the parent's), M_w's and M_c's entries at their places
+    after M_s; the stages one by one copy the weights three times and build four
+    networks. The same numbers in the same places, so the same child bit for bit.
+    """
+    hit, delta = draw_weights(net, rng, rates)
+    conn = draw_connection(net, rng, rates)
+    struct = draw_structure(net, rng, rates)
+    types, delays, outputs, birth = net.types, net.delays, net.outputs, net.birth
+    if struct is not None and struct[0] == "add":
+        new: NewNeuron = struct[1]  # type: ignore[assignment]
+        types = np.insert(types, new.p, new.type)
+        delays = np.insert(delays, new.p, 0)
+        outputs = np.where(outputs >= new.p, outputs + 1, outputs)
+        birth = np.insert(birth, new.p, generation)
+    elif struct is not None:
+        r = int(struct[1])  # type: ignore[arg-type]
+        types, delays, birth = np.delete(types, r), np.delete(delays, r), np.delete(birth, r)
+        outputs = np.where(outputs > r, outputs - 1, outputs)
+    delay = draw_delay(net.n_inputs, delays, net.tau_max, rng, rates)
+
+    # the structure first (a new array or a copy), then the M_w and M_c entries at their
+    # places in it: no entry of the new neuron's row and column is an old one
+    n = net.n_neurons
+    rows, cols = np.divmod(hit, n + 1)
+    before = net.weights[rows, cols]
+    after = before + delta
+    changed = int(np.count_nonzero(after != before))
+    c_row, c_col = (conn[1], conn[2]) if conn is not None else (0, 0)
+    c_on = conn is not None  # the connection event is applied (M_s may take it away)
+    if struct is not None and struct[0] == "add":
+        weights, mask = _spread(net.weights, new.p), _spread(net.mask, new.p)
+        rows += rows >= new.p
+        cols += cols >= new.p
+        c_row += c_row >= new.p
+        c_col += c_col >= new.p
+    elif struct is not None:
+        weights, mask = _squeeze(net.weights, r), _squeeze(net.mask, r)
+        kept = (rows != r) & (cols != r)
+        rows, cols, after = rows[kept], cols[kept], after[kept]
+        rows -= rows > r
+        cols -= cols > r
+        c_on = c_on and r not in (c_row, c_col)  # its connection went with the neuron
+        c_row -= c_row > r
+        c_col -= c_col > r
+    else:
+        weights = net.weights.copy() if hit.size or conn is not None else net.weights
+        mask = net.mask.copy() if conn is not None else net.mask
+    if rows.size:
+        weights[rows, cols] = after
+    if c_on:
+        mask[c_row, c_col] = conn[0]  # type: ignore[index]
+        weights[c_row, c_col] = conn[3]  # type: ignore[index]
+    if struct is not None and struct[0] == "add":
+        m = weights.shape[0]
+        mask[new.p, :m] = new.incoming
+        weights[new.p, :m] = new.in_weights
+        mask[new.out, new.p] = True
+        weights[new.out, new.p] = new.out_weights
+        mask[new.p, m] = True
+        weights[new.p, m] = new.bias
+    if delay is not None:
+        if delays is net.delays:
+            delays = delays.copy()
+        delays[delay[0]] = delay[1]
+    counts = {
+        "weights": changed,
+        "connections_added": int(conn is not None and conn[0]),
+        "connections_removed": int(conn is not None and not conn[0]),
+        "neurons_added": int(struct is not None and struct[0] == "add"),
+        "neurons_removed": int(struct is not None and struct[0] == "remove"),
+        "delays_changed": int(delay is not None),
+    }
+    child = _network({"n_inputs": net.n_inputs, "types": types, "delays": delays,
+                      "outputs": outputs, "birth": birth, "weights": weights, "mask": mask,
+                      "tau_max": net.tau_max})
+    return child, counts

@@ -57,6 +57,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from evbots._numba import kernel
 from evbots.networks.genome import Network, NetworkError
 from evbots.networks.reference import history_rows
 
@@ -156,26 +157,56 @@ class PackedPopulation:
         return out
 
 
-#: Per-network sparse rows, kept while the (immutable) network lives: in evolution the 20
-#: survivors of a generation are packed again in the next one.
-_SPARSE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Each network's part of the packed arrays (:func:`_network_part`), kept while the
+#: (immutable) network lives: in evolution the survivors and the elite of a generation are
+#: packed again in the next one, and only the new offspring are converted.
+_PARTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def _sparse_rows(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(incoming count per neuron, feedforward count per neuron, sources, weights) of the
-    existing connections, row by row with ascending sources (a network is immutable)."""
-    cached = _SPARSE.get(net)
-    if cached is None:
-        N = net.n_neurons
-        conn = net.mask[:, :N]
-        # row-major: ascending source within each neuron (flat indices: 2-d np.nonzero
-        # cost over 1 ms per network)
-        flat = np.flatnonzero(conn)
-        rows, cols = np.divmod(flat, N)
-        cached = (conn.sum(axis=1), np.tril(conn, k=-1).sum(axis=1), cols.astype(np.uint32),
-                  net.weights[rows, cols])
-        _SPARSE[net] = cached
-    return cached
+@kernel
+def _sparse_rows(mask: np.ndarray, weights: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(incoming count per neuron, feedforward count per neuron, sources as the byte
+    offsets ``64 * j``, weights) of the existing connections j -> n of one network, row
+    by row with ascending sources (row-major order over ``mask[:, :N]``)."""
+    n = mask.shape[0]
+    total = 0
+    for i in range(n):
+        for j in range(n):
+            total += mask[i, j]
+    count = np.zeros(n, dtype=np.int64)
+    split = np.zeros(n, dtype=np.int64)
+    src = np.empty(total, dtype=np.uint32)
+    w = np.empty(total, dtype=np.float64)
+    k = 0
+    for i in range(n):
+        k0 = k
+        for j in range(n):
+            if mask[i, j]:
+                src[k] = 64 * j
+                w[k] = weights[i, j]
+                k += 1
+        count[i] = k - k0
+        ff = 0
+        for j in range(min(i, n)):
+            ff += mask[i, j]
+        split[i] = ff
+    return count, split, src, w
+
+
+def _network_part(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                         np.ndarray]:
+    """(incoming count per neuron, feedforward count per neuron, source offsets, weights,
+    biases) of one network, cached for its lifetime (a network is immutable). The source
+    offsets are uint16 when the network's own offsets fit (N <= 1023), else uint32."""
+    part = _PARTS.get(net)
+    if part is None:
+        count, split, src, w = _sparse_rows(net.mask, net.weights)
+        if (net.n_neurons + 1) * 64 <= 2**16:
+            src = src.astype(np.uint16)
+        part = (count, split, src, w, np.ascontiguousarray(net.weights[:, -1]))
+        _PARTS[net] = part
+    return part
 
 
 def pack_population(networks: list[Network]) -> PackedPopulation:
@@ -188,31 +219,26 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
     sizes = np.array([net.n_neurons for net in networks], dtype=np.int64)
     neuron_ptr = np.zeros(len(networks) + 1, dtype=np.int64)
     np.cumsum(sizes, out=neuron_ptr[1:])
-    counts, splits, srcs, ws = [], [], [], []
-    for net in networks:
-        count, split, src, w = _sparse_rows(net)
-        counts.append(count)
-        splits.append(split)
-        srcs.append(src)
-        ws.append(w)
-    count = np.concatenate(counts).astype(np.int64)
+    parts = [_network_part(net) for net in networks]
+    count = np.concatenate([p[0] for p in parts])
     conn_ptr = np.zeros(count.size + 1, dtype=np.int64)
     np.cumsum(count, out=conn_ptr[1:])
+    # uint16 offsets (2 bytes a connection) while every source fits, else uint32
+    src_type = np.uint16 if (sizes.max() + 1) * 64 <= 2**16 else np.uint32
     return PackedPopulation(
         n_networks=len(networks),
         n_inputs=L,
         rows=max(history_rows(net.tau_max) for net in networks),
         max_neurons=int(sizes.max()),
         neuron_ptr=neuron_ptr,
-        types=np.concatenate([net.types for net in networks]).astype(np.int8),
-        delays=np.concatenate([net.delays for net in networks]).astype(np.int8),
-        bias=np.concatenate([net.weights[:, -1] for net in networks]),
+        types=np.concatenate([net.types for net in networks]),
+        delays=np.concatenate([net.delays for net in networks]),
+        bias=np.concatenate([p[4] for p in parts]),
         conn_ptr=conn_ptr,
-        conn_split=conn_ptr[:-1] + np.concatenate(splits).astype(np.int64),
-        conn_src=(np.concatenate(srcs).astype(np.int64) * 64).astype(
-            np.uint16 if (sizes.max() + 1) * 64 <= 2**16 else np.uint32),
-        conn_w=np.concatenate(ws).astype(np.float64),
-        out_idx=np.stack([net.outputs for net in networks]).astype(np.int64),
+        conn_split=conn_ptr[:-1] + np.concatenate([p[1] for p in parts]),
+        conn_src=np.concatenate([p[2] for p in parts], dtype=src_type),
+        conn_w=np.concatenate([p[3] for p in parts]),
+        out_idx=np.stack([net.outputs for net in networks]),
         n_neurons=sizes,
     )
 

@@ -41,7 +41,7 @@ import numpy as np
 
 from evbots._numba import inline_kernel
 
-__all__ = ["cast_fan", "fan_culling", "fan_run"]
+__all__ = ["cast_discs", "cast_fan", "cast_walls", "fan_culling", "fan_run"]
 
 #: Tangent bound of the culling wedge (|v| <= WEDGE * u).
 WEDGE = 0.5
@@ -195,11 +195,37 @@ def cast_fan(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles_
             dist[k] = min(max((0.0 - ox) * ix, (width - ox) * ix),
                           max((0.0 - oy) * iy, (height - oy) * iy))
 
+    cast_walls(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, ox, oy, ch, sh, phi0,
+               step, max_range, xmin, xmax, ymin, ymax, inv_x, inv_y, dist, n)
+    for k in range(n):
+        seen = dist[k] <= max_range
+        dist[k] = dist[k] if seen else max_range
+        kind[k] = 0 if seen else -1
+    cast_discs(ox, oy, ch, sh, phi0, step, max_range, xmin, xmax, ymin, ymax, obj_x, obj_y,
+               obj_r, obj_kind, n_obj, dir_x, dir_y, dist, kind, n)
+
+
+@inline_kernel
+def cast_walls(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles_y: int,
+               tile_size: float, ox: float, oy: float, ch: float, sh: float, phi0: float,
+               step: float, max_range: float, xmin: float, xmax: float, ymin: float,
+               ymax: float, inv_x: np.ndarray, inv_y: np.ndarray, dist: np.ndarray,
+               n: int) -> None:
+    """Lower ``dist[k]`` to ray k's distance to each wall rectangle it meets (slab test),
+    for the ``n`` rays from ``(ox, oy)`` with inverse directions ``inv_x``, ``inv_y``.
+
+    The walk over the wall index (:class:`~.wall_index.WallIndex` fields): the tiles the
+    box ``[xmin, xmax] x [ymin, ymax]`` of the ray segments covers, each of their
+    rectangles unless it lies outside that box or farther than ``max_range``; then the
+    rays of its :func:`fan_run` (every ray when ``step == 0``, as
+    :func:`~.raycast.cast_rays` asks for). Shared by :func:`cast_fan` and
+    :func:`~.raycast.cast_rays`."""
     a0 = max(int(math.floor(xmin / tile_size)), 0)
     a1 = min(int(math.floor(xmax / tile_size)), n_tiles_x - 1)
     b0 = max(int(math.floor(ymin / tile_size)), 0)
     b1 = min(int(math.floor(ymax / tile_size)), n_tiles_y - 1)
     r2 = max_range * max_range
+    inf = np.inf
     if a0 <= a1:
         for b in range(b0, b1 + 1):
             q0 = tile_start[b * n_tiles_x + a0]
@@ -230,11 +256,20 @@ def cast_fan(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles_
                     t_far = min(max(t1, t2), max(t3, t4))
                     v = t_near if t_near <= t_far else inf
                     dist[k] = min(dist[k], v)
-    for k in range(n):
-        seen = dist[k] <= max_range
-        dist[k] = dist[k] if seen else max_range
-        kind[k] = 0 if seen else -1
 
+
+@inline_kernel
+def cast_discs(ox: float, oy: float, ch: float, sh: float, phi0: float, step: float,
+               max_range: float, xmin: float, xmax: float, ymin: float, ymax: float,
+               obj_x: np.ndarray, obj_y: np.ndarray, obj_r: np.ndarray,
+               obj_kind: np.ndarray, n_obj: int, dir_x: np.ndarray, dir_y: np.ndarray,
+               dist: np.ndarray, kind: np.ndarray, n: int) -> None:
+    """Lower ``dist[k]`` (and set ``kind[k]``) where ray k meets one of the first ``n_obj``
+    discs nearer (a tie: the lower kind wins), for the ``n`` rays from ``(ox, oy)`` with
+    directions ``dir_x``, ``dir_y``: every disc in reach of ``max_range`` and of the box
+    ``[xmin, xmax] x [ymin, ymax]`` of the ray segments, tested on the rays of its
+    :func:`fan_run` (every ray when ``step == 0``). Shared by :func:`cast_fan` and
+    :func:`~.raycast.cast_rays`."""
     for o in range(n_obj):
         px = obj_x[o]
         py = obj_y[o]

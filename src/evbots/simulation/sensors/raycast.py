@@ -57,6 +57,7 @@ import math
 import numpy as np
 
 from evbots._numba import kernel
+from evbots.simulation.sensors.fan_cast import cast_discs, cast_walls
 
 __all__ = [
     "BIG_INV", "BBOX_EPS", "KIND_NONE", "KIND_WALL", "body_directions", "body_offsets",
@@ -218,71 +219,14 @@ def cast_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int, n_tiles
     xmax += 1e-7
     ymax += 1e-7
 
-    a0 = max(int(math.floor(xmin / tile_size)), 0)
-    a1 = min(int(math.floor(xmax / tile_size)), n_tiles_x - 1)
-    b0 = max(int(math.floor(ymin / tile_size)), 0)
-    b1 = min(int(math.floor(ymax / tile_size)), n_tiles_y - 1)
-    r2 = max_range * max_range
-    inf = np.inf
-    if a0 <= a1:
-        for b in range(b0, b1 + 1):
-            q0 = tile_start[b * n_tiles_x + a0]
-            q1 = tile_start[b * n_tiles_x + a1 + 1]
-            for q in range(q0, q1):
-                x0 = rects[q, 0]
-                y0 = rects[q, 1]
-                x1 = rects[q, 2]
-                y1 = rects[q, 3]
-                if x0 > xmax or x1 < xmin or y0 > ymax or y1 < ymin:
-                    continue
-                cx = max(x0 - ox, 0.0, ox - x1)
-                cy = max(y0 - oy, 0.0, oy - y1)
-                if cx * cx + cy * cy > r2:
-                    continue
-                ax0 = x0 - ox
-                ax1 = x1 - ox
-                ay0 = y0 - oy
-                ay1 = y1 - oy
-                for k in range(n):
-                    t1 = ax0 * inv_x[k]
-                    t2 = ax1 * inv_x[k]
-                    t3 = ay0 * inv_y[k]
-                    t4 = ay1 * inv_y[k]
-                    t_near = max(max(min(t1, t2), min(t3, t4)), 0.0)
-                    t_far = min(max(t1, t2), max(t3, t4))
-                    v = t_near if t_near <= t_far else inf
-                    dist[k] = min(dist[k], v)
+    # the fan cast's walks with culling off (step 0: every ray, heading unused)
+    cast_walls(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, ox, oy, 1.0, 0.0, 0.0,
+               0.0, max_range, xmin, xmax, ymin, ymax, inv_x, inv_y, dist, n)
     for k in range(n):
         if dist[k] <= max_range:
             kind[k] = 0
         else:
             dist[k] = max_range
             kind[k] = -1
-
-    for o in range(n_obj):
-        fx = ox - obj_x[o]
-        fy = oy - obj_y[o]
-        r = obj_r[o]
-        reach = max_range + r
-        if fx * fx + fy * fy > reach * reach:
-            continue
-        # Discs clear of the bounding box of the ray segments cannot be met in range.
-        bx = max(xmin - obj_x[o], 0.0, obj_x[o] - xmax)
-        by = max(ymin - obj_y[o], 0.0, obj_y[o] - ymax)
-        if bx * bx + by * by > r * r:
-            continue
-        qq = fx * fx + fy * fy - r * r
-        kk = np.int8(obj_kind[o])
-        # branch-free over the rays (selects, so the loop vectorises); the same values as
-        # the tests "disc >= 0, then exit >= 0, then nearer (or tie and lower kind)"
-        for k in range(n):
-            b = fx * dir_x[k] + fy * dir_y[k]
-            disc = b * b - qq
-            ok = disc >= 0.0
-            sq = math.sqrt(disc if ok else 0.0)
-            t = max(-b - sq, 0.0)
-            d = dist[k]
-            kd = kind[k]
-            upd = ok & (-b + sq >= 0.0) & ((t < d) | ((t == d) & ((kd < 0) | (kk < kd))))
-            dist[k] = t if upd else d
-            kind[k] = kk if upd else kd
+    cast_discs(ox, oy, 1.0, 0.0, 0.0, 0.0, max_range, xmin, xmax, ymin, ymax, obj_x, obj_y,
+               obj_r, obj_kind, n_obj, dir_x, dir_y, dist, kind, n)

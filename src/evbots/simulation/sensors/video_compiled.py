@@ -74,49 +74,6 @@ def make_scratch(n_rays: int, n_obj: int) -> tuple:
     return scratch, kind, obj, obj_kind
 
 
-@kernel
-def sense_robot_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
-                     n_tiles_y: int, tile_size: float, width: float, height: float,
-                     poses_g: np.ndarray, goals_g: np.ndarray, r: int,
-                     robot_radius: float, goal_radius: float,
-                     cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
-                     scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
-                     obj_kind: np.ndarray) -> None:
-    """Ray readings of robot ``r`` of one game (``poses_g (R, 3)``, ``goals_g (n_goals, 2)``).
-
-    Output: ``scratch[4]`` = distances (float64 ``(n_rays,)``), ``kind`` = kinds (int8).
-    """
-    n = cos_off.shape[0]
-    n_robots = poses_g.shape[0]
-    ox = poses_g[r, 0]
-    oy = poses_g[r, 1]
-    h = poses_g[r, 2]
-    ch = math.cos(h)
-    sh = math.sin(h)
-    dir_x = scratch[0]
-    dir_y = scratch[1]
-    for k in range(n):
-        dir_x[k] = ch * cos_off[k] - sh * sin_off[k]
-        dir_y[k] = sh * cos_off[k] + ch * sin_off[k]
-    m = 0
-    for j in range(n_robots):
-        if j != r:
-            obj[0, m] = poses_g[j, 0]
-            obj[1, m] = poses_g[j, 1]
-            obj[2, m] = robot_radius
-            obj_kind[m] = 1 + j % 2
-            m += 1
-    for q in range(goals_g.shape[0]):
-        obj[0, m] = goals_g[q, 0]
-        obj[1, m] = goals_g[q, 1]
-        obj[2, m] = goal_radius
-        obj_kind[m] = 3 + q % 2
-        m += 1
-    cast_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
-              ox, oy, dir_x, dir_y, max_range, obj[0], obj[1], obj[2], obj_kind, m,
-              scratch[2], scratch[3], scratch[4], kind)
-
-
 @inline_kernel
 def _objects(poses_g: np.ndarray, goals_g: np.ndarray, r: int, robot_radius: float,
              goal_radius: float, obj: np.ndarray, obj_kind: np.ndarray) -> int:
@@ -137,6 +94,35 @@ def _objects(poses_g: np.ndarray, goals_g: np.ndarray, r: int, robot_radius: flo
         obj_kind[m] = 3 + q % 2
         m += 1
     return m
+
+
+@kernel
+def sense_robot_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
+                     n_tiles_y: int, tile_size: float, width: float, height: float,
+                     poses_g: np.ndarray, goals_g: np.ndarray, r: int,
+                     robot_radius: float, goal_radius: float,
+                     cos_off: np.ndarray, sin_off: np.ndarray, max_range: float,
+                     scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
+                     obj_kind: np.ndarray) -> None:
+    """Ray readings of robot ``r`` of one game (``poses_g (R, 3)``, ``goals_g (n_goals, 2)``).
+
+    Output: ``scratch[4]`` = distances (float64 ``(n_rays,)``), ``kind`` = kinds (int8).
+    """
+    n = cos_off.shape[0]
+    ox = poses_g[r, 0]
+    oy = poses_g[r, 1]
+    h = poses_g[r, 2]
+    ch = math.cos(h)
+    sh = math.sin(h)
+    dir_x = scratch[0]
+    dir_y = scratch[1]
+    for k in range(n):
+        dir_x[k] = ch * cos_off[k] - sh * sin_off[k]
+        dir_y[k] = sh * cos_off[k] + ch * sin_off[k]
+    m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
+    cast_rays(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
+              ox, oy, dir_x, dir_y, max_range, obj[0], obj[1], obj[2], obj_kind, m,
+              scratch[2], scratch[3], scratch[4], kind)
 
 
 @inline_kernel
