@@ -311,7 +311,8 @@ def add_neuron(
 def draw_removal(net: Network, rng: np.random.Generator) -> int | None:
     """The draw of :func:`remove_neuron`: the neuron removed, or None if there is none."""
     n, L = net.n_neurons, net.n_inputs
-    cand = np.setdiff1d(np.arange(L, n), net.outputs)
+    cand = np.arange(L, n)  # ascending, as np.setdiff1d gave them (at a tenth the cost)
+    cand = cand[(cand != net.outputs[0]) & (cand != net.outputs[1])]
     if cand.size == 0:
         return None
     return int(cand[rng.integers(cand.size)])
