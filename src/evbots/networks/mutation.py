@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from evbots._numba import kernel
 from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
 
 __all__ = [
@@ -135,14 +136,53 @@ def draw_weights(net: Network, rng: np.random.Generator,
                  rates: MutationRates = MutationRates()) -> tuple[np.ndarray, np.ndarray]:
     """The draws of M_w: flat indices into ``weights`` of the entries perturbed, and their
     U(-w, w) perturbations (see :func:`mutate_weights`)."""
-    idx = np.flatnonzero(net.mask)
     if rates.weight_reading == "per_network":
+        idx = np.flatnonzero(net.mask)
         hit = idx[:0]
         if rng.random() < rates.weight_p and idx.size:
             hit = idx[[rng.integers(idx.size)]]
     else:
-        hit = idx[rng.random(idx.size) < rates.weight_p]
+        u = rng.random(np.count_nonzero(net.mask))
+        hit = _entries_below(net.mask, u, rates.weight_p)
     return hit, rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
+
+
+@kernel
+def _entries_below(mask: np.ndarray, u: np.ndarray, p: float) -> np.ndarray:
+    """``np.flatnonzero(mask)[u < p]`` (``u``: one number per entry of ``mask``, in
+    row-major order), in two branch-free passes (the NumPy form costs twice as much)."""
+    flat = mask.ravel()
+    n = u.shape[0]
+    idx = np.empty(n + 1, dtype=np.int64)
+    k = 0
+    for i in range(flat.shape[0]):
+        idx[k] = i
+        k += flat[i]
+    out = np.empty(n + 1, dtype=np.int64)
+    m = 0
+    for j in range(n):
+        out[m] = idx[j]
+        m += u[j] < p
+    return out[:m]
+
+
+@kernel
+def _kth_pair(mask: np.ndarray, first_row: int, n: int, k: int, value: bool) -> tuple:
+    """(row, column) of the k-th entry equal to ``value`` of ``mask[first_row:, :n]`` in
+    row-major order, rows counted from 0: ``divmod(np.flatnonzero(mask[first_row:, :n]
+    == value)[k], n)`` without making the index list; (-1, -1) if there is none."""
+    for i in range(first_row, mask.shape[0]):
+        c = 0
+        for j in range(n):
+            c += mask[i, j] == value
+        if k < c:
+            for j in range(n):
+                if mask[i, j] == value:
+                    if k == 0:
+                        return i - first_row, j
+                    k -= 1
+        k -= c
+    return -1, -1
 
 
 def apply_weights(net: Network, hit: np.ndarray, delta: np.ndarray) -> Network:
@@ -176,17 +216,17 @@ def draw_connection(net: Network, rng: np.random.Generator,
     if rng.random() >= rates.connection_p:
         return None
     n, L = net.n_neurons, net.n_inputs
-    conn = net.mask[:, :n]
+    # the pairs (rows L.., sources 0..n-1) absent and present, row-major; nothing enters
+    # an input, so every connection is in those rows
     if rng.random() < 0.5:
-        absent = np.flatnonzero(~conn[L:])
-        if absent.size == 0:
+        n_absent = (n - L) * n - net.n_connections
+        if n_absent == 0:
             return None
-        row, col = divmod(int(absent[rng.integers(absent.size)]), n)
+        row, col = _kth_pair(net.mask, L, n, int(rng.integers(n_absent)), False)
         return True, L + row, col, float(rng.uniform(-rates.weight_range, rates.weight_range))
-    present = np.flatnonzero(conn)
-    if present.size == 0:
+    if net.n_connections == 0:
         return None
-    row, col = divmod(int(present[rng.integers(present.size)]), n)
+    row, col = _kth_pair(net.mask, 0, n, int(rng.integers(net.n_connections)), True)
     return False, row, col, 0.0
 
 
@@ -419,6 +459,16 @@ def mutate(
     return mutate_counted(net, rng, rates, generation)[0]
 
 
+def _inserted(a: np.ndarray, p: int, value: int) -> np.ndarray:
+    """``np.insert(a, p, value)`` for a 1-d array (by slices: a fifth of the cost)."""
+    return np.concatenate((a[:p], np.array([value], dtype=a.dtype), a[p:]))
+
+
+def _deleted(a: np.ndarray, r: int) -> np.ndarray:
+    """``np.delete(a, r)`` for a 1-d array (by slices)."""
+    return np.concatenate((a[:r], a[r + 1:]))
+
+
 #: The keys of :func:`mutate_counted`'s counts.
 COUNT_KEYS = ("weights", "connections_added", "connections_removed", "neurons_added",
               "neurons_removed", "delays_changed")
@@ -448,23 +498,23 @@ def mutate_counted(
     types, delays, outputs, birth = net.types, net.delays, net.outputs, net.birth
     if struct is not None and struct[0] == "add":
         new: NewNeuron = struct[1]  # type: ignore[assignment]
-        types = np.insert(types, new.p, new.type)
-        delays = np.insert(delays, new.p, 0)
+        types = _inserted(types, new.p, new.type)
+        delays = _inserted(delays, new.p, 0)
         outputs = np.where(outputs >= new.p, outputs + 1, outputs)
-        birth = np.insert(birth, new.p, generation)
+        birth = _inserted(birth, new.p, generation)
     elif struct is not None:
         r = int(struct[1])  # type: ignore[arg-type]
-        types, delays, birth = np.delete(types, r), np.delete(delays, r), np.delete(birth, r)
+        types, delays, birth = _deleted(types, r), _deleted(delays, r), _deleted(birth, r)
         outputs = np.where(outputs > r, outputs - 1, outputs)
     delay = draw_delay(net.n_inputs, delays, net.tau_max, rng, rates)
 
     # the structure first (a new array or a copy), then the M_w and M_c entries at their
     # places in it: no entry of the new neuron's row and column is an old one
     n = net.n_neurons
-    rows, cols = np.divmod(hit, n + 1)
-    before = net.weights[rows, cols]
+    before = net.weights.reshape(-1)[hit]
     after = before + delta
     changed = int(np.count_nonzero(after != before))
+    rows, cols = np.divmod(hit, n + 1) if struct is not None else (None, None)
     c_row, c_col = (conn[1], conn[2]) if conn is not None else (0, 0)
     c_on = conn is not None  # the connection event is applied (M_s may take it away)
     if struct is not None and struct[0] == "add":
@@ -485,7 +535,10 @@ def mutate_counted(
     else:
         weights = net.weights.copy() if hit.size or conn is not None else net.weights
         mask = net.mask.copy() if conn is not None else net.mask
-    if rows.size:
+    if rows is None:  # no neuron added or removed: the entries are where they were
+        if hit.size:
+            weights.reshape(-1)[hit] = after
+    elif rows.size:
         weights[rows, cols] = after
     if c_on:
         mask[c_row, c_col] = conn[0]  # type: ignore[index]
