@@ -30,7 +30,10 @@
                  not part of ``cpu_seconds_1_thread``
   ============== ============================================================
 
-  ``writes_wall`` is the wall-clock time of the writes (fsync waits for the disk).
+  ``writes_wall`` is the wall-clock time of the writes in the run's thread (fsync waits
+  for the disk); ``writes_all`` the CPU time of all the writes, the checkpoint and
+  snapshot written on the background thread included (measured by waiting for that
+  write; in a run it overlaps the next generation's games).
 
 The parts are timed by wrapping the module-level functions the engine calls
 (:data:`PATCHES`), for the duration of the measurement only; each wrapper costs about a
@@ -204,9 +207,11 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
         acc = {p: 0.0 for p in PARTS}
         acc["games"] = 0.0
         acc["writes_wall"] = 0.0
+        acc["writes_all"] = 0.0
         clock = time.thread_time
         with tempfile.TemporaryDirectory(prefix="evbots-bench-") as tmp:
             db, writers = _writers(Path(tmp), evo)
+            checkpoints = writers.reporters[1]
             try:
                 evo.ops = _TimedOps(ops, acc)
                 with instrument(acc):
@@ -230,15 +235,18 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                         c4 = clock()
                         acc["probe"] += c4 - c3
                         w0 = time.perf_counter()
+                        p0 = time.process_time()
                         writers.generation(record, evo.state)
                         acc["writes_wall"] += time.perf_counter() - w0
                         acc["writes"] += clock() - c4
+                        checkpoints.end(evo.state)  # the background write, waited for
+                        acc["writes_all"] += time.process_time() - p0
             finally:
                 evo.ops = ops
                 writers.end(evo.state)
                 db.close()
     timed = ("sense", "network", "controllers", "motion", "packing")
-    per_gen = {p: acc[p] / repeats for p in (*PARTS, "writes_wall")}
+    per_gen = {p: acc[p] / repeats for p in (*PARTS, "writes_wall", "writes_all")}
     per_gen["glue"] = (acc["games"] - sum(acc[p] for p in timed)) / repeats
     total = sum(per_gen[p] for p in (*timed, "glue", "GA"))
     load_after = os.getloadavg()

@@ -45,13 +45,14 @@ def test_generation_figures_report_every_part_of_a_small_generation():
     cfg = preset("population1").model_copy(update={"population_size": 8, "max_steps": 12})
     out = generation_figures(repeats=1, config=cfg)
     assert out["population"] == 8 and out["max_steps"] == 12
-    assert set(out["breakdown"]) == {*PARTS, "writes_wall"}
+    assert set(out["breakdown"]) == {*PARTS, "writes_wall", "writes_all"}
     b = out["breakdown"]
     # every part the engine runs in a network-against-network generation was timed
     for part in ("sense", "network", "motion", "packing", "GA", "mutation", "writes"):
         assert b[part] > 0.0, part
     assert b["controllers"] == 0.0  # no named controller plays in population1
     assert b["mutation"] <= b["GA"]
+    assert b["writes_all"] >= b["writes"]  # the background thread's checkpoint added
     assert abs(sum(out["breakdown_share"][p] for p in
                    ("sense", "network", "controllers", "motion", "packing", "glue", "GA"))
                - 1.0) < 1e-9
