@@ -60,6 +60,7 @@ __all__ = [
     "INACTIVE",
     "LANES",
     "robot_blocks",
+    "sparse_rows",
     "step_network",
     "step_population",
     "step_population_serial",
@@ -512,3 +513,35 @@ def step_population_serial(
             history,
             outputs,
         )
+
+
+@kernel
+def sparse_rows(mask: np.ndarray, weights: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(incoming count per neuron, feedforward count per neuron, sources as the byte
+    offsets ``64 * j``, weights) of the existing connections j -> n of one network, row
+    by row with ascending sources (row-major order over ``mask[:, :N]``): its part of the
+    packed arrays (:func:`evbots.networks.packed.pack_population`)."""
+    n = mask.shape[0]
+    total = 0
+    for i in range(n):
+        for j in range(n):
+            total += mask[i, j]
+    count = np.zeros(n, dtype=np.int64)
+    split = np.zeros(n, dtype=np.int64)
+    src = np.empty(total, dtype=np.uint32)
+    w = np.empty(total, dtype=np.float64)
+    k = 0
+    for i in range(n):
+        k0 = k
+        for j in range(n):
+            if mask[i, j]:
+                src[k] = 64 * j
+                w[k] = weights[i, j]
+                k += 1
+        count[i] = k - k0
+        ff = 0
+        for j in range(min(i, n)):
+            ff += mask[i, j]
+        split[i] = ff
+    return count, split, src, w

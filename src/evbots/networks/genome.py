@@ -53,8 +53,6 @@ from typing import Any
 
 import numpy as np
 
-from evbots._numba import kernel
-
 __all__ = [
     "INPUT",
     "SIGMOID",
@@ -99,40 +97,6 @@ def _frozen(a: np.ndarray) -> np.ndarray:
         out = out.copy()
         out.flags.writeable = False
     return out
-
-
-_DBL_MAX = float(np.finfo(np.float64).max)
-
-
-@kernel
-def _values_valid(n_inputs: int, tau_max: int, types: np.ndarray, delays: np.ndarray,
-                  outputs: np.ndarray, weights: np.ndarray, mask: np.ndarray) -> bool:
-    """Whether the value invariants of :meth:`Network.validate` hold (the shapes checked
-    before), in one compiled pass: the NumPy checks cost about 50 us a network, most of
-    a mutation's construction."""
-    n = types.shape[0]
-    for i in range(n):
-        if i < n_inputs:
-            if types[i] != INPUT or delays[i] != 0:
-                return False
-        elif types[i] < SIGMOID or types[i] > BOUNDED:
-            return False
-        if delays[i] < 0 or delays[i] > tau_max:
-            return False
-    o0 = outputs[0]
-    o1 = outputs[1]
-    if o0 == o1 or o0 < n_inputs or o1 < n_inputs or o0 >= n or o1 >= n:
-        return False
-    w = weights.ravel()
-    m = mask.ravel()
-    bad = False
-    for k in range(n_inputs * (n + 1)):  # nothing enters an input
-        bad |= m[k]
-    for k in range(w.shape[0]):  # branch-free, so it vectorises: finite, 0.0 off the mask
-        bad |= (not abs(w[k]) <= _DBL_MAX) | ((w[k] != 0.0) & (not m[k]))
-    if bad:
-        return False
-    return True
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,10 +157,6 @@ class Network:
                 )
         if self.outputs.shape != (N_OUTPUTS,):
             raise NetworkError(f"outputs must have shape (2,), got {self.outputs.shape}")
-        if _values_valid(L, self.tau_max, self.types, self.delays, self.outputs,
-                         self.weights, self.mask):
-            return
-        # something is wrong: the checks below say what (the compiled pass only knows that)
         if np.any(self.types[:L] != INPUT):
             raise NetworkError("the first n_inputs neurons must have type 'input'")
         if np.any((self.types[L:] < SIGMOID) | (self.types[L:] > BOUNDED)):
@@ -220,7 +180,6 @@ class Network:
         # over 1 ms per network, most of a mutation)
         if np.any((self.weights != 0.0) & ~self.mask):
             raise NetworkError("weights outside the connection mask must be 0.0")
-        raise NetworkError("invalid network values")  # not reached: the checks agree
 
     # ------------------------------------------------------------------ counts
     @property

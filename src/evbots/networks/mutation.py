@@ -37,7 +37,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evbots._numba import kernel
 from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
 
 __all__ = [
@@ -142,47 +141,11 @@ def draw_weights(net: Network, rng: np.random.Generator,
         if rng.random() < rates.weight_p and idx.size:
             hit = idx[[rng.integers(idx.size)]]
     else:
+        from evbots.networks.mutation_compiled import entries_below
+
         u = rng.random(np.count_nonzero(net.mask))
-        hit = _entries_below(net.mask, u, rates.weight_p)
+        hit = entries_below(net.mask, u, rates.weight_p)
     return hit, rng.uniform(-rates.weight_range, rates.weight_range, size=hit.size)
-
-
-@kernel
-def _entries_below(mask: np.ndarray, u: np.ndarray, p: float) -> np.ndarray:
-    """``np.flatnonzero(mask)[u < p]`` (``u``: one number per entry of ``mask``, in
-    row-major order), in two branch-free passes (the NumPy form costs twice as much)."""
-    flat = mask.ravel()
-    n = u.shape[0]
-    idx = np.empty(n + 1, dtype=np.int64)
-    k = 0
-    for i in range(flat.shape[0]):
-        idx[k] = i
-        k += flat[i]
-    out = np.empty(n + 1, dtype=np.int64)
-    m = 0
-    for j in range(n):
-        out[m] = idx[j]
-        m += u[j] < p
-    return out[:m]
-
-
-@kernel
-def _kth_pair(mask: np.ndarray, first_row: int, n: int, k: int, value: bool) -> tuple:
-    """(row, column) of the k-th entry equal to ``value`` of ``mask[first_row:, :n]`` in
-    row-major order, rows counted from 0: ``divmod(np.flatnonzero(mask[first_row:, :n]
-    == value)[k], n)`` without making the index list; (-1, -1) if there is none."""
-    for i in range(first_row, mask.shape[0]):
-        c = 0
-        for j in range(n):
-            c += mask[i, j] == value
-        if k < c:
-            for j in range(n):
-                if mask[i, j] == value:
-                    if k == 0:
-                        return i - first_row, j
-                    k -= 1
-        k -= c
-    return -1, -1
 
 
 def apply_weights(net: Network, hit: np.ndarray, delta: np.ndarray) -> Network:
@@ -215,6 +178,8 @@ def draw_connection(net: Network, rng: np.random.Generator,
     """The draws of M_c (see :func:`mutate_connections`); None when nothing changes."""
     if rng.random() >= rates.connection_p:
         return None
+    from evbots.networks.mutation_compiled import kth_pair
+
     n, L = net.n_neurons, net.n_inputs
     # the pairs (rows L.., sources 0..n-1) absent and present, row-major; nothing enters
     # an input, so every connection is in those rows
@@ -222,11 +187,11 @@ def draw_connection(net: Network, rng: np.random.Generator,
         n_absent = (n - L) * n - net.n_connections
         if n_absent == 0:
             return None
-        row, col = _kth_pair(net.mask, L, n, int(rng.integers(n_absent)), False)
+        row, col = kth_pair(net.mask, L, n, int(rng.integers(n_absent)), False)
         return True, L + row, col, float(rng.uniform(-rates.weight_range, rates.weight_range))
     if net.n_connections == 0:
         return None
-    row, col = _kth_pair(net.mask, 0, n, int(rng.integers(net.n_connections)), True)
+    row, col = kth_pair(net.mask, 0, n, int(rng.integers(net.n_connections)), True)
     return False, row, col, 0.0
 
 

@@ -57,7 +57,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evbots._numba import kernel
 from evbots.networks.genome import Network, NetworkError
 from evbots.networks.reference import history_rows
 
@@ -163,37 +162,6 @@ class PackedPopulation:
 _PARTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-@kernel
-def _sparse_rows(mask: np.ndarray, weights: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(incoming count per neuron, feedforward count per neuron, sources as the byte
-    offsets ``64 * j``, weights) of the existing connections j -> n of one network, row
-    by row with ascending sources (row-major order over ``mask[:, :N]``)."""
-    n = mask.shape[0]
-    total = 0
-    for i in range(n):
-        for j in range(n):
-            total += mask[i, j]
-    count = np.zeros(n, dtype=np.int64)
-    split = np.zeros(n, dtype=np.int64)
-    src = np.empty(total, dtype=np.uint32)
-    w = np.empty(total, dtype=np.float64)
-    k = 0
-    for i in range(n):
-        k0 = k
-        for j in range(n):
-            if mask[i, j]:
-                src[k] = 64 * j
-                w[k] = weights[i, j]
-                k += 1
-        count[i] = k - k0
-        ff = 0
-        for j in range(min(i, n)):
-            ff += mask[i, j]
-        split[i] = ff
-    return count, split, src, w
-
-
 def _network_part(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                          np.ndarray]:
     """(incoming count per neuron, feedforward count per neuron, source offsets, weights,
@@ -201,7 +169,9 @@ def _network_part(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
     offsets are uint16 when the network's own offsets fit (N <= 1023), else uint32."""
     part = _PARTS.get(net)
     if part is None:
-        count, split, src, w = _sparse_rows(net.mask, net.weights)
+        from evbots.networks.compiled import sparse_rows
+
+        count, split, src, w = sparse_rows(net.mask, net.weights)
         if (net.n_neurons + 1) * 64 <= 2**16:
             src = src.astype(np.uint16)
         part = (count, split, src, w, np.ascontiguousarray(net.weights[:, -1]))
