@@ -635,32 +635,26 @@ def _diagnostics_markdown(stats: dict[str, Any]) -> list[str]:
              "| condition | world | opponent | generation | seeds | games | sensor "
              "dependence | out of range | blocked | wins | blind wins |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for name, by_w in diag.items():
-        for w, by_opp in by_w.items():
-            for opp, pts in by_opp.items():
-                for p in pts:
-                    lines.append(
-                        f"| {name} | {w} | {opp} | {p['generation']} | {p['n']} | "
-                        f"{p['games']} | {_num(p['sensor_dependence_median'])} | "
-                        f"{_num(p['out_of_range_share_median'])} | "
-                        f"{_num(p['blocked_share_median'])} | "
-                        f"{_num(p['sighted_wins_mean'], '.1f')} | "
-                        f"{_num(p['blind_wins_mean'], '.1f')} |")
+    points = [(name, w, opp, p) for name, by_w in diag.items()
+              for w, by_opp in by_w.items() for opp, pts in by_opp.items() for p in pts]
+    for name, w, opp, p in points:
+        lines.append(f"| {name} | {w} | {opp} | {p['generation']} | {p['n']} | "
+                     f"{p['games']} | {_num(p['sensor_dependence_median'])} | "
+                     f"{_num(p['out_of_range_share_median'])} | "
+                     f"{_num(p['blocked_share_median'])} | "
+                     f"{_num(p['sighted_wins_mean'], '.1f')} | "
+                     f"{_num(p['blind_wins_mean'], '.1f')} |")
     lines += ["", "Every seed: sensor dependence, out-of-range share, blocked share, largest "
               "\\|command\\|, sighted wins-losses-draws, blind wins-losses-draws.", "",
               "| condition | world | opponent | generation | seed | sensor dependence | "
               "out of range | blocked | max \\|command\\| | sighted | blind |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for name, by_w in diag.items():
-        for w, by_opp in by_w.items():
-            for opp, pts in by_opp.items():
-                for p in pts:
-                    for r in p["per_seed"]:
-                        lines.append(
-                            f"| {name} | {w} | {opp} | {p['generation']} | {r['seed']} | "
-                            f"{r['sensor_dependence']:.3f} | {r['out_of_range_share']:.3f} | "
-                            f"{r['blocked_share']:.3f} | {r['max_abs_command']:.3g} | "
-                            f"{_wld(r['sighted'])} | {_wld(r['blind'])} |")
+    for name, w, opp, p in points:
+        for r in p["per_seed"]:
+            lines.append(f"| {name} | {w} | {opp} | {p['generation']} | {r['seed']} | "
+                         f"{r['sensor_dependence']:.3f} | {r['out_of_range_share']:.3f} | "
+                         f"{r['blocked_share']:.3f} | {r['max_abs_command']:.3g} | "
+                         f"{_wld(r['sighted'])} | {_wld(r['blind'])} |")
     return lines + [""]
 
 
