@@ -80,10 +80,12 @@ class FitnessConfig(_Strict):
     """What m multiplies: the share of robot-steps with either wheel command out of range
     (any_wheel), or the mean over robot-steps and wheels of 1 - 1/max(1, |command|), which
     grows with how far out a command is (graded)."""
-    stuck: Literal["immobilised", "blocked_share"] = "immobilised"
-    """What s multiplies: 1 if a robot of the team was immobilised (blocked on 10
-    consecutive steps), or the share of the team's robot-steps that were blocked ("stuck by
-    any means", 5.2)."""
+    stuck: Literal["immobilised", "blocked_share"] = "blocked_share"
+    """What s multiplies: the share of the team's robot-steps that were blocked ("stuck by
+    any means", 5.2; blocked_share, the default, chosen by experiment,
+    docs/results/evolution-that-sees.md), or 1 if a robot of the team was immobilised
+    (blocked on 10 consecutive steps; immobilised, the literal reading of the
+    `-nelson2003` and `-bounded` presets)."""
     ties: Literal["random", "mode1"] = "random"
     """How the GA orders individuals of equal F (eq 5.1): at random (random, the
     dissertation's reading), or by their mode-1 value F₁ (eq 5.2-5.3, computed for everyone,
@@ -195,9 +197,11 @@ class EvolutionConfig(_Strict):
     (fitness integration, 7.2.2)."""
     max_steps: int = Field(220, ge=1, le=limits.MAX_STEPS)
     """Steps after which a game is a draw (220 in training, 5.6)."""
-    placement: Literal["uniform", "goal_unseen"] = "uniform"
-    """Training start positions: uniform in free space (5.3.2), or uniform but redrawn
-    until no robot sees the opponent goal at step 0 (goal_unseen)."""
+    placement: Literal["uniform", "goal_unseen"] = "goal_unseen"
+    """Training start positions: uniform in free space but redrawn until no robot sees the
+    opponent goal at step 0 (goal_unseen, the default, chosen by experiment,
+    docs/results/evolution-that-sees.md), or uniform in free space (5.3.2 read literally;
+    the `-nelson2003` and `-bounded` presets)."""
     snapshot_interval: int = Field(50, ge=1, le=50)
     """A full population file is kept every this many generations (at most 50)."""
     fitness: FitnessConfig = Field(default_factory=FitnessConfig)
@@ -227,11 +231,15 @@ class EvolutionConfig(_Strict):
 
 
 def _preset(name: str, *, incremental: bool, opponents: OpponentForm,
-            literal: bool = False) -> EvolutionConfig:
+            reading: str = "default") -> EvolutionConfig:
     worlds = list(TRAINING_WORLDS) if incremental else ["train7"]
-    network = NetworkConfig(output_unit="linear") if literal else NetworkConfig()
+    fields: dict[str, Any] = {}
+    if reading != "default":  # the earlier readings: s counts immobilisation, uniform starts
+        fields = {"fitness": FitnessConfig(stuck="immobilised"), "placement": "uniform"}
+    if reading == "nelson2003":
+        fields["network"] = NetworkConfig(output_unit="linear")
     return EvolutionConfig(name=name, worlds=worlds, incremental=incremental,
-                           opponents=opponents, network=network)
+                           opponents=opponents, **fields)
 
 
 _CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
@@ -241,15 +249,19 @@ _CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
     "population4": (True, "random"),
 }
 
-#: The four conditions of Table 5.3 with bounded output units (the default design), and
-#: the same four with Table 5.2 read literally (linear output units), named
-#: ``populationK-nelson2003``.
+#: The four conditions of Table 5.3 in three readings (docs/results/evolution-that-sees.md):
+#: ``populationK``, the default design chosen by experiment (bounded output units, the
+#: blocked-step share as s, start positions where no robot sees the opponent goal);
+#: ``populationK-bounded``, the earlier choice (bounded output units only; s counts
+#: immobilised robots, uniform starts); ``populationK-nelson2003``, Table 5.2 read
+#: literally (linear output units as well).
 PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
-    **{name: (lambda n=name, c=cond: _preset(n, incremental=c[0], opponents=c[1]))
-       for name, cond in _CONDITIONS.items()},
-    **{f"{name}-nelson2003": (lambda n=name, c=cond: _preset(
-        f"{n}-nelson2003", incremental=c[0], opponents=c[1], literal=True))
-       for name, cond in _CONDITIONS.items()},
+    (name if reading == "default" else f"{name}-{reading}"): (
+        lambda n=name, c=cond, r=reading: _preset(n if r == "default" else f"{n}-{r}",
+                                                  incremental=c[0], opponents=c[1],
+                                                  reading=r))
+    for reading in ("default", "bounded", "nelson2003")
+    for name, cond in _CONDITIONS.items()
 }
 
 
