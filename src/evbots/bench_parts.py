@@ -25,15 +25,24 @@
                  generation (:mod:`evbots.evolution.diagnostics`: its games
                  replayed seeing and blind); like ``writes`` not part of the
                  breakdown's total (``cpu_seconds_1_thread`` includes it)
-  ``writes``     the run's per-generation writes: the ``run.sqlite`` rows and
-                 the fsync'd checkpoint (and snapshot every 50 generations);
+  ``writes``     what the run's per-generation writes (the ``run.sqlite`` rows,
+                 the fsync'd checkpoint, a snapshot every 50 generations) cost
+                 the run's thread: handing them to the background writer
+                 (:class:`~evbots.evolution.reporters.BackgroundWriter`);
                  not part of ``cpu_seconds_1_thread``
   ============== ============================================================
 
-  ``writes_wall`` is the wall-clock time of the writes in the run's thread (fsync waits
-  for the disk); ``writes_all`` the CPU time of all the writes, the checkpoint and
-  snapshot written on the background thread included (measured by waiting for that
-  write; in a run it overlaps the next generation's games).
+  ``writes_wall`` is the wall-clock time of the writes in the run's thread;
+  ``writes_all`` the CPU time of all the writes, the background thread's included
+  (measured by waiting for that thread; in a run it overlaps the next generation's
+  games).
+
+* ``between_generations``: the run thread's work between two generations' games, on the
+  run's critical path: ``GA + packing + writes``; ``between_generations_share`` is its
+  share of ``run_thread_seconds``, the run thread's one-thread CPU per generation as
+  ``evolve`` spends it (the games, ``GA``, ``probe`` and ``writes``, measured in the same
+  generations). The background writes (``writes_all``) are not in it: they run beside
+  the next generation's games.
 
 The parts are timed by wrapping the module-level functions the engine calls
 (:data:`PATCHES`), for the duration of the measurement only; each wrapper costs about a
@@ -165,16 +174,24 @@ class _TimedOps:
             self._acc["mutation"] += time.thread_time() - c
 
 
-def _writers(run_dir: Path, evo: Any) -> tuple[Any, Any]:
-    """The run's database and checkpoint reporters, started on ``run_dir``."""
-    from evbots.evolution.reporters import CheckpointReporter, DBReporter, ReporterSet, RunContext
+def _writers(run_dir: Path, evo: Any) -> tuple[Any, Any, Any]:
+    """The run's database and checkpoint reporters on their shared background writer, as
+    :func:`evbots.evolution.run.evolve` installs them, started on ``run_dir``."""
+    from evbots.evolution.reporters import (
+        BackgroundWriter,
+        CheckpointReporter,
+        DBReporter,
+        ReporterSet,
+        RunContext,
+    )
     from evbots.evolution.rundb import DB_NAME, RunDB
 
     db = RunDB(run_dir / DB_NAME, create=True)
-    rs = ReporterSet([DBReporter(db), CheckpointReporter()])
+    writer = BackgroundWriter()
+    rs = ReporterSet([DBReporter(db, writer), CheckpointReporter(writer=writer)])
     rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
                         first_generation=evo.state.generation, target=1 << 30))
-    return db, rs
+    return db, rs, writer
 
 
 def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
@@ -210,8 +227,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
         acc["writes_all"] = 0.0
         clock = time.thread_time
         with tempfile.TemporaryDirectory(prefix="evbots-bench-") as tmp:
-            db, writers = _writers(Path(tmp), evo)
-            checkpoints = writers.reporters[1]
+            db, writers, writer = _writers(Path(tmp), evo)
             try:
                 evo.ops = _TimedOps(ops, acc)
                 with instrument(acc):
@@ -239,7 +255,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                         writers.generation(record, evo.state)
                         acc["writes_wall"] += time.perf_counter() - w0
                         acc["writes"] += clock() - c4
-                        checkpoints.end(evo.state)  # the background write, waited for
+                        writer.wait()  # the background writes, waited for
                         acc["writes_all"] += time.process_time() - p0
             finally:
                 evo.ops = ops
@@ -249,6 +265,8 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     per_gen = {p: acc[p] / repeats for p in (*PARTS, "writes_wall", "writes_all")}
     per_gen["glue"] = (acc["games"] - sum(acc[p] for p in timed)) / repeats
     total = sum(per_gen[p] for p in (*timed, "glue", "GA"))
+    between = per_gen["GA"] + per_gen["packing"] + per_gen["writes"]
+    run_thread = total + per_gen["probe"] + per_gen["writes"]
     load_after = os.getloadavg()
     median = float(np.median(seconds))
     out = {
@@ -261,6 +279,9 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
         "breakdown": per_gen,
         "breakdown_share": {p: per_gen[p] / total for p in (*timed, "glue", "GA", "mutation")},
         "breakdown_total": total,
+        "between_generations": between,
+        "between_generations_share": between / run_thread,
+        "run_thread_seconds": run_thread,
         "population": cfg.population_size, "world": cfg.worlds[0],
         "max_steps": cfg.max_steps,
     }

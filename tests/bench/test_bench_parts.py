@@ -56,6 +56,13 @@ def test_generation_figures_report_every_part_of_a_small_generation():
     assert abs(sum(out["breakdown_share"][p] for p in
                    ("sense", "network", "controllers", "motion", "packing", "glue", "GA"))
                - 1.0) < 1e-9
+    # the critical path between two generations' games: GA, packing, the run thread's
+    # share of the writes (the background writer's CPU is in writes_all, not here)
+    assert out["between_generations"] == b["GA"] + b["packing"] + b["writes"]
+    assert out["run_thread_seconds"] == out["breakdown_total"] + b["probe"] + b["writes"]
+    assert out["between_generations_share"] == \
+        out["between_generations"] / out["run_thread_seconds"]
+    assert 0.0 < out["between_generations_share"] < 1.0
     assert out["cpu_seconds_1_thread"] > 0.0 and out["threads"] == numba.get_num_threads()
     assert len(out["load_average"]) == 3
 
@@ -69,10 +76,13 @@ def test_bench_table_shows_the_one_thread_breakdown_and_the_load_warning():
               "generation": {"seconds": 0.3, "speedup_vs_dissertation": 15000.0,
                              "threads": 2, "cpu_seconds_1_thread": 0.35,
                              "breakdown": {"sense": 0.142, "network": 0.146,
-                                           "writes_wall": 0.014}}}
+                                           "writes_wall": 0.014},
+                             "between_generations": 0.0213,
+                             "between_generations_share": 0.0871}}
     console = Console(record=True, width=200)
     print_bench(report, console)
     text = console.export_text()
     assert "0.350" in text and "sense 142" in text and "network 146" in text
     assert "writes_wall" not in text
+    assert "8.7 %" in text and "21.3 ms" in text
     assert "warning: machine loaded: load average 5.00 on 2 cores" in text

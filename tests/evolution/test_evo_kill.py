@@ -96,3 +96,29 @@ def test_kill_inside_a_checkpoint_write_leaves_the_previous_checkpoint_intact(tm
 
     resume(out, fake_play, state.generation + 2, quiet=True, genome_ops=FakeOps())
     assert db_rows(out) == db_rows(ref)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kill_after, checkpoint_at, rows_to", [
+    ("rows:3", 3, 3),         # g's rows committed, the checkpoint past g not yet written
+    ("checkpoint:4", 4, 3),   # the checkpoint past g written, g + 1 not yet
+])
+def test_sigkill_at_each_moment_of_the_writer_resumes_to_the_uninterrupted_run(
+        tmp_path, kill_after, checkpoint_at, rows_to):
+    from evbots.evolution import resume
+    from evbots.evolution.checkpoint import read_checkpoint
+
+    evolve(small_config(), tmp_path / "ref", fake_play, 7, quiet=True, genome_ops=FakeOps())
+    out = tmp_path / "killed"
+    env = {**os.environ, "EVBOTS_TEST_KILL_AFTER": kill_after}
+    proc = subprocess.run([sys.executable, str(SCRIPT), "evolve", str(out), "7"], env=env,
+                          capture_output=True, timeout=120)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr.decode()
+    state = read_checkpoint(out, FakeOps())
+    assert state is not None and state.generation == checkpoint_at
+    with RunDB(out / "run.sqlite") as db:
+        assert db.last_generation() == rows_to
+    resume(out, fake_play, 7, quiet=True, genome_ops=FakeOps())
+    assert db_rows(out) == db_rows(tmp_path / "ref")
+    for name in ("checkpoint.bin", "populations/gen_0000.bin", "populations/gen_0005.bin"):
+        assert (out / name).read_bytes() == (tmp_path / "ref" / name).read_bytes()

@@ -39,6 +39,11 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
             table.add_row("one generation, 1 thread (CPU s)", "",
                           f"{g['cpu_seconds_1_thread']:.3f}", "",
                           f"target 0.18 s; ms: {parts}")
+        if "between_generations_share" in g:
+            table.add_row("between generations (share)", "",
+                          f"{100 * g['between_generations_share']:.1f} %", "",
+                          f"GA + packing + the run thread's writes, "
+                          f"{1000 * g['between_generations']:.1f} ms; target at most 10 %")
     if "evaluation" in report:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",

@@ -8,14 +8,19 @@ A :class:`ReporterSet` fans the events out, in order, to its reporters:
   and ``state`` (the next generation) was bred;
 * ``end(state)`` — the run stops.
 
-The run always installs :class:`DBReporter` then :class:`CheckpointReporter` (in that order:
-a generation's rows are committed before the checkpoint that moves past it, so on resume
-rows beyond the checkpoint are deleted and recomputed), then :class:`ProgressReporter`
-unless quiet, then any reporters the caller passes.
+The run always installs :class:`DBReporter` then :class:`CheckpointReporter`, sharing one
+:class:`BackgroundWriter` (in that order: a generation's rows are committed before the
+checkpoint that moves past it, so on resume rows beyond the checkpoint are deleted and
+recomputed), then :class:`ProgressReporter` unless quiet, then any reporters the caller
+passes. Both write on the writer's thread while the next generation plays, so a reporter
+after them that reads ``run.sqlite`` or ``checkpoint.bin`` in the same event may still
+find the generation before (the writer cannot start generation g + 1's writes before that
+reporter returns).
 """
 
 from __future__ import annotations
 
+import queue
 import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -37,8 +42,8 @@ if TYPE_CHECKING:
     from evbots.evolution.config import EvolutionConfig
     from evbots.evolution.run import GenerationRecord
 
-__all__ = ["RunContext", "Reporter", "ReporterSet", "DBReporter", "CheckpointReporter",
-           "ProgressReporter", "RecordingReporter"]
+__all__ = ["RunContext", "Reporter", "ReporterSet", "BackgroundWriter", "DBReporter",
+           "CheckpointReporter", "ProgressReporter", "RecordingReporter"]
 
 
 @dataclass(frozen=True)
@@ -83,15 +88,94 @@ class ReporterSet(Reporter):
             r.generation(record, state)
 
     def end(self, state: EvolutionState) -> None:
+        """Every reporter's ``end``, also after one raised (the progress bar stops when a
+        write failed); then the first error is raised."""
+        error: BaseException | None = None
         for r in self.reporters:
-            r.end(state)
+            try:
+                r.end(state)
+            except BaseException as exc:
+                error = error or exc
+        if error is not None:
+            raise error
+
+
+class BackgroundWriter:
+    """The run's writes, one job at a time, in order, on one background thread, while the
+    run plays on.
+
+    Jobs are grouped by generation. The first job of generation g waits until every job
+    of the generations before it has finished, so the run is never more than one
+    generation ahead of its writes; the jobs of one generation run in the order they were
+    submitted (the run's: ``run.sqlite`` rows, then the checkpoint). An error stops the
+    writer: the jobs after it are dropped (no checkpoint is written past rows that failed)
+    and the error is raised in the run's thread by the next generation's first
+    :meth:`submit`, or by :meth:`wait` or :meth:`close`. ``background=False`` runs every
+    job in the caller's thread at :meth:`submit`.
+    """
+
+    def __init__(self, background: bool = True) -> None:
+        self.background = background
+        self._jobs: queue.Queue[Callable[[], None] | None] = queue.Queue()
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
+        self._generation: int | None = None
+
+    def submit(self, generation: int, job: Callable[[], None]) -> None:
+        """Run ``job`` after every job submitted before it (the first job of a new
+        generation first waits for the earlier generations' jobs)."""
+        if generation != self._generation:
+            self.wait()
+            self._generation = generation
+        if not self.background:
+            job()
+            return
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._work, name="evbots-writer",
+                                            daemon=True)
+            self._thread.start()
+        self._jobs.put(job)
+
+    def wait(self) -> None:
+        """Wait until every submitted job has run; raise the first error of one."""
+        if self._thread is not None:
+            self._jobs.join()
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
+
+    def close(self) -> None:
+        """:meth:`wait`, then stop the thread (a later :meth:`submit` starts another)."""
+        thread, self._thread = self._thread, None
+        if thread is not None:
+            self._jobs.put(None)
+            thread.join()
+        self._generation = None
+        self.wait()
+
+    def _work(self) -> None:
+        while True:
+            job = self._jobs.get()
+            try:
+                if job is None:
+                    return
+                if self._error is None:
+                    job()
+            except BaseException as exc:  # raised in the run's thread by wait()
+                self._error = exc
+            finally:
+                self._jobs.task_done()
 
 
 class DBReporter(Reporter):
-    """Writes every generation to ``run.sqlite`` (one transaction per generation)."""
+    """Writes every generation to ``run.sqlite`` (one transaction per generation): on
+    ``writer``'s thread when one is given (the run's, shared with its
+    :class:`CheckpointReporter`; the connection is then used by that thread only until
+    ``end``), else in the caller's thread."""
 
-    def __init__(self, db: RunDB) -> None:
+    def __init__(self, db: RunDB, writer: BackgroundWriter | None = None) -> None:
         self.db = db
+        self.writer = writer or BackgroundWriter(background=False)
         self.ops: GenomeOps | None = None
         self._best: tuple[Any, bytes] | None = None
 
@@ -99,35 +183,45 @@ class DBReporter(Reporter):
         self.ops = ctx.ops
 
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
-        assert self.ops is not None
-        best = record.best_genome
-        # the best genome is often the same (immutable) object as the generation before
-        if self._best is None or self._best[0] is not best:
-            self._best = (best, self.ops.dumps([best]))
-        self.db.write_generation(record.row(), record.individual_rows(), self._best[1])
+        ops = self.ops
+        assert ops is not None
+
+        def job() -> None:
+            best = record.best_genome
+            # the best genome is often the same (immutable) object as the generation
+            # before; jobs run one at a time, in order, so _best is the previous one's
+            if self._best is None or self._best[0] is not best:
+                self._best = (best, ops.dumps([best]))
+            self.db.write_generation(record.row(), record.individual_rows(), self._best[1])
+
+        self.writer.submit(record.generation, job)
+
+    def end(self, state: EvolutionState) -> None:
+        self.writer.close()
 
 
 class CheckpointReporter(Reporter):
     """Writes ``checkpoint.bin`` after every generation and a population snapshot every
     ``snapshot_interval`` generations (docs/evolution.md).
 
-    The writes (encoding, fsync) run on a background thread while the next generation
-    plays, one write at a time, in order: generation g's write starts only after the
-    reporters before this one (the database) have committed g's rows, and the next
-    generation's write waits for it. So the order resume relies on holds (the rows of
-    every generation before the checkpoint's are committed; rows beyond it are deleted
-    and recomputed), and a run killed during a write still finds the previous checkpoint
-    or the new one, never half of one (:func:`atomic_write`). ``end`` waits for the last
-    write; an error in a write is raised at the next generation or at ``end``.
-    ``background=False`` writes in the caller's thread.
+    The writes (encoding, fsync) run on ``writer``'s thread (a :class:`BackgroundWriter`;
+    by default one of its own) while the next generation plays, one write at a time, in
+    order: generation g's write runs after the jobs submitted before it on the same
+    writer (the run's :class:`DBReporter`: g's rows) and after the reporters before this
+    one returned (a :class:`DBReporter` without a writer has committed g's rows by then),
+    and the next generation's writes wait for it. So the order resume relies on holds
+    (the rows of every generation before the checkpoint's are committed; rows beyond it
+    are deleted and recomputed), and a run killed during a write still finds the previous
+    checkpoint or the new one, never half of one (:func:`atomic_write`). ``end`` waits
+    for the last write; an error in a write is raised at the next generation or at
+    ``end``. ``background=False`` (without a ``writer``) writes in the caller's thread.
     """
 
-    def __init__(self, background: bool = True) -> None:
+    def __init__(self, background: bool = True,
+                 writer: BackgroundWriter | None = None) -> None:
         self.ctx: RunContext | None = None
         self.packer: GenomePacker | None = None
-        self.background = background
-        self._thread: threading.Thread | None = None
-        self._error: BaseException | None = None
+        self.writer = writer or BackgroundWriter(background)
 
     def start(self, ctx: RunContext) -> None:
         self.ctx = ctx
@@ -135,24 +229,9 @@ class CheckpointReporter(Reporter):
         self.identity = config_identity(ctx.config)
         snapshot_path(ctx.run_dir, 0).parent.mkdir(exist_ok=True)
 
-    def _wait(self) -> None:
-        if self._thread is not None:
-            self._thread.join()
-            self._thread = None
-        if self._error is not None:
-            error, self._error = self._error, None
-            raise error
-
-    def _run(self, job: Callable[[], None]) -> None:
-        try:
-            job()
-        except BaseException as exc:  # raised in the run's thread by _wait
-            self._error = exc
-
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
         ctx = self.ctx
         assert ctx is not None
-        self._wait()
         snapshot = record.generation % ctx.config.snapshot_interval == 0
         genomes = record.population.genomes
         packer = self.packer
@@ -164,15 +243,10 @@ class CheckpointReporter(Reporter):
                              ctx.ops.dumps(genomes))
             write_checkpoint(ctx.run_dir, state, ctx.ops, packer, identity)
 
-        if not self.background:
-            job()
-            return
-        self._thread = threading.Thread(target=self._run, args=(job,),
-                                        name="evbots-checkpoint")
-        self._thread.start()
+        self.writer.submit(record.generation, job)
 
     def end(self, state: EvolutionState) -> None:
-        self._wait()
+        self.writer.close()
 
 
 class ProgressReporter(Reporter):

@@ -17,7 +17,11 @@ and returns a :class:`GenerationRecord`. Higher fitness is better.
 
 Generation g's rows are committed before the checkpoint that moves past g is written; on
 resume every row from the checkpoint's generation on is deleted and recomputed, so a run
-killed at any moment resumes to exactly the database an uninterrupted run writes.
+killed at any moment resumes to exactly the database an uninterrupted run writes. Both
+are written by one background thread while generation g + 1 plays
+(:class:`~evbots.evolution.reporters.BackgroundWriter`: g's rows, then the checkpoint,
+and g + 1's writes start only after them), so a killed run's database ends at the
+checkpoint's generation or the one before it.
 """
 
 from __future__ import annotations
@@ -64,6 +68,7 @@ from evbots.evolution.incremental import Schedule, advance
 from evbots.evolution.lock import LOCK_NAME, write_lock
 from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.reporters import (
+    BackgroundWriter,
     CheckpointReporter,
     DBReporter,
     ProgressReporter,
@@ -352,14 +357,16 @@ def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
                            f"checkpoint is at generation {g}")
         if done > g + 1 and not discard_later:
             # a run killed between a generation's rows and its checkpoint has at most the
-            # rows of generations g and g + 1 (the checkpoint that moves past g is written on
-            # a background thread while g + 1 plays, reporters.CheckpointReporter); more
-            # means the checkpoint is older than the records
+            # rows of generation g (both are written on a background thread, the rows of g
+            # then the checkpoint past g, while g + 1 plays, reporters.BackgroundWriter;
+            # runs of evbots before it wrote the rows in the run's thread and could also
+            # leave those of g + 1); more means the checkpoint is older than the records
             raise RunError(f"{run_dir}: run.sqlite holds generations up to {done} but the "
                            f"checkpoint continues from generation {g}; refusing to delete "
                            f"generations {g}-{done} (resume --discard-later replays them)")
         db.truncate(g)
-        rs = ReporterSet([DBReporter(db), CheckpointReporter()]
+        writer = BackgroundWriter()  # the rows of g, then the checkpoint past g, in order
+        rs = ReporterSet([DBReporter(db, writer), CheckpointReporter(writer=writer)]
                          + ([] if quiet else [ProgressReporter()]) + list(reporters))
         rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
                             first_generation=evo.state.generation, target=target))

@@ -160,7 +160,10 @@ class RunDB:
         self.path = path
         try:
             if create:
-                self.conn = sqlite3.connect(path, isolation_level=None)
+                # the run hands the connection to its writer thread and does not use it
+                # until that thread is done (reporters.BackgroundWriter): never at once
+                self.conn = sqlite3.connect(path, isolation_level=None,
+                                            check_same_thread=False)
                 # WAL: one fsync per committed generation (a rollback journal needs
                 # three); FULL keeps every commit durable before the checkpoint after it
                 self.conn.execute("PRAGMA journal_mode=WAL")
