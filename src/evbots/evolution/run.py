@@ -281,9 +281,13 @@ class Evolution:
         order = rank(fitness, generator(cfg.seed, Purpose.RANKING, g), tie_key)
         inactive = self._inactive(tours, results)
         protected: list[np.ndarray] = []
+        # every offspring's generator, made before any mutation: each is its own
+        # SeedSequence, so the order they are made in changes no draw, and made in one
+        # go they cost about a fifth of what they cost between mutations (cold caches)
+        rngs = [generator(cfg.seed, Purpose.MUTATION, g, k) for k in range(self.sizes.parents)]
 
         def mutate(genome: Any, k: int) -> tuple[Any, dict[str, int]]:
-            rng = generator(cfg.seed, Purpose.MUTATION, g, k)
+            rng = rngs[k]
             i = int(order[k])
             if inactive is not None and mode2_fraction[i] > 0:  # 7.3.4: a mode-2 parent
                 protected.append(inactive[i])
