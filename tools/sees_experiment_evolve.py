@@ -43,7 +43,9 @@ def one(args):
     if (d / "checkpoint.bin").exists():
         resume(d, play_games, quiet=True)
     else:
-        cfg = config_from_dict({"preset": "population4", "name": name, "seed": seed,
+        # the variants are stated over Table 5.2's literal reading (population4-nelson2003),
+        # the default when round 1 ran, so they mean the same whatever today's default is
+        cfg = config_from_dict({"preset": "population4-nelson2003", "name": name, "seed": seed,
                                 "initial_population_seed": seed, "generations": 450,
                                 **VARIANTS[name]}, "variant")
         evolve(cfg, d, play_games, quiet=True)

@@ -1,6 +1,7 @@
-"""The readings under experiment are off by default and change nothing when off: a run
-with every new option at its default writes exactly what the code wrote before the options
-existed (digests pinned from that code, the same RNG draws in the same order).
+"""The readings under experiment change nothing when off: a run of the `bounded` reading
+(`population4-bounded`, the default design until round 3) with every later option at its
+off value writes exactly what the code wrote before the options existed (digests pinned
+from that code, the same RNG draws in the same order).
 
 Pinned: the generation rows of the columns that existed then (timing left out), every
 individual row, the best genomes and the final population (genomes and bookkeeping)."""
@@ -50,7 +51,7 @@ def digest(run_dir, config) -> str:
 
 
 def config(spelt_out: bool, **changes):
-    data = {"preset": "population4", "population_size": 8, "max_steps": 40, "seed": 5,
+    data = {"preset": "population4-bounded", "population_size": 8, "max_steps": 40, "seed": 5,
             "network": {"n_internal": 12}, **changes}
     if spelt_out:
         for table, values in DEFAULTS.items():

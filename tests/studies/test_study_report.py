@@ -23,22 +23,30 @@ SHARES = {"population1": [0.20, 0.25, 0.15, 0.20, 0.30, 0.10],
           "population4": [0.60, 0.70, 0.55, 0.65, 0.60, 0.50]}
 
 
-def _synthetic_study(out):
+#: Scale of the SHARES at generations 2, 3 and 4, by opponent: rising against kb, falling
+#: against kb-table (when a study plays it).
+SCALES = {"kb": ((2, 0.5), (3, 0.9), (4, 1.0)), "kb-table": ((2, 1.0), (3, 0.9), (4, 0.5))}
+
+
+def _synthetic_study(out, opponents=("kb",)):
     """A study directory whose evaluation rows are the SHARES above (240 games)."""
     design = design_from_dict(tiny_design_dict(
         conditions={p: {"preset": p} for p in SHARES}, common={}, seeds=6, generations=4,
-        evaluate_generations=[2, 3], opponents=["kb"], worlds=["test3"], pairs=120))
+        evaluate_generations=[2, 3], opponents=list(opponents), worlds=["test3"],
+        pairs=120))
     out.mkdir()
     (out / "design.toml").write_text(design_toml(design))
     with StudyDB(out / "study.sqlite", create=True) as db:
         for name, shares in SHARES.items():
             for seed, share in zip(design.seeds, shares, strict=True):
-                for g, scale in ((2, 0.5), (3, 0.9), (4, 1.0)):
-                    wins = round(240 * share * scale)
-                    db.write_unit(name, seed, {
-                        "generation": g, "best_index": 0, "best_wins": 1,
-                        "records": {"test3": {"kb": {"wins": wins, "losses": 240 - wins,
-                                                     "draws": 0, "games": 240}}}})
+                for i, g in enumerate((2, 3, 4)):
+                    records = {}
+                    for opp in opponents:
+                        wins = round(240 * share * SCALES[opp][i][1])
+                        records[opp] = {"wins": wins, "losses": 240 - wins, "draws": 0,
+                                        "games": 240}
+                    db.write_unit(name, seed, {"generation": g, "best_index": 0,
+                                               "best_wins": 1, "records": {"test3": records}})
                 for g, earlier in ((2, 10 + seed), (3, 50 + 2 * seed)):
                     db.write_fig64(name, seed, _fig64_result(4, g, 100 - seed, earlier))
     return design
@@ -105,6 +113,25 @@ def test_report_finds_the_incremental_effect_and_no_opponent_effect(tmp_path):
     assert pop2["verdict"] == "supported"  # loses to kb (share well below a half)
     rise = next(c for k, c in claims.items() if "rises" in k)
     assert rise["verdict"].startswith("rise supported")
+
+
+def test_claims_are_answered_against_each_hand_coded_opponent_with_the_one_sided_rise_test(
+        tmp_path):
+    out = tmp_path / "s"
+    _synthetic_study(out, opponents=("kb", "kb-table"))
+    claims = study_statistics(out)["claims"]
+    by = {(c["source"], c.get("opponent"), c["claim"].split("'")[0]): c for c in claims}
+    assert [c.get("opponent") for c in claims] == ["kb"] * 4 + ["kb-table"] * 4 + [None] * 2
+    kb, table = by[("Fig 6.3", "kb", "population4")], by[("Fig 6.3", "kb-table", "population4")]
+    assert "against kb in test3" in kb["claim"] and "against kb-table in" in table["claim"]
+    # every seed rises against kb: the exact one-sided p of 6 positive differences is 1/64
+    assert kb["rise_p"] == pytest.approx(1 / 64) and kb["verdict"].startswith("rise supported")
+    assert "6 of 6 seeds rise" in kb["answer"]
+    assert table["rise_p"] == pytest.approx(1.0) and table["verdict"] == "rise not shown"
+    assert "0 of 6 seeds rise" in table["answer"]
+    # population 1 loses to both (its shares are at most 0.3 of 240 games)
+    assert by[("Fig 6.2", "kb", "population1")]["verdict"] == "contradicted"
+    assert by[("Fig 6.2", "kb-table", "population1")]["verdict"] == "contradicted"
 
 
 def test_fig64_statistics_put_population4_first_with_means_cis_and_every_seed(tmp_path):

@@ -145,5 +145,5 @@ def test_ctrl_c_before_the_command_starts_is_one_line_and_exit_130(tmp_path, del
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert "Traceback" not in err, err
-    assert proc.returncode == 130
+    assert proc.returncode == 130, (proc.returncode, err)  # a rare -2 seen once in CI
     assert len(err.strip().splitlines()) == 1 and err.startswith("interrupted"), err

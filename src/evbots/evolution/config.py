@@ -320,7 +320,11 @@ def config_from_dict(data: dict[str, Any], source: str = "config",
 
 #: Values that runs saved before a field existed were made with (a saved ``config.json``
 #: without the field means this value, not today's default), so old runs resume exactly.
-LEGACY_DEFAULTS: dict[str, dict[str, Any]] = {"network": {"output_unit": "linear"}}
+#: Dotted paths: ``"network.output_unit"`` is the field ``output_unit`` of the table
+#: ``network``.
+LEGACY_DEFAULTS: dict[str, Any] = {"network.output_unit": "linear",
+                                   "fitness.stuck": "immobilised",
+                                   "placement": "uniform"}
 
 
 def load_config(path: str | Path, base: str | None = None,
@@ -356,7 +360,11 @@ def load_config(path: str | Path, base: str | None = None,
     except ValueError as exc:  # e.g. an integer of more than 4300 digits
         raise ConfigError(f"{path}: {exc}") from None
     if legacy and isinstance(data, dict):
-        for table, values in LEGACY_DEFAULTS.items():
-            if isinstance(data.get(table), dict):
-                data[table] = {**values, **data[table]}
+        for dotted, value in LEGACY_DEFAULTS.items():
+            *tables, field = dotted.split(".")
+            table = data
+            for t in tables:
+                table = table.get(t) if isinstance(table, dict) else None
+            if isinstance(table, dict):
+                table.setdefault(field, value)
     return config_from_dict(data, source=str(path), base=base)

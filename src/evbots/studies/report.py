@@ -16,7 +16,8 @@
          "per_seed": [{"seed", "final_wins", "earlier_wins", "draws", "games"}]}}}},
      "tests": [{"effect", "world", "opponent", "n", "difference", "p", "p_adjusted",
          "effect_size", "test"}],
-     "claims": [{"claim", "source", "answer", "verdict"}],
+     "claims": [{"claim", "source", "opponent" (Fig 6.2-6.3: kb or kb-table), "answer",
+         "verdict"}],
      "diagnostics": {NAME: {W: {OPP: [{"generation", "n", "games",
          "sensor_dependence_median", "out_of_range_share_median", "blocked_share_median",
          "sighted_wins_mean", "blind_wins_mean", "per_seed": [{"seed",
@@ -53,7 +54,7 @@ from typing import Any
 import numpy as np
 
 from evbots.studies.design import StudyDesign, load_design
-from evbots.studies.stats import adjust, mean_ci, paired_test, quartiles, trend
+from evbots.studies.stats import adjust, mean_ci, paired_test, quartiles, rise_test, trend
 from evbots.studies.studydb import STUDY_DB, StudyDB
 
 __all__ = ["study_statistics", "write_report", "DISSERTATION", "EFFECTS"]
@@ -341,61 +342,30 @@ def _fmt_net(m: float | None, ci: list | None, n: int) -> str:
     return f"mean (wins - losses) / games {m:+.3f}{iv} over {n} seeds"
 
 
+#: The hand-coded opponents the dissertation's claims are answered against, when a study
+#: plays them: kb (chapter 6's knowledge-based controller as evbots builds it) and
+#: kb-table (Table 6.1 and nothing more; docs/controllers.md).
+CLAIM_OPPONENTS = ("kb", "kb-table")
+
+
 def _claims(design: StudyDesign, stats: dict[str, Any], by: dict) -> list[dict[str, Any]]:
-    """Each of the dissertation's single-seed claims, answered from the seeds."""
+    """Each of the dissertation's single-seed claims, answered from the seeds: the claims
+    about the knowledge-based controller once for each of :data:`CLAIM_OPPONENTS` in the
+    design (``"opponent"`` names it), then Fig 6.4 and 5.4."""
     claims: list[dict[str, Any]] = []
-    final = design.generations
-    opp = "kb" if "kb" in design.opponents else None
     have = set(design.conditions)
-    if opp is None:
+    opponents = [o for o in CLAIM_OPPONENTS if o in design.opponents]
+    if not opponents:
         claims.append({"claim": "claims about the knowledge-based controller",
-                       "source": "6.2-6.3", "answer": "kb is not among this study's "
-                       "opponents", "verdict": "not tested"})
-        if "population4" in have:
-            claims.append(fig64_claim(stats["fig64"]["population4"]))
-        return claims
-    for pop in ("population1", "population4"):
-        if pop in have and "test3" in design.worlds:
-            m, ci, n = _net(by, pop, final, "test3", opp)
-            claims.append({"claim": f"{pop}'s best wins more games than kb in test3 (hard)",
-                           "source": "Fig 6.2", "answer": _fmt_net(m, ci, n),
-                           "verdict": _verdict(ci, True)})
-    if "population2" in have:
-        parts, verdicts = [], []
-        for w in design.worlds:
-            m, ci, n = _net(by, "population2", final, w, opp)
-            parts.append(f"{w}: {_fmt_net(m, ci, n)}")
-            verdicts.append(_verdict(ci, False))
-        verdict = ("supported" if all(v == "supported" for v in verdicts) else
-                   "contradicted" if any(v == "contradicted" for v in verdicts) else
-                   "not resolved")
-        claims.append({"claim": "population2's best loses to kb in every test world",
-                       "source": "Fig 6.2", "answer": "; ".join(parts), "verdict": verdict})
-    if "population4" in have and "test3" in design.worlds and len(design.eval_generations) > 2:
-        pts = stats["conditions"]["population4"]["sweep"]["test3"][opp]
-        xs = [p["generation"] for p in pts for _ in p["per_seed"]]
-        ys = [v for p in pts for v in p["per_seed"]]
-        tr = trend(xs, ys)
-        a, b = design.eval_generations[-2], design.eval_generations[-1]
-        at_a, at_b = by.get(("population4", a, "test3", opp), {}), \
-            by.get(("population4", b, "test3", opp), {})
-        common = sorted(set(at_a) & set(at_b))
-        late = paired_test([_share(at_b[s]) - _share(at_a[s]) for s in common])
-        rising = tr["rho"] is not None and tr["rho"] > 0 and tr["p"] < 0.05
-        plateau = late["p"] is not None and late["p"] >= 0.05
-        rho = "-" if tr["rho"] is None else f"{tr['rho']:+.2f} (p = {tr['p']:.3g})"
-        lp = "-" if late["p"] is None else f"{late['difference']:+.3f} (p = {late['p']:.3g})"
-        claims.append({
-            "claim": "population4's win share against kb in test3 rises over evolution, "
-                     f"then levels off by generation {b}",
-            "source": "Fig 6.3",
-            "answer": f"Spearman rho of win share on generation {rho}; change from "
-                      f"generation {a} to {b}: {lp}",
-            "verdict": ("supported" if rising and plateau else
-                        "rise supported, no plateau" if rising else
-                        "not resolved" if tr["rho"] is None else "rise not shown")})
+                       "source": "6.2-6.3", "answer": "neither kb nor kb-table is among "
+                       "this study's opponents", "verdict": "not tested"})
+    for opp in opponents:
+        claims += _opponent_claims(design, stats, by, opp)
     if "population4" in have:
         claims.append(fig64_claim(stats["fig64"]["population4"]))
+    if not opponents:
+        return claims
+    final = design.generations
     if "population4" in have and final <= 25:
         claims.append({"claim": "population4 left the first training world by generation 25",
                        "source": "5.4, Fig 5.5", "answer": f"runs of {final} generations",
@@ -411,6 +381,66 @@ def _claims(design: StudyDesign, stats: dict[str, Any], by: dict) -> list[dict[s
                        f"none of {len(left)} seeds left it"),
             "verdict": ("supported" if left and all(g is not None and g <= 25 for g in left)
                         else "partly" if known else "contradicted" if left else "no data")})
+    return claims
+
+
+def _opponent_claims(design: StudyDesign, stats: dict[str, Any], by: dict, opp: str
+                     ) -> list[dict[str, Any]]:
+    """Fig 6.2 and 6.3's claims, against the hand-coded opponent ``opp``."""
+    claims: list[dict[str, Any]] = []
+    final = design.generations
+    have = set(design.conditions)
+    for pop in ("population1", "population4"):
+        if pop in have and "test3" in design.worlds:
+            m, ci, n = _net(by, pop, final, "test3", opp)
+            claims.append({"claim": f"{pop}'s best wins more games than {opp} in test3 "
+                                    "(hard)", "source": "Fig 6.2", "opponent": opp,
+                           "answer": _fmt_net(m, ci, n), "verdict": _verdict(ci, True)})
+    if "population2" in have:
+        parts, verdicts = [], []
+        for w in design.worlds:
+            m, ci, n = _net(by, "population2", final, w, opp)
+            parts.append(f"{w}: {_fmt_net(m, ci, n)}")
+            verdicts.append(_verdict(ci, False))
+        verdict = ("supported" if all(v == "supported" for v in verdicts) else
+                   "contradicted" if any(v == "contradicted" for v in verdicts) else
+                   "not resolved")
+        claims.append({"claim": f"population2's best loses to {opp} in every test world",
+                       "source": "Fig 6.2", "opponent": opp, "answer": "; ".join(parts),
+                       "verdict": verdict})
+    if "population4" in have and "test3" in design.worlds and len(design.eval_generations) > 2:
+        pts = stats["conditions"]["population4"]["sweep"]["test3"][opp]
+        xs = [p["generation"] for p in pts for _ in p["per_seed"]]
+        ys = [v for p in pts for v in p["per_seed"]]
+        tr = trend(xs, ys)
+        first, a, b = (design.eval_generations[0], design.eval_generations[-2],
+                       design.eval_generations[-1])
+        at_first, at_a, at_b = (by.get(("population4", g, "test3", opp), {})
+                                for g in (first, a, b))
+        common = sorted(set(at_a) & set(at_b))
+        late = paired_test([_share(at_b[s]) - _share(at_a[s]) for s in common])
+        both = sorted(set(at_first) & set(at_b))
+        rise = rise_test([at_b[s]["wins"] - at_first[s]["wins"] for s in both])
+        rising = tr["rho"] is not None and tr["rho"] > 0 and tr["p"] < 0.05
+        plateau = late["p"] is not None and late["p"] >= 0.05
+        rho = "-" if tr["rho"] is None else f"{tr['rho']:+.2f} (p = {tr['p']:.3g})"
+        lp = "-" if late["p"] is None else f"{late['difference']:+.3f} (p = {late['p']:.3g})"
+        wins = ("-" if not both else
+                f"{np.mean([at_first[s]['wins'] for s in both]):.1f} -> "
+                f"{np.mean([at_b[s]['wins'] for s in both]):.1f}, {rise['rising']} of "
+                f"{rise['n']} seeds rise, one-sided Wilcoxon p = "
+                + ("-" if rise["p"] is None else f"{rise['p']:.3g}"))
+        claims.append({
+            "claim": f"population4's win share against {opp} in test3 rises over "
+                     f"evolution, then levels off by generation {b}",
+            "source": "Fig 6.3", "opponent": opp,
+            "answer": f"Spearman rho of win share on generation {rho}; change from "
+                      f"generation {a} to {b}: {lp}; mean wins from generation {first} to "
+                      f"{b}: {wins}",
+            "rise_p": rise["p"],
+            "verdict": ("supported" if rising and plateau else
+                        "rise supported, no plateau" if rising else
+                        "not resolved" if tr["rho"] is None else "rise not shown")})
     return claims
 
 

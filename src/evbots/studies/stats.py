@@ -22,7 +22,8 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-__all__ = ["mean_ci", "paired_test", "adjust", "trend", "quartiles", "BOOTSTRAP_SEED"]
+__all__ = ["mean_ci", "paired_test", "rise_test", "adjust", "trend", "quartiles",
+           "BOOTSTRAP_SEED"]
 
 BOOTSTRAP_SEED = 20030
 RESAMPLES = 9999
@@ -85,6 +86,21 @@ def adjust(pvalues: Sequence[float | None]) -> list[float | None]:
         adj = stats.false_discovery_control([pvalues[i] for i in idx], method="bh")
         for i, a in zip(idx, adj, strict=True):
             out[i] = float(a)
+    return out
+
+
+def rise_test(differences: Sequence[float]) -> dict[str, Any]:
+    """One-sided Wilcoxon signed-rank test that paired differences (later minus earlier)
+    are above 0 (scipy.stats.wilcoxon, alternative="greater"; exact for small samples).
+
+    Returns ``{"n", "rising"`` (how many differences are above 0), ``"p"`` (None for fewer
+    than two differences; 1.0 when all are 0)``}``.
+    """
+    d = np.asarray(differences, dtype=float)
+    out: dict[str, Any] = {"n": int(d.size), "rising": int(np.sum(d > 0)), "p": None}
+    if d.size >= 2:
+        out["p"] = (float(stats.wilcoxon(d, alternative="greater").pvalue)
+                    if np.any(d != 0) else 1.0)
     return out
 
 
