@@ -25,8 +25,18 @@ TABLE_5_3 = {
 }
 
 
-def test_the_registry_holds_the_four_conditions_in_both_readings():
-    assert sorted(PRESETS) == sorted([*TABLE_5_3, *(f"{k}-nelson2003" for k in TABLE_5_3)])
+#: Each preset reading: (output unit, what s multiplies, training starts).
+READINGS = {"": ("bounded", "blocked_share", "goal_unseen"),
+            "-bounded": ("bounded", "immobilised", "uniform"),
+            "-nelson2003": ("linear", "immobilised", "uniform")}
+
+
+def test_the_registry_holds_the_four_conditions_in_three_readings():
+    assert sorted(PRESETS) == sorted(f"{k}{r}" for k in TABLE_5_3 for r in READINGS)
+
+
+def _reading(name):
+    return "-" + name.split("-", 1)[1] if "-" in name else ""
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -34,7 +44,7 @@ def test_every_preset_matches_table_5_3_and_table_5_2(name):
     c = preset(name)
     assert c.name == name
     assert (c.worlds, c.incremental, c.opponents) == TABLE_5_3[name.split("-")[0]]
-    assert c.network.output_unit == ("linear" if name.endswith("-nelson2003") else "bounded")
+    assert (c.network.output_unit, c.fitness.stuck, c.placement) == READINGS[_reading(name)]
     assert (c.population_size, c.max_steps, c.generations) == (40, 220, 450)
     assert (c.threshold, c.rolling_window, c.min_stay) == (18.0, 5, 5)
     assert c.mutation.weight_p == 0.25 and c.mutation.neuron_p == 0.7
@@ -49,6 +59,25 @@ def test_every_preset_round_trips_through_its_saved_json(name, tmp_path):
     path = tmp_path / "config.json"
     path.write_text(json.dumps(c.to_json()))
     assert load_config(path) == c
+
+
+def test_the_default_design_is_the_field_defaults_and_differs_from_bounded_in_two_fields():
+    default, bounded = preset("population4"), preset("population4-bounded")
+    custom = EvolutionConfig()
+    assert (custom.network.output_unit, custom.fitness.stuck, custom.placement) == READINGS[""]
+    assert default.model_copy(update={"name": bounded.name, "placement": "uniform",
+                                      "fitness": bounded.fitness}) == bounded
+
+
+def test_a_saved_config_without_the_later_fields_means_the_values_it_was_made_with(tmp_path):
+    # a config.json written before network.output_unit, fitness.stuck and placement existed
+    data = preset("population4").to_json()
+    del data["network"]["output_unit"], data["fitness"]["stuck"], data["placement"]
+    path = tmp_path / "config.json"
+    path.write_text(json.dumps(data))
+    old = load_config(path, legacy=True)
+    assert (old.network.output_unit, old.fitness.stuck, old.placement) == READINGS["-nelson2003"]
+    assert load_config(path) == preset("population4")  # not a saved run: today's defaults
 
 
 def test_all_presets_share_one_initial_population_seed():

@@ -42,7 +42,7 @@ def test_the_run_scores_mode_1_with_the_configured_readings(stuck, oor, expected
 
 def test_goal_unseen_placements_hide_the_opponent_goal_from_every_robot_at_step_0():
     cfg = small_config(placement="goal_unseen", worlds=["train1"], incremental=False)
-    uniform = small_config(worlds=["train1"], incremental=False)
+    uniform = small_config(placement="uniform", worlds=["train1"], incremental=False)
     seen_uniform = 0
     for gen in range(8):
         for c, must_hide in ((cfg, True), (uniform, False)):
@@ -77,11 +77,14 @@ def test_bounded_outputs_are_the_default_and_the_literal_reading_keeps_its_name(
 
     for k in range(1, 5):
         assert preset(f"population{k}").network.output_unit == "bounded"
+        bounded = preset(f"population{k}-bounded")
         literal = preset(f"population{k}-nelson2003")
-        assert literal.network.output_unit == "linear"
+        assert (bounded.network.output_unit, literal.network.output_unit) == ("bounded",
+                                                                              "linear")
         assert literal.name == f"population{k}-nelson2003"
-        assert literal.model_dump(exclude={"name", "network"}) == preset(
-            f"population{k}").model_dump(exclude={"name", "network"})
+        # the literal reading differs from the earlier bounded choice in the outputs alone
+        assert literal.model_dump(exclude={"name", "network"}) == bounded.model_dump(
+            exclude={"name", "network"})
 
 
 def test_a_run_saved_before_output_units_were_configurable_resumes_with_linear_outputs(

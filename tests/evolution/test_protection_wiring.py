@@ -18,7 +18,7 @@ from evbots.game.engine import play_games
 
 
 def config(protect: bool = True, **changes):
-    data = {"preset": "population4", "population_size": 12, "max_steps": 120, "seed": 3,
+    data = {"preset": "population4-bounded", "population_size": 12, "max_steps": 120, "seed": 3,
             "network": {"n_internal": 10},
             "mutation": {"protect_inactive": protect, "activity_threshold": 0.01}}
     data.update(changes)

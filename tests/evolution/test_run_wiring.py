@@ -60,8 +60,9 @@ def hand_fitness(call, fit, half_dimension, oor=None):
             draws += w == -1
             d = float(res.displacement[game, team])
             o = float(res.out_of_range[game, team]) if oor is None else float(oor[i][col])
-            penalties.append(alpha * max(0.0, half_dimension - d)
-                             + fit.s * bool(res.immobilised[game, team]) + fit.m * o)
+            stuck = (float(res.blocked_share[game, team]) if fit.stuck == "blocked_share"
+                     else float(bool(res.immobilised[game, team])))
+            penalties.append(alpha * max(0.0, half_dimension - d) + fit.s * stuck + fit.m * o)
         if wins == 2:
             values.append(fit.win_win)
         elif wins == 1 and draws == 1:
@@ -202,8 +203,9 @@ def test_each_preset_builds_every_tournament_with_its_opponent_form(name, form):
 CHANGED_FITNESS = {"win_win": 7.0, "win_draw": 2.5, "win_lose": 0.75, "s": 0.4, "m": 1.7}
 
 
-@pytest.mark.parametrize("fitness", [{}, CHANGED_FITNESS, {"alpha": 0.05, "s": 2.0, "m": 0.0}],
-                         ids=["defaults", "changed-table-5-1", "explicit-alpha"])
+@pytest.mark.parametrize("fitness", [{}, CHANGED_FITNESS, {"alpha": 0.05, "s": 2.0, "m": 0.0},
+                                     {**CHANGED_FITNESS, "stuck": "immobilised"}],
+                         ids=["defaults", "changed-table-5-1", "explicit-alpha", "immobilised"])
 def test_run_fitness_is_eq_5_1_to_5_3_with_the_configs_constants_and_current_worlds_d(
         tmp_path, fitness):
     cfg = small_config("population4", threshold=3.0, fitness=fitness)
