@@ -440,7 +440,9 @@ def _opponent_claims(design: StudyDesign, stats: dict[str, Any], by: dict, opp: 
             "rise_p": rise["p"],
             "verdict": ("supported" if rising and plateau else
                         "rise supported, no plateau" if rising else
-                        "not resolved" if tr["rho"] is None else "rise not shown")})
+                        "not resolved" if tr["rho"] is None else
+                        f"no trend, but a rise from generation {first} to {b}"
+                        if rise["p"] is not None and rise["p"] < 0.05 else "rise not shown")})
     return claims
 
 
