@@ -61,6 +61,30 @@ def test_corrupt_run_database_is_one_line(tmp_path, tiny, fake_engine):
         assert "run.sqlite" in line
 
 
+def test_a_full_disk_on_the_background_writer_is_one_line_and_the_run_resumes(
+        tmp_path, tiny, fake_engine, monkeypatch):
+    import errno
+
+    from evbots.evolution.rundb import RunDB
+
+    real = RunDB.write_generation
+    run = tmp_path / "run"
+
+    def full(self, row, individuals, best):  # runs on the run's writer thread
+        if row["generation"] == 2:
+            raise OSError(errno.ENOSPC, "No space left on device", str(self.path))
+        real(self, row, individuals, best)
+
+    monkeypatch.setattr(RunDB, "write_generation", full)
+    line = one_line(invoke("evolve", "--config", tiny, "--out", run, "--quiet"))
+    assert "run.sqlite: No space left on device" in line and "nothing was half-written" \
+        in line
+    monkeypatch.setattr(RunDB, "write_generation", real)
+    assert invoke("resume", run, "--quiet").exit_code == 0
+    with RunDB(run / "run.sqlite") as db:
+        assert [r["generation"] for r in db.generations()] == [0, 1, 2, 3]
+
+
 def test_reading_a_run_writes_nothing_and_works_read_only(tmp_path, tiny, fake_engine,
                                                           monkeypatch):
     run = tmp_path / "run"
