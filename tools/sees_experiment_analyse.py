@@ -40,6 +40,7 @@ order = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "gr
          "bounded-blocked", "bounded-pernet", "bounded-blocked-ties", "bounded-protect",
          "bounded-integrate3", "bounded-blocked-w10", "bounded-blocked-unseen",
          "bounded-blocked-protect"]
+order += [v for v in by if v not in order]  # e.g. chapter6_criteria.py's labels
 summary = {}
 for v in order:
     if v not in by:
