@@ -5,16 +5,13 @@ from __future__ import annotations
 import json
 
 import pytest
-import typer
 from evo_fakes import fake_play
 from typer.testing import CliRunner
 
-from evbots.cli import evolve_cmd
+# the real command line: its commands are guarded (one-line errors, exit 2) whichever tests
+# ran before (a bare typer app of the same functions was not, when this file ran alone)
+from evbots.cli.main import app
 
-app = typer.Typer()
-app.command("evolve")(evolve_cmd.evolve)
-app.command("resume")(evolve_cmd.resume)
-app.add_typer(evolve_cmd.runs_app, name="runs")
 runner = CliRunner()
 
 
