@@ -39,9 +39,11 @@ def _engine():
 
 def evolve(
     preset: str | None = typer.Option(
-        None, "--preset", help="Condition of Table 5.3: population1 … population4 "
-        "or populationK-nelson2003 (Table 5.2 read literally: linear output units); default "
-        "population4, or the preset named in --config."),
+        None, "--preset", help="Condition of Table 5.3: population1 … population4 (the "
+        "default design, docs/evolution.md), populationK-bounded (the earlier choice: s "
+        "counts immobilised robots, uniform starts) or populationK-nelson2003 (Table 5.2 "
+        "read literally: linear output units as well); default population4, or the preset "
+        "named in --config."),
     generations: int | None = typer.Option(
         None, "--generations", min=1, help="Stop after this many generations in total "
         "(default: the config's generations, 450); written into the run's config.json."),
