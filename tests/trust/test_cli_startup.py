@@ -128,14 +128,6 @@ def test_usage_errors_are_one_line_naming_option_and_value_exit_2(args, line):
     assert "╭" not in res.output and "Traceback" not in res.output
 
 
-#: The child says "ready" once Python itself has started (its own SIGINT handling is in
-#: place) and then runs ``python -m evbots.cli.main``: a signal before that would test the
-#: interpreter's start-up, not evbots' (under a loaded CI machine a fixed delay from the
-#: fork sometimes landed there: exit -2, no output).
-READY_THEN_EVBOTS = ("import runpy, sys; print('ready', flush=True); "
-                     "runpy.run_module('evbots.cli.main', run_name='__main__', alter_sys=True)")
-
-
 @pytest.mark.parametrize("delay", [0.4, 1.0])
 def test_ctrl_c_before_the_command_starts_is_one_line_and_exit_130(tmp_path, delay):
     """Start-up is fast now, so these delays land in the imports of evbots.cli.main, in
@@ -143,11 +135,10 @@ def test_ctrl_c_before_the_command_starts_is_one_line_and_exit_130(tmp_path, del
     import signal
     import time
 
-    env = {**os.environ, "PYTHONPATH": SRC}
-    proc = subprocess.Popen([sys.executable, "-c", READY_THEN_EVBOTS, "evolve", "--preset",
-                             "population4", "--out", str(tmp_path / "run"), "--quiet"],
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert proc.stdout.readline() == "ready\n"
+    from conftest import start_evbots
+
+    proc = start_evbots(["evolve", "--preset", "population4", "--out", str(tmp_path / "run"),
+                         "--quiet"])
     time.sleep(delay)
     if proc.poll() is not None:
         pytest.skip("the command ended before the signal")

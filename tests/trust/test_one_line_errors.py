@@ -4,10 +4,7 @@ controller raising at run time, Pillow's bomb guard, Ctrl-C during start-up."""
 
 from __future__ import annotations
 
-import os
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -132,14 +129,14 @@ def test_ctrl_c_during_start_up_is_one_line_and_exit_130(tmp_path):
     # a command that runs for minutes, so the signal never lands in interpreter shutdown
     # (where no handler of ours runs); whether it lands in the imports or in the command,
     # the answer is one line and exit 130
-    env = {**os.environ, "PYTHONPATH": SRC}
-    proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "evolve", "--preset",
-                             "population4", "--out", str(tmp_path / "run"), "--quiet"],
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)  # past interpreter start-up, inside the imports of evbots.cli.main
+    from conftest import start_evbots
+
+    proc = start_evbots(["evolve", "--preset", "population4", "--out", str(tmp_path / "run"),
+                         "--quiet"])
+    time.sleep(1.5)  # past interpreter start-up: in the imports of evbots or in the command
     if proc.poll() is not None:
         pytest.skip("start-up finished before the signal")
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=300)
     assert "Traceback" not in err, err
-    assert proc.returncode == 130 and "interrupted" in err
+    assert proc.returncode == 130 and "interrupted" in err, (proc.returncode, err)
