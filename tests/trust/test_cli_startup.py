@@ -135,7 +135,7 @@ def test_ctrl_c_before_the_command_starts_is_one_line_and_exit_130(tmp_path, del
     import signal
     import time
 
-    from conftest import start_evbots
+    from startup_child import start_evbots
 
     proc = start_evbots(["evolve", "--preset", "population4", "--out", str(tmp_path / "run"),
                          "--quiet"])

@@ -129,7 +129,7 @@ def test_ctrl_c_during_start_up_is_one_line_and_exit_130(tmp_path):
     # a command that runs for minutes, so the signal never lands in interpreter shutdown
     # (where no handler of ours runs); whether it lands in the imports or in the command,
     # the answer is one line and exit 130
-    from conftest import start_evbots
+    from startup_child import start_evbots
 
     proc = start_evbots(["evolve", "--preset", "population4", "--out", str(tmp_path / "run"),
                          "--quiet"])
