@@ -177,18 +177,12 @@ class _TimedOps:
 def _writers(run_dir: Path, evo: Any) -> tuple[Any, Any, Any]:
     """The run's database and checkpoint reporters on their shared background writer, as
     :func:`evbots.evolution.run.evolve` installs them, started on ``run_dir``."""
-    from evbots.evolution.reporters import (
-        BackgroundWriter,
-        CheckpointReporter,
-        DBReporter,
-        ReporterSet,
-        RunContext,
-    )
+    from evbots.evolution.reporters import ReporterSet, RunContext, run_writers
     from evbots.evolution.rundb import DB_NAME, RunDB
 
     db = RunDB(run_dir / DB_NAME, create=True)
-    writer = BackgroundWriter()
-    rs = ReporterSet([DBReporter(db, writer), CheckpointReporter(writer=writer)])
+    writers, writer = run_writers(db)
+    rs = ReporterSet(writers)
     rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
                         first_generation=evo.state.generation, target=1 << 30))
     return db, rs, writer

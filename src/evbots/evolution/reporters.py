@@ -43,7 +43,7 @@ if TYPE_CHECKING:
     from evbots.evolution.run import GenerationRecord
 
 __all__ = ["RunContext", "Reporter", "ReporterSet", "BackgroundWriter", "DBReporter",
-           "CheckpointReporter", "ProgressReporter", "RecordingReporter"]
+           "CheckpointReporter", "run_writers", "ProgressReporter", "RecordingReporter"]
 
 
 @dataclass(frozen=True)
@@ -247,6 +247,14 @@ class CheckpointReporter(Reporter):
 
     def end(self, state: EvolutionState) -> None:
         self.writer.close()
+
+
+def run_writers(db: RunDB) -> tuple[list[Reporter], BackgroundWriter]:
+    """A run's :class:`DBReporter` and :class:`CheckpointReporter`, in that order, on one
+    shared :class:`BackgroundWriter` (the rows of g, then the checkpoint past g, while g + 1
+    plays), and that writer."""
+    writer = BackgroundWriter()
+    return [DBReporter(db, writer), CheckpointReporter(writer=writer)], writer
 
 
 class ProgressReporter(Reporter):

@@ -68,13 +68,11 @@ from evbots.evolution.incremental import Schedule, advance
 from evbots.evolution.lock import LOCK_NAME, write_lock
 from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.reporters import (
-    BackgroundWriter,
-    CheckpointReporter,
-    DBReporter,
     ProgressReporter,
     Reporter,
     ReporterSet,
     RunContext,
+    run_writers,
 )
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.evolution.seeds import Purpose, game_seeds, generator
@@ -369,9 +367,8 @@ def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
                            f"checkpoint continues from generation {g}; refusing to delete "
                            f"generations {g}-{done} (resume --discard-later replays them)")
         db.truncate(g)
-        writer = BackgroundWriter()  # the rows of g, then the checkpoint past g, in order
-        rs = ReporterSet([DBReporter(db, writer), CheckpointReporter(writer=writer)]
-                         + ([] if quiet else [ProgressReporter()]) + list(reporters))
+        writers, _ = run_writers(db)  # the rows of g, then the checkpoint past g, in order
+        rs = ReporterSet(writers + ([] if quiet else [ProgressReporter()]) + list(reporters))
         rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
                             first_generation=evo.state.generation, target=target))
         try:
