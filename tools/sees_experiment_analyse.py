@@ -9,7 +9,8 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
+
+from evbots.studies.stats import rise_test
 
 
 def study_rows(directory: Path) -> list[dict]:
@@ -57,11 +58,11 @@ for v in order:
     oor = np.array([r["out_of_range_share"] for r in late])
     bl = np.array([r["blocked_share"] for r in late])
     diff = w450 - w50
-    p = float(stats.wilcoxon(diff, alternative="greater").pvalue) if np.any(diff != 0) else 1.0
+    p = rise_test(diff)["p"]  # the study report's one-sided Wilcoxon (None under 2 seeds)
     crit = {"sensor_dependence>=0.3": bool(np.median(sd) >= 0.3),
             "out_of_range<0.2": bool(np.median(oor) < 0.2),
             "blocked<0.1": bool(np.median(bl) < 0.1),
-            "wins_rise_p<0.05": bool(p < 0.05)}
+            "wins_rise_p<0.05": p is not None and p < 0.05}
     summary[v] = {"seeds": seeds, "wins50": w50.tolist(), "wins450": w450.tolist(),
                   "losses450": l450.tolist(), "blind_wins450": blind450.tolist(),
                   "sensor_dependence": sd.round(3).tolist(), "out_of_range": oor.round(3).tolist(),
