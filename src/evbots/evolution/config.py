@@ -256,12 +256,11 @@ _CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
 #: immobilised robots, uniform starts); ``populationK-nelson2003``, Table 5.2 read
 #: literally (linear output units as well).
 PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
-    (name if reading == "default" else f"{name}-{reading}"): (
-        lambda n=name, c=cond, r=reading: _preset(n if r == "default" else f"{n}-{r}",
-                                                  incremental=c[0], opponents=c[1],
-                                                  reading=r))
+    full: (lambda n=full, c=cond, r=reading: _preset(n, incremental=c[0], opponents=c[1],
+                                                     reading=r))
     for reading in ("default", "bounded", "nelson2003")
     for name, cond in _CONDITIONS.items()
+    for full in [name if reading == "default" else f"{name}-{reading}"]
 }
 
 
