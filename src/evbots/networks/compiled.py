@@ -83,6 +83,13 @@ _ROW_SHIFT = ROW_BYTES.bit_length() - 1
 
 
 @kernel
+def _ring(x, D):  # pragma: no cover - compiled
+    """``x % D`` for ``0 <= x < 2 D``: a physical ring row ``p + tau`` or ``p + tau + 1``
+    (``p < D``, ``tau <= D - 2``), without an integer division (four a neuron)."""
+    return x - D if x >= D else x
+
+
+@kernel
 def _activate(kind, u):  # pragma: no cover - compiled
     """Sigmoid, linear, bounded linear or step of u (eq 3.3, 3.4, 4.4)."""
     if kind == _SIGMOID:
@@ -294,8 +301,8 @@ def step_network(
         c0 = conn_ptr[g]
         cs = conn_split[g]
         c1 = conn_ptr[g + 1]
-        ff = (p + tau) % D  # row tau: feedforward sources j < n
-        fb = (p + tau + 1) % D  # row tau + 1: feedback sources j >= n
+        ff = _ring(p + tau, D)  # row tau: feedforward sources j < n
+        fb = _ring(p + tau + 1, D)  # row tau + 1: feedback sources j >= n
         if kind == _RADIAL:  # eq 4.5, one lane at a time (rare unit type)
             for l in range(W):
                 racc = 0.0
@@ -318,8 +325,8 @@ def step_network(
         mb = c1
         if n + 1 < N and types[g + 1] != _RADIAL:
             taub = np.int64(delays[g + 1])
-            ffb = (p + taub) % D
-            fbb = (p + taub + 1) % D
+            ffb = _ring(p + taub, D)
+            fbb = _ring(p + taub + 1, D)
             cb = conn_ptr[g + 1]
             csb = conn_split[g + 1]
             mb = conn_ptr[g + 2]
