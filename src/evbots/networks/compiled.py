@@ -54,6 +54,7 @@ from numba.extending import intrinsic
 
 from evbots._numba import kernel, parallel_kernel, prange
 from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID
+from evbots.networks.sigmoid import EXP_TAB, VECTOR_SIGMOID, sigmoid_lanes
 
 __all__ = [
     "EMPTY",
@@ -76,6 +77,10 @@ _SIGMOID = SIGMOID
 _LINEAR = LINEAR
 _RADIAL = RADIAL
 _BOUNDED = BOUNDED
+_VECTOR_SIGMOID = VECTOR_SIGMOID
+_EXP_TAB = EXP_TAB
+_sig4 = sigmoid_lanes[4]
+_sig8 = sigmoid_lanes[8]
 #: Bytes of one neuron's LANES activations in a history row; ``conn_src`` holds source
 #: neurons as byte offsets ``ROW_BYTES * j`` (packed.py).
 ROW_BYTES = LANES * 8
@@ -338,15 +343,33 @@ def step_network(
         else:
             res = _pair4(hb, ff, fb, pos, cs, c1, acc, ffb, fbb, cb, csb, mb, conn_src, conn_w)
         b = bias[g]
-        hb[p, n, 0] = _activate(kind, res[0] + b)
-        hb[p, n, 1] = _activate(kind, res[1] + b)
-        hb[p, n, 2] = _activate(kind, res[2] + b)
-        hb[p, n, 3] = _activate(kind, res[3] + b)
-        if W == LANES:
-            hb[p, n, 4] = _activate(kind, res[4] + b)
-            hb[p, n, 5] = _activate(kind, res[5] + b)
-            hb[p, n, 6] = _activate(kind, res[6] + b)
-            hb[p, n, 7] = _activate(kind, res[7] + b)
+        done = False
+        if _VECTOR_SIGMOID and kind == _SIGMOID:  # all lanes at once, libm's exp (sigmoid.py)
+            if W == LANES:
+                s = _sig8(res, b, _EXP_TAB)
+            else:
+                s = _sig4(res, b, _EXP_TAB)
+            if s[0] != 0.0:
+                hb[p, n, 0] = s[1]
+                hb[p, n, 1] = s[2]
+                hb[p, n, 2] = s[3]
+                hb[p, n, 3] = s[4]
+                if W == LANES:
+                    hb[p, n, 4] = s[5]
+                    hb[p, n, 5] = s[6]
+                    hb[p, n, 6] = s[7]
+                    hb[p, n, 7] = s[8]
+                done = True
+        if not done:
+            hb[p, n, 0] = _activate(kind, res[0] + b)
+            hb[p, n, 1] = _activate(kind, res[1] + b)
+            hb[p, n, 2] = _activate(kind, res[2] + b)
+            hb[p, n, 3] = _activate(kind, res[3] + b)
+            if W == LANES:
+                hb[p, n, 4] = _activate(kind, res[4] + b)
+                hb[p, n, 5] = _activate(kind, res[5] + b)
+                hb[p, n, 6] = _activate(kind, res[6] + b)
+                hb[p, n, 7] = _activate(kind, res[7] + b)
         acc = (res[8], res[9], res[10], res[11], res[12], res[13], res[14], res[15])
         pos = cb + max(min(c1 - pos, mb - cb), 0)
     # inactive robots: physical row i takes the saved row i + 1, so that their logical
