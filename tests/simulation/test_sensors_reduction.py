@@ -11,6 +11,7 @@ from evbots.simulation.sensors.reduction import (
     group_bounds,
     inputs_from_rays,
     rays_by_type,
+    reduce_fan,
     reduce_inputs,
     reduce_inputs_reference,
     team_view,
@@ -88,3 +89,25 @@ def test_compiled_reduction_equals_reference(seed, team, shape):
     assert (out > 0).all() and (out <= 1).all()
     np.testing.assert_array_equal(
         ref, inputs_from_rays(rays_by_type(dist, kind, 60.0), team, groups, 60.0))
+
+
+@settings(deadline=None, max_examples=80)
+@given(seed=st.integers(0, 2 ** 31 - 1), team=st.integers(0, 1),
+       shape=st.sampled_from([(160, 30), (250, 50), (30, 30), (7, 2)]),
+       walls=st.sampled_from([0.2, 0.9]))
+def test_the_engines_reduction_equals_reference(seed, team, shape, walls):
+    """reduce_fan (walls by group minima, robots and goals ray by ray, each reading
+    divided before its minimum) gives the reference's numbers, bit for bit: ties, readings
+    of exactly max_range, readings clamped to MIN_INPUT, every kind in runs of rays."""
+    n, groups = shape
+    rng = np.random.default_rng(seed)
+    other = rng.integers(1, 5, n)
+    kind = np.where(rng.random(n) < walls, 0, np.where(rng.random(n) < 0.3, -1, other))
+    kind = np.repeat(kind[: -(-n // 3)], 3)[:n].astype(np.int8)  # runs of three rays
+    dist = rng.choice([rng.uniform(0.5, 60.0), 60.0, 1e-6, 0.0], n, p=[0.1, 0.1, 0.1, 0.7])
+    dist = np.where(rng.random(n) < 0.7, rng.uniform(0.0, 60.0, n), dist)
+    dist = np.where(kind >= 0, dist, 60.0)
+    out = np.full(5 * groups, np.nan)
+    reduce_fan(dist, kind, team, group_bounds(n, groups), 60.0, out, np.empty(n))
+    ref = reduce_inputs_reference(dist, kind, team, groups, 60.0)
+    assert np.array_equal(out.view(np.uint64), ref.view(np.uint64))

@@ -190,7 +190,7 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
     rec_in = rec_inputs.shape[0] > 0
     c_all = _cycles() if prof else 0
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
-    robot_radius, goal_radius, cos_off, sin_off, phi0, step, ray_group, max_range = video
+    robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
     walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
     g0 = item_ptr[it]
     g1 = item_ptr[it + 1]
@@ -259,7 +259,7 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
             for k in range(_ROBOTS):
                 sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
                                    width, height, poses[g], goals[g], k, robot_radius,
-                                   goal_radius, cos_off, sin_off, phi0, step, ray_group,
+                                   goal_radius, cos_off, sin_off, phi0, step, bounds,
                                    max_range, inputs[g, k], scratch, kind, obj, obj_kind)
             if prof:
                 c_sense += _cycles() - c4

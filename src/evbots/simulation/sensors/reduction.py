@@ -37,7 +37,7 @@ import numpy as np
 from evbots._numba import inline_kernel, kernel
 
 __all__ = [
-    "MIN_INPUT", "TEAM_VIEW", "group_bounds", "inputs_from_rays", "ray_groups", "rays_by_type",
+    "MIN_INPUT", "TEAM_VIEW", "group_bounds", "inputs_from_rays", "rays_by_type",
     "reduce_fan", "reduce_inputs", "reduce_inputs_reference", "team_view",
 ]
 
@@ -59,15 +59,6 @@ def group_bounds(n_rays: int, n_groups: int) -> np.ndarray:
     b = (n_rays * np.arange(n_groups + 1, dtype=np.int64)) // n_groups
     b.setflags(write=False)
     return b
-
-
-@lru_cache(maxsize=16)
-def ray_groups(n_rays: int, n_groups: int) -> np.ndarray:
-    """int64 ``(n_rays,)`` (cached, read-only): the group of each ray (:func:`group_bounds`)."""
-    b = group_bounds(n_rays, n_groups)
-    g = np.repeat(np.arange(n_groups, dtype=np.int64), np.diff(b))
-    g.setflags(write=False)
-    return g
 
 
 def rays_by_type(dist: np.ndarray, kind: np.ndarray, max_range: float) -> np.ndarray:
@@ -132,27 +123,42 @@ def reduce_inputs(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndar
 
 
 @inline_kernel
-def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, ray_group: np.ndarray,
-               max_range: float, out: np.ndarray) -> None:
-    """:func:`reduce_inputs` for the engine's hot loop (same results): ``ray_group`` from
-    :func:`ray_groups` instead of the bounds, ``n_groups = out.size // 5``. Branch-free:
-    each ray lowers its slot's minimum (a "nothing" ray lowers the wall slot's by
-    ``max_range``, which changes nothing), and the rays are visited as four interleaved
-    quarters so that consecutive updates of one slot do not wait for each other. Minima
-    are exact in any order."""
+def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray,
+               max_range: float, out: np.ndarray, work: np.ndarray) -> None:
+    """:func:`reduce_inputs` for the engine's hot loop (the same results); ``work`` float64
+    ``(n_rays,)`` scratch. Most rays see a wall or nothing, a few a robot or a goal:
+
+    * walls: each ray's wall reading (``max_range`` for another kind) into ``work``, a
+      branch-free vector loop; each group's minimum in a register; one division per group;
+    * robots and goals: their slots start at 1.0 (``max_range / max_range``), and each ray
+      that sees one lowers its slot to ``max(dist / max_range, MIN_INPUT)``.
+
+    The same numbers as dividing each slot's minimum: dividing by ``max_range > 0`` and
+    the clamp are monotonic (correctly rounded division is), so the minimum of the divided
+    readings is the divided minimum."""
     n = dist.shape[0]
-    n_groups = out.shape[0] // 5
-    for i in range(5 * n_groups):
-        out[i] = max_range
-    quarter = n // 4
-    for j in range(n):
-        # ray k: j // 4 + (j % 4) * quarter for the first 4 * quarter rays, then in order
-        k = j // 4 + (j % 4) * quarter if j < 4 * quarter else j
-        kd = np.int64(kind[k])
-        v = dist[k] if kd >= 0 else max_range
-        kp = max(kd, 0)
-        blk = kp if (team == 0) | (kp == 0) else ((kp - 1) ^ 1) + 1  # team view
-        i = blk * n_groups + ray_group[k]
-        out[i] = min(out[i], v)
-    for i in range(5 * n_groups):
-        out[i] = max(out[i] / max_range, MIN_INPUT)
+    ng = out.shape[0] // 5
+    mr = max_range
+    for k in range(n):
+        d = dist[k]
+        work[k] = d if kind[k] == 0 else mr
+    for g in range(ng):
+        m = mr
+        for k in range(np.uint64(bounds[g]), np.uint64(bounds[g + 1])):
+            v = work[k]
+            m = v if v < m else m
+        out[g] = m
+    for g in range(ng):
+        out[g] = max(out[g] / mr, MIN_INPUT)
+    for i in range(ng, 5 * ng):
+        out[i] = 1.0
+    g = 0
+    for k in range(n):
+        kd = kind[k]
+        if kd > 0:
+            while bounds[g + 1] <= k:
+                g += 1
+            blk = kd if team == 0 else ((kd - 1) ^ 1) + 1  # team view
+            i = blk * ng + g
+            q = max(dist[k] / mr, MIN_INPUT)
+            out[i] = q if q < out[i] else out[i]

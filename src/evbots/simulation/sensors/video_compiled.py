@@ -22,7 +22,7 @@ code; ``W`` stands for the seven leading :meth:`WallIndex.kernel_args` arguments
   sin_off, max_range, scratch, kind, obj, obj_kind)``: serial, one robot of one game;
   leaves ``dist`` in ``scratch[4]`` and the kinds in ``kind``.
 * :func:`sense_robot_inputs` ``(W, poses_g, goals_g, r, robot_radius, goal_radius,
-  cos_off, sin_off, phi0, step, ray_group, max_range, out, scratch, kind, obj,
+  cos_off, sin_off, phi0, step, bounds, max_range, out, scratch, kind, obj,
   obj_kind)``:
   serial, the ``5·n_groups`` team-view inputs of one robot into ``out``, the fan cast with
   angular culling (:mod:`.fan_cast`; ``phi0, step`` from
@@ -46,7 +46,7 @@ from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import check_state, fan_offsets
 from evbots.simulation.sensors.fan_cast import cast_fan, fan_culling
 from evbots.simulation.sensors.raycast import cast_rays
-from evbots.simulation.sensors.reduction import ray_groups, reduce_fan
+from evbots.simulation.sensors.reduction import group_bounds, reduce_fan
 from evbots.simulation.sensors.wall_index import WallIndex, build_wall_index
 from evbots.worlds.world import World
 
@@ -131,18 +131,18 @@ def sense_robot_inputs(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
                        poses_g: np.ndarray, goals_g: np.ndarray, r: int,
                        robot_radius: float, goal_radius: float,
                        cos_off: np.ndarray, sin_off: np.ndarray, phi0: float, step: float,
-                       ray_group: np.ndarray, max_range: float, out: np.ndarray,
+                       bounds: np.ndarray, max_range: float, out: np.ndarray,
                        scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
                        obj_kind: np.ndarray) -> None:
     """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into ``out``: the
     video fan cast with angular culling (:func:`~.fan_cast.cast_fan`; ``(phi0, step)``
-    from :func:`~.fan_cast.fan_culling`), then the reduction (``ray_group`` from
-    :func:`~.reduction.ray_groups`)."""
+    from :func:`~.fan_cast.fan_culling`), then the reduction (``bounds`` from
+    :func:`~.reduction.group_bounds`)."""
     m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
     cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
              poses_g[r, 0], poses_g[r, 1], poses_g[r, 2], cos_off, sin_off, phi0, step,
              max_range, obj[0], obj[1], obj[2], obj_kind, m, scratch, kind)
-    reduce_fan(scratch[4], kind, r % 2, ray_group, max_range, out)
+    reduce_fan(scratch[4], kind, r % 2, bounds, max_range, out, scratch[0])
 
 
 @parallel_kernel
@@ -151,7 +151,7 @@ def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
                        poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
                        robot_radius: float, goal_radius: float,
                        cos_off: np.ndarray, sin_off: np.ndarray, phi0: float, step: float,
-                       ray_group: np.ndarray, max_range: float, out: np.ndarray) -> None:
+                       bounds: np.ndarray, max_range: float, out: np.ndarray) -> None:
     """Inputs float64 ``(G, R, 5·n_groups)`` of every robot of every active game."""
     n_games = poses.shape[0]
     n_robots = poses.shape[1]
@@ -167,7 +167,7 @@ def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
             for r in range(n_robots):
                 sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
                                    width, height, poses[g], goals[g], r, robot_radius,
-                                   goal_radius, cos_off, sin_off, phi0, step, ray_group,
+                                   goal_radius, cos_off, sin_off, phi0, step, bounds,
                                    max_range, out[g, r], scratch, kind, obj, obj_kind)
 
 
@@ -218,7 +218,7 @@ def sense_inputs_batch_serial(rects: np.ndarray, tile_start: np.ndarray, n_tiles
                               poses: np.ndarray, goals: np.ndarray, active: np.ndarray,
                               robot_radius: float, goal_radius: float,
                               cos_off: np.ndarray, sin_off: np.ndarray, phi0: float,
-                              step: float, ray_group: np.ndarray, max_range: float,
+                              step: float, bounds: np.ndarray, max_range: float,
                               out: np.ndarray) -> None:
     """Single-threaded twin of :func:`sense_inputs_batch` (same arguments, same results;
     for one-process-per-core runs and for calling from other serial kernels)."""
@@ -231,17 +231,17 @@ def sense_inputs_batch_serial(rects: np.ndarray, tile_start: np.ndarray, n_tiles
         for r in range(n_robots):
             sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
                                height, poses[g], goals[g], r, robot_radius, goal_radius,
-                               cos_off, sin_off, phi0, step, ray_group, max_range, out[g, r],
+                               cos_off, sin_off, phi0, step, bounds, max_range, out[g, r],
                                scratch, kind, obj, obj_kind)
 
 
 def video_consts(params: SimParams) -> tuple:
     """The arguments of :func:`sense_inputs_batch` after ``active`` and before ``out``:
-    ``(robot_radius, goal_radius, cos_off, sin_off, phi0, step, ray_group, max_range)``."""
+    ``(robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range)``."""
     phi0, step = fan_culling(params.n_rays, params.half_fov)
     return (params.robot_radius, params.goal_radius,
             *fan_offsets(params.n_rays, params.half_fov), phi0, step,
-            ray_groups(params.n_rays, params.n_groups), params.sensor_range)
+            group_bounds(params.n_rays, params.n_groups), params.sensor_range)
 
 
 def _index(world_or_index: World | WallIndex) -> WallIndex:
