@@ -235,6 +235,84 @@ _pair8 = _lane_pair(LANES)
 _pair4 = _lane_pair(4)
 
 
+def _inputs_into_row(width):
+    """An intrinsic ``copy(hb, p, inputs, r, n_inputs)``: ``hb[p, j, l] = inputs[r[l], j]``
+    for lanes ``l < width`` and inputs ``j < n_inputs`` (``r``: a tuple of LANES robot
+    rows). It is a transpose (one robot's inputs are a row of ``inputs``, one input's
+    lanes a row of the history block): per 4 inputs and 4 lanes, four vector loads, a
+    4 x 4 transpose in registers and four vector stores, instead of 16 scalar copies with
+    a 64-byte stride; the last ``n_inputs % 4`` inputs one by one."""
+
+    @intrinsic
+    def copy(typingctx, hb, p, inputs, r, n_inputs):
+        if getattr(inputs, "layout", None) != "C":  # rows of contiguous inputs only
+            return None
+        sig = types.void(hb, p, inputs, r, n_inputs)
+
+        def codegen(context, builder, signature, args):
+            i64 = ir.IntType(64)
+            i32 = ir.IntType(32)
+            f64 = ir.DoubleType()
+            i8p = ir.IntType(8).as_pointer()
+            vec = ir.VectorType(f64, 4)
+            hb_v, p_v, in_v, r_v, n_v = args
+            ta = signature.args
+            ahb = context.make_array(ta[0])(context, builder, hb_v)
+            ain = context.make_array(ta[2])(context, builder, in_v)
+            row_stride = cgutils.unpack_tuple(builder, ahb.strides, 3)[0]
+            in_stride = cgutils.unpack_tuple(builder, ain.strides, 2)[0]
+            p64 = context.cast(builder, p_v, ta[1], types.int64)
+            n64 = context.cast(builder, n_v, ta[4], types.int64)
+            rowp = builder.gep(builder.bitcast(ahb.data, i8p),
+                               [builder.mul(p64, row_stride)], inbounds=True)
+            inp = builder.bitcast(ain.data, i8p)
+            rows = [builder.gep(inp, [builder.mul(builder.extract_value(r_v, k), in_stride)],
+                                inbounds=True) for k in range(width)]
+            n4 = builder.and_(n64, ir.Constant(i64, -4))
+
+            def shuf(a, b, idx):
+                return builder.shuffle_vector(a, b, ir.Constant(ir.VectorType(i32, 4), idx))
+
+            with cgutils.for_range_slice(builder, ir.Constant(i64, 0), n4,
+                                         ir.Constant(i64, 4)) as (j, _):
+                off = builder.mul(j, ir.Constant(i64, 8))
+                for h in range(width // 4):
+                    v = [builder.load(builder.bitcast(builder.gep(rows[4 * h + k], [off],
+                                                                  inbounds=True),
+                                                      vec.as_pointer()), align=8)
+                         for k in range(4)]
+                    a = shuf(v[0], v[1], [0, 4, 2, 6])
+                    b = shuf(v[0], v[1], [1, 5, 3, 7])
+                    c = shuf(v[2], v[3], [0, 4, 2, 6])
+                    d = shuf(v[2], v[3], [1, 5, 3, 7])
+                    out = (shuf(a, c, [0, 1, 4, 5]), shuf(b, d, [0, 1, 4, 5]),
+                           shuf(a, c, [2, 3, 6, 7]), shuf(b, d, [2, 3, 6, 7]))
+                    for k in range(4):  # input j + k, lanes 4 h .. 4 h + 3
+                        at = builder.add(builder.mul(builder.add(j, ir.Constant(i64, k)),
+                                                     ir.Constant(i64, ROW_BYTES)),
+                                         ir.Constant(i64, 32 * h))
+                        dst = builder.gep(rowp, [at], inbounds=True)
+                        builder.store(out[k], builder.bitcast(dst, vec.as_pointer()), align=8)
+            with cgutils.for_range_slice(builder, n4, n64, ir.Constant(i64, 1)) as (j, _):
+                off = builder.mul(j, ir.Constant(i64, 8))
+                for k in range(width):
+                    x = builder.load(builder.bitcast(builder.gep(rows[k], [off], inbounds=True),
+                                                     f64.as_pointer()))
+                    at = builder.add(builder.mul(j, ir.Constant(i64, ROW_BYTES)),
+                                     ir.Constant(i64, 8 * k))
+                    builder.store(x, builder.bitcast(builder.gep(rowp, [at], inbounds=True),
+                                                     f64.as_pointer()))
+            return context.get_dummy_value()
+
+        return sig, codegen
+
+    return copy
+
+
+_inputs8 = _inputs_into_row(LANES)
+_inputs4 = _inputs_into_row(4)
+
+
 @kernel
 def step_network(
     neuron_ptr,
@@ -288,12 +366,20 @@ def step_network(
                 for j in range(N):
                     keep[k, d, j] = hb[d, j, l]
             k += 1
-    # 2: the inputs into row 0
-    for l in range(W):
-        r = lanes[l]
-        if r >= 0:
-            for j in range(n_inputs):
-                hb[p, j, l] = inputs[r, j]
+    # 2: the inputs into row 0 (a lane without a robot to step copies another lane's
+    # robot: an empty lane's contents are scratch, an inactive one's is put back below)
+    rf = 0
+    for l in range(LANES - 1, -1, -1):
+        if lanes[l] >= 0:
+            rf = lanes[l]
+    rs = (lanes[0] if lanes[0] >= 0 else rf, lanes[1] if lanes[1] >= 0 else rf,
+          lanes[2] if lanes[2] >= 0 else rf, lanes[3] if lanes[3] >= 0 else rf,
+          lanes[4] if lanes[4] >= 0 else rf, lanes[5] if lanes[5] >= 0 else rf,
+          lanes[6] if lanes[6] >= 0 else rf, lanes[7] if lanes[7] >= 0 else rf)
+    if W == LANES:
+        _inputs8(hb, p, inputs, rs, n_inputs)
+    else:
+        _inputs4(hb, p, inputs, rs, n_inputs)
     # 3: neurons in order, two at a time: neuron n is finished while neuron n + 1 runs
     # alongside it up to its first connection that needs n's new activation (from n
     # itself, tau(n + 1) = 0); n + 1 is then finished alongside n + 2, and so on
