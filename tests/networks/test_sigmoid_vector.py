@@ -26,12 +26,16 @@ _s8 = sg.sigmoid_lanes[8]
 
 @numba.njit
 def _lanes(u, b, width, out, ok):
+    hb = np.full((1, 1, 8), -7.0)  # one history row of one neuron
     for i in range(u.shape[0]):
         a = (u[i, 0], u[i, 1], u[i, 2], u[i, 3], u[i, 4], u[i, 5], u[i, 6], u[i, 7])
-        s = _s8(a, b[i], sg.EXP_TAB) if width == 8 else _s4(a, b[i], sg.EXP_TAB)
-        ok[i] = s[0]
+        hb[0, 0, :] = -7.0
+        if width == 8:
+            ok[i] = _s8(a, b[i], sg.EXP_TAB, hb, 0, 0)
+        else:
+            ok[i] = _s4(a, b[i], sg.EXP_TAB, hb, 0, 0)
         for k in range(8):
-            out[i, k] = s[k + 1]
+            out[i, k] = hb[0, 0, k]
 
 
 def _run(u, b, width):
@@ -53,7 +57,7 @@ def test_every_lane_equals_the_scalar_sigmoid_bit_for_bit(width):
     want = 1.0 / (1.0 + np.array([[math.exp(-(x + bb)) for x in row[:width]]
                                   for row, bb in zip(u, b, strict=True)]))
     assert np.array_equal(out[:, :width].view(np.uint64), want.view(np.uint64))
-    assert (out[:, width:] == 0.0).all()
+    assert (out[:, width:] == -7.0).all()  # lanes past the width are not written
 
 
 @pytest.mark.parametrize("width", [4, 8])
@@ -65,10 +69,11 @@ def test_a_lane_off_the_main_path_flags_its_block(width):
         r[width - 1] = x
         rows.append(r)
     u = np.array(rows)
-    _, ok = _run(u, np.zeros(len(rows)), width)
+    out, ok = _run(u, np.zeros(len(rows)), width)
     assert ok.tolist() == [0.0] * len(rows)
-    _, ok = _run(np.full((1, 8), 0.3), np.zeros(1), width)
-    assert ok.tolist() == [1.0]
+    assert (out == -7.0).all()  # nothing stored
+    out, ok = _run(np.full((1, 8), 0.3), np.zeros(1), width)
+    assert ok.tolist() == [1.0] and out[0, 0] == 1.0 / (1.0 + math.exp(-0.3))
 
 
 def _two_sigmoids() -> Network:

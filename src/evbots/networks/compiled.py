@@ -432,20 +432,9 @@ def step_network(
         done = False
         if _VECTOR_SIGMOID and kind == _SIGMOID:  # all lanes at once, libm's exp (sigmoid.py)
             if W == LANES:
-                s = _sig8(res, b, _EXP_TAB)
+                done = _sig8(res, b, _EXP_TAB, hb, p, n)
             else:
-                s = _sig4(res, b, _EXP_TAB)
-            if s[0] != 0.0:
-                hb[p, n, 0] = s[1]
-                hb[p, n, 1] = s[2]
-                hb[p, n, 2] = s[3]
-                hb[p, n, 3] = s[4]
-                if W == LANES:
-                    hb[p, n, 4] = s[5]
-                    hb[p, n, 5] = s[6]
-                    hb[p, n, 6] = s[7]
-                    hb[p, n, 7] = s[8]
-                done = True
+                done = _sig4(res, b, _EXP_TAB, hb, p, n)
         if not done:
             hb[p, n, 0] = _activate(kind, res[0] + b)
             hb[p, n, 1] = _activate(kind, res[1] + b)

@@ -165,14 +165,15 @@ VECTOR_SIGMOID = platform_exp_matches()
 
 
 def _lanes(width: int):
-    """``sig(acc, b, tab)`` -> ``(ok, s_0, .., s_7)``: ``s_l = 1 / (1 + exp(-(acc[l] + b)))``
-    for the first ``width`` lanes of the 8-tuple ``acc`` (the others 0.0); ``ok`` is 1.0
-    when every one of those lanes took the main path, else 0.0 (the values are then not to
-    be used). ``tab`` is :data:`EXP_TAB`."""
+    """``sig(acc, b, tab, hb, p, n)`` -> ``ok``: when every one of the first ``width``
+    lanes of the tuple ``acc`` takes exp's main path (``ok`` True), stores ``1 / (1 +
+    exp(-(acc[l] + b)))`` of lane l into ``hb[p, n, l]`` (one vector store; ``hb`` a
+    C-contiguous 3-d float64 array, a history block); otherwise stores nothing. ``tab`` is
+    :data:`EXP_TAB`."""
 
     @intrinsic
-    def sig(typingctx, acc, b, tab):
-        signature_ = types.UniTuple(types.float64, 9)(acc, b, tab)
+    def sig(typingctx, acc, b, tab, hb, p, n):
+        signature_ = types.boolean(acc, b, tab, hb, p, n)
 
         def codegen(context, builder, signature, args):
             f64 = ir.DoubleType()
@@ -190,7 +191,7 @@ def _lanes(width: int):
             def fma(a, m, c):
                 return builder.call(fma_fn, [a, m, c])
 
-            acc_v, b_v, tab_v = args
+            acc_v, b_v, tab_v, hb_v, p_v, n_v = args
             u = ir.Constant(vec, ir.Undefined)
             for k in range(width):
                 u = builder.insert_element(u, builder.extract_value(acc_v, k), ir.Constant(i32, k))
@@ -202,9 +203,8 @@ def _lanes(width: int):
             abstop = builder.and_(builder.lshr(bits, splat(52, ivec)), splat(0x7FF, ivec))
             main = builder.icmp_unsigned("<", builder.sub(abstop, splat(0x3C9, ivec)),
                                          splat(0x3F, ivec))
-            ok = builder.extract_element(main, ir.Constant(i32, 0))
-            for k in range(1, width):
-                ok = builder.and_(ok, builder.extract_element(main, ir.Constant(i32, k)))
+            mask = builder.bitcast(main, ir.IntType(width))
+            ok = builder.icmp_unsigned("==", mask, ir.Constant(ir.IntType(width), 2**width - 1))
             kd = fma(x, splat(INV_LN2_N), splat(SHIFT))
             ki = builder.bitcast(kd, ivec)
             kd = builder.fsub(kd, splat(SHIFT))
@@ -232,16 +232,21 @@ def _lanes(width: int):
             scale = builder.bitcast(sbits, vec)
             e = fma(scale, tmp, scale)
             s = builder.fdiv(splat(1.0), builder.fadd(splat(1.0), e))
-            vals = [builder.uitofp(ok, f64)]
-            for k in range(8):
-                vals.append(builder.extract_element(s, ir.Constant(i32, k)) if k < width
-                            else ir.Constant(f64, 0.0))
-            return context.make_tuple(builder, signature.return_type, vals)
+            ta = signature.args
+            ahb = context.make_array(ta[3])(context, builder, hb_v)
+            st = cgutils.unpack_tuple(builder, ahb.strides, 3)
+            at = builder.add(builder.mul(context.cast(builder, p_v, ta[4], types.int64), st[0]),
+                             builder.mul(context.cast(builder, n_v, ta[5], types.int64), st[1]))
+            dst = builder.gep(builder.bitcast(ahb.data, ir.IntType(8).as_pointer()), [at],
+                              inbounds=True)
+            with builder.if_then(ok):
+                builder.store(s, builder.bitcast(dst, vec.as_pointer()), align=8)
+            return ok
 
         return signature_, codegen
 
     return sig
 
 
-#: The 4- and 8-lane forms: ``sigmoid_lanes[8](acc, b, EXP_TAB)``.
+#: The 4- and 8-lane forms: ``sigmoid_lanes[8](acc, b, EXP_TAB, hb, p, n)``.
 sigmoid_lanes = {4: _lanes(4), 8: _lanes(8)}
