@@ -193,7 +193,11 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     ``config`` (an :class:`~evbots.evolution.config.EvolutionConfig`; default the
     ``population1`` preset, the dissertation's settings)."""
     from evbots.evolution.config import preset
-    from evbots.evolution.diagnostics import fittest_sensor_dependence, sensor_probe_for
+    from evbots.evolution.diagnostics import (
+        fittest_sensor_dependence,
+        sensor_probe_for,
+        with_commands,
+    )
     from evbots.evolution.run import Evolution, genome_ops_for
     from evbots.game.engine import play_games
     from evbots.game.types import play_batch
@@ -226,8 +230,9 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                 evo.ops = _TimedOps(ops, acc)
                 with instrument(acc):
                     for _ in range(repeats):
+                        probe = sensor_probe_for(play_games)
                         c0 = clock()
-                        batches = evo.ask()
+                        batches = with_commands(play_games, probe, evo.ask())
                         c1 = clock()
                         genomes = evo.state.population.genomes
                         results = [play_batch(play_games, genomes, b) for b in batches]
@@ -236,11 +241,10 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                         c3 = clock()
                         acc["GA"] += (c1 - c0) + (c3 - c2)
                         acc["games"] += c2 - c1
-                        probe = sensor_probe_for(play_games)
                         if probe is not None:  # as Evolution.step does; the parts of
                             before = dict(acc)  # its games are not the generation's
                             fittest_sensor_dependence(probe, genomes, batches,
-                                                      record.best_index)
+                                                      record.best_index, results)
                             acc.update(before)
                         c4 = clock()
                         acc["probe"] += c4 - c3

@@ -129,7 +129,7 @@ def test_real_engine_runs_record_the_fittests_sensor_dependence(tmp_path) -> Non
         batch.world, np.broadcast_to(batch.placement.robots, (n, 4, 3)),
         np.broadcast_to(batch.placement.goals, (n, 2, 2)), genomes, batch.red_net[games],
         batch.green_net[games], batch.max_steps, batch.seeds[games], np.array([0, 1]))
-    assert rec.sensor_dependence == pytest.approx(changed / total)
+    assert rec.sensor_dependence == changed / total  # read from the tournament's commands
     assert 0.0 <= rec.sensor_dependence <= 1.0 and total > 0
     assert rec.max_abs_command > 0.0 and 0.0 <= rec.oor_share <= 1.0
     row = rec.row()

@@ -114,3 +114,63 @@ def test_changed_robot_steps_counts_clipped_differences_of_running_steps_only() 
     b[0, 2, 0] = [0.0, 0.7]  # changed, but the game ran 2 steps only
     robots = np.array([[True, False, True, False]])
     assert changed_robot_steps(a, b, np.array([2]), robots) == (1, 4)
+
+
+def test_the_probe_reading_the_tournaments_commands_equals_the_probe_that_plays_again():
+    """probe_batch with the batch's results (the commands as played, record_commands)
+    gives the same counts as playing the games again with recording, for every pair of
+    an individual's games; the results carry the record's commands exactly."""
+    import dataclasses
+
+    from evbots.evolution.tournament import build_tournament
+    from evbots.game.replay import probe_batch
+    from evbots.game.types import GameBatch, play_batch
+
+    w = load_world("train7")
+    rng = np.random.default_rng(21)
+    nets = [initial_network(rng) for _ in range(6)]
+    tour = build_tournament(6, "random", np.random.default_rng(2))
+    batch = GameBatch(world=w, placement=random_placement(w, np.random.default_rng(5)),
+                      red_net=tour.red_net, green_net=tour.green_net,
+                      seeds=np.arange(tour.n_games, dtype=np.uint64) + 7, max_steps=80)
+    asked = dataclasses.replace(batch, record_commands=True)
+    res = play_batch(play_games, nets, asked)
+    plain = play_batch(play_games, nets, batch)
+    assert plain.commands is None and res.commands.shape == (tour.n_games, 80, 4, 2)
+    np.testing.assert_array_equal(res.steps, plain.steps)
+    n = tour.n_games
+    rec = play_matches(w, np.broadcast_to(batch.placement.robots, (n, 4, 3)),
+                       np.broadcast_to(batch.placement.goals, (n, 2, 2)), nets,
+                       batch.red_net, batch.green_net, 80, batch.seeds, record=True)
+    np.testing.assert_array_equal(res.commands, rec.record.commands)
+    seen = set()
+    for b in range(6):
+        games = np.array([2 * b, 2 * b + 1])
+        focal = np.array([0, 1])
+        again = probe_batch(nets, batch, games, focal)
+        read = probe_batch(nets, batch, games, focal, results=res)
+        assert read == again and again[1] > 0
+        seen.add(again[0])
+    assert len(seen) > 1  # the counts differ between individuals: the test can fail
+
+
+def test_an_engine_that_drops_the_asked_commands_is_refused():
+    import dataclasses
+
+    from evbots.game.types import GameBatch, GameResultsError, play_batch
+
+    w, robots, goals, seeds = _games("test3", 1, 1)
+    batch = GameBatch(world=w, placement=random_placement(w, np.random.default_rng(1)),
+                      red_net=np.array([0, 1]), green_net=np.array([1, 0]),
+                      seeds=np.array([3, 4], dtype=np.uint64), max_steps=10,
+                      record_commands=True)
+    nets = [initial_network(np.random.default_rng(k)) for k in range(2)]
+
+    def forgetful(*args, commands=False, **kw):
+        return play_games(*args, **kw)
+
+    with pytest.raises(GameResultsError, match="no commands"):
+        play_batch(forgetful, nets, batch)
+    res = play_batch(play_games, nets, batch)
+    with pytest.raises(GameResultsError, match=r"commands must be \(2, T, 4, 2\)"):
+        dataclasses.replace(res, commands=np.zeros((2, 10, 4)))

@@ -16,8 +16,11 @@ view of :mod:`evbots.evolution.tournament`):
 And, after scoring, :meth:`~evbots.evolution.run.Evolution.step` measures the **sensor
 dependence of the generation's fittest network** (:mod:`evbots.game.replay`): its own games
 of every tournament of the generation (games ``2b`` as red and ``2b + 1`` as green) are
-played again with recording, its commands are replayed on the blind stream, and the share
-of its robot-steps whose clipped commands change is recorded. That needs the real engine:
+replayed on the blind stream, and the share of its robot-steps whose clipped commands
+change from the commands as played is recorded. The engine's probe reads the commands as
+played from the tournament's results (the run asks for them: ``GameBatch.record_commands``,
+:func:`with_commands`); a probe without ``reads_commands`` plays the games again with
+recording. That needs the real engine:
 a *sensor probe* (:class:`SensorProbe`); the run finds the engine's own when it plays with
 :func:`evbots.game.engine.play_games`, or an engine may offer one as its ``sensor_probe``
 attribute; without one the value is None. The probe is a pure function of the games, so
@@ -33,6 +36,7 @@ on two it takes the probe off the generation's serial part (docs/speed.md).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -45,12 +49,17 @@ from evbots.evolution.tournament import Tournament
 from evbots.game.types import GameBatch, GameResults
 
 __all__ = ["SensorProbe", "population_measures", "sensor_probe_for",
-           "fittest_sensor_dependence", "sensor_dependence_beside"]
+           "fittest_sensor_dependence", "sensor_dependence_beside", "with_commands"]
 
 
 class SensorProbe(Protocol):
     """Play ``games`` of ``batch`` again and count the focal team's robot-steps whose
-    clipped commands change when it is fed the blind stream: ``(changed, robot_steps)``."""
+    clipped commands change when it is fed the blind stream: ``(changed, robot_steps)``.
+
+    A probe whose ``reads_commands`` attribute is True also takes the batch's results,
+    ``results=``; when the engine can record every robot-step's commands (its
+    ``records_commands`` attribute), the run asks for them (:func:`with_commands`) and the
+    probe need not play the games again."""
 
     def __call__(self, networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
                  focal_team: np.ndarray) -> tuple[int, int]: ...
@@ -95,14 +104,32 @@ def sensor_probe_for(play_fn: Any) -> SensorProbe | None:
     return getattr(play_fn, "sensor_probe", None)
 
 
+def with_commands(play_fn: Any, probe: SensorProbe | None,
+                  batches: list[GameBatch]) -> list[GameBatch]:
+    """The batches, asking the engine for every robot-step's commands when the probe reads
+    them (``reads_commands``) and the engine can give them (``records_commands``, as
+    :func:`evbots.game.engine.play_games`)."""
+    if probe is None or not (getattr(probe, "reads_commands", False)
+                             and getattr(play_fn, "records_commands", False)):
+        return batches
+    return [dataclasses.replace(b, record_commands=True) for b in batches]
+
+
 def fittest_sensor_dependence(probe: SensorProbe, networks: Sequence[Any],
-                              batches: Sequence[GameBatch], best: int) -> float | None:
-    """Sensor dependence of individual ``best`` over its games of every tournament."""
+                              batches: Sequence[GameBatch], best: int,
+                              results: Sequence[GameResults] | None = None) -> float | None:
+    """Sensor dependence of individual ``best`` over its games of every tournament
+    (``results``: the batches' results, for a probe that reads their commands)."""
     changed = total = 0
     games = np.array([2 * best, 2 * best + 1], dtype=np.int64)
     focal_team = np.array([0, 1], dtype=np.int64)
-    for batch in batches:
-        c, n = probe(networks, batch, games, focal_team)
+    reads = results is not None and getattr(probe, "reads_commands", False)
+    for i, batch in enumerate(batches):
+        if reads:
+            c, n = probe(networks, batch, games, focal_team,  # type: ignore[call-arg]
+                         results=results[i])
+        else:
+            c, n = probe(networks, batch, games, focal_team)
         changed, total = changed + c, total + n
     return changed / total if total else None
 
@@ -120,18 +147,19 @@ os.register_at_fork(after_in_child=_forget_worker)
 
 
 def _on_one_thread(probe: SensorProbe, networks: Sequence[Any], batches: Sequence[GameBatch],
-                   best: int) -> float | None:
+                   best: int, results: Sequence[GameResults] | None) -> float | None:
     import numba
 
     numba.set_num_threads(1)  # this thread's kernels only (Numba's count is per thread)
-    return fittest_sensor_dependence(probe, networks, batches, best)
+    return fittest_sensor_dependence(probe, networks, batches, best, results)
 
 
 def sensor_dependence_beside(probe: SensorProbe, networks: Sequence[Any],
-                             batches: Sequence[GameBatch], best: int) -> Future:
+                             batches: Sequence[GameBatch], best: int,
+                             results: Sequence[GameResults] | None = None) -> Future:
     """:func:`fittest_sensor_dependence` on the probe's worker thread, with one Numba
     thread (module docstring); the future's result is the value."""
     global _WORKER
     if _WORKER is None:
         _WORKER = ThreadPoolExecutor(max_workers=1, thread_name_prefix="evbots-probe")
-    return _WORKER.submit(_on_one_thread, probe, networks, batches, best)
+    return _WORKER.submit(_on_one_thread, probe, networks, batches, best, results)

@@ -55,6 +55,7 @@ from evbots.evolution.diagnostics import (
     population_measures,
     sensor_dependence_beside,
     sensor_probe_for,
+    with_commands,
 )
 from evbots.evolution.fitness import (
     FitnessConstants,
@@ -337,13 +338,13 @@ class Evolution:
         ``seconds`` is its wall-clock time."""
         t0 = time.perf_counter()
         genomes = self.state.population.genomes
-        batches = self.ask()
-        results = [play_batch(play_fn, genomes, b) for b in batches]
         probe = sensor_probe_for(play_fn)
+        batches = with_commands(play_fn, probe, self.ask())
+        results = [play_batch(play_fn, genomes, b) for b in batches]
         beside: list[Any] = []
 
         def ranked(best: int) -> None:  # the probe plays while the next generation is bred
-            beside.append(sensor_dependence_beside(probe, genomes, batches, best))
+            beside.append(sensor_dependence_beside(probe, genomes, batches, best, results))
 
         record = self.tell(results, ranked if probe is not None else None)
         if beside:

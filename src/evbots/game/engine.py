@@ -78,6 +78,8 @@ class Outcome:
 
     results: GameResults
     record: GameRecord | None = None
+    commands: np.ndarray | None = None
+    """``(G, T, 4, 2)`` raw commands, with ``record`` or ``record_commands``, else None."""
 
 
 def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
@@ -86,7 +88,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                  record: bool = False, record_inputs: bool = False,
                  params: SimParams | None = None, backend: str = "fast",
                  blind: np.ndarray | None = None, blind_from: int = 0,
-                 activity: bool = False, fused: bool | None = None) -> Outcome:
+                 activity: bool = False, fused: bool | None = None,
+                 record_commands: bool = False) -> Outcome:
     """Play G games of Capture the Flag at once (dissertation 5.1): a loop over the step API.
 
     Args:
@@ -101,6 +104,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         seeds: ``(G,)`` per-game seeds (all of game g's randomness).
         options: motion model and noise (docs/motion.md).
         record: also return the trajectories (and the inputs if ``record_inputs``).
+        record_commands: also return every robot-step's raw commands (``Outcome.commands``;
+            with ``record`` they are the record's), without the rest of the record.
         backend: ``"fast"`` (compiled, default) or ``"reference"`` (the plain NumPy twins of
             sensing, networks, controllers and motion; slow, defines the behaviour).
         blind: bool ``(G, 2)``, optional: team k of game g sees nothing: from step
@@ -163,6 +168,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         rec_blocked = np.zeros((g, max_steps, N_ROBOTS), dtype=bool)
         if record_inputs:
             rec_inputs = np.ones((g, max_steps, N_ROBOTS, n_in))
+    elif record_commands:
+        rec_cmd = np.zeros((g, max_steps, N_ROBOTS, 2))
 
     steps_left = range(max_steps)
     if fused is not False:
@@ -175,8 +182,14 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                              "noise, user controllers, activity records or the reference "
                              "backend)")
         if can:
-            run_fused(stepper, thinkers, record=(rec_poses, rec_cmd, rec_blocked, rec_inputs)
-                      if record else None)
+            if record:
+                fused_rec = (rec_poses, rec_cmd, rec_blocked, rec_inputs)
+            elif record_commands:  # commands alone: no rows of poses and blocked
+                fused_rec = (np.zeros((0, 1, N_ROBOTS, 3)), rec_cmd,
+                             np.zeros((0, 1, N_ROBOTS), dtype=bool), None)
+            else:
+                fused_rec = None
+            run_fused(stepper, thinkers, record=fused_rec)
             steps_left = range(0)
     for t in steps_left:
         running = stepper.active.copy()
@@ -191,9 +204,10 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             rec_inputs[running, t] = inputs[running]
         commands = thinkers.act(inputs, running, t)
         inputs, _ = stepper.step(commands, outcome=False, allow_nonfinite=True)
+        if rec_cmd is not None:
+            rec_cmd[running, t] = commands[running]
         if record:
             rec_poses[:, t + 1] = stepper.poses
-            rec_cmd[running, t] = commands[running]
             rec_blocked[running, t] = stepper.blocked[running]
 
     results = stepper.results()
@@ -204,18 +218,28 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     if record:
         rec = GameRecord(poses=rec_poses, goals=stepper.goals.copy(), inputs=rec_inputs,
                          commands=rec_cmd, blocked=rec_blocked)
-    return Outcome(results=results, record=rec)
+    return Outcome(results=results, record=rec, commands=rec_cmd)
 
 
 def play_games(networks: Sequence[Any], world: World, placement: Placement,
                red_net: np.ndarray, green_net: np.ndarray, max_steps: int,
                seeds: np.ndarray, *, options: GameOptions | None = None,
-               blind: np.ndarray | None = None, activity: bool = False) -> GameResults:
+               blind: np.ndarray | None = None, activity: bool = False,
+               commands: bool = False) -> GameResults:
     """The evolution engine's :class:`~evbots.game.types.PlayFn`: G games from one shared
     placement (one tournament, dissertation 5.3.2), each team a network of the population
-    (``blind``, ``activity``: see :func:`play_matches`)."""
+    (``blind``, ``activity``: see :func:`play_matches`; ``commands``: the results carry
+    every robot-step's raw commands, from the record)."""
     g = len(red_net)
     robots = np.broadcast_to(placement.robots, (g, N_ROBOTS, 3))
     goals = np.broadcast_to(placement.goals, (g, 2, 2))
-    return play_matches(world, robots, goals, networks, red_net, green_net, max_steps,
-                        seeds, options=options, blind=blind, activity=activity).results
+    out = play_matches(world, robots, goals, networks, red_net, green_net, max_steps,
+                       seeds, options=options, blind=blind, activity=activity,
+                       record_commands=commands)
+    if commands:
+        return dataclasses.replace(out.results, commands=out.commands)
+    return out.results
+
+
+#: The engine can return every robot-step's commands (``GameBatch.record_commands``).
+play_games.records_commands = True  # type: ignore[attr-defined]

@@ -186,7 +186,8 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
     """Every remaining step of work item ``it`` (module docstring); ``timing`` (items, 5)
     int64 cycle counts (sense, network, controllers, motion, all), or (0, 5): none."""
     prof = timing.shape[0] > 0
-    rec = rec_poses.shape[0] > 0
+    rec = rec_poses.shape[0] > 0  # poses and blocked
+    rec_c = rec_cmd.shape[0] > 0  # commands (alone: GameBatch.record_commands)
     rec_in = rec_inputs.shape[0] > 0
     c_all = _cycles() if prof else 0
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
@@ -263,8 +264,9 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                                    max_range, inputs[g, k], scratch, kind, obj, obj_kind)
             if prof:
                 c_sense += _cycles() - c4
-            if rec:
+            if rec_c:
                 rec_cmd[g, t] = commands[g]
+            if rec:
                 rec_blocked[g, t] = blocked[g]
         if rec:
             for g in range(g0, g1):

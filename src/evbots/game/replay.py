@@ -29,10 +29,11 @@ from typing import Any
 import numpy as np
 
 from evbots.game.engine import N_ROBOTS, TEAM_OF_ROBOT, play_matches
-from evbots.game.types import GameBatch, GameOptions
+from evbots.game.types import GameBatch, GameOptions, GameResults
 from evbots.simulation.params import SimParams
 
-__all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts", "probe_batch"]
+__all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts", "blind_changes",
+           "probe_batch"]
 
 
 def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
@@ -111,20 +112,38 @@ def sensor_dependence_counts(world: Any, robots: np.ndarray, goals: np.ndarray,
     """
     out = play_matches(world, robots, goals, controllers, red, green, max_steps, seeds,
                        options=options, record=True, params=params, backend=backend)
-    steps = out.results.steps
+    assert out.record is not None
+    return blind_changes(out.record.commands, out.results.steps, controllers, red, green,
+                         seeds, max_steps, focal_team, params, backend)
+
+
+def blind_changes(sighted: np.ndarray, steps: np.ndarray, controllers: Sequence[Any],
+                  red: np.ndarray, green: np.ndarray, seeds: np.ndarray, max_steps: int,
+                  focal_team: np.ndarray, params: SimParams | None = None,
+                  backend: str = "fast") -> tuple[int, int]:
+    """:func:`sensor_dependence_counts` of games already played: ``sighted`` ``(G, T, 4,
+    2)`` their raw commands as played, ``steps`` their lengths; the blind replay and the
+    count."""
     blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
                             backend)
     focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
-    assert out.record is not None
-    return changed_robot_steps(out.record.commands, blind, steps, focal)
+    return changed_robot_steps(sighted, blind, steps, focal)
 
 
 def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
-                focal_team: np.ndarray) -> tuple[int, int]:
+                focal_team: np.ndarray, results: GameResults | None = None
+                ) -> tuple[int, int]:
     """The engine's sensor probe for evolution (:class:`evbots.evolution.diagnostics.
     SensorProbe`): :func:`sensor_dependence_counts` of games ``games`` of a tournament
-    batch (one shared placement), the focal team of each given by ``focal_team``."""
+    batch (one shared placement), the focal team of each given by ``focal_team``. With the
+    batch's ``results`` carrying the commands (``GameBatch.record_commands``), the games
+    are not played again: their commands as played are the same numbers (the games are
+    pure functions of their inputs), and only the blind stream is replayed."""
     games = np.asarray(games, dtype=np.int64)
+    if results is not None and results.commands is not None:
+        return blind_changes(results.commands[games], results.steps[games], networks,
+                             batch.red_net[games], batch.green_net[games], batch.seeds[games],
+                             batch.max_steps, focal_team)
     n = games.size
     robots = np.broadcast_to(batch.placement.robots, (n, N_ROBOTS, 3))
     goals = np.broadcast_to(batch.placement.goals, (n, 2, 2))
@@ -132,3 +151,7 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
                                     batch.red_net[games], batch.green_net[games],
                                     batch.max_steps, batch.seeds[games], focal_team,
                                     options=batch.options)
+
+
+#: The probe reads the fittest network's commands from the tournament's results.
+probe_batch.reads_commands = True  # type: ignore[attr-defined]

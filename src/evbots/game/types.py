@@ -109,6 +109,10 @@ class GameBatch:
     options: GameOptions = field(default_factory=GameOptions)
     record_activity: bool = False
     """Ask the engine for neuron activity records (``mutation.protect_inactive``, 7.3.4)."""
+    record_commands: bool = False
+    """Ask the engine for every robot-step's raw wheel commands (``GameResults.commands``):
+    the sensor probe reads the fittest network's from them instead of playing its games
+    again (:mod:`evbots.evolution.diagnostics`)."""
 
     def __post_init__(self) -> None:
         for name, dtype in (("red_net", np.int64), ("green_net", np.int64),
@@ -146,6 +150,9 @@ class GameResults:
     max_abs_command: np.ndarray | None = None
     activity_min: np.ndarray | None = None
     activity_max: np.ndarray | None = None
+    commands: np.ndarray | None = None
+    """``(G, T, 4, 2)`` raw wheel commands of every robot-step (rows past a game's end
+    zeros) when the batch asked for them (``GameBatch.record_commands``), else None."""
 
     def __post_init__(self) -> None:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
@@ -178,6 +185,12 @@ class GameResults:
         if np.any(~(self.max_abs_command >= 0)):
             raise GameResultsError("max_abs_command must be >= 0 (not NaN)")
         self._check_activity(g)
+        if self.commands is not None:
+            c = np.ascontiguousarray(self.commands, dtype=np.float64)
+            if c.ndim != 4 or c.shape[0] != g or c.shape[2:] != (4, 2):
+                raise GameResultsError(f"commands must be ({g}, T, 4, 2), got {c.shape}")
+            c.flags.writeable = False
+            object.__setattr__(self, "commands", c)
 
     def _check_activity(self, g: int) -> None:
         lo, hi = self.activity_min, self.activity_max
@@ -216,7 +229,9 @@ class PlayFn(Protocol):
 
 def play_batch(play_fn: PlayFn, networks: Sequence[Any], batch: GameBatch) -> GameResults:
     """Play ``batch`` with ``play_fn`` and check the answer's shape against the batch."""
-    extra = {"activity": True} if batch.record_activity else {}
+    extra: dict[str, bool] = {"activity": True} if batch.record_activity else {}
+    if batch.record_commands:
+        extra["commands"] = True
     res = play_fn(networks, batch.world, batch.placement, batch.red_net, batch.green_net,
                   batch.max_steps, batch.seeds, options=batch.options, **extra)
     if not isinstance(res, GameResults):
@@ -229,4 +244,7 @@ def play_batch(play_fn: PlayFn, networks: Sequence[Any], batch: GameBatch) -> Ga
         raise GameResultsError("the game engine returned no neuron activity records "
                                "(activity-based protection needs an engine that records "
                                "them, such as evbots.game.engine.play_games)")
+    if batch.record_commands and res.commands is None:
+        raise GameResultsError("the game engine returned no commands (the batch asked "
+                               "for them: record_commands)")
     return res
