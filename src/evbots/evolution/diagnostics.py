@@ -25,21 +25,12 @@ a *sensor probe* (:class:`SensorProbe`); the run finds the engine's own when it 
 :func:`evbots.game.engine.play_games`, or an engine may offer one as its ``sensor_probe``
 attribute; without one the value is None. The probe is a pure function of the games, so
 runs stay deterministic and resume exact.
-
-The probe runs **beside the breeding** (:func:`sensor_dependence_beside`): ``tell`` hands
-over the fittest index as soon as the ranking is known, the probe plays on a worker
-thread (its compiled kernels release the GIL; one Numba thread, so that no idle partner
-thread spins) while the run's thread makes the next generation's 20 mutants, and
-``step`` waits for the value before it returns the record. On one core nothing changes;
-on two it takes the probe off the generation's serial part (docs/speed.md).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import os
 from collections.abc import Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any, Protocol
 
 import numpy as np
@@ -49,7 +40,7 @@ from evbots.evolution.tournament import Tournament
 from evbots.game.types import GameBatch, GameResults
 
 __all__ = ["SensorProbe", "population_measures", "sensor_probe_for",
-           "fittest_sensor_dependence", "sensor_dependence_beside", "with_commands"]
+           "fittest_sensor_dependence", "with_commands"]
 
 
 class SensorProbe(Protocol):
@@ -133,33 +124,3 @@ def fittest_sensor_dependence(probe: SensorProbe, networks: Sequence[Any],
         changed, total = changed + c, total + n
     return changed / total if total else None
 
-
-#: The probe's worker thread (made on first use; a forked child makes its own).
-_WORKER: ThreadPoolExecutor | None = None
-
-
-def _forget_worker() -> None:
-    global _WORKER
-    _WORKER = None
-
-
-os.register_at_fork(after_in_child=_forget_worker)
-
-
-def _on_one_thread(probe: SensorProbe, networks: Sequence[Any], batches: Sequence[GameBatch],
-                   best: int, results: Sequence[GameResults] | None) -> float | None:
-    import numba
-
-    numba.set_num_threads(1)  # this thread's kernels only (Numba's count is per thread)
-    return fittest_sensor_dependence(probe, networks, batches, best, results)
-
-
-def sensor_dependence_beside(probe: SensorProbe, networks: Sequence[Any],
-                             batches: Sequence[GameBatch], best: int,
-                             results: Sequence[GameResults] | None = None) -> Future:
-    """:func:`fittest_sensor_dependence` on the probe's worker thread, with one Numba
-    thread (module docstring); the future's result is the value."""
-    global _WORKER
-    if _WORKER is None:
-        _WORKER = ThreadPoolExecutor(max_workers=1, thread_name_prefix="evbots-probe")
-    return _WORKER.submit(_on_one_thread, probe, networks, batches, best, results)

@@ -52,8 +52,8 @@ from evbots.evolution.config import (
     load_config,
 )
 from evbots.evolution.diagnostics import (
+    fittest_sensor_dependence,
     population_measures,
-    sensor_dependence_beside,
     sensor_probe_for,
     with_commands,
 )
@@ -256,11 +256,8 @@ class Evolution:
         self._pending = (g, tours, batches)
         return batches
 
-    def tell(self, results: Sequence[GameResults],
-             ranked: Callable[[int], None] | None = None) -> GenerationRecord:
-        """Score the generation asked for, move the world schedule, breed the next one;
-        ``ranked``, if given, is called with the fittest index once the ranking is known
-        (before the breeding: :meth:`step` starts the sensor probe there)."""
+    def tell(self, results: Sequence[GameResults]) -> GenerationRecord:
+        """Score the generation asked for, move the world schedule, breed the next one."""
         if self._pending is None or self._pending[0] != self.state.generation:
             raise RuntimeError("tell() without a matching ask()")
         g, tours, _ = self._pending
@@ -281,8 +278,6 @@ class Evolution:
         pop = state.population
         tie_key = mean_mode1(parts) if self.constants.ties == "mode1" else None
         order = rank(fitness, generator(cfg.seed, Purpose.RANKING, g), tie_key)
-        if ranked is not None:
-            ranked(int(order[0]))
         inactive = self._inactive(tours, results)
         protected: list[np.ndarray] = []
         # every offspring's generator, made before any mutation: each is its own
@@ -341,14 +336,10 @@ class Evolution:
         probe = sensor_probe_for(play_fn)
         batches = with_commands(play_fn, probe, self.ask())
         results = [play_batch(play_fn, genomes, b) for b in batches]
-        beside: list[Any] = []
-
-        def ranked(best: int) -> None:  # the probe plays while the next generation is bred
-            beside.append(sensor_dependence_beside(probe, genomes, batches, best, results))
-
-        record = self.tell(results, ranked if probe is not None else None)
-        if beside:
-            record = dataclasses.replace(record, sensor_dependence=beside[0].result())
+        record = self.tell(results)
+        if probe is not None:
+            record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(
+                probe, genomes, batches, record.best_index, results))
         return dataclasses.replace(record, seconds=time.perf_counter() - t0)
 
 
