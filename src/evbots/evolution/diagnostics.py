@@ -123,4 +123,3 @@ def fittest_sensor_dependence(probe: SensorProbe, networks: Sequence[Any],
             c, n = probe(networks, batch, games, focal_team)
         changed, total = changed + c, total + n
     return changed / total if total else None
-
