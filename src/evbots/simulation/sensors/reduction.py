@@ -96,7 +96,8 @@ def reduce_inputs_reference(dist: np.ndarray, kind: np.ndarray, team: int, n_gro
 @kernel
 def reduce_inputs(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray,
                   max_range: float, out: np.ndarray) -> None:
-    """Compiled fused reduction of one observer's readings to inputs (no 5×n intermediate).
+    """Compiled fused reduction of one observer's readings to inputs (no 5×n intermediate):
+    :func:`reduce_fan` with a work row of its own.
 
     Args:
         dist: float64 ``(n_rays,)``; kind: int8 ``(n_rays,)`` (world colours, -1 none).
@@ -105,28 +106,15 @@ def reduce_inputs(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndar
         max_range: sensor range.
         out: float64 ``(5·n_groups,)`` output inputs in team view.
     """
-    n_groups = bounds.shape[0] - 1
-    for i in range(5 * n_groups):
-        out[i] = max_range
-    for g in range(n_groups):
-        for k in range(bounds[g], bounds[g + 1]):
-            kd = kind[k]
-            if kd >= 0:
-                blk = kd
-                if team == 1 and kd > 0:
-                    blk = kd + 1 if kd % 2 == 1 else kd - 1
-                i = blk * n_groups + g
-                if dist[k] < out[i]:
-                    out[i] = dist[k]
-    for i in range(5 * n_groups):
-        out[i] = max(out[i] / max_range, 2.0 ** -20)
+    reduce_fan(dist, kind, team, bounds, max_range, out, np.empty(dist.shape[0]))
 
 
 @inline_kernel
 def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray,
                max_range: float, out: np.ndarray, work: np.ndarray) -> None:
-    """:func:`reduce_inputs` for the engine's hot loop (the same results); ``work`` float64
-    ``(n_rays,)`` scratch. Most rays see a wall or nothing, a few a robot or a goal:
+    """The compiled reduction (the reference's numbers: :func:`reduce_inputs_reference`),
+    inlined into the engine's hot loop; ``work`` float64 ``(n_rays,)`` scratch. Most rays
+    see a wall or nothing, a few a robot or a goal:
 
     * walls: each ray's wall reading (``max_range`` for another kind) into ``work``, a
       branch-free vector loop; each group's minimum in a register; one division per group;
