@@ -14,6 +14,7 @@ from evbots.evaluation.diagnose import diagnose
 from evbots.evaluation.tournament import evaluate
 
 KEYS = {"out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
+        "homing_steps", "homing_games", "wins_unseen", "coverage_100", "opponent",
         "sighted", "blind"}
 
 
@@ -57,14 +58,24 @@ def test_command_prints_json_with_the_issue_keys() -> None:
     d = json.loads(r.output)
     assert KEYS <= set(d) and set(d["blind"]) >= {"wins", "losses", "draws"}
     assert d["against"] == "kb-table" and d["world"] == "test1"
+    assert set(d["opponent"]) == {"blocked_share", "homing_steps", "homing_games",
+                                  "wins_unseen", "coverage_100"}
+
+
+def test_pairs_stands_for_twice_as_many_games() -> None:
+    r = CliRunner().invoke(app, ["diagnose", "kb", "--world", "test1", "--pairs", "1",
+                                 "--max-steps", "50", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output)["games"] == 2
 
 
 @pytest.mark.parametrize("args, word", [(["nope"], "unknown controller"),
                                         (["kb", "--world", "nowhere"], "nowhere"),
                                         (["kb", "--games", "-1"], "--games"),
+                                        (["kb", "--pairs", "-3"], "--pairs"),
                                         (["kb", "--against", "nope"], "unknown controller")])
 def test_command_bad_input_is_one_line_and_exit_2(args: list[str], word: str) -> None:
-    small = [] if "--games" in args else ["--games", "2"]
+    small = [] if "--games" in args or "--pairs" in args else ["--games", "2"]
     r = CliRunner().invoke(app, ["diagnose", *args, *small])
     assert r.exit_code == 2
     lines = r.output.strip().splitlines()

@@ -1,8 +1,8 @@
 """``evbots diagnose``: does a controller see, stay in range, avoid walls? (docs/diagnostics.md;
 dissertation 7.3.1).
 
-``evbots diagnose CTRL [--world test3] [--games 240] [--seed 1] [--against kb-table]
-[--blind-from 0] [--max-steps 400] [--json]`` plays CTRL's games sighted and blind (the
+``evbots diagnose CTRL [--world test3] [--games 240 | --pairs 120] [--seed 1]
+[--against kb-table] [--blind-from 0] [--max-steps 400] [--json]`` plays CTRL's games sighted and blind (the
 same positions and seeds) and prints the record of
 :func:`evbots.evaluation.diagnose.diagnose`. User errors (unknown controller or world, a
 value out of range) print one line on stderr and exit with 2.
@@ -25,6 +25,8 @@ def diagnose(
     world: str = typer.Option("test3", "--world", help="World name or file."),
     games: int = typer.Option(240, "--games", help="Games per condition (sighted, blind); "
                               "positions shared by colour-swapped pairs."),
+    pairs: int = typer.Option(0, "--pairs", help="Positions, each played twice with the "
+                              "colours swapped (games = 2 x pairs; instead of --games)."),
     seed: int = typer.Option(1, "--seed", help="Seed of the positions and game seeds."),
     against: str = typer.Option("kb-table", "--against", help="The opponent (same forms)."),
     blind_from: int = typer.Option(0, "--blind-from", help="First step at which the blind "
@@ -35,14 +37,20 @@ def diagnose(
                                  "controller stands for its training-fittest network (as "
                                  "RUN:fittest), not its chapter-6 best."),
 ) -> None:
-    """Out-of-range and blocked shares, sensor dependence, and sighted against blind games."""
+    """Out-of-range and blocked shares, sensor dependence, homing and coverage of both teams,
+    and sighted against blind games."""
     from evbots.controllers.errors import ControllerError
     from evbots.evaluation.diagnose import MAX_GAMES
     from evbots.evaluation.diagnose import diagnose as run_diagnose
     from evbots.worlds import PlacementError, WorldError
 
+    if pairs < 0:
+        raise fail(f"--pairs must be >= 1, got {pairs}")
+    if pairs:
+        games = 2 * pairs
     if not 1 <= games <= MAX_GAMES:
-        raise fail(f"--games must be between 1 and {MAX_GAMES}, got {games}")
+        raise fail(f"--games must be between 1 and {MAX_GAMES} (--pairs half that), got "
+                   f"{games}")
     if seed < 0:
         raise fail(f"--seed must be >= 0, got {seed}")
     if max_steps < 1:
@@ -72,8 +80,16 @@ def diagnose(
     for key in ("out_of_range_share", "max_abs_command", "blocked_share",
                 "sensor_dependence"):
         table.add_row(key, f"{report[key]:.4g}")
+    opp = report["opponent"]
+    for key in ("blocked_share", "homing_steps", "coverage_100"):
+        table.add_row(f"{key} (CTRL / opponent)",
+                      f"{_fmt(report[key])} / {_fmt(opp[key])}")
     for cond in ("sighted", "blind"):
         r = report[cond]
         table.add_row(f"{cond} wins / losses / draws", f"{r['wins']} / {r['losses']} / "
                       f"{r['draws']}")
     Console(width=120).print(table)
+
+
+def _fmt(v: float | None) -> str:
+    return "-" if v is None else f"{v:.4g}"

@@ -13,6 +13,13 @@ games it measures, over CTRL's robot-steps:
 ``blocked_share``       share in which the robot's move was blocked (collisions, 4.3)
 ``sensor_dependence``   share whose clipped commands change when the inputs are replaced
                         by the blind stream from step 0 (:mod:`evbots.game.replay`)
+``homing_steps``        median steps from first sight of the opponent goal to its
+                        capture, over CTRL's won games (:mod:`evbots.evaluation.search`)
+``coverage_100``        median distinct 6-inch cells CTRL's two robots visit in the first
+                        100 steps (:mod:`evbots.evaluation.search`)
+
+and the same search measures of the opponent in the same games (``"opponent"``:
+``blocked_share``, ``homing_steps``, ``coverage_100``, ``homing_games``, ``wins_unseen``),
 
 and reports both sets of outcomes (``wins, losses, draws`` with Wilson 95 % intervals,
 from CTRL's side). With ``games = 240`` and the default seed the sighted outcomes are
@@ -26,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.evaluation.search import RECORD_CHUNK, SearchAccumulator
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import GameOptions
@@ -34,8 +42,8 @@ __all__ = ["diagnose", "MAX_GAMES", "CHUNK_GAMES"]
 
 #: Largest number of games one call accepts (bounds memory and time).
 MAX_GAMES = 100_000
-#: Sighted games are played (and recorded) this many at a time.
-CHUNK_GAMES = 240
+#: Sighted games are played (and recorded, inputs too) this many at a time.
+CHUNK_GAMES = RECORD_CHUNK
 
 
 def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: int = 240,
@@ -56,8 +64,11 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     Returns:
         ``{"controller", "against", "world", "games", "seed", "max_steps", "blind_from",
         "out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
-        "sighted": record, "blind": record}`` (records of
-        :func:`~evbots.evaluation.stats.outcome_record`).
+        "homing_steps", "homing_games", "wins_unseen", "coverage_100",
+        "opponent": {"blocked_share", "homing_steps", "homing_games", "wins_unseen",
+        "coverage_100"}, "sighted": record, "blind": record}`` (records of
+        :func:`~evbots.evaluation.stats.outcome_record`; search measures as
+        :func:`evbots.evaluation.search.summarise`).
 
     Raises:
         ValueError: a value out of range; ControllerError / WorldError from the specs.
@@ -91,14 +102,16 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     sighted = np.empty(games, dtype=np.int64)
     oor = blocked = robot_steps = changed = 0
     max_abs = 0.0
+    search = SearchAccumulator(games)
     for a in range(0, games, CHUNK_GAMES):
         b = min(games, a + CHUNK_GAMES)
         out = play_matches(w, robots[a:b], goals[a:b], controllers, red[a:b], green[a:b],
                            max_steps, seeds[a:b], options=options, record=True,
-                           backend=backend)
+                           record_inputs=True, backend=backend)
         rec, res = out.record, out.results
         assert rec is not None
         sighted[a:b] = _outcomes(res.winner, focal_team[a:b])
+        search.add(a, rec, res, focal_team[a:b])
         alive = np.arange(max_steps)[None, :] < res.steps[:, None]
         mask = alive[:, :, None] & focal_robots[a:b, None, :]  # (g, T, 4)
         robot_steps += int(mask.sum())
@@ -117,11 +130,15 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
                              options=options, blind=blind_mask, blind_from=blind_from,
                              backend=backend).results
     rs = max(robot_steps, 1)
+    mine, theirs = search.summary()
     return {
         "controller": label, "against": opp_label, "world": world, "games": games,
         "seed": seed, "max_steps": max_steps, "blind_from": blind_from,
         "out_of_range_share": oor / rs, "max_abs_command": max_abs,
         "blocked_share": blocked / rs, "sensor_dependence": changed / rs,
+        **{k: mine[k] for k in ("homing_steps", "homing_games", "wins_unseen",
+                                "coverage_100")},
+        "opponent": theirs,
         "sighted": outcome_record(sighted),
         "blind": outcome_record(_outcomes(blind_res.winner, focal_team)),
     }

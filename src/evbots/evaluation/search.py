@@ -1,0 +1,217 @@
+"""Does a team search? Homing and coverage, for both teams of recorded games
+(docs/diagnostics.md#search; dissertation 6.1, 5.6).
+
+Two measures of how a team goes and finds the opponent's goal, computed from the engine's
+record of real games (:class:`~evbots.game.engine.GameRecord`: poses, and the inputs its
+controllers received), all games at once with NumPy, no loop over steps:
+
+``homing_steps``   per won game: the steps from the team's **first sight** of the
+                   opponent goal to its capture, both counted. First sight is the first
+                   step whose inputs show the opponent goal to either of the team's robots
+                   (any of its 30 opponent-goal inputs, 120-149 of the team view, below
+                   1.0); the capture is the game's last step. With steps numbered from 1,
+                   a team that first sees the goal at step k and captures it at step m
+                   homes for ``m - k + 1`` steps. A won game in which the team never saw
+                   the goal has none (it is left out of the median and counted apart).
+``coverage_100``   per game: the distinct 6-inch cells the team's robots occupy in the
+                   first 100 steps, the **union of both robots** (a cell two robots cross
+                   counts once): the cells of their centres at the start and after each
+                   of steps 1-100 (a game that ends earlier contributes its final cells).
+                   The grid is anchored at the world's origin, the corner ``(0, 0)`` of
+                   cell (0, 0): cell ``(floor(x / 6), floor(y / 6))`` with x, y in inches.
+
+:func:`summarise` takes the medians (homing over the team's won games with a sight;
+coverage over all games) beside the team's ``blocked_share``. :func:`search_diagnostics`
+plays the chapter-6 evaluation games of a controller against an opponent and returns them
+for both teams (``evbots diagnose`` reports the same, from the same games).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+__all__ = ["COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "RECORD_CHUNK",
+           "SearchAccumulator", "first_sight", "homing_steps", "coverage", "summarise",
+           "search_diagnostics"]
+
+#: Steps of the coverage window.
+COVERAGE_STEPS = 100
+#: Edge of a coverage cell, inches.
+COVERAGE_CELL = 6.0
+#: The opponent-goal block of a robot's 150 team-view inputs.
+OPPONENT_GOAL = slice(120, 150)
+#: Games recorded at a time with their inputs (about 77 MB of inputs at 400 steps).
+RECORD_CHUNK = 40
+
+_TEAM_OF_ROBOT = np.array([0, 1, 0, 1])
+
+
+def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """int64 ``(G, 2)``: per game and team, the first step index (0-based) whose inputs
+    show the opponent goal to either of the team's robots, or -1 (never, within the
+    game's ``steps``).
+
+    Args:
+        inputs: ``(G, T, 4, n)`` recorded team-view inputs (n = 150), or ``(G, T, 4)`` bool
+            "opponent goal seen" flags already reduced.
+        steps: ``(G,)`` steps played.
+    """
+    seen = inputs if inputs.ndim == 3 else (inputs[..., OPPONENT_GOAL] < 1.0).any(axis=3)
+    g, t = seen.shape[:2]
+    alive = np.arange(t)[None, :] < np.asarray(steps)[:, None]
+    out = np.full((g, 2), -1, dtype=np.int64)
+    for k in (0, 1):
+        team = seen[:, :, _TEAM_OF_ROBOT == k].any(axis=2) & alive
+        hit = team.any(axis=1)
+        out[hit, k] = team[hit].argmax(axis=1)
+    return out
+
+
+def homing_steps(sight: np.ndarray, steps: np.ndarray, winner: np.ndarray) -> np.ndarray:
+    """float64 ``(G, 2)``: per game and team, ``steps - first sight`` (the steps from first
+    sight to capture, both counted) for the winning team when it saw the goal, NaN for the
+    others (a loser, a draw, a win without a sight)."""
+    steps = np.asarray(steps, dtype=np.int64)
+    winner = np.asarray(winner, dtype=np.int64)
+    won = winner[:, None] == np.arange(2)[None, :]
+    ok = won & (sight >= 0)
+    return np.where(ok, steps[:, None] - sight, np.nan).astype(np.float64)
+
+
+def coverage(poses: np.ndarray, n_steps: int = COVERAGE_STEPS,
+             cell: float = COVERAGE_CELL) -> np.ndarray:
+    """int64 ``(G, 2)``: per game and team, the distinct ``cell``-inch cells (grid anchored
+    at the world origin) of the team's two robot centres over pose rows ``0 .. n_steps``
+    (the start and after each of the first ``n_steps`` steps; a record's rows past a
+    game's end repeat its final poses)."""
+    rows = poses[:, :n_steps + 1, :, :2]
+    ij = np.floor(rows / cell).astype(np.int64)
+    # one integer per cell (worlds are far smaller than 2**20 cells on a side)
+    code = (ij[..., 0] << 20) + ij[..., 1]  # (G, R, 4)
+    out = np.empty((poses.shape[0], 2), dtype=np.int64)
+    for k in (0, 1):
+        c = np.sort(code[:, :, _TEAM_OF_ROBOT == k].reshape(poses.shape[0], -1), axis=1)
+        out[:, k] = 1 + (np.diff(c, axis=1) != 0).sum(axis=1)
+    return out
+
+
+def summarise(homing: np.ndarray, cover: np.ndarray, blocked: np.ndarray,
+              robot_steps: np.ndarray, winner: np.ndarray) -> list[dict[str, Any]]:
+    """Per team (0, 1 of the columns), ``{"homing_steps", "homing_games", "wins_unseen",
+    "coverage_100", "blocked_share"}``: the median homing over won games with a sight
+    (None without one), their number, the won games without a sight, the median coverage
+    over all games, and blocked robot-steps / robot-steps.
+
+    Args:
+        homing, cover: ``(G, 2)`` of :func:`homing_steps`, :func:`coverage`.
+        blocked, robot_steps: ``(2,)`` totals per team.
+        winner: ``(G,)``: 0, 1 or -1 (draw).
+    """
+    out = []
+    for k in (0, 1):
+        h = homing[:, k][~np.isnan(homing[:, k])]
+        won = int((np.asarray(winner) == k).sum())
+        out.append({"homing_steps": float(np.median(h)) if h.size else None,
+                    "homing_games": int(h.size), "wins_unseen": won - int(h.size),
+                    "coverage_100": float(np.median(cover[:, k])) if cover.size else None,
+                    "blocked_share": float(blocked[k]) / max(int(robot_steps[k]), 1)})
+    return out
+
+
+def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
+                       pairs: int = 120, seed: int = 1, max_steps: int = 400,
+                       options: Any = None) -> dict[str, Any]:
+    """Homing, coverage and blocked share of CTRL and its opponent in the evaluation games
+    (:mod:`evbots.evaluation.tournament`: position ``i`` of ``seed`` played twice, CTRL red
+    in game ``2i`` and green in ``2i + 1``; with seed 1 the chapter-6 games).
+
+    Args:
+        ctrl, against: controller specs (``kb``, ``kb-table``, a network file, a run
+            directory, ``python:...``) or controller objects.
+        world: a world name or file; pairs: positions (games = 2 x pairs).
+        seed: positions and game seeds; max_steps: the time limit.
+
+    Returns:
+        ``{"controller", "against", "world", "pairs", "games", "seed", "max_steps",
+        "wins", "losses", "draws"`` (CTRL's), ``"controller_search": {...}, "against_search":
+        {...}}`` (each as :func:`summarise`).
+
+    Raises:
+        ValueError: pairs or max_steps below 1, a negative seed; ControllerError /
+            WorldError from the specs.
+    """
+    from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
+    from evbots.game.engine import play_matches
+    from evbots.worlds import load_world
+
+    if pairs < 1 or max_steps < 1 or seed < 0:
+        raise ValueError(f"need pairs >= 1, max_steps >= 1 and seed >= 0, got {pairs}, "
+                         f"{max_steps}, {seed}")
+    focal, label = resolve(ctrl)
+    opponent, opp_label = resolve(against)
+    w = load_world(world)
+    games = 2 * pairs
+    robots, goals = evaluation_placements(w, pairs, seed)
+    idx = np.repeat(np.arange(pairs), 2)
+    robots, goals = robots[idx], goals[idx]
+    seeds = evaluation_seeds(world, games, seed)
+    focal_team = np.arange(games) % 2
+    red = focal_team.copy()
+    green = 1 - red
+    acc = SearchAccumulator(games)
+    for a in range(0, games, RECORD_CHUNK):
+        b = min(games, a + RECORD_CHUNK)
+        out = play_matches(w, robots[a:b], goals[a:b], [focal, opponent], red[a:b],
+                           green[a:b], max_steps, seeds[a:b], options=options, record=True,
+                           record_inputs=True)
+        acc.add(a, out.record, out.results, focal_team[a:b])
+    ctrl_s, opp_s = acc.summary()
+    wl = acc.winner_focal
+    return {"controller": label, "against": opp_label, "world": world, "pairs": pairs,
+            "games": games, "seed": seed, "max_steps": max_steps,
+            "wins": int((wl == 1).sum()), "losses": int((wl == 0).sum()),
+            "draws": int((wl < 0).sum()), "controller_search": ctrl_s,
+            "against_search": opp_s}
+
+
+class SearchAccumulator:
+    """Homing, coverage and blocked counts of CTRL (the *focal* side) and its opponent,
+    gathered chunk by chunk from recorded games in which CTRL plays team ``focal_team[g]``
+    (so the per-team columns are turned into CTRL / opponent columns)."""
+
+    def __init__(self, games: int) -> None:
+        self.homing = np.full((games, 2), np.nan)
+        self.cover = np.zeros((games, 2), dtype=np.int64)
+        self.blocked = np.zeros(2, dtype=np.int64)
+        self.robot_steps = np.zeros(2, dtype=np.int64)
+        # 1: CTRL won, 0: the opponent won, -1: draw
+        self.winner_focal = np.full(games, -1, dtype=np.int64)
+
+    def add(self, a: int, record: Any, results: Any, focal_team: np.ndarray) -> None:
+        """Chunk of games ``a, a + 1, ...``: its record (with inputs) and results."""
+        steps = np.asarray(results.steps, dtype=np.int64)
+        winner = np.asarray(results.winner, dtype=np.int64)
+        g, t = record.blocked.shape[:2]
+        b = a + g
+        sight = first_sight(record.inputs, steps)
+        h = homing_steps(sight, steps, winner)
+        c = coverage(record.poses, min(COVERAGE_STEPS, t))
+        # column 0: CTRL's team, column 1: the opponent's
+        rows = np.arange(g)
+        ft = np.asarray(focal_team, dtype=np.int64)
+        self.homing[a:b, 0], self.homing[a:b, 1] = h[rows, ft], h[rows, 1 - ft]
+        self.cover[a:b, 0], self.cover[a:b, 1] = c[rows, ft], c[rows, 1 - ft]
+        self.winner_focal[a:b] = np.where(winner < 0, -1, (winner == ft).astype(np.int64))
+        alive = np.arange(t)[None, :] < steps[:, None]
+        focal_robot = _TEAM_OF_ROBOT[None, :] == ft[:, None]  # (g, 4)
+        for col, mine in ((0, focal_robot), (1, ~focal_robot)):
+            mask = alive[:, :, None] & mine[:, None, :]
+            self.blocked[col] += int((record.blocked & mask).sum())
+            self.robot_steps[col] += int(mask.sum())
+
+    def summary(self) -> list[dict[str, Any]]:
+        """[CTRL's, the opponent's] :func:`summarise` (CTRL's win is team 0 here)."""
+        winner = np.where(self.winner_focal < 0, -1, 1 - self.winner_focal)
+        return summarise(self.homing, self.cover, self.blocked, self.robot_steps, winner)
