@@ -2,8 +2,8 @@
 dissertation 7.3.1).
 
 ``evbots diagnose CTRL [--world test3] [--games 240 | --pairs 120] [--seed 1]
-[--against kb-table] [--blind-from 0] [--max-steps 400] [--json]`` plays CTRL's games sighted and blind (the
-same positions and seeds) and prints the record of
+[--against kb-table] [--blind-from 0] [--max-steps 400] [--json]`` plays CTRL's games
+sighted and blind (the same positions and seeds) and prints the record of
 :func:`evbots.evaluation.diagnose.diagnose`. User errors (unknown controller or world, a
 value out of range) print one line on stderr and exit with 2.
 """
