@@ -61,7 +61,11 @@ def test_recorded_diagnostics_equal_a_direct_diagnose_call_on_the_evaluated_best
                      **{k: d[k] for k in ("out_of_range_share", "max_abs_command",
                                           "blocked_share", "sensor_dependence")},
                      **{f"{side}_{k}": d[side][k] for side in ("sighted", "blind")
-                        for k in ("wins", "losses", "draws")}}
+                        for k in ("wins", "losses", "draws")},
+                     "homing_steps": d["homing_steps"], "coverage_100": d["coverage_100"],
+                     **{f"opponent_{k}": d["opponent"][k]
+                        for k in ("blocked_share", "homing_steps", "coverage_100")}}
+        assert r["coverage_100"] >= 1 and r["opponent_coverage_100"] >= 1
         # the sighted games are the evaluation's games: the same record
         e = evals[(r["generation"], "test1", "kb-table")]
         assert (e["wins"], e["losses"], e["draws"], e["games"]) == \
@@ -69,6 +73,28 @@ def test_recorded_diagnostics_equal_a_direct_diagnose_call_on_the_evaluated_best
         assert 0.0 < r["sensor_dependence"] <= 1.0 and r["max_abs_command"] <= 1.0
     assert _tables(out) == {"evaluations", "fig64", "diagnostics"}
     assert "diagnostics = true" in (out / "design.toml").read_text()
+
+
+def test_a_diagnostics_table_from_before_the_search_columns_reads_and_reports_them_as_none(
+        tmp_path):
+    out = tmp_path / "s"
+    _run(_diag_design(), out)
+    con = sqlite3.connect(out / "study.sqlite")
+    for c in ("homing_steps", "coverage_100", "opponent_blocked_share",
+              "opponent_homing_steps", "opponent_coverage_100"):
+        con.execute(f"ALTER TABLE diagnostics DROP COLUMN {c}")
+    con.commit()
+    con.close()
+    rows = _diag_rows(out)
+    assert len(rows) == 2 and all(r["homing_steps"] is None and r["coverage_100"] is None
+                                  for r in rows)
+    stats = study_statistics(out)
+    point = stats["diagnostics"]["single"]["test1"]["kb-table"][0]
+    assert point["coverage_100_median"] is None and point["blocked_share_median"] >= 0.0
+    assert "| single | test1 | kb-table | 2 | - | - | - | - |" in study_markdown(stats, [])
+    # opening it to write (a resumed study) adds the columns; the old rows stay NULL
+    StudyDB(out / "study.sqlite", create=True, diagnostics=True).conn.close()
+    assert _diag_rows(out) == rows
 
 
 def test_an_evaluation_whose_diagnostics_rows_are_lost_is_done_again(tmp_path):
@@ -198,8 +224,12 @@ def _synthetic(out):
     (out / "design.toml").write_text(design_toml(design))
     values = {101: (0.6, 0.0, 0.10, 50, 10), 102: (0.2, 0.1, 0.30, 40, 35),
               103: (0.4, 0.05, 0.05, 70, 5)}
+    # homing, coverage; the opponent's blocked share, homing, coverage (None: no won game)
+    search = {101: (12.0, 40.0, 0.03, 11.0, 30.0), 102: (30.0, 28.0, 0.05, None, 32.0),
+              103: (None, 34.0, 0.04, 15.0, 20.0)}
     with StudyDB(out / "study.sqlite", create=True, diagnostics=True) as db:
         for seed, (dep, oor, blk, wins, blind) in values.items():
+            hom, cov, o_blk, o_hom, o_cov = search[seed]
             for g, scale in ((2, 0.5), (4, 1.0)):
                 w = round(wins * scale)
                 rec = {"wins": w, "losses": 100, "draws": 140 - w, "games": 240}
@@ -209,6 +239,9 @@ def _synthetic(out):
                     "diagnostics": {"test3": {"kb-table": {
                         "games": 240, "out_of_range_share": oor, "max_abs_command": 1.0,
                         "blocked_share": blk * scale, "sensor_dependence": dep * scale,
+                        "homing_steps": hom, "coverage_100": cov,
+                        "opponent": {"blocked_share": o_blk, "homing_steps": o_hom,
+                                     "coverage_100": o_cov},
                         "sighted": rec, "blind": {"wins": blind, "losses": 90,
                                                   "draws": 150 - blind, "games": 240}}}}})
     return design
@@ -228,9 +261,17 @@ def test_report_gives_medians_over_seeds_means_of_wins_and_every_seeds_values(tm
     assert final["blind_wins_mean"] == pytest.approx(50 / 3)
     assert pts[0]["sensor_dependence_median"] == pytest.approx(0.2)
     assert [p["seed"] for p in final["per_seed"]] == [101, 102, 103]
+    # search medians over the seeds that have a value
+    assert final["homing_steps_median"] == 21.0 and final["coverage_100_median"] == 34.0
+    assert final["opponent_homing_steps_median"] == 13.0
+    assert final["opponent_blocked_share_median"] == pytest.approx(0.04)
+    assert final["opponent_coverage_100_median"] == 30.0
     assert final["per_seed"][1] == {"seed": 102, "sensor_dependence": 0.2,
                                     "out_of_range_share": 0.1, "blocked_share": 0.3,
-                                    "max_abs_command": 1.0,
+                                    "max_abs_command": 1.0, "homing_steps": 30.0,
+                                    "coverage_100": 28.0, "opponent_blocked_share": 0.05,
+                                    "opponent_homing_steps": None,
+                                    "opponent_coverage_100": 32.0,
                                     "sighted": {"wins": 40, "losses": 100, "draws": 100},
                                     "blind": {"wins": 35, "losses": 90, "draws": 115}}
     assert stats["complete"] is False  # the Fig 6.4 rows are missing
@@ -241,6 +282,7 @@ def test_report_gives_medians_over_seeds_means_of_wins_and_every_seeds_values(tm
         in text
     assert "| a | test3 | kb-table | 4 | 102 | 0.200 | 0.100 | 0.300 | 1 | 40-100-100 | " \
         "35-90-115 |" in text
+    assert "| a | test3 | kb-table | 4 | 21.0 | 13.0 | 34.0 | 30.0 | 0.100 | 0.040 |" in text
 
 
 def test_a_diagnostics_study_is_incomplete_without_its_diagnostics_rows(tmp_path):

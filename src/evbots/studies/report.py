@@ -20,9 +20,13 @@
          "verdict"}],
      "diagnostics": {NAME: {W: {OPP: [{"generation", "n", "games",
          "sensor_dependence_median", "out_of_range_share_median", "blocked_share_median",
+         "homing_steps_median", "coverage_100_median", "opponent_blocked_share_median",
+         "opponent_homing_steps_median", "opponent_coverage_100_median",
          "sighted_wins_mean", "blind_wins_mean", "per_seed": [{"seed",
          "sensor_dependence", "out_of_range_share", "max_abs_command", "blocked_share",
-         "sighted": {"wins", "losses", "draws"}, "blind": {...}}]}]}}},
+         "homing_steps", "coverage_100", "opponent_blocked_share", "opponent_homing_steps",
+         "opponent_coverage_100", "sighted": {"wins", "losses", "draws"},
+         "blind": {...}}]}]}}},
      "dissertation": {...single-seed values}}
 
 Win share is wins / games of the best individual of the final generation (6.1) against
@@ -40,9 +44,13 @@ tournament. Generation keys are strings (as in the JSON).
 
 Diagnostics (7.3.1; only in a study with ``diagnostics = true``, else ``{}``): per
 condition, world, opponent and evaluated generation, the median over seeds of the best's
-sensor dependence, out-of-range share and blocked share, the mean of its sighted and its
-blind copy's wins (the games of ``evbots diagnose``, which are the evaluation's games),
-and every seed's values.
+sensor dependence, out-of-range share and blocked share, of the search measures of both
+teams (the best's and the opponent's homing steps and coverage in the first 100 steps,
+the opponent's blocked share: :mod:`evbots.evaluation.search`; a median over the seeds
+that have one, None where none has: homing needs a won game, and rows written before the
+search measures existed have none), the mean of its sighted and its blind copy's wins
+(the games of ``evbots diagnose``, which are the evaluation's games), and every seed's
+values.
 """
 
 from __future__ import annotations
@@ -186,6 +194,9 @@ def _diagnostics_rows(out: Path) -> list[dict[str, Any]]:
 
 #: The diagnostics summarised by their median over seeds in the report.
 DIAGNOSTIC_MEDIANS = ("sensor_dependence", "out_of_range_share", "blocked_share")
+#: The search measures of both teams (median over the seeds that have one).
+SEARCH_MEDIANS = ("homing_steps", "coverage_100", "opponent_blocked_share",
+                  "opponent_homing_steps", "opponent_coverage_100")
 
 
 def _diagnostics(design: StudyDesign, rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -206,7 +217,8 @@ def _diagnostics(design: StudyDesign, rows: list[dict[str, Any]]) -> dict[str, A
                 for g in design.eval_generations:
                     at = sorted(by.get((name, w, opp, g), []), key=lambda r: r["seed"])
                     per_seed = [{"seed": r["seed"],
-                                 **{k: r[k] for k in (*DIAGNOSTIC_MEDIANS, "max_abs_command")},
+                                 **{k: r[k] for k in (*DIAGNOSTIC_MEDIANS, "max_abs_command",
+                                                      *SEARCH_MEDIANS)},
                                  **{side: {k: r[f"{side}_{k}"]
                                            for k in ("wins", "losses", "draws")}
                                     for side in ("sighted", "blind")}} for r in at]
@@ -215,6 +227,9 @@ def _diagnostics(design: StudyDesign, rows: list[dict[str, Any]]) -> dict[str, A
                     for k in DIAGNOSTIC_MEDIANS:
                         point[f"{k}_median"] = (float(np.median([r[k] for r in at]))
                                                 if at else None)
+                    for k in SEARCH_MEDIANS:
+                        have = [r[k] for r in at if r[k] is not None]
+                        point[f"{k}_median"] = float(np.median(have)) if have else None
                     for side in ("sighted", "blind"):
                         point[f"{side}_wins_mean"] = (
                             float(np.mean([r[f"{side}_wins"] for r in at])) if at else None)
@@ -687,6 +702,30 @@ def _diagnostics_markdown(stats: dict[str, Any]) -> list[str]:
                          f"{r['sensor_dependence']:.3f} | {r['out_of_range_share']:.3f} | "
                          f"{r['blocked_share']:.3f} | {r['max_abs_command']:.3g} | "
                          f"{_wld(r['sighted'])} | {_wld(r['blind'])} |")
+    return lines + [""] + _search_markdown(points)
+
+
+def _search_markdown(points: list[tuple[str, str, str, dict[str, Any]]]) -> list[str]:
+    """The search measures of both teams in the same games (docs/diagnostics.md#search)."""
+    lines = ["### Search: homing and coverage of both teams", "",
+             "Homing: steps from a team's first sight of the opponent goal to its capture, "
+             "median over its won games; coverage: distinct 6-inch cells its two robots "
+             "visit in the first 100 steps (their union), median over games; blocked: "
+             "share of its robot-steps blocked. The best and its opponent in the same "
+             "games; median over the seeds that have a value (`-`: none, e.g. rows "
+             "recorded before these measures existed).", "",
+             "| condition | world | opponent | generation | homing (best) | homing "
+             "(opponent) | coverage (best) | coverage (opponent) | blocked (best) | "
+             "blocked (opponent) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, w, opp, p in points:
+        lines.append(f"| {name} | {w} | {opp} | {p['generation']} | "
+                     f"{_num(p['homing_steps_median'], '.1f')} | "
+                     f"{_num(p['opponent_homing_steps_median'], '.1f')} | "
+                     f"{_num(p['coverage_100_median'], '.1f')} | "
+                     f"{_num(p['opponent_coverage_100_median'], '.1f')} | "
+                     f"{_num(p['blocked_share_median'])} | "
+                     f"{_num(p['opponent_blocked_share_median'])} |")
     return lines + [""]
 
 

@@ -20,8 +20,12 @@ key and written in the same transaction: what :func:`evbots.evaluation.diagnose.
 gives for the evaluation's games (docs/diagnostics.md, 7.3.1): ``games``,
 ``out_of_range_share``, ``max_abs_command``, ``blocked_share``, ``sensor_dependence``,
 the sighted record ``sighted_wins, sighted_losses, sighted_draws`` (equal to the
-evaluation's) and the blind copy's ``blind_wins, blind_losses, blind_draws``. A database
-without the table reads as holding no such rows.
+evaluation's) and the blind copy's ``blind_wins, blind_losses, blind_draws``; then the
+search measures of both teams (:mod:`evbots.evaluation.search`): ``homing_steps``,
+``coverage_100`` (the best's), ``opponent_blocked_share``, ``opponent_homing_steps``,
+``opponent_coverage_100`` (NULL where there is none: homing without a won game, and in
+rows written before these columns existed; opening such a table to write adds them). A
+database without the table reads as holding no such rows.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
-__all__ = ["StudyDB", "STUDY_DB", "FIG64_COLUMNS", "DIAGNOSTIC_COLUMNS"]
+__all__ = ["StudyDB", "STUDY_DB", "FIG64_COLUMNS", "DIAGNOSTIC_COLUMNS", "SEARCH_COLUMNS"]
 
 STUDY_DB = "study.sqlite"
 _COLUMNS = ("condition", "seed", "generation", "world", "opponent", "wins", "losses",
@@ -39,8 +43,13 @@ _COLUMNS = ("condition", "seed", "generation", "world", "opponent", "wins", "los
 DIAGNOSTIC_COLUMNS = ("condition", "seed", "generation", "world", "opponent", "games",
                       "out_of_range_share", "max_abs_command", "blocked_share",
                       "sensor_dependence", "sighted_wins", "sighted_losses", "sighted_draws",
-                      "blind_wins", "blind_losses", "blind_draws")
-_REAL = {"out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence"}
+                      "blind_wins", "blind_losses", "blind_draws", "homing_steps",
+                      "coverage_100", "opponent_blocked_share", "opponent_homing_steps",
+                      "opponent_coverage_100")
+#: Columns added after the first diagnostics tables: nullable (older rows hold NULL).
+SEARCH_COLUMNS = DIAGNOSTIC_COLUMNS[-5:]
+_REAL = {"out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
+         *SEARCH_COLUMNS}
 
 
 def _sql_type(column: str) -> str:
@@ -80,9 +89,16 @@ class StudyDB:
                 "draws INTEGER NOT NULL, games INTEGER NOT NULL, "
                 "PRIMARY KEY (condition, seed, final_generation, generation, world))")
             if diagnostics:
-                cols = ", ".join(f"{c} {_sql_type(c)} NOT NULL" for c in DIAGNOSTIC_COLUMNS)
+                cols = ", ".join(f"{c} {_sql_type(c)}"
+                                 + ("" if c in SEARCH_COLUMNS else " NOT NULL")
+                                 for c in DIAGNOSTIC_COLUMNS)
                 self.conn.execute(f"CREATE TABLE IF NOT EXISTS diagnostics ({cols}, "
                                   "PRIMARY KEY (condition, seed, generation, world, opponent))")
+                have = self._columns("diagnostics")
+                for c in SEARCH_COLUMNS:
+                    if c not in have:
+                        self.conn.execute(f"ALTER TABLE diagnostics ADD COLUMN {c} "
+                                          f"{_sql_type(c)}")
 
     def __enter__(self) -> StudyDB:
         return self
@@ -117,7 +133,10 @@ class StudyDB:
             diag = [(condition, seed, g, w, opp, d["games"], d["out_of_range_share"],
                      d["max_abs_command"], d["blocked_share"], d["sensor_dependence"],
                      d["sighted"]["wins"], d["sighted"]["losses"], d["sighted"]["draws"],
-                     d["blind"]["wins"], d["blind"]["losses"], d["blind"]["draws"])
+                     d["blind"]["wins"], d["blind"]["losses"], d["blind"]["draws"],
+                     d.get("homing_steps"), d.get("coverage_100"),
+                     *((d.get("opponent") or {}).get(k) for k in
+                       ("blocked_share", "homing_steps", "coverage_100")))
                     for w, by_opp in result["diagnostics"].items()
                     for opp, d in by_opp.items()]
             more = ("diagnostics", len(DIAGNOSTIC_COLUMNS), diag)
@@ -130,6 +149,9 @@ class StudyDB:
         self._insert("fig64", len(FIG64_COLUMNS), [
             (condition, seed, result["final_generation"], result["generation"],
              result["world"], r["wins"], r["losses"], r["draws"], r["games"])])
+
+    def _columns(self, table: str) -> set[str]:
+        return {r[1] for r in self.conn.execute(f"PRAGMA table_info({table})")}
 
     def _has(self, table: str) -> bool:
         return self.conn.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND "
@@ -150,9 +172,12 @@ class StudyDB:
         """Every diagnostics row, sorted by its key (none without the table)."""
         if not self._has("diagnostics"):
             return []
-        cur = self.conn.execute(f"SELECT {', '.join(DIAGNOSTIC_COLUMNS)} FROM diagnostics "
+        have = self._columns("diagnostics")
+        cols = [c for c in DIAGNOSTIC_COLUMNS if c in have]  # older tables lack the search
+        cur = self.conn.execute(f"SELECT {', '.join(cols)} FROM diagnostics "
                                 "ORDER BY condition, seed, generation, world, opponent")
-        return [dict(zip(DIAGNOSTIC_COLUMNS, r, strict=True)) for r in cur]
+        return [{**dict.fromkeys(DIAGNOSTIC_COLUMNS), **dict(zip(cols, r, strict=True))}
+                for r in cur]
 
     def fig64_done(self) -> set[tuple[str, int, int, int, str]]:
         """Every (condition, seed, final_generation, generation, world) with a row."""

@@ -103,7 +103,8 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
         {world: {opponent: outcome record}}, "diagnostics", "seconds"}``. ``diagnostics``
         is None unless asked for, else ``{world: {opponent: {"games",
         "out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
-        "sighted", "blind"}}}``: :func:`~evbots.evaluation.diagnose.diagnose` of the best
+        "homing_steps", "coverage_100", "opponent", "sighted", "blind"}}}``
+        (``opponent``: the opponent's search measures in the same games): :func:`~evbots.evaluation.diagnose.diagnose` of the best
         with ``games = 2 * pairs`` and the evaluation's seed and time limit, whose
         sighted games are the evaluation's games (same positions, game seeds and
         colours; its sighted record is checked to equal the evaluation's).
@@ -143,7 +144,8 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
 
 #: What a study keeps of :func:`evbots.evaluation.diagnose.diagnose`'s result.
 DIAGNOSE_KEYS = ("games", "out_of_range_share", "max_abs_command", "blocked_share",
-                 "sensor_dependence", "sighted", "blind")
+                 "sensor_dependence", "homing_steps", "coverage_100", "opponent", "sighted",
+                 "blind")
 
 
 def _diagnostics(genome: Any, records: dict[str, dict[str, Any]],
