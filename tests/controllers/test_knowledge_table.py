@@ -1,13 +1,13 @@
-"""``kb-table`` (Table 6.1 and nothing more): compiled kernels equal the plain reference,
-each behaviour does what the table says on crafted inputs, the precedence is the table's,
-and behaviour 9 is the only one with memory."""
+"""``kb-table-literal`` (Table 6.1 read literally; ``kb-table`` before the competent reading):
+compiled kernels equal the plain reference, each behaviour does what the table says on
+crafted inputs, the precedence is the table's, and behaviour 9 is the only one with memory."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from evbots.controllers import CONTROLLERS, KIND_KB_TABLE
+from evbots.controllers import CONTROLLERS, KIND_KB_TABLE_LITERAL
 from evbots.controllers import knowledge_table as kt
 from evbots.controllers.knowledge_table import (
     MEMORY_SIZE,
@@ -82,8 +82,8 @@ def test_compiled_one_robot_and_batch_equal_the_reference_over_sequences(source:
 
 
 def test_registered_with_its_own_kind_and_memory_for_behaviour_9_only() -> None:
-    c = CONTROLLERS["kb-table"]
-    assert c.kind == KIND_KB_TABLE == 6 and c.kind != CONTROLLERS["kb"].kind
+    c = CONTROLLERS["kb-table-literal"]
+    assert c.kind == KIND_KB_TABLE_LITERAL == 6 and c.kind != CONTROLLERS["kb"].kind
     assert c.memory_size == MEMORY_SIZE == 93 and c.draws == "uniform"
 
 
@@ -218,10 +218,10 @@ def test_behaviour9_detects_frozen_walls_while_a_robot_moves() -> None:
     assert codes[-1] == kt.B_ROTATE
 
 
-def test_strength_measurement_plays_kb_table_against_the_unevolved_population() -> None:
+def test_strength_measurement_plays_kb_table_literal_against_the_unevolved_population() -> None:
     from evbots.evaluation.strength import kb_strength
 
-    r = kb_strength("kb-table", worlds=("test1",), pairs=1, max_steps=10)
+    r = kb_strength("kb-table-literal", worlds=("test1",), pairs=1, max_steps=10)
     p = r["against_population"]["test1"]
-    assert r["controller"] == "kb-table" and p["games"] == 40 * 2
+    assert r["controller"] == "kb-table-literal" and p["games"] == 40 * 2
     assert p["kb_wins"] + p["kb_losses"] + p["draws"] == 80

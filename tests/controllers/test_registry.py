@@ -19,7 +19,8 @@ def test_registry_names_kinds_are_unique_and_distinct_from_neural_and_python() -
     kinds = [c.kind for c in CONTROLLERS.values()]
     assert len(set(kinds)) == len(kinds)
     assert KIND_NEURAL not in kinds and KIND_PYTHON not in kinds
-    assert set(CONTROLLERS) == {"kb", "kb-table", "random", "wanderer", "idle"}
+    assert set(CONTROLLERS) == {"kb", "kb-table", "kb-table-literal", "random", "wanderer",
+                                "idle"}
     for name, c in CONTROLLERS.items():
         assert c.name == name and c.description
 
@@ -71,7 +72,7 @@ def test_draw_streams_of_different_kinds_differ() -> None:
 
 def test_get_controller_names_the_known_ones_when_unknown() -> None:
     assert get_controller("kb") is CONTROLLERS["kb"]
-    with pytest.raises(KeyError, match="kb, kb-table, random, wanderer, idle"):
+    with pytest.raises(KeyError, match="kb, kb-table, kb-table-literal, random, wanderer, idle"):
         get_controller("nope")
 
 

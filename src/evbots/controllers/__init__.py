@@ -1,7 +1,9 @@
 """Controllers (docs/controllers.md): what turns a robot's 150 inputs into two wheel commands.
 
 Modules: :mod:`~.knowledge_based` (``kb``, the strong hand-coded opponent of Table 6.1),
-:mod:`~.knowledge_table` (``kb-table``, Table 6.1 and nothing more),
+:mod:`~.knowledge_table_competent` (``kb-table``, Table 6.1's nine rules read as a robot
+that means to find the goal), :mod:`~.knowledge_table` (``kb-table-literal``, the first,
+literal reading),
 :mod:`~.simple` (the wanderer of 3.1.2, the random controller of 3.1.4, idle),
 :mod:`~.registry` (the named controllers and their kind codes, as the game engine uses
 them), :mod:`~.user` (user controllers from a Python file), :mod:`~.spec` (controller specs
@@ -21,6 +23,7 @@ from evbots.controllers.registry import (
     KIND_IDLE,
     KIND_KB,
     KIND_KB_TABLE,
+    KIND_KB_TABLE_LITERAL,
     KIND_NEURAL,
     KIND_PYTHON,
     KIND_RANDOM,
@@ -41,6 +44,7 @@ __all__ = [
     "KIND_IDLE",
     "KIND_KB",
     "KIND_KB_TABLE",
+    "KIND_KB_TABLE_LITERAL",
     "KIND_NEURAL",
     "KIND_PYTHON",
     "KIND_RANDOM",

@@ -1,8 +1,14 @@
-"""``kb-table``: the knowledge-based controller of Table 6.1 and nothing more (dissertation 6.1).
+"""``kb-table-literal``: the first, most literal reading of Table 6.1 (dissertation 6.1).
 
 Beside :mod:`~evbots.controllers.knowledge_based` (``kb``, which adds homing past corners,
 a look-around, dead reckoning and other tactics beyond the table's words), this is the
-closest literal reading of the dissertation's opponent: the nine behaviours of Table 6.1 in
+closest literal reading of the dissertation's opponent, called ``kb-table`` until issue 23
+and still the opponent of every ``kb-table`` result recorded before it (docs/controllers.md
+says which). Its robots stand still on over half their steps (behaviour 6 spins at any
+close wall, behaviour 7 crawls at the mean wall reading) and draw 70 % of their
+self-play games in ``test3``, so ``kb-table`` is now the competent reading of the same
+nine rules, :mod:`~evbots.controllers.knowledge_table_competent`, which reuses behaviours
+1-5 and 9 of this module unchanged. This reading is: the nine behaviours of Table 6.1 in
 their order of precedence, the first applicable one acting, **one plain threshold per
 behaviour**, no look-around, no dead reckoning, and memory only for behaviour 9. It was
 not tuned on any evaluation position: every constant below is a plain reading of a word
@@ -99,6 +105,12 @@ __all__ = [
     "MEMORY_SIZE",
     "new_memory",
     "kb_table_behaviour_reference",
+    "immobile_reference",
+    "objects_reference",
+    "half_means",
+    "k_immobile",
+    "k_objects",
+    "k_half_means",
     "kb_table_act_reference",
     "kb_table_act",
     "kb_table_act_batch",
@@ -172,17 +184,11 @@ def _plan_rotation(m: np.ndarray, uniform: float) -> None:
     m[M_SPIN_CMD] = sign * SPIN_PER_SIN * math.sin(abs(turn) / n * DEG)
 
 
-def kb_table_behaviour_reference(x: np.ndarray, m: np.ndarray,
-                                 uniform: float) -> tuple[float, float, int]:
-    """One step for one robot, plain Python: ``(left, right, behaviour)`` (module table).
-
-    Args:
-        x: the robot's 150 inputs; m: its ``(MEMORY_SIZE,)`` memory, updated in place;
-        uniform: this step's pre-drawn uniform in [0, 1) (the angle of a rotation).
-    """
-    # 9, detection: exact comparison of the static readings with the last step's.
+def immobile_reference(x: np.ndarray, m: np.ndarray, uniform: float) -> tuple[float, float] | None:
+    """Behaviour 9 (module table): detection every step, then the rotation's next step
+    ``(left, right)`` while one runs, else ``None`` (``m`` updated in place)."""
     unchanged, static_seen = True, False
-    for k in range(N_STATIC):
+    for k in range(N_STATIC):  # exact comparison of the static readings with the last step's
         v = float(x[_static_index(k)])
         if v != m[k]:
             unchanged = False
@@ -193,11 +199,16 @@ def kb_table_behaviour_reference(x: np.ndarray, m: np.ndarray,
     if m[M_SPIN_LEFT] <= 0.0 and m[M_UNCHANGED] >= IMMOBILE_STEPS:
         _plan_rotation(m, uniform)
         m[M_UNCHANGED] = 0.0
-    if m[M_SPIN_LEFT] > 0.0:  # 9, response: the rotation runs to completion
+    if m[M_SPIN_LEFT] > 0.0:  # the rotation runs to completion
         m[M_SPIN_LEFT] -= 1.0
         c = float(m[M_SPIN_CMD])
-        return -c, c, B_ROTATE
+        return -c, c
+    return None
 
+
+def objects_reference(x: np.ndarray) -> tuple[float, float, int] | None:
+    """Behaviours 1-5 (module table): ``(left, right, behaviour)`` of the first that
+    applies, ``None`` when none does."""
     n, theta, _ = seen(x, OPP_GOAL, _BEARING)
     if n:  # 1
         return (*steer(theta, 1.0, TURN_GAIN, MAX_TURN_DIFF), B_HOME)
@@ -212,10 +223,33 @@ def kb_table_behaviour_reference(x: np.ndarray, m: np.ndarray,
         return (*steer(theta, 1.0, TURN_GAIN, MAX_TURN_DIFF), B_BLOCK)
     if n and near < ENEMY_FAR:  # 5
         return (*steer(away(theta, AWAY_DEG * DEG), 1.0, TURN_GAIN, MAX_TURN_DIFF), B_AVOID_ENEMY)
-    n, _, near = seen(x, WALL, _BEARING)
+    return None
+
+
+def half_means(x: np.ndarray) -> tuple[float, float]:
+    """Mean wall reading of the left half (groups 0-14) and of the right half (15-29)."""
     half = N_GROUPS // 2
     left_mean = sum(float(x[WALL + g]) for g in range(half)) / half
     right_mean = sum(float(x[WALL + g]) for g in range(half, N_GROUPS)) / half
+    return left_mean, right_mean
+
+
+def kb_table_behaviour_reference(x: np.ndarray, m: np.ndarray,
+                                 uniform: float) -> tuple[float, float, int]:
+    """One step for one robot, plain Python: ``(left, right, behaviour)`` (module table).
+
+    Args:
+        x: the robot's 150 inputs; m: its ``(MEMORY_SIZE,)`` memory, updated in place;
+        uniform: this step's pre-drawn uniform in [0, 1) (the angle of a rotation).
+    """
+    rotation = immobile_reference(x, m, uniform)
+    if rotation is not None:
+        return (*rotation, B_ROTATE)
+    acted = objects_reference(x)
+    if acted is not None:
+        return acted
+    n, _, near = seen(x, WALL, _BEARING)
+    left_mean, right_mean = half_means(x)
     if n and near < WALL_CLOSE:  # 6: spin towards the more open half
         c = SPIN_CMD if left_mean >= right_mean else -SPIN_CMD
         return -c, c, B_EXTRACT
@@ -225,7 +259,7 @@ def kb_table_behaviour_reference(x: np.ndarray, m: np.ndarray,
 
 
 def kb_table_act_reference(x: np.ndarray, m: np.ndarray, uniform: float) -> tuple[float, float]:
-    """One step of ``kb-table`` for one robot (plain Python): ``(left, right)``."""
+    """One step of ``kb-table-literal`` for one robot (plain Python): ``(left, right)``."""
     left, right, _ = kb_table_behaviour_reference(x, m, uniform)
     return left, right
 
@@ -234,8 +268,8 @@ def kb_table_act_reference(x: np.ndarray, m: np.ndarray, uniform: float) -> tupl
 
 
 @kernel
-def _k_act(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray,
-           bearing: np.ndarray) -> int:
+def k_immobile(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray) -> bool:
+    """Compiled :func:`immobile_reference`: True (and ``out`` written) while rotating."""
     unchanged = True
     static_seen = False
     for k in range(N_STATIC):
@@ -263,8 +297,13 @@ def _k_act(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray,
         c = m[M_SPIN_CMD]
         out[0] = -c
         out[1] = c
-        return B_ROTATE
+        return True
+    return False
 
+
+@kernel
+def k_objects(x: np.ndarray, out: np.ndarray, bearing: np.ndarray) -> int:
+    """Compiled :func:`objects_reference`: the behaviour (1-5) written to ``out``, or 0."""
     n, theta, near = k_seen(x, OPP_GOAL, bearing)
     if n > 0:
         k_steer(theta, 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
@@ -284,7 +323,12 @@ def _k_act(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray,
     if n > 0 and near < ENEMY_FAR:
         k_steer(k_away(theta, AWAY_DEG * DEG), 1.0, out, TURN_GAIN, MAX_TURN_DIFF)
         return B_AVOID_ENEMY
-    n, theta, near = k_seen(x, WALL, bearing)
+    return 0
+
+
+@kernel
+def k_half_means(x: np.ndarray) -> tuple[float, float]:
+    """Compiled :func:`half_means`."""
     half = N_GROUPS // 2
     left_sum = 0.0
     for g in range(half):
@@ -292,8 +336,19 @@ def _k_act(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray,
     right_sum = 0.0
     for g in range(half, N_GROUPS):
         right_sum += x[WALL + g]
-    left_mean = left_sum / half
-    right_mean = right_sum / half
+    return left_sum / half, right_sum / half
+
+
+@kernel
+def _k_act(x: np.ndarray, m: np.ndarray, uniform: float, out: np.ndarray,
+           bearing: np.ndarray) -> int:
+    if k_immobile(x, m, uniform, out):
+        return B_ROTATE
+    code = k_objects(x, out, bearing)
+    if code > 0:
+        return code
+    n, theta, near = k_seen(x, WALL, bearing)
+    left_mean, right_mean = k_half_means(x)
     if n > 0 and near < WALL_CLOSE:
         c = SPIN_CMD if left_mean >= right_mean else -SPIN_CMD
         out[0] = -c

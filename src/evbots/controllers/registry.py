@@ -9,8 +9,15 @@ name           kind  memory       draws per robot-step  module
 ``wanderer``   3     0            none                  :mod:`~.simple` (3.1.2, adapted)
 ``idle``       4     0            none                  :mod:`~.simple`
 (python)       5     (object)     ``reset(rng)``        :mod:`~.user`
-``kb-table``   6     93 float64   1 uniform [0, 1)      :mod:`~.knowledge_table` (Table 6.1)
+``kb-table-    6     93 float64   1 uniform [0, 1)      :mod:`~.knowledge_table` (Table 6.1,
+literal``                                                the first, literal reading)
+``kb-table``   7     94 float64   1 uniform [0, 1)      :mod:`~.knowledge_table_competent`
+                                                         (Table 6.1, the competent reading)
 =============  ====  ===========  ====================  =====================================
+
+``kb-table-literal`` keeps kind 6, the kind ``kb-table`` had before it became the
+competent reading, so its robots draw the same numbers and replay the games recorded
+under the old name exactly.
 
 A :class:`NamedController` is stateless and shared by every robot that uses it: the
 engine (``evbots.game.thinking``) keeps one memory row per robot (zeros at game start) and
@@ -35,6 +42,7 @@ import numpy as np
 
 from evbots.controllers import knowledge_based as kbm
 from evbots.controllers import knowledge_table as kbt
+from evbots.controllers import knowledge_table_competent as kbc
 from evbots.controllers import simple
 
 __all__ = [
@@ -45,6 +53,7 @@ __all__ = [
     "KIND_IDLE",
     "KIND_PYTHON",
     "KIND_KB_TABLE",
+    "KIND_KB_TABLE_LITERAL",
     "NamedController",
     "CONTROLLERS",
     "get_controller",
@@ -52,7 +61,9 @@ __all__ = [
 ]
 
 KIND_NEURAL, KIND_KB, KIND_RANDOM, KIND_WANDERER, KIND_IDLE, KIND_PYTHON = 0, 1, 2, 3, 4, 5
-KIND_KB_TABLE = 6
+KIND_KB_TABLE_LITERAL, KIND_KB_TABLE = 6, 7
+#: Kinds whose batch kernel takes (inputs, memory, uniforms, mask, out).
+_SENSING_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL)
 
 DrawKind = Literal["none", "uniform", "normal"]
 
@@ -76,8 +87,8 @@ class NamedController:
     """A compiled controller of docs/controllers.md, shared (stateless) by every robot that uses it.
 
     Attributes:
-        name: the command-line name (``kb``, ``kb-table``, ``random``, ``wanderer``,
-            ``idle``).
+        name: the command-line name (``kb``, ``kb-table``, ``kb-table-literal``,
+            ``random``, ``wanderer``, ``idle``).
         kind: the kind code the engine groups robots by (module table).
         memory_size: float64 numbers of memory per robot (zeros at game start).
         draws: ``"none"``, ``"uniform"`` (one per robot-step) or ``"normal"`` (two).
@@ -129,7 +140,7 @@ class NamedController:
         n = inputs.shape[0]
         out = np.zeros((n, 2))
         mask = np.ascontiguousarray(mask, dtype=np.bool_)
-        if self.kind in (KIND_KB, KIND_KB_TABLE):
+        if self.kind in _SENSING_KINDS:
             self._batch(np.ascontiguousarray(inputs, dtype=np.float64), memory,
                         np.ascontiguousarray(draws, dtype=np.float64), mask, out)
         elif self.kind == KIND_RANDOM:
@@ -161,6 +172,10 @@ def _kb_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
 
 
 def _kb_table_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return kbc.kb_table_act_reference(x, m, float(d))
+
+
+def _kb_table_literal_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
     return kbt.kb_table_act_reference(x, m, float(d))
 
 
@@ -181,9 +196,13 @@ CONTROLLERS: dict[str, NamedController] = {
     "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
                           "knowledge-based Capture the Flag player (Table 6.1)",
                           kbm.kb_act_batch, _kb_ref),
-    "kb-table": NamedController("kb-table", KIND_KB_TABLE, kbt.MEMORY_SIZE, "uniform",
-                                "Table 6.1 and nothing more (one threshold per behaviour)",
-                                kbt.kb_table_act_batch, _kb_table_ref),
+    "kb-table": NamedController("kb-table", KIND_KB_TABLE, kbc.MEMORY_SIZE, "uniform",
+                                "Table 6.1's nine rules, read to find the goal",
+                                kbc.kb_table_act_batch, _kb_table_ref),
+    "kb-table-literal": NamedController(
+        "kb-table-literal", KIND_KB_TABLE_LITERAL, kbt.MEMORY_SIZE, "uniform",
+        "Table 6.1 read literally (one threshold per behaviour; kb-table before issue 23)",
+        kbt.kb_table_act_batch, _kb_table_literal_ref),
     "random": NamedController("random", KIND_RANDOM, 0, "normal",
                               "random wheel commands around the wanderer's mean (3.1.4)",
                               simple.random_act_batch, _random_ref),

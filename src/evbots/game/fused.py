@@ -28,10 +28,10 @@ the order of games (tests/game/test_fused.py checks them against the step-by-ste
 the NumPy reference).
 
 :func:`fused_supported` says when a batch can be fused: the compiled backend; networks
-and the named controllers ``kb``, ``kb-table``, ``random``, ``wanderer``, ``idle`` (user
-Python controllers think in Python); no sensor or motor noise (drawn step by step from
-each game's generator); no blinding (it acts between steps). Recording is done in the
-kernel.
+and the named controllers ``kb``, ``kb-table``, ``kb-table-literal``, ``random``,
+``wanderer``, ``idle`` (user Python controllers think in Python); no sensor or motor noise
+(drawn step by step from each game's generator); no blinding (it acts between steps).
+Recording is done in the kernel.
 """
 
 from __future__ import annotations
@@ -46,11 +46,13 @@ from numba.extending import intrinsic
 
 from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.controllers.knowledge_based import kb_act
-from evbots.controllers.knowledge_table import kb_table_act
+from evbots.controllers.knowledge_table import kb_table_act as kb_table_literal_act
+from evbots.controllers.knowledge_table_competent import kb_table_act
 from evbots.controllers.registry import (
     KIND_IDLE,
     KIND_KB,
     KIND_KB_TABLE,
+    KIND_KB_TABLE_LITERAL,
     KIND_NEURAL,
     KIND_RANDOM,
     KIND_WANDERER,
@@ -68,7 +70,8 @@ __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fus
 #: games hold one 8-lane block of the opponent network they share.
 ITEM_GAMES = 4
 #: Named controller kinds the fused kernel runs.
-FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_RANDOM, KIND_WANDERER, KIND_IDLE)
+FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL, KIND_RANDOM, KIND_WANDERER,
+               KIND_IDLE)
 _ROBOTS = 4
 #: Profile hook for ``evbots bench`` (:mod:`evbots.bench_parts`): while it is a dict,
 #: :func:`run_fused` counts the processor's time-stamp cycles of each part of every work
@@ -153,7 +156,8 @@ def _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes, 
 
 @inline_kernel
 def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
-                 kbt_draw, rnd_draw, flat_in, flat_cmd):  # pragma: no cover - compiled
+                 kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in,
+                 flat_cmd):  # pragma: no cover - compiled
     """Step ``t`` of the named controllers of the running games ``g0 .. g1 - 1``."""
     for g in range(g0, g1):
         if not running[g - g0]:
@@ -166,6 +170,8 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
                 kb_act(flat_in[r], kb_mem[i], kb_draw[i, t], flat_cmd[r])
             elif c == KIND_KB_TABLE:
                 kb_table_act(flat_in[r], kbt_mem[i], kbt_draw[i, t], flat_cmd[r])
+            elif c == KIND_KB_TABLE_LITERAL:
+                kb_table_literal_act(flat_in[r], kbl_mem[i], kbl_draw[i, t], flat_cmd[r])
             elif c == KIND_RANDOM:
                 random_act(rnd_draw[i, t], flat_cmd[r])
             elif c == KIND_WANDERER:
@@ -178,8 +184,8 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
 @kernel
 def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
-               kbt_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
-               immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
+               kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active, blocked,
+               blocked_run, immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
                max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
                max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
                timing):  # pragma: no cover - compiled
@@ -226,7 +232,7 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
         c1 = _cycles() if prof else 0
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
-                         kbt_mem, kbt_draw, rnd_draw, flat_in, flat_cmd)
+                         kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd)
         c2 = _cycles() if prof and named else c1
         c_sense = 0
         # move, and the bookkeeping of Stepper._advance (same operations, same order)
@@ -283,10 +289,10 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
 
 @parallel_kernel
 def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
-               history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw,
-               poses, goals, start, active, blocked, blocked_run, immobilised, winner,
-               steps, reach, oor, oor_graded, blocked_steps, max_command, robot_steps,
-               inputs, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
+               history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem,
+               kbl_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
+               immobilised, winner, steps, reach, oor, oor_graded, blocked_steps, max_command,
+               robot_steps, inputs, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
                timing):  # pragma: no cover - compiled
     """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
 
@@ -307,16 +313,17 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
     for it in prange(item_ptr.shape[0] - 1):
         _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                    block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
-                   kbt_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
-                   immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
-                   max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
+                   kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active,
+                   blocked, blocked_run, immobilised, winner, steps, reach, oor, oor_graded,
+                   blocked_steps, max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
                    max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, timing)
 
 
 @kernel
 def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, history,
-                 robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw, steps,
-                 stream, flat_in, flat_cmd, out, max_steps):  # pragma: no cover - compiled
+                 robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem, kbl_draw,
+                 rnd_draw, steps, stream, flat_in, flat_cmd, out,
+                 max_steps):  # pragma: no cover - compiled
     """:func:`replay_fused` for work item ``it``."""
     g0 = item_ptr[it]
     g1 = item_ptr[it + 1]
@@ -341,7 +348,7 @@ def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, histor
                         block_net, block_lanes, history, flat_in, flat_cmd)
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
-                         kbt_mem, kbt_draw, rnd_draw, flat_in, flat_cmd)
+                         kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd)
         for g in range(g0, g1):
             if running[g - g0]:
                 for r in range(g * _ROBOTS, (g + 1) * _ROBOTS):
@@ -351,15 +358,15 @@ def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, histor
 
 @parallel_kernel
 def replay_items(packed, item_ptr, block_ptr, block_net, block_lanes, history, robot_kind,
-                 robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw, steps, stream,
-                 flat_in, out, max_steps):  # pragma: no cover - compiled
+                 robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw,
+                 steps, stream, flat_in, out, max_steps):  # pragma: no cover - compiled
     """The think phase alone, on an input stream (:func:`replay_fused`), items in
     parallel."""
     flat_cmd = np.zeros((flat_in.shape[0], 2))
     for it in prange(item_ptr.shape[0] - 1):
         _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, history,
-                     robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw,
-                     steps, stream, flat_in, flat_cmd, out, max_steps)
+                     robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem,
+                     kbl_draw, rnd_draw, steps, stream, flat_in, flat_cmd, out, max_steps)
 
 
 def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
@@ -378,9 +385,9 @@ def _controller_tables(thinkers, g: int, item_games: int) -> tuple:
     n = g * _ROBOTS
     robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
     robot_row = np.zeros(n, dtype=np.int64)
-    mem = {KIND_KB: np.zeros((0, 1)), KIND_KB_TABLE: np.zeros((0, 1))}
-    draw = {KIND_KB: np.zeros((0, 1)), KIND_KB_TABLE: np.zeros((0, 1)),
-            KIND_RANDOM: np.zeros((0, 1, 2))}
+    sensing = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL)
+    mem = {k: np.zeros((0, 1)) for k in sensing}
+    draw = {**{k: np.zeros((0, 1)) for k in sensing}, KIND_RANDOM: np.zeros((0, 1, 2))}
     for ctrl, robots, memory, draws in thinkers.named:
         robot_kind[robots] = ctrl.kind
         robot_row[robots] = np.arange(robots.size)
@@ -397,7 +404,8 @@ def _controller_tables(thinkers, g: int, item_games: int) -> tuple:
         history = np.zeros((0, 2, 1, LANES))
         packed_args = _no_networks().kernel_args()
     return (packed_args, *layout, history, robot_kind, robot_row, mem[KIND_KB],
-            draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], draw[KIND_RANDOM])
+            draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], mem[KIND_KB_TABLE_LITERAL],
+            draw[KIND_KB_TABLE_LITERAL], draw[KIND_RANDOM])
 
 
 def _no_networks():
