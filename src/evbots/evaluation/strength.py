@@ -1,15 +1,22 @@
-"""How strong are the knowledge-based controllers? (issues 5, 16)
+"""How strong are the knowledge-based controllers? (docs/controllers.md, docs/evaluation.md)
 
-See docs/controllers.md and docs/evaluation.md.
-
-:func:`kb_strength` plays a hand-coded controller (``kb`` or ``kb-table``) against every
-network of an unevolved population (the ``population4`` preset's generation 0: 40
-networks from the initial-population seed), each network's 240-game evaluation tournament
-in each test world, and against itself. It is a measurement, not a test (about a minute
-per controller on 2 cores)::
+:func:`kb_strength` plays a hand-coded controller (``kb``, ``kb-table`` or
+``kb-table-literal``) against every network of an unevolved population (the
+``population4`` preset's generation 0: 40 networks from the initial-population seed),
+each network's 240-game evaluation tournament in each test world, and against itself. It
+is a measurement, not a test (about a minute per controller on 2 cores)::
 
     python -c "from evbots.evaluation.strength import kb_strength as s; print(s())"
     python -c "from evbots.evaluation.strength import kb_strength as s; print(s('kb-table'))"
+
+:func:`readings_strength` compares the readings of Table 6.1 (``kb-table``,
+``kb-table-literal``) and ``kb``: self-play draws, the search measures of
+:mod:`evbots.evaluation.search` (coverage_100, homing, blocked share), every pairing and
+``random``, in ``test3`` and a maze none of them was tuned in; :func:`readings_markdown`
+writes docs/controllers.md's "Strength of both" tables from it::
+
+    python -c "from evbots.evaluation.strength import readings_strength as s, \
+    readings_markdown as md; print(md(s()))"
 """
 
 from __future__ import annotations
@@ -19,7 +26,13 @@ from typing import Any
 
 from evbots.evaluation.tournament import DEFAULT_WORLDS, evaluate, play_focal
 
-__all__ = ["kb_strength"]
+__all__ = ["kb_strength", "READINGS", "READING_OPPONENTS", "readings_strength",
+           "readings_markdown"]
+
+#: The hand-coded controllers compared by :func:`readings_strength`.
+READINGS = ("kb-table", "kb-table-literal", "kb")
+#: The opponents each of them meets there (self-play is measured apart).
+READING_OPPONENTS = ("kb-table", "kb-table-literal", "kb", "random")
 
 
 def kb_strength(controller: str = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
@@ -53,3 +66,66 @@ def kb_strength(controller: str = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
                       max_steps=max_steps)["worlds"]
     return {"controller": controller, "networks": len(nets), "against_population": population,
             "against_itself": itself}
+
+
+def readings_strength(worlds: Sequence[str] = ("test3", "test2"), pairs: int = 120,
+                      seed: int = 1, max_steps: int = 400) -> dict[str, Any]:
+    """Each of :data:`READINGS` in self-play and against each of :data:`READING_OPPONENTS`.
+
+    Every pairing plays the evaluation games of :func:`~evbots.evaluation.search.
+    search_diagnostics` (``pairs`` positions of ``seed``, colours swapped; seed 1: the
+    chapter-6 games).
+
+    Returns:
+        ``{"pairs", "seed", "max_steps", "worlds": {world: {"self": {name: row},
+        "against": {name: {opponent: row}}}}}``, each row ``{"games", "wins", "losses",
+        "draws", "coverage_100", "homing_steps", "blocked_share"}`` from the first
+        controller's side (its search measures).
+    """
+    from evbots.evaluation.search import search_diagnostics
+
+    def row(a: str, b: str, world: str) -> dict[str, Any]:
+        r = search_diagnostics(a, b, world=world, pairs=pairs, seed=seed, max_steps=max_steps)
+        c = r["controller_search"]
+        return {"games": r["games"], "wins": r["wins"], "losses": r["losses"],
+                "draws": r["draws"], "coverage_100": c["coverage_100"],
+                "homing_steps": c["homing_steps"], "blocked_share": c["blocked_share"]}
+
+    out: dict[str, Any] = {}
+    for w in worlds:
+        out[w] = {"self": {a: row(a, a, w) for a in READINGS},
+                  "against": {a: {b: row(a, b, w) for b in READING_OPPONENTS if b != a}
+                              for a in READINGS}}
+    return {"pairs": pairs, "seed": seed, "max_steps": max_steps, "worlds": out}
+
+
+def _num(v: float | None, fmt: str) -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def readings_markdown(result: dict[str, Any]) -> str:
+    """Two Markdown tables per world from :func:`readings_strength`: self-play (draw share
+    and the search measures) and head-to-head records (wins-losses-draws)."""
+    lines: list[str] = []
+    for w, r in result["worlds"].items():
+        lines += [f"**`{w}`, self-play** ({result['pairs']} positions of seed {result['seed']},"
+                  f" colours swapped, {result['max_steps']} steps)", "",
+                  "| controller | draws | coverage_100 (cells) | homing (steps) "
+                  "| blocked share |", "| --- | --- | --- | --- | --- |"]
+        for a, x in r["self"].items():
+            lines.append(f"| `{a}` | {x['draws']} of {x['games']} "
+                         f"({100.0 * x['draws'] / x['games']:.0f} %) "
+                         f"| {_num(x['coverage_100'], '.1f')} | {_num(x['homing_steps'], '.1f')} "
+                         f"| {x['blocked_share']:.3f} |")
+        opponents = list(READING_OPPONENTS)
+        lines += ["", f"**`{w}`, head to head** (wins-losses-draws of the row's controller;"
+                  " its coverage_100 in brackets)", "",
+                  "| controller | " + " | ".join(f"vs `{b}`" for b in opponents) + " |",
+                  "| --- |" + " --- |" * len(opponents)]
+        for a, against in r["against"].items():
+            cells = [f"{x['wins']}-{x['losses']}-{x['draws']} "
+                     f"({_num(x['coverage_100'], '.1f')})" if (x := against.get(b)) else "-"
+                     for b in opponents]
+            lines.append(f"| `{a}` | " + " | ".join(cells) + " |")
+        lines.append("")
+    return "\n".join(lines)
