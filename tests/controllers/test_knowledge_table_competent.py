@@ -36,19 +36,19 @@ def crafted_sequence(rng: np.random.Generator, steps: int) -> np.ndarray:
         kind = int(rng.integers(9))
         x = blank()
         if kind == 1:
-            x[OPP_GOAL + int(rng.integers(25)):][:5] = rng.uniform(0.1, 0.9)
+            x[OPP_GOAL + int(rng.integers(25)) :][:5] = rng.uniform(0.1, 0.9)
         elif kind == 2:
-            x[OWN_GOAL + 10:OWN_GOAL + 16] = rng.uniform(0.05, 0.6)
+            x[OWN_GOAL + 10 : OWN_GOAL + 16] = rng.uniform(0.05, 0.6)
         elif kind == 3:
-            x[OWN_ROBOT + 5:OWN_ROBOT + 9] = rng.uniform(0.05, 0.6)
+            x[OWN_ROBOT + 5 : OWN_ROBOT + 9] = rng.uniform(0.05, 0.6)
         elif kind == 4:
-            x[OPP_ROBOT + 12:OPP_ROBOT + 17] = rng.uniform(0.05, 0.8)
+            x[OPP_ROBOT + 12 : OPP_ROBOT + 17] = rng.uniform(0.05, 0.8)
         elif kind == 5:
-            x[WALL:WALL + 30] = rng.uniform(0.03, 0.3, 30)
+            x[WALL : WALL + 30] = rng.uniform(0.03, 0.3, 30)
         elif kind == 6:
-            x[WALL:WALL + 30] = np.linspace(0.2, 0.9, 30)
+            x[WALL : WALL + 30] = np.linspace(0.2, 0.9, 30)
         if kind in (1, 2, 3, 4) and rng.random() < 0.5:
-            x[WALL:WALL + 30] = rng.uniform(0.05, 1.0, 30)
+            x[WALL : WALL + 30] = rng.uniform(0.05, 1.0, 30)
         frames.extend([x] * int(rng.integers(1, 6)))
     return np.array(frames[:steps])
 
@@ -58,8 +58,9 @@ def test_compiled_one_robot_and_batch_equal_the_reference_over_sequences(source:
     rng = np.random.default_rng(12)
     n, steps = 16, 150
     if source == "random":
-        xs = np.where(rng.random((steps, n, 150)) < 0.3,
-                      rng.uniform(0.01, 0.999, (steps, n, 150)), 1.0)
+        xs = np.where(
+            rng.random((steps, n, 150)) < 0.3, rng.uniform(0.01, 0.999, (steps, n, 150)), 1.0
+        )
     else:
         xs = np.stack([crafted_sequence(rng, steps) for _ in range(n)], axis=1)
     mem_ref, mem_one, mem_batch = new_memory(n), new_memory(n), new_memory(n)
@@ -73,8 +74,11 @@ def test_compiled_one_robot_and_batch_equal_the_reference_over_sequences(source:
             left, right, code = kb_table_behaviour_reference(xs[t, i], mem_ref[i], float(u[i]))
             assert kb_table_act(xs[t, i], mem_one[i], float(u[i]), out_one[i]) == code
             codes.add(code)
-            assert (left, right) == (out_one[i, 0], out_one[i, 1]) == \
-                (out_batch[i, 0], out_batch[i, 1]), (t, i, code)
+            assert (
+                (left, right)
+                == (out_one[i, 0], out_one[i, 1])
+                == (out_batch[i, 0], out_batch[i, 1])
+            ), (t, i, code)
         np.testing.assert_array_equal(mem_ref, mem_one)
         np.testing.assert_array_equal(mem_ref, mem_batch)
     if source == "crafted":
@@ -87,17 +91,24 @@ def test_both_readings_are_registered_with_kinds_and_memories_of_their_own() -> 
     assert new.memory_size == MEMORY_SIZE == lit.MEMORY_SIZE + 1 == 94
     assert old.memory_size == 93 and new.draws == old.draws == "uniform"
     x = blank()
-    x[WALL:WALL + 15] = 0.4  # a wall on the left, 24 in: the readings differ here
+    x[WALL : WALL + 15] = 0.4  # a wall on the left, 24 in: the readings differ here
     assert new.act_reference(x, np.zeros(94), 0.3) != old.act_reference(x, np.zeros(93), 0.3)
 
 
-@pytest.mark.parametrize("block, lo, hi, value", [
-    (OPP_GOAL, 3, 9, 0.7), (OWN_GOAL, 10, 16, 0.3), (OWN_ROBOT, 5, 9, 0.2),
-    (OPP_ROBOT, 12, 17, 0.2), (OPP_ROBOT, 12, 17, 0.5)])
+@pytest.mark.parametrize(
+    "block, lo, hi, value",
+    [
+        (OPP_GOAL, 3, 9, 0.7),
+        (OWN_GOAL, 10, 16, 0.3),
+        (OWN_ROBOT, 5, 9, 0.2),
+        (OPP_ROBOT, 12, 17, 0.2),
+        (OPP_ROBOT, 12, 17, 0.5),
+    ],
+)
 def test_behaviours_1_to_5_are_the_literal_readings(block, lo, hi, value) -> None:
     x = blank()
-    x[WALL:WALL + 30] = np.linspace(0.3, 0.9, 30)
-    x[block + lo:block + hi] = value
+    x[WALL : WALL + 30] = np.linspace(0.3, 0.9, 30)
+    x[block + lo : block + hi] = value
     got = act(x)
     assert got == lit.kb_table_behaviour_reference(x, lit.new_memory(1)[0], 0.3)
     assert got[2] in (1, 2, 3, 4, 5)
@@ -105,10 +116,10 @@ def test_behaviours_1_to_5_are_the_literal_readings(block, lo, hi, value) -> Non
 
 def test_behaviour6_extracts_from_a_close_wall_ahead_towards_the_more_open_half() -> None:
     x = blank()
-    x[WALL:WALL + 30] = np.linspace(0.3, 0.05, 30)  # closest on the right, ahead under 9 in
+    x[WALL : WALL + 30] = np.linspace(0.3, 0.05, 30)  # closest on the right, ahead under 9 in
     left, right, code = act(x)
     assert code == kc.B_EXTRACT and (left, right) == (-0.5, 0.5)  # spins left, 53 deg a step
-    x[WALL:WALL + 30] = np.linspace(0.05, 0.3, 30)
+    x[WALL : WALL + 30] = np.linspace(0.05, 0.3, 30)
     assert act(x)[:2] == (0.5, -0.5)  # spins right
 
 
@@ -116,8 +127,8 @@ def test_behaviour6_ignores_a_close_wall_beside_the_path() -> None:
     """The literal reading spins at a wall 9 in away anywhere in view; a wall close on one
     side with the way ahead clear is left to behaviour 7, which drives on."""
     x = blank()
-    x[WALL:WALL + 4] = 0.12  # groups 0-3 (about 20 deg left), 7 in away
-    x[WALL + 4:WALL + 30] = 0.8
+    x[WALL : WALL + 4] = 0.12  # groups 0-3 (about 20 deg left), 7 in away
+    x[WALL + 4 : WALL + 30] = 0.8
     left, right, code = act(x)
     assert code == kc.B_FOLLOW and left > 0.0 and right > 0.0
     assert lit.kb_table_behaviour_reference(x, lit.new_memory(1)[0], 0.3)[2] == lit.B_EXTRACT
@@ -126,44 +137,46 @@ def test_behaviour6_ignores_a_close_wall_beside_the_path() -> None:
 def test_behaviour6_keeps_its_spin_direction_until_the_way_ahead_is_clear() -> None:
     m = new_memory(1)[0]
     x = blank()
-    x[WALL:WALL + 30] = np.linspace(0.3, 0.05, 30)  # more room on the left
+    x[WALL : WALL + 30] = np.linspace(0.3, 0.05, 30)  # more room on the left
     assert act(x, m)[:2] == (-0.5, 0.5) and m[kc.M_SPIN_DIR] == 1.0
     y = blank()
-    y[WALL:WALL + 30] = np.linspace(0.05, 0.3, 30)  # the corner turns: more room right
+    y[WALL : WALL + 30] = np.linspace(0.05, 0.3, 30)  # the corner turns: more room right
     assert act(y, m)[:2] == (-0.5, 0.5)  # still left: no dithering in the corner
     clear = blank()
-    clear[WALL:WALL + 30] = 0.8
+    clear[WALL : WALL + 30] = 0.8
     assert act(clear, m)[2] == kc.B_FOLLOW and m[kc.M_SPIN_DIR] == 0.0
     assert act(y, m)[:2] == (0.5, -0.5)  # a new extraction chooses afresh
 
 
 def test_behaviour7_steers_at_the_deepest_opening() -> None:
     x = blank()
-    x[WALL:WALL + 30] = 0.5
-    x[WALL + 22:WALL + 27] = 0.9  # the corridor goes on to the right
+    x[WALL : WALL + 30] = 0.5
+    x[WALL + 22 : WALL + 27] = 0.9  # the corridor goes on to the right
     left, right, code = act(x)
     theta = kc.deepest_opening(x)
     assert code == kc.B_FOLLOW and theta < 0.0 and left > right  # turns right
     assert theta == pytest.approx(0.5 * (lit._BEARING[22] + lit._BEARING[26]))
-    x[WALL + 22:WALL + 27] = 0.5
-    x[WALL + 2:WALL + 7] = 0.9  # now to the left
+    x[WALL + 22 : WALL + 27] = 0.5
+    x[WALL + 2 : WALL + 7] = 0.9  # now to the left
     left, right, _ = act(x)
     assert left < right
 
 
 def test_behaviour7_takes_the_leftmost_of_equally_deep_openings() -> None:
     x = blank()
-    x[WALL:WALL + 30] = 0.5
-    x[WALL + 0:WALL + 5] = 0.9
-    x[WALL + 25:WALL + 30] = 0.9
+    x[WALL : WALL + 30] = 0.5
+    x[WALL + 0 : WALL + 5] = 0.9
+    x[WALL + 25 : WALL + 30] = 0.9
     assert kc.deepest_opening(x) == pytest.approx(0.5 * (lit._BEARING[0] + lit._BEARING[4]))
 
 
 @pytest.mark.parametrize("ahead, speed", [(0.2, 0.5), (0.3, 0.75), (0.4, 1.0), (0.9, 1.0)])
 def test_behaviour7_slows_as_the_wall_ahead_nears(ahead: float, speed: float) -> None:
     x = blank()
-    x[WALL:WALL + 30] = ahead  # a wall straight across...
-    x[WALL + 12:WALL + 18] = ahead + 0.05  # ...a little deeper straight ahead: no turn to speak of
+    x[WALL : WALL + 30] = ahead  # a wall straight across...
+    x[WALL + 12 : WALL + 18] = (
+        ahead + 0.05
+    )  # ...a little deeper straight ahead: no turn to speak of
     left, right, code = act(x)
     assert code == kc.B_FOLLOW and abs(left - right) < 0.01
     assert 0.5 * (left + right) == pytest.approx(speed, abs=0.005)
@@ -175,7 +188,7 @@ def test_behaviour8_full_speed_in_free_space() -> None:
 
 def test_behaviour9_rotates_after_3_unchanged_steps_and_clears_the_spin_direction() -> None:
     x = blank()
-    x[WALL:WALL + 30] = np.linspace(0.3, 0.05, 30)  # a close wall ahead: behaviour 6
+    x[WALL : WALL + 30] = np.linspace(0.3, 0.05, 30)  # a close wall ahead: behaviour 6
     m = new_memory(1)[0]
     codes = [act(x, m, 0.125)[2] for _ in range(lit.IMMOBILE_STEPS)]
     assert codes == [kc.B_EXTRACT] * 3

@@ -19,8 +19,15 @@ DOC = Path(__file__).resolve().parents[2] / "docs" / "controllers.md"
 
 
 def _row(games, wins, losses, draws, cover, homing, blocked):
-    return {"games": games, "wins": wins, "losses": losses, "draws": draws,
-            "coverage_100": cover, "homing_steps": homing, "blocked_share": blocked}
+    return {
+        "games": games,
+        "wins": wins,
+        "losses": losses,
+        "draws": draws,
+        "coverage_100": cover,
+        "homing_steps": homing,
+        "blocked_share": blocked,
+    }
 
 
 def test_readings_strength_plays_every_reading_in_self_play_and_against_each_opponent() -> None:
@@ -36,13 +43,20 @@ def test_readings_strength_plays_every_reading_in_self_play_and_against_each_opp
 
 
 def test_readings_markdown_writes_the_self_play_and_head_to_head_tables() -> None:
-    result = {"pairs": 120, "seed": 1, "max_steps": 400, "worlds": {"test3": {
-        "self": {"kb-table": _row(240, 90, 98, 52, 57.0, 10.0, 0.082)},
-        "against": {"kb-table": {"kb": _row(240, 76, 146, 18, 52.0, None, 0.1)}}}}}
+    result = {
+        "pairs": 120,
+        "seed": 1,
+        "max_steps": 400,
+        "worlds": {
+            "test3": {
+                "self": {"kb-table": _row(240, 90, 98, 52, 57.0, 10.0, 0.082)},
+                "against": {"kb-table": {"kb": _row(240, 76, 146, 18, 52.0, None, 0.1)}},
+            }
+        },
+    }
     text = readings_markdown(result)
     assert "| `kb-table` | 52 of 240 (22 %) | 57.0 | 10.0 | 0.082 |" in text
-    assert ("| controller | vs `kb-table` | vs `kb-table-literal` | vs `kb` | vs `random` |"
-            in text)
+    assert "| controller | vs `kb-table` | vs `kb-table-literal` | vs `kb` | vs `random` |" in text
     assert "| `kb-table` | - | - | 76-146-18 (52.0) | - |" in text
     assert "(120 positions of seed 1, colours swapped, 400 steps)" in text
 
@@ -51,8 +65,7 @@ def _self_play(world: str) -> dict[str, tuple[int, int, float]]:
     """The documented self-play rows of ``world``: name -> (draws, games, coverage_100)."""
     text = DOC.read_text()
     section = text.split(f"**`{world}`, self-play**", 1)[1].split("**", 1)[0]
-    rows = re.findall(r"^\| `([a-z-]+)` \| (\d+) of (\d+) \(\d+ %\) \| ([\d.]+) \|", section,
-                      re.M)
+    rows = re.findall(r"^\| `([a-z-]+)` \| (\d+) of (\d+) \(\d+ %\) \| ([\d.]+) \|", section, re.M)
     return {name: (int(d), int(g), float(c)) for name, d, g, c in rows}
 
 

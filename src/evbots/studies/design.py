@@ -85,7 +85,8 @@ class StudyDesign(BaseModel):
     """Generations whose best is selected and evaluated (the Fig 6.3 sweep points); the
     last generation is always among them."""
     opponents: list[str] = Field(default_factory=lambda: ["kb"], min_length=1)
-    """Evaluation opponents: controller specs (kb, kb-table, random, FILE, ...)."""
+    """Evaluation opponents: controller specs (kb, kb-table, kb-table-literal, random, FILE,
+    ...)."""
     worlds: list[str] = Field(default_factory=lambda: ["test1", "test2", "test3"],
                               min_length=1)
     """Evaluation worlds (6.1, Fig 6.1)."""

@@ -104,8 +104,9 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
         is None unless asked for, else ``{world: {opponent: {"games",
         "out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
         "homing_steps", "coverage_100", "opponent", "sighted", "blind"}}}``
-        (``opponent``: the opponent's search measures in the same games): :func:`~evbots.evaluation.diagnose.diagnose` of the best
-        with ``games = 2 * pairs`` and the evaluation's seed and time limit, whose
+        (``opponent``: the opponent's search measures in the same games):
+        :func:`~evbots.evaluation.diagnose.diagnose` of the best with ``games = 2 * pairs`` and
+        the evaluation's seed and time limit, whose
         sighted games are the evaluation's games (same positions, game seeds and
         colours; its sighted record is checked to equal the evaluation's).
 
