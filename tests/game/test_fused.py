@@ -62,7 +62,8 @@ def named_batch(population, n=12, seed=2):
     rng = np.random.default_rng(seed)
     pls = [random_placement(w, rng) for _ in range(n)]
     ctrls = [*population[:3], CONTROLLERS["kb"], CONTROLLERS["kb-table"],
-             CONTROLLERS["random"], CONTROLLERS["wanderer"], CONTROLLERS["idle"]]
+             CONTROLLERS["kb-table-literal"], CONTROLLERS["random"], CONTROLLERS["wanderer"],
+             CONTROLLERS["idle"]]
     red = rng.integers(0, len(ctrls), n)
     green = rng.integers(3, len(ctrls), n)
     return (w, np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls]), ctrls,
