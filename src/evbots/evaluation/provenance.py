@@ -31,6 +31,7 @@ _BEST_NAME = re.compile(r"^best_(\d+)\.evb$")
 
 #: How a named controller is called in legends and titles.
 NAMED_LABELS = {"kb": "kb (knowledge-based, Table 6.1)", "kb-table": "kb-table (Table 6.1)",
+                "kb-table-literal": "kb-table-literal (Table 6.1, literal reading)",
                 "random": "random (3.1.4)", "wanderer": "wanderer (3.1.2)",
                 "idle": "idle (never moves)"}
 
