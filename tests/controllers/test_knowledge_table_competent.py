@@ -195,3 +195,24 @@ def test_behaviour9_rotates_after_3_unchanged_steps_and_clears_the_spin_directio
     left, right, code = act(x, m, 0.125)  # frozen view: 45 deg to the left, one step
     assert code == kc.B_ROTATE and right == pytest.approx(5 / 8 * np.sin(np.radians(45.0)))
     assert m[kc.M_SPIN_DIR] == 0.0
+
+
+def test_behaviour1_takes_precedence_over_extracting_from_a_wall_ahead() -> None:
+    x = blank()
+    x[WALL : WALL + 30] = np.linspace(0.3, 0.05, 30)  # behaviour 6 would apply...
+    x[OPP_GOAL + 3 : OPP_GOAL + 6] = 0.5  # ...but the enemy goal is in view, to the left
+    left, right, code = act(x)
+    assert code == lit.B_HOME and right > left
+
+
+def test_in_test3_self_play_it_draws_less_and_covers_more_than_the_literal_reading() -> None:
+    """Tuning positions (seed 2), 20 games: the competent reading's robots find goals."""
+    from evbots.evaluation.search import search_diagnostics
+
+    new = search_diagnostics("kb-table", "kb-table", world="test3", pairs=10, seed=2)
+    old = search_diagnostics(
+        "kb-table-literal", "kb-table-literal", world="test3", pairs=10, seed=2
+    )
+    assert new["games"] == old["games"] == 20
+    assert (new["draws"], old["draws"]) == (2, 13)  # of 20
+    assert new["controller_search"]["coverage_100"] > 1.5 * old["controller_search"]["coverage_100"]
