@@ -11,7 +11,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from web_helpers import make_run, serving  # noqa: E402
+from web_helpers import local_client, make_run, serving  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -37,11 +37,9 @@ def demos(tmp_path) -> Path:
 
 @pytest.fixture
 def client(web_run, web_study, demos):
-    from fastapi.testclient import TestClient
-
     from evbots.web import create_app
 
-    return TestClient(create_app([web_run, web_study], demos), raise_server_exceptions=False)
+    return local_client(create_app([web_run, web_study], demos))
 
 
 @pytest.fixture

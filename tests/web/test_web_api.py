@@ -9,7 +9,7 @@ import sqlite3
 
 import numpy as np
 import pytest
-from web_helpers import make_run, tree_digest
+from web_helpers import local_client, make_run, tree_digest
 
 from evbots.evaluation.stats import wilson_interval
 
@@ -65,8 +65,6 @@ def test_curves_are_the_generations_table_and_since_gives_only_newer(client, web
 def test_extra_numeric_columns_are_shown_as_diagnostics(tmp_path, web_run, demos):
     import shutil
 
-    from fastapi.testclient import TestClient
-
     from evbots.web import create_app
     run = tmp_path / "diag"
     shutil.copytree(web_run, run)
@@ -75,20 +73,18 @@ def test_extra_numeric_columns_are_shown_as_diagnostics(tmp_path, web_run, demos
     con.execute("UPDATE generations SET sensor_use = generation * 0.5")
     con.commit()
     con.close()
-    d = TestClient(create_app([run], demos)).get("/api/runs/curves", params={"run": "0"}).json()
+    d = local_client(create_app([run], demos)).get("/api/runs/curves", params={"run": "0"}).json()
     assert d["diagnostics"][-1] == "sensor_use"
     assert d["columns"]["sensor_use"] == [0.0, 0.5, 1.0]
 
 
 def test_curves_follow_a_run_that_goes_on_evolving(tmp_path, demos):
-    from fastapi.testclient import TestClient
-
     from evbots.evolution.run import resume
     from evbots.game.engine import play_games
     from evbots.web import create_app
 
     run = make_run(tmp_path / "live", generations=1)
-    client = TestClient(create_app([run], demos))
+    client = local_client(create_app([run], demos))
     first = client.get("/api/runs/curves", params={"run": "0"}).json()
     assert first["columns"]["generation"] == [0]
     resume(run, play_games, generations=2, quiet=True)
@@ -143,13 +139,21 @@ def test_unknown_ids_paths_and_controllers_are_404(client, url):
 
 
 @pytest.mark.parametrize("url,status", [
-    ("/api/replay?red=kb&seed=abc", 422),
+    ("/api/replay?red=kb&seed=abc", 400),
+    ("/api/replay?red=kb&seed=1e23", 400),
+    ("/api/replay?red=kb&seed=18446744073709551616", 400),
+    ("/api/replay?red=kb&max_steps=1e3", 400),
+    ("/api/replay?red=run:0@1e23&green=kb", 400),
+    ("/api/replay?red=run:0@100000000000000000000000&green=kb", 400),
+    ("/api/replay?red=spec:99999999999999999999999&green=kb", 400),
+    ("/api/runs/curves?run=0&since=1e23", 400),
+    ("/api/runs/curves?run=0&since=100000000000000000000000", 400),
     ("/api/replay?red=kb&seed=-1", 400),
     ("/api/replay?red=kb&max_steps=0", 400),
     ("/api/replay?red=kb&max_steps=100000", 400),
     ("/api/replay?red=kb&world=../../etc/passwd", 400),
     ("/api/replay?green=kb", 422),
-    ("/api/runs/curves?run=0&since=x", 422),
+    ("/api/runs/curves?run=0&since=x", 400),
 ])
 def test_malformed_requests_get_a_one_line_json_error(client, url, status):
     _one_line_error(client.get(url), status)
@@ -249,15 +253,13 @@ def test_demonstrations_are_refused_inside_a_run_folder(web_run):
 
 
 def test_a_study_run_linked_from_outside_is_not_served(tmp_path, web_run, demos):
-    from fastapi.testclient import TestClient
-
     from evbots.web import create_app
 
     study = tmp_path / "s"
     (study / "runs" / "c").mkdir(parents=True)
     (study / "design.toml").write_text("")
     os.symlink(web_run, study / "runs" / "c" / "seed_0")
-    client = TestClient(create_app([study], demos))
+    client = local_client(create_app([study], demos))
     assert client.get("/api/sources").json()["runs"] == []
     _one_line_error(client.get("/api/runs/curves", params={"run": "0/c/seed_0"}), 404)
 
@@ -271,8 +273,6 @@ def test_a_folder_that_is_neither_run_nor_study_is_refused(tmp_path, demos):
 
 def test_curves_see_generations_a_live_writer_has_not_checkpointed(tmp_path, web_run, demos):
     import shutil
-
-    from fastapi.testclient import TestClient
 
     from evbots.web import create_app
 
@@ -289,7 +289,7 @@ def test_curves_see_generations_a_live_writer_has_not_checkpointed(tmp_path, web
                    f"({', '.join('?' * len(names))})", [row[n] for n in names])
     assert (run / "run.sqlite-wal").exists()
     try:
-        d = TestClient(create_app([run], demos)).get("/api/runs/curves",
+        d = local_client(create_app([run], demos)).get("/api/runs/curves",
                                                      params={"run": "0"}).json()
         assert d["columns"]["generation"] == [0, 1, 2, 3]
     finally:
@@ -311,15 +311,13 @@ def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_ru
 
 def test_controllers_given_on_the_command_line_are_offered_as_spec_k(tmp_path, web_run,
                                                                      demos):
-    from fastapi.testclient import TestClient
-
     from evbots.evolution.run import best_genome
     from evbots.networks.files import save_network_json
     from evbots.web import create_app
 
     net = best_genome(web_run, 0)[1]
     save_network_json(tmp_path / "net.json", net)
-    client = TestClient(create_app([web_run], demos, [str(tmp_path / "net.json")]))
+    client = local_client(create_app([web_run], demos, [str(tmp_path / "net.json")]))
     options = client.get("/api/sources").json()["controllers"]
     assert {"name": "spec:0", "label": str(tmp_path / "net.json")} in options
     a = client.get("/api/replay", params={"red": "spec:0", "max_steps": 30}).json()

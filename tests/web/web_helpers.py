@@ -30,6 +30,21 @@ def make_run(path: Path, generations: int = 3) -> Path:
     return path
 
 
+#: The origin the API tests' client talks to (a loopback Host the guard serves).
+BASE_URL = "http://127.0.0.1:8765"
+
+
+def local_client(app: Any, token: bool = True, **headers: str) -> Any:
+    """A TestClient as the user's own tab: a loopback ``Host`` and, unless ``token`` is
+    False, the per-launch token on every request (as the page sends it)."""
+    from fastapi.testclient import TestClient
+
+    if token:
+        headers.setdefault("X-Evbots-Token", app.state.token)
+    return TestClient(app, base_url=BASE_URL, headers=headers,
+                      raise_server_exceptions=False)
+
+
 def tree_digest(folder: Path) -> dict[str, str]:
     """Every file under ``folder`` with the hash of its bytes."""
     return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()

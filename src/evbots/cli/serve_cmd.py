@@ -22,6 +22,11 @@ def serve(
                                "demonstrations and results (never inside a run)."),
     controller: list[str] = typer.Option(None, "--controller", help="Extra controller spec "
                                          "to offer, repeatable: " + CTRL_HELP),
+    allow_host: list[str] = typer.Option(None, "--allow-host", help="A name besides "
+                                         "loopback and --host that the browser may use to "
+                                         "reach the server (repeatable)."),
+    demos_quota: str = typer.Option("1000,500", "--demos-quota", help="FILES,MB: at most "
+                                    "this many demonstration files and megabytes."),
 ) -> None:
     """Serve the browser app: training curves updating live, replays of any game, and
     games against evolved controllers driven from the keyboard, recorded as
@@ -39,14 +44,49 @@ def serve(
     with user_errors():
         for s in specs:
             parse_controller(s)
+    quota = _quota(demos_quota)
     import uvicorn
 
     from evbots.web.app import create_app
+    from evbots.web.guard import new_token
 
+    token = new_token()
     try:
-        app = create_app(folders, demos, specs)
+        app = create_app(folders, demos, specs, token=token,
+                         hosts=(host, *(allow_host or [])), quota=quota)
     except ValueError as exc:
         raise fail(str(exc)) from None
-    typer.echo(f"evbots serve: http://{host}:{port}/ ({len(folders)} folder(s); "
-               f"demonstrations in {demos})", err=True)
+    if not is_loopback(host):
+        typer.echo(f"warning: --host {host} is not a loopback address: other machines on "
+                   "the network can reach this server (the token guards writes, not "
+                   "reading the runs)", err=True)
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::", "") else host
+    shown = f"[{shown}]" if ":" in shown else shown
+    typer.echo(f"evbots serve: http://{shown}:{port}/?token={token} ({len(folders)} "
+               f"folder(s); demonstrations in {demos})", err=True)
     uvicorn.run(app, host=host, port=port, log_level="warning")
+
+
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` names only this machine (``localhost``, 127.0.0.0/8, ``::1``)."""
+    import ipaddress
+
+    if host.lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def _quota(text: str):  # -> evbots.web.human.Quota
+    from evbots.web.human import Quota
+
+    try:
+        files, mb = text.split(",")
+        quota = Quota(int(files), float(mb))
+    except ValueError:
+        raise fail(f"--demos-quota {text[:40]!r}: expected FILES,MB (e.g. 1000,500)") from None
+    if quota.files < 1 or not quota.megabytes > 0:
+        raise fail(f"--demos-quota {text[:40]!r}: both must be positive")
+    return quota

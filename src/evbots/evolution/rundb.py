@@ -128,11 +128,14 @@ def _writable(folder: Path) -> bool:
 
 
 def _connect_read_only(path: Path) -> sqlite3.Connection:
-    """A read-only connection. In a folder this process cannot write, SQLite cannot create
-    the WAL index a WAL database needs, so the file is opened as immutable (read as it is,
-    no -shm or -wal created)."""
+    """A read-only connection that creates nothing beside the database: ``mode=ro`` only
+    while a writer's non-empty ``-wal`` is there to be joined (a live run, in a folder
+    this process can write, where SQLite keeps the WAL index), else ``immutable`` (read
+    as it is; a finished run has no WAL, and ``mode=ro`` would leave ``-wal`` and ``-shm``
+    behind in its folder)."""
     uri = path.resolve().as_uri()
-    if _writable(path.parent):
+    wal = Path(f"{path}-wal")
+    if wal.is_file() and wal.stat().st_size > 0 and _writable(path.parent):
         try:
             return sqlite3.connect(f"{uri}?mode=ro", uri=True, isolation_level=None)
         except sqlite3.OperationalError:
@@ -190,20 +193,33 @@ class RunDB:
         """A connection that never writes into the run's folder (for viewers such as
         ``evbots serve``).
 
-        A live run keeps ``run.sqlite-wal`` and ``-shm`` beside the database: a read-only
-        connection joins them (it must, to see the generations not yet checkpointed). A
-        finished run has neither (closing the writer checkpoints and removes them), and a
-        plain read-only connection would create them, so the database is then opened
-        ``immutable``, which creates nothing.
+        A live run's writer keeps ``run.sqlite-wal`` and ``-shm`` beside the database,
+        with the generations not yet checkpointed in the WAL: a read-only connection joins
+        them (it must, to see those generations; it touches only the shared ``-shm``
+        index). Every other database is opened ``immutable``, which creates and changes
+        nothing: a finished run has neither file (closing the writer checkpoints and
+        removes them), and a 0-byte ``-wal`` (left by a plain read-only reader such as
+        ``evbots play`` after its writer had finished) holds nothing to see.
+
+        Raises:
+            FileNotFoundError: no database; RunDBError: not a readable run database.
         """
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no run database")
-        mode = "ro" if Path(f"{path}-wal").exists() else "ro&immutable=1"
+        wal = Path(f"{path}-wal")
+        live = wal.is_file() and wal.stat().st_size > 0
+        mode = "ro" if live else "ro&immutable=1"
         obj = cls.__new__(cls)
         obj.path = path
-        obj.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
-                                   isolation_level=None)
+        try:
+            obj.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
+                                       isolation_level=None)
+            obj.conn.execute("SELECT COUNT(*) FROM generations").fetchone()
+        except sqlite3.Error as exc:
+            if getattr(obj, "conn", None) is not None:
+                obj.conn.close()
+            raise RunDBError(f"{path}: not a readable evbots run database ({exc})") from None
         return obj
 
     def __enter__(self) -> RunDB:

@@ -23,6 +23,10 @@ The file format (``demo-*.jsonl``, one JSON object per line)
             ``started`` (UTC, ISO 8601)
 ``step``    ``t`` (0-based step), ``inputs`` (the robot's 150 team-view inputs
             sensed at the step), ``command`` ([left, right] given, in [-1, 1])
+``pause``   ``t`` (the next step), ``reason`` (``hidden``: the tab was hidden,
+            ``blur``: the window lost focus, ``tab``: another page of the app,
+            ``button``); no steps are played until the ``resume`` line
+``resume``  ``t``
 ``outcome`` ``winner`` (``red``, ``green`` or null for a draw), ``steps``,
             ``result`` (``win``, ``loss`` or ``draw`` from the human's side)
 ==========  ==================================================================
@@ -96,6 +100,8 @@ def read_demo(path: str | Path) -> Demo:
             commands.append(c)
         elif kind == "outcome":
             outcome = obj
+        elif kind in ("pause", "resume"):
+            continue  # the game stood still: no example to train on
         else:
             raise DemoError(f"{path}:{n}: unknown line type {kind!r}")
     if header is None:

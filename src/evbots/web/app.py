@@ -1,20 +1,27 @@
 """The FastAPI application of ``evbots serve``: thin routes over :mod:`evbots.web`.
 
-=========================================  ===============================================
-route                                      answer
-=========================================  ===============================================
-``GET /``                                  the page (``static/index.html``)
-``GET /api/sources``                       runs and studies, worlds, controllers offered
-``GET /api/runs/curves?run=ID&since=G``    training curves after generation G (live polls)
-``GET /api/replay?red=&green=&world=&...`` one recorded game (cached, :mod:`.replay`)
-``POST /api/human/new``                    start a human game (:mod:`.human`)
-``POST /api/human/{game}/step``            one step with the human's command
-``GET /api/human/results``                 human against each controller, Wilson 95 %
-=========================================  ===============================================
+=================================================  =======================================
+route                                              answer
+=================================================  =======================================
+``GET /``                                          the page (``static/index.html``)
+``GET /api/sources``                               runs (a damaged one with its error),
+                                                   studies, worlds, controllers offered
+``GET /api/runs/curves?run=ID&since=G``            training curves after generation G
+``GET /api/replay?red=&green=&world=&...``         one recorded game (pooled, cached)
+``POST /api/human/new``                            start a human game (:mod:`.human`)
+``POST /api/human/{game}/step``                    one step with the human's command
+``POST /api/human/{game}/pause``                   the game paused or resumed (recorded)
+``GET /api/human/results``                         human against each controller
+=================================================  =======================================
 
-Errors are one-line JSON objects ``{"error": "..."}``: 404 for ids, runs, generations and
-controllers the server does not have, 400 (or 422 for a wrongly typed parameter) for
-malformed values, never a traceback.
+Every request passes :class:`~evbots.web.guard.Guard` first (Host allow-list, Origin and
+Sec-Fetch-Site checks, the per-launch token for writes, body and URL caps). Games and
+replays run in bounded pools (:mod:`.pool`, 503 beyond their queues). Errors are one-line
+JSON objects ``{"error": "..."}`` of at most :data:`MAX_ERROR` characters: 400 for
+malformed and out-of-range values, 403/400/413/414 from the guard, 404 for ids, runs,
+generations and controllers the server does not have, 409 for a damaged run, 422 for a
+missing parameter, 503 when busy, 507 when the demonstrations quota is reached; never a
+traceback.
 """
 
 from __future__ import annotations
@@ -28,14 +35,24 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel
+from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from evbots.web.human import HumanGames
-from evbots.web.players import BadRequest, Players
+from evbots.web.guard import Guard, Refused, new_token
+from evbots.web.human import HumanGames, Quota, QuotaFull
+from evbots.web.players import BadRequest, Players, parse_int
+from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, play_replay
-from evbots.web.runs import Catalogue, NotFound, curves
+from evbots.web.runs import Catalogue, Damaged, NotFound, curves
 
-__all__ = ["create_app"]
+__all__ = ["MAX_ERROR", "MAX_SEED", "create_app"]
+
+#: Longest error message sent (characters); inputs are quoted as short excerpts.
+MAX_ERROR = 300
+#: Largest seed (the engine's seeds are unsigned 64-bit integers).
+MAX_SEED = 2**64 - 1
+#: Largest ``since`` generation of a curves poll.
+MAX_GENERATION = 2**31 - 1
 
 
 class NewGame(BaseModel):
@@ -52,51 +69,92 @@ class Command(BaseModel):
     right: float
 
 
-def _error(status: int, message: str) -> JSONResponse:
-    return JSONResponse({"error": " ".join(str(message).split())}, status_code=status)
+class Pause(BaseModel):
+    paused: bool = True
+    reason: str = "button"
 
 
-def _check_steps(max_steps: int) -> int:
-    if not 1 <= max_steps <= MAX_STEPS_LIMIT:
-        raise BadRequest(f"max_steps: must be 1..{MAX_STEPS_LIMIT}, got {max_steps}")
-    return max_steps
+def _error(status: int, message: str, headers: dict[str, str] | None = None) -> JSONResponse:
+    text = " ".join(str(message).split())
+    if len(text) > MAX_ERROR:
+        text = text[: MAX_ERROR - 3] + "..."
+    return JSONResponse({"error": text}, status_code=status, headers=headers)
+
+
+def _check_range(name: str, value: int, lo: int, hi: int) -> int:
+    if not lo <= value <= hi:
+        raise BadRequest(f"{name}: must be {lo}..{hi}, got {str(value)[:30]}")
+    return value
 
 
 def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
-               cache_size: int = 32) -> FastAPI:
+               cache_size: int = 32, token: str | None = None,
+               hosts: tuple[str, ...] = (), quota: Quota | None = None,
+               replay_pool: tuple[int, int] = (1, 4),
+               game_pool: tuple[int, int] = (1, 16)) -> FastAPI:
     """The app serving ``folders`` (runs or studies), writing human games into ``demos``.
 
-    ``specs`` are extra controller specs (``--controller``) offered to the page.
+    ``specs`` are extra controller specs (``--controller``) offered to the page; ``token``
+    the per-launch write token (a new random one by default, ``app.state.token``);
+    ``hosts`` the names besides loopback that the ``Host`` header may carry; ``quota``
+    the demonstrations quota; the pools are (workers, queue) for replays and human games.
     """
     from evbots.worlds import BUILTIN_WORLDS
 
     catalogue = Catalogue([Path(f) for f in folders])
     players = Players(catalogue, list(specs or []))
     cache = ReplayCache(cache_size)
-    human = HumanGames(players, Path(demos))
+    human = HumanGames(players, Path(demos), quota or Quota())
+    replays = WorkPool("replay", *replay_pool)
+    games = WorkPool("game", *game_pool)
     app = FastAPI(title="evbots", docs_url=None, redoc_url=None, openapi_url=None)
+    token = token or new_token()
+    app.state.token = token
     app.state.cache = cache
     app.state.human = human
+    app.state.pools = {"replay": replays, "game": games}
 
     @app.exception_handler(NotFound)
     async def _not_found(request: Request, exc: NotFound) -> JSONResponse:
         return _error(404, str(exc))
 
+    @app.exception_handler(Damaged)
+    async def _damaged(request: Request, exc: Damaged) -> JSONResponse:
+        return _error(409, str(exc))
+
     @app.exception_handler(BadRequest)
     async def _bad(request: Request, exc: BadRequest) -> JSONResponse:
         return _error(400, str(exc))
+
+    @app.exception_handler(OverflowError)
+    async def _overflow(request: Request, exc: OverflowError) -> JSONResponse:
+        return _error(400, "a value is out of range")
+
+    @app.exception_handler(Busy)
+    async def _busy(request: Request, exc: Busy) -> JSONResponse:
+        return _error(503, str(exc), {"Retry-After": str(exc.retry_after)})
+
+    @app.exception_handler(QuotaFull)
+    async def _full(request: Request, exc: QuotaFull) -> JSONResponse:
+        return _error(507, str(exc))
+
+    @app.exception_handler(Refused)
+    async def _refused(request: Request, exc: Refused) -> JSONResponse:
+        return _error(exc.status, str(exc))
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:
         errs = exc.errors()
         first = errs[0] if errs else {}
         where = ".".join(str(x) for x in first.get("loc", ()) if x not in ("query", "body"))
-        return _error(422, f"{where or 'request'}: {first.get('msg', 'invalid')}")
+        kind = str(first.get("type", ""))
+        status = 422 if kind in ("missing", "json_invalid", "model_attributes_type") else 400
+        return _error(status, f"{where or 'request'}: {first.get('msg', 'invalid')}")
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
         return _error(exc.status_code, exc.detail if exc.status_code != 404 else
-                      f"not found: {request.url.path}")
+                      f"not found: {request.url.path[:60]}")
 
     @app.exception_handler(Exception)
     async def _other(request: Request, exc: Exception) -> JSONResponse:
@@ -110,50 +168,61 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @app.get("/")
     def index() -> Response:
-        return Response(static.joinpath("index.html").read_bytes(), media_type="text/html")
+        return Response(static.joinpath("index.html").read_bytes(), media_type="text/html",
+                        headers={"Referrer-Policy": "no-referrer",
+                                 "Cache-Control": "no-store"})
 
     app.mount("/static", StaticFiles(directory=str(static)), name="static")
 
     @app.get("/api/sources")
     def sources() -> dict[str, Any]:
-        return {"runs": [r.summary() for r in catalogue.runs()],
-                "studies": catalogue.studies(), "worlds": list(BUILTIN_WORLDS),
-                "controllers": players.options(), "demos": str(human.folder)}
+        runs = catalogue.summaries()
+        damaged = {r["id"] for r in runs if r.get("error")}
+        return {"runs": runs, "studies": catalogue.studies(), "worlds": list(BUILTIN_WORLDS),
+                "controllers": players.options(exclude=damaged), "demos": str(human.folder)}
 
     @app.get("/api/runs/curves")
-    def run_curves(run: str, since: int = -1) -> dict[str, Any]:
-        return curves(catalogue.run(run), since)
+    def run_curves(run: str, since: str = "-1") -> dict[str, Any]:
+        return curves(catalogue.run(run), parse_int("since", since, -1, MAX_GENERATION))
 
     @app.get("/api/replay")
-    def replay(red: str, green: str = "kb", world: str = "test3", seed: int = 0,
-               max_steps: int = 400) -> Response:
-        _check_steps(max_steps)
-        if seed < 0:
-            raise BadRequest(f"seed: must be >= 0, got {seed}")
+    async def replay(red: str, green: str = "kb", world: str = "test3", seed: str = "0",
+                     max_steps: str = "400") -> Response:
+        steps = parse_int("max_steps", max_steps, 1, MAX_STEPS_LIMIT)
+        seed_v = parse_int("seed", seed, 0, MAX_SEED)
         check_world(world)
-        red_p, green_p = players.pin(red), players.pin(green)
-        key = (red_p, green_p, world, seed, max_steps)
+        red_p = await run_in_threadpool(players.pin, red)
+        green_p = await run_in_threadpool(players.pin, green)
+        key = (red_p, green_p, world, seed_v, steps)
+        body = cache.peek(key)
+        if body is None:
+            def compute() -> dict[str, Any]:
+                rec = play_replay(world, players.resolve(red_p), players.resolve(green_p),
+                                  seed_v, steps)
+                rec.update(red=red_p, green=green_p)
+                return rec
 
-        def compute() -> dict[str, Any]:
-            rec = play_replay(world, players.resolve(red_p), players.resolve(green_p), seed,
-                              max_steps)
-            rec.update(red=red_p, green=green_p)
-            return rec
-
-        return Response(cache.get(key, compute), media_type="application/json")
+            body = await replays.run(lambda: cache.get(key, compute), key=key)
+        return Response(body, media_type="application/json")
 
     @app.post("/api/human/new")
-    def human_new(req: NewGame) -> dict[str, Any]:
-        _check_steps(req.max_steps)
-        return human.new(req.world, req.teammate, req.opponent, req.seed, req.max_steps,
-                         req.team)
+    async def human_new(req: NewGame) -> dict[str, Any]:
+        _check_range("max_steps", req.max_steps, 1, MAX_STEPS_LIMIT)
+        _check_range("seed", req.seed, 0, MAX_SEED)
+        return await games.run(lambda: human.new(req.world, req.teammate, req.opponent,
+                                                 req.seed, req.max_steps, req.team))
 
     @app.post("/api/human/{game}/step")
-    def human_step(game: str, cmd: Command) -> dict[str, Any]:
-        return human.step(game, cmd.left, cmd.right)
+    async def human_step(game: str, cmd: Command) -> dict[str, Any]:
+        return await games.run(lambda: human.step(game, cmd.left, cmd.right))
+
+    @app.post("/api/human/{game}/pause")
+    async def human_pause(game: str, req: Pause) -> dict[str, Any]:
+        return await games.run(lambda: human.pause(game, req.paused, req.reason))
 
     @app.get("/api/human/results")
     def human_results() -> dict[str, Any]:
         return human.results()
 
+    app.add_middleware(Guard, token=token, hosts=hosts)
     return app

@@ -34,14 +34,30 @@ import numpy as np
 from evbots.experiments.demonstrations import FORMAT
 from evbots.web.players import BadRequest, Players
 from evbots.web.replay import check_world, world_json
-from evbots.web.runs import NotFound
+from evbots.web.runs import NotFound, excerpt
 
-__all__ = ["HumanGames", "RESULTS_NAME"]
+__all__ = ["HumanGames", "Quota", "QuotaFull", "RESULTS_NAME"]
 
 RESULTS_NAME = "results.jsonl"
+#: Why a game may be paused (recorded in its demonstration).
+PAUSE_REASONS = ("button", "hidden", "blur", "tab")
 #: Games kept in memory at once (the oldest unfinished one is dropped beyond it).
 MAX_GAMES = 16
 TEAMS = ("red", "green")
+
+
+@dataclass(frozen=True)
+class Quota:
+    """At most ``files`` demonstration files and ``megabytes`` MB in the demonstrations
+    folder; a new game beyond either is refused (:class:`QuotaFull`, HTTP 507). A game
+    under way may finish past it (a 2,000-step game is about 1.9 MB)."""
+
+    files: int = 1000
+    megabytes: float = 500.0
+
+
+class QuotaFull(RuntimeError):
+    """The demonstrations folder holds as much as ``--demos-quota`` allows."""
 
 
 @dataclass
@@ -64,9 +80,10 @@ def _now() -> str:
 class HumanGames:
     """The human games of one server and the demonstrations folder they write."""
 
-    def __init__(self, players: Players, folder: Path) -> None:
+    def __init__(self, players: Players, folder: Path, quota: Quota | None = None) -> None:
         self.players = players
         self.folder = Path(folder)
+        self.quota = quota or Quota()
         self._games: OrderedDict[str, _Game] = OrderedDict()
         self._lock = threading.Lock()
         self._refuse_run_dirs()
@@ -80,6 +97,18 @@ class HumanGames:
                 raise ValueError(f"--demos {self.folder}: inside the run folder {entry.path}; "
                                  "demonstrations are never written into runs")
 
+    def check_quota(self) -> None:
+        """:class:`QuotaFull` if the folder holds the quota's files or bytes already."""
+        if not self.folder.is_dir():
+            return
+        files = list(self.folder.glob("demo-*.jsonl"))
+        size = sum(f.stat().st_size for f in files if f.is_file())
+        if len(files) >= self.quota.files or size >= self.quota.megabytes * 1e6:
+            raise QuotaFull(
+                f"demonstrations quota reached: {len(files)} files, {size / 1e6:.1f} MB in "
+                f"{self.folder} (at most {self.quota.files} files, {self.quota.megabytes:g} "
+                "MB); move some away or restart with a larger --demos-quota")
+
     def new(self, world: str, teammate: str, opponent: str, seed: int, max_steps: int,
             team: str = "red") -> dict[str, Any]:
         """Start a game; returns its id, the world, the goals and the first state."""
@@ -89,10 +118,11 @@ class HumanGames:
         from evbots.worlds import random_placement
 
         if team not in TEAMS:
-            raise BadRequest(f"team: expected red or green, got {team!r}")
+            raise BadRequest(f"team: expected red or green, got {excerpt(team)}")
         if seed < 0:
             raise BadRequest(f"seed: must be >= 0, got {seed}")
         w = check_world(world)
+        self.check_quota()
         mate_name, opp_name = self.players.pin(teammate), self.players.pin(opponent)
         mate, opp = self.players.resolve(mate_name), self.players.resolve(opp_name)
         side = TEAMS.index(team)
@@ -140,10 +170,7 @@ class HumanGames:
         """One step of a game with the person's wheel commands."""
         if not (np.isfinite(left) and np.isfinite(right)):
             raise BadRequest("command: left and right must be finite numbers")
-        with self._lock:
-            game = self._games.get(game_id)
-        if game is None:
-            raise NotFound(f"no human game {game_id!r}")
+        game = self._get(game_id)
         with game.lock:
             s = game.stepper
             if not s.active[0]:
@@ -163,6 +190,32 @@ class HumanGames:
                     game.finished = self._finish(game, int(out.winner[0]), int(out.steps[0]))
                     f.write(json.dumps(game.finished) + "\n")
             return self._state(game)
+
+    def pause(self, game_id: str, paused: bool, reason: str) -> dict[str, Any]:
+        """Record that the page paused (or resumed) the game: a ``pause`` line with the
+        reason (``hidden``: the tab was hidden; ``blur``: the window lost focus; ``tab``:
+        another page of the app was opened; ``button``) or a ``resume`` line, at step t.
+        Steps are only ever played when the page sends them, so a paused game stands."""
+        if reason not in PAUSE_REASONS:
+            raise BadRequest(f"reason: expected one of {', '.join(PAUSE_REASONS)}, got "
+                             f"{excerpt(reason)}")
+        game = self._get(game_id)
+        with game.lock:
+            if game.stepper.active[0]:
+                line: dict[str, Any] = {"type": "pause" if paused else "resume",
+                                        "t": int(game.stepper.steps[0])}
+                if paused:
+                    line["reason"] = reason
+                with game.demo.open("a", encoding="utf-8") as f:
+                    f.write(json.dumps(line) + "\n")
+            return self._state(game)
+
+    def _get(self, game_id: str) -> _Game:
+        with self._lock:
+            game = self._games.get(game_id)
+        if game is None:
+            raise NotFound(f"no human game {excerpt(game_id)}")
+        return game
 
     def _finish(self, game: _Game, winner: int, steps: int) -> dict[str, Any]:
         side = TEAMS.index(game.header["team"])

@@ -19,16 +19,48 @@ Run networks are read from the run's database read-only (the best genome of a ge
 
 from __future__ import annotations
 
+import sqlite3
 from dataclasses import dataclass, field
 from typing import Any
 
-from evbots.web.runs import Catalogue, NotFound
+from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
 
-__all__ = ["BadRequest", "Players"]
+__all__ = ["BadRequest", "Players", "canonical_spec", "excerpt", "parse_int"]
+
+#: Largest generation a ``run:ID@GEN`` may name.
+MAX_GENERATION = 2**31 - 1
 
 
 class BadRequest(ValueError):
     """A malformed request value (HTTP 400)."""
+
+
+def parse_int(name: str, text: str, lo: int, hi: int) -> int:
+    """An integer request value in ``lo..hi``, else :class:`BadRequest` (never 500)."""
+    t = str(text).strip()
+    if not (t.lstrip("-").isdigit() and len(t) <= 30):
+        raise BadRequest(f"{name}: expected an integer {lo}..{hi}, got {excerpt(text)}")
+    value = int(t)
+    if not lo <= value <= hi:
+        raise BadRequest(f"{name}: must be {lo}..{hi}, got {excerpt(t)}")
+    return value
+
+
+def canonical_spec(text: str) -> str:
+    """A controller spec with every path absolute and symbolic links followed, so the
+    same controller has the same key whatever the server's working directory."""
+    from evbots.controllers.spec import parse_controller
+
+    spec = parse_controller(text)
+    if spec.kind == "named" or spec.path is None:
+        return spec.text
+    path = spec.path.resolve()
+    if spec.kind == "python":
+        return f"python:{path}:{spec.name}"
+    if spec.kind == "genome":
+        return f"{path}#{spec.index}" if spec.index else str(path)
+    gen = "" if spec.generation is None else f"@{spec.generation}"
+    return f"{path}{gen}{':fittest' if spec.fittest else ''}"
 
 
 @dataclass
@@ -43,22 +75,29 @@ class Players:
 
         return list(CONTROLLERS)
 
-    def options(self) -> list[dict[str, str]]:
-        """Every controller the page offers (runs' current bests included)."""
+    def options(self, exclude: set[str] | frozenset[str] = frozenset()
+                ) -> list[dict[str, str]]:
+        """Every controller the page offers (runs' current bests included, except the
+        runs in ``exclude``: damaged ones)."""
         out = [{"name": n, "label": n} for n in self.named()]
         out += [{"name": f"spec:{k}", "label": s} for k, s in enumerate(self.specs)]
         out += [{"name": f"run:{r.id}", "label": f"best of {r.label}"}
-                for r in self.catalogue.runs()]
+                for r in self.catalogue.runs() if r.id not in exclude]
         return out
 
     def pin(self, name: str) -> str:
         """The name with a run's generation made explicit (``run:ID`` -> ``run:ID@GEN``),
         so that a cached game stays right while the run evolves."""
         name = self._check(name)
+        if name.startswith("run:") and "@" in name:
+            parse_int("controller run:ID@GEN", name.partition("@")[2], 0, MAX_GENERATION)
         if name.startswith("run:") and "@" not in name:
             entry = self.catalogue.run(name[4:])
             with entry.db() as db:
-                last = db.last_generation()
+                try:
+                    last = db.last_generation()
+                except sqlite3.Error as exc:
+                    raise Damaged(f"run {entry.id}: unreadable database ({exc})") from None
             if last is None:
                 raise NotFound(f"run {entry.id} has no finished generation")
             return f"{name}@{last}"
@@ -70,20 +109,20 @@ class Players:
         order the folders were named in, so human results can be pooled by it."""
         if name.startswith("run:"):
             run_id, _, gen = name[4:].partition("@")
-            path = self.catalogue.run(run_id).path
+            path = self.catalogue.run(run_id).path.resolve()
             # the web serves a run's training-fittest network; ``:fittest`` keeps the spec
             # naming that network after a chapter-6 best is selected (docs/controllers.md)
             return f"{path}@{gen}:fittest" if gen else f"{path}:fittest"
         if name.startswith("spec:"):
             try:
-                return self.specs[int(name[5:])]
+                return canonical_spec(self.specs[int(name[5:])])
             except (ValueError, IndexError):
-                raise NotFound(f"no controller {name!r}") from None
+                raise NotFound(f"no controller {excerpt(name)}") from None
         return name
 
     def _check(self, name: str) -> str:
         if not isinstance(name, str) or not name or len(name) > 300:
-            raise BadRequest("controller: expected a controller name")
+            raise BadRequest(f"controller: expected a controller name, got {excerpt(name)}")
         return name
 
     def resolve(self, name: str) -> Any:
@@ -95,12 +134,9 @@ class Players:
 
             return CONTROLLERS[name]
         if name.startswith("spec:"):
-            try:
-                k = int(name[5:])
-            except ValueError:
-                raise BadRequest(f"controller {name!r}: spec:K needs an integer K") from None
+            k = parse_int("controller spec:K", name[5:], 0, MAX_GENERATION)
             if not 0 <= k < len(self.specs):
-                raise NotFound(f"no controller {name!r}")
+                raise NotFound(f"no controller {excerpt(name)}")
             from evbots.controllers.spec import load_controller
 
             return load_controller(self.specs[k])
@@ -108,13 +144,10 @@ class Players:
             run_id, at, gen = name[4:].partition("@")
             generation = None
             if at:
-                try:
-                    generation = int(gen)
-                except ValueError:
-                    raise BadRequest(f"controller {name!r}: @GEN needs an integer") from None
+                generation = parse_int("controller run:ID@GEN", gen, 0, MAX_GENERATION)
             return self.run_network(run_id, generation)
-        raise NotFound(f"unknown controller {name!r}: expected one of {', '.join(named)}, "
-                       "run:ID, run:ID@GEN or spec:K")
+        raise NotFound(f"unknown controller {excerpt(name)}: expected one of "
+                       f"{', '.join(named)}, run:ID, run:ID@GEN or spec:K")
 
     def run_network(self, run_id: str, generation: int | None) -> Any:
         """The fittest network of a generation of a run, read-only."""
@@ -122,7 +155,10 @@ class Players:
 
         entry = self.catalogue.run(run_id)
         with entry.db() as db:
-            found = db.best_genome(generation)
+            try:
+                found = db.best_genome(generation)
+            except sqlite3.Error as exc:
+                raise Damaged(f"run {run_id}: unreadable database ({exc})") from None
         if found is None:
             which = "any generation" if generation is None else f"generation {generation}"
             raise NotFound(f"run {run_id}: no best genome for {which}")
@@ -130,4 +166,4 @@ class Players:
             ops = genome_ops_for(load_run_config(entry.path))
             return ops.loads(found[1])[0]
         except Exception as exc:  # noqa: BLE001 - a damaged run is the user's to see
-            raise NotFound(f"run {run_id}: unreadable genome ({exc})") from None
+            raise Damaged(f"run {run_id}: unreadable genome ({exc})") from None

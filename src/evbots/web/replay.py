@@ -24,7 +24,8 @@ from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
-__all__ = ["MAX_STEPS_LIMIT", "ReplayCache", "check_world", "play_replay", "world_json"]
+__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "play_replay",
+           "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -33,9 +34,10 @@ MAX_STEPS_LIMIT = 2000
 def check_world(name: str) -> World:
     """A built-in world by name (a request never names a file)."""
     from evbots.web.players import BadRequest
+    from evbots.web.runs import excerpt
 
     if name not in BUILTIN_WORLDS:
-        raise BadRequest(f"world: unknown world {name!r}; expected one of "
+        raise BadRequest(f"world: unknown world {excerpt(name)}; expected one of "
                          f"{', '.join(BUILTIN_WORLDS)}")
     return load_world(name)
 
@@ -78,15 +80,22 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
     }
 
 
+#: Bytes of replay JSON the cache keeps at most (a 2,000-step game is about 7 MB).
+CACHE_BYTES = 64 << 20
+
+
 class ReplayCache:
-    """A bounded LRU cache of replay JSON (bytes), computed once per key.
+    """A bounded LRU cache of replay JSON (bytes), computed once per key: at most ``size``
+    games and ``max_bytes`` bytes (the least recently used go first).
 
     Concurrent requests for the same key wait for the first one instead of playing the
     game twice.
     """
 
-    def __init__(self, size: int = 32) -> None:
+    def __init__(self, size: int = 32, max_bytes: int = CACHE_BYTES) -> None:
         self.size = size
+        self.max_bytes = max_bytes
+        self.bytes = 0
         self._data: OrderedDict[tuple, bytes] = OrderedDict()
         self._lock = threading.Lock()
         self._key_locks: dict[tuple, threading.Lock] = {}
@@ -110,6 +119,16 @@ class ReplayCache:
             with self._lock:
                 self.computed += 1
                 self._data[key] = body
-                while len(self._data) > self.size:
-                    self._data.popitem(last=False)
+                self.bytes += len(body)
+                while len(self._data) > self.size or (self.bytes > self.max_bytes
+                                                      and len(self._data) > 1):
+                    self.bytes -= len(self._data.popitem(last=False)[1])
+            return body
+
+    def peek(self, key: tuple) -> bytes | None:
+        """The cached JSON of ``key`` (marked recently used), or None."""
+        with self._lock:
+            body = self._data.get(key)
+            if body is not None:
+                self._data.move_to_end(key)
             return body

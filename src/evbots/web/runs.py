@@ -17,20 +17,25 @@ links followed) leaves its named folder is not listed. Studies are rescanned on 
 listing, so runs a live study adds appear.
 
 Databases are opened with :meth:`~evbots.evolution.rundb.RunDB.open_read_only`: nothing
-is written into a run folder.
+is written into a run folder. A run that cannot be read (a 0-byte or corrupt
+``run.sqlite``, a broken ``config.json``) is :class:`Damaged`: it is listed with its
+one-line error (:meth:`Catalogue.summaries`), asking for its curves or its network gets
+409, and every other run, world and controller is served as before.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import sqlite3
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from evbots.evolution.rundb import DB_NAME, RunDB
+from evbots.evolution.rundb import DB_NAME, RunDB, RunDBError
 
-__all__ = ["Catalogue", "NotFound", "RunEntry", "curves", "is_run_dir", "is_study_dir"]
+__all__ = ["Catalogue", "Damaged", "NotFound", "RunEntry", "curves", "excerpt", "is_run_dir",
+           "is_study_dir"]
 
 #: Columns of the generations table drawn in the standard panels; every other numeric
 #: column (diagnostics added by later versions) gets a panel of its own.
@@ -44,6 +49,16 @@ STANDARD_COLUMNS = frozenset({
 
 class NotFound(LookupError):
     """An id, generation or file the server does not serve (HTTP 404)."""
+
+
+class Damaged(RuntimeError):
+    """A run the server lists but cannot read (HTTP 409; the message is one line)."""
+
+
+def excerpt(value: object, n: int = 40) -> str:
+    """``repr(value)`` cut to about ``n`` characters: what an error echoes of an input."""
+    text = repr(value)
+    return text if len(text) <= n else text[: n - 3] + "..."
 
 
 def is_run_dir(path: Path) -> bool:
@@ -74,22 +89,32 @@ class RunEntry:
 
     def config(self) -> dict[str, Any]:
         try:
-            return json.loads((self.path / "config.json").read_text())
+            cfg = json.loads((self.path / "config.json").read_text())
         except (OSError, ValueError) as exc:
-            raise NotFound(f"run {self.id}: unreadable config.json ({exc})") from None
+            raise Damaged(f"run {self.id}: unreadable config.json ({exc})") from None
+        if not isinstance(cfg, dict):
+            raise Damaged(f"run {self.id}: config.json is not a JSON object")
+        return cfg
 
     def db(self) -> RunDB:
+        db_path = self.path / DB_NAME
         try:
-            return RunDB.open_read_only(self.path / DB_NAME)
-        except (OSError, FileNotFoundError) as exc:
-            raise NotFound(f"run {self.id}: {exc}") from None
+            if db_path.is_file() and db_path.stat().st_size == 0:
+                raise Damaged(f"run {self.id}: {DB_NAME} is empty (0 bytes)")
+            return RunDB.open_read_only(db_path)
+        except (OSError, RunDBError) as exc:
+            raise Damaged(f"run {self.id}: {exc}") from None
 
     def summary(self) -> dict[str, Any]:
         cfg = self.config()
         with self.db() as db:
-            last = db.last_generation()
-            row = db.conn.execute("SELECT world, fitness_best, wins_rolling FROM generations "
-                                  "ORDER BY generation DESC LIMIT 1").fetchone()
+            try:
+                last = db.last_generation()
+                row = db.conn.execute("SELECT world, fitness_best, wins_rolling FROM "
+                                      "generations ORDER BY generation DESC LIMIT 1"
+                                      ).fetchone()
+            except sqlite3.Error as exc:
+                raise Damaged(f"run {self.id}: unreadable {DB_NAME} ({exc})") from None
         return {"id": self.id, "label": self.label, "study": self.study,
                 "condition": self.condition, "preset": cfg.get("name"),
                 "generations_done": 0 if last is None else last + 1,
@@ -135,6 +160,19 @@ class Catalogue:
                                         study=str(i), condition=cond.name))
         return out
 
+    def summaries(self) -> list[dict[str, Any]]:
+        """Every run's summary; a damaged run is ``{id, label, study, condition, error}``
+        with its one-line error, and the others are listed as usual."""
+        out = []
+        for entry in self.runs():
+            try:
+                out.append(entry.summary())
+            except (Damaged, sqlite3.Error, OSError) as exc:
+                out.append({"id": entry.id, "label": entry.label, "study": entry.study,
+                            "condition": entry.condition,
+                            "error": " ".join(str(exc).split())[:200]})
+        return out
+
     def studies(self) -> list[dict[str, Any]]:
         return [{"id": str(i), "label": root.name or str(root)}
                 for i, (kind, root) in enumerate(self.roots) if kind == "study"]
@@ -143,7 +181,7 @@ class Catalogue:
         for entry in self.runs():
             if entry.id == run_id:
                 return entry
-        raise NotFound(f"no run {run_id!r}")
+        raise NotFound(f"no run {excerpt(run_id)}")
 
 
 def _clean(v: Any) -> Any:
@@ -160,14 +198,17 @@ def curves(entry: RunEntry, since: int = -1) -> dict[str, Any]:
     sequence, 5.3.1) and which columns are diagnostics (not among the standard ones)."""
     cfg = entry.config()
     with entry.db() as db:
-        cur = db.conn.execute("SELECT * FROM generations WHERE generation > ? "
-                              "ORDER BY generation", (int(since),))
-        names = [d[0] for d in cur.description]
-        rows = cur.fetchall()
-        ind = db.conn.execute(
-            "SELECT generation, MAX(neurons), MAX(connections), MIN(neurons), "
-            "MIN(connections) FROM individuals WHERE generation > ? GROUP BY generation "
-            "ORDER BY generation", (int(since),)).fetchall()
+        try:
+            cur = db.conn.execute("SELECT * FROM generations WHERE generation > ? "
+                                  "ORDER BY generation", (int(since),))
+            names = [d[0] for d in cur.description]
+            rows = cur.fetchall()
+            ind = db.conn.execute(
+                "SELECT generation, MAX(neurons), MAX(connections), MIN(neurons), "
+                "MIN(connections) FROM individuals WHERE generation > ? GROUP BY generation "
+                "ORDER BY generation", (int(since),)).fetchall()
+        except sqlite3.Error as exc:
+            raise Damaged(f"run {entry.id}: unreadable {DB_NAME} ({exc})") from None
     columns = {n: [_clean(r[k]) for r in rows] for k, n in enumerate(names)
                if n != "mutations"}
     sizes = {g: r for g, *r in ind}

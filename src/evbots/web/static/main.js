@@ -4,7 +4,23 @@
 function setStatus(text) { document.getElementById("status").textContent = text; }
 function showError(e) { setStatus(String(e.message || e)); }
 
+// The per-launch write token: from the URL `evbots serve` printed (/?token=...), kept for
+// this tab in sessionStorage and dropped from the address bar; sent with every write.
+const TOKEN = (() => {
+  const q = new URLSearchParams(location.search), t = q.get("token");
+  if (t) {
+    sessionStorage.setItem("evbots-token", t);
+    q.delete("token");
+    history.replaceState(null, "", location.pathname + (q.toString() ? "?" + q : "") + location.hash);
+  }
+  return t || sessionStorage.getItem("evbots-token") || "";
+})();
+
 async function api(url, init) {
+  init = init || {};
+  if (init.method && init.method !== "GET") {
+    init.headers = Object.assign({ "Content-Type": "application/json", "X-Evbots-Token": TOKEN }, init.headers || {});
+  }
   const r = await fetch(url, init);
   const body = await r.json().catch(() => ({ error: `HTTP ${r.status}` }));
   if (!r.ok) throw new Error(body.error || `HTTP ${r.status}`);
@@ -42,6 +58,7 @@ async function init() {
   document.querySelectorAll("nav button").forEach((b) => b.onclick = () => {
     document.querySelectorAll("nav button").forEach((x) => x.classList.toggle("active", x === b));
     document.querySelectorAll(".tab").forEach((s) => s.classList.toggle("hidden", s.id !== "tab-" + b.dataset.tab));
+    if (b.dataset.tab !== "play") Play.pause("tab").catch(showError);
     if (b.dataset.tab === "results") Results.load().catch(showError);
   });
   Replay.init(); Play.init();

@@ -5,8 +5,11 @@
 const KEYS = { ArrowUp: "up", KeyW: "up", ArrowDown: "down", KeyS: "down",
                ArrowLeft: "left", KeyA: "left", ArrowRight: "right", KeyD: "right" };
 
+const FIELDS = new Set(["INPUT", "SELECT", "TEXTAREA", "BUTTON"]);
+
 const Play = {
   game: null, poses: [], held: new Set(), running: false, pending: new Set(),
+  paused: null, loops: 0,
 
   // Wheel commands from the keys held (and tapped since the last step).
   command() {
@@ -19,37 +22,72 @@ const Play = {
     return [clip(f - 0.6 * turn), clip(f + 0.6 * turn)];
   },
 
+  // A game under way (running or paused, not over).
+  active() { return Boolean(Play.game && Play.lastState && !Play.lastState.done); },
+
+  // Keyboard focus back on the game (the visible canvas), away from any form control.
+  focusGame() {
+    const eye = document.getElementById("play-eye").checked;
+    document.getElementById(eye ? "play-eyeview" : "play-canvas").focus({ preventScroll: true });
+  },
+
   async start(ev) {
     if (ev) ev.preventDefault();
     const f = document.getElementById("play-form");
-    Play.running = false;
+    Play.running = false; Play.loops++;
     const body = { world: f.world.value, team: f.team.value, teammate: f.teammate.value,
                    opponent: f.opponent.value, seed: Number(f.seed.value || 0),
                    max_steps: Number(f.max_steps.value || 400) };
-    const g = await api("/api/human/new", { method: "POST", body: JSON.stringify(body),
-                                            headers: { "Content-Type": "application/json" } });
-    Play.game = g; Play.poses = [g.poses];
+    const g = await api("/api/human/new", { method: "POST", body: JSON.stringify(body) });
+    Play.game = g; Play.poses = [g.poses]; Play.paused = null;
     document.getElementById("play-demo").textContent = "demonstration: " + g.demo;
+    document.getElementById("play-pause").textContent = "pause";
     Play.show(g);
+    Play.focusGame();
     Play.running = true;
-    document.getElementById("play-canvas").focus();
-    Play.loop(g.game);
+    Play.loop(g.game).catch(showError);
   },
 
   async loop(id) {
-    while (Play.running && Play.game && Play.game.game === id) {
+    const mine = ++Play.loops;
+    while (Play.running && Play.loops === mine && Play.game && Play.game.game === id) {
+      if (document.hidden) { await Play.pause("hidden"); return; }
       const t0 = performance.now();
       const [left, right] = Play.command();
-      const s = await api(`/api/human/${id}/step`, { method: "POST", body: JSON.stringify({ left, right }),
-                                                     headers: { "Content-Type": "application/json" } });
+      const s = await api(`/api/human/${id}/step`, { method: "POST", body: JSON.stringify({ left, right }) });
       if (!Play.game || Play.game.game !== id) return;
       Play.poses.push(s.poses);
       Play.show(s);
-      if (s.done) { Play.running = false; Results.load(); return; }
+      if (s.done) { Play.running = false; Results.load().catch(showError); return; }
       const rate = Number(document.getElementById("play-rate").value);
       const wait = 1000 / rate - (performance.now() - t0);
       if (wait > 0) await new Promise((r) => setTimeout(r, wait));
     }
+  },
+
+  // Stop stepping and record why in the demonstration (hidden, blur, tab, button).
+  async pause(reason) {
+    if (!Play.active() || !Play.running) return;
+    Play.running = false; Play.loops++; Play.paused = reason;
+    Play.held.clear(); Play.pending.clear();
+    document.getElementById("play-pause").textContent = "resume";
+    Play.note();
+    await api(`/api/human/${Play.game.game}/pause`, { method: "POST", body: JSON.stringify({ paused: true, reason }) });
+  },
+
+  async resume() {
+    if (!Play.active() || Play.running) return;
+    await api(`/api/human/${Play.game.game}/pause`, { method: "POST", body: JSON.stringify({ paused: false }) });
+    Play.paused = null; Play.running = true;
+    document.getElementById("play-pause").textContent = "pause";
+    Play.note(); Play.focusGame();
+    Play.loop(Play.game.game).catch(showError);
+  },
+
+  note() {
+    const el = document.getElementById("play-paused");
+    el.textContent = Play.paused ? `Paused (${{ hidden: "the tab was hidden", blur: "the window lost focus", tab: "you left the Play page", button: "pause" }[Play.paused]}): press resume to go on.` : "";
+    el.dataset.paused = Play.paused || "";
   },
 
   show(s) {
@@ -69,20 +107,27 @@ const Play = {
 
   init() {
     document.getElementById("play-form").addEventListener("submit", (e) => Play.start(e).catch(showError));
-    document.getElementById("play-pause").onclick = () => {
-      if (!Play.game || Play.game.done) return;
-      Play.running = !Play.running;
-      document.getElementById("play-pause").textContent = Play.running ? "pause" : "resume";
-      if (Play.running) Play.loop(Play.game.game).catch(showError);
-    };
+    document.getElementById("play-pause").onclick = () =>
+      (Play.running ? Play.pause("button") : Play.resume()).catch(showError);
     const playing = () => !document.getElementById("tab-play").classList.contains("hidden");
+    // Capture phase: while a game is under way the drive keys go to the robot whatever
+    // has focus (a form control loses it: arrows never change the seed or the pace).
     window.addEventListener("keydown", (e) => {
-      if (!playing() || !KEYS[e.code] || e.target.tagName === "INPUT" || e.target.tagName === "SELECT") return;
-      e.preventDefault(); Play.held.add(KEYS[e.code]); Play.pending.add(KEYS[e.code]);
+      if (!playing() || !KEYS[e.code] || e.ctrlKey || e.metaKey || e.altKey) return;
+      const field = e.target && FIELDS.has(e.target.tagName);
+      if (field && !Play.active()) return;  // no game: the keys edit the field
+      e.preventDefault(); e.stopPropagation();
+      if (field) Play.focusGame();
+      Play.held.add(KEYS[e.code]); Play.pending.add(KEYS[e.code]);
+    }, true);
+    window.addEventListener("keyup", (e) => { if (KEYS[e.code]) Play.held.delete(KEYS[e.code]); }, true);
+    document.addEventListener("visibilitychange", () => { if (document.hidden) Play.pause("hidden").catch(showError); });
+    window.addEventListener("blur", () => Play.pause("blur").catch(showError));
+    const refocus = () => { if (Play.active()) Play.focusGame(); };
+    document.getElementById("play-rate").addEventListener("change", refocus);
+    document.getElementById("play-eye").addEventListener("change", () => {
+      if (Play.game && Play.lastState) Play.show(Play.lastState);
+      refocus();
     });
-    window.addEventListener("keyup", (e) => { if (KEYS[e.code]) Play.held.delete(KEYS[e.code]); });
-    document.getElementById("play-eye").onchange = () => {
-      if (Play.game && Play.poses.length) Play.show(Play.lastState || { inputs: null, steps: 0 });
-    };
   },
 };
