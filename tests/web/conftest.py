@@ -44,8 +44,10 @@ def client(web_run, web_study, demos):
 
 @pytest.fixture
 def server(web_run, demos):
-    """``evbots serve``'s app under uvicorn in a thread on a free loopback port."""
+    """``evbots serve``'s app under uvicorn in a thread on a free loopback port: the URL
+    it prints, with the per-launch token."""
     from evbots.web import create_app
 
-    with serving(create_app([web_run], demos)) as url:
-        yield url
+    app = create_app([web_run], demos)
+    with serving(app) as url:
+        yield f"{url}/?token={app.state.token}"

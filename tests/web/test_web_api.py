@@ -161,17 +161,17 @@ def test_malformed_requests_get_a_one_line_json_error(client, url, status):
 
 def test_malformed_human_requests(client):
     assert client.post("/api/human/new", content="garbage",
-                       headers={"content-type": "application/json"}).status_code == 422
+                       headers={"content-type": "application/json"}).status_code == 400
     _one_line_error(client.post("/api/human/new", json={"world": "nowhere"}), 400)
     _one_line_error(client.post("/api/human/new", json={"team": "blue"}), 400)
     _one_line_error(client.post("/api/human/new", json={"opponent": "run:5"}), 404)
     _one_line_error(client.post("/api/human/abc/step", json={"left": 0, "right": 0}), 404)
     game = client.post("/api/human/new", json={"max_steps": 5}).json()["game"]
     _one_line_error(client.post(f"/api/human/{game}/step", json={"left": "x", "right": 0}),
-                    422)
+                    400)
     r = client.post(f"/api/human/{game}/step", content='{"left": NaN, "right": 0}',
                     headers={"content-type": "application/json"})
-    assert r.status_code in (400, 422)
+    _one_line_error(r, 400)
 
 
 def _play(client, steps, command=(0.0, 0.0), **game):

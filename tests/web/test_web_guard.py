@@ -26,8 +26,16 @@ def _refused(r, status, words):
 NEW = {"max_steps": 3, "opponent": "idle", "teammate": "idle"}
 
 
-@pytest.mark.parametrize("host", ["evil.example:8765", "evil.example", "127.0.0.1.evil.example",
-                                  "localhost.evil.example:8765", "192.168.1.20:8765"])
+@pytest.mark.parametrize(
+    "host",
+    [
+        "evil.example:8765",
+        "evil.example",
+        "127.0.0.1.evil.example",
+        "localhost.evil.example:8765",
+        "192.168.1.20:8765",
+    ],
+)
 def test_a_foreign_host_is_refused_for_reads_and_writes(app, demos, host):
     c = local_client(app, Host=host)
     _refused(c.get("/api/sources"), 400, "is not served")
@@ -38,8 +46,9 @@ def test_a_foreign_host_is_refused_for_reads_and_writes(app, demos, host):
     assert app.state.cache.computed == 0  # nothing played
 
 
-@pytest.mark.parametrize("host", ["127.0.0.1:8765", "localhost:8765", "[::1]:8765",
-                                  "LOCALHOST", "127.0.0.1"])
+@pytest.mark.parametrize(
+    "host", ["127.0.0.1:8765", "localhost:8765", "[::1]:8765", "LOCALHOST", "127.0.0.1"]
+)
 def test_loopback_hosts_are_served(app, host):
     assert local_client(app, Host=host).get("/api/sources").status_code == 200
 
@@ -56,8 +65,10 @@ def test_the_host_given_to_serve_and_allowed_hosts_are_served(web_run, demos):
     _refused(local_client(app, Host="0.0.0.0:8765").get("/api/sources"), 400, "not served")
 
 
-@pytest.mark.parametrize("origin", ["http://evil.example:8765", "http://127.0.0.1:9999",
-                                    "https://127.0.0.1:8765", "null"])
+@pytest.mark.parametrize(
+    "origin",
+    ["http://evil.example:8765", "http://127.0.0.1:9999", "https://127.0.0.1:8765", "null"],
+)
 def test_a_foreign_origin_is_refused(app, demos, origin):
     c = local_client(app, Origin=origin)
     _refused(c.post("/api/human/new", json=NEW), 403, "cross-origin")
@@ -103,15 +114,21 @@ def test_each_launch_has_a_different_unguessable_token(web_run, demos):
 def test_bodies_over_one_megabyte_are_refused(app, demos):
     c = local_client(app)
     big = b'{"world": "' + b"x" * (1 << 20) + b'"}'
-    _refused(c.post("/api/human/new", content=big,
-                    headers={"content-type": "application/json"}), 413, "over 1 MB")
+    _refused(
+        c.post("/api/human/new", content=big, headers={"content-type": "application/json"}),
+        413,
+        "over 1 MB",
+    )
 
     def chunks():  # no Content-Length: counted as it arrives
         for _ in range(20):
             yield b"x" * 100_000
 
-    _refused(c.post("/api/human/new", content=chunks(),
-                    headers={"content-type": "application/json"}), 413, "over 1 MB")
+    _refused(
+        c.post("/api/human/new", content=chunks(), headers={"content-type": "application/json"}),
+        413,
+        "over 1 MB",
+    )
     assert not demos.exists()
 
 

@@ -38,7 +38,7 @@ from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from evbots.web.guard import Guard, Refused, new_token
+from evbots.web.guard import Guard, new_token
 from evbots.web.human import HumanGames, Quota, QuotaFull
 from evbots.web.players import BadRequest, Players, parse_int
 from evbots.web.pool import Busy, WorkPool
@@ -138,17 +138,13 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     async def _full(request: Request, exc: QuotaFull) -> JSONResponse:
         return _error(507, str(exc))
 
-    @app.exception_handler(Refused)
-    async def _refused(request: Request, exc: Refused) -> JSONResponse:
-        return _error(exc.status, str(exc))
-
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:
         errs = exc.errors()
         first = errs[0] if errs else {}
         where = ".".join(str(x) for x in first.get("loc", ()) if x not in ("query", "body"))
         kind = str(first.get("type", ""))
-        status = 422 if kind in ("missing", "json_invalid", "model_attributes_type") else 400
+        status = 422 if kind == "missing" else 400
         return _error(status, f"{where or 'request'}: {first.get('msg', 'invalid')}")
 
     @app.exception_handler(StarletteHTTPException)

@@ -81,13 +81,15 @@ class Guard:
     def __init__(self, app: Any, token: str, hosts: Iterable[str] = ()) -> None:
         self.app = app
         self.token = token
-        self.hosts = set(LOOPBACK_NAMES) | {host_name(h) for h in hosts
-                                            if host_name(h) not in WILDCARD_HOSTS}
+        self.hosts = set(LOOPBACK_NAMES) | {
+            host_name(h) for h in hosts if host_name(h) not in WILDCARD_HOSTS
+        }
 
     def check(self, scope: Scope, headers: dict[str, str]) -> None:
         """Raise :class:`Refused` unless the request may go on (module docstring)."""
         url_len = len(scope.get("raw_path") or scope["path"].encode()) + len(
-            scope.get("query_string", b""))
+            scope.get("query_string", b"")
+        )
         if url_len > MAX_URL:
             raise Refused(414, f"URL over {MAX_URL} bytes")
         host = headers.get("host")
@@ -95,21 +97,30 @@ class Guard:
             raise Refused(400, "no Host header")
         name = host_name(host)
         if name not in self.hosts:
-            raise Refused(400, f"Host {host[:60]!r} is not served (allowed: "
-                          f"{', '.join(sorted(self.hosts))}); open the URL `evbots serve` "
-                          "printed")
+            raise Refused(
+                400,
+                f"Host {host[:60]!r} is not served (allowed: "
+                f"{', '.join(sorted(self.hosts))}); open the URL `evbots serve` "
+                "printed",
+            )
         origin = headers.get("origin")
         if origin is not None and origin != f"http://{host.strip().lower()}":
             raise Refused(403, f"cross-origin request refused (Origin {origin[:60]!r})")
         site = headers.get("sec-fetch-site")
-        if (site is not None and site not in ("same-origin", "none")
-                and scope["path"].startswith("/api/")):
+        if (
+            site is not None
+            and site not in ("same-origin", "none")
+            and scope["path"].startswith("/api/")
+        ):
             raise Refused(403, f"request from another site refused (Sec-Fetch-Site {site[:20]})")
         if scope["method"] not in SAFE_METHODS:
             given = headers.get(TOKEN_HEADER, "")
             if not hmac.compare_digest(given.encode(), self.token.encode()):
-                raise Refused(403, "this request needs the token of the URL `evbots serve` "
-                              "printed (http://HOST:PORT/?token=...); open that URL")
+                raise Refused(
+                    403,
+                    "this request needs the token of the URL `evbots serve` "
+                    "printed (http://HOST:PORT/?token=...); open that URL",
+                )
         length = headers.get("content-length")
         if length is not None:
             try:
@@ -123,32 +134,64 @@ class Guard:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        headers = {k.decode("latin-1").lower(): v.decode("latin-1")
-                   for k, v in scope.get("headers", [])}
+        headers = {
+            k.decode("latin-1").lower(): v.decode("latin-1") for k, v in scope.get("headers", [])
+        }
         try:
             self.check(scope, headers)
         except Refused as exc:
             await refuse(send, exc.status, str(exc))
             return
-        seen = 0
+        body = await read_body(receive)
+        if body is None:
+            await refuse(send, 413, f"request body over {MAX_BODY // (1 << 20)} MB")
+            return
+        await self.app(scope, replay_body(body, receive), send)
 
-        async def capped() -> dict[str, Any]:
-            nonlocal seen
-            message = await receive()
-            if message["type"] == "http.request":
-                seen += len(message.get("body", b""))
-                if seen > MAX_BODY:
-                    raise Refused(413, f"request body over {MAX_BODY // (1 << 20)} MB")
-            return message
 
-        # a chunked body growing past the cap raises Refused inside the app, whose
-        # handler answers 413 (evbots.web.app)
-        await self.app(scope, capped, send)
+async def read_body(receive: Receive) -> bytes | None:
+    """The whole request body, or None once it grows past :data:`MAX_BODY` (a chunked
+    body has no Content-Length to check first). Bodies are small JSON objects, so
+    reading them before the app does costs nothing."""
+    parts, seen = [], 0
+    while True:
+        message = await receive()
+        if message["type"] != "http.request":
+            return b"".join(parts)
+        chunk = message.get("body", b"")
+        seen += len(chunk)
+        if seen > MAX_BODY:
+            return None
+        parts.append(chunk)
+        if not message.get("more_body", False):
+            return b"".join(parts)
+
+
+def replay_body(body: bytes, receive: Receive) -> Receive:
+    """A ``receive`` that gives ``body`` in one message, then passes on to ``receive``
+    (whose next message is the client's disconnect)."""
+    sent = False
+
+    async def again() -> dict[str, Any]:
+        nonlocal sent
+        if sent:
+            return await receive()
+        sent = True
+        return {"type": "http.request", "body": body, "more_body": False}
+
+    return again
 
 
 async def refuse(send: Send, status: int, message: str) -> None:
     body = json.dumps({"error": message}).encode()
-    await send({"type": "http.response.start", "status": status,
-                "headers": [(b"content-type", b"application/json"),
-                            (b"content-length", str(len(body)).encode())]})
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [
+                (b"content-type", b"application/json"),
+                (b"content-length", str(len(body)).encode()),
+            ],
+        }
+    )
     await send({"type": "http.response.body", "body": body})

@@ -48,8 +48,10 @@ class WorkPool:
             return await asyncio.shield(self._inflight[key])
         if self.pending >= self.limit:
             self.refused += 1
-            raise Busy(f"busy: {self.pending} {self.name} jobs running or queued (at most "
-                       f"{self.limit}); try again in a moment")
+            raise Busy(
+                f"busy: {self.pending} {self.name} jobs running or queued (at most "
+                f"{self.limit}); try again in a moment"
+            )
         self.pending += 1
         future = asyncio.wrap_future(self._executor.submit(fn))
         # counted until the thread is done, even if the client went away meanwhile
