@@ -58,8 +58,9 @@ def serve(
         raise fail(str(exc)) from None
     if not is_loopback(host):
         typer.echo(f"warning: --host {host} is not a loopback address: other machines on "
-                   "the network can reach this server (the token guards writes, not "
-                   "reading the runs)", err=True)
+                   "the network can reach this server and read the runs it serves (the "
+                   "token guards only writes); a name they use must be given with "
+                   "--allow-host (docs/web.md#security)", err=True)
     shown = "127.0.0.1" if host in ("0.0.0.0", "::", "") else host
     shown = f"[{shown}]" if ":" in shown else shown
     typer.echo(f"evbots serve: http://{shown}:{port}/?token={token} ({len(folders)} "
