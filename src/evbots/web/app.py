@@ -19,9 +19,9 @@ Sec-Fetch-Site checks, the per-launch token for writes, body and URL caps). Game
 replays run in bounded pools (:mod:`.pool`, 503 beyond their queues). Errors are one-line
 JSON objects ``{"error": "..."}`` of at most :data:`MAX_ERROR` characters: 400 for
 malformed and out-of-range values, 403/400/413/414 from the guard, 404 for ids, runs,
-generations and controllers the server does not have, 409 for a damaged run, 422 for a
-missing parameter, 503 when busy, 507 when the demonstrations quota is reached; never a
-traceback.
+generations and controllers the server does not have, 409 for a damaged run and for a
+step sent to a paused game, 422 for a missing parameter, 503 when busy, 507 when the
+demonstrations quota is reached; never a traceback.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from evbots.web.guard import Guard, new_token
-from evbots.web.human import HumanGames, Quota, QuotaFull
+from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
 from evbots.web.players import BadRequest, Players, parse_int
 from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, play_replay
@@ -120,6 +120,10 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @app.exception_handler(Damaged)
     async def _damaged(request: Request, exc: Damaged) -> JSONResponse:
+        return _error(409, str(exc))
+
+    @app.exception_handler(GamePaused)
+    async def _paused(request: Request, exc: GamePaused) -> JSONResponse:
         return _error(409, str(exc))
 
     @app.exception_handler(BadRequest)

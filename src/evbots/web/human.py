@@ -36,7 +36,7 @@ from evbots.web.players import BadRequest, Players
 from evbots.web.replay import check_world, world_json
 from evbots.web.runs import NotFound, excerpt
 
-__all__ = ["HumanGames", "Quota", "QuotaFull", "RESULTS_NAME"]
+__all__ = ["GamePaused", "HumanGames", "Quota", "QuotaFull", "RESULTS_NAME"]
 
 RESULTS_NAME = "results.jsonl"
 #: Why a game may be paused (recorded in its demonstration).
@@ -60,6 +60,10 @@ class QuotaFull(RuntimeError):
     """The demonstrations folder holds as much as ``--demos-quota`` allows."""
 
 
+class GamePaused(RuntimeError):
+    """A step sent to a paused game (HTTP 409): it stands until resumed."""
+
+
 @dataclass
 class _Game:
     id: str
@@ -71,6 +75,7 @@ class _Game:
     header: dict[str, Any]
     lock: threading.Lock = field(default_factory=threading.Lock)
     finished: dict[str, Any] | None = None
+    paused: str | None = None  # the reason, while paused
 
 
 def _now() -> str:
@@ -164,7 +169,7 @@ class HumanGames:
         return {"poses": np.round(s.poses[0], 3).tolist(),
                 "inputs": np.round(game.obs[0, game.robot], 4).tolist(),
                 "steps": int(s.steps[0]), "done": bool(not s.active[0]),
-                "finished": game.finished}
+                "paused": game.paused, "finished": game.finished}
 
     def step(self, game_id: str, left: float, right: float) -> dict[str, Any]:
         """One step of a game with the person's wheel commands."""
@@ -175,6 +180,8 @@ class HumanGames:
             s = game.stepper
             if not s.active[0]:
                 return self._state(game)
+            if game.paused is not None:
+                raise GamePaused(f"game {game.id} is paused ({game.paused}); resume it first")
             t = int(s.steps[0])
             command = [float(np.clip(left, -1.0, 1.0)), float(np.clip(right, -1.0, 1.0))]
             commands = game.thinkers.act(game.obs, s.active.copy(), t).copy()
@@ -192,22 +199,24 @@ class HumanGames:
             return self._state(game)
 
     def pause(self, game_id: str, paused: bool, reason: str) -> dict[str, Any]:
-        """Record that the page paused (or resumed) the game: a ``pause`` line with the
-        reason (``hidden``: the tab was hidden; ``blur``: the window lost focus; ``tab``:
-        another page of the app was opened; ``button``) or a ``resume`` line, at step t.
-        Steps are only ever played when the page sends them, so a paused game stands."""
+        """Pause (or resume) a game and record it in its demonstration: a ``pause`` line
+        with the reason (``hidden``: the tab was hidden; ``blur``: the window lost focus;
+        ``tab``: another page of the app was opened; ``button``) or a ``resume`` line, at
+        step t. A paused game refuses steps (:class:`GamePaused`) until resumed, so no
+        step of the person's absence is recorded; pausing twice writes one line."""
         if reason not in PAUSE_REASONS:
             raise BadRequest(f"reason: expected one of {', '.join(PAUSE_REASONS)}, got "
                              f"{excerpt(reason)}")
         game = self._get(game_id)
         with game.lock:
-            if game.stepper.active[0]:
+            if game.stepper.active[0] and paused != (game.paused is not None):
                 line: dict[str, Any] = {"type": "pause" if paused else "resume",
                                         "t": int(game.stepper.steps[0])}
                 if paused:
                     line["reason"] = reason
                 with game.demo.open("a", encoding="utf-8") as f:
                     f.write(json.dumps(line) + "\n")
+                game.paused = reason if paused else None
             return self._state(game)
 
     def _get(self, game_id: str) -> _Game:

@@ -54,7 +54,13 @@ const Play = {
       if (document.hidden) { await Play.pause("hidden"); return; }
       const t0 = performance.now();
       const [left, right] = Play.command();
-      const s = await api(`/api/human/${id}/step`, { method: "POST", body: JSON.stringify({ left, right }) });
+      let s;
+      try {
+        s = await api(`/api/human/${id}/step`, { method: "POST", body: JSON.stringify({ left, right }) });
+      } catch (e) {
+        if (Play.loops !== mine) return;  // paused meanwhile: the server refused the step
+        throw e;
+      }
       if (!Play.game || Play.game.game !== id) return;
       Play.poses.push(s.poses);
       Play.show(s);
