@@ -11,7 +11,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from web_helpers import local_client, make_run, serving  # noqa: E402
+from web_helpers import CHROMIUM, local_client, make_run, serving  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -51,3 +51,25 @@ def server(web_run, demos):
     app = create_app([web_run], demos)
     with serving(app) as url:
         yield f"{url}/?token={app.state.token}"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """One Chromium for the module (starting it is the slow part on a loaded machine)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=["--no-sandbox"])
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser, server):
+    pg = browser.new_page(viewport={"width": 1400, "height": 900})
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(server)
+    yield pg
+    pg.close()
+    assert errors == []

@@ -5,12 +5,9 @@ demonstration file. Skipped (with how to install it) where /usr/bin/chromium is 
 from __future__ import annotations
 
 import json
-import os
-from pathlib import Path
 
 import pytest
-
-CHROMIUM = Path(os.environ.get("EVBOTS_CHROMIUM", "/usr/bin/chromium"))
+from web_helpers import CHROMIUM
 
 pytestmark = [
     pytest.mark.slow,
@@ -25,28 +22,6 @@ INK = """(id) => { const c = document.getElementById(id);
   let n = 0; for (let i = 0; i < d.length; i += 4)
     if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) n++;
   return n; }"""
-
-
-@pytest.fixture(scope="module")
-def browser():
-    """One Chromium for the module (starting it is the slow part on a loaded machine)."""
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM), args=["--no-sandbox"])
-        yield b
-        b.close()
-
-
-@pytest.fixture
-def page(browser, server):
-    pg = browser.new_page(viewport={"width": 1400, "height": 900})
-    errors: list[str] = []
-    pg.on("pageerror", lambda e: errors.append(str(e)))
-    pg.goto(server)
-    yield pg
-    pg.close()
-    assert errors == []
 
 
 def test_runs_page_draws_the_training_curves(page):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import os
 import socket
 import threading
 import time
@@ -29,6 +30,9 @@ def make_run(path: Path, generations: int = 3) -> Path:
         numba.set_num_threads(threads)
     return path
 
+
+#: The Chromium the browser tests drive (Debian's package; ``EVBOTS_CHROMIUM`` to change).
+CHROMIUM = Path(os.environ.get("EVBOTS_CHROMIUM", "/usr/bin/chromium"))
 
 #: The origin the API tests' client talks to (a loopback Host the guard serves).
 BASE_URL = "http://127.0.0.1:8765"
