@@ -113,3 +113,14 @@ def test_the_replay_cache_keeps_at_most_its_bytes():
         cache.get((k,), lambda: {"x": "y" * 300})
     assert cache.bytes <= 1000 and len(cache._data) == 3
     assert cache.peek((4,)) is not None and cache.peek((0,)) is None
+
+
+def test_a_replay_is_encoded_in_pieces_to_the_same_bytes_as_one_json_dumps():
+    import json
+
+    from evbots.controllers import CONTROLLERS
+    from evbots.web.replay import encode_json, play_replay
+
+    rec = play_replay("test3", CONTROLLERS["wanderer"], CONTROLLERS["idle"], 1, 120)
+    assert len(rec["inputs"]) > 64  # the long lists are written row by row
+    assert encode_json(rec) == json.dumps(rec, separators=(",", ":")).encode()

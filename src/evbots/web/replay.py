@@ -24,8 +24,8 @@ from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
-__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "play_replay",
-           "world_json"]
+__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
+           "play_replay", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -80,6 +80,27 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
     }
 
 
+def encode_json(obj: dict[str, Any]) -> bytes:
+    """``json.dumps(obj)`` compactly, a long list one item at a time.
+
+    The same bytes as one ``json.dumps`` call, which holds the interpreter lock for the
+    whole of a 2,000-step game's 6 MB (half a second): written in pieces, the listing and
+    the curves are answered between them while a replay is encoded (docs/web.md).
+    """
+    parts = []
+    for k, v in obj.items():
+        key = json.dumps(k)
+        if isinstance(v, list) and len(v) > 64:
+            parts.append(f"{key}:[" + ",".join(_dumps(x) for x in v) + "]")
+        else:
+            parts.append(f"{key}:{_dumps(v)}")
+    return ("{" + ",".join(parts) + "}").encode()
+
+
+def _dumps(v: Any) -> str:
+    return json.dumps(v, separators=(",", ":"))
+
+
 #: Bytes of replay JSON the cache keeps at most (a 2,000-step game is about 7 MB).
 CACHE_BYTES = 64 << 20
 
@@ -112,7 +133,7 @@ class ReplayCache:
                 if key in self._data:
                     return self._data[key]
             try:
-                body = json.dumps(compute(), separators=(",", ":")).encode()
+                body = encode_json(compute())
             finally:
                 with self._lock:
                     self._key_locks.pop(key, None)

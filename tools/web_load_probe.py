@@ -1,0 +1,125 @@
+"""``evbots serve`` under load (docs/web.md#security, issue 26): N concurrent 2,000-step
+replays (50 by default), as a hostile or merely eager page could send them, against a
+server in a process of its own. Prints how many were played (200) and refused (503),
+how fast ``/api/sources`` answered meanwhile and idle, and the server's resident memory
+before, at its peak and after.
+
+``PYTHONPATH=src python tools/web_load_probe.py RUN_FOLDER [N]``
+"""
+
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import httpx
+
+
+def rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def sources_times(url: str, n: int) -> list[float]:
+    out = []
+    for _ in range(n):
+        t0 = time.monotonic()
+        httpx.get(f"{url}/api/sources", timeout=120).raise_for_status()
+        out.append(time.monotonic() - t0)
+    return out
+
+
+def summary(times: list[float]) -> str:
+    s = sorted(times)
+    return f"{len(s)} answers, median {s[len(s) // 2]:.3f} s, slowest {s[-1]:.3f} s"
+
+
+def main(run: Path, n: int = 50, steps: int = 2000) -> None:
+    port = free_port()
+    url = f"http://127.0.0.1:{port}"
+    demos = Path(tempfile.mkdtemp()) / "demos"
+    cmd = [
+        sys.executable,
+        "-c",
+        "from evbots.cli.main import app; app()",
+        "serve",
+        str(run),
+        "--port",
+        str(port),
+        "--demos",
+        str(demos),
+    ]
+    srv = subprocess.Popen(cmd, env=os.environ.copy(), stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(600):
+            try:
+                httpx.get(f"{url}/api/sources", timeout=5)
+                break
+            except httpx.HTTPError:
+                if srv.poll() is not None:
+                    raise SystemExit("evbots serve stopped") from None
+                time.sleep(0.1)
+        httpx.get(
+            f"{url}/api/replay",
+            params={"red": "wanderer", "green": "idle", "max_steps": 20},
+            timeout=120,
+        )  # compiled
+        idle = sources_times(url, 10)
+        before, peak, done = rss_mb(srv.pid), [], threading.Event()
+        busy: list[float] = []
+
+        def watch() -> None:
+            while not done.is_set():
+                busy.extend(sources_times(url, 1))
+                peak.append(rss_mb(srv.pid))
+                time.sleep(0.05)
+
+        def replay(seed: int) -> int:
+            return httpx.get(
+                f"{url}/api/replay",
+                params={"red": "wanderer", "green": "idle", "seed": seed, "max_steps": steps},
+                timeout=600,
+            ).status_code
+
+        watcher = threading.Thread(target=watch)
+        watcher.start()
+        t0 = time.monotonic()
+        with ThreadPoolExecutor(n) as ex:
+            codes = list(ex.map(replay, range(1, n + 1)))
+        wall = time.monotonic() - t0
+        done.set()
+        watcher.join()
+        time.sleep(1)
+        after = rss_mb(srv.pid)
+    finally:
+        srv.terminate()
+        srv.wait(10)
+    played, refused = codes.count(200), codes.count(503)
+    print(
+        f"{n} concurrent {steps}-step replays: {played} played, {refused} refused (503), "
+        f"{n - played - refused} other; all answered in {wall:.1f} s"
+    )
+    print(f"/api/sources meanwhile: {summary(busy)}; idle: {summary(idle)}")
+    if os.environ.get("PROBE_VERBOSE"):
+        print("each:", " ".join(f"{t:.2f}" for t in busy))
+    print(
+        f"server's resident memory: {before:.0f} MB before, {max(peak):.0f} MB at peak, "
+        f"{after:.0f} MB after"
+    )
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]), *(int(a) for a in sys.argv[2:3]))
