@@ -1,4 +1,4 @@
-"""Who may talk to ``evbots serve``: only the user's own browser tab (docs/web.md#safety).
+"""Who may talk to ``evbots serve``: only the user's own browser tab (docs/web.md#security).
 
 A server on 127.0.0.1 is reachable from every web page the user visits: a page can send
 it simple requests, and a page on a name that resolves to 127.0.0.1 (DNS rebinding) can
