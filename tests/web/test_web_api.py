@@ -164,6 +164,9 @@ def test_malformed_human_requests(client):
                        headers={"content-type": "application/json"}).status_code == 400
     _one_line_error(client.post("/api/human/new", json={"world": "nowhere"}), 400)
     _one_line_error(client.post("/api/human/new", json={"team": "blue"}), 400)
+    for seed in (2**64, 1e23, -1):
+        _one_line_error(client.post("/api/human/new", json={"seed": seed}), 400)
+    _one_line_error(client.post("/api/human/new", json={"max_steps": 10**30}), 400)
     _one_line_error(client.post("/api/human/new", json={"opponent": "run:5"}), 404)
     _one_line_error(client.post("/api/human/abc/step", json={"left": 0, "right": 0}), 404)
     game = client.post("/api/human/new", json={"max_steps": 5}).json()["game"]
