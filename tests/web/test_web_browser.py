@@ -107,3 +107,30 @@ def test_a_human_game_with_key_presses_leaves_its_demonstration(page, demos):
     page.click("nav button[data-tab=results]")
     page.wait_for_selector("#results-table tbody tr")
     assert page.inner_text("#results-table tbody tr td") == "idle"
+
+
+def test_a_damaged_run_is_shown_with_its_error_and_the_rest_works(browser, tmp_path, web_run):
+    import shutil
+
+    from web_helpers import serving
+
+    from evbots.web import create_app
+
+    bad = tmp_path / "bad"
+    shutil.copytree(web_run, bad)
+    (bad / "run.sqlite").write_bytes(b"")
+    with serving(create_app([bad, web_run], tmp_path / "demos")) as url:
+        pg = browser.new_page()
+        errors: list[str] = []
+        pg.on("pageerror", lambda e: errors.append(str(e)))
+        pg.goto(url)
+        pg.wait_for_selector("#run-list tbody tr.damaged")
+        rows = pg.locator("#run-list tbody tr")
+        assert rows.count() == 2
+        assert "run.sqlite is empty (0 bytes)" in pg.inner_text("#run-list tr.damaged")
+        options = pg.eval_on_selector_all("#play-opp option", "os => os.map(o => o.value)")
+        assert "kb" in options and "run:1" in options and "run:0" not in options
+        pg.click("#run-list tbody tr:not(.damaged)")
+        pg.wait_for_function("document.getElementById('panels').dataset.generations === '3'")
+        pg.close()
+        assert errors == []

@@ -12,6 +12,13 @@ const Runs = {
     for (const r of src.runs) {
       const tr = document.createElement("tr");
       tr.dataset.run = r.id;
+      if (r.error) {  // a damaged run: listed with its one-line error, nothing to open
+        tr.className = "damaged";
+        tr.innerHTML = "<td></td><td colspan=\"3\"></td>";
+        tr.firstChild.textContent = r.label; tr.lastChild.textContent = r.error;
+        body.appendChild(tr);
+        continue;
+      }
       const target = r.generations_target ? "/" + r.generations_target : "";
       const wins = r.wins_rolling === null ? "" : r.wins_rolling.toFixed(1);
       tr.innerHTML = `<td></td><td>${r.generations_done}${target}</td><td>${r.world || ""}</td><td>${wins}</td>`;
