@@ -134,3 +134,45 @@ def test_a_damaged_run_is_shown_with_its_error_and_the_rest_works(browser, tmp_p
         pg.wait_for_function("document.getElementById('panels').dataset.generations === '3'")
         pg.close()
         assert errors == []
+
+
+def _round_steps(ticks):
+    """Ticks equally spaced by 1, 2 or 5 times a power of ten."""
+    import math
+
+    steps = {round(b - a, 9) for a, b in zip(ticks, ticks[1:], strict=False)}
+    if len(steps) != 1:
+        return False
+    (step,) = steps
+    mantissa = step / 10 ** math.floor(math.log10(step) + 1e-9)
+    return round(mantissa, 6) in (1.0, 2.0, 5.0)
+
+
+def test_panels_are_readable(page):
+    page.wait_for_function("document.getElementById('panels').dataset.generations === '3'")
+    ids = page.eval_on_selector_all("#panels canvas", "cs => cs.map(c => c.id)")
+    for cid in ids:
+        ticks = json.loads(page.get_attribute(f"#{cid}", "data-yticks"))
+        assert len(ticks) >= 2 and _round_steps(ticks), (cid, ticks)
+        assert json.loads(page.get_attribute(f"#{cid}", "data-xticks")) == [0, 1, 2], cid
+    world = json.loads(page.get_attribute("#panel-world", "data-yticks"))
+    assert all(float(t).is_integer() for t in world)
+    # constant and never-recorded columns are one line, not a panel each
+    folded = page.inner_text("#panels-folded")
+    assert "protected_children (diagnostic): never recorded" in folded
+    assert "oor_share (diagnostic): constant at 0" in folded
+    assert "panel-diag-protected_children" not in ids and "panel-diag-oor_share" not in ids
+    assert "panel-fitness" in ids and "panel-diag-blocked_share" in ids
+    # hover values, drag to zoom, double-click to zoom out
+    box = page.locator("#panel-fitness").bounding_box()
+    page.mouse.move(box["x"] + box["width"] - 14, box["y"] + box["height"] / 2)
+    assert page.get_attribute("#panel-fitness", "data-hover").startswith("gen 2: best -0.6167")
+    # the plot spans canvas x 58..428 for generations 0..2: drag from 0.2 to 0.9
+    page.mouse.move(box["x"] + 1 + 58 + 185 * 0.2, box["y"] + 80)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 1 + 58 + 185 * 0.9, box["y"] + 80)
+    page.mouse.up()
+    assert json.loads(page.get_attribute("#panel-fitness", "data-zoom")) == [0, 1]
+    assert json.loads(page.get_attribute("#panel-fitness", "data-xticks")) == [0, 1]
+    page.dblclick("#panel-fitness")
+    assert page.get_attribute("#panel-fitness", "data-zoom") is None

@@ -12,54 +12,159 @@ function typeColours(team) {
   return ["#546e7a", own, opp, GOAL_COLOURS[team], GOAL_COLOURS[1 - team]];
 }
 
-// A line chart. series: [{name, values, colour, dash}], x: generations; opts.hline: {y, label}.
+// Round axis ticks: a step of 1, 2 or 5 times a power of ten giving about `n` intervals
+// over [lo, hi] (at least 1 when `integer`), and the ticks from the step below lo to the
+// step above hi. Returns {lo, hi, step, ticks, decimals}.
+function niceTicks(lo, hi, n = 4, integer = false) {
+  if (!(hi > lo)) { hi = lo + 1; lo -= integer ? 0 : 1; }
+  const raw = (hi - lo) / n, p = Math.pow(10, Math.floor(Math.log10(raw)));
+  let step = [1, 2, 5, 10].map((m) => m * p).find((st) => st >= raw * 0.999);
+  if (integer) step = Math.max(1, Math.round(step));
+  const a = Math.floor(lo / step + 1e-9) * step, b = Math.ceil(hi / step - 1e-9) * step;
+  const ticks = [];
+  for (let k = 0; a + k * step <= b + step * 1e-9; k++) ticks.push(+(a + k * step).toPrecision(12));
+  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  return { lo: a, hi: b, step, ticks, decimals };
+}
+
+function tickLabel(v, t) {
+  return Math.abs(v) >= 1e5 ? v.toExponential(1) : v.toFixed(t.decimals);
+}
+
+// A line chart. series: [{name, values, colour, dash}], x: generations. opts: hline {y,
+// label}, zero (include 0), steps (a step line), integer (integer y ticks), ylabel (the
+// quantity and its unit). The title and the legend sit above the plot, never over the
+// data; ticks are round (niceTicks) on both axes. Hovering shows the values of the
+// nearest generation; dragging across the plot zooms into those generations and a
+// double click zooms out (the chart redraws itself from canvas._chart).
 function lineChart(canvas, title, x, series, opts = {}) {
+  canvas._chart = { title, x, series, opts };
+  if (!canvas._wired) wireChart(canvas);
   const ctx = canvas.getContext("2d");
-  const W = canvas.width, H = canvas.height, L = 48, R = 10, T = 22, B = 26;
+  const W = canvas.width, H = canvas.height, L = 58, R = 12, T = 40, B = 30;
   ctx.clearRect(0, 0, W, H);
   ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
-  ctx.fillStyle = "#222"; ctx.font = "12px sans-serif"; ctx.fillText(title, L, 14);
+  ctx.fillStyle = "#222"; ctx.font = "12px sans-serif"; ctx.fillText(title, 8, 14);
+  const zoom = canvas._zoom;
+  const shown = x.map((g, i) => i).filter((i) => !zoom || (x[i] >= zoom[0] && x[i] <= zoom[1]));
   let lo = Infinity, hi = -Infinity, n = 0;
-  for (const s of series) for (const v of s.values) if (v !== null && isFinite(v)) {
-    lo = Math.min(lo, v); hi = Math.max(hi, v); n++;
+  for (const s of series) for (const i of shown) {
+    const v = s.values[i];
+    if (v !== null && v !== undefined && isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); n++; }
+  }
+  if (!n || shown.length === 0) {
+    ctx.fillStyle = "#999"; ctx.fillText("no data yet", L, H / 2);
+    canvas.dataset.yticks = "[]"; canvas.dataset.xticks = "[]";
+    return 0;
   }
   if (opts.hline) { lo = Math.min(lo, opts.hline.y); hi = Math.max(hi, opts.hline.y); }
   if (opts.zero) lo = Math.min(lo, 0);
-  if (!n || x.length === 0) { ctx.fillStyle = "#999"; ctx.fillText("no data yet", L, H / 2); return 0; }
-  if (hi === lo) { hi += 1; lo -= 1; }
-  const x0 = x[0], x1 = Math.max(x[x.length - 1], x0 + 1);
+  const yt = niceTicks(lo, hi, 4, opts.integer);
+  const gx0 = x[shown[0]], gx1 = x[shown[shown.length - 1]];
+  const xt = niceTicks(gx0, Math.max(gx1, gx0 + 1), Math.min(6, Math.max(1, gx1 - gx0)), true);
+  const x0 = gx0, x1 = Math.max(gx1, gx0 + 1);
   const px = (g) => L + (W - L - R) * (g - x0) / (x1 - x0);
-  const py = (v) => H - B - (H - T - B) * (v - lo) / (hi - lo);
-  ctx.strokeStyle = "#bbb"; ctx.lineWidth = 1;
-  ctx.strokeRect(L, T, W - L - R, H - T - B);
-  ctx.fillStyle = "#555"; ctx.font = "10px sans-serif";
-  for (let k = 0; k <= 4; k++) {
-    const v = lo + (hi - lo) * k / 4;
-    const label = Math.max(Math.abs(lo), Math.abs(hi)) >= 1e5 ? v.toExponential(1)
-      : hi - lo >= 20 ? v.toFixed(0) : v.toFixed(2);
-    ctx.fillText(label, 2, py(v) + 3);
+  const py = (v) => H - B - (H - T - B) * (v - yt.lo) / (yt.hi - yt.lo);
+  canvas._map = { L, R, T, B, x0, x1, px };
+  // grid, ticks and axis labels
+  ctx.font = "10px sans-serif"; ctx.lineWidth = 1;
+  for (const v of yt.ticks) {
+    ctx.strokeStyle = "#eee"; ctx.beginPath(); ctx.moveTo(L, py(v)); ctx.lineTo(W - R, py(v)); ctx.stroke();
+    ctx.fillStyle = "#555"; const lab = tickLabel(v, yt);
+    ctx.fillText(lab, L - 4 - ctx.measureText(lab).width, py(v) + 3);
   }
-  ctx.fillText(String(x0), L, H - 8); ctx.fillText(String(x1), W - R - 20, H - 8);
-  ctx.fillText("generation", (W - L) / 2, H - 8);
+  for (const g of xt.ticks) {
+    if (g < x0 || g > x1) continue;
+    ctx.strokeStyle = "#ccc"; ctx.beginPath(); ctx.moveTo(px(g), H - B); ctx.lineTo(px(g), H - B + 4); ctx.stroke();
+    ctx.fillStyle = "#555"; const lab = String(g);
+    ctx.fillText(lab, px(g) - ctx.measureText(lab).width / 2, H - B + 14);
+  }
+  ctx.strokeStyle = "#bbb"; ctx.strokeRect(L, T, W - L - R, H - T - B);
+  ctx.fillStyle = "#444";
+  const xl = zoom ? "generation (zoomed: double-click to see all)" : "generation";
+  ctx.fillText(xl, L + (W - L - R - ctx.measureText(xl).width) / 2, H - 4);
+  if (opts.ylabel) {
+    ctx.save(); ctx.translate(11, T + (H - T - B) / 2); ctx.rotate(-Math.PI / 2);
+    ctx.fillText(opts.ylabel, -ctx.measureText(opts.ylabel).width / 2, 0); ctx.restore();
+  }
+  canvas.dataset.yticks = JSON.stringify(yt.ticks);
+  canvas.dataset.xticks = JSON.stringify(xt.ticks.filter((g) => g >= x0 && g <= x1));
+  // data, clipped to the plot
+  ctx.save(); ctx.beginPath(); ctx.rect(L, T, W - L - R, H - T - B); ctx.clip();
   if (opts.hline) {
     ctx.setLineDash([4, 4]); ctx.strokeStyle = "#888"; ctx.beginPath();
     ctx.moveTo(L, py(opts.hline.y)); ctx.lineTo(W - R, py(opts.hline.y)); ctx.stroke();
-    ctx.setLineDash([]); ctx.fillText(opts.hline.label, W - R - 90, py(opts.hline.y) - 3);
+    ctx.setLineDash([]);
   }
-  let drawn = 0, lx = L + 6;
+  let drawn = 0;
   for (const s of series) {
     ctx.strokeStyle = s.colour; ctx.lineWidth = 1.5; ctx.setLineDash(s.dash || []);
-    ctx.beginPath(); let pen = false;
-    s.values.forEach((v, i) => {
-      if (v === null || !isFinite(v)) { pen = false; return; }
-      if (opts.steps && pen && i > 0) ctx.lineTo(px(x[i]), py(s.values[i - 1]));
+    ctx.beginPath(); let pen = false, prev = null;
+    for (const i of shown) {
+      const v = s.values[i];
+      if (v === null || v === undefined || !isFinite(v)) { pen = false; continue; }
+      if (opts.steps && pen) ctx.lineTo(px(x[i]), py(prev));
       if (pen) ctx.lineTo(px(x[i]), py(v)); else ctx.moveTo(px(x[i]), py(v));
-      pen = true; drawn++;
-    });
+      pen = true; prev = v; drawn++;
+    }
+    if (shown.length === 1 && prev !== null) ctx.arc(px(x[shown[0]]), py(prev), 2, 0, 2 * Math.PI);
     ctx.stroke(); ctx.setLineDash([]);
-    ctx.fillStyle = s.colour; ctx.fillText(s.name, lx, T + 12); lx += ctx.measureText(s.name).width + 12;
+  }
+  const hover = canvas._hover;
+  if (hover !== undefined && hover !== null && shown.includes(hover)) {
+    ctx.strokeStyle = "#90a4ae"; ctx.beginPath(); ctx.moveTo(px(x[hover]), T); ctx.lineTo(px(x[hover]), H - B); ctx.stroke();
+  }
+  ctx.restore();
+  // the legend, between the title and the plot; the threshold is an entry of it
+  let lx = 8; ctx.font = "11px sans-serif";
+  const entries = series.map((s) => [s.name, s.colour, s.dash]);
+  if (opts.hline) entries.push([opts.hline.label, "#888", [4, 4]]);
+  for (const [name, colour, dash] of entries) {
+    ctx.strokeStyle = colour; ctx.lineWidth = 1.5; ctx.setLineDash(dash || []);
+    ctx.beginPath(); ctx.moveTo(lx, 28); ctx.lineTo(lx + 16, 28); ctx.stroke(); ctx.setLineDash([]);
+    ctx.fillStyle = "#333"; ctx.fillText(name, lx + 20, 32); lx += 20 + ctx.measureText(name).width + 12;
+  }
+  // the hovered generation's values, top right
+  if (hover !== undefined && hover !== null && shown.includes(hover)) {
+    const text = `gen ${x[hover]}: ` + series.map((s) => {
+      const v = s.values[hover];
+      return `${s.name} ${v === null || v === undefined ? "-" : +Number(v).toPrecision(4)}`;
+    }).join(", ");
+    canvas.dataset.hover = text;
+    ctx.font = "10px sans-serif"; const w = ctx.measureText(text).width + 8;
+    ctx.fillStyle = "rgba(255,255,255,0.92)"; ctx.fillRect(W - R - w, T + 2, w, 14);
+    ctx.fillStyle = "#222"; ctx.fillText(text, W - R - w + 4, T + 12);
   }
   return drawn;
+}
+
+// Hover, drag-to-zoom and double-click on a chart drawn by lineChart.
+function wireChart(canvas) {
+  canvas._wired = true;
+  const redraw = () => { const c = canvas._chart; lineChart(canvas, c.title, c.x, c.series, c.opts); };
+  const genAt = (ev) => {
+    const m = canvas._map; if (!m) return null;
+    const r = canvas.getBoundingClientRect(), cx = (ev.clientX - r.left) * canvas.width / r.width;
+    return m.x0 + (cx - m.L) / (canvas.width - m.L - m.R) * (m.x1 - m.x0);
+  };
+  const nearest = (g) => {
+    const x = canvas._chart.x; let best = null;
+    x.forEach((v, i) => { if (best === null || Math.abs(v - g) < Math.abs(x[best] - g)) best = i; });
+    return best;
+  };
+  canvas.addEventListener("mousemove", (ev) => {
+    const g = genAt(ev); if (g === null) return;
+    canvas._hover = nearest(g); redraw();
+  });
+  canvas.addEventListener("mouseleave", () => { canvas._hover = null; delete canvas.dataset.hover; redraw(); });
+  canvas.addEventListener("mousedown", (ev) => { canvas._drag = genAt(ev); });
+  canvas.addEventListener("mouseup", (ev) => {
+    const a = canvas._drag, b = genAt(ev); canvas._drag = null;
+    if (a === null || b === null || Math.abs(b - a) < 0.5) return;
+    canvas._zoom = [Math.floor(Math.min(a, b)), Math.ceil(Math.max(a, b))];
+    canvas.dataset.zoom = JSON.stringify(canvas._zoom); redraw();
+  });
+  canvas.addEventListener("dblclick", () => { canvas._zoom = null; delete canvas.dataset.zoom; redraw(); });
 }
 
 // World geometry -> canvas transform (y up in the world, down on the canvas).
