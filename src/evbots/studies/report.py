@@ -107,7 +107,7 @@ def _factors(design: StudyDesign, name: str) -> dict[str, str]:
 def _rows(out: Path) -> list[dict[str, Any]]:
     if not (out / STUDY_DB).is_file():
         return []
-    with StudyDB(out / STUDY_DB) as db:
+    with StudyDB(out / STUDY_DB, read_only=True) as db:
         return db.rows()
 
 
@@ -141,7 +141,7 @@ def _training(design: StudyDesign, out: Path, name: str) -> dict[str, Any]:
 def _fig64_rows(out: Path) -> list[dict[str, Any]]:
     if not (out / STUDY_DB).is_file():
         return []
-    with StudyDB(out / STUDY_DB) as db:
+    with StudyDB(out / STUDY_DB, read_only=True) as db:
         return db.fig64_rows()
 
 
@@ -180,7 +180,7 @@ def _fig64(design: StudyDesign, out: Path) -> dict[str, Any]:
 def _diagnostics_rows(out: Path) -> list[dict[str, Any]]:
     if not (out / STUDY_DB).is_file():
         return []
-    with StudyDB(out / STUDY_DB) as db:
+    with StudyDB(out / STUDY_DB, read_only=True) as db:
         return db.diagnostics_rows()
 
 

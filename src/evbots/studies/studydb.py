@@ -57,13 +57,20 @@ class StudyDB:
     """A connection to ``study.sqlite`` (a context manager)."""
 
     def __init__(self, path: str | Path, create: bool = False,
-                 diagnostics: bool = False) -> None:
+                 diagnostics: bool = False, read_only: bool = False) -> None:
         """Open ``path``; ``create`` makes the tables (``diagnostics`` too only when
-        ``diagnostics``: a study without them writes the database it wrote before)."""
+        ``diagnostics``: a study without them writes the database it wrote before);
+        ``read_only`` opens it SQLite ``mode=ro`` (for the report and ``evbots serve``:
+        the database is never written, and a rollback-journal database gets nothing
+        created beside it)."""
         path = Path(path)
         if not create and not path.is_file():
             raise FileNotFoundError(f"{path}: no study database")
-        self.conn = sqlite3.connect(path, isolation_level=None)
+        if read_only and not create:
+            self.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True,
+                                        isolation_level=None)
+        else:
+            self.conn = sqlite3.connect(path, isolation_level=None)
         if create:
             self.conn.execute(
                 "CREATE TABLE IF NOT EXISTS evaluations (condition TEXT NOT NULL, "

@@ -7,6 +7,7 @@ route                                              answer
 ``GET /api/sources``                               runs (a damaged one with its error),
                                                    studies, worlds, controllers offered
 ``GET /api/runs/curves?run=ID&since=G``            training curves after generation G
+``GET /api/study?study=ID``                        a study's page (:mod:`.studies`)
 ``GET /api/replay?red=&green=&world=&...``         one recorded game (pooled, cached)
 ``POST /api/human/new``                            start a human game (:mod:`.human`)
 ``POST /api/human/{game}/step``                    one step with the human's command
@@ -44,6 +45,7 @@ from evbots.web.players import BadRequest, Players, parse_int
 from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, play_replay
 from evbots.web.runs import Catalogue, Damaged, NotFound, curves
+from evbots.web.studies import study_view
 
 __all__ = ["MAX_ERROR", "MAX_SEED", "create_app"]
 
@@ -184,6 +186,11 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     @app.get("/api/runs/curves")
     def run_curves(run: str, since: str = "-1") -> dict[str, Any]:
         return curves(catalogue.run(run), parse_int("since", since, -1, MAX_GENERATION))
+
+    @app.get("/api/study")
+    async def study(study: str) -> dict[str, Any]:
+        # reads every run of the study: pooled with the replays, one study at a time
+        return await replays.run(lambda: study_view(catalogue, study), key=("study", study))
 
     @app.get("/api/replay")
     async def replay(red: str, green: str = "kb", world: str = "test3", seed: str = "0",

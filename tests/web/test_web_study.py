@@ -1,0 +1,129 @@
+"""The study page (issue 26, defect 13): a study's conditions side by side from
+``study.sqlite`` and its runs, the factor tests and claims with their verdicts, every
+seed's curves and a replay for every evaluated best; read without writing a byte."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+from web_helpers import local_client, tree_digest
+
+#: Win share of each condition's seeds: the four cells of Table 5.3.
+SHARES = {
+    "population1": [0.20, 0.25, 0.15],
+    "population2": [0.10, 0.05, 0.20],
+    "population3": [0.50, 0.55, 0.45],
+    "population4": [0.60, 0.70, 0.55],
+}
+
+
+@pytest.fixture(scope="module")
+def evaluated_study(tmp_path_factory, web_run):
+    """Four conditions of three seeds (each a copy of the web run) evaluated at
+    generations 1 and 2 against kb in test3."""
+    from evbots.studies.design import design_from_dict, design_toml
+    from evbots.studies.studydb import StudyDB
+
+    out = tmp_path_factory.mktemp("web") / "study"
+    design = design_from_dict(
+        {
+            "name": "four",
+            "conditions": {p: {"preset": p} for p in SHARES},
+            "seeds": 3,
+            "generations": 2,
+            "evaluate_generations": [1],
+            "opponents": ["kb"],
+            "worlds": ["test3"],
+            "pairs": 10,
+            "best_tournaments": 1,
+        }
+    )
+    out.mkdir()
+    (out / "design.toml").write_text(design_toml(design))
+    with StudyDB(out / "study.sqlite", create=True) as db:
+        for name, shares in SHARES.items():
+            for seed, share in zip(design.seeds, shares, strict=True):
+                shutil.copytree(web_run, out / "runs" / name / f"seed_{seed}")
+                for g in (1, 2):
+                    wins = round(20 * share * g / 2)
+                    rec = {"wins": wins, "losses": 20 - wins, "draws": 0, "games": 20}
+                    db.write_unit(
+                        name,
+                        seed,
+                        {
+                            "generation": g,
+                            "best_index": 0,
+                            "best_wins": 1,
+                            "records": {"test3": {"kb": rec}},
+                        },
+                    )
+    return out
+
+
+@pytest.fixture
+def study_client(evaluated_study, demos):
+    from evbots.web import create_app
+
+    return local_client(create_app([evaluated_study], demos))
+
+
+def test_the_study_page_has_every_condition_its_tests_and_claims(study_client):
+    r = study_client.get("/api/study", params={"study": "0"})
+    assert r.status_code == 200, r.text
+    v = r.json()
+    stats = v["stats"]
+    assert list(stats["conditions"]) == list(SHARES)
+    p4 = stats["conditions"]["population4"]["worlds"]["test3"]["kb"]
+    assert [s["win_share"] for s in p4["per_seed"]] == pytest.approx([0.6, 0.7, 0.55])
+    assert [t["effect"] for t in stats["tests"]] == [
+        "incremental_vs_single_world",
+        "random_vs_constant_opponent",
+        "interaction",
+    ]
+    assert all("verdict" in c for c in stats["claims"])
+    # every seed's curves, from its run
+    assert sorted(v["seeds"]) == sorted(SHARES)
+    curve = v["seeds"]["population1"][0]
+    assert curve["generation"] == [0, 1, 2] and len(curve["wins_rolling"]) == 3
+
+
+def test_every_evaluated_best_has_its_replay(study_client):
+    bests = study_client.get("/api/study", params={"study": "0"}).json()["bests"]
+    assert len(bests) == 4 * 3 * 2
+    b = next(
+        x
+        for x in bests
+        if x["condition"] == "population3" and x["seed"] == 2 and x["generation"] == 1
+    )
+    assert b["red"] == "run:0/population3/seed_2@1" and b["opponent"] == "kb"
+    g = study_client.get(
+        "/api/replay",
+        params={"red": b["red"], "green": b["opponent"], "world": b["world"], "max_steps": 10},
+    )
+    assert g.status_code == 200 and g.json()["red"] == b["red"]
+
+
+def test_reading_the_study_writes_nothing(evaluated_study, study_client):
+    before = tree_digest(evaluated_study)
+    for _ in range(2):
+        assert study_client.get("/api/study", params={"study": "0"}).status_code == 200
+    assert tree_digest(evaluated_study) == before
+
+
+def test_an_unknown_study_is_404_and_a_study_without_a_design_says_why(
+    study_client, tmp_path, web_run, demos
+):
+    from evbots.web import create_app
+
+    r = study_client.get("/api/study", params={"study": "7"})
+    assert r.status_code == 404 and r.json()["error"] == "no study '7'"
+    bare = tmp_path / "bare"
+    (bare / "runs" / "c").mkdir(parents=True)
+    (bare / "design.toml").write_text("not = [valid")
+    shutil.copytree(web_run, bare / "runs" / "c" / "seed_1")
+    v = local_client(create_app([bare], demos)).get("/api/study", params={"study": "0"})
+    assert v.status_code == 200
+    body = v.json()
+    assert body["stats"] is None and "\n" not in body["error"] and body["error"]
+    assert body["seeds"]["c"][0]["generation"] == [0, 1, 2]
