@@ -7,7 +7,7 @@ from __future__ import annotations
 import shutil
 
 import pytest
-from web_helpers import local_client, tree_digest
+from web_helpers import CHROMIUM, local_client, tree_digest
 
 #: Win share of each condition's seeds: the four cells of Table 5.3.
 SHARES = {
@@ -127,3 +127,45 @@ def test_an_unknown_study_is_404_and_a_study_without_a_design_says_why(
     body = v.json()
     assert body["stats"] is None and "\n" not in body["error"] and body["error"]
     assert body["seeds"]["c"][0]["generation"] == [0, 1, 2]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not CHROMIUM.exists(), reason=f"browser tests need Chromium at {CHROMIUM}")
+def test_the_study_page_shows_the_conditions_and_links_each_best_to_its_replay(
+    browser, evaluated_study, demos
+):
+    from web_helpers import serving
+
+    from evbots.web import create_app
+
+    with serving(create_app([evaluated_study], demos)) as url:
+        pg = browser.new_page(viewport={"width": 1400, "height": 900})
+        errors: list[str] = []
+        pg.on("pageerror", lambda e: errors.append(str(e)))
+        pg.goto(url)
+        pg.click("nav button[data-tab=study]")
+        pg.wait_for_selector("#study-bests tbody tr")
+        rows = pg.locator("#study-conditions tbody tr")
+        assert rows.count() == 4
+        assert pg.inner_text("#study-conditions tbody tr:nth-child(4) td") == "population4"
+        assert pg.locator("#study-tests tbody tr").count() == 3
+        assert pg.locator("#study-curves canvas").count() == 4
+        assert pg.locator("#study-bests tbody tr").count() == 24
+        link = pg.locator("#study-bests tbody tr a").first
+        href = link.get_attribute("href")
+        assert href.startswith("#replay?red=run%3A0%2Fpopulation1%2Fseed_1%401&green=kb")
+        link.click()
+        frame = "Number(document.getElementById('replay-canvas').dataset.frame)"
+        pg.wait_for_function(f"{frame} >= 1", timeout=60000)
+        assert pg.evaluate("Replay.game.red") == "run:0/population1/seed_1@1"
+        assert pg.input_value("#replay-gen") == "1"
+        # the deep link reproduces the game in a tab of its own
+        other = browser.new_page()
+        other.goto(url + "/" + href)
+        other.wait_for_function("Replay.game !== null", timeout=60000)
+        assert other.evaluate(
+            "[Replay.game.red, Replay.game.green, Replay.game.steps]"
+        ) == pg.evaluate("[Replay.game.red, Replay.game.green, Replay.game.steps]")
+        other.close()
+        pg.close()
+        assert errors == []

@@ -54,15 +54,31 @@ function fill(select, options, value) {
   if (value !== undefined && options.some((o) => o.name === value)) select.value = value;
 }
 
+function showTab(name) {
+  document.querySelector(`nav button[data-tab=${name}]`).click();
+}
+
+// A deep link: #replay?red=...&green=...&world=...&seed=...&max_steps=... opens the
+// Replay page and plays that game (the page writes it into the address bar as it plays).
+function openLink(hash) {
+  if (!hash.startsWith("#replay?")) return;
+  showTab("replay");
+  Replay.fromLink(new URLSearchParams(hash.slice("#replay?".length))).catch(showError);
+}
+
 async function init() {
+  let src = { studies: [] };
   document.querySelectorAll("nav button").forEach((b) => b.onclick = () => {
     document.querySelectorAll("nav button").forEach((x) => x.classList.toggle("active", x === b));
     document.querySelectorAll(".tab").forEach((s) => s.classList.toggle("hidden", s.id !== "tab-" + b.dataset.tab));
     if (b.dataset.tab !== "play") Play.pause("tab").catch(showError);
     if (b.dataset.tab === "results") Results.load().catch(showError);
+    if (b.dataset.tab === "study" && Study.current === null && src.studies.length)
+      Study.load(document.getElementById("study-pick").value).catch(showError);
   });
   Replay.init(); Play.init();
-  const src = await Runs.list();
+  src = await Runs.list();
+  Study.init(src.studies);
   const ctrls = src.controllers;
   const firstRun = ctrls.find((c) => c.name.startsWith("run:"));
   fill(document.getElementById("replay-red"), ctrls, firstRun ? firstRun.name : "kb");
@@ -71,6 +87,8 @@ async function init() {
   fill(document.getElementById("play-opp"), ctrls, firstRun ? firstRun.name : "kb");
   document.querySelectorAll("select.worlds").forEach((s) => fill(s, src.worlds.map((w) => ({ name: w, label: w })), "test3"));
   if (src.runs.length) Runs.open(src.runs[0].id).catch(showError);
+  openLink(location.hash);
+  window.addEventListener("hashchange", () => openLink(location.hash));
   setInterval(() => Runs.list().catch(showError), 5000);
 }
 

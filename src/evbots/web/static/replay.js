@@ -16,10 +16,28 @@ const Replay = {
     setStatus("playing the game…");
     const g = await api("/api/replay?" + q);
     setStatus("");
+    history.replaceState(null, "", location.pathname + "#replay?" + q);
     Replay.game = g; Replay.t = 0;
     const scrub = document.getElementById("rp-scrub");
     scrub.max = String(g.steps); scrub.value = "0";
     Replay.show(); Replay.play();
+  },
+
+  // Fill the form from a deep link's parameters and play that game.
+  async fromLink(q) {
+    const f = document.getElementById("replay-form");
+    const choose = (select, name) => {
+      if (![...select.options].some((o) => o.value === name)) {
+        const o = document.createElement("option"); o.value = name; o.textContent = name; select.appendChild(o);
+      }
+      select.value = name;
+    };
+    const [red, gen] = (q.get("red") || "kb").split("@");
+    choose(f.red, red); f.generation.value = gen === undefined ? "" : gen;
+    choose(f.green, q.get("green") || "kb");
+    if (q.get("world")) f.world.value = q.get("world");
+    f.seed.value = q.get("seed") || "0"; f.max_steps.value = q.get("max_steps") || "400";
+    await Replay.load();
   },
 
   show() {

@@ -1,0 +1,108 @@
+// The study page: a study's conditions side by side (Fig 6.2-6.4, Table 5.3's factor
+// tests and the claims with their verdicts), every seed's training curves, and a replay
+// link (a deep link to the Replay page) for every evaluated best.
+"use strict";
+
+const SEED_COLOURS = ["#1565c0", "#2e7d32", "#c62828", "#6a1b9a", "#ef6c00", "#00838f",
+                      "#5d4037", "#283593", "#9e9d24", "#ad1457"];
+
+function cell(tr, text, cls) {
+  const td = document.createElement("td"); td.textContent = text;
+  if (cls) td.className = cls;
+  tr.appendChild(td); return td;
+}
+
+function table(id, head, rows) {
+  const t = document.getElementById(id);
+  t.innerHTML = "";
+  const h = document.createElement("tr");
+  for (const x of head) { const th = document.createElement("th"); th.textContent = x; h.appendChild(th); }
+  const thead = document.createElement("thead"); thead.appendChild(h); t.appendChild(thead);
+  const body = document.createElement("tbody");
+  for (const r of rows) { const tr = document.createElement("tr"); r(tr); body.appendChild(tr); }
+  t.appendChild(body);
+  t.classList.toggle("hidden", rows.length === 0);
+}
+
+const num = (v, d = 3) => (v === null || v === undefined ? "-" : Number(v).toFixed(d));
+const ci = (c) => (c ? `[${num(c[0], 2)}, ${num(c[1], 2)}]` : "");
+
+// The Replay page's URL for a game: it reproduces the game when opened.
+function replayLink(red, green, world, seed = 0, steps = 400) {
+  return "#replay?" + new URLSearchParams({ red, green, world, seed: String(seed), max_steps: String(steps) });
+}
+
+const Study = {
+  current: null,
+
+  async load(id) {
+    Study.current = id;
+    const v = await api(`/api/study?study=${encodeURIComponent(id)}`);
+    if (id !== Study.current) return;
+    document.getElementById("study-title").textContent = v.label;
+    document.getElementById("study-error").textContent = v.error || "";
+    const s = v.stats;
+    const conds = s ? Object.entries(s.conditions) : [];
+    const pairs = [];
+    for (const [, c] of conds.slice(0, 1))
+      for (const [w, byOpp] of Object.entries(c.worlds)) for (const o of Object.keys(byOpp)) pairs.push([w, o]);
+    table("study-conditions",
+      ["condition", "worlds", "opponents", "seeds", ...pairs.map(([w, o]) => `win share vs ${o} in ${w} (Fig 6.2-6.3)`)],
+      conds.map(([name, c]) => (tr) => {
+        cell(tr, name); cell(tr, c.factors.worlds); cell(tr, c.factors.opponents); cell(tr, String(c.seeds));
+        for (const [w, o] of pairs) {
+          const x = c.worlds[w][o];
+          cell(tr, `${num(x.win_share_mean)} ${ci(x.ci95)}`);
+        }
+      }));
+    table("study-tests", ["effect (Table 5.3)", "world", "opponent", "seeds", "difference", "p adjusted", "effect size d_z"],
+      (s ? s.tests : []).map((t) => (tr) => {
+        cell(tr, t.effect); cell(tr, t.world); cell(tr, t.opponent); cell(tr, String(t.n));
+        cell(tr, num(t.difference)); cell(tr, num(t.p_adjusted)); cell(tr, num(t.effect_size, 2));
+      }));
+    table("study-claims", ["claim", "source", "answer", "verdict"],
+      (s ? s.claims : []).map((c) => (tr) => {
+        cell(tr, c.claim); cell(tr, c.source || ""); cell(tr, c.answer || "");
+        cell(tr, c.verdict, "verdict verdict-" + String(c.verdict).split(" ")[0]);
+      }));
+    const f64 = s ? Object.entries(s.fig64) : [];
+    table("study-fig64", ["condition (Fig 6.4)", "world", "earlier generation", "final best's wins", "earlier best's wins", "seeds"],
+      f64.flatMap(([name, c]) => Object.entries(c.generations).map(([g, p]) => (tr) => {
+        cell(tr, name); cell(tr, c.world); cell(tr, g);
+        cell(tr, `${num(p.final_wins_mean, 1)} ${ci(p.ci95.final_wins)}`);
+        cell(tr, `${num(p.earlier_wins_mean, 1)} ${ci(p.ci95.earlier_wins)}`); cell(tr, String(p.n));
+      })));
+    Study.curves(v.seeds);
+    table("study-bests", ["condition", "seed", "generation", "world", "opponent", "wins", "losses", "draws", "replay"],
+      v.bests.map((b) => (tr) => {
+        for (const k of ["condition", "seed", "generation", "world", "opponent", "wins", "losses", "draws"]) cell(tr, String(b[k]));
+        const td = cell(tr, "");
+        if (b.red) {
+          const a = document.createElement("a"); a.textContent = "replay";
+          a.href = replayLink(b.red, b.opponent, b.world); td.appendChild(a);
+        }
+      }));
+  },
+
+  // Per condition, one panel with every seed's rolling mean of wins.
+  curves(seeds) {
+    const box = document.getElementById("study-curves");
+    box.innerHTML = "";
+    for (const [cond, runs] of Object.entries(seeds)) {
+      const c = document.createElement("canvas"); c.width = 440; c.height = 220;
+      c.id = "study-curve-" + cond; box.appendChild(c);
+      const ok = runs.filter((r) => !r.error);
+      const longest = ok.reduce((a, r) => (r.generation.length > a.length ? r.generation : a), []);
+      lineChart(c, `${cond}: wins per tournament, rolling mean, every seed`, longest,
+        ok.map((r, k) => ({ name: "seed " + r.seed, values: r.wins_rolling, colour: SEED_COLOURS[k % SEED_COLOURS.length] })),
+        { zero: true, ylabel: "games won" });
+    }
+  },
+
+  init(studies) {
+    const sel = document.getElementById("study-pick");
+    fill(sel, studies.map((s) => ({ name: s.id, label: s.label })));
+    document.getElementById("nav-study").classList.toggle("hidden", studies.length === 0);
+    sel.onchange = () => Study.load(sel.value).catch(showError);
+  },
+};
