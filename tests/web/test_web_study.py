@@ -58,6 +58,12 @@ def evaluated_study(tmp_path_factory, web_run):
                             "records": {"test3": {"kb": rec}},
                         },
                     )
+    from evbots.league.entrants import add_entrant
+    from evbots.league.play import play_league
+
+    for name in ("kb", "idle"):
+        add_entrant(out / "league", name, name)
+    play_league(out / "league", games=4, worlds=["test1"], max_steps=20)
     return out
 
 
@@ -86,6 +92,10 @@ def test_the_study_page_has_every_condition_its_tests_and_claims(study_client):
     assert sorted(v["seeds"]) == sorted(SHARES)
     curve = v["seeds"]["population1"][0]
     assert curve["generation"] == [0, 1, 2] and len(curve["wins_rolling"]) == 3
+    # the study's league, when it has one
+    league = v["league"]
+    assert league["games"] == 4
+    assert sorted(e["name"] for e in league["entrants"]) == ["idle", "kb"]
 
 
 def test_every_evaluated_best_has_its_replay(study_client):
@@ -126,6 +136,7 @@ def test_an_unknown_study_is_404_and_a_study_without_a_design_says_why(
     assert v.status_code == 200
     body = v.json()
     assert body["stats"] is None and "\n" not in body["error"] and body["error"]
+    assert body["league"] is None
     assert body["seeds"]["c"][0]["generation"] == [0, 1, 2]
 
 
@@ -151,6 +162,7 @@ def test_the_study_page_shows_the_conditions_and_links_each_best_to_its_replay(
         assert pg.locator("#study-tests tbody tr").count() == 3
         assert pg.locator("#study-curves canvas").count() == 4
         assert pg.locator("#study-bests tbody tr").count() == 24
+        assert pg.locator("#study-league tbody tr").count() == 2
         link = pg.locator("#study-bests tbody tr a").first
         href = link.get_attribute("href")
         assert href.startswith("#replay?red=run%3A0%2Fpopulation1%2Fseed_1%401&green=kb")

@@ -211,8 +211,9 @@ def _connect(path: Path) -> sqlite3.Connection:
     return con
 
 
-def open_league(directory: str | Path) -> League:
-    """Open an existing league directory.
+def open_league(directory: str | Path, read_only: bool = False) -> League:
+    """Open an existing league directory (``read_only``: SQLite ``mode=ro``, for viewers
+    such as ``evbots serve``, which must never write into it).
 
     Raises:
         LeagueError: the directory does not exist, holds no ``league.sqlite``, or that file
@@ -226,7 +227,8 @@ def open_league(directory: str | Path) -> League:
     if not path.is_file():
         raise LeagueError(f"{directory}: not a league directory (no {DB_NAME})")
     try:
-        con = sqlite3.connect(f"{path.resolve().as_uri()}?mode=rw", uri=True)
+        mode = "ro" if read_only else "rw"
+        con = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True)
         rows = dict(con.execute("SELECT key, value FROM meta").fetchall())
     except sqlite3.DatabaseError as exc:
         raise LeagueError(f"{path}: not a league database ({exc})") from None

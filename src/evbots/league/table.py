@@ -21,8 +21,8 @@ from evbots.league.ratings import MODEL_NAME, compute_ratings
 __all__ = ["league_table"]
 
 
-def league_table(league_dir: str | Path) -> dict[str, Any]:
-    """The table of a league.
+def league_table(league_dir: str | Path, read_only: bool = False) -> dict[str, Any]:
+    """The table of a league (``read_only``: opened SQLite ``mode=ro``).
 
     Returns:
         ``{"league", "games", "model", "entrants": [{"rank", "name", "spec", "retired",
@@ -34,7 +34,7 @@ def league_table(league_dir: str | Path) -> dict[str, Any]:
     Raises:
         LeagueError: not a league.
     """
-    with open_league(league_dir) as league:
+    with open_league(league_dir, read_only=read_only) as league:
         entrants = league.entrants()
         games = league.games()
     state = compute_ratings(games)

@@ -12,6 +12,9 @@ key            what
                (6.2-6.3); ``null`` with ``error`` when the study has no readable design
 ``seeds``      per condition, every seed's training curves (wins and the rolling mean of
                wins per generation, best fitness) from its run database
+``league``     the table of the study's league (``STUDY/league``, ``evbots study
+               league``): OpenSkill ratings and the Bradley-Terry check; ``null``
+               without one
 ``bests``      every evaluated best (condition, seed, generation, world, opponent, its
                record), with the replay it stands for: ``red`` = ``run:ID@GEN`` (the run's
                training-fittest network at that generation, as the page plays it)
@@ -81,6 +84,20 @@ def _bests(root: Path, ids: dict[tuple[str, int], str]) -> list[dict[str, Any]]:
     return out
 
 
+def _league(root: Path, view: dict[str, Any]) -> dict[str, Any] | None:
+    from evbots.league.db import is_league
+    from evbots.league.table import league_table
+
+    folder = root / "league"
+    if not is_league(folder):
+        return None
+    try:
+        return league_table(folder, read_only=True)
+    except Exception as exc:  # noqa: BLE001 - a damaged league is the user's to see
+        view.setdefault("error", " ".join(f"league: {exc}".split())[:300])
+        return None
+
+
 def study_view(catalogue: Catalogue, study_id: str) -> dict[str, Any]:
     """The page's JSON of the study ``study_id`` (module docstring)."""
     from evbots.studies.report import study_statistics
@@ -108,6 +125,7 @@ def study_view(catalogue: Catalogue, study_id: str) -> dict[str, Any]:
         view["stats"] = study_statistics(root)
     except Exception as exc:  # noqa: BLE001 - a damaged study is the user's to see
         view["error"] = " ".join(f"{type(exc).__name__}: {exc}".split())[:300]
+    view["league"] = _league(root, view)
     try:
         view["bests"] = _bests(root, ids)
     except Exception as exc:  # noqa: BLE001

@@ -1,5 +1,6 @@
 // The study page: a study's conditions side by side (Fig 6.2-6.4, Table 5.3's factor
-// tests and the claims with their verdicts), every seed's training curves, and a replay
+// tests and the claims with their verdicts), the league table when the study has one,
+// every seed's training curves, and a replay
 // link (a deep link to the Replay page) for every evaluated best.
 "use strict";
 
@@ -72,6 +73,15 @@ const Study = {
         cell(tr, `${num(p.final_wins_mean, 1)} ${ci(p.ci95.final_wins)}`);
         cell(tr, `${num(p.earlier_wins_mean, 1)} ${ci(p.ci95.earlier_wins)}`); cell(tr, String(p.n));
       })));
+    const lg = v.league;
+    document.getElementById("study-league-title").classList.toggle("hidden", !lg);
+    table("study-league", ["rank", "entrant", "controller", "rating (mu - 3 sigma)", "mu", "sigma", "games", "wins", "losses", "draws", "Bradley-Terry rank"],
+      (lg ? lg.entrants : []).map((e) => (tr) => {
+        cell(tr, String(e.rank)); cell(tr, e.name); cell(tr, e.spec); cell(tr, num(e.ordinal, 2));
+        cell(tr, num(e.mu, 2)); cell(tr, num(e.sigma, 2));
+        for (const k of ["games", "wins", "losses", "draws"]) cell(tr, String(e[k]));
+        cell(tr, e.bt_rank === null ? "-" : String(e.bt_rank));
+      }));
     Study.curves(v.seeds);
     table("study-bests", ["condition", "seed", "generation", "world", "opponent", "wins", "losses", "draws", "replay"],
       v.bests.map((b) => (tr) => {
