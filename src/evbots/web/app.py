@@ -188,7 +188,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
         return curves(catalogue.run(run), parse_int("since", since, -1, MAX_GENERATION))
 
     @app.get("/api/study")
-    async def study(study: str) -> dict[str, Any]:
+    async def study_page(study: str) -> dict[str, Any]:
         # reads every run of the study: pooled with the replays, one study at a time
         return await replays.run(lambda: study_view(catalogue, study), key=("study", study))
 
