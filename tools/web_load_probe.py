@@ -1,8 +1,8 @@
 """``evbots serve`` under load (docs/web.md#security, issue 26): N concurrent 2,000-step
 replays (50 by default), as a hostile or merely eager page could send them, against a
 server in a process of its own. Prints how many were played (200) and refused (503),
-how fast ``/api/sources`` answered meanwhile and idle, and the server's resident memory
-before, at its peak and after.
+how fast ``/api/sources`` answered meanwhile and idle (timed by ``curl``), and the
+server's resident memory before, at its peak and after.
 
 ``PYTHONPATH=src python tools/web_load_probe.py RUN_FOLDER [N]``
 """
@@ -34,11 +34,17 @@ def free_port() -> int:
 
 
 def sources_times(url: str, n: int) -> list[float]:
+    """``n`` answers of ``/api/sources``, each timed by curl in a process of its own (so
+    the probe's own threads, busy with the replays' answers, do not add to the times)."""
     out = []
     for _ in range(n):
-        t0 = time.monotonic()
-        httpx.get(f"{url}/api/sources", timeout=120).raise_for_status()
-        out.append(time.monotonic() - t0)
+        r = subprocess.run(
+            ["curl", "-sf", "-o", "/dev/null", "-w", "%{time_total}", f"{url}/api/sources"],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        out.append(float(r.stdout))
     return out
 
 

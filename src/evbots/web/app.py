@@ -192,14 +192,19 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
         # reads every run of the study: pooled with the replays, one study at a time
         return await replays.run(lambda: study_view(catalogue, study), key=("study", study))
 
+    async def _pin(name: str) -> str:
+        # only a run's current best reads a database (in a thread); the rest is a lookup
+        if name.startswith("run:") and "@" not in name:
+            return await run_in_threadpool(players.pin, name)
+        return players.pin(name)
+
     @app.get("/api/replay")
     async def replay(red: str, green: str = "kb", world: str = "test3", seed: str = "0",
                      max_steps: str = "400") -> Response:
         steps = parse_int("max_steps", max_steps, 1, MAX_STEPS_LIMIT)
         seed_v = parse_int("seed", seed, 0, MAX_SEED)
         check_world(world)
-        red_p = await run_in_threadpool(players.pin, red)
-        green_p = await run_in_threadpool(players.pin, green)
+        red_p, green_p = await _pin(red), await _pin(green)
         key = (red_p, green_p, world, seed_v, steps)
         body = cache.peek(key)
         if body is None:
