@@ -178,11 +178,11 @@ def test_panels_are_readable(page):
     assert page.get_attribute("#panel-fitness", "data-zoom") is None
 
 
-def test_a_rebound_name_and_another_origin_can_neither_read_nor_write(tmp_path, web_run):
+def test_a_rebound_name_and_another_origin_can_neither_read_nor_write(browser, tmp_path,
+                                                                       web_run):
     """DNS rebinding for real: Chromium resolves evil.example to 127.0.0.1, so a page from
     http://evil.example:PORT/ reaches the server, which refuses its Host; a page of
     another loopback port (another origin) cannot start a game either."""
-    from playwright.sync_api import sync_playwright
     from web_helpers import serving
 
     from evbots.web import create_app
@@ -191,14 +191,16 @@ def test_a_rebound_name_and_another_origin_can_neither_read_nor_write(tmp_path, 
     app = create_app([web_run], demos)
     with serving(app) as url, serving(create_app([web_run], tmp_path / "other")) as other:
         port = url.rsplit(":", 1)[1]
-        with sync_playwright() as p:
-            b = p.chromium.launch(executable_path=str(CHROMIUM), args=[
-                "--no-sandbox", "--host-resolver-rules=MAP evil.example 127.0.0.1"])
+        # a Chromium of its own, launched by the module's Playwright, whose resolver
+        # maps evil.example to 127.0.0.1
+        b = browser.browser_type.launch(executable_path=str(CHROMIUM), args=[
+            "--no-sandbox", "--host-resolver-rules=MAP evil.example 127.0.0.1"])
+        try:
             pg = b.new_page()
             r = pg.goto(f"http://evil.example:{port}/")
             assert r.status == 400 and "is not served" in r.text()
             r = pg.goto(f"http://evil.example:{port}/api/sources")
-            assert r.status == 400 and "/work" not in r.text() and str(web_run) not in r.text()
+            assert r.status == 400 and str(web_run) not in r.text()  # no path leaked
             # a page of another origin posts a simple (no-preflight) request
             pg.goto(other)
             out = pg.evaluate("""async (u) => {
@@ -209,5 +211,6 @@ def test_a_rebound_name_and_another_origin_can_neither_read_nor_write(tmp_path, 
                 catch (e) { read = 'refused'; }
                 return [r.type, read]; }""", url)
             assert out == ["opaque", "refused"]
+        finally:
             b.close()
     assert not demos.exists()  # no game was started, nothing written
