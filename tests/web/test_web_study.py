@@ -4,6 +4,7 @@ seed's curves and a replay for every evaluated best; read without writing a byte
 
 from __future__ import annotations
 
+import json
 import shutil
 
 import pytest
@@ -161,6 +162,11 @@ def test_the_study_page_shows_the_conditions_and_links_each_best_to_its_replay(
         assert pg.inner_text("#study-conditions tbody tr:nth-child(4) td") == "population4"
         assert pg.locator("#study-tests tbody tr").count() == 3
         assert pg.locator("#study-curves canvas").count() == 4
+        sweep = "#study-sweep-test3-kb"
+        assert json.loads(pg.get_attribute(sweep, "data-xticks")) == [1, 2]
+        p4 = pg.evaluate(f"document.querySelector('{sweep}')._chart.series[3]")
+        assert p4["name"] == "population4"
+        assert p4["values"] == pytest.approx([(6 + 7 + 6) / 60, (12 + 14 + 11) / 60])
         assert pg.locator("#study-bests tbody tr").count() == 24
         assert pg.locator("#study-league tbody tr").count() == 2
         link = pg.locator("#study-bests tbody tr a").first

@@ -82,6 +82,7 @@ const Study = {
         for (const k of ["games", "wins", "losses", "draws"]) cell(tr, String(e[k]));
         cell(tr, e.bt_rank === null ? "-" : String(e.bt_rank));
       }));
+    Study.sweep(conds);
     Study.curves(v.seeds);
     table("study-bests", ["condition", "seed", "generation", "world", "opponent", "wins", "losses", "draws", "replay"],
       v.bests.map((b) => (tr) => {
@@ -92,6 +93,24 @@ const Study = {
           a.href = replayLink(b.red, b.opponent, b.world); td.appendChild(a);
         }
       }));
+  },
+
+  // Fig 6.3: per world and opponent, each condition's mean win share of the best of
+  // every evaluated generation.
+  sweep(conds) {
+    const box = document.getElementById("study-sweep");
+    box.innerHTML = "";
+    if (!conds.length) return;
+    const [, first] = conds[0];
+    for (const [w, byOpp] of Object.entries(first.sweep)) for (const [o, points] of Object.entries(byOpp)) {
+      const c = document.createElement("canvas"); c.width = 440; c.height = 220;
+      c.id = `study-sweep-${w}-${o}`; box.appendChild(c);
+      lineChart(c, `win share vs ${o} in ${w}, best of each evaluated generation (Fig 6.3)`,
+        points.map((p) => p.generation),
+        conds.map(([name, cd], k) => ({ name, values: cd.sweep[w][o].map((p) => p.win_share_mean),
+                                        colour: SEED_COLOURS[k % SEED_COLOURS.length] })),
+        { zero: true, ylabel: "wins / games" });
+    }
   },
 
   // Per condition, one panel with every seed's rolling mean of wins.
