@@ -5,12 +5,9 @@ demonstration file. Skipped (with how to install it) where /usr/bin/chromium is 
 from __future__ import annotations
 
 import json
-import os
-from pathlib import Path
 
 import pytest
-
-CHROMIUM = Path(os.environ.get("EVBOTS_CHROMIUM", "/usr/bin/chromium"))
+from web_helpers import CHROMIUM
 
 pytestmark = [
     pytest.mark.slow,
@@ -25,28 +22,6 @@ INK = """(id) => { const c = document.getElementById(id);
   let n = 0; for (let i = 0; i < d.length; i += 4)
     if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) n++;
   return n; }"""
-
-
-@pytest.fixture(scope="module")
-def browser():
-    """One Chromium for the module (starting it is the slow part on a loaded machine)."""
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM), args=["--no-sandbox"])
-        yield b
-        b.close()
-
-
-@pytest.fixture
-def page(browser, server):
-    pg = browser.new_page(viewport={"width": 1400, "height": 900})
-    errors: list[str] = []
-    pg.on("pageerror", lambda e: errors.append(str(e)))
-    pg.goto(server)
-    yield pg
-    pg.close()
-    assert errors == []
 
 
 def test_runs_page_draws_the_training_curves(page):
@@ -132,3 +107,110 @@ def test_a_human_game_with_key_presses_leaves_its_demonstration(page, demos):
     page.click("nav button[data-tab=results]")
     page.wait_for_selector("#results-table tbody tr")
     assert page.inner_text("#results-table tbody tr td") == "idle"
+
+
+def test_a_damaged_run_is_shown_with_its_error_and_the_rest_works(browser, tmp_path, web_run):
+    import shutil
+
+    from web_helpers import serving
+
+    from evbots.web import create_app
+
+    bad = tmp_path / "bad"
+    shutil.copytree(web_run, bad)
+    (bad / "run.sqlite").write_bytes(b"")
+    with serving(create_app([bad, web_run], tmp_path / "demos")) as url:
+        pg = browser.new_page()
+        errors: list[str] = []
+        pg.on("pageerror", lambda e: errors.append(str(e)))
+        pg.goto(url)
+        pg.wait_for_selector("#run-list tbody tr.damaged")
+        rows = pg.locator("#run-list tbody tr")
+        assert rows.count() == 2
+        assert "run.sqlite is empty (0 bytes)" in pg.inner_text("#run-list tr.damaged")
+        options = pg.eval_on_selector_all("#play-opp option", "os => os.map(o => o.value)")
+        assert "kb" in options and "run:1" in options and "run:0" not in options
+        pg.click("#run-list tbody tr:not(.damaged)")
+        pg.wait_for_function("document.getElementById('panels').dataset.generations === '3'")
+        pg.close()
+        assert errors == []
+
+
+def _round_steps(ticks):
+    """Ticks equally spaced by 1, 2 or 5 times a power of ten."""
+    import math
+
+    steps = {round(b - a, 9) for a, b in zip(ticks, ticks[1:], strict=False)}
+    if len(steps) != 1:
+        return False
+    (step,) = steps
+    mantissa = step / 10 ** math.floor(math.log10(step) + 1e-9)
+    return round(mantissa, 6) in (1.0, 2.0, 5.0)
+
+
+def test_panels_are_readable(page):
+    page.wait_for_function("document.getElementById('panels').dataset.generations === '3'")
+    ids = page.eval_on_selector_all("#panels canvas", "cs => cs.map(c => c.id)")
+    for cid in ids:
+        ticks = json.loads(page.get_attribute(f"#{cid}", "data-yticks"))
+        assert len(ticks) >= 2 and _round_steps(ticks), (cid, ticks)
+        assert json.loads(page.get_attribute(f"#{cid}", "data-xticks")) == [0, 1, 2], cid
+    world = json.loads(page.get_attribute("#panel-world", "data-yticks"))
+    assert all(float(t).is_integer() for t in world)
+    # constant and never-recorded columns are one line, not a panel each
+    folded = page.inner_text("#panels-folded")
+    assert "protected_children (diagnostic): never recorded" in folded
+    assert "oor_share (diagnostic): constant at 0" in folded
+    assert "panel-diag-protected_children" not in ids and "panel-diag-oor_share" not in ids
+    assert "panel-fitness" in ids and "panel-diag-blocked_share" in ids
+    # hover values, drag to zoom, double-click to zoom out
+    box = page.locator("#panel-fitness").bounding_box()
+    page.mouse.move(box["x"] + box["width"] - 14, box["y"] + box["height"] / 2)
+    assert page.get_attribute("#panel-fitness", "data-hover").startswith("gen 2: best -0.6167")
+    # the plot spans canvas x 58..428 for generations 0..2: drag from 0.2 to 0.9
+    page.mouse.move(box["x"] + 1 + 58 + 185 * 0.2, box["y"] + 80)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 1 + 58 + 185 * 0.9, box["y"] + 80)
+    page.mouse.up()
+    assert json.loads(page.get_attribute("#panel-fitness", "data-zoom")) == [0, 1]
+    assert json.loads(page.get_attribute("#panel-fitness", "data-xticks")) == [0, 1]
+    page.dblclick("#panel-fitness")
+    assert page.get_attribute("#panel-fitness", "data-zoom") is None
+
+
+def test_a_rebound_name_and_another_origin_can_neither_read_nor_write(browser, tmp_path,
+                                                                       web_run):
+    """DNS rebinding for real: Chromium resolves evil.example to 127.0.0.1, so a page from
+    http://evil.example:PORT/ reaches the server, which refuses its Host; a page of
+    another loopback port (another origin) cannot start a game either."""
+    from web_helpers import serving
+
+    from evbots.web import create_app
+
+    demos = tmp_path / "demos"
+    app = create_app([web_run], demos)
+    with serving(app) as url, serving(create_app([web_run], tmp_path / "other")) as other:
+        port = url.rsplit(":", 1)[1]
+        # a Chromium of its own, launched by the module's Playwright, whose resolver
+        # maps evil.example to 127.0.0.1
+        b = browser.browser_type.launch(executable_path=str(CHROMIUM), args=[
+            "--no-sandbox", "--host-resolver-rules=MAP evil.example 127.0.0.1"])
+        try:
+            pg = b.new_page()
+            r = pg.goto(f"http://evil.example:{port}/")
+            assert r.status == 400 and "is not served" in r.text()
+            r = pg.goto(f"http://evil.example:{port}/api/sources")
+            assert r.status == 400 and str(web_run) not in r.text()  # no path leaked
+            # a page of another origin posts a simple (no-preflight) request
+            pg.goto(other)
+            out = pg.evaluate("""async (u) => {
+                const r = await fetch(u + '/api/human/new', {method: 'POST', mode: 'no-cors',
+                    headers: {'Content-Type': 'text/plain'}, body: '{"max_steps": 3}'});
+                let read = 'no';
+                try { await (await fetch(u + '/api/sources')).json(); read = 'yes'; }
+                catch (e) { read = 'refused'; }
+                return [r.type, read]; }""", url)
+            assert out == ["opaque", "refused"]
+        finally:
+            b.close()
+    assert not demos.exists()  # no game was started, nothing written
