@@ -1,7 +1,11 @@
 """Reading and writing files safely: bounded reads and the one atomic write of evbots.
 
-* :func:`read_bounded` reads at most ``limit`` bytes and refuses a larger file before
-  reading it (``/dev/zero`` or a multi-gigabyte file is one line, not an exhausted memory).
+* :func:`open_regular` opens a file for reading only if it is a regular file: a FIFO
+  (which would block the open until some writer came), a device (``/dev/zero``) or a
+  socket is refused in one line (:class:`NotRegularFile`), never a hang.
+* :func:`read_bounded` reads at most ``limit`` bytes of a regular file and refuses a
+  larger one before reading it (a multi-gigabyte file is one line, not an exhausted
+  memory).
 * :func:`atomic_write` is how evbots writes every file it owns (network and population
   files, checkpoints, snapshots, run configurations): a temporary file in the same folder,
   written, flushed and fsync'ed, then ``os.replace`` and an fsync of the folder. A killed
@@ -12,12 +16,15 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import time
 from pathlib import Path
+from typing import BinaryIO
 
-__all__ = ["FileTooLarge", "read_bounded", "atomic_write", "remove_temporaries", "PAUSE_ENV"]
+__all__ = ["FileRefused", "FileTooLarge", "NotRegularFile", "open_regular", "read_bounded",
+           "atomic_write", "remove_temporaries", "PAUSE_ENV"]
 
 #: Test hook: seconds to sleep inside every atomic write, between writing the temporary
 #: file and replacing the target (lets tests SIGKILL a run in the middle of a write).
@@ -25,19 +32,76 @@ PAUSE_ENV = "EVBOTS_TEST_PAUSE_IN_WRITE"
 _CHUNK = 1 << 20
 
 
-class FileTooLarge(ValueError):
+class FileRefused(ValueError):
+    """A file evbots will not read (the message, one line, names the file and why)."""
+
+
+class FileTooLarge(FileRefused):
     """A file is larger than the limit of what reads it (the message names the file)."""
 
 
-def read_bounded(path: str | os.PathLike[str], limit: int, what: str = "file") -> bytes:
-    """The bytes of ``path``; :class:`FileTooLarge` if it has more than ``limit``.
+class NotRegularFile(FileRefused):
+    """A path names a FIFO, a device or a socket where a file is expected."""
 
-    A regular file's size is checked before reading; other files (devices, pipes) are read
-    in chunks and refused as soon as they pass the limit. ``OSError`` propagates.
+
+def _kind(mode: int) -> str:
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    return "not a regular file"
+
+
+def _refuse(path: str | os.PathLike[str], mode: int, what: str) -> NotRegularFile:
+    return NotRegularFile(f"{path}: is {_kind(mode)}, not a regular file; evbots reads a "
+                          f"{what} only from a regular file (docs/limits.md)")
+
+
+def open_regular(path: str | os.PathLike[str], what: str = "file") -> BinaryIO:
+    """``path`` opened for binary reading, if it is a regular file.
+
+    The open never blocks: it is made non-blocking (a FIFO with no writer would otherwise
+    wait for one forever) and the opened file is checked with ``fstat`` before a byte is
+    read, then set back to blocking.
+
+    Raises:
+        NotRegularFile: a FIFO, a device or a socket.
+        OSError: missing, unreadable; ``IsADirectoryError`` for a directory, as
+            :func:`open` raises.
     """
-    with open(path, "rb") as f:
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        mode = stat.S_IFREG  # let open() say what is wrong (missing, no permission)
+    if not (stat.S_ISREG(mode) or stat.S_ISDIR(mode)):  # a socket cannot be opened at all
+        raise _refuse(path, mode, what)
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    try:
+        mode = os.fstat(fd).st_mode  # what was opened (it may have changed since the stat)
+        if stat.S_ISDIR(mode):
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+        if not stat.S_ISREG(mode):
+            raise _refuse(path, mode, what)
+        os.set_blocking(fd, True)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def read_bounded(path: str | os.PathLike[str], limit: int, what: str = "file") -> bytes:
+    """The bytes of regular file ``path``; :class:`FileTooLarge` if it has more than
+    ``limit`` (checked before reading, and again while reading, should it grow).
+
+    Raises:
+        NotRegularFile: a FIFO, a device or a socket (:func:`open_regular`).
+        OSError: missing, unreadable, a directory.
+    """
+    with open_regular(path, what) as f:
         st = os.fstat(f.fileno())
-        if stat.S_ISREG(st.st_mode) and st.st_size > limit:
+        if st.st_size > limit:
             raise FileTooLarge(f"{path}: larger than the {limit} bytes a {what} may have "
                                "(docs/limits.md)")
         chunks, total = [], 0

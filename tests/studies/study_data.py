@@ -24,7 +24,8 @@ def tiny_design_dict(**over: Any) -> dict[str, Any]:
 def run_dir_files(out: Path) -> dict[str, bytes]:
     """Every file of a study directory but the databases, by relative path."""
     return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
-            if p.is_file() and not p.name.endswith((".sqlite", "-wal", "-shm"))}
+            if p.is_file() and not p.name.endswith((".sqlite", "-wal", "-shm"))
+            and p.name != ".evbots.lock"}  # the lock file holds the writer's process id
 
 
 def run_db_rows(out: Path) -> dict[str, list]:

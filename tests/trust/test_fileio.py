@@ -47,5 +47,27 @@ def test_read_bounded_refuses_a_large_file_and_a_device(tmp_path):
         fileio.read_bounded(path, 100)
     assert fileio.read_bounded(path, 101) == b"x" * 101
     if os.path.exists("/dev/zero"):
-        with pytest.raises(fileio.FileTooLarge):
+        with pytest.raises(fileio.NotRegularFile,
+                           match="^/dev/zero: is a device, not a regular file"):
             fileio.read_bounded("/dev/zero", 3 * (1 << 20))
+
+
+def test_a_fifo_with_no_writer_is_refused_at_once_not_waited_on(tmp_path):
+    fifo = tmp_path / "world.txt"
+    os.mkfifo(fifo)
+    with pytest.raises(fileio.NotRegularFile) as info:
+        fileio.read_bounded(fifo, 100, "world file")
+    assert str(info.value) == (f"{fifo}: is a FIFO (named pipe), not a regular file; evbots "
+                               "reads a world file only from a regular file (docs/limits.md)")
+
+
+def test_a_socket_is_refused_and_a_directory_is_a_directory(tmp_path):
+    import socket
+
+    path = tmp_path / "s"
+    with socket.socket(socket.AF_UNIX) as sock:
+        sock.bind(str(path))
+        with pytest.raises(fileio.NotRegularFile, match="is a socket"):
+            fileio.read_bounded(path, 100)
+    with pytest.raises(IsADirectoryError):
+        fileio.read_bounded(tmp_path, 100)

@@ -67,7 +67,7 @@ def drive(ctrl: str = typer.Argument(..., help="Controller: " + CTRL_HELP),
         raise fail(f"{out}: cannot write: {exc.strerror or exc}") from None
     try:
         drive_frames(controller, stream, team, sink)
-    except VisionError as exc:
+    except (VisionError, ControllerError) as exc:  # a bad frame; a user controller failed
         raise fail(str(exc)) from None
     finally:
         if out is not None:

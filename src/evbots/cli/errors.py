@@ -98,6 +98,34 @@ def _one_line(exc: BaseException) -> str | None:
     return None
 
 
+class Terminated(KeyboardInterrupt):
+    """``SIGTERM`` (``kill PID``, a batch system's stop): raised in the main thread where
+    Ctrl-C raises :class:`KeyboardInterrupt`, so that every command stops the same way."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+def interrupted(exc: BaseException, detail: str = "") -> typer.Exit:
+    """The line and the exit for Ctrl-C (``interrupted``, 130) or ``SIGTERM``
+    (``terminated``, 143: 128 + the signal, as a shell reports it), with ``detail`` (what
+    is saved, how to continue) after a semicolon."""
+    word, code = ("terminated", 143) if isinstance(exc, Terminated) else ("interrupted", 130)
+    typer.echo(word + (f"; {detail}" if detail else ""), err=True)
+    return typer.Exit(code)
+
+
+def _handle_sigterm() -> None:
+    """From here on ``SIGTERM`` raises :class:`Terminated` in the main thread."""
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread() and \
+            signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None):
+        signal.signal(signal.SIGTERM, _terminated)
+
+
 def _interrupted_while_parsing(signum: int, frame: object) -> None:
     import sys
 
@@ -119,18 +147,19 @@ def _restore_sigint() -> None:
 
 def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
     """Wrap a command so that bad input and machine faults are one line and exit 2, and
-    Ctrl-C is one line and exit 130 (never a traceback)."""
+    Ctrl-C is one line and exit 130, ``SIGTERM`` one line and exit 143 (never a
+    traceback)."""
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         _restore_sigint()  # the command's own Ctrl-C handling (KeyboardInterrupt) from here
+        _handle_sigterm()  # and SIGTERM's, the same way
         try:
             return fn(*args, **kwargs)
         except (typer.Exit, typer.Abort, ClickException):
             raise
-        except KeyboardInterrupt:
-            typer.echo("interrupted", err=True)
-            raise typer.Exit(130) from None
+        except KeyboardInterrupt as exc:
+            raise interrupted(exc) from None
         except Exception as exc:  # noqa: BLE001 - mapped to one line, or re-raised
             line = _one_line(exc)
             if line is None:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import typer
 
-from evbots.cli.errors import fail, user_errors
+from evbots.cli.errors import fail, interrupted, user_errors
 
 __all__ = ["evolve", "resume", "runs_show", "runs_export", "runs_app", "SHOW_COLUMNS"]
 
@@ -71,8 +71,8 @@ def evolve(
             run_evolve(cfg, out, _engine(), generations, quiet=quiet)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
-    except KeyboardInterrupt:
-        raise _interrupted(out) from None
+    except KeyboardInterrupt as exc:
+        raise _interrupted(out, exc) from None
 
 
 def resume(
@@ -96,20 +96,19 @@ def resume(
                        discard_later=discard_later)
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
-    except KeyboardInterrupt:
-        raise _interrupted(run_dir) from None
+    except KeyboardInterrupt as exc:
+        raise _interrupted(run_dir, exc) from None
 
 
-def _interrupted(run_dir: Path) -> typer.Exit:
-    """Ctrl-C: every finished generation is saved; say how to continue (exit 130)."""
+def _interrupted(run_dir: Path, exc: KeyboardInterrupt) -> typer.Exit:
+    """Ctrl-C (exit 130) or SIGTERM (exit 143): every finished generation is saved; say
+    how to continue."""
     from evbots.evolution.checkpoint import CHECKPOINT_NAME
 
     if (run_dir / CHECKPOINT_NAME).is_file() or (run_dir / "config.json").is_file():
-        typer.echo(f"interrupted; every finished generation is saved. Continue with: "
-                   f"evbots resume {run_dir}", err=True)
-    else:
-        typer.echo("interrupted before the run started; nothing was written", err=True)
-    return typer.Exit(130)
+        return interrupted(exc, "every finished generation is saved. Continue with: "
+                                f"evbots resume {run_dir}")
+    return interrupted(exc, "the run had not started; nothing was written")
 
 
 def _generation_records(run_dir: Path) -> list[dict]:

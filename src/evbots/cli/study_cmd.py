@@ -12,7 +12,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli import league_cmd
-from evbots.cli.errors import fail, user_errors
+from evbots.cli.errors import fail, interrupted, user_errors
 
 __all__ = ["app", "run", "report"]
 
@@ -46,9 +46,16 @@ def run(
         d = resolve_design(design)
         if out.exists() and not out.is_dir():
             raise fail(f"--out {out}: exists and is not a directory")
-        with make_executor(executor, workers, address) as ex:
-            status = run_study(d, out, ex, progress=not (quiet or json_out),
-                               log=None if json_out else typer.echo)
+        try:
+            with make_executor(executor, workers, address) as ex:
+                status = run_study(d, out, ex, progress=not (quiet or json_out),
+                                   log=None if json_out else typer.echo)
+        except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: the workers are stopped
+            if (out / "design.toml").is_file():
+                raise interrupted(exc, "every finished unit is saved. Continue with: "
+                                       f"evbots study run {design} --out {out}") from None
+            raise interrupted(exc, "the study had not started; nothing was written") \
+                from None
     summary = {"out": str(out), "runs": status.runs, "runs_done": status.runs_done,
                "evaluations": status.evaluations,
                "evaluations_done": status.evaluations_done, "fig64": status.fig64,

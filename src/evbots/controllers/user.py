@@ -33,12 +33,40 @@ from __future__ import annotations
 import importlib.util
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from evbots.controllers.errors import ControllerError
 
-__all__ = ["Controller", "load_user_controller", "parse_python_spec", "ControllerError"]
+__all__ = ["Controller", "load_user_controller", "parse_python_spec", "ControllerError",
+           "USER_FAULTS", "user_code_failed"]
+
+#: What a user controller's code may raise that stops the command as one
+#: :class:`ControllerError` line (exit 2): any exception, and ``SystemExit`` (a
+#: ``sys.exit()`` in the file is the file failing, not the command ending well). Ctrl-C and
+#: ``SIGTERM`` (``KeyboardInterrupt``) are not the file's and stop the command as usual.
+USER_FAULTS: tuple[type[BaseException], ...] = (Exception, SystemExit)
+
+
+def _what(exc: BaseException) -> str:
+    """``RuntimeError: boom``, or ``called sys.exit(0)`` for a SystemExit."""
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({exc.code!r})"
+    text = str(exc).strip()
+    return type(exc).__name__ + (f": {text}" if text else "")
+
+
+def user_code_failed(ctrl: Any, where: str, exc: BaseException) -> ControllerError:
+    """One line for a user controller whose code failed: the file, the class, the method
+    and step (``where``, e.g. ``"act at step 12"``) and what it raised or called.
+
+    ``ctrl`` is the controller instance (or class); its file is its module's."""
+    cls = ctrl if isinstance(ctrl, type) else type(ctrl)
+    file = getattr(sys.modules.get(cls.__module__), "__file__", None)
+    what = _what(exc) if isinstance(exc, SystemExit) else f"raised {_what(exc)}"
+    line = f"user controller {cls.__name__}: {where} {what}"
+    return ControllerError((f"{file}: {line}" if file else line).splitlines()[0])
 
 
 class Controller:
@@ -90,9 +118,10 @@ def load_user_controller(spec: str) -> Controller:
     except SyntaxError as exc:
         sys.modules.pop(module_name, None)
         raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
-    except Exception as exc:  # noqa: BLE001 - any import-time failure is the user's
+    except USER_FAULTS as exc:  # any import-time failure is the user's, sys.exit too
         sys.modules.pop(module_name, None)
-        raise ControllerError(f"{path}: import failed: {type(exc).__name__}: {exc}") from None
+        raise ControllerError(f"{path}: import failed: {_what(exc)}"
+                              .splitlines()[0]) from None
     cls = getattr(module, cls_name, None)
     if cls is None:
         raise ControllerError(f"{path}: no class {cls_name!r}")
@@ -107,9 +136,9 @@ def load_user_controller(spec: str) -> Controller:
         raise ControllerError(f"{path}: {cls_name} does not define act(self, inputs)")
     try:
         inst = cls()
-    except Exception as exc:  # noqa: BLE001
-        raise ControllerError(f"{path}: {cls_name}() failed: {type(exc).__name__}: {exc}") \
-            from None
+    except USER_FAULTS as exc:
+        raise ControllerError(f"{path}: {cls_name}() failed: {_what(exc)}"
+                              .splitlines()[0]) from None
     if not inst.name:
         inst.name = cls_name
     return inst

@@ -32,7 +32,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from evbots import limits
 from evbots.evolution.tournament import OpponentForm
-from evbots.fileio import FileTooLarge, read_bounded
+from evbots.fileio import FileRefused, read_bounded
 
 __all__ = [
     "ConfigError",
@@ -342,7 +342,7 @@ def load_config(path: str | Path, base: str | None = None,
         text = read_bounded(path, MAX_CONFIG_BYTES, "config file").decode("utf-8-sig")
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    except (FileTooLarge, UnicodeDecodeError) as exc:
+    except (FileRefused, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path}: {exc}" if isinstance(exc, UnicodeDecodeError)
                           else str(exc)) from None
     try:

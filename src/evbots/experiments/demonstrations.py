@@ -46,6 +46,8 @@ FORMAT = "evbots-demo-1"
 N_INPUTS = 150
 #: Largest demonstration set trained on (examples), bounding memory and time.
 MAX_EXAMPLES = 200_000
+#: Largest demonstration file read (bytes; a step's line is about 3 KB).
+MAX_DEMO_BYTES = 256 * 1024 * 1024
 
 
 class DemoError(ValueError):
@@ -71,8 +73,13 @@ def read_demo(path: str | Path) -> Demo:
     inputs: list[list[float]] = []
     commands: list[list[float]] = []
     outcome = None
+    from evbots.fileio import FileRefused, read_bounded
+
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
+        lines = read_bounded(path, MAX_DEMO_BYTES, "demonstration file").decode(
+            "utf-8").splitlines()
+    except FileRefused as exc:  # too large; a FIFO, a device, a socket
+        raise DemoError(str(exc)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise DemoError(f"{path}: cannot read ({exc})") from None
     for n, line in enumerate(lines, 1):

@@ -25,6 +25,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from evbots.controllers.user import USER_FAULTS, user_code_failed
 from evbots.networks import reference as network_reference
 from evbots.networks.activity import new_records, record_compiled, update_reference
 from evbots.networks.compiled import step_population
@@ -114,12 +115,8 @@ class Thinkers:
                 kinds.setdefault(ctrl.kind, ctrl)
                 members.setdefault(ctrl.kind, []).append(robot)
             elif hasattr(ctrl, "act") and hasattr(ctrl, "reset"):
-                inst = copy.deepcopy(ctrl)
-                try:
-                    inst.reset(rngs[robot // self.r])
-                except Exception as exc:  # noqa: BLE001 - the user's code failed
-                    raise _user_failed(ctrl, "reset", exc) from exc
-                self.user.append((robot, inst))
+                self.user.append((robot, _user_reset(ctrl, rngs[robot // self.r],
+                                                     robot // self.r)))
             else:
                 raise TypeError(f"controller {c} of type {type(ctrl).__name__} is not a "
                                 "Network, a named controller or a user Controller")
@@ -166,9 +163,8 @@ class Thinkers:
                 draws[sel] = ctrl.predraw(rngs, mine // self.r, mine % self.r, self.max_steps)
         for i, (robot, _) in enumerate(self.user):
             if of_game[robot // self.r]:
-                inst = copy.deepcopy(self._controllers[self._flat[robot]])
-                inst.reset(rngs[robot // self.r])
-                self.user[i] = (robot, inst)
+                self.user[i] = (robot, _user_reset(self._controllers[self._flat[robot]],
+                                                   rngs[robot // self.r], robot // self.r))
 
     def act(self, inputs: np.ndarray, running: np.ndarray, t: int | np.ndarray) -> np.ndarray:
         """Commands ``(G, 4, 2)`` for step ``t`` of the running games (raw, unclipped).
@@ -217,14 +213,20 @@ class Thinkers:
                 try:
                     left, right = inst.act(flat_in[robot].copy())
                     flat_out[robot] = (float(left), float(right))
-                except Exception as exc:  # noqa: BLE001 - the user's code failed
-                    raise _user_failed(inst, f"act (step {t})", exc) from exc
+                except USER_FAULTS as exc:  # the user's code failed (sys.exit too)
+                    step = t if isinstance(t, (int, np.integer)) else t[robot // self.r]
+                    raise user_code_failed(
+                        inst, f"act at step {int(step)} of game {robot // self.r}", exc) \
+                        from exc
         return out
 
 
-def _user_failed(ctrl: Any, where: str, exc: Exception) -> Exception:
-    """A user controller's exception as a one-line ControllerError naming the class."""
-    from evbots.controllers.errors import ControllerError
-
-    return ControllerError(f"user controller {type(ctrl).__name__}: {where} raised "
-                           f"{type(exc).__name__}: {exc}".splitlines()[0])
+def _user_reset(ctrl: Any, rng: np.random.Generator, game: int) -> Any:
+    """A fresh copy of user controller ``ctrl``, reset for a new game with ``rng``; its
+    failure (in ``reset`` or in copying it) is one ControllerError line."""
+    try:
+        inst = copy.deepcopy(ctrl)
+        inst.reset(rng)
+    except USER_FAULTS as exc:  # the user's code failed (sys.exit too)
+        raise user_code_failed(ctrl, f"reset at the start of game {game}", exc) from exc
+    return inst

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.fileio import FileTooLarge, atomic_write, read_bounded
+from evbots.fileio import FileRefused, FileTooLarge, atomic_write, open_regular, read_bounded
 from evbots.limits import MAX_NETWORKS as _MAX_NETWORKS
 from evbots.limits import MAX_NEURONS  # largest network a file may hold
 from evbots.networks.genome import (
@@ -148,6 +148,8 @@ def _read_bounded(path: str | os.PathLike[str]) -> bytes:
     except FileTooLarge:
         raise NetworkFileError(path, f"larger than the {MAX_FILE_BYTES} bytes a network file "
                                "may have (docs/limits.md)") from None
+    except FileRefused as e:  # a FIFO, a device, a socket
+        raise NetworkFileError(path, str(e).removeprefix(f"{path}: ")) from None
 
 
 def _check_member_sizes(path: str | os.PathLike[str], raw: bytes) -> None:
@@ -467,10 +469,12 @@ def load_network_json(path: str | os.PathLike[str]) -> Network:
 def load_networks(path: str | os.PathLike[str]) -> list[Network]:
     """Read a binary population or a JSON controller, told apart by content."""
     try:
-        with open(path, "rb") as f:
+        with open_regular(path, "network file") as f:
             head = f.read(64).removeprefix(b"\xef\xbb\xbf").lstrip()
     except OSError as e:
         raise NetworkFileError(path, f"cannot read file ({e.strerror or e})") from None
+    except FileRefused as e:  # a FIFO, a device, a socket
+        raise NetworkFileError(path, str(e).removeprefix(f"{path}: ")) from None
     if head[:1] in (b"{", b"["):
         return [load_network_json(path)]
     if head.startswith(b"PK"):

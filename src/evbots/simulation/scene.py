@@ -37,6 +37,9 @@ from evbots.worlds.world import World
 __all__ = ["Scene", "SceneError", "SceneGoal", "SceneObservation", "SceneRobot",
            "load_scene", "observe_scene", "parse_scene"]
 
+#: Largest scene file (a scene is a few dozen objects: 1 MiB is far above any).
+MAX_SCENE_BYTES = 1024 * 1024
+
 _TOP_KEYS = ("world", "robots", "goals", "observer")
 _ROBOT_KEYS = ("team", "x", "y", "heading_deg")
 _GOAL_KEYS = ("team", "x", "y")
@@ -132,9 +135,13 @@ def observe_scene(scene: Scene, observer: int | None = None,
 
 def load_scene(path: str | Path, params: SimParams = SimParams()) -> Scene:
     """Read and validate a scene file (raises :class:`SceneError`)."""
+    from evbots.fileio import FileRefused, read_bounded
+
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = read_bounded(p, MAX_SCENE_BYTES, "scene file").decode("utf-8")
+    except FileRefused as exc:  # too large; a FIFO, a device, a socket
+        raise SceneError(str(exc)) from None
     except FileNotFoundError:
         raise SceneError(f"{p}: no such scene file") from None
     except IsADirectoryError:

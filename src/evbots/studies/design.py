@@ -220,11 +220,18 @@ def design_from_dict(data: dict[str, Any], source: str = "design") -> StudyDesig
 
 def load_design(path: str | Path) -> StudyDesign:
     """Read a TOML design file."""
+    from evbots.evolution.config import MAX_CONFIG_BYTES
+    from evbots.fileio import FileRefused, read_bounded
+
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_bounded(path, MAX_CONFIG_BYTES, "design file").decode("utf-8")
     except OSError as exc:
         raise DesignError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except FileRefused as exc:  # too large; a FIFO, a device, a socket
+        raise DesignError(str(exc)) from None
+    except UnicodeDecodeError:
+        raise DesignError(f"{path}: not UTF-8 text") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

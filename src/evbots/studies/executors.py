@@ -8,7 +8,11 @@ study directory.
 * :class:`SerialExecutor`: one unit at a time in the calling process (scripts, tests).
 * :class:`LocalExecutor` (the default): a ``spawn`` process pool, one Numba thread per
   worker, as many workers as cores. (``spawn``: forking a process that already ran
-  OpenMP - Numba's parallel kernels - aborts.)
+  OpenMP - Numba's parallel kernels - aborts.) A worker dies with the driver, however the
+  driver ends (``kill -9`` included): on Linux the kernel sends it ``SIGKILL`` when the
+  driver dies (``prctl(PR_SET_PDEATHSIG)``), elsewhere a watchdog thread sees its parent
+  change; with the workers gone, multiprocessing's resource tracker reads the end of its
+  pipe and exits too. Workers ignore Ctrl-C (the driver handles it and stops them).
 * :class:`RayExecutor`: Ray tasks, one CPU each; joins the cluster at ``address`` or starts
   a local Ray.
 
@@ -40,11 +44,59 @@ def default_workers() -> int:
 
 
 def _one_thread() -> None:
-    """Worker initialiser: one Numba thread per worker (results do not depend on it)."""
+    """One Numba thread per worker (results do not depend on it)."""
     os.environ["NUMBA_NUM_THREADS"] = "1"
     import numba
 
     numba.set_num_threads(1)
+
+
+#: ``PR_SET_PDEATHSIG`` of ``<linux/prctl.h>``.
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent: int) -> None:
+    """End this process when ``parent`` (the driver) dies, however it dies.
+
+    Linux: the kernel sends ``SIGKILL`` at the parent's death (``PR_SET_PDEATHSIG``); a
+    parent that died before the call is seen by :func:`os.getppid`. Elsewhere a daemon
+    thread polls :func:`os.getppid` twice a second.
+    """
+    import signal
+    import sys
+
+    armed = False
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            armed = libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
+        except (OSError, AttributeError):  # pragma: no cover - no prctl
+            armed = False
+    if os.getppid() != parent:  # the driver died before the signal was armed
+        os._exit(1)
+    if armed:
+        return
+    import threading  # pragma: no cover - not Linux
+    import time
+
+    def watch() -> None:  # pragma: no cover
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="evbots-parent-watchdog", daemon=True).start()
+
+
+def _worker_init(parent: int) -> None:
+    """Pool worker initialiser: die with the driver, leave Ctrl-C to the driver (which
+    stops the pool), one Numba thread."""
+    import signal
+
+    _die_with_parent(parent)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _one_thread()
 
 
 class Executor:
@@ -68,11 +120,18 @@ class Executor:
     def close(self) -> None:
         pass
 
+    def abort(self) -> None:
+        """Stop at once, dropping the units in flight (an interrupted driver)."""
+        self.close()
+
     def __enter__(self) -> Executor:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, exc_type: object, *exc: object) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
 
 
 class SerialExecutor(Executor):
@@ -102,7 +161,8 @@ class LocalExecutor(Executor):
         self.workers = workers or default_workers()
         self.pool = ProcessPoolExecutor(max_workers=self.workers,
                                         mp_context=multiprocessing.get_context("spawn"),
-                                        initializer=_one_thread)
+                                        initializer=_worker_init,
+                                        initargs=(os.getpid(),))
 
     def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
         return self.pool.submit(fn, *args)
@@ -115,6 +175,14 @@ class LocalExecutor(Executor):
         return handle.result()
 
     def close(self) -> None:
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+    def abort(self) -> None:
+        """Kill the workers (their units are dropped; the driver writes no half unit)."""
+        processes = dict(getattr(self.pool, "_processes", None) or {})
+        for proc in processes.values():
+            if proc.is_alive():
+                proc.kill()
         self.pool.shutdown(wait=True, cancel_futures=True)
 
 

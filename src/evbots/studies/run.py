@@ -28,6 +28,7 @@ with the same files as an uninterrupted one.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import struct
 import time
@@ -78,14 +79,20 @@ def checkpoint_generation(run_dir: Path) -> int:
         return int(json.loads(f.read(n_json))["generation"])
 
 
-def prepare_study_dir(design: StudyDesign, out: Path) -> None:
-    """Write ``DIR/design.toml`` for a new study, or check that ``DIR`` holds this one.
+def _holds_files(out: Path) -> bool:
+    """Whether ``out`` holds anything but the lock file and killed writes' temporaries."""
+    from evbots.evolution.lock import LOCK_NAME
+
+    return any(p.name != LOCK_NAME and not (p.name.startswith(".") and ".tmp-" in p.name)
+               for p in out.iterdir())
+
+
+def _check_study_dir(design: StudyDesign, out: Path) -> bool:
+    """Whether ``out`` holds this study (True) or is new or empty (False); writes nothing.
 
     Raises:
-        StudyError: ``DIR`` holds another design or is a non-empty foreign directory
-            (nothing is written then).
+        StudyError: ``out`` holds another design or is a non-empty foreign directory.
     """
-    out = Path(out)
     path = out / DESIGN_NAME
     if path.is_file():
         try:
@@ -95,14 +102,27 @@ def prepare_study_dir(design: StudyDesign, out: Path) -> None:
         if held != design:
             raise StudyError(f"{out}: holds a different study design ({path}); use another "
                              "--out or the same design")
-        return
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        return True
+    if out.exists() and (not out.is_dir() or _holds_files(out)):
         raise StudyError(f"{out}: exists, is not empty and holds no {DESIGN_NAME}; refusing "
                          "to write a study into it")
+    return False
+
+
+def prepare_study_dir(design: StudyDesign, out: Path) -> None:
+    """Write ``DIR/design.toml`` for a new study, or check that ``DIR`` holds this one.
+
+    Raises:
+        StudyError: ``DIR`` holds another design or is a non-empty foreign directory
+            (nothing is written then).
+    """
+    out = Path(out)
+    if _check_study_dir(design, out):
+        return
     from evbots.evolution.checkpoint import atomic_write
 
     out.mkdir(parents=True, exist_ok=True)
-    atomic_write(path, design_toml(design).encode())
+    atomic_write(out / DESIGN_NAME, design_toml(design).encode())
 
 
 def _check_inputs(design: StudyDesign) -> None:
@@ -199,10 +219,30 @@ def _population_files(run: _Run, generation: int) -> dict[str, bytes] | None:
     return None
 
 
-def _write_run_files(run_dir: Path, files: dict[str, bytes]) -> None:
+class _RunLocks:
+    """The write locks of a study's run directories, held by the driver from the first
+    time it sees each one until it ends: ``evbots resume`` of a run of a study being
+    written is refused, and so is a study whose run another process is writing."""
+
+    def __init__(self, stack: contextlib.ExitStack) -> None:
+        self.stack = stack
+        self.held: set[Path] = set()
+
+    def hold(self, run_dir: Path) -> None:
+        from evbots.evolution.lock import write_lock
+
+        if run_dir not in self.held and run_dir.is_dir():
+            self.stack.enter_context(write_lock(run_dir, "run"))
+            self.held.add(run_dir)
+
+
+def _write_run_files(run_dir: Path, files: dict[str, bytes],
+                     locks: _RunLocks | None = None) -> None:
     from evbots.evolution.checkpoint import atomic_write
 
     run_dir.mkdir(parents=True, exist_ok=True)
+    if locks is not None:
+        locks.hold(run_dir)
     (run_dir / "populations").mkdir(exist_ok=True)
     order = (["config.json"] + sorted(n for n in files if n.startswith("populations/"))
              + ["run.sqlite", "checkpoint.bin"])
@@ -230,16 +270,43 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
             later call; units in flight are dropped).
         report: write ``STUDY.md`` and the figures when the study is complete.
 
+    The driver holds ``out``'s write lock (:mod:`evbots.evolution.lock`) for its whole
+    life, and the lock of each of the study's run directories from the moment it exists.
+
     Raises:
         StudyError: ``out`` holds another design or foreign files.
+        evbots.evolution.lock.LockError: another process is writing the study, or one of
+            its runs.
         evbots.controllers.ControllerError, evbots.worlds.WorldError: an opponent or a
             world does not resolve.
     """
+    from evbots.evolution.lock import write_lock
+
     out = Path(out)
     t0 = time.perf_counter()
     _check_inputs(design)
-    prepare_study_dir(design, out)
-    runs = _load_runs(design, out)
+    _check_study_dir(design, out)  # before the lock file is written into the folder
+    out.mkdir(parents=True, exist_ok=True)
+    with write_lock(out, "study"), contextlib.ExitStack() as stack:
+        # checked again under the lock: two drivers into one new folder both passed it
+        prepare_study_dir(design, out)
+        locks = _RunLocks(stack)
+        runs = _load_runs(design, out)
+        for run in runs:
+            locks.hold(run.dir)
+        status = _drive(design, out, runs, locks, executor, workers, progress, max_units)
+        status.seconds = time.perf_counter() - t0
+        if status.complete and report:
+            from evbots.studies.report import write_report
+
+            write_report(out, log=log)
+    return status
+
+
+def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
+           executor: Executor | None, workers: int | None, progress: bool,
+           max_units: int | None) -> StudyStatus:
+    """The driver's loop (:func:`run_study`, under the locks)."""
     gens = design.eval_generations
     keep = sorted(set(gens) | {0})
     ends = design.chunk_ends()
@@ -338,7 +405,7 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
                     fig64_done.add(key)
                     status.fig64_done += 1
                 else:
-                    _write_run_files(run.dir, result["files"])
+                    _write_run_files(run.dir, result["files"], locks)
                     status.generations_played += g - run.generation
                     display.generations(g - run.generation)
                     run.generation, run.busy = g, False
@@ -352,15 +419,14 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
                     break
             if status.stopped:
                 break
-    finally:
+    except BaseException:
         display.stop()
         if own:
-            executor.close()
-    status.seconds = time.perf_counter() - t0
-    if status.complete and report:
-        from evbots.studies.report import write_report
-
-        write_report(out, log=log)
+            executor.abort()  # an interrupted driver stops its workers at once
+        raise
+    display.stop()
+    if own:
+        executor.close()
     return status
 
 

@@ -115,17 +115,31 @@ class _UserController:
     label: str
     seed: int
     live: Any = field(init=False)
+    frame: int = field(init=False, default=0)
 
     def __post_init__(self) -> None:
         self.reset()
 
     def reset(self) -> None:
-        self.live = copy.deepcopy(self.prototype)
-        self.live.reset(np.random.default_rng(self.seed))
+        from evbots.controllers.user import USER_FAULTS, user_code_failed
+
+        self.frame = 0
+        try:
+            self.live = copy.deepcopy(self.prototype)
+            self.live.reset(np.random.default_rng(self.seed))
+        except USER_FAULTS as exc:  # the user's code failed (sys.exit too): one line
+            raise user_code_failed(self.prototype, "reset", exc) from None
 
     def step(self, inputs: np.ndarray) -> tuple[float, float]:
-        left, right = self.live.act(np.array(inputs, dtype=np.float64))
-        return float(left), float(right)
+        from evbots.controllers.user import USER_FAULTS, user_code_failed
+
+        try:
+            left, right = self.live.act(np.array(inputs, dtype=np.float64))
+            out = float(left), float(right)
+        except USER_FAULTS as exc:  # the user's code failed (sys.exit too): one line
+            raise user_code_failed(self.live, f"act at frame {self.frame}", exc) from None
+        self.frame += 1
+        return out
 
 
 def resolve_controller(spec: str, seed: int = 0, announce: Any = None) -> FrameController:

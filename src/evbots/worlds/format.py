@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evbots.fileio import FileTooLarge, read_bounded
+from evbots.fileio import FileRefused, read_bounded
 from evbots.worlds.world import World
 
 WALL_CHAR = "#"
@@ -160,7 +160,7 @@ def read_world_file(path: str | Path) -> World:
         data = read_bounded(p, MAX_WORLD_BYTES, "world file")
     except OSError as exc:
         raise WorldError(f"{p}: cannot read ({exc.strerror or exc})") from None
-    except FileTooLarge as exc:
+    except FileRefused as exc:  # too large; a FIFO, a device, a socket
         raise WorldError(str(exc)) from None
     if b"\x00" in data:
         raise WorldError(f"{p}: binary file, not a world text file")
