@@ -33,7 +33,7 @@ def _session(sid: int) -> list[int]:
             stat = Path(f"/proc/{entry}/stat").read_text()
         except OSError:
             continue
-        fields = stat[stat.rindex(")") + 2:].split()
+        fields = stat[stat.rindex(")") + 2 :].split()
         if int(fields[3]) == sid and fields[0] != "Z":
             pids.append(int(entry))
     return pids
@@ -41,15 +41,31 @@ def _session(sid: int) -> list[int]:
 
 def _start(tmp_path: Path, out: Path) -> subprocess.Popen:
     # long enough that it is still running when it is killed
-    d = design_from_dict(tiny_design_dict(generations=400, evaluate_generations=[400],
-                                          chunk_generations=2))
+    d = design_from_dict(
+        tiny_design_dict(generations=400, evaluate_generations=[400], chunk_generations=2)
+    )
     design = tmp_path / "long.toml"
     design.write_text(design_toml(d))
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([SRC, os.environ.get("PYTHONPATH", "")])}
-    return subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "study", "run",
-                             str(design), "--out", str(out), "--workers", "2", "--quiet"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
-                            start_new_session=True)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "evbots.cli.main",
+            "study",
+            "run",
+            str(design),
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+            "--quiet",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+        start_new_session=True,
+    )
 
 
 def _wait_for_workers(proc: subprocess.Popen, out: Path, timeout: float = 240) -> None:
@@ -71,14 +87,28 @@ def test_sigkill_of_the_study_driver_leaves_no_process_and_closes_its_pipes(tmp_
     proc = _start(tmp_path, out)
     _wait_for_workers(proc, out)
     assert is_locked(out)
-    second = subprocess.run([sys.executable, "-m", "evbots.cli.main", "study", "run",
-                             str(tmp_path / "long.toml"), "--out", str(out), "--quiet"],
-                            capture_output=True, text=True, timeout=240,
-                            env={**os.environ, "PYTHONPATH": SRC})
+    second = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "evbots.cli.main",
+            "study",
+            "run",
+            str(tmp_path / "long.toml"),
+            "--out",
+            str(out),
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=240,
+        env={**os.environ, "PYTHONPATH": SRC},
+    )
     assert second.returncode == 2
     assert second.stderr.strip().splitlines() == [
         f"error: {out}: another evbots process is writing this study (process {proc.pid}); "
-        "wait for it to finish"]
+        "wait for it to finish"
+    ]
     children = [p for p in _session(proc.pid) if p != proc.pid]
     assert len(children) >= 3  # two workers and the resource tracker
     proc.send_signal(signal.SIGKILL)
@@ -103,7 +133,8 @@ def test_sigterm_stops_the_study_driver_and_its_workers_with_the_resume_line(tmp
     assert proc.returncode == 143
     assert err.decode().strip().splitlines()[-1] == (
         f"terminated; every finished unit is saved. Continue with: evbots study run "
-        f"{tmp_path / 'long.toml'} --out {out}")
+        f"{tmp_path / 'long.toml'} --out {out}"
+    )
     assert "Traceback" not in err.decode()
     t0 = time.monotonic()
     while _session(proc.pid) and time.monotonic() - t0 < 5:

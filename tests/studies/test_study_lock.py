@@ -18,8 +18,11 @@ runner = CliRunner()
 
 
 def _design_file(tmp_path, **over):
-    d = design_from_dict(tiny_design_dict(**{"conditions": {"single": {"preset": "population1"}},
-                                             "seeds": [1], **over}))
+    d = design_from_dict(
+        tiny_design_dict(
+            **{"conditions": {"single": {"preset": "population1"}}, "seeds": [1], **over}
+        )
+    )
     path = tmp_path / "design.toml"
     path.write_text(design_toml(d))
     return d, path
@@ -31,8 +34,9 @@ def test_a_second_study_driver_is_refused_in_one_line_and_writes_nothing(tmp_pat
     run_study(d, out, SerialExecutor(), progress=False, report=False, max_units=1)
     before = run_dir_files(out)
     with write_lock(out, "study"):  # the first driver, still running
-        res = runner.invoke(app, ["study", "run", str(design), "--out", str(out), "--quiet",
-                                  "--executor", "serial"])
+        res = runner.invoke(
+            app, ["study", "run", str(design), "--out", str(out), "--quiet", "--executor", "serial"]
+        )
     assert res.exit_code == 2, res.output
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in res.output
@@ -45,8 +49,9 @@ def test_a_study_into_a_new_folder_that_another_driver_locked_is_refused(tmp_pat
     out = tmp_path / "study"
     out.mkdir()
     with write_lock(out, "study"):  # the other driver took the new folder first
-        res = runner.invoke(app, ["study", "run", str(design), "--out", str(out), "--quiet",
-                                  "--executor", "serial"])
+        res = runner.invoke(
+            app, ["study", "run", str(design), "--out", str(out), "--quiet", "--executor", "serial"]
+        )
     assert res.exit_code == 2 and "another evbots process is writing this study" in res.stderr
     assert sorted(p.name for p in out.iterdir()) == [LOCK_NAME]  # no design.toml of its own
 
@@ -58,8 +63,7 @@ def test_the_driver_holds_the_study_lock_and_every_run_lock_while_it_runs(tmp_pa
 
     class Watching(SerialExecutor):
         def submit(self, fn, *args):
-            seen.append((is_locked(out), [is_locked(run_dir_of(out, "single", s))
-                                          for s in (1, 2)]))
+            seen.append((is_locked(out), [is_locked(run_dir_of(out, "single", s)) for s in (1, 2)]))
             return super().submit(fn, *args)
 
     st = run_study(d, out, Watching(), progress=False, report=False)
@@ -94,11 +98,16 @@ def test_a_study_whose_run_another_process_writes_is_refused_and_writes_nothing(
     run_study(d, out, SerialExecutor(), progress=False, report=False, max_units=1)
     before = run_dir_files(out)
     with write_lock(run_dir_of(out, "single", 1), "run"):  # an evbots resume of that run
-        res = runner.invoke(app, ["study", "run", str(design), "--out", str(out), "--quiet",
-                                  "--executor", "serial"])
+        res = runner.invoke(
+            app, ["study", "run", str(design), "--out", str(out), "--quiet", "--executor", "serial"]
+        )
     assert res.exit_code == 2, res.output
     assert "another evbots process is writing this run" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
     assert run_dir_files(out) == before
-    assert runner.invoke(app, ["study", "run", str(design), "--out", str(out), "--quiet",
-                               "--executor", "serial"]).exit_code == 0
+    assert (
+        runner.invoke(
+            app, ["study", "run", str(design), "--out", str(out), "--quiet", "--executor", "serial"]
+        ).exit_code
+        == 0
+    )

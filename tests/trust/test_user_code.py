@@ -32,20 +32,25 @@ def _one_line(*args) -> str:
 
 
 def _play(path) -> str:
-    return _one_line("play", "--red", f"python:{path}:Mine", "--green", "idle",
-                     "--max-steps", "5", "--seed", "1")
+    return _one_line(
+        "play", "--red", f"python:{path}:Mine", "--green", "idle", "--max-steps", "5", "--seed", "1"
+    )
 
 
 ACT = "    def act(self, inputs):\n        return 0.5, 0.5\n"
 
 
-@pytest.mark.parametrize(("top", "expected"), [
-    ("sys.exit(0)\n", "import failed: called sys.exit(0)"),
-    ("sys.exit('bye')\n", "import failed: called sys.exit('bye')"),
-    ("raise KeyError('k')\n", "import failed: KeyError: 'k'"),
-])
+@pytest.mark.parametrize(
+    ("top", "expected"),
+    [
+        ("sys.exit(0)\n", "import failed: called sys.exit(0)"),
+        ("sys.exit('bye')\n", "import failed: called sys.exit('bye')"),
+        ("raise KeyError('k')\n", "import failed: KeyError: 'k'"),
+    ],
+)
 def test_a_module_that_exits_or_raises_at_import_is_one_line_naming_the_file(
-        tmp_path, top, expected):
+    tmp_path, top, expected
+):
     path = _controller(tmp_path, ACT, top)
     with pytest.raises(ControllerError) as info:
         load_user_controller(f"python:{path}:Mine")
@@ -59,30 +64,39 @@ def test_sys_exit_in_init_is_one_line(tmp_path):
 
 
 def test_act_raising_names_the_file_class_and_step(tmp_path):
-    path = _controller(tmp_path, "    def reset(self, rng):\n        self.t = 0\n"
-                                 "    def act(self, inputs):\n        self.t += 1\n"
-                                 "        if self.t == 3:\n"
-                                 "            raise ZeroDivisionError('oops')\n"
-                                 "        return 0.5, 0.5\n")
-    assert _play(path) == (f"error: {path}: user controller Mine: act at step 2 of game 0 "
-                           "raised ZeroDivisionError: oops")
+    path = _controller(
+        tmp_path,
+        "    def reset(self, rng):\n        self.t = 0\n"
+        "    def act(self, inputs):\n        self.t += 1\n"
+        "        if self.t == 3:\n"
+        "            raise ZeroDivisionError('oops')\n"
+        "        return 0.5, 0.5\n",
+    )
+    assert _play(path) == (
+        f"error: {path}: user controller Mine: act at step 2 of game 0 "
+        "raised ZeroDivisionError: oops"
+    )
 
 
 def test_sys_exit_in_act_is_one_line_and_exit_2_not_0(tmp_path):
     path = _controller(tmp_path, "    def act(self, inputs):\n        sys.exit(0)\n")
-    assert _play(path) == (f"error: {path}: user controller Mine: act at step 0 of game 0 "
-                           "called sys.exit(0)")
+    assert _play(path) == (
+        f"error: {path}: user controller Mine: act at step 0 of game 0 called sys.exit(0)"
+    )
 
 
 def test_act_returning_no_pair_is_one_line(tmp_path):
     path = _controller(tmp_path, "    def act(self, inputs):\n        return None\n")
     line = _play(path)
-    assert line.startswith(f"error: {path}: user controller Mine: act at step 0 of game 0 "
-                           "raised TypeError: ")
+    assert line.startswith(
+        f"error: {path}: user controller Mine: act at step 0 of game 0 raised TypeError: "
+    )
 
 
 def test_reset_raising_is_one_line(tmp_path):
-    path = _controller(tmp_path, "    def reset(self, rng):\n        raise ValueError('no')\n"
-                       + ACT)
-    assert _play(path) == (f"error: {path}: user controller Mine: reset at the start of "
-                           "game 0 raised ValueError: no")
+    path = _controller(
+        tmp_path, "    def reset(self, rng):\n        raise ValueError('no')\n" + ACT
+    )
+    assert _play(path) == (
+        f"error: {path}: user controller Mine: reset at the start of game 0 raised ValueError: no"
+    )
