@@ -10,7 +10,7 @@ import tracemalloc
 import pytest
 
 from evbots.worlds import WorldError, load_world
-from evbots.worlds.format import MAX_WORLD_BYTES, MAX_WORLD_CELLS
+from evbots.worlds.format import MAX_WORLD_CELLS
 
 ROWS = ["#" * 40] + ["#" + "." * 38 + "#"] * 38 + ["#" * 40]
 
@@ -37,9 +37,16 @@ def test_scale_bomb_is_refused_before_allocating(tmp_path):
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero")
-def test_dev_zero_as_a_world_is_refused_after_a_bounded_read():
-    with pytest.raises(WorldError, match=f"/dev/zero: larger than the {MAX_WORLD_BYTES}"):
+def test_dev_zero_as_a_world_is_refused_before_a_byte_is_read():
+    with pytest.raises(WorldError, match="^/dev/zero: is a device, not a regular file"):
         load_world("/dev/zero")
+
+
+def test_a_fifo_as_a_world_is_refused_at_once(tmp_path):
+    fifo = tmp_path / "world.txt"
+    os.mkfifo(fifo)
+    with pytest.raises(WorldError, match="is a FIFO \\(named pipe\\), not a regular file"):
+        load_world(fifo)
 
 
 def test_unreadable_world_file_is_one_line(tmp_path):
