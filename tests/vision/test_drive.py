@@ -287,3 +287,29 @@ def test_a_network_without_150_inputs_is_refused(recording, tmp_path):
     assert res.exit_code == 2
     assert "small.json: the network has 10 inputs" in res.stderr
     assert res.stdout == ""
+
+
+@pytest.mark.parametrize(("body", "what"), [
+    ("        if self.t == 3:\n            raise ZeroDivisionError('oops')\n",
+     "raised ZeroDivisionError: oops"),
+    ("        if self.t == 3:\n            sys.exit(0)\n", "called sys.exit(0)"),
+], ids=["raises", "exits"])
+def test_a_user_controller_failing_in_act_stops_the_drive_in_one_line_naming_the_frame(
+        recording, tmp_path, body, what):
+    folder, _, _, _ = recording
+    src = tmp_path / "mine.py"
+    src.write_text(
+        "import sys\n"
+        "from evbots.controllers.user import Controller\n"
+        "class Bad(Controller):\n"
+        "    def reset(self, rng):\n"
+        "        self.t = 0\n"
+        "    def act(self, inputs):\n"
+        "        self.t += 1\n" + body +
+        "        return 0.5, 0.5\n")
+    res = CliRunner().invoke(_app(), [f"python:{src}:Bad", "--images", str(folder)])
+    assert res.exit_code == 2, res.output
+    assert res.stderr.strip().splitlines()[-1] == (
+        f"error: {src}: user controller Bad: act at frame 2 {what}")
+    assert "Traceback" not in res.output
+    assert len(res.stdout.strip().splitlines()) == 2  # the frames before the failure
