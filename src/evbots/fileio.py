@@ -23,8 +23,8 @@ import time
 from pathlib import Path
 from typing import BinaryIO
 
-__all__ = ["FileRefused", "FileTooLarge", "NotRegularFile", "open_regular", "read_bounded",
-           "atomic_write", "remove_temporaries", "PAUSE_ENV"]
+__all__ = ["FileRefused", "FileTooLarge", "NotRegularFile", "check_regular", "open_regular",
+           "read_bounded", "atomic_write", "remove_temporaries", "PAUSE_ENV"]
 
 #: Test hook: seconds to sleep inside every atomic write, between writing the temporary
 #: file and replacing the target (lets tests SIGKILL a run in the middle of a write).
@@ -59,6 +59,18 @@ def _refuse(path: str | os.PathLike[str], mode: int, what: str) -> NotRegularFil
                           f"{what} only from a regular file (docs/limits.md)")
 
 
+def check_regular(path: str | os.PathLike[str], what: str = "file") -> None:
+    """Refuse ``path`` if it names a FIFO, a device or a socket (:class:`NotRegularFile`);
+    a regular file, a directory or a missing path passes (the reader says what is wrong).
+    For readers that open the file by another library (an image, a Python module)."""
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return
+    if not (stat.S_ISREG(mode) or stat.S_ISDIR(mode)):
+        raise _refuse(path, mode, what)
+
+
 def open_regular(path: str | os.PathLike[str], what: str = "file") -> BinaryIO:
     """``path`` opened for binary reading, if it is a regular file.
 
@@ -71,12 +83,7 @@ def open_regular(path: str | os.PathLike[str], what: str = "file") -> BinaryIO:
         OSError: missing, unreadable; ``IsADirectoryError`` for a directory, as
             :func:`open` raises.
     """
-    try:
-        mode = os.stat(path).st_mode
-    except OSError:
-        mode = stat.S_IFREG  # let open() say what is wrong (missing, no permission)
-    if not (stat.S_ISREG(mode) or stat.S_ISDIR(mode)):  # a socket cannot be opened at all
-        raise _refuse(path, mode, what)
+    check_regular(path, what)  # a socket cannot be opened at all
     fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     try:
         mode = os.fstat(fd).st_mode  # what was opened (it may have changed since the stat)

@@ -104,7 +104,13 @@ def load_user_controller(spec: str) -> Controller:
             class is missing, or it does not derive from :class:`Controller` and have
             callable ``reset`` and ``act``. The message is one line naming the file.
     """
+    from evbots.fileio import NotRegularFile, check_regular
+
     path, cls_name = parse_python_spec(spec)
+    try:
+        check_regular(path, "controller module")  # a FIFO would block the import
+    except NotRegularFile as exc:
+        raise ControllerError(str(exc)) from None
     if not path.is_file():
         raise ControllerError(f"{path}: no such file")
     module_name = f"evbots_user_controller_{abs(hash(str(path.resolve())))}"

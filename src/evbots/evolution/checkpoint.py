@@ -52,7 +52,7 @@ from typing import Any
 from evbots.evolution.ga import Population
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps
 from evbots.evolution.incremental import WorldState
-from evbots.fileio import PAUSE_ENV, atomic_write, remove_temporaries
+from evbots.fileio import PAUSE_ENV, NotRegularFile, atomic_write, open_regular, remove_temporaries
 
 __all__ = ["CheckpointError", "EvolutionState", "atomic_write", "remove_temporaries",
            "PAUSE_ENV", "write_checkpoint",
@@ -225,7 +225,10 @@ def read_checkpoint(run_dir: Path, ops: GenomeOps, identity: str | None = None
     if not path.exists():
         return None
     try:
-        data = path.read_bytes()
+        with open_regular(path, "checkpoint") as f:  # a FIFO is refused, not waited on
+            data = f.read()
+    except NotRegularFile as exc:
+        raise CheckpointError(str(exc)) from None
     except OSError as exc:
         raise CheckpointError(f"{path}: cannot read ({exc.strerror or exc})") from None
     return decode_checkpoint(data, ops, source=str(path), identity=identity)

@@ -123,7 +123,13 @@ def load_image(path: str | Path, camera: CameraModel = DEFAULT_CAMERA) -> np.nda
     """
     from PIL import Image, UnidentifiedImageError
 
+    from evbots.fileio import NotRegularFile, check_regular
+
     p = Path(path)
+    try:
+        check_regular(p, "image")  # a FIFO would block the read
+    except NotRegularFile as exc:
+        raise VisionError(str(exc)) from None
     if not p.is_file():
         raise VisionError(f"{p}: no such image file")
     want = (camera.cols, camera.rows)
