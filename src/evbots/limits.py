@@ -12,7 +12,8 @@ MAX_FILE_BYTES`, ``MAX_DENSE_CELLS`` and :data:`evbots.worlds.format.MAX_WORLD_B
 from __future__ import annotations
 
 __all__ = ["MAX_NEURONS", "MAX_SEED", "MAX_POPULATION", "MAX_GENERATIONS", "MAX_STEPS", "MAX_PAIRS",
-           "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS", "MAX_NETWORKS"]
+           "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS", "MAX_NETWORKS",
+           "MAX_WEIGHT_RANGE", "MAX_NOISE", "MAX_CONSTANT", "MAX_CELL_SIZE"]
 
 #: Largest network (neurons) a network file may hold, and so a run may grow.
 MAX_NEURONS = 4096
@@ -34,3 +35,14 @@ MAX_WINDOW = MAX_GENERATIONS
 NETWORK_INPUTS_AND_OUTPUTS = 152
 #: Most networks one population file may hold (:mod:`evbots.networks.files`).
 MAX_NETWORKS = 10_000
+#: Largest initial or mutation weight range (Table 5.2: 1); a sigmoid is saturated long
+#: before, and ``uniform(-r, r)`` overflows near 1e308.
+MAX_WEIGHT_RANGE = 1000.0
+#: Largest std of the multiplicative sensor or motor noise (1 is already 100 %).
+MAX_NOISE = 10.0
+#: Largest fitness constant, threshold or activity threshold of a config (Table 5.1 and
+#: 5.2 use 0.01 to 18).
+MAX_CONSTANT = 1e6
+#: Largest world cell size (built-in worlds use 1): a world's size in cells times this
+#: must stay a float a game can compute with.
+MAX_CELL_SIZE = 1000.0

@@ -97,14 +97,17 @@ def test_huge_integers_in_json_are_refused(tmp_path, field):
     obj["neurons"][0][field] = 10**40
     path = tmp_path / "huge.json"
     path.write_text(json.dumps(obj))
-    with pytest.raises(NetworkFileError, match=f"huge.json: .*'{field}' out of range"):
+    with pytest.raises(NetworkFileError,
+                       match=rf"huge.json: neurons\[0\]\.{field}: integer 100…000 \(41 digits\) is "
+                       "out of range"):
         load_networks(path)
 
 
 def test_huge_integer_text_in_json_is_refused(tmp_path):
     path = tmp_path / "digits.json"
     path.write_text('{"format": "evbots-network", "version": ' + "9" * 5000 + "}")
-    with pytest.raises(NetworkFileError, match="digits.json: invalid JSON"):
+    with pytest.raises(NetworkFileError,
+                       match=r"digits.json: version: integer 999…999 \(5000 digits\)"):
         load_networks(path)
 
 

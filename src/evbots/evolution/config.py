@@ -33,6 +33,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from evbots import limits
 from evbots.evolution.tournament import OpponentForm
 from evbots.fileio import FileRefused, read_bounded
+from evbots.numbers import NumberOutOfRange, check_integers, loads_json
 
 __all__ = [
     "ConfigError",
@@ -64,17 +65,17 @@ class _Strict(BaseModel):
 class FitnessConfig(_Strict):
     """Constants of the bimodal fitness (eq 5.1-5.3, Table 5.1)."""
 
-    win_win: float = Field(3.0, gt=0)
+    win_win: float = Field(3.0, gt=0, le=limits.MAX_CONSTANT)
     """Mode-2 points for winning both reciprocal games (Table 5.1)."""
-    win_draw: float = Field(1.0, gt=0)
+    win_draw: float = Field(1.0, gt=0, le=limits.MAX_CONSTANT)
     """Mode-2 points for one win and one draw (Table 5.1)."""
-    win_lose: float = Field(0.5, gt=0)
+    win_lose: float = Field(0.5, gt=0, le=limits.MAX_CONSTANT)
     """Mode-2 points for one win and one loss (Table 5.1)."""
-    alpha: float | None = Field(None, ge=0)
+    alpha: float | None = Field(None, ge=0, le=limits.MAX_CONSTANT)
     """α of eq 5.3; null means 1/D (D = half the world's greatest dimension)."""
-    s: float = Field(1.0, ge=0)
+    s: float = Field(1.0, ge=0, le=limits.MAX_CONSTANT)
     """Penalty s of eq 5.2 for a game in which a robot of the team was immobilised."""
-    m: float = Field(1.0, ge=0)
+    m: float = Field(1.0, ge=0, le=limits.MAX_CONSTANT)
     """Penalty weight m of eq 5.2 on the out-of-range wheel-command fraction."""
     out_of_range: Literal["any_wheel", "graded"] = "any_wheel"
     """What m multiplies: the share of robot-steps with either wheel command out of range
@@ -104,7 +105,7 @@ class NetworkConfig(_Strict):
     """Probability of each possible feedforward connection in an initial network."""
     feedback_p: float = Field(0.2, ge=0, le=1)
     """Probability of each possible feedback connection in an initial network."""
-    weight_range: float = Field(1.0, gt=0)
+    weight_range: float = Field(1.0, gt=0, le=limits.MAX_WEIGHT_RANGE)
     """Initial weights are drawn from U(-weight_range, weight_range)."""
     tau_max: int = Field(5, ge=0, le=127)
     """Largest input delay a neuron may evolve."""
@@ -126,7 +127,7 @@ class MutationConfig(_Strict):
     probability weight_p, 4.5.3), or per_network (not the dissertation's reading: with
     probability weight_p one existing weight or bias, drawn uniformly among all of them, is
     perturbed; otherwise none, as M_c and M_s act on one connection / one neuron)."""
-    weight_range: float = Field(1.0, gt=0)
+    weight_range: float = Field(1.0, gt=0, le=limits.MAX_WEIGHT_RANGE)
     """Weight perturbations are drawn from U(-weight_range, weight_range)."""
     connection_p: float = Field(0.7, ge=0, le=1)
     """Probability of adding or removing one connection (M_c)."""
@@ -144,7 +145,7 @@ class MutationConfig(_Strict):
     the generation's games is drawn and then discarded: weight perturbations of its
     connections or bias, adding or removing a connection to or from it, removing it,
     changing its delay (neuron additions are kept). docs/evolution.md."""
-    activity_threshold: float = Field(0.01, ge=0)
+    activity_threshold: float = Field(0.01, ge=0, le=limits.MAX_CONSTANT)
     """A neuron is active when the range (max - min) of its output over the parent's
     robot-steps of the generation's games exceeds this (protect_inactive)."""
 
@@ -160,9 +161,9 @@ class SimulationConfig(_Strict):
 
     motion_model: Literal["nelson2003", "exact"] = "nelson2003"
     """Kinematics: eq 4.2 as published (nelson2003) or the exact differential-drive arc."""
-    sensor_noise: float = Field(0.0, ge=0)
+    sensor_noise: float = Field(0.0, ge=0, le=limits.MAX_NOISE)
     """Std of the multiplicative Gaussian noise on every sensor reading (0 = none)."""
-    motor_noise: float = Field(0.0, ge=0)
+    motor_noise: float = Field(0.0, ge=0, le=limits.MAX_NOISE)
     """Std of the multiplicative Gaussian noise on every wheel command (0 = none)."""
 
 
@@ -184,7 +185,7 @@ class EvolutionConfig(_Strict):
     """World sequence (built-in names or world files); one world for all-in-one runs."""
     incremental: bool = True
     """Environmental-incremental evolution through `worlds` (dissertation 5.3.1)."""
-    threshold: float = Field(18.0, ge=0)
+    threshold: float = Field(18.0, ge=0, le=limits.MAX_CONSTANT)
     """Rolling mean of wins per tournament at which the next world is used (dissertation 5.3.1)."""
     rolling_window: int = Field(5, ge=1, le=limits.MAX_WINDOW)
     """Generations in the rolling mean of wins (current world only)."""
@@ -347,11 +348,13 @@ def load_config(path: str | Path, base: str | None = None,
                           else str(exc)) from None
     try:
         if path.suffix.lower() == ".toml":
-            data = tomllib.loads(text)
+            data = check_integers(tomllib.loads(text), str(path))
         elif path.suffix.lower() == ".json":
-            data = json.loads(text)
+            data = loads_json(text, str(path))
         else:
             raise ConfigError(f"{path}: unknown config format (use .json or .toml)")
+    except NumberOutOfRange as exc:
+        raise ConfigError(str(exc)) from None
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: syntax error: {exc}") from None
     except RecursionError:

@@ -74,6 +74,7 @@ def read_demo(path: str | Path) -> Demo:
     commands: list[list[float]] = []
     outcome = None
     from evbots.fileio import FileRefused, read_bounded
+    from evbots.numbers import NumberOutOfRange, loads_json
 
     try:
         lines = read_bounded(path, MAX_DEMO_BYTES, "demonstration file").decode(
@@ -86,8 +87,10 @@ def read_demo(path: str | Path) -> Demo:
         if not line.strip():
             continue
         try:
-            obj = json.loads(line)
-        except ValueError:
+            obj = loads_json(line, f"{path}:{n}")
+        except NumberOutOfRange as exc:
+            raise DemoError(str(exc)) from None
+        except (ValueError, RecursionError):
             raise DemoError(f"{path}:{n}: not JSON") from None
         kind = obj.get("type") if isinstance(obj, dict) else None
         if kind == "header":

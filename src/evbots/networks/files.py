@@ -40,6 +40,7 @@ from evbots.networks.genome import (
     Network,
     NetworkError,
 )
+from evbots.numbers import NumberOutOfRange, loads_json
 
 __all__ = [
     "MAX_NEURONS",
@@ -455,7 +456,9 @@ def load_network_json(path: str | os.PathLike[str]) -> Network:
     except UnicodeDecodeError:
         raise NetworkFileError(path, "not a JSON network (not UTF-8 text)") from None
     try:
-        obj = json.loads(text)
+        obj = loads_json(text, str(path))
+    except NumberOutOfRange as e:
+        raise NetworkFileError(path, e.detail) from None
     except json.JSONDecodeError as e:
         raise NetworkFileError(path, f"invalid JSON at line {e.lineno}: {e.msg}") from None
     except RecursionError:

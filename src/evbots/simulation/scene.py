@@ -150,8 +150,14 @@ def load_scene(path: str | Path, params: SimParams = SimParams()) -> Scene:
         raise SceneError(f"{p}: not a text file (scene files are UTF-8 JSON)") from None
     except OSError as exc:
         raise SceneError(f"{p}: cannot read: {exc.strerror}") from None
+    from evbots.numbers import NumberOutOfRange, loads_json
+
     try:
-        data = json.loads(text)
+        data = loads_json(text, str(p))
+    except NumberOutOfRange as exc:
+        raise SceneError(str(exc)) from None
+    except RecursionError:
+        raise SceneError(f"{p}: not valid JSON: nested too deeply") from None
     except json.JSONDecodeError as exc:
         raise SceneError(f"{p}: not valid JSON: {exc.msg} at line {exc.lineno}, "
                          f"column {exc.colno}") from None

@@ -232,10 +232,16 @@ def load_design(path: str | Path) -> StudyDesign:
         raise DesignError(str(exc)) from None
     except UnicodeDecodeError:
         raise DesignError(f"{path}: not UTF-8 text") from None
+    from evbots.numbers import NumberOutOfRange, check_integers
+
     try:
-        data = tomllib.loads(text)
+        data = check_integers(tomllib.loads(text), str(path))
+    except NumberOutOfRange as exc:
+        raise DesignError(str(exc)) from None
     except tomllib.TOMLDecodeError as exc:
         raise DesignError(f"{path}: syntax error: {exc}") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise DesignError(f"{path}: {exc}".splitlines()[0]) from None
     return design_from_dict(data, source=str(path))
 
 

@@ -34,12 +34,12 @@ after scaling (the largest built-in world, ``huge``, has 432 x 432).
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
 from evbots.fileio import FileRefused, read_bounded
+from evbots.limits import MAX_CELL_SIZE
 from evbots.worlds.world import World
 
 WALL_CHAR = "#"
@@ -89,8 +89,10 @@ def parse_world(text: str, path: str = "<world>", default_name: str = "world") -
     name = header.get("name", default_name) or default_name
     cell_size = _number(header.get("cell_size", "1.0"), float, path, lines, "cell_size")
     scale = _number(header.get("scale", "1"), int, path, lines, "scale")
-    if not (cell_size > 0 and math.isfinite(cell_size)):
-        raise _fault(path, _line_of(lines, "cell_size"), "cell_size must be a positive number")
+    if not (0 < cell_size <= MAX_CELL_SIZE):  # NaN and infinity fail too
+        raise _fault(path, _line_of(lines, "cell_size"), "cell_size must be a positive "
+                     f"number of at most {MAX_CELL_SIZE:g}, got "
+                     f"{_short(header.get('cell_size', ''))}")
     if scale < 1:
         raise _fault(path, _line_of(lines, "scale"), "scale must be a positive integer")
 
@@ -140,13 +142,18 @@ def _line_of(lines: list[str], key: str) -> int | None:
     return None
 
 
+def _short(value: str) -> str:
+    """``value`` for a message: at most 24 characters (a 5 000-digit number is shortened)."""
+    return value if len(value) <= 24 else f"{value[:10]}…{value[-10:]} ({len(value)} characters)"
+
+
 def _number(value: str, kind: type, path: str, lines: list[str], key: str):
     try:
         return kind(value)
     except ValueError:
         raise _fault(path, _line_of(lines, key),
                      f"{key} must be {'an integer' if kind is int else 'a number'}, "
-                     f"got {value!r}") from None
+                     f"got {_short(value)!r}") from None
 
 
 def read_world_file(path: str | Path) -> World:

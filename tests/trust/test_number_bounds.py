@@ -1,0 +1,162 @@
+"""Absurd numbers are refused where they are read (issue 25): an integer of hundreds or
+thousands of digits, or a finite float far outside a field's documented range, anywhere in a
+network, scene, config, design, world or demonstration file, is one line of the reader's
+error naming the file and the field, never an ``OverflowError`` or a silent acceptance
+(docs/limits.md)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from evbots.evolution.config import ConfigError, load_config
+from evbots.experiments.demonstrations import DemoError, read_demo
+from evbots.networks.files import NetworkFileError, load_networks, network_to_json
+from evbots.networks.initial import initial_network
+from evbots.simulation.scene import SceneError, load_scene
+from evbots.studies.design import DesignError, load_design
+from evbots.worlds.format import WorldError, read_world_file
+
+#: Integer texts of 20 to 5 000 digits, either sign.
+LONG_INTEGERS = st.builds(
+    lambda sign, digits, n: sign + str(digits) + "0" * n,
+    st.sampled_from(["", "-"]),
+    st.integers(1, 9),
+    st.integers(19, 5000),
+)
+SETTINGS = settings(
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+
+SCENE = {
+    "world": "train7",
+    "robots": [
+        {"team": "green", "x": 10, "y": 34, "heading_deg": 20},
+        {"team": "red", "x": 38, "y": 46, "heading_deg": 180},
+    ],
+    "goals": [{"team": "red", "x": 55, "y": 40}, {"team": "green", "x": 18, "y": 56}],
+    "observer": 0,
+}
+
+
+def _refused(error, load, path, field: str) -> str:
+    with pytest.raises(error) as info:
+        load(path)
+    line = str(info.value)
+    assert "\n" not in line and str(path.name) in line
+    assert field in line, line
+    return line
+
+
+def _with_text(obj, marker: str, text: str) -> str:
+    """``obj`` as JSON with the number ``marker`` stands for replaced by ``text``."""
+    return json.dumps(obj).replace(marker, text, 1)
+
+
+@SETTINGS
+@given(text=LONG_INTEGERS, where=st.sampled_from(["weight", "bias"]))
+def test_long_integers_in_a_network_json_are_one_line(tmp_path, text, where):
+    obj = network_to_json(initial_network(np.random.default_rng(0), n_internal=1))
+    if where == "weight":
+        obj["neurons"][0]["inputs"][0][1] = 0.123456789
+        field = "neurons[0].inputs[0][1]"
+    else:
+        obj["neurons"][0]["bias"] = 0.123456789
+        field = "neurons[0].bias"
+    path = tmp_path / "net.json"
+    path.write_text(_with_text(obj, "0.123456789", text))
+    line = _refused(NetworkFileError, load_networks, path, field)
+    assert re.search(r"\(\d+ digits\) is out of range", line)
+
+
+@SETTINGS
+@given(text=LONG_INTEGERS, key=st.sampled_from(["x", "y", "heading_deg"]))
+def test_long_integers_in_a_scene_are_one_line(tmp_path, text, key):
+    obj = json.loads(json.dumps(SCENE))
+    obj["robots"][1][key] = 0.123456789
+    path = tmp_path / "scene.json"
+    path.write_text(_with_text(obj, "0.123456789", text))
+    _refused(SceneError, load_scene, path, f"robots[1].{key}")
+
+
+@SETTINGS
+@given(
+    text=LONG_INTEGERS,
+    suffix=st.sampled_from([".json", ".toml"]),
+    field=st.sampled_from(["seed", "mutation.weight_range", "simulation.motor_noise"]),
+)
+def test_long_integers_in_a_config_are_one_line(tmp_path, text, suffix, field):
+    path = tmp_path / f"c{suffix}"
+    table, _, key = field.rpartition(".")
+    if suffix == ".json":
+        body = f'"{key}": {text}'
+        path.write_text("{" + (f'"{table}": {{{body}}}' if table else body) + "}")
+    else:
+        path.write_text((f"[{table}]\n" if table else "") + f"{key} = {text}\n")
+    _refused(
+        ConfigError,
+        load_config,
+        path,
+        field if suffix == ".json" or len(text.lstrip("-")) < 4300 else "c.toml",
+    )
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("mutation.weight_range", "1e308"),
+        ("network.weight_range", "1e300"),
+        ("simulation.motor_noise", "1e300"),
+        ("simulation.sensor_noise", "1e300"),
+        ("fitness.win_win", "1e300"),
+        ("fitness.alpha", "1e300"),
+        ("threshold", "1e300"),
+        ("mutation.activity_threshold", "1e300"),
+    ],
+)
+def test_finite_floats_far_outside_a_config_fields_range_are_refused(tmp_path, field, value):
+    table, _, key = field.rpartition(".")
+    path = tmp_path / "c.toml"
+    path.write_text(
+        'preset = "population4"\n' + (f"[{table}]\n" if table else "") + f"{key} = {value}\n"
+    )
+    _refused(ConfigError, load_config, path, field)
+
+
+@SETTINGS
+@given(text=LONG_INTEGERS)
+def test_long_integers_in_a_design_are_one_line(tmp_path, text):
+    path = tmp_path / "d.toml"
+    path.write_text(f"generations = {text}\n")
+    _refused(DesignError, load_design, path, "d.toml")
+
+
+@SETTINGS
+@given(value=st.one_of(LONG_INTEGERS, st.sampled_from(["1e300", "1e20", "-1e300"])))
+def test_absurd_cell_sizes_of_a_world_are_one_line(tmp_path, value):
+    path = tmp_path / "w.txt"
+    path.write_text(
+        f"cell_size: {value}\n---\n"
+        + "\n".join(["#" * 12] + ["#" + "." * 10 + "#"] * 10 + ["#" * 12])
+        + "\n"
+    )
+    _refused(WorldError, read_world_file, path, "cell_size")
+
+
+@SETTINGS
+@given(text=LONG_INTEGERS)
+def test_long_integers_in_a_demonstration_are_one_line(tmp_path, text):
+    path = tmp_path / "demo.jsonl"
+    step = {"type": "step", "inputs": [0.5] * 150, "command": [0.25, 0.125]}
+    path.write_text(
+        json.dumps({"type": "header", "format": "evbots-demo-1"})
+        + "\n"
+        + _with_text(step, "0.125", text)
+        + "\n"
+    )
+    _refused(DemoError, read_demo, path, "demo.jsonl:2")
