@@ -74,8 +74,9 @@ def test_a_full_disk_on_the_background_writer_is_one_line_and_the_run_resumes(
 
     monkeypatch.setattr(RunDB, "write_generation", full)
     line = one_line(invoke("evolve", "--config", tiny, "--out", run, "--quiet"))
-    assert "run.sqlite: No space left on device" in line and "nothing was half-written" \
-        in line
+    assert line == (f"error: {run}: no space left on device (writing {run / 'run.sqlite'}); "
+                    "every finished generation is saved. Free some space, then continue "
+                    f"with: evbots resume {run}")
     monkeypatch.setattr(RunDB, "write_generation", real)
     assert invoke("resume", run, "--quiet").exit_code == 0
     with RunDB(run / "run.sqlite") as db:

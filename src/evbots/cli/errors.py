@@ -70,6 +70,27 @@ def user_errors() -> Iterator[None]:
         raise fail(str(exc)) from None
 
 
+#: The errors of a full disk (or a full quota).
+_FULL = (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC))
+
+
+def disk_fault(exc: BaseException) -> str | None:
+    """What a full or failing disk's error says (``no space left on device``, ``disk I/O
+    error``, with SQLite's words in brackets), or None for another error."""
+    import sqlite3
+
+    if isinstance(exc, OSError):
+        return "no space left on device" if exc.errno in _FULL else None
+    if isinstance(exc, sqlite3.Error):
+        name = getattr(exc, "sqlite_errorname", None) or ""
+        text = str(exc)
+        if name.startswith("SQLITE_FULL") or text == "database or disk is full":
+            return f"no space left on device ({text})"
+        if name.startswith("SQLITE_IOERR") or text == "disk I/O error":
+            return "disk I/O error"
+    return None
+
+
 def _one_line(exc: BaseException) -> str | None:
     """The user-facing line for an exception that is the user's or the machine's fault
     (bad input, missing or read-only folders, a full disk, a corrupt database), or None
@@ -81,11 +102,15 @@ def _one_line(exc: BaseException) -> str | None:
     if isinstance(exc, OSError):
         where = exc.filename if exc.filename is not None else ""
         what = exc.strerror or str(exc)
-        if exc.errno == errno.ENOSPC:
-            what += " (free some space and run again; nothing was half-written)"
+        if exc.errno in _FULL:
+            what += (" (free some space and run the command again; nothing was "
+                     "half-written)")
         return f"{where}: {what}" if where else what
     if isinstance(exc, sqlite3.Error):
-        return f"run database: {exc} (corrupt or not an evbots run.sqlite)"
+        if disk_fault(exc):
+            return (f"{disk_fault(exc)}: the disk is full or failing; no file was damaged "
+                    "(free some space and run the command again)")
+        return f"SQLite: {exc}"
     if isinstance(exc, RecursionError):
         return "input nested too deeply"
     if isinstance(exc, MemoryError):

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import typer
 
-from evbots.cli.errors import fail, interrupted, user_errors
+from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
 
 __all__ = ["evolve", "resume", "runs_show", "runs_export", "runs_app", "SHOW_COLUMNS"]
 
@@ -73,6 +73,11 @@ def evolve(
         raise fail(str(exc)) from None
     except KeyboardInterrupt as exc:
         raise _interrupted(out, exc) from None
+    except Exception as exc:  # noqa: BLE001 - a full disk says how to go on; others pass
+        full = _disk_full(out, exc)
+        if full is None:
+            raise
+        raise full from None
 
 
 def resume(
@@ -98,6 +103,11 @@ def resume(
         raise fail(str(exc)) from None
     except KeyboardInterrupt as exc:
         raise _interrupted(run_dir, exc) from None
+    except Exception as exc:  # noqa: BLE001 - a full disk says how to go on; others pass
+        full = _disk_full(run_dir, exc)
+        if full is None:
+            raise
+        raise full from None
 
 
 def _interrupted(run_dir: Path, exc: KeyboardInterrupt) -> typer.Exit:
@@ -109,6 +119,22 @@ def _interrupted(run_dir: Path, exc: KeyboardInterrupt) -> typer.Exit:
         return interrupted(exc, "every finished generation is saved. Continue with: "
                                 f"evbots resume {run_dir}")
     return interrupted(exc, "the run had not started; nothing was written")
+
+
+def _disk_full(run_dir: Path, exc: Exception) -> typer.Exit | None:
+    """A full or failing disk while a run writes: one line naming the run and how to go
+    on (the writes are atomic, so every finished generation is intact); None for any
+    other exception (the command's guard deals with it)."""
+    what = disk_fault(exc)
+    if what is None:
+        return None
+    if isinstance(exc, OSError) and exc.filename:
+        what += f" (writing {exc.filename})"
+    if (run_dir / "config.json").is_file():
+        return fail(f"{run_dir}: {what}; every finished generation is saved. Free some "
+                    f"space, then continue with: evbots resume {run_dir}")
+    return fail(f"{run_dir}: {what}; the run had not started. Free some space and run the "
+                "command again")
 
 
 def _generation_records(run_dir: Path) -> list[dict]:

@@ -140,6 +140,27 @@ def _connect_read_only(path: Path) -> sqlite3.Connection:
     return sqlite3.connect(f"{uri}?immutable=1", uri=True, isolation_level=None)
 
 
+def is_disk_fault(exc: BaseException) -> bool:
+    """Whether SQLite error ``exc`` is the disk's (full, failing), not the file's."""
+    name = getattr(exc, "sqlite_errorname", None) or ""
+    return name.startswith(("SQLITE_FULL", "SQLITE_IOERR")) or str(exc) in (
+        "disk I/O error", "database or disk is full")
+
+
+def describe_sqlite_error(path: Path, exc: sqlite3.Error) -> str:
+    """One line for a database ``path`` SQLite could not read: a full or failing disk is
+    said as such (the file is intact: never "corrupt"), a foreign or damaged file too."""
+    text = str(exc)
+    name = getattr(exc, "sqlite_errorname", None) or ""
+    if is_disk_fault(exc):
+        return (f"{path}: cannot be read ({text}): the disk is full or failing, the file "
+                "was not changed; free some space and run the command again")
+    if name in ("SQLITE_NOTADB", "SQLITE_CORRUPT") or "not a database" in text \
+            or "malformed" in text or "no such table" in text:
+        return f"{path}: not an evbots run database, or a damaged one ({text})"
+    return f"{path}: cannot be opened ({text})"
+
+
 class RunDBError(RuntimeError):
     """A run database is corrupt, unreadable or not an evbots database (one line)."""
 
@@ -180,7 +201,9 @@ class RunDB:
                 self.conn = _connect_read_only(path)
             self.conn.execute("SELECT COUNT(*) FROM generations").fetchone()
         except sqlite3.Error as exc:
-            raise RunDBError(f"{path}: not a readable evbots run database ({exc})") from None
+            if create and is_disk_fault(exc):  # the writer: the caller says how to go on
+                raise
+            raise RunDBError(describe_sqlite_error(path, exc)) from None
 
     def _generation_columns(self) -> set[str]:
         return {r[1] for r in self.conn.execute("PRAGMA table_info(generations)")}
