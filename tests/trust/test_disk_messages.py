@@ -17,8 +17,10 @@ from evbots.evolution.rundb import RunDB
 @pytest.fixture
 def run(tmp_path, tiny, fake_engine):
     out = tmp_path / "run"
-    assert invoke("evolve", "--config", tiny, "--out", out, "--quiet",
-                  "--generations", 2).exit_code == 0
+    assert (
+        invoke("evolve", "--config", tiny, "--out", out, "--quiet", "--generations", 2).exit_code
+        == 0
+    )
     return out
 
 
@@ -43,8 +45,9 @@ def test_a_foreign_file_is_still_called_not_an_evbots_run_database(run):
     assert line.startswith(f"error: {run / 'run.sqlite'}: not an evbots run database")
 
 
-def test_a_full_disk_while_evolving_names_the_run_and_says_resume(tmp_path, tiny,
-                                                                  fake_engine, monkeypatch):
+def test_a_full_disk_while_evolving_names_the_run_and_says_resume(
+    tmp_path, tiny, fake_engine, monkeypatch
+):
     real = RunDB.write_generation
     out = tmp_path / "run"
 
@@ -55,13 +58,16 @@ def test_a_full_disk_while_evolving_names_the_run_and_says_resume(tmp_path, tiny
 
     monkeypatch.setattr(RunDB, "write_generation", full)
     line = one_line(invoke("evolve", "--config", tiny, "--out", out, "--quiet"))
-    assert line == (f"error: {out}: no space left on device; every finished generation "
-                    f"is saved. Free some space, then continue with: evbots resume {out}")
+    assert line == (
+        f"error: {out}: no space left on device; every finished generation "
+        f"is saved. Free some space, then continue with: evbots resume {out}"
+    )
     assert one_line(invoke("resume", out, "--quiet")).endswith(f"evbots resume {out}")
 
 
-def test_a_full_sqlite_database_while_evolving_says_resume_too(tmp_path, tiny, fake_engine,
-                                                               monkeypatch):
+def test_a_full_sqlite_database_while_evolving_says_resume_too(
+    tmp_path, tiny, fake_engine, monkeypatch
+):
     real = RunDB.write_generation
     out = tmp_path / "run"
 
@@ -72,6 +78,8 @@ def test_a_full_sqlite_database_while_evolving_says_resume_too(tmp_path, tiny, f
 
     monkeypatch.setattr(RunDB, "write_generation", full)
     line = one_line(invoke("evolve", "--config", tiny, "--out", out, "--quiet"))
-    assert line.startswith(f"error: {out}: no space left on device (database or disk is "
-                           "full); every finished generation is saved.")
+    assert line.startswith(
+        f"error: {out}: no space left on device (database or disk is "
+        "full); every finished generation is saved."
+    )
     assert "corrupt" not in line

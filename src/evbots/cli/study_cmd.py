@@ -12,7 +12,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli import league_cmd
-from evbots.cli.errors import fail, interrupted, user_errors
+from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
 
 __all__ = ["app", "run", "report"]
 
@@ -55,6 +55,15 @@ def run(
                 raise interrupted(exc, "every finished unit is saved. Continue with: "
                                        f"evbots study run {design} --out {out}") from None
             raise interrupted(exc, "the study had not started; nothing was written") \
+                from None
+        except Exception as exc:  # noqa: BLE001 - a full disk says how to go on
+            what = disk_fault(exc)
+            if what is None:
+                raise
+            if isinstance(exc, OSError) and exc.filename:
+                what += f" (writing {exc.filename})"
+            raise fail(f"{out}: {what}; every finished unit is saved. Free some space, "
+                       f"then continue with: evbots study run {design} --out {out}") \
                 from None
     summary = {"out": str(out), "runs": status.runs, "runs_done": status.runs_done,
                "evaluations": status.evaluations,
