@@ -13,6 +13,7 @@ import typer
 
 from evbots.cli import league_cmd
 from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
+from evbots.cli.streams import stdout_to_stderr
 
 __all__ = ["app", "run", "report"]
 
@@ -47,7 +48,7 @@ def run(
         if out.exists() and not out.is_dir():
             raise fail(f"--out {out}: exists and is not a directory")
         try:
-            with make_executor(executor, workers, address) as ex:
+            with stdout_to_stderr(json_out), make_executor(executor, workers, address) as ex:
                 status = run_study(d, out, ex, progress=not (quiet or json_out),
                                    log=None if json_out else typer.echo)
         except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: the workers are stopped

@@ -220,6 +220,8 @@ class RayExecutor(Executor):
         if address and address != "auto":
             _check_reachable(address)
         if not ray.is_initialized():
+            if not address:  # a local Ray: token authentication, chosen (so no notice)
+                os.environ.setdefault("RAY_AUTH_MODE", "token")
             try:
                 ray.init(address=address, include_dashboard=False, log_to_driver=False,
                          configure_logging=False,

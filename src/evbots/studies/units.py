@@ -23,13 +23,20 @@ units in flight.
 
 from __future__ import annotations
 
+import contextlib
+import os
+import shutil
 import tempfile
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 __all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",
-           "read_files", "write_files"]
+           "read_files", "write_files", "chunk_folder"]
+
+#: The kinds of unit folder in the temporary directory: ``evbots-KIND-PID-XXXX``.
+UNIT_KINDS = ("chunk", "eval", "fig64")
 
 #: The files of a run directory a chunk needs to continue it.
 RUN_FILES = ("config.json", "run.sqlite", "checkpoint.bin")
@@ -38,6 +45,39 @@ RUN_FILES = ("config.json", "run.sqlite", "checkpoint.bin")
 def read_files(directory: Path, names: list[str] | tuple[str, ...]) -> dict[str, bytes]:
     """``{name: bytes}`` of those of ``names`` that exist under ``directory``."""
     return {n: (directory / n).read_bytes() for n in names if (directory / n).is_file()}
+
+
+def _process_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def _remove_killed_units(folder: Path) -> None:
+    """Remove the unit folders under ``folder`` whose process is gone (a worker killed,
+    ``kill -9`` or by Ray, before its ``TemporaryDirectory`` could clean up)."""
+    for kind in UNIT_KINDS:
+        prefix = f"evbots-{kind}-"
+        for path in folder.glob(f"{prefix}*-*"):
+            pid = path.name[len(prefix):].split("-", 1)[0]
+            if pid.isdigit() and int(pid) != os.getpid() and not _process_alive(int(pid)):
+                shutil.rmtree(path, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def chunk_folder(kind: str = "chunk") -> Iterator[Path]:
+    """A private temporary folder ``evbots-KIND-PID-XXXX`` for one unit, removed after.
+    First the unit folders of this machine's killed workers are removed, so a killed
+    worker leaves its folder only until the next unit starts."""
+    parent = Path(tempfile.gettempdir())
+    _remove_killed_units(parent)
+    with tempfile.TemporaryDirectory(prefix=f"evbots-{kind}-{os.getpid()}-",
+                                     dir=parent) as tmp:
+        yield Path(tmp)
 
 
 def write_files(directory: Path, files: dict[str, bytes]) -> None:
@@ -70,8 +110,8 @@ def run_chunk(config: dict[str, Any], target: int, files: dict[str, bytes],
     from evbots.game.engine import play_games
 
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="evbots-chunk-") as tmp:
-        run_dir = Path(tmp) / "run"
+    with chunk_folder() as tmp:
+        run_dir = tmp / "run"
         if files:
             write_files(run_dir, files)
             resume(run_dir, play_games, generations=target, quiet=True)
@@ -117,8 +157,8 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
     from evbots.networks.files import save_networks
 
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="evbots-eval-") as tmp:
-        run_dir = Path(tmp) / "run"
+    with chunk_folder("eval") as tmp:
+        run_dir = tmp / "run"
         write_files(run_dir, files)
         gen, genome, sel = best_of_run(run_dir, generation,
                                        tournaments=evaluation["best_tournaments"],
@@ -188,10 +228,10 @@ def final_against_earlier(final_genome: bytes, earlier_genome: bytes, final_gene
     from evbots.networks.files import load_networks
 
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="evbots-fig64-") as tmp:
+    with chunk_folder("fig64") as tmp:
         nets = []
         for label, data in (("final", final_genome), ("earlier", earlier_genome)):
-            path = Path(tmp) / f"{label}.evb"
+            path = tmp / f"{label}.evb"
             path.write_bytes(data)
             (net,) = load_networks(path)
             nets.append(net)
