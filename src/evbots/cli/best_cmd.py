@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from evbots.cli.errors import fail, refuse_existing, user_errors
+from evbots.cli.errors import check_writable, fail, refuse_existing, user_errors
 from evbots.cli.progress import progress_bar
 from evbots.limits import MAX_PAIRS, MAX_STEPS, MAX_TOURNAMENTS
 
@@ -31,6 +31,8 @@ def best(
     if not (run_dir / "config.json").is_file():
         raise fail(f"{run_dir}: not a run directory (no config.json)")
     refuse_existing(out, force)
+    # the file is written after minutes of games: a folder it cannot go into fails first
+    check_writable(out or run_dir / "best" / "best.evb", "--out" if out else "RUN/best")
     with user_errors(), progress_bar("best: intra-population tournaments in test3",
                                      "tournaments", enabled=not (json_out or quiet)) as report:
         gen, genome, sel = best_of_run(run_dir, generation, tournaments=tournaments,

@@ -59,6 +59,33 @@ def refuse_existing(out: Any, force: bool, flag: str = "--out") -> None:
         raise fail(f"{flag} {out}: already exists; refusing to overwrite it (add --force)")
 
 
+def _can_write(folder: Any) -> bool:
+    """Whether this process can create a file in ``folder`` (tried: a read-only file
+    system, or permissions, or root's exemption from them, are all seen as they are)."""
+    import tempfile
+
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            return True
+    except OSError:
+        return False
+
+
+def check_writable(path: Any, flag: str = "--out") -> None:
+    """Refuse, before any work, an output ``path`` whose folder (the nearest existing one,
+    as the command creates the rest) cannot be written (exit 2, one line)."""
+    from pathlib import Path
+
+    folder = Path(path).absolute().parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise fail(f"{flag} {path}: {folder} is not a folder")
+    if not _can_write(folder):
+        raise fail(f"{flag} {path}: cannot write into {folder} (read-only or no "
+                   "permission); nothing was done")
+
+
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
     """Context that maps registered user errors to one stderr line and exit 2."""

@@ -14,7 +14,7 @@ from typing import Any
 import typer
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
-from evbots.cli.errors import fail, user_errors
+from evbots.cli.errors import check_writable, fail, user_errors
 from evbots.limits import MAX_SEED, MAX_STEPS
 
 #: Panels of a Fig 5.8 strip at most (the dissertation's has eight).
@@ -93,6 +93,9 @@ def play(
     if video is not None and video.suffix.lower() not in (".gif", ".mp4"):
         raise fail(f"--video {video}: the file must end in .gif or .mp4")
     options = GameOptions(motion_model=motion)
+    for flag, path in (("--png", png), ("--video", video)):
+        if path is not None:  # before the games, not after them
+            check_writable(path, flag)
     if generations is not None or run is not None:
         if run is None or generations is None:
             raise fail("a run directory and --generations go together: evbots play RUN "
