@@ -150,6 +150,19 @@ def test_absurd_cell_sizes_of_a_world_are_one_line(tmp_path, value):
 
 @SETTINGS
 @given(text=LONG_INTEGERS)
+def test_long_scales_of_a_world_are_one_short_line(tmp_path, text):
+    path = tmp_path / "w.txt"
+    path.write_text(
+        f"scale: {text}\n---\n"
+        + "\n".join(["#" * 12] + ["#" + "." * 10 + "#"] * 10 + ["#" * 12])
+        + "\n"
+    )
+    line = _refused(WorldError, read_world_file, path, "scale")
+    assert len(line) < len(str(path)) + 120
+
+
+@SETTINGS
+@given(text=LONG_INTEGERS)
 def test_long_integers_in_a_demonstration_are_one_line(tmp_path, text):
     path = tmp_path / "demo.jsonl"
     step = {"type": "step", "inputs": [0.5] * 150, "command": [0.25, 0.125]}

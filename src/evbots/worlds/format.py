@@ -93,8 +93,9 @@ def parse_world(text: str, path: str = "<world>", default_name: str = "world") -
         raise _fault(path, _line_of(lines, "cell_size"), "cell_size must be a positive "
                      f"number of at most {MAX_CELL_SIZE:g}, got "
                      f"{_short(header.get('cell_size', ''))}")
-    if scale < 1:
-        raise _fault(path, _line_of(lines, "scale"), "scale must be a positive integer")
+    if not 1 <= scale <= MAX_WORLD_CELLS:  # then the cell count below cannot be huge
+        raise _fault(path, _line_of(lines, "scale"), "scale must be a positive integer of "
+                     f"at most {MAX_WORLD_CELLS}, got {_short(header['scale'])}")
 
     art: list[tuple[int, str]] = []
     for k in range(sep + 1, len(lines)):
