@@ -120,6 +120,12 @@ def test_boolean_options_are_plain_flags_in_help():
     (["evolve", "--quiet"], "error: Missing option '--out'. (evbots evolve --help)"),
     (["evaluat"], "error: No such command 'evaluat'. Did you mean 'evaluate'? "
      "(evbots --help)"),
+    (["play", "--red", "kb", "--green", "kb", "--seed", "1" + "0" * 400],
+     "error: --seed 1000000000…0000000000 (401 characters): input should be less than or "
+     "equal to 9223372036854775807 (evbots play --help)"),
+    (["play", "--red", "kb", "--green", "kb", "--seed", "1" + "0" * 5000],
+     "error: --seed 1000000000…0000000000 (5001 characters): unable to parse input string "
+     "as an integer, exceeded maximum size (evbots play --help)"),
 ])
 def test_usage_errors_are_one_line_naming_option_and_value_exit_2(args, line):
     res = runner.invoke(app, args, prog_name="evbots")

@@ -234,6 +234,17 @@ def guard_app(app: typer.Typer) -> typer.Typer:
     return app
 
 
+def _short_value(value: Any) -> str:
+    """A value for a message, shortened past 40 characters (a 5 000-digit number)."""
+    try:
+        text = str(value)
+    except ValueError:  # an int too long for str() (more than 4300 digits)
+        return "an integer of more than 4300 digits"
+    if len(text) <= 40:
+        return text
+    return f"{text[:10]}…{text[-10:]} ({len(text)} characters)"
+
+
 def usage_error_line(exc: ClickException) -> str:
     """One line for a usage error of the command line: the option (or argument) and the
     value it was given, what is wrong, and where the help is.
@@ -257,7 +268,7 @@ def usage_error_line(exc: ClickException) -> str:
             if what[:1].isupper():
                 what = what[0].lower() + what[1:]
             shown = "" if value is None else f" {value!r}" if isinstance(value, str) and (
-                not value or any(c.isspace() for c in value)) else f" {value}"
+                not value or any(c.isspace() for c in value)) else f" {_short_value(value)}"
             return f"{name}{shown}: {what}{where}"
         return f"{name}: {exc.message}{where}"
     text = " ".join(line.strip() for line in exc.format_message().splitlines() if line.strip())
