@@ -173,3 +173,50 @@ def test_long_integers_in_a_demonstration_are_one_line(tmp_path, text):
         + "\n"
     )
     _refused(DemoError, read_demo, path, "demo.jsonl:2")
+
+
+def _evb_with(tmp_path, value: float):
+    import dataclasses
+
+    from evbots.networks.files import save_networks
+
+    net = initial_network(np.random.default_rng(0), n_internal=1)
+    w = net.weights.copy()
+    w[tuple(np.argwhere(net.mask)[0])] = value
+    path = tmp_path / "net.evb"
+    save_networks(path, [dataclasses.replace(net, weights=w)])
+    return path
+
+
+@SETTINGS
+@given(
+    value=st.floats(allow_nan=False, allow_infinity=False, min_value=-1.7e308, max_value=1.7e308)
+)
+def test_any_finite_weight_of_a_evb_file_loads_and_plays_a_bounded_game(tmp_path, value):
+    from evbots.controllers.registry import CONTROLLERS
+    from evbots.game.single import play_one
+    from evbots.worlds import load_world
+
+    (net,) = load_networks(_evb_with(tmp_path, value))
+    game = play_one(load_world("test1"), net, CONTROLLERS["idle"], seed=1, max_steps=3)
+    assert game.summary()["steps"] <= 3
+
+
+def test_a_non_finite_weight_in_a_evb_file_is_one_line(tmp_path):
+    path = _evb_with(tmp_path, 1.0)
+    import io
+    import zipfile
+
+    raw = path.read_bytes()
+    with zipfile.ZipFile(io.BytesIO(raw)) as zf:
+        members = {i.filename: zf.read(i) for i in zf.infolist()}
+    name = next(n for n in members if "conn_w" in n)
+    arr = np.load(io.BytesIO(members[name]))
+    arr.flat[0] = np.inf
+    buf = io.BytesIO()
+    np.save(buf, arr)
+    members[name] = buf.getvalue()
+    with zipfile.ZipFile(path, "w") as zf:
+        for n, data in members.items():
+            zf.writestr(n, data)
+    _refused(NetworkFileError, load_networks, path, "net.evb")
