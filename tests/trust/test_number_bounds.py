@@ -220,3 +220,21 @@ def test_a_non_finite_weight_in_a_evb_file_is_one_line(tmp_path):
         for n, data in members.items():
             zf.writestr(n, data)
     _refused(NetworkFileError, load_networks, path, "net.evb")
+
+
+@pytest.mark.parametrize(
+    ("args", "line"),
+    [
+        (["--seed", str(2**63)], f"--seed {2**63}: must be from 0 to {2**63 - 1}"),
+        (["--max-steps", "99999999999"], "--max-steps 99999999999: must be from 1 to 10000"),
+    ],
+)
+def test_league_play_bounds_its_seed_and_game_length_before_any_game(args, line):
+    from evbots.league.db import LeagueError
+    from evbots.league.play import check_play_args
+
+    seed = int(args[1]) if args[0] == "--seed" else 1
+    max_steps = int(args[1]) if args[0] == "--max-steps" else 400
+    with pytest.raises(LeagueError) as info:
+        check_play_args(2, ["test1"], seed, max_steps, 1)
+    assert str(info.value) == line

@@ -35,6 +35,7 @@ from evbots.league.db import Game, LeagueError, open_league
 from evbots.league.entrants import load_controllers
 from evbots.league.ratings import RatingState, compute_ratings
 from evbots.league.schedule import schedule_round
+from evbots.limits import MAX_SEED, MAX_STEPS
 
 __all__ = ["LEAGUE_PURPOSE", "ROUND_PAIRS", "MAX_GAMES", "MAX_ROUND_PAIRS", "MAX_ACTIVE",
            "game_seed", "pair_start", "check_play_args", "play_league"]
@@ -96,10 +97,10 @@ def check_play_args(games: int, worlds: Sequence[str], seed: int, max_steps: int
                           f"2 to {MAX_GAMES:,}")
     if not worlds:
         raise LeagueError("--worlds: no worlds given")
-    if seed < 0:
-        raise LeagueError(f"--seed {seed}: must be >= 0")
-    if max_steps < 1:
-        raise LeagueError(f"--max-steps {max_steps}: must be >= 1")
+    if not 0 <= seed <= MAX_SEED:
+        raise LeagueError(f"--seed {seed}: must be from 0 to {MAX_SEED}")
+    if not 1 <= max_steps <= MAX_STEPS:
+        raise LeagueError(f"--max-steps {max_steps}: must be from 1 to {MAX_STEPS}")
     if not 1 <= round_pairs <= MAX_ROUND_PAIRS:
         raise LeagueError(f"--round-pairs {round_pairs}: must be from 1 to {MAX_ROUND_PAIRS}")
 
