@@ -13,7 +13,8 @@ from __future__ import annotations
 
 __all__ = ["MAX_NEURONS", "MAX_SEED", "MAX_POPULATION", "MAX_GENERATIONS", "MAX_STEPS", "MAX_PAIRS",
            "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS", "MAX_NETWORKS",
-           "MAX_WEIGHT_RANGE", "MAX_NOISE", "MAX_CONSTANT", "MAX_CELL_SIZE"]
+           "MAX_WEIGHT_RANGE", "MAX_NOISE", "MAX_CONSTANT", "MAX_CELL_SIZE", "MAX_WORKERS",
+           "MAX_SCENES", "MAX_CAMERA_NOISE", "MAX_EPOCHS"]
 
 #: Largest network (neurons) a network file may hold, and so a run may grow.
 MAX_NEURONS = 4096
@@ -46,3 +47,11 @@ MAX_CONSTANT = 1e6
 #: Largest world cell size (built-in worlds use 1): a world's size in cells times this
 #: must stay a float a game can compute with.
 MAX_CELL_SIZE = 1000.0
+#: Most workers of a study's pool or Ray tasks at once (``--workers``).
+MAX_WORKERS = 4096
+#: Most scenes of ``evbots vision calibrate`` / ``fidelity`` (the defaults are 20, 50).
+MAX_SCENES = 100_000
+#: Largest camera noise level L (pixel noise 20·L: 13 already covers the 0..255 range).
+MAX_CAMERA_NOISE = 100.0
+#: Most training epochs of ``evbots imitate`` (3.2.2 uses 200).
+MAX_EPOCHS = 100_000

@@ -23,6 +23,7 @@ SEEDED = [
     ["play", "--red", "kb", "--green", "kb"],
     ["evaluate", "kb"],
     ["evolve", "--out", "{tmp}/run"],
+    ["diagnose", "kb", "--games", "2"],
 ]
 
 
@@ -47,6 +48,17 @@ def test_out_of_range_seed_is_refused_in_every_command(tmp_path, args, seed):
     ["best", "{tmp}", "--tournaments", "1000000000"],
     ["sweep", "{tmp}", "--pairs", "1000000000"],
     ["net", "new", "--out", "{tmp}/n.evb", "--count", "1000000000"],
+    # issue 25: these ran out of memory, overflowed or ran for ever
+    ["net", "new", "--out", "{tmp}/n.evb", "--inputs", "99999999999999999999999"],
+    ["net", "new", "--out", "{tmp}/n.evb", "--internal", "99999999999999999999999"],
+    ["diagnose", "kb", "--max-steps", "99999999999999999999999"],
+    ["diagnose", "kb", "--blind-from", "99999999999999999999999"],
+    ["study", "run", "quick", "--out", "{tmp}/s", "--workers", "99999999999999999999999"],
+    ["reproduce", "--out", "{tmp}/r", "--workers", "99999999999999999999999"],
+    ["vision", "calibrate", "--scenes", "99999999999999999999999"],
+    ["vision", "fidelity", "--scenes", "99999999999999999999999"],
+    ["vision", "calibrate", "--noise", "1e300"],
+    ["imitate", "--out", "{tmp}/im", "--epochs", "99999999999999999999999"],
 ], ids=lambda a: " ".join(a[:1] + a[-2:-1]))
 def test_huge_counts_are_refused_before_any_work(tmp_path, args):
     res = _run(args, tmp_path)

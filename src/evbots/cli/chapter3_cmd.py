@@ -14,7 +14,7 @@ import typer
 
 from evbots.cli.errors import fail, user_errors
 from evbots.cli.progress import progress_bar
-from evbots.limits import MAX_POPULATION, MAX_SEED
+from evbots.limits import MAX_EPOCHS, MAX_POPULATION, MAX_SEED
 
 __all__ = ["imitate", "wander"]
 
@@ -32,7 +32,7 @@ def imitate(
     out: Path = typer.Option(..., "--out", help="Folder for the figures, network and summary."),
     seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
                              help="Run seed (all randomness derives from it)."),
-    epochs: int = typer.Option(200, "--epochs", min=0,
+    epochs: int = typer.Option(200, "--epochs", min=0, max=MAX_EPOCHS,
                                help="Training epochs (one mutation per example each)."),
     json_out: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
     demos: Path | None = typer.Option(None, "--demos", help="Train on the human "

@@ -18,6 +18,7 @@ from rich.table import Table
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
+from evbots.limits import MAX_SEED, MAX_STEPS
 
 
 def diagnose(
@@ -25,11 +26,14 @@ def diagnose(
     world: str = typer.Option("test3", "--world", help="World name or file."),
     games: int = typer.Option(240, "--games", help="Games per condition (sighted, blind); "
                               "positions shared by colour-swapped pairs."),
-    seed: int = typer.Option(1, "--seed", help="Seed of the positions and game seeds."),
+    seed: int = typer.Option(1, "--seed", min=0, max=MAX_SEED,
+                             help="Seed of the positions and game seeds."),
     against: str = typer.Option("kb-table", "--against", help="The opponent (same forms)."),
-    blind_from: int = typer.Option(0, "--blind-from", help="First step at which the blind "
-                                   "games' CTRL sees nothing."),
-    max_steps: int = typer.Option(400, "--max-steps", help="Time limit of a game (steps)."),
+    blind_from: int = typer.Option(0, "--blind-from", min=0, max=MAX_STEPS,
+                                   help="First step at which the blind games' CTRL sees "
+                                   "nothing."),
+    max_steps: int = typer.Option(400, "--max-steps", min=1, max=MAX_STEPS,
+                                  help="Time limit of a game (steps)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     fittest: bool = typer.Option(False, "--fittest", help="A run directory given as a "
                                  "controller stands for its training-fittest network (as "

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import typer
 
 from evbots.cli.errors import refuse_existing
-from evbots.limits import MAX_NETWORKS, MAX_SEED
+from evbots.limits import MAX_NETWORKS, MAX_NEURONS, MAX_SEED
 
 if TYPE_CHECKING:
     from evbots.networks.genome import Network
@@ -50,8 +50,10 @@ def new(
     out: Path = typer.Option(..., "--out", "-o", help="File to write (.json: JSON, else binary)."),
     seed: int = typer.Option(0, "--seed", "-s", min=0, max=MAX_SEED,
                              help="Seed of the numpy Generator."),
-    n_inputs: int = typer.Option(150, "--inputs", min=1, help="Number of inputs L."),
-    n_internal: int = typer.Option(60, "--internal", min=0, help="Internal sigmoid neurons."),
+    n_inputs: int = typer.Option(150, "--inputs", min=1, max=MAX_NEURONS,
+                                 help="Number of inputs L."),
+    n_internal: int = typer.Option(60, "--internal", min=0, max=MAX_NEURONS,
+                                   help="Internal sigmoid neurons."),
     count: int = typer.Option(1, "--count", "-n", min=1, max=MAX_NETWORKS,
                               help="Networks (binary files only)."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),

@@ -11,6 +11,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail, user_errors
+from evbots.limits import MAX_WORKERS
 
 
 def reproduce(
@@ -21,7 +22,7 @@ def reproduce(
     quick: bool = typer.Option(False, "--quick", help="The small 'quick' design (for "
                                "tests; its numbers mean nothing)."),
     executor: str = typer.Option("local", "--executor", help="local, ray or serial."),
-    workers: int | None = typer.Option(None, "--workers", min=1,
+    workers: int | None = typer.Option(None, "--workers", min=1, max=MAX_WORKERS,
                                        help="Units at once (default: cores)."),
     address: str | None = typer.Option(None, "--address", help="Ray cluster to join."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),

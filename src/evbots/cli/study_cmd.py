@@ -14,6 +14,7 @@ import typer
 from evbots.cli import league_cmd
 from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
 from evbots.cli.streams import stdout_to_stderr
+from evbots.limits import MAX_WORKERS
 
 __all__ = ["app", "run", "report"]
 
@@ -29,7 +30,7 @@ def run(
                              "same design, to continue it)."),
     executor: str = typer.Option("local", "--executor", help="local (process pool), ray, "
                                  "or serial (this process)."),
-    workers: int | None = typer.Option(None, "--workers", min=1,
+    workers: int | None = typer.Option(None, "--workers", min=1, max=MAX_WORKERS,
                                        help="Units at once (default: cores / cluster CPUs)."),
     address: str | None = typer.Option(None, "--address", help="Ray cluster to join "
                                        "(default: start a local Ray)."),

@@ -20,7 +20,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import fail
-from evbots.limits import MAX_SEED
+from evbots.limits import MAX_CAMERA_NOISE, MAX_SCENES, MAX_SEED
 
 app = typer.Typer(help="The vision pipeline: camera images to range data (eq 4.1).",
                   no_args_is_help=True)
@@ -32,6 +32,8 @@ _NOISE_HELP = ("Camera noise level L >= 0 (pixel noise 20·L, blur 1.0·L px, co
 def _noise(level: float):
     from evbots.vision.camera import CameraNoise
 
+    if level > MAX_CAMERA_NOISE:
+        raise fail(f"--noise {level}: must be at most {MAX_CAMERA_NOISE:g} (docs/limits.md)")
     try:
         return CameraNoise.from_level(level)
     except ValueError as exc:
@@ -119,7 +121,8 @@ def decode(image: Path = typer.Argument(..., help="A 160 x 120 RGB image (PNG, J
 
 
 @app.command("calibrate")
-def calibrate(scenes: int = typer.Option(20, "--scenes", help="Scenes per object type."),
+def calibrate(scenes: int = typer.Option(20, "--scenes", max=MAX_SCENES,
+                                         help="Scenes per object type."),
               noise: float = typer.Option(0.0, "--noise", help=_NOISE_HELP),
               seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
                                        help="Seed of placements and noise."),
@@ -146,7 +149,8 @@ def calibrate(scenes: int = typer.Option(20, "--scenes", help="Scenes per object
 
 
 @app.command("fidelity")
-def fidelity(scenes: int = typer.Option(50, "--scenes", help="Number of random scenes."),
+def fidelity(scenes: int = typer.Option(50, "--scenes", max=MAX_SCENES,
+                                        help="Number of random scenes."),
              noise: float = typer.Option(0.0, "--noise", help=_NOISE_HELP),
              seed: int = typer.Option(0, "--seed", min=0, max=MAX_SEED,
                                       help="Seed of the scenes and the noise."),
