@@ -74,8 +74,11 @@ def _first_long(data: Any, path: list[str | int]) -> tuple[list[str | int], Any]
         value, where = stack.pop()
         if isinstance(value, _LongInteger):
             return where, value
-        if isinstance(value, int) and not isinstance(value, bool) \
-                and abs(value) >= 10**MAX_INT_DIGITS:
+        if (
+            isinstance(value, int)
+            and not isinstance(value, bool)
+            and abs(value) >= 10**MAX_INT_DIGITS
+        ):
             return where, value
         if isinstance(value, dict):
             stack.extend((v, [*where, str(k)]) for k, v in reversed(value.items()))
@@ -92,9 +95,12 @@ def check_integers(data: Any, source: str) -> Any:
         return data
     where, value = found
     digits = _digits(value)
-    raise NumberOutOfRange(source, f"{_field(where)}: integer {_shown(value, digits)} "
-                                   f"({digits} digits) is out of range (at most "
-                                   f"{MAX_INT_DIGITS} digits; docs/limits.md)")
+    raise NumberOutOfRange(
+        source,
+        f"{_field(where)}: integer {_shown(value, digits)} "
+        f"({digits} digits) is out of range (at most "
+        f"{MAX_INT_DIGITS} digits; docs/limits.md)",
+    )
 
 
 def loads_json(text: str, source: str) -> Any:

@@ -61,6 +61,10 @@ def _die_with_parent(parent: int) -> None:
     Linux: the kernel sends ``SIGKILL`` at the parent's death (``PR_SET_PDEATHSIG``); a
     parent that died before the call is seen by :func:`os.getppid`. Elsewhere a daemon
     thread polls :func:`os.getppid` twice a second.
+
+    ``PR_SET_PDEATHSIG`` fires when the *thread* that started the worker ends: the pool
+    starts its workers from the thread that submits (the driver's loop, one thread for
+    the pool's whole life), so a pool must not be fed from a short-lived thread.
     """
     import signal
     import sys
