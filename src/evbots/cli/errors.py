@@ -59,6 +59,33 @@ def refuse_existing(out: Any, force: bool, flag: str = "--out") -> None:
         raise fail(f"{flag} {out}: already exists; refusing to overwrite it (add --force)")
 
 
+def _can_write(folder: Any) -> bool:
+    """Whether this process can create a file in ``folder`` (tried: a read-only file
+    system, or permissions, or root's exemption from them, are all seen as they are)."""
+    import tempfile
+
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            return True
+    except OSError:
+        return False
+
+
+def check_writable(path: Any, flag: str = "--out") -> None:
+    """Refuse, before any work, an output ``path`` whose folder (the nearest existing one,
+    as the command creates the rest) cannot be written (exit 2, one line)."""
+    from pathlib import Path
+
+    folder = Path(path).absolute().parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise fail(f"{flag} {path}: {folder} is not a folder")
+    if not _can_write(folder):
+        raise fail(f"{flag} {path}: cannot write into {folder} (read-only or no "
+                   "permission); nothing was done")
+
+
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
     """Context that maps registered user errors to one stderr line and exit 2."""
@@ -68,6 +95,27 @@ def user_errors() -> Iterator[None]:
         if not is_user_error(exc):
             raise
         raise fail(str(exc)) from None
+
+
+#: The errors of a full disk (or a full quota).
+_FULL = (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC))
+
+
+def disk_fault(exc: BaseException) -> str | None:
+    """What a full or failing disk's error says (``no space left on device``, ``disk I/O
+    error``, with SQLite's words in brackets), or None for another error."""
+    import sqlite3
+
+    if isinstance(exc, OSError):
+        return "no space left on device" if exc.errno in _FULL else None
+    if isinstance(exc, sqlite3.Error):
+        name = getattr(exc, "sqlite_errorname", None) or ""
+        text = str(exc)
+        if name.startswith("SQLITE_FULL") or text == "database or disk is full":
+            return f"no space left on device ({text})"
+        if name.startswith("SQLITE_IOERR") or text == "disk I/O error":
+            return "disk I/O error"
+    return None
 
 
 def _one_line(exc: BaseException) -> str | None:
@@ -81,11 +129,15 @@ def _one_line(exc: BaseException) -> str | None:
     if isinstance(exc, OSError):
         where = exc.filename if exc.filename is not None else ""
         what = exc.strerror or str(exc)
-        if exc.errno == errno.ENOSPC:
-            what += " (free some space and run again; nothing was half-written)"
+        if exc.errno in _FULL:
+            what += (" (free some space and run the command again; nothing was "
+                     "half-written)")
         return f"{where}: {what}" if where else what
     if isinstance(exc, sqlite3.Error):
-        return f"run database: {exc} (corrupt or not an evbots run.sqlite)"
+        if disk_fault(exc):
+            return (f"{disk_fault(exc)}: the disk is full or failing; no file was damaged "
+                    "(free some space and run the command again)")
+        return f"SQLite: {exc}"
     if isinstance(exc, RecursionError):
         return "input nested too deeply"
     if isinstance(exc, MemoryError):
@@ -96,6 +148,34 @@ def _one_line(exc: BaseException) -> str | None:
         return (f"image refused: {exc}" if type(exc).__name__ == "DecompressionBombError"
                 else str(exc))
     return None
+
+
+class Terminated(KeyboardInterrupt):
+    """``SIGTERM`` (``kill PID``, a batch system's stop): raised in the main thread where
+    Ctrl-C raises :class:`KeyboardInterrupt`, so that every command stops the same way."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+def interrupted(exc: BaseException, detail: str = "") -> typer.Exit:
+    """The line and the exit for Ctrl-C (``interrupted``, 130) or ``SIGTERM``
+    (``terminated``, 143: 128 + the signal, as a shell reports it), with ``detail`` (what
+    is saved, how to continue) after a semicolon."""
+    word, code = ("terminated", 143) if isinstance(exc, Terminated) else ("interrupted", 130)
+    typer.echo(word + (f"; {detail}" if detail else ""), err=True)
+    return typer.Exit(code)
+
+
+def _handle_sigterm() -> None:
+    """From here on ``SIGTERM`` raises :class:`Terminated` in the main thread."""
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread() and \
+            signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None):
+        signal.signal(signal.SIGTERM, _terminated)
 
 
 def _interrupted_while_parsing(signum: int, frame: object) -> None:
@@ -119,18 +199,19 @@ def _restore_sigint() -> None:
 
 def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
     """Wrap a command so that bad input and machine faults are one line and exit 2, and
-    Ctrl-C is one line and exit 130 (never a traceback)."""
+    Ctrl-C is one line and exit 130, ``SIGTERM`` one line and exit 143 (never a
+    traceback)."""
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         _restore_sigint()  # the command's own Ctrl-C handling (KeyboardInterrupt) from here
+        _handle_sigterm()  # and SIGTERM's, the same way
         try:
             return fn(*args, **kwargs)
         except (typer.Exit, typer.Abort, ClickException):
             raise
-        except KeyboardInterrupt:
-            typer.echo("interrupted", err=True)
-            raise typer.Exit(130) from None
+        except KeyboardInterrupt as exc:
+            raise interrupted(exc) from None
         except Exception as exc:  # noqa: BLE001 - mapped to one line, or re-raised
             line = _one_line(exc)
             if line is None:
@@ -151,6 +232,17 @@ def guard_app(app: typer.Typer) -> typer.Typer:
         if group.typer_instance is not None:
             guard_app(group.typer_instance)
     return app
+
+
+def _short_value(value: Any) -> str:
+    """A value for a message, shortened past 40 characters (a 5 000-digit number)."""
+    try:
+        text = str(value)
+    except ValueError:  # an int too long for str() (more than 4300 digits)
+        return "an integer of more than 4300 digits"
+    if len(text) <= 40:
+        return text
+    return f"{text[:10]}…{text[-10:]} ({len(text)} characters)"
 
 
 def usage_error_line(exc: ClickException) -> str:
@@ -176,7 +268,7 @@ def usage_error_line(exc: ClickException) -> str:
             if what[:1].isupper():
                 what = what[0].lower() + what[1:]
             shown = "" if value is None else f" {value!r}" if isinstance(value, str) and (
-                not value or any(c.isspace() for c in value)) else f" {value}"
+                not value or any(c.isspace() for c in value)) else f" {_short_value(value)}"
             return f"{name}{shown}: {what}{where}"
         return f"{name}: {exc.message}{where}"
     text = " ".join(line.strip() for line in exc.format_message().splitlines() if line.strip())

@@ -12,7 +12,9 @@ from pathlib import Path
 import typer
 
 from evbots.cli import league_cmd
-from evbots.cli.errors import fail, user_errors
+from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
+from evbots.cli.streams import stdout_to_stderr
+from evbots.limits import MAX_WORKERS
 
 __all__ = ["app", "run", "report"]
 
@@ -28,7 +30,7 @@ def run(
                              "same design, to continue it)."),
     executor: str = typer.Option("local", "--executor", help="local (process pool), ray, "
                                  "or serial (this process)."),
-    workers: int | None = typer.Option(None, "--workers", min=1,
+    workers: int | None = typer.Option(None, "--workers", min=1, max=MAX_WORKERS,
                                        help="Units at once (default: cores / cluster CPUs)."),
     address: str | None = typer.Option(None, "--address", help="Ray cluster to join "
                                        "(default: start a local Ray)."),
@@ -46,9 +48,25 @@ def run(
         d = resolve_design(design)
         if out.exists() and not out.is_dir():
             raise fail(f"--out {out}: exists and is not a directory")
-        with make_executor(executor, workers, address) as ex:
-            status = run_study(d, out, ex, progress=not (quiet or json_out),
-                               log=None if json_out else typer.echo)
+        try:
+            with stdout_to_stderr(json_out), make_executor(executor, workers, address) as ex:
+                status = run_study(d, out, ex, progress=not (quiet or json_out),
+                                   log=None if json_out else typer.echo)
+        except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: the workers are stopped
+            if (out / "design.toml").is_file():
+                raise interrupted(exc, "every finished unit is saved. Continue with: "
+                                       f"evbots study run {design} --out {out}") from None
+            raise interrupted(exc, "the study had not started; nothing was written") \
+                from None
+        except Exception as exc:  # noqa: BLE001 - a full disk says how to go on
+            what = disk_fault(exc)
+            if what is None:
+                raise
+            if isinstance(exc, OSError) and exc.filename:
+                what += f" (writing {exc.filename})"
+            raise fail(f"{out}: {what}; every finished unit is saved. Free some space, "
+                       f"then continue with: evbots study run {design} --out {out}") \
+                from None
     summary = {"out": str(out), "runs": status.runs, "runs_done": status.runs_done,
                "evaluations": status.evaluations,
                "evaluations_done": status.evaluations_done, "fig64": status.fig64,

@@ -221,15 +221,28 @@ def design_from_dict(data: dict[str, Any], source: str = "design") -> StudyDesig
 
 def load_design(path: str | Path) -> StudyDesign:
     """Read a TOML design file."""
+    from evbots.evolution.config import MAX_CONFIG_BYTES
+    from evbots.fileio import FileRefused, read_bounded
+
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_bounded(path, MAX_CONFIG_BYTES, "design file").decode("utf-8")
     except OSError as exc:
         raise DesignError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except FileRefused as exc:  # too large; a FIFO, a device, a socket
+        raise DesignError(str(exc)) from None
+    except UnicodeDecodeError:
+        raise DesignError(f"{path}: not UTF-8 text") from None
+    from evbots.numbers import NumberOutOfRange, check_integers
+
     try:
-        data = tomllib.loads(text)
+        data = check_integers(tomllib.loads(text), str(path))
+    except NumberOutOfRange as exc:
+        raise DesignError(str(exc)) from None
     except tomllib.TOMLDecodeError as exc:
         raise DesignError(f"{path}: syntax error: {exc}") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise DesignError(f"{path}: {exc}".splitlines()[0]) from None
     return design_from_dict(data, source=str(path))
 
 
