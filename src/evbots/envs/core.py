@@ -35,7 +35,8 @@ from evbots.game.types import GameOptions
 from evbots.worlds import World, load_world, random_placement
 
 __all__ = ["TEAMS", "AGENTS", "Match", "resolve_world", "resolve_opponent", "resolve_team",
-           "check_actions", "episode_placements", "SEED_LIMIT"]
+           "check_actions", "episode_placements", "SEED_LIMIT", "STATE_SIZE", "state_space",
+           "global_state", "resolve_dtype", "resolve_steps"]
 
 TEAMS = ("red", "green")
 #: PettingZoo agent names in the engine's move order (robot k is on team k % 2).
@@ -44,6 +45,64 @@ AGENTS = ("red_0", "green_0", "red_1", "green_1")
 SEED_LIMIT = 2**63
 #: Robots of each team in the move order.
 TEAM_ROBOTS = (np.array([0, 2]), np.array([1, 3]))
+#: Length of the global state (:func:`global_state`): 4 robots x (x, y, cos, sin), 2 goals
+#: x (x, y), the elapsed share of the time limit.
+STATE_SIZE = 4 * 4 + 2 * 2 + 1
+#: Observation and action dtypes an environment may be asked for.
+DTYPES = {"float64": np.float64, "float32": np.float32}
+
+
+def resolve_dtype(dtype: Any) -> type:
+    """``float64`` (default) or ``float32``, as a NumPy type; ValueError naming ``dtype``."""
+    try:
+        name = np.dtype(dtype).name
+    except TypeError:
+        name = None
+    if name not in DTYPES:
+        raise ValueError(f"dtype: expected float64 or float32, got {dtype!r}")
+    return DTYPES[name]
+
+
+def resolve_steps(max_steps: int | None, max_cycles: int | None) -> int:
+    """The time limit from ``max_steps`` or its PettingZoo alias ``max_cycles`` (one
+    environment step is one cycle: all four robots act once); both given must agree."""
+    if max_cycles is None:
+        return 400 if max_steps is None else max_steps
+    if max_steps is not None and max_steps != max_cycles:
+        raise ValueError(f"max_cycles ({max_cycles!r}) and max_steps ({max_steps!r}) are the "
+                         f"same limit: give one of them")
+    return max_cycles
+
+
+def state_space(dtype: type = np.float64) -> Any:
+    """``Box(-1, 1, (21,))``: the global state of :func:`global_state`."""
+    from gymnasium import spaces
+
+    return spaces.Box(-1.0, 1.0, (STATE_SIZE,), dtype)
+
+
+def global_state(stepper: Stepper, dtype: type = np.float64) -> np.ndarray:
+    """The whole game as one vector per game, ``(G, 21)``, for centralised critics.
+
+    Robots in the move order red0, green0, red1, green1: ``x / width, y / height,
+    cos(heading), sin(heading)``; then the red and the green goal: ``x / width, y /
+    height``; then ``steps / max_steps``. Every entry is in [-1, 1]; the frame is the
+    world's (not a team view)."""
+    w = stepper.world
+    g = stepper.n_games
+    out = np.empty((g, STATE_SIZE), dtype=np.float64)
+    p = stepper.poses
+    robots = out[:, :16].reshape(g, N_ROBOTS, 4)
+    robots[:, :, 0] = p[:, :, 0] / w.width
+    robots[:, :, 1] = p[:, :, 1] / w.height
+    robots[:, :, 2] = np.cos(p[:, :, 2])
+    robots[:, :, 3] = np.sin(p[:, :, 2])
+    goals = out[:, 16:20].reshape(g, 2, 2)
+    goals[:, :, 0] = stepper.goals[:, :, 0] / w.width
+    goals[:, :, 1] = stepper.goals[:, :, 1] / w.height
+    out[:, 20] = stepper.steps / stepper.max_steps
+    np.clip(out, -1.0, 1.0, out=out)
+    return out.astype(dtype, copy=False)
 
 
 def resolve_world(world: str | World) -> World:

@@ -25,6 +25,7 @@ from evbots.envs.core import (
     TEAMS,
     Match,
     check_actions,
+    resolve_dtype,
     resolve_opponent,
     resolve_team,
     resolve_world,
@@ -44,9 +45,14 @@ class CaptureTheFlagEnv(gymnasium.Env):
         opponent: the other team's controller spec or object (default ``kb``).
         team: the learner's colour, ``red`` (moves first in each step) or ``green``.
         max_steps: the time limit (truncation).
-        render_mode: None or ``"rgb_array"``.
+        render_mode: None, ``"rgb_array"`` or ``"human"`` (a window, as the PettingZoo
+            environment's).
         shaping: weight of the shaped mode-1 reward (0 = +1 / -1 at capture only).
         options: motion model and noise; backend: ``fast`` or ``reference``.
+        dtype: ``float64`` (default) or ``float32`` observations and actions.
+        flat: observations ``(300,)`` (robot 0's 150 inputs, then robot 1's) and actions
+            ``(4,)`` (robot 0's left, right, then robot 1's) instead of ``(2, 150)`` and
+            ``(2, 2)``, for learners that take vectors only.
     """
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}
@@ -54,10 +60,15 @@ class CaptureTheFlagEnv(gymnasium.Env):
     def __init__(self, world: str | World = "test3", opponent: Any = "kb", team: str = "red",
                  max_steps: int = 400, render_mode: str | None = None, shaping: float = 0.0,
                  options: GameOptions | None = None, backend: str = "fast",
-                 render_scale: float = 3.0) -> None:
+                 render_scale: float = 3.0, dtype: Any = np.float64, flat: bool = False
+                 ) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got "
                              f"{render_mode!r}")
+        if not isinstance(flat, bool):
+            raise ValueError(f"flat: expected True or False, got {flat!r}")
+        self.dtype = resolve_dtype(dtype)
+        self.flat = flat
         self.world = resolve_world(world)
         self.team = resolve_team(team)
         self.opponent = resolve_opponent(opponent)
@@ -67,14 +78,23 @@ class CaptureTheFlagEnv(gymnasium.Env):
                             opponent=self.opponent, options=options, backend=backend,
                             shaping=shaping)
         n_in = self._match.stepper.n_inputs
-        self.observation_space = spaces.Box(0.0, 1.0, (2, n_in), np.float64)
-        self.action_space = spaces.Box(-1.0, 1.0, (2, 2), np.float64)
+        self._obs_shape = (2 * n_in,) if flat else (2, n_in)
+        self._act_shape = (4,) if flat else (2, 2)
+        self.observation_space = spaces.Box(0.0, 1.0, self._obs_shape, self.dtype)
+        self.action_space = spaces.Box(-1.0, 1.0, self._act_shape, self.dtype)
         self.episode_seed: int | None = None
         self._renderer = None
-        if render_mode == "rgb_array":
-            from evbots.envs.render import FrameRenderer
+        self._window = None
+        if render_mode is not None:
+            from evbots.envs.render import FrameRenderer, HumanWindow
 
             self._renderer = FrameRenderer(self.world, render_scale)
+            if render_mode == "human":
+                self._window = HumanWindow("evbots capture the flag",
+                                           self.metadata["render_fps"])
+
+    def _observe(self, obs: np.ndarray) -> np.ndarray:
+        return self._match.learner_view(obs)[0].reshape(self._obs_shape).astype(self.dtype)
 
     def _info(self) -> dict[str, Any]:
         st = self._match.stepper
@@ -93,27 +113,42 @@ class CaptureTheFlagEnv(gymnasium.Env):
         self.episode_seed = int(seed) if seed is not None else int(
             self.np_random.integers(SEED_LIMIT))
         obs = self._match.reset([self.episode_seed])
-        return self._match.learner_view(obs)[0], self._info()
+        if self._window is not None:
+            self.render()
+        return self._observe(obs), self._info()
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """One step: ``action (2, 2)`` for the learner's robots 0 and 1."""
+        """One step: ``action (2, 2)`` (``(4,)`` when ``flat``) for the learner's robots 0
+        and 1."""
         st = self._match.stepper
         if st.n_games == 0:
             raise RuntimeError("step() before reset()")
         if not st.active[0]:
             raise RuntimeError("step() after the game ended: call reset()")
-        a = check_actions(action, (2, 2), "action")
+        a = check_actions(action, self._act_shape, "action").reshape(2, 2)
         obs, rewards, out = self._match.step(a[None])
         captured = bool(out.ended[0] and out.winner[0] >= 0)
         truncated = bool(out.ended[0] and not captured)
-        return (self._match.learner_view(obs)[0], float(rewards[0, self._team]), captured,
-                truncated, self._info())
+        if self._window is not None:
+            self.render()
+        return (self._observe(obs), float(rewards[0, self._team]), captured, truncated,
+                self._info())
 
     def render(self) -> np.ndarray | None:
-        """The current top-down frame (``render_mode="rgb_array"``), else None."""
+        """The current top-down frame (``render_mode="rgb_array"``); with ``"human"`` the
+        frame is shown in a window (Gymnasium's convention: also after every reset and
+        step) and None returned; without a render mode, None."""
         if self._renderer is None:
             return None
         st = self._match.stepper
         if st.n_games == 0:
             raise RuntimeError("render() before reset()")
-        return self._renderer.frame(st.poses[0], st.goals[0])
+        frame = self._renderer.frame(st.poses[0], st.goals[0])
+        if self._window is not None:
+            return self._window.show(frame)
+        return frame
+
+    def close(self) -> None:
+        """Close the window of ``render_mode="human"``, if one was opened."""
+        if self._window is not None:
+            self._window.close()

@@ -17,13 +17,24 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from evbots.envs.core import AGENTS, SEED_LIMIT, TEAMS, Match, check_actions, resolve_world
+from evbots.envs.core import (
+    AGENTS,
+    SEED_LIMIT,
+    TEAMS,
+    Match,
+    check_actions,
+    global_state,
+    resolve_dtype,
+    resolve_steps,
+    resolve_world,
+    state_space,
+)
 from evbots.game.types import GameOptions
 from evbots.worlds import World
 
 __all__ = ["CaptureTheFlagParallelEnv", "parallel_env", "env", "RENDER_MODES"]
 
-RENDER_MODES = ("rgb_array",)
+RENDER_MODES = ("human", "rgb_array")
 
 
 def winner_name(code: int) -> str | None:
@@ -38,25 +49,36 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         world: a built-in world name (``test3``, ``train1`` ... ``train7``, ``maze`` ...), a
             world file or a :class:`~evbots.worlds.World`.
         max_steps: the time limit (400 as in the evaluation tournaments, 220 in training).
-        render_mode: None or ``"rgb_array"`` (a top-down frame, uint8 ``(H, W, 3)``).
+        render_mode: None, ``"rgb_array"`` (``render()`` returns a top-down frame, uint8
+            ``(H, W, 3)``) or ``"human"`` (a window, :class:`~evbots.envs.render.HumanWindow`).
         shaping: weight of the shaped reward (the mode-1 terms of eq 5.2-5.3,
             :mod:`evbots.envs.core`); 0 (default) = +1 / -1 at capture only.
         options: motion model and sensor / motor noise
             (:class:`~evbots.game.types.GameOptions`).
         backend: ``"fast"`` (compiled) or ``"reference"`` (plain NumPy).
         render_scale: pixels per inch of the frames.
+        max_cycles: PettingZoo's name for the time limit (one cycle = one step of all
+            four robots); give it or ``max_steps``.
+        dtype: ``float64`` (default) or ``float32`` observations, actions and state.
+
+    ``state()`` is the global state (:func:`evbots.envs.core.global_state`, the robots'
+    and goals' positions and headings in the world frame and the elapsed time) and
+    ``state_space`` its ``Box(-1, 1, (21,))``, for centralised critics.
     """
 
     metadata = {"render_modes": list(RENDER_MODES), "name": "evbots_capture_the_flag_v0",
                 "is_parallelizable": True, "render_fps": 10}
 
-    def __init__(self, world: str | World = "test3", max_steps: int = 400,
+    def __init__(self, world: str | World = "test3", max_steps: int | None = None,
                  render_mode: str | None = None, shaping: float = 0.0,
                  options: GameOptions | None = None, backend: str = "fast",
-                 render_scale: float = 3.0) -> None:
+                 render_scale: float = 3.0, max_cycles: int | None = None,
+                 dtype: Any = np.float64) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got "
                              f"{render_mode!r}")
+        max_steps = resolve_steps(max_steps, max_cycles)
+        self.dtype = resolve_dtype(dtype)
         self.world = resolve_world(world)
         self.max_steps = max_steps
         self.render_mode = render_mode
@@ -64,23 +86,33 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
                             shaping=shaping)
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
-        self._obs_space = spaces.Box(0.0, 1.0, (self._match.stepper.n_inputs,), np.float64)
-        self._act_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
+        self._obs_space = spaces.Box(0.0, 1.0, (self._match.stepper.n_inputs,), self.dtype)
+        self._act_space = spaces.Box(-1.0, 1.0, (2,), self.dtype)
+        self.state_space = state_space(self.dtype)
         self._seed_rng: np.random.Generator | None = None
         self._renderer = None
+        self._window = None
         self.episode_seed: int | None = None
-        if render_mode == "rgb_array":
-            from evbots.envs.render import FrameRenderer
+        if render_mode is not None:
+            from evbots.envs.render import FrameRenderer, HumanWindow
 
             self._renderer = FrameRenderer(self.world, render_scale)
+            if render_mode == "human":
+                self._window = HumanWindow(self.metadata["name"], self.metadata["render_fps"])
 
     def observation_space(self, agent: str) -> spaces.Box:
-        """``Box(0, 1, (150,), float64)``: the agent's team-view inputs (one object for all)."""
+        """``Box(0, 1, (150,))``: the agent's team-view inputs (one object for all)."""
         return self._obs_space
 
     def action_space(self, agent: str) -> spaces.Box:
-        """``Box(-1, 1, (2,), float64)``: left and right wheel commands."""
+        """``Box(-1, 1, (2,))``: left and right wheel commands."""
         return self._act_space
+
+    def state(self) -> np.ndarray:
+        """The global state of the game, ``(21,)`` (class docstring)."""
+        if self._match.stepper.n_games == 0:
+            raise RuntimeError("state() before reset()")
+        return global_state(self._match.stepper, self.dtype)[0]
 
     def _next_seed(self, seed: int | None) -> int:
         if seed is not None:
@@ -108,7 +140,8 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         self.episode_seed = self._next_seed(seed)
         obs = self._match.reset([self.episode_seed])
         self.agents = list(AGENTS)
-        return ({a: obs[0, k].copy() for k, a in enumerate(AGENTS)}, self._infos())
+        return ({a: obs[0, k].astype(self.dtype) for k, a in enumerate(AGENTS)},
+                self._infos())
 
     def step(self, actions: dict[str, Any]):
         """One step of the game from every live agent's action (module docstring)."""
@@ -131,7 +164,7 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         captured = bool(out.ended[0] and out.winner[0] >= 0)
         timed_out = bool(out.ended[0] and not captured)
         agents = self.agents
-        observations = {a: obs[0, AGENTS.index(a)].copy() for a in agents}
+        observations = {a: obs[0, AGENTS.index(a)].astype(self.dtype) for a in agents}
         rew = {a: float(rewards[0, AGENTS.index(a) % 2]) for a in agents}
         terminations = dict.fromkeys(agents, captured)
         truncations = dict.fromkeys(agents, timed_out)
@@ -141,27 +174,34 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         return observations, rew, terminations, truncations, infos
 
     def render(self) -> np.ndarray | None:
-        """The current frame (``render_mode="rgb_array"``), else None."""
+        """The current frame (``render_mode="rgb_array"``); with ``"human"`` the frame is
+        shown in a window and None returned; without a render mode, None."""
         if self._renderer is None:
             return None
         st = self._match.stepper
         if st.n_games == 0:
             raise RuntimeError("render() before reset()")
-        return self._renderer.frame(st.poses[0], st.goals[0])
+        frame = self._renderer.frame(st.poses[0], st.goals[0])
+        if self._window is not None:
+            return self._window.show(frame)
+        return frame
 
     def close(self) -> None:
-        """Nothing to release."""
+        """Close the window of ``render_mode="human"``, if one was opened."""
+        if self._window is not None:
+            self._window.close()
 
 
-def parallel_env(world: str | World = "test3", max_steps: int = 400,
+def parallel_env(world: str | World = "test3", max_steps: int | None = None,
                  render_mode: str | None = None, **kwargs: Any) -> CaptureTheFlagParallelEnv:
-    """The PettingZoo parallel environment (:class:`CaptureTheFlagParallelEnv`)."""
+    """The PettingZoo parallel environment (:class:`CaptureTheFlagParallelEnv`); the time
+    limit is ``max_steps`` or ``max_cycles`` (400 if neither is given)."""
     return CaptureTheFlagParallelEnv(world=world, max_steps=max_steps,
                                      render_mode=render_mode, **kwargs)
 
 
-def env(world: str | World = "test3", max_steps: int = 400, render_mode: str | None = None,
-        **kwargs: Any):
+def env(world: str | World = "test3", max_steps: int | None = None,
+        render_mode: str | None = None, **kwargs: Any):
     """The AEC version, by PettingZoo's own conversion (``parallel_to_aec``): robots act
     one at a time in the move order red_0, green_0, red_1, green_1 and the game steps once
     all four have acted."""

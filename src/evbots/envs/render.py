@@ -12,7 +12,7 @@ import numpy as np
 from evbots.simulation.params import GOAL_RADIUS, ROBOT_RADIUS
 from evbots.worlds.world import World
 
-__all__ = ["FrameRenderer"]
+__all__ = ["FrameRenderer", "HumanWindow", "display_available"]
 
 _BACKGROUND = (255, 255, 255)
 _WALL = (68, 68, 68)
@@ -78,3 +78,63 @@ class FrameRenderer:
             self._disc(out, x, y, ROBOT_RADIUS, _ROBOT[r % 2])
             self._tick(out, x, y, h, ROBOT_RADIUS)
         return out
+
+
+def display_available() -> bool:
+    """Whether a window can be opened: on Linux and other X11/Wayland systems an X or
+    Wayland display must be named; macOS and Windows always have one."""
+    import os
+    import sys
+
+    if sys.platform in ("darwin", "win32"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+class HumanWindow:
+    """``render_mode="human"``: every ``show(frame)`` draws the frame in a matplotlib
+    window (``render_fps`` frames per second at most) and returns None.
+
+    **Decision**: where no display exists (a headless server, CI), opening a window would
+    fail, so the window is not opened, a ``UserWarning`` says once why, and ``show``
+    returns None as PettingZoo's render API asks; use ``render_mode="rgb_array"`` for frames
+    there. matplotlib picks its own interactive backend (TkAgg where Tk exists).
+    """
+
+    def __init__(self, title: str, fps: float) -> None:
+        self.title = title
+        self.pause = 1.0 / float(fps)
+        self.figure = None
+        self._image = None
+        self._warned = False
+
+    def show(self, frame: np.ndarray) -> None:
+        if not display_available():
+            if not self._warned:
+                import warnings
+
+                warnings.warn("render_mode='human': no display (DISPLAY and WAYLAND_DISPLAY "
+                              "unset), so no window is shown; use render_mode='rgb_array' "
+                              "for frames", UserWarning, stacklevel=3)
+                self._warned = True
+            return None
+        import matplotlib.pyplot as plt
+
+        if self.figure is None or not plt.fignum_exists(self.figure.number):
+            plt.ion()
+            self.figure = plt.figure(self.title)
+            ax = self.figure.add_axes((0, 0, 1, 1))
+            ax.set_axis_off()
+            self._image = ax.imshow(frame)
+        else:
+            self._image.set_data(frame)
+        self.figure.canvas.draw_idle()
+        plt.pause(self.pause)
+        return None
+
+    def close(self) -> None:
+        if self.figure is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self.figure)
+            self.figure = None

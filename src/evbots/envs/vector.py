@@ -29,6 +29,7 @@ from evbots.envs.core import (
     TEAMS,
     Match,
     check_actions,
+    resolve_dtype,
     resolve_opponent,
     resolve_team,
     resolve_world,
@@ -50,6 +51,8 @@ class CaptureTheFlagVectorEnv(VectorEnv):
         world, opponent, max_steps, shaping, options, backend: as
             :class:`~evbots.envs.gym_env.CaptureTheFlagEnv`.
         team: ``red``, ``green`` or ``alternate`` (game g red when g is even).
+        dtype, flat: as :class:`~evbots.envs.gym_env.CaptureTheFlagEnv` (``flat``:
+            observations ``(num_envs, 300)``, actions ``(num_envs, 4)``).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -57,13 +60,18 @@ class CaptureTheFlagVectorEnv(VectorEnv):
     def __init__(self, num_envs: int = 80, world: str | World = "test3", opponent: Any = "kb",
                  team: str = "red", max_steps: int = 400, shaping: float = 0.0,
                  options: GameOptions | None = None, backend: str = "fast",
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None, dtype: Any = np.float64,
+                 flat: bool = False) -> None:
         if not (isinstance(num_envs, (int, np.integer)) and 1 <= num_envs <= MAX_ENVS):
             raise ValueError(f"num_envs: expected a whole number in [1, {MAX_ENVS}], got "
                              f"{num_envs!r}")
         if render_mode is not None:
             raise ValueError(f"render_mode: the vector environment does not render, got "
                              f"{render_mode!r} (render one game with CaptureTheFlagEnv)")
+        if not isinstance(flat, bool):
+            raise ValueError(f"flat: expected True or False, got {flat!r}")
+        self.dtype = resolve_dtype(dtype)
+        self.flat = flat
         self.num_envs = int(num_envs)
         self.world = resolve_world(world)
         self.team = resolve_team(team, allow_alternate=True)
@@ -78,8 +86,10 @@ class CaptureTheFlagVectorEnv(VectorEnv):
                             opponent=self.opponent, options=options, backend=backend,
                             shaping=shaping)
         n_in = self._match.stepper.n_inputs
-        self.single_observation_space = spaces.Box(0.0, 1.0, (2, n_in), np.float64)
-        self.single_action_space = spaces.Box(-1.0, 1.0, (2, 2), np.float64)
+        self._obs_shape = (g, 2 * n_in) if flat else (g, 2, n_in)
+        self._act_shape = (g, 4) if flat else (g, 2, 2)
+        self.single_observation_space = spaces.Box(0.0, 1.0, self._obs_shape[1:], self.dtype)
+        self.single_action_space = spaces.Box(-1.0, 1.0, self._act_shape[1:], self.dtype)
         self.observation_space = batch_space(self.single_observation_space, g)
         self.action_space = batch_space(self.single_action_space, g)
         self._rows = np.arange(g)
@@ -119,7 +129,11 @@ class CaptureTheFlagVectorEnv(VectorEnv):
         obs = self._match.reset(self._seeds.tolist())
         self._autoreset[:] = False
         self._started = True
-        return self._match.learner_view(obs), self._infos()
+        return self._observe(obs), self._infos()
+
+    def _observe(self, obs: np.ndarray) -> np.ndarray:
+        return self._match.learner_view(obs).reshape(self._obs_shape).astype(self.dtype,
+                                                                              copy=False)
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
@@ -132,7 +146,7 @@ class CaptureTheFlagVectorEnv(VectorEnv):
         """
         if not self._started:
             raise RuntimeError("step() before reset()")
-        a = check_actions(actions, (self.num_envs, 2, 2), "actions")
+        a = check_actions(actions, self._act_shape, "actions").reshape(self.num_envs, 2, 2)
         restart = self._autoreset
         obs, rewards, out = self._match.step(a)
         reward = rewards[self._rows, self.teams]
@@ -145,7 +159,7 @@ class CaptureTheFlagVectorEnv(VectorEnv):
             obs = self._match.reset(seeds.tolist(), games=idx)
             reward[idx] = 0.0
         self._autoreset = terminated | truncated
-        return self._match.learner_view(obs), reward, terminated, truncated, self._infos()
+        return self._observe(obs), reward, terminated, truncated, self._infos()
 
     def close_extras(self, **kwargs: Any) -> None:
         """Nothing to release."""
