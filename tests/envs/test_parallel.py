@@ -154,7 +154,7 @@ def test_bad_arguments_name_the_argument():
     with pytest.raises(ValueError, match="world: nowhere: no built-in world"):
         parallel_env(world="nowhere")
     with pytest.raises(ValueError, match="render_mode"):
-        parallel_env(render_mode="human")
+        parallel_env(render_mode="ansi")
     with pytest.raises(ValueError, match="max_steps"):
         parallel_env(max_steps=0)
     with pytest.raises(ValueError, match="shaping"):
