@@ -35,6 +35,10 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
     ``test3`` (:class:`evbots.envs.CaptureTheFlagVectorEnv`, autoreset included) against
     the engine's own step on the same work (:meth:`evbots.game.stepper.Stepper.step`, and
     the opponent's controllers apart); the target is at most twice the engine's step.
+    ``beside_torch``: the same vector-env step in fresh processes on 1 and 2 Numba threads,
+    plain and with torch imported (and its thread pool started) first, measured
+    alternately; ``speed_share`` is plain / with-torch time (target at least 0.9,
+    docs/rl.md). Left out where torch is not installed.
 
 Speeds are benchmarks, never unit tests; the machine's other load shows in the numbers:
 the report carries the load average and a warning (``warnings``) when it is above the
@@ -268,10 +272,12 @@ def bench_league(games: int = 1024, max_steps: int = 400, seed: int = 0) -> dict
             "kendall_tau": table["bradley_terry"]["kendall_tau"]}
 
 
-def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0) -> dict[str, Any]:
+def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0,
+               torch_repeats: int = 2) -> dict[str, Any]:
     """The vector environment's step against the engine's own step (docs/rl.md): 80 games
     in ``test3`` against ``kb`` (400-step limit, finished games restarted), random learner
-    actions; per-step medians in milliseconds."""
+    actions; per-step medians in milliseconds. ``torch_repeats`` fresh-process pairs per
+    thread count measure the step beside torch (0: not measured)."""
     from evbots.envs import CaptureTheFlagVectorEnv
     from evbots.envs.core import Match
 
@@ -308,7 +314,57 @@ def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0) -> dict[str, 
     return {"games": n_games, "world": "test3", "opponent": "kb", "steps": steps,
             "engine_step_ms": e_ms, "opponent_think_ms": o_ms, "vector_step_ms": v_ms,
             "vector_over_engine": v_ms / e_ms,
-            "vector_over_engine_with_opponent": v_ms / (e_ms + o_ms)}
+            "vector_over_engine_with_opponent": v_ms / (e_ms + o_ms),
+            "beside_torch": bench_envs_beside_torch(torch_repeats) if torch_repeats else None}
+
+
+_TORCH_FIRST = """
+import sys, time
+if sys.argv[1] == "torch":
+    import torch
+    torch.set_num_threads(int(sys.argv[2]))
+    x = torch.randn(256, 256)
+    (x @ x).sum()
+import numpy as np
+from evbots.envs import CaptureTheFlagVectorEnv
+env = CaptureTheFlagVectorEnv(num_envs=80, world="test3", opponent="kb")
+env.reset(seed=0)
+rng = np.random.default_rng(0)
+times = []
+for t in range(int(sys.argv[3])):
+    a = rng.uniform(-1.0, 1.0, (80, 2, 2))
+    s = time.perf_counter()
+    env.step(a)
+    times.append(time.perf_counter() - s)
+print(1e3 * float(np.median(times[30:])))
+"""
+
+
+def bench_envs_beside_torch(repeats: int = 2, steps: int = 130) -> dict[str, Any] | None:
+    """The vector env's median step (ms, after 30 warm-up steps) in fresh processes, plain
+    and torch first, on 1 and 2 Numba threads, alternately; None where torch is not
+    installed."""
+    import importlib.util
+    import os
+    import subprocess
+    import sys
+
+    if importlib.util.find_spec("torch") is None:
+        return None
+    out: dict[str, Any] = {}
+    for threads in (1, 2):
+        env = {**os.environ, "NUMBA_NUM_THREADS": str(threads)}
+        ms: dict[str, list[float]] = {"plain": [], "torch": []}
+        for _ in range(repeats):
+            for mode in ("plain", "torch"):
+                run = subprocess.run([sys.executable, "-c", _TORCH_FIRST, mode, str(threads),
+                                      str(steps)],
+                                     env=env, capture_output=True, text=True, check=True)
+                ms[mode].append(float(run.stdout.split()[-1]))
+        plain, torch = float(np.median(ms["plain"])), float(np.median(ms["torch"]))
+        out[f"{threads}_threads"] = {"plain_step_ms": plain, "torch_first_step_ms": torch,
+                                     "speed_share": plain / torch}
+    return out
 
 
 def _kb() -> Any:

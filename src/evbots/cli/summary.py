@@ -66,6 +66,11 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
                       f"{v['vector_over_engine']:.2f}x engine",
                       f"engine step {v['engine_step_ms']:.2f} ms + kb "
                       f"{v['opponent_think_ms']:.2f} ms; target <= 2x")
+        for threads, t in (v.get("beside_torch") or {}).items():
+            table.add_row(f"  torch imported first, {threads.replace('_', ' ')} (ms)", "",
+                          f"{t['torch_first_step_ms']:.2f}",
+                          f"{t['speed_share']:.2f} of plain",
+                          f"plain {t['plain_step_ms']:.2f} ms; target >= 0.90")
     console.print(table)
     console.print(f"compile/cache-load {report.get('compile_s', 0.0):.1f} s, peak memory "
                   f"{report.get('peak_rss_mib', 0.0):,.0f} MiB")
