@@ -4,7 +4,12 @@ says."""
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
 import sys
+import textwrap
+import time
 import types
 import warnings
 
@@ -124,3 +129,42 @@ def test_display_check_reads_display_and_wayland(monkeypatch):
     assert not display_available()
     monkeypatch.setenv("DISPLAY", ":99")
     assert display_available()
+
+
+@pytest.mark.skipif(shutil.which("Xvfb") is None, reason="needs Xvfb for a display")
+def test_human_mode_opens_a_real_window_showing_the_rgb_frame(tmp_path):
+    """On a display (a virtual X server here) the window shows exactly the rgb_array frame."""
+    script = tmp_path / "window.py"
+    script.write_text(textwrap.dedent("""
+        import matplotlib
+        matplotlib.use("TkAgg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+        from evbots.envs import parallel_env
+        human = parallel_env(world="test3", render_mode="human")
+        frames = parallel_env(world="test3", render_mode="rgb_array")
+        human.reset(seed=5); frames.reset(seed=5)
+        for _ in range(3):
+            act = {a: np.array([0.9, 0.4]) for a in human.agents}
+            human.step(act); frames.step(act)
+        assert human.render() is None
+        fig = plt.gcf()
+        shown = fig.axes[0].images[0].get_array()
+        assert matplotlib.get_backend().lower() == "tkagg"
+        assert np.array_equal(np.asarray(shown), frames.render())
+        human.close()
+        assert not plt.get_fignums()
+        print("window ok")
+    """))
+    display = f":{90 + os.getpid() % 9}"
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        time.sleep(1.0)
+        run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                             env={**os.environ, "DISPLAY": display}, timeout=300)
+    finally:
+        xvfb.terminate()
+        xvfb.wait()
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "window ok" in run.stdout
