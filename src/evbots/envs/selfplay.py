@@ -77,6 +77,7 @@ class SelfPlayEnv:
         self._team = np.tile(ROBOT_TEAM, self.num_games)
         self._game = np.repeat(np.arange(self.num_games), N_ROBOTS)
         self._rng: np.random.Generator | None = None
+        self.render_mode = None
 
     def _observe(self, obs: np.ndarray) -> np.ndarray:
         return obs.reshape(self.num_agents, -1).astype(self.dtype)
