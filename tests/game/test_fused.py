@@ -77,14 +77,22 @@ def test_fused_play_with_named_controllers_and_early_wins_equals_step_by_step(po
     assert (fused.results.winner >= 0).any() and (fused.results.steps < 150).any()
 
 
-def run_with(w, robots, goals, ctrls, red, green, steps, seeds, item_games):
-    st = Stepper(w, steps)
+def run_with(w, robots, goals, ctrls, red, green, steps, seeds, item_games, options=None,
+             activity=False, fused=True):
+    """Play the batch on the step API fused (``item_games`` games an item) or step by
+    step: ``(results, activity records, the generators' states)``."""
+    st = Stepper(w, steps, options=options)
     rngs = [np.random.default_rng(int(s)) for s in seeds]
     robot_ctrl = np.where(np.arange(4)[None, :] % 2 == 0, red[:, None], green[:, None])
-    th = Thinkers(ctrls, robot_ctrl, rngs, steps, st.params)
-    st.reset((robots, goals), rngs)
-    run_fused(st, th, item_games=item_games)
-    return st.results()
+    th = Thinkers(ctrls, robot_ctrl, rngs, steps, st.params, activity=activity)
+    inputs = st.reset((robots, goals), rngs)
+    if fused:
+        run_fused(st, th, item_games=item_games)
+    else:
+        for t in range(steps):
+            inputs, _ = st.step(th.act(inputs, st.active.copy(), t), outcome=False,
+                                allow_nonfinite=True)
+    return st.results(), th.activity, [r.bit_generator.state for r in rngs]
 
 
 def test_fused_records_equal_step_by_step_records(population):
@@ -100,20 +108,87 @@ def test_fused_records_equal_step_by_step_records(population):
 
 def test_fused_results_do_not_depend_on_work_items_threads_or_game_order(population):
     w, robots, goals, ctrls, red, green, seeds = named_batch(population, n=10, seed=3)
-    base = run_with(w, robots, goals, ctrls, red, green, 80, seeds, 4)
+    base = run_with(w, robots, goals, ctrls, red, green, 80, seeds, 4)[0]
     for k in (1, 3, 10):
-        same(base, run_with(w, robots, goals, ctrls, red, green, 80, seeds, k))
+        same(base, run_with(w, robots, goals, ctrls, red, green, 80, seeds, k)[0])
     before = numba.get_num_threads()
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
     try:
-        same(base, run_with(w, robots, goals, ctrls, red, green, 80, seeds, 2))
+        same(base, run_with(w, robots, goals, ctrls, red, green, 80, seeds, 2)[0])
     finally:
         numba.set_num_threads(before)
     perm = np.random.default_rng(4).permutation(10)
     shuffled = run_with(w, robots[perm], goals[perm], ctrls, red[perm], green[perm], 80,
-                        seeds[perm], 4)
+                        seeds[perm], 4)[0]
     for f in FIELDS:
         assert np.array_equal(getattr(base, f)[perm], getattr(shuffled, f)), f
+
+
+NOISE = GameOptions(sensor_noise=0.15, motor_noise=0.15)
+
+
+def test_fused_noisy_play_equals_step_by_step_play_and_its_records(population):
+    w, robots, goals, ctrls, red, green, seeds = named_batch(population, n=8, seed=9)
+    kw = {"options": NOISE, "record": True, "record_inputs": True}
+    step = play_matches(w, robots, goals, ctrls, red, green, 120, seeds, fused=False, **kw)
+    fused = play_matches(w, robots, goals, ctrls, red, green, 120, seeds, fused=True, **kw)
+    same(step.results, fused.results)
+    for f in ("poses", "goals", "inputs", "commands", "blocked"):
+        assert np.array_equal(getattr(step.record, f), getattr(fused.record, f)), f
+    quiet = play_matches(w, robots, goals, ctrls, red, green, 120, seeds, record=True)
+    assert not np.array_equal(quiet.record.poses, fused.record.poses)  # the noise acts
+    seen = fused.record.inputs[fused.record.inputs < 1.0]
+    assert seen.size > 0 and not np.isin(seen, quiet.record.inputs).all()
+
+
+def test_fused_activity_records_equal_step_by_step_records_in_a_tournament(population):
+    w = load_world("train7")
+    robots, goals, red, green, seeds = tournament_batch(w, len(population),
+                                                        np.random.default_rng(11))
+    step, fused = (play_matches(w, robots, goals, population, red, green, 60, seeds,
+                                activity=True, fused=f).results for f in (False, True))
+    same(step, fused)
+    assert fused.activity_min.shape == (red.size, 2, max(n.n_neurons for n in population))
+    assert np.array_equal(step.activity_min, fused.activity_min)
+    assert np.array_equal(step.activity_max, fused.activity_max)
+    spread = fused.activity_max - fused.activity_min
+    assert (spread[np.isfinite(spread)] > 0.01).any()
+
+
+@pytest.mark.parametrize("item_games", [1, 3, 4, 10])
+def test_fused_noise_and_activity_records_equal_the_step_loop_and_leave_the_same_generators(
+        population, item_games):
+    w, robots, goals, ctrls, red, green, seeds = named_batch(population, n=10, seed=12)
+    kw = {"options": NOISE, "activity": True}
+    res, act, states = run_with(w, robots, goals, ctrls, red, green, 90, seeds, 4,
+                                fused=False, **kw)
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    try:
+        f_res, f_act, f_states = run_with(w, robots, goals, ctrls, red, green, 90, seeds,
+                                          item_games, **kw)
+    finally:
+        numba.set_num_threads(before)
+    same(res, f_res)
+    assert np.array_equal(act[0], f_act[0]) and np.array_equal(act[1], f_act[1])
+    assert f_states == states
+    fresh = np.random.default_rng(int(seeds[0])).bit_generator.state
+    assert f_states[0] != fresh  # the games drew their noise from their generators
+    assert (res.steps < 90).any() and (res.steps == 90).any()
+
+
+def test_noise_from_a_generator_that_games_share_is_played_step_by_step(population):
+    w = load_world("train1")
+    p = random_placement(w, np.random.default_rng(6))
+    shared = np.random.default_rng(3)
+    th = Thinkers(population[:2], np.array([[0, 1, 0, 1]] * 2), [shared, shared], 5,
+                  Stepper(w, 5).params)
+    for options, rngs, fusable in ((NOISE, [shared, shared], False),
+                                   (NOISE, [shared, np.random.default_rng(4)], True),
+                                   (GameOptions(), [shared, shared], True)):
+        st = Stepper(w, 5, options=options)
+        st.reset(p, rngs)
+        assert fused_supported(st, th) is fusable
 
 
 def test_fused_play_equals_the_reference_engine(population):
@@ -150,8 +225,6 @@ def test_batches_that_need_python_between_steps_are_not_fused(population):
             5, np.array([1], dtype=np.uint64))
     with pytest.raises(ValueError, match="fused=True"):
         play_matches(*args, blind=np.array([[True, False]]), fused=True)
-    with pytest.raises(ValueError, match="fused=True"):
-        play_matches(*args, options=GameOptions(sensor_noise=0.1), fused=True)
     st = Stepper(w, 5, backend="reference")
     th = Thinkers(population[:2], np.array([[0, 1, 0, 1]]), [np.random.default_rng(1)], 5,
                   st.params, reference=True)

@@ -118,8 +118,9 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             default, and then no work is done for it.
         fused: play all steps in one compiled call (:mod:`evbots.game.fused`): None
             (default) whenever the batch allows it (the compiled backend, no blinding,
-            no noise, no user Python controllers, no activity records), False never, True
-            or a ValueError. The results and records are the same either way.
+            no user Python controllers, noise only from NumPy's own bit generators, one
+            per game; docs/speed.md), False never, True or a ValueError. The results,
+            records, activity records and the generators' states are the same either way.
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
@@ -175,12 +176,11 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     if fused is not False:
         from evbots.game.fused import fused_supported, run_fused
 
-        can = not activity and fused_supported(stepper, thinkers,
-                                               blinding=blind_robot is not None)
+        can = fused_supported(stepper, thinkers, blinding=blind_robot is not None)
         if fused and not can:
             raise ValueError("fused=True: this batch needs the step-by-step engine (blinding, "
-                             "noise, user controllers, activity records or the reference "
-                             "backend)")
+                             "user controllers, noise from a generator the kernel cannot "
+                             "draw from or that games share, or the reference backend)")
         if can:
             if record:
                 fused_rec = (rec_poses, rec_cmd, rec_blocked, rec_inputs)

@@ -29,9 +29,14 @@ the NumPy reference).
 
 :func:`fused_supported` says when a batch can be fused: the compiled backend; networks
 and the named controllers ``kb``, ``kb-table``, ``random``, ``wanderer``, ``idle`` (user
-Python controllers think in Python); no sensor or motor noise (drawn step by step from
-each game's generator); no blinding (it acts between steps). Recording is done in the
-kernel.
+Python controllers think in Python); no blinding (it acts between steps). Recording, the
+neuron activity records (7.3.4, :func:`~evbots.networks.activity.fold_lane` after each
+block's step) and the sensor and motor noise are done in the kernel: each game draws its
+normals from its own generator in the step loop's order (motor noise before the move,
+sensor noise after the sensing; :mod:`evbots.game.noise`), so the generators end in the
+same states. Noise falls back to the step loop for a generator the kernel cannot draw
+from (:func:`~evbots.game.noise.noise_handles`) and for one generator shared by several
+games (the step loop draws all games' motor noise, then all games' sensor noise).
 """
 
 from __future__ import annotations
@@ -56,6 +61,8 @@ from evbots.controllers.registry import (
     KIND_WANDERER,
 )
 from evbots.controllers.simple import random_act, wanderer_act
+from evbots.game.noise import motor_noise_game, sensor_noise_game
+from evbots.networks.activity import fold_lane
 from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.packed import aligned_zeros
 from evbots.simulation.collisions import move_game
@@ -141,14 +148,24 @@ def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
 
 @inline_kernel
 def _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes, history,
-                    flat_in, flat_cmd):  # pragma: no cover - compiled
+                    flat_in, flat_cmd, act_min, act_max):  # pragma: no cover - compiled
     """Step history blocks ``b0 .. b1 - 1`` of an item whose first game is ``g0``: the
-    robots of games that are ``running`` (item-relative), the others as empty lanes."""
+    robots of games that are ``running`` (item-relative), the others as empty lanes; with
+    activity records (``act_min`` with rows), fold each stepped robot's activations into
+    its row (:func:`~evbots.networks.activity.fold_lane`, as ``record_compiled`` does
+    after the step loop's population step)."""
+    neuron_ptr = packed[0]
     for b in range(b0, b1):
         for ln in range(LANES):
             r = block_lanes[b, ln]
             lanes[ln] = r if r >= 0 and running[r // _ROBOTS - g0] else EMPTY
-        step_network(*packed, block_net[b], lanes, b, flat_in, history, flat_cmd)
+        net = block_net[b]
+        step_network(*packed, net, lanes, b, flat_in, history, flat_cmd)
+        if act_min.shape[0] > 0:
+            n = neuron_ptr[net + 1] - neuron_ptr[net]
+            for ln in range(LANES):
+                if lanes[ln] >= 0:
+                    fold_lane(history, b, ln, n, lanes[ln], act_min, act_max)
 
 
 @inline_kernel
@@ -181,10 +198,12 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                kbt_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
                immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
                max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
-               max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
-               timing):  # pragma: no cover - compiled
-    """Every remaining step of work item ``it`` (module docstring); ``timing`` (items, 5)
-    int64 cycle counts (sense, network, controllers, motion, all), or (0, 5): none."""
+               max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise, act_min,
+               act_max, timing):  # pragma: no cover - compiled
+    """Every remaining step of work item ``it`` (module docstring); ``noise``: ``(sensor
+    sigma, motor sigma, handles)`` (:mod:`evbots.game.noise`); ``act_min``, ``act_max``:
+    the activity records, or arrays with no rows for none; ``timing`` (items, 5) int64
+    cycle counts (sense, network, controllers, motion, all), or (0, 5): none."""
     prof = timing.shape[0] > 0
     rec = rec_poses.shape[0] > 0  # poses and blocked
     rec_c = rec_cmd.shape[0] > 0  # commands (alone: GameBatch.record_commands)
@@ -193,6 +212,8 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
     robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
     walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
+    sensor_noise, motor_noise, handles = noise
+    moved = np.empty((_ROBOTS, 2))  # the commands with motor noise
     g0 = item_ptr[it]
     g1 = item_ptr[it + 1]
     b0 = block_ptr[it]
@@ -222,7 +243,7 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
         # think: the item's networks (robots of games that are over are empty lanes:
         # their histories are not needed again), then the named controllers
         _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes,
-                        history, flat_in, flat_cmd)
+                        history, flat_in, flat_cmd, act_min, act_max)
         c1 = _cycles() if prof else 0
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
@@ -243,7 +264,11 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                 oor_graded[g, k] += (1.0 - 1.0 / max(m0, 1.0)) + (1.0 - 1.0 / max(m1, 1.0))
                 max_command[g, k] = max(max_command[g, k], max(m0, m1))
                 robot_steps[g, k] += 1
-            w = move_game(walls, cell, poses[g], goals[g], commands[g], blocked[g],
+            cmd = commands[g]
+            if motor_noise > 0.0:  # game g's normals: motor (8) first, as Stepper._advance
+                motor_noise_game(commands[g], moved, handles, g, motor_noise)
+                cmd = moved
+            w = move_game(walls, cell, poses[g], goals[g], cmd, blocked[g],
                           blocked_run[g], immobilised[g], model, robot_radius, goal_radius,
                           wheel_base, v_max, dt, immobilised_steps)
             if w >= 0:
@@ -262,6 +287,8 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                                    width, height, poses[g], goals[g], k, robot_radius,
                                    goal_radius, cos_off, sin_off, phi0, step, bounds,
                                    max_range, inputs[g, k], scratch, kind, obj, obj_kind)
+            if sensor_noise > 0.0:  # then the sensor normals (4 x n_inputs)
+                sensor_noise_game(inputs[g], handles, g, sensor_noise)
             if prof:
                 c_sense += _cycles() - c4
             if rec_c:
@@ -286,8 +313,8 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
                history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw,
                poses, goals, start, active, blocked, blocked_run, immobilised, winner,
                steps, reach, oor, oor_graded, blocked_steps, max_command, robot_steps,
-               inputs, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
-               timing):  # pragma: no cover - compiled
+               inputs, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise,
+               act_min, act_max, timing):  # pragma: no cover - compiled
     """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
 
     ``index``, ``video``, ``motion`` and ``packed`` are the argument tuples of the wall
@@ -299,8 +326,11 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
     each robot's controller kind and its row in that kind's memory and draws; the rest is
     the :class:`~evbots.game.stepper.Stepper` state, updated in place; ``rec_*``: the
     record of :class:`~evbots.game.engine.GameRecord` (poses from row ``t0 + 1``,
-    commands, blocked, inputs), or arrays with no rows for none; ``timing``: the
-    profile's cycle counters (:data:`PROFILE`), ``(0, 5)`` for none."""
+    commands, blocked, inputs), or arrays with no rows for none; ``noise``: ``(sensor
+    sigma, motor sigma, handles (G, 4))`` (:func:`~evbots.game.noise.noise_handles`;
+    sigmas 0: none); ``act_min``, ``act_max``: the activity records ``(4 G, K)`` of
+    :mod:`evbots.networks.activity`, updated in place, or arrays with no rows for none;
+    ``timing``: the profile's cycle counters (:data:`PROFILE`), ``(0, 5)`` for none."""
     flat_in = inputs.reshape(inputs.shape[0] * _ROBOTS, inputs.shape[2])
     commands = np.zeros((poses.shape[0], _ROBOTS, 2))
     flat_cmd = commands.reshape(poses.shape[0] * _ROBOTS, 2)
@@ -310,7 +340,8 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
                    kbt_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
                    immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
                    max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
-                   max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, timing)
+                   max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise, act_min,
+                   act_max, timing)
 
 
 @kernel
@@ -318,6 +349,7 @@ def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, histor
                  robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, rnd_draw, steps,
                  stream, flat_in, flat_cmd, out, max_steps):  # pragma: no cover - compiled
     """:func:`replay_fused` for work item ``it``."""
+    no_records = np.zeros((0, 1))
     g0 = item_ptr[it]
     g1 = item_ptr[it + 1]
     lanes = np.empty(LANES, dtype=np.int64)
@@ -338,7 +370,8 @@ def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, histor
                     for j in range(flat_in.shape[1]):
                         flat_in[r, j] = stream[g, t, r - g * _ROBOTS, j]
         _think_networks(g0, block_ptr[it], block_ptr[it + 1], running, lanes, packed,
-                        block_net, block_lanes, history, flat_in, flat_cmd)
+                        block_net, block_lanes, history, flat_in, flat_cmd, no_records,
+                        no_records)
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
                          kbt_mem, kbt_draw, rnd_draw, flat_in, flat_cmd)
@@ -366,10 +399,14 @@ def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     """Whether :func:`run_fused` can play this batch (module docstring)."""
     if stepper.reference or blinding or thinkers.user or thinkers.ref_nets:
         return False
-    if getattr(thinkers, "activity", None) is not None:  # neuron records: step by step
-        return False
     if stepper.options.sensor_noise > 0.0 or stepper.options.motor_noise > 0.0:
-        return False
+        handles = stepper.noise_handles()
+        if handles is None:  # a generator the kernel cannot draw from
+            return False
+        # A generator shared by games is drawn from in the step loop's order (every
+        # game's motor noise, then every game's sensor noise); the items draw game by game.
+        if np.unique(handles[:, 0]).size != handles.shape[0]:
+            return False
     return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
 
 
@@ -456,6 +493,13 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     else:
         rec = record
     rec_inputs = rec[3] if rec[3] is not None else np.zeros((0, 1, _ROBOTS, s.n_inputs))
+    noisy = s.options.sensor_noise > 0.0 or s.options.motor_noise > 0.0
+    handles = s.noise_handles() if noisy else None
+    noise = (float(s.options.sensor_noise), float(s.options.motor_noise),
+             handles if handles is not None else np.zeros((0, 4), dtype=np.uintp))
+    records = thinkers.activity
+    if records is None:
+        records = (np.zeros((0, 1)), np.zeros((0, 1)))
     profile = PROFILE
     n_items = tables[1].size - 1
     timing = np.zeros((n_items if profile is not None else 0, 5), dtype=np.int64)
@@ -463,7 +507,8 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     play_fused(s._sense_args, s._sense_consts, motion, *tables, s.poses, s.goals, s.start,
                s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps, s.reach,
                s.oor, s.oor_graded, s.blocked_steps, s.max_command, s.robot_steps, s.inputs,
-               int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs, timing)
+               int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs, noise, *records,
+               timing)
     if profile is not None:
         seconds = time.thread_time() - c0
         cycles = timing.sum(axis=0).astype(np.float64)

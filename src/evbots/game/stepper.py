@@ -50,6 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from evbots.game.noise import motor_noise_batch, noise_handles, sensor_noise_batch
 from evbots.game.types import GameOptions, GameResults
 from evbots.simulation.collisions import model_code, move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
@@ -197,6 +198,8 @@ class Stepper:
         self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
         self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
         self.rngs: list[np.random.Generator] = []
+        self._handles_of: list[np.random.Generator] = []
+        self._handles: np.ndarray | None = None
 
     @property
     def done(self) -> np.ndarray:
@@ -275,7 +278,7 @@ class Stepper:
             sense_inputs_batch(*self._sense_args, self.poses, self.goals, mask,
                                *self._sense_consts, self.inputs)
         if self._sensor_noise > 0.0:
-            apply_sensor_noise(self.inputs, mask, self.rngs, self._sensor_noise)
+            self._sensor_noise_on(mask)
         return self.inputs
 
     # -- one step ------------------------------------------------------------------------
@@ -339,7 +342,11 @@ class Stepper:
         np.maximum(self.max_command, magnitude.max(axis=2), out=self.max_command)
         self.robot_steps += running[:, None]
         if self._motor_noise > 0.0:
-            moved = apply_motor_noise(commands, running, self.rngs, self._motor_noise)
+            handles = self.noise_handles()
+            if handles is None:
+                moved = apply_motor_noise(commands, running, self.rngs, self._motor_noise)
+            else:
+                moved = motor_noise_batch(commands, running, handles, self._motor_noise)
         else:
             moved = commands
         p = self.params
@@ -365,7 +372,28 @@ class Stepper:
             sense_inputs_batch(*self._sense_args, self.poses, self.goals, running,
                                *self._sense_consts, self.inputs)
         if self._sensor_noise > 0.0:
-            apply_sensor_noise(self.inputs, running, self.rngs, self._sensor_noise)
+            self._sensor_noise_on(running)
+
+    def noise_handles(self) -> np.ndarray | None:
+        """The compiled noise's handles on ``rngs`` (:func:`evbots.game.noise.noise_handles`),
+        or None where the NumPy functions draw the noise: the reference backend, or a
+        generator the compiled noise does not take. Remade whenever ``rngs`` holds other
+        generators (the stepper keeps the ones the handles point into)."""
+        if self.reference:
+            return None
+        held = self._handles_of
+        if len(held) != len(self.rngs) or any(
+                a is not b for a, b in zip(held, self.rngs, strict=True)):
+            self._handles_of = list(self.rngs)
+            self._handles = noise_handles(self._handles_of)
+        return self._handles
+
+    def _sensor_noise_on(self, games: np.ndarray) -> None:
+        handles = self.noise_handles()
+        if handles is None:
+            apply_sensor_noise(self.inputs, games, self.rngs, self._sensor_noise)
+        else:
+            sensor_noise_batch(self.inputs, games, handles, self._sensor_noise)
 
     # -- results -------------------------------------------------------------------------
 

@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from evbots._numba import kernel
+from evbots._numba import inline_kernel, kernel
 
-__all__ = ["new_records", "update_reference", "record_compiled", "team_records"]
+__all__ = ["fold_lane", "new_records", "update_reference", "record_compiled", "team_records"]
 
 #: Largest record (robots x neurons) an engine allocates (bounds memory: 2 x 8 bytes each).
 MAX_RECORD_ENTRIES = 1 << 27
@@ -51,22 +51,27 @@ def record_compiled(history, block, lane, n_neurons, robots, active, max_neurons
     are the ring's physical row ``history[block, 0, max_neurons, 0]``.
     """
     for i in range(robots.shape[0]):
-        if not active[i]:
-            continue
-        b = block[i]
-        ln = lane[i]
-        r = robots[i]
-        p = np.int64(history[b, 0, max_neurons, 0])
-        for j in range(n_neurons[i]):
-            v = history[b, p, j, ln]
-            if v != v:
-                mins[r, j] = -np.inf
-                maxs[r, j] = np.inf
-            else:
-                if v < mins[r, j]:
-                    mins[r, j] = v
-                if v > maxs[r, j]:
-                    maxs[r, j] = v
+        if active[i]:
+            fold_lane(history, block[i], lane[i], n_neurons[i], robots[i], mins, maxs)
+
+
+@inline_kernel
+def fold_lane(history, b, ln, n, r, mins, maxs):  # pragma: no cover - compiled
+    """Fold the latest activations of the robot in lane ``ln`` of block ``b`` (``n``
+    neurons) into row ``r`` of the records; the one compiled copy of the rule, called by
+    :func:`record_compiled` and by the fused tournament kernel (:mod:`evbots.game.fused`)
+    after each block's step."""
+    p = np.int64(history[b, 0, history.shape[2] - 1, 0])
+    for j in range(n):
+        v = history[b, p, j, ln]
+        if v != v:
+            mins[r, j] = -np.inf
+            maxs[r, j] = np.inf
+        else:
+            if v < mins[r, j]:
+                mins[r, j] = v
+            if v > maxs[r, j]:
+                maxs[r, j] = v
 
 
 def team_records(mins: np.ndarray, maxs: np.ndarray, n_games: int, n_robots: int
