@@ -60,8 +60,10 @@ def test_compiled_sensor_noise_is_numpys_bit_for_bit_and_leaves_the_same_states(
         assert (x[running] != readings_unchanged(y, running)).any()
     assert x.min() == 1e-6 and x.max() == 1.0
     # Python draws on from where the kernel stopped
-    assert all(np.array_equal(p.standard_normal(3), q.standard_normal(3))
-               for p, q in zip(a, b, strict=True))
+    assert all(
+        np.array_equal(p.standard_normal(3), q.standard_normal(3))
+        for p, q in zip(a, b, strict=True)
+    )
 
 
 def readings_unchanged(y, running):
@@ -108,8 +110,9 @@ def test_generators_the_kernels_cannot_draw_from_fall_back_to_numpy():
     class Foreign:  # a bit generator that is not one of NumPy's C ones
         pass
 
-    assert noise_handles([np.random.default_rng(1), SimpleNamespace(bit_generator=Foreign())]
-                         ) is None
+    assert (
+        noise_handles([np.random.default_rng(1), SimpleNamespace(bit_generator=Foreign())]) is None
+    )
     assert noise_handles([np.random.default_rng(1)]).shape == (1, 4)
 
 

@@ -41,12 +41,23 @@ from numba.np.random.distributions import random_standard_normal
 
 from evbots._numba import inline_kernel, kernel
 
-__all__ = ["BIT_GENERATORS", "motor_noise_batch", "motor_noise_game", "noise_handles",
-           "sensor_noise_batch", "sensor_noise_game"]
+__all__ = [
+    "BIT_GENERATORS",
+    "motor_noise_batch",
+    "motor_noise_game",
+    "noise_handles",
+    "sensor_noise_batch",
+    "sensor_noise_game",
+]
 
 #: Bit generators the compiled noise draws from (NumPy's own, implemented in C).
-BIT_GENERATORS = (np.random.PCG64, np.random.PCG64DXSM, np.random.MT19937,
-                  np.random.Philox, np.random.SFC64)
+BIT_GENERATORS = (
+    np.random.PCG64,
+    np.random.PCG64DXSM,
+    np.random.MT19937,
+    np.random.Philox,
+    np.random.SFC64,
+)
 _ROBOTS = 4
 _BITGEN = types.NumPyRandomBitGeneratorType("bit_generator")
 
@@ -62,9 +73,12 @@ def noise_handles(rngs: list[np.random.Generator]) -> np.ndarray | None:
         if not isinstance(bg, BIT_GENERATORS):
             return None
         ct = bg.ctypes
-        out[g] = (ct.state_address, ctypes.cast(ct.next_uint64, ctypes.c_void_p).value,
-                  ctypes.cast(ct.next_uint32, ctypes.c_void_p).value,
-                  ctypes.cast(ct.next_double, ctypes.c_void_p).value)
+        out[g] = (
+            ct.state_address,
+            ctypes.cast(ct.next_uint64, ctypes.c_void_p).value,
+            ctypes.cast(ct.next_uint32, ctypes.c_void_p).value,
+            ctypes.cast(ct.next_double, ctypes.c_void_p).value,
+        )
     return out
 
 
