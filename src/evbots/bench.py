@@ -17,6 +17,10 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
     games, fitness and the GA; and the speed-up over the dissertation's 4,700 s. Also the
     one-thread CPU seconds per generation and their breakdown by part (sense, network,
     controllers, motion, packing, glue, GA, writes): :mod:`evbots.bench_parts`.
+``options``
+    What noise 0.15 and ``mutation.protect_inactive`` cost a generation beside the
+    default's, measured alternately in the same rounds (:mod:`evbots.bench_options`; the
+    target is at most 1.2 times the default).
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
     ``test3`` (400-step limit).
@@ -178,6 +182,13 @@ def bench_generation(repeats: int = 5) -> dict[str, Any]:
     return out
 
 
+def bench_options() -> dict[str, Any]:
+    """The options section (:func:`evbots.bench_options.option_figures`)."""
+    from evbots.bench_options import option_figures
+
+    return option_figures()
+
+
 def bench_evaluation(seed: int = 0) -> dict[str, Any]:
     """Seconds per 240-game tournament: an unevolved network against kb in test3."""
     from evbots.evaluation.tournament import evaluate
@@ -318,8 +329,8 @@ def _kb() -> Any:
 
 
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "evaluation": bench_evaluation, "study": bench_study, "league": bench_league,
-            "envs": bench_envs}
+            "options": bench_options, "evaluation": bench_evaluation, "study": bench_study,
+            "league": bench_league, "envs": bench_envs}
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),

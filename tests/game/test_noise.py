@@ -106,6 +106,22 @@ def test_millions_of_normals_through_the_ziggurats_tail_and_wedges_match_numpy()
     assert np.abs(z).max() > 4.5
 
 
+@pytest.mark.parametrize("cls", [np.random.PCG64, np.random.MT19937], ids=lambda c: c.__name__)
+def test_normals_skipped_for_unseen_readings_leave_numpys_states_tails_included(cls):
+    # PCG64: the inline path skips the value of an unseen reading's normal (its tail and
+    # wedge draws redrawn in full); MT19937: the C functions' path draws every one
+    seeds = range(8)
+    a, b = twins(cls, seeds)
+    x = np.ones((len(seeds), 4, 40_000))  # nothing seen: 1.28 million normals unused
+    x[:, :, ::7] = 0.5  # and a few seen among them
+    y = x.copy()
+    sensor_noise_batch(x, np.ones(len(seeds), dtype=bool), noise_handles(a), 1.0)
+    apply_sensor_noise(y, np.ones(len(seeds), dtype=bool), b, 1.0)
+    assert np.array_equal(x.view(np.uint64), y.view(np.uint64))
+    assert states(a) == states(b)
+    assert (x[:, :, 1::7] == 1.0).all() and (x[:, :, ::7] != 0.5).mean() > 0.99
+
+
 def test_generators_the_kernels_cannot_draw_from_fall_back_to_numpy():
     class Foreign:  # a bit generator that is not one of NumPy's C ones
         pass
@@ -113,7 +129,16 @@ def test_generators_the_kernels_cannot_draw_from_fall_back_to_numpy():
     assert (
         noise_handles([np.random.default_rng(1), SimpleNamespace(bit_generator=Foreign())]) is None
     )
-    assert noise_handles([np.random.default_rng(1)]).shape == (1, 4)
+    assert noise_handles([np.random.default_rng(1)]).shape == (1, 5)
+
+
+def test_pcg64_generators_take_the_inline_path_and_the_others_their_c_functions():
+    rngs = [np.random.Generator(cls(7)) for cls in BIT_GENERATORS]
+    h = noise_handles(rngs)
+    pcg = [type(r.bit_generator) is np.random.PCG64 for r in rngs]
+    assert pcg == [True] + [False] * (len(rngs) - 1)
+    assert (h[:, 4] != 0).tolist() == pcg
+    assert (h[:, :4] != 0).all()
 
 
 def test_the_stepper_remakes_its_handles_when_its_generators_change():

@@ -15,10 +15,11 @@ def bench(
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
     only: str = typer.Option("", "--only",
                              help="Comma-separated sections (sim, network, generation, "
-                                  "evaluation, study, league, envs); default all."),
+                                  "options, evaluation, study, league, envs); default "
+                                  "all (docs/speed.md)."),
 ) -> None:
-    """Benchmark sensing, motion, networks, a generation, an evaluation tournament and the
-    vector environment."""
+    """Benchmark sensing, motion, networks, a generation (and what noise and activity-based
+    protection add to it), an evaluation tournament and the vector environment."""
     from evbots.bench import SECTIONS, run_bench
 
     sections = tuple(s for s in only.split(",") if s) or tuple(SECTIONS)

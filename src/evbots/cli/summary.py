@@ -8,6 +8,17 @@ from rich.console import Console
 from rich.table import Table
 
 
+def _option_rows(table: Table, o: dict[str, Any]) -> None:
+    """The ``options`` section: each case's generation beside the default's."""
+    for name, c in o["cases"].items():
+        table.add_row(f"one generation, {name} (s)", "", f"{c['seconds']:.3f}",
+                      f"{c['ratio']:.2f}x default" if name != "default" else "",
+                      f"1 thread: {c['cpu_seconds_1_thread']:.3f} CPU s"
+                      + (f", {c['ratio_1_thread']:.2f}x default; target at most "
+                         f"{o['target_ratio']:.1f}x" if name != "default" else
+                         f"; generation 0, {o['repeats']} alternate rounds"))
+
+
 def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
     """Print a benchmark report as a table."""
     console = console or Console()
@@ -44,6 +55,8 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
                           f"{100 * g['between_generations_share']:.1f} %", "",
                           f"GA + packing + the run thread's writes, "
                           f"{1000 * g['between_generations']:.1f} ms; target at most 10 %")
+    if "options" in report:
+        _option_rows(table, report["options"])
     if "evaluation" in report:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",
