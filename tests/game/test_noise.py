@@ -107,9 +107,8 @@ def test_millions_of_normals_through_the_ziggurats_tail_and_wedges_match_numpy()
 
 
 @pytest.mark.parametrize("cls", [np.random.PCG64, np.random.MT19937], ids=lambda c: c.__name__)
-def test_normals_skipped_for_unseen_readings_leave_numpys_states_tails_included(cls):
-    # PCG64: the inline path skips the value of an unseen reading's normal (its tail and
-    # wedge draws redrawn in full); MT19937: the C functions' path draws every one
+def test_unseen_readings_draw_their_normals_unused_leaving_numpys_states_tails_included(cls):
+    # a reading of 1.0 stays exact, but its normal is drawn (tails and wedges in full)
     seeds = range(8)
     a, b = twins(cls, seeds)
     x = np.ones((len(seeds), 4, 40_000))  # nothing seen: 1.28 million normals unused
@@ -129,16 +128,7 @@ def test_generators_the_kernels_cannot_draw_from_fall_back_to_numpy():
     assert (
         noise_handles([np.random.default_rng(1), SimpleNamespace(bit_generator=Foreign())]) is None
     )
-    assert noise_handles([np.random.default_rng(1)]).shape == (1, 5)
-
-
-def test_pcg64_generators_take_the_inline_path_and_the_others_their_c_functions():
-    rngs = [np.random.Generator(cls(7)) for cls in BIT_GENERATORS]
-    h = noise_handles(rngs)
-    pcg = [type(r.bit_generator) is np.random.PCG64 for r in rngs]
-    assert pcg == [True] + [False] * (len(rngs) - 1)
-    assert (h[:, 4] != 0).tolist() == pcg
-    assert (h[:, :4] != 0).all()
+    assert noise_handles([np.random.default_rng(1)]).shape == (1, 4)
 
 
 def test_the_stepper_remakes_its_handles_when_its_generators_change():

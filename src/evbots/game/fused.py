@@ -327,7 +327,7 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
     the :class:`~evbots.game.stepper.Stepper` state, updated in place; ``rec_*``: the
     record of :class:`~evbots.game.engine.GameRecord` (poses from row ``t0 + 1``,
     commands, blocked, inputs), or arrays with no rows for none; ``noise``: ``(sensor
-    sigma, motor sigma, handles (G, 5))`` (:func:`~evbots.game.noise.noise_handles`;
+    sigma, motor sigma, handles (G, 4))`` (:func:`~evbots.game.noise.noise_handles`;
     sigmas 0: none); ``act_min``, ``act_max``: the activity records ``(4 G, K)`` of
     :mod:`evbots.networks.activity`, updated in place, or arrays with no rows for none;
     ``timing``: the profile's cycle counters (:data:`PROFILE`), ``(0, 5)`` for none."""
@@ -496,7 +496,7 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     noisy = s.options.sensor_noise > 0.0 or s.options.motor_noise > 0.0
     handles = s.noise_handles() if noisy else None
     noise = (float(s.options.sensor_noise), float(s.options.motor_noise),
-             handles if handles is not None else np.zeros((0, 5), dtype=np.uintp))
+             handles if handles is not None else np.zeros((0, 4), dtype=np.uintp))
     records = thinkers.activity
     if records is None:
         records = (np.zeros((0, 1)), np.zeros((0, 1)))

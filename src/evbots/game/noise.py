@@ -22,10 +22,9 @@ ziggurat (:func:`numba.np.random.distributions.random_standard_normal`, NumPy's 
 and its tail and wedge branches, ``exp`` and ``log1p`` of the same C library). So a draw
 advances the generator exactly as ``standard_normal`` would, and Python code that draws
 from it afterwards reads on where the kernel stopped (tests/game/test_noise.py: every
-NumPy bit generator, many seeds, millions of draws with thousands in the tails). A PCG64
-(``np.random.default_rng``'s, so every game of a run) takes a faster path to the same
-numbers: :mod:`evbots.game.pcg64` steps its state in registers through a game-step's
-draws, 600 normals for the sensors, 8 for the motors, and writes it back.
+NumPy bit generator, many seeds, millions of draws with thousands in the tails). Every
+generator takes this path, ``default_rng``'s PCG64 included: the kernel does not
+re-implement a bit generator or its state layout, it calls NumPy's.
 :func:`noise_handles` accepts NumPy's own bit generators only (:data:`BIT_GENERATORS`,
 whose functions are C); for any other (a Python-level bit generator, whose ctypes
 function would call back into Python from a thread without the GIL) it returns None and
@@ -43,8 +42,6 @@ from numba.extending import intrinsic
 from numba.np.random.distributions import random_standard_normal
 
 from evbots._numba import inline_kernel, kernel
-from evbots.game.pcg64 import load_state, skip_normal, state_address, store_state
-from evbots.game.pcg64 import standard_normal as pcg_normal
 
 __all__ = [
     "BIT_GENERATORS",
@@ -68,13 +65,11 @@ _BITGEN = types.NumPyRandomBitGeneratorType("bit_generator")
 
 
 def noise_handles(rngs: list[np.random.Generator]) -> np.ndarray | None:
-    """uintp ``(G, 5)``: per game, its bit generator's ``state_address``, the addresses
-    of its ``next_uint64``, ``next_uint32`` and ``next_double`` functions, and for a PCG64
-    the address of its 128-bit state (:func:`evbots.game.pcg64.state_address`; 0 for the
-    others); None when any generator's bit generator is not one of
-    :data:`BIT_GENERATORS`. The caller keeps ``rngs`` alive while the handles are used
-    (they are raw addresses)."""
-    out = np.zeros((len(rngs), 5), dtype=np.uintp)
+    """uintp ``(G, 4)``: per game, its bit generator's ``state_address`` and the
+    addresses of its ``next_uint64``, ``next_uint32`` and ``next_double`` functions; None
+    when any generator's bit generator is not one of :data:`BIT_GENERATORS`. The caller
+    keeps ``rngs`` alive while the handles are used (they are raw addresses)."""
+    out = np.zeros((len(rngs), 4), dtype=np.uintp)
     for g, rng in enumerate(rngs):
         bg = rng.bit_generator
         if not isinstance(bg, BIT_GENERATORS):
@@ -85,7 +80,6 @@ def noise_handles(rngs: list[np.random.Generator]) -> np.ndarray | None:
             ctypes.cast(ct.next_uint64, ctypes.c_void_p).value,
             ctypes.cast(ct.next_uint32, ctypes.c_void_p).value,
             ctypes.cast(ct.next_double, ctypes.c_void_p).value,
-            state_address(bg),
         )
     return out
 
@@ -127,21 +121,8 @@ def _noisy_reading(x, z, sigma):  # pragma: no cover - compiled
 @inline_kernel
 def sensor_noise_game(inputs, handles, g, sigma):  # pragma: no cover - compiled
     """Sensor noise on one game's inputs ``(4, n_inputs)`` in place, from game ``g``'s
-    generator (module docstring): a PCG64's state in registers for the whole game-step
-    (:mod:`evbots.game.pcg64`), any other through its C functions."""
-    pcg = handles[g, 4]
-    if pcg != 0:
-        lo, hi, inc_lo, inc_hi = load_state(pcg)
-        for k in range(inputs.shape[0]):
-            for j in range(inputs.shape[1]):
-                x = inputs[k, j]
-                if x < 1.0:
-                    z, lo, hi = pcg_normal(lo, hi, inc_lo, inc_hi)
-                    inputs[k, j] = _noisy_reading(x, z, sigma)
-                else:  # about 4 readings in 5: the normal is drawn, its value unused
-                    lo, hi = skip_normal(lo, hi, inc_lo, inc_hi)
-        store_state(pcg, lo, hi)
-        return
+    generator (module docstring): one normal for every reading, an unseen one's drawn
+    and unused."""
     bg = _game_bitgen(handles, g)
     for k in range(inputs.shape[0]):
         for j in range(inputs.shape[1]):
@@ -152,15 +133,6 @@ def sensor_noise_game(inputs, handles, g, sigma):  # pragma: no cover - compiled
 def motor_noise_game(commands, out, handles, g, sigma):  # pragma: no cover - compiled
     """The commands ``(4, 2)`` the motors get, into ``out``: one game's raw commands with
     motor noise from game ``g``'s generator (module docstring)."""
-    pcg = handles[g, 4]
-    if pcg != 0:
-        lo, hi, inc_lo, inc_hi = load_state(pcg)
-        for k in range(commands.shape[0]):
-            for j in range(commands.shape[1]):
-                z, lo, hi = pcg_normal(lo, hi, inc_lo, inc_hi)
-                out[k, j] = commands[k, j] * (1.0 + sigma * z)
-        store_state(pcg, lo, hi)
-        return
     bg = _game_bitgen(handles, g)
     for k in range(commands.shape[0]):
         for j in range(commands.shape[1]):
