@@ -23,7 +23,7 @@ and its tail and wedge branches, ``exp`` and ``log1p`` of the same C library). S
 advances the generator exactly as ``standard_normal`` would, and Python code that draws
 from it afterwards reads on where the kernel stopped (tests/game/test_noise.py: every
 NumPy bit generator, many seeds, millions of draws with thousands in the tails). Every
-generator takes this path, ``default_rng``'s PCG64 included: the kernel does not
+generator takes this path, ``default_rng``'s included: the kernel does not
 re-implement a bit generator or its state layout, it calls NumPy's.
 :func:`noise_handles` accepts NumPy's own bit generators only (:data:`BIT_GENERATORS`,
 whose functions are C); for any other (a Python-level bit generator, whose ctypes
