@@ -27,6 +27,7 @@ normals) from a generator seeded by ``seed``.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import math
@@ -41,8 +42,14 @@ from evbots.vision.camera import DEFAULT_CAMERA, CameraModel
 from evbots.vision.decode import VisionError, decode_image, load_image, team_code
 
 __all__ = [
-    "IMAGE_SUFFIXES", "FrameController", "camera_frames", "clip_command", "drive_frames",
-    "file_frames", "image_files", "resolve_controller",
+    "IMAGE_SUFFIXES",
+    "FrameController",
+    "camera_frames",
+    "clip_command",
+    "drive_frames",
+    "file_frames",
+    "image_files",
+    "resolve_controller",
 ]
 
 #: File name endings read as images from a folder (case-insensitive).
@@ -104,8 +111,9 @@ class _NamedController:
             draw = self.rng.standard_normal(2)
         else:
             draw = np.zeros(0)
-        left, right = self.ctrl.act_reference(np.asarray(inputs, dtype=np.float64),
-                                              self.memory, draw)
+        left, right = self.ctrl.act_reference(
+            np.asarray(inputs, dtype=np.float64), self.memory, draw
+        )
         return float(left), float(right)
 
 
@@ -158,8 +166,9 @@ def resolve_controller(spec: str, seed: int = 0, announce: Any = None) -> FrameC
     obj = parsed.resolve(announce=announce)
     if isinstance(obj, Network):
         if obj.n_inputs != 150:
-            raise ControllerError(f"{spec}: the network has {obj.n_inputs} inputs; the "
-                                  "video pipeline gives 150")
+            raise ControllerError(
+                f"{spec}: the network has {obj.n_inputs} inputs; the video pipeline gives 150"
+            )
         return _NetworkController(obj, parsed.label)
     if isinstance(obj, NamedController):
         return _NamedController(obj, parsed.label, seed)
@@ -186,15 +195,33 @@ def image_files(directory: str | Path) -> list[Path]:
     return files
 
 
-def file_frames(directory: str | Path,
-                camera: CameraModel = DEFAULT_CAMERA) -> Iterator[tuple[str, np.ndarray]]:
+def file_frames(
+    directory: str | Path, camera: CameraModel = DEFAULT_CAMERA
+) -> Iterator[tuple[str, np.ndarray]]:
     """``(file name, image)`` for every image of a folder, in sorted order."""
     for p in image_files(directory):
         yield p.name, load_image(p, camera)
 
 
-def camera_frames(index: int, max_frames: int | None = None,
-                  camera: CameraModel = DEFAULT_CAMERA) -> Iterator[tuple[str, np.ndarray]]:
+@contextlib.contextmanager
+def _opencv_quiet(cv2: Any) -> Iterator[None]:
+    """OpenCV's log level at ERROR for the block (a stand-in ``cv2`` without
+    ``utils.logging`` is left alone)."""
+    log = getattr(getattr(cv2, "utils", None), "logging", None)
+    if log is None:
+        yield
+        return
+    before = log.getLogLevel()
+    log.setLogLevel(log.LOG_LEVEL_ERROR)
+    try:
+        yield
+    finally:
+        log.setLogLevel(before)
+
+
+def camera_frames(
+    index: int, max_frames: int | None = None, camera: CameraModel = DEFAULT_CAMERA
+) -> Iterator[tuple[str, np.ndarray]]:
     """Frames of camera ``index`` through OpenCV (``pip install evbots[camera]``).
 
     Raises:
@@ -203,11 +230,13 @@ def camera_frames(index: int, max_frames: int | None = None,
     try:
         import cv2  # type: ignore[import-not-found]
     except ImportError:
-        raise VisionError("--camera needs OpenCV: pip install 'evbots[camera]' "
-                          "(opencv-python-headless)") from None
-    cap = cv2.VideoCapture(int(index))
+        raise VisionError(
+            "--camera needs OpenCV: pip install 'evbots[camera]' (opencv-python-headless)"
+        ) from None
+    with _opencv_quiet(cv2):  # OpenCV's own WARN lines would bury the one-line error
+        cap = cv2.VideoCapture(int(index))
     if not cap.isOpened():
-        raise VisionError(f"camera {index}: cannot be opened")
+        raise VisionError(f"camera {index}: cannot be opened (no such camera, or it is in use)")
     try:
         n = 0
         while max_frames is None or n < max_frames:
@@ -223,9 +252,13 @@ def camera_frames(index: int, max_frames: int | None = None,
         cap.release()
 
 
-def drive_frames(controller: FrameController, frames: Iterable[tuple[str, np.ndarray]],
-                 team: str | int = "red", out: TextIO | None = None,
-                 camera: CameraModel = DEFAULT_CAMERA) -> list[dict]:
+def drive_frames(
+    controller: FrameController,
+    frames: Iterable[tuple[str, np.ndarray]],
+    team: str | int = "red",
+    out: TextIO | None = None,
+    camera: CameraModel = DEFAULT_CAMERA,
+) -> list[dict]:
     """Run ``controller`` over ``frames``; write one JSON line per frame to ``out``.
 
     Returns the records written. Raises :class:`VisionError` on a bad frame (the lines of
@@ -236,8 +269,12 @@ def drive_frames(controller: FrameController, frames: Iterable[tuple[str, np.nda
     for i, (name, img) in enumerate(frames):
         res = decode_image(img, team_i, camera, name=name)
         raw_l, raw_r = controller.step(res.inputs)
-        rec: dict[str, Any] = {"frame": i, "source": name, "left": clip_command(raw_l),
-                               "right": clip_command(raw_r)}
+        rec: dict[str, Any] = {
+            "frame": i,
+            "source": name,
+            "left": clip_command(raw_l),
+            "right": clip_command(raw_r),
+        }
         if (rec["left"], rec["right"]) != (raw_l, raw_r):
             rec["raw"] = [v if math.isfinite(v) else str(v) for v in (raw_l, raw_r)]
         records.append(rec)
