@@ -20,8 +20,21 @@ def app() -> typer.Typer:
 
 
 def test_wander_json_prints_fitness_per_generation_and_the_best_path(app, tmp_path):
-    res = CliRunner().invoke(app, ["wander", "--generations", "4", "--population", "8",
-                                   "--seed", "3", "--json", "--out", str(tmp_path)])
+    res = CliRunner().invoke(
+        app,
+        [
+            "wander",
+            "--generations",
+            "4",
+            "--population",
+            "8",
+            "--seed",
+            "3",
+            "--json",
+            "--out",
+            str(tmp_path),
+        ],
+    )
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert set(data) == {"fitness_best", "best"}
@@ -31,18 +44,19 @@ def test_wander_json_prints_fitness_per_generation_and_the_best_path(app, tmp_pa
 
 
 def test_imitate_json_prints_the_summary(app, tmp_path):
-    res = CliRunner().invoke(app, ["imitate", "--epochs", "1", "--json", "--out",
-                                   str(tmp_path)])
+    res = CliRunner().invoke(app, ["imitate", "--epochs", "1", "--json", "--out", str(tmp_path)])
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["distance"].keys() == {"rule_based", "random", "trained"}
     assert len(data["training_error"]) == 2
+    assert data["acceptance"] == "example"
     assert data == json.loads((tmp_path / "summary.json").read_text())
 
 
 def test_bad_values_give_one_line_and_exit_2(app, tmp_path):
-    res = CliRunner().invoke(app, ["wander", "--population", "5", "--generations", "1",
-                                   "--out", str(tmp_path / "w")])
+    res = CliRunner().invoke(
+        app, ["wander", "--population", "5", "--generations", "1", "--out", str(tmp_path / "w")]
+    )
     assert res.exit_code == 0  # n = 5, m = 1 is the smallest valid population
     f = tmp_path / "file"
     f.write_text("x")
@@ -51,3 +65,8 @@ def test_bad_values_give_one_line_and_exit_2(app, tmp_path):
     assert res.stderr.strip().splitlines() == [f"error: --out {f}: exists and is not a folder"]
     res = CliRunner().invoke(app, ["imitate", "--out", str(f)])
     assert res.exit_code == 2
+    res = CliRunner().invoke(app, ["imitate", "--acceptance", "batch", "--out", str(f)])
+    assert res.exit_code == 2
+    assert res.stderr.strip().splitlines() == [
+        "error: --acceptance batch: must be 'example' or 'set'"
+    ]

@@ -81,8 +81,9 @@ def read_demo(path: str | Path) -> Demo:
     from evbots.numbers import NumberOutOfRange, loads_json
 
     try:
-        lines = read_bounded(path, MAX_DEMO_BYTES, "demonstration file").decode(
-            "utf-8").splitlines()
+        lines = (
+            read_bounded(path, MAX_DEMO_BYTES, "demonstration file").decode("utf-8").splitlines()
+        )
     except FileRefused as exc:  # too large; a FIFO, a device, a socket
         raise DemoError(str(exc)) from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -103,8 +104,9 @@ def read_demo(path: str | Path) -> Demo:
             header = obj
         elif kind == "step":
             x, c = obj.get("inputs"), obj.get("command")
-            if not (isinstance(x, list) and len(x) == N_INPUTS and isinstance(c, list)
-                    and len(c) == 2):
+            if not (
+                isinstance(x, list) and len(x) == N_INPUTS and isinstance(c, list) and len(c) == 2
+            ):
                 raise DemoError(f"{path}:{n}: a step needs 150 inputs and a 2-value command")
             inputs.append(x)
             commands.append(c)
@@ -128,8 +130,7 @@ def load_demos(folder: str | Path) -> tuple[np.ndarray, np.ndarray, list[Demo]]:
     folder = Path(folder)
     if not folder.is_dir():
         raise DemoError(f"{folder}: no such demonstrations folder")
-    demos = [read_demo(p) for p in sorted(folder.glob("*.jsonl"))
-             if p.name != "results.jsonl"]
+    demos = [read_demo(p) for p in sorted(folder.glob("*.jsonl")) if p.name != "results.jsonl"]
     demos = [d for d in demos if d.inputs.shape[0] > 0]
     if not demos:
         raise DemoError(f"{folder}: no demonstration with any step (demo-*.jsonl)")
@@ -140,31 +141,46 @@ def load_demos(folder: str | Path) -> tuple[np.ndarray, np.ndarray, list[Demo]]:
     return X, Y, demos
 
 
-def imitate_demos(folder: str | Path, out: str | Path, seed: int = 0, epochs: int = 200,
-                  n_hidden: int = 8,
-                  progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
+def imitate_demos(
+    folder: str | Path,
+    out: str | Path,
+    seed: int = 0,
+    epochs: int = 200,
+    n_hidden: int = 8,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]:
     """Train the perceptron of Fig 3.3 on a folder of demonstrations (3.1.3, 7.3.2).
 
     Same search and parameters as :func:`evbots.experiments.imitation.run_imitation`
-    (greedy mutation, eq 3.7 mutation probability, set acceptance), with the inputs the
-    150 video inputs and the targets the human's commands. Writes ``out/trained.json``
-    (the controller), ``out/initial.json`` and ``out/summary.json``; returns the summary.
+    (greedy mutation, eq 3.7 mutation probability), with the inputs the 150 video inputs
+    and the targets the human's commands, except the acceptance: **decision**, the
+    demonstrations keep the set acceptance they were built with (docs/chapter3.md shows
+    the example acceptance on the wanderer's record only, not on people's games). Writes
+    ``out/trained.json`` (the controller), ``out/initial.json`` and ``out/summary.json``;
+    returns the summary.
     ``progress(epochs_done, epochs)`` is called after every training epoch.
     """
     from evbots.experiments.imitation import ImitationConfig, _rng, train_perceptron
     from evbots.networks.files import save_network_json
 
     X, Y, demos = load_demos(folder)
-    config = replace(ImitationConfig(seed=seed), epochs=epochs, n_hidden=n_hidden)
+    config = replace(ImitationConfig(seed=seed), epochs=epochs, n_hidden=n_hidden, acceptance="set")
     result = train_perceptron(X, Y, config, _rng(seed, 2), _rng(seed, 3), progress=progress)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     save_network_json(out / "trained.json", result.network)
     save_network_json(out / "initial.json", result.initial)
-    summary = {"demos": [d.path.name for d in demos], "examples": int(X.shape[0]),
-               "epochs": epochs, "n_hidden": n_hidden, "seed": seed,
-               "training_error": result.errors, "iterations": result.iterations,
-               "accepted": result.accepted, "weights": int(result.network.n_weights),
-               "controller": str(out / "trained.json")}
+    summary = {
+        "demos": [d.path.name for d in demos],
+        "examples": int(X.shape[0]),
+        "epochs": epochs,
+        "n_hidden": n_hidden,
+        "seed": seed,
+        "training_error": result.errors,
+        "iterations": result.iterations,
+        "accepted": result.accepted,
+        "weights": int(result.network.n_weights),
+        "controller": str(out / "trained.json"),
+    }
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     return summary

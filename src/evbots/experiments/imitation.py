@@ -33,11 +33,19 @@ after presentation of each example"):
   training, chosen so that the mean magnitude ``σ·√(2/π)`` is ``magnitude`` (3 %) of the
   mean initial weight magnitude ("between 1 % and 5 % of the weight magnitudes at the
   start of training");
-* the mutant ``c'`` replaces ``c`` only if it is better (greedy). ``acceptance="set"``
-  (default, docs/chapter3.md): its error over the whole training set is lower.
-  ``acceptance="example"`` is the other reading of 3.1.3: its error ``E_j`` on the
-  example just presented is lower (which lets the search climb out of a minimum of the
-  set error, as the text's motivation suggests), with ``E_current`` still the set error.
+* the mutant ``c'`` replaces ``c`` only if it is better (greedy).
+  ``acceptance="example"`` (default): its error ``E_j`` (eq 3.6) on the example ``j``
+  just presented is lower, with ``E_current`` of eq 3.7 still the set error. This is the
+  reading under which the text's "mutation occurred after presentation of each example
+  ... rather than after presentation of the full training set" has an effect, and which
+  lets the search step "out of a local minimum with respect to one training example with
+  ... a mutation that reduces error for another training example" (3.1.3).
+  ``acceptance="set"``: its mean error over the whole training set is lower; then the
+  presented example plays no part and the search is plain greedy descent on the set
+  error, which converges on the least-squares compromise between the wanderer's two
+  rules and, under the collision rule, travels about a third less in `maze` than its
+  teacher (measured over 10 seeds in docs/chapter3.md, "Why the trained network did no
+  better than random").
 
 An *epoch* presents every example once, in recording order. The error curve holds the
 training error before training and after every epoch.
@@ -110,8 +118,9 @@ class ImitationConfig:
     hb: float = 1.0
     #: Mean mutation magnitude as a fraction of the mean initial |weight| (1-5 %).
     magnitude: float = 0.03
-    #: Greedy acceptance on the set error (docs/chapter3.md) or on the presented example's error.
-    acceptance: Literal["set", "example"] = "set"
+    #: Greedy acceptance on the presented example's error (3.1.3, docs/chapter3.md) or on
+    #: the set error.
+    acceptance: Literal["set", "example"] = "example"
     #: Robots per test simulation and simulations per world (3.1.4: 10 and 3).
     test_robots: int = 10
     test_simulations: int = 3
@@ -119,8 +128,14 @@ class ImitationConfig:
     test_steps: dict[str, int] = field(default_factory=lambda: dict(TEST_WORLDS))
 
     def __post_init__(self) -> None:
-        for name in ("record_robots", "record_steps", "n_sensors", "n_hidden",
-                     "test_robots", "test_simulations"):
+        for name in (
+            "record_robots",
+            "record_steps",
+            "n_sensors",
+            "n_hidden",
+            "test_robots",
+            "test_simulations",
+        ):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
         if self.epochs < 0:
@@ -144,8 +159,9 @@ _STREAM_RECORD, _STREAM_INIT, _STREAM_TRAIN, _STREAM_TEST, _STREAM_RANDOM = 1, 2
 
 
 # ------------------------------------------------------------------------ stage 1
-def record_wanderer(world_name: str, starts: np.ndarray, steps: int,
-                    n_sensors: int = 7) -> tuple[np.ndarray, np.ndarray, Trajectory]:
+def record_wanderer(
+    world_name: str, starts: np.ndarray, steps: int, n_sensors: int = 7
+) -> tuple[np.ndarray, np.ndarray, Trajectory]:
     """Record the rule-based wanderer (3.1.2) from ``starts`` for ``steps`` steps.
 
     Returns ``(X, Y, trajectory)``: inputs ``X`` (steps · n, n_sensors), the scaled laser
@@ -153,8 +169,9 @@ def record_wanderer(world_name: str, starts: np.ndarray, steps: int,
     """
     world = load_world(world_name)
     sensor = laser_sensor(n_sensors)
-    traj = run_robots(world, starts, sensor, RuleBasedWanderer(sensor.angles), steps,
-                      keep_readings=True)
+    traj = run_robots(
+        world, starts, sensor, RuleBasedWanderer(sensor.angles), steps, keep_readings=True
+    )
     assert traj.readings is not None
     X = traj.readings.reshape(-1, n_sensors)
     Y = traj.commands.reshape(-1, 2)
@@ -251,10 +268,14 @@ class TrainResult:
     sigma: float
 
 
-def train_perceptron(X: np.ndarray, Y: np.ndarray, config: ImitationConfig,
-                     rng_init: np.random.Generator,
-                     rng_train: np.random.Generator,
-                     progress: Callable[[int, int], None] | None = None) -> TrainResult:
+def train_perceptron(
+    X: np.ndarray,
+    Y: np.ndarray,
+    config: ImitationConfig,
+    rng_init: np.random.Generator,
+    rng_train: np.random.Generator,
+    progress: Callable[[int, int], None] | None = None,
+) -> TrainResult:
     """Train the Fig 3.3 perceptron on ``(X, Y)`` by the greedy search of 3.1.3 (eq 3.5-3.7).
 
     The search is described in the module docstring. Draws from ``rng_train`` per
@@ -263,8 +284,9 @@ def train_perceptron(X: np.ndarray, Y: np.ndarray, config: ImitationConfig,
     """
     X = np.ascontiguousarray(X, dtype=np.float64)
     Y = np.ascontiguousarray(Y, dtype=np.float64)
-    net0 = perceptron(rng_init, X.shape[1], config.n_hidden, bias=False,
-                      weight_range=config.init_range)
+    net0 = perceptron(
+        rng_init, X.shape[1], config.n_hidden, bias=False, weight_range=config.init_range
+    )
     plan = FeedForwardPlan.of(net0)
     c = plan.chromosome()
     n = c.size
@@ -285,22 +307,31 @@ def train_perceptron(X: np.ndarray, Y: np.ndarray, config: ImitationConfig,
                 continue
             c2 = np.where(hit, c + step, c)
             e2 = example_errors(plan.outputs(c2, X), Y)
-            better = (e2[j] < e_ex[j]) if config.acceptance == "example" else \
-                (e2.mean() < e_cur)
+            better = (e2[j] < e_ex[j]) if config.acceptance == "example" else (e2.mean() < e_cur)
             if better:
                 c, e_ex, e_cur = c2, e2, float(e2.mean())
                 accepted += 1
         errors.append(e_cur)
         if progress is not None:
             progress(_epoch + 1, config.epochs)
-    return TrainResult(initial=net0, network=plan.network(c), errors=errors,
-                       iterations=iterations, accepted=accepted, sigma=sigma)
+    return TrainResult(
+        initial=net0,
+        network=plan.network(c),
+        errors=errors,
+        iterations=iterations,
+        accepted=accepted,
+        sigma=sigma,
+    )
 
 
 # ------------------------------------------------------------------------ stage 3
-def test_controllers(config: ImitationConfig, trained: Network, random_mean: float,
-                     random_std: float,
-                     progress: Callable[[int, int], None] | None = None) -> tuple[dict, dict]:
+def test_controllers(
+    config: ImitationConfig,
+    trained: Network,
+    random_mean: float,
+    random_std: float,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[dict, dict]:
     """Run the three controllers of 3.1.4 in the test worlds from shared starts.
 
     ``progress(runs_done, runs)`` is called after each controller's run of a simulation.
@@ -325,12 +356,14 @@ def test_controllers(config: ImitationConfig, trained: Network, random_mean: flo
         world = load_world(world_name)
         per: dict[str, list[Trajectory]] = {c: [] for c in CONTROLLERS}
         for sim in range(config.test_simulations):
-            starts = random_starts(world, _rng(config.seed, _STREAM_TEST, w_index, sim),
-                                   config.test_robots)
+            starts = random_starts(
+                world, _rng(config.seed, _STREAM_TEST, w_index, sim), config.test_robots
+            )
             controllers = {
                 "rule_based": RuleBasedWanderer(sensor.angles),
-                "random": RandomController(random_mean, random_std,
-                                           _rng(config.seed, _STREAM_RANDOM, w_index, sim)),
+                "random": RandomController(
+                    random_mean, random_std, _rng(config.seed, _STREAM_RANDOM, w_index, sim)
+                ),
                 "trained": NeuralController(trained),
             }
             for name, ctrl in controllers.items():
@@ -340,16 +373,22 @@ def test_controllers(config: ImitationConfig, trained: Network, random_mean: flo
                     progress(runs_done, runs)
         for name in CONTROLLERS:
             d = np.concatenate([t.distance() for t in per[name]])
-            distance[name][world_name] = {"mean": float(d.mean()), "std": float(d.std()),
-                                          "values": d.tolist()}
+            distance[name][world_name] = {
+                "mean": float(d.mean()),
+                "std": float(d.std()),
+                "values": d.tolist(),
+            }
             trajectories[name][world_name] = per[name]
     return distance, trajectories
 
 
 # ------------------------------------------------------------------------ the experiment
-def run_imitation(config: ImitationConfig, out: str | Path | None = None,
-                  figures: bool = True,
-                  progress: Callable[[int, int, str], None] | None = None) -> dict:
+def run_imitation(
+    config: ImitationConfig,
+    out: str | Path | None = None,
+    figures: bool = True,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> dict:
     """The whole experiment of 3.1; write its files into ``out`` (if given).
 
     ``progress(done, total, phase)`` reports the training epochs (phase ``"training
@@ -370,41 +409,65 @@ def run_imitation(config: ImitationConfig, out: str | Path | None = None,
     """
     t0 = time.perf_counter()
     record_world = load_world(config.record_world)
-    starts = random_starts(record_world, _rng(config.seed, _STREAM_RECORD),
-                           config.record_robots)
-    X, Y, record = record_wanderer(config.record_world, starts, config.record_steps,
-                                   config.n_sensors)
+    starts = random_starts(record_world, _rng(config.seed, _STREAM_RECORD), config.record_robots)
+    X, Y, record = record_wanderer(
+        config.record_world, starts, config.record_steps, config.n_sensors
+    )
     t1 = time.perf_counter()
-    result = train_perceptron(X, Y, config, _rng(config.seed, _STREAM_INIT),
-                              _rng(config.seed, _STREAM_TRAIN),
-                              progress=None if progress is None else
-                              (lambda d, n: progress(d, n, "training epochs")))
+    result = train_perceptron(
+        X,
+        Y,
+        config,
+        _rng(config.seed, _STREAM_INIT),
+        _rng(config.seed, _STREAM_TRAIN),
+        progress=None if progress is None else (lambda d, n: progress(d, n, "training epochs")),
+    )
     t2 = time.perf_counter()
     # 3.1.4: "normally distributed values around the mean of the robot agent speeds when
     # operating under the knowledge-based controller" in the world of the record: the
     # mean speed command (L + R) / 2 and the spread of the wheel commands.
     random_mean, random_std = float(Y.mean()), float(Y.std())
     distance, trajectories = test_controllers(
-        config, result.network, random_mean, random_std,
-        progress=None if progress is None else (lambda d, n: progress(d, n, "test runs")))
+        config,
+        result.network,
+        random_mean,
+        random_std,
+        progress=None if progress is None else (lambda d, n: progress(d, n, "test runs")),
+    )
     t3 = time.perf_counter()
     summary = {
-        "distance": {c: {w: {"mean": v["mean"], "std": v["std"]} for w, v in per.items()}
-                     for c, per in distance.items()},
+        "distance": {
+            c: {w: {"mean": v["mean"], "std": v["std"]} for w, v in per.items()}
+            for c, per in distance.items()
+        },
         "training_error": result.errors,
+        "acceptance": config.acceptance,
         "examples": int(X.shape[0]),
         "weights": int(result.network.n_weights),
         "iterations": result.iterations,
         "accepted": result.accepted,
         "mutation_sigma": result.sigma,
         "random_controller": {"mean": random_mean, "std": random_std},
-        "max_offset": {c: {w: {"mean": float(np.mean(o)), "std": float(np.std(o))}
-                           for w, o in ((w, np.concatenate([t.max_offset() for t in trs]))
-                                        for w, trs in per.items())}
-                       for c, per in trajectories.items()},
-        "immobilised_fraction": {c: {w: float(np.mean(np.concatenate(
-            [t.longest_blocked_run() for t in trs]) >= IMMOBILISED_STEPS))
-            for w, trs in per.items()} for c, per in trajectories.items()},
+        "max_offset": {
+            c: {
+                w: {"mean": float(np.mean(o)), "std": float(np.std(o))}
+                for w, o in (
+                    (w, np.concatenate([t.max_offset() for t in trs])) for w, trs in per.items()
+                )
+            }
+            for c, per in trajectories.items()
+        },
+        "immobilised_fraction": {
+            c: {
+                w: float(
+                    np.mean(
+                        np.concatenate([t.longest_blocked_run() for t in trs]) >= IMMOBILISED_STEPS
+                    )
+                )
+                for w, trs in per.items()
+            }
+            for c, per in trajectories.items()
+        },
         "seconds": {"record": t1 - t0, "train": t2 - t1, "test": t3 - t2},
     }
     if out is not None:
