@@ -1,16 +1,17 @@
 """Fig 3.4 over many seeds, with 95 % confidence intervals (docs/chapter3.md).
 
-    PYTHONPATH=src python examples/imitation_seeds.py --seeds 10 [--acceptance example]
-        [--json OUT.json]
+    PYTHONPATH=src python examples/imitation_seeds.py --seeds 20 [--first 0]
+        [--acceptance example|set] [--json OUT.json]
+    PYTHONPATH=src python examples/imitation_seeds.py --from-json A.json B.json ...
 
 Each seed is one whole `evbots imitate` run (record, training, 3 simulations x 10 robots
-per world). The unit of the intervals is the seed: for every world and controller the
-mean distance of the seed's 30 robots, then the mean over seeds ± the Student-t 95 %
-half-width. ``trained/rule`` is the ratio of the means over seeds, with a 95 % interval
-from the paired per-seed differences (Fieller's method is not needed at these spreads:
-the interval is that of ``mean(trained - 0.9 * rule)`` reported as well, which is what
-"at least 90 %" asks). The ordering line lists the controllers from the longest distance
-to the shortest.
+per world); seeds are independent, so runs over seed ranges can be pooled with
+``--from-json``. The unit of the intervals is the seed: for every world and controller
+the mean distance of the seed's 30 robots, then the mean over seeds ± the Student-t 95 %
+half-width. "At least 90 % of the rule-based distance" is tested on the paired per-seed
+values ``trained - 0.9 * rule`` (two-sided interval and one-sided 95 % lower bound); the
+ratio of the means gets a paired percentile bootstrap interval. The ordering lists the
+controllers from the longest mean distance to the shortest.
 """
 
 from __future__ import annotations
@@ -32,6 +33,21 @@ def t_interval(values: np.ndarray) -> tuple[float, float]:
     return float(v.mean()), float(half)
 
 
+def one_sided_lower(values: np.ndarray) -> float:
+    """The one-sided Student-t 95 % lower bound of the mean of ``values``."""
+    v = np.asarray(values, dtype=np.float64)
+    return float(v.mean() - stats.t.ppf(0.95, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size))
+
+
+def bootstrap_ratio(num: np.ndarray, den: np.ndarray, draws: int = 10_000) -> list[float]:
+    """95 % percentile bootstrap interval of ``mean(num) / mean(den)``, seeds resampled in
+    pairs (generator seeded 0)."""
+    rng = np.random.default_rng(0)
+    idx = rng.integers(0, num.size, (draws, num.size))
+    ratios = num[idx].mean(axis=1) / den[idx].mean(axis=1)
+    return np.quantile(ratios, [0.025, 0.975]).tolist()
+
+
 def per_seed_means(summaries: list[dict]) -> dict[str, dict[str, np.ndarray]]:
     """``[controller][world]`` -> the seeds' mean distances."""
     worlds = list(summaries[0]["distance"]["rule_based"])
@@ -50,6 +66,8 @@ def report(summaries: list[dict]) -> dict:
         ratio = float(m["trained"][w].mean() / m["rule_based"][w].mean())
         margin = t_interval(m["trained"][w] - 0.9 * m["rule_based"][w])
         over_random = t_interval(m["trained"][w] - m["random"][w])
+        lower = one_sided_lower(m["trained"][w] - 0.9 * m["rule_based"][w])
+        boot = bootstrap_ratio(m["trained"][w], m["rule_based"][w])
         order = sorted(CONTROLLERS, key=lambda c: -m[c][w].mean())
         stuck = {
             c: float(np.mean([s["immobilised_fraction"][c][w] for s in summaries]))
@@ -59,6 +77,8 @@ def report(summaries: list[dict]) -> dict:
             "distance": row,
             "trained_over_rule": ratio,
             "trained_minus_0.9_rule": margin,
+            "trained_minus_0.9_rule_lower_95": lower,
+            "trained_over_rule_bootstrap_95": boot,
             "trained_minus_random": over_random,
             "order": order,
             "immobilised": stuck,
@@ -74,10 +94,20 @@ def main() -> None:
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--acceptance", choices=("set", "example"), default="example")
     ap.add_argument("--json", default=None, help="write the summaries and the report here")
+    ap.add_argument(
+        "--from-json",
+        nargs="+",
+        default=None,
+        help="report on the summaries of earlier --json files instead of running",
+    )
     a = ap.parse_args()
     base = ImitationConfig(acceptance=a.acceptance)
     summaries = []
-    for seed in range(a.first, a.first + a.seeds):
+    if a.from_json:
+        for path in a.from_json:
+            with open(path, encoding="utf-8") as f:
+                summaries.extend(json.load(f)["summaries"])
+    for seed in range(a.first, a.first + a.seeds) if not a.from_json else ():
         summaries.append(run_imitation(replace(base, seed=seed)))
         d = summaries[-1]["distance"]
         print(
@@ -100,7 +130,10 @@ def main() -> None:
         print(
             f"  {w:<9} {cells}  | trained/rule {r['trained_over_rule']:.2f}; trained - 0.9 "
             f"rule {r['trained_minus_0.9_rule'][0]:.0f} ± "
-            f"{r['trained_minus_0.9_rule'][1]:.0f}; trained - random "
+            f"{r['trained_minus_0.9_rule'][1]:.0f} (one-sided lower "
+            f"{r['trained_minus_0.9_rule_lower_95']:.0f}); bootstrap trained/rule "
+            f"{r['trained_over_rule_bootstrap_95'][0]:.2f}-"
+            f"{r['trained_over_rule_bootstrap_95'][1]:.2f}; trained - random "
             f"{r['trained_minus_random'][0]:.0f} ± {r['trained_minus_random'][1]:.0f}; "
             f"order {' > '.join(r['order'])}; immobilised "
             + "/".join(f"{r['immobilised'][c]:.0%}" for c in CONTROLLERS)
