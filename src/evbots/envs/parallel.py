@@ -176,15 +176,9 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
     def render(self) -> np.ndarray | None:
         """The current frame (``render_mode="rgb_array"``); with ``"human"`` the frame is
         shown in a window and None returned; without a render mode, None."""
-        if self._renderer is None:
-            return None
-        st = self._match.stepper
-        if st.n_games == 0:
-            raise RuntimeError("render() before reset()")
-        frame = self._renderer.frame(st.poses[0], st.goals[0])
-        if self._window is not None:
-            return self._window.show(frame)
-        return frame
+        from evbots.envs.render import render_game
+
+        return render_game(self._renderer, self._window, self._match.stepper)
 
     def close(self) -> None:
         """Close the window of ``render_mode="human"``, if one was opened."""

@@ -12,7 +12,7 @@ import numpy as np
 from evbots.simulation.params import GOAL_RADIUS, ROBOT_RADIUS
 from evbots.worlds.world import World
 
-__all__ = ["FrameRenderer", "HumanWindow", "display_available"]
+__all__ = ["FrameRenderer", "HumanWindow", "display_available", "render_game"]
 
 _BACKGROUND = (255, 255, 255)
 _WALL = (68, 68, 68)
@@ -138,3 +138,17 @@ class HumanWindow:
 
             plt.close(self.figure)
             self.figure = None
+
+
+def render_game(renderer: FrameRenderer | None, window: HumanWindow | None,
+                stepper) -> np.ndarray | None:
+    """An environment's ``render()``: the frame of the stepper's game 0 (``"rgb_array"``),
+    shown in ``window`` and None (``"human"``), or None without a renderer."""
+    if renderer is None:
+        return None
+    if stepper.n_games == 0:
+        raise RuntimeError("render() before reset()")
+    frame = renderer.frame(stepper.poses[0], stepper.goals[0])
+    if window is not None:
+        return window.show(frame)
+    return frame
