@@ -1,11 +1,17 @@
 """Subprocess vectorisation works with every start method, after the parent has stepped an
 env (its thread pool started): Gymnasium's ``AsyncVectorEnv``, SuperSuit's
 ``concat_vec_envs`` and SB3's ``SubprocVecEnv`` give the games of the same envs stepped in
-the parent (docs/rl.md, "Sharing the machine")."""
+the parent (docs/rl.md, "Sharing the machine").
+
+Each check runs in a fresh interpreter, as a training script would: the parent is then a
+process that did nothing but import evbots and step an env, whatever the test runner's
+own process holds (its threads, its signal handlers, other tests' pools)."""
 
 from __future__ import annotations
 
 import functools
+import subprocess
+import sys
 
 import gymnasium
 import numpy as np
@@ -37,16 +43,14 @@ def _play(vec, steps: int = 25) -> np.ndarray:
     return np.stack(seen)
 
 
-@pytest.mark.parametrize("context", [None, "fork", "spawn", "forkserver"])
-def test_async_vector_env_equals_sync_with_every_start_method(context):
+def check_async(context):
     _step_in_parent()
     sync = _play(gymnasium.vector.SyncVectorEnv([MAKE, MAKE]))
     ours = _play(gymnasium.vector.AsyncVectorEnv([MAKE, MAKE], context=context))
     np.testing.assert_array_equal(ours, sync)
 
 
-@pytest.mark.parametrize("start_method", ["fork", "forkserver", "spawn"])
-def test_sb3_subproc_vec_env_equals_dummy_vec_env(start_method):
+def check_sb3(start_method):
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     _step_in_parent()
@@ -65,7 +69,7 @@ def test_sb3_subproc_vec_env_equals_dummy_vec_env(start_method):
     np.testing.assert_array_equal(sub, dummy)
 
 
-def test_supersuit_concat_vec_envs_on_two_cpus_steps_the_pettingzoo_env():
+def check_supersuit():
     import supersuit as ss
 
     _step_in_parent()
@@ -80,3 +84,27 @@ def test_supersuit_concat_vec_envs_on_two_cpus_steps_the_pettingzoo_env():
     vec.close()
     assert np.isfinite(np.stack(rewards)).all()
     assert obs.shape[0] == 8
+
+
+def _in_fresh_process(check: str, *args) -> None:
+    code = (f"import importlib.util as u; s = u.spec_from_file_location('p', {__file__!r}); "
+            f"m = u.module_from_spec(s); s.loader.exec_module(m); m.{check}(*{args!r})")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 0, run.stderr[-3000:]
+
+
+@pytest.mark.parametrize("context", [None, "fork", "spawn", "forkserver"])
+def test_async_vector_env_equals_sync_with_every_start_method(context):
+    _in_fresh_process("check_async", context)
+
+
+@pytest.mark.parametrize("start_method", ["fork", "forkserver", "spawn"])
+def test_sb3_subproc_vec_env_equals_dummy_vec_env(start_method):
+    pytest.importorskip("stable_baselines3")
+    _in_fresh_process("check_sb3", start_method)
+
+
+def test_supersuit_concat_vec_envs_on_two_cpus_steps_the_pettingzoo_env():
+    pytest.importorskip("supersuit")
+    _in_fresh_process("check_supersuit")

@@ -52,3 +52,18 @@ def test_sigterm_of_evolve_is_one_line_exit_143_and_the_run_resumes(tmp_path, ti
     _, err = done.communicate(timeout=120)
     assert done.returncode == 0, err
     assert checkpoint_generation(out) == saved + 2
+
+
+def test_a_command_run_in_process_leaves_sigterm_as_it_found_it():
+    """A command run inside another program (CliRunner here) restores SIGTERM's default
+    when it ends, so that program, and the processes it forks later, are not changed."""
+    import signal
+
+    from typer.testing import CliRunner
+
+    from evbots.cli.main import app
+
+    assert signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None)
+    result = CliRunner().invoke(app, ["worlds"])
+    assert result.exit_code in (0, 2)
+    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL

@@ -168,14 +168,27 @@ def interrupted(exc: BaseException, detail: str = "") -> typer.Exit:
     return typer.Exit(code)
 
 
-def _handle_sigterm() -> None:
-    """From here on ``SIGTERM`` raises :class:`Terminated` in the main thread."""
+def _handle_sigterm() -> bool:
+    """Until :func:`_unhandle_sigterm`, ``SIGTERM`` raises :class:`Terminated` in the main
+    thread; whether the handler was installed (not where another one was in place)."""
     import signal
     import threading
 
     if threading.current_thread() is threading.main_thread() and \
             signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None):
         signal.signal(signal.SIGTERM, _terminated)
+        return True
+    return False
+
+
+def _unhandle_sigterm() -> None:
+    """``SIGTERM`` back to its default when the command ends, so that a command run
+    inside another program (a notebook, a test runner, ``CliRunner``) leaves that
+    program's processes, and those it forks later, as they were."""
+    import signal
+
+    if signal.getsignal(signal.SIGTERM) is _terminated:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _interrupted_while_parsing(signum: int, frame: object) -> None:
@@ -205,7 +218,7 @@ def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         _restore_sigint()  # the command's own Ctrl-C handling (KeyboardInterrupt) from here
-        _handle_sigterm()  # and SIGTERM's, the same way
+        installed = _handle_sigterm()  # and SIGTERM's, the same way
         try:
             return fn(*args, **kwargs)
         except (typer.Exit, typer.Abort, ClickException):
@@ -217,6 +230,9 @@ def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
             if line is None:
                 raise
             raise fail(line) from None
+        finally:
+            if installed:
+                _unhandle_sigterm()
 
     return wrapper
 
