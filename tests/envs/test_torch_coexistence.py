@@ -1,6 +1,8 @@
 """The engine shares the machine with torch: its parallel kernels run on Numba's TBB layer
 (not GNU OpenMP, whose pool fought torch's), and the layer changes no result
-(docs/rl.md, "Sharing the machine"). Speeds are `evbots bench --only envs`'s, not a test's."""
+(docs/rl.md, "Sharing the machine"). Each case is a fresh process, as a script is: a host
+process that started Numba's thread pool before importing evbots keeps the layer it
+chose. Speeds are `evbots bench --only envs`'s, not a test's."""
 
 from __future__ import annotations
 
@@ -9,11 +11,7 @@ import subprocess
 import sys
 import textwrap
 
-import numba
-import numpy as np
 import pytest
-
-from evbots.envs import CaptureTheFlagVectorEnv
 
 LINUX_X86 = sys.platform.startswith("linux") and os.uname().machine == "x86_64"
 
@@ -45,15 +43,7 @@ def _games(mode: str, **env: str) -> tuple[str, str]:
 
 
 @pytest.mark.skipif(not LINUX_X86, reason="the tbb wheel exists for Linux x86_64")
-def test_parallel_kernels_run_on_the_tbb_layer():
-    env = CaptureTheFlagVectorEnv(num_envs=4, world="test3", max_steps=10)
-    env.reset(seed=0)
-    env.step(np.zeros((4, 2, 2)))
-    assert numba.threading_layer() == "tbb"
-
-
-@pytest.mark.skipif(not LINUX_X86, reason="the tbb wheel exists for Linux x86_64")
-def test_torch_first_tbb_and_omp_give_the_same_games():
+def test_a_fresh_process_runs_on_tbb_and_torch_first_tbb_and_omp_give_the_same_games():
     pytest.importorskip("torch")
     plain = _games("plain")
     after_torch = _games("torch")

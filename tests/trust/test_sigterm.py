@@ -56,14 +56,23 @@ def test_sigterm_of_evolve_is_one_line_exit_143_and_the_run_resumes(tmp_path, ti
 
 def test_a_command_run_in_process_leaves_sigterm_as_it_found_it():
     """A command run inside another program (CliRunner here) restores SIGTERM's default
-    when it ends, so that program, and the processes it forks later, are not changed."""
+    when it ends, and leaves a handler the program installed (Ray's, say) in place, so
+    that program, and the processes it forks later, are not changed."""
     import signal
 
     from typer.testing import CliRunner
 
     from evbots.cli.main import app
 
-    assert signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None)
-    result = CliRunner().invoke(app, ["worlds"])
-    assert result.exit_code in (0, 2)
-    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+    def host_handler(signum, frame):  # pragma: no cover - never signalled
+        pass
+
+    previous = signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        assert CliRunner().invoke(app, ["worlds"]).exit_code in (0, 2)
+        assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+        signal.signal(signal.SIGTERM, host_handler)
+        assert CliRunner().invoke(app, ["worlds"]).exit_code in (0, 2)
+        assert signal.getsignal(signal.SIGTERM) is host_handler
+    finally:
+        signal.signal(signal.SIGTERM, previous)
