@@ -13,7 +13,9 @@ stderr and exits with status 2; nothing existing is ever overwritten.
 
 from __future__ import annotations
 
+import contextlib
 import json
+from collections.abc import Iterator
 from pathlib import Path
 
 import typer
@@ -55,12 +57,11 @@ def evolve(
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Evolve a population (docs/evolution.md): writes config.json, run.sqlite, checkpoints."""
-    from evbots.evolution.config import ConfigError, config_from_dict, load_config
+    from evbots.evolution.config import config_from_dict, load_config
     from evbots.evolution.config import preset as _preset
-    from evbots.evolution.run import RunError
     from evbots.evolution.run import evolve as run_evolve
 
-    try:
+    with _run_faults(out):
         if config is not None:
             cfg = load_config(config, base=preset)
         else:
@@ -69,15 +70,6 @@ def evolve(
             cfg = config_from_dict({**cfg.to_json(), "seed": seed}, source="--seed")
         with user_errors():
             run_evolve(cfg, out, _engine(), generations, quiet=quiet)
-    except (ConfigError, RunError) as exc:
-        raise fail(str(exc)) from None
-    except KeyboardInterrupt as exc:
-        raise _interrupted(out, exc) from None
-    except Exception as exc:  # noqa: BLE001 - a full disk says how to go on; others pass
-        full = _disk_full(out, exc)
-        if full is None:
-            raise
-        raise full from None
 
 
 def resume(
@@ -91,14 +83,24 @@ def resume(
         "checkpoint's, delete them and replay them (refused without this flag)."),
 ) -> None:
     """Continue a run from its last checkpoint, exactly as if it had never stopped."""
-    from evbots.evolution.config import ConfigError
-    from evbots.evolution.run import RunError
     from evbots.evolution.run import resume as run_resume
 
-    try:
+    with _run_faults(run_dir):
         with user_errors():
             run_resume(run_dir, _engine(), generations, quiet=quiet,
                        discard_later=discard_later)
+
+
+@contextlib.contextmanager
+def _run_faults(run_dir: Path) -> Iterator[None]:
+    """What ``evolve`` and ``resume`` say when a run stops: a bad config or run in one
+    line, Ctrl-C or SIGTERM with how to continue, a full disk with where and how to go on
+    (other errors pass)."""
+    from evbots.evolution.config import ConfigError
+    from evbots.evolution.run import RunError
+
+    try:
+        yield
     except (ConfigError, RunError) as exc:
         raise fail(str(exc)) from None
     except KeyboardInterrupt as exc:
