@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from kb_table_inputs import OPP_GOAL, OPP_ROBOT, OWN_GOAL, OWN_ROBOT, WALL, blank, crafted_sequence
 
 from evbots.controllers import CONTROLLERS, KIND_KB_TABLE_LITERAL
 from evbots.controllers import knowledge_table as kt
@@ -17,40 +18,9 @@ from evbots.controllers.knowledge_table import (
     new_memory,
 )
 
-WALL, OWN_ROBOT, OPP_ROBOT, OWN_GOAL, OPP_GOAL = 0, 30, 60, 90, 120
-
-
-def blank() -> np.ndarray:
-    return np.ones(150)
-
 
 def act(x: np.ndarray, m: np.ndarray | None = None, u: float = 0.3) -> tuple[float, float, int]:
     return kb_table_behaviour_reference(x, new_memory(1)[0] if m is None else m, u)
-
-
-def crafted_sequence(rng: np.random.Generator, steps: int) -> np.ndarray:
-    """Inputs reaching every behaviour: each frame held 1-5 steps (frozen views trigger
-    behaviour 9)."""
-    frames: list[np.ndarray] = []
-    while len(frames) < steps:
-        kind = int(rng.integers(9))
-        x = blank()
-        if kind == 1:
-            x[OPP_GOAL + int(rng.integers(25)):][:5] = rng.uniform(0.1, 0.9)
-        elif kind == 2:
-            x[OWN_GOAL + 10:OWN_GOAL + 16] = rng.uniform(0.05, 0.6)
-        elif kind == 3:
-            x[OWN_ROBOT + 5:OWN_ROBOT + 9] = rng.uniform(0.05, 0.6)
-        elif kind == 4:
-            x[OPP_ROBOT + 12:OPP_ROBOT + 17] = rng.uniform(0.05, 0.8)
-        elif kind == 5:
-            x[WALL:WALL + 30] = rng.uniform(0.03, 0.3, 30)
-        elif kind == 6:
-            x[WALL:WALL + 30] = np.linspace(0.2, 0.9, 30)
-        if kind in (1, 2, 3, 4) and rng.random() < 0.5:
-            x[WALL:WALL + 30] = rng.uniform(0.05, 1.0, 30)
-        frames.extend([x] * int(rng.integers(1, 6)))
-    return np.array(frames[:steps])
 
 
 @pytest.mark.parametrize("source", ["random", "crafted"])
