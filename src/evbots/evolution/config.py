@@ -94,6 +94,13 @@ class FitnessConfig(_Strict):
     generation's tournaments like F), higher first, and then at random (mode1; not the
     dissertation's reading). Win levels still decide; among equal F₂ the one that goes
     farther, collides less and stays in range ranks first."""
+    win_speed: float = Field(0.0, ge=0, le=limits.MAX_CONSTANT)
+    """w_t: mode 2 weighs how quickly the wins were made, F₂ · (1 + w_t·q_t − w_b·q_b) with
+    q_t the mean share of the time limit left at the capture over the pair's won games
+    (0, the default, is the dissertation's F₂; docs/evolution.md, "Quick and clean wins")."""
+    win_blocked: float = Field(0.0, ge=0, lt=1)
+    """w_b: mode 2 weighs a winner's collisions, q_b the mean blocked share of the winning
+    team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
 
 
 class NetworkConfig(_Strict):

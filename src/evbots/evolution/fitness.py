@@ -11,6 +11,11 @@ For individual p with its two reciprocal games (one as red, one as green, disser
   d the team's largest displacement from the start, α = 1/D, s = 1, m = 1 and oor the
   out-of-range fraction; so F₁ ∈ [−3, 0] (decisions in docs/evolution.md).
 * F = F₂ if F₂ > 0 else F₁ (eq 5.1, "dependent exclusive-or").
+* Optionally (not the dissertation's; both weights 0 by default) mode 2 sees how the wins
+  were made: F₂ · (1 + w_t·q_t − w_b·q_b), with q_t the mean over the pair's won games of
+  the share of the time limit left at the capture and q_b the mean blocked share of the
+  winning team in them (:func:`win_quality`; docs/evolution.md, "Quick and clean wins").
+  The factor stays positive (w_b < 1), so it never moves an individual out of mode 2.
 
 Everything is vectorised over the population: arrays have a leading axis P and the two
 games of an individual on axis 1 (column 0 its game as red, column 1 its game as green).
@@ -23,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
-           "mode1_fitness", "bimodal_fitness", "mean_fitness", "mean_mode1"]
+           "mode1_fitness", "win_quality", "bimodal_fitness", "mean_fitness", "mean_mode1"]
 
 #: Outcome codes of a game from the focal individual's point of view.
 WIN, DRAW, LOSE = 1, 0, -1
@@ -47,6 +52,8 @@ class FitnessConstants:
             ``"blocked_share"`` (the share of the team's robot-steps that were blocked).
         ties: how the GA orders equal F: ``"random"`` (the dissertation) or ``"mode1"``
             (by F₁, higher first, then at random; :func:`evbots.evolution.ga.rank`).
+        win_speed: w_t, the weight of quick wins in mode 2 (0: the dissertation's F₂).
+        win_blocked: w_b in [0, 1), the weight of a winner's blocked share in mode 2.
     """
 
     win_win: float = 3.0
@@ -58,14 +65,23 @@ class FitnessConstants:
     out_of_range: str = "any_wheel"
     stuck: str = "immobilised"
     ties: str = "random"
+    win_speed: float = 0.0
+    win_blocked: float = 0.0
+
+    @property
+    def weighs_wins(self) -> bool:
+        """Whether mode 2 sees how the wins were made (:func:`win_quality`)."""
+        return self.win_speed != 0.0 or self.win_blocked != 0.0
 
     def __post_init__(self) -> None:
         for name in ("win_win", "win_draw", "win_lose"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0 (mode 2 is the positive mode, eq 5.1)")
-        for name in ("s", "m"):
+        for name in ("s", "m", "win_speed"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0")
+        if not 0 <= self.win_blocked < 1:
+            raise ValueError("win_blocked must be in [0, 1) (the mode-2 factor stays > 0)")
         if self.alpha is not None and self.alpha < 0:
             raise ValueError("alpha must be >= 0")
         if self.out_of_range not in ("any_wheel", "graded"):
@@ -139,11 +155,42 @@ def mode1_fitness(displacement: np.ndarray, immobilised: np.ndarray, out_of_rang
     return -penalty.mean(axis=1)
 
 
+def win_quality(outcome: np.ndarray, time_left: np.ndarray, blocked: np.ndarray,
+                constants: FitnessConstants) -> np.ndarray:
+    """The mode-2 factor ``1 + w_t·q_t − w_b·q_b`` of each individual, shape ``(P,)``.
+
+    Args:
+        outcome: (P, 2) outcome codes of the reciprocal pair.
+        time_left: (P, 2) the share of the time limit left when each game ended, in [0, 1].
+        blocked: (P, 2) the focal team's blocked share in each game, in [0, 1].
+
+    q_t and q_b are means over the pair's won games; an individual without a win gets 1
+    (its F₂ is 0 whatever the factor).
+    """
+    won = _check_pairs("outcome", np.asarray(outcome)) == WIN
+    n = won.sum(axis=1)
+    safe = np.maximum(n, 1)
+    q_t = np.where(won, _check_pairs("time_left", np.asarray(time_left, np.float64)),
+                   0.0).sum(axis=1) / safe
+    q_b = np.where(won, _check_pairs("blocked", np.asarray(blocked, np.float64)),
+                   0.0).sum(axis=1) / safe
+    return 1.0 + constants.win_speed * q_t - constants.win_blocked * q_b
+
+
 def bimodal_fitness(outcome: np.ndarray, displacement: np.ndarray, immobilised: np.ndarray,
                     out_of_range: np.ndarray, half_dimension: float,
-                    constants: FitnessConstants = FitnessConstants()) -> Fitness:
-    """F(p) = F₂(p) ⊕ F₁(p) of eq 5.1 for a whole population (arrays ``(P, 2)``)."""
+                    constants: FitnessConstants = FitnessConstants(),
+                    quality: np.ndarray | None = None) -> Fitness:
+    """F(p) = F₂(p) ⊕ F₁(p) of eq 5.1 for a whole population (arrays ``(P, 2)``).
+
+    ``quality`` is :func:`win_quality`'s factor, required when ``constants`` weighs wins;
+    it multiplies F₂ after mode 2 has been decided by F₂ > 0.
+    """
     f2 = mode2_points(outcome, constants)
+    if constants.weighs_wins:
+        if quality is None:
+            raise ValueError("win_speed / win_blocked need the win quality of every pair")
+        f2 = f2 * quality
     f1 = mode1_fitness(displacement, immobilised, out_of_range, half_dimension, constants)
     mode2 = f2 > 0
     wins = (np.asarray(outcome) == WIN).sum(axis=1).astype(np.int64)

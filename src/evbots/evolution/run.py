@@ -77,7 +77,12 @@ from evbots.evolution.reporters import (
 )
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.evolution.seeds import Purpose, game_seeds, generator
-from evbots.evolution.tournament import Tournament, build_tournament, focal_outcomes
+from evbots.evolution.tournament import (
+    Tournament,
+    build_tournament,
+    focal_outcomes,
+    focal_win_quality,
+)
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batch
 
 __all__ = ["RunError", "GenerationRecord", "Evolution", "evolve", "resume", "load_run_config",
@@ -267,7 +272,7 @@ class Evolution:
         state, cfg, ops = self.state, self.config, self.ops
         half_dim = self.world().greatest_dimension / 2.0
         parts = [bimodal_fitness(*focal_outcomes(tour, res, self.constants), half_dim,
-                                 self.constants)
+                                 self.constants, self._win_quality(tour, res))
                  for tour, res in zip(tours, results, strict=True)]
         fitness, mode2_fraction = mean_fitness(parts)
         individual_wins = np.sum([pt.wins for pt in parts], axis=0)
@@ -314,6 +319,12 @@ class Evolution:
                                     elite=breeding.best, world=world_state,
                                     next_id=breeding.next_id)
         return record
+
+    def _win_quality(self, tour: Tournament, res: GameResults) -> np.ndarray | None:
+        """Mode 2's factor for quick and clean wins, or None when neither is weighed."""
+        if not self.constants.weighs_wins:
+            return None
+        return focal_win_quality(tour, res, self.config.max_steps, self.constants)
 
     def _inactive(self, tours: Sequence[Tournament], results: Sequence[GameResults]
                   ) -> list[np.ndarray] | None:

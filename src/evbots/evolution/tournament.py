@@ -29,11 +29,11 @@ from typing import Literal
 
 import numpy as np
 
-from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants
+from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants, win_quality
 from evbots.game.types import GameResults
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
-           "focal_outcomes"]
+           "focal_outcomes", "focal_win_quality"]
 
 OpponentForm = Literal["constant", "random", "random_pair"]
 OPPONENT_FORMS: tuple[str, ...] = ("constant", "random", "random_pair")
@@ -125,6 +125,20 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
             results.displacement[g, team].reshape(p, 2),
             _stuck(results, constants.stuck)[g, team].reshape(p, 2),
             _out_of_range(results, constants.out_of_range)[g, team].reshape(p, 2))
+
+
+def focal_win_quality(tournament: Tournament, results: GameResults, max_steps: int,
+                      constants: FitnessConstants) -> np.ndarray:
+    """The mode-2 factor of every focal individual (:func:`evbots.evolution.fitness.win_quality`):
+    how quickly (the share of ``max_steps`` left when the game ended) and how cleanly (the
+    focal team's blocked share) its wins were made. Shape (P,)."""
+    outcome, *_ = focal_outcomes(tournament, results, constants)
+    p = tournament.population_size
+    g = np.arange(tournament.n_games)
+    team = tournament.focal_team.astype(np.int64)
+    time_left = 1.0 - results.steps.astype(np.float64) / float(max_steps)
+    blocked = results.blocked_share[g, team]
+    return win_quality(outcome, time_left.reshape(p, 2), blocked.reshape(p, 2), constants)
 
 
 def _stuck(results: GameResults, reading: str) -> np.ndarray:
