@@ -75,7 +75,20 @@ def test_a_run_saved_before_the_newer_options_existed_keeps_its_identity():
     assert config_identity(cfg) == digest
     # a run that uses one of the options is another run
     for extra in ({"fitness": {"ties": "mode1"}}, {"mutation": {"protect_inactive": True}},
+                  {"fitness": {"win_speed": 1.0}}, {"fitness": {"win_blocked": 0.5}},
                   {"mutation": {"weight_reading": "per_network"}},
                   {"mutation": {"activity_threshold": 0.5}}):
         other = config_from_dict({"preset": "population4", "seed": 7, **extra}, "test")
         assert config_identity(other) != digest, extra
+
+
+def test_the_default_identity_is_the_one_runs_of_earlier_sessions_carry():
+    """The identity of population4 seed 7 as evbots computed it before fitness.win_speed
+    and fitness.win_blocked existed (main at aba2f24): a new option at its neutral value
+    must not change the identity of every existing run."""
+    from evbots.evolution.checkpoint import config_identity
+    from evbots.evolution.config import config_from_dict
+
+    cfg = config_from_dict({"preset": "population4", "seed": 7}, "test")
+    assert config_identity(cfg) == (
+        "f4254675445c9f2ee3d28cbe1809d5ba5f416479d24d0dc553e9b17f271b9801")

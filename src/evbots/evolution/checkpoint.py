@@ -130,7 +130,7 @@ def _unpack_all(ops: GenomeOps, blob: bytes) -> list[Any]:
 IDENTITY_NEUTRAL: dict[str, dict[str, Any]] = {
     "mutation": {"weight_reading": "per_weight", "protect_inactive": False,
                  "activity_threshold": 0.01},
-    "fitness": {"ties": "random"},
+    "fitness": {"ties": "random", "win_speed": 0.0, "win_blocked": 0.0},
 }
 
 
