@@ -234,7 +234,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                         c0 = clock()
                         batches = with_commands(play_games, probe, evo.ask())
                         c1 = clock()
-                        genomes = evo.state.population.genomes
+                        genomes = evo.networks()
                         results = [play_batch(play_games, genomes, b) for b in batches]
                         c2 = clock()
                         record = evo.tell(results)

@@ -71,11 +71,14 @@ def test_a_run_saved_before_the_newer_options_existed_keeps_its_identity():
     for section, fields in IDENTITY_NEUTRAL.items():
         for name in fields:
             del old[section][name]  # not written by the older evbots
+        if not old[section]:
+            del old[section]  # a section the older evbots did not have
     digest = hashlib.sha256(json.dumps(old, sort_keys=True).encode()).hexdigest()
     assert config_identity(cfg) == digest
     # a run that uses one of the options is another run
     for extra in ({"fitness": {"ties": "mode1"}}, {"mutation": {"protect_inactive": True}},
                   {"fitness": {"win_speed": 1.0}}, {"fitness": {"win_blocked": 0.5}},
+                  {"hall_of_fame": {"size": 5}},
                   {"mutation": {"weight_reading": "per_network"}},
                   {"mutation": {"activity_threshold": 0.5}}):
         other = config_from_dict({"preset": "population4", "seed": 7, **extra}, "test")

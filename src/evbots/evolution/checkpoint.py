@@ -19,8 +19,9 @@ fsync of the directory; a killed run leaves either the old or the new file, neve
                        elite bookkeeping, rng scheme, config_sha256 (the run's identity,
                        :func:`config_identity`)
     n_blob   u64       length of the genome blob
-    blob     n_blob    u32 count, then per genome (population, then elite) u64 length and
-                       GenomeOps.pack(genome)
+    blob     n_blob    u32 count, then per genome (population, then elite, then the hall
+                       of fame's n_hall, a header key present only when a hall is
+                       kept) u64 length and GenomeOps.pack(genome)
     sha256   32 bytes  of everything before it
 
 **Identity.** A checkpoint names the run it belongs to: ``config_sha256`` is the SHA-256
@@ -79,6 +80,8 @@ class EvolutionState:
         elite: the fittest of the generation before (n-elitism), None before generation 1.
         world: the world-schedule state.
         next_id: the next unused individual id.
+        hall: the hall of fame's genomes, oldest first (``hall_of_fame.size``; empty
+            without one).
     """
 
     generation: int
@@ -86,6 +89,7 @@ class EvolutionState:
     elite: Population | None
     world: WorldState
     next_id: int
+    hall: tuple[Any, ...] = ()
 
 
 class GenomePacker:
@@ -131,6 +135,7 @@ IDENTITY_NEUTRAL: dict[str, dict[str, Any]] = {
     "mutation": {"weight_reading": "per_weight", "protect_inactive": False,
                  "activity_threshold": 0.01},
     "fitness": {"ties": "random", "win_speed": 0.0, "win_blocked": 0.0},
+    "hall_of_fame": {"size": 0, "interval": 10, "tournaments": 1},
 }
 
 
@@ -142,6 +147,8 @@ def config_identity(config: Any) -> str:
     for section, neutral in IDENTITY_NEUTRAL.items():
         data[section] = {k: v for k, v in data[section].items()
                          if not (k in neutral and v == neutral[k])}
+        if not data[section]:  # a section added later, all at its neutral values
+            del data[section]
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
@@ -159,7 +166,10 @@ def encode_checkpoint(state: EvolutionState, ops: GenomeOps,
         "elite": None if elite is None else elite.meta(),
         "rng": RNG_SCHEME,
     }
-    genomes = list(state.population.genomes) + ([] if elite is None else list(elite.genomes))
+    if state.hall:  # left out without a hall, so such checkpoints are as before
+        header["n_hall"] = len(state.hall)
+    genomes = (list(state.population.genomes) + ([] if elite is None else list(elite.genomes))
+               + list(state.hall))
     js = json.dumps(header, sort_keys=True).encode()
     blob = (packer or GenomePacker(ops)).pack_all(genomes)
     body = b"".join((_MAGIC, struct.pack("<IQ", _VERSION, len(js)), js,
@@ -198,12 +208,16 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint",
             raise bad("length mismatch")
         genomes = _unpack_all(ops, body[pos:pos + n_blob])
         n = int(header["n_population"])
+        n_hall = int(header.get("n_hall", 0))
+        if not 0 <= n_hall <= len(genomes) - n:
+            raise bad(f"n_hall {n_hall} for {len(genomes)} genomes")
+        cut = len(genomes) - n_hall
         population = Population.from_meta(genomes[:n], header["population"])
         elite = (None if header["elite"] is None
-                 else Population.from_meta(genomes[n:], header["elite"]))
+                 else Population.from_meta(genomes[n:cut], header["elite"]))
         return EvolutionState(generation=int(header["generation"]), population=population,
                               elite=elite, world=WorldState.from_json(header["world"]),
-                              next_id=int(header["next_id"]))
+                              next_id=int(header["next_id"]), hall=tuple(genomes[cut:]))
     except CheckpointError:
         raise
     except (GenomeFormatError, KeyError, TypeError, ValueError, struct.error) as exc:

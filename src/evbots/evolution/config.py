@@ -103,6 +103,22 @@ class FitnessConfig(_Strict):
     team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
 
 
+class HallOfFameConfig(_Strict):
+    """Earlier bests among the training opponents (not the dissertation's; docs/evolution.md,
+    "Hall of fame")."""
+
+    size: int = Field(0, ge=0, le=limits.MAX_POPULATION)
+    """How many earlier bests the hall keeps (the oldest leaves first); 0, the default,
+    is the dissertation's method: only the population plays."""
+    interval: int = Field(10, ge=1, le=limits.MAX_GENERATIONS)
+    """Every this many generations the generation's fittest individual enters the hall."""
+    tournaments: int = Field(1, ge=1, le=limits.MAX_TOURNAMENTS)
+    """Tournaments per generation against the hall (once it has a member), beside the
+    ``tournaments_per_generation`` within the population: each individual plays its
+    reciprocal pair against one hall member drawn at random, and F is averaged over all
+    the generation's tournaments (7.2.2)."""
+
+
 class NetworkConfig(_Strict):
     """The initial networks (Table 5.2, docs/networks.md)."""
 
@@ -220,6 +236,8 @@ class EvolutionConfig(_Strict):
     """Mutation rates."""
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     """Motion model and noise levels."""
+    hall_of_fame: HallOfFameConfig = Field(default_factory=HallOfFameConfig)
+    """Earlier bests as training opponents (size 0: none, the dissertation's method)."""
 
     @model_validator(mode="after")
     def _check(self) -> EvolutionConfig:

@@ -79,6 +79,7 @@ from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.evolution.seeds import Purpose, game_seeds, generator
 from evbots.evolution.tournament import (
     Tournament,
+    build_hall_tournament,
     build_tournament,
     focal_outcomes,
     focal_win_quality,
@@ -248,10 +249,16 @@ class Evolution:
         g, seed, p = self.state.generation, self.config.seed, self.config.population_size
         world = self.world()
         tours, batches = [], []
-        for t in range(self.config.tournaments_per_generation):
+        n_pop = self.config.tournaments_per_generation
+        n_hall = self.config.hall_of_fame.tournaments if self.state.hall else 0
+        for t in range(n_pop + n_hall):
             placement = place(world, generator(seed, Purpose.PLACEMENT, g, t))
-            tour = build_tournament(p, self.config.opponents,
-                                    generator(seed, Purpose.OPPONENTS, g, t))
+            if t < n_pop:
+                tour = build_tournament(p, self.config.opponents,
+                                        generator(seed, Purpose.OPPONENTS, g, t))
+            else:  # against the hall of fame: its members are networks p, p + 1, ...
+                tour = build_hall_tournament(p, len(self.state.hall),
+                                             generator(seed, Purpose.HALL, g, t - n_pop))
             tours.append(tour)
             batches.append(GameBatch(world=world, placement=placement, red_net=tour.red_net,
                                      green_net=tour.green_net,
@@ -275,9 +282,12 @@ class Evolution:
                                  self.constants, self._win_quality(tour, res))
                  for tour, res in zip(tours, results, strict=True)]
         fitness, mode2_fraction = mean_fitness(parts)
-        individual_wins = np.sum([pt.wins for pt in parts], axis=0)
+        # wins within the population (the world schedule's measure, 5.3.1): games
+        # against the hall of fame count in F only
+        within = parts[:cfg.tournaments_per_generation]
+        individual_wins = np.sum([pt.wins for pt in within], axis=0)
         wins_total = int(individual_wins.sum())
-        wins = wins_total / len(parts)
+        wins = wins_total / len(within)
         world_state, rolling, moved = advance(self.schedule, state.world, wins)
 
         pop = state.population
@@ -317,8 +327,22 @@ class Evolution:
             **population_measures(tours, results, self.constants), **extra)
         self.state = EvolutionState(generation=g + 1, population=breeding.population,
                                     elite=breeding.best, world=world_state,
-                                    next_id=breeding.next_id)
+                                    next_id=breeding.next_id,
+                                    hall=self._next_hall(g, pop.genomes[int(order[0])]))
         return record
+
+    def networks(self) -> tuple[Any, ...]:
+        """The networks of the generation's batches: the population, then the hall of fame
+        (network ``population_size + k`` is hall member k)."""
+        return tuple(self.state.population.genomes) + tuple(self.state.hall)
+
+    def _next_hall(self, g: int, fittest: Any) -> tuple[Any, ...]:
+        """The hall after generation g: its fittest enters every ``interval`` generations,
+        the oldest leaving beyond ``size``."""
+        hof = self.config.hall_of_fame
+        if hof.size == 0 or (g + 1) % hof.interval:
+            return self.state.hall
+        return (*self.state.hall, fittest)[-hof.size:]
 
     def _win_quality(self, tour: Tournament, res: GameResults) -> np.ndarray | None:
         """Mode 2's factor for quick and clean wins, or None when neither is weighed."""
@@ -335,15 +359,16 @@ class Evolution:
         if any(r.activity_min is None for r in results):
             raise ValueError("mutation.protect_inactive: the results carry no neuron "
                              "activity records (the batches ask for them)")
-        sizes = [self.ops.n_neurons(x) for x in self.state.population.genomes]
-        return inactive_neurons(tours, results, sizes, mut.activity_threshold)
+        sizes = [self.ops.n_neurons(x) for x in self.networks()]
+        p = self.config.population_size
+        return inactive_neurons(tours, results, sizes, mut.activity_threshold)[:p]
 
     def step(self, play_fn: PlayFn) -> GenerationRecord:
         """Play and score one generation and measure its fittest network's sensor
         dependence (with the engine's sensor probe, if any: :mod:`~.diagnostics`);
         ``seconds`` is its wall-clock time."""
         t0 = time.perf_counter()
-        genomes = self.state.population.genomes
+        genomes = self.networks()
         probe = sensor_probe_for(play_fn)
         batches = with_commands(play_fn, probe, self.ask())
         results = [play_batch(play_fn, genomes, b) for b in batches]

@@ -17,6 +17,7 @@ purpose                keys
 ``GAME``               generation, tournament, game id → one uint64 seed per game
 ``RANKING``            generation (random tie-breaking)
 ``MUTATION``           generation, offspring index
+``HALL``               generation, hall tournament (which hall member each individual meets)
 =====================  ===================================================================
 """
 
@@ -38,6 +39,7 @@ class Purpose(IntEnum):
     GAME = 4
     RANKING = 5
     MUTATION = 6
+    HALL = 7
 
 
 def generator(seed: int, purpose: Purpose, *keys: int) -> np.random.Generator:

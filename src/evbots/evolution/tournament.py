@@ -33,7 +33,7 @@ from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants, win_qual
 from evbots.game.types import GameResults
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
-           "focal_outcomes", "focal_win_quality"]
+           "build_hall_tournament", "focal_outcomes", "focal_win_quality"]
 
 OpponentForm = Literal["constant", "random", "random_pair"]
 OPPONENT_FORMS: tuple[str, ...] = ("constant", "random", "random_pair")
@@ -93,6 +93,22 @@ def build_tournament(population_size: int, form: OpponentForm,
         opponent = np.repeat(_other_than(rng, np.arange(p), p), 2)
     else:
         raise ValueError(f"unknown opponent form {form!r}; known: {', '.join(OPPONENT_FORMS)}")
+    focal_team = np.tile(np.array([0, 1], dtype=np.int8), p)
+    red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
+    green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
+    return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
+
+
+def build_hall_tournament(population_size: int, hall_size: int,
+                          rng: np.random.Generator) -> Tournament:
+    """A tournament against the hall of fame: individual i plays its reciprocal pair
+    against hall member k_i, drawn uniformly from ``rng``; hall member k is network
+    ``population_size + k`` of the batch (docs/evolution.md, "Hall of fame")."""
+    p, h = int(population_size), int(hall_size)
+    if p < 1 or h < 1:
+        raise ValueError(f"a hall tournament needs individuals and hall members, got {p}, {h}")
+    focal = np.repeat(np.arange(p, dtype=np.int64), 2)
+    opponent = np.repeat(p + rng.integers(0, h, size=p), 2).astype(np.int64)
     focal_team = np.tile(np.array([0, 1], dtype=np.int8), p)
     red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
     green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
