@@ -94,6 +94,29 @@ class FitnessConfig(_Strict):
     generation's tournaments like F), higher first, and then at random (mode1; not the
     dissertation's reading). Win levels still decide; among equal F₂ the one that goes
     farther, collides less and stays in range ranks first."""
+    win_speed: float = Field(0.0, ge=0, le=limits.MAX_CONSTANT)
+    """w_t: mode 2 weighs how quickly the wins were made, F₂ · (1 + w_t·q_t − w_b·q_b) with
+    q_t the mean share of the time limit left at the capture over the pair's won games
+    (0, the default, is the dissertation's F₂; docs/evolution.md, "Quick and clean wins")."""
+    win_blocked: float = Field(0.0, ge=0, lt=1)
+    """w_b: mode 2 weighs a winner's collisions, q_b the mean blocked share of the winning
+    team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
+
+
+class HallOfFameConfig(_Strict):
+    """Earlier bests among the training opponents (not the dissertation's; docs/evolution.md,
+    "Hall of fame")."""
+
+    size: int = Field(0, ge=0, le=limits.MAX_POPULATION)
+    """How many earlier bests the hall keeps (the oldest leaves first); 0, the default,
+    is the dissertation's method: only the population plays."""
+    interval: int = Field(10, ge=1, le=limits.MAX_GENERATIONS)
+    """Every this many generations the generation's fittest individual enters the hall."""
+    tournaments: int = Field(1, ge=1, le=limits.MAX_TOURNAMENTS)
+    """Tournaments per generation against the hall (once it has a member), beside the
+    ``tournaments_per_generation`` within the population: each individual plays its
+    reciprocal pair against one hall member drawn at random, and F is averaged over all
+    the generation's tournaments (7.2.2)."""
 
 
 class NetworkConfig(_Strict):
@@ -213,6 +236,8 @@ class EvolutionConfig(_Strict):
     """Mutation rates."""
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     """Motion model and noise levels."""
+    hall_of_fame: HallOfFameConfig = Field(default_factory=HallOfFameConfig)
+    """Earlier bests as training opponents (size 0: none, the dissertation's method)."""
 
     @model_validator(mode="after")
     def _check(self) -> EvolutionConfig:

@@ -29,11 +29,11 @@ from typing import Literal
 
 import numpy as np
 
-from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants
+from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants, win_quality
 from evbots.game.types import GameResults
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
-           "focal_outcomes"]
+           "build_hall_tournament", "focal_outcomes", "focal_win_quality"]
 
 OpponentForm = Literal["constant", "random", "random_pair"]
 OPPONENT_FORMS: tuple[str, ...] = ("constant", "random", "random_pair")
@@ -99,6 +99,22 @@ def build_tournament(population_size: int, form: OpponentForm,
     return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
 
 
+def build_hall_tournament(population_size: int, hall_size: int,
+                          rng: np.random.Generator) -> Tournament:
+    """A tournament against the hall of fame: individual i plays its reciprocal pair
+    against hall member k_i, drawn uniformly from ``rng``; hall member k is network
+    ``population_size + k`` of the batch (docs/evolution.md, "Hall of fame")."""
+    p, h = int(population_size), int(hall_size)
+    if p < 1 or h < 1:
+        raise ValueError(f"a hall tournament needs individuals and hall members, got {p}, {h}")
+    focal = np.repeat(np.arange(p, dtype=np.int64), 2)
+    opponent = np.repeat(p + rng.integers(0, h, size=p), 2).astype(np.int64)
+    focal_team = np.tile(np.array([0, 1], dtype=np.int8), p)
+    red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
+    green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
+    return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
+
+
 def focal_outcomes(tournament: Tournament, results: GameResults,
                    constants: FitnessConstants | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -125,6 +141,20 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
             results.displacement[g, team].reshape(p, 2),
             _stuck(results, constants.stuck)[g, team].reshape(p, 2),
             _out_of_range(results, constants.out_of_range)[g, team].reshape(p, 2))
+
+
+def focal_win_quality(tournament: Tournament, results: GameResults, max_steps: int,
+                      constants: FitnessConstants) -> np.ndarray:
+    """The mode-2 factor of every focal individual (:func:`evbots.evolution.fitness.win_quality`):
+    how quickly (the share of ``max_steps`` left when the game ended) and how cleanly (the
+    focal team's blocked share) its wins were made. Shape (P,)."""
+    outcome, *_ = focal_outcomes(tournament, results, constants)
+    p = tournament.population_size
+    g = np.arange(tournament.n_games)
+    team = tournament.focal_team.astype(np.int64)
+    time_left = 1.0 - results.steps.astype(np.float64) / float(max_steps)
+    blocked = results.blocked_share[g, team]
+    return win_quality(outcome, time_left.reshape(p, 2), blocked.reshape(p, 2), constants)
 
 
 def _stuck(results: GameResults, reading: str) -> np.ndarray:
