@@ -61,6 +61,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.studies.criteria import criteria_markdown, search_criteria
 from evbots.studies.design import StudyDesign, load_design
 from evbots.studies.stats import adjust, mean_ci, paired_test, quartiles, rise_test, trend
 from evbots.studies.studydb import STUDY_DB, StudyDB
@@ -298,6 +299,7 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
              "diagnostics": _diagnostics(design, diag_rows),
              "dissertation": DISSERTATION}
     stats["claims"] = _claims(design, stats, by)
+    stats["criteria"] = search_criteria(stats)
     return stats
 
 
@@ -584,6 +586,7 @@ def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
     lines += [f"![{f}](figures/{f})" for f in figures if f.startswith("fig6_3")] + [""]
     lines += _fig64_markdown(stats, figures)
     lines += _diagnostics_markdown(stats)
+    lines += criteria_markdown(stats)
     lines += ["## Training (Fig 5.2-5.5)", "",
               "Wins per tournament in the current training world over generations: median "
               "and quartiles over seeds.", "",
