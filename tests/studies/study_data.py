@@ -88,3 +88,46 @@ def clock_free_db_bytes(db_path: Path, scratch: Path) -> bytes:
     con.execute("VACUUM")
     con.close()
     return scratch.read_bytes()
+
+
+#: Per condition and seed: wins vs kb, (wins, losses) vs kb-table, homing, kb's homing,
+#: coverage, kb's coverage, blocked share, sensor dependence.
+GOOD = {1: (110, (90, 60), 20.0, 11.0, 38.0, 40.0, 0.05, 0.4),
+        2: (104, (80, 70), 22.0, 12.0, 37.0, 41.0, 0.04, 0.5),
+        3: (100, (70, 75), 24.0, 12.0, 36.0, 40.0, 0.03, 0.3)}
+POOR = {1: (50, (40, 90), 30.0, 12.0, 25.0, 40.0, 0.20, 0.5),
+        2: (40, (30, 95), 60.0, 12.0, 24.0, 42.0, 0.15, 0.2),
+        3: (45, (50, 60), 45.0, 11.0, 30.0, 40.0, 0.10, 0.1)}
+
+
+def search_study(out, final=4):
+    """A two-condition study against kb and kb-table whose final bests pass (good) or fail
+    (poor) every search criterion (tests/studies/test_search_criteria.py)."""
+    from evbots.studies.design import design_from_dict, design_toml
+    from evbots.studies.studydb import StudyDB
+
+    design = design_from_dict(tiny_design_dict(
+        conditions={"good": {"preset": "population4"}, "poor": {"preset": "population4"}},
+        common={}, seeds=[1, 2, 3], generations=final, evaluate_generations=[final],
+        opponents=["kb", "kb-table"], worlds=["test3"], pairs=120, diagnostics=True,
+        initial_seed_offset=0))
+    out.mkdir()
+    (out / "design.toml").write_text(design_toml(design))
+    with StudyDB(out / "study.sqlite", create=True, diagnostics=True) as db:
+        for name, values in (("good", GOOD), ("poor", POOR)):
+            for seed, (w, (tw, tl), hom, kb_hom, cov, kb_cov, blk, dep) in values.items():
+                kb = {"wins": w, "losses": 100, "draws": 140 - w, "games": 240}
+                table = {"wins": tw, "losses": tl, "draws": 240 - tw - tl, "games": 240}
+
+                def diag(rec, blk=blk, dep=dep, hom=hom, cov=cov, kb_hom=kb_hom,
+                         kb_cov=kb_cov):
+                    return {"games": 240, "out_of_range_share": 0.0, "max_abs_command": 1.0,
+                            "blocked_share": blk, "sensor_dependence": dep,
+                            "homing_steps": hom, "coverage_100": cov,
+                            "opponent": {"blocked_share": 0.03, "homing_steps": kb_hom,
+                                         "coverage_100": kb_cov},
+                            "sighted": rec, "blind": rec}
+                db.write_unit(name, seed, {
+                    "generation": final, "best_index": 0, "best_wins": 1,
+                    "records": {"test3": {"kb": kb, "kb-table": table}},
+                    "diagnostics": {"test3": {"kb": diag(kb), "kb-table": diag(table)}}})

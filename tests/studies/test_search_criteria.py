@@ -3,50 +3,12 @@ what the study recorded, in study_statistics and STUDY.md, each bound on its edg
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
-from study_data import tiny_design_dict
+from study_data import search_study as _study
 
 from evbots.studies.criteria import condition_criteria
-from evbots.studies.design import design_from_dict, design_toml
 from evbots.studies.report import study_markdown, study_statistics
-from evbots.studies.studydb import StudyDB
-
-#: Per condition and seed: wins vs kb, (wins, losses) vs kb-table, homing, kb's homing,
-#: coverage, kb's coverage, blocked share, sensor dependence.
-GOOD = {1: (110, (90, 60), 20.0, 11.0, 38.0, 40.0, 0.05, 0.4),
-        2: (104, (80, 70), 22.0, 12.0, 37.0, 41.0, 0.04, 0.5),
-        3: (100, (70, 75), 24.0, 12.0, 36.0, 40.0, 0.03, 0.3)}
-POOR = {1: (50, (40, 90), 30.0, 12.0, 25.0, 40.0, 0.20, 0.5),
-        2: (40, (30, 95), 60.0, 12.0, 24.0, 42.0, 0.15, 0.2),
-        3: (45, (50, 60), 45.0, 11.0, 30.0, 40.0, 0.10, 0.1)}
-
-
-def _study(out, final=4):
-    design = design_from_dict(tiny_design_dict(
-        conditions={"good": {"preset": "population4"}, "poor": {"preset": "population4"}},
-        common={}, seeds=[1, 2, 3], generations=final, evaluate_generations=[final],
-        opponents=["kb", "kb-table"], worlds=["test3"], pairs=120, diagnostics=True,
-        initial_seed_offset=0))
-    out.mkdir()
-    (out / "design.toml").write_text(design_toml(design))
-    with StudyDB(out / "study.sqlite", create=True, diagnostics=True) as db:
-        for name, values in (("good", GOOD), ("poor", POOR)):
-            for seed, (w, (tw, tl), hom, kb_hom, cov, kb_cov, blk, dep) in values.items():
-                kb = {"wins": w, "losses": 100, "draws": 140 - w, "games": 240}
-                table = {"wins": tw, "losses": tl, "draws": 240 - tw - tl, "games": 240}
-
-                def diag(rec, blk=blk, dep=dep, hom=hom, cov=cov, kb_hom=kb_hom,
-                         kb_cov=kb_cov):
-                    return {"games": 240, "out_of_range_share": 0.0, "max_abs_command": 1.0,
-                            "blocked_share": blk, "sensor_dependence": dep,
-                            "homing_steps": hom, "coverage_100": cov,
-                            "opponent": {"blocked_share": 0.03, "homing_steps": kb_hom,
-                                         "coverage_100": kb_cov},
-                            "sighted": rec, "blind": rec}
-                db.write_unit(name, seed, {
-                    "generation": final, "best_index": 0, "best_wins": 1,
-                    "records": {"test3": {"kb": kb, "kb-table": table}},
-                    "diagnostics": {"test3": {"kb": diag(kb), "kb-table": diag(table)}}})
 
 
 def test_a_best_that_searches_like_kb_passes_all_six_and_one_that_does_not_fails_each(
@@ -99,3 +61,18 @@ def test_criteria_a_design_cannot_measure_are_not_measured_and_a_failure_still_f
     assert rows == {"wins_vs_kb": False, "beats_kb_table": None, "homing": None,
                     "coverage": None, "blocked": None, "sensor_dependence": None}
     assert condition_criteria(stats, "good")[0]["passed"] is True
+
+
+def test_the_fig_6_2_title_of_a_one_world_study_is_not_clipped(tmp_path):
+    """The figure's outermost pixel columns stay white: a title wider than a one-world
+    panel used to run off its right edge."""
+    import matplotlib.image
+
+    from evbots.studies.figures import draw_figures
+
+    _study(tmp_path / "s", final=650)  # a three-digit generation, as in round 5
+    draw_figures(study_statistics(tmp_path / "s"), tmp_path / "f")
+    for opp in ("kb", "kb-table"):
+        img = matplotlib.image.imread(tmp_path / "f" / f"fig6_2_{opp}.png")[..., :3]
+        edges = np.concatenate([img[:, :2], img[:, -2:], img[:2], img[-2:]], axis=None)
+        assert edges.min() > 0.95, opp

@@ -55,7 +55,7 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
     colours = plt.get_cmap("tab10")
     diss = _dissertation_points(stats)
     for opp in opponents:
-        fig, axes = plt.subplots(1, len(worlds), figsize=(3.2 * len(worlds), 3.4),
+        fig, axes = plt.subplots(1, len(worlds), figsize=(max(3.2 * len(worlds), 4.0), 3.6),
                                  squeeze=False, sharey=True)
         for ax, w in zip(axes[0], worlds, strict=True):
             for i, name in enumerate(conds):
@@ -79,8 +79,9 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
             ax.set_title(w)
             ax.set_ylim(0, 1)
         axes[0][0].set_ylabel(f"win share against {opp}")
-        fig.suptitle(f"Generation {stats['final_generation']}: mean over seeds, 95 % CI, "
-                     "seeds", fontsize=9)
+        # two short lines: one world's panel is narrower than the sentence (it was clipped)
+        fig.suptitle(f"Generation {stats['final_generation']} (Fig 6.2): bars the mean over "
+                     "seeds,\nwhiskers its 95 % CI, dots the seeds", fontsize=8)
         fig.tight_layout()
         name = f"fig6_2_{_slug(opp)}.png"
         fig.savefig(folder / name, dpi=110)
