@@ -4,7 +4,11 @@ server in a process of its own. Prints how many were played (200) and refused (5
 how fast ``/api/sources`` answered meanwhile and idle (timed by ``curl``), and the
 server's resident memory before, at its peak and after.
 
-``PYTHONPATH=src python tools/web_load_probe.py RUN_FOLDER [N]``
+``PYTHONPATH=src python tools/web_load_probe.py RUN_FOLDER [N] [ROUNDS]``
+
+ROUNDS (1 by default) fires the N replays that many times, one round after the other,
+each with new seeds (so none is served from the cache), for more ``/api/sources`` samples.
+Memory counts the server and its replay worker process.
 """
 
 import os
@@ -21,10 +25,24 @@ import httpx
 
 
 def rss_mb(pid: int) -> float:
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1]) / 1024
-    return float("nan")
+    """Resident memory of ``pid`` and its child processes (the replay worker), in MB."""
+    total = 0.0
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                total += int(line.split()[1]) / 1024
+        for task in Path(f"/proc/{pid}/task").iterdir():
+            for child in (task / "children").read_text().split():
+                total += rss_mb(int(child))
+    except OSError:  # a process that ended meanwhile
+        pass
+    return total
+
+
+def cpu_s(pid: int) -> float:
+    """CPU seconds (user and system) ``pid`` has used, its own threads only."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def free_port() -> int:
@@ -53,7 +71,7 @@ def summary(times: list[float]) -> str:
     return f"{len(s)} answers, median {s[len(s) // 2]:.3f} s, slowest {s[-1]:.3f} s"
 
 
-def main(run: Path, n: int = 50, steps: int = 2000) -> None:
+def main(run: Path, n: int = 50, rounds: int = 1, steps: int = 2000) -> None:
     port = free_port()
     url = f"http://127.0.0.1:{port}"
     demos = Path(tempfile.mkdtemp()) / "demos"
@@ -93,19 +111,27 @@ def main(run: Path, n: int = 50, steps: int = 2000) -> None:
                 peak.append(rss_mb(srv.pid))
                 time.sleep(0.05)
 
+        # one client for all the probe's threads: a client per request would spend the
+        # shared cores on its own set-up (an SSL context each) rather than on the server
+        client = httpx.Client(limits=httpx.Limits(max_connections=n))
+
         def replay(seed: int) -> int:
-            return httpx.get(
+            return client.get(
                 f"{url}/api/replay",
                 params={"red": "wanderer", "green": "idle", "seed": seed, "max_steps": steps},
                 timeout=600,
             ).status_code
 
         watcher = threading.Thread(target=watch)
+        cpu0 = cpu_s(srv.pid)
         watcher.start()
         t0 = time.monotonic()
+        codes: list[int] = []
         with ThreadPoolExecutor(n) as ex:
-            codes = list(ex.map(replay, range(1, n + 1)))
+            for r in range(rounds):
+                codes += ex.map(replay, range(1 + r * n, 1 + (r + 1) * n))
         wall = time.monotonic() - t0
+        cpu = cpu_s(srv.pid) - cpu0
         done.set()
         watcher.join()
         time.sleep(1)
@@ -115,10 +141,11 @@ def main(run: Path, n: int = 50, steps: int = 2000) -> None:
         srv.wait(10)
     played, refused = codes.count(200), codes.count(503)
     print(
-        f"{n} concurrent {steps}-step replays: {played} played, {refused} refused (503), "
-        f"{n - played - refused} other; all answered in {wall:.1f} s"
+        f"{rounds} x {n} concurrent {steps}-step replays: {played} played, {refused} refused "
+        f"(503), {len(codes) - played - refused} other; all answered in {wall:.1f} s"
     )
     print(f"/api/sources meanwhile: {summary(busy)}; idle: {summary(idle)}")
+    print(f"the server's own process used {cpu:.1f} CPU s meanwhile (its worker not counted)")
     if os.environ.get("PROBE_VERBOSE"):
         print("each:", " ".join(f"{t:.2f}" for t in busy))
     print(
@@ -128,4 +155,4 @@ def main(run: Path, n: int = 50, steps: int = 2000) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]), *(int(a) for a in sys.argv[2:3]))
+    main(Path(sys.argv[1]), *(int(a) for a in sys.argv[2:4]))

@@ -333,11 +333,9 @@ def test_replay_cache_keeps_the_most_recent_games_only():
     from evbots.web.replay import ReplayCache
 
     cache = ReplayCache(size=2)
-    for k in (1, 2, 1, 3):
-        cache.get((k,), lambda k=k: {"k": k})
-    assert cache.computed == 3  # the second (1,) came from the cache
-    assert json.loads(cache.get((1,), lambda: {"k": "again"})) == {"k": 1}
-    assert json.loads(cache.get((2,), lambda: {"k": "again"})) == {"k": "again"}
-    with pytest.raises(RuntimeError):
-        cache.get((9,), lambda: (_ for _ in ()).throw(RuntimeError("boom")))
-    assert cache._key_locks == {}
+    for k in (1, 2, 3):
+        cache.put((k,), str(k).encode())
+    assert cache.peek((1,)) is None and cache.peek((2,)) == b"2"  # (2,) now most recent
+    cache.put((4,), b"4")
+    assert cache.peek((3,)) is None and cache.peek((2,)) == b"2" and cache.peek((4,)) == b"4"
+    assert cache.computed == 4 and cache.bytes == 2

@@ -1,17 +1,21 @@
 """Bounded work (issue 26, defect 2): replays and games run in small pools; beyond a
-pool's queue a request gets 503 with a message at once, the listing answers meanwhile,
-the same replay asked twice is played once, and the replay cache keeps bounded bytes."""
+pool's queue a request gets 503 with a message at once, the listing answers meanwhile
+(replays are played in a worker process, not in the server's), a dead worker process is
+replaced, the same replay asked twice is played once, and the replay cache keeps bounded
+bytes."""
 
 from __future__ import annotations
 
 import asyncio
+import os
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+from functools import partial
 
 import httpx
 import pytest
-from web_helpers import serving
+from web_helpers import gated_replay_json, serving
 
 from evbots.web.pool import Busy, WorkPool
 
@@ -59,28 +63,25 @@ def test_the_same_key_is_computed_once_and_takes_no_place_in_the_queue():
 
 
 @pytest.fixture
-def slow_replays(monkeypatch):
-    """Replays that wait for ``gate`` (so the pool fills at will)."""
+def gated_replays(monkeypatch, tmp_path):
+    """Replays that wait, in the replay worker process, until ``gate/open`` exists (so the
+    pool fills at will); each notes its seed and process id in ``gate/started-SEED``."""
     import evbots.web.app as web_app
 
-    gate, started = threading.Event(), []
-    real = web_app.play_replay
-
-    def slow(*args, **kw):
-        started.append(args[3])
-        gate.wait(30)
-        return real(*args, **kw)
-
-    monkeypatch.setattr(web_app, "play_replay", slow)
-    yield gate, started
-    gate.set()
+    gate = tmp_path / "gate"
+    gate.mkdir()
+    monkeypatch.setattr(web_app, "replay_json", partial(gated_replay_json, gate))
+    yield gate
+    (gate / "open").touch()
 
 
-def test_replays_beyond_the_queue_get_503_while_the_listing_answers(slow_replays, web_run, demos):
+def test_replays_beyond_the_queue_get_503_while_the_listing_answers(gated_replays, web_run,
+                                                                    demos):
     from evbots.web import create_app
 
-    gate, started = slow_replays
+    gate = gated_replays
     app = create_app([web_run], demos, replay_pool=(1, 2))
+    pool = app.state.pools["replay"]
     with serving(app) as url, ThreadPoolExecutor(8) as ex:
 
         def replay(seed):
@@ -89,20 +90,39 @@ def test_replays_beyond_the_queue_get_503_while_the_listing_answers(slow_replays
             )
 
         held = [ex.submit(replay, s) for s in range(3)]
-        deadline = time.monotonic() + 20
-        while app.state.pools["replay"].pending < 3 and time.monotonic() < deadline:
+        deadline = time.monotonic() + 30
+        while not (gate / "started-0").exists() and time.monotonic() < deadline:
             time.sleep(0.02)
+        assert pool.pending == 3
         over = [replay(s) for s in (10, 11)]
         for r in over:
             assert r.status_code == 503 and r.headers["retry-after"] == "2"
             assert r.json()["error"].startswith("busy: 3 replay jobs running or queued")
-        t0 = time.monotonic()
-        assert httpx.get(f"{url}/api/sources", timeout=10).status_code == 200
-        assert time.monotonic() - t0 < 1.0
-        gate.set()
+        for _ in range(5):  # the pool is full and its job blocked: the listing still answers
+            r = httpx.get(f"{url}/api/sources", timeout=10)
+            assert r.status_code == 200 and r.json()["runs"][0]["id"] == "0"
+        (gate / "open").touch()
         assert [f.result().status_code for f in held] == [200, 200, 200]
-        assert sorted(started) == [0, 1, 2]  # the refused ones never started
+        started = sorted(p.name for p in gate.glob("started-*"))
+        assert started == ["started-0", "started-1", "started-2"]  # the refused never started
         assert replay(10).status_code == 200  # room again
+        # played in one worker process, not in the server's: it never holds the server's
+        # interpreter lock, so the listing does not wait behind it
+        pids = {p.read_text() for p in gate.glob("started-*")}
+        assert len(pids) == 1 and pids != {str(os.getpid())}  # 4 games, 1 worker process
+
+
+def test_a_worker_process_that_dies_gives_503_and_the_pool_recovers():
+    async def main():
+        pool = WorkPool("t", workers=1, queue=1, processes=True)
+        assert await pool.run(partial(abs, -3)) == 3
+        with pytest.raises(Busy, match="the t worker process stopped"):
+            await pool.run(partial(os._exit, 1))
+        assert await pool.run(partial(abs, -4)) == 4
+        assert pool.pending == 0
+        pool.shutdown()
+
+    asyncio.run(main())
 
 
 def test_the_replay_cache_keeps_at_most_its_bytes():
@@ -110,7 +130,7 @@ def test_the_replay_cache_keeps_at_most_its_bytes():
 
     cache = ReplayCache(size=10, max_bytes=1000)
     for k in range(5):
-        cache.get((k,), lambda: {"x": "y" * 300})
+        cache.put((k,), b"y" * 300)
     assert cache.bytes <= 1000 and len(cache._data) == 3
     assert cache.peek((4,)) is not None and cache.peek((0,)) is None
 

@@ -81,3 +81,16 @@ def serving(app: Any) -> Iterator[str]:
     finally:
         srv.should_exit = True
         thread.join(timeout=10)
+
+
+def gated_replay_json(gate: Path, *args: Any) -> bytes:
+    """:func:`evbots.web.replay.replay_json` that first notes its seed and process id
+    (``gate/started-SEED``) and waits until ``gate/open`` exists: a replay that blocks, in
+    the server's replay worker process, until the test lets it go."""
+    from evbots.web.replay import replay_json
+
+    (gate / f"started-{args[4]}").write_text(str(os.getpid()))
+    deadline = time.monotonic() + 60
+    while not (gate / "open").exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return replay_json(*args)

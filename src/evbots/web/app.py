@@ -17,7 +17,8 @@ route                                              answer
 
 Every request passes :class:`~evbots.web.guard.Guard` first (Host allow-list, Origin and
 Sec-Fetch-Site checks, the per-launch token for writes, body and URL caps). Games and
-replays run in bounded pools (:mod:`.pool`, 503 beyond their queues). Errors are one-line
+replays run in bounded pools (:mod:`.pool`, 503 beyond their queues; replays and study
+pages in a worker process, so the listing never waits behind them). Errors are one-line
 JSON objects ``{"error": "..."}`` of at most :data:`MAX_ERROR` characters: 400 for
 malformed and out-of-range values, 403/400/413/414 from the guard, 404 for ids, runs,
 generations and controllers the server does not have, 409 for a damaged run and for a
@@ -27,6 +28,9 @@ demonstrations quota is reached; never a traceback.
 
 from __future__ import annotations
 
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from functools import partial
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -43,7 +47,7 @@ from evbots.web.guard import Guard, new_token
 from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
 from evbots.web.players import BadRequest, Players, parse_int
 from evbots.web.pool import Busy, WorkPool
-from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, play_replay
+from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json
 from evbots.web.runs import Catalogue, Damaged, NotFound, curves
 from evbots.web.studies import study_view
 
@@ -107,9 +111,17 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     players = Players(catalogue, list(specs or []))
     cache = ReplayCache(cache_size)
     human = HumanGames(players, Path(demos), quota or Quota())
-    replays = WorkPool("replay", *replay_pool)
+    replays = WorkPool("replay", *replay_pool, processes=True)
     games = WorkPool("game", *game_pool)
-    app = FastAPI(title="evbots", docs_url=None, redoc_url=None, openapi_url=None)
+
+    @asynccontextmanager
+    async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
+        yield
+        replays.shutdown()  # the replay worker process goes with the server
+        games.shutdown()
+
+    app = FastAPI(title="evbots", docs_url=None, redoc_url=None, openapi_url=None,
+                  lifespan=lifespan)
     token = token or new_token()
     app.state.token = token
     app.state.cache = cache
@@ -190,7 +202,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     @app.get("/api/study")
     async def study_page(study: str) -> dict[str, Any]:
         # reads every run of the study: pooled with the replays, one study at a time
-        return await replays.run(lambda: study_view(catalogue, study), key=("study", study))
+        return await replays.run(partial(study_view, catalogue, study), key=("study", study))
 
     async def _pin(name: str) -> str:
         # only a run's current best reads a database (in a thread); the rest is a lookup
@@ -208,13 +220,10 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
         key = (red_p, green_p, world, seed_v, steps)
         body = cache.peek(key)
         if body is None:
-            def compute() -> dict[str, Any]:
-                rec = play_replay(world, players.resolve(red_p), players.resolve(green_p),
-                                  seed_v, steps)
-                rec.update(red=red_p, green=green_p)
-                return rec
-
-            body = await replays.run(lambda: cache.get(key, compute), key=key)
+            job = partial(replay_json, players, world, red_p, green_p, seed_v, steps)
+            body = await replays.run(job, key=key)
+            if cache.peek(key) is None:  # requests that shared the job put it once
+                cache.put(key, body)
         return Response(body, media_type="application/json")
 
     @app.post("/api/human/new")

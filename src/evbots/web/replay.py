@@ -5,9 +5,10 @@ drawn from ``seed`` (the game's seed too, as ``evbots play``), with ``record=Tru
 ``record_inputs=True``: every robot's pose before step 1 and after every step, its raw
 wheel commands and its 150 team-view inputs (4.2, 4.4) at every step.
 
-Games are deterministic, so a replay is computed once and its JSON kept in a bounded
-least-recently-used cache (:class:`ReplayCache`); a run's "current best" is pinned to its
-generation before the cache is asked, so the cache never serves an outdated game.
+Games are deterministic, so a replay is computed once (:func:`replay_json`, in the
+server's replay pool) and its JSON kept in a bounded least-recently-used cache
+(:class:`ReplayCache`); a run's "current best" is pinned to its generation before the
+cache is asked, so the cache never serves an outdated game.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from __future__ import annotations
 import json
 import threading
 from collections import OrderedDict
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -25,7 +25,7 @@ from evbots.simulation.sensors.fan import fan_angles
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
 __all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
-           "play_replay", "world_json"]
+           "play_replay", "replay_json", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -80,12 +80,23 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
     }
 
 
+def replay_json(players: Any, world: str, red: str, green: str, seed: int,
+                max_steps: int) -> bytes:
+    """The JSON bytes of one replay between the pinned controller names ``red`` and
+    ``green`` (resolved by ``players``, a :class:`~evbots.web.players.Players`): the job
+    the server's replay pool runs in a process of its own (:mod:`evbots.web.pool`)."""
+    rec = play_replay(world, players.resolve(red), players.resolve(green), seed, max_steps)
+    rec.update(red=red, green=green)
+    return encode_json(rec)
+
+
 def encode_json(obj: dict[str, Any]) -> bytes:
     """``json.dumps(obj)`` compactly, a long list one item at a time.
 
     The same bytes as one ``json.dumps`` call, which holds the interpreter lock for the
-    whole of a 2,000-step game's 6 MB (half a second): written in pieces, the listing and
-    the curves are answered between them while a replay is encoded (docs/web.md).
+    whole of a 2,000-step game's 6 MB (half a second): written in pieces, other threads of
+    the same process run between them. (The server encodes replays in a process of its
+    own, :mod:`evbots.web.pool`, so its listing never waits for either.)
     """
     parts = []
     for k, v in obj.items():
@@ -106,11 +117,11 @@ CACHE_BYTES = 64 << 20
 
 
 class ReplayCache:
-    """A bounded LRU cache of replay JSON (bytes), computed once per key: at most ``size``
-    games and ``max_bytes`` bytes (the least recently used go first).
+    """A bounded LRU cache of replay JSON (bytes): at most ``size`` games and
+    ``max_bytes`` bytes (the least recently used go first).
 
-    Concurrent requests for the same key wait for the first one instead of playing the
-    game twice.
+    The server computes a missing game in its replay pool (which plays a game asked for
+    twice at once only once) and :meth:`put` s the result; ``computed`` counts them.
     """
 
     def __init__(self, size: int = 32, max_bytes: int = CACHE_BYTES) -> None:
@@ -119,31 +130,19 @@ class ReplayCache:
         self.bytes = 0
         self._data: OrderedDict[tuple, bytes] = OrderedDict()
         self._lock = threading.Lock()
-        self._key_locks: dict[tuple, threading.Lock] = {}
         self.computed = 0
 
-    def get(self, key: tuple, compute: Callable[[], dict[str, Any]]) -> bytes:
+    def put(self, key: tuple, body: bytes) -> bytes:
+        """Keep ``body`` as the game of ``key``, dropping the least recently used beyond
+        the bounds; returns ``body``."""
         with self._lock:
-            if key in self._data:
-                self._data.move_to_end(key)
-                return self._data[key]
-            key_lock = self._key_locks.setdefault(key, threading.Lock())
-        with key_lock:
-            with self._lock:
-                if key in self._data:
-                    return self._data[key]
-            try:
-                body = encode_json(compute())
-            finally:
-                with self._lock:
-                    self._key_locks.pop(key, None)
-            with self._lock:
-                self.computed += 1
-                self._data[key] = body
-                self.bytes += len(body)
-                while len(self._data) > self.size or (self.bytes > self.max_bytes
-                                                      and len(self._data) > 1):
-                    self.bytes -= len(self._data.popitem(last=False)[1])
+            self.computed += 1
+            old = self._data.pop(key, None)
+            self.bytes += len(body) - (0 if old is None else len(old))
+            self._data[key] = body
+            while len(self._data) > self.size or (self.bytes > self.max_bytes
+                                                  and len(self._data) > 1):
+                self.bytes -= len(self._data.popitem(last=False)[1])
             return body
 
     def peek(self, key: tuple) -> bytes | None:
