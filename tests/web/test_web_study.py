@@ -1,6 +1,7 @@
 """The study page (issue 26, defect 13): a study's conditions side by side from
-``study.sqlite`` and its runs, the factor tests and claims with their verdicts, every
-seed's curves and a replay for every evaluated best; read without writing a byte."""
+``study.sqlite`` and its runs, the factor tests and claims with their verdicts, the
+panels of Fig 6.2-6.4, every seed's curves and a replay for every evaluated best; read
+without writing a byte."""
 
 from __future__ import annotations
 
@@ -22,7 +23,8 @@ SHARES = {
 @pytest.fixture(scope="module")
 def evaluated_study(tmp_path_factory, web_run):
     """Four conditions of three seeds (each a copy of the web run) evaluated at
-    generations 1 and 2 against kb in test3."""
+    generations 1 and 2 against kb in test3, the final best against generation 1's in
+    test3 (Fig 6.4), and a league of kb and idle."""
     from evbots.studies.design import design_from_dict, design_toml
     from evbots.studies.studydb import StudyDB
 
@@ -59,6 +61,12 @@ def evaluated_study(tmp_path_factory, web_run):
                             "records": {"test3": {"kb": rec}},
                         },
                     )
+                # Fig 6.4: the final best (generation 2) against generation 1's best
+                final = round(20 * share)
+                db.write_fig64(name, seed, {
+                    "final_generation": 2, "generation": 1, "world": "test3",
+                    "record": {"wins": final, "losses": 20 - final - 2, "draws": 2, "games": 20},
+                })
     from evbots.league.entrants import add_entrant
     from evbots.league.play import play_league
 
@@ -141,6 +149,11 @@ def test_an_unknown_study_is_404_and_a_study_without_a_design_says_why(
     assert body["seeds"]["c"][0]["generation"] == [0, 1, 2]
 
 
+def stats_of(pg):
+    """The statistics the study page shows, as the page received them."""
+    return pg.evaluate("api('/api/study?study=0').then((v) => v.stats)")
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not CHROMIUM.exists(), reason=f"browser tests need Chromium at {CHROMIUM}")
 def test_the_study_page_shows_the_conditions_and_links_each_best_to_its_replay(
@@ -167,6 +180,32 @@ def test_the_study_page_shows_the_conditions_and_links_each_best_to_its_replay(
         p4 = pg.evaluate(f"document.querySelector('{sweep}')._chart.series[3]")
         assert p4["name"] == "population4"
         assert p4["values"] == pytest.approx([(6 + 7 + 6) / 60, (12 + 14 + 11) / 60])
+        # Fig 6.2: per world and opponent a panel of each condition's won / lost / drawn
+        fig62 = "#study-fig62-test3-kb"
+        assert pg.locator("#study-fig62 canvas").count() == 1
+        assert json.loads(pg.get_attribute(fig62, "data-groups")) == list(SHARES)
+        assert pg.get_attribute(fig62, "data-series") == "3"
+        assert pg.get_attribute(fig62, "data-bars") == str(4 * 3)
+        assert json.loads(pg.get_attribute(fig62, "data-yticks")) == [0, 0.2, 0.4, 0.6, 0.8, 1]
+        won = pg.evaluate(f"document.querySelector('{fig62}')._chart.series[0]")
+        assert [s["name"] for s in pg.evaluate(
+            f"document.querySelector('{fig62}')._chart.series")] == ["won", "kb won", "drawn"]
+        assert won["values"][3] == pytest.approx((12 + 14 + 11) / 60)
+        assert won["points"][3] == pytest.approx([0.6, 0.7, 0.55])  # every seed
+        assert won["ci"][3] == pytest.approx(
+            stats_of(pg)["conditions"]["population4"]["worlds"]["test3"]["kb"]["ci95"])
+        # Fig 6.4: per condition a panel of the earlier bests' and the final best's wins
+        assert pg.locator("#study-fig64-panels canvas").count() == 4
+        fig64 = "#study-fig64-population4"
+        assert json.loads(pg.get_attribute(fig64, "data-groups")) == ["1"]
+        assert pg.get_attribute(fig64, "data-series") == "3"
+        assert json.loads(pg.get_attribute(fig64, "data-yticks")) == [0, 5, 10, 15, 20]
+        final = pg.evaluate(f"document.querySelector('{fig64}')._chart.series[1]")
+        assert final["name"] == "final best won"
+        assert final["values"] == pytest.approx([(12 + 14 + 11) / 3])
+        assert final["points"] == [[12, 14, 11]]
+        pg.hover(fig64, position={"x": 200, "y": 120})
+        assert pg.get_attribute(fig64, "data-hover").startswith("1: earlier best won 5.67 [")
         assert pg.locator("#study-bests tbody tr").count() == 24
         assert pg.locator("#study-league tbody tr").count() == 2
         link = pg.locator("#study-bests tbody tr a").first

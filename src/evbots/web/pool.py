@@ -13,8 +13,10 @@ every other request wait behind it (``/api/sources`` took up to 1.9 s under 50 c
 replays). In a process of its own it shares nothing with the server but the result's
 bytes, so the listing and the curves, which never enter a pool, answer at their idle
 speed while the pool is full. A process pool's jobs must be picklable (a module-level
-function, or a :func:`functools.partial` of one, with picklable arguments). Human games
-keep their state in the server and run on threads.
+function, or a :func:`functools.partial` of one, with picklable arguments), and the
+program's main module must be importable without side effects (the usual ``if __name__
+== "__main__":`` guard), as for any ``spawn`` pool. Human games keep their state in the
+server and run on threads.
 
 Jobs with the same key (the same replay asked for twice) share one computation: the
 second request waits for the first one's result and takes no place in the queue.
@@ -94,8 +96,8 @@ class WorkPool:
             return await asyncio.shield(future)
         except BrokenProcessPool:
             self._restart(executor)
-            raise Busy(f"busy: the {self.name} worker process stopped (out of memory?); "
-                       "it is restarted, try again in a moment") from None
+            raise Busy(f"busy: the {self.name} worker process stopped; a new one is started, "
+                       "try again in a moment") from None
 
     def _restart(self, broken: Executor) -> Executor:
         """A fresh executor in place of ``broken``, whose worker process died (once, however

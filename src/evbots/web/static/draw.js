@@ -67,12 +67,7 @@ function lineChart(canvas, title, x, series, opts = {}) {
   const py = (v) => H - B - (H - T - B) * (v - yt.lo) / (yt.hi - yt.lo);
   canvas._map = { L, R, T, B, x0, x1, px };
   // grid, ticks and axis labels
-  ctx.font = "10px sans-serif"; ctx.lineWidth = 1;
-  for (const v of yt.ticks) {
-    ctx.strokeStyle = "#eee"; ctx.beginPath(); ctx.moveTo(L, py(v)); ctx.lineTo(W - R, py(v)); ctx.stroke();
-    ctx.fillStyle = "#555"; const lab = tickLabel(v, yt);
-    ctx.fillText(lab, L - 4 - ctx.measureText(lab).width, py(v) + 3);
-  }
+  yAxis(ctx, yt, py, { L, R, T, B, W, H }, opts.ylabel);
   for (const g of xt.ticks) {
     if (g < x0 || g > x1) continue;
     ctx.strokeStyle = "#ccc"; ctx.beginPath(); ctx.moveTo(px(g), H - B); ctx.lineTo(px(g), H - B + 4); ctx.stroke();
@@ -83,10 +78,6 @@ function lineChart(canvas, title, x, series, opts = {}) {
   ctx.fillStyle = "#444";
   const xl = zoom ? "generation (zoomed: double-click to see all)" : "generation";
   ctx.fillText(xl, L + (W - L - R - ctx.measureText(xl).width) / 2, H - 4);
-  if (opts.ylabel) {
-    ctx.save(); ctx.translate(11, T + (H - T - B) / 2); ctx.rotate(-Math.PI / 2);
-    ctx.fillText(opts.ylabel, -ctx.measureText(opts.ylabel).width / 2, 0); ctx.restore();
-  }
   canvas.dataset.yticks = JSON.stringify(yt.ticks);
   canvas.dataset.xticks = JSON.stringify(xt.ticks.filter((g) => g >= x0 && g <= x1));
   // data, clipped to the plot
@@ -116,26 +107,155 @@ function lineChart(canvas, title, x, series, opts = {}) {
   }
   ctx.restore();
   // the legend, between the title and the plot; the threshold is an entry of it
-  let lx = 8; ctx.font = "11px sans-serif";
-  const entries = series.map((s) => [s.name, s.colour, s.dash]);
-  if (opts.hline) entries.push([opts.hline.label, "#888", [4, 4]]);
-  for (const [name, colour, dash] of entries) {
-    ctx.strokeStyle = colour; ctx.lineWidth = 1.5; ctx.setLineDash(dash || []);
-    ctx.beginPath(); ctx.moveTo(lx, 28); ctx.lineTo(lx + 16, 28); ctx.stroke(); ctx.setLineDash([]);
-    ctx.fillStyle = "#333"; ctx.fillText(name, lx + 20, 32); lx += 20 + ctx.measureText(name).width + 12;
-  }
+  const entries = series.map((s) => ({ name: s.name, colour: s.colour, dash: s.dash }));
+  if (opts.hline) entries.push({ name: opts.hline.label, colour: "#888", dash: [4, 4] });
+  legend(ctx, entries);
   // the hovered generation's values, top right
   if (hover !== undefined && hover !== null && shown.includes(hover)) {
-    const text = `gen ${x[hover]}: ` + series.map((s) => {
+    hoverBox(canvas, ctx, `gen ${x[hover]}: ` + series.map((s) => {
       const v = s.values[hover];
       return `${s.name} ${v === null || v === undefined ? "-" : +Number(v).toPrecision(4)}`;
-    }).join(", ");
-    canvas.dataset.hover = text;
-    ctx.font = "10px sans-serif"; const w = ctx.measureText(text).width + 8;
-    ctx.fillStyle = "rgba(255,255,255,0.92)"; ctx.fillRect(W - R - w, T + 2, w, 14);
-    ctx.fillStyle = "#222"; ctx.fillText(text, W - R - w + 4, T + 12);
+    }).join(", "), W - R, T);
   }
   return drawn;
+}
+
+// The y axis of a chart: a grid line and a round label per tick, and the quantity with
+// its unit along the left edge. f: the frame {L, R, T, B, W, H}; py: value -> canvas y.
+function yAxis(ctx, yt, py, f, ylabel) {
+  ctx.font = "10px sans-serif"; ctx.lineWidth = 1;
+  for (const v of yt.ticks) {
+    ctx.strokeStyle = "#eee"; ctx.beginPath(); ctx.moveTo(f.L, py(v)); ctx.lineTo(f.W - f.R, py(v)); ctx.stroke();
+    ctx.fillStyle = "#555"; const lab = tickLabel(v, yt);
+    ctx.fillText(lab, f.L - 4 - ctx.measureText(lab).width, py(v) + 3);
+  }
+  if (ylabel) {
+    ctx.save(); ctx.fillStyle = "#444"; ctx.translate(11, f.T + (f.H - f.T - f.B) / 2); ctx.rotate(-Math.PI / 2);
+    ctx.fillText(ylabel, -ctx.measureText(ylabel).width / 2, 0); ctx.restore();
+  }
+}
+
+// A legend on one line between the title and the plot, never over the data. entries:
+// [{name, colour, dash, bar, dot}]: a line sample, a filled box for a bar series, or a dot.
+function legend(ctx, entries) {
+  let lx = 8; ctx.font = "11px sans-serif";
+  for (const e of entries) {
+    if (e.dot) {
+      disc(ctx, lx + 8, 28, 2.5, e.colour, null);
+    } else if (e.bar) {
+      ctx.fillStyle = e.colour; ctx.fillRect(lx + 2, 23, 12, 9);
+      ctx.strokeStyle = "#37474f"; ctx.lineWidth = 1; ctx.strokeRect(lx + 2, 23, 12, 9);
+    } else {
+      ctx.strokeStyle = e.colour; ctx.lineWidth = 1.5; ctx.setLineDash(e.dash || []);
+      ctx.beginPath(); ctx.moveTo(lx, 28); ctx.lineTo(lx + 16, 28); ctx.stroke(); ctx.setLineDash([]);
+    }
+    ctx.fillStyle = "#333"; ctx.fillText(e.name, lx + 20, 32); lx += 20 + ctx.measureText(e.name).width + 12;
+  }
+}
+
+// What the pointer is over, in a box at the plot's top right (also canvas.dataset.hover).
+function hoverBox(canvas, ctx, text, right, top) {
+  canvas.dataset.hover = text;
+  ctx.font = "10px sans-serif"; const w = ctx.measureText(text).width + 8;
+  ctx.fillStyle = "rgba(255,255,255,0.92)"; ctx.fillRect(right - w, top + 2, w, 14);
+  ctx.fillStyle = "#222"; ctx.fillText(text, right - w + 4, top + 12);
+}
+
+const finite = (v) => v !== null && v !== undefined && isFinite(v);
+
+// A bar chart of groups side by side (Fig 6.2, 6.4): one bar per series in each group,
+// with its 95 % interval as a whisker and every seed's value as a dot. groups: the names
+// along x; series: [{name, colour, values: [per group], ci: [[lo, hi] per group],
+// points: [[every seed's value] per group]}] (ci and points optional, null for none).
+// opts: ylabel, xlabel, range [lo, hi] (fixed y range, e.g. [0, 1] for shares). The
+// title, the legend and the axes are lineChart's (round ticks, legend outside the data);
+// hovering a group shows its values.
+function barChart(canvas, title, groups, series, opts = {}) {
+  canvas._chart = { title, groups, series, opts };
+  if (!canvas._barWired) {
+    canvas._barWired = true;
+    canvas.addEventListener("mousemove", (ev) => {
+      const m = canvas._map; if (!m) return;
+      const r = canvas.getBoundingClientRect(), cx = (ev.clientX - r.left) * canvas.width / r.width;
+      const k = Math.floor((cx - m.L) / m.gw);
+      canvas._hover = k >= 0 && k < groups.length ? k : null;
+      const c = canvas._chart; barChart(canvas, c.title, c.groups, c.series, c.opts);
+    });
+    canvas.addEventListener("mouseleave", () => {
+      canvas._hover = null; delete canvas.dataset.hover;
+      const c = canvas._chart; barChart(canvas, c.title, c.groups, c.series, c.opts);
+    });
+  }
+  const ctx = canvas.getContext("2d");
+  const W = canvas.width, H = canvas.height, L = 58, R = 12, T = 40, B = 30;
+  ctx.clearRect(0, 0, W, H);
+  ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
+  ctx.fillStyle = "#222"; ctx.font = "12px sans-serif"; ctx.fillText(title, 8, 14);
+  const all = [];
+  for (const s of series) groups.forEach((_, k) => {
+    all.push(s.values[k]);
+    if (s.ci && s.ci[k]) all.push(...s.ci[k]);
+    if (s.points && s.points[k]) all.push(...s.points[k]);
+  });
+  const seen = all.filter(finite);
+  canvas.dataset.groups = JSON.stringify(groups);
+  canvas.dataset.series = String(series.length);
+  if (!seen.length || !groups.length) {
+    ctx.fillStyle = "#999"; ctx.fillText("no data yet", L, H / 2);
+    canvas.dataset.yticks = "[]"; canvas.dataset.bars = "0"; canvas._map = null;
+    return 0;
+  }
+  const [lo, hi] = opts.range || [Math.min(0, ...seen), Math.max(...seen)];
+  const yt = niceTicks(lo, hi, 5, false);
+  const py = (v) => H - B - (H - T - B) * (v - yt.lo) / (yt.hi - yt.lo);
+  const gw = (W - L - R) / groups.length, bw = gw * 0.8 / series.length;
+  canvas._map = { L, gw };
+  yAxis(ctx, yt, py, { L, R, T, B, W, H }, opts.ylabel);
+  ctx.strokeStyle = "#bbb"; ctx.strokeRect(L, T, W - L - R, H - T - B);
+  ctx.font = "10px sans-serif"; ctx.fillStyle = "#555";
+  groups.forEach((g, k) => {
+    const lab = String(g), cx = L + gw * (k + 0.5);
+    ctx.fillText(lab, cx - ctx.measureText(lab).width / 2, H - B + 14);
+  });
+  ctx.fillStyle = "#444";
+  if (opts.xlabel) ctx.fillText(opts.xlabel, L + (W - L - R - ctx.measureText(opts.xlabel).width) / 2, H - 4);
+  canvas.dataset.yticks = JSON.stringify(yt.ticks);
+  let bars = 0;
+  ctx.save(); ctx.beginPath(); ctx.rect(L, T, W - L - R, H - T - B); ctx.clip();
+  series.forEach((s, j) => groups.forEach((_, k) => {
+    const v = s.values[k], x0 = L + gw * k + gw * 0.1 + bw * j;
+    if (!finite(v)) return;
+    const base = py(Math.max(yt.lo, Math.min(0, yt.hi)));
+    ctx.fillStyle = s.colour; ctx.fillRect(x0, Math.min(py(v), base), bw - 1, Math.abs(base - py(v)));
+    ctx.strokeStyle = "#37474f"; ctx.lineWidth = 1; ctx.strokeRect(x0, Math.min(py(v), base), bw - 1, Math.abs(base - py(v)));
+    bars++;
+    const c = s.ci && s.ci[k], xm = x0 + (bw - 1) / 2;
+    if (c && finite(c[0]) && finite(c[1])) {
+      ctx.strokeStyle = "#000"; ctx.beginPath();
+      ctx.moveTo(xm, py(c[0])); ctx.lineTo(xm, py(c[1]));
+      ctx.moveTo(xm - 3, py(c[0])); ctx.lineTo(xm + 3, py(c[0]));
+      ctx.moveTo(xm - 3, py(c[1])); ctx.lineTo(xm + 3, py(c[1])); ctx.stroke();
+    }
+    for (const p of (s.points && s.points[k]) || []) {
+      if (!finite(p)) continue;
+      disc(ctx, xm, py(p), 2, "#ff8f00", null);
+    }
+  }));
+  ctx.restore();
+  const entries = series.map((s) => ({ name: s.name, colour: s.colour, bar: true }));
+  if (series.some((s) => s.ci)) entries.push({ name: "95 % CI", colour: "#000" });
+  if (series.some((s) => s.points)) entries.push({ name: "seeds", colour: "#ff8f00", dot: true });
+  legend(ctx, entries);
+  const k = canvas._hover;
+  if (k !== undefined && k !== null && k < groups.length) {
+    hoverBox(canvas, ctx, `${groups[k]}: ` + series.map((s) => {
+      const v = s.values[k], c = s.ci && s.ci[k];
+      return `${s.name} ${finite(v) ? +Number(v).toPrecision(3) : "-"}` +
+        (c && finite(c[0]) ? ` [${+Number(c[0]).toPrecision(3)}, ${+Number(c[1]).toPrecision(3)}]` : "");
+    }).join(", "), W - R, T);
+  }
+  canvas.dataset.bars = String(bars);
+  return bars;
 }
 
 // Hover, drag-to-zoom and double-click on a chart drawn by lineChart.

@@ -1,7 +1,8 @@
-// The study page: a study's conditions side by side (Fig 6.2-6.4, Table 5.3's factor
-// tests and the claims with their verdicts), the league table when the study has one,
-// every seed's training curves, and a replay
-// link (a deep link to the Replay page) for every evaluated best.
+// The study page: a study's conditions side by side (Fig 6.2-6.4 as tables and panels,
+// Table 5.3's factor tests and the claims with their verdicts), the league table when
+// the study has one, every seed's training curves, and a replay link (a deep link to the
+// Replay page) for every evaluated best. Panels are drawn by draw.js (lineChart,
+// barChart), as the run panels.
 "use strict";
 
 const SEED_COLOURS = ["#1565c0", "#2e7d32", "#c62828", "#6a1b9a", "#ef6c00", "#00838f",
@@ -26,6 +27,7 @@ function table(id, head, rows) {
 }
 
 const num = (v, d = 3) => (v === null || v === undefined ? "-" : Number(v).toFixed(d));
+const mean = (xs) => (xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : null);
 const ci = (c) => (c ? `[${num(c[0], 2)}, ${num(c[1], 2)}]` : "");
 
 // The Replay page's URL for a game: it reproduces the game when opened.
@@ -82,6 +84,8 @@ const Study = {
         for (const k of ["games", "wins", "losses", "draws"]) cell(tr, String(e[k]));
         cell(tr, e.bt_rank === null ? "-" : String(e.bt_rank));
       }));
+    Study.fig62(conds, pairs);
+    Study.fig64(f64);
     Study.sweep(conds);
     Study.curves(v.seeds);
     table("study-bests", ["condition", "seed", "generation", "world", "opponent", "wins", "losses", "draws", "replay"],
@@ -93,6 +97,58 @@ const Study = {
           a.href = replayLink(b.red, b.opponent, b.world); td.appendChild(a);
         }
       }));
+  },
+
+  // Fig 6.2: per world and opponent, each condition's final best's games as shares won,
+  // lost (the opponent won) and drawn, mean over seeds, with the 95 % interval of the win
+  // share and every seed's value.
+  fig62(conds, pairs) {
+    const box = document.getElementById("study-fig62");
+    box.innerHTML = "";
+    for (const [w, o] of pairs) {
+      const cells = conds.map(([, c]) => c.worlds[w][o]);
+      const share = (x, k) => x.per_seed.filter((p) => p.games > 0).map((p) => p[k] / p.games);
+      const part = (name, k, colour, withCi) => ({
+        name, colour,
+        values: cells.map((x) => (k === "wins" ? x.win_share_mean : mean(share(x, k)))),
+        ci: withCi ? cells.map((x) => x.ci95) : null,
+        points: cells.map((x) => share(x, k)),
+      });
+      const c = document.createElement("canvas"); c.width = 440; c.height = 220;
+      c.id = `study-fig62-${w}-${o}`; box.appendChild(c);
+      barChart(c, `final best against ${o} in ${w} (Fig 6.2)`, conds.map(([name]) => name),
+        [part("won", "wins", "#37474f", true), part(`${o} won`, "losses", "#b0bec5", false),
+         part("drawn", "draws", "#ffffff", false)],
+        { range: [0, 1], ylabel: "share of games", xlabel: "condition" });
+    }
+  },
+
+  // Fig 6.4: per condition, the final best against the best of each earlier evaluated
+  // generation in the hardest world: both sides' wins and the draws, mean over seeds,
+  // with 95 % intervals and every seed's value. Conditions with no tournament yet are
+  // left to the table.
+  fig64(f64) {
+    const box = document.getElementById("study-fig64-panels");
+    box.innerHTML = "";
+    for (const [name, c] of f64) {
+      const gens = Object.entries(c.generations);
+      if (!gens.some(([, p]) => p.n > 0)) continue;
+      const games = gens[0][1].games;
+      const part = (label, k, colour, ciKey) => ({
+        name: label, colour,
+        values: gens.map(([, p]) => p[k + "_mean"]),
+        ci: ciKey ? gens.map(([, p]) => p.ci95[ciKey]) : null,
+        points: gens.map(([, p]) => p.per_seed.map((x) => x[k])),
+      });
+      const cv = document.createElement("canvas"); cv.width = 440; cv.height = 220;
+      cv.id = "study-fig64-" + name; box.appendChild(cv);
+      barChart(cv, `${name}: final best (gen ${c.final_generation}) against earlier bests in ${c.world} (Fig 6.4)`,
+        gens.map(([g]) => g),
+        [part("earlier best won", "earlier_wins", "#37474f", "earlier_wins"),
+         part("final best won", "final_wins", "#b0bec5", "final_wins"),
+         part("drawn", "draws", "#ffffff", null)],
+        { range: [0, games], ylabel: `games won (of ${games})`, xlabel: "earlier generation" });
+    }
   },
 
   // Fig 6.3: per world and opponent, each condition's mean win share of the best of
