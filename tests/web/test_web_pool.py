@@ -112,6 +112,22 @@ def test_replays_beyond_the_queue_get_503_while_the_listing_answers(gated_replay
         assert len(pids) == 1 and pids != {str(os.getpid())}  # 4 games, 1 worker process
 
 
+def test_a_warm_server_starts_its_replay_worker_before_the_first_replay(gated_replays,
+                                                                      web_run, demos):
+    from evbots.web import create_app
+
+    gate = gated_replays
+    app = create_app([web_run], demos, warm=True)
+    assert app.state.warmed is None  # not before the server starts
+    with serving(app) as url:
+        worker = app.state.warmed.result(timeout=60)
+        assert worker != os.getpid() and not list(gate.glob("started-*"))
+        (gate / "open").touch()
+        r = httpx.get(f"{url}/api/replay", params={"red": "kb", "max_steps": 5}, timeout=60)
+        assert r.status_code == 200
+        assert (gate / "started-0").read_text() == str(worker)  # the same process plays it
+
+
 def test_a_worker_process_that_dies_gives_503_and_the_pool_recovers():
     async def main():
         pool = WorkPool("t", workers=1, queue=1, processes=True)

@@ -32,6 +32,7 @@ def test_serve_prints_the_url_with_the_launch_token(launched, web_run, tmp_path)
     token = launched["app"].state.token
     assert f"http://127.0.0.1:8765/?token={token}" in r.stderr
     assert "warning" not in r.stderr
+    assert launched["app"].state.warm is True  # the replay worker starts with the server
 
 
 @pytest.mark.parametrize("host", ["127.0.0.1", "localhost", "::1", "127.0.0.2"])

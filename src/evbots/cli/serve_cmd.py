@@ -53,7 +53,7 @@ def serve(
     token = new_token()
     try:
         app = create_app(folders, demos, specs, token=token,
-                         hosts=(host, *(allow_host or [])), quota=quota)
+                         hosts=(host, *(allow_host or [])), quota=quota, warm=True)
     except ValueError as exc:
         raise fail(str(exc)) from None
     if not is_loopback(host):

@@ -47,7 +47,7 @@ from evbots.web.guard import Guard, new_token
 from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
 from evbots.web.players import BadRequest, Players, parse_int
 from evbots.web.pool import Busy, WorkPool
-from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json
+from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json, warm_worker
 from evbots.web.runs import Catalogue, Damaged, NotFound, curves
 from evbots.web.studies import study_view
 
@@ -97,13 +97,15 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
                cache_size: int = 32, token: str | None = None,
                hosts: tuple[str, ...] = (), quota: Quota | None = None,
                replay_pool: tuple[int, int] = (1, 4),
-               game_pool: tuple[int, int] = (1, 16)) -> FastAPI:
+               game_pool: tuple[int, int] = (1, 16), warm: bool = False) -> FastAPI:
     """The app serving ``folders`` (runs or studies), writing human games into ``demos``.
 
     ``specs`` are extra controller specs (``--controller``) offered to the page; ``token``
     the per-launch write token (a new random one by default, ``app.state.token``);
     ``hosts`` the names besides loopback that the ``Host`` header may carry; ``quota``
-    the demonstrations quota; the pools are (workers, queue) for replays and human games.
+    the demonstrations quota; the pools are (workers, queue) for replays and human games;
+    ``warm`` starts the replay worker process when the server starts (``evbots serve``)
+    rather than at the first replay (its future is ``app.state.warmed``).
     """
     from evbots.worlds import BUILTIN_WORLDS
 
@@ -116,6 +118,8 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @asynccontextmanager
     async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
+        if warm:
+            app.state.warmed = replays.warm(warm_worker)
         yield
         replays.shutdown()  # the replay worker process goes with the server
         games.shutdown()
@@ -127,6 +131,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     app.state.cache = cache
     app.state.human = human
     app.state.pools = {"replay": replays, "game": games}
+    app.state.warm, app.state.warmed = warm, None
 
     @app.exception_handler(NotFound)
     async def _not_found(request: Request, exc: NotFound) -> JSONResponse:

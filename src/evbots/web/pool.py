@@ -28,7 +28,7 @@ import asyncio
 import multiprocessing
 import signal
 from collections.abc import Callable, Hashable
-from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
@@ -98,6 +98,11 @@ class WorkPool:
             self._restart(executor)
             raise Busy(f"busy: the {self.name} worker process stopped; a new one is started, "
                        "try again in a moment") from None
+
+    def warm(self, fn: Callable[[], Any]) -> Future[Any]:
+        """Start the pool's worker now with ``fn()`` (loading what its jobs need), outside
+        the queue's count; the job's future."""
+        return self._executor.submit(fn)
 
     def _restart(self, broken: Executor) -> Executor:
         """A fresh executor in place of ``broken``, whose worker process died (once, however

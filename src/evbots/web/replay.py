@@ -14,6 +14,7 @@ cache is asked, so the cache never serves an outdated game.
 from __future__ import annotations
 
 import json
+import os
 import threading
 from collections import OrderedDict
 from typing import Any
@@ -25,7 +26,7 @@ from evbots.simulation.sensors.fan import fan_angles
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
 __all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
-           "play_replay", "replay_json", "world_json"]
+           "play_replay", "replay_json", "warm_worker", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -88,6 +89,16 @@ def replay_json(players: Any, world: str, red: str, green: str, seed: int,
     rec = play_replay(world, players.resolve(red), players.resolve(green), seed, max_steps)
     rec.update(red=red, green=green)
     return encode_json(rec)
+
+
+def warm_worker() -> int:
+    """Load what a replay needs (the engine and its compiled kernels) by playing a 1-step
+    game: run in the replay worker process at launch, so that the first replay a page asks
+    for does not wait for it. Returns the worker's process id."""
+    from evbots.controllers import CONTROLLERS
+
+    play_replay("test3", CONTROLLERS["idle"], CONTROLLERS["idle"], 0, 1)
+    return os.getpid()
 
 
 def encode_json(obj: dict[str, Any]) -> bytes:
