@@ -87,6 +87,7 @@ def test_curves_follow_a_run_that_goes_on_evolving(tmp_path, demos):
     client = local_client(create_app([run], demos))
     first = client.get("/api/runs/curves", params={"run": "0"}).json()
     assert first["columns"]["generation"] == [0]
+    assert client.get("/api/sources").json()["runs"][0]["generations_done"] == 1
     resume(run, play_games, generations=2, quiet=True)
     new = client.get("/api/runs/curves", params={"run": "0", "since": 0}).json()
     assert new["columns"]["generation"] == [1]
@@ -295,6 +296,36 @@ def test_curves_see_generations_a_live_writer_has_not_checkpointed(tmp_path, web
         d = local_client(create_app([run], demos)).get("/api/runs/curves",
                                                      params={"run": "0"}).json()
         assert d["columns"]["generation"] == [0, 1, 2, 3]
+    finally:
+        writer.close()
+
+
+def test_the_listing_rereads_a_run_only_when_its_files_change(tmp_path, web_run, demos):
+    import shutil
+
+    from evbots.web import create_app
+
+    run = tmp_path / "live"
+    shutil.copytree(web_run, run)
+    client = local_client(create_app([run, web_run], demos))
+    listing = client.app.state.listing
+    for _ in range(3):
+        runs = client.get("/api/sources").json()["runs"]
+        assert [r["generations_done"] for r in runs] == [3, 3]
+    assert listing.reads == 2  # one read per run, then stat calls only
+    writer = sqlite3.connect(run / "run.sqlite", isolation_level=None)
+    writer.execute("PRAGMA journal_mode=WAL")
+    writer.execute("PRAGMA wal_autocheckpoint=0")
+    cur = writer.execute("SELECT * FROM generations WHERE generation = 2")
+    names = [d[0] for d in cur.description]
+    row = dict(zip(names, cur.fetchone(), strict=True))
+    row["generation"] = 3
+    try:
+        writer.execute(f"INSERT INTO generations ({', '.join(names)}) VALUES "
+                       f"({', '.join('?' * len(names))})", [row[n] for n in names])
+        runs = client.get("/api/sources").json()["runs"]
+        assert [r["generations_done"] for r in runs] == [4, 3]  # seen in the live log
+        assert listing.reads == 3  # the changed run only
     finally:
         writer.close()
 

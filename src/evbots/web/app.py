@@ -4,8 +4,9 @@
 route                                              answer
 =================================================  =======================================
 ``GET /``                                          the page (``static/index.html``)
-``GET /api/sources``                               runs (a damaged one with its error),
-                                                   studies, worlds, controllers offered
+``GET /api/sources``                               runs (a damaged one with its error;
+                                                   re-read only when changed), studies,
+                                                   worlds, controllers offered
 ``GET /api/runs/curves?run=ID&since=G``            training curves after generation G
 ``GET /api/study?study=ID``                        a study's page (:mod:`.studies`)
 ``GET /api/replay?red=&green=&world=&...``         one recorded game (pooled, cached)
@@ -48,7 +49,7 @@ from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
 from evbots.web.players import BadRequest, Players, parse_int
 from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json, warm_worker
-from evbots.web.runs import Catalogue, Damaged, NotFound, curves
+from evbots.web.runs import Catalogue, Damaged, Listing, NotFound, curves
 from evbots.web.studies import study_view
 
 __all__ = ["MAX_ERROR", "MAX_SEED", "create_app"]
@@ -110,6 +111,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     from evbots.worlds import BUILTIN_WORLDS
 
     catalogue = Catalogue([Path(f) for f in folders])
+    listing = Listing(catalogue)
     players = Players(catalogue, list(specs or []))
     cache = ReplayCache(cache_size)
     human = HumanGames(players, Path(demos), quota or Quota())
@@ -132,6 +134,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     app.state.human = human
     app.state.pools = {"replay": replays, "game": games}
     app.state.warm, app.state.warmed = warm, None
+    app.state.listing = listing
 
     @app.exception_handler(NotFound)
     async def _not_found(request: Request, exc: NotFound) -> JSONResponse:
@@ -195,7 +198,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @app.get("/api/sources")
     def sources() -> dict[str, Any]:
-        runs = catalogue.summaries()
+        runs = listing.summaries()
         damaged = {r["id"] for r in runs if r.get("error")}
         return {"runs": runs, "studies": catalogue.studies(), "worlds": list(BUILTIN_WORLDS),
                 "controllers": players.options(exclude=damaged), "demos": str(human.folder)}

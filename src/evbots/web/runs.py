@@ -19,7 +19,7 @@ listing, so runs a live study adds appear.
 Databases are opened with :meth:`~evbots.evolution.rundb.RunDB.open_read_only`: nothing
 is written into a run folder. A run that cannot be read (a 0-byte or corrupt
 ``run.sqlite``, a broken ``config.json``) is :class:`Damaged`: it is listed with its
-one-line error (:meth:`Catalogue.summaries`), asking for its curves or its network gets
+one-line error (:func:`summarise`), asking for its curves or its network gets
 409, and every other run, world and controller is served as before.
 """
 
@@ -28,14 +28,15 @@ from __future__ import annotations
 import json
 import math
 import sqlite3
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from evbots.evolution.rundb import DB_NAME, RunDB, RunDBError
 
-__all__ = ["Catalogue", "Damaged", "NotFound", "RunEntry", "curves", "excerpt", "is_run_dir",
-           "is_study_dir"]
+__all__ = ["Catalogue", "Damaged", "Listing", "NotFound", "RunEntry", "curves", "excerpt",
+           "is_run_dir", "is_study_dir", "signature", "summarise"]
 
 #: Columns of the generations table drawn in the standard panels; every other numeric
 #: column (diagnostics added by later versions) gets a panel of its own.
@@ -75,6 +76,21 @@ def _inside(path: Path, root: Path) -> bool:
     except ValueError:
         return False
     return True
+
+
+def signature(path: Path) -> tuple:
+    """What changes when a run is written: the inode, size and modification time of its
+    ``config.json``, database and write-ahead log (a live run's new generations are in
+    the log until they are checkpointed), None for a file that is not there."""
+    out = []
+    for name in ("config.json", DB_NAME, f"{DB_NAME}-wal"):
+        try:
+            st = (path / name).stat()
+        except OSError:
+            out.append(None)
+            continue
+        out.append((st.st_ino, st.st_size, st.st_mtime_ns))
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -161,17 +177,8 @@ class Catalogue:
         return out
 
     def summaries(self) -> list[dict[str, Any]]:
-        """Every run's summary; a damaged run is ``{id, label, study, condition, error}``
-        with its one-line error, and the others are listed as usual."""
-        out = []
-        for entry in self.runs():
-            try:
-                out.append(entry.summary())
-            except (Damaged, sqlite3.Error, OSError) as exc:
-                out.append({"id": entry.id, "label": entry.label, "study": entry.study,
-                            "condition": entry.condition,
-                            "error": " ".join(str(exc).split())[:200]})
-        return out
+        """Every run's summary (:func:`summarise`), each read from its database."""
+        return [summarise(entry) for entry in self.runs()]
 
     def studies(self) -> list[dict[str, Any]]:
         return [{"id": str(i), "label": root.name or str(root)}
@@ -182,6 +189,43 @@ class Catalogue:
             if entry.id == run_id:
                 return entry
         raise NotFound(f"no run {excerpt(run_id)}")
+
+
+def summarise(entry: RunEntry) -> dict[str, Any]:
+    """A run's summary; a damaged run is ``{id, label, study, condition, error}`` with its
+    one-line error."""
+    try:
+        return entry.summary()
+    except (Damaged, sqlite3.Error, OSError) as exc:
+        return {"id": entry.id, "label": entry.label, "study": entry.study,
+                "condition": entry.condition, "error": " ".join(str(exc).split())[:200]}
+
+
+class Listing:
+    """The runs' summaries for ``/api/sources``, each read again only when its run's files
+    changed (:func:`signature`): listing a study of finished runs costs a few ``stat``
+    calls per run instead of a database opened per run. ``reads`` counts the summaries
+    read. Safe to call from several threads."""
+
+    def __init__(self, catalogue: Catalogue) -> None:
+        self.catalogue = catalogue
+        self.reads = 0
+        self._known: dict[tuple[str, Path], tuple[tuple, dict[str, Any]]] = {}
+        self._lock = threading.Lock()
+
+    def summaries(self) -> list[dict[str, Any]]:
+        out = []
+        for entry in self.catalogue.runs():
+            key, sig = (entry.id, entry.path), signature(entry.path)
+            with self._lock:
+                known = self._known.get(key)
+            if known is None or known[0] != sig:
+                known = (sig, summarise(entry))
+                with self._lock:
+                    self.reads += 1
+                    self._known[key] = known
+            out.append(known[1])
+        return out
 
 
 def _clean(v: Any) -> Any:
