@@ -138,7 +138,11 @@ def main(run: Path, n: int = 50, rounds: int = 1, steps: int = 2000) -> None:
         after = rss_mb(srv.pid)
     finally:
         srv.terminate()
-        srv.wait(10)
+        try:
+            srv.wait(30)
+        except subprocess.TimeoutExpired:  # a server that does not stop is killed
+            srv.kill()
+            srv.wait()
     played, refused = codes.count(200), codes.count(503)
     print(
         f"{rounds} x {n} concurrent {steps}-step replays: {played} played, {refused} refused "
