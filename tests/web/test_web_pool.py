@@ -91,9 +91,11 @@ def test_replays_beyond_the_queue_get_503_while_the_listing_answers(gated_replay
 
         held = [ex.submit(replay, s) for s in range(3)]
         deadline = time.monotonic() + 30
-        while not (gate / "started-0").exists() and time.monotonic() < deadline:
+        while time.monotonic() < deadline and not (
+            pool.pending == 3 and list(gate.glob("started-*"))
+        ):
             time.sleep(0.02)
-        assert pool.pending == 3
+        assert pool.pending == 3 and len(list(gate.glob("started-*"))) == 1  # 1 runs, 2 wait
         over = [replay(s) for s in (10, 11)]
         for r in over:
             assert r.status_code == 503 and r.headers["retry-after"] == "2"
