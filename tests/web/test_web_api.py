@@ -87,6 +87,7 @@ def test_curves_follow_a_run_that_goes_on_evolving(tmp_path, demos):
     client = local_client(create_app([run], demos))
     first = client.get("/api/runs/curves", params={"run": "0"}).json()
     assert first["columns"]["generation"] == [0]
+    assert client.get("/api/sources").json()["runs"][0]["generations_done"] == 1
     resume(run, play_games, generations=2, quiet=True)
     new = client.get("/api/runs/curves", params={"run": "0", "since": 0}).json()
     assert new["columns"]["generation"] == [1]
@@ -299,6 +300,36 @@ def test_curves_see_generations_a_live_writer_has_not_checkpointed(tmp_path, web
         writer.close()
 
 
+def test_the_listing_rereads_a_run_only_when_its_files_change(tmp_path, web_run, demos):
+    import shutil
+
+    from evbots.web import create_app
+
+    run = tmp_path / "live"
+    shutil.copytree(web_run, run)
+    client = local_client(create_app([run, web_run], demos))
+    listing = client.app.state.listing
+    for _ in range(3):
+        runs = client.get("/api/sources").json()["runs"]
+        assert [r["generations_done"] for r in runs] == [3, 3]
+    assert listing.reads == 2  # one read per run, then stat calls only
+    writer = sqlite3.connect(run / "run.sqlite", isolation_level=None)
+    writer.execute("PRAGMA journal_mode=WAL")
+    writer.execute("PRAGMA wal_autocheckpoint=0")
+    cur = writer.execute("SELECT * FROM generations WHERE generation = 2")
+    names = [d[0] for d in cur.description]
+    row = dict(zip(names, cur.fetchone(), strict=True))
+    row["generation"] = 3
+    try:
+        writer.execute(f"INSERT INTO generations ({', '.join(names)}) VALUES "
+                       f"({', '.join('?' * len(names))})", [row[n] for n in names])
+        runs = client.get("/api/sources").json()["runs"]
+        assert [r["generations_done"] for r in runs] == [4, 3]  # seen in the live log
+        assert listing.reads == 3  # the changed run only
+    finally:
+        writer.close()
+
+
 def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_run, demos):
     from evbots.controllers.spec import load_controller
     from evbots.evolution.run import best_genome
@@ -333,11 +364,9 @@ def test_replay_cache_keeps_the_most_recent_games_only():
     from evbots.web.replay import ReplayCache
 
     cache = ReplayCache(size=2)
-    for k in (1, 2, 1, 3):
-        cache.get((k,), lambda k=k: {"k": k})
-    assert cache.computed == 3  # the second (1,) came from the cache
-    assert json.loads(cache.get((1,), lambda: {"k": "again"})) == {"k": 1}
-    assert json.loads(cache.get((2,), lambda: {"k": "again"})) == {"k": "again"}
-    with pytest.raises(RuntimeError):
-        cache.get((9,), lambda: (_ for _ in ()).throw(RuntimeError("boom")))
-    assert cache._key_locks == {}
+    for k in (1, 2, 3):
+        cache.put((k,), str(k).encode())
+    assert cache.peek((1,)) is None and cache.peek((2,)) == b"2"  # (2,) now most recent
+    cache.put((4,), b"4")
+    assert cache.peek((3,)) is None and cache.peek((2,)) == b"2" and cache.peek((4,)) == b"4"
+    assert cache.computed == 4 and cache.bytes == 2
