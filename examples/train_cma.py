@@ -9,9 +9,16 @@ half as green), and its score is its mean return: +1 / -1 for a capture, plus th
 shaped mode-1 reward (eq 5.2-5.3) with weight ``--shaping``. Then the best policy plays a
 final ``--eval-games`` games without shaping.
 
-    python examples/train_cma.py --generations 30 --popsize 16 --episodes 6 --out policy.npz
+With ``--out OUT`` the best policy is written as ``OUT/policy.npz`` (W, b) and
+``OUT/policy.py``, a controller file that evbots runs like any other
+(``python:OUT/policy.py:CMAPolicy``), and ``OUT/training.json`` records the settings, the
+training's CPU time and the final record::
 
-See docs/rl.md. A test runs it with a tiny budget (tests/envs/test_example.py).
+    python examples/train_cma.py --generations 30 --popsize 16 --episodes 6 --out cma-run
+    evbots evaluate python:cma-run/policy.py:CMAPolicy --against kb --worlds test3
+
+See docs/rl.md, "Example: CMA-ES". A test runs it with a tiny budget
+(tests/envs/test_example.py).
 """
 
 from __future__ import annotations
@@ -19,6 +26,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
+from pathlib import Path
 from typing import Any
 
 import cma
@@ -28,6 +37,31 @@ from evbots.envs import CaptureTheFlagVectorEnv
 
 N_INPUTS, N_OUTPUTS = 150, 2
 N_PARAMS = N_OUTPUTS * N_INPUTS + N_OUTPUTS
+
+CONTROLLER = '''"""A linear CMA-ES policy (examples/train_cma.py): a robot's two wheel commands
+tanh(W x + b) from its 150 inputs x, with W (2 x 150) and b (2) in policy.npz beside this
+file."""
+
+from pathlib import Path
+
+import numpy as np
+
+from evbots.controllers.user import Controller
+
+_P = np.load(Path(__file__).with_name("policy.npz"))
+W, B = _P["W"], _P["b"]
+
+
+class CMAPolicy(Controller):
+    name = "cma"
+
+    def act(self, inputs):
+        # einsum, as in training (train_cma.policy_actions): the same sums, bit for bit,
+        # where W @ x rounds differently in the last bit.
+        x = np.asarray(inputs, dtype=np.float64)
+        left, right = np.tanh(np.einsum("i,oi->o", x, W) + B)
+        return float(left), float(right)
+'''
 
 
 def policy_actions(params: np.ndarray, obs: np.ndarray) -> np.ndarray:
@@ -91,6 +125,27 @@ def train(world: str = "test3", opponent: str = "kb", generations: int = 10,
             "policy": best}
 
 
+def export(policy: np.ndarray, out: Path) -> None:
+    """Write the 302 numbers of ``policy`` as OUT/policy.npz (W, b) and the controller file
+    OUT/policy.py that plays them."""
+    out.mkdir(parents=True, exist_ok=True)
+    np.savez(out / "policy.npz", W=policy[: N_OUTPUTS * N_INPUTS].reshape(N_OUTPUTS, N_INPUTS),
+             b=policy[N_OUTPUTS * N_INPUTS:])
+    (out / "policy.py").write_text(CONTROLLER)
+
+
+def out_refusal(out: Path | None) -> str:
+    """Why ``--out`` cannot take the policy (a file, or a policy already there), or ''."""
+    if out is None:
+        return ""
+    if out.exists() and not out.is_dir():
+        return f"--out {out}: is a file; give a directory for policy.npz and policy.py"
+    taken = [n for n in ("policy.npz", "policy.py", "training.json") if (out / n).exists()]
+    if taken:
+        return f"--out {out}: already holds {', '.join(taken)}; choose another directory"
+    return ""
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--world", default="test3")
@@ -103,20 +158,34 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sigma", type=float, default=0.3)
     ap.add_argument("--eval-games", type=int, default=40)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", default="", help="save the best policy (W, b) to this .npz")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="write the best policy to OUT/policy.npz and the controller file "
+                         "OUT/policy.py (class CMAPolicy), with OUT/training.json")
     ap.add_argument("--json", action="store_true", help="print the summary as JSON")
     a = ap.parse_args(argv)
+    refusal = out_refusal(a.out)
+    if refusal:
+        print(f"train_cma: {refusal}", file=sys.stderr)
+        return 2
+    wall, cpu = time.perf_counter(), time.process_time()
     try:
         out = train(a.world, a.opponent, a.generations, a.popsize, a.episodes, a.max_steps,
                     a.shaping, a.sigma, a.eval_games, a.seed)
     except ValueError as exc:
         print(f"train_cma: {exc}", file=sys.stderr)
         return 2
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     policy = out.pop("policy")
-    if a.out:
-        np.savez(a.out, W=policy[: N_OUTPUTS * N_INPUTS].reshape(N_OUTPUTS, N_INPUTS),
-                 b=policy[N_OUTPUTS * N_INPUTS:])
-        out["saved"] = a.out
+    if a.out is not None:
+        export(policy, a.out)
+        settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(a).items()
+                    if k not in ("out", "json")}
+        out["controller"] = f"python:{a.out / 'policy.py'}:CMAPolicy"
+        training = {"settings": settings, "games_played": a.generations * a.popsize
+                    * a.episodes + a.eval_games, "wall_s": wall, "cpu_s": cpu,
+                    "evaluation": out["evaluation"], "controller": out["controller"],
+                    "history": out["history"]}
+        (a.out / "training.json").write_text(json.dumps(training, indent=2) + "\n")
     if a.json:
         print(json.dumps(out, indent=2))
     else:
