@@ -77,3 +77,35 @@ def test_a_malformed_demos_quota_is_one_line_and_exit_2(launched, web_run, quota
     r = runner.invoke(app, ["serve", str(web_run), "--demos-quota", quota])
     assert r.exit_code == 2 and "--demos-quota" in r.stderr
     assert "Traceback" not in r.output and "app" not in launched
+
+
+@pytest.mark.parametrize("kind", ["ppo", "cma"])
+def test_serve_offers_an_exported_policy_and_replays_it_to_the_end_over_http(
+        launched, web_run, tmp_path, kind):
+    import httpx
+    from web_helpers import export_policy, serving
+
+    from evbots.controllers import CONTROLLERS, load_controller
+    from evbots.game.single import play_one
+    from evbots.worlds import load_world
+
+    spec = export_policy(tmp_path / kind, kind)
+    r = runner.invoke(app, ["serve", str(web_run), "--demos", str(tmp_path / "d"),
+                            "--controller", spec])
+    assert r.exit_code == 0, r.output
+    served = launched["app"]
+    with serving(served) as url:
+        headers = {"X-Evbots-Token": served.state.token}
+        sources = httpx.get(f"{url}/api/sources", headers=headers, timeout=30)
+        assert sources.status_code == 200
+        assert {"name": "spec:0", "label": spec} in sources.json()["controllers"]
+        params = {"red": "kb", "green": "spec:0", "world": "test3", "seed": 3,
+                  "max_steps": 80}
+        replay = httpx.get(f"{url}/api/replay", params=params, headers=headers, timeout=120)
+    assert replay.status_code == 200, replay.text
+    game = replay.json()
+    ref = play_one(load_world("test3"), CONTROLLERS["kb"], load_controller(spec), seed=3,
+                   max_steps=80)
+    assert game["green"] == "spec:0" and 0 < game["steps"] == ref.steps
+    assert game["winner"] == ref.summary()["winner"]
+    assert len(game["poses"]) == ref.steps + 1

@@ -81,3 +81,36 @@ def serving(app: Any) -> Iterator[str]:
     finally:
         srv.should_exit = True
         thread.join(timeout=10)
+
+
+#: The examples whose trained policies `evbots serve --controller` must accept.
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def _example(name: str) -> Any:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def export_policy(folder: Path, kind: str, seed: int = 0) -> str:
+    """A small random policy written by an example's exporter into ``folder`` (``ppo``:
+    examples/ppo_selfplay.py's controller file over a 150-8-2 MLP; ``cma``:
+    examples/train_cma.py's linear one); its ``python:`` controller spec."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    if kind == "cma":
+        mod = _example("train_cma")
+        mod.export(rng.normal(0.0, 0.3, mod.N_PARAMS), folder)
+        return f"python:{folder / 'policy.py'}:CMAPolicy"
+    mod = _example("ppo_selfplay")  # export() needs a trained SB3 model: its template here
+    folder.mkdir(parents=True, exist_ok=True)
+    np.savez(folder / "policy.npz", n_layers=np.array(2),
+             w0=rng.normal(0, 0.3, (8, 150)).astype(np.float32), b0=np.zeros(8, np.float32),
+             w1=rng.normal(0, 0.5, (2, 8)).astype(np.float32), b1=np.zeros(2, np.float32))
+    (folder / "policy.py").write_text(mod.CONTROLLER)
+    return f"python:{folder / 'policy.py'}:PPOPolicy"
