@@ -1,6 +1,7 @@
 """What a person sees, in Debian's Chromium driven by Playwright: the runs page draws the
 curves, a replay animates, a short human game played with key presses leaves its
-demonstration file. Skipped (with how to install it) where /usr/bin/chromium is missing."""
+demonstration file, an exported RL policy given with --controller replays to the end.
+Skipped (with how to install it) where /usr/bin/chromium is missing."""
 
 from __future__ import annotations
 
@@ -214,3 +215,33 @@ def test_a_rebound_name_and_another_origin_can_neither_read_nor_write(browser, t
         finally:
             b.close()
     assert not demos.exists()  # no game was started, nothing written
+
+
+def test_an_exported_policy_is_offered_and_its_replay_plays_to_the_end(browser, web_run,
+                                                                        tmp_path):
+    from web_helpers import export_policy, serving
+
+    from evbots.web import create_app
+
+    spec = export_policy(tmp_path / "ppo", "ppo")
+    app = create_app([web_run], tmp_path / "demos", [spec])
+    with serving(app) as url:
+        pg = browser.new_page(viewport={"width": 1400, "height": 900})
+        errors: list[str] = []
+        pg.on("pageerror", lambda e: errors.append(str(e)))
+        pg.goto(f"{url}/?token={app.state.token}")
+        pg.click("nav button[data-tab=replay]")
+        pg.wait_for_selector("#replay-green option[value='spec:0']", state="attached")
+        assert pg.inner_text("#replay-green option[value='spec:0']") == spec
+        pg.select_option("#replay-red", "kb")
+        pg.select_option("#replay-green", "spec:0")
+        pg.fill("#replay-steps", "40")
+        pg.select_option("#rp-speed", "10")
+        pg.click("#replay-load")
+        pg.wait_for_function("Replay.game && Replay.game.green === 'spec:0'",
+                             timeout=60000)
+        steps = pg.evaluate("Replay.game.steps")
+        frame = "Number(document.getElementById('replay-canvas').dataset.frame)"
+        pg.wait_for_function(f"{frame} >= {steps}", timeout=60000)
+        pg.close()
+    assert 0 < steps <= 40 and errors == []
