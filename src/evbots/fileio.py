@@ -12,19 +12,25 @@
   or failing write (a full disk) leaves the old file or the new one, never half of one,
   and never a temporary file. New files get the usual permissions (``0o666`` less the
   umask, like ``open``), not the ``0o600`` of :func:`tempfile.mkstemp`.
+* :func:`check_free_space` refuses a write before it starts when the folder has less free
+  space than the write needs (:class:`NotEnoughSpace`, an ``ENOSPC`` error whose message
+  names the folder and the bytes needed and free), so a run on a nearly full disk stops
+  with its last checkpoint intact and a line that says so, not in the middle of a write.
 """
 
 from __future__ import annotations
 
 import errno
 import os
+import shutil
 import stat
 import time
 from pathlib import Path
 from typing import BinaryIO
 
 __all__ = ["FileRefused", "FileTooLarge", "NotRegularFile", "check_regular", "open_regular",
-           "read_bounded", "atomic_write", "remove_temporaries", "PAUSE_ENV"]
+           "read_bounded", "atomic_write", "remove_temporaries", "PAUSE_ENV", "NotEnoughSpace",
+           "check_free_space", "SPACE_MARGIN"]
 
 #: Test hook: seconds to sleep inside every atomic write, between writing the temporary
 #: file and replacing the target (lets tests SIGKILL a run in the middle of a write).
@@ -122,6 +128,48 @@ def read_bounded(path: str | os.PathLike[str], limit: int, what: str = "file") -
                                    "have (docs/limits.md)")
             chunks.append(block)
     return b"".join(chunks)
+
+
+#: Bytes a folder must keep free beyond a write's own: the run database's rows of a
+#: generation (about 10 KB for 40 individuals), the file system's own blocks.
+SPACE_MARGIN = 1 << 20
+
+
+class NotEnoughSpace(OSError):
+    """A folder has less free space than a write needs (checked before the write):
+    ``errno`` is ``ENOSPC``, ``filename`` the file to be written, ``strerror`` the line
+    naming the folder and the bytes needed and free."""
+
+
+def _existing_folder(path: Path) -> Path:
+    """The folder ``path`` would be written into, or its nearest existing ancestor (a new
+    run directory is created on the disk of its parent)."""
+    folder = path.absolute().parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    return folder
+
+
+def check_free_space(path: str | os.PathLike[str], needed: int, what: str = "") -> None:
+    """Refuse to write about ``needed`` bytes to ``path`` if its folder has less free space
+    than that plus :data:`SPACE_MARGIN` (:func:`shutil.disk_usage`); nothing is written
+    or removed either way.
+
+    Raises:
+        NotEnoughSpace: ``not enough free space in FOLDER for WHAT (about N bytes needed,
+            M free)``.
+    """
+    path = Path(path)
+    folder = _existing_folder(path)
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:  # the write itself says what is wrong with the folder
+        return
+    total = int(needed) + SPACE_MARGIN
+    if free < total:
+        raise NotEnoughSpace(errno.ENOSPC,
+                             f"not enough free space in {folder} for {what or path.name} "
+                             f"(about {total} bytes needed, {free} free)", str(path))
 
 
 def _temporary(path: Path) -> Path:

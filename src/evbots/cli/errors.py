@@ -103,9 +103,15 @@ _FULL = (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC))
 
 def disk_fault(exc: BaseException) -> str | None:
     """What a full or failing disk's error says (``no space left on device``, ``disk I/O
-    error``, with SQLite's words in brackets), or None for another error."""
+    error``, with SQLite's words in brackets; a write refused before it started for want
+    of room, :class:`evbots.fileio.NotEnoughSpace`, names the folder and the bytes needed
+    and free), or None for another error."""
     import sqlite3
 
+    from evbots.fileio import NotEnoughSpace
+
+    if isinstance(exc, NotEnoughSpace):
+        return exc.strerror
     if isinstance(exc, OSError):
         return "no space left on device" if exc.errno in _FULL else None
     if isinstance(exc, sqlite3.Error):

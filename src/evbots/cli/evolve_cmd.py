@@ -124,13 +124,16 @@ def _interrupted(run_dir: Path, exc: KeyboardInterrupt) -> typer.Exit:
 
 
 def _disk_full(run_dir: Path, exc: Exception) -> typer.Exit | None:
-    """A full or failing disk while a run writes: one line naming the run and how to go
-    on (the writes are atomic, so every finished generation is intact); None for any
-    other exception (the command's guard deals with it)."""
+    """A full or failing disk while a run writes, or too little room for its next
+    checkpoint (checked at the start and before every checkpoint): one line naming the
+    run and how to go on (the writes are atomic, so every finished generation is intact);
+    None for any other exception (the command's guard deals with it)."""
+    from evbots.fileio import NotEnoughSpace
+
     what = disk_fault(exc)
     if what is None:
         return None
-    if isinstance(exc, OSError) and exc.filename:
+    if isinstance(exc, OSError) and exc.filename and not isinstance(exc, NotEnoughSpace):
         what += f" (writing {exc.filename})"
     if (run_dir / "config.json").is_file():
         return fail(f"{run_dir}: {what}; every finished generation is saved. Free some "

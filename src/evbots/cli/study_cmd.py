@@ -59,10 +59,13 @@ def run(
             raise interrupted(exc, "the study had not started; nothing was written") \
                 from None
         except Exception as exc:  # noqa: BLE001 - a full disk says how to go on
+            from evbots.fileio import NotEnoughSpace
+
             what = disk_fault(exc)
             if what is None:
                 raise
-            if isinstance(exc, OSError) and exc.filename:
+            if isinstance(exc, OSError) and exc.filename and \
+                    not isinstance(exc, NotEnoughSpace):
                 what += f" (writing {exc.filename})"
             raise fail(f"{out}: {what}; every finished unit is saved. Free some space, "
                        f"then continue with: evbots study run {design} --out {out}") \

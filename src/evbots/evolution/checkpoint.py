@@ -52,12 +52,19 @@ from typing import Any
 from evbots.evolution.ga import Population
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps
 from evbots.evolution.incremental import WorldState
-from evbots.fileio import PAUSE_ENV, NotRegularFile, atomic_write, open_regular, remove_temporaries
+from evbots.fileio import (
+    PAUSE_ENV,
+    NotRegularFile,
+    atomic_write,
+    check_free_space,
+    open_regular,
+    remove_temporaries,
+)
 
 __all__ = ["CheckpointError", "EvolutionState", "atomic_write", "remove_temporaries",
            "PAUSE_ENV", "write_checkpoint",
            "read_checkpoint", "snapshot_path", "config_identity", "CHECKPOINT_NAME",
-           "RNG_SCHEME"]
+           "RNG_SCHEME", "checkpoint_bytes", "next_checkpoint_bytes"]
 
 CHECKPOINT_NAME = "checkpoint.bin"
 _MAGIC = b"EVBOTS-CKPT\x00"
@@ -211,10 +218,37 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint",
 
 
 def write_checkpoint(run_dir: Path, state: EvolutionState, ops: GenomeOps,
-                     packer: GenomePacker | None = None, identity: str | None = None) -> None:
-    """Write ``checkpoint.bin`` (atomically), carrying the run's ``identity``."""
-    atomic_write(Path(run_dir) / CHECKPOINT_NAME,
-                 encode_checkpoint(state, ops, packer, identity))
+                     packer: GenomePacker | None = None, identity: str | None = None) -> int:
+    """Write ``checkpoint.bin`` (atomically), carrying the run's ``identity``; its size in
+    bytes. Refused before the write if the folder has not room for it
+    (:class:`evbots.fileio.NotEnoughSpace`; the previous checkpoint stays)."""
+    data = encode_checkpoint(state, ops, packer, identity)
+    path = Path(run_dir) / CHECKPOINT_NAME
+    check_free_space(path, len(data), CHECKPOINT_NAME)
+    atomic_write(path, data)
+    return len(data)
+
+
+#: Bytes of a checkpoint's header and, per individual, its bookkeeping (JSON) and length.
+_HEADER_BYTES, _PER_GENOME_BYTES = 4096, 96
+
+
+def checkpoint_bytes(ops: GenomeOps, genome: Any, population_size: int) -> int:
+    """About how many bytes a checkpoint of ``population_size`` genomes like ``genome``
+    (plus the one elite) takes: population size x genome bytes, plus the header."""
+    return _HEADER_BYTES + (population_size + 1) * (_PER_GENOME_BYTES + len(ops.pack(genome)))
+
+
+def next_checkpoint_bytes(run_dir: Path, ops: GenomeOps, genome: Any,
+                          population_size: int) -> int:
+    """About how many bytes a run's next checkpoint needs: the size of its last one (an
+    atomic write holds the old file and the new one at once), or
+    :func:`checkpoint_bytes` before it has one."""
+    path = Path(run_dir) / CHECKPOINT_NAME
+    try:
+        return path.stat().st_size
+    except OSError:
+        return checkpoint_bytes(ops, genome, population_size)
 
 
 def read_checkpoint(run_dir: Path, ops: GenomeOps, identity: str | None = None

@@ -28,15 +28,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from evbots.evolution.checkpoint import (
+    CHECKPOINT_NAME,
     EvolutionState,
     GenomePacker,
     atomic_write,
     config_identity,
+    next_checkpoint_bytes,
     snapshot_path,
     write_checkpoint,
 )
 from evbots.evolution.genomes import GenomeOps
 from evbots.evolution.rundb import RunDB
+from evbots.fileio import check_free_space
 
 if TYPE_CHECKING:
     from evbots.evolution.config import EvolutionConfig
@@ -214,7 +217,10 @@ class CheckpointReporter(Reporter):
     are deleted and recomputed), and a run killed during a write still finds the previous
     checkpoint or the new one, never half of one (:func:`atomic_write`). ``end`` waits
     for the last write; an error in a write is raised at the next generation or at
-    ``end``. ``background=False`` (without a ``writer``) writes in the caller's thread.
+    ``end``. Before writing, each job checks that the folder has room for its files
+    (:func:`evbots.fileio.check_free_space`): too little is
+    :class:`~evbots.fileio.NotEnoughSpace` and neither file is written.
+    ``background=False`` (without a ``writer``) writes in the caller's thread.
     """
 
     def __init__(self, background: bool = True,
@@ -227,6 +233,7 @@ class CheckpointReporter(Reporter):
         self.ctx = ctx
         self.packer = GenomePacker(ctx.ops)
         self.identity = config_identity(ctx.config)
+        self._checkpoint_bytes = 0  # the last checkpoint's size, once one is written
         snapshot_path(ctx.run_dir, 0).parent.mkdir(exist_ok=True)
 
     def generation(self, record: GenerationRecord, state: EvolutionState) -> None:
@@ -238,10 +245,16 @@ class CheckpointReporter(Reporter):
         identity = self.identity
 
         def job() -> None:
-            if snapshot:
-                atomic_write(snapshot_path(ctx.run_dir, record.generation),
-                             ctx.ops.dumps(genomes))
-            write_checkpoint(ctx.run_dir, state, ctx.ops, packer, identity)
+            if snapshot:  # room for it and the checkpoint after it, or neither is written
+                data, path = ctx.ops.dumps(genomes), snapshot_path(ctx.run_dir,
+                                                                  record.generation)
+                ahead = self._checkpoint_bytes or next_checkpoint_bytes(
+                    ctx.run_dir, ctx.ops, genomes[0], len(genomes))
+                check_free_space(path, len(data) + ahead, f"{path.name} and {CHECKPOINT_NAME}")
+                atomic_write(path, data)
+            self._checkpoint_bytes = (write_checkpoint(ctx.run_dir, state, ctx.ops, packer,
+                                                       identity)
+                                      or self._checkpoint_bytes)
 
         self.writer.submit(record.generation, job)
 

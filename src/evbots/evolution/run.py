@@ -37,10 +37,12 @@ from typing import Any
 import numpy as np
 
 from evbots.evolution.checkpoint import (
+    CHECKPOINT_NAME,
     CheckpointError,
     EvolutionState,
     atomic_write,
     config_identity,
+    next_checkpoint_bytes,
     read_checkpoint,
     remove_temporaries,
     snapshot_path,
@@ -78,6 +80,7 @@ from evbots.evolution.reporters import (
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.evolution.seeds import Purpose, game_seeds, generator
 from evbots.evolution.tournament import Tournament, build_tournament, focal_outcomes
+from evbots.fileio import check_free_space
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batch
 
 __all__ = ["RunError", "GenerationRecord", "Evolution", "evolve", "resume", "load_run_config",
@@ -409,6 +412,8 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
     Raises:
         RunError: ``out_dir`` exists and is not empty, or a world cannot be loaded.
         LockError: another process is writing ``out_dir`` (:mod:`evbots.evolution.lock`).
+        evbots.fileio.NotEnoughSpace: the folder has no room for the first checkpoint
+            (checked before anything is written), or, later, for a checkpoint.
     """
     run_dir = Path(out_dir)
     config = _with_generations(config, generations)
@@ -421,6 +426,7 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
     _check_worlds(config, loader)
     ops = genome_ops or genome_ops_for(config)
     state = Evolution.initial_state(config, ops)
+    _check_space(run_dir, config, ops, state)
     _make_dir(run_dir)
     with write_lock(run_dir, "run"):
         # checked again under the lock: two starts into one new directory both passed
@@ -443,6 +449,18 @@ def _with_generations(config: EvolutionConfig, generations: int | None) -> Evolu
                                 source="generations")
     except ConfigError as exc:
         raise RunError(str(exc)) from None
+
+
+def _check_space(run_dir: Path, config: EvolutionConfig, ops: GenomeOps,
+                 state: EvolutionState) -> None:
+    """Room in the run's folder for its next checkpoint, and for the population snapshot
+    written beside it when the next generation has one, before anything is written
+    (:class:`evbots.fileio.NotEnoughSpace`; docs/limits.md)."""
+    pop = state.population
+    needed = next_checkpoint_bytes(run_dir, ops, pop.genomes[0], len(pop))
+    if state.generation % config.snapshot_interval == 0:
+        needed *= 2
+    check_free_space(run_dir / CHECKPOINT_NAME, needed, CHECKPOINT_NAME)
 
 
 def _write_config(run_dir: Path, config: EvolutionConfig) -> None:
@@ -497,6 +515,8 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
     Raises:
         RunError: not a run directory, a corrupt checkpoint, or an inconsistent database.
         LockError: another process is writing the run (:mod:`evbots.evolution.lock`).
+        evbots.fileio.NotEnoughSpace: the folder has no room for the next checkpoint
+            (checked before anything is written), or, later, for a checkpoint.
     """
     run_dir = Path(out_dir)
     load_run_config(run_dir)
@@ -513,6 +533,7 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
             raise RunError(str(exc)) from None
         if state is None:  # killed before the first checkpoint: start again, identically
             state = Evolution.initial_state(config, ops)
+        _check_space(run_dir, config, ops, state)
         longer = _with_generations(config, generations)
         if longer is not config:  # the new length is the run's: a later resume keeps it
             _write_config(run_dir, longer)

@@ -236,10 +236,48 @@ class _RunLocks:
             self.held.add(run_dir)
 
 
+def _first_checkpoint_bytes(design: StudyDesign, condition: str, seed: int) -> int:
+    """About how many bytes a run of ``condition`` needs for its first checkpoint and
+    generation 0's snapshot (population size x genome bytes, twice)."""
+    from evbots.evolution.checkpoint import checkpoint_bytes
+    from evbots.evolution.run import genome_ops_for
+    from evbots.evolution.seeds import Purpose, generator
+
+    config = design.run_config(condition, seed)
+    ops = genome_ops_for(config)
+    genome = ops.initial(generator(config.initial_population_seed, Purpose.INITIAL, 0))
+    return 2 * checkpoint_bytes(ops, genome, config.population_size)
+
+
+def _check_space(design: StudyDesign, out: Path) -> None:
+    """Room in the study folder for the largest run's next files before anything is
+    written: a run's ``run.sqlite`` and ``checkpoint.bin`` (the driver writes both anew
+    after each chunk), or the first checkpoint of a run not yet started
+    (:class:`evbots.fileio.NotEnoughSpace`; docs/limits.md)."""
+    from evbots.fileio import check_free_space
+
+    needed, first = 0, {}
+    for c, s in design.runs():
+        d = run_dir_of(out, c, s)
+        if (d / "checkpoint.bin").is_file():
+            needed = max(needed, sum(p.stat().st_size for p in (d / "checkpoint.bin",
+                                                                 d / "run.sqlite")
+                                     if p.is_file()))
+        else:
+            if c not in first:
+                first[c] = _first_checkpoint_bytes(design, c, s)
+            needed = max(needed, first[c])
+    check_free_space(out / DESIGN_NAME, needed, "a run's run.sqlite and checkpoint.bin")
+
+
 def _write_run_files(run_dir: Path, files: dict[str, bytes],
                      locks: _RunLocks | None = None) -> None:
     from evbots.evolution.checkpoint import atomic_write
+    from evbots.fileio import check_free_space
 
+    # room for every file of the chunk first: none is written, or all can be
+    check_free_space(run_dir / "checkpoint.bin", sum(len(d) for d in files.values()),
+                     "a chunk's run.sqlite, checkpoint.bin and snapshots")
     run_dir.mkdir(parents=True, exist_ok=True)
     if locks is not None:
         locks.hold(run_dir)
@@ -277,6 +315,8 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
         StudyError: ``out`` holds another design or foreign files.
         evbots.evolution.lock.LockError: another process is writing the study, or one of
             its runs.
+        evbots.fileio.NotEnoughSpace: the folder has no room for a run's next files
+            (checked before anything is written, and before each chunk's files).
         evbots.controllers.ControllerError, evbots.worlds.WorldError: an opponent or a
             world does not resolve.
     """
@@ -286,6 +326,7 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
     t0 = time.perf_counter()
     _check_inputs(design)
     _check_study_dir(design, out)  # before the lock file is written into the folder
+    _check_space(design, out)
     out.mkdir(parents=True, exist_ok=True)
     with write_lock(out, "study"), contextlib.ExitStack() as stack:
         # checked again under the lock: two drivers into one new folder both passed it
