@@ -1,15 +1,13 @@
 """What ``evbots study run`` leaves outside the study folder (issue 25): with ``--json``
 stdout holds only the JSON document, whatever the executor's libraries print (Ray's retry
 messages go to stderr); a local Ray starts with token authentication chosen, without its
-notice; a chunk killed before it cleaned up leaves no ``evbots-chunk-*`` folder for long
-(docs/studies.md)."""
+notice (docs/studies.md). A killed chunk's ``evbots-chunk-*`` folder:
+tests/studies/test_study_tmp.py."""
 
 from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 
 import pytest
 from study_data import tiny_design_dict
@@ -17,7 +15,6 @@ from typer.testing import CliRunner
 
 import evbots.studies.run as study_run
 from evbots.cli.main import app
-from evbots.studies import units
 from evbots.studies.design import design_from_dict, design_toml
 from evbots.studies.executors import ExecutorError, RayExecutor
 
@@ -77,24 +74,3 @@ def test_a_local_ray_starts_with_token_authentication_chosen(monkeypatch):
     with pytest.raises(ExecutorError):
         RayExecutor()
     assert seen == ["token"]  # set: Ray's "token authentication is enabled" notice is not
-
-
-def _dead_pid() -> int:
-    proc = subprocess.Popen([sys.executable, "-c", "pass"])
-    proc.wait()
-    return proc.pid
-
-
-def test_a_killed_chunks_folder_is_removed_by_the_next_chunk(tmp_path, monkeypatch):
-    monkeypatch.setenv("TMPDIR", str(tmp_path))
-    monkeypatch.setattr("tempfile.tempdir", None)
-    dead = tmp_path / f"evbots-chunk-{_dead_pid()}-abc"
-    (dead / "run").mkdir(parents=True)
-    (dead / "run" / "checkpoint.bin").write_bytes(b"x")
-    alive = tmp_path / f"evbots-chunk-{os.getppid()}-def"  # a chunk still running
-    alive.mkdir()
-    other = tmp_path / "evbots-chunk-notapid"
-    other.mkdir()
-    with units.chunk_folder() as tmp:
-        assert tmp.parent == tmp_path and tmp.name.startswith(f"evbots-chunk-{os.getpid()}-")
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([alive.name, other.name])

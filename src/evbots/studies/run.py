@@ -45,6 +45,7 @@ from evbots.studies.units import (
     evaluate_generation,
     final_against_earlier,
     read_files,
+    remove_killed_units,
     run_chunk,
     write_files,
 )
@@ -310,6 +311,8 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
 
     The driver holds ``out``'s write lock (:mod:`evbots.evolution.lock`) for its whole
     life, and the lock of each of the study's run directories from the moment it exists.
+    When it starts and when it ends it removes the temporary unit folders of this
+    machine's killed workers (:func:`~evbots.studies.units.remove_killed_units`).
 
     Raises:
         StudyError: ``out`` holds another design or foreign files.
@@ -329,6 +332,10 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
     _check_space(design, out)
     out.mkdir(parents=True, exist_ok=True)
     with write_lock(out, "study"), contextlib.ExitStack() as stack:
+        # the unit folders of workers killed earlier (with a killed driver, say), now and
+        # once this driver's own workers have stopped, however it ends
+        remove_killed_units()
+        stack.callback(remove_killed_units)
         # checked again under the lock: two drivers into one new folder both passed it
         prepare_study_dir(design, out)
         locks = _RunLocks(stack)

@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",
-           "read_files", "write_files", "chunk_folder"]
+           "read_files", "write_files", "chunk_folder", "remove_killed_units"]
 
 #: The kinds of unit folder in the temporary directory: ``evbots-KIND-PID-XXXX``.
 UNIT_KINDS = ("chunk", "eval", "fig64")
@@ -54,27 +54,55 @@ def _process_alive(pid: int) -> bool:
         return False
     except PermissionError:  # another user's process
         return True
+    except OverflowError:  # no process id: not judged, so kept
+        return True
     return True
 
 
-def _remove_killed_units(folder: Path) -> None:
-    """Remove the unit folders under ``folder`` whose process is gone (a worker killed,
-    ``kill -9`` or by Ray, before its ``TemporaryDirectory`` could clean up)."""
+def _owner_pid(path: Path) -> int | None:
+    """The process id in a unit folder's name ``evbots-KIND-PID-XXXX``, or None."""
     for kind in UNIT_KINDS:
         prefix = f"evbots-{kind}-"
-        for path in folder.glob(f"{prefix}*-*"):
+        if path.name.startswith(prefix):
             pid = path.name[len(prefix):].split("-", 1)[0]
-            if pid.isdigit() and int(pid) != os.getpid() and not _process_alive(int(pid)):
-                shutil.rmtree(path, ignore_errors=True)
+            return int(pid) if pid.isdigit() and len(pid) <= 10 else None
+    return None
+
+
+def remove_killed_units(folder: Path | None = None) -> list[Path]:
+    """Remove the unit folders under ``folder`` (default: the temporary directory,
+    ``TMPDIR``) whose process is gone: a worker killed (``kill -9``, by Ray, or with a
+    killed driver) before its ``TemporaryDirectory`` could clean up. A folder is kept if
+    its process is alive (``os.kill(pid, 0)``), is this process, or the folder is another
+    user's; the removed folders are returned.
+
+    A process id reused by a new process keeps its folder until that process ends too
+    (never a live unit's folder removed); a unit folder of another machine sharing the
+    folder (a network ``TMPDIR``) is seen as dead: give each machine its own ``TMPDIR``."""
+    folder = Path(tempfile.gettempdir()) if folder is None else Path(folder)
+    removed = []
+    for path in sorted(folder.glob("evbots-*-*-*")):
+        pid = _owner_pid(path)
+        if pid is None or pid == os.getpid() or _process_alive(pid):
+            continue
+        try:
+            if not path.is_dir() or path.is_symlink() or path.stat().st_uid != os.getuid():
+                continue
+        except OSError:
+            continue
+        shutil.rmtree(path, ignore_errors=True)
+        removed.append(path)
+    return removed
 
 
 @contextlib.contextmanager
 def chunk_folder(kind: str = "chunk") -> Iterator[Path]:
     """A private temporary folder ``evbots-KIND-PID-XXXX`` for one unit, removed after.
-    First the unit folders of this machine's killed workers are removed, so a killed
-    worker leaves its folder only until the next unit starts."""
+    First the unit folders of this machine's killed workers are removed
+    (:func:`remove_killed_units`), so a killed worker leaves its folder only until the next
+    unit starts, or the study driver starts or ends."""
     parent = Path(tempfile.gettempdir())
-    _remove_killed_units(parent)
+    remove_killed_units(parent)
     with tempfile.TemporaryDirectory(prefix=f"evbots-{kind}-{os.getpid()}-",
                                      dir=parent) as tmp:
         yield Path(tmp)
