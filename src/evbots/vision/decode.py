@@ -115,11 +115,73 @@ def check_image(img: np.ndarray, camera: CameraModel = DEFAULT_CAMERA,
     return a
 
 
+#: Pillow modes whose samples are 8 bits, so 0..255 by construction. An image of another
+#: mode (16-bit, 32-bit integer or floating-point samples: ``I;16``, ``I``, ``F``) is read
+#: only if every sample is a number in 0..255, as the thresholds above assume; Pillow's
+#: own conversion would clip the rest silently (NaN to black, 65535 to white).
+EIGHT_BIT_MODES = frozenset({"1", "L", "LA", "La", "P", "PA", "RGB", "RGBA", "RGBa", "RGBX",
+                             "CMYK", "YCbCr", "LAB", "HSV"})
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+#: The bit depths of each PNG colour type (the PNG specification, 11.2.2).
+_PNG_DEPTHS = {0: (1, 2, 4, 8, 16), 2: (8, 16), 3: (1, 2, 4, 8), 4: (8, 16), 6: (8, 16)}
+#: What Pillow's modes of more than 8 bits a sample hold, for the messages.
+_MODE_WORDS = {"F": "32-bit floating-point", "I": "32-bit integer", "I;16": "16-bit"}
+
+
+def _check_png_header(path: Path, want: tuple[int, int]) -> None:
+    """A PNG file's ``IHDR`` (width, height, bit depth, colour type), read before Pillow
+    opens it, so that a bad one is named field by field; other formats pass."""
+    with open(path, "rb") as f:
+        head = f.read(26)
+    if len(head) < 26 or not head.startswith(_PNG_SIGNATURE) or head[12:16] != b"IHDR":
+        return
+    width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+    if (width, height) != want:
+        raise VisionError(f"{path}: expected {want[0]} x {want[1]} pixels (width x height), "
+                          f"got {width} x {height} (PNG header)")
+    depth, colour = head[24], head[25]
+    if depth not in _PNG_DEPTHS.get(colour, ()):
+        raise VisionError(f"{path}: PNG header: bit depth {depth} with colour type {colour} "
+                          "is not a valid PNG combination")
+
+
+def _check_samples(im: object, path: Path) -> None:
+    """Refuse an image that is not 8-bit whose samples are not all numbers in 0..255."""
+    mode = getattr(im, "mode", "")
+    if mode in EIGHT_BIT_MODES:
+        return
+    try:
+        a = np.asarray(im)
+    except (TypeError, ValueError):
+        raise VisionError(f"{path}: images of mode {mode} are not read (8-bit RGB, "
+                          "grey or palette images are; docs/vision.md)") from None
+    if not np.issubdtype(a.dtype, np.number):
+        raise VisionError(f"{path}: images of mode {mode} are not read (docs/vision.md)")
+    with np.errstate(invalid="ignore"):
+        bad = ~((a >= 0) & (a <= 255))  # NaN fails both
+    if bad.any():
+        where = tuple(int(i) for i in np.argwhere(bad)[0])
+        value = a[where]
+        text = f"{float(value):.7g}" if np.issubdtype(a.dtype, np.floating) else str(int(value))
+        kind = _MODE_WORDS.get(mode, "non-8-bit")
+        raise VisionError(f"{path}: pixel (x {where[1]}, y {where[0]}) is {text}: the "
+                          f"samples of a {kind} image (mode {mode}) must be numbers in "
+                          "0..255 (docs/vision.md)")
+
+
 def load_image(path: str | Path, camera: CameraModel = DEFAULT_CAMERA) -> np.ndarray:
     """Read an image file (PNG, JPEG, …) as ``uint8 (120, 160, 3)`` RGB.
 
+    The size is checked from the header before the pixels are decoded (a PNG's own
+    ``IHDR`` first, so that a width or height of 0 or 2^31, or a bit depth that is not
+    PNG's, is named as such); the samples
+    of an image that is not 8-bit must be numbers in 0..255 (:data:`EIGHT_BIT_MODES`).
+
     Raises:
-        VisionError: missing or unreadable file, not an image, or the wrong size.
+        VisionError: missing or unreadable file, not an image, the wrong size, or a
+            sample outside 0..255 (the message names the pixel and its value).
     """
     from PIL import Image, UnidentifiedImageError
 
@@ -134,6 +196,10 @@ def load_image(path: str | Path, camera: CameraModel = DEFAULT_CAMERA) -> np.nda
         raise VisionError(f"{p}: no such image file")
     want = (camera.cols, camera.rows)
     try:
+        _check_png_header(p, want)
+    except OSError as exc:
+        raise VisionError(f"{p}: unreadable image ({exc.strerror or exc})") from None
+    try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(p) as im:  # reads the header only
@@ -141,6 +207,7 @@ def load_image(path: str | Path, camera: CameraModel = DEFAULT_CAMERA) -> np.nda
                     raise VisionError(f"{p}: expected {want[0]} x {want[1]} pixels "
                                       f"(width x height), got {im.size[0]} x {im.size[1]}")
                 im.load()
+                _check_samples(im, p)
                 rgb = im.convert("RGB")
     except VisionError:
         raise
