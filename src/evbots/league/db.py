@@ -21,11 +21,19 @@ table         rows
 Every write happens in one transaction (an entrant; a round's games and ratings), so a
 league stopped at any moment holds whole rounds only. Nothing here validates controllers:
 that is :mod:`evbots.league.entrants`.
+
+**Every number is checked as it is read** (:data:`GAME_FIELDS`, :data:`ENTRANT_FIELDS`,
+:data:`RATING_FIELDS`): a database edited by hand or by another program whose row holds a
+winner of 7, a red entrant that does not exist, a seed beyond 2^63 - 1, a text or a real
+where an integer belongs, or a non-finite rating is a :class:`LeagueError` naming the
+file, the table, the row, the field and the value (``league.sqlite: games row 12: winner
+7 is out of range (-1, 0 or 1; docs/league.md)``), before anything is computed or written.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import sqlite3
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -65,6 +73,72 @@ CREATE TABLE ratings (
 class LeagueError(ValueError):
     """Bad league input (unknown entrant, duplicate name, not a league, bad controller);
     the message is one line for the user."""
+
+
+#: Largest game, session, round or entrant id a league may hold: far beyond any league
+#: (10 million games a play), and room below SQLite's 2^63 - 1 for the ids to come.
+MAX_ID = 2**62
+_MAX_SEED = 2**63 - 1  # evbots.limits.MAX_SEED (not imported: this module is imported light)
+_MAX_STEPS = 10_000  # evbots.limits.MAX_STEPS
+#: Largest absolute rating value (mu, ordinal) or sigma a ``ratings`` row may hold: a
+#: rating starts at mu 25, sigma 25/3 and moves by a few units a game.
+MAX_RATING = 1e6
+
+#: ``games``' integer fields and their ranges (inclusive); ``red`` and ``green`` must also
+#: be entrants of the league, ``world`` a text.
+GAME_FIELDS = {"id": (1, MAX_ID), "session": (1, MAX_ID), "round": (0, MAX_ID),
+               "red": (1, MAX_ID), "green": (1, MAX_ID), "seed": (0, _MAX_SEED),
+               "winner": (-1, 1), "steps": (0, _MAX_STEPS)}
+#: ``entrants``' integer fields and their ranges; the other fields are texts.
+ENTRANT_FIELDS = {"id": (1, MAX_ID), "retired": (0, 1)}
+#: ``ratings``' fields and their ranges.
+RATING_FIELDS = {"entrant": (1, MAX_ID), "mu": (-MAX_RATING, MAX_RATING),
+                 "sigma": (0.0, MAX_RATING), "ordinal": (-MAX_RATING, MAX_RATING),
+                 "games": (0, MAX_ID)}
+_RANGE_WORDS = {(-1, 1): "-1, 0 or 1", (0, 1): "0 or 1"}
+_GAME_COLUMNS = ("id", "session", "round", "red", "green", "world", "seed", "winner", "steps")
+
+
+def _show(value: Any) -> str:
+    """A field's value for a message: short, whatever it is."""
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:20]}...{text[-8:]} ({len(text)} characters)"
+
+
+def _bad(where: str, field: str, value: Any, why: str) -> LeagueError:
+    return LeagueError(f"{where}: {field} {_show(value)} {why}; docs/league.md)")
+
+
+_TYPE_WORDS = {str: "a text", float: "a real", bytes: "a blob", type(None): "NULL"}
+
+
+def _checked_int(where: str, field: str, value: Any, bounds: tuple[int, int]) -> int:
+    """``value`` if it is an integer within ``bounds``; else :class:`LeagueError`."""
+    lo, hi = bounds
+    if type(value) is not int:  # SQLite hands back what was stored, whatever the column
+        kind = _TYPE_WORDS.get(type(value), type(value).__name__)
+        raise _bad(where, field, value, f"is not an integer ({kind}")
+    if not lo <= value <= hi:
+        raise _bad(where, field, value,
+                   f"is out of range ({_RANGE_WORDS.get(bounds, f'{lo} to {hi}')}")
+    return value
+
+
+def _checked_real(where: str, field: str, value: Any, bounds: tuple[float, float]) -> float:
+    """``value`` as a float if it is a finite number within ``bounds``."""
+    lo, hi = bounds
+    if type(value) not in (int, float) or not math.isfinite(value):
+        raise _bad(where, field, value, f"is not a finite number ({lo:g} to {hi:g}")
+    if not lo <= value <= hi:
+        raise _bad(where, field, value, f"is out of range ({lo:g} to {hi:g}")
+    return float(value)
+
+
+def _checked_text(where: str, field: str, value: Any, optional: bool = False) -> Any:
+    """``value`` if it is a text (or None, if ``optional``)."""
+    if (value is None and optional) or type(value) is str:
+        return value
+    raise _bad(where, field, value, f"is not a text ({_TYPE_WORDS.get(type(value), '?')}")
 
 
 @dataclass(frozen=True)
@@ -129,12 +203,32 @@ class League:
             yield self.con
 
     # ------------------------------------------------------------------ reading
+    @property
+    def path(self) -> Path:
+        """The league's database file (what the messages name)."""
+        return self.directory / DB_NAME
+
     def entrants(self) -> list[Entrant]:
-        """Every entrant, in order of adding."""
+        """Every entrant, in order of adding; each row checked (module docstring).
+
+        Raises:
+            LeagueError: a row holds a value out of its field's range or type.
+        """
         rows = self.con.execute(
             "SELECT id, name, spec, kind, source, source_sha256, network, network_sha256, "
             "retired FROM entrants ORDER BY id").fetchall()
-        return [Entrant(*r[:8], bool(r[8])) for r in rows]
+        return [self._entrant(r) for r in rows]
+
+    def _entrant(self, row: tuple[Any, ...]) -> Entrant:
+        where = f"{self.path}: entrants row {_show(row[0])}"
+        _checked_int(where, "id", row[0], ENTRANT_FIELDS["id"])
+        for name, value in zip(("name", "spec", "kind"), row[1:4], strict=True):
+            _checked_text(where, name, value)
+        for name, value in zip(("source", "source_sha256", "network", "network_sha256"),
+                               row[4:8], strict=True):
+            _checked_text(where, name, value, optional=True)
+        retired = _checked_int(where, "retired", row[8], ENTRANT_FIELDS["retired"])
+        return Entrant(*row[:8], bool(retired))
 
     def entrant(self, name: str) -> Entrant:
         """The entrant called ``name``.
@@ -148,10 +242,32 @@ class League:
         raise LeagueError(f"{self.directory}: no entrant named {name!r}")
 
     def games(self) -> list[Game]:
-        """Every recorded game, in the order ratings take them (by id)."""
+        """Every recorded game, in the order ratings take them (by id); each row checked
+        (module docstring).
+
+        Raises:
+            LeagueError: a row holds a value out of its field's range or type, or an
+                entrant id the league does not have.
+        """
+        entrants = {r[0] for r in self.con.execute("SELECT id FROM entrants")}
         rows = self.con.execute("SELECT id, session, round, red, green, world, seed, winner, "
                                 "steps FROM games ORDER BY id").fetchall()
-        return [Game(*r) for r in rows]
+        return [self._game(r, entrants) for r in rows]
+
+    def _game(self, row: tuple[Any, ...], entrants: set[int]) -> Game:
+        where = f"{self.path}: games row {_show(row[0])}"
+        values = dict(zip(_GAME_COLUMNS, row, strict=True))
+        for name, bounds in GAME_FIELDS.items():
+            _checked_int(where, name, values[name], bounds)
+        _checked_text(where, "world", values["world"])
+        for side in ("red", "green"):
+            if values[side] not in entrants:
+                raise _bad(where, side, values[side], "is not the id of an entrant (the "
+                           f"league has {len(entrants)}")
+        if values["red"] == values["green"]:
+            raise _bad(where, "green", values["green"], "is the red entrant too (an "
+                       "entrant cannot play itself")
+        return Game(**values)
 
     def game_count(self) -> int:
         return int(self.con.execute("SELECT COUNT(*) FROM games").fetchone()[0])
@@ -161,9 +277,21 @@ class League:
         return int(row[0] or 0) + 1
 
     def stored_ratings(self) -> dict[int, tuple[float, float, float, int]]:
-        """``{entrant id: (mu, sigma, ordinal, games)}`` as written after the last round."""
-        rows = self.con.execute("SELECT entrant, mu, sigma, ordinal, games FROM ratings")
-        return {int(r[0]): (float(r[1]), float(r[2]), float(r[3]), int(r[4])) for r in rows}
+        """``{entrant id: (mu, sigma, ordinal, games)}`` as written after the last round.
+
+        Raises:
+            LeagueError: a row holds a value out of its field's range or type.
+        """
+        out = {}
+        for row in self.con.execute("SELECT entrant, mu, sigma, ordinal, games FROM ratings"):
+            where = f"{self.path}: ratings row {_show(row[0])}"
+            values = dict(zip(RATING_FIELDS, row, strict=True))
+            entrant = _checked_int(where, "entrant", values["entrant"], RATING_FIELDS["entrant"])
+            mu, sigma, ordinal = (_checked_real(where, k, values[k], RATING_FIELDS[k])
+                                  for k in ("mu", "sigma", "ordinal"))
+            out[entrant] = (mu, sigma, ordinal,
+                            _checked_int(where, "games", values["games"], RATING_FIELDS["games"]))
+        return out
 
     # ------------------------------------------------------------------ writing
     def insert_entrant(self, con: sqlite3.Connection, name: str, spec: str, kind: str,
