@@ -214,9 +214,20 @@ def _check_reachable(address: str, timeout: float = 5.0) -> None:
 
 class RayExecutor(Executor):
     """Ray tasks (one CPU each). ``address``: join that cluster; None: start a local Ray
-    (or use the one already initialised in this process)."""
+    of ``workers`` CPUs (default: all), or use the one already initialised in this
+    process. A local Ray started by a process that has not imported Ray yet runs with
+    token authentication (``RAY_AUTH_MODE=token`` unless the environment says otherwise),
+    so without Ray's notice about it."""
 
     def __init__(self, workers: int | None = None, address: str | None = None) -> None:
+        import sys
+
+        if not address and "ray" not in sys.modules:
+            # a local Ray: token authentication chosen, so without Ray's notice about it.
+            # Ray reads the mode when it is imported: set later, the cluster it starts
+            # (a child process, which reads it then) asks this driver for a token that
+            # the driver does not send, and the start fails after 20 s
+            os.environ.setdefault("RAY_AUTH_MODE", "token")
         import ray
 
         self.ray = ray
@@ -224,12 +235,11 @@ class RayExecutor(Executor):
         if address and address != "auto":
             _check_reachable(address)
         if not ray.is_initialized():
-            if not address:  # a local Ray: token authentication, chosen (so no notice)
-                os.environ.setdefault("RAY_AUTH_MODE", "token")
+            local = {} if address or workers is None else {"num_cpus": workers}
             try:
                 ray.init(address=address, include_dashboard=False, log_to_driver=False,
                          configure_logging=False,
-                         runtime_env={"env_vars": {"NUMBA_NUM_THREADS": "1"}})
+                         runtime_env={"env_vars": {"NUMBA_NUM_THREADS": "1"}}, **local)
             except Exception as exc:  # ray raises ConnectionError and others
                 where = address or "a local Ray"
                 first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
