@@ -238,3 +238,73 @@ def test_league_play_bounds_its_seed_and_game_length_before_any_game(args, line)
     with pytest.raises(LeagueError) as info:
         check_play_args(2, ["test1"], seed, max_steps, 1)
     assert str(info.value) == line
+
+
+@SETTINGS
+@given(value=st.floats(allow_nan=False, allow_infinity=False).filter(lambda v: abs(v) > 1e6))
+def test_headings_beyond_a_million_degrees_in_a_scene_are_one_line(tmp_path, value):
+    obj = json.loads(json.dumps(SCENE))
+    obj["robots"][1]["heading_deg"] = value
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(obj))
+    line = _refused(SceneError, load_scene, path, "robots[1].heading_deg")
+    assert line.endswith(f"robots[1].heading_deg {value:g} is out of range (at most 1e+06 "
+                         "degrees either way)")
+
+
+@SETTINGS
+@given(value=st.floats(-1e6, 1e6))
+def test_headings_within_a_million_degrees_are_read(tmp_path, value):
+    obj = json.loads(json.dumps(SCENE))
+    obj["robots"][0]["heading_deg"] = value
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(obj))
+    assert load_scene(path).robots[0].heading == pytest.approx(np.radians(value))
+
+
+def _demo_with(tmp_path, field: str, index: int, value) -> object:
+    step = {"type": "step", "inputs": [0.5] * 150, "command": [0.25, -0.25]}
+    step[field][index] = value
+    path = tmp_path / "demo.jsonl"
+    path.write_text(json.dumps({"type": "header", "format": "evbots-demo-1"}) + "\n"
+                    + json.dumps(step) + "\n")
+    return path
+
+
+@SETTINGS
+@given(
+    case=st.one_of(
+        st.tuples(st.just("inputs"), st.integers(0, 149),
+                  st.floats(allow_nan=False, allow_infinity=False).filter(
+                      lambda v: not 0 <= v <= 1)),
+        st.tuples(st.just("command"), st.integers(0, 1),
+                  st.floats(allow_nan=False, allow_infinity=False).filter(
+                      lambda v: not -1 <= v <= 1)),
+    )
+)
+def test_demonstration_values_outside_their_range_are_one_line(tmp_path, case):
+    field, index, value = case
+    path = _demo_with(tmp_path, field, index, value)
+    words = "0 to 1" if field == "inputs" else "-1 to 1"
+    line = _refused(DemoError, read_demo, path, f"demo.jsonl:2: {field}[{index}]")
+    assert line == f"{path}:2: {field}[{index}] {value:g} is out of range ({words})"
+
+
+@SETTINGS
+@given(value=st.one_of(st.text(max_size=5), st.booleans(), st.none(),
+                       st.lists(st.floats(0, 1), max_size=2)),
+       field=st.sampled_from(["inputs", "command"]))
+def test_demonstration_values_that_are_not_numbers_are_one_line(tmp_path, value, field):
+    path = _demo_with(tmp_path, field, 1, value)
+    _refused(DemoError, read_demo, path, f"demo.jsonl:2: {field}[1]")
+
+
+@SETTINGS
+@given(inputs=st.lists(st.floats(0, 1), min_size=150, max_size=150),
+       command=st.lists(st.floats(-1, 1), min_size=2, max_size=2))
+def test_demonstration_values_in_their_range_are_read(tmp_path, inputs, command):
+    path = tmp_path / "demo.jsonl"
+    path.write_text(json.dumps({"type": "header", "format": "evbots-demo-1"}) + "\n"
+                    + json.dumps({"type": "step", "inputs": inputs, "command": command}) + "\n")
+    demo = read_demo(path)
+    assert demo.inputs.tolist() == [inputs] and demo.commands.tolist() == [command]

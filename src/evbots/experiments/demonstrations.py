@@ -22,7 +22,9 @@ The file format (``demo-*.jsonl``, one JSON object per line)
             ``opponent`` (controller specs: ``kb``, ``RUN_DIR@GEN``, ...),
             ``started`` (UTC, ISO 8601)
 ``step``    ``t`` (0-based step), ``inputs`` (the robot's 150 team-view inputs
-            sensed at the step), ``command`` ([left, right] given, in [-1, 1])
+            sensed at the step, in [0, 1]), ``command`` ([left, right] given, in
+            [-1, 1]); a value outside its range is refused, naming line, field,
+            index and value
 ``pause``   ``t`` (the next step), ``reason`` (``hidden``: the tab was hidden,
             ``blur``: the window lost focus, ``tab``: another page of the app,
             ``button``); no steps are played until the ``resume`` line
@@ -54,8 +56,25 @@ MAX_EXAMPLES = 200_000
 MAX_DEMO_BYTES = 256 * 1024 * 1024
 
 
+#: What a step's values may be: sensor inputs 0..1 (4.3), wheel commands -1..1 (4.5).
+INPUT_RANGE, COMMAND_RANGE = (0.0, 1.0), (-1.0, 1.0)
+
+
 class DemoError(ValueError):
     """A malformed demonstration file or folder (the message names it)."""
+
+
+def _checked_values(values: list[Any], field: str, bounds: tuple[float, float],
+                    where: str) -> list[float]:
+    """``values`` if every one is a number within ``bounds``; else :class:`DemoError`
+    naming the line, the field, the index and the value."""
+    lo, hi = bounds
+    for i, v in enumerate(values):
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise DemoError(f"{where}: {field}[{i}] {json.dumps(v)[:40]} is not a number")
+        if not lo <= v <= hi:  # NaN fails it too
+            raise DemoError(f"{where}: {field}[{i}] {v:g} is out of range ({lo:g} to {hi:g})")
+    return [float(v) for v in values]
 
 
 @dataclass(frozen=True)
@@ -108,8 +127,8 @@ def read_demo(path: str | Path) -> Demo:
                 isinstance(x, list) and len(x) == N_INPUTS and isinstance(c, list) and len(c) == 2
             ):
                 raise DemoError(f"{path}:{n}: a step needs 150 inputs and a 2-value command")
-            inputs.append(x)
-            commands.append(c)
+            inputs.append(_checked_values(x, "inputs", INPUT_RANGE, f"{path}:{n}"))
+            commands.append(_checked_values(c, "command", COMMAND_RANGE, f"{path}:{n}"))
         elif kind == "outcome":
             outcome = obj
         elif kind in ("pause", "resume"):

@@ -8,7 +8,9 @@ A scene file is JSON (docs/sensors.md; issue 2)::
      "observer": 0}                           # index into "robots"
 
 * Any number of robots per team and of goals (zero goals is allowed; at least one robot).
-* Coordinates are inches in the world frame (docs/motion.md), headings in degrees CCW from +x.
+* Coordinates are inches in the world frame (docs/motion.md), headings in degrees CCW from +x,
+  at most :data:`MAX_HEADING_DEG` either way (past 1e16 a float's step is 2 degrees, so the
+  heading would not be the one written).
 * A relative world path is looked up beside the scene file first, then as given.
 * Refused with one-line :class:`SceneError` messages naming the file and the field: bad
   JSON, a missing or unknown field, a value of the wrong type or not finite, an unknown
@@ -42,6 +44,9 @@ MAX_SCENE_BYTES = 1024 * 1024
 
 _TOP_KEYS = ("world", "robots", "goals", "observer")
 _ROBOT_KEYS = ("team", "x", "y", "heading_deg")
+#: Largest heading (degrees, either sign) of a scene robot: any number of turns a person
+#: writes, with a float's step still below 1e-9 degrees.
+MAX_HEADING_DEG = 1e6
 _GOAL_KEYS = ("team", "x", "y")
 
 
@@ -206,9 +211,12 @@ def parse_scene(data: Any, source: str = "scene", base_dir: Path | None = None,
     for k, raw in enumerate(top["robots"]):
         where = f"robots[{k}]"
         check_keys(raw, where, _ROBOT_KEYS)
+        heading = number(raw, "heading_deg", where)
+        if abs(heading) > MAX_HEADING_DEG:
+            raise fail(f"{where}.heading_deg {heading:g} is out of range (at most "
+                       f"{MAX_HEADING_DEG:g} degrees either way)")
         robots.append(SceneRobot(team(raw, where), number(raw, "x", where),
-                                 number(raw, "y", where),
-                                 math.radians(number(raw, "heading_deg", where))))
+                                 number(raw, "y", where), math.radians(heading)))
     goals = []
     for k, raw in enumerate(top["goals"]):
         where = f"goals[{k}]"
