@@ -101,3 +101,25 @@ def test_a_chunk_with_no_room_for_its_files_is_refused_before_any_is_written(
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 0, res.output
     assert study_run.checkpoint_generation(run) == 3
+
+
+def test_a_chunk_with_no_room_in_its_temporary_folder_names_that_folder(tmp_path, monkeypatch):
+    import re
+
+    design, out = _study(tmp_path)
+    units = tmp_path / "tmp"
+    units.mkdir()
+    monkeypatch.setenv("TMPDIR", str(units))
+    monkeypatch.setattr("tempfile.tempdir", None)
+    _free(monkeypatch, lambda folder: 0 if units in folder.parents else 10**9)
+    res = CliRunner().invoke(
+        app, ["study", "run", str(design), "--out", str(out), "--quiet", "--executor", "serial"]
+    )
+    assert res.exit_code == 2, res.output
+    (line,) = res.stderr.strip().splitlines()
+    assert re.fullmatch(
+        rf"error: {out}: not enough free space in {units}/evbots-chunk-\d+-\w+ for "
+        r"checkpoint.bin \(about \d+ bytes needed, 0 free\); every finished unit is saved. "
+        rf"Free some space, then continue with: evbots study run {design} --out {out}",
+        line), line
+    assert not list(out.glob("runs/*/*/checkpoint.bin")) and list(units.iterdir()) == []
