@@ -308,3 +308,35 @@ def test_demonstration_values_in_their_range_are_read(tmp_path, inputs, command)
                     + json.dumps({"type": "step", "inputs": inputs, "command": command}) + "\n")
     demo = read_demo(path)
     assert demo.inputs.tolist() == [inputs] and demo.commands.tolist() == [command]
+
+
+DESIGN_NUMBERS = ("generations", "pairs", "evaluation_max_steps", "best_tournaments",
+                  "evaluation_seed", "chunk_generations", "initial_seed_offset")
+#: A TOML value a hand edit might leave: any integer TOML holds, a float (inf and nan
+#: included), a string.
+TOML_VALUES = st.one_of(
+    st.integers(-(2**63), 2**63 - 1).map(str),
+    st.floats().map(lambda v: "nan" if v != v else ("inf" if v == float("inf") else
+                                                   "-inf" if v == -float("inf") else repr(v))),
+    st.text(alphabet="abc019", max_size=6).map(json.dumps),
+)
+
+
+@SETTINGS
+@given(field=st.sampled_from(DESIGN_NUMBERS), value=TOML_VALUES)
+def test_any_number_of_a_design_is_read_or_one_line_naming_the_field(tmp_path, field, value):
+    path = tmp_path / "d.toml"
+    fields = {"generations": "3", "pairs": "1", "evaluation_max_steps": "15",
+              "best_tournaments": "1", "evaluation_seed": "1", "chunk_generations": "2",
+              "initial_seed_offset": "2002", field: value}
+    path.write_text('name = "t"\nseeds = [1, 2]\nevaluate_generations = [2]\n'
+                    'opponents = ["idle"]\nworlds = ["test1"]\n'
+                    + "".join(f"{k} = {v}\n" for k, v in fields.items())
+                    + '[conditions.a]\npreset = "population1"\n')
+    try:
+        design = load_design(path)
+    except DesignError as exc:
+        line = str(exc)
+        assert "\n" not in line and line.startswith(f"{path}: ") and field in line, line
+        return
+    assert getattr(design, field) == int(value)  # accepted only as the integer written
