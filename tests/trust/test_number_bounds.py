@@ -340,3 +340,32 @@ def test_any_number_of_a_design_is_read_or_one_line_naming_the_field(tmp_path, f
         assert "\n" not in line and line.startswith(f"{path}: ") and field in line, line
         return
     assert getattr(design, field) == int(value)  # accepted only as the integer written
+
+
+@pytest.mark.parametrize("kind, field, value, needle", [
+    ("header", "seed", -1, "seed -1 must be an integer from 0"),
+    ("header", "seed", 2**64, "seed: integer 184"),  # caught by the digit bound first
+    ("header", "max_steps", 0, "max_steps 0 must be an integer from 1 to 10000"),
+    ("header", "max_steps", 1.5, "max_steps 1.5 must be an integer"),
+    ("header", "robot", 4, "robot 4 must be an integer from 0 to 3"),
+    ("header", "robot", True, "robot true must be an integer"),
+    ("header", "team", "blue", 'team "blue" must be one of "red", "green"'),
+    ("outcome", "steps", 10**6, "steps 1000000 must be an integer from 0 to 10000"),
+    ("outcome", "winner", "both", 'winner "both" must be one of "red", "green", null'),
+    ("outcome", "result", "won", 'result "won" must be one of "win", "loss", "draw"')])
+def test_a_demonstrations_header_and_outcome_numbers_are_bounded(tmp_path, kind, field,
+                                                                 value, needle):
+    header = {"type": "header", "format": "evbots-demo-1", "seed": 3, "max_steps": 400,
+              "robot": 0, "team": "red"}
+    outcome = {"type": "outcome", "winner": None, "steps": 400, "result": "draw"}
+    (header if kind == "header" else outcome)[field] = value
+    path = tmp_path / "demo.jsonl"
+    path.write_text("\n".join(json.dumps(o) for o in (header, outcome)) + "\n")
+    line = _refused(DemoError, read_demo, path, f"demo.jsonl:{1 if kind == 'header' else 2}")
+    assert needle in line
+    (header if kind == "header" else outcome)[field] = {"seed": 3, "max_steps": 400,
+                                                        "robot": 0, "team": "red",
+                                                        "steps": 400, "winner": None,
+                                                        "result": "draw"}[field]
+    path.write_text("\n".join(json.dumps(o) for o in (header, outcome)) + "\n")
+    assert read_demo(path).outcome["result"] == "draw"

@@ -31,6 +31,8 @@ The file format (``demo-*.jsonl``, one JSON object per line)
 ``resume``  ``t``
 ``outcome`` ``winner`` (``red``, ``green`` or null for a draw), ``steps``,
             ``result`` (``win``, ``loss`` or ``draw`` from the human's side)
+            (a header's ``seed``, ``max_steps``, ``robot``, ``team`` and an outcome's
+            fields are checked where given: integers in range, known words)
 ==========  ==================================================================
 
 A game left unfinished has no ``outcome`` line; its steps are still demonstrations.
@@ -77,6 +79,33 @@ def _checked_values(values: list[Any], field: str, bounds: tuple[float, float],
     return [float(v) for v in values]
 
 
+#: The header's and the outcome's numbers and words, where a file gives them: field ->
+#: (smallest, largest) for an integer, or the allowed values.
+HEADER_FIELDS: dict[str, tuple[int, int] | tuple[Any, ...]] = {
+    "seed": (0, 2**64 - 1), "max_steps": (1, 10_000), "robot": (0, 3),
+    "team": ("red", "green")}
+OUTCOME_FIELDS: dict[str, tuple[int, int] | tuple[Any, ...]] = {
+    "steps": (0, 10_000), "winner": ("red", "green", None),
+    "result": ("win", "loss", "draw")}
+
+
+def _checked_fields(obj: dict[str, Any], fields: dict[str, Any], where: str) -> None:
+    """Each of ``fields`` present in ``obj`` is an integer in its range or one of its
+    values; else :class:`DemoError` naming the line, the field and the value."""
+    for name, allowed in fields.items():
+        if name not in obj:
+            continue
+        v = obj[name]
+        if isinstance(allowed[0], int) and not isinstance(allowed[0], bool):
+            lo, hi = allowed
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise DemoError(f"{where}: {name} {json.dumps(v)[:40]} must be an integer "
+                                f"from {lo} to {hi}")
+        elif v not in allowed or isinstance(v, bool):
+            raise DemoError(f"{where}: {name} {json.dumps(v)[:40]} must be one of "
+                            f"{', '.join(json.dumps(a) for a in allowed)}")
+
+
 @dataclass(frozen=True)
 class Demo:
     """One demonstration file: its header, inputs ``(T, 150)``, commands ``(T, 2)`` and
@@ -120,6 +149,7 @@ def read_demo(path: str | Path) -> Demo:
         if kind == "header":
             if obj.get("format") != FORMAT:
                 raise DemoError(f"{path}:{n}: format must be {FORMAT!r}")
+            _checked_fields(obj, HEADER_FIELDS, f"{path}:{n}")
             header = obj
         elif kind == "step":
             x, c = obj.get("inputs"), obj.get("command")
@@ -130,6 +160,7 @@ def read_demo(path: str | Path) -> Demo:
             inputs.append(_checked_values(x, "inputs", INPUT_RANGE, f"{path}:{n}"))
             commands.append(_checked_values(c, "command", COMMAND_RANGE, f"{path}:{n}"))
         elif kind == "outcome":
+            _checked_fields(obj, OUTCOME_FIELDS, f"{path}:{n}")
             outcome = obj
         elif kind in ("pause", "resume"):
             continue  # the game stood still: no example to train on
