@@ -9,10 +9,12 @@ JOBS   ?= 2
 
 .PHONY: setup test demo lint bench clean
 
-$(STAMP): pyproject.toml
+# The exact tested versions (constraints.txt) within pyproject.toml's ranges; torch's CPU
+# build comes from wherever pip is configured to find it (`torch==2.13.0` matches +cpu).
+$(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,rl]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,rl]'
 	touch $(STAMP)
 
 setup: $(STAMP)
