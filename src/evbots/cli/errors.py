@@ -1,9 +1,8 @@
 """Turning user-facing errors into one line on stderr and exit status 2.
 
-User errors are registered by the dotted name of their class (``"evbots.worlds.format:
-WorldError"``), so that building the command line imports none of the modules that
-define them (NumPy, Numba, SciPy): an exception is one of them exactly when its class, or
-a base class, has a registered name. Usage errors of the command line itself (an unknown
+Which errors are the user's is :mod:`evbots.user_errors` (by the dotted name of their
+class, so that building the command line imports none of the modules that define them).
+Usage errors of the command line itself (an unknown
 option, ``--seeds 0``, ``--games abc``) are one line too (:func:`usage_error_line`).
 """
 
@@ -19,24 +18,7 @@ import typer
 from typer._click.exceptions import ClickException  # typer 0.29 vendors click
 from typer.core import TyperGroup
 
-#: Names (``module:QualName``) of the exception classes whose message is meant for the
-#: user (bad input: files, fields, values).
-USER_ERROR_NAMES: set[str] = set()
-
-
-def _name(cls: type) -> str:
-    return f"{cls.__module__}:{cls.__qualname__}"
-
-
-def register_user_error(*types: type[BaseException] | str) -> None:
-    """Declare exception classes (or their ``module:QualName`` names, which imports
-    nothing) whose message is a complete one-line user message."""
-    USER_ERROR_NAMES.update(t if isinstance(t, str) else _name(t) for t in types)
-
-
-def is_user_error(exc: BaseException) -> bool:
-    """Whether ``exc`` is an instance of a registered user error (or of a subclass)."""
-    return any(_name(cls) in USER_ERROR_NAMES for cls in type(exc).__mro__)
+from evbots.user_errors import is_user_error
 
 
 def fail(message: str) -> typer.Exit:

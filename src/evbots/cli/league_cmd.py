@@ -9,9 +9,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
-from evbots.cli.errors import fail, register_user_error, user_errors
-
-register_user_error("evbots.league.db:LeagueError")
+from evbots.cli.errors import fail, user_errors
 
 app = typer.Typer(help="A rating league: every controller on one OpenSkill scale.",
                   no_args_is_help=True)

@@ -47,18 +47,7 @@ from evbots.cli import (  # noqa: E402
     vision_cmd,
     world_cmd,
 )
-from evbots.cli.errors import OneLineErrorsGroup, guard_app, register_user_error  # noqa: E402
-
-# By name, so that building the command line imports none of their modules (NumPy, Numba,
-# SciPy): ``evbots --help`` stays well under a second (docs/limits.md)
-register_user_error(
-    "evbots.worlds.format:WorldError", "evbots.worlds.placement:PlacementError",
-    "evbots.controllers.errors:ControllerError", "evbots.evolution.run:RunError",
-    "evbots.evolution.config:ConfigError", "evbots.networks.genome:NetworkError",
-    "evbots.simulation.scene:SceneError", "evbots.evolution.lock:LockError",
-    "evbots.evolution.rundb:RunDBError", "evbots.experiments.demonstrations:DemoError",
-    "evbots.studies.design:DesignError", "evbots.studies.run:StudyError",
-    "evbots.studies.executors:ExecutorError", "evbots.league.db:LeagueError")
+from evbots.cli.errors import OneLineErrorsGroup, guard_app  # noqa: E402
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False,

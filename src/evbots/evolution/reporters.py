@@ -36,11 +36,11 @@ from evbots.evolution.checkpoint import (
     write_checkpoint,
 )
 from evbots.evolution.genomes import GenomeOps
+from evbots.evolution.record import GenerationRecord
 from evbots.evolution.rundb import RunDB
 
 if TYPE_CHECKING:
     from evbots.evolution.config import EvolutionConfig
-    from evbots.evolution.run import GenerationRecord
 
 __all__ = ["RunContext", "Reporter", "ReporterSet", "BackgroundWriter", "DBReporter",
            "CheckpointReporter", "run_writers", "ProgressReporter", "RecordingReporter"]

@@ -62,6 +62,7 @@ from typing import Any
 import numpy as np
 
 from evbots.studies.design import StudyDesign, load_design
+from evbots.studies.layout import DESIGN_NAME, StudyError, run_dir_of
 from evbots.studies.stats import adjust, mean_ci, paired_test, quartiles, rise_test, trend
 from evbots.studies.studydb import STUDY_DB, StudyDB
 
@@ -121,7 +122,6 @@ def _rows(out: Path) -> list[dict[str, Any]]:
 
 def _training(design: StudyDesign, out: Path, name: str) -> dict[str, Any]:
     from evbots.evolution.rundb import DB_NAME, RunDB
-    from evbots.studies.run import run_dir_of
 
     curves, left, reached = [], [], []
     for s in design.seeds:
@@ -245,8 +245,6 @@ def _share(r: dict[str, Any]) -> float:
 def study_statistics(out: str | Path) -> dict[str, Any]:
     """The statistics of the study in ``out`` (module docstring); partial studies give
     what is there."""
-    from evbots.studies.run import DESIGN_NAME, StudyError
-
     out = Path(out)
     if not (out / DESIGN_NAME).is_file():
         raise StudyError(f"{out}: not a study directory (no {DESIGN_NAME})")

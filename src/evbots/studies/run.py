@@ -39,6 +39,7 @@ from typing import Any
 
 from evbots.studies.design import DesignError, StudyDesign, design_toml, load_design
 from evbots.studies.executors import Executor, LocalExecutor
+from evbots.studies.layout import DESIGN_NAME, StudyError, run_dir_of
 from evbots.studies.studydb import STUDY_DB, StudyDB
 from evbots.studies.units import (
     RUN_FILES,
@@ -51,18 +52,6 @@ from evbots.studies.units import (
 
 __all__ = ["StudyError", "StudyStatus", "run_study", "prepare_study_dir", "run_dir_of",
            "checkpoint_generation", "DESIGN_NAME"]
-
-DESIGN_NAME = "design.toml"
-
-
-class StudyError(RuntimeError):
-    """A study directory cannot be used (holds another design, a foreign run); one line."""
-
-
-def run_dir_of(out: Path, condition: str, seed: int) -> Path:
-    """``DIR/runs/<condition>/seed_<k>``."""
-    return Path(out) / "runs" / condition / f"seed_{seed}"
-
 
 def checkpoint_generation(run_dir: Path) -> int:
     """The generation a run's checkpoint is at (0 without one), from its header alone."""

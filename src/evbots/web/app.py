@@ -39,6 +39,7 @@ from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from evbots.user_errors import is_user_error
 from evbots.web.guard import Guard, new_token
 from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
 from evbots.web.players import BadRequest, Players, parse_int
@@ -160,8 +161,6 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @app.exception_handler(Exception)
     async def _other(request: Request, exc: Exception) -> JSONResponse:
-        from evbots.cli.errors import is_user_error
-
         if is_user_error(exc):
             return _error(400, str(exc))
         return _error(500, f"internal error: {type(exc).__name__}")
