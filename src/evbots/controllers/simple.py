@@ -20,7 +20,8 @@ controller     rule
 ``random``     ``left, right`` drawn independently each step from a normal distribution
                with mean ``RANDOM_MEAN`` and standard deviation ``RANDOM_SD`` (the mean and
                spread of the wanderer's wheel commands in ``maze``, measured with
-               :func:`measure_wanderer`), clipped to [-1, 1]; unrelated to the sensors.
+               :func:`evbots.evaluation.strength.measure_wanderer`), clipped to [-1, 1];
+               unrelated to the sensors.
                The normals are pre-drawn by the game engine from the game's seed.
 ``idle``       ``(0, 0)``: the robot never moves.
 =============  ======================================================================
@@ -57,8 +58,9 @@ HALF = N_GROUPS // 2
 #: right wheel goes backwards.
 WANDER_THRESHOLD = 7.5
 #: Mean wheel command of the random controller (3.1.4): the wanderer's mean command in
-#: ``maze`` (both wheels pooled), measured by :func:`measure_wanderer` (seed 0, 40 games of
-#: 400 steps, four wanderers per game: mean 0.728, sd 0.265).
+#: ``maze`` (both wheels pooled), measured by
+#: :func:`evbots.evaluation.strength.measure_wanderer` (seed 0, 40 games of 400 steps, four
+#: wanderers per game: mean 0.728, sd 0.265).
 RANDOM_MEAN = 0.73
 #: Standard deviation of the random controller's wheel commands (the wanderer's, pooled).
 RANDOM_SD = 0.26
@@ -141,26 +143,3 @@ def idle_act_batch(mask: np.ndarray, out: np.ndarray) -> None:
             out[i, 0] = 0.0
             out[i, 1] = 0.0
 
-
-def measure_wanderer(world: str = "maze", games: int = 40, steps: int = 400,
-                     seed: int = 0) -> tuple[float, float]:
-    """Mean and standard deviation of the wanderer's wheel commands (both wheels pooled)
-    over ``games`` games of four wanderers in ``world`` (the basis of ``RANDOM_MEAN`` and
-    ``RANDOM_SD``, 3.1.4). Needs the game engine; a few seconds."""
-    from evbots.controllers.registry import CONTROLLERS
-    from evbots.game.engine import play_matches
-    from evbots.worlds import load_world, random_placement
-
-    w = load_world(world)
-    rng = np.random.default_rng(seed)
-    placements = [random_placement(w, rng) for _ in range(games)]
-    robots = np.stack([p.robots for p in placements])
-    goals = np.stack([p.goals for p in placements])
-    zeros = np.zeros(games, dtype=np.int64)
-    out = play_matches(w, robots, goals, [CONTROLLERS["wanderer"]], zeros, zeros, steps,
-                       np.arange(games, dtype=np.uint64), record=True)
-    rec = out.record
-    assert rec is not None
-    cmds = np.concatenate([rec.commands[g, :out.results.steps[g]].reshape(-1)
-                           for g in range(games)])
-    return float(cmds.mean()), float(cmds.std())

@@ -17,6 +17,12 @@ writes docs/controllers.md's "Strength of both" tables from it::
 
     python -c "from evbots.evaluation.strength import readings_strength as s, \
     readings_markdown as md; print(md(s()))"
+
+:func:`measure_wanderer` gives the mean and spread of the wanderer's wheel commands, from
+which the random controller draws its own (``RANDOM_MEAN``, ``RANDOM_SD`` of
+:mod:`evbots.controllers.simple`, 3.1.4)::
+
+    python -c "from evbots.evaluation.strength import measure_wanderer as m; print(m())"
 """
 
 from __future__ import annotations
@@ -24,10 +30,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
+from evbots.controllers.registry import CONTROLLERS
 from evbots.evaluation.tournament import DEFAULT_WORLDS, evaluate, play_focal
+from evbots.game.engine import play_matches
+from evbots.worlds import load_world, random_placement
 
 __all__ = ["kb_strength", "READINGS", "READING_OPPONENTS", "readings_strength",
-           "readings_markdown"]
+           "readings_markdown", "measure_wanderer"]
 
 #: The hand-coded controllers compared by :func:`readings_strength`.
 READINGS = ("kb-table", "kb-table-literal", "kb")
@@ -129,3 +140,23 @@ def readings_markdown(result: dict[str, Any]) -> str:
             lines.append(f"| `{a}` | " + " | ".join(cells) + " |")
         lines.append("")
     return "\n".join(lines)
+
+
+def measure_wanderer(world: str = "maze", games: int = 40, steps: int = 400,
+                     seed: int = 0) -> tuple[float, float]:
+    """Mean and standard deviation of the wanderer's wheel commands (both wheels pooled)
+    over ``games`` games of four wanderers in ``world`` (the basis of ``RANDOM_MEAN`` and
+    ``RANDOM_SD``, 3.1.4). Needs the game engine; a few seconds."""
+    w = load_world(world)
+    rng = np.random.default_rng(seed)
+    placements = [random_placement(w, rng) for _ in range(games)]
+    robots = np.stack([p.robots for p in placements])
+    goals = np.stack([p.goals for p in placements])
+    zeros = np.zeros(games, dtype=np.int64)
+    out = play_matches(w, robots, goals, [CONTROLLERS["wanderer"]], zeros, zeros, steps,
+                       np.arange(games, dtype=np.uint64), record=True)
+    rec = out.record
+    assert rec is not None
+    cmds = np.concatenate([rec.commands[g, :out.results.steps[g]].reshape(-1)
+                           for g in range(games)])
+    return float(cmds.mean()), float(cmds.std())
