@@ -9,8 +9,8 @@ from evbots.controllers.registry import CONTROLLERS
 from evbots.evaluation import example_game as eg
 from evbots.evaluation.tournament import evaluation_placements, play_focal
 from evbots.simulation.sensors.video_compiled import sense_inputs
+from evbots.simulation.sight import opponent_goal_seen
 from evbots.worlds import Placement, load_world, random_placement
-from evbots.worlds.placement import opponent_goal_seen
 
 PAIRS = 12
 
@@ -62,7 +62,7 @@ def test_without_such_a_position_the_example_has_the_fewest_seeing(monkeypatch):
         assert turning
         return np.arange(4) < next(counts)
 
-    monkeypatch.setattr("evbots.worlds.placement.opponent_goal_seen", fake)
+    monkeypatch.setattr("evbots.evaluation.example_game.opponent_goal_seen", fake)
     assert eg.example_position(world, 8, 1) == (3, 1)
 
 

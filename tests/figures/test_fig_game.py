@@ -158,7 +158,7 @@ def test_play_generations_draws_the_fig5_8_strip_from_one_start(run_copy, tmp_pa
         [(2, "training-fittest"), (4, "chapter-6 best")]
     assert out["placement"] == "out_of_sight" and png.read_bytes()[:4] == b"\x89PNG"
     # each panel is that generation's network against itself from the same start
-    from evbots.worlds.placement import goal_unseen_placement
+    from evbots.simulation.sight import goal_unseen_placement
 
     world = load_world("test1")
     start = goal_unseen_placement(world, np.random.default_rng(0), turning=True)

@@ -38,8 +38,8 @@ def _generations(text: str) -> list[int]:
 def _placement(world: Any, kind: str, seed: int) -> Any:
     import numpy as np
 
+    from evbots.simulation.sight import goal_unseen_placement
     from evbots.worlds import random_placement
-    from evbots.worlds.placement import goal_unseen_placement
 
     rng = np.random.default_rng(seed)
     if kind == "uniform":

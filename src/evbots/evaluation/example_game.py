@@ -9,7 +9,7 @@ kind).
 **Decision.** The example is position ``i``, the first of the evaluation's positions in
 which no robot starts within sight of the opponent goal: none would see it even by turning
 on the spot to face it (it is beyond the 60-in sensor range or hidden by a wall or robot;
-:func:`evbots.worlds.placement.opponent_goal_seen` with ``turning``). The heading alone is
+:func:`evbots.simulation.sight.opponent_goal_seen` with ``turning``). The heading alone is
 not enough: seed 0's placement in test3 has a red robot 31 in from the green goal, facing
 away from it, which the heading-bound test of ``placement = "goal_unseen"`` passes. If every
 position has a robot within sight, the position with the fewest such robots (the first of
@@ -28,6 +28,7 @@ import numpy as np
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds
 from evbots.game.single import PlayedGame, play_one
 from evbots.game.types import GameOptions
+from evbots.simulation.sight import opponent_goal_seen
 from evbots.worlds import Placement
 
 __all__ = ["ExampleGame", "example_position", "evaluation_game"]
@@ -66,8 +67,6 @@ class ExampleGame:
 
 def example_position(world: Any, pairs: int = 120, seed: int = 1) -> tuple[int, int]:
     """(position, robots seeing the opponent goal there) of the example (module docstring)."""
-    from evbots.worlds.placement import opponent_goal_seen
-
     robots, goals = evaluation_placements(world, pairs, seed)
     best, fewest = 0, robots.shape[1] + 1
     for i in range(pairs):

@@ -146,7 +146,8 @@ class Evolution:
 
     def ask(self) -> list[GameBatch]:
         """The current generation's tournaments as game batches (one per tournament)."""
-        from evbots.worlds.placement import goal_unseen_placement, random_placement
+        from evbots.simulation.sight import goal_unseen_placement
+        from evbots.worlds.placement import random_placement
 
         place = goal_unseen_placement if self.config.placement == "goal_unseen" \
             else random_placement
