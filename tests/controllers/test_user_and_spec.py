@@ -12,8 +12,8 @@ from evbots.controllers import (
     Controller,
     ControllerError,
     load_user_controller,
-    parse_controller,
 )
+from evbots.evaluation.controller_spec import parse_controller
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "controllers" / "spinner.py"
 

@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 
 from evbots.cli.main import app
 from evbots.controllers.registry import CONTROLLERS
-from evbots.controllers.spec import parse_controller
+from evbots.evaluation.controller_spec import parse_controller
 from evbots.evaluation.provenance import (
     best_file,
     describe_controller,

@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 
 from evbots.cli.main import app
 from evbots.controllers.errors import ControllerError
-from evbots.controllers.spec import ROBOT_INPUTS, parse_controller
+from evbots.evaluation.controller_spec import ROBOT_INPUTS, parse_controller
 from evbots.game.single import play_one
 from evbots.networks.files import save_networks
 from evbots.networks.initial import initial_network

@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 from evbots.cli.main import app
 from evbots.controllers.errors import ControllerError
-from evbots.controllers.spec import parse_controller, resolve_run_network
+from evbots.evaluation.controller_spec import parse_controller, resolve_run_network
 from evbots.evolution.run import best_genome
 from evbots.networks.files import load_networks, save_networks
 

@@ -300,7 +300,7 @@ def test_curves_see_generations_a_live_writer_has_not_checkpointed(tmp_path, web
 
 
 def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_run, demos):
-    from evbots.controllers.spec import load_controller
+    from evbots.evaluation.controller_spec import load_controller
     from evbots.evolution.run import best_genome
 
     new, _ = _play(client, 2, opponent="run:0")

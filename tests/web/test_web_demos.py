@@ -35,7 +35,7 @@ def elsewhere(tmp_path, web_run):
 
 
 def test_a_run_opponent_has_the_same_key_from_any_working_directory(elsewhere, tmp_path):
-    from evbots.controllers.spec import load_controller
+    from evbots.evaluation.controller_spec import load_controller
     from evbots.web import create_app
 
     demos = tmp_path / "demos"

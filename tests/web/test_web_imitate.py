@@ -35,7 +35,7 @@ def _demo(folder, steps=30, seed=0):
 
 
 def test_imitate_demos_trains_a_controller_that_loads_and_plays(tmp_path):
-    from evbots.controllers.spec import load_controller
+    from evbots.evaluation.controller_spec import load_controller
     from evbots.game.single import play_one
     from evbots.networks.genome import Network
     from evbots.worlds import load_world

@@ -107,7 +107,7 @@ def test_serving_changes_no_byte_of_a_run_an_old_reader_left_a_wal_beside(tmp_pa
 
 def test_reading_a_finished_run_as_play_does_leaves_no_wal_or_shm(tmp_path, web_run):
     """``evbots play --green RUN@GEN:fittest`` reads the run with :class:`RunDB`."""
-    from evbots.controllers.spec import load_controller
+    from evbots.evaluation.controller_spec import load_controller
 
     run = tmp_path / "run"
     shutil.copytree(web_run, run)

@@ -1,7 +1,7 @@
 """What every command says about controller specs (docs/controllers.md).
 
 :data:`CTRL_HELP` is the help of every controller option; :func:`announce_network` is the
-``announce`` callback of :meth:`evbots.controllers.spec.ControllerSpec.resolve` that
+``announce`` callback of :meth:`evbots.evaluation.controller_spec.ControllerSpec.resolve` that
 prints, on stderr, which network a run directory stood for.
 """
 

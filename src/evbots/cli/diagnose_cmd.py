@@ -63,7 +63,7 @@ def diagnose(
     if blind_from < 0:
         raise fail(f"--blind-from must be >= 0, got {blind_from}")
     try:
-        from evbots.controllers.spec import parse_controller
+        from evbots.evaluation.controller_spec import parse_controller
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))

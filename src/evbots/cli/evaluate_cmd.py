@@ -55,7 +55,7 @@ def evaluate(
     if not 0 <= seed <= MAX_SEED:
         raise fail(f"--seed must be 0 .. {MAX_SEED}, got {seed}")
     try:
-        from evbots.controllers.spec import parse_controller
+        from evbots.evaluation.controller_spec import parse_controller
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))

@@ -113,7 +113,7 @@ def play(
         return
     if red is None or green is None:
         raise fail("give --red and --green (or RUN --generations ... --png for Fig 5.8)")
-    from evbots.controllers.spec import parse_controller
+    from evbots.evaluation.controller_spec import parse_controller
     from evbots.evaluation.provenance import describe_controller
     from evbots.figures.game import Team
     from evbots.game.single import play_one
@@ -154,7 +154,7 @@ def play(
 def _strip(run: Path, gens: list[int], w: Any, green: str | None, placement: str, seed: int,
            max_steps: int, options: Any, png: Path, json_out: bool) -> None:
     """Fig 5.8: one game per generation of ``run`` from the same start, drawn side by side."""
-    from evbots.controllers.spec import check_inputs, parse_controller
+    from evbots.evaluation.controller_spec import check_inputs, parse_controller
     from evbots.evaluation.provenance import describe_controller, generation_network
     from evbots.figures.game import Team, draw_strip, outcome_text
     from evbots.game.single import play_one

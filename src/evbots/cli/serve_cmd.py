@@ -32,7 +32,7 @@ def serve(
     games against evolved controllers driven from the keyboard, recorded as
     demonstrations for `evbots imitate --demos`."""
     from evbots.cli.errors import user_errors
-    from evbots.controllers.spec import parse_controller
+    from evbots.evaluation.controller_spec import parse_controller
 
     folders = list(folders or [])
     for f in folders:

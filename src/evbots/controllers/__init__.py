@@ -6,8 +6,9 @@ that means to find the goal), :mod:`~.knowledge_table` (``kb-table-literal``, th
 literal reading),
 :mod:`~.simple` (the wanderer of 3.1.2, the random controller of 3.1.4, idle),
 :mod:`~.registry` (the named controllers and their kind codes, as the game engine uses
-them), :mod:`~.user` (user controllers from a Python file), :mod:`~.spec` (controller specs
-on the command line). Neural controllers live in :mod:`evbots.networks`. See
+them), :mod:`~.user` (user controllers from a Python file). Neural controllers live in
+:mod:`evbots.networks`; the controller specs of the command line, which also name genome
+files and run directories, in :mod:`evbots.evaluation.controller_spec`. See
 docs/controllers.md.
 """
 
@@ -31,12 +32,6 @@ from evbots.controllers.registry import (
     NamedController,
     get_controller,
 )
-from evbots.controllers.spec import (
-    ControllerSpec,
-    load_controller,
-    parse_controller,
-    resolve_run_controller,
-)
 from evbots.controllers.user import Controller, load_user_controller
 
 __all__ = [
@@ -52,14 +47,10 @@ __all__ = [
     "MEMORY_SIZE",
     "Controller",
     "ControllerError",
-    "ControllerSpec",
     "NamedController",
     "get_controller",
     "kb_act",
     "kb_act_batch",
     "kb_act_reference",
-    "load_controller",
     "load_user_controller",
-    "parse_controller",
-    "resolve_run_controller",
 ]

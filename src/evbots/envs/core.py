@@ -121,9 +121,9 @@ def resolve_world(world: str | World) -> World:
 
 def resolve_opponent(opponent: Any) -> Any:
     """A controller from a spec string (``kb``, ``random``, ``idle``, a genome file, a run
-    directory ..., :mod:`evbots.controllers.spec`) or a controller object."""
+    directory ..., :mod:`evbots.evaluation.controller_spec`) or a controller object."""
     from evbots.controllers.errors import ControllerError
-    from evbots.controllers.spec import load_controller
+    from evbots.evaluation.controller_spec import load_controller
     from evbots.networks.genome import Network
 
     if isinstance(opponent, str):

@@ -6,7 +6,7 @@ controller (dissertation 5.1, 5.3.3; docs/rl.md).
 which imports it). One shared policy drives both robots of the learner's team, as a team's
 controller is copied onto both its robots in 5.3.3: the observation is the two robots'
 team-view inputs ``(2, 150)`` (robot 0 first), the action their wheel commands ``(2, 2)``.
-The opponent team is any controller spec (:mod:`evbots.controllers.spec`: ``kb``,
+The opponent team is any controller spec (:mod:`evbots.evaluation.controller_spec`: ``kb``,
 ``random``, ``wanderer``, ``idle``, ``python:FILE.py:Class``, a genome file, a run directory
 ...) or a controller object, run inside the engine exactly as ``play_matches`` runs it.
 Rewards: :mod:`evbots.envs.core`.

@@ -133,7 +133,7 @@ def _run_source(run_dir: Path, generation: int | None, network: Any) -> NetworkS
 def describe_controller(spec: Any, controller: Any) -> tuple[str, bool]:
     """(label, evolved) of a resolved controller spec, for legends and titles.
 
-    ``spec`` is a :class:`evbots.controllers.spec.ControllerSpec` and ``controller`` what
+    ``spec`` is a :class:`evbots.evaluation.controller_spec.ControllerSpec` and ``controller`` what
     it resolved to. ``evolved`` is True for networks (network files and run directories).
     """
     kind = spec.kind

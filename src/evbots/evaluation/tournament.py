@@ -51,7 +51,7 @@ DEFAULT_WORLDS = ("test1", "test2", "test3")
 def resolve(ctrl: Any) -> tuple[Any, str]:
     """A controller object and its label from a spec string or an object."""
     if isinstance(ctrl, str):
-        from evbots.controllers.spec import parse_controller
+        from evbots.evaluation.controller_spec import parse_controller
 
         spec = parse_controller(ctrl)
         return spec.resolve(), spec.label
@@ -144,7 +144,7 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
 
     Args:
         ctrl, against: controller specs (``kb``, a network file, ``python:...``; see
-            :mod:`evbots.controllers.spec`) or controller objects.
+            :mod:`evbots.evaluation.controller_spec`) or controller objects.
         worlds: world names (built-in or files).
         pairs: initial positions per world; each is played twice, colours swapped.
         seed: the seed of the positions (and of the game seeds).

@@ -1,7 +1,8 @@
 """Entrants: adding controllers to a league and loading them to play.
 
-Any controller spec of :mod:`evbots.controllers.spec` can enter: ``kb``, ``kb-table`` (where
-installed), ``random``, ``wanderer``, ``idle``, ``python:FILE.py:Class``, a network file
+Any controller spec of :mod:`evbots.evaluation.controller_spec` can enter: ``kb``,
+``kb-table`` (where installed), ``random``, ``wanderer``, ``idle``,
+``python:FILE.py:Class``, a network file
 (``FILE.evb``, ``FILE#K``, ``FILE.json``), a run directory (``RUN``, ``RUN@GEN``). The spec
 is resolved when the entrant is added, so a bad one is refused before anything is written.
 
@@ -30,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from evbots.controllers.errors import ControllerError
-from evbots.controllers.spec import parse_controller
+from evbots.evaluation.controller_spec import parse_controller
 from evbots.league.db import Entrant, League, LeagueError, create_league, is_league, open_league
 
 __all__ = ["NAME_PATTERN", "add_entrant", "retire_entrant", "load_controllers", "sha256_file"]
@@ -67,7 +68,7 @@ def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = No
 
     The spec is parsed and resolved first; only then is anything written. ``announce`` is
     told which network a run directory stood for
-    (:meth:`evbots.controllers.spec.ControllerSpec.resolve`).
+    (:meth:`evbots.evaluation.controller_spec.ControllerSpec.resolve`).
 
     Raises:
         LeagueError: a bad or duplicate name, or ``league_dir`` is not a league (and not a

@@ -12,7 +12,7 @@ A design file (TOML)::
     seeds = 10                     # or a list: [1, 2, 5]
     generations = 450
     evaluate_generations = [50, 150, 250, 350, 450]   # the Fig 6.3 sweep points
-    opponents = ["kb"]             # controller specs (evbots.controllers.spec)
+    opponents = ["kb"]             # controller specs (evbots.evaluation.controller_spec)
     worlds = ["test1", "test2", "test3"]
     pairs = 120                    # positions per world, each played twice (240 games)
     best_tournaments = 30          # intra-population tournaments of the best selection

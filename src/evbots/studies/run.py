@@ -116,7 +116,7 @@ def prepare_study_dir(design: StudyDesign, out: Path) -> None:
 
 def _check_inputs(design: StudyDesign) -> None:
     """Opponents and worlds resolve (at run start, not at design parse time)."""
-    from evbots.controllers.spec import parse_controller
+    from evbots.evaluation.controller_spec import parse_controller
     from evbots.worlds import load_world
 
     for opp in design.opponents:

@@ -17,7 +17,7 @@ through OpenCV (:func:`camera_frames`, the optional ``evbots[camera]`` extra): c
 frames are converted from BGR to RGB and resized to 160 × 120 (area interpolation).
 
 Controllers (:func:`resolve_controller`, the one place a spec becomes a stepper): every
-spec of :func:`evbots.controllers.spec.parse_controller` — a network file (JSON
+spec of :func:`evbots.evaluation.controller_spec.parse_controller` — a network file (JSON
 controller, binary population ``FILE`` or ``FILE#K``), a run directory, a named controller
 (``kb``, ``wanderer``, ``random``, ``idle``) or ``python:PATH.py:Class``. Networks are
 stepped with the plain reference update (:func:`evbots.networks.reference.step`); the
@@ -152,14 +152,14 @@ class _UserController:
 
 def resolve_controller(spec: str, seed: int = 0, announce: Any = None) -> FrameController:
     """The frame-by-frame controller a command-line spec names (module docstring);
-    ``announce`` as in :meth:`evbots.controllers.spec.ControllerSpec.resolve`.
+    ``announce`` as in :meth:`evbots.evaluation.controller_spec.ControllerSpec.resolve`.
 
     Raises:
         evbots.controllers.errors.ControllerError: an unknown or unreadable spec.
     """
     from evbots.controllers.errors import ControllerError
     from evbots.controllers.registry import NamedController
-    from evbots.controllers.spec import parse_controller
+    from evbots.evaluation.controller_spec import parse_controller
     from evbots.networks.genome import Network
 
     parsed = parse_controller(spec)

@@ -9,7 +9,7 @@ name                      controller
 ``run:ID``                the fittest network of the last finished generation of run ID
 ``run:ID@GEN``            the fittest network of generation GEN of run ID
 ``spec:K``                the K-th ``--controller CTRL`` given to ``evbots serve`` (any
-                          controller spec of :mod:`evbots.controllers.spec`, chosen by
+                          controller spec of :mod:`evbots.evaluation.controller_spec`, chosen by
                           whoever started the server)
 ========================  =============================================================
 
@@ -49,7 +49,7 @@ def parse_int(name: str, text: str, lo: int, hi: int) -> int:
 def canonical_spec(text: str) -> str:
     """A controller spec with every path absolute and symbolic links followed, so the
     same controller has the same key whatever the server's working directory."""
-    from evbots.controllers.spec import parse_controller
+    from evbots.evaluation.controller_spec import parse_controller
 
     spec = parse_controller(text)
     if spec.kind == "named" or spec.path is None:
@@ -137,7 +137,7 @@ class Players:
             k = parse_int("controller spec:K", name[5:], 0, MAX_GENERATION)
             if not 0 <= k < len(self.specs):
                 raise NotFound(f"no controller {excerpt(name)}")
-            from evbots.controllers.spec import load_controller
+            from evbots.evaluation.controller_spec import load_controller
 
             return load_controller(self.specs[k])
         if name.startswith("run:"):

@@ -49,6 +49,8 @@ from typing import Any, Literal
 from evbots.controllers.errors import ControllerError
 from evbots.controllers.registry import CONTROLLERS
 from evbots.controllers.user import load_user_controller, parse_python_spec
+from evbots.networks.files import load_networks
+from evbots.networks.genome import Network, NetworkError
 
 __all__ = ["ControllerSpec", "SpecKind", "parse_controller", "resolve_run_controller",
            "resolve_run_network", "RunNetwork", "latest_best_file", "load_controller",
@@ -121,8 +123,6 @@ def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> 
     make the compiled kernel read past the input array (4.3: 150 inputs), so every network
     is checked here, when it is resolved for the engine, with one line naming ``source``.
     """
-    from evbots.networks.genome import Network
-
     if isinstance(controller, Network) and controller.n_inputs != n_inputs:
         raise ControllerError(f"{source}: the network has {controller.n_inputs} inputs but "
                               f"a robot has {n_inputs} sensor inputs (4.3)")
@@ -202,9 +202,6 @@ def _parse(spec: str) -> ControllerSpec:
 
 
 def _load_genome(path: Path, index: int) -> Any:
-    from evbots.networks.files import load_networks
-    from evbots.networks.genome import NetworkError
-
     try:
         nets = load_networks(path)
     except NetworkError as exc:
@@ -277,13 +274,12 @@ def resolve_run_network(directory: Path, generation: int | None = None,
     Raises:
         ControllerError: not a readable run, no such generation, an unreadable file.
     """
+    # evolution's modules (pydantic among them) only when a run directory is resolved: a
+    # spec naming a controller or a genome file spares them (about 0.5 s of CPU at start)
+    from evbots.evolution.run import RunError, best_genome
+    from evbots.evolution.rundb import DB_NAME
+
     directory = Path(directory)
-    try:
-        from evbots.evolution.run import RunError, best_genome
-        from evbots.evolution.rundb import DB_NAME
-    except ImportError as exc:  # pragma: no cover - the evolution package is optional here
-        raise ControllerError(f"{directory}: run directories are not supported yet "
-                              f"({exc})") from None
     if not fittest:
         if generation is None:
             chosen = latest_best_file(directory)
