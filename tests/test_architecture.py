@@ -45,6 +45,25 @@ def test_no_import_cycles(graph):
     assert not found, "import cycles:\n" + "\n".join("  " + " <-> ".join(c) for c in found)
 
 
+def test_the_diagram_in_docs_architecture_is_the_codes(graph):
+    page = (ROOT / "docs" / "architecture.md").read_text()
+    assert ig.embedded(page) == ig.diagram(graph), \
+        "docs/architecture.md: regenerate the diagram with python tools/import_graph.py"
+
+
+def test_the_diagram_draws_each_layer_and_no_arrow_implied_by_others(graph):
+    text = ig.mermaid(graph)
+    assert all(f'subgraph L{i}["{i}: {name}"]' in text
+               for i, (name, _, _) in enumerate(ig.LAYERS))
+    assert "    game --> simulation" in text and "    evolution --> game" in text
+    assert "    evolution --> simulation" not in text  # implied: evolution -> game -> ...
+
+
+def test_reduction_keeps_only_edges_no_longer_path_implies():
+    edges = {("a", "b"), ("b", "c"), ("a", "c"), ("a", "d")}
+    assert ig.reduced(edges) == {("a", "b"), ("b", "c"), ("a", "d")}
+
+
 # ---------------------------------------------------------------- the graph builder itself
 
 

@@ -173,13 +173,36 @@ def unit_edges(graph: Graph) -> set[tuple[str, str]]:
     return {(a, b) for a, b in pairs if a and b and a != b}
 
 
+def reduced(edges: set[tuple[str, str]]) -> set[tuple[str, str]]:
+    """The edges not implied by a longer path (the transitive reduction of a DAG): the
+    diagram draws a unit's arrow to one below only when no other arrow leads there."""
+    succ: dict[str, set[str]] = {}
+    for a, b in edges:
+        succ.setdefault(a, set()).add(b)
+
+    def reaches(start: str, goal: str, skip: tuple[str, str]) -> bool:
+        seen, todo = set(), [start]
+        while todo:
+            v = todo.pop()
+            for w in succ.get(v, ()):
+                if (v, w) == skip or w in seen:
+                    continue
+                if w == goal:
+                    return True
+                seen.add(w)
+                todo.append(w)
+        return False
+
+    return {(a, b) for a, b in edges if not reaches(a, b, (a, b))}
+
+
 def _node(unit: str) -> str:
     return _short(unit).replace(".", "_")
 
 
 def mermaid(graph: Graph) -> str:
     """The layer diagram: one box per layer (highest first) holding its units, and an
-    arrow from each unit to each other unit it imports."""
+    arrow from a unit to each unit it imports that no other of its arrows leads to."""
     used = {unit_of(m) for m in graph}
     lines = ["```mermaid", "flowchart TB"]
     for i in reversed(range(len(LAYERS))):
@@ -187,7 +210,7 @@ def mermaid(graph: Graph) -> str:
         lines.append(f'    subgraph L{i}["{i}: {name}"]')
         lines += [f'        {_node(p)}["{_short(p)}"]' for p in prefixes if p in used]
         lines.append("    end")
-    lines += [f"    {_node(a)} --> {_node(b)}" for a, b in sorted(unit_edges(graph))]
+    lines += [f"    {_node(a)} --> {_node(b)}" for a, b in sorted(reduced(unit_edges(graph)))]
     lines.append("```")
     return "\n".join(lines) + "\n"
 
