@@ -80,10 +80,12 @@ def test_parquet_without_the_extra_is_one_line_naming_it_and_writes_nothing(
     assert not (tmp_path / "g.csv").exists() and not (tmp_path / "g.parquet").exists()
 
 
-def test_the_parquet_extra_is_declared_with_a_pinned_pyarrow():
+def test_the_parquet_extra_is_declared_with_a_floor_and_pinned_in_the_constraints():
     import tomllib
     from pathlib import Path
 
-    meta = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
+    root = Path(__file__).parents[2]
+    meta = tomllib.loads((root / "pyproject.toml").read_text())
     extra = meta["project"]["optional-dependencies"]["parquet"]
-    assert len(extra) == 1 and extra[0].startswith("pyarrow==")
+    assert extra == ["pyarrow>=26.0.1"]
+    assert "pyarrow==26.0.1" in (root / "constraints.txt").read_text().splitlines()
