@@ -331,7 +331,7 @@ def test_the_listing_rereads_a_run_only_when_its_files_change(tmp_path, web_run,
 
 
 def test_results_name_a_run_opponent_by_its_folder_and_generation(client, web_run, demos):
-    from evbots.controllers.spec import load_controller
+    from evbots.evaluation.controller_spec import load_controller
     from evbots.evolution.run import best_genome
 
     new, _ = _play(client, 2, opponent="run:0")
