@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from evbots.controllers import CONTROLLERS, Controller, parse_controller
+from evbots.controllers import CONTROLLERS, Controller
 from evbots.envs import CaptureTheFlagVectorEnv
+from evbots.evaluation.controller_spec import parse_controller
 from evbots.game.single import play_one
 from evbots.worlds import load_world
 

@@ -86,7 +86,8 @@ def test_serve_offers_an_exported_policy_and_replays_it_to_the_end_over_http(
     import httpx
     from web_helpers import export_policy, serving
 
-    from evbots.controllers import CONTROLLERS, load_controller
+    from evbots.controllers import CONTROLLERS
+    from evbots.evaluation.controller_spec import load_controller
     from evbots.game.single import play_one
     from evbots.worlds import load_world
 
