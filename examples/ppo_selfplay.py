@@ -10,7 +10,10 @@ from a robot's 150 inputs to its two wheel commands.
 
 The trained policy is written to ``OUT/policy.npz`` (the weights) and ``OUT/policy.py``, a
 controller file that evbots runs like any other (``python:OUT/policy.py:PPOPolicy``; its
-action is the policy's mean, clipped to [-1, 1])::
+action is the policy's mean, clipped to [-1, 1]; it holds the sha256 of the weights it was
+exported with and refuses other ones), with ``OUT/training.json`` (the summary) and
+``OUT/progress.csv`` (SB3's statistics per update; nothing is written elsewhere). An
+``OUT`` that is a file or already holds an export is refused before training (exit 2)::
 
     python examples/ppo_selfplay.py --timesteps 2000000 --out ppo-run
     evbots evaluate python:ppo-run/policy.py:PPOPolicy --against kb --worlds test3
@@ -32,13 +35,14 @@ import numpy as np
 CONTROLLER = '''"""A PPO self-play policy (examples/ppo_selfplay.py): an MLP from a robot's
 150 inputs to its two wheel commands, the weights in policy.npz beside this file."""
 
-from pathlib import Path
-
 import numpy as np
 
+from evbots.controllers.pinned import load_pinned_npz
 from evbots.controllers.user import Controller
 
-_W = np.load(Path(__file__).with_name("policy.npz"))
+#: sha256 of the policy.npz exported with this file: other weights are refused.
+WEIGHTS_SHA256 = "@WEIGHTS_SHA256@"
+_W = load_pinned_npz(__file__, "policy.npz", WEIGHTS_SHA256)
 LAYERS = [(_W[f"w{k}"], _W[f"b{k}"]) for k in range(int(_W["n_layers"]))]
 
 
@@ -74,7 +78,38 @@ def export(model, out: Path) -> None:
         arrays[f"b{k}"] = lin.bias.detach().cpu().numpy().astype(np.float32)
     out.mkdir(parents=True, exist_ok=True)
     np.savez(out / "policy.npz", **arrays)
-    (out / "policy.py").write_text(CONTROLLER)
+    (out / "policy.py").write_text(controller_file(out / "policy.npz"))
+
+
+def controller_file(weights: Path) -> str:
+    """The text of policy.py, pinned to the sha256 of ``weights`` (evbots.controllers.pinned)."""
+    from evbots.controllers.pinned import sha256_of
+
+    return CONTROLLER.replace("@WEIGHTS_SHA256@", sha256_of(weights))
+
+
+#: What an export writes into OUT: an OUT holding any of them is refused before training.
+EXPORT_FILES = ("policy.npz", "policy.py", "training.json", "progress.csv")
+
+
+def out_refusal(out: Path) -> str:
+    """Why ``--out`` cannot take the policy (a file, or an export already there), or ''."""
+    if out.exists() and not out.is_dir():
+        return f"--out {out}: is a file; give a directory for policy.npz and policy.py"
+    taken = [n for n in EXPORT_FILES if (out / n).exists()]
+    if taken:
+        return f"--out {out}: already holds {', '.join(taken)}; choose another directory"
+    return ""
+
+
+def quiet_logger(out: Path):
+    """SB3's logger writing its per-update statistics to OUT/progress.csv and nothing else.
+
+    Without it, every ``learn()`` makes an empty ``$TMPDIR/SB3-<date>`` folder
+    (``stable_baselines3.common.logger.configure`` with no folder)."""
+    from stable_baselines3.common.logger import configure
+
+    return configure(str(out), ["csv"])
 
 
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
@@ -115,7 +150,12 @@ def make_model(args: argparse.Namespace):
 
 def main(argv: list[str] | None = None) -> int:
     args = parse(argv)
+    refusal = out_refusal(args.out)
+    if refusal:
+        print(f"ppo_selfplay: {refusal}", file=sys.stderr)
+        return 2
     model = make_model(args)
+    model.set_logger(quiet_logger(args.out))
     wall, cpu = time.perf_counter(), time.process_time()
     model.learn(total_timesteps=args.timesteps)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu

@@ -33,6 +33,7 @@ from typing import Any
 import cma
 import numpy as np
 
+from evbots.controllers.pinned import sha256_of
 from evbots.envs import CaptureTheFlagVectorEnv
 
 N_INPUTS, N_OUTPUTS = 150, 2
@@ -42,13 +43,14 @@ CONTROLLER = '''"""A linear CMA-ES policy (examples/train_cma.py): a robot's two
 tanh(W x + b) from its 150 inputs x, with W (2 x 150) and b (2) in policy.npz beside this
 file."""
 
-from pathlib import Path
-
 import numpy as np
 
+from evbots.controllers.pinned import load_pinned_npz
 from evbots.controllers.user import Controller
 
-_P = np.load(Path(__file__).with_name("policy.npz"))
+#: sha256 of the policy.npz exported with this file: other weights are refused.
+WEIGHTS_SHA256 = "@WEIGHTS_SHA256@"
+_P = load_pinned_npz(__file__, "policy.npz", WEIGHTS_SHA256)
 W, B = _P["W"], _P["b"]
 
 
@@ -131,7 +133,12 @@ def export(policy: np.ndarray, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     np.savez(out / "policy.npz", W=policy[: N_OUTPUTS * N_INPUTS].reshape(N_OUTPUTS, N_INPUTS),
              b=policy[N_OUTPUTS * N_INPUTS:])
-    (out / "policy.py").write_text(CONTROLLER)
+    (out / "policy.py").write_text(controller_file(out / "policy.npz"))
+
+
+def controller_file(weights: Path) -> str:
+    """The text of policy.py, pinned to the sha256 of ``weights`` (evbots.controllers.pinned)."""
+    return CONTROLLER.replace("@WEIGHTS_SHA256@", sha256_of(weights))
 
 
 def out_refusal(out: Path | None) -> str:

@@ -124,6 +124,10 @@ def load_user_controller(spec: str) -> Controller:
     except SyntaxError as exc:
         sys.modules.pop(module_name, None)
         raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
+    except ControllerError as exc:  # the file's own one-line refusal (a pinned weight file)
+        sys.modules.pop(module_name, None)
+        raise ControllerError(str(exc).splitlines()[0] if str(exc) else
+                              f"{path}: import failed: ControllerError") from None
     except USER_FAULTS as exc:  # any import-time failure is the user's, sys.exit too
         sys.modules.pop(module_name, None)
         raise ControllerError(f"{path}: import failed: {_what(exc)}"
