@@ -52,3 +52,61 @@ def test_ppo_selfplay_trains_exports_a_controller_that_acts_as_the_policy(tmp_pa
     assert run.returncode == 0, run.stderr[-1500:]
     rec = json.loads(run.stdout)
     assert "test3" in json.dumps(rec)
+
+
+TINY = ["--games", "1", "--max-steps", "20", "--timesteps", "64", "--n-steps", "16",
+        "--hidden", "8"]
+
+
+def test_ppo_selfplay_writes_nothing_outside_its_out_folder(tmp_path, monkeypatch, capsys):
+    import tempfile
+
+    tmp = tmp_path / "tmpdir"
+    tmp.mkdir()
+    monkeypatch.setenv("TMPDIR", str(tmp))
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    # torch's own compile cache, $TMPDIR/torchinductor_<user> (one per user, reused by every
+    # run: torch._dynamo makes it when imported), is torch's to place; put it aside here.
+    monkeypatch.setenv("TORCHINDUCTOR_CACHE_DIR", str(tmp_path / "torch-cache"))
+    monkeypatch.setattr(tempfile, "tempdir", None)  # gettempdir() reads TMPDIR again
+    assert tempfile.gettempdir() == str(tmp)
+    mod = _load(EXAMPLE, "ppo_selfplay_quiet")
+    out = tmp_path / "ppo"
+    assert mod.main([*TINY, "--out", str(out), "--json"]) == 0
+    assert list(tmp.iterdir()) == []  # SB3's default logger makes $TMPDIR/SB3-<date>
+    assert sorted(p.name for p in out.iterdir()) == sorted(mod.EXPORT_FILES)
+    header = (out / "progress.csv").read_text().splitlines()[0]
+    assert "time/total_timesteps" in header
+
+
+def test_ppo_selfplay_refuses_an_out_that_is_a_file_or_holds_an_export(tmp_path, capsys):
+    mod = _load(EXAMPLE, "ppo_selfplay_refusals")
+    (tmp_path / "file").write_text("x")
+    assert mod.main([*TINY, "--out", str(tmp_path / "file")]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == f"ppo_selfplay: --out {tmp_path / 'file'}: is a file; give a " \
+                          "directory for policy.npz and policy.py"
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "policy.npz").write_text("keep")
+    assert mod.main([*TINY, "--out", str(run)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "already holds policy.npz" in err
+    assert [p.name for p in run.iterdir()] == ["policy.npz"]
+    assert (run / "policy.npz").read_text() == "keep"
+
+
+def test_the_exported_ppo_controller_refuses_weights_it_was_not_exported_with(tmp_path):
+    from evbots.controllers.errors import ControllerError
+    from evbots.evaluation.controller_spec import parse_controller
+
+    mod = _load(EXAMPLE, "ppo_selfplay_pin")
+    for seed, name in ((1, "a"), (2, "b")):
+        mod.export(mod.make_model(mod.parse(["--games", "1", "--hidden", "8", "--seed",
+                                             str(seed), "--out", str(tmp_path)])),
+                   tmp_path / name)
+    spec = f"python:{tmp_path / 'a' / 'policy.py'}:PPOPolicy"
+    assert parse_controller(spec).resolve().name == "ppo"
+    (tmp_path / "a" / "policy.npz").write_bytes((tmp_path / "b" / "policy.npz").read_bytes())
+    with pytest.raises(ControllerError, match="is not the .* that .*policy.py was exported"):
+        parse_controller(spec).resolve()
