@@ -19,7 +19,12 @@ is resolved when the entrant is added, so a bad one is refused before anything i
   and ``play`` refuses to start (one line, exit 2, nothing played) when the file is missing
   or its content differs: its recorded games would rate another controller than the one
   now playing. Restore the file, or ``evbots league retire NAME`` (no more games; its
-  record stays) and add the new version under a new name.
+  record stays) and add the new version under a new name. The ``.py`` file's data files
+  are the plug-in's to check: the RL examples' exports pin the sha256 of their
+  ``policy.npz`` in ``policy.py`` and refuse other weights when loaded
+  (:mod:`evbots.controllers.pinned`), so the ``.py`` file's hash covers the weights and a
+  refusal reaches ``play`` as one line before any game. Entrants added from older,
+  unpinned exports keep their record and play as before (docs/league.md, "Entrants").
 * Named controllers are code of evbots itself and are taken as they are.
 """
 
