@@ -12,6 +12,7 @@ Memory counts the server and its replay worker process.
 """
 
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -143,6 +144,7 @@ def main(run: Path, n: int = 50, rounds: int = 1, steps: int = 2000) -> None:
         except subprocess.TimeoutExpired:  # a server that does not stop is killed
             srv.kill()
             srv.wait()
+        shutil.rmtree(demos.parent, ignore_errors=True)  # the probe's own scratch folder
     played, refused = codes.count(200), codes.count(503)
     print(
         f"{rounds} x {n} concurrent {steps}-step replays: {played} played, {refused} refused "
