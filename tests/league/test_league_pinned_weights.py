@@ -37,7 +37,7 @@ def _play(league_dir: Path):
                                "--league", str(league_dir)])
 
 
-def test_two_exports_of_the_same_template_are_different_entrants_records(tmp_path):
+def test_two_exports_differ_in_policy_py_which_holds_their_weights_sha256(tmp_path):
     mod = _train_cma()
     a, b = _export(mod, tmp_path / "a", 1), _export(mod, tmp_path / "b", 2)
     assert digest(a / "policy.py") != digest(b / "policy.py")
