@@ -45,6 +45,23 @@ def test_no_import_cycles(graph):
     assert not found, "import cycles:\n" + "\n".join("  " + " <-> ".join(c) for c in found)
 
 
+def test_the_root_imports_nothing_and_its_lazy_names_name_modules_of_the_package(graph):
+    api = ig.lazy_api()
+    assert graph["evbots"] == set()
+    assert {"evolve", "best_of_run", "evaluate"} <= set(api)
+    assert [m for m in api.values() if m not in graph] == []
+
+
+def test_lazy_names_are_read_from_the_table_and_are_not_edges(tmp_path):
+    g = _package(tmp_path, {
+        "__init__.py": '_LAZY: dict[str, str] = {"play": "evbots.game.engine"}\n',
+        "game/__init__.py": "",
+        "game/engine.py": "",
+    })
+    assert ig.lazy_api(tmp_path) == {"play": "evbots.game.engine"}
+    assert g["evbots"] == set()
+
+
 def test_the_diagram_in_docs_architecture_is_the_codes(graph):
     page = (ROOT / "docs" / "architecture.md").read_text()
     assert ig.embedded(page) == ig.diagram(graph), \

@@ -104,6 +104,23 @@ def import_graph(src: Path = SRC, package: str = "evbots") -> Graph:
 PACKAGE = "evbots"
 
 
+def lazy_api(src: Path = SRC, package: str = PACKAGE) -> dict[str, str]:
+    """The root's lazy names (its ``_LAZY`` table: name -> home module), read with ``ast``.
+
+    They are names, not imports: the root imports a name's module only when the name is
+    first used (PEP 562), never when ``import evbots...`` runs it, so they are not edges
+    of :func:`import_graph` (the root stays in the lowest layer, below all it names).
+    ``tests/test_architecture.py`` checks them apart: each names a module of the package."""
+    tree = ast.parse((src / package / "__init__.py").read_text())
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.AnnAssign | ast.Assign) and isinstance(node.value, ast.Dict)
+                and "_LAZY" in [t.id for t in getattr(node, "targets", [node.target])
+                                if isinstance(t, ast.Name)]):
+            return {ast.literal_eval(k): ast.literal_eval(v)
+                    for k, v in zip(node.value.keys, node.value.values, strict=True)}
+    return {}
+
+
 def _claims(prefix: str, module: str) -> bool:
     """Whether a prefix of :data:`LAYERS` names ``module`` (the package's own
     ``__init__`` only by its exact name, so that a new module must be placed)."""
