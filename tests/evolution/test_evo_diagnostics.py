@@ -39,7 +39,7 @@ def test_measures_take_each_individuals_own_side_and_the_fitness_readings() -> N
     imm = [[True, False], [False, False], [True, True], [True, True]]
     graded = [[0.1, 0.0], [0.0, 0.2], [0.0, 0.0], [0.0, 0.6]]
     res = _results(oor, blocked, imm, [[1.0, 7.0], [2.0, 3.0], [0.5, 1e9], [4.0, 2.0]], graded)
-    m = population_measures([tour], [res], FitnessConstants(m=2.0, s=0.5))
+    m = population_measures([tour], [res], FitnessConstants(m=2.0, s=0.5, stuck="immobilised"))
     assert m["oor_share"] == pytest.approx(np.mean([0.2, 0.4, 0.0, 1.0]))
     assert m["blocked_share"] == pytest.approx(np.mean([0.1, 0.3, 0.0, 0.0]))
     assert m["max_abs_command"] == 1e9  # any game, either team

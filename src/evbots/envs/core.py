@@ -192,7 +192,7 @@ class Match:
         self.n_games = int(n_games)
         self.max_steps = int(max_steps)
         self.shaping = shaping
-        self.constants = constants or FitnessConstants()
+        self.constants = constants or FitnessConstants(stuck="immobilised")
         self.half_dimension = world.greatest_dimension / 2.0
         self.stepper = Stepper(world, self.max_steps, options=options, backend=backend)
         self.opponent = opponent

@@ -31,12 +31,12 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from evbots import limits
-from evbots.evolution.tournament import OpponentForm
 from evbots.fileio import FileRefused, read_bounded
 from evbots.numbers import NumberOutOfRange, check_integers, loads_json
 
 __all__ = [
     "ConfigError",
+    "OpponentForm",
     "FitnessConfig",
     "NetworkConfig",
     "MutationConfig",
@@ -50,6 +50,9 @@ __all__ = [
 
 #: Largest configuration file read (bytes).
 MAX_CONFIG_BYTES = 1024 * 1024
+#: How a tournament draws each individual's opponents (:mod:`evbots.evolution.tournament`);
+#: here, below the tournament and the fitness, because both import this module.
+OpponentForm = Literal["constant", "random", "random_pair"]
 TRAINING_WORLDS = ["train1", "train2", "train3", "train4", "train5", "train6", "train7"]
 
 
@@ -63,7 +66,11 @@ class _Strict(BaseModel):
 
 
 class FitnessConfig(_Strict):
-    """Constants of the bimodal fitness (eq 5.1-5.3, Table 5.1)."""
+    """Constants of the bimodal fitness (eq 5.1-5.3, Table 5.1).
+
+    The one definition of them: the fitness functions take this class under its other
+    name, :class:`evbots.evolution.fitness.FitnessConstants` (the same class), so each
+    field, its default, its bounds and its description are written once, here."""
 
     win_win: float = Field(3.0, gt=0, le=limits.MAX_CONSTANT)
     """Mode-2 points for winning both reciprocal games (Table 5.1)."""
@@ -101,6 +108,12 @@ class FitnessConfig(_Strict):
     win_blocked: float = Field(0.0, ge=0, lt=1)
     """w_b: mode 2 weighs a winner's collisions, q_b the mean blocked share of the winning
     team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
+
+    @property
+    def weighs_wins(self) -> bool:
+        """Whether mode 2 sees how the wins were made (:func:`evbots.evolution.fitness.
+        win_quality`)."""
+        return self.win_speed != 0.0 or self.win_blocked != 0.0
 
 
 class HallOfFameConfig(_Strict):

@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from evbots.evolution.config import FitnessConfig
+
 __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
            "mode1_fitness", "win_quality", "bimodal_fitness", "mean_fitness", "mean_mode1"]
 
@@ -34,62 +36,15 @@ __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
 WIN, DRAW, LOSE = 1, 0, -1
 
 
-@dataclass(frozen=True)
-class FitnessConstants:
-    """The constants of eq 5.2-5.3 and Table 5.1 (all configurable).
-
-    Attributes:
-        win_win: F₂ points for winning both games of the pair (Table 5.1).
-        win_draw: points for one win and one draw.
-        win_lose: points for one win and one loss.
-        alpha: α of eq 5.3; ``None`` means 1/D, so the distance term is in [0, 1].
-        s: penalty for a game in which a robot of the team was immobilised (eq 5.2).
-        m: penalty weight of the out-of-range fraction (eq 5.2).
-        out_of_range: which engine measure m multiplies: ``"any_wheel"`` (the share of
-            robot-steps with either command out of range) or ``"graded"``
-            (:attr:`evbots.game.types.GameResults.out_of_range_graded`).
-        stuck: which measure s multiplies: ``"immobilised"`` (0 or 1 per game) or
-            ``"blocked_share"`` (the share of the team's robot-steps that were blocked).
-        ties: how the GA orders equal F: ``"random"`` (the dissertation) or ``"mode1"``
-            (by F₁, higher first, then at random; :func:`evbots.evolution.ga.rank`).
-        win_speed: w_t, the weight of quick wins in mode 2 (0: the dissertation's F₂).
-        win_blocked: w_b in [0, 1), the weight of a winner's blocked share in mode 2.
-    """
-
-    win_win: float = 3.0
-    win_draw: float = 1.0
-    win_lose: float = 0.5
-    alpha: float | None = None
-    s: float = 1.0
-    m: float = 1.0
-    out_of_range: str = "any_wheel"
-    stuck: str = "immobilised"
-    ties: str = "random"
-    win_speed: float = 0.0
-    win_blocked: float = 0.0
-
-    @property
-    def weighs_wins(self) -> bool:
-        """Whether mode 2 sees how the wins were made (:func:`win_quality`)."""
-        return self.win_speed != 0.0 or self.win_blocked != 0.0
-
-    def __post_init__(self) -> None:
-        for name in ("win_win", "win_draw", "win_lose"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"{name} must be > 0 (mode 2 is the positive mode, eq 5.1)")
-        for name in ("s", "m", "win_speed"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"{name} must be >= 0")
-        if not 0 <= self.win_blocked < 1:
-            raise ValueError("win_blocked must be in [0, 1) (the mode-2 factor stays > 0)")
-        if self.alpha is not None and self.alpha < 0:
-            raise ValueError("alpha must be >= 0")
-        if self.out_of_range not in ("any_wheel", "graded"):
-            raise ValueError(f"unknown out_of_range reading {self.out_of_range!r}")
-        if self.stuck not in ("immobilised", "blocked_share"):
-            raise ValueError(f"unknown stuck reading {self.stuck!r}")
-        if self.ties not in ("random", "mode1"):
-            raise ValueError(f"unknown ties reading {self.ties!r}")
+#: The constants of eq 5.2-5.3 and Table 5.1: the same class as
+#: :class:`evbots.evolution.config.FitnessConfig`, their one definition (fields, defaults,
+#: bounds, descriptions), under the name the fitness functions have always used. Its
+#: ``stuck`` default is the configuration's, ``"blocked_share"``; a caller that means the
+#: immobilised flag (eq 5.2 read literally) says ``stuck="immobilised"``. The functions
+#: below read only the numbers (``win_*``, ``alpha``, ``s``, ``m``), never ``stuck``,
+#: ``out_of_range`` or ``ties``: which measures they get is the caller's choice
+#: (:func:`evbots.evolution.tournament.focal_outcomes`).
+FitnessConstants = FitnessConfig
 
 
 @dataclass(frozen=True, eq=False)

@@ -120,7 +120,7 @@ class Evolution:
                                  threshold=config.threshold, window=config.rolling_window,
                                  min_stay=config.min_stay)
         self.sizes = GASizes.for_population(config.population_size)
-        self.constants = FitnessConstants(**config.fitness.model_dump())
+        self.constants: FitnessConstants = config.fitness
         self.options = GameOptions(**config.simulation.model_dump())
         self._load = world_loader or _default_world_loader
         self._worlds: dict[str, Any] = {}

@@ -25,17 +25,16 @@ Opponent forms:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
+from evbots.evolution.config import OpponentForm
 from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants, win_quality
 from evbots.game.types import GameResults
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
            "build_hall_tournament", "focal_outcomes", "focal_win_quality"]
 
-OpponentForm = Literal["constant", "random", "random_pair"]
 OPPONENT_FORMS: tuple[str, ...] = ("constant", "random", "random_pair")
 
 
@@ -128,7 +127,7 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
         outcome codes (WIN/DRAW/LOSE), displacement d, the stuck measure and the
         out-of-range measure of the focal team; column 0 is the game as red, 1 as green.
     """
-    constants = constants or FitnessConstants()
+    constants = constants or FitnessConstants(stuck="immobilised")
     if results.n_games != tournament.n_games:
         raise ValueError(f"{results.n_games} results for {tournament.n_games} games")
     g = np.arange(tournament.n_games)
