@@ -31,10 +31,20 @@ ROUND1 = ["nelson2003", "bounded", "bounded-sparse", "bounded-sparse-unseen", "g
 SEEDS = [101, 102, 103, 104, 105]
 
 
+def variant_config(name, seed):
+    """The configuration of variant ``name`` with run seed ``seed``."""
+    from evbots.evolution.config import config_from_dict
+
+    # the variants are stated over Table 5.2's literal reading (population4-nelson2003),
+    # the default when round 1 ran, so they mean the same whatever today's default is
+    return config_from_dict({"preset": "population4-nelson2003", "name": name, "seed": seed,
+                             "initial_population_seed": seed, "generations": 450,
+                             **VARIANTS[name]}, "variant")
+
+
 def one(args):
     import numba
     numba.set_num_threads(1)
-    from evbots.evolution.config import config_from_dict
     from evbots.evolution.run import evolve, resume
     from evbots.game.engine import play_games
     name, seed, out = args
@@ -43,12 +53,7 @@ def one(args):
     if (d / "checkpoint.bin").exists():
         resume(d, play_games, quiet=True)
     else:
-        # the variants are stated over Table 5.2's literal reading (population4-nelson2003),
-        # the default when round 1 ran, so they mean the same whatever today's default is
-        cfg = config_from_dict({"preset": "population4-nelson2003", "name": name, "seed": seed,
-                                "initial_population_seed": seed, "generations": 450,
-                                **VARIANTS[name]}, "variant")
-        evolve(cfg, d, play_games, quiet=True)
+        evolve(variant_config(name, seed), d, play_games, quiet=True)
     return name, seed, time.time() - t0
 
 

@@ -1,0 +1,51 @@
+"""The scripts behind docs/results/evolution-that-sees.md still run from where they live
+(tools/experiments/evolution-that-sees/, beside each other)."""
+
+import importlib.util
+import json
+import os
+import py_compile
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+HERE = ROOT / "tools" / "experiments" / "evolution-that-sees"
+DATA = ROOT / "docs" / "results" / "data"
+
+
+def _analyse(*inputs: Path) -> tuple[dict, str]:
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    out = subprocess.run([sys.executable, str(HERE / "sees_experiment_analyse.py"),
+                          *map(str, inputs)], capture_output=True, text=True, env=env,
+                         check=True, cwd=ROOT).stdout
+    table, ranking = out.rsplit("\n}\n", 1)
+    return json.loads(table + "\n}"), ranking
+
+
+def test_the_analysis_of_the_stored_rows_and_a_round_3_study_runs():
+    summary, ranking = _analyse(DATA / "evolution-that-sees-eval.jsonl",
+                                ROOT / "docs" / "results" / "sees-round3",
+                                DATA / "chapter6-criteria.jsonl")
+    assert {"nelson2003", "bounded", "chapter6-default"} <= set(summary)
+    assert summary["nelson2003"]["seeds"] == [101, 102, 103, 104, 105]
+    assert ranking.startswith("ranking: [")
+
+
+def test_every_variant_of_the_evolve_script_is_a_valid_configuration():
+    spec = importlib.util.spec_from_file_location("sees_evolve", HERE / "sees_experiment_evolve.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)  # its work is under ``if __name__ == "__main__"``
+    for name in module.VARIANTS:
+        cfg = module.variant_config(name, 101)
+        assert (cfg.name, cfg.seed, cfg.initial_population_seed) == (name, 101, 101)
+    assert module.variant_config("nelson2003", 101).network.output_unit == "linear"
+    assert module.variant_config("bounded-blocked", 102).fitness.stuck == "blocked_share"
+    assert set(module.ROUND1) <= set(module.VARIANTS)
+
+
+@pytest.mark.parametrize("script", ["sees_experiment_evaluate.py", "chapter6_criteria.py"])
+def test_the_other_scripts_compile(script, tmp_path):
+    py_compile.compile(str(HERE / script), cfile=str(tmp_path / "x.pyc"), doraise=True)
