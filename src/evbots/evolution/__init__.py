@@ -1,12 +1,14 @@
 """Competitive evolution (dissertation chapter 5; docs/evolution.md).
 
-Rooms: :mod:`~evbots.evolution.tournament` (9.1), :mod:`~evbots.evolution.fitness`
-(9.2, eq 5.1-5.3, Table 5.1), :mod:`~evbots.evolution.ga` (9.3),
-:mod:`~evbots.evolution.incremental` (9.4), :mod:`~evbots.evolution.config` (9.5, presets of
-Table 5.3), :mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``),
+Rooms: :mod:`~evbots.evolution.tournament` (tournaments, 5.3.2),
+:mod:`~evbots.evolution.fitness` (the bimodal fitness, eq 5.1-5.3, Table 5.1),
+:mod:`~evbots.evolution.ga` (selection and replacement, 4.5.3),
+:mod:`~evbots.evolution.incremental` (environmental-incremental evolution, 5.3.1),
+:mod:`~evbots.evolution.config` (Table 5.2 and the presets of Table 5.3),
+:mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``),
 :mod:`~evbots.evolution.rundb`, :mod:`~evbots.evolution.checkpoint` and
-:mod:`~evbots.evolution.reporters` (9.6, 15). The game engine is injected as a
-:data:`evbots.game.types.PlayFn`. Higher fitness is better.
+:mod:`~evbots.evolution.reporters` (the run directory, docs/limits.md). The game engine
+is injected as a :data:`evbots.game.types.PlayFn`. Higher fitness is better.
 """
 
 from evbots.evolution.config import (
