@@ -120,10 +120,10 @@ def export_policy(folder: Path, kind: str, seed: int = 0) -> str:
         mod = _example("train_cma")
         mod.export(rng.normal(0.0, 0.3, mod.N_PARAMS), folder)
         return f"python:{folder / 'policy.py'}:CMAPolicy"
-    mod = _example("ppo_selfplay")  # export() needs a trained SB3 model: its template here
+    mod = _example("ppo_selfplay")  # export() needs a trained SB3 model: its pinned template
     folder.mkdir(parents=True, exist_ok=True)
     np.savez(folder / "policy.npz", n_layers=np.array(2),
              w0=rng.normal(0, 0.3, (8, 150)).astype(np.float32), b0=np.zeros(8, np.float32),
              w1=rng.normal(0, 0.5, (2, 8)).astype(np.float32), b1=np.zeros(2, np.float32))
-    (folder / "policy.py").write_text(mod.CONTROLLER)
+    (folder / "policy.py").write_text(mod.controller_file(folder / "policy.npz"))
     return f"python:{folder / 'policy.py'}:PPOPolicy"
