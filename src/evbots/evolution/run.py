@@ -192,9 +192,11 @@ class Evolution:
             raise ValueError(f"{len(results)} results for {len(tours)} tournaments")
         state, cfg, ops = self.state, self.config, self.ops
         half_dim = self.world().greatest_dimension / 2.0
-        parts = [bimodal_fitness(*focal_outcomes(tour, res, self.constants), half_dim,
-                                 self.constants, self._win_quality(tour, res))
+        views = [(tour, res, focal_outcomes(tour, res, self.constants))
                  for tour, res in zip(tours, results, strict=True)]
+        parts = [bimodal_fitness(*view, half_dim, self.constants,
+                                 self._win_quality(tour, res, view[0]))
+                 for tour, res, view in views]
         fitness, mode2_fraction = mean_fitness(parts)
         # wins within the population (the world schedule's measure, 5.3.1): games
         # against the hall of fame count in F only
@@ -258,11 +260,12 @@ class Evolution:
             return self.state.hall
         return (*self.state.hall, fittest)[-hof.size:]
 
-    def _win_quality(self, tour: Tournament, res: GameResults) -> np.ndarray | None:
+    def _win_quality(self, tour: Tournament, res: GameResults, outcome: np.ndarray
+                     ) -> np.ndarray | None:
         """Mode 2's factor for quick and clean wins, or None when neither is weighed."""
         if not self.constants.weighs_wins:
             return None
-        return focal_win_quality(tour, res, self.config.max_steps, self.constants)
+        return focal_win_quality(tour, res, outcome, self.config.max_steps, self.constants)
 
     def _inactive(self, tours: Sequence[Tournament], results: Sequence[GameResults]
                   ) -> list[np.ndarray] | None:

@@ -74,6 +74,14 @@ def _other_than(rng: np.random.Generator, excluded: np.ndarray, n: int) -> np.nd
     return draw + (draw >= excluded)
 
 
+def _reciprocal_pairs(focal: np.ndarray, opponent: np.ndarray) -> Tournament:
+    """The tournament of games ``2i`` (focal as red) and ``2i + 1`` (focal as green)."""
+    focal_team = np.tile(np.array([0, 1], dtype=np.int8), focal.shape[0] // 2)
+    red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
+    green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
+    return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
+
+
 def build_tournament(population_size: int, form: OpponentForm,
                      rng: np.random.Generator) -> Tournament:
     """Draw the opponents of one tournament (dissertation 5.3.2) from ``rng``."""
@@ -92,10 +100,7 @@ def build_tournament(population_size: int, form: OpponentForm,
         opponent = np.repeat(_other_than(rng, np.arange(p), p), 2)
     else:
         raise ValueError(f"unknown opponent form {form!r}; known: {', '.join(OPPONENT_FORMS)}")
-    focal_team = np.tile(np.array([0, 1], dtype=np.int8), p)
-    red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
-    green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
-    return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
+    return _reciprocal_pairs(focal, opponent)
 
 
 def build_hall_tournament(population_size: int, hall_size: int,
@@ -108,10 +113,7 @@ def build_hall_tournament(population_size: int, hall_size: int,
         raise ValueError(f"a hall tournament needs individuals and hall members, got {p}, {h}")
     focal = np.repeat(np.arange(p, dtype=np.int64), 2)
     opponent = np.repeat(p + rng.integers(0, h, size=p), 2).astype(np.int64)
-    focal_team = np.tile(np.array([0, 1], dtype=np.int8), p)
-    red = np.where(focal_team == 0, focal, opponent).astype(np.int64)
-    green = np.where(focal_team == 0, opponent, focal).astype(np.int64)
-    return Tournament(red_net=red, green_net=green, focal=focal, focal_team=focal_team)
+    return _reciprocal_pairs(focal, opponent)
 
 
 def focal_outcomes(tournament: Tournament, results: GameResults,
@@ -142,12 +144,12 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
             _out_of_range(results, constants.out_of_range)[g, team].reshape(p, 2))
 
 
-def focal_win_quality(tournament: Tournament, results: GameResults, max_steps: int,
-                      constants: FitnessConstants) -> np.ndarray:
+def focal_win_quality(tournament: Tournament, results: GameResults, outcome: np.ndarray,
+                      max_steps: int, constants: FitnessConstants) -> np.ndarray:
     """The mode-2 factor of every focal individual (:func:`evbots.evolution.fitness.win_quality`):
     how quickly (the share of ``max_steps`` left when the game ended) and how cleanly (the
-    focal team's blocked share) its wins were made. Shape (P,)."""
-    outcome, *_ = focal_outcomes(tournament, results, constants)
+    focal team's blocked share) its wins were made; ``outcome`` is
+    :func:`focal_outcomes`' first array. Shape (P,)."""
     p = tournament.population_size
     g = np.arange(tournament.n_games)
     team = tournament.focal_team.astype(np.int64)
