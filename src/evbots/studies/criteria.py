@@ -77,7 +77,8 @@ def condition_criteria(stats: dict[str, Any], condition: str) -> list[dict[str, 
                          f"{mean:.1f} (per seed {', '.join(str(p['wins']) for p in kb)})",
                          mean >= need))
     else:
-        rows.append(_row("wins_vs_kb", ">= 103 of 240", "-", None))
+        rows.append(_row("wins_vs_kb", f">= {BOUNDS['wins_vs_kb'] * 240:.0f} of 240", "-",
+                         None))
     table = _wins(stats, condition, "kb-table")
     if table:
         w, lo = sum(p["wins"] for p in table), sum(p["losses"] for p in table)
@@ -88,11 +89,11 @@ def condition_criteria(stats: dict[str, Any], condition: str) -> list[dict[str, 
     rows.append(_ratio_row("homing", point, "homing_steps", BOUNDS["homing_ratio"], True))
     rows.append(_ratio_row("coverage", point, "coverage_100", BOUNDS["coverage_ratio"],
                            False))
-    for name, key, text in (("blocked", "blocked_share", "< 0.06"),
-                            ("sensor_dependence", "sensor_dependence", ">= 0.3")):
+    for name, key, below in (("blocked", "blocked_share", True),
+                             ("sensor_dependence", "sensor_dependence", False)):
         v = None if point is None else point[f"{key}_median"]
-        ok = None if v is None else (v < BOUNDS[name] if name == "blocked"
-                                     else v >= BOUNDS[name])
+        ok = None if v is None else (v < BOUNDS[name]) == below
+        text = f"{'<' if below else '>='} {BOUNDS[name]:g}"
         rows.append(_row(name, text, "-" if v is None else f"{v:.3f}", ok))
     return rows
 
