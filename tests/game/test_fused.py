@@ -20,7 +20,7 @@ from evbots.networks.initial import initial_network, random_network
 from evbots.worlds import load_world, random_placement
 
 FIELDS = ("winner", "steps", "displacement", "immobilised", "out_of_range",
-          "out_of_range_graded", "blocked_share", "max_abs_command")
+          "out_of_range_graded", "blocked_share", "max_abs_command", "cells")
 
 
 def same(a, b) -> None:

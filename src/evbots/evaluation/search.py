@@ -32,14 +32,14 @@ from typing import Any
 
 import numpy as np
 
+from evbots.game.types import COVERAGE_CELL
+
 __all__ = ["COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "RECORD_CHUNK",
            "SearchAccumulator", "first_sight", "homing_steps", "coverage", "summarise",
            "search_diagnostics"]
 
 #: Steps of the coverage window.
 COVERAGE_STEPS = 100
-#: Edge of a coverage cell, inches.
-COVERAGE_CELL = 6.0
 #: The opponent-goal block of a robot's 150 team-view inputs.
 OPPONENT_GOAL = slice(120, 150)
 #: Games recorded at a time with their inputs (about 77 MB of inputs at 400 steps).

@@ -65,6 +65,7 @@ from evbots.controllers.registry import (
 )
 from evbots.controllers.simple import random_act, wanderer_act
 from evbots.game.noise import motor_noise_game, sensor_noise_game
+from evbots.game.types import COVERAGE_CELL
 from evbots.networks.activity import fold_lane
 from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.packed import aligned_zeros
@@ -199,14 +200,31 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
                 flat_cmd[r, 1] = 0.0
 
 
+@inline_kernel
+def _mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
+    """Mark the cells of one game's robot centres ``pose (4, 3)`` as visited by their team
+    (``visited (2, nx * ny)``), counting the new ones in ``cells (2,)``: the compiled twin
+    of ``Stepper._mark_cells`` (:func:`~evbots.game.stepper.cell_code`), robot by robot in
+    the move order."""
+    nx = visited.shape[1] // ny
+    for k in range(_ROBOTS):
+        i = min(max(np.int64(np.floor(pose[k, 0] / COVERAGE_CELL)), 0), nx - 1)
+        j = min(max(np.int64(np.floor(pose[k, 1] / COVERAGE_CELL)), 0), ny - 1)
+        c = i * ny + j
+        team = k % 2
+        if not visited[team, c]:
+            visited[team, c] = True
+            cells[team] += 1
+
+
 @kernel
 def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active, blocked,
-               blocked_run, immobilised, winner, steps, reach, oor, oor_graded, blocked_steps,
-               max_command, robot_steps, inputs, flat_in, commands, flat_cmd, t0,
-               max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise, act_min,
-               act_max, timing):  # pragma: no cover - compiled
+               blocked_run, immobilised, winner, steps, reach, visited, cells, cover_ny, oor,
+               oor_graded, blocked_steps, max_command, robot_steps, inputs, flat_in, commands,
+               flat_cmd, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise,
+               act_min, act_max, timing):  # pragma: no cover - compiled
     """Every remaining step of work item ``it`` (module docstring); ``noise``: ``(sensor
     sigma, motor sigma, handles)`` (:mod:`evbots.game.noise`); ``act_min``, ``act_max``:
     the activity records, or arrays with no rows for none; ``timing`` (items, 5) int64
@@ -286,6 +304,7 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                 blocked_steps[g, k] += blocked[g, k]
                 d = np.hypot(poses[g, k, 0] - start[g, k, 0], poses[g, k, 1] - start[g, k, 1])
                 reach[g, k] = max(reach[g, k], d)
+            _mark_game_cells(poses[g], visited[g], cells[g], cover_ny)
             active[g] = active[g] and steps[g] < max_steps
             # sense the new state (a game that just ended: its final state)
             c4 = _cycles() if prof else 0
@@ -319,9 +338,10 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
 def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
                history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem,
                kbl_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
-               immobilised, winner, steps, reach, oor, oor_graded, blocked_steps, max_command,
-               robot_steps, inputs, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
-               noise, act_min, act_max, timing):  # pragma: no cover - compiled
+               immobilised, winner, steps, reach, visited, cells, cover_ny, oor, oor_graded,
+               blocked_steps, max_command, robot_steps, inputs, t0, max_steps, rec_poses,
+               rec_cmd, rec_blocked, rec_inputs, noise, act_min, act_max,
+               timing):  # pragma: no cover - compiled
     """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
 
     ``index``, ``video``, ``motion`` and ``packed`` are the argument tuples of the wall
@@ -331,7 +351,8 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
     population (:meth:`PackedPopulation.kernel_args`); the layout from
     :func:`fused_layout`; ``robot_kind`` int8 ``(4 G,)`` and ``robot_row`` int64 ``(4 G,)``:
     each robot's controller kind and its row in that kind's memory and draws; the rest is
-    the :class:`~evbots.game.stepper.Stepper` state, updated in place; ``rec_*``: the
+    the :class:`~evbots.game.stepper.Stepper` state, updated in place (``visited``,
+    ``cells``: the ground covered, ``cover_ny`` cells to a grid column); ``rec_*``: the
     record of :class:`~evbots.game.engine.GameRecord` (poses from row ``t0 + 1``,
     commands, blocked, inputs), or arrays with no rows for none; ``noise``: ``(sensor
     sigma, motor sigma, handles (G, 4))`` (:func:`~evbots.game.noise.noise_handles`;
@@ -345,10 +366,10 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
         _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                    block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                    kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active,
-                   blocked, blocked_run, immobilised, winner, steps, reach, oor, oor_graded,
-                   blocked_steps, max_command, robot_steps, inputs, flat_in, commands,
-                   flat_cmd, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs,
-                   noise, act_min, act_max, timing)
+                   blocked, blocked_run, immobilised, winner, steps, reach, visited, cells,
+                   cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps, inputs,
+                   flat_in, commands, flat_cmd, t0, max_steps, rec_poses, rec_cmd,
+                   rec_blocked, rec_inputs, noise, act_min, act_max, timing)
 
 
 @kernel
@@ -515,7 +536,8 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     c0 = time.thread_time()
     play_fused(s._sense_args, s._sense_consts, motion, *tables, s.poses, s.goals, s.start,
                s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps, s.reach,
-               s.oor, s.oor_graded, s.blocked_steps, s.max_command, s.robot_steps, s.inputs,
+               s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded, s.blocked_steps,
+               s.max_command, s.robot_steps, s.inputs,
                int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs, noise, *records,
                timing)
     if profile is not None:

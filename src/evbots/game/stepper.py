@@ -51,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.game.noise import motor_noise_batch, noise_handles, sensor_noise_batch
-from evbots.game.types import GameOptions, GameResults
+from evbots.game.types import COVERAGE_CELL, GameOptions, GameResults
 from evbots.simulation.collisions import model_code, move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
@@ -65,7 +65,8 @@ from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World
 
-__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper"]
+__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper",
+           "cell_code"]
 
 N_ROBOTS = 4
 BACKENDS = ("fast", "reference")
@@ -148,7 +149,9 @@ class Stepper:
 
     State (read it, never write it): ``poses (G, 4, 3)``, ``goals (G, 2, 2)``,
     ``active (G,)`` (still running), ``winner``, ``steps``, ``blocked (G, 4)`` (last step),
-    ``immobilised``, ``reach (G, 4)`` (largest distance from the start), ``rngs``.
+    ``immobilised``, ``reach (G, 4)`` (largest distance from the start), ``visited (G,
+    2, n_cells)`` (the 6-inch cells each team's robot centres have occupied, cell ``(i,
+    j)`` at ``i * cover_ny + j``: :func:`cell_code`), ``cells (G, 2)`` (how many), ``rngs``.
     """
 
     def __init__(self, world: World, max_steps: int, *, options: GameOptions | None = None,
@@ -170,6 +173,9 @@ class Stepper:
         self._motor_noise = float(self.options.motor_noise)
         self._model = model_code(self.options.motion_model)
         self._cell = float(world.cell_size)
+        # the ground-covered grid: cells (floor(x / 6), floor(y / 6)) of the world's extent
+        self.cover_nx = int(np.floor(world.width / COVERAGE_CELL)) + 1
+        self.cover_ny = int(np.floor(world.height / COVERAGE_CELL)) + 1
         self._index = build_wall_index(world)
         p = self.params
         self._sense_args = (*self._index.kernel_args(),)
@@ -191,6 +197,8 @@ class Stepper:
         self.winner = np.full(g, -1, dtype=np.int32)
         self.steps = np.zeros(g, dtype=np.int32)
         self.reach = np.zeros((g, N_ROBOTS))
+        self.visited = np.zeros((g, 2, self.cover_nx * self.cover_ny), dtype=np.bool_)
+        self.cells = np.zeros((g, 2), dtype=np.int64)
         self.oor = np.zeros((g, N_ROBOTS), dtype=np.int64)
         self.oor_graded = np.zeros((g, N_ROBOTS))
         self.blocked_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
@@ -254,6 +262,9 @@ class Stepper:
         self.winner[idx] = -1
         self.steps[idx] = 0
         self.reach[idx] = 0.0
+        self.visited[idx] = False
+        self.cells[idx] = 0
+        self._mark_cells(idx)  # the start cells
         self.oor[idx] = 0
         self.oor_graded[idx] = 0.0
         self.blocked_steps[idx] = 0
@@ -364,6 +375,7 @@ class Stepper:
         dist = np.hypot(self.poses[:, :, 0] - self.start[:, :, 0],
                         self.poses[:, :, 1] - self.start[:, :, 1])
         np.maximum(self.reach, dist, out=self.reach)
+        self._mark_cells(np.flatnonzero(running))
         self.active &= self.steps < self.max_steps
         if self.reference:
             sense_inputs_reference(self.world, self.poses, self.goals, running, self.params,
@@ -373,6 +385,19 @@ class Stepper:
                                *self._sense_consts, self.inputs)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(running)
+
+    def _mark_cells(self, games: np.ndarray) -> None:
+        """Mark the cells the robots of ``games`` (indices) stand in as visited by their
+        team, counting each cell the team had not visited; robot by robot in the move
+        order, so two robots of a team in one cell count it once (the NumPy twin of the
+        fused kernel's ``_mark_game_cells``)."""
+        code = cell_code(self.poses[games, :, 0], self.poses[games, :, 1], self.cover_nx,
+                         self.cover_ny)
+        for k in range(N_ROBOTS):
+            team = int(TEAM_OF_ROBOT[k])
+            new = ~self.visited[games, team, code[:, k]]
+            self.visited[games, team, code[:, k]] = True
+            self.cells[games, team] += new
 
     def noise_handles(self) -> np.ndarray | None:
         """The compiled noise's handles on ``rngs`` (:func:`evbots.game.noise.noise_handles`),
@@ -428,7 +453,18 @@ class Stepper:
         return GameResults(winner=self.winner.astype(np.int8), steps=self.steps,
                            displacement=disp, immobilised=immob, out_of_range=frac,
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
-                           blocked_share=share(self.blocked_steps), max_abs_command=max_cmd)
+                           blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
+                           cells=self.cells)
+
+
+def cell_code(x: np.ndarray, y: np.ndarray, nx: int, ny: int) -> np.ndarray:
+    """int64 index ``i * ny + j`` of the 6-inch cell ``(i, j) = (floor(x / 6), floor(y /
+    6))`` of each centre (grid anchored at the world origin, as
+    :func:`evbots.evaluation.search.coverage`), clipped to the ``nx`` x ``ny`` grid of the
+    world's extent (a centre never leaves it)."""
+    i = np.clip(np.floor(x / COVERAGE_CELL).astype(np.int64), 0, nx - 1)
+    j = np.clip(np.floor(y / COVERAGE_CELL).astype(np.int64), 0, ny - 1)
+    return i * ny + j
 
 
 def apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,

@@ -32,6 +32,11 @@ argument / field   shape, dtype    meaning
                                    (the "stuck by any means" reading of s, 5.2)
 ``max_abs_command`` (G, 2)         largest |raw wheel command| of the team in the game
                   float64          (a diagnostic, 7.3.1)
+``cells``          (G, 2) int64    distinct 6-inch cells (``floor(x/6), floor(y/6)``, grid
+                                   anchored at the world origin) that the centres of the
+                                   team's two robots occupied over the game, start cells
+                                   included, a cell both robots crossed once (the ground
+                                   covered; ``fitness.displacement = "coverage"``)
 ``activity_min``   (G, 2, K)       only when asked for (``activity=True``, below): the
 ``activity_max``   float64 or None smallest / largest output of each neuron of the team's
                                    network over its robot-steps (K = the most neurons of
@@ -59,6 +64,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DRAW",
+    "COVERAGE_CELL",
     "RED",
     "GREEN",
     "MotionModel",
@@ -133,7 +139,9 @@ class GameBatch:
 
 
 #: Fields of :class:`GameResults` an engine may leave out (then zeros).
-_OPTIONAL_ZERO = ("out_of_range_graded", "blocked_share", "max_abs_command")
+_OPTIONAL_ZERO = ("out_of_range_graded", "blocked_share", "max_abs_command", "cells")
+#: Side of the cells of ``GameResults.cells`` in inches (as ``evaluation.search.coverage``).
+COVERAGE_CELL = 6.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,6 +156,7 @@ class GameResults:
     out_of_range_graded: np.ndarray | None = None
     blocked_share: np.ndarray | None = None
     max_abs_command: np.ndarray | None = None
+    cells: np.ndarray | None = None
     activity_min: np.ndarray | None = None
     activity_max: np.ndarray | None = None
     commands: np.ndarray | None = None
@@ -158,7 +167,8 @@ class GameResults:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
                                 "displacement": np.float64, "immobilised": np.bool_,
                                 "out_of_range": np.float64, "out_of_range_graded": np.float64,
-                                "blocked_share": np.float64, "max_abs_command": np.float64}
+                                "blocked_share": np.float64, "max_abs_command": np.float64,
+                                "cells": np.int64}
         for name in _OPTIONAL_ZERO:  # engines that do not measure them report zeros
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros(np.shape(self.out_of_range)))
@@ -184,6 +194,8 @@ class GameResults:
                 raise GameResultsError(f"{name} must be a fraction in [0, 1]")
         if np.any(~(self.max_abs_command >= 0)):
             raise GameResultsError("max_abs_command must be >= 0 (not NaN)")
+        if np.any(self.cells < 0):
+            raise GameResultsError("cells must be >= 0")
         self._check_activity(g)
         if self.commands is not None:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
