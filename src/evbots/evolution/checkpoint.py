@@ -141,7 +141,8 @@ def _unpack_all(ops: GenomeOps, blob: bytes) -> list[Any]:
 IDENTITY_NEUTRAL: dict[str, dict[str, Any]] = {
     "mutation": {"weight_reading": "per_weight", "protect_inactive": False,
                  "activity_threshold": 0.01},
-    "fitness": {"ties": "random", "win_speed": 0.0, "win_blocked": 0.0},
+    "fitness": {"ties": "random", "win_speed": 0.0, "win_blocked": 0.0,
+                "displacement": "farthest"},
     "hall_of_fame": {"size": 0, "interval": 10, "tournaments": 1},
 }
 

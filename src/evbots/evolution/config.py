@@ -108,6 +108,13 @@ class FitnessConfig(_Strict):
     win_blocked: float = Field(0.0, ge=0, lt=1)
     """w_b: mode 2 weighs a winner's collisions, q_b the mean blocked share of the winning
     team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
+    displacement: Literal["farthest", "coverage"] = "farthest"
+    """What d of eq 5.3 (5.2) reads: the team's largest distance from the start (farthest,
+    the dissertation's), or the ground the team covered, d = D · min(1, cells / C) with
+    cells the distinct 6-inch cells its two robots' centres occupied over the game and C =
+    max_steps · v_max · dt / 6 the cells one robot driving straight at full speed enters
+    in the time limit (coverage; not the dissertation's reading: farthest saturates at D
+    after about 18 full-speed steps; docs/evolution.md, "Ground covered as d")."""
 
     @property
     def weighs_wins(self) -> bool:

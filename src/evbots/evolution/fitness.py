@@ -16,6 +16,9 @@ For individual p with its two reciprocal games (one as red, one as green, disser
   the share of the time limit left at the capture and q_b the mean blocked share of the
   winning team in them (:func:`win_quality`; docs/evolution.md, "Quick and clean wins").
   The factor stays positive (w_b < 1), so it never moves an individual out of mode 2.
+* Optionally (not the dissertation's; ``displacement = "coverage"``) d reads the ground
+  the team covered, D · min(1, cells / C) (:func:`coverage_displacement`; docs/evolution.md,
+  "Ground covered as d").
 
 Everything is vectorised over the population: arrays have a leading axis P and the two
 games of an individual on axis 1 (column 0 its game as red, column 1 its game as green).
@@ -28,9 +31,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.evolution.config import FitnessConfig
+from evbots.game.types import COVERAGE_CELL
 
 __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
-           "mode1_fitness", "win_quality", "bimodal_fitness", "mean_fitness", "mean_mode1"]
+           "mode1_fitness", "coverage_displacement", "win_quality", "bimodal_fitness",
+           "mean_fitness", "mean_mode1"]
 
 #: Outcome codes of a game from the focal individual's point of view.
 WIN, DRAW, LOSE = 1, 0, -1
@@ -108,6 +113,23 @@ def mode1_fitness(displacement: np.ndarray, immobilised: np.ndarray, out_of_rang
     penalty = (alpha * np.maximum(0.0, half_dimension - d) + constants.s * imm
                + constants.m * oor)
     return -penalty.mean(axis=1)
+
+
+def coverage_displacement(cells: np.ndarray, half_dimension: float, max_steps: int,
+                          v_max: float, dt: float) -> np.ndarray:
+    """d of eq 5.3 read as ground covered (``displacement = "coverage"``, not the
+    dissertation's reading): ``D · min(1, cells / C)``.
+
+    ``cells`` are the distinct 6-inch cells the team's robot centres occupied over the game
+    (``GameResults.cells``), C = ``max_steps · v_max · dt / 6`` the cells one robot driving
+    straight at full speed enters in the time limit (146.67 for 220 steps at 4 in a step).
+    With α = 1/D, mode 1's term α·max(0, D − d) is then 1 − min(1, cells / C): it keeps
+    rewarding exploration long after the farthest distance has saturated at D."""
+    full = max_steps * v_max * dt / COVERAGE_CELL
+    if not (half_dimension > 0 and full > 0):
+        raise ValueError(f"D and max_steps * v_max * dt must be > 0, got {half_dimension}, "
+                         f"{max_steps} * {v_max} * {dt}")
+    return half_dimension * np.minimum(1.0, np.asarray(cells, dtype=np.float64) / full)
 
 
 def win_quality(outcome: np.ndarray, time_left: np.ndarray, blocked: np.ndarray,

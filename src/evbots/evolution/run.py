@@ -192,7 +192,8 @@ class Evolution:
             raise ValueError(f"{len(results)} results for {len(tours)} tournaments")
         state, cfg, ops = self.state, self.config, self.ops
         half_dim = self.world().greatest_dimension / 2.0
-        views = [(tour, res, focal_outcomes(tour, res, self.constants))
+        views = [(tour, res, focal_outcomes(tour, res, self.constants, half_dimension=half_dim,
+                                            max_steps=cfg.max_steps))
                  for tour, res in zip(tours, results, strict=True)]
         parts = [bimodal_fitness(*view, half_dim, self.constants,
                                  self._win_quality(tour, res, view[0]))

@@ -29,8 +29,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.evolution.config import OpponentForm
-from evbots.evolution.fitness import DRAW, LOSE, WIN, FitnessConstants, win_quality
+from evbots.evolution.fitness import (
+    DRAW,
+    LOSE,
+    WIN,
+    FitnessConstants,
+    coverage_displacement,
+    win_quality,
+)
 from evbots.game.types import GameResults
+from evbots.simulation.params import SimParams
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
            "build_hall_tournament", "focal_outcomes", "focal_win_quality"]
@@ -117,13 +125,19 @@ def build_hall_tournament(population_size: int, hall_size: int,
 
 
 def focal_outcomes(tournament: Tournament, results: GameResults,
-                   constants: FitnessConstants | None = None
+                   constants: FitnessConstants | None = None, *,
+                   half_dimension: float | None = None, max_steps: int | None = None,
+                   params: SimParams | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The focal individuals' view of a tournament, each array shaped (P, 2).
 
     ``constants`` chooses the readings of eq 5.2's s and m terms (``stuck``: immobilised
-    flag or blocked share; ``out_of_range``: any-wheel share or graded); default the
-    immobilised flag and the any-wheel share.
+    flag or blocked share; ``out_of_range``: any-wheel share or graded) and of d
+    (``displacement``: the farthest distance, or the ground covered,
+    :func:`~evbots.evolution.fitness.coverage_displacement`, which needs D
+    ``half_dimension``, the games' ``max_steps`` and ``params``' v_max and dt, default
+    :class:`~evbots.simulation.params.SimParams`); default the immobilised flag, the
+    any-wheel share and the farthest distance.
 
     Returns:
         outcome codes (WIN/DRAW/LOSE), displacement d, the stuck measure and the
@@ -137,9 +151,16 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
     outcome = np.where(results.winner == -1, DRAW,
                        np.where(results.winner == team, WIN, LOSE)).astype(np.int8)
     p = tournament.population_size
+    d = results.displacement
+    if constants.displacement == "coverage":
+        if half_dimension is None or max_steps is None:
+            raise ValueError("displacement = 'coverage' needs half_dimension and max_steps")
+        motion = params or SimParams()
+        d = coverage_displacement(results.cells, half_dimension, max_steps, motion.v_max,
+                                  motion.dt)
     # games are laid out focal-major (2i, 2i + 1), so a reshape gives (P, 2)
     return (outcome.reshape(p, 2),
-            results.displacement[g, team].reshape(p, 2),
+            d[g, team].reshape(p, 2),
             _stuck(results, constants.stuck)[g, team].reshape(p, 2),
             _out_of_range(results, constants.out_of_range)[g, team].reshape(p, 2))
 
