@@ -144,6 +144,8 @@ def test_restarting_some_games_leaves_the_others_and_equals_a_fresh_start():
         fobs, _ = fresh.step(cmds[t, 1:2])
     assert np.array_equal(a.poses[1], fresh.poses[0]) and np.array_equal(obs[1], fobs[0])
     assert np.array_equal(a.results().displacement[1], fresh.results().displacement[0])
+    assert np.array_equal(a.results().cells[1], fresh.results().cells[0])
+    assert np.array_equal(a.visited[1], fresh.visited[0])
 
 
 def test_bad_reset_arguments_name_the_argument():
