@@ -21,6 +21,8 @@ import contextlib
 import sys
 from collections.abc import Callable, Iterator
 
+from evbots.progress import rich_progress
+
 __all__ = ["Report", "progress_bar", "on_terminal"]
 
 #: ``report(done, total, phase="", now="")``: ``done`` of ``total`` units of work finished.
@@ -58,20 +60,10 @@ def progress_bar(description: str, unit: str = "", enabled: bool = True,
         yield _silent
         return
     from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
 
     console = Console(stderr=True, force_terminal=True if force else None)
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn(unit), TextColumn("elapsed"), TimeElapsedColumn(),
-                  TextColumn("ETA"), TimeRemainingColumn(), console=console,
-                  transient=True, refresh_per_second=4) as bar:
+    with rich_progress([unit], console=console, transient=True,
+                       refresh_per_second=4) as bar:
         task = bar.add_task(description, total=None)
         current = {"phase": ""}
 

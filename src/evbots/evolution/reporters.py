@@ -41,6 +41,7 @@ from evbots.evolution.genomes import GenomeOps
 from evbots.evolution.record import GenerationRecord
 from evbots.evolution.rundb import RunDB
 from evbots.fileio import check_free_space
+from evbots.progress import rich_progress
 
 if TYPE_CHECKING:
     from evbots.evolution.config import EvolutionConfig
@@ -280,20 +281,9 @@ class ProgressReporter(Reporter):
         self.task: Any = None
 
     def start(self, ctx: RunContext) -> None:
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
-        self.progress = Progress(
-            TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-            TextColumn("{task.fields[world]}"), TextColumn("wins {task.fields[wins]}"),
-            TextColumn("{task.fields[speed]}"), TextColumn("elapsed"), TimeElapsedColumn(),
-            TextColumn("ETA"), TimeRemainingColumn(), console=self.console, transient=False)
+        self.progress = rich_progress(
+            ["{task.fields[world]}", "wins {task.fields[wins]}", "{task.fields[speed]}"],
+            bold=True, console=self.console)
         self.progress.start()
         self.task = self.progress.add_task(ctx.config.name, total=ctx.target,
                                            completed=ctx.first_generation, world="",

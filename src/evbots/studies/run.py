@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from evbots.progress import rich_progress
 from evbots.studies.design import DesignError, StudyDesign, design_toml, load_design
 from evbots.studies.executors import Executor, LocalExecutor
 from evbots.studies.layout import DESIGN_NAME, StudyError, run_dir_of
@@ -484,19 +485,8 @@ class _Progress:
     def start(self) -> None:
         if not self.enabled:
             return
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
-        self.progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(),
-                                 MofNCompleteColumn(), TextColumn("{task.fields[info]}"),
-                                 TimeElapsedColumn(), TextColumn("ETA"),
-                                 TimeRemainingColumn())
+        self.progress = rich_progress(["{task.fields[info]}"], bold=True,
+                                      elapsed_label=False)
         self.progress.start()
         s = self.status
         self.gen_task = self.progress.add_task("generations", total=self.total_gens,
