@@ -26,9 +26,10 @@ SRC = ROOT / "src"
 #: package (all its modules) or one module.
 LAYERS: tuple[tuple[str, tuple[str, ...], str], ...] = (
     ("foundation", ("evbots", "evbots._numba", "evbots.limits", "evbots.numbers",
-                    "evbots.fileio", "evbots.user_errors", "evbots.progress"),
+                    "evbots.fileio", "evbots.user_errors", "evbots.progress",
+                    "evbots.sqlitedb"),
      "Numba flags, size limits, number checks, safe file reads, which errors are the user's, "
-     "the progress-bar builder"),
+     "the progress-bar builder, SQLite connections"),
     # the robot and goal sizes and the disc-against-walls test are what random placement
     # (worlds/placement.py) shares with the simulation; neither imports anything above
     ("worlds, networks", ("evbots.worlds", "evbots.networks", "evbots.simulation.params",

@@ -30,6 +30,7 @@ def demo(
     from evbots.evaluation.tournament import evaluate
     from evbots.evolution.config import preset
     from evbots.evolution.run import evolve, resume
+    from evbots.evolution.rundb import DB_NAME, RunDB
     from evbots.figures.game import Team, draw_game, outcome_text
     from evbots.figures.run_figures import plot_run
     from evbots.game.engine import play_games
@@ -78,12 +79,9 @@ def demo(
         table.add_row(name, str(r["games"]), str(r["wins"]), str(r["losses"]), str(r["draws"]),
                       f"[{lo:.2f}, {hi:.2f}]")
     console.print(table)
-    import sqlite3
-
-    con = sqlite3.connect(run_dir / "run.sqlite")
-    rows = con.execute("SELECT generation, world, wins, seconds FROM generations "
-                       "ORDER BY generation").fetchall()
-    con.close()
+    with RunDB(run_dir / DB_NAME) as db:
+        rows = [(g["generation"], g["world"], g["wins"], g["seconds"])
+                for g in db.generations()]
     worlds = list(dict.fromkeys(w for _, w, _, _ in rows))
     first_win = next((g for g, _, w, _ in rows if w > 0), None)
     mean_s = sum(s for *_, s in rows) / max(len(rows), 1)

@@ -38,10 +38,10 @@ import json
 import os
 import sqlite3
 import struct
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
+
+from evbots.sqlitedb import columns, connect, has_live_wal, immediate, is_disk_fault
 
 __all__ = ["DB_NAME", "TIMING_COLUMNS", "RunDB", "RunDBError", "GENERATION_COLUMNS",
            "DIAGNOSTIC_COLUMNS", "SAME_AS"]
@@ -133,21 +133,12 @@ def _connect_read_only(path: Path) -> sqlite3.Connection:
     this process can write, where SQLite keeps the WAL index), else ``immutable`` (read
     as it is; a finished run has no WAL, and ``mode=ro`` would leave ``-wal`` and ``-shm``
     behind in its folder)."""
-    uri = path.resolve().as_uri()
-    wal = Path(f"{path}-wal")
-    if wal.is_file() and wal.stat().st_size > 0 and _writable(path.parent):
+    if has_live_wal(path) and _writable(path.parent):
         try:
-            return sqlite3.connect(f"{uri}?mode=ro", uri=True, isolation_level=None)
+            return connect(path, "mode=ro")
         except sqlite3.OperationalError:
             pass
-    return sqlite3.connect(f"{uri}?immutable=1", uri=True, isolation_level=None)
-
-
-def is_disk_fault(exc: BaseException) -> bool:
-    """Whether SQLite error ``exc`` is the disk's (full, failing), not the file's."""
-    name = getattr(exc, "sqlite_errorname", None) or ""
-    return name.startswith(("SQLITE_FULL", "SQLITE_IOERR")) or str(exc) in (
-        "disk I/O error", "database or disk is full")
+    return connect(path, "immutable=1")
 
 
 def describe_sqlite_error(path: Path, exc: sqlite3.Error) -> str:
@@ -186,13 +177,9 @@ class RunDB:
             if create:
                 # the run hands the connection to its writer thread and does not use it
                 # until that thread is done (reporters.BackgroundWriter): never at once
-                self.conn = sqlite3.connect(path, isolation_level=None,
-                                            check_same_thread=False)
-                # WAL: one fsync per committed generation (a rollback journal needs
-                # three); FULL keeps every commit durable before the checkpoint after it
-                self.conn.execute("PRAGMA journal_mode=WAL")
-                self.conn.execute("PRAGMA synchronous=FULL")
-                with self._transaction():
+                # WAL: one fsync per committed generation (sqlitedb.DURABLE_WAL)
+                self.conn = connect(path, any_thread=True, wal=True)
+                with immediate(self.conn):
                     for sql in _create_sql():
                         self.conn.execute(sql)
                     have = self._generation_columns()
@@ -209,7 +196,7 @@ class RunDB:
             raise RunDBError(describe_sqlite_error(path, exc)) from None
 
     def _generation_columns(self) -> set[str]:
-        return {r[1] for r in self.conn.execute("PRAGMA table_info(generations)")}
+        return columns(self.conn, "generations")
 
     @classmethod
     def open_read_only(cls, path: Path) -> RunDB:
@@ -230,14 +217,11 @@ class RunDB:
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no run database")
-        wal = Path(f"{path}-wal")
-        live = wal.is_file() and wal.stat().st_size > 0
-        mode = "ro" if live else "ro&immutable=1"
+        mode = "ro" if has_live_wal(path) else "ro&immutable=1"
         obj = cls.__new__(cls)
         obj.path = path
         try:
-            obj.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
-                                       isolation_level=None)
+            obj.conn = connect(path, f"mode={mode}")
             obj.conn.execute("SELECT COUNT(*) FROM generations").fetchone()
         except sqlite3.Error as exc:
             if getattr(obj, "conn", None) is not None:
@@ -254,16 +238,6 @@ class RunDB:
     def close(self) -> None:
         self.conn.close()
 
-    @contextmanager
-    def _transaction(self) -> Iterator[None]:
-        self.conn.execute("BEGIN IMMEDIATE")
-        try:
-            yield
-        except BaseException:
-            self.conn.execute("ROLLBACK")
-            raise
-        self.conn.execute("COMMIT")
-
     def write_generation(self, row: dict[str, Any], individuals: list[dict[str, Any]],
                          best_genome: bytes) -> None:
         """Insert one generation's rows in one transaction."""
@@ -271,7 +245,7 @@ class RunDB:
         icols = [n for n, _ in INDIVIDUAL_COLUMNS]
         first = self._first_row_of(int(row["best_id"]), int(row["generation"]), best_genome)
         stored = best_genome if first is None else SAME_AS + struct.pack("<I", first)
-        with self._transaction():
+        with immediate(self.conn):
             self.conn.execute(
                 f"INSERT INTO generations ({', '.join(gcols)}) VALUES "
                 f"({', '.join('?' * len(gcols))})", [row[c] for c in gcols])
@@ -284,7 +258,7 @@ class RunDB:
 
     def truncate(self, generation: int) -> int:
         """Delete every row of ``generation`` and later; return how many generations."""
-        with self._transaction():
+        with immediate(self.conn):
             n = self.conn.execute("SELECT COUNT(*) FROM generations WHERE generation >= ?",
                                   (generation,)).fetchone()[0]
             for t in _TABLES:

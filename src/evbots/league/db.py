@@ -42,6 +42,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from evbots.sqlitedb import connect, enforce_foreign_keys
+
 __all__ = ["DB_NAME", "FORMAT", "VERSION", "LeagueError", "Entrant", "Game", "League",
            "create_league", "open_league", "is_league"]
 
@@ -333,12 +335,6 @@ class League:
                         [(k, *v) for k, v in sorted(ratings.items())])
 
 
-def _connect(path: Path) -> sqlite3.Connection:
-    con = sqlite3.connect(path)
-    con.execute("PRAGMA foreign_keys = ON")
-    return con
-
-
 def open_league(directory: str | Path, read_only: bool = False) -> League:
     """Open an existing league directory (``read_only``: SQLite ``mode=ro``, for viewers
     such as ``evbots serve``, which must never write into it).
@@ -356,7 +352,7 @@ def open_league(directory: str | Path, read_only: bool = False) -> League:
         raise LeagueError(f"{directory}: not a league directory (no {DB_NAME})")
     try:
         mode = "ro" if read_only else "rw"
-        con = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True)
+        con = connect(path, f"mode={mode}", autocommit=False)
         rows = dict(con.execute("SELECT key, value FROM meta").fetchall())
     except sqlite3.DatabaseError as exc:
         raise LeagueError(f"{path}: not a league database ({exc})") from None
@@ -367,7 +363,7 @@ def open_league(directory: str | Path, read_only: bool = False) -> League:
         con.close()
         raise LeagueError(f"{path}: league version {rows.get('version')}, this evbots reads "
                           f"version {VERSION}")
-    con.execute("PRAGMA foreign_keys = ON")
+    enforce_foreign_keys(con)
     return League(directory, con)
 
 
@@ -385,7 +381,7 @@ def create_league(directory: str | Path) -> League:
         raise LeagueError(f"{directory}: not a league directory (no {DB_NAME}) and not "
                           "empty; choose another --league")
     directory.mkdir(parents=True, exist_ok=True)
-    con = _connect(directory / DB_NAME)
+    con = connect(directory / DB_NAME, autocommit=False, foreign_keys=True)
     with con:
         con.executescript(_SCHEMA)
         con.executemany("INSERT INTO meta (key, value) VALUES (?, ?)",

@@ -30,9 +30,10 @@ database without the table reads as holding no such rows.
 
 from __future__ import annotations
 
-import sqlite3
 from pathlib import Path
 from typing import Any
+
+from evbots.sqlitedb import columns, connect, has_table, immediate
 
 __all__ = ["StudyDB", "STUDY_DB", "FIG64_COLUMNS", "DIAGNOSTIC_COLUMNS", "SEARCH_COLUMNS"]
 
@@ -75,11 +76,7 @@ class StudyDB:
         path = Path(path)
         if not create and not path.is_file():
             raise FileNotFoundError(f"{path}: no study database")
-        if read_only and not create:
-            self.conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True,
-                                        isolation_level=None)
-        else:
-            self.conn = sqlite3.connect(path, isolation_level=None)
+        self.conn = connect(path, "mode=ro" if read_only and not create else None)
         if create:
             self.conn.execute(
                 "CREATE TABLE IF NOT EXISTS evaluations (condition TEXT NOT NULL, "
@@ -117,15 +114,10 @@ class StudyDB:
                 more: tuple[str, int, list[tuple]] | None = None) -> None:
         """``rows`` into ``table`` (and ``more``: another table's rows) in one
         transaction."""
-        self.conn.execute("BEGIN IMMEDIATE")
-        try:
+        with immediate(self.conn):
             for t, n, r in ((table, n_columns, rows), *(() if more is None else (more,))):
                 self.conn.executemany(f"INSERT OR REPLACE INTO {t} VALUES "
                                       f"({', '.join('?' * n)})", r)
-        except BaseException:
-            self.conn.execute("ROLLBACK")
-            raise
-        self.conn.execute("COMMIT")
 
     def write_unit(self, condition: str, seed: int, result: dict[str, Any]) -> None:
         """The rows of one evaluated generation (a result of
@@ -158,11 +150,10 @@ class StudyDB:
              result["world"], r["wins"], r["losses"], r["draws"], r["games"])])
 
     def _columns(self, table: str) -> set[str]:
-        return {r[1] for r in self.conn.execute(f"PRAGMA table_info({table})")}
+        return columns(self.conn, table)
 
     def _has(self, table: str) -> bool:
-        return self.conn.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND "
-                                 "name = ?", (table,)).fetchone() is not None
+        return has_table(self.conn, table)
 
     def has_fig64(self) -> bool:
         """Whether the database has the ``fig64`` table (older ones do not)."""
