@@ -13,13 +13,14 @@ each connection j -> n the 8 (or 4) robots' source activations are one contiguou
 ``acc[0:8] += w * h[row, j, 0:8]``: one vector load, multiply and add, the same IEEE
 operations per lane as the scalar ``a_k += w * h_k[j]``, so every robot's sum keeps the
 reference's order. Numba keeps LLVM's SLP vectorizer off, so scalar accumulators stay
-scalar code: the vector loop is written as LLVM IR (:func:`_lane_pair`, an intrinsic; no
-fastmath flags, no fma contraction). On top of that, neuron n + 1 is summed alongside
-neuron n (two chains in flight) up to its connection from n, the one that needs n's new
-activation; n + 1 is then finished alongside n + 2, and so on. A block with at most 4
-robots (lanes 4..7 empty) uses 4-wide vectors. History rows form a ring per block (a
-step turns the ring instead of copying rows), and the inner loops index the block by row
-number, without making array views (whose atomic reference counts cost half the time).
+scalar code: the vector loop is written as LLVM IR (:mod:`evbots.networks.lane_ir`, which
+says why and what it saves; no fastmath flags, no fma contraction). On top of that,
+neuron n + 1 is summed alongside neuron n (two chains in flight) up to its connection
+from n, the one that needs n's new activation; n + 1 is then finished alongside n + 2,
+and so on. A block with at most 4 robots (lanes 4..7 empty) uses 4-wide vectors. History
+rows form a ring per block (a step turns the ring instead of copying rows), and the inner
+loops index the block by row number, without making array views (whose atomic reference
+counts cost half the time).
 
 Kernels (arguments are plain arrays and scalars, layout in :mod:`evbots.networks.packed`):
 
@@ -47,13 +48,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from llvmlite import ir
-from numba import types
-from numba.core import cgutils
-from numba.extending import intrinsic
 
 from evbots._numba import kernel, parallel_kernel, prange
 from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID
+from evbots.networks.lane_ir import LANES, ROW_BYTES
+from evbots.networks.lane_ir import inputs4 as _inputs4
+from evbots.networks.lane_ir import inputs8 as _inputs8
+from evbots.networks.lane_ir import pair4 as _pair4
+from evbots.networks.lane_ir import pair8 as _pair8
 from evbots.networks.sigmoid import EXP_TAB, VECTOR_SIGMOID, sigmoid_lanes
 
 __all__ = [
@@ -67,8 +69,6 @@ __all__ = [
     "step_population_serial",
 ]
 
-#: Robots per history block (see :mod:`evbots.networks.packed`).
-LANES = 8
 #: ``lanes`` codes of :func:`step_network` for a lane without a robot / with an inactive one.
 EMPTY = -1
 INACTIVE = -2
@@ -81,9 +81,7 @@ _VECTOR_SIGMOID = VECTOR_SIGMOID
 _EXP_TAB = EXP_TAB
 _sig4 = sigmoid_lanes[4]
 _sig8 = sigmoid_lanes[8]
-#: Bytes of one neuron's LANES activations in a history row; ``conn_src`` holds source
-#: neurons as byte offsets ``ROW_BYTES * j`` (packed.py).
-ROW_BYTES = LANES * 8
+#: ``ROW_BYTES`` (one neuron's LANES activations in a history row) as a shift.
 _ROW_SHIFT = ROW_BYTES.bit_length() - 1
 
 
@@ -104,213 +102,6 @@ def _activate(kind, u):  # pragma: no cover - compiled
     if kind == _BOUNDED:
         return min(1.0, max(-1.0, u))
     return 1.0 if u > 0.0 else 0.0
-
-
-def _lane_pair(width):
-    """An intrinsic ``pair(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)``
-    -> 2 * LANES floats: two neurons' sums advanced side by side, ``width`` lanes each.
-
-    Neuron a continues from the per-lane partial sums ``acca`` (LANES floats, the first
-    ``width`` used) at connection ``ca`` to its end ``c1a``; neuron b starts from 0.0 at
-    ``cb`` and goes as far as ``mb`` but no further than a's connections last
-    (``m = min(c1a - ca, mb - cb)`` connections). Connection c of a neuron adds, per lane
-    l, ``w[c] * hb[row, src[c] / 64, l]`` (``src`` holds byte offsets in a history row,
-    :mod:`evbots.networks.packed`) with ``row`` = its ``ff`` for c < its ``cs``, else its
-    ``fb`` (``hb``: one history block (D, max_neurons + 1, LANES), C-contiguous; rows are
-    given as indices so that no array views, with their reference counting, are made per
-    neuron). Returns a's sums
-    (lanes 0..LANES-1) and b's partial sums (LANES..2*LANES-1); lanes past ``width`` are 0.
-
-    The two sums are independent chains (twice the adds in flight), and each is still
-    summed connection by connection, left to right. Written in LLVM IR with ``<width x
-    double>`` values: per connection a vector load of the source's ``width`` lanes of its
-    row, a multiply by the broadcast weight and an add, exactly the per-lane IEEE
-    operations of the scalar ``acc += w * h`` (no fastmath, no contraction to fma), so
-    every lane is bit for bit the scalar sum. (Numba leaves LLVM's SLP vectorizer off, so
-    scalar accumulators stay scalar code; this writes the vector code directly.)
-    """
-
-    @intrinsic
-    def pair(typingctx, hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w):
-        ret = types.UniTuple(types.float64, 2 * LANES)
-        sig = ret(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)
-
-        def codegen(context, builder, signature, args):
-            i64 = ir.IntType(64)
-            i32 = ir.IntType(32)
-            i8p = ir.IntType(8).as_pointer()
-            vec = ir.VectorType(ir.DoubleType(), width)
-            splat = ir.Constant(ir.VectorType(i32, width), [0] * width)
-            ta = signature.args[1:]
-            hbv = args[0]
-            args = args[1:]
-            ints = [
-                context.cast(builder, args[k], ta[k], types.int64)
-                for k in (0, 1, 2, 3, 4, 6, 7, 8, 9, 10)
-            ]
-            ffa_r, fba_r, ca_, csa_, c1a_, ffb_r, fbb_r, cb_, csb_, mb_ = ints
-            asrc = context.make_array(ta[11])(context, builder, args[11])
-            aw = context.make_array(ta[12])(context, builder, args[12])
-            ahb = context.make_array(signature.args[0])(context, builder, hbv)
-            row_stride = cgutils.unpack_tuple(builder, ahb.strides, 3)[0]
-            hb_p = builder.bitcast(ahb.data, i8p)
-
-            def rows(r):  # pointer to hb[r, 0, 0]
-                return builder.gep(hb_p, [builder.mul(r, row_stride)], inbounds=True)
-
-            ffa_p, fba_p, ffb_p, fbb_p = rows(ffa_r), rows(fba_r), rows(ffb_r), rows(fbb_r)
-            acc0 = ir.Constant(vec, None)
-            for k in range(width):
-                x = builder.extract_value(args[5], k)
-                acc0 = builder.insert_element(acc0, x, ir.Constant(i32, k))
-            acc_a = cgutils.alloca_once_value(builder, acc0)
-            acc_b = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
-
-            def term(c, rows_p):
-                j = builder.zext(builder.load(builder.gep(asrc.data, [c], inbounds=True)), i64)
-                x = builder.load(builder.gep(aw.data, [c], inbounds=True))
-                row = builder.gep(rows_p, [j], inbounds=True)  # j: the byte offset
-                h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
-                xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
-                                            ir.Constant(i32, 0))
-                xs = builder.shuffle_vector(xs, ir.Constant(vec, ir.Undefined), splat)
-                return builder.fmul(xs, h)
-
-            def add(acc_p, t):
-                builder.store(builder.fadd(builder.load(acc_p), t), acc_p)
-
-            def smin(x, y):
-                return builder.select(builder.icmp_signed("<", x, y), x, y)
-
-            def smax(x, y):
-                return builder.select(builder.icmp_signed(">", x, y), x, y)
-
-            def clamp(x, hi):
-                return smin(smax(x, ir.Constant(i64, 0)), hi)
-
-            one = ir.Constant(i64, 1)
-            m = clamp(smin(builder.sub(c1a_, ca_), builder.sub(mb_, cb_)), builder.sub(c1a_, ca_))
-            # joint steps i = 0..m-1 (a at ca + i, b at cb + i) in three stretches with
-            # fixed rows: before both splits, between them, after both
-            ka = clamp(builder.sub(csa_, ca_), m)
-            kb = clamp(builder.sub(csb_, cb_), m)
-            lo = smin(ka, kb)
-            hi = smax(ka, kb)
-            a_first = builder.icmp_signed("<=", ka, kb)  # a switches to fb first
-            stretches = (
-                (ir.Constant(i64, 0), lo, ffa_p, ffb_p),
-                (lo, hi, builder.select(a_first, fba_p, ffa_p),
-                 builder.select(a_first, ffb_p, fbb_p)),
-                (hi, m, fba_p, fbb_p),
-            )
-            for s0, s1, pa, pb in stretches:
-                with cgutils.for_range_slice(builder, s0, s1, one) as (i, _):
-                    ta_ = term(builder.add(ca_, i), pa)
-                    tb_ = term(builder.add(cb_, i), pb)
-                    add(acc_a, ta_)
-                    add(acc_b, tb_)
-            # the rest of a alone
-            rest = builder.add(ca_, m)
-            mid = smax(rest, smin(csa_, c1a_))
-            with cgutils.for_range_slice(builder, rest, mid, one) as (c, _):
-                add(acc_a, term(c, ffa_p))
-            with cgutils.for_range_slice(builder, mid, c1a_, one) as (c, _):
-                add(acc_a, term(c, fba_p))
-            va = builder.load(acc_a)
-            vb = builder.load(acc_b)
-            zero = ir.Constant(ir.DoubleType(), 0.0)
-            vals = []
-            for v in (va, vb):
-                for k in range(LANES):
-                    vals.append(builder.extract_element(v, ir.Constant(i32, k))
-                                if k < width else zero)
-            return context.make_tuple(builder, signature.return_type, vals)
-
-        return sig, codegen
-
-    return pair
-
-
-_pair8 = _lane_pair(LANES)
-_pair4 = _lane_pair(4)
-
-
-def _inputs_into_row(width):
-    """An intrinsic ``copy(hb, p, inputs, r, n_inputs)``: ``hb[p, j, l] = inputs[r[l], j]``
-    for lanes ``l < width`` and inputs ``j < n_inputs`` (``r``: a tuple of LANES robot
-    rows). It is a transpose (one robot's inputs are a row of ``inputs``, one input's
-    lanes a row of the history block): per 4 inputs and 4 lanes, four vector loads, a
-    4 x 4 transpose in registers and four vector stores, instead of 16 scalar copies with
-    a 64-byte stride; the last ``n_inputs % 4`` inputs one by one."""
-
-    @intrinsic
-    def copy(typingctx, hb, p, inputs, r, n_inputs):
-        if getattr(inputs, "layout", None) != "C":  # rows of contiguous inputs only
-            return None
-        sig = types.void(hb, p, inputs, r, n_inputs)
-
-        def codegen(context, builder, signature, args):
-            i64 = ir.IntType(64)
-            i32 = ir.IntType(32)
-            f64 = ir.DoubleType()
-            i8p = ir.IntType(8).as_pointer()
-            vec = ir.VectorType(f64, 4)
-            hb_v, p_v, in_v, r_v, n_v = args
-            ta = signature.args
-            ahb = context.make_array(ta[0])(context, builder, hb_v)
-            ain = context.make_array(ta[2])(context, builder, in_v)
-            row_stride = cgutils.unpack_tuple(builder, ahb.strides, 3)[0]
-            in_stride = cgutils.unpack_tuple(builder, ain.strides, 2)[0]
-            p64 = context.cast(builder, p_v, ta[1], types.int64)
-            n64 = context.cast(builder, n_v, ta[4], types.int64)
-            rowp = builder.gep(builder.bitcast(ahb.data, i8p),
-                               [builder.mul(p64, row_stride)], inbounds=True)
-            inp = builder.bitcast(ain.data, i8p)
-            rows = [builder.gep(inp, [builder.mul(builder.extract_value(r_v, k), in_stride)],
-                                inbounds=True) for k in range(width)]
-            n4 = builder.and_(n64, ir.Constant(i64, -4))
-
-            def shuf(a, b, idx):
-                return builder.shuffle_vector(a, b, ir.Constant(ir.VectorType(i32, 4), idx))
-
-            with cgutils.for_range_slice(builder, ir.Constant(i64, 0), n4,
-                                         ir.Constant(i64, 4)) as (j, _):
-                off = builder.mul(j, ir.Constant(i64, 8))
-                for h in range(width // 4):
-                    v = [builder.load(builder.bitcast(builder.gep(rows[4 * h + k], [off],
-                                                                  inbounds=True),
-                                                      vec.as_pointer()), align=8)
-                         for k in range(4)]
-                    a = shuf(v[0], v[1], [0, 4, 2, 6])
-                    b = shuf(v[0], v[1], [1, 5, 3, 7])
-                    c = shuf(v[2], v[3], [0, 4, 2, 6])
-                    d = shuf(v[2], v[3], [1, 5, 3, 7])
-                    out = (shuf(a, c, [0, 1, 4, 5]), shuf(b, d, [0, 1, 4, 5]),
-                           shuf(a, c, [2, 3, 6, 7]), shuf(b, d, [2, 3, 6, 7]))
-                    for k in range(4):  # input j + k, lanes 4 h .. 4 h + 3
-                        at = builder.add(builder.mul(builder.add(j, ir.Constant(i64, k)),
-                                                     ir.Constant(i64, ROW_BYTES)),
-                                         ir.Constant(i64, 32 * h))
-                        dst = builder.gep(rowp, [at], inbounds=True)
-                        builder.store(out[k], builder.bitcast(dst, vec.as_pointer()), align=8)
-            with cgutils.for_range_slice(builder, n4, n64, ir.Constant(i64, 1)) as (j, _):
-                off = builder.mul(j, ir.Constant(i64, 8))
-                for k in range(width):
-                    x = builder.load(builder.bitcast(builder.gep(rows[k], [off], inbounds=True),
-                                                     f64.as_pointer()))
-                    at = builder.add(builder.mul(j, ir.Constant(i64, ROW_BYTES)),
-                                     ir.Constant(i64, 8 * k))
-                    builder.store(x, builder.bitcast(builder.gep(rowp, [at], inbounds=True),
-                                                     f64.as_pointer()))
-            return context.get_dummy_value()
-
-        return sig, codegen
-
-    return copy
-
-
-_inputs8 = _inputs_into_row(LANES)
-_inputs4 = _inputs_into_row(4)
 
 
 @kernel
