@@ -6,7 +6,7 @@ draw, and every such figure carries a caption saying which of its values the tex
 and which it does not. Nothing is read off the dissertation's pictures.
 
 The numbers come from the one table of dissertation values in the code,
-:data:`evbots.studies.report.DISSERTATION` (the study report compares against the same
+:data:`evbots.studies.claims.DISSERTATION` (the study report compares against the same
 entries); this module only selects from it:
 
 * **Fig 6.3** (6.3): population 4 in test3 ("Hard") against the knowledge-based controller,
@@ -49,7 +49,7 @@ _SWEEP_KEY = re.compile(r"^fig6_3_gen(\d+)_(\w+)$")
 
 
 def _table() -> Mapping[str, Any]:
-    from evbots.studies.report import DISSERTATION
+    from evbots.studies.claims import DISSERTATION
 
     return DISSERTATION
 
