@@ -11,10 +11,12 @@ MAX_FILE_BYTES`, ``MAX_DENSE_CELLS`` and :data:`evbots.worlds.format.MAX_WORLD_B
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = ["MAX_NEURONS", "MAX_SEED", "MAX_POPULATION", "MAX_GENERATIONS", "MAX_STEPS", "MAX_PAIRS",
            "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS", "MAX_NETWORKS",
            "MAX_WEIGHT_RANGE", "MAX_NOISE", "MAX_CONSTANT", "MAX_CELL_SIZE", "MAX_WORKERS",
-           "MAX_SCENES", "MAX_CAMERA_NOISE", "MAX_EPOCHS"]
+           "MAX_SCENES", "MAX_CAMERA_NOISE", "MAX_EPOCHS", "check_max_steps"]
 
 #: Largest network (neurons) a network file may hold, and so a run may grow.
 MAX_NEURONS = 4096
@@ -55,3 +57,25 @@ MAX_SCENES = 100_000
 MAX_CAMERA_NOISE = 100.0
 #: Most training epochs of ``evbots imitate`` (3.2.2 uses 200).
 MAX_EPOCHS = 100_000
+
+
+def check_max_steps(value: Any) -> int:
+    """A game's time limit ``max_steps`` as an int, checked where it enters: a whole number
+    from 1 to :data:`MAX_STEPS` (docs/limits.md).
+
+    The one check of the value: the public functions that take it from a caller
+    (``evaluate``, ``diagnose``, ``search_diagnostics``, ``play_matches``) call this, and
+    the functions they call trust it. The run configuration checks it with its own
+    field bounds, the command line with its option ranges (the same limits).
+
+    Raises:
+        ValueError: not a whole number in range (one line naming the value).
+    """
+    try:
+        ok = int(value) == value and 1 <= value <= MAX_STEPS
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
+        raise ValueError(f"max_steps must be a whole number from 1 to {MAX_STEPS}, "
+                         f"got {value!r}")
+    return int(value)

@@ -37,6 +37,7 @@ from evbots.evaluation.search import RECORD_CHUNK, SearchAccumulator
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import GameOptions
+from evbots.limits import check_max_steps
 
 __all__ = ["diagnose", "MAX_GAMES", "CHUNK_GAMES"]
 
@@ -79,8 +80,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
 
     if not 1 <= games <= MAX_GAMES:
         raise ValueError(f"games must be between 1 and {MAX_GAMES}, got {games}")
-    if max_steps < 1:
-        raise ValueError(f"max_steps must be >= 1, got {max_steps}")
+    max_steps = check_max_steps(max_steps)
     if seed < 0:
         raise ValueError(f"seed must be >= 0, got {seed}")
     if blind_from < 0:

@@ -32,6 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from evbots.limits import check_max_steps
+
 __all__ = ["COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "RECORD_CHUNK",
            "SearchAccumulator", "first_sight", "homing_steps", "coverage", "summarise",
            "search_diagnostics"]
@@ -139,16 +141,17 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
         {...}}`` (each as :func:`summarise`).
 
     Raises:
-        ValueError: pairs or max_steps below 1, a negative seed; ControllerError /
+        ValueError: pairs below 1, a negative seed, ``max_steps`` out of 1..10 000
+            (:func:`evbots.limits.check_max_steps`); ControllerError /
             WorldError from the specs.
     """
     from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
     from evbots.game.engine import play_matches
     from evbots.worlds import load_world
 
-    if pairs < 1 or max_steps < 1 or seed < 0:
-        raise ValueError(f"need pairs >= 1, max_steps >= 1 and seed >= 0, got {pairs}, "
-                         f"{max_steps}, {seed}")
+    if pairs < 1 or seed < 0:
+        raise ValueError(f"need pairs >= 1 and seed >= 0, got {pairs}, {seed}")
+    max_steps = check_max_steps(max_steps)
     focal, label = resolve(ctrl)
     opponent, opp_label = resolve(against)
     w = load_world(world)

@@ -31,6 +31,7 @@ import numpy as np
 
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.game.types import GameOptions
+from evbots.limits import check_max_steps
 
 __all__ = ["EVAL_PURPOSE", "DEFAULT_WORLDS", "evaluation_placements", "evaluation_seeds",
            "play_focal", "evaluate", "resolve", "progress_batches", "Progress"]
@@ -91,7 +92,8 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
     """Every focal controller's tournament against ``opponent`` in one world.
 
     ``progress(games_done, games)`` is called as batches of games finish (module
-    docstring); without it all games are played in one batch.
+    docstring); without it all games are played in one batch. ``max_steps`` is checked
+    once, by :func:`~evbots.game.engine.play_matches`.
 
     Returns:
         int8 ``(len(focal), 2 * pairs)``: outcome of each game from the focal side,
@@ -104,8 +106,6 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
 
     if not 1 <= pairs <= limits.MAX_PAIRS:
         raise ValueError(f"pairs must be 1..{limits.MAX_PAIRS}, got {pairs}")
-    if not 1 <= max_steps <= limits.MAX_STEPS:
-        raise ValueError(f"max_steps must be 1..{limits.MAX_STEPS}, got {max_steps}")
     if not 0 <= seed <= limits.MAX_SEED:
         raise ValueError(f"seed must be 0..{limits.MAX_SEED}, got {seed}")
     f = len(focal)
@@ -157,7 +157,8 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
         :func:`evbots.evaluation.stats.outcome_record`, from CTRL's side.
 
     Raises:
-        ValueError: ``pairs`` or ``max_steps`` below 1, or no worlds.
+        ValueError: ``pairs`` below 1, ``max_steps`` not a whole number from 1 to
+            ``limits.MAX_STEPS`` (:func:`evbots.limits.check_max_steps`), or no worlds.
         evbots.controllers.ControllerError: a controller spec cannot be resolved.
         evbots.worlds.WorldError: a world cannot be loaded.
     """
@@ -165,8 +166,7 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
 
     if pairs < 1:
         raise ValueError(f"pairs must be >= 1, got {pairs}")
-    if max_steps < 1:
-        raise ValueError(f"max_steps must be >= 1, got {max_steps}")
+    max_steps = check_max_steps(max_steps)
     if not worlds:
         raise ValueError("no worlds to evaluate in")
     focal, _ = resolve(ctrl)

@@ -43,6 +43,7 @@ import numpy as np
 
 from evbots.game.stepper import BACKENDS, N_ROBOTS, TEAM_OF_ROBOT, Stepper
 from evbots.game.types import GameOptions, GameResults
+from evbots.limits import check_max_steps
 from evbots.networks.activity import team_records
 from evbots.simulation.params import SimParams
 from evbots.worlds.placement import Placement
@@ -100,7 +101,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             genomes and controller objects of :mod:`evbots.controllers`.
         red, green: int ``(G,)`` indices into ``controllers`` of each game's two teams (a
             team's controller is copied onto both its robots, 5.3.3).
-        max_steps: draw at this many steps.
+        max_steps: draw at this many steps (a whole number from 1 to ``limits.MAX_STEPS``,
+            checked here: :func:`evbots.limits.check_max_steps`).
         seeds: ``(G,)`` per-game seeds (all of game g's randomness).
         options: motion model and noise (docs/motion.md).
         record: also return the trajectories (and the inputs if ``record_inputs``).
@@ -138,8 +140,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     seeds = np.asarray(seeds, dtype=np.uint64)
     if red.shape != (g,) or green.shape != (g,) or seeds.shape != (g,):
         raise ValueError("red, green and seeds must have shape (G,)")
-    if max_steps < 1:
-        raise ValueError(f"max_steps must be >= 1, got {max_steps}")
+    max_steps = check_max_steps(max_steps)
     if blind_from < 0:
         raise ValueError(f"blind_from must be >= 0, got {blind_from}")
     blind_robot = None
