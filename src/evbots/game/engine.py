@@ -121,10 +121,77 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             no user Python controllers, noise only from NumPy's own bit generators, one
             per game; docs/speed.md), False never, True or a ValueError. The results,
             records, activity records and the generators' states are the same either way.
+            Unless False, the games are played in the order of
+            :func:`evbots.game.order.game_order`, which fills the fused kernel's 8-lane
+            blocks, and come back in the caller's order (the same numbers: no game
+            depends on the others).
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
     """
+    robots = np.asarray(robots, dtype=np.float64)
+    goals = np.asarray(goals, dtype=np.float64)
+    red = np.asarray(red, dtype=np.int64)
+    green = np.asarray(green, dtype=np.int64)
+    seeds = np.asarray(seeds)
+    g = red.shape[:1]
+    order = None
+    if (fused is not False and backend == "fast" and red.ndim == 1 and green.shape == g
+            and seeds.shape == g and robots.shape[:1] == g and goals.shape[:1] == g
+            and (blind is None or np.shape(blind)[:1] == g)):
+        order = _fill_order(controllers, red, green)
+    if order is None:
+        return _play_in_order(world, robots, goals, controllers, red, green, max_steps, seeds,
+                              options, record, record_inputs, params, backend, blind,
+                              blind_from, activity, fused, record_commands)
+    out = _play_in_order(world, robots[order], goals[order], controllers, red[order],
+                         green[order], max_steps, seeds[order], options, record,
+                         record_inputs, params, backend,
+                         None if blind is None else np.asarray(blind)[order], blind_from,
+                         activity, fused, record_commands)
+    return _unpermute(out, np.argsort(order))
+
+
+def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
+                ) -> np.ndarray | None:
+    """The order that fills the fused kernel's history blocks (:mod:`evbots.game.order`):
+    the results do not depend on the order of games, the kernel's cost does. None where
+    it is the caller's order, or where no network plays."""
+    from evbots.game.fused import ITEM_GAMES
+    from evbots.game.order import game_order
+    from evbots.networks.genome import Network
+
+    neural = np.array([isinstance(c, Network) for c in controllers], dtype=bool)
+    if red.size <= ITEM_GAMES or not neural.any() or red.min(initial=0) < 0 \
+            or max(red.max(initial=0), green.max(initial=0)) >= neural.size \
+            or green.min(initial=0) < 0:
+        return None
+    order = game_order(red, green, neural, ITEM_GAMES)
+    return None if np.array_equal(order, np.arange(red.size)) else order
+
+
+def _unpermute(out: Outcome, back: np.ndarray) -> Outcome:
+    """``out`` with every per-game array indexed by ``back`` (the caller's order)."""
+    res = out.results
+    fields = {f.name: getattr(res, f.name)[back] for f in dataclasses.fields(res)
+              if getattr(res, f.name) is not None}
+    results = GameResults(**fields)
+    commands = None if out.commands is None else out.commands[back]
+    rec = out.record
+    if rec is not None:
+        rec = GameRecord(poses=rec.poses[back], goals=rec.goals[back],
+                         inputs=None if rec.inputs is None else rec.inputs[back],
+                         commands=commands, blocked=rec.blocked[back])
+    return Outcome(results=results, record=rec, commands=commands)
+
+
+def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
+                   controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
+                   max_steps: int, seeds: np.ndarray, options: GameOptions | None,
+                   record: bool, record_inputs: bool, params: SimParams | None, backend: str,
+                   blind: np.ndarray | None, blind_from: int, activity: bool,
+                   fused: bool | None, record_commands: bool) -> Outcome:
+    """:func:`play_matches` with the games played in the order given."""
     from evbots.game.thinking import Thinkers
 
     robots = np.asarray(robots, dtype=np.float64)
