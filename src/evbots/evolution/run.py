@@ -87,7 +87,7 @@ from evbots.evolution.tournament import (
     focal_win_quality,
 )
 from evbots.fileio import check_free_space
-from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batch
+from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batches
 
 __all__ = ["RunError", "GenerationRecord", "Evolution", "evolve", "resume", "load_run_config",
            "genome_ops_for", "best_genome", "load_snapshot", "CONFIG_NAME"]
@@ -289,7 +289,7 @@ class Evolution:
         genomes = self.networks()
         probe = sensor_probe_for(play_fn)
         batches = with_commands(play_fn, probe, self.ask())
-        results = [play_batch(play_fn, genomes, b) for b in batches]
+        results = play_batches(play_fn, genomes, batches)
         record = self.tell(results)
         if probe is not None:
             record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(

@@ -156,9 +156,9 @@ def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
                 ) -> np.ndarray | None:
     """The order that fills the fused kernel's history blocks (:mod:`evbots.game.order`):
     the results do not depend on the order of games, the kernel's cost does. None where
-    it is the caller's order, or where no network plays."""
+    it gives no fewer history blocks than the caller's order, or where no network plays."""
     from evbots.game.fused import ITEM_GAMES
-    from evbots.game.order import game_order
+    from evbots.game.order import game_order, layout_blocks
     from evbots.networks.genome import Network
 
     neural = np.array([isinstance(c, Network) for c in controllers], dtype=bool)
@@ -167,7 +167,10 @@ def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
             or green.min(initial=0) < 0:
         return None
     order = game_order(red, green, neural, ITEM_GAMES)
-    return None if np.array_equal(order, np.arange(red.size)) else order
+    if layout_blocks(red[order], green[order], neural, ITEM_GAMES) >= \
+            layout_blocks(red, green, neural, ITEM_GAMES):
+        return None  # no fewer blocks (one opponent for all: already as full as it gets)
+    return order
 
 
 def _unpermute(out: Outcome, back: np.ndarray) -> Outcome:
@@ -294,7 +297,9 @@ def play_games(networks: Sequence[Any], world: World, placement: Placement,
                blind: np.ndarray | None = None, activity: bool = False,
                commands: bool = False) -> GameResults:
     """The evolution engine's :class:`~evbots.game.types.PlayFn`: G games from one shared
-    placement (one tournament, dissertation 5.3.2), each team a network of the population
+    placement (one tournament, dissertation 5.3.2), or from a placement per game (robots
+    ``(G, 4, 3)``, goals ``(G, 2, 2)``: several tournaments at once,
+    :func:`~evbots.game.types.play_batches`), each team a network of the population
     (``blind``, ``activity``: see :func:`play_matches`; ``commands``: the results carry
     every robot-step's raw commands, from the record)."""
     g = len(red_net)
@@ -310,3 +315,5 @@ def play_games(networks: Sequence[Any], world: World, placement: Placement,
 
 #: The engine can return every robot-step's commands (``GameBatch.record_commands``).
 play_games.records_commands = True  # type: ignore[attr-defined]
+#: The engine takes a placement per game (``play_batches`` merges tournaments).
+play_games.per_game_placements = True  # type: ignore[attr-defined]

@@ -23,6 +23,9 @@ import numpy as np
 __all__ = ["game_order", "layout_blocks"]
 
 _LANES = 8  # evbots.networks.compiled.LANES (not imported: that pulls in Numba)
+#: Remaining games of each network of an item weighed for the next place (the lowest
+#: ones): bounds the cost where one network plays every game (``constant`` opponents).
+_CANDIDATES = 8
 
 
 def game_order(red: np.ndarray, green: np.ndarray, neural: np.ndarray,
@@ -49,16 +52,24 @@ def game_order(red: np.ndarray, green: np.ndarray, neural: np.ndarray,
         for c in set(cs):
             games_of.setdefault(c, []).append(g)
     left = np.ones(n, dtype=bool)
+    first = dict.fromkeys(games_of, 0)  # no game of c before games_of[c][first[c]] is left
     order: list[int] = []
     fresh = 0  # no game below it is left
     while len(order) < n:
         count: dict[int, int] = {}
         for _ in range(k):
             best, best_new = -1, 3
-            for c in list(count):
-                for g in games_of[c]:
+            for c in count:
+                mine = games_of[c]
+                while first[c] < len(mine) and not left[mine[first[c]]]:
+                    first[c] += 1
+                seen = 0
+                for g in mine[first[c]:]:
+                    if seen == _CANDIDATES:
+                        break
                     if not left[g]:
                         continue
+                    seen += 1
                     new = _new_blocks(count, nets[g])
                     if new < best_new or (new == best_new and g < best):
                         best, best_new = g, new

@@ -44,6 +44,10 @@ argument / field   shape, dtype    meaning
                                    :mod:`evbots.networks.activity`, 7.3.4)
 =================  ==============  ========================================================
 
+An engine marked ``per_game_placements`` (as :func:`evbots.game.engine.play_games`) also
+takes a ``placement`` whose robots are ``(G, 4, 3)`` and goals ``(G, 2, 2)``, game g
+starting from row g: :func:`play_batches` then plays several batches in one call.
+
 An engine asked for activity records (``play_fn(..., activity=True)``, sent by
 :func:`play_batch` only for a batch with ``record_activity``) must fill ``activity_min`` and
 ``activity_max``; engines that cannot need not take the keyword.
@@ -53,6 +57,7 @@ Teams are homogeneous (5.3.3): one network is copied onto both robots of a team.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal, Protocol
@@ -74,6 +79,7 @@ __all__ = [
     "GameResultsError",
     "PlayFn",
     "play_batch",
+    "play_batches",
 ]
 
 #: ``GameResults.winner`` codes; team index 0 is red, 1 is green.
@@ -260,3 +266,70 @@ def play_batch(play_fn: PlayFn, networks: Sequence[Any], batch: GameBatch) -> Ga
         raise GameResultsError("the game engine returned no commands (the batch asked "
                                "for them: record_commands)")
     return res
+
+
+def play_batches(play_fn: PlayFn, networks: Sequence[Any],
+                 batches: Sequence[GameBatch]) -> list[GameResults]:
+    """Play ``batches`` (a generation's tournaments) and return each one's results, as
+    ``[play_batch(play_fn, networks, b) for b in batches]`` does, in fewer engine calls:
+    batches with the same world object, ``max_steps``, options and record flags are played
+    in one call when the engine takes per-game placements (``per_game_placements``), and
+    the answer is cut back per batch. One call lets the engine fill its work across the
+    tournaments (the fused kernel's 8-lane blocks hold more robots of one network:
+    :mod:`evbots.game.order`, docs/speed.md); the numbers are the same, as a game depends
+    only on its own networks, placement, seed and options (:class:`PlayFn`)."""
+    if not getattr(play_fn, "per_game_placements", False) or len(batches) < 2:
+        return [play_batch(play_fn, networks, b) for b in batches]
+    groups: dict[tuple, list[int]] = {}
+    for i, b in enumerate(batches):
+        key = (id(b.world), b.max_steps, b.options, b.record_activity, b.record_commands)
+        groups.setdefault(key, []).append(i)
+    out: list[GameResults | None] = [None] * len(batches)
+    for idx in groups.values():
+        part = [batches[i] for i in idx]
+        if len(part) == 1:
+            out[idx[0]] = play_batch(play_fn, networks, part[0])
+            continue
+        res = play_batch(play_fn, networks, _merged(part))
+        a = 0
+        for i, b in zip(idx, part, strict=True):
+            out[i] = _cut(res, a, a + b.n_games, _activity_width(networks, b, res))
+            a += b.n_games
+    return out  # type: ignore[return-value]
+
+
+def _merged(batches: Sequence[GameBatch]) -> GameBatch:
+    """One batch of the games of ``batches`` (compatible), each from its own placement."""
+    from evbots.worlds.placement import Placement
+
+    first = batches[0]
+    robots = np.concatenate([np.broadcast_to(b.placement.robots, (b.n_games, 4, 3))
+                             for b in batches])
+    goals = np.concatenate([np.broadcast_to(b.placement.goals, (b.n_games, 2, 2))
+                            for b in batches])
+    return GameBatch(world=first.world, placement=Placement(robots=robots, goals=goals),
+                     red_net=np.concatenate([b.red_net for b in batches]),
+                     green_net=np.concatenate([b.green_net for b in batches]),
+                     seeds=np.concatenate([b.seeds for b in batches]),
+                     max_steps=first.max_steps, options=first.options,
+                     record_activity=first.record_activity,
+                     record_commands=first.record_commands)
+
+
+def _activity_width(networks: Sequence[Any], batch: GameBatch, res: GameResults) -> int:
+    """K of ``batch``'s own activity records: the most neurons of its networks."""
+    if res.activity_min is None:
+        return 0
+    used = np.unique(np.concatenate([batch.red_net, batch.green_net]))
+    return max(int(getattr(networks[int(c)], "n_neurons", 0)) for c in used)
+
+
+def _cut(res: GameResults, a: int, b: int, width: int) -> GameResults:
+    """Games ``a .. b - 1`` of ``res`` (activity records ``width`` neurons wide)."""
+    fields: dict[str, Any] = {}
+    for f in dataclasses.fields(res):
+        v = getattr(res, f.name)
+        if v is not None:
+            v = v[a:b, :, :width] if f.name in ("activity_min", "activity_max") else v[a:b]
+        fields[f.name] = v
+    return GameResults(**fields)
