@@ -26,7 +26,8 @@ FIELDS = ("winner", "steps", "displacement", "immobilised", "out_of_range",
 def population():
     rng = np.random.default_rng(7)
     nets = [initial_network(rng) for _ in range(6)]
-    return nets + [mutate(n, rng) for n in nets[:4]]
+    nets += [mutate(n, rng) for n in nets[:4]]
+    return nets + [mutate(n, rng) for n in nets]  # 20: a tournament of 40 games
 
 
 def test_the_order_of_a_default_tournament_uses_fewer_blocks():
@@ -36,7 +37,7 @@ def test_the_order_of_a_default_tournament_uses_fewer_blocks():
     assert np.array_equal(np.sort(order), np.arange(80))
     before = layout_blocks(t.red_net, t.green_net, neural, ITEM_GAMES)
     after = layout_blocks(t.red_net[order], t.green_net[order], neural, ITEM_GAMES)
-    assert (before, after) == (114, 95)  # 40 blocks would hold every robot (320 / 8)
+    assert (before, after) == (102, 85)  # 40 blocks would hold every robot (320 / 8)
 
 
 def test_layout_blocks_counts_the_blocks_of_the_fused_layout():

@@ -75,9 +75,11 @@ from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_i
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
            "replay_fused", "replay_items", "replay_supported", "run_fused"]
 
-#: Games per work item: two candidates' game pairs of a tournament (5.3.2), whose four
-#: games hold one 8-lane block of the opponent network they share.
-ITEM_GAMES = 4
+#: Games per work item: four candidates' game pairs of a tournament (5.3.2) in the
+#: caller's order; :func:`evbots.game.order.game_order` fills each item with games that
+#: share networks, so their robots share 8-lane blocks (docs/speed.md, "Games ordered to
+#: fill the blocks": 8 games an item measured faster than 4 with that order).
+ITEM_GAMES = 8
 #: Named controller kinds the fused kernel runs.
 FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL, KIND_RANDOM, KIND_WANDERER,
                KIND_IDLE)
