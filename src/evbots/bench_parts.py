@@ -200,7 +200,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     )
     from evbots.evolution.run import Evolution, genome_ops_for
     from evbots.game.engine import play_games
-    from evbots.game.types import play_batch
+    from evbots.game.types import play_batches
 
     cfg = config if config is not None else preset("population1")
     ops = genome_ops_for(cfg)
@@ -235,7 +235,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                         batches = with_commands(play_games, probe, evo.ask())
                         c1 = clock()
                         genomes = evo.networks()
-                        results = [play_batch(play_games, genomes, b) for b in batches]
+                        results = play_batches(play_games, genomes, batches)
                         c2 = clock()
                         record = evo.tell(results)
                         c3 = clock()
