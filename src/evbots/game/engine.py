@@ -121,7 +121,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             no user Python controllers, noise only from NumPy's own bit generators, one
             per game; docs/speed.md), False never, True or a ValueError. The results,
             records, activity records and the generators' states are the same either way.
-            Unless False, the games are played in the order of
+            Unless False (or blinding), the games are played in the order of
             :func:`evbots.game.order.game_order`, which fills the fused kernel's 8-lane
             blocks, and come back in the caller's order (the same numbers: no game
             depends on the others).
@@ -138,7 +138,7 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     order = None
     if (fused is not False and backend == "fast" and red.ndim == 1 and green.shape == g
             and seeds.shape == g and robots.shape[:1] == g and goals.shape[:1] == g
-            and (blind is None or np.shape(blind)[:1] == g)):
+            and blind is None):  # blinding plays step by step: no items to fill
         order = _fill_order(controllers, red, green)
     if order is None:
         return _play_in_order(world, robots, goals, controllers, red, green, max_steps, seeds,
@@ -146,9 +146,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
                               blind_from, activity, fused, record_commands)
     out = _play_in_order(world, robots[order], goals[order], controllers, red[order],
                          green[order], max_steps, seeds[order], options, record,
-                         record_inputs, params, backend,
-                         None if blind is None else np.asarray(blind)[order], blind_from,
-                         activity, fused, record_commands)
+                         record_inputs, params, backend, None, blind_from, activity, fused,
+                         record_commands)
     return _unpermute(out, np.argsort(order))
 
 

@@ -9,10 +9,12 @@ batch needs nothing from Python between steps, :func:`run_fused` plays all its r
 steps in one compiled call instead, on the same :class:`Stepper` state, so
 ``stepper.results()`` reads the same numbers:
 
-* the games are cut into **work items** of ``item_games`` consecutive games; each item
-  runs all its steps on its own (sense, think, move, bookkeeping, stop when its games are
-  over), items run in parallel (``prange``), so there is no barrier per step and an item
-  whose games end early stops early;
+* the games are cut into **work items** of ``item_games`` consecutive games
+  (:func:`~evbots.game.engine.play_matches` first puts games that share networks side by
+  side, :func:`evbots.game.order.game_order`); each item runs all its steps on its own
+  (sense, think, move, bookkeeping, stop when its games are over), items run in parallel
+  (``prange``), so there is no barrier per step and an item whose games end early stops
+  early;
 * each item's neural robots get history blocks of their own (the robots of one network
   within the item, side by side, as :mod:`evbots.networks.packed` lays out a batch), so an
   item's networks, histories and games stay in the core's caches for all its steps.
