@@ -93,7 +93,7 @@ def test_a_tournament_in_the_engines_order_gives_the_callers_results(monkeypatch
     robots, goals, red, green, seeds = tournament(w, len(population))
     assert engine._fill_order(population, red, green) is not None  # it does reorder
     a, b = play_both(monkeypatch, w, robots, goals, population, red, green, 60, seeds,
-                     record=True, record_inputs=True, activity=True)
+                     record=True, activity=True)
     same_outcome(a, b)
     assert a.results.displacement.max() > 0.0
 

@@ -121,10 +121,10 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             no user Python controllers, noise only from NumPy's own bit generators, one
             per game; docs/speed.md), False never, True or a ValueError. The results,
             records, activity records and the generators' states are the same either way.
-            Unless False (or blinding), the games are played in the order of
-            :func:`evbots.game.order.game_order`, which fills the fused kernel's 8-lane
-            blocks, and come back in the caller's order (the same numbers: no game
-            depends on the others).
+            Unless False (or with blinding or ``record_inputs``), the games are played
+            in the order of :func:`evbots.game.order.game_order`, which fills the fused
+            kernel's 8-lane blocks, and come back in the caller's order (the same
+            numbers: no game depends on the others).
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
@@ -138,7 +138,9 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     order = None
     if (fused is not False and backend == "fast" and red.ndim == 1 and green.shape == g
             and seeds.shape == g and robots.shape[:1] == g and goals.shape[:1] == g
-            and blind is None):  # blinding plays step by step: no items to fill
+            and blind is None and not record_inputs):
+        # blinding plays step by step (no items to fill); recorded inputs (G, T, 4, 150)
+        # would be copied to be put back in order
         order = _fill_order(controllers, red, green)
     if order is None:
         return _play_in_order(world, robots, goals, controllers, red, green, max_steps, seeds,
