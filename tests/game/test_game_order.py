@@ -125,3 +125,10 @@ def test_kb_opponents_in_the_engines_order_give_the_callers_results(monkeypatch,
                      record=True)
     same_outcome(a, b)
     assert (a.results.winner >= 0).any()
+
+
+def test_a_python_controller_keeps_the_callers_order(population):
+    t = build_tournament(20, "random", np.random.default_rng(0))
+    assert engine._fill_order(population, t.red_net, t.green_net) is not None
+    user = [*population[:19], object()]  # any controller the fused kernel cannot run
+    assert engine._fill_order(user, t.red_net, t.green_net) is None

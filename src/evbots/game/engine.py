@@ -157,12 +157,16 @@ def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
                 ) -> np.ndarray | None:
     """The order that fills the fused kernel's history blocks (:mod:`evbots.game.order`):
     the results do not depend on the order of games, the kernel's cost does. None where
-    it gives no fewer history blocks than the caller's order, or where no network plays."""
-    from evbots.game.fused import ITEM_GAMES
+    it gives no fewer history blocks than the caller's order, where no network plays, or
+    where a user's Python controller plays (it might keep state across games)."""
+    from evbots.game.fused import FUSED_KINDS, ITEM_GAMES
     from evbots.game.order import game_order, layout_blocks
     from evbots.networks.genome import Network
 
     neural = np.array([isinstance(c, Network) for c in controllers], dtype=bool)
+    if not all(n or getattr(c, "kind", None) in FUSED_KINDS
+               for n, c in zip(neural, controllers, strict=True)):
+        return None
     if red.size <= ITEM_GAMES or not neural.any() or red.min(initial=0) < 0 \
             or max(red.max(initial=0), green.max(initial=0)) >= neural.size \
             or green.min(initial=0) < 0:
