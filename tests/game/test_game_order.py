@@ -132,3 +132,10 @@ def test_a_python_controller_keeps_the_callers_order(population):
     assert engine._fill_order(population, t.red_net, t.green_net) is not None
     user = [*population[:19], object()]  # any controller the fused kernel cannot run
     assert engine._fill_order(user, t.red_net, t.green_net) is None
+
+
+def test_a_constant_opponent_tournament_keeps_the_callers_order():
+    # the common opponent already fills its blocks: ordering would save 1 block of 60
+    t = build_tournament(40, "constant", np.random.default_rng(0))
+    nets = [initial_network(np.random.default_rng(k)) for k in range(40)]
+    assert engine._fill_order(nets, t.red_net, t.green_net) is None

@@ -153,12 +153,17 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     return _unpermute(out, np.argsort(order))
 
 
+#: The share of the history blocks an order must save to be played in.
+_MIN_SAVING = 0.05
+
+
 def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
                 ) -> np.ndarray | None:
     """The order that fills the fused kernel's history blocks (:mod:`evbots.game.order`):
     the results do not depend on the order of games, the kernel's cost does. None where
-    it gives no fewer history blocks than the caller's order, where no network plays, or
-    where a user's Python controller plays (it might keep state across games)."""
+    it saves less than :data:`_MIN_SAVING` of the caller's order's history blocks (not
+    worth putting the results back in order), where no network plays, or where a user's
+    Python controller plays (it might keep state across games)."""
     from evbots.game.fused import FUSED_KINDS, ITEM_GAMES
     from evbots.game.order import game_order, layout_blocks
     from evbots.networks.genome import Network
@@ -172,9 +177,9 @@ def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
             or green.min(initial=0) < 0:
         return None
     order = game_order(red, green, neural, ITEM_GAMES)
-    if layout_blocks(red[order], green[order], neural, ITEM_GAMES) >= \
-            layout_blocks(red, green, neural, ITEM_GAMES):
-        return None  # no fewer blocks (one opponent for all: already as full as it gets)
+    if layout_blocks(red[order], green[order], neural, ITEM_GAMES) > \
+            (1.0 - _MIN_SAVING) * layout_blocks(red, green, neural, ITEM_GAMES):
+        return None  # one opponent for all (constant): already about as full as it gets
     return order
 
 
