@@ -123,10 +123,90 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
             no user Python controllers, noise only from NumPy's own bit generators, one
             per game; docs/speed.md), False never, True or a ValueError. The results,
             records, activity records and the generators' states are the same either way.
+            Unless False (or with blinding or ``record_inputs``), the games are played
+            in the order of :func:`evbots.game.order.game_order`, which fills the fused
+            kernel's 8-lane blocks, and come back in the caller's order (the same
+            numbers: no game depends on the others).
 
     Returns:
         an :class:`Outcome`; ``results`` from each game's point of view by team.
     """
+    robots = np.asarray(robots, dtype=np.float64)
+    goals = np.asarray(goals, dtype=np.float64)
+    red = np.asarray(red, dtype=np.int64)
+    green = np.asarray(green, dtype=np.int64)
+    seeds = np.asarray(seeds)
+    g = red.shape[:1]
+    order = None
+    if (fused is not False and backend == "fast" and red.ndim == 1 and green.shape == g
+            and seeds.shape == g and robots.shape[:1] == g and goals.shape[:1] == g
+            and blind is None and not record_inputs):
+        # blinding plays step by step (no items to fill); recorded inputs (G, T, 4, 150)
+        # would be copied to be put back in order
+        order = _fill_order(controllers, red, green)
+    if order is None:
+        return _play_in_order(world, robots, goals, controllers, red, green, max_steps, seeds,
+                              options, record, record_inputs, params, backend, blind,
+                              blind_from, activity, fused, record_commands)
+    out = _play_in_order(world, robots[order], goals[order], controllers, red[order],
+                         green[order], max_steps, seeds[order], options, record,
+                         record_inputs, params, backend, None, blind_from, activity, fused,
+                         record_commands)
+    return _unpermute(out, np.argsort(order))
+
+
+#: The share of the history blocks an order must save to be played in.
+_MIN_SAVING = 0.05
+
+
+def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
+                ) -> np.ndarray | None:
+    """The order that fills the fused kernel's history blocks (:mod:`evbots.game.order`):
+    the results do not depend on the order of games, the kernel's cost does. None where
+    it saves less than :data:`_MIN_SAVING` of the caller's order's history blocks (not
+    worth putting the results back in order), where no network plays, or where a user's
+    Python controller plays (it might keep state across games)."""
+    from evbots.game.fused import FUSED_KINDS, ITEM_GAMES
+    from evbots.game.order import game_order, layout_blocks
+    from evbots.networks.genome import Network
+
+    neural = np.array([isinstance(c, Network) for c in controllers], dtype=bool)
+    if not all(n or getattr(c, "kind", None) in FUSED_KINDS
+               for n, c in zip(neural, controllers, strict=True)):
+        return None
+    if red.size <= ITEM_GAMES or not neural.any() or red.min(initial=0) < 0 \
+            or max(red.max(initial=0), green.max(initial=0)) >= neural.size \
+            or green.min(initial=0) < 0:
+        return None
+    order = game_order(red, green, neural, ITEM_GAMES)
+    if layout_blocks(red[order], green[order], neural, ITEM_GAMES) > \
+            (1.0 - _MIN_SAVING) * layout_blocks(red, green, neural, ITEM_GAMES):
+        return None  # one opponent for all (constant): already about as full as it gets
+    return order
+
+
+def _unpermute(out: Outcome, back: np.ndarray) -> Outcome:
+    """``out`` with every per-game array indexed by ``back`` (the caller's order)."""
+    res = out.results
+    fields = {f.name: getattr(res, f.name)[back] for f in dataclasses.fields(res)
+              if getattr(res, f.name) is not None}
+    results = GameResults(**fields)
+    commands = None if out.commands is None else out.commands[back]
+    rec = out.record
+    if rec is not None:
+        rec = GameRecord(poses=rec.poses[back], goals=rec.goals[back],
+                         inputs=None if rec.inputs is None else rec.inputs[back],
+                         commands=commands, blocked=rec.blocked[back])
+    return Outcome(results=results, record=rec, commands=commands)
+
+
+def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
+                   controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
+                   max_steps: int, seeds: np.ndarray, options: GameOptions | None,
+                   record: bool, record_inputs: bool, params: SimParams | None, backend: str,
+                   blind: np.ndarray | None, blind_from: int, activity: bool,
+                   fused: bool | None, record_commands: bool) -> Outcome:
+    """:func:`play_matches` with the games played in the order given."""
     from evbots.game.thinking import Thinkers
 
     robots = np.asarray(robots, dtype=np.float64)
@@ -228,7 +308,9 @@ def play_games(networks: Sequence[Any], world: World, placement: Placement,
                blind: np.ndarray | None = None, activity: bool = False,
                commands: bool = False) -> GameResults:
     """The evolution engine's :class:`~evbots.game.types.PlayFn`: G games from one shared
-    placement (one tournament, dissertation 5.3.2), each team a network of the population
+    placement (one tournament, dissertation 5.3.2), or from a placement per game (robots
+    ``(G, 4, 3)``, goals ``(G, 2, 2)``: several tournaments at once,
+    :func:`~evbots.game.types.play_batches`), each team a network of the population
     (``blind``, ``activity``: see :func:`play_matches`; ``commands``: the results carry
     every robot-step's raw commands, from the record)."""
     g = len(red_net)
@@ -244,3 +326,5 @@ def play_games(networks: Sequence[Any], world: World, placement: Placement,
 
 #: The engine can return every robot-step's commands (``GameBatch.record_commands``).
 play_games.records_commands = True  # type: ignore[attr-defined]
+#: The engine takes a placement per game (``play_batches`` merges tournaments).
+play_games.per_game_placements = True  # type: ignore[attr-defined]
