@@ -108,6 +108,21 @@ def test_the_engines_probe_is_found_and_fakes_have_none() -> None:
     assert sensor_probe_for(fake_play) is None
 
 
+def test_an_injected_engine_declares_its_probe_in_its_capabilities() -> None:
+    from evbots.game.types import EngineCapabilities
+
+    def probe(networks, batch, games, focal_team):
+        return 0, 1
+
+    class Mine:
+        capabilities = EngineCapabilities(sensor_probe=probe)
+
+        def __call__(self, *args, **kwargs):
+            return fake_play(*args, **kwargs)
+
+    assert sensor_probe_for(Mine()) is probe
+
+
 def test_real_engine_runs_record_the_fittests_sensor_dependence(tmp_path) -> None:
     from evbots.evolution.config import preset
     from evbots.evolution.run import Evolution, genome_ops_for

@@ -13,7 +13,14 @@ from evbots.evolution.config import preset
 from evbots.evolution.diagnostics import sensor_probe_for, with_commands
 from evbots.evolution.run import Evolution, evolve, genome_ops_for
 from evbots.game.engine import play_games
-from evbots.game.types import play_batch, play_batches
+from evbots.game.types import (
+    NO_CAPABILITIES,
+    Engine,
+    EngineCapabilities,
+    capabilities_of,
+    play_batch,
+    play_batches,
+)
 
 FIELDS = ("winner", "steps", "displacement", "immobilised", "out_of_range",
           "out_of_range_graded", "blocked_share", "max_abs_command", "cells",
@@ -65,7 +72,7 @@ def _counting(per_game: bool):
                           options=options, commands=commands)
 
     if per_game:
-        engine.per_game_placements = True
+        engine.capabilities = EngineCapabilities(per_game_placements=True)
     return engine, calls
 
 
@@ -101,3 +108,25 @@ def test_a_three_tournament_run_equals_one_played_tournament_by_tournament(tmp_p
     assert len(a["generations"]) == 3 and a == b
     assert (tmp_path / "together" / "checkpoint.bin").read_bytes() == \
         (tmp_path / "alone" / "checkpoint.bin").read_bytes()
+
+
+def test_the_compiled_engine_declares_what_it_can_do_and_a_plain_function_nothing():
+    from evbots.game.replay import probe_batch
+
+    def plain(*args, **kwargs):
+        return play_games(*args, **kwargs)
+
+    assert isinstance(play_games, Engine) and not isinstance(plain, Engine)
+    assert capabilities_of(play_games) == EngineCapabilities(
+        records_commands=True, per_game_placements=True, sensor_probe=probe_batch)
+    assert capabilities_of(plain) is NO_CAPABILITIES
+    assert NO_CAPABILITIES == EngineCapabilities(False, False, None)
+
+
+def test_capabilities_that_are_not_engine_capabilities_are_refused():
+    def engine(*args, **kwargs):
+        return play_games(*args, **kwargs)
+
+    engine.capabilities = {"per_game_placements": True}
+    with pytest.raises(TypeError, match="must be EngineCapabilities, got dict"):
+        capabilities_of(engine)

@@ -8,7 +8,7 @@ import pytest
 
 from evbots.controllers.registry import CONTROLLERS
 from evbots.evolution.tournament import build_tournament
-from evbots.game import engine
+from evbots.game import matches
 from evbots.game.engine import play_matches
 from evbots.game.fused import ITEM_GAMES, fused_layout
 from evbots.game.order import game_order, layout_blocks
@@ -63,7 +63,7 @@ def play_both(monkeypatch, *args, **kwargs):
     """The batch played in the engine's order and in the caller's."""
     ordered = play_matches(*args, **kwargs)
     with monkeypatch.context() as m:
-        m.setattr(engine, "_fill_order", lambda *a: None)
+        m.setattr(matches, "_fill_order", lambda *a: None)
         plain = play_matches(*args, **kwargs)
     return ordered, plain
 
@@ -91,7 +91,7 @@ def tournament(world, n, seed=1):
 def test_a_tournament_in_the_engines_order_gives_the_callers_results(monkeypatch, population):
     w = load_world("train7")
     robots, goals, red, green, seeds = tournament(w, len(population))
-    assert engine._fill_order(population, red, green) is not None  # it does reorder
+    assert matches._fill_order(population, red, green) is not None  # it does reorder
     a, b = play_both(monkeypatch, w, robots, goals, population, red, green, 60, seeds,
                      record=True, activity=True)
     same_outcome(a, b)
@@ -120,7 +120,7 @@ def test_kb_opponents_in_the_engines_order_give_the_callers_results(monkeypatch,
     robots = np.stack([p.robots for p in pls])
     goals = np.stack([p.goals for p in pls])
     seeds = np.arange(n, dtype=np.uint64) + 40
-    assert engine._fill_order(ctrls, red, green) is not None
+    assert matches._fill_order(ctrls, red, green) is not None
     a, b = play_both(monkeypatch, w, robots, goals, ctrls, red, green, 150, seeds,
                      record=True)
     same_outcome(a, b)
@@ -129,13 +129,13 @@ def test_kb_opponents_in_the_engines_order_give_the_callers_results(monkeypatch,
 
 def test_a_python_controller_keeps_the_callers_order(population):
     t = build_tournament(20, "random", np.random.default_rng(0))
-    assert engine._fill_order(population, t.red_net, t.green_net) is not None
+    assert matches._fill_order(population, t.red_net, t.green_net) is not None
     user = [*population[:19], object()]  # any controller the fused kernel cannot run
-    assert engine._fill_order(user, t.red_net, t.green_net) is None
+    assert matches._fill_order(user, t.red_net, t.green_net) is None
 
 
 def test_a_constant_opponent_tournament_keeps_the_callers_order():
     # the common opponent already fills its blocks: ordering would save 1 block of 60
     t = build_tournament(40, "constant", np.random.default_rng(0))
     nets = [initial_network(np.random.default_rng(k)) for k in range(40)]
-    assert engine._fill_order(nets, t.red_net, t.green_net) is None
+    assert matches._fill_order(nets, t.red_net, t.green_net) is None

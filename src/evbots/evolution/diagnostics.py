@@ -21,9 +21,10 @@ change from the commands as played is recorded. The engine's probe reads the com
 played from the tournament's results (the run asks for them: ``GameBatch.record_commands``,
 :func:`with_commands`); a probe without ``reads_commands`` plays the games again with
 recording. That needs the real engine:
-a *sensor probe* (:class:`SensorProbe`); the run finds the engine's own when it plays with
-:func:`evbots.game.engine.play_games`, or an engine may offer one as its ``sensor_probe``
-attribute; without one the value is None. The probe is a pure function of the games, so
+a *sensor probe* (:class:`SensorProbe`), which the engine declares as the ``sensor_probe``
+of its :class:`~evbots.game.types.EngineCapabilities` (as
+:data:`evbots.game.engine.play_games` does); without one (a plain function) the value is
+None. The probe is a pure function of the games, so
 runs stay deterministic and resume exact.
 """
 
@@ -37,7 +38,7 @@ import numpy as np
 
 from evbots.evolution.fitness import FitnessConstants
 from evbots.evolution.tournament import Tournament
-from evbots.game.types import GameBatch, GameResults
+from evbots.game.types import GameBatch, GameResults, PlayFn, capabilities_of
 
 __all__ = ["SensorProbe", "population_measures", "sensor_probe_for",
            "fittest_sensor_dependence", "with_commands"]
@@ -49,8 +50,8 @@ class SensorProbe(Protocol):
 
     A probe whose ``reads_commands`` attribute is True also takes the batch's results,
     ``results=``; when the engine can record every robot-step's commands (its
-    ``records_commands`` attribute), the run asks for them (:func:`with_commands`) and the
-    probe need not play the games again."""
+    capabilities' ``records_commands``), the run asks for them (:func:`with_commands`) and
+    the probe need not play the games again."""
 
     def __call__(self, networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
                  focal_team: np.ndarray) -> tuple[int, int]: ...
@@ -84,24 +85,19 @@ def population_measures(tours: Sequence[Tournament], results: Sequence[GameResul
     }
 
 
-def sensor_probe_for(play_fn: Any) -> SensorProbe | None:
-    """The sensor probe that goes with a game engine (module docstring), or None."""
-    from evbots.game import engine
-
-    if play_fn is engine.play_games:
-        from evbots.game.replay import probe_batch
-
-        return probe_batch
-    return getattr(play_fn, "sensor_probe", None)
+def sensor_probe_for(play_fn: PlayFn) -> SensorProbe | None:
+    """The sensor probe that goes with a game engine (module docstring), or None: its
+    capabilities' ``sensor_probe`` (:func:`evbots.game.types.capabilities_of`)."""
+    return capabilities_of(play_fn).sensor_probe
 
 
-def with_commands(play_fn: Any, probe: SensorProbe | None,
+def with_commands(play_fn: PlayFn, probe: SensorProbe | None,
                   batches: list[GameBatch]) -> list[GameBatch]:
     """The batches, asking the engine for every robot-step's commands when the probe reads
-    them (``reads_commands``) and the engine can give them (``records_commands``, as
-    :func:`evbots.game.engine.play_games`)."""
+    them (``reads_commands``) and the engine can give them (its capabilities'
+    ``records_commands``, as :data:`evbots.game.engine.play_games`'s)."""
     if probe is None or not (getattr(probe, "reads_commands", False)
-                             and getattr(play_fn, "records_commands", False)):
+                             and capabilities_of(play_fn).records_commands):
         return batches
     return [dataclasses.replace(b, record_commands=True) for b in batches]
 

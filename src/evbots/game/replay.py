@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.game.engine import N_ROBOTS, TEAM_OF_ROBOT, play_matches
+from evbots.game.matches import N_ROBOTS, TEAM_OF_ROBOT, play_matches
 from evbots.game.types import GameBatch, GameOptions, GameResults
 from evbots.simulation.params import SimParams
 

@@ -44,9 +44,11 @@ argument / field   shape, dtype    meaning
                                    :mod:`evbots.networks.activity`, 7.3.4)
 =================  ==============  ========================================================
 
-An engine marked ``per_game_placements`` (as :func:`evbots.game.engine.play_games`) also
-takes a ``placement`` whose robots are ``(G, 4, 3)`` and goals ``(G, 2, 2)``, game g
-starting from row g: :func:`play_batches` then plays several batches in one call.
+An engine whose capabilities say ``per_game_placements`` (:class:`EngineCapabilities`, as
+:data:`evbots.game.engine.play_games`'s do) also takes a ``placement`` whose robots are
+``(G, 4, 3)`` and goals ``(G, 2, 2)``, game g starting from row g: :func:`play_batches`
+then plays several batches in one call. A plain function declares nothing
+(:func:`capabilities_of`) and is played batch by batch.
 
 An engine asked for activity records (``play_fn(..., activity=True)``, sent by
 :func:`play_batch` only for a batch with ``record_activity``) must fill ``activity_min`` and
@@ -58,9 +60,9 @@ Teams are homogeneous (5.3.3): one network is copied onto both robots of a team.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, Protocol
+from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -78,6 +80,10 @@ __all__ = [
     "GameResults",
     "GameResultsError",
     "PlayFn",
+    "Engine",
+    "EngineCapabilities",
+    "NO_CAPABILITIES",
+    "capabilities_of",
     "play_batch",
     "play_batches",
 ]
@@ -238,11 +244,54 @@ class PlayFn(Protocol):
     Must be a pure function of its arguments: game g's outcome depends only on the two
     networks, the world, the placement, ``max_steps``, ``seeds[g]`` and ``options``, never on
     G, the order of the games, threads or processes (docs/limits.md).
+
+    Any such callable will do (a plain function included); an engine that can do more says
+    so in its :class:`EngineCapabilities` (:class:`Engine`, :func:`capabilities_of`).
     """
 
     def __call__(self, networks: Sequence[Any], world: World, placement: Placement,
                  red_net: np.ndarray, green_net: np.ndarray, max_steps: int,
                  seeds: np.ndarray, *, options: GameOptions = ...) -> GameResults: ...
+
+
+@dataclass(frozen=True)
+class EngineCapabilities:
+    """What an engine can do beyond the :class:`PlayFn` contract; the defaults are what a
+    plain function offers: nothing more (docs/architecture.md, the engine)."""
+
+    records_commands: bool = False
+    """It takes ``commands=True`` and returns every robot-step's raw wheel commands
+    (``GameResults.commands``; asked for by ``GameBatch.record_commands``)."""
+    per_game_placements: bool = False
+    """It takes a ``placement`` with robots ``(G, 4, 3)`` and goals ``(G, 2, 2)``, game g
+    starting from row g, so :func:`play_batches` plays several batches in one call."""
+    sensor_probe: Callable[..., tuple[int, int]] | None = None
+    """The probe that measures the sensor dependence of its games
+    (:class:`evbots.evolution.diagnostics.SensorProbe`), or None: not measured."""
+
+
+#: The capabilities of an engine that declares none.
+NO_CAPABILITIES = EngineCapabilities()
+
+
+@runtime_checkable
+class Engine(PlayFn, Protocol):
+    """A :class:`PlayFn` that declares its :class:`EngineCapabilities`, as the compiled
+    engine :data:`evbots.game.engine.play_games` does."""
+
+    capabilities: EngineCapabilities
+
+
+def capabilities_of(play_fn: PlayFn) -> EngineCapabilities:
+    """What ``play_fn`` can do: its ``capabilities`` when it is an :class:`Engine`, else
+    :data:`NO_CAPABILITIES` (a plain function)."""
+    caps = getattr(play_fn, "capabilities", None)
+    if caps is None:
+        return NO_CAPABILITIES
+    if not isinstance(caps, EngineCapabilities):
+        raise TypeError(f"the game engine's capabilities must be EngineCapabilities, got "
+                        f"{type(caps).__name__}")
+    return caps
 
 
 def play_batch(play_fn: PlayFn, networks: Sequence[Any], batch: GameBatch) -> GameResults:
@@ -273,12 +322,13 @@ def play_batches(play_fn: PlayFn, networks: Sequence[Any],
     """Play ``batches`` (a generation's tournaments) and return each one's results, as
     ``[play_batch(play_fn, networks, b) for b in batches]`` does, in fewer engine calls:
     batches with the same world object, ``max_steps``, options and record flags are played
-    in one call when the engine takes per-game placements (``per_game_placements``), and
+    in one call when the engine takes per-game placements (its capabilities'
+    ``per_game_placements``: :func:`capabilities_of`), and
     the answer is cut back per batch. One call lets the engine fill its work across the
     tournaments (the fused kernel's 8-lane blocks hold more robots of one network:
     :mod:`evbots.game.order`, docs/speed.md); the numbers are the same, as a game depends
     only on its own networks, placement, seed and options (:class:`PlayFn`)."""
-    if not getattr(play_fn, "per_game_placements", False) or len(batches) < 2:
+    if not capabilities_of(play_fn).per_game_placements or len(batches) < 2:
         return [play_batch(play_fn, networks, b) for b in batches]
     groups: dict[tuple, list[int]] = {}
     for i, b in enumerate(batches):
