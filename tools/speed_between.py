@@ -30,8 +30,7 @@ with bench_parts.one_thread():
     for g in range(generations + 1):
         m0 = acc["mutation"]
         c0 = time.process_time()
-        evo.ask()
-        evo.tell(results)
+        evo.tell(evo.ask(), results)
         c1 = time.process_time()
         pack_population(list(evo.state.population.genomes))
         c2 = time.process_time()

@@ -41,9 +41,9 @@ threads = numba.get_num_threads()
 numba.set_num_threads(1)
 genomes = evo.state.population.genomes
 plain = evo.ask()
-asked = with_commands(play_games, probe, plain)
+asked = with_commands(play_games, probe, list(plain))
 res = [play_batch(play_games, genomes, b) for b in asked]
-best = evo.tell(res).best_index
+best = evo.tell(plain, res).best_index
 again = fittest_sensor_dependence(probe, genomes, plain, best)
 read = fittest_sensor_dependence(probe, genomes, asked, best, res)
 print(f"one thread: the same value {again == read} ({read})")

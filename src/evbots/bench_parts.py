@@ -232,12 +232,13 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
                     for _ in range(repeats):
                         probe = sensor_probe_for(play_games)
                         c0 = clock()
-                        batches = with_commands(play_games, probe, evo.ask())
+                        asked = evo.ask()
+                        batches = with_commands(play_games, probe, list(asked))
                         c1 = clock()
                         genomes = evo.networks()
                         results = play_batches(play_games, genomes, batches)
                         c2 = clock()
-                        record = evo.tell(results)
+                        record = evo.tell(asked, results)
                         c3 = clock()
                         acc["GA"] += (c1 - c0) + (c3 - c2)
                         acc["games"] += c2 - c1

@@ -84,13 +84,14 @@ def tell(cfg, cells_of, wins=False):
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
     half = evo.world().greatest_dimension / 2.0
     results = []
-    for batch, tour in zip(evo.ask(), evo._pending[1], strict=True):
+    asked = evo.ask()
+    for batch, tour in zip(asked, asked.tournaments, strict=True):
         res = results_of(tour, cells_of, displacement=half)
         if wins:
             res = GameResults(**{**res.__dict__, "winner": tour.focal_team})
         assert res.n_games == batch.n_games
         results.append(res)
-    return evo.tell(results)
+    return evo.tell(asked, results)
 
 
 @pytest.mark.parametrize("tournaments", [1, 3])

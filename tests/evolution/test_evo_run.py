@@ -11,6 +11,8 @@ import pytest
 from evo_fakes import FakeOps, fake_play, small_config
 
 from evbots.evolution import (
+    Asked,
+    AskTellError,
     Evolution,
     RunError,
     best_genome,
@@ -223,6 +225,45 @@ def test_ask_builds_one_shared_placement_per_tournament(config):
     again = Evolution(cfg, OPS, Evolution.initial_state(cfg, OPS)).ask()
     assert again[2].placement == batches[2].placement
     assert again[2].seeds.tolist() == batches[2].seeds.tolist()
+
+
+def test_ask_returns_the_generation_its_tournaments_and_their_batches(config):
+    evo = Evolution(config, OPS, Evolution.initial_state(config, OPS))
+    asked = evo.ask()
+    assert isinstance(asked, Asked) and asked.generation == 0
+    assert len(asked.tournaments) == len(asked.batches) == len(asked) == 1
+    assert asked[0] is asked.batches[0] and list(asked) == list(asked.batches)
+    assert asked.batches[0].red_net.tolist() == asked.tournaments[0].red_net.tolist()
+
+
+def _results(evo, asked):
+    return [fake_play(evo.networks(), b.world, b.placement, b.red_net, b.green_net, b.max_steps,
+                      b.seeds) for b in asked]
+
+
+def test_tell_refuses_a_generation_already_told(config):
+    evo = Evolution(config, OPS, Evolution.initial_state(config, OPS))
+    asked = evo.ask()
+    evo.tell(asked, _results(evo, asked))
+    with pytest.raises(AskTellError, match="asked for generation 0, the run is at "
+                                           "generation 1"):
+        evo.tell(asked, _results(evo, asked))
+
+
+def test_tell_refuses_what_another_evolution_asked_for(config):
+    evo = Evolution(config, OPS, Evolution.initial_state(config, OPS))
+    other = Evolution(config, OPS, Evolution.initial_state(config, OPS)).ask()
+    with pytest.raises(AskTellError, match="asked of another Evolution"):
+        evo.tell(other, _results(evo, other))
+    assert evo.state.generation == 0
+
+
+def test_tell_refuses_batches_that_ask_did_not_return(config):
+    evo = Evolution(config, OPS, Evolution.initial_state(config, OPS))
+    asked = evo.ask()
+    with pytest.raises(AskTellError,
+                       match=r"tell\(\) without a matching ask\(\).*not list"):
+        evo.tell(list(asked), _results(evo, asked))
 
 
 def test_fitness_integration_averages_several_tournaments(tmp_path, config):

@@ -17,7 +17,8 @@ def _tell_draws(cfg, blocked: float, graded: float) -> np.ndarray:
     ops = FakeOps()
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
     results = []
-    for batch in evo.ask():
+    asked = evo.ask()
+    for batch in asked:
         g = batch.n_games
         results.append(GameResults(
             winner=np.full(g, -1), steps=np.full(g, cfg.max_steps),
@@ -25,7 +26,7 @@ def _tell_draws(cfg, blocked: float, graded: float) -> np.ndarray:
             immobilised=np.zeros((g, 2), bool), out_of_range=np.full((g, 2), 0.25),
             out_of_range_graded=np.full((g, 2), graded),
             blocked_share=np.full((g, 2), blocked)))
-    return evo.tell(results).fitness
+    return evo.tell(asked, results).fitness
 
 
 @pytest.mark.parametrize("stuck,oor,expected", [

@@ -53,7 +53,6 @@ def test_once_the_hall_has_members_each_generation_adds_its_tournaments_against_
     cfg = hall_config()
     evo = Evolution(cfg, OPS, Evolution.initial_state(cfg, OPS))
     assert len(evo.ask()) == cfg.tournaments_per_generation
-    evo._pending = None
     for _ in range(2):
         evo.step(fake_play)
     batches = evo.ask()
@@ -75,7 +74,8 @@ def test_fitness_counts_the_hall_games_and_the_schedule_counts_the_population_ga
     evo.step(fake_play)
     p = cfg.population_size
     results = []
-    for batch, tour in zip(evo.ask(), evo._pending[1], strict=True):
+    asked = evo.ask()
+    for batch, tour in zip(asked, asked.tournaments, strict=True):
         g = batch.n_games
         team = tour.focal_team.astype(np.int8)
         hall_game = tour.opponent >= p
@@ -83,7 +83,7 @@ def test_fitness_counts_the_hall_games_and_the_schedule_counts_the_population_ga
         results.append(GameResults(
             winner=winner, steps=np.full(g, cfg.max_steps), displacement=np.zeros((g, 2)),
             immobilised=np.zeros((g, 2), bool), out_of_range=np.zeros((g, 2))))
-    record = evo.tell(results)
+    record = evo.tell(asked, results)
     even = np.arange(p) % 2 == 0
     np.testing.assert_allclose(record.fitness[even], 1 / 3)
     np.testing.assert_allclose(record.fitness[~even], -1.0)

@@ -40,7 +40,8 @@ def tell(cfg, wins_of, disp_of):
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
     half = evo.world().greatest_dimension / 2.0
     results = []
-    for batch, tour in zip(evo.ask(), evo._pending[1], strict=True):
+    asked = evo.ask()
+    for batch, tour in zip(asked, asked.tournaments, strict=True):
         g = batch.n_games
         focal, team = tour.focal, tour.focal_team.astype(int)
         winner = np.where(wins_of[focal], team, -1)
@@ -49,7 +50,7 @@ def tell(cfg, wins_of, disp_of):
         results.append(GameResults(
             winner=winner, steps=np.full(g, cfg.max_steps), displacement=disp,
             immobilised=np.zeros((g, 2), bool), out_of_range=np.zeros((g, 2))))
-    return evo.tell(results), evo.state.population  # and what the run bred from it
+    return evo.tell(asked, results), evo.state.population  # and what the run bred from it
 
 
 @pytest.mark.parametrize("tournaments", [1, 3])

@@ -54,7 +54,8 @@ def tell(cfg, steps_of, blocked_of):
     ops = FakeOps()
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
     results = []
-    for batch, tour in zip(evo.ask(), evo._pending[1], strict=True):
+    asked = evo.ask()
+    for batch, tour in zip(asked, asked.tournaments, strict=True):
         g = batch.n_games
         focal, team = tour.focal, tour.focal_team.astype(int)
         blocked = np.zeros((g, 2))
@@ -63,7 +64,7 @@ def tell(cfg, steps_of, blocked_of):
             winner=team.astype(np.int8), steps=steps_of[focal].astype(np.int32),
             displacement=np.zeros((g, 2)), immobilised=np.zeros((g, 2), bool),
             out_of_range=np.zeros((g, 2)), blocked_share=blocked))
-    return evo.tell(results)
+    return evo.tell(asked, results)
 
 
 @pytest.mark.parametrize("tournaments", [1, 3])

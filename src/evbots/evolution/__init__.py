@@ -5,7 +5,8 @@ Rooms: :mod:`~evbots.evolution.tournament` (tournaments, 5.3.2),
 :mod:`~evbots.evolution.ga` (selection and replacement, 4.5.3),
 :mod:`~evbots.evolution.incremental` (environmental-incremental evolution, 5.3.1),
 :mod:`~evbots.evolution.config` (Table 5.2 and the presets of Table 5.3),
-:mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``),
+:mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``;
+:mod:`~evbots.evolution.asked`, the state between ask and tell),
 :mod:`~evbots.evolution.rundb`, :mod:`~evbots.evolution.checkpoint` and
 :mod:`~evbots.evolution.reporters` (the run directory, docs/limits.md). The game engine
 is injected as a :data:`evbots.game.types.PlayFn`. Higher fitness is better.
@@ -21,6 +22,8 @@ from evbots.evolution.config import (
 )
 from evbots.evolution.fitness import FitnessConstants, bimodal_fitness
 from evbots.evolution.run import (
+    Asked,
+    AskTellError,
     Evolution,
     GenerationRecord,
     RunError,
@@ -33,6 +36,7 @@ from evbots.evolution.run import (
 
 __all__ = [
     "PRESETS", "ConfigError", "EvolutionConfig", "config_from_dict", "load_config", "preset",
-    "FitnessConstants", "bimodal_fitness", "Evolution", "GenerationRecord", "RunError",
-    "best_genome", "evolve", "load_run_config", "load_snapshot", "resume",
+    "FitnessConstants", "bimodal_fitness", "Asked", "AskTellError", "Evolution",
+    "GenerationRecord", "RunError", "best_genome", "evolve", "load_run_config",
+    "load_snapshot", "resume",
 ]

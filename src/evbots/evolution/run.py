@@ -1,9 +1,10 @@
 """Evolution runs: the ask/tell loop, ``evolve`` and ``resume`` (docs/evolution.md, docs/limits.md).
 
 :class:`Evolution` owns all the bookkeeping of a generation in one place (evosax-style
-ask/tell): :meth:`Evolution.ask` returns the generation's tournaments as game batches
-(placements, opponents and game seeds all derived from the run seed,
-:mod:`evbots.evolution.seeds`); :meth:`Evolution.tell` takes the engine's results, scores
+ask/tell): :meth:`Evolution.ask` returns the generation's tournaments and their game
+batches (placements, opponents and game seeds all derived from the run seed,
+:mod:`evbots.evolution.seeds`) as an explicit :class:`~evbots.evolution.asked.Asked`;
+:meth:`Evolution.tell` takes it back with the engine's results, scores
 them with the bimodal fitness, updates the world schedule, breeds the next generation
 and returns a :class:`GenerationRecord`. Higher fitness is better.
 
@@ -35,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.evolution.asked import Asked, AskTellError, check_asked
 from evbots.evolution.checkpoint import (
     CHECKPOINT_NAME,
     CheckpointError,
@@ -89,8 +91,9 @@ from evbots.evolution.tournament import (
 from evbots.fileio import check_free_space
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batches
 
-__all__ = ["RunError", "GenerationRecord", "Evolution", "evolve", "resume", "load_run_config",
-           "genome_ops_for", "best_genome", "load_snapshot", "CONFIG_NAME"]
+__all__ = ["RunError", "GenerationRecord", "Asked", "AskTellError", "Evolution", "evolve",
+           "resume", "load_run_config", "genome_ops_for", "best_genome", "load_snapshot",
+           "CONFIG_NAME"]
 
 CONFIG_NAME = "config.json"
 WorldLoader = Callable[[str], Any]
@@ -124,7 +127,7 @@ class Evolution:
         self.options = GameOptions(**config.simulation.model_dump())
         self._load = world_loader or _default_world_loader
         self._worlds: dict[str, Any] = {}
-        self._pending: tuple[int, list[Tournament], list[GameBatch]] | None = None
+        self._token = object()  # what this Evolution's Asked carry (asked.check_asked)
         if not 0 <= state.world.index < len(self.schedule.worlds):
             raise RunError(f"world index {state.world.index} outside the world sequence")
         if len(state.population) != config.population_size:
@@ -153,8 +156,10 @@ class Evolution:
     def world_name(self) -> str:
         return self.schedule.worlds[self.state.world.index]
 
-    def ask(self) -> list[GameBatch]:
-        """The current generation's tournaments as game batches (one per tournament)."""
+    def ask(self) -> Asked:
+        """The current generation's tournaments and their game batches (one per
+        tournament): an :class:`~evbots.evolution.asked.Asked`, to play as the sequence of
+        its batches and hand back to :meth:`tell` with the results."""
         from evbots.simulation.sight import goal_unseen_placement
         from evbots.worlds.placement import random_placement
 
@@ -179,15 +184,15 @@ class Evolution:
                                      seeds=game_seeds(seed, g, t, tour.n_games),
                                      max_steps=self.config.max_steps, options=self.options,
                                      record_activity=self.config.mutation.protect_inactive))
-        self._pending = (g, tours, batches)
-        return batches
+        return Asked(generation=g, tournaments=tuple(tours), batches=tuple(batches),
+                     owner=self._token)
 
-    def tell(self, results: Sequence[GameResults]) -> GenerationRecord:
-        """Score the generation asked for, move the world schedule, breed the next one."""
-        if self._pending is None or self._pending[0] != self.state.generation:
-            raise RuntimeError("tell() without a matching ask()")
-        g, tours, _ = self._pending
-        self._pending = None
+    def tell(self, asked: Asked, results: Sequence[GameResults]) -> GenerationRecord:
+        """Score the generation ``asked`` for (what :meth:`ask` returned, refused with
+        :class:`~evbots.evolution.asked.AskTellError` when it is another generation's or
+        another Evolution's), move the world schedule, breed the next one."""
+        g = check_asked(asked, self._token, self.state.generation).generation
+        tours = asked.tournaments
         if len(results) != len(tours):
             raise ValueError(f"{len(results)} results for {len(tours)} tournaments")
         state, cfg, ops = self.state, self.config, self.ops
@@ -288,9 +293,10 @@ class Evolution:
         t0 = time.perf_counter()
         genomes = self.networks()
         probe = sensor_probe_for(play_fn)
-        batches = with_commands(play_fn, probe, self.ask())
+        asked = self.ask()
+        batches = with_commands(play_fn, probe, list(asked))
         results = play_batches(play_fn, genomes, batches)
-        record = self.tell(results)
+        record = self.tell(asked, results)
         if probe is not None:
             record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(
                 probe, genomes, batches, record.best_index, results))
