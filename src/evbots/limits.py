@@ -64,9 +64,10 @@ def check_max_steps(value: Any) -> int:
     from 1 to :data:`MAX_STEPS` (docs/limits.md).
 
     The one check of the value: the public functions that take it from a caller
-    (``evaluate``, ``diagnose``, ``search_diagnostics``, ``play_matches``) call this, and
-    the functions they call trust it. The run configuration checks it with its own
-    field bounds, the command line with its option ranges (the same limits).
+    (``evaluate``, ``diagnose``, ``search_diagnostics``, ``play_matches``), a
+    ``GameBatch`` and the run configuration (``EvolutionConfig.max_steps``, whose field
+    bounds say the same) call this, and the functions they call trust it; the command
+    line checks it with its option ranges (the same limits).
 
     Raises:
         ValueError: not a whole number in range (one line naming the value).

@@ -28,7 +28,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from evbots import limits
 from evbots.fileio import FileRefused, read_bounded
@@ -241,6 +248,16 @@ class EvolutionConfig(_Strict):
     (fitness integration, 7.2.2)."""
     max_steps: int = Field(220, ge=1, le=limits.MAX_STEPS)
     """Steps after which a game is a draw (220 in training, 5.6)."""
+
+    @field_validator("max_steps", mode="before")
+    @classmethod
+    def _max_steps_in_range(cls, value: Any) -> Any:
+        """The range of ``max_steps`` in the one check of it and its message
+        (:func:`evbots.limits.check_max_steps`; the field's bounds say the same); its type
+        stays the strict field's to check."""
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            limits.check_max_steps(value)
+        return value
     placement: Literal["uniform", "goal_unseen"] = "goal_unseen"
     """Training start positions: uniform in free space but redrawn until no robot sees the
     opponent goal at step 0 (goal_unseen, the default, chosen by experiment,

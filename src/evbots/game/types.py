@@ -66,6 +66,8 @@ from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 
+from evbots.limits import check_max_steps
+
 if TYPE_CHECKING:
     from evbots.worlds import Placement, World
 
@@ -142,8 +144,7 @@ class GameBatch:
         if len(g) != 1 or self.green_net.shape != g or self.seeds.shape != g:
             raise ValueError("red_net, green_net and seeds must be 1-d of one length, got "
                              f"{self.red_net.shape}, {self.green_net.shape}, {self.seeds.shape}")
-        if self.max_steps < 1:
-            raise ValueError(f"max_steps must be >= 1, got {self.max_steps}")
+        object.__setattr__(self, "max_steps", check_max_steps(self.max_steps))
 
     @property
     def n_games(self) -> int:
