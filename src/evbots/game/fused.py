@@ -47,10 +47,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from llvmlite import ir
-from numba import types
-from numba.core import cgutils
-from numba.extending import intrinsic
 
 from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.controllers.knowledge_based import kb_act
@@ -66,13 +62,11 @@ from evbots.controllers.registry import (
     KIND_WANDERER,
 )
 from evbots.controllers.simple import random_act, wanderer_act
-from evbots.game.noise import motor_noise_game, sensor_noise_game
-from evbots.game.types import COVERAGE_CELL
+from evbots.game.cycles import cycles
+from evbots.game.step_rules import advance_game, step_work
 from evbots.networks.activity import fold_lane
 from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.packed import aligned_zeros
-from evbots.simulation.collisions import move_game
-from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
            "replay_fused", "replay_items", "replay_supported", "run_fused"]
@@ -93,19 +87,6 @@ _ROBOTS = 4
 PROFILE: dict[str, float] | None = None
 #: The parts of the profile, in the order of the kernel's cycle counters.
 PROFILE_PARTS = ("sense", "network", "controllers", "motion")
-
-
-@intrinsic
-def _cycles(typingctx):
-    """The time-stamp counter (``llvm.readcyclecounter``), for the profile only."""
-    sig = types.int64()
-
-    def codegen(context, builder, signature, args):
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.IntType(64), []),
-                                            "llvm.readcyclecounter")
-        return builder.call(fn, [])
-
-    return sig, codegen
 
 
 def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
@@ -204,23 +185,6 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
                 flat_cmd[r, 1] = 0.0
 
 
-@inline_kernel
-def _mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
-    """Mark the cells of one game's robot centres ``pose (4, 3)`` as visited by their team
-    (``visited (2, nx * ny)``), counting the new ones in ``cells (2,)``: the compiled twin
-    of ``Stepper._mark_cells`` (:func:`~evbots.game.stepper.cell_code`), robot by robot in
-    the move order."""
-    nx = visited.shape[1] // ny
-    for k in range(_ROBOTS):
-        i = min(max(np.int64(np.floor(pose[k, 0] / COVERAGE_CELL)), 0), nx - 1)
-        j = min(max(np.int64(np.floor(pose[k, 1] / COVERAGE_CELL)), 0), ny - 1)
-        c = i * ny + j
-        team = k % 2
-        if not visited[team, c]:
-            visited[team, c] = True
-            cells[team] += 1
-
-
 @kernel
 def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
@@ -237,17 +201,12 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
     rec = rec_poses.shape[0] > 0  # poses and blocked
     rec_c = rec_cmd.shape[0] > 0  # commands (alone: GameBatch.record_commands)
     rec_in = rec_inputs.shape[0] > 0
-    c_all = _cycles() if prof else 0
-    rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
-    robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
-    walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
-    sensor_noise, motor_noise, handles = noise
-    moved = np.empty((_ROBOTS, 2))  # the commands with motor noise
+    c_all = cycles() if prof else 0
     g0 = item_ptr[it]
     g1 = item_ptr[it + 1]
     b0 = block_ptr[it]
     b1 = block_ptr[it + 1]
-    scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0], _ROBOTS - 1 + goals.shape[1])
+    work = step_work(video[2].shape[0], goals.shape[1])
     lanes = np.empty(LANES, dtype=np.int64)
     running = np.zeros(g1 - g0, dtype=np.bool_)
     named = False  # any named controller in this item
@@ -268,59 +227,26 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
             for g in range(g0, g1):
                 if running[g - g0]:
                     rec_inputs[g, t] = inputs[g]
-        c0 = _cycles() if prof else 0
+        c0 = cycles() if prof else 0
         # think: the item's networks (robots of games that are over are empty lanes:
         # their histories are not needed again), then the named controllers
         _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes,
                         history, flat_in, flat_cmd, act_min, act_max)
-        c1 = _cycles() if prof else 0
+        c1 = cycles() if prof else 0
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
                          kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd)
-        c2 = _cycles() if prof and named else c1
+        c2 = cycles() if prof and named else c1
         c_sense = 0
-        # move, and the bookkeeping of Stepper._advance (same operations, same order)
+        # the rest of the step: evbots.game.step_rules, the one copy of its rules
         for g in range(g0, g1):
             if not running[g - g0]:
                 continue
-            for k in range(_ROBOTS):
-                m0 = commands[g, k, 0]
-                m1 = commands[g, k, 1]
-                m0 = np.inf if np.isnan(m0) else abs(m0)
-                m1 = np.inf if np.isnan(m1) else abs(m1)
-                if m0 > 1.0 or m1 > 1.0:
-                    oor[g, k] += 1
-                oor_graded[g, k] += (1.0 - 1.0 / max(m0, 1.0)) + (1.0 - 1.0 / max(m1, 1.0))
-                max_command[g, k] = max(max_command[g, k], max(m0, m1))
-                robot_steps[g, k] += 1
-            cmd = commands[g]
-            if motor_noise > 0.0:  # game g's normals: motor (8) first, as Stepper._advance
-                motor_noise_game(commands[g], moved, handles, g, motor_noise)
-                cmd = moved
-            w = move_game(walls, cell, poses[g], goals[g], cmd, blocked[g],
-                          blocked_run[g], immobilised[g], model, robot_radius, goal_radius,
-                          wheel_base, v_max, dt, immobilised_steps)
-            if w >= 0:
-                winner[g] = w
-                active[g] = False
-            steps[g] += 1
-            for k in range(_ROBOTS):
-                blocked_steps[g, k] += blocked[g, k]
-                d = np.hypot(poses[g, k, 0] - start[g, k, 0], poses[g, k, 1] - start[g, k, 1])
-                reach[g, k] = max(reach[g, k], d)
-            _mark_game_cells(poses[g], visited[g], cells[g], cover_ny)
-            active[g] = active[g] and steps[g] < max_steps
-            # sense the new state (a game that just ended: its final state)
-            c4 = _cycles() if prof else 0
-            for k in range(_ROBOTS):
-                sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
-                                   width, height, poses[g], goals[g], k, robot_radius,
-                                   goal_radius, cos_off, sin_off, phi0, step, bounds,
-                                   max_range, inputs[g, k], scratch, kind, obj, obj_kind)
-            if sensor_noise > 0.0:  # then the sensor normals (4 x n_inputs)
-                sensor_noise_game(inputs[g], handles, g, sensor_noise)
-            if prof:
-                c_sense += _cycles() - c4
+            c_sense += advance_game(g, commands, index, video, motion, noise, work, poses,
+                                    goals, start, active, blocked, blocked_run, immobilised,
+                                    winner, steps, reach, visited, cells, cover_ny, oor,
+                                    oor_graded, blocked_steps, max_command, robot_steps,
+                                    inputs, max_steps, prof)
             if rec_c:
                 rec_cmd[g, t] = commands[g]
             if rec:
@@ -329,13 +255,13 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
             for g in range(g0, g1):
                 rec_poses[g, t + 1] = poses[g]
         if prof:
-            c3 = _cycles()
+            c3 = cycles()
             timing[it, 0] += c_sense
             timing[it, 1] += c1 - c0
             timing[it, 2] += c2 - c1
             timing[it, 3] += c3 - c2 - c_sense
     if prof:
-        timing[it, 4] += _cycles() - c_all
+        timing[it, 4] += cycles() - c_all
 
 
 @parallel_kernel
@@ -430,16 +356,12 @@ def replay_items(packed, item_ptr, block_ptr, block_net, block_lanes, history, r
 
 def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     """Whether :func:`run_fused` can play this batch (module docstring)."""
-    if stepper.reference or blinding or thinkers.user or thinkers.ref_nets:
+    if blinding or thinkers.user or thinkers.ref_nets:
         return False
-    if stepper.options.sensor_noise > 0.0 or stepper.options.motor_noise > 0.0:
-        handles = stepper.noise_handles()
-        if handles is None:  # a generator the kernel cannot draw from
-            return False
-        # A generator shared by games is drawn from in the step loop's order (every
-        # game's motor noise, then every game's sensor noise); the items draw game by game.
-        if np.unique(handles[:, 0]).size != handles.shape[0]:
-            return False
+    # The compiled step plays game by game (the reference backend, a generator the
+    # kernel cannot draw from or one shared by games keep the NumPy step: Stepper).
+    if not stepper.compiled_step():
+        return False
     return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
 
 
@@ -518,19 +440,12 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
         raise ValueError("this batch cannot be fused (fused_supported)")
     tables = _controller_tables(thinkers, stepper.n_games, item_games)
     s = stepper
-    p = s.params
-    motion = (s.world.walls, s._cell, s._model, p.wheel_base, p.v_max, p.dt,
-              p.immobilised_steps)
     if record is None:
         rec = (np.zeros((0, 1, _ROBOTS, 3)), np.zeros((0, 1, _ROBOTS, 2)),
                np.zeros((0, 1, _ROBOTS), dtype=np.bool_), None)
     else:
         rec = record
     rec_inputs = rec[3] if rec[3] is not None else np.zeros((0, 1, _ROBOTS, s.n_inputs))
-    noisy = s.options.sensor_noise > 0.0 or s.options.motor_noise > 0.0
-    handles = s.noise_handles() if noisy else None
-    noise = (float(s.options.sensor_noise), float(s.options.motor_noise),
-             handles if handles is not None else np.zeros((0, 4), dtype=np.uintp))
     records = thinkers.activity
     if records is None:
         records = (np.zeros((0, 1)), np.zeros((0, 1)))
@@ -538,12 +453,11 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     n_items = tables[1].size - 1
     timing = np.zeros((n_items if profile is not None else 0, 5), dtype=np.int64)
     c0 = time.thread_time()
-    play_fused(s._sense_args, s._sense_consts, motion, *tables, s.poses, s.goals, s.start,
-               s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps, s.reach,
-               s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded, s.blocked_steps,
-               s.max_command, s.robot_steps, s.inputs,
-               int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs, noise, *records,
-               timing)
+    play_fused(s._sense_args, s._sense_consts, s.motion_args(), *tables, s.poses, s.goals,
+               s.start, s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps,
+               s.reach, s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded, s.blocked_steps,
+               s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps, rec[0], rec[1],
+               rec[2], rec_inputs, s.noise_args(), *records, timing)
     if profile is not None:
         seconds = time.thread_time() - c0
         cycles = timing.sum(axis=0).astype(np.float64)

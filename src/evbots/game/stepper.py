@@ -51,6 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.game.noise import motor_noise_batch, noise_handles, sensor_noise_batch
+from evbots.game.step_rules import advance_games
 from evbots.game.types import COVERAGE_CELL, GameOptions, GameResults
 from evbots.simulation.collisions import model_code, move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
@@ -76,6 +77,8 @@ TEAM_OF_ROBOT = np.arange(N_ROBOTS) % 2
 ROBOT_NAMES = ("red_0", "green_0", "red_1", "green_1")
 #: Upper bound on the games of one batch (bounds memory before allocating).
 MAX_GAMES = 1_000_000
+#: The compiled step's noise handles where there is no noise.
+_NO_HANDLES = np.zeros((0, 4), dtype=np.uintp)
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +211,7 @@ class Stepper:
         self.rngs: list[np.random.Generator] = []
         self._handles_of: list[np.random.Generator] = []
         self._handles: np.ndarray | None = None
+        self._handles_distinct = False
 
     @property
     def done(self) -> np.ndarray:
@@ -342,6 +346,27 @@ class Stepper:
                                         done=~self.active, ended=ended)
 
     def _advance(self, commands: np.ndarray, running: np.ndarray) -> None:
+        """One step of the ``running`` games: the compiled per-game step of
+        :mod:`evbots.game.step_rules` where it applies (:meth:`compiled_step`), else
+        :meth:`_advance_reference`."""
+        if self.compiled_step():
+            advance_games(running, commands, self._sense_args, self._sense_consts,
+                          self.motion_args(), self.noise_args(), self.poses, self.goals,
+                          self.start, self.active, self.blocked, self.blocked_run,
+                          self.immobilised, self.winner, self.steps, self.reach, self.visited,
+                          self.cells, self.cover_ny, self.oor, self.oor_graded,
+                          self.blocked_steps, self.max_command, self.robot_steps, self.inputs,
+                          self.max_steps)
+        else:
+            self._advance_reference(commands, running)
+
+    def _advance_reference(self, commands: np.ndarray, running: np.ndarray) -> None:
+        """The rules of a step (:mod:`evbots.game.step_rules`, rules 1-7) in NumPy over
+        all games at once: the reference they are checked against, and the path of the
+        reference backend (NumPy motion and sensing) and of noise that the compiled step
+        cannot draw game by game (:meth:`compiled_step`: NumPy's ``standard_normal``, or
+        every game's motor noise before every game's sensor noise, as a generator shared
+        by games needs)."""
         # Only running robots count (rows of finished games are zeroed first). A NaN
         # command (linear units can overflow to inf - inf) moves nothing (the motors read
         # it as 0) but counts as the worst out-of-range command.
@@ -389,8 +414,8 @@ class Stepper:
     def _mark_cells(self, games: np.ndarray) -> None:
         """Mark the cells the robots of ``games`` (indices) stand in as visited by their
         team, counting each cell the team had not visited; robot by robot in the move
-        order, so two robots of a team in one cell count it once (the NumPy twin of the
-        fused kernel's ``_mark_game_cells``)."""
+        order, so two robots of a team in one cell count it once (the NumPy twin of
+        :func:`evbots.game.step_rules.mark_game_cells`)."""
         code = cell_code(self.poses[games, :, 0], self.poses[games, :, 1], self.cover_nx,
                          self.cover_ny)
         for k in range(N_ROBOTS):
@@ -398,6 +423,34 @@ class Stepper:
             new = ~self.visited[games, team, code[:, k]]
             self.visited[games, team, code[:, k]] = True
             self.cells[games, team] += new
+
+    def compiled_step(self) -> bool:
+        """Whether the compiled per-game step (:mod:`evbots.game.step_rules`) plays this
+        batch's steps: the fast backend, and with noise, each game's generator one the
+        compiled noise draws from (:meth:`noise_handles`) and no generator shared by two
+        games (the NumPy step draws every game's motor noise, then every game's sensor
+        noise; the per-game step draws game by game, which would hand a shared
+        generator's numbers out in another order)."""
+        if self.reference:
+            return False
+        if self._sensor_noise == 0.0 and self._motor_noise == 0.0:
+            return True
+        return self.noise_handles() is not None and self._handles_distinct
+
+    def motion_args(self) -> tuple:
+        """The motion arguments of the compiled step: ``(walls, cell, model, wheel_base,
+        v_max, dt, immobilised_steps)``."""
+        p = self.params
+        return (self.world.walls, self._cell, self._model, p.wheel_base, p.v_max, p.dt,
+                p.immobilised_steps)
+
+    def noise_args(self) -> tuple:
+        """The noise arguments of the compiled step: ``(sensor sigma, motor sigma,
+        handles)``, handles with no rows where there is no noise."""
+        noisy = self._sensor_noise > 0.0 or self._motor_noise > 0.0
+        handles = self.noise_handles() if noisy else None
+        return (self._sensor_noise, self._motor_noise,
+                handles if handles is not None else _NO_HANDLES)
 
     def noise_handles(self) -> np.ndarray | None:
         """The compiled noise's handles on ``rngs`` (:func:`evbots.game.noise.noise_handles`),
@@ -411,6 +464,8 @@ class Stepper:
                 a is not b for a, b in zip(held, self.rngs, strict=True)):
             self._handles_of = list(self.rngs)
             self._handles = noise_handles(self._handles_of)
+            self._handles_distinct = (self._handles is not None and np.unique(
+                self._handles[:, 0]).size == self._handles.shape[0])
         return self._handles
 
     def _sensor_noise_on(self, games: np.ndarray) -> None:

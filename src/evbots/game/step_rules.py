@@ -1,0 +1,176 @@
+"""The rules of one game step, compiled once (dissertation 5.1, 5.2, 5.6; docs/architecture.md).
+
+:func:`advance_game` plays one step of one running game, given its raw wheel commands
+(one pair per robot in the move order red0, green0, red1, green1), in this order:
+
+1. **bookkeeping of the commands** (5.2): per robot, a command beyond [-1, 1] counts as
+   out of range (``oor``), its graded share ``1 - 1 / max(|c|, 1)`` per wheel is summed
+   (``oor_graded``), the largest magnitude kept (``max_command``) and the step counted
+   (``robot_steps``); a NaN command (an evolved network's linear units can overflow to
+   ``inf - inf``) counts as the worst, an infinite magnitude;
+2. **motor noise** (5.7): the commands the motors get are ``c * (1 + sigma z)``, 8
+   normals from the game's own generator (:func:`~evbots.game.noise.motor_noise_game`);
+   the raw commands are what step 1 counted;
+3. **move and capture** (4.3, 5.1): the robots move one at a time in the move order, with
+   collisions and the immobilised rule; a robot reaching the opponent goal ends the game
+   with its team the winner (:func:`~evbots.simulation.collisions.move_game`);
+4. **time limit** (5.1): the step is counted; a game still running after ``max_steps``
+   steps ends as a draw (checked after step 5's bookkeeping, as the order of these
+   counters does not matter);
+5. **displacement and ground bookkeeping** (5.2, 5.6): blocked steps, each robot's
+   largest distance from its start (``reach``, the d of eq 5.3) and the 6-inch cells each
+   team's robot centres have occupied (:func:`mark_game_cells`);
+6. **sense** (4.2-4.4): every robot's 150 team-view inputs of the new state
+   (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`; for a game
+   that just ended, its final state);
+7. **sensor noise** (4.4): ``4 x n_inputs`` normals from the game's own generator
+   (:func:`~evbots.game.noise.sensor_noise_game`).
+
+Thinking (the controllers' commands) is the caller's. Two callers: the fused tournament
+kernel (:mod:`evbots.game.fused`, every step of a work item in one call) and
+:meth:`Stepper.step <evbots.game.stepper.Stepper.step>` through :func:`advance_games`
+(one step of every running game, ``prange`` over games: games are independent and each
+draws its noise from its own generator, so the order of games does not matter). The
+plain NumPy twin of these rules, which defines them, is ``Stepper._advance_reference``
+(the ``backend="reference"`` path, and the fallback for generators the compiled noise
+cannot draw from or that several games share); tests/game/test_stepper.py and
+tests/game/test_fused.py check that they agree bit for bit: every IEEE operation is done
+in the same order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evbots._numba import inline_kernel, parallel_kernel, prange
+from evbots.game.cycles import cycles
+from evbots.game.noise import motor_noise_game, sensor_noise_game
+from evbots.game.types import COVERAGE_CELL
+from evbots.simulation.collisions import move_game
+from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
+
+__all__ = ["advance_game", "advance_games", "mark_game_cells", "step_work"]
+
+_ROBOTS = 4
+#: Chunks of games of :func:`advance_games` (each makes its work arrays once), as
+#: :func:`~evbots.simulation.sensors.video_compiled.sense_inputs_batch` cuts them.
+_CHUNKS = 32
+
+
+@inline_kernel
+def step_work(n_rays, n_goals):  # pragma: no cover - compiled
+    """The work arrays of one thread for :func:`advance_game`: ``(moved (4, 2), scratch,
+    kind, obj, obj_kind)`` (the commands with motor noise, then the sensor's scratch,
+    :func:`~evbots.simulation.sensors.video_compiled.make_scratch`)."""
+    scratch, kind, obj, obj_kind = make_scratch(n_rays, _ROBOTS - 1 + n_goals)
+    return np.empty((_ROBOTS, 2)), scratch, kind, obj, obj_kind
+
+
+@inline_kernel
+def _count_commands(commands, oor, oor_graded, max_command,
+                    robot_steps):  # pragma: no cover - compiled
+    """Rule 1 for one game: ``commands (4, 2)``, the per-robot counters ``(4,)``."""
+    for k in range(_ROBOTS):
+        m0 = commands[k, 0]
+        m1 = commands[k, 1]
+        m0 = np.inf if np.isnan(m0) else abs(m0)
+        m1 = np.inf if np.isnan(m1) else abs(m1)
+        if m0 > 1.0 or m1 > 1.0:
+            oor[k] += 1
+        oor_graded[k] += (1.0 - 1.0 / max(m0, 1.0)) + (1.0 - 1.0 / max(m1, 1.0))
+        max_command[k] = max(max_command[k], max(m0, m1))
+        robot_steps[k] += 1
+
+
+@inline_kernel
+def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
+    """Mark the cells of one game's robot centres ``pose (4, 3)`` as visited by their team
+    (``visited (2, nx * ny)``), counting the new ones in ``cells (2,)``: the compiled twin
+    of ``Stepper._mark_cells`` (:func:`~evbots.game.stepper.cell_code`), robot by robot in
+    the move order, so two robots of a team in one cell count it once."""
+    nx = visited.shape[1] // ny
+    for k in range(_ROBOTS):
+        i = min(max(np.int64(np.floor(pose[k, 0] / COVERAGE_CELL)), 0), nx - 1)
+        j = min(max(np.int64(np.floor(pose[k, 1] / COVERAGE_CELL)), 0), ny - 1)
+        c = i * ny + j
+        team = k % 2
+        if not visited[team, c]:
+            visited[team, c] = True
+            cells[team] += 1
+
+
+@inline_kernel
+def advance_game(g, commands, index, video, motion, noise, work, poses, goals, start, active,
+                 blocked, blocked_run, immobilised, winner, steps, reach, visited, cells,
+                 cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps, inputs,
+                 max_steps, prof):  # pragma: no cover - compiled
+    """One step of running game ``g`` (module docstring, rules 1-7), on the
+    :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
+
+    ``commands (G, 4, 2)``: the raw wheel commands; ``index``, ``video``, ``motion``:
+    the argument tuples of the wall index (:meth:`WallIndex.kernel_args`), the video
+    sensor (:func:`~evbots.simulation.sensors.video_compiled.video_consts`) and the
+    motion (``walls, cell, model, wheel_base, v_max, dt, immobilised_steps``); ``noise``:
+    ``(sensor sigma, motor sigma, handles)`` (:func:`~evbots.game.noise.noise_handles`;
+    a sigma of 0: none); ``work``: :func:`step_work`'s arrays (one set per thread).
+    Returns the processor's cycles spent sensing (rules 6-7) when ``prof``, else 0.
+    """
+    rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
+    robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
+    walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
+    sensor_noise, motor_noise, handles = noise
+    moved, scratch, kind, obj, obj_kind = work
+    # 1. bookkeeping of the raw commands
+    _count_commands(commands[g], oor[g], oor_graded[g], max_command[g], robot_steps[g])
+    # 2. motor noise: game g's first normals of the step
+    cmd = commands[g]
+    if motor_noise > 0.0:
+        motor_noise_game(commands[g], moved, handles, g, motor_noise)
+        cmd = moved
+    # 3. move and capture
+    w = move_game(walls, cell, poses[g], goals[g], cmd, blocked[g], blocked_run[g],
+                  immobilised[g], model, robot_radius, goal_radius, wheel_base, v_max, dt,
+                  immobilised_steps)
+    if w >= 0:
+        winner[g] = w
+        active[g] = False
+    # 4. the step counted; 5. blocked steps, reach and the ground covered
+    steps[g] += 1
+    for k in range(_ROBOTS):
+        blocked_steps[g, k] += blocked[g, k]
+        d = np.hypot(poses[g, k, 0] - start[g, k, 0], poses[g, k, 1] - start[g, k, 1])
+        reach[g, k] = max(reach[g, k], d)
+    mark_game_cells(poses[g], visited[g], cells[g], cover_ny)
+    # 4. the time limit
+    active[g] = active[g] and steps[g] < max_steps
+    # 6. sense the new state; 7. sensor noise, game g's next normals
+    c0 = cycles() if prof else 0
+    for k in range(_ROBOTS):
+        sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                           height, poses[g], goals[g], k, robot_radius, goal_radius,
+                           cos_off, sin_off, phi0, step, bounds, max_range, inputs[g, k],
+                           scratch, kind, obj, obj_kind)
+    if sensor_noise > 0.0:
+        sensor_noise_game(inputs[g], handles, g, sensor_noise)
+    return cycles() - c0 if prof else 0
+
+
+@parallel_kernel
+def advance_games(running, commands, index, video, motion, noise, poses, goals, start,
+                  active, blocked, blocked_run, immobilised, winner, steps, reach, visited,
+                  cells, cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps,
+                  inputs, max_steps):  # pragma: no cover - compiled
+    """One step (:func:`advance_game`) of every game with ``running[g]``, ``prange`` over
+    chunks of consecutive games (games are independent; each game's noise comes from its
+    own generator, so no two threads draw from one generator)."""
+    n_games = poses.shape[0]
+    n_chunks = min(n_games, _CHUNKS)
+    cos_off = video[2]
+    for c in prange(n_chunks):
+        work = step_work(cos_off.shape[0], goals.shape[1])
+        for g in range(c * n_games // n_chunks, (c + 1) * n_games // n_chunks):
+            if running[g]:
+                advance_game(g, commands, index, video, motion, noise, work, poses, goals,
+                             start, active, blocked, blocked_run, immobilised, winner, steps,
+                             reach, visited, cells, cover_ny, oor, oor_graded, blocked_steps,
+                             max_command, robot_steps, inputs, max_steps, False)
