@@ -212,3 +212,45 @@ def test_a_blind_team_receives_only_nothing_seen_from_blind_from_on(nets):
     x = out.record.inputs[0]
     assert np.all(x[2:, 1::2] == 1.0), "green sees nothing from step 2 on"
     assert np.any(x[:2, 1::2] < 1.0) and np.any(x[:, 0::2] < 1.0)
+
+
+_STATE = ("poses", "active", "blocked", "blocked_run", "immobilised", "winner", "steps",
+          "reach", "visited", "cells", "oor", "oor_graded", "blocked_steps", "max_command",
+          "robot_steps", "inputs")
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.15])
+def test_the_compiled_step_leaves_the_state_and_generators_of_the_numpy_step_bit_for_bit(
+        noise):
+    w = load_world("train7")
+    pls = _placements(w, 6, 3)
+    opts = GameOptions(sensor_noise=noise, motor_noise=noise)
+    fast, numpy_step = Stepper(w, 60, options=opts), Stepper(w, 60, options=opts)
+    numpy_step.compiled_step = lambda: False  # today's NumPy step, compiled motion and sensing
+    seeds = np.arange(6) + 40
+    fast.reset(pls, seeds)
+    numpy_step.reset(pls, seeds)
+    assert fast.compiled_step()
+    rng = np.random.default_rng(9)
+    while not fast.done.all():
+        commands = rng.uniform(-1.6, 1.6, (6, 4, 2))
+        commands[0, 1, 0] = np.nan  # the worst out-of-range command, moves nothing
+        commands[1, 2, 1] = np.inf
+        fast.step(commands, allow_nonfinite=True)
+        numpy_step.step(commands, allow_nonfinite=True)
+        for name in _STATE:
+            assert np.array_equal(getattr(fast, name), getattr(numpy_step, name)), name
+    assert fast.oor[0, 1] == fast.robot_steps[0, 1] > 0
+    for a, b in zip(fast.rngs, numpy_step.rngs, strict=True):
+        assert a.bit_generator.state == b.bit_generator.state
+
+
+def test_a_generator_shared_by_two_games_keeps_the_numpy_step():
+    w = load_world("train7")
+    st = Stepper(w, 10, options=GameOptions(sensor_noise=0.1))
+    shared = np.random.default_rng(1)
+    st.reset(_placements(w, 2, 1), [shared, shared])
+    assert not st.compiled_step()
+    st.reset(_placements(w, 2, 1), [np.random.default_rng(1), np.random.default_rng(2)])
+    assert st.compiled_step()
+    assert not Stepper(w, 10, backend="reference").compiled_step()
