@@ -3,8 +3,8 @@
 
 :func:`evbots.game.engine.play_matches` is a loop over the step API
 (:class:`~evbots.game.stepper.Stepper` and :class:`~evbots.game.thinking.Thinkers`):
-per step, one compiled call senses every robot, one steps every network, one per named
-controller kind thinks, one moves every game, with NumPy bookkeeping in between. When a
+per step, one compiled call steps every network, one per named controller kind thinks,
+one plays the rest of the step of every game (:mod:`evbots.game.step_rules`). When a
 batch needs nothing from Python between steps, :func:`run_fused` plays all its remaining
 steps in one compiled call instead, on the same :class:`Stepper` state, so
 ``stepper.results()`` reads the same numbers:
@@ -20,11 +20,11 @@ steps in one compiled call instead, on the same :class:`Stepper` state, so
   item's networks, histories and games stay in the core's caches for all its steps.
 
 Every robot's numbers come from the same kernels in the same order as the step-by-step
-path: :func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`,
-:func:`~evbots.networks.compiled.step_network`, the named controllers' per-robot kernels,
-:func:`~evbots.simulation.collisions.move_game`, and the bookkeeping of
-:meth:`Stepper._advance <evbots.game.stepper.Stepper.step>` with the same IEEE operations
-in the same order. A lane's arithmetic does not depend on the other lanes of its block, a
+path: :func:`~evbots.networks.compiled.step_network`, the named controllers' per-robot
+kernels, then the rest of the step, :func:`evbots.game.step_rules.advance_game` (the one
+compiled copy of the rules of a step, which :meth:`Stepper.step
+<evbots.game.stepper.Stepper.step>` calls too: bookkeeping, noise, motion, sensing). A
+lane's arithmetic does not depend on the other lanes of its block, a
 game's on the other games, so results do not depend on the item size, the thread count or
 the order of games (tests/game/test_fused.py checks them against the step-by-step path and
 the NumPy reference).
@@ -39,7 +39,9 @@ the step loop's order (motor noise before the move, sensor noise after the sensi
 :mod:`evbots.game.noise`), so the generators end in the same states. Noise falls back to
 the step loop for a generator the kernel cannot draw from
 (:func:`~evbots.game.noise.noise_handles`) and for one generator shared by several games
-(the step loop draws all games' motor noise, then all games' sensor noise).
+(the step loop draws all games' motor noise, then all games' sensor noise): the same rule
+as the step loop's own choice of its compiled step
+(:meth:`~evbots.game.stepper.Stepper.compiled_step`).
 """
 
 from __future__ import annotations

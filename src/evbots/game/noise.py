@@ -11,8 +11,10 @@ and :func:`~evbots.game.stepper.apply_motor_noise` (the reference, which defines
   motors get is ``c * (1 + sigma z)`` (the raw command is what the bookkeeping counts).
 
 :func:`sensor_noise_game` and :func:`motor_noise_game` are the one compiled copy of these
-rules: the step loop's batch kernels (:func:`sensor_noise_batch`, :func:`motor_noise_batch`)
-and the fused tournament kernel (:mod:`evbots.game.fused`) both call them.
+rules: the compiled step (:func:`evbots.game.step_rules.advance_game`, which the step loop
+and the fused tournament kernel call) and the batch kernels (:func:`sensor_noise_batch`,
+:func:`motor_noise_batch`: a reset's sensing, and the NumPy step with compiled noise) all
+call them.
 
 **The same numbers as NumPy.** The normals are drawn from each game's own generator, in
 place: the kernel calls the generator's bit generator through the C function pointers

@@ -14,9 +14,9 @@
 3. **move and capture** (4.3, 5.1): the robots move one at a time in the move order, with
    collisions and the immobilised rule; a robot reaching the opponent goal ends the game
    with its team the winner (:func:`~evbots.simulation.collisions.move_game`);
-4. **time limit** (5.1): the step is counted; a game still running after ``max_steps``
-   steps ends as a draw (checked after step 5's bookkeeping, as the order of these
-   counters does not matter);
+4. **time limit** (5.1): the step is counted, and a game that has played ``max_steps``
+   steps without a capture ends as a draw (the check comes after rule 5's counters,
+   which do not read it);
 5. **displacement and ground bookkeeping** (5.2, 5.6): blocked steps, each robot's
    largest distance from its start (``reach``, the d of eq 5.3) and the 6-inch cells each
    team's robot centres have occupied (:func:`mark_game_cells`);

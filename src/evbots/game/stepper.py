@@ -13,16 +13,23 @@ reinforcement-learning environment (:mod:`evbots.envs`) or a person in a browser
         obs, out = stepper.step(commands)         # out.winner, out.steps, out.done, ...
     results = stepper.results()                   # GameResults (as play_matches returns)
 
-One step of every running game (5.1):
+One step of every running game (5.1), in the order :mod:`evbots.game.step_rules` names
+(one compiled call over all games, :func:`~evbots.game.step_rules.advance_games`; the
+fused tournament kernel calls the same per-game step):
 
 1. the commands (raw wheel commands, one pair per robot in the move order red0, green0,
-   red1, green1) get the optional multiplicative motor noise;
-2. the robots move one at a time in that order, with collisions and the win check, one
-   compiled call over all games (:func:`evbots.simulation.collisions.move_games`); a game
-   ends the moment a robot reaches the opponent goal, or at ``max_steps`` (a draw);
-3. every robot of every game that was running senses the new state, one compiled call
-   (:func:`evbots.simulation.sensors.sense_inputs`), with the optional sensor noise: these
-   are the next observations (for a game that just ended, its final state).
+   red1, green1) are counted (out of range, the largest) and get the optional
+   multiplicative motor noise;
+2. the robots move one at a time in that order, with collisions and the win check; a game
+   ends the moment a robot reaches the opponent goal, or at ``max_steps`` (a draw); the
+   steps, blocked steps, reach and cells are counted;
+3. every robot of every game that was running senses the new state, with the optional
+   sensor noise: these are the next observations (for a game that just ended, its final
+   state).
+
+The reference backend, and noise the compiled step cannot draw game by game
+(:meth:`Stepper.compiled_step`), play the same rules in NumPy over all games
+(``Stepper._advance_reference``, which defines them).
 
 The observations are team views (4.4): inputs ``[wall, own robots, opponent robots, own
 goal, opponent goal]`` x 30, each in (0, 1] (1 = nothing seen), so a green robot sees red
