@@ -80,6 +80,9 @@ PATCHES: tuple[tuple[str, str, str], ...] = (
     ("evbots.game.stepper", "sense_inputs_batch", "sense"),
     ("evbots.game.stepper", "sense_inputs", "sense"),
     ("evbots.game.stepper", "move_games_kernel", "motion"),
+    # the step loop's compiled step (evbots.game.step_rules): motion, bookkeeping and
+    # the sensing after the move in one call, so its sensing reads as motion here
+    ("evbots.game.stepper", "advance_games", "motion"),
     ("evbots.game.thinking", "step_population", "network"),
     ("evbots.game.thinking", "pack_population", "packing"),
     ("evbots.game.thinking", "new_history", "packing"),
