@@ -46,8 +46,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...], str], ...] = (
     ("experiments, vision, league", ("evbots.experiments", "evbots.vision", "evbots.league"),
      "chapter 3; the camera pipeline; the rating league"),
     ("web", ("evbots.web",), "the browser app"),
-    ("cli, bench", ("evbots.cli", "evbots.bench", "evbots.bench_options",
-                    "evbots.bench_parts"),
+    ("cli, bench", ("evbots.cli", "evbots.bench"),
      "the evbots command; the benchmarks"),
 )
 

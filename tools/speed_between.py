@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from evbots import bench_parts
+from evbots.bench import parts as bench_parts
 from evbots.evolution.config import preset
 from evbots.evolution.run import Evolution, genome_ops_for
 from evbots.game.engine import play_games

@@ -5,7 +5,7 @@ itself is not tested)."""
 from __future__ import annotations
 
 from evbots.bench import SECTIONS, bench_options
-from evbots.bench_options import CASES, _evolution, _generation, option_figures
+from evbots.bench.options import CASES, _evolution, _generation, option_figures
 from evbots.game.engine import play_games
 
 TINY = {"population_size": 4, "max_steps": 15, "network": {"n_internal": 5}}

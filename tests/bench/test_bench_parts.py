@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numba
 
-from evbots import bench_parts
-from evbots.bench_parts import PARTS, generation_figures, instrument, load_warning, one_thread
+from evbots.bench import parts as bench_parts
+from evbots.bench.parts import PARTS, generation_figures, instrument, load_warning, one_thread
 from evbots.evolution.config import preset
 
 

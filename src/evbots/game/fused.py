@@ -82,7 +82,7 @@ ITEM_GAMES = 8
 FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL, KIND_RANDOM, KIND_WANDERER,
                KIND_IDLE)
 _ROBOTS = 4
-#: Profile hook for ``evbots bench`` (:mod:`evbots.bench_parts`): while it is a dict,
+#: Profile hook for ``evbots bench`` (:mod:`evbots.bench.parts`): while it is a dict,
 #: :func:`run_fused` counts the processor's time-stamp cycles of each part of every work
 #: item and adds the calling thread's CPU seconds of each fused call to ``sense``,
 #: ``network``, ``controllers`` and ``motion`` (motion and bookkeeping) in proportion.

@@ -16,10 +16,10 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
     steps, an unevolved population (most games run to the limit), one tournament of 80
     games, fitness and the GA; and the speed-up over the dissertation's 4,700 s. Also the
     one-thread CPU seconds per generation and their breakdown by part (sense, network,
-    controllers, motion, packing, glue, GA, writes): :mod:`evbots.bench_parts`.
+    controllers, motion, packing, glue, GA, writes): :mod:`evbots.bench.parts`.
 ``options``
     What noise 0.15 and ``mutation.protect_inactive`` cost a generation beside the
-    default's, measured alternately in the same rounds (:mod:`evbots.bench_options`; the
+    default's, measured alternately in the same rounds (:mod:`evbots.bench.options`; the
     target is at most 1.2 times the default).
 ``evaluation``
     Seconds per 240-game evaluation tournament of an unevolved network against ``kb`` in
@@ -177,8 +177,8 @@ def bench_generation(repeats: int = 5) -> dict[str, Any]:
     40, ``train7``, 220 steps, constant opponent), starting from the unevolved initial
     population; medians of ``repeats`` generations after one warm-up generation, with the
     current thread count (``seconds``) and with one thread (``cpu_seconds_1_thread``), and
-    the one-thread breakdown by part (:func:`evbots.bench_parts.generation_figures`)."""
-    from evbots.bench_parts import generation_figures
+    the one-thread breakdown by part (:func:`evbots.bench.parts.generation_figures`)."""
+    from evbots.bench.parts import generation_figures
 
     out = generation_figures(repeats)
     out["speedup_vs_dissertation"] = DISSERTATION_SECONDS_PER_GENERATION / out["seconds"]
@@ -187,8 +187,8 @@ def bench_generation(repeats: int = 5) -> dict[str, Any]:
 
 
 def bench_options() -> dict[str, Any]:
-    """The options section (:func:`evbots.bench_options.option_figures`)."""
-    from evbots.bench_options import option_figures
+    """The options section (:func:`evbots.bench.options.option_figures`)."""
+    from evbots.bench.options import option_figures
 
     return option_figures()
 
@@ -203,7 +203,7 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
     t0 = time.perf_counter()
     report = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1, max_steps=400)
     seconds = time.perf_counter() - t0
-    from evbots.bench_parts import one_thread
+    from evbots.bench.parts import one_thread
 
     with one_thread():
         c0 = time.process_time()
@@ -398,7 +398,7 @@ def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
     """
     import os
 
-    from evbots.bench_parts import load_warning
+    from evbots.bench.parts import load_warning
 
     out: dict[str, Any] = {}
     load = os.getloadavg()

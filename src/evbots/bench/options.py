@@ -97,7 +97,7 @@ def _summary(each: dict[str, list[float]]) -> dict[str, dict[str, Any]]:
 def option_figures(repeats: int = 7, base: dict[str, Any] | None = None) -> dict[str, Any]:
     """The ``options`` section (module docstring); ``base``: config keys changed in every
     case (tests make the runs tiny with it)."""
-    from evbots.bench_parts import load_warning, one_thread
+    from evbots.bench.parts import load_warning, one_thread
 
     runs = {name: _evolution(over, base) for name, over in CASES.items()}
     t0 = time.perf_counter()
