@@ -10,8 +10,8 @@ import pytest
 from evbots.evaluation.search import coverage
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
-from evbots.game.stepper import Stepper, cell_code
-from evbots.game.types import GameResults
+from evbots.game.stepper import Stepper
+from evbots.game.types import GameResults, cell_code
 from evbots.networks.initial import initial_network
 from evbots.worlds import load_world, random_placement
 from evbots.worlds.world import World

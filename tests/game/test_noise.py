@@ -13,11 +13,13 @@ import pytest
 
 from evbots.game.noise import (
     BIT_GENERATORS,
+    apply_motor_noise,
+    apply_sensor_noise,
     motor_noise_batch,
     noise_handles,
     sensor_noise_batch,
 )
-from evbots.game.stepper import Stepper, apply_motor_noise, apply_sensor_noise
+from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions
 from evbots.worlds import load_world, random_placement
 

@@ -1,7 +1,7 @@
 """Sensor and motor noise of a game step, compiled (dissertation 4.4, 5.7; docs/speed.md).
 
-The rules are those of the NumPy functions :func:`~evbots.game.stepper.apply_sensor_noise`
-and :func:`~evbots.game.stepper.apply_motor_noise` (the reference, which defines them):
+The rules are those of the NumPy functions :func:`apply_sensor_noise`
+and :func:`apply_motor_noise` (the reference, which defines them):
 
 * **sensor**: for each running game, ``rngs[g].standard_normal((4, n_inputs))`` (C order:
   robot by robot, input by input); a reading ``x < 1.0`` becomes ``clip(x * (1 + sigma
@@ -47,6 +47,8 @@ from evbots._numba import inline_kernel, kernel
 
 __all__ = [
     "BIT_GENERATORS",
+    "apply_motor_noise",
+    "apply_sensor_noise",
     "motor_noise_batch",
     "motor_noise_game",
     "noise_handles",
@@ -143,7 +145,7 @@ def motor_noise_game(commands, out, handles, g, sigma):  # pragma: no cover - co
 
 @kernel
 def sensor_noise_batch(inputs, running, handles, sigma):  # pragma: no cover - compiled
-    """:func:`~evbots.game.stepper.apply_sensor_noise`: ``inputs (G, 4, n)`` in place."""
+    """:func:`apply_sensor_noise`: ``inputs (G, 4, n)`` in place."""
     for g in range(inputs.shape[0]):
         if running[g]:
             sensor_noise_game(inputs[g], handles, g, sigma)
@@ -151,9 +153,33 @@ def sensor_noise_batch(inputs, running, handles, sigma):  # pragma: no cover - c
 
 @kernel
 def motor_noise_batch(commands, running, handles, sigma):  # pragma: no cover - compiled
-    """:func:`~evbots.game.stepper.apply_motor_noise`: a noisy copy of ``commands``."""
+    """:func:`apply_motor_noise`: a noisy copy of ``commands``."""
     out = commands.copy()
     for g in range(commands.shape[0]):
         if running[g]:
             motor_noise_game(commands[g], out[g], handles, g, sigma)
+    return out
+
+
+def apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,
+                       rngs: list[np.random.Generator], sigma: float) -> None:
+    """Multiplicative Gaussian noise on every detection (4.4), kept in (0, 1].
+
+    **Decision**: readings of "nothing seen" (1.0, the maximum range) stay exact. Noise on
+    them would turn half the empty directions into phantom objects just inside the range,
+    which no camera produces (4.4: the error is on the ranges of detected objects).
+    """
+    for g in np.flatnonzero(running):
+        noise = rngs[g].standard_normal(inputs[g].shape)
+        seen = inputs[g] < 1.0
+        noisy = np.clip(inputs[g] * (1.0 + sigma * noise), 1e-6, 1.0)
+        inputs[g] = np.where(seen, noisy, inputs[g])
+
+
+def apply_motor_noise(commands: np.ndarray, running: np.ndarray,
+                      rngs: list[np.random.Generator], sigma: float) -> np.ndarray:
+    """Multiplicative Gaussian noise on every wheel command (5.7, transfer tests)."""
+    out = commands.copy()
+    for g in np.flatnonzero(running):
+        out[g] *= 1.0 + sigma * rngs[g].standard_normal(out[g].shape)
     return out

@@ -86,7 +86,7 @@ def _count_commands(commands, oor, oor_graded, max_command,
 def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
     """Mark the cells of one game's robot centres ``pose (4, 3)`` as visited by their team
     (``visited (2, nx * ny)``), counting the new ones in ``cells (2,)``: the compiled twin
-    of ``Stepper._mark_cells`` (:func:`~evbots.game.stepper.cell_code`), robot by robot in
+    of ``Stepper._mark_cells`` (:func:`~evbots.game.types.cell_code`), robot by robot in
     the move order, so two robots of a team in one cell count it once."""
     nx = visited.shape[1] // ny
     for k in range(_ROBOTS):

@@ -57,9 +57,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evbots.game.noise import motor_noise_batch, noise_handles, sensor_noise_batch
+from evbots.game.noise import (
+    apply_motor_noise,
+    apply_sensor_noise,
+    motor_noise_batch,
+    noise_handles,
+    sensor_noise_batch,
+)
+from evbots.game.reset_inputs import game_rngs, placement_arrays
 from evbots.game.step_rules import advance_games
-from evbots.game.types import COVERAGE_CELL, GameOptions, GameResults
+from evbots.game.types import COVERAGE_CELL, GameOptions, GameResults, cell_code
 from evbots.simulation.collisions import model_code, move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
@@ -73,8 +80,7 @@ from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World
 
-__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper",
-           "cell_code"]
+__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper"]
 
 N_ROBOTS = 4
 BACKENDS = ("fast", "reference")
@@ -103,47 +109,6 @@ class StepOutcome:
     steps: np.ndarray
     done: np.ndarray
     ended: np.ndarray
-
-
-def _placement_arrays(placements: Placement | Sequence[Placement] | tuple[np.ndarray, np.ndarray],
-                      n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``robots (n, 4, 3)``, ``goals (n, 2, 2)`` from the forms :meth:`Stepper.reset` takes."""
-    if isinstance(placements, Placement):
-        robots = np.broadcast_to(placements.robots, (n, N_ROBOTS, 3))
-        goals = np.broadcast_to(placements.goals, (n, 2, 2))
-    elif (isinstance(placements, tuple) and len(placements) == 2
-          and not isinstance(placements[0], Placement)):
-        robots = np.asarray(placements[0], dtype=np.float64)
-        goals = np.asarray(placements[1], dtype=np.float64)
-    else:
-        pls = list(placements)
-        if not all(isinstance(p, Placement) for p in pls):
-            raise TypeError("placements must be a Placement, a sequence of Placements or a "
-                            "(robots, goals) pair of arrays")
-        if len(pls) != n:
-            raise ValueError(f"placements: {len(pls)} placements for {n} seeds")
-        robots = np.stack([p.robots for p in pls]) if pls else np.zeros((0, N_ROBOTS, 3))
-        goals = np.stack([p.goals for p in pls]) if pls else np.zeros((0, 2, 2))
-    if robots.shape != (n, N_ROBOTS, 3) or goals.shape != (n, 2, 2):
-        raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
-                         f"{goals.shape}")
-    if not (np.all(np.isfinite(robots)) and np.all(np.isfinite(goals))):
-        raise ValueError("placements: robots and goals must be finite")
-    return robots, goals
-
-
-def _game_rngs(seeds: np.ndarray | Sequence[int] | Sequence[np.random.Generator]
-               ) -> list[np.random.Generator]:
-    """One Generator per game from whole-number seeds, or the Generators as given."""
-    if isinstance(seeds, (list, tuple)) and seeds and all(
-            isinstance(s, np.random.Generator) for s in seeds):
-        return list(seeds)
-    arr = np.asarray(seeds)
-    if arr.ndim != 1 or (arr.size and not np.issubdtype(arr.dtype, np.integer)):
-        raise ValueError(f"seeds must be a 1-d sequence of whole numbers, got {seeds!r}")
-    if arr.size and arr.min() < 0:
-        raise ValueError("seeds must be >= 0")
-    return [np.random.default_rng(int(s)) for s in arr]
 
 
 class Stepper:
@@ -244,9 +209,9 @@ class Stepper:
         Returns:
             float64 ``(G, 4, 150)`` team-view inputs of every robot (the stepper's buffer).
         """
-        fresh = _game_rngs(seeds)
+        fresh = game_rngs(seeds)
         n = len(fresh)
-        robots, goals = _placement_arrays(placements, n)
+        robots, goals = placement_arrays(placements, n)
         if games is None:
             if n > MAX_GAMES:
                 raise ValueError(f"seeds: at most {MAX_GAMES} games per batch, got {n}")
@@ -517,37 +482,3 @@ class Stepper:
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
                            blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
                            cells=self.cells)
-
-
-def cell_code(x: np.ndarray, y: np.ndarray, nx: int, ny: int) -> np.ndarray:
-    """int64 index ``i * ny + j`` of the 6-inch cell ``(i, j) = (floor(x / 6), floor(y /
-    6))`` of each centre (grid anchored at the world origin, as
-    :func:`evbots.evaluation.search.coverage`), clipped to the ``nx`` x ``ny`` grid of the
-    world's extent (a centre never leaves it)."""
-    i = np.clip(np.floor(x / COVERAGE_CELL).astype(np.int64), 0, nx - 1)
-    j = np.clip(np.floor(y / COVERAGE_CELL).astype(np.int64), 0, ny - 1)
-    return i * ny + j
-
-
-def apply_sensor_noise(inputs: np.ndarray, running: np.ndarray,
-                       rngs: list[np.random.Generator], sigma: float) -> None:
-    """Multiplicative Gaussian noise on every detection (4.4), kept in (0, 1].
-
-    **Decision**: readings of "nothing seen" (1.0, the maximum range) stay exact. Noise on
-    them would turn half the empty directions into phantom objects just inside the range,
-    which no camera produces (4.4: the error is on the ranges of detected objects).
-    """
-    for g in np.flatnonzero(running):
-        noise = rngs[g].standard_normal(inputs[g].shape)
-        seen = inputs[g] < 1.0
-        noisy = np.clip(inputs[g] * (1.0 + sigma * noise), 1e-6, 1.0)
-        inputs[g] = np.where(seen, noisy, inputs[g])
-
-
-def apply_motor_noise(commands: np.ndarray, running: np.ndarray,
-                      rngs: list[np.random.Generator], sigma: float) -> np.ndarray:
-    """Multiplicative Gaussian noise on every wheel command (5.7, transfer tests)."""
-    out = commands.copy()
-    for g in np.flatnonzero(running):
-        out[g] *= 1.0 + sigma * rngs[g].standard_normal(out[g].shape)
-    return out

@@ -74,6 +74,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DRAW",
     "COVERAGE_CELL",
+    "cell_code",
     "RED",
     "GREEN",
     "MotionModel",
@@ -384,3 +385,13 @@ def _cut(res: GameResults, a: int, b: int, width: int) -> GameResults:
             v = v[a:b, :, :width] if f.name in ("activity_min", "activity_max") else v[a:b]
         fields[f.name] = v
     return GameResults(**fields)
+
+
+def cell_code(x: np.ndarray, y: np.ndarray, nx: int, ny: int) -> np.ndarray:
+    """int64 index ``i * ny + j`` of the 6-inch cell ``(i, j) = (floor(x / 6), floor(y /
+    6))`` of each centre (grid anchored at the world origin, as
+    :func:`evbots.evaluation.search.coverage`), clipped to the ``nx`` x ``ny`` grid of the
+    world's extent (a centre never leaves it)."""
+    i = np.clip(np.floor(x / COVERAGE_CELL).astype(np.int64), 0, nx - 1)
+    j = np.clip(np.floor(y / COVERAGE_CELL).astype(np.int64), 0, ny - 1)
+    return i * ny + j
