@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
+from evbots.networks.neuron_arrays import deleted, inserted, spread, squeeze
 
 __all__ = [
     "MutationRates",
@@ -98,7 +99,6 @@ class MutationRates:
         if self.weight_reading not in WEIGHT_READINGS:
             raise ValueError(f"unknown weight_reading {self.weight_reading!r}; known: "
                              f"{', '.join(WEIGHT_READINGS)}")
-
 
 
 _NEW_TYPES = np.array([SIGMOID, LINEAR, STEP, RADIAL], dtype=np.int8)
@@ -213,30 +213,6 @@ def mutate_connections(
     return apply_connection(net, draw_connection(net, rng, rates))
 
 
-def _spread(a: np.ndarray, p: int) -> np.ndarray:
-    """An (n, n + 1) neuron array grown to (n + 1, n + 2) with a zero row and column at p
-    (the bias column stays last), by block copies (fancy indexing
-    with ``np.ix_`` cost most of a mutation)."""
-    n = a.shape[0]
-    out = np.zeros((n + 1, n + 2), dtype=a.dtype)
-    out[:p, :p] = a[:p, :p]
-    out[:p, p + 1:] = a[:p, p:]
-    out[p + 1:, :p] = a[p:, :p]
-    out[p + 1:, p + 1:] = a[p:, p:]
-    return out
-
-
-def _squeeze(a: np.ndarray, r: int) -> np.ndarray:
-    """An (n, n + 1) neuron array without row and column r (the bias column stays last)."""
-    n = a.shape[0]
-    out = np.empty((n - 1, n), dtype=a.dtype)
-    out[:r, :r] = a[:r, :r]
-    out[:r, r:] = a[:r, r + 1:]
-    out[r:, :r] = a[r + 1:, :r]
-    out[r:, r:] = a[r + 1:, r + 1:]
-    return out
-
-
 @dataclass(frozen=True, eq=False)
 class NewNeuron:
     """A drawn neuron addition (M_s): its place ``p`` among the N + 1 neurons, type, the
@@ -279,8 +255,8 @@ def draw_neuron(n: int, n_inputs: int, rng: np.random.Generator,
 def insert_neuron(net: Network, new: NewNeuron, generation: int = 0) -> Network:
     """``net`` with the drawn neuron ``new`` inserted (birth ``generation``)."""
     p, m, L = new.p, net.n_neurons + 1, net.n_inputs
-    mask = _spread(net.mask, p)
-    weights = _spread(net.weights, p)
+    mask = spread(net.mask, p)
+    weights = spread(net.weights, p)
     mask[p, :m] = new.incoming
     weights[p, :m] = new.in_weights
     mask[new.out, p] = True
@@ -333,8 +309,8 @@ def delete_neuron(net: Network, r: int) -> Network:
         delays=net.delays[keep],
         outputs=np.where(net.outputs > r, net.outputs - 1, net.outputs),
         birth=net.birth[keep],
-        weights=_squeeze(net.weights, r),
-        mask=_squeeze(net.mask, r),
+        weights=squeeze(net.weights, r),
+        mask=squeeze(net.mask, r),
         tau_max=net.tau_max,
     )
 
@@ -424,16 +400,6 @@ def mutate(
     return mutate_counted(net, rng, rates, generation)[0]
 
 
-def _inserted(a: np.ndarray, p: int, value: int) -> np.ndarray:
-    """``np.insert(a, p, value)`` for a 1-d array (by slices: a fifth of the cost)."""
-    return np.concatenate((a[:p], np.array([value], dtype=a.dtype), a[p:]))
-
-
-def _deleted(a: np.ndarray, r: int) -> np.ndarray:
-    """``np.delete(a, r)`` for a 1-d array (by slices)."""
-    return np.concatenate((a[:r], a[r + 1:]))
-
-
 #: The keys of :func:`mutate_counted`'s counts.
 COUNT_KEYS = ("weights", "connections_added", "connections_removed", "neurons_added",
               "neurons_removed", "delays_changed")
@@ -463,13 +429,13 @@ def mutate_counted(
     types, delays, outputs, birth = net.types, net.delays, net.outputs, net.birth
     if struct is not None and struct[0] == "add":
         new: NewNeuron = struct[1]  # type: ignore[assignment]
-        types = _inserted(types, new.p, new.type)
-        delays = _inserted(delays, new.p, 0)
+        types = inserted(types, new.p, new.type)
+        delays = inserted(delays, new.p, 0)
         outputs = np.where(outputs >= new.p, outputs + 1, outputs)
-        birth = _inserted(birth, new.p, generation)
+        birth = inserted(birth, new.p, generation)
     elif struct is not None:
         r = int(struct[1])  # type: ignore[arg-type]
-        types, delays, birth = _deleted(types, r), _deleted(delays, r), _deleted(birth, r)
+        types, delays, birth = deleted(types, r), deleted(delays, r), deleted(birth, r)
         outputs = np.where(outputs > r, outputs - 1, outputs)
     delay = draw_delay(net.n_inputs, delays, net.tau_max, rng, rates)
 
@@ -483,13 +449,13 @@ def mutate_counted(
     c_row, c_col = (conn[1], conn[2]) if conn is not None else (0, 0)
     c_on = conn is not None  # the connection event is applied (M_s may take it away)
     if struct is not None and struct[0] == "add":
-        weights, mask = _spread(net.weights, new.p), _spread(net.mask, new.p)
+        weights, mask = spread(net.weights, new.p), spread(net.mask, new.p)
         rows += rows >= new.p
         cols += cols >= new.p
         c_row += c_row >= new.p
         c_col += c_col >= new.p
     elif struct is not None:
-        weights, mask = _squeeze(net.weights, r), _squeeze(net.mask, r)
+        weights, mask = squeeze(net.weights, r), squeeze(net.mask, r)
         kept = (rows != r) & (cols != r)
         rows, cols, after = rows[kept], cols[kept], after[kept]
         rows -= rows > r
