@@ -28,7 +28,6 @@ checkpoint's generation or the one before it.
 from __future__ import annotations
 
 import dataclasses
-import json
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -38,12 +37,9 @@ import numpy as np
 
 from evbots.evolution.asked import Asked, AskTellError, check_asked
 from evbots.evolution.checkpoint import (
-    CHECKPOINT_NAME,
     CheckpointError,
     EvolutionState,
-    atomic_write,
     config_identity,
-    next_checkpoint_bytes,
     read_checkpoint,
     remove_temporaries,
     snapshot_path,
@@ -52,7 +48,6 @@ from evbots.evolution.config import (
     ConfigError,
     EvolutionConfig,
     config_from_dict,
-    load_config,
 )
 from evbots.evolution.diagnostics import (
     fittest_sensor_dependence,
@@ -69,7 +64,7 @@ from evbots.evolution.fitness import (
 from evbots.evolution.ga import GASizes, initial_population, next_generation, rank
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, advance
-from evbots.evolution.lock import LOCK_NAME, write_lock
+from evbots.evolution.lock import write_lock
 from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.record import GenerationRecord
 from evbots.evolution.reporters import (
@@ -78,6 +73,15 @@ from evbots.evolution.reporters import (
     ReporterSet,
     RunContext,
     run_writers,
+)
+from evbots.evolution.run_dir import (
+    CONFIG_NAME,
+    RunError,
+    check_space,
+    has_files,
+    load_run_config,
+    make_dir,
+    write_config,
 )
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.evolution.seeds import Purpose, game_seeds, generator
@@ -88,27 +92,19 @@ from evbots.evolution.tournament import (
     focal_outcomes,
     focal_win_quality,
 )
-from evbots.fileio import check_free_space
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batches
 
 __all__ = ["RunError", "GenerationRecord", "Asked", "AskTellError", "Evolution", "evolve",
            "resume", "load_run_config", "genome_ops_for", "best_genome", "load_snapshot",
            "CONFIG_NAME"]
 
-CONFIG_NAME = "config.json"
 WorldLoader = Callable[[str], Any]
-
-
-class RunError(RuntimeError):
-    """A run directory cannot be created, read or resumed; the message says why."""
 
 
 def _default_world_loader(name: str) -> Any:
     from evbots.worlds import load_world
 
     return load_world(name)
-
-
 
 
 class Evolution:
@@ -376,23 +372,23 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
     config = _with_generations(config, generations)
     if run_dir.exists() and not run_dir.is_dir():
         raise RunError(f"{run_dir}: a file is in the way (the run needs a new directory)")
-    if run_dir.is_dir() and _has_files(run_dir):
+    if run_dir.is_dir() and has_files(run_dir):
         raise RunError(f"{run_dir}: already exists and is not empty; refusing to overwrite "
                        "it (use resume to continue a run)")
     loader = world_loader or _default_world_loader
     _check_worlds(config, loader)
     ops = genome_ops or genome_ops_for(config)
     state = Evolution.initial_state(config, ops)
-    _check_space(run_dir, config, ops, state)
-    _make_dir(run_dir)
+    check_space(run_dir, config, ops, state)
+    make_dir(run_dir)
     with write_lock(run_dir, "run"):
         # checked again under the lock: two starts into one new directory both passed
         # the check above, only the one holding the lock may go on
         remove_temporaries(run_dir)  # a start killed while writing config.json
-        if _has_files(run_dir):
+        if has_files(run_dir):
             raise RunError(f"{run_dir}: already exists and is not empty; refusing to "
                            "overwrite it (use resume to continue a run)")
-        _write_config(run_dir, config)
+        write_config(run_dir, config)
         evo = Evolution(config, ops, state, loader)
         return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet)
 
@@ -406,55 +402,6 @@ def _with_generations(config: EvolutionConfig, generations: int | None) -> Evolu
                                 source="generations")
     except ConfigError as exc:
         raise RunError(str(exc)) from None
-
-
-def _check_space(run_dir: Path, config: EvolutionConfig, ops: GenomeOps,
-                 state: EvolutionState) -> None:
-    """Room in the run's folder for its next checkpoint, and for the population snapshot
-    written beside it when the next generation has one, before anything is written
-    (:class:`evbots.fileio.NotEnoughSpace`; docs/limits.md)."""
-    pop = state.population
-    # the hall of fame's genomes are in the checkpoint too (at most hall_of_fame.size)
-    needed = next_checkpoint_bytes(run_dir, ops, pop.genomes[0],
-                                   len(pop) + config.hall_of_fame.size)
-    if state.generation % config.snapshot_interval == 0:
-        needed *= 2
-    check_free_space(run_dir / CHECKPOINT_NAME, needed, CHECKPOINT_NAME)
-
-
-def _write_config(run_dir: Path, config: EvolutionConfig) -> None:
-    atomic_write(run_dir / CONFIG_NAME,
-                 (json.dumps(config.to_json(), indent=2) + "\n").encode())
-
-
-def _has_files(run_dir: Path) -> bool:
-    """Whether ``run_dir`` holds anything but the lock file and killed writes' temporaries."""
-    return any(p.name != LOCK_NAME and not (p.name.startswith(".") and ".tmp-" in p.name)
-               for p in run_dir.iterdir())
-
-
-def _make_dir(run_dir: Path) -> None:
-    try:
-        run_dir.mkdir(parents=True, exist_ok=True)
-    except FileExistsError:
-        raise RunError(f"{run_dir}: a file is in the way of the run directory or one of "
-                       "its parents") from None
-    except OSError as exc:
-        raise RunError(f"{run_dir}: cannot create the run directory "
-                       f"({exc.strerror or exc})") from None
-
-
-def load_run_config(run_dir: str | Path) -> EvolutionConfig:
-    """The saved configuration of a run directory; :class:`RunError` if it is not a run."""
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise RunError(f"{run_dir}: no such run directory")
-    if not (run_dir / CONFIG_NAME).is_file():
-        raise RunError(f"{run_dir}: not an evbots run directory (no {CONFIG_NAME})")
-    try:
-        return load_config(run_dir / CONFIG_NAME, legacy=True)
-    except ConfigError as exc:
-        raise RunError(f"bad run configuration: {exc}") from None
 
 
 def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
@@ -492,10 +439,10 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
             raise RunError(str(exc)) from None
         if state is None:  # killed before the first checkpoint: start again, identically
             state = Evolution.initial_state(config, ops)
-        _check_space(run_dir, config, ops, state)
+        check_space(run_dir, config, ops, state)
         longer = _with_generations(config, generations)
         if longer is not config:  # the new length is the run's: a later resume keeps it
-            _write_config(run_dir, longer)
+            write_config(run_dir, longer)
             config = longer
         evo = Evolution(config, ops, state, loader)
         return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet,
