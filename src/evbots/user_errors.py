@@ -15,7 +15,7 @@ __all__ = ["USER_ERROR_NAMES", "register_user_error", "is_user_error"]
 #: user.
 USER_ERROR_NAMES: set[str] = {
     "evbots.worlds.format:WorldError", "evbots.worlds.placement:PlacementError",
-    "evbots.controllers.errors:ControllerError", "evbots.evolution.run:RunError",
+    "evbots.controllers.errors:ControllerError", "evbots.evolution.run_dir:RunError",
     "evbots.evolution.config:ConfigError", "evbots.networks.genome:NetworkError",
     "evbots.simulation.scene:SceneError", "evbots.evolution.lock:LockError",
     "evbots.evolution.rundb:RunDBError", "evbots.experiments.demonstrations:DemoError",
