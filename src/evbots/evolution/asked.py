@@ -34,7 +34,7 @@ class Asked(Sequence[GameBatch]):
     tournaments: tuple[Tournament, ...]
     batches: tuple[GameBatch, ...]
     owner: object = field(repr=False)
-    """The token of the Evolution that asked (compared by identity in ``tell``)."""
+    """The Evolution that asked (compared by identity in ``tell``)."""
 
     def __post_init__(self) -> None:
         if len(self.tournaments) != len(self.batches):

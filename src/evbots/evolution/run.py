@@ -123,7 +123,6 @@ class Evolution:
         self.options = GameOptions(**config.simulation.model_dump())
         self._load = world_loader or _default_world_loader
         self._worlds: dict[str, Any] = {}
-        self._token = object()  # what this Evolution's Asked carry (asked.check_asked)
         if not 0 <= state.world.index < len(self.schedule.worlds):
             raise RunError(f"world index {state.world.index} outside the world sequence")
         if len(state.population) != config.population_size:
@@ -181,13 +180,13 @@ class Evolution:
                                      max_steps=self.config.max_steps, options=self.options,
                                      record_activity=self.config.mutation.protect_inactive))
         return Asked(generation=g, tournaments=tuple(tours), batches=tuple(batches),
-                     owner=self._token)
+                     owner=self)
 
     def tell(self, asked: Asked, results: Sequence[GameResults]) -> GenerationRecord:
         """Score the generation ``asked`` for (what :meth:`ask` returned, refused with
         :class:`~evbots.evolution.asked.AskTellError` when it is another generation's or
         another Evolution's), move the world schedule, breed the next one."""
-        g = check_asked(asked, self._token, self.state.generation).generation
+        g = check_asked(asked, self, self.state.generation).generation
         tours = asked.tournaments
         if len(results) != len(tours):
             raise ValueError(f"{len(results)} results for {len(tours)} tournaments")
