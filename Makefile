@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 JOBS   ?= 2
 
-.PHONY: setup test demo lint bench clean
+.PHONY: setup test demo lint typecheck bench clean
 
 # The exact tested versions (constraints.txt) within pyproject.toml's ranges; torch's CPU
 # build comes from wherever pip is configured to find it (`torch==2.13.0` matches +cpu).
@@ -27,6 +27,9 @@ demo: setup
 
 lint: setup
 	$(BIN)/ruff check src tests
+
+typecheck: setup
+	$(BIN)/mypy
 
 bench: setup
 	$(BIN)/evbots bench --json
