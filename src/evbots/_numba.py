@@ -11,6 +11,7 @@ from __future__ import annotations
 import ctypes
 import importlib.metadata
 import sys
+from typing import Any
 
 from numba import njit, prange
 
@@ -51,9 +52,10 @@ def _load_pip_tbb() -> str | None:
 TBB_LIBRARY = _load_pip_tbb()
 
 #: Flags of every serial compiled kernel.
-KERNEL_FLAGS = {"cache": True, "fastmath": False, "nogil": True, "error_model": "numpy"}
+KERNEL_FLAGS: dict[str, Any] = {"cache": True, "fastmath": False, "nogil": True,
+                                "error_model": "numpy"}
 #: Flags of every parallel (``prange``) compiled kernel.
-PARALLEL_FLAGS = {**KERNEL_FLAGS, "parallel": True}
+PARALLEL_FLAGS: dict[str, Any] = {**KERNEL_FLAGS, "parallel": True}
 
 kernel = njit(**KERNEL_FLAGS)
 parallel_kernel = njit(**PARALLEL_FLAGS)

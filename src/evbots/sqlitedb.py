@@ -58,7 +58,7 @@ def connect(path: str | Path, query: str | None = None, *, autocommit: bool = Tr
     """
     target = str(path) if query is None else f"{Path(path).resolve().as_uri()}?{query}"
     con = sqlite3.connect(target, timeout=BUSY_TIMEOUT_S, uri=query is not None,
-                          isolation_level=None if autocommit else "",
+                          isolation_level=None if autocommit else "DEFERRED",
                           check_same_thread=not any_thread)
     for pragma in DURABLE_WAL if wal else ():
         con.execute(pragma)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import contextlib
 import errno
 import functools
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import typer
@@ -266,7 +266,7 @@ def usage_error_line(exc: ClickException) -> str:
         name = next((o for o in param.opts if o.startswith("--")), None) or \
             (param.opts[0] if param.opts else param.name or "value")
         cause = exc.__cause__
-        errors = cause.errors() if hasattr(cause, "errors") else None
+        errors = cause.errors() if cause is not None and hasattr(cause, "errors") else None
         if errors:
             value, what = errors[0].get("input"), str(errors[0]["msg"])
             if what[:1].isupper():
@@ -305,16 +305,17 @@ class OneLineErrorsGroup(TyperGroup):
     unknown command) are one line on stderr and exit 2, like every other user error
     (:func:`usage_error_line`), not typer's boxed panel; flags show no ``<bool>``."""
 
-    def main(self, args: Any = None, prog_name: str | None = None,
+    def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
              complete_var: str | None = None, standalone_mode: bool = True,
-             **extra: Any) -> Any:
+             windows_expand_args: bool = True, **extra: Any) -> Any:
         import signal
         import sys
         import threading
 
         _plain_flags(self)
         if not standalone_mode:
-            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+            return super().main(args, prog_name, complete_var, standalone_mode=False,
+                                windows_expand_args=windows_expand_args, **extra)
         # Ctrl-C while typer parses (it imports pydantic to coerce values) is one line and
         # exit 130 too; guard() hands Ctrl-C back to the command when it starts
         current = signal.getsignal(signal.SIGINT)
@@ -324,7 +325,8 @@ class OneLineErrorsGroup(TyperGroup):
             signal.signal(signal.SIGINT, _interrupted_while_parsing)
             _SAVED_SIGINT.append(signal.default_int_handler if start_up else current)
         try:
-            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False,
+                              windows_expand_args=windows_expand_args, **extra)
         except ClickException as exc:
             typer.echo(f"error: {usage_error_line(exc)}", err=True)
             sys.exit(exc.exit_code)

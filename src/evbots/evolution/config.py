@@ -22,6 +22,7 @@ to start from; its other keys override that preset (nested tables merge key by k
 
 from __future__ import annotations
 
+import functools
 import json
 import tomllib
 from collections.abc import Callable
@@ -319,8 +320,8 @@ _CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
 #: immobilised robots, uniform starts); ``populationK-nelson2003``, Table 5.2 read
 #: literally (linear output units as well).
 PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
-    full: (lambda n=full, c=cond, r=reading: _preset(n, incremental=c[0], opponents=c[1],
-                                                     reading=r))
+    full: functools.partial(_preset, full, incremental=cond[0], opponents=cond[1],
+                            reading=reading)
     for reading in ("default", "bounded", "nelson2003")
     for name, cond in _CONDITIONS.items()
     for full in [name if reading == "default" else f"{name}-{reading}"]
@@ -426,7 +427,7 @@ def load_config(path: str | Path, base: str | None = None,
     if legacy and isinstance(data, dict):
         for dotted, value in LEGACY_DEFAULTS.items():
             *tables, field = dotted.split(".")
-            table = data
+            table: Any = data
             for t in tables:
                 table = table.get(t) if isinstance(table, dict) else None
             if isinstance(table, dict):

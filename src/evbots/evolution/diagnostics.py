@@ -112,7 +112,7 @@ def fittest_sensor_dependence(probe: SensorProbe, networks: Sequence[Any],
     focal_team = np.array([0, 1], dtype=np.int64)
     reads = results is not None and getattr(probe, "reads_commands", False)
     for i, batch in enumerate(batches):
-        if reads:
+        if reads and results is not None:
             c, n = probe(networks, batch, games, focal_team,  # type: ignore[call-arg]
                          results=results[i])
         else:

@@ -110,8 +110,9 @@ class Population:
 
     @classmethod
     def from_meta(cls, genomes: Sequence[Any], meta: dict[str, list[int]]) -> Population:
-        return cls(genomes=tuple(genomes), **{k: meta[k] for k in ("ids", "lineage", "parent",
-                                                                   "born")})
+        return cls(genomes=tuple(genomes),
+                   **{k: np.asarray(meta[k], dtype=np.int64) for k in ("ids", "lineage",
+                                                                       "parent", "born")})
 
     @property
     def distinct_lineages(self) -> int:

@@ -32,13 +32,14 @@ class GenomeOps(Protocol):
         """A generation-0 genome drawn from ``rng``."""
         ...
 
-    def mutate(self, genome: Any, rng: np.random.Generator, generation: int
-               ) -> tuple[Any, dict[str, int]]:
+    def mutate(self, genome: Any, rng: np.random.Generator, generation: int,
+               inactive: np.ndarray | None = None) -> tuple[Any, dict[str, int]]:
         """A mutated child (birth generation ``generation``) and counts of each mutation.
 
         Genomes that support activity-based protection (``mutation.protect_inactive``,
         7.3.4) also take ``inactive=`` (the parent's inactive neurons) and add counts of
-        the discarded mutations under keys starting with ``discarded_``."""
+        the discarded mutations under keys starting with ``discarded_``; the others are
+        only called without it."""
         ...
 
     def n_neurons(self, genome: Any) -> int: ...
@@ -147,7 +148,8 @@ class NetworkOps:
         from evbots.networks import files
 
         buf = io.BytesIO()
-        np.savez_compressed(buf, **files._population_arrays(list(genomes)))
+        # numeric arrays only (as files.save_population writes them)
+        np.savez_compressed(buf, allow_pickle=False, **files._population_arrays(list(genomes)))
         return buf.getvalue()
 
     def loads(self, data: bytes) -> list[Any]:

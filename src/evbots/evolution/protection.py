@@ -39,17 +39,26 @@ def inactive_neurons(tours: Sequence[Tournament], results: Sequence[GameResults]
     """Per individual, bool ``(N_i,)``: its neurons whose output range over all its games of
     the generation did not exceed ``threshold`` (module docstring)."""
     p = len(sizes)
-    width = max(int(r.activity_min.shape[2]) for r in results)
+    activity = [_activity(r) for r in results]
+    width = max(int(lo.shape[2]) for lo, _ in activity)
     mins = np.full((p, width), np.inf)
     maxs = np.full((p, width), -np.inf)
-    for tour, res in zip(tours, results, strict=True):
-        k = res.activity_min.shape[2]
+    for tour, (lo, hi) in zip(tours, activity, strict=True):
+        k = lo.shape[2]
         nets = np.stack([tour.red_net, tour.green_net], axis=1).reshape(-1)
-        np.minimum.at(mins[:, :k], nets, res.activity_min.reshape(-1, k))
-        np.maximum.at(maxs[:, :k], nets, res.activity_max.reshape(-1, k))
+        np.minimum.at(mins[:, :k], nets, lo.reshape(-1, k))
+        np.maximum.at(maxs[:, :k], nets, hi.reshape(-1, k))
     with np.errstate(invalid="ignore"):  # inf - inf: a constant infinite output
         spread = maxs - mins
     return [~(spread[i, :n] > threshold) for i, n in enumerate(sizes)]
+
+
+def _activity(results: GameResults) -> tuple[np.ndarray, np.ndarray]:
+    """``(activity_min, activity_max)`` of results played with ``record_activity``."""
+    if results.activity_min is None or results.activity_max is None:
+        raise ValueError("inactive_neurons needs results with activity records "
+                         "(GameBatch.record_activity)")
+    return results.activity_min, results.activity_max
 
 
 def split_counts(counts: dict[str, int]) -> tuple[dict[str, int], dict[str, int]]:

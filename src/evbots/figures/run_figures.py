@@ -27,6 +27,7 @@ configuration) is an error: :class:`~evbots.evolution.run.RunError`, one line.
 
 from __future__ import annotations
 
+import functools
 import logging
 from collections.abc import Callable, Collection
 from pathlib import Path
@@ -122,7 +123,6 @@ def plot_run(run_dir: str | Path, out_dir: str | Path, *, proportions: bool = Fa
             log.info("skipped %s: no %s", FIGURE_FILES[key], rel)
             continue
         plot = plots[key]
-        attempt(key, lambda p, plot=plot, source=source: plot(source, p,
-                                                             proportions=proportions),
+        attempt(key, functools.partial(plot, source, proportions=proportions),
                 (FigureError,))
     return written

@@ -36,6 +36,7 @@ the engine uses the NumPy functions.
 from __future__ import annotations
 
 import ctypes
+from typing import Any
 
 import numpy as np
 from numba import types
@@ -68,6 +69,13 @@ _ROBOTS = 4
 _BITGEN = types.NumPyRandomBitGeneratorType("bit_generator")
 
 
+def _address(function: Any) -> int:
+    """The address of a bit generator's ctypes function pointer."""
+    address = ctypes.cast(function, ctypes.c_void_p).value
+    assert address is not None  # None is a NULL pointer, which no bit generator has
+    return address
+
+
 def noise_handles(rngs: list[np.random.Generator]) -> np.ndarray | None:
     """uintp ``(G, 4)``: per game, its bit generator's ``state_address`` and the
     addresses of its ``next_uint64``, ``next_uint32`` and ``next_double`` functions; None
@@ -81,9 +89,9 @@ def noise_handles(rngs: list[np.random.Generator]) -> np.ndarray | None:
         ct = bg.ctypes
         out[g] = (
             ct.state_address,
-            ctypes.cast(ct.next_uint64, ctypes.c_void_p).value,
-            ctypes.cast(ct.next_uint32, ctypes.c_void_p).value,
-            ctypes.cast(ct.next_double, ctypes.c_void_p).value,
+            _address(ct.next_uint64),
+            _address(ct.next_uint32),
+            _address(ct.next_double),
         )
     return out
 

@@ -154,6 +154,8 @@ class GameBatch:
 
 #: Fields of :class:`GameResults` an engine may leave out (then zeros).
 _OPTIONAL_ZERO = ("out_of_range_graded", "blocked_share", "max_abs_command", "cells")
+#: Their default: None, replaced by zeros in ``GameResults.__post_init__``.
+_FILLED_IN: Any = None
 #: Side of the cells of ``GameResults.cells`` in inches (as ``evaluation.search.coverage``).
 COVERAGE_CELL = 6.0
 
@@ -167,10 +169,12 @@ class GameResults:
     displacement: np.ndarray
     immobilised: np.ndarray
     out_of_range: np.ndarray
-    out_of_range_graded: np.ndarray | None = None
-    blocked_share: np.ndarray | None = None
-    max_abs_command: np.ndarray | None = None
-    cells: np.ndarray | None = None
+    # the four of _OPTIONAL_ZERO may be left out: __post_init__ fills in zeros, so each
+    # holds an array once the results exist (the default's Any says so to the checker)
+    out_of_range_graded: np.ndarray = _FILLED_IN
+    blocked_share: np.ndarray = _FILLED_IN
+    max_abs_command: np.ndarray = _FILLED_IN
+    cells: np.ndarray = _FILLED_IN
     activity_min: np.ndarray | None = None
     activity_max: np.ndarray | None = None
     commands: np.ndarray | None = None

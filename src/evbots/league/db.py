@@ -94,9 +94,11 @@ GAME_FIELDS = {"id": (1, MAX_ID), "session": (1, MAX_ID), "round": (0, MAX_ID),
 #: ``entrants``' integer fields and their ranges; the other fields are texts.
 ENTRANT_FIELDS = {"id": (1, MAX_ID), "retired": (0, 1)}
 #: ``ratings``' fields and their ranges.
-RATING_FIELDS = {"entrant": (1, MAX_ID), "mu": (-MAX_RATING, MAX_RATING),
-                 "sigma": (0.0, MAX_RATING), "ordinal": (-MAX_RATING, MAX_RATING),
-                 "games": (0, MAX_ID)}
+_RATING_INTS = {"entrant": (1, MAX_ID), "games": (0, MAX_ID)}
+RATING_FIELDS: dict[str, tuple[float, float]] = {
+    "entrant": _RATING_INTS["entrant"], "mu": (-MAX_RATING, MAX_RATING),
+    "sigma": (0.0, MAX_RATING), "ordinal": (-MAX_RATING, MAX_RATING),
+    "games": _RATING_INTS["games"]}
 _RANGE_WORDS = {(-1, 1): "-1, 0 or 1", (0, 1): "0 or 1"}
 _GAME_COLUMNS = ("id", "session", "round", "red", "green", "world", "seed", "winner", "steps")
 
@@ -112,6 +114,13 @@ def _bad(where: str, field: str, value: Any, why: str) -> LeagueError:
 
 
 _TYPE_WORDS = {str: "a text", float: "a real", bytes: "a blob", type(None): "NULL"}
+
+
+def _inserted_id(cur: sqlite3.Cursor) -> int:
+    """The id of the row an ``INSERT`` just wrote."""
+    rowid = cur.lastrowid
+    assert rowid is not None  # set by every INSERT; None only before one
+    return int(rowid)
 
 
 def _checked_int(where: str, field: str, value: Any, bounds: tuple[int, int]) -> int:
@@ -230,7 +239,7 @@ class League:
                                row[4:8], strict=True):
             _checked_text(where, name, value, optional=True)
         retired = _checked_int(where, "retired", row[8], ENTRANT_FIELDS["retired"])
-        return Entrant(*row[:8], bool(retired))
+        return Entrant(*(row[:8] + (bool(retired),)))
 
     def entrant(self, name: str) -> Entrant:
         """The entrant called ``name``.
@@ -288,11 +297,11 @@ class League:
         for row in self.con.execute("SELECT entrant, mu, sigma, ordinal, games FROM ratings"):
             where = f"{self.path}: ratings row {_show(row[0])}"
             values = dict(zip(RATING_FIELDS, row, strict=True))
-            entrant = _checked_int(where, "entrant", values["entrant"], RATING_FIELDS["entrant"])
+            entrant = _checked_int(where, "entrant", values["entrant"], _RATING_INTS["entrant"])
             mu, sigma, ordinal = (_checked_real(where, k, values[k], RATING_FIELDS[k])
                                   for k in ("mu", "sigma", "ordinal"))
             out[entrant] = (mu, sigma, ordinal,
-                            _checked_int(where, "games", values["games"], RATING_FIELDS["games"]))
+                            _checked_int(where, "games", values["games"], _RATING_INTS["games"]))
         return out
 
     # ------------------------------------------------------------------ writing
@@ -301,7 +310,7 @@ class League:
         cur = con.execute("INSERT INTO entrants (name, spec, kind, source, source_sha256, "
                           "added) VALUES (?, ?, ?, ?, ?, ?)",
                           (name, spec, kind, source, source_sha256, _now()))
-        return int(cur.lastrowid)
+        return _inserted_id(cur)
 
     def set_network(self, con: sqlite3.Connection, entrant: int, network: str,
                     sha256: str) -> None:
@@ -317,7 +326,7 @@ class League:
                           "started) VALUES (?, ?, ?, ?, ?, ?)",
                           (seed, json.dumps(list(worlds)), max_steps, games, round_pairs,
                            _now()))
-        return int(cur.lastrowid)
+        return _inserted_id(cur)
 
     def insert_games(self, con: sqlite3.Connection, games: Sequence[Game]) -> None:
         con.executemany("INSERT INTO games (id, session, round, red, green, world, seed, "

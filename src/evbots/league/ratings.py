@@ -34,7 +34,7 @@ def new_model() -> PlackettLuce:
     return PlackettLuce()
 
 
-def ranks_of(winner: int) -> list[int]:
+def ranks_of(winner: int) -> list[float]:
     """openskill ranks of ``[red, green]`` for a game's ``winner`` (0 red, 1 green, -1
     draw); lower is better, equal ranks are a draw."""
     if winner == 0:

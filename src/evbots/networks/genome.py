@@ -249,7 +249,7 @@ class Network:
     # ------------------------------------------------------------------ helpers
     def replace(self, **changes: Any) -> Network:
         """A new network with some fields replaced (validated)."""
-        fields = {
+        fields: dict[str, Any] = {
             "n_inputs": self.n_inputs,
             "types": self.types,
             "delays": self.delays,

@@ -34,6 +34,7 @@ network, no randomness), so a caller may draw the full chain and apply only some
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 
@@ -104,10 +105,10 @@ class MutationRates:
 _NEW_TYPES = np.array([SIGMOID, LINEAR, STEP, RADIAL], dtype=np.int8)
 
 
-def _arrays(net: Network, *changed: str) -> dict:
+def _arrays(net: Network, *changed: str) -> dict[str, Any]:
     """The fields of ``net`` with fresh copies of the ``changed`` arrays; the others are
     the parent's own (read-only, so safely shared by parent and child)."""
-    a = {
+    a: dict[str, Any] = {
         "n_inputs": net.n_inputs,
         "types": net.types,
         "delays": net.delays,
@@ -122,7 +123,7 @@ def _arrays(net: Network, *changed: str) -> dict:
     return a
 
 
-def _network(a: dict) -> Network:
+def _network(a: dict[str, Any]) -> Network:
     """``Network(**a)`` taking over the arrays of ``a`` (made read-only first, so the
     constructor need not copy them again)."""
     for v in a.values():
@@ -322,7 +323,7 @@ def remove_neuron(net: Network, rng: np.random.Generator) -> Network:
 
 
 #: A drawn structural mutation: ("add", NewNeuron) or ("remove", neuron index).
-StructureEvent = tuple[str, "NewNeuron | int"]
+StructureEvent = tuple[Literal["add"], "NewNeuron"] | tuple[Literal["remove"], int]
 
 
 def draw_structure(net: Network, rng: np.random.Generator,
@@ -341,10 +342,9 @@ def apply_structure(net: Network, event: StructureEvent | None, generation: int 
     """``net`` with the neuron of ``event`` added or removed (``net`` if None)."""
     if event is None:
         return net
-    kind, what = event
-    if kind == "add":
-        return insert_neuron(net, what, generation)  # type: ignore[arg-type]
-    return delete_neuron(net, int(what))  # type: ignore[arg-type]
+    if event[0] == "add":
+        return insert_neuron(net, event[1], generation)
+    return delete_neuron(net, int(event[1]))
 
 
 def mutate_structure(
@@ -428,13 +428,13 @@ def mutate_counted(
     struct = draw_structure(net, rng, rates)
     types, delays, outputs, birth = net.types, net.delays, net.outputs, net.birth
     if struct is not None and struct[0] == "add":
-        new: NewNeuron = struct[1]  # type: ignore[assignment]
+        new = struct[1]
         types = inserted(types, new.p, new.type)
         delays = inserted(delays, new.p, 0)
         outputs = np.where(outputs >= new.p, outputs + 1, outputs)
         birth = inserted(birth, new.p, generation)
     elif struct is not None:
-        r = int(struct[1])  # type: ignore[arg-type]
+        r = int(struct[1])
         types, delays, birth = deleted(types, r), deleted(delays, r), deleted(birth, r)
         outputs = np.where(outputs > r, outputs - 1, outputs)
     delay = draw_delay(net.n_inputs, delays, net.tau_max, rng, rates)
@@ -445,16 +445,19 @@ def mutate_counted(
     before = net.weights.reshape(-1)[hit]
     after = before + delta
     changed = int(np.count_nonzero(after != before))
-    rows, cols = np.divmod(hit, n + 1) if struct is not None else (None, None)
+    rows: np.ndarray | None = None  # None: no neuron added or removed
+    cols: np.ndarray | None = None
     c_row, c_col = (conn[1], conn[2]) if conn is not None else (0, 0)
     c_on = conn is not None  # the connection event is applied (M_s may take it away)
     if struct is not None and struct[0] == "add":
+        rows, cols = np.divmod(hit, n + 1)
         weights, mask = spread(net.weights, new.p), spread(net.mask, new.p)
         rows += rows >= new.p
         cols += cols >= new.p
         c_row += c_row >= new.p
         c_col += c_col >= new.p
     elif struct is not None:
+        rows, cols = np.divmod(hit, n + 1)
         weights, mask = squeeze(net.weights, r), squeeze(net.mask, r)
         kept = (rows != r) & (cols != r)
         rows, cols, after = rows[kept], cols[kept], after[kept]
@@ -471,9 +474,9 @@ def mutate_counted(
             weights.reshape(-1)[hit] = after
     elif rows.size:
         weights[rows, cols] = after
-    if c_on:
-        mask[c_row, c_col] = conn[0]  # type: ignore[index]
-        weights[c_row, c_col] = conn[3]  # type: ignore[index]
+    if c_on and conn is not None:  # c_on only with a connection event
+        mask[c_row, c_col] = conn[0]
+        weights[c_row, c_col] = conn[3]
     if struct is not None and struct[0] == "add":
         m = weights.shape[0]
         mask[new.p, :m] = new.incoming

@@ -71,10 +71,10 @@ def mutate_protected(net: Network, rng: np.random.Generator, inactive: np.ndarra
     delays = net.delays  # the delays the unprotected chain draws the delay mutation from
     struct_off = False
     if struct is not None and struct[0] == "add":
-        p = struct[1].p  # type: ignore[union-attr]
+        p = struct[1].p
         delays = np.insert(delays, p, 0)
     elif struct is not None:
-        r = int(struct[1])  # type: ignore[arg-type]
+        r = int(struct[1])
         struct_off = bool(inactive[r])
         delays = np.delete(delays, r)
     c = mu.apply_structure(b, None if struct_off else struct, generation)
@@ -87,13 +87,14 @@ def mutate_protected(net: Network, rng: np.random.Generator, inactive: np.ndarra
         delay_off = parent_k is not None and bool(inactive[parent_k])
         event = None if delay_off else (child_k, value)
     child = mu.apply_delay(c, event)
-    conn_on = conn is not None and not conn_off
-    struct_on = struct is not None and not struct_off
+    # what was applied: True an added connection, False a removed one, None neither
+    conn_added = None if conn is None or conn_off else bool(conn[0])
+    struct_kind = None if struct is None or struct_off else struct[0]
     return child, {"weights": int(np.count_nonzero(a.weights != net.weights)),
-                   "connections_added": int(conn_on and conn[0]),  # type: ignore[index]
-                   "connections_removed": int(conn_on and not conn[0]),  # type: ignore[index]
-                   "neurons_added": int(struct_on and struct[0] == "add"),  # type: ignore[index]
-                   "neurons_removed": int(struct_on and struct[0] == "remove"),  # type: ignore[index]
+                   "connections_added": int(conn_added is True),
+                   "connections_removed": int(conn_added is False),
+                   "neurons_added": int(struct_kind == "add"),
+                   "neurons_removed": int(struct_kind == "remove"),
                    "delays_changed": int(event is not None),
                    "discarded_weights": int(touches.sum()),
                    "discarded_connections": int(conn_off),
@@ -108,8 +109,8 @@ def _parent_neuron(k: int, struct: mu.StructureEvent | None, struct_off: bool
     if struct is None:
         return k, k
     if struct[0] == "add":
-        p = struct[1].p  # type: ignore[union-attr]
+        p = struct[1].p
         return (None if k == p else k - int(k > p)), k
-    r = int(struct[1])  # type: ignore[arg-type]
+    r = int(struct[1])
     parent = k + int(k >= r)
     return parent, (parent if struct_off else k)

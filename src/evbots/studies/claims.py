@@ -304,7 +304,7 @@ def fig64_claim(fig64: dict[str, Any]) -> dict[str, Any]:
         cis = [mean_ci(_final_minus_earlier(gens[g]))[1] for g in late]
         if any(c is None for c in cis):
             plateau = "not resolved (one seed)"
-        elif all(c[0] <= 0 <= c[1] for c in cis):
+        elif all(c[0] <= 0 <= c[1] for c in cis if c is not None):  # none is, here
             plateau = "supported"
         else:
             plateau = "contradicted"

@@ -104,8 +104,8 @@ def rise_test(differences: Sequence[float]) -> dict[str, Any]:
     return out
 
 
-def trend(x: Sequence[float], y: Sequence[float]) -> dict[str, float | None]:
-    """Spearman's rho and its p-value (None when either side is constant)."""
+def trend(x: Sequence[float], y: Sequence[float]) -> dict[str, Any]:
+    """Spearman's rho and its p-value, floats (both None when either side is constant)."""
     if len(x) < 3 or len(set(x)) < 2 or len(set(y)) < 2:
         return {"rho": None, "p": None}
     res = stats.spearmanr(x, y)

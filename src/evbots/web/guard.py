@@ -153,7 +153,8 @@ async def read_body(receive: Receive) -> bytes | None:
     """The whole request body, or None once it grows past :data:`MAX_BODY` (a chunked
     body has no Content-Length to check first). Bodies are small JSON objects, so
     reading them before the app does costs nothing."""
-    parts, seen = [], 0
+    parts: list[bytes] = []
+    seen = 0
     while True:
         message = await receive()
         if message["type"] != "http.request":

@@ -82,7 +82,7 @@ def signature(path: Path) -> tuple:
     """What changes when a run is written: the inode, size and modification time of its
     ``config.json``, database and write-ahead log (a live run's new generations are in
     the log until they are checkpointed), None for a file that is not there."""
-    out = []
+    out: list[tuple[int, int, int] | None] = []
     for name in ("config.json", DB_NAME, f"{DB_NAME}-wal"):
         try:
             st = (path / name).stat()
