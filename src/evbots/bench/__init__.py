@@ -300,6 +300,7 @@ def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0,
                   opponent=_kb())
     match.reset(rng.integers(2**62, size=n_games).tolist())
     st, think = match.stepper, match._thinkers
+    assert think is not None  # a learner team: the opponent's controllers think
     engine, opponent = [], []
     for t in range(steps):
         a = time.perf_counter()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Literal
 
 import typer
 
@@ -98,9 +99,10 @@ def imitate(
         return
 
     try:
-        if acceptance not in ("example", "set"):
+        readings: dict[str, Literal["example", "set"]] = {"example": "example", "set": "set"}
+        if acceptance not in readings:
             raise ValueError(f"--acceptance {acceptance}: must be 'example' or 'set'")
-        config = ImitationConfig(seed=seed, epochs=epochs, acceptance=acceptance)  # type: ignore[arg-type]
+        config = ImitationConfig(seed=seed, epochs=epochs, acceptance=readings[acceptance])
     except ValueError as e:
         raise fail(str(e)) from None
     _check_out(out)

@@ -51,7 +51,7 @@ def drive(ctrl: str = typer.Argument(..., help="Controller: " + CTRL_HELP),
             stream = file_frames(images)
             if frames is not None:
                 stream = itertools.islice(stream, frames)
-        else:
+        elif camera is not None:  # one of the two, checked above
             stream = camera_frames(camera, frames)
     except VisionError as exc:
         raise fail(str(exc)) from None

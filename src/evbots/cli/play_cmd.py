@@ -82,10 +82,10 @@ def play(
 ) -> None:
     """Play one game and print the winner and the steps; or, with RUN --generations, one
     game per generation side by side (Fig 5.8)."""
-    from evbots.game.types import GameOptions
+    from evbots.game.types import GameOptions, is_motion_model
     from evbots.worlds import load_world
 
-    if motion not in ("nelson2003", "exact"):
+    if not is_motion_model(motion):
         raise fail(f"--motion: expected nelson2003 or exact, got {motion!r}")
     if placement is not None and placement not in PLACEMENTS:
         raise fail(f"--placement: expected uniform, goal_unseen or out_of_sight, got "

@@ -95,7 +95,7 @@ def draw_scene(scene: Scene, obs: SceneObservation, path: Path) -> None:
     segs = np.stack([np.stack([np.full_like(ex, o.x), np.full_like(ey, o.y)], axis=1),
                      np.stack([ex, ey], axis=1)], axis=1)
     colours = [_RAY_COLOURS[int(k)] for k in obs.kind]
-    ax.add_collection(LineCollection(segs, colors=colours, linewidths=0.7, zorder=5))
+    ax.add_collection(LineCollection(list(segs), colors=colours, linewidths=0.7, zorder=5))
     hit = obs.kind >= 0
     ax.scatter(ex[hit], ey[hit], s=4, c=[colours[i] for i in np.nonzero(hit)[0]], zorder=6)
     for g in scene.goals:

@@ -25,7 +25,7 @@ Rewards (per game and team, every step):
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -33,6 +33,9 @@ from evbots.evolution.fitness import FitnessConstants, mode1_fitness
 from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper
 from evbots.game.types import GameOptions
 from evbots.worlds import World, load_world, random_placement
+
+if TYPE_CHECKING:
+    from evbots.game.thinking import Thinkers
 
 __all__ = ["TEAMS", "AGENTS", "Match", "resolve_world", "resolve_opponent", "resolve_team",
            "check_actions", "episode_placements", "SEED_LIMIT", "STATE_SIZE", "state_space",
@@ -206,7 +209,7 @@ class Match:
                 np.zeros((0, 2), dtype=np.int64)
         self.learner_team = learner_team
         self._commands = np.zeros((g, N_ROBOTS, 2))
-        self._thinkers = None
+        self._thinkers: Thinkers | None = None
         self._f1 = np.zeros((g, 2))
 
     def _mode1(self) -> np.ndarray:
@@ -267,6 +270,7 @@ class Match:
             commands = self._commands
         commands[self._rows, self.learner] = actions
         obs, out = st.step(commands)
+        assert out is not None  # outcome=True (the default) gives the step's outcome
         rewards = np.zeros((self.n_games, 2))
         won = out.ended & (out.winner >= 0)
         if won.any():

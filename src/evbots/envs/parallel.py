@@ -66,8 +66,9 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
     ``state_space`` its ``Box(-1, 1, (21,))``, for centralised critics.
     """
 
-    metadata = {"render_modes": list(RENDER_MODES), "name": "evbots_capture_the_flag_v0",
-                "is_parallelizable": True, "render_fps": 10}
+    metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES),
+                                "name": "evbots_capture_the_flag_v0",
+                                "is_parallelizable": True, "render_fps": 10}
 
     def __init__(self, world: str | World = "test3", max_steps: int | None = None,
                  render_mode: str | None = None, shaping: float = 0.0,

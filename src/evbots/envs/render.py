@@ -7,10 +7,16 @@ heading tick on every robot. Pixel row 0 is the top of the world (y up in the wo
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from evbots.simulation.params import GOAL_RADIUS, ROBOT_RADIUS
 from evbots.worlds.world import World
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from matplotlib.image import AxesImage
 
 __all__ = ["FrameRenderer", "HumanWindow", "display_available", "render_game"]
 
@@ -104,8 +110,8 @@ class HumanWindow:
     def __init__(self, title: str, fps: float) -> None:
         self.title = title
         self.pause = 1.0 / float(fps)
-        self.figure = None
-        self._image = None
+        self.figure: Figure | None = None
+        self._image: AxesImage | None = None  # made with the figure
         self._warned = False
 
     def show(self, frame: np.ndarray) -> None:
@@ -120,7 +126,8 @@ class HumanWindow:
             return None
         import matplotlib.pyplot as plt
 
-        if self.figure is None or not plt.fignum_exists(self.figure.number):
+        if (self.figure is None or self._image is None
+                or not plt.fignum_exists(self.figure.number)):
             plt.ion()
             self.figure = plt.figure(self.title)
             ax = self.figure.add_axes((0, 0, 1, 1))
@@ -150,5 +157,6 @@ def render_game(renderer: FrameRenderer | None, window: HumanWindow | None,
         raise RuntimeError("render() before reset()")
     frame = renderer.frame(stepper.poses[0], stepper.goals[0])
     if window is not None:
-        return window.show(frame)
+        window.show(frame)
+        return None
     return frame

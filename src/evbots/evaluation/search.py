@@ -59,7 +59,8 @@ def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
             "opponent goal seen" flags already reduced.
         steps: ``(G,)`` steps played.
     """
-    seen = inputs if inputs.ndim == 3 else (inputs[..., OPPONENT_GOAL] < 1.0).any(axis=3)
+    seen = inputs if inputs.ndim == 3 else \
+        np.asarray((inputs[..., OPPONENT_GOAL] < 1.0).any(axis=3))
     g, t = seen.shape[:2]
     alive = np.arange(t)[None, :] < np.asarray(steps)[:, None]
     out = np.full((g, 2), -1, dtype=np.int64)

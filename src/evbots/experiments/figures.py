@@ -260,7 +260,7 @@ def _draw_tdn(ax, tdn) -> None:
     alpha = 0.85 - 0.55 * t / T
     colours = np.column_stack([rgb, alpha])
     segs = np.stack([a, b], axis=1)
-    ax.add_collection(LineCollection(segs[~recur], colors=colours[~recur],
+    ax.add_collection(LineCollection(list(segs[~recur]), colors=colours[~recur],
                                      linewidths=0.3 + 2.7 * np.abs(w[~recur]) / wmax))
     for (x0, y0), (x1, y1), c, lw in zip(a[recur], b[recur], colours[recur],
                                          0.3 + 2.7 * np.abs(w[recur]) / wmax, strict=True):

@@ -59,11 +59,16 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
-from evbots.experiments.single_robot import Trajectory, random_starts, run_robots
+from evbots.experiments.single_robot import (
+    Controller,
+    Trajectory,
+    random_starts,
+    run_robots,
+)
 from evbots.experiments.wanderers import (
     NeuralController,
     RandomController,
@@ -221,7 +226,7 @@ class FeedForwardPlan:
     def outputs(self, c: np.ndarray, X: np.ndarray) -> np.ndarray:
         """Outputs (B, 2) of the network with chromosome ``c`` on inputs ``X`` (B, L)."""
         N, L = self.net.n_neurons, self.net.n_inputs
-        W = np.zeros(self.net.weights.size)
+        W: np.ndarray = np.zeros(self.net.weights.size)
         W[self.positions] = c
         W = W.reshape(N, N + 1)
         A = np.zeros((X.shape[0], N))
@@ -359,7 +364,7 @@ def test_controllers(
             starts = random_starts(
                 world, _rng(config.seed, _STREAM_TEST, w_index, sim), config.test_robots
             )
-            controllers = {
+            controllers: dict[str, Controller] = {
                 "rule_based": RuleBasedWanderer(sensor.angles),
                 "random": RandomController(
                     random_mean, random_std, _rng(config.seed, _STREAM_RANDOM, w_index, sim)
@@ -435,7 +440,7 @@ def run_imitation(
         progress=None if progress is None else (lambda d, n: progress(d, n, "test runs")),
     )
     t3 = time.perf_counter()
-    summary = {
+    summary: dict[str, Any] = {
         "distance": {
             c: {w: {"mean": v["mean"], "std": v["std"]} for w, v in per.items()}
             for c, per in distance.items()

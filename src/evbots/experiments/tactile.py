@@ -66,6 +66,7 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -308,7 +309,7 @@ def _contact_window(traj: Trajectory, tol: float = 0.02) -> dict | None:
     Fig 3.10; otherwise the first clean encounter.
     """
     assert traj.readings is not None
-    on = traj.readings[:, 0, :].any(axis=1)
+    on = np.asarray(traj.readings[:, 0, :].any(axis=1))
     cmds = np.clip(traj.commands[:, 0, :], -1.0, 1.0)
     T = on.size
     first = None
@@ -412,7 +413,7 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
     t2 = time.perf_counter()
 
     lb = stats.longest_blocked_run()
-    summary = {
+    summary: dict[str, Any] = {
         "fitness_best": hist.best,
         "fitness_mean": hist.mean,
         "fitness_worst": hist.worst,
@@ -470,9 +471,11 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
             if window is not None:
                 w, t, win = window
                 a, z = win["start"], win["end"]
+                readings = t.readings
+                assert readings is not None  # the encounter was found in them
                 # pose p is where command p was given: in contact iff its readings were on
-                contact = t.readings[a:z + 1, 0, :].any(axis=1) if z < t.steps else \
-                    np.concatenate([t.readings[a:z, 0, :].any(axis=1), [False]])
+                contact = np.asarray(readings[a:z + 1, 0, :].any(axis=1)) if z < t.steps else \
+                    np.concatenate([readings[a:z, 0, :].any(axis=1), [False]])
                 figs.wall_encounter_figure(
                     w, t.poses[a:z + 1, 0, :], contact[:z + 1 - a], win["released"] - a,
                     win["settled"] - a,

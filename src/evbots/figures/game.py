@@ -78,7 +78,8 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
     poses = game.record.poses[0]
     goals = game.record.goals[0]
     for t, name in enumerate(TEAM_NAMES):
-        draw_disc(ax, *goals[t], GOAL_RADIUS, TEAM_COLOURS[name], zorder=3, alpha=0.6)
+        draw_disc(ax, goals[t][0], goals[t][1], GOAL_RADIUS, TEAM_COLOURS[name], zorder=3,
+                  alpha=0.6)
         ax.text(goals[t][0], goals[t][1], "G", ha="center", va="center", fontsize=8,
                 zorder=5)
     if fans:
@@ -90,7 +91,7 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
                 lw=2.6 if bold else 1.0, alpha=0.9, zorder=4, label=f"{team}{r // 2}")
         ax.add_patch(Circle(poses[0, r, :2], ROBOT_RADIUS, facecolor="none",
                             edgecolor=TEAM_COLOURS[team], lw=1.0, zorder=4))
-        draw_disc(ax, *poses[-1, r, :2], ROBOT_RADIUS, TEAM_COLOURS[team],
+        draw_disc(ax, poses[-1, r, 0], poses[-1, r, 1], ROBOT_RADIUS, TEAM_COLOURS[team],
                   heading=poses[-1, r, 2], zorder=5)
 
 
@@ -239,16 +240,19 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         ax.clear()
         draw_walls(ax, w)
         for k, name in enumerate(TEAM_NAMES):
-            draw_disc(ax, *goals[k], GOAL_RADIUS, TEAM_COLOURS[name], alpha=0.6)
+            draw_disc(ax, goals[k][0], goals[k][1], GOAL_RADIUS, TEAM_COLOURS[name], alpha=0.6)
         for r in range(poses.shape[1]):
             colour = TEAM_COLOURS[TEAM_NAMES[r % 2]]
             ax.plot(poses[: t + 1, r, 0], poses[: t + 1, r, 1], color=colour, lw=0.8)
-            draw_disc(ax, *poses[t, r, :2], ROBOT_RADIUS, colour, heading=poses[t, r, 2])
+            draw_disc(ax, poses[t, r, 0], poses[t, r, 1], ROBOT_RADIUS, colour,
+                      heading=poses[t, r, 2])
         ax.set_title(f"{w.name}: step {t}/{game.steps}")
         ax.set_xticks([])
         ax.set_yticks([])
         fig.canvas.draw()
-        frames.append(np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy())
+        # pyplot types its canvas as the base class; the figures' backend is Agg's
+        rgba = fig.canvas.buffer_rgba()  # type: ignore[attr-defined]
+        frames.append(np.asarray(rgba)[:, :, :3].copy())
         if progress is not None:
             progress(len(frames), len(steps))
     plt.close(fig)

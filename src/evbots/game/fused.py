@@ -429,7 +429,8 @@ def replay_fused(thinkers, steps: np.ndarray, max_steps: int, n_inputs: int,
 
 
 def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
-              record: tuple[np.ndarray, ...] | None = None) -> None:
+              record: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None] | None = None
+              ) -> None:
     """Play steps ``t0 ..`` of every running game of ``stepper`` to the end, with the
     controllers of ``thinkers``, in one compiled call (module docstring). The stepper's
     state ends as step-by-step play would leave it; ``thinkers`` keeps its own memories
@@ -442,6 +443,7 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
         raise ValueError("this batch cannot be fused (fused_supported)")
     tables = _controller_tables(thinkers, stepper.n_games, item_games)
     s = stepper
+    rec: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]
     if record is None:
         rec = (np.zeros((0, 1, _ROBOTS, 3)), np.zeros((0, 1, _ROBOTS, 2)),
                np.zeros((0, 1, _ROBOTS), dtype=np.bool_), None)

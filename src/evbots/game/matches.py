@@ -197,6 +197,7 @@ def _unpermute(out: Outcome, back: np.ndarray) -> Outcome:
     commands = None if out.commands is None else out.commands[back]
     rec = out.record
     if rec is not None:
+        assert commands is not None  # a record's commands are the outcome's too
         rec = GameRecord(poses=rec.poses[back], goals=rec.goals[back],
                          inputs=None if rec.inputs is None else rec.inputs[back],
                          commands=commands, blocked=rec.blocked[back])
@@ -244,7 +245,10 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, stepper.params,
                         reference=stepper.reference, activity=activity)
     inputs = stepper.reset((robots, goals), rngs)
-    rec_poses = rec_cmd = rec_blocked = rec_inputs = None
+    rec_poses: np.ndarray | None = None  # each made when it is recorded
+    rec_cmd: np.ndarray | None = None
+    rec_blocked: np.ndarray | None = None
+    rec_inputs: np.ndarray | None = None
     if record:
         n_in = stepper.n_inputs
         rec_poses = np.empty((g, max_steps + 1, N_ROBOTS, 3))
@@ -266,9 +270,10 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
                              "user controllers, noise from a generator the kernel cannot "
                              "draw from or that games share, or the reference backend)")
         if can:
-            if record:
-                fused_rec = (rec_poses, rec_cmd, rec_blocked, rec_inputs)
-            elif record_commands:  # commands alone: no rows of poses and blocked
+            fused_rec: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None] | None
+            if rec_poses is not None and rec_cmd is not None and rec_blocked is not None:
+                fused_rec = (rec_poses, rec_cmd, rec_blocked, rec_inputs)  # record
+            elif rec_cmd is not None:  # commands alone: no rows of poses and blocked
                 fused_rec = (np.zeros((0, 1, N_ROBOTS, 3)), rec_cmd,
                              np.zeros((0, 1, N_ROBOTS), dtype=bool), None)
             else:
@@ -278,19 +283,19 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     for t in steps_left:
         running = stepper.active.copy()
         if not running.any():
-            if record:
+            if rec_poses is not None:  # record
                 rec_poses[:, t + 1:] = stepper.poses[:, None]
             break
         if blind_robot is not None and t >= blind_from:
             # The stepper's observation buffer: it senses afresh at the next step.
             inputs[blind_robot] = 1.0
-        if record_inputs:
+        if rec_inputs is not None:  # record_inputs (with record)
             rec_inputs[running, t] = inputs[running]
         commands = thinkers.act(inputs, running, t)
         inputs, _ = stepper.step(commands, outcome=False, allow_nonfinite=True)
         if rec_cmd is not None:
             rec_cmd[running, t] = commands[running]
-        if record:
+        if rec_poses is not None and rec_blocked is not None:  # record
             rec_poses[:, t + 1] = stepper.poses
             rec_blocked[running, t] = stepper.blocked[running]
 
@@ -299,7 +304,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
         lo, hi = team_records(*thinkers.activity, g, N_ROBOTS)
         results = dataclasses.replace(results, activity_min=lo, activity_max=hi)
     rec = None
-    if record:
+    if rec_poses is not None and rec_cmd is not None and rec_blocked is not None:  # record
         rec = GameRecord(poses=rec_poses, goals=stepper.goals.copy(), inputs=rec_inputs,
                          commands=rec_cmd, blocked=rec_blocked)
     return Outcome(results=results, record=rec, commands=rec_cmd)

@@ -61,6 +61,7 @@ def play_one(world: World, red: Any, green: Any, seed: int = 0, max_steps: int =
     res = out.results
     steps = int(res.steps[0])
     rec = out.record
+    assert rec is not None  # record=True
     rec = GameRecord(poses=rec.poses[:, : steps + 1], goals=rec.goals, inputs=None,
                      commands=rec.commands[:, :steps], blocked=rec.blocked[:, :steps])
     return PlayedGame(world=world, seed=seed, max_steps=max_steps, winner=int(res.winner[0]),

@@ -191,7 +191,8 @@ class Stepper:
         return ~self.active
 
     def reset(self, placements: Placement | Sequence[Placement] | tuple[np.ndarray, np.ndarray],
-              seeds: np.ndarray | Sequence[int], games: np.ndarray | None = None) -> np.ndarray:
+              seeds: np.ndarray | Sequence[int] | Sequence[np.random.Generator],
+              games: np.ndarray | None = None) -> np.ndarray:
         """Start games from their initial placements; return the observations.
 
         Args:

@@ -131,6 +131,7 @@ class Thinkers:
         """The neural robots' activation histories (:func:`~evbots.networks.packed.new_history`),
         made on first use (the fused engine, :mod:`evbots.game.fused`, keeps its own)."""
         if self._history is None:
+            assert self.packed is not None  # read only where there are neural robots
             self._history = new_history(self.packed, self.robot_net)
         return self._history
 

@@ -62,7 +62,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeGuard, get_args, runtime_checkable
 
 import numpy as np
 
@@ -78,6 +78,7 @@ __all__ = [
     "RED",
     "GREEN",
     "MotionModel",
+    "is_motion_model",
     "GameOptions",
     "GameBatch",
     "GameResults",
@@ -95,6 +96,11 @@ __all__ = [
 DRAW, RED, GREEN = -1, 0, 1
 
 MotionModel = Literal["nelson2003", "exact"]
+
+
+def is_motion_model(name: str) -> TypeGuard[MotionModel]:
+    """Whether ``name`` (a command-line value, say) names one of the motion models."""
+    return name in get_args(MotionModel)
 
 
 class GameResultsError(ValueError):

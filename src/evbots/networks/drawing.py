@@ -110,7 +110,7 @@ def draw_network(
         segs = np.stack([pos[j_idx[sel]], pos[n_idx[sel]]], axis=1)
         ax.add_collection(
             LineCollection(
-                segs,
+                list(segs),  # one (2, 2) segment each, the sequence its type names
                 linewidths=width[sel] * scale,
                 colors=colours[sel],
                 alpha=alpha,

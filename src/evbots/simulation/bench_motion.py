@@ -57,7 +57,7 @@ def _best_run(mover, world: World, poses: np.ndarray, goals: np.ndarray,
               commands: np.ndarray, model: str, params: SimParams, min_repeats: int,
               min_seconds: float) -> tuple:
     """Best of repeated runs: at least ``min_repeats`` and until ``min_seconds`` spent."""
-    best = None
+    best: tuple[float, int, np.ndarray, MoveState, np.ndarray] | None = None
     spent, repeats = 0.0, 0
     while repeats < min_repeats or (spent < min_seconds and repeats < 1000):
         run = _run(mover, world, poses, goals, commands, model, params)
@@ -65,6 +65,7 @@ def _best_run(mover, world: World, poses: np.ndarray, goals: np.ndarray,
         repeats += 1
         if best is None or run[0] < best[0]:
             best = run
+    assert best is not None  # the loop ran (min_repeats or min_seconds above 0)
     return (*best, repeats)
 
 

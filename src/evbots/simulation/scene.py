@@ -83,7 +83,8 @@ class Scene:
     observer: int
     params: SimParams = SimParams()
 
-    def objects(self, observer: int | None = None) -> tuple[np.ndarray, ...]:
+    def objects(self, observer: int | None = None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Discs seen by ``observer`` (default the scene's): ``(x, y, r, kind)`` arrays of
         every other robot (kind ``1 + team``) and every goal (kind ``3 + team``)."""
         o = self.observer if observer is None else observer

@@ -235,7 +235,7 @@ class RayExecutor(Executor):
         if address and address != "auto":
             _check_reachable(address)
         if not ray.is_initialized():
-            local = {} if address or workers is None else {"num_cpus": workers}
+            local: dict[str, Any] = {} if address or workers is None else {"num_cpus": workers}
             try:
                 ray.init(address=address, include_dashboard=False, log_to_driver=False,
                          configure_logging=False,

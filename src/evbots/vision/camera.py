@@ -321,7 +321,8 @@ def render(world: World, x: float, y: float, heading: float, obj_x: np.ndarray,
 
 def placement_objects(robots: np.ndarray, goals: np.ndarray, observer: int,
                       robot_radius: float = ROBOT_RADIUS,
-                      goal_radius: float = GOAL_RADIUS) -> tuple[np.ndarray, ...]:
+                      goal_radius: float = GOAL_RADIUS
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Discs ``(obj_x, obj_y, obj_r, obj_kind)`` seen by robot ``observer`` of a placement
     (robots ``(R, 3)`` in move order, team ``r % 2``; goals ``(n, 2)``, team ``q % 2``)."""
     robots = np.asarray(robots, dtype=np.float64)

@@ -36,7 +36,8 @@ def observe_reference(world: World, x: float, y: float, heading: float,
 
 
 def _game_objects(poses_g: np.ndarray, goals_g: np.ndarray, r: int,
-                  params: SimParams) -> tuple[np.ndarray, ...]:
+                  params: SimParams
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     others = [j for j in range(poses_g.shape[0]) if j != r]
     n_goals = goals_g.shape[0]
     obj_x = np.concatenate([poses_g[others, 0], goals_g[:, 0]])
