@@ -100,6 +100,7 @@ def _timed(fn: Callable, acc: dict[str, float], part: str) -> Callable:
         finally:
             acc[part] += clock() - t0
 
+    # a function's own attribute (inspect.unwrap follows it), unknown to the checker
     wrapper.__wrapped__ = fn  # type: ignore[attr-defined]
     return wrapper
 

@@ -231,6 +231,7 @@ def guard_app(app: typer.Typer) -> typer.Typer:
     for info in app.registered_commands:
         if info.callback is not None and not getattr(info.callback, "_guarded", False):
             info.callback = guard(info.callback)
+            # a function's own attribute (guarded once), which the checker does not follow
             info.callback._guarded = True  # type: ignore[attr-defined]
     for group in app.registered_groups:
         if group.typer_instance is not None:

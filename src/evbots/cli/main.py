@@ -16,6 +16,7 @@ def _interrupted_at_start(signum: int, frame: object) -> None:
     sys.exit(130)
 
 
+# a function's own attribute (read by cli.errors), which the checker does not follow
 _interrupted_at_start.evbots_start_up = True  # type: ignore[attr-defined]
 
 

@@ -113,6 +113,8 @@ def fittest_sensor_dependence(probe: SensorProbe, networks: Sequence[Any],
     reads = results is not None and getattr(probe, "reads_commands", False)
     for i, batch in enumerate(batches):
         if reads and results is not None:
+            # a probe with reads_commands also takes results= (SensorProbe's docstring); the
+            # protocol cannot say so for only the probes with that flag
             c, n = probe(networks, batch, games, focal_team,  # type: ignore[call-arg]
                          results=results[i])
         else:

@@ -154,4 +154,5 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
 
 
 #: The probe reads the fittest network's commands from the tournament's results.
+# a function's own attribute (SensorProbe's flag), which the checker does not follow
 probe_batch.reads_commands = True  # type: ignore[attr-defined]

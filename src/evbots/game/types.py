@@ -346,7 +346,7 @@ def play_batches(play_fn: PlayFn, networks: Sequence[Any],
     for i, b in enumerate(batches):
         key = (id(b.world), b.max_steps, b.options, b.record_activity, b.record_commands)
         groups.setdefault(key, []).append(i)
-    out: list[GameResults | None] = [None] * len(batches)
+    out: dict[int, GameResults] = {}  # by batch index; every index lies in one group
     for idx in groups.values():
         part = [batches[i] for i in idx]
         if len(part) == 1:
@@ -357,7 +357,7 @@ def play_batches(play_fn: PlayFn, networks: Sequence[Any],
         for i, b in zip(idx, part, strict=True):
             out[i] = _cut(res, a, a + b.n_games, _activity_width(networks, b, res))
             a += b.n_games
-    return out  # type: ignore[return-value]
+    return [out[i] for i in range(len(batches))]
 
 
 def _merged(batches: Sequence[GameBatch]) -> GameBatch:

@@ -228,7 +228,7 @@ def camera_frames(
         VisionError: OpenCV missing, or the camera cannot be opened.
     """
     try:
-        import cv2  # type: ignore[import-not-found]
+        import cv2
     except ImportError:
         raise VisionError(
             "--camera needs OpenCV: pip install 'evbots[camera]' (opencv-python-headless)"

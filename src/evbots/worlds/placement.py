@@ -48,7 +48,7 @@ class Placement:
         return (isinstance(other, Placement) and np.array_equal(self.robots, other.robots)
                 and np.array_equal(self.goals, other.goals))
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None  # type: ignore[assignment]  # unhashable, as __eq__ compares arrays
 
 
 def _free_point(world: World, rng: np.random.Generator, radius: float,
