@@ -57,8 +57,9 @@ def connect(path: str | Path, query: str | None = None, *, autocommit: bool = Tr
         foreign_keys: enforce ``REFERENCES`` constraints.
     """
     target = str(path) if query is None else f"{Path(path).resolve().as_uri()}?{query}"
+    # "" is Python's default (a plain BEGIN), which typeshed's Literal leaves out
     con = sqlite3.connect(target, timeout=BUSY_TIMEOUT_S, uri=query is not None,
-                          isolation_level=None if autocommit else "DEFERRED",
+                          isolation_level=None if autocommit else "",  # type: ignore[arg-type]
                           check_same_thread=not any_thread)
     for pragma in DURABLE_WAL if wal else ():
         con.execute(pragma)
