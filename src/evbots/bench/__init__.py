@@ -51,13 +51,22 @@ core count.
 
 from __future__ import annotations
 
+import importlib.util
+import os
 import resource
+import subprocess
+import sys
+import tempfile
 import time
 from typing import Any
 
 import numba
 import numpy as np
 
+from evbots.controllers.registry import CONTROLLERS
+from evbots.evaluation.tournament import evaluate
+from evbots.networks.files import save_networks
+from evbots.networks.initial import initial_network
 from evbots.simulation.collisions import move_games_kernel
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
@@ -167,6 +176,7 @@ def bench_sim(n_games: int = 80, steps: int = 100, reference_steps: int = 1,
 
 def bench_network() -> dict[str, Any]:
     """The network section (reference and compiled batched update, 320 robots)."""
+    # local: it loads the compiled network (0.06 s), needed only here
     from evbots.networks.bench import bench_network as run
 
     return run()
@@ -195,9 +205,6 @@ def bench_options() -> dict[str, Any]:
 
 def bench_evaluation(seed: int = 0) -> dict[str, Any]:
     """Seconds per 240-game tournament: an unevolved network against kb in test3."""
-    from evbots.evaluation.tournament import evaluate
-    from evbots.networks.initial import initial_network
-
     net = initial_network(np.random.default_rng(seed))
     evaluate(net, against="kb", worlds=("test3",), pairs=4, seed=1, max_steps=20)  # warm up
     t0 = time.perf_counter()
@@ -218,11 +225,6 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
 
 def _warm_worker(seconds: float) -> int:
     """Load the compiled engine in a worker (and hold it, so every worker gets one)."""
-    import os
-
-    from evbots.evaluation.tournament import evaluate
-    from evbots.networks.initial import initial_network
-
     evaluate(initial_network(np.random.default_rng(0)), against="idle", worlds=("test1",),
              pairs=1, max_steps=5)
     time.sleep(seconds)
@@ -232,6 +234,7 @@ def _warm_worker(seconds: float) -> int:
 def bench_study(generations: int = 3, runs_per_worker: int = 2,
                 workers: int | None = None) -> dict[str, Any]:
     """Runs per hour with one local worker and with all (``workers``, default: cores)."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import preset
     from evbots.studies.executors import LocalExecutor, default_workers
     from evbots.studies.units import run_chunk
@@ -257,11 +260,8 @@ def bench_study(generations: int = 3, runs_per_worker: int = 2,
 
 def bench_league(games: int = 1024, max_steps: int = 400, seed: int = 0) -> dict[str, Any]:
     """Games per minute of a league (scheduling, engine, SQLite and ratings)."""
-    import tempfile
-
+    # local: it loads SciPy (1.5 s), needed only here
     from evbots.league import add_entrant, league_table, play_league
-    from evbots.networks.files import save_networks
-    from evbots.networks.initial import initial_network
 
     with tempfile.TemporaryDirectory() as tmp:
         nets = f"{tmp}/nets.evb"
@@ -289,6 +289,7 @@ def bench_envs(n_games: int = 80, steps: int = 150, seed: int = 0,
     in ``test3`` against ``kb`` (400-step limit, finished games restarted), random learner
     actions; per-step medians in milliseconds. ``torch_repeats`` fresh-process pairs per
     thread count measure the step beside torch (0: not measured)."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.envs import CaptureTheFlagVectorEnv
     from evbots.envs.core import Match
 
@@ -356,11 +357,6 @@ def bench_envs_beside_torch(repeats: int = 2, steps: int = 130) -> dict[str, Any
     """The vector env's median step (ms, after 30 warm-up steps) in fresh processes, plain
     and torch first, on 1 and 2 Numba threads, alternately; None where torch is not
     installed."""
-    import importlib.util
-    import os
-    import subprocess
-    import sys
-
     if importlib.util.find_spec("torch") is None:
         return None
     out: dict[str, Any] = {}
@@ -380,8 +376,6 @@ def bench_envs_beside_torch(repeats: int = 2, steps: int = 130) -> dict[str, Any
 
 
 def _kb() -> Any:
-    from evbots.controllers.registry import CONTROLLERS
-
     return CONTROLLERS["kb"]
 
 
@@ -397,8 +391,6 @@ def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
     ``progress(sections_done, sections, name)`` is called before each section (``name``
     is the one starting) and once at the end (``name`` empty).
     """
-    import os
-
     from evbots.bench.parts import load_warning
 
     out: dict[str, Any] = {}

@@ -36,6 +36,8 @@ from typing import Any
 import numba
 import numpy as np
 
+from evbots.bench.parts import load_warning, one_thread
+
 __all__ = ["CASES", "TARGET_RATIO", "option_figures"]
 
 #: The cases (module docstring): config overrides of the ``population1`` preset.
@@ -52,6 +54,7 @@ TARGET_RATIO = 1.2
 def _evolution(overrides: dict[str, Any], base: dict[str, Any] | None = None) -> Any:
     """A ``population1`` run (with the keys of ``base``) with ``overrides``, at its
     generation 0."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import config_from_dict
     from evbots.evolution.run import Evolution, genome_ops_for
 
@@ -97,8 +100,6 @@ def _summary(each: dict[str, list[float]]) -> dict[str, dict[str, Any]]:
 def option_figures(repeats: int = 7, base: dict[str, Any] | None = None) -> dict[str, Any]:
     """The ``options`` section (module docstring); ``base``: config keys changed in every
     case (tests make the runs tiny with it)."""
-    from evbots.bench.parts import load_warning, one_thread
-
     runs = {name: _evolution(over, base) for name, over in CASES.items()}
     t0 = time.perf_counter()
     for evo in runs.values():  # warm-up: compile or load the kernels

@@ -57,6 +57,7 @@ left of ``games`` (setting the batch up, the first sensing, packing apart) is ``
 from __future__ import annotations
 
 import contextlib
+import importlib
 import os
 import tempfile
 import time
@@ -109,8 +110,7 @@ def _timed(fn: Callable, acc: dict[str, float], part: str) -> Callable:
 def instrument(acc: dict[str, float]) -> Iterator[dict[str, float]]:
     """Time the :data:`PATCHES` functions into ``acc[part]`` (thread CPU seconds) while
     the context is open; the original functions are put back on exit."""
-    import importlib
-
+    # local: it loads the fused engine (0.2 s), needed only here
     from evbots.game import fused
 
     undo: list[tuple[Any, str, Any]] = []
@@ -181,6 +181,7 @@ class _TimedOps:
 def _writers(run_dir: Path, evo: Any) -> tuple[Any, Any, Any]:
     """The run's database and checkpoint reporters on their shared background writer, as
     :func:`evbots.evolution.run.evolve` installs them, started on ``run_dir``."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.reporters import ReporterSet, RunContext, run_writers
     from evbots.evolution.rundb import DB_NAME, RunDB
 
@@ -196,12 +197,15 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     """The ``generation`` section of ``evbots bench`` (see the module docstring), for
     ``config`` (an :class:`~evbots.evolution.config.EvolutionConfig`; default the
     ``population1`` preset, the dissertation's settings)."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import preset
     from evbots.evolution.diagnostics import (
         fittest_sensor_dependence,
         sensor_probe_for,
         with_commands,
     )
+
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.run import Evolution, genome_ops_for
     from evbots.game.engine import play_games
     from evbots.game.types import play_batches

@@ -18,6 +18,8 @@ import io
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from evbots.controllers.errors import ControllerError
 
 __all__ = ["sha256_of", "load_pinned_npz"]
@@ -36,8 +38,6 @@ def load_pinned_npz(controller_file: str | Path, name: str, sha256: str) -> Any:
         ControllerError: the weight file is missing or its bytes differ; one line naming the
             weight file, the controller file and both digests.
     """
-    import numpy as np
-
     here = Path(controller_file)
     weights = here.with_name(name)
     if not weights.is_file():

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from evbots.controllers.errors import ControllerError
+from evbots.fileio import NotRegularFile, check_regular
 
 __all__ = ["Controller", "load_user_controller", "parse_python_spec", "ControllerError",
            "USER_FAULTS", "user_code_failed"]
@@ -104,8 +105,6 @@ def load_user_controller(spec: str) -> Controller:
             class is missing, or it does not derive from :class:`Controller` and have
             callable ``reset`` and ``act``. The message is one line naming the file.
     """
-    from evbots.fileio import NotRegularFile, check_regular
-
     path, cls_name = parse_python_spec(spec)
     try:
         check_regular(path, "controller module")  # a FIFO would block the import

@@ -28,11 +28,17 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from gymnasium import spaces
 
+from evbots.controllers.errors import ControllerError
+from evbots.controllers.registry import CONTROLLERS
+from evbots.evaluation.controller_spec import load_controller
 from evbots.evolution.fitness import FitnessConstants, mode1_fitness
 from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper
 from evbots.game.types import GameOptions
+from evbots.networks.genome import Network
 from evbots.worlds import World, load_world, random_placement
+from evbots.worlds.format import WorldError
 
 if TYPE_CHECKING:
     from evbots.game.thinking import Thinkers
@@ -79,8 +85,6 @@ def resolve_steps(max_steps: int | None, max_cycles: int | None) -> int:
 
 def state_space(dtype: type = np.float64) -> Any:
     """``Box(-1, 1, (21,))``: the global state of :func:`global_state`."""
-    from gymnasium import spaces
-
     return spaces.Box(-1.0, 1.0, (STATE_SIZE,), dtype)
 
 
@@ -110,8 +114,6 @@ def global_state(stepper: Stepper, dtype: type = np.float64) -> np.ndarray:
 
 def resolve_world(world: str | World) -> World:
     """A World from a built-in name, a world file or a World; ValueError naming ``world``."""
-    from evbots.worlds.format import WorldError
-
     if isinstance(world, World):
         return world
     if not isinstance(world, str):
@@ -125,10 +127,6 @@ def resolve_world(world: str | World) -> World:
 def resolve_opponent(opponent: Any) -> Any:
     """A controller from a spec string (``kb``, ``random``, ``idle``, a genome file, a run
     directory ..., :mod:`evbots.evaluation.controller_spec`) or a controller object."""
-    from evbots.controllers.errors import ControllerError
-    from evbots.evaluation.controller_spec import load_controller
-    from evbots.networks.genome import Network
-
     if isinstance(opponent, str):
         try:
             return load_controller(opponent)
@@ -229,7 +227,7 @@ class Match:
         if games is None:
             rngs = [np.random.default_rng(int(s)) for s in seeds]
             if self.learner_team is not None:
-                from evbots.controllers.registry import CONTROLLERS
+                # local: it loads the compiled network (0.06 s), needed only here
                 from evbots.game.thinking import Thinkers
 
                 # Learner robots run "idle" inside (zeros), overwritten by the actions. The

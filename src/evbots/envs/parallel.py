@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
 
 from evbots.envs.core import (
     AGENTS,
@@ -200,6 +201,4 @@ def env(world: str | World = "test3", max_steps: int | None = None,
     """The AEC version, by PettingZoo's own conversion (``parallel_to_aec``): robots act
     one at a time in the move order red_0, green_0, red_1, green_1 and the game steps once
     all four have acted."""
-    from pettingzoo.utils.conversions import parallel_to_aec
-
     return parallel_to_aec(parallel_env(world, max_steps, render_mode, **kwargs))

@@ -7,6 +7,9 @@ heading tick on every robot. Pixel row 0 is the top of the world (y up in the wo
 
 from __future__ import annotations
 
+import os
+import sys
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -89,9 +92,6 @@ class FrameRenderer:
 def display_available() -> bool:
     """Whether a window can be opened: on Linux and other X11/Wayland systems an X or
     Wayland display must be named; macOS and Windows always have one."""
-    import os
-    import sys
-
     if sys.platform in ("darwin", "win32"):
         return True
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
@@ -117,13 +117,12 @@ class HumanWindow:
     def show(self, frame: np.ndarray) -> None:
         if not display_available():
             if not self._warned:
-                import warnings
-
                 warnings.warn("render_mode='human': no display (DISPLAY and WAYLAND_DISPLAY "
                               "unset), so no window is shown; use render_mode='rgb_array' "
                               "for frames", UserWarning, stacklevel=3)
                 self._warned = True
             return None
+        # local: matplotlib takes 2 s to import, needed only here
         import matplotlib.pyplot as plt
 
         if (self.figure is None or self._image is None
@@ -141,6 +140,7 @@ class HumanWindow:
 
     def close(self) -> None:
         if self.figure is not None:
+            # local: matplotlib takes 2 s to import, needed only here
             import matplotlib.pyplot as plt
 
             plt.close(self.figure)

@@ -23,6 +23,8 @@ from typing import Any
 import numpy as np
 
 from evbots.evaluation.tournament import Progress, progress_batches
+from evbots.evolution.checkpoint import read_checkpoint, snapshot_path
+from evbots.evolution.run import RunError, genome_ops_for, load_run_config, load_snapshot
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
 from evbots.worlds import load_world, random_placement
@@ -96,9 +98,6 @@ def population_at(run_dir: str | Path, generation: int | None = None) -> tuple[i
     Raises:
         evbots.evolution.run.RunError: no such population in the run.
     """
-    from evbots.evolution.checkpoint import read_checkpoint, snapshot_path
-    from evbots.evolution.run import RunError, genome_ops_for, load_run_config, load_snapshot
-
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
     ops = genome_ops_for(config)
@@ -116,9 +115,6 @@ def population_at(run_dir: str | Path, generation: int | None = None) -> tuple[i
 
 def run_generations(run_dir: str | Path) -> list[int]:
     """Generations with a whole population in a run: every snapshot and the current one."""
-    from evbots.evolution.checkpoint import read_checkpoint
-    from evbots.evolution.run import genome_ops_for, load_run_config
-
     run_dir = Path(run_dir)
     gens = {int(p.stem.split("_")[1]) for p in (run_dir / "populations").glob("gen_*.bin")}
     state = read_checkpoint(run_dir, genome_ops_for(load_run_config(run_dir)))

@@ -304,6 +304,7 @@ def resolve_run_network(directory: Path, generation: int | None = None,
 
 def _last_generation(directory: Path) -> int | None:
     """The last generation a run's database records (None if it cannot be read)."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.rundb import DB_NAME, RunDB
 
     try:

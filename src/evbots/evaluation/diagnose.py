@@ -74,6 +74,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     Raises:
         ValueError: a value out of range; ControllerError / WorldError from the specs.
     """
+    # local: it loads Numba (1 s), needed only here
     from evbots.game.engine import TEAM_OF_ROBOT, play_matches
     from evbots.game.replay import changed_robot_steps, replay_commands
     from evbots.worlds import load_world

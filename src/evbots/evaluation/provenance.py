@@ -22,6 +22,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from evbots.networks.files import load_networks
+from evbots.networks.genome import NetworkError
+
 __all__ = ["BEST_DIR", "NetworkSource", "best_file", "generation_network",
            "describe_controller", "NAMED_LABELS"]
 
@@ -65,9 +68,8 @@ def best_file(run_dir: str | Path, generation: int) -> Path:
 
 
 def _first_network(path: Path) -> Any:
+    # local: it loads Numba (1 s), needed only here
     from evbots.controllers.errors import ControllerError
-    from evbots.networks.files import load_networks
-    from evbots.networks.genome import NetworkError
 
     try:
         nets = load_networks(path)
@@ -86,6 +88,7 @@ def generation_network(run_dir: str | Path, generation: int) -> NetworkSource:
         evbots.evolution.run.RunError: not a run, or no record of that generation.
         evbots.controllers.ControllerError: the best file cannot be read.
     """
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.run import RunError, best_genome
     from evbots.evolution.rundb import DB_NAME, RunDB
 
@@ -112,6 +115,7 @@ def _same(a: Any, b: Any) -> bool:
 
 def _run_source(run_dir: Path, generation: int | None, network: Any) -> NetworkSource | None:
     """The candidate of the run that ``network`` equals, or None."""
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.run import RunError, best_genome
     from evbots.evolution.rundb import DB_NAME
 

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import COVERAGE_CELL
 from evbots.limits import check_max_steps
 
@@ -145,7 +146,7 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
             (:func:`evbots.limits.check_max_steps`); ControllerError /
             WorldError from the specs.
     """
-    from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
+    # local: it loads Numba (1 s), needed only here
     from evbots.game.engine import play_matches
     from evbots.worlds import load_world
 

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from evbots.controllers.registry import CONTROLLERS
+from evbots.evaluation.search import search_diagnostics
 from evbots.evaluation.tournament import DEFAULT_WORLDS, evaluate, play_focal
 from evbots.game.engine import play_matches
 from evbots.worlds import load_world, random_placement
@@ -57,10 +58,9 @@ def kb_strength(controller: str = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
         {world: record}}`` (the record of :func:`~evbots.evaluation.stats.outcome_record`,
         from the first copy's side); ``kb_*`` counts are ``controller``'s.
     """
-    from evbots.controllers.registry import CONTROLLERS
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import preset
     from evbots.evolution.run import Evolution, genome_ops_for
-    from evbots.worlds import load_world
 
     cfg = preset(preset_name)
     nets = list(Evolution.initial_state(cfg, genome_ops_for(cfg)).population.genomes)
@@ -93,8 +93,6 @@ def readings_strength(worlds: Sequence[str] = ("test3", "test2"), pairs: int = 1
         "draws", "coverage_100", "homing_steps", "blocked_share"}`` from the first
         controller's side (its search measures).
     """
-    from evbots.evaluation.search import search_diagnostics
-
     def row(a: str, b: str, world: str) -> dict[str, Any]:
         r = search_diagnostics(a, b, world=world, pairs=pairs, seed=seed, max_steps=max_steps)
         c = r["controller_search"]

@@ -20,6 +20,7 @@ from typing import Any
 from evbots.evaluation.best import best_of_run, run_generations
 from evbots.evaluation.stats import outcome_record
 from evbots.evaluation.tournament import DEFAULT_WORLDS, Progress, evaluate, play_focal
+from evbots.evolution.run import RunError, load_run_config
 from evbots.networks.files import save_networks
 from evbots.worlds import load_world
 
@@ -52,10 +53,7 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
     out.mkdir(exist_ok=True)
     gens = sweep_generations(run_generations(run_dir), start, step)
     if not gens:
-        from evbots.evolution.run import RunError
-
         raise RunError(f"{run_dir}: no population to sweep")
-    from evbots.evolution.run import load_run_config
 
     # games: 2P per best-selection tournament (5.3.2), 2 x pairs per evaluation world
     per_tournament = 2 * load_run_config(run_dir).population_size

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots import limits
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.game.types import GameOptions
 from evbots.limits import check_max_steps
@@ -52,6 +53,7 @@ DEFAULT_WORLDS = ("test1", "test2", "test3")
 def resolve(ctrl: Any) -> tuple[Any, str]:
     """A controller object and its label from a spec string or an object."""
     if isinstance(ctrl, str):
+        # local: it loads Numba (1 s), needed only here
         from evbots.evaluation.controller_spec import parse_controller
 
         spec = parse_controller(ctrl)
@@ -62,6 +64,7 @@ def resolve(ctrl: Any) -> tuple[Any, str]:
 def evaluation_placements(world: Any, pairs: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """The ``pairs`` initial positions of a world: robots ``(pairs, 4, 3)``, goals
     ``(pairs, 2, 2)``, drawn in sequence from ``default_rng(seed)``."""
+    # local: it loads Numba (1 s), needed only here
     from evbots.worlds import random_placement
 
     rng = np.random.default_rng(seed)
@@ -101,7 +104,7 @@ def play_focal(focal: Sequence[Any], opponent: Any, world: Any, world_name: str,
         focal green, both from position ``i``. Game seeds are the same for every focal
         controller (each faces the same games).
     """
-    from evbots import limits
+    # local: it loads Numba (1 s), needed only here
     from evbots.game.engine import play_matches
 
     if not 1 <= pairs <= limits.MAX_PAIRS:
@@ -162,6 +165,7 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
         evbots.controllers.ControllerError: a controller spec cannot be resolved.
         evbots.worlds.WorldError: a world cannot be loaded.
     """
+    # local: it loads Numba (1 s), needed only here
     from evbots.worlds import load_world
 
     if pairs < 1:
