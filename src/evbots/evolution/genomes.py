@@ -18,6 +18,13 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from evbots.networks import files
+from evbots.networks import mutation as mu
+from evbots.networks.genome import UNIT_CODES, Network, NetworkError
+from evbots.networks.initial import initial_network
+from evbots.networks.mutation import MutationRates
+from evbots.networks.protection import mutate_protected
+
 __all__ = ["GenomeOps", "NetworkOps", "GenomeFormatError"]
 
 
@@ -90,8 +97,6 @@ class NetworkOps:
     @classmethod
     def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150) -> NetworkOps:
         """From :class:`~evbots.evolution.config.NetworkConfig` and ``MutationConfig``."""
-        from evbots.networks.mutation import MutationRates
-
         rates = MutationRates(weight_p=mutation.weight_p, weight_range=mutation.weight_range,
                               connection_p=mutation.connection_p, neuron_p=mutation.neuron_p,
                               delay_p=mutation.delay_p, feedforward_p=network.feedforward_p,
@@ -104,14 +109,9 @@ class NetworkOps:
                    output_unit=network.output_unit)
 
     def _rates(self) -> Any:
-        from evbots.networks.mutation import MutationRates
-
         return self.rates if self.rates is not None else MutationRates()
 
     def initial(self, rng: np.random.Generator) -> Any:
-        from evbots.networks.genome import UNIT_CODES
-        from evbots.networks.initial import initial_network
-
         return initial_network(rng, n_inputs=self.n_inputs, n_internal=self.n_internal,
                                feedforward_p=self.feedforward_p, feedback_p=self.feedback_p,
                                weight_range=self.weight_range, generation=0,
@@ -124,12 +124,8 @@ class NetworkOps:
         neurons, 7.3.4) the mutations touching them are drawn and then discarded
         (:func:`evbots.networks.protection.mutate_protected`), the counts are those of the
         mutations kept, and the ``discarded_*`` counts say what was discarded."""
-        from evbots.networks import mutation as mu
-
         rates = self._rates()
         if inactive is not None:
-            from evbots.networks.protection import mutate_protected
-
             return mutate_protected(genome, rng, inactive, rates, generation)
         return mu.mutate_counted(genome, rng, rates, generation)
 
@@ -145,8 +141,6 @@ class NetworkOps:
     def dumps(self, genomes: Sequence[Any]) -> bytes:
         """The bytes of a binary population file of :mod:`evbots.networks.files`
         (``docs/file-formats-networks.md``), so snapshots load with ``load_population``."""
-        from evbots.networks import files
-
         buf = io.BytesIO()
         # numeric arrays only (as files.save_population writes them)
         np.savez_compressed(buf, allow_pickle=False, **files._population_arrays(list(genomes)))
@@ -154,8 +148,6 @@ class NetworkOps:
 
     def loads(self, data: bytes) -> list[Any]:
         """Read :meth:`dumps` bytes back, with every check of ``load_population``."""
-        from evbots.networks import files
-
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "genomes.evnet"
             path.write_bytes(data)
@@ -182,8 +174,6 @@ class NetworkOps:
         ))
 
     def unpack(self, data: bytes) -> Any:
-        from evbots.networks.genome import Network, NetworkError
-
         try:
             n_inputs, tau_max, n = (int(v) for v in np.frombuffer(data, "<i8", 3))
             if not 0 < n <= 1 << 14:

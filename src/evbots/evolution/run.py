@@ -102,6 +102,7 @@ WorldLoader = Callable[[str], Any]
 
 
 def _default_world_loader(name: str) -> Any:
+    # local: it loads Numba (1 s), needed only here
     from evbots.worlds import load_world
 
     return load_world(name)
@@ -155,6 +156,7 @@ class Evolution:
         """The current generation's tournaments and their game batches (one per
         tournament): an :class:`~evbots.evolution.asked.Asked`, to play as the sequence of
         its batches and hand back to :meth:`tell` with the results."""
+        # local: it loads Numba (1 s), needed only here
         from evbots.simulation.sight import goal_unseen_placement
         from evbots.worlds.placement import random_placement
 

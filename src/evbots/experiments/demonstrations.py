@@ -48,6 +48,10 @@ from typing import Any
 
 import numpy as np
 
+from evbots.fileio import FileRefused, read_bounded
+from evbots.networks.files import save_network_json
+from evbots.numbers import NumberOutOfRange, loads_json
+
 __all__ = ["FORMAT", "N_INPUTS", "DemoError", "imitate_demos", "load_demos", "read_demo"]
 
 FORMAT = "evbots-demo-1"
@@ -125,8 +129,6 @@ def read_demo(path: str | Path) -> Demo:
     inputs: list[list[float]] = []
     commands: list[list[float]] = []
     outcome = None
-    from evbots.fileio import FileRefused, read_bounded
-    from evbots.numbers import NumberOutOfRange, loads_json
 
     try:
         lines = (
@@ -210,8 +212,8 @@ def imitate_demos(
     returns the summary.
     ``progress(epochs_done, epochs)`` is called after every training epoch.
     """
+    # local: it loads Numba (1 s), needed only here
     from evbots.experiments.imitation import ImitationConfig, _rng, train_perceptron
-    from evbots.networks.files import save_network_json
 
     X, Y, demos = load_demos(folder)
     config = replace(ImitationConfig(seed=seed), epochs=epochs, n_hidden=n_hidden, acceptance="set")

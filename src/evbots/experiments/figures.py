@@ -10,9 +10,12 @@ import os
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
+from evbots.figures.reference import FIG3_4_STATEMENT, wrap
 from evbots.figures.style import draw_disc, draw_walls, plt, save
+from evbots.worlds import load_world
 from evbots.worlds.world import World
 
 __all__ = [
@@ -57,8 +60,6 @@ def make_distance_bars_figure(distance: Mapping[str, Mapping[str, Mapping[str, f
     drawn (:data:`evbots.figures.reference.FIG3_4_STATEMENT`). ``fig.axes[k]`` is world
     ``k``'s panel, its bars in the controllers' order.
     """
-    from evbots.figures.reference import FIG3_4_STATEMENT, wrap
-
     controllers = list(distance)
     worlds = list(next(iter(distance.values())))
     width = 4.0 * len(worlds)
@@ -107,8 +108,6 @@ def paths_figure(trajectories: Mapping[str, Mapping[str, Sequence]], path: PathL
 
     Crosses mark the starts, discs the final poses (with heading ticks).
     """
-    from evbots.worlds import load_world
-
     controllers = list(trajectories)
     worlds = list(next(iter(trajectories.values())))
     fig, axes = plt.subplots(len(controllers), len(worlds),
@@ -230,8 +229,6 @@ def time_delay_network_figure(panels: Sequence[tuple[object, str]], path: PathLi
 
 
 def _draw_tdn(ax, tdn) -> None:
-    from matplotlib.collections import LineCollection
-
     net = tdn.network
     N = net.n_neurons
     layer = np.asarray(tdn.layer)

@@ -483,6 +483,7 @@ def run_imitation(
         save_network_json(out / "initial.json", result.initial)
         (out / "config.json").write_text(json.dumps(asdict(config), indent=1) + "\n")
         if figures:
+            # local: it loads matplotlib (2 s), needed only here
             from evbots.experiments import figures as figs
 
             figs.training_error_figure(result.errors, out / "training_error.png")

@@ -456,6 +456,7 @@ def run_tactile(config: TactileConfig, out: str | Path | None = None,
         (out / "config.json").write_text(json.dumps(asdict(config), indent=1) + "\n")
         summary["best"] = str(out / "best.json")
         if figures:
+            # local: it loads matplotlib (2 s), needed only here
             from evbots.experiments import figures as figs
 
             figs.fitness_figure(hist.best, hist.mean, hist.worst, out / "fitness.png")

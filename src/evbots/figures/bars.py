@@ -59,6 +59,7 @@ from evbots.figures.reference import (
 )
 from evbots.figures.style import draw_walls, save
 from evbots.figures.thumbnails import TEST_WORLD_LABELS
+from evbots.worlds import WorldError, load_world
 
 __all__ = ["FigureError", "OUTCOMES", "Record", "check_record", "load_json",
            "make_populations_figure", "make_sweep_figure", "make_final_figure",
@@ -319,8 +320,6 @@ def make_sweep_figure(data: Mapping[str, Any], proportions: bool = False,
     last.set_xlabel("generation of the best individual")
     last.set_xlim(-1.0, 4.0 * len(gens) - 1.0)
     if thumbnails:
-        from evbots.worlds import WorldError, load_world
-
         for i, (w, _) in enumerate(rows):
             try:
                 world = load_world(w)

@@ -221,6 +221,7 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
     """An animation of the game: GIF (Pillow) or MP4 (ffmpeg through imageio-ffmpeg).
 
     ``progress(frames_done, frames)`` is called after each frame is drawn."""
+    # local: imageio takes 0.3 s to import, needed only here
     import imageio.v3 as iio
 
     path = Path(path)

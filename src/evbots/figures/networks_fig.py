@@ -20,6 +20,7 @@ from evbots.evolution.run import RunError, best_genome, load_run_config
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.figures.style import save
 from evbots.figures.training import run_database
+from evbots.networks.drawing import draw_network
 
 __all__ = ["NetworkSizes", "read_network_sizes", "make_network_size_figure",
            "plot_network_sizes", "make_best_network_figure", "plot_best_network"]
@@ -109,8 +110,6 @@ def plot_network_sizes(run_dir: str | Path, path: str | Path) -> Path:
 def make_best_network_figure(net: Any, title: str = "") -> Any:
     """The drawing of ``net`` by :func:`evbots.networks.drawing.draw_network`, at most
     11.5 in wide (the house figure width); returns the matplotlib Figure (not saved)."""
-    from evbots.networks.drawing import draw_network
-
     fig = draw_network(net, title=title)
     w, h = fig.get_size_inches()
     if w > _MAX_WIDTH:

@@ -21,6 +21,7 @@ entries); this module only selects from it:
 from __future__ import annotations
 
 import re
+import textwrap
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -49,6 +50,7 @@ _SWEEP_KEY = re.compile(r"^fig6_3_gen(\d+)_(\w+)$")
 
 
 def _table() -> Mapping[str, Any]:
+    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.studies.claims import DISSERTATION
 
     return DISSERTATION
@@ -109,6 +111,4 @@ def sweep_caption(drawn: Iterable[tuple[str, int]], against: str) -> str:
 
 def wrap(text: str, width: int) -> str:
     """``text`` broken into lines of at most ``width`` characters (figure captions)."""
-    import textwrap
-
     return "\n".join(textwrap.wrap(text, width, break_on_hyphens=False))

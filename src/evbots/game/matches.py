@@ -46,10 +46,12 @@ from typing import Any
 
 import numpy as np
 
+from evbots.game.order import game_order, layout_blocks
 from evbots.game.stepper import BACKENDS, N_ROBOTS, TEAM_OF_ROBOT, Stepper
 from evbots.game.types import GameOptions, GameResults
 from evbots.limits import check_max_steps
 from evbots.networks.activity import team_records
+from evbots.networks.genome import Network
 from evbots.simulation.params import SimParams
 from evbots.worlds.world import World
 
@@ -169,9 +171,8 @@ def _fill_order(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray
     it saves less than :data:`_MIN_SAVING` of the caller's order's history blocks (not
     worth putting the results back in order), where no network plays, or where a user's
     Python controller plays (it might keep state across games)."""
+    # local: it loads the fused engine (0.2 s), needed only here
     from evbots.game.fused import FUSED_KINDS, ITEM_GAMES
-    from evbots.game.order import game_order, layout_blocks
-    from evbots.networks.genome import Network
 
     neural = np.array([isinstance(c, Network) for c in controllers], dtype=bool)
     if not all(n or getattr(c, "kind", None) in FUSED_KINDS
@@ -211,6 +212,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
                    blind: np.ndarray | None, blind_from: int, activity: bool,
                    fused: bool | None, record_commands: bool) -> Outcome:
     """:func:`play_matches` with the games played in the order given."""
+    # local: it loads the compiled network (0.06 s), needed only here
     from evbots.game.thinking import Thinkers
 
     robots = np.asarray(robots, dtype=np.float64)
@@ -262,6 +264,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
 
     steps_left = range(max_steps)
     if fused is not False:
+        # local: it loads the fused engine (0.2 s), needed only here
         from evbots.game.fused import fused_supported, run_fused
 
         can = fused_supported(stepper, thinkers, blinding=blind_robot is not None)

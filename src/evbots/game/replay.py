@@ -52,6 +52,7 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
             when the controllers allow it (the compiled backend, no user Python
             controllers); False: step by step. The commands are the same.
     """
+    # local: it loads the compiled network (0.06 s), needed only here
     from evbots.game.thinking import Thinkers
 
     params = params or SimParams()
@@ -63,6 +64,7 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, params,
                         reference=backend == "reference")
+    # local: it loads the fused engine (0.2 s), needed only here
     from evbots.game.fused import replay_fused, replay_supported
 
     if fused and replay_supported(thinkers):  # the same think phase, one compiled call

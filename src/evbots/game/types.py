@@ -362,6 +362,7 @@ def play_batches(play_fn: PlayFn, networks: Sequence[Any],
 
 def _merged(batches: Sequence[GameBatch]) -> GameBatch:
     """One batch of the games of ``batches`` (compatible), each from its own placement."""
+    # local: it loads Numba (1 s), needed only here
     from evbots.worlds.placement import Placement
 
     first = batches[0]

@@ -36,8 +36,12 @@ from pathlib import Path
 from typing import Any
 
 from evbots.controllers.errors import ControllerError
+from evbots.controllers.registry import CONTROLLERS
+from evbots.controllers.user import load_user_controller
 from evbots.evaluation.controller_spec import parse_controller
 from evbots.league.db import Entrant, League, LeagueError, create_league, is_league, open_league
+from evbots.networks.files import load_networks, save_networks
+from evbots.networks.genome import Network, NetworkError
 
 __all__ = ["NAME_PATTERN", "add_entrant", "retire_entrant", "load_controllers", "sha256_file"]
 
@@ -80,8 +84,6 @@ def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = No
             new or empty directory).
         ControllerError: ``ctrl`` cannot be resolved.
     """
-    from evbots.networks.genome import Network
-
     directory = Path(league_dir)
     _check_name(name)
     league = _open_or_plan(directory)
@@ -116,8 +118,6 @@ def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = No
 
 
 def _freeze(directory: Path, entrant_id: int, net: Any) -> tuple[str, str]:
-    from evbots.networks.files import save_networks
-
     rel = f"entrants/{entrant_id:04d}.evb"
     path = directory / rel
     path.parent.mkdir(exist_ok=True)
@@ -145,11 +145,6 @@ def load_controllers(league: League, entrants: list[Entrant]) -> list[Any]:
         LeagueError: a frozen network or a plug-in file changed or vanished, or a named
             controller is not part of this evbots.
     """
-    from evbots.controllers.registry import CONTROLLERS
-    from evbots.controllers.user import load_user_controller
-    from evbots.networks.files import load_networks
-    from evbots.networks.genome import NetworkError
-
     out: list[Any] = []
     for e in entrants:
         if e.network is not None:

@@ -21,6 +21,7 @@ or adding entrants continues the league from where it stands.
 
 from __future__ import annotations
 
+import fcntl
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -36,6 +37,7 @@ from evbots.league.entrants import load_controllers
 from evbots.league.ratings import RatingState, compute_ratings
 from evbots.league.schedule import schedule_round
 from evbots.limits import MAX_SEED, MAX_STEPS
+from evbots.worlds import load_world, random_placement
 
 __all__ = ["LEAGUE_PURPOSE", "ROUND_PAIRS", "MAX_GAMES", "MAX_ROUND_PAIRS", "MAX_ACTIVE",
            "game_seed", "pair_start", "check_play_args", "play_league"]
@@ -60,8 +62,6 @@ def game_seed(seed: int, game_id: int) -> int:
 def pair_start(world: Any, seed: int, first_game_id: int) -> Any:
     """The start (a :class:`~evbots.worlds.placement.Placement`) of the reciprocal pair
     whose first game is ``first_game_id``."""
-    from evbots.worlds import random_placement
-
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), LEAGUE_PURPOSE, 0,
                                                         int(first_game_id)]))
     return random_placement(world, rng)
@@ -75,8 +75,6 @@ def _play_lock(directory: Path) -> Iterator[None]:
     Raises:
         LeagueError: another play holds the lock.
     """
-    import fcntl
-
     with open(directory / "play.lock", "a") as f:
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -145,8 +143,6 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
             entrant that cannot be loaded (checked before any game is played).
         evbots.worlds.WorldError: a world cannot be loaded.
     """
-    from evbots.worlds import load_world
-
     check_play_args(games, worlds, seed, max_steps, round_pairs)
     loaded = {w: load_world(w) for w in worlds}
     t0 = time.perf_counter()

@@ -25,11 +25,13 @@ from typing import Any
 
 import numpy as np
 
+from evbots.controllers.registry import CONTROLLERS
 from evbots.evaluation.tournament import DEFAULT_WORLDS
 from evbots.league.db import LeagueError, is_league, open_league
 from evbots.league.entrants import add_entrant
-from evbots.league.play import play_league
+from evbots.league.play import check_play_args, play_league
 from evbots.league.table import league_table
+from evbots.worlds import load_world
 
 __all__ = ["HAND_CODED", "study_bests", "league_for_study", "rating_curves"]
 
@@ -104,10 +106,8 @@ def league_for_study(study_dir: str | Path, league_dir: str | Path, games: int =
         LeagueError: not a study, no best files, a bad league directory or bad play
             arguments (checked before anything is added).
     """
-    from evbots.controllers.registry import CONTROLLERS
+    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.league_fig import plot_rating_by_generation
-    from evbots.league.play import check_play_args
-    from evbots.worlds import load_world
 
     check_play_args(games, worlds, seed, max_steps, 1)
     for w in worlds:

@@ -14,6 +14,7 @@ import json
 import time
 from typing import Any
 
+import numba
 import numpy as np
 
 from evbots.networks import reference as ref
@@ -49,8 +50,6 @@ def bench_network(
 
     ``agree`` says that the first compiled step equalled the reference exactly.
     """
-    import numba
-
     rng = np.random.default_rng(seed)
     nets = [initial_network(rng) for _ in range(n_networks)]
     packed = pack_population(nets)

@@ -78,9 +78,11 @@ def draw_network(
 
     Returns the matplotlib Figure.
     """
+    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib
 
     matplotlib.use("Agg")
+    # local: matplotlib takes 2 s to import, needed only here
     from matplotlib import pyplot as plt
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D

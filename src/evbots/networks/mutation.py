@@ -142,6 +142,7 @@ def draw_weights(net: Network, rng: np.random.Generator,
         if rng.random() < rates.weight_p and idx.size:
             hit = idx[[rng.integers(idx.size)]]
     else:
+        # local: it loads Numba (1 s), needed only here
         from evbots.networks.mutation_compiled import entries_below
 
         u = rng.random(np.count_nonzero(net.mask))
@@ -179,6 +180,7 @@ def draw_connection(net: Network, rng: np.random.Generator,
     """The draws of M_c (see :func:`mutate_connections`); None when nothing changes."""
     if rng.random() >= rates.connection_p:
         return None
+    # local: it loads Numba (1 s), needed only here
     from evbots.networks.mutation_compiled import kth_pair
 
     n, L = net.n_neurons, net.n_inputs

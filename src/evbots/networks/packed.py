@@ -137,6 +137,7 @@ class PackedPopulation:
         Inactive robots keep their history and get output 0.0. ``parallel`` picks the
         prange kernel (default) or the serial one.
         """
+        # local: it loads the compiled network (0.06 s), needed only here
         from evbots.networks.compiled import step_population, step_population_serial
 
         robot_net = np.ascontiguousarray(robot_net, dtype=np.int64)
@@ -169,6 +170,7 @@ def _network_part(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
     offsets are uint16 when the network's own offsets fit (N <= 1023), else uint32."""
     part = _PARTS.get(net)
     if part is None:
+        # local: it loads the compiled network (0.06 s), needed only here
         from evbots.networks.compiled import sparse_rows
 
         count, split, src, w = sparse_rows(net.mask, net.weights)
@@ -215,6 +217,7 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
 
 def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int, int, int, int]:
     """``(B, rows, max_neurons + 1, LANES)``: the shape of the history of these robots."""
+    # local: it loads the compiled network (0.06 s), needed only here
     from evbots.networks.compiled import LANES
 
     rn = np.asarray(robot_net, dtype=np.int64).reshape(-1)
@@ -241,6 +244,7 @@ def aligned_zeros(shape: tuple[int, ...]) -> np.ndarray:
 
 def robot_slots(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(block, lane)``, each shape (R,) int64: where robot r's history lives."""
+    # local: it loads the compiled network (0.06 s), needed only here
     from evbots.networks.compiled import robot_blocks
 
     rn = np.ascontiguousarray(robot_net, dtype=np.int64)
