@@ -40,10 +40,19 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from evbots import limits
-from evbots.evolution.config import ConfigError, EvolutionConfig, _describe, config_from_dict
+from evbots.evolution.config import (
+    MAX_CONFIG_BYTES,
+    ConfigError,
+    EvolutionConfig,
+    _describe,
+    config_from_dict,
+)
+from evbots.fileio import FileRefused, read_bounded
+from evbots.numbers import NumberOutOfRange, check_integers
 
 __all__ = ["DesignError", "StudyDesign", "BUILTIN_DESIGNS", "builtin_design", "load_design",
            "design_from_dict", "resolve_design", "design_toml", "STUDY_FIELDS",
@@ -221,9 +230,6 @@ def design_from_dict(data: dict[str, Any], source: str = "design") -> StudyDesig
 
 def load_design(path: str | Path) -> StudyDesign:
     """Read a TOML design file."""
-    from evbots.evolution.config import MAX_CONFIG_BYTES
-    from evbots.fileio import FileRefused, read_bounded
-
     path = Path(path)
     try:
         text = read_bounded(path, MAX_CONFIG_BYTES, "design file").decode("utf-8")
@@ -233,7 +239,6 @@ def load_design(path: str | Path) -> StudyDesign:
         raise DesignError(str(exc)) from None
     except UnicodeDecodeError:
         raise DesignError(f"{path}: not UTF-8 text") from None
-    from evbots.numbers import NumberOutOfRange, check_integers
 
     try:
         data = check_integers(tomllib.loads(text), str(path))
@@ -295,8 +300,6 @@ def design_toml(design: StudyDesign) -> str:
     """The design as TOML text, written by ``tomli-w`` (the standard library reads TOML
     but does not write it); :func:`load_design` reads it back to an equal design, as it
     does the files of the hand-written writer of earlier evbots versions."""
-    import tomli_w
-
     data = design.model_dump(mode="json")
     data = {**{k: v for k, v in data.items() if k != "conditions"},
             "conditions": data["conditions"]}  # [common] before the conditions

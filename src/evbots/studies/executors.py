@@ -21,8 +21,14 @@ Both run at most ``workers`` units at once (:meth:`Executor.capacity`).
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
+import signal
+import socket
+import sys
+import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
@@ -46,6 +52,7 @@ def default_workers() -> int:
 def _one_thread() -> None:
     """One Numba thread per worker (results do not depend on it)."""
     os.environ["NUMBA_NUM_THREADS"] = "1"
+    # local: after NUMBA_NUM_THREADS is set (Numba reads it when first imported)
     import numba
 
     numba.set_num_threads(1)
@@ -66,13 +73,8 @@ def _die_with_parent(parent: int) -> None:
     starts its workers from the thread that submits (the driver's loop, one thread for
     the pool's whole life), so a pool must not be fed from a short-lived thread.
     """
-    import signal
-    import sys
-
     armed = False
     if sys.platform.startswith("linux"):
-        import ctypes
-
         try:
             libc = ctypes.CDLL(None, use_errno=True)
             armed = libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
@@ -82,8 +84,6 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
     if armed:
         return
-    import threading  # pragma: no cover - not Linux
-    import time
 
     def watch() -> None:  # pragma: no cover
         while os.getppid() == parent:
@@ -96,8 +96,6 @@ def _die_with_parent(parent: int) -> None:
 def _worker_init(parent: int) -> None:
     """Pool worker initialiser: die with the driver, leave Ctrl-C to the driver (which
     stops the pool), one Numba thread."""
-    import signal
-
     _die_with_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _one_thread()
@@ -198,8 +196,6 @@ def _ray_call(fn: Callable[..., Any], *args: Any) -> Any:
 def _check_reachable(address: str, timeout: float = 5.0) -> None:
     """A TCP connection to ``host:port`` (``ray://host:port``) opens within ``timeout``;
     Ray itself retries an unreachable address for minutes."""
-    import socket
-
     hostport = address.split("://", 1)[-1]
     host, _, port = hostport.rpartition(":")
     if not host or not port.isdigit():
@@ -220,14 +216,13 @@ class RayExecutor(Executor):
     so without Ray's notice about it."""
 
     def __init__(self, workers: int | None = None, address: str | None = None) -> None:
-        import sys
-
         if not address and "ray" not in sys.modules:
             # a local Ray: token authentication chosen, so without Ray's notice about it.
             # Ray reads the mode when it is imported: set later, the cluster it starts
             # (a child process, which reads it then) asks this driver for a token that
             # the driver does not send, and the start fails after 20 s
             os.environ.setdefault("RAY_AUTH_MODE", "token")
+        # local: Ray takes 2.5 s to import, needed only here
         import ray
 
         self.ray = ray

@@ -38,9 +38,11 @@ def _dissertation_points(stats: dict[str, Any]) -> dict[int, float]:
 
 def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
     """Draw every figure into ``folder``; return the file names."""
+    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib
 
     matplotlib.use("Agg")
+    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
 
     folder = Path(folder)

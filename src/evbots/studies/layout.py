@@ -9,6 +9,8 @@ import json
 import struct
 from pathlib import Path
 
+from evbots.evolution.checkpoint import atomic_write
+from evbots.evolution.lock import LOCK_NAME
 from evbots.studies.design import DesignError, StudyDesign, design_toml, load_design
 
 __all__ = ["DESIGN_NAME", "StudyError", "check_study_dir", "checkpoint_generation",
@@ -43,8 +45,6 @@ def checkpoint_generation(run_dir: Path) -> int:
 
 def _holds_files(out: Path) -> bool:
     """Whether ``out`` holds anything but the lock file and killed writes' temporaries."""
-    from evbots.evolution.lock import LOCK_NAME
-
     return any(p.name != LOCK_NAME and not (p.name.startswith(".") and ".tmp-" in p.name)
                for p in out.iterdir())
 
@@ -81,7 +81,6 @@ def prepare_study_dir(design: StudyDesign, out: Path) -> None:
     out = Path(out)
     if check_study_dir(design, out):
         return
-    from evbots.evolution.checkpoint import atomic_write
 
     out.mkdir(parents=True, exist_ok=True)
     atomic_write(out / DESIGN_NAME, design_toml(design).encode())

@@ -65,6 +65,8 @@ from typing import Any
 
 import numpy as np
 
+from evbots.evolution.checkpoint import atomic_write
+from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.studies.claims import (
     DISSERTATION,
     EFFECTS,
@@ -75,6 +77,7 @@ from evbots.studies.claims import (
 )
 from evbots.studies.criteria import search_criteria
 from evbots.studies.design import StudyDesign, load_design
+from evbots.studies.figures import draw_figures
 from evbots.studies.layout import DESIGN_NAME, StudyError, run_dir_of
 from evbots.studies.markdown import study_markdown
 from evbots.studies.stats import mean_ci, quartiles
@@ -91,8 +94,6 @@ def _rows(out: Path) -> list[dict[str, Any]]:
 
 
 def _training(design: StudyDesign, out: Path, name: str) -> dict[str, Any]:
-    from evbots.evolution.rundb import DB_NAME, RunDB
-
     curves, left, reached = [], [], []
     for s in design.seeds:
         path = run_dir_of(out, name, s) / DB_NAME
@@ -271,9 +272,6 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
 def write_report(out: str | Path, log: Callable[[str], None] | None = None
                  ) -> dict[str, Any]:
     """Compute the statistics, draw the figures, write ``DIR/STUDY.md``; return the stats."""
-    from evbots.evolution.checkpoint import atomic_write
-    from evbots.studies.figures import draw_figures
-
     out = Path(out)
     stats = study_statistics(out)
     figures = draw_figures(stats, out / "figures")

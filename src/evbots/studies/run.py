@@ -35,6 +35,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from evbots.evolution.checkpoint import atomic_write, checkpoint_bytes, remove_temporaries
+from evbots.evolution.config import load_config
+from evbots.evolution.lock import write_lock
+from evbots.evolution.run import genome_ops_for
+from evbots.evolution.seeds import Purpose, generator
+from evbots.fileio import check_free_space
 from evbots.progress import rich_progress
 from evbots.studies.design import StudyDesign
 from evbots.studies.executors import Executor, LocalExecutor
@@ -63,6 +69,7 @@ __all__ = ["StudyError", "StudyStatus", "run_study", "prepare_study_dir", "run_d
 
 def _check_inputs(design: StudyDesign) -> None:
     """Opponents and worlds resolve (at run start, not at design parse time)."""
+    # local: it loads Numba (1 s), needed only here
     from evbots.evaluation.controller_spec import parse_controller
     from evbots.worlds import load_world
 
@@ -107,9 +114,6 @@ class StudyStatus:
 
 
 def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
-    from evbots.evolution.checkpoint import remove_temporaries
-    from evbots.evolution.config import load_config
-
     remove_temporaries(out)  # left by a study killed in the middle of a write
     runs = []
     for c, s in design.runs():
@@ -165,8 +169,6 @@ class _RunLocks:
         self.held: set[Path] = set()
 
     def hold(self, run_dir: Path) -> None:
-        from evbots.evolution.lock import write_lock
-
         if run_dir not in self.held and run_dir.is_dir():
             self.stack.enter_context(write_lock(run_dir, "run"))
             self.held.add(run_dir)
@@ -175,10 +177,6 @@ class _RunLocks:
 def _first_checkpoint_bytes(design: StudyDesign, condition: str, seed: int) -> int:
     """About how many bytes a run of ``condition`` needs for its first checkpoint and
     generation 0's snapshot (population size x genome bytes, twice)."""
-    from evbots.evolution.checkpoint import checkpoint_bytes
-    from evbots.evolution.run import genome_ops_for
-    from evbots.evolution.seeds import Purpose, generator
-
     config = design.run_config(condition, seed)
     ops = genome_ops_for(config)
     genome = ops.initial(generator(config.initial_population_seed, Purpose.INITIAL, 0))
@@ -191,8 +189,6 @@ def _check_space(design: StudyDesign, out: Path) -> None:
     written: a run's ``run.sqlite`` and ``checkpoint.bin`` (the driver writes both anew
     after each chunk), or the first checkpoint of a run not yet started
     (:class:`evbots.fileio.NotEnoughSpace`; docs/limits.md)."""
-    from evbots.fileio import check_free_space
-
     needed, first = 0, {}
     for c, s in design.runs():
         d = run_dir_of(out, c, s)
@@ -209,9 +205,6 @@ def _check_space(design: StudyDesign, out: Path) -> None:
 
 def _write_run_files(run_dir: Path, files: dict[str, bytes],
                      locks: _RunLocks | None = None) -> None:
-    from evbots.evolution.checkpoint import atomic_write
-    from evbots.fileio import check_free_space
-
     # room for every file of the chunk first: none is written, or all can be
     check_free_space(run_dir / "checkpoint.bin", sum(len(d) for d in files.values()),
                      "a chunk's run.sqlite, checkpoint.bin and snapshots")
@@ -259,8 +252,6 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
         evbots.controllers.ControllerError, evbots.worlds.WorldError: an opponent or a
             world does not resolve.
     """
-    from evbots.evolution.lock import write_lock
-
     out = Path(out)
     t0 = time.perf_counter()
     _check_inputs(design)
@@ -281,6 +272,7 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
         status = _drive(design, out, runs, locks, executor, workers, progress, max_units)
         status.seconds = time.perf_counter() - t0
         if status.complete and report:
+            # local: it loads SciPy (1.5 s), needed only here
             from evbots.studies.report import write_report
 
             write_report(out, log=log)

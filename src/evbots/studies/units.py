@@ -32,6 +32,13 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from evbots.evaluation.diagnose import diagnose
+from evbots.evaluation.tournament import evaluate
+from evbots.evolution.checkpoint import atomic_write
+from evbots.evolution.config import config_from_dict
+from evbots.evolution.run import evolve, resume
+from evbots.networks.files import load_networks, save_networks
+
 __all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",
            "read_files", "write_files", "chunk_folder", "remove_killed_units"]
 
@@ -110,8 +117,6 @@ def chunk_folder(kind: str = "chunk") -> Iterator[Path]:
 
 def write_files(directory: Path, files: dict[str, bytes]) -> None:
     """Write ``files`` under ``directory`` (creating folders), atomically each."""
-    from evbots.evolution.checkpoint import atomic_write
-
     for name, data in files.items():
         path = directory / name
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -133,8 +138,7 @@ def run_chunk(config: dict[str, Any], target: int, files: dict[str, bytes],
         ``{"files": {relative path: bytes}, "generation": target, "seconds": wall}``;
         ``run.sqlite`` and ``checkpoint.bin`` are written last by the driver, in that order.
     """
-    from evbots.evolution.config import config_from_dict
-    from evbots.evolution.run import evolve, resume
+    # local: it loads Numba (1 s), needed only here
     from evbots.game.engine import play_games
 
     t0 = time.perf_counter()
@@ -182,9 +186,8 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
         RuntimeError: diagnose's sighted record differs from the evaluation's (the two
             would not be the same games: a bug, never a result to store).
     """
+    # local: it loads Numba (1 s), needed only here
     from evbots.evaluation.best import best_of_run
-    from evbots.evaluation.tournament import evaluate
-    from evbots.networks.files import save_networks
 
     t0 = time.perf_counter()
     with chunk_folder("eval") as tmp:
@@ -221,8 +224,6 @@ def _diagnostics(genome: Any, records: dict[str, dict[str, Any]],
                  evaluation: dict[str, Any]) -> dict[str, dict[str, Any]]:
     """:func:`~evbots.evaluation.diagnose.diagnose` of ``genome`` in every world against
     every opponent: the evaluation's ``2 * pairs`` games (:func:`evaluate_generation`)."""
-    from evbots.evaluation.diagnose import diagnose
-
     out: dict[str, dict[str, Any]] = {w: {} for w in evaluation["worlds"]}
     for opponent in evaluation["opponents"]:
         for w in evaluation["worlds"]:
@@ -255,9 +256,6 @@ def final_against_earlier(final_genome: bytes, earlier_genome: bytes, final_gene
         ``{"final_generation", "generation", "world", "record"`` (from the final best's
         side: ``wins`` are its wins, ``losses`` the earlier best's wins), ``"seconds"}``.
     """
-    from evbots.evaluation.tournament import evaluate
-    from evbots.networks.files import load_networks
-
     t0 = time.perf_counter()
     with chunk_folder("fig64") as tmp:
         nets = []

@@ -72,6 +72,7 @@ from evbots.simulation.params import (
     SimParams,
 )
 from evbots.simulation.sensors.video_compiled import observe
+from evbots.simulation.sensors.video_reference import observe_reference
 from evbots.worlds.world import World
 
 if TYPE_CHECKING:
@@ -203,8 +204,6 @@ def column_depths(world: World, x: float, y: float, heading: float, obj_x: np.nd
         (:func:`~evbots.simulation.sensors.video_compiled.observe`; with
         ``compiled=False`` its plain twin ``observe_reference``).
     """
-    from evbots.simulation.sensors.video_reference import observe_reference
-
     cast = observe if compiled else observe_reference
     params = params or SimParams()
     far = math.hypot(world.width, world.height) + 4.0 * world.cell_size
@@ -276,6 +275,7 @@ def apply_noise(img: np.ndarray, noise: CameraNoise | None,
         if rng is None:
             raise ValueError("camera noise needs an explicit numpy Generator (a seed)")
         if noise.blur > 0:
+            # local: SciPy takes 1.5 s to import, needed only here
             from scipy.ndimage import gaussian_filter
 
             out = gaussian_filter(out, sigma=(noise.blur, noise.blur, 0.0), mode="nearest")

@@ -57,6 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
+from evbots.fileio import NotRegularFile, check_regular
 from evbots.simulation.params import N_GROUPS, OBJECT_TYPES, SENSOR_RANGE
 from evbots.simulation.sensors.reduction import inputs_from_rays
 from evbots.vision.camera import DEFAULT_CAMERA, CameraModel
@@ -183,9 +184,8 @@ def load_image(path: str | Path, camera: CameraModel = DEFAULT_CAMERA) -> np.nda
         VisionError: missing or unreadable file, not an image, the wrong size, or a
             sample outside 0..255 (the message names the pixel and its value).
     """
+    # local: Pillow takes 0.05 s to import, needed only here
     from PIL import Image, UnidentifiedImageError
-
-    from evbots.fileio import NotRegularFile, check_regular
 
     p = Path(path)
     try:

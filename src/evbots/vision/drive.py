@@ -38,6 +38,12 @@ from typing import Any, Protocol, TextIO
 
 import numpy as np
 
+from evbots.controllers.errors import ControllerError
+from evbots.controllers.registry import NamedController
+from evbots.controllers.user import USER_FAULTS, user_code_failed
+from evbots.evaluation.controller_spec import parse_controller
+from evbots.networks.genome import Network
+from evbots.networks.reference import new_history, step
 from evbots.vision.camera import DEFAULT_CAMERA, CameraModel
 from evbots.vision.decode import VisionError, decode_image, load_image, team_code
 
@@ -78,13 +84,9 @@ class _NetworkController:
         self.reset()
 
     def reset(self) -> None:
-        from evbots.networks.reference import new_history
-
         self.history = new_history(self.net)
 
     def step(self, inputs: np.ndarray) -> tuple[float, float]:
-        from evbots.networks.reference import step
-
         out = step(self.net, np.asarray(inputs, dtype=np.float64), self.history)
         return float(out[0]), float(out[1])
 
@@ -129,8 +131,6 @@ class _UserController:
         self.reset()
 
     def reset(self) -> None:
-        from evbots.controllers.user import USER_FAULTS, user_code_failed
-
         self.frame = 0
         try:
             self.live = copy.deepcopy(self.prototype)
@@ -139,8 +139,6 @@ class _UserController:
             raise user_code_failed(self.prototype, "reset", exc) from None
 
     def step(self, inputs: np.ndarray) -> tuple[float, float]:
-        from evbots.controllers.user import USER_FAULTS, user_code_failed
-
         try:
             left, right = self.live.act(np.array(inputs, dtype=np.float64))
             out = float(left), float(right)
@@ -157,11 +155,6 @@ def resolve_controller(spec: str, seed: int = 0, announce: Any = None) -> FrameC
     Raises:
         evbots.controllers.errors.ControllerError: an unknown or unreadable spec.
     """
-    from evbots.controllers.errors import ControllerError
-    from evbots.controllers.registry import NamedController
-    from evbots.evaluation.controller_spec import parse_controller
-    from evbots.networks.genome import Network
-
     parsed = parse_controller(spec)
     obj = parsed.resolve(announce=announce)
     if isinstance(obj, Network):

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots.simulation.params import OBJECT_TYPES, SENSOR_RANGE, SimParams
+from evbots.simulation.sensors.fan import fan_angles
 from evbots.simulation.sensors.reduction import inputs_from_rays, rays_by_type
 from evbots.simulation.sensors.video_compiled import observe
 from evbots.vision.camera import (
@@ -162,8 +163,8 @@ def fidelity(n_scenes: int = 50, noise_level: float = 0.0, seed: int = 0,
 
 def _draw_fan(ax, scene: FidelityScene, rays: np.ndarray, params: SimParams) -> None:
     """Fig 4.4 (b) style: the 'pie piece' of nearest readings and the hits per type."""
+    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import TYPE_COLOURS
-    from evbots.simulation.sensors.fan import fan_angles
 
     x, y, h = scene.robots[scene.observer]
     ang = h + fan_angles(params.n_rays, params.half_fov)
@@ -179,8 +180,10 @@ def _draw_fan(ax, scene: FidelityScene, rays: np.ndarray, params: SimParams) -> 
 
 
 def _draw_scene(ax, scene: FidelityScene, params: SimParams) -> None:
+    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
 
+    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import TEAM_COLOURS, draw_disc, draw_walls
 
     draw_walls(ax, scene.world)
@@ -199,8 +202,10 @@ def fidelity_figure(scenes: list[FidelityScene], path, n_pairs: int = 3,
                     params: SimParams | None = None) -> None:
     """The paired plots of Fig 4.6: per scene, the simulated readings and the camera's
     over the scene drawing, and the camera image itself."""
+    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
 
+    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import save
 
     params = params or SimParams()
@@ -221,8 +226,10 @@ def fidelity_figure(scenes: list[FidelityScene], path, n_pairs: int = 3,
             ax.set_title(f"scene {i} ({s.world.name}, {team} observer): {label}", fontsize=9)
             ax.tick_params(labelsize=7)
             if row == 0 and col == 0:
+                # local: matplotlib takes 2 s to import, needed only here
                 from matplotlib.lines import Line2D
 
+                # local: it loads matplotlib (2 s), needed only here
                 from evbots.figures.style import TYPE_COLOURS
 
                 ax.legend(handles=[Line2D([], [], color=TYPE_COLOURS[n], marker="o", lw=0,

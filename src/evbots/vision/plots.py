@@ -24,9 +24,11 @@ def decomposition_figure(result: DecodeResult, path: str | Path, title: str = ""
                          max_range: float = SENSOR_RANGE) -> None:
     """Fig 4.3: the image, its pixel classes split at the horizon, and the five range
     vectors (closest per column, 60 = nothing) it decodes to."""
+    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
     from matplotlib.patches import Patch
 
+    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import TYPE_COLOURS, save
 
     img, classes, rays = result.image, result.classes, result.rays

@@ -52,6 +52,7 @@ from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json, warm_worker
 from evbots.web.runs import Catalogue, Damaged, Listing, NotFound, curves
 from evbots.web.studies import study_view
+from evbots.worlds import BUILTIN_WORLDS
 
 __all__ = ["MAX_ERROR", "MAX_SEED", "create_app"]
 
@@ -109,8 +110,6 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     ``warm`` starts the replay worker process when the server starts (``evbots serve``)
     rather than at the first replay (its future is ``app.state.warmed``).
     """
-    from evbots.worlds import BUILTIN_WORLDS
-
     catalogue = Catalogue([Path(f) for f in folders])
     listing = Listing(catalogue)
     players = Players(catalogue, list(specs or []))

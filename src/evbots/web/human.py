@@ -31,10 +31,14 @@ from typing import Any
 
 import numpy as np
 
+from evbots.controllers import CONTROLLERS
+from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.experiments.demonstrations import FORMAT
+from evbots.game.stepper import Stepper
 from evbots.web.players import BadRequest, Players
 from evbots.web.replay import check_world, world_json
 from evbots.web.runs import NotFound, excerpt
+from evbots.worlds import random_placement
 
 __all__ = ["GamePaused", "HumanGames", "Quota", "QuotaFull", "RESULTS_NAME"]
 
@@ -117,10 +121,8 @@ class HumanGames:
     def new(self, world: str, teammate: str, opponent: str, seed: int, max_steps: int,
             team: str = "red") -> dict[str, Any]:
         """Start a game; returns its id, the world, the goals and the first state."""
-        from evbots.controllers import CONTROLLERS
-        from evbots.game.stepper import Stepper
+        # local: it loads the compiled network (0.06 s), needed only here
         from evbots.game.thinking import Thinkers
-        from evbots.worlds import random_placement
 
         if team not in TEAMS:
             raise BadRequest(f"team: expected red or green, got {excerpt(team)}")
@@ -241,8 +243,6 @@ class HumanGames:
 
     def results(self) -> dict[str, Any]:
         """The person against each opponent: games, wins, losses, draws, Wilson 95 %."""
-        from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
-
         path = self.folder / RESULTS_NAME
         by: dict[str, list[int]] = {}
         if path.is_file():

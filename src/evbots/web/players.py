@@ -23,6 +23,9 @@ import sqlite3
 from dataclasses import dataclass, field
 from typing import Any
 
+from evbots.controllers import CONTROLLERS
+from evbots.evaluation.controller_spec import load_controller, parse_controller
+from evbots.evolution.run import genome_ops_for, load_run_config
 from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
 
 __all__ = ["BadRequest", "Players", "canonical_spec", "excerpt", "parse_int"]
@@ -49,8 +52,6 @@ def parse_int(name: str, text: str, lo: int, hi: int) -> int:
 def canonical_spec(text: str) -> str:
     """A controller spec with every path absolute and symbolic links followed, so the
     same controller has the same key whatever the server's working directory."""
-    from evbots.evaluation.controller_spec import parse_controller
-
     spec = parse_controller(text)
     if spec.kind == "named" or spec.path is None:
         return spec.text
@@ -71,8 +72,6 @@ class Players:
     specs: list[str] = field(default_factory=list)
 
     def named(self) -> list[str]:
-        from evbots.controllers import CONTROLLERS
-
         return list(CONTROLLERS)
 
     def options(self, exclude: set[str] | frozenset[str] = frozenset()
@@ -130,14 +129,11 @@ class Players:
         name = self._check(name)
         named = self.named()
         if name in named:
-            from evbots.controllers import CONTROLLERS
-
             return CONTROLLERS[name]
         if name.startswith("spec:"):
             k = parse_int("controller spec:K", name[5:], 0, MAX_GENERATION)
             if not 0 <= k < len(self.specs):
                 raise NotFound(f"no controller {excerpt(name)}")
-            from evbots.evaluation.controller_spec import load_controller
 
             return load_controller(self.specs[k])
         if name.startswith("run:"):
@@ -151,8 +147,6 @@ class Players:
 
     def run_network(self, run_id: str, generation: int | None) -> Any:
         """The fittest network of a generation of a run, read-only."""
-        from evbots.evolution.run import genome_ops_for, load_run_config
-
         entry = self.catalogue.run(run_id)
         with entry.db() as db:
             try:

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.controllers import CONTROLLERS
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
@@ -95,8 +96,6 @@ def warm_worker() -> int:
     """Load what a replay needs (the engine and its compiled kernels) by playing a 1-step
     game: run in the replay worker process at launch, so that the first replay a page asks
     for does not wait for it. Returns the worker's process id."""
-    from evbots.controllers import CONTROLLERS
-
     play_replay("test3", CONTROLLERS["idle"], CONTROLLERS["idle"], 0, 1)
     return os.getpid()
 

@@ -51,6 +51,7 @@ def _seed_curves(entry: Any) -> dict[str, Any]:
 
 
 def _bests(root: Path, ids: dict[tuple[str, int], str]) -> list[dict[str, Any]]:
+    # local: it loads studies.design's models (0.2 s), needed only here
     from evbots.studies.studydb import STUDY_DB, StudyDB
 
     if not (root / STUDY_DB).is_file():
@@ -85,6 +86,7 @@ def _bests(root: Path, ids: dict[tuple[str, int], str]) -> list[dict[str, Any]]:
 
 
 def _league(root: Path, view: dict[str, Any]) -> dict[str, Any] | None:
+    # local: it loads SciPy (1.5 s), needed only here
     from evbots.league.db import is_league
     from evbots.league.table import league_table
 
@@ -100,6 +102,7 @@ def _league(root: Path, view: dict[str, Any]) -> dict[str, Any] | None:
 
 def study_view(catalogue: Catalogue, study_id: str) -> dict[str, Any]:
     """The page's JSON of the study ``study_id`` (module docstring)."""
+    # local: it loads studies.design's models (0.2 s), needed only here
     from evbots.studies.report import study_statistics
 
     roots = [(str(i), root) for i, (kind, root) in enumerate(catalogue.roots) if kind == "study"]

@@ -120,6 +120,7 @@ def _surely_no_room(world: World) -> bool:
     radius plus the wall clearance: no room. Robots must also lie ``GOAL_DISTANCE`` from
     the opponent goal, so the region where objects fit must be at least that wide.
     """
+    # local: SciPy takes 1.5 s to import, needed only here
     from scipy.ndimage import distance_transform_edt
 
     c = world.cell_size
