@@ -63,6 +63,8 @@ from typing import Any
 import numba
 import numpy as np
 
+from evbots.bench.options import option_figures
+from evbots.bench.parts import generation_figures, load_warning, one_thread
 from evbots.controllers.registry import CONTROLLERS
 from evbots.evaluation.tournament import evaluate
 from evbots.networks.files import save_networks
@@ -188,8 +190,6 @@ def bench_generation(repeats: int = 5) -> dict[str, Any]:
     population; medians of ``repeats`` generations after one warm-up generation, with the
     current thread count (``seconds``) and with one thread (``cpu_seconds_1_thread``), and
     the one-thread breakdown by part (:func:`evbots.bench.parts.generation_figures`)."""
-    from evbots.bench.parts import generation_figures
-
     out = generation_figures(repeats)
     out["speedup_vs_dissertation"] = DISSERTATION_SECONDS_PER_GENERATION / out["seconds"]
     out["generations_450_minutes"] = 450 * out["seconds"] / 60.0
@@ -198,8 +198,6 @@ def bench_generation(repeats: int = 5) -> dict[str, Any]:
 
 def bench_options() -> dict[str, Any]:
     """The options section (:func:`evbots.bench.options.option_figures`)."""
-    from evbots.bench.options import option_figures
-
     return option_figures()
 
 
@@ -210,7 +208,6 @@ def bench_evaluation(seed: int = 0) -> dict[str, Any]:
     t0 = time.perf_counter()
     report = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1, max_steps=400)
     seconds = time.perf_counter() - t0
-    from evbots.bench.parts import one_thread
 
     with one_thread():
         c0 = time.process_time()
@@ -391,8 +388,6 @@ def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
     ``progress(sections_done, sections, name)`` is called before each section (``name``
     is the one starting) and once at the end (``name`` empty).
     """
-    from evbots.bench.parts import load_warning
-
     out: dict[str, Any] = {}
     load = os.getloadavg()
     compile_total = 0.0

@@ -31,6 +31,7 @@ from evbots.envs.core import (
     resolve_world,
 )
 from evbots.envs.parallel import RENDER_MODES, winner_name
+from evbots.envs.render import FrameRenderer, HumanWindow, render_game
 from evbots.game.types import GameOptions
 from evbots.worlds import World
 
@@ -86,8 +87,6 @@ class CaptureTheFlagEnv(gymnasium.Env):
         self._renderer = None
         self._window = None
         if render_mode is not None:
-            from evbots.envs.render import FrameRenderer, HumanWindow
-
             self._renderer = FrameRenderer(self.world, render_scale)
             if render_mode == "human":
                 self._window = HumanWindow("evbots capture the flag",
@@ -138,8 +137,6 @@ class CaptureTheFlagEnv(gymnasium.Env):
         """The current top-down frame (``render_mode="rgb_array"``); with ``"human"`` the
         frame is shown in a window (Gymnasium's convention: also after every reset and
         step) and None returned; without a render mode, None."""
-        from evbots.envs.render import render_game
-
         return render_game(self._renderer, self._window, self._match.stepper)
 
     def close(self) -> None:

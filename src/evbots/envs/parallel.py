@@ -30,6 +30,7 @@ from evbots.envs.core import (
     resolve_world,
     state_space,
 )
+from evbots.envs.render import FrameRenderer, HumanWindow, render_game
 from evbots.game.types import GameOptions
 from evbots.worlds import World
 
@@ -96,8 +97,6 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         self._window = None
         self.episode_seed: int | None = None
         if render_mode is not None:
-            from evbots.envs.render import FrameRenderer, HumanWindow
-
             self._renderer = FrameRenderer(self.world, render_scale)
             if render_mode == "human":
                 self._window = HumanWindow(self.metadata["name"], self.metadata["render_fps"])
@@ -178,8 +177,6 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
     def render(self) -> np.ndarray | None:
         """The current frame (``render_mode="rgb_array"``); with ``"human"`` the frame is
         shown in a window and None returned; without a render mode, None."""
-        from evbots.envs.render import render_game
-
         return render_game(self._renderer, self._window, self._match.stepper)
 
     def close(self) -> None:

@@ -63,7 +63,7 @@ from evbots.evolution.fitness import (
 )
 from evbots.evolution.ga import GASizes, initial_population, next_generation, rank
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
-from evbots.evolution.incremental import Schedule, advance
+from evbots.evolution.incremental import Schedule, WorldState, advance
 from evbots.evolution.lock import write_lock
 from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.record import GenerationRecord
@@ -134,8 +134,6 @@ class Evolution:
     def initial_state(config: EvolutionConfig, ops: GenomeOps) -> EvolutionState:
         """Generation 0: built from the initial-population seed only (5.3.3), so every
         condition with the same ``initial_population_seed`` starts from the same networks."""
-        from evbots.evolution.incremental import WorldState
-
         seed = config.initial_population_seed
         pop = initial_population(lambda i: ops.initial(generator(seed, Purpose.INITIAL, i)),
                                  config.population_size)

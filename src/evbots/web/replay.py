@@ -24,6 +24,8 @@ import numpy as np
 from evbots.controllers import CONTROLLERS
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
+from evbots.web.players import BadRequest
+from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
 __all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
@@ -35,9 +37,6 @@ MAX_STEPS_LIMIT = 2000
 
 def check_world(name: str) -> World:
     """A built-in world by name (a request never names a file)."""
-    from evbots.web.players import BadRequest
-    from evbots.web.runs import excerpt
-
     if name not in BUILTIN_WORLDS:
         raise BadRequest(f"world: unknown world {excerpt(name)}; expected one of "
                          f"{', '.join(BUILTIN_WORLDS)}")

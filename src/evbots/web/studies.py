@@ -29,14 +29,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
+from evbots.web.runs import Catalogue, Damaged, NotFound, curves, excerpt
 
 __all__ = ["study_view"]
 
 
 def _seed_curves(entry: Any) -> dict[str, Any]:
-    from evbots.web.runs import curves
-
     try:
         c = curves(entry)["columns"]
     except Damaged as exc:

@@ -7,6 +7,7 @@ from importlib import resources
 from pathlib import Path
 
 from evbots.worlds.format import WorldError, parse_world, read_world_file
+from evbots.worlds.placement import check_room
 from evbots.worlds.world import World
 
 #: Built-in world names in display order.
@@ -50,7 +51,6 @@ def load_world(name_or_path: str | Path) -> World:
         raise WorldError(f"{s}: no built-in world of that name (built-in: "
                          + ", ".join(BUILTIN_WORLDS) + ") and no such file")
     world = read_world_file(p)
-    from evbots.worlds.placement import check_room
 
     check_room(world, path=str(p))
     return world
