@@ -66,6 +66,7 @@ def _evolution(overrides: dict[str, Any], base: dict[str, Any] | None = None) ->
 
 def _generation(evo: Any, clock: Any) -> float:
     """``clock`` seconds of one generation 0 of ``evo`` (its state put back after)."""
+    # local: read when called, so that a test can replace it on its module
     from evbots.game.engine import play_games
 
     state = evo.state

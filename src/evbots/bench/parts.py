@@ -197,15 +197,14 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     """The ``generation`` section of ``evbots bench`` (see the module docstring), for
     ``config`` (an :class:`~evbots.evolution.config.EvolutionConfig`; default the
     ``population1`` preset, the dissertation's settings)."""
-    # local: it loads evolution.config's models (0.8 s), needed only here
+    # local: it loads evolution.config's models (0.8 s), needed only here; play_games and
+    # play_batches are read when called, so that a test can replace them on their module
     from evbots.evolution.config import preset
     from evbots.evolution.diagnostics import (
         fittest_sensor_dependence,
         sensor_probe_for,
         with_commands,
     )
-
-    # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.run import Evolution, genome_ops_for
     from evbots.game.engine import play_games
     from evbots.game.types import play_batches

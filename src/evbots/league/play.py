@@ -108,6 +108,7 @@ def _play_round(pairs: list[tuple[int, int]], first_id: int, seed: int,
                 slot: dict[int, int], max_steps: int) -> list[Game]:
     """Play a round's reciprocal pairs, one engine call per world; games by id (session
     and round 0, filled in by the caller)."""
+    # local: read when called, so that a test can replace it on its module
     from evbots.game.engine import play_matches
 
     by_world: dict[str, list[tuple[int, int, int, Any]]] = {}

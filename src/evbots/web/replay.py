@@ -58,6 +58,7 @@ def world_json(world: World, params: SimParams | None = None) -> dict[str, Any]:
 def play_replay(world_name: str, red: Any, green: Any, seed: int,
                 max_steps: int) -> dict[str, Any]:
     """Play and record one game (module docstring); the JSON object of a replay."""
+    # local: read when called, so that a test can replace it on its module
     from evbots.game.engine import play_matches
 
     world = check_world(world_name)
