@@ -82,7 +82,6 @@ def draw_network(
     import matplotlib
 
     matplotlib.use("Agg")
-    # local: matplotlib takes 2 s to import, needed only here
     from matplotlib import pyplot as plt
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D

@@ -42,7 +42,6 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
     import matplotlib
 
     matplotlib.use("Agg")
-    # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
 
     folder = Path(folder)

@@ -163,7 +163,6 @@ def fidelity(n_scenes: int = 50, noise_level: float = 0.0, seed: int = 0,
 
 def _draw_fan(ax, scene: FidelityScene, rays: np.ndarray, params: SimParams) -> None:
     """Fig 4.4 (b) style: the 'pie piece' of nearest readings and the hits per type."""
-    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import TYPE_COLOURS
 
     x, y, h = scene.robots[scene.observer]
@@ -183,7 +182,6 @@ def _draw_scene(ax, scene: FidelityScene, params: SimParams) -> None:
     # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
 
-    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import TEAM_COLOURS, draw_disc, draw_walls
 
     draw_walls(ax, scene.world)
@@ -205,7 +203,6 @@ def fidelity_figure(scenes: list[FidelityScene], path, n_pairs: int = 3,
     # local: matplotlib takes 2 s to import, needed only here
     import matplotlib.pyplot as plt
 
-    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import save
 
     params = params or SimParams()
@@ -229,7 +226,6 @@ def fidelity_figure(scenes: list[FidelityScene], path, n_pairs: int = 3,
                 # local: matplotlib takes 2 s to import, needed only here
                 from matplotlib.lines import Line2D
 
-                # local: it loads matplotlib (2 s), needed only here
                 from evbots.figures.style import TYPE_COLOURS
 
                 ax.legend(handles=[Line2D([], [], color=TYPE_COLOURS[n], marker="o", lw=0,

@@ -28,7 +28,6 @@ def decomposition_figure(result: DecodeResult, path: str | Path, title: str = ""
     import matplotlib.pyplot as plt
     from matplotlib.patches import Patch
 
-    # local: it loads matplotlib (2 s), needed only here
     from evbots.figures.style import TYPE_COLOURS, save
 
     img, classes, rays = result.image, result.classes, result.rays
