@@ -25,14 +25,23 @@ Rewards (per game and team, every step):
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from gymnasium import spaces
 
+from evbots.controllers.errors import ControllerError
+from evbots.controllers.registry import CONTROLLERS
+from evbots.evaluation.controller_spec import load_controller
 from evbots.evolution.fitness import FitnessConstants, mode1_fitness
 from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper
 from evbots.game.types import GameOptions
+from evbots.networks.genome import Network
 from evbots.worlds import World, load_world, random_placement
+from evbots.worlds.format import WorldError
+
+if TYPE_CHECKING:
+    from evbots.game.thinking import Thinkers
 
 __all__ = ["TEAMS", "AGENTS", "Match", "resolve_world", "resolve_opponent", "resolve_team",
            "check_actions", "episode_placements", "SEED_LIMIT", "STATE_SIZE", "state_space",
@@ -76,8 +85,6 @@ def resolve_steps(max_steps: int | None, max_cycles: int | None) -> int:
 
 def state_space(dtype: type = np.float64) -> Any:
     """``Box(-1, 1, (21,))``: the global state of :func:`global_state`."""
-    from gymnasium import spaces
-
     return spaces.Box(-1.0, 1.0, (STATE_SIZE,), dtype)
 
 
@@ -107,8 +114,6 @@ def global_state(stepper: Stepper, dtype: type = np.float64) -> np.ndarray:
 
 def resolve_world(world: str | World) -> World:
     """A World from a built-in name, a world file or a World; ValueError naming ``world``."""
-    from evbots.worlds.format import WorldError
-
     if isinstance(world, World):
         return world
     if not isinstance(world, str):
@@ -122,10 +127,6 @@ def resolve_world(world: str | World) -> World:
 def resolve_opponent(opponent: Any) -> Any:
     """A controller from a spec string (``kb``, ``random``, ``idle``, a genome file, a run
     directory ..., :mod:`evbots.evaluation.controller_spec`) or a controller object."""
-    from evbots.controllers.errors import ControllerError
-    from evbots.evaluation.controller_spec import load_controller
-    from evbots.networks.genome import Network
-
     if isinstance(opponent, str):
         try:
             return load_controller(opponent)
@@ -206,7 +207,7 @@ class Match:
                 np.zeros((0, 2), dtype=np.int64)
         self.learner_team = learner_team
         self._commands = np.zeros((g, N_ROBOTS, 2))
-        self._thinkers = None
+        self._thinkers: Thinkers | None = None
         self._f1 = np.zeros((g, 2))
 
     def _mode1(self) -> np.ndarray:
@@ -226,7 +227,7 @@ class Match:
         if games is None:
             rngs = [np.random.default_rng(int(s)) for s in seeds]
             if self.learner_team is not None:
-                from evbots.controllers.registry import CONTROLLERS
+                # local: it loads the compiled network (0.06 s), needed only here
                 from evbots.game.thinking import Thinkers
 
                 # Learner robots run "idle" inside (zeros), overwritten by the actions. The
@@ -267,6 +268,7 @@ class Match:
             commands = self._commands
         commands[self._rows, self.learner] = actions
         obs, out = st.step(commands)
+        assert out is not None  # outcome=True (the default) gives the step's outcome
         rewards = np.zeros((self.n_games, 2))
         won = out.ended & (out.winner >= 0)
         if won.any():

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
 
 from evbots.envs.core import (
     AGENTS,
@@ -29,6 +30,7 @@ from evbots.envs.core import (
     resolve_world,
     state_space,
 )
+from evbots.envs.render import FrameRenderer, HumanWindow, render_game
 from evbots.game.types import GameOptions
 from evbots.worlds import World
 
@@ -66,8 +68,9 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
     ``state_space`` its ``Box(-1, 1, (21,))``, for centralised critics.
     """
 
-    metadata = {"render_modes": list(RENDER_MODES), "name": "evbots_capture_the_flag_v0",
-                "is_parallelizable": True, "render_fps": 10}
+    metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES),
+                                "name": "evbots_capture_the_flag_v0",
+                                "is_parallelizable": True, "render_fps": 10}
 
     def __init__(self, world: str | World = "test3", max_steps: int | None = None,
                  render_mode: str | None = None, shaping: float = 0.0,
@@ -94,8 +97,6 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         self._window = None
         self.episode_seed: int | None = None
         if render_mode is not None:
-            from evbots.envs.render import FrameRenderer, HumanWindow
-
             self._renderer = FrameRenderer(self.world, render_scale)
             if render_mode == "human":
                 self._window = HumanWindow(self.metadata["name"], self.metadata["render_fps"])
@@ -176,8 +177,6 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
     def render(self) -> np.ndarray | None:
         """The current frame (``render_mode="rgb_array"``); with ``"human"`` the frame is
         shown in a window and None returned; without a render mode, None."""
-        from evbots.envs.render import render_game
-
         return render_game(self._renderer, self._window, self._match.stepper)
 
     def close(self) -> None:
@@ -199,6 +198,4 @@ def env(world: str | World = "test3", max_steps: int | None = None,
     """The AEC version, by PettingZoo's own conversion (``parallel_to_aec``): robots act
     one at a time in the move order red_0, green_0, red_1, green_1 and the game steps once
     all four have acted."""
-    from pettingzoo.utils.conversions import parallel_to_aec
-
     return parallel_to_aec(parallel_env(world, max_steps, render_mode, **kwargs))

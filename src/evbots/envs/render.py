@@ -7,10 +7,19 @@ heading tick on every robot. Pixel row 0 is the top of the world (y up in the wo
 
 from __future__ import annotations
 
+import os
+import sys
+import warnings
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from evbots.simulation.params import GOAL_RADIUS, ROBOT_RADIUS
 from evbots.worlds.world import World
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from matplotlib.image import AxesImage
 
 __all__ = ["FrameRenderer", "HumanWindow", "display_available", "render_game"]
 
@@ -83,9 +92,6 @@ class FrameRenderer:
 def display_available() -> bool:
     """Whether a window can be opened: on Linux and other X11/Wayland systems an X or
     Wayland display must be named; macOS and Windows always have one."""
-    import os
-    import sys
-
     if sys.platform in ("darwin", "win32"):
         return True
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
@@ -104,23 +110,23 @@ class HumanWindow:
     def __init__(self, title: str, fps: float) -> None:
         self.title = title
         self.pause = 1.0 / float(fps)
-        self.figure = None
-        self._image = None
+        self.figure: Figure | None = None
+        self._image: AxesImage | None = None  # made with the figure
         self._warned = False
 
     def show(self, frame: np.ndarray) -> None:
         if not display_available():
             if not self._warned:
-                import warnings
-
                 warnings.warn("render_mode='human': no display (DISPLAY and WAYLAND_DISPLAY "
                               "unset), so no window is shown; use render_mode='rgb_array' "
                               "for frames", UserWarning, stacklevel=3)
                 self._warned = True
             return None
+        # local: matplotlib takes 2 s to import, needed only here
         import matplotlib.pyplot as plt
 
-        if self.figure is None or not plt.fignum_exists(self.figure.number):
+        if (self.figure is None or self._image is None
+                or not plt.fignum_exists(self.figure.number)):
             plt.ion()
             self.figure = plt.figure(self.title)
             ax = self.figure.add_axes((0, 0, 1, 1))
@@ -134,6 +140,7 @@ class HumanWindow:
 
     def close(self) -> None:
         if self.figure is not None:
+            # local: matplotlib takes 2 s to import, needed only here
             import matplotlib.pyplot as plt
 
             plt.close(self.figure)
@@ -150,5 +157,6 @@ def render_game(renderer: FrameRenderer | None, window: HumanWindow | None,
         raise RuntimeError("render() before reset()")
     frame = renderer.frame(stepper.poses[0], stepper.goals[0])
     if window is not None:
-        return window.show(frame)
+        window.show(frame)
+        return None
     return frame

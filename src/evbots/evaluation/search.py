@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import COVERAGE_CELL
 from evbots.limits import check_max_steps
 
@@ -59,7 +60,8 @@ def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
             "opponent goal seen" flags already reduced.
         steps: ``(G,)`` steps played.
     """
-    seen = inputs if inputs.ndim == 3 else (inputs[..., OPPONENT_GOAL] < 1.0).any(axis=3)
+    seen = inputs if inputs.ndim == 3 else \
+        np.asarray((inputs[..., OPPONENT_GOAL] < 1.0).any(axis=3))
     g, t = seen.shape[:2]
     alive = np.arange(t)[None, :] < np.asarray(steps)[:, None]
     out = np.full((g, 2), -1, dtype=np.int64)
@@ -144,7 +146,7 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
             (:func:`evbots.limits.check_max_steps`); ControllerError /
             WorldError from the specs.
     """
-    from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
+    # local: it loads Numba (1 s), needed only here
     from evbots.game.engine import play_matches
     from evbots.worlds import load_world
 

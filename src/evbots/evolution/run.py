@@ -63,7 +63,7 @@ from evbots.evolution.fitness import (
 )
 from evbots.evolution.ga import GASizes, initial_population, next_generation, rank
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
-from evbots.evolution.incremental import Schedule, advance
+from evbots.evolution.incremental import Schedule, WorldState, advance
 from evbots.evolution.lock import write_lock
 from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.record import GenerationRecord
@@ -102,6 +102,7 @@ WorldLoader = Callable[[str], Any]
 
 
 def _default_world_loader(name: str) -> Any:
+    # local: it loads Numba (1 s), needed only here
     from evbots.worlds import load_world
 
     return load_world(name)
@@ -133,8 +134,6 @@ class Evolution:
     def initial_state(config: EvolutionConfig, ops: GenomeOps) -> EvolutionState:
         """Generation 0: built from the initial-population seed only (5.3.3), so every
         condition with the same ``initial_population_seed`` starts from the same networks."""
-        from evbots.evolution.incremental import WorldState
-
         seed = config.initial_population_seed
         pop = initial_population(lambda i: ops.initial(generator(seed, Purpose.INITIAL, i)),
                                  config.population_size)
@@ -155,6 +154,7 @@ class Evolution:
         """The current generation's tournaments and their game batches (one per
         tournament): an :class:`~evbots.evolution.asked.Asked`, to play as the sequence of
         its batches and hand back to :meth:`tell` with the results."""
+        # local: it loads Numba (1 s), needed only here
         from evbots.simulation.sight import goal_unseen_placement
         from evbots.worlds.placement import random_placement
 

@@ -62,7 +62,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeGuard, get_args, runtime_checkable
 
 import numpy as np
 
@@ -78,6 +78,7 @@ __all__ = [
     "RED",
     "GREEN",
     "MotionModel",
+    "is_motion_model",
     "GameOptions",
     "GameBatch",
     "GameResults",
@@ -95,6 +96,11 @@ __all__ = [
 DRAW, RED, GREEN = -1, 0, 1
 
 MotionModel = Literal["nelson2003", "exact"]
+
+
+def is_motion_model(name: str) -> TypeGuard[MotionModel]:
+    """Whether ``name`` (a command-line value, say) names one of the motion models."""
+    return name in get_args(MotionModel)
 
 
 class GameResultsError(ValueError):
@@ -154,6 +160,8 @@ class GameBatch:
 
 #: Fields of :class:`GameResults` an engine may leave out (then zeros).
 _OPTIONAL_ZERO = ("out_of_range_graded", "blocked_share", "max_abs_command", "cells")
+#: Their default: None, replaced by zeros in ``GameResults.__post_init__``.
+_FILLED_IN: Any = None
 #: Side of the cells of ``GameResults.cells`` in inches (as ``evaluation.search.coverage``).
 COVERAGE_CELL = 6.0
 
@@ -167,10 +175,12 @@ class GameResults:
     displacement: np.ndarray
     immobilised: np.ndarray
     out_of_range: np.ndarray
-    out_of_range_graded: np.ndarray | None = None
-    blocked_share: np.ndarray | None = None
-    max_abs_command: np.ndarray | None = None
-    cells: np.ndarray | None = None
+    # the four of _OPTIONAL_ZERO may be left out: __post_init__ fills in zeros, so each
+    # holds an array once the results exist (the default's Any says so to the checker)
+    out_of_range_graded: np.ndarray = _FILLED_IN
+    blocked_share: np.ndarray = _FILLED_IN
+    max_abs_command: np.ndarray = _FILLED_IN
+    cells: np.ndarray = _FILLED_IN
     activity_min: np.ndarray | None = None
     activity_max: np.ndarray | None = None
     commands: np.ndarray | None = None
@@ -336,7 +346,7 @@ def play_batches(play_fn: PlayFn, networks: Sequence[Any],
     for i, b in enumerate(batches):
         key = (id(b.world), b.max_steps, b.options, b.record_activity, b.record_commands)
         groups.setdefault(key, []).append(i)
-    out: list[GameResults | None] = [None] * len(batches)
+    out: dict[int, GameResults] = {}  # by batch index; every index lies in one group
     for idx in groups.values():
         part = [batches[i] for i in idx]
         if len(part) == 1:
@@ -347,11 +357,12 @@ def play_batches(play_fn: PlayFn, networks: Sequence[Any],
         for i, b in zip(idx, part, strict=True):
             out[i] = _cut(res, a, a + b.n_games, _activity_width(networks, b, res))
             a += b.n_games
-    return out  # type: ignore[return-value]
+    return [out[i] for i in range(len(batches))]
 
 
 def _merged(batches: Sequence[GameBatch]) -> GameBatch:
     """One batch of the games of ``batches`` (compatible), each from its own placement."""
+    # local: it loads Numba (1 s), needed only here
     from evbots.worlds.placement import Placement
 
     first = batches[0]

@@ -21,8 +21,11 @@ from typing import Any
 
 import numpy as np
 
+from evbots.controllers import CONTROLLERS
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
+from evbots.web.players import BadRequest
+from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
 __all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
@@ -34,9 +37,6 @@ MAX_STEPS_LIMIT = 2000
 
 def check_world(name: str) -> World:
     """A built-in world by name (a request never names a file)."""
-    from evbots.web.players import BadRequest
-    from evbots.web.runs import excerpt
-
     if name not in BUILTIN_WORLDS:
         raise BadRequest(f"world: unknown world {excerpt(name)}; expected one of "
                          f"{', '.join(BUILTIN_WORLDS)}")
@@ -58,6 +58,7 @@ def world_json(world: World, params: SimParams | None = None) -> dict[str, Any]:
 def play_replay(world_name: str, red: Any, green: Any, seed: int,
                 max_steps: int) -> dict[str, Any]:
     """Play and record one game (module docstring); the JSON object of a replay."""
+    # local: read when called, so that a test can replace it on its module
     from evbots.game.engine import play_matches
 
     world = check_world(world_name)
@@ -95,8 +96,6 @@ def warm_worker() -> int:
     """Load what a replay needs (the engine and its compiled kernels) by playing a 1-step
     game: run in the replay worker process at launch, so that the first replay a page asks
     for does not wait for it. Returns the worker's process id."""
-    from evbots.controllers import CONTROLLERS
-
     play_replay("test3", CONTROLLERS["idle"], CONTROLLERS["idle"], 0, 1)
     return os.getpid()
 

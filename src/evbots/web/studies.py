@@ -29,14 +29,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
+from evbots.web.runs import Catalogue, Damaged, NotFound, curves, excerpt
 
 __all__ = ["study_view"]
 
 
 def _seed_curves(entry: Any) -> dict[str, Any]:
-    from evbots.web.runs import curves
-
     try:
         c = curves(entry)["columns"]
     except Damaged as exc:
@@ -51,6 +49,7 @@ def _seed_curves(entry: Any) -> dict[str, Any]:
 
 
 def _bests(root: Path, ids: dict[tuple[str, int], str]) -> list[dict[str, Any]]:
+    # local: it loads studies.design's models (0.2 s), needed only here
     from evbots.studies.studydb import STUDY_DB, StudyDB
 
     if not (root / STUDY_DB).is_file():
@@ -85,6 +84,7 @@ def _bests(root: Path, ids: dict[tuple[str, int], str]) -> list[dict[str, Any]]:
 
 
 def _league(root: Path, view: dict[str, Any]) -> dict[str, Any] | None:
+    # local: it loads SciPy (1.5 s), needed only here
     from evbots.league.db import is_league
     from evbots.league.table import league_table
 
@@ -100,6 +100,7 @@ def _league(root: Path, view: dict[str, Any]) -> dict[str, Any] | None:
 
 def study_view(catalogue: Catalogue, study_id: str) -> dict[str, Any]:
     """The page's JSON of the study ``study_id`` (module docstring)."""
+    # local: it loads studies.design's models (0.2 s), needed only here
     from evbots.studies.report import study_statistics
 
     roots = [(str(i), root) for i, (kind, root) in enumerate(catalogue.roots) if kind == "study"]

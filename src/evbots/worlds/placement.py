@@ -48,7 +48,7 @@ class Placement:
         return (isinstance(other, Placement) and np.array_equal(self.robots, other.robots)
                 and np.array_equal(self.goals, other.goals))
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None  # type: ignore[assignment]  # unhashable, as __eq__ compares arrays
 
 
 def _free_point(world: World, rng: np.random.Generator, radius: float,
@@ -120,6 +120,7 @@ def _surely_no_room(world: World) -> bool:
     radius plus the wall clearance: no room. Robots must also lie ``GOAL_DISTANCE`` from
     the opponent goal, so the region where objects fit must be at least that wide.
     """
+    # local: SciPy takes 1.5 s to import, needed only here
     from scipy.ndimage import distance_transform_edt
 
     c = world.cell_size
