@@ -19,8 +19,8 @@ of every tournament of the generation (games ``2b`` as red and ``2b + 1`` as gre
 replayed on the blind stream, and the share of its robot-steps whose clipped commands
 change from the commands as played is recorded. The engine's probe reads the commands as
 played from the tournament's results (the run asks for them: ``GameBatch.record_commands``,
-:func:`with_commands`); a probe without ``reads_commands`` plays the games again with
-recording. That needs the real engine:
+:func:`with_commands`) where the engine records them; elsewhere it plays the games again
+with recording. That needs the real engine:
 a *sensor probe* (:class:`SensorProbe`), which the engine declares as the ``sensor_probe``
 of its :class:`~evbots.game.types.EngineCapabilities` (as
 :data:`evbots.game.engine.play_games` does); without one (a plain function) the value is
@@ -48,13 +48,15 @@ class SensorProbe(Protocol):
     """Play ``games`` of ``batch`` again and count the focal team's robot-steps whose
     clipped commands change when it is fed the blind stream: ``(changed, robot_steps)``.
 
-    A probe whose ``reads_commands`` attribute is True also takes the batch's results,
-    ``results=``; when the engine can record every robot-step's commands (its
-    capabilities' ``records_commands``), the run asks for them (:func:`with_commands`) and
-    the probe need not play the games again."""
+    When the engine records every robot-step's commands (its capabilities'
+    ``records_commands``), the run asks for them (:func:`with_commands`) and passes the
+    batch's results as ``results=``, so the probe need not play the games again; the probe
+    of such an engine takes that argument (a probe of an engine that does not record
+    commands is never given it)."""
 
     def __call__(self, networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
-                 focal_team: np.ndarray) -> tuple[int, int]: ...
+                 focal_team: np.ndarray, results: GameResults | None = None
+                 ) -> tuple[int, int]: ...
 
 
 def _focal(tour: Tournament, per_team: np.ndarray) -> np.ndarray:
@@ -93,11 +95,10 @@ def sensor_probe_for(play_fn: PlayFn) -> SensorProbe | None:
 
 def with_commands(play_fn: PlayFn, probe: SensorProbe | None,
                   batches: list[GameBatch]) -> list[GameBatch]:
-    """The batches, asking the engine for every robot-step's commands when the probe reads
-    them (``reads_commands``) and the engine can give them (its capabilities'
-    ``records_commands``, as :data:`evbots.game.engine.play_games`'s)."""
-    if probe is None or not (getattr(probe, "reads_commands", False)
-                             and capabilities_of(play_fn).records_commands):
+    """The batches, asking the engine for every robot-step's commands when there is a probe
+    to read them and the engine can give them (its capabilities' ``records_commands``, as
+    :data:`evbots.game.engine.play_games`'s)."""
+    if probe is None or not capabilities_of(play_fn).records_commands:
         return batches
     return [dataclasses.replace(b, record_commands=True) for b in batches]
 
@@ -110,13 +111,9 @@ def fittest_sensor_dependence(probe: SensorProbe, networks: Sequence[Any],
     changed = total = 0
     games = np.array([2 * best, 2 * best + 1], dtype=np.int64)
     focal_team = np.array([0, 1], dtype=np.int64)
-    reads = results is not None and getattr(probe, "reads_commands", False)
     for i, batch in enumerate(batches):
-        if reads and results is not None:
-            # a probe with reads_commands also takes results= (SensorProbe's docstring); the
-            # protocol cannot say so for only the probes with that flag
-            c, n = probe(networks, batch, games, focal_team,  # type: ignore[call-arg]
-                         results=results[i])
+        if results is not None and results[i].commands is not None:  # with_commands asked
+            c, n = probe(networks, batch, games, focal_team, results=results[i])
         else:
             c, n = probe(networks, batch, games, focal_team)
         changed, total = changed + c, total + n

@@ -153,8 +153,3 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
                                     batch.red_net[games], batch.green_net[games],
                                     batch.max_steps, batch.seeds[games], focal_team,
                                     options=batch.options)
-
-
-#: The probe reads the fittest network's commands from the tournament's results.
-# a function's own attribute (SensorProbe's flag), which the checker does not follow
-probe_batch.reads_commands = True  # type: ignore[attr-defined]

@@ -279,7 +279,9 @@ class EngineCapabilities:
     starting from row g, so :func:`play_batches` plays several batches in one call."""
     sensor_probe: Callable[..., tuple[int, int]] | None = None
     """The probe that measures the sensor dependence of its games
-    (:class:`evbots.evolution.diagnostics.SensorProbe`), or None: not measured."""
+    (:class:`evbots.evolution.diagnostics.SensorProbe`), or None: not measured. With
+    ``records_commands`` it also takes ``results=``, the batch's results with their
+    commands, and need not play the games again."""
 
 
 #: The capabilities of an engine that declares none.
