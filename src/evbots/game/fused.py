@@ -42,6 +42,13 @@ the step loop for a generator the kernel cannot draw from
 (the step loop draws all games' motor noise, then all games' sensor noise): the same rule
 as the step loop's own choice of its compiled step
 (:meth:`~evbots.game.stepper.Stepper.compiled_step`).
+
+**Precision** (``GameOptions.precision``, docs/speed.md, "Fast precision"): ``exact``
+calls the kernels below; ``fast`` calls their fast twins (:func:`evbots._numba.fast`: the
+same functions compiled with fast-math flags, every callee a fast twin), with the
+networks' histories, biases and weights in float32 (:func:`precision_arrays`). The fast
+precision exists only here: the step loop, the reference backend and the environments
+play exact.
 """
 
 from __future__ import annotations
@@ -50,7 +57,7 @@ import time
 
 import numpy as np
 
-from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
+from evbots._numba import fast, inline_kernel, kernel, parallel_kernel, prange
 from evbots.controllers.knowledge_based import kb_act
 from evbots.controllers.knowledge_table import kb_table_act as kb_table_literal_act
 from evbots.controllers.knowledge_table_competent import kb_table_act
@@ -71,7 +78,8 @@ from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.packed import aligned_zeros
 
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
-           "replay_fused", "replay_items", "replay_supported", "run_fused"]
+           "precision_arrays", "replay_fused", "replay_items", "replay_supported",
+           "run_fused"]
 
 #: Games per work item: four candidates' game pairs of a tournament (5.3.2) in the
 #: caller's order; :func:`evbots.game.order.game_order` fills each item with games that
@@ -367,8 +375,35 @@ def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
 
 
-def _controller_tables(thinkers, g: int, item_games: int) -> tuple:
+def precision_arrays(precision: str) -> tuple[type, int]:
+    """``(history dtype, packed arguments' float dtype)`` of a precision: float64 for
+    ``exact``, float32 for ``fast``."""
+    if precision == "exact":
+        return np.float64, np.float64
+    if precision == "fast":
+        return np.float32, np.float32
+    raise ValueError(f"precision must be 'exact' or 'fast', got {precision!r}")
+
+
+def _packed_args(packed, precision: str) -> tuple:
+    """``packed.kernel_args()`` with the biases and weights (arguments 3 and 7) in the
+    precision's float type."""
+    args = packed.kernel_args()
+    if precision == "exact":
+        return args
+    _, ftype = precision_arrays(precision)
+    return (*args[:3], args[3].astype(ftype), *args[4:7], args[7].astype(ftype), *args[8:])
+
+
+def _kernel(exact_kernel, precision: str):
+    """The exact kernel, or its fast twin."""
+    precision_arrays(precision)
+    return exact_kernel if precision == "exact" else fast(exact_kernel)
+
+
+def _controller_tables(thinkers, g: int, item_games: int, precision: str = "exact") -> tuple:
     """The controller arguments of the fused kernels, from ``packed`` to ``rnd_draw``."""
+    hist_t, _ = precision_arrays(precision)
     n = g * _ROBOTS
     robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
     robot_row = np.zeros(n, dtype=np.int64)
@@ -384,12 +419,13 @@ def _controller_tables(thinkers, g: int, item_games: int) -> tuple:
     if thinkers.packed is not None:
         packed = thinkers.packed
         layout = fused_layout(g, thinkers.neural_idx, thinkers.robot_net, item_games)
-        history = aligned_zeros((layout[2].size, packed.rows, packed.max_neurons + 1, LANES))
-        packed_args = packed.kernel_args()
+        history = aligned_zeros((layout[2].size, packed.rows, packed.max_neurons + 1, LANES),
+                                hist_t)
+        packed_args = _packed_args(packed, precision)
     else:  # no network plays: an empty layout, and any population for the types
         layout = fused_layout(g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games)
-        history = np.zeros((0, 2, 1, LANES))
-        packed_args = _no_networks().kernel_args()
+        history = np.zeros((0, 2, 1, LANES), dtype=hist_t)
+        packed_args = _packed_args(_no_networks(), precision)
     return (packed_args, *layout, history, robot_kind, robot_row, mem[KIND_KB],
             draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], mem[KIND_KB_TABLE_LITERAL],
             draw[KIND_KB_TABLE_LITERAL], draw[KIND_RANDOM])
@@ -412,19 +448,19 @@ def replay_supported(thinkers) -> bool:
 
 def replay_fused(thinkers, steps: np.ndarray, max_steps: int, n_inputs: int,
                  inputs: np.ndarray | None = None,
-                 item_games: int = ITEM_GAMES) -> np.ndarray:
+                 item_games: int = ITEM_GAMES, precision: str = "exact") -> np.ndarray:
     """Raw commands ``(G, max_steps, 4, 2)`` of ``thinkers``' controllers fed an input
     stream, in one compiled call: :func:`evbots.game.replay.replay_commands` (game g runs
     ``steps[g]`` steps, later rows are zeros; ``inputs`` ``(G, max_steps, 4, n_inputs)``,
-    or None for every input 1.0)."""
+    or None for every input 1.0; ``precision``: the networks', module docstring)."""
     g = thinkers.g
-    tables = _controller_tables(thinkers, g, item_games)
+    tables = _controller_tables(thinkers, g, item_games, precision)
     flat_in = np.ones((g * _ROBOTS, n_inputs))
     stream = (np.zeros((0, 1, _ROBOTS, n_inputs)) if inputs is None
               else np.ascontiguousarray(inputs, dtype=np.float64))
     out = np.zeros((g, max_steps, _ROBOTS, 2))
-    replay_items(*tables, np.ascontiguousarray(steps, dtype=np.int64), stream, flat_in, out,
-                 int(max_steps))
+    _kernel(replay_items, precision)(*tables, np.ascontiguousarray(steps, dtype=np.int64),
+                                     stream, flat_in, out, int(max_steps))
     return out
 
 
@@ -440,7 +476,8 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     caller's)."""
     if not fused_supported(stepper, thinkers):
         raise ValueError("this batch cannot be fused (fused_supported)")
-    tables = _controller_tables(thinkers, stepper.n_games, item_games)
+    precision = stepper.options.precision
+    tables = _controller_tables(thinkers, stepper.n_games, item_games, precision)
     s = stepper
     if record is None:
         rec = (np.zeros((0, 1, _ROBOTS, 3)), np.zeros((0, 1, _ROBOTS, 2)),
@@ -455,11 +492,12 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     n_items = tables[1].size - 1
     timing = np.zeros((n_items if profile is not None else 0, 5), dtype=np.int64)
     c0 = time.thread_time()
-    play_fused(s._sense_args, s._sense_consts, s.motion_args(), *tables, s.poses, s.goals,
-               s.start, s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps,
-               s.reach, s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded, s.blocked_steps,
-               s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps, rec[0], rec[1],
-               rec[2], rec_inputs, s.noise_args(), *records, timing)
+    play = _kernel(play_fused, precision)
+    play(s._sense_args, s._sense_consts, s.motion_args(), *tables, s.poses, s.goals, s.start,
+         s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps, s.reach,
+         s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded, s.blocked_steps, s.max_command,
+         s.robot_steps, s.inputs, int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs,
+         s.noise_args(), *records, timing)
     if profile is not None:
         seconds = time.thread_time() - c0
         cycles = timing.sum(axis=0).astype(np.float64)

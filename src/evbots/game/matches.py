@@ -158,6 +158,11 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
     return _unpermute(out, np.argsort(order))
 
 
+#: Why a batch in the fast precision was refused (docs/speed.md, "Fast precision").
+FAST_NEEDS_FUSED = ("precision 'fast' runs only on the fused engine (the compiled backend, "
+                    "no blinding, no user controllers, noise from each game's own NumPy "
+                    "generator); this batch needs the step loop, which is exact only")
+
 #: The share of the history blocks an order must save to be played in.
 _MIN_SAVING = 0.05
 
@@ -257,6 +262,8 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
         rec_cmd = np.zeros((g, max_steps, N_ROBOTS, 2))
 
     steps_left = range(max_steps)
+    if fused is False and stepper.options.precision == "fast":
+        raise ValueError(FAST_NEEDS_FUSED)
     if fused is not False:
         from evbots.game.fused import fused_supported, run_fused
 
@@ -265,6 +272,8 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
             raise ValueError("fused=True: this batch needs the step-by-step engine (blinding, "
                              "user controllers, noise from a generator the kernel cannot "
                              "draw from or that games share, or the reference backend)")
+        if not can and stepper.options.precision == "fast":
+            raise ValueError(FAST_NEEDS_FUSED)
         if can:
             if record:
                 fused_rec = (rec_poses, rec_cmd, rec_blocked, rec_inputs)

@@ -39,7 +39,8 @@ __all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts",
 def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarray,
                     seeds: np.ndarray, steps: np.ndarray, max_steps: int,
                     inputs: np.ndarray | None = None, params: SimParams | None = None,
-                    backend: str = "fast", fused: bool = True) -> np.ndarray:
+                    backend: str = "fast", fused: bool = True,
+                    precision: str = "exact") -> np.ndarray:
     """Raw commands ``(G, max_steps, 4, 2)`` of the controllers fed an input stream.
 
     Args:
@@ -51,6 +52,8 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
         fused: all steps in one compiled call (:func:`evbots.game.fused.replay_fused`)
             when the controllers allow it (the compiled backend, no user Python
             controllers); False: step by step. The commands are the same.
+        precision: the networks' arithmetic (``GameOptions.precision``); ``fast`` needs the
+            fused replay (docs/speed.md, "Fast precision").
     """
     from evbots.game.thinking import Thinkers
 
@@ -66,7 +69,11 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     from evbots.game.fused import replay_fused, replay_supported
 
     if fused and replay_supported(thinkers):  # the same think phase, one compiled call
-        return replay_fused(thinkers, steps, max_steps, 5 * params.n_groups, inputs)
+        return replay_fused(thinkers, steps, max_steps, 5 * params.n_groups, inputs,
+                            precision=precision)
+    if precision != "exact":
+        raise ValueError("precision 'fast' replays only on the fused engine (compiled "
+                         "controllers, no activity records)")
     out = np.zeros((g, max_steps, N_ROBOTS, 2))
     blind = np.ones((g, N_ROBOTS, 5 * params.n_groups))
     for t in range(max_steps):
@@ -114,18 +121,19 @@ def sensor_dependence_counts(world: Any, robots: np.ndarray, goals: np.ndarray,
                        options=options, record=True, params=params, backend=backend)
     assert out.record is not None
     return blind_changes(out.record.commands, out.results.steps, controllers, red, green,
-                         seeds, max_steps, focal_team, params, backend)
+                         seeds, max_steps, focal_team, params, backend,
+                         precision=(options or GameOptions()).precision)
 
 
 def blind_changes(sighted: np.ndarray, steps: np.ndarray, controllers: Sequence[Any],
                   red: np.ndarray, green: np.ndarray, seeds: np.ndarray, max_steps: int,
                   focal_team: np.ndarray, params: SimParams | None = None,
-                  backend: str = "fast") -> tuple[int, int]:
+                  backend: str = "fast", precision: str = "exact") -> tuple[int, int]:
     """:func:`sensor_dependence_counts` of games already played: ``sighted`` ``(G, T, 4,
     2)`` their raw commands as played, ``steps`` their lengths; the blind replay and the
     count."""
     blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
-                            backend)
+                            backend, precision=precision)
     focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
     return changed_robot_steps(sighted, blind, steps, focal)
 
@@ -143,7 +151,8 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
     if results is not None and results.commands is not None:
         return blind_changes(results.commands[games], results.steps[games], networks,
                              batch.red_net[games], batch.green_net[games], batch.seeds[games],
-                             batch.max_steps, focal_team)
+                             batch.max_steps, focal_team,
+                             precision=batch.options.precision)
     n = games.size
     robots = np.broadcast_to(batch.placement.robots, (n, N_ROBOTS, 3))
     goals = np.broadcast_to(batch.placement.goals, (n, 2, 2))

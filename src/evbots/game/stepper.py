@@ -302,6 +302,9 @@ class Stepper:
         Returns:
             ``(observations (G, 4, 150), StepOutcome)``.
         """
+        if self.options.precision != "exact":  # the fused engine alone plays fast
+            raise ValueError("Stepper.step: precision 'fast' runs only on the fused engine "
+                             "(docs/speed.md, \"Fast precision\"); the step loop is exact")
         if allow_nonfinite:
             c = np.ascontiguousarray(commands, dtype=np.float64)
             if c.shape != (self.n_games, N_ROBOTS, 2):

@@ -78,6 +78,7 @@ __all__ = [
     "RED",
     "GREEN",
     "MotionModel",
+    "Precision",
     "GameOptions",
     "GameBatch",
     "GameResults",
@@ -95,6 +96,8 @@ __all__ = [
 DRAW, RED, GREEN = -1, 0, 1
 
 MotionModel = Literal["nelson2003", "exact"]
+#: The engine's arithmetic (docs/speed.md, "Fast precision").
+Precision = Literal["exact", "fast"]
 
 
 class GameResultsError(ValueError):
@@ -110,11 +113,20 @@ class GameOptions:
         sensor_noise: standard deviation of the multiplicative Gaussian noise on every
             sensor reading (0 = none, 0.15 in transfer tests, 5.7).
         motor_noise: the same on every wheel command.
+        precision: ``exact`` (default: float64, the reference's numbers bit for bit) or
+            ``fast`` (float32 networks, fast-math kernels, the fused engine only; not
+            bit-reproducible across processors or against the reference; docs/speed.md,
+            "Fast precision").
     """
 
     motion_model: MotionModel = "nelson2003"
     sensor_noise: float = 0.0
     motor_noise: float = 0.0
+    precision: Precision = "exact"
+
+    def __post_init__(self) -> None:
+        if self.precision not in ("exact", "fast"):
+            raise ValueError(f"precision must be 'exact' or 'fast', got {self.precision!r}")
 
 
 @dataclass(frozen=True, eq=False)

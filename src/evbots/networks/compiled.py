@@ -41,6 +41,12 @@ active)``
     outputs untouched.
 ``step_population_serial(...)``
     Same signature and results, serial (for callers that parallelise over games).
+
+The fast precision (docs/speed.md, "Fast precision") compiles these same functions as
+their fast twins (:func:`evbots._numba.fast`): ``history``, ``bias`` and ``conn_w`` are
+float32, the element type ``_F`` is ``np.float32`` (the partial sums start at
+``_F(0.0)``), the lane loops are :mod:`evbots.networks.lane_ir`'s float forms with a fused
+multiply-add per connection, and the sigmoid is :func:`evbots.networks.sigmoid.fast_lanes`.
 """
 
 from __future__ import annotations
@@ -49,7 +55,7 @@ import math
 
 import numpy as np
 
-from evbots._numba import kernel, parallel_kernel, prange
+from evbots._numba import fast_names, kernel, parallel_kernel, prange
 from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID
 from evbots.networks.lane_ir import LANES, ROW_BYTES
 from evbots.networks.lane_ir import inputs4 as _inputs4
@@ -83,6 +89,9 @@ _sig4 = sigmoid_lanes[4]
 _sig8 = sigmoid_lanes[8]
 #: ``ROW_BYTES`` (one neuron's LANES activations in a history row) as a shift.
 _ROW_SHIFT = ROW_BYTES.bit_length() - 1
+#: The element type of a history block and of the partial sums (float32 in the fast twins).
+_F = np.float64
+fast_names(__name__, _F=np.float32, _VECTOR_SIGMOID=True)
 
 
 @kernel
@@ -174,7 +183,8 @@ def step_network(
     # 3: neurons in order, two at a time: neuron n is finished while neuron n + 1 runs
     # alongside it up to its first connection that needs n's new activation (from n
     # itself, tau(n + 1) = 0); n + 1 is then finished alongside n + 2, and so on
-    acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # partial sums of neuron n, from pos
+    z = _F(0.0)
+    acc = (z, z, z, z, z, z, z, z)  # partial sums of neuron n, from pos
     pos = conn_ptr[g0 + n_inputs] if N > n_inputs else 0
     for n in range(n_inputs, N):
         g = g0 + n
@@ -196,7 +206,7 @@ def step_network(
                     racc += d * d
                 hb[p, n, l] = math.exp(-racc)
             if n + 1 < N:  # the next neuron starts afresh
-                acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                acc = (z, z, z, z, z, z, z, z)
                 pos = conn_ptr[g + 1]
             continue
         # neuron n + 1 alongside, unless there is none or it is radial (zero length)

@@ -25,6 +25,14 @@ multiply-adds:
   6.41-6.54 / 7.84-7.95 us per 4- / 8-lane block-step (``tools/speed_network.py``,
   docs/speed.md).
 
+Both generators take the element type of the history (``"double"``, the exact path, or
+``"float"``, the fast precision's float32 history, docs/speed.md, "Fast precision"): one
+generator, two specialisations. The float forms read the same packed arrays (``conn_src``
+holds ``ROW_BYTES * j``, the float row offset is half of it) and convert the float64
+inputs to float32 on the way into the row; their values are what the same loop over
+float32 numbers gives (each lane's sum in the reference's order; with ``fma`` per
+connection where ``contract`` is asked).
+
 The vector sigmoid of a block's lanes, also LLVM IR, is :mod:`evbots.networks.sigmoid`.
 The agreement tests of ``tests/networks`` hold the compiled update to the reference bit
 for bit.
@@ -37,24 +45,31 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from evbots._numba import fast_value
+
 __all__ = ["LANES", "ROW_BYTES", "lane_pair", "inputs_into_row", "pair8", "pair4",
-           "inputs8", "inputs4"]
+           "inputs8", "inputs4", "ELEMENTS"]
 
 #: Robots per history block (see :mod:`evbots.networks.packed`).
 LANES = 8
 #: Bytes of one neuron's LANES activations in a history row; ``conn_src`` holds source
 #: neurons as byte offsets ``ROW_BYTES * j`` (packed.py).
 ROW_BYTES = LANES * 8
+#: Element types of a history block: LLVM type, Numba type, bytes.
+ELEMENTS = {"double": (ir.DoubleType(), types.float64, 8),
+            "float": (ir.FloatType(), types.float32, 4)}
 
 
-def lane_pair(width):
+def lane_pair(width, elem="double", fma=False):
     """An intrinsic ``pair(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)``
     -> 2 * LANES floats: two neurons' sums advanced side by side, ``width`` lanes each.
 
     Neuron a continues from the per-lane partial sums ``acca`` (LANES floats, the first
     ``width`` used) at connection ``ca`` to its end ``c1a``; neuron b starts from 0.0 at
     ``cb`` and goes as far as ``mb`` but no further than a's connections last
-    (``m = min(c1a - ca, mb - cb)`` connections). Connection c of a neuron adds, per lane
+    (``m = min(c1a - ca, mb - cb)`` connections). ``elem``: the history's element type
+    (:data:`ELEMENTS`); ``fma``: each connection is one fused multiply-add (the fast
+    precision) instead of a multiply and an add. Connection c of a neuron adds, per lane
     l, ``w[c] * hb[row, src[c] / 64, l]`` (``src`` holds byte offsets in a history row,
     :mod:`evbots.networks.packed`) with ``row`` = its ``ff`` for c < its ``cs``, else its
     ``fb`` (``hb``: one history block (D, max_neurons + 1, LANES), C-contiguous; rows are
@@ -73,14 +88,14 @@ def lane_pair(width):
 
     @intrinsic
     def pair(typingctx, hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w):
-        ret = types.UniTuple(types.float64, 2 * LANES)
+        ret = types.UniTuple(nb_t, 2 * LANES)
         sig = ret(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)
 
         def codegen(context, builder, signature, args):
             i64 = ir.IntType(64)
             i32 = ir.IntType(32)
             i8p = ir.IntType(8).as_pointer()
-            vec = ir.VectorType(ir.DoubleType(), width)
+            vec = ir.VectorType(ll_t, width)
             splat = ir.Constant(ir.VectorType(i32, width), [0] * width)
             ta = signature.args[1:]
             hbv = args[0]
@@ -102,23 +117,37 @@ def lane_pair(width):
             ffa_p, fba_p, ffb_p, fbb_p = rows(ffa_r), rows(fba_r), rows(ffb_r), rows(fbb_r)
             acc0 = ir.Constant(vec, None)
             for k in range(width):
-                x = builder.extract_value(args[5], k)
+                x = context.cast(builder, builder.extract_value(args[5], k),
+                                 ta[5].types[k], nb_t)
                 acc0 = builder.insert_element(acc0, x, ir.Constant(i32, k))
             acc_a = cgutils.alloca_once_value(builder, acc0)
             acc_b = cgutils.alloca_once_value(builder, ir.Constant(vec, None))
 
             def term(c, rows_p):
                 j = builder.zext(builder.load(builder.gep(asrc.data, [c], inbounds=True)), i64)
-                x = builder.load(builder.gep(aw.data, [c], inbounds=True))
+                if shift:  # float rows: half the double row's byte offset
+                    j = builder.lshr(j, ir.Constant(i64, shift))
+                x = context.cast(builder, builder.load(builder.gep(aw.data, [c], inbounds=True)),
+                                 ta[12].dtype, nb_t)
                 row = builder.gep(rows_p, [j], inbounds=True)  # j: the byte offset
-                h = builder.load(builder.bitcast(row, vec.as_pointer()), align=8)
+                h = builder.load(builder.bitcast(row, vec.as_pointer()), align=size)
                 xs = builder.insert_element(ir.Constant(vec, ir.Undefined), x,
                                             ir.Constant(i32, 0))
                 xs = builder.shuffle_vector(xs, ir.Constant(vec, ir.Undefined), splat)
+                if fma:
+                    return xs, h
                 return builder.fmul(xs, h)
 
+            fma_fn = (cgutils.get_or_insert_function(
+                builder.module, ir.FunctionType(vec, [vec, vec, vec]),
+                f"llvm.fma.v{width}{'f64' if size == 8 else 'f32'}") if fma else None)
+
             def add(acc_p, t):
-                builder.store(builder.fadd(builder.load(acc_p), t), acc_p)
+                if fma:
+                    builder.store(builder.call(fma_fn, [t[0], t[1], builder.load(acc_p)]),
+                                  acc_p)
+                else:
+                    builder.store(builder.fadd(builder.load(acc_p), t), acc_p)
 
             def smin(x, y):
                 return builder.select(builder.icmp_signed("<", x, y), x, y)
@@ -159,7 +188,7 @@ def lane_pair(width):
                 add(acc_a, term(c, fba_p))
             va = builder.load(acc_a)
             vb = builder.load(acc_b)
-            zero = ir.Constant(ir.DoubleType(), 0.0)
+            zero = ir.Constant(ll_t, 0.0)
             vals = []
             for v in (va, vb):
                 for k in range(LANES):
@@ -169,6 +198,8 @@ def lane_pair(width):
 
         return sig, codegen
 
+    ll_t, nb_t, size = ELEMENTS[elem]
+    shift = (8 // size).bit_length() - 1  # conn_src holds double-row byte offsets
     return pair
 
 
@@ -177,13 +208,14 @@ pair8 = lane_pair(LANES)
 pair4 = lane_pair(4)
 
 
-def inputs_into_row(width):
+def inputs_into_row(width, elem="double"):
     """An intrinsic ``copy(hb, p, inputs, r, n_inputs)``: ``hb[p, j, l] = inputs[r[l], j]``
     for lanes ``l < width`` and inputs ``j < n_inputs`` (``r``: a tuple of LANES robot
     rows). It is a transpose (one robot's inputs are a row of ``inputs``, one input's
     lanes a row of the history block): per 4 inputs and 4 lanes, four vector loads, a
     4 x 4 transpose in registers and four vector stores, instead of 16 scalar copies with
-    a 64-byte stride; the last ``n_inputs % 4`` inputs one by one."""
+    a 64-byte stride; the last ``n_inputs % 4`` inputs one by one. ``elem``: the history's
+    element type (:data:`ELEMENTS`); the float64 inputs are rounded to it on the way."""
 
     @intrinsic
     def copy(typingctx, hb, p, inputs, r, n_inputs):
@@ -197,6 +229,7 @@ def inputs_into_row(width):
             f64 = ir.DoubleType()
             i8p = ir.IntType(8).as_pointer()
             vec = ir.VectorType(f64, 4)
+            out_vec = ir.VectorType(ll_t, 4)
             hb_v, p_v, in_v, r_v, n_v = args
             ta = signature.args
             ahb = context.make_array(ta[0])(context, builder, hb_v)
@@ -231,26 +264,37 @@ def inputs_into_row(width):
                            shuf(a, c, [2, 3, 6, 7]), shuf(b, d, [2, 3, 6, 7]))
                     for k in range(4):  # input j + k, lanes 4 h .. 4 h + 3
                         at = builder.add(builder.mul(builder.add(j, ir.Constant(i64, k)),
-                                                     ir.Constant(i64, ROW_BYTES)),
-                                         ir.Constant(i64, 32 * h))
+                                                     ir.Constant(i64, row_bytes)),
+                                         ir.Constant(i64, 4 * size * h))
                         dst = builder.gep(rowp, [at], inbounds=True)
-                        builder.store(out[k], builder.bitcast(dst, vec.as_pointer()), align=8)
+                        o = out[k] if size == 8 else builder.fptrunc(out[k], out_vec)
+                        builder.store(o, builder.bitcast(dst, out_vec.as_pointer()),
+                                      align=size)
             with cgutils.for_range_slice(builder, n4, n64, ir.Constant(i64, 1)) as (j, _):
                 off = builder.mul(j, ir.Constant(i64, 8))
                 for k in range(width):
                     x = builder.load(builder.bitcast(builder.gep(rows[k], [off], inbounds=True),
                                                      f64.as_pointer()))
-                    at = builder.add(builder.mul(j, ir.Constant(i64, ROW_BYTES)),
-                                     ir.Constant(i64, 8 * k))
+                    at = builder.add(builder.mul(j, ir.Constant(i64, row_bytes)),
+                                     ir.Constant(i64, size * k))
+                    if size != 8:
+                        x = builder.fptrunc(x, ll_t)
                     builder.store(x, builder.bitcast(builder.gep(rowp, [at], inbounds=True),
-                                                     f64.as_pointer()))
+                                                     ll_t.as_pointer()))
             return context.get_dummy_value()
 
         return sig, codegen
 
+    ll_t, _, size = ELEMENTS[elem]
+    row_bytes = LANES * size
     return copy
 
 
 #: A block's inputs into its history row, 8 and 4 lanes (:func:`inputs_into_row`).
 inputs8 = inputs_into_row(LANES)
 inputs4 = inputs_into_row(4)
+#: Their fast twins (float32 history, a fused multiply-add per connection).
+fast_value(pair8, lane_pair(LANES, "float", fma=True))
+fast_value(pair4, lane_pair(4, "float", fma=True))
+fast_value(inputs8, inputs_into_row(LANES, "float"))
+fast_value(inputs4, inputs_into_row(4, "float"))

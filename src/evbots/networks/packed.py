@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -230,12 +231,14 @@ def new_history(packed: PackedPopulation, robot_net: np.ndarray) -> np.ndarray:
     return aligned_zeros(history_shape(packed, robot_net))
 
 
-def aligned_zeros(shape: tuple[int, ...]) -> np.ndarray:
-    """float64 zeros of ``shape``, C-contiguous, the data 64-byte aligned (a history row
-    of a block, LANES float64, is then one cache line)."""
+def aligned_zeros(shape: tuple[int, ...], dtype: Any = np.float64) -> np.ndarray:
+    """Zeros of ``shape`` (float64, or ``dtype``: float32 for the fast precision),
+    C-contiguous, the data 64-byte aligned (a history row of a block, LANES float64, is
+    then one cache line)."""
     size = int(np.prod(shape))
-    buf = np.zeros(size + 8)
-    off = (-buf.ctypes.data % 64) // 8
+    item = np.dtype(dtype).itemsize
+    buf = np.zeros(size + 64 // item, dtype=dtype)
+    off = (-buf.ctypes.data % 64) // item
     return buf[off : off + size].reshape(shape)
 
 

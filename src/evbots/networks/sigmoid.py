@@ -31,6 +31,14 @@ everywhere. The check (:func:`platform_exp_matches`) is the platform (x86-64 Lin
 unfused evaluations differ in the last bit, with the fused result, which the platform's
 ``math.exp`` must give. ``tests/networks/test_sigmoid_vector.py`` compares the lanes with
 ``math.exp`` on a million arguments, and the probes with an exact model of both variants.
+
+**The fast precision** (docs/speed.md, "Fast precision") has its own form,
+:func:`fast_lanes`: float32 lanes of a float32 history, ``exp`` as Cephes' ``expf``
+(range reduction by ``ln 2`` in two parts, a degree-5 polynomial, the scale built in the
+exponent bits; relative error below 2e-7 on ``|x| <= 87``), the argument clamped to
+``[-87, 87]`` so no lane leaves the main path (a NaN lane sends the block to the scalar
+sigmoid). :data:`FAST_SIGMOID_ERROR` bounds the error of the sigmoid it gives, against the
+float64 sigmoid of the same float32 argument.
 """
 
 from __future__ import annotations
@@ -44,7 +52,10 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-__all__ = ["EXP_TAB", "PROBES", "VECTOR_SIGMOID", "platform_exp_matches", "sigmoid_lanes"]
+from evbots._numba import fast_value
+
+__all__ = ["EXP_TAB", "FAST_SIGMOID_ERROR", "PROBES", "VECTOR_SIGMOID", "fast_lanes",
+           "platform_exp_matches", "sigmoid_lanes"]
 
 #: N / ln 2, -ln 2 / N in two parts, the rounding shift and the polynomial (exp_data.c).
 INV_LN2_N = float.fromhex("0x1.71547652b82fep0") * 128
@@ -250,3 +261,93 @@ def _lanes(width: int):
 
 #: The 4- and 8-lane forms: ``sigmoid_lanes[8](acc, b, EXP_TAB, hb, p, n)``.
 sigmoid_lanes = {4: _lanes(4), 8: _lanes(8)}
+
+
+#: Largest absolute error of :func:`fast_lanes`' sigmoid against the float64 sigmoid of
+#: the same float32 argument (tests/networks/test_fast_precision.py checks it on a million
+#: arguments; the sigmoid lies in (0, 1), float32's spacing below 1 is 6e-8).
+FAST_SIGMOID_ERROR = 3e-7
+#: Cephes ``expf``: ln 2 in two parts and the polynomial of exp(r) - 1 - r on |r| <= ln 2 / 2.
+_LN2_HI_F, _LN2_LO_F = 0.693359375, -2.12194440e-4
+_LOG2E_F = 1.44269504088896341
+_EXPF_P = (1.9875691500e-4, 1.3981999507e-3, 8.3334519073e-3, 4.1665795894e-2,
+           1.6666665459e-1, 5.0000001201e-1)
+_EXPF_CLAMP = 87.0
+
+
+def fast_lanes(width: int):
+    """The fast twin of :func:`_lanes`: ``sig(acc, b, tab, hb, p, n)`` -> ``ok`` on float32
+    lanes of a float32 history block (``tab`` unused): ``1 / (1 + expf(-(acc[l] + b)))``
+    into ``hb[p, n, l]`` with fused multiply-adds (module docstring); ``ok`` False (nothing
+    stored) when a lane is NaN."""
+
+    @intrinsic
+    def sig(typingctx, acc, b, tab, hb, p, n):
+        signature_ = types.boolean(acc, b, tab, hb, p, n)
+
+        def codegen(context, builder, signature, args):
+            f32 = ir.FloatType()
+            i32 = ir.IntType(32)
+            vec = ir.VectorType(f32, width)
+            ivec = ir.VectorType(i32, width)
+
+            def splat(x, t=vec):
+                return ir.Constant(t, [x] * width)
+
+            def intr(name, n_args):
+                return cgutils.get_or_insert_function(
+                    builder.module, ir.FunctionType(vec, [vec] * n_args),
+                    f"llvm.{name}.v{width}f32")
+
+            fma_fn, min_fn, max_fn = intr("fma", 3), intr("minnum", 2), intr("maxnum", 2)
+
+            def fma(a, m, c):
+                return builder.call(fma_fn, [a, m, c])
+
+            acc_v, b_v, tab_v, hb_v, p_v, n_v = args
+            ta = signature.args
+            u = ir.Constant(vec, ir.Undefined)
+            for k in range(width):
+                x = context.cast(builder, builder.extract_value(acc_v, k), ta[0].types[k],
+                                 types.float32)
+                u = builder.insert_element(u, x, ir.Constant(i32, k))
+            b32 = context.cast(builder, b_v, ta[1], types.float32)
+            bs = builder.insert_element(ir.Constant(vec, ir.Undefined), b32, ir.Constant(i32, 0))
+            bs = builder.shuffle_vector(bs, ir.Constant(vec, ir.Undefined),
+                                        ir.Constant(ivec, [0] * width))
+            x = builder.fneg(builder.fadd(u, bs))
+            ordered = builder.fcmp_ordered("ord", x, x)
+            mask = builder.bitcast(ordered, ir.IntType(width))
+            ok = builder.icmp_unsigned("==", mask, ir.Constant(ir.IntType(width), 2**width - 1))
+            x = builder.call(min_fn, [builder.call(max_fn, [x, splat(-_EXPF_CLAMP)]),
+                                      splat(_EXPF_CLAMP)])
+            shift = float.fromhex("0x1.8p23")
+            kd = builder.fsub(fma(x, splat(_LOG2E_F), splat(shift)), splat(shift))  # round(x/ln2)
+            r = fma(kd, splat(-_LN2_HI_F), x)
+            r = fma(kd, splat(-_LN2_LO_F), r)
+            q = splat(_EXPF_P[0])
+            for c in _EXPF_P[1:]:
+                q = fma(q, r, splat(c))
+            e = fma(q, builder.fmul(r, r), builder.fadd(r, splat(1.0)))
+            ki = builder.fptosi(kd, ivec)
+            scale = builder.bitcast(builder.shl(builder.add(ki, splat(127, ivec)),
+                                                splat(23, ivec)), vec)
+            e = builder.fmul(e, scale)
+            s = builder.fdiv(splat(1.0), builder.fadd(splat(1.0), e))
+            ahb = context.make_array(ta[3])(context, builder, hb_v)
+            st = cgutils.unpack_tuple(builder, ahb.strides, 3)
+            at = builder.add(builder.mul(context.cast(builder, p_v, ta[4], types.int64), st[0]),
+                             builder.mul(context.cast(builder, n_v, ta[5], types.int64), st[1]))
+            dst = builder.gep(builder.bitcast(ahb.data, ir.IntType(8).as_pointer()), [at],
+                              inbounds=True)
+            with builder.if_then(ok):
+                builder.store(s, builder.bitcast(dst, vec.as_pointer()), align=4)
+            return ok
+
+        return signature_, codegen
+
+    return sig
+
+
+fast_value(sigmoid_lanes[4], fast_lanes(4))
+fast_value(sigmoid_lanes[8], fast_lanes(8))
