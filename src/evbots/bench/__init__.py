@@ -172,18 +172,32 @@ def bench_network() -> dict[str, Any]:
     return run()
 
 
-def bench_generation(repeats: int = 5) -> dict[str, Any]:
+def bench_generation(repeats: int = 5, precision: str = "exact") -> dict[str, Any]:
     """Seconds per generation at the dissertation's settings: ``population1`` (population
     40, ``train7``, 220 steps, constant opponent), starting from the unevolved initial
     population; medians of ``repeats`` generations after one warm-up generation, with the
     current thread count (``seconds``) and with one thread (``cpu_seconds_1_thread``), and
-    the one-thread breakdown by part (:func:`evbots.bench.parts.generation_figures`)."""
+    the one-thread breakdown by part (:func:`evbots.bench.parts.generation_figures`);
+    ``precision``: the engine's (docs/speed.md, "Fast precision")."""
     from evbots.bench.parts import generation_figures
+    from evbots.evolution.config import config_from_dict
 
-    out = generation_figures(repeats)
+    cfg = None
+    if precision != "exact":
+        cfg = config_from_dict({"preset": "population1",
+                                "simulation": {"precision": precision}}, "bench")
+    out = generation_figures(repeats, cfg)
+    out["precision"] = precision
     out["speedup_vs_dissertation"] = DISSERTATION_SECONDS_PER_GENERATION / out["seconds"]
     out["generations_450_minutes"] = 450 * out["seconds"] / 60.0
     return out
+
+
+def bench_precision() -> dict[str, Any]:
+    """The precision section (:func:`evbots.bench.precision.precision_figures`)."""
+    from evbots.bench.precision import precision_figures
+
+    return precision_figures()
 
 
 def bench_options() -> dict[str, Any]:
@@ -193,25 +207,29 @@ def bench_options() -> dict[str, Any]:
     return option_figures()
 
 
-def bench_evaluation(seed: int = 0) -> dict[str, Any]:
+def bench_evaluation(seed: int = 0, precision: str = "exact") -> dict[str, Any]:
     """Seconds per 240-game tournament: an unevolved network against kb in test3."""
     from evbots.evaluation.tournament import evaluate
+    from evbots.game.types import GameOptions
     from evbots.networks.initial import initial_network
 
+    opts = GameOptions(precision=precision)
     net = initial_network(np.random.default_rng(seed))
-    evaluate(net, against="kb", worlds=("test3",), pairs=4, seed=1, max_steps=20)  # warm up
+    evaluate(net, against="kb", worlds=("test3",), pairs=4, seed=1, max_steps=20,
+             options=opts)  # warm up
     t0 = time.perf_counter()
-    report = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1, max_steps=400)
+    report = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1, max_steps=400,
+                      options=opts)
     seconds = time.perf_counter() - t0
     from evbots.bench.parts import one_thread
 
     with one_thread():
         c0 = time.process_time()
         again = evaluate(net, against="kb", worlds=("test3",), pairs=120, seed=1,
-                         max_steps=400)
+                         max_steps=400, options=opts)
         cpu = time.process_time() - c0
     return {"seconds_per_240_games": seconds, "cpu_seconds_1_thread": cpu,
-            "threads": numba.get_num_threads(), "world": "test3",
+            "threads": numba.get_num_threads(), "world": "test3", "precision": precision,
             "result": report["worlds"]["test3"],
             "same_with_one_thread": again["worlds"]["test3"] == report["worlds"]["test3"]}
 
@@ -385,13 +403,20 @@ def _kb() -> Any:
 
 
 SECTIONS = {"sim": bench_sim, "network": bench_network, "generation": bench_generation,
-            "options": bench_options, "evaluation": bench_evaluation, "study": bench_study,
+            "options": bench_options, "precision": bench_precision,
+            "evaluation": bench_evaluation, "study": bench_study,
             "league": bench_league, "envs": bench_envs}
 
 
+#: Sections that play in the precision ``run_bench`` is given (the others: exact, or both).
+PRECISION_SECTIONS = ("generation", "evaluation")
+
+
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
-              progress: Any = None) -> dict[str, Any]:
-    """Run the chosen sections; report threads, load, peak memory and warnings too.
+              progress: Any = None, precision: str = "exact") -> dict[str, Any]:
+    """Run the chosen sections; report threads, load, peak memory and warnings too;
+    ``precision``: the engine's in :data:`PRECISION_SECTIONS` (the ``precision`` section
+    measures both).
 
     ``progress(sections_done, sections, name)`` is called before each section (``name``
     is the one starting) and once at the end (``name`` empty).
@@ -406,7 +431,8 @@ def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
     for k, name in enumerate(sections):
         if progress is not None:
             progress(k, len(sections), name)
-        res = SECTIONS[name]()
+        res = (SECTIONS[name](precision=precision) if name in PRECISION_SECTIONS
+               else SECTIONS[name]())
         compile_total += float(res.get("compile_s", 0.0))
         out[name] = res
     if progress is not None:

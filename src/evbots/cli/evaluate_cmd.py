@@ -35,6 +35,10 @@ def evaluate(
                                  "controller stands for its training-fittest network (as "
                                  "RUN:fittest), not its chapter-6 best."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+    precision: str = typer.Option("exact", "--precision", help="exact (the default: "
+                                  "bit for bit the reference's numbers) or fast (float32 "
+                                  "networks, fast-math kernels; docs/speed.md, \"Fast "
+                                  "precision\"); a fast result records it."),
 ) -> None:
     """Play CTRL against another controller in the test worlds (240 games each)."""
     from evbots.controllers.errors import ControllerError
@@ -54,8 +58,11 @@ def evaluate(
         raise fail(f"--max-steps must be <= {MAX_STEPS} (docs/limits.md), got {max_steps}")
     if not 0 <= seed <= MAX_SEED:
         raise fail(f"--seed must be 0 .. {MAX_SEED}, got {seed}")
+    if precision not in ("exact", "fast"):
+        raise fail(f"--precision must be exact or fast, got {precision!r}")
     try:
         from evbots.evaluation.controller_spec import parse_controller
+        from evbots.game.types import GameOptions
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))
@@ -64,7 +71,10 @@ def evaluate(
         with progress_bar(f"evaluate: {2 * pairs} games in each of {', '.join(names)}",
                           "games", enabled=not (quiet or json_out)) as bar:
             report = run_evaluation(ctrl_obj, against_obj, worlds=names, pairs=pairs,
-                                    seed=seed, max_steps=max_steps, progress=bar)
+                                    seed=seed, max_steps=max_steps, progress=bar,
+                                    options=GameOptions(precision=precision))
+        if precision != "exact":  # an exact report is what it was before the option
+            report = {"precision": precision, **report}
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:
         raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
     if json_out:
@@ -74,7 +84,8 @@ def evaluate(
     from rich.table import Table
 
     table = Table(title=f"{ctrl_spec.label} against {against_spec.label} "
-                        f"({2 * pairs} games per world, seed {seed})")
+                        f"({2 * pairs} games per world, seed {seed}"
+                        + (f", {precision} precision)" if precision != "exact" else ")"))
     for col in ("world", "games", "wins", "losses", "draws", "wins 95 % CI",
                 "losses 95 % CI"):
         table.add_column(col)

@@ -55,6 +55,11 @@ def evolve(
     config: Path | None = typer.Option(
         None, "--config", help="JSON or TOML config file; its keys override the preset."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+    precision: str | None = typer.Option(
+        None, "--precision", help="exact (float64, bit for bit the reference's numbers; "
+        "the default) or fast (float32 networks and fast-math kernels: deterministic on "
+        "one machine, not across processors; docs/speed.md, \"Fast precision\"); "
+        "overrides the config's simulation.precision and is written into config.json."),
 ) -> None:
     """Evolve a population (docs/evolution.md): writes config.json, run.sqlite, checkpoints."""
     from evbots.evolution.config import config_from_dict, load_config
@@ -68,6 +73,10 @@ def evolve(
             cfg = _preset(preset or "population4")
         if seed is not None:
             cfg = config_from_dict({**cfg.to_json(), "seed": seed}, source="--seed")
+        if precision is not None:
+            data = cfg.to_json()
+            data["simulation"] = {**data["simulation"], "precision": precision}
+            cfg = config_from_dict(data, source="--precision")
         with user_errors():
             run_evolve(cfg, out, _engine(), generations, quiet=quiet)
 

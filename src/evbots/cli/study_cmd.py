@@ -36,6 +36,10 @@ def run(
                                        "(default: start a local Ray)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
     json_out: bool = typer.Option(False, "--json", help="Print the final status as JSON."),
+    precision: str | None = typer.Option(
+        None, "--precision", help="exact or fast: the design's precision field for every "
+        "run and evaluation (default: the design's, exact unless it says fast; "
+        "docs/speed.md, \"Fast precision\")."),
 ) -> None:
     """Run (or continue) every run, evaluation and Fig 6.4 tournament (each run's final
     best against its earlier bests in the last world) of a study; write STUDY.md at the
@@ -46,6 +50,10 @@ def run(
 
     with user_errors():
         d = resolve_design(design)
+        if precision is not None:
+            if precision not in ("exact", "fast"):
+                raise fail(f"--precision must be exact or fast, got {precision!r}")
+            d = d.model_copy(update={"precision": precision})
         if out.exists() and not out.is_dir():
             raise fail(f"--out {out}: exists and is not a directory")
         try:

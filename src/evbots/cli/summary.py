@@ -57,6 +57,13 @@ def print_bench(report: dict[str, Any], console: Console | None = None) -> None:
                           f"{1000 * g['between_generations']:.1f} ms; target at most 10 %")
     if "options" in report:
         _option_rows(table, report["options"])
+    if "precision" in report:
+        pr = report["precision"]
+        ex, fa = (pr["cases"][k]["cpu_seconds_1_thread"] for k in ("exact", "fast"))
+        table.add_row("one generation, 1 thread, exact / fast (CPU s)", f"{ex['median']:.3f}",
+                      f"{fa['median']:.3f}", f"{pr['speedup_1_thread']:.2f}x",
+                      f"minima {ex['min']:.3f} / {fa['min']:.3f}; target fast at most "
+                      f"{pr['target_seconds']} s and {pr['target_speedup']:.0f}x")
     if "evaluation" in report:
         e = report["evaluation"]
         table.add_row("240-game evaluation (s)", "", f"{e['seconds_per_240_games']:.2f}", "",

@@ -49,8 +49,10 @@ def _game_seeds(seed: int, t: int, n: int) -> np.ndarray:
 
 def select_best(population: list[Any], tournaments: int = BEST_TOURNAMENTS,
                 seed: int = BEST_SEED, world: str = BEST_WORLD,
-                max_steps: int = 400, progress: Progress | None = None) -> BestSelection:
-    """Pick the best individual by intra-population tournaments (6.1).
+                max_steps: int = 400, progress: Progress | None = None,
+                options: Any = None) -> BestSelection:
+    """Pick the best individual by intra-population tournaments (6.1); ``options``: the
+    games' :class:`~evbots.game.types.GameOptions` (the precision of a fast study).
 
     ``progress(tournaments_done, tournaments)`` is called as batches of tournaments
     finish (module docstring).
@@ -78,7 +80,7 @@ def select_best(population: list[Any], tournaments: int = BEST_TOURNAMENTS,
     for b in batches:
         out = play_matches(w, np.concatenate(robots[b]), np.concatenate(goals[b]), population,
                            np.concatenate(red[b]), np.concatenate(green[b]), max_steps,
-                           np.concatenate(seeds[b]))
+                           np.concatenate(seeds[b]), options=options)
         winners.append(out.results.winner)
         if progress is not None:
             progress(b.stop, tournaments)

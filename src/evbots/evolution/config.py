@@ -215,6 +215,11 @@ class SimulationConfig(_Strict):
     """Std of the multiplicative Gaussian noise on every sensor reading (0 = none)."""
     motor_noise: float = Field(0.0, ge=0, le=limits.MAX_NOISE)
     """Std of the multiplicative Gaussian noise on every wheel command (0 = none)."""
+    precision: Literal["exact", "fast"] = "exact"
+    """The engine's arithmetic: exact (float64, bit for bit the reference's numbers, the
+    default) or fast (float32 networks and fast-math kernels: deterministic on one machine,
+    not bit-reproducible across processors or against the reference; docs/speed.md, "Fast
+    precision"). config.json records it for fast runs only (no key: exact)."""
 
 
 class EvolutionConfig(_Strict):
@@ -289,8 +294,13 @@ class EvolutionConfig(_Strict):
         return self
 
     def to_json(self) -> dict[str, Any]:
-        """The JSON form saved as ``config.json``."""
-        return self.model_dump(mode="json")
+        """The JSON form saved as ``config.json``. ``simulation.precision`` is written only
+        when it is not ``exact``: an exact run's file and checkpoint identity are what they
+        were before the field existed, and a file without the key reads as exact."""
+        data = self.model_dump(mode="json")
+        if data["simulation"]["precision"] == "exact":
+            del data["simulation"]["precision"]
+        return data
 
 
 def _preset(name: str, *, incremental: bool, opponents: OpponentForm,

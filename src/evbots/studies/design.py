@@ -38,7 +38,7 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
@@ -109,6 +109,11 @@ class StudyDesign(BaseModel):
     diagnostics: bool = False
     """Also record, for every evaluation, the diagnostics of ``evbots diagnose`` (7.3.1)
     from the same games (docs/studies.md)."""
+    precision: Literal["exact", "fast"] = "exact"
+    """The engine's arithmetic in every run and evaluation of the study: exact (float64,
+    bit for bit the reference's numbers) or fast (docs/speed.md, "Fast precision"); a
+    condition's own ``simulation.precision`` wins for its runs. Written into design.toml,
+    study.sqlite and the figures' captions when fast."""
 
     @field_validator("seeds", mode="before")
     @classmethod
@@ -173,6 +178,8 @@ class StudyDesign(BaseModel):
             raise DesignError(f"unknown condition {name!r}; known: "
                               f"{', '.join(self.conditions)}")
         data = _merge(self.common, self.conditions[name])
+        if self.precision != "exact":
+            data = _merge({"simulation": {"precision": self.precision}}, data)
         data.update(name=name, seed=seed,
                     initial_population_seed=self.initial_seed_offset + seed,
                     generations=self.generations, snapshot_interval=self.snapshot_interval)
@@ -298,6 +305,8 @@ def design_toml(design: StudyDesign) -> str:
     import tomli_w
 
     data = design.model_dump(mode="json")
+    if data["precision"] == "exact":  # an exact design's file is what it was before
+        del data["precision"]
     data = {**{k: v for k, v in data.items() if k != "conditions"},
             "conditions": data["conditions"]}  # [common] before the conditions
     return TOML_HEADER + tomli_w.dumps(data)

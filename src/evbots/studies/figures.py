@@ -36,6 +36,14 @@ def _dissertation_points(stats: dict[str, Any]) -> dict[int, float]:
             450: d["fig6_3_gen450_test3"]["wins"] / d["fig6_3_gen450_test3"]["games"]}
 
 
+def _mark_precision(fig: Any, stats: dict[str, Any]) -> None:
+    """A fast study's figures say so in their lower right corner (an exact study's are
+    drawn as before; docs/speed.md, "Fast precision")."""
+    precision = stats.get("precision", "exact")
+    if precision != "exact":
+        fig.text(0.995, 0.005, f"{precision} precision", ha="right", va="bottom", fontsize=6)
+
+
 def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
     """Draw every figure into ``folder``; return the file names."""
     import matplotlib
@@ -82,6 +90,7 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
         # two short lines: one world's panel is narrower than the sentence (it was clipped)
         fig.suptitle(f"Generation {stats['final_generation']} (Fig 6.2): bars the mean over "
                      "seeds,\nwhiskers its 95 % CI, dots the seeds", fontsize=8)
+        _mark_precision(fig, stats)
         fig.tight_layout()
         name = f"fig6_2_{_slug(opp)}.png"
         fig.savefig(folder / name, dpi=110)
@@ -113,6 +122,7 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
             ax.set_ylim(0, 1)
         axes[0][0].set_ylabel(f"win share against {opp}")
         axes[0][-1].legend(fontsize=6)
+        _mark_precision(fig, stats)
         fig.tight_layout()
         name = f"fig6_3_{_slug(opp)}.png"
         fig.savefig(folder / name, dpi=110)
@@ -139,6 +149,7 @@ def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:
         ax.set_ylabel("wins per tournament")
     for k in range(n, rows * cols):
         axes[k // cols][k % cols].axis("off")
+    _mark_precision(fig, stats)
     fig.tight_layout()
     fig.savefig(folder / "training.png", dpi=110)
     plt.close(fig)
@@ -189,6 +200,7 @@ def _draw_fig64(stats: dict[str, Any], folder: Path, plt: Any) -> str:
         axes[k // cols][k % cols].axis("off")
     fig.suptitle("Final best against earlier bests (Fig 6.4): mean over seeds, 95 % CI, "
                  "seeds", fontsize=9)
+    _mark_precision(fig, stats)
     fig.tight_layout()
     fig.savefig(folder / "fig6_4.png", dpi=110)
     plt.close(fig)

@@ -263,6 +263,8 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
              "conditions": conditions, "fig64": fig64, "tests": tests,
              "diagnostics": _diagnostics(design, diag_rows),
              "dissertation": DISSERTATION}
+    if design.precision != "exact":  # an exact study's statistics are what they were
+        stats["precision"] = design.precision
     stats["claims"] = answer_claims(design, stats, by)
     stats["criteria"] = search_criteria(stats)
     return stats

@@ -133,12 +133,18 @@ def _evaluation_args(design: StudyDesign) -> dict[str, Any]:
     return {"opponents": list(design.opponents), "worlds": list(design.worlds),
             "pairs": design.pairs, "max_steps": design.evaluation_max_steps,
             "best_tournaments": design.best_tournaments, "seed": design.evaluation_seed,
-            "diagnostics": design.diagnostics}
+            "diagnostics": design.diagnostics, **_precision_args(design)}
+
+
+def _precision_args(design: StudyDesign) -> dict[str, Any]:
+    """``{"precision": ...}`` for a fast study, nothing for an exact one."""
+    return {} if design.precision == "exact" else {"precision": design.precision}
 
 
 def _fig64_args(design: StudyDesign) -> dict[str, Any]:
     return {"world": design.fig64_world, "pairs": design.pairs,
-            "max_steps": design.evaluation_max_steps, "seed": design.evaluation_seed}
+            "max_steps": design.evaluation_max_steps, "seed": design.evaluation_seed,
+            **_precision_args(design)}
 
 
 def _best_path(run: _Run, generation: int) -> Path:
@@ -297,6 +303,8 @@ def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
     evaluation = _evaluation_args(design)
     n_rows = len(design.worlds) * len(design.opponents)
     with StudyDB(out / STUDY_DB, create=True, diagnostics=design.diagnostics) as db:
+        if design.precision != "exact":
+            db.record_precision(design.precision)
         done_rows = db.done()
         if design.diagnostics:  # an evaluation is done with its diagnostics rows only
             done_rows &= db.diagnostics_done()

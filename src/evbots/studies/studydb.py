@@ -104,6 +104,23 @@ class StudyDB:
                         self.conn.execute(f"ALTER TABLE diagnostics ADD COLUMN {c} "
                                           f"{_sql_type(c)}")
 
+    def record_precision(self, precision: str) -> None:
+        """Record the study's precision in a ``settings`` table (written for fast studies
+        only: an exact study's database is what it was before; no table reads as exact)."""
+        with immediate(self.conn):
+            self.conn.execute("CREATE TABLE IF NOT EXISTS settings (key TEXT PRIMARY KEY, "
+                              "value TEXT NOT NULL)")
+            self.conn.execute("INSERT OR REPLACE INTO settings VALUES ('precision', ?)",
+                              (precision,))
+
+    def precision(self) -> str:
+        """The study's precision (:meth:`record_precision`)."""
+        if "settings" not in {r[0] for r in self.conn.execute(
+                "SELECT name FROM sqlite_master WHERE type = 'table'")}:
+            return "exact"
+        row = self.conn.execute("SELECT value FROM settings WHERE key = 'precision'").fetchone()
+        return "exact" if row is None else str(row[0])
+
     def __enter__(self) -> StudyDB:
         return self
 

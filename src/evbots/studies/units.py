@@ -192,7 +192,8 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
         write_files(run_dir, files)
         gen, genome, sel = best_of_run(run_dir, generation,
                                        tournaments=evaluation["best_tournaments"],
-                                       max_steps=evaluation["max_steps"])
+                                       max_steps=evaluation["max_steps"],
+                                       options=_options(evaluation))
         path = Path(tmp) / "best.evb"
         save_networks(path, [genome])
         genome_bytes = path.read_bytes()
@@ -200,7 +201,7 @@ def evaluate_generation(files: dict[str, bytes], generation: int,
     for opponent in evaluation["opponents"]:
         rep = evaluate(genome, against=opponent, worlds=evaluation["worlds"],
                        pairs=evaluation["pairs"], seed=evaluation["seed"],
-                       max_steps=evaluation["max_steps"])
+                       max_steps=evaluation["max_steps"], options=_options(evaluation))
         for w in evaluation["worlds"]:
             records[w][opponent] = rep["worlds"][w]
     diagnostics = _diagnostics(genome, records, evaluation) \
@@ -217,6 +218,14 @@ DIAGNOSE_KEYS = ("games", "out_of_range_share", "max_abs_command", "blocked_shar
                  "blind")
 
 
+def _options(args: dict[str, Any]) -> Any:
+    """The games' options of a unit's arguments: the study's precision (exact when the
+    arguments name none, as every exact study's do)."""
+    from evbots.game.types import GameOptions
+
+    return GameOptions(precision=args.get("precision", "exact"))
+
+
 def _diagnostics(genome: Any, records: dict[str, dict[str, Any]],
                  evaluation: dict[str, Any]) -> dict[str, dict[str, Any]]:
     """:func:`~evbots.evaluation.diagnose.diagnose` of ``genome`` in every world against
@@ -227,7 +236,8 @@ def _diagnostics(genome: Any, records: dict[str, dict[str, Any]],
     for opponent in evaluation["opponents"]:
         for w in evaluation["worlds"]:
             d = diagnose(genome, against=opponent, world=w, games=2 * evaluation["pairs"],
-                         seed=evaluation["seed"], max_steps=evaluation["max_steps"])
+                         seed=evaluation["seed"], max_steps=evaluation["max_steps"],
+                         options=_options(evaluation))
             rec = records[w][opponent]
             if any(d["sighted"][k] != rec[k] for k in ("wins", "losses", "draws", "games")):
                 raise RuntimeError(f"diagnose's sighted games in {w} against {opponent} are "
@@ -267,7 +277,7 @@ def final_against_earlier(final_genome: bytes, earlier_genome: bytes, final_gene
             (net,) = load_networks(path)
             nets.append(net)
     rep = evaluate(nets[0], against=nets[1], worlds=[fig64["world"]], pairs=fig64["pairs"],
-                   seed=fig64["seed"], max_steps=fig64["max_steps"])
+                   seed=fig64["seed"], max_steps=fig64["max_steps"], options=_options(fig64))
     rec = rep["worlds"][fig64["world"]]
     return {"final_generation": final_generation, "generation": generation,
             "world": fig64["world"],
