@@ -2,14 +2,18 @@
 8 robots of 40 initial Table 5.2 networks, each block stepped 200 times in a compiled
 loop, one thread; microseconds per block-step (minimum and median of 7 rounds) and the
 SHA-256 of every step's outputs and the final histories, to compare versions
-(``python tools/speed_network.py``, with ``PYTHONPATH=src``)."""
+(``python tools/speed_network.py``, with ``PYTHONPATH=src``; ``... speed_network.py fast``:
+the fast precision's twin, float32 histories, docs/speed.md, "Fast precision")."""
 
 import hashlib
+import sys
 import time
 
 import numba
 import numpy as np
 
+from evbots._numba import fast
+from evbots.game.fused import _packed_args
 from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.initial import initial_network
 from evbots.networks.packed import new_history, pack_population
@@ -17,23 +21,28 @@ from evbots.networks.packed import new_history, pack_population
 NETS, STEPS, ROUNDS = 40, 200, 7
 
 
-@numba.njit(cache=False)
-def run(args, n_inputs, lanes, inputs, history, outputs, out_log):
-    (neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src, conn_w,
-     out_idx) = args
-    for t in range(out_log.shape[0]):
-        for b in range(history.shape[0]):
-            step_network(neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src,
-                         conn_w, out_idx, n_inputs, b, lanes[b], b, inputs[t], history,
-                         outputs)
-        out_log[t] = outputs
+def loop(step):
+    """The compiled loop over steps and blocks, calling ``step`` (a ``step_network``)."""
+
+    @numba.njit(cache=False)
+    def run(args, n_inputs, lanes, inputs, history, outputs, out_log):
+        (neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src, conn_w,
+         out_idx) = args
+        for t in range(out_log.shape[0]):
+            for b in range(history.shape[0]):
+                step(neuron_ptr, types, delays, bias, conn_ptr, conn_split, conn_src,
+                     conn_w, out_idx, n_inputs, b, lanes[b], b, inputs[t], history, outputs)
+            out_log[t] = outputs
+
+    return run
 
 
-def measure(width: int) -> tuple[float, float, str]:
+def measure(width: int, precision: str = "exact") -> tuple[float, float, str]:
     rng = np.random.default_rng(0)
     nets = [initial_network(rng) for _ in range(NETS)]
     packed = pack_population(nets)
-    kargs = packed.kernel_args()
+    kargs = _packed_args(packed, precision)
+    run = loop(step_network if precision == "exact" else fast(step_network))
     n_inputs = kargs[9]
     robot_net = np.repeat(np.arange(NETS, dtype=np.int64), width)
     R = robot_net.size
@@ -43,6 +52,8 @@ def measure(width: int) -> tuple[float, float, str]:
     times, digest = [], None
     for _ in range(ROUNDS):
         history = new_history(packed, robot_net)
+        if precision != "exact":
+            history = history.astype(np.float32)
         outputs = np.zeros((R, 2))
         log = np.zeros((STEPS, R, 2))
         c0 = time.process_time()
@@ -59,6 +70,6 @@ def measure(width: int) -> tuple[float, float, str]:
 if __name__ == "__main__":
     numba.set_num_threads(1)
     for w in (4, 8):
-        lo, med, dig = measure(w)
+        lo, med, dig = measure(w, sys.argv[1] if len(sys.argv) > 1 else "exact")
         print(f"{w}-lane block-step {lo:.2f} us (minimum of {ROUNDS - 1}, median {med:.2f});"
               f" sha256 {dig}")
