@@ -60,7 +60,7 @@ ELEMENTS = {"double": (ir.DoubleType(), types.float64, 8),
             "float": (ir.FloatType(), types.float32, 4)}
 
 
-def lane_pair(width, elem="double", fma=False, chains=1):
+def lane_pair(width, elem="double", fma=False):
     """An intrinsic ``pair(hb, ffa, fba, ca, csa, c1a, acca, ffb, fbb, cb, csb, mb, src, w)``
     -> 2 * LANES floats: two neurons' sums advanced side by side, ``width`` lanes each.
 
@@ -69,10 +69,7 @@ def lane_pair(width, elem="double", fma=False, chains=1):
     ``cb`` and goes as far as ``mb`` but no further than a's connections last
     (``m = min(c1a - ca, mb - cb)`` connections). ``elem``: the history's element type
     (:data:`ELEMENTS`); ``fma``: each connection is one fused multiply-add (the fast
-    precision) instead of a multiply and an add; ``chains``: partial sums per neuron (1: the
-    reference's order; more, the fast precision: connection ``k`` of a stretch goes to sum
-    ``k % chains``, the sums are added at the end in order, so the order depends on the
-    network alone, never on the batch). Connection c of a neuron adds, per lane
+    precision) instead of a multiply and an add. Connection c of a neuron adds, per lane
     l, ``w[c] * hb[row, src[c] / 64, l]`` (``src`` holds byte offsets in a history row,
     :mod:`evbots.networks.packed`) with ``row`` = its ``ff`` for c < its ``cs``, else its
     ``fb`` (``hb``: one history block (D, max_neurons + 1, LANES), C-contiguous; rows are
@@ -176,57 +173,21 @@ def lane_pair(width, elem="double", fma=False, chains=1):
                  builder.select(a_first, ffb_p, fbb_p)),
                 (hi, m, fba_p, fbb_p),
             )
-            if chains == 1:  # the reference's order: one sum per neuron
-                for s0, s1, pa, pb in stretches:
-                    with cgutils.for_range_slice(builder, s0, s1, one) as (i, _):
-                        ta_ = term(builder.add(ca_, i), pa)
-                        tb_ = term(builder.add(cb_, i), pb)
-                        add(acc_a, ta_)
-                        add(acc_b, tb_)
-                # the rest of a alone
-                rest = builder.add(ca_, m)
-                mid = smax(rest, smin(csa_, c1a_))
-                with cgutils.for_range_slice(builder, rest, mid, one) as (c, _):
-                    add(acc_a, term(c, ffa_p))
-                with cgutils.for_range_slice(builder, mid, c1a_, one) as (c, _):
-                    add(acc_a, term(c, fba_p))
-                va = builder.load(acc_a)
-                vb = builder.load(acc_b)
-            else:  # ``chains`` partial sums per neuron (the fast precision)
-                more_a = [acc_a] + [cgutils.alloca_once_value(builder, ir.Constant(vec, None))
-                                    for _ in range(chains - 1)]
-                more_b = [acc_b] + [cgutils.alloca_once_value(builder, ir.Constant(vec, None))
-                                    for _ in range(chains - 1)]
-                step = ir.Constant(i64, chains)
-
-                def whole(s0, s1):  # s0 + the whole multiples of chains in s0 .. s1
-                    n_ = smax(builder.sub(s1, s0), ir.Constant(i64, 0))
-                    return builder.add(s0, builder.and_(n_, ir.Constant(i64, -chains)))
-
-                for s0, s1, pa, pb in stretches:
-                    s1w = whole(s0, s1)
-                    with cgutils.for_range_slice(builder, s0, s1w, step) as (i, _):
-                        for k in range(chains):
-                            ik = builder.add(i, ir.Constant(i64, k))
-                            add(more_a[k], term(builder.add(ca_, ik), pa))
-                            add(more_b[k], term(builder.add(cb_, ik), pb))
-                    with cgutils.for_range_slice(builder, s1w, s1, one) as (i, _):
-                        add(acc_a, term(builder.add(ca_, i), pa))
-                        add(acc_b, term(builder.add(cb_, i), pb))
-                rest = builder.add(ca_, m)
-                mid = smax(rest, smin(csa_, c1a_))
-                for c0_, c1_, rp in ((rest, mid, ffa_p), (mid, c1a_, fba_p)):
-                    cw = whole(c0_, c1_)
-                    with cgutils.for_range_slice(builder, c0_, cw, step) as (c, _):
-                        for k in range(chains):
-                            add(more_a[k], term(builder.add(c, ir.Constant(i64, k)), rp))
-                    with cgutils.for_range_slice(builder, cw, c1_, one) as (c, _):
-                        add(acc_a, term(c, rp))
-                va = builder.load(more_a[0])
-                vb = builder.load(more_b[0])
-                for k in range(1, chains):
-                    va = builder.fadd(va, builder.load(more_a[k]))
-                    vb = builder.fadd(vb, builder.load(more_b[k]))
+            for s0, s1, pa, pb in stretches:
+                with cgutils.for_range_slice(builder, s0, s1, one) as (i, _):
+                    ta_ = term(builder.add(ca_, i), pa)
+                    tb_ = term(builder.add(cb_, i), pb)
+                    add(acc_a, ta_)
+                    add(acc_b, tb_)
+            # the rest of a alone
+            rest = builder.add(ca_, m)
+            mid = smax(rest, smin(csa_, c1a_))
+            with cgutils.for_range_slice(builder, rest, mid, one) as (c, _):
+                add(acc_a, term(c, ffa_p))
+            with cgutils.for_range_slice(builder, mid, c1a_, one) as (c, _):
+                add(acc_a, term(c, fba_p))
+            va = builder.load(acc_a)
+            vb = builder.load(acc_b)
             zero = ir.Constant(ll_t, 0.0)
             vals = []
             for v in (va, vb):
@@ -333,9 +294,7 @@ def inputs_into_row(width, elem="double"):
 inputs8 = inputs_into_row(LANES)
 inputs4 = inputs_into_row(4)
 #: Their fast twins (float32 history, a fused multiply-add per connection).
-#: Partial sums per neuron in the fast precision (docs/speed.md, "Fast precision").
-FAST_CHAINS = 2
-fast_value(pair8, lane_pair(LANES, "float", fma=True, chains=FAST_CHAINS))
-fast_value(pair4, lane_pair(4, "float", fma=True, chains=FAST_CHAINS))
+fast_value(pair8, lane_pair(LANES, "float", fma=True))
+fast_value(pair4, lane_pair(4, "float", fma=True))
 fast_value(inputs8, inputs_into_row(LANES, "float"))
 fast_value(inputs4, inputs_into_row(4, "float"))

@@ -40,7 +40,15 @@ import tomllib
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from evbots import limits
 from evbots.evolution.config import ConfigError, EvolutionConfig, _describe, config_from_dict
@@ -114,6 +122,14 @@ class StudyDesign(BaseModel):
     bit for bit the reference's numbers) or fast (docs/speed.md, "Fast precision"); a
     condition's own ``simulation.precision`` wins for its runs. Written into design.toml,
     study.sqlite and the figures' captions when fast."""
+
+    @model_serializer(mode="wrap")
+    def _exact_unwritten(self, handler: Any) -> dict[str, Any]:
+        """An exact design dumps (and so writes design.toml) as it did before the field."""
+        data = handler(self)
+        if data.get("precision") == "exact":
+            del data["precision"]
+        return data
 
     @field_validator("seeds", mode="before")
     @classmethod
@@ -305,8 +321,6 @@ def design_toml(design: StudyDesign) -> str:
     import tomli_w
 
     data = design.model_dump(mode="json")
-    if data["precision"] == "exact":  # an exact design's file is what it was before
-        del data["precision"]
     data = {**{k: v for k, v in data.items() if k != "conditions"},
             "conditions": data["conditions"]}  # [common] before the conditions
     return TOML_HEADER + tomli_w.dumps(data)
