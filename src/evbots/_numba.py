@@ -85,7 +85,7 @@ _FAST_OF_FLAGS = {
     id(PARALLEL_FLAGS): {**PARALLEL_FLAGS, "fastmath": set(FAST_MATH)},
     id(_INLINE_FLAGS): {**_INLINE_FLAGS, "fastmath": set(FAST_MATH)},
 }
-#: Every kernel made by the decorators below: dispatcher -> (Python function, flags).
+#: Every kernel made by the decorators below: id -> (dispatcher, Python function, flags).
 _KERNELS: dict[int, tuple[Any, Callable[..., Any], dict[str, Any]]] = {}
 #: Exact object (dispatcher, intrinsic) -> its fast twin, made or registered.
 _FAST: dict[int, tuple[Any, Any]] = {}
