@@ -79,6 +79,8 @@ __all__ = [
     "GREEN",
     "MotionModel",
     "is_motion_model",
+    "Precision",
+    "is_precision",
     "GameOptions",
     "GameBatch",
     "GameResults",
@@ -96,11 +98,18 @@ __all__ = [
 DRAW, RED, GREEN = -1, 0, 1
 
 MotionModel = Literal["nelson2003", "exact"]
+#: The engine's arithmetic (docs/speed.md, "Fast precision").
+Precision = Literal["exact", "fast"]
 
 
 def is_motion_model(name: str) -> TypeGuard[MotionModel]:
     """Whether ``name`` (a command-line value, say) names one of the motion models."""
     return name in get_args(MotionModel)
+
+
+def is_precision(name: str) -> TypeGuard[Precision]:
+    """Whether ``name`` (a command-line value, say) names one of the precisions."""
+    return name in get_args(Precision)
 
 
 class GameResultsError(ValueError):
@@ -116,11 +125,20 @@ class GameOptions:
         sensor_noise: standard deviation of the multiplicative Gaussian noise on every
             sensor reading (0 = none, 0.15 in transfer tests, 5.7).
         motor_noise: the same on every wheel command.
+        precision: ``exact`` (default: float64, the reference's numbers bit for bit) or
+            ``fast`` (float32 networks, fast-math kernels, the fused engine only; not
+            bit-reproducible across processors or against the reference; docs/speed.md,
+            "Fast precision").
     """
 
     motion_model: MotionModel = "nelson2003"
     sensor_noise: float = 0.0
     motor_noise: float = 0.0
+    precision: Precision = "exact"
+
+    def __post_init__(self) -> None:
+        if self.precision not in ("exact", "fast"):
+            raise ValueError(f"precision must be 'exact' or 'fast', got {self.precision!r}")
 
 
 @dataclass(frozen=True, eq=False)

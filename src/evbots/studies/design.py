@@ -38,10 +38,18 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import tomli_w
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from evbots import limits
 from evbots.evolution.config import (
@@ -118,6 +126,19 @@ class StudyDesign(BaseModel):
     diagnostics: bool = False
     """Also record, for every evaluation, the diagnostics of ``evbots diagnose`` (7.3.1)
     from the same games (docs/studies.md)."""
+    precision: Literal["exact", "fast"] = "exact"
+    """The engine's arithmetic in every run and evaluation of the study: exact (float64,
+    bit for bit the reference's numbers) or fast (docs/speed.md, "Fast precision"); a
+    condition's own ``simulation.precision`` wins for its runs. Written into design.toml,
+    study.sqlite and the figures' captions when fast."""
+
+    @model_serializer(mode="wrap")
+    def _exact_unwritten(self, handler: Any) -> dict[str, Any]:
+        """An exact design dumps (and so writes design.toml) as it did before the field."""
+        data = handler(self)
+        if data.get("precision") == "exact":
+            del data["precision"]
+        return data
 
     @field_validator("seeds", mode="before")
     @classmethod
@@ -182,6 +203,8 @@ class StudyDesign(BaseModel):
             raise DesignError(f"unknown condition {name!r}; known: "
                               f"{', '.join(self.conditions)}")
         data = _merge(self.common, self.conditions[name])
+        if self.precision != "exact":
+            data = _merge({"simulation": {"precision": self.precision}}, data)
         data.update(name=name, seed=seed,
                     initial_population_seed=self.initial_seed_offset + seed,
                     generations=self.generations, snapshot_interval=self.snapshot_interval)
