@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from evbots.simulation.bench_motion import bench_motion
+import importlib.util
+from pathlib import Path
+
+_spec = importlib.util.spec_from_file_location(
+    "speed_motion", Path(__file__).resolve().parents[2] / "tools" / "speed_motion.py")
+_tool = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_tool)
+bench_motion = _tool.bench_motion
 
 
 def test_bench_motion_reports_rates_and_twins_agree_on_the_same_work() -> None:

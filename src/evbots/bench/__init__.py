@@ -10,7 +10,7 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
     the compiled kernels (JIT or disk-cache load), apart from the steady-state figures.
 ``network``
     The reference and the compiled batched update on 320 robots with initial-size networks
-    (:func:`evbots.networks.bench.bench_network`).
+    (:func:`evbots.bench.network.bench_network`).
 ``generation``
     Seconds per generation at the dissertation's settings: population 40, ``train7``, 220
     steps, an unevolved population (most games run to the limit), one tournament of 80
@@ -183,7 +183,7 @@ def bench_sim(n_games: int = 80, steps: int = 100, reference_steps: int = 1,
 def bench_network() -> dict[str, Any]:
     """The network section (reference and compiled batched update, 320 robots)."""
     # local: it loads the compiled network (0.06 s), needed only here
-    from evbots.networks.bench import bench_network as run
+    from evbots.bench.network import bench_network as run
 
     return run()
 

@@ -5,7 +5,7 @@ default) with the plain NumPy reference (:mod:`evbots.networks.reference`, one r
 time) and with the compiled batched update (:func:`evbots.networks.compiled.step_population`,
 prange over history blocks of 8 robots), and reports robot-steps per second for each.
 Compile time is measured apart from steady-state speed. Run it with
-``python -m evbots.networks.bench``.
+``python -m evbots.bench.network`` (`evbots bench`'s ``network`` section).
 """
 
 from __future__ import annotations

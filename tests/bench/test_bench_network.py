@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from evbots.networks.bench import bench_network
+from evbots.bench.network import bench_network
 
 
 def test_bench_network_reports_both_engines_and_their_agreement():

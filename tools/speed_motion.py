@@ -8,7 +8,8 @@ the same pre-drawn uniform random commands in [−1, 1] — and reports robot-st
 second for each, their ratio, the compile (or cache-load) time apart, and whether the two
 ended in exactly the same state. A robot-step is one robot of one active game moved once.
 
-Run it alone with ``python -m evbots.simulation.bench_motion [WORLD]``.
+Run it alone with ``python tools/speed_motion.py [WORLD]`` (a tool beside the others of
+docs/speed.md; `evbots bench`'s ``sim`` section times sensing and motion together).
 """
 
 from __future__ import annotations
