@@ -99,3 +99,6 @@ def test_bench_study_section_reports_runs_per_hour_for_one_and_all_workers():
     assert r["runs_per_hour_1_worker"] > 0 and r["runs_per_hour_all_workers"] > 0
     assert r["scaling"] == pytest.approx(r["runs_per_hour_all_workers"]
                                          / r["runs_per_hour_1_worker"])
+    # study runs of 450 generations, from the measured pace of 1-generation runs
+    assert r["precision"] == "exact"
+    assert r["runs_450_per_hour_1_worker"] == pytest.approx(r["runs_per_hour_1_worker"] / 450)

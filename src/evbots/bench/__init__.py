@@ -247,28 +247,33 @@ def _warm_worker(seconds: float) -> int:
 
 
 def bench_study(generations: int = 3, runs_per_worker: int = 2,
-                workers: int | None = None) -> dict[str, Any]:
-    """Runs per hour with one local worker and with all (``workers``, default: cores)."""
-    # local: it loads evolution.config's models (0.8 s), needed only here
-    from evbots.evolution.config import preset
+                workers: int | None = None, precision: Precision = "exact") -> dict[str, Any]:
+    """Runs per hour with one local worker and with all (``workers``, default: cores), in
+    the engine's ``precision``: runs of ``generations`` (the measured ones) and, from their
+    pace, study runs of the dissertation's 450 generations (population 1's settings)."""
+    # local: it loads the study executors and units (the fused engine), needed only here
     from evbots.studies.executors import LocalExecutor, default_workers
     from evbots.studies.units import run_chunk
 
     all_workers = workers or default_workers()
+    cfg = config_from_dict({"preset": "population1", "simulation": {"precision": precision}},
+                           "bench")
     out: dict[str, Any] = {"generations": generations, "population": 40,
-                           "runs_per_worker": runs_per_worker, "workers": all_workers}
+                           "runs_per_worker": runs_per_worker, "workers": all_workers,
+                           "precision": precision}
     for label, w in (("1_worker", 1), ("all_workers", all_workers)):
         with LocalExecutor(w) as ex:
             for h in [ex.submit(_warm_worker, 2.0) for _ in range(w)]:
                 ex.result(h)
             t0 = time.perf_counter()
-            handles = [ex.submit(run_chunk, preset("population1").model_copy(
+            handles = [ex.submit(run_chunk, cfg.model_copy(
                 update={"seed": k + 1, "generations": generations}).to_json(),
                 generations, {}, []) for k in range(runs_per_worker * w)]
             for h in handles:
                 ex.result(h)
             seconds = time.perf_counter() - t0
         out[f"runs_per_hour_{label}"] = runs_per_worker * w * 3600.0 / seconds
+        out[f"runs_450_per_hour_{label}"] = out[f"runs_per_hour_{label}"] * generations / 450
     out["scaling"] = out["runs_per_hour_all_workers"] / out["runs_per_hour_1_worker"]
     return out
 
@@ -402,7 +407,7 @@ SECTIONS: dict[str, Callable[..., dict[str, Any]]] = {
 
 
 #: Sections that play in the precision ``run_bench`` is given (the others: exact, or both).
-PRECISION_SECTIONS = ("generation", "evaluation")
+PRECISION_SECTIONS = ("generation", "evaluation", "study")
 
 
 def run_bench(sections: tuple[str, ...] = tuple(SECTIONS),
