@@ -13,7 +13,6 @@ import numba
 import numpy as np
 
 from evbots._numba import fast
-from evbots.game.fused import _packed_args
 from evbots.networks.compiled import EMPTY, LANES, step_network
 from evbots.networks.initial import initial_network
 from evbots.networks.packed import new_history, pack_population
@@ -41,7 +40,7 @@ def measure(width: int, precision: str = "exact") -> tuple[float, float, str]:
     rng = np.random.default_rng(0)
     nets = [initial_network(rng) for _ in range(NETS)]
     packed = pack_population(nets)
-    kargs = _packed_args(packed, precision)
+    kargs = packed.kernel_args(precision)
     run = loop(step_network if precision == "exact" else fast(step_network))
     n_inputs = kargs[9]
     robot_net = np.repeat(np.arange(NETS, dtype=np.int64), width)

@@ -46,9 +46,9 @@ as the step loop's own choice of its compiled step
 **Precision** (``GameOptions.precision``, docs/speed.md, "Fast precision"): ``exact``
 calls the kernels below; ``fast`` calls their fast twins (:func:`evbots._numba.fast`: the
 same functions compiled with fast-math flags, every callee a fast twin), with the
-networks' histories, biases and weights in float32 (:func:`precision_arrays`). The fast
-precision exists only here: the step loop, the reference backend and the environments
-play exact.
+networks' histories, biases and weights in float32
+(:func:`evbots.networks.packed.precision_dtypes`). The fast precision exists only here:
+the step loop, the reference backend and the environments play exact.
 """
 
 from __future__ import annotations
@@ -75,10 +75,10 @@ from evbots.game.cycles import cycles
 from evbots.game.step_rules import advance_game, step_work
 from evbots.networks.activity import fold_lane
 from evbots.networks.compiled import EMPTY, LANES, step_network
-from evbots.networks.packed import aligned_zeros
+from evbots.networks.packed import aligned_zeros, precision_dtypes
 
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
-           "precision_arrays", "replay_fused", "replay_items", "replay_supported",
+           "replay_fused", "replay_items", "replay_supported",
            "run_fused"]
 
 #: Games per work item: four candidates' game pairs of a tournament (5.3.2) in the
@@ -375,35 +375,15 @@ def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
     return all(ctrl.kind in FUSED_KINDS for ctrl, *_ in thinkers.named)
 
 
-def precision_arrays(precision: str) -> tuple[type[np.floating], type[np.floating]]:
-    """``(history dtype, packed arguments' float dtype)`` of a precision: float64 for
-    ``exact``, float32 for ``fast``."""
-    if precision == "exact":
-        return np.float64, np.float64
-    if precision == "fast":
-        return np.float32, np.float32
-    raise ValueError(f"precision must be 'exact' or 'fast', got {precision!r}")
-
-
-def _packed_args(packed, precision: str) -> tuple:
-    """``packed.kernel_args()`` with the biases and weights (arguments 3 and 7) in the
-    precision's float type."""
-    args = packed.kernel_args()
-    if precision == "exact":
-        return args
-    _, ftype = precision_arrays(precision)
-    return (*args[:3], args[3].astype(ftype), *args[4:7], args[7].astype(ftype), *args[8:])
-
-
 def _kernel(exact_kernel, precision: str):
     """The exact kernel, or its fast twin."""
-    precision_arrays(precision)
+    precision_dtypes(precision)
     return exact_kernel if precision == "exact" else fast(exact_kernel)
 
 
 def _controller_tables(thinkers, g: int, item_games: int, precision: str = "exact") -> tuple:
     """The controller arguments of the fused kernels, from ``packed`` to ``rnd_draw``."""
-    hist_t, _ = precision_arrays(precision)
+    hist_t, _ = precision_dtypes(precision)
     n = g * _ROBOTS
     robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
     robot_row = np.zeros(n, dtype=np.int64)
@@ -421,11 +401,11 @@ def _controller_tables(thinkers, g: int, item_games: int, precision: str = "exac
         layout = fused_layout(g, thinkers.neural_idx, thinkers.robot_net, item_games)
         history = aligned_zeros((layout[2].size, packed.rows, packed.max_neurons + 1, LANES),
                                 hist_t)
-        packed_args = _packed_args(packed, precision)
+        packed_args = packed.kernel_args(precision)
     else:  # no network plays: an empty layout, and any population for the types
         layout = fused_layout(g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games)
         history = np.zeros((0, 2, 1, LANES), dtype=hist_t)
-        packed_args = _packed_args(_no_networks(), precision)
+        packed_args = _no_networks().kernel_args(precision)
     return (packed_args, *layout, history, robot_kind, robot_row, mem[KIND_KB],
             draw[KIND_KB], mem[KIND_KB_TABLE], draw[KIND_KB_TABLE], mem[KIND_KB_TABLE_LITERAL],
             draw[KIND_KB_TABLE_LITERAL], draw[KIND_RANDOM])

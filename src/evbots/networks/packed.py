@@ -64,6 +64,7 @@ from evbots.networks.reference import history_rows
 __all__ = [
     "PackedPopulation",
     "pack_population",
+    "precision_dtypes",
     "aligned_zeros",
     "new_history",
     "reset_history",
@@ -91,8 +92,14 @@ class PackedPopulation:
     out_idx: np.ndarray
     n_neurons: np.ndarray
 
-    def kernel_args(self) -> tuple:
-        """The arrays in the order the compiled kernels take them (before ``n_inputs``)."""
+    def kernel_args(self, precision: str = "exact") -> tuple:
+        """The arrays in the order the compiled kernels take them (before ``n_inputs``); in
+        the ``fast`` precision the biases and weights as float32 (:func:`precision_dtypes`)."""
+        if precision != "exact":
+            _, ftype = precision_dtypes(precision)
+            args = self.kernel_args()
+            return (*args[:3], args[3].astype(ftype), *args[4:7], args[7].astype(ftype),
+                    *args[8:])
         return (
             self.neuron_ptr,
             self.types,
@@ -180,6 +187,16 @@ def _network_part(net: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
         part = (count, split, src, w, np.ascontiguousarray(net.weights[:, -1]))
         _PARTS[net] = part
     return part
+
+
+def precision_dtypes(precision: str) -> tuple[type[np.floating], type[np.floating]]:
+    """``(history dtype, biases' and weights' dtype)`` of a precision (docs/speed.md, "Fast
+    precision"): float64 for ``exact``, float32 for ``fast``."""
+    if precision == "exact":
+        return np.float64, np.float64
+    if precision == "fast":
+        return np.float32, np.float32
+    raise ValueError(f"precision must be 'exact' or 'fast', got {precision!r}")
 
 
 def pack_population(networks: list[Network]) -> PackedPopulation:
