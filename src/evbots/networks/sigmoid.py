@@ -175,6 +175,20 @@ def platform_exp_matches() -> bool:
 VECTOR_SIGMOID = platform_exp_matches()
 
 
+def _store_lanes(context, builder, ta, hb_v, p_v, n_v, s, vec, ok, align: int) -> None:
+    """Store the lanes ``s`` (an LLVM vector of type ``vec``) at ``hb[p, n, :]`` when ``ok``:
+    the history row of neuron ``n`` in ring row ``p`` (``ta``: the intrinsic's argument
+    types, the history array fourth)."""
+    ahb = context.make_array(ta[3])(context, builder, hb_v)
+    st = cgutils.unpack_tuple(builder, ahb.strides, 3)
+    at = builder.add(builder.mul(context.cast(builder, p_v, ta[4], types.int64), st[0]),
+                     builder.mul(context.cast(builder, n_v, ta[5], types.int64), st[1]))
+    dst = builder.gep(builder.bitcast(ahb.data, ir.IntType(8).as_pointer()), [at],
+                      inbounds=True)
+    with builder.if_then(ok):
+        builder.store(s, builder.bitcast(dst, vec.as_pointer()), align=align)
+
+
 def _lanes(width: int):
     """``sig(acc, b, tab, hb, p, n)`` -> ``ok``: when every one of the first ``width``
     lanes of the tuple ``acc`` takes exp's main path (``ok`` True), stores ``1 / (1 +
@@ -243,15 +257,7 @@ def _lanes(width: int):
             scale = builder.bitcast(sbits, vec)
             e = fma(scale, tmp, scale)
             s = builder.fdiv(splat(1.0), builder.fadd(splat(1.0), e))
-            ta = signature.args
-            ahb = context.make_array(ta[3])(context, builder, hb_v)
-            st = cgutils.unpack_tuple(builder, ahb.strides, 3)
-            at = builder.add(builder.mul(context.cast(builder, p_v, ta[4], types.int64), st[0]),
-                             builder.mul(context.cast(builder, n_v, ta[5], types.int64), st[1]))
-            dst = builder.gep(builder.bitcast(ahb.data, ir.IntType(8).as_pointer()), [at],
-                              inbounds=True)
-            with builder.if_then(ok):
-                builder.store(s, builder.bitcast(dst, vec.as_pointer()), align=8)
+            _store_lanes(context, builder, signature.args, hb_v, p_v, n_v, s, vec, ok, 8)
             return ok
 
         return signature_, codegen
@@ -334,14 +340,7 @@ def fast_lanes(width: int):
                                                 splat(23, ivec)), vec)
             e = builder.fmul(e, scale)
             s = builder.fdiv(splat(1.0), builder.fadd(splat(1.0), e))
-            ahb = context.make_array(ta[3])(context, builder, hb_v)
-            st = cgutils.unpack_tuple(builder, ahb.strides, 3)
-            at = builder.add(builder.mul(context.cast(builder, p_v, ta[4], types.int64), st[0]),
-                             builder.mul(context.cast(builder, n_v, ta[5], types.int64), st[1]))
-            dst = builder.gep(builder.bitcast(ahb.data, ir.IntType(8).as_pointer()), [at],
-                              inbounds=True)
-            with builder.if_then(ok):
-                builder.store(s, builder.bitcast(dst, vec.as_pointer()), align=4)
+            _store_lanes(context, builder, ta, hb_v, p_v, n_v, s, vec, ok, 4)
             return ok
 
         return signature_, codegen
