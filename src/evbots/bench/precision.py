@@ -20,6 +20,7 @@ import numba
 import numpy as np
 
 from evbots.bench.options import _evolution, _generation, _rounds
+from evbots.bench.parts import load_warning, one_thread
 
 __all__ = ["CASES", "TARGET_SECONDS", "TARGET_SPEEDUP", "precision_figures"]
 
@@ -41,8 +42,6 @@ def _stats(values: list[float]) -> dict[str, Any]:
 def precision_figures(repeats: int = 7, base: dict[str, Any] | None = None) -> dict[str, Any]:
     """The ``precision`` section (module docstring); ``base``: config keys changed in both
     runs (tests make them tiny with it)."""
-    from evbots.bench.parts import load_warning, one_thread
-
     runs = {name: _evolution(over, base) for name, over in CASES.items()}
     t0 = time.perf_counter()
     for evo in runs.values():  # warm-up: compile or load the kernels
