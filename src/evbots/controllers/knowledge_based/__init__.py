@@ -135,10 +135,12 @@ module                  what
                         behaviour codes, what could be collided with in a group
 ``thresholds``          every threshold and gain above, grouped by behaviour
 ``homing``              behaviour 1: the path to the opponent goal past near corners
+``avoidance``           behaviours 2-6 compiled: own goal, teammates, enemies, corners
 ``exploration``         behaviours 7 and 8: openings, the held course, dead reckoning
-``rotation``            behaviour 9's escapes and exploration's turns in place
+``rotation``            behaviour 9's detection, escapes and exploration's turns in place
 ``reference``           the decision in Table 6.1's order, plain Python
-``kernels``             the same decision compiled: ``kb_act``, ``kb_act_batch``
+``kernels``             the same decision compiled, the rules' order: ``kb_act``,
+                        ``kb_act_batch``
 ======================  ==============================================================
 
 Every name is imported here too, so ``evbots.controllers.knowledge_based.X`` is what it

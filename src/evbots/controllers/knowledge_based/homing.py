@@ -9,10 +9,29 @@ import math
 
 import numpy as np
 
-from evbots._numba import kernel
-from evbots.controllers.knowledge_based.layout import GROUP_BEARING, N_GROUPS, _k_nearest, _nearest
-from evbots.controllers.knowledge_based.thresholds import PASS_MARGIN_IN, RANGE_IN
-from evbots.controllers.steering import SEEN
+from evbots._numba import inline_kernel, kernel
+from evbots.controllers.knowledge_based.layout import (
+    B_HOME,
+    GROUP_BEARING,
+    M_BLOCK,
+    M_SCAN_STEP,
+    M_SPIN_DIR,
+    M_SPIN_LEFT,
+    N_GROUPS,
+    NO_RULE,
+    OPP_GOAL,
+    _k_nearest,
+    _k_steps_to_contact,
+    _nearest,
+)
+from evbots.controllers.knowledge_based.thresholds import (
+    HOME_SPEED,
+    MAX_TURN_DIFF,
+    PASS_MARGIN_IN,
+    RANGE_IN,
+    TURN_GAIN,
+)
+from evbots.controllers.steering import SEEN, k_seen, k_steer
 
 
 def _home_path(x: np.ndarray, theta: float, goal: float) -> tuple[float, float]:
@@ -73,3 +92,22 @@ def _k_home_path(x: np.ndarray, theta: float, goal: float,
             if v < clear:
                 clear = v
     return target, clear
+
+
+@inline_kernel
+def _k_home(x: np.ndarray, mem: np.ndarray, out: np.ndarray, bearing: np.ndarray) -> int:
+    """Behaviour 1 (Table 6.1, "enemy goal detected: home in on it"), compiled: with any
+    opponent-goal group in view, steer along :func:`_k_home_path`'s bearing, as fast as
+    its clearance allows, dropping any look-around or exploration turn. Returns ``B_HOME``,
+    or ``NO_RULE`` with no goal in view."""
+    n, theta, near = k_seen(x, OPP_GOAL, bearing)
+    if n <= 0:
+        return NO_RULE
+    mem[M_SPIN_DIR] = 0.0
+    mem[M_BLOCK] = 0.0
+    mem[M_SCAN_STEP] = 0.0
+    mem[M_SPIN_LEFT] = 0.0
+    target, path_clear = _k_home_path(x, theta, near, bearing)
+    path_cap = _k_steps_to_contact(path_clear)
+    k_steer(target, min(HOME_SPEED, path_cap), out, TURN_GAIN, MAX_TURN_DIFF)
+    return B_HOME

@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from evbots._numba import kernel
+from evbots._numba import inline_kernel, kernel
+from evbots.controllers.knowledge_based.thresholds import CONTACT_IN, RANGE_IN, STEP_IN
 
 # ---------------------------------------------------------------- input layout (docs/sensors.md)
 #: Groups per object type and number of inputs.
@@ -52,6 +53,9 @@ B_HOME, B_OWN_GOAL, B_TEAMMATE, B_BLOCK, B_AVOID_ENEMY = 1, 2, 3, 4, 5
 B_EXTRACT, B_FOLLOW, B_FORWARD, B_ESCAPE = 6, 7, 8, 9
 #: Sub-codes of behaviour 7 (exploration): a look-around view, a turn to the chosen view.
 B_SCAN, B_TURN = 71, 72
+#: What a compiled rule returns when it does not apply (the next rule in Table 6.1's order
+#: is tried); no behaviour has this code.
+NO_RULE = 0
 
 
 def new_memory(n: int) -> np.ndarray:
@@ -93,3 +97,10 @@ def _k_wrap(a: float) -> float:
     while a <= -math.pi:
         a += 2.0 * math.pi
     return a
+
+
+@inline_kernel
+def _k_steps_to_contact(reading: float) -> float:
+    """Full-speed steps before the body touches what lies at ``reading`` (0 if already in
+    contact): the speed cap of every steering behaviour."""
+    return max(0.0, (reading * RANGE_IN - CONTACT_IN) / STEP_IN)
