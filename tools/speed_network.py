@@ -13,8 +13,9 @@ import numba
 import numpy as np
 
 from evbots._numba import fast
-from evbots.networks.compiled import EMPTY, LANES, step_network
+from evbots.networks.compiled import EMPTY, step_network
 from evbots.networks.initial import initial_network
+from evbots.networks.lane_ir import LANES
 from evbots.networks.packed import new_history, pack_population
 
 NETS, STEPS, ROUNDS = 40, 200, 7

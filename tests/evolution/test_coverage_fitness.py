@@ -21,7 +21,8 @@ from evbots.evolution.fitness import (
     bimodal_fitness,
     coverage_displacement,
 )
-from evbots.evolution.run import Evolution, load_run_config
+from evbots.evolution.run import Evolution
+from evbots.evolution.run_dir import load_run_config
 from evbots.evolution.tournament import build_tournament, focal_outcomes
 from evbots.game.types import GameResults
 

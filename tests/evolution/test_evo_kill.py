@@ -14,8 +14,8 @@ import pytest
 from evo_fakes import SLEEP_ENV, FakeOps, fake_play, small_config
 
 from evbots.evolution import evolve
-from evbots.evolution.checkpoint import PAUSE_ENV
 from evbots.evolution.rundb import RunDB
+from evbots.fileio import PAUSE_ENV
 
 SCRIPT = Path(__file__).with_name("evo_killable.py")
 GENERATIONS = 20

@@ -92,7 +92,7 @@ def test_a_run_saved_before_output_units_were_configurable_resumes_with_linear_o
         tmp_path):
     import json
 
-    from evbots.evolution.run import load_run_config
+    from evbots.evolution.run_dir import load_run_config
 
     cfg = small_config().to_json()
     del cfg["network"]["output_unit"]

@@ -94,7 +94,7 @@ def test_with_mode1_ties_a_higher_win_level_still_beats_a_better_mode1_value():
 def test_the_ties_reading_round_trips_through_config_json(tmp_path):
     import json
 
-    from evbots.evolution.run import load_run_config
+    from evbots.evolution.run_dir import load_run_config
 
     (tmp_path / "config.json").write_text(json.dumps(
         small_config(fitness={"ties": "mode1"}).to_json()))

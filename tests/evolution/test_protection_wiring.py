@@ -209,7 +209,7 @@ def rows(run_dir):
 
 
 def test_a_protected_run_resumes_exactly_and_round_trips_its_config(tmp_path):
-    from evbots.evolution.run import load_run_config
+    from evbots.evolution.run_dir import load_run_config
 
     cfg = config(mutation={"protect_inactive": True, "activity_threshold": 0.02})
     evolve(cfg, tmp_path / "whole", play_games, 4, quiet=True)

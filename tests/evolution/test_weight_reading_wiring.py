@@ -42,7 +42,8 @@ def test_the_weight_reading_round_trips_through_config_json_and_resumes(tmp_path
     from evo_fakes import small_config
     from wiring_fakes import scripted_play
 
-    from evbots.evolution.run import evolve, load_run_config, resume
+    from evbots.evolution.run import evolve, resume
+    from evbots.evolution.run_dir import load_run_config
     from evbots.evolution.rundb import RunDB
 
     cfg = small_config(network={"n_internal": 4},

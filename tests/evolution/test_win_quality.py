@@ -96,7 +96,7 @@ def test_with_no_weights_the_run_ignores_how_quickly_equal_winners_won():
 def test_the_win_weights_round_trip_through_config_json(tmp_path):
     import json
 
-    from evbots.evolution.run import load_run_config
+    from evbots.evolution.run_dir import load_run_config
 
     (tmp_path / "config.json").write_text(json.dumps(
         small_config(fitness={"win_speed": 1.5, "win_blocked": 0.25}).to_json()))

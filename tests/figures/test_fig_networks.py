@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from fig_data import png_size
 
-from evbots.evolution.run import RunError, best_genome
+from evbots.evolution.run import best_genome
+from evbots.evolution.run_dir import RunError
 from evbots.evolution.rundb import RunDB
 from evbots.figures.networks_fig import (
     make_best_network_figure,

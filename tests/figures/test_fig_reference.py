@@ -8,7 +8,7 @@ from fig_data import record
 
 from evbots.figures.bars import make_populations_figure, make_sweep_figure
 from evbots.figures.reference import LABEL, fig6_3_counts
-from evbots.studies.report import DISSERTATION
+from evbots.studies.claims import DISSERTATION
 
 
 def _reference_lines(ax):

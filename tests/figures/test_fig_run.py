@@ -7,7 +7,7 @@ import shutil
 import pytest
 from fig_data import png_size, write_json
 
-from evbots.evolution.run import RunError
+from evbots.evolution.run_dir import RunError
 from evbots.figures.run_figures import FIGURE_FILES, plot_run
 
 ALWAYS = ("training", "network_size", "diagnostics", "best_network", "training_worlds",

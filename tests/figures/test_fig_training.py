@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fig_data import png_size
 
-from evbots.evolution.run import RunError
+from evbots.evolution.run_dir import RunError
 from evbots.evolution.rundb import RunDB
 from evbots.figures.training import make_training_figure, plot_training, read_training
 from evbots.worlds import TRAINING_SEQUENCE

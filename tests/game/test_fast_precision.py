@@ -25,8 +25,8 @@ from evbots.game.types import GameOptions
 from evbots.networks import compiled
 from evbots.networks import sigmoid as sg
 from evbots.networks.initial import initial_network
-from evbots.simulation.motion import V_MAX, WHEEL_BASE, pose_delta, pose_delta_reference
-from evbots.simulation.params import DT
+from evbots.simulation.motion import pose_delta, pose_delta_reference
+from evbots.simulation.params import DT, V_MAX, WHEEL_BASE
 from evbots.simulation.sensors.video_compiled import sense_inputs_batch
 from evbots.worlds import load_world, random_placement
 

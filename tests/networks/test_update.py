@@ -28,7 +28,8 @@ from evbots.networks import (
     random_network,
 )
 from evbots.networks import reference as ref
-from evbots.networks.compiled import EMPTY, LANES, step_network
+from evbots.networks.compiled import EMPTY, step_network
+from evbots.networks.lane_ir import LANES
 from evbots.networks.packed import robot_history
 
 

@@ -8,7 +8,8 @@ import pytest
 from study_data import search_study as _study
 
 from evbots.studies.criteria import condition_criteria
-from evbots.studies.report import study_markdown, study_statistics
+from evbots.studies.markdown import study_markdown
+from evbots.studies.report import study_statistics
 
 
 def test_a_best_that_searches_like_kb_passes_all_six_and_one_that_does_not_fails_each(

@@ -11,7 +11,8 @@ from study_data import OLD_WRITER, fig64_rows, study_rows, tiny_design_dict
 
 from evbots.studies.design import DesignError, builtin_design, design_from_dict, design_toml
 from evbots.studies.executors import SerialExecutor
-from evbots.studies.report import study_markdown, study_statistics
+from evbots.studies.markdown import study_markdown
+from evbots.studies.report import study_statistics
 from evbots.studies.run import run_study
 from evbots.studies.studydb import StudyDB
 

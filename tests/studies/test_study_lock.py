@@ -12,7 +12,8 @@ from evbots.cli.main import app
 from evbots.evolution.lock import LOCK_NAME, is_locked, write_lock
 from evbots.studies.design import design_from_dict, design_toml
 from evbots.studies.executors import SerialExecutor
-from evbots.studies.run import run_dir_of, run_study
+from evbots.studies.layout import run_dir_of
+from evbots.studies.run import run_study
 
 runner = CliRunner()
 

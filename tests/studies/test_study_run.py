@@ -19,7 +19,8 @@ from typer.testing import CliRunner
 from evbots.cli.main import app
 from evbots.studies.design import design_from_dict, design_toml
 from evbots.studies.executors import SerialExecutor
-from evbots.studies.run import StudyError, checkpoint_generation, run_study
+from evbots.studies.layout import StudyError, checkpoint_generation
+from evbots.studies.run import run_study
 
 runner = CliRunner()
 

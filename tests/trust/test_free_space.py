@@ -81,7 +81,8 @@ def test_a_run_stops_before_a_checkpoint_it_has_no_room_for_and_resumes(
         rf"error: {out}: not enough free space in {out} for checkpoint.bin \(about \d+ "
         r"bytes needed, 0 free\); every finished generation is saved. Free some space, "
         rf"then continue with: evbots resume {out}", line), line
-    from evbots.evolution.run import genome_ops_for, load_run_config
+    from evbots.evolution.run import genome_ops_for
+    from evbots.evolution.run_dir import load_run_config
 
     state = read_checkpoint(out, genome_ops_for(load_run_config(out)))
     assert state is not None and state.generation == 1

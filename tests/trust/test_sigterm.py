@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from evbots.studies.run import checkpoint_generation
+from evbots.studies.layout import checkpoint_generation
 
 CHILD = Path(__file__).with_name("fake_engine_child.py")
 SRC = str(Path(__file__).parents[2] / "src")

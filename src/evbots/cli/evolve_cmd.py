@@ -106,7 +106,7 @@ def _run_faults(run_dir: Path) -> Iterator[None]:
     line, Ctrl-C or SIGTERM with how to continue, a full disk with where and how to go on
     (other errors pass)."""
     from evbots.evolution.config import ConfigError
-    from evbots.evolution.run import RunError
+    from evbots.evolution.run_dir import RunError
 
     try:
         yield
@@ -152,7 +152,7 @@ def _disk_full(run_dir: Path, exc: Exception) -> typer.Exit | None:
 
 
 def _generation_records(run_dir: Path) -> list[dict]:
-    from evbots.evolution.run import RunError, load_run_config
+    from evbots.evolution.run_dir import RunError, load_run_config
     from evbots.evolution.rundb import DB_NAME, RunDB
 
     load_run_config(run_dir)

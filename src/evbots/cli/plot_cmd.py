@@ -27,7 +27,7 @@ def plot(
     """Draw a run's figures: training curves (Fig 5.2-5.5), per-generation diagnostics
     (7.3.1), world thumbnails (Fig 5.1, 6.1),
     its best network, and the bars of Fig 6.2-6.4 when sweep/*.json exist."""
-    from evbots.evolution.run import RunError
+    from evbots.evolution.run_dir import RunError
     from evbots.figures.run_figures import FIGURE_FILES, plot_run
 
     keys = [k.strip() for k in only.split(",") if k.strip()] or None

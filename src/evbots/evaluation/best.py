@@ -24,7 +24,8 @@ import numpy as np
 
 from evbots.evaluation.tournament import Progress, progress_batches
 from evbots.evolution.checkpoint import read_checkpoint, snapshot_path
-from evbots.evolution.run import RunError, genome_ops_for, load_run_config, load_snapshot
+from evbots.evolution.run import genome_ops_for, load_snapshot
+from evbots.evolution.run_dir import RunError, load_run_config
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
 from evbots.worlds import load_world, random_placement
@@ -98,7 +99,7 @@ def population_at(run_dir: str | Path, generation: int | None = None) -> tuple[i
     population of the checkpoint (``generation`` None or equal to the checkpoint's).
 
     Raises:
-        evbots.evolution.run.RunError: no such population in the run.
+        evbots.evolution.run_dir.RunError: no such population in the run.
     """
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)

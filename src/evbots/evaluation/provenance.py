@@ -85,11 +85,12 @@ def generation_network(run_dir: str | Path, generation: int) -> NetworkSource:
     ``RUN/best/best_GGGG.evb`` exists, else the training-fittest of that generation.
 
     Raises:
-        evbots.evolution.run.RunError: not a run, or no record of that generation.
+        evbots.evolution.run_dir.RunError: not a run, or no record of that generation.
         evbots.controllers.ControllerError: the best file cannot be read.
     """
     # local: it loads evolution.config's models (0.8 s), needed only here
-    from evbots.evolution.run import RunError, best_genome
+    from evbots.evolution.run import best_genome
+    from evbots.evolution.run_dir import RunError
     from evbots.evolution.rundb import DB_NAME, RunDB
 
     run_dir = Path(run_dir)
@@ -116,7 +117,8 @@ def _same(a: Any, b: Any) -> bool:
 def _run_source(run_dir: Path, generation: int | None, network: Any) -> NetworkSource | None:
     """The candidate of the run that ``network`` equals, or None."""
     # local: it loads evolution.config's models (0.8 s), needed only here
-    from evbots.evolution.run import RunError, best_genome
+    from evbots.evolution.run import best_genome
+    from evbots.evolution.run_dir import RunError
     from evbots.evolution.rundb import DB_NAME
 
     files = [best_file(run_dir, generation)] if generation is not None else sorted(

@@ -20,7 +20,7 @@ from typing import Any
 from evbots.evaluation.best import best_of_run, run_generations
 from evbots.evaluation.stats import outcome_record
 from evbots.evaluation.tournament import DEFAULT_WORLDS, Progress, evaluate, play_focal
-from evbots.evolution.run import RunError, load_run_config
+from evbots.evolution.run_dir import RunError, load_run_config
 from evbots.networks.files import save_networks
 from evbots.worlds import load_world
 

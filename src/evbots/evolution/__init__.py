@@ -12,6 +12,7 @@ Rooms: :mod:`~evbots.evolution.tournament` (tournaments, 5.3.2),
 is injected as a :data:`evbots.game.types.PlayFn`. Higher fitness is better.
 """
 
+from evbots.evolution.asked import Asked, AskTellError
 from evbots.evolution.config import (
     PRESETS,
     ConfigError,
@@ -21,18 +22,9 @@ from evbots.evolution.config import (
     preset,
 )
 from evbots.evolution.fitness import FitnessConstants, bimodal_fitness
-from evbots.evolution.run import (
-    Asked,
-    AskTellError,
-    Evolution,
-    GenerationRecord,
-    RunError,
-    best_genome,
-    evolve,
-    load_run_config,
-    load_snapshot,
-    resume,
-)
+from evbots.evolution.record import GenerationRecord
+from evbots.evolution.run import Evolution, best_genome, evolve, load_snapshot, resume
+from evbots.evolution.run_dir import RunError, load_run_config
 
 __all__ = [
     "PRESETS", "ConfigError", "EvolutionConfig", "config_from_dict", "load_config", "preset",

@@ -54,18 +54,15 @@ from evbots.evolution.ga import Population
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps
 from evbots.evolution.incremental import WorldState
 from evbots.fileio import (
-    PAUSE_ENV,
     NotRegularFile,
     atomic_write,
     check_free_space,
     open_regular,
-    remove_temporaries,
 )
 
-__all__ = ["CheckpointError", "EvolutionState", "atomic_write", "remove_temporaries",
-           "PAUSE_ENV", "write_checkpoint",
-           "read_checkpoint", "snapshot_path", "config_identity", "CHECKPOINT_NAME",
-           "RNG_SCHEME", "checkpoint_bytes", "next_checkpoint_bytes"]
+__all__ = ["CheckpointError", "EvolutionState", "write_checkpoint", "read_checkpoint",
+           "snapshot_path", "config_identity", "CHECKPOINT_NAME", "RNG_SCHEME",
+           "checkpoint_bytes", "next_checkpoint_bytes"]
 
 CHECKPOINT_NAME = "checkpoint.bin"
 _MAGIC = b"EVBOTS-CKPT\x00"

@@ -31,7 +31,6 @@ from evbots.evolution.checkpoint import (
     CHECKPOINT_NAME,
     EvolutionState,
     GenomePacker,
-    atomic_write,
     config_identity,
     next_checkpoint_bytes,
     snapshot_path,
@@ -40,7 +39,7 @@ from evbots.evolution.checkpoint import (
 from evbots.evolution.genomes import GenomeOps
 from evbots.evolution.record import GenerationRecord
 from evbots.evolution.rundb import RunDB
-from evbots.fileio import check_free_space
+from evbots.fileio import atomic_write, check_free_space
 from evbots.progress import rich_progress
 
 if TYPE_CHECKING:

@@ -35,13 +35,12 @@ from typing import Any
 
 import numpy as np
 
-from evbots.evolution.asked import Asked, AskTellError, check_asked
+from evbots.evolution.asked import Asked, check_asked
 from evbots.evolution.checkpoint import (
     CheckpointError,
     EvolutionState,
     config_identity,
     read_checkpoint,
-    remove_temporaries,
     snapshot_path,
 )
 from evbots.evolution.config import (
@@ -92,10 +91,10 @@ from evbots.evolution.tournament import (
     focal_outcomes,
     focal_win_quality,
 )
+from evbots.fileio import remove_temporaries
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batches
 
-__all__ = ["RunError", "GenerationRecord", "Asked", "AskTellError", "Evolution", "evolve",
-           "resume", "load_run_config", "genome_ops_for", "best_genome", "load_snapshot",
+__all__ = ["Evolution", "evolve", "resume", "genome_ops_for", "best_genome", "load_snapshot",
            "CONFIG_NAME"]
 
 WorldLoader = Callable[[str], Any]

@@ -7,16 +7,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from evbots.evolution.checkpoint import (
-    CHECKPOINT_NAME,
-    EvolutionState,
-    atomic_write,
-    next_checkpoint_bytes,
-)
+from evbots.evolution.checkpoint import CHECKPOINT_NAME, EvolutionState, next_checkpoint_bytes
 from evbots.evolution.config import ConfigError, EvolutionConfig, load_config
 from evbots.evolution.genomes import GenomeOps
 from evbots.evolution.lock import LOCK_NAME
-from evbots.fileio import check_free_space
+from evbots.fileio import atomic_write, check_free_space
 
 __all__ = ["CONFIG_NAME", "RunError", "check_space", "has_files", "load_run_config",
            "make_dir", "write_config"]

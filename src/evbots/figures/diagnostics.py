@@ -27,7 +27,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from evbots.evolution.run import RunError
+from evbots.evolution.run_dir import RunError
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.figures.style import save
 from evbots.figures.training import condition_label, run_database

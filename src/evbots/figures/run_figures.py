@@ -22,7 +22,7 @@ file                          figure       data
 ============================  ===========  ===================================================
 
 Only a directory that is not a run (no such folder, no ``config.json``, a bad
-configuration) is an error: :class:`~evbots.evolution.run.RunError`, one line.
+configuration) is an error: :class:`~evbots.evolution.run_dir.RunError`, one line.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import logging
 from collections.abc import Callable, Collection
 from pathlib import Path
 
-from evbots.evolution.run import RunError, load_run_config
+from evbots.evolution.run_dir import RunError, load_run_config
 from evbots.figures.bars import FigureError, plot_final, plot_populations, plot_sweep
 from evbots.figures.diagnostics import plot_diagnostics
 from evbots.figures.networks_fig import plot_best_network, plot_network_sizes

@@ -25,7 +25,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from evbots.evolution.config import EvolutionConfig
-from evbots.evolution.run import RunError, load_run_config
+from evbots.evolution.run_dir import RunError, load_run_config
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.figures.style import save
 from evbots.worlds import TRAINING_SEQUENCE

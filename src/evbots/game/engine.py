@@ -19,8 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from evbots.game.matches import BACKENDS, N_ROBOTS, TEAM_OF_ROBOT, GameRecord, Outcome, play_matches
+from evbots.game.matches import GameRecord, Outcome, play_matches
 from evbots.game.replay import probe_batch
+from evbots.game.stepper import BACKENDS, N_ROBOTS, TEAM_OF_ROBOT
 from evbots.game.types import EngineCapabilities, GameOptions, GameResults
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World

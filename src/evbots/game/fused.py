@@ -74,7 +74,8 @@ from evbots.controllers.simple import random_act, wanderer_act
 from evbots.game.cycles import cycles
 from evbots.game.step_rules import advance_game, step_work
 from evbots.networks.activity import fold_lane
-from evbots.networks.compiled import EMPTY, LANES, step_network
+from evbots.networks.compiled import EMPTY, step_network
+from evbots.networks.lane_ir import LANES
 from evbots.networks.packed import aligned_zeros, precision_dtypes
 
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",

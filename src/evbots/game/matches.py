@@ -55,7 +55,7 @@ from evbots.networks.genome import Network
 from evbots.simulation.params import SimParams
 from evbots.worlds.world import World
 
-__all__ = ["BACKENDS", "N_ROBOTS", "TEAM_OF_ROBOT", "GameRecord", "Outcome", "play_matches"]
+__all__ = ["GameRecord", "Outcome", "play_matches"]
 
 
 @dataclass

@@ -22,7 +22,7 @@ import numpy as np
 
 __all__ = ["game_order", "layout_blocks"]
 
-_LANES = 8  # evbots.networks.compiled.LANES (not imported: that pulls in Numba)
+_LANES = 8  # evbots.networks.lane_ir.LANES (not imported: that pulls in Numba)
 #: Remaining games of each network of an item weighed for the next place (the lowest
 #: ones): bounds the cost where one network plays every game (``constant`` opponents).
 _CANDIDATES = 8

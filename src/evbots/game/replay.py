@@ -28,7 +28,8 @@ from typing import Any
 
 import numpy as np
 
-from evbots.game.matches import N_ROBOTS, TEAM_OF_ROBOT, play_matches
+from evbots.game.matches import play_matches
+from evbots.game.stepper import N_ROBOTS, TEAM_OF_ROBOT
 from evbots.game.types import GameBatch, GameOptions, GameResults
 from evbots.simulation.params import SimParams
 

@@ -67,7 +67,8 @@ from evbots.game.noise import (
 from evbots.game.reset_inputs import game_rngs, placement_arrays
 from evbots.game.step_rules import advance_games
 from evbots.game.types import COVERAGE_CELL, GameOptions, GameResults, cell_code
-from evbots.simulation.collisions import model_code, move_games_kernel
+from evbots.simulation.collisions import move_games_kernel
+from evbots.simulation.motion import model_code
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.video_compiled import (

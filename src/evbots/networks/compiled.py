@@ -67,7 +67,6 @@ from evbots.networks.sigmoid import EXP_TAB, VECTOR_SIGMOID, sigmoid_lanes
 __all__ = [
     "EMPTY",
     "INACTIVE",
-    "LANES",
     "robot_blocks",
     "sparse_rows",
     "step_network",

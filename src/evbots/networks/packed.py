@@ -236,7 +236,7 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
 def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int, int, int, int]:
     """``(B, rows, max_neurons + 1, LANES)``: the shape of the history of these robots."""
     # local: it loads the compiled network (0.06 s), needed only here
-    from evbots.networks.compiled import LANES
+    from evbots.networks.lane_ir import LANES
 
     rn = np.asarray(robot_net, dtype=np.int64).reshape(-1)
     counts = np.bincount(rn, minlength=packed.n_networks) if rn.size else np.zeros(1, int)

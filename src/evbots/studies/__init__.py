@@ -17,7 +17,8 @@ from evbots.studies.design import (
     load_design,
     resolve_design,
 )
-from evbots.studies.run import StudyError, StudyStatus, run_study
+from evbots.studies.layout import StudyError
+from evbots.studies.run import StudyStatus, run_study
 
 __all__ = ["BUILTIN_DESIGNS", "DesignError", "StudyDesign", "builtin_design", "load_design",
            "resolve_design", "StudyError", "StudyStatus", "run_study"]

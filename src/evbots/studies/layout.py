@@ -9,8 +9,8 @@ import json
 import struct
 from pathlib import Path
 
-from evbots.evolution.checkpoint import atomic_write
 from evbots.evolution.lock import LOCK_NAME
+from evbots.fileio import atomic_write
 from evbots.studies.design import DesignError, StudyDesign, design_toml, load_design
 
 __all__ = ["DESIGN_NAME", "StudyError", "check_study_dir", "checkpoint_generation",

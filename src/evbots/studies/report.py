@@ -65,8 +65,8 @@ from typing import Any
 
 import numpy as np
 
-from evbots.evolution.checkpoint import atomic_write
 from evbots.evolution.rundb import DB_NAME, RunDB
+from evbots.fileio import atomic_write
 from evbots.studies.claims import (
     DISSERTATION,
     EFFECTS,
@@ -83,7 +83,7 @@ from evbots.studies.markdown import study_markdown
 from evbots.studies.stats import mean_ci, quartiles
 from evbots.studies.studydb import STUDY_DB, StudyDB
 
-__all__ = ["study_statistics", "write_report", "study_markdown", "DISSERTATION", "EFFECTS"]
+__all__ = ["study_statistics", "write_report", "EFFECTS"]
 
 
 def _rows(out: Path) -> list[dict[str, Any]]:

@@ -35,12 +35,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from evbots.evolution.checkpoint import atomic_write, checkpoint_bytes, remove_temporaries
+from evbots.evolution.checkpoint import checkpoint_bytes
 from evbots.evolution.config import load_config
 from evbots.evolution.lock import write_lock
 from evbots.evolution.run import genome_ops_for
 from evbots.evolution.seeds import Purpose, generator
-from evbots.fileio import check_free_space
+from evbots.fileio import atomic_write, check_free_space, remove_temporaries
 from evbots.progress import rich_progress
 from evbots.studies.design import StudyDesign
 from evbots.studies.executors import Executor, LocalExecutor
@@ -63,8 +63,7 @@ from evbots.studies.units import (
     write_files,
 )
 
-__all__ = ["StudyError", "StudyStatus", "run_study", "prepare_study_dir", "run_dir_of",
-           "checkpoint_generation", "DESIGN_NAME"]
+__all__ = ["StudyStatus", "run_study", "prepare_study_dir", "DESIGN_NAME"]
 
 
 def _check_inputs(design: StudyDesign) -> None:

@@ -34,9 +34,9 @@ from typing import Any
 
 from evbots.evaluation.diagnose import diagnose
 from evbots.evaluation.tournament import evaluate
-from evbots.evolution.checkpoint import atomic_write
 from evbots.evolution.config import config_from_dict
 from evbots.evolution.run import evolve, resume
+from evbots.fileio import atomic_write
 from evbots.networks.files import load_networks, save_networks
 
 __all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",

@@ -25,7 +25,8 @@ from typing import Any
 
 from evbots.controllers import CONTROLLERS
 from evbots.evaluation.controller_spec import load_controller, parse_controller
-from evbots.evolution.run import genome_ops_for, load_run_config
+from evbots.evolution.run import genome_ops_for
+from evbots.evolution.run_dir import load_run_config
 from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
 
 __all__ = ["BadRequest", "Players", "canonical_spec", "excerpt", "parse_int"]

@@ -35,7 +35,7 @@ if __name__ == "__main__":
         for line in out.read_text().splitlines():
             r = json.loads(line)
             done.add((r["variant"], r["seed"], r["generation"]))
-    from evbots.studies.run import checkpoint_generation
+    from evbots.studies.layout import checkpoint_generation
 
     # only finished runs (so this can run while others still evolve)
     finished = [r for r in sorted(root.glob("runs/*/seed_*")) if checkpoint_generation(r) >= 450]
