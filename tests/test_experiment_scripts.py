@@ -1,5 +1,5 @@
 """The scripts behind docs/results/evolution-that-sees.md still run from where they live
-(tools/experiments/evolution-that-sees/, beside each other)."""
+(docs/results/sees-scripts/, beside the results they made)."""
 
 import importlib.util
 import json
@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-HERE = ROOT / "tools" / "experiments" / "evolution-that-sees"
+HERE = ROOT / "docs" / "results" / "sees-scripts"
 DATA = ROOT / "docs" / "results" / "data"
 
 

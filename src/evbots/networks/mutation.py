@@ -42,30 +42,11 @@ from evbots.networks.genome import LINEAR, RADIAL, SIGMOID, STEP, Network
 from evbots.networks.neuron_arrays import deleted, inserted, spread, squeeze
 
 __all__ = [
-    "MutationRates",
-    "WEIGHT_READINGS",
-    "COUNT_KEYS",
-    "mutate",
-    "mutate_counted",
-    "mutate_weights",
-    "mutate_connections",
-    "mutate_structure",
-    "mutate_delay",
-    "add_neuron",
-    "remove_neuron",
-    "NewNeuron",
-    "draw_weights",
-    "apply_weights",
-    "draw_connection",
-    "apply_connection",
-    "draw_neuron",
-    "insert_neuron",
-    "draw_removal",
-    "delete_neuron",
-    "draw_structure",
-    "apply_structure",
-    "draw_delay",
-    "apply_delay",
+    "MutationRates", "WEIGHT_READINGS", "COUNT_KEYS", "mutate", "mutate_counted", "mutate_weights",
+    "mutate_connections", "mutate_structure", "mutate_delay", "add_neuron", "remove_neuron",
+    "NewNeuron", "draw_weights", "apply_weights", "draw_connection", "apply_connection",
+    "draw_neuron", "insert_neuron", "draw_removal", "delete_neuron", "draw_structure",
+    "apply_structure", "draw_delay", "apply_delay",
 ]
 
 #: The readings of M_w's rate (:attr:`MutationRates.weight_reading`).
