@@ -110,19 +110,27 @@ def run_copy(tiny_run, tmp_path):
     return Path(shutil.copytree(tiny_run, tmp_path / "run"))
 
 
-def test_a_run_network_is_named_by_what_it_equals(run_copy):
+def test_a_run_network_is_named_by_the_provenance_its_resolution_gave(run_copy):
     tiny_run = run_copy
     spec = parse_controller(str(tiny_run))
     gen, fittest = best_genome(tiny_run)
-    label, evolved = describe_controller(spec, spec.resolve())
+    net, used = spec.resolve_with_source()
+    assert net.equals(fittest)
+    label, evolved = describe_controller(spec, used)
     assert evolved and label.endswith(f"training-fittest of generation {gen} "
                                       f"({tiny_run / 'run.sqlite'})")
-    stranger = initial_network(np.random.default_rng(5))
-    assert describe_controller(spec, stranger) == (f"{tiny_run}: a network of the run", True)
-    assert describe_controller(parse_controller("kb"), CONTROLLERS["kb"]) == \
+    assert describe_controller(spec) == (f"{tiny_run}: a network of the run", True)
+    # a chapter-6 best file of the generation asked for is what the run stands for
+    path = _best(tiny_run, 4)
+    at4 = parse_controller(f"{tiny_run}@4")
+    net4, used4 = at4.resolve_with_source()
+    assert net4.equals(initial_network(np.random.default_rng(9)))
+    assert describe_controller(at4, used4)[0] == (f"{tiny_run}@4: chapter-6 best of "
+                                                  f"generation 4 ({path})")
+    assert describe_controller(parse_controller("kb")) == \
         ("kb (knowledge-based, Table 6.1)", False)
-    file_spec = parse_controller(str(_best(tiny_run, 4)))
-    assert describe_controller(file_spec, file_spec.resolve())[0].endswith(
+    file_spec = parse_controller(str(path))
+    assert describe_controller(file_spec)[0].endswith(
         "best_0004.evb: chapter-6 best of generation 4")
 
 

@@ -121,8 +121,11 @@ def play(
     with user_errors():
         w = load_world(world)
         specs = [parse_controller(red, fittest), parse_controller(green, fittest)]
-        ctrls = [s.resolve(announce=announce_network(f"{team}: "))
-                 for s, team in zip(specs, ("red", "green"), strict=True)]
+        resolved = [s.resolve_with_source() for s in specs]
+        for (_, used), team in zip(resolved, ("red", "green"), strict=True):
+            if used is not None:
+                announce_network(f"{team}: ")(used)
+        ctrls = [c for c, _ in resolved]
         start = _placement(w, placement or "uniform", seed)
     game = play_one(w, ctrls[0], ctrls[1], seed=seed, max_steps=max_steps, options=options,
                     placement=start)
@@ -132,8 +135,8 @@ def play(
         from evbots.figures.game import draw_game
 
         with user_errors():
-            teams = [Team(*describe_controller(s, c)) for s, c in zip(specs, ctrls,
-                                                                       strict=True)]
+            teams = [Team(*describe_controller(s, used))
+                     for s, (_, used) in zip(specs, resolved, strict=True)]
         where = f"{w.name}, seed {seed}" + (f", {placement}" if placement not in
                                             (None, "uniform") else "")
         draw_game(game, png, teams=teams, title=where)
@@ -168,7 +171,10 @@ def _strip(run: Path, gens: list[int], w: Any, green: str | None, placement: str
         opponent = None
         if green is not None:
             spec = parse_controller(green)
-            opponent = (spec.resolve(announce=announce_network("green: ")), spec)
+            net, used = spec.resolve_with_source()
+            if used is not None:
+                announce_network("green: ")(used)
+            opponent = (net, spec, used)
         start = _placement(w, placement, seed)
     games, titles, rows = [], [], []
     for s in sources:
@@ -183,7 +189,7 @@ def _strip(run: Path, gens: list[int], w: Any, green: str | None, placement: str
         teams = [Team("the panel's network", True), Team("the panel's network", True)]
         who = "both teams play the generation's network (Fig 5.8)"
     else:
-        label, evolved = describe_controller(opponent[1], opponent[0])
+        label, evolved = describe_controller(opponent[1], opponent[2])
         teams = [Team("the panel's network", True), Team(label, evolved)]
         who = f"red plays the generation's network, green {label}"
     title = (f"{run}: one game per generation in {w.name}, the same start ({placement} "

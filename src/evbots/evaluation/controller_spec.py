@@ -102,18 +102,25 @@ class ControllerSpec:
         ``announce`` is called with the :class:`RunNetwork` a run directory stood for
         (``.line()`` is the one line commands print); not called for other specs.
         """
+        controller, used = self.resolve_with_source()
+        if announce is not None and used is not None:
+            announce(used)
+        return controller
+
+    def resolve_with_source(self) -> tuple[Any, RunNetwork | None]:
+        """(controller, which network of the run it is), the second None for specs that
+        do not name a run directory: the one place a run's network and its provenance are
+        worked out (:func:`resolve_run_network`)."""
         if self.kind == "named":
-            return CONTROLLERS[self.name]
+            return CONTROLLERS[self.name], None
         if self.kind == "python":
-            return load_user_controller(self.text)
+            return load_user_controller(self.text), None
         assert self.path is not None
         if self.kind == "genome":
-            return check_inputs(_load_genome(self.path, self.index), self.text)
+            return check_inputs(_load_genome(self.path, self.index), self.text), None
         genome, used = resolve_run_network(self.path, self.generation, fittest=self.fittest)
         check_inputs(genome, self.text)
-        if announce is not None:
-            announce(replace(used, spec=self.text))
-        return genome
+        return genome, replace(used, spec=self.text)
 
 
 def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> Any:
@@ -235,12 +242,16 @@ class RunNetwork:
     forced: bool = False
     spec: str = ""
 
+    @property
+    def kind(self) -> Literal["chapter-6 best", "training-fittest"]:
+        """The selection as figures name it."""
+        return "chapter-6 best" if self.selection == "best" else "training-fittest"
+
     def short(self) -> str:
-        """Which network, in a few words (figure titles): ``chapter-6 best of generation
-        450 (RUN/best/best_0450.evb)`` or ``training-fittest of generation 449``."""
-        if self.selection == "best":
-            return f"chapter-6 best of generation {self.generation} ({self.file})"
-        return f"training-fittest of generation {self.generation} ({self.run})"
+        """Which network, in a few words (legends and titles): ``chapter-6 best of
+        generation 450 (RUN/best/best_0450.evb)`` or ``training-fittest of generation 449
+        (RUN/run.sqlite)``."""
+        return f"{self.kind} of generation {self.generation} ({self.file})"
 
     def line(self) -> str:
         """The one line every command prints: the spec, the file and the generation."""
@@ -296,7 +307,9 @@ def resolve_run_network(directory: Path, generation: int | None = None,
     try:
         gen, genome = best_genome(directory, generation)
     except RunError as exc:
-        raise ControllerError(str(exc)) from None
+        last = _last_generation(directory) if generation is not None else None
+        have = "" if last is None else f" (generations 0 .. {last} are recorded)"
+        raise ControllerError(f"{exc}{have}") from None
     except Exception as exc:  # noqa: BLE001 - config or database faults are user-facing
         raise ControllerError(f"{directory}: not a readable run directory "
                               f"({type(exc).__name__}: {exc})") from None

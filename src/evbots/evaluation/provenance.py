@@ -4,15 +4,16 @@ A run holds two kinds of "best" of a generation: the **training-fittest**, the i
 with the highest bimodal fitness (eq 5.1-5.3) in that generation's tournament, recorded in
 ``run.sqlite``; and the **chapter-6 best**, the winner of 30 intra-population tournaments in
 ``test3`` (6.1), which ``evbots best RUN --generation G`` writes to
-``RUN/best/best_GGGG.evb``. Figures say which they show:
+``RUN/best/best_GGGG.evb``. Which one a run directory stands for is worked out in one place,
+:func:`evbots.evaluation.controller_spec.resolve_run_network`, which returns the network
+with its provenance (a :class:`~evbots.evaluation.controller_spec.RunNetwork`); figures say
+which they show from that:
 
 * :func:`generation_network` picks the network of a generation for a figure (the Fig 5.8
   strip): the chapter-6 best when ``RUN/best/best_GGGG.evb`` exists, else the
   training-fittest;
-* :func:`describe_controller` says what a controller spec resolved to. For a run
-  directory it does not assume how the spec was resolved: it compares the network with
-  the run's candidates (the chapter-6 best files and the training-fittest of the
-  generation) and names the one it equals.
+* :func:`describe_controller` says what a controller spec resolved to, from the provenance
+  its resolution gave (:meth:`ControllerSpec.resolve_with_source`).
 """
 
 from __future__ import annotations
@@ -22,8 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from evbots.networks.files import load_networks
-from evbots.networks.genome import NetworkError
+from evbots.evaluation.controller_spec import RunNetwork, resolve_run_network
 
 __all__ = ["BEST_DIR", "NetworkSource", "best_file", "generation_network",
            "describe_controller", "NAMED_LABELS"]
@@ -67,80 +67,26 @@ def best_file(run_dir: str | Path, generation: int) -> Path:
     return Path(run_dir) / BEST_DIR / f"best_{generation:04d}.evb"
 
 
-def _first_network(path: Path) -> Any:
-    # local: it loads Numba (1 s), needed only here
-    from evbots.controllers.errors import ControllerError
-
-    try:
-        nets = load_networks(path)
-    except NetworkError as exc:
-        raise ControllerError(str(exc)) from None
-    if not nets:
-        raise ControllerError(f"{path}: holds no network")
-    return nets[0]
-
-
 def generation_network(run_dir: str | Path, generation: int) -> NetworkSource:
     """The network a figure shows for ``generation`` of a run: the chapter-6 best if
-    ``RUN/best/best_GGGG.evb`` exists, else the training-fittest of that generation.
+    ``RUN/best/best_GGGG.evb`` exists, else the training-fittest of that generation
+    (:func:`~evbots.evaluation.controller_spec.resolve_run_network`).
 
     Raises:
-        evbots.evolution.run_dir.RunError: not a run, or no record of that generation.
-        evbots.controllers.ControllerError: the best file cannot be read.
+        evbots.controllers.ControllerError: not a run, no record of that generation, or a
+            best file that cannot be read.
     """
-    # local: it loads evolution.config's models (0.8 s), needed only here
-    from evbots.evolution.run import best_genome
-    from evbots.evolution.run_dir import RunError
-    from evbots.evolution.rundb import DB_NAME, RunDB
-
-    run_dir = Path(run_dir)
-    path = best_file(run_dir, generation)
-    if path.is_file():
-        return NetworkSource(_first_network(path), "chapter-6 best", generation, path)
-    try:
-        gen, genome = best_genome(run_dir, generation)
-    except RunError as exc:
-        last = None
-        if (run_dir / DB_NAME).is_file():
-            with RunDB(run_dir / DB_NAME) as db:
-                last = db.last_generation()
-        have = "" if last is None else f" (generations 0 .. {last} are recorded)"
-        raise RunError(f"{exc}{have}") from None
-    return NetworkSource(genome, "training-fittest", gen, run_dir / DB_NAME)
+    network, used = resolve_run_network(Path(run_dir), generation)
+    return NetworkSource(network, used.kind, used.generation, used.file)
 
 
-def _same(a: Any, b: Any) -> bool:
-    equals = getattr(a, "equals", None)
-    return bool(equals(b)) if callable(equals) and type(a) is type(b) else a is b
-
-
-def _run_source(run_dir: Path, generation: int | None, network: Any) -> NetworkSource | None:
-    """The candidate of the run that ``network`` equals, or None."""
-    # local: it loads evolution.config's models (0.8 s), needed only here
-    from evbots.evolution.run import best_genome
-    from evbots.evolution.run_dir import RunError
-    from evbots.evolution.rundb import DB_NAME
-
-    files = [best_file(run_dir, generation)] if generation is not None else sorted(
-        (run_dir / BEST_DIR).glob("best_*.evb"), reverse=True)
-    for path in files:
-        m = _BEST_NAME.match(path.name)
-        if m and path.is_file() and _same(network, _first_network(path)):
-            return NetworkSource(network, "chapter-6 best", int(m.group(1)), path)
-    try:
-        gen, genome = best_genome(run_dir, generation)
-    except RunError:
-        return None
-    if _same(network, genome):
-        return NetworkSource(network, "training-fittest", gen, run_dir / DB_NAME)
-    return None
-
-
-def describe_controller(spec: Any, controller: Any) -> tuple[str, bool]:
+def describe_controller(spec: Any, used: RunNetwork | None = None) -> tuple[str, bool]:
     """(label, evolved) of a resolved controller spec, for legends and titles.
 
-    ``spec`` is a :class:`evbots.evaluation.controller_spec.ControllerSpec` and ``controller`` what
-    it resolved to. ``evolved`` is True for networks (network files and run directories).
+    ``spec`` is a :class:`evbots.evaluation.controller_spec.ControllerSpec` and ``used``
+    the provenance its resolution gave for a run directory
+    (:meth:`~evbots.evaluation.controller_spec.ControllerSpec.resolve_with_source`).
+    ``evolved`` is True for networks (network files and run directories).
     """
     kind = spec.kind
     if kind == "named":
@@ -154,7 +100,6 @@ def describe_controller(spec: Any, controller: Any) -> tuple[str, bool]:
         if m and path.parent.name in (BEST_DIR, "sweep") and spec.index == 0:
             text += f": chapter-6 best of generation {int(m.group(1))}"
         return text, True
-    found = _run_source(path, spec.generation, controller)
-    if found is None:
+    if used is None:
         return f"{spec.text}: a network of the run", True
-    return f"{spec.text}: {found.describe()}", True
+    return f"{spec.text}: {used.short()}", True
