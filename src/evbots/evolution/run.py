@@ -456,7 +456,7 @@ def best_genome(run_dir: str | Path, generation: int | None = None,
     ops = genome_ops or genome_ops_for(config)
     if not (run_dir / DB_NAME).is_file():
         raise RunError(f"{run_dir}: no {DB_NAME}")
-    with RunDB(run_dir / DB_NAME) as db:
+    with RunDB.open_read_only(run_dir / DB_NAME) as db:  # a read never holds a writer
         found = db.best_genome(generation)
     if found is None:
         which = "any generation" if generation is None else f"generation {generation}"

@@ -24,9 +24,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from evbots.controllers import CONTROLLERS
-from evbots.evaluation.controller_spec import load_controller, parse_controller
-from evbots.evolution.run import genome_ops_for
-from evbots.evolution.run_dir import load_run_config
+from evbots.evaluation.controller_spec import (
+    load_controller,
+    parse_controller,
+    resolve_run_network,
+)
 from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
 
 __all__ = ["BadRequest", "Players", "canonical_spec", "excerpt", "parse_int"]
@@ -147,7 +149,10 @@ class Players:
                        f"{', '.join(named)}, run:ID, run:ID@GEN or spec:K")
 
     def run_network(self, run_id: str, generation: int | None) -> Any:
-        """The fittest network of a generation of a run, read-only."""
+        """The training-fittest network of a generation of a run (the spec
+        ``RUN@GEN:fittest``, resolved as every command resolves it:
+        :func:`~evbots.evaluation.controller_spec.resolve_run_network`), read-only; the
+        messages name the run by its id, never by its path."""
         entry = self.catalogue.run(run_id)
         with entry.db() as db:
             try:
@@ -158,7 +163,7 @@ class Players:
             which = "any generation" if generation is None else f"generation {generation}"
             raise NotFound(f"run {run_id}: no best genome for {which}")
         try:
-            ops = genome_ops_for(load_run_config(entry.path))
-            return ops.loads(found[1])[0]
+            return resolve_run_network(entry.path, found[0], fittest=True)[0]
         except Exception as exc:  # noqa: BLE001 - a damaged run is the user's to see
-            raise Damaged(f"run {run_id}: unreadable genome ({exc})") from None
+            # the message names the run by its id: the resolver's would show its path
+            raise Damaged(f"run {run_id}: unreadable genome ({type(exc).__name__})") from None
