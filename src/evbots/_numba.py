@@ -81,12 +81,8 @@ PARALLEL_FLAGS: dict[str, Any] = {**KERNEL_FLAGS, "parallel": True}
 #: or ``ninf``: the sensors use infinities for "nothing hit".
 FAST_MATH = frozenset({"contract", "afn", "arcp", "nsz"})
 _INLINE_FLAGS = {**KERNEL_FLAGS, "inline": "always"}
-_FAST_OF_FLAGS = {
-    id(KERNEL_FLAGS): {**KERNEL_FLAGS, "fastmath": set(FAST_MATH)},
-    id(PARALLEL_FLAGS): {**PARALLEL_FLAGS, "fastmath": set(FAST_MATH)},
-    id(_INLINE_FLAGS): {**_INLINE_FLAGS, "fastmath": set(FAST_MATH)},
-}
-#: Every kernel made by the decorators below: id -> (dispatcher, Python function, flags).
+#: Every kernel made by the decorators below: id -> (dispatcher, Python function, the
+#: flags of its fast twin).
 _KERNELS: dict[int, tuple[Any, Callable[..., Any], dict[str, Any]]] = {}
 #: Exact object (dispatcher, intrinsic) -> its fast twin, made or registered.
 _FAST: dict[int, tuple[Any, Any]] = {}
@@ -97,7 +93,7 @@ _FAST_NAMES: dict[str, dict[str, Any]] = {}
 def _decorator(flags: dict[str, Any]) -> Callable[[Callable[..., Any]], Any]:
     def make(f: Callable[..., Any]) -> Any:
         d = njit(**flags)(f)
-        _KERNELS[id(d)] = (d, f, flags)
+        _KERNELS[id(d)] = (d, f, {**flags, "fastmath": set(FAST_MATH)})
         return d
     return make
 
@@ -134,13 +130,13 @@ def fast(exact: Any) -> Any:
     entry = _KERNELS.get(id(exact))
     if entry is None:
         raise TypeError(f"{exact!r} is not a kernel of evbots._numba")
-    _, f, flags = entry
+    _, f, fast_flags = entry
     g: dict[str, Any] = {}
     twin_f = types.FunctionType(f.__code__, g, f.__name__, f.__defaults__, f.__closure__)
     twin_f.__qualname__ = f.__qualname__ + "__fast"
     twin_f.__doc__ = f.__doc__
     twin_f.__kwdefaults__ = f.__kwdefaults__
-    twin = njit(**_FAST_OF_FLAGS[id(flags)])(twin_f)
+    twin = njit(**fast_flags)(twin_f)
     _FAST[id(exact)] = (exact, twin)  # before the globals: kernels that call each other
     overrides = _FAST_NAMES.get(f.__globals__.get("__name__", ""), {})
     for name, value in f.__globals__.items():

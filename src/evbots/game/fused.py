@@ -79,8 +79,7 @@ from evbots.networks.lane_ir import LANES
 from evbots.networks.packed import aligned_zeros, precision_dtypes
 
 __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fused",
-           "replay_fused", "replay_items", "replay_supported",
-           "run_fused"]
+           "replay_fused", "replay_items", "replay_supported", "run_fused"]
 
 #: Games per work item: four candidates' game pairs of a tournament (5.3.2) in the
 #: caller's order; :func:`evbots.game.order.game_order` fills each item with games that
@@ -377,8 +376,8 @@ def fused_supported(stepper, thinkers, blinding: bool = False) -> bool:
 
 
 def _kernel(exact_kernel, precision: str):
-    """The exact kernel, or its fast twin."""
-    precision_dtypes(precision)
+    """The exact kernel, or its fast twin (``precision`` checked by the caller's
+    :func:`_controller_tables`)."""
     return exact_kernel if precision == "exact" else fast(exact_kernel)
 
 

@@ -37,6 +37,7 @@ from evbots.evaluation.tournament import evaluate
 from evbots.evolution.config import config_from_dict
 from evbots.evolution.run import evolve, resume
 from evbots.fileio import atomic_write
+from evbots.game.types import GameOptions
 from evbots.networks.files import load_networks, save_networks
 
 __all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",
@@ -224,8 +225,6 @@ DIAGNOSE_KEYS = ("games", "out_of_range_share", "max_abs_command", "blocked_shar
 def _options(args: dict[str, Any]) -> Any:
     """The games' options of a unit's arguments: the study's precision (exact when the
     arguments name none, as every exact study's do)."""
-    from evbots.game.types import GameOptions
-
     return GameOptions(precision=args.get("precision", "exact"))
 
 
