@@ -15,12 +15,8 @@ from typer.testing import CliRunner
 
 from evbots.cli.main import app
 from evbots.controllers.registry import CONTROLLERS
-from evbots.evaluation.controller_spec import parse_controller
-from evbots.evaluation.provenance import (
-    best_file,
-    describe_controller,
-    generation_network,
-)
+from evbots.evaluation.controller_spec import best_file, parse_controller
+from evbots.evaluation.provenance import describe_controller, generation_network
 from evbots.evolution.run import best_genome
 from evbots.figures.game import Team, make_game_figure, make_strip_figure
 from evbots.game.single import play_one

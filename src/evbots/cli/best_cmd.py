@@ -26,6 +26,7 @@ def best(
 ) -> None:
     """Pick the best individual by 30 intra-population tournaments in test3 (seed 31415)."""
     from evbots.evaluation.best import best_of_run
+    from evbots.evaluation.controller_spec import best_file
     from evbots.networks.files import save_networks
 
     if not (run_dir / "config.json").is_file():
@@ -37,7 +38,7 @@ def best(
                                      "tournaments", enabled=not (json_out or quiet)) as report:
         gen, genome, sel = best_of_run(run_dir, generation, tournaments=tournaments,
                                        progress=report)
-    path = out or run_dir / "best" / f"best_{gen:04d}.evb"
+    path = out or best_file(run_dir, gen)
     path.parent.mkdir(parents=True, exist_ok=True)
     save_networks(path, [genome])
     summary = {"run": str(run_dir), "generation": gen, "index": sel.index,

@@ -53,7 +53,8 @@ from evbots.networks.files import load_networks
 from evbots.networks.genome import Network, NetworkError
 
 __all__ = ["ControllerSpec", "SpecKind", "parse_controller", "resolve_run_controller",
-           "resolve_run_network", "RunNetwork", "latest_best_file", "load_controller",
+           "resolve_run_network", "RunNetwork", "BEST_DIR", "best_file", "latest_best_file",
+           "load_controller",
            "check_inputs", "ROBOT_INPUTS", "FITTEST_SUFFIX"]
 
 #: Suffix of a run spec that asks for the training-fittest network (``RUN:fittest``).
@@ -268,10 +269,19 @@ class RunNetwork:
                                   f" (no chapter-6 best selected: evbots best {self.run})"))
 
 
+#: Folder of a run where ``evbots best`` writes the chapter-6 bests.
+BEST_DIR = "best"
+
+
+def best_file(run_dir: str | Path, generation: int) -> Path:
+    """Where ``evbots best RUN --generation G`` writes generation G's chapter-6 best."""
+    return Path(run_dir) / BEST_DIR / f"best_{generation:04d}.evb"
+
+
 def latest_best_file(directory: Path) -> tuple[int, Path] | None:
     """(GGGG, path) of the ``best/best_GGGG.evb`` with the highest GGGG, or None."""
     found = []
-    for path in (Path(directory) / "best").glob("best_*.evb"):
+    for path in (Path(directory) / BEST_DIR).glob("best_*.evb"):
         digits = path.stem[len("best_"):]
         if digits.isdigit() and path.is_file():
             found.append((int(digits), path))
@@ -296,7 +306,7 @@ def resolve_run_network(directory: Path, generation: int | None = None,
         if generation is None:
             chosen = latest_best_file(directory)
         else:
-            path = directory / "best" / f"best_{generation:04d}.evb"
+            path = best_file(directory, generation)
             chosen = (generation, path) if path.is_file() else None
         if chosen is not None:
             gen, path = chosen

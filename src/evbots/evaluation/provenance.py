@@ -23,13 +23,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from evbots.evaluation.controller_spec import RunNetwork, resolve_run_network
+from evbots.evaluation.controller_spec import BEST_DIR, RunNetwork, resolve_run_network
 
-__all__ = ["BEST_DIR", "NetworkSource", "best_file", "generation_network",
+__all__ = ["NetworkSource", "generation_network",
            "describe_controller", "NAMED_LABELS"]
 
-#: Folder of a run where ``evbots best`` writes the chapter-6 bests.
-BEST_DIR = "best"
 _BEST_NAME = re.compile(r"^best_(\d+)\.evb$")
 
 #: How a named controller is called in legends and titles.
@@ -60,11 +58,6 @@ class NetworkSource:
     def describe(self) -> str:
         """For example ``chapter-6 best of generation 150 (runs/p4/best/best_0150.evb)``."""
         return f"{self.kind} of generation {self.generation} ({self.path})"
-
-
-def best_file(run_dir: str | Path, generation: int) -> Path:
-    """Where ``evbots best RUN --generation G`` writes generation G's chapter-6 best."""
-    return Path(run_dir) / BEST_DIR / f"best_{generation:04d}.evb"
 
 
 def generation_network(run_dir: str | Path, generation: int) -> NetworkSource:
