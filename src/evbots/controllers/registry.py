@@ -13,6 +13,8 @@ name           kind  memory       draws per robot-step  module
 literal``                                                the first, literal reading)
 ``kb-table``   7     94 float64   1 uniform [0, 1)      :mod:`~.knowledge_table_competent`
                                                          (Table 6.1, the competent reading)
+``sound-       8     0            none                  :mod:`~.sound_homer` (the sound task's
+homer``                                                  baseline, 7.3.3; 154 inputs)
 =============  ====  ===========  ====================  =====================================
 
 ``kb-table-literal`` keeps kind 6, the kind ``kb-table`` had before it became the
@@ -44,6 +46,7 @@ from evbots.controllers import knowledge_based as kbm
 from evbots.controllers import knowledge_table as kbt
 from evbots.controllers import knowledge_table_competent as kbc
 from evbots.controllers import simple
+from evbots.controllers import sound_homer as shm
 
 __all__ = [
     "KIND_NEURAL",
@@ -54,6 +57,7 @@ __all__ = [
     "KIND_PYTHON",
     "KIND_KB_TABLE",
     "KIND_KB_TABLE_LITERAL",
+    "KIND_SOUND_HOMER",
     "NamedController",
     "CONTROLLERS",
     "get_controller",
@@ -62,6 +66,7 @@ __all__ = [
 
 KIND_NEURAL, KIND_KB, KIND_RANDOM, KIND_WANDERER, KIND_IDLE, KIND_PYTHON = 0, 1, 2, 3, 4, 5
 KIND_KB_TABLE_LITERAL, KIND_KB_TABLE = 6, 7
+KIND_SOUND_HOMER = 8
 #: Kinds whose batch kernel takes (inputs, memory, uniforms, mask, out).
 _SENSING_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL)
 
@@ -93,6 +98,8 @@ class NamedController:
         memory_size: float64 numbers of memory per robot (zeros at game start).
         draws: ``"none"``, ``"uniform"`` (one per robot-step) or ``"normal"`` (two).
         description: one line for listings and reports.
+        min_inputs: the inputs it reads (150 video inputs; 154 for ``sound-homer``, which
+            plays only the sound task, docs/tasks.md).
     """
 
     name: str
@@ -102,6 +109,7 @@ class NamedController:
     description: str
     _batch: Callable[..., None]
     _reference: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[float, float]]
+    min_inputs: int = 150
 
     @property
     def draw_shape(self) -> tuple[int, ...]:
@@ -138,6 +146,9 @@ class NamedController:
             ``(n,)`` bool. Rows without ``mask`` are returned as zeros.
         """
         n = inputs.shape[0]
+        if inputs.ndim != 2 or inputs.shape[1] < self.min_inputs:
+            raise ValueError(f"controller {self.name}: needs {self.min_inputs} inputs a robot, "
+                             f"got an array of shape {inputs.shape}")
         out = np.zeros((n, 2))
         mask = np.ascontiguousarray(mask, dtype=np.bool_)
         if self.kind in _SENSING_KINDS:
@@ -145,7 +156,7 @@ class NamedController:
                         np.ascontiguousarray(draws, dtype=np.float64), mask, out)
         elif self.kind == KIND_RANDOM:
             self._batch(np.ascontiguousarray(draws, dtype=np.float64), mask, out)
-        elif self.kind == KIND_WANDERER:
+        elif self.kind in (KIND_WANDERER, KIND_SOUND_HOMER):
             self._batch(np.ascontiguousarray(inputs, dtype=np.float64), mask, out)
         else:
             self._batch(mask, out)
@@ -191,6 +202,10 @@ def _idle_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float
     return 0.0, 0.0
 
 
+def _sound_homer_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return shm.sound_homer_reference(x)
+
+
 #: The named controllers (docs/controllers.md), by command-line name.
 CONTROLLERS: dict[str, NamedController] = {
     "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
@@ -211,6 +226,10 @@ CONTROLLERS: dict[str, NamedController] = {
                                 simple.wanderer_act_batch, _wanderer_ref),
     "idle": NamedController("idle", KIND_IDLE, 0, "none", "never moves (0, 0)",
                             simple.idle_act_batch, _idle_ref),
+    "sound-homer": NamedController(
+        "sound-homer", KIND_SOUND_HOMER, 0, "none",
+        "homes on the opponent goal's sound, avoiding walls (the sound task, 7.3.3)",
+        shm.sound_homer_act_batch, _sound_homer_ref, min_inputs=shm.N_INPUTS),
 }
 
 

@@ -31,8 +31,8 @@ the NumPy reference).
 
 :func:`fused_supported` says when a batch can be fused: the compiled backend; networks
 and the named controllers ``kb``, ``kb-table``, ``kb-table-literal``, ``random``,
-``wanderer``, ``idle`` (user Python controllers think in Python); no blinding (it acts
-between steps). Recording, the neuron activity records (7.3.4,
+``wanderer``, ``idle``, ``sound-homer`` (user Python controllers think in Python); no
+blinding (it acts between steps). Recording, the neuron activity records (7.3.4,
 :func:`~evbots.networks.activity.fold_lane` after each block's step) and the sensor and
 motor noise are done in the kernel: each game draws its normals from its own generator in
 the step loop's order (motor noise before the move, sensor noise after the sensing;
@@ -68,9 +68,11 @@ from evbots.controllers.registry import (
     KIND_KB_TABLE_LITERAL,
     KIND_NEURAL,
     KIND_RANDOM,
+    KIND_SOUND_HOMER,
     KIND_WANDERER,
 )
 from evbots.controllers.simple import random_act, wanderer_act
+from evbots.controllers.sound_homer import sound_homer_act
 from evbots.game.cycles import cycles
 from evbots.game.step_rules import advance_game, step_work
 from evbots.networks.activity import fold_lane
@@ -88,7 +90,7 @@ __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fus
 ITEM_GAMES = 8
 #: Named controller kinds the fused kernel runs.
 FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL, KIND_RANDOM, KIND_WANDERER,
-               KIND_IDLE)
+               KIND_IDLE, KIND_SOUND_HOMER)
 _ROBOTS = 4
 #: Profile hook for ``evbots bench`` (:mod:`evbots.bench.parts`): while it is a dict,
 #: :func:`run_fused` counts the processor's time-stamp cycles of each part of every work
@@ -190,13 +192,15 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
                 random_act(rnd_draw[i, t], flat_cmd[r])
             elif c == KIND_WANDERER:
                 wanderer_act(flat_in[r], flat_cmd[r])
+            elif c == KIND_SOUND_HOMER:
+                sound_homer_act(flat_in[r], flat_cmd[r])
             elif c == KIND_IDLE:
                 flat_cmd[r, 0] = 0.0
                 flat_cmd[r, 1] = 0.0
 
 
 @kernel
-def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
+def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active, blocked,
                blocked_run, immobilised, winner, steps, reach, visited, cells, cover_ny, oor,
@@ -252,11 +256,11 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
         for g in range(g0, g1):
             if not running[g - g0]:
                 continue
-            c_sense += advance_game(g, commands, index, video, motion, noise, work, poses,
-                                    goals, start, active, blocked, blocked_run, immobilised,
-                                    winner, steps, reach, visited, cells, cover_ny, oor,
-                                    oor_graded, blocked_steps, max_command, robot_steps,
-                                    inputs, max_steps, prof)
+            c_sense += advance_game(g, commands, index, video, sound, motion, noise, work,
+                                    poses, goals, start, active, blocked, blocked_run,
+                                    immobilised, winner, steps, reach, visited, cells,
+                                    cover_ny, oor, oor_graded, blocked_steps, max_command,
+                                    robot_steps, inputs, max_steps, prof)
             if rec_c:
                 rec_cmd[g, t] = commands[g]
             if rec:
@@ -275,7 +279,7 @@ def _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
 
 
 @parallel_kernel
-def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
+def play_fused(index, video, sound, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
                history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem,
                kbl_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
                immobilised, winner, steps, reach, visited, cells, cover_ny, oor, oor_graded,
@@ -284,9 +288,10 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
                timing):  # pragma: no cover - compiled
     """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
 
-    ``index``, ``video``, ``motion`` and ``packed`` are the argument tuples of the wall
-    index (:meth:`WallIndex.kernel_args`), the video sensor
-    (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the motion
+    ``index``, ``video``, ``sound``, ``motion`` and ``packed`` are the argument tuples of
+    the wall index (:meth:`WallIndex.kernel_args`), the video sensor
+    (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the task's sound
+    sensor (:func:`~evbots.simulation.sensors.sound.sound_consts`), the motion
     (``walls, cell, model, wheel_base, v_max, dt, immobilised_steps``) and the packed
     population (:meth:`PackedPopulation.kernel_args`); the layout from
     :func:`fused_layout`; ``robot_kind`` int8 ``(4 G,)`` and ``robot_row`` int64 ``(4 G,)``:
@@ -303,7 +308,7 @@ def play_fused(index, video, motion, packed, item_ptr, block_ptr, block_net, blo
     commands = np.zeros((poses.shape[0], _ROBOTS, 2))
     flat_cmd = commands.reshape(poses.shape[0] * _ROBOTS, 2)
     for it in prange(item_ptr.shape[0] - 1):
-        _play_item(it, index, video, motion, packed, item_ptr, block_ptr, block_net,
+        _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, block_net,
                    block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                    kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active,
                    blocked, blocked_run, immobilised, winner, steps, reach, visited, cells,
@@ -475,11 +480,11 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     timing = np.zeros((n_items if profile is not None else 0, 5), dtype=np.int64)
     c0 = time.thread_time()
     play = _kernel(play_fused, precision)
-    play(s._sense_args, s._sense_consts, s.motion_args(), *tables, s.poses, s.goals, s.start,
-         s.active, s.blocked, s.blocked_run, s.immobilised, s.winner, s.steps, s.reach,
-         s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded, s.blocked_steps, s.max_command,
-         s.robot_steps, s.inputs, int(t0), s.max_steps, rec[0], rec[1], rec[2], rec_inputs,
-         s.noise_args(), *records, timing)
+    play(s._sense_args, s._sense_consts, s.sound_args(), s.motion_args(), *tables, s.poses,
+         s.goals, s.start, s.active, s.blocked, s.blocked_run, s.immobilised, s.winner,
+         s.steps, s.reach, s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded,
+         s.blocked_steps, s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps,
+         rec[0], rec[1], rec[2], rec_inputs, s.noise_args(), *records, timing)
     if profile is not None:
         seconds = time.thread_time() - c0
         cycles = timing.sum(axis=0).astype(np.float64)

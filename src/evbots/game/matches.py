@@ -250,7 +250,8 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     rngs = [np.random.default_rng(int(s)) for s in seeds]
     # The controllers take their generators before the first sensing draws from them.
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, stepper.params,
-                        reference=stepper.reference, activity=activity)
+                        reference=stepper.reference, activity=activity,
+                        n_inputs=stepper.n_inputs)
     inputs = stepper.reset((robots, goals), rngs)
     rec_poses: np.ndarray | None = None  # each made when it is recorded
     rec_cmd: np.ndarray | None = None

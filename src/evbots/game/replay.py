@@ -32,6 +32,7 @@ from evbots.game.matches import play_matches
 from evbots.game.stepper import N_ROBOTS, TEAM_OF_ROBOT
 from evbots.game.types import GameBatch, GameOptions, GameResults
 from evbots.simulation.params import SimParams
+from evbots.tasks import get_task
 
 __all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts", "blind_changes",
            "probe_batch"]
@@ -41,7 +42,7 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
                     seeds: np.ndarray, steps: np.ndarray, max_steps: int,
                     inputs: np.ndarray | None = None, params: SimParams | None = None,
                     backend: str = "fast", fused: bool = True,
-                    precision: str = "exact") -> np.ndarray:
+                    precision: str = "exact", n_inputs: int | None = None) -> np.ndarray:
     """Raw commands ``(G, max_steps, 4, 2)`` of the controllers fed an input stream.
 
     Args:
@@ -55,6 +56,8 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
             controllers); False: step by step. The commands are the same.
         precision: the networks' arithmetic (``GameOptions.precision``); ``fast`` needs the
             fused replay (docs/speed.md, "Fast precision").
+        n_inputs: the robots' inputs (the task's, :meth:`evbots.tasks.Task.n_inputs`;
+            None: the 150 video inputs).
     """
     # local: it loads the compiled network (0.06 s), needed only here
     from evbots.game.thinking import Thinkers
@@ -66,19 +69,19 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     g = red.shape[0]
     robot_ctrl = np.where(TEAM_OF_ROBOT[None, :] == 0, red[:, None], green[:, None])
     rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
+    n_in = 5 * params.n_groups if n_inputs is None else int(n_inputs)
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, params,
-                        reference=backend == "reference")
+                        reference=backend == "reference", n_inputs=n_in)
     # local: it loads the fused engine (0.2 s), needed only here
     from evbots.game.fused import replay_fused, replay_supported
 
     if fused and replay_supported(thinkers):  # the same think phase, one compiled call
-        return replay_fused(thinkers, steps, max_steps, 5 * params.n_groups, inputs,
-                            precision=precision)
+        return replay_fused(thinkers, steps, max_steps, n_in, inputs, precision=precision)
     if precision != "exact":
         raise ValueError("precision 'fast' replays only on the fused engine (compiled "
                          "controllers, no activity records)")
     out = np.zeros((g, max_steps, N_ROBOTS, 2))
-    blind = np.ones((g, N_ROBOTS, 5 * params.n_groups))
+    blind = np.ones((g, N_ROBOTS, n_in))
     for t in range(max_steps):
         running = steps > t
         if not running.any():
@@ -123,20 +126,27 @@ def sensor_dependence_counts(world: Any, robots: np.ndarray, goals: np.ndarray,
     out = play_matches(world, robots, goals, controllers, red, green, max_steps, seeds,
                        options=options, record=True, params=params, backend=backend)
     assert out.record is not None
+    opts = options or GameOptions()
     return blind_changes(out.record.commands, out.results.steps, controllers, red, green,
                          seeds, max_steps, focal_team, params, backend,
-                         precision=(options or GameOptions()).precision)
+                         precision=opts.precision, n_inputs=_task_inputs(opts, params))
+
+
+def _task_inputs(options: GameOptions, params: SimParams | None) -> int:
+    """The robots' inputs in games of ``options``' task (docs/tasks.md)."""
+    return get_task(options.task).n_inputs(params)
 
 
 def blind_changes(sighted: np.ndarray, steps: np.ndarray, controllers: Sequence[Any],
                   red: np.ndarray, green: np.ndarray, seeds: np.ndarray, max_steps: int,
                   focal_team: np.ndarray, params: SimParams | None = None,
-                  backend: str = "fast", precision: str = "exact") -> tuple[int, int]:
+                  backend: str = "fast", precision: str = "exact",
+                  n_inputs: int | None = None) -> tuple[int, int]:
     """:func:`sensor_dependence_counts` of games already played: ``sighted`` ``(G, T, 4,
     2)`` their raw commands as played, ``steps`` their lengths; the blind replay and the
-    count."""
+    count (``n_inputs``: the task's, None: 150)."""
     blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
-                            backend, precision=precision)
+                            backend, precision=precision, n_inputs=n_inputs)
     focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
     return changed_robot_steps(sighted, blind, steps, focal)
 
@@ -155,7 +165,8 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
         return blind_changes(results.commands[games], results.steps[games], networks,
                              batch.red_net[games], batch.green_net[games], batch.seeds[games],
                              batch.max_steps, focal_team,
-                             precision=batch.options.precision)
+                             precision=batch.options.precision,
+                             n_inputs=_task_inputs(batch.options, None))
     n = games.size
     robots = np.broadcast_to(batch.placement.robots, (n, N_ROBOTS, 3))
     goals = np.broadcast_to(batch.placement.goals, (n, 2, 2))

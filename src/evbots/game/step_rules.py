@@ -22,7 +22,9 @@
    team's robot centres have occupied (:func:`mark_game_cells`);
 6. **sense** (4.2-4.4): every robot's 150 team-view inputs of the new state
    (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`; for a game
-   that just ended, its final state);
+   that just ended, its final state), then the task's sound inputs after them, where the
+   task has sound (7.3.3, :func:`~evbots.simulation.sensors.sound.sense_robot_sound`;
+   docs/tasks.md);
 7. **sensor noise** (4.4): ``4 x n_inputs`` normals from the game's own generator
    (:func:`~evbots.game.noise.sensor_noise_game`).
 
@@ -47,6 +49,7 @@ from evbots.game.cycles import cycles
 from evbots.game.noise import motor_noise_game, sensor_noise_game
 from evbots.game.types import COVERAGE_CELL
 from evbots.simulation.collisions import move_game
+from evbots.simulation.sensors.sound import sense_robot_sound
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
 __all__ = ["advance_game", "advance_games", "mark_game_cells", "step_work"]
@@ -100,25 +103,28 @@ def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
 
 
 @inline_kernel
-def advance_game(g, commands, index, video, motion, noise, work, poses, goals, start, active,
-                 blocked, blocked_run, immobilised, winner, steps, reach, visited, cells,
-                 cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps, inputs,
-                 max_steps, prof):  # pragma: no cover - compiled
+def advance_game(g, commands, index, video, sound, motion, noise, work, poses, goals, start,
+                 active, blocked, blocked_run, immobilised, winner, steps, reach, visited,
+                 cells, cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps,
+                 inputs, max_steps, prof):  # pragma: no cover - compiled
     """One step of running game ``g`` (module docstring, rules 1-7), on the
     :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
 
-    ``commands (G, 4, 2)``: the raw wheel commands; ``index``, ``video``, ``motion``:
-    the argument tuples of the wall index (:meth:`WallIndex.kernel_args`), the video
-    sensor (:func:`~evbots.simulation.sensors.video_compiled.video_consts`) and the
-    motion (``walls, cell, model, wheel_base, v_max, dt, immobilised_steps``); ``noise``:
-    ``(sensor sigma, motor sigma, handles)`` (:func:`~evbots.game.noise.noise_handles`;
-    a sigma of 0: none); ``work``: :func:`step_work`'s arrays (one set per thread).
+    ``commands (G, 4, 2)``: the raw wheel commands; ``index``, ``video``, ``sound``,
+    ``motion``: the argument tuples of the wall index (:meth:`WallIndex.kernel_args`), the
+    video sensor (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the
+    task's sound sensor (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0:
+    none) and the motion (``walls, cell, model, wheel_base, v_max, dt,
+    immobilised_steps``); ``noise``: ``(sensor sigma, motor sigma, handles)``
+    (:func:`~evbots.game.noise.noise_handles`; a sigma of 0: none); ``work``:
+    :func:`step_work`'s arrays (one set per thread).
     Returns the processor's cycles spent sensing (rules 6-7) when ``prof``, else 0.
     """
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
     robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
     walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
     sensor_noise, motor_noise, handles = noise
+    n_sound, i0, r0, mic_forward, mic_side, mic_cos, mic_sin = sound
     moved, scratch, kind, obj, obj_kind = work
     # 1. bookkeeping of the raw commands
     _count_commands(commands[g], oor[g], oor_graded[g], max_command[g], robot_steps[g])
@@ -150,13 +156,17 @@ def advance_game(g, commands, index, video, motion, noise, work, poses, goals, s
                            height, poses[g], goals[g], k, robot_radius, goal_radius,
                            cos_off, sin_off, phi0, step, bounds, max_range, inputs[g, k],
                            scratch, kind, obj, obj_kind)
+    if n_sound > 0:
+        for k in range(_ROBOTS):
+            sense_robot_sound(poses[g], goals[g], k, i0, r0, mic_forward, mic_side, mic_cos,
+                              mic_sin, inputs[g, k])
     if sensor_noise > 0.0:
         sensor_noise_game(inputs[g], handles, g, sensor_noise)
     return cycles() - c0 if prof else 0
 
 
 @parallel_kernel
-def advance_games(running, commands, index, video, motion, noise, poses, goals, start,
+def advance_games(running, commands, index, video, sound, motion, noise, poses, goals, start,
                   active, blocked, blocked_run, immobilised, winner, steps, reach, visited,
                   cells, cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps,
                   inputs, max_steps):  # pragma: no cover - compiled
@@ -170,7 +180,7 @@ def advance_games(running, commands, index, video, motion, noise, poses, goals, 
         work = step_work(cos_off.shape[0], goals.shape[1])
         for g in range(c * n_games // n_chunks, (c + 1) * n_games // n_chunks):
             if running[g]:
-                advance_game(g, commands, index, video, motion, noise, work, poses, goals,
-                             start, active, blocked, blocked_run, immobilised, winner, steps,
+                advance_game(g, commands, index, video, sound, motion, noise, work, poses,
+                             goals, start, active, blocked, blocked_run, immobilised, winner, steps,
                              reach, visited, cells, cover_ny, oor, oor_graded, blocked_steps,
                              max_command, robot_steps, inputs, max_steps, False)

@@ -71,6 +71,7 @@ from evbots.simulation.collisions import move_games_kernel
 from evbots.simulation.motion import model_code
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.sound import sense_sound_batch, sense_sound_reference
 from evbots.simulation.sensors.video_compiled import (
     sense_inputs,
     sense_inputs_batch,
@@ -78,6 +79,7 @@ from evbots.simulation.sensors.video_compiled import (
 )
 from evbots.simulation.sensors.video_reference import sense_inputs_reference
 from evbots.simulation.sensors.wall_index import build_wall_index
+from evbots.tasks import get_task
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World
 
@@ -144,7 +146,10 @@ class Stepper:
         self.params = params or SimParams()
         self.backend = backend
         self.reference = backend == "reference"
-        self.n_inputs = 5 * self.params.n_groups
+        # the task (GameOptions.task, docs/tasks.md): its inputs after the 150 video ones
+        self.task = get_task(self.options.task)
+        self.n_inputs = self.task.n_inputs(self.params)
+        self._sound = self.task.sound_consts()
         self._sensor_noise = float(self.options.sensor_noise)
         self._motor_noise = float(self.options.motor_noise)
         self._model = model_code(self.options.motion_model)
@@ -266,6 +271,7 @@ class Stepper:
         else:
             sense_inputs_batch(*self._sense_args, self.poses, self.goals, mask,
                                *self._sense_consts, self.inputs)
+        self._sense_sound(mask)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(mask)
         return self.inputs
@@ -328,7 +334,8 @@ class Stepper:
         :meth:`_advance_reference`."""
         if self.compiled_step():
             advance_games(running, commands, self._sense_args, self._sense_consts,
-                          self.motion_args(), self.noise_args(), self.poses, self.goals,
+                          self._sound, self.motion_args(), self.noise_args(), self.poses,
+                          self.goals,
                           self.start, self.active, self.blocked, self.blocked_run,
                           self.immobilised, self.winner, self.steps, self.reach, self.visited,
                           self.cells, self.cover_ny, self.oor, self.oor_graded,
@@ -385,8 +392,20 @@ class Stepper:
         else:
             sense_inputs_batch(*self._sense_args, self.poses, self.goals, running,
                                *self._sense_consts, self.inputs)
+        self._sense_sound(running)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(running)
+
+    def _sense_sound(self, games: np.ndarray) -> None:
+        """The task's sound inputs (:mod:`evbots.simulation.sensors.sound`) of the robots
+        of ``games`` (a bool mask), after the video inputs of their rows; nothing for a
+        task without sound."""
+        if self.task.sound is None:
+            return
+        if self.reference:
+            sense_sound_reference(self.poses, self.goals, games, self.task.sound, self.inputs)
+        else:
+            sense_sound_batch(self.poses, self.goals, games, *self._sound, self.inputs)
 
     def _mark_cells(self, games: np.ndarray) -> None:
         """Mark the cells the robots of ``games`` (indices) stand in as visited by their
@@ -413,6 +432,11 @@ class Stepper:
         if self._sensor_noise == 0.0 and self._motor_noise == 0.0:
             return True
         return self.noise_handles() is not None and self._handles_distinct
+
+    def sound_args(self) -> tuple:
+        """The sound arguments of the compiled step: the task's
+        :func:`~evbots.simulation.sensors.sound.sound_consts` (``n`` 0: no sound)."""
+        return self._sound
 
     def motion_args(self) -> tuple:
         """The motion arguments of the compiled step: ``(walls, cell, model, wheel_base,

@@ -33,6 +33,9 @@ from evbots.networks.genome import Network
 from evbots.networks.packed import new_history, pack_population, reset_history, robot_slots
 from evbots.simulation.params import SimParams
 
+#: Where the input counts of the tasks are told (the messages of a mismatch).
+_TASK_HINT = "150 for the task ctf, 154 for sound: docs/tasks.md"
+
 
 class NamedController(Protocol):
     """What the engine needs of a named controller (duck-typed; see evbots.controllers)."""
@@ -54,7 +57,8 @@ class Thinkers:
 
     def __init__(self, controllers: Sequence[Any], robot_ctrl: np.ndarray,
                  rngs: list[np.random.Generator], max_steps: int, params: SimParams,
-                 reference: bool = False, activity: bool = False) -> None:
+                 reference: bool = False, activity: bool = False,
+                 n_inputs: int | None = None) -> None:
         self.reference = reference
         self.g, self.r = robot_ctrl.shape
         self.max_steps = max_steps
@@ -64,11 +68,18 @@ class Thinkers:
         self.commands = np.zeros((self.g, self.r, 2))
         # Neural controllers.
         net_ids = [i for i, c in enumerate(controllers) if isinstance(c, Network)]
-        n_in = 5 * params.n_groups
+        # the robots' inputs: the 150 video inputs and the task's others (docs/tasks.md)
+        n_in = 5 * params.n_groups if n_inputs is None else int(n_inputs)
         for i in net_ids:  # the compiled kernels trust the input count: check it once here
             if controllers[i].n_inputs != n_in:
                 raise ValueError(f"controller {i}: a network with {controllers[i].n_inputs} "
-                                 f"inputs cannot drive a robot with {n_in} sensor inputs")
+                                 f"inputs cannot drive a robot with {n_in} sensor inputs "
+                                 f"({_TASK_HINT})")
+        for i in set(robot_ctrl.reshape(-1).tolist()):
+            need = getattr(controllers[i], "min_inputs", 0)
+            if need > n_in:
+                raise ValueError(f"controller {i}: {getattr(controllers[i], 'name', '?')} "
+                                 f"reads {need} inputs, the robots have {n_in} ({_TASK_HINT})")
         self.packed = None
         self.ref_nets: list[tuple[int, Network, np.ndarray]] = []
         if reference:

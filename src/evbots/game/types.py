@@ -129,16 +129,22 @@ class GameOptions:
             ``fast`` (float32 networks, fast-math kernels, the fused engine only; not
             bit-reproducible across processors or against the reference; docs/speed.md,
             "Fast precision").
+        task: the task played (:mod:`evbots.tasks`, docs/tasks.md): ``ctf`` (Capture the
+            Flag, default) or ``sound`` (homing on sound, 7.3.3: 4 sound inputs after the
+            150 video inputs, the sensor noise on them too); checked by the engine.
     """
 
     motion_model: MotionModel = "nelson2003"
     sensor_noise: float = 0.0
     motor_noise: float = 0.0
     precision: Precision = "exact"
+    task: str = "ctf"
 
     def __post_init__(self) -> None:
         if self.precision not in ("exact", "fast"):
             raise ValueError(f"precision must be 'exact' or 'fast', got {self.precision!r}")
+        if not isinstance(self.task, str):
+            raise ValueError(f"task must be a task name, got {self.task!r}")
 
 
 @dataclass(frozen=True, eq=False)

@@ -134,15 +134,17 @@ def sense_robot_inputs(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
                        bounds: np.ndarray, max_range: float, out: np.ndarray,
                        scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
                        obj_kind: np.ndarray) -> None:
-    """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into ``out``: the
-    video fan cast with angular culling (:func:`~.fan_cast.cast_fan`; ``(phi0, step)``
-    from :func:`~.fan_cast.fan_culling`), then the reduction (``bounds`` from
-    :func:`~.reduction.group_bounds`)."""
+    """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into the first
+    ``5·n_groups`` entries of ``out`` (a task's other sensors fill the rest:
+    :mod:`evbots.tasks`): the video fan cast with angular culling
+    (:func:`~.fan_cast.cast_fan`; ``(phi0, step)`` from :func:`~.fan_cast.fan_culling`),
+    then the reduction (``bounds`` from :func:`~.reduction.group_bounds`)."""
     m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
     cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
              poses_g[r, 0], poses_g[r, 1], poses_g[r, 2], cos_off, sin_off, phi0, step,
              max_range, obj[0], obj[1], obj[2], obj_kind, m, scratch, kind)
-    reduce_fan(scratch[4], kind, r % 2, bounds, max_range, out, scratch[0])
+    reduce_fan(scratch[4], kind, r % 2, bounds, max_range, out[:5 * (bounds.shape[0] - 1)],
+               scratch[0])
 
 
 @parallel_kernel
@@ -260,8 +262,10 @@ def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
         poses: float64 ``(G, R, 3)``; goals: float64 ``(G, n_goals, 2)``.
         active: bool ``(G,)``, default all; rows of inactive games are not written.
         params: ray count, group count, field of view, range and radii.
-        out: optional output array (C-contiguous float64 of the right shape); a new
-            array of ones is made if omitted.
+        out: optional output array (C-contiguous float64 ``(G, R, n)``, ``n >=
+            5·n_groups``: the video inputs fill the first ``5·n_groups`` of each row, a
+            task's other sensors the rest, :mod:`evbots.tasks`); a new array of ones of
+            ``n = 5·n_groups`` is made if omitted.
         parallel: ``prange`` over games (default) or the single-threaded kernel; the
             results are identical.
     """
@@ -271,9 +275,11 @@ def sense_inputs(world: World | WallIndex, poses: np.ndarray, goals: np.ndarray,
     n_in = 5 * params.n_groups
     if out is None:
         out = np.ones((g, r, n_in), dtype=np.float64)
-    elif (out.shape != (g, r, n_in) or out.dtype != np.float64
-          or not out.flags.c_contiguous or not out.flags.writeable):
-        raise ValueError(f"out must be a writeable C-contiguous float64 {(g, r, n_in)} array")
+    elif (out.ndim != 3 or out.shape[:2] != (g, r) or out.shape[2] < n_in
+          or out.dtype != np.float64 or not out.flags.c_contiguous
+          or not out.flags.writeable):
+        raise ValueError(f"out must be a writeable C-contiguous float64 {(g, r, n_in)} array "
+                         "(or wider: a task's other inputs after the video's)")
     run = sense_inputs_batch if parallel else sense_inputs_batch_serial
     run(*idx.kernel_args(), poses, goals, active, *video_consts(params), out)
     return out

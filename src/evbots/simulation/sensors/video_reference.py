@@ -81,5 +81,6 @@ def sense_inputs_reference(world: World, poses: np.ndarray, goals: np.ndarray,
             continue
         for r in range(r_n):
             rays = rays_by_type(dist[g, r], kind[g, r], params.sensor_range)
-            out[g, r] = inputs_from_rays(rays, r % 2, params.n_groups, params.sensor_range)
+            out[g, r, :5 * params.n_groups] = inputs_from_rays(rays, r % 2, params.n_groups,
+                                                              params.sensor_range)
     return out

@@ -1,0 +1,134 @@
+"""Tasks: what a game is played for, each one definition (dissertation 7.3.3; docs/tasks.md).
+
+Dissertation 7.3.3: the bimodal fitness (eq 5.1-5.3) is general because "it is only
+necessary to specify a single condition for success/failure": mode 1 (moving in the
+environment) is the same for every task, mode 2 counts the wins of the task's own end
+condition. A :class:`Task` says what differs between tasks, and the one engine
+(:mod:`evbots.game`) plays every task from it:
+
+=================  ==========================================================================
+field              meaning
+=================  ==========================================================================
+``name``           the command-line name (``--task NAME``; ``evbots tasks`` lists them)
+``end``            the end condition, mode 2's success: ``capture`` (a robot reaches the
+                   opponent goal, 5.1) is the only one the engine plays today
+``sound``          the goals' sound and the robots' two microphones
+                   (:class:`~evbots.simulation.sensors.sound.SoundModel`), or None
+``baseline``       the hand-coded controller that gives the task its absolute measure (as
+                   ``kb`` does for Capture the Flag, chapter 6)
+=================  ==========================================================================
+
+Inputs of a task's networks: the 150 video inputs (4.2, :mod:`evbots.simulation.sensors.
+reduction`), then the task's extra sensing (:meth:`Task.extra_inputs`); :meth:`Task.n_inputs`
+is the count a network must have to play it.
+
+Only tasks that run are listed (:data:`TASKS`): ``ctf`` (Capture the Flag, the default,
+bit for bit the game evbots has always played) and ``sound`` (homing on sound, 7.3.3).
+Flocking and foraging (7.3.3) are not built yet (docs/tasks.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Literal
+
+from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.sound import N_SOUND_INPUTS, SoundModel, sound_consts
+
+__all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "get_task",
+           "task_names"]
+
+#: The task of every run, game and command that names none.
+DEFAULT_TASK = "ctf"
+
+
+class TaskError(ValueError):
+    """An unknown task name (the message names it and the known ones)."""
+
+
+@dataclass(frozen=True)
+class TaskParam:
+    """One documented parameter of a task (``evbots tasks`` prints them)."""
+
+    name: str
+    value: float | int | str
+    unit: str
+    doc: str
+
+
+@dataclass(frozen=True)
+class Task:
+    """One task (module docstring)."""
+
+    name: str
+    title: str
+    cites: str
+    success: str
+    """Mode 2's success condition in words (the binary element of 7.3.3)."""
+    baseline: str
+    """The hand-coded controller measuring the task (docs/controllers.md)."""
+    end: Literal["capture"] = "capture"
+    sound: SoundModel | None = None
+
+    def extra_inputs(self) -> int:
+        """Inputs after the 150 video inputs (4 with sound, else 0)."""
+        return N_SOUND_INPUTS if self.sound is not None else 0
+
+    def n_inputs(self, params: SimParams | None = None) -> int:
+        """The inputs of a network playing this task: ``5 * n_groups`` video inputs (150
+        with the defaults) and :meth:`extra_inputs`."""
+        return 5 * (params or SimParams()).n_groups + self.extra_inputs()
+
+    def sound_consts(self) -> tuple:
+        """The compiled sound sensor's constants
+        (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0 without sound)."""
+        return sound_consts(self.sound)
+
+    def parameters(self) -> tuple[TaskParam, ...]:
+        """The task's documented parameters, as ``evbots tasks`` lists them."""
+        out = [TaskParam("end", self.end, "", self.success),
+               TaskParam("inputs", self.n_inputs(), "",
+                         "network inputs: 150 video"
+                         + (f" + {self.extra_inputs()} sound" if self.sound else "")),
+               TaskParam("baseline", self.baseline, "", "hand-coded controller")]
+        if self.sound is not None:
+            units = {"i0": "", "r0": "in", "mic_forward": "in", "mic_side": "in",
+                     "mic_angle": "deg"}
+            for f in fields(SoundModel):
+                out.append(TaskParam(f"sound.{f.name}", getattr(self.sound, f.name),
+                                     units[f.name], _SOUND_DOCS[f.name]))
+        return tuple(out)
+
+
+_SOUND_DOCS = {
+    "i0": "intensity at the source (largest reading)",
+    "r0": "distance at which the intensity is halved",
+    "mic_forward": "microphones ahead of the robot's centre",
+    "mic_side": "microphones left / right of the centre line",
+    "mic_angle": "each microphone's axis from the heading (cardioid pickup)",
+}
+
+#: The tasks that run, by name (module docstring).
+TASKS: dict[str, Task] = {
+    "ctf": Task(
+        name="ctf", title="Capture the Flag", cites="dissertation 5.1",
+        success="a robot reaches the opponent goal (capture)", baseline="kb"),
+    "sound": Task(
+        name="sound", title="Homing on sound", cites="dissertation 7.3.3",
+        success="a robot reaches the opponent goal (capture), as in ctf",
+        baseline="sound-homer", sound=SoundModel()),
+}
+
+
+def task_names() -> tuple[str, ...]:
+    """The names of :data:`TASKS`, in listing order."""
+    return tuple(TASKS)
+
+
+def get_task(name: str) -> Task:
+    """The task ``name``, or :class:`TaskError` naming it and the known ones."""
+    try:
+        return TASKS[name]
+    except (KeyError, TypeError):
+        raise TaskError(f"unknown task {name!r}; known: {', '.join(TASKS)} "
+                        "(docs/tasks.md)") from None
