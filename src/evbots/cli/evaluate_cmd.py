@@ -17,6 +17,7 @@ import typer
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
 from evbots.cli.progress import progress_bar
+from evbots.cli.tasks_cmd import TASK_HELP, check_task
 from evbots.limits import MAX_PAIRS, MAX_SEED, MAX_STEPS
 
 
@@ -39,6 +40,8 @@ def evaluate(
                                   "bit for bit the reference's numbers) or fast (float32 "
                                   "networks, fast-math kernels; docs/speed.md, \"Fast "
                                   "precision\"); a fast result records it."),
+    task: str = typer.Option("ctf", "--task", help=TASK_HELP + " A result of another task "
+                             "than ctf records it."),
 ) -> None:
     """Play CTRL against another controller in the test worlds (240 games each)."""
     from evbots.controllers.errors import ControllerError
@@ -61,20 +64,26 @@ def evaluate(
         raise fail(f"--seed must be 0 .. {MAX_SEED}, got {seed}")
     if not is_precision(precision):
         raise fail(f"--precision must be exact or fast, got {precision!r}")
+    check_task(task)
     try:
         from evbots.evaluation.controller_spec import parse_controller
+        from evbots.tasks import get_task
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))
-        ctrl_obj = ctrl_spec.resolve(announce=announce_network())
-        against_obj = against_spec.resolve(announce=announce_network("against "))
+        n_in = get_task(task).n_inputs()
+        ctrl_obj = ctrl_spec.resolve(announce=announce_network(), n_inputs=n_in)
+        against_obj = against_spec.resolve(announce=announce_network("against "),
+                                           n_inputs=n_in)
         with progress_bar(f"evaluate: {2 * pairs} games in each of {', '.join(names)}",
                           "games", enabled=not (quiet or json_out)) as bar:
             report = run_evaluation(ctrl_obj, against_obj, worlds=names, pairs=pairs,
                                     seed=seed, max_steps=max_steps, progress=bar,
-                                    options=GameOptions(precision=precision))
+                                    options=GameOptions(precision=precision, task=task))
         if precision != "exact":  # an exact report is what it was before the option
             report = {"precision": precision, **report}
+        if task != "ctf":  # so is a ctf report
+            report = {"task": task, **report}
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:
         raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
     if json_out:
@@ -85,6 +94,7 @@ def evaluate(
 
     table = Table(title=f"{ctrl_spec.label} against {against_spec.label} "
                         f"({2 * pairs} games per world, seed {seed}"
+                        + (f", task {task}" if task != "ctf" else "")
                         + (f", {precision} precision)" if precision != "exact" else ")"))
     for col in ("world", "games", "wins", "losses", "draws", "wins 95 % CI",
                 "losses 95 % CI"):

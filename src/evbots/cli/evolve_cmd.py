@@ -21,6 +21,7 @@ from pathlib import Path
 import typer
 
 from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
+from evbots.cli.tasks_cmd import TASK_HELP, check_task
 
 __all__ = ["evolve", "resume", "runs_show", "runs_export", "runs_app", "SHOW_COLUMNS"]
 
@@ -60,6 +61,9 @@ def evolve(
         "the default) or fast (float32 networks and fast-math kernels: deterministic on "
         "one machine, not across processors; docs/speed.md, \"Fast precision\"); "
         "overrides the config's simulation.precision and is written into config.json."),
+    task: str | None = typer.Option(
+        None, "--task", help=TASK_HELP + " Overrides the config's task; config.json "
+        "records a task other than ctf."),
 ) -> None:
     """Evolve a population (docs/evolution.md): writes config.json, run.sqlite, checkpoints."""
     from evbots.evolution.config import config_from_dict, load_config
@@ -77,6 +81,9 @@ def evolve(
             data = cfg.to_json()
             data["simulation"] = {**data["simulation"], "precision": precision}
             cfg = config_from_dict(data, source="--precision")
+        if task is not None:
+            cfg = config_from_dict({**cfg.to_json(), "task": check_task(task)},
+                                   source="--task")
         with user_errors():
             run_evolve(cfg, out, _engine(), generations, quiet=quiet)
 

@@ -45,6 +45,7 @@ from evbots.cli import (  # noqa: E402
     sense_cmd,
     serve_cmd,
     study_cmd,
+    tasks_cmd,
     vision_cmd,
     world_cmd,
 )
@@ -54,6 +55,7 @@ app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (N
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False,
                   cls=OneLineErrorsGroup)
 app.command("worlds")(world_cmd.worlds)
+app.command("tasks")(tasks_cmd.tasks)
 app.add_typer(world_cmd.app, name="world")
 app.command("sense")(sense_cmd.sense)
 app.add_typer(net_cmd.app, name="net")

@@ -15,6 +15,7 @@ import typer
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import check_writable, fail, user_errors
+from evbots.cli.tasks_cmd import TASK_HELP, check_task
 from evbots.limits import MAX_SEED, MAX_STEPS
 
 #: Panels of a Fig 5.8 strip at most (the dissertation's has eight).
@@ -79,10 +80,12 @@ def play(
     png: Path | None = typer.Option(None, "--png", help="Draw the game (or the strip) to "
                                     "this PNG."),
     video: Path | None = typer.Option(None, "--video", help="Write an MP4 or GIF of it."),
+    task: str = typer.Option("ctf", "--task", help=TASK_HELP),
 ) -> None:
     """Play one game and print the winner and the steps; or, with RUN --generations, one
     game per generation side by side (Fig 5.8)."""
     from evbots.game.types import GameOptions, is_motion_model
+    from evbots.tasks import get_task
     from evbots.worlds import load_world
 
     if not is_motion_model(motion):
@@ -92,7 +95,7 @@ def play(
                    f"{placement!r}")
     if video is not None and video.suffix.lower() not in (".gif", ".mp4"):
         raise fail(f"--video {video}: the file must end in .gif or .mp4")
-    options = GameOptions(motion_model=motion)
+    options = GameOptions(motion_model=motion, task=check_task(task))
     for flag, path in (("--png", png), ("--video", video)):
         if path is not None:  # before the games, not after them
             check_writable(path, flag)
@@ -121,7 +124,8 @@ def play(
     with user_errors():
         w = load_world(world)
         specs = [parse_controller(red, fittest), parse_controller(green, fittest)]
-        resolved = [s.resolve_with_source() for s in specs]
+        n_in = get_task(task).n_inputs()
+        resolved = [s.resolve_with_source(n_in) for s in specs]
         for (_, used), team in zip(resolved, ("red", "green"), strict=True):
             if used is not None:
                 announce_network(f"{team}: ")(used)
@@ -131,6 +135,8 @@ def play(
                     placement=start)
     summary = game.summary()
     summary["red"], summary["green"] = red, green
+    if task != "ctf":  # a ctf summary is what it was before the option
+        summary["task"] = task
     if png is not None:
         from evbots.figures.game import draw_game
 
@@ -161,17 +167,19 @@ def _strip(run: Path, gens: list[int], w: Any, green: str | None, placement: str
     from evbots.evaluation.provenance import describe_controller, generation_network
     from evbots.figures.game import Team, draw_strip, outcome_text
     from evbots.game.single import play_one
+    from evbots.tasks import get_task
 
     if not (run / "config.json").is_file():
         raise fail(f"{run}: not a run directory (no config.json)")
     with user_errors():
         sources = [generation_network(run, g) for g in gens]
+        n_in = get_task(options.task).n_inputs()
         for s in sources:
-            check_inputs(s.network, str(s.path))
+            check_inputs(s.network, str(s.path), n_in)
         opponent = None
         if green is not None:
             spec = parse_controller(green)
-            net, used = spec.resolve_with_source()
+            net, used = spec.resolve_with_source(n_in)
             if used is not None:
                 announce_network("green: ")(used)
             opponent = (net, spec, used)

@@ -97,30 +97,35 @@ class ControllerSpec:
             return f"{self.path.stem if self.path else ''}:{self.name}"
         return self.text
 
-    def resolve(self, announce: Callable[[RunNetwork], None] | None = None) -> Any:
+    def resolve(self, announce: Callable[[RunNetwork], None] | None = None,
+                n_inputs: int = ROBOT_INPUTS) -> Any:
         """Load the controller the spec names (see the module docstring).
 
         ``announce`` is called with the :class:`RunNetwork` a run directory stood for
         (``.line()`` is the one line commands print); not called for other specs.
+        ``n_inputs``: the robots' inputs in the task played (150 for ``ctf``, 154 for
+        ``sound``: :meth:`evbots.tasks.Task.n_inputs`, docs/tasks.md).
         """
-        controller, used = self.resolve_with_source()
+        controller, used = self.resolve_with_source(n_inputs)
         if announce is not None and used is not None:
             announce(used)
         return controller
 
-    def resolve_with_source(self) -> tuple[Any, RunNetwork | None]:
+    def resolve_with_source(self, n_inputs: int = ROBOT_INPUTS
+                            ) -> tuple[Any, RunNetwork | None]:
         """(controller, which network of the run it is), the second None for specs that
         do not name a run directory: the one place a run's network and its provenance are
-        worked out (:func:`resolve_run_network`)."""
+        worked out (:func:`resolve_run_network`); ``n_inputs`` as for :meth:`resolve`."""
         if self.kind == "named":
-            return CONTROLLERS[self.name], None
+            return check_inputs(CONTROLLERS[self.name], self.text, n_inputs), None
         if self.kind == "python":
             return load_user_controller(self.text), None
         assert self.path is not None
         if self.kind == "genome":
-            return check_inputs(_load_genome(self.path, self.index), self.text), None
+            return check_inputs(_load_genome(self.path, self.index), self.text,
+                                n_inputs), None
         genome, used = resolve_run_network(self.path, self.generation, fittest=self.fittest)
-        check_inputs(genome, self.text)
+        check_inputs(genome, self.text, n_inputs)
         return genome, replace(used, spec=self.text)
 
 
@@ -128,12 +133,19 @@ def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> 
     """``controller`` if it takes the robot's ``n_inputs`` inputs; else ControllerError.
 
     A network with more or fewer input neurons than the robot has sensor readings would
-    make the compiled kernel read past the input array (4.3: 150 inputs), so every network
-    is checked here, when it is resolved for the engine, with one line naming ``source``.
+    make the compiled kernel read past the input array (4.3: 150 inputs; the sound task's
+    154, docs/tasks.md), so every network is checked here, when it is resolved for the
+    engine, with one line naming ``source``; so is a named controller that reads more
+    inputs than the robots have (``sound-homer`` plays only the sound task).
     """
     if isinstance(controller, Network) and controller.n_inputs != n_inputs:
         raise ControllerError(f"{source}: the network has {controller.n_inputs} inputs but "
-                              f"a robot has {n_inputs} sensor inputs (4.3)")
+                              f"a robot has {n_inputs} sensor inputs (4.3; 150 in the task "
+                              "ctf, 154 in sound: give --task, docs/tasks.md)")
+    need = getattr(controller, "min_inputs", 0)
+    if not isinstance(controller, Network) and need > n_inputs:
+        raise ControllerError(f"{source}: reads {need} inputs, a robot has {n_inputs} "
+                              "(it plays the task sound: give --task sound, docs/tasks.md)")
     return controller
 
 

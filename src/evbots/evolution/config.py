@@ -41,6 +41,7 @@ from pydantic import (
 from evbots import limits
 from evbots.fileio import FileRefused, read_bounded
 from evbots.numbers import NumberOutOfRange, check_integers, loads_json
+from evbots.tasks import DEFAULT_TASK, TaskError, get_task
 
 __all__ = [
     "ConfigError",
@@ -281,6 +282,20 @@ class EvolutionConfig(_Strict):
     """Motion model and noise levels."""
     hall_of_fame: HallOfFameConfig = Field(default_factory=HallOfFameConfig)
     """Earlier bests as training opponents (size 0: none, the dissertation's method)."""
+    task: str = DEFAULT_TASK
+    """The task played (dissertation 7.3.3, docs/tasks.md; `evbots tasks` lists them): ctf
+    (Capture the Flag, the default) or sound (homing on sound: the goals emit, networks
+    have 154 inputs, the fitness unchanged). config.json records it for other tasks only
+    (no key: ctf)."""
+
+    @field_validator("task")
+    @classmethod
+    def _known_task(cls, value: str) -> str:
+        try:
+            get_task(value)
+        except TaskError as exc:
+            raise ValueError(str(exc)) from None
+        return value
 
     @model_validator(mode="after")
     def _check(self) -> EvolutionConfig:
@@ -288,7 +303,8 @@ class EvolutionConfig(_Strict):
             raise ValueError("world names must not be empty")
         # a network gains at most one neuron a generation (eq 4.10): the run's own files
         # must be readable back (evbots.networks.files.limits.MAX_NEURONS, docs/limits.md)
-        most = limits.NETWORK_INPUTS_AND_OUTPUTS + self.network.n_internal + self.generations
+        most = (limits.NETWORK_INPUTS_AND_OUTPUTS + get_task(self.task).extra_inputs()
+                + self.network.n_internal + self.generations)
         if most > limits.MAX_NEURONS:
             raise ValueError(f"network.n_internal + generations: networks could grow to {most} "
                              f"neurons, more than the {limits.MAX_NEURONS} a network file holds")
@@ -296,11 +312,14 @@ class EvolutionConfig(_Strict):
 
     def to_json(self) -> dict[str, Any]:
         """The JSON form saved as ``config.json``. ``simulation.precision`` is written only
-        when it is not ``exact``: an exact run's file and checkpoint identity are what they
-        were before the field existed, and a file without the key reads as exact."""
+        when it is not ``exact``, ``task`` only when it is not ``ctf``: such a run's file
+        and checkpoint identity are what they were before the fields existed, and a file
+        without the keys reads as exact and ctf."""
         data = self.model_dump(mode="json")
         if data["simulation"]["precision"] == "exact":
             del data["simulation"]["precision"]
+        if data["task"] == DEFAULT_TASK:
+            del data["task"]
         return data
 
 

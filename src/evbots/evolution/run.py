@@ -93,6 +93,7 @@ from evbots.evolution.tournament import (
 )
 from evbots.fileio import remove_temporaries
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batches
+from evbots.tasks import get_task
 
 __all__ = ["Evolution", "evolve", "resume", "genome_ops_for", "best_genome", "load_snapshot",
            "CONFIG_NAME"]
@@ -120,7 +121,7 @@ class Evolution:
                                  min_stay=config.min_stay)
         self.sizes = GASizes.for_population(config.population_size)
         self.constants: FitnessConstants = config.fitness
-        self.options = GameOptions(**config.simulation.model_dump())
+        self.options = GameOptions(**config.simulation.model_dump(), task=config.task)
         self._load = world_loader or _default_world_loader
         self._worlds: dict[str, Any] = {}
         if not 0 <= state.world.index < len(self.schedule.worlds):
@@ -298,8 +299,10 @@ class Evolution:
 
 
 def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
-    """The real networks' :class:`GenomeOps` with the config's rates (Table 5.2)."""
-    return NetworkOps.from_config(config.network, config.mutation)
+    """The real networks' :class:`GenomeOps` with the config's rates (Table 5.2), with
+    the inputs of the config's task (docs/tasks.md)."""
+    return NetworkOps.from_config(config.network, config.mutation,
+                                  n_inputs=get_task(config.task).n_inputs())
 
 
 def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,

@@ -34,7 +34,9 @@ offset  reading
 3       opponent goal, right microphone
 ======  =============================
 
-Kernels take the constants of :func:`sound_consts` as plain scalars, so they compose in
+The constants are a :class:`~evbots.simulation.sound_model.SoundModel` (a light module,
+so the task registry reads them without loading Numba). Kernels take the constants of
+:func:`~evbots.simulation.sound_model.sound_consts` as plain scalars, so they compose in
 the engine's compiled step (:mod:`evbots.game.step_rules`); :func:`sense_sound_reference`
 is the plain twin that defines them, in Python's ``math`` (the C library, as the motion
 reference), and the tests hold the two to the same numbers.
@@ -43,58 +45,14 @@ reference), and the tests hold the two to the same numbers.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from evbots._numba import inline_kernel, parallel_kernel, prange
+from evbots.simulation.sound_model import N_SOUND_INPUTS, NO_SOUND, SoundModel, sound_consts
 
 __all__ = ["N_SOUND_INPUTS", "SoundModel", "sense_robot_sound", "sense_sound_batch",
            "sense_sound_reference", "sound_consts", "NO_SOUND"]
-
-#: Sound inputs per robot (module table).
-N_SOUND_INPUTS = 4
-
-
-@dataclass(frozen=True)
-class SoundModel:
-    """The sound sensor's constants (module docstring); the defaults are evbots' choice:
-    the microphones at the front corners of the EvBot's 5-inch-wide body, turned 45
-    degrees outwards, and the intensity halved 24 inches (four robot lengths) from a
-    goal."""
-
-    i0: float = 1.0
-    """Intensity at the source (the largest reading)."""
-    r0: float = 24.0
-    """Distance in inches at which the intensity has fallen to half (I0 / 2)."""
-    mic_forward: float = 2.0
-    """Microphones' distance ahead of the robot's centre, inches."""
-    mic_side: float = 2.5
-    """Microphones' distance to the left / right of the robot's centre line, inches."""
-    mic_angle: float = 45.0
-    """Angle of each microphone's axis from the heading, degrees (left +, right -)."""
-
-    def __post_init__(self) -> None:
-        if not (self.i0 > 0 and self.r0 > 0 and math.isfinite(self.i0)
-                and math.isfinite(self.r0)):
-            raise ValueError(f"sound: i0 and r0 must be finite and > 0, got {self.i0}, {self.r0}")
-        if not (0.0 <= self.mic_angle <= 180.0):
-            raise ValueError(f"sound: mic_angle must lie in [0, 180], got {self.mic_angle}")
-
-
-def sound_consts(model: SoundModel | None) -> tuple:
-    """The kernels' constants ``(n, i0, r0, forward, side, cos_angle, sin_angle)``; ``n``
-    is :data:`N_SOUND_INPUTS`, or 0 (no sound: the kernels do nothing) for None."""
-    if model is None:
-        return NO_SOUND
-    a = math.radians(model.mic_angle)
-    return (N_SOUND_INPUTS, float(model.i0), float(model.r0), float(model.mic_forward),
-            float(model.mic_side), math.cos(a), math.sin(a))
-
-
-#: :func:`sound_consts` of a task without sound.
-NO_SOUND = (0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0)
-
 
 @inline_kernel
 def sense_robot_sound(poses_g, goals_g, r, i0, r0, forward, side, cos_a, sin_a,

@@ -1,0 +1,51 @@
+"""``evbots tasks``: the tasks a game can be played for and their parameters
+(dissertation 7.3.3; docs/tasks.md), and the ``--task`` option the commands share."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+
+from evbots.cli.errors import fail
+
+__all__ = ["TASK_HELP", "check_task", "tasks"]
+
+#: Help of every command's ``--task`` option.
+TASK_HELP = ("The task played (docs/tasks.md; `evbots tasks` lists them): ctf (Capture the "
+             "Flag, the default) or sound (homing on sound, dissertation 7.3.3: networks "
+             "with 154 inputs).")
+
+
+def check_task(name: str, flag: str = "--task") -> str:
+    """``name`` if it names a task, else one line (exit 2) naming the known ones."""
+    from evbots.tasks import TaskError, get_task
+
+    try:
+        return get_task(name).name
+    except TaskError as exc:
+        raise fail(f"{flag}: {exc}") from None
+
+
+def tasks(json_out: bool = typer.Option(False, "--json", help="Print the tasks as JSON.")
+          ) -> None:
+    """List the tasks and their parameters (docs/tasks.md)."""
+    from evbots.tasks import TASKS
+
+    if json_out:
+        typer.echo(json.dumps({name: {"title": t.title, "cites": t.cites,
+                                      "parameters": {p.name: p.value for p in t.parameters()}}
+                               for name, t in TASKS.items()}))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title="tasks (docs/tasks.md)")
+    for col in ("task", "parameter", "value", "meaning"):
+        table.add_column(col)
+    for name, t in TASKS.items():
+        table.add_row(name, "", "", f"{t.title} ({t.cites})")
+        for p in t.parameters():
+            table.add_row("", p.name, f"{p.value:g} {p.unit}".strip()
+                          if isinstance(p.value, float) else str(p.value), p.doc)
+    Console(width=120).print(table)
