@@ -20,7 +20,7 @@ def test_registry_names_kinds_are_unique_and_distinct_from_neural_and_python() -
     assert len(set(kinds)) == len(kinds)
     assert KIND_NEURAL not in kinds and KIND_PYTHON not in kinds
     assert set(CONTROLLERS) == {"kb", "kb-table", "kb-table-literal", "random", "wanderer",
-                                "idle"}
+                                "idle", "sound-homer"}
     for name, c in CONTROLLERS.items():
         assert c.name == name and c.description
 
@@ -34,7 +34,8 @@ def test_batch_equals_reference_over_a_game(named) -> None:
     mem_a = np.zeros((n, named.memory_size))
     mem_b = np.zeros((n, named.memory_size))
     for t in range(steps):
-        x = np.where(rng.random((n, 150)) < 0.3, rng.uniform(0.01, 1.0, (n, 150)), 1.0)
+        w = named.min_inputs  # 150, or the sound task's 154 (sound-homer)
+        x = np.where(rng.random((n, w)) < 0.3, rng.uniform(0.01, 1.0, (n, w)), 1.0)
         mask = rng.random(n) < 0.8
         a = named.act_batch(x, mem_a, draws[:, t], mask)
         b = named.act_batch_reference(x, mem_b, draws[:, t], mask)

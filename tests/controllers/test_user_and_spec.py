@@ -87,7 +87,13 @@ def test_malformed_python_specs_are_rejected(spec: str) -> None:
 def test_named_specs_resolve_to_the_registry(name: str) -> None:
     spec = parse_controller(name)
     assert spec.kind == "named" and spec.label == name
-    assert spec.resolve() is CONTROLLERS[name]
+    # in a task whose robots have the inputs it reads (150; sound-homer: the sound task's)
+    assert spec.resolve(n_inputs=CONTROLLERS[name].min_inputs) is CONTROLLERS[name]
+
+
+def test_a_named_controller_reading_more_inputs_than_the_task_gives_is_one_line() -> None:
+    with pytest.raises(ControllerError, match="reads 154 inputs, a robot has 150"):
+        parse_controller("sound-homer").resolve()
 
 
 def test_python_spec_parses_and_resolves() -> None:

@@ -75,7 +75,9 @@ class Players:
     specs: list[str] = field(default_factory=list)
 
     def named(self) -> list[str]:
-        return list(CONTROLLERS)
+        """The named controllers that play Capture the Flag, the app's one task (the
+        sound task's ``sound-homer`` reads inputs its robots lack: docs/tasks.md)."""
+        return [n for n, c in CONTROLLERS.items() if c.min_inputs <= 150]
 
     def options(self, exclude: set[str] | frozenset[str] = frozenset()
                 ) -> list[dict[str, str]]:

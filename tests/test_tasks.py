@@ -1,0 +1,56 @@
+"""The task registry (evbots.tasks; docs/tasks.md): every task is one definition the
+engine plays, with its documented parameters, its input count and a baseline controller
+that reads those inputs; `evbots tasks` lists them all."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from evbots.cli.main import app
+from evbots.controllers import CONTROLLERS
+from evbots.tasks import DEFAULT_TASK, TASKS, TaskError, get_task
+
+
+@pytest.fixture(params=sorted(TASKS))
+def task(request):
+    return TASKS[request.param]
+
+
+def test_the_tasks_that_run_are_ctf_and_sound_and_ctf_is_the_default():
+    assert list(TASKS) == ["ctf", "sound"] and DEFAULT_TASK == "ctf"
+    assert get_task("ctf").n_inputs() == 150 and get_task("ctf").sound is None
+    assert get_task("sound").n_inputs() == 154
+
+
+def test_every_task_ends_by_capture_and_names_a_baseline_that_reads_its_inputs(task):
+    assert task.end == "capture" and task.success and task.cites.startswith("dissertation")
+    baseline = CONTROLLERS[task.baseline]
+    assert baseline.min_inputs <= task.n_inputs()
+    params = {p.name: p.value for p in task.parameters()}
+    assert params["inputs"] == task.n_inputs() and params["baseline"] == task.baseline
+
+
+def test_the_sound_task_documents_its_model_parameters():
+    params = {p.name: p for p in get_task("sound").parameters()}
+    assert params["sound.r0"].value == 24.0 and params["sound.r0"].unit == "in"
+    assert params["sound.mic_angle"].value == 45.0 and params["sound.mic_angle"].unit == "deg"
+    assert all(p.doc for p in params.values())
+
+
+def test_an_unknown_task_names_the_known_ones():
+    with pytest.raises(TaskError, match="unknown task 'foraging'; known: ctf, sound"):
+        get_task("foraging")
+
+
+def test_evbots_tasks_lists_every_task_and_its_parameters():
+    r = CliRunner().invoke(app, ["tasks", "--json"])
+    assert r.exit_code == 0, r.output
+    listed = json.loads(r.output)
+    assert list(listed) == list(TASKS)
+    assert listed["sound"]["parameters"]["inputs"] == 154
+    assert listed["sound"]["parameters"]["sound.mic_side"] == 2.5
+    table = CliRunner().invoke(app, ["tasks"])
+    assert table.exit_code == 0 and "Homing on sound" in table.output
