@@ -13,7 +13,7 @@ field              meaning
 ``end``            the end condition, mode 2's success: ``capture`` (a robot reaches the
                    opponent goal, 5.1) is the only one the engine plays today
 ``sound``          the goals' sound and the robots' two microphones
-                   (:class:`~evbots.simulation.sound_model.SoundModel`), or None
+                   (:class:`~evbots.tasks.sound_model.SoundModel`), or None
 ``baseline``       the hand-coded controller that gives the task its absolute measure (as
                    ``kb`` does for Capture the Flag, chapter 6)
 =================  ==========================================================================
@@ -33,7 +33,7 @@ from dataclasses import dataclass, fields
 from typing import Literal
 
 from evbots.simulation.params import SimParams
-from evbots.simulation.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
+from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
 __all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "get_task",
            "task_names"]

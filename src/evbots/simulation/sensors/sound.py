@@ -34,9 +34,9 @@ offset  reading
 3       opponent goal, right microphone
 ======  =============================
 
-The constants are a :class:`~evbots.simulation.sound_model.SoundModel` (a light module,
+The constants are a :class:`~evbots.tasks.sound_model.SoundModel` (a light module,
 so the task registry reads them without loading Numba). Kernels take the constants of
-:func:`~evbots.simulation.sound_model.sound_consts` as plain scalars, so they compose in
+:func:`~evbots.tasks.sound_model.sound_consts` as plain scalars, so they compose in
 the engine's compiled step (:mod:`evbots.game.step_rules`); :func:`sense_sound_reference`
 is the plain twin that defines them, in Python's ``math`` (the C library, as the motion
 reference), and the tests hold the two to the same numbers.
@@ -49,7 +49,7 @@ import math
 import numpy as np
 
 from evbots._numba import inline_kernel, parallel_kernel, prange
-from evbots.simulation.sound_model import N_SOUND_INPUTS, NO_SOUND, SoundModel, sound_consts
+from evbots.tasks.sound_model import N_SOUND_INPUTS, NO_SOUND, SoundModel, sound_consts
 
 __all__ = ["N_SOUND_INPUTS", "SoundModel", "sense_robot_sound", "sense_sound_batch",
            "sense_sound_reference", "sound_consts", "NO_SOUND"]
