@@ -111,3 +111,28 @@ def test_networks_of_the_other_task_are_refused(nets):
 def test_an_unknown_task_is_refused_naming_the_known_ones():
     with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound"):
         Stepper(load_world("train3"), 5, options=GameOptions(task="flocking"))
+
+
+@pytest.mark.parametrize("fused", [True, False])
+def test_the_blind_stream_of_the_sound_task_sees_nothing_and_hears_silence(fused):
+    from evbots.game.replay import replay_commands
+
+    row = get_task("sound").nothing_sensed()
+    assert row.shape == (154,) and np.all(row[:150] == 1.0) and np.all(row[150:] == 0.0)
+    # sound-homer fed it: no walls, both microphones silent: rule 3 with b = 0
+    out = replay_commands([CONTROLLERS["sound-homer"]], [0], [0], [3], [4], 4, fused=fused,
+                          task="sound")
+    np.testing.assert_array_equal(out, np.full((1, 4, 4, 2), 0.8))
+    assert np.all(get_task("ctf").nothing_sensed() == 1.0)
+
+
+def test_blinding_in_the_sound_task_silences_the_sound_inputs(nets):
+    w = load_world("train3")
+    robots, goals = _starts(w, 2, 8)
+    ctrls = [CONTROLLERS["sound-homer"], CONTROLLERS["idle"]]
+    out = _play(w, ctrls, [0, 1], [1, 0], robots, goals, 6, options=SOUND,
+                record_inputs=True, blind=np.array([[True, False], [False, True]]))
+    heard = out.record.inputs[:, :, :, 150:]
+    homer = np.array([[True, False, True, False], [False, True, False, True]])
+    assert np.all(heard[homer[:, None, :].repeat(6, 1)] == 0.0)  # the blinded team
+    assert np.all(heard[~homer[:, None, :].repeat(6, 1)] > 0.0)  # the other hears

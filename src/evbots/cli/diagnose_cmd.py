@@ -18,6 +18,7 @@ from rich.table import Table
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
+from evbots.cli.tasks_cmd import TASK_HELP, check_task
 from evbots.limits import MAX_SEED, MAX_STEPS
 
 
@@ -41,6 +42,7 @@ def diagnose(
     fittest: bool = typer.Option(False, "--fittest", help="A run directory given as a "
                                  "controller stands for its training-fittest network (as "
                                  "RUN:fittest), not its chapter-6 best."),
+    task: str = typer.Option("ctf", "--task", help=TASK_HELP),
 ) -> None:
     """Out-of-range and blocked shares, sensor dependence, homing and coverage of both teams,
     and sighted against blind games."""
@@ -62,19 +64,26 @@ def diagnose(
         raise fail(f"--max-steps must be >= 1, got {max_steps}")
     if blind_from < 0:
         raise fail(f"--blind-from must be >= 0, got {blind_from}")
+    check_task(task)
     try:
         from evbots.evaluation.controller_spec import parse_controller
+        from evbots.game.types import GameOptions
+        from evbots.tasks import get_task
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))
-        report = run_diagnose(ctrl_spec.resolve(announce=announce_network()),
-                              against_spec.resolve(announce=announce_network("against ")),
+        n_in = get_task(task).n_inputs()
+        report = run_diagnose(ctrl_spec.resolve(announce=announce_network(), n_inputs=n_in),
+                              against_spec.resolve(announce=announce_network("against "),
+                                                   n_inputs=n_in),
                               world=world,
                               games=games, seed=seed, max_steps=max_steps,
-                              blind_from=blind_from)
+                              blind_from=blind_from, options=GameOptions(task=task))
     except (ControllerError, WorldError, PlacementError, ValueError) as exc:
         raise fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__) from None
     report["controller"], report["against"] = ctrl_spec.label, against_spec.label
+    if task != "ctf":  # a ctf report is what it was before the option
+        report["task"] = task
     if json_out:
         typer.echo(json.dumps(report))
         return

@@ -16,6 +16,7 @@ finish (the same games, so the same winner).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,8 @@ from evbots.evolution.run import genome_ops_for, load_snapshot
 from evbots.evolution.run_dir import RunError, load_run_config
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
+from evbots.game.types import GameOptions
+from evbots.tasks import DEFAULT_TASK
 from evbots.worlds import load_world, random_placement
 
 BEST_SEED = 31415
@@ -128,7 +131,13 @@ def run_generations(run_dir: str | Path) -> list[int]:
 
 def best_of_run(run_dir: str | Path, generation: int | None = None,
                 **kwargs: Any) -> tuple[int, Any, BestSelection]:
-    """(generation, genome, selection) of the best individual of a run's population."""
+    """(generation, genome, selection) of the best individual of a run's population; the
+    tournaments play the run's task (docs/tasks.md: its networks have that task's inputs),
+    with the ``options`` given (:func:`select_best`) or the defaults."""
     gen, population = population_at(run_dir, generation)
-    sel = select_best(population, **kwargs)
+    task = load_run_config(Path(run_dir)).task
+    options = kwargs.pop("options", None)
+    if task != DEFAULT_TASK:  # a ctf run's games are what they were before tasks
+        options = dataclasses.replace(options or GameOptions(), task=task)
+    sel = select_best(population, options=options, **kwargs)
     return gen, population[sel.index], sel

@@ -38,6 +38,7 @@ from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import GameOptions
 from evbots.limits import check_max_steps
+from evbots.tasks import get_task
 
 __all__ = ["diagnose", "MAX_GAMES", "CHUNK_GAMES"]
 
@@ -86,8 +87,10 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
         raise ValueError(f"seed must be >= 0, got {seed}")
     if blind_from < 0:
         raise ValueError(f"blind_from must be >= 0, got {blind_from}")
-    focal, label = resolve(ctrl)
-    opponent, opp_label = resolve(against)
+    task = (options or GameOptions()).task  # its robots' inputs (docs/tasks.md)
+    n_in = get_task(task).n_inputs()
+    focal, label = resolve(ctrl, n_in)
+    opponent, opp_label = resolve(against, n_in)
     w = load_world(world)
     pairs = math.ceil(games / 2)
     robots, goals = evaluation_placements(w, pairs, seed)
@@ -123,7 +126,8 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
         if mask.any():
             max_abs = max(max_abs, float(magnitude[mask].max()))
         blind_cmd = replay_commands(controllers, red[a:b], green[a:b], seeds[a:b],
-                                    res.steps, max_steps, None, backend=backend)
+                                    res.steps, max_steps, None, backend=backend,
+                                    task=task)
         changed += changed_robot_steps(rec.commands, blind_cmd, res.steps,
                                        focal_robots[a:b])[0]
     blind_mask = np.stack([focal_team == 0, focal_team == 1], axis=1)

@@ -21,7 +21,9 @@ from evbots.evaluation.best import best_of_run, run_generations
 from evbots.evaluation.stats import outcome_record
 from evbots.evaluation.tournament import DEFAULT_WORLDS, Progress, evaluate, play_focal
 from evbots.evolution.run_dir import RunError, load_run_config
+from evbots.game.types import GameOptions
 from evbots.networks.files import save_networks
+from evbots.tasks import DEFAULT_TASK
 from evbots.worlds import load_world
 
 
@@ -72,6 +74,8 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
             progress(done[0], total)
         return report
 
+    task = load_run_config(run_dir).task  # the run's task plays every game (docs/tasks.md)
+    options = None if task == DEFAULT_TASK else GameOptions(task=task)
     bests: dict[int, Any] = {}
     for g in gens:
         _, genome, sel = best_of_run(run_dir, g, tournaments=best_tournaments,
@@ -85,7 +89,7 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
                              "worlds": {w: [] for w in worlds}}
     for g in gens:
         rep = evaluate(bests[g], against=against, worlds=worlds, pairs=pairs, seed=seed,
-                       max_steps=max_steps, progress=part())
+                       max_steps=max_steps, options=options, progress=part())
         for w in worlds:
             fig63["worlds"][w].append(rep["worlds"][w])
         if log:
@@ -98,7 +102,7 @@ def sweep_run(run_dir: str | Path, against: str = "kb", worlds: tuple[str, ...] 
     world = load_world("test3")
     for g in earlier:
         outcomes = play_focal([bests[final]], bests[g], world, "test3", pairs, seed, max_steps,
-                              progress=part())
+                              options, progress=part())
         fig64["records"].append(outcome_record(outcomes[0]))
     (out / "fig6_3.json").write_text(json.dumps(fig63, indent=1))
     (out / "fig6_4.json").write_text(json.dumps(fig64, indent=1))

@@ -33,6 +33,7 @@ from evbots import limits
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.game.types import GameOptions
 from evbots.limits import check_max_steps
+from evbots.tasks import get_task
 
 __all__ = ["EVAL_PURPOSE", "DEFAULT_WORLDS", "evaluation_placements", "evaluation_seeds",
            "play_focal", "evaluate", "resolve", "progress_batches", "Progress"]
@@ -50,14 +51,15 @@ EVAL_PURPOSE = 10
 DEFAULT_WORLDS = ("test1", "test2", "test3")
 
 
-def resolve(ctrl: Any) -> tuple[Any, str]:
-    """A controller object and its label from a spec string or an object."""
+def resolve(ctrl: Any, n_inputs: int = 150) -> tuple[Any, str]:
+    """A controller object and its label from a spec string or an object (``n_inputs``:
+    the robots' inputs in the task played, docs/tasks.md)."""
     if isinstance(ctrl, str):
         # local: it loads Numba (1 s), needed only here
         from evbots.evaluation.controller_spec import parse_controller
 
         spec = parse_controller(ctrl)
-        return spec.resolve(), spec.label
+        return spec.resolve(n_inputs=n_inputs), spec.label
     return ctrl, str(getattr(ctrl, "name", "") or type(ctrl).__name__)
 
 
@@ -173,8 +175,9 @@ def evaluate(ctrl: Any, against: Any = "kb", worlds: Sequence[str] = DEFAULT_WOR
     max_steps = check_max_steps(max_steps)
     if not worlds:
         raise ValueError("no worlds to evaluate in")
-    focal, _ = resolve(ctrl)
-    opponent, _ = resolve(against)
+    n_in = get_task((options or GameOptions()).task).n_inputs()
+    focal, _ = resolve(ctrl, n_in)
+    opponent, _ = resolve(against, n_in)
     loaded = {name: load_world(name) for name in worlds}
     records: dict[str, Any] = {}
     total = 2 * pairs * len(loaded)

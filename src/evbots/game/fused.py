@@ -433,14 +433,18 @@ def replay_supported(thinkers) -> bool:
 
 def replay_fused(thinkers, steps: np.ndarray, max_steps: int, n_inputs: int,
                  inputs: np.ndarray | None = None,
-                 item_games: int = ITEM_GAMES, precision: str = "exact") -> np.ndarray:
+                 item_games: int = ITEM_GAMES, precision: str = "exact",
+                 blind_row: np.ndarray | None = None) -> np.ndarray:
     """Raw commands ``(G, max_steps, 4, 2)`` of ``thinkers``' controllers fed an input
     stream, in one compiled call: :func:`evbots.game.replay.replay_commands` (game g runs
     ``steps[g]`` steps, later rows are zeros; ``inputs`` ``(G, max_steps, 4, n_inputs)``,
-    or None for every input 1.0; ``precision``: the networks', module docstring)."""
+    or None for the blind stream: ``blind_row`` at every step, or every input 1.0 without
+    it; ``precision``: the networks', module docstring)."""
     g = thinkers.g
     tables = _controller_tables(thinkers, g, item_games, precision)
     flat_in = np.ones((g * _ROBOTS, n_inputs))
+    if blind_row is not None:
+        flat_in[:] = blind_row
     stream = (np.zeros((0, 1, _ROBOTS, n_inputs)) if inputs is None
               else np.ascontiguousarray(inputs, dtype=np.float64))
     out = np.zeros((g, max_steps, _ROBOTS, 2))

@@ -116,7 +116,8 @@ def play_matches(world: World, robots: np.ndarray, goals: np.ndarray,
         backend: ``"fast"`` (compiled, default) or ``"reference"`` (the plain NumPy twins of
             sensing, networks, controllers and motion; slow, defines the behaviour).
         blind: bool ``(G, 2)``, optional: team k of game g sees nothing: from step
-            ``blind_from`` (0-based) on, its robots' inputs are set to 1.0 ("nothing seen")
+            ``blind_from`` (0-based) on, its robots' inputs are set to 1.0 ("nothing seen";
+            the sound task's sound inputs to 0.0, silence: ``Task.nothing_sensed``)
             after sensing and sensor noise, before its controller thinks (the sensor
             dependence probes of docs/diagnostics.md). Recorded inputs are what the
             controllers received.
@@ -301,7 +302,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
             break
         if blind_robot is not None and t >= blind_from:
             # The stepper's observation buffer: it senses afresh at the next step.
-            inputs[blind_robot] = 1.0
+            inputs[blind_robot] = stepper.task.nothing_sensed(stepper.params)
         if rec_inputs is not None:  # record_inputs (with record)
             rec_inputs[running, t] = inputs[running]
         commands = thinkers.act(inputs, running, t)

@@ -7,8 +7,8 @@ differ between
 
 * the game as played, seeing normally (the recorded commands), and
 * the same controllers fed the **blind stream** from step 0: every input 1.0 ("nothing
-  seen") at every step, with the same memories, histories and pre-drawn random numbers
-  (the same game seeds).
+  seen") at every step (in the sound task every sound input 0.0, silence: docs/tasks.md),
+  with the same memories, histories and pre-drawn random numbers (the same game seeds).
 
 The blind stream is open-loop: the blind robot is not moved by its blind commands; the
 question is only "would its commands have been different had it seen nothing?". A
@@ -32,7 +32,7 @@ from evbots.game.matches import play_matches
 from evbots.game.stepper import N_ROBOTS, TEAM_OF_ROBOT
 from evbots.game.types import GameBatch, GameOptions, GameResults
 from evbots.simulation.params import SimParams
-from evbots.tasks import get_task
+from evbots.tasks import DEFAULT_TASK, get_task
 
 __all__ = ["replay_commands", "changed_robot_steps", "sensor_dependence_counts", "blind_changes",
            "probe_batch"]
@@ -42,22 +42,23 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
                     seeds: np.ndarray, steps: np.ndarray, max_steps: int,
                     inputs: np.ndarray | None = None, params: SimParams | None = None,
                     backend: str = "fast", fused: bool = True,
-                    precision: str = "exact", n_inputs: int | None = None) -> np.ndarray:
+                    precision: str = "exact", task: str = DEFAULT_TASK) -> np.ndarray:
     """Raw commands ``(G, max_steps, 4, 2)`` of the controllers fed an input stream.
 
     Args:
         controllers, red, green, seeds, max_steps: as for
             :func:`evbots.game.engine.play_matches` (the same seeds give the same draws).
         steps: ``(G,)`` steps each game runs; rows from ``steps[g]`` on are zeros.
-        inputs: ``(G, max_steps, 4, 150)`` the stream (e.g. a record's inputs), or None
-            for the blind stream (all 1.0).
+        inputs: ``(G, max_steps, 4, n)`` the stream (e.g. a record's inputs; n = 150, or
+            the task's inputs), or None for the blind stream: every video input 1.0
+            ("nothing seen"), every sound input 0.0 (silence; ``Task.nothing_sensed``).
         fused: all steps in one compiled call (:func:`evbots.game.fused.replay_fused`)
             when the controllers allow it (the compiled backend, no user Python
             controllers); False: step by step. The commands are the same.
         precision: the networks' arithmetic (``GameOptions.precision``); ``fast`` needs the
             fused replay (docs/speed.md, "Fast precision").
-        n_inputs: the robots' inputs (the task's, :meth:`evbots.tasks.Task.n_inputs`;
-            None: the 150 video inputs).
+        task: the task played (docs/tasks.md): its robots' inputs
+            (:meth:`evbots.tasks.Task.n_inputs`) and blind stream.
     """
     # local: it loads the compiled network (0.06 s), needed only here
     from evbots.game.thinking import Thinkers
@@ -69,19 +70,22 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     g = red.shape[0]
     robot_ctrl = np.where(TEAM_OF_ROBOT[None, :] == 0, red[:, None], green[:, None])
     rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
-    n_in = 5 * params.n_groups if n_inputs is None else int(n_inputs)
+    the_task = get_task(task)
+    n_in = the_task.n_inputs(params)
+    nothing = the_task.nothing_sensed(params)
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, params,
                         reference=backend == "reference", n_inputs=n_in)
     # local: it loads the fused engine (0.2 s), needed only here
     from evbots.game.fused import replay_fused, replay_supported
 
     if fused and replay_supported(thinkers):  # the same think phase, one compiled call
-        return replay_fused(thinkers, steps, max_steps, n_in, inputs, precision=precision)
+        return replay_fused(thinkers, steps, max_steps, n_in, inputs, precision=precision,
+                            blind_row=nothing)
     if precision != "exact":
         raise ValueError("precision 'fast' replays only on the fused engine (compiled "
                          "controllers, no activity records)")
     out = np.zeros((g, max_steps, N_ROBOTS, 2))
-    blind = np.ones((g, N_ROBOTS, n_in))
+    blind = np.ascontiguousarray(np.broadcast_to(nothing, (g, N_ROBOTS, n_in)))
     for t in range(max_steps):
         running = steps > t
         if not running.any():
@@ -129,24 +133,19 @@ def sensor_dependence_counts(world: Any, robots: np.ndarray, goals: np.ndarray,
     opts = options or GameOptions()
     return blind_changes(out.record.commands, out.results.steps, controllers, red, green,
                          seeds, max_steps, focal_team, params, backend,
-                         precision=opts.precision, n_inputs=_task_inputs(opts, params))
-
-
-def _task_inputs(options: GameOptions, params: SimParams | None) -> int:
-    """The robots' inputs in games of ``options``' task (docs/tasks.md)."""
-    return get_task(options.task).n_inputs(params)
+                         precision=opts.precision, task=opts.task)
 
 
 def blind_changes(sighted: np.ndarray, steps: np.ndarray, controllers: Sequence[Any],
                   red: np.ndarray, green: np.ndarray, seeds: np.ndarray, max_steps: int,
                   focal_team: np.ndarray, params: SimParams | None = None,
                   backend: str = "fast", precision: str = "exact",
-                  n_inputs: int | None = None) -> tuple[int, int]:
+                  task: str = DEFAULT_TASK) -> tuple[int, int]:
     """:func:`sensor_dependence_counts` of games already played: ``sighted`` ``(G, T, 4,
     2)`` their raw commands as played, ``steps`` their lengths; the blind replay and the
-    count (``n_inputs``: the task's, None: 150)."""
+    count (``task``: the task played, docs/tasks.md)."""
     blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
-                            backend, precision=precision, n_inputs=n_inputs)
+                            backend, precision=precision, task=task)
     focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
     return changed_robot_steps(sighted, blind, steps, focal)
 
@@ -165,8 +164,7 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
         return blind_changes(results.commands[games], results.steps[games], networks,
                              batch.red_net[games], batch.green_net[games], batch.seeds[games],
                              batch.max_steps, focal_team,
-                             precision=batch.options.precision,
-                             n_inputs=_task_inputs(batch.options, None))
+                             precision=batch.options.precision, task=batch.options.task)
     n = games.size
     robots = np.broadcast_to(batch.placement.robots, (n, N_ROBOTS, 3))
     goals = np.broadcast_to(batch.placement.goals, (n, 2, 2))

@@ -32,6 +32,8 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Literal
 
+import numpy as np
+
 from evbots.simulation.params import SimParams
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
@@ -78,6 +80,15 @@ class Task:
         """The inputs of a network playing this task: ``5 * n_groups`` video inputs (150
         with the defaults) and :meth:`extra_inputs`."""
         return 5 * (params or SimParams()).n_groups + self.extra_inputs()
+
+    def nothing_sensed(self, params: SimParams | None = None) -> np.ndarray:
+        """The input row of a robot that senses nothing (the blind stream and blinding of
+        docs/diagnostics.md): 1.0 for every video input ("nothing seen", 4.2), 0.0 for
+        every sound input (silence)."""
+        row = np.ones(self.n_inputs(params))
+        row[5 * (params or SimParams()).n_groups:] = 0.0
+        row.flags.writeable = False
+        return row
 
     def sound_consts(self) -> tuple:
         """The compiled sound sensor's constants
