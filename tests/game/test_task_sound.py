@@ -136,3 +136,15 @@ def test_blinding_in_the_sound_task_silences_the_sound_inputs(nets):
     homer = np.array([[True, False, True, False], [False, True, False, True]])
     assert np.all(heard[homer[:, None, :].repeat(6, 1)] == 0.0)  # the blinded team
     assert np.all(heard[~homer[:, None, :].repeat(6, 1)] > 0.0)  # the other hears
+
+
+def test_controllers_that_ignore_the_sound_play_the_same_games_in_both_tasks():
+    w = load_world("train5")
+    ctrls = [CONTROLLERS["kb"], CONTROLLERS["wanderer"], CONTROLLERS["random"]]
+    red, green = [0, 1, 2, 0], [1, 0, 0, 2]
+    robots, goals = _starts(w, 4, 12)
+    a = _play(w, ctrls, red, green, robots, goals, 150)
+    b = _play(w, ctrls, red, green, robots, goals, 150, options=SOUND)
+    np.testing.assert_array_equal(a.record.poses, b.record.poses)
+    np.testing.assert_array_equal(a.results.winner, b.results.winner)
+    assert (a.results.winner >= 0).any()

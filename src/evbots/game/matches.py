@@ -66,7 +66,8 @@ class GameRecord:
         poses: float64 ``(G, T + 1, 4, 3)``: poses before step 1 and after every step;
             rows past a game's end repeat its final poses.
         goals: float64 ``(G, 2, 2)``.
-        inputs: float64 ``(G, T, 4, 150)`` team-view inputs sensed at each step, or None.
+        inputs: float64 ``(G, T, 4, n)`` team-view inputs sensed at each step (n = 150,
+            or the task's: docs/tasks.md), or None.
         commands: float64 ``(G, T, 4, 2)`` raw (unclipped) wheel commands.
         blocked: bool ``(G, T, 4)``.
     """

@@ -33,7 +33,10 @@ The reference backend, and noise the compiled step cannot draw game by game
 
 The observations are team views (4.4): inputs ``[wall, own robots, opponent robots, own
 goal, opponent goal]`` x 30, each in (0, 1] (1 = nothing seen), so a green robot sees red
-and green swapped and one controller can play either colour.
+and green swapped and one controller can play either colour. A task with more sensing
+(``GameOptions.task``, :mod:`evbots.tasks`) appends its inputs after these 150: the
+sound task's four microphone readings (own goal left, right, opponent goal left, right;
+:mod:`evbots.simulation.sensors.sound`), sensed after the video in every path.
 
 **Buffers.** ``reset`` and ``step`` return the stepper's own observation array: it is
 overwritten by the next call (copy it to keep it); writing into it changes nothing in the
@@ -214,7 +217,8 @@ class Stepper:
                 ``len(seeds)`` games.
 
         Returns:
-            float64 ``(G, 4, 150)`` team-view inputs of every robot (the stepper's buffer).
+            float64 ``(G, 4, n_inputs)`` team-view inputs of every robot (the stepper's
+            buffer; ``n_inputs`` 150, or the task's: 154 for ``sound``, docs/tasks.md).
         """
         fresh = game_rngs(seeds)
         n = len(fresh)
@@ -308,7 +312,7 @@ class Stepper:
                 range. By default they are refused (module docstring).
 
         Returns:
-            ``(observations (G, 4, 150), StepOutcome)``.
+            ``(observations (G, 4, n_inputs), StepOutcome)``.
         """
         if self.options.precision != "exact":  # the fused engine alone plays fast
             raise ValueError("Stepper.step: precision 'fast' runs only on the fused engine "
