@@ -7,6 +7,7 @@ generation from the same start (docs/figures.md).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 from typing import Any
@@ -80,7 +81,8 @@ def play(
     png: Path | None = typer.Option(None, "--png", help="Draw the game (or the strip) to "
                                     "this PNG."),
     video: Path | None = typer.Option(None, "--video", help="Write an MP4 or GIF of it."),
-    task: str = typer.Option("ctf", "--task", help=TASK_HELP),
+    task: str | None = typer.Option(None, "--task", help=TASK_HELP + " Default: ctf; with "
+                                    "--generations, the run's own task."),
 ) -> None:
     """Play one game and print the winner and the steps; or, with RUN --generations, one
     game per generation side by side (Fig 5.8)."""
@@ -95,7 +97,7 @@ def play(
                    f"{placement!r}")
     if video is not None and video.suffix.lower() not in (".gif", ".mp4"):
         raise fail(f"--video {video}: the file must end in .gif or .mp4")
-    options = GameOptions(motion_model=motion, task=check_task(task))
+    options = GameOptions(motion_model=motion, task=check_task(task or "ctf"))
     for flag, path in (("--png", png), ("--video", video)):
         if path is not None:  # before the games, not after them
             check_writable(path, flag)
@@ -111,6 +113,11 @@ def play(
             raise fail("--generations draws a strip: give --png OUT.png")
         with user_errors():
             w = load_world(world)
+        if task is None:  # the run's networks play the run's task (docs/tasks.md)
+            with user_errors():
+                from evbots.evolution.run_dir import load_run_config
+
+                options = dataclasses.replace(options, task=load_run_config(run).task)
         _strip(run, _generations(generations), w, green, placement or "out_of_sight", seed,
                max_steps, options, png, json_out)
         return
@@ -124,7 +131,7 @@ def play(
     with user_errors():
         w = load_world(world)
         specs = [parse_controller(red, fittest), parse_controller(green, fittest)]
-        n_in = get_task(task).n_inputs()
+        n_in = get_task(options.task).n_inputs()
         resolved = [s.resolve_with_source(n_in) for s in specs]
         for (_, used), team in zip(resolved, ("red", "green"), strict=True):
             if used is not None:
@@ -135,8 +142,8 @@ def play(
                     placement=start)
     summary = game.summary()
     summary["red"], summary["green"] = red, green
-    if task != "ctf":  # a ctf summary is what it was before the option
-        summary["task"] = task
+    if options.task != "ctf":  # a ctf summary is what it was before the option
+        summary["task"] = options.task
     if png is not None:
         from evbots.figures.game import draw_game
 
