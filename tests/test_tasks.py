@@ -6,12 +6,17 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 from evbots.cli.main import app
 from evbots.controllers import CONTROLLERS
+from evbots.game.engine import play_matches
+from evbots.game.stepper import Stepper
+from evbots.game.types import GameOptions
 from evbots.tasks import DEFAULT_TASK, TASKS, TaskError, get_task
+from evbots.worlds import load_world, random_placement
 
 
 @pytest.fixture(params=sorted(TASKS))
@@ -54,3 +59,15 @@ def test_evbots_tasks_lists_every_task_and_its_parameters():
     assert listed["sound"]["parameters"]["sound.mic_side"] == 2.5
     table = CliRunner().invoke(app, ["tasks"])
     assert table.exit_code == 0 and "Homing on sound" in table.output
+
+
+def test_every_task_is_played_by_the_engine_with_its_inputs_and_its_baseline(task):
+    w = load_world("test1")
+    p = random_placement(w, np.random.default_rng(4))
+    opts = GameOptions(task=task.name)
+    obs = Stepper(w, 5, options=opts).reset(p, [1])
+    assert obs.shape == (1, 4, task.n_inputs())
+    out = play_matches(w, p.robots[None], p.goals[None], [CONTROLLERS[task.baseline],
+                       CONTROLLERS["idle"]], np.array([0]), np.array([1]), 100,
+                       np.array([2], dtype=np.uint64), options=opts)
+    assert out.results.winner[0] == 0  # the baseline beats a robot that never moves

@@ -89,3 +89,12 @@ def test_a_short_sound_evolution_runs_and_records_its_task(tmp_path):
     assert r.exit_code == 0, r.output
     report = json.loads(r.output.strip().splitlines()[-1])
     assert report["task"] == "sound" and report["sighted"]["games"] == 2
+    # the Fig 5.8 strip of the run plays its task without being told; one game too
+    r = runner.invoke(app, ["play", str(out), "--generations", "0,2", "--png",
+                            str(tmp_path / "strip.png"), "--max-steps", "10", "--json"])
+    assert r.exit_code == 0, r.output
+    assert len(json.loads(r.output.strip().splitlines()[-1])["games"]) == 2
+    r = runner.invoke(app, ["play", "--red", f"{out}:fittest", "--green", "sound-homer",
+                            "--task", "sound", "--max-steps", "10", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output.strip().splitlines()[-1])["task"] == "sound"

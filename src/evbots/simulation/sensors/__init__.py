@@ -11,6 +11,8 @@ module                       contents
 :mod:`.reduction`            range vectors, team view, min-reduction to 150 inputs
 :mod:`.whiskers`             five tactile whiskers (dissertation 3.2)
 :mod:`.laser`                laser range fan (dissertation 3.1.1)
+:mod:`.sound`                two microphones hearing the goals (the sound task, 7.3.3;
+                             docs/tasks.md), reference and compiled
 :mod:`.bench`                sensing benchmark (reference against compiled)
 ============================ ============================================================
 
