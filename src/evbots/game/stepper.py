@@ -339,12 +339,11 @@ class Stepper:
         if self.compiled_step():
             advance_games(running, commands, self._sense_args, self._sense_consts,
                           self._sound, self.motion_args(), self.noise_args(), self.poses,
-                          self.goals,
-                          self.start, self.active, self.blocked, self.blocked_run,
-                          self.immobilised, self.winner, self.steps, self.reach, self.visited,
-                          self.cells, self.cover_ny, self.oor, self.oor_graded,
-                          self.blocked_steps, self.max_command, self.robot_steps, self.inputs,
-                          self.max_steps)
+                          self.goals, self.start, self.active, self.blocked,
+                          self.blocked_run, self.immobilised, self.winner, self.steps,
+                          self.reach, self.visited, self.cells, self.cover_ny, self.oor,
+                          self.oor_graded, self.blocked_steps, self.max_command,
+                          self.robot_steps, self.inputs, self.max_steps)
         else:
             self._advance_reference(commands, running)
 
