@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 from evbots.controllers import CONTROLLERS
+from evbots.envs.core import Match
 from evbots.game.engine import play_matches
+from evbots.game.replay import replay_commands
 from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions
 from evbots.networks.initial import initial_network
@@ -115,8 +117,6 @@ def test_an_unknown_task_is_refused_naming_the_known_ones():
 
 @pytest.mark.parametrize("fused", [True, False])
 def test_the_blind_stream_of_the_sound_task_sees_nothing_and_hears_silence(fused):
-    from evbots.game.replay import replay_commands
-
     row = get_task("sound").nothing_sensed()
     assert row.shape == (154,) and np.all(row[:150] == 1.0) and np.all(row[150:] == 0.0)
     # sound-homer fed it: no walls, both microphones silent: rule 3 with b = 0
@@ -148,3 +148,8 @@ def test_controllers_that_ignore_the_sound_play_the_same_games_in_both_tasks():
     np.testing.assert_array_equal(a.record.poses, b.record.poses)
     np.testing.assert_array_equal(a.results.winner, b.results.winner)
     assert (a.results.winner >= 0).any()
+
+
+def test_the_environments_refuse_a_task_they_do_not_play_yet():
+    with pytest.raises(ValueError, match="options.task: the environments play Capture the"):
+        Match(load_world("test1"), 1, 10, options=SOUND)

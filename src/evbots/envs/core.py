@@ -189,6 +189,10 @@ class Match:
         shaping = float(shaping)
         if not np.isfinite(shaping) or shaping < 0:
             raise ValueError(f"shaping: expected a finite weight >= 0, got {shaping}")
+        if options is not None and options.task != "ctf":  # spaces of 150 inputs
+            raise ValueError(f"options.task: the environments play Capture the Flag (ctf) "
+                             f"only; {options.task!r} is not wired into them yet "
+                             "(docs/tasks.md)")
         self.world = world
         self.n_games = int(n_games)
         self.max_steps = int(max_steps)
