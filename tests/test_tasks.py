@@ -5,6 +5,8 @@ that reads those inputs; `evbots tasks` lists them all."""
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -71,3 +73,10 @@ def test_every_task_is_played_by_the_engine_with_its_inputs_and_its_baseline(tas
                        CONTROLLERS["idle"]], np.array([0]), np.array([1]), 100,
                        np.array([2], dtype=np.uint64), options=opts)
     assert out.results.winner[0] == 0  # the baseline beats a robot that never moves
+
+
+def test_the_registry_is_read_without_loading_numba():
+    code = "import sys, evbots.tasks; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
