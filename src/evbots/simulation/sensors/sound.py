@@ -18,9 +18,9 @@ the source, whose direction makes the angle ``beta`` with the microphone's axis,
 the inverse-square law softened at the source (``I = I0`` at ``r = 0``, ``I0 / 2`` at
 ``r = r0``) times a cardioid pickup pattern (full on the axis, none from straight
 behind). There is no attenuation through walls or robots, no echo and no delay: walls
-are transparent to sound (a documented simplification; the issue asks for a model of
-attenuation "or none"). With ``I0 = 1`` every reading lies in ``[0, 1]``, louder = higher
-(the opposite sense of the video inputs, where 1 means nothing seen).
+are transparent to sound (a simplification, stated in docs/tasks.md). With ``I0 = 1``
+every reading lies in ``[0, 1]``, louder = higher (the opposite sense of the video
+inputs, where 1 means nothing seen).
 
 **Inputs.** Four per robot, in team view (4.4), written after the video inputs
 (indices ``150 .. 153`` with the defaults):
