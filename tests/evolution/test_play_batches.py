@@ -8,7 +8,7 @@ import sqlite3
 import numpy as np
 import pytest
 
-from evbots.evolution import run as run_module
+from evbots.evolution import lockstep
 from evbots.evolution.config import preset
 from evbots.evolution.diagnostics import sensor_probe_for, with_commands
 from evbots.evolution.run import Evolution, evolve, genome_ops_for
@@ -101,7 +101,7 @@ def _rows(run_dir):
 def test_a_three_tournament_run_equals_one_played_tournament_by_tournament(tmp_path,
                                                                           monkeypatch):
     evolve(_config(), tmp_path / "together", play_games, quiet=True)
-    monkeypatch.setattr(run_module, "play_batches", lambda fn, nets, batches: [
+    monkeypatch.setattr(lockstep, "play_batches", lambda fn, nets, batches: [
         play_batch(fn, nets, b) for b in batches])
     evolve(_config(), tmp_path / "alone", play_games, quiet=True)
     a, b = _rows(tmp_path / "together"), _rows(tmp_path / "alone")

@@ -6,7 +6,8 @@ Rooms: :mod:`~evbots.evolution.tournament` (tournaments, 5.3.2),
 :mod:`~evbots.evolution.incremental` (environmental-incremental evolution, 5.3.1),
 :mod:`~evbots.evolution.config` (Table 5.2 and the presets of Table 5.3),
 :mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``;
-:mod:`~evbots.evolution.asked`, the state between ask and tell),
+:mod:`~evbots.evolution.asked`, the state between ask and tell;
+:mod:`~evbots.evolution.lockstep`, several runs' generations in one engine call),
 :mod:`~evbots.evolution.rundb`, :mod:`~evbots.evolution.checkpoint` and
 :mod:`~evbots.evolution.reporters` (the run directory, docs/limits.md). The game engine
 is injected as a :data:`evbots.game.types.PlayFn`. Higher fitness is better.

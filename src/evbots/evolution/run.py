@@ -27,9 +27,9 @@ checkpoint's generation or the one before it.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
-import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -48,12 +48,7 @@ from evbots.evolution.config import (
     EvolutionConfig,
     config_from_dict,
 )
-from evbots.evolution.diagnostics import (
-    fittest_sensor_dependence,
-    population_measures,
-    sensor_probe_for,
-    with_commands,
-)
+from evbots.evolution.diagnostics import population_measures
 from evbots.evolution.fitness import (
     FitnessConstants,
     bimodal_fitness,
@@ -64,6 +59,7 @@ from evbots.evolution.ga import GASizes, initial_population, next_generation, ra
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, WorldState, advance
 from evbots.evolution.lock import write_lock
+from evbots.evolution.lockstep import step_together
 from evbots.evolution.protection import inactive_neurons, protection_measures, split_counts
 from evbots.evolution.record import GenerationRecord
 from evbots.evolution.reporters import (
@@ -92,10 +88,10 @@ from evbots.evolution.tournament import (
     focal_win_quality,
 )
 from evbots.fileio import remove_temporaries
-from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, play_batches
+from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn
 
-__all__ = ["Evolution", "evolve", "resume", "genome_ops_for", "best_genome", "load_snapshot",
-           "CONFIG_NAME"]
+__all__ = ["Evolution", "evolve", "resume", "advance_runs", "RunTarget", "genome_ops_for",
+           "best_genome", "load_snapshot", "CONFIG_NAME"]
 
 WorldLoader = Callable[[str], Any]
 
@@ -283,18 +279,9 @@ class Evolution:
     def step(self, play_fn: PlayFn) -> GenerationRecord:
         """Play and score one generation and measure its fittest network's sensor
         dependence (with the engine's sensor probe, if any: :mod:`~.diagnostics`);
-        ``seconds`` is its wall-clock time."""
-        t0 = time.perf_counter()
-        genomes = self.networks()
-        probe = sensor_probe_for(play_fn)
-        asked = self.ask()
-        batches = with_commands(play_fn, probe, list(asked))
-        results = play_batches(play_fn, genomes, batches)
-        record = self.tell(asked, results)
-        if probe is not None:
-            record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(
-                probe, genomes, batches, record.best_index, results))
-        return dataclasses.replace(record, seconds=time.perf_counter() - t0)
+        ``seconds`` is its wall-clock time. The one-run case of
+        :func:`~evbots.evolution.lockstep.step_together` (several runs in one call)."""
+        return step_together([self], play_fn)[0]
 
 
 def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
@@ -302,9 +289,22 @@ def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
     return NetworkOps.from_config(config.network, config.mutation)
 
 
-def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
-           reporters: Sequence[Reporter], quiet: bool,
-           discard_later: bool = False) -> EvolutionState:
+@dataclasses.dataclass
+class _Job:
+    """A run being driven: its Evolution, directory and target generation count."""
+
+    evo: Evolution
+    run_dir: Path
+    target: int
+    discard_later: bool = False
+
+
+@contextlib.contextmanager
+def _reporting(job: _Job, reporters: Sequence[Reporter], quiet: bool
+               ) -> Iterator[ReporterSet]:
+    """The run's reporters (its database and checkpoint writers first), started on its
+    ``run.sqlite`` after the checks against its checkpoint, ended however the drive ends."""
+    evo, run_dir = job.evo, job.run_dir
     with RunDB(run_dir / DB_NAME, create=True) as db:
         done = db.last_generation()
         done = -1 if done is None else done
@@ -312,7 +312,7 @@ def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
         if done < g - 1:
             raise RunError(f"{run_dir}: run.sqlite ends at generation {done} but the "
                            f"checkpoint is at generation {g}")
-        if done > g + 1 and not discard_later:
+        if done > g + 1 and not job.discard_later:
             # a run killed between a generation's rows and its checkpoint has at most the
             # rows of generation g (both are written on a background thread, the rows of g
             # then the checkpoint past g, while g + 1 plays, reporters.BackgroundWriter;
@@ -325,14 +325,28 @@ def _drive(evo: Evolution, run_dir: Path, play_fn: PlayFn, target: int,
         writers, _ = run_writers(db)  # the rows of g, then the checkpoint past g, in order
         rs = ReporterSet(writers + ([] if quiet else [ProgressReporter()]) + list(reporters))
         rs.start(RunContext(run_dir=run_dir, config=evo.config, ops=evo.ops,
-                            first_generation=evo.state.generation, target=target))
+                            first_generation=evo.state.generation, target=job.target))
         try:
-            while evo.state.generation < target:
-                record = evo.step(play_fn)
-                rs.generation(record, evo.state)
+            yield rs
         finally:
             rs.end(evo.state)
-    return evo.state
+
+
+def _drive(jobs: Sequence[_Job], play_fn: PlayFn, reporters: Sequence[Reporter],
+           quiet: bool) -> list[EvolutionState]:
+    """Step every run below its target, one generation of all of them at a time
+    (:func:`~evbots.evolution.lockstep.step_together`), each record to its own reporters;
+    a run at its target drops out. The runs' final states, in order."""
+    with contextlib.ExitStack() as stack:
+        sets = [stack.enter_context(_reporting(job, reporters, quiet)) for job in jobs]
+        while True:
+            live = [k for k, job in enumerate(jobs) if job.evo.state.generation < job.target]
+            if not live:
+                break
+            records = step_together([jobs[k].evo for k in live], play_fn)
+            for k, record in zip(live, records, strict=True):
+                sets[k].generation(record, jobs[k].evo.state)
+    return [job.evo.state for job in jobs]
 
 
 def _check_worlds(config: EvolutionConfig, loader: WorldLoader) -> None:
@@ -366,6 +380,16 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
         evbots.fileio.NotEnoughSpace: the folder has no room for the first checkpoint
             (checked before anything is written), or, later, for a checkpoint.
     """
+    with _started(config, out_dir, generations, genome_ops, world_loader) as job:
+        return _drive([job], play_fn, reporters, quiet)[0]
+
+
+@contextlib.contextmanager
+def _started(config: EvolutionConfig, out_dir: str | Path, generations: int | None,
+             genome_ops: GenomeOps | None, world_loader: WorldLoader | None
+             ) -> Iterator[_Job]:
+    """A new run in ``out_dir`` (:func:`evolve`'s checks, its config written), under the
+    run's write lock until the block ends."""
     run_dir = Path(out_dir)
     config = _with_generations(config, generations)
     if run_dir.exists() and not run_dir.is_dir():
@@ -387,8 +411,7 @@ def evolve(config: EvolutionConfig, out_dir: str | Path, play_fn: PlayFn,
             raise RunError(f"{run_dir}: already exists and is not empty; refusing to "
                            "overwrite it (use resume to continue a run)")
         write_config(run_dir, config)
-        evo = Evolution(config, ops, state, loader)
-        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet)
+        yield _Job(Evolution(config, ops, state, loader), run_dir, config.generations)
 
 
 def _with_generations(config: EvolutionConfig, generations: int | None) -> EvolutionConfig:
@@ -422,6 +445,15 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
         evbots.fileio.NotEnoughSpace: the folder has no room for the next checkpoint
             (checked before anything is written), or, later, for a checkpoint.
     """
+    with _resumed(out_dir, generations, genome_ops, world_loader, discard_later) as job:
+        return _drive([job], play_fn, reporters, quiet)[0]
+
+
+@contextlib.contextmanager
+def _resumed(out_dir: str | Path, generations: int | None, genome_ops: GenomeOps | None,
+             world_loader: WorldLoader | None, discard_later: bool) -> Iterator[_Job]:
+    """The run in ``out_dir`` at its checkpoint (:func:`resume`'s checks, its new length
+    written), under the run's write lock until the block ends."""
     run_dir = Path(out_dir)
     load_run_config(run_dir)
     with write_lock(run_dir, "run"):
@@ -442,9 +474,51 @@ def resume(out_dir: str | Path, play_fn: PlayFn, generations: int | None = None,
         if longer is not config:  # the new length is the run's: a later resume keeps it
             write_config(run_dir, longer)
             config = longer
-        evo = Evolution(config, ops, state, loader)
-        return _drive(evo, run_dir, play_fn, config.generations, reporters, quiet,
-                      discard_later)
+        yield _Job(Evolution(config, ops, state, loader), run_dir, config.generations,
+                   discard_later)
+
+
+@dataclasses.dataclass(frozen=True)
+class RunTarget:
+    """One run of :func:`advance_runs`: ``run_dir`` advanced to ``generations`` in total,
+    started from ``config`` (a new or empty directory, as :func:`evolve`) or, without one,
+    continued from its checkpoint (as :func:`resume`)."""
+
+    run_dir: Path
+    generations: int
+    config: EvolutionConfig | None = None
+
+
+def _shared(loader: WorldLoader) -> WorldLoader:
+    """``loader`` remembering what it loaded: runs given it share their world objects, so
+    their batches can share an engine call (:func:`~evbots.game.types.play_batches`
+    merges batches of one world object only)."""
+    loaded: dict[str, Any] = {}
+
+    def load(name: str) -> Any:
+        if name not in loaded:
+            loaded[name] = loader(name)
+        return loaded[name]
+
+    return load
+
+
+def advance_runs(targets: Sequence[RunTarget], play_fn: PlayFn, *,
+                 world_loader: WorldLoader | None = None) -> list[EvolutionState]:
+    """Advance several runs together, quietly: each generation of the runs below their
+    targets in one :func:`~evbots.evolution.lockstep.step_together` (one engine call where
+    their batches are compatible), every run's files the bytes that :func:`evolve` or
+    :func:`resume` of it alone writes (docs/speed.md, "Several runs per call"). Every
+    run is checked and locked before any plays; the runs' final states, in order.
+
+    Raises: what :func:`evolve` and :func:`resume` raise, for the first run that fails.
+    """
+    loader = _shared(world_loader or _default_world_loader)
+    with contextlib.ExitStack() as stack:
+        jobs = [stack.enter_context(
+            _started(t.config, t.run_dir, t.generations, None, loader) if t.config is not None
+            else _resumed(t.run_dir, t.generations, None, loader, False)) for t in targets]
+        return _drive(jobs, play_fn, (), quiet=True)
 
 
 def best_genome(run_dir: str | Path, generation: int | None = None,
