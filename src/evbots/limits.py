@@ -16,6 +16,7 @@ from typing import Any
 __all__ = ["MAX_NEURONS", "MAX_SEED", "MAX_POPULATION", "MAX_GENERATIONS", "MAX_STEPS", "MAX_PAIRS",
            "MAX_TOURNAMENTS", "MAX_WINDOW", "NETWORK_INPUTS_AND_OUTPUTS", "MAX_NETWORKS",
            "MAX_WEIGHT_RANGE", "MAX_NOISE", "MAX_CONSTANT", "MAX_CELL_SIZE", "MAX_WORKERS",
+           "MAX_RUNS_PER_CALL",
            "MAX_SCENES", "MAX_CAMERA_NOISE", "MAX_EPOCHS", "check_max_steps"]
 
 #: Largest network (neurons) a network file may hold, and so a run may grow.
@@ -51,6 +52,8 @@ MAX_CONSTANT = 1e6
 MAX_CELL_SIZE = 1000.0
 #: Most workers of a study's pool or Ray tasks at once (``--workers``).
 MAX_WORKERS = 4096
+#: Most runs a study's run unit advances together (``--runs-per-call``).
+MAX_RUNS_PER_CALL = 64
 #: Most scenes of ``evbots vision calibrate`` / ``fidelity`` (the defaults are 20, 50).
 MAX_SCENES = 100_000
 #: Largest camera noise level L (pixel noise 20·L: 13 already covers the 0..255 range).

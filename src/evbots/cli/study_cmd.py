@@ -14,7 +14,7 @@ import typer
 from evbots.cli import league_cmd
 from evbots.cli.errors import disk_fault, fail, interrupted, user_errors
 from evbots.cli.streams import stdout_to_stderr
-from evbots.limits import MAX_WORKERS
+from evbots.limits import MAX_RUNS_PER_CALL, MAX_WORKERS
 
 __all__ = ["app", "run", "report"]
 
@@ -40,6 +40,11 @@ def run(
         None, "--precision", help="exact or fast: the design's precision field for every "
         "run and evaluation (default: the design's, exact unless it says fast; "
         "docs/speed.md, \"Fast precision\")."),
+    runs_per_call: int = typer.Option(
+        1, "--runs-per-call", min=1, max=MAX_RUNS_PER_CALL, help="Runs a run unit "
+        "advances together, each generation of all of them in one engine call where their "
+        "games are compatible; the files are the same bytes whatever it is (docs/studies.md,"
+        " \"Several runs per call\")."),
 ) -> None:
     """Run (or continue) every run, evaluation and Fig 6.4 tournament (each run's final
     best against its earlier bests in the last world) of a study; write STUDY.md at the
@@ -59,7 +64,8 @@ def run(
         try:
             with stdout_to_stderr(json_out), make_executor(executor, workers, address) as ex:
                 status = run_study(d, out, ex, progress=not (quiet or json_out),
-                                   log=None if json_out else typer.echo)
+                                   log=None if json_out else typer.echo,
+                                   runs_per_call=runs_per_call)
         except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: the workers are stopped
             if (out / "design.toml").is_file():
                 raise interrupted(exc, "every finished unit is saved. Continue with: "

@@ -41,6 +41,7 @@ from evbots.evolution.lock import write_lock
 from evbots.evolution.run import genome_ops_for
 from evbots.evolution.seeds import Purpose, generator
 from evbots.fileio import atomic_write, check_free_space, remove_temporaries
+from evbots.limits import MAX_RUNS_PER_CALL
 from evbots.progress import rich_progress
 from evbots.studies.design import StudyDesign
 from evbots.studies.executors import Executor, LocalExecutor
@@ -59,11 +60,11 @@ from evbots.studies.units import (
     final_against_earlier,
     read_files,
     remove_killed_units,
-    run_chunk,
+    run_chunks,
     write_files,
 )
 
-__all__ = ["StudyStatus", "run_study", "prepare_study_dir", "DESIGN_NAME"]
+__all__ = ["StudyStatus", "run_study", "prepare_study_dir", "DESIGN_NAME", "run_groups"]
 
 
 def _check_inputs(design: StudyDesign) -> None:
@@ -164,6 +165,27 @@ def _population_files(run: _Run, generation: int) -> dict[str, bytes] | None:
     return None
 
 
+def run_groups(idle: list[tuple[Any, int]], size: int) -> list[tuple[list[Any], int]]:
+    """The run units of the runs ``idle`` (``(run, chunk end)`` pairs, in the study's
+    order): runs whose chunk ends at the same generation, ``size`` at most to a unit, in
+    the order of their first run."""
+    by_end: dict[int, list[Any]] = {}
+    for run, end in idle:
+        by_end.setdefault(end, []).append(run)
+    groups = [(rs[i:i + size], end) for end, rs in by_end.items()
+              for i in range(0, len(rs), size)]
+    first = {id(run): k for k, (run, _) in enumerate(idle)}
+    return sorted(groups, key=lambda group: first[id(group[0][0])])
+
+
+def _chunk(run: _Run, target: int) -> dict[str, Any]:
+    """A run's part of a run unit (:func:`~evbots.studies.units.run_chunks`)."""
+    files = read_files(run.dir, RUN_FILES)
+    if "config.json" not in files:  # a new run
+        files = {}
+    return {"config": run.config, "target": target, "files": files}
+
+
 class _RunLocks:
     """The write locks of a study's run directories, held by the driver from the first
     time it sees each one until it ends: ``evbots resume`` of a run of a study being
@@ -231,7 +253,8 @@ def _write_run_files(run_dir: Path, files: dict[str, bytes],
 def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = None, *,
               workers: int | None = None, progress: bool = True,
               max_units: int | None = None, report: bool = True,
-              log: Callable[[str], None] | None = None) -> StudyStatus:
+              log: Callable[[str], None] | None = None,
+              runs_per_call: int = 1) -> StudyStatus:
     """Run (or continue) a study into ``out``.
 
     Args:
@@ -242,6 +265,11 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
         max_units: stop after this many units have been written (the rest is done by a
             later call; units in flight are dropped).
         report: write ``STUDY.md`` and the figures when the study is complete.
+        runs_per_call: a run unit advances up to this many runs whose chunk ends at the
+            same generation together, each generation of all of them in one engine call
+            where their games are compatible (:func:`~evbots.studies.units.run_chunks`);
+            the files are the same bytes whatever it is (docs/studies.md, "Several runs
+            per call").
 
     The driver holds ``out``'s write lock (:mod:`evbots.evolution.lock`) for its whole
     life, and the lock of each of the study's run directories from the moment it exists.
@@ -259,6 +287,9 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
     """
     out = Path(out)
     t0 = time.perf_counter()
+    if not 1 <= runs_per_call <= MAX_RUNS_PER_CALL:
+        raise StudyError(f"runs_per_call must be between 1 and {MAX_RUNS_PER_CALL}, got "
+                         f"{runs_per_call}")
     _check_inputs(design)
     check_study_dir(design, out)  # before the lock file is written into the folder
     _check_space(design, out)
@@ -274,7 +305,8 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
         runs = _load_runs(design, out)
         for run in runs:
             locks.hold(run.dir)
-        status = _drive(design, out, runs, locks, executor, workers, progress, max_units)
+        status = _drive(design, out, runs, locks, executor, workers, progress, max_units,
+                        runs_per_call)
         status.seconds = time.perf_counter() - t0
         if status.complete and report:
             # local: it loads SciPy (1.5 s), needed only here
@@ -286,7 +318,7 @@ def run_study(design: StudyDesign, out: str | Path, executor: Executor | None = 
 
 def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
            executor: Executor | None, workers: int | None, progress: bool,
-           max_units: int | None) -> StudyStatus:
+           max_units: int | None, runs_per_call: int = 1) -> StudyStatus:
     """The driver's loop (:func:`run_study`, under the locks)."""
     gens = design.eval_generations
     keep = sorted(set(gens) | {0})
@@ -318,14 +350,14 @@ def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
     display = _Progress(design, status, runs, enabled=progress)
     own = executor is None
     executor = executor or LocalExecutor(workers)
-    in_flight: dict[Any, tuple[str, _Run, int]] = {}
+    in_flight: dict[Any, tuple[str, Any, int]] = {}
     evals_busy: set[tuple[str, int, int]] = set()
     fig64_busy: set[tuple[str, int, int]] = set()
     try:
         display.start()
         while True:
             # eval units first (their populations are ready), then run chunks in order
-            ready: list[tuple[str, _Run, int]] = []
+            ready: list[tuple[str, Any, int]] = []
             for run in runs:
                 for g in gens:
                     key = (run.condition, run.seed, g)
@@ -342,9 +374,9 @@ def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
                     if (key not in fig64_done and key not in fig64_busy
                             and key in evals_done):
                         ready.append(("fig64", run, g))
-            for run in runs:
-                if not run.busy and run.generation < design.generations:
-                    ready.append(("run", run, next(e for e in ends if e > run.generation)))
+            idle = [(run, next(e for e in ends if e > run.generation)) for run in runs
+                    if not run.busy and run.generation < design.generations]
+            ready += [("run", group, g) for group, g in run_groups(idle, runs_per_call)]
             while ready and len(in_flight) < executor.capacity():
                 kind, run, g = ready.pop(0)
                 if kind == "eval":
@@ -360,11 +392,9 @@ def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
                                         _best_path(run, g).read_bytes(), final, g, fig64)
                     fig64_busy.add((run.condition, run.seed, g))
                 else:
-                    files = read_files(run.dir, RUN_FILES)
-                    if "config.json" not in files:  # a new run
-                        files = {}
-                    h = executor.submit(run_chunk, run.config, g, files, keep)
-                    run.busy = True
+                    h = executor.submit(run_chunks, [_chunk(r, g) for r in run], keep)
+                    for r in run:
+                        r.busy = True
                 in_flight[h] = (kind, run, g)
             if not in_flight:
                 break
@@ -388,12 +418,13 @@ def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
                     fig64_done.add(key)
                     status.fig64_done += 1
                 else:
-                    _write_run_files(run.dir, result["files"], locks)
-                    status.generations_played += g - run.generation
-                    display.generations(g - run.generation)
-                    run.generation, run.busy = g, False
-                    if g >= design.generations:
-                        status.runs_done += 1
+                    for r, res in zip(run, result["runs"], strict=True):
+                        _write_run_files(r.dir, res["files"], locks)
+                        status.generations_played += g - r.generation
+                        display.generations(g - r.generation)
+                        r.generation, r.busy = g, False
+                        if g >= design.generations:
+                            status.runs_done += 1
                 status.units += 1
                 status.unit_seconds.append(result["seconds"])
                 display.update()

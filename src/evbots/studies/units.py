@@ -35,12 +35,12 @@ from typing import Any
 from evbots.evaluation.diagnose import diagnose
 from evbots.evaluation.tournament import evaluate
 from evbots.evolution.config import config_from_dict
-from evbots.evolution.run import evolve, resume
+from evbots.evolution.run import RunTarget, advance_runs
 from evbots.fileio import atomic_write
 from evbots.game.types import GameOptions
 from evbots.networks.files import load_networks, save_networks
 
-__all__ = ["run_chunk", "evaluate_generation", "final_against_earlier", "RUN_FILES",
+__all__ = ["run_chunk", "run_chunks", "evaluate_generation", "final_against_earlier", "RUN_FILES",
            "read_files", "write_files", "chunk_folder", "remove_killed_units"]
 
 #: The kinds of unit folder in the temporary directory: ``evbots-KIND-PID-XXXX``.
@@ -139,24 +139,53 @@ def run_chunk(config: dict[str, Any], target: int, files: dict[str, bytes],
         ``{"files": {relative path: bytes}, "generation": target, "seconds": wall}``;
         ``run.sqlite`` and ``checkpoint.bin`` are written last by the driver, in that order.
     """
+    chunk = {"config": config, "target": target, "files": files}
+    return run_chunks([chunk], keep_snapshots)["runs"][0]
+
+
+def run_chunks(chunks: list[dict[str, Any]], keep_snapshots: list[int]) -> dict[str, Any]:
+    """Advance several runs together, each generation of all of them in one engine call
+    where their games are compatible (:func:`evbots.evolution.run.advance_runs`; the
+    study's ``--runs-per-call``, docs/studies.md); every run's files are the bytes
+    :func:`run_chunk` of it alone returns.
+
+    Args:
+        chunks: per run ``{"config", "target", "files"}``, :func:`run_chunk`'s arguments.
+        keep_snapshots: as :func:`run_chunk`'s, for every run.
+
+    Returns:
+        ``{"runs": [per run, what run_chunk returns], "seconds": wall}`` (each run's
+        ``seconds``: the unit's wall clock).
+    """
     # local: it loads Numba (1 s), needed only here
     from evbots.game.engine import play_games
 
     t0 = time.perf_counter()
     with chunk_folder() as tmp:
-        run_dir = tmp / "run"
-        if files:
-            write_files(run_dir, files)
-            resume(run_dir, play_games, generations=target, quiet=True)
-        else:
-            evolve(config_from_dict(config), run_dir, play_games, generations=target,
-                   quiet=True)
-        out = read_files(run_dir, RUN_FILES)
-        keep = set(keep_snapshots)
-        for snap in sorted((run_dir / "populations").glob("gen_*.bin")):
-            if int(snap.stem.split("_")[1]) in keep:
-                out[f"populations/{snap.name}"] = snap.read_bytes()
-    return {"files": out, "generation": target, "seconds": time.perf_counter() - t0}
+        targets = []
+        for k, chunk in enumerate(chunks):
+            run_dir = tmp / str(k) / "run"
+            if chunk["files"]:
+                write_files(run_dir, chunk["files"])
+                targets.append(RunTarget(run_dir, chunk["target"]))
+            else:
+                targets.append(RunTarget(run_dir, chunk["target"],
+                                         config_from_dict(chunk["config"])))
+        advance_runs(targets, play_games)
+        outs = [_chunk_files(t.run_dir, set(keep_snapshots)) for t in targets]
+    seconds = time.perf_counter() - t0
+    return {"runs": [{"files": out, "generation": chunk["target"], "seconds": seconds}
+                     for out, chunk in zip(outs, chunks, strict=True)],
+            "seconds": seconds}
+
+
+def _chunk_files(run_dir: Path, keep: set[int]) -> dict[str, bytes]:
+    """A run's :data:`RUN_FILES` and those of its snapshots whose generation is kept."""
+    out = read_files(run_dir, RUN_FILES)
+    for snap in sorted((run_dir / "populations").glob("gen_*.bin")):
+        if int(snap.stem.split("_")[1]) in keep:
+            out[f"populations/{snap.name}"] = snap.read_bytes()
+    return out
 
 
 def evaluate_generation(files: dict[str, bytes], generation: int,
