@@ -32,7 +32,7 @@ def runs(k, name):
 
 def same(a, b):
     return all(np.array_equal(x.fitness, y.fitness) and x.world == y.world
-               and x.sensor_dependence == y.sensor_dependence for x, y in zip(a, b))
+               and x.sensor_dependence == y.sensor_dependence for x, y in zip(a, b, strict=True))
 
 
 def main():
@@ -61,9 +61,9 @@ def main():
     a, t = float(np.median(t_alone)), float(np.median(t_together))
     print(f"{k} x {name}, {gens} generations, threads {os.environ.get('NUMBA_NUM_THREADS')}"
           f", load {load0[0]:.2f} -> {os.getloadavg()[0]:.2f}")
-    print(f"alone:    {a:.4f} s CPU per run-generation (median), total {sum(t_alone):.2f} s")
+    print(f"alone:    {a:.4f} s CPU per run-generation (median), a run's sum {sum(t_alone):.2f} s")
     print(f"together: {t:.4f} s CPU per run-generation (median), total "
-          f"{sum(t_together):.2f} s")
+          f"{sum(t_together):.2f} s (a run's sum)")
     wa, wt = float(np.median(w_alone)), float(np.median(w_together))
     print(f"wall clock per run-generation (median): alone {wa:.4f} s, together {wt:.4f} s, "
           f"together / alone {wt / wa:.3f}")
