@@ -102,3 +102,6 @@ def test_bench_study_section_reports_runs_per_hour_for_one_and_all_workers():
     # study runs of 450 generations, from the measured pace of 1-generation runs
     assert r["precision"] == "exact"
     assert r["runs_450_per_hour_1_worker"] == pytest.approx(r["runs_per_hour_1_worker"] / 450)
+    assert r["runs_per_hour_1_worker_grouped"] > 0
+    assert r["grouped_over_alone"] == pytest.approx(r["runs_per_hour_1_worker_grouped"]
+                                                    / r["runs_per_hour_1_worker"])

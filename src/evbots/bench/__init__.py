@@ -29,6 +29,10 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
     local executor with one worker and with every core: short runs at the dissertation's
     sizes (``population1``, 40 individuals, 220 steps, 3 generations), two per worker,
     after each worker has loaded the compiled kernels; ``scaling`` is their ratio.
+    ``runs_per_hour_1_worker_grouped``: the one worker's runs again in one unit, each
+    generation of all of them in one engine call (``study run --runs-per-call``,
+    :func:`evbots.studies.units.run_chunks`), and ``grouped_over_alone`` its ratio to
+    ``runs_per_hour_1_worker`` (docs/speed.md, "Several runs per call").
 ``league``
     Games per minute of ``evbots league play``: 8 entrants (``kb``, ``random``,
     ``wanderer``, ``idle``, four unevolved networks), 1,024 games in rounds of 128
@@ -253,7 +257,7 @@ def bench_study(generations: int = 3, runs_per_worker: int = 2,
     pace, study runs of the dissertation's 450 generations (population 1's settings)."""
     # local: it loads the study executors and units (the fused engine), needed only here
     from evbots.studies.executors import LocalExecutor, default_workers
-    from evbots.studies.units import run_chunk
+    from evbots.studies.units import run_chunk, run_chunks
 
     all_workers = workers or default_workers()
     cfg = config_from_dict({"preset": "population1", "simulation": {"precision": precision}},
@@ -261,20 +265,33 @@ def bench_study(generations: int = 3, runs_per_worker: int = 2,
     out: dict[str, Any] = {"generations": generations, "population": 40,
                            "runs_per_worker": runs_per_worker, "workers": all_workers,
                            "precision": precision}
+    def config(k: int) -> dict[str, Any]:
+        return cfg.model_copy(update={"seed": k + 1, "generations": generations}).to_json()
+
     for label, w in (("1_worker", 1), ("all_workers", all_workers)):
         with LocalExecutor(w) as ex:
             for h in [ex.submit(_warm_worker, 2.0) for _ in range(w)]:
                 ex.result(h)
             t0 = time.perf_counter()
-            handles = [ex.submit(run_chunk, cfg.model_copy(
-                update={"seed": k + 1, "generations": generations}).to_json(),
-                generations, {}, []) for k in range(runs_per_worker * w)]
+            handles = [ex.submit(run_chunk, config(k), generations, {}, [])
+                       for k in range(runs_per_worker * w)]
             for h in handles:
                 ex.result(h)
             seconds = time.perf_counter() - t0
+            if w == 1:  # the same runs in one unit, each generation in one engine call
+                t0 = time.perf_counter()
+                ex.result(ex.submit(run_chunks, [{"config": config(k), "target": generations,
+                                                  "files": {}}
+                                                 for k in range(runs_per_worker)], []))
+                grouped = time.perf_counter() - t0
         out[f"runs_per_hour_{label}"] = runs_per_worker * w * 3600.0 / seconds
         out[f"runs_450_per_hour_{label}"] = out[f"runs_per_hour_{label}"] * generations / 450
     out["scaling"] = out["runs_per_hour_all_workers"] / out["runs_per_hour_1_worker"]
+    out["runs_per_hour_1_worker_grouped"] = runs_per_worker * 3600.0 / grouped
+    out["runs_450_per_hour_1_worker_grouped"] = (out["runs_per_hour_1_worker_grouped"]
+                                                 * generations / 450)
+    out["grouped_over_alone"] = (out["runs_per_hour_1_worker_grouped"]
+                                 / out["runs_per_hour_1_worker"])
     return out
 
 
