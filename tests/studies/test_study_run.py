@@ -198,7 +198,11 @@ def test_cli_bad_design_unknown_builtin_opponent_and_address_are_one_line_exit_2
 
 
 @pytest.mark.slow
-def test_a_study_killed_by_sigkill_mid_write_resumes_to_the_same_files(tiny, tmp_path):
+@pytest.mark.parametrize("runs_per_call", [1, 2])
+def test_a_study_killed_by_sigkill_mid_write_resumes_to_the_same_files(tiny, tmp_path,
+                                                                      runs_per_call):
+    """With two runs per unit too: the kill falls between the two runs' files of one
+    unit, and the continued study (one run per unit) ends with the same files."""
     import os
     import signal
     import subprocess
@@ -213,8 +217,8 @@ def test_a_study_killed_by_sigkill_mid_write_resumes_to_the_same_files(tiny, tmp
     env = dict(os.environ, EVBOTS_TEST_PAUSE_IN_WRITE="0.3", NUMBA_NUM_THREADS="1")
     proc = subprocess.Popen([sys.executable, "-m", "evbots.cli.main", "study", "run",
                              str(design_file), "--out", str(out), "--executor", "serial",
-                             "--quiet"], env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+                             "--quiet", "--runs-per-call", str(runs_per_call)], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     # kill while the second run's first chunk is being written (the pause holds each
     # atomic write open between its temporary file and the rename)
     target = out / "runs" / "single" / "seed_2"
