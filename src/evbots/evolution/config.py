@@ -147,6 +147,33 @@ class HallOfFameConfig(_Strict):
     the generation's tournaments (7.2.2)."""
 
 
+class TrainersConfig(_Strict):
+    """Hand-coded training opponents (not the dissertation's; docs/evolution.md, "Training
+    opponents that search")."""
+
+    names: list[str] = Field(default_factory=list, max_length=16)
+    """Named controllers of docs/controllers.md (for example ``["kb-table"]``) the
+    population also plays; empty, the default, is the dissertation's method: only the
+    population (and a hall of fame, if any) plays. Naming ``kb`` makes chapter 6's test
+    opponent a training opponent, so its evaluation is no longer held out."""
+    tournaments: int = Field(1, ge=1, le=limits.MAX_TOURNAMENTS)
+    """Tournaments per generation against the trainers, beside the population's (and the
+    hall's): each individual plays its reciprocal pair against one trainer drawn at
+    random, and F is averaged over all the generation's tournaments (7.2.2)."""
+
+    @field_validator("names")
+    @classmethod
+    def _named_controllers(cls, names: list[str]) -> list[str]:
+        # local: the registry loads Numba (1 s), needed only when trainers are named
+        from evbots.controllers.registry import CONTROLLERS
+
+        for name in names:
+            if name not in CONTROLLERS:
+                raise ValueError(f"unknown controller {name!r}; known: "
+                                 f"{', '.join(CONTROLLERS)}")
+        return names
+
+
 class NetworkConfig(_Strict):
     """The initial networks (Table 5.2, docs/networks.md)."""
 
@@ -281,6 +308,8 @@ class EvolutionConfig(_Strict):
     """Motion model and noise levels."""
     hall_of_fame: HallOfFameConfig = Field(default_factory=HallOfFameConfig)
     """Earlier bests as training opponents (size 0: none, the dissertation's method)."""
+    trainers: TrainersConfig = Field(default_factory=TrainersConfig)
+    """Hand-coded training opponents (none: the dissertation's method)."""
 
     @model_validator(mode="after")
     def _check(self) -> EvolutionConfig:
@@ -297,10 +326,13 @@ class EvolutionConfig(_Strict):
     def to_json(self) -> dict[str, Any]:
         """The JSON form saved as ``config.json``. ``simulation.precision`` is written only
         when it is not ``exact``: an exact run's file and checkpoint identity are what they
-        were before the field existed, and a file without the key reads as exact."""
+        were before the field existed, and a file without the key reads as exact.
+        ``trainers`` is written only when it names a controller, for the same reason."""
         data = self.model_dump(mode="json")
         if data["simulation"]["precision"] == "exact":
             del data["simulation"]["precision"]
+        if not data["trainers"]["names"]:
+            del data["trainers"]
         return data
 
 

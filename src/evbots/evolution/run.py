@@ -121,6 +121,7 @@ class Evolution:
         self.sizes = GASizes.for_population(config.population_size)
         self.constants: FitnessConstants = config.fitness
         self.options = GameOptions(**config.simulation.model_dump())
+        self._trainers = _trainers(config.trainers.names)
         self._load = world_loader or _default_world_loader
         self._worlds: dict[str, Any] = {}
         if not 0 <= state.world.index < len(self.schedule.worlds):
@@ -163,15 +164,21 @@ class Evolution:
         world = self.world()
         tours, batches = [], []
         n_pop = self.config.tournaments_per_generation
-        n_hall = self.config.hall_of_fame.tournaments if self.state.hall else 0
-        for t in range(n_pop + n_hall):
+        hall = len(self.state.hall)
+        n_hall = self.config.hall_of_fame.tournaments if hall else 0
+        n_train = self.config.trainers.tournaments if self._trainers else 0
+        for t in range(n_pop + n_hall + n_train):
             placement = place(world, generator(seed, Purpose.PLACEMENT, g, t))
             if t < n_pop:
                 tour = build_tournament(p, self.config.opponents,
                                         generator(seed, Purpose.OPPONENTS, g, t))
-            else:  # against the hall of fame: its members are networks p, p + 1, ...
-                tour = build_hall_tournament(p, len(self.state.hall),
+            elif t < n_pop + n_hall:  # the hall of fame: its members are networks p, p + 1, ...
+                tour = build_hall_tournament(p, hall,
                                              generator(seed, Purpose.HALL, g, t - n_pop))
+            else:  # the trainers: networks p + hall, p + hall + 1, ...
+                tour = build_hall_tournament(p, len(self._trainers),
+                                             generator(seed, Purpose.TRAINERS, g,
+                                                       t - n_pop - n_hall), first=p + hall)
             tours.append(tour)
             batches.append(GameBatch(world=world, placement=placement, red_net=tour.red_net,
                                      green_net=tour.green_net,
@@ -199,7 +206,7 @@ class Evolution:
                  for tour, res, view in views]
         fitness, mode2_fraction = mean_fitness(parts)
         # wins within the population (the world schedule's measure, 5.3.1): games
-        # against the hall of fame count in F only
+        # against the hall of fame and the trainers count in F only
         within = parts[:cfg.tournaments_per_generation]
         individual_wins = np.sum([pt.wins for pt in within], axis=0)
         wins_total = int(individual_wins.sum())
@@ -248,9 +255,10 @@ class Evolution:
         return record
 
     def networks(self) -> tuple[Any, ...]:
-        """The networks of the generation's batches: the population, then the hall of fame
-        (network ``population_size + k`` is hall member k)."""
-        return tuple(self.state.population.genomes) + tuple(self.state.hall)
+        """The controllers of the generation's batches: the population, then the hall of
+        fame (network ``population_size + k`` is hall member k), then the trainers (named
+        controllers of :mod:`evbots.controllers.registry`)."""
+        return tuple(self.state.population.genomes) + tuple(self.state.hall) + self._trainers
 
     def _next_hall(self, g: int, fittest: Any) -> tuple[Any, ...]:
         """The hall after generation g: its fittest enters every ``interval`` generations,
@@ -276,7 +284,9 @@ class Evolution:
         if any(r.activity_min is None for r in results):
             raise ValueError("mutation.protect_inactive: the results carry no neuron "
                              "activity records (the batches ask for them)")
-        sizes = [self.ops.n_neurons(x) for x in self.networks()]
+        sizes = [self.ops.n_neurons(x)
+                 for x in (*self.state.population.genomes, *self.state.hall)]
+        sizes += [0] * len(self._trainers)  # named controllers have no neurons
         p = self.config.population_size
         return inactive_neurons(tours, results, sizes, mut.activity_threshold)[:p]
 
@@ -295,6 +305,16 @@ class Evolution:
             record = dataclasses.replace(record, sensor_dependence=fittest_sensor_dependence(
                 probe, genomes, batches, record.best_index, results))
         return dataclasses.replace(record, seconds=time.perf_counter() - t0)
+
+
+def _trainers(names: Sequence[str]) -> tuple[Any, ...]:
+    """The named controllers ``names`` (``trainers.names``), in order."""
+    if not names:
+        return ()
+    # local: the registry loads Numba (1 s), needed only when trainers are named
+    from evbots.controllers.registry import get_controller
+
+    return tuple(get_controller(n) for n in names)
 
 
 def genome_ops_for(config: EvolutionConfig) -> GenomeOps:

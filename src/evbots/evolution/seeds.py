@@ -18,6 +18,7 @@ purpose                keys
 ``RANKING``            generation (random tie-breaking)
 ``MUTATION``           generation, offspring index
 ``HALL``               generation, hall tournament (which hall member each individual meets)
+``TRAINERS``           generation, trainer tournament (which trainer each individual meets)
 =====================  ===================================================================
 """
 
@@ -40,6 +41,7 @@ class Purpose(IntEnum):
     RANKING = 5
     MUTATION = 6
     HALL = 7
+    TRAINERS = 8
 
 
 def generator(seed: int, purpose: Purpose, *keys: int) -> np.random.Generator:

@@ -112,15 +112,20 @@ def build_tournament(population_size: int, form: OpponentForm,
 
 
 def build_hall_tournament(population_size: int, hall_size: int,
-                          rng: np.random.Generator) -> Tournament:
-    """A tournament against the hall of fame: individual i plays its reciprocal pair
-    against hall member k_i, drawn uniformly from ``rng``; hall member k is network
-    ``population_size + k`` of the batch (docs/evolution.md, "Hall of fame")."""
+                          rng: np.random.Generator, first: int | None = None) -> Tournament:
+    """A tournament against guests of the population, the hall of fame or the trainers:
+    individual i plays its reciprocal pair against guest k_i, drawn uniformly from
+    ``rng`` among ``hall_size``; guest k is network ``first + k`` of the batch (``first``
+    default ``population_size``: the hall of fame follows the population; docs/evolution.md,
+    "Hall of fame" and "Training opponents that search")."""
     p, h = int(population_size), int(hall_size)
     if p < 1 or h < 1:
         raise ValueError(f"a hall tournament needs individuals and hall members, got {p}, {h}")
+    start = p if first is None else int(first)
+    if start < p:
+        raise ValueError(f"guests start at network {start}, inside the population of {p}")
     focal = np.repeat(np.arange(p, dtype=np.int64), 2)
-    opponent = np.repeat(p + rng.integers(0, h, size=p), 2).astype(np.int64)
+    opponent = np.repeat(start + rng.integers(0, h, size=p), 2).astype(np.int64)
     return _reciprocal_pairs(focal, opponent)
 
 
