@@ -31,6 +31,8 @@ presets' own 2003), so conditions are compared in pairs. ``generations``, ``seed
 ``initial_population_seed``, ``snapshot_interval`` and ``name`` are set by the study and
 may not be overridden in a condition. With ``diagnostics = true`` every evaluation also
 records what ``evbots diagnose`` measures in its games (7.3.1, docs/studies.md).
+With ``task = "sound"`` (7.3.3, docs/tasks.md) every run, evaluation, diagnostic and
+Fig 6.4 tournament plays that task; a condition may not name another one.
 """
 
 from __future__ import annotations
@@ -61,6 +63,7 @@ from evbots.evolution.config import (
 )
 from evbots.fileio import FileRefused, read_bounded
 from evbots.numbers import NumberOutOfRange, check_integers
+from evbots.tasks import DEFAULT_TASK, TaskError, get_task
 
 __all__ = ["DesignError", "StudyDesign", "BUILTIN_DESIGNS", "builtin_design", "load_design",
            "design_from_dict", "resolve_design", "design_toml", "STUDY_FIELDS",
@@ -131,14 +134,31 @@ class StudyDesign(BaseModel):
     bit for bit the reference's numbers) or fast (docs/speed.md, "Fast precision"); a
     condition's own ``simulation.precision`` wins for its runs. Written into design.toml,
     study.sqlite and the figures' captions when fast."""
+    task: str = DEFAULT_TASK
+    """The task every run, evaluation, diagnostic and Fig 6.4 tournament plays (7.3.3,
+    docs/tasks.md): every condition's configuration gets it, and a condition naming
+    another task is an error. Written into design.toml, study.sqlite and STUDY.md when
+    not ``ctf``."""
 
     @model_serializer(mode="wrap")
-    def _exact_unwritten(self, handler: Any) -> dict[str, Any]:
-        """An exact design dumps (and so writes design.toml) as it did before the field."""
+    def _defaults_unwritten(self, handler: Any) -> dict[str, Any]:
+        """An exact Capture the Flag design dumps (and so writes design.toml) as it did
+        before the ``precision`` and ``task`` fields."""
         data = handler(self)
         if data.get("precision") == "exact":
             del data["precision"]
+        if data.get("task") == DEFAULT_TASK:
+            del data["task"]
         return data
+
+    @field_validator("task")
+    @classmethod
+    def _known_task(cls, value: str) -> str:
+        try:
+            get_task(value)
+        except TaskError as exc:
+            raise ValueError(str(exc)) from None
+        return value
 
     @field_validator("seeds", mode="before")
     @classmethod
@@ -169,6 +189,12 @@ class StudyDesign(BaseModel):
                 if key in cond or key in self.common:
                     where = f"conditions.{cname}" if key in cond else "common"
                     raise ValueError(f"{where}.{key}: set by the study, not by a condition")
+            task = _merge(self.common, cond).get("task", self.task)
+            if task != self.task:
+                where = f"conditions.{cname}" if "task" in cond else "common"
+                raise ValueError(f"{where}.task: {task!r} is not the study's task "
+                                 f"{self.task!r} (a study plays one task: set task at "
+                                 "the top of the design)")
         return self
 
     @property
@@ -205,6 +231,8 @@ class StudyDesign(BaseModel):
         data = _merge(self.common, self.conditions[name])
         if self.precision != "exact":
             data = _merge({"simulation": {"precision": self.precision}}, data)
+        if self.task != DEFAULT_TASK:  # a ctf condition's config is what it was
+            data["task"] = self.task
         data.update(name=name, seed=seed,
                     initial_population_seed=self.initial_seed_offset + seed,
                     generations=self.generations, snapshot_interval=self.snapshot_interval)

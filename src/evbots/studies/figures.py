@@ -37,11 +37,15 @@ def _dissertation_points(stats: dict[str, Any]) -> dict[int, float]:
 
 
 def _mark_precision(fig: Any, stats: dict[str, Any]) -> None:
-    """A fast study's figures say so in their lower right corner (an exact study's are
-    drawn as before; docs/speed.md, "Fast precision")."""
+    """A fast study's figures say so in their lower right corner, and so do those of a
+    task other than ``ctf`` (an exact Capture the Flag study's are drawn as before;
+    docs/speed.md, "Fast precision"; docs/tasks.md)."""
     precision = stats.get("precision", "exact")
-    if precision != "exact":
-        fig.text(0.995, 0.005, f"{precision} precision", ha="right", va="bottom", fontsize=6)
+    marks = [f"{precision} precision"] if precision != "exact" else []
+    if "task" in stats:  # a task other than ctf (docs/tasks.md)
+        marks.append(f"task {stats['task']}")
+    if marks:
+        fig.text(0.995, 0.005, ", ".join(marks), ha="right", va="bottom", fontsize=6)
 
 
 def draw_figures(stats: dict[str, Any], folder: Path) -> list[str]:

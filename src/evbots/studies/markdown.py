@@ -36,6 +36,10 @@ def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
              f"{stats['best_tournaments']} intra-population tournaments, 6.1) against the "
              "opponent; mean over seeds with a 95 % bootstrap interval; "
              "every seed's value follows.", ""]
+    if "task" in stats:  # a Capture the Flag study's STUDY.md is what it was
+        lines += [f"Task: `{stats['task']}` (dissertation 7.3.3, docs/tasks.md): every run, "
+                  "evaluation and Fig 6.4 tournament played it; the dissertation's numbers "
+                  "quoted below are of Capture the Flag.", ""]
     lines += [f"## Final generation {g}: win share by condition (Fig 6.2)", "",
               "| condition | world | opponent | seeds | mean | 95 % CI | per seed |",
               "| --- | --- | --- | --- | --- | --- | --- |"]

@@ -27,7 +27,8 @@
          "homing_steps", "coverage_100", "opponent_blocked_share", "opponent_homing_steps",
          "opponent_coverage_100", "sighted": {"wins", "losses", "draws"},
          "blind": {...}}]}]}}},
-     "dissertation": {...single-seed values}}
+     "dissertation": {...single-seed values},
+     "task": name (only for a task other than ctf, docs/tasks.md)}
 
 Win share is wins / games of the best individual of the final generation (6.1) against
 the opponent; seeds are the runs of a condition. The factor tests need the four cells of
@@ -82,6 +83,7 @@ from evbots.studies.layout import DESIGN_NAME, StudyError, run_dir_of
 from evbots.studies.markdown import study_markdown
 from evbots.studies.stats import mean_ci, quartiles
 from evbots.studies.studydb import STUDY_DB, StudyDB
+from evbots.tasks import DEFAULT_TASK
 
 __all__ = ["study_statistics", "write_report", "EFFECTS"]
 
@@ -266,6 +268,8 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
              "dissertation": DISSERTATION}
     if design.precision != "exact":  # an exact study's statistics are what they were
         stats["precision"] = design.precision
+    if design.task != DEFAULT_TASK:  # so are a Capture the Flag study's
+        stats["task"] = design.task
     stats["claims"] = answer_claims(design, stats, by)
     stats["criteria"] = search_criteria(stats)
     return stats
@@ -279,5 +283,7 @@ def write_report(out: str | Path, log: Callable[[str], None] | None = None
     figures = draw_figures(stats, out / "figures")
     atomic_write(out / "STUDY.md", study_markdown(stats, figures).encode())
     if log:
-        log(f"report: {out / 'STUDY.md'} ({len(figures)} figures in {out / 'figures'})")
+        task = f"; task {stats['task']}" if "task" in stats else ""
+        log(f"report: {out / 'STUDY.md'} ({len(figures)} figures in {out / 'figures'}"
+            f"{task})")
     return stats

@@ -54,6 +54,7 @@ from evbots.studies.layout import (
     run_dir_of,
 )
 from evbots.studies.studydb import STUDY_DB, StudyDB
+from evbots.tasks import DEFAULT_TASK, get_task
 from evbots.studies.units import (
     RUN_FILES,
     evaluate_generation,
@@ -68,13 +69,16 @@ __all__ = ["StudyStatus", "run_study", "prepare_study_dir", "DESIGN_NAME", "run_
 
 
 def _check_inputs(design: StudyDesign) -> None:
-    """Opponents and worlds resolve (at run start, not at design parse time)."""
+    """Opponents and worlds resolve (at run start, not at design parse time), and every
+    opponent can play the study's task (its networks have the task's inputs, a named
+    controller reads no more than the robots have: ``sound-homer`` plays only ``sound``)."""
     # local: it loads Numba (1 s), needed only here
     from evbots.evaluation.controller_spec import parse_controller
     from evbots.worlds import load_world
 
+    n_inputs = get_task(design.task).n_inputs()
     for opp in design.opponents:
-        parse_controller(opp).resolve()
+        parse_controller(opp).resolve(n_inputs=n_inputs)
     for w in design.worlds:
         load_world(w)
 
@@ -137,18 +141,23 @@ def _evaluation_args(design: StudyDesign) -> dict[str, Any]:
     return {"opponents": list(design.opponents), "worlds": list(design.worlds),
             "pairs": design.pairs, "max_steps": design.evaluation_max_steps,
             "best_tournaments": design.best_tournaments, "seed": design.evaluation_seed,
-            "diagnostics": design.diagnostics, **_precision_args(design)}
+            "diagnostics": design.diagnostics, **_options_args(design)}
 
 
-def _precision_args(design: StudyDesign) -> dict[str, Any]:
-    """``{"precision": ...}`` for a fast study, nothing for an exact one."""
-    return {} if design.precision == "exact" else {"precision": design.precision}
+def _options_args(design: StudyDesign) -> dict[str, Any]:
+    """``{"precision": ...}`` for a fast study, ``{"task": ...}`` for a task other than
+    ``ctf`` (the units' game options); nothing for an exact ctf one."""
+    out: dict[str, Any] = {} if design.precision == "exact" else \
+        {"precision": design.precision}
+    if design.task != DEFAULT_TASK:
+        out["task"] = design.task
+    return out
 
 
 def _fig64_args(design: StudyDesign) -> dict[str, Any]:
     return {"world": design.fig64_world, "pairs": design.pairs,
             "max_steps": design.evaluation_max_steps, "seed": design.evaluation_seed,
-            **_precision_args(design)}
+            **_options_args(design)}
 
 
 def _best_path(run: _Run, generation: int) -> Path:
@@ -328,6 +337,8 @@ def _drive(design: StudyDesign, out: Path, runs: list[_Run], locks: _RunLocks,
     with StudyDB(out / STUDY_DB, create=True, diagnostics=design.diagnostics) as db:
         if design.precision != "exact":
             db.record_precision(design.precision)
+        if design.task != DEFAULT_TASK:
+            db.record_task(design.task)
         done_rows = db.done()
         if design.diagnostics:  # an evaluation is done with its diagnostics rows only
             done_rows &= db.diagnostics_done()

@@ -107,19 +107,34 @@ class StudyDB:
     def record_precision(self, precision: str) -> None:
         """Record the study's precision in a ``settings`` table (written for fast studies
         only: an exact study's database is what it was before; no table reads as exact)."""
-        with immediate(self.conn):
-            self.conn.execute("CREATE TABLE IF NOT EXISTS settings (key TEXT PRIMARY KEY, "
-                              "value TEXT NOT NULL)")
-            self.conn.execute("INSERT OR REPLACE INTO settings VALUES ('precision', ?)",
-                              (precision,))
+        self._record_setting("precision", precision)
 
     def precision(self) -> str:
         """The study's precision (:meth:`record_precision`)."""
-        if "settings" not in {r[0] for r in self.conn.execute(
-                "SELECT name FROM sqlite_master WHERE type = 'table'")}:
-            return "exact"
-        row = self.conn.execute("SELECT value FROM settings WHERE key = 'precision'").fetchone()
-        return "exact" if row is None else str(row[0])
+        return self._setting("precision", "exact")
+
+    def record_task(self, task: str) -> None:
+        """Record the study's task (docs/tasks.md) in the ``settings`` table (written for
+        tasks other than ``ctf`` only: no row reads as ``ctf``)."""
+        self._record_setting("task", task)
+
+    def task(self) -> str:
+        """The study's task (:meth:`record_task`)."""
+        return self._setting("task", "ctf")
+
+    def _record_setting(self, key: str, value: str) -> None:
+        with immediate(self.conn):
+            self.conn.execute("CREATE TABLE IF NOT EXISTS settings (key TEXT PRIMARY KEY, "
+                              "value TEXT NOT NULL)")
+            self.conn.execute("INSERT OR REPLACE INTO settings VALUES (?, ?)",
+                              (key, value))
+
+    def _setting(self, key: str, default: str) -> str:
+        if not self._has("settings"):
+            return default
+        row = self.conn.execute("SELECT value FROM settings WHERE key = ?",
+                                (key,)).fetchone()
+        return default if row is None else str(row[0])
 
     def __enter__(self) -> StudyDB:
         return self

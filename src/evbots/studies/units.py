@@ -39,6 +39,7 @@ from evbots.evolution.run import RunTarget, advance_runs
 from evbots.fileio import atomic_write
 from evbots.game.types import GameOptions
 from evbots.networks.files import load_networks, save_networks
+from evbots.tasks import DEFAULT_TASK
 
 __all__ = ["run_chunk", "run_chunks", "evaluate_generation", "final_against_earlier", "RUN_FILES",
            "read_files", "write_files", "chunk_folder", "remove_killed_units"]
@@ -253,8 +254,10 @@ DIAGNOSE_KEYS = ("games", "out_of_range_share", "max_abs_command", "blocked_shar
 
 def _options(args: dict[str, Any]) -> Any:
     """The games' options of a unit's arguments: the study's precision (exact when the
-    arguments name none, as every exact study's do)."""
-    return GameOptions(precision=args.get("precision", "exact"))
+    arguments name none, as every exact study's do) and task (``ctf`` when they name
+    none, as every Capture the Flag study's do; docs/tasks.md)."""
+    return GameOptions(precision=args.get("precision", "exact"),
+                       task=args.get("task", DEFAULT_TASK))
 
 
 def _diagnostics(genome: Any, records: dict[str, dict[str, Any]],

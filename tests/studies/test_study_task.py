@@ -1,0 +1,116 @@
+"""A study's task (7.3.3, docs/tasks.md): every run, evaluation, diagnostic and Fig 6.4
+tournament plays it; recorded only when it is not ctf; a bad task is refused."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from study_data import fig64_rows, run_db_rows, run_dir_files, study_rows, tiny_design_dict
+from typer.testing import CliRunner
+
+from evbots.cli.main import app
+from evbots.controllers import ControllerError
+from evbots.networks.files import load_networks
+from evbots.studies.design import DesignError, design_from_dict, design_toml, load_design
+from evbots.studies.executors import SerialExecutor
+from evbots.studies.report import study_statistics
+from evbots.studies.run import run_study
+from evbots.studies.studydb import StudyDB
+
+runner = CliRunner()
+
+
+def _sound(**over):
+    data = {"task": "sound", "conditions": {"homing": {"preset": "population4"}},
+            "opponents": ["sound-homer", "random"], "pairs": 2, "diagnostics": True}
+    return design_from_dict(tiny_design_dict(**{**data, **over}))
+
+
+def _run(design, out, **kw):
+    return run_study(design, out, SerialExecutor(), progress=False, report=False, **kw)
+
+
+def test_a_sound_study_plays_sound_records_it_and_resumes_to_the_same_files(tmp_path):
+    design = _sound()
+    whole, parts = tmp_path / "whole", tmp_path / "parts"
+    assert _run(design, whole).complete
+    # recorded: design.toml, study.sqlite, every run's config.json, the statistics
+    assert load_design(whole / "design.toml").task == "sound"
+    with StudyDB(whole / "study.sqlite") as db:
+        assert db.task() == "sound"
+    for cfg in whole.glob("runs/*/*/config.json"):
+        assert json.loads(cfg.read_text())["task"] == "sound"
+    stats = study_statistics(whole)
+    assert stats["task"] == "sound"
+    # the bests are networks of the sound task's 154 inputs
+    bests = sorted(whole.glob("runs/homing/*/best/best_*.evb"))
+    assert len(bests) == 2 * 2  # 2 seeds x generations 2 and 3
+    assert {load_networks(p)[0].n_inputs for p in bests} == {154}
+    # sound-homer and random were played in every evaluation, with diagnostics
+    rows = study_rows(whole)
+    assert {r["opponent"] for r in rows} == {"sound-homer", "random"}
+    assert all(r["games"] == 4 for r in rows)
+    # stopped after some units and continued: the same files as the uninterrupted study
+    for budget in (1, 2, 3):
+        assert _run(design, parts, max_units=budget).stopped
+    assert _run(design, parts).complete
+    assert run_dir_files(parts) == run_dir_files(whole)
+    assert run_db_rows(parts) == run_db_rows(whole)
+    assert study_rows(parts) == study_rows(whole)
+    assert fig64_rows(parts) == fig64_rows(whole)
+
+
+def test_a_sound_study_s_games_differ_from_the_same_study_in_ctf(tmp_path):
+    sound = _sound(diagnostics=False, opponents=["random"])
+    ctf = design_from_dict(tiny_design_dict(
+        conditions={"homing": {"preset": "population4"}}, opponents=["random"], pairs=2))
+    _run(sound, tmp_path / "s")
+    _run(ctf, tmp_path / "c")
+    assert run_db_rows(tmp_path / "s") != run_db_rows(tmp_path / "c")
+    with StudyDB(tmp_path / "c" / "study.sqlite") as db:
+        assert db.task() == "ctf" and not db._has("settings")
+
+
+def test_a_ctf_design_writes_no_task_anywhere():
+    design = design_from_dict(tiny_design_dict())
+    assert design.task == "ctf"
+    assert "task" not in design_toml(design)
+    assert "task" not in design.run_config("single", 1).to_json()
+    assert design_from_dict(tiny_design_dict(task="ctf")) == design
+
+
+@pytest.mark.parametrize(("over", "needle"), [
+    ({"task": "flocking"}, "task: Value error, unknown task 'flocking'; known: ctf, sound"),
+    ({"task": "sound", "conditions": {"a": {"preset": "population1", "task": "ctf"}}},
+     "conditions.a.task: 'ctf' is not the study's task 'sound'"),
+    ({"common": {"task": "sound"}}, "common.task: 'sound' is not the study's task 'ctf'"),
+    ({"task": 3}, "task: Input should be a valid string"),
+])
+def test_a_bad_or_conflicting_task_is_refused_naming_the_field(over, needle):
+    with pytest.raises(DesignError, match="^d.toml: ") as err:
+        design_from_dict(tiny_design_dict(**over), source="d.toml")
+    assert needle in str(err.value)
+
+
+def test_a_condition_naming_the_study_s_own_task_is_accepted():
+    design = design_from_dict(tiny_design_dict(
+        task="sound", conditions={"a": {"preset": "population1", "task": "sound"}}))
+    assert design.run_config("a", 1).task == "sound"
+
+
+def test_an_opponent_that_cannot_play_the_study_s_task_is_refused_before_anything(tmp_path):
+    ctf = design_from_dict(tiny_design_dict(opponents=["sound-homer"]))
+    with pytest.raises(ControllerError, match="reads 154 inputs, a robot has 150"):
+        _run(ctf, tmp_path / "o")
+    assert not (tmp_path / "o").exists()
+
+
+def test_cli_a_bad_task_is_one_line_exit_2(tmp_path):
+    bad = tmp_path / "d.toml"
+    bad.write_text('seeds = 2\ntask = "foraging"\n[conditions.a]\npreset = "population1"\n')
+    res = runner.invoke(app, ["study", "run", str(bad), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2
+    assert len(res.stderr.strip().splitlines()) == 1
+    assert "d.toml: task: " in res.stderr and "unknown task 'foraging'" in res.stderr
+    assert not (tmp_path / "o").exists()
