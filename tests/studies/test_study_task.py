@@ -14,6 +14,7 @@ from evbots.controllers import ControllerError
 from evbots.networks.files import load_networks
 from evbots.studies.design import DesignError, design_from_dict, design_toml, load_design
 from evbots.studies.executors import SerialExecutor
+from evbots.studies.markdown import study_markdown
 from evbots.studies.report import study_statistics
 from evbots.studies.run import run_study
 from evbots.studies.studydb import StudyDB
@@ -43,6 +44,7 @@ def test_a_sound_study_plays_sound_records_it_and_resumes_to_the_same_files(tmp_
         assert json.loads(cfg.read_text())["task"] == "sound"
     stats = study_statistics(whole)
     assert stats["task"] == "sound"
+    assert "Task: `sound` (dissertation 7.3.3" in study_markdown(stats, [])
     # the bests are networks of the sound task's 154 inputs
     bests = sorted(whole.glob("runs/homing/*/best/best_*.evb"))
     assert len(bests) == 2 * 2  # 2 seeds x generations 2 and 3

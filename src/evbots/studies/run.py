@@ -54,7 +54,6 @@ from evbots.studies.layout import (
     run_dir_of,
 )
 from evbots.studies.studydb import STUDY_DB, StudyDB
-from evbots.tasks import DEFAULT_TASK, get_task
 from evbots.studies.units import (
     RUN_FILES,
     evaluate_generation,
@@ -64,6 +63,7 @@ from evbots.studies.units import (
     run_chunks,
     write_files,
 )
+from evbots.tasks import DEFAULT_TASK, get_task
 
 __all__ = ["StudyStatus", "run_study", "prepare_study_dir", "DESIGN_NAME", "run_groups"]
 
