@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from evbots.controllers import CONTROLLERS
-from evbots.envs.core import Match
 from evbots.game.engine import play_matches
 from evbots.game.replay import replay_commands
 from evbots.game.stepper import Stepper
@@ -148,8 +147,3 @@ def test_controllers_that_ignore_the_sound_play_the_same_games_in_both_tasks():
     np.testing.assert_array_equal(a.record.poses, b.record.poses)
     np.testing.assert_array_equal(a.results.winner, b.results.winner)
     assert (a.results.winner >= 0).any()
-
-
-def test_the_environments_refuse_a_task_they_do_not_play_yet():
-    with pytest.raises(ValueError, match="options.task: the environments play Capture the"):
-        Match(load_world("test1"), 1, 10, options=SOUND)

@@ -7,9 +7,13 @@
   ``gymnasium.make_vec("evbots/CaptureTheFlag-v0", num_envs=80, ...)`` many games on the
   batched engine (:class:`CaptureTheFlagVectorEnv`).
 
-Importing this package registers ``evbots/CaptureTheFlag-v0`` with Gymnasium; so does
-``gymnasium.make("evbots.envs:evbots/CaptureTheFlag-v0")``, which imports it first. All
-of them run on the step API, :class:`evbots.game.stepper.Stepper`.
+Importing this package registers one Gymnasium id per task (:data:`TASK_ENV_IDS`,
+docs/tasks.md): ``evbots/CaptureTheFlag-v0`` and ``evbots/HomingOnSound-v0`` (7.3.3: the
+same environment with ``task="sound"`` and the task's baseline ``sound-homer`` as the
+default opponent; observations of 154 inputs); so does
+``gymnasium.make("evbots.envs:evbots/CaptureTheFlag-v0")``, which imports it first. Every
+environment also takes ``task=`` itself (``parallel_env(task="sound")``). All of them run
+on the step API, :class:`evbots.game.stepper.Stepper`.
 """
 
 from __future__ import annotations
@@ -21,15 +25,22 @@ from evbots.envs.gym_env import CaptureTheFlagEnv
 from evbots.envs.parallel import CaptureTheFlagParallelEnv, env, parallel_env
 from evbots.envs.vector import CaptureTheFlagVectorEnv
 
-__all__ = ["AGENTS", "ENV_ID", "CaptureTheFlagEnv", "CaptureTheFlagParallelEnv",
+__all__ = ["AGENTS", "ENV_ID", "TASK_ENV_IDS", "CaptureTheFlagEnv", "CaptureTheFlagParallelEnv",
            "CaptureTheFlagVectorEnv", "env", "parallel_env"]
 
-#: The Gymnasium id of the single-team environment.
+#: The Gymnasium id of the single-team environment (Capture the Flag).
 ENV_ID = "evbots/CaptureTheFlag-v0"
+#: The Gymnasium id of each task (:data:`evbots.tasks.TASKS`) and its default arguments.
+TASK_ENV_IDS: dict[str, tuple[str, dict[str, str]]] = {
+    "ctf": (ENV_ID, {}),
+    "sound": ("evbots/HomingOnSound-v0", {"task": "sound", "opponent": "sound-homer"}),
+}
 
-if ENV_ID not in gymnasium.registry:
-    gymnasium.register(
-        id=ENV_ID,
-        entry_point="evbots.envs.gym_env:CaptureTheFlagEnv",
-        vector_entry_point="evbots.envs.vector:CaptureTheFlagVectorEnv",
-    )
+for _id, _kwargs in TASK_ENV_IDS.values():
+    if _id not in gymnasium.registry:
+        gymnasium.register(
+            id=_id,
+            entry_point="evbots.envs.gym_env:CaptureTheFlagEnv",
+            vector_entry_point="evbots.envs.vector:CaptureTheFlagVectorEnv",
+            kwargs=_kwargs,
+        )

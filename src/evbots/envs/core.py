@@ -20,11 +20,19 @@ Rewards (per game and team, every step):
   at -1 (d = 0), so a game's shaped rewards add up to ``shaping * (F1_end + 1)``: the
   minimal-competence terms evolution uses when no game is won (5.2), as potential-based
   shaping.
+
+Tasks (7.3.3, docs/tasks.md): every environment takes ``task=`` (``ctf``, the default, or
+``sound``), :func:`resolve_options` puts it into the games' options, and the observation
+spaces hold the task's inputs (:meth:`evbots.tasks.Task.n_inputs`: 150, or 154 for
+``sound``: the 150 video inputs, then own goal left, right, opponent goal left, right
+microphone, each in [0, 1]). The rewards are the same in every task (its end condition,
+capture, gives the +1 / -1).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -32,11 +40,12 @@ from gymnasium import spaces
 
 from evbots.controllers.errors import ControllerError
 from evbots.controllers.registry import CONTROLLERS
-from evbots.evaluation.controller_spec import load_controller
+from evbots.evaluation.controller_spec import parse_controller
 from evbots.evolution.fitness import FitnessConstants, mode1_fitness
 from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper
 from evbots.game.types import GameOptions
 from evbots.networks.genome import Network
+from evbots.tasks import DEFAULT_TASK, TaskError, get_task
 from evbots.worlds import World, load_world, random_placement
 from evbots.worlds.format import WorldError
 
@@ -45,7 +54,8 @@ if TYPE_CHECKING:
 
 __all__ = ["TEAMS", "AGENTS", "Match", "resolve_world", "resolve_opponent", "resolve_team",
            "check_actions", "episode_placements", "SEED_LIMIT", "STATE_SIZE", "state_space",
-           "global_state", "resolve_dtype", "resolve_steps"]
+           "global_state", "resolve_dtype", "resolve_steps", "resolve_options",
+           "task_inputs"]
 
 TEAMS = ("red", "green")
 #: PettingZoo agent names in the engine's move order (robot k is on team k % 2).
@@ -124,12 +134,39 @@ def resolve_world(world: str | World) -> World:
         raise ValueError(f"world: {exc}") from None
 
 
-def resolve_opponent(opponent: Any) -> Any:
-    """A controller from a spec string (``kb``, ``random``, ``idle``, a genome file, a run
-    directory ..., :mod:`evbots.evaluation.controller_spec`) or a controller object."""
+def resolve_options(options: GameOptions | None, task: str | None) -> GameOptions | None:
+    """The games' options with the environment's ``task`` (None: the options' own, ``ctf``
+    without options); ValueError naming ``task`` for an unknown task or one that differs
+    from ``options.task``. Capture the Flag without options stays None (the games the
+    environments always played)."""
+    if task is None:
+        return options
+    try:
+        get_task(task)
+    except TaskError as exc:
+        raise ValueError(f"task: {exc}") from None
+    if options is not None and options.task not in (DEFAULT_TASK, task):
+        raise ValueError(f"task: {task!r} differs from options.task {options.task!r}: "
+                         "give one of them")
+    if options is None and task == DEFAULT_TASK:
+        return None
+    return replace(options or GameOptions(), task=task)
+
+
+def task_inputs(options: GameOptions | None) -> int:
+    """The robots' inputs in the options' task (150 for ``ctf``, 154 for ``sound``)."""
+    return get_task((options or GameOptions()).task).n_inputs()
+
+
+def resolve_opponent(opponent: Any, n_inputs: int | None = None) -> Any:
+    """A controller from a spec string (``kb``, ``random``, ``idle``, ``sound-homer``, a
+    genome file, a run directory ..., :mod:`evbots.evaluation.controller_spec`) that can
+    play robots of ``n_inputs`` inputs (default: Capture the Flag's), or a controller
+    object (checked by the engine)."""
     if isinstance(opponent, str):
         try:
-            return load_controller(opponent)
+            return parse_controller(opponent).resolve(
+                n_inputs=task_inputs(None) if n_inputs is None else n_inputs)
         except ControllerError as exc:
             raise ValueError(f"opponent: {exc}") from None
     if isinstance(opponent, Network) or hasattr(opponent, "act_batch") or (
@@ -189,10 +226,6 @@ class Match:
         shaping = float(shaping)
         if not np.isfinite(shaping) or shaping < 0:
             raise ValueError(f"shaping: expected a finite weight >= 0, got {shaping}")
-        if options is not None and options.task != "ctf":  # spaces of 150 inputs
-            raise ValueError(f"options.task: the environments play Capture the Flag (ctf) "
-                             f"only; {options.task!r} is not wired into them yet "
-                             "(docs/tasks.md)")
         self.world = world
         self.n_games = int(n_games)
         self.max_steps = int(max_steps)
@@ -226,7 +259,7 @@ class Match:
 
     def reset(self, seeds: Sequence[int], games: np.ndarray | None = None) -> np.ndarray:
         """(Re)start games (all, or ``games``) from the episode ``seeds``; observations
-        ``(G, 4, 150)`` (the stepper's buffer)."""
+        ``(G, 4, n_inputs)`` (the stepper's buffer; 150 inputs in ``ctf``)."""
         pls = episode_placements(self.world, seeds)
         if games is None:
             rngs = [np.random.default_rng(int(s)) for s in seeds]
@@ -241,7 +274,8 @@ class Match:
                 robot_ctrl[self._rows, self.learner] = 1
                 self._thinkers = Thinkers([self.opponent, CONTROLLERS["idle"]], robot_ctrl,
                                           rngs, self.max_steps, self.stepper.params,
-                                          reference=self.stepper.reference)
+                                          reference=self.stepper.reference,
+                                          n_inputs=self.stepper.n_inputs)
             obs = self.stepper.reset(pls, rngs)
         else:
             games = np.asarray(games, dtype=np.int64)
@@ -253,7 +287,8 @@ class Match:
         return obs
 
     def learner_view(self, obs: np.ndarray) -> np.ndarray:
-        """The learners' rows of ``obs``: ``(G, 2, 150)`` (or ``(G, 4, 150)``), a copy."""
+        """The learners' rows of ``obs``: ``(G, 2, n_inputs)`` (or ``(G, 4, n_inputs)``), a
+        copy."""
         if self.learner_team is None:
             return obs.copy()
         return obs[self._rows, self.learner]
@@ -262,7 +297,7 @@ class Match:
         """One step; ``actions (G, n_learners, 2)`` already checked by the caller.
 
         Returns:
-            observations ``(G, 4, 150)`` (the stepper's buffer), rewards ``(G, 2)`` per
+            observations ``(G, 4, n_inputs)`` (the stepper's buffer), rewards ``(G, 2)`` per
             team, the step's outcome.
         """
         st = self.stepper

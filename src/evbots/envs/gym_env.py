@@ -10,6 +10,10 @@ The opponent team is any controller spec (:mod:`evbots.evaluation.controller_spe
 ``random``, ``wanderer``, ``idle``, ``python:FILE.py:Class``, a genome file, a run directory
 ...) or a controller object, run inside the engine exactly as ``play_matches`` runs it.
 Rewards: :mod:`evbots.envs.core`.
+
+Homing on sound (7.3.3, docs/tasks.md): ``gymnasium.make("evbots/HomingOnSound-v0")`` is
+this environment with ``task="sound"`` and ``opponent="sound-homer"`` (the task's
+baseline); its observations are ``(2, 154)``.
 """
 
 from __future__ import annotations
@@ -27,8 +31,10 @@ from evbots.envs.core import (
     check_actions,
     resolve_dtype,
     resolve_opponent,
+    resolve_options,
     resolve_team,
     resolve_world,
+    task_inputs,
 )
 from evbots.envs.parallel import RENDER_MODES, winner_name
 from evbots.envs.render import FrameRenderer, HumanWindow, render_game
@@ -54,6 +60,8 @@ class CaptureTheFlagEnv(gymnasium.Env):
         flat: observations ``(300,)`` (robot 0's 150 inputs, then robot 1's) and actions
             ``(4,)`` (robot 0's left, right, then robot 1's) instead of ``(2, 150)`` and
             ``(2, 2)``, for learners that take vectors only.
+        task: the task played (docs/tasks.md): None (the options' own, ``ctf`` without
+            options), ``ctf`` or ``sound`` (observations ``(2, 154)``).
     """
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}
@@ -61,8 +69,8 @@ class CaptureTheFlagEnv(gymnasium.Env):
     def __init__(self, world: str | World = "test3", opponent: Any = "kb", team: str = "red",
                  max_steps: int = 400, render_mode: str | None = None, shaping: float = 0.0,
                  options: GameOptions | None = None, backend: str = "fast",
-                 render_scale: float = 3.0, dtype: Any = np.float64, flat: bool = False
-                 ) -> None:
+                 render_scale: float = 3.0, dtype: Any = np.float64, flat: bool = False,
+                 task: str | None = None) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got "
                              f"{render_mode!r}")
@@ -72,7 +80,8 @@ class CaptureTheFlagEnv(gymnasium.Env):
         self.flat = flat
         self.world = resolve_world(world)
         self.team = resolve_team(team)
-        self.opponent = resolve_opponent(opponent)
+        options = resolve_options(options, task)
+        self.opponent = resolve_opponent(opponent, task_inputs(options))
         self.render_mode = render_mode
         self._team = TEAMS.index(self.team)
         self._match = Match(self.world, 1, max_steps, learner_team=np.array([self._team]),

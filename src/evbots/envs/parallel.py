@@ -1,12 +1,14 @@
-"""Capture the Flag as a PettingZoo ``ParallelEnv``: four robots, all driven from outside
-(dissertation 5.1; docs/rl.md).
+"""Capture the Flag (or another task) as a PettingZoo ``ParallelEnv``: four robots, all
+driven from outside (dissertation 5.1, 7.3.3; docs/rl.md, docs/tasks.md).
 
 Agents ``red_0, green_0, red_1, green_1`` (the engine's move order). Each observes its 150
 team-view inputs (4.4: ``[wall, own robots, opponent robots, own goal, opponent goal]`` x
 30, in (0, 1], 1 = nothing seen; a green robot sees the colours swapped, so one policy can
 play either colour) and acts with its two wheel commands in [-1, 1] (beyond that the motion
-model clips and the step counts as out of range, 5.2). Rewards, terminations and seeds:
-:mod:`evbots.envs.core`.
+model clips and the step counts as out of range, 5.2). With ``task="sound"`` (homing on
+sound, 7.3.3) each also hears both goals: 154 inputs, the 150 then own goal left, right,
+opponent goal left, right microphone, in [0, 1] (docs/tasks.md). Rewards, terminations and
+seeds: :mod:`evbots.envs.core`.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from evbots.envs.core import (
     check_actions,
     global_state,
     resolve_dtype,
+    resolve_options,
     resolve_steps,
     resolve_world,
     state_space,
@@ -37,6 +40,8 @@ from evbots.worlds import World
 __all__ = ["CaptureTheFlagParallelEnv", "parallel_env", "env", "RENDER_MODES"]
 
 RENDER_MODES = ("human", "rgb_array")
+#: PettingZoo ``metadata["name"]`` of the tasks other than ``ctf`` (docs/tasks.md).
+TASK_NAMES = {"sound": "evbots_homing_on_sound_v0"}
 
 
 def winner_name(code: int) -> str | None:
@@ -62,6 +67,8 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         max_cycles: PettingZoo's name for the time limit (one cycle = one step of all
             four robots); give it or ``max_steps``.
         dtype: ``float64`` (default) or ``float32`` observations, actions and state.
+        task: the task played (docs/tasks.md): None (the options' own, ``ctf`` without
+            options), ``ctf`` or ``sound`` (observations of 154 inputs).
 
     ``state()`` is the global state (:func:`evbots.envs.core.global_state`, the robots'
     and goals' positions and headings in the world frame and the elapsed time) and
@@ -76,7 +83,7 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
                  render_mode: str | None = None, shaping: float = 0.0,
                  options: GameOptions | None = None, backend: str = "fast",
                  render_scale: float = 3.0, max_cycles: int | None = None,
-                 dtype: Any = np.float64) -> None:
+                 dtype: Any = np.float64, task: str | None = None) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got "
                              f"{render_mode!r}")
@@ -85,8 +92,11 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         self.world = resolve_world(world)
         self.max_steps = max_steps
         self.render_mode = render_mode
-        self._match = Match(self.world, 1, max_steps, options=options, backend=backend,
-                            shaping=shaping)
+        self._match = Match(self.world, 1, max_steps, options=resolve_options(options, task),
+                            backend=backend, shaping=shaping)
+        self.task = self._match.stepper.task.name
+        if self.task in TASK_NAMES:  # the instance's name says its task
+            self.metadata = {**self.metadata, "name": TASK_NAMES[self.task]}
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
         self._obs_space = spaces.Box(0.0, 1.0, (self._match.stepper.n_inputs,), self.dtype)
@@ -102,7 +112,8 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
                 self._window = HumanWindow(self.metadata["name"], self.metadata["render_fps"])
 
     def observation_space(self, agent: str) -> spaces.Box:
-        """``Box(0, 1, (150,))``: the agent's team-view inputs (one object for all)."""
+        """``Box(0, 1, (150,))`` (154 in ``sound``): the agent's team-view inputs (one object
+        for all)."""
         return self._obs_space
 
     def action_space(self, agent: str) -> spaces.Box:

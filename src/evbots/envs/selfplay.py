@@ -31,6 +31,7 @@ from evbots.envs.core import (
     check_actions,
     global_state,
     resolve_dtype,
+    resolve_options,
     resolve_world,
     state_space,
 )
@@ -51,14 +52,15 @@ class SelfPlayEnv:
 
     Args:
         num_games: G.
-        world, max_steps, shaping, options, backend, dtype: as
+        world, max_steps, shaping, options, backend, dtype, task: as
             :func:`evbots.envs.parallel_env` (``dtype`` default float32 here: what
             learners use).
     """
 
     def __init__(self, num_games: int = 64, world: str | World = "test3", max_steps: int = 400,
                  shaping: float = 0.0, options: GameOptions | None = None,
-                 backend: str = "fast", dtype: Any = np.float32) -> None:
+                 backend: str = "fast", dtype: Any = np.float32,
+                 task: str | None = None) -> None:
         if not (isinstance(num_games, (int, np.integer)) and 1 <= num_games <= MAX_GAMES):
             raise ValueError(f"num_games: expected a whole number in [1, {MAX_GAMES}], got "
                              f"{num_games!r}")
@@ -66,8 +68,9 @@ class SelfPlayEnv:
         self.world = resolve_world(world)
         self.num_games = int(num_games)
         self.num_agents = N_ROBOTS * self.num_games
-        self._match = Match(self.world, self.num_games, max_steps, options=options,
-                            backend=backend, shaping=shaping)
+        self._match = Match(self.world, self.num_games, max_steps,
+                            options=resolve_options(options, task), backend=backend,
+                            shaping=shaping)
         self.max_steps = self._match.max_steps
         n_in = self._match.stepper.n_inputs
         self.observation_space = spaces.Box(0.0, 1.0, (n_in,), self.dtype)

@@ -31,8 +31,10 @@ from evbots.envs.core import (
     check_actions,
     resolve_dtype,
     resolve_opponent,
+    resolve_options,
     resolve_team,
     resolve_world,
+    task_inputs,
 )
 from evbots.game.types import GameOptions
 from evbots.worlds import World
@@ -48,7 +50,7 @@ class CaptureTheFlagVectorEnv(VectorEnv):
 
     Args:
         num_envs: games played at once.
-        world, opponent, max_steps, shaping, options, backend: as
+        world, opponent, max_steps, shaping, options, backend, task: as
             :class:`~evbots.envs.gym_env.CaptureTheFlagEnv`.
         team: ``red``, ``green`` or ``alternate`` (game g red when g is even).
         dtype, flat: as :class:`~evbots.envs.gym_env.CaptureTheFlagEnv` (``flat``:
@@ -61,7 +63,7 @@ class CaptureTheFlagVectorEnv(VectorEnv):
                  team: str = "red", max_steps: int = 400, shaping: float = 0.0,
                  options: GameOptions | None = None, backend: str = "fast",
                  render_mode: str | None = None, dtype: Any = np.float64,
-                 flat: bool = False) -> None:
+                 flat: bool = False, task: str | None = None) -> None:
         if not (isinstance(num_envs, (int, np.integer)) and 1 <= num_envs <= MAX_ENVS):
             raise ValueError(f"num_envs: expected a whole number in [1, {MAX_ENVS}], got "
                              f"{num_envs!r}")
@@ -75,7 +77,8 @@ class CaptureTheFlagVectorEnv(VectorEnv):
         self.num_envs = int(num_envs)
         self.world = resolve_world(world)
         self.team = resolve_team(team, allow_alternate=True)
-        self.opponent = resolve_opponent(opponent)
+        options = resolve_options(options, task)
+        self.opponent = resolve_opponent(opponent, task_inputs(options))
         self.render_mode = None
         g = self.num_envs
         if self.team == "alternate":

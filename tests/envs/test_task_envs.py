@@ -1,0 +1,107 @@
+"""The environments per task (7.3.3, docs/tasks.md): a Gymnasium id per task, ``task=`` on
+every environment, spaces of the task's inputs, the checkers, the engine's games."""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from pettingzoo.test import parallel_api_test
+
+from evbots.controllers.registry import CONTROLLERS
+from evbots.envs import (
+    TASK_ENV_IDS,
+    CaptureTheFlagEnv,
+    CaptureTheFlagVectorEnv,
+    parallel_env,
+)
+from evbots.envs.core import episode_placements
+from evbots.envs.selfplay import SelfPlayEnv
+from evbots.game.single import play_one
+from evbots.game.stepper import Stepper
+from evbots.game.types import GameOptions
+from evbots.tasks import TASKS
+from evbots.worlds import load_world
+
+SOUND = GameOptions(task="sound")
+
+
+def test_every_task_has_a_gymnasium_id_whose_spaces_hold_its_inputs():
+    assert set(TASK_ENV_IDS) == set(TASKS)
+    for name, (env_id, _) in TASK_ENV_IDS.items():
+        e = gymnasium.make(env_id, world="train1", max_steps=10)
+        assert isinstance(e.unwrapped, CaptureTheFlagEnv)
+        assert e.observation_space.shape == (2, TASKS[name].n_inputs())
+        assert e.unwrapped._match.stepper.task.name == name
+        v = gymnasium.make_vec(env_id, num_envs=3, world="train1", max_steps=10)
+        assert isinstance(v, CaptureTheFlagVectorEnv)
+        assert v.observation_space.shape == (3, 2, TASKS[name].n_inputs())
+    assert gymnasium.make("evbots/CaptureTheFlag-v0").unwrapped.opponent is CONTROLLERS["kb"]
+    sound = gymnasium.make("evbots/HomingOnSound-v0").unwrapped
+    assert sound.opponent is CONTROLLERS["sound-homer"]
+    assert gymnasium.make("evbots/HomingOnSound-v0", opponent="kb").unwrapped.opponent \
+        is CONTROLLERS["kb"]
+
+
+def test_the_sound_parallel_env_passes_pettingzoos_parallel_api_test():
+    e = parallel_env(world="train1", max_steps=30, task="sound")
+    assert e.observation_space("red_0").shape == (154,)
+    assert e.metadata["name"] == "evbots_homing_on_sound_v0"
+    assert parallel_env().metadata["name"] == "evbots_capture_the_flag_v0"
+    parallel_api_test(e, num_cycles=40)
+
+
+def test_the_sound_env_passes_gymnasiums_env_checker():
+    check_env(gymnasium.make("evbots/HomingOnSound-v0", world="train1", opponent="random",
+                             max_steps=30).unwrapped)
+    check_env(gymnasium.make("evbots/HomingOnSound-v0", world="train1", max_steps=30,
+                             flat=True).unwrapped)
+
+
+@pytest.mark.parametrize("team,seed", [("red", 2), ("green", 5)])
+def test_a_sound_homer_learner_against_sound_homer_plays_the_engine_s_sound_game(team, seed):
+    e = gymnasium.make("evbots/HomingOnSound-v0", world="test1", team=team).unwrapped
+    obs, _ = e.reset(seed=seed)
+    homer = CONTROLLERS["sound-homer"]
+    assert obs[:, 150:].max() > 0.0  # the goals are heard
+    poses = [e._match.stepper.poses[0].copy()]
+    done = False
+    while not done:
+        action = np.stack([homer.act_reference(obs[i], np.zeros(0)) for i in range(2)])
+        obs, r, term, trunc, info = e.step(action)
+        done = term or trunc
+        poses.append(e._match.stepper.poses[0].copy())
+    game = play_one(load_world("test1"), homer, homer, seed=seed, options=SOUND)
+    assert np.array_equal(np.stack(poses), game.record.poses[0])
+    assert info["steps"] == game.steps and term == (game.winner >= 0)
+
+
+def test_the_parallel_env_s_sound_observations_are_the_engine_s_sound_inputs():
+    e = parallel_env(world="test1", max_steps=20, task="sound")
+    obs, _ = e.reset(seed=4)
+    first = np.stack([obs[a] for a in ("red_0", "green_0", "red_1", "green_1")])
+    world = load_world("test1")
+    stepper = Stepper(world, 20, options=SOUND)
+    want = stepper.reset(episode_placements(world, [4]), [4])[0]
+    assert np.array_equal(first, want)
+    ctf, _ = parallel_env(world="test1", max_steps=20).reset(seed=4)
+    assert np.array_equal(first[0, :150], ctf["red_0"])  # the video is Capture the Flag's
+    assert (first[:, 150:] > 0.0).all() and (first[:, 150:] <= 1.0).all()
+
+
+def test_task_and_options_agree_or_are_refused_naming_task():
+    assert parallel_env(task="ctf").observation_space("red_0").shape == (150,)
+    assert parallel_env(options=SOUND).observation_space("red_0").shape == (154,)
+    assert parallel_env(options=SOUND, task="sound").task == "sound"
+    assert SelfPlayEnv(num_games=2, task="sound").observation_space.shape == (154,)
+    with pytest.raises(ValueError, match="^task: unknown task 'foraging'; known: ctf, sound"):
+        parallel_env(task="foraging")
+    with pytest.raises(ValueError, match="task: 'ctf' differs from options.task 'sound'"):
+        CaptureTheFlagEnv(options=SOUND, task="ctf")
+
+
+def test_an_opponent_that_cannot_play_the_task_is_refused_naming_the_opponent():
+    with pytest.raises(ValueError, match="opponent: sound-homer: reads 154 inputs"):
+        gymnasium.make("evbots/CaptureTheFlag-v0", opponent="sound-homer")
+    assert CaptureTheFlagEnv(opponent="kb", task="sound").opponent is CONTROLLERS["kb"]
