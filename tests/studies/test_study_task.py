@@ -18,6 +18,7 @@ from evbots.studies.markdown import study_markdown
 from evbots.studies.report import study_statistics
 from evbots.studies.run import run_study
 from evbots.studies.studydb import StudyDB
+from evbots.studies.task_claims import task_rise_claims
 
 runner = CliRunner()
 
@@ -45,6 +46,10 @@ def test_a_sound_study_plays_sound_records_it_and_resumes_to_the_same_files(tmp_
     stats = study_statistics(whole)
     assert stats["task"] == "sound"
     assert "Task: `sound` (dissertation 7.3.3" in study_markdown(stats, [])
+    rises = [c for c in stats["claims"] if c["source"] == "7.3.3"]
+    assert [c["claim"] for c in rises] == [
+        f"homing's wins against {o} in test1 rise from generation 2 to 3 (task sound)"
+        for o in ("sound-homer", "random")]
     # the bests are networks of the sound task's 154 inputs
     bests = sorted(whole.glob("runs/homing/*/best/best_*.evb"))
     assert len(bests) == 2 * 2  # 2 seeds x generations 2 and 3
@@ -116,3 +121,28 @@ def test_cli_a_bad_task_is_one_line_exit_2(tmp_path):
     assert len(res.stderr.strip().splitlines()) == 1
     assert "d.toml: task: " in res.stderr and "unknown task 'foraging'" in res.stderr
     assert not (tmp_path / "o").exists()
+
+
+def _rec(wins, games=240):
+    return {"wins": wins, "losses": 0, "draws": games - wins, "games": games}
+
+
+def test_the_rise_claim_is_a_one_sided_wilcoxon_test_over_seeds():
+    design = design_from_dict(tiny_design_dict(
+        task="sound", seeds=5, generations=450, evaluate_generations=[50],
+        conditions={"p4": {"preset": "population4"}}, opponents=["sound-homer"],
+        worlds=["test3"]))
+    up = {(("p4", 50, "test3", "sound-homer")): {s: _rec(10) for s in range(1, 6)},
+          (("p4", 450, "test3", "sound-homer")): {s: _rec(10 + s) for s in range(1, 6)}}
+    (claim,) = task_rise_claims(design, up)
+    assert claim["claim"] == ("p4's wins against sound-homer in test3 rise from generation "
+                              "50 to 450 (task sound)")
+    assert claim["rise_p"] == pytest.approx(1 / 32) and claim["verdict"] == "supported"
+    assert claim["answer"] == ("mean wins 10.0 -> 13.0 of 240, 5 of 5 seeds rise, "
+                               "one-sided Wilcoxon p = 0.0312")
+    mixed = {**up, ("p4", 450, "test3", "sound-homer"): {
+        s: _rec(10 + (1 if s % 2 else -1)) for s in range(1, 6)}}
+    (claim,) = task_rise_claims(design, mixed)
+    assert claim["verdict"] == "rise not shown" and claim["rise_p"] > 0.05
+    one = design.model_copy(update={"evaluate_generations": []})
+    assert task_rise_claims(one, up) == []

@@ -83,6 +83,7 @@ from evbots.studies.layout import DESIGN_NAME, StudyError, run_dir_of
 from evbots.studies.markdown import study_markdown
 from evbots.studies.stats import mean_ci, quartiles
 from evbots.studies.studydb import STUDY_DB, StudyDB
+from evbots.studies.task_claims import task_rise_claims
 from evbots.tasks import DEFAULT_TASK
 
 __all__ = ["study_statistics", "write_report", "EFFECTS"]
@@ -271,6 +272,8 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
     if design.task != DEFAULT_TASK:  # so are a Capture the Flag study's
         stats["task"] = design.task
     stats["claims"] = answer_claims(design, stats, by)
+    if design.task != DEFAULT_TASK:  # does the metric select on this task (7.3.3)?
+        stats["claims"] += task_rise_claims(design, by)
     stats["criteria"] = search_criteria(stats)
     return stats
 
