@@ -15,6 +15,8 @@ app = typer.Typer(help="A rating league: every controller on one OpenSkill scale
                   no_args_is_help=True)
 
 LEAGUE_OPT = typer.Option(Path("league"), "--league", help="The league directory.")
+TASK_HELP = ("The task the league plays (docs/tasks.md; evbots tasks lists them): set by "
+             "the first add (default ctf); later, it must be the league's.")
 
 
 @app.command("add")
@@ -22,12 +24,13 @@ def add(
     name: str = typer.Argument(..., help="The entrant's name (unique in the league)."),
     ctrl: str = typer.Argument(..., help="A controller: " + CTRL_HELP),
     league: Path = LEAGUE_OPT,
+    task: str | None = typer.Option(None, "--task", help=TASK_HELP),
 ) -> None:
     """Add an entrant (creates the league on first use); networks are frozen into it."""
     from evbots.league.entrants import add_entrant
 
     with user_errors():
-        entrant = add_entrant(league, name, ctrl, announce=announce_network())
+        entrant = add_entrant(league, name, ctrl, announce=announce_network(), task=task)
     typer.echo(f"added {entrant.name} ({entrant.spec}) to {league}")
 
 
@@ -57,15 +60,17 @@ def play(
                                          "between rounds)."),
     json_out: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     league: Path = LEAGUE_OPT,
+    task: str | None = typer.Option(None, "--task", help=TASK_HELP),
 ) -> None:
-    """Play reciprocal pairs, the most uncertain results first, and update the ratings."""
+    """Play reciprocal pairs, the most uncertain results first, and update the ratings
+    (in the league's task)."""
     from evbots.league.play import play_league
 
     names = [w.strip() for w in worlds.split(",") if w.strip()]
     with user_errors():
         summary = play_league(league, games=games, worlds=names, seed=seed,
                               max_steps=max_steps, round_pairs=round_pairs,
-                              log=None if json_out else typer.echo)
+                              log=None if json_out else typer.echo, task=task)
     if json_out:
         typer.echo(json.dumps(summary))
     else:
@@ -129,7 +134,8 @@ def study(
                                        help="The league directory (default STUDY/league)."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
-    """Rate a study's bests (every condition, seed, generation) and kb, by generation.
+    """Rate a study's bests (every condition, seed, generation) and kb, by generation,
+    in the study's task (design.toml; its baseline joins kb, docs/tasks.md).
 
     The figure is a continuous Fig 6.3: LEAGUE/figures/rating_by_generation.png, with its
     data in LEAGUE/study_league.json.

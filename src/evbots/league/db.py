@@ -6,7 +6,9 @@ entrants, :mod:`evbots.league.entrants`). Tables:
 ============  =================================================================================
 table         rows
 ============  =================================================================================
-``meta``      ``format = evbots-league``, ``version = 1``: what makes a directory a league
+``meta``      ``format = evbots-league``, ``version = 1``: what makes a directory a league;
+              ``task = NAME`` when the league plays a task other than ``ctf`` (docs/tasks.md;
+              no row: ``ctf``, so every Capture the Flag league file is what it was)
 ``entrants``  ``id, name, spec, kind, source, source_sha256, network, network_sha256,
               retired, added``; ``name`` unique, ``id`` in order of adding
 ``sessions``  one per ``evbots league play``: ``seed, worlds (JSON), max_steps, games,
@@ -82,6 +84,7 @@ class LeagueError(ValueError):
 MAX_ID = 2**62
 _MAX_SEED = 2**63 - 1  # evbots.limits.MAX_SEED (not imported: this module is imported light)
 _MAX_STEPS = 10_000  # evbots.limits.MAX_STEPS
+DEFAULT_TASK = "ctf"  # evbots.tasks.DEFAULT_TASK (not imported, as above)
 #: Largest absolute rating value (mu, ordinal) or sigma a ``ratings`` row may hold: a
 #: rating starts at mu 25, sigma 25/3 and moves by a few units a game.
 MAX_RATING = 1e6
@@ -194,9 +197,12 @@ def is_league(directory: str | Path) -> bool:
 class League:
     """An open league directory (use as a context manager; closes the connection)."""
 
-    def __init__(self, directory: Path, con: sqlite3.Connection) -> None:
+    def __init__(self, directory: Path, con: sqlite3.Connection,
+                 task: str = DEFAULT_TASK) -> None:
         self.directory = directory
         self.con = con
+        self.task = task
+        """The task every game of the league plays (docs/tasks.md; ``meta``)."""
 
     def __enter__(self) -> League:
         return self
@@ -344,6 +350,12 @@ class League:
                         [(k, *v) for k, v in sorted(ratings.items())])
 
 
+def _known_task(name: str) -> bool:
+    from evbots.tasks import TASKS  # local: only a league that names a task needs it
+
+    return name in TASKS
+
+
 def open_league(directory: str | Path, read_only: bool = False) -> League:
     """Open an existing league directory (``read_only``: SQLite ``mode=ro``, for viewers
     such as ``evbots serve``, which must never write into it).
@@ -373,11 +385,17 @@ def open_league(directory: str | Path, read_only: bool = False) -> League:
         raise LeagueError(f"{path}: league version {rows.get('version')}, this evbots reads "
                           f"version {VERSION}")
     enforce_foreign_keys(con)
-    return League(directory, con)
+    task = rows.get("task", DEFAULT_TASK)
+    if task != DEFAULT_TASK and not _known_task(task):
+        con.close()
+        raise LeagueError(f"{path}: meta task {_show(task)} is not a task of this evbots "
+                          "(evbots tasks; docs/tasks.md)")
+    return League(directory, con, task)
 
 
-def create_league(directory: str | Path) -> League:
-    """Create a league in ``directory`` (new, or existing and empty) and open it.
+def create_league(directory: str | Path, task: str = DEFAULT_TASK) -> League:
+    """Create a league in ``directory`` (new, or existing and empty) and open it; it plays
+    ``task`` (recorded in ``meta`` only when it is not ``ctf``).
 
     Raises:
         LeagueError: ``directory`` is a file, or a non-empty directory that is not a league
@@ -395,4 +413,6 @@ def create_league(directory: str | Path) -> League:
         con.executescript(_SCHEMA)
         con.executemany("INSERT INTO meta (key, value) VALUES (?, ?)",
                         [("format", FORMAT), ("version", str(VERSION)), ("created", _now())])
-    return League(directory, con)
+        if task != DEFAULT_TASK:
+            con.execute("INSERT INTO meta (key, value) VALUES ('task', ?)", (task,))
+    return League(directory, con, task)

@@ -26,6 +26,13 @@ is resolved when the entrant is added, so a bad one is refused before anything i
   refusal reaches ``play`` as one line before any game. Entrants added from older,
   unpinned exports keep their record and play as before (docs/league.md, "Entrants").
 * Named controllers are code of evbots itself and are taken as they are.
+
+**A league plays one task** (docs/tasks.md): ``ctf`` unless its first ``add`` named
+another (``task=``, ``evbots league add --task NAME``); it is recorded in the league
+(``meta``, only when it is not ``ctf``). Every entrant must be able to play it: a network
+must have the task's inputs (150 for ``ctf``, 154 for ``sound``) and a named controller
+must not read more (``sound-homer`` reads 154); anything else is refused in one line when
+added, and checked again when the league plays.
 """
 
 from __future__ import annotations
@@ -38,10 +45,11 @@ from typing import Any
 from evbots.controllers.errors import ControllerError
 from evbots.controllers.registry import CONTROLLERS
 from evbots.controllers.user import load_user_controller
-from evbots.evaluation.controller_spec import parse_controller
+from evbots.evaluation.controller_spec import check_inputs, parse_controller
 from evbots.league.db import Entrant, League, LeagueError, create_league, is_league, open_league
 from evbots.networks.files import load_networks, save_networks
 from evbots.networks.genome import Network, NetworkError
+from evbots.tasks import DEFAULT_TASK, TaskError, get_task
 
 __all__ = ["NAME_PATTERN", "add_entrant", "retire_entrant", "load_controllers", "sha256_file"]
 
@@ -72,17 +80,38 @@ def _open_or_plan(directory: Path) -> League | None:
     return None
 
 
-def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = None) -> Entrant:
+def league_task(league: League | None, directory: Path, task: str | None) -> str:
+    """The task an ``add`` plays: the league's; ``task`` (default ``ctf``) for a new one.
+
+    Raises:
+        LeagueError: ``task`` is not a task, or not the existing league's task.
+    """
+    if task is not None:
+        try:
+            get_task(task)
+        except TaskError as exc:
+            raise LeagueError(f"--task: {exc}") from None
+    if league is None:
+        return task or DEFAULT_TASK
+    if task is not None and task != league.task:
+        raise LeagueError(f"{directory}: the league plays the task {league.task}, not "
+                          f"{task} (a league plays one task; docs/tasks.md)")
+    return league.task
+
+
+def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = None,
+                task: str | None = None) -> Entrant:
     """Add controller ``ctrl`` as entrant ``name`` (creating the league if needed).
 
     The spec is parsed and resolved first; only then is anything written. ``announce`` is
     told which network a run directory stood for
-    (:meth:`evbots.evaluation.controller_spec.ControllerSpec.resolve`).
+    (:meth:`evbots.evaluation.controller_spec.ControllerSpec.resolve`). ``task``: the
+    task of a new league (module docstring); for an existing one, None or its task.
 
     Raises:
-        LeagueError: a bad or duplicate name, or ``league_dir`` is not a league (and not a
-            new or empty directory).
-        ControllerError: ``ctrl`` cannot be resolved.
+        LeagueError: a bad or duplicate name, ``league_dir`` is not a league (and not a
+            new or empty directory), or ``task`` is not a task or not the league's.
+        ControllerError: ``ctrl`` cannot be resolved, or cannot play the league's task.
     """
     directory = Path(league_dir)
     _check_name(name)
@@ -90,8 +119,10 @@ def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = No
     try:
         if league is not None and any(e.name == name for e in league.entrants()):
             raise LeagueError(f"{directory}: an entrant named {name!r} exists already")
+        playing = league_task(league, directory, task)
         spec = parse_controller(ctrl)
-        controller = spec.resolve(announce=announce)
+        controller = spec.resolve(announce=announce,
+                                  n_inputs=get_task(playing).n_inputs())
         source = str(spec.path.resolve()) if spec.path is not None else None
         digest = None
         text = spec.text
@@ -105,7 +136,7 @@ def add_entrant(league_dir: str | Path, name: str, ctrl: str, announce: Any = No
         if spec.kind in ("genome", "run") and not isinstance(controller, Network):
             raise ControllerError(f"controller {ctrl!r}: not a network")
         if league is None:
-            league = create_league(directory)
+            league = create_league(directory, playing)
         with league.transaction() as con:
             entrant_id = league.insert_entrant(con, name, text, spec.kind, source, digest)
             if isinstance(controller, Network):
@@ -142,9 +173,23 @@ def load_controllers(league: League, entrants: list[Entrant]) -> list[Any]:
     """The controller objects of ``entrants`` (module docstring: what is checked).
 
     Raises:
-        LeagueError: a frozen network or a plug-in file changed or vanished, or a named
-            controller is not part of this evbots.
+        LeagueError: a frozen network or a plug-in file changed or vanished, a named
+            controller is not part of this evbots, or an entrant cannot play the league's
+            task (module docstring).
     """
+    n_inputs = get_task(league.task).n_inputs()
+    return [_checked(e, c, n_inputs) for e, c in zip(entrants, _load(league, entrants),
+                                                    strict=True)]
+
+
+def _checked(entrant: Entrant, controller: Any, n_inputs: int) -> Any:
+    try:
+        return check_inputs(controller, f"entrant {entrant.name!r}", n_inputs)
+    except ControllerError as exc:
+        raise LeagueError(str(exc)) from None
+
+
+def _load(league: League, entrants: list[Entrant]) -> list[Any]:
     out: list[Any] = []
     for e in entrants:
         if e.network is not None:

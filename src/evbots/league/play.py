@@ -17,6 +17,10 @@ evaluation tournaments use 10, best selection 11). A game's result therefore dep
 on the session seed, its id, its two controllers and its world: the same seed and the same
 entrants added in the same order give the same games and the same table, and playing more
 or adding entrants continues the league from where it stands.
+
+**Task.** Every game plays the league's task (docs/tasks.md; ``ctf`` unless the league
+was created for another, :mod:`evbots.league.entrants`); a Capture the Flag league's games
+are played exactly as before tasks existed (no game options are passed).
 """
 
 from __future__ import annotations
@@ -32,11 +36,13 @@ from typing import Any
 import numpy as np
 
 from evbots.evaluation.tournament import DEFAULT_WORLDS
+from evbots.game.types import GameOptions
 from evbots.league.db import Game, LeagueError, open_league
-from evbots.league.entrants import load_controllers
+from evbots.league.entrants import league_task, load_controllers
 from evbots.league.ratings import RatingState, compute_ratings
 from evbots.league.schedule import schedule_round
 from evbots.limits import MAX_SEED, MAX_STEPS
+from evbots.tasks import DEFAULT_TASK
 from evbots.worlds import load_world, random_placement
 
 __all__ = ["LEAGUE_PURPOSE", "ROUND_PAIRS", "MAX_GAMES", "MAX_ROUND_PAIRS", "MAX_ACTIVE",
@@ -105,9 +111,9 @@ def check_play_args(games: int, worlds: Sequence[str], seed: int, max_steps: int
 
 def _play_round(pairs: list[tuple[int, int]], first_id: int, seed: int,
                 worlds: Sequence[str], loaded: dict[str, Any], controllers: list[Any],
-                slot: dict[int, int], max_steps: int) -> list[Game]:
+                slot: dict[int, int], max_steps: int, options: Any = None) -> list[Game]:
     """Play a round's reciprocal pairs, one engine call per world; games by id (session
-    and round 0, filled in by the caller)."""
+    and round 0, filled in by the caller); ``options``: the game options (the task)."""
     # local: read when called, so that a test can replace it on its module
     from evbots.game.engine import play_matches
 
@@ -125,7 +131,7 @@ def _play_round(pairs: list[tuple[int, int]], first_id: int, seed: int,
         green = np.array([slot[r[2]] for r in rows], dtype=np.int64)
         seeds = np.array([game_seed(seed, r[0]) for r in rows], dtype=np.uint64)
         res = play_matches(loaded[world], robots, goals, controllers, red, green, max_steps,
-                           seeds).results
+                           seeds, options).results
         games += [Game(r[0], 0, 0, r[1], r[2], world, seed, int(w), int(s))
                   for r, w, s in zip(rows, res.winner, res.steps, strict=True)]
     return sorted(games, key=lambda g: g.id)
@@ -133,11 +139,16 @@ def _play_round(pairs: list[tuple[int, int]], first_id: int, seed: int,
 
 def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAULT_WORLDS,
                 seed: int = 1, max_steps: int = 400, round_pairs: int = ROUND_PAIRS,
-                log: Callable[[str], None] | None = None) -> dict[str, Any]:
+                log: Callable[[str], None] | None = None,
+                task: str | None = None) -> dict[str, Any]:
     """Play ``games`` more games between the league's active entrants (module docstring).
 
+    ``task``: None, or the task the caller expects the league to play (refused when it is
+    not the league's).
+
     Returns:
-        ``{"session", "games", "rounds", "seconds", "games_per_minute"}``.
+        ``{"session", "games", "rounds", "seconds", "games_per_minute"}``, and ``"task"``
+        when it is not ``ctf``.
 
     Raises:
         LeagueError: bad arguments, not a league, fewer than two active entrants, or an
@@ -155,6 +166,7 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
         if len(active) > MAX_ACTIVE:
             raise LeagueError(f"{league.directory}: {len(active)} active entrants, at most "
                               f"{MAX_ACTIVE} can play ('evbots league retire NAME')")
+        options = _task_options(league, task)
         controllers = load_controllers(league, active)
         slot = {e.id: k for k, e in enumerate(active)}
         ids = [e.id for e in active]
@@ -168,7 +180,7 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
                                                                 first_id]))
             pairs = schedule_round(state, ids, n, rng)
             results = _play_round(pairs, first_id, seed, worlds, loaded, controllers, slot,
-                                  max_steps)
+                                  max_steps, options)
             with league.transaction() as con:
                 if session is None:
                     session = league.new_session(con, seed, worlds, max_steps, games,
@@ -182,6 +194,16 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
             round_no += 1
             if log:
                 log(f"round {round_no}: {played} of {games} games")
+        playing = league.task
     seconds = time.perf_counter() - t0
-    return {"session": session, "games": played, "rounds": round_no, "seconds": seconds,
-            "games_per_minute": 60.0 * played / seconds if seconds > 0 else 0.0}
+    out = {"session": session, "games": played, "rounds": round_no, "seconds": seconds,
+           "games_per_minute": 60.0 * played / seconds if seconds > 0 else 0.0}
+    if playing != DEFAULT_TASK:
+        out["task"] = playing
+    return out
+
+
+def _task_options(league: Any, task: str | None) -> Any:
+    """The game options of the league's task (None for ``ctf``: the games of before)."""
+    league_task(league, league.directory, task)  # refuses another task than the league's
+    return None if league.task == DEFAULT_TASK else GameOptions(task=league.task)

@@ -11,6 +11,10 @@ the band from the lowest to the highest seed, every seed as a thin line, the han
 opponents as horizontal lines. That is Fig 6.3 made continuous: every evaluated generation,
 every seed, on one scale with the opponents instead of a win count against one of them.
 
+**Task.** The league plays the study's task (``design.toml``'s ``task``, docs/tasks.md);
+for a task other than ``ctf`` the task's baseline (``sound-homer`` for ``sound``) joins the
+hand-coded opponents. A league made for another task is refused.
+
 Running it again on the same league continues it: entrants already there are kept (files
 of new generations or seeds are added) and more games are played.
 """
@@ -28,9 +32,10 @@ import numpy as np
 from evbots.controllers.registry import CONTROLLERS
 from evbots.evaluation.tournament import DEFAULT_WORLDS
 from evbots.league.db import LeagueError, is_league, open_league
-from evbots.league.entrants import add_entrant
+from evbots.league.entrants import add_entrant, league_task
 from evbots.league.play import check_play_args, play_league
 from evbots.league.table import league_table
+from evbots.tasks import DEFAULT_TASK, get_task
 from evbots.worlds import load_world
 
 __all__ = ["HAND_CODED", "study_bests", "league_for_study", "rating_curves"]
@@ -68,8 +73,8 @@ def entrant_name(condition: str, seed: int, generation: int) -> str:
     return f"{condition}/seed_{seed}@{generation}"
 
 
-def rating_curves(table: dict[str, Any], bests: Sequence[tuple[str, int, int, Path]]
-                  ) -> dict[str, Any]:
+def rating_curves(table: dict[str, Any], bests: Sequence[tuple[str, int, int, Path]],
+                  opponents: Sequence[str] = HAND_CODED) -> dict[str, Any]:
     """Per condition: generations, the across-seed mean, low and high ``mu``, and every
     seed's curve; and the hand-coded opponents' ``mu``."""
     mu = {r["name"]: r["mu"] for r in table["entrants"]}
@@ -88,8 +93,28 @@ def rating_curves(table: dict[str, Any], bests: Sequence[tuple[str, int, int, Pa
             stats["high"].append(float(vals.max()))
         out[condition] = {"generations": gens, "seeds": len(seeds), **stats,
                           "per_seed": per_seed}
-    opponents = {n: mu[n] for n in HAND_CODED if n in mu}
-    return {"conditions": out, "opponents": opponents}
+    return {"conditions": out, "opponents": {n: mu[n] for n in opponents if n in mu}}
+
+
+def study_task(study_dir: Path) -> str:
+    """The task of a study (its ``design.toml``; ``ctf`` when it names none).
+
+    Raises:
+        LeagueError: the design cannot be read.
+    """
+    from evbots.studies.design import DesignError, load_design
+
+    try:
+        return load_design(study_dir / "design.toml").task
+    except DesignError as exc:
+        raise LeagueError(str(exc)) from None
+
+
+def study_opponents(task: str, opponents: Sequence[str]) -> list[str]:
+    """``opponents``, and the task's baseline for a task other than ``ctf``."""
+    baseline = get_task(task).baseline
+    extra = [baseline] if task != DEFAULT_TASK and baseline not in opponents else []
+    return [*opponents, *extra]
 
 
 def league_for_study(study_dir: str | Path, league_dir: str | Path, games: int = 2000,
@@ -113,26 +138,30 @@ def league_for_study(study_dir: str | Path, league_dir: str | Path, games: int =
     for w in worlds:
         load_world(w)  # a bad world is refused before anything is added
     bests = study_bests(study_dir)
+    task = study_task(Path(study_dir))
+    opponents = study_opponents(task, opponents)
     league_dir = Path(league_dir)
     have: set[str] = set()
     if is_league(league_dir):
         with open_league(league_dir) as league:
+            league_task(league, league_dir, task)  # a league of another task: refused
             have = {e.name for e in league.entrants()}
     wanted = [(entrant_name(c, s, g), str(p)) for c, s, g, p in bests]
     wanted += [(n, n) for n in opponents if n in CONTROLLERS]
     added = 0
     for name, spec in wanted:
         if name not in have:
-            add_entrant(league_dir, name, spec)
+            add_entrant(league_dir, name, spec, task=task)
             added += 1
     if log:
         log(f"{league_dir}: {len(wanted)} entrants ({added} new)")
     summary = play_league(league_dir, games=games, worlds=worlds, seed=seed,
                           max_steps=max_steps, log=log)
     table = league_table(league_dir)
-    curves = rating_curves(table, bests)
+    curves = rating_curves(table, bests, opponents)
     json_path = league_dir / "study_league.json"
-    json_path.write_text(json.dumps({"study": str(study_dir), **curves}, indent=1))
+    head = {"study": str(study_dir)} | ({"task": task} if task != DEFAULT_TASK else {})
+    json_path.write_text(json.dumps({**head, **curves}, indent=1))
     fig = plot_rating_by_generation(curves, league_dir / "figures" /
                                     "rating_by_generation.png")
     return {"entrants": len(wanted), "added": added, "play": summary, "curves": curves,
