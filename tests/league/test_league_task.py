@@ -61,6 +61,7 @@ def test_a_sound_league_records_its_task_and_plays_sound_games(tmp_path, sound_n
     assert summary["games"] == 12 and summary["task"] == "sound"
     assert seen and set(seen) == {"sound"}
     table = league_table(league)
+    assert table["task"] == "sound"
     assert sum(r["games"] for r in table["entrants"]) == 24
     assert all(np.isfinite(r["mu"]) for r in table["entrants"])
     assert {r["name"] for r in table["entrants"]} == {"homer", "random", "net"}
@@ -82,6 +83,7 @@ def test_a_ctf_league_records_no_task_and_passes_no_game_options(tmp_path, monke
     monkeypatch.setattr(engine, "play_matches", spy)
     summary = play_league(league, games=4, **FAST)
     assert "task" not in summary and seen == [None]
+    assert "task" not in league_table(league)
 
 
 def test_entrants_that_cannot_play_the_task_are_refused_when_added(tmp_path, sound_net):

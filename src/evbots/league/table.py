@@ -15,7 +15,7 @@ import numpy as np
 from scipy.stats import kendalltau, rankdata
 
 from evbots.league.bradley_terry import RIDGE, fit_bradley_terry, win_matrix
-from evbots.league.db import open_league
+from evbots.league.db import DEFAULT_TASK, open_league
 from evbots.league.ratings import MODEL_NAME, compute_ratings
 
 __all__ = ["league_table"]
@@ -29,7 +29,8 @@ def league_table(league_dir: str | Path, read_only: bool = False) -> dict[str, A
         "mu", "sigma", "ordinal", "games", "wins", "losses", "draws", "bt_strength",
         "bt_rank"}], "bradley_terry": {"rule", "converged", "kendall_tau", "p_value",
         "compared"}}``; ``kendall_tau`` and ``p_value`` are None with fewer than two
-        entrants that have played (or no variation to compare).
+        entrants that have played (or no variation to compare); and ``"task"`` after
+        ``"league"`` when the league plays a task other than ``ctf`` (docs/tasks.md).
 
     Raises:
         LeagueError: not a league.
@@ -37,6 +38,7 @@ def league_table(league_dir: str | Path, read_only: bool = False) -> dict[str, A
     with open_league(league_dir, read_only=read_only) as league:
         entrants = league.entrants()
         games = league.games()
+        task = league.task
     state = compute_ratings(games)
     ids = [e.id for e in entrants]
     rated = state.table(ids)
@@ -73,7 +75,8 @@ def league_table(league_dir: str | Path, read_only: bool = False) -> dict[str, A
         if np.ptp(ordinals) > 0 and np.ptp(bts) > 0:
             res = kendalltau(ordinals, bts)
             tau, p = float(res.statistic), float(res.pvalue)
-    return {"league": str(league_dir), "games": len(games), "model": MODEL_NAME,
+    head = {} if task == DEFAULT_TASK else {"task": task}  # a ctf table is what it was
+    return {"league": str(league_dir), **head, "games": len(games), "model": MODEL_NAME,
             "entrants": rows,
             "bradley_terry": {"rule": f"draws count half a win to each side; ridge {RIDGE}",
                               "converged": converged, "kendall_tau": tau, "p_value": p,

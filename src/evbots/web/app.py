@@ -4,12 +4,13 @@
 route                                              answer
 =================================================  =======================================
 ``GET /``                                          the page (``static/index.html``)
-``GET /api/sources``                               runs (a damaged one with its error;
+``GET /api/sources?task=ctf``                      runs (a damaged one with its error;
                                                    re-read only when changed), studies,
-                                                   worlds, controllers offered
+                                                   worlds, tasks, the controllers offered
+                                                   for the task
 ``GET /api/runs/curves?run=ID&since=G``            training curves after generation G
 ``GET /api/study?study=ID``                        a study's page (:mod:`.studies`)
-``GET /api/replay?red=&green=&world=&...``         one recorded game (pooled, cached)
+``GET /api/replay?red=&green=&world=&task=&...``   one recorded game (pooled, cached)
 ``POST /api/human/new``                            start a human game (:mod:`.human`)
 ``POST /api/human/{game}/step``                    one step with the human's command
 ``POST /api/human/{game}/pause``                   the game paused or resumed (recorded)
@@ -25,6 +26,10 @@ malformed and out-of-range values, 403/400/413/414 from the guard, 404 for ids, 
 generations and controllers the server does not have, 409 for a damaged run and for a
 step sent to a paused game, 422 for a missing parameter, 503 when busy, 507 when the
 demonstrations quota is reached; never a traceback.
+
+**Task** (docs/tasks.md, docs/web.md): the game endpoints take a task (``task``, default
+``ctf``; an unknown one is 400) and play it; the controllers offered and accepted depend
+on it (:mod:`.players`).
 """
 
 from __future__ import annotations
@@ -44,10 +49,11 @@ from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from evbots.tasks import DEFAULT_TASK, TASKS
 from evbots.user_errors import is_user_error
 from evbots.web.guard import Guard, new_token
 from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
-from evbots.web.players import BadRequest, Players, parse_int
+from evbots.web.players import BadRequest, Players, check_task, parse_int
 from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json, warm_worker
 from evbots.web.runs import Catalogue, Damaged, Listing, NotFound, curves
@@ -65,6 +71,7 @@ MAX_GENERATION = 2**31 - 1
 
 
 class NewGame(BaseModel):
+    task: str = DEFAULT_TASK
     world: str = "test3"
     teammate: str = "kb"
     opponent: str = "kb"
@@ -195,11 +202,14 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     app.mount("/static", StaticFiles(directory=str(static)), name="static")
 
     @app.get("/api/sources")
-    def sources() -> dict[str, Any]:
+    def sources(task: str = DEFAULT_TASK) -> dict[str, Any]:
+        check_task(task)
         runs = listing.summaries()
         damaged = {r["id"] for r in runs if r.get("error")}
         return {"runs": runs, "studies": catalogue.studies(), "worlds": list(BUILTIN_WORLDS),
-                "controllers": players.options(exclude=damaged), "demos": str(human.folder)}
+                "tasks": list(TASKS), "task": task,
+                "controllers": players.options(exclude=damaged, task=task),
+                "demos": str(human.folder)}
 
     @app.get("/api/runs/curves")
     def run_curves(run: str, since: str = "-1") -> dict[str, Any]:
@@ -218,15 +228,17 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
 
     @app.get("/api/replay")
     async def replay(red: str, green: str = "kb", world: str = "test3", seed: str = "0",
-                     max_steps: str = "400") -> Response:
+                     max_steps: str = "400", task: str = DEFAULT_TASK) -> Response:
         steps = parse_int("max_steps", max_steps, 1, MAX_STEPS_LIMIT)
         seed_v = parse_int("seed", seed, 0, MAX_SEED)
         check_world(world)
+        check_task(task)
         red_p, green_p = await _pin(red), await _pin(green)
-        key = (red_p, green_p, world, seed_v, steps)
+        key = (red_p, green_p, world, seed_v, steps) + (() if task == DEFAULT_TASK
+                                                        else (task,))
         body = cache.peek(key)
         if body is None:
-            job = partial(replay_json, players, world, red_p, green_p, seed_v, steps)
+            job = partial(replay_json, players, world, red_p, green_p, seed_v, steps, task)
             body = await replays.run(job, key=key)
             if cache.peek(key) is None:  # requests that shared the job put it once
                 cache.put(key, body)
@@ -236,8 +248,10 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
     async def human_new(req: NewGame) -> dict[str, Any]:
         _check_range("max_steps", req.max_steps, 1, MAX_STEPS_LIMIT)
         _check_range("seed", req.seed, 0, MAX_SEED)
+        check_task(req.task)
         return await games.run(lambda: human.new(req.world, req.teammate, req.opponent,
-                                                 req.seed, req.max_steps, req.team))
+                                                 req.seed, req.max_steps, req.team,
+                                                 req.task))
 
     @app.post("/api/human/{game}/step")
     async def human_step(game: str, cmd: Command) -> dict[str, Any]:

@@ -9,7 +9,9 @@ onto its robots, 5.3.3, except that here one of them is the person). Each step t
 sends the person's wheel commands, clipped to [-1, 1]; the person sees what the page shows,
 down to only the 150 inputs of the robot in the "robot's eye" mode (7.3.2: "make control
 decisions based on processed video images of the same format used by the evolved
-controllers").
+controllers"). In the sound task (docs/tasks.md) the robots also hear the goals: the
+person's robot's inputs are its 154, the page shows the four sound readings beside the
+video.
 
 Every game is written, step by step, as a demonstration file (format in
 :mod:`evbots.experiments.demonstrations`) into the demonstrations folder, and each
@@ -35,8 +37,9 @@ from evbots.controllers import CONTROLLERS
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.experiments.demonstrations import FORMAT
 from evbots.game.stepper import Stepper
+from evbots.tasks import DEFAULT_TASK
 from evbots.web.players import BadRequest, Players
-from evbots.web.replay import check_world, world_json
+from evbots.web.replay import check_world, task_options, world_json
 from evbots.web.runs import NotFound, excerpt
 from evbots.worlds import random_placement
 
@@ -119,8 +122,9 @@ class HumanGames:
                 "MB); move some away or restart with a larger --demos-quota")
 
     def new(self, world: str, teammate: str, opponent: str, seed: int, max_steps: int,
-            team: str = "red") -> dict[str, Any]:
-        """Start a game; returns its id, the world, the goals and the first state."""
+            team: str = "red", task: str = DEFAULT_TASK) -> dict[str, Any]:
+        """Start a game of ``task``; returns its id, the world, the goals and the first
+        state (and the task, when it is not ``ctf``)."""
         # local: it loads the compiled network (0.06 s), needed only here
         from evbots.game.thinking import Thinkers
 
@@ -131,7 +135,7 @@ class HumanGames:
         w = check_world(world)
         self.check_quota()
         mate_name, opp_name = self.players.pin(teammate), self.players.pin(opponent)
-        mate, opp = self.players.resolve(mate_name), self.players.resolve(opp_name)
+        mate, opp = self.players.resolve(mate_name, task), self.players.resolve(opp_name, task)
         side = TEAMS.index(team)
         robot = side  # red0 is robot 0, green0 robot 1 in the move order
         # Controllers: 0 the person's placeholder (idle; its commands are replaced), 1 the
@@ -139,12 +143,12 @@ class HumanGames:
         robot_ctrl = np.full((1, 4), 2, dtype=np.int64)
         robot_ctrl[0, robot] = 0
         robot_ctrl[0, robot + 2] = 1
-        stepper = Stepper(w, max_steps)
+        stepper = Stepper(w, max_steps, options=task_options(task))
         placement = random_placement(w, np.random.default_rng(seed))
         # As play_matches: the controllers take the game's generator before sensing does.
         rngs = [np.random.default_rng(seed)]
         thinkers = Thinkers([CONTROLLERS["idle"], mate, opp], robot_ctrl, rngs, max_steps,
-                            stepper.params)
+                            stepper.params, n_inputs=stepper.n_inputs)
         obs = stepper.reset(placement, rngs)
         game_id = uuid.uuid4().hex[:16]
         self.folder.mkdir(parents=True, exist_ok=True)
@@ -154,6 +158,8 @@ class HumanGames:
                   "max_steps": max_steps, "robot": robot, "team": team,
                   "teammate": self.players.spec(mate_name),
                   "opponent": self.players.spec(opp_name), "started": _now()}
+        if task != DEFAULT_TASK:  # a Capture the Flag demonstration is what it was
+            header["task"] = task
         with demo.open("x", encoding="utf-8") as f:
             f.write(json.dumps(header) + "\n")
         game = _Game(game_id, robot, stepper, thinkers, obs.copy(), demo, header)
@@ -161,7 +167,9 @@ class HumanGames:
             self._games[game_id] = game
             while len(self._games) > MAX_GAMES:
                 self._games.popitem(last=False)
-        return {"game": game_id, "world": world_json(w), "goals": stepper.goals[0].tolist(),
+        head = {} if task == DEFAULT_TASK else {"task": task}
+        return {**head, "game": game_id, "world": world_json(w),
+                "goals": stepper.goals[0].tolist(),
                 "robot": robot, "team": team, "teammate": header["teammate"],
                 "opponent": header["opponent"],
                 "demo": demo.name, **self._state(game)}

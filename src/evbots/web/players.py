@@ -15,6 +15,13 @@ name                      controller
 
 Run networks are read from the run's database read-only (the best genome of a generation,
 ``best_genomes`` table), never through a connection that could write.
+
+**Task** (docs/tasks.md, docs/web.md): every game the app plays has a task (``ctf`` unless
+the request names another, :func:`check_task`). The controllers offered for a task are
+those that can play it: the named controllers that read no more inputs than its robots
+have (``sound-homer`` only for ``sound``), the ``--controller`` specs, and the runs whose
+``config.json`` names the task (no ``task`` field: ``ctf``). A controller asked for in a
+task it cannot play (a 150-input network in ``sound``) is refused, 400, in one line.
 """
 
 from __future__ import annotations
@@ -24,14 +31,17 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from evbots.controllers import CONTROLLERS
+from evbots.controllers.errors import ControllerError
 from evbots.evaluation.controller_spec import (
+    check_inputs,
     load_controller,
     parse_controller,
     resolve_run_network,
 )
+from evbots.tasks import DEFAULT_TASK, TASKS, get_task
 from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
 
-__all__ = ["BadRequest", "Players", "canonical_spec", "excerpt", "parse_int"]
+__all__ = ["BadRequest", "Players", "canonical_spec", "check_task", "excerpt", "parse_int"]
 
 #: Largest generation a ``run:ID@GEN`` may name.
 MAX_GENERATION = 2**31 - 1
@@ -50,6 +60,15 @@ def parse_int(name: str, text: str, lo: int, hi: int) -> int:
     if not lo <= value <= hi:
         raise BadRequest(f"{name}: must be {lo}..{hi}, got {excerpt(t)}")
     return value
+
+
+def check_task(name: str) -> str:
+    """A task name of a request (``ctf``, ``sound``: :data:`evbots.tasks.TASKS`), else
+    :class:`BadRequest`."""
+    if not isinstance(name, str) or name not in TASKS:
+        raise BadRequest(f"task: unknown task {excerpt(name)}; expected one of "
+                         f"{', '.join(TASKS)}")
+    return name
 
 
 def canonical_spec(text: str) -> str:
@@ -74,19 +93,22 @@ class Players:
     catalogue: Catalogue
     specs: list[str] = field(default_factory=list)
 
-    def named(self) -> list[str]:
-        """The named controllers that play Capture the Flag, the app's one task (the
-        sound task's ``sound-homer`` reads inputs its robots lack: docs/tasks.md)."""
-        return [n for n, c in CONTROLLERS.items() if c.min_inputs <= 150]
+    def named(self, task: str = DEFAULT_TASK) -> list[str]:
+        """The named controllers that can play ``task`` (module docstring): in Capture
+        the Flag every one but the sound task's ``sound-homer``, which reads inputs its
+        robots lack (docs/tasks.md)."""
+        n_in = get_task(task).n_inputs()
+        return [n for n, c in CONTROLLERS.items() if c.min_inputs <= n_in]
 
-    def options(self, exclude: set[str] | frozenset[str] = frozenset()
-                ) -> list[dict[str, str]]:
-        """Every controller the page offers (runs' current bests included, except the
-        runs in ``exclude``: damaged ones)."""
-        out = [{"name": n, "label": n} for n in self.named()]
+    def options(self, exclude: set[str] | frozenset[str] = frozenset(),
+                task: str = DEFAULT_TASK) -> list[dict[str, str]]:
+        """Every controller the page offers for ``task`` (runs' current bests of that
+        task included, except the runs in ``exclude``: damaged ones)."""
+        out = [{"name": n, "label": n} for n in self.named(task)]
         out += [{"name": f"spec:{k}", "label": s} for k, s in enumerate(self.specs)]
         out += [{"name": f"run:{r.id}", "label": f"best of {r.label}"}
-                for r in self.catalogue.runs() if r.id not in exclude]
+                for r in self.catalogue.runs()
+                if r.id not in exclude and _run_task(r) == task]
         return out
 
     def pin(self, name: str) -> str:
@@ -129,10 +151,22 @@ class Players:
             raise BadRequest(f"controller: expected a controller name, got {excerpt(name)}")
         return name
 
-    def resolve(self, name: str) -> Any:
-        """The controller object the engine takes."""
+    def resolve(self, name: str, task: str = DEFAULT_TASK) -> Any:
+        """The controller object the engine takes, checked to play ``task`` (400 when it
+        cannot: module docstring)."""
+        controller = self._resolve(name, task)
+        n_in = get_task(task).n_inputs()
+        try:
+            return check_inputs(controller, excerpt(name), n_in)
+        except ControllerError:
+            have = getattr(controller, "n_inputs", None) or controller.min_inputs
+            raise BadRequest(f"controller {excerpt(name)}: takes {have} inputs, a robot of "
+                             f"the task {task} has {n_in}; pick a controller of that task "
+                             "(docs/tasks.md)") from None
+
+    def _resolve(self, name: str, task: str) -> Any:
         name = self._check(name)
-        named = self.named()
+        named = self.named(task)
         if name in named:
             return CONTROLLERS[name]
         if name.startswith("spec:"):
@@ -169,3 +203,13 @@ class Players:
         except Exception as exc:  # noqa: BLE001 - a damaged run is the user's to see
             # the message names the run by its id: the resolver's would show its path
             raise Damaged(f"run {run_id}: unreadable genome ({type(exc).__name__})") from None
+
+
+def _run_task(entry: Any) -> str:
+    """A run's task, from its ``config.json`` (``ctf`` when it names none; a run whose
+    configuration cannot be read is listed under ``ctf``, where its error shows)."""
+    try:
+        task = entry.config().get("task", DEFAULT_TASK)
+    except Damaged:
+        return DEFAULT_TASK
+    return task if isinstance(task, str) else DEFAULT_TASK

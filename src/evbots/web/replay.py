@@ -3,7 +3,12 @@
 A replay is the game :func:`evbots.game.engine.play_matches` plays from the placement
 drawn from ``seed`` (the game's seed too, as ``evbots play``), with ``record=True`` and
 ``record_inputs=True``: every robot's pose before step 1 and after every step, its raw
-wheel commands and its 150 team-view inputs (4.2, 4.4) at every step.
+wheel commands and its 150 team-view inputs (4.2, 4.4) at every step (154 in the sound
+task: the four sound inputs after the video's, docs/tasks.md).
+
+A replay plays a task (``ctf`` unless asked): a task other than ``ctf`` is played with
+its game options and named in the JSON (``"task"``); a Capture the Flag replay is the game
+and the JSON it always was.
 
 Games are deterministic, so a replay is computed once (:func:`replay_json`, in the
 server's replay pool) and its JSON kept in a bounded least-recently-used cache
@@ -22,14 +27,16 @@ from typing import Any
 import numpy as np
 
 from evbots.controllers import CONTROLLERS
+from evbots.game.types import GameOptions
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
+from evbots.tasks import DEFAULT_TASK
 from evbots.web.players import BadRequest
 from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
 __all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
-           "play_replay", "replay_json", "warm_worker", "world_json"]
+           "play_replay", "replay_json", "task_options", "warm_worker", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -55,8 +62,13 @@ def world_json(world: World, params: SimParams | None = None) -> dict[str, Any]:
             "ray_angles": np.round(fan_angles(p.n_rays, p.half_fov), 5).tolist()}
 
 
+def task_options(task: str) -> GameOptions | None:
+    """The game options of ``task``: None for ``ctf`` (the games of before tasks)."""
+    return None if task == DEFAULT_TASK else GameOptions(task=task)
+
+
 def play_replay(world_name: str, red: Any, green: Any, seed: int,
-                max_steps: int) -> dict[str, Any]:
+                max_steps: int, task: str = DEFAULT_TASK) -> dict[str, Any]:
     """Play and record one game (module docstring); the JSON object of a replay."""
     # local: read when called, so that a test can replace it on its module
     from evbots.game.engine import play_matches
@@ -65,12 +77,15 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
     placement = random_placement(world, np.random.default_rng(seed))
     out = play_matches(world, placement.robots[None], placement.goals[None], [red, green],
                        np.array([0]), np.array([1]), max_steps,
-                       np.array([seed], dtype=np.uint64), record=True, record_inputs=True)
+                       np.array([seed], dtype=np.uint64), task_options(task), record=True,
+                       record_inputs=True)
     res, rec = out.results, out.record
     assert rec is not None and rec.inputs is not None
     steps = int(res.steps[0])
     winner = int(res.winner[0])
+    head = {} if task == DEFAULT_TASK else {"task": task}
     return {
+        **head,
         "world": world_json(world),
         "seed": seed, "max_steps": max_steps, "steps": steps,
         "winner": ("red", "green")[winner] if winner >= 0 else None,
@@ -83,11 +98,13 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
 
 
 def replay_json(players: Any, world: str, red: str, green: str, seed: int,
-                max_steps: int) -> bytes:
+                max_steps: int, task: str = DEFAULT_TASK) -> bytes:
     """The JSON bytes of one replay between the pinned controller names ``red`` and
-    ``green`` (resolved by ``players``, a :class:`~evbots.web.players.Players`): the job
-    the server's replay pool runs in a process of its own (:mod:`evbots.web.pool`)."""
-    rec = play_replay(world, players.resolve(red), players.resolve(green), seed, max_steps)
+    ``green`` (resolved by ``players``, a :class:`~evbots.web.players.Players`) in
+    ``task``: the job the server's replay pool runs in a process of its own
+    (:mod:`evbots.web.pool`)."""
+    rec = play_replay(world, players.resolve(red, task), players.resolve(green, task), seed,
+                      max_steps, task)
     rec.update(red=red, green=green)
     return encode_json(rec)
 

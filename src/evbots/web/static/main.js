@@ -66,6 +66,25 @@ function openLink(hash) {
   Replay.fromLink(new URLSearchParams(hash.slice("#replay?".length))).catch(showError);
 }
 
+function firstRunOf(ctrls) {
+  const run = ctrls.find((c) => c.name.startsWith("run:"));
+  return run ? run.name : "kb";
+}
+
+function fillReplay(ctrls) {
+  fill(document.getElementById("replay-red"), ctrls, firstRunOf(ctrls));
+  fill(document.getElementById("replay-green"), ctrls, "kb");
+}
+
+function fillPlay(ctrls) {
+  fill(document.getElementById("play-mate"), ctrls, "kb");
+  fill(document.getElementById("play-opp"), ctrls, firstRunOf(ctrls));
+}
+
+async function controllersOf(task) {
+  return (await api("/api/sources?" + new URLSearchParams({ task }))).controllers;
+}
+
 async function init() {
   let src = { studies: [] };
   document.querySelectorAll("nav button").forEach((b) => b.onclick = () => {
@@ -79,12 +98,15 @@ async function init() {
   Replay.init(); Play.init();
   src = await Runs.list();
   Study.init(src.studies);
-  const ctrls = src.controllers;
-  const firstRun = ctrls.find((c) => c.name.startsWith("run:"));
-  fill(document.getElementById("replay-red"), ctrls, firstRun ? firstRun.name : "kb");
-  fill(document.getElementById("replay-green"), ctrls, "kb");
-  fill(document.getElementById("play-mate"), ctrls, "kb");
-  fill(document.getElementById("play-opp"), ctrls, firstRun ? firstRun.name : "kb");
+  fillReplay(src.controllers);
+  fillPlay(src.controllers);
+  // The task of a game (docs/tasks.md): each form's controllers are the task's.
+  const tasks = (src.tasks || ["ctf"]).map((t) => ({ name: t, label: t }));
+  document.querySelectorAll("select.tasks").forEach((s) => fill(s, tasks, "ctf"));
+  document.getElementById("replay-task").onchange = (ev) =>
+    controllersOf(ev.target.value).then(fillReplay).catch(showError);
+  document.getElementById("play-task").onchange = (ev) =>
+    controllersOf(ev.target.value).then(fillPlay).catch(showError);
   document.querySelectorAll("select.worlds").forEach((s) => fill(s, src.worlds.map((w) => ({ name: w, label: w })), "test3"));
   if (src.runs.length) Runs.open(src.runs[0].id).catch(showError);
   openLink(location.hash);

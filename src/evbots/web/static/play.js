@@ -38,6 +38,7 @@ const Play = {
     const body = { world: f.world.value, team: f.team.value, teammate: f.teammate.value,
                    opponent: f.opponent.value, seed: Number(f.seed.value || 0),
                    max_steps: Number(f.max_steps.value || 400) };
+    if (f.task.value && f.task.value !== "ctf") body.task = f.task.value;
     const g = await api("/api/human/new", { method: "POST", body: JSON.stringify(body) });
     Play.game = g; Play.poses = [g.poses]; Play.paused = null;
     document.getElementById("play-demo").textContent = "demonstration: " + g.demo;

@@ -13,6 +13,7 @@ const Replay = {
     if (gen !== "" && red.startsWith("run:")) red = red.split("@")[0] + "@" + gen;
     const q = new URLSearchParams({ red, green: f.green.value, world: f.world.value,
                                     seed: f.seed.value || "0", max_steps: f.max_steps.value || "400" });
+    if (f.task.value && f.task.value !== "ctf") q.set("task", f.task.value);
     setStatus("playing the game…");
     const g = await api("/api/replay?" + q);
     setStatus("");
@@ -32,6 +33,11 @@ const Replay = {
       }
       select.value = name;
     };
+    const task = q.get("task") || "ctf";
+    if (f.task.value !== task) {
+      choose(f.task, task);
+      fillReplay(await controllersOf(task));
+    }
     const [red, gen] = (q.get("red") || "kb").split("@");
     choose(f.red, red); f.generation.value = gen === undefined ? "" : gen;
     choose(f.green, q.get("green") || "kb");

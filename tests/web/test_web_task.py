@@ -1,0 +1,130 @@
+"""The browser app plays a task (docs/tasks.md, docs/web.md): the sound task's controllers,
+replays and human games; Capture the Flag's answers unchanged."""
+
+from __future__ import annotations
+
+import json
+
+import numba
+import numpy as np
+import pytest
+from web_helpers import local_client
+
+
+@pytest.fixture(scope="module")
+def sound_run(tmp_path_factory):
+    """A finished 2-generation run of the sound task (154-input networks)."""
+    from evbots.evolution.config import config_from_dict
+    from evbots.evolution.run import evolve
+    from evbots.game.engine import play_games
+
+    path = tmp_path_factory.mktemp("web") / "sound_run"
+    cfg = {"preset": "population4", "population_size": 6, "max_steps": 60, "task": "sound",
+           "snapshot_interval": 2, "generations": 2, "network": {"n_internal": 4}}
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        evolve(config_from_dict(cfg), path, play_games, quiet=True)
+    finally:
+        numba.set_num_threads(threads)
+    return path
+
+
+@pytest.fixture
+def app_client(web_run, sound_run, demos):
+    from evbots.web import create_app
+
+    return local_client(create_app([web_run, sound_run], demos))
+
+
+def _error(r, status):
+    assert r.status_code == status, r.text
+    body = r.json()
+    assert set(body) == {"error"} and "\n" not in body["error"]
+    return body["error"]
+
+
+def _names(src):
+    return [c["name"] for c in src["controllers"]]
+
+
+def test_the_controllers_offered_depend_on_the_task(app_client):
+    ctf = app_client.get("/api/sources").json()
+    sound = app_client.get("/api/sources", params={"task": "sound"}).json()
+    assert ctf["tasks"] == ["ctf", "sound"] and ctf["task"] == "ctf"
+    assert "sound-homer" not in _names(ctf) and "run:0" in _names(ctf)
+    assert "run:1" not in _names(ctf)  # the sound run plays only the sound task
+    assert "sound-homer" in _names(sound) and "run:1" in _names(sound)
+    assert "run:0" not in _names(sound) and "kb" in _names(sound)
+    assert [r["id"] for r in sound["runs"]] == ["0", "1"]  # every run is listed
+    assert "unknown task 'flock'" in _error(
+        app_client.get("/api/sources", params={"task": "flock"}), 400)
+
+
+def test_a_sound_replay_plays_the_sound_game_with_154_inputs(app_client, sound_run):
+    from evbots.controllers import CONTROLLERS
+    from evbots.evaluation.controller_spec import parse_controller
+    from evbots.game.engine import play_matches
+    from evbots.game.types import GameOptions
+    from evbots.worlds import load_world, random_placement
+
+    r = app_client.get("/api/replay", params={"red": "sound-homer", "green": "run:1",
+                                              "world": "test1", "seed": "5",
+                                              "max_steps": "120", "task": "sound"})
+    assert r.status_code == 200, r.text
+    rec = r.json()
+    assert rec["task"] == "sound" and rec["green"] == "run:1@1"
+    assert {len(row[0]) for row in rec["inputs"]} == {154}
+    world = load_world("test1")
+    p = random_placement(world, np.random.default_rng(5))
+    net = parse_controller(f"{sound_run}@1:fittest").resolve(n_inputs=154)
+    out = play_matches(world, p.robots[None], p.goals[None], [CONTROLLERS["sound-homer"], net],
+                       np.array([0]), np.array([1]), 120, np.array([5], dtype=np.uint64),
+                       GameOptions(task="sound")).results
+    assert rec["steps"] == int(out.steps[0])
+    assert rec["winner"] == ({0: "red", 1: "green"}.get(int(out.winner[0])))
+
+
+def test_a_ctf_replay_is_what_it_was_and_names_no_task(app_client):
+    params = {"red": "kb", "green": "run:0", "world": "test1", "seed": "3",
+              "max_steps": "60"}
+    plain = app_client.get("/api/replay", params=params)
+    named = app_client.get("/api/replay", params={**params, "task": "ctf"})
+    assert plain.status_code == 200 and plain.content == named.content
+    rec = plain.json()
+    assert "task" not in rec and {len(row[0]) for row in rec["inputs"]} == {150}
+
+
+def test_a_controller_that_cannot_play_the_task_is_refused_in_one_line(app_client):
+    base = {"world": "test1", "seed": "1", "max_steps": "20"}
+    msg = _error(app_client.get("/api/replay", params={**base, "red": "run:0",
+                                                       "task": "sound"}), 400)
+    assert "takes 150 inputs, a robot of the task sound has 154" in msg
+    msg = _error(app_client.get("/api/replay", params={**base, "red": "run:1"}), 400)
+    assert "takes 154 inputs, a robot of the task ctf has 150" in msg
+    msg = _error(app_client.get("/api/replay", params={**base, "red": "sound-homer"}), 404)
+    assert "unknown controller 'sound-homer'" in msg
+    assert "unknown task" in _error(app_client.get(
+        "/api/replay", params={**base, "red": "kb", "task": "flock"}), 400)
+
+
+def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_client, demos):
+    r = app_client.post("/api/human/new", json={"task": "sound", "world": "test1",
+                                                "teammate": "idle",
+                                                "opponent": "sound-homer", "seed": 2,
+                                                "max_steps": 30})
+    assert r.status_code == 200, r.text
+    game = r.json()
+    assert game["task"] == "sound" and len(game["inputs"]) == 154
+    assert 0.0 < max(game["inputs"][150:]) <= 1.0  # the goals are heard
+    step = app_client.post(f"/api/human/{game['game']}/step",
+                           json={"left": 1.0, "right": 1.0}).json()
+    assert step["steps"] == 1 and len(step["inputs"]) == 154
+    header = json.loads((demos / game["demo"]).read_text().splitlines()[0])
+    assert header["task"] == "sound" and header["opponent"] == "sound-homer"
+    ctf = app_client.post("/api/human/new", json={"world": "test1", "opponent": "kb",
+                                                  "seed": 2, "max_steps": 30}).json()
+    assert "task" not in ctf and len(ctf["inputs"]) == 150
+    assert "task" not in json.loads((demos / ctf["demo"]).read_text().splitlines()[0])
+    assert "unknown task" in _error(app_client.post(
+        "/api/human/new", json={"task": "flock"}), 400)
