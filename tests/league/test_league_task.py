@@ -143,3 +143,17 @@ def test_the_command_line_plays_a_sound_league_and_refuses_in_one_line(tmp_path,
                             "--max-steps", "40", "--json", "--league", lg])
     assert r.exit_code == 0, r.output
     assert json.loads(r.output)["task"] == "sound"
+
+
+def test_a_study_league_plays_the_designs_task_with_its_baseline(tmp_path):
+    from evbots.league.study import study_opponents, study_task
+
+    (tmp_path / "design.toml").write_text('task = "sound"\n')
+    assert study_task(tmp_path) == "sound"
+    assert study_opponents("sound", ("kb", "kb-table")) == ["kb", "kb-table", "sound-homer"]
+    assert study_opponents("ctf", ("kb", "kb-table")) == ["kb", "kb-table"]
+    (tmp_path / "design.toml").write_text("# no task\n")
+    assert study_task(tmp_path) == "ctf"
+    (tmp_path / "design.toml").write_text('task = "flock"\n')
+    with pytest.raises(LeagueError, match="design.toml: task: unknown task 'flock'"):
+        study_task(tmp_path)

@@ -35,7 +35,7 @@ from evbots.league.db import LeagueError, is_league, open_league
 from evbots.league.entrants import add_entrant, league_task
 from evbots.league.play import check_play_args, play_league
 from evbots.league.table import league_table
-from evbots.tasks import DEFAULT_TASK, get_task
+from evbots.tasks import DEFAULT_TASK, TaskError, get_task
 from evbots.worlds import load_world
 
 __all__ = ["HAND_CODED", "study_bests", "league_for_study", "rating_curves"]
@@ -97,17 +97,23 @@ def rating_curves(table: dict[str, Any], bests: Sequence[tuple[str, int, int, Pa
 
 
 def study_task(study_dir: Path) -> str:
-    """The task of a study (its ``design.toml``; ``ctf`` when it names none).
+    """The task of a study: ``design.toml``'s ``task`` (``ctf`` when it names none; only
+    that field is read, so a hand-made design of a few lines serves).
 
     Raises:
-        LeagueError: the design cannot be read.
+        LeagueError: ``design.toml`` is not TOML, or its ``task`` is not a task.
     """
-    from evbots.studies.design import DesignError, load_design
+    import tomllib
 
+    path = study_dir / "design.toml"
     try:
-        return load_design(study_dir / "design.toml").task
-    except DesignError as exc:
-        raise LeagueError(str(exc)) from None
+        task = tomllib.loads(path.read_text(encoding="utf-8")).get("task", DEFAULT_TASK)
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise LeagueError(f"{path}: cannot read the study's task ({exc})") from None
+    try:
+        return get_task(task).name
+    except TaskError as exc:
+        raise LeagueError(f"{path}: task: {exc}") from None
 
 
 def study_opponents(task: str, opponents: Sequence[str]) -> list[str]:
