@@ -128,3 +128,32 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
     assert "task" not in json.loads((demos / ctf["demo"]).read_text().splitlines()[0])
     assert "unknown task" in _error(app_client.post(
         "/api/human/new", json={"task": "flock"}), 400)
+
+
+def _options(page, select):
+    return page.evaluate(f"[...document.querySelectorAll('{select} option')].map(o => o.value)")
+
+
+@pytest.mark.slow
+def test_the_pages_task_selector_offers_the_tasks_controllers_and_plays_it(page):
+    page.click("nav button[data-tab=replay]")
+    page.wait_for_function("document.querySelectorAll('#replay-red option').length > 0")
+    assert _options(page, "#replay-task") == ["ctf", "sound"]
+    assert "sound-homer" not in _options(page, "#replay-red")
+    page.select_option("#replay-task", "sound")
+    page.wait_for_function("[...document.querySelectorAll('#replay-red option')]"
+                           ".some(o => o.value === 'sound-homer')")
+    assert "run:0" not in _options(page, "#replay-red")  # the served run is a ctf run
+    page.select_option("#replay-red", "sound-homer")
+    page.select_option("#replay-green", "random")
+    page.select_option("#replay-world", "test1")
+    page.fill("#replay-steps", "40")
+    page.click("#replay-load")
+    page.wait_for_function("Replay.game && Replay.game.task === 'sound'", timeout=60000)
+    assert page.evaluate("Replay.game.inputs[0][0].length") == 154
+    assert "task=sound" in page.evaluate("location.hash")
+    page.click("nav button[data-tab=play]")
+    assert "sound-homer" not in _options(page, "#play-opp")  # each form has its own task
+    page.select_option("#play-task", "sound")
+    page.wait_for_function("[...document.querySelectorAll('#play-opp option')]"
+                           ".some(o => o.value === 'sound-homer')")
