@@ -57,6 +57,7 @@ def test_the_controllers_offered_depend_on_the_task(app_client):
     assert "sound-homer" in _names(sound) and "run:1" in _names(sound)
     assert "run:0" not in _names(sound) and "kb" in _names(sound)
     assert [r["id"] for r in sound["runs"]] == ["0", "1"]  # every run is listed
+    assert sound["runs"][1]["task"] == "sound" and "task" not in sound["runs"][0]
     assert "unknown task 'flock'" in _error(
         app_client.get("/api/sources", params={"task": "flock"}), 400)
 

@@ -131,8 +131,10 @@ class RunEntry:
                                       ).fetchone()
             except sqlite3.Error as exc:
                 raise Damaged(f"run {self.id}: unreadable {DB_NAME} ({exc})") from None
+        # the task (docs/tasks.md) only when it is not ctf: a ctf run's summary is as it was
+        task = {"task": cfg["task"]} if cfg.get("task", "ctf") != "ctf" else {}
         return {"id": self.id, "label": self.label, "study": self.study,
-                "condition": self.condition, "preset": cfg.get("name"),
+                "condition": self.condition, "preset": cfg.get("name"), **task,
                 "generations_done": 0 if last is None else last + 1,
                 "generations_target": cfg.get("generations"),
                 "world": row[0] if row else None,

@@ -15,14 +15,14 @@ const Runs = {
       if (r.error) {  // a damaged run: listed with its one-line error, nothing to open
         tr.className = "damaged";
         tr.innerHTML = "<td></td><td colspan=\"3\"></td>";
-        tr.firstChild.textContent = r.label; tr.lastChild.textContent = r.error;
+        tr.firstChild.textContent = r.label + (r.task ? ` (task ${r.task})` : ""); tr.lastChild.textContent = r.error;
         body.appendChild(tr);
         continue;
       }
       const target = r.generations_target ? "/" + r.generations_target : "";
       const wins = r.wins_rolling === null ? "" : r.wins_rolling.toFixed(1);
       tr.innerHTML = `<td></td><td>${r.generations_done}${target}</td><td>${r.world || ""}</td><td>${wins}</td>`;
-      tr.firstChild.textContent = r.label;
+      tr.firstChild.textContent = r.label + (r.task ? ` (task ${r.task})` : "");
       tr.onclick = () => Runs.open(r.id);
       if (r.id === Runs.current) tr.classList.add("selected");
       body.appendChild(tr);
