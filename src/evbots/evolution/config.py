@@ -41,7 +41,7 @@ from pydantic import (
 from evbots import limits
 from evbots.fileio import FileRefused, read_bounded
 from evbots.numbers import NumberOutOfRange, check_integers, loads_json
-from evbots.tasks import DEFAULT_TASK, TaskError, get_task
+from evbots.tasks import DEFAULT_TASK, get_task, known_task
 
 __all__ = [
     "ConfigError",
@@ -317,14 +317,7 @@ class EvolutionConfig(_Strict):
     have 154 inputs, the fitness unchanged). config.json records it for other tasks only
     (no key: ctf)."""
 
-    @field_validator("task")
-    @classmethod
-    def _known_task(cls, value: str) -> str:
-        try:
-            get_task(value)
-        except TaskError as exc:
-            raise ValueError(str(exc)) from None
-        return value
+    _known_task = field_validator("task")(known_task)
 
     @model_validator(mode="after")
     def _check(self) -> EvolutionConfig:

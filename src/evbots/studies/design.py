@@ -63,7 +63,7 @@ from evbots.evolution.config import (
 )
 from evbots.fileio import FileRefused, read_bounded
 from evbots.numbers import NumberOutOfRange, check_integers
-from evbots.tasks import DEFAULT_TASK, TaskError, get_task
+from evbots.tasks import DEFAULT_TASK, known_task
 
 __all__ = ["DesignError", "StudyDesign", "BUILTIN_DESIGNS", "builtin_design", "load_design",
            "design_from_dict", "resolve_design", "design_toml", "STUDY_FIELDS",
@@ -151,14 +151,7 @@ class StudyDesign(BaseModel):
             del data["task"]
         return data
 
-    @field_validator("task")
-    @classmethod
-    def _known_task(cls, value: str) -> str:
-        try:
-            get_task(value)
-        except TaskError as exc:
-            raise ValueError(str(exc)) from None
-        return value
+    _known_task = field_validator("task")(known_task)
 
     @field_validator("seeds", mode="before")
     @classmethod

@@ -38,7 +38,7 @@ from evbots.simulation.params import SimParams
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
 __all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "get_task",
-           "task_names"]
+           "task_names", "known_task"]
 
 #: The task of every run, game and command that names none.
 DEFAULT_TASK = "ctf"
@@ -143,3 +143,13 @@ def get_task(name: str) -> Task:
     except (KeyError, TypeError):
         raise TaskError(f"unknown task {name!r}; known: {', '.join(TASKS)} "
                         "(docs/tasks.md)") from None
+
+
+def known_task(name: str) -> str:
+    """``name`` when it names a task, else ValueError with :func:`get_task`'s message:
+    the one check of a ``task`` field (the run configuration's, a study design's)."""
+    try:
+        get_task(name)
+    except TaskError as exc:
+        raise ValueError(str(exc)) from None
+    return name
