@@ -203,8 +203,9 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
 def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active, blocked,
-               blocked_run, immobilised, winner, steps, reach, visited, cells, cover_ny, oor,
-               oor_graded, blocked_steps, max_command, robot_steps, inputs, flat_in, commands,
+               blocked_run, immobilised, winner, steps, reach, closest, visited, cells,
+               cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps, inputs,
+               flat_in, commands,
                flat_cmd, t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise,
                act_min, act_max, timing):  # pragma: no cover - compiled
     """Every remaining step of work item ``it`` (module docstring); ``noise``: ``(sensor
@@ -258,7 +259,8 @@ def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, blo
                 continue
             c_sense += advance_game(g, commands, index, video, sound, motion, noise, work,
                                     poses, goals, start, active, blocked, blocked_run,
-                                    immobilised, winner, steps, reach, visited, cells,
+                                    immobilised, winner, steps, reach, closest, visited,
+                                    cells,
                                     cover_ny, oor, oor_graded, blocked_steps, max_command,
                                     robot_steps, inputs, max_steps, prof)
             if rec_c:
@@ -282,9 +284,9 @@ def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, blo
 def play_fused(index, video, sound, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
                history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem,
                kbl_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
-               immobilised, winner, steps, reach, visited, cells, cover_ny, oor, oor_graded,
-               blocked_steps, max_command, robot_steps, inputs, t0, max_steps, rec_poses,
-               rec_cmd, rec_blocked, rec_inputs, noise, act_min, act_max,
+               immobilised, winner, steps, reach, closest, visited, cells, cover_ny, oor,
+               oor_graded, blocked_steps, max_command, robot_steps, inputs, t0, max_steps,
+               rec_poses, rec_cmd, rec_blocked, rec_inputs, noise, act_min, act_max,
                timing):  # pragma: no cover - compiled
     """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
 
@@ -296,8 +298,9 @@ def play_fused(index, video, sound, motion, packed, item_ptr, block_ptr, block_n
     population (:meth:`PackedPopulation.kernel_args`); the layout from
     :func:`fused_layout`; ``robot_kind`` int8 ``(4 G,)`` and ``robot_row`` int64 ``(4 G,)``:
     each robot's controller kind and its row in that kind's memory and draws; the rest is
-    the :class:`~evbots.game.stepper.Stepper` state, updated in place (``visited``,
-    ``cells``: the ground covered, ``cover_ny`` cells to a grid column); ``rec_*``: the
+    the :class:`~evbots.game.stepper.Stepper` state, updated in place (``closest``: each
+    robot's smallest distance to the goal it must capture; ``visited``, ``cells``: the
+    ground covered, ``cover_ny`` cells to a grid column); ``rec_*``: the
     record of :class:`~evbots.game.engine.GameRecord` (poses from row ``t0 + 1``,
     commands, blocked, inputs), or arrays with no rows for none; ``noise``: ``(sensor
     sigma, motor sigma, handles (G, 4))`` (:func:`~evbots.game.noise.noise_handles`;
@@ -311,9 +314,9 @@ def play_fused(index, video, sound, motion, packed, item_ptr, block_ptr, block_n
         _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, block_net,
                    block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                    kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active,
-                   blocked, blocked_run, immobilised, winner, steps, reach, visited, cells,
-                   cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps, inputs,
-                   flat_in, commands, flat_cmd, t0, max_steps, rec_poses, rec_cmd,
+                   blocked, blocked_run, immobilised, winner, steps, reach, closest, visited,
+                   cells, cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps,
+                   inputs, flat_in, commands, flat_cmd, t0, max_steps, rec_poses, rec_cmd,
                    rec_blocked, rec_inputs, noise, act_min, act_max, timing)
 
 
@@ -486,7 +489,7 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     play = _kernel(play_fused, precision)
     play(s._sense_args, s._sense_consts, s.sound_args(), s.motion_args(), *tables, s.poses,
          s.goals, s.start, s.active, s.blocked, s.blocked_run, s.immobilised, s.winner,
-         s.steps, s.reach, s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded,
+         s.steps, s.reach, s.closest, s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded,
          s.blocked_steps, s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps,
          rec[0], rec[1], rec[2], rec_inputs, s.noise_args(), *records, timing)
     if profile is not None:

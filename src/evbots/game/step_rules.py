@@ -18,8 +18,11 @@
    steps without a capture ends as a draw (the check comes after rule 5's counters,
    which do not read it);
 5. **displacement and ground bookkeeping** (5.2, 5.6): blocked steps, each robot's
-   largest distance from its start (``reach``, the d of eq 5.3) and the 6-inch cells each
-   team's robot centres have occupied (:func:`mark_game_cells`);
+   largest distance from its start (``reach``, the d of eq 5.3), its smallest distance to
+   the goal it must capture (``closest``,
+   :func:`~evbots.game.types.robot_goal_distance`; the d of ``fitness.displacement =
+   "approach"``) and the 6-inch cells each team's robot centres have occupied
+   (:func:`mark_game_cells`);
 6. **sense** (4.2-4.4): every robot's 150 team-view inputs of the new state
    (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`; for a game
    that just ended, its final state), then the task's sound inputs after them, where the
@@ -104,9 +107,9 @@ def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
 
 @inline_kernel
 def advance_game(g, commands, index, video, sound, motion, noise, work, poses, goals, start,
-                 active, blocked, blocked_run, immobilised, winner, steps, reach, visited,
-                 cells, cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps,
-                 inputs, max_steps, prof):  # pragma: no cover - compiled
+                 active, blocked, blocked_run, immobilised, winner, steps, reach, closest,
+                 visited, cells, cover_ny, oor, oor_graded, blocked_steps, max_command,
+                 robot_steps, inputs, max_steps, prof):  # pragma: no cover - compiled
     """One step of running game ``g`` (module docstring, rules 1-7), on the
     :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
 
@@ -140,12 +143,16 @@ def advance_game(g, commands, index, video, sound, motion, noise, work, poses, g
     if w >= 0:
         winner[g] = w
         active[g] = False
-    # 4. the step counted; 5. blocked steps, reach and the ground covered
+    # 4. the step counted; 5. blocked steps, reach, the closest approach to the goal to
+    # capture (the opponent's) and the ground covered
     steps[g] += 1
     for k in range(_ROBOTS):
         blocked_steps[g, k] += blocked[g, k]
         d = np.hypot(poses[g, k, 0] - start[g, k, 0], poses[g, k, 1] - start[g, k, 1])
         reach[g, k] = max(reach[g, k], d)
+        q = 1 - k % 2
+        r = np.hypot(poses[g, k, 0] - goals[g, q, 0], poses[g, k, 1] - goals[g, q, 1])
+        closest[g, k] = min(closest[g, k], r)
     mark_game_cells(poses[g], visited[g], cells[g], cover_ny)
     # 4. the time limit
     active[g] = active[g] and steps[g] < max_steps
@@ -167,9 +174,9 @@ def advance_game(g, commands, index, video, sound, motion, noise, work, poses, g
 
 @parallel_kernel
 def advance_games(running, commands, index, video, sound, motion, noise, poses, goals, start,
-                  active, blocked, blocked_run, immobilised, winner, steps, reach, visited,
-                  cells, cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps,
-                  inputs, max_steps):  # pragma: no cover - compiled
+                  active, blocked, blocked_run, immobilised, winner, steps, reach, closest,
+                  visited, cells, cover_ny, oor, oor_graded, blocked_steps, max_command,
+                  robot_steps, inputs, max_steps):  # pragma: no cover - compiled
     """One step (:func:`advance_game`) of every game with ``running[g]``, ``prange`` over
     chunks of consecutive games (games are independent; each game's noise comes from its
     own generator, so no two threads draw from one generator)."""
@@ -182,5 +189,5 @@ def advance_games(running, commands, index, video, sound, motion, noise, poses, 
             if running[g]:
                 advance_game(g, commands, index, video, sound, motion, noise, work, poses,
                              goals, start, active, blocked, blocked_run, immobilised, winner, steps,
-                             reach, visited, cells, cover_ny, oor, oor_graded, blocked_steps,
-                             max_command, robot_steps, inputs, max_steps, False)
+                             reach, closest, visited, cells, cover_ny, oor, oor_graded,
+                             blocked_steps, max_command, robot_steps, inputs, max_steps, False)

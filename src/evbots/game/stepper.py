@@ -22,7 +22,8 @@ fused tournament kernel calls the same per-game step):
    multiplicative motor noise;
 2. the robots move one at a time in that order, with collisions and the win check; a game
    ends the moment a robot reaches the opponent goal, or at ``max_steps`` (a draw); the
-   steps, blocked steps, reach and cells are counted;
+   steps, blocked steps, reach, the closest approach to the goal to capture and cells
+   are counted;
 3. every robot of every game that was running senses the new state, with the optional
    sensor noise: these are the next observations (for a game that just ended, its final
    state).
@@ -69,7 +70,13 @@ from evbots.game.noise import (
 )
 from evbots.game.reset_inputs import game_rngs, placement_arrays
 from evbots.game.step_rules import advance_games
-from evbots.game.types import COVERAGE_CELL, GameOptions, GameResults, cell_code
+from evbots.game.types import (
+    COVERAGE_CELL,
+    GameOptions,
+    GameResults,
+    cell_code,
+    robot_goal_distance,
+)
 from evbots.simulation.collisions import move_games_kernel
 from evbots.simulation.motion import model_code
 from evbots.simulation.move_reference import move_games_reference
@@ -130,9 +137,11 @@ class Stepper:
 
     State (read it, never write it): ``poses (G, 4, 3)``, ``goals (G, 2, 2)``,
     ``active (G,)`` (still running), ``winner``, ``steps``, ``blocked (G, 4)`` (last step),
-    ``immobilised``, ``reach (G, 4)`` (largest distance from the start), ``visited (G,
-    2, n_cells)`` (the 6-inch cells each team's robot centres have occupied, cell ``(i,
-    j)`` at ``i * cover_ny + j``: :func:`cell_code`), ``cells (G, 2)`` (how many), ``rngs``.
+    ``immobilised``, ``reach (G, 4)`` (largest distance from the start), ``closest (G,
+    4)`` (smallest distance to the goal the robot must capture, the start included:
+    :func:`~evbots.game.types.robot_goal_distance`), ``visited (G, 2, n_cells)`` (the
+    6-inch cells each team's robot centres have occupied, cell ``(i, j)`` at ``i *
+    cover_ny + j``: :func:`cell_code`), ``cells (G, 2)`` (how many), ``rngs``.
     """
 
     def __init__(self, world: World, max_steps: int, *, options: GameOptions | None = None,
@@ -181,6 +190,7 @@ class Stepper:
         self.winner = np.full(g, -1, dtype=np.int32)
         self.steps = np.zeros(g, dtype=np.int32)
         self.reach = np.zeros((g, N_ROBOTS))
+        self.closest = np.zeros((g, N_ROBOTS))
         self.visited = np.zeros((g, 2, self.cover_nx * self.cover_ny), dtype=np.bool_)
         self.cells = np.zeros((g, 2), dtype=np.int64)
         self.oor = np.zeros((g, N_ROBOTS), dtype=np.int64)
@@ -249,6 +259,7 @@ class Stepper:
         self.winner[idx] = -1
         self.steps[idx] = 0
         self.reach[idx] = 0.0
+        self.closest[idx] = robot_goal_distance(self.poses[idx], self.goals[idx])
         self.visited[idx] = False
         self.cells[idx] = 0
         self._mark_cells(idx)  # the start cells
@@ -341,9 +352,9 @@ class Stepper:
                           self._sound, self.motion_args(), self.noise_args(), self.poses,
                           self.goals, self.start, self.active, self.blocked,
                           self.blocked_run, self.immobilised, self.winner, self.steps,
-                          self.reach, self.visited, self.cells, self.cover_ny, self.oor,
-                          self.oor_graded, self.blocked_steps, self.max_command,
-                          self.robot_steps, self.inputs, self.max_steps)
+                          self.reach, self.closest, self.visited, self.cells,
+                          self.cover_ny, self.oor, self.oor_graded, self.blocked_steps,
+                          self.max_command, self.robot_steps, self.inputs, self.max_steps)
         else:
             self._advance_reference(commands, running)
 
@@ -387,6 +398,8 @@ class Stepper:
         dist = np.hypot(self.poses[:, :, 0] - self.start[:, :, 0],
                         self.poses[:, :, 1] - self.start[:, :, 1])
         np.maximum(self.reach, dist, out=self.reach)
+        np.minimum(self.closest, robot_goal_distance(self.poses, self.goals),
+                   out=self.closest)
         self._mark_cells(np.flatnonzero(running))
         self.active &= self.steps < self.max_steps
         if self.reference:
@@ -513,4 +526,10 @@ class Stepper:
                            displacement=disp, immobilised=immob, out_of_range=frac,
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
                            blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
-                           cells=self.cells)
+                           cells=self.cells, closest_goal=self.closest_goal())
+
+    def closest_goal(self) -> np.ndarray:
+        """``(G, 2)`` per team the smallest distance of its robots to the goal it must
+        capture over the games so far, the start included (``GameResults.closest_goal``)."""
+        c = self.closest
+        return np.stack([np.minimum(c[:, 0], c[:, 2]), np.minimum(c[:, 1], c[:, 3])], axis=1)

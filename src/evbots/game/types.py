@@ -37,6 +37,12 @@ argument / field   shape, dtype    meaning
                                    team's two robots occupied over the game, start cells
                                    included, a cell both robots crossed once (the ground
                                    covered; ``fitness.displacement = "coverage"``)
+``closest_goal``   (G, 2) float64  the smallest distance from the centre of a robot of the
+                  or None          team to the centre of the goal it must capture (the
+                                   opponent's) over the game, the start included
+                                   (:func:`goal_distance`; ``fitness.displacement =
+                                   "approach"``); None from an engine that does not
+                                   measure it (not zeros: 0 would read as a capture)
 ``activity_min``   (G, 2, K)       only when asked for (``activity=True``, below): the
 ``activity_max``   float64 or None smallest / largest output of each neuron of the team's
                                    network over its robot-steps (K = the most neurons of
@@ -75,6 +81,8 @@ __all__ = [
     "DRAW",
     "COVERAGE_CELL",
     "cell_code",
+    "robot_goal_distance",
+    "goal_distance",
     "RED",
     "GREEN",
     "MotionModel",
@@ -205,6 +213,9 @@ class GameResults:
     blocked_share: np.ndarray = _FILLED_IN
     max_abs_command: np.ndarray = _FILLED_IN
     cells: np.ndarray = _FILLED_IN
+    closest_goal: np.ndarray | None = None
+    """``(G, 2)`` the team's closest approach to the goal it must capture (module
+    docstring), or None: not measured (an engine that predates it, a test's fake)."""
     activity_min: np.ndarray | None = None
     activity_max: np.ndarray | None = None
     commands: np.ndarray | None = None
@@ -244,6 +255,7 @@ class GameResults:
             raise GameResultsError("max_abs_command must be >= 0 (not NaN)")
         if np.any(self.cells < 0):
             raise GameResultsError("cells must be >= 0")
+        self._check_closest_goal(g)
         self._check_activity(g)
         if self.commands is not None:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
@@ -251,6 +263,17 @@ class GameResults:
                 raise GameResultsError(f"commands must be ({g}, T, 4, 2), got {c.shape}")
             c.flags.writeable = False
             object.__setattr__(self, "commands", c)
+
+    def _check_closest_goal(self, g: int) -> None:
+        if self.closest_goal is None:
+            return
+        a = np.ascontiguousarray(self.closest_goal, dtype=np.float64)
+        if a.shape != (g, 2):
+            raise GameResultsError(f"closest_goal must be ({g}, 2), got {a.shape}")
+        if not np.all(np.isfinite(a)) or np.any(a < 0):
+            raise GameResultsError("closest_goal must be finite and >= 0")
+        a.flags.writeable = False
+        object.__setattr__(self, "closest_goal", a)
 
     def _check_activity(self, g: int) -> None:
         lo, hi = self.activity_min, self.activity_max
@@ -432,3 +455,23 @@ def cell_code(x: np.ndarray, y: np.ndarray, nx: int, ny: int) -> np.ndarray:
     i = np.clip(np.floor(x / COVERAGE_CELL).astype(np.int64), 0, nx - 1)
     j = np.clip(np.floor(y / COVERAGE_CELL).astype(np.int64), 0, ny - 1)
     return i * ny + j
+
+
+def robot_goal_distance(robots: np.ndarray, goals: np.ndarray) -> np.ndarray:
+    """``(..., 4)`` distance from the centre of each robot (``robots (..., 4, 3)`` in the
+    move order red0, green0, red1, green1) to the centre of the goal it must capture, the
+    opponent's (``goals (..., 2, 2)`` red then green: robot k's is ``goals[..., 1 - k %
+    2]``), as ``np.hypot(x - gx, y - gy)``: the one definition of the measure that the
+    step rules (:func:`evbots.game.step_rules.advance_game`) repeat per robot."""
+    robots = np.asarray(robots, dtype=np.float64)
+    target = np.asarray(goals, dtype=np.float64)[..., [1, 0, 1, 0], :]
+    return np.hypot(robots[..., 0] - target[..., 0], robots[..., 1] - target[..., 1])
+
+
+def goal_distance(robots: np.ndarray, goals: np.ndarray) -> np.ndarray:
+    """``(..., 2)`` per team (0 red, 1 green) the smaller of its two robots'
+    :func:`robot_goal_distance`: at a placement, the start distance r_start of
+    ``fitness.displacement = "approach"`` (the engine's ``GameResults.closest_goal`` is
+    its smallest value over the game)."""
+    d = robot_goal_distance(robots, goals)
+    return np.minimum(d[..., 0:2], d[..., 2:4])
