@@ -117,13 +117,19 @@ class FitnessConfig(_Strict):
     win_blocked: float = Field(0.0, ge=0, lt=1)
     """w_b: mode 2 weighs a winner's collisions, q_b the mean blocked share of the winning
     team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
-    displacement: Literal["farthest", "coverage"] = "farthest"
+    displacement: Literal["farthest", "coverage", "approach"] = "farthest"
     """What d of eq 5.3 (5.2) reads: the team's largest distance from the start (farthest,
-    the dissertation's), or the ground the team covered, d = D · min(1, cells / C) with
+    the dissertation's); or the ground the team covered, d = D · min(1, cells / C) with
     cells the distinct 6-inch cells its two robots' centres occupied over the game and C =
     max_steps · v_max · dt / 6 the cells one robot driving straight at full speed enters
-    in the time limit (coverage; not the dissertation's reading: farthest saturates at D
-    after about 18 full-speed steps; docs/evolution.md, "Ground covered as d")."""
+    in the time limit (coverage; docs/evolution.md, "Ground covered as d"); or the team's
+    progress toward the goal it must capture, d = D · min(1, max(0, r_start − r_min) / D)
+    with r_start the smaller distance of its two robots' centres to the opponent goal's
+    centre at the start and r_min the smallest over every step of the game (approach; a
+    loser that drove at the goal and nearly got there scores better than one that stood
+    back; docs/evolution.md, "Progress toward the goal as d"). Coverage and approach are
+    not the dissertation's readings: farthest saturates at D after about 18 full-speed
+    steps, so among losers it tells only their collisions apart."""
 
     @property
     def weighs_wins(self) -> bool:

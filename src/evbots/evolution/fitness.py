@@ -19,6 +19,9 @@ For individual p with its two reciprocal games (one as red, one as green, disser
 * Optionally (not the dissertation's; ``displacement = "coverage"``) d reads the ground
   the team covered, D · min(1, cells / C) (:func:`coverage_displacement`; docs/evolution.md,
   "Ground covered as d").
+* Optionally (not the dissertation's; ``displacement = "approach"``) d reads the team's
+  progress toward the goal it must capture, D · min(1, max(0, r_start − r_min) / D)
+  (:func:`approach_displacement`; docs/evolution.md, "Progress toward the goal as d").
 
 Everything is vectorised over the population: arrays have a leading axis P and the two
 games of an individual on axis 1 (column 0 its game as red, column 1 its game as green).
@@ -34,8 +37,8 @@ from evbots.evolution.config import FitnessConfig
 from evbots.game.types import COVERAGE_CELL
 
 __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
-           "mode1_fitness", "coverage_displacement", "win_quality", "bimodal_fitness",
-           "mean_fitness", "mean_mode1"]
+           "mode1_fitness", "coverage_displacement", "approach_displacement", "win_quality",
+           "bimodal_fitness", "mean_fitness", "mean_mode1"]
 
 #: Outcome codes of a game from the focal individual's point of view.
 WIN, DRAW, LOSE = 1, 0, -1
@@ -130,6 +133,28 @@ def coverage_displacement(cells: np.ndarray, half_dimension: float, max_steps: i
         raise ValueError(f"D and max_steps * v_max * dt must be > 0, got {half_dimension}, "
                          f"{max_steps} * {v_max} * {dt}")
     return half_dimension * np.minimum(1.0, np.asarray(cells, dtype=np.float64) / full)
+
+
+def approach_displacement(start: np.ndarray, closest: np.ndarray,
+                          half_dimension: float) -> np.ndarray:
+    """d of eq 5.3 read as progress toward the goal to capture (``displacement =
+    "approach"``, not the dissertation's reading): ``D · min(1, max(0, r_start − r_min) /
+    D)``.
+
+    ``start`` is r_start, the smallest distance from the centre of either robot of the
+    team to the centre of the opponent goal at the start of the game
+    (:func:`evbots.game.types.goal_distance` of the placement); ``closest`` r_min, the
+    smallest such distance over every step of the game, the start included
+    (``GameResults.closest_goal``), so r_min ≤ r_start and d ∈ [0, D]. With α = 1/D,
+    mode 1's term α·max(0, D − d) is then 1 − min(1, (r_start − r_min) / D): a losing team
+    that drove at the goal and nearly got there is charged less than one that stood back,
+    where the farthest distance from the start rewards both alike once it has saturated
+    at D (about 18 full-speed steps)."""
+    if not half_dimension > 0:
+        raise ValueError(f"D must be > 0, got {half_dimension}")
+    gain = np.maximum(0.0, np.asarray(start, dtype=np.float64)
+                      - np.asarray(closest, dtype=np.float64))
+    return half_dimension * np.minimum(1.0, gain / half_dimension)
 
 
 def win_quality(outcome: np.ndarray, time_left: np.ndarray, blocked: np.ndarray,

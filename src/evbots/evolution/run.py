@@ -88,7 +88,7 @@ from evbots.evolution.tournament import (
     focal_win_quality,
 )
 from evbots.fileio import remove_temporaries
-from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn
+from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, goal_distance
 from evbots.tasks import get_task
 
 __all__ = ["Evolution", "evolve", "resume", "advance_runs", "RunTarget", "genome_ops_for",
@@ -196,8 +196,9 @@ class Evolution:
         state, cfg, ops = self.state, self.config, self.ops
         half_dim = self.world().greatest_dimension / 2.0
         views = [(tour, res, focal_outcomes(tour, res, self.constants, half_dimension=half_dim,
-                                            max_steps=cfg.max_steps))
-                 for tour, res in zip(tours, results, strict=True)]
+                                            max_steps=cfg.max_steps,
+                                            start_goal=_start_goal(batch)))
+                 for tour, res, batch in zip(tours, results, asked.batches, strict=True)]
         parts = [bimodal_fitness(*view, half_dim, self.constants,
                                  self._win_quality(tour, res, view[0]))
                  for tour, res, view in views]
@@ -293,6 +294,13 @@ class Evolution:
         ``seconds`` is its wall-clock time. The one-run case of
         :func:`~evbots.evolution.lockstep.step_together` (several runs in one call)."""
         return step_together([self], play_fn)[0]
+
+
+def _start_goal(batch: GameBatch) -> np.ndarray:
+    """Each team's start distance to the goal it must capture in ``batch``'s games, ``(2,)``
+    for one shared placement or ``(G, 2)``: r_start of ``fitness.displacement =
+    "approach"`` (read only under it; :func:`evbots.evolution.fitness.approach_displacement`)."""
+    return goal_distance(batch.placement.robots, batch.placement.goals)
 
 
 def _trainers(names: Sequence[str]) -> tuple[Any, ...]:

@@ -34,6 +34,7 @@ from evbots.evolution.fitness import (
     LOSE,
     WIN,
     FitnessConstants,
+    approach_displacement,
     coverage_displacement,
     win_quality,
 )
@@ -132,7 +133,7 @@ def build_hall_tournament(population_size: int, hall_size: int,
 def focal_outcomes(tournament: Tournament, results: GameResults,
                    constants: FitnessConstants | None = None, *,
                    half_dimension: float | None = None, max_steps: int | None = None,
-                   params: SimParams | None = None
+                   params: SimParams | None = None, start_goal: np.ndarray | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The focal individuals' view of a tournament, each array shaped (P, 2).
 
@@ -141,8 +142,13 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
     (``displacement``: the farthest distance, or the ground covered,
     :func:`~evbots.evolution.fitness.coverage_displacement`, which needs D
     ``half_dimension``, the games' ``max_steps`` and ``params``' v_max and dt, default
-    :class:`~evbots.simulation.params.SimParams`); default the immobilised flag, the
-    any-wheel share and the farthest distance.
+    :class:`~evbots.simulation.params.SimParams`; or the progress toward the goal to
+    capture, :func:`~evbots.evolution.fitness.approach_displacement`, which needs D
+    ``half_dimension``, ``start_goal``, each team's start distance to that goal, ``(G,
+    2)`` or ``(2,)`` for a placement shared by every game
+    (:func:`evbots.game.types.goal_distance` of the placement), and the results'
+    ``closest_goal``); default the immobilised flag, the any-wheel share and the
+    farthest distance.
 
     Returns:
         outcome codes (WIN/DRAW/LOSE), displacement d, the stuck measure and the
@@ -163,6 +169,8 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
         motion = params or SimParams()
         d = coverage_displacement(results.cells, half_dimension, max_steps, motion.v_max,
                                   motion.dt)
+    elif constants.displacement == "approach":
+        d = _approach(results, half_dimension, start_goal)
     # games are laid out focal-major (2i, 2i + 1), so a reshape gives (P, 2)
     return (outcome.reshape(p, 2),
             d[g, team].reshape(p, 2),
@@ -182,6 +190,18 @@ def focal_win_quality(tournament: Tournament, results: GameResults, outcome: np.
     time_left = 1.0 - results.steps.astype(np.float64) / float(max_steps)
     blocked = results.blocked_share[g, team]
     return win_quality(outcome, time_left.reshape(p, 2), blocked.reshape(p, 2), constants)
+
+
+def _approach(results: GameResults, half_dimension: float | None,
+              start_goal: np.ndarray | None) -> np.ndarray:
+    """d of every game and team under ``displacement = "approach"``, ``(G, 2)``."""
+    if half_dimension is None or start_goal is None:
+        raise ValueError("displacement = 'approach' needs half_dimension and start_goal")
+    if results.closest_goal is None:
+        raise ValueError("displacement = 'approach' needs GameResults.closest_goal: an "
+                         "engine that measures it (evbots.game.engine.play_games)")
+    start = np.broadcast_to(np.asarray(start_goal, dtype=np.float64), (results.n_games, 2))
+    return approach_displacement(start, results.closest_goal, half_dimension)
 
 
 def _stuck(results: GameResults, reading: str) -> np.ndarray:

@@ -522,11 +522,13 @@ class Stepper:
         mc = self.max_command
         max_cmd = np.stack([np.maximum(mc[:, 0], mc[:, 2]), np.maximum(mc[:, 1], mc[:, 3])],
                            axis=1)
-        return GameResults(winner=self.winner.astype(np.int8), steps=self.steps,
+        # copies of the state arrays: GameResults freezes what it is given, and the games
+        # may go on being stepped (results() read mid-game)
+        return GameResults(winner=self.winner.astype(np.int8), steps=self.steps.copy(),
                            displacement=disp, immobilised=immob, out_of_range=frac,
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
                            blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
-                           cells=self.cells, closest_goal=self.closest_goal())
+                           cells=self.cells.copy(), closest_goal=self.closest_goal())
 
     def closest_goal(self) -> np.ndarray:
         """``(G, 2)`` per team the smallest distance of its robots to the goal it must
