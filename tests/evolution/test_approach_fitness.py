@@ -7,6 +7,7 @@ the real engine; with the other readings the closest approach changes nothing.""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,6 +26,7 @@ from evbots.evolution.run_dir import load_run_config
 from evbots.evolution.tournament import build_tournament, focal_outcomes
 from evbots.game.engine import play_games
 from evbots.game.types import GameResults, goal_distance, play_batches
+from evbots.studies.design import load_design
 
 D = 72.0
 
@@ -186,3 +188,18 @@ def test_a_misspelt_reading_is_refused_naming_the_field_and_the_readings():
     with pytest.raises(ValueError, match="displacement") as err:
         config_from_dict({"fitness": {"displacement": "approaches"}}, "bad config")
     assert "approach" in str(err.value) and "farthest" in str(err.value)
+
+
+def test_the_round_15_design_runs_approach3_on_the_paired_seeds_and_populations():
+    results = Path(__file__).resolve().parents[2] / "docs" / "results"
+    design = load_design(results / "sees-round15" / "design.toml")
+    round13 = load_design(results / "sees-round13" / "design.toml")
+    assert design.runs() == [("approach3", s) for s in (201, 202, 203, 204)]
+    assert (design.generations, design.eval_generations, design.opponents, design.worlds,
+            design.pairs, design.evaluation_seed) == (450, [450], ["kb"], ["test3"], 120, 7)
+    for seed in design.seeds:
+        cfg = design.run_config("approach3", seed)
+        assert cfg.fitness.displacement == "approach"
+        assert cfg.tournaments_per_generation == 3 and cfg.population_size == 40
+        paired = round13.run_config("train-kbtable", seed)
+        assert cfg.initial_population_seed == paired.initial_population_seed
