@@ -56,7 +56,8 @@ def shifted(batch: GameBatch, offset: int) -> GameBatch:
 
 def merged_networks(networks: Sequence[Sequence[Any]]) -> tuple[tuple[Any, ...], list[int]]:
     """The runs' networks one after another, and each run's offset into them."""
-    offsets, out = [], []
+    offsets: list[int] = []
+    out: list[Any] = []
     for nets in networks:
         offsets.append(len(out))
         out += nets

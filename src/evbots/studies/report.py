@@ -271,9 +271,10 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
         stats["precision"] = design.precision
     if design.task != DEFAULT_TASK:  # so are a Capture the Flag study's
         stats["task"] = design.task
-    stats["claims"] = answer_claims(design, stats, by)
+    claims = answer_claims(design, stats, by)
     if design.task != DEFAULT_TASK:  # does the metric select on this task (7.3.3)?
-        stats["claims"] += task_rise_claims(design, by)
+        claims += task_rise_claims(design, by)
+    stats["claims"] = claims
     stats["criteria"] = search_criteria(stats)
     return stats
 
