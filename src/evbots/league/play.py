@@ -196,8 +196,9 @@ def play_league(league_dir: Any, games: int = 240, worlds: Sequence[str] = DEFAU
                 log(f"round {round_no}: {played} of {games} games")
         playing = league.task
     seconds = time.perf_counter() - t0
-    out = {"session": session, "games": played, "rounds": round_no, "seconds": seconds,
-           "games_per_minute": 60.0 * played / seconds if seconds > 0 else 0.0}
+    out: dict[str, Any] = {"session": session, "games": played, "rounds": round_no,
+                           "seconds": seconds,
+                           "games_per_minute": 60.0 * played / seconds if seconds > 0 else 0.0}
     if playing != DEFAULT_TASK:
         out["task"] = playing
     return out
