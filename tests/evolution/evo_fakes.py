@@ -143,3 +143,19 @@ def small_config(name: str = "population4", **changes) -> EvolutionConfig:
                  "threshold": 4.0})
     base.update(changes)
     return config_from_dict(base, "test config")
+
+
+def even_beat_guests(asked: Any, population_size: int, max_steps: int) -> list[GameResults]:
+    """Results for ``asked`` (an Evolution's generation) in which individual i wins its
+    games against the population's guests (networks from ``population_size`` on: the hall
+    of fame, the trainers) iff i is even, and loses every other game, standing still."""
+    results = []
+    for batch, tour in zip(asked, asked.tournaments, strict=True):
+        g = batch.n_games
+        team = tour.focal_team.astype(np.int8)
+        guest_game = tour.opponent >= population_size
+        winner = np.where(guest_game & (tour.focal % 2 == 0), team, 1 - team).astype(np.int8)
+        results.append(GameResults(
+            winner=winner, steps=np.full(g, max_steps), displacement=np.zeros((g, 2)),
+            immobilised=np.zeros((g, 2), bool), out_of_range=np.zeros((g, 2))))
+    return results

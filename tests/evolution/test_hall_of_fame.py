@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from evo_fakes import FakeOps, fake_play, small_config
+from evo_fakes import FakeOps, even_beat_guests, fake_play, small_config
 
 from evbots.evolution import evolve, resume
 from evbots.evolution.checkpoint import (
@@ -18,7 +18,6 @@ from evbots.evolution.checkpoint import (
 from evbots.evolution.run import Evolution
 from evbots.evolution.rundb import RunDB
 from evbots.evolution.tournament import build_hall_tournament
-from evbots.game.types import GameResults
 
 OPS = FakeOps()
 
@@ -73,16 +72,8 @@ def test_fitness_counts_the_hall_games_and_the_schedule_counts_the_population_ga
     evo = Evolution(cfg, OPS, Evolution.initial_state(cfg, OPS))
     evo.step(fake_play)
     p = cfg.population_size
-    results = []
     asked = evo.ask()
-    for batch, tour in zip(asked, asked.tournaments, strict=True):
-        g = batch.n_games
-        team = tour.focal_team.astype(np.int8)
-        hall_game = tour.opponent >= p
-        winner = np.where(hall_game & (tour.focal % 2 == 0), team, 1 - team).astype(np.int8)
-        results.append(GameResults(
-            winner=winner, steps=np.full(g, cfg.max_steps), displacement=np.zeros((g, 2)),
-            immobilised=np.zeros((g, 2), bool), out_of_range=np.zeros((g, 2))))
+    results = even_beat_guests(asked, p, cfg.max_steps)
     record = evo.tell(asked, results)
     even = np.arange(p) % 2 == 0
     np.testing.assert_allclose(record.fitness[even], 1 / 3)

@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 import pytest
-from evo_fakes import FakeOps, fake_play, small_config
+from evo_fakes import FakeOps, even_beat_guests, fake_play, small_config
 
 from evbots.controllers.registry import get_controller
 from evbots.evolution import evolve, resume
@@ -76,15 +76,7 @@ def test_fitness_counts_the_trainer_games_and_the_schedule_counts_the_population
     evo = Evolution(cfg, OPS, Evolution.initial_state(cfg, OPS))
     p = cfg.population_size
     asked = evo.ask()
-    results = []
-    for batch, tour in zip(asked, asked.tournaments, strict=True):
-        g = batch.n_games
-        team = tour.focal_team.astype(np.int8)
-        trainer_game = tour.opponent >= p
-        winner = np.where(trainer_game & (tour.focal % 2 == 0), team, 1 - team).astype(np.int8)
-        results.append(GameResults(
-            winner=winner, steps=np.full(g, cfg.max_steps), displacement=np.zeros((g, 2)),
-            immobilised=np.zeros((g, 2), bool), out_of_range=np.zeros((g, 2))))
+    results = even_beat_guests(asked, p, cfg.max_steps)
     record = evo.tell(asked, results)
     even = np.arange(p) % 2 == 0
     np.testing.assert_allclose(record.fitness[even], 1 / 3)
