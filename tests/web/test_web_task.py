@@ -5,29 +5,15 @@ from __future__ import annotations
 
 import json
 
-import numba
 import numpy as np
 import pytest
-from web_helpers import local_client
+from web_helpers import local_client, make_run
 
 
 @pytest.fixture(scope="module")
 def sound_run(tmp_path_factory):
     """A finished 2-generation run of the sound task (154-input networks)."""
-    from evbots.evolution.config import config_from_dict
-    from evbots.evolution.run import evolve
-    from evbots.game.engine import play_games
-
-    path = tmp_path_factory.mktemp("web") / "sound_run"
-    cfg = {"preset": "population4", "population_size": 6, "max_steps": 60, "task": "sound",
-           "snapshot_interval": 2, "generations": 2, "network": {"n_internal": 4}}
-    threads = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        evolve(config_from_dict(cfg), path, play_games, quiet=True)
-    finally:
-        numba.set_num_threads(threads)
-    return path
+    return make_run(tmp_path_factory.mktemp("web") / "sound_run", 2, task="sound")
 
 
 @pytest.fixture

@@ -13,7 +13,9 @@ from pathlib import Path
 from typing import Any
 
 
-def make_run(path: Path, generations: int = 3) -> Path:
+def make_run(path: Path, generations: int = 3, **fields: Any) -> Path:
+    """A finished small run (6 individuals, 60 steps) in ``path``; ``fields`` are more
+    config fields (e.g. ``task="sound"``)."""
     import numba
 
     from evbots.evolution.config import config_from_dict
@@ -21,7 +23,8 @@ def make_run(path: Path, generations: int = 3) -> Path:
     from evbots.game.engine import play_games
 
     cfg = {"preset": "population4", "population_size": 6, "max_steps": 60,
-           "snapshot_interval": 2, "generations": generations, "network": {"n_internal": 4}}
+           "snapshot_interval": 2, "generations": generations, "network": {"n_internal": 4},
+           **fields}
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
     try:
