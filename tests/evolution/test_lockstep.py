@@ -9,12 +9,12 @@ import sqlite3
 
 import numpy as np
 
+from engine_calls import count_engine_calls
 from evbots.evolution.checkpoint import encode_checkpoint
 from evbots.evolution.config import preset
 from evbots.evolution.lockstep import merged_networks, shifted, spans, step_together
 from evbots.evolution.run import Evolution, RunTarget, advance_runs, evolve, genome_ops_for
 from evbots.evolution.rundb import DB_NAME, TIMING_COLUMNS
-from evbots.game import types as game_types
 from evbots.game.engine import play_games
 
 
@@ -34,18 +34,6 @@ def _configs():
             _base(seed=6, threshold=0.0, min_stay=2, tournaments_per_generation=3),
             _base(seed=7, hall_of_fame=hof),
             _base(seed=8, mutation=protect)]
-
-
-def _counting(monkeypatch):
-    calls: list[int] = []
-    real = game_types.play_batch
-
-    def counting(play_fn, networks, batch):
-        calls.append(batch.n_games)
-        return real(play_fn, networks, batch)
-
-    monkeypatch.setattr(game_types, "play_batch", counting)
-    return calls
 
 
 def _evolution(config):
@@ -79,7 +67,7 @@ def test_merged_networks_and_spans_number_each_run_after_the_ones_before():
 def test_runs_stepped_together_equal_runs_stepped_alone(monkeypatch):
     """Also in the generations where the first two runs are in different worlds (then
     their games are played in calls of their own) and once the hall of fame plays."""
-    calls = _counting(monkeypatch)
+    calls = count_engine_calls(monkeypatch)
     alone = [_evolution(c) for c in _configs()]
     together = [_evolution(c) for c in _configs()]
     worlds = []
@@ -135,7 +123,7 @@ def test_runs_advanced_together_write_the_files_of_each_run_alone(tmp_path, monk
     lengths = [4, 3, 4, 2]
     for k, (c, n) in enumerate(zip(configs, lengths, strict=True)):
         evolve(c, tmp_path / f"alone{k}", play_games, generations=n, quiet=True)
-    calls = _counting(monkeypatch)
+    calls = count_engine_calls(monkeypatch)
     states = advance_runs([RunTarget(tmp_path / f"together{k}", n, c) for k, (c, n) in
                            enumerate(zip(configs, lengths, strict=True))], play_games)
     assert [s.generation for s in states] == lengths

@@ -8,8 +8,8 @@ import pytest
 from study_data import fig64_rows, run_db_rows, run_dir_files, study_rows, tiny_design_dict
 from typer.testing import CliRunner
 
+from engine_calls import count_engine_calls
 from evbots.cli.main import app
-from evbots.game import types as game_types
 from evbots.studies.design import design_from_dict
 from evbots.studies.executors import SerialExecutor
 from evbots.studies.layout import StudyError
@@ -35,21 +35,9 @@ def test_run_groups_join_runs_with_the_same_chunk_end_in_the_study_order():
     assert run_groups([], 4) == []
 
 
-def _counting(monkeypatch):
-    calls: list[int] = []
-    real = game_types.play_batch
-
-    def counting(play_fn, networks, batch):
-        calls.append(batch.n_games)
-        return real(play_fn, networks, batch)
-
-    monkeypatch.setattr(game_types, "play_batch", counting)
-    return calls
-
-
 def test_a_study_of_four_runs_per_unit_writes_the_files_of_one_run_per_unit(
         tiny, tmp_path, monkeypatch):
-    calls = _counting(monkeypatch)
+    calls = count_engine_calls(monkeypatch)
     alone = _run(tiny, tmp_path / "alone")
     alone_calls = len(calls)
     calls.clear()
