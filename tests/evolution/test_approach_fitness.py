@@ -192,7 +192,7 @@ def test_a_misspelt_reading_is_refused_naming_the_field_and_the_readings():
 
 def test_the_round_15_design_runs_approach3_on_the_paired_seeds_and_populations():
     results = Path(__file__).resolve().parents[2] / "docs" / "results"
-    design = load_design(results / "sees-round15" / "design.toml")
+    design = load_design(results / "sees-approach" / "design.toml")
     round13 = load_design(results / "sees-round13" / "design.toml")
     assert design.runs() == [("approach3", s) for s in (201, 202, 203, 204)]
     assert (design.generations, design.eval_generations, design.opponents, design.worlds,
