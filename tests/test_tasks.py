@@ -80,3 +80,18 @@ def test_the_registry_is_read_without_loading_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_one_input_check_refuses_a_network_of_another_count_in_one_line():
+    from evbots.controllers.errors import ControllerError
+    from evbots.tasks import check_inputs
+
+    check_inputs(154, 154, "net.evb")
+    check_inputs(154, 150, "kb", named=True)
+    with pytest.raises(ControllerError) as exc:
+        check_inputs(154, 150, "net.evb")
+    msg = str(exc.value)
+    assert msg.startswith("net.evb: takes 150 inputs, a robot has 154 (150 in the task ctf, "
+                          "154 in sound") and "\n" not in msg
+    with pytest.raises(ControllerError, match="sound-homer: takes 154 inputs, a robot has 150"):
+        check_inputs(150, 154, "sound-homer", named=True)

@@ -92,7 +92,8 @@ def test_named_specs_resolve_to_the_registry(name: str) -> None:
 
 
 def test_a_named_controller_reading_more_inputs_than_the_task_gives_is_one_line() -> None:
-    with pytest.raises(ControllerError, match="reads 154 inputs, a robot has 150"):
+    with pytest.raises(ControllerError,
+                       match="takes 154 inputs, a robot has 150 \\(150 in the task ctf"):
         parse_controller("sound-homer").resolve()
 
 

@@ -102,6 +102,7 @@ def test_task_and_options_agree_or_are_refused_naming_task():
 
 
 def test_an_opponent_that_cannot_play_the_task_is_refused_naming_the_opponent():
-    with pytest.raises(ValueError, match="opponent: sound-homer: reads 154 inputs"):
+    with pytest.raises(ValueError,
+                       match="opponent: sound-homer: takes 154 inputs, a robot has 150"):
         gymnasium.make("evbots/CaptureTheFlag-v0", opponent="sound-homer")
     assert CaptureTheFlagEnv(opponent="kb", task="sound").opponent is CONTROLLERS["kb"]

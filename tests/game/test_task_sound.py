@@ -101,11 +101,11 @@ def test_networks_of_the_other_task_are_refused(nets):
     w = load_world("train3")
     robots, goals = _starts(w, 1, 1)
     ctf_net = initial_network(np.random.default_rng(1))
-    with pytest.raises(ValueError, match="150 inputs cannot drive a robot with 154"):
+    with pytest.raises(ValueError, match="controller 0: takes 150 inputs, a robot has 154"):
         _play(w, [ctf_net], [0], [0], robots, goals, 3, options=SOUND)
-    with pytest.raises(ValueError, match="154 inputs cannot drive a robot with 150"):
+    with pytest.raises(ValueError, match="controller 0: takes 154 inputs, a robot has 150"):
         _play(w, nets, [0], [1], robots, goals, 3)
-    with pytest.raises(ValueError, match="reads 154 inputs, the robots have 150"):
+    with pytest.raises(ValueError, match="sound-homer: takes 154 inputs, a robot has 150"):
         _play(w, [CONTROLLERS["sound-homer"]], [0], [0], robots, goals, 3)
 
 

@@ -91,7 +91,7 @@ def test_entrants_that_cannot_play_the_task_are_refused_when_added(tmp_path, sou
     add_entrant(ctf, "kb", "kb")
     with pytest.raises(ControllerError, match="154 inputs but a robot has 150"):
         add_entrant(ctf, "net", str(sound_net))
-    with pytest.raises(ControllerError, match="reads 154 inputs, a robot has 150"):
+    with pytest.raises(ControllerError, match="takes 154 inputs, a robot has 150"):
         add_entrant(ctf, "homer", "sound-homer")
     sound = tmp_path / "sound"
     add_entrant(sound, "homer", "sound-homer", task="sound")

@@ -108,7 +108,7 @@ def test_a_condition_naming_the_study_s_own_task_is_accepted():
 
 def test_an_opponent_that_cannot_play_the_study_s_task_is_refused_before_anything(tmp_path):
     ctf = design_from_dict(tiny_design_dict(opponents=["sound-homer"]))
-    with pytest.raises(ControllerError, match="reads 154 inputs, a robot has 150"):
+    with pytest.raises(ControllerError, match="takes 154 inputs, a robot has 150"):
         _run(ctf, tmp_path / "o")
     assert not (tmp_path / "o").exists()
 

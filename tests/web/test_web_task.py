@@ -86,9 +86,9 @@ def test_a_controller_that_cannot_play_the_task_is_refused_in_one_line(app_clien
     base = {"world": "test1", "seed": "1", "max_steps": "20"}
     msg = _error(app_client.get("/api/replay", params={**base, "red": "run:0",
                                                        "task": "sound"}), 400)
-    assert "takes 150 inputs, a robot of the task sound has 154" in msg
+    assert "takes 150 inputs, a robot has 154" in msg
     msg = _error(app_client.get("/api/replay", params={**base, "red": "run:1"}), 400)
-    assert "takes 154 inputs, a robot of the task ctf has 150" in msg
+    assert "takes 154 inputs, a robot has 150" in msg
     msg = _error(app_client.get("/api/replay", params={**base, "red": "sound-homer"}), 404)
     assert "unknown controller 'sound-homer'" in msg
     assert "unknown task" in _error(app_client.get(

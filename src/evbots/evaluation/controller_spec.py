@@ -46,6 +46,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
+from evbots import tasks
 from evbots.controllers.errors import ControllerError
 from evbots.controllers.registry import CONTROLLERS
 from evbots.controllers.user import load_user_controller, parse_python_spec
@@ -130,7 +131,8 @@ class ControllerSpec:
 
 
 def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> Any:
-    """``controller`` if it takes the robot's ``n_inputs`` inputs; else ControllerError.
+    """``controller`` if it takes the robot's ``n_inputs`` inputs; else
+    ControllerError from :func:`evbots.tasks.check_inputs`, the one check of every layer.
 
     A network with more or fewer input neurons than the robot has sensor readings would
     make the compiled kernel read past the input array (4.3: 150 inputs; the sound task's
@@ -138,14 +140,10 @@ def check_inputs(controller: Any, source: str, n_inputs: int = ROBOT_INPUTS) -> 
     engine, with one line naming ``source``; so is a named controller that reads more
     inputs than the robots have (``sound-homer`` plays only the sound task).
     """
-    if isinstance(controller, Network) and controller.n_inputs != n_inputs:
-        raise ControllerError(f"{source}: the network has {controller.n_inputs} inputs but "
-                              f"a robot has {n_inputs} sensor inputs (4.3; 150 in the task "
-                              "ctf, 154 in sound: give --task, docs/tasks.md)")
-    need = getattr(controller, "min_inputs", 0)
-    if not isinstance(controller, Network) and need > n_inputs:
-        raise ControllerError(f"{source}: reads {need} inputs, a robot has {n_inputs} "
-                              "(it plays the task sound: give --task sound, docs/tasks.md)")
+    if isinstance(controller, Network):
+        tasks.check_inputs(n_inputs, controller.n_inputs, source)
+    else:
+        tasks.check_inputs(n_inputs, getattr(controller, "min_inputs", 0), source, named=True)
     return controller
 
 

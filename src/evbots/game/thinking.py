@@ -32,9 +32,7 @@ from evbots.networks.compiled import step_population
 from evbots.networks.genome import Network
 from evbots.networks.packed import new_history, pack_population, reset_history, robot_slots
 from evbots.simulation.params import SimParams
-
-#: Where the input counts of the tasks are told (the messages of a mismatch).
-_TASK_HINT = "150 for the task ctf, 154 for sound: docs/tasks.md"
+from evbots.tasks import check_inputs
 
 
 class NamedController(Protocol):
@@ -71,15 +69,12 @@ class Thinkers:
         # the robots' inputs: the 150 video inputs and the task's others (docs/tasks.md)
         n_in = 5 * params.n_groups if n_inputs is None else int(n_inputs)
         for i in net_ids:  # the compiled kernels trust the input count: check it once here
-            if controllers[i].n_inputs != n_in:
-                raise ValueError(f"controller {i}: a network with {controllers[i].n_inputs} "
-                                 f"inputs cannot drive a robot with {n_in} sensor inputs "
-                                 f"({_TASK_HINT})")
+            check_inputs(n_in, controllers[i].n_inputs, f"controller {i}")
         for i in set(robot_ctrl.reshape(-1).tolist()):
-            need = getattr(controllers[i], "min_inputs", 0)
-            if need > n_in:
-                raise ValueError(f"controller {i}: {getattr(controllers[i], 'name', '?')} "
-                                 f"reads {need} inputs, the robots have {n_in} ({_TASK_HINT})")
+            if not isinstance(controllers[i], Network):
+                check_inputs(n_in, getattr(controllers[i], "min_inputs", 0),
+                             f"controller {i}: {getattr(controllers[i], 'name', '?')}",
+                             named=True)
         self.packed = None
         self.ref_nets: list[tuple[int, Network, np.ndarray]] = []
         if reference:

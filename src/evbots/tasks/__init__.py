@@ -37,8 +37,8 @@ import numpy as np
 from evbots.simulation.params import SimParams
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
-__all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "get_task",
-           "task_names", "known_task"]
+__all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "check_inputs",
+           "get_task", "input_counts", "task_names", "known_task"]
 
 #: The task of every run, game and command that names none.
 DEFAULT_TASK = "ctf"
@@ -153,3 +153,33 @@ def known_task(name: str) -> str:
     except TaskError as exc:
         raise ValueError(str(exc)) from None
     return name
+
+
+def input_counts() -> str:
+    """The input count of every task, in words (``150 in the task ctf, 154 in sound``)."""
+    counts = [f"{t.n_inputs()} in {'the task ' if i == 0 else ''}{t.name}"
+              for i, t in enumerate(TASKS.values())]
+    return ", ".join(counts)
+
+
+def check_inputs(need: int, have: int, what: str, named: bool = False) -> None:
+    """The one check that a controller fits the robots of a task (docs/tasks.md): every
+    layer (the engine's controllers, controller specs, league entrants, the web app's
+    players, the environments' opponents) calls it, so the refusal reads the same
+    everywhere, one line naming ``what`` (a file, an entrant, a controller).
+
+    ``need``: the robots' inputs (:meth:`Task.n_inputs`); ``have``: a network's input
+    neurons, which must equal ``need`` (the compiled kernels trust the count), or, with
+    ``named``, the inputs a named controller reads, which must not exceed it.
+
+    Raises:
+        evbots.controllers.errors.ControllerError: the counts do not fit (a ValueError;
+            the one error type of every layer's refusal).
+    """
+    if have == need or (named and have < need):
+        return
+    # local: the controllers package loads Numba (1 s); the registry is read without it
+    from evbots.controllers.errors import ControllerError
+
+    raise ControllerError(f"{what}: takes {have} inputs, a robot has {need} "
+                          f"({input_counts()}: give --task, docs/tasks.md)")

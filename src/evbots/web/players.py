@@ -157,12 +157,9 @@ class Players:
         controller = self._resolve(name, task)
         n_in = get_task(task).n_inputs()
         try:
-            return check_inputs(controller, excerpt(name), n_in)
-        except ControllerError:
-            have = getattr(controller, "n_inputs", None) or controller.min_inputs
-            raise BadRequest(f"controller {excerpt(name)}: takes {have} inputs, a robot of "
-                             f"the task {task} has {n_in}; pick a controller of that task "
-                             "(docs/tasks.md)") from None
+            return check_inputs(controller, f"controller {excerpt(name)}", n_in)
+        except ControllerError as exc:
+            raise BadRequest(str(exc)) from None
 
     def _resolve(self, name: str, task: str) -> Any:
         name = self._check(name)
