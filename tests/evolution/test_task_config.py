@@ -79,7 +79,7 @@ def test_a_short_sound_evolution_runs_and_records_its_task(tmp_path):
     report = json.loads(r.output.strip().splitlines()[-1])
     assert report["task"] == "sound" and report["worlds"]["test1"]["games"] == 4
     r = runner.invoke(app, args)
-    assert r.exit_code == 2 and "154 inputs but a robot has 150" in r.output
+    assert r.exit_code == 2 and "takes 154 inputs, a robot has 150" in r.output
     # the chapter-6 best of the run plays the run's task without being told
     r = runner.invoke(app, ["best", str(out), "--tournaments", "2"])
     assert r.exit_code == 0, r.output

@@ -89,7 +89,7 @@ def test_a_ctf_league_records_no_task_and_passes_no_game_options(tmp_path, monke
 def test_entrants_that_cannot_play_the_task_are_refused_when_added(tmp_path, sound_net):
     ctf = tmp_path / "ctf"
     add_entrant(ctf, "kb", "kb")
-    with pytest.raises(ControllerError, match="154 inputs but a robot has 150"):
+    with pytest.raises(ControllerError, match="takes 154 inputs, a robot has 150"):
         add_entrant(ctf, "net", str(sound_net))
     with pytest.raises(ControllerError, match="takes 154 inputs, a robot has 150"):
         add_entrant(ctf, "homer", "sound-homer")
@@ -97,7 +97,7 @@ def test_entrants_that_cannot_play_the_task_are_refused_when_added(tmp_path, sou
     add_entrant(sound, "homer", "sound-homer", task="sound")
     plain = tmp_path / "plain.evb"
     save_networks(plain, [initial_network(np.random.default_rng(1))])
-    with pytest.raises(ControllerError, match="150 inputs but a robot has 154"):
+    with pytest.raises(ControllerError, match="takes 150 inputs, a robot has 154"):
         add_entrant(sound, "net", str(plain))
     with open_league(sound) as lg:
         assert [e.name for e in lg.entrants()] == ["homer"]
@@ -137,7 +137,7 @@ def test_the_command_line_plays_a_sound_league_and_refuses_in_one_line(tmp_path,
     plain = tmp_path / "plain.evb"
     save_networks(plain, [initial_network(np.random.default_rng(1))])
     r = runner.invoke(app, ["league", "add", "p", str(plain), "--league", lg])
-    assert r.exit_code == 2 and "150 inputs but a robot has 154" in r.output
+    assert r.exit_code == 2 and "takes 150 inputs, a robot has 154" in r.output
     assert len(r.output.strip().splitlines()) == 1
     r = runner.invoke(app, ["league", "play", "--games", "6", "--worlds", "test1",
                             "--max-steps", "40", "--json", "--league", lg])
