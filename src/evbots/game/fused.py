@@ -200,7 +200,7 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
 
 
 @kernel
-def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, block_net,
+def _play_item(it, index, video, sound, food, motion, packed, item_ptr, block_ptr, block_net,
                block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active, blocked,
                blocked_run, immobilised, winner, steps, reach, closest, visited, cells,
@@ -221,7 +221,7 @@ def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, blo
     g1 = item_ptr[it + 1]
     b0 = block_ptr[it]
     b1 = block_ptr[it + 1]
-    work = step_work(video[2].shape[0], goals.shape[1])
+    work = step_work(video[2].shape[0], goals.shape[1] + food[2].shape[1])
     lanes = np.empty(LANES, dtype=np.int64)
     running = np.zeros(g1 - g0, dtype=np.bool_)
     named = False  # any named controller in this item
@@ -257,7 +257,8 @@ def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, blo
         for g in range(g0, g1):
             if not running[g - g0]:
                 continue
-            c_sense += advance_game(g, commands, index, video, sound, motion, noise, work,
+            c_sense += advance_game(g, commands, index, video, (sound, food), motion,
+                                    noise, work,
                                     poses, goals, start, active, blocked, blocked_run,
                                     immobilised, winner, steps, reach, closest, visited,
                                     cells,
@@ -281,19 +282,20 @@ def _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, blo
 
 
 @parallel_kernel
-def play_fused(index, video, sound, motion, packed, item_ptr, block_ptr, block_net, block_lanes,
-               history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem, kbt_draw, kbl_mem,
-               kbl_draw, rnd_draw, poses, goals, start, active, blocked, blocked_run,
-               immobilised, winner, steps, reach, closest, visited, cells, cover_ny, oor,
-               oor_graded, blocked_steps, max_command, robot_steps, inputs, t0, max_steps,
-               rec_poses, rec_cmd, rec_blocked, rec_inputs, noise, act_min, act_max,
-               timing):  # pragma: no cover - compiled
+def play_fused(index, video, sound, food, motion, packed, item_ptr, block_ptr, block_net,
+               block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
+               kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active, blocked,
+               blocked_run, immobilised, winner, steps, reach, closest, visited, cells,
+               cover_ny, oor, oor_graded, blocked_steps, max_command, robot_steps, inputs,
+               t0, max_steps, rec_poses, rec_cmd, rec_blocked, rec_inputs, noise, act_min,
+               act_max, timing):  # pragma: no cover - compiled
     """Steps ``t0 .. max_steps - 1`` of every work item, items in parallel (``prange``).
 
-    ``index``, ``video``, ``sound``, ``motion`` and ``packed`` are the argument tuples of
-    the wall index (:meth:`WallIndex.kernel_args`), the video sensor
+    ``index``, ``video``, ``sound``, ``food``, ``motion`` and ``packed`` are the argument
+    tuples of the wall index (:meth:`WallIndex.kernel_args`), the video sensor
     (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the task's sound
-    sensor (:func:`~evbots.simulation.sensors.sound.sound_consts`), the motion
+    sensor (:func:`~evbots.simulation.sensors.sound.sound_consts`), the task's food
+    (:func:`~evbots.game.step_rules.food_args`), the motion
     (``walls, cell, model, wheel_base, v_max, dt, immobilised_steps``) and the packed
     population (:meth:`PackedPopulation.kernel_args`); the layout from
     :func:`fused_layout`; ``robot_kind`` int8 ``(4 G,)`` and ``robot_row`` int64 ``(4 G,)``:
@@ -311,7 +313,7 @@ def play_fused(index, video, sound, motion, packed, item_ptr, block_ptr, block_n
     commands = np.zeros((poses.shape[0], _ROBOTS, 2))
     flat_cmd = commands.reshape(poses.shape[0] * _ROBOTS, 2)
     for it in prange(item_ptr.shape[0] - 1):
-        _play_item(it, index, video, sound, motion, packed, item_ptr, block_ptr, block_net,
+        _play_item(it, index, video, sound, food, motion, packed, item_ptr, block_ptr, block_net,
                    block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
                    kbt_draw, kbl_mem, kbl_draw, rnd_draw, poses, goals, start, active,
                    blocked, blocked_run, immobilised, winner, steps, reach, closest, visited,
@@ -487,7 +489,8 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     timing = np.zeros((n_items if profile is not None else 0, 5), dtype=np.int64)
     c0 = time.thread_time()
     play = _kernel(play_fused, precision)
-    play(s._sense_args, s._sense_consts, s.sound_args(), s.motion_args(), *tables, s.poses,
+    play(s._sense_args, s._sense_consts, s.sound_args(), s.food_args(), s.motion_args(),
+         *tables, s.poses,
          s.goals, s.start, s.active, s.blocked, s.blocked_run, s.immobilised, s.winner,
          s.steps, s.reach, s.closest, s.visited, s.cells, s.cover_ny, s.oor, s.oor_graded,
          s.blocked_steps, s.max_command, s.robot_steps, s.inputs, int(t0), s.max_steps,

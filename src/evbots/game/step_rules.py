@@ -13,7 +13,10 @@
    the raw commands are what step 1 counted;
 3. **move and capture** (4.3, 5.1): the robots move one at a time in the move order, with
    collisions and the immobilised rule; a robot reaching the opponent goal ends the game
-   with its team the winner (:func:`~evbots.simulation.collisions.move_game`);
+   with its team the winner (:func:`~evbots.simulation.collisions.move_game`); in the
+   foraging task (7.3.3, docs/tasks.md) the robots then eat the food they touch, in the
+   move order, and a team that has eaten half the food wins
+   (:func:`~evbots.simulation.eating.eat_game`);
 4. **time limit** (5.1): the step is counted, and a game that has played ``max_steps``
    steps without a capture ends as a draw (the check comes after rule 5's counters,
    which do not read it);
@@ -27,7 +30,8 @@
    (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`; for a game
    that just ended, its final state), then the task's sound inputs after them, where the
    task has sound (7.3.3, :func:`~evbots.simulation.sensors.sound.sense_robot_sound`;
-   docs/tasks.md);
+   docs/tasks.md); in the foraging task the video sees the uneaten food too, a block of
+   its own after the 150 (:func:`~evbots.simulation.sensors.food.sense_robot_food_inputs`);
 7. **sensor noise** (4.4): ``4 x n_inputs`` normals from the game's own generator
    (:func:`~evbots.game.noise.sensor_noise_game`).
 
@@ -52,10 +56,13 @@ from evbots.game.cycles import cycles
 from evbots.game.noise import motor_noise_game, sensor_noise_game
 from evbots.game.types import COVERAGE_CELL
 from evbots.simulation.collisions import move_game
+from evbots.simulation.eating import eat_game
+from evbots.simulation.sensors.food import sense_robot_food_inputs
 from evbots.simulation.sensors.sound import sense_robot_sound
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
-__all__ = ["advance_game", "advance_games", "mark_game_cells", "step_work"]
+__all__ = ["NO_FOOD", "advance_game", "advance_games", "food_args", "mark_game_cells", "no_food",
+           "step_work"]
 
 _ROBOTS = 4
 #: Chunks of games of :func:`advance_games` (each makes its work arrays once), as
@@ -63,12 +70,30 @@ _ROBOTS = 4
 _CHUNKS = 32
 
 
+def food_args(food_radius: float, need: int, food: np.ndarray, eaten: np.ndarray,
+              score: np.ndarray) -> tuple:
+    """The food argument of the compiled step: ``(food_radius, need, food (G, F, 2),
+    eaten (G, F) bool, score (G, 2) int64)`` (``F`` 0: a task without food)."""
+    return (float(food_radius), int(need), food, eaten, score)
+
+
+def no_food(n_games: int) -> tuple:
+    """:func:`food_args` of a task without food (no items)."""
+    return food_args(0.0, 0, np.zeros((n_games, 0, 2)), np.zeros((n_games, 0), np.bool_),
+                     np.zeros((n_games, 2), np.int64))
+
+
+#: :func:`no_food` of no games.
+NO_FOOD = no_food(0)
+
+
 @inline_kernel
-def step_work(n_rays, n_goals):  # pragma: no cover - compiled
+def step_work(n_rays, n_discs):  # pragma: no cover - compiled
     """The work arrays of one thread for :func:`advance_game`: ``(moved (4, 2), scratch,
     kind, obj, obj_kind)`` (the commands with motor noise, then the sensor's scratch,
-    :func:`~evbots.simulation.sensors.video_compiled.make_scratch`)."""
-    scratch, kind, obj, obj_kind = make_scratch(n_rays, _ROBOTS - 1 + n_goals)
+    :func:`~evbots.simulation.sensors.video_compiled.make_scratch`, room for the goals
+    and food items, ``n_discs``, beside the other robots)."""
+    scratch, kind, obj, obj_kind = make_scratch(n_rays, _ROBOTS - 1 + n_discs)
     return np.empty((_ROBOTS, 2)), scratch, kind, obj, obj_kind
 
 
@@ -106,28 +131,34 @@ def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
 
 
 @inline_kernel
-def advance_game(g, commands, index, video, sound, motion, noise, work, poses, goals, start,
+def advance_game(g, commands, index, video, task, motion, noise, work, poses, goals,
+                 start,
                  active, blocked, blocked_run, immobilised, winner, steps, reach, closest,
                  visited, cells, cover_ny, oor, oor_graded, blocked_steps, max_command,
                  robot_steps, inputs, max_steps, prof):  # pragma: no cover - compiled
     """One step of running game ``g`` (module docstring, rules 1-7), on the
     :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
 
-    ``commands (G, 4, 2)``: the raw wheel commands; ``index``, ``video``, ``sound``,
+    ``commands (G, 4, 2)``: the raw wheel commands; ``index``, ``video``, ``task``,
     ``motion``: the argument tuples of the wall index (:meth:`WallIndex.kernel_args`), the
     video sensor (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the
-    task's sound sensor (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0:
-    none) and the motion (``walls, cell, model, wheel_base, v_max, dt,
-    immobilised_steps``); ``noise``: ``(sensor sigma, motor sigma, handles)``
-    (:func:`~evbots.game.noise.noise_handles`; a sigma of 0: none); ``work``:
-    :func:`step_work`'s arrays (one set per thread).
+    task's ``(sound, food)`` (one tuple: an inlined call takes at most 30 arguments, beyond
+    which Python passes them as ``*args``): its sound sensor
+    (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0: none), its food
+    (:func:`food_args`; no items: none); and the motion (``walls, cell, model,
+    wheel_base, v_max, dt, immobilised_steps``); ``noise``: ``(sensor sigma,
+    motor sigma, handles)`` (:func:`~evbots.game.noise.noise_handles`; a sigma of 0:
+    none); ``work``: :func:`step_work`'s arrays (one set per thread).
     Returns the processor's cycles spent sensing (rules 6-7) when ``prof``, else 0.
     """
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
     robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
     walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
     sensor_noise, motor_noise, handles = noise
+    sound, food = task
     n_sound, i0, r0, mic_forward, mic_side, mic_cos, mic_sin = sound
+    food_radius, need, food_xy, eaten, score = food
+    n_food = food_xy.shape[1]
     moved, scratch, kind, obj, obj_kind = work
     # 1. bookkeeping of the raw commands
     _count_commands(commands[g], oor[g], oor_graded[g], max_command[g], robot_steps[g])
@@ -140,6 +171,9 @@ def advance_game(g, commands, index, video, sound, motion, noise, work, poses, g
     w = move_game(walls, cell, poses[g], goals[g], cmd, blocked[g], blocked_run[g],
                   immobilised[g], model, robot_radius, goal_radius, wheel_base, v_max, dt,
                   immobilised_steps)
+    if w < 0 and n_food > 0:  # 3b. eating (foraging)
+        w = eat_game(poses[g], food_xy[g], eaten[g], score[g], robot_radius + food_radius,
+                     need)
     if w >= 0:
         winner[g] = w
         active[g] = False
@@ -159,10 +193,17 @@ def advance_game(g, commands, index, video, sound, motion, noise, work, poses, g
     # 6. sense the new state; 7. sensor noise, game g's next normals
     c0 = cycles() if prof else 0
     for k in range(_ROBOTS):
-        sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                           height, poses[g], goals[g], k, robot_radius, goal_radius,
-                           cos_off, sin_off, phi0, step, bounds, max_range, inputs[g, k],
-                           scratch, kind, obj, obj_kind)
+        if n_food > 0:
+            sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
+                                    width, height, poses[g], goals[g], food_xy[g], eaten[g],
+                                    food_radius, k, robot_radius, goal_radius, cos_off,
+                                    sin_off, phi0, step, bounds, max_range, inputs[g, k],
+                                    scratch, kind, obj, obj_kind)
+        else:
+            sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                               height, poses[g], goals[g], k, robot_radius, goal_radius,
+                               cos_off, sin_off, phi0, step, bounds, max_range, inputs[g, k],
+                               scratch, kind, obj, obj_kind)
     if n_sound > 0:
         for k in range(_ROBOTS):
             sense_robot_sound(poses[g], goals[g], k, i0, r0, mic_forward, mic_side, mic_cos,
@@ -173,7 +214,8 @@ def advance_game(g, commands, index, video, sound, motion, noise, work, poses, g
 
 
 @parallel_kernel
-def advance_games(running, commands, index, video, sound, motion, noise, poses, goals, start,
+def advance_games(running, commands, index, video, sound, food, motion, noise, poses, goals,
+                  start,
                   active, blocked, blocked_run, immobilised, winner, steps, reach, closest,
                   visited, cells, cover_ny, oor, oor_graded, blocked_steps, max_command,
                   robot_steps, inputs, max_steps):  # pragma: no cover - compiled
@@ -184,10 +226,11 @@ def advance_games(running, commands, index, video, sound, motion, noise, poses, 
     n_chunks = min(n_games, _CHUNKS)
     cos_off = video[2]
     for c in prange(n_chunks):
-        work = step_work(cos_off.shape[0], goals.shape[1])
+        work = step_work(cos_off.shape[0], goals.shape[1] + food[2].shape[1])
         for g in range(c * n_games // n_chunks, (c + 1) * n_games // n_chunks):
             if running[g]:
-                advance_game(g, commands, index, video, sound, motion, noise, work, poses,
+                advance_game(g, commands, index, video, (sound, food), motion, noise, work,
+                             poses,
                              goals, start, active, blocked, blocked_run, immobilised, winner, steps,
                              reach, closest, visited, cells, cover_ny, oor, oor_graded,
                              blocked_steps, max_command, robot_steps, inputs, max_steps, False)

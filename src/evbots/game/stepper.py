@@ -69,7 +69,7 @@ from evbots.game.noise import (
     sensor_noise_batch,
 )
 from evbots.game.reset_inputs import game_rngs, placement_arrays
-from evbots.game.step_rules import advance_games
+from evbots.game.step_rules import advance_games, food_args
 from evbots.game.types import (
     COVERAGE_CELL,
     GameOptions,
@@ -78,9 +78,11 @@ from evbots.game.types import (
     robot_goal_distance,
 )
 from evbots.simulation.collisions import move_games_kernel
+from evbots.simulation.eating import eat_reference
 from evbots.simulation.motion import model_code
 from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
+from evbots.simulation.sensors.food import sense_food_batch, sense_food_reference
 from evbots.simulation.sensors.sound import sense_sound_batch, sense_sound_reference
 from evbots.simulation.sensors.video_compiled import (
     sense_inputs,
@@ -90,6 +92,7 @@ from evbots.simulation.sensors.video_compiled import (
 from evbots.simulation.sensors.video_reference import sense_inputs_reference
 from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.tasks import get_task
+from evbots.worlds.forage import forage_start
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World
 
@@ -162,6 +165,7 @@ class Stepper:
         self.task = get_task(self.options.task)
         self.n_inputs = self.task.n_inputs(self.params)
         self._sound = self.task.sound_consts()
+        self._food = self.task.food  # the foraging task's food (docs/tasks.md), or None
         self._sensor_noise = float(self.options.sensor_noise)
         self._motor_noise = float(self.options.motor_noise)
         self._model = model_code(self.options.motion_model)
@@ -199,6 +203,10 @@ class Stepper:
         self.max_command = np.zeros((g, N_ROBOTS))
         self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
         self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
+        n_food = self._food.n_food if self._food is not None else 0
+        self.food = np.zeros((g, n_food, 2))
+        self.eaten = np.zeros((g, n_food), dtype=np.bool_)
+        self.score = np.zeros((g, 2), dtype=np.int64)
         self.rngs: list[np.random.Generator] = []
         self._handles_of: list[np.random.Generator] = []
         self._handles: np.ndarray | None = None
@@ -251,6 +259,8 @@ class Stepper:
                 raise ValueError("games: each game at most once")
         self.poses[idx] = robots
         self.goals[idx] = goals
+        if self._food is not None:
+            self._forage_start(idx)
         self.start[idx] = self.poses[idx, :, :2]
         self.active[idx] = True
         self.blocked[idx] = False
@@ -276,7 +286,9 @@ class Stepper:
                 self.rngs[g] = fresh[k]
         mask = np.zeros(self.n_games, dtype=np.bool_)
         mask[idx] = True
-        if self.reference:
+        if self._food is not None:
+            self._sense_food(mask)
+        elif self.reference:
             sense_inputs_reference(self.world, self.poses, self.goals, mask, self.params,
                                    out=self.inputs)
         elif games is None:
@@ -349,7 +361,8 @@ class Stepper:
         :meth:`_advance_reference`."""
         if self.compiled_step():
             advance_games(running, commands, self._sense_args, self._sense_consts,
-                          self._sound, self.motion_args(), self.noise_args(), self.poses,
+                          self._sound, self.food_args(), self.motion_args(),
+                          self.noise_args(), self.poses,
                           self.goals, self.start, self.active, self.blocked,
                           self.blocked_run, self.immobilised, self.winner, self.steps,
                           self.reach, self.closest, self.visited, self.cells,
@@ -393,6 +406,12 @@ class Stepper:
                               self.active, self.blocked, self.blocked_run, self.immobilised,
                               self.winner, self._model, p.robot_radius, p.goal_radius,
                               p.wheel_base, p.v_max, p.dt, p.immobilised_steps)
+        if self._food is not None:  # eating, after the moves (step_rules rule 3)
+            won = eat_reference(self.poses, self.food, self.eaten, self.score,
+                                running & self.active, p.robot_radius + self._food.radius,
+                                self.task.food_to_win())
+            self.winner[won >= 0] = won[won >= 0]
+            self.active[won >= 0] = False
         self.steps[running] += 1
         self.blocked_steps += self.blocked & running[:, None]
         dist = np.hypot(self.poses[:, :, 0] - self.start[:, :, 0],
@@ -402,7 +421,9 @@ class Stepper:
                    out=self.closest)
         self._mark_cells(np.flatnonzero(running))
         self.active &= self.steps < self.max_steps
-        if self.reference:
+        if self._food is not None:
+            self._sense_food(running)
+        elif self.reference:
             sense_inputs_reference(self.world, self.poses, self.goals, running, self.params,
                                    out=self.inputs)
         else:
@@ -411,6 +432,37 @@ class Stepper:
         self._sense_sound(running)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(running)
+
+    def _forage_start(self, idx: np.ndarray) -> None:
+        """The foraging start of games ``idx`` from their placements (in ``poses`` and
+        ``goals``): teams as groups, no goals, the food (:mod:`evbots.worlds.forage`)."""
+        f = self._food
+        assert f is not None
+        for g in idx.tolist():
+            self.poses[g], self.goals[g], self.food[g] = forage_start(
+                self.world, self.poses[g], self.goals[g], f.n_food, f.radius,
+                f.group_radius, self.params.robot_radius)
+        self.eaten[idx] = False
+        self.score[idx] = 0
+
+    def _sense_food(self, games: np.ndarray) -> None:
+        """The video inputs of the foraging task (the food its own block,
+        :mod:`evbots.simulation.sensors.food`) of the robots of ``games`` (a bool mask)."""
+        assert self._food is not None
+        if self.reference:
+            sense_food_reference(self.world, self.poses, self.goals, self.food, self.eaten,
+                                 self._food.radius, games, self.params, out=self.inputs)
+        else:
+            sense_food_batch(*self._sense_args, self.poses, self.goals, self.food,
+                             self.eaten, self._food.radius, games, *self._sense_consts,
+                             self.inputs)
+
+    def food_args(self) -> tuple:
+        """The food argument of the compiled step
+        (:func:`~evbots.game.step_rules.food_args`; no items without food)."""
+        f = self._food
+        return food_args(f.radius if f is not None else 0.0, self.task.food_to_win(),
+                         self.food, self.eaten, self.score)
 
     def _sense_sound(self, games: np.ndarray) -> None:
         """The task's sound inputs (:mod:`evbots.simulation.sensors.sound`) of the robots
@@ -528,7 +580,8 @@ class Stepper:
                            displacement=disp, immobilised=immob, out_of_range=frac,
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
                            blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
-                           cells=self.cells.copy(), closest_goal=self.closest_goal())
+                           cells=self.cells.copy(), closest_goal=self.closest_goal(),
+                           food_eaten=self.score.copy() if self._food is not None else None)
 
     def closest_goal(self) -> np.ndarray:
         """``(G, 2)`` per team the smallest distance of its robots to the goal it must

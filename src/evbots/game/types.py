@@ -138,8 +138,10 @@ class GameOptions:
             bit-reproducible across processors or against the reference; docs/speed.md,
             "Fast precision").
         task: the task played (:mod:`evbots.tasks`, docs/tasks.md): ``ctf`` (Capture the
-            Flag, default) or ``sound`` (homing on sound, 7.3.3: 4 sound inputs after the
-            150 video inputs, the sensor noise on them too); checked by the engine.
+            Flag, default), ``sound`` (homing on sound, 7.3.3: 4 sound inputs after the
+            150 video inputs, the sensor noise on them too) or ``forage`` (group foraging,
+            7.3.3: food eaten on contact, a food block of 30 inputs after the 150); checked
+            by the engine.
     """
 
     motion_model: MotionModel = "nelson2003"
@@ -221,6 +223,9 @@ class GameResults:
     commands: np.ndarray | None = None
     """``(G, T, 4, 2)`` raw wheel commands of every robot-step (rows past a game's end
     zeros) when the batch asked for them (``GameBatch.record_commands``), else None."""
+    food_eaten: np.ndarray | None = None
+    """``(G, 2)`` int64 the food items each team ate, the team scores of the foraging task
+    (docs/tasks.md), else None."""
 
     def __post_init__(self) -> None:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
@@ -257,6 +262,13 @@ class GameResults:
             raise GameResultsError("cells must be >= 0")
         self._check_closest_goal(g)
         self._check_activity(g)
+        if self.food_eaten is not None:
+            f = np.ascontiguousarray(self.food_eaten, dtype=np.int64)
+            if f.shape != (g, 2) or np.any(f < 0):
+                raise GameResultsError(f"food_eaten must be ({g}, 2) counts >= 0, got "
+                                       f"{f.shape}")
+            f.flags.writeable = False
+            object.__setattr__(self, "food_eaten", f)
         if self.commands is not None:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
             if c.ndim != 4 or c.shape[0] != g or c.shape[2:] != (4, 2):

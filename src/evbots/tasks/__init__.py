@@ -11,9 +11,11 @@ field              meaning
 =================  ==========================================================================
 ``name``           the command-line name (``--task NAME``; ``evbots tasks`` lists them)
 ``end``            the end condition, mode 2's success: ``capture`` (a robot reaches the
-                   opponent goal, 5.1) is the only one the engine plays today
+                   opponent goal, 5.1) or ``food`` (a team has eaten half the food, 7.3.3)
 ``sound``          the goals' sound and the robots' two microphones
                    (:class:`~evbots.tasks.sound_model.SoundModel`), or None
+``food``           the foraging task's food (:class:`~evbots.tasks.food_model.FoodModel`:
+                   items, radius, the share that wins, the teams' start as groups), or None
 ``baseline``       the hand-coded controller that gives the task its absolute measure (as
                    ``kb`` does for Capture the Flag, chapter 6)
 =================  ==========================================================================
@@ -23,8 +25,8 @@ reduction`), then the task's extra sensing (:meth:`Task.extra_inputs`); :meth:`T
 is the count a network must have to play it.
 
 Only tasks that run are listed (:data:`TASKS`): ``ctf`` (Capture the Flag, the default,
-bit for bit the game evbots has always played) and ``sound`` (homing on sound, 7.3.3).
-Flocking and foraging (7.3.3) are not built yet (docs/tasks.md).
+bit for bit the game evbots has always played), ``sound`` (homing on sound, 7.3.3) and
+``forage`` (group foraging, 7.3.3). Flocking (7.3.3) is not built yet (docs/tasks.md).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from typing import Literal
 import numpy as np
 
 from evbots.simulation.params import SimParams
+from evbots.tasks.food_model import FoodModel, food_to_win
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
 __all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "check_inputs",
@@ -69,24 +72,29 @@ class Task:
     """Mode 2's success condition in words (the binary element of 7.3.3)."""
     baseline: str
     """The hand-coded controller measuring the task (docs/controllers.md)."""
-    end: Literal["capture"] = "capture"
+    end: Literal["capture", "food"] = "capture"
     sound: SoundModel | None = None
+    food: FoodModel | None = None
 
-    def extra_inputs(self) -> int:
-        """Inputs after the 150 video inputs (4 with sound, else 0)."""
+    def extra_inputs(self, params: SimParams | None = None) -> int:
+        """Inputs after the 150 video inputs: 4 with sound, ``n_groups`` (30) with food
+        (the video's food block, :mod:`evbots.simulation.sensors.food`), else 0."""
+        if self.food is not None:
+            return (params or SimParams()).n_groups
         return N_SOUND_INPUTS if self.sound is not None else 0
 
     def n_inputs(self, params: SimParams | None = None) -> int:
         """The inputs of a network playing this task: ``5 * n_groups`` video inputs (150
         with the defaults) and :meth:`extra_inputs`."""
-        return 5 * (params or SimParams()).n_groups + self.extra_inputs()
+        return 5 * (params or SimParams()).n_groups + self.extra_inputs(params)
 
     def nothing_sensed(self, params: SimParams | None = None) -> np.ndarray:
         """The input row of a robot that senses nothing (the blind stream and blinding of
         docs/diagnostics.md): 1.0 for every video input ("nothing seen", 4.2), 0.0 for
-        every sound input (silence)."""
+        every sound input (silence), 1.0 for every food input (no food seen)."""
         row = np.ones(self.n_inputs(params))
-        row[5 * (params or SimParams()).n_groups:] = 0.0
+        if self.sound is not None:
+            row[5 * (params or SimParams()).n_groups:] = 0.0
         row.flags.writeable = False
         return row
 
@@ -100,7 +108,8 @@ class Task:
         out = [TaskParam("end", self.end, "", self.success),
                TaskParam("inputs", self.n_inputs(), "",
                          "network inputs: 150 video"
-                         + (f" + {self.extra_inputs()} sound" if self.sound else "")),
+                         + (f" + {self.extra_inputs()} sound" if self.sound else "")
+                         + (f" + {self.extra_inputs()} food" if self.food else "")),
                TaskParam("baseline", self.baseline, "", "hand-coded controller")]
         if self.sound is not None:
             units = {"i0": "", "r0": "in", "mic_forward": "in", "mic_side": "in",
@@ -108,7 +117,16 @@ class Task:
             for f in fields(SoundModel):
                 out.append(TaskParam(f"sound.{f.name}", getattr(self.sound, f.name),
                                      units[f.name], _SOUND_DOCS[f.name]))
+        if self.food is not None:
+            units = {"n_food": "", "radius": "in", "win_share": "", "group_radius": "in"}
+            for f in fields(FoodModel):
+                out.append(TaskParam(f"food.{f.name}", getattr(self.food, f.name),
+                                     units[f.name], _FOOD_DOCS[f.name]))
         return tuple(out)
+
+    def food_to_win(self) -> int:
+        """Items a team must eat to win (0: the task has no food)."""
+        return food_to_win(self.food) if self.food is not None else 0
 
 
 _SOUND_DOCS = {
@@ -117,6 +135,13 @@ _SOUND_DOCS = {
     "mic_forward": "microphones ahead of the robot's centre",
     "mic_side": "microphones left / right of the centre line",
     "mic_angle": "each microphone's axis from the heading (cardioid pickup)",
+}
+
+_FOOD_DOCS = {
+    "n_food": "food items per game, at random free positions",
+    "radius": "radius of a food item (eaten on contact)",
+    "win_share": "a team wins having eaten this share of the food (7.3.3: 50 %)",
+    "group_radius": "a team's second robot starts within this of its first",
 }
 
 #: The tasks that run, by name (module docstring).
@@ -128,6 +153,10 @@ TASKS: dict[str, Task] = {
         name="sound", title="Homing on sound", cites="dissertation 7.3.3",
         success="a robot reaches the opponent goal (capture), as in ctf",
         baseline="sound-homer", sound=SoundModel()),
+    "forage": Task(
+        name="forage", title="Group foraging", cites="dissertation 7.3.3",
+        success="a team has eaten at least 50 % of the food",
+        baseline="forager", end="food", food=FoodModel()),
 }
 
 

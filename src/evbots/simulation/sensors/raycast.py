@@ -32,7 +32,7 @@ Geometry (docs/sensors.md; dissertation 4.3):
 
 Kinds are the world-colour object types of :data:`evbots.simulation.params.OBJECT_TYPES`:
 ``-1`` none, ``0`` wall, ``1`` red robot, ``2`` green robot, ``3`` red goal, ``4`` green
-goal.
+goal; and ``5`` food, in the foraging task only (:data:`KIND_FOOD`, docs/tasks.md).
 
 Ray directions are the rotation of fixed body-frame unit vectors ``(cos φ_k, sin φ_k)``
 by the heading ``h``: ``dx = cos h·cos φ − sin h·sin φ``, ``dy = sin h·cos φ + cos h·sin φ``
@@ -60,7 +60,8 @@ from evbots._numba import kernel
 from evbots.simulation.sensors.fan_cast import cast_discs, cast_walls
 
 __all__ = [
-    "BIG_INV", "BBOX_EPS", "KIND_NONE", "KIND_WALL", "body_directions", "body_offsets",
+    "BIG_INV", "BBOX_EPS", "KIND_FOOD", "KIND_NONE", "KIND_WALL", "N_KINDS",
+    "body_directions", "body_offsets",
     "cast_rays", "cast_rays_reference", "inverse_directions",
 ]
 
@@ -70,6 +71,10 @@ BIG_INV = 1e300
 BBOX_EPS = 1e-7
 KIND_NONE = -1
 KIND_WALL = 0
+#: Food, the foraging task's objects (docs/tasks.md); the highest kind.
+KIND_FOOD = 5
+#: Kinds of things a ray can meet (wall, two robots, two goals, food).
+N_KINDS = KIND_FOOD + 1
 
 
 def body_offsets(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -109,7 +114,7 @@ def cast_rays_reference(walls: np.ndarray, cell: float, ox: float, oy: float,
         dir_x, dir_y: float64 ``(n,)`` unit ray directions.
         max_range: sensor range in inches.
         obj_x, obj_y, obj_r: float64 ``(m,)`` disc centres and radii (observer excluded).
-        obj_kind: int ``(m,)`` kinds 1..4 of the discs.
+        obj_kind: int ``(m,)`` kinds 1..5 of the discs.
 
     Returns:
         ``dist`` float64 ``(n,)`` (``max_range`` when nothing is seen) and ``kind`` int8
@@ -141,7 +146,7 @@ def cast_rays_reference(walls: np.ndarray, cell: float, ox: float, oy: float,
     inv_x = inverse_directions(dir_x)[:, None]
     inv_y = inverse_directions(dir_y)[:, None]
 
-    per_type = np.full((5, n), np.inf)
+    per_type = np.full((N_KINDS, n), np.inf)
     t1, t2 = ax0 * inv_x, ax1 * inv_x
     t3, t4 = ay0 * inv_y, ay1 * inv_y
     t_near = np.maximum(np.maximum(np.minimum(t1, t2), np.minimum(t3, t4)), 0.0)

@@ -123,9 +123,12 @@ def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray
 
     The same numbers as dividing each slot's minimum: dividing by ``max_range > 0`` and
     the clamp are monotonic (correctly rounded division is), so the minimum of the divided
-    readings is the divided minimum."""
+    readings is the divided minimum.
+
+    ``out`` holds ``5·n_groups`` inputs, or ``6·n_groups`` where a sixth block sees food
+    (kind 5, the foraging task: :mod:`evbots.simulation.sensors.food`)."""
     n = dist.shape[0]
-    ng = out.shape[0] // 5
+    ng = bounds.shape[0] - 1
     mr = max_range
     for k in range(n):
         d = dist[k]
@@ -138,7 +141,7 @@ def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray
         out[g] = m
     for g in range(ng):
         out[g] = max(out[g] / mr, MIN_INPUT)
-    for i in range(ng, 5 * ng):
+    for i in range(ng, out.shape[0]):
         out[i] = 1.0
     g = 0
     for k in range(n):
@@ -146,7 +149,8 @@ def reduce_fan(dist: np.ndarray, kind: np.ndarray, team: int, bounds: np.ndarray
         if kd > 0:
             while bounds[g + 1] <= k:
                 g += 1
-            blk = kd if team == 0 else ((kd - 1) ^ 1) + 1  # team view
+            # team view; food (kind 5, the foraging task) has no team
+            blk = kd if team == 0 or kd > 4 else ((kd - 1) ^ 1) + 1
             i = blk * ng + g
             q = max(dist[k] / mr, MIN_INPUT)
             out[i] = q if q < out[i] else out[i]
