@@ -15,6 +15,8 @@ literal``                                                the first, literal read
                                                          (Table 6.1, the competent reading)
 ``sound-       8     0            none                  :mod:`~.sound_homer` (the sound task's
 homer``                                                  baseline, 7.3.3; 154 inputs)
+``forager``    9     0            none                  :mod:`~.forager` (the foraging task's
+                                                         baseline, 7.3.3; 180 inputs)
 =============  ====  ===========  ====================  =====================================
 
 ``kb-table-literal`` keeps kind 6, the kind ``kb-table`` had before it became the
@@ -42,6 +44,7 @@ from typing import Literal
 
 import numpy as np
 
+from evbots.controllers import forager as fgm
 from evbots.controllers import knowledge_based as kbm
 from evbots.controllers import knowledge_table as kbt
 from evbots.controllers import knowledge_table_competent as kbc
@@ -58,6 +61,7 @@ __all__ = [
     "KIND_KB_TABLE",
     "KIND_KB_TABLE_LITERAL",
     "KIND_SOUND_HOMER",
+    "KIND_FORAGER",
     "NamedController",
     "CONTROLLERS",
     "get_controller",
@@ -67,6 +71,7 @@ __all__ = [
 KIND_NEURAL, KIND_KB, KIND_RANDOM, KIND_WANDERER, KIND_IDLE, KIND_PYTHON = 0, 1, 2, 3, 4, 5
 KIND_KB_TABLE_LITERAL, KIND_KB_TABLE = 6, 7
 KIND_SOUND_HOMER = 8
+KIND_FORAGER = 9
 #: Kinds whose batch kernel takes (inputs, memory, uniforms, mask, out).
 _SENSING_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL)
 
@@ -99,7 +104,8 @@ class NamedController:
         draws: ``"none"``, ``"uniform"`` (one per robot-step) or ``"normal"`` (two).
         description: one line for listings and reports.
         min_inputs: the inputs it reads (150 video inputs; 154 for ``sound-homer``, which
-            plays only the sound task, docs/tasks.md).
+            plays only the sound task, 180 for ``forager``, the foraging task's,
+            docs/tasks.md).
     """
 
     name: str
@@ -156,7 +162,7 @@ class NamedController:
                         np.ascontiguousarray(draws, dtype=np.float64), mask, out)
         elif self.kind == KIND_RANDOM:
             self._batch(np.ascontiguousarray(draws, dtype=np.float64), mask, out)
-        elif self.kind in (KIND_WANDERER, KIND_SOUND_HOMER):
+        elif self.kind in (KIND_WANDERER, KIND_SOUND_HOMER, KIND_FORAGER):
             self._batch(np.ascontiguousarray(inputs, dtype=np.float64), mask, out)
         else:
             self._batch(mask, out)
@@ -206,6 +212,10 @@ def _sound_homer_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float
     return shm.sound_homer_reference(x)
 
 
+def _forager_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return fgm.forager_reference(x)
+
+
 #: The named controllers (docs/controllers.md), by command-line name.
 CONTROLLERS: dict[str, NamedController] = {
     "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
@@ -230,6 +240,10 @@ CONTROLLERS: dict[str, NamedController] = {
         "sound-homer", KIND_SOUND_HOMER, 0, "none",
         "homes on the opponent goal's sound, avoiding walls (the sound task, 7.3.3)",
         shm.sound_homer_act_batch, _sound_homer_ref, min_inputs=shm.N_INPUTS),
+    "forager": NamedController(
+        "forager", KIND_FORAGER, 0, "none",
+        "eats the nearest food it sees, else wanders avoiding walls (the foraging task, 7.3.3)",
+        fgm.forager_act_batch, _forager_ref, min_inputs=fgm.N_INPUTS),
 }
 
 

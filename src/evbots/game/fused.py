@@ -31,8 +31,8 @@ the NumPy reference).
 
 :func:`fused_supported` says when a batch can be fused: the compiled backend; networks
 and the named controllers ``kb``, ``kb-table``, ``kb-table-literal``, ``random``,
-``wanderer``, ``idle``, ``sound-homer`` (user Python controllers think in Python); no
-blinding (it acts between steps). Recording, the neuron activity records (7.3.4,
+``wanderer``, ``idle``, ``sound-homer``, ``forager`` (user Python controllers think in
+Python); no blinding (it acts between steps). Recording, the neuron activity records (7.3.4,
 :func:`~evbots.networks.activity.fold_lane` after each block's step) and the sensor and
 motor noise are done in the kernel: each game draws its normals from its own generator in
 the step loop's order (motor noise before the move, sensor noise after the sensing;
@@ -58,10 +58,12 @@ import time
 import numpy as np
 
 from evbots._numba import fast, inline_kernel, kernel, parallel_kernel, prange
+from evbots.controllers.forager import forager_act
 from evbots.controllers.knowledge_based import kb_act
 from evbots.controllers.knowledge_table import kb_table_act as kb_table_literal_act
 from evbots.controllers.knowledge_table_competent import kb_table_act
 from evbots.controllers.registry import (
+    KIND_FORAGER,
     KIND_IDLE,
     KIND_KB,
     KIND_KB_TABLE,
@@ -90,7 +92,7 @@ __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fus
 ITEM_GAMES = 8
 #: Named controller kinds the fused kernel runs.
 FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL, KIND_RANDOM, KIND_WANDERER,
-               KIND_IDLE, KIND_SOUND_HOMER)
+               KIND_IDLE, KIND_SOUND_HOMER, KIND_FORAGER)
 _ROBOTS = 4
 #: Profile hook for ``evbots bench`` (:mod:`evbots.bench.parts`): while it is a dict,
 #: :func:`run_fused` counts the processor's time-stamp cycles of each part of every work
@@ -194,6 +196,8 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
                 wanderer_act(flat_in[r], flat_cmd[r])
             elif c == KIND_SOUND_HOMER:
                 sound_homer_act(flat_in[r], flat_cmd[r])
+            elif c == KIND_FORAGER:
+                forager_act(flat_in[r], flat_cmd[r])
             elif c == KIND_IDLE:
                 flat_cmd[r, 0] = 0.0
                 flat_cmd[r, 1] = 0.0

@@ -1,0 +1,127 @@
+"""``forager``: the hand-coded baseline of the foraging task (dissertation 7.3.3;
+docs/tasks.md, docs/controllers.md).
+
+It acts on the foraging task's 180 inputs (:mod:`evbots.simulation.sensors.food`): the 30
+wall groups of the video (inputs 0-29, range / 60 in, left to right across the view) and
+the 30 food groups (inputs 150-179, the nearest uneaten item per group / 60 in, 1.0 none
+seen). Its rules, first match wins:
+
+=====  ==============================================================================
+rule   what it does
+=====  ==============================================================================
+1      **cornered**: the 30 wall readings sum below ``CORNER`` (a mean range under 15
+       in, the wanderer's rule 2, 3.1.2): spin on the spot to the left,
+       ``(-SPIN, SPIN)``.
+2      **food seen**: some food reading is below 1.0: steer towards the group ``j`` of
+       the nearest item (the first smallest reading), bearing ``b = (14.5 - j) / 14.5``
+       (+1 far left, -1 far right): ``left = SPEED - GAIN b``, ``right = SPEED + GAIN
+       b``, each clipped to [-1, 1]. (It comes before the wall rule: an item lies in the
+       open, and the video sees no item behind a wall.)
+3      **wall ahead**: a wall within ``WALL_NEAR`` x 60 in in the middle groups 12-17:
+       creep forward turning towards the half of the view with more room (the larger
+       sum of wall readings over groups 0-14, the left, or 15-29, the right):
+       ``(CREEP, TURN)`` to the left, ``(TURN, CREEP)`` to the right.
+4      **sweep**: drive a gentle arc to the left, ``(ARC_OUT, ARC_IN)`` = ``(0.5,
+       0.8)``, so the narrow view (about 50 degrees) sweeps the ground for food; rules
+       1 and 3 turn it off the walls. (Of four wander rules tried against ``wanderer`` in
+       test1-3, 10 games each, this one ate the most: 37 items, steering towards the
+       roomier half 22, straight ahead 11.)
+=====  ==============================================================================
+
+It keeps no memory and draws no random numbers. It ignores robots (its own team's
+included). A plain Python reference and a compiled kernel agree exactly
+(tests/controllers/test_forager.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evbots._numba import kernel, parallel_kernel, prange
+
+__all__ = ["N_INPUTS", "forager_act", "forager_act_batch", "forager_reference"]
+
+#: The inputs it needs: the foraging task's (150 video + 30 food).
+N_INPUTS = 180
+#: The first food input (group 0, the far left).
+FOOD = 150
+#: Rule 1: below this sum of the 30 wall readings the robot is cornered.
+CORNER = 7.5
+#: Rule 1's wheel speed.
+SPIN = 0.6
+#: Rule 3: a wall reading below this in groups 12-17 (12 in) is a wall ahead.
+WALL_NEAR = 0.2
+#: Rule 3's inner and outer wheel commands.
+CREEP, TURN = 0.1, 0.6
+#: Rule 2: forward speed and the steering gain towards food.
+SPEED, GAIN = 0.8, 0.6
+#: Rule 4's left and right wheel commands (a gentle arc to the left).
+ARC_OUT, ARC_IN = 0.5, 0.8
+
+
+def _clip(v: float) -> float:
+    return min(1.0, max(-1.0, v))
+
+
+def forager_reference(inputs: np.ndarray) -> tuple[float, float]:
+    """The four rules for one robot (module docstring), in plain Python."""
+    x = [float(v) for v in inputs[:N_INPUTS]]
+    left_room = sum(x[0:15])
+    right_room = sum(x[15:30])
+    if left_room + right_room < CORNER:  # rule 1
+        return -SPIN, SPIN
+    food = x[FOOD:FOOD + 30]
+    nearest = min(food)
+    if nearest < 1.0:  # rule 2
+        b = (14.5 - food.index(nearest)) / 14.5
+        return _clip(SPEED - GAIN * b), _clip(SPEED + GAIN * b)
+    if min(x[12:18]) < WALL_NEAR:  # rule 3
+        return (CREEP, TURN) if left_room >= right_room else (TURN, CREEP)
+    return ARC_OUT, ARC_IN  # rule 4
+
+
+@kernel
+def forager_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
+    """One robot, compiled: :func:`forager_reference` written to ``out_row`` (2,)."""
+    left_room = 0.0
+    for g in range(15):
+        left_room += inputs_row[g]
+    right_room = 0.0
+    for g in range(15, 30):
+        right_room += inputs_row[g]
+    if left_room + right_room < CORNER:
+        out_row[0] = -SPIN
+        out_row[1] = SPIN
+        return
+    j = 0
+    nearest = inputs_row[FOOD]
+    for g in range(1, 30):
+        if inputs_row[FOOD + g] < nearest:
+            nearest = inputs_row[FOOD + g]
+            j = g
+    if nearest < 1.0:
+        b = (14.5 - j) / 14.5
+        out_row[0] = min(1.0, max(-1.0, SPEED - GAIN * b))
+        out_row[1] = min(1.0, max(-1.0, SPEED + GAIN * b))
+        return
+    ahead = inputs_row[12]
+    for g in range(13, 18):
+        ahead = min(ahead, inputs_row[g])
+    if ahead < WALL_NEAR:
+        if left_room >= right_room:
+            out_row[0] = CREEP
+            out_row[1] = TURN
+        else:
+            out_row[0] = TURN
+            out_row[1] = CREEP
+        return
+    out_row[0] = ARC_OUT
+    out_row[1] = ARC_IN
+
+
+@parallel_kernel
+def forager_act_batch(inputs: np.ndarray, mask: np.ndarray, out: np.ndarray) -> None:
+    """Rows of ``inputs`` (N, >= 180) with ``mask`` (N,) to commands in ``out`` (N, 2)."""
+    for i in prange(inputs.shape[0]):
+        if mask[i]:
+            forager_act(inputs[i], out[i])
