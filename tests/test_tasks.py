@@ -26,14 +26,16 @@ def task(request):
     return TASKS[request.param]
 
 
-def test_the_tasks_that_run_are_ctf_and_sound_and_ctf_is_the_default():
-    assert list(TASKS) == ["ctf", "sound"] and DEFAULT_TASK == "ctf"
+def test_the_tasks_that_run_are_ctf_sound_and_forage_and_ctf_is_the_default():
+    assert list(TASKS) == ["ctf", "sound", "forage"] and DEFAULT_TASK == "ctf"
     assert get_task("ctf").n_inputs() == 150 and get_task("ctf").sound is None
-    assert get_task("sound").n_inputs() == 154
+    assert get_task("sound").n_inputs() == 154 and get_task("sound").food is None
+    assert get_task("forage").n_inputs() == 180 and get_task("forage").sound is None
 
 
-def test_every_task_ends_by_capture_and_names_a_baseline_that_reads_its_inputs(task):
-    assert task.end == "capture" and task.success and task.cites.startswith("dissertation")
+def test_every_task_has_an_end_and_names_a_baseline_that_reads_its_inputs(task):
+    assert task.end == ("food" if task.food else "capture")
+    assert task.success and task.cites.startswith("dissertation")
     baseline = CONTROLLERS[task.baseline]
     assert baseline.min_inputs <= task.n_inputs()
     params = {p.name: p.value for p in task.parameters()}
@@ -47,9 +49,17 @@ def test_the_sound_task_documents_its_model_parameters():
     assert all(p.doc for p in params.values())
 
 
+def test_the_forage_task_documents_its_food_parameters():
+    params = {p.name: p for p in get_task("forage").parameters()}
+    assert params["food.n_food"].value == 10 and params["food.radius"].unit == "in"
+    assert params["food.win_share"].value == 0.5 and params["end"].value == "food"
+    assert params["inputs"].doc == "network inputs: 150 video + 30 food"
+    assert all(p.doc for p in params.values())
+
+
 def test_an_unknown_task_names_the_known_ones():
-    with pytest.raises(TaskError, match="unknown task 'foraging'; known: ctf, sound"):
-        get_task("foraging")
+    with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound, forage"):
+        get_task("flocking")
 
 
 def test_evbots_tasks_lists_every_task_and_its_parameters():

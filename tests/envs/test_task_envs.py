@@ -95,8 +95,9 @@ def test_task_and_options_agree_or_are_refused_naming_task():
     assert parallel_env(options=SOUND).observation_space("red_0").shape == (154,)
     assert parallel_env(options=SOUND, task="sound").task == "sound"
     assert SelfPlayEnv(num_games=2, task="sound").observation_space.shape == (154,)
-    with pytest.raises(ValueError, match="^task: unknown task 'foraging'; known: ctf, sound"):
-        parallel_env(task="foraging")
+    with pytest.raises(ValueError,
+                       match="^task: unknown task 'flocking'; known: ctf, sound, forage"):
+        parallel_env(task="flocking")
     with pytest.raises(ValueError, match="task: 'ctf' differs from options.task 'sound'"):
         CaptureTheFlagEnv(options=SOUND, task="ctf")
 
@@ -106,3 +107,14 @@ def test_an_opponent_that_cannot_play_the_task_is_refused_naming_the_opponent():
                        match="opponent: sound-homer: takes 154 inputs, a robot has 150"):
         gymnasium.make("evbots/CaptureTheFlag-v0", opponent="sound-homer")
     assert CaptureTheFlagEnv(opponent="kb", task="sound").opponent is CONTROLLERS["kb"]
+
+
+def test_the_forage_env_passes_pettingzoos_and_gymnasiums_checkers():
+    e = parallel_env(world="train1", max_steps=30, task="forage")
+    assert e.observation_space("red_0").shape == (180,)
+    assert e.metadata["name"] == "evbots_competitive_foraging_v0"
+    parallel_api_test(e, num_cycles=40)
+    g = gymnasium.make("evbots/CompetitiveForaging-v0", world="train1", max_steps=30)
+    assert g.unwrapped.opponent is CONTROLLERS["forager"]
+    assert g.observation_space.shape == (2, 180)
+    check_env(g.unwrapped)

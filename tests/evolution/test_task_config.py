@@ -41,7 +41,7 @@ def test_a_bad_task_in_a_config_file_names_the_file_and_the_field(tmp_path):
     try:
         load_config(path)
     except ConfigError as exc:
-        assert str(exc).startswith(f"{path}: task:") and "known: ctf, sound" in str(exc)
+        assert str(exc).startswith(f"{path}: task:") and "known: ctf, sound, forage" in str(exc)
     else:
         raise AssertionError("a bad task was accepted")
 
@@ -53,7 +53,7 @@ def test_a_bad_task_on_the_command_line_is_one_line_and_exit_2(tmp_path):
         r = runner.invoke(app, args)
         assert r.exit_code == 2, (args, r.output)
         assert r.output.strip().count("\n") == 0, r.output
-        assert "unknown task 'flocking'; known: ctf, sound" in r.output
+        assert "unknown task 'flocking'; known: ctf, sound, forage" in r.output
     assert not (tmp_path / "run").exists()
 
 

@@ -110,7 +110,7 @@ def test_networks_of_the_other_task_are_refused(nets):
 
 
 def test_an_unknown_task_is_refused_naming_the_known_ones():
-    with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound"):
+    with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound, forage"):
         Stepper(load_world("train3"), 5, options=GameOptions(task="flocking"))
 
 

@@ -88,7 +88,7 @@ def test_a_ctf_design_writes_no_task_anywhere():
 
 
 @pytest.mark.parametrize(("over", "needle"), [
-    ({"task": "flocking"}, "task: Value error, unknown task 'flocking'; known: ctf, sound"),
+    ({"task": "flocking"}, "task: Value error, unknown task 'flocking'; known: ctf, sound, forage"),
     ({"task": "sound", "conditions": {"a": {"preset": "population1", "task": "ctf"}}},
      "conditions.a.task: 'ctf' is not the study's task 'sound'"),
     ({"common": {"task": "sound"}}, "common.task: 'sound' is not the study's task 'ctf'"),

@@ -7,8 +7,11 @@ team-view inputs (4.4: ``[wall, own robots, opponent robots, own goal, opponent 
 play either colour) and acts with its two wheel commands in [-1, 1] (beyond that the motion
 model clips and the step counts as out of range, 5.2). With ``task="sound"`` (homing on
 sound, 7.3.3) each also hears both goals: 154 inputs, the 150 then own goal left, right,
-opponent goal left, right microphone, in [0, 1] (docs/tasks.md). Rewards, terminations and
-seeds: :mod:`evbots.envs.core`.
+opponent goal left, right microphone, in [0, 1] (docs/tasks.md). With ``task="forage"``
+(group foraging, 7.3.3) there are no goals and the video sees food: 180 inputs, the 150
+(goal blocks 1.0) then the nearest food per group (docs/tasks.md); a game is won by the
+team that has eaten half the food (the rendering draws no food yet). Rewards,
+terminations and seeds: :mod:`evbots.envs.core`.
 """
 
 from __future__ import annotations
@@ -41,7 +44,8 @@ __all__ = ["CaptureTheFlagParallelEnv", "parallel_env", "env", "RENDER_MODES"]
 
 RENDER_MODES = ("human", "rgb_array")
 #: PettingZoo ``metadata["name"]`` of the tasks other than ``ctf`` (docs/tasks.md).
-TASK_NAMES = {"sound": "evbots_homing_on_sound_v0"}
+TASK_NAMES = {"sound": "evbots_homing_on_sound_v0",
+              "forage": "evbots_competitive_foraging_v0"}
 
 
 def winner_name(code: int) -> str | None:

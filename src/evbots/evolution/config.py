@@ -319,9 +319,10 @@ class EvolutionConfig(_Strict):
     """Hand-coded training opponents (none: the dissertation's method)."""
     task: str = DEFAULT_TASK
     """The task played (dissertation 7.3.3, docs/tasks.md; `evbots tasks` lists them): ctf
-    (Capture the Flag, the default) or sound (homing on sound: the goals emit, networks
-    have 154 inputs, the fitness unchanged). config.json records it for other tasks only
-    (no key: ctf)."""
+    (Capture the Flag, the default), sound (homing on sound: the goals emit, networks
+    have 154 inputs, the fitness unchanged) or forage (group foraging: food eaten on
+    contact, won at half the food, networks have 180 inputs, mode 1 unchanged).
+    config.json records it for other tasks only (no key: ctf)."""
 
     _known_task = field_validator("task")(known_task)
 
