@@ -80,7 +80,7 @@ def test_every_task_is_played_by_the_engine_with_its_inputs_and_its_baseline(tas
     obs = Stepper(w, 5, options=opts).reset(p, [1])
     assert obs.shape == (1, 4, task.n_inputs())
     out = play_matches(w, p.robots[None], p.goals[None], [CONTROLLERS[task.baseline],
-                       CONTROLLERS["idle"]], np.array([0]), np.array([1]), 100,
+                       CONTROLLERS["idle"]], np.array([0]), np.array([1]), 200,
                        np.array([2], dtype=np.uint64), options=opts)
     assert out.results.winner[0] == 0  # the baseline beats a robot that never moves
 

@@ -20,7 +20,7 @@ def test_registry_names_kinds_are_unique_and_distinct_from_neural_and_python() -
     assert len(set(kinds)) == len(kinds)
     assert KIND_NEURAL not in kinds and KIND_PYTHON not in kinds
     assert set(CONTROLLERS) == {"kb", "kb-table", "kb-table-literal", "random", "wanderer",
-                                "idle", "sound-homer"}
+                                "idle", "sound-homer", "forager"}
     for name, c in CONTROLLERS.items():
         assert c.name == name and c.description
 
@@ -34,7 +34,7 @@ def test_batch_equals_reference_over_a_game(named) -> None:
     mem_a = np.zeros((n, named.memory_size))
     mem_b = np.zeros((n, named.memory_size))
     for t in range(steps):
-        w = named.min_inputs  # 150, or the sound task's 154 (sound-homer)
+        w = named.min_inputs  # 150, the sound task's 154 (sound-homer), forage's 180
         x = np.where(rng.random((n, w)) < 0.3, rng.uniform(0.01, 1.0, (n, w)), 1.0)
         mask = rng.random(n) < 0.8
         a = named.act_batch(x, mem_a, draws[:, t], mask)
