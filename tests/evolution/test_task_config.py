@@ -98,3 +98,38 @@ def test_a_short_sound_evolution_runs_and_records_its_task(tmp_path):
                             "--task", "sound", "--max-steps", "10", "--json"])
     assert r.exit_code == 0, r.output
     assert json.loads(r.output.strip().splitlines()[-1])["task"] == "sound"
+
+
+def test_a_short_forage_evolution_runs_and_every_command_plays_its_task(tmp_path):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text('preset = "population1"\npopulation_size = 4\nmax_steps = 30\n'
+                   "[network]\nn_internal = 3\n")
+    out = tmp_path / "run"
+    r = runner.invoke(app, ["evolve", "--config", str(cfg), "--task", "forage",
+                            "--generations", "2", "--out", str(out), "--quiet"])
+    assert r.exit_code == 0, r.output
+    assert json.loads((out / "config.json").read_text())["task"] == "forage"
+    state = read_checkpoint(out, genome_ops_for(load_config(out / "config.json",
+                                                            legacy=True)))
+    assert {g.n_inputs for g in state.population.genomes} == {180}
+    args = ["evaluate", f"{out}:fittest", "--against", "forager", "--worlds", "test1",
+            "--pairs", "2", "--max-steps", "20", "--json", "--quiet"]
+    r = runner.invoke(app, [*args, "--task", "forage"])
+    assert r.exit_code == 0, r.output
+    report = json.loads(r.output.strip().splitlines()[-1])
+    assert report["task"] == "forage" and report["worlds"]["test1"]["games"] == 4
+    r = runner.invoke(app, [*args, "--task", "sound"])
+    assert r.exit_code == 2 and "takes 180 inputs, a robot has 154" in r.output
+    r = runner.invoke(app, ["best", str(out), "--tournaments", "2"])
+    assert r.exit_code == 0, r.output
+    r = runner.invoke(app, ["diagnose", f"{out}:fittest", "--task", "forage", "--against",
+                            "forager", "--games", "2", "--max-steps", "15", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output.strip().splitlines()[-1])["task"] == "forage"
+    r = runner.invoke(app, ["play", str(out), "--generations", "0,2", "--png",
+                            str(tmp_path / "strip.png"), "--max-steps", "10", "--json"])
+    assert r.exit_code == 0, r.output
+    r = runner.invoke(app, ["play", "--red", f"{out}:fittest", "--green", "forager",
+                            "--task", "forage", "--max-steps", "10", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output.strip().splitlines()[-1])["task"] == "forage"

@@ -11,6 +11,7 @@ import textwrap
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -68,6 +69,12 @@ def outcome_text(game: PlayedGame) -> str:
             else f"draw after {game.steps} steps")
 
 
+def _in_world(world: Any, point: Any) -> bool:
+    """Whether ``point`` lies in the world's extent (a foraging game's goals do not: they
+    are moved far outside, docs/tasks.md, and are not drawn)."""
+    return bool(0.0 <= point[0] <= world.width and 0.0 <= point[1] <= world.height)
+
+
 def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
     """Draw the whole game on ``ax``: walls, both goals (discs marked G), the sensor fans
     at the end, every robot's trail (the winner's bold), its start (hollow circle) and its
@@ -78,6 +85,8 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
     poses = game.record.poses[0]
     goals = game.record.goals[0]
     for t, name in enumerate(TEAM_NAMES):
+        if not _in_world(w, goals[t]):
+            continue  # a foraging game's goals lie far outside (docs/tasks.md)
         draw_disc(ax, goals[t][0], goals[t][1], GOAL_RADIUS, TEAM_COLOURS[name], zorder=3,
                   alpha=0.6)
         ax.text(goals[t][0], goals[t][1], "G", ha="center", va="center", fontsize=8,
@@ -241,7 +250,9 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         ax.clear()
         draw_walls(ax, w)
         for k, name in enumerate(TEAM_NAMES):
-            draw_disc(ax, goals[k][0], goals[k][1], GOAL_RADIUS, TEAM_COLOURS[name], alpha=0.6)
+            if _in_world(w, goals[k]):
+                draw_disc(ax, goals[k][0], goals[k][1], GOAL_RADIUS, TEAM_COLOURS[name],
+                          alpha=0.6)
         for r in range(poses.shape[1]):
             colour = TEAM_COLOURS[TEAM_NAMES[r % 2]]
             ax.plot(poses[: t + 1, r, 0], poses[: t + 1, r, 1], color=colour, lw=0.8)
