@@ -105,3 +105,6 @@ def test_one_input_check_refuses_a_network_of_another_count_in_one_line():
                           "154 in sound") and "\n" not in msg
     with pytest.raises(ControllerError, match="sound-homer: takes 154 inputs, a robot has 150"):
         check_inputs(150, 154, "sound-homer", named=True)
+    with pytest.raises(ControllerError, match="sound-homer: takes 154 inputs, a robot has 180"):
+        check_inputs(180, 154, "sound-homer", named=True)  # its 154 are the sound layout
+    check_inputs(180, 150, "kb", named=True)  # the video alone plays every task

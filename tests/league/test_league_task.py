@@ -157,3 +157,19 @@ def test_a_study_league_plays_the_designs_task_with_its_baseline(tmp_path):
     (tmp_path / "design.toml").write_text('task = "flock"\n')
     with pytest.raises(LeagueError, match="design.toml: task: unknown task 'flock'"):
         study_task(tmp_path)
+
+
+def test_a_forage_league_plays_forage_games_and_refuses_the_sound_tasks_entrants(tmp_path):
+    league = tmp_path / "forage"
+    add_entrant(league, "forager", "forager", task="forage")
+    add_entrant(league, "kb", "kb")
+    net = tmp_path / "forage.evb"
+    save_networks(net, [initial_network(np.random.default_rng(5), n_inputs=180)])
+    add_entrant(league, "net", str(net))
+    assert _meta(league)["task"] == "forage"
+    with pytest.raises(ControllerError, match="takes 154 inputs, a robot has 180"):
+        add_entrant(league, "homer", "sound-homer")
+    summary = play_league(league, games=12, seed=4, **FAST)
+    assert summary["games"] == 12 and summary["task"] == "forage"
+    r = runner.invoke(app, ["league", "add", "f2", "forager", "--league", str(tmp_path / "c")])
+    assert r.exit_code == 2 and "forager: takes 180 inputs, a robot has 150" in r.output

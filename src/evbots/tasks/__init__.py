@@ -41,7 +41,7 @@ from evbots.tasks.food_model import FoodModel, food_to_win
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
 __all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "check_inputs",
-           "get_task", "input_counts", "task_names", "known_task"]
+           "fits_inputs", "get_task", "input_counts", "task_names", "known_task"]
 
 #: The task of every run, game and command that names none.
 DEFAULT_TASK = "ctf"
@@ -191,6 +191,17 @@ def input_counts() -> str:
     return ", ".join(counts)
 
 
+def fits_inputs(need: int, have: int, named: bool = False) -> bool:
+    """Whether a controller of ``have`` inputs plays robots of ``need`` (:func:`check_inputs`):
+    a network must have exactly ``need``; a named controller must read no more than the 150
+    video inputs (it plays every task) or exactly ``need`` (a task's own baseline reads its
+    layout: ``sound-homer`` the sound task's 154, ``forager`` forage's 180, and neither
+    plays the other's task, whose inputs past the 150 mean something else)."""
+    if have == need:
+        return True
+    return named and have <= 5 * SimParams().n_groups
+
+
 def check_inputs(need: int, have: int, what: str, named: bool = False) -> None:
     """The one check that a controller fits the robots of a task (docs/tasks.md): every
     layer (the engine's controllers, controller specs, league entrants, the web app's
@@ -198,14 +209,14 @@ def check_inputs(need: int, have: int, what: str, named: bool = False) -> None:
     everywhere, one line naming ``what`` (a file, an entrant, a controller).
 
     ``need``: the robots' inputs (:meth:`Task.n_inputs`); ``have``: a network's input
-    neurons, which must equal ``need`` (the compiled kernels trust the count), or, with
-    ``named``, the inputs a named controller reads, which must not exceed it.
+    neurons, or, with ``named``, the inputs a named controller reads
+    (:func:`fits_inputs` says which fit).
 
     Raises:
         evbots.controllers.errors.ControllerError: the counts do not fit (a ValueError;
             the one error type of every layer's refusal).
     """
-    if have == need or (named and have < need):
+    if fits_inputs(need, have, named):
         return
     # local: the controllers package loads Numba (1 s); the registry is read without it
     from evbots.controllers.errors import ControllerError

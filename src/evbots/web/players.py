@@ -18,8 +18,9 @@ Run networks are read from the run's database read-only (the best genome of a ge
 
 **Task** (docs/tasks.md, docs/web.md): every game the app plays has a task (``ctf`` unless
 the request names another, :func:`check_task`). The controllers offered for a task are
-those that can play it: the named controllers that read no more inputs than its robots
-have (``sound-homer`` only for ``sound``), the ``--controller`` specs, and the runs whose
+those that can play it: the named controllers that read only the 150 video inputs or
+exactly the task's (``sound-homer`` only for ``sound``, ``forager`` only for ``forage``:
+:func:`evbots.tasks.fits_inputs`), the ``--controller`` specs, and the runs whose
 ``config.json`` names the task (no ``task`` field: ``ctf``). A controller asked for in a
 task it cannot play (a 150-input network in ``sound``) is refused, 400, in one line.
 """
@@ -38,7 +39,7 @@ from evbots.evaluation.controller_spec import (
     parse_controller,
     resolve_run_network,
 )
-from evbots.tasks import DEFAULT_TASK, TASKS, get_task
+from evbots.tasks import DEFAULT_TASK, TASKS, fits_inputs, get_task
 from evbots.web.runs import Catalogue, Damaged, NotFound, excerpt
 
 __all__ = ["BadRequest", "Players", "canonical_spec", "check_task", "excerpt", "parse_int"]
@@ -98,7 +99,7 @@ class Players:
         the Flag every one but the sound task's ``sound-homer``, which reads inputs its
         robots lack (docs/tasks.md)."""
         n_in = get_task(task).n_inputs()
-        return [n for n, c in CONTROLLERS.items() if c.min_inputs <= n_in]
+        return [n for n, c in CONTROLLERS.items() if fits_inputs(n_in, c.min_inputs, True)]
 
     def options(self, exclude: set[str] | frozenset[str] = frozenset(),
                 task: str = DEFAULT_TASK) -> list[dict[str, str]]:
