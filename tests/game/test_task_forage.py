@@ -75,6 +75,9 @@ def test_half_the_food_ends_the_game_with_that_team_the_winner(backend):
     _, out = s.step(STILL)
     assert out.done.tolist() == [True] and out.winner.tolist() == [0]
     assert s.steps[0] == 1 and s.score[0].tolist() == [5, 0]
+    res = s.results()
+    assert res.food_eaten_at[0].tolist() == [1] * 5 + [0] * 5  # the step each was eaten at
+    np.testing.assert_array_equal(res.food, s.food)
 
 
 @pytest.mark.parametrize("backend", ["fast", "reference"])

@@ -73,13 +73,14 @@ _CHUNKS = 32
 def food_args(food_radius: float, need: int, food: np.ndarray, eaten: np.ndarray,
               score: np.ndarray) -> tuple:
     """The food argument of the compiled step: ``(food_radius, need, food (G, F, 2),
-    eaten (G, F) bool, score (G, 2) int64)`` (``F`` 0: a task without food)."""
+    eaten (G, F) int32 (the step each item was eaten at, 0 not yet), score (G, 2)
+    int64)`` (``F`` 0: a task without food)."""
     return (float(food_radius), int(need), food, eaten, score)
 
 
 def no_food(n_games: int) -> tuple:
     """:func:`food_args` of a task without food (no items)."""
-    return food_args(0.0, 0, np.zeros((n_games, 0, 2)), np.zeros((n_games, 0), np.bool_),
+    return food_args(0.0, 0, np.zeros((n_games, 0, 2)), np.zeros((n_games, 0), np.int32),
                      np.zeros((n_games, 2), np.int64))
 
 
@@ -173,7 +174,7 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
                   immobilised_steps)
     if w < 0 and n_food > 0:  # 3b. eating (foraging)
         w = eat_game(poses[g], food_xy[g], eaten[g], score[g], robot_radius + food_radius,
-                     need)
+                     need, steps[g] + 1)
     if w >= 0:
         winner[g] = w
         active[g] = False

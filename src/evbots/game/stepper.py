@@ -144,7 +144,9 @@ class Stepper:
     4)`` (smallest distance to the goal the robot must capture, the start included:
     :func:`~evbots.game.types.robot_goal_distance`), ``visited (G, 2, n_cells)`` (the
     6-inch cells each team's robot centres have occupied, cell ``(i, j)`` at ``i *
-    cover_ny + j``: :func:`cell_code`), ``cells (G, 2)`` (how many), ``rngs``.
+    cover_ny + j``: :func:`cell_code`), ``cells (G, 2)`` (how many), ``rngs``; in the
+    foraging task (docs/tasks.md) ``food (G, F, 2)``, ``eaten (G, F)`` int32 (the step
+    each item was eaten at, 0 not yet) and ``score (G, 2)`` (items each team ate).
     """
 
     def __init__(self, world: World, max_steps: int, *, options: GameOptions | None = None,
@@ -205,7 +207,7 @@ class Stepper:
         self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
         n_food = self._food.n_food if self._food is not None else 0
         self.food = np.zeros((g, n_food, 2))
-        self.eaten = np.zeros((g, n_food), dtype=np.bool_)
+        self.eaten = np.zeros((g, n_food), dtype=np.int32)  # the step eaten at, 0 not
         self.score = np.zeros((g, 2), dtype=np.int64)
         self.rngs: list[np.random.Generator] = []
         self._handles_of: list[np.random.Generator] = []
@@ -409,7 +411,7 @@ class Stepper:
         if self._food is not None:  # eating, after the moves (step_rules rule 3)
             won = eat_reference(self.poses, self.food, self.eaten, self.score,
                                 running & self.active, p.robot_radius + self._food.radius,
-                                self.task.food_to_win())
+                                self.task.food_to_win(), self.steps + 1)
             self.winner[won >= 0] = won[won >= 0]
             self.active[won >= 0] = False
         self.steps[running] += 1
@@ -442,7 +444,7 @@ class Stepper:
             self.poses[g], self.goals[g], self.food[g] = forage_start(
                 self.world, self.poses[g], self.goals[g], f.n_food, f.radius,
                 f.group_radius, self.params.robot_radius)
-        self.eaten[idx] = False
+        self.eaten[idx] = 0
         self.score[idx] = 0
 
     def _sense_food(self, games: np.ndarray) -> None:
@@ -581,7 +583,14 @@ class Stepper:
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
                            blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
                            cells=self.cells.copy(), closest_goal=self.closest_goal(),
-                           food_eaten=self.score.copy() if self._food is not None else None)
+                           **self._food_results())
+
+    def _food_results(self) -> dict[str, np.ndarray]:
+        """The foraging task's fields of the results (none for other tasks)."""
+        if self._food is None:
+            return {}
+        return {"food_eaten": self.score.copy(), "food": self.food.copy(),
+                "food_eaten_at": self.eaten.copy()}
 
     def closest_goal(self) -> np.ndarray:
         """``(G, 2)`` per team the smallest distance of its robots to the goal it must

@@ -226,6 +226,10 @@ class GameResults:
     food_eaten: np.ndarray | None = None
     """``(G, 2)`` int64 the food items each team ate, the team scores of the foraging task
     (docs/tasks.md), else None."""
+    food: np.ndarray | None = None
+    """``(G, F, 2)`` the foraging task's food items (their places), else None."""
+    food_eaten_at: np.ndarray | None = None
+    """``(G, F)`` int32 the step each item was eaten at (0: not eaten), else None."""
 
     def __post_init__(self) -> None:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,

@@ -28,20 +28,22 @@ __all__ = ["eat_game", "eat_reference"]
 
 
 @inline_kernel
-def eat_game(poses_g, food_g, eaten_g, score_g, reach, need):  # pragma: no cover - compiled
-    """The eating of one game (module docstring): ``poses_g (R, 3)``, ``food_g (F, 2)``,
-    ``eaten_g (F,)`` and ``score_g (2,)`` updated in place; ``reach`` is ``robot_radius +
-    food_radius``. Returns the winning team, or -1."""
+def eat_game(poses_g, food_g, eaten_g, score_g, reach, need,
+             step):  # pragma: no cover - compiled
+    """The eating of step ``step`` (1 the first) of one game (module docstring):
+    ``poses_g (R, 3)``, ``food_g (F, 2)``, ``eaten_g (F,)`` int32 (the step each item was
+    eaten at, 0 not eaten: set to ``step``) and ``score_g (2,)`` updated in place;
+    ``reach`` is ``robot_radius + food_radius``. Returns the winning team, or -1."""
     rr = reach * reach
     for k in range(poses_g.shape[0]):
         team = k % 2
         for i in range(food_g.shape[0]):
-            if eaten_g[i]:
+            if eaten_g[i] != 0:
                 continue
             dx = poses_g[k, 0] - food_g[i, 0]
             dy = poses_g[k, 1] - food_g[i, 1]
             if dx * dx + dy * dy <= rr:
-                eaten_g[i] = True
+                eaten_g[i] = step
                 score_g[team] += 1
                 if score_g[team] >= need:
                     return team
@@ -50,17 +52,18 @@ def eat_game(poses_g, food_g, eaten_g, score_g, reach, need):  # pragma: no cove
 
 def eat_reference(poses: np.ndarray, food: np.ndarray, eaten: np.ndarray,
                   score: np.ndarray, running: np.ndarray, reach: float,
-                  need: int) -> np.ndarray:
-    """The plain twin of :func:`eat_game` over the games with ``running[g]``: returns the
-    winner of each game ``(G,)`` int (-1 none), ``eaten`` and ``score`` updated."""
+                  need: int, step: np.ndarray) -> np.ndarray:
+    """The plain twin of :func:`eat_game` over the games with ``running[g]`` (``step (G,)``
+    the step each plays): returns the winner of each game ``(G,)`` int (-1 none),
+    ``eaten`` and ``score`` updated."""
     out = np.full(poses.shape[0], -1, dtype=np.int64)
     rr = reach * reach
     for g in np.flatnonzero(running).tolist():
         for k in range(poses.shape[1]):
             team = k % 2
             d2 = (poses[g, k, 0] - food[g, :, 0]) ** 2 + (poses[g, k, 1] - food[g, :, 1]) ** 2
-            for i in np.flatnonzero(~eaten[g] & (d2 <= rr)).tolist():
-                eaten[g, i] = True
+            for i in np.flatnonzero((eaten[g] == 0) & (d2 <= rr)).tolist():
+                eaten[g, i] = step[g]
                 score[g, team] += 1
                 if score[g, team] >= need:
                     out[g] = team

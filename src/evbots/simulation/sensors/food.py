@@ -58,12 +58,12 @@ def sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, 
                             obj_kind):  # pragma: no cover - compiled
     """The ``6·n_groups`` inputs of robot ``r`` of one foraging game into the first
     ``6·n_groups`` entries of ``out``: the video fan cast among the robots, the goals and
-    the uneaten items of ``food_g (F, 2)`` (``eaten_g (F,)``), reduced with the food block
-    last (module docstring). ``obj``/``obj_kind`` must hold ``R - 1 + n_goals + F``
+    the uneaten items of ``food_g (F, 2)`` (``eaten_g (F,)``: 0 uneaten), reduced with the
+    food block last (module docstring). ``obj``/``obj_kind`` must hold ``R - 1 + n_goals + F``
     discs."""
     m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
     for i in range(food_g.shape[0]):
-        if not eaten_g[i]:
+        if eaten_g[i] == 0:
             obj[0, m] = food_g[i, 0]
             obj[1, m] = food_g[i, 1]
             obj[2, m] = food_radius
@@ -115,7 +115,7 @@ def sense_food_reference(world: World, poses: np.ndarray, goals: np.ndarray,
     for g in range(g_n):
         if not active[g]:
             continue
-        left = ~np.asarray(eaten[g], dtype=bool)
+        left = np.asarray(eaten[g]) == 0
         for r in range(r_n):
             x, y, h = (float(v) for v in poses[g, r])
             ox, oy, orad, okind = _game_objects(poses[g], goals[g], r, params)
