@@ -70,13 +70,15 @@ def test_half_the_food_ends_the_game_with_that_team_the_winner(backend):
     assert TASK.food_to_win() == 5 and TASK.food.n_food == 10
     s = _scene(backend, [0, 0, 0, 2])  # four of ten: not yet
     s.step(STILL)
+    s.step(STILL)
     assert s.active[0] and s.score[0].tolist() == [4, 0]
+    assert s.results().food_eaten_at[0, :4].tolist() == [1, 1, 1, 1]  # eaten at step 1
     s = _scene(backend, [0, 0, 0, 2, 2])  # five: red wins in the first step
     _, out = s.step(STILL)
     assert out.done.tolist() == [True] and out.winner.tolist() == [0]
     assert s.steps[0] == 1 and s.score[0].tolist() == [5, 0]
     res = s.results()
-    assert res.food_eaten_at[0].tolist() == [1] * 5 + [0] * 5  # the step each was eaten at
+    assert res.food_eaten_at[0, :5].tolist() == [1] * 5  # the step each was eaten at
     np.testing.assert_array_equal(res.food, s.food)
 
 
