@@ -37,7 +37,7 @@ def _names(src):
 def test_the_controllers_offered_depend_on_the_task(app_client):
     ctf = app_client.get("/api/sources").json()
     sound = app_client.get("/api/sources", params={"task": "sound"}).json()
-    assert ctf["tasks"] == ["ctf", "sound"] and ctf["task"] == "ctf"
+    assert ctf["tasks"] == ["ctf", "sound", "forage"] and ctf["task"] == "ctf"
     assert "sound-homer" not in _names(ctf) and "run:0" in _names(ctf)
     assert "run:1" not in _names(ctf)  # the sound run plays only the sound task
     assert "sound-homer" in _names(sound) and "run:1" in _names(sound)
@@ -70,6 +70,34 @@ def test_a_sound_replay_plays_the_sound_game_with_154_inputs(app_client, sound_r
                        GameOptions(task="sound")).results
     assert rec["steps"] == int(out.steps[0])
     assert rec["winner"] == ({0: "red", 1: "green"}.get(int(out.winner[0])))
+
+
+def test_a_forage_replay_plays_the_forage_game_with_its_food_and_180_inputs(app_client):
+    from evbots.controllers import CONTROLLERS
+    from evbots.game.engine import play_matches
+    from evbots.game.types import GameOptions
+    from evbots.worlds import load_world, random_placement
+
+    forage = app_client.get("/api/sources", params={"task": "forage"}).json()
+    assert "forager" in _names(forage) and "sound-homer" not in _names(forage)
+    assert "kb" in _names(forage) and "run:0" not in _names(forage)
+    r = app_client.get("/api/replay", params={"red": "forager", "green": "kb",
+                                              "world": "test1", "seed": "5",
+                                              "max_steps": "300", "task": "forage"})
+    assert r.status_code == 200, r.text
+    rec = r.json()
+    assert rec["task"] == "forage" and {len(row[0]) for row in rec["inputs"]} == {180}
+    world = load_world("test1")
+    p = random_placement(world, np.random.default_rng(5))
+    out = play_matches(world, p.robots[None], p.goals[None],
+                       [CONTROLLERS["forager"], CONTROLLERS["kb"]], np.array([0]),
+                       np.array([1]), 300, np.array([5], dtype=np.uint64),
+                       GameOptions(task="forage")).results
+    assert rec["steps"] == int(out.steps[0])
+    assert rec["food"] == np.round(out.food[0], 3).tolist() and len(rec["food"]) == 10
+    assert rec["food_eaten_at"] == out.food_eaten_at[0].tolist()
+    assert sum(1 for s in rec["food_eaten_at"] if s > 0) == int(out.food_eaten.sum()) > 0
+    assert "forager" not in _names(app_client.get("/api/sources").json())
 
 
 def test_a_ctf_replay_is_what_it_was_and_names_no_task(app_client):
@@ -115,6 +143,12 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
     assert "task" not in json.loads((demos / ctf["demo"]).read_text().splitlines()[0])
     assert "unknown task" in _error(app_client.post(
         "/api/human/new", json={"task": "flock"}), 400)
+    forage = app_client.post("/api/human/new", json={"task": "forage", "world": "test1",
+                                                     "teammate": "forager",
+                                                     "opponent": "forager", "seed": 2,
+                                                     "max_steps": 30}).json()
+    assert forage["task"] == "forage" and len(forage["inputs"]) == 180
+    assert len(forage["food"]) == 10 and "food" not in ctf  # the uneaten items, drawn
 
 
 def _options(page, select):
@@ -125,7 +159,7 @@ def _options(page, select):
 def test_the_pages_task_selector_offers_the_tasks_controllers_and_plays_it(page):
     page.click("nav button[data-tab=replay]")
     page.wait_for_function("document.querySelectorAll('#replay-red option').length > 0")
-    assert _options(page, "#replay-task") == ["ctf", "sound"]
+    assert _options(page, "#replay-task") == ["ctf", "sound", "forage"]
     assert "sound-homer" not in _options(page, "#replay-red")
     page.select_option("#replay-task", "sound")
     page.wait_for_function("[...document.querySelectorAll('#replay-red option')]"

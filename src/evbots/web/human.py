@@ -176,7 +176,9 @@ class HumanGames:
 
     def _state(self, game: _Game) -> dict[str, Any]:
         s = game.stepper
-        return {"poses": np.round(s.poses[0], 3).tolist(),
+        food = {} if s.food.shape[1] == 0 else {  # the foraging task's uneaten items
+            "food": np.round(s.food[0][s.eaten[0] == 0], 3).tolist()}
+        return {**food, "poses": np.round(s.poses[0], 3).tolist(),
                 "inputs": np.round(game.obs[0, game.robot], 4).tolist(),
                 "steps": int(s.steps[0]), "done": bool(not s.active[0]),
                 "paused": game.paused, "finished": game.finished}

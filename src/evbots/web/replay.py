@@ -84,6 +84,10 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
     steps = int(res.steps[0])
     winner = int(res.winner[0])
     head = {} if task == DEFAULT_TASK else {"task": task}
+    if res.food is not None:  # the foraging task: the items and when each was eaten
+        assert res.food_eaten_at is not None
+        head["food"] = np.round(res.food[0], 3).tolist()
+        head["food_eaten_at"] = res.food_eaten_at[0].tolist()
     return {
         **head,
         "world": world_json(world),

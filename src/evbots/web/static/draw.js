@@ -4,6 +4,8 @@
 
 const TEAM_COLOURS = ["#d32f2f", "#2e7d32"];
 const GOAL_COLOURS = ["#ef9a9a", "#a5d6a7"];
+// The foraging task's food items (docs/tasks.md): small dots.
+const FOOD_COLOUR = "#8d6e63";
 const TYPE_NAMES = ["wall", "own robots", "opponent robots", "own goal", "opponent goal"];
 
 // Colours of the five team-view input blocks for an observer of `team` (0 red, 1 green).
@@ -337,11 +339,13 @@ function drawFan(ctx, v, world, pose, inputs, team) {
   }
 }
 
-// One frame: world, goals, paths up to frame t, robots with headings, the selected fan.
+// One frame: world, goals, food (opts.food: the foraging task's uneaten items, simple
+// dots), paths up to frame t, robots with headings, the selected fan.
 function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
   const ctx = canvas.getContext("2d"), v = worldView(canvas, world);
   drawWorld(ctx, v, world);
   goals.forEach((g, k) => disc(ctx, v.X(g[0]), v.Y(g[1]), world.goal_radius * v.s, GOAL_COLOURS[k], TEAM_COLOURS[k]));
+  (opts.food || []).forEach((f) => disc(ctx, v.X(f[0]), v.Y(f[1]), Math.max(2, v.s), FOOD_COLOUR, null));
   for (let r = 0; r < 4; r++) {
     ctx.strokeStyle = TEAM_COLOURS[r % 2]; ctx.globalAlpha = 0.35; ctx.lineWidth = 1; ctx.beginPath();
     for (let i = 0; i <= t; i++) {

@@ -53,7 +53,9 @@ const Replay = {
     // inputs[t] are sensed at step t from poses[t]; the final frame shows the last inputs
     const inputs = g.steps ? g.inputs[Math.min(t, g.steps - 1)][k] : null;
     const canvas = document.getElementById("replay-canvas");
-    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs });
+    // the foraging task's items still uneaten at frame t (eaten at step s: gone from frame s)
+    const food = g.food ? g.food.filter((f, i) => g.food_eaten_at[i] === 0 || g.food_eaten_at[i] > t) : undefined;
+    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs, food });
     drawStrip(document.getElementById("replay-strip"), inputs, k % 2, g.world.n_groups);
     document.getElementById("rp-scrub").value = String(t);
     const who = g.winner ? `${g.winner} won` : "draw";
