@@ -146,3 +146,21 @@ def test_the_rise_claim_is_a_one_sided_wilcoxon_test_over_seeds():
     assert claim["verdict"] == "rise not shown" and claim["rise_p"] > 0.05
     one = design.model_copy(update={"evaluate_generations": []})
     assert task_rise_claims(one, up) == []
+
+
+def test_a_forage_study_plays_forage_and_its_bests_have_180_inputs(tmp_path):
+    design = design_from_dict(tiny_design_dict(
+        task="forage", conditions={"foraging": {"preset": "population4"}},
+        opponents=["forager", "kb"], pairs=2, diagnostics=True))
+    assert _run(design, tmp_path / "s").complete
+    assert load_design(tmp_path / "s" / "design.toml").task == "forage"
+    for cfg in (tmp_path / "s").glob("runs/*/*/config.json"):
+        assert json.loads(cfg.read_text())["task"] == "forage"
+    bests = sorted((tmp_path / "s").glob("runs/foraging/*/best/best_*.evb"))
+    assert bests and {load_networks(p)[0].n_inputs for p in bests} == {180}
+    rows = study_rows(tmp_path / "s")
+    assert {r["opponent"] for r in rows} == {"forager", "kb"}
+    with pytest.raises(ControllerError, match="takes 154 inputs, a robot has 180"):
+        _run(design_from_dict(tiny_design_dict(
+            task="forage", conditions={"f": {"preset": "population4"}},
+            opponents=["sound-homer"], pairs=2)), tmp_path / "bad")
