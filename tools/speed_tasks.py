@@ -1,7 +1,7 @@
 """The engine's speed per task (docs/tasks.md, "Speed"): 160 games of 220 steps between 40
 initial networks in ``train7`` (a tournament's shape, 5.3.2), fused, after one call that
 compiles; prints the best and the median of 5 calls. ``PYTHONPATH=src python
-tools/speed_tasks.py [ctf|sound]``."""
+tools/speed_tasks.py [ctf|sound|forage]``."""
 
 import sys
 import time
