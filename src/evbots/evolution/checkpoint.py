@@ -17,7 +17,9 @@ fsync of the directory; a killed run leaves either the old or the new file, neve
     n_json   u64       length of the JSON header
     json     n_json    UTF-8 JSON: generation, next_id, world state, population and
                        elite bookkeeping, rng scheme, config_sha256 (the run's identity,
-                       :func:`config_identity`)
+                       :func:`config_identity`); with ``optimizer = "es"`` also ``es``:
+                       t and θ, m, v as base64 of little-endian float64 (a key present
+                       only in es runs, so other checkpoints are as before)
     n_blob   u64       length of the genome blob
     blob     n_blob    u32 count, then per genome (population, then elite, then the hall
                        of fame's n_hall, a header key present only when a hall is
@@ -43,6 +45,7 @@ per-individual fitnesses are in ``run.sqlite``.
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import json
 import struct
@@ -50,6 +53,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from evbots.evolution.es import ESState
 from evbots.evolution.ga import Population
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps
 from evbots.evolution.incremental import WorldState
@@ -86,6 +92,7 @@ class EvolutionState:
         next_id: the next unused individual id.
         hall: the hall of fame's genomes, oldest first (``hall_of_fame.size``; empty
             without one).
+        es: the evolution strategy's state (``optimizer = "es"``; None with the GA).
     """
 
     generation: int
@@ -94,6 +101,7 @@ class EvolutionState:
     world: WorldState
     next_id: int
     hall: tuple[Any, ...] = ()
+    es: ESState | None = None
 
 
 class GenomePacker:
@@ -173,6 +181,8 @@ def encode_checkpoint(state: EvolutionState, ops: GenomeOps,
     }
     if state.hall:  # left out without a hall, so such checkpoints are as before
         header["n_hall"] = len(state.hall)
+    if state.es is not None:  # left out with the GA, so such checkpoints are as before
+        header["es"] = _es_json(state.es)
     genomes = (list(state.population.genomes) + ([] if elite is None else list(elite.genomes))
                + list(state.hall))
     js = json.dumps(header, sort_keys=True).encode()
@@ -180,6 +190,30 @@ def encode_checkpoint(state: EvolutionState, ops: GenomeOps,
     body = b"".join((_MAGIC, struct.pack("<IQ", _VERSION, len(js)), js,
                      struct.pack("<Q", len(blob)), blob))
     return body + hashlib.sha256(body).digest()
+
+
+def _vector_text(a: np.ndarray) -> str:
+    return base64.b64encode(np.asarray(a, dtype="<f8").tobytes()).decode("ascii")
+
+
+def _vector(text: str, n: int) -> np.ndarray:
+    data = base64.b64decode(text.encode("ascii"), validate=True)
+    if len(data) != 8 * n:
+        raise ValueError(f"es vector of {len(data)} bytes, expected {8 * n}")
+    return np.frombuffer(data, dtype="<f8").astype(np.float64)
+
+
+def _es_json(es: ESState) -> dict[str, Any]:
+    return {"t": es.t, "n": int(es.theta.shape[0]), "theta": _vector_text(es.theta),
+            "m": _vector_text(es.m), "v": _vector_text(es.v)}
+
+
+def _es_state(data: dict[str, Any] | None) -> ESState | None:
+    if data is None:
+        return None
+    n = int(data["n"])
+    return ESState(theta=_vector(data["theta"], n), m=_vector(data["m"], n),
+                   v=_vector(data["v"], n), t=int(data["t"]))
 
 
 def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint",
@@ -222,10 +256,12 @@ def decode_checkpoint(data: bytes, ops: GenomeOps, source: str = "checkpoint",
                  else Population.from_meta(genomes[n:cut], header["elite"]))
         return EvolutionState(generation=int(header["generation"]), population=population,
                               elite=elite, world=WorldState.from_json(header["world"]),
-                              next_id=int(header["next_id"]), hall=tuple(genomes[cut:]))
+                              next_id=int(header["next_id"]), hall=tuple(genomes[cut:]),
+                              es=_es_state(header.get("es")))
     except CheckpointError:
         raise
     except (GenomeFormatError, KeyError, TypeError, ValueError, struct.error) as exc:
+        # (a bad base64 es vector is a binascii.Error, a ValueError)
         raise bad(str(exc)) from None
 
 

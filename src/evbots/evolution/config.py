@@ -50,6 +50,7 @@ __all__ = [
     "NetworkConfig",
     "MutationConfig",
     "SimulationConfig",
+    "ESConfig",
     "EvolutionConfig",
     "PRESETS",
     "preset",
@@ -179,6 +180,22 @@ class TrainersConfig(_Strict):
                 raise ValueError(f"unknown controller {name!r}; known: "
                                  f"{', '.join(CONTROLLERS)}")
         return names
+
+
+class ESConfig(_Strict):
+    """The evolution strategy of ``optimizer = "es"`` (Salimans et al. 2017; not the
+    dissertation's method: a control that separates the bimodal fitness from the GA,
+    docs/evolution.md, "An evolution strategy on the same fitness")."""
+
+    sigma: float = Field(0.1, gt=0, le=limits.MAX_WEIGHT_RANGE)
+    """σ: the perturbations are θ ± σ·ε with ε standard normal, one ε per antithetic pair."""
+    learning_rate: float = Field(0.03, gt=0, le=limits.MAX_WEIGHT_RANGE)
+    """α: the step size of the update (Adam's, or plain gradient ascent's with step sgd)."""
+    weight_decay: float = Field(0.0, ge=0, le=limits.MAX_CONSTANT)
+    """λ: the gradient estimate less λ·θ (L2 decay toward 0; 0, the default: none)."""
+    step: Literal["adam", "sgd"] = "adam"
+    """How the gradient estimate moves θ: adam (β₁ = 0.9, β₂ = 0.999, ε = 1e-8, with bias
+    correction; the default) or sgd (θ + α·g)."""
 
 
 class NetworkConfig(_Strict):
@@ -317,6 +334,14 @@ class EvolutionConfig(_Strict):
     """Earlier bests as training opponents (size 0: none, the dissertation's method)."""
     trainers: TrainersConfig = Field(default_factory=TrainersConfig)
     """Hand-coded training opponents (none: the dissertation's method)."""
+    optimizer: Literal["ga", "es"] = "ga"
+    """What breeds the next generation from the scored one: ga (the GA of 4.5.3, the
+    dissertation's method, the default) or es (an OpenAI-style evolution strategy over the
+    weights and biases of generation 0's individual 0, its topology fixed; the ``es``
+    table; docs/evolution.md, "An evolution strategy on the same fitness"). config.json
+    records it, and the ``es`` table, for es runs only (no key: ga)."""
+    es: ESConfig = Field(default_factory=ESConfig)
+    """The evolution strategy's constants (read only with ``optimizer = "es"``)."""
     task: str = DEFAULT_TASK
     """The task played (dissertation 7.3.3, docs/tasks.md; `evbots tasks` lists them): ctf
     (Capture the Flag, the default) or sound (homing on sound: the goals emit, networks
@@ -336,14 +361,29 @@ class EvolutionConfig(_Strict):
         if most > limits.MAX_NEURONS:
             raise ValueError(f"network.n_internal + generations: networks could grow to {most} "
                              f"neurons, more than the {limits.MAX_NEURONS} a network file holds")
+        self._check_optimizer()
         return self
+
+    def _check_optimizer(self) -> None:
+        """The es table only with the es optimizer; the es population a centre and pairs."""
+        if self.optimizer == "ga":
+            if self.es != ESConfig():
+                raise ValueError('es: set only with optimizer = "es" (the GA does not '
+                                 "read it)")
+            return
+        if self.population_size % 2 == 0:
+            raise ValueError(f"population_size: optimizer es needs an odd population (θ "
+                             f"and antithetic pairs θ ± σε), got {self.population_size}")
+        if self.mutation.protect_inactive:
+            raise ValueError("mutation.protect_inactive: optimizer es does not mutate; "
+                             "leave it false")
 
     def to_json(self) -> dict[str, Any]:
         """The JSON form saved as ``config.json``. ``simulation.precision`` is written only
         when it is not ``exact``, ``task`` only when it is not ``ctf``, ``trainers`` only
-        when it names a controller: such a run's file and checkpoint identity are what they
-        were before the fields existed, and a file without the keys reads as exact, ctf and
-        no trainers."""
+        when it names a controller, ``optimizer`` and ``es`` only when the optimizer is
+        es: such a run's file and checkpoint identity are what they were before the fields
+        existed, and a file without the keys reads as exact, ctf, no trainers and the GA."""
         data = self.model_dump(mode="json")
         if data["simulation"]["precision"] == "exact":
             del data["simulation"]["precision"]
@@ -351,6 +391,8 @@ class EvolutionConfig(_Strict):
             del data["task"]
         if not data["trainers"]["names"]:
             del data["trainers"]
+        if data["optimizer"] == "ga":
+            del data["optimizer"], data["es"]
         return data
 
 

@@ -157,6 +157,22 @@ class NetworkOps:
                 why = getattr(exc, "fault", None) or (exc.args[0] if exc.args else exc)
                 raise GenomeFormatError(f"malformed genome data: {why}") from None
 
+    def parameters(self, genome: Any) -> np.ndarray:
+        """The values of the genome's existing weights and biases, (n,) float64, in the
+        mask's row-major order (the order :meth:`pack` writes them; ``optimizer = "es"``,
+        :mod:`evbots.evolution.es`)."""
+        return np.array(genome.weights[genome.mask], dtype=np.float64)
+
+    def with_parameters(self, genome: Any, values: np.ndarray) -> Any:
+        """``genome`` with ``values`` (as :meth:`parameters` returns them) as its weights
+        and biases: topology, types, delays, outputs and births unchanged."""
+        values = np.asarray(values, dtype=np.float64)
+        if values.shape != (int(genome.mask.sum()),):
+            raise ValueError(f"{values.shape} values for {int(genome.mask.sum())} weights")
+        weights = np.zeros(genome.weights.shape)
+        weights[genome.mask] = values
+        return genome.replace(weights=weights)
+
     def pack(self, genome: Any) -> bytes:
         """Raw little-endian layout: int64 (n_inputs, tau_max, N), int8 types[N],
         int8 delays[N], int64 outputs[2], int32 birth[N], the (N, N + 1) mask as packed

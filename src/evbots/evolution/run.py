@@ -31,7 +31,7 @@ import contextlib
 import dataclasses
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -49,13 +49,30 @@ from evbots.evolution.config import (
     config_from_dict,
 )
 from evbots.evolution.diagnostics import population_measures
+from evbots.evolution.es import (
+    ESState,
+    ParameterOps,
+    centred_ranks,
+    es_gradient,
+    es_population,
+    es_step,
+    pairs_of,
+    perturbations,
+    population_parameters,
+)
 from evbots.evolution.fitness import (
     FitnessConstants,
     bimodal_fitness,
     mean_fitness,
     mean_mode1,
 )
-from evbots.evolution.ga import GASizes, initial_population, next_generation, rank
+from evbots.evolution.ga import (
+    GASizes,
+    Population,
+    initial_population,
+    next_generation,
+    rank,
+)
 from evbots.evolution.genomes import GenomeFormatError, GenomeOps, NetworkOps
 from evbots.evolution.incremental import Schedule, WorldState, advance
 from evbots.evolution.lock import write_lock
@@ -126,12 +143,23 @@ class Evolution:
         if len(state.population) != config.population_size:
             raise RunError(f"population of {len(state.population)}, config says "
                            f"{config.population_size}")
+        if (config.optimizer == "es") != (state.es is not None):
+            raise RunError(f"optimizer {config.optimizer}, but the state "
+                           f"{'lacks' if state.es is None else 'carries'} an es state")
 
     @staticmethod
     def initial_state(config: EvolutionConfig, ops: GenomeOps) -> EvolutionState:
         """Generation 0: built from the initial-population seed only (5.3.3), so every
-        condition with the same ``initial_population_seed`` starts from the same networks."""
+        condition with the same ``initial_population_seed`` starts from the same networks.
+        With ``optimizer = "es"``: θ is the weights of the GA's individual 0, and the
+        population θ and its pairs around it (:mod:`evbots.evolution.es`)."""
         seed = config.initial_population_seed
+        if config.optimizer == "es":
+            template = ops.initial(generator(seed, Purpose.INITIAL, 0))
+            es = ESState.start(_parameter_ops(ops).parameters(template))
+            pop = _es_generation(ops, template, es.theta, config, 0, 0, parent=-1, lineage=0)
+            return EvolutionState(generation=0, population=pop, elite=None,
+                                  world=WorldState(), next_id=config.population_size, es=es)
         pop = initial_population(lambda i: ops.initial(generator(seed, Purpose.INITIAL, i)),
                                  config.population_size)
         return EvolutionState(generation=0, population=pop, elite=None, world=WorldState(),
@@ -214,6 +242,32 @@ class Evolution:
         pop = state.population
         tie_key = mean_mode1(parts) if self.constants.ties == "mode1" else None
         order = rank(fitness, generator(cfg.seed, Purpose.RANKING, g), tie_key)
+        nxt = (self._es_next(g, fitness, tie_key) if cfg.optimizer == "es"
+               else self._ga_next(g, fitness, order, mode2_fraction, tours, results))
+        births = [g - ops.birth(x) for x in pop.genomes]
+        n_born = sum(b.size for b in births)
+        record = GenerationRecord(
+            generation=g, world=self.world_name, world_index=state.world.index,
+            world_changed=moved, fitness=fitness, mode2_fraction=mode2_fraction,
+            individual_wins=individual_wins, wins=wins, wins_total=wins_total,
+            wins_rolling=rolling,
+            neurons=np.array([ops.n_neurons(x) for x in pop.genomes]),
+            connections=np.array([ops.n_connections(x) for x in pop.genomes]),
+            neuron_age_mean=float(sum(b.sum() for b in births) / n_born) if n_born else 0.0,
+            mutations=nxt.mutations, population=pop, order=order,
+            **population_measures(tours, results, self.constants), **nxt.extra)
+        self.state = EvolutionState(generation=g + 1, population=nxt.population,
+                                    elite=nxt.elite, world=world_state, next_id=nxt.next_id,
+                                    hall=self._next_hall(g, pop.genomes[int(order[0])]),
+                                    es=nxt.es)
+        return record
+
+    def _ga_next(self, g: int, fitness: np.ndarray, order: np.ndarray,
+                 mode2_fraction: np.ndarray, tours: Sequence[Tournament],
+                 results: Sequence[GameResults]) -> _Next:
+        """The GA's next generation (4.5.3), with its mutation counts and, with
+        ``mutation.protect_inactive``, the protection measures (7.3.4)."""
+        state, cfg, ops = self.state, self.config, self.ops
         inactive = self._inactive(tours, results)
         protected: list[np.ndarray] = []
         # every offspring's generator, made before any mutation: each is its own
@@ -229,28 +283,33 @@ class Evolution:
                 return ops.mutate(genome, rng, g + 1, inactive=inactive[i])
             return ops.mutate(genome, rng, g + 1)
 
-        breeding = next_generation(pop, fitness, None, mutate, g, state.elite, state.next_id,
-                                   self.sizes, order=order)
+        breeding = next_generation(state.population, fitness, None, mutate, g, state.elite,
+                                   state.next_id, self.sizes, order=order)
         mutations, discarded = split_counts(breeding.mutations)
         extra = ({} if inactive is None
                  else protection_measures(mutations, discarded, protected))
-        births = [g - ops.birth(x) for x in pop.genomes]
-        n_born = sum(b.size for b in births)
-        record = GenerationRecord(
-            generation=g, world=self.world_name, world_index=state.world.index,
-            world_changed=moved, fitness=fitness, mode2_fraction=mode2_fraction,
-            individual_wins=individual_wins, wins=wins, wins_total=wins_total,
-            wins_rolling=rolling,
-            neurons=np.array([ops.n_neurons(x) for x in pop.genomes]),
-            connections=np.array([ops.n_connections(x) for x in pop.genomes]),
-            neuron_age_mean=float(sum(b.sum() for b in births) / n_born) if n_born else 0.0,
-            mutations=mutations, population=pop, order=breeding.order,
-            **population_measures(tours, results, self.constants), **extra)
-        self.state = EvolutionState(generation=g + 1, population=breeding.population,
-                                    elite=breeding.best, world=world_state,
-                                    next_id=breeding.next_id,
-                                    hall=self._next_hall(g, pop.genomes[int(order[0])]))
-        return record
+        return _Next(population=breeding.population, elite=breeding.best,
+                     next_id=breeding.next_id, mutations=mutations, extra=extra)
+
+    def _es_next(self, g: int, fitness: np.ndarray, tie_key: np.ndarray | None) -> _Next:
+        """The evolution strategy's next generation (:mod:`evbots.evolution.es`): θ moved
+        by the centred-rank gradient of generation g's perturbed individuals, then
+        generation g + 1's centre and pairs around it; no mutation, no elite."""
+        state, cfg = self.state, self.config
+        es = state.es
+        assert es is not None  # checked in __init__
+        pairs = pairs_of(cfg.population_size)
+        shaped = centred_ranks(fitness[1:], None if tie_key is None else tie_key[1:])
+        eps = perturbations(cfg.seed, g, pairs, es.theta.shape[0])
+        grad = es_gradient(shaped, eps, cfg.es.sigma)
+        moved = es_step(es, grad, cfg.es.learning_rate, cfg.es.weight_decay, cfg.es.step)
+        population = _es_generation(self.ops, state.population.genomes[0], moved.theta,
+                                    cfg, g + 1, state.next_id,
+                                    parent=int(state.population.ids[0]),
+                                    lineage=int(state.population.lineage[0]))
+        return _Next(population=population, elite=None,
+                     next_id=state.next_id + cfg.population_size, mutations={}, extra={},
+                     es=moved)
 
     def networks(self) -> tuple[Any, ...]:
         """The controllers of the generation's batches: the population, then the hall of
@@ -294,6 +353,38 @@ class Evolution:
         ``seconds`` is its wall-clock time. The one-run case of
         :func:`~evbots.evolution.lockstep.step_together` (several runs in one call)."""
         return step_together([self], play_fn)[0]
+
+
+@dataclasses.dataclass(frozen=True)
+class _Next:
+    """What breeding gives :meth:`Evolution.tell`: the next population and what the state
+    and the record need of it."""
+
+    population: Population
+    elite: Population | None
+    next_id: int
+    mutations: dict[str, int]
+    extra: dict[str, Any]
+    es: ESState | None = None
+
+
+def _parameter_ops(ops: GenomeOps) -> ParameterOps:
+    """``ops`` as the evolution strategy's :class:`~evbots.evolution.es.ParameterOps`."""
+    if not (hasattr(ops, "parameters") and hasattr(ops, "with_parameters")):
+        raise RunError(f"optimizer es: {type(ops).__name__} cannot read or set a genome's "
+                       "weights (parameters, with_parameters)")
+    return cast(ParameterOps, ops)
+
+
+def _es_generation(ops: GenomeOps, template: Any, theta: np.ndarray, config: EvolutionConfig,
+                   generation: int, first_id: int, parent: int, lineage: int) -> Population:
+    """Generation ``generation`` of an es run: θ and its antithetic pairs on
+    ``template``'s topology (:mod:`evbots.evolution.es`)."""
+    eps = perturbations(config.seed, generation, pairs_of(config.population_size),
+                        theta.shape[0])
+    rows = population_parameters(theta, eps, config.es.sigma)
+    return es_population(_parameter_ops(ops), template, rows, generation, first_id, parent,
+                         lineage)
 
 
 def _start_goal(batch: GameBatch) -> np.ndarray:

@@ -19,6 +19,7 @@ purpose                keys
 ``MUTATION``           generation, offspring index
 ``HALL``               generation, hall tournament (which hall member each individual meets)
 ``TRAINERS``           generation, trainer tournament (which trainer each individual meets)
+``ES_NOISE``           generation (the evolution strategy's perturbations, ``optimizer = "es"``)
 =====================  ===================================================================
 """
 
@@ -42,6 +43,7 @@ class Purpose(IntEnum):
     MUTATION = 6
     HALL = 7
     TRAINERS = 8
+    ES_NOISE = 9
 
 
 def generator(seed: int, purpose: Purpose, *keys: int) -> np.random.Generator:
