@@ -5,8 +5,10 @@ ask/tell): :meth:`Evolution.ask` returns the generation's tournaments and their 
 batches (placements, opponents and game seeds all derived from the run seed,
 :mod:`evbots.evolution.seeds`) as an explicit :class:`~evbots.evolution.asked.Asked`;
 :meth:`Evolution.tell` takes it back with the engine's results, scores
-them with the bimodal fitness, updates the world schedule, breeds the next generation
-and returns a :class:`GenerationRecord`. Higher fitness is better.
+them with the bimodal fitness, updates the world schedule, breeds the next generation (the
+GA of :mod:`~evbots.evolution.ga`, or with ``optimizer = "es"`` the evolution strategy of
+:mod:`~evbots.evolution.es`) and returns a :class:`GenerationRecord`. Higher fitness is
+better.
 
 :func:`evolve` and :func:`resume` drive it with an injected game engine (``play_fn``, see
 :mod:`evbots.game.types`) and write the run directory::
