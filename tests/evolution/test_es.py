@@ -35,6 +35,7 @@ from evbots.evolution.es import (
 )
 from evbots.evolution.run import Evolution, best_genome, genome_ops_for, load_snapshot
 from evbots.game.types import GameResults
+from evbots.studies.design import design_from_dict
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -256,3 +257,25 @@ def test_the_hall_of_fame_and_the_trainers_play_with_the_es_population_too():
     even = np.arange(7) % 2 == 0
     assert record.fitness[even].min() > record.fitness[~even].max()
     assert len(evo.ask()) == 4 and evo.state.hall[0] is record.best_genome
+
+
+def test_weights_read_and_set_back_give_the_same_network_and_a_wrong_length_is_refused():
+    ops = genome_ops_for(es_config())
+    net = ops.initial(np.random.default_rng(3))
+    values = ops.parameters(net)
+    assert values.shape == (net.n_weights,)
+    assert ops.with_parameters(net, values).equals(net)
+    with pytest.raises(ValueError, match="values for"):
+        ops.with_parameters(net, values[:-1])
+
+
+def test_a_study_condition_takes_the_es_fields_like_any_config_field():
+    design = design_from_dict({
+        "name": "es-tiny", "seeds": 1, "generations": 2, "evaluate_generations": [2],
+        "common": {"population_size": 5},
+        "conditions": {"ga": {"preset": "population4"},
+                       "es": {"preset": "population4", "optimizer": "es",
+                              "es": {"sigma": 0.5}}}}, "design.toml")
+    es = design.run_config("es", 1)
+    assert (es.optimizer, es.es.sigma) == ("es", 0.5)
+    assert design.run_config("ga", 1).optimizer == "ga"
