@@ -1,5 +1,11 @@
 """Drawings of games (Fig 4.4, 5.6-5.8): walls, goals, robots, paths, sensor fans; videos.
 
+Every task is drawn (docs/tasks.md): a sound game's goals carry faint rings in their team's
+colour where their sound has fallen to 80, 50 and 20 % of its loudness at the source
+(:data:`SOUND_RING_SHARES`), and the title names the task; a foraging game draws its food
+(items uneaten at the end filled, eaten ones hollow), the teams' scores in the title and no
+goals (they lie outside the world), and its sensor fans see the food left at the end.
+
 Every drawing is a pure function of a played game (:class:`~evbots.game.single.PlayedGame`)
 and of who played it (:class:`Team`): ``make_*`` return the matplotlib ``Figure`` (tests read
 the drawn artists, titles and legend back), ``draw_*`` write the PNG (docs/figures.md).
@@ -25,10 +31,19 @@ from evbots.figures.style import TEAM_COLOURS, TYPE_COLOURS, draw_disc, draw_wal
 from evbots.game.single import TEAM_NAMES, PlayedGame
 from evbots.simulation.params import GOAL_RADIUS, ROBOT_RADIUS, SimParams
 from evbots.simulation.sensors.fan import fan_angles
-from evbots.simulation.sensors.video_compiled import sense_rays
+from evbots.simulation.sensors.food import KIND_FOOD
+from evbots.simulation.sensors.video_compiled import observe, sense_rays
 from evbots.simulation.sensors.wall_index import build_wall_index
+from evbots.tasks import DEFAULT_TASK, get_task
 
-KIND_NAMES = ("wall", "red_robot", "green_robot", "red_goal", "green_goal")
+KIND_NAMES = ("wall", "red_robot", "green_robot", "red_goal", "green_goal", "food")
+#: The foraging task's food items (docs/tasks.md), in figures and in their fans.
+FOOD_COLOUR = "#8c564b"
+#: The sound task's rings: where the goal's sound (on a microphone's axis, docs/tasks.md)
+#: has fallen to these shares of its loudness at the source.
+SOUND_RING_SHARES = (0.8, 0.5, 0.2)
+#: The label of the legend entry of the sound task's rings.
+SOUND_LABEL = "goal emitting sound (sound task)"
 
 
 def draw_fans(ax, game: PlayedGame, step: int, alpha: float = 0.35) -> None:
@@ -36,16 +51,84 @@ def draw_fans(ax, game: PlayedGame, step: int, alpha: float = 0.35) -> None:
     type they meet (grey when they reach the range without meeting anything)."""
     poses = np.ascontiguousarray(game.record.poses[0, step][None])
     goals = np.ascontiguousarray(game.record.goals[:1])
-    dist, kind = sense_rays(build_wall_index(game.world), poses, goals)
+    if game.food is None:
+        dist, kind = sense_rays(build_wall_index(game.world), poses, goals)
+    else:
+        dist, kind = _food_rays(game, poses[0], step)
     angles = fan_angles()
     for r in range(poses.shape[1]):
         x, y, h = poses[0, r]
         for k in range(0, angles.size, 4):
             a = h + angles[k]
             d = dist[0, r, k]
-            colour = TYPE_COLOURS[KIND_NAMES[kind[0, r, k]]] if kind[0, r, k] >= 0 else "#bbbbbb"
+            colour = _ray_colour(int(kind[0, r, k]))
             ax.plot([x, x + d * np.cos(a)], [y, y + d * np.sin(a)], color=colour, lw=0.5,
                     alpha=alpha, zorder=2)
+
+
+def _food_rays(game: PlayedGame, poses: np.ndarray, step: int) -> tuple[np.ndarray,
+                                                                        np.ndarray]:
+    """The fans of a foraging game at ``step`` (``(1, R, n_rays)`` as :func:`sense_rays`):
+    each robot sees the walls, the other robots and the food still uneaten then (kind 5);
+    the goals lie outside the world (docs/tasks.md)."""
+    assert game.food is not None and game.food_eaten_at is not None
+    left = game.food[(game.food_eaten_at == 0) | (game.food_eaten_at > step)]
+    food_radius = get_task(game.task).food.radius  # type: ignore[union-attr]
+    idx = build_wall_index(game.world)
+    rays = [observe(idx, *poses[r], *_discs(poses, r, left, food_radius))
+            for r in range(poses.shape[0])]
+    return (np.stack([d for d, _ in rays])[None], np.stack([k for _, k in rays])[None])
+
+
+def _discs(poses: np.ndarray, r: int, food: np.ndarray, food_radius: float) -> tuple[
+        np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The discs robot ``r`` sees: the other robots (kind 1 red, 2 green) and ``food``."""
+    others = [k for k in range(poses.shape[0]) if k != r]
+    return (np.concatenate([poses[others, 0], food[:, 0]]),
+            np.concatenate([poses[others, 1], food[:, 1]]),
+            np.concatenate([np.full(len(others), ROBOT_RADIUS),
+                            np.full(len(food), food_radius)]),
+            np.array([1 + k % 2 for k in others] + [KIND_FOOD] * len(food)))
+
+
+def sound_ring_radii(r0: float, shares: Sequence[float] = SOUND_RING_SHARES) -> list[float]:
+    """Distances at which a source's sound falls to ``shares`` of its loudness: the
+    softened inverse-square law ``1 / (1 + (r / r0)^2)`` (docs/tasks.md) solved for ``r``
+    (12, 24 and 48 in for ``r0`` 24 in)."""
+    return [r0 * float(np.sqrt(1.0 / s - 1.0)) for s in shares]
+
+
+def draw_sound(ax: Axes, game: PlayedGame) -> None:
+    """The sound task's goals as emitters: faint rings in the goal's team colour
+    (:func:`sound_ring_radii`), ``ax.patches`` labelled ``sound ring``."""
+    model = get_task(game.task).sound
+    assert model is not None
+    for t, name in enumerate(TEAM_NAMES):
+        x, y = game.record.goals[0, t]
+        for radius in sound_ring_radii(model.r0):
+            ax.add_patch(Circle((x, y), radius, facecolor="none", edgecolor=TEAM_COLOURS[name],
+                                lw=0.8, alpha=0.35, zorder=1, label="sound ring"))
+
+
+def draw_food(ax: Axes, game: PlayedGame) -> None:
+    """The foraging task's food: items uneaten at the end filled (``ax.patches`` labelled
+    ``food uneaten``), eaten ones hollow and faint (``food eaten``)."""
+    assert game.food is not None and game.food_eaten_at is not None
+    radius = get_task(game.task).food.radius  # type: ignore[union-attr]
+    for xy, at in zip(game.food, game.food_eaten_at, strict=True):
+        if at == 0:
+            ax.add_patch(Circle(xy, radius, facecolor=FOOD_COLOUR, edgecolor="black", lw=0.4,
+                                zorder=3, label="food uneaten"))
+        else:
+            ax.add_patch(Circle(xy, radius, facecolor="none", edgecolor=FOOD_COLOUR, lw=0.8,
+                                alpha=0.6, zorder=3, label="food eaten"))
+
+
+def _ray_colour(kind: int) -> str:
+    """A fan ray's colour: the type it meets (food brown), grey when it meets nothing."""
+    if kind < 0:
+        return "#bbbbbb"
+    return FOOD_COLOUR if KIND_NAMES[kind] == "food" else TYPE_COLOURS[KIND_NAMES[kind]]
 
 
 @dataclass(frozen=True)
@@ -67,6 +150,21 @@ def outcome_text(game: PlayedGame) -> str:
     """``red won in 74 steps`` or ``draw after 400 steps``."""
     return (f"{TEAM_NAMES[game.winner]} won in {game.steps} steps" if game.winner >= 0
             else f"draw after {game.steps} steps")
+
+
+def food_text(game: PlayedGame) -> str:
+    """The foraging task's scores, ``food eaten: red 5, green 2 of 10`` (``""`` in the
+    other tasks)."""
+    if game.food_eaten is None or game.food is None:
+        return ""
+    red, green = (int(n) for n in game.food_eaten)
+    return f"food eaten: red {red}, green {green} of {len(game.food)}"
+
+
+def task_text(game: PlayedGame) -> str:
+    """The task named in a title: ``""`` for Capture the Flag (its titles are what they
+    were), else its title in lower case (``homing on sound``, ``group foraging``)."""
+    return "" if game.task == DEFAULT_TASK else get_task(game.task).title.lower()
 
 
 def _in_world(world: Any, point: Any) -> bool:
@@ -91,6 +189,10 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
                   alpha=0.6)
         ax.text(goals[t][0], goals[t][1], "G", ha="center", va="center", fontsize=8,
                 zorder=5)
+    if get_task(game.task).sound is not None:
+        draw_sound(ax, game)
+    if game.food is not None:
+        draw_food(ax, game)
     if fans:
         draw_fans(ax, game, poses.shape[0] - 1)
     for r in range(poses.shape[1]):
@@ -104,9 +206,29 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
                   heading=poses[-1, r, 2], zorder=5)
 
 
-def legend_handles(teams: Sequence[Team] | None, winner: bool, fans: bool) -> list[Artist]:
+def task_handles(games: Sequence[PlayedGame]) -> list[Artist]:
+    """The legend entries of what a task adds to the drawings of ``games`` (one task): the
+    sound task's rings; the foraging task's food, uneaten and eaten (those drawn)."""
+    game = games[0]
+    handles: list[Artist] = []
+    if get_task(game.task).sound is not None:
+        handles.append(Line2D([], [], marker="o", ms=11, mfc="none", mec="#777777", alpha=0.6,
+                              ls="none", label=SOUND_LABEL))
+    eaten = [g.food_eaten_at for g in games if g.food_eaten_at is not None]
+    if any(np.any(at == 0) for at in eaten):
+        handles.append(Line2D([], [], marker="o", ms=5, mfc=FOOD_COLOUR, mec="black",
+                              ls="none", label="food item, uneaten at the end"))
+    if any(np.any(at > 0) for at in eaten):
+        handles.append(Line2D([], [], marker="o", ms=5, mfc="none", mec=FOOD_COLOUR,
+                              ls="none", label="food item, eaten (hollow)"))
+    return handles
+
+
+def legend_handles(teams: Sequence[Team] | None, winner: bool, fans: bool,
+                   goals: bool = True, extra: Sequence[Artist] = ()) -> list[Artist]:
     """The legend of a game drawing: each team's trail and controller kind, the winner's
-    bold trail, start circles, end discs, the two goals and (with ``fans``) the rays."""
+    bold trail, start circles, end discs, the two goals (with ``goals``), a task's
+    entries (``extra``, :func:`task_handles`) and (with ``fans``) the rays."""
     handles: list[Artist] = []
     for k, name in enumerate(TEAM_NAMES):
         if teams is None:
@@ -121,11 +243,12 @@ def legend_handles(teams: Sequence[Team] | None, winner: bool, fans: bool) -> li
                           label="start positions"))
     handles.append(Line2D([], [], marker="o", ms=8, mfc="#999999", mec="black", ls="none",
                           label="end positions (tick: heading)"))
-    for k, name in enumerate(TEAM_NAMES):
+    for k, name in enumerate(TEAM_NAMES if goals else ()):
         other = TEAM_NAMES[1 - k]
         handles.append(Line2D([], [], marker="o", ms=11, mfc=TEAM_COLOURS[name], alpha=0.6,
                               mec="black", ls="none",
                               label=f"G: {name} goal ({other} wins by reaching it)"))
+    handles.extend(extra)
     if fans:
         handles.append(Line2D([], [], color="#bbbbbb", lw=1.0,
                               label="sensor rays at the end (coloured by what they meet)"))
@@ -135,9 +258,13 @@ def legend_handles(teams: Sequence[Team] | None, winner: bool, fans: bool) -> li
 def game_title(game: PlayedGame, teams: Sequence[Team] | None = None,
                where: str | None = None, width: int = 72) -> str:
     """``test3, seed 0: red won in 74 steps`` and, with ``teams``, a line per team naming
-    its controller (wrapped to ``width`` characters)."""
-    head = f"{where or f'{game.world.name}, seed {game.seed}'}: {outcome_text(game)}"
-    lines = textwrap.wrap(head, width)
+    its controller (wrapped to ``width`` characters); a task other than Capture the Flag
+    is named before the outcome (``test1, seed 3: homing on sound, red won in 17 steps``).
+    """
+    task = task_text(game)
+    head = (f"{where or f'{game.world.name}, seed {game.seed}'}: "
+            f"{task + ', ' if task else ''}{outcome_text(game)}")
+    lines = textwrap.wrap(head, width) + ([food_text(game)] if food_text(game) else [])
     if teams is None:
         return "\n".join(lines)
     for k, name in enumerate(TEAM_NAMES):
@@ -170,7 +297,9 @@ def make_game_figure(game: PlayedGame, teams: Sequence[Team] | None = None,
     ax.set_title(game_title(game, teams, title), fontsize=9.5)
     ax.set_xlabel("x (in)")
     ax.set_ylabel("y (in)")
-    fig.legend(handles=legend_handles(teams, game.winner >= 0, fans), loc="upper center",
+    handles = legend_handles(teams, game.winner >= 0, fans, game.food is None,
+                             task_handles([game]))
+    fig.legend(handles=handles, loc="upper center",
                ncols=2, fontsize=7.5, frameon=False, bbox_to_anchor=(0.5, 1.3 / height))
     return fig
 
@@ -203,13 +332,18 @@ def make_strip_figure(games: Sequence[PlayedGame], panel_titles: Sequence[str],
         draw_game_on(ax, game, fans)
         lines = [part for line in f"({chr(ord('a') + k)}) {text}".splitlines()
                  for part in textwrap.wrap(line, int(panel * 11))]
-        ax.set_title("\n".join([*lines, outcome_text(game)]), fontsize=8)
+        score = [food_text(game)] if food_text(game) else []
+        ax.set_title("\n".join([*lines, outcome_text(game), *score]), fontsize=8)
         ax.set_xticks([])
         ax.set_yticks([])
+    task = task_text(games[0])
     if title:
+        title = f"{title} ({task})" if task else title
         fig.suptitle("\n".join(textwrap.wrap(title, int(fig.get_figwidth() * 13))),
                      fontsize=10)
-    fig.legend(handles=legend_handles(teams, any(g.winner >= 0 for g in games), fans),
+    handles = legend_handles(teams, any(g.winner >= 0 for g in games), fans,
+                             games[0].food is None, task_handles(games))
+    fig.legend(handles=handles,
                loc="lower center", ncols=min(4, max(2, n)), fontsize=7.5, frameon=False,
                bbox_to_anchor=(0.5, 0.0))
     return fig
@@ -277,6 +411,8 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         raise ValueError(f"{path}: video must be .gif or .mp4")
 
 
-__all__ = ["Team", "draw_fans", "draw_game_on", "draw_game", "draw_strip", "game_title",
+__all__ = ["FOOD_COLOUR", "SOUND_LABEL", "SOUND_RING_SHARES", "Team", "draw_fans", "draw_food",
+           "draw_game_on", "draw_game", "draw_sound", "draw_strip", "food_text", "game_title",
+           "sound_ring_radii", "task_handles", "task_text",
            "game_video", "legend_handles", "make_game_figure", "make_strip_figure",
            "outcome_text", "MissingExtraError", "SimParams"]

@@ -27,6 +27,14 @@ class PlayedGame:
     immobilised: np.ndarray
     out_of_range: np.ndarray
     record: GameRecord
+    task: str = "ctf"
+    """The task played (docs/tasks.md)."""
+    food: np.ndarray | None = None
+    """``(F, 2)`` the foraging task's food items (their places), else None."""
+    food_eaten_at: np.ndarray | None = None
+    """``(F,)`` the step each item was eaten at (0: not eaten), else None."""
+    food_eaten: np.ndarray | None = None
+    """``(2,)`` the items each team ate (the foraging task's scores), else None."""
 
     def summary(self) -> dict[str, Any]:
         """The JSON of ``evbots play --json``."""
@@ -67,4 +75,13 @@ def play_one(world: World, red: Any, green: Any, seed: int = 0, max_steps: int =
     return PlayedGame(world=world, seed=seed, max_steps=max_steps, winner=int(res.winner[0]),
                       steps=steps, displacement=res.displacement[0],
                       immobilised=res.immobilised[0], out_of_range=res.out_of_range[0],
-                      record=rec)
+                      record=rec, task=options.task if options is not None else "ctf",
+                      **_food_of(res))
+
+
+def _food_of(res: Any) -> dict[str, np.ndarray]:
+    """The foraging task's food of game 0 of ``res`` (none for other tasks)."""
+    if res.food is None:
+        return {}
+    return {"food": res.food[0], "food_eaten_at": res.food_eaten_at[0],
+            "food_eaten": res.food_eaten[0]}
