@@ -1,10 +1,11 @@
 """Drawings of games (Fig 4.4, 5.6-5.8): walls, goals, robots, paths, sensor fans; videos.
 
-Every task is drawn (docs/tasks.md): a sound game's goals carry faint rings in their team's
-colour where their sound has fallen to 80, 50 and 20 % of its loudness at the source
-(:data:`SOUND_RING_SHARES`), and the title names the task; a foraging game draws its food
-(items uneaten at the end filled, eaten ones hollow), the teams' scores in the title and no
-goals (they lie outside the world), and its sensor fans see the food left at the end.
+Every task is drawn (docs/tasks.md): a sound game's goals carry faint rings in their
+team's colour where their sound has fallen to 80, 50 and 20 % of its loudness at the
+source (:func:`evbots.tasks.sound_model.ring_radii`), and the title names the task; a
+foraging game draws its food (items uneaten at the end filled, eaten ones hollow), the
+teams' scores in the title and no goals (they lie outside the world), and its sensor fans
+see the food left at the end.
 
 Every drawing is a pure function of a played game (:class:`~evbots.game.single.PlayedGame`)
 and of who played it (:class:`Team`): ``make_*`` return the matplotlib ``Figure`` (tests read
@@ -35,13 +36,11 @@ from evbots.simulation.sensors.food import KIND_FOOD
 from evbots.simulation.sensors.video_compiled import observe, sense_rays
 from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.tasks import DEFAULT_TASK, get_task
+from evbots.tasks.sound_model import ring_radii
 
 KIND_NAMES = ("wall", "red_robot", "green_robot", "red_goal", "green_goal", "food")
 #: The foraging task's food items (docs/tasks.md), in figures and in their fans.
 FOOD_COLOUR = "#8c564b"
-#: The sound task's rings: where the goal's sound (on a microphone's axis, docs/tasks.md)
-#: has fallen to these shares of its loudness at the source.
-SOUND_RING_SHARES = (0.8, 0.5, 0.2)
 #: The label of the legend entry of the sound task's rings.
 SOUND_LABEL = "goal emitting sound (sound task)"
 
@@ -91,21 +90,15 @@ def _discs(poses: np.ndarray, r: int, food: np.ndarray, food_radius: float) -> t
             np.array([1 + k % 2 for k in others] + [KIND_FOOD] * len(food)))
 
 
-def sound_ring_radii(r0: float, shares: Sequence[float] = SOUND_RING_SHARES) -> list[float]:
-    """Distances at which a source's sound falls to ``shares`` of its loudness: the
-    softened inverse-square law ``1 / (1 + (r / r0)^2)`` (docs/tasks.md) solved for ``r``
-    (12, 24 and 48 in for ``r0`` 24 in)."""
-    return [r0 * float(np.sqrt(1.0 / s - 1.0)) for s in shares]
-
-
 def draw_sound(ax: Axes, game: PlayedGame) -> None:
     """The sound task's goals as emitters: faint rings in the goal's team colour
-    (:func:`sound_ring_radii`), ``ax.patches`` labelled ``sound ring``."""
+    (:func:`~evbots.tasks.sound_model.ring_radii`), ``ax.patches`` labelled
+    ``sound ring``."""
     model = get_task(game.task).sound
     assert model is not None
     for t, name in enumerate(TEAM_NAMES):
         x, y = game.record.goals[0, t]
-        for radius in sound_ring_radii(model.r0):
+        for radius in ring_radii(model):
             ax.add_patch(Circle((x, y), radius, facecolor="none", edgecolor=TEAM_COLOURS[name],
                                 lw=0.8, alpha=0.35, zorder=1, label="sound ring"))
 
@@ -411,8 +404,8 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         raise ValueError(f"{path}: video must be .gif or .mp4")
 
 
-__all__ = ["FOOD_COLOUR", "SOUND_LABEL", "SOUND_RING_SHARES", "Team", "draw_fans", "draw_food",
+__all__ = ["FOOD_COLOUR", "SOUND_LABEL", "Team", "draw_fans", "draw_food",
            "draw_game_on", "draw_game", "draw_sound", "draw_strip", "food_text", "game_title",
-           "sound_ring_radii", "task_handles", "task_text",
+           "task_handles", "task_text",
            "game_video", "legend_handles", "make_game_figure", "make_strip_figure",
            "outcome_text", "MissingExtraError", "SimParams"]

@@ -8,10 +8,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["NO_SOUND", "N_SOUND_INPUTS", "SoundModel", "sound_consts"]
+__all__ = ["NO_SOUND", "N_SOUND_INPUTS", "RING_SHARES", "SoundModel", "ring_radii",
+           "sound_consts"]
 
 #: Sound inputs per robot (module table).
 N_SOUND_INPUTS = 4
+#: The drawings' rings round a sounding goal (the figures, the browser app; docs/tasks.md)
+#: lie where its sound has fallen to these shares of its loudness at the source.
+RING_SHARES = (0.8, 0.5, 0.2)
 
 
 @dataclass(frozen=True)
@@ -48,6 +52,14 @@ def sound_consts(model: SoundModel | None) -> tuple:
     a = math.radians(model.mic_angle)
     return (N_SOUND_INPUTS, float(model.i0), float(model.r0), float(model.mic_forward),
             float(model.mic_side), math.cos(a), math.sin(a))
+
+
+def ring_radii(model: SoundModel, shares: tuple[float, ...] = RING_SHARES) -> list[float]:
+    """Distances in inches at which a goal's sound falls to ``shares`` of its loudness at
+    the source: the softened inverse-square law ``1 / (1 + (r / r0)^2)`` (docs/tasks.md)
+    solved for ``r`` (12, 24 and 48 in for ``r0`` 24 in); the cardioid pickup, a
+    property of the microphone, not of the source, is left out."""
+    return [model.r0 * math.sqrt(1.0 / s - 1.0) for s in shares]
 
 
 #: :func:`sound_consts` of a task without sound.

@@ -39,7 +39,7 @@ from evbots.experiments.demonstrations import FORMAT
 from evbots.game.stepper import Stepper
 from evbots.tasks import DEFAULT_TASK
 from evbots.web.players import BadRequest, Players
-from evbots.web.replay import check_world, task_options, world_json
+from evbots.web.replay import check_world, task_json, task_options, world_json
 from evbots.web.runs import NotFound, excerpt
 from evbots.worlds import random_placement
 
@@ -167,8 +167,7 @@ class HumanGames:
             self._games[game_id] = game
             while len(self._games) > MAX_GAMES:
                 self._games.popitem(last=False)
-        head = {} if task == DEFAULT_TASK else {"task": task}
-        return {**head, "game": game_id, "world": world_json(w),
+        return {**task_json(task), "game": game_id, "world": world_json(w),
                 "goals": stepper.goals[0].tolist(),
                 "robot": robot, "team": team, "teammate": header["teammate"],
                 "opponent": header["opponent"],

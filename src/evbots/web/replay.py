@@ -7,8 +7,9 @@ wheel commands and its 150 team-view inputs (4.2, 4.4) at every step (154 in the
 task: the four sound inputs after the video's, docs/tasks.md).
 
 A replay plays a task (``ctf`` unless asked): a task other than ``ctf`` is played with
-its game options and named in the JSON (``"task"``); a Capture the Flag replay is the game
-and the JSON it always was.
+its game options and named in the JSON (``"task"``; a sound replay also gives
+``"sound_rings"``, the radii of the rings the canvas draws round each goal, as the figures
+do: :func:`task_json`); a Capture the Flag replay is the game and the JSON it always was.
 
 Games are deterministic, so a replay is computed once (:func:`replay_json`, in the
 server's replay pool) and its JSON kept in a bounded least-recently-used cache
@@ -30,7 +31,8 @@ from evbots.controllers import CONTROLLERS
 from evbots.game.types import GameOptions
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_angles
-from evbots.tasks import DEFAULT_TASK
+from evbots.tasks import DEFAULT_TASK, get_task
+from evbots.tasks.sound_model import ring_radii
 from evbots.web.players import BadRequest
 from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
@@ -67,6 +69,17 @@ def task_options(task: str) -> GameOptions | None:
     return None if task == DEFAULT_TASK else GameOptions(task=task)
 
 
+def task_json(task: str) -> dict[str, Any]:
+    """What a replay's or a human game's JSON says of its task: nothing for ``ctf`` (its
+    JSON is what it was), else ``{"task": NAME}`` and, where the goals emit sound, the
+    ``sound_rings`` radii in inches (:func:`~evbots.tasks.sound_model.ring_radii`)."""
+    if task == DEFAULT_TASK:
+        return {}
+    sound = get_task(task).sound
+    rings = {} if sound is None else {"sound_rings": [round(r, 3) for r in ring_radii(sound)]}
+    return {"task": task, **rings}
+
+
 def play_replay(world_name: str, red: Any, green: Any, seed: int,
                 max_steps: int, task: str = DEFAULT_TASK) -> dict[str, Any]:
     """Play and record one game (module docstring); the JSON object of a replay."""
@@ -83,7 +96,7 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
     assert rec is not None and rec.inputs is not None
     steps = int(res.steps[0])
     winner = int(res.winner[0])
-    head = {} if task == DEFAULT_TASK else {"task": task}
+    head = task_json(task)
     if res.food is not None:  # the foraging task: the items and when each was eaten
         assert res.food_eaten_at is not None
         head["food"] = np.round(res.food[0], 3).tolist()

@@ -339,11 +339,24 @@ function drawFan(ctx, v, world, pose, inputs, team) {
   }
 }
 
-// One frame: world, goals, food (opts.food: the foraging task's uneaten items, simple
-// dots), paths up to frame t, robots with headings, the selected fan.
+// The sound task's goals as emitters (docs/tasks.md): faint rings in the goal's colour at
+// `rings` inches (where its sound has fallen to 80, 50 and 20 % of its loudness).
+function drawSoundRings(ctx, v, goals, rings) {
+  ctx.globalAlpha = 0.4; ctx.lineWidth = 1;
+  goals.forEach((g, k) => rings.forEach((r) => {
+    ctx.strokeStyle = TEAM_COLOURS[k]; ctx.beginPath();
+    ctx.arc(v.X(g[0]), v.Y(g[1]), r * v.s, 0, 2 * Math.PI); ctx.stroke();
+  }));
+  ctx.globalAlpha = 1;
+}
+
+// One frame: world, goals (opts.soundRings: the sound task's rings round them), food
+// (opts.food: the foraging task's uneaten items, simple dots), paths up to frame t, robots
+// with headings, the selected fan.
 function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
   const ctx = canvas.getContext("2d"), v = worldView(canvas, world);
   drawWorld(ctx, v, world);
+  if (opts.soundRings) drawSoundRings(ctx, v, goals, opts.soundRings);
   goals.forEach((g, k) => disc(ctx, v.X(g[0]), v.Y(g[1]), world.goal_radius * v.s, GOAL_COLOURS[k], TEAM_COLOURS[k]));
   (opts.food || []).forEach((f) => disc(ctx, v.X(f[0]), v.Y(f[1]), Math.max(2, v.s), FOOD_COLOUR, null));
   for (let r = 0; r < 4; r++) {

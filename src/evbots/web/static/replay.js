@@ -55,7 +55,7 @@ const Replay = {
     const canvas = document.getElementById("replay-canvas");
     // the foraging task's items still uneaten at frame t (eaten at step s: gone from frame s)
     const food = g.food ? g.food.filter((f, i) => g.food_eaten_at[i] === 0 || g.food_eaten_at[i] > t) : undefined;
-    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs, food });
+    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs, food, soundRings: g.sound_rings });
     drawStrip(document.getElementById("replay-strip"), inputs, k % 2, g.world.n_groups);
     document.getElementById("rp-scrub").value = String(t);
     const who = g.winner ? `${g.winner} won` : "draw";
