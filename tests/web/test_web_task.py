@@ -61,6 +61,7 @@ def test_a_sound_replay_plays_the_sound_game_with_154_inputs(app_client, sound_r
     assert r.status_code == 200, r.text
     rec = r.json()
     assert rec["task"] == "sound" and rec["green"] == "run:1@1"
+    assert rec["sound_rings"] == [12.0, 24.0, 48.0]  # drawn round the goals (80/50/20 %)
     assert {len(row[0]) for row in rec["inputs"]} == {154}
     world = load_world("test1")
     p = random_placement(world, np.random.default_rng(5))
@@ -87,6 +88,7 @@ def test_a_forage_replay_plays_the_forage_game_with_its_food_and_180_inputs(app_
     assert r.status_code == 200, r.text
     rec = r.json()
     assert rec["task"] == "forage" and {len(row[0]) for row in rec["inputs"]} == {180}
+    assert "sound_rings" not in rec
     world = load_world("test1")
     p = random_placement(world, np.random.default_rng(5))
     out = play_matches(world, p.robots[None], p.goals[None],
@@ -108,6 +110,7 @@ def test_a_ctf_replay_is_what_it_was_and_names_no_task(app_client):
     assert plain.status_code == 200 and plain.content == named.content
     rec = plain.json()
     assert "task" not in rec and {len(row[0]) for row in rec["inputs"]} == {150}
+    assert "sound_rings" not in rec
 
 
 def test_a_controller_that_cannot_play_the_task_is_refused_in_one_line(app_client):
@@ -131,6 +134,7 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
     assert r.status_code == 200, r.text
     game = r.json()
     assert game["task"] == "sound" and len(game["inputs"]) == 154
+    assert game["sound_rings"] == [12.0, 24.0, 48.0]
     assert 0.0 < max(game["inputs"][150:]) <= 1.0  # the goals are heard
     step = app_client.post(f"/api/human/{game['game']}/step",
                            json={"left": 1.0, "right": 1.0}).json()
@@ -139,7 +143,7 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
     assert header["task"] == "sound" and header["opponent"] == "sound-homer"
     ctf = app_client.post("/api/human/new", json={"world": "test1", "opponent": "kb",
                                                   "seed": 2, "max_steps": 30}).json()
-    assert "task" not in ctf and len(ctf["inputs"]) == 150
+    assert "task" not in ctf and len(ctf["inputs"]) == 150 and "sound_rings" not in ctf
     assert "task" not in json.loads((demos / ctf["demo"]).read_text().splitlines()[0])
     assert "unknown task" in _error(app_client.post(
         "/api/human/new", json={"task": "flock"}), 400)
@@ -148,6 +152,7 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
                                                      "opponent": "forager", "seed": 2,
                                                      "max_steps": 30}).json()
     assert forage["task"] == "forage" and len(forage["inputs"]) == 180
+    assert "sound_rings" not in forage
     assert len(forage["food"]) == 10 and "food" not in ctf  # the uneaten items, drawn
 
 

@@ -103,13 +103,15 @@ def draw_sound(ax: Axes, game: PlayedGame) -> None:
                                 lw=0.8, alpha=0.35, zorder=1, label="sound ring"))
 
 
-def draw_food(ax: Axes, game: PlayedGame) -> None:
-    """The foraging task's food: items uneaten at the end filled (``ax.patches`` labelled
-    ``food uneaten``), eaten ones hollow and faint (``food eaten``)."""
+def draw_food(ax: Axes, game: PlayedGame, step: int | None = None) -> None:
+    """The foraging task's food: items uneaten at ``step`` (default: the end) filled
+    (``ax.patches`` labelled ``food uneaten``), eaten ones hollow and faint (``food
+    eaten``)."""
     assert game.food is not None and game.food_eaten_at is not None
     radius = get_task(game.task).food.radius  # type: ignore[union-attr]
+    step = game.steps if step is None else step
     for xy, at in zip(game.food, game.food_eaten_at, strict=True):
-        if at == 0:
+        if at == 0 or at > step:
             ax.add_patch(Circle(xy, radius, facecolor=FOOD_COLOUR, edgecolor="black", lw=0.4,
                                 zorder=3, label="food uneaten"))
         else:
@@ -380,6 +382,10 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
             if _in_world(w, goals[k]):
                 draw_disc(ax, goals[k][0], goals[k][1], GOAL_RADIUS, TEAM_COLOURS[name],
                           alpha=0.6)
+        if get_task(game.task).sound is not None:
+            draw_sound(ax, game)
+        if game.food is not None:
+            draw_food(ax, game, t)
         for r in range(poses.shape[1]):
             colour = TEAM_COLOURS[TEAM_NAMES[r % 2]]
             ax.plot(poses[: t + 1, r, 0], poses[: t + 1, r, 1], color=colour, lw=0.8)
