@@ -160,6 +160,19 @@ def _options(page, select):
     return page.evaluate(f"[...document.querySelectorAll('{select} option')].map(o => o.value)")
 
 
+#: Pixels of the replay canvas that change when its frame is drawn without the sound rings.
+_RINGS_DIFFER = """(() => {
+  const c = document.getElementById("replay-canvas"), ctx = c.getContext("2d");
+  const grab = () => ctx.getImageData(0, 0, c.width, c.height).data;
+  Replay.show(); const withRings = grab(), rings = Replay.game.sound_rings;
+  delete Replay.game.sound_rings; Replay.show(); const without = grab();
+  Replay.game.sound_rings = rings; Replay.show();
+  let n = 0;
+  for (let i = 0; i < withRings.length; i += 4) if (withRings[i] !== without[i]) n++;
+  return n;
+})()"""
+
+
 @pytest.mark.slow
 def test_the_pages_task_selector_offers_the_tasks_controllers_and_plays_it(page):
     page.click("nav button[data-tab=replay]")
@@ -177,6 +190,8 @@ def test_the_pages_task_selector_offers_the_tasks_controllers_and_plays_it(page)
     page.click("#replay-load")
     page.wait_for_function("Replay.game && Replay.game.task === 'sound'", timeout=60000)
     assert page.evaluate("Replay.game.inputs[0][0].length") == 154
+    # the canvas rings the sounding goals: drawn without them, the frame differs
+    assert page.evaluate(_RINGS_DIFFER) > 500
     assert "task=sound" in page.evaluate("location.hash")
     page.click("nav button[data-tab=play]")
     assert "sound-homer" not in _options(page, "#play-opp")  # each form has its own task
