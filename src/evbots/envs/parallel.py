@@ -10,7 +10,7 @@ sound, 7.3.3) each also hears both goals: 154 inputs, the 150 then own goal left
 opponent goal left, right microphone, in [0, 1] (docs/tasks.md). With ``task="forage"``
 (group foraging, 7.3.3) there are no goals and the video sees food: 180 inputs, the 150
 (goal blocks 1.0) then the nearest food per group (docs/tasks.md); a game is won by the
-team that has eaten half the food (the rendering draws no food yet). Rewards,
+team that has eaten half the food (the rendering draws no food yet, docs/tasks.md). Rewards,
 terminations and seeds: :mod:`evbots.envs.core`.
 """
 
