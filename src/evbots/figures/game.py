@@ -74,8 +74,11 @@ def _food_rays(game: PlayedGame, poses: np.ndarray, step: int) -> tuple[np.ndarr
     left = game.food[(game.food_eaten_at == 0) | (game.food_eaten_at > step)]
     food_radius = get_task(game.task).food.radius  # type: ignore[union-attr]
     idx = build_wall_index(game.world)
-    rays = [observe(idx, *poses[r], *_discs(poses, r, left, food_radius))
-            for r in range(poses.shape[0])]
+    rays = []
+    for r in range(poses.shape[0]):
+        ox, oy, orad, okind = _discs(poses, r, left, food_radius)
+        x, y, h = (float(v) for v in poses[r])
+        rays.append(observe(idx, x, y, h, ox, oy, orad, okind))
     return (np.stack([d for d, _ in rays])[None], np.stack([k for _, k in rays])[None])
 
 
