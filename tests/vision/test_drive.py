@@ -285,7 +285,7 @@ def test_a_network_without_150_inputs_is_refused(recording, tmp_path):
     save_network_json(small, random_network(np.random.default_rng(1), 10, 3))
     res = CliRunner().invoke(_app(), [str(small), "--images", str(folder)])
     assert res.exit_code == 2
-    assert "small.json: the network has 10 inputs" in res.stderr
+    assert "small.json: takes 10 inputs, a robot has 150" in res.stderr
     assert res.stdout == ""
 
 

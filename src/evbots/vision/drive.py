@@ -157,11 +157,7 @@ def resolve_controller(spec: str, seed: int = 0, announce: Any = None) -> FrameC
     """
     parsed = parse_controller(spec)
     obj = parsed.resolve(announce=announce)
-    if isinstance(obj, Network):
-        if obj.n_inputs != 150:
-            raise ControllerError(
-                f"{spec}: the network has {obj.n_inputs} inputs; the video pipeline gives 150"
-            )
+    if isinstance(obj, Network):  # its input count checked by resolve (ctf's 150)
         return _NetworkController(obj, parsed.label)
     if isinstance(obj, NamedController):
         return _NamedController(obj, parsed.label, seed)
