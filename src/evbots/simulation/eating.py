@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from evbots._numba import inline_kernel
+from evbots._numba import kernel
 
 __all__ = ["eat_game", "eat_reference"]
 
 
-@inline_kernel
+@kernel
 def eat_game(poses_g, food_g, eaten_g, score_g, reach, need,
              step):  # pragma: no cover - compiled
     """The eating of step ``step`` (1 the first) of one game (module docstring):

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from evbots._numba import inline_kernel, parallel_kernel, prange
+from evbots._numba import kernel, parallel_kernel, prange
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_offsets
 from evbots.simulation.sensors.fan_cast import cast_fan
@@ -50,7 +50,7 @@ __all__ = ["KIND_FOOD", "sense_food_batch", "sense_food_reference", "sense_robot
 _DEFAULT = SimParams()
 
 
-@inline_kernel
+@kernel
 def sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
                             height, poses_g, goals_g, food_g, eaten_g, food_radius, r,
                             robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds,
