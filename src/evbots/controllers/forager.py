@@ -38,6 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
+from evbots.controllers.wall_rules import CREEP, TURN, WALL_NEAR, turn_from_wall_ahead
 
 __all__ = ["N_INPUTS", "forager_act", "forager_act_batch", "forager_reference"]
 
@@ -49,10 +50,6 @@ FOOD = 150
 CORNER = 7.5
 #: Rule 1's wheel speed.
 SPIN = 0.6
-#: Rule 3: a wall reading below this in groups 12-17 (12 in) is a wall ahead.
-WALL_NEAR = 0.2
-#: Rule 3's inner and outer wheel commands.
-CREEP, TURN = 0.1, 0.6
 #: Rule 2: forward speed and the steering gain towards food.
 SPEED, GAIN = 0.8, 0.6
 #: Rule 4's left and right wheel commands (a gentle arc to the left).
@@ -104,16 +101,7 @@ def forager_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
         out_row[0] = min(1.0, max(-1.0, SPEED - GAIN * b))
         out_row[1] = min(1.0, max(-1.0, SPEED + GAIN * b))
         return
-    ahead = inputs_row[12]
-    for g in range(13, 18):
-        ahead = min(ahead, inputs_row[g])
-    if ahead < WALL_NEAR:
-        if left_room >= right_room:
-            out_row[0] = CREEP
-            out_row[1] = TURN
-        else:
-            out_row[0] = TURN
-            out_row[1] = CREEP
+    if turn_from_wall_ahead(inputs_row, left_room, right_room, out_row):  # rule 3
         return
     out_row[0] = ARC_OUT
     out_row[1] = ARC_IN

@@ -35,6 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
+from evbots.controllers.wall_rules import CREEP, TURN, WALL_NEAR, turn_from_wall_ahead
 
 __all__ = ["N_INPUTS", "sound_homer_act", "sound_homer_act_batch", "sound_homer_reference"]
 
@@ -46,10 +47,6 @@ OPP_LEFT, OPP_RIGHT = 152, 153
 CORNER = 7.5
 #: Rule 1's wheel speed.
 SPIN = 0.6
-#: Rule 2: a wall reading below this in groups 12-17 (12 in) is a wall ahead.
-WALL_NEAR = 0.2
-#: Rule 2's inner and outer wheel commands.
-CREEP, TURN = 0.1, 0.6
 #: Rule 3's forward speed and steering gain.
 SPEED, GAIN = 0.8, 0.6
 
@@ -85,16 +82,7 @@ def sound_homer_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
         out_row[0] = -s
         out_row[1] = s
         return
-    ahead = inputs_row[12]
-    for g in range(13, 18):
-        ahead = min(ahead, inputs_row[g])
-    if ahead < WALL_NEAR:
-        if left_room >= right_room:
-            out_row[0] = CREEP
-            out_row[1] = TURN
-        else:
-            out_row[0] = TURN
-            out_row[1] = CREEP
+    if turn_from_wall_ahead(inputs_row, left_room, right_room, out_row):  # rule 2
         return
     total = loud_left + loud_right
     b = (loud_left - loud_right) / total if total > 0.0 else 0.0
