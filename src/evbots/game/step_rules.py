@@ -30,8 +30,8 @@
    (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`; for a game
    that just ended, its final state), then the task's sound inputs after them, where the
    task has sound (7.3.3, :func:`~evbots.simulation.sensors.sound.sense_robot_sound`;
-   docs/tasks.md); in the foraging task the video sees the uneaten food too, a block of
-   its own after the 150 (:func:`~evbots.simulation.sensors.food.sense_robot_food_inputs`);
+   docs/tasks.md); in the foraging task the same kernel sees the uneaten food too, a
+   block of its own after the 150 (:mod:`evbots.simulation.sensors.food`);
 7. **sensor noise** (4.4): ``4 x n_inputs`` normals from the game's own generator
    (:func:`~evbots.game.noise.sensor_noise_game`).
 
@@ -57,7 +57,6 @@ from evbots.game.noise import motor_noise_game, sensor_noise_game
 from evbots.game.types import COVERAGE_CELL
 from evbots.simulation.collisions import move_game
 from evbots.simulation.eating import eat_game
-from evbots.simulation.sensors.food import sense_robot_food_inputs
 from evbots.simulation.sensors.sound import sense_robot_sound
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
@@ -194,17 +193,10 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     # 6. sense the new state; 7. sensor noise, game g's next normals
     c0 = cycles() if prof else 0
     for k in range(_ROBOTS):
-        if n_food > 0:
-            sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
-                                    width, height, poses[g], goals[g], food_xy[g], eaten[g],
-                                    food_radius, k, robot_radius, goal_radius, cos_off,
-                                    sin_off, phi0, step, bounds, max_range, inputs[g, k],
-                                    scratch, kind, obj, obj_kind)
-        else:
-            sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                               height, poses[g], goals[g], k, robot_radius, goal_radius,
-                               cos_off, sin_off, phi0, step, bounds, max_range, inputs[g, k],
-                               scratch, kind, obj, obj_kind)
+        sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                           height, poses[g], goals[g], food_xy[g], eaten[g], food_radius, k,
+                           robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds,
+                           max_range, inputs[g, k], scratch, kind, obj, obj_kind)
     if n_sound > 0:
         for k in range(_ROBOTS):
             sense_robot_sound(poses[g], goals[g], k, i0, r0, mic_forward, mic_side, mic_cos,

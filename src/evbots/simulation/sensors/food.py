@@ -16,20 +16,20 @@ inputs block (defaults: 160 rays, 30 groups)
 150-179 food, nearest per group, left to right across the view
 ====== ===================================================
 
-Kernels: :func:`sense_robot_food_inputs` (one robot of one game: the compiled step's,
-:mod:`evbots.game.step_rules`), :func:`sense_food_batch` (every robot of every active
-game, ``prange``); :func:`sense_food_reference` is the plain twin that defines them, over
-:func:`~.raycast.cast_rays_reference` and the 6-type range vectors.
+Kernels: one robot of one game is the video's own kernel,
+:func:`~.video_compiled.sense_robot_inputs`, given the game's food (the compiled step's,
+:mod:`evbots.game.step_rules`); :func:`sense_food_batch` runs it for every robot of every
+active game (``prange``); :func:`sense_food_reference` is the plain twin that defines
+them, over :func:`~.raycast.cast_rays_reference` and the 6-type range vectors.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from evbots._numba import kernel, parallel_kernel, prange
+from evbots._numba import parallel_kernel, prange
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import fan_offsets
-from evbots.simulation.sensors.fan_cast import cast_fan
 from evbots.simulation.sensors.raycast import (
     KIND_FOOD,
     body_directions,
@@ -39,41 +39,14 @@ from evbots.simulation.sensors.reduction import (
     MIN_INPUT,
     group_bounds,
     inputs_from_rays,
-    reduce_fan,
 )
-from evbots.simulation.sensors.video_compiled import _objects, make_scratch
+from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 from evbots.simulation.sensors.video_reference import _game_objects
 from evbots.worlds.world import World
 
-__all__ = ["KIND_FOOD", "sense_food_batch", "sense_food_reference", "sense_robot_food_inputs"]
+__all__ = ["KIND_FOOD", "sense_food_batch", "sense_food_reference"]
 
 _DEFAULT = SimParams()
-
-
-@kernel
-def sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                            height, poses_g, goals_g, food_g, eaten_g, food_radius, r,
-                            robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds,
-                            max_range, out, scratch, kind, obj,
-                            obj_kind):  # pragma: no cover - compiled
-    """The ``6·n_groups`` inputs of robot ``r`` of one foraging game into the first
-    ``6·n_groups`` entries of ``out``: the video fan cast among the robots, the goals and
-    the uneaten items of ``food_g (F, 2)`` (``eaten_g (F,)``: 0 uneaten), reduced with the
-    food block last (module docstring). ``obj``/``obj_kind`` must hold ``R - 1 + n_goals + F``
-    discs."""
-    m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
-    for i in range(food_g.shape[0]):
-        if eaten_g[i] == 0:
-            obj[0, m] = food_g[i, 0]
-            obj[1, m] = food_g[i, 1]
-            obj[2, m] = food_radius
-            obj_kind[m] = KIND_FOOD
-            m += 1
-    cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
-             poses_g[r, 0], poses_g[r, 1], poses_g[r, 2], cos_off, sin_off, phi0, step,
-             max_range, obj[0], obj[1], obj[2], obj_kind, m, scratch, kind)
-    reduce_fan(scratch[4], kind, r % 2, bounds, max_range, out[:6 * (bounds.shape[0] - 1)],
-               scratch[0])
 
 
 @parallel_kernel
@@ -81,8 +54,10 @@ def sense_food_batch(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, 
                      poses, goals, food, eaten, food_radius, active, robot_radius,
                      goal_radius, cos_off, sin_off, phi0, step, bounds, max_range,
                      out):  # pragma: no cover - compiled
-    """:func:`sense_robot_food_inputs` of every robot of every active game (``food (G, F,
-    2)``, ``eaten (G, F)``; ``out (G, R, n >= 6·n_groups)``), ``prange`` over games."""
+    """The video inputs with the food block
+    (:func:`~.video_compiled.sense_robot_inputs`, the one sensing kernel) of every robot
+    of every active game (``food (G, F, 2)``, ``eaten (G, F)``; ``out (G, R, n >=
+    6·n_groups)``), ``prange`` over games."""
     n_robots = poses.shape[1]
     n_obj = n_robots - 1 + goals.shape[1] + food.shape[1]
     for g in prange(poses.shape[0]):
@@ -90,11 +65,10 @@ def sense_food_batch(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, 
             continue
         scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0], n_obj)
         for r in range(n_robots):
-            sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
-                                    width, height, poses[g], goals[g], food[g], eaten[g],
-                                    food_radius, r, robot_radius, goal_radius, cos_off,
-                                    sin_off, phi0, step, bounds, max_range, out[g, r],
-                                    scratch, kind, obj, obj_kind)
+            sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                               height, poses[g], goals[g], food[g], eaten[g], food_radius,
+                               r, robot_radius, goal_radius, cos_off, sin_off, phi0, step,
+                               bounds, max_range, out[g, r], scratch, kind, obj, obj_kind)
 
 
 def sense_food_reference(world: World, poses: np.ndarray, goals: np.ndarray,

@@ -21,12 +21,14 @@ code; ``W`` stands for the seven leading :meth:`WallIndex.kernel_args` arguments
 * :func:`sense_robot_rays` ``(W, poses_g, goals_g, r, robot_radius, goal_radius, cos_off,
   sin_off, max_range, scratch, kind, obj, obj_kind)``: serial, one robot of one game;
   leaves ``dist`` in ``scratch[4]`` and the kinds in ``kind``.
-* :func:`sense_robot_inputs` ``(W, poses_g, goals_g, r, robot_radius, goal_radius,
-  cos_off, sin_off, phi0, step, bounds, max_range, out, scratch, kind, obj,
-  obj_kind)``:
-  serial, the ``5·n_groups`` team-view inputs of one robot into ``out``, the fan cast with
-  angular culling (:mod:`.fan_cast`; ``phi0, step`` from
-  :func:`~.fan_cast.fan_culling`, ``step = 0`` for none). :func:`video_consts` gives the
+* :func:`sense_robot_inputs` ``(W, poses_g, goals_g, food_g, eaten_g, food_radius, r,
+  robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range, out,
+  scratch, kind, obj, obj_kind)``: serial, the one video sensing kernel of every task:
+  the ``5·n_groups`` team-view inputs of one robot into ``out`` (and a sixth block, the
+  food, where ``food_g`` has items: the foraging task, :mod:`.food`; a game without
+  food passes :func:`no_food_discs`), the fan cast with angular culling
+  (:mod:`.fan_cast`; ``phi0, step`` from :func:`~.fan_cast.fan_culling`, ``step = 0``
+  for none). :func:`video_consts` gives the
   arguments from ``robot_radius`` to ``max_range`` for a :class:`SimParams`.
 * :func:`sense_inputs_batch` / :func:`sense_rays_batch`: parallel (``prange`` over games;
   :func:`sense_inputs_batch` over contiguous chunks of games, one scratch per chunk);
@@ -45,13 +47,13 @@ from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.fan import check_state, fan_offsets
 from evbots.simulation.sensors.fan_cast import cast_fan, fan_culling
-from evbots.simulation.sensors.raycast import cast_rays
+from evbots.simulation.sensors.raycast import KIND_FOOD, cast_rays
 from evbots.simulation.sensors.reduction import group_bounds, reduce_fan
 from evbots.simulation.sensors.wall_index import WallIndex, build_wall_index
 from evbots.worlds.world import World
 
 __all__ = [
-    "cast_directions", "make_scratch", "observe", "observe_rays", "sense_inputs",
+    "cast_directions", "make_scratch", "no_food_discs", "observe", "observe_rays", "sense_inputs",
     "sense_inputs_batch", "sense_inputs_batch_serial", "sense_rays",
     "observe_fan", "sense_rays_batch", "sense_robot_inputs", "sense_robot_rays",
     "video_consts",
@@ -126,25 +128,56 @@ def sense_robot_rays(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
 
 
 @inline_kernel
+def _food_objects(food_g: np.ndarray, eaten_g: np.ndarray, food_radius: float,
+                  obj: np.ndarray, obj_kind: np.ndarray, m: int) -> int:
+    """The uneaten items of ``food_g (F, 2)`` (``eaten_g (F,)``: 0 uneaten) appended to the
+    ``m`` discs in ``obj``/``obj_kind`` (kind :data:`~.raycast.KIND_FOOD`, radius
+    ``food_radius``); returns the new number of discs (``m`` when ``F`` is 0)."""
+    for i in range(food_g.shape[0]):
+        if eaten_g[i] == 0:
+            obj[0, m] = food_g[i, 0]
+            obj[1, m] = food_g[i, 1]
+            obj[2, m] = food_radius
+            obj_kind[m] = KIND_FOOD
+            m += 1
+    return m
+
+
+@inline_kernel
 def sense_robot_inputs(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int,
                        n_tiles_y: int, tile_size: float, width: float, height: float,
-                       poses_g: np.ndarray, goals_g: np.ndarray, r: int,
+                       poses_g: np.ndarray, goals_g: np.ndarray, food_g: np.ndarray,
+                       eaten_g: np.ndarray, food_radius: float, r: int,
                        robot_radius: float, goal_radius: float,
                        cos_off: np.ndarray, sin_off: np.ndarray, phi0: float, step: float,
                        bounds: np.ndarray, max_range: float, out: np.ndarray,
                        scratch: np.ndarray, kind: np.ndarray, obj: np.ndarray,
                        obj_kind: np.ndarray) -> None:
-    """The ``5·n_groups`` team-view inputs of robot ``r`` of one game into the first
-    ``5·n_groups`` entries of ``out`` (a task's other sensors fill the rest:
-    :mod:`evbots.tasks`): the video fan cast with angular culling
-    (:func:`~.fan_cast.cast_fan`; ``(phi0, step)`` from :func:`~.fan_cast.fan_culling`),
-    then the reduction (``bounds`` from :func:`~.reduction.group_bounds`)."""
+    """The video inputs of robot ``r`` of one game into the first ``5·n_groups`` entries
+    of ``out``, or ``6·n_groups`` where the game has food (a task's other sensors fill
+    the rest: :mod:`evbots.tasks`): the video fan cast with angular culling
+    (:func:`~.fan_cast.cast_fan`; ``(phi0, step)`` from :func:`~.fan_cast.fan_culling`)
+    among the other robots, the goals and the uneaten items of ``food_g (F, 2)``
+    (``eaten_g (F,)``: 0 uneaten; the foraging task, :mod:`.food`), then the reduction
+    (``bounds`` from :func:`~.reduction.group_bounds`), with the food block last when
+    ``F > 0``. The one sensing kernel of every task: with no items (``F`` 0, Capture the
+    Flag) the food adds no disc and no block. ``obj``/``obj_kind`` hold ``R - 1 + n_goals
+    + F`` discs."""
     m = _objects(poses_g, goals_g, r, robot_radius, goal_radius, obj, obj_kind)
+    m = _food_objects(food_g, eaten_g, food_radius, obj, obj_kind, m)
     cast_fan(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height,
              poses_g[r, 0], poses_g[r, 1], poses_g[r, 2], cos_off, sin_off, phi0, step,
              max_range, obj[0], obj[1], obj[2], obj_kind, m, scratch, kind)
-    reduce_fan(scratch[4], kind, r % 2, bounds, max_range, out[:5 * (bounds.shape[0] - 1)],
-               scratch[0])
+    n_blocks = 5 if food_g.shape[0] == 0 else 6
+    reduce_fan(scratch[4], kind, r % 2, bounds, max_range,
+               out[:n_blocks * (bounds.shape[0] - 1)], scratch[0])
+
+
+@kernel
+def no_food_discs() -> tuple:
+    """The food arguments of :func:`sense_robot_inputs` for a game without food: ``(food_g
+    (0, 2), eaten_g (0,) int32)``."""
+    return np.empty((0, 2), dtype=np.float64), np.empty(0, dtype=np.int32)
 
 
 @parallel_kernel
@@ -163,14 +196,16 @@ def sense_inputs_batch(rects: np.ndarray, tile_start: np.ndarray, n_tiles_x: int
     n_chunks = min(n_games, _CHUNKS)
     for c in prange(n_chunks):
         scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0], n_obj)
+        food_g, eaten_g = no_food_discs()
         for g in range(c * n_games // n_chunks, (c + 1) * n_games // n_chunks):
             if not active[g]:
                 continue
             for r in range(n_robots):
                 sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
-                                   width, height, poses[g], goals[g], r, robot_radius,
-                                   goal_radius, cos_off, sin_off, phi0, step, bounds,
-                                   max_range, out[g, r], scratch, kind, obj, obj_kind)
+                                   width, height, poses[g], goals[g], food_g, eaten_g, 0.0,
+                                   r, robot_radius, goal_radius, cos_off, sin_off, phi0,
+                                   step, bounds, max_range, out[g, r], scratch, kind, obj,
+                                   obj_kind)
 
 
 @parallel_kernel
@@ -227,14 +262,15 @@ def sense_inputs_batch_serial(rects: np.ndarray, tile_start: np.ndarray, n_tiles
     n_robots = poses.shape[1]
     scratch, kind, obj, obj_kind = make_scratch(cos_off.shape[0],
                                                 n_robots - 1 + goals.shape[1])
+    food_g, eaten_g = no_food_discs()
     for g in range(poses.shape[0]):
         if not active[g]:
             continue
         for r in range(n_robots):
             sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                               height, poses[g], goals[g], r, robot_radius, goal_radius,
-                               cos_off, sin_off, phi0, step, bounds, max_range, out[g, r],
-                               scratch, kind, obj, obj_kind)
+                               height, poses[g], goals[g], food_g, eaten_g, 0.0, r,
+                               robot_radius, goal_radius, cos_off, sin_off, phi0, step,
+                               bounds, max_range, out[g, r], scratch, kind, obj, obj_kind)
 
 
 def video_consts(params: SimParams) -> tuple:
