@@ -27,11 +27,12 @@
    "approach"``) and the 6-inch cells each team's robot centres have occupied
    (:func:`mark_game_cells`);
 6. **sense** (4.2-4.4): every robot's 150 team-view inputs of the new state
-   (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`; for a game
-   that just ended, its final state), then the task's sound inputs after them, where the
-   task has sound (7.3.3, :func:`~evbots.simulation.sensors.sound.sense_robot_sound`;
-   docs/tasks.md); in the foraging task the same kernel sees the uneaten food too, a
-   block of its own after the 150 (:mod:`evbots.simulation.sensors.food`);
+   (:func:`sense_game`: :func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`
+   for each robot; for a game that just ended, its final state), then the task's sound
+   inputs after them, where the task has sound (7.3.3,
+   :func:`~evbots.simulation.sensors.sound.sense_robot_sound`; docs/tasks.md); in the
+   foraging task the same kernel sees the uneaten food too, a block of its own after the
+   150 (:mod:`evbots.simulation.sensors.food`);
 7. **sensor noise** (4.4): ``4 x n_inputs`` normals from the game's own generator
    (:func:`~evbots.game.noise.sensor_noise_game`).
 
@@ -51,7 +52,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from evbots._numba import inline_kernel, parallel_kernel, prange
+from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.game.cycles import cycles
 from evbots.game.noise import motor_noise_game, sensor_noise_game
 from evbots.game.types import COVERAGE_CELL
@@ -61,7 +62,7 @@ from evbots.simulation.sensors.sound import sense_robot_sound
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
 __all__ = ["NO_FOOD", "advance_game", "advance_games", "food_args", "mark_game_cells", "no_food",
-           "step_work"]
+           "sense_game", "step_work"]
 
 _ROBOTS = 4
 #: Chunks of games of :func:`advance_games` (each makes its work arrays once), as
@@ -130,6 +131,24 @@ def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
             cells[team] += 1
 
 
+@kernel
+def sense_game(index, video, poses_g, goals_g, food_g, eaten_g, food_radius, inputs_g,
+               scratch, kind, obj, obj_kind):  # pragma: no cover - compiled
+    """Rule 6's video inputs of the four robots of one game into ``inputs_g (4, n)``
+    (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`, with the
+    game's food: none in Capture the Flag). A call, not inlined into
+    :func:`advance_game`: the four robots' sensing is then compiled on its own, as in the
+    batch sensing kernels, which measured faster in the fused kernel than the inlined
+    loop (docs/speed.md, "The foraging task's cost to Capture the Flag")."""
+    rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
+    robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
+    for k in range(_ROBOTS):
+        sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
+                           height, poses_g, goals_g, food_g, eaten_g, food_radius, k,
+                           robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds,
+                           max_range, inputs_g[k], scratch, kind, obj, obj_kind)
+
+
 @inline_kernel
 def advance_game(g, commands, index, video, task, motion, noise, work, poses, goals,
                  start,
@@ -151,8 +170,8 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     none); ``work``: :func:`step_work`'s arrays (one set per thread).
     Returns the processor's cycles spent sensing (rules 6-7) when ``prof``, else 0.
     """
-    rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
-    robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
+    robot_radius = video[0]
+    goal_radius = video[1]
     walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
     sensor_noise, motor_noise, handles = noise
     sound, food = task
@@ -192,11 +211,8 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     active[g] = active[g] and steps[g] < max_steps
     # 6. sense the new state; 7. sensor noise, game g's next normals
     c0 = cycles() if prof else 0
-    for k in range(_ROBOTS):
-        sense_robot_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width,
-                           height, poses[g], goals[g], food_xy[g], eaten[g], food_radius, k,
-                           robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds,
-                           max_range, inputs[g, k], scratch, kind, obj, obj_kind)
+    sense_game(index, video, poses[g], goals[g], food_xy[g], eaten[g], food_radius,
+               inputs[g], scratch, kind, obj, obj_kind)
     if n_sound > 0:
         for k in range(_ROBOTS):
             sense_robot_sound(poses[g], goals[g], k, i0, r0, mic_forward, mic_side, mic_cos,
