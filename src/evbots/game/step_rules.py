@@ -137,9 +137,10 @@ def sense_game(index, video, poses_g, goals_g, food_g, eaten_g, food_radius, inp
     """Rule 6's video inputs of the four robots of one game into ``inputs_g (4, n)``
     (:func:`~evbots.simulation.sensors.video_compiled.sense_robot_inputs`, with the
     game's food: none in Capture the Flag). A call, not inlined into
-    :func:`advance_game`: the four robots' sensing is then compiled on its own, as in the
-    batch sensing kernels, which measured faster in the fused kernel than the inlined
-    loop (docs/speed.md, "The foraging task's cost to Capture the Flag")."""
+    :func:`advance_game`: the four robots' sensing is compiled on its own, as in the
+    batch sensing kernels; a Capture the Flag generation measured about 3 % over the
+    step before foraging this way, 7-10 % with the loop inlined (docs/speed.md, "A
+    regression left open")."""
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
     robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
     for k in range(_ROBOTS):
