@@ -17,6 +17,8 @@ literal``                                                the first, literal read
 homer``                                                  baseline, 7.3.3; 154 inputs)
 ``forager``    9     0            none                  :mod:`~.forager` (the foraging task's
                                                          baseline, 7.3.3; 180 inputs)
+``flocker``    10    0            none                  :mod:`~.flocker` (the flocking task's
+                                                         baseline, 7.3.3; 150 inputs)
 =============  ====  ===========  ====================  =====================================
 
 ``kb-table-literal`` keeps kind 6, the kind ``kb-table`` had before it became the
@@ -44,6 +46,7 @@ from typing import Literal
 
 import numpy as np
 
+from evbots.controllers import flocker as flm
 from evbots.controllers import forager as fgm
 from evbots.controllers import knowledge_based as kbm
 from evbots.controllers import knowledge_table as kbt
@@ -62,6 +65,7 @@ __all__ = [
     "KIND_KB_TABLE_LITERAL",
     "KIND_SOUND_HOMER",
     "KIND_FORAGER",
+    "KIND_FLOCKER",
     "NamedController",
     "CONTROLLERS",
     "get_controller",
@@ -72,6 +76,7 @@ KIND_NEURAL, KIND_KB, KIND_RANDOM, KIND_WANDERER, KIND_IDLE, KIND_PYTHON = 0, 1,
 KIND_KB_TABLE_LITERAL, KIND_KB_TABLE = 6, 7
 KIND_SOUND_HOMER = 8
 KIND_FORAGER = 9
+KIND_FLOCKER = 10
 #: Kinds whose batch kernel takes (inputs, memory, uniforms, mask, out).
 _SENSING_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL)
 
@@ -162,7 +167,7 @@ class NamedController:
                         np.ascontiguousarray(draws, dtype=np.float64), mask, out)
         elif self.kind == KIND_RANDOM:
             self._batch(np.ascontiguousarray(draws, dtype=np.float64), mask, out)
-        elif self.kind in (KIND_WANDERER, KIND_SOUND_HOMER, KIND_FORAGER):
+        elif self.kind in (KIND_WANDERER, KIND_SOUND_HOMER, KIND_FORAGER, KIND_FLOCKER):
             self._batch(np.ascontiguousarray(inputs, dtype=np.float64), mask, out)
         else:
             self._batch(mask, out)
@@ -216,6 +221,10 @@ def _forager_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, fl
     return fgm.forager_reference(x)
 
 
+def _flocker_ref(x: np.ndarray, m: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    return flm.flocker_reference(x)
+
+
 #: The named controllers (docs/controllers.md), by command-line name.
 CONTROLLERS: dict[str, NamedController] = {
     "kb": NamedController("kb", KIND_KB, kbm.MEMORY_SIZE, "uniform",
@@ -244,6 +253,10 @@ CONTROLLERS: dict[str, NamedController] = {
         "forager", KIND_FORAGER, 0, "none",
         "eats the nearest food it sees, else wanders avoiding walls (the foraging task, 7.3.3)",
         fgm.forager_act_batch, _forager_ref, min_inputs=fgm.N_INPUTS),
+    "flocker": NamedController(
+        "flocker", KIND_FLOCKER, 0, "none",
+        "steers to the nearest teammate it sees, stops beside it (the flocking task, 7.3.3)",
+        flm.flocker_act_batch, _flocker_ref),
 }
 
 

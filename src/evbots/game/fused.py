@@ -31,7 +31,7 @@ the NumPy reference).
 
 :func:`fused_supported` says when a batch can be fused: the compiled backend; networks
 and the named controllers ``kb``, ``kb-table``, ``kb-table-literal``, ``random``,
-``wanderer``, ``idle``, ``sound-homer``, ``forager`` (user Python controllers think in
+``wanderer``, ``idle``, ``sound-homer``, ``forager``, ``flocker`` (user Python controllers think in
 Python); no blinding (it acts between steps). Recording, the neuron activity records (7.3.4,
 :func:`~evbots.networks.activity.fold_lane` after each block's step) and the sensor and
 motor noise are done in the kernel: each game draws its normals from its own generator in
@@ -58,11 +58,13 @@ import time
 import numpy as np
 
 from evbots._numba import fast, inline_kernel, kernel, parallel_kernel, prange
+from evbots.controllers.flocker import flocker_act
 from evbots.controllers.forager import forager_act
 from evbots.controllers.knowledge_based import kb_act
 from evbots.controllers.knowledge_table import kb_table_act as kb_table_literal_act
 from evbots.controllers.knowledge_table_competent import kb_table_act
 from evbots.controllers.registry import (
+    KIND_FLOCKER,
     KIND_FORAGER,
     KIND_IDLE,
     KIND_KB,
@@ -92,7 +94,9 @@ __all__ = ["ITEM_GAMES", "PROFILE", "fused_layout", "fused_supported", "play_fus
 ITEM_GAMES = 8
 #: Named controller kinds the fused kernel runs.
 FUSED_KINDS = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL, KIND_RANDOM, KIND_WANDERER,
-               KIND_IDLE, KIND_SOUND_HOMER, KIND_FORAGER)
+               KIND_IDLE, KIND_SOUND_HOMER, KIND_FORAGER, KIND_FLOCKER)
+#: Robots of a game where none are given (Capture the Flag); the kernels take the count
+#: from the arrays (``poses.shape[1]``: two teams of ``Task.robots_per_team``).
 _ROBOTS = 4
 #: Profile hook for ``evbots bench`` (:mod:`evbots.bench.parts`): while it is a dict,
 #: :func:`run_fused` counts the processor's time-stamp cycles of each part of every work
@@ -104,12 +108,13 @@ PROFILE_PARTS = ("sense", "network", "controllers", "motion")
 
 
 def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
-                 item_games: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                 item_games: int, n_robots: int = _ROBOTS
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Work items and their history blocks.
 
     Args:
-        n_games: games of the batch (4 robots each, robot ``r`` of game ``g`` is flat
-            robot ``4 g + r``).
+        n_games: games of the batch (``n_robots`` robots each, 4 in Capture the Flag;
+            robot ``r`` of game ``g`` is flat robot ``n_robots g + r``).
         neural_robots: int ``(R,)`` ascending flat indices of the neural robots;
             robot_net: int ``(R,)`` their network (index into the packed population).
         item_games: games per work item (consecutive games).
@@ -126,7 +131,7 @@ def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
     item_ptr = np.minimum(np.arange(n_items + 1, dtype=np.int64) * k, n_games)
     rob = np.asarray(neural_robots, dtype=np.int64)
     net = np.asarray(robot_net, dtype=np.int64)
-    item = rob // _ROBOTS // k
+    item = rob // n_robots // k
     order = np.lexsort((rob, net, item))
     rob, net, item = rob[order], net[order], item[order]
     # runs of (item, network); position within the run
@@ -152,7 +157,8 @@ def fused_layout(n_games: int, neural_robots: np.ndarray, robot_net: np.ndarray,
 
 @inline_kernel
 def _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes, history,
-                    flat_in, flat_cmd, act_min, act_max):  # pragma: no cover - compiled
+                    flat_in, flat_cmd, act_min, act_max,
+                    n_robots):  # pragma: no cover - compiled
     """Step history blocks ``b0 .. b1 - 1`` of an item whose first game is ``g0``: the
     robots of games that are ``running`` (item-relative), the others as empty lanes; with
     activity records (``act_min`` with rows), fold each stepped robot's activations into
@@ -162,7 +168,7 @@ def _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes, 
     for b in range(b0, b1):
         for ln in range(LANES):
             r = block_lanes[b, ln]
-            lanes[ln] = r if r >= 0 and running[r // _ROBOTS - g0] else EMPTY
+            lanes[ln] = r if r >= 0 and running[r // n_robots - g0] else EMPTY
         net = block_net[b]
         step_network(*packed, net, lanes, b, flat_in, history, flat_cmd)
         if act_min.shape[0] > 0:
@@ -174,14 +180,15 @@ def _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes, 
 
 @inline_kernel
 def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
-                 kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in,
-                 flat_cmd):  # pragma: no cover - compiled
-    """Step ``t`` of the named controllers of the running games ``g0 .. g1 - 1``."""
+                 kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd,
+                 n_robots):  # pragma: no cover - compiled
+    """Step ``t`` of the named controllers of the running games ``g0 .. g1 - 1``
+    (``n_robots`` robots a game)."""
     for g in range(g0, g1):
         if not running[g - g0]:
             continue
-        for k in range(_ROBOTS):
-            r = g * _ROBOTS + k
+        for k in range(n_robots):
+            r = g * n_robots + k
             c = robot_kind[r]
             i = robot_row[r]
             if c == KIND_KB:
@@ -198,6 +205,8 @@ def _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw, kbt
                 sound_homer_act(flat_in[r], flat_cmd[r])
             elif c == KIND_FORAGER:
                 forager_act(flat_in[r], flat_cmd[r])
+            elif c == KIND_FLOCKER:
+                flocker_act(flat_in[r], flat_cmd[r])
             elif c == KIND_IDLE:
                 flat_cmd[r, 0] = 0.0
                 flat_cmd[r, 1] = 0.0
@@ -225,11 +234,12 @@ def _play_item(it, index, video, sound, food, motion, packed, item_ptr, block_pt
     g1 = item_ptr[it + 1]
     b0 = block_ptr[it]
     b1 = block_ptr[it + 1]
-    work = step_work(video[2].shape[0], goals.shape[1] + food[2].shape[1])
+    n_rob = poses.shape[1]
+    work = step_work(video[2].shape[0], goals.shape[1] + food[2].shape[1], n_rob)
     lanes = np.empty(LANES, dtype=np.int64)
     running = np.zeros(g1 - g0, dtype=np.bool_)
     named = False  # any named controller in this item
-    for r in range(g0 * _ROBOTS, g1 * _ROBOTS):
+    for r in range(g0 * n_rob, g1 * n_rob):
         named |= robot_kind[r] != KIND_NEURAL
     for t in range(t0, max_steps):
         n_run = 0
@@ -250,11 +260,12 @@ def _play_item(it, index, video, sound, food, motion, packed, item_ptr, block_pt
         # think: the item's networks (robots of games that are over are empty lanes:
         # their histories are not needed again), then the named controllers
         _think_networks(g0, b0, b1, running, lanes, packed, block_net, block_lanes,
-                        history, flat_in, flat_cmd, act_min, act_max)
+                        history, flat_in, flat_cmd, act_min, act_max, n_rob)
         c1 = cycles() if prof else 0
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
-                         kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd)
+                         kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd,
+                         n_rob)
         c2 = cycles() if prof and named else c1
         c_sense = 0
         # the rest of the step: evbots.game.step_rules, the one copy of its rules
@@ -313,9 +324,10 @@ def play_fused(index, video, sound, food, motion, packed, item_ptr, block_ptr, b
     sigmas 0: none); ``act_min``, ``act_max``: the activity records ``(4 G, K)`` of
     :mod:`evbots.networks.activity`, updated in place, or arrays with no rows for none;
     ``timing``: the profile's cycle counters (:data:`PROFILE`), ``(0, 5)`` for none."""
-    flat_in = inputs.reshape(inputs.shape[0] * _ROBOTS, inputs.shape[2])
-    commands = np.zeros((poses.shape[0], _ROBOTS, 2))
-    flat_cmd = commands.reshape(poses.shape[0] * _ROBOTS, 2)
+    n_rob = poses.shape[1]
+    flat_in = inputs.reshape(inputs.shape[0] * n_rob, inputs.shape[2])
+    commands = np.zeros((poses.shape[0], n_rob, 2))
+    flat_cmd = commands.reshape(poses.shape[0] * n_rob, 2)
     for it in prange(item_ptr.shape[0] - 1):
         _play_item(it, index, video, sound, food, motion, packed, item_ptr, block_ptr, block_net,
                    block_lanes, history, robot_kind, robot_row, kb_mem, kb_draw, kbt_mem,
@@ -333,12 +345,13 @@ def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, histor
                  max_steps):  # pragma: no cover - compiled
     """:func:`replay_fused` for work item ``it``."""
     no_records = np.zeros((0, 1))
+    n_rob = out.shape[2]
     g0 = item_ptr[it]
     g1 = item_ptr[it + 1]
     lanes = np.empty(LANES, dtype=np.int64)
     running = np.zeros(g1 - g0, dtype=np.bool_)
     named = False
-    for r in range(g0 * _ROBOTS, g1 * _ROBOTS):
+    for r in range(g0 * n_rob, g1 * n_rob):
         named |= robot_kind[r] != KIND_NEURAL
     for t in range(max_steps):
         n_run = 0
@@ -349,20 +362,21 @@ def _replay_item(it, packed, item_ptr, block_ptr, block_net, block_lanes, histor
             break
         if stream.shape[0] > 0:
             for g in range(g0, g1):
-                for r in range(g * _ROBOTS, (g + 1) * _ROBOTS):
+                for r in range(g * n_rob, (g + 1) * n_rob):
                     for j in range(flat_in.shape[1]):
-                        flat_in[r, j] = stream[g, t, r - g * _ROBOTS, j]
+                        flat_in[r, j] = stream[g, t, r - g * n_rob, j]
         _think_networks(g0, block_ptr[it], block_ptr[it + 1], running, lanes, packed,
                         block_net, block_lanes, history, flat_in, flat_cmd, no_records,
-                        no_records)
+                        no_records, n_rob)
         if named:
             _think_named(t, g0, g1, running, robot_kind, robot_row, kb_mem, kb_draw,
-                         kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd)
+                         kbt_mem, kbt_draw, kbl_mem, kbl_draw, rnd_draw, flat_in, flat_cmd,
+                         n_rob)
         for g in range(g0, g1):
             if running[g - g0]:
-                for r in range(g * _ROBOTS, (g + 1) * _ROBOTS):
-                    out[g, t, r - g * _ROBOTS, 0] = flat_cmd[r, 0]
-                    out[g, t, r - g * _ROBOTS, 1] = flat_cmd[r, 1]
+                for r in range(g * n_rob, (g + 1) * n_rob):
+                    out[g, t, r - g * n_rob, 0] = flat_cmd[r, 0]
+                    out[g, t, r - g * n_rob, 1] = flat_cmd[r, 1]
 
 
 @parallel_kernel
@@ -398,7 +412,8 @@ def _kernel(exact_kernel, precision: str):
 def _controller_tables(thinkers, g: int, item_games: int, precision: str = "exact") -> tuple:
     """The controller arguments of the fused kernels, from ``packed`` to ``rnd_draw``."""
     hist_t, _ = precision_dtypes(precision)
-    n = g * _ROBOTS
+    n_rob = thinkers.r
+    n = g * n_rob
     robot_kind = np.full(n, KIND_NEURAL, dtype=np.int8)
     robot_row = np.zeros(n, dtype=np.int64)
     sensing = (KIND_KB, KIND_KB_TABLE, KIND_KB_TABLE_LITERAL)
@@ -412,12 +427,13 @@ def _controller_tables(thinkers, g: int, item_games: int, precision: str = "exac
             draw[ctrl.kind] = np.ascontiguousarray(draws, dtype=np.float64)
     if thinkers.packed is not None:
         packed = thinkers.packed
-        layout = fused_layout(g, thinkers.neural_idx, thinkers.robot_net, item_games)
+        layout = fused_layout(g, thinkers.neural_idx, thinkers.robot_net, item_games, n_rob)
         history = aligned_zeros((layout[2].size, packed.rows, packed.max_neurons + 1, LANES),
                                 hist_t)
         packed_args = packed.kernel_args(precision)
     else:  # no network plays: an empty layout, and any population for the types
-        layout = fused_layout(g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games)
+        layout = fused_layout(g, np.zeros(0, np.int64), np.zeros(0, np.int64), item_games,
+                              n_rob)
         history = np.zeros((0, 2, 1, LANES), dtype=hist_t)
         packed_args = _no_networks().kernel_args(precision)
     return (packed_args, *layout, history, robot_kind, robot_row, mem[KIND_KB],
@@ -450,13 +466,14 @@ def replay_fused(thinkers, steps: np.ndarray, max_steps: int, n_inputs: int,
     or None for the blind stream: ``blind_row`` at every step, or every input 1.0 without
     it; ``precision``: the networks', module docstring)."""
     g = thinkers.g
+    n_rob = thinkers.r
     tables = _controller_tables(thinkers, g, item_games, precision)
-    flat_in = np.ones((g * _ROBOTS, n_inputs))
+    flat_in = np.ones((g * n_rob, n_inputs))
     if blind_row is not None:
         flat_in[:] = blind_row
-    stream = (np.zeros((0, 1, _ROBOTS, n_inputs)) if inputs is None
+    stream = (np.zeros((0, 1, n_rob, n_inputs)) if inputs is None
               else np.ascontiguousarray(inputs, dtype=np.float64))
-    out = np.zeros((g, max_steps, _ROBOTS, 2))
+    out = np.zeros((g, max_steps, n_rob, 2))
     _kernel(replay_items, precision)(*tables, np.ascontiguousarray(steps, dtype=np.int64),
                                      stream, flat_in, out, int(max_steps))
     return out
@@ -480,11 +497,12 @@ def run_fused(stepper, thinkers, t0: int = 0, item_games: int = ITEM_GAMES,
     s = stepper
     rec: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]
     if record is None:
-        rec = (np.zeros((0, 1, _ROBOTS, 3)), np.zeros((0, 1, _ROBOTS, 2)),
-               np.zeros((0, 1, _ROBOTS), dtype=np.bool_), None)
+        n = s.n_robots
+        rec = (np.zeros((0, 1, n, 3)), np.zeros((0, 1, n, 2)),
+               np.zeros((0, 1, n), dtype=np.bool_), None)
     else:
         rec = record
-    rec_inputs = rec[3] if rec[3] is not None else np.zeros((0, 1, _ROBOTS, s.n_inputs))
+    rec_inputs = rec[3] if rec[3] is not None else np.zeros((0, 1, s.n_robots, s.n_inputs))
     records = thinkers.activity
     if records is None:
         records = (np.zeros((0, 1)), np.zeros((0, 1)))

@@ -225,7 +225,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     robots = np.asarray(robots, dtype=np.float64)
     goals = np.asarray(goals, dtype=np.float64)
     g = robots.shape[0]
-    if robots.shape != (g, N_ROBOTS, 3) or goals.shape != (g, 2, 2):
+    if robots.ndim != 3 or robots.shape[2] != 3 or goals.shape != (g, 2, 2):
         raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
                          f"{goals.shape}")
     red = np.asarray(red, dtype=np.int64)
@@ -247,8 +247,15 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
 
     stepper = Stepper(world, max_steps, options=options, params=params, backend=backend)
-    # Controller index of every robot, (G, 4): team k % 2.
-    robot_ctrl = np.where(TEAM_OF_ROBOT[None, :] == 0, red[:, None], green[:, None])
+    n_rob = stepper.n_robots  # 4, or two teams of the task's size (docs/tasks.md)
+    if robots.shape[1:] not in ((N_ROBOTS, 3), (n_rob, 3)) or goals.shape != (g, 2, 2):
+        raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
+                         f"{goals.shape}")
+    if blind_robot is not None:
+        blind_robot = blind[:, np.arange(n_rob) % 2]  # (G, n_rob)
+    # Controller index of every robot, (G, n_rob): team k % 2.
+    team = np.arange(n_rob) % 2
+    robot_ctrl = np.where(team[None, :] == 0, red[:, None], green[:, None])
     rngs = [np.random.default_rng(int(s)) for s in seeds]
     # The controllers take their generators before the first sensing draws from them.
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, stepper.params,
@@ -261,14 +268,14 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     rec_inputs: np.ndarray | None = None
     if record:
         n_in = stepper.n_inputs
-        rec_poses = np.empty((g, max_steps + 1, N_ROBOTS, 3))
+        rec_poses = np.empty((g, max_steps + 1, n_rob, 3))
         rec_poses[:, 0] = stepper.poses
-        rec_cmd = np.zeros((g, max_steps, N_ROBOTS, 2))
-        rec_blocked = np.zeros((g, max_steps, N_ROBOTS), dtype=bool)
+        rec_cmd = np.zeros((g, max_steps, n_rob, 2))
+        rec_blocked = np.zeros((g, max_steps, n_rob), dtype=bool)
         if record_inputs:
-            rec_inputs = np.ones((g, max_steps, N_ROBOTS, n_in))
+            rec_inputs = np.ones((g, max_steps, n_rob, n_in))
     elif record_commands:
-        rec_cmd = np.zeros((g, max_steps, N_ROBOTS, 2))
+        rec_cmd = np.zeros((g, max_steps, n_rob, 2))
 
     steps_left = range(max_steps)
     if fused is False and stepper.options.precision == "fast":
@@ -289,8 +296,8 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
             if rec_poses is not None and rec_cmd is not None and rec_blocked is not None:
                 fused_rec = (rec_poses, rec_cmd, rec_blocked, rec_inputs)  # record
             elif rec_cmd is not None:  # commands alone: no rows of poses and blocked
-                fused_rec = (np.zeros((0, 1, N_ROBOTS, 3)), rec_cmd,
-                             np.zeros((0, 1, N_ROBOTS), dtype=bool), None)
+                fused_rec = (np.zeros((0, 1, n_rob, 3)), rec_cmd,
+                             np.zeros((0, 1, n_rob), dtype=bool), None)
             else:
                 fused_rec = None
             run_fused(stepper, thinkers, record=fused_rec)
@@ -316,7 +323,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
 
     results = stepper.results()
     if thinkers.activity is not None:
-        lo, hi = team_records(*thinkers.activity, g, N_ROBOTS)
+        lo, hi = team_records(*thinkers.activity, g, n_rob)
         results = dataclasses.replace(results, activity_min=lo, activity_max=hi)
     rec = None
     if rec_poses is not None and rec_cmd is not None and rec_blocked is not None:  # record

@@ -15,11 +15,12 @@ __all__ = ["game_rngs", "placement_arrays"]
 
 
 def placement_arrays(placements: Placement | Sequence[Placement] | tuple[np.ndarray, np.ndarray],
-                     n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``robots (n, 4, 3)``, ``goals (n, 2, 2)`` from the forms
+                     n: int, n_robots: int = N_ROBOTS) -> tuple[np.ndarray, np.ndarray]:
+    """``robots (n, 4, 3)`` (or ``(n, n_robots, 3)``: a task of other team sizes,
+    docs/tasks.md), ``goals (n, 2, 2)`` from the forms
     :meth:`~evbots.game.stepper.Stepper.reset` takes."""
     if isinstance(placements, Placement):
-        robots = np.broadcast_to(placements.robots, (n, N_ROBOTS, 3))
+        robots = np.broadcast_to(placements.robots, (n, *placements.robots.shape))
         goals = np.broadcast_to(placements.goals, (n, 2, 2))
     elif (isinstance(placements, tuple) and len(placements) == 2
           and not isinstance(placements[0], Placement)):
@@ -34,8 +35,9 @@ def placement_arrays(placements: Placement | Sequence[Placement] | tuple[np.ndar
             raise ValueError(f"placements: {len(pls)} placements for {n} seeds")
         robots = np.stack([p.robots for p in pls]) if pls else np.zeros((0, N_ROBOTS, 3))
         goals = np.stack([p.goals for p in pls]) if pls else np.zeros((0, 2, 2))
-    if robots.shape != (n, N_ROBOTS, 3) or goals.shape != (n, 2, 2):
-        raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
+    if robots.shape not in ((n, N_ROBOTS, 3), (n, n_robots, 3)) or goals.shape != (n, 2, 2):
+        size = "4" if n_robots == N_ROBOTS else f"4 or {n_robots}"
+        raise ValueError(f"robots must be (G, {size}, 3) and goals (G, 2, 2), got {robots.shape}, "
                          f"{goals.shape}")
     if not (np.all(np.isfinite(robots)) and np.all(np.isfinite(goals))):
         raise ValueError("placements: robots and goals must be finite")

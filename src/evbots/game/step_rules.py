@@ -1,7 +1,9 @@
 """The rules of one game step, compiled once (dissertation 5.1, 5.2, 5.6; docs/architecture.md).
 
 :func:`advance_game` plays one step of one running game, given its raw wheel commands
-(one pair per robot in the move order red0, green0, red1, green1), in this order:
+(one pair per robot in the move order red0, green0, red1, green1, ...: four robots in
+Capture the Flag, two teams of ``Task.robots_per_team`` in general; every loop takes the
+count from the arrays), in this order:
 
 1. **bookkeeping of the commands** (5.2): per robot, a command beyond [-1, 1] counts as
    out of range (``oor``), its graded share ``1 - 1 / max(|c|, 1)`` per wheel is summed
@@ -13,7 +15,9 @@
    the raw commands are what step 1 counted;
 3. **move and capture** (4.3, 5.1): the robots move one at a time in the move order, with
    collisions and the immobilised rule; a robot reaching the opponent goal ends the game
-   with its team the winner (:func:`~evbots.simulation.collisions.move_game`); in the
+   with its team the winner (:func:`~evbots.simulation.collisions.move_game`; in the
+   flocking task the same place ends it when the robot's team has gathered,
+   :mod:`evbots.simulation.gathering`); in the
    foraging task (7.3.3, docs/tasks.md) the robots then eat the food they touch, in the
    move order, and a team that has eaten half the food wins
    (:func:`~evbots.simulation.eating.eat_game`);
@@ -64,7 +68,6 @@ from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_i
 __all__ = ["NO_FOOD", "advance_game", "advance_games", "food_args", "mark_game_cells", "no_food",
            "step_work"]
 
-_ROBOTS = 4
 #: Chunks of games of :func:`advance_games` (each makes its work arrays once), as
 #: :func:`~evbots.simulation.sensors.video_compiled.sense_inputs_batch` cuts them.
 _CHUNKS = 32
@@ -89,20 +92,20 @@ NO_FOOD = no_food(0)
 
 
 @inline_kernel
-def step_work(n_rays, n_discs):  # pragma: no cover - compiled
-    """The work arrays of one thread for :func:`advance_game`: ``(moved (4, 2), scratch,
-    kind, obj, obj_kind)`` (the commands with motor noise, then the sensor's scratch,
-    :func:`~evbots.simulation.sensors.video_compiled.make_scratch`, room for the goals
-    and food items, ``n_discs``, beside the other robots)."""
-    scratch, kind, obj, obj_kind = make_scratch(n_rays, _ROBOTS - 1 + n_discs)
-    return np.empty((_ROBOTS, 2)), scratch, kind, obj, obj_kind
+def step_work(n_rays, n_discs, n_robots):  # pragma: no cover - compiled
+    """The work arrays of one thread for :func:`advance_game`: ``(moved (n_robots, 2),
+    scratch, kind, obj, obj_kind)`` (the commands with motor noise, then the sensor's
+    scratch, :func:`~evbots.simulation.sensors.video_compiled.make_scratch`, room for the
+    goals and food items, ``n_discs``, beside the other robots)."""
+    scratch, kind, obj, obj_kind = make_scratch(n_rays, n_robots - 1 + n_discs)
+    return np.empty((n_robots, 2)), scratch, kind, obj, obj_kind
 
 
 @inline_kernel
 def _count_commands(commands, oor, oor_graded, max_command,
                     robot_steps):  # pragma: no cover - compiled
-    """Rule 1 for one game: ``commands (4, 2)``, the per-robot counters ``(4,)``."""
-    for k in range(_ROBOTS):
+    """Rule 1 for one game: ``commands (R, 2)``, the per-robot counters ``(R,)``."""
+    for k in range(commands.shape[0]):
         m0 = commands[k, 0]
         m1 = commands[k, 1]
         m0 = np.inf if np.isnan(m0) else abs(m0)
@@ -116,12 +119,12 @@ def _count_commands(commands, oor, oor_graded, max_command,
 
 @inline_kernel
 def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
-    """Mark the cells of one game's robot centres ``pose (4, 3)`` as visited by their team
+    """Mark the cells of one game's robot centres ``pose (R, 3)`` as visited by their team
     (``visited (2, nx * ny)``), counting the new ones in ``cells (2,)``: the compiled twin
     of ``Stepper._mark_cells`` (:func:`~evbots.game.types.cell_code`), robot by robot in
     the move order, so two robots of a team in one cell count it once."""
     nx = visited.shape[1] // ny
-    for k in range(_ROBOTS):
+    for k in range(pose.shape[0]):
         i = min(max(np.int64(np.floor(pose[k, 0] / COVERAGE_CELL)), 0), nx - 1)
         j = min(max(np.int64(np.floor(pose[k, 1] / COVERAGE_CELL)), 0), ny - 1)
         c = i * ny + j
@@ -140,21 +143,23 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     """One step of running game ``g`` (module docstring, rules 1-7), on the
     :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
 
-    ``commands (G, 4, 2)``: the raw wheel commands; ``index``, ``video``, ``task``,
-    ``motion``: the argument tuples of the wall index (:meth:`WallIndex.kernel_args`), the
-    video sensor (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the
-    task's ``(sound, food)`` (one tuple: an inlined call takes at most 30 arguments, beyond
+    ``commands (G, R, 2)``: the raw wheel commands (``R = poses.shape[1]`` robots a game,
+    2 a team in Capture the Flag: every loop over robots takes its count from the arrays);
+    ``index``, ``video``, ``task``, ``motion``: the argument tuples of the wall index
+    (:meth:`WallIndex.kernel_args`), the video sensor
+    (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the task's ``(sound, food)`` (one tuple: an inlined call takes at most 30 arguments, beyond
     which Python passes them as ``*args``): its sound sensor
     (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0: none), its food
     (:func:`food_args`; no items: none); and the motion (``walls, cell, model,
-    wheel_base, v_max, dt, immobilised_steps``); ``noise``: ``(sensor sigma,
+    wheel_base, v_max, dt, immobilised_steps, gather_radius``: the last the flocking
+    task's end, 0 none); ``noise``: ``(sensor sigma,
     motor sigma, handles)`` (:func:`~evbots.game.noise.noise_handles`; a sigma of 0:
     none); ``work``: :func:`step_work`'s arrays (one set per thread).
     Returns the processor's cycles spent sensing (rules 6-7) when ``prof``, else 0.
     """
     rects, tile_start, n_tiles_x, n_tiles_y, tile_size, width, height = index
     robot_radius, goal_radius, cos_off, sin_off, phi0, step, bounds, max_range = video
-    walls, cell, model, wheel_base, v_max, dt, immobilised_steps = motion
+    walls, cell, model, wheel_base, v_max, dt, immobilised_steps, gather_radius = motion
     sensor_noise, motor_noise, handles = noise
     sound, food = task
     n_sound, i0, r0, mic_forward, mic_side, mic_cos, mic_sin = sound
@@ -171,7 +176,7 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     # 3. move and capture
     w = move_game(walls, cell, poses[g], goals[g], cmd, blocked[g], blocked_run[g],
                   immobilised[g], model, robot_radius, goal_radius, wheel_base, v_max, dt,
-                  immobilised_steps)
+                  immobilised_steps, gather_radius)
     if w < 0 and n_food > 0:  # 3b. eating (foraging)
         w = eat_game(poses[g], food_xy[g], eaten[g], score[g], robot_radius + food_radius,
                      need, steps[g] + 1)
@@ -181,7 +186,8 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     # 4. the step counted; 5. blocked steps, reach, the closest approach to the goal to
     # capture (the opponent's) and the ground covered
     steps[g] += 1
-    for k in range(_ROBOTS):
+    n_robots = poses.shape[1]
+    for k in range(n_robots):
         blocked_steps[g, k] += blocked[g, k]
         d = np.hypot(poses[g, k, 0] - start[g, k, 0], poses[g, k, 1] - start[g, k, 1])
         reach[g, k] = max(reach[g, k], d)
@@ -193,7 +199,7 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     active[g] = active[g] and steps[g] < max_steps
     # 6. sense the new state; 7. sensor noise, game g's next normals
     c0 = cycles() if prof else 0
-    for k in range(_ROBOTS):
+    for k in range(n_robots):
         if n_food > 0:
             sense_robot_food_inputs(rects, tile_start, n_tiles_x, n_tiles_y, tile_size,
                                     width, height, poses[g], goals[g], food_xy[g], eaten[g],
@@ -206,7 +212,7 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
                                cos_off, sin_off, phi0, step, bounds, max_range, inputs[g, k],
                                scratch, kind, obj, obj_kind)
     if n_sound > 0:
-        for k in range(_ROBOTS):
+        for k in range(n_robots):
             sense_robot_sound(poses[g], goals[g], k, i0, r0, mic_forward, mic_side, mic_cos,
                               mic_sin, inputs[g, k])
     if sensor_noise > 0.0:
@@ -227,7 +233,7 @@ def advance_games(running, commands, index, video, sound, food, motion, noise, p
     n_chunks = min(n_games, _CHUNKS)
     cos_off = video[2]
     for c in prange(n_chunks):
-        work = step_work(cos_off.shape[0], goals.shape[1] + food[2].shape[1])
+        work = step_work(cos_off.shape[0], goals.shape[1] + food[2].shape[1], poses.shape[1])
         for g in range(c * n_games // n_chunks, (c + 1) * n_games // n_chunks):
             if running[g]:
                 advance_game(g, commands, index, video, (sound, food), motion, noise, work,

@@ -92,18 +92,28 @@ from evbots.simulation.sensors.video_compiled import (
 from evbots.simulation.sensors.video_reference import sense_inputs_reference
 from evbots.simulation.sensors.wall_index import build_wall_index
 from evbots.tasks import get_task
+from evbots.worlds.flock import flock_start
 from evbots.worlds.forage import forage_start
 from evbots.worlds.placement import Placement
 from evbots.worlds.world import World
 
-__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper"]
+__all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome", "Stepper",
+           "robot_name"]
 
+#: Robots of a Capture the Flag game (a task's own: ``Stepper.n_robots``, docs/tasks.md).
 N_ROBOTS = 4
 BACKENDS = ("fast", "reference")
 #: Team of robot k in the move order: k % 2 (0 red, 1 green).
 TEAM_OF_ROBOT = np.arange(N_ROBOTS) % 2
 #: The robots in the move order.
 ROBOT_NAMES = ("red_0", "green_0", "red_1", "green_1")
+
+
+def robot_name(k: int) -> str:
+    """The name of robot ``k`` in the move order: ``red_0``, ``green_0``, ``red_1``, ..."""
+    return f"{('red', 'green')[k % 2]}_{k // 2}"
+
+
 #: Upper bound on the games of one batch (bounds memory before allocating).
 MAX_GAMES = 1_000_000
 #: The compiled step's noise handles where there is no noise.
@@ -168,6 +178,9 @@ class Stepper:
         self.n_inputs = self.task.n_inputs(self.params)
         self._sound = self.task.sound_consts()
         self._food = self.task.food  # the foraging task's food (docs/tasks.md), or None
+        # robots of a game: 4 in Capture the Flag, two teams of the task's size in general
+        self.n_robots = self.task.n_robots
+        self._gather = float(self.task.gather_radius)  # flocking's end (0: none)
         self._sensor_noise = float(self.options.sensor_noise)
         self._motor_noise = float(self.options.motor_noise)
         self._model = model_code(self.options.motion_model)
@@ -186,25 +199,26 @@ class Stepper:
 
     def _allocate(self, g: int) -> None:
         self.n_games = g
-        self.poses = np.zeros((g, N_ROBOTS, 3))
+        n = self.n_robots
+        self.poses = np.zeros((g, n, 3))
         self.goals = np.zeros((g, 2, 2))
-        self.start = np.zeros((g, N_ROBOTS, 2))
+        self.start = np.zeros((g, n, 2))
         self.active = np.zeros(g, dtype=np.bool_)
-        self.blocked = np.zeros((g, N_ROBOTS), dtype=np.bool_)
-        self.blocked_run = np.zeros((g, N_ROBOTS), dtype=np.int32)
-        self.immobilised = np.zeros((g, N_ROBOTS), dtype=np.bool_)
+        self.blocked = np.zeros((g, n), dtype=np.bool_)
+        self.blocked_run = np.zeros((g, n), dtype=np.int32)
+        self.immobilised = np.zeros((g, n), dtype=np.bool_)
         self.winner = np.full(g, -1, dtype=np.int32)
         self.steps = np.zeros(g, dtype=np.int32)
-        self.reach = np.zeros((g, N_ROBOTS))
-        self.closest = np.zeros((g, N_ROBOTS))
+        self.reach = np.zeros((g, n))
+        self.closest = np.zeros((g, n))
         self.visited = np.zeros((g, 2, self.cover_nx * self.cover_ny), dtype=np.bool_)
         self.cells = np.zeros((g, 2), dtype=np.int64)
-        self.oor = np.zeros((g, N_ROBOTS), dtype=np.int64)
-        self.oor_graded = np.zeros((g, N_ROBOTS))
-        self.blocked_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
-        self.max_command = np.zeros((g, N_ROBOTS))
-        self.robot_steps = np.zeros((g, N_ROBOTS), dtype=np.int64)
-        self.inputs = np.ones((g, N_ROBOTS, self.n_inputs))
+        self.oor = np.zeros((g, n), dtype=np.int64)
+        self.oor_graded = np.zeros((g, n))
+        self.blocked_steps = np.zeros((g, n), dtype=np.int64)
+        self.max_command = np.zeros((g, n))
+        self.robot_steps = np.zeros((g, n), dtype=np.int64)
+        self.inputs = np.ones((g, n, self.n_inputs))
         n_food = self._food.n_food if self._food is not None else 0
         self.food = np.zeros((g, n_food, 2))
         self.eaten = np.zeros((g, n_food), dtype=np.int32)  # the step eaten at, 0 not
@@ -242,7 +256,7 @@ class Stepper:
         """
         fresh = game_rngs(seeds)
         n = len(fresh)
-        robots, goals = placement_arrays(placements, n)
+        robots, goals = placement_arrays(placements, n, self.n_robots)
         if games is None:
             if n > MAX_GAMES:
                 raise ValueError(f"seeds: at most {MAX_GAMES} games per batch, got {n}")
@@ -259,8 +273,11 @@ class Stepper:
                 raise ValueError(f"games must be {n} indices in [0, {self.n_games}), one per seed")
             if np.unique(idx).size != n:
                 raise ValueError("games: each game at most once")
-        self.poses[idx] = robots
-        self.goals[idx] = goals
+        if self._gather > 0.0:
+            self._flock_start(idx, robots, goals)
+        else:
+            self.poses[idx] = robots
+            self.goals[idx] = goals
         if self._food is not None:
             self._forage_start(idx)
         self.start[idx] = self.poses[idx, :, :2]
@@ -311,12 +328,14 @@ class Stepper:
         """``commands`` as a C-contiguous float64 ``(G, 4, 2)`` array, or a ValueError
         naming what is wrong (shape, or the first NaN / infinite command)."""
         c = np.ascontiguousarray(commands, dtype=np.float64)
-        if c.shape != (self.n_games, N_ROBOTS, 2):
-            raise ValueError(f"commands must have shape ({self.n_games}, 4, 2) (games, robots "
-                             f"red0 green0 red1 green1, left/right wheel), got {c.shape}")
+        n = self.n_robots
+        if c.shape != (self.n_games, n, 2):
+            order = "red0 green0 red1 green1" if n == N_ROBOTS else "red0 green0 red1 ..."
+            raise ValueError(f"commands must have shape ({self.n_games}, {n}, 2) (games, robots "
+                             f"{order}, left/right wheel), got {c.shape}")
         if not np.isfinite(c).all():
             g, r, _ = np.argwhere(~np.isfinite(c))[0]
-            raise ValueError(f"commands: game {g} robot {ROBOT_NAMES[r]} has a non-finite "
+            raise ValueError(f"commands: game {g} robot {robot_name(int(r))} has a non-finite "
                              f"wheel command {c[g, r].tolist()}")
         return c
 
@@ -344,7 +363,7 @@ class Stepper:
                              "(docs/speed.md, \"Fast precision\"); the step loop is exact")
         if allow_nonfinite:
             c = np.ascontiguousarray(commands, dtype=np.float64)
-            if c.shape != (self.n_games, N_ROBOTS, 2):
+            if c.shape != (self.n_games, self.n_robots, 2):
                 self.check_commands(c)  # raises, naming the shape
         else:
             c = self.check_commands(commands)
@@ -402,12 +421,12 @@ class Stepper:
         if self.reference:
             move_games_reference(self.world.walls, self._cell, self.poses, self.goals, moved,
                                  self.active, self.blocked, self.blocked_run, self.immobilised,
-                                 self.winner, self._model, p)
+                                 self.winner, self._model, p, self._gather)
         else:
             move_games_kernel(self.world.walls, self._cell, self.poses, self.goals, moved,
                               self.active, self.blocked, self.blocked_run, self.immobilised,
                               self.winner, self._model, p.robot_radius, p.goal_radius,
-                              p.wheel_base, p.v_max, p.dt, p.immobilised_steps)
+                              p.wheel_base, p.v_max, p.dt, p.immobilised_steps, self._gather)
         if self._food is not None:  # eating, after the moves (step_rules rule 3)
             won = eat_reference(self.poses, self.food, self.eaten, self.score,
                                 running & self.active, p.robot_radius + self._food.radius,
@@ -434,6 +453,19 @@ class Stepper:
         self._sense_sound(running)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(running)
+
+    def _flock_start(self, idx: np.ndarray, robots: np.ndarray, goals: np.ndarray) -> None:
+        """The flocking start of games ``idx`` from their placements (every robot at
+        random, no goals: :mod:`evbots.worlds.flock`); placements that already hold the
+        game's robots are played as given (goals moved out all the same)."""
+        for k, g in enumerate(idx.tolist()):
+            if robots.shape[1] == self.n_robots:
+                self.poses[g] = robots[k]
+                self.goals[g] = goals[k]
+            else:
+                self.poses[g], self.goals[g] = flock_start(
+                    self.world, robots[k], goals[k], self.n_robots, self._gather,
+                    self.params.robot_radius)
 
     def _forage_start(self, idx: np.ndarray) -> None:
         """The foraging start of games ``idx`` from their placements (in ``poses`` and
@@ -484,8 +516,8 @@ class Stepper:
         :func:`evbots.game.step_rules.mark_game_cells`)."""
         code = cell_code(self.poses[games, :, 0], self.poses[games, :, 1], self.cover_nx,
                          self.cover_ny)
-        for k in range(N_ROBOTS):
-            team = int(TEAM_OF_ROBOT[k])
+        for k in range(self.n_robots):
+            team = k % 2
             new = ~self.visited[games, team, code[:, k]]
             self.visited[games, team, code[:, k]] = True
             self.cells[games, team] += new
@@ -510,10 +542,11 @@ class Stepper:
 
     def motion_args(self) -> tuple:
         """The motion arguments of the compiled step: ``(walls, cell, model, wheel_base,
-        v_max, dt, immobilised_steps)``."""
+        v_max, dt, immobilised_steps, gather_radius)`` (the last the flocking task's end,
+        0: none)."""
         p = self.params
         return (self.world.walls, self._cell, self._model, p.wheel_base, p.v_max, p.dt,
-                p.immobilised_steps)
+                p.immobilised_steps, self._gather)
 
     def noise_args(self) -> tuple:
         """The noise arguments of the compiled step: ``(sensor sigma, motor sigma,
@@ -551,11 +584,11 @@ class Stepper:
     def team_summary(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per game and team so far, unvalidated (fast): ``displacement (G, 2)`` (d of eq
         5.3), ``immobilised (G, 2)`` and the out-of-range fraction ``(G, 2)`` (5.2)."""
+        # a team's robots are every second one (team of robot k: k % 2)
         reach = self.reach
-        disp = np.stack([np.maximum(reach[:, 0], reach[:, 2]),
-                         np.maximum(reach[:, 1], reach[:, 3])], axis=1)
+        disp = np.stack([reach[:, 0::2].max(axis=1), reach[:, 1::2].max(axis=1)], axis=1)
         imm = self.immobilised
-        immob = np.stack([imm[:, 0] | imm[:, 2], imm[:, 1] | imm[:, 3]], axis=1)
+        immob = np.stack([imm[:, 0::2].any(axis=1), imm[:, 1::2].any(axis=1)], axis=1)
         oor = self.oor[:, 0::2].sum(axis=1), self.oor[:, 1::2].sum(axis=1)
         rs = self.robot_steps[:, 0::2].sum(axis=1), self.robot_steps[:, 1::2].sum(axis=1)
         oor_n = np.stack(oor, axis=1)
@@ -566,7 +599,8 @@ class Stepper:
     def results(self) -> GameResults:
         """The :class:`~evbots.game.types.GameResults` of the games so far."""
         disp, immob, frac = self.team_summary()
-        rs = self.robot_steps[:, 0::2] + self.robot_steps[:, 1::2]
+        rs_all = self.robot_steps
+        rs = np.stack([rs_all[:, 0::2].sum(axis=1), rs_all[:, 1::2].sum(axis=1)], axis=1)
 
         def share(per_robot: np.ndarray, per_step: int = 1) -> np.ndarray:
             total = per_robot[:, 0::2].sum(axis=1), per_robot[:, 1::2].sum(axis=1)
@@ -574,8 +608,7 @@ class Stepper:
                             0.0)
 
         mc = self.max_command
-        max_cmd = np.stack([np.maximum(mc[:, 0], mc[:, 2]), np.maximum(mc[:, 1], mc[:, 3])],
-                           axis=1)
+        max_cmd = np.stack([mc[:, 0::2].max(axis=1), mc[:, 1::2].max(axis=1)], axis=1)
         # copies of the state arrays: GameResults freezes what it is given, and the games
         # may go on being stepped (results() read mid-game)
         return GameResults(winner=self.winner.astype(np.int8), steps=self.steps.copy(),
@@ -596,4 +629,4 @@ class Stepper:
         """``(G, 2)`` per team the smallest distance of its robots to the goal it must
         capture over the games so far, the start included (``GameResults.closest_goal``)."""
         c = self.closest
-        return np.stack([np.minimum(c[:, 0], c[:, 2]), np.minimum(c[:, 1], c[:, 3])], axis=1)
+        return np.stack([c[:, 0::2].min(axis=1), c[:, 1::2].min(axis=1)], axis=1)

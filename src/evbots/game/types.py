@@ -480,7 +480,8 @@ def robot_goal_distance(robots: np.ndarray, goals: np.ndarray) -> np.ndarray:
     2]``), as ``np.hypot(x - gx, y - gy)``: the one definition of the measure that the
     step rules (:func:`evbots.game.step_rules.advance_game`) repeat per robot."""
     robots = np.asarray(robots, dtype=np.float64)
-    target = np.asarray(goals, dtype=np.float64)[..., [1, 0, 1, 0], :]
+    opponent = 1 - np.arange(robots.shape[-2]) % 2  # [1, 0, 1, 0, ...]
+    target = np.asarray(goals, dtype=np.float64)[..., opponent, :]
     return np.hypot(robots[..., 0] - target[..., 0], robots[..., 1] - target[..., 1])
 
 
@@ -490,4 +491,4 @@ def goal_distance(robots: np.ndarray, goals: np.ndarray) -> np.ndarray:
     ``fitness.displacement = "approach"`` (the engine's ``GameResults.closest_goal`` is
     its smallest value over the game)."""
     d = robot_goal_distance(robots, goals)
-    return np.minimum(d[..., 0:2], d[..., 2:4])
+    return d.reshape(*d.shape[:-1], -1, 2).min(axis=-2)  # robots (R, 2): team min

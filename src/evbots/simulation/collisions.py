@@ -5,8 +5,9 @@ dissertation 4.3 ("the time step is successively reduced ... to the point that c
 next position is within one world-cell size or less. If this still produces an overlap,
 the object (robot) is considered stuck").
 
-Batched state (one world per batch, ``G`` games, ``R = 4`` robots per game)
-=========================================================================
+Batched state (one world per batch, ``G`` games, ``R`` robots per game: 4 in Capture the
+Flag, ``2 * Task.robots_per_team`` in general, at most :data:`MAX_ROBOTS`)
+=========================================================================================
 
 ============== ================ ==========================================================
 array          dtype, shape     meaning
@@ -29,7 +30,7 @@ One step of one game (:func:`move_game`)
 =======================================
 
 1. ``blocked[g, :]`` is cleared.
-2. Robots move one at a time in index order k = 0, 1, 2, 3 (red0, green0, red1, green1),
+2. Robots move one at a time in index order k = 0, 1, 2, 3, ... (red0, green0, red1, green1, ...),
    each seeing the already-updated poses of the robots before it (docs/motion.md).
 3. A robot's move (:func:`move_robot`), with commands clipped to [−1, 1]:
    try step lengths Δt, Δt/2, Δt/4, … in turn. For each, compute the free-space move
@@ -56,7 +57,9 @@ One step of one game (:func:`move_game`)
    robot_radius + goal_radius + cell (≤, inclusive) of the OPPONENT goal (goal
    ``1 − k % 2``), its team wins, robots later in the order do not move (their
    ``blocked`` stays False and their ``blocked_run`` unchanged), and :func:`move_games`
-   records ``winner[g]`` and clears ``active[g]``.
+   records ``winner[g]`` and clears ``active[g]``. In the flocking task (``gather_radius``
+   > 0, docs/tasks.md) the same place checks whether the robot's team is now gathered
+   (:func:`~evbots.simulation.gathering.team_gathered`): if so its team wins, as above.
 
 Wheel noise (docs/motion.md, sim-to-real, default 0) is the caller's: multiply the commands by
 factors drawn outside the kernels, e.g. :func:`wheel_noise_factors`, before calling
@@ -74,12 +77,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
+from evbots.simulation.gathering import team_gathered
 from evbots.simulation.geometry import disc_overlaps_walls
 from evbots.simulation.motion import clip_command, model_code, pose_delta, wrap_angle
 from evbots.simulation.params import ROBOTS_PER_TEAM, SimParams
 
 __all__ = [
     "MAX_HALVINGS",
+    "MAX_ROBOTS",
     "MoveState",
     "move_game",
     "move_games",
@@ -93,8 +98,10 @@ __all__ = [
 
 #: Safety cap on the number of step halvings of one move (ends in "blocked").
 MAX_HALVINGS = 60
-#: Robots per game (2 teams × 2).
+#: Robots per game of Capture the Flag (2 teams × 2).
 N_ROBOTS = 2 * ROBOTS_PER_TEAM
+#: The most robots a game may have (2 teams × 8): bounds the sensors' object lists.
+MAX_ROBOTS = 16
 
 
 @kernel
@@ -164,16 +171,20 @@ def move_robot(walls: np.ndarray, cell: float, poses: np.ndarray, goals: np.ndar
 def move_game(walls: np.ndarray, cell: float, poses: np.ndarray, goals: np.ndarray,
               commands: np.ndarray, blocked: np.ndarray, blocked_run: np.ndarray,
               immobilised: np.ndarray, model: int, robot_radius: float, goal_radius: float,
-              wheel_base: float, v_max: float, dt: float, immobilised_steps: int) -> int:
+              wheel_base: float, v_max: float, dt: float, immobilised_steps: int,
+              gather_radius: float = 0.0) -> int:
     """One step of motion of ONE game (serial; callable from other compiled code).
 
     Args are one game's slices: ``poses`` (R, 3), ``goals`` (2, 2), ``commands`` (R, 2),
     ``blocked`` (R,) bool, ``blocked_run`` (R,) int32, ``immobilised`` (R,) bool, all
     updated in place; the rest are scalars (``model`` an integer code).
 
+    ``gather_radius`` > 0: the flocking task's end (module docstring, rule 5); 0: none.
+
     Returns:
-        The winning team (0 red, 1 green) if a robot reached the opponent goal during
-        this step, else −1. The caller records it (``winner``, ``active``).
+        The winning team (0 red, 1 green) if a robot reached the opponent goal (or, with
+        ``gather_radius``, its team gathered) during this step, else −1. The caller
+        records it (``winner``, ``active``).
     """
     n = poses.shape[0]
     for k in range(n):
@@ -195,6 +206,8 @@ def move_game(walls: np.ndarray, cell: float, poses: np.ndarray, goals: np.ndarr
         dy = poses[k, 1] - goals[opponent, 1]
         if dx * dx + dy * dy <= win_r2:
             return k % 2
+        if gather_radius > 0.0 and team_gathered(poses, k % 2, gather_radius):
+            return k % 2
     return -1
 
 
@@ -203,7 +216,8 @@ def move_games_kernel(walls: np.ndarray, cell: float, poses: np.ndarray, goals: 
                       commands: np.ndarray, active: np.ndarray, blocked: np.ndarray,
                       blocked_run: np.ndarray, immobilised: np.ndarray, winner: np.ndarray,
                       model: int, robot_radius: float, goal_radius: float, wheel_base: float,
-                      v_max: float, dt: float, immobilised_steps: int) -> None:
+                      v_max: float, dt: float, immobilised_steps: int,
+                      gather_radius: float = 0.0) -> None:
     """One step of motion of every active game, ``prange`` over games (trusts inputs).
 
     Layouts as in the module docstring. A game won this step gets ``winner[g]`` set and
@@ -214,7 +228,7 @@ def move_games_kernel(walls: np.ndarray, cell: float, poses: np.ndarray, goals: 
             continue
         w = move_game(walls, cell, poses[g], goals[g], commands[g], blocked[g],
                       blocked_run[g], immobilised[g], model, robot_radius, goal_radius,
-                      wheel_base, v_max, dt, immobilised_steps)
+                      wheel_base, v_max, dt, immobilised_steps, gather_radius)
         if w >= 0:
             winner[g] = w
             active[g] = False
@@ -226,14 +240,15 @@ def move_games_serial_kernel(walls: np.ndarray, cell: float, poses: np.ndarray,
                              blocked: np.ndarray, blocked_run: np.ndarray,
                              immobilised: np.ndarray, winner: np.ndarray, model: int,
                              robot_radius: float, goal_radius: float, wheel_base: float,
-                             v_max: float, dt: float, immobilised_steps: int) -> None:
+                             v_max: float, dt: float, immobilised_steps: int,
+                             gather_radius: float = 0.0) -> None:
     """:func:`move_games_kernel` on one thread (for callers that parallelise above it)."""
     for g in range(poses.shape[0]):
         if not active[g]:
             continue
         w = move_game(walls, cell, poses[g], goals[g], commands[g], blocked[g],
                       blocked_run[g], immobilised[g], model, robot_radius, goal_radius,
-                      wheel_base, v_max, dt, immobilised_steps)
+                      wheel_base, v_max, dt, immobilised_steps, gather_radius)
         if w >= 0:
             winner[g] = w
             active[g] = False
@@ -268,14 +283,17 @@ def validate_move_arrays(walls: np.ndarray, cell: float, poses: np.ndarray,
     if not (isinstance(cell, int | float | np.floating | np.integer)
             and math.isfinite(cell) and cell > 0):
         raise ValueError(f"cell must be a positive finite number, got {cell!r}")
-    _require(poses, "poses", np.float64, (None, N_ROBOTS, 3))
-    g = poses.shape[0]
+    _require(poses, "poses", np.float64, (None, None, 3))
+    g, n = poses.shape[:2]
+    if not (2 <= n <= MAX_ROBOTS and n % 2 == 0):
+        raise ValueError(f"poses must hold an even number of robots, 2 to {MAX_ROBOTS} "
+                         f"(two teams), got {n}")
     _require(goals, "goals", np.float64, (g, 2, 2))
-    _require(commands, "commands", np.float64, (g, N_ROBOTS, 2))
+    _require(commands, "commands", np.float64, (g, n, 2))
     _require(active, "active", np.bool_, (g,))
-    _require(blocked, "blocked", np.bool_, (g, N_ROBOTS))
-    _require(blocked_run, "blocked_run", np.int32, (g, N_ROBOTS))
-    _require(immobilised, "immobilised", np.bool_, (g, N_ROBOTS))
+    _require(blocked, "blocked", np.bool_, (g, n))
+    _require(blocked_run, "blocked_run", np.int32, (g, n))
+    _require(immobilised, "immobilised", np.bool_, (g, n))
     _require(winner, "winner", np.int32, (g,))
     if not (np.isfinite(poses).all() and np.isfinite(goals).all()):
         raise ValueError("poses and goals must be finite")

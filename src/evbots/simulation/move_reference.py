@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from evbots.simulation.collisions import MAX_HALVINGS, validate_move_arrays
+from evbots.simulation.gathering import team_gathered_reference
 from evbots.simulation.geometry import disc_overlaps_walls_reference
 from evbots.simulation.motion import (
     clip_command_reference,
@@ -77,8 +78,10 @@ def move_games_reference(walls: np.ndarray, cell: float, poses: np.ndarray,
                          blocked: np.ndarray, blocked_run: np.ndarray,
                          immobilised: np.ndarray, winner: np.ndarray,
                          model: str | int = "nelson2003",
-                         params: SimParams | None = None) -> None:
-    """Reference twin of :func:`evbots.simulation.collisions.move_games` (same signature).
+                         params: SimParams | None = None,
+                         gather_radius: float = 0.0) -> None:
+    """Reference twin of :func:`evbots.simulation.collisions.move_games` (same signature;
+    ``gather_radius`` > 0: the flocking task's end, as the compiled ``move_game``'s).
 
     Updates ``poses``, ``blocked``, ``blocked_run``, ``immobilised``, ``winner`` and
     ``active`` in place.
@@ -93,7 +96,7 @@ def move_games_reference(walls: np.ndarray, cell: float, poses: np.ndarray,
         if not active[g]:
             continue
         blocked[g, :] = False
-        for k in range(poses.shape[1]):  # the fixed move order red0, green0, red1, green1
+        for k in range(poses.shape[1]):  # the fixed move order red0, green0, red1, ...
             is_blocked = _move_one_robot(walls, cell, poses[g], goals[g], k, commands[g, k],
                                          code, params)
             blocked[g, k] = is_blocked
@@ -104,6 +107,10 @@ def move_games_reference(walls: np.ndarray, cell: float, poses: np.ndarray,
             opponent_goal = goals[g, 1 - team]
             if _within(poses[g, k], opponent_goal, win_range):
                 winner[g] = team  # the game ends: later robots in the order do not move
+                active[g] = False
+                break
+            if gather_radius > 0.0 and team_gathered_reference(poses[g], team, gather_radius):
+                winner[g] = team  # gathered (flocking): ends the game as a capture does
                 active[g] = False
                 break
 

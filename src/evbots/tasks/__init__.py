@@ -11,7 +11,13 @@ field              meaning
 =================  ==========================================================================
 ``name``           the command-line name (``--task NAME``; ``evbots tasks`` lists them)
 ``end``            the end condition, mode 2's success: ``capture`` (a robot reaches the
-                   opponent goal, 5.1) or ``food`` (a team has eaten half the food, 7.3.3)
+                   opponent goal, 5.1), ``food`` (a team has eaten half the food, 7.3.3)
+                   or ``gather`` (all robots of a team within ``gather_radius`` of their
+                   centroid, 7.3.3's flocking; :mod:`evbots.simulation.gathering`)
+``robots_per_team`` robots of each team (2 in Capture the Flag, 5.1; 1 to
+                   :data:`MAX_ROBOTS_PER_TEAM`): a game has twice as many, in the move order
+                   red0, green0, red1, green1, ...
+``gather_radius``  the flocking task's gathering radius (inches; 0: no gathering)
 ``sound``          the goals' sound and the robots' two microphones
                    (:class:`~evbots.tasks.sound_model.SoundModel`), or None
 ``food``           the foraging task's food (:class:`~evbots.tasks.food_model.FoodModel`:
@@ -26,7 +32,7 @@ is the count a network must have to play it.
 
 Only tasks that run are listed (:data:`TASKS`): ``ctf`` (Capture the Flag, the default,
 bit for bit the game evbots has always played), ``sound`` (homing on sound, 7.3.3) and
-``forage`` (group foraging, 7.3.3). Flocking (7.3.3) is not built yet (docs/tasks.md).
+``forage`` (group foraging, 7.3.3) and ``flock`` (flocking as a competitive game, 7.3.3).
 """
 
 from __future__ import annotations
@@ -40,11 +46,13 @@ from evbots.simulation.params import SimParams
 from evbots.tasks.food_model import FoodModel, food_to_win
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
 
-__all__ = ["DEFAULT_TASK", "TASKS", "Task", "TaskError", "TaskParam", "check_inputs",
-           "fits_inputs", "get_task", "input_counts", "task_names", "known_task"]
+__all__ = ["DEFAULT_TASK", "MAX_ROBOTS_PER_TEAM", "TASKS", "Task", "TaskError", "TaskParam",
+           "check_inputs", "fits_inputs", "get_task", "input_counts", "task_names", "known_task"]
 
 #: The task of every run, game and command that names none.
 DEFAULT_TASK = "ctf"
+#: The most robots of a team (bounds the sensors' object lists and the engine's arrays).
+MAX_ROBOTS_PER_TEAM = 8
 
 
 class TaskError(ValueError):
@@ -72,9 +80,25 @@ class Task:
     """Mode 2's success condition in words (the binary element of 7.3.3)."""
     baseline: str
     """The hand-coded controller measuring the task (docs/controllers.md)."""
-    end: Literal["capture", "food"] = "capture"
+    end: Literal["capture", "food", "gather"] = "capture"
     sound: SoundModel | None = None
     food: FoodModel | None = None
+    robots_per_team: int = 2
+    gather_radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        r = self.robots_per_team
+        if isinstance(r, bool) or not isinstance(r, int) or not 1 <= r <= MAX_ROBOTS_PER_TEAM:
+            raise ValueError(f"task {self.name}: robots_per_team must be a whole number 1 to "
+                             f"{MAX_ROBOTS_PER_TEAM}, got {r!r}")
+        if (self.end == "gather") != (self.gather_radius > 0.0):
+            raise ValueError(f"task {self.name}: the end 'gather' needs a gather_radius > 0, "
+                             "and only it has one")
+
+    @property
+    def n_robots(self) -> int:
+        """Robots of one game: two teams of :attr:`robots_per_team`."""
+        return 2 * self.robots_per_team
 
     def extra_inputs(self, params: SimParams | None = None) -> int:
         """Inputs after the 150 video inputs: 4 with sound, ``n_groups`` (30) with food
@@ -111,6 +135,13 @@ class Task:
                          + (f" + {self.extra_inputs()} sound" if self.sound else "")
                          + (f" + {self.extra_inputs()} food" if self.food else "")),
                TaskParam("baseline", self.baseline, "", "hand-coded controller")]
+        if self.robots_per_team != 2 or self.end == "gather":
+            out.append(TaskParam("robots_per_team", self.robots_per_team, "",
+                                 "robots of each team (a game has twice as many)"))
+        if self.end == "gather":
+            out.append(TaskParam("gather_radius", self.gather_radius, "in",
+                                 "a team wins when all its robots lie within this of their "
+                                 "centroid"))
         if self.sound is not None:
             units = {"i0": "", "r0": "in", "mic_forward": "in", "mic_side": "in",
                      "mic_angle": "deg"}
@@ -157,6 +188,10 @@ TASKS: dict[str, Task] = {
         name="forage", title="Group foraging", cites="dissertation 7.3.3",
         success="a team has eaten at least 50 % of the food",
         baseline="forager", end="food", food=FoodModel()),
+    "flock": Task(
+        name="flock", title="Flocking", cites="dissertation 7.3.3",
+        success="all robots of a team lie within the gathering radius of their centroid",
+        baseline="flocker", end="gather", robots_per_team=4, gather_radius=12.0),
 }
 
 
