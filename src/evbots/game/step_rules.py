@@ -147,8 +147,9 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     2 a team in Capture the Flag: every loop over robots takes its count from the arrays);
     ``index``, ``video``, ``task``, ``motion``: the argument tuples of the wall index
     (:meth:`WallIndex.kernel_args`), the video sensor
-    (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the task's ``(sound, food)`` (one tuple: an inlined call takes at most 30 arguments, beyond
-    which Python passes them as ``*args``): its sound sensor
+    (:func:`~evbots.simulation.sensors.video_compiled.video_consts`), the task's
+    ``(sound, food)`` (one tuple: an inlined call takes at most 30 arguments, beyond which
+    Python passes them as ``*args``): its sound sensor
     (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0: none), its food
     (:func:`food_args`; no items: none); and the motion (``walls, cell, model,
     wheel_base, v_max, dt, immobilised_steps, gather_radius``: the last the flocking
