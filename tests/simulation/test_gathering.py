@@ -25,7 +25,8 @@ def test_a_team_within_the_radius_of_its_centroid_is_gathered_and_the_boundary_c
     for check in (team_gathered, team_gathered_reference):
         assert check(poses, 0, 4.0)  # exactly on the radius: gathered (<=)
         assert not check(poses, 0, 3.999)
-        assert not check(poses, 1, 30.0)  # green is spread over 40 in
+        assert not check(poses, 1, 28.0)  # green lies 28.28 in from its centroid
+        assert check(poses, 1, 28.3)
 
 
 def test_only_the_teams_own_robots_count():
