@@ -26,15 +26,17 @@ def task(request):
     return TASKS[request.param]
 
 
-def test_the_tasks_that_run_are_ctf_sound_and_forage_and_ctf_is_the_default():
-    assert list(TASKS) == ["ctf", "sound", "forage"] and DEFAULT_TASK == "ctf"
+def test_the_tasks_that_run_are_ctf_sound_forage_and_flock_and_ctf_is_the_default():
+    assert list(TASKS) == ["ctf", "sound", "forage", "flock"] and DEFAULT_TASK == "ctf"
     assert get_task("ctf").n_inputs() == 150 and get_task("ctf").sound is None
     assert get_task("sound").n_inputs() == 154 and get_task("sound").food is None
     assert get_task("forage").n_inputs() == 180 and get_task("forage").sound is None
+    assert get_task("flock").n_inputs() == 150 and get_task("flock").robots_per_team == 4
+    assert all(get_task(t).robots_per_team == 2 for t in ("ctf", "sound", "forage"))
 
 
 def test_every_task_has_an_end_and_names_a_baseline_that_reads_its_inputs(task):
-    assert task.end == ("food" if task.food else "capture")
+    assert task.end == ("food" if task.food else "gather" if task.gather_radius else "capture")
     assert task.success and task.cites.startswith("dissertation")
     baseline = CONTROLLERS[task.baseline]
     assert baseline.min_inputs <= task.n_inputs()
@@ -58,7 +60,7 @@ def test_the_forage_task_documents_its_food_parameters():
 
 
 def test_an_unknown_task_names_the_known_ones():
-    with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound, forage"):
+    with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound, forage, flock"):
         get_task("flocking")
 
 
@@ -78,7 +80,7 @@ def test_every_task_is_played_by_the_engine_with_its_inputs_and_its_baseline(tas
     p = random_placement(w, np.random.default_rng(4))
     opts = GameOptions(task=task.name)
     obs = Stepper(w, 5, options=opts).reset(p, [1])
-    assert obs.shape == (1, 4, task.n_inputs())
+    assert obs.shape == (1, task.n_robots, task.n_inputs())
     out = play_matches(w, p.robots[None], p.goals[None], [CONTROLLERS[task.baseline],
                        CONTROLLERS["idle"]], np.array([0]), np.array([1]), 200,
                        np.array([2], dtype=np.uint64), options=opts)
@@ -90,6 +92,15 @@ def test_the_registry_is_read_without_loading_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_a_task_refuses_a_team_size_out_of_bounds_and_a_radius_without_gathering():
+    from evbots.tasks import Task
+
+    with pytest.raises(ValueError, match="robots_per_team must be a whole number 1 to 8, got 9"):
+        Task(name="x", title="x", cites="x", success="x", baseline="kb", robots_per_team=9)
+    with pytest.raises(ValueError, match="the end 'gather' needs a gather_radius > 0"):
+        Task(name="x", title="x", cites="x", success="x", baseline="kb", end="gather")
 
 
 def test_one_input_check_refuses_a_network_of_another_count_in_one_line():

@@ -28,22 +28,24 @@ def _both(x):
 
 
 def test_rule1_spins_when_cornered_whatever_it_sees():
-    assert _both(_inputs(walls=0.2, own={10: 0.05})) == (-fl.SPIN, fl.SPIN)
+    assert _both(_inputs(walls=0.2, own={10: 0.5})) == (-fl.SPIN, fl.SPIN)
 
 
-def test_rule2_stops_beside_a_teammate():
-    assert _both(_inputs(own={20: 0.3, 5: 0.08})) == (0.0, 0.0)
-
-
-def test_rule3_steers_towards_the_nearest_teammate_seen():
-    left, right = _both(_inputs(own={3: 0.4, 17: 0.2}))  # group 17 is nearer: right
+def test_rule2_steers_towards_the_nearest_teammate_beyond_the_near_range():
+    # group 17 is the nearer of the two beyond 12 in (0.2); group 5's, closer, is passed
+    left, right = _both(_inputs(own={3: 0.4, 17: 0.25, 5: 0.1}))
     b = (14.5 - 17) / 14.5
     assert (left, right) == (pytest.approx(fl.SPEED - fl.GAIN * b),
                              pytest.approx(fl.SPEED + fl.GAIN * b))
     assert left > right
+    assert _both(_inputs(own={17: 0.2}))[0] > _both(_inputs(own={17: 0.2}))[1]  # 0.2: beyond
 
 
-def test_rule3_comes_before_the_wall_ahead_and_opponents_are_ignored():
+def test_rule3_looks_round_on_the_spot_when_only_close_teammates_are_seen():
+    assert _both(_inputs(own={20: 0.15, 5: 0.08})) == (-fl.LOOK, fl.LOOK)
+
+
+def test_rule2_comes_before_the_wall_ahead_and_opponents_are_ignored():
     x = _inputs(own={14: 0.5})
     x[12:18] = 0.15
     x[60:90] = 0.05  # opponents everywhere, close: ignored

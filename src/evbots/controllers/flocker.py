@@ -11,13 +11,14 @@ rule   what it does
 1      **cornered**: the 30 wall readings sum below ``CORNER`` (a mean range under 15
        in, the wanderer's rule 2, 3.1.2): spin on the spot to the left,
        ``(-SPIN, SPIN)``.
-2      **with a teammate**: the nearest teammate reading (the first smallest) is below
-       ``NEAR`` (6 in between centres): stop, ``(0, 0)``, so the teammates that are
-       still looking can join it.
-3      **teammate seen**: some teammate reading is below 1.0: steer towards the group
-       ``j`` of the nearest one, bearing ``b = (14.5 - j) / 14.5`` (+1 far left, -1 far
-       right): ``left = SPEED - GAIN b``, ``right = SPEED + GAIN b``, each clipped to
-       [-1, 1]. (Before the wall rule: the video sees no robot behind a wall.)
+2      **a teammate seen beyond** ``NEAR`` (12 in between centres): steer towards the
+       group ``j`` of the nearest such teammate (the first smallest reading not below
+       ``NEAR``), bearing ``b = (14.5 - j) / 14.5`` (+1 far left, -1 far right):
+       ``left = SPEED - GAIN b``, ``right = SPEED + GAIN b``, each clipped to [-1, 1].
+       (Before the wall rule: the video sees no robot behind a wall.)
+3      **only teammates within** ``NEAR`` **seen**: turn slowly on the spot to the left,
+       ``(-LOOK, LOOK)``, looking round for a teammate farther away (rule 2 then joins
+       it); a gathered team turns on the spot.
 4      **wall ahead**: the shared turn (:func:`~evbots.controllers.wall_rules.
        turn_from_wall_ahead`): a wall within ``WALL_NEAR`` x 60 in in groups 12-17,
        creep forward turning towards the roomier half of the view.
@@ -25,6 +26,11 @@ rule   what it does
        0.8)``, so the narrow view (about 50 degrees) turns round while the robot moves;
        rules 1 and 4 turn it off the walls.
 =====  ==============================================================================
+
+Of the rule sets tried against ``idle`` (10 games of 400 steps in test1, the flocking
+task, step loop), this one gathered most often (4 of 10): stopping beside the first
+teammate met (0 of 10) leaves pairs that never meet; rule 3's look round lets a pair see
+the rest of the team. It is a weak baseline, measured in docs/tasks.md.
 
 It keeps no memory, draws no random numbers and ignores the opponents. A plain Python
 reference and a compiled kernel agree exactly (tests/controllers/test_flocker.py).
@@ -47,10 +53,12 @@ OWN = 30
 CORNER = 7.5
 #: Rule 1's wheel speed.
 SPIN = 0.6
-#: Rule 2: a teammate reading below this (6 in / 60 in) is close enough to stop.
-NEAR = 0.1
-#: Rule 3: forward speed and the steering gain towards the teammate.
+#: Rules 2-3: a teammate reading below this (12 in / 60 in) is already beside the robot.
+NEAR = 0.2
+#: Rule 2: forward speed and the steering gain towards the teammate.
 SPEED, GAIN = 0.8, 0.6
+#: Rule 3's wheel speed (a slow turn on the spot).
+LOOK = 0.3
 #: Rule 5's left and right wheel commands (a tight arc to the left).
 ARC_OUT, ARC_IN = 0.2, 0.8
 
@@ -67,12 +75,13 @@ def flocker_reference(inputs: np.ndarray) -> tuple[float, float]:
     if left_room + right_room < CORNER:  # rule 1
         return -SPIN, SPIN
     own = x[OWN:OWN + 30]
-    nearest = min(own)
-    if nearest < NEAR:  # rule 2
-        return 0.0, 0.0
-    if nearest < 1.0:  # rule 3
-        b = (14.5 - own.index(nearest)) / 14.5
+    beyond = [r if r >= NEAR else 1.0 for r in own]
+    target = min(beyond)
+    if target < 1.0:  # rule 2
+        b = (14.5 - beyond.index(target)) / 14.5
         return _clip(SPEED - GAIN * b), _clip(SPEED + GAIN * b)
+    if min(own) < NEAR:  # rule 3
+        return -LOOK, LOOK
     if min(x[12:18]) < WALL_NEAR:  # rule 4
         return (CREEP, TURN) if left_room >= right_room else (TURN, CREEP)
     return ARC_OUT, ARC_IN  # rule 5
@@ -92,19 +101,23 @@ def flocker_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
         out_row[1] = SPIN
         return
     j = 0
-    nearest = inputs_row[OWN]
-    for g in range(1, 30):
-        if inputs_row[OWN + g] < nearest:
-            nearest = inputs_row[OWN + g]
+    target = 1.0
+    close = False
+    for g in range(30):
+        r = inputs_row[OWN + g]
+        if r < NEAR:
+            close = True
+        elif r < target:
+            target = r
             j = g
-    if nearest < NEAR:
-        out_row[0] = 0.0
-        out_row[1] = 0.0
-        return
-    if nearest < 1.0:
+    if target < 1.0:  # rule 2
         b = (14.5 - j) / 14.5
         out_row[0] = min(1.0, max(-1.0, SPEED - GAIN * b))
         out_row[1] = min(1.0, max(-1.0, SPEED + GAIN * b))
+        return
+    if close:  # rule 3
+        out_row[0] = -LOOK
+        out_row[1] = LOOK
         return
     if turn_from_wall_ahead(inputs_row, left_room, right_room, out_row):  # rule 4
         return
