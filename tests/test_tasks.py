@@ -60,7 +60,8 @@ def test_the_forage_task_documents_its_food_parameters():
 
 
 def test_an_unknown_task_names_the_known_ones():
-    with pytest.raises(TaskError, match="unknown task 'flocking'; known: ctf, sound, forage, flock"):
+    with pytest.raises(TaskError,
+                       match="unknown task 'flocking'; known: ctf, sound, forage, flock"):
         get_task("flocking")
 
 
