@@ -27,8 +27,8 @@ from evbots.worlds import load_world
 SOUND = GameOptions(task="sound")
 
 
-def test_every_task_has_a_gymnasium_id_whose_spaces_hold_its_inputs():
-    assert set(TASK_ENV_IDS) == set(TASKS)
+def test_every_task_of_two_robots_a_team_has_a_gymnasium_id_whose_spaces_hold_its_inputs():
+    assert set(TASK_ENV_IDS) == {t for t, task in TASKS.items() if task.robots_per_team == 2}
     for name, (env_id, _) in TASK_ENV_IDS.items():
         e = gymnasium.make(env_id, world="train1", max_steps=10)
         assert isinstance(e.unwrapped, CaptureTheFlagEnv)
@@ -42,6 +42,16 @@ def test_every_task_has_a_gymnasium_id_whose_spaces_hold_its_inputs():
     assert sound.opponent is CONTROLLERS["sound-homer"]
     assert gymnasium.make("evbots/HomingOnSound-v0", opponent="kb").unwrapped.opponent \
         is CONTROLLERS["kb"]
+
+
+@pytest.mark.parametrize("make", [
+    lambda: parallel_env(world="train1", max_steps=10, task="flock"),
+    lambda: CaptureTheFlagEnv(world="train1", max_steps=10, task="flock", opponent="flocker"),
+])
+def test_the_flocking_task_is_refused_by_the_environments_in_one_line(make):
+    with pytest.raises(ValueError, match="task flock: the environments play games of 4 "
+                                         "robots; this task's 8 are not built in them yet"):
+        make()
 
 
 def test_the_sound_parallel_env_passes_pettingzoos_parallel_api_test():

@@ -37,7 +37,7 @@ def _names(src):
 def test_the_controllers_offered_depend_on_the_task(app_client):
     ctf = app_client.get("/api/sources").json()
     sound = app_client.get("/api/sources", params={"task": "sound"}).json()
-    assert ctf["tasks"] == ["ctf", "sound", "forage"] and ctf["task"] == "ctf"
+    assert ctf["tasks"] == ["ctf", "sound", "forage"] and ctf["task"] == "ctf"  # not flock
     assert "sound-homer" not in _names(ctf) and "run:0" in _names(ctf)
     assert "run:1" not in _names(ctf)  # the sound run plays only the sound task
     assert "sound-homer" in _names(sound) and "run:1" in _names(sound)

@@ -233,6 +233,10 @@ class Match:
         self.constants = constants or FitnessConstants(stuck="immobilised")
         self.half_dimension = world.greatest_dimension / 2.0
         self.stepper = Stepper(world, self.max_steps, options=options, backend=backend)
+        if self.stepper.n_robots != N_ROBOTS:  # agents, state and spaces: four robots
+            raise ValueError(f"task {self.stepper.task.name}: the environments play games of "
+                             f"{N_ROBOTS} robots; this task's {self.stepper.n_robots} are not "
+                             "built in them yet (docs/tasks.md, \"Not built yet\")")
         self.opponent = opponent
         g = self.n_games
         self._rows = np.arange(g)[:, None]

@@ -49,7 +49,7 @@ from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from evbots.tasks import DEFAULT_TASK, TASKS
+from evbots.tasks import DEFAULT_TASK
 from evbots.user_errors import is_user_error
 from evbots.web.guard import Guard, new_token
 from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
@@ -207,7 +207,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
         runs = listing.summaries()
         damaged = {r["id"] for r in runs if r.get("error")}
         return {"runs": runs, "studies": catalogue.studies(), "worlds": list(BUILTIN_WORLDS),
-                "tasks": list(TASKS), "task": task,
+                "tasks": players.web_tasks(), "task": task,
                 "controllers": players.options(exclude=damaged, task=task),
                 "demos": str(human.folder)}
 

@@ -66,10 +66,16 @@ def parse_int(name: str, text: str, lo: int, hi: int) -> int:
 def check_task(name: str) -> str:
     """A task name of a request (``ctf``, ``sound``: :data:`evbots.tasks.TASKS`), else
     :class:`BadRequest`."""
-    if not isinstance(name, str) or name not in TASKS:
+    if not isinstance(name, str) or name not in web_tasks():
         raise BadRequest(f"task: unknown task {excerpt(name)}; expected one of "
-                         f"{', '.join(TASKS)}")
+                         f"{', '.join(web_tasks())}")
     return name
+
+
+def web_tasks() -> list[str]:
+    """The tasks the app plays: those of two robots a team (the flocking task's eight
+    robots are not built in the app yet, docs/tasks.md)."""
+    return [t for t, task in TASKS.items() if task.robots_per_team == 2]
 
 
 def canonical_spec(text: str) -> str:
