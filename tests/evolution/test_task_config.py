@@ -133,3 +133,33 @@ def test_a_short_forage_evolution_runs_and_every_command_plays_its_task(tmp_path
                             "--task", "forage", "--max-steps", "10", "--json"])
     assert r.exit_code == 0, r.output
     assert json.loads(r.output.strip().splitlines()[-1])["task"] == "forage"
+
+
+def test_a_short_flocking_evolution_runs_and_its_networks_evaluate_diagnose_and_play(tmp_path):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text('preset = "population1"\npopulation_size = 4\nmax_steps = 30\n'
+                   "[network]\nn_internal = 3\n")
+    out = tmp_path / "run"
+    r = runner.invoke(app, ["evolve", "--config", str(cfg), "--task", "flock",
+                            "--generations", "2", "--out", str(out), "--quiet"])
+    assert r.exit_code == 0, r.output
+    assert json.loads((out / "config.json").read_text())["task"] == "flock"
+    state = read_checkpoint(out, genome_ops_for(load_config(out / "config.json",
+                                                            legacy=True)))
+    assert state.generation == 2
+    assert {g.n_inputs for g in state.population.genomes} == {150}
+    r = runner.invoke(app, ["evaluate", f"{out}:fittest", "--against", "flocker", "--worlds",
+                            "test1", "--pairs", "2", "--max-steps", "20", "--json", "--quiet",
+                            "--task", "flock"])
+    assert r.exit_code == 0, r.output
+    report = json.loads(r.output.strip().splitlines()[-1])
+    assert report["task"] == "flock" and report["worlds"]["test1"]["games"] == 4
+    r = runner.invoke(app, ["diagnose", f"{out}:fittest", "--task", "flock", "--against",
+                            "flocker", "--games", "2", "--max-steps", "15", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output.strip().splitlines()[-1])["task"] == "flock"
+    png = tmp_path / "game.png"
+    r = runner.invoke(app, ["play", "--red", f"{out}:fittest", "--green", "flocker",
+                            "--task", "flock", "--max-steps", "10", "--json", "--png", str(png)])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output.strip().splitlines()[-1])["task"] == "flock" and png.is_file()

@@ -76,7 +76,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
         ValueError: a value out of range; ControllerError / WorldError from the specs.
     """
     # local: it loads Numba (1 s), needed only here
-    from evbots.game.engine import TEAM_OF_ROBOT, play_matches
+    from evbots.game.engine import play_matches
     from evbots.game.replay import changed_robot_steps, replay_commands
     from evbots.worlds import load_world
 
@@ -101,7 +101,8 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     controllers = [focal, opponent]
     red = np.where(focal_team == 0, 0, 1)
     green = 1 - red
-    focal_robots = TEAM_OF_ROBOT[None, :] == focal_team[:, None]  # (games, 4)
+    team_of_robot = np.arange(get_task(task).n_robots) % 2  # 4 robots, or the task's
+    focal_robots = team_of_robot[None, :] == focal_team[:, None]  # (games, robots)
 
     sighted = np.empty(games, dtype=np.int64)
     oor = blocked = robot_steps = changed = 0

@@ -222,6 +222,12 @@ def task_handles(games: Sequence[PlayedGame]) -> list[Artist]:
     return handles
 
 
+def _has_goals(game: PlayedGame) -> bool:
+    """Whether the game's goals lie in the world: a capture task's (the foraging and the
+    flocking tasks move them far outside, docs/tasks.md)."""
+    return get_task(game.task).end == "capture"
+
+
 def legend_handles(teams: Sequence[Team] | None, winner: bool, fans: bool,
                    goals: bool = True, extra: Sequence[Artist] = ()) -> list[Artist]:
     """The legend of a game drawing: each team's trail and controller kind, the winner's
@@ -295,7 +301,7 @@ def make_game_figure(game: PlayedGame, teams: Sequence[Team] | None = None,
     ax.set_title(game_title(game, teams, title), fontsize=9.5)
     ax.set_xlabel("x (in)")
     ax.set_ylabel("y (in)")
-    handles = legend_handles(teams, game.winner >= 0, fans, game.food is None,
+    handles = legend_handles(teams, game.winner >= 0, fans, _has_goals(game),
                              task_handles([game]))
     fig.legend(handles=handles, loc="upper center",
                ncols=2, fontsize=7.5, frameon=False, bbox_to_anchor=(0.5, 1.3 / height))
@@ -340,7 +346,7 @@ def make_strip_figure(games: Sequence[PlayedGame], panel_titles: Sequence[str],
         fig.suptitle("\n".join(textwrap.wrap(title, int(fig.get_figwidth() * 13))),
                      fontsize=10)
     handles = legend_handles(teams, any(g.winner >= 0 for g in games), fans,
-                             games[0].food is None, task_handles(games))
+                             _has_goals(games[0]), task_handles(games))
     fig.legend(handles=handles,
                loc="lower center", ncols=min(4, max(2, n)), fontsize=7.5, frameon=False,
                bbox_to_anchor=(0.5, 0.0))

@@ -29,7 +29,6 @@ from typing import Any
 import numpy as np
 
 from evbots.game.matches import play_matches
-from evbots.game.stepper import N_ROBOTS, TEAM_OF_ROBOT
 from evbots.game.types import GameBatch, GameOptions, GameResults
 from evbots.simulation.params import SimParams
 from evbots.tasks import DEFAULT_TASK, get_task
@@ -68,9 +67,11 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     green = np.asarray(green, dtype=np.int64)
     steps = np.asarray(steps, dtype=np.int64)
     g = red.shape[0]
-    robot_ctrl = np.where(TEAM_OF_ROBOT[None, :] == 0, red[:, None], green[:, None])
-    rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
     the_task = get_task(task)
+    n_rob = the_task.n_robots  # 4, or two teams of the task's size (docs/tasks.md)
+    team = np.arange(n_rob) % 2
+    robot_ctrl = np.where(team[None, :] == 0, red[:, None], green[:, None])
+    rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
     n_in = the_task.n_inputs(params)
     nothing = the_task.nothing_sensed(params)
     thinkers = Thinkers(controllers, robot_ctrl, rngs, max_steps, params,
@@ -84,8 +85,8 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     if precision != "exact":
         raise ValueError("precision 'fast' replays only on the fused engine (compiled "
                          "controllers, no activity records)")
-    out = np.zeros((g, max_steps, N_ROBOTS, 2))
-    blind = np.ascontiguousarray(np.broadcast_to(nothing, (g, N_ROBOTS, n_in)))
+    out = np.zeros((g, max_steps, n_rob, 2))
+    blind = np.ascontiguousarray(np.broadcast_to(nothing, (g, n_rob, n_in)))
     for t in range(max_steps):
         running = steps > t
         if not running.any():
@@ -146,7 +147,7 @@ def blind_changes(sighted: np.ndarray, steps: np.ndarray, controllers: Sequence[
     count (``task``: the task played, docs/tasks.md)."""
     blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
                             backend, precision=precision, task=task)
-    focal = TEAM_OF_ROBOT[None, :] == np.asarray(focal_team)[:, None]
+    focal = np.arange(sighted.shape[2])[None, :] % 2 == np.asarray(focal_team)[:, None]
     return changed_robot_steps(sighted, blind, steps, focal)
 
 
@@ -166,7 +167,7 @@ def probe_batch(networks: Sequence[Any], batch: GameBatch, games: np.ndarray,
                              batch.max_steps, focal_team,
                              precision=batch.options.precision, task=batch.options.task)
     n = games.size
-    robots = np.broadcast_to(batch.placement.robots, (n, N_ROBOTS, 3))
+    robots = np.broadcast_to(batch.placement.robots, (n, *batch.placement.robots.shape))
     goals = np.broadcast_to(batch.placement.goals, (n, 2, 2))
     return sensor_dependence_counts(batch.world, robots, goals, networks,
                                     batch.red_net[games], batch.green_net[games],

@@ -275,7 +275,9 @@ class GameResults:
             object.__setattr__(self, "food_eaten", f)
         if self.commands is not None:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
-            if c.ndim != 4 or c.shape[0] != g or c.shape[2:] != (4, 2):
+            # robots: 4, or two teams of a task's size (docs/tasks.md)
+            if c.ndim != 4 or c.shape[0] != g or c.shape[3] != 2 or c.shape[2] % 2 \
+                    or not 2 <= c.shape[2] <= 16:
                 raise GameResultsError(f"commands must be ({g}, T, 4, 2), got {c.shape}")
             c.flags.writeable = False
             object.__setattr__(self, "commands", c)
