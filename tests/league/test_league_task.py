@@ -173,3 +173,24 @@ def test_a_forage_league_plays_forage_games_and_refuses_the_sound_tasks_entrants
     assert summary["games"] == 12 and summary["task"] == "forage"
     r = runner.invoke(app, ["league", "add", "f2", "forager", "--league", str(tmp_path / "c")])
     assert r.exit_code == 2 and "forager: takes 180 inputs, a robot has 150" in r.output
+
+
+def test_a_flocking_league_records_its_task_plays_flocking_games_and_rates_them(tmp_path, monkeypatch):
+    league = tmp_path / "lg"
+    add_entrant(league, "flocker", "flocker", task="flock")
+    add_entrant(league, "wanderer", "wanderer")
+    seen = []
+    import evbots.game.engine as engine
+    real = engine.play_matches
+
+    def spy(*args, **kwargs):
+        out = real(*args, **kwargs)
+        seen.append((args[8].task, out.results.winner.size))
+        return out
+
+    monkeypatch.setattr(engine, "play_matches", spy)
+    summary = play_league(league, games=6, seed=2, **FAST)
+    assert summary["games"] == 6 and summary["task"] == "flock"
+    assert seen and {t for t, _ in seen} == {"flock"}
+    table = league_table(league)
+    assert table["task"] == "flock" and sum(r["games"] for r in table["entrants"]) == 12
