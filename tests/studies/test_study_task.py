@@ -164,3 +164,16 @@ def test_a_forage_study_plays_forage_and_its_bests_have_180_inputs(tmp_path):
         _run(design_from_dict(tiny_design_dict(
             task="forage", conditions={"f": {"preset": "population4"}},
             opponents=["sound-homer"], pairs=2)), tmp_path / "bad")
+
+
+def test_a_flocking_study_plays_flock_and_records_it_in_every_run(tmp_path):
+    design = design_from_dict(tiny_design_dict(
+        task="flock", conditions={"flocking": {"preset": "population4"}},
+        opponents=["flocker", "kb"], pairs=2, diagnostics=True))
+    assert _run(design, tmp_path / "s").complete
+    assert load_design(tmp_path / "s" / "design.toml").task == "flock"
+    configs = list((tmp_path / "s").glob("runs/*/*/config.json"))
+    assert configs and all(json.loads(c.read_text())["task"] == "flock" for c in configs)
+    bests = sorted((tmp_path / "s").glob("runs/flocking/*/best/best_*.evb"))
+    assert bests and {load_networks(p)[0].n_inputs for p in bests} == {150}
+    assert {r["opponent"] for r in study_rows(tmp_path / "s")} == {"flocker", "kb"}
