@@ -175,7 +175,7 @@ def test_a_forage_league_plays_forage_games_and_refuses_the_sound_tasks_entrants
     assert r.exit_code == 2 and "forager: takes 180 inputs, a robot has 150" in r.output
 
 
-def test_a_flocking_league_records_its_task_plays_flocking_games_and_rates_them(tmp_path, monkeypatch):
+def test_a_flocking_league_plays_flocking_games_and_rates_them(tmp_path, monkeypatch):
     league = tmp_path / "lg"
     add_entrant(league, "flocker", "flocker", task="flock")
     add_entrant(league, "wanderer", "wanderer")
