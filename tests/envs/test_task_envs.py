@@ -27,16 +27,17 @@ from evbots.worlds import load_world
 SOUND = GameOptions(task="sound")
 
 
-def test_every_task_of_two_robots_a_team_has_a_gymnasium_id_whose_spaces_hold_its_inputs():
-    assert set(TASK_ENV_IDS) == {t for t, task in TASKS.items() if task.robots_per_team == 2}
+def test_every_task_has_a_gymnasium_id_whose_spaces_hold_its_inputs():
+    assert set(TASK_ENV_IDS) == set(TASKS)
     for name, (env_id, _) in TASK_ENV_IDS.items():
         e = gymnasium.make(env_id, world="train1", max_steps=10)
         assert isinstance(e.unwrapped, CaptureTheFlagEnv)
-        assert e.observation_space.shape == (2, TASKS[name].n_inputs())
+        r = TASKS[name].robots_per_team
+        assert e.observation_space.shape == (r, TASKS[name].n_inputs())
         assert e.unwrapped._match.stepper.task.name == name
         v = gymnasium.make_vec(env_id, num_envs=3, world="train1", max_steps=10)
         assert isinstance(v, CaptureTheFlagVectorEnv)
-        assert v.observation_space.shape == (3, 2, TASKS[name].n_inputs())
+        assert v.observation_space.shape == (3, r, TASKS[name].n_inputs())
     assert gymnasium.make("evbots/CaptureTheFlag-v0").unwrapped.opponent is CONTROLLERS["kb"]
     sound = gymnasium.make("evbots/HomingOnSound-v0").unwrapped
     assert sound.opponent is CONTROLLERS["sound-homer"]
@@ -44,14 +45,28 @@ def test_every_task_of_two_robots_a_team_has_a_gymnasium_id_whose_spaces_hold_it
         is CONTROLLERS["kb"]
 
 
-@pytest.mark.parametrize("make", [
-    lambda: parallel_env(world="train1", max_steps=10, task="flock"),
-    lambda: CaptureTheFlagEnv(world="train1", max_steps=10, task="flock", opponent="flocker"),
-])
-def test_the_flocking_task_is_refused_by_the_environments_in_one_line(make):
-    with pytest.raises(ValueError, match="task flock: the environments play games of 4 "
-                                         "robots; this task's 8 are not built in them yet"):
-        make()
+def test_the_flocking_parallel_env_has_eight_agents_and_passes_parallel_api_test():
+    e = parallel_env(world="train1", max_steps=30, task="flock")
+    assert e.possible_agents == [f"{t}_{k}" for k in range(4) for t in ("red", "green")]
+    assert e.observation_space("green_3").shape == (150,)
+    assert e.state_space.shape == (4 * 8 + 5,)
+    assert e.metadata["name"] == "evbots_competitive_flocking_v0"
+    obs, _ = e.reset(seed=3)
+    assert len(obs) == 8 and e.state().shape == (37,)
+    parallel_api_test(e, num_cycles=40)
+
+
+def test_the_flocking_env_gives_the_learner_its_four_robots_and_passes_check_env():
+    e = gymnasium.make("evbots/CompetitiveFlocking-v0", world="train1", max_steps=30)
+    assert e.unwrapped.opponent is CONTROLLERS["flocker"]
+    assert e.observation_space.shape == (4, 150) and e.action_space.shape == (4, 2)
+    check_env(e.unwrapped)
+    v = gymnasium.make_vec("evbots/CompetitiveFlocking-v0", num_envs=2, world="train1",
+                           max_steps=10)
+    obs, _ = v.reset(seed=1)
+    assert obs.shape == (2, 4, 150)
+    obs, *_ = v.step(np.zeros((2, 4, 2)))
+    assert obs.shape == (2, 4, 150)
 
 
 def test_the_sound_parallel_env_passes_pettingzoos_parallel_api_test():

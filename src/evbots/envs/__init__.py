@@ -36,6 +36,7 @@ TASK_ENV_IDS: dict[str, tuple[str, dict[str, str]]] = {
     "ctf": (ENV_ID, {}),
     "sound": ("evbots/HomingOnSound-v0", {"task": "sound", "opponent": "sound-homer"}),
     "forage": ("evbots/CompetitiveForaging-v0", {"task": "forage", "opponent": "forager"}),
+    "flock": ("evbots/CompetitiveFlocking-v0", {"task": "flock", "opponent": "flocker"}),
 }
 
 for _id, _kwargs in TASK_ENV_IDS.values():

@@ -55,7 +55,7 @@ if TYPE_CHECKING:
 __all__ = ["TEAMS", "AGENTS", "Match", "resolve_world", "resolve_opponent", "resolve_team",
            "check_actions", "episode_placements", "SEED_LIMIT", "STATE_SIZE", "state_space",
            "global_state", "resolve_dtype", "resolve_steps", "resolve_options",
-           "task_inputs"]
+           "task_inputs", "agents_of", "state_size", "team_robots"]
 
 TEAMS = ("red", "green")
 #: PettingZoo agent names in the engine's move order (robot k is on team k % 2).
@@ -67,6 +67,23 @@ TEAM_ROBOTS = (np.array([0, 2]), np.array([1, 3]))
 #: Length of the global state (:func:`global_state`): 4 robots x (x, y, cos, sin), 2 goals
 #: x (x, y), the elapsed share of the time limit.
 STATE_SIZE = 4 * 4 + 2 * 2 + 1
+
+
+def agents_of(n_robots: int) -> tuple[str, ...]:
+    """The agent names of a game of ``n_robots`` robots, in the move order: :data:`AGENTS`
+    for four, ``red_0, green_0, ..., red_3, green_3`` in the flocking task (docs/tasks.md)."""
+    return tuple(f"{TEAMS[k % 2]}_{k // 2}" for k in range(n_robots))
+
+
+def team_robots(n_robots: int, team: int) -> np.ndarray:
+    """The robots of ``team`` (0 red, 1 green) in the move order: every second one."""
+    return np.arange(team, n_robots, 2)
+
+
+def state_size(n_robots: int) -> int:
+    """Length of the global state of a game of ``n_robots`` robots (:data:`STATE_SIZE`
+    for four)."""
+    return 4 * n_robots + 2 * 2 + 1
 #: Observation and action dtypes an environment may be asked for.
 DTYPES = {"float64": np.float64, "float32": np.float32}
 
@@ -93,9 +110,10 @@ def resolve_steps(max_steps: int | None, max_cycles: int | None) -> int:
     return max_cycles
 
 
-def state_space(dtype: type = np.float64) -> Any:
-    """``Box(-1, 1, (21,))``: the global state of :func:`global_state`."""
-    return spaces.Box(-1.0, 1.0, (STATE_SIZE,), dtype)
+def state_space(dtype: type = np.float64, n_robots: int = N_ROBOTS) -> Any:
+    """``Box(-1, 1, (21,))`` (:func:`state_size` of other robot counts): the global state
+    of :func:`global_state`."""
+    return spaces.Box(-1.0, 1.0, (state_size(n_robots),), dtype)
 
 
 def global_state(stepper: Stepper, dtype: type = np.float64) -> np.ndarray:
@@ -107,17 +125,18 @@ def global_state(stepper: Stepper, dtype: type = np.float64) -> np.ndarray:
     world's (not a team view)."""
     w = stepper.world
     g = stepper.n_games
-    out = np.empty((g, STATE_SIZE), dtype=np.float64)
+    n = stepper.n_robots
+    out = np.empty((g, state_size(n)), dtype=np.float64)
     p = stepper.poses
-    robots = out[:, :16].reshape(g, N_ROBOTS, 4)
+    robots = out[:, :4 * n].reshape(g, n, 4)
     robots[:, :, 0] = p[:, :, 0] / w.width
     robots[:, :, 1] = p[:, :, 1] / w.height
     robots[:, :, 2] = np.cos(p[:, :, 2])
     robots[:, :, 3] = np.sin(p[:, :, 2])
-    goals = out[:, 16:20].reshape(g, 2, 2)
+    goals = out[:, 4 * n:4 * n + 4].reshape(g, 2, 2)
     goals[:, :, 0] = stepper.goals[:, :, 0] / w.width
     goals[:, :, 1] = stepper.goals[:, :, 1] / w.height
-    out[:, 20] = stepper.steps / stepper.max_steps
+    out[:, 4 * n + 4] = stepper.steps / stepper.max_steps
     np.clip(out, -1.0, 1.0, out=out)
     return out.astype(dtype, copy=False)
 
@@ -233,21 +252,18 @@ class Match:
         self.constants = constants or FitnessConstants(stuck="immobilised")
         self.half_dimension = world.greatest_dimension / 2.0
         self.stepper = Stepper(world, self.max_steps, options=options, backend=backend)
-        if self.stepper.n_robots != N_ROBOTS:  # agents, state and spaces: four robots
-            raise ValueError(f"task {self.stepper.task.name}: the environments play games of "
-                             f"{N_ROBOTS} robots; this task's {self.stepper.n_robots} are not "
-                             "built in them yet (docs/tasks.md, \"Not built yet\")")
+        n = self.stepper.n_robots  # 4, or two teams of the task's size (docs/tasks.md)
         self.opponent = opponent
         g = self.n_games
         self._rows = np.arange(g)[:, None]
         if learner_team is None:
-            self.learner = np.broadcast_to(np.arange(N_ROBOTS), (g, N_ROBOTS))
+            self.learner = np.broadcast_to(np.arange(n), (g, n))
         else:
             team = np.asarray(learner_team, dtype=np.int64)
-            self.learner = np.stack([TEAM_ROBOTS[int(k)] for k in team]) if g else \
-                np.zeros((0, 2), dtype=np.int64)
+            self.learner = np.stack([team_robots(n, int(k)) for k in team]) if g else \
+                np.zeros((0, n // 2), dtype=np.int64)
         self.learner_team = learner_team
-        self._commands = np.zeros((g, N_ROBOTS, 2))
+        self._commands = np.zeros((g, n, 2))
         self._thinkers: Thinkers | None = None
         self._f1 = np.zeros((g, 2))
 
@@ -274,7 +290,7 @@ class Match:
                 # Learner robots run "idle" inside (zeros), overwritten by the actions. The
                 # controllers take the generators before the first sensing (as in
                 # play_matches), so a game here is the game play_matches plays.
-                robot_ctrl = np.zeros((self.n_games, N_ROBOTS), dtype=np.int64)
+                robot_ctrl = np.zeros((self.n_games, self.stepper.n_robots), dtype=np.int64)
                 robot_ctrl[self._rows, self.learner] = 1
                 self._thinkers = Thinkers([self.opponent, CONTROLLERS["idle"]], robot_ctrl,
                                           rngs, self.max_steps, self.stepper.params,

@@ -88,8 +88,10 @@ class CaptureTheFlagEnv(gymnasium.Env):
                             opponent=self.opponent, options=options, backend=backend,
                             shaping=shaping)
         n_in = self._match.stepper.n_inputs
-        self._obs_shape = (2 * n_in,) if flat else (2, n_in)
-        self._act_shape = (4,) if flat else (2, 2)
+        r = self._match.stepper.n_robots // 2  # the learner's robots: 2, or the task's
+        self._robots = r
+        self._obs_shape = (r * n_in,) if flat else (r, n_in)
+        self._act_shape = (2 * r,) if flat else (r, 2)
         self.observation_space = spaces.Box(0.0, 1.0, self._obs_shape, self.dtype)
         self.action_space = spaces.Box(-1.0, 1.0, self._act_shape, self.dtype)
         self.episode_seed: int | None = None
@@ -133,7 +135,7 @@ class CaptureTheFlagEnv(gymnasium.Env):
             raise RuntimeError("step() before reset()")
         if not st.active[0]:
             raise RuntimeError("step() after the game ended: call reset()")
-        a = check_actions(action, self._act_shape, "action").reshape(2, 2)
+        a = check_actions(action, self._act_shape, "action").reshape(self._robots, 2)
         obs, rewards, out = self._match.step(a[None])
         captured = bool(out.ended[0] and out.winner[0] >= 0)
         truncated = bool(out.ended[0] and not captured)

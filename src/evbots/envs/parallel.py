@@ -24,10 +24,10 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from evbots.envs.core import (
-    AGENTS,
     SEED_LIMIT,
     TEAMS,
     Match,
+    agents_of,
     check_actions,
     global_state,
     resolve_dtype,
@@ -45,7 +45,8 @@ __all__ = ["CaptureTheFlagParallelEnv", "parallel_env", "env", "RENDER_MODES"]
 RENDER_MODES = ("human", "rgb_array")
 #: PettingZoo ``metadata["name"]`` of the tasks other than ``ctf`` (docs/tasks.md).
 TASK_NAMES = {"sound": "evbots_homing_on_sound_v0",
-              "forage": "evbots_competitive_foraging_v0"}
+              "forage": "evbots_competitive_foraging_v0",
+              "flock": "evbots_competitive_flocking_v0"}
 
 
 def winner_name(code: int) -> str | None:
@@ -101,11 +102,13 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         self.task = self._match.stepper.task.name
         if self.task in TASK_NAMES:  # the instance's name says its task
             self.metadata = {**self.metadata, "name": TASK_NAMES[self.task]}
-        self.possible_agents = list(AGENTS)
+        n_robots = self._match.stepper.n_robots  # 4, or the task's (docs/tasks.md)
+        self._agents = agents_of(n_robots)
+        self.possible_agents = list(self._agents)
         self.agents: list[str] = []
         self._obs_space = spaces.Box(0.0, 1.0, (self._match.stepper.n_inputs,), self.dtype)
         self._act_space = spaces.Box(-1.0, 1.0, (2,), self.dtype)
-        self.state_space = state_space(self.dtype)
+        self.state_space = state_space(self.dtype, n_robots)
         self._seed_rng: np.random.Generator | None = None
         self._renderer = None
         self._window = None
@@ -144,7 +147,7 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         st = self._match.stepper
         info = {"winner": winner_name(int(st.winner[0])), "steps": int(st.steps[0]),
                 "seed": self.episode_seed}
-        return {a: {**info, "team": TEAMS[k % 2]} for k, a in enumerate(AGENTS)
+        return {a: {**info, "team": TEAMS[k % 2]} for k, a in enumerate(self._agents)
                 if a in self.agents}
 
     def reset(self, seed: int | None = None, options: dict | None = None
@@ -155,8 +158,8 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         seed given (a fresh random one if none was)."""
         self.episode_seed = self._next_seed(seed)
         obs = self._match.reset([self.episode_seed])
-        self.agents = list(AGENTS)
-        return ({a: obs[0, k].astype(self.dtype) for k, a in enumerate(AGENTS)},
+        self.agents = list(self._agents)
+        return ({a: obs[0, k].astype(self.dtype) for k, a in enumerate(self._agents)},
                 self._infos())
 
     def step(self, actions: dict[str, Any]):
@@ -173,15 +176,16 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"actions: no action for {missing[0]}")
-        cmd = np.zeros((1, 4, 2))
-        for k, a in enumerate(AGENTS):
+        cmd = np.zeros((1, len(self._agents), 2))
+        for k, a in enumerate(self._agents):
             cmd[0, k] = check_actions(actions[a], (2,), f"action of {a}")
         obs, rewards, out = self._match.step(cmd)
         captured = bool(out.ended[0] and out.winner[0] >= 0)
         timed_out = bool(out.ended[0] and not captured)
         agents = self.agents
-        observations = {a: obs[0, AGENTS.index(a)].astype(self.dtype) for a in agents}
-        rew = {a: float(rewards[0, AGENTS.index(a) % 2]) for a in agents}
+        index = {a: k for k, a in enumerate(self._agents)}
+        observations = {a: obs[0, index[a]].astype(self.dtype) for a in agents}
+        rew = {a: float(rewards[0, index[a] % 2]) for a in agents}
         terminations = dict.fromkeys(agents, captured)
         truncations = dict.fromkeys(agents, timed_out)
         infos = self._infos()

@@ -51,7 +51,7 @@ class SelfPlayVecEnv(VecEnv):
         obs, rewards, dones, info = self.env.step(self._actions)
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         for a in np.flatnonzero(dones):
-            g = a // 4
+            g = a // (self.env.num_agents // self.env.num_games)  # robots a game
             infos[a] = {"terminal_observation": info["final_observation"][a],
                         "TimeLimit.truncated": bool(info["truncated"][g]),
                         "winner": int(info["winner"][g]), "steps": int(info["steps"][g])}

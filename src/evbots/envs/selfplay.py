@@ -35,7 +35,6 @@ from evbots.envs.core import (
     resolve_world,
     state_space,
 )
-from evbots.game.stepper import N_ROBOTS
 from evbots.game.types import GameOptions
 from evbots.worlds import World
 
@@ -67,18 +66,19 @@ class SelfPlayEnv:
         self.dtype = resolve_dtype(dtype)
         self.world = resolve_world(world)
         self.num_games = int(num_games)
-        self.num_agents = N_ROBOTS * self.num_games
         self._match = Match(self.world, self.num_games, max_steps,
                             options=resolve_options(options, task), backend=backend,
                             shaping=shaping)
+        n = self._n = self._match.stepper.n_robots  # 4, or the task's (docs/tasks.md)
+        self.num_agents = n * self.num_games
         self.max_steps = self._match.max_steps
         n_in = self._match.stepper.n_inputs
         self.observation_space = spaces.Box(0.0, 1.0, (n_in,), self.dtype)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), self.dtype)
-        self.state_space = state_space(self.dtype)
+        self.state_space = state_space(self.dtype, n)
         self.seeds = np.zeros(self.num_games, dtype=np.uint64)
-        self._team = np.tile(ROBOT_TEAM, self.num_games)
-        self._game = np.repeat(np.arange(self.num_games), N_ROBOTS)
+        self._team = np.tile(np.arange(n) % 2, self.num_games)
+        self._game = np.repeat(np.arange(self.num_games), n)
         self._rng: np.random.Generator | None = None
         self.render_mode = None
 
@@ -109,7 +109,7 @@ class SelfPlayEnv:
         if self._rng is None:
             raise RuntimeError("step() before reset()")
         a = check_actions(actions, (self.num_agents, 2), "actions")
-        obs, rewards, out = self._match.step(a.reshape(self.num_games, N_ROBOTS, 2))
+        obs, rewards, out = self._match.step(a.reshape(self.num_games, self._n, 2))
         final = self._observe(obs)
         reward = rewards[self._game, self._team]
         terminated = out.ended & (out.winner >= 0)
@@ -121,7 +121,7 @@ class SelfPlayEnv:
             seeds = self._rng.integers(SEED_LIMIT, size=idx.size)
             self.seeds[idx] = seeds
             next_obs = self._observe(self._match.reset(seeds.tolist(), games=idx))
-        done = np.repeat(out.ended, N_ROBOTS)
+        done = np.repeat(out.ended, self._n)
         infos = {"terminated": terminated, "truncated": truncated, "winner": winner,
                  "steps": steps, "seed": self.seeds.copy(), "final_observation": final}
         return next_obs, reward.astype(self.dtype), done, infos

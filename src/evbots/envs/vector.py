@@ -89,8 +89,10 @@ class CaptureTheFlagVectorEnv(VectorEnv):
                             opponent=self.opponent, options=options, backend=backend,
                             shaping=shaping)
         n_in = self._match.stepper.n_inputs
-        self._obs_shape = (g, 2 * n_in) if flat else (g, 2, n_in)
-        self._act_shape = (g, 4) if flat else (g, 2, 2)
+        r = self._match.stepper.n_robots // 2  # the learner's robots: 2, or the task's
+        self._robots = r
+        self._obs_shape = (g, r * n_in) if flat else (g, r, n_in)
+        self._act_shape = (g, 2 * r) if flat else (g, r, 2)
         self.single_observation_space = spaces.Box(0.0, 1.0, self._obs_shape[1:], self.dtype)
         self.single_action_space = spaces.Box(-1.0, 1.0, self._act_shape[1:], self.dtype)
         self.observation_space = batch_space(self.single_observation_space, g)
@@ -149,7 +151,8 @@ class CaptureTheFlagVectorEnv(VectorEnv):
         """
         if not self._started:
             raise RuntimeError("step() before reset()")
-        a = check_actions(actions, self._act_shape, "actions").reshape(self.num_envs, 2, 2)
+        a = check_actions(actions, self._act_shape, "actions")
+        a = a.reshape(self.num_envs, self._robots, 2)
         restart = self._autoreset
         obs, rewards, out = self._match.step(a)
         reward = rewards[self._rows, self.teams]
