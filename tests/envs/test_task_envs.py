@@ -143,3 +143,11 @@ def test_the_forage_env_passes_pettingzoos_and_gymnasiums_checkers():
     assert g.unwrapped.opponent is CONTROLLERS["forager"]
     assert g.observation_space.shape == (2, 180)
     check_env(g.unwrapped)
+
+
+def test_the_self_play_env_of_the_flocking_task_has_eight_agents_a_game():
+    e = SelfPlayEnv(num_games=2, world="train1", max_steps=5, task="flock")
+    obs, _ = e.reset(seed=2)
+    assert e.num_agents == 16 and obs.shape == (16, 150)
+    obs, rewards, dones, _ = e.step(np.zeros((16, 2)))
+    assert obs.shape == (16, 150) and rewards.shape == (16,) and dones.shape == (16,)
