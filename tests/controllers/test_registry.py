@@ -20,7 +20,7 @@ def test_registry_names_kinds_are_unique_and_distinct_from_neural_and_python() -
     assert len(set(kinds)) == len(kinds)
     assert KIND_NEURAL not in kinds and KIND_PYTHON not in kinds
     assert set(CONTROLLERS) == {"kb", "kb-table", "kb-table-literal", "random", "wanderer",
-                                "idle", "sound-homer", "forager"}
+                                "idle", "sound-homer", "forager", "flocker"}
     for name, c in CONTROLLERS.items():
         assert c.name == name and c.description
 
