@@ -166,3 +166,16 @@ def test_a_forage_strip_names_the_task_and_each_panels_scores(forage_game):
     assert fig._suptitle.get_text() == "run: strip (group foraging)"
     assert GOAL_RADIUS not in {p.get_radius() for p in fig.axes[0].patches
                                if isinstance(p, Circle)}  # no goal discs
+
+
+def test_a_flocking_figure_draws_all_eight_trails_no_goals_and_names_the_task():
+    game = play_one(load_world("test1"), CONTROLLERS["flocker"], CONTROLLERS["idle"], seed=3,
+                    options=GameOptions(task="flock"), max_steps=60)
+    assert game.record.poses.shape[1:] == (61, 8, 3)
+    fig = make_game_figure(game, teams=(Team("flocker"), Team("idle")))
+    ax = fig.axes[0]
+    trails = {ln.get_label() for ln in ax.lines}
+    assert {f"{t}{k}" for t in ("red", "green") for k in range(4)} <= trails
+    assert ax.get_title().split("\n")[0].startswith("test1, seed 3: flocking")
+    legend = _legend(fig)
+    assert not any(s.startswith("G:") for s in legend) and not ax.texts  # no goals
