@@ -53,7 +53,7 @@ from evbots.tasks import DEFAULT_TASK
 from evbots.user_errors import is_user_error
 from evbots.web.guard import Guard, new_token
 from evbots.web.human import GamePaused, HumanGames, Quota, QuotaFull
-from evbots.web.players import BadRequest, Players, check_task, parse_int
+from evbots.web.players import BadRequest, Players, check_task, parse_int, web_tasks
 from evbots.web.pool import Busy, WorkPool
 from evbots.web.replay import MAX_STEPS_LIMIT, ReplayCache, check_world, replay_json, warm_worker
 from evbots.web.runs import Catalogue, Damaged, Listing, NotFound, curves
@@ -207,7 +207,7 @@ def create_app(folders: list[Path], demos: Path, specs: list[str] | None = None,
         runs = listing.summaries()
         damaged = {r["id"] for r in runs if r.get("error")}
         return {"runs": runs, "studies": catalogue.studies(), "worlds": list(BUILTIN_WORLDS),
-                "tasks": players.web_tasks(), "task": task,
+                "tasks": web_tasks(), "task": task,
                 "controllers": players.options(exclude=damaged, task=task),
                 "demos": str(human.folder)}
 
