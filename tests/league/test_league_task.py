@@ -109,8 +109,8 @@ def test_another_task_than_the_leagues_is_refused(tmp_path, sound_net):
         add_entrant(league, "kb", "kb", task="ctf")
     with pytest.raises(LeagueError, match="plays the task sound, not ctf"):
         play_league(league, games=2, task="ctf", **FAST)
-    with pytest.raises(LeagueError, match="unknown task 'flock'"):
-        add_entrant(tmp_path / "new", "kb", "kb", task="flock")
+    with pytest.raises(LeagueError, match="unknown task 'swarm'"):  # flock is a task now
+        add_entrant(tmp_path / "new", "kb", "kb", task="swarm")
     assert not (tmp_path / "new").exists()
 
 
@@ -119,9 +119,9 @@ def test_an_unknown_task_in_the_league_file_is_one_line(tmp_path):
     add_entrant(league, "kb", "kb")
     con = sqlite3.connect(league / "league.sqlite")
     with con:
-        con.execute("INSERT INTO meta (key, value) VALUES ('task', 'flock')")
+        con.execute("INSERT INTO meta (key, value) VALUES ('task', 'swarm')")
     con.close()
-    with pytest.raises(LeagueError, match="meta task 'flock' is not a task"):
+    with pytest.raises(LeagueError, match="meta task 'swarm' is not a task"):
         open_league(league)
 
 
@@ -154,8 +154,8 @@ def test_a_study_league_plays_the_designs_task_with_its_baseline(tmp_path):
     assert study_opponents("ctf", ("kb", "kb-table")) == ["kb", "kb-table"]
     (tmp_path / "design.toml").write_text("# no task\n")
     assert study_task(tmp_path) == "ctf"
-    (tmp_path / "design.toml").write_text('task = "flock"\n')
-    with pytest.raises(LeagueError, match="design.toml: task: unknown task 'flock'"):
+    (tmp_path / "design.toml").write_text('task = "swarm"\n')
+    with pytest.raises(LeagueError, match="design.toml: task: unknown task 'swarm'"):
         study_task(tmp_path)
 
 
