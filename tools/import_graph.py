@@ -31,9 +31,10 @@ LAYERS: tuple[tuple[str, tuple[str, ...], str], ...] = (
      "Numba flags, size limits, number checks, safe file reads, which errors are the user's, "
      "the progress-bar builder, SQLite connections"),
     # the robot and goal sizes and the disc-against-walls test are what random placement
-    # (worlds/placement.py) shares with the simulation; neither imports anything above
+    # (worlds/placement.py) shares with the simulation, and the gathered test what the
+    # flocking start (worlds/flock.py) shares with it; none imports anything above
     ("worlds, networks", ("evbots.worlds", "evbots.networks", "evbots.simulation.params",
-                          "evbots.simulation.geometry"),
+                          "evbots.simulation.geometry", "evbots.simulation.gathering"),
      "grid worlds and placement; the evolvable network; the physical constants"),
     ("simulation, controllers, tasks", ("evbots.simulation", "evbots.motion",
                                          "evbots.controllers", "evbots.tasks"),
