@@ -163,3 +163,6 @@ def test_a_short_flocking_evolution_runs_and_its_networks_evaluate_diagnose_and_
                             "--task", "flock", "--max-steps", "10", "--json", "--png", str(png)])
     assert r.exit_code == 0, r.output
     assert json.loads(r.output.strip().splitlines()[-1])["task"] == "flock" and png.is_file()
+    r = runner.invoke(app, ["best", str(out), "--tournaments", "2"])  # reads the run's task
+    assert r.exit_code == 0, r.output
+    assert (out / "best" / "best_0002.evb").is_file()
