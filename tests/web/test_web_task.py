@@ -44,8 +44,10 @@ def test_the_controllers_offered_depend_on_the_task(app_client):
     assert "run:0" not in _names(sound) and "kb" in _names(sound)
     assert [r["id"] for r in sound["runs"]] == ["0", "1"]  # every run is listed
     assert sound["runs"][1]["task"] == "sound" and "task" not in sound["runs"][0]
-    assert "unknown task 'flock'" in _error(
+    assert "task: the browser app does not play 'flock' yet (its 8 robots" in _error(
         app_client.get("/api/sources", params={"task": "flock"}), 400)
+    assert "unknown task 'swarm'" in _error(
+        app_client.get("/api/sources", params={"task": "swarm"}), 400)
 
 
 def test_a_sound_replay_plays_the_sound_game_with_154_inputs(app_client, sound_run):
@@ -122,7 +124,7 @@ def test_a_controller_that_cannot_play_the_task_is_refused_in_one_line(app_clien
     assert "takes 154 inputs, a robot has 150" in msg
     msg = _error(app_client.get("/api/replay", params={**base, "red": "sound-homer"}), 404)
     assert "unknown controller 'sound-homer'" in msg
-    assert "unknown task" in _error(app_client.get(
+    assert "does not play 'flock' yet" in _error(app_client.get(
         "/api/replay", params={**base, "red": "kb", "task": "flock"}), 400)
 
 
@@ -145,7 +147,7 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
                                                   "seed": 2, "max_steps": 30}).json()
     assert "task" not in ctf and len(ctf["inputs"]) == 150 and "sound_rings" not in ctf
     assert "task" not in json.loads((demos / ctf["demo"]).read_text().splitlines()[0])
-    assert "unknown task" in _error(app_client.post(
+    assert "does not play 'flock' yet" in _error(app_client.post(
         "/api/human/new", json={"task": "flock"}), 400)
     forage = app_client.post("/api/human/new", json={"task": "forage", "world": "test1",
                                                      "teammate": "forager",

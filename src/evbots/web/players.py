@@ -66,6 +66,10 @@ def parse_int(name: str, text: str, lo: int, hi: int) -> int:
 def check_task(name: str) -> str:
     """A task name of a request (``ctf``, ``sound``: :data:`evbots.tasks.TASKS`), else
     :class:`BadRequest`."""
+    if isinstance(name, str) and name in TASKS and name not in web_tasks():
+        raise BadRequest(f"task: the browser app does not play {name!r} yet (its "
+                         f"{TASKS[name].n_robots} robots a game; docs/tasks.md); expected one "
+                         f"of {', '.join(web_tasks())}")
     if not isinstance(name, str) or name not in web_tasks():
         raise BadRequest(f"task: unknown task {excerpt(name)}; expected one of "
                          f"{', '.join(web_tasks())}")
