@@ -39,6 +39,12 @@ and green swapped and one controller can play either colour. A task with more se
 sound task's four microphone readings (own goal left, right, opponent goal left, right;
 :mod:`evbots.simulation.sensors.sound`), sensed after the video in every path.
 
+**Team sizes.** A task of another team size (``Task.robots_per_team``: the flocking task's
+4, docs/tasks.md) plays ``Stepper.n_robots = 2 R`` robots a game in the move order red0,
+green0, red1, green1, ...: every ``4`` of the shapes here is then ``n_robots``. ``reset``
+takes the ordinary 4-robot placements (the task's start makes its robots from them, as
+:mod:`evbots.worlds.flock` does) or placements of ``n_robots`` robots.
+
 **Buffers.** ``reset`` and ``step`` return the stepper's own observation array: it is
 overwritten by the next call (copy it to keep it); writing into it changes nothing in the
 game. Rows of games that are over keep their final observation.
