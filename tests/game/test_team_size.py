@@ -49,6 +49,10 @@ def test_a_stepper_of_r_robots_a_team_holds_2r_robots(team_size):
     robots, goals = _starts(w, 2, team_size, 1)
     obs = s.reset((robots, goals), [0, 1])
     assert obs.shape == (2, 2 * team_size, 150) and s.poses.shape == (2, 2 * team_size, 3)
+    # an ordinary 4-robot placement does not fit: no start of this task makes the robots
+    with pytest.raises(ValueError, match=f"has {2 * team_size} robots, got 4"):
+        Stepper(w, 10, options=GameOptions(task=f"ctf{team_size}")).reset(
+            random_placement(w, np.random.default_rng(0)), [0])
     with pytest.raises(ValueError, match=f"commands must have shape \\(2, {2 * team_size}, 2\\)"):
         s.step(np.zeros((2, 2 * team_size + 1, 2)))
 

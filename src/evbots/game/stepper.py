@@ -263,6 +263,9 @@ class Stepper:
         fresh = game_rngs(seeds)
         n = len(fresh)
         robots, goals = placement_arrays(placements, n, self.n_robots)
+        if robots.shape[1] != self.n_robots and self._gather == 0.0:
+            raise ValueError(f"placements: a game of the task {self.task.name} has "
+                             f"{self.n_robots} robots, got {robots.shape[1]}")
         if games is None:
             if n > MAX_GAMES:
                 raise ValueError(f"seeds: at most {MAX_GAMES} games per batch, got {n}")
