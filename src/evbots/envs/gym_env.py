@@ -96,7 +96,8 @@ class CaptureTheFlagEnv(gymnasium.Env):
         self._renderer = None
         self._window = None
         if render_mode is not None:
-            self._renderer = FrameRenderer(self.world, render_scale)
+            self._renderer = FrameRenderer(self.world, render_scale,
+                                           self._match.stepper.task.name)
             if render_mode == "human":
                 self._window = HumanWindow("evbots capture the flag",
                                            self.metadata["render_fps"])

@@ -111,7 +111,8 @@ class CaptureTheFlagParallelEnv(ParallelEnv):
         self._window = None
         self.episode_seed: int | None = None
         if render_mode is not None:
-            self._renderer = FrameRenderer(self.world, render_scale)
+            self._renderer = FrameRenderer(self.world, render_scale,
+                                           self._match.stepper.task.name)
             if render_mode == "human":
                 self._window = HumanWindow(self.metadata["name"], self.metadata["render_fps"])
 
