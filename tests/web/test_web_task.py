@@ -153,7 +153,8 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
                                                      "max_steps": 30}).json()
     assert forage["task"] == "forage" and len(forage["inputs"]) == 180
     assert "sound_rings" not in forage
-    assert len(forage["food"]) == 10 and "food" not in ctf  # the uneaten items, drawn
+    assert len(forage["food"]) == 10 and "food" not in ctf  # every item, drawn
+    assert forage["food_eaten_at"] == [0] * 10  # none eaten yet: all drawn filled
 
 
 def _options(page, select):

@@ -11,7 +11,10 @@ down to only the 150 inputs of the robot in the "robot's eye" mode (7.3.2: "make
 decisions based on processed video images of the same format used by the evolved
 controllers"). In the sound task (docs/tasks.md) the robots also hear the goals: the
 person's robot's inputs are its 154, the page shows the four sound readings beside the
-video.
+video (the strip's sound row, the robot's eye's meters); in the foraging task its 180, the
+food block a sixth row of the strip and a sixth kind of bar in the eye, and the state
+carries every item and the step it was eaten at (``food``, ``food_eaten_at``: 0 uneaten),
+as a replay does, so that the canvas draws eaten items hollow.
 
 Every game is written, step by step, as a demonstration file (format in
 :mod:`evbots.experiments.demonstrations`) into the demonstrations folder, and each
@@ -175,8 +178,9 @@ class HumanGames:
 
     def _state(self, game: _Game) -> dict[str, Any]:
         s = game.stepper
-        food = {} if s.food.shape[1] == 0 else {  # the foraging task's uneaten items
-            "food": np.round(s.food[0][s.eaten[0] == 0], 3).tolist()}
+        food = {} if s.food.shape[1] == 0 else {  # the foraging task's items, as a replay's
+            "food": np.round(s.food[0], 3).tolist(),
+            "food_eaten_at": s.eaten[0].tolist()}
         return {**food, "poses": np.round(s.poses[0], 3).tolist(),
                 "inputs": np.round(game.obs[0, game.robot], 4).tolist(),
                 "steps": int(s.steps[0]), "done": bool(not s.active[0]),

@@ -9,7 +9,9 @@ task: the four sound inputs after the video's, docs/tasks.md).
 A replay plays a task (``ctf`` unless asked): a task other than ``ctf`` is played with
 its game options and named in the JSON (``"task"``; a sound replay also gives
 ``"sound_rings"``, the radii of the rings the canvas draws round each goal, as the figures
-do: :func:`task_json`); a Capture the Flag replay is the game and the JSON it always was.
+do; every one gives ``"extra_inputs"``, the layout of the inputs after the 150 video ones
+that the strip and the robot's eye draw, and a forage replay ``"food_radius"``:
+:func:`task_json`); a Capture the Flag replay is the game and the JSON it always was.
 
 Games are deterministic, so a replay is computed once (:func:`replay_json`, in the
 server's replay pool) and its JSON kept in a bounded least-recently-used cache
@@ -37,8 +39,9 @@ from evbots.web.players import BadRequest
 from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
-__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "ReplayCache", "check_world", "encode_json",
-           "play_replay", "replay_json", "task_options", "warm_worker", "world_json"]
+__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "SOUND_LABELS", "ReplayCache", "check_world",
+           "encode_json", "extra_inputs_json", "play_replay", "replay_json", "task_json",
+           "task_options", "warm_worker", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -69,15 +72,40 @@ def task_options(task: str) -> GameOptions | None:
     return None if task == DEFAULT_TASK else GameOptions(task=task)
 
 
+#: The sound task's four inputs after the video's, in order (docs/tasks.md, "Input layout").
+SOUND_LABELS = ("own goal, left mic", "own goal, right mic", "opponent goal, left mic",
+                "opponent goal, right mic")
+
+
+def extra_inputs_json(task: str, params: SimParams | None = None) -> dict[str, Any] | None:
+    """The layout of ``task``'s inputs after the 150 video ones, for the strip and the
+    robot's eye: ``{"kind": "sound", "start": 150, "labels": SOUND_LABELS}`` (one reading
+    each, louder = higher), ``{"kind": "food", "start": 150, "labels": ["food"]}`` (one
+    block of ``n_groups`` ranges, as a video block: 1.0 nothing seen), or None (``ctf``)."""
+    spec = get_task(task)
+    start = 5 * (params or SimParams()).n_groups
+    if spec.food is not None:
+        return {"kind": "food", "start": start, "labels": ["food"]}
+    if spec.sound is not None:
+        return {"kind": "sound", "start": start, "labels": list(SOUND_LABELS)}
+    return None
+
+
 def task_json(task: str) -> dict[str, Any]:
     """What a replay's or a human game's JSON says of its task: nothing for ``ctf`` (its
-    JSON is what it was), else ``{"task": NAME}`` and, where the goals emit sound, the
-    ``sound_rings`` radii in inches (:func:`~evbots.tasks.sound_model.ring_radii`)."""
+    JSON is what it was), else ``{"task": NAME}``, the ``extra_inputs`` layout
+    (:func:`extra_inputs_json`), where the goals emit sound the ``sound_rings`` radii in
+    inches (:func:`~evbots.tasks.sound_model.ring_radii`) and where there is food its
+    ``food_radius`` in inches."""
     if task == DEFAULT_TASK:
         return {}
-    sound = get_task(task).sound
-    rings = {} if sound is None else {"sound_rings": [round(r, 3) for r in ring_radii(sound)]}
-    return {"task": task, **rings}
+    spec = get_task(task)
+    out: dict[str, Any] = {"task": task, "extra_inputs": extra_inputs_json(task)}
+    if spec.sound is not None:
+        out["sound_rings"] = [round(r, 3) for r in ring_radii(spec.sound)]
+    if spec.food is not None:
+        out["food_radius"] = spec.food.radius
+    return out
 
 
 def play_replay(world_name: str, red: Any, green: Any, seed: int,

@@ -1,17 +1,32 @@
 // Drawing on canvases: line charts, the world with robots, goals, paths and the sensor
 // fan, the five-type input strip and the robot's-eye view. Plain canvas 2D, no library.
+// A task's inputs after the 150 video ones (docs/tasks.md) come with their layout, the
+// game's `extra_inputs` ({kind: "food" | "sound", start, labels}, evbots.web.replay):
+// the food block is a sixth type (a strip row, a fan colour, a bar in the eye), the four
+// sound readings a labelled strip row and two meters in the eye. Without it (ctf) every
+// drawing is the drawing of before tasks, pixel for pixel.
 "use strict";
 
 const TEAM_COLOURS = ["#d32f2f", "#2e7d32"];
 const GOAL_COLOURS = ["#ef9a9a", "#a5d6a7"];
-// The foraging task's food items (docs/tasks.md): small dots.
+// The foraging task's food items (docs/tasks.md): filled discs, hollow once eaten.
 const FOOD_COLOUR = "#8d6e63";
 const TYPE_NAMES = ["wall", "own robots", "opponent robots", "own goal", "opponent goal"];
 
-// Colours of the five team-view input blocks for an observer of `team` (0 red, 1 green).
+// Short names of the sound task's readings (own goal left, right, opponent goal left, right).
+const SOUND_SHORT = ["own L", "own R", "opp L", "opp R"];
+
+// Colours of the five team-view input blocks for an observer of `team` (0 red, 1 green),
+// and the food block's as a sixth.
 function typeColours(team) {
   const own = TEAM_COLOURS[team], opp = TEAM_COLOURS[1 - team];
-  return ["#546e7a", own, opp, GOAL_COLOURS[team], GOAL_COLOURS[1 - team]];
+  return ["#546e7a", own, opp, GOAL_COLOURS[team], GOAL_COLOURS[1 - team], FOOD_COLOUR];
+}
+
+// The blocks of G range inputs: the five video types, and the food block in the foraging
+// task (`extra` its layout). Returns the number of blocks (5 or 6).
+function rangeBlocks(extra) {
+  return extra && extra.kind === "food" ? 6 : 5;
 }
 
 // Round axis ticks: a step of 1, 2 or 5 times a power of ten giving about `n` intervals
@@ -322,14 +337,15 @@ function disc(ctx, x, y, r, fill, stroke) {
 
 // The sensor fan of robot `k`: one line per input group to the nearest object seen in it
 // (coloured by its type), or to the range limit when nothing is seen.
-function drawFan(ctx, v, world, pose, inputs, team) {
+function drawFan(ctx, v, world, pose, inputs, team, extra) {
   if (!inputs) return;
   const G = world.n_groups, rays = world.ray_angles, n = rays.length, colours = typeColours(team);
+  const blocks = rangeBlocks(extra);
   for (let g = 0; g < G; g++) {
     const lo = Math.floor(n * g / G), hi = Math.floor(n * (g + 1) / G);
     const phi = 0.5 * (rays[lo] + rays[hi - 1]);
     let best = 1, type = -1;
-    for (let b = 0; b < 5; b++) { const r = inputs[b * G + g]; if (r < best) { best = r; type = b; } }
+    for (let b = 0; b < blocks; b++) { const r = inputs[b * G + g]; if (r < best) { best = r; type = b; } }
     const d = best * world.sensor_range, a = pose[2] + phi;
     ctx.strokeStyle = type < 0 ? "rgba(120,144,156,0.25)" : colours[type];
     ctx.globalAlpha = type < 0 ? 1 : 0.8; ctx.lineWidth = 1;
@@ -351,14 +367,20 @@ function drawSoundRings(ctx, v, goals, rings) {
 }
 
 // One frame: world, goals (opts.soundRings: the sound task's rings round them), food
-// (opts.food: the foraging task's uneaten items, simple dots), paths up to frame t, robots
-// with headings, the selected fan.
+// (opts.food: the foraging task's items, opts.eaten: whether each is eaten by now, drawn
+// hollow and faint as the figures do; opts.foodRadius inches), paths up to frame t, robots
+// with headings, the selected fan (opts.extra: the task's input layout).
 function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
   const ctx = canvas.getContext("2d"), v = worldView(canvas, world);
   drawWorld(ctx, v, world);
   if (opts.soundRings) drawSoundRings(ctx, v, goals, opts.soundRings);
   goals.forEach((g, k) => disc(ctx, v.X(g[0]), v.Y(g[1]), world.goal_radius * v.s, GOAL_COLOURS[k], TEAM_COLOURS[k]));
-  (opts.food || []).forEach((f) => disc(ctx, v.X(f[0]), v.Y(f[1]), Math.max(2, v.s), FOOD_COLOUR, null));
+  const foodR = Math.max(2, (opts.foodRadius || 1) * v.s);
+  (opts.food || []).forEach((f, i) => {
+    if (!(opts.eaten && opts.eaten[i])) { disc(ctx, v.X(f[0]), v.Y(f[1]), foodR, FOOD_COLOUR, null); return; }
+    ctx.globalAlpha = 0.6; ctx.strokeStyle = FOOD_COLOUR; ctx.lineWidth = 1.5; ctx.beginPath();
+    ctx.arc(v.X(f[0]), v.Y(f[1]), foodR - 0.75, 0, 2 * Math.PI); ctx.stroke(); ctx.globalAlpha = 1;
+  });
   for (let r = 0; r < 4; r++) {
     ctx.strokeStyle = TEAM_COLOURS[r % 2]; ctx.globalAlpha = 0.35; ctx.lineWidth = 1; ctx.beginPath();
     for (let i = 0; i <= t; i++) {
@@ -368,7 +390,7 @@ function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
     ctx.stroke(); ctx.globalAlpha = 1;
   }
   const poses = poseSeq[t];
-  if (opts.selected !== undefined && opts.inputs) drawFan(ctx, v, world, poses[opts.selected], opts.inputs, opts.selected % 2);
+  if (opts.selected !== undefined && opts.inputs) drawFan(ctx, v, world, poses[opts.selected], opts.inputs, opts.selected % 2, opts.extra);
   poses.forEach((p, r) => {
     const rad = world.robot_radius * v.s;
     disc(ctx, v.X(p[0]), v.Y(p[1]), rad, TEAM_COLOURS[r % 2], r === opts.selected ? "#ffb300" : null);
@@ -381,13 +403,19 @@ function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
 }
 
 // The 150 inputs as five rows (types) of 30 cells (left to right): brightness = nearness.
-function drawStrip(canvas, inputs, team, G = 30) {
+// The task's extra inputs (`extra`, the game's extra_inputs) are one more row: the food
+// block as a sixth type, or the four sound readings as four labelled cells (fuller =
+// louder, in the goal's colour). canvas.dataset.rows names the rows drawn.
+function drawStrip(canvas, inputs, team, G = 30, extra = null) {
   const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height, L = 110;
   ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
-  const colours = typeColours(team), cw = (W - L) / G, ch = H / 5;
+  const blocks = rangeBlocks(extra), rows = extra ? 6 : 5;
+  const colours = typeColours(team), cw = (W - L) / G, ch = H / rows;
+  const names = [...TYPE_NAMES, ...(extra ? [extra.kind === "food" ? extra.labels[0] : "sound"] : [])];
+  canvas.dataset.rows = JSON.stringify(names);
   ctx.font = "11px sans-serif";
-  for (let b = 0; b < 5; b++) {
-    ctx.fillStyle = "#333"; ctx.fillText(TYPE_NAMES[b], 2, b * ch + ch / 2 + 4);
+  for (let b = 0; b < blocks; b++) {
+    ctx.fillStyle = "#333"; ctx.fillText(names[b], 2, b * ch + ch / 2 + 4);
     for (let g = 0; g < G; g++) {
       const r = inputs ? inputs[b * G + g] : 1;
       ctx.fillStyle = "#eceff1"; ctx.fillRect(L + g * cw, b * ch + 1, cw - 1, ch - 2);
@@ -397,22 +425,57 @@ function drawStrip(canvas, inputs, team, G = 30) {
       }
     }
   }
+  if (extra && extra.kind === "sound") drawSoundRow(ctx, inputs, team, extra, { L, W, y: 5 * ch, ch });
+}
+
+// The strip's sound row: a cell per reading, filled from the bottom as loud as it is, in
+// the own or the opponent goal's colour, with its short name; canvas.dataset.sound holds
+// the readings' full names.
+function drawSoundRow(ctx, inputs, team, extra, f) {
+  const cw = (f.W - f.L) / extra.labels.length;
+  ctx.canvas.dataset.sound = JSON.stringify(extra.labels);
+  ctx.fillStyle = "#333"; ctx.fillText("sound", 2, f.y + f.ch / 2 + 4);
+  extra.labels.forEach((_, i) => {
+    const a = inputs ? inputs[extra.start + i] : 0, x = f.L + i * cw, h = (f.ch - 2) * Math.max(0, Math.min(1, a));
+    ctx.fillStyle = "#eceff1"; ctx.fillRect(x, f.y + 1, cw - 1, f.ch - 2);
+    ctx.fillStyle = GOAL_COLOURS[i < 2 ? team : 1 - team]; ctx.fillRect(x, f.y + f.ch - 1 - h, cw - 1, h);
+    ctx.fillStyle = "#333"; ctx.fillText(SOUND_SHORT[i], x + 3, f.y + f.ch / 2 + 4);
+  });
 }
 
 // The robot's eye: what the 150 inputs say, as a camera-like view: per direction (left to
-// right) a bar per type seen, taller when nearer, the nearest drawn in front.
-function drawEye(canvas, inputs, team, G = 30) {
+// right) a bar per type seen, taller when nearer, the nearest drawn in front. With the
+// task's extra inputs (`extra`): the food as a sixth type of bar, or the sound as two
+// meters per goal at the view's bottom corners (left microphones left, right ones right),
+// labelled; canvas.dataset.extra names what is drawn beyond the video.
+function drawEye(canvas, inputs, team, G = 30, extra = null) {
   const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
   ctx.fillStyle = "#fffde7"; ctx.fillRect(0, 0, W, H);
   ctx.fillStyle = "#d7ccc8"; ctx.fillRect(0, H / 2, W, H / 2);
-  const colours = typeColours(team), cw = W / G;
+  const colours = typeColours(team), cw = W / G, blocks = rangeBlocks(extra);
+  canvas.dataset.extra = JSON.stringify(extra ? extra.labels : []);
   for (let g = 0; g < G; g++) {
     const seen = [];
-    for (let b = 0; b < 5; b++) { const r = inputs[b * G + g]; if (r < 1) seen.push([r, b]); }
+    for (let b = 0; b < blocks; b++) { const r = inputs[b * G + g]; if (r < 1) seen.push([r, b]); }
     seen.sort((a, b) => b[0] - a[0]);
     for (const [r, b] of seen) {
       const h = H * Math.min(1, 0.08 / Math.max(r, 0.01));
       ctx.fillStyle = colours[b]; ctx.fillRect(g * cw, H / 2 - h / 2, cw + 0.5, h);
     }
   }
+  if (extra && extra.kind === "sound") drawEars(ctx, inputs, team, extra);
+}
+
+// The eye's sound meters: for each microphone side a bar per goal (own, opponent), as tall
+// as the reading is loud (a quarter of the view at most), with its short name.
+function drawEars(ctx, inputs, team, extra) {
+  const W = ctx.canvas.width, H = ctx.canvas.height, bw = 14, top = H - 4 - H / 4;
+  ctx.font = "10px sans-serif";
+  SOUND_SHORT.forEach((name, i) => {
+    const side = i % 2, goal = i < 2 ? team : 1 - team, a = Math.max(0, Math.min(1, inputs[extra.start + i]));
+    const x = side === 0 ? 6 + (i >> 1) * (bw + 4) : W - 6 - bw - (1 - (i >> 1)) * (bw + 4);
+    ctx.strokeStyle = "#455a64"; ctx.lineWidth = 1; ctx.strokeRect(x, top, bw, H / 4);
+    ctx.fillStyle = GOAL_COLOURS[goal]; ctx.fillRect(x, top + H / 4 * (1 - a), bw, H / 4 * a);
+    ctx.fillStyle = "#333"; ctx.fillText(name, x, top - 3 - 10 * (i >> 1));
+  });
 }

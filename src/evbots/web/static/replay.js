@@ -1,5 +1,6 @@
 // The replay page: ask the server for one recorded game and animate it: play, pause,
-// step, scrub, speed; the sensor fan and the 150-input strip of the selected robot.
+// step, scrub, speed; the sensor fan and the input strip of the selected robot (the 150
+// video inputs and the task's extra ones).
 "use strict";
 
 const Replay = {
@@ -53,10 +54,11 @@ const Replay = {
     // inputs[t] are sensed at step t from poses[t]; the final frame shows the last inputs
     const inputs = g.steps ? g.inputs[Math.min(t, g.steps - 1)][k] : null;
     const canvas = document.getElementById("replay-canvas");
-    // the foraging task's items still uneaten at frame t (eaten at step s: gone from frame s)
-    const food = g.food ? g.food.filter((f, i) => g.food_eaten_at[i] === 0 || g.food_eaten_at[i] > t) : undefined;
-    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs, food, soundRings: g.sound_rings });
-    drawStrip(document.getElementById("replay-strip"), inputs, k % 2, g.world.n_groups);
+    // the foraging task's items, eaten by frame t or not (eaten at step s: hollow from frame s)
+    const eaten = g.food ? g.food_eaten_at.map((s) => s > 0 && s <= t) : undefined;
+    Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs, food: g.food, eaten,
+      foodRadius: g.food_radius, soundRings: g.sound_rings, extra: g.extra_inputs });
+    drawStrip(document.getElementById("replay-strip"), inputs, k % 2, g.world.n_groups, g.extra_inputs);
     document.getElementById("rp-scrub").value = String(t);
     const who = g.winner ? `${g.winner} won` : "draw";
     document.getElementById("rp-info").textContent =
