@@ -152,3 +152,12 @@ def test_sound_rings_are_drawn_under_the_walls():
     frame = e.render()
     walls = (frame == (68, 68, 68)).all(axis=2)
     assert np.array_equal(walls, (e._renderer.background == (68, 68, 68)).all(axis=2))
+
+
+def test_the_gym_human_window_names_its_task():
+    ctf = CaptureTheFlagEnv(world="test1", render_mode="human")
+    forage = CaptureTheFlagEnv(world="test1", render_mode="human", task="forage",
+                               opponent="forager")
+    assert ctf._window.title == "evbots capture the flag"
+    assert forage._window.title == "evbots group foraging"
+    assert forage._renderer.task == "forage" and forage._renderer.food_radius == 1.0

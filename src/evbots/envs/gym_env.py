@@ -99,8 +99,10 @@ class CaptureTheFlagEnv(gymnasium.Env):
             self._renderer = FrameRenderer(self.world, render_scale,
                                            self._match.stepper.task.name)
             if render_mode == "human":
-                self._window = HumanWindow("evbots capture the flag",
-                                           self.metadata["render_fps"])
+                # the window names the task: "evbots capture the flag", "evbots group
+                # foraging", ...
+                title = self._match.stepper.task.title.lower()
+                self._window = HumanWindow(f"evbots {title}", self.metadata["render_fps"])
 
     def _observe(self, obs: np.ndarray) -> np.ndarray:
         return self._match.learner_view(obs)[0].reshape(self._obs_shape).astype(self.dtype)

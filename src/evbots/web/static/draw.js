@@ -476,6 +476,7 @@ function drawEars(ctx, inputs, team, extra) {
     const x = side === 0 ? 6 + (i >> 1) * (bw + 4) : W - 6 - bw - (1 - (i >> 1)) * (bw + 4);
     ctx.strokeStyle = "#455a64"; ctx.lineWidth = 1; ctx.strokeRect(x, top, bw, H / 4);
     ctx.fillStyle = GOAL_COLOURS[goal]; ctx.fillRect(x, top + H / 4 * (1 - a), bw, H / 4 * a);
-    ctx.fillStyle = "#333"; ctx.fillText(name, x, top - 3 - 10 * (i >> 1));
+    const tx = Math.min(x, W - 2 - ctx.measureText(name).width);  // inside the view
+    ctx.fillStyle = "#333"; ctx.fillText(name, tx, top - 3 - 10 * (i >> 1));
   });
 }
