@@ -7,9 +7,9 @@ The person's robot is ``red0`` (or ``green0``); its teammate (``red1``) runs the
 controller and both opponents run the opponent controller (a team's controller is copied
 onto its robots, 5.3.3, except that here one of them is the person). Each step the browser
 sends the person's wheel commands, clipped to [-1, 1]; the person sees what the page shows,
-down to only the 150 inputs of the robot in the "robot's eye" mode (7.3.2: "make control
-decisions based on processed video images of the same format used by the evolved
-controllers"). In the sound task (docs/tasks.md) the robots also hear the goals: the
+down to only the inputs of the robot (150, or the task's) in the "robot's eye" mode
+(7.3.2: "make control decisions based on processed video images of the same format used
+by the evolved controllers"). In the sound task (docs/tasks.md) the robots also hear the goals: the
 person's robot's inputs are its 154, the page shows the four sound readings beside the
 video (the strip's sound row, the robot's eye's meters); in the foraging task its 180, the
 food block a sixth row of the strip and a sixth kind of bar in the eye, and the state
