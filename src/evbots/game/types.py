@@ -275,7 +275,9 @@ class GameResults:
             object.__setattr__(self, "food_eaten", f)
         if self.commands is not None:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
-            if c.ndim != 4 or c.shape[0] != g or c.shape[2:] != (4, 2):
+            # robots: 4, or two teams of a task's size (docs/tasks.md)
+            if c.ndim != 4 or c.shape[0] != g or c.shape[3] != 2 or c.shape[2] % 2 \
+                    or not 2 <= c.shape[2] <= 16:
                 raise GameResultsError(f"commands must be ({g}, T, 4, 2), got {c.shape}")
             c.flags.writeable = False
             object.__setattr__(self, "commands", c)
@@ -480,7 +482,8 @@ def robot_goal_distance(robots: np.ndarray, goals: np.ndarray) -> np.ndarray:
     2]``), as ``np.hypot(x - gx, y - gy)``: the one definition of the measure that the
     step rules (:func:`evbots.game.step_rules.advance_game`) repeat per robot."""
     robots = np.asarray(robots, dtype=np.float64)
-    target = np.asarray(goals, dtype=np.float64)[..., [1, 0, 1, 0], :]
+    opponent = 1 - np.arange(robots.shape[-2]) % 2  # [1, 0, 1, 0, ...]
+    target = np.asarray(goals, dtype=np.float64)[..., opponent, :]
     return np.hypot(robots[..., 0] - target[..., 0], robots[..., 1] - target[..., 1])
 
 
@@ -490,4 +493,4 @@ def goal_distance(robots: np.ndarray, goals: np.ndarray) -> np.ndarray:
     ``fitness.displacement = "approach"`` (the engine's ``GameResults.closest_goal`` is
     its smallest value over the game)."""
     d = robot_goal_distance(robots, goals)
-    return np.minimum(d[..., 0:2], d[..., 2:4])
+    return d.reshape(*d.shape[:-1], -1, 2).min(axis=-2)  # robots (R, 2): team min
