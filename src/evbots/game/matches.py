@@ -47,7 +47,7 @@ from typing import Any
 import numpy as np
 
 from evbots.game.order import game_order, layout_blocks
-from evbots.game.stepper import BACKENDS, N_ROBOTS, TEAM_OF_ROBOT, Stepper
+from evbots.game.stepper import BACKENDS, N_ROBOTS, Stepper
 from evbots.game.types import GameOptions, GameResults
 from evbots.limits import check_max_steps
 from evbots.networks.activity import team_records
@@ -236,13 +236,13 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     max_steps = check_max_steps(max_steps)
     if blind_from < 0:
         raise ValueError(f"blind_from must be >= 0, got {blind_from}")
-    blind_robot = None
+    blind_teams = None
     if blind is not None:
         blind = np.asarray(blind, dtype=np.bool_)
         if blind.shape != (g, 2):
             raise ValueError(f"blind must have shape ({g}, 2), got {blind.shape}")
         if blind.any():
-            blind_robot = blind[:, TEAM_OF_ROBOT]  # (G, 4)
+            blind_teams = blind
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
 
@@ -251,8 +251,7 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     if robots.shape[1:] not in ((N_ROBOTS, 3), (n_rob, 3)) or goals.shape != (g, 2, 2):
         raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
                          f"{goals.shape}")
-    if blind_robot is not None:
-        blind_robot = blind[:, np.arange(n_rob) % 2]  # (G, n_rob)
+    blind_robot = None if blind_teams is None else blind_teams[:, np.arange(n_rob) % 2]
     # Controller index of every robot, (G, n_rob): team k % 2.
     team = np.arange(n_rob) % 2
     robot_ctrl = np.where(team[None, :] == 0, red[:, None], green[:, None])
