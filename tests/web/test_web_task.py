@@ -37,15 +37,15 @@ def _names(src):
 def test_the_controllers_offered_depend_on_the_task(app_client):
     ctf = app_client.get("/api/sources").json()
     sound = app_client.get("/api/sources", params={"task": "sound"}).json()
-    assert ctf["tasks"] == ["ctf", "sound", "forage"] and ctf["task"] == "ctf"  # not flock
+    assert ctf["tasks"] == ["ctf", "sound", "forage", "flock"] and ctf["task"] == "ctf"
     assert "sound-homer" not in _names(ctf) and "run:0" in _names(ctf)
     assert "run:1" not in _names(ctf)  # the sound run plays only the sound task
     assert "sound-homer" in _names(sound) and "run:1" in _names(sound)
     assert "run:0" not in _names(sound) and "kb" in _names(sound)
     assert [r["id"] for r in sound["runs"]] == ["0", "1"]  # every run is listed
     assert sound["runs"][1]["task"] == "sound" and "task" not in sound["runs"][0]
-    assert "task: the browser app does not play 'flock' yet (its 8 robots" in _error(
-        app_client.get("/api/sources", params={"task": "flock"}), 400)
+    flock = app_client.get("/api/sources", params={"task": "flock"}).json()
+    assert "flocker" in _names(flock) and "run:0" not in _names(flock)
     assert "unknown task 'swarm'" in _error(
         app_client.get("/api/sources", params={"task": "swarm"}), 400)
 
@@ -124,8 +124,9 @@ def test_a_controller_that_cannot_play_the_task_is_refused_in_one_line(app_clien
     assert "takes 154 inputs, a robot has 150" in msg
     msg = _error(app_client.get("/api/replay", params={**base, "red": "sound-homer"}), 404)
     assert "unknown controller 'sound-homer'" in msg
-    assert "does not play 'flock' yet" in _error(app_client.get(
-        "/api/replay", params={**base, "red": "kb", "task": "flock"}), 400)
+    msg = _error(app_client.get("/api/replay", params={**base, "red": "run:1",
+                                                       "task": "flock"}), 400)
+    assert "takes 154 inputs, a robot has 150" in msg
 
 
 def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_client, demos):
@@ -147,8 +148,6 @@ def test_a_human_game_of_the_sound_task_senses_sound_and_records_its_task(app_cl
                                                   "seed": 2, "max_steps": 30}).json()
     assert "task" not in ctf and len(ctf["inputs"]) == 150 and "sound_rings" not in ctf
     assert "task" not in json.loads((demos / ctf["demo"]).read_text().splitlines()[0])
-    assert "does not play 'flock' yet" in _error(app_client.post(
-        "/api/human/new", json={"task": "flock"}), 400)
     forage = app_client.post("/api/human/new", json={"task": "forage", "world": "test1",
                                                      "teammate": "forager",
                                                      "opponent": "forager", "seed": 2,

@@ -1,10 +1,12 @@
 """Human games: a person drives one robot against controllers, step by step (7.3.2).
 
 The game is the engine's own: a :class:`evbots.game.stepper.Stepper` holds the state and
-applies the rules (motion, collisions, capture, time limit, sensing), and the other three
+applies the rules (motion, collisions, capture, time limit, sensing), and the other
 robots think with :class:`evbots.game.thinking.Thinkers`, the think phase of every game.
-The person's robot is ``red0`` (or ``green0``); its teammate (``red1``) runs the teammate
-controller and both opponents run the opponent controller (a team's controller is copied
+The person's robot is ``red0`` (or ``green0``); its teammates (``red1``, and in the
+flocking task's teams of four, dissertation 7.3.3, ``red2`` and ``red3``:
+:func:`robot_controllers`) run the teammate controller and every opponent runs the
+opponent controller (a team's controller is copied
 onto its robots, 5.3.3, except that here one of them is the person). Each step the browser
 sends the person's wheel commands, clipped to [-1, 1]; the person sees what the page shows,
 down to only the inputs of the robot (150, or the task's) in the "robot's eye" mode
@@ -88,6 +90,17 @@ class _Game:
     paused: str | None = None  # the reason, while paused
 
 
+def robot_controllers(n_robots: int, robot: int) -> np.ndarray:
+    """Which controller each of a game's ``n_robots`` robots runs, ``(1, n_robots)``: 0 the
+    person's placeholder (idle; its commands are replaced) for ``robot``, 1 the teammate
+    controller for the other robots of its team (``robot + 2``, ``robot + 4``, ...: the
+    team of robot ``k`` is ``k % 2``), 2 the opponent controller for the other team."""
+    k = np.arange(n_robots)
+    ctrl = np.where(k % 2 == robot % 2, 1, 2).astype(np.int64)
+    ctrl[robot] = 0
+    return ctrl[None]
+
+
 def _now() -> str:
     return dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
 
@@ -141,12 +154,8 @@ class HumanGames:
         mate, opp = self.players.resolve(mate_name, task), self.players.resolve(opp_name, task)
         side = TEAMS.index(team)
         robot = side  # red0 is robot 0, green0 robot 1 in the move order
-        # Controllers: 0 the person's placeholder (idle; its commands are replaced), 1 the
-        # teammate, 2 the opponents.
-        robot_ctrl = np.full((1, 4), 2, dtype=np.int64)
-        robot_ctrl[0, robot] = 0
-        robot_ctrl[0, robot + 2] = 1
         stepper = Stepper(w, max_steps, options=task_options(task))
+        robot_ctrl = robot_controllers(stepper.n_robots, robot)
         placement = random_placement(w, np.random.default_rng(seed))
         # As play_matches: the controllers take the game's generator before sensing does.
         rngs = [np.random.default_rng(seed)]
@@ -171,7 +180,7 @@ class HumanGames:
             while len(self._games) > MAX_GAMES:
                 self._games.popitem(last=False)
         return {**task_json(task), "game": game_id, "world": world_json(w),
-                "goals": stepper.goals[0].tolist(),
+                "goals": [] if task_json(task).get("no_goals") else stepper.goals[0].tolist(),
                 "robot": robot, "team": team, "teammate": header["teammate"],
                 "opponent": header["opponent"],
                 "demo": demo.name, **self._state(game)}

@@ -66,10 +66,6 @@ def parse_int(name: str, text: str, lo: int, hi: int) -> int:
 def check_task(name: str) -> str:
     """A task name of a request (``ctf``, ``sound``: :data:`evbots.tasks.TASKS`), else
     :class:`BadRequest`."""
-    if isinstance(name, str) and name in TASKS and name not in web_tasks():
-        raise BadRequest(f"task: the browser app does not play {name!r} yet (its "
-                         f"{TASKS[name].n_robots} robots a game; docs/tasks.md); expected one "
-                         f"of {', '.join(web_tasks())}")
     if not isinstance(name, str) or name not in web_tasks():
         raise BadRequest(f"task: unknown task {excerpt(name)}; expected one of "
                          f"{', '.join(web_tasks())}")
@@ -77,9 +73,9 @@ def check_task(name: str) -> str:
 
 
 def web_tasks() -> list[str]:
-    """The tasks the app plays: those of two robots a team (the flocking task's eight
-    robots are not built in the app yet, docs/tasks.md)."""
-    return [t for t, task in TASKS.items() if task.robots_per_team == 2]
+    """The tasks the app plays: every task of :data:`evbots.tasks.TASKS` (the flocking
+    task's eight robots included, docs/web.md "Tasks")."""
+    return list(TASKS)
 
 
 def canonical_spec(text: str) -> str:

@@ -10,8 +10,12 @@ A replay plays a task (``ctf`` unless asked): a task other than ``ctf`` is playe
 its game options and named in the JSON (``"task"``; a sound replay also gives
 ``"sound_rings"``, the radii of the rings the canvas draws round each goal, as the figures
 do; every one gives ``"extra_inputs"``, the layout of the inputs after the 150 video ones
-that the strip and the robot's eye draw, and a forage replay ``"food_radius"``:
-:func:`task_json`); a Capture the Flag replay is the game and the JSON it always was.
+that the strip and the robot's eye draw, and a forage replay ``"food_radius"``; a flocking
+replay (dissertation 7.3.3) gives ``"robots_per_team"`` (its ``poses``, ``commands`` and
+``inputs`` carry all ``2 R`` robots in the move order red0, green0, red1, green1, ...),
+``"gather_radius"`` (the end condition the canvas draws round each team's centroid) and
+``"no_goals": true`` with ``"goals": []``, as its games have none: :func:`task_json`); a
+Capture the Flag replay is the game and the JSON it always was.
 
 Games are deterministic, so a replay is computed once (:func:`replay_json`, in the
 server's replay pool) and its JSON kept in a bounded least-recently-used cache
@@ -40,8 +44,8 @@ from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
 __all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "SOUND_LABELS", "ReplayCache", "check_world",
-           "encode_json", "extra_inputs_json", "play_replay", "replay_json", "task_json",
-           "task_options", "warm_worker", "world_json"]
+           "encode_json", "extra_inputs_json", "goals_json", "play_replay", "replay_json",
+           "task_json", "task_options", "warm_worker", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -95,8 +99,10 @@ def task_json(task: str) -> dict[str, Any]:
     """What a replay's or a human game's JSON says of its task: nothing for ``ctf`` (its
     JSON is what it was), else ``{"task": NAME}``, the ``extra_inputs`` layout
     (:func:`extra_inputs_json`), where the goals emit sound the ``sound_rings`` radii in
-    inches (:func:`~evbots.tasks.sound_model.ring_radii`) and where there is food its
-    ``food_radius`` in inches."""
+    inches (:func:`~evbots.tasks.sound_model.ring_radii`), where there is food its
+    ``food_radius`` in inches, and where the game ends by gathering (flocking) its
+    ``robots_per_team``, its ``gather_radius`` in inches and ``no_goals`` (its goals are
+    placed far outside the world, :mod:`evbots.worlds.flock`: a replay lists none)."""
     if task == DEFAULT_TASK:
         return {}
     spec = get_task(task)
@@ -105,7 +111,18 @@ def task_json(task: str) -> dict[str, Any]:
         out["sound_rings"] = [round(r, 3) for r in ring_radii(spec.sound)]
     if spec.food is not None:
         out["food_radius"] = spec.food.radius
+    if spec.end == "gather":
+        out.update(robots_per_team=spec.robots_per_team, gather_radius=spec.gather_radius,
+                   no_goals=True)
     return out
+
+
+def goals_json(task: str, goals: np.ndarray) -> list[list[float]]:
+    """The goals a replay or a human game lists: none in a task without goals
+    (:func:`task_json`'s ``no_goals``), else the game's two."""
+    if task_json(task).get("no_goals"):
+        return []
+    return np.round(goals, 3).tolist()
 
 
 def play_replay(world_name: str, red: Any, green: Any, seed: int,
@@ -134,7 +151,7 @@ def play_replay(world_name: str, red: Any, green: Any, seed: int,
         "world": world_json(world),
         "seed": seed, "max_steps": max_steps, "steps": steps,
         "winner": ("red", "green")[winner] if winner >= 0 else None,
-        "goals": np.round(rec.goals[0], 3).tolist(),
+        "goals": goals_json(task, rec.goals[0]),
         "poses": np.round(rec.poses[0, : steps + 1], 3).tolist(),
         "commands": np.round(rec.commands[0, :steps], 3).tolist(),
         "inputs": np.round(rec.inputs[0, :steps], 3).tolist(),

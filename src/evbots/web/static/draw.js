@@ -366,10 +366,13 @@ function drawSoundRings(ctx, v, goals, rings) {
   ctx.globalAlpha = 1;
 }
 
-// One frame: world, goals (opts.soundRings: the sound task's rings round them), food
+// One frame: world, goals (none in a flocking game; opts.soundRings: the sound task's
+// rings round them), food
 // (opts.food: the foraging task's items, opts.eaten: whether each is eaten by now, drawn
 // hollow and faint as the figures do; opts.foodRadius inches), paths up to frame t, robots
-// with headings, the selected fan (opts.extra: the task's input layout).
+// with headings, the selected fan (opts.extra: the task's input layout); with
+// opts.gatherRadius (flocking) each team's gathering circle, with opts.labels every robot's
+// name (red0, green0, ...). Every robot of poseSeq is drawn (8 in a flocking game).
 function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
   const ctx = canvas.getContext("2d"), v = worldView(canvas, world);
   drawWorld(ctx, v, world);
@@ -381,7 +384,7 @@ function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
     ctx.globalAlpha = 0.6; ctx.strokeStyle = FOOD_COLOUR; ctx.lineWidth = 1.5; ctx.beginPath();
     ctx.arc(v.X(f[0]), v.Y(f[1]), foodR - 0.75, 0, 2 * Math.PI); ctx.stroke(); ctx.globalAlpha = 1;
   });
-  for (let r = 0; r < 4; r++) {
+  for (let r = 0; r < poseSeq[0].length; r++) {
     ctx.strokeStyle = TEAM_COLOURS[r % 2]; ctx.globalAlpha = 0.35; ctx.lineWidth = 1; ctx.beginPath();
     for (let i = 0; i <= t; i++) {
       const p = poseSeq[i][r];
@@ -390,6 +393,7 @@ function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
     ctx.stroke(); ctx.globalAlpha = 1;
   }
   const poses = poseSeq[t];
+  if (opts.gatherRadius) drawGathering(ctx, v, poses, opts.gatherRadius);
   if (opts.selected !== undefined && opts.inputs) drawFan(ctx, v, world, poses[opts.selected], opts.inputs, opts.selected % 2, opts.extra);
   poses.forEach((p, r) => {
     const rad = world.robot_radius * v.s;
@@ -399,7 +403,39 @@ function drawScene(canvas, world, goals, poseSeq, t, opts = {}) {
     ctx.lineTo(v.X(p[0] + 1.6 * world.robot_radius * Math.cos(p[2])), v.Y(p[1] + 1.6 * world.robot_radius * Math.sin(p[2])));
     ctx.stroke();
   });
+  canvas.dataset.robots = JSON.stringify(poses.map((p, r) => robotName(r)));
+  if (opts.labels) poses.forEach((p, r) => robotLabel(ctx, v, world, p, r));
   return v;
+}
+
+// A robot's name: its team and its index in the team (move order red0, green0, red1, ...).
+function robotName(r) {
+  return `${r % 2 ? "green" : "red"}${r >> 1}`;
+}
+
+// The robot's name beside it, in its team's colour (games of more robots: flocking).
+function robotLabel(ctx, v, world, p, r) {
+  const rad = world.robot_radius * v.s;
+  ctx.font = "10px sans-serif"; ctx.fillStyle = TEAM_COLOURS[r % 2];
+  ctx.fillText(robotName(r), v.X(p[0]) + rad + 2, v.Y(p[1]) - rad);
+}
+
+// The flocking task's end condition (docs/tasks.md, "Flocking"): a faint circle of the
+// gathering radius round each team's centroid; a team wins once all its robots are inside.
+// canvas.dataset.gathering holds each team's centroid and radius in canvas pixels.
+function drawGathering(ctx, v, poses, radius) {
+  const circles = [0, 1].map((team) => {
+    const mine = poses.filter((p, r) => r % 2 === team);
+    const cx = mine.reduce((a, p) => a + p[0], 0) / mine.length;
+    const cy = mine.reduce((a, p) => a + p[1], 0) / mine.length;
+    ctx.globalAlpha = 0.45; ctx.strokeStyle = TEAM_COLOURS[team]; ctx.lineWidth = 1.5;
+    ctx.setLineDash([5, 4]); ctx.beginPath();
+    ctx.arc(v.X(cx), v.Y(cy), radius * v.s, 0, 2 * Math.PI); ctx.stroke();
+    ctx.setLineDash([]); ctx.globalAlpha = 1;
+    disc(ctx, v.X(cx), v.Y(cy), 2, TEAM_COLOURS[team], null);
+    return [v.X(cx), v.Y(cy), radius * v.s];
+  });
+  ctx.canvas.dataset.gathering = JSON.stringify(circles);
 }
 
 // The 150 inputs as five rows (types) of 30 cells (left to right): brightness = nearness.

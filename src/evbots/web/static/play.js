@@ -105,7 +105,7 @@ const Play = {
     if (eye) drawEye(eyeCanvas, s.inputs, g.robot % 2, g.world.n_groups, g.extra_inputs);
     else drawScene(canvas, g.world, g.goals, Play.poses, Play.poses.length - 1, { selected: g.robot, inputs: s.inputs,
       food: s.food, eaten: s.food_eaten_at && s.food_eaten_at.map((at) => at > 0), foodRadius: g.food_radius,
-      soundRings: g.sound_rings, extra: g.extra_inputs });
+      soundRings: g.sound_rings, extra: g.extra_inputs, gatherRadius: g.gather_radius, labels: Boolean(g.gather_radius) });
     drawStrip(document.getElementById("play-strip"), s.inputs, g.robot % 2, g.world.n_groups, g.extra_inputs);
     let text = `You: ${g.team} 0, with ${g.teammate}, against ${g.opponent}, in ${g.world.name}. Step ${s.steps}.`;
     if (s.finished) text += ` Game over: ${s.finished.result} (${s.finished.winner || "nobody"} won after ${s.finished.steps} steps).`;

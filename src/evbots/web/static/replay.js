@@ -20,6 +20,7 @@ const Replay = {
     setStatus("");
     history.replaceState(null, "", location.pathname + "#replay?" + q);
     Replay.game = g; Replay.t = 0;
+    Replay.robots(g.poses[0].length);
     const scrub = document.getElementById("rp-scrub");
     scrub.max = String(g.steps); scrub.value = "0";
     Replay.show(); Replay.play();
@@ -47,6 +48,21 @@ const Replay = {
     await Replay.load();
   },
 
+  // The robot selector: one option per robot of the game ("red 0", "green 0", "red 1",
+  // ...: 4 in Capture the Flag, 8 in a flocking game), the selection kept when it exists.
+  robots(n) {
+    const select = document.getElementById("rp-robot");
+    if (select.options.length !== n) {
+      select.replaceChildren(...Array.from({ length: n }, (_, r) => {
+        const o = document.createElement("option");
+        o.value = String(r); o.textContent = `${r % 2 ? "green" : "red"} ${r >> 1}`;
+        return o;
+      }));
+    }
+    if (Replay.selected >= n) Replay.selected = 0;
+    select.value = String(Replay.selected);
+  },
+
   show() {
     const g = Replay.game;
     if (!g) return;
@@ -57,7 +73,8 @@ const Replay = {
     // the foraging task's items, eaten by frame t or not (eaten at step s: hollow from frame s)
     const eaten = g.food ? g.food_eaten_at.map((s) => s > 0 && s <= t) : undefined;
     Replay.view = drawScene(canvas, g.world, g.goals, g.poses, t, { selected: k, inputs, food: g.food, eaten,
-      foodRadius: g.food_radius, soundRings: g.sound_rings, extra: g.extra_inputs });
+      foodRadius: g.food_radius, soundRings: g.sound_rings, extra: g.extra_inputs,
+      gatherRadius: g.gather_radius, labels: Boolean(g.gather_radius) });
     drawStrip(document.getElementById("replay-strip"), inputs, k % 2, g.world.n_groups, g.extra_inputs);
     document.getElementById("rp-scrub").value = String(t);
     const who = g.winner ? `${g.winner} won` : "draw";
