@@ -146,3 +146,31 @@ def test_a_flock_replay_draws_eight_named_robots_and_two_gathering_circles(page)
     assert all(differ >= 20 for _, differ in frame["circles"])  # a dashed ring is drawn
     page.select_option("#rp-robot", "7")
     assert page.evaluate("Replay.selected") == 7
+
+
+@pytest.mark.parametrize("team", ["red", "green"])
+def test_a_human_standing_still_in_a_flock_game_plays_the_engines_game_of_idle(app_client,
+                                                                              team):
+    """The person's zero commands beside idle teammates are the flock game play_matches
+    plays between idle and flocker: all eight robots, one set of rules."""
+    from evbots.controllers import CONTROLLERS
+    from evbots.game.single import play_one
+    from evbots.game.types import GameOptions
+    from evbots.worlds import load_world
+
+    new = app_client.post("/api/human/new", json={"task": "flock", "world": "test1",
+                                                  "team": team, "teammate": "idle",
+                                                  "opponent": "flocker", "seed": 3,
+                                                  "max_steps": 40}).json()
+    states = [new]
+    while not states[-1]["done"]:
+        states.append(app_client.post(f"/api/human/{new['game']}/step",
+                                      json={"left": 0.0, "right": 0.0}).json())
+    teams = [CONTROLLERS["idle"], CONTROLLERS["flocker"]]
+    if team == "green":
+        teams.reverse()
+    ref = play_one(load_world("test1"), *teams, seed=3, max_steps=40,
+                   options=GameOptions(task="flock"))
+    poses = np.array([s["poses"] for s in states])
+    assert poses.shape[1] == 2 * R and len(states) - 1 == ref.steps
+    np.testing.assert_allclose(poses, ref.record.poses[0, : ref.steps + 1], atol=1e-3)
