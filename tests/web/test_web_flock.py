@@ -174,3 +174,25 @@ def test_a_human_standing_still_in_a_flock_game_plays_the_engines_game_of_idle(a
     poses = np.array([s["poses"] for s in states])
     assert poses.shape[1] == 2 * R and len(states) - 1 == ref.steps
     np.testing.assert_allclose(poses, ref.record.poses[0, : ref.steps + 1], atol=1e-3)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not CHROMIUM.exists(), reason=f"browser tests need Chromium at {CHROMIUM}")
+def test_the_play_page_plays_a_flock_game_drawing_eight_robots_and_the_circles(page):
+    page.click("nav button[data-tab=play]")
+    page.wait_for_function("document.querySelectorAll('#play-opp option').length > 0")
+    page.select_option("#play-task", "flock")
+    page.wait_for_function("[...document.querySelectorAll('#play-opp option')]"
+                           ".some(o => o.value === 'flocker')")
+    page.select_option("#play-mate", "flocker")
+    page.select_option("#play-opp", "flocker")
+    page.select_option("#play-world", "test1")
+    page.fill("#play-steps", "5")
+    page.click("#play-start")
+    page.wait_for_function("document.getElementById('play-info').dataset.done === 'true'",
+                           timeout=60000)
+    assert page.evaluate("Play.game.task") == "flock" and page.evaluate("Play.game.goals") == []
+    canvas = "document.getElementById('play-canvas').dataset"
+    assert len(page.evaluate(f"JSON.parse({canvas}.robots)")) == 2 * R
+    assert len(page.evaluate(f"JSON.parse({canvas}.gathering)")) == 2
+    assert "Game over" in page.inner_text("#play-info")
