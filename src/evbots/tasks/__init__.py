@@ -31,7 +31,7 @@ reduction`), then the task's extra sensing (:meth:`Task.extra_inputs`); :meth:`T
 is the count a network must have to play it.
 
 Only tasks that run are listed (:data:`TASKS`): ``ctf`` (Capture the Flag, the default,
-bit for bit the game evbots has always played), ``sound`` (homing on sound, 7.3.3) and
+bit for bit the game evbots has always played), ``sound`` (homing on sound, 7.3.3),
 ``forage`` (group foraging, 7.3.3) and ``flock`` (flocking as a competitive game, 7.3.3).
 """
 
