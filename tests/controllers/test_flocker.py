@@ -9,6 +9,7 @@ import pytest
 
 from evbots.controllers import CONTROLLERS
 from evbots.controllers import flocker as fl
+from evbots.controllers import wall_rules as wr
 
 
 def _inputs(walls=1.0, own=None):
@@ -28,15 +29,15 @@ def _both(x):
 
 
 def test_rule1_spins_when_cornered_whatever_it_sees():
-    assert _both(_inputs(walls=0.2, own={10: 0.5})) == (-fl.SPIN, fl.SPIN)
+    assert _both(_inputs(walls=0.2, own={10: 0.5})) == (-wr.SPIN, wr.SPIN)
 
 
 def test_rule2_steers_towards_the_nearest_teammate_beyond_the_near_range():
     # group 17 is the nearer of the two beyond 12 in (0.2); group 5's, closer, is passed
     left, right = _both(_inputs(own={3: 0.4, 17: 0.25, 5: 0.1}))
     b = (14.5 - 17) / 14.5
-    assert (left, right) == (pytest.approx(fl.SPEED - fl.GAIN * b),
-                             pytest.approx(fl.SPEED + fl.GAIN * b))
+    assert (left, right) == (pytest.approx(wr.SPEED - wr.GAIN * b),
+                             pytest.approx(wr.SPEED + wr.GAIN * b))
     assert left > right
     assert _both(_inputs(own={17: 0.2}))[0] > _both(_inputs(own={17: 0.2}))[1]  # 0.2: beyond
 
@@ -49,14 +50,14 @@ def test_rule2_comes_before_the_wall_ahead_and_opponents_are_ignored():
     x = _inputs(own={14: 0.5})
     x[12:18] = 0.15
     x[60:90] = 0.05  # opponents everywhere, close: ignored
-    assert _both(x)[0] == pytest.approx(fl.SPEED - fl.GAIN * (0.5 / 14.5))
+    assert _both(x)[0] == pytest.approx(wr.SPEED - wr.GAIN * (0.5 / 14.5))
 
 
 def test_rule4_turns_off_a_wall_ahead_towards_the_roomier_side():
     x = _inputs()
     x[12:18] = 0.1
     x[20:30] = 0.3
-    assert _both(x) == (fl.CREEP, fl.TURN)
+    assert _both(x) == (wr.CREEP, wr.TURN)
 
 
 def test_rule5_searches_in_a_tight_arc_when_no_teammate_is_seen():

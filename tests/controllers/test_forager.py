@@ -9,6 +9,7 @@ import pytest
 
 from evbots.controllers import CONTROLLERS
 from evbots.controllers import forager as fg
+from evbots.controllers import wall_rules as wr
 from evbots.controllers.errors import ControllerError
 from evbots.evaluation.controller_spec import parse_controller
 
@@ -32,32 +33,32 @@ def _both(x):
 def test_rule2_steers_towards_the_nearest_food_seen():
     left, right = _both(_inputs(food={3: 0.4, 17: 0.2}))  # group 17 is nearer: right
     b = (14.5 - 17) / 14.5
-    assert (left, right) == (pytest.approx(fg.SPEED - fg.GAIN * b),
-                             pytest.approx(fg.SPEED + fg.GAIN * b))
+    assert (left, right) == (pytest.approx(wr.SPEED - wr.GAIN * b),
+                             pytest.approx(wr.SPEED + wr.GAIN * b))
     assert left > right
     left, right = _both(_inputs(food={0: 0.3}))  # far left: the right wheel at its limit
-    assert right == 1.0 and left == pytest.approx(fg.SPEED - fg.GAIN)
+    assert right == 1.0 and left == pytest.approx(wr.SPEED - wr.GAIN)
 
 
 def test_rule2_comes_before_the_wall_ahead():
     x = _inputs(food={14: 0.1})
     x[12:18] = 0.15  # a wall 9 in ahead, the item nearer in front of it
-    assert _both(x)[0] == pytest.approx(fg.SPEED - fg.GAIN * (0.5 / 14.5))
+    assert _both(x)[0] == pytest.approx(wr.SPEED - wr.GAIN * (0.5 / 14.5))
 
 
 def test_rule1_spins_when_cornered_whatever_it_sees():
-    assert _both(_inputs(walls=0.2, food={10: 0.1})) == (-fg.SPIN, fg.SPIN)
+    assert _both(_inputs(walls=0.2, food={10: 0.1})) == (-wr.SPIN, wr.SPIN)
 
 
 def test_rule3_turns_off_a_wall_ahead_towards_the_roomier_side():
     x = _inputs()
     x[12:18] = 0.1
     x[20:30] = 0.3  # less room on the right
-    assert _both(x) == (fg.CREEP, fg.TURN)
+    assert _both(x) == (wr.CREEP, wr.TURN)
     x = _inputs()
     x[12:18] = 0.1
     x[0:10] = 0.3
-    assert _both(x) == (fg.TURN, fg.CREEP)
+    assert _both(x) == (wr.TURN, wr.CREEP)
 
 
 def test_rule4_sweeps_in_a_left_arc_when_nothing_is_seen():

@@ -9,6 +9,7 @@ import pytest
 
 from evbots.controllers import CONTROLLERS
 from evbots.controllers import sound_homer as sh
+from evbots.controllers import wall_rules as wr
 
 
 def _inputs(walls=1.0, left=0.0, right=0.0):
@@ -29,31 +30,31 @@ def _both(x):
 
 def test_rule3_turns_towards_the_louder_microphone():
     left, right = _both(_inputs(left=0.25, right=0.15))  # b = 0.25
-    assert left == pytest.approx(sh.SPEED - sh.GAIN * 0.25)
-    assert right == pytest.approx(sh.SPEED + sh.GAIN * 0.25)
+    assert left == pytest.approx(wr.SPEED - wr.GAIN * 0.25)
+    assert right == pytest.approx(wr.SPEED + wr.GAIN * 0.25)
     assert _both(_inputs(left=0.3, right=0.0))[1] == 1.0  # b = 1: clipped to the range
     left, right = _both(_inputs(left=0.1, right=0.3))
     assert left > right  # louder on the right: turns right
 
 
 def test_rule3_drives_straight_when_both_are_equal_or_silent():
-    assert _both(_inputs(left=0.2, right=0.2)) == (sh.SPEED, sh.SPEED)
-    assert _both(_inputs(left=0.0, right=0.0)) == (sh.SPEED, sh.SPEED)
+    assert _both(_inputs(left=0.2, right=0.2)) == (wr.SPEED, wr.SPEED)
+    assert _both(_inputs(left=0.0, right=0.0)) == (wr.SPEED, wr.SPEED)
 
 
 def test_rule2_a_wall_ahead_turns_towards_the_roomier_half():
     x = _inputs(left=0.0, right=0.5)  # the sound says right ...
     x[12:18] = 0.1  # ... but a wall is 6 in ahead
     x[20:30] = 0.5  # and the right half is more cluttered
-    assert _both(x) == (sh.CREEP, sh.TURN)  # turns left
+    assert _both(x) == (wr.CREEP, wr.TURN)  # turns left
     x[20:30] = 1.0
     x[0:10] = 0.5
-    assert _both(x) == (sh.TURN, sh.CREEP)
+    assert _both(x) == (wr.TURN, wr.CREEP)
 
 
 def test_rule1_cornered_spins_towards_the_louder_microphone():
-    assert _both(_inputs(walls=0.2, left=0.4, right=0.1)) == (-sh.SPIN, sh.SPIN)
-    assert _both(_inputs(walls=0.2, left=0.1, right=0.4)) == (sh.SPIN, -sh.SPIN)
+    assert _both(_inputs(walls=0.2, left=0.4, right=0.1)) == (-wr.SPIN, wr.SPIN)
+    assert _both(_inputs(walls=0.2, left=0.1, right=0.4)) == (wr.SPIN, -wr.SPIN)
 
 
 def test_batch_equals_reference_on_random_inputs():

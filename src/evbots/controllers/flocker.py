@@ -41,7 +41,17 @@ from __future__ import annotations
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
-from evbots.controllers.wall_rules import CREEP, TURN, WALL_NEAR, turn_from_wall_ahead
+from evbots.controllers.wall_rules import (
+    CORNER,
+    SPIN,
+    group_bearing,
+    room,
+    room_reference,
+    steer,
+    steer_reference,
+    turn_from_wall_ahead,
+    wall_ahead_reference,
+)
 
 __all__ = ["N_INPUTS", "flocker_act", "flocker_act_batch", "flocker_reference"]
 
@@ -49,53 +59,35 @@ __all__ = ["N_INPUTS", "flocker_act", "flocker_act_batch", "flocker_reference"]
 N_INPUTS = 150
 #: The first own-robot input (group 0, the far left).
 OWN = 30
-#: Rule 1: below this sum of the 30 wall readings the robot is cornered.
-CORNER = 7.5
-#: Rule 1's wheel speed.
-SPIN = 0.6
 #: Rules 2-3: a teammate reading below this (12 in / 60 in) is already beside the robot.
 NEAR = 0.2
-#: Rule 2: forward speed and the steering gain towards the teammate.
-SPEED, GAIN = 0.8, 0.6
 #: Rule 3's wheel speed (a slow turn on the spot).
 LOOK = 0.3
 #: Rule 5's left and right wheel commands (a tight arc to the left).
 ARC_OUT, ARC_IN = 0.2, 0.8
 
 
-def _clip(v: float) -> float:
-    return min(1.0, max(-1.0, v))
-
-
 def flocker_reference(inputs: np.ndarray) -> tuple[float, float]:
     """The five rules for one robot (module docstring), in plain Python."""
     x = [float(v) for v in inputs[:N_INPUTS]]
-    left_room = sum(x[0:15])
-    right_room = sum(x[15:30])
+    left_room, right_room = room_reference(x)
     if left_room + right_room < CORNER:  # rule 1
         return -SPIN, SPIN
     own = x[OWN:OWN + 30]
     beyond = [r if r >= NEAR else 1.0 for r in own]
     target = min(beyond)
     if target < 1.0:  # rule 2
-        b = (14.5 - beyond.index(target)) / 14.5
-        return _clip(SPEED - GAIN * b), _clip(SPEED + GAIN * b)
+        return steer_reference((14.5 - beyond.index(target)) / 14.5)
     if min(own) < NEAR:  # rule 3
         return -LOOK, LOOK
-    if min(x[12:18]) < WALL_NEAR:  # rule 4
-        return (CREEP, TURN) if left_room >= right_room else (TURN, CREEP)
-    return ARC_OUT, ARC_IN  # rule 5
+    turn = wall_ahead_reference(x, left_room, right_room)  # rule 4
+    return turn if turn is not None else (ARC_OUT, ARC_IN)  # rule 5
 
 
 @kernel
 def flocker_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
     """One robot, compiled: :func:`flocker_reference` written to ``out_row`` (2,)."""
-    left_room = 0.0
-    for g in range(15):
-        left_room += inputs_row[g]
-    right_room = 0.0
-    for g in range(15, 30):
-        right_room += inputs_row[g]
+    left_room, right_room = room(inputs_row)
     if left_room + right_room < CORNER:
         out_row[0] = -SPIN
         out_row[1] = SPIN
@@ -111,9 +103,7 @@ def flocker_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
             target = r
             j = g
     if target < 1.0:  # rule 2
-        b = (14.5 - j) / 14.5
-        out_row[0] = min(1.0, max(-1.0, SPEED - GAIN * b))
-        out_row[1] = min(1.0, max(-1.0, SPEED + GAIN * b))
+        steer(group_bearing(j), out_row)
         return
     if close:  # rule 3
         out_row[0] = -LOOK

@@ -38,7 +38,17 @@ from __future__ import annotations
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
-from evbots.controllers.wall_rules import CREEP, TURN, WALL_NEAR, turn_from_wall_ahead
+from evbots.controllers.wall_rules import (
+    CORNER,
+    SPIN,
+    group_bearing,
+    room,
+    room_reference,
+    steer,
+    steer_reference,
+    turn_from_wall_ahead,
+    wall_ahead_reference,
+)
 
 __all__ = ["N_INPUTS", "forager_act", "forager_act_batch", "forager_reference"]
 
@@ -46,46 +56,28 @@ __all__ = ["N_INPUTS", "forager_act", "forager_act_batch", "forager_reference"]
 N_INPUTS = 180
 #: The first food input (group 0, the far left).
 FOOD = 150
-#: Rule 1: below this sum of the 30 wall readings the robot is cornered.
-CORNER = 7.5
-#: Rule 1's wheel speed.
-SPIN = 0.6
-#: Rule 2: forward speed and the steering gain towards food.
-SPEED, GAIN = 0.8, 0.6
 #: Rule 4's left and right wheel commands (a gentle arc to the left).
 ARC_OUT, ARC_IN = 0.5, 0.8
-
-
-def _clip(v: float) -> float:
-    return min(1.0, max(-1.0, v))
 
 
 def forager_reference(inputs: np.ndarray) -> tuple[float, float]:
     """The four rules for one robot (module docstring), in plain Python."""
     x = [float(v) for v in inputs[:N_INPUTS]]
-    left_room = sum(x[0:15])
-    right_room = sum(x[15:30])
+    left_room, right_room = room_reference(x)
     if left_room + right_room < CORNER:  # rule 1
         return -SPIN, SPIN
     food = x[FOOD:FOOD + 30]
     nearest = min(food)
     if nearest < 1.0:  # rule 2
-        b = (14.5 - food.index(nearest)) / 14.5
-        return _clip(SPEED - GAIN * b), _clip(SPEED + GAIN * b)
-    if min(x[12:18]) < WALL_NEAR:  # rule 3
-        return (CREEP, TURN) if left_room >= right_room else (TURN, CREEP)
-    return ARC_OUT, ARC_IN  # rule 4
+        return steer_reference((14.5 - food.index(nearest)) / 14.5)
+    turn = wall_ahead_reference(x, left_room, right_room)  # rule 3
+    return turn if turn is not None else (ARC_OUT, ARC_IN)  # rule 4
 
 
 @kernel
 def forager_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
     """One robot, compiled: :func:`forager_reference` written to ``out_row`` (2,)."""
-    left_room = 0.0
-    for g in range(15):
-        left_room += inputs_row[g]
-    right_room = 0.0
-    for g in range(15, 30):
-        right_room += inputs_row[g]
+    left_room, right_room = room(inputs_row)
     if left_room + right_room < CORNER:
         out_row[0] = -SPIN
         out_row[1] = SPIN
@@ -97,9 +89,7 @@ def forager_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
             nearest = inputs_row[FOOD + g]
             j = g
     if nearest < 1.0:
-        b = (14.5 - j) / 14.5
-        out_row[0] = min(1.0, max(-1.0, SPEED - GAIN * b))
-        out_row[1] = min(1.0, max(-1.0, SPEED + GAIN * b))
+        steer(group_bearing(j), out_row)
         return
     if turn_from_wall_ahead(inputs_row, left_room, right_room, out_row):  # rule 3
         return

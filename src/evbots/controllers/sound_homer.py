@@ -35,7 +35,16 @@ from __future__ import annotations
 import numpy as np
 
 from evbots._numba import kernel, parallel_kernel, prange
-from evbots.controllers.wall_rules import CREEP, TURN, WALL_NEAR, turn_from_wall_ahead
+from evbots.controllers.wall_rules import (
+    CORNER,
+    SPIN,
+    room,
+    room_reference,
+    steer,
+    steer_reference,
+    turn_from_wall_ahead,
+    wall_ahead_reference,
+)
 
 __all__ = ["N_INPUTS", "sound_homer_act", "sound_homer_act_batch", "sound_homer_reference"]
 
@@ -43,38 +52,26 @@ __all__ = ["N_INPUTS", "sound_homer_act", "sound_homer_act_batch", "sound_homer_
 N_INPUTS = 154
 #: The opponent goal's left and right microphones.
 OPP_LEFT, OPP_RIGHT = 152, 153
-#: Rule 1: below this sum of the 30 wall readings the robot is cornered.
-CORNER = 7.5
-#: Rule 1's wheel speed.
-SPIN = 0.6
-#: Rule 3's forward speed and steering gain.
-SPEED, GAIN = 0.8, 0.6
 
 
 def sound_homer_reference(inputs: np.ndarray) -> tuple[float, float]:
     """The three rules for one robot (module docstring), in plain Python."""
     x = [float(v) for v in inputs[:N_INPUTS]]
-    left_room = sum(x[0:15])
-    right_room = sum(x[15:30])
+    left_room, right_room = room_reference(x)
     loud_left, loud_right = x[OPP_LEFT], x[OPP_RIGHT]
     if left_room + right_room < CORNER:  # rule 1
         return (-SPIN, SPIN) if loud_left >= loud_right else (SPIN, -SPIN)
-    if min(x[12:18]) < WALL_NEAR:  # rule 2
-        return (CREEP, TURN) if left_room >= right_room else (TURN, CREEP)
+    turn = wall_ahead_reference(x, left_room, right_room)  # rule 2
+    if turn is not None:
+        return turn
     total = loud_left + loud_right  # rule 3
-    b = (loud_left - loud_right) / total if total > 0.0 else 0.0
-    return min(1.0, max(-1.0, SPEED - GAIN * b)), min(1.0, max(-1.0, SPEED + GAIN * b))
+    return steer_reference((loud_left - loud_right) / total if total > 0.0 else 0.0)
 
 
 @kernel
 def sound_homer_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
     """One robot, compiled: :func:`sound_homer_reference` written to ``out_row`` (2,)."""
-    left_room = 0.0
-    for g in range(15):
-        left_room += inputs_row[g]
-    right_room = 0.0
-    for g in range(15, 30):
-        right_room += inputs_row[g]
+    left_room, right_room = room(inputs_row)
     loud_left = inputs_row[OPP_LEFT]
     loud_right = inputs_row[OPP_RIGHT]
     if left_room + right_room < CORNER:
@@ -85,9 +82,7 @@ def sound_homer_act(inputs_row: np.ndarray, out_row: np.ndarray) -> None:
     if turn_from_wall_ahead(inputs_row, left_room, right_room, out_row):  # rule 2
         return
     total = loud_left + loud_right
-    b = (loud_left - loud_right) / total if total > 0.0 else 0.0
-    out_row[0] = min(1.0, max(-1.0, SPEED - GAIN * b))
-    out_row[1] = min(1.0, max(-1.0, SPEED + GAIN * b))
+    steer((loud_left - loud_right) / total if total > 0.0 else 0.0, out_row)
 
 
 @parallel_kernel
