@@ -1,7 +1,9 @@
 """Game drawings of every task (docs/tasks.md): a sound game's goals carry rings where
 their sound has fallen to 80, 50 and 20 % and its title names the task; a foraging game
 draws its food (uneaten filled, eaten hollow) at the recorded places, its scores in the
-title, no goals, and fans that see the food; a Capture the Flag drawing has none of it."""
+title, no goals, and fans that see the food; a flocking game draws a dashed circle of the
+gathering radius round each team's centroid at the end; a Capture the Flag drawing has none
+of it."""
 
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from matplotlib.patches import Circle
 from evbots.controllers.registry import CONTROLLERS
 from evbots.figures.game import (
     FOOD_COLOUR,
+    GATHER_LABEL,
     SOUND_LABEL,
     Team,
     draw_fans,
@@ -106,15 +109,16 @@ def test_a_sound_figure_rings_each_goal_where_its_sound_falls_and_names_the_task
     assert not _patches(ax, "food uneaten") and not _patches(ax, "food eaten")
 
 
-def test_a_ctf_figure_has_no_rings_no_food_and_no_task_in_its_title():
+def test_a_ctf_figure_has_no_rings_no_food_no_gathering_and_no_task_in_its_title():
     game = play_one(load_world("test1"), CONTROLLERS["kb"], CONTROLLERS["idle"], seed=2,
                     max_steps=300)
     fig = make_game_figure(game)
     ax = fig.axes[0]
     labels = {p.get_label() for p in ax.patches}
-    assert not labels & {"sound ring", "food uneaten", "food eaten"}
+    assert not labels & {"sound ring", "food uneaten", "food eaten", "gathering circle"}
+    assert not [p for p in ax.patches if isinstance(p, Circle) and p.get_linestyle() == "--"]
     assert ax.get_title() == f"test1, seed 2: red won in {game.steps} steps"
-    assert not any("food" in s or "sound" in s for s in _legend(fig))
+    assert not any("food" in s or "sound" in s or "gather" in s for s in _legend(fig))
 
 
 def test_ring_radii_are_where_a_microphone_facing_the_goal_hears_that_share():
@@ -168,9 +172,29 @@ def test_a_forage_strip_names_the_task_and_each_panels_scores(forage_game):
                                if isinstance(p, Circle)}  # no goal discs
 
 
-def test_a_flocking_figure_draws_all_eight_trails_no_goals_and_names_the_task():
-    game = play_one(load_world("test1"), CONTROLLERS["flocker"], CONTROLLERS["idle"], seed=3,
+@pytest.fixture(scope="module")
+def flock_game():
+    return play_one(load_world("test1"), CONTROLLERS["flocker"], CONTROLLERS["idle"], seed=3,
                     options=GameOptions(task="flock"), max_steps=60)
+
+
+def test_a_flocking_figure_circles_each_teams_centroid_at_the_end_with_the_radius(flock_game):
+    fig = make_game_figure(flock_game, teams=(Team("flocker"), Team("idle")))
+    ax = fig.axes[0]
+    circles = _patches(ax, "gathering circle")
+    assert len(circles) == 2
+    end = flock_game.record.poses[0, -1]
+    for t, circle in enumerate(circles):
+        np.testing.assert_allclose(circle.center, end[t::2, :2].mean(axis=0))
+        assert circle.get_radius() == 12.0  # the flock task's gather_radius
+        assert circle.get_linestyle() == "--" and circle.get_facecolor()[3] == 0.0
+    assert not np.allclose(circles[0].center, circles[1].center)
+    legend = _legend(fig)
+    assert GATHER_LABEL in legend and SOUND_LABEL not in legend
+
+
+def test_a_flocking_figure_draws_all_eight_trails_no_goals_and_names_the_task(flock_game):
+    game = flock_game
     assert game.record.poses.shape[1:] == (61, 8, 3)
     fig = make_game_figure(game, teams=(Team("flocker"), Team("idle")))
     ax = fig.axes[0]

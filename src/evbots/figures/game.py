@@ -5,7 +5,9 @@ team's colour where their sound has fallen to 80, 50 and 20 % of its loudness at
 source (:func:`evbots.tasks.sound_model.ring_radii`), and the title names the task; a
 foraging game draws its food (items uneaten at the end filled, eaten ones hollow), the
 teams' scores in the title and no goals (they lie outside the world), and its sensor fans
-see the food left at the end.
+see the food left at the end; a flocking game draws, faint and dashed in each team's
+colour, the gathering radius round the team's centroid at the end (a team wins when all
+its robots lie within it, dissertation 7.3.3).
 
 Every drawing is a pure function of a played game (:class:`~evbots.game.single.PlayedGame`)
 and of who played it (:class:`Team`): ``make_*`` return the matplotlib ``Figure`` (tests read
@@ -43,6 +45,8 @@ KIND_NAMES = ("wall", "red_robot", "green_robot", "red_goal", "green_goal", "foo
 FOOD_COLOUR = "#8c564b"
 #: The label of the legend entry of the sound task's rings.
 SOUND_LABEL = "goal emitting sound (sound task)"
+#: The label of the legend entry of the flocking task's gathering circles.
+GATHER_LABEL = "gathering radius round the team's centroid (flocking task)"
 
 
 def draw_fans(ax, game: PlayedGame, step: int, alpha: float = 0.35) -> None:
@@ -104,6 +108,25 @@ def draw_sound(ax: Axes, game: PlayedGame) -> None:
         for radius in ring_radii(model):
             ax.add_patch(Circle((x, y), radius, facecolor="none", edgecolor=TEAM_COLOURS[name],
                                 lw=0.8, alpha=0.35, zorder=1, label="sound ring"))
+
+
+def team_centroids(poses: np.ndarray) -> np.ndarray:
+    """``(2, 2)``: the centroid of each team's robots in one step's ``poses (R, 3)``
+    (team ``k % 2``, as :mod:`evbots.simulation.gathering` reads them)."""
+    return np.array([poses[t::2, :2].mean(axis=0) for t in range(2)])
+
+
+def draw_gathering(ax: Axes, game: PlayedGame, step: int | None = None) -> None:
+    """The flocking task's gathering radius as a faint dashed circle in each team's colour
+    round its centroid at ``step`` (default: the end), ``ax.patches`` labelled
+    ``gathering circle``."""
+    radius = get_task(game.task).gather_radius
+    poses = game.record.poses[0]
+    centres = team_centroids(poses[-1 if step is None else step])
+    for t, name in enumerate(TEAM_NAMES):
+        ax.add_patch(Circle(tuple(centres[t]), radius, facecolor="none",
+                            edgecolor=TEAM_COLOURS[name], lw=0.8, ls="--", alpha=0.5,
+                            zorder=2, label="gathering circle"))
 
 
 def draw_food(ax: Axes, game: PlayedGame, step: int | None = None) -> None:
@@ -191,6 +214,8 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
         draw_sound(ax, game)
     if game.food is not None:
         draw_food(ax, game)
+    if get_task(game.task).gather_radius > 0.0:
+        draw_gathering(ax, game)
     if fans:
         draw_fans(ax, game, poses.shape[0] - 1)
     for r in range(poses.shape[1]):
@@ -206,12 +231,16 @@ def draw_game_on(ax: Axes, game: PlayedGame, fans: bool = True) -> None:
 
 def task_handles(games: Sequence[PlayedGame]) -> list[Artist]:
     """The legend entries of what a task adds to the drawings of ``games`` (one task): the
-    sound task's rings; the foraging task's food, uneaten and eaten (those drawn)."""
+    sound task's rings; the foraging task's food, uneaten and eaten (those drawn); the
+    flocking task's gathering circles."""
     game = games[0]
     handles: list[Artist] = []
     if get_task(game.task).sound is not None:
         handles.append(Line2D([], [], marker="o", ms=11, mfc="none", mec="#777777", alpha=0.6,
                               ls="none", label=SOUND_LABEL))
+    if get_task(game.task).gather_radius > 0.0:
+        handles.append(Line2D([], [], color="#777777", lw=0.8, ls="--", alpha=0.7,
+                              label=GATHER_LABEL))
     eaten = [g.food_eaten_at for g in games if g.food_eaten_at is not None]
     if any(np.any(at == 0) for at in eaten):
         handles.append(Line2D([], [], marker="o", ms=5, mfc=FOOD_COLOUR, mec="black",
@@ -395,6 +424,8 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
             draw_sound(ax, game)
         if game.food is not None:
             draw_food(ax, game, t)
+        if get_task(game.task).gather_radius > 0.0:
+            draw_gathering(ax, game, t)
         for r in range(poses.shape[1]):
             colour = TEAM_COLOURS[TEAM_NAMES[r % 2]]
             ax.plot(poses[: t + 1, r, 0], poses[: t + 1, r, 1], color=colour, lw=0.8)
@@ -419,8 +450,8 @@ def game_video(game: PlayedGame, path: str | Path, fps: int = 10, every: int = 1
         raise ValueError(f"{path}: video must be .gif or .mp4")
 
 
-__all__ = ["FOOD_COLOUR", "SOUND_LABEL", "Team", "draw_fans", "draw_food",
-           "draw_game_on", "draw_game", "draw_sound", "draw_strip", "food_text", "game_title",
-           "task_handles", "task_text",
+__all__ = ["FOOD_COLOUR", "GATHER_LABEL", "SOUND_LABEL", "Team", "draw_fans", "draw_food",
+           "draw_game_on", "draw_game", "draw_gathering", "draw_sound", "draw_strip",
+           "food_text", "game_title", "task_handles", "task_text", "team_centroids",
            "game_video", "legend_handles", "make_game_figure", "make_strip_figure",
            "outcome_text", "MissingExtraError", "SimParams"]
