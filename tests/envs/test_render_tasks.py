@@ -11,7 +11,15 @@ import numpy as np
 import pytest
 
 from evbots.envs import CaptureTheFlagEnv, parallel_env
-from evbots.envs.render import _FOOD, _FOOD_EATEN, _RING, _ROBOT, FrameRenderer, faint
+from evbots.envs.render import (
+    _FOOD,
+    _FOOD_EATEN,
+    _GATHER,
+    _RING,
+    _ROBOT,
+    FrameRenderer,
+    faint,
+)
 from evbots.figures.game import FOOD_COLOUR
 from evbots.figures.style import TEAM_COLOURS
 from evbots.simulation.params import ROBOT_RADIUS
@@ -161,3 +169,28 @@ def test_the_gym_human_window_names_its_task():
     assert ctf._window.title == "evbots capture the flag"
     assert forage._window.title == "evbots group foraging"
     assert forage._renderer.task == "forage" and forage._renderer.food_radius == 1.0
+
+
+def test_a_flock_frame_circles_each_teams_centroid_at_the_gathering_radius():
+    e = parallel_env(world="test1", max_steps=30, task="flock", render_mode="rgb_array")
+    e.reset(seed=3)
+    st = e._match.stepper
+    assert st.poses.shape[1] == 8 and e._renderer.gather_radius == 12.0
+    for _ in range(3):
+        e.step({a: np.array([0.8, 0.5 if i % 2 else -0.2]) for i, a in enumerate(e.agents)})
+    frame = e.render()
+    for k in range(2):
+        centre = st.poses[0, k::2, :2].mean(axis=0)
+        d = _ring_distances(frame, _GATHER[k], centre, e.world.height)
+        assert d.size > 0 and np.abs(d - 12.0).max() <= 0.5 / 3.0 + 1e-9  # all on the circle
+        assert d.size > 0.5 * 2 * np.pi * 12.0 * 3.0  # drawn most of the way round
+    assert _GATHER == (faint(_ROBOT[0], 0.5), faint(_ROBOT[1], 0.5))
+
+
+def test_frames_of_the_other_tasks_have_no_gathering_circle():
+    for task in ("ctf", "sound", "forage"):
+        e = parallel_env(world="test1", max_steps=30, task=task, render_mode="rgb_array")
+        e.reset(seed=3)
+        assert e._renderer.gather_radius == 0.0
+        frame = e.render()
+        assert not any((frame == c).all(axis=2).any() for c in _GATHER), task

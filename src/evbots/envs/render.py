@@ -9,7 +9,9 @@ sound game's goals carry one-pixel rings in their team's colour, faint, where th
 has fallen to 80, 50 and 20 % (:func:`evbots.tasks.sound_model.ring_radii`: 12, 24 and
 48 in), drawn under the walls; a foraging game's food items are filled discs
 (``FOOD_COLOUR`` of the figures) until eaten and then hollow, faint rings of the item's
-radius. A Capture the Flag frame is the frame it always was, byte for byte.
+radius; a flocking game's frames carry a faint one-pixel circle in each team's colour, of
+the gathering radius (12 in), round the team's current centroid, drawn under the walls and
+the robots. A Capture the Flag frame is the frame it always was, byte for byte.
 
 The colours are those of the figures written as RGB (this module does not import
 matplotlib, which takes 2 s); tests/envs/test_render_tasks.py checks they agree. A faint
@@ -52,6 +54,8 @@ def faint(colour: tuple[int, int, int], alpha: float) -> tuple[int, int, int]:
 
 #: The sound rings, the figures' team colours at alpha 0.35 (red, green goal).
 _RING = (faint(_ROBOT[0], 0.35), faint(_ROBOT[1], 0.35))
+#: The gathering circles, the figures' team colours at alpha 0.5 (red, green team).
+_GATHER = (faint(_ROBOT[0], 0.5), faint(_ROBOT[1], 0.5))
 #: An eaten food item's ring, the figures' food colour at alpha 0.6.
 _FOOD_EATEN = faint(_FOOD, 0.6)
 #: Largest frame edge in pixels (bounds memory before allocating).
@@ -84,6 +88,8 @@ class FrameRenderer:
         #: Radii of the rings round each goal (inches; none without sound).
         self.rings = tuple(ring_radii(spec.sound)) if spec.sound is not None else ()
         self.food_radius = spec.food.radius if spec.food is not None else 0.0
+        #: The gathering radius circled round each team's centroid (inches; 0: none).
+        self.gather_radius = float(spec.gather_radius)
         self.background = np.empty((self.height, self.width, 3), dtype=np.uint8)
         self.background[:] = _BACKGROUND
         self.background[walls] = _WALL
@@ -127,15 +133,19 @@ class FrameRenderer:
 
     def frame(self, poses: np.ndarray, goals: np.ndarray, food: np.ndarray | None = None,
               eaten: np.ndarray | None = None) -> np.ndarray:
-        """uint8 ``(H, W, 3)`` frame of one game: ``poses (4, 3)`` (move order, team k %
-        2), ``goals (2, 2)`` red then green; in the foraging task ``food (F, 2)`` and
-        ``eaten (F,)`` (the step each item was eaten at, 0 while uneaten: the stepper's
-        ``food`` and ``eaten``)."""
+        """uint8 ``(H, W, 3)`` frame of one game: ``poses (R, 3)`` (move order, team k %
+        2; R is 8 in the flocking task, else 4), ``goals (2, 2)`` red then green; in the
+        foraging task ``food (F, 2)`` and ``eaten (F,)`` (the step each item was eaten
+        at, 0 while uneaten: the stepper's ``food`` and ``eaten``)."""
         out = self.background.copy()
         for k in range(2):
             for radius in self.rings:
                 self._ring(out, float(goals[k, 0]), float(goals[k, 1]), radius, _RING[k],
                            open_only=True)
+        if self.gather_radius > 0.0:
+            for k in range(2):
+                cx, cy = (float(v) for v in poses[k::2, :2].mean(axis=0))
+                self._ring(out, cx, cy, self.gather_radius, _GATHER[k], open_only=True)
         for k in range(2):
             self._disc(out, float(goals[k, 0]), float(goals[k, 1]), GOAL_RADIUS, _GOAL[k])
         if food is not None:
