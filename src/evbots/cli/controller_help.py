@@ -4,38 +4,28 @@
 ``announce`` callback of :meth:`evbots.evaluation.controller_spec.ControllerSpec.resolve` that
 prints, on stderr, which network a run directory stood for.
 
-The named controllers in the help are read from the registry's source
-(:data:`evbots.controllers.registry.CONTROLLERS`, in its order) rather than imported: the
-registry imports every compiled kernel, and ``--help`` imports no Numba
-(tests/trust/test_cli_startup.py). A new registry entry is thus in every command's help
-without anyone editing it.
+The named controllers in the help are :data:`CONTROLLER_NAMES`, the keys of
+:data:`evbots.controllers.registry.CONTROLLERS` in its order, written here because the
+registry imports every compiled kernel and ``--help`` imports no Numba
+(tests/trust/test_cli_startup.py); tests/trust/test_controller_help.py fails when the two
+differ, so a new registry entry cannot be missing from the help.
 """
 
 from __future__ import annotations
 
-import ast
-from pathlib import Path
 from typing import Any
 
 from evbots.cli.errors import note
 
-__all__ = ["CTRL_HELP", "announce_network", "registered_names"]
+__all__ = ["CONTROLLER_NAMES", "CTRL_HELP", "announce_network"]
 
-#: The registry's source file (read, never imported, here).
-REGISTRY_SOURCE = Path(__file__).resolve().parent.parent / "controllers" / "registry.py"
-
-
-def registered_names(source: Path = REGISTRY_SOURCE) -> tuple[str, ...]:
-    """The keys of the ``CONTROLLERS`` dict literal in ``source``, in order."""
-    for node in ast.parse(source.read_text(encoding="utf-8")).body:
-        if (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)
-                and node.target.id == "CONTROLLERS" and isinstance(node.value, ast.Dict)):
-            return tuple(ast.literal_eval(key) for key in node.value.keys if key is not None)
-    raise LookupError(f"{source}: no CONTROLLERS: dict[...] = {{...}} literal")
+#: The registry's controller names, in its order (module docstring).
+CONTROLLER_NAMES = ("kb", "kb-table", "kb-table-literal", "random", "wanderer", "idle",
+                    "sound-homer", "forager", "flocker")
 
 
 #: The controller forms, for the help of every controller option.
-CTRL_HELP = (", ".join(registered_names()) + "; a network file "
+CTRL_HELP = (", ".join(CONTROLLER_NAMES) + "; a network file "
              "(FILE.json, FILE, FILE#K); a run directory RUN: its chapter-6 best "
              "(RUN/best/best_GGGG.evb, highest GGGG, written by `evbots best`) or, if none "
              "was selected, the training-fittest of its last generation; RUN@GEN: the same "
