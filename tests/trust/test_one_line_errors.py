@@ -141,3 +141,60 @@ def test_ctrl_c_during_start_up_is_one_line_and_exit_130(tmp_path):
     _, err = proc.communicate(timeout=300)
     assert "Traceback" not in err, err
     assert proc.returncode == 130 and "interrupted" in err, (proc.returncode, err)
+
+
+_SWALLOWED = """
+import sys, time, weakref
+if sys.argv[1] == "hook":
+    from evbots.cli.errors import stops_not_lost
+    sys.unraisablehook = stops_not_lost(sys.unraisablehook)
+class Thing:
+    pass
+def callback(ref):
+    raise {exc}
+thing = Thing()
+ref = weakref.ref(thing, callback)
+try:
+    del thing  # the callback runs here; Python cannot raise from it, and swallows it
+    for _ in range(400):  # 2 s: the stop is delivered again 0.05 s after the callback
+        time.sleep(0.005)
+    print("ran on")
+except KeyboardInterrupt as exc:
+    print("stopped", type(exc).__name__)
+"""
+
+
+@pytest.mark.parametrize(("exc", "stopped"), [("KeyboardInterrupt", "KeyboardInterrupt"),
+                                               ("Terminated", "Terminated")])
+def test_a_stop_swallowed_in_a_callback_is_delivered_again_not_lost(exc, stopped):
+    # Ctrl-C that lands in a weakref callback of the import system (a command importing
+    # NumPy or Numba) is swallowed by Python, "Exception ignored ..." and a traceback, and
+    # the command ran on (seen once in CI); the evbots process's hook delivers it again
+    import subprocess
+    import sys
+
+    head = "from evbots.cli.errors import Terminated\n" if exc == "Terminated" else ""
+    code = head + _SWALLOWED.format(exc=exc + "()")
+    if exc == "Terminated":  # SIGTERM's handler, as guard() installs it for a command
+        code = code.replace("class Thing:", "import signal\nfrom evbots.cli.errors import "
+                            "_terminated\nsignal.signal(signal.SIGTERM, _terminated)\n"
+                            "class Thing:")
+    plain = subprocess.run([sys.executable, "-c", code, "plain"], capture_output=True,
+                           text=True, timeout=120)
+    hooked = subprocess.run([sys.executable, "-c", code, "hook"], capture_output=True,
+                            text=True, timeout=120)
+    assert plain.stdout.strip() == "ran on" and "Exception ignored" in plain.stderr
+    assert hooked.stdout.strip() == f"stopped {stopped}", (hooked.stdout, hooked.stderr)
+    assert "Traceback" not in hooked.stderr and "Exception ignored" not in hooked.stderr
+
+
+def test_the_stop_hook_passes_every_other_unraisable_on():
+    import types
+
+    from evbots.cli.errors import stops_not_lost
+
+    seen: list = []
+    event = types.SimpleNamespace(exc_type=ValueError, exc_value=ValueError("x"),
+                                  exc_traceback=None, err_msg=None, object=None)
+    stops_not_lost(seen.append)(event)
+    assert seen == [event]

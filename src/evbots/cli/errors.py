@@ -147,6 +147,37 @@ def _terminated(signum: int, frame: object) -> None:
     raise Terminated()
 
 
+def stops_not_lost(previous: Callable[[Any], Any]) -> Callable[[Any], Any]:
+    """A :data:`sys.unraisablehook` for the ``evbots`` process (``cli.main.main`` installs
+    it; nothing does on import): Python swallows an exception raised where it cannot
+    propagate (a weakref callback of the import system, when Ctrl-C lands inside one),
+    prints "Exception ignored in ..." with a traceback, and the command would run on. A
+    :class:`KeyboardInterrupt` there (:class:`Terminated` too) is delivered again to the
+    main thread a moment later (from a timer thread: delivered at once, the handler would
+    run inside this hook, where it is swallowed again), so the command stops as on every
+    other Ctrl-C or ``SIGTERM``; the
+    start-up handlers' ``SystemExit`` (their line already written) ends the process with
+    its status; every other exception goes to ``previous``."""
+    import _thread
+    import os
+    import signal
+    import sys
+    import threading
+
+    def hook(unraisable: Any) -> None:
+        exc = unraisable.exc_value
+        if isinstance(exc, KeyboardInterrupt):
+            signum = signal.SIGTERM if isinstance(exc, Terminated) else signal.SIGINT
+            threading.Timer(0.05, _thread.interrupt_main, (signum,)).start()
+            return
+        if isinstance(exc, SystemExit):
+            sys.stderr.flush()
+            os._exit(exc.code if isinstance(exc.code, int) else 1)
+        previous(unraisable)
+
+    return hook
+
+
 def interrupted(exc: BaseException, detail: str = "") -> typer.Exit:
     """The line and the exit for Ctrl-C (``interrupted``, 130) or ``SIGTERM``
     (``terminated``, 143: 128 + the signal, as a shell reports it), with ``detail`` (what

@@ -49,7 +49,7 @@ from evbots.cli import (  # noqa: E402
     vision_cmd,
     world_cmd,
 )
-from evbots.cli.errors import OneLineErrorsGroup, guard_app  # noqa: E402
+from evbots.cli.errors import OneLineErrorsGroup, guard_app, stops_not_lost  # noqa: E402
 
 app = typer.Typer(help="evbots: evolve robot teams that play Capture the Flag (Nelson 2003).",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False,
@@ -103,6 +103,7 @@ def main() -> None:
     """Console-script entry point."""
     if _MAIN_THREAD:  # Ctrl-C is one line until the command starts (cli.errors.guard)
         signal.signal(signal.SIGINT, _interrupted_at_start)
+        sys.unraisablehook = stops_not_lost(sys.unraisablehook)  # nor lost in a callback
     app(prog_name="evbots")
 
 
