@@ -144,7 +144,10 @@ def test_ctrl_c_during_start_up_is_one_line_and_exit_130(tmp_path):
 
 
 _SWALLOWED = """
-import sys, time, weakref
+import signal, sys, time, weakref
+# Ctrl-C raises KeyboardInterrupt, as in an evbots command (a child of a test runner may
+# inherit SIGINT ignored, where nothing is delivered again)
+signal.signal(signal.SIGINT, signal.default_int_handler)
 if sys.argv[1] == "hook":
     from evbots.cli.errors import stops_not_lost
     sys.unraisablehook = stops_not_lost(sys.unraisablehook)
