@@ -111,14 +111,15 @@ N_ROBOTS = 4
 BACKENDS = ("fast", "reference")
 #: Team of robot k in the move order: k % 2 (0 red, 1 green).
 TEAM_OF_ROBOT = np.arange(N_ROBOTS) % 2
-#: The robots in the move order.
-ROBOT_NAMES = ("red_0", "green_0", "red_1", "green_1")
 
 
 def robot_name(k: int) -> str:
     """The name of robot ``k`` in the move order: ``red_0``, ``green_0``, ``red_1``, ..."""
     return f"{('red', 'green')[k % 2]}_{k // 2}"
 
+
+#: The robots of a Capture the Flag game in the move order.
+ROBOT_NAMES = tuple(robot_name(k) for k in range(N_ROBOTS))
 
 #: Upper bound on the games of one batch (bounds memory before allocating).
 MAX_GAMES = 1_000_000
@@ -466,7 +467,7 @@ class Stepper:
     def _flock_start(self, idx: np.ndarray, robots: np.ndarray, goals: np.ndarray) -> None:
         """The flocking start of games ``idx`` from their placements (every robot at
         random, no goals: :mod:`evbots.worlds.flock`); placements that already hold the
-        game's robots are played as given (goals moved out all the same)."""
+        game's robots are played as given, goals included."""
         for k, g in enumerate(idx.tolist()):
             if robots.shape[1] == self.n_robots:
                 self.poses[g] = robots[k]
