@@ -42,7 +42,7 @@ from evbots.controllers.errors import ControllerError
 from evbots.controllers.registry import CONTROLLERS
 from evbots.evaluation.controller_spec import parse_controller
 from evbots.evolution.fitness import FitnessConstants, mode1_fitness
-from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper
+from evbots.game.stepper import N_ROBOTS, StepOutcome, Stepper, robot_name
 from evbots.game.types import GameOptions
 from evbots.networks.genome import Network
 from evbots.tasks import DEFAULT_TASK, TaskError, get_task
@@ -72,7 +72,7 @@ STATE_SIZE = 4 * 4 + 2 * 2 + 1
 def agents_of(n_robots: int) -> tuple[str, ...]:
     """The agent names of a game of ``n_robots`` robots, in the move order: :data:`AGENTS`
     for four, ``red_0, green_0, ..., red_3, green_3`` in the flocking task (docs/tasks.md)."""
-    return tuple(f"{TEAMS[k % 2]}_{k // 2}" for k in range(n_robots))
+    return tuple(robot_name(k) for k in range(n_robots))
 
 
 def team_robots(n_robots: int, team: int) -> np.ndarray:

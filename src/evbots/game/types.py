@@ -73,6 +73,7 @@ from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeGuard, get_args, r
 import numpy as np
 
 from evbots.limits import check_max_steps
+from evbots.tasks import MAX_ROBOTS_PER_TEAM
 
 if TYPE_CHECKING:
     from evbots.worlds import Placement, World
@@ -277,7 +278,7 @@ class GameResults:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
             # robots: 4, or two teams of a task's size (docs/tasks.md)
             if c.ndim != 4 or c.shape[0] != g or c.shape[3] != 2 or c.shape[2] % 2 \
-                    or not 2 <= c.shape[2] <= 16:
+                    or not 2 <= c.shape[2] <= 2 * MAX_ROBOTS_PER_TEAM:
                 raise GameResultsError(f"commands must be ({g}, T, 4, 2), got {c.shape}")
             c.flags.writeable = False
             object.__setattr__(self, "commands", c)
