@@ -80,3 +80,13 @@ def test_reference_step_loop_and_fused_play_the_same_games_of_r_robots_a_team(te
                      .transpose(3, 0, 1, 2)).max(axis=1)  # (G, 2R)
     assert np.allclose(ref.results.displacement[:, 0], reach[:, 0::2].max(axis=1))
     assert np.allclose(ref.results.displacement[:, 1], reach[:, 1::2].max(axis=1))
+
+
+@pytest.mark.parametrize("robots", [2, 4, 8, 16])
+def test_team_of_robot_alternates_red_and_green_in_move_order_as_robot_names_say(robots):
+    from evbots.game.stepper import robot_name
+    from evbots.game.types import team_of_robot
+    teams = team_of_robot(robots)
+    assert teams.tolist() == [0, 1] * (robots // 2)
+    assert [("red", "green")[t] for t in teams] == [robot_name(k).split("_")[0]
+                                                   for k in range(robots)]

@@ -36,7 +36,7 @@ import numpy as np
 from evbots.evaluation.search import RECORD_CHUNK, SearchAccumulator
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
-from evbots.game.types import GameOptions
+from evbots.game.types import GameOptions, team_of_robot
 from evbots.limits import check_max_steps
 from evbots.tasks import get_task
 
@@ -101,8 +101,8 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     controllers = [focal, opponent]
     red = np.where(focal_team == 0, 0, 1)
     green = 1 - red
-    team_of_robot = np.arange(get_task(task).n_robots) % 2  # 4 robots, or the task's
-    focal_robots = team_of_robot[None, :] == focal_team[:, None]  # (games, robots)
+    # (games, robots): 4 robots, or the task's
+    focal_robots = team_of_robot(get_task(task).n_robots)[None, :] == focal_team[:, None]
 
     sighted = np.empty(games, dtype=np.int64)
     oor = blocked = robot_steps = changed = 0

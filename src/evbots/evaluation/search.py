@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
-from evbots.game.types import COVERAGE_CELL
+from evbots.game.types import COVERAGE_CELL, team_of_robot
 from evbots.limits import check_max_steps
 
 __all__ = ["COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "RECORD_CHUNK",
@@ -47,12 +47,6 @@ OPPONENT_GOAL = slice(120, 150)
 #: Games recorded at a time with their inputs (about 77 MB of inputs at 400 steps).
 RECORD_CHUNK = 40
 
-
-
-def _team_of_robot(n_robots: int) -> np.ndarray:
-    """Team of each robot in the move order (``k % 2``; 4 robots in Capture the Flag, two
-    teams of a task's size in general, docs/tasks.md)."""
-    return np.arange(n_robots) % 2
 
 
 def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
@@ -71,7 +65,7 @@ def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
     alive = np.arange(t)[None, :] < np.asarray(steps)[:, None]
     out = np.full((g, 2), -1, dtype=np.int64)
     for k in (0, 1):
-        team = seen[:, :, _team_of_robot(seen.shape[2]) == k].any(axis=2) & alive
+        team = seen[:, :, team_of_robot(seen.shape[2]) == k].any(axis=2) & alive
         hit = team.any(axis=1)
         out[hit, k] = team[hit].argmax(axis=1)
     return out
@@ -100,7 +94,7 @@ def coverage(poses: np.ndarray, n_steps: int = COVERAGE_STEPS,
     code = (ij[..., 0] << 20) + ij[..., 1]  # (G, R, 4)
     out = np.empty((poses.shape[0], 2), dtype=np.int64)
     for k in (0, 1):
-        mine = _team_of_robot(code.shape[2]) == k
+        mine = team_of_robot(code.shape[2]) == k
         c = np.sort(code[:, :, mine].reshape(poses.shape[0], -1), axis=1)
         out[:, k] = 1 + (np.diff(c, axis=1) != 0).sum(axis=1)
     return out
@@ -215,7 +209,7 @@ class SearchAccumulator:
         self.cover[a:b, 0], self.cover[a:b, 1] = c[rows, ft], c[rows, 1 - ft]
         self.winner_focal[a:b] = np.where(winner < 0, -1, (winner == ft).astype(np.int64))
         alive = np.arange(t)[None, :] < steps[:, None]
-        focal_robot = _team_of_robot(record.blocked.shape[2])[None, :] == ft[:, None]
+        focal_robot = team_of_robot(record.blocked.shape[2])[None, :] == ft[:, None]
         for col, mine in ((0, focal_robot), (1, ~focal_robot)):
             mask = alive[:, :, None] & mine[:, None, :]
             self.blocked[col] += int((record.blocked & mask).sum())

@@ -48,7 +48,7 @@ import numpy as np
 
 from evbots.game.order import game_order, layout_blocks
 from evbots.game.stepper import BACKENDS, N_ROBOTS, Stepper
-from evbots.game.types import GameOptions, GameResults
+from evbots.game.types import GameOptions, GameResults, team_of_robot
 from evbots.limits import check_max_steps
 from evbots.networks.activity import team_records
 from evbots.networks.genome import Network
@@ -251,9 +251,9 @@ def _play_in_order(world: World, robots: np.ndarray, goals: np.ndarray,
     if robots.shape[1:] not in ((N_ROBOTS, 3), (n_rob, 3)) or goals.shape != (g, 2, 2):
         raise ValueError(f"robots must be (G, 4, 3) and goals (G, 2, 2), got {robots.shape}, "
                          f"{goals.shape}")
-    blind_robot = None if blind_teams is None else blind_teams[:, np.arange(n_rob) % 2]
+    blind_robot = None if blind_teams is None else blind_teams[:, team_of_robot(n_rob)]
     # Controller index of every robot, (G, n_rob): team k % 2.
-    team = np.arange(n_rob) % 2
+    team = team_of_robot(n_rob)
     robot_ctrl = np.where(team[None, :] == 0, red[:, None], green[:, None])
     rngs = [np.random.default_rng(int(s)) for s in seeds]
     # The controllers take their generators before the first sensing draws from them.

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from evbots.game.matches import play_matches
-from evbots.game.types import GameBatch, GameOptions, GameResults
+from evbots.game.types import GameBatch, GameOptions, GameResults, team_of_robot
 from evbots.simulation.params import SimParams
 from evbots.tasks import DEFAULT_TASK, get_task
 
@@ -69,7 +69,7 @@ def replay_commands(controllers: Sequence[Any], red: np.ndarray, green: np.ndarr
     g = red.shape[0]
     the_task = get_task(task)
     n_rob = the_task.n_robots  # 4, or two teams of the task's size (docs/tasks.md)
-    team = np.arange(n_rob) % 2
+    team = team_of_robot(n_rob)
     robot_ctrl = np.where(team[None, :] == 0, red[:, None], green[:, None])
     rngs = [np.random.default_rng(int(s)) for s in np.asarray(seeds, dtype=np.uint64)]
     n_in = the_task.n_inputs(params)
@@ -147,7 +147,7 @@ def blind_changes(sighted: np.ndarray, steps: np.ndarray, controllers: Sequence[
     count (``task``: the task played, docs/tasks.md)."""
     blind = replay_commands(controllers, red, green, seeds, steps, max_steps, None, params,
                             backend, precision=precision, task=task)
-    focal = np.arange(sighted.shape[2])[None, :] % 2 == np.asarray(focal_team)[:, None]
+    focal = team_of_robot(sighted.shape[2])[None, :] == np.asarray(focal_team)[:, None]
     return changed_robot_steps(sighted, blind, steps, focal)
 
 

@@ -82,6 +82,7 @@ from evbots.game.types import (
     GameResults,
     cell_code,
     robot_goal_distance,
+    team_of_robot,
 )
 from evbots.simulation.collisions import move_games_kernel
 from evbots.simulation.eating import eat_reference
@@ -110,7 +111,7 @@ __all__ = ["BACKENDS", "N_ROBOTS", "ROBOT_NAMES", "TEAM_OF_ROBOT", "StepOutcome"
 N_ROBOTS = 4
 BACKENDS = ("fast", "reference")
 #: Team of robot k in the move order: k % 2 (0 red, 1 green).
-TEAM_OF_ROBOT = np.arange(N_ROBOTS) % 2
+TEAM_OF_ROBOT = team_of_robot(N_ROBOTS)
 
 
 def robot_name(k: int) -> str:

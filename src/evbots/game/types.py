@@ -82,6 +82,7 @@ __all__ = [
     "DRAW",
     "COVERAGE_CELL",
     "cell_code",
+    "team_of_robot",
     "robot_goal_distance",
     "goal_distance",
     "RED",
@@ -464,6 +465,13 @@ def _cut(res: GameResults, a: int, b: int, width: int) -> GameResults:
             v = v[a:b, :, :width] if f.name in ("activity_min", "activity_max") else v[a:b]
         fields[f.name] = v
     return GameResults(**fields)
+
+
+def team_of_robot(n_robots: int) -> np.ndarray:
+    """int64 ``(n_robots,)``: the team of each robot in the move order, ``k % 2`` (0 red,
+    1 green): red0, green0, red1, green1, ... in Capture the Flag's 4 robots and in two
+    teams of a task's size (docs/tasks.md)."""
+    return np.arange(n_robots) % 2
 
 
 def cell_code(x: np.ndarray, y: np.ndarray, nx: int, ny: int) -> np.ndarray:
