@@ -11,7 +11,10 @@ Importing this package registers one Gymnasium id per task (:data:`TASK_ENV_IDS`
 docs/tasks.md): ``evbots/CaptureTheFlag-v0``, ``evbots/HomingOnSound-v0`` (7.3.3: the
 same environment with ``task="sound"`` and the task's baseline ``sound-homer`` as the
 default opponent; observations of 154 inputs) and ``evbots/CompetitiveForaging-v0``
-(7.3.3: ``task="forage"``, the default opponent ``forager``; 180 inputs); so does
+(7.3.3: ``task="forage"``, the default opponent ``forager``; 180 inputs),
+``evbots/CompetitiveFlocking-v0`` (``task="flock"``, ``flocker``) and
+``evbots/CaptureTheFlagStall-v0`` (``task="ctf-stall"``, ``kb``: Capture the Flag with
+the stall input, 151 inputs); so does
 ``gymnasium.make("evbots.envs:evbots/CaptureTheFlag-v0")``, which imports it first. Every
 environment also takes ``task=`` itself (``parallel_env(task="sound")``). All of them run
 on the step API, :class:`evbots.game.stepper.Stepper`.
@@ -37,6 +40,7 @@ TASK_ENV_IDS: dict[str, tuple[str, dict[str, str]]] = {
     "sound": ("evbots/HomingOnSound-v0", {"task": "sound", "opponent": "sound-homer"}),
     "forage": ("evbots/CompetitiveForaging-v0", {"task": "forage", "opponent": "forager"}),
     "flock": ("evbots/CompetitiveFlocking-v0", {"task": "flock", "opponent": "flocker"}),
+    "ctf-stall": ("evbots/CaptureTheFlagStall-v0", {"task": "ctf-stall", "opponent": "kb"}),
 }
 
 for _id, _kwargs in TASK_ENV_IDS.values():

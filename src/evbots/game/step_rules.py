@@ -38,7 +38,11 @@ count from the arrays), in this order:
    foraging task the same kernel sees the uneaten food too, a block of its own after the
    150 (:mod:`evbots.simulation.sensors.food`);
 7. **sensor noise** (4.4): ``4 x n_inputs`` normals from the game's own generator
-   (:func:`~evbots.game.noise.sensor_noise_game`).
+   (:func:`~evbots.game.noise.sensor_noise_game`);
+8. **stall** (the task ``ctf-stall``, docs/tasks.md): the last input of every robot is
+   1.0 when its move of this step was blocked (``blocked``, rule 3), else 0.0; written
+   after the noise, which it does not get (a motor's stall is no camera reading: the
+   noise's normals for that input are drawn and then overwritten).
 
 Thinking (the controllers' commands) is the caller's. Two callers: the fused tournament
 kernel (:mod:`evbots.game.fused`, every step of a work item in one call) and
@@ -159,7 +163,7 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
                  active, blocked, blocked_run, immobilised, winner, steps, reach, closest,
                  visited, cells, cover_ny, oor, oor_graded, blocked_steps, max_command,
                  robot_steps, inputs, max_steps, prof):  # pragma: no cover - compiled
-    """One step of running game ``g`` (module docstring, rules 1-7), on the
+    """One step of running game ``g`` (module docstring, rules 1-8), on the
     :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
 
     ``commands (G, R, 2)``: the raw wheel commands (``R = poses.shape[1]`` robots a game,
@@ -171,15 +175,16 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     Python passes them as ``*args``): its sound sensor
     (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0: none), its food
     (:func:`food_args`; no items: none); and the motion (``walls, cell, model,
-    wheel_base, v_max, dt, immobilised_steps, gather_radius``: the last the flocking
-    task's end, 0 none); ``noise``: ``(sensor sigma,
+    wheel_base, v_max, dt, immobilised_steps, gather_radius, stall``: ``gather_radius``
+    the flocking task's end, 0 none; ``stall`` the index of the stall input, rule 8, -1
+    none); ``noise``: ``(sensor sigma,
     motor sigma, handles)`` (:func:`~evbots.game.noise.noise_handles`; a sigma of 0:
     none); ``work``: :func:`step_work`'s arrays (one set per thread).
-    Returns the processor's cycles spent sensing (rules 6-7) when ``prof``, else 0.
+    Returns the processor's cycles spent sensing (rules 6-8) when ``prof``, else 0.
     """
     robot_radius = video[0]
     goal_radius = video[1]
-    walls, cell, model, wheel_base, v_max, dt, immobilised_steps, gather_radius = motion
+    walls, cell, model, wheel_base, v_max, dt, immobilised_steps, gather_radius, stall = motion
     sensor_noise, motor_noise, handles = noise
     sound, food = task
     n_sound, i0, r0, mic_forward, mic_side, mic_cos, mic_sin = sound
@@ -227,6 +232,9 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
                               mic_sin, inputs[g, k])
     if sensor_noise > 0.0:
         sensor_noise_game(inputs[g], handles, g, sensor_noise)
+    if stall >= 0:  # 8. the stall input, after the noise
+        for k in range(n_robots):
+            inputs[g, k, stall] = 1.0 if blocked[g, k] else 0.0
     return cycles() - c0 if prof else 0
 
 

@@ -37,7 +37,9 @@ goal, opponent goal]`` x 30, each in (0, 1] (1 = nothing seen), so a green robot
 and green swapped and one controller can play either colour. A task with more sensing
 (``GameOptions.task``, :mod:`evbots.tasks`) appends its inputs after these 150: the
 sound task's four microphone readings (own goal left, right, opponent goal left, right;
-:mod:`evbots.simulation.sensors.sound`), sensed after the video in every path.
+:mod:`evbots.simulation.sensors.sound`), sensed after the video in every path; the task
+``ctf-stall``'s stall input, last (1.0 when the robot's move of the step just played was
+blocked, else 0.0; 0.0 at the start; no sensor noise: :meth:`Stepper._sense_stall`).
 
 **Team sizes.** A task of another team size (``Task.robots_per_team``: the flocking task's
 4, docs/tasks.md) plays ``Stepper.n_robots = 2 R`` robots a game in the move order red0,
@@ -185,6 +187,7 @@ class Stepper:
         self.task = get_task(self.options.task)
         self.n_inputs = self.task.n_inputs(self.params)
         self._sound = self.task.sound_consts()
+        self._stall = self.task.stall_index(self.params)  # the stall input's index, -1 none
         self._food = self.task.food  # the foraging task's food (docs/tasks.md), or None
         # robots of a game: 4 in Capture the Flag, two teams of the task's size in general
         self.n_robots = self.task.n_robots
@@ -331,6 +334,7 @@ class Stepper:
         self._sense_sound(mask)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(mask)
+        self._sense_stall(mask)  # 0.0: blocked was reset
         return self.inputs
 
     # -- one step ------------------------------------------------------------------------
@@ -404,7 +408,7 @@ class Stepper:
             self._advance_reference(commands, running)
 
     def _advance_reference(self, commands: np.ndarray, running: np.ndarray) -> None:
-        """The rules of a step (:mod:`evbots.game.step_rules`, rules 1-7) in NumPy over
+        """The rules of a step (:mod:`evbots.game.step_rules`, rules 1-8) in NumPy over
         all games at once: the reference they are checked against, and the path of the
         reference backend (NumPy motion and sensing) and of noise that the compiled step
         cannot draw game by game (:meth:`compiled_step`: NumPy's ``standard_normal``, or
@@ -464,6 +468,7 @@ class Stepper:
         self._sense_sound(running)
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(running)
+        self._sense_stall(running)
 
     def _flock_start(self, idx: np.ndarray, robots: np.ndarray, goals: np.ndarray) -> None:
         """The flocking start of games ``idx`` from their placements (every robot at
@@ -520,6 +525,15 @@ class Stepper:
         else:
             sense_sound_batch(self.poses, self.goals, games, *self._sound, self.inputs)
 
+    def _sense_stall(self, games: np.ndarray) -> None:
+        """The task's stall input (:mod:`evbots.game.step_rules`, rule 8) of the robots of
+        ``games`` (a bool mask): 1.0 where the robot's last move was blocked, else 0.0;
+        written after the sensor noise, which it does not get. Nothing for a task without
+        it."""
+        if self._stall < 0:
+            return
+        self.inputs[games, :, self._stall] = self.blocked[games]
+
     def _mark_cells(self, games: np.ndarray) -> None:
         """Mark the cells the robots of ``games`` (indices) stand in as visited by their
         team, counting each cell the team had not visited; robot by robot in the move
@@ -553,11 +567,12 @@ class Stepper:
 
     def motion_args(self) -> tuple:
         """The motion arguments of the compiled step: ``(walls, cell, model, wheel_base,
-        v_max, dt, immobilised_steps, gather_radius)`` (the last the flocking task's end,
-        0: none)."""
+        v_max, dt, immobilised_steps, gather_radius, stall)`` (``gather_radius`` the
+        flocking task's end, 0: none; ``stall`` the index of the stall input, -1: none,
+        :mod:`evbots.game.step_rules` rule 8)."""
         p = self.params
         return (self.world.walls, self._cell, self._model, p.wheel_base, p.v_max, p.dt,
-                p.immobilised_steps, self._gather)
+                p.immobilised_steps, self._gather, self._stall)
 
     def noise_args(self) -> tuple:
         """The noise arguments of the compiled step: ``(sensor sigma, motor sigma,

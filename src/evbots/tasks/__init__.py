@@ -24,15 +24,19 @@ field              meaning
                    items, radius, the share that wins, the teams' start as groups), or None
 ``baseline``       the hand-coded controller that gives the task its absolute measure (as
                    ``kb`` does for Capture the Flag, chapter 6)
+``stall``          one proprioceptive input more, the last: 1.0 when the robot's move of the
+                   step just played was blocked, else 0.0 (a stall a real robot reads from
+                   its motor current; evbots' departure from the dissertation, docs/tasks.md)
 =================  ==========================================================================
 
 Inputs of a task's networks: the 150 video inputs (4.2, :mod:`evbots.simulation.sensors.
-reduction`), then the task's extra sensing (:meth:`Task.extra_inputs`); :meth:`Task.n_inputs`
-is the count a network must have to play it.
+reduction`), then the task's extra sensing (:meth:`Task.extra_inputs`: sound or food, then
+the stall input); :meth:`Task.n_inputs` is the count a network must have to play it.
 
 Only tasks that run are listed (:data:`TASKS`): ``ctf`` (Capture the Flag, the default,
 bit for bit the game evbots has always played), ``sound`` (homing on sound, 7.3.3),
-``forage`` (group foraging, 7.3.3) and ``flock`` (flocking as a competitive game, 7.3.3).
+``forage`` (group foraging, 7.3.3), ``flock`` (flocking as a competitive game, 7.3.3) and
+``ctf-stall`` (Capture the Flag with the stall input, docs/tasks.md).
 """
 
 from __future__ import annotations
@@ -85,6 +89,7 @@ class Task:
     food: FoodModel | None = None
     robots_per_team: int = 2
     gather_radius: float = 0.0
+    stall: bool = False
 
     def __post_init__(self) -> None:
         r = self.robots_per_team
@@ -100,12 +105,22 @@ class Task:
         """Robots of one game: two teams of :attr:`robots_per_team`."""
         return 2 * self.robots_per_team
 
-    def extra_inputs(self, params: SimParams | None = None) -> int:
-        """Inputs after the 150 video inputs: 4 with sound, ``n_groups`` (30) with food
-        (the video's food block, :mod:`evbots.simulation.sensors.food`), else 0."""
+    def sensed_inputs(self, params: SimParams | None = None) -> int:
+        """The extra sensing's inputs after the 150 video inputs: 4 with sound,
+        ``n_groups`` (30) with food (the video's food block,
+        :mod:`evbots.simulation.sensors.food`), else 0 (the stall input not counted)."""
         if self.food is not None:
             return (params or SimParams()).n_groups
         return N_SOUND_INPUTS if self.sound is not None else 0
+
+    def extra_inputs(self, params: SimParams | None = None) -> int:
+        """Inputs after the 150 video inputs: :meth:`sensed_inputs`, then 1 with
+        ``stall``."""
+        return self.sensed_inputs(params) + int(self.stall)
+
+    def stall_index(self, params: SimParams | None = None) -> int:
+        """The index of the stall input in a robot's row (the last), or -1: none."""
+        return self.n_inputs(params) - 1 if self.stall else -1
 
     def n_inputs(self, params: SimParams | None = None) -> int:
         """The inputs of a network playing this task: ``5 * n_groups`` video inputs (150
@@ -115,10 +130,13 @@ class Task:
     def nothing_sensed(self, params: SimParams | None = None) -> np.ndarray:
         """The input row of a robot that senses nothing (the blind stream and blinding of
         docs/diagnostics.md): 1.0 for every video input ("nothing seen", 4.2), 0.0 for
-        every sound input (silence), 1.0 for every food input (no food seen)."""
+        every sound input (silence), 1.0 for every food input (no food seen), 0.0 for the
+        stall input (not blocked)."""
         row = np.ones(self.n_inputs(params))
         if self.sound is not None:
             row[5 * (params or SimParams()).n_groups:] = 0.0
+        if self.stall:
+            row[-1] = 0.0
         row.flags.writeable = False
         return row
 
@@ -132,8 +150,9 @@ class Task:
         out = [TaskParam("end", self.end, "", self.success),
                TaskParam("inputs", self.n_inputs(), "",
                          "network inputs: 150 video"
-                         + (f" + {self.extra_inputs()} sound" if self.sound else "")
-                         + (f" + {self.extra_inputs()} food" if self.food else "")),
+                         + (f" + {self.sensed_inputs()} sound" if self.sound else "")
+                         + (f" + {self.sensed_inputs()} food" if self.food else "")
+                         + (" + 1 stall" if self.stall else "")),
                TaskParam("baseline", self.baseline, "", "hand-coded controller")]
         if self.robots_per_team != 2 or self.end == "gather":
             out.append(TaskParam("robots_per_team", self.robots_per_team, "",
@@ -142,6 +161,9 @@ class Task:
             out.append(TaskParam("gather_radius", self.gather_radius, "in",
                                  "a team wins when all its robots lie within this of their "
                                  "centroid"))
+        if self.stall:
+            out.append(TaskParam("stall", "last input", "",
+                                 "1.0 when the robot's last move was blocked, else 0.0"))
         if self.sound is not None:
             units = {"i0": "", "r0": "in", "mic_forward": "in", "mic_side": "in",
                      "mic_angle": "deg"}
@@ -192,6 +214,11 @@ TASKS: dict[str, Task] = {
         name="flock", title="Flocking", cites="dissertation 7.3.3",
         success="all robots of a team lie within the gathering radius of their centroid",
         baseline="flocker", end="gather", robots_per_team=4, gather_radius=12.0),
+    "ctf-stall": Task(
+        name="ctf-stall", title="Capture the Flag with a stall sensor",
+        cites="dissertation 5.1; stall sensing is evbots' (docs/tasks.md)",
+        success="a robot reaches the opponent goal (capture), as in ctf",
+        baseline="kb", stall=True),
 }
 
 
