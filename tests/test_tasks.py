@@ -26,13 +26,16 @@ def task(request):
     return TASKS[request.param]
 
 
-def test_the_tasks_that_run_are_ctf_sound_forage_and_flock_and_ctf_is_the_default():
-    assert list(TASKS) == ["ctf", "sound", "forage", "flock"] and DEFAULT_TASK == "ctf"
+def test_the_tasks_that_run_are_ctf_sound_forage_flock_and_ctf_stall_and_ctf_is_the_default():
+    assert list(TASKS) == ["ctf", "sound", "forage", "flock", "ctf-stall"]
+    assert DEFAULT_TASK == "ctf"
     assert get_task("ctf").n_inputs() == 150 and get_task("ctf").sound is None
     assert get_task("sound").n_inputs() == 154 and get_task("sound").food is None
     assert get_task("forage").n_inputs() == 180 and get_task("forage").sound is None
     assert get_task("flock").n_inputs() == 150 and get_task("flock").robots_per_team == 4
-    assert all(get_task(t).robots_per_team == 2 for t in ("ctf", "sound", "forage"))
+    assert get_task("ctf-stall").n_inputs() == 151 and get_task("ctf-stall").stall
+    assert not any(get_task(t).stall for t in ("ctf", "sound", "forage", "flock"))
+    assert all(get_task(t).robots_per_team == 2 for t in ("ctf", "sound", "forage", "ctf-stall"))
 
 
 def test_every_task_has_an_end_and_names_a_baseline_that_reads_its_inputs(task):
