@@ -14,7 +14,9 @@ __all__ = ["TASK_HELP", "check_task", "tasks"]
 #: Help of every command's ``--task`` option.
 TASK_HELP = ("The task played (docs/tasks.md; `evbots tasks` lists them): ctf (Capture the "
              "Flag, the default), sound (homing on sound, dissertation 7.3.3: networks "
-             "with 154 inputs) or forage (group foraging, 7.3.3: networks with 180 inputs).")
+             "with 154 inputs), forage (group foraging, 7.3.3: networks with 180 inputs), "
+             "flock (flocking, 7.3.3) or ctf-stall (Capture the Flag with a stall input, "
+             "evbots' own: networks with 151 inputs).")
 
 
 def check_task(name: str, flag: str = "--task") -> str:
