@@ -151,3 +151,28 @@ def test_the_self_play_env_of_the_flocking_task_has_eight_agents_a_game():
     assert e.num_agents == 16 and obs.shape == (16, 150)
     obs, rewards, dones, _ = e.step(np.zeros((16, 2)))
     assert obs.shape == (16, 150) and rewards.shape == (16,) and dones.shape == (16,)
+
+
+def test_the_stall_env_passes_both_checkers_and_observes_the_engines_stall_input():
+    e = parallel_env(world="train1", max_steps=30, task="ctf-stall")
+    assert e.observation_space("red_0").shape == (151,)
+    assert e.metadata["name"] == "evbots_capture_the_flag_stall_v0"
+    parallel_api_test(e, num_cycles=40)
+    g = gymnasium.make("evbots/CaptureTheFlagStall-v0", world="train1", max_steps=30)
+    assert g.unwrapped.opponent is CONTROLLERS["kb"]
+    assert g.observation_space.shape == (2, 151)
+    check_env(g.unwrapped)
+    # full throttle for 30 steps: the observed stall input is the stepper's blocked flag
+    p = parallel_env(world="test1", max_steps=30, task="ctf-stall")
+    obs, _ = p.reset(seed=4)
+    assert all(obs[a][150] == 0.0 for a in p.agents)
+    stalled = 0.0
+    for _ in range(29):
+        if not p.agents:
+            break
+        obs, *_ = p.step({a: np.ones(2, dtype=np.float32) for a in p.agents})
+        blocked = p._match.stepper.blocked[0]
+        felt = [obs[a][150] for a in ("red_0", "green_0", "red_1", "green_1")]
+        assert felt == blocked.astype(float).tolist()
+        stalled = max(stalled, *felt)
+    assert stalled == 1.0  # some robot drove into something
