@@ -37,7 +37,8 @@ def _names(src):
 def test_the_controllers_offered_depend_on_the_task(app_client):
     ctf = app_client.get("/api/sources").json()
     sound = app_client.get("/api/sources", params={"task": "sound"}).json()
-    assert ctf["tasks"] == ["ctf", "sound", "forage", "flock"] and ctf["task"] == "ctf"
+    assert ctf["tasks"] == ["ctf", "sound", "forage", "flock", "ctf-stall"]
+    assert ctf["task"] == "ctf"
     assert "sound-homer" not in _names(ctf) and "run:0" in _names(ctf)
     assert "run:1" not in _names(ctf)  # the sound run plays only the sound task
     assert "sound-homer" in _names(sound) and "run:1" in _names(sound)
@@ -102,6 +103,32 @@ def test_a_forage_replay_plays_the_forage_game_with_its_food_and_180_inputs(app_
     assert rec["food_eaten_at"] == out.food_eaten_at[0].tolist()
     assert sum(1 for s in rec["food_eaten_at"] if s > 0) == int(out.food_eaten.sum()) > 0
     assert "forager" not in _names(app_client.get("/api/sources").json())
+
+
+def test_a_stall_replay_plays_the_engines_game_with_151_inputs_the_last_the_stall(app_client):
+    from evbots.controllers import CONTROLLERS
+    from evbots.game.engine import play_matches
+    from evbots.game.types import GameOptions
+    from evbots.worlds import load_world, random_placement
+
+    stall = app_client.get("/api/sources", params={"task": "ctf-stall"}).json()
+    assert "kb" in _names(stall) and "run:0" not in _names(stall)  # 150-input networks
+    r = app_client.get("/api/replay", params={"red": "kb", "green": "wanderer",
+                                              "world": "test1", "seed": "5",
+                                              "max_steps": "120", "task": "ctf-stall"})
+    assert r.status_code == 200, r.text
+    rec = r.json()
+    assert rec["task"] == "ctf-stall" and rec["extra_inputs"] is None
+    world = load_world("test1")
+    p = random_placement(world, np.random.default_rng(5))
+    out = play_matches(world, p.robots[None], p.goals[None],
+                       [CONTROLLERS["kb"], CONTROLLERS["wanderer"]], np.array([0]),
+                       np.array([1]), 120, np.array([5], dtype=np.uint64),
+                       GameOptions(task="ctf-stall"), record=True, record_inputs=True)
+    assert rec["steps"] == int(out.results.steps[0])
+    steps = int(out.results.steps[0])
+    np.testing.assert_allclose(np.array(rec["inputs"])[..., 150],
+                               out.record.inputs[0, :steps, :, 150])
 
 
 def test_a_ctf_replay_is_what_it_was_and_names_no_task(app_client):
