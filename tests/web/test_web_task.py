@@ -206,7 +206,7 @@ _RINGS_DIFFER = """(() => {
 def test_the_pages_task_selector_offers_the_tasks_controllers_and_plays_it(page):
     page.click("nav button[data-tab=replay]")
     page.wait_for_function("document.querySelectorAll('#replay-red option').length > 0")
-    assert _options(page, "#replay-task") == ["ctf", "sound", "forage", "flock"]
+    assert _options(page, "#replay-task") == ["ctf", "sound", "forage", "flock", "ctf-stall"]
     assert "sound-homer" not in _options(page, "#replay-red")
     page.select_option("#replay-task", "sound")
     page.wait_for_function("[...document.querySelectorAll('#replay-red option')]"
