@@ -141,9 +141,11 @@ class GameOptions:
             "Fast precision").
         task: the task played (:mod:`evbots.tasks`, docs/tasks.md): ``ctf`` (Capture the
             Flag, default), ``sound`` (homing on sound, 7.3.3: 4 sound inputs after the
-            150 video inputs, the sensor noise on them too) or ``forage`` (group foraging,
-            7.3.3: food eaten on contact, a food block of 30 inputs after the 150); checked
-            by the engine.
+            150 video inputs, the sensor noise on them too), ``forage`` (group foraging,
+            7.3.3: food eaten on contact, a food block of 30 inputs after the 150),
+            ``flock`` (flocking, 7.3.3) or ``ctf-stall`` (Capture the Flag with a stall
+            input after the 150: 1.0 when the robot's last move was blocked, no sensor
+            noise on it); checked by the engine.
     """
 
     motion_model: MotionModel = "nelson2003"
