@@ -21,7 +21,7 @@ name                        what (home module)
 ``play_games``              the game engine an evolution is given (``game.engine``)
 ``evolve``                  start and evolve a run directory (``evolution.run``, 5.2-5.3)
 ``resume``                  continue a run from its checkpoint (``evolution.run``)
-``best_genome``             a generation's training-fittest genome (``evolution.run``)
+``best_genome``             a generation's training-fittest genome (``evolution.run_readers``)
 ``best_of_run``             the best individual by 30 tournaments in test3 (6.1,
                             ``evaluation.best``)
 ``evaluate``                240-game tournaments against ``kb`` (6.1-6.2,
@@ -69,7 +69,7 @@ _LAZY: dict[str, str] = {
     "play_games": "evbots.game.engine",
     "evolve": "evbots.evolution.run",
     "resume": "evbots.evolution.run",
-    "best_genome": "evbots.evolution.run",
+    "best_genome": "evbots.evolution.run_readers",
     "best_of_run": "evbots.evaluation.best",
     "evaluate": "evbots.evaluation.tournament",
     "diagnose": "evbots.evaluation.diagnose",

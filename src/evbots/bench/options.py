@@ -18,7 +18,7 @@ Each case plays its generation 0 (the unevolved initial population, the same net
 and tournament in every case, 5.3.3) again and again: after one warm-up generation (the
 compiled kernels load), ``repeats`` rounds in each of which the cases take turns, one
 generation each, so that the machine's changing load falls on all of them alike. A
-generation is :meth:`~evbots.evolution.run.Evolution.step`: games, fitness, breeding (and
+generation is :meth:`~evbots.evolution.generation.Evolution.step`: games, fitness, breeding (and
 for ``protection`` the activity records and the protected mutation), the sensor probe.
 
 Per case: ``seconds`` (wall clock, the current Numba thread count) and
@@ -56,7 +56,7 @@ def _evolution(overrides: dict[str, Any], base: dict[str, Any] | None = None) ->
     generation 0."""
     # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import config_from_dict
-    from evbots.evolution.run import Evolution, genome_ops_for
+    from evbots.evolution.generation import Evolution, genome_ops_for
 
     data = {"preset": "population1", **(base or {}), **overrides}
     cfg = config_from_dict(data, "bench options")

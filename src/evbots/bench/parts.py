@@ -205,7 +205,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
         sensor_probe_for,
         with_commands,
     )
-    from evbots.evolution.run import Evolution, genome_ops_for
+    from evbots.evolution.generation import Evolution, genome_ops_for
     from evbots.game.engine import play_games
     from evbots.game.types import play_batches
 

@@ -25,8 +25,9 @@ import numpy as np
 
 from evbots.evaluation.tournament import Progress, progress_batches
 from evbots.evolution.checkpoint import read_checkpoint, snapshot_path
-from evbots.evolution.run import genome_ops_for, load_snapshot
+from evbots.evolution.generation import genome_ops_for
 from evbots.evolution.run_dir import RunError, load_run_config
+from evbots.evolution.run_readers import load_snapshot
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions

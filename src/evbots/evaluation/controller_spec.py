@@ -307,8 +307,8 @@ def resolve_run_network(directory: Path, generation: int | None = None,
     """
     # evolution's modules (pydantic among them) only when a run directory is resolved: a
     # spec naming a controller or a genome file spares them (about 0.5 s of CPU at start)
-    from evbots.evolution.run import best_genome
     from evbots.evolution.run_dir import RunError
+    from evbots.evolution.run_readers import best_genome
     from evbots.evolution.rundb import DB_NAME
 
     directory = Path(directory)

@@ -60,7 +60,7 @@ def kb_strength(controller: str = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
     """
     # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import preset
-    from evbots.evolution.run import Evolution, genome_ops_for
+    from evbots.evolution.generation import Evolution, genome_ops_for
 
     cfg = preset(preset_name)
     nets = list(Evolution.initial_state(cfg, genome_ops_for(cfg)).population.genomes)

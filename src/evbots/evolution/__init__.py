@@ -5,7 +5,9 @@ Rooms: :mod:`~evbots.evolution.tournament` (tournaments, 5.3.2),
 :mod:`~evbots.evolution.ga` (selection and replacement, 4.5.3),
 :mod:`~evbots.evolution.incremental` (environmental-incremental evolution, 5.3.1),
 :mod:`~evbots.evolution.config` (Table 5.2 and the presets of Table 5.3),
-:mod:`~evbots.evolution.run` (the ask/tell loop, ``evolve``/``resume``;
+:mod:`~evbots.evolution.generation` (the ask/tell loop),
+:mod:`~evbots.evolution.run` (``evolve``/``resume``, 5.3-5.4;
+:mod:`~evbots.evolution.run_readers`, a run's best genomes and snapshots;
 :mod:`~evbots.evolution.asked`, the state between ask and tell;
 :mod:`~evbots.evolution.lockstep`, several runs' generations in one engine call),
 :mod:`~evbots.evolution.rundb`, :mod:`~evbots.evolution.checkpoint` and

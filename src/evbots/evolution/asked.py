@@ -1,13 +1,13 @@
 """A generation asked for: the explicit state between :meth:`Evolution.ask
-<evbots.evolution.run.Evolution.ask>` and :meth:`Evolution.tell
-<evbots.evolution.run.Evolution.tell>` (evosax style, docs/evolution.md).
+<evbots.evolution.generation.Evolution.ask>` and :meth:`Evolution.tell
+<evbots.evolution.generation.Evolution.tell>` (evosax style, docs/evolution.md).
 
 ``ask()`` returns an :class:`Asked`: the generation it is for, its tournaments and their
 game batches (one per tournament, in order). It reads as the sequence of its batches
 (``for batch in asked``, ``len(asked)``, ``asked[0]``), so a driver plays it as it would a
 list, and hands it back with the results: ``tell(asked, results)``. ``tell`` refuses an
 ``Asked`` of another generation (asked before the last ``tell``) or of another
-:class:`~evbots.evolution.run.Evolution`, with :class:`AskTellError`.
+:class:`~evbots.evolution.generation.Evolution`, with :class:`AskTellError`.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Per-generation diagnostics of a run (docs/diagnostics.md; dissertation 7.3.1, eq 5.2).
 
-What :meth:`evbots.evolution.run.Evolution.tell` records beside the fitness, from the
+What :meth:`evbots.evolution.generation.Evolution.tell` records beside the fitness, from the
 generation's own game results (every individual's own two games per tournament, the focal
 view of :mod:`evbots.evolution.tournament`):
 
@@ -13,7 +13,7 @@ view of :mod:`evbots.evolution.tournament`):
   the run's fitness uses (``fitness.out_of_range``, ``fitness.stuck``), so their spread
   across the population shows whether the terms can select for anything.
 
-And, after scoring, :meth:`~evbots.evolution.run.Evolution.step` measures the **sensor
+And, after scoring, :meth:`~evbots.evolution.generation.Evolution.step` measures the **sensor
 dependence of the generation's fittest network** (:mod:`evbots.game.replay`): its own games
 of every tournament of the generation (games ``2b`` as red and ``2b + 1`` as green) are
 replayed on the blind stream, and the share of its robot-steps whose clipped commands

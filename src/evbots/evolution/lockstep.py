@@ -1,8 +1,8 @@
 """Several runs' generations in one engine call (docs/speed.md, "Several runs per call").
 
 :func:`step_together` advances the current generation of several
-:class:`~evbots.evolution.run.Evolution` objects (the runs of a study: one design, other
-seeds or conditions) as :meth:`Evolution.step <evbots.evolution.run.Evolution.step>` does
+:class:`~evbots.evolution.generation.Evolution` objects (the runs of a study: one design, other
+seeds or conditions) as :meth:`Evolution.step <evbots.evolution.generation.Evolution.step>` does
 for one, which is :func:`step_together` of a single run: every run is asked for its
 generation, their networks are concatenated (run k's network i is network
 ``offset[k] + i`` of the call, :func:`merged_networks`), their batches numbered from the

@@ -1,5 +1,5 @@
 """What one generation of a run produced: :class:`GenerationRecord`, returned by
-:meth:`evbots.evolution.run.Evolution.tell`, handed to every reporter
+:meth:`evbots.evolution.generation.Evolution.tell`, handed to every reporter
 (:mod:`evbots.evolution.reporters`) and written as one ``generations`` row and the
 ``individuals`` rows of :mod:`evbots.evolution.rundb` (docs/evolution.md)."""
 

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from evbots.evolution.run import best_genome
 from evbots.evolution.run_dir import RunError, load_run_config
+from evbots.evolution.run_readers import best_genome
 from evbots.evolution.rundb import DB_NAME, RunDB
 from evbots.figures.style import save
 from evbots.figures.training import run_database

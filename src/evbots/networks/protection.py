@@ -7,7 +7,7 @@ distinguish active neurons from inactive ones. During training, this metric coul
 applied to determine which mutations are accepted, and which are discarded in the best
 performing networks" (7.3.4). Here the metric is the range max - min of a neuron's output
 over the parent's robot-steps of its generation's games (recorded by the engine,
-:mod:`evbots.networks.activity`); the caller (:mod:`evbots.evolution.run`) says which
+:mod:`evbots.networks.activity`); the caller (:mod:`evbots.evolution.generation`) says which
 neurons were inactive and which parents are protected.
 
 :func:`mutate_protected` draws the whole chain C' = M_s(M_c(M_w(C))) and the delay

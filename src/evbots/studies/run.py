@@ -37,8 +37,8 @@ from typing import Any
 
 from evbots.evolution.checkpoint import checkpoint_bytes
 from evbots.evolution.config import load_config
+from evbots.evolution.generation import genome_ops_for
 from evbots.evolution.lock import write_lock
-from evbots.evolution.run import genome_ops_for
 from evbots.evolution.seeds import Purpose, generator
 from evbots.fileio import atomic_write, check_free_space, remove_temporaries
 from evbots.limits import MAX_RUNS_PER_CALL
