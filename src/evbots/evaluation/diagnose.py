@@ -21,6 +21,12 @@ games it measures, over CTRL's robot-steps:
 and the same search measures of the opponent in the same games (``"opponent"``:
 ``blocked_share``, ``homing_steps``, ``coverage_100``, ``homing_games``, ``wins_unseen``),
 
+what blocked both teams (``"blocked_by": {"controller": {...}, "opponent": {...}}``: the
+shares of the team's robot-steps blocked against a wall, a teammate, an opponent or a goal,
+and while searching or homing, each group summing to its ``blocked_share``, and
+``streak_median``, the median run of consecutive blocked steps;
+:func:`evbots.evaluation.search.blocked_by`),
+
 and reports both sets of outcomes (``wins, losses, draws`` with Wilson 95 % intervals,
 from CTRL's side). With ``games = 240`` and the default seed the sighted outcomes are
 exactly those of ``evaluate(CTRL, against, worlds=(world,))``.
@@ -33,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.evaluation.search import RECORD_CHUNK, SearchAccumulator
+from evbots.evaluation.search import RECORD_CHUNK, SearchAccumulator, contact_reach
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import GameOptions
@@ -68,7 +74,8 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
         "out_of_range_share", "max_abs_command", "blocked_share", "sensor_dependence",
         "homing_steps", "homing_games", "wins_unseen", "coverage_100",
         "opponent": {"blocked_share", "homing_steps", "homing_games", "wins_unseen",
-        "coverage_100"}, "sighted": record, "blind": record}`` (records of
+        "coverage_100"}, "blocked_by": {"controller", "opponent"}, "sighted": record,
+        "blind": record}`` (records of
         :func:`~evbots.evaluation.stats.outcome_record`; search measures as
         :func:`evbots.evaluation.search.summarise`).
 
@@ -107,7 +114,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     sighted = np.empty(games, dtype=np.int64)
     oor = blocked = robot_steps = changed = 0
     max_abs = 0.0
-    search = SearchAccumulator(games)
+    search = SearchAccumulator(games, contact_reach(w.cell_size))
     for a in range(0, games, CHUNK_GAMES):
         b = min(games, a + CHUNK_GAMES)
         out = play_matches(w, robots[a:b], goals[a:b], controllers, red[a:b], green[a:b],
@@ -137,6 +144,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
                              backend=backend).results
     rs = max(robot_steps, 1)
     mine, theirs = search.summary()
+    mine_by, theirs_by = search.blocked_by_summary()
     return {
         "controller": label, "against": opp_label, "world": world, "games": games,
         "seed": seed, "max_steps": max_steps, "blind_from": blind_from,
@@ -145,6 +153,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
         **{k: mine[k] for k in ("homing_steps", "homing_games", "wins_unseen",
                                 "coverage_100")},
         "opponent": theirs,
+        "blocked_by": {"controller": mine_by, "opponent": theirs_by},
         "sighted": outcome_record(sighted),
         "blind": outcome_record(_outcomes(blind_res.winner, focal_team)),
     }

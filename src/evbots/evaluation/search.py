@@ -19,9 +19,30 @@ controllers received), all games at once with NumPy, no loop over steps:
                    of steps 1-100 (a game that ends earlier contributes its final cells).
                    The grid is anchored at the world's origin, the corner ``(0, 0)`` of
                    cell (0, 0): cell ``(floor(x / 6), floor(y / 6))`` with x, y in inches.
+``blocked_by``     per game and team: its blocked robot-steps (``GameRecord.blocked``)
+                   by what blocked them, ``wall`` / ``teammate`` / ``opponent`` / ``goal``,
+                   and by phase, ``searching`` (before the team's first sight) or
+                   ``homing`` (from first sight on). The record does not say what blocked
+                   a move, so it is read from the geometry of the engine's collision rule
+                   (:mod:`evbots.simulation.collisions`, dissertation 4.3): a blocked
+                   robot stays where it was, and the last move it tried, the one that
+                   still overlapped, was at most ``reach = min(cell, v_max * dt)`` long
+                   (halving stops once a tried move is one cell or shorter; no move is
+                   longer than a full step). So a robot whose centre is within
+                   ``2 * robot_radius + reach`` (strictly) of another robot's centre, as
+                   the mover saw it (robots earlier in the move order after their move,
+                   later ones before theirs), is a robot contact, teammate or opponent by
+                   the nearest such robot's team; failing that, within ``robot_radius +
+                   goal_radius + reach`` of a goal's centre, a goal contact (a robot
+                   collides with its own goal; the opponent's it captures first);
+                   otherwise a wall. A robot beside another robot and a wall at once is
+                   counted a robot contact.
+``blocked_streaks`` per team: the lengths of its robots' runs of consecutive blocked
+                   steps (a run cut by the game's end counted as far as it went).
 
 :func:`summarise` takes the medians (homing over the team's won games with a sight;
-coverage over all games) beside the team's ``blocked_share``. :func:`search_diagnostics`
+coverage over all games) beside the team's ``blocked_share``; :func:`blocked_by_shares`
+the blocked_by counts as shares of the team's robot-steps. :func:`search_diagnostics`
 plays the chapter-6 evaluation games of a controller against an opponent and returns them
 for both teams (``evbots diagnose`` reports the same, from the same games).
 """
@@ -35,10 +56,12 @@ import numpy as np
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import COVERAGE_CELL
 from evbots.limits import check_max_steps
+from evbots.simulation.params import SimParams
 
-__all__ = ["COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "RECORD_CHUNK",
-           "SearchAccumulator", "first_sight", "homing_steps", "coverage", "summarise",
-           "search_diagnostics"]
+__all__ = ["BLOCKERS", "COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "PHASES",
+           "RECORD_CHUNK", "SearchAccumulator", "blocked_by", "blocked_by_shares",
+           "blocked_streaks", "contact_reach", "first_sight", "homing_steps", "coverage",
+           "summarise", "search_diagnostics"]
 
 #: Steps of the coverage window.
 COVERAGE_STEPS = 100
@@ -46,7 +69,10 @@ COVERAGE_STEPS = 100
 OPPONENT_GOAL = slice(120, 150)
 #: Games recorded at a time with their inputs (about 77 MB of inputs at 400 steps).
 RECORD_CHUNK = 40
-
+#: What blocked a move: the last axis of :func:`blocked_by`.
+BLOCKERS = ("wall", "teammate", "opponent", "goal")
+#: Before / from the team's first sight of the opponent goal: the phase axis.
+PHASES = ("searching", "homing")
 
 
 def _team_of_robot(n_robots: int) -> np.ndarray:
@@ -106,6 +132,79 @@ def coverage(poses: np.ndarray, n_steps: int = COVERAGE_STEPS,
     return out
 
 
+def contact_reach(cell_size: float, params: SimParams | None = None) -> float:
+    """The longest move a blocked robot can have tried last: ``min(cell, v_max * dt)``
+    inches (module docstring, ``blocked_by``; 1 in in the built-in 1-in worlds)."""
+    p = SimParams() if params is None else params
+    return float(min(cell_size, p.v_max * p.dt))
+
+
+def blocked_by(poses: np.ndarray, blocked: np.ndarray, goals: np.ndarray,
+               sight: np.ndarray, steps: np.ndarray, reach: float,
+               robot_radius: float | None = None,
+               goal_radius: float | None = None) -> np.ndarray:
+    """int64 ``(G, 2, 2, 4)``: per game, team, phase (:data:`PHASES`: 0 searching, 1
+    homing) and blocker (:data:`BLOCKERS`: wall, teammate, opponent, goal), the team's
+    blocked robot-steps within the game's ``steps`` (module docstring).
+
+    Args:
+        poses: ``(G, T + 1, R, 3)`` of the record; blocked: ``(G, T, R)`` bool.
+        goals: ``(G, 2, 2)``; sight: ``(G, 2)`` of :func:`first_sight` (-1: never, so
+            every blocked step searching); steps: ``(G,)`` steps played.
+        reach: :func:`contact_reach` of the world; robot_radius, goal_radius: the
+            engine's (``SimParams``' defaults when None).
+    """
+    p = SimParams()
+    rr = p.robot_radius if robot_radius is None else robot_radius
+    gr = p.goal_radius if goal_radius is None else goal_radius
+    g, t, n = blocked.shape
+    before = poses[:, :t, :, :2]
+    after = poses[:, 1:t + 1, :, :2]
+    k = np.arange(n)
+    moved_first = (k[None, :] < k[:, None])[None, None, :, :, None]  # [mover k, other j]
+    seen = np.where(moved_first, after[:, :, None, :, :], before[:, :, None, :, :])
+    d = np.hypot(*np.moveaxis(seen - before[:, :, :, None, :], -1, 0))  # (G, T, R, R)
+    d[..., k, k] = np.inf
+    nearest = d.argmin(axis=3)
+    robot = np.take_along_axis(d, nearest[..., None], axis=3)[..., 0] < 2 * rr + reach
+    dg = np.hypot(*np.moveaxis(before[:, :, :, None, :] - goals[:, None, None], -1, 0))
+    goal = dg.min(axis=3) < rr + gr + reach
+    team = _team_of_robot(n)
+    kind = np.where(robot, np.where(nearest % 2 == team, 1, 2), np.where(goal, 3, 0))
+    first = np.asarray(sight)[:, team]  # (G, R)
+    tt = np.arange(t)[None, :, None]
+    phase = ((first[:, None, :] >= 0) & (tt >= first[:, None, :])).astype(np.int64)
+    alive = tt < np.asarray(steps)[:, None, None]
+    code = (np.arange(g)[:, None, None] * 16 + team * 8 + phase * 4 + kind)
+    counts = np.bincount(code[blocked & alive], minlength=16 * g)
+    return counts.reshape(g, 2, 2, 4).astype(np.int64)
+
+
+def blocked_streaks(blocked: np.ndarray, steps: np.ndarray) -> list[np.ndarray]:
+    """[team 0's, team 1's] int64 lengths of every run of consecutive blocked steps of a
+    robot within its game's ``steps`` (``blocked (G, T, R)``), in game, robot, step
+    order."""
+    g, t, n = blocked.shape
+    alive = np.arange(t)[None, :, None] < np.asarray(steps)[:, None, None]
+    b = np.moveaxis(blocked & alive, 2, 1).reshape(g * n, t).astype(np.int8)
+    edge = np.diff(np.pad(b, ((0, 0), (1, 1))), axis=1)
+    row, start = np.nonzero(edge == 1)
+    _, end = np.nonzero(edge == -1)  # row-major: each run's end follows its start
+    team = row % n % 2
+    return [(end - start)[team == k].astype(np.int64) for k in (0, 1)]
+
+
+def blocked_by_shares(counts: np.ndarray, robot_steps: int) -> dict[str, float]:
+    """``{"wall", "teammate", "opponent", "goal", "searching", "homing"}``: a team's
+    blocked robot-steps ``counts (2, 4)`` (phase, blocker; summed over games) by blocker
+    and by phase, as shares of its ``robot_steps`` (each group sums to its
+    ``blocked_share``)."""
+    rs = max(int(robot_steps), 1)
+    c = np.asarray(counts)
+    by_kind = {name: int(c[:, i].sum()) / rs for i, name in enumerate(BLOCKERS)}
+    return {**by_kind, **{name: int(c[i].sum()) / rs for i, name in enumerate(PHASES)}}
+
+
 def summarise(homing: np.ndarray, cover: np.ndarray, blocked: np.ndarray,
               robot_steps: np.ndarray, winner: np.ndarray) -> list[dict[str, Any]]:
     """Per team (0, 1 of the columns), ``{"homing_steps", "homing_games", "wins_unseen",
@@ -145,7 +244,9 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
     Returns:
         ``{"controller", "against", "world", "pairs", "games", "seed", "max_steps",
         "wins", "losses", "draws"`` (CTRL's), ``"controller_search": {...}, "against_search":
-        {...}}`` (each as :func:`summarise`).
+        {...}`` (each as :func:`summarise`), ``"controller_blocked_by": {...},
+        "against_blocked_by": {...}}`` (each as
+        :meth:`SearchAccumulator.blocked_by_summary`).
 
     Raises:
         ValueError: pairs below 1, a negative seed, ``max_steps`` out of 1..10 000
@@ -170,7 +271,7 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
     focal_team = np.arange(games) % 2
     red = focal_team.copy()
     green = 1 - red
-    acc = SearchAccumulator(games)
+    acc = SearchAccumulator(games, contact_reach(w.cell_size))
     for a in range(0, games, RECORD_CHUNK):
         b = min(games, a + RECORD_CHUNK)
         out = play_matches(w, robots[a:b], goals[a:b], [focal, opponent], red[a:b],
@@ -178,20 +279,28 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
                            record_inputs=True)
         acc.add(a, out.record, out.results, focal_team[a:b])
     ctrl_s, opp_s = acc.summary()
+    ctrl_b, opp_b = acc.blocked_by_summary()
     wl = acc.winner_focal
     return {"controller": label, "against": opp_label, "world": world, "pairs": pairs,
             "games": games, "seed": seed, "max_steps": max_steps,
             "wins": int((wl == 1).sum()), "losses": int((wl == 0).sum()),
             "draws": int((wl < 0).sum()), "controller_search": ctrl_s,
-            "against_search": opp_s}
+            "against_search": opp_s, "controller_blocked_by": ctrl_b,
+            "against_blocked_by": opp_b}
 
 
 class SearchAccumulator:
     """Homing, coverage and blocked counts of CTRL (the *focal* side) and its opponent,
     gathered chunk by chunk from recorded games in which CTRL plays team ``focal_team[g]``
-    (so the per-team columns are turned into CTRL / opponent columns)."""
+    (so the per-team columns are turned into CTRL / opponent columns). Given the world's
+    ``reach`` (:func:`contact_reach`), it also gathers :func:`blocked_by` counts
+    (``blocked_kinds (2, 2, 4)``: column, phase, blocker) and :func:`blocked_streaks`
+    (``streaks``: per column, a list of arrays)."""
 
-    def __init__(self, games: int) -> None:
+    def __init__(self, games: int, reach: float | None = None) -> None:
+        self.reach = reach
+        self.blocked_kinds = np.zeros((2, 2, len(BLOCKERS)), dtype=np.int64)
+        self.streaks: list[list[np.ndarray]] = [[], []]
         self.homing = np.full((games, 2), np.nan)
         self.cover = np.zeros((games, 2), dtype=np.int64)
         self.blocked = np.zeros(2, dtype=np.int64)
@@ -220,8 +329,28 @@ class SearchAccumulator:
             mask = alive[:, :, None] & mine[:, None, :]
             self.blocked[col] += int((record.blocked & mask).sum())
             self.robot_steps[col] += int(mask.sum())
+        if self.reach is not None:
+            kinds = blocked_by(record.poses, record.blocked, record.goals, sight, steps,
+                               self.reach)
+            self.blocked_kinds[0] += kinds[rows, ft].sum(axis=0)
+            self.blocked_kinds[1] += kinds[rows, 1 - ft].sum(axis=0)
+            for team in (0, 1):
+                chosen = ft == team  # games in which CTRL is this team
+                for col, games in ((0, chosen), (1, ~chosen)):
+                    runs = blocked_streaks(record.blocked[games], steps[games])
+                    self.streaks[col].append(runs[team])
 
     def summary(self) -> list[dict[str, Any]]:
         """[CTRL's, the opponent's] :func:`summarise` (CTRL's win is team 0 here)."""
         winner = np.where(self.winner_focal < 0, -1, 1 - self.winner_focal)
         return summarise(self.homing, self.cover, self.blocked, self.robot_steps, winner)
+
+    def blocked_by_summary(self) -> list[dict[str, Any]]:
+        """[CTRL's, the opponent's] :func:`blocked_by_shares`, with ``streak_median``: the
+        median length of the side's blocked streaks (None without one). Needs ``reach``."""
+        out = []
+        for col in (0, 1):
+            runs = np.concatenate(self.streaks[col]) if self.streaks[col] else np.zeros(0)
+            out.append({**blocked_by_shares(self.blocked_kinds[col], self.robot_steps[col]),
+                        "streak_median": float(np.median(runs)) if runs.size else None})
+        return out

@@ -1,0 +1,176 @@
+"""What blocked a move (docs/diagnostics.md#blocked-by): robots pressed against walls, two
+teammates and two opponents driving into each other in a 1-in world, played by the
+engine, with first sights placed by hand; the move-order rule on hand-built poses; the
+streaks of hand-built blocked flags; and the shares summing to ``blocked_share`` through
+``diagnose`` and ``search_diagnostics``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from evbots.controllers.user import Controller
+from evbots.evaluation.search import (
+    SearchAccumulator,
+    blocked_by,
+    blocked_by_shares,
+    blocked_streaks,
+    contact_reach,
+)
+from evbots.game.engine import play_matches
+from evbots.worlds.world import World
+
+
+class Forward(Controller):
+    """Both wheels full ahead: 4 in per step in a straight line (eq 4.2)."""
+
+    name = "forward"
+
+    def act(self, inputs: np.ndarray) -> tuple[float, float]:
+        return 1.0, 1.0
+
+
+def box_world() -> World:
+    """60 x 30 cells of 1 in, enclosed by walls (free x in [1, 59), y in [1, 29))."""
+    walls = np.zeros((30, 60), dtype=bool)
+    walls[0, :] = walls[-1, :] = walls[:, 0] = walls[:, -1] = True
+    return World("box", 1.0, walls)
+
+
+def pressing_games():
+    """Two games of 20 steps, every robot driving forward (robots red0, green0, red1,
+    green1; radius 3).
+
+    Game 0: red0 drives west from x = 10 to the wall (x = 6, then 4 touching it) and is
+    blocked from step index 2 on (18 steps); green0 drives north to y = 26 against the
+    wall, blocked from index 2 (18); red1 (x 30 -> 34 -> 35) and green1 (x 45 -> 41) meet
+    head on: green1 is blocked from index 1 (19), red1, which took the last inch, from
+    index 2 (18): opponents.
+    Game 1: red0 (x 10 -> 14 -> 15) and red1 (x 25 -> 21) meet: teammates, blocked from
+    index 2 (18) and 1 (19); green0 (x 40 -> 44) and green1 (x 52 -> 50) likewise, both
+    from index 1 (19 each). The goals stand well away from every robot."""
+    robots = np.array([[[10, 8, math.pi], [50, 20, math.pi / 2], [30, 8, 0], [45, 8, math.pi]],
+                       [[10, 22, 0], [40, 8, 0], [25, 22, math.pi], [52, 8, math.pi]]],
+                      dtype=float)
+    goals = np.array([[[20, 20], [40, 22]], [[20, 8], [50, 22]]], dtype=float)
+    out = play_matches(box_world(), robots, goals, [Forward()], np.array([0, 0]),
+                       np.array([0, 0]), 20, np.array([1, 2], dtype=np.uint64), record=True)
+    return out.record, out.results
+
+
+def test_the_reach_is_the_shorter_of_one_cell_and_one_full_step():
+    assert contact_reach(1.0) == 1.0  # the built-in worlds' 1-in cells
+    assert contact_reach(6.0) == 4.0  # a full step is 4 in (v_max 4 in/s, dt 1 s)
+
+
+def test_walls_teammates_and_opponents_are_told_apart_and_split_at_first_sight():
+    rec, res = pressing_games()
+    assert res.steps.tolist() == [20, 20] and res.winner.tolist() == [-1, -1]
+    assert rec.blocked[0].sum(axis=0).tolist() == [18, 18, 18, 19]
+    assert rec.blocked[1].sum(axis=0).tolist() == [18, 19, 19, 19]
+    # game 0: red first sees the goal at index 3, green never; game 1: green at index 10
+    sight = np.array([[3, -1], [-1, 10]])
+    by = blocked_by(rec.poses, rec.blocked, rec.goals, sight, res.steps, contact_reach(1.0))
+    # axes: game, team, phase (searching, homing), blocker (wall, teammate, opponent, goal)
+    assert by[0, 0].tolist() == [[1, 0, 1, 0], [17, 0, 17, 0]]  # red0 wall, red1 opponent
+    assert by[0, 1].tolist() == [[18, 0, 19, 0], [0, 0, 0, 0]]  # never sighted: searching
+    assert by[1, 0].tolist() == [[0, 37, 0, 0], [0, 0, 0, 0]]
+    assert by[1, 1].tolist() == [[0, 18, 0, 0], [0, 20, 0, 0]]  # indices 1-9, then 10-19
+
+
+def test_only_the_steps_played_count():
+    rec, res = pressing_games()
+    steps = np.array([5, 20])  # as if game 0 had ended after 5 steps
+    by = blocked_by(rec.poses, rec.blocked, rec.goals, np.full((2, 2), -1), steps, 1.0)
+    # indices 0-4: red0, green0 and red1 blocked at 2-4, green1 at 1-4
+    assert by[0, 0, 0].tolist() == [3, 0, 3, 0] and by[0, 1, 0].tolist() == [3, 0, 4, 0]
+    assert by[0].sum() == 13 and by[1].sum() == 75
+
+
+def test_a_mover_sees_the_robots_before_it_after_their_move_and_those_after_before():
+    # green0 (index 1) stands at (20, 20), blocked on both steps. Step 0: red0 (index 0,
+    # moving before it) drives up to touch it. Step 1: red0 drives away again, and red1
+    # (index 2, moving after it), which arrived in step 0, touches it and then leaves.
+    poses = np.zeros((1, 3, 4, 3))
+    poses[0, :, 1, :2] = (20.0, 20.0)
+    poses[0, :, 3, :2] = (50.0, 50.0)  # green1 far away
+    poses[0, :, 0, :2] = [(5.0, 20.0), (14.0, 20.0), (5.0, 20.0)]  # red0: 6 in at row 1
+    poses[0, :, 2, :2] = [(40.0, 28.0), (26.0, 20.0), (30.0, 20.0)]  # red1: 6 in at row 1
+    blocked = np.zeros((1, 2, 4), dtype=bool)
+    blocked[0, :, 1] = True
+    goals = np.array([[[100.0, 100.0], [120.0, 100.0]]])
+    none = np.array([[-1, -1]])
+    by = blocked_by(poses, blocked, goals, none, np.array([2]), 1.0)
+    assert by[0, 1, 0].tolist() == [0, 0, 2, 0]  # both opponent contacts
+    # read against everyone's poses before the step, step 0 would have been a wall
+    before = poses.copy()
+    before[0, 1, 0] = before[0, 0, 0]
+    assert blocked_by(before, blocked, goals, none, np.array([2]),
+                      1.0)[0, 1, 0].tolist() == [1, 0, 1, 0]
+    # and against red1 after its move, step 1 would have been a wall
+    after = poses.copy()
+    after[0, 1, 2] = after[0, 2, 2]
+    after[0, 0, 2] = after[0, 2, 2]
+    assert blocked_by(after, blocked, goals, none, np.array([2]),
+                      1.0)[0, 1, 0].tolist() == [1, 0, 1, 0]
+
+
+def test_a_robot_beside_its_own_goal_is_blocked_by_the_goal_and_the_tolerance_is_strict():
+    poses = np.zeros((1, 2, 4, 3))
+    poses[0, :, :, :2] = [(10.0, 10.0), (40.0, 40.0), (17.9, 20.0), (70.0, 70.0)]
+    blocked = np.ones((1, 1, 4), dtype=bool)
+    # red0 7.9 in from the red goal's centre (touching at 7, the reach 1 in); red1 8.1 in
+    goals = np.array([[[10.0, 17.9], [26.0, 20.0]]])
+    by = blocked_by(poses, blocked, goals, np.array([[-1, -1]]), np.array([1]), 1.0)
+    assert by[0, 0, 0].tolist() == [1, 0, 0, 1]
+    assert by[0, 1, 0].tolist() == [2, 0, 0, 0]
+
+
+def test_streaks_are_runs_of_consecutive_blocked_steps_within_the_game():
+    b = np.zeros((2, 8, 4), dtype=bool)
+    b[0, 1:4, 0] = True        # red0: a run of 3
+    b[0, 5, 0] = True          # and of 1
+    b[0, 6:8, 2] = True        # red1: 2, running to the record's end
+    b[0, 0:8, 1] = True        # green0: 8, but game 0 played 7 steps
+    b[1, 2:4, 3] = True        # game 1, green1: 2
+    runs = blocked_streaks(b, np.array([7, 8]))
+    assert runs[0].tolist() == [3, 1, 1]  # red1's run cut to 1 by the game's end
+    assert runs[1].tolist() == [7, 2]
+
+
+def test_the_shares_of_each_grouping_sum_to_the_blocked_share():
+    counts = np.array([[3, 1, 0, 0], [2, 0, 4, 0]])  # phase x blocker
+    s = blocked_by_shares(counts, 100)
+    assert s == {"wall": 0.05, "teammate": 0.01, "opponent": 0.04, "goal": 0.0,
+                 "searching": 0.04, "homing": 0.06}
+
+
+def test_the_accumulator_gives_controller_and_opponent_their_own_counts():
+    rec, res = pressing_games()
+    rec.inputs = np.ones((2, 20, 4, 150))  # no sights: everything searching
+    acc = SearchAccumulator(2, contact_reach(1.0))
+    acc.add(0, rec, res, np.array([0, 1]))  # CTRL red in game 0, green in game 1
+    mine, theirs = acc.blocked_by_summary()
+    # CTRL: red of game 0 (wall 18, opponent 18) and green of game 1 (teammate 38)
+    assert mine == {"wall": 18 / 80, "teammate": 38 / 80, "opponent": 18 / 80, "goal": 0.0,
+                    "searching": 74 / 80, "homing": 0.0, "streak_median": 18.5}
+    assert theirs["wall"] == 18 / 80 and theirs["opponent"] == 19 / 80
+    assert theirs["teammate"] == 37 / 80 and theirs["streak_median"] == 18.5
+
+
+def test_diagnose_and_search_diagnostics_report_blocked_by_summing_to_blocked_share():
+    from evbots.evaluation.diagnose import diagnose
+    from evbots.evaluation.search import search_diagnostics
+
+    d = diagnose("kb", "kb-table", world="test1", games=4, seed=7, max_steps=150)
+    s = search_diagnostics("kb", "kb-table", world="test1", pairs=2, seed=7, max_steps=150)
+    for side, share in (("controller", d["blocked_share"]),
+                        ("opponent", d["opponent"]["blocked_share"])):
+        by = d["blocked_by"][side]
+        assert by["wall"] + by["teammate"] + by["opponent"] + by["goal"] == \
+            pytest.approx(share)
+        assert by["searching"] + by["homing"] == pytest.approx(share)
+    assert s["controller_blocked_by"] == d["blocked_by"]["controller"]
+    assert s["against_blocked_by"] == d["blocked_by"]["opponent"]
