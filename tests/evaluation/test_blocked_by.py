@@ -155,9 +155,17 @@ def test_the_accumulator_gives_controller_and_opponent_their_own_counts():
     mine, theirs = acc.blocked_by_summary()
     # CTRL: red of game 0 (wall 18, opponent 18) and green of game 1 (teammate 38)
     assert mine == {"wall": 18 / 80, "teammate": 38 / 80, "opponent": 18 / 80, "goal": 0.0,
-                    "searching": 74 / 80, "homing": 0.0, "streak_median": 18.5}
+                    "searching": 74 / 80, "homing": 0.0, "streak_median": 18.5,
+                    "homing_time": 0.0}
     assert theirs["wall"] == 18 / 80 and theirs["opponent"] == 19 / 80
     assert theirs["teammate"] == 37 / 80 and theirs["streak_median"] == 18.5
+    # with sights: red sees the goal at index 3 in game 0, green at 10 in game 1
+    rec.inputs[0, 3, 2, 125] = rec.inputs[1, 10, 1, 140] = 0.5
+    acc = SearchAccumulator(2, contact_reach(1.0))
+    acc.add(0, rec, res, np.array([0, 1]))
+    mine, theirs = acc.blocked_by_summary()
+    assert mine["homing"] == (17 + 17 + 20) / 80 and mine["homing_time"] == (34 + 20) / 80
+    assert theirs["homing"] == theirs["homing_time"] == 0.0
 
 
 def test_diagnose_and_search_diagnostics_report_blocked_by_summing_to_blocked_share():

@@ -301,6 +301,7 @@ class SearchAccumulator:
         self.reach = reach
         self.blocked_kinds = np.zeros((2, 2, len(BLOCKERS)), dtype=np.int64)
         self.streaks: list[list[np.ndarray]] = [[], []]
+        self.homing_robot_steps = np.zeros(2, dtype=np.int64)
         self.homing = np.full((games, 2), np.nan)
         self.cover = np.zeros((games, 2), dtype=np.int64)
         self.blocked = np.zeros(2, dtype=np.int64)
@@ -334,6 +335,11 @@ class SearchAccumulator:
                                self.reach)
             self.blocked_kinds[0] += kinds[rows, ft].sum(axis=0)
             self.blocked_kinds[1] += kinds[rows, 1 - ft].sum(axis=0)
+            # robot-steps from first sight on: the team's robots times the steps left
+            per_team = record.blocked.shape[2] // 2
+            homing = np.where(sight >= 0, steps[:, None] - sight, 0) * per_team
+            self.homing_robot_steps[0] += int(homing[rows, ft].sum())
+            self.homing_robot_steps[1] += int(homing[rows, 1 - ft].sum())
             for team in (0, 1):
                 chosen = ft == team  # games in which CTRL is this team
                 for col, games in ((0, chosen), (1, ~chosen)):
@@ -347,10 +353,14 @@ class SearchAccumulator:
 
     def blocked_by_summary(self) -> list[dict[str, Any]]:
         """[CTRL's, the opponent's] :func:`blocked_by_shares`, with ``streak_median``: the
-        median length of the side's blocked streaks (None without one). Needs ``reach``."""
+        median length of the side's blocked streaks (None without one), and
+        ``homing_time``: the share of its robot-steps from first sight on (so ``homing /
+        homing_time`` is the blocked rate while homing). Needs ``reach``."""
         out = []
         for col in (0, 1):
             runs = np.concatenate(self.streaks[col]) if self.streaks[col] else np.zeros(0)
+            rs = max(int(self.robot_steps[col]), 1)
             out.append({**blocked_by_shares(self.blocked_kinds[col], self.robot_steps[col]),
-                        "streak_median": float(np.median(runs)) if runs.size else None})
+                        "streak_median": float(np.median(runs)) if runs.size else None,
+                        "homing_time": int(self.homing_robot_steps[col]) / rs})
         return out
