@@ -156,7 +156,8 @@ def test_the_accumulator_gives_controller_and_opponent_their_own_counts():
     # CTRL: red of game 0 (wall 18, opponent 18) and green of game 1 (teammate 38)
     assert mine == {"wall": 18 / 80, "teammate": 38 / 80, "opponent": 18 / 80, "goal": 0.0,
                     "searching": 74 / 80, "homing": 0.0, "streak_median": 18.5,
-                    "homing_time": 0.0}
+                    "step_streak_median": 19.0, "homing_time": 0.0}
+    # streaks 18, 18, 19, 19: of the 74 blocked steps, 38 lie in 19-step streaks
     assert theirs["wall"] == 18 / 80 and theirs["opponent"] == 19 / 80
     assert theirs["teammate"] == 37 / 80 and theirs["streak_median"] == 18.5
     # with sights: red sees the goal at index 3 in game 0, green at 10 in game 1

@@ -353,14 +353,19 @@ class SearchAccumulator:
 
     def blocked_by_summary(self) -> list[dict[str, Any]]:
         """[CTRL's, the opponent's] :func:`blocked_by_shares`, with ``streak_median``: the
-        median length of the side's blocked streaks (None without one), and
-        ``homing_time``: the share of its robot-steps from first sight on (so ``homing /
-        homing_time`` is the blocked rate while homing). Needs ``reach``."""
+        median length of the side's blocked streaks (None without one),
+        ``step_streak_median``: the median over its blocked robot-steps of the length of
+        the streak each belongs to (long when a few pinned robots make most of the blocked
+        steps, short when they come in brief scrapes), and ``homing_time``: the share of
+        its robot-steps from first sight on (so ``homing / homing_time`` is the blocked
+        rate while homing). Needs ``reach``."""
         out = []
         for col in (0, 1):
             runs = np.concatenate(self.streaks[col]) if self.streaks[col] else np.zeros(0)
             rs = max(int(self.robot_steps[col]), 1)
             out.append({**blocked_by_shares(self.blocked_kinds[col], self.robot_steps[col]),
                         "streak_median": float(np.median(runs)) if runs.size else None,
+                        "step_streak_median": (float(np.median(np.repeat(runs, runs)))
+                                               if runs.size else None),
                         "homing_time": int(self.homing_robot_steps[col]) / rs})
         return out
