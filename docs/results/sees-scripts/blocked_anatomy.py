@@ -25,7 +25,7 @@ from evbots.game.single import play_one
 from evbots.worlds import Placement, load_world
 
 WORLD, SEED, PAIRS, STEPS, GEN = "test3", 7, 120, 400, 450
-COLS = ("wall", "teammate", "opponent", "goal", "searching", "homing")
+COLS = ("wall", "teammate", "opponent", "goal", "unexplained", "searching", "homing")
 
 
 def label(run: str) -> str:
@@ -55,10 +55,11 @@ def most_blocked_red_game(ctrl, w) -> int:
 
 
 def main(stem: Path, runs: list[str]) -> None:
-    head = ("| run | W/L/D (evolved) | blocked | wall | teammate | opponent | goal | searching "
+    head = ("| run | W/L/D (evolved) | blocked | wall | teammate | opponent | goal | unexplained "
+            "| searching "
             "| homing | homing time | rate searching | rate homing | streak median "
             "| step streak median |")
-    rule = "|" + " --- |" * 14
+    rule = "|" + " --- |" * 15
     mine, kb, rows = [head, rule], [head, rule], []
     for run in runs:
         d = search_diagnostics(f"{run}@{GEN}", "kb", world=WORLD, pairs=PAIRS, seed=SEED,

@@ -22,9 +22,9 @@ and the same search measures of the opponent in the same games (``"opponent"``:
 ``blocked_share``, ``homing_steps``, ``coverage_100``, ``homing_games``, ``wins_unseen``),
 
 what blocked both teams (``"blocked_by": {"controller": {...}, "opponent": {...}}``: the
-shares of the team's robot-steps blocked against a wall, a teammate, an opponent or a goal,
-and while searching or homing, each group summing to its ``blocked_share``, and
-``streak_median``, the median run of consecutive blocked steps;
+shares of the team's robot-steps blocked against a wall, a teammate, an opponent or a goal
+(or unexplained: motor noise), and while searching or homing, each group summing to its
+``blocked_share``, and ``streak_median``, the median run of consecutive blocked steps;
 :func:`evbots.evaluation.search.blocked_by`),
 
 and reports both sets of outcomes (``wins, losses, draws`` with Wilson 95 % intervals,
@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.evaluation.search import RECORD_CHUNK, SearchAccumulator, contact_reach
+from evbots.evaluation.search import RECORD_CHUNK, MoveRule, SearchAccumulator
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
 from evbots.game.types import GameOptions
@@ -114,7 +114,7 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     sighted = np.empty(games, dtype=np.int64)
     oor = blocked = robot_steps = changed = 0
     max_abs = 0.0
-    search = SearchAccumulator(games, contact_reach(w.cell_size))
+    search = SearchAccumulator(games, MoveRule.of(w, (options or GameOptions()).motion_model))
     for a in range(0, games, CHUNK_GAMES):
         b = min(games, a + CHUNK_GAMES)
         out = play_matches(w, robots[a:b], goals[a:b], controllers, red[a:b], green[a:b],

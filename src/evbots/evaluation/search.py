@@ -23,20 +23,18 @@ controllers received), all games at once with NumPy, no loop over steps:
                    by what blocked them, ``wall`` / ``teammate`` / ``opponent`` / ``goal``,
                    and by phase, ``searching`` (before the team's first sight) or
                    ``homing`` (from first sight on). The record does not say what blocked
-                   a move, so it is read from the geometry of the engine's collision rule
-                   (:mod:`evbots.simulation.collisions`, dissertation 4.3): a blocked
-                   robot stays where it was, and the last move it tried, the one that
-                   still overlapped, was at most ``reach = min(cell, v_max * dt)`` long
-                   (halving stops once a tried move is one cell or shorter; no move is
-                   longer than a full step). So a robot whose centre is within
-                   ``2 * robot_radius + reach`` (strictly) of another robot's centre, as
-                   the mover saw it (robots earlier in the move order after their move,
-                   later ones before theirs), is a robot contact, teammate or opponent by
-                   the nearest such robot's team; failing that, within ``robot_radius +
-                   goal_radius + reach`` of a goal's centre, a goal contact (a robot
-                   collides with its own goal; the opponent's it captures first);
-                   otherwise a wall. A robot beside another robot and a wall at once is
-                   counted a robot contact.
+                   a move, so the engine's collision rule is re-tested on it
+                   (:mod:`evbots.simulation.collisions`, dissertation 4.3; docs/motion.md):
+                   a blocked robot stays where it was, and the move that blocked it is the
+                   first of its tries (step lengths dt, dt/2, ...) no longer than one cell;
+                   that try's disc is tested against the robots as the mover saw them
+                   (those earlier in the move order after their move, later ones before
+                   theirs), both goals (a robot collides with its own; the opponent's it
+                   captures first) and the wall cells, with the engine's strict
+                   inequalities. An overlap with an opponent counts first, then a
+                   teammate, a goal, a wall; a try that overlaps nothing is
+                   ``unexplained`` (none without motor noise: the record holds the raw
+                   commands, before the noise the motors got).
 ``blocked_streaks`` per team: the lengths of its robots' runs of consecutive blocked
                    steps (a run cut by the game's end counted as far as it went).
 
@@ -49,6 +47,7 @@ for both teams (``evbots diagnose`` reports the same, from the same games).
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -59,8 +58,8 @@ from evbots.limits import check_max_steps
 from evbots.simulation.params import SimParams
 
 __all__ = ["BLOCKERS", "COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "PHASES",
-           "RECORD_CHUNK", "SearchAccumulator", "blocked_by", "blocked_by_shares",
-           "blocked_streaks", "contact_reach", "first_sight", "homing_steps", "coverage",
+           "RECORD_CHUNK", "MoveRule", "SearchAccumulator", "blocked_by", "blocked_by_shares",
+           "blocked_streaks", "first_sight", "homing_steps", "coverage", "last_tries",
            "summarise", "search_diagnostics"]
 
 #: Steps of the coverage window.
@@ -70,7 +69,7 @@ OPPONENT_GOAL = slice(120, 150)
 #: Games recorded at a time with their inputs (about 77 MB of inputs at 400 steps).
 RECORD_CHUNK = 40
 #: What blocked a move: the last axis of :func:`blocked_by`.
-BLOCKERS = ("wall", "teammate", "opponent", "goal")
+BLOCKERS = ("wall", "teammate", "opponent", "goal", "unexplained")
 #: Before / from the team's first sight of the opponent goal: the phase axis.
 PHASES = ("searching", "homing")
 
@@ -132,52 +131,125 @@ def coverage(poses: np.ndarray, n_steps: int = COVERAGE_STEPS,
     return out
 
 
-def contact_reach(cell_size: float, params: SimParams | None = None) -> float:
-    """The longest move a blocked robot can have tried last: ``min(cell, v_max * dt)``
-    inches (module docstring, ``blocked_by``; 1 in in the built-in 1-in worlds)."""
-    p = SimParams() if params is None else params
-    return float(min(cell_size, p.v_max * p.dt))
+@dataclass(frozen=True)
+class MoveRule:
+    """What the engine's collision rule needs of a world: its ``walls`` (``walls[j, i]``),
+    ``cell`` size (inches), the motion ``model`` (``nelson2003`` or ``exact``) and the
+    robots' ``params`` (radii, speed, step length)."""
+
+    walls: np.ndarray
+    cell: float
+    model: str = "nelson2003"
+    params: SimParams = field(default_factory=SimParams)
+
+    @classmethod
+    def of(cls, world: Any, model: str = "nelson2003") -> MoveRule:
+        return cls(np.asarray(world.walls, dtype=bool), float(world.cell_size), model)
 
 
-def blocked_by(poses: np.ndarray, blocked: np.ndarray, goals: np.ndarray,
-               sight: np.ndarray, steps: np.ndarray, reach: float,
-               robot_radius: float | None = None,
-               goal_radius: float | None = None) -> np.ndarray:
-    """int64 ``(G, 2, 2, 4)``: per game, team, phase (:data:`PHASES`: 0 searching, 1
-    homing) and blocker (:data:`BLOCKERS`: wall, teammate, opponent, goal), the team's
-    blocked robot-steps within the game's ``steps`` (module docstring).
+def last_tries(x: np.ndarray, y: np.ndarray, heading: np.ndarray, commands: np.ndarray,
+               rule: MoveRule) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, y)`` of the move a blocked robot tried last: the first of step lengths
+    ``dt, dt/2, ...`` whose displacement is at most one cell (the halving of
+    :func:`~evbots.simulation.collisions.move_robot`, ``MAX_HALVINGS`` at most), for
+    robots at ``x, y, heading`` (``(N,)``) with raw ``commands (N, 2)`` (clipped here,
+    NaN as 0); the displacement of :func:`~evbots.simulation.motion.pose_delta_reference`,
+    in NumPy."""
+    # local: they load Numba (1 s), needed only here
+    from evbots.simulation.collisions import MAX_HALVINGS
+    from evbots.simulation.motion import model_code
+
+    p = rule.params
+    c = np.nan_to_num(np.asarray(commands, dtype=np.float64), nan=0.0)
+    left, right = np.clip(c[:, 0], -1.0, 1.0), np.clip(c[:, 1], -1.0, 1.0)
+    step = np.full(x.shape, float(p.dt))
+    dx, dy = np.zeros_like(x), np.zeros_like(x)
+    todo = np.ones(x.shape, dtype=bool)
+    for _ in range(MAX_HALVINGS + 1):
+        if not todo.any():
+            break
+        ex, ey, dist = _pose_delta(left[todo], right[todo], heading[todo], step[todo],
+                                   model_code(rule.model), p)
+        final = dist <= rule.cell
+        at = np.flatnonzero(todo)[final]
+        dx[at], dy[at] = ex[final], ey[final]
+        todo[at] = False
+        step[todo] *= 0.5
+    return x + dx, y + dy
+
+
+def _pose_delta(left: np.ndarray, right: np.ndarray, heading: np.ndarray, dt: np.ndarray,
+                model: int, p: SimParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(dx, dy, distance)`` of eq 4.2 (``model`` 0) or the exact arc, elementwise."""
+    ld, rd = left * p.v_max * dt, right * p.v_max * dt
+    mean = 0.5 * (rd + ld)
+    if model == 0:
+        alpha = np.arcsin(np.clip((rd - ld) / p.wheel_base, -1.0, 1.0))
+        direction, length = heading + alpha, mean
+    else:
+        half = 0.5 * (rd - ld) / p.wheel_base
+        safe = np.where(half == 0.0, 1.0, half)
+        length = np.where(half == 0.0, mean, mean * (np.sin(safe) / safe))
+        direction = heading + half
+    return length * np.cos(direction), length * np.sin(direction), np.abs(length)
+
+
+def _disc_hits_walls(walls: np.ndarray, cell: float, x: np.ndarray, y: np.ndarray,
+                     r: float) -> np.ndarray:
+    """:func:`~evbots.simulation.geometry.disc_overlaps_walls` elementwise: any wall
+    cell (cells outside the grid are walls) strictly closer than ``r`` to ``(x, y)``."""
+    h, w = walls.shape
+    m = int(np.floor(2 * r / cell)) + 2  # cells a disc's bounding box spans, at most
+    i = np.floor((x - r) / cell).astype(np.int64)[:, None] + np.arange(m)  # (N, m)
+    j = np.floor((y - r) / cell).astype(np.int64)[:, None] + np.arange(m)
+    i_ok = i <= np.floor((x + r) / cell).astype(np.int64)[:, None]
+    j_ok = j <= np.floor((y + r) / cell).astype(np.int64)[:, None]
+    ddx = np.maximum(np.maximum(i * cell - x[:, None], 0.0), x[:, None] - (i * cell + cell))
+    ddy = np.maximum(np.maximum(j * cell - y[:, None], 0.0), y[:, None] - (j * cell + cell))
+    inside = (0 <= i[:, None, :]) & (i[:, None, :] < w) & (0 <= j[:, :, None]) & \
+        (j[:, :, None] < h)
+    wall = ~inside | walls[np.clip(j, 0, h - 1)[:, :, None], np.clip(i, 0, w - 1)[:, None, :]]
+    near = ddx[:, None, :] ** 2 + ddy[:, :, None] ** 2 < r * r
+    return (wall & near & i_ok[:, None, :] & j_ok[:, :, None]).any(axis=(1, 2))
+
+
+def blocked_by(poses: np.ndarray, blocked: np.ndarray, commands: np.ndarray,
+               goals: np.ndarray, sight: np.ndarray, steps: np.ndarray,
+               rule: MoveRule) -> np.ndarray:
+    """int64 ``(G, 2, 2, 5)``: per game, team, phase (:data:`PHASES`: 0 searching, 1
+    homing) and blocker (:data:`BLOCKERS`: wall, teammate, opponent, goal,
+    unexplained), the team's blocked robot-steps within the game's ``steps`` (module
+    docstring).
 
     Args:
-        poses: ``(G, T + 1, R, 3)`` of the record; blocked: ``(G, T, R)`` bool.
-        goals: ``(G, 2, 2)``; sight: ``(G, 2)`` of :func:`first_sight` (-1: never, so
-            every blocked step searching); steps: ``(G,)`` steps played.
-        reach: :func:`contact_reach` of the world; robot_radius, goal_radius: the
-            engine's (``SimParams``' defaults when None).
+        poses: ``(G, T + 1, R, 3)``, blocked: ``(G, T, R)`` bool, commands: ``(G, T, R,
+            2)`` raw, goals: ``(G, 2, 2)``, of the record; sight: ``(G, 2)`` of
+            :func:`first_sight` (-1: never, so every blocked step searching); steps:
+            ``(G,)`` steps played; rule: the world's :class:`MoveRule`.
     """
-    p = SimParams()
-    rr = p.robot_radius if robot_radius is None else robot_radius
-    gr = p.goal_radius if goal_radius is None else goal_radius
     g, t, n = blocked.shape
-    before = poses[:, :t, :, :2]
-    after = poses[:, 1:t + 1, :, :2]
+    alive = np.arange(t)[None, :, None] < np.asarray(steps)[:, None, None]
+    gi, ti, ki = np.nonzero(blocked & alive)
+    here = poses[gi, ti, ki]
+    nx, ny = last_tries(here[:, 0], here[:, 1], here[:, 2], commands[gi, ti, ki], rule)
+    r, gr = rule.params.robot_radius, rule.params.goal_radius
     k = np.arange(n)
-    moved_first = (k[None, :] < k[:, None])[None, None, :, :, None]  # [mover k, other j]
-    seen = np.where(moved_first, after[:, :, None, :, :], before[:, :, None, :, :])
-    d = np.hypot(*np.moveaxis(seen - before[:, :, :, None, :], -1, 0))  # (G, T, R, R)
-    d[..., k, k] = np.inf
-    nearest = d.argmin(axis=3)
-    robot = np.take_along_axis(d, nearest[..., None], axis=3)[..., 0] < 2 * rr + reach
-    dg = np.hypot(*np.moveaxis(before[:, :, :, None, :] - goals[:, None, None], -1, 0))
-    goal = dg.min(axis=3) < rr + gr + reach
-    team = _team_of_robot(n)
-    kind = np.where(robot, np.where(nearest % 2 == team, 1, 2), np.where(goal, 3, 0))
-    first = np.asarray(sight)[:, team]  # (G, R)
-    tt = np.arange(t)[None, :, None]
-    phase = ((first[:, None, :] >= 0) & (tt >= first[:, None, :])).astype(np.int64)
-    alive = tt < np.asarray(steps)[:, None, None]
-    code = (np.arange(g)[:, None, None] * 16 + team * 8 + phase * 4 + kind)
-    counts = np.bincount(code[blocked & alive], minlength=16 * g)
-    return counts.reshape(g, 2, 2, 4).astype(np.int64)
+    earlier = k[None, :] < ki[:, None]  # (N, R): moved before the mover, seen after
+    seen = np.where(earlier[..., None], poses[gi, ti + 1, :, :2], poses[gi, ti, :, :2])
+    hit = (nx[:, None] - seen[..., 0]) ** 2 + (ny[:, None] - seen[..., 1]) ** 2 < (2 * r) ** 2
+    hit &= k[None, :] != ki[:, None]
+    mate = k[None, :] % 2 == ki[:, None] % 2
+    goal = ((nx[:, None] - goals[gi, :, 0]) ** 2 + (ny[:, None] - goals[gi, :, 1]) ** 2
+            < (r + gr) ** 2).any(axis=1)
+    wall = _disc_hits_walls(rule.walls, rule.cell, nx, ny, r)
+    kind = np.select([(hit & ~mate).any(axis=1), (hit & mate).any(axis=1), goal, wall],
+                     [2, 1, 3, 0], default=4)
+    team = ki % 2
+    first = np.asarray(sight)[gi, team]
+    phase = ((first >= 0) & (ti >= first)).astype(np.int64)
+    nb = len(BLOCKERS)
+    code = ((gi * 2 + team) * 2 + phase) * nb + kind
+    return np.bincount(code, minlength=g * 4 * nb).reshape(g, 2, 2, nb).astype(np.int64)
 
 
 def blocked_streaks(blocked: np.ndarray, steps: np.ndarray) -> list[np.ndarray]:
@@ -195,8 +267,8 @@ def blocked_streaks(blocked: np.ndarray, steps: np.ndarray) -> list[np.ndarray]:
 
 
 def blocked_by_shares(counts: np.ndarray, robot_steps: int) -> dict[str, float]:
-    """``{"wall", "teammate", "opponent", "goal", "searching", "homing"}``: a team's
-    blocked robot-steps ``counts (2, 4)`` (phase, blocker; summed over games) by blocker
+    """``{"wall", "teammate", "opponent", "goal", "unexplained", "searching", "homing"}``:
+    a team's blocked robot-steps ``counts (2, 5)`` (phase, blocker; summed over games) by blocker
     and by phase, as shares of its ``robot_steps`` (each group sums to its
     ``blocked_share``)."""
     rs = max(int(robot_steps), 1)
@@ -271,7 +343,8 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
     focal_team = np.arange(games) % 2
     red = focal_team.copy()
     green = 1 - red
-    acc = SearchAccumulator(games, contact_reach(w.cell_size))
+    model = (options.motion_model if options is not None else "nelson2003")
+    acc = SearchAccumulator(games, MoveRule.of(w, model))
     for a in range(0, games, RECORD_CHUNK):
         b = min(games, a + RECORD_CHUNK)
         out = play_matches(w, robots[a:b], goals[a:b], [focal, opponent], red[a:b],
@@ -293,12 +366,12 @@ class SearchAccumulator:
     """Homing, coverage and blocked counts of CTRL (the *focal* side) and its opponent,
     gathered chunk by chunk from recorded games in which CTRL plays team ``focal_team[g]``
     (so the per-team columns are turned into CTRL / opponent columns). Given the world's
-    ``reach`` (:func:`contact_reach`), it also gathers :func:`blocked_by` counts
-    (``blocked_kinds (2, 2, 4)``: column, phase, blocker) and :func:`blocked_streaks`
+    :class:`MoveRule` (``rule``), it also gathers :func:`blocked_by` counts
+    (``blocked_kinds (2, 2, 5)``: column, phase, blocker) and :func:`blocked_streaks`
     (``streaks``: per column, a list of arrays)."""
 
-    def __init__(self, games: int, reach: float | None = None) -> None:
-        self.reach = reach
+    def __init__(self, games: int, rule: MoveRule | None = None) -> None:
+        self.rule = rule
         self.blocked_kinds = np.zeros((2, 2, len(BLOCKERS)), dtype=np.int64)
         self.streaks: list[list[np.ndarray]] = [[], []]
         self.homing_robot_steps = np.zeros(2, dtype=np.int64)
@@ -330,9 +403,9 @@ class SearchAccumulator:
             mask = alive[:, :, None] & mine[:, None, :]
             self.blocked[col] += int((record.blocked & mask).sum())
             self.robot_steps[col] += int(mask.sum())
-        if self.reach is not None:
-            kinds = blocked_by(record.poses, record.blocked, record.goals, sight, steps,
-                               self.reach)
+        if self.rule is not None:
+            kinds = blocked_by(record.poses, record.blocked, record.commands, record.goals,
+                               sight, steps, self.rule)
             self.blocked_kinds[0] += kinds[rows, ft].sum(axis=0)
             self.blocked_kinds[1] += kinds[rows, 1 - ft].sum(axis=0)
             # robot-steps from first sight on: the team's robots times the steps left
@@ -358,7 +431,7 @@ class SearchAccumulator:
         the streak each belongs to (long when a few pinned robots make most of the blocked
         steps, short when they come in brief scrapes), and ``homing_time``: the share of
         its robot-steps from first sight on (so ``homing / homing_time`` is the blocked
-        rate while homing). Needs ``reach``."""
+        rate while homing). Needs ``rule``."""
         out = []
         for col in (0, 1):
             runs = np.concatenate(self.streaks[col]) if self.streaks[col] else np.zeros(0)
