@@ -70,7 +70,14 @@ def main(stem: Path, runs: list[str]) -> None:
         kb.append(row(f"kb vs {label(run)}", d, "against"))
         print(mine[-1], flush=True)
     stem.with_suffix(".jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
-    text = ["### Evolved bests (generation 450) against kb, test3, 240 games, seed 7", "",
+    text = ["# What the evolved bests are blocked against (issue 23)", "",
+            "Made by (from the repository root, about a minute on 2 cores):", "", "```sh",
+            "PYTHONPATH=src python docs/results/sees-scripts/blocked_anatomy.py \\",
+            f"    {stem} \\", "    " + " ".join(runs), "```", "",
+            f"JSON rows: [{stem.name}.jsonl]({stem.name}.jsonl) (`search_diagnostics` "
+            "records). Columns: docs/diagnostics.md, \"Blocked by\"; shares of the team's "
+            "robot-steps; *rate searching / homing*: blocked share within each phase.", "",
+            "### Evolved bests (generation 450) against kb, test3, 240 games, seed 7", "",
             *mine, "", "### kb in the same games", "", *kb, ""]
     w = load_world(WORLD)
     ctrl = parse_controller(f"{runs[0]}@{GEN}").resolve()
