@@ -99,4 +99,12 @@ def main(stem: Path, runs: list[str]) -> None:
 
 
 if __name__ == "__main__":
+    if len(sys.argv) < 3:
+        print("usage: blocked_anatomy.py OUT_STEM RUN [RUN ...]", file=sys.stderr)
+        sys.exit(2)
+    for run in sys.argv[2:]:
+        if not (Path(run) / "best" / f"best_{GEN:04d}.evb").is_file():
+            print(f"{run}: no best/best_{GEN:04d}.evb (run `evbots best` first)",
+                  file=sys.stderr)
+            sys.exit(2)
     main(Path(sys.argv[1]), sys.argv[2:])

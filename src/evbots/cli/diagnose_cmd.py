@@ -98,6 +98,11 @@ def diagnose(
     for key in ("blocked_share", "homing_steps", "coverage_100"):
         table.add_row(f"{key} (CTRL / opponent)",
                       f"{_fmt(report[key])} / {_fmt(opp[key])}")
+    by = report["blocked_by"]
+    table.add_row("blocked by wall / teammate / opponent / goal (CTRL; opponent)",
+                  "; ".join(" / ".join(f"{by[side][k]:.3g}" for k in
+                                       ("wall", "teammate", "opponent", "goal"))
+                            for side in ("controller", "opponent")))
     for cond in ("sighted", "blind"):
         r = report[cond]
         table.add_row(f"{cond} wins / losses / draws", f"{r['wins']} / {r['losses']} / "
