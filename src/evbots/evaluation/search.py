@@ -1,9 +1,10 @@
-"""Does a team search? Homing and coverage, for both teams of recorded games
-(docs/diagnostics.md#search; dissertation 6.1, 5.6).
+"""Does a team search? Homing, coverage and what blocks it, for both teams of recorded
+games (docs/diagnostics.md#search, #blocked-by; dissertation 6.1, 5.6, 4.3).
 
-Two measures of how a team goes and finds the opponent's goal, computed from the engine's
-record of real games (:class:`~evbots.game.engine.GameRecord`: poses, and the inputs its
-controllers received), all games at once with NumPy, no loop over steps:
+Measures of how a team goes and finds the opponent's goal, computed from the engine's
+record of real games (:class:`~evbots.game.engine.GameRecord`: poses, commands, blocked
+flags, and the inputs its controllers received), all games at once with NumPy, no loop
+over steps:
 
 ``homing_steps``   per won game: the steps from the team's **first sight** of the
                    opponent goal to its capture, both counted. First sight is the first
