@@ -54,7 +54,7 @@ from typing import Any
 import numpy as np
 
 from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
-from evbots.game.types import COVERAGE_CELL
+from evbots.game.types import COVERAGE_CELL, team_of_robot
 from evbots.limits import check_max_steps
 from evbots.simulation.params import SimParams
 
@@ -75,12 +75,6 @@ BLOCKERS = ("wall", "teammate", "opponent", "goal", "unexplained")
 PHASES = ("searching", "homing")
 
 
-def _team_of_robot(n_robots: int) -> np.ndarray:
-    """Team of each robot in the move order (``k % 2``; 4 robots in Capture the Flag, two
-    teams of a task's size in general, docs/tasks.md)."""
-    return np.arange(n_robots) % 2
-
-
 def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
     """int64 ``(G, 2)``: per game and team, the first step index (0-based) whose inputs
     show the opponent goal to either of the team's robots, or -1 (never, within the
@@ -97,7 +91,7 @@ def first_sight(inputs: np.ndarray, steps: np.ndarray) -> np.ndarray:
     alive = np.arange(t)[None, :] < np.asarray(steps)[:, None]
     out = np.full((g, 2), -1, dtype=np.int64)
     for k in (0, 1):
-        team = seen[:, :, _team_of_robot(seen.shape[2]) == k].any(axis=2) & alive
+        team = seen[:, :, team_of_robot(seen.shape[2]) == k].any(axis=2) & alive
         hit = team.any(axis=1)
         out[hit, k] = team[hit].argmax(axis=1)
     return out
@@ -126,7 +120,7 @@ def coverage(poses: np.ndarray, n_steps: int = COVERAGE_STEPS,
     code = (ij[..., 0] << 20) + ij[..., 1]  # (G, R, 4)
     out = np.empty((poses.shape[0], 2), dtype=np.int64)
     for k in (0, 1):
-        mine = _team_of_robot(code.shape[2]) == k
+        mine = team_of_robot(code.shape[2]) == k
         c = np.sort(code[:, :, mine].reshape(poses.shape[0], -1), axis=1)
         out[:, k] = 1 + (np.diff(c, axis=1) != 0).sum(axis=1)
     return out
@@ -399,7 +393,7 @@ class SearchAccumulator:
         self.cover[a:b, 0], self.cover[a:b, 1] = c[rows, ft], c[rows, 1 - ft]
         self.winner_focal[a:b] = np.where(winner < 0, -1, (winner == ft).astype(np.int64))
         alive = np.arange(t)[None, :] < steps[:, None]
-        focal_robot = _team_of_robot(record.blocked.shape[2])[None, :] == ft[:, None]
+        focal_robot = team_of_robot(record.blocked.shape[2])[None, :] == ft[:, None]
         for col, mine in ((0, focal_robot), (1, ~focal_robot)):
             mask = alive[:, :, None] & mine[:, None, :]
             self.blocked[col] += int((record.blocked & mask).sum())
