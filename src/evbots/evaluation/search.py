@@ -429,7 +429,8 @@ class SearchAccumulator:
         rate while homing). Needs ``rule``."""
         out = []
         for col in (0, 1):
-            runs = np.concatenate(self.streaks[col]) if self.streaks[col] else np.zeros(0)
+            runs = (np.concatenate(self.streaks[col]) if self.streaks[col]
+                    else np.zeros(0, dtype=np.int64))
             rs = max(int(self.robot_steps[col]), 1)
             out.append({**blocked_by_shares(self.blocked_kinds[col], self.robot_steps[col]),
                         "streak_median": float(np.median(runs)) if runs.size else None,
