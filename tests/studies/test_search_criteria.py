@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from study_data import search_study as _study
 
-from evbots.studies.criteria import condition_criteria
+from evbots.studies.criteria import condition_criteria, criteria_markdown
 from evbots.studies.markdown import study_markdown
 from evbots.studies.report import study_statistics
 
@@ -62,6 +62,22 @@ def test_criteria_a_design_cannot_measure_are_not_measured_and_a_failure_still_f
     assert rows == {"wins_vs_kb": False, "beats_kb_table": None, "homing": None,
                     "coverage": None, "blocked": None, "sensor_dependence": None}
     assert condition_criteria(stats, "good")[0]["passed"] is True
+
+
+def test_a_study_that_measures_none_of_the_six_has_no_search_criteria_section(tmp_path):
+    """As a flocking study (no goals, opponents flocker and random): no row of dashes."""
+    from evbots.studies.criteria import search_criteria
+    _study(tmp_path / "s")
+    stats = study_statistics(tmp_path / "s")
+    for c in stats["conditions"].values():
+        for opp in ("kb", "kb-table"):
+            del c["worlds"]["test3"][opp]
+    stats["diagnostics"] = {}
+    stats["criteria"] = search_criteria(stats)
+    assert criteria_markdown(stats) == []
+    stats["diagnostics"] = study_statistics(tmp_path / "s")["diagnostics"]
+    stats["criteria"] = search_criteria(stats)
+    assert criteria_markdown(stats)[0] == "## Search criteria (final generation, test3)"
 
 
 def test_the_fig_6_2_title_of_a_one_world_study_is_not_clipped(tmp_path):

@@ -111,9 +111,11 @@ def search_criteria(stats: dict[str, Any]) -> dict[str, Any]:
 
 
 def criteria_markdown(stats: dict[str, Any]) -> list[str]:
-    """The "Search criteria" section of ``STUDY.md`` (none for a study without conditions)."""
+    """The "Search criteria" section of ``STUDY.md``: none for a study without conditions,
+    nor for one that measures none of the six (no `kb` among its opponents and no
+    diagnostics, as in a study of a task without goals, docs/tasks.md)."""
     crit = stats.get("criteria") or {}
-    if not crit:
+    if not any(r["value"] != "-" for c in crit.values() for r in c["criteria"]):
         return []
     names = [r["criterion"] for r in next(iter(crit.values()))["criteria"]]
     mark = {True: "**yes**", False: "no", None: "-"}
