@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 from evbots.controllers import CONTROLLERS
 from evbots.evaluation.tournament import (
     evaluate,
+    evaluation_games,
     evaluation_placements,
     evaluation_seeds,
     play_focal,
@@ -108,3 +109,15 @@ def test_cli_evaluate_errors_are_one_line_and_exit_2(args: list[str], message: s
     assert res.exit_code == 2
     err = res.stderr.strip()
     assert message in err and len(err.splitlines()) == 1
+
+
+def test_evaluation_games_play_each_position_twice_with_the_focal_side_red_then_green():
+    w = load_world("test3")
+    robots, goals, seeds, focal_team = evaluation_games(w, "test3", 3, 7)
+    p_robots, p_goals = evaluation_placements(w, 3, 7)
+    assert robots.shape == (6, 4, 3) and goals.shape == (6, 2, 2)
+    for i in range(3):
+        assert (robots[2 * i] == p_robots[i]).all() and (robots[2 * i + 1] == p_robots[i]).all()
+        assert (goals[2 * i] == p_goals[i]).all() and (goals[2 * i + 1] == p_goals[i]).all()
+    assert focal_team.tolist() == [0, 1, 0, 1, 0, 1]
+    assert seeds.tolist() == evaluation_seeds("test3", 6, 7).tolist()

@@ -28,7 +28,7 @@ import sys
 import numpy as np
 
 from evbots.evaluation.search import OPPONENT_GOAL, RECORD_CHUNK, first_sight
-from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
+from evbots.evaluation.tournament import evaluation_games, resolve
 from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions
 from evbots.tasks import get_task
@@ -43,11 +43,7 @@ def race(task: str, spec: str) -> dict:
     kb, _ = resolve("kb", n_inputs=n_in)
     world = load_world(WORLD)
     games = 2 * PAIRS
-    robots, goals = evaluation_placements(world, PAIRS, SEED)
-    idx = np.repeat(np.arange(PAIRS), 2)
-    robots, goals = robots[idx], goals[idx]
-    seeds = evaluation_seeds(WORLD, games, SEED)
-    focal_team = np.arange(games) % 2
+    robots, goals, seeds, focal_team = evaluation_games(world, WORLD, PAIRS, SEED)
     sight = np.zeros((games, 2), dtype=np.int64)  # (CTRL's, kb's) first sight, -1 never
     steps = np.zeros(games, dtype=np.int64)
     result = np.zeros(games, dtype=np.int64)  # 1 CTRL won, 0 kb won, -1 draw

@@ -41,7 +41,7 @@ import numpy as np
 
 from evbots.evaluation.search import RECORD_CHUNK, MoveRule, SearchAccumulator
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
-from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
+from evbots.evaluation.tournament import evaluation_games, resolve
 from evbots.game.types import GameOptions, team_of_robot
 from evbots.limits import check_max_steps
 from evbots.tasks import get_task
@@ -100,11 +100,9 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     opponent, opp_label = resolve(against, n_in)
     w = load_world(world)
     pairs = math.ceil(games / 2)
-    robots, goals = evaluation_placements(w, pairs, seed)
-    idx = np.repeat(np.arange(pairs), 2)[:games]
-    robots, goals = robots[idx], goals[idx]
-    seeds = evaluation_seeds(world, 2 * pairs, seed)[:games]
-    focal_team = np.arange(games) % 2  # CTRL red in even games, green in odd ones
+    # CTRL red in even games, green in odd ones (an odd count plays the last position once)
+    robots, goals, seeds, focal_team = (a[:games] for a in evaluation_games(w, world, pairs,
+                                                                           seed))
     controllers = [focal, opponent]
     red = np.where(focal_team == 0, 0, 1)
     green = 1 - red

@@ -53,7 +53,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.evaluation.tournament import evaluation_placements, evaluation_seeds, resolve
+from evbots.evaluation.tournament import evaluation_games, resolve
 from evbots.game.types import COVERAGE_CELL, team_of_robot
 from evbots.limits import check_max_steps
 from evbots.simulation.params import SimParams
@@ -331,11 +331,7 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
     opponent, opp_label = resolve(against)
     w = load_world(world)
     games = 2 * pairs
-    robots, goals = evaluation_placements(w, pairs, seed)
-    idx = np.repeat(np.arange(pairs), 2)
-    robots, goals = robots[idx], goals[idx]
-    seeds = evaluation_seeds(world, games, seed)
-    focal_team = np.arange(games) % 2
+    robots, goals, seeds, focal_team = evaluation_games(w, world, pairs, seed)
     red = focal_team.copy()
     green = 1 - red
     model = (options.motion_model if options is not None else "nelson2003")

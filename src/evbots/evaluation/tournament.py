@@ -35,8 +35,8 @@ from evbots.game.types import GameOptions
 from evbots.limits import check_max_steps
 from evbots.tasks import get_task
 
-__all__ = ["EVAL_PURPOSE", "DEFAULT_WORLDS", "evaluation_placements", "evaluation_seeds",
-           "play_focal", "evaluate", "resolve", "progress_batches", "Progress"]
+__all__ = ["EVAL_PURPOSE", "DEFAULT_WORLDS", "evaluation_games", "evaluation_placements",
+           "evaluation_seeds", "play_focal", "evaluate", "resolve", "progress_batches", "Progress"]
 
 #: ``progress(done, total)``: ``done`` of ``total`` units of work (games, tournaments) done.
 Progress = Callable[[int, int], None]
@@ -61,6 +61,20 @@ def resolve(ctrl: Any, n_inputs: int = 150) -> tuple[Any, str]:
         spec = parse_controller(ctrl)
         return spec.resolve(n_inputs=n_inputs), spec.label
     return ctrl, str(getattr(ctrl, "name", "") or type(ctrl).__name__)
+
+
+def evaluation_games(world: Any, world_name: str, pairs: int, seed: int
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The ``2 * pairs`` evaluation games of one controller against another (chapter 6):
+    position ``i`` of :func:`evaluation_placements` played twice, the focal controller red
+    in game ``2i`` and green in game ``2i + 1``, each game with its
+    :func:`evaluation_seeds` seed. Returns ``robots (2P, R, 3)``, ``goals (2P, 2, 2)``,
+    ``seeds (2P,)`` and ``focal_team (2P,)`` (0 red, 1 green)."""
+    robots, goals = evaluation_placements(world, pairs, seed)
+    idx = np.repeat(np.arange(pairs), 2)
+    games = 2 * pairs
+    return (robots[idx], goals[idx], evaluation_seeds(world_name, games, seed),
+            np.arange(games) % 2)
 
 
 def evaluation_placements(world: Any, pairs: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
