@@ -54,7 +54,7 @@ TINY = [
     ('{"generations": 50}',
      '{"generations": 2, "population_size": 4, "max_steps": 20, "worlds": ["train1"]}'),
     ('best_of_run("run")', 'best_of_run("run", tournaments=1, max_steps=20)'),
-    ('against="kb")', 'against="kb", worlds=["test3"], pairs=1, max_steps=20)'),
+    ('against="kb",', 'against="kb", worlds=["test3"], pairs=1, max_steps=20,'),
     ("games=1000", "games=2, worlds=['test3'], max_steps=20"),
 ]
 

@@ -19,6 +19,7 @@ name                        what (home module)
 ``load_config``             an ``EvolutionConfig`` from a JSON or TOML file
 ``EvolutionConfig``         everything that decides a run (``evolution.config``)
 ``play_games``              the game engine an evolution is given (``game.engine``)
+``GameOptions``             a game's task, precision and motion model (``game.types``)
 ``evolve``                  start and evolve a run directory (``evolution.run``, 5.2-5.3)
 ``resume``                  continue a run from its checkpoint (``evolution.run``)
 ``best_genome``             a generation's training-fittest genome (``evolution.run_readers``)
@@ -67,6 +68,7 @@ _LAZY: dict[str, str] = {
     "load_config": "evbots.evolution.config",
     "EvolutionConfig": "evbots.evolution.config",
     "play_games": "evbots.game.engine",
+    "GameOptions": "evbots.game.types",
     "evolve": "evbots.evolution.run",
     "resume": "evbots.evolution.run",
     "best_genome": "evbots.evolution.run_readers",

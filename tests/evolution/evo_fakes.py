@@ -136,7 +136,7 @@ def results_from(winner: Sequence[int], displacement: Any = None, immobilised: A
         out_of_range=np.zeros((g, 2)) if out_of_range is None else out_of_range)
 
 
-def small_config(name: str = "population4", **changes) -> EvolutionConfig:
+def small_config(name: str = "population4-sees", **changes) -> EvolutionConfig:
     """A preset shrunk for tests: 12 individuals, short runs, frequent snapshots."""
     base = preset(name).to_json()
     base.update({"population_size": 12, "generations": 12, "snapshot_interval": 5,

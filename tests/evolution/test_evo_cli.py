@@ -25,7 +25,7 @@ def fake_engine(monkeypatch):
 @pytest.fixture
 def tiny(tmp_path):
     path = tmp_path / "tiny.toml"
-    path.write_text('preset = "population3"\npopulation_size = 6\ngenerations = 4\n'
+    path.write_text('preset = "population3-sees"\npopulation_size = 6\ngenerations = 4\n'
                     "[network]\nn_internal = 4\n")
     return path
 
@@ -40,7 +40,7 @@ def test_evolve_resume_and_show_json(tmp_path, tiny):
                "--quiet")
     assert r.exit_code == 0, r.output
     saved = json.loads((out / "config.json").read_text())
-    assert (saved["name"], saved["seed"], saved["population_size"]) == ("population3", 7, 6)
+    assert (saved["name"], saved["seed"], saved["population_size"]) == ("population3-sees", 7, 6)
     assert saved["generations"] == 2  # --generations is the run's length
     r = invoke("resume", out, "--quiet", "--generations", 4)
     assert r.exit_code == 0, r.output

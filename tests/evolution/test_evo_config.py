@@ -25,13 +25,20 @@ TABLE_5_3 = {
 }
 
 
-#: Each preset reading: (output unit, what s multiplies, training starts).
-READINGS = {"": ("bounded", "blocked_share", "goal_unseen"),
-            "-bounded": ("bounded", "immobilised", "uniform"),
-            "-nelson2003": ("linear", "immobilised", "uniform")}
+#: Each preset reading: (output unit, what s multiplies, training starts, task,
+#: tournaments a generation).
+READINGS = {"": ("bounded", "blocked_share", "goal_unseen", "ctf-stall", 3),
+            "-sees": ("bounded", "blocked_share", "goal_unseen", "ctf", 1),
+            "-bounded": ("bounded", "immobilised", "uniform", "ctf", 1),
+            "-nelson2003": ("linear", "immobilised", "uniform", "ctf", 1)}
 
 
-def test_the_registry_holds_the_four_conditions_in_three_readings():
+def _read(c):
+    return (c.network.output_unit, c.fitness.stuck, c.placement, c.task,
+            c.tournaments_per_generation)
+
+
+def test_the_registry_holds_the_four_conditions_in_four_readings():
     assert sorted(PRESETS) == sorted(f"{k}{r}" for k in TABLE_5_3 for r in READINGS)
 
 
@@ -44,7 +51,7 @@ def test_every_preset_matches_table_5_3_and_table_5_2(name):
     c = preset(name)
     assert c.name == name
     assert (c.worlds, c.incremental, c.opponents) == TABLE_5_3[name.split("-")[0]]
-    assert (c.network.output_unit, c.fitness.stuck, c.placement) == READINGS[_reading(name)]
+    assert _read(c) == READINGS[_reading(name)]
     assert (c.population_size, c.max_steps, c.generations) == (40, 220, 450)
     assert (c.threshold, c.rolling_window, c.min_stay) == (18.0, 5, 5)
     assert c.mutation.weight_p == 0.25 and c.mutation.neuron_p == 0.7
@@ -61,23 +68,26 @@ def test_every_preset_round_trips_through_its_saved_json(name, tmp_path):
     assert load_config(path) == c
 
 
-def test_the_default_design_is_the_field_defaults_and_differs_from_bounded_in_two_fields():
-    default, bounded = preset("population4"), preset("population4-bounded")
-    custom = EvolutionConfig()
-    assert (custom.network.output_unit, custom.fitness.stuck, custom.placement) == READINGS[""]
-    assert default.model_copy(update={"name": bounded.name, "placement": "uniform",
-                                      "fitness": bounded.fitness}) == bounded
+def test_the_presets_readings_differ_from_each_other_in_their_named_fields_only():
+    default, sees, bounded = (preset("population4"), preset("population4-sees"),
+                              preset("population4-bounded"))
+    # the field defaults are the sees design's: a config naming no preset keeps its meaning
+    assert _read(EvolutionConfig()) == READINGS["-sees"]
+    assert default.model_copy(update={"name": sees.name, "task": "ctf",
+                                      "tournaments_per_generation": 1}) == sees
+    assert sees.model_copy(update={"name": bounded.name, "placement": "uniform",
+                                   "fitness": bounded.fitness}) == bounded
 
 
 def test_a_saved_config_without_the_later_fields_means_the_values_it_was_made_with(tmp_path):
     # a config.json written before network.output_unit, fitness.stuck and placement existed
-    data = preset("population4").to_json()
+    data = preset("population4-sees").to_json()
     del data["network"]["output_unit"], data["fitness"]["stuck"], data["placement"]
     path = tmp_path / "config.json"
     path.write_text(json.dumps(data))
     old = load_config(path, legacy=True)
-    assert (old.network.output_unit, old.fitness.stuck, old.placement) == READINGS["-nelson2003"]
-    assert load_config(path) == preset("population4")  # not a saved run: today's defaults
+    assert _read(old) == READINGS["-nelson2003"]
+    assert load_config(path) == preset("population4-sees")  # not a saved run: the defaults
 
 
 def test_all_presets_share_one_initial_population_seed():

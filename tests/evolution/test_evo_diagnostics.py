@@ -129,7 +129,7 @@ def test_real_engine_runs_record_the_fittests_sensor_dependence(tmp_path) -> Non
     from evbots.game.engine import play_games
     from evbots.game.replay import sensor_dependence_counts
 
-    cfg = preset("population4").model_copy(update={
+    cfg = preset("population4-sees").model_copy(update={
         "generations": 1, "population_size": 4, "max_steps": 30, "seed": 3})
     ops = genome_ops_for(cfg)
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))

@@ -44,14 +44,14 @@ def test_counted_mutation_gives_exactly_the_networks_own_mutate(ops, parent, see
 def test_config_rates_reach_the_mutation(parent):
     cfg = config_from_dict({"mutation": {"weight_p": 0.0, "connection_p": 0.0,
                                          "neuron_p": 0.0, "delay_p": 0.0}},
-                           base="population4")
+                           base="population4-sees")
     child, counts = genome_ops_for(cfg).mutate(parent, np.random.default_rng(1), 1)
     assert child.equals(parent) and sum(counts.values()) == 0
 
 
 def test_config_network_parameters_reach_the_initial_network():
     cfg = config_from_dict({"network": {"n_internal": 5, "feedback_p": 0.0}},
-                           base="population4")
+                           base="population4-sees")
     net = genome_ops_for(cfg).initial(np.random.default_rng(0))
     assert net.n_internal == 5 and net.n_feedback == 0
 
@@ -103,7 +103,7 @@ def test_real_engine_and_networks_resume_exactly(tmp_path):
     from evbots.game.engine import play_games
 
     cfg = config_from_dict({"population_size": 4, "max_steps": 25, "generations": 3},
-                           base="population4")
+                           base="population4-sees")
     evolve(cfg, tmp_path / "full", play_games, quiet=True)
     evolve(cfg, tmp_path / "split", play_games, 2, quiet=True)
     resume(tmp_path / "split", play_games, 3, quiet=True)  # evolve wrote 2 as its length
@@ -114,4 +114,4 @@ def test_real_engine_and_networks_resume_exactly(tmp_path):
         assert len(a.generations(False)) == 3
     snap = load_population(tmp_path / "full" / "populations" / "gen_0000.bin")
     assert len(snap) == 4 and snap[0].n_inputs == 150
-    assert preset("population4").population_size == 40
+    assert preset("population4-sees").population_size == 40

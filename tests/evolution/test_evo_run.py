@@ -203,8 +203,8 @@ def test_evolve_with_an_unknown_world_writes_nothing(tmp_path):
 
 def test_all_four_presets_start_from_one_identical_initial_population():
     states = [Evolution.initial_state(small_config(n, seed=s), OPS)
-              for s, n in enumerate(["population1", "population2", "population3",
-                                     "population4"])]
+              for s, n in enumerate(["population1-sees", "population2-sees", "population3-sees",
+                                     "population4-sees"])]
     first = states[0].population
     for st in states[1:]:
         assert all(a.equals(b) for a, b in zip(first.genomes, st.population.genomes,
@@ -276,7 +276,7 @@ def test_fitness_integration_averages_several_tournaments(tmp_path, config):
 
 
 def test_incremental_run_moves_through_worlds_and_all_in_one_stays(tmp_path):
-    inc = small_config("population4", threshold=3.0)
+    inc = small_config("population4-sees", threshold=3.0)
     rec = RecordingReporter()
     run(inc, tmp_path / "inc", generations=30, reporters=[rec])
     worlds = [r.world for r in rec.records]
@@ -284,7 +284,7 @@ def test_incremental_run_moves_through_worlds_and_all_in_one_stays(tmp_path):
     assert len(set(worlds)) >= 3
     for a, b in zip(rec.records, rec.records[1:], strict=False):
         assert (b.world_index != a.world_index) == a.world_changed
-    one = small_config("population1", threshold=3.0)
+    one = small_config("population1-sees", threshold=3.0)
     rec1 = RecordingReporter()
     run(one, tmp_path / "one", generations=10, reporters=[rec1])
     assert {r.world for r in rec1.records} == {"train7"}

@@ -19,8 +19,8 @@ from evbots.game.engine import play_games
 
 
 def _base(**more):
-    return preset("population4").model_copy(update={
-        "population_size": 4, "max_steps": 20, "network": preset("population4").network
+    return preset("population4-sees").model_copy(update={
+        "population_size": 4, "max_steps": 20, "network": preset("population4-sees").network
         .model_copy(update={"n_internal": 3}), **more})
 
 

@@ -20,7 +20,7 @@ from wiring_fakes import Recorder, step_run
 
 from evbots.evolution import evolve
 from evbots.evolution.checkpoint import EvolutionState
-from evbots.evolution.config import config_from_dict, preset
+from evbots.evolution.config import PRESETS, config_from_dict, preset
 from evbots.evolution.ga import GASizes, initial_population
 from evbots.evolution.incremental import WorldState
 from evbots.evolution.reporters import RecordingReporter
@@ -87,7 +87,7 @@ def pair_kinds(call):
 # --- n-elitism (4.5.3) -------------------------------------------------------------------
 
 def test_every_population_holds_the_fittest_of_two_generations_back_in_its_last_slot():
-    cfg = small_config("population2")
+    cfg = small_config("population2-sees")
     records = step_run(cfg, 16, Recorder())
     sizes = GASizes.for_population(cfg.population_size)
     decisive = 0
@@ -113,7 +113,7 @@ def test_every_population_holds_the_fittest_of_two_generations_back_in_its_last_
 def test_the_real_engines_run_database_shows_the_elite_of_two_generations_back(tmp_path):
     from evbots.game.engine import play_games
 
-    cfg = preset("population4").model_copy(update={
+    cfg = preset("population4-sees").model_copy(update={
         "population_size": 4, "generations": 5, "max_steps": 25, "seed": 3})
     evolve(cfg, tmp_path / "r", play_games, quiet=True)
     with RunDB(tmp_path / "r" / "run.sqlite") as db:
@@ -126,7 +126,7 @@ def test_the_real_engines_run_database_shows_the_elite_of_two_generations_back(t
 # --- one placement per tournament, drawn anew every generation (5.3.2) ------------------
 
 def test_every_tournament_of_every_generation_has_its_own_placement():
-    cfg = small_config("population4", tournaments_per_generation=2)
+    cfg = small_config("population4-sees", tournaments_per_generation=2)
     rec = Recorder()
     records = step_run(cfg, 6, rec)
     placements = [c["placement"] for c in rec.calls]
@@ -148,7 +148,7 @@ def test_the_real_engine_starts_all_games_of_a_tournament_from_its_one_placement
         return real(world, robots, goals, *args, **kwargs)
 
     monkeypatch.setattr(engine, "play_matches", spy)
-    cfg = preset("population1").model_copy(update={"population_size": 4, "max_steps": 5})
+    cfg = preset("population1-sees").model_copy(update={"population_size": 4, "max_steps": 5})
     step_run(cfg, 3, engine.play_games, ops=genome_ops_for(cfg))
     assert len(starts) == 3
     for robots, goals in starts:
@@ -171,10 +171,10 @@ def is_constant(opp):
     return bool(np.all(opp[others] == c) and opp[c, 0] == opp[c, 1] != c)
 
 
-@pytest.mark.parametrize("name, form", [("population1", "constant"),
-                                        ("population2", "random"),
-                                        ("population3", "constant"),
-                                        ("population4", "random")])
+@pytest.mark.parametrize("name, form", [("population1-sees", "constant"),
+                                        ("population2-sees", "random"),
+                                        ("population3-sees", "constant"),
+                                        ("population4-sees", "random")])
 def test_each_preset_builds_every_tournament_with_its_opponent_form(name, form):
     rec = Recorder()
     step_run(small_config(name, tournaments_per_generation=2), 5, rec)
@@ -208,7 +208,7 @@ CHANGED_FITNESS = {"win_win": 7.0, "win_draw": 2.5, "win_lose": 0.75, "s": 0.4, 
                          ids=["defaults", "changed-table-5-1", "explicit-alpha", "immobilised"])
 def test_run_fitness_is_eq_5_1_to_5_3_with_the_configs_constants_and_current_worlds_d(
         tmp_path, fitness):
-    cfg = small_config("population4", threshold=3.0, fitness=fitness)
+    cfg = small_config("population4-sees", threshold=3.0, fitness=fitness)
     rec, reporter = Recorder(), RecordingReporter()
     evolve(cfg, tmp_path / "r", rec, 14, [reporter], quiet=True, genome_ops=OPS)
     records = reporter.records
@@ -228,8 +228,8 @@ def test_run_fitness_is_eq_5_1_to_5_3_with_the_configs_constants_and_current_wor
 
 
 def test_changing_table_5_1_in_the_config_changes_exactly_the_mode_2_fitnesses():
-    base = small_config("population2")
-    changed = small_config("population2", fitness=CHANGED_FITNESS)
+    base = small_config("population2-sees")
+    changed = small_config("population2-sees", fitness=CHANGED_FITNESS)
     a, b = step_run(base, 1, Recorder())[0], step_run(changed, 1, Recorder())[0]
     mode2 = a.mode2_fraction == 1.0
     assert mode2.any() and (~mode2).any()
@@ -241,7 +241,7 @@ def test_changing_table_5_1_in_the_config_changes_exactly_the_mode_2_fitnesses()
 def test_real_engine_fitness_is_eq_5_1_to_5_3_of_the_engines_results():
     from evbots.game.engine import play_games
 
-    cfg = config_from_dict({"preset": "population1", "population_size": 6, "max_steps": 30,
+    cfg = config_from_dict({"preset": "population1-sees", "population_size": 6, "max_steps": 30,
                             "seed": 4, "fitness": CHANGED_FITNESS})
     rec = Recorder(play_games)
     records = step_run(cfg, 2, rec, ops=genome_ops_for(cfg))
@@ -295,7 +295,7 @@ def test_engine_counts_a_robot_step_out_of_range_when_either_wheel_is_out():
 def test_run_fitness_charges_m_for_every_game_of_a_team_with_one_wheel_out_of_range():
     from evbots.game.engine import play_games
 
-    cfg = config_from_dict({"preset": "population2", "population_size": 6, "max_steps": 30,
+    cfg = config_from_dict({"preset": "population2-sees", "population_size": 6, "max_steps": 30,
                             "seed": 8, "fitness": {"m": 0.6, "s": 0.3}})
     pop = initial_population(lambda i: constant_network(*COMMANDS[i][0]), 6)
     state = EvolutionState(generation=0, population=pop, elite=None, world=WorldState(),
@@ -310,20 +310,20 @@ def test_run_fitness_charges_m_for_every_game_of_a_team_with_one_wheel_out_of_ra
 
 # --- the training time limit (5.6) -------------------------------------------------------
 
-@pytest.mark.parametrize("name", ["population1", "population2", "population3",
-                                  "population4"])
+@pytest.mark.parametrize("name", sorted(PRESETS))
 def test_every_preset_trains_with_games_of_220_steps(name):
     cfg = preset(name)
     assert cfg.max_steps == 220
     rec = Recorder()
     step_run(small_config(name), 2, rec)
-    assert [c["max_steps"] for c in rec.calls] == [220, 220]
+    # each generation plays its tournaments_per_generation tournaments (3 in the default)
+    assert [c["max_steps"] for c in rec.calls] == [220] * 2 * cfg.tournaments_per_generation
 
 
 def test_real_engine_training_draws_last_exactly_220_steps():
     from evbots.game.engine import play_games
 
-    cfg = preset("population1").model_copy(update={"population_size": 4})
+    cfg = preset("population1-sees").model_copy(update={"population_size": 4})
     pop = initial_population(lambda i: constant_network(*COMMANDS[2 + i][0]), 4)
     state = EvolutionState(generation=0, population=pop, elite=None, world=WorldState(),
                            next_id=4)

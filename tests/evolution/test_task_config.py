@@ -18,10 +18,10 @@ runner = CliRunner()
 
 
 def test_a_ctf_config_json_is_what_it_was_and_a_sound_one_names_its_task():
-    ctf = preset("population4")
+    ctf = preset("population4-sees")
     assert ctf.task == "ctf" and "task" not in ctf.to_json()  # the identity of every run
     assert config_from_dict(ctf.to_json()).task == "ctf"
-    sound = config_from_dict({"preset": "population4", "task": "sound"})
+    sound = config_from_dict({"preset": "population4-sees", "task": "sound"})
     assert sound.to_json()["task"] == "sound"
     assert config_from_dict(sound.to_json()) == sound
 
@@ -74,11 +74,12 @@ def test_a_short_sound_evolution_runs_and_records_its_task(tmp_path):
     # its networks play the sound task, and are refused in Capture the Flag in one line
     args = ["evaluate", f"{out}:fittest", "--against", "sound-homer", "--worlds", "test1",
             "--pairs", "2", "--max-steps", "20", "--json", "--quiet"]
-    r = runner.invoke(app, [*args, "--task", "sound"])
-    assert r.exit_code == 0, r.output
-    report = json.loads(r.output.strip().splitlines()[-1])
-    assert report["task"] == "sound" and report["worlds"]["test1"]["games"] == 4
-    r = runner.invoke(app, args)
+    for given in (["--task", "sound"], []):  # without --task: the run's own task
+        r = runner.invoke(app, [*args, *given])
+        assert r.exit_code == 0, r.output
+        report = json.loads(r.output.strip().splitlines()[-1])
+        assert report["task"] == "sound" and report["worlds"]["test1"]["games"] == 4
+    r = runner.invoke(app, [*args, "--task", "ctf"])
     assert r.exit_code == 2 and "takes 154 inputs, a robot has 150" in r.output
     # the chapter-6 best of the run plays the run's task without being told
     r = runner.invoke(app, ["best", str(out), "--tournaments", "2"])
@@ -166,3 +167,18 @@ def test_a_short_flocking_evolution_runs_and_its_networks_evaluate_diagnose_and_
     r = runner.invoke(app, ["best", str(out), "--tournaments", "2"])  # reads the run's task
     assert r.exit_code == 0, r.output
     assert (out / "best" / "best_0002.evb").is_file()
+
+
+def test_runs_of_two_tasks_are_refused_without_task_in_one_line(tmp_path):
+    # evaluate plays the task of the run directories among its controllers: two runs of
+    # different tasks leave it undecided, said in one line before anything is played
+    for name, task in (("a", "ctf-stall"), ("b", "sound")):
+        (tmp_path / name).mkdir()
+        cfg = config_from_dict({"preset": "population4-sees", "task": task})
+        (tmp_path / name / "config.json").write_text(json.dumps(cfg.to_json()))
+    r = runner.invoke(app, ["evaluate", str(tmp_path / "a"), "--against", str(tmp_path / "b"),
+                            "--worlds", "test1", "--pairs", "1", "--quiet"])
+    assert r.exit_code == 2
+    assert r.output.strip().splitlines() == [
+        f"error: --task: the runs play different tasks ({tmp_path / 'a'}: ctf-stall, "
+        f"{tmp_path / 'b'}: sound); give --task"]

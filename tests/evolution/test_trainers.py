@@ -87,7 +87,7 @@ def test_fitness_counts_the_trainer_games_and_the_schedule_counts_the_population
 def test_on_the_compiled_engine_the_trainer_games_are_played_by_the_named_controller():
     """``idle`` never moves: in the trainer tournament the trainer's team covers no ground
     while the networks' teams move; in the population's own games both teams move."""
-    cfg = config_from_dict({"preset": "population4", "population_size": 4, "max_steps": 40,
+    cfg = config_from_dict({"preset": "population4-sees", "population_size": 4, "max_steps": 40,
                             "trainers": {"names": ["idle"]}}, "test config")
     ops = genome_ops_for(cfg)
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
@@ -107,7 +107,7 @@ def rows(run_dir):
 
 
 def test_a_run_with_trainers_resumed_midway_equals_an_uninterrupted_one(tmp_path):
-    cfg = config_from_dict({"preset": "population4", "population_size": 4, "max_steps": 30,
+    cfg = config_from_dict({"preset": "population4-sees", "population_size": 4, "max_steps": 30,
                             "snapshot_interval": 2, "trainers": {"names": ["kb-table"]}},
                            "test config")
     evolve(cfg, tmp_path / "full", play_games, 5, quiet=True)
@@ -138,5 +138,5 @@ def test_no_trainers_changes_nothing_and_config_json_has_no_trainers_key(tmp_pat
                                        ({"who": ["kb"]}, "trainers.who")])
 def test_bad_trainer_settings_are_refused_naming_the_field(bad, says):
     with pytest.raises(ConfigError, match="trainers") as err:
-        config_from_dict({"preset": "population4", "trainers": bad}, "cfg.toml")
+        config_from_dict({"preset": "population4-sees", "trainers": bad}, "cfg.toml")
     assert says in str(err.value)

@@ -37,14 +37,14 @@ def _run(path: Path, **over) -> Path:
 def tiny_run(tmp_path_factory) -> Path:
     """An incremental population-4 run of 8 generations whose threshold (1 win, after one
     generation) makes it climb the training worlds, so the world panel has steps."""
-    return _run(tmp_path_factory.mktemp("fig") / "run", preset="population4", generations=8,
+    return _run(tmp_path_factory.mktemp("fig") / "run", preset="population4-sees", generations=8,
                 threshold=1.0, min_stay=1, rolling_window=1)
 
 
 @pytest.fixture(scope="session")
 def single_world_run(tmp_path_factory) -> Path:
     """An all-in-one population-1 run (train7 only) of 3 generations."""
-    return _run(tmp_path_factory.mktemp("fig") / "run1", preset="population1", generations=3)
+    return _run(tmp_path_factory.mktemp("fig") / "run1", preset="population1-sees", generations=3)
 
 
 @pytest.fixture

@@ -28,7 +28,7 @@ def tiny_study(tmp_path_factory):
     for condition in CONDITIONS:
         for seed in (1, 2):
             run = root / "runs" / condition / f"seed_{seed}"
-            cfg = preset(condition).model_copy(update={
+            cfg = preset(f"{condition}-sees").model_copy(update={
                 "generations": 2, "population_size": 4, "max_steps": 20,
                 "snapshot_interval": 1, "seed": seed})
             evolve(cfg, run, play_games, quiet=True)

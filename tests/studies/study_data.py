@@ -9,8 +9,8 @@ from typing import Any
 def tiny_design_dict(**over: Any) -> dict[str, Any]:
     data: dict[str, Any] = {
         "name": "tiny",
-        "conditions": {"single": {"preset": "population1"},
-                       "incremental": {"preset": "population3"}},
+        "conditions": {"single": {"preset": "population1-sees"},
+                       "incremental": {"preset": "population3-sees"}},
         "common": {"population_size": 4, "max_steps": 15, "worlds": ["train1"],
                    "network": {"n_internal": 4}},
         "seeds": 2, "generations": 3, "evaluate_generations": [2],
@@ -107,7 +107,7 @@ def search_study(out, final=4):
     from evbots.studies.studydb import StudyDB
 
     design = design_from_dict(tiny_design_dict(
-        conditions={"good": {"preset": "population4"}, "poor": {"preset": "population4"}},
+        conditions={"good": {"preset": "population4-sees"}, "poor": {"preset": "population4-sees"}},
         common={}, seeds=[1, 2, 3], generations=final, evaluate_generations=[final],
         opponents=["kb", "kb-table"], worlds=["test3"], pairs=120, diagnostics=True,
         initial_seed_offset=0))

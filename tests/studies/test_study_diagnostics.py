@@ -25,7 +25,7 @@ def _diag_design(**over):
     """One condition, one seed, evaluated at 2 and 3 against kb-table in test1 from the
     seed-7 positions, 60-step games (so the best moves, sees and bumps)."""
     return design_from_dict(tiny_design_dict(**{
-        "conditions": {"single": {"preset": "population1"}}, "seeds": [1],
+        "conditions": {"single": {"preset": "population1-sees"}}, "seeds": [1],
         "opponents": ["kb-table"], "pairs": 2, "evaluation_max_steps": 60,
         "evaluation_seed": 7, "diagnostics": True, **over}))
 
@@ -202,11 +202,11 @@ def test_a_study_run_with_offset_0_is_the_run_of_the_same_seeds_made_directly(tm
 
     common = {"population_size": 4, "max_steps": 15, "network": {"n_internal": 4}}
     design = design_from_dict(tiny_design_dict(
-        conditions={"bounded": {"preset": "population4"}}, common=common, seeds=[101],
+        conditions={"bounded": {"preset": "population4-sees"}}, common=common, seeds=[101],
         initial_seed_offset=0, generations=3, chunk_generations=2, evaluate_generations=[]))
     out = tmp_path / "s"
     _run(design, out)
-    cfg = config_from_dict({"preset": "population4", "name": "another-name", "seed": 101,
+    cfg = config_from_dict({"preset": "population4-sees", "name": "another-name", "seed": 101,
                             "initial_population_seed": 101, "generations": 3, **common})
     evolve(cfg, tmp_path / "direct", play_games, quiet=True)
     rows = []
@@ -218,7 +218,7 @@ def test_a_study_run_with_offset_0_is_the_run_of_the_same_seeds_made_directly(tm
 
 def _synthetic(out):
     design = design_from_dict(tiny_design_dict(
-        conditions={"a": {"preset": "population4"}}, common={}, seeds=[101, 102, 103],
+        conditions={"a": {"preset": "population4-sees"}}, common={}, seeds=[101, 102, 103],
         generations=4, evaluate_generations=[2], opponents=["kb-table"], worlds=["test3"],
         pairs=120, diagnostics=True, initial_seed_offset=0))
     out.mkdir()

@@ -74,7 +74,7 @@ def test_fig64_rows_are_the_evaluation_tournament_of_the_final_best_against_the_
     from evbots.networks.files import load_networks
 
     design = design_from_dict(tiny_design_dict(
-        conditions={"single": {"preset": "population1"}}, seeds=[1], worlds=["test3", "test1"],
+        conditions={"single": {"preset": "population1-sees"}}, seeds=[1], worlds=["test3", "test1"],
         pairs=3, evaluation_max_steps=120))
     assert design.fig64_world == "test1" and design.fig64_generations == [2]
     out = tmp_path / "s"
@@ -175,7 +175,7 @@ def test_a_foreign_non_empty_directory_is_refused(tiny, tmp_path):
 
 def test_cli_bad_design_unknown_builtin_opponent_and_address_are_one_line_exit_2(tmp_path):
     bad = tmp_path / "d.toml"
-    bad.write_text('seeds = 2\nbogus = 1\n[conditions.a]\npreset = "population1"\n')
+    bad.write_text('seeds = 2\nbogus = 1\n[conditions.a]\npreset = "population1-sees"\n')
     cases = [
         ([str(bad)], "d.toml: bogus: unknown key"),
         (["nelson2004"], "not a built-in design"),

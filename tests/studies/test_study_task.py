@@ -12,7 +12,13 @@ from typer.testing import CliRunner
 from evbots.cli.main import app
 from evbots.controllers import ControllerError
 from evbots.networks.files import load_networks
-from evbots.studies.design import DesignError, design_from_dict, design_toml, load_design
+from evbots.studies.design import (
+    DesignError,
+    builtin_design,
+    design_from_dict,
+    design_toml,
+    load_design,
+)
 from evbots.studies.executors import SerialExecutor
 from evbots.studies.markdown import study_markdown
 from evbots.studies.report import study_statistics
@@ -71,7 +77,7 @@ def test_a_sound_study_plays_sound_records_it_and_resumes_to_the_same_files(tmp_
 def test_a_sound_study_s_games_differ_from_the_same_study_in_ctf(tmp_path):
     sound = _sound(diagnostics=False, opponents=["random"])
     ctf = design_from_dict(tiny_design_dict(
-        conditions={"homing": {"preset": "population4"}}, opponents=["random"], pairs=2))
+        conditions={"homing": {"preset": "population4-sees"}}, opponents=["random"], pairs=2))
     _run(sound, tmp_path / "s")
     _run(ctf, tmp_path / "c")
     assert run_db_rows(tmp_path / "s") != run_db_rows(tmp_path / "c")
@@ -91,13 +97,32 @@ def test_a_ctf_design_writes_no_task_anywhere():
     ({"task": "flocking"}, "task: Value error, unknown task 'flocking'; known: ctf, sound, forage"),
     ({"task": "sound", "conditions": {"a": {"preset": "population1", "task": "ctf"}}},
      "conditions.a.task: 'ctf' is not the study's task 'sound'"),
-    ({"common": {"task": "sound"}}, "common.task: 'sound' is not the study's task 'ctf'"),
+    ({"task": "ctf", "common": {"task": "sound"}},
+     "common.task: 'sound' is not the study's task 'ctf'"),
+    ({"conditions": {"a": {"preset": "population1"}, "b": {"preset": "population1-sees"}}},
+     "the conditions play different tasks (a: ctf-stall, b: ctf); a study plays one task"),
     ({"task": 3}, "task: Input should be a valid string"),
 ])
 def test_a_bad_or_conflicting_task_is_refused_naming_the_field(over, needle):
     with pytest.raises(DesignError, match="^d.toml: ") as err:
         design_from_dict(tiny_design_dict(**over), source="d.toml")
     assert needle in str(err.value)
+
+
+def test_a_design_without_a_task_plays_its_presets_task_and_a_given_task_wins(tmp_path):
+    default = builtin_design("nelson2003")
+    assert default.task == "ctf-stall"  # the default design's presets (docs/evolution.md)
+    assert {default.run_config(c, 3).task for c in default.conditions} == {"ctf-stall"}
+    assert 'task = "ctf-stall"' in design_toml(default)
+    path = tmp_path / "design.toml"
+    path.write_text(design_toml(default))
+    assert load_design(path) == default
+    sees = design_from_dict(tiny_design_dict(conditions={"a": {"preset": "population4-sees"}}))
+    assert sees.task == "ctf" and "task" not in design_toml(sees)
+    given = design_from_dict(tiny_design_dict(task="ctf",
+                                              conditions={"a": {"preset": "population4"}}))
+    cfg = given.run_config("a", 1)
+    assert (cfg.task, cfg.tournaments_per_generation) == ("ctf", 3)
 
 
 def test_a_condition_naming_the_study_s_own_task_is_accepted():

@@ -25,6 +25,6 @@ def fake_engine(monkeypatch):
 def tiny(tmp_path):
     """A tiny population-3 config file (6 individuals, 4 generations, small networks)."""
     path = tmp_path / "tiny.toml"
-    path.write_text('preset = "population3"\npopulation_size = 6\ngenerations = 4\n'
+    path.write_text('preset = "population3-sees"\npopulation_size = 6\ngenerations = 4\n'
                     "[network]\nn_internal = 4\n")
     return path

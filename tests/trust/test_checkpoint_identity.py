@@ -66,7 +66,7 @@ def test_a_run_saved_before_the_newer_options_existed_keeps_its_identity():
     from evbots.evolution.checkpoint import IDENTITY_NEUTRAL, config_identity
     from evbots.evolution.config import config_from_dict
 
-    cfg = config_from_dict({"preset": "population4", "seed": 7}, "test")
+    cfg = config_from_dict({"preset": "population4-sees", "seed": 7}, "test")
     old = {k: v for k, v in cfg.to_json().items() if k != "generations"}
     for section, fields in IDENTITY_NEUTRAL.items():
         for name in fields:
@@ -81,17 +81,19 @@ def test_a_run_saved_before_the_newer_options_existed_keeps_its_identity():
                   {"hall_of_fame": {"size": 5}},
                   {"mutation": {"weight_reading": "per_network"}},
                   {"mutation": {"activity_threshold": 0.5}}):
-        other = config_from_dict({"preset": "population4", "seed": 7, **extra}, "test")
+        other = config_from_dict({"preset": "population4-sees", "seed": 7, **extra}, "test")
         assert config_identity(other) != digest, extra
 
 
 def test_the_default_identity_is_the_one_runs_of_earlier_sessions_carry():
-    """The identity of population4 seed 7 as evbots computed it before fitness.win_speed
+    """The identity of population4 seed 7 (the design now named population4-sees; a saved
+    run keeps the name it was made with) as evbots computed it before fitness.win_speed
     and fitness.win_blocked existed (main at aba2f24): a new option at its neutral value
     must not change the identity of every existing run."""
     from evbots.evolution.checkpoint import config_identity
     from evbots.evolution.config import config_from_dict
 
-    cfg = config_from_dict({"preset": "population4", "seed": 7}, "test")
+    cfg = config_from_dict({"preset": "population4-sees", "name": "population4", "seed": 7},
+                           "test")
     assert config_identity(cfg) == (
         "f4254675445c9f2ee3d28cbe1809d5ba5f416479d24d0dc553e9b17f271b9801")

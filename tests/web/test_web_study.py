@@ -32,7 +32,7 @@ def evaluated_study(tmp_path_factory, web_run):
     design = design_from_dict(
         {
             "name": "four",
-            "conditions": {p: {"preset": p} for p in SHARES},
+            "conditions": {p: {"preset": f"{p}-sees"} for p in SHARES},
             "seeds": 3,
             "generations": 2,
             "evaluate_generations": [1],

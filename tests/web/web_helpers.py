@@ -22,7 +22,7 @@ def make_run(path: Path, generations: int = 3, **fields: Any) -> Path:
     from evbots.evolution.run import evolve
     from evbots.game.engine import play_games
 
-    cfg = {"preset": "population4", "population_size": 6, "max_steps": 60,
+    cfg = {"preset": "population4-sees", "population_size": 6, "max_steps": 60,
            "snapshot_interval": 2, "generations": generations, "network": {"n_internal": 4},
            **fields}
     threads = numba.get_num_threads()

@@ -30,10 +30,12 @@ def demo(
     from evbots.evaluation.tournament import evaluate
     from evbots.evolution.config import preset
     from evbots.evolution.run import evolve, resume
+    from evbots.evolution.run_dir import load_run_config
     from evbots.evolution.rundb import DB_NAME, RunDB
     from evbots.figures.game import Team, draw_game, outcome_text
     from evbots.figures.run_figures import plot_run
     from evbots.game.engine import play_games
+    from evbots.game.types import GameOptions
     from evbots.networks.files import save_networks
     from evbots.worlds import load_world
 
@@ -56,14 +58,16 @@ def demo(
     best_path = out / f"best_{gen:04d}.evb"
     save_networks(best_path, [genome])
     console.print(f"[bold]3/4[/] evaluating it against kb: {2 * pairs} games in each test world")
-    report = evaluate(genome, against="kb", pairs=pairs)
+    options = GameOptions(task=load_run_config(run_dir).task)  # the run's task
+    report = evaluate(genome, against="kb", pairs=pairs, options=options)
     (out / "evaluation.json").write_text(json.dumps(report, indent=1))
     t2 = time.perf_counter()
     console.print("[bold]4/4[/] drawing the figures")
     figures = plot_run(run_dir, out / "figures")
     # a real game of the evaluation: the first position where no robot starts with the
     # opponent goal in sight, replayed as the tournament played it (docs/figures.md)
-    example = evaluation_game(genome, _kb(), load_world("test3"), "test3", pairs=pairs)
+    example = evaluation_game(genome, _kb(), load_world("test3"), "test3", pairs=pairs,
+                              options=options)
     teams = (Team(f"{best_path}: chapter-6 best of generation {gen} (individual "
                   f"{sel.index})", evolved=True), Team(NAMED_LABELS["kb"]))
     draw_game(example.game, out / "figures" / "best_vs_kb_test3.png", teams=teams,

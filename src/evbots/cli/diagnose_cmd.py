@@ -18,7 +18,7 @@ from rich.table import Table
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
-from evbots.cli.tasks_cmd import TASK_HELP, check_task
+from evbots.cli.tasks_cmd import TASK_HELP, check_task, played_task
 from evbots.limits import MAX_SEED, MAX_STEPS
 
 
@@ -42,7 +42,9 @@ def diagnose(
     fittest: bool = typer.Option(False, "--fittest", help="A run directory given as a "
                                  "controller stands for its training-fittest network (as "
                                  "RUN:fittest), not its chapter-6 best."),
-    task: str = typer.Option("ctf", "--task", help=TASK_HELP),
+    task: str | None = typer.Option(None, "--task", help=TASK_HELP + " Default: the task "
+                                    "of the run directories among the controllers, else "
+                                    "ctf."),
 ) -> None:
     """Out-of-range and blocked shares, sensor dependence, homing and coverage of both teams,
     and sighted against blind games."""
@@ -64,7 +66,8 @@ def diagnose(
         raise fail(f"--max-steps must be >= 1, got {max_steps}")
     if blind_from < 0:
         raise fail(f"--blind-from must be >= 0, got {blind_from}")
-    check_task(task)
+    if task is not None:
+        check_task(task)
     try:
         from evbots.evaluation.controller_spec import parse_controller
         from evbots.game.types import GameOptions
@@ -72,6 +75,7 @@ def diagnose(
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))
+        task = played_task(task, ctrl_spec, against_spec)
         n_in = get_task(task).n_inputs()
         report = run_diagnose(ctrl_spec.resolve(announce=announce_network(), n_inputs=n_in),
                               against_spec.resolve(announce=announce_network("against "),

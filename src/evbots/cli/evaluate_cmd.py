@@ -17,7 +17,7 @@ import typer
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import fail
 from evbots.cli.progress import progress_bar
-from evbots.cli.tasks_cmd import TASK_HELP, check_task
+from evbots.cli.tasks_cmd import TASK_HELP, check_task, played_task
 from evbots.limits import MAX_PAIRS, MAX_SEED, MAX_STEPS
 
 
@@ -40,8 +40,9 @@ def evaluate(
                                   "bit for bit the reference's numbers) or fast (float32 "
                                   "networks, fast-math kernels; docs/speed.md, \"Fast "
                                   "precision\"); a fast result records it."),
-    task: str = typer.Option("ctf", "--task", help=TASK_HELP + " A result of another task "
-                             "than ctf records it."),
+    task: str | None = typer.Option(None, "--task", help=TASK_HELP + " Default: the task "
+                                    "of the run directories among the controllers, else "
+                                    "ctf; a result of another task than ctf records it."),
 ) -> None:
     """Play CTRL against another controller in the test worlds (240 games each)."""
     from evbots.controllers.errors import ControllerError
@@ -64,13 +65,15 @@ def evaluate(
         raise fail(f"--seed must be 0 .. {MAX_SEED}, got {seed}")
     if not is_precision(precision):
         raise fail(f"--precision must be exact or fast, got {precision!r}")
-    check_task(task)
+    if task is not None:
+        check_task(task)
     try:
         from evbots.evaluation.controller_spec import parse_controller
         from evbots.tasks import get_task
 
         ctrl_spec, against_spec = (parse_controller(ctrl, fittest),
                                     parse_controller(against, fittest))
+        task = played_task(task, ctrl_spec, against_spec)
         n_in = get_task(task).n_inputs()
         ctrl_obj = ctrl_spec.resolve(announce=announce_network(), n_inputs=n_in)
         against_obj = against_spec.resolve(announce=announce_network("against "),

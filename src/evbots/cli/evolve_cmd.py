@@ -43,7 +43,9 @@ def _engine():
 def evolve(
     preset: str | None = typer.Option(
         None, "--preset", help="Condition of Table 5.3: population1 … population4 (the "
-        "default design, docs/evolution.md), populationK-bounded (the earlier choice: s "
+        "default design, docs/evolution.md: the stall input of task ctf-stall, three "
+        "tournaments a generation), populationK-sees (the design before it: task ctf, one "
+        "tournament), populationK-bounded (an earlier choice: s "
         "counts immobilised robots, uniform starts) or populationK-nelson2003 (Table 5.2 "
         "read literally: linear output units as well); default population4, or the preset "
         "named in --config."),

@@ -16,7 +16,7 @@ import typer
 
 from evbots.cli.controller_help import CTRL_HELP, announce_network
 from evbots.cli.errors import check_writable, fail, user_errors
-from evbots.cli.tasks_cmd import TASK_HELP, check_task
+from evbots.cli.tasks_cmd import TASK_HELP, check_task, played_task
 from evbots.limits import MAX_SEED, MAX_STEPS
 
 #: Panels of a Fig 5.8 strip at most (the dissertation's has eight).
@@ -81,8 +81,9 @@ def play(
     png: Path | None = typer.Option(None, "--png", help="Draw the game (or the strip) to "
                                     "this PNG."),
     video: Path | None = typer.Option(None, "--video", help="Write an MP4 or GIF of it."),
-    task: str | None = typer.Option(None, "--task", help=TASK_HELP + " Default: ctf; with "
-                                    "--generations, the run's own task."),
+    task: str | None = typer.Option(None, "--task", help=TASK_HELP + " Default: the task "
+                                    "of the run (--generations) or of the run directories "
+                                    "among --red and --green, else ctf."),
 ) -> None:
     """Play one game and print the winner and the steps; or, with RUN --generations, one
     game per generation side by side (Fig 5.8)."""
@@ -131,6 +132,7 @@ def play(
     with user_errors():
         w = load_world(world)
         specs = [parse_controller(red, fittest), parse_controller(green, fittest)]
+        options = dataclasses.replace(options, task=played_task(task, *specs))
         n_in = get_task(options.task).n_inputs()
         resolved = [s.resolve_with_source(n_in) for s in specs]
         for (_, used), team in zip(resolved, ("red", "green"), strict=True):

@@ -9,14 +9,14 @@ import typer
 
 from evbots.cli.errors import fail
 
-__all__ = ["TASK_HELP", "check_task", "tasks"]
+__all__ = ["TASK_HELP", "check_task", "played_task", "tasks"]
 
 #: Help of every command's ``--task`` option.
 TASK_HELP = ("The task played (docs/tasks.md; `evbots tasks` lists them): ctf (Capture the "
-             "Flag, the default), sound (homing on sound, dissertation 7.3.3: networks "
+             "Flag), sound (homing on sound, dissertation 7.3.3: networks "
              "with 154 inputs), forage (group foraging, 7.3.3: networks with 180 inputs), "
              "flock (flocking, 7.3.3) or ctf-stall (Capture the Flag with a stall input, "
-             "evbots' own: networks with 151 inputs).")
+             "evbots' own, the default design's: networks with 151 inputs).")
 
 
 def check_task(name: str, flag: str = "--task") -> str:
@@ -27,6 +27,29 @@ def check_task(name: str, flag: str = "--task") -> str:
         return get_task(name).name
     except TaskError as exc:
         raise fail(f"{flag}: {exc}") from None
+
+
+def played_task(task: str | None, *specs: object) -> str:
+    """The task a command plays: ``--task`` when given; else that of the run directories
+    among the controller specs (:class:`evbots.evaluation.controller_spec.ControllerSpec`;
+    a run's networks play the task it evolved on, docs/tasks.md), which must agree; else
+    ``ctf``. One line (exit 2) for an unknown task, an unreadable run or two runs of
+    different tasks."""
+    if task is not None:
+        return check_task(task)
+    from evbots.evolution.run_dir import RunError, load_run_config
+
+    found: dict[str, str] = {}
+    for spec in specs:
+        if getattr(spec, "kind", None) == "run":
+            try:
+                found[spec.text] = load_run_config(spec.path).task  # type: ignore[attr-defined]
+            except RunError as exc:
+                raise fail(str(exc)) from None
+    if len(set(found.values())) > 1:
+        raise fail("--task: the runs play different tasks ("
+                   + ", ".join(f"{k}: {v}" for k, v in found.items()) + "); give --task")
+    return next(iter(found.values()), "ctf")
 
 
 def tasks(json_out: bool = typer.Option(False, "--json", help="Print the tasks as JSON.")

@@ -2,7 +2,8 @@
 
 :func:`kb_strength` plays a hand-coded controller (``kb``, ``kb-table`` or
 ``kb-table-literal``) against every network of an unevolved population (the
-``population4`` preset's generation 0: 40 networks from the initial-population seed),
+``population4-sees`` preset's generation 0, Capture the Flag: 40 networks from the
+initial-population seed),
 each network's 240-game evaluation tournament in each test world, and against itself. It
 is a measurement, not a test (about a minute per controller on 2 cores)::
 
@@ -49,7 +50,7 @@ READING_OPPONENTS = ("kb-table", "kb-table-literal", "kb", "random")
 
 def kb_strength(controller: str = "kb", worlds: Sequence[str] = DEFAULT_WORLDS,
                 pairs: int = 120, seed: int = 1, max_steps: int = 400,
-                preset_name: str = "population4") -> dict[str, Any]:
+                preset_name: str = "population4-sees") -> dict[str, Any]:
     """``controller`` against an unevolved population and against itself, per world.
 
     Returns:

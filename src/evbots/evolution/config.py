@@ -401,7 +401,9 @@ def _preset(name: str, *, incremental: bool, opponents: OpponentForm,
             reading: str = "default") -> EvolutionConfig:
     worlds = list(TRAINING_WORLDS) if incremental else ["train7"]
     fields: dict[str, Any] = {}
-    if reading != "default":  # the earlier readings: s counts immobilisation, uniform starts
+    if reading == "default":  # the stall sensor and fitness integration (round 21)
+        fields = {"task": "ctf-stall", "tournaments_per_generation": 3}
+    elif reading != "sees":  # the earlier readings: s counts immobilisation, uniform starts
         fields = {"fitness": FitnessConfig(stuck="immobilised"), "placement": "uniform"}
     if reading == "nelson2003":
         fields["network"] = NetworkConfig(output_unit="linear")
@@ -416,16 +418,19 @@ _CONDITIONS: dict[str, tuple[bool, OpponentForm]] = {
     "population4": (True, "random"),
 }
 
-#: The four conditions of Table 5.3 in three readings (docs/results/evolution-that-sees.md):
-#: ``populationK``, the default design chosen by experiment (bounded output units, the
-#: blocked-step share as s, start positions where no robot sees the opponent goal);
-#: ``populationK-bounded``, the earlier choice (bounded output units only; s counts
-#: immobilised robots, uniform starts); ``populationK-nelson2003``, Table 5.2 read
-#: literally (linear output units as well).
+#: The four conditions of Table 5.3 in four readings (docs/evolution.md, "Presets";
+#: docs/results/evolution-that-sees.md): ``populationK``, the default design chosen by
+#: experiment (bounded output units, the blocked-step share as s, start positions where no
+#: robot sees the opponent goal, the stall sensor of task ``ctf-stall`` and three
+#: tournaments a generation); ``populationK-sees``, the default until the stall sensor
+#: (the same without the last two: the field defaults); ``populationK-bounded``, the
+#: earlier choice (bounded output units only; s counts immobilised robots, uniform
+#: starts); ``populationK-nelson2003``, Table 5.2 read literally (linear output units as
+#: well).
 PRESETS: dict[str, Callable[[], EvolutionConfig]] = {
     full: functools.partial(_preset, full, incremental=cond[0], opponents=cond[1],
                             reading=reading)
-    for reading in ("default", "bounded", "nelson2003")
+    for reading in ("default", "sees", "bounded", "nelson2003")
     for name, cond in _CONDITIONS.items()
     for full in [name if reading == "default" else f"{name}-{reading}"]
 }

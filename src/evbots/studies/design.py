@@ -32,7 +32,9 @@ presets' own 2003), so conditions are compared in pairs. ``generations``, ``seed
 may not be overridden in a condition. With ``diagnostics = true`` every evaluation also
 records what ``evbots diagnose`` measures in its games (7.3.1, docs/studies.md).
 With ``task = "sound"`` (7.3.3, docs/tasks.md) every run, evaluation, diagnostic and
-Fig 6.4 tournament plays that task; a condition may not name another one.
+Fig 6.4 tournament plays that task; a condition may not name another one. Without
+``task`` the study plays its conditions' task, which they must share (``ctf-stall`` for
+the ``populationK`` presets of the default design, ``ctf`` for the other readings).
 """
 
 from __future__ import annotations
@@ -137,8 +139,36 @@ class StudyDesign(BaseModel):
     task: str = DEFAULT_TASK
     """The task every run, evaluation, diagnostic and Fig 6.4 tournament plays (7.3.3,
     docs/tasks.md): every condition's configuration gets it, and a condition naming
-    another task is an error. Written into design.toml, study.sqlite and STUDY.md when
-    not ``ctf``."""
+    another task is an error. Not given, the conditions' own task (their presets' and
+    overrides'), which they must share. Written into design.toml, study.sqlite and
+    STUDY.md when not ``ctf``."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _task_of_conditions(cls, data: Any) -> Any:
+        """A design without ``task`` plays the task its conditions' configurations name
+        (the default design's presets play ``ctf-stall``)."""
+        if not isinstance(data, dict) or "task" in data:
+            return data
+        conds, common = data.get("conditions"), data.get("common", {})
+        if not isinstance(conds, dict) or not isinstance(common, dict):
+            return data  # the field checks name the fault
+        tasks = {}
+        for cname, cond in conds.items():
+            if not isinstance(cond, dict):
+                return data
+            merged = _merge(common, cond)
+            try:
+                tasks[cname] = merged.get("task") or config_from_dict(
+                    {k: v for k, v in merged.items() if k == "preset"}).task
+            except ConfigError:
+                return data  # resolving the condition later names the fault
+        if len(set(tasks.values())) > 1:
+            raise ValueError("task: the conditions play different tasks ("
+                             + ", ".join(f"{k}: {v}" for k, v in tasks.items())
+                             + "); a study plays one task: set task at the top of the "
+                             "design")
+        return {**data, "task": next(iter(tasks.values()), DEFAULT_TASK)}
 
     @model_serializer(mode="wrap")
     def _defaults_unwritten(self, handler: Any) -> dict[str, Any]:
@@ -224,8 +254,7 @@ class StudyDesign(BaseModel):
         data = _merge(self.common, self.conditions[name])
         if self.precision != "exact":
             data = _merge({"simulation": {"precision": self.precision}}, data)
-        if self.task != DEFAULT_TASK:  # a ctf condition's config is what it was
-            data["task"] = self.task
+        data["task"] = self.task
         data.update(name=name, seed=seed,
                     initial_population_seed=self.initial_seed_offset + seed,
                     generations=self.generations, snapshot_interval=self.snapshot_interval)

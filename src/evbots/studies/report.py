@@ -84,7 +84,7 @@ from evbots.studies.markdown import study_markdown
 from evbots.studies.stats import mean_ci, quartiles
 from evbots.studies.studydb import STUDY_DB, StudyDB
 from evbots.studies.task_claims import task_rise_claims
-from evbots.tasks import DEFAULT_TASK
+from evbots.tasks import DEFAULT_TASK, get_task
 
 __all__ = ["study_statistics", "write_report", "EFFECTS"]
 
@@ -272,8 +272,8 @@ def study_statistics(out: str | Path) -> dict[str, Any]:
     if design.task != DEFAULT_TASK:  # so are a Capture the Flag study's
         stats["task"] = design.task
     claims = answer_claims(design, stats, by)
-    if design.task != DEFAULT_TASK:  # does the metric select on this task (7.3.3)?
-        claims += task_rise_claims(design, by)
+    if get_task(design.task).baseline != "kb":  # does the metric select on it (7.3.3)?
+        claims += task_rise_claims(design, by)  # (a Capture the Flag task's: Fig 6.3's)
     stats["claims"] = claims
     stats["criteria"] = search_criteria(stats)
     return stats
