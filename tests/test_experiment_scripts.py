@@ -49,3 +49,19 @@ def test_every_variant_of_the_evolve_script_is_a_valid_configuration():
 @pytest.mark.parametrize("script", ["sees_experiment_evaluate.py", "chapter6_criteria.py"])
 def test_the_other_scripts_compile(script, tmp_path):
     py_compile.compile(str(HERE / script), cfile=str(tmp_path / "x.pyc"), doraise=True)
+
+
+def test_the_goal_distance_script_prints_a_row_per_world_with_its_medians():
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    out = subprocess.run([sys.executable, str(HERE / "goal_distances.py"), "3"],
+                         capture_output=True, text=True, env=env, check=True, cwd=ROOT).stdout
+    rows = [line.split(" | ") for line in out.splitlines()[2:]]
+    assert [r[0] for r in rows] == (
+        [f"| training, goal_unseen, train{k}" for k in range(1, 8)]
+        + [f"| evaluation, {w}" for w in ("test1, seed 1", "test2, seed 1", "test3, seed 1",
+                                         "test3, seed 7")])
+    assert [int(r[1]) for r in rows] == [6] * 7 + [240] * 4  # two teams a placement
+    # no goal is nearer than the placement's 24 in, nor out of reach
+    assert all(float(r[2]) >= 24 and r[5] == "0 |" for r in rows)
+    # the evaluation rows are the fixed chapter-6 positions: the measured medians
+    assert [r[2] for r in rows[7:]] == ["57", "55", "78", "81"]
