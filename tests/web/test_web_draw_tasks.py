@@ -33,6 +33,9 @@ def test_the_task_json_gives_the_extra_inputs_layout_and_ctf_gives_nothing():
     assert task_json("forage") == {
         "task": "forage", "food_radius": 1.0,
         "extra_inputs": {"kind": "food", "start": 150, "labels": ["food"]}}
+    assert task_json("ctf-stall") == {
+        "task": "ctf-stall",
+        "extra_inputs": {"kind": "stall", "start": 150, "labels": ["stall"]}}
 
 
 def test_a_forage_human_games_state_carries_every_item_and_when_it_was_eaten(web_run, demos):
@@ -188,6 +191,30 @@ def test_the_robots_eye_draws_the_food_as_a_sixth_bar_and_the_sound_as_meters(pa
     assert sound["labels"] == list(SOUND_LABELS)
     assert sound["at"][1] == [239, 154, 154]   # own goal, left mic: full, the own goal's colour
     assert sound["at"][2] == [215, 204, 200]   # opponent goal, left mic: silent, empty
+
+
+@in_chromium
+def test_a_stall_strip_and_eye_show_when_the_last_move_was_blocked(page):
+    # kb driven by wanderer's shoves: the first frame where robot 0's stall input is 1.0
+    _load(page, "red=wanderer&green=kb&world=test1&seed=5&max_steps=200&task=ctf-stall",
+          "ctf-stall")
+    t = page.evaluate("""Replay.game.inputs.findIndex((step) => step[0][150] === 1)""")
+    free = page.evaluate("""Replay.game.inputs.findIndex((step) => step[0][150] === 0)""")
+    assert t >= 0 and free >= 0
+    stall_cell = """(t) => { Replay.selected = 0; Replay.t = t; Replay.show();
+      const c = document.getElementById("replay-strip"), ch = c.height / 6;
+      const d = c.getContext("2d").getImageData(c.width - 20, Math.floor(5.5 * ch), 1, 1).data;
+      return [d[0], d[1], d[2]]; }"""
+    assert page.evaluate(_ROWS) == TYPES + ["stall"]
+    assert page.evaluate(stall_cell, t) == [198, 40, 40]      # STALL_COLOUR: blocked
+    assert page.evaluate(stall_cell, free) == EMPTY_CELL     # not blocked
+    frame = """(v) => { const c = document.getElementById("play-eyeview");
+      const inputs = new Array(151).fill(1); inputs[150] = v;
+      drawEye(c, inputs, 0, 30, {kind: "stall", start: 150, labels: ["stall"]});
+      const d = c.getContext("2d").getImageData(3, Math.floor(c.height / 4), 1, 1).data;
+      return { labels: JSON.parse(c.dataset.extra), at: [d[0], d[1], d[2]] }; }"""
+    assert page.evaluate(frame, 1.0) == {"labels": ["stall"], "at": [198, 40, 40]}
+    assert page.evaluate(frame, 0.0)["at"] == [255, 253, 231]  # the sky, no frame
 
 
 #: The page's drawing of a ctf replay frame and of its strip and eye, against the drawing

@@ -118,7 +118,8 @@ def test_a_stall_replay_plays_the_engines_game_with_151_inputs_the_last_the_stal
                                               "max_steps": "120", "task": "ctf-stall"})
     assert r.status_code == 200, r.text
     rec = r.json()
-    assert rec["task"] == "ctf-stall" and rec["extra_inputs"] is None
+    assert rec["task"] == "ctf-stall"
+    assert rec["extra_inputs"] == {"kind": "stall", "start": 150, "labels": ["stall"]}
     world = load_world("test1")
     p = random_placement(world, np.random.default_rng(5))
     out = play_matches(world, p.robots[None], p.goals[None],

@@ -85,13 +85,17 @@ def extra_inputs_json(task: str, params: SimParams | None = None) -> dict[str, A
     """The layout of ``task``'s inputs after the 150 video ones, for the strip and the
     robot's eye: ``{"kind": "sound", "start": 150, "labels": SOUND_LABELS}`` (one reading
     each, louder = higher), ``{"kind": "food", "start": 150, "labels": ["food"]}`` (one
-    block of ``n_groups`` ranges, as a video block: 1.0 nothing seen), or None (``ctf``)."""
+    block of ``n_groups`` ranges, as a video block: 1.0 nothing seen), ``{"kind":
+    "stall", "start": 150, "labels": ["stall"]}`` (one input, 1.0 when the robot's last
+    move was blocked), or None (``ctf``)."""
     spec = get_task(task)
     start = 5 * (params or SimParams()).n_groups
     if spec.food is not None:
         return {"kind": "food", "start": start, "labels": ["food"]}
     if spec.sound is not None:
         return {"kind": "sound", "start": start, "labels": list(SOUND_LABELS)}
+    if spec.stall:
+        return {"kind": "stall", "start": spec.stall_index(params), "labels": ["stall"]}
     return None
 
 

@@ -447,7 +447,7 @@ function drawStrip(canvas, inputs, team, G = 30, extra = null) {
   ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
   const blocks = rangeBlocks(extra), rows = extra ? 6 : 5;
   const colours = typeColours(team), cw = (W - L) / G, ch = H / rows;
-  const names = [...TYPE_NAMES, ...(extra ? [extra.kind === "food" ? extra.labels[0] : "sound"] : [])];
+  const names = [...TYPE_NAMES, ...(extra ? [extra.kind === "sound" ? "sound" : extra.labels[0]] : [])];
   canvas.dataset.rows = JSON.stringify(names);
   ctx.font = "11px sans-serif";
   for (let b = 0; b < blocks; b++) {
@@ -462,6 +462,18 @@ function drawStrip(canvas, inputs, team, G = 30, extra = null) {
     }
   }
   if (extra && extra.kind === "sound") drawSoundRow(ctx, inputs, team, extra, { L, W, y: 5 * ch, ch });
+  if (extra && extra.kind === "stall") drawStallRow(ctx, inputs, extra, { L, W, y: 5 * ch, ch });
+}
+
+// The stall input (the ctf-stall task, docs/tasks.md): one cell across the row, red and
+// labelled "blocked" when the robot's last move was blocked (1.0), empty otherwise.
+const STALL_COLOUR = "#c62828";
+function stalled(inputs, extra) { return !!inputs && inputs[extra.start] >= 0.5; }
+function drawStallRow(ctx, inputs, extra, f) {
+  const on = stalled(inputs, extra);
+  ctx.fillStyle = "#333"; ctx.fillText("stall", 2, f.y + f.ch / 2 + 4);
+  ctx.fillStyle = on ? STALL_COLOUR : "#eceff1"; ctx.fillRect(f.L, f.y + 1, f.W - f.L - 1, f.ch - 2);
+  ctx.fillStyle = on ? "#fff" : "#90a4ae"; ctx.fillText(on ? "blocked" : "not blocked", f.L + 6, f.y + f.ch / 2 + 4);
 }
 
 // The strip's sound row: a cell per reading, filled from the bottom as loud as it is, in
@@ -500,6 +512,10 @@ function drawEye(canvas, inputs, team, G = 30, extra = null) {
     }
   }
   if (extra && extra.kind === "sound") drawEars(ctx, inputs, team, extra);
+  if (extra && extra.kind === "stall" && stalled(inputs, extra)) {  // a red frame, labelled
+    ctx.strokeStyle = STALL_COLOUR; ctx.lineWidth = 4; ctx.strokeRect(2, 2, W - 4, H - 4);
+    ctx.font = "11px sans-serif"; ctx.fillStyle = STALL_COLOUR; ctx.fillText("blocked", 8, 16);
+  }
 }
 
 // The eye's sound meters: for each microphone side a bar per goal (own, opponent), as tall
