@@ -65,3 +65,20 @@ def test_the_goal_distance_script_prints_a_row_per_world_with_its_medians():
     assert all(float(r[2]) >= 24 and r[5] == "0 |" for r in rows)
     # the evaluation rows are the fixed chapter-6 positions: the measured medians
     assert [r[2] for r in rows[7:]] == ["57", "55", "78", "81"]
+
+
+def test_the_race_anatomy_counts_the_evaluation_tournaments_games():
+    # the race is played on the evaluation games of the studies (test3, seed 7): its
+    # outcomes are the evaluation tournament's, and its losses split three ways
+    spec = importlib.util.spec_from_file_location("race", HERE / "race_anatomy.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    from evbots.evaluation.tournament import evaluate
+
+    row = module.race("ctf", "wanderer")
+    record = evaluate("wanderer", "kb", worlds=["test3"], pairs=120, seed=7)["worlds"]["test3"]
+    assert (row["W"], row["L"], row["D"]) == (record["wins"], record["losses"],
+                                              record["draws"])
+    assert row["lost_never_saw"] + row["lost_saw_first"] + row["lost_saw_later"] == row["L"]
+    assert 0 <= row["won_saw_first"] <= row["W"]
+    assert 0 < row["sees_ever_kb"] <= 240 and 0 <= row["sees_ever"] <= 240
