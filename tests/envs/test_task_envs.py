@@ -134,14 +134,21 @@ def test_an_opponent_that_cannot_play_the_task_is_refused_naming_the_opponent():
     assert CaptureTheFlagEnv(opponent="kb", task="sound").opponent is CONTROLLERS["kb"]
 
 
-def test_the_forage_env_passes_pettingzoos_and_gymnasiums_checkers():
-    e = parallel_env(world="train1", max_steps=30, task="forage")
-    assert e.observation_space("red_0").shape == (180,)
-    assert e.metadata["name"] == "evbots_competitive_foraging_v0"
+@pytest.mark.parametrize(("task", "gym_id", "n_in", "name", "opponent"), [
+    ("forage", "evbots/CompetitiveForaging-v0", 180, "evbots_competitive_foraging_v0",
+     "forager"),
+    ("ctf-stall", "evbots/CaptureTheFlagStall-v0", 151, "evbots_capture_the_flag_stall_v0",
+     "kb"),
+])
+def test_the_task_envs_pass_pettingzoos_and_gymnasiums_checkers(task, gym_id, n_in, name,
+                                                                 opponent):
+    e = parallel_env(world="train1", max_steps=30, task=task)
+    assert e.observation_space("red_0").shape == (n_in,)
+    assert e.metadata["name"] == name
     parallel_api_test(e, num_cycles=40)
-    g = gymnasium.make("evbots/CompetitiveForaging-v0", world="train1", max_steps=30)
-    assert g.unwrapped.opponent is CONTROLLERS["forager"]
-    assert g.observation_space.shape == (2, 180)
+    g = gymnasium.make(gym_id, world="train1", max_steps=30)
+    assert g.unwrapped.opponent is CONTROLLERS[opponent]  # the task's baseline
+    assert g.observation_space.shape == (2, n_in)
     check_env(g.unwrapped)
 
 
@@ -153,15 +160,7 @@ def test_the_self_play_env_of_the_flocking_task_has_eight_agents_a_game():
     assert obs.shape == (16, 150) and rewards.shape == (16,) and dones.shape == (16,)
 
 
-def test_the_stall_env_passes_both_checkers_and_observes_the_engines_stall_input():
-    e = parallel_env(world="train1", max_steps=30, task="ctf-stall")
-    assert e.observation_space("red_0").shape == (151,)
-    assert e.metadata["name"] == "evbots_capture_the_flag_stall_v0"
-    parallel_api_test(e, num_cycles=40)
-    g = gymnasium.make("evbots/CaptureTheFlagStall-v0", world="train1", max_steps=30)
-    assert g.unwrapped.opponent is CONTROLLERS["kb"]
-    assert g.observation_space.shape == (2, 151)
-    check_env(g.unwrapped)
+def test_the_stall_env_observes_the_engines_stall_input():
     # full throttle for 30 steps: the observed stall input is the stepper's blocked flag
     p = parallel_env(world="test1", max_steps=30, task="ctf-stall")
     obs, _ = p.reset(seed=4)
