@@ -17,7 +17,7 @@ from evbots.game.types import play_batch
 from evbots.networks.packed import pack_population
 
 generations = int(sys.argv[1]) if len(sys.argv) > 1 else 16
-cfg = preset("population1")
+cfg = preset("population1-sees")
 ops = genome_ops_for(cfg)
 with bench_parts.one_thread():
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))

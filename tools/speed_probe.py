@@ -20,7 +20,7 @@ from evbots.evolution.run import Evolution, genome_ops_for
 from evbots.game.engine import play_games
 from evbots.game.types import play_batch
 
-cfg = preset("population1")
+cfg = preset("population1-sees")
 ops = genome_ops_for(cfg)
 evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
 for _ in range(3):

@@ -38,7 +38,7 @@ def same(a, b):
 def main():
     k = int(sys.argv[1]) if len(sys.argv) > 1 else 4
     gens = int(sys.argv[2]) if len(sys.argv) > 2 else 20
-    name = sys.argv[3] if len(sys.argv) > 3 else "population4"
+    name = sys.argv[3] if len(sys.argv) > 3 else "population4-sees"
     alone, together = runs(k, name), runs(k, name)
     warm = runs(1, name)[0]
     warm.step(play_games)  # load the compiled kernels

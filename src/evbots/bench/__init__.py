@@ -27,7 +27,7 @@ Sections (each a function returning a dict, composed by :func:`run_bench`):
 ``study``
     Runs per hour of a study's run units (:func:`evbots.studies.units.run_chunk`) on the
     local executor with one worker and with every core: short runs at the dissertation's
-    sizes (``population1``, 40 individuals, 220 steps, 3 generations), two per worker,
+    sizes (``population1-sees``, 40 individuals, 220 steps, 3 generations), two per worker,
     after each worker has loaded the compiled kernels; ``scaling`` is their ratio.
     ``runs_per_hour_1_worker_grouped``: the one worker's runs again in one unit, each
     generation of all of them in one engine call (``study run --runs-per-call``,
@@ -193,7 +193,7 @@ def bench_network() -> dict[str, Any]:
 
 
 def bench_generation(repeats: int = 5, precision: str = "exact") -> dict[str, Any]:
-    """Seconds per generation at the dissertation's settings: ``population1`` (population
+    """Seconds per generation at the dissertation's settings: ``population1-sees`` (population
     40, ``train7``, 220 steps, constant opponent), starting from the unevolved initial
     population; medians of ``repeats`` generations after one warm-up generation, with the
     current thread count (``seconds``) and with one thread (``cpu_seconds_1_thread``), and
@@ -201,7 +201,7 @@ def bench_generation(repeats: int = 5, precision: str = "exact") -> dict[str, An
     ``precision``: the engine's (docs/speed.md, "Fast precision")."""
     cfg = None
     if precision != "exact":
-        cfg = config_from_dict({"preset": "population1",
+        cfg = config_from_dict({"preset": "population1-sees",
                                 "simulation": {"precision": precision}}, "bench")
     out = generation_figures(repeats, cfg)
     out["precision"] = precision
@@ -260,8 +260,8 @@ def bench_study(generations: int = 3, runs_per_worker: int = 2,
     from evbots.studies.units import run_chunk, run_chunks
 
     all_workers = workers or default_workers()
-    cfg = config_from_dict({"preset": "population1", "simulation": {"precision": precision}},
-                           "bench")
+    cfg = config_from_dict({"preset": "population1-sees",
+                            "simulation": {"precision": precision}}, "bench")
     out: dict[str, Any] = {"generations": generations, "population": 40,
                            "runs_per_worker": runs_per_worker, "workers": all_workers,
                            "precision": precision}

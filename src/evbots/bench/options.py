@@ -3,7 +3,7 @@
 Sensor and motor noise during training (dissertation 4.4, 5.7: about 15 % on the real
 robots) and activity-based protection from mutation (7.3.4, ``mutation.protect_inactive``)
 are played by the fused engine like the default (docs/speed.md); this section measures
-what they add. Three runs at the dissertation's settings (``population1``: population 40,
+what they add. Three runs at the dissertation's settings (``population1-sees``: population 40,
 ``train7``, 220 steps, one tournament of 80 games):
 
 ============== ==========================================================
@@ -40,7 +40,7 @@ from evbots.bench.parts import load_warning, one_thread
 
 __all__ = ["CASES", "TARGET_RATIO", "option_figures"]
 
-#: The cases (module docstring): config overrides of the ``population1`` preset.
+#: The cases (module docstring): config overrides of the ``population1-sees`` preset.
 CASES: dict[str, dict[str, Any]] = {
     "default": {},
     "noise": {"simulation": {"sensor_noise": 0.15, "motor_noise": 0.15}},
@@ -52,13 +52,13 @@ TARGET_RATIO = 1.2
 
 
 def _evolution(overrides: dict[str, Any], base: dict[str, Any] | None = None) -> Any:
-    """A ``population1`` run (with the keys of ``base``) with ``overrides``, at its
+    """A ``population1-sees`` run (with the keys of ``base``) with ``overrides``, at its
     generation 0."""
     # local: it loads evolution.config's models (0.8 s), needed only here
     from evbots.evolution.config import config_from_dict
     from evbots.evolution.generation import Evolution, genome_ops_for
 
-    data = {"preset": "population1", **(base or {}), **overrides}
+    data = {"preset": "population1-sees", **(base or {}), **overrides}
     cfg = config_from_dict(data, "bench options")
     ops = genome_ops_for(cfg)
     return Evolution(cfg, ops, Evolution.initial_state(cfg, ops))

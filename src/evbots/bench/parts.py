@@ -196,7 +196,7 @@ def _writers(run_dir: Path, evo: Any) -> tuple[Any, Any, Any]:
 def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     """The ``generation`` section of ``evbots bench`` (see the module docstring), for
     ``config`` (an :class:`~evbots.evolution.config.EvolutionConfig`; default the
-    ``population1`` preset, the dissertation's settings)."""
+    ``population1-sees`` preset, the dissertation's settings)."""
     # local: it loads evolution.config's models (0.8 s), needed only here; play_games and
     # play_batches are read when called, so that a test can replace them on their module
     from evbots.evolution.config import preset
@@ -209,7 +209,7 @@ def generation_figures(repeats: int = 5, config: Any = None) -> dict[str, Any]:
     from evbots.game.engine import play_games
     from evbots.game.types import play_batches
 
-    cfg = config if config is not None else preset("population1")
+    cfg = config if config is not None else preset("population1-sees")
     ops = genome_ops_for(cfg)
     evo = Evolution(cfg, ops, Evolution.initial_state(cfg, ops))
     load_before = os.getloadavg()
