@@ -82,3 +82,17 @@ def test_the_race_anatomy_counts_the_evaluation_tournaments_games():
     assert row["lost_never_saw"] + row["lost_saw_first"] + row["lost_saw_later"] == row["L"]
     assert 0 <= row["won_saw_first"] <= row["W"]
     assert 0 < row["sees_ever_kb"] <= 240 and 0 <= row["sees_ever"] <= 240
+
+
+def test_the_travel_script_measures_both_teams_on_the_evaluation_games():
+    spec = importlib.util.spec_from_file_location("travel", HERE / "travel.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    row = module.travel("ctf", "idle")
+    # an idle team never moves: no path from its start, no games past 60 in; kb travels
+    assert row["path_median"] == row["line_median"] == 0.0 and row["far_share"] == 0.0
+    assert row["path_median_kb"] > 40 and row["far_share_kb"] > 0.2
+    # a path around the walls is never shorter than the straight line
+    assert row["path_median_kb"] >= row["line_median_kb"]
+    assert 0 <= row["missed"] <= row["turn_ever"] <= 240
+    assert 0 <= row["missed_kb"] <= row["turn_ever_kb"] <= 240
