@@ -20,6 +20,7 @@ from evbots.studies.design import (
     load_design,
 )
 from evbots.studies.executors import SerialExecutor
+from evbots.studies.layout import StudyError
 from evbots.studies.markdown import study_markdown
 from evbots.studies.report import study_statistics
 from evbots.studies.run import run_study
@@ -202,3 +203,22 @@ def test_a_flocking_study_plays_flock_and_records_it_in_every_run(tmp_path):
     bests = sorted((tmp_path / "s").glob("runs/flocking/*/best/best_*.evb"))
     assert bests and {load_networks(p)[0].n_inputs for p in bests} == {150}
     assert {r["opponent"] for r in study_rows(tmp_path / "s")} == {"flocker", "kb"}
+
+
+def test_a_study_of_the_earlier_presets_meaning_is_refused_naming_what_changed(tmp_path):
+    # a study begun when population1 meant today's population1-sees (ctf, one tournament),
+    # continued under the new default: the design files read the same, the runs do not
+    made = design_from_dict(tiny_design_dict(conditions={"a": {"preset": "population1-sees"}},
+                                             seeds=1, generations=2, evaluate_generations=[]))
+    out = tmp_path / "s"
+    _run(made, out, max_units=1)
+    later = design_from_dict(tiny_design_dict(conditions={"a": {"preset": "population1"}},
+                                              seeds=1, generations=2, evaluate_generations=[]))
+    (out / "design.toml").write_text(design_toml(later))  # as the earlier evbots wrote it
+    with pytest.raises(StudyError) as err:
+        _run(later, out)
+    message = str(err.value)
+    assert message.startswith(f"{out / 'runs' / 'a' / 'seed_1'}: its config.json is not the "
+                              "design's configuration of condition a seed 1 (it differs in ")
+    assert "tournaments_per_generation, task" in message
+    assert "populationK-sees is the design before (docs/evolution.md)" in message

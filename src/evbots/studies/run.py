@@ -131,10 +131,25 @@ def _load_runs(design: StudyDesign, out: Path) -> list[_Run]:
             # ``evbots resume`` continues to it); the rest must be the design's
             saved = load_config(d / "config.json")
             if saved.model_copy(update={"generations": cfg.generations}) != cfg:
-                raise StudyError(f"{d}: its config.json is not the design's configuration "
-                                 f"of condition {c} seed {s}")
+                raise StudyError(_config_differs(d, c, s, saved.to_json(), cfg.to_json()))
         runs.append(_Run(c, s, d, cfg.to_json(), checkpoint_generation(d)))
     return runs
+
+
+def _config_differs(d: Path, condition: str, seed: int, saved: dict[str, Any],
+                    wanted: dict[str, Any]) -> str:
+    """The one line refusing a run made with another configuration: the fields that
+    differ, and when they are the two that the default design added (docs/evolution.md,
+    "The readings chosen by experiment"), the preset that names the design before."""
+    keys = [k for k in dict.fromkeys([*saved, *wanted])
+            if k != "generations" and saved.get(k) != wanted.get(k)]
+    hint = ""
+    if {"task", "tournaments_per_generation"} & set(keys):
+        hint = ("; the populationK presets play ctf-stall with three tournaments a "
+                "generation since the default design changed, populationK-sees is the "
+                "design before (docs/evolution.md)")
+    return (f"{d}: its config.json is not the design's configuration of condition "
+            f"{condition} seed {seed} (it differs in {', '.join(keys) or 'its values'}){hint}")
 
 
 def _evaluation_args(design: StudyDesign) -> dict[str, Any]:
