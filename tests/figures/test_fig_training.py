@@ -51,13 +51,13 @@ def test_world_panel_is_a_step_plot_of_the_training_levels(tiny_run):
 def test_all_in_one_run_sits_at_level_7_and_names_its_condition(single_world_run):
     data = read_training(single_world_run)
     assert list(data.world_level) == [7, 7, 7]
-    assert data.title == "population1: single world train7, constant opponent (Fig 5.2)"
+    assert data.title == "population1-sees: single world train7, constant opponent (Fig 5.2)"
 
 
 def test_title_names_preset_condition_and_figure(tiny_run):
     fig = make_training_figure(read_training(tiny_run))
     assert fig._suptitle.get_text() == \
-        "population4: incremental worlds, random opponent (Fig 5.5)"
+        "population4-sees: incremental worlds, random opponent (Fig 5.5)"
 
 
 def test_plot_training_writes_a_png_within_1400_px(tiny_run, tmp_path):
@@ -82,4 +82,4 @@ def test_run_without_database_or_generations_is_a_run_error(tiny_run, tmp_path):
     RunDB(run / "run.sqlite", create=True).close()
     with pytest.raises(RunError, match="no generation yet"):
         read_training(run)
-    assert json.loads((run / "config.json").read_text())["name"] == "population4"
+    assert json.loads((run / "config.json").read_text())["name"] == "population4-sees"

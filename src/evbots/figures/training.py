@@ -33,7 +33,8 @@ from evbots.worlds import TRAINING_SEQUENCE
 __all__ = ["TrainingData", "read_training", "make_training_figure", "plot_training",
            "condition_label", "FIGURE_OF_PRESET"]
 
-#: The training-data figure of each preset (Table 5.3).
+#: The training-data figure of each condition of Table 5.3 (every reading of it:
+#: ``population4``, ``population4-sees``, ``population4-bounded``, ...).
 FIGURE_OF_PRESET = {"population1": "Fig 5.2", "population2": "Fig 5.3",
                     "population3": "Fig 5.4", "population4": "Fig 5.5"}
 
@@ -118,7 +119,7 @@ def read_training(run_dir: str | Path) -> TrainingData:
 
     names = [r["world"] for r in rows]
     level, level_names = _levels(config, names, col("world_index", int))
-    fig = FIGURE_OF_PRESET.get(config.name)
+    fig = FIGURE_OF_PRESET.get(config.name.split("-", 1)[0])
     title = f"{config.name}: {condition_label(config)}" + (f" ({fig})" if fig else "")
     return TrainingData(
         generation=col("generation", int), fitness_best=col("fitness_best"),
