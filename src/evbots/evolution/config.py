@@ -118,7 +118,7 @@ class FitnessConfig(_Strict):
     win_blocked: float = Field(0.0, ge=0, lt=1)
     """w_b: mode 2 weighs a winner's collisions, q_b the mean blocked share of the winning
     team over the pair's won games; below 1, so a win's points stay positive (0: none)."""
-    displacement: Literal["farthest", "coverage", "approach"] = "farthest"
+    displacement: Literal["farthest", "coverage", "approach", "path"] = "farthest"
     """What d of eq 5.3 (5.2) reads: the team's largest distance from the start (farthest,
     the dissertation's); or the ground the team covered, d = D · min(1, cells / C) with
     cells the distinct 6-inch cells its two robots' centres occupied over the game and C =
@@ -128,9 +128,13 @@ class FitnessConfig(_Strict):
     with r_start the smaller distance of its two robots' centres to the opponent goal's
     centre at the start and r_min the smallest over every step of the game (approach; a
     loser that drove at the goal and nearly got there scores better than one that stood
-    back; docs/evolution.md, "Progress toward the goal as d"). Coverage and approach are
-    not the dissertation's readings: farthest saturates at D after about 18 full-speed
-    steps, so among losers it tells only their collisions apart."""
+    back; docs/evolution.md, "Progress toward the goal as d"); or how far the team got
+    around the walls, d = D · min(1, p / P) with p the largest path distance
+    (evbots.worlds.paths) from the nearer of its robots' starts to a 6-inch cell its
+    robots' centres occupied, P the farthest any point of the world lies by path from
+    those starts (path; docs/evolution.md, "Progress around the walls as d"). Coverage,
+    approach and path are not the dissertation's readings: farthest saturates at D after
+    about 18 full-speed steps, so among losers it tells only their collisions apart."""
 
     @property
     def weighs_wins(self) -> bool:

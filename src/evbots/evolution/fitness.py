@@ -37,7 +37,8 @@ from evbots.evolution.config import FitnessConfig
 from evbots.game.types import COVERAGE_CELL
 
 __all__ = ["WIN", "DRAW", "LOSE", "FitnessConstants", "Fitness", "mode2_points",
-           "mode1_fitness", "coverage_displacement", "approach_displacement", "win_quality",
+           "mode1_fitness", "coverage_displacement", "approach_displacement",
+           "path_displacement", "win_quality",
            "bimodal_fitness", "mean_fitness", "mean_mode1"]
 
 #: Outcome codes of a game from the focal individual's point of view.
@@ -155,6 +156,29 @@ def approach_displacement(start: np.ndarray, closest: np.ndarray,
     gain = np.maximum(0.0, np.asarray(start, dtype=np.float64)
                       - np.asarray(closest, dtype=np.float64))
     return half_dimension * np.minimum(1.0, gain / half_dimension)
+
+
+def path_displacement(visited: np.ndarray, cell_distance: np.ndarray, farthest: np.ndarray,
+                      half_dimension: float) -> np.ndarray:
+    """d of eq 5.3 read as how far the team got around the walls (``displacement =
+    "path"``, not the dissertation's reading): ``D · min(1, p / P)``.
+
+    ``visited`` ``(G, 2, cells)`` are the 6-inch cells each team's robot centres occupied
+    (``GameResults.visited``); ``cell_distance`` ``(2, cells)`` each cell's path distance
+    around the walls from the nearer of the team's start positions
+    (:func:`evbots.worlds.paths.team_path_map`; every game of a tournament starts from its
+    one placement), so p is the farthest the team got by path; ``farthest`` ``(2,)`` P,
+    the farthest any point of the world lies by path from those starts. Unlike the
+    straight-line distance, which saturates at D after about 18 full-speed steps, p keeps
+    growing as a team leaves its room through the doorways."""
+    if not half_dimension > 0:
+        raise ValueError(f"D must be > 0, got {half_dimension}")
+    v = np.asarray(visited, dtype=bool)
+    dist = np.where(np.isfinite(cell_distance), cell_distance, 0.0)  # (2, cells)
+    reached = np.where(v, dist[None], 0.0).max(axis=2)  # (G, 2)
+    far = np.asarray(farthest, dtype=np.float64)
+    share = np.where(far > 0, reached / np.where(far > 0, far, 1.0), 0.0)
+    return half_dimension * np.minimum(1.0, share)
 
 
 def win_quality(outcome: np.ndarray, time_left: np.ndarray, blocked: np.ndarray,

@@ -172,7 +172,8 @@ class Evolution:
         half_dim = self.world().greatest_dimension / 2.0
         views = [(tour, res, focal_outcomes(tour, res, self.constants, half_dimension=half_dim,
                                             max_steps=cfg.max_steps,
-                                            start_goal=_start_goal(batch)))
+                                            start_goal=_start_goal(batch),
+                                            path_map=self._path_map(batch, res)))
                  for tour, res, batch in zip(tours, results, asked.batches, strict=True)]
         parts = [bimodal_fitness(*view, half_dim, self.constants,
                                  self._win_quality(tour, res, view[0]))
@@ -272,6 +273,14 @@ class Evolution:
             return self.state.hall
         return (*self.state.hall, fittest)[-hof.size:]
 
+    def _path_map(self, batch: GameBatch, res: GameResults
+                  ) -> tuple[np.ndarray, np.ndarray] | None:
+        """The path map of ``batch``'s placement under ``displacement = "path"``, else
+        None (no work under the other readings)."""
+        if self.constants.displacement != "path" or res.visited is None:
+            return None
+        return _path_map_of(self.world(), batch, res.visited.shape[2])
+
     def _win_quality(self, tour: Tournament, res: GameResults, outcome: np.ndarray
                      ) -> np.ndarray | None:
         """Mode 2's factor for quick and clean wins, or None when neither is weighed."""
@@ -332,6 +341,26 @@ def _es_generation(ops: GenomeOps, template: Any, theta: np.ndarray, config: Evo
     rows = population_parameters(theta, eps, config.es.sigma)
     return es_population(_parameter_ops(ops), template, rows, generation, first_id, parent,
                          lineage)
+
+
+def _path_map_of(world: Any, batch: GameBatch, n_cells: int
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Each team's 6-inch cell distances around the walls from its start positions and
+    the farthest (``fitness.displacement = "path"``; the tournament's one placement)."""
+    # local: SciPy's graph code, needed only under this reading
+    from evbots.game.types import COVERAGE_CELL
+    from evbots.worlds.paths import team_path_map
+
+    robots = np.asarray(batch.placement.robots)
+    if robots.ndim != 2:
+        raise ValueError("displacement = 'path' needs one placement a tournament")
+    nx = int(np.floor(world.width / COVERAGE_CELL)) + 1
+    ny = int(np.floor(world.height / COVERAGE_CELL)) + 1
+    if nx * ny != n_cells:
+        raise ValueError(f"visited cells: {n_cells}, the world's grid {nx} x {ny}")
+    maps = [team_path_map(world, robots[team::2, :2], COVERAGE_CELL, nx, ny)
+            for team in (0, 1)]
+    return np.stack([m for m, _ in maps]), np.array([f for _, f in maps])
 
 
 def _start_goal(batch: GameBatch) -> np.ndarray:

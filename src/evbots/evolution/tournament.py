@@ -36,6 +36,7 @@ from evbots.evolution.fitness import (
     FitnessConstants,
     approach_displacement,
     coverage_displacement,
+    path_displacement,
     win_quality,
 )
 from evbots.game.types import GameResults
@@ -133,7 +134,8 @@ def build_hall_tournament(population_size: int, hall_size: int,
 def focal_outcomes(tournament: Tournament, results: GameResults,
                    constants: FitnessConstants | None = None, *,
                    half_dimension: float | None = None, max_steps: int | None = None,
-                   params: SimParams | None = None, start_goal: np.ndarray | None = None
+                   params: SimParams | None = None, start_goal: np.ndarray | None = None,
+                   path_map: tuple[np.ndarray, np.ndarray] | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The focal individuals' view of a tournament, each array shaped (P, 2).
 
@@ -147,8 +149,12 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
     ``half_dimension``, ``start_goal``, each team's start distance to that goal, ``(G,
     2)`` or ``(2,)`` for a placement shared by every game
     (:func:`evbots.game.types.goal_distance` of the placement), and the results'
-    ``closest_goal``); default the immobilised flag, the any-wheel share and the
-    farthest distance.
+    ``closest_goal``); or how far the team got around the walls,
+    :func:`~evbots.evolution.fitness.path_displacement`, which needs D ``half_dimension``,
+    ``path_map`` (each team's 6-inch cell distances from its starts, ``(2, cells)``, and
+    the farthest, ``(2,)``: :func:`evbots.worlds.paths.team_path_map` of the placement)
+    and the results' ``visited``; default the immobilised flag, the any-wheel share and
+    the farthest distance.
 
     Returns:
         outcome codes (WIN/DRAW/LOSE), displacement d, the stuck measure and the
@@ -171,6 +177,11 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
                                   motion.dt)
     elif constants.displacement == "approach":
         d = _approach(results, half_dimension, start_goal)
+    elif constants.displacement == "path":
+        if half_dimension is None or path_map is None or results.visited is None:
+            raise ValueError("displacement = 'path' needs half_dimension, path_map and "
+                             "GameResults.visited (evbots.game.engine.play_games)")
+        d = path_displacement(results.visited, path_map[0], path_map[1], half_dimension)
     # games are laid out focal-major (2i, 2i + 1), so a reshape gives (P, 2)
     return (outcome.reshape(p, 2),
             d[g, team].reshape(p, 2),

@@ -642,7 +642,7 @@ class Stepper:
                            out_of_range_graded=np.minimum(share(self.oor_graded, 2), 1.0),
                            blocked_share=share(self.blocked_steps), max_abs_command=max_cmd,
                            cells=self.cells.copy(), closest_goal=self.closest_goal(),
-                           **self._food_results())
+                           visited=self.visited.copy(), **self._food_results())
 
     def _food_results(self) -> dict[str, np.ndarray]:
         """The foraging task's fields of the results (none for other tasks)."""

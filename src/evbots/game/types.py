@@ -234,6 +234,10 @@ class GameResults:
     """``(G, F, 2)`` the foraging task's food items (their places), else None."""
     food_eaten_at: np.ndarray | None = None
     """``(G, F)`` int32 the step each item was eaten at (0: not eaten), else None."""
+    visited: np.ndarray | None = None
+    """``(G, 2, nx · ny)`` bool: the 6-inch cells (:func:`cell_code`) the centres of each
+    team's robots occupied over the game, start cells included (``cells`` counts them),
+    or None: not kept (an engine that predates it, a test's fake)."""
 
     def __post_init__(self) -> None:
         spec: dict[str, Any] = {"winner": np.int8, "steps": np.int32,
@@ -277,6 +281,12 @@ class GameResults:
                                        f"{f.shape}")
             f.flags.writeable = False
             object.__setattr__(self, "food_eaten", f)
+        if self.visited is not None:
+            v = np.ascontiguousarray(self.visited, dtype=np.bool_)
+            if v.ndim != 3 or v.shape[:2] != (g, 2):
+                raise GameResultsError(f"visited must be ({g}, 2, cells), got {v.shape}")
+            v.flags.writeable = False
+            object.__setattr__(self, "visited", v)
         if self.commands is not None:
             c = np.ascontiguousarray(self.commands, dtype=np.float64)
             # robots: 4, or two teams of a task's size (docs/tasks.md)
