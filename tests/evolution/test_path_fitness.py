@@ -1,6 +1,6 @@
 """``fitness.displacement = "path"``: mode 1's d read as how far the team got around the
 walls, d = D · min(1, p / P) (docs/evolution.md, "Progress around the walls as d"), in
-:func:`path_displacement`, in :func:`team_path_map` and as the run uses it (ask/tell on
+:func:`path_displacement`, in :func:`path_map` and as the run uses it (ask/tell on
 the real engine, checked against the games' recorded centres)."""
 
 from __future__ import annotations
@@ -11,9 +11,10 @@ from evo_fakes import small_config
 
 from evbots.evolution.fitness import path_displacement
 from evbots.evolution.run import Evolution, genome_ops_for
+from evbots.evolution.tournament import path_map
 from evbots.game.engine import play_games, play_matches
-from evbots.game.types import COVERAGE_CELL, cell_code, play_batches
-from evbots.worlds.paths import path_distances, team_path_map
+from evbots.game.types import cell_code, cover_grid, play_batches
+from evbots.worlds.paths import path_distances
 from evbots.worlds.world import World
 
 D = 72.0
@@ -36,17 +37,21 @@ def test_path_displacement_is_the_farthest_visited_cell_over_the_farthest_point(
 
 def test_the_team_map_is_the_nearest_start_s_path_distance_cell_by_cell():
     world = World("open", 1.0, np.zeros((36, 36), dtype=bool))
-    starts = np.array([[6.5, 6.5], [30.5, 30.5]])
-    nx = ny = int(36 // COVERAGE_CELL) + 1
-    cells, farthest = team_path_map(world, starts, COVERAGE_CELL, nx, ny)
+    # red's robots (0 and 2) at (6.5, 6.5) and (30.5, 30.5); green's elsewhere
+    robots = np.array([[6.5, 6.5, 0.0], [18.5, 6.5, 0.0], [30.5, 30.5, 0.0], [6.5, 30.5, 0.0]])
+    nx, ny = cover_grid(world.width, world.height)
+    cells, farthest = path_map(world, robots)
+    assert cells.shape == (2, nx * ny) and farthest.shape == (2,)
     each = np.minimum(path_distances(world, 6.5, 6.5), path_distances(world, 30.5, 30.5))
-    assert farthest == pytest.approx(float(each[np.isfinite(each)].max()))
-    # the 6-inch cell (1, 1) holds start 0's 1-inch cell: distance 0
-    assert cells[1 * ny + 1] == 0.0
+    assert farthest[0] == pytest.approx(float(each[np.isfinite(each)].max()))
+    # the 6-inch cell (1, 1) holds red's robot 0's 1-inch cell: distance 0
+    assert cells[0, 1 * ny + 1] == 0.0
     # the cell (2, 4) is the smallest over its 1-inch cells of either start's distance
     block = each[24:30, 12:18]
-    assert cells[2 * ny + 4] == pytest.approx(float(block[np.isfinite(block)].min()))
-    assert np.isinf(cells[6 * ny + 6])  # the grid's edge row: no cell a robot fits on
+    assert cells[0, 2 * ny + 4] == pytest.approx(float(block[np.isfinite(block)].min()))
+    assert np.isinf(cells[0, 6 * ny + 6])  # the grid's edge row: no cell a robot fits on
+    # green's map is from green's own starts
+    assert cells[1, 3 * ny + 1] == 0.0 and cells[0, 3 * ny + 1] > 0.0
 
 
 def test_a_run_on_the_real_engine_scores_its_losers_from_how_far_they_got_by_path():
@@ -59,11 +64,11 @@ def test_a_run_on_the_real_engine_scores_its_losers_from_how_far_they_got_by_pat
     record = evo.tell(asked, results)
     world = evo.world()
     half = world.greatest_dimension / 2.0
-    nx = int(np.floor(world.width / COVERAGE_CELL)) + 1
-    ny = int(np.floor(world.height / COVERAGE_CELL)) + 1
+    nx, ny = cover_grid(world.width, world.height)
     f1 = []
     for batch, tour, res in zip(asked, asked.tournaments, results, strict=True):
         robots, goals = batch.placement.robots, batch.placement.goals
+        maps, farthest = path_map(world, robots)
         n = tour.n_games
         # the same games replayed with their centres recorded
         out = play_matches(world, np.repeat(robots[None], n, 0), np.repeat(goals[None], n, 0),
@@ -75,7 +80,7 @@ def test_a_run_on_the_real_engine_scores_its_losers_from_how_far_they_got_by_pat
         d = np.zeros(n)
         for i in range(n):
             t = team[i]
-            dist, far = team_path_map(world, robots[t::2, :2], COVERAGE_CELL, nx, ny)
+            dist, far = maps[t], farthest[t]
             poses = out.record.poses[i, : int(res.steps[i]) + 1, t::2]
             codes = cell_code(poses[..., 0].ravel(), poses[..., 1].ravel(), nx, ny)
             reach = dist[codes]

@@ -4,10 +4,14 @@
 from __future__ import annotations
 
 import json
+from typing import TYPE_CHECKING
 
 import typer
 
 from evbots.cli.errors import fail
+
+if TYPE_CHECKING:
+    from evbots.evaluation.controller_spec import ControllerSpec
 
 __all__ = ["TASK_HELP", "check_task", "played_task", "tasks"]
 
@@ -29,7 +33,7 @@ def check_task(name: str, flag: str = "--task") -> str:
         raise fail(f"{flag}: {exc}") from None
 
 
-def played_task(task: str | None, *specs: object) -> str:
+def played_task(task: str | None, *specs: ControllerSpec) -> str:
     """The task a command plays: ``--task`` when given; else that of the run directories
     among the controller specs (:class:`evbots.evaluation.controller_spec.ControllerSpec`;
     a run's networks play the task it evolved on, docs/tasks.md), which must agree; else
@@ -41,9 +45,9 @@ def played_task(task: str | None, *specs: object) -> str:
 
     found: dict[str, str] = {}
     for spec in specs:
-        if getattr(spec, "kind", None) == "run":
+        if spec.kind == "run" and spec.path is not None:
             try:
-                found[spec.text] = load_run_config(spec.path).task  # type: ignore[attr-defined]
+                found[spec.text] = load_run_config(spec.path).task
             except RunError as exc:
                 raise fail(str(exc)) from None
     if len(set(found.values())) > 1:

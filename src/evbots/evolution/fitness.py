@@ -166,7 +166,7 @@ def path_displacement(visited: np.ndarray, cell_distance: np.ndarray, farthest: 
     ``visited`` ``(G, 2, cells)`` are the 6-inch cells each team's robot centres occupied
     (``GameResults.visited``); ``cell_distance`` ``(2, cells)`` each cell's path distance
     around the walls from the nearer of the team's start positions
-    (:func:`evbots.worlds.paths.team_path_map`; every game of a tournament starts from its
+    (:func:`evbots.evolution.tournament.path_map`; every game of a tournament starts from its
     one placement), so p is the farthest the team got by path; ``farthest`` ``(2,)`` P,
     the farthest any point of the world lies by path from those starts. Unlike the
     straight-line distance, which saturates at D after about 18 full-speed steps, p keeps

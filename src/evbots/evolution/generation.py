@@ -52,6 +52,7 @@ from evbots.evolution.tournament import (
     build_tournament,
     focal_outcomes,
     focal_win_quality,
+    path_map,
 )
 from evbots.game.types import GameBatch, GameOptions, GameResults, PlayFn, goal_distance
 from evbots.tasks import get_task
@@ -279,7 +280,14 @@ class Evolution:
         None (no work under the other readings)."""
         if self.constants.displacement != "path" or res.visited is None:
             return None
-        return _path_map_of(self.world(), batch, res.visited.shape[2])
+        robots = np.asarray(batch.placement.robots)
+        if robots.ndim != 2:
+            raise ValueError("displacement = 'path' needs one placement a tournament")
+        cells, farthest = path_map(self.world(), robots)
+        if cells.shape[1] != res.visited.shape[2]:
+            raise ValueError(f"visited cells: {res.visited.shape[2]}, the world's grid "
+                             f"{cells.shape[1]}")
+        return cells, farthest
 
     def _win_quality(self, tour: Tournament, res: GameResults, outcome: np.ndarray
                      ) -> np.ndarray | None:
@@ -341,26 +349,6 @@ def _es_generation(ops: GenomeOps, template: Any, theta: np.ndarray, config: Evo
     rows = population_parameters(theta, eps, config.es.sigma)
     return es_population(_parameter_ops(ops), template, rows, generation, first_id, parent,
                          lineage)
-
-
-def _path_map_of(world: Any, batch: GameBatch, n_cells: int
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """Each team's 6-inch cell distances around the walls from its start positions and
-    the farthest (``fitness.displacement = "path"``; the tournament's one placement)."""
-    # local: SciPy's graph code, needed only under this reading
-    from evbots.game.types import COVERAGE_CELL
-    from evbots.worlds.paths import team_path_map
-
-    robots = np.asarray(batch.placement.robots)
-    if robots.ndim != 2:
-        raise ValueError("displacement = 'path' needs one placement a tournament")
-    nx = int(np.floor(world.width / COVERAGE_CELL)) + 1
-    ny = int(np.floor(world.height / COVERAGE_CELL)) + 1
-    if nx * ny != n_cells:
-        raise ValueError(f"visited cells: {n_cells}, the world's grid {nx} x {ny}")
-    maps = [team_path_map(world, robots[team::2, :2], COVERAGE_CELL, nx, ny)
-            for team in (0, 1)]
-    return np.stack([m for m, _ in maps]), np.array([f for _, f in maps])
 
 
 def _start_goal(batch: GameBatch) -> np.ndarray:

@@ -39,11 +39,12 @@ from evbots.evolution.fitness import (
     path_displacement,
     win_quality,
 )
-from evbots.game.types import GameResults
+from evbots.game.types import GameResults, cell_code, cover_grid
 from evbots.simulation.params import SimParams
+from evbots.worlds.world import World
 
 __all__ = ["OpponentForm", "OPPONENT_FORMS", "Tournament", "build_tournament",
-           "build_hall_tournament", "focal_outcomes", "focal_win_quality"]
+           "build_hall_tournament", "focal_outcomes", "focal_win_quality", "path_map"]
 
 OPPONENT_FORMS: tuple[str, ...] = ("constant", "random", "random_pair")
 
@@ -152,7 +153,7 @@ def focal_outcomes(tournament: Tournament, results: GameResults,
     ``closest_goal``); or how far the team got around the walls,
     :func:`~evbots.evolution.fitness.path_displacement`, which needs D ``half_dimension``,
     ``path_map`` (each team's 6-inch cell distances from its starts, ``(2, cells)``, and
-    the farthest, ``(2,)``: :func:`evbots.worlds.paths.team_path_map` of the placement)
+    the farthest, ``(2,)``: :func:`path_map` of the placement)
     and the results' ``visited``; default the immobilised flag, the any-wheel share and
     the farthest distance.
 
@@ -201,6 +202,31 @@ def focal_win_quality(tournament: Tournament, results: GameResults, outcome: np.
     time_left = 1.0 - results.steps.astype(np.float64) / float(max_steps)
     blocked = results.blocked_share[g, team]
     return win_quality(outcome, time_left.reshape(p, 2), blocked.reshape(p, 2), constants)
+
+
+def path_map(world: World, robots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """What ``fitness.displacement = "path"`` reads of one placement (``robots (R, 3)``,
+    team ``k % 2``; every game of a tournament starts from it): for each team, the path
+    distance around the walls (:mod:`evbots.worlds.paths`) from the nearer of its robots'
+    starts to each 6-inch cell of :func:`~evbots.game.types.cell_code`'s grid, the smallest
+    over the 1-inch cells a robot fits on inside it (``inf``: none reached), ``(2, nx ·
+    ny)``; and the farthest finite one in the world, ``(2,)``."""
+    # local: SciPy's graph code, needed only under this reading
+    from evbots.worlds.paths import path_distances
+
+    nx, ny = cover_grid(world.width, world.height)
+    c = world.cell_size
+    cells, farthest = np.full((2, nx * ny), np.inf), np.zeros(2)
+    for team in (0, 1):
+        dist = np.min([path_distances(world, float(x), float(y))
+                       for x, y in robots[team::2, :2]], axis=0)  # 1-inch cells
+        jj, ii = np.nonzero(np.isfinite(dist))
+        if jj.size:
+            farthest[team] = dist[jj, ii].max()
+            # each 1-inch cell by its centre
+            np.minimum.at(cells[team], cell_code((ii + 0.5) * c, (jj + 0.5) * c, nx, ny),
+                          dist[jj, ii])
+    return cells, farthest
 
 
 def _approach(results: GameResults, half_dimension: float | None,

@@ -79,10 +79,10 @@ from evbots.game.noise import (
 from evbots.game.reset_inputs import game_rngs, placement_arrays
 from evbots.game.step_rules import advance_games, food_args
 from evbots.game.types import (
-    COVERAGE_CELL,
     GameOptions,
     GameResults,
     cell_code,
+    cover_grid,
     robot_goal_distance,
     team_of_robot,
 )
@@ -197,8 +197,7 @@ class Stepper:
         self._model = model_code(self.options.motion_model)
         self._cell = float(world.cell_size)
         # the ground-covered grid: cells (floor(x / 6), floor(y / 6)) of the world's extent
-        self.cover_nx = int(np.floor(world.width / COVERAGE_CELL)) + 1
-        self.cover_ny = int(np.floor(world.height / COVERAGE_CELL)) + 1
+        self.cover_nx, self.cover_ny = cover_grid(world.width, world.height)
         self._index = build_wall_index(world)
         p = self.params
         self._sense_args = (*self._index.kernel_args(),)

@@ -486,6 +486,12 @@ def team_of_robot(n_robots: int) -> np.ndarray:
     return np.arange(n_robots) % 2
 
 
+def cover_grid(width: float, height: float) -> tuple[int, int]:
+    """``(nx, ny)``: the 6-inch cells of :func:`cell_code`'s grid over a world ``width`` x
+    ``height`` inches, its far edges included (a centre on them stays inside)."""
+    return (int(np.floor(width / COVERAGE_CELL)) + 1, int(np.floor(height / COVERAGE_CELL)) + 1)
+
+
 def cell_code(x: np.ndarray, y: np.ndarray, nx: int, ny: int) -> np.ndarray:
     """int64 index ``i * ny + j`` of the 6-inch cell ``(i, j) = (floor(x / 6), floor(y /
     6))`` of each centre (grid anchored at the world origin, as

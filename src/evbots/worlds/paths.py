@@ -9,8 +9,8 @@ the cell under the point (Dijkstra, ``scipy.sparse.csgraph``), in inches; a cell
 cannot be reached, or on which a robot does not fit, is ``inf``. Built on the world's
 cells, not on the cell size's multiples, so it is exact to about a cell.
 
-Used by ``placement = "goal_far"`` (docs/evolution.md) and the placements' diagnostics;
-the engine does not read it.
+Used by ``fitness.displacement = "path"`` (docs/evolution.md, "Progress around the walls
+as d") and the diagnostics of docs/results/sees-scripts; the engine does not read it.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from evbots.simulation.params import ROBOT_RADIUS
 from evbots.worlds.placement import WALL_CLEARANCE
 from evbots.worlds.world import World
 
-__all__ = ["free_cells", "path_distances", "path_distance", "team_path_map"]
+__all__ = ["free_cells", "path_distances", "path_distance"]
 
 
 def free_cells(world: World, radius: float = ROBOT_RADIUS + WALL_CLEARANCE) -> np.ndarray:
@@ -100,22 +100,3 @@ def path_distance(world: World, a: tuple[float, float], b: tuple[float, float]) 
     j, i = _cell(world, *b)
     return float(path_distances(world, *a)[j, i])
 
-
-def team_path_map(world: World, starts: np.ndarray, cell: float, nx: int, ny: int
-                  ) -> tuple[np.ndarray, float]:
-    """The path distance from the nearest of ``starts`` (``(R, 2)`` points) to each
-    ``cell``-inch cell of an ``nx`` x ``ny`` grid anchored at the origin, indexed ``i * ny
-    + j`` (:func:`evbots.game.types.cell_code`): the smallest over the 1-inch cells a robot
-    fits on inside it (``inf``: none reached), ``(nx · ny,)``; and the largest finite path
-    distance from ``starts`` in the world (how far a team could get)."""
-    each = np.stack([path_distances(world, float(x), float(y)) for x, y in starts])
-    dist = each.min(axis=0)  # (height_cells, width_cells) 1-inch cells
-    finite = np.isfinite(dist)
-    farthest = float(dist[finite].max()) if finite.any() else 0.0
-    out = np.full(nx * ny, np.inf)
-    c = world.cell_size
-    jj, ii = np.nonzero(finite)
-    code = (np.minimum((ii + 0.5) * c // cell, nx - 1).astype(np.int64) * ny
-            + np.minimum((jj + 0.5) * c // cell, ny - 1).astype(np.int64))
-    np.minimum.at(out, code, dist[jj, ii])
-    return out, farthest
