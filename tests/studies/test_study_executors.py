@@ -105,3 +105,44 @@ def test_bench_study_section_reports_runs_per_hour_for_one_and_all_workers():
     assert r["runs_per_hour_1_worker_grouped"] > 0
     assert r["grouped_over_alone"] == pytest.approx(r["runs_per_hour_1_worker_grouped"]
                                                     / r["runs_per_hour_1_worker"])
+
+
+_COMPILE_IN_A_WORKER = '''
+import numba  # the driver imported Numba first, as the evbots script does
+
+from evbots.studies.executors import LocalExecutor
+
+
+def compile_now():
+    @numba.njit(cache=False)
+    def twice(x):
+        return 2 * x
+    return int(twice(21)), numba.get_num_threads()
+
+
+if __name__ == "__main__":
+    ex = LocalExecutor(workers=1)
+    try:
+        print(ex.result(ex.submit(compile_now)))
+    finally:
+        ex.close()
+'''
+
+
+def test_a_local_worker_compiles_when_its_main_imported_numba_first(tmp_path):
+    """A spawned worker imports the driver's ``__main__`` (the ``evbots`` script, which
+    imports Numba) before its initialiser runs; the one-thread set-up must then leave
+    NUMBA_NUM_THREADS as Numba read it, or Numba's next compile in the worker refuses
+    ("Cannot set NUMBA_NUM_THREADS to a different value once the threads have been
+    launched"): a cold cache made every study on a fresh machine fail at its first unit."""
+    import os
+    import subprocess
+    import sys
+
+    script = tmp_path / "driver.py"
+    script.write_text(_COMPILE_IN_A_WORKER)
+    env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         env=env, timeout=300, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip() == "(42, 1)"

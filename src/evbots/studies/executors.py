@@ -50,8 +50,16 @@ def default_workers() -> int:
 
 
 def _one_thread() -> None:
-    """One Numba thread per worker (results do not depend on it)."""
-    os.environ["NUMBA_NUM_THREADS"] = "1"
+    """One Numba thread per worker (results do not depend on it).
+
+    ``NUMBA_NUM_THREADS`` is set only while Numba is not yet imported: Numba reads it at
+    import and again before every compile, and refuses to compile once its threads run
+    with a value other than the one it read. A ``spawn`` worker has often imported Numba
+    already (with the driver's ``__main__``, the ``evbots`` script), so there the pool
+    keeps its size and :func:`numba.set_num_threads` masks it to one thread.
+    """
+    if "numba" not in sys.modules:
+        os.environ["NUMBA_NUM_THREADS"] = "1"
     # local: after NUMBA_NUM_THREADS is set (Numba reads it when first imported)
     import numba
 
