@@ -201,3 +201,42 @@ def test_the_stop_hook_passes_every_other_unraisable_on():
                                   exc_traceback=None, err_msg=None, object=None)
     stops_not_lost(seen.append)(event)
     assert seen == [event]
+
+
+def _kernel_load_interrupted(stop):
+    """What Ctrl-C inside Numba's ``_numba_unpickle`` looks like to the command (seen in
+    CI): a SystemError whose cause is the stop."""
+    def load():
+        try:
+            raise stop
+        except KeyboardInterrupt as exc:
+            raise SystemError("<built-in function _numba_unpickle> returned a result with "
+                              "an exception set") from exc
+    return load
+
+
+@pytest.mark.parametrize(("stop", "code", "word"), [
+    ("KeyboardInterrupt", 130, "interrupted"), ("Terminated", 143, "terminated")])
+def test_a_stop_wrapped_by_c_code_is_one_line_not_a_traceback(stop, code, word, capsys):
+    import typer
+
+    from evbots.cli.errors import Terminated, guard
+
+    exc = Terminated() if stop == "Terminated" else KeyboardInterrupt()
+    with pytest.raises(typer.Exit) as out:
+        guard(_kernel_load_interrupted(exc))()
+    assert out.value.exit_code == code
+    assert capsys.readouterr().err.strip() == word
+
+
+def test_a_bug_whose_context_holds_no_stop_keeps_its_traceback():
+    from evbots.cli.errors import guard
+
+    def buggy():
+        try:
+            raise ValueError("inner")
+        except ValueError as exc:
+            raise SystemError("outer") from exc
+
+    with pytest.raises(SystemError, match="outer"):
+        guard(buggy)()

@@ -178,6 +178,25 @@ def stops_not_lost(previous: Callable[[Any], Any]) -> Callable[[Any], Any]:
     return hook
 
 
+def stop_behind(exc: BaseException) -> KeyboardInterrupt | None:
+    """The Ctrl-C (or :class:`Terminated`) behind ``exc``, or None: a stop that lands in
+    C code which calls back into Python (Numba loading a cached kernel,
+    ``_numba_unpickle``) comes out as another exception, e.g. ``SystemError: ... returned
+    a result with an exception set``, whose ``__cause__`` or ``__context__`` is the
+    :class:`KeyboardInterrupt`; the command stops as on every other Ctrl-C."""
+    seen: set[int] = set()
+    todo: list[BaseException | None] = [exc]
+    while todo:
+        e = todo.pop()
+        if e is None or id(e) in seen:
+            continue
+        seen.add(id(e))
+        if isinstance(e, KeyboardInterrupt):
+            return e
+        todo += [e.__cause__, e.__context__]
+    return None
+
+
 def interrupted(exc: BaseException, detail: str = "") -> typer.Exit:
     """The line and the exit for Ctrl-C (``interrupted``, 130) or ``SIGTERM``
     (``terminated``, 143: 128 + the signal, as a shell reports it), with ``detail`` (what
@@ -245,6 +264,9 @@ def guard(fn: Callable[..., Any]) -> Callable[..., Any]:
         except KeyboardInterrupt as exc:
             raise interrupted(exc) from None
         except Exception as exc:  # noqa: BLE001 - mapped to one line, or re-raised
+            stop = stop_behind(exc)
+            if stop is not None:
+                raise interrupted(stop) from None
             line = _one_line(exc)
             if line is None:
                 raise
