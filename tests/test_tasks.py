@@ -26,8 +26,8 @@ def task(request):
     return TASKS[request.param]
 
 
-def test_the_tasks_that_run_are_ctf_sound_forage_flock_and_ctf_stall_and_ctf_is_the_default():
-    assert list(TASKS) == ["ctf", "sound", "forage", "flock", "ctf-stall"]
+def test_the_tasks_that_run_are_ctf_sound_forage_flock_ctf_stall_and_ctf_trail_ctf_the_default():
+    assert list(TASKS) == ["ctf", "sound", "forage", "flock", "ctf-stall", "ctf-trail"]
     assert DEFAULT_TASK == "ctf"
     assert get_task("ctf").n_inputs() == 150 and get_task("ctf").sound is None
     assert get_task("sound").n_inputs() == 154 and get_task("sound").food is None
@@ -35,7 +35,11 @@ def test_the_tasks_that_run_are_ctf_sound_forage_flock_and_ctf_stall_and_ctf_is_
     assert get_task("flock").n_inputs() == 150 and get_task("flock").robots_per_team == 4
     assert get_task("ctf-stall").n_inputs() == 151 and get_task("ctf-stall").stall
     assert not any(get_task(t).stall for t in ("ctf", "sound", "forage", "flock"))
-    assert all(get_task(t).robots_per_team == 2 for t in ("ctf", "sound", "forage", "ctf-stall"))
+    assert get_task("ctf-trail").n_inputs() == 154 and get_task("ctf-trail").stall
+    assert get_task("ctf-trail").trail_index() == 150
+    assert not any(get_task(t).trail for t in ("ctf", "sound", "forage", "flock", "ctf-stall"))
+    assert all(get_task(t).robots_per_team == 2
+               for t in ("ctf", "sound", "forage", "ctf-stall", "ctf-trail"))
 
 
 def test_every_task_has_an_end_and_names_a_baseline_that_reads_its_inputs(task):

@@ -139,6 +139,8 @@ def test_an_opponent_that_cannot_play_the_task_is_refused_naming_the_opponent():
      "forager"),
     ("ctf-stall", "evbots/CaptureTheFlagStall-v0", 151, "evbots_capture_the_flag_stall_v0",
      "kb"),
+    ("ctf-trail", "evbots/CaptureTheFlagTrail-v0", 154, "evbots_capture_the_flag_trail_v0",
+     "kb"),
 ])
 def test_the_task_envs_pass_pettingzoos_and_gymnasiums_checkers(task, gym_id, n_in, name,
                                                                  opponent):

@@ -37,7 +37,7 @@ def _names(src):
 def test_the_controllers_offered_depend_on_the_task(app_client):
     ctf = app_client.get("/api/sources").json()
     sound = app_client.get("/api/sources", params={"task": "sound"}).json()
-    assert ctf["tasks"] == ["ctf", "sound", "forage", "flock", "ctf-stall"]
+    assert ctf["tasks"] == ["ctf", "sound", "forage", "flock", "ctf-stall", "ctf-trail"]
     assert ctf["task"] == "ctf"
     assert "sound-homer" not in _names(ctf) and "run:0" in _names(ctf)
     assert "run:1" not in _names(ctf)  # the sound run plays only the sound task
@@ -207,7 +207,8 @@ _RINGS_DIFFER = """(() => {
 def test_the_pages_task_selector_offers_the_tasks_controllers_and_plays_it(page):
     page.click("nav button[data-tab=replay]")
     page.wait_for_function("document.querySelectorAll('#replay-red option').length > 0")
-    assert _options(page, "#replay-task") == ["ctf", "sound", "forage", "flock", "ctf-stall"]
+    assert _options(page, "#replay-task") == ["ctf", "sound", "forage", "flock", "ctf-stall",
+                                              "ctf-trail"]
     assert "sound-homer" not in _options(page, "#replay-red")
     page.select_option("#replay-task", "sound")
     page.wait_for_function("[...document.querySelectorAll('#replay-red option')]"

@@ -19,8 +19,9 @@ __all__ = ["TASK_HELP", "check_task", "played_task", "tasks"]
 TASK_HELP = ("The task played (docs/tasks.md; `evbots tasks` lists them): ctf (Capture the "
              "Flag), sound (homing on sound, dissertation 7.3.3: networks "
              "with 154 inputs), forage (group foraging, 7.3.3: networks with 180 inputs), "
-             "flock (flocking, 7.3.3) or ctf-stall (Capture the Flag with a stall input, "
-             "evbots' own, the default design's: networks with 151 inputs).")
+             "flock (flocking, 7.3.3), ctf-stall (Capture the Flag with a stall input, "
+             "evbots' own, the default design's: networks with 151 inputs) or ctf-trail "
+             "(ctf-stall with a trail memory, evbots' own: networks with 154 inputs).")
 
 
 def check_task(name: str, flag: str = "--task") -> str:

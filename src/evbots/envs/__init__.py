@@ -14,7 +14,8 @@ default opponent; observations of 154 inputs) and ``evbots/CompetitiveForaging-v
 (7.3.3: ``task="forage"``, the default opponent ``forager``; 180 inputs),
 ``evbots/CompetitiveFlocking-v0`` (``task="flock"``, ``flocker``) and
 ``evbots/CaptureTheFlagStall-v0`` (``task="ctf-stall"``, ``kb``: Capture the Flag with
-the stall input, 151 inputs); so does
+the stall input, 151 inputs) and ``evbots/CaptureTheFlagTrail-v0`` (``task="ctf-trail"``,
+``kb``: the stall input and a trail memory, 154 inputs); so does
 ``gymnasium.make("evbots.envs:evbots/CaptureTheFlag-v0")``, which imports it first. Every
 environment also takes ``task=`` itself (``parallel_env(task="sound")``). All of them run
 on the step API, :class:`evbots.game.stepper.Stepper`.
@@ -41,6 +42,7 @@ TASK_ENV_IDS: dict[str, tuple[str, dict[str, str]]] = {
     "forage": ("evbots/CompetitiveForaging-v0", {"task": "forage", "opponent": "forager"}),
     "flock": ("evbots/CompetitiveFlocking-v0", {"task": "flock", "opponent": "flocker"}),
     "ctf-stall": ("evbots/CaptureTheFlagStall-v0", {"task": "ctf-stall", "opponent": "kb"}),
+    "ctf-trail": ("evbots/CaptureTheFlagTrail-v0", {"task": "ctf-trail", "opponent": "kb"}),
 }
 
 for _id, _kwargs in TASK_ENV_IDS.values():

@@ -47,7 +47,8 @@ RENDER_MODES = ("human", "rgb_array")
 TASK_NAMES = {"sound": "evbots_homing_on_sound_v0",
               "forage": "evbots_competitive_foraging_v0",
               "flock": "evbots_competitive_flocking_v0",
-              "ctf-stall": "evbots_capture_the_flag_stall_v0"}
+              "ctf-stall": "evbots_capture_the_flag_stall_v0",
+              "ctf-trail": "evbots_capture_the_flag_trail_v0"}
 
 
 def winner_name(code: int) -> str | None:

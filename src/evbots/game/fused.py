@@ -312,8 +312,9 @@ def play_fused(index, video, sound, food, motion, packed, item_ptr, block_ptr, b
     sensor (:func:`~evbots.simulation.sensors.sound.sound_consts`), the task's food
     (:func:`~evbots.game.step_rules.food_args`), the motion
     (:meth:`Stepper.motion_args <evbots.game.stepper.Stepper.motion_args>`: ``walls, cell,
-    model, wheel_base, v_max, dt, immobilised_steps, gather_radius, stall``) and the packed
-    population (:meth:`PackedPopulation.kernel_args`); the layout from
+    model, wheel_base, v_max, dt, immobilised_steps, gather_radius, stall, trail_i,
+    trail_reach, trail_cos, trail_sin``) and the packed population
+    (:meth:`PackedPopulation.kernel_args`); the layout from
     :func:`fused_layout`; ``robot_kind`` int8 ``(4 G,)`` and ``robot_row`` int64 ``(4 G,)``:
     each robot's controller kind and its row in that kind's memory and draws; the rest is
     the :class:`~evbots.game.stepper.Stepper` state, updated in place (``closest``: each

@@ -43,6 +43,11 @@ count from the arrays), in this order:
    1.0 when its move of this step was blocked (``blocked``, rule 3), else 0.0; written
    after the noise, which it does not get (a motor's stall is no camera reading: the
    noise's normals for that input are drawn and then overwritten).
+9. **trail** (the task ``ctf-trail``, docs/tasks.md): the three inputs before the stall
+   input read the robot's team's map of the cells it has occupied (rule 5's ``visited``,
+   this step's marks included) at probes ahead-left, ahead and ahead-right
+   (:func:`~evbots.simulation.sensors.trail.sense_robot_trail`); after the noise, which
+   they do not get (memory, not a camera reading).
 
 Thinking (the controllers' commands) is the caller's. Two callers: the fused tournament
 kernel (:mod:`evbots.game.fused`, every step of a work item in one call) and
@@ -67,6 +72,7 @@ from evbots.game.types import COVERAGE_CELL
 from evbots.simulation.collisions import move_game
 from evbots.simulation.eating import eat_game
 from evbots.simulation.sensors.sound import sense_robot_sound
+from evbots.simulation.sensors.trail import sense_robot_trail
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
 __all__ = ["NO_FOOD", "advance_game", "advance_games", "food_args", "mark_game_cells", "no_food",
@@ -163,7 +169,7 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
                  active, blocked, blocked_run, immobilised, winner, steps, reach, closest,
                  visited, cells, cover_ny, oor, oor_graded, blocked_steps, max_command,
                  robot_steps, inputs, max_steps, prof):  # pragma: no cover - compiled
-    """One step of running game ``g`` (module docstring, rules 1-8), on the
+    """One step of running game ``g`` (module docstring, rules 1-9), on the
     :class:`~evbots.game.stepper.Stepper` state arrays (all games), updated in place.
 
     ``commands (G, R, 2)``: the raw wheel commands (``R = poses.shape[1]`` robots a game,
@@ -175,16 +181,19 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     Python passes them as ``*args``): its sound sensor
     (:func:`~evbots.simulation.sensors.sound.sound_consts`; ``n`` 0: none), its food
     (:func:`food_args`; no items: none); and the motion (``walls, cell, model,
-    wheel_base, v_max, dt, immobilised_steps, gather_radius, stall``: ``gather_radius``
-    the flocking task's end, 0 none; ``stall`` the index of the stall input, rule 8, -1
-    none); ``noise``: ``(sensor sigma,
+    wheel_base, v_max, dt, immobilised_steps, gather_radius, stall, trail_i, trail_reach,
+    trail_cos, trail_sin``: ``gather_radius`` the flocking task's end, 0 none; ``stall``
+    the index of the stall input, rule 8, -1 none; the last four the trail memory's
+    constants, rule 9, :func:`~evbots.tasks.trail_model.trail_consts`, index -1 none; one
+    flat tuple: a parallel kernel takes no tuple inside a tuple); ``noise``: ``(sensor sigma,
     motor sigma, handles)`` (:func:`~evbots.game.noise.noise_handles`; a sigma of 0:
     none); ``work``: :func:`step_work`'s arrays (one set per thread).
     Returns the processor's cycles spent sensing (rules 6-8) when ``prof``, else 0.
     """
     robot_radius = video[0]
     goal_radius = video[1]
-    walls, cell, model, wheel_base, v_max, dt, immobilised_steps, gather_radius, stall = motion
+    (walls, cell, model, wheel_base, v_max, dt, immobilised_steps, gather_radius, stall,
+     trail_i, trail_reach, trail_cos, trail_sin) = motion
     sensor_noise, motor_noise, handles = noise
     sound, food = task
     n_sound, i0, r0, mic_forward, mic_side, mic_cos, mic_sin = sound
@@ -235,6 +244,10 @@ def advance_game(g, commands, index, video, task, motion, noise, work, poses, go
     if stall >= 0:  # 8. the stall input, after the noise
         for k in range(n_robots):
             inputs[g, k, stall] = 1.0 if blocked[g, k] else 0.0
+    if trail_i >= 0:  # 9. the trail memory, after the noise
+        for k in range(n_robots):
+            sense_robot_trail(poses[g, k], k, visited[g], cover_ny, trail_i, trail_reach,
+                              trail_cos, trail_sin, inputs[g, k])
     return cycles() - c0 if prof else 0
 
 

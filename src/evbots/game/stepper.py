@@ -39,7 +39,9 @@ and green swapped and one controller can play either colour. A task with more se
 sound task's four microphone readings (own goal left, right, opponent goal left, right;
 :mod:`evbots.simulation.sensors.sound`), sensed after the video in every path; the task
 ``ctf-stall``'s stall input, last (1.0 when the robot's move of the step just played was
-blocked, else 0.0; 0.0 at the start; no sensor noise: :meth:`Stepper._sense_stall`).
+blocked, else 0.0; 0.0 at the start; no sensor noise: :meth:`Stepper._sense_stall`); the
+task ``ctf-trail``'s three trail inputs before it (whether the team has occupied the cell
+at a probe ahead-left, ahead, ahead-right: :mod:`evbots.simulation.sensors.trail`; no noise).
 
 **Team sizes.** A task of another team size (``Task.robots_per_team``: the flocking task's
 4, docs/tasks.md) plays ``Stepper.n_robots = 2 R`` robots a game in the move order red0,
@@ -93,6 +95,7 @@ from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.food import sense_food_batch, sense_food_reference
 from evbots.simulation.sensors.sound import sense_sound_batch, sense_sound_reference
+from evbots.simulation.sensors.trail import sense_trail_reference
 from evbots.simulation.sensors.video_compiled import (
     sense_inputs,
     sense_inputs_batch,
@@ -188,6 +191,7 @@ class Stepper:
         self.n_inputs = self.task.n_inputs(self.params)
         self._sound = self.task.sound_consts()
         self._stall = self.task.stall_index(self.params)  # the stall input's index, -1 none
+        self._trail = self.task.trail_consts(self.params)  # the trail memory's, index -1 none
         self._food = self.task.food  # the foraging task's food (docs/tasks.md), or None
         # robots of a game: 4 in Capture the Flag, two teams of the task's size in general
         self.n_robots = self.task.n_robots
@@ -334,6 +338,7 @@ class Stepper:
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(mask)
         self._sense_stall(mask)  # 0.0: blocked was reset
+        self._sense_trail(mask)
         return self.inputs
 
     # -- one step ------------------------------------------------------------------------
@@ -468,6 +473,7 @@ class Stepper:
         if self._sensor_noise > 0.0:
             self._sensor_noise_on(running)
         self._sense_stall(running)
+        self._sense_trail(running)
 
     def _flock_start(self, idx: np.ndarray, robots: np.ndarray, goals: np.ndarray) -> None:
         """The flocking start of games ``idx`` from their placements (every robot at
@@ -533,6 +539,16 @@ class Stepper:
             return
         self.inputs[games, :, self._stall] = self.blocked[games]
 
+    def _sense_trail(self, games: np.ndarray) -> None:
+        """The task's trail memory (:mod:`evbots.simulation.sensors.trail`;
+        :mod:`evbots.game.step_rules`, rule 9) of the robots of ``games`` (a bool mask),
+        from the ground their team has covered; after the noise, which it does not get.
+        Nothing for a task without it."""
+        if self._trail[0] < 0:
+            return
+        sense_trail_reference(self.poses, self.visited, games, self.cover_ny, self._trail,
+                              self.inputs)
+
     def _mark_cells(self, games: np.ndarray) -> None:
         """Mark the cells the robots of ``games`` (indices) stand in as visited by their
         team, counting each cell the team had not visited; robot by robot in the move
@@ -566,12 +582,14 @@ class Stepper:
 
     def motion_args(self) -> tuple:
         """The motion arguments of the compiled step: ``(walls, cell, model, wheel_base,
-        v_max, dt, immobilised_steps, gather_radius, stall)`` (``gather_radius`` the
-        flocking task's end, 0: none; ``stall`` the index of the stall input, -1: none,
-        :mod:`evbots.game.step_rules` rule 8)."""
+        v_max, dt, immobilised_steps, gather_radius, stall, trail_i, trail_reach, trail_cos,
+        trail_sin)`` (``gather_radius`` the flocking task's end, 0: none; ``stall`` the
+        index of the stall input, -1: none, :mod:`evbots.game.step_rules` rule 8; the last
+        four the trail memory's constants, :func:`~evbots.tasks.trail_model.trail_consts`,
+        index -1: none, rule 9)."""
         p = self.params
         return (self.world.walls, self._cell, self._model, p.wheel_base, p.v_max, p.dt,
-                p.immobilised_steps, self._gather, self._stall)
+                p.immobilised_steps, self._gather, self._stall, *self._trail)
 
     def noise_args(self) -> tuple:
         """The noise arguments of the compiled step: ``(sensor sigma, motor sigma,

@@ -145,7 +145,8 @@ class GameOptions:
             7.3.3: food eaten on contact, a food block of 30 inputs after the 150),
             ``flock`` (flocking, 7.3.3) or ``ctf-stall`` (Capture the Flag with a stall
             input after the 150: 1.0 when the robot's last move was blocked, no sensor
-            noise on it); checked by the engine.
+            noise on it) or ``ctf-trail`` (``ctf-stall`` with three trail-memory inputs
+            before the stall input); checked by the engine.
     """
 
     motion_model: MotionModel = "nelson2003"

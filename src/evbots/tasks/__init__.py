@@ -27,16 +27,22 @@ field              meaning
 ``stall``          one proprioceptive input more, the last: 1.0 when the robot's move of the
                    step just played was blocked, else 0.0 (a stall a real robot reads from
                    its motor current; evbots' departure from the dissertation, docs/tasks.md)
+``trail``          the trail memory (:class:`~evbots.tasks.trail_model.TrailModel`), or
+                   None: three inputs before the stall input, whether the team has occupied
+                   the 6-inch cell at a probe ahead-left, ahead and ahead-right of the robot
+                   (:mod:`evbots.simulation.sensors.trail`; evbots' departure, docs/tasks.md)
 =================  ==========================================================================
 
 Inputs of a task's networks: the 150 video inputs (4.2, :mod:`evbots.simulation.sensors.
 reduction`), then the task's extra sensing (:meth:`Task.extra_inputs`: sound or food, then
-the stall input); :meth:`Task.n_inputs` is the count a network must have to play it.
+the trail memory's three, then the stall input); :meth:`Task.n_inputs` is the count a
+network must have to play it.
 
 Only tasks that run are listed (:data:`TASKS`): ``ctf`` (Capture the Flag, the default,
 bit for bit the game evbots has always played), ``sound`` (homing on sound, 7.3.3),
-``forage`` (group foraging, 7.3.3), ``flock`` (flocking as a competitive game, 7.3.3) and
-``ctf-stall`` (Capture the Flag with the stall input, docs/tasks.md).
+``forage`` (group foraging, 7.3.3), ``flock`` (flocking as a competitive game, 7.3.3),
+``ctf-stall`` (Capture the Flag with the stall input, docs/tasks.md) and ``ctf-trail``
+(``ctf-stall`` with the trail memory, docs/tasks.md).
 """
 
 from __future__ import annotations
@@ -49,6 +55,7 @@ import numpy as np
 from evbots.simulation.params import SimParams
 from evbots.tasks.food_model import FoodModel, food_to_win
 from evbots.tasks.sound_model import N_SOUND_INPUTS, SoundModel, sound_consts
+from evbots.tasks.trail_model import N_TRAIL_INPUTS, TrailModel, trail_consts
 
 __all__ = ["DEFAULT_TASK", "MAX_ROBOTS_PER_TEAM", "TASKS", "Task", "TaskError", "TaskParam",
            "check_inputs", "fits_inputs", "get_task", "input_counts", "task_names", "known_task"]
@@ -90,6 +97,7 @@ class Task:
     robots_per_team: int = 2
     gather_radius: float = 0.0
     stall: bool = False
+    trail: TrailModel | None = None
 
     def __post_init__(self) -> None:
         r = self.robots_per_team
@@ -114,9 +122,21 @@ class Task:
         return N_SOUND_INPUTS if self.sound is not None else 0
 
     def extra_inputs(self, params: SimParams | None = None) -> int:
-        """Inputs after the 150 video inputs: :meth:`sensed_inputs`, then 1 with
-        ``stall``."""
-        return self.sensed_inputs(params) + int(self.stall)
+        """Inputs after the 150 video inputs: :meth:`sensed_inputs`, then 3 with
+        ``trail``, then 1 with ``stall``."""
+        trail = N_TRAIL_INPUTS if self.trail is not None else 0
+        return self.sensed_inputs(params) + trail + int(self.stall)
+
+    def trail_index(self, params: SimParams | None = None) -> int:
+        """The index of the trail memory's first (left) input, or -1: none."""
+        if self.trail is None:
+            return -1
+        return 5 * (params or SimParams()).n_groups + self.sensed_inputs(params)
+
+    def trail_consts(self, params: SimParams | None = None) -> tuple:
+        """The compiled trail sensor's constants
+        (:func:`~evbots.tasks.trail_model.trail_consts`; index -1 without it)."""
+        return trail_consts(self.trail, self.trail_index(params))
 
     def stall_index(self, params: SimParams | None = None) -> int:
         """The index of the stall input in a robot's row (the last), or -1: none."""
@@ -131,10 +151,13 @@ class Task:
         """The input row of a robot that senses nothing (the blind stream and blinding of
         docs/diagnostics.md): 1.0 for every video input ("nothing seen", 4.2), 0.0 for
         every sound input (silence), 1.0 for every food input (no food seen), 0.0 for the
-        stall input (not blocked)."""
+        trail inputs (no ground remembered) and the stall input (not blocked)."""
         row = np.ones(self.n_inputs(params))
         if self.sound is not None:
             row[5 * (params or SimParams()).n_groups:] = 0.0
+        if self.trail is not None:
+            t = self.trail_index(params)
+            row[t:t + N_TRAIL_INPUTS] = 0.0
         if self.stall:
             row[-1] = 0.0
         row.flags.writeable = False
@@ -152,6 +175,7 @@ class Task:
                          "network inputs: 150 video"
                          + (f" + {self.sensed_inputs()} sound" if self.sound else "")
                          + (f" + {self.sensed_inputs()} food" if self.food else "")
+                         + (f" + {N_TRAIL_INPUTS} trail" if self.trail else "")
                          + (" + 1 stall" if self.stall else "")),
                TaskParam("baseline", self.baseline, "", "hand-coded controller")]
         if self.robots_per_team != 2 or self.end == "gather":
@@ -164,6 +188,13 @@ class Task:
         if self.stall:
             out.append(TaskParam("stall", "last input", "",
                                  "1.0 when the robot's last move was blocked, else 0.0"))
+        if self.trail is not None:
+            out.append(TaskParam("trail.reach", self.trail.reach, "in",
+                                 "each probe's distance from the robot's centre"))
+            out.append(TaskParam("trail.angle", self.trail.angle, "deg",
+                                 "the side probes' angle from the heading (inputs: left, "
+                                 "ahead, right; 1.0: the team has occupied the probe's "
+                                 "6-in cell)"))
         if self.sound is not None:
             units = {"i0": "", "r0": "in", "mic_forward": "in", "mic_side": "in",
                      "mic_angle": "deg"}
@@ -219,6 +250,11 @@ TASKS: dict[str, Task] = {
         cites="dissertation 5.1; stall sensing is evbots' (docs/tasks.md)",
         success="a robot reaches the opponent goal (capture), as in ctf",
         baseline="kb", stall=True),
+    "ctf-trail": Task(
+        name="ctf-trail", title="Capture the Flag with a stall sensor and a trail memory",
+        cites="dissertation 5.1; stall and trail sensing are evbots' (docs/tasks.md)",
+        success="a robot reaches the opponent goal (capture), as in ctf",
+        baseline="kb", stall=True, trail=TrailModel()),
 }
 
 
