@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from web_helpers import CHROMIUM, local_client
 
-from evbots.web.replay import SOUND_LABELS, extra_inputs_json, task_json
+from evbots.web.replay import SOUND_LABELS, TRAIL_LABELS, extra_inputs_json, task_json
 
 BEFORE = Path(__file__).parent / "fixtures" / "draw_before_tasks.js"
 TYPES = ["wall", "own robots", "opponent robots", "own goal", "opponent goal"]
@@ -36,6 +36,10 @@ def test_the_task_json_gives_the_extra_inputs_layout_and_ctf_gives_nothing():
     assert task_json("ctf-stall") == {
         "task": "ctf-stall",
         "extra_inputs": {"kind": "stall", "start": 150, "labels": ["stall"]}}
+    assert task_json("ctf-trail") == {
+        "task": "ctf-trail",
+        "extra_inputs": {"kind": "trail", "start": 150, "labels": list(TRAIL_LABELS),
+                         "stall": 153}}
 
 
 def test_a_forage_human_games_state_carries_every_item_and_when_it_was_eaten(web_run, demos):
@@ -215,6 +219,41 @@ def test_a_stall_strip_and_eye_show_when_the_last_move_was_blocked(page):
       return { labels: JSON.parse(c.dataset.extra), at: [d[0], d[1], d[2]] }; }"""
     assert page.evaluate(frame, 1.0) == {"labels": ["stall"], "at": [198, 40, 40]}
     assert page.evaluate(frame, 0.0)["at"] == [255, 253, 231]  # the sky, no frame
+
+
+@in_chromium
+def test_a_trail_strip_and_eye_show_where_the_team_has_been_and_the_stall(page):
+    # the first frame where robot 0's probe ahead reads ground its team has covered (1.0)
+    _load(page, "red=wanderer&green=kb&world=test1&seed=5&max_steps=200&task=ctf-trail",
+          "ctf-trail")
+    t = page.evaluate("""Replay.game.inputs.findIndex((step) => step[0][151] === 1)""")
+    fresh = page.evaluate("""Replay.game.inputs.findIndex((step) => step[0][151] === 0)""")
+    assert t >= 0 and fresh >= 0
+    cell = """([t, i]) => { Replay.selected = 0; Replay.t = t; Replay.show();
+      const c = document.getElementById("replay-strip"), ch = c.height / 6;
+      const L = 110, cw = (c.width - L) / 4;
+      const d = c.getContext("2d").getImageData(Math.floor(L + i * cw + cw - 8),
+                                                Math.floor(5.5 * ch), 1, 1).data;
+      return [d[0], d[1], d[2]]; }"""
+    assert page.evaluate(_ROWS) == TYPES + ["trail"]
+    assert page.evaluate("JSON.parse(document.getElementById('replay-strip').dataset.trail)") \
+        == list(TRAIL_LABELS) + ["stall"]
+    assert page.evaluate(cell, [t, 1]) == [94, 53, 177]  # TRAIL_COLOUR: the team has been
+    assert page.evaluate(cell, [fresh, 1]) == EMPTY_CELL  # new ground ahead
+    mark = """([ahead, stall]) => { const c = document.getElementById("play-eyeview");
+      const inputs = new Array(154).fill(1); inputs.fill(0, 150);
+      inputs[151] = ahead; inputs[153] = stall;
+      drawEye(c, inputs, 0, 30, {kind: "trail", start: 150, labels: ["l", "a", "r"], stall: 153});
+      const at = (x, y) => { const d = c.getContext("2d").getImageData(x, y, 1, 1).data;
+                             return [d[0], d[1], d[2]]; };
+      return { labels: JSON.parse(c.dataset.extra), ahead: at(c.width / 2, c.height - 17),
+               left: at(17, c.height - 17), frame: at(3, Math.floor(c.height / 4)) }; }"""
+    on = page.evaluate(mark, [1.0, 1.0])
+    assert on["labels"] == ["l", "a", "r"] and on["ahead"] == [94, 53, 177]
+    assert on["left"] == [215, 204, 200]  # the ground inside an empty mark
+    assert on["frame"] == [198, 40, 40]  # stalled: the red frame
+    off = page.evaluate(mark, [0.0, 0.0])
+    assert off["ahead"] == [215, 204, 200] and off["frame"] == [255, 253, 231]
 
 
 #: The page's drawing of a ctf replay frame and of its strip and eye, against the drawing

@@ -43,9 +43,9 @@ from evbots.web.players import BadRequest
 from evbots.web.runs import excerpt
 from evbots.worlds import BUILTIN_WORLDS, World, load_world, random_placement
 
-__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "SOUND_LABELS", "ReplayCache", "check_world",
-           "encode_json", "extra_inputs_json", "goals_json", "play_replay", "replay_json",
-           "task_json", "task_options", "warm_worker", "world_json"]
+__all__ = ["CACHE_BYTES", "MAX_STEPS_LIMIT", "SOUND_LABELS", "TRAIL_LABELS", "ReplayCache",
+           "check_world", "encode_json", "extra_inputs_json", "goals_json", "play_replay",
+           "replay_json", "task_json", "task_options", "warm_worker", "world_json"]
 
 #: Longest game a browser may ask for (steps); 400 is the evaluation limit (Fig 5.8).
 MAX_STEPS_LIMIT = 2000
@@ -80,6 +80,9 @@ def task_options(task: str) -> GameOptions | None:
 SOUND_LABELS = ("own goal, left mic", "own goal, right mic", "opponent goal, left mic",
                 "opponent goal, right mic")
 
+#: The trail memory's three inputs, in order (docs/tasks.md, "ctf-trail").
+TRAIL_LABELS = ("been ahead-left", "been ahead", "been ahead-right")
+
 
 def extra_inputs_json(task: str, params: SimParams | None = None) -> dict[str, Any] | None:
     """The layout of ``task``'s inputs after the 150 video ones, for the strip and the
@@ -87,13 +90,18 @@ def extra_inputs_json(task: str, params: SimParams | None = None) -> dict[str, A
     each, louder = higher), ``{"kind": "food", "start": 150, "labels": ["food"]}`` (one
     block of ``n_groups`` ranges, as a video block: 1.0 nothing seen), ``{"kind":
     "stall", "start": 150, "labels": ["stall"]}`` (one input, 1.0 when the robot's last
-    move was blocked), or None (``ctf``)."""
+    move was blocked), ``{"kind": "trail", "start": 150, "labels": TRAIL_LABELS, "stall":
+    153}`` (the trail memory's three readings, 1.0 where the team has been, then the stall
+    input at ``stall``), or None (``ctf``)."""
     spec = get_task(task)
     start = 5 * (params or SimParams()).n_groups
     if spec.food is not None:
         return {"kind": "food", "start": start, "labels": ["food"]}
     if spec.sound is not None:
         return {"kind": "sound", "start": start, "labels": list(SOUND_LABELS)}
+    if spec.trail is not None:
+        return {"kind": "trail", "start": spec.trail_index(params), "labels": list(TRAIL_LABELS),
+                "stall": spec.stall_index(params)}
     if spec.stall:
         return {"kind": "stall", "start": spec.stall_index(params), "labels": ["stall"]}
     return None

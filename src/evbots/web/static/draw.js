@@ -1,9 +1,11 @@
 // Drawing on canvases: line charts, the world with robots, goals, paths and the sensor
 // fan, the five-type input strip and the robot's-eye view. Plain canvas 2D, no library.
 // A task's inputs after the 150 video ones (docs/tasks.md) come with their layout, the
-// game's `extra_inputs` ({kind: "food" | "sound", start, labels}, evbots.web.replay):
-// the food block is a sixth type (a strip row, a fan colour, a bar in the eye), the four
-// sound readings a labelled strip row and two meters in the eye. Without it (ctf) every
+// game's `extra_inputs` ({kind: "food" | "sound" | "stall" | "trail", start, labels},
+// evbots.web.replay): the food block is a sixth type (a strip row, a fan colour, a bar in
+// the eye), the four sound readings a labelled strip row and two meters in the eye, the
+// stall input a strip row and a red frame round the eye, the trail memory's three
+// readings strip cells and marks along the eye's bottom edge. Without it (ctf) every
 // drawing is the drawing of before tasks, pixel for pixel.
 "use strict";
 
@@ -447,7 +449,8 @@ function drawStrip(canvas, inputs, team, G = 30, extra = null) {
   ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
   const blocks = rangeBlocks(extra), rows = extra ? 6 : 5;
   const colours = typeColours(team), cw = (W - L) / G, ch = H / rows;
-  const names = [...TYPE_NAMES, ...(extra ? [extra.kind === "sound" ? "sound" : extra.labels[0]] : [])];
+  const row = extra && (extra.kind === "sound" || extra.kind === "trail") ? extra.kind : extra && extra.labels[0];
+  const names = [...TYPE_NAMES, ...(extra ? [row] : [])];
   canvas.dataset.rows = JSON.stringify(names);
   ctx.font = "11px sans-serif";
   for (let b = 0; b < blocks; b++) {
@@ -463,17 +466,40 @@ function drawStrip(canvas, inputs, team, G = 30, extra = null) {
   }
   if (extra && extra.kind === "sound") drawSoundRow(ctx, inputs, team, extra, { L, W, y: 5 * ch, ch });
   if (extra && extra.kind === "stall") drawStallRow(ctx, inputs, extra, { L, W, y: 5 * ch, ch });
+  if (extra && extra.kind === "trail") drawTrailRow(ctx, inputs, extra, { L, W, y: 5 * ch, ch });
 }
 
 // The stall input (the ctf-stall task, docs/tasks.md): one cell across the row, red and
 // labelled "blocked" when the robot's last move was blocked (1.0), empty otherwise.
 const STALL_COLOUR = "#c62828";
-function stalled(inputs, extra) { return !!inputs && inputs[extra.start] >= 0.5; }
+function stalled(inputs, extra) {
+  const at = extra.kind === "trail" ? extra.stall : extra.start;
+  return !!inputs && inputs[at] >= 0.5;
+}
 function drawStallRow(ctx, inputs, extra, f) {
   const on = stalled(inputs, extra);
   ctx.fillStyle = "#333"; ctx.fillText("stall", 2, f.y + f.ch / 2 + 4);
   ctx.fillStyle = on ? STALL_COLOUR : "#eceff1"; ctx.fillRect(f.L, f.y + 1, f.W - f.L - 1, f.ch - 2);
   ctx.fillStyle = on ? "#fff" : "#90a4ae"; ctx.fillText(on ? "blocked" : "not blocked", f.L + 6, f.y + f.ch / 2 + 4);
+}
+
+// The trail memory (the ctf-trail task, docs/tasks.md): the strip row "trail" holds a cell
+// per probe (left, ahead, right), filled when the team has been at it (1.0), and the stall
+// cell after them, red when the last move was blocked; canvas.dataset.trail names the
+// cells.
+const TRAIL_COLOUR = "#5e35b1", TRAIL_SHORT = ["left", "ahead", "right"];
+function been(inputs, extra, i) { return !!inputs && inputs[extra.start + i] >= 0.5; }
+function drawTrailRow(ctx, inputs, extra, f) {
+  const cw = (f.W - f.L) / 4;
+  ctx.canvas.dataset.trail = JSON.stringify([...extra.labels, "stall"]);
+  ctx.fillStyle = "#333"; ctx.fillText("trail", 2, f.y + f.ch / 2 + 4);
+  for (let i = 0; i < 4; i++) {
+    const on = i < 3 ? been(inputs, extra, i) : stalled(inputs, extra), x = f.L + i * cw;
+    ctx.fillStyle = on ? (i < 3 ? TRAIL_COLOUR : STALL_COLOUR) : "#eceff1";
+    ctx.fillRect(x, f.y + 1, cw - 1, f.ch - 2);
+    ctx.fillStyle = on ? "#fff" : "#90a4ae";
+    ctx.fillText(i < 3 ? TRAIL_SHORT[i] : (on ? "blocked" : "stall"), x + 6, f.y + f.ch / 2 + 4);
+  }
 }
 
 // The strip's sound row: a cell per reading, filled from the bottom as loud as it is, in
@@ -512,10 +538,22 @@ function drawEye(canvas, inputs, team, G = 30, extra = null) {
     }
   }
   if (extra && extra.kind === "sound") drawEars(ctx, inputs, team, extra);
-  if (extra && extra.kind === "stall" && stalled(inputs, extra)) {  // a red frame, labelled
+  if (extra && extra.kind === "trail") drawTrailMarks(ctx, inputs, extra);
+  if (extra && (extra.kind === "stall" || extra.kind === "trail") && stalled(inputs, extra)) {  // a red frame, labelled
     ctx.strokeStyle = STALL_COLOUR; ctx.lineWidth = 4; ctx.strokeRect(2, 2, W - 4, H - 4);
     ctx.font = "11px sans-serif"; ctx.fillStyle = STALL_COLOUR; ctx.fillText("blocked", 8, 16);
   }
+}
+
+// The eye's trail marks: along the bottom edge, a square left, in the middle and right,
+// filled where the team has been at that probe (outlined where it has not).
+function drawTrailMarks(ctx, inputs, extra) {
+  const W = ctx.canvas.width, H = ctx.canvas.height, s = 14;
+  [0, 1, 2].forEach((i) => {
+    const x = [10, (W - s) / 2, W - 10 - s][i], y = H - 10 - s;
+    ctx.strokeStyle = TRAIL_COLOUR; ctx.lineWidth = 2; ctx.strokeRect(x, y, s, s);
+    if (been(inputs, extra, i)) { ctx.fillStyle = TRAIL_COLOUR; ctx.fillRect(x, y, s, s); }
+  });
 }
 
 // The eye's sound meters: for each microphone side a bar per goal (own, opponent), as tall
