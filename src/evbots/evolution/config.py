@@ -220,6 +220,11 @@ class NetworkConfig(_Strict):
     at [-1, 1], so commands are produced in range and what the network feeds back is
     bounded; chosen by experiment, docs/results/evolution-that-sees.md) or linear (Table 5.2
     read literally: the motors clip commands out of range; the `-nelson2003` presets)."""
+    steering: Literal["wheels", "drive_turn"] = "wheels"
+    """How the initial networks' outputs are wired: wheels (Table 5.2: each wheel neuron
+    draws its connections from the whole network), or drive_turn (not the dissertation's:
+    two more units, drive D and turn T, drawn as the outputs would be, and the wheels
+    wired to them alone, left = D - T, right = D + T; docs/networks.md, "Drive and turn")."""
 
 
 class MutationConfig(_Strict):
@@ -387,8 +392,9 @@ class EvolutionConfig(_Strict):
         """The JSON form saved as ``config.json``. ``simulation.precision`` is written only
         when it is not ``exact``, ``task`` only when it is not ``ctf``, ``trainers`` only
         when it names a controller, ``optimizer`` and ``es`` only when the optimizer is
-        es: such a run's file and checkpoint identity are what they were before the fields
-        existed, and a file without the keys reads as exact, ctf, no trainers and the GA."""
+        es, ``network.steering`` only when it is not ``wheels``: such a run's file and
+        checkpoint identity are what they were before the fields existed, and a file
+        without the keys reads as exact, ctf, no trainers, the GA and wheels."""
         data = self.model_dump(mode="json")
         if data["simulation"]["precision"] == "exact":
             del data["simulation"]["precision"]
@@ -398,6 +404,8 @@ class EvolutionConfig(_Strict):
             del data["trainers"]
         if data["optimizer"] == "ga":
             del data["optimizer"], data["es"]
+        if data["network"]["steering"] == "wheels":
+            del data["network"]["steering"]
         return data
 
 

@@ -93,6 +93,7 @@ class NetworkOps:
     tau_max: int = 5
     rates: Any = field(default=None)
     output_unit: str = "linear"
+    steering: str = "wheels"
 
     @classmethod
     def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150) -> NetworkOps:
@@ -106,7 +107,7 @@ class NetworkOps:
         return cls(n_inputs=n_inputs, n_internal=network.n_internal,
                    feedforward_p=network.feedforward_p, feedback_p=network.feedback_p,
                    weight_range=network.weight_range, tau_max=network.tau_max, rates=rates,
-                   output_unit=network.output_unit)
+                   output_unit=network.output_unit, steering=network.steering)
 
     def _rates(self) -> Any:
         return self.rates if self.rates is not None else MutationRates()
@@ -116,7 +117,8 @@ class NetworkOps:
                                feedforward_p=self.feedforward_p, feedback_p=self.feedback_p,
                                weight_range=self.weight_range, generation=0,
                                tau_max=self.tau_max,
-                               output_type=UNIT_CODES[self.output_unit])
+                               output_type=UNIT_CODES[self.output_unit],
+                               drive_turn=self.steering == "drive_turn")
 
     def mutate(self, genome: Any, rng: np.random.Generator, generation: int,
                inactive: np.ndarray | None = None) -> tuple[Any, dict[str, int]]:

@@ -46,7 +46,7 @@ count from the arrays), in this order:
 9. **trail** (the task ``ctf-trail``, docs/tasks.md): the three inputs before the stall
    input read the robot's team's map of the cells it has occupied (rule 5's ``visited``,
    this step's marks included) at probes ahead-left, ahead and ahead-right
-   (:func:`~evbots.simulation.sensors.trail.sense_robot_trail`); after the noise, which
+   (:func:`~evbots.game.trail.sense_robot_trail`); after the noise, which
    they do not get (memory, not a camera reading).
 
 Thinking (the controllers' commands) is the caller's. Two callers: the fused tournament
@@ -68,11 +68,11 @@ import numpy as np
 from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
 from evbots.game.cycles import cycles
 from evbots.game.noise import motor_noise_game, sensor_noise_game
+from evbots.game.trail import sense_robot_trail
 from evbots.game.types import COVERAGE_CELL
 from evbots.simulation.collisions import move_game
 from evbots.simulation.eating import eat_game
 from evbots.simulation.sensors.sound import sense_robot_sound
-from evbots.simulation.sensors.trail import sense_robot_trail
 from evbots.simulation.sensors.video_compiled import make_scratch, sense_robot_inputs
 
 __all__ = ["NO_FOOD", "advance_game", "advance_games", "food_args", "mark_game_cells", "no_food",

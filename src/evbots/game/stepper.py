@@ -41,7 +41,7 @@ sound task's four microphone readings (own goal left, right, opponent goal left,
 ``ctf-stall``'s stall input, last (1.0 when the robot's move of the step just played was
 blocked, else 0.0; 0.0 at the start; no sensor noise: :meth:`Stepper._sense_stall`); the
 task ``ctf-trail``'s three trail inputs before it (whether the team has occupied the cell
-at a probe ahead-left, ahead, ahead-right: :mod:`evbots.simulation.sensors.trail`; no noise).
+at a probe ahead-left, ahead, ahead-right: :mod:`evbots.game.trail`; no noise).
 
 **Team sizes.** A task of another team size (``Task.robots_per_team``: the flocking task's
 4, docs/tasks.md) plays ``Stepper.n_robots = 2 R`` robots a game in the move order red0,
@@ -80,6 +80,7 @@ from evbots.game.noise import (
 )
 from evbots.game.reset_inputs import game_rngs, placement_arrays
 from evbots.game.step_rules import advance_games, food_args
+from evbots.game.trail import sense_trail_reference
 from evbots.game.types import (
     GameOptions,
     GameResults,
@@ -95,7 +96,6 @@ from evbots.simulation.move_reference import move_games_reference
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.food import sense_food_batch, sense_food_reference
 from evbots.simulation.sensors.sound import sense_sound_batch, sense_sound_reference
-from evbots.simulation.sensors.trail import sense_trail_reference
 from evbots.simulation.sensors.video_compiled import (
     sense_inputs,
     sense_inputs_batch,
@@ -540,7 +540,7 @@ class Stepper:
         self.inputs[games, :, self._stall] = self.blocked[games]
 
     def _sense_trail(self, games: np.ndarray) -> None:
-        """The task's trail memory (:mod:`evbots.simulation.sensors.trail`;
+        """The task's trail memory (:mod:`evbots.game.trail`;
         :mod:`evbots.game.step_rules`, rule 9) of the robots of ``games`` (a bool mask),
         from the ground their team has covered; after the noise, which it does not get.
         Nothing for a task without it."""

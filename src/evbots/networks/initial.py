@@ -79,6 +79,7 @@ def initial_network(
     generation: int = 0,
     tau_max: int = TAU_MAX,
     output_type: int = LINEAR,
+    drive_turn: bool = False,
 ) -> Network:
     """An initial network of Table 5.2 (defaults are the table's values).
 
@@ -87,7 +88,19 @@ def initial_network(
     for commands produced in range; the random draws do not depend on it). Connection
     draws: one uniform number per (n, j) pair of the non-input rows, then one U(-w, w)
     per entry of W; biases on every non-input neuron; delays 0; birth = ``generation``.
+
+    ``drive_turn`` (not the dissertation's: docs/networks.md, "Drive and turn"): two more
+    neurons of ``output_type`` before the outputs, *drive* ``D`` and *turn* ``T``, drawn
+    as the outputs are drawn otherwise (the network is drawn with ``n_internal + 2``
+    internal neurons and those two rows become ``D`` and ``T``); each output then has
+    exactly two connections and no bias: left = ``D - T``, right = ``D + T`` (weights
+    +1, -1 and +1, +1), so one unit's sign steers either way. Mutation treats them as any
+    internal neuron and connection.
     """
+    if drive_turn:
+        net = initial_network(rng, n_inputs, n_internal + 2, feedforward_p, feedback_p,
+                              weight_range, generation, tau_max, output_type)
+        return _drive_turn(net, output_type)
     n = n_inputs + n_internal + 2
     ff, fb = possible_connections(n, n_inputs)
     draw = rng.random((n, n))
@@ -111,6 +124,22 @@ def initial_network(
         mask=mask,
         tau_max=tau_max,
     )
+
+
+def _drive_turn(net: Network, output_type: int) -> Network:
+    """``net`` with its last two internal neurons made drive and turn units of
+    ``output_type`` and its outputs wired to them alone (:func:`initial_network`)."""
+    n = net.n_neurons
+    d, t = n - 4, n - 3
+    types = net.types.copy()
+    types[[d, t]] = output_type
+    mask = net.mask.copy()
+    mask[n - 2:, :] = False
+    mask[n - 2:, [d, t]] = True
+    weights = np.where(mask, net.weights, 0.0)
+    weights[n - 2, [d, t]] = 1.0, -1.0  # left wheel: drive - turn
+    weights[n - 1, [d, t]] = 1.0, 1.0  # right wheel: drive + turn
+    return net.replace(types=types, mask=mask, weights=weights)
 
 
 @dataclass(frozen=True, eq=False)

@@ -30,7 +30,7 @@ field              meaning
 ``trail``          the trail memory (:class:`~evbots.tasks.trail_model.TrailModel`), or
                    None: three inputs before the stall input, whether the team has occupied
                    the 6-inch cell at a probe ahead-left, ahead and ahead-right of the robot
-                   (:mod:`evbots.simulation.sensors.trail`; evbots' departure, docs/tasks.md)
+                   (:mod:`evbots.game.trail`; evbots' departure, docs/tasks.md)
 =================  ==========================================================================
 
 Inputs of a task's networks: the 150 video inputs (4.2, :mod:`evbots.simulation.sensors.

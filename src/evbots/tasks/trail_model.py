@@ -1,5 +1,5 @@
 """The trail memory's constants (task ``ctf-trail``; the sensor:
-:mod:`evbots.simulation.sensors.trail`, docs/tasks.md), apart from its kernel so that the
+:mod:`evbots.game.trail`, docs/tasks.md), apart from its kernel so that the
 task registry (:mod:`evbots.tasks`) and the configuration read them without loading
 Numba.
 
