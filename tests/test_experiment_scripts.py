@@ -96,3 +96,56 @@ def test_the_travel_script_measures_both_teams_on_the_evaluation_games():
     assert row["path_median_kb"] >= row["line_median_kb"]
     assert 0 <= row["missed"] <= row["turn_ever"] <= 240
     assert 0 <= row["missed_kb"] <= row["turn_ever_kb"] <= 240
+
+
+def _script(name: str):
+    spec = importlib.util.spec_from_file_location(name, HERE / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_gait_of_a_straight_line_a_spin_and_a_one_handed_robot_is_known():
+    import numpy as np
+
+    gait = _script("gait")
+    n = 30
+    line = np.zeros((n + 1, 3))
+    line[:, 0] = np.arange(n + 1) * 2.0  # 2 in a step east, straight
+    speed, moving, turn, straight, one_way, _ = gait.robot_gait(line, np.ones((n, 2)))
+    assert (speed, moving, turn, straight) == (2.0, 1.0, 0.0, 1.0)
+    assert np.isnan(one_way)  # never turned
+    spin = np.zeros((n + 1, 3))
+    spin[:, 2] = np.arange(n + 1) * 0.3  # turning on the spot, left
+    cmd = np.tile([-1.0, 1.0], (n, 1))
+    speed, moving, turn, straight, one_way, left = gait.robot_gait(spin, cmd)
+    assert speed == 0.0 and moving == 0.0 and abs(turn - 0.3) < 1e-12 and np.isnan(straight)
+    assert (one_way, left) == (1.0, 1.0)
+    cmd[::5] = [1.0, -1.0]  # a right turn every fifth step: four fifths left
+    assert gait.robot_gait(spin, cmd)[4:] == (0.8, 0.8)
+
+
+def test_the_gait_script_measures_kb_against_itself_alike_on_both_sides():
+    row = _script("gait").gait("ctf", "kb")
+    for name in ("speed", "moving", "straight10", "one_way"):
+        assert abs(row[name] - row[name + "_kb"]) < 0.05, name
+    assert row["straight10"] > 0.9 and 0.5 <= row["one_way"] <= 1.0
+
+
+def test_the_trail_use_script_cuts_only_the_trail_inputs_connections(tmp_path):
+    import numpy as np
+
+    from evbots.networks import BOUNDED, initial_network
+    from evbots.networks.files import save_networks
+
+    net = initial_network(np.random.default_rng(2), n_inputs=154, n_internal=4,
+                          output_type=BOUNDED)
+    path = tmp_path / "net.evb"
+    save_networks(path, [net])
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    out = subprocess.run([sys.executable, str(HERE / "trail_use.py"), str(path)],
+                         capture_output=True, text=True, env=env, check=True, cwd=ROOT).stdout
+    row = json.loads(out)
+    assert row["trail_connections"] == int(net.mask[:, 150:153].sum()) > 0
+    assert sum(row["wld"]) == sum(row["wld_trail_cut"]) == 240
+    assert 0.0 <= row["changed_share"] <= 1.0
