@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import open_world
 
 from evbots.evolution.tournament import build_tournament
 from evbots.game.engine import play_games, play_matches
@@ -22,15 +23,6 @@ from evbots.game.types import (
 )
 from evbots.networks.initial import initial_network
 from evbots.worlds import load_world, random_placement
-from evbots.worlds.world import World
-
-
-def open_world() -> World:
-    """144 x 144 in of free cells inside the enclosing walls."""
-    walls = np.zeros((24, 24), dtype=bool)
-    walls[[0, -1], :] = True
-    walls[:, [0, -1]] = True
-    return World(name="open", cell_size=6.0, walls=walls)
 
 
 def straight_scene():

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import open_world
 
 from evbots.evaluation.search import coverage
 from evbots.evolution.tournament import build_tournament
@@ -14,15 +15,6 @@ from evbots.game.stepper import Stepper
 from evbots.game.types import GameResults, cell_code
 from evbots.networks.initial import initial_network
 from evbots.worlds import load_world, random_placement
-from evbots.worlds.world import World
-
-
-def open_world() -> World:
-    """144 x 144 in of free cells inside the enclosing walls."""
-    walls = np.zeros((24, 24), dtype=bool)
-    walls[[0, -1], :] = True
-    walls[:, [0, -1]] = True
-    return World(name="open", cell_size=6.0, walls=walls)
 
 
 def crossing_scene():

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import starts
 
 from evbots.controllers import CONTROLLERS
 from evbots.game.engine import play_matches
@@ -21,12 +22,6 @@ from evbots.worlds.forage import FAR_GOALS, forage_start
 
 FORAGE = GameOptions(task="forage")
 TASK = get_task("forage")
-
-
-def _starts(world, n, seed):
-    rng = np.random.default_rng(seed)
-    pls = [random_placement(world, rng) for _ in range(n)]
-    return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
 
 
 def _scene(backend, items):
@@ -144,7 +139,7 @@ def test_fused_and_step_loop_play_the_same_forage_games(nets, noise):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["forager"], CONTROLLERS["kb"], CONTROLLERS["random"]]
     red, green = [0, 2, 2, 3, 4, 2, 1, 3], [1, 3, 4, 2, 2, 0, 2, 4]
-    robots, goals = _starts(w, len(red), 5)
+    robots, goals = starts(w, len(red), 5)
     opts = GameOptions(task="forage", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 300, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 300, options=opts, fused=False)
@@ -159,7 +154,7 @@ def test_the_reference_backend_plays_the_same_forage_games(nets):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["forager"], CONTROLLERS["random"]]
     red, green = [0, 2, 3], [2, 3, 1]
-    robots, goals = _starts(w, 3, 6)
+    robots, goals = starts(w, 3, 6)
     a = _play(w, ctrls, red, green, robots, goals, 40, record_inputs=True)
     b = _play(w, ctrls, red, green, robots, goals, 40, record_inputs=True,
               backend="reference")
@@ -171,7 +166,7 @@ def test_the_reference_backend_plays_the_same_forage_games(nets):
 
 def test_random_forage_games_end_the_same_in_the_compiled_and_the_reference_step():
     w = load_world("test1")
-    robots, goals = _starts(w, 6, 8)
+    robots, goals = starts(w, 6, 8)
     ends = []
     for backend in ("fast", "reference"):
         s = Stepper(w, 400, options=FORAGE, backend=backend)
@@ -187,7 +182,7 @@ def test_random_forage_games_end_the_same_in_the_compiled_and_the_reference_step
 
 def test_capture_the_flag_has_no_food_and_its_150_inputs():
     w = load_world("train3")
-    robots, goals = _starts(w, 4, 2)
+    robots, goals = starts(w, 4, 2)
     ctrls = [CONTROLLERS["kb"], CONTROLLERS["random"]]
     a = _play(w, ctrls, [0, 1, 0, 1], [1, 0, 0, 1], robots, goals, 60,
               options=GameOptions())

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import starts
 
 from evbots.controllers import CONTROLLERS
 from evbots.game.engine import play_matches
@@ -16,7 +17,7 @@ from evbots.game.types import GameOptions
 from evbots.networks.initial import initial_network
 from evbots.simulation.sensors.sound import sense_sound_reference
 from evbots.tasks import TaskError, get_task
-from evbots.worlds import load_world, random_placement
+from evbots.worlds import load_world
 
 SOUND = GameOptions(task="sound")
 
@@ -24,12 +25,6 @@ SOUND = GameOptions(task="sound")
 @pytest.fixture(scope="module")
 def nets():
     return [initial_network(np.random.default_rng(40 + i), n_inputs=154) for i in range(3)]
-
-
-def _starts(world, n, seed):
-    rng = np.random.default_rng(seed)
-    pls = [random_placement(world, rng) for _ in range(n)]
-    return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
 
 
 def _sound_of(poses, goals):
@@ -41,7 +36,7 @@ def _sound_of(poses, goals):
 
 def test_the_sound_task_gives_154_inputs_the_last_four_heard_from_the_poses():
     w = load_world("train3")
-    robots, goals = _starts(w, 3, 2)
+    robots, goals = starts(w, 3, 2)
     stepper = Stepper(w, 20, options=SOUND)
     obs = stepper.reset((robots, goals), [1, 2, 3])
     assert obs.shape == (3, 4, 154) and stepper.n_inputs == 154
@@ -63,7 +58,7 @@ def test_fused_and_step_loop_play_the_same_sound_games(nets, noise):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["sound-homer"], CONTROLLERS["kb"]]
     red, green = [0, 1, 3, 3, 4, 2, 0, 1, 2, 3], [1, 0, 4, 0, 3, 3, 2, 2, 0, 1]
-    robots, goals = _starts(w, len(red), 5)
+    robots, goals = starts(w, len(red), 5)
     opts = GameOptions(task="sound", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 120, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 120, options=opts, fused=False)
@@ -78,7 +73,7 @@ def test_the_reference_backend_plays_the_same_sound_games(nets):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["sound-homer"]]
     red, green = [0, 3, 1], [3, 2, 3]
-    robots, goals = _starts(w, 3, 6)
+    robots, goals = starts(w, 3, 6)
     a = _play(w, ctrls, red, green, robots, goals, 5, options=SOUND, record_inputs=True)
     b = _play(w, ctrls, red, green, robots, goals, 5, options=SOUND, record_inputs=True,
               backend="reference")
@@ -89,7 +84,7 @@ def test_the_reference_backend_plays_the_same_sound_games(nets):
 
 def test_the_sensor_noise_multiplies_the_sound_inputs_too():
     w = load_world("train3")
-    robots, goals = _starts(w, 2, 3)
+    robots, goals = starts(w, 2, 3)
     quiet = Stepper(w, 5, options=SOUND).reset((robots, goals), [4, 5]).copy()
     noisy = Stepper(w, 5, options=GameOptions(task="sound", sensor_noise=0.2)).reset(
         (robots, goals), [4, 5])
@@ -99,7 +94,7 @@ def test_the_sensor_noise_multiplies_the_sound_inputs_too():
 
 def test_networks_of_the_other_task_are_refused(nets):
     w = load_world("train3")
-    robots, goals = _starts(w, 1, 1)
+    robots, goals = starts(w, 1, 1)
     ctf_net = initial_network(np.random.default_rng(1))
     with pytest.raises(ValueError, match="controller 0: takes 150 inputs, a robot has 154"):
         _play(w, [ctf_net], [0], [0], robots, goals, 3, options=SOUND)
@@ -127,7 +122,7 @@ def test_the_blind_stream_of_the_sound_task_sees_nothing_and_hears_silence(fused
 
 def test_blinding_in_the_sound_task_silences_the_sound_inputs(nets):
     w = load_world("train3")
-    robots, goals = _starts(w, 2, 8)
+    robots, goals = starts(w, 2, 8)
     ctrls = [CONTROLLERS["sound-homer"], CONTROLLERS["idle"]]
     out = _play(w, ctrls, [0, 1], [1, 0], robots, goals, 6, options=SOUND,
                 record_inputs=True, blind=np.array([[True, False], [False, True]]))
@@ -141,7 +136,7 @@ def test_controllers_that_ignore_the_sound_play_the_same_games_in_both_tasks():
     w = load_world("train5")
     ctrls = [CONTROLLERS["kb"], CONTROLLERS["wanderer"], CONTROLLERS["random"]]
     red, green = [0, 1, 2, 0], [1, 0, 0, 2]
-    robots, goals = _starts(w, 4, 12)
+    robots, goals = starts(w, 4, 12)
     a = _play(w, ctrls, red, green, robots, goals, 150)
     b = _play(w, ctrls, red, green, robots, goals, 150, options=SOUND)
     np.testing.assert_array_equal(a.record.poses, b.record.poses)

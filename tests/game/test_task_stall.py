@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import open_world, starts
 
 from evbots.controllers import CONTROLLERS
 from evbots.game.engine import play_matches
@@ -14,8 +15,7 @@ from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions
 from evbots.networks.initial import initial_network
 from evbots.tasks import get_task
-from evbots.worlds import load_world, random_placement
-from evbots.worlds.world import World
+from evbots.worlds import load_world
 
 STALL = GameOptions(task="ctf-stall")
 
@@ -23,14 +23,6 @@ STALL = GameOptions(task="ctf-stall")
 @pytest.fixture(scope="module")
 def nets():
     return [initial_network(np.random.default_rng(60 + i), n_inputs=151) for i in range(3)]
-
-
-def open_world() -> World:
-    """144 x 144 in of free cells inside the enclosing walls (the east wall from x = 138)."""
-    walls = np.zeros((24, 24), dtype=bool)
-    walls[[0, -1], :] = True
-    walls[:, [0, -1]] = True
-    return World(name="open", cell_size=6.0, walls=walls)
 
 
 def wall_scene():
@@ -41,12 +33,6 @@ def wall_scene():
                         [70.0, 20.0, 0.0]]])
     goals = np.array([[[20.0, 100.0], [100.0, 120.0]]])
     return robots, goals
-
-
-def _starts(world, n, seed):
-    rng = np.random.default_rng(seed)
-    pls = [random_placement(world, rng) for _ in range(n)]
-    return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
 
 
 def test_ctf_stall_has_151_inputs_the_last_one_the_stall_input():
@@ -126,7 +112,7 @@ def test_fused_and_step_loop_play_the_same_stall_games(nets, noise):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["kb"], CONTROLLERS["wanderer"]]
     red, green = [0, 1, 3, 3, 4, 2, 0, 1, 2, 3], [1, 0, 4, 0, 3, 3, 2, 2, 0, 1]
-    robots, goals = _starts(w, len(red), 5)
+    robots, goals = starts(w, len(red), 5)
     opts = GameOptions(task="ctf-stall", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 120, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 120, options=opts, fused=False)
@@ -145,7 +131,7 @@ def test_the_reference_backend_plays_the_same_stall_games(nets):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["kb"]]
     red, green = [0, 3, 1], [3, 2, 3]
-    robots, goals = _starts(w, 3, 6)
+    robots, goals = starts(w, 3, 6)
     a = _play(w, ctrls, red, green, robots, goals, 12, options=STALL)
     b = _play(w, ctrls, red, green, robots, goals, 12, options=STALL, backend="reference")
     np.testing.assert_array_equal(a.record.poses, b.record.poses)
@@ -155,7 +141,7 @@ def test_the_reference_backend_plays_the_same_stall_games(nets):
 
 def test_networks_of_another_input_count_are_refused_in_one_line(nets):
     w = load_world("train3")
-    robots, goals = _starts(w, 1, 1)
+    robots, goals = starts(w, 1, 1)
     ctf_net = initial_network(np.random.default_rng(1))
     with pytest.raises(ValueError, match="controller 0: takes 150 inputs, a robot has 151") as e:
         _play(w, [ctf_net], [0], [0], robots, goals, 3, options=STALL)
@@ -168,7 +154,7 @@ def test_controllers_that_read_only_the_video_play_the_same_games_as_in_ctf():
     w = load_world("train5")
     ctrls = [CONTROLLERS["kb"], CONTROLLERS["wanderer"], CONTROLLERS["random"]]
     red, green = [0, 1, 2, 0], [1, 0, 0, 2]
-    robots, goals = _starts(w, 4, 12)
+    robots, goals = starts(w, 4, 12)
     a = _play(w, ctrls, red, green, robots, goals, 150)
     b = _play(w, ctrls, red, green, robots, goals, 150, options=STALL)
     np.testing.assert_array_equal(a.record.poses, b.record.poses)

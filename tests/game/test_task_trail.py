@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from scenes import open_world, starts
 
 from evbots.controllers import CONTROLLERS
 from evbots.game.engine import play_matches
@@ -18,8 +19,7 @@ from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions, cell_code, cover_grid
 from evbots.networks.initial import initial_network
 from evbots.tasks import get_task
-from evbots.worlds import load_world, random_placement
-from evbots.worlds.world import World
+from evbots.worlds import load_world
 
 TRAIL = GameOptions(task="ctf-trail")
 
@@ -27,20 +27,6 @@ TRAIL = GameOptions(task="ctf-trail")
 @pytest.fixture(scope="module")
 def nets():
     return [initial_network(np.random.default_rng(70 + i), n_inputs=154) for i in range(3)]
-
-
-def open_world() -> World:
-    """144 x 144 in of free cells inside the enclosing walls."""
-    walls = np.zeros((24, 24), dtype=bool)
-    walls[[0, -1], :] = True
-    walls[:, [0, -1]] = True
-    return World(name="open", cell_size=6.0, walls=walls)
-
-
-def _starts(world, n, seed):
-    rng = np.random.default_rng(seed)
-    pls = [random_placement(world, rng) for _ in range(n)]
-    return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
 
 
 def test_ctf_trail_has_154_inputs_three_trail_probes_then_the_stall_input():
@@ -132,7 +118,7 @@ def test_fused_and_step_loop_play_the_same_trail_games_and_read_the_recorded_gro
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["kb"], CONTROLLERS["wanderer"]]
     red, green = [0, 1, 3, 3, 4, 2, 0, 1], [1, 0, 4, 0, 3, 3, 2, 2]
-    robots, goals = _starts(w, len(red), 8)
+    robots, goals = starts(w, len(red), 8)
     opts = GameOptions(task="ctf-trail", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 100, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 100, options=opts, fused=False)
@@ -152,7 +138,7 @@ def test_the_reference_backend_plays_the_same_trail_games(nets):
     w = load_world("train3")
     ctrls = [*nets, CONTROLLERS["kb"]]
     red, green = [0, 3, 1], [3, 2, 3]
-    robots, goals = _starts(w, 3, 6)
+    robots, goals = starts(w, 3, 6)
     a = _play(w, ctrls, red, green, robots, goals, 30, options=TRAIL)
     b = _play(w, ctrls, red, green, robots, goals, 30, options=TRAIL, backend="reference")
     np.testing.assert_array_equal(a.record.poses, b.record.poses)
@@ -164,7 +150,7 @@ def test_controllers_that_read_only_the_video_play_the_same_games_as_in_ctf():
     w = load_world("train5")
     ctrls = [CONTROLLERS["kb"], CONTROLLERS["wanderer"]]
     red, green = [0, 1, 0], [1, 0, 0]
-    robots, goals = _starts(w, 3, 12)
+    robots, goals = starts(w, 3, 12)
     a = _play(w, ctrls, red, green, robots, goals, 120)
     b = _play(w, ctrls, red, green, robots, goals, 120, options=TRAIL)
     np.testing.assert_array_equal(a.record.poses, b.record.poses)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import starts
 
 from evbots.controllers import CONTROLLERS
 from evbots.game.engine import play_matches
@@ -27,15 +28,9 @@ def team_size(request, monkeypatch):
     return r
 
 
-def _starts(world, n, r, seed):
-    rng = np.random.default_rng(seed)
-    pls = [random_placement(world, rng, robots_per_team=r) for _ in range(n)]
-    return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
-
-
 def test_the_placement_puts_2r_robots_without_overlap(team_size):
     w = load_world("test2")
-    robots, goals = _starts(w, 10, team_size, 3)
+    robots, goals = starts(w, 10, 3, robots_per_team=team_size)
     assert robots.shape == (10, 2 * team_size, 3)
     d = np.hypot(robots[:, :, None, 0] - robots[:, None, :, 0],
                  robots[:, :, None, 1] - robots[:, None, :, 1])
@@ -46,7 +41,7 @@ def test_the_placement_puts_2r_robots_without_overlap(team_size):
 def test_a_stepper_of_r_robots_a_team_holds_2r_robots(team_size):
     w = load_world("test1")
     s = Stepper(w, 10, options=GameOptions(task=f"ctf{team_size}"))
-    robots, goals = _starts(w, 2, team_size, 1)
+    robots, goals = starts(w, 2, 1, robots_per_team=team_size)
     obs = s.reset((robots, goals), [0, 1])
     assert obs.shape == (2, 2 * team_size, 150) and s.poses.shape == (2, 2 * team_size, 3)
     # an ordinary 4-robot placement does not fit: no start of this task makes the robots
@@ -59,7 +54,7 @@ def test_a_stepper_of_r_robots_a_team_holds_2r_robots(team_size):
 
 def test_reference_step_loop_and_fused_play_the_same_games_of_r_robots_a_team(team_size):
     w = load_world("test1")
-    robots, goals = _starts(w, 4, team_size, 7)
+    robots, goals = starts(w, 4, 7, robots_per_team=team_size)
     ctrls = [CONTROLLERS["kb"], CONTROLLERS["wanderer"], CONTROLLERS["random"],
              perceptron(np.random.default_rng(2), 150, 1)]
     red, green = np.array([0, 3, 2, 1]), np.array([1, 0, 3, 3])

@@ -1,0 +1,23 @@
+"""Scenes the engine tests share: an open world and random starts."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evbots.worlds import random_placement
+from evbots.worlds.world import World
+
+
+def open_world() -> World:
+    """144 x 144 in of free cells inside the enclosing walls (the east wall from x = 138)."""
+    walls = np.zeros((24, 24), dtype=bool)
+    walls[[0, -1], :] = True
+    walls[:, [0, -1]] = True
+    return World(name="open", cell_size=6.0, walls=walls)
+
+
+def starts(world: World, n: int, seed: int, robots_per_team: int = 2):
+    """``(robots (n, 2 r, 3), goals (n, 2, 2))`` of ``n`` random placements in ``world``."""
+    rng = np.random.default_rng(seed)
+    pls = [random_placement(world, rng, robots_per_team=robots_per_team) for _ in range(n)]
+    return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
