@@ -8,7 +8,10 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
+from pydantic import ValidationError
 
+from evbots import limits
 from evbots.evolution.config import EvolutionConfig, NetworkConfig
 from evbots.evolution.genomes import NetworkOps
 from evbots.networks import BOUNDED, initial_network
@@ -71,3 +74,10 @@ def test_a_runs_initial_population_is_wired_so_and_the_default_config_json_is_un
     assert EvolutionConfig.model_validate(json.loads(json.dumps(cfg.to_json()))) == cfg
     wheels = NetworkOps.from_config(NetworkConfig(), cfg.mutation, n_inputs=151)
     assert len(wheels.initial(np.random.default_rng(7)).sources(n - 3)) > 2  # a wheel row
+
+
+def test_the_neuron_bound_counts_drive_and_turn():
+    room = limits.MAX_NEURONS - limits.NETWORK_INPUTS_AND_OUTPUTS - 60  # ctf, 60 internal
+    EvolutionConfig(generations=room)  # fits exactly with Table 5.2's wiring
+    with pytest.raises(ValidationError, match="could grow to"):
+        EvolutionConfig(generations=room, network=NetworkConfig(steering="drive_turn"))

@@ -367,7 +367,8 @@ class EvolutionConfig(_Strict):
         # a network gains at most one neuron a generation (eq 4.10): the run's own files
         # must be readable back (evbots.networks.files.limits.MAX_NEURONS, docs/limits.md)
         most = (limits.NETWORK_INPUTS_AND_OUTPUTS + get_task(self.task).extra_inputs()
-                + self.network.n_internal + self.generations)
+                + self.network.n_internal + self.generations
+                + (2 if self.network.steering == "drive_turn" else 0))  # D and T
         if most > limits.MAX_NEURONS:
             raise ValueError(f"network.n_internal + generations: networks could grow to {most} "
                              f"neurons, more than the {limits.MAX_NEURONS} a network file holds")
