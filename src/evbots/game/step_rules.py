@@ -66,10 +66,10 @@ from __future__ import annotations
 import numpy as np
 
 from evbots._numba import inline_kernel, kernel, parallel_kernel, prange
+from evbots.game.cells import cell_index
 from evbots.game.cycles import cycles
 from evbots.game.noise import motor_noise_game, sensor_noise_game
 from evbots.game.trail import sense_robot_trail
-from evbots.game.types import COVERAGE_CELL
 from evbots.simulation.collisions import move_game
 from evbots.simulation.eating import eat_game
 from evbots.simulation.sensors.sound import sense_robot_sound
@@ -135,9 +135,7 @@ def mark_game_cells(pose, visited, cells, ny):  # pragma: no cover - compiled
     the move order, so two robots of a team in one cell count it once."""
     nx = visited.shape[1] // ny
     for k in range(pose.shape[0]):
-        i = min(max(np.int64(np.floor(pose[k, 0] / COVERAGE_CELL)), 0), nx - 1)
-        j = min(max(np.int64(np.floor(pose[k, 1] / COVERAGE_CELL)), 0), ny - 1)
-        c = i * ny + j
+        c = cell_index(pose[k, 0], pose[k, 1], nx, ny)
         team = k % 2
         if not visited[team, c]:
             visited[team, c] = True

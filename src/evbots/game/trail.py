@@ -32,7 +32,8 @@ import math
 import numpy as np
 
 from evbots._numba import inline_kernel
-from evbots.game.types import COVERAGE_CELL
+from evbots.game.cells import cell_index
+from evbots.game.types import cell_code
 
 __all__ = ["sense_robot_trail", "sense_trail_reference"]
 
@@ -52,9 +53,7 @@ def sense_robot_trail(pose, k, visited, ny, index, reach, cos_a, sin_a,
         sm = sin_a if m == 0 else (0.0 if m == 1 else -sin_a)
         px = pose[0] + reach * (c * cm - s * sm)
         py = pose[1] + reach * (s * cm + c * sm)
-        i = min(max(np.int64(np.floor(px / COVERAGE_CELL)), 0), nx - 1)
-        j = min(max(np.int64(np.floor(py / COVERAGE_CELL)), 0), ny - 1)
-        out[index + m] = 1.0 if visited[team, i * ny + j] else 0.0
+        out[index + m] = 1.0 if visited[team, cell_index(px, py, nx, ny)] else 0.0
 
 
 def sense_trail_reference(poses: np.ndarray, visited: np.ndarray, games: np.ndarray,
@@ -71,10 +70,9 @@ def sense_trail_reference(poses: np.ndarray, visited: np.ndarray, games: np.ndar
         for k in range(poses.shape[1]):
             x, y, h = (float(v) for v in poses[g, k])
             c, s = math.cos(h), math.sin(h)
-            for m, (cm, sm) in enumerate(((cos_a, sin_a), (1.0, 0.0), (cos_a, -sin_a))):
-                px = x + reach * (c * cm - s * sm)
-                py = y + reach * (s * cm + c * sm)
-                i = min(max(math.floor(px / COVERAGE_CELL), 0), nx - 1)
-                j = min(max(math.floor(py / COVERAGE_CELL), 0), ny - 1)
-                out[g, k, index + m] = 1.0 if visited[g, k % 2, i * ny + j] else 0.0
+            probes = ((cos_a, sin_a), (1.0, 0.0), (cos_a, -sin_a))  # left, ahead, right
+            px = np.array([x + reach * (c * cm - s * sm) for cm, sm in probes])
+            py = np.array([y + reach * (s * cm + c * sm) for cm, sm in probes])
+            seen = visited[g, k % 2, cell_code(px, py, nx, ny)]
+            out[g, k, index:index + 3] = seen.astype(np.float64)
     return out
