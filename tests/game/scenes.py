@@ -21,3 +21,24 @@ def starts(world: World, n: int, seed: int, robots_per_team: int = 2):
     rng = np.random.default_rng(seed)
     pls = [random_placement(world, rng, robots_per_team=robots_per_team) for _ in range(n)]
     return np.stack([p.robots for p in pls]), np.stack([p.goals for p in pls])
+
+
+def play(world: World, ctrls, red, green, robots, goals, steps: int, seed0: int = 9, **kw):
+    """``play_matches`` of these games, recorded, with seeds ``seed0, seed0 + 1, ...``."""
+    from evbots.game.engine import play_matches
+
+    seeds = np.arange(len(red), dtype=np.uint64) + seed0
+    return play_matches(world, robots, goals, ctrls, np.array(red), np.array(green), steps,
+                        seeds, record=True, **kw)
+
+
+def assert_same_games(a, b, fields: tuple[str, ...], inputs: bool = False) -> None:
+    """Two recorded plays of the same games agree: the named result fields, the poses and
+    the commands (and the recorded inputs if ``inputs``), bit for bit."""
+    for field in fields:
+        np.testing.assert_array_equal(getattr(a.results, field), getattr(b.results, field),
+                                      err_msg=field)
+    np.testing.assert_array_equal(a.record.poses, b.record.poses)
+    np.testing.assert_array_equal(a.record.commands, b.record.commands)
+    if inputs:
+        np.testing.assert_array_equal(a.record.inputs, b.record.inputs)

@@ -6,12 +6,13 @@ food from the game's placement alone."""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
-from scenes import starts
+from scenes import assert_same_games, play, starts
 
 from evbots.controllers import CONTROLLERS
-from evbots.game.engine import play_matches
 from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions
 from evbots.networks.initial import initial_network
@@ -123,10 +124,7 @@ def test_the_start_groups_each_team_removes_the_goals_and_places_food_from_the_p
     assert not np.array_equal(food, other)  # another placement, other food
 
 
-def _play(world, ctrls, red, green, robots, goals, steps, **kw):
-    seeds = np.arange(len(red), dtype=np.uint64) + 9
-    return play_matches(world, robots, goals, ctrls, np.array(red), np.array(green), steps,
-                        seeds, record=True, options=kw.pop("options", FORAGE), **kw)
+_play = functools.partial(play, options=FORAGE)
 
 
 @pytest.fixture(scope="module")
@@ -143,10 +141,8 @@ def test_fused_and_step_loop_play_the_same_forage_games(nets, noise):
     opts = GameOptions(task="forage", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 300, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 300, options=opts, fused=False)
-    for field in ("winner", "steps", "displacement", "out_of_range", "cells", "food_eaten"):
-        np.testing.assert_array_equal(getattr(a.results, field), getattr(b.results, field))
-    np.testing.assert_array_equal(a.record.poses, b.record.poses)
-    np.testing.assert_array_equal(a.record.commands, b.record.commands)
+    assert_same_games(a, b, ("winner", "steps", "displacement", "out_of_range", "cells",
+                             "food_eaten"))
     assert a.results.food_eaten.sum() > 0  # food is eaten: the rule is in play
 
 

@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scenes import starts
+from scenes import assert_same_games, play, starts
 
 from evbots.controllers import CONTROLLERS
-from evbots.game.engine import play_matches
 from evbots.game.replay import replay_commands
 from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions
@@ -47,10 +46,7 @@ def test_the_sound_task_gives_154_inputs_the_last_four_heard_from_the_poses():
     np.testing.assert_array_equal(obs[..., 150:], _sound_of(stepper.poses, stepper.goals))
 
 
-def _play(world, ctrls, red, green, robots, goals, steps, **kw):
-    seeds = np.arange(len(red), dtype=np.uint64) + 9
-    return play_matches(world, robots, goals, ctrls, np.array(red), np.array(green), steps,
-                        seeds, record=True, **kw)
+_play = play
 
 
 @pytest.mark.parametrize("noise", [0.0, 0.1])
@@ -62,10 +58,7 @@ def test_fused_and_step_loop_play_the_same_sound_games(nets, noise):
     opts = GameOptions(task="sound", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 120, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 120, options=opts, fused=False)
-    for field in ("winner", "steps", "displacement", "out_of_range", "cells"):
-        np.testing.assert_array_equal(getattr(a.results, field), getattr(b.results, field))
-    np.testing.assert_array_equal(a.record.poses, b.record.poses)
-    np.testing.assert_array_equal(a.record.commands, b.record.commands)
+    assert_same_games(a, b, ("winner", "steps", "displacement", "out_of_range", "cells"))
     assert (a.results.winner >= 0).any()  # some games are decided: the rules are in play
 
 

@@ -5,12 +5,13 @@ backend play the same games, and networks of the wrong input count are refused."
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
-from scenes import open_world, starts
+from scenes import assert_same_games, open_world, play, starts
 
 from evbots.controllers import CONTROLLERS
-from evbots.game.engine import play_matches
 from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions
 from evbots.networks.initial import initial_network
@@ -89,10 +90,7 @@ def test_the_video_inputs_are_ctfs_and_the_sensor_noise_leaves_the_stall_input_a
     assert obs[0, 0, 150] == 1.0
 
 
-def _play(world, ctrls, red, green, robots, goals, steps, **kw):
-    seeds = np.arange(len(red), dtype=np.uint64) + 9
-    return play_matches(world, robots, goals, ctrls, np.array(red), np.array(green), steps,
-                        seeds, record=True, record_inputs=True, **kw)
+_play = functools.partial(play, record_inputs=True)
 
 
 def _stall_follows_blocked(out):
@@ -116,12 +114,8 @@ def test_fused_and_step_loop_play_the_same_stall_games(nets, noise):
     opts = GameOptions(task="ctf-stall", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 120, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 120, options=opts, fused=False)
-    for field in ("winner", "steps", "displacement", "out_of_range", "cells",
-                  "blocked_share"):
-        np.testing.assert_array_equal(getattr(a.results, field), getattr(b.results, field))
-    np.testing.assert_array_equal(a.record.poses, b.record.poses)
-    np.testing.assert_array_equal(a.record.commands, b.record.commands)
-    np.testing.assert_array_equal(a.record.inputs, b.record.inputs)
+    assert_same_games(a, b, ("winner", "steps", "displacement", "out_of_range", "cells",
+                             "blocked_share"), inputs=True)
     assert a.record.inputs.shape[-1] == 151
     _stall_follows_blocked(a)
     assert a.record.inputs[..., 150].max() == 1.0  # some robots stall: the input is in play

@@ -7,14 +7,14 @@ fused kernel and the reference backend play the same games."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 import pytest
-from scenes import open_world, starts
+from scenes import assert_same_games, open_world, play, starts
 
 from evbots.controllers import CONTROLLERS
-from evbots.game.engine import play_matches
 from evbots.game.stepper import Stepper
 from evbots.game.types import GameOptions, cell_code, cover_grid
 from evbots.networks.initial import initial_network
@@ -106,10 +106,7 @@ def _trail_from_record(out, task, world):
     return want
 
 
-def _play(world, ctrls, red, green, robots, goals, steps, **kw):
-    seeds = np.arange(len(red), dtype=np.uint64) + 3
-    return play_matches(world, robots, goals, ctrls, np.array(red), np.array(green), steps,
-                        seeds, record=True, record_inputs=True, **kw)
+_play = functools.partial(play, seed0=3, record_inputs=True)
 
 
 @pytest.mark.parametrize("noise", [0.0, 0.1])
@@ -122,10 +119,8 @@ def test_fused_and_step_loop_play_the_same_trail_games_and_read_the_recorded_gro
     opts = GameOptions(task="ctf-trail", sensor_noise=noise, motor_noise=noise)
     a = _play(w, ctrls, red, green, robots, goals, 100, options=opts)
     b = _play(w, ctrls, red, green, robots, goals, 100, options=opts, fused=False)
-    for field in ("winner", "steps", "displacement", "cells", "blocked_share"):
-        np.testing.assert_array_equal(getattr(a.results, field), getattr(b.results, field))
-    np.testing.assert_array_equal(a.record.poses, b.record.poses)
-    np.testing.assert_array_equal(a.record.inputs, b.record.inputs)
+    assert_same_games(a, b, ("winner", "steps", "displacement", "cells", "blocked_share"),
+                      inputs=True)
     trail = a.record.inputs[..., 150:153]
     assert set(np.unique(trail)) == {0.0, 1.0}  # exact: no noise on the memory
     steps = a.results.steps
