@@ -149,3 +149,56 @@ def test_the_trail_use_script_cuts_only_the_trail_inputs_connections(tmp_path):
     assert row["trail_connections"] == int(net.mask[:, 150:153].sum()) > 0
     assert sum(row["wld"]) == sum(row["wld_trail_cut"]) == 240
     assert 0.0 <= row["changed_share"] <= 1.0
+
+
+def test_the_mirror_map_reverses_each_video_block_and_swaps_the_side_trail_probes():
+    ts = _script("turn_sources")
+    m = ts.mirror_index(151)
+    assert m[:30].tolist() == list(range(29, -1, -1)) and m[120] == 149 and m[150] == 150
+    t = ts.mirror_index(154)
+    assert (t[150], t[151], t[152], t[153]) == (152, 151, 150, 153)
+    assert sorted(t.tolist()) == list(range(154))  # a permutation
+
+
+def test_the_turn_split_adds_up_and_a_hand_made_one_handed_network_shows_its_offset():
+    """A network whose wheels read only input 0 (a wall group at the far left) with equal
+    and opposite weights, and the right wheel a bias: the steering's bias part is the
+    bias, the scene part follows input 0 and its mirror reads input 29 instead."""
+    import numpy as np
+
+    from evbots.networks import BOUNDED, Network
+
+    ts = _script("turn_sources")
+    L, N = 151, 153
+    mask = np.zeros((N, N + 1), bool)
+    weights = np.zeros((N, N + 1))
+    mask[151, 0] = mask[152, 0] = mask[152, N] = True
+    weights[151, 0], weights[152, 0], weights[152, N] = -0.5, 0.5, 0.4
+    types = np.zeros(N, np.int8)
+    types[151:] = BOUNDED
+    net = Network(n_inputs=L, types=types, delays=np.zeros(N, np.int8),
+                  outputs=np.array([151, 152]), birth=np.zeros(N, np.int32),
+                  weights=weights, mask=mask)
+    rng = np.random.default_rng(3)
+    x = rng.random((5, 2, L))
+    acts = ts.forward(net, x)
+    assert np.allclose(acts[..., 151], -0.5 * x[..., 0])
+    assert np.allclose(acts[..., 152], np.clip(0.5 * x[..., 0] + 0.4, -1, 1))
+    c = (weights[152, :N] - weights[151, :N]) / 2
+    parts = ts.split(net, c, 0.2, ts.view(acts, 151, 0), ts.mirror_index(L))
+    assert np.allclose(parts["bias"], 0.2)
+    assert np.allclose(parts["scene"], 0.5 * x[..., 0])
+    assert np.allclose(parts["scene_mirror"], 0.5 * x[..., 29])
+    assert np.allclose(parts["memory"], 0.0)
+    # a delay of 2 reads the sources before the unit two steps back, itself and the later
+    # ones three steps back (eq 4.8), zeros before the start
+    seen = ts.view(acts, 151, 2)
+    assert np.array_equal(seen[2:, :, :151], acts[:-2, :, :151]) and not seen[:2].any()
+    assert np.array_equal(seen[3:, :, 151:], acts[:-3, :, 151:]) and not seen[:3, :, 151:].any()
+
+
+def test_the_turn_sources_script_replays_the_commands_it_splits():
+    row = _script("turn_sources").turn_sources("ctf-stall", "initial:5")
+    assert row["robots"] == 480 and row["replay_error"] < 1e-9
+    assert 0.7 < row["at_rest_share"] < 0.95
+    assert row["bias_sd"] == 0.0 and row["scene_sd"] > 0.0

@@ -24,6 +24,7 @@ from evbots.game.thinking import Thinkers
 from evbots.game.types import GameOptions
 from evbots.networks import compiled
 from evbots.networks import sigmoid as sg
+from evbots.networks.genome import NEARNESS
 from evbots.networks.initial import initial_network
 from evbots.simulation.motion import pose_delta, pose_delta_reference
 from evbots.simulation.params import DT, V_MAX, WHEEL_BASE
@@ -130,9 +131,14 @@ def test_a_fast_move_is_within_tolerance_of_the_reference_move():
     assert worst <= POSE_TOLERANCE
 
 
+@pytest.mark.parametrize("inputs", ["distance", "nearness"])
 def test_fast_networks_are_within_tolerance_of_exact_ones_on_a_recorded_input_stream(
-        tournament):
+        tournament, inputs):
     (_, _, _, nets, red, green, steps, seeds), exact = tournament
+    if inputs == "nearness":  # the same networks reading 1 - x (docs/networks.md)
+        nets = [net.replace(types=np.where(np.arange(net.n_neurons) < net.n_inputs,
+                                           NEARNESS, net.types).astype(np.int8))
+                for net in nets]
     n = exact.results.steps
     want = replay_commands(nets, red, green, seeds, n, steps, exact.record.inputs)
     got = replay_commands(nets, red, green, seeds, n, steps, exact.record.inputs,

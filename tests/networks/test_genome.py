@@ -85,7 +85,7 @@ def test_counts_of_a_hand_made_network():
     assert (s["inputs"], s["internal"], s["outputs"], s["neurons"]) == (2, 1, 2, 5)
     assert (s["connections"], s["feedforward"], s["feedback"], s["biases"]) == (6, 4, 2, 2)
     assert s["types"] == {"input": 2, "sigmoid": 1, "linear": 1, "step": 0, "radial": 1,
-                              "bounded": 0}
+                              "bounded": 0, "nearness": 0}
     assert s["delays"] == {"0": 1, "1": 1, "2": 1}
     assert s["birth_generations"] == [0, 7]
     assert net.sources(2).tolist() == [0, 1, 4]

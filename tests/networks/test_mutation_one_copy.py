@@ -116,6 +116,9 @@ def chain_digest(steps: int) -> str:
                 p = pk.pack_population(nets + [nets[0]])
                 for name in PACKED_FIELDS:
                     a = getattr(p, name)
+                    if name == "out_idx":  # its third column (nearness inputs) came later
+                        assert not a[:, 2].any()
+                        a = np.ascontiguousarray(a[:, :2])
                     h.update(name.encode() + str(a.dtype).encode() + a.tobytes())
                 h.update(repr((p.n_networks, p.n_inputs, p.rows, p.max_neurons)).encode())
             if s % 13 == 0:

@@ -33,7 +33,7 @@ def test_info_json_prints_the_counts(tmp_path):
     assert info["connections"] == net.n_connections
     assert info["feedforward"] + info["feedback"] == info["connections"]
     assert info["types"] == {"input": 150, "sigmoid": 60, "linear": 2, "step": 0, "radial": 0,
-                             "bounded": 0}
+                             "bounded": 0, "nearness": 0}
     assert runner.invoke(app, ["info", str(path)]).exit_code == 0
 
 

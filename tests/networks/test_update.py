@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from network_cases import mixed_population
+from network_cases import mixed_population, run_reference
 
 from evbots.networks import (
     LINEAR,
@@ -105,15 +105,6 @@ def test_sigmoid_step_and_radial_units_follow_eq_4_4_and_4_5():
     assert u > 0 and h[0, 3] == 1.0
     d2 = (0.4 - 0.5) ** 2 + (0.9 - 0.25) ** 2
     assert h[0, 4] == pytest.approx(math.exp(-d2), rel=1e-15)
-
-
-def run_reference(nets, robot_net, xs):
-    hist = [ref.new_history(nets[i]) for i in robot_net]
-    outs = np.zeros((len(xs), len(robot_net), 2))
-    for t, x in enumerate(xs):
-        for r, i in enumerate(robot_net):
-            outs[t, r] = ref.step(nets[i], x[r], hist[r])
-    return outs, hist
 
 
 @pytest.mark.parametrize("parallel", [True, False])

@@ -225,6 +225,13 @@ class NetworkConfig(_Strict):
     draws its connections from the whole network), or drive_turn (not the dissertation's:
     two more units, drive D and turn T, drawn as the outputs would be, and the wheels
     wired to them alone, left = D - T, right = D + T; docs/networks.md, "Drive and turn")."""
+    inputs: Literal["distance", "nearness"] = "distance"
+    """How the initial networks' input units read the task's range inputs (the video
+    groups, 4.2, and any other input that reads 1.0 when nothing is sensed): distance (the
+    dissertation's: the reading, 1.0 for nothing seen) or nearness (not the
+    dissertation's: input units of type nearness holding 1 - reading, so 0 for nothing
+    seen; docs/networks.md, "Nearness inputs"). The stall, trail and sound inputs stay as
+    they are."""
 
 
 class MutationConfig(_Strict):
@@ -393,9 +400,10 @@ class EvolutionConfig(_Strict):
         """The JSON form saved as ``config.json``. ``simulation.precision`` is written only
         when it is not ``exact``, ``task`` only when it is not ``ctf``, ``trainers`` only
         when it names a controller, ``optimizer`` and ``es`` only when the optimizer is
-        es, ``network.steering`` only when it is not ``wheels``: such a run's file and
-        checkpoint identity are what they were before the fields existed, and a file
-        without the keys reads as exact, ctf, no trainers, the GA and wheels."""
+        es, ``network.steering`` only when it is not ``wheels``, ``network.inputs`` only
+        when it is not ``distance``: such a run's file and checkpoint identity are what
+        they were before the fields existed, and a file without the keys reads as exact,
+        ctf, no trainers, the GA, wheels and distance."""
         data = self.model_dump(mode="json")
         if data["simulation"]["precision"] == "exact":
             del data["simulation"]["precision"]
@@ -407,6 +415,8 @@ class EvolutionConfig(_Strict):
             del data["optimizer"], data["es"]
         if data["network"]["steering"] == "wheels":
             del data["network"]["steering"]
+        if data["network"]["inputs"] == "distance":
+            del data["network"]["inputs"]
         return data
 
 

@@ -371,5 +371,6 @@ def _trainers(names: Sequence[str]) -> tuple[Any, ...]:
 def genome_ops_for(config: EvolutionConfig) -> GenomeOps:
     """The real networks' :class:`GenomeOps` with the config's rates (Table 5.2), with
     the inputs of the config's task (docs/tasks.md)."""
+    task = get_task(config.task)
     return NetworkOps.from_config(config.network, config.mutation,
-                                  n_inputs=get_task(config.task).n_inputs())
+                                  n_inputs=task.n_inputs(), rest=task.nothing_sensed())

@@ -74,6 +74,18 @@ class GenomeOps(Protocol):
     def equals(self, a: Any, b: Any) -> bool: ...
 
 
+def _nearness(inputs: str, n_inputs: int, rest: np.ndarray | None) -> tuple[int, ...]:
+    """The indices of the inputs that ``network.inputs`` makes nearness units."""
+    if inputs == "distance":
+        return ()
+    if rest is None:
+        raise ValueError('network.inputs = "nearness" needs the task\'s rest row')
+    row = np.asarray(rest)
+    if row.shape != (n_inputs,):
+        raise ValueError(f"rest: {row.shape} values for {n_inputs} inputs")
+    return tuple(int(i) for i in np.flatnonzero(row == 1.0))
+
+
 @dataclass(frozen=True)
 class NetworkOps:
     """:class:`GenomeOps` for :class:`evbots.networks.Network` (Table 5.2, eq 4.10).
@@ -94,10 +106,17 @@ class NetworkOps:
     rates: Any = field(default=None)
     output_unit: str = "linear"
     steering: str = "wheels"
+    #: The inputs made ``nearness`` units in the initial networks (indices; none: all
+    #: read the sensor value, as in the dissertation).
+    nearness: tuple[int, ...] = ()
 
     @classmethod
-    def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150) -> NetworkOps:
-        """From :class:`~evbots.evolution.config.NetworkConfig` and ``MutationConfig``."""
+    def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150,
+                    rest: np.ndarray | None = None) -> NetworkOps:
+        """From :class:`~evbots.evolution.config.NetworkConfig` and ``MutationConfig``;
+        ``rest`` is the task's input row when nothing is sensed
+        (:meth:`evbots.tasks.Task.nothing_sensed`): with ``network.inputs = "nearness"``
+        the inputs that read 1.0 there become nearness units."""
         rates = MutationRates(weight_p=mutation.weight_p, weight_range=mutation.weight_range,
                               connection_p=mutation.connection_p, neuron_p=mutation.neuron_p,
                               delay_p=mutation.delay_p, feedforward_p=network.feedforward_p,
@@ -107,7 +126,8 @@ class NetworkOps:
         return cls(n_inputs=n_inputs, n_internal=network.n_internal,
                    feedforward_p=network.feedforward_p, feedback_p=network.feedback_p,
                    weight_range=network.weight_range, tau_max=network.tau_max, rates=rates,
-                   output_unit=network.output_unit, steering=network.steering)
+                   output_unit=network.output_unit, steering=network.steering,
+                   nearness=_nearness(network.inputs, n_inputs, rest))
 
     def _rates(self) -> Any:
         return self.rates if self.rates is not None else MutationRates()
@@ -118,7 +138,15 @@ class NetworkOps:
                                weight_range=self.weight_range, generation=0,
                                tau_max=self.tau_max,
                                output_type=UNIT_CODES[self.output_unit],
-                               drive_turn=self.steering == "drive_turn")
+                               drive_turn=self.steering == "drive_turn",
+                               nearness=self._nearness_mask())
+
+    def _nearness_mask(self) -> np.ndarray | None:
+        if not self.nearness:
+            return None
+        mask = np.zeros(self.n_inputs, dtype=bool)
+        mask[list(self.nearness)] = True
+        return mask
 
     def mutate(self, genome: Any, rng: np.random.Generator, generation: int,
                inactive: np.ndarray | None = None) -> tuple[Any, dict[str, int]]:

@@ -56,7 +56,7 @@ import math
 import numpy as np
 
 from evbots._numba import fast_names, kernel, parallel_kernel, prange
-from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID
+from evbots.networks.genome import BOUNDED, LINEAR, NEARNESS, RADIAL, SIGMOID
 from evbots.networks.lane_ir import LANES, ROW_BYTES
 from evbots.networks.lane_ir import inputs4 as _inputs4
 from evbots.networks.lane_ir import inputs8 as _inputs8
@@ -82,6 +82,7 @@ _SIGMOID = SIGMOID
 _LINEAR = LINEAR
 _RADIAL = RADIAL
 _BOUNDED = BOUNDED
+_NEARNESS = NEARNESS
 _VECTOR_SIGMOID = VECTOR_SIGMOID
 _EXP_TAB = EXP_TAB
 _sig4 = sigmoid_lanes[4]
@@ -179,6 +180,12 @@ def step_network(
         _inputs8(hb, p, inputs, rs, n_inputs)
     else:
         _inputs4(hb, p, inputs, rs, n_inputs)
+    # nearness inputs hold 1 - x (the reference's operation, lane by lane); out_idx[net, 2]
+    # is 1 + the network's last nearness input (0: none, no loop)
+    for j in range(out_idx[net, 2]):
+        if types[g0 + j] == _NEARNESS:
+            for l in range(W):
+                hb[p, j, l] = _F(1.0) - hb[p, j, l]
     # 3: neurons in order, two at a time: neuron n is finished while neuron n + 1 runs
     # alongside it up to its first connection that needs n's new activation (from n
     # itself, tau(n + 1) = 0); n + 1 is then finished alongside n + 2, and so on

@@ -34,6 +34,7 @@ from evbots.limits import MAX_NETWORKS as _MAX_NETWORKS
 from evbots.limits import MAX_NEURONS  # largest network a file may hold
 from evbots.networks.genome import (
     INPUT,
+    NEARNESS,
     TAU_MAX,
     UNIT_CODES,
     UNIT_NAMES,
@@ -329,7 +330,7 @@ def network_to_json(net: Network) -> dict[str, Any]:
                 "inputs": [[int(j), float(net.weights[n, j])] for j in src],
             }
         )
-    return {
+    out = {
         "format": JSON_FORMAT,
         "version": VERSION,
         "n_inputs": net.n_inputs,
@@ -337,6 +338,10 @@ def network_to_json(net: Network) -> dict[str, Any]:
         "outputs": net.outputs.tolist(),
         "neurons": neurons,
     }
+    near = np.flatnonzero(net.types[:net.n_inputs] == NEARNESS)
+    if near.size:  # written only when there are any: other files are as before
+        out["nearness_inputs"] = near.tolist()
+    return out
 
 
 def _need(path: Any, obj: Any, key: str, kind: type | tuple[type, ...], where: str) -> Any:
@@ -360,7 +365,8 @@ def _number(path: Any, v: Any, where: str) -> float:
     return float(v)
 
 
-_TOP_KEYS = {"format", "version", "n_inputs", "tau_max", "outputs", "neurons"}
+_TOP_KEYS = {"format", "version", "n_inputs", "tau_max", "outputs", "neurons",
+             "nearness_inputs"}
 _NEURON_KEYS = {"id", "type", "delay", "birth", "bias", "inputs"}
 
 
@@ -388,6 +394,12 @@ def network_from_json(obj: Any, path: str | os.PathLike[str] = "<json>") -> Netw
     if L < 1 or N > MAX_NEURONS:
         raise NetworkFileError(path, f"top level: need 1 <= n_inputs and N <= {MAX_NEURONS}")
     types = np.full(N, INPUT, dtype=np.int8)
+    near = obj.get("nearness_inputs", [])
+    if not isinstance(near, list) or any(
+            isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < L for j in near):
+        raise NetworkFileError(path, f"top level: field 'nearness_inputs' must be a list of "
+                               f"input indices 0..{L - 1}")
+    types[near] = NEARNESS
     delays = np.zeros(N, dtype=np.int64)
     birth = np.zeros(N, dtype=np.int64)
     mask = np.zeros((N, N + 1), dtype=bool)
@@ -403,7 +415,7 @@ def network_from_json(obj: Any, path: str | os.PathLike[str] = "<json>") -> Netw
         if _need(path, nd, "id", int, where) != n:
             raise NetworkFileError(path, f"{where}: 'id' must be {n} (neurons in update order)")
         name = _need(path, nd, "type", str, where)
-        if name not in UNIT_CODES or name == "input":
+        if name not in UNIT_CODES or name in ("input", "nearness"):
             raise NetworkFileError(path, f"{where}: unknown unit type '{name}'")
         types[n] = UNIT_CODES[name]
         delays[n] = _need(path, nd, "delay", int, where)

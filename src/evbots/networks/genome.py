@@ -42,6 +42,9 @@ code  name        activation of ``u``
 5     bounded     ``min(1, max(-1, u))``, ``u = sum w*i + bias``: a linear unit that
                   saturates at the motors' range, for output neurons (see
                   docs/networks.md, "Bounded output units")
+6     nearness    an input unit holding ``1 - x`` for the sensor value ``x`` (a range
+                  reading read as nearness: 0 when nothing is seen; not the
+                  dissertation's, docs/networks.md, "Nearness inputs")
 ====  ==========  =====================================================
 """
 
@@ -60,6 +63,8 @@ __all__ = [
     "STEP",
     "RADIAL",
     "BOUNDED",
+    "NEARNESS",
+    "INPUT_TYPES",
     "UNIT_NAMES",
     "UNIT_CODES",
     "TAU_MAX",
@@ -75,8 +80,12 @@ LINEAR = 2
 STEP = 3
 RADIAL = 4
 BOUNDED = 5
+NEARNESS = 6
+#: The type codes an input neuron may have.
+INPUT_TYPES = (INPUT, NEARNESS)
 #: Name of each unit type code, indexed by code.
-UNIT_NAMES: tuple[str, ...] = ("input", "sigmoid", "linear", "step", "radial", "bounded")
+UNIT_NAMES: tuple[str, ...] = ("input", "sigmoid", "linear", "step", "radial", "bounded",
+                               "nearness")
 #: Code of each unit type name.
 UNIT_CODES: dict[str, int] = {name: code for code, name in enumerate(UNIT_NAMES)}
 #: Default largest input delay tau_max (docs/networks.md).
@@ -157,8 +166,9 @@ class Network:
                 )
         if self.outputs.shape != (N_OUTPUTS,):
             raise NetworkError(f"outputs must have shape (2,), got {self.outputs.shape}")
-        if np.any(self.types[:L] != INPUT):
-            raise NetworkError("the first n_inputs neurons must have type 'input'")
+        if np.any((self.types[:L] != INPUT) & (self.types[:L] != NEARNESS)):
+            raise NetworkError("the first n_inputs neurons must have type 'input' or "
+                               "'nearness'")
         if np.any((self.types[L:] < SIGMOID) | (self.types[L:] > BOUNDED)):
             bad = sorted(set(self.types[L:].tolist()) - {SIGMOID, LINEAR, STEP, RADIAL,
                                                          BOUNDED})

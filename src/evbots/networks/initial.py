@@ -29,6 +29,7 @@ from evbots.networks.genome import (
     BOUNDED,
     INPUT,
     LINEAR,
+    NEARNESS,
     RADIAL,
     SIGMOID,
     STEP,
@@ -80,6 +81,7 @@ def initial_network(
     tau_max: int = TAU_MAX,
     output_type: int = LINEAR,
     drive_turn: bool = False,
+    nearness: np.ndarray | None = None,
 ) -> Network:
     """An initial network of Table 5.2 (defaults are the table's values).
 
@@ -96,10 +98,15 @@ def initial_network(
     exactly two connections and no bias: left = ``D - T``, right = ``D + T`` (weights
     +1, -1 and +1, +1), so one unit's sign steers either way. Mutation treats them as any
     internal neuron and connection.
+
+    ``nearness`` (not the dissertation's: docs/networks.md, "Nearness inputs"): a bool
+    ``(n_inputs,)`` mask of the inputs given the unit type ``nearness`` (they hold
+    ``1 - x`` for the sensor value ``x``); the random draws do not depend on it.
     """
     if drive_turn:
         net = initial_network(rng, n_inputs, n_internal + 2, feedforward_p, feedback_p,
-                              weight_range, generation, tau_max, output_type)
+                              weight_range, generation, tau_max, output_type,
+                              nearness=nearness)
         return _drive_turn(net, output_type)
     n = n_inputs + n_internal + 2
     ff, fb = possible_connections(n, n_inputs)
@@ -111,6 +118,11 @@ def initial_network(
     weights = rng.uniform(-weight_range, weight_range, size=(n, n + 1)) * mask
     types = np.full(n, SIGMOID, dtype=np.int8)
     types[:n_inputs] = INPUT
+    if nearness is not None:
+        near = np.asarray(nearness, dtype=bool)
+        if near.shape != (n_inputs,):
+            raise NetworkError(f"nearness must be a mask of the {n_inputs} inputs")
+        types[:n_inputs][near] = NEARNESS
     if output_type not in (LINEAR, BOUNDED):
         raise NetworkError("output_type must be LINEAR or BOUNDED")
     types[-2:] = output_type

@@ -24,7 +24,10 @@ array               shape / dtype   meaning
                                     inner loop a shift per connection; 2 bytes: less
                                     memory traffic per connection)
 ``conn_w``          (C,) float64    weight of j -> n
-``out_idx``         (P, 2) int64    local indices of the left and right output neurons
+``out_idx``         (P, 3) int64    local indices of the left and right output neurons,
+                                    then 1 + the highest index of an input of type
+                                    ``nearness`` (0: none; the kernels turn those inputs
+                                    into ``1 - x`` below it, docs/networks.md)
 ``n_neurons``       (P,) int64      N_i
 ==================  ==============  ======================================================
 
@@ -58,7 +61,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.networks.genome import Network, NetworkError
+from evbots.networks.genome import NEARNESS, Network, NetworkError
 from evbots.networks.reference import history_rows
 
 __all__ = [
@@ -228,9 +231,15 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
         conn_split=conn_ptr[:-1] + np.concatenate([p[1] for p in parts]),
         conn_src=np.concatenate([p[2] for p in parts], dtype=src_type),
         conn_w=np.concatenate([p[3] for p in parts]),
-        out_idx=np.stack([net.outputs for net in networks]),
+        out_idx=np.stack([[*net.outputs, _nearness_end(net)] for net in networks]),
         n_neurons=sizes,
     )
+
+
+def _nearness_end(net: Network) -> int:
+    """1 + the highest input of type ``nearness`` of ``net`` (0 if it has none)."""
+    near = np.flatnonzero(net.types[:net.n_inputs] == NEARNESS)
+    return int(near[-1]) + 1 if near.size else 0
 
 
 def history_shape(packed: PackedPopulation, robot_net: np.ndarray) -> tuple[int, int, int, int]:

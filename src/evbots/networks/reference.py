@@ -11,7 +11,9 @@ History
 One step, ``I(t+1) = Network(I(t), N, W)`` (eq 4.6, 4.8)
     1. The history shifts by one: row k takes row k - 1 (k = D-1 .. 1). Row 0, written
        below, is the row being computed, ``H[0]`` of docs/networks.md; ``H[k]`` is k steps ago.
-    2. The L inputs are written into ``H[0, :L]`` (inputs are identity units, 4.5.1).
+    2. The L inputs are written into ``H[0, :L]`` (inputs are identity units, 4.5.1); an
+       input neuron of type ``nearness`` holds ``1 - x`` for its sensor value ``x``
+       (docs/networks.md, "Nearness inputs").
     3. For n = L .. N-1 *in order*, neuron n sees the vector ``i'`` of eq 4.8 shifted
        by its delay tau(n): for j < n the value ``H[tau(n), j]`` and for j >= n the value
        ``H[tau(n) + 1, j]``. With tau = 0 it sees the new values of the neurons before it
@@ -41,7 +43,7 @@ import math
 
 import numpy as np
 
-from evbots.networks.genome import BOUNDED, LINEAR, RADIAL, SIGMOID, STEP, Network
+from evbots.networks.genome import BOUNDED, LINEAR, NEARNESS, RADIAL, SIGMOID, STEP, Network
 
 __all__ = ["history_rows", "new_history", "reset", "step", "run"]
 
@@ -82,6 +84,9 @@ def step(net: Network, inputs: np.ndarray, history: np.ndarray) -> np.ndarray:
     H = history
     H[1:] = H[:-1].copy()  # 1. shift: row k <- row k-1
     H[0, :L] = inputs  # 2. inputs
+    near = net.types[:L] == NEARNESS
+    if near.any():
+        H[0, :L][near] = 1.0 - H[0, :L][near]
     for n in range(L, N):  # 3. ordered update
         tau = int(net.delays[n])
         view = np.concatenate([H[tau, :n], H[tau + 1, n:N]])  # i'(t+1, tau(n)) of eq 4.8
