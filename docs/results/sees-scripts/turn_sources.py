@@ -166,10 +166,10 @@ def turn_sources(task: str, spec: str) -> dict:
     wr = net.weights[ro, :N] * net.mask[ro, :N]
     bias = (net.weights[ro, N] * net.mask[ro, N] - net.weights[lo, N] * net.mask[lo, N]) / 2
     mirror = mirror_index(n_in)
-    c = (wr - wl) / 2  # both outputs read the same row when their delays agree
-    if net.delays[lo] != net.delays[ro]:
-        raise SystemExit(f"{spec}: the output units' delays differ; not split")
-    parts = split(net, c, bias, view(acts, lo, int(net.delays[lo])), mirror)
+    # each output unit reads its own row (its delay): the parts of u_R / 2 and of -u_L / 2
+    right = split(net, wr / 2, bias, view(acts, ro, int(net.delays[ro])), mirror)
+    left = split(net, -wl / 2, 0.0, view(acts, lo, int(net.delays[lo])), mirror)
+    parts = {k: right[k] + left[k] for k in right}
     s = parts["bias"] + parts["scene"] + parts["memory"]
     sign = 1.0 if np.mean(s[valid] > 0) >= 0.5 else -1.0
     row: dict = {"run": spec, "task": task, "robots": len(streams),
@@ -186,6 +186,7 @@ def turn_sources(task: str, spec: str) -> dict:
         row[f"{prefix}scene_mirror"] = round(float(sign * p["scene_mirror"][valid].mean()), 3)
 
     put("", parts)
+    c = (wr - wl) / 2
     internal = np.arange(net.n_inputs, N)
     internal = internal[(internal != lo) & (internal != ro)]
     t = int(internal[np.argmax(np.abs(c[internal]))])
