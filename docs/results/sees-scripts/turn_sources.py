@@ -1,5 +1,5 @@
 """Where a best's turning comes from: bias, scene or memory (issue 23; docs/results/
-evolution-that-sees.md, "Where the one-handed turn comes from").
+evolution-that-sees.md, "Where the turn comes from").
 
     PYTHONPATH=src python docs/results/sees-scripts/turn_sources.py TASK CTRL [CTRL ...]
 
@@ -9,10 +9,11 @@ Each network CTRL plays ``kb`` in test3: the 240 evaluation games of the studies
 recorded inputs (a NumPy forward pass of eq 4.8 vectorised over robots) and its steering
 signal is split into parts. The steering signal is ``s = (u_R - u_L) / 2``, half the
 difference of the two output units' sums (eq 4.4): positive turns left. Linear in the
-sources, it splits exactly into
+sources (each output unit's read in its own row, its delay), it splits exactly into
 
 * ``bias``: ``(b_R - b_L) / 2``, the same at every step;
-* ``scene``: the part read from the current and delayed inputs;
+* ``scene``: the part read from the current and delayed inputs (what the input units
+  hold: ``1 - x`` for nearness units);
 * ``memory``: the part read from internal units (their activations carry the past).
 
 With ``network.steering = "drive_turn"`` the outputs read the drive and turn units, so
