@@ -3,7 +3,10 @@
 loop, one thread; microseconds per block-step (minimum and median of 7 rounds) and the
 SHA-256 of every step's outputs and the final histories, to compare versions
 (``python tools/speed_network.py``, with ``PYTHONPATH=src``; ``... speed_network.py fast``:
-the fast precision's twin, float32 histories, docs/speed.md, "Fast precision")."""
+the fast precision's twin, float32 histories, docs/speed.md, "Fast precision";
+``... speed_network.py parts``: where a block-step goes, the same measure on networks
+without connections, with feedforward connections only, and with 120 internal neurons and
+no connections, beside Table 5.2's)."""
 
 import hashlib
 import sys
@@ -37,9 +40,16 @@ def loop(step):
     return run
 
 
-def measure(width: int, precision: str = "exact") -> tuple[float, float, str]:
+#: The networks of ``parts``: initial_network keywords by name.
+PARTS = {"Table 5.2": {}, "no connections": {"feedforward_p": 0.0, "feedback_p": 0.0},
+         "feedforward only": {"feedback_p": 0.0},
+         "120 internal, no connections": {"n_internal": 120, "feedforward_p": 0.0,
+                                          "feedback_p": 0.0}}
+
+
+def measure(width: int, precision: str = "exact", **kw) -> tuple[float, float, str]:
     rng = np.random.default_rng(0)
-    nets = [initial_network(rng) for _ in range(NETS)]
+    nets = [initial_network(rng, **kw) for _ in range(NETS)]
     packed = pack_population(nets)
     kargs = packed.kernel_args(precision)
     run = loop(step_network if precision == "exact" else fast(step_network))
@@ -69,6 +79,13 @@ def measure(width: int, precision: str = "exact") -> tuple[float, float, str]:
 
 if __name__ == "__main__":
     numba.set_num_threads(1)
+    if sys.argv[1:] == ["parts"]:
+        for name, kw in PARTS.items():
+            for w in (4, 8):
+                lo, med, _ = measure(w, **kw)
+                print(f"{name}: {w}-lane block-step {lo:.2f} us (minimum of {ROUNDS - 1}, "
+                      f"median {med:.2f})")
+        sys.exit(0)
     for w in (4, 8):
         lo, med, dig = measure(w, sys.argv[1] if len(sys.argv) > 1 else "exact")
         print(f"{w}-lane block-step {lo:.2f} us (minimum of {ROUNDS - 1}, median {med:.2f});"
