@@ -74,8 +74,8 @@ class GenomeOps(Protocol):
     def equals(self, a: Any, b: Any) -> bool: ...
 
 
-def _nearness(inputs: str, n_inputs: int, rest: np.ndarray | None) -> tuple[int, ...]:
-    """The indices of the inputs that ``network.inputs`` makes nearness units."""
+def _nearness(inputs: str, n_inputs: int, rest: np.ndarray | None) -> tuple[bool, ...]:
+    """Per input, whether ``network.inputs`` makes it a nearness unit (``()``: none)."""
     if inputs == "distance":
         return ()
     if rest is None:
@@ -83,7 +83,7 @@ def _nearness(inputs: str, n_inputs: int, rest: np.ndarray | None) -> tuple[int,
     row = np.asarray(rest)
     if row.shape != (n_inputs,):
         raise ValueError(f"rest: {row.shape} values for {n_inputs} inputs")
-    return tuple(int(i) for i in np.flatnonzero(row == 1.0))
+    return tuple(bool(v) for v in row == 1.0)
 
 
 @dataclass(frozen=True)
@@ -106,9 +106,9 @@ class NetworkOps:
     rates: Any = field(default=None)
     output_unit: str = "linear"
     steering: str = "wheels"
-    #: The inputs made ``nearness`` units in the initial networks (indices; none: all
+    #: Per input, whether the initial networks make it a ``nearness`` unit (empty: all
     #: read the sensor value, as in the dissertation).
-    nearness: tuple[int, ...] = ()
+    nearness: tuple[bool, ...] = ()
 
     @classmethod
     def from_config(cls, network: Any, mutation: Any, n_inputs: int = 150,
@@ -139,14 +139,7 @@ class NetworkOps:
                                tau_max=self.tau_max,
                                output_type=UNIT_CODES[self.output_unit],
                                drive_turn=self.steering == "drive_turn",
-                               nearness=self._nearness_mask())
-
-    def _nearness_mask(self) -> np.ndarray | None:
-        if not self.nearness:
-            return None
-        mask = np.zeros(self.n_inputs, dtype=bool)
-        mask[list(self.nearness)] = True
-        return mask
+                               nearness=np.array(self.nearness) if self.nearness else None)
 
     def mutate(self, genome: Any, rng: np.random.Generator, generation: int,
                inactive: np.ndarray | None = None) -> tuple[Any, dict[str, int]]:

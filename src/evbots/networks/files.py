@@ -34,6 +34,7 @@ from evbots.limits import MAX_NETWORKS as _MAX_NETWORKS
 from evbots.limits import MAX_NEURONS  # largest network a file may hold
 from evbots.networks.genome import (
     INPUT,
+    INPUT_TYPES,
     NEARNESS,
     TAU_MAX,
     UNIT_CODES,
@@ -338,7 +339,7 @@ def network_to_json(net: Network) -> dict[str, Any]:
         "outputs": net.outputs.tolist(),
         "neurons": neurons,
     }
-    near = np.flatnonzero(net.types[:net.n_inputs] == NEARNESS)
+    near = net.nearness_inputs()
     if near.size:  # written only when there are any: other files are as before
         out["nearness_inputs"] = near.tolist()
     return out
@@ -415,7 +416,7 @@ def network_from_json(obj: Any, path: str | os.PathLike[str] = "<json>") -> Netw
         if _need(path, nd, "id", int, where) != n:
             raise NetworkFileError(path, f"{where}: 'id' must be {n} (neurons in update order)")
         name = _need(path, nd, "type", str, where)
-        if name not in UNIT_CODES or name in ("input", "nearness"):
+        if name not in UNIT_CODES or UNIT_CODES[name] in INPUT_TYPES:
             raise NetworkFileError(path, f"{where}: unknown unit type '{name}'")
         types[n] = UNIT_CODES[name]
         delays[n] = _need(path, nd, "delay", int, where)

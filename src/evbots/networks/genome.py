@@ -166,7 +166,7 @@ class Network:
                 )
         if self.outputs.shape != (N_OUTPUTS,):
             raise NetworkError(f"outputs must have shape (2,), got {self.outputs.shape}")
-        if np.any((self.types[:L] != INPUT) & (self.types[:L] != NEARNESS)):
+        if not np.isin(self.types[:L], INPUT_TYPES).all():
             raise NetworkError("the first n_inputs neurons must have type 'input' or "
                                "'nearness'")
         if np.any((self.types[L:] < SIGMOID) | (self.types[L:] > BOUNDED)):
@@ -286,3 +286,7 @@ class Network:
     def sources(self, n: int) -> np.ndarray:
         """Indices j of the existing connections j -> n, ascending."""
         return np.flatnonzero(self.mask[n, :-1])
+
+    def nearness_inputs(self) -> np.ndarray:
+        """Indices of the input neurons of type ``nearness``, ascending."""
+        return np.flatnonzero(self.types[:self.n_inputs] == NEARNESS)

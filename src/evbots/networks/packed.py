@@ -61,7 +61,7 @@ from typing import Any
 
 import numpy as np
 
-from evbots.networks.genome import NEARNESS, Network, NetworkError
+from evbots.networks.genome import Network, NetworkError
 from evbots.networks.reference import history_rows
 
 __all__ = [
@@ -238,7 +238,7 @@ def pack_population(networks: list[Network]) -> PackedPopulation:
 
 def _nearness_end(net: Network) -> int:
     """1 + the highest input of type ``nearness`` of ``net`` (0 if it has none)."""
-    near = np.flatnonzero(net.types[:net.n_inputs] == NEARNESS)
+    near = net.nearness_inputs()
     return int(near[-1]) + 1 if near.size else 0
 
 
