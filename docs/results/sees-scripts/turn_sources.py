@@ -6,7 +6,7 @@ evolution-that-sees.md, "Where the turn comes from").
 Each network CTRL plays ``kb`` in test3: the 240 evaluation games of the studies
 (evaluation seed 7, 120 positions with the colours swapped, 400 steps; the same games as
 ``gait.py``), recorded with the inputs. The network is then run again over its robots'
-recorded inputs (a NumPy forward pass of eq 4.8 vectorised over robots) and its steering
+recorded inputs (the engine's compiled update, the reference's numbers) and its steering
 signal is split into parts. The steering signal is ``s = (u_R - u_L) / 2``, half the
 difference of the two output units' sums (eq 4.4): positive turns left. Linear in the
 sources (each output unit's read in its own row, its delay), it splits exactly into
@@ -44,7 +44,7 @@ from evbots.evolution.config import EvolutionConfig, NetworkConfig
 from evbots.evolution.generation import genome_ops_for
 from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions
-from evbots.networks.genome import BOUNDED, LINEAR, NEARNESS, RADIAL, SIGMOID, STEP
+from evbots.networks.packed import new_history, pack_population, robot_slots
 from evbots.tasks import get_task
 from evbots.worlds import load_world
 
@@ -65,37 +65,19 @@ def mirror_index(n_inputs: int) -> np.ndarray:
 
 
 def forward(net, inputs: np.ndarray) -> np.ndarray:
-    """Activations ``(T, R, N)`` of ``net`` over inputs ``(T, R, L)`` (eq 4.8, every robot
-    from a zero history; float64, NumPy's summation order); the input neurons' rows hold
-    what the units hold (``1 - x`` for a nearness unit)."""
-    T, R, L = inputs.shape
-    N = net.n_neurons
-    D = int(net.tau_max) + 2
-    H = np.zeros((D, R, N))
-    acts = np.zeros((T, R, N))
-    W = net.weights[:, :N] * net.mask[:, :N]
-    b = net.weights[:, N] * net.mask[:, N]
-    near = net.types[:L] == NEARNESS  # these inputs hold 1 - x
+    """Activations ``(T, R, N)`` of ``net`` over inputs ``(T, R, L)``: the engine's
+    compiled update (eq 4.8, bit for bit the reference), every robot from a zero history;
+    the input neurons' rows hold what the units hold (``1 - x`` for a nearness unit)."""
+    T, R, _ = inputs.shape
+    packed = pack_population([net])
+    robot_net = np.zeros(R, dtype=np.int64)
+    history = new_history(packed, robot_net)
+    block, lane = robot_slots(packed, robot_net)
+    acts = np.zeros((T, R, net.n_neurons))
     for t in range(T):
-        H[1:] = H[:-1].copy()
-        H[0, :, :L] = np.where(near, 1.0 - inputs[t], inputs[t])
-        for n in range(L, N):
-            tau = int(net.delays[n])
-            view = np.concatenate([H[tau, :, :n], H[tau + 1, :, n:]], axis=1)
-            u = view @ W[n] + b[n]
-            kind = net.types[n]
-            if kind == SIGMOID:
-                a = 1.0 / (1.0 + np.exp(-np.clip(u, -700, 700)))
-            elif kind == LINEAR:
-                a = u
-            elif kind == BOUNDED:
-                a = np.clip(u, -1.0, 1.0)
-            elif kind == STEP:
-                a = (u > 0).astype(float)
-            elif kind == RADIAL:
-                a = np.exp(-(((W[n] - view) ** 2) * net.mask[n, :N]).sum(axis=1))
-            H[0, :, n] = a
-        acts[t] = H[0]
+        packed.step(np.ascontiguousarray(inputs[t]), history, robot_net)
+        row = history[block, 0, packed.max_neurons, 0].astype(np.int64)  # row 0's place
+        acts[t] = history[block, row, :net.n_neurons, lane]
     return acts
 
 
