@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from evbots.game.engine import play_matches
 from evbots.worlds import random_placement
 from evbots.worlds.world import World
 
@@ -25,8 +26,6 @@ def starts(world: World, n: int, seed: int, robots_per_team: int = 2):
 
 def play(world: World, ctrls, red, green, robots, goals, steps: int, seed0: int = 9, **kw):
     """``play_matches`` of these games, recorded, with seeds ``seed0, seed0 + 1, ...``."""
-    from evbots.game.engine import play_matches
-
     seeds = np.arange(len(red), dtype=np.uint64) + seed0
     return play_matches(world, robots, goals, ctrls, np.array(red), np.array(green), steps,
                         seeds, record=True, **kw)
