@@ -22,9 +22,8 @@ import sys
 
 import numpy as np
 
-from evbots.evaluation.search import RECORD_CHUNK
+from evbots.evaluation.search import recorded_chunks
 from evbots.evaluation.tournament import evaluation_games, resolve
-from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions
 from evbots.tasks import get_task
 from evbots.worlds import load_world
@@ -56,11 +55,8 @@ def gait(task: str, spec: str) -> dict:
     world = load_world(WORLD)
     robots, goals, seeds, focal_team = evaluation_games(world, WORLD, PAIRS, SEED)
     rows: dict[int, list] = {0: [], 1: []}  # 0: CTRL's team, 1: kb's
-    for a in range(0, 2 * PAIRS, RECORD_CHUNK):
-        b = min(2 * PAIRS, a + RECORD_CHUNK)
-        out = play_matches(world, robots[a:b], goals[a:b], [focal, kb], focal_team[a:b],
-                           1 - focal_team[a:b], STEPS, seeds[a:b],
-                           options=GameOptions(task=task), record=True)
+    for a, b, out in recorded_chunks(world, robots, goals, seeds, focal_team, [focal, kb],
+                                     STEPS, GameOptions(task=task), record_inputs=False):
         for i, g in enumerate(range(a, b)):
             n = min(WINDOW, int(out.results.steps[i]))
             for k in range(out.record.poses.shape[2]):

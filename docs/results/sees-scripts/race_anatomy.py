@@ -27,9 +27,8 @@ import sys
 
 import numpy as np
 
-from evbots.evaluation.search import OPPONENT_GOAL, RECORD_CHUNK, first_sight
+from evbots.evaluation.search import OPPONENT_GOAL, first_sight, recorded_chunks
 from evbots.evaluation.tournament import evaluation_games, resolve
-from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions
 from evbots.tasks import get_task
 from evbots.worlds import load_world
@@ -47,11 +46,8 @@ def race(task: str, spec: str) -> dict:
     sight = np.zeros((games, 2), dtype=np.int64)  # (CTRL's, kb's) first sight, -1 never
     steps = np.zeros(games, dtype=np.int64)
     result = np.zeros(games, dtype=np.int64)  # 1 CTRL won, 0 kb won, -1 draw
-    for a in range(0, games, RECORD_CHUNK):
-        b = min(games, a + RECORD_CHUNK)
-        out = play_matches(world, robots[a:b], goals[a:b], [focal, kb], focal_team[a:b],
-                           1 - focal_team[a:b], STEPS, seeds[a:b],
-                           options=GameOptions(task=task), record=True, record_inputs=True)
+    for a, b, out in recorded_chunks(world, robots, goals, seeds, focal_team, [focal, kb],
+                                     STEPS, GameOptions(task=task)):
         played = out.results.steps
         seen = first_sight(out.record.inputs[..., :OPPONENT_GOAL.stop], played)
         for i, g in enumerate(range(a, b)):

@@ -26,9 +26,8 @@ import sys
 
 import numpy as np
 
-from evbots.evaluation.search import OPPONENT_GOAL, RECORD_CHUNK, first_sight
+from evbots.evaluation.search import OPPONENT_GOAL, first_sight, recorded_chunks
 from evbots.evaluation.tournament import evaluation_games, resolve
-from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions
 from evbots.simulation.params import SimParams
 from evbots.simulation.sensors.video_compiled import sense_inputs
@@ -61,11 +60,8 @@ def travel(task: str, spec: str) -> dict:
     line = np.zeros((2 * PAIRS, 2))
     turn = np.full((2 * PAIRS, 2), -1)
     sight = np.full((2 * PAIRS, 2), -1)
-    for a in range(0, 2 * PAIRS, RECORD_CHUNK):
-        b = min(2 * PAIRS, a + RECORD_CHUNK)
-        out = play_matches(world, robots[a:b], goals[a:b], [focal, kb], focal_team[a:b],
-                           1 - focal_team[a:b], STEPS, seeds[a:b],
-                           options=GameOptions(task=task), record=True, record_inputs=True)
+    for a, b, out in recorded_chunks(world, robots, goals, seeds, focal_team, [focal, kb],
+                                     STEPS, GameOptions(task=task)):
         seen = first_sight(out.record.inputs[..., :OPPONENT_GOAL.stop], out.results.steps)
         for i, g in enumerate(range(a, b)):
             f = focal_team[g]

@@ -38,11 +38,10 @@ import sys
 
 import numpy as np
 
-from evbots.evaluation.search import RECORD_CHUNK
+from evbots.evaluation.search import recorded_chunks
 from evbots.evaluation.tournament import evaluation_games, resolve
 from evbots.evolution.config import EvolutionConfig, NetworkConfig
 from evbots.evolution.generation import genome_ops_for
-from evbots.game.engine import play_matches
 from evbots.game.types import GameOptions
 from evbots.networks.packed import new_history, pack_population, robot_slots
 from evbots.tasks import get_task
@@ -120,12 +119,8 @@ def turn_sources(task: str, spec: str) -> dict:
     world = load_world(WORLD)
     robots, goals, seeds, focal_team = evaluation_games(world, WORLD, PAIRS, SEED)
     streams = []
-    for a in range(0, 2 * PAIRS, RECORD_CHUNK):
-        b = min(2 * PAIRS, a + RECORD_CHUNK)
-        out = play_matches(world, robots[a:b], goals[a:b], [net, kb], focal_team[a:b],
-                           1 - focal_team[a:b], STEPS, seeds[a:b],
-                           options=GameOptions(task=task), record=True,
-                           record_inputs=True)
+    for a, b, out in recorded_chunks(world, robots, goals, seeds, focal_team, [net, kb],
+                                     STEPS, GameOptions(task=task)):
         for i, g in enumerate(range(a, b)):
             n = min(WINDOW, int(out.results.steps[i]))
             for k in range(out.record.poses.shape[2]):

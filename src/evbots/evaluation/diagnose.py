@@ -39,19 +39,17 @@ from typing import Any
 
 import numpy as np
 
-from evbots.evaluation.search import RECORD_CHUNK, MoveRule, SearchAccumulator
+from evbots.evaluation.search import MoveRule, SearchAccumulator, recorded_chunks
 from evbots.evaluation.stats import DRAW, LOSS, WIN, outcome_record
 from evbots.evaluation.tournament import evaluation_games, resolve
 from evbots.game.types import GameOptions, team_of_robot
 from evbots.limits import check_max_steps
 from evbots.tasks import get_task
 
-__all__ = ["diagnose", "MAX_GAMES", "CHUNK_GAMES"]
+__all__ = ["diagnose", "MAX_GAMES"]
 
 #: Largest number of games one call accepts (bounds memory and time).
 MAX_GAMES = 100_000
-#: Sighted games are played (and recorded, inputs too) this many at a time.
-CHUNK_GAMES = RECORD_CHUNK
 
 
 def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: int = 240,
@@ -113,11 +111,8 @@ def diagnose(ctrl: Any, against: Any = "kb-table", world: str = "test3", games: 
     oor = blocked = robot_steps = changed = 0
     max_abs = 0.0
     search = SearchAccumulator(games, MoveRule.of(w, (options or GameOptions()).motion_model))
-    for a in range(0, games, CHUNK_GAMES):
-        b = min(games, a + CHUNK_GAMES)
-        out = play_matches(w, robots[a:b], goals[a:b], controllers, red[a:b], green[a:b],
-                           max_steps, seeds[a:b], options=options, record=True,
-                           record_inputs=True, backend=backend)
+    for a, b, out in recorded_chunks(w, robots, goals, seeds, focal_team, controllers,
+                                     max_steps, options, backend=backend):
         rec, res = out.record, out.results
         assert rec is not None
         sighted[a:b] = _outcomes(res.winner, focal_team[a:b])

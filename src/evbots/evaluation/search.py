@@ -48,6 +48,7 @@ for both teams (``evbots diagnose`` reports the same, from the same games).
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -61,7 +62,7 @@ from evbots.simulation.params import SimParams
 __all__ = ["BLOCKERS", "COVERAGE_STEPS", "COVERAGE_CELL", "OPPONENT_GOAL", "PHASES",
            "RECORD_CHUNK", "MoveRule", "SearchAccumulator", "blocked_by", "blocked_by_shares",
            "blocked_streaks", "first_sight", "homing_steps", "coverage", "last_tries",
-           "summarise", "search_diagnostics"]
+           "recorded_chunks", "summarise", "search_diagnostics"]
 
 #: Steps of the coverage window.
 COVERAGE_STEPS = 100
@@ -295,6 +296,29 @@ def summarise(homing: np.ndarray, cover: np.ndarray, blocked: np.ndarray,
     return out
 
 
+def recorded_chunks(world: Any, robots: np.ndarray, goals: np.ndarray, seeds: np.ndarray,
+                    focal_team: np.ndarray, controllers: Sequence[Any], max_steps: int,
+                    options: Any = None, record_inputs: bool = True,
+                    backend: str = "fast") -> Iterator[tuple[int, int, Any]]:
+    """Play evaluation games recorded, :data:`RECORD_CHUNK` at a time: yields
+    ``(a, b, out)`` for games ``a..b-1``, ``out`` the engine's
+    :class:`~evbots.game.engine.MatchOutput` with its record (and the inputs, unless
+    ``record_inputs`` is false). ``controllers[0]`` (CTRL) plays team ``focal_team[g]`` of
+    game g, ``controllers[1]`` the other; the arrays are those of
+    :func:`~evbots.evaluation.tournament.evaluation_games`. Chunks bound the record's
+    memory (about 77 MB of inputs for 40 games of 400 steps)."""
+    # local: it loads Numba (1 s), needed only here
+    from evbots.game.engine import play_matches
+
+    games = len(focal_team)
+    red = np.asarray(focal_team, dtype=np.int64)
+    for a in range(0, games, RECORD_CHUNK):
+        b = min(games, a + RECORD_CHUNK)
+        yield a, b, play_matches(world, robots[a:b], goals[a:b], controllers, red[a:b],
+                                 1 - red[a:b], max_steps, seeds[a:b], options=options,
+                                 record=True, record_inputs=record_inputs, backend=backend)
+
+
 def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
                        pairs: int = 120, seed: int = 1, max_steps: int = 400,
                        options: Any = None) -> dict[str, Any]:
@@ -321,7 +345,6 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
             WorldError from the specs.
     """
     # local: it loads Numba (1 s), needed only here
-    from evbots.game.engine import play_matches
     from evbots.worlds import load_world
 
     if pairs < 1 or seed < 0:
@@ -332,15 +355,10 @@ def search_diagnostics(ctrl: Any, against: Any = "kb", world: str = "test3",
     w = load_world(world)
     games = 2 * pairs
     robots, goals, seeds, focal_team = evaluation_games(w, world, pairs, seed)
-    red = focal_team.copy()
-    green = 1 - red
     model = (options.motion_model if options is not None else "nelson2003")
     acc = SearchAccumulator(games, MoveRule.of(w, model))
-    for a in range(0, games, RECORD_CHUNK):
-        b = min(games, a + RECORD_CHUNK)
-        out = play_matches(w, robots[a:b], goals[a:b], [focal, opponent], red[a:b],
-                           green[a:b], max_steps, seeds[a:b], options=options, record=True,
-                           record_inputs=True)
+    for a, b, out in recorded_chunks(w, robots, goals, seeds, focal_team, [focal, opponent],
+                                     max_steps, options):
         acc.add(a, out.record, out.results, focal_team[a:b])
     ctrl_s, opp_s = acc.summary()
     ctrl_b, opp_b = acc.blocked_by_summary()
