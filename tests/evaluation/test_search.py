@@ -16,6 +16,7 @@ from evbots.evaluation.search import (
     coverage,
     first_sight,
     homing_steps,
+    recorded_chunks,
     search_diagnostics,
     summarise,
 )
@@ -137,3 +138,25 @@ def test_search_diagnostics_and_diagnose_report_the_same_for_both_teams():
 def test_search_diagnostics_refuses_bad_values():
     with pytest.raises(ValueError, match="pairs"):
         search_diagnostics("kb", pairs=0)
+
+
+def test_recorded_chunks_play_every_game_once_in_order_as_one_call_would():
+    """90 evaluation games come back in chunks of 40, 40, 10, each chunk's results and
+    record equal to the same games of one recorded call, CTRL on ``focal_team``'s side."""
+    from evbots.controllers.registry import get_controller
+    from evbots.evaluation.tournament import evaluation_games
+    from evbots.worlds import load_world
+
+    w = load_world("test3")
+    robots, goals, seeds, focal_team = evaluation_games(w, "test3", 45, 3)
+    ctrls = [get_controller("kb"), Forward()]
+    whole = play_matches(w, robots, goals, ctrls, focal_team, 1 - focal_team, 6, seeds,
+                         record=True)
+    spans = []
+    for a, b, out in recorded_chunks(w, robots, goals, seeds, focal_team, ctrls, 6,
+                                     record_inputs=False):
+        spans.append((a, b))
+        assert out.record.inputs is None
+        np.testing.assert_array_equal(out.record.poses, whole.record.poses[a:b])
+        np.testing.assert_array_equal(out.results.winner, whole.results.winner[a:b])
+    assert spans == [(0, 40), (40, 80), (80, 90)]
