@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from evbots.controllers.registry import get_controller
 from evbots.controllers.user import Controller
 from evbots.evaluation.search import (
     SearchAccumulator,
@@ -20,7 +21,9 @@ from evbots.evaluation.search import (
     search_diagnostics,
     summarise,
 )
+from evbots.evaluation.tournament import evaluation_games
 from evbots.game.engine import play_matches
+from evbots.worlds import load_world
 from evbots.worlds.world import World
 
 
@@ -143,10 +146,6 @@ def test_search_diagnostics_refuses_bad_values():
 def test_recorded_chunks_play_every_game_once_in_order_as_one_call_would():
     """90 evaluation games come back in chunks of 40, 40, 10, each chunk's results and
     record equal to the same games of one recorded call, CTRL on ``focal_team``'s side."""
-    from evbots.controllers.registry import get_controller
-    from evbots.evaluation.tournament import evaluation_games
-    from evbots.worlds import load_world
-
     w = load_world("test3")
     robots, goals, seeds, focal_team = evaluation_games(w, "test3", 45, 3)
     ctrls = [get_controller("kb"), Forward()]

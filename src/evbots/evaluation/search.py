@@ -302,7 +302,7 @@ def recorded_chunks(world: Any, robots: np.ndarray, goals: np.ndarray, seeds: np
                     backend: str = "fast") -> Iterator[tuple[int, int, Any]]:
     """Play evaluation games recorded, :data:`RECORD_CHUNK` at a time: yields
     ``(a, b, out)`` for games ``a..b-1``, ``out`` the engine's
-    :class:`~evbots.game.engine.MatchOutput` with its record (and the inputs, unless
+    :class:`~evbots.game.matches.Outcome` with its record (and the inputs, unless
     ``record_inputs`` is false). ``controllers[0]`` (CTRL) plays team ``focal_team[g]`` of
     game g, ``controllers[1]`` the other; the arrays are those of
     :func:`~evbots.evaluation.tournament.evaluation_games`. Chunks bound the record's
