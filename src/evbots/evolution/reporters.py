@@ -21,6 +21,7 @@ reporter returns).
 from __future__ import annotations
 
 import queue
+import signal
 import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -137,7 +138,24 @@ class BackgroundWriter:
             self._thread = threading.Thread(target=self._work, name="evbots-writer",
                                             daemon=True)
             self._thread.start()
-        self._jobs.put(job)
+        self._put(job)
+
+    def _put(self, item: Callable[[], None] | None) -> None:
+        """``Queue.put`` with SIGINT and SIGTERM held back in the main thread until it
+        returns: their handlers raise (``KeyboardInterrupt``, ``Terminated``), and one
+        raised inside ``put``, after the item is queued but before it is counted, would
+        make the writer's ``task_done`` count one job too many (a ``ValueError`` in the
+        writer thread instead of the one-line stop)."""
+        held = {signal.SIGINT, signal.SIGTERM}
+        if (threading.current_thread() is not threading.main_thread()
+                or not hasattr(signal, "pthread_sigmask")):
+            self._jobs.put(item)
+            return
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        try:
+            self._jobs.put(item)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
     def wait(self) -> None:
         """Wait until every submitted job has run; raise the first error of one."""
@@ -151,7 +169,7 @@ class BackgroundWriter:
         """:meth:`wait`, then stop the thread (a later :meth:`submit` starts another)."""
         thread, self._thread = self._thread, None
         if thread is not None:
-            self._jobs.put(None)
+            self._put(None)
             thread.join()
         self._generation = None
         self.wait()
