@@ -276,7 +276,12 @@ def test_a_fast_study_writes_the_same_numbers_on_the_serial_executor_and_a_proce
     assert len(serial[2]) == 4 and len(serial[3]) == 2  # 2 seeds x 2 generations; Fig 6.4
     for a, b in zip(serial, local, strict=True):
         assert a == b
+    from evbots.studies.markdown import study_markdown
+    from evbots.studies.report import study_statistics
+
+    assert "Precision: `fast`" in study_markdown(study_statistics(tmp_path / "local"), [])
     # the games were played fast: the exact study's numbers differ
     exact = design.model_copy(update={"precision": "exact"})
     run_study(exact, tmp_path / "exact", SerialExecutor(), progress=False, report=False)
     assert _study_numbers(tmp_path / "exact")[1] != serial[1]
+    assert "Precision:" not in study_markdown(study_statistics(tmp_path / "exact"), [])

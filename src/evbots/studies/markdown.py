@@ -36,6 +36,13 @@ def study_markdown(stats: dict[str, Any], figures: list[str]) -> str:
              f"{stats['best_tournaments']} intra-population tournaments, 6.1) against the "
              "opponent; mean over seeds with a 95 % bootstrap interval; "
              "every seed's value follows.", ""]
+    if "precision" in stats:  # an exact study's STUDY.md is what it was
+        lines += [f"Precision: `{stats['precision']}` (docs/speed.md, \"Fast precision\"): "
+                  "every game was played by the fast twins of the kernels; deterministic on "
+                  "the machine that ran it, not reproducible on another. In the "
+                  "precision-equivalence pair (docs/results/precision-equivalence) a fast "
+                  "study gave another verdict than the exact one on 2 of 8 claims: a claim "
+                  "rests on an exact study.", ""]
     if "task" in stats:  # a Capture the Flag study's STUDY.md is what it was
         lines += [f"Task: `{stats['task']}` (dissertation 7.3.3, docs/tasks.md): every run, "
                   "evaluation and Fig 6.4 tournament played it; the dissertation's numbers "
