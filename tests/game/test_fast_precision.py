@@ -1,7 +1,8 @@
 """The fast precision (docs/speed.md, "Fast precision"): fast twins compiled from the same
 kernels (evbots._numba.fast), within stated tolerances of the exact kernels per step on
 real game states, the same game outcomes statistically, deterministic whatever the thread
-count, work items, order of games or study executor, and refused where it does not exist."""
+count, work items or order of games (and study executor: tests/studies/
+test_study_executors.py), and refused where it does not exist."""
 
 from __future__ import annotations
 
@@ -233,55 +234,3 @@ def test_fast_precision_is_refused_where_only_exact_play_exists(tournament):
     with pytest.raises(ValueError, match="precision"):
         GameOptions(precision="half")
 
-
-def _study_numbers(out):
-    """Everything a study directory holds but the clock: every run file's bytes (the
-    databases aside), every run database's rows without timing, the study's rows."""
-    from evbots.evolution.rundb import RunDB
-    from evbots.studies.studydb import StudyDB
-
-    files = {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
-             if p.is_file() and not p.name.endswith((".sqlite", "-wal", "-shm"))
-             and p.name != ".evbots.lock"}
-    runs = {}
-    for path in sorted(out.glob("runs/*/*/run.sqlite")):
-        with RunDB(path) as db:
-            runs[str(path.relative_to(out))] = (db.generations(include_timing=False),
-                                                db.individuals())
-    with StudyDB(out / "study.sqlite") as db:
-        return files, runs, db.rows(), db.fig64_rows(), db.precision()
-
-
-@pytest.mark.slow
-def test_a_fast_study_writes_the_same_numbers_on_the_serial_executor_and_a_process_pool(
-        tmp_path):
-    from evbots.studies.design import design_from_dict
-    from evbots.studies.executors import LocalExecutor, SerialExecutor
-    from evbots.studies.run import run_study
-
-    design = design_from_dict({
-        "name": "fast-tiny", "precision": "fast",
-        "conditions": {"single": {"preset": "population4-sees"}},
-        "common": {"population_size": 4, "max_steps": 30, "worlds": ["train7"],
-                   "network": {"n_internal": 4}},
-        "seeds": [1, 2], "generations": 3, "evaluate_generations": [2, 3],
-        "opponents": ["kb"], "worlds": ["test1"], "pairs": 2, "best_tournaments": 1,
-        "evaluation_max_steps": 30, "chunk_generations": 2})
-    run_study(design, tmp_path / "serial", SerialExecutor(), progress=False, report=False)
-    with LocalExecutor(2) as ex:  # spawned workers, one Numba thread each
-        assert run_study(design, tmp_path / "local", ex, progress=False,
-                         report=False).complete
-    serial, local = _study_numbers(tmp_path / "serial"), _study_numbers(tmp_path / "local")
-    assert serial[4] == local[4] == "fast"
-    assert len(serial[2]) == 4 and len(serial[3]) == 2  # 2 seeds x 2 generations; Fig 6.4
-    for a, b in zip(serial, local, strict=True):
-        assert a == b
-    from evbots.studies.markdown import study_markdown
-    from evbots.studies.report import study_statistics
-
-    assert "Precision: `fast`" in study_markdown(study_statistics(tmp_path / "local"), [])
-    # the games were played fast: the exact study's numbers differ
-    exact = design.model_copy(update={"precision": "exact"})
-    run_study(exact, tmp_path / "exact", SerialExecutor(), progress=False, report=False)
-    assert _study_numbers(tmp_path / "exact")[1] != serial[1]
-    assert "Precision:" not in study_markdown(study_statistics(tmp_path / "exact"), [])

@@ -17,6 +17,8 @@ from typer.testing import CliRunner
 from evbots.cli.main import app
 from evbots.studies.design import design_from_dict
 from evbots.studies.executors import LocalExecutor, SerialExecutor
+from evbots.studies.markdown import study_markdown
+from evbots.studies.report import study_statistics
 from evbots.studies.run import run_study
 
 runner = CliRunner()
@@ -46,6 +48,21 @@ def test_local_process_pool_writes_the_same_study_as_serial(tmp_path):
         st = run_study(d, tmp_path / "local", ex, progress=False, report=False)
     assert st.complete
     _same_study(tmp_path / "serial", tmp_path / "local", tmp_path / "scratch")
+
+
+@pytest.mark.slow
+def test_a_fast_study_writes_the_same_study_on_serial_and_the_local_pool(tmp_path):
+    """Fast precision (docs/speed.md): deterministic whatever the executor, the games
+    played fast (the exact study's numbers differ), and STUDY.md says so."""
+    fast = _design().model_copy(update={"precision": "fast"})
+    run_study(fast, tmp_path / "serial", SerialExecutor(), progress=False, report=False)
+    with LocalExecutor(2) as ex:  # spawned workers, one Numba thread each
+        assert run_study(fast, tmp_path / "local", ex, progress=False, report=False).complete
+    _same_study(tmp_path / "serial", tmp_path / "local", tmp_path / "scratch")
+    assert "Precision: `fast`" in study_markdown(study_statistics(tmp_path / "local"), [])
+    run_study(_design(), tmp_path / "exact", SerialExecutor(), progress=False, report=False)
+    assert run_db_rows(tmp_path / "exact") != run_db_rows(tmp_path / "local")
+    assert "Precision:" not in study_markdown(study_statistics(tmp_path / "exact"), [])
 
 
 @pytest.fixture(scope="module")
